@@ -1,0 +1,66 @@
+cmake_minimum_required(VERSION 3.20)
+project(jibsim VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+
+option(JIBSIM_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(JIBSIM_BUILD_BENCH "Build the Google Benchmark suite" ON)
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(SUNDIALS 6 REQUIRED)
+find_package(tomlplusplus REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(fmt REQUIRED)
+
+# the shipped paper scenario, embedded in the binary as the default
+set(JIBSIM_PAPER_TOML ${CMAKE_SOURCE_DIR}/scenarios/paper2020.toml)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${JIBSIM_PAPER_TOML})
+file(READ ${JIBSIM_PAPER_TOML} JIBSIM_PAPER_TOML_TEXT)
+configure_file(cmake/embedded_scenario.cpp.in ${CMAKE_BINARY_DIR}/generated/embedded_scenario.cpp @ONLY)
+
+file(GLOB JIBSIM_LIB_SOURCES CONFIGURE_DEPENDS src/*.cpp src/io/*.cpp)
+add_library(jibsim_lib STATIC ${JIBSIM_LIB_SOURCES} ${CMAKE_BINARY_DIR}/generated/embedded_scenario.cpp)
+target_include_directories(jibsim_lib PUBLIC include PRIVATE src)
+target_compile_definitions(jibsim_lib PUBLIC JIBSIM_VERSION="${PROJECT_VERSION}")
+target_compile_options(jibsim_lib PRIVATE -Wall -Wextra -Wpedantic)
+target_link_libraries(jibsim_lib
+  PUBLIC Eigen3::Eigen
+  PRIVATE SUNDIALS::cvode_shared SUNDIALS::nvecserial_shared
+          SUNDIALS::sunmatrixdense_shared SUNDIALS::sunlinsoldense_shared
+          tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json fmt::fmt)
+
+file(GLOB JIBSIM_APP_SOURCES CONFIGURE_DEPENDS apps/*.cpp)
+add_executable(jibsim ${JIBSIM_APP_SOURCES})
+target_link_libraries(jibsim PRIVATE jibsim_lib CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json)
+target_compile_options(jibsim PRIVATE -Wall -Wextra -Wpedantic)
+
+if(JIBSIM_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  file(GLOB JIBSIM_TEST_SOURCES CONFIGURE_DEPENDS tests/*.cpp)
+  add_executable(jibsim_tests ${JIBSIM_TEST_SOURCES})
+  target_include_directories(jibsim_tests PRIVATE src)
+  target_link_libraries(jibsim_tests PRIVATE jibsim_lib GTest::gtest_main
+    tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json fmt::fmt)
+  target_compile_definitions(jibsim_tests PRIVATE
+    JIBSIM_BINARY="$<TARGET_FILE:jibsim>"
+    JIBSIM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  add_dependencies(jibsim_tests jibsim)
+  include(GoogleTest)
+  gtest_discover_tests(jibsim_tests DISCOVERY_TIMEOUT 60)
+endif()
+
+if(JIBSIM_BUILD_BENCH)
+  find_package(benchmark REQUIRED)
+  file(GLOB JIBSIM_BENCH_SOURCES CONFIGURE_DEPENDS bench/*.cpp)
+  if(JIBSIM_BENCH_SOURCES)
+    add_executable(jibsim_bench ${JIBSIM_BENCH_SOURCES})
+    target_link_libraries(jibsim_bench PRIVATE jibsim_lib benchmark::benchmark)
+  endif()
+endif()

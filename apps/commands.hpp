@@ -1,0 +1,52 @@
+// commands.hpp - the subcommands of the jibsim tool and what they share: the exit
+// codes, the options each one takes, and how a scenario is found.
+//
+// The tool is thin (STYLE, "apps/"): it parses the command line, calls the library
+// and prints. Bad input anywhere is a jibsim::InputError, turned into exit code 3
+// by main(); usage errors are CLI11's and give exit code 2.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "jibsim/scenario.hpp"
+
+namespace jibsim::cli {
+
+/// Exit codes of the tool (issue 2, "Commands").
+enum ExitCode : int {
+  kExitOk = 0,          ///< success
+  kExitInternal = 1,    ///< a bug: an unexpected exception
+  kExitUsage = 2,       ///< the command line does not parse
+  kExitBadInput = 3,    ///< an InputError: bad scenario, override or output directory
+  kExitEndedEarly = 4,  ///< the run ended before t_end / calibration did not converge
+};
+
+/// `jibsim run [SCENARIO] [-o DIR] [--set k=v]...`
+struct RunOptions {
+  std::string scenario_path;  ///< empty: the embedded paper scenario
+  std::string output_dir = "out";
+  std::vector<std::string> overrides;
+};
+int run_command(const RunOptions& options);
+
+/// `jibsim calibrate [SCENARIO] [--set k=v]... [--target NAME=VALUE]... [--window A:B]`
+struct CalibrateOptions {
+  std::string scenario_path;  ///< empty: the embedded paper scenario
+  std::vector<std::string> overrides;
+  std::vector<std::string> targets;  ///< "NAME=VALUE"; empty: the paper's rates
+  std::string window = "0.2:0.4";    ///< "START:END" [s]
+};
+int calibrate_command(const CalibrateOptions& options);
+
+/// The scenario file at `path` with the overrides, or the embedded paper scenario
+/// when `path` is empty. Throws InputError.
+Scenario load_scenario(const std::string& path, const std::vector<std::string>& overrides);
+
+/// Parses a whole string as a finite number; false when it is not one.
+bool parse_number(const std::string& text, double& value);
+
+/// A number for people: 4 significant digits, "-" when it is not finite.
+std::string short_number(double x);
+
+}  // namespace jibsim::cli

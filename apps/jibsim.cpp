@@ -1,0 +1,130 @@
+// jibsim.cpp - the command-line tool: parses the command line with CLI11 and
+// dispatches to `run` or `calibrate` (run_command.cpp, calibrate_command.cpp).
+//
+// Exit codes: 0 success, 2 usage error, 3 bad input (the message names the
+// source, key and value), 4 the run ended early or calibration did not converge,
+// 130 / 143 interrupted by SIGINT / SIGTERM, 1 an internal error.
+#include <charconv>
+#include <cmath>
+#include <exception>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+
+#include "commands.hpp"
+#include "jibsim/error.hpp"
+#include "jibsim/io/scenario_toml.hpp"
+
+namespace jibsim::cli {
+
+Scenario load_scenario(const std::string& path, const std::vector<std::string>& overrides) {
+  if (path.empty())
+    return io::parse_scenario(io::embedded_paper_toml(), "<embedded paper2020>", overrides);
+  return io::load_scenario_file(path, overrides);
+}
+
+bool parse_number(const std::string& text, double& value) {
+  const char* first = text.data();
+  const char* last = text.data() + text.size();
+  if (first != last && *first == '+') ++first;  // from_chars does not take a leading '+'
+  const auto [end, err] = std::from_chars(first, last, value);
+  return err == std::errc() && end == last && first != last && std::isfinite(value);
+}
+
+std::string short_number(double x) {
+  if (!std::isfinite(x)) return "-";
+  return fmt::format("{:.4g}", x);
+}
+
+namespace {
+
+// CLI11 check for "NAME=VALUE" with a numeric value (a syntax error is exit 2)
+std::string check_target(const std::string& text) {
+  const auto eq = text.find('=');
+  double v;
+  if (eq == std::string::npos || eq == 0 || !parse_number(text.substr(eq + 1), v))
+    return "expected NAME=VALUE with a number, e.g. alpha_dot=0.077";
+  return {};
+}
+
+// CLI11 check for "START:END" in seconds
+std::string check_window(const std::string& text) {
+  const auto colon = text.find(':');
+  double a, b;
+  if (colon == std::string::npos || !parse_number(text.substr(0, colon), a) ||
+      !parse_number(text.substr(colon + 1), b))
+    return "expected START:END in seconds, e.g. 0.2:0.4";
+  return {};
+}
+
+}  // namespace
+
+}  // namespace jibsim::cli
+
+int main(int argc, char** argv) {
+  using namespace jibsim::cli;
+
+  // the command line
+  CLI::App app{
+      "jibsim - simulates the hydraulic loader crane of Loveikin et al. (2020):\n"
+      "the jib system with three cylinders and a swinging cargo."};
+  app.set_version_flag("--version", std::string("jibsim ") + JIBSIM_VERSION,
+                       "Print the version and exit");
+  app.require_subcommand(1);
+
+  RunOptions run;
+  CLI::App* run_app = app.add_subcommand(
+      "run",
+      "Simulate a scenario and write DIR/trajectory.csv and DIR/summary.json.\n"
+      "Without SCENARIO, the paper's case embedded in the binary is run.");
+  run_app->add_option("scenario", run.scenario_path, "Scenario file (TOML, format_version = 1)")
+      ->option_text("SCENARIO");
+  run_app->add_option("-o,--output", run.output_dir, "Output directory, created if missing")
+      ->option_text("DIR [out]");
+  run_app->add_option("--set", run.overrides, "Override a key, e.g. --set initial.nu=0.3")
+      ->option_text("KEY=VALUE")
+      ->allow_extra_args(false);
+
+  CalibrateOptions cal;
+  CLI::App* cal_app = app.add_subcommand(
+      "calibrate",
+      "Find the three valve flows qmax so that the mean rates over the window\n"
+      "equal the targets (default: the paper's steady speeds).");
+  cal_app->add_option("scenario", cal.scenario_path, "Scenario file (TOML, format_version = 1)")
+      ->option_text("SCENARIO");
+  cal_app->add_option("--set", cal.overrides, "Override a key, e.g. --set crane.m4=400")
+      ->option_text("KEY=VALUE")
+      ->allow_extra_args(false);
+  cal_app
+      ->add_option("--target", cal.targets,
+                   "A mean rate to match, one per cylinder; three replace the defaults\n"
+                   "alpha_dot=0.077 beta_dot=0.2 u3_dot=0.058 [rad/s, rad/s, m/s]")
+      ->option_text("NAME=VALUE")
+      ->allow_extra_args(false)
+      ->check(CLI::Validator(check_target, "NAME=VALUE", "target"));
+  cal_app->add_option("--window", cal.window, "Averaging window [s]")
+      ->option_text("A:B [0.2:0.4]")
+      ->check(CLI::Validator(check_window, "A:B", "window"));
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    // help and version are "errors" with code 0; anything else is a usage error
+    return app.exit(e) == 0 ? kExitOk : kExitUsage;
+  }
+
+  // the subcommand; bad input becomes one line on stderr and exit code 3
+  try {
+    if (run_app->parsed()) return run_command(run);
+    if (cal_app->parsed()) return calibrate_command(cal);
+  } catch (const jibsim::InputError& e) {
+    fmt::print(stderr, "jibsim: error: {}\n", e.what());
+    return kExitBadInput;
+  } catch (const std::exception& e) {
+    fmt::print(stderr, "jibsim: internal error: {}\n", e.what());
+    return kExitInternal;
+  }
+  return kExitUsage;
+}

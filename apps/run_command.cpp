@@ -1,0 +1,158 @@
+// run_command.cpp - `jibsim run`: load a scenario, simulate it, write
+// trajectory.csv and summary.json as one atomic set, print the paper's table.
+//
+// SIGINT and SIGTERM during the run set the simulator's stop flag; the run then
+// ends as "interrupted", nothing is written, and the exit code is 128 + signal.
+#include <unistd.h>
+
+#include <algorithm>
+#include <csignal>
+#include <filesystem>
+#include <string>
+#include <system_error>
+#include <vector>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include "commands.hpp"
+#include "jibsim/error.hpp"
+#include "jibsim/io/file_set.hpp"
+#include "jibsim/io/writers.hpp"
+#include "jibsim/metrics.hpp"
+#include "jibsim/simulate.hpp"
+
+namespace jibsim::cli {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+// set by the signal handler, polled by the simulator between output times
+volatile bool g_stop_requested = false;
+volatile std::sig_atomic_t g_stop_signal = 0;
+
+extern "C" void on_stop_signal(int sig) {
+  g_stop_signal = sig;
+  g_stop_requested = true;
+}
+
+// SIGINT and SIGTERM handlers for the lifetime of the object, the old ones restored after
+class StopSignals {
+ public:
+  StopSignals() {
+    g_stop_requested = false;
+    g_stop_signal = 0;
+    struct sigaction action {};
+    action.sa_handler = on_stop_signal;
+    sigemptyset(&action.sa_mask);
+    sigaction(SIGINT, &action, &old_int_);
+    sigaction(SIGTERM, &action, &old_term_);
+  }
+  ~StopSignals() {
+    sigaction(SIGINT, &old_int_, nullptr);
+    sigaction(SIGTERM, &old_term_, nullptr);
+  }
+  StopSignals(const StopSignals&) = delete;
+  StopSignals& operator=(const StopSignals&) = delete;
+
+ private:
+  struct sigaction old_int_ {};
+  struct sigaction old_term_ {};
+};
+
+// the output directory exists (created with its parents) and can be written to
+void prepare_output_dir(const std::string& dir) {
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec) throw InputError(dir, "output", "", "cannot create the output directory: " + ec.message());
+  if (!fs::is_directory(dir, ec)) throw InputError(dir, "output", "", "not a directory");
+  if (::access(dir.c_str(), W_OK | X_OK) != 0)
+    throw InputError(dir, "output", "", "the output directory is not writable");
+}
+
+// the paper's table as aligned text
+void print_paper_table(const std::vector<PaperRow>& rows) {
+  std::vector<std::vector<std::string>> cells{
+      {"quantity", "unit", "reported", "computed", "at t [s]", "role"}};
+  for (const PaperRow& r : rows)
+    cells.push_back({r.quantity, r.unit, short_number(r.reported), short_number(r.computed),
+                     short_number(r.at_time), r.role});
+
+  // widths from the longest cell of each column; text left, numbers right
+  std::vector<std::size_t> width(cells.front().size(), 0);
+  for (const auto& row : cells)
+    for (std::size_t c = 0; c < row.size(); ++c) width[c] = std::max(width[c], row[c].size());
+  for (const auto& row : cells) {
+    std::string line;
+    for (std::size_t c = 0; c < row.size(); ++c) {
+      const bool numeric = c >= 2 && c <= 4;
+      if (c) line += "  ";
+      line += numeric ? fmt::format("{:>{}}", row[c], width[c])
+                      : fmt::format("{:<{}}", row[c], width[c]);
+    }
+    while (!line.empty() && line.back() == ' ') line.pop_back();
+    fmt::print("{}\n", line);
+  }
+}
+
+}  // namespace
+
+int run_command(const RunOptions& options) {
+  // stop requests count from here on: SIGINT / SIGTERM end the run, nothing is written
+  StopSignals signals;
+
+  // the scenario and the output directory, both checked before the run
+  const Scenario scenario = load_scenario(options.scenario_path, options.overrides);
+  prepare_output_dir(options.output_dir);
+  const std::string csv_path = (fs::path(options.output_dir) / "trajectory.csv").string();
+  const std::string json_path = (fs::path(options.output_dir) / "summary.json").string();
+
+  // the run, interruptible by SIGINT / SIGTERM
+  SimulationOptions sim_options;
+  sim_options.stop_flag = &g_stop_requested;
+  const SimulationResult result = simulate(scenario, sim_options);
+
+  // interrupted: nothing is written
+  if (g_stop_requested || result.status.reason == StopReason::interrupted) {
+    const int sig = g_stop_signal != 0 ? static_cast<int>(g_stop_signal) : SIGINT;
+    fmt::print(stderr, "jibsim: interrupted at t = {} s; no output written\n",
+               short_number(result.status.t));
+    return 128 + sig;
+  }
+
+  // both files as one set: either both new ones appear or neither
+  io::write_files_atomically({
+      {csv_path, io::trajectory_csv(result.samples)},
+      {json_path, io::summary_json(scenario, result).dump(2) + "\n"},
+  });
+
+  // what happened
+  const RunStatus& st = result.status;
+  if (st.ok())
+    fmt::print("jibsim: {}: completed at t = {} s ({} samples)\n", scenario.name,
+               short_number(st.t), result.samples.size());
+  else
+    fmt::print("jibsim: {}: run ended early at t = {} s ({}{}): {}\n", scenario.name,
+               short_number(st.t), to_string(st.reason),
+               st.cvode_flag.empty() ? "" : ", " + st.cvode_flag, st.message);
+  fmt::print("wrote {} and {}\n\n", csv_path, json_path);
+
+  // the paper's table and the solver's effort
+  print_paper_table(paper_table(result.samples));
+  const SolverStats& s = result.stats;
+  fmt::print(
+      "\nsolver: {} steps, {} rhs evals, {} jac evals, {} error-test failures, "
+      "{} convergence failures, {} restarts, wall time {:.3f} s\n",
+      s.steps, s.rhs_evals, s.jac_evals, s.error_test_failures, s.convergence_failures,
+      s.restarts, s.wall_time_s);
+
+  if (!st.ok()) {
+    fmt::print(stderr, "jibsim: run ended early at t = {} s: {}\n", short_number(st.t),
+               st.message);
+    return kExitEndedEarly;
+  }
+  return kExitOk;
+}
+
+}  // namespace jibsim::cli

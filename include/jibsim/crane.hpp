@@ -1,0 +1,109 @@
+// crane.hpp - the parameters of one loader crane: geometry, masses, inertias,
+// linkage dimensions and the three hydraulic cylinders.
+//
+// A Crane is an immutable value during a run (STYLE item 1): the simulator
+// reads it, never writes it. Defaults are the paper's values (Loveikin et al.
+// 2020, p. 183); the inertias default to the slender-rod values of
+// MODEL-NOTES item 2 and are resolved from the masses and lengths by
+// `resolve_slender_rod_inertias` when the scenario does not give them.
+#pragma once
+
+#include <array>
+#include <string>
+#include <vector>
+
+namespace jibsim {
+
+/// Dimensions of the two drive mechanisms, Fig. 1-2 of the paper.
+/// Cylinder 1 spans the triangle A-O-B (11); cylinder 2 drives the second
+/// section through the four-bar linkage E-D-F-G and the triangle C-D-F (12)-(22).
+struct LinkageGeometry {
+  double AO = 1.6;      ///< column anchor A to pivot O [m]
+  double OB = 0.5;      ///< pivot O to rod eye B on the first section [m]
+  double CD = 1.6;      ///< cylinder-2 anchor C to linkage pivot D (on the first section) [m]
+  double DF = 0.425;    ///< rocker D-F; F carries the rod eye of cylinder 2 [m]
+  double FG = 0.425;    ///< coupler F-G [m]
+  double EG = 0.425;    ///< knuckle E to G on the second section [m]
+  double DE = 0.255;    ///< D to knuckle E along the first section [m]
+  double theta1 = 0.192;  ///< angle of the paper's Fig. 1; not used by (11)-(22) [rad]
+  double theta2 = 1.378;  ///< angle in (11) [rad]
+  double theta3 = 0.384;  ///< angle in (11) [rad]
+  double theta4 = 0.157;  ///< angle between D-C and the first section, (21)-(22) [rad]
+  double theta5 = 1.57;   ///< angle of E-G to the second section, (14) [rad]
+};
+
+/// Sense in which a cylinder's valve drives its rod when the spool opens.
+enum class Direction { extend = +1, retract = -1 };
+
+/// +1 for extend, -1 for retract.
+constexpr double sign_of(Direction d) { return d == Direction::extend ? 1.0 : -1.0; }
+
+/// One corner of a spool schedule: at time t the valve is open by `opening`.
+struct SpoolPoint {
+  double t = 0.0;        ///< time [s]
+  double opening = 0.0;  ///< relative spool opening, 0 (closed) .. 1 (fully open) [-]
+};
+
+/// Piecewise-linear spool opening over time, held constant after the last point
+/// and before the first. Points are strictly increasing in time (checked by
+/// `validate`). The paper's law (MODEL-NOTES item 8) is {{0, 0}, {0.1, 1}}.
+struct SpoolSchedule {
+  std::vector<SpoolPoint> points{{0.0, 0.0}, {0.1, 1.0}};
+
+  /// Opening at time t [-], linear between the points.
+  double opening(double t) const;
+};
+
+/// One hydraulic cylinder with its valve.
+struct Cylinder {
+  double area = 0.0;        ///< A_i, piston area of the working chamber [m^2]
+  Direction direction = Direction::extend;  ///< commanded sense of motion
+  double qmax = 0.0;        ///< Qmax_i, valve flow at full opening [m^3/s]
+  SpoolSchedule spool;      ///< spool opening over time
+};
+
+/// Supply side of the drive characteristic (23).
+struct Hydraulics {
+  double pn = 20e6;    ///< P_n, pressure of the working fluid in the system [Pa]
+  double rho = 850.0;  ///< oil density [kg/m^3]; used by (24) only, kept for reference
+  /// Half-width of the smoothing band of sqrt in (23), expressed as a working-chamber
+  /// pressure [Pa]: below it the characteristic is a smooth odd cubic instead of
+  /// sgn(s) sqrt(|s|) (MODEL-NOTES item 7; docs/MODEL.md, "Drive characteristic").
+  double smoothing_pressure = 1e5;
+  /// Flow floor as a fraction of qmax while a valve is open [-]: keeps s = 1 - A w / Q
+  /// finite at the instant a spool starts to open (Q = 0, w = 0).
+  double flow_floor_fraction = 1e-7;
+};
+
+/// The whole crane: the rigid links, the cargo, the linkages and the drives.
+struct Crane {
+  double l1 = 4.0;    ///< length of the first jib section [m]
+  double l2 = 2.0;    ///< length of the second jib section [m]
+  double l3 = 0.8;    ///< rope length, boom tip to cargo [m]
+  double m1 = 350.0;  ///< mass of the first jib section [kg]
+  double m2 = 155.0;  ///< mass of the second jib section [kg]
+  double m3 = 65.0;   ///< mass of the telescopic section [kg]
+  double m4 = 500.0;  ///< mass of the cargo (point mass) [kg]
+  double J1 = 350.0 * 16.0 / 3.0;  ///< inertia of the first section about the pivot O [kg m^2]
+  double J2 = 155.0 * 4.0 / 12.0;  ///< inertia of the second section about its centre [kg m^2]
+  double J3 = 65.0 * 4.0 / 12.0;   ///< inertia of the telescope about its centre [kg m^2]
+  double g = 9.81;    ///< gravitational acceleration [m/s^2]
+  LinkageGeometry linkage;
+  Hydraulics hydraulics;
+  /// Cylinders 1 (first section), 2 (second section), 3 (telescope). Areas and
+  /// directions are the paper's; qmax are the calibrated values of scenarios/paper2020.toml.
+  std::array<Cylinder, 3> cylinders{{
+      {0.012265, Direction::extend, 4.8151978695831576e-4, {}},
+      {0.00915, Direction::retract, 3.012353741443583e-4, {}},
+      {0.00185, Direction::extend, 1.0559677575293606e-4, {}},
+  }};
+};
+
+/// Slender-rod inertias of MODEL-NOTES item 2: J1 = m1 l1^2 / 3 (about O),
+/// J2 = m2 l2^2 / 12 and J3 = m3 l2^2 / 12 (about the centres of mass).
+struct SlenderRodInertias {
+  double J1, J2, J3;
+};
+SlenderRodInertias slender_rod_inertias(double l1, double l2, double m1, double m2, double m3);
+
+}  // namespace jibsim

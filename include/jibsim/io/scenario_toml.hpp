@@ -1,0 +1,39 @@
+// scenario_toml.hpp - scenario files (TOML, format_version = 1) to Scenario and back.
+//
+// Strict and typed (STYLE item 11): an unknown table or key, a wrong type, a
+// non-finite value or a failed physical check is an InputError naming the
+// file, the dotted key and the value. Every key is optional; a missing one
+// keeps the default of the structs in crane.hpp / scenario.hpp (the paper's
+// case). Inertias J1-J3 that are not given follow the slender-rod formulas of
+// the resolved masses and lengths. Overrides "key=value" (from --set) are
+// applied to the parsed document before conversion, so they obey the same rules.
+#pragma once
+
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include <nlohmann/json_fwd.hpp>
+
+#include "jibsim/scenario.hpp"
+
+namespace jibsim::io {
+
+/// The text of scenarios/paper2020.toml, embedded at build time.
+std::string_view embedded_paper_toml();
+
+/// Parses and validates a scenario. `source` names the file in messages.
+Scenario parse_scenario(std::string_view toml_text, const std::string& source,
+                        const std::vector<std::string>& overrides = {});
+
+/// Reads a file and parses it; refuses missing, unreadable, empty, binary or
+/// oversized (> 1 MiB) files with an InputError.
+Scenario load_scenario_file(const std::string& path, const std::vector<std::string>& overrides = {});
+
+/// The resolved scenario (every value used) as a TOML document that parse_scenario accepts.
+std::string to_toml(const Scenario& s);
+
+/// The resolved scenario as JSON, same structure as the TOML tables.
+nlohmann::json to_json(const Scenario& s);
+
+}  // namespace jibsim::io

@@ -1,0 +1,27 @@
+// writers.hpp - trajectory.csv and summary.json, written atomically.
+//
+// Every file goes to a temporary name in the target directory and is renamed
+// over the final name only when complete, so that after an error or an
+// interruption no half-written output remains.
+#pragma once
+
+#include <string>
+
+#include <nlohmann/json_fwd.hpp>
+
+#include "jibsim/simulate.hpp"
+
+namespace jibsim::io {
+
+/// Writes `content` to `path` via a temporary file in the same directory and
+/// rename(2). Throws InputError(path, "output", ...) when it cannot.
+void write_file_atomically(const std::string& path, const std::string& content);
+
+/// The CSV text: header row of trajectory_columns() names, one row per sample.
+std::string trajectory_csv(const std::vector<Sample>& samples);
+
+/// summary.json: resolved scenario, column units, status, solver statistics,
+/// extremes of every column, the paper's table.
+nlohmann::json summary_json(const Scenario& s, const SimulationResult& r);
+
+}  // namespace jibsim::io

@@ -1,0 +1,100 @@
+// simulate.hpp - integrate a scenario with SUNDIALS CVODE and return the
+// trajectory, the run status and the solver statistics.
+//
+// The state is y = (q, q_dot, W): q = (alpha, beta, u3, nu), W the work done on
+// the crane by the three cylinders [J] (kept so that energy balance can be
+// checked). Between the corners of the spool schedules the right-hand side is
+// smooth; the run stops exactly at every corner and restarts CVODE there.
+// A cylinder whose valve is closed over a segment holds its rod: its relative
+// coordinate (alpha for cylinder 1, gamma = beta - alpha for cylinder 2, u3 for
+// cylinder 3) is held by a constraint whose multiplier is the holding force.
+//
+// Problem class: stiff (the drive characteristic's damping grows like 1/Q as a
+// spool starts to open), so BDF with a dense Newton solver. Thread-safe: each
+// call owns its CVODE memory; the Scenario is only read.
+#pragma once
+
+#include <array>
+#include <string>
+#include <vector>
+
+#include "jibsim/scenario.hpp"
+
+namespace jibsim {
+
+/// One row of the trajectory: states and derived outputs at time t (SI units).
+struct Sample {
+  double t;                           ///< [s]
+  double alpha, beta, u3, nu;         ///< [rad, rad, m, rad]
+  double alpha_dot, beta_dot, u3_dot, nu_dot;  ///< [rad/s, rad/s, m/s, rad/s]
+  double alpha_ddot, beta_ddot, u3_ddot, nu_ddot;  ///< [rad/s^2, ..., m/s^2, ...]
+  std::array<double, 3> u;            ///< cylinder lengths U1, U2, U3 [m]
+  std::array<double, 3> u_dot;        ///< rod speeds [m/s]
+  std::array<double, 3> f;            ///< force pushing each cylinder's ends apart [N]
+  std::array<double, 3> p;            ///< working-chamber pressure of (23), d f / A [Pa]
+  std::array<double, 3> opening;      ///< spool openings [-]
+  std::array<double, 3> flow;         ///< valve flows Q_i (0 when closed) [m^3/s]
+  double cargo_x, cargo_y;            ///< cargo position, origin at the pivot O [m]
+  double tip_x, tip_y;                ///< boom-tip position [m]
+  double energy;                      ///< kinetic + potential energy (5)+(6) [J]
+  double work;                        ///< work done by the cylinders since t = 0 [J]
+};
+
+/// Why a run ended.
+enum class StopReason {
+  completed,       ///< reached t_end
+  toggle,          ///< cylinder 2 reached the toggle position (dU2/dgamma = 0)
+  lever_arm_lost,  ///< cylinder 1 lost its lever arm (dU1/dalpha = 0)
+  linkage_open,    ///< the four-bar linkage cannot close (triangle D-F-G flat)
+  solver_failure,  ///< CVODE returned an error flag
+  interrupted,     ///< the caller asked the run to stop
+};
+const char* to_string(StopReason r);
+
+struct RunStatus {
+  StopReason reason = StopReason::completed;
+  double t = 0.0;           ///< time at which the run ended [s]
+  std::string cvode_flag;   ///< CVODE's flag name for solver_failure, else empty
+  std::string message;      ///< one sentence for people
+  bool ok() const { return reason == StopReason::completed; }
+};
+
+/// CVODE's counters summed over all segments, and the wall time.
+struct SolverStats {
+  long steps = 0;
+  long rhs_evals = 0;        ///< right-hand-side evaluations, including those for Jacobians
+  long jac_evals = 0;
+  long error_test_failures = 0;
+  long nonlinear_iterations = 0;
+  long convergence_failures = 0;  ///< nonlinear-solver convergence failures
+  long restarts = 0;         ///< CVODE (re)initialisations at schedule corners
+  double wall_time_s = 0.0;  ///< [s]
+};
+
+/// How to integrate: which Jacobian, and whether to keep the samples.
+struct SimulationOptions {
+  bool record_samples = true;
+  bool analytic_jacobian = false;  ///< false: CVODE's difference quotients
+  /// Polled between output times; a run whose flag becomes true stops with
+  /// StopReason::interrupted. May be null.
+  const volatile bool* stop_flag = nullptr;
+};
+
+struct SimulationResult {
+  std::vector<Sample> samples;  ///< every output_dt, plus the final time if it falls between
+  RunStatus status;
+  SolverStats stats;
+};
+
+/// Integrates the scenario from t = 0 to solver.t_end. The scenario must have
+/// passed `validate`. Never throws for solver trouble: that is in `status`.
+SimulationResult simulate(const Scenario& scenario, const SimulationOptions& options = {});
+
+/// Evaluates every derived output of a Sample for one state (used by the
+/// simulator and by tests). `work` is copied from the state.
+Sample evaluate_sample(const Scenario& scenario, double t, const double* y);
+
+/// Number of entries in the state vector y.
+inline constexpr int kStateSize = 9;
+
+}  // namespace jibsim

@@ -1,0 +1,48 @@
+// evaluate.hpp (internal) - the equations of motion at one state, with every
+// intermediate quantity the outputs need.
+//
+// Solves M q_ddot + h + G = Q_open + Q_hold, where Q_open comes from the open
+// cylinders by virtual work (MODEL-NOTES item 3) and Q_hold are the multipliers of
+// the closed cylinders' constraints. The constraints are written in the relative
+// coordinates z = (alpha, gamma = beta - alpha, u3, nu), q = T z: a closed cylinder
+// fixes one z_k, since U1, U2, U3 are monotone functions of alpha, gamma, u3
+// between the lever-arm losses at which a run stops.
+#pragma once
+
+#include <array>
+
+#include "jibsim/dynamics.hpp"
+#include "jibsim/linkage.hpp"
+#include "jibsim/scenario.hpp"
+
+namespace jibsim {
+
+struct Evaluation {
+  Vec4 q, q_dot, q_ddot;
+  MechanicsTerms terms;
+  Cylinder1Kinematics k1;
+  Cylinder2Kinematics k2;
+  std::array<double, 3> lever;    ///< dU_i/dz_i: dU1/dalpha, dU2/dgamma, 1 [m/rad | -]
+  std::array<double, 3> u;        ///< U_i [m]
+  std::array<double, 3> u_dot;    ///< [m/s]
+  std::array<double, 3> force;    ///< F_i: drive force (open) or holding force (closed) [N]
+  std::array<double, 3> dforce_dspeed;  ///< dF_i/dU_i_dot of an open cylinder, else 0 [N s/m]
+  std::array<double, 3> opening;  ///< [-]
+  std::array<double, 3> flow;     ///< [m^3/s], 0 when closed
+  double power;                   ///< sum F_i U_i_dot [W]
+};
+
+/// Evaluates the model for the valve states `open` at time t and state y
+/// (y = q, q_dot, W).
+void evaluate(const Scenario& s, const std::array<bool, 3>& open, double t, const double* y,
+              Evaluation& e);
+
+/// q = T z with z = (alpha, beta - alpha, u3, nu).
+Mat4 relative_to_absolute();
+
+/// Velocity after valves close abruptly: the held relative rates become zero by an
+/// impulse along the held coordinates only (momentum is kept in the free ones).
+Vec4 lock_velocities(const Scenario& s, const std::array<bool, 3>& open, const Vec4& q,
+                     const Vec4& q_dot);
+
+}  // namespace jibsim

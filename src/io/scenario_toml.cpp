@@ -1,0 +1,522 @@
+// scenario_toml.cpp - scenario files (TOML, format_version = 1) to Scenario and back.
+//
+// One table of bindings ties every dotted key ("crane.m1", "cylinder2.spool", ...) to
+// its field of a Scenario and its kind (number, integer, string, direction, spool).
+// Reading walks the parsed document and refuses anything the bindings do not know;
+// writing (TOML and JSON) walks the bindings, so all three stay in step. Overrides
+// from --set are parsed as TOML values and put into the document before conversion.
+// Physical checks are jibsim::validate's (scenario.hpp); this file checks form only.
+#include "jibsim/io/scenario_toml.hpp"
+
+#include <toml++/toml.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <optional>
+#include <set>
+#include <sstream>
+#include <string>
+#include <type_traits>
+#include <variant>
+#include <vector>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include "jibsim/error.hpp"
+
+namespace jibsim::io {
+
+namespace {
+
+constexpr long kFormatVersion = 1;
+constexpr std::uintmax_t kMaxFileBytes = 1024 * 1024;  // larger files are refused [bytes]
+constexpr std::size_t kMaxValueText = 80;              // longest value quoted in a message
+
+// ---------------------------------------------------------------------------------------
+// bindings: every key of the format, its table and the field it fills
+
+using Target = std::variant<double*, long*, std::string*, Direction*, SpoolSchedule*>;
+
+struct Binding {
+  std::string table;  // "" for a top-level key
+  std::string key;
+  Target target;
+
+  std::string dotted() const { return table.empty() ? key : table + "." + key; }
+};
+
+// the tables of the format, in the order they are written
+const std::vector<std::string>& table_names() {
+  static const std::vector<std::string> names{"crane",     "linkage",   "hydraulics",
+                                              "cylinder1", "cylinder2", "cylinder3",
+                                              "initial",   "solver"};
+  return names;
+}
+
+std::vector<Binding> bindings(Scenario& s) {
+  Crane& c = s.crane;
+  LinkageGeometry& g = c.linkage;
+  Hydraulics& h = c.hydraulics;
+  InitialState& i = s.initial;
+  SolverSettings& o = s.solver;
+  std::vector<Binding> b{
+      {"", "name", &s.name},
+      {"crane", "l1", &c.l1},
+      {"crane", "l2", &c.l2},
+      {"crane", "l3", &c.l3},
+      {"crane", "m1", &c.m1},
+      {"crane", "m2", &c.m2},
+      {"crane", "m3", &c.m3},
+      {"crane", "m4", &c.m4},
+      {"crane", "J1", &c.J1},
+      {"crane", "J2", &c.J2},
+      {"crane", "J3", &c.J3},
+      {"crane", "g", &c.g},
+      {"linkage", "AO", &g.AO},
+      {"linkage", "OB", &g.OB},
+      {"linkage", "CD", &g.CD},
+      {"linkage", "DF", &g.DF},
+      {"linkage", "FG", &g.FG},
+      {"linkage", "EG", &g.EG},
+      {"linkage", "DE", &g.DE},
+      {"linkage", "theta1", &g.theta1},
+      {"linkage", "theta2", &g.theta2},
+      {"linkage", "theta3", &g.theta3},
+      {"linkage", "theta4", &g.theta4},
+      {"linkage", "theta5", &g.theta5},
+      {"hydraulics", "pn", &h.pn},
+      {"hydraulics", "rho", &h.rho},
+      {"hydraulics", "smoothing_pressure", &h.smoothing_pressure},
+      {"hydraulics", "flow_floor_fraction", &h.flow_floor_fraction},
+  };
+  // the three cylinders share one set of keys
+  for (std::size_t k = 0; k < c.cylinders.size(); ++k) {
+    Cylinder& cyl = c.cylinders[k];
+    const std::string t = "cylinder" + std::to_string(k + 1);
+    b.push_back({t, "area", &cyl.area});
+    b.push_back({t, "direction", &cyl.direction});
+    b.push_back({t, "qmax", &cyl.qmax});
+    b.push_back({t, "spool", &cyl.spool});
+  }
+  const std::vector<Binding> rest{
+      {"initial", "alpha", &i.alpha},
+      {"initial", "beta", &i.beta},
+      {"initial", "u3", &i.u3},
+      {"initial", "nu", &i.nu},
+      {"initial", "alpha_dot", &i.alpha_dot},
+      {"initial", "beta_dot", &i.beta_dot},
+      {"initial", "u3_dot", &i.u3_dot},
+      {"initial", "nu_dot", &i.nu_dot},
+      {"solver", "t_end", &o.t_end},
+      {"solver", "rtol", &o.rtol},
+      {"solver", "atol", &o.atol},
+      {"solver", "output_dt", &o.output_dt},
+      {"solver", "max_steps", &o.max_steps},
+      {"solver", "max_samples", &o.max_samples},
+  };
+  b.insert(b.end(), rest.begin(), rest.end());
+  return b;
+}
+
+const Binding* find_binding(const std::vector<Binding>& all, std::string_view table,
+                            std::string_view key) {
+  for (const Binding& b : all)
+    if (b.table == table && b.key == key) return &b;
+  return nullptr;
+}
+
+// "l1, l2, ..." for a message about an unknown key
+std::string known_keys(const std::vector<Binding>& all, const std::string& table) {
+  std::string list;
+  for (const Binding& b : all) {
+    if (b.table != table) continue;
+    if (!list.empty()) list += ", ";
+    list += b.key;
+  }
+  if (table.empty()) {
+    list = "format_version, " + list;
+    for (const std::string& t : table_names()) list += ", [" + t + "]";
+  }
+  return list;
+}
+
+// ---------------------------------------------------------------------------------------
+// reading values out of the document
+
+// a value as the user wrote it, short enough for a message
+std::string node_text(const toml::node& n) {
+  if (n.is_table()) return "{...}";
+  std::ostringstream os;
+  n.visit([&os](const auto& concrete) { os << concrete; });
+  std::string text = os.str();
+  if (text.size() > kMaxValueText) text = text.substr(0, kMaxValueText) + "...";
+  return text;
+}
+
+const char* direction_name(Direction d) { return d == Direction::extend ? "extend" : "retract"; }
+
+// where values came from: the file, or --set for the keys an override replaced
+class Provenance {
+ public:
+  explicit Provenance(std::string source) : source_(std::move(source)) {}
+
+  void set_override(const std::string& dotted, const std::string& raw) { raw_[dotted] = raw; }
+  bool overridden(const std::string& dotted) const { return raw_.count(dotted) > 0; }
+
+  // the error for a bad value at a dotted key
+  InputError error(const std::string& dotted, const toml::node* n,
+                   const std::string& problem) const {
+    auto it = raw_.find(dotted);
+    if (it != raw_.end()) return InputError("--set", dotted, it->second, problem);
+    return InputError(source_, dotted, n ? node_text(*n) : "", problem);
+  }
+
+  const std::string& source() const { return source_; }
+
+ private:
+  std::string source_;
+  std::map<std::string, std::string> raw_;
+};
+
+double read_number(const toml::node& n, const std::string& dotted, const Provenance& where) {
+  double x;
+  if (const auto* f = n.as_floating_point())
+    x = f->get();
+  else if (const auto* i = n.as_integer())
+    x = static_cast<double>(i->get());  // integers are accepted where floats are expected
+  else
+    throw where.error(dotted, &n, "expected a number");
+  if (!std::isfinite(x)) throw where.error(dotted, &n, "expected a finite number");
+  return x;
+}
+
+long read_integer(const toml::node& n, const std::string& dotted, const Provenance& where) {
+  const auto* i = n.as_integer();
+  if (!i) throw where.error(dotted, &n, "expected an integer");
+  return static_cast<long>(i->get());
+}
+
+SpoolSchedule read_spool(const toml::node& n, const std::string& dotted,
+                         const Provenance& where) {
+  const char* shape = "expected an array of [time, opening] pairs, e.g. [[0.0, 0.0], [0.1, 1.0]]";
+  const auto* points = n.as_array();
+  if (!points) throw where.error(dotted, &n, shape);
+  if (points->empty()) throw where.error(dotted, &n, "expected at least one [time, opening] pair");
+  SpoolSchedule spool;
+  spool.points.clear();
+  for (const toml::node& p : *points) {
+    const auto* pair = p.as_array();
+    if (!pair || pair->size() != 2) throw where.error(dotted, &n, shape);
+    spool.points.push_back({read_number(*pair->get(0), dotted, where),
+                            read_number(*pair->get(1), dotted, where)});
+  }
+  return spool;
+}
+
+// stores the value of node `n` into the field of binding `b`
+void read_binding(const Binding& b, const toml::node& n, const Provenance& where) {
+  const std::string dotted = b.dotted();
+  std::visit(
+      [&](auto* field) {
+        using Field = std::remove_pointer_t<decltype(field)>;
+        if constexpr (std::is_same_v<Field, double>) {
+          *field = read_number(n, dotted, where);
+        } else if constexpr (std::is_same_v<Field, long>) {
+          *field = read_integer(n, dotted, where);
+        } else if constexpr (std::is_same_v<Field, std::string>) {
+          const auto* text = n.as_string();
+          if (!text) throw where.error(dotted, &n, "expected a string");
+          *field = text->get();
+        } else if constexpr (std::is_same_v<Field, Direction>) {
+          const auto* text = n.as_string();
+          if (text && text->get() == "extend")
+            *field = Direction::extend;
+          else if (text && text->get() == "retract")
+            *field = Direction::retract;
+          else
+            throw where.error(dotted, &n, "expected \"extend\" or \"retract\"");
+        } else {
+          *field = read_spool(n, dotted, where);
+        }
+      },
+      b.target);
+}
+
+// ---------------------------------------------------------------------------------------
+// document to Scenario
+
+Scenario convert(const toml::table& doc, const Provenance& where) {
+  Scenario s;
+  const std::vector<Binding> all = bindings(s);
+  std::set<std::string> given;
+
+  // top level: the format version, the name and the known tables
+  for (const auto& [k, node] : doc) {
+    const std::string key(k.str());
+    if (key == "format_version") {
+      const auto* v = node.as_integer();
+      if (!v || v->get() != kFormatVersion)
+        throw where.error(key, &node, "unsupported format_version (this jibsim reads 1)");
+      continue;
+    }
+    if (const Binding* b = find_binding(all, "", key)) {
+      read_binding(*b, node, where);
+      continue;
+    }
+    const bool known_table =
+        std::find(table_names().begin(), table_names().end(), key) != table_names().end();
+    if (!known_table) {
+      if (node.is_table())
+        throw where.error(key, nullptr, "unknown table (known: " + known_keys(all, "") + ")");
+      throw where.error(key, &node, "unknown key (known: " + known_keys(all, "") + ")");
+    }
+    const auto* table = node.as_table();
+    if (!table) throw where.error(key, &node, "expected a table [" + key + "]");
+
+    // inside a table: only the keys of its bindings
+    for (const auto& [sub, value] : *table) {
+      const std::string dotted = key + "." + std::string(sub.str());
+      const Binding* b = find_binding(all, key, sub.str());
+      if (!b)
+        throw where.error(dotted, value.is_table() ? nullptr : &value,
+                          "unknown key (known in [" + key + "]: " + known_keys(all, key) + ")");
+      read_binding(*b, value, where);
+      given.insert(dotted);
+    }
+  }
+
+  // inertias not given follow the slender-rod formulas of the resolved values
+  Crane& c = s.crane;
+  const SlenderRodInertias rod = slender_rod_inertias(c.l1, c.l2, c.m1, c.m2, c.m3);
+  if (!given.count("crane.J1")) c.J1 = rod.J1;
+  if (!given.count("crane.J2")) c.J2 = rod.J2;
+  if (!given.count("crane.J3")) c.J3 = rod.J3;
+  return s;
+}
+
+// ---------------------------------------------------------------------------------------
+// --set overrides
+
+std::string trim(std::string_view text) {
+  const auto first = text.find_first_not_of(" \t");
+  if (first == std::string_view::npos) return {};
+  const auto last = text.find_last_not_of(" \t");
+  return std::string(text.substr(first, last - first + 1));
+}
+
+// puts one "key=value" into the document; records the key as coming from --set
+void apply_override(toml::table& doc, const std::string& text, Provenance& where) {
+  const auto eq = text.find('=');
+  if (eq == std::string::npos)
+    throw InputError("--set", text, "", "expected key=value, e.g. initial.nu=0.3");
+  const std::string dotted = trim(std::string_view(text).substr(0, eq));
+  const std::string raw = trim(std::string_view(text).substr(eq + 1));
+
+  // the key must be one of the format (a table.key, or the top-level name)
+  Scenario scratch;
+  const std::vector<Binding> all = bindings(scratch);
+  const auto dot = dotted.find('.');
+  const std::string table = dot == std::string::npos ? "" : dotted.substr(0, dot);
+  const std::string key = dot == std::string::npos ? dotted : dotted.substr(dot + 1);
+  if (dotted.empty() || !find_binding(all, table, key))
+    throw InputError("--set", dotted, raw, "unknown key");
+
+  // the value is a TOML value when it parses as one, else a bare string
+  std::optional<toml::table> parsed;
+  if (raw.find_first_of("\r\n") == std::string::npos) {
+    try {
+      parsed = toml::parse(std::string_view("v = " + raw), std::string_view("--set"));
+      if (parsed->size() != 1 || !parsed->get("v")) parsed.reset();
+    } catch (const toml::parse_error&) {
+      parsed.reset();  // not a TOML value: taken as a string below
+    }
+  }
+
+  // into the document, creating the table when the file does not have it
+  toml::table* target = &doc;
+  if (!table.empty()) {
+    toml::node* existing = doc.get(table);
+    if (!existing) existing = &doc.insert(table, toml::table{}).first->second;
+    target = existing->as_table();
+    if (!target) throw where.error(table, existing, "expected a table [" + table + "]");
+  }
+  if (parsed)
+    target->insert_or_assign(key, std::move(*parsed->get("v")));
+  else
+    target->insert_or_assign(key, raw);
+  where.set_override(dotted, raw);
+}
+
+// ---------------------------------------------------------------------------------------
+// writing
+
+// a float that reads back exactly (shortest round-trip form) and stays a TOML float
+std::string toml_number(double x) {
+  if (std::isnan(x)) return "nan";
+  if (std::isinf(x)) return x > 0 ? "inf" : "-inf";
+  std::string text = fmt::format("{}", x);
+  if (text.find_first_of(".eE") == std::string::npos) text += ".0";
+  return text;
+}
+
+std::string toml_string(const std::string& text) {
+  std::ostringstream os;
+  os << toml::value<std::string>(text);
+  return os.str();
+}
+
+std::string toml_value(const Binding& b) {
+  return std::visit(
+      [](auto* field) -> std::string {
+        using Field = std::remove_pointer_t<decltype(field)>;
+        if constexpr (std::is_same_v<Field, double>) {
+          return toml_number(*field);
+        } else if constexpr (std::is_same_v<Field, long>) {
+          return std::to_string(*field);
+        } else if constexpr (std::is_same_v<Field, std::string>) {
+          return toml_string(*field);
+        } else if constexpr (std::is_same_v<Field, Direction>) {
+          return toml_string(direction_name(*field));
+        } else {
+          std::string out = "[";
+          for (std::size_t k = 0; k < field->points.size(); ++k) {
+            if (k) out += ", ";
+            out += fmt::format("[{}, {}]", toml_number(field->points[k].t),
+                               toml_number(field->points[k].opening));
+          }
+          return out + "]";
+        }
+      },
+      b.target);
+}
+
+nlohmann::json json_number(double x) {
+  if (!std::isfinite(x)) return nullptr;  // JSON has no NaN or infinity
+  return x;
+}
+
+nlohmann::json json_value(const Binding& b) {
+  return std::visit(
+      [](auto* field) -> nlohmann::json {
+        using Field = std::remove_pointer_t<decltype(field)>;
+        if constexpr (std::is_same_v<Field, double>) {
+          return json_number(*field);
+        } else if constexpr (std::is_same_v<Field, long>) {
+          return *field;
+        } else if constexpr (std::is_same_v<Field, std::string>) {
+          return *field;
+        } else if constexpr (std::is_same_v<Field, Direction>) {
+          return direction_name(*field);
+        } else {
+          nlohmann::json points = nlohmann::json::array();
+          for (const SpoolPoint& p : field->points)
+            points.push_back({json_number(p.t), json_number(p.opening)});
+          return points;
+        }
+      },
+      b.target);
+}
+
+}  // namespace
+
+// ---------------------------------------------------------------------------------------
+
+Scenario parse_scenario(std::string_view toml_text, const std::string& source,
+                        const std::vector<std::string>& overrides) {
+  // parse, reporting syntax errors with their position
+  toml::table doc;
+  try {
+    doc = toml::parse(toml_text, source);
+  } catch (const toml::parse_error& e) {
+    const auto& at = e.source().begin;
+    throw InputError(source, "(syntax)", "",
+                     fmt::format("TOML syntax error at line {}, column {}: {}", at.line, at.column,
+                                 e.description()));
+  }
+
+  // overrides go into the document, so that they meet the same checks
+  Provenance where(source);
+  for (const std::string& text : overrides) apply_override(doc, text, where);
+
+  Scenario s = convert(doc, where);
+
+  // physical checks; a bad value that came from --set is reported as such
+  try {
+    validate(s, source);
+  } catch (const InputError& e) {
+    if (where.overridden(e.key())) throw InputError("--set", e.key(), e.value(), e.problem());
+    throw;
+  }
+  return s;
+}
+
+Scenario load_scenario_file(const std::string& path, const std::vector<std::string>& overrides) {
+  namespace fs = std::filesystem;
+
+  // only a regular file of sensible size
+  std::error_code ec;
+  const fs::file_status status = fs::status(path, ec);
+  if (ec || !fs::exists(status)) throw InputError(path, "", "", "no such file");
+  if (!fs::is_regular_file(status)) throw InputError(path, "", "", "not a regular file");
+  const std::uintmax_t size = fs::file_size(path, ec);
+  if (ec) throw InputError(path, "", "", "cannot read the file size: " + ec.message());
+  if (size > kMaxFileBytes)
+    throw InputError(path, "", "",
+                     fmt::format("file too large ({} bytes; a scenario is at most {} bytes)", size,
+                                 kMaxFileBytes));
+
+  // read it, never more than the limit even if it grows meanwhile
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path, "", "", "cannot open the file for reading");
+  std::string text(kMaxFileBytes + 1, '\0');
+  in.read(text.data(), static_cast<std::streamsize>(text.size()));
+  if (in.bad()) throw InputError(path, "", "", "read error");
+  text.resize(static_cast<std::size_t>(in.gcount()));
+  if (text.size() > kMaxFileBytes) throw InputError(path, "", "", "file too large");
+
+  // text only
+  if (text.empty()) throw InputError(path, "", "", "file is empty");
+  if (text.find('\0') != std::string::npos)
+    throw InputError(path, "", "", "binary file (contains NUL bytes), expected a TOML scenario");
+
+  return parse_scenario(text, path, overrides);
+}
+
+std::string to_toml(const Scenario& s) {
+  Scenario copy = s;
+  const std::vector<Binding> all = bindings(copy);
+
+  // top level first, then one block per table in the order of table_names()
+  std::string out = "# resolved scenario written by jibsim " JIBSIM_VERSION " (SI units)\n";
+  out += fmt::format("format_version = {}\n", kFormatVersion);
+  for (const Binding& b : all)
+    if (b.table.empty()) out += b.key + " = " + toml_value(b) + "\n";
+  for (const std::string& table : table_names()) {
+    out += "\n[" + table + "]\n";
+    for (const Binding& b : all)
+      if (b.table == table) out += b.key + " = " + toml_value(b) + "\n";
+  }
+  return out;
+}
+
+nlohmann::json to_json(const Scenario& s) {
+  Scenario copy = s;
+  const std::vector<Binding> all = bindings(copy);
+  nlohmann::json j;
+  j["format_version"] = kFormatVersion;
+  for (const Binding& b : all) {
+    if (b.table.empty())
+      j[b.key] = json_value(b);
+    else
+      j[b.table][b.key] = json_value(b);
+  }
+  return j;
+}
+
+}  // namespace jibsim::io

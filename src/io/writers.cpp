@@ -1,0 +1,229 @@
+// writers.cpp - trajectory.csv and summary.json, and writing files atomically.
+//
+// The writers turn a finished run into text; they know nothing of the solver
+// beyond the SimulationResult. Files are written to a temporary name in the
+// target directory (".name.tmp.<pid>"), flushed to disk, and renamed over the
+// final name, so a reader sees either the old file or the complete new one.
+// JSON never holds NaN or infinity: such numbers become null.
+#include "jibsim/io/writers.hpp"
+
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <iterator>
+#include <string>
+#include <vector>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include "jibsim/error.hpp"
+#include "jibsim/io/file_set.hpp"
+#include "jibsim/io/scenario_toml.hpp"
+#include "jibsim/metrics.hpp"
+
+namespace jibsim::io {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string errno_text(int err) { return std::strerror(err); }
+
+InputError output_error(const std::string& path, const std::string& problem) {
+  return InputError(path, "output", "", problem);
+}
+
+// ".name.tmp.<pid>" beside the final file
+std::string temporary_path(const std::string& path) {
+  const fs::path p(path);
+  const std::string name = fmt::format(".{}.tmp.{}", p.filename().string(), ::getpid());
+  return (p.parent_path() / name).string();
+}
+
+// the directory must exist before anything is written into it
+void check_directory(const std::string& path) {
+  const fs::path p(path);
+  if (p.filename().empty()) throw output_error(path, "not a file name");
+  const fs::path dir = p.parent_path().empty() ? fs::path(".") : p.parent_path();
+  std::error_code ec;
+  const fs::file_status status = fs::status(dir, ec);
+  if (!fs::exists(status))
+    throw output_error(path, "directory " + dir.string() + " does not exist");
+  if (!fs::is_directory(status))
+    throw output_error(path, dir.string() + " is not a directory");
+}
+
+// writes all of `content` to a new file `temp` and flushes it to disk
+void write_temporary(const std::string& temp, const std::string& path, const std::string& content) {
+  const int fd = ::open(temp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd < 0) throw output_error(path, "cannot create a file in its directory: " + errno_text(errno));
+
+  // the whole content, resuming after short writes and signals
+  const char* data = content.data();
+  std::size_t left = content.size();
+  while (left > 0) {
+    const ssize_t n = ::write(fd, data, left);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) {
+      const int err = n < 0 ? errno : EIO;
+      ::close(fd);
+      std::remove(temp.c_str());
+      throw output_error(path, "write failed: " + errno_text(err));
+    }
+    data += n;
+    left -= static_cast<std::size_t>(n);
+  }
+
+  // on disk before the rename makes it visible
+  if (::fsync(fd) != 0 && errno != EINVAL && errno != EROFS) {
+    const int err = errno;
+    ::close(fd);
+    std::remove(temp.c_str());
+    throw output_error(path, "flush to disk failed: " + errno_text(err));
+  }
+  if (::close(fd) != 0) {
+    const int err = errno;
+    std::remove(temp.c_str());
+    throw output_error(path, "close failed: " + errno_text(err));
+  }
+}
+
+nlohmann::json number_or_null(double x) {
+  if (!std::isfinite(x)) return nullptr;
+  return x;
+}
+
+}  // namespace
+
+// ---------------------------------------------------------------------------------------
+// atomic files
+
+void write_files_atomically(const std::vector<OutputFile>& files) {
+  // every temporary first; on failure remove the ones already written
+  std::vector<std::string> temps;
+  try {
+    for (const OutputFile& f : files) {
+      check_directory(f.path);
+      const std::string temp = temporary_path(f.path);
+      write_temporary(temp, f.path, f.content);
+      temps.push_back(temp);
+    }
+  } catch (...) {
+    for (const std::string& t : temps) std::remove(t.c_str());
+    throw;
+  }
+
+  // then the renames; a failure removes what this set already put in place
+  for (std::size_t k = 0; k < files.size(); ++k) {
+    if (std::rename(temps[k].c_str(), files[k].path.c_str()) != 0) {
+      const int err = errno;
+      for (std::size_t j = k; j < files.size(); ++j) std::remove(temps[j].c_str());
+      for (std::size_t j = 0; j < k; ++j) std::remove(files[j].path.c_str());
+      throw output_error(files[k].path, "cannot rename the temporary file: " + errno_text(err));
+    }
+  }
+}
+
+void write_file_atomically(const std::string& path, const std::string& content) {
+  write_files_atomically({{path, content}});
+}
+
+// ---------------------------------------------------------------------------------------
+// trajectory.csv
+
+std::string trajectory_csv(const std::vector<Sample>& samples) {
+  const std::vector<Column>& cols = trajectory_columns();
+  std::string out;
+  out.reserve((samples.size() + 1) * cols.size() * 14);
+  auto it = std::back_inserter(out);
+
+  // header: the column names
+  for (std::size_t c = 0; c < cols.size(); ++c) {
+    if (c) out += ',';
+    out += cols[c].name;
+  }
+  out += '\n';
+
+  // one row per sample, 10 significant digits; a non-finite value is an empty cell
+  for (const Sample& s : samples) {
+    for (std::size_t c = 0; c < cols.size(); ++c) {
+      if (c) out += ',';
+      const double v = cols[c].get(s);
+      if (std::isfinite(v)) fmt::format_to(it, "{:.10g}", v == 0.0 ? 0.0 : v);  // no "-0"
+    }
+    out += '\n';
+  }
+  return out;
+}
+
+// ---------------------------------------------------------------------------------------
+// summary.json
+
+nlohmann::json summary_json(const Scenario& s, const SimulationResult& r) {
+  const std::vector<Column>& cols = trajectory_columns();
+  nlohmann::json j;
+
+  // the scenario as resolved, and the units of the CSV columns
+  j["scenario"] = to_json(s);
+  nlohmann::json units = nlohmann::json::object();
+  for (const Column& c : cols) units[c.name] = c.unit;
+  j["columns"] = units;
+
+  // how the run ended
+  j["status"] = {
+      {"reason", to_string(r.status.reason)},
+      {"t", number_or_null(r.status.t)},
+      {"cvode_flag", r.status.cvode_flag},
+      {"message", r.status.message},
+      {"samples", r.samples.size()},
+  };
+
+  // CVODE's counters
+  const SolverStats& st = r.stats;
+  j["solver"] = {
+      {"steps", st.steps},
+      {"rhs_evals", st.rhs_evals},
+      {"jac_evals", st.jac_evals},
+      {"error_test_failures", st.error_test_failures},
+      {"nonlinear_iterations", st.nonlinear_iterations},
+      {"convergence_failures", st.convergence_failures},
+      {"restarts", st.restarts},
+      {"wall_time_s", number_or_null(st.wall_time_s)},
+  };
+
+  // min and max of every column with their times
+  const std::vector<Extremum> ext = column_extremes(r.samples);
+  nlohmann::json extremes = nlohmann::json::object();
+  for (std::size_t c = 0; c < cols.size() && c < ext.size(); ++c) {
+    extremes[cols[c].name] = {
+        {"min", number_or_null(ext[c].min)},
+        {"t_min", number_or_null(ext[c].t_min)},
+        {"max", number_or_null(ext[c].max)},
+        {"t_max", number_or_null(ext[c].t_max)},
+    };
+  }
+  j["extremes"] = extremes;
+
+  // the paper's table, reported beside computed
+  nlohmann::json table = nlohmann::json::array();
+  for (const PaperRow& row : paper_table(r.samples)) {
+    table.push_back({
+        {"quantity", row.quantity},
+        {"unit", row.unit},
+        {"reported", number_or_null(row.reported)},
+        {"computed", number_or_null(row.computed)},
+        {"at_time", number_or_null(row.at_time)},
+        {"role", row.role},
+    });
+  }
+  j["paper_table"] = table;
+  return j;
+}
+
+}  // namespace jibsim::io

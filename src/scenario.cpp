@@ -1,0 +1,174 @@
+// scenario.cpp - the paper's default scenario and the checks a scenario must pass
+// before it is integrated.
+#include "jibsim/scenario.hpp"
+
+#include <cmath>
+
+#include <fmt/format.h>
+
+#include "jibsim/error.hpp"
+#include "jibsim/linkage.hpp"
+#include "segments.hpp"
+
+namespace jibsim {
+
+Scenario paper_scenario() { return Scenario{}; }
+
+namespace {
+
+// smallest lever arm dU/d(angle) accepted at the start pose [m/rad]
+constexpr double kMinLeverArm = 1e-6;
+
+std::string num(double v) { return fmt::format("{}", v); }
+
+struct Checker {
+  const std::string& source;
+
+  void finite(const std::string& key, double v) const {
+    if (!std::isfinite(v)) throw InputError(source, key, num(v), "must be a finite number");
+  }
+  void positive(const std::string& key, double v) const {
+    finite(key, v);
+    if (!(v > 0.0)) throw InputError(source, key, num(v), "must be > 0");
+  }
+  void non_negative(const std::string& key, double v) const {
+    finite(key, v);
+    if (v < 0.0) throw InputError(source, key, num(v), "must be >= 0");
+  }
+};
+
+void check_spool(const Checker& ck, const std::string& key, const SpoolSchedule& sp) {
+  if (sp.points.empty()) throw InputError(ck.source, key, "[]", "needs at least one [t, opening] point");
+  for (std::size_t k = 0; k < sp.points.size(); ++k) {
+    const SpoolPoint& p = sp.points[k];
+    const std::string pk = fmt::format("{}[{}]", key, k);
+    const std::string pv = fmt::format("[{}, {}]", p.t, p.opening);
+    if (!std::isfinite(p.t) || !std::isfinite(p.opening))
+      throw InputError(ck.source, pk, pv, "must be finite numbers");
+    if (p.t < 0.0) throw InputError(ck.source, pk, pv, "time must be >= 0");
+    if (p.opening < 0.0 || p.opening > 1.0)
+      throw InputError(ck.source, pk, pv, "opening must be in [0, 1]");
+    if (k > 0 && !(p.t > sp.points[k - 1].t))
+      throw InputError(ck.source, pk, pv, "times must be strictly increasing");
+  }
+}
+
+}  // namespace
+
+void validate(const Scenario& s, const std::string& source) {
+  const Checker ck{source};
+  const Crane& c = s.crane;
+
+  // masses, lengths, inertias
+  ck.positive("crane.l1", c.l1);
+  ck.positive("crane.l2", c.l2);
+  ck.positive("crane.l3", c.l3);
+  ck.positive("crane.m1", c.m1);
+  ck.positive("crane.m2", c.m2);
+  ck.positive("crane.m3", c.m3);
+  ck.positive("crane.m4", c.m4);
+  ck.positive("crane.J1", c.J1);
+  ck.positive("crane.J2", c.J2);
+  ck.positive("crane.J3", c.J3);
+  ck.non_negative("crane.g", c.g);
+
+  // linkage
+  const LinkageGeometry& g = c.linkage;
+  ck.positive("linkage.AO", g.AO);
+  ck.positive("linkage.OB", g.OB);
+  ck.positive("linkage.CD", g.CD);
+  ck.positive("linkage.DF", g.DF);
+  ck.positive("linkage.FG", g.FG);
+  ck.positive("linkage.EG", g.EG);
+  ck.positive("linkage.DE", g.DE);
+  ck.finite("linkage.theta1", g.theta1);
+  ck.finite("linkage.theta2", g.theta2);
+  ck.finite("linkage.theta3", g.theta3);
+  ck.finite("linkage.theta4", g.theta4);
+  ck.finite("linkage.theta5", g.theta5);
+
+  // hydraulics
+  const Hydraulics& h = c.hydraulics;
+  ck.positive("hydraulics.pn", h.pn);
+  ck.positive("hydraulics.rho", h.rho);
+  ck.positive("hydraulics.smoothing_pressure", h.smoothing_pressure);
+  if (h.smoothing_pressure >= 0.1 * h.pn)
+    throw InputError(source, "hydraulics.smoothing_pressure", num(h.smoothing_pressure),
+                     fmt::format("must be below a tenth of hydraulics.pn = {} Pa", h.pn));
+  ck.positive("hydraulics.flow_floor_fraction", h.flow_floor_fraction);
+  if (h.flow_floor_fraction > 1e-3)
+    throw InputError(source, "hydraulics.flow_floor_fraction", num(h.flow_floor_fraction),
+                     "must be <= 1e-3");
+  for (int i = 0; i < 3; ++i) {
+    const std::string t = fmt::format("cylinder{}", i + 1);
+    ck.positive(t + ".area", c.cylinders[i].area);
+    ck.positive(t + ".qmax", c.cylinders[i].qmax);
+    check_spool(ck, t + ".spool", c.cylinders[i].spool);
+  }
+
+  // initial state
+  const InitialState& x = s.initial;
+  ck.finite("initial.alpha", x.alpha);
+  ck.finite("initial.beta", x.beta);
+  ck.finite("initial.u3", x.u3);
+  ck.finite("initial.nu", x.nu);
+  ck.finite("initial.alpha_dot", x.alpha_dot);
+  ck.finite("initial.beta_dot", x.beta_dot);
+  ck.finite("initial.u3_dot", x.u3_dot);
+  ck.finite("initial.nu_dot", x.nu_dot);
+  if (x.u3 <= -0.5 * c.l2)
+    throw InputError(source, "initial.u3", num(x.u3),
+                     "puts the telescope's centre behind the knuckle (needs u3 > -l2/2)");
+  if (std::abs(x.nu) >= 0.5 * M_PI)
+    throw InputError(source, "initial.nu", num(x.nu), "the rope must hang below the tip (|nu| < pi/2)");
+
+  // solver settings and the size of the output
+  const SolverSettings& v = s.solver;
+  ck.positive("solver.t_end", v.t_end);
+  ck.positive("solver.rtol", v.rtol);
+  if (v.rtol > 1e-2) throw InputError(source, "solver.rtol", num(v.rtol), "must be <= 1e-2");
+  if (v.rtol < 1e-14) throw InputError(source, "solver.rtol", num(v.rtol), "must be >= 1e-14");
+  ck.positive("solver.atol", v.atol);
+  ck.positive("solver.output_dt", v.output_dt);
+  if (v.output_dt > v.t_end)
+    throw InputError(source, "solver.output_dt", num(v.output_dt),
+                     fmt::format("must not exceed solver.t_end = {} s", v.t_end));
+  if (v.max_steps <= 0) throw InputError(source, "solver.max_steps", num(double(v.max_steps)), "must be > 0");
+  if (v.max_samples <= 0)
+    throw InputError(source, "solver.max_samples", num(double(v.max_samples)), "must be > 0");
+  const double rows = std::floor(v.t_end / v.output_dt) + 1.0;
+  if (rows > double(v.max_samples))
+    throw InputError(source, "solver.output_dt", num(v.output_dt),
+                     fmt::format("gives {:.0f} trajectory rows over t_end = {} s, above "
+                                 "solver.max_samples = {}",
+                                 rows, v.t_end, v.max_samples));
+
+  // geometry at the start pose: both drives must have a lever arm, the linkage must close
+  const Cylinder1Kinematics k1 = cylinder1_kinematics(g, x.alpha);
+  if (!std::isfinite(k1.dU1_dalpha) || std::abs(k1.dU1_dalpha) < kMinLeverArm)
+    throw InputError(source, "initial.alpha", num(x.alpha),
+                     "cylinder 1 has no lever arm at this pose (dU1/dalpha = 0)");
+  const double gamma = x.beta - x.alpha;
+  const Cylinder2Kinematics k2 = cylinder2_kinematics(g, gamma);
+  if (!(k2.closing_margin > 0.0))
+    throw InputError(source, "initial.beta", num(x.beta),
+                     fmt::format("the four-bar linkage E-D-F-G cannot close at beta - alpha = {} rad",
+                                 gamma));
+  if (std::abs(k2.dU2_dgamma) < kMinLeverArm)
+    throw InputError(source, "initial.beta", num(x.beta),
+                     fmt::format("cylinder 2 is at its toggle position at beta - alpha = {} rad", gamma));
+
+  // a valve closed at the start holds its rod: the held coordinate cannot move
+  const Segment first = segment_at(s, 0.0);
+  const double held_rate[3] = {x.alpha_dot, x.beta_dot - x.alpha_dot, x.u3_dot};
+  const char* rate_key[3] = {"initial.alpha_dot", "initial.beta_dot", "initial.u3_dot"};
+  for (int i = 0; i < 3; ++i) {
+    if (!first.open[i] && held_rate[i] != 0.0)
+      throw InputError(source, rate_key[i], num(i == 1 ? x.beta_dot : held_rate[i]),
+                       fmt::format("cylinder {}'s valve is closed at t = 0, so its rod is held and "
+                                   "this rate must be {}",
+                                   i + 1, i == 1 ? "equal to initial.alpha_dot" : "0"));
+  }
+}
+
+}  // namespace jibsim

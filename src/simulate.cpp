@@ -1,0 +1,287 @@
+// simulate.cpp - integration of a scenario with SUNDIALS CVODE.
+//
+// Problem: y' = f(t, y), y = (q, q_dot, W) in R^9, from (4) solved for q_ddot
+// (evaluate.cpp). Stiff near the start of every valve opening, so BDF with a
+// dense direct linear solver and CVODE's difference-quotient Jacobian (or the
+// analytic one on request). The time axis is cut at the spool corners: CVODE
+// stops exactly at each (CVodeSetStopTime) and is re-initialised there, since
+// the right-hand side is only piecewise smooth in t and the set of held
+// coordinates may change. Root functions stop the run at the toggle position of
+// cylinder 2, at the lever-arm loss of cylinder 1 and where the four-bar linkage
+// stops closing.
+#include "jibsim/simulate.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <cstdlib>
+#include <memory>
+
+#include <cvode/cvode.h>
+#include <nvector/nvector_serial.h>
+#include <sundials/sundials_context.h>
+#include <sunlinsol/sunlinsol_dense.h>
+#include <sunmatrix/sunmatrix_dense.h>
+
+#include <fmt/format.h>
+
+#include "evaluate.hpp"
+#include "jibsim/hydraulics.hpp"
+#include "jibsim/dynamics.hpp"
+#include "segments.hpp"
+
+namespace jibsim {
+
+const char* to_string(StopReason r) {
+  switch (r) {
+    case StopReason::completed: return "completed";
+    case StopReason::toggle: return "toggle";
+    case StopReason::lever_arm_lost: return "lever_arm_lost";
+    case StopReason::linkage_open: return "linkage_open";
+    case StopReason::solver_failure: return "solver_failure";
+    case StopReason::interrupted: return "interrupted";
+  }
+  return "unknown";
+}
+
+Sample evaluate_sample(const Scenario& s, double t, const double* y) {
+  Evaluation e;
+  evaluate(s, segment_at(s, t).open, t, y, e);
+  Sample out{};
+  out.t = t;
+  out.alpha = e.q[kAlpha];
+  out.beta = e.q[kBeta];
+  out.u3 = e.q[kU3];
+  out.nu = e.q[kNu];
+  out.alpha_dot = e.q_dot[kAlpha];
+  out.beta_dot = e.q_dot[kBeta];
+  out.u3_dot = e.q_dot[kU3];
+  out.nu_dot = e.q_dot[kNu];
+  out.alpha_ddot = e.q_ddot[kAlpha];
+  out.beta_ddot = e.q_ddot[kBeta];
+  out.u3_ddot = e.q_ddot[kU3];
+  out.nu_ddot = e.q_ddot[kNu];
+  out.u = e.u;
+  out.u_dot = e.u_dot;
+  out.f = e.force;
+  for (int i = 0; i < 3; ++i) out.p[i] = working_pressure(s.crane.cylinders[i], e.force[i]);
+  out.opening = e.opening;
+  out.flow = e.flow;
+  const BodyPoints b = body_points(s.crane, e.q);
+  out.cargo_x = b.cargo.x();
+  out.cargo_y = b.cargo.y();
+  out.tip_x = b.tip.x();
+  out.tip_y = b.tip.y();
+  out.energy = kinetic_energy(s.crane, e.q, e.q_dot) + potential_energy(s.crane, e.q);
+  out.work = y[8];
+  return out;
+}
+
+namespace {
+
+// what the CVODE callbacks see
+struct Context {
+  const Scenario* scenario;
+  std::array<bool, 3> open;
+  std::string last_error;  // CVODE's last error message
+};
+
+int rhs(sunrealtype t, N_Vector y, N_Vector ydot, void* user) {
+  const Context& ctx = *static_cast<Context*>(user);
+  const double* yy = N_VGetArrayPointer(y);
+  double* yd = N_VGetArrayPointer(ydot);
+  Evaluation e;
+  evaluate(*ctx.scenario, ctx.open, t, yy, e);
+  for (int k = 0; k < 4; ++k) {
+    yd[k] = e.q_dot[k];
+    yd[4 + k] = e.q_ddot[k];
+  }
+  yd[8] = e.power;
+  // a non-finite derivative is a recoverable failure: CVODE retries with a smaller step
+  for (int k = 0; k < kStateSize; ++k)
+    if (!std::isfinite(yd[k])) return 1;
+  return 0;
+}
+
+// roots: g0 = dU2/dgamma (toggle), g1 = dU1/dalpha (lever arm), g2 = closing margin
+constexpr int kRoots = 3;
+int roots(sunrealtype, N_Vector y, sunrealtype* g, void* user) {
+  const Context& ctx = *static_cast<Context*>(user);
+  const double* yy = N_VGetArrayPointer(y);
+  const LinkageGeometry& lg = ctx.scenario->crane.linkage;
+  const Cylinder2Kinematics k2 = cylinder2_kinematics(lg, yy[kBeta] - yy[kAlpha]);
+  g[0] = k2.dU2_dgamma;
+  g[1] = cylinder1_kinematics(lg, yy[kAlpha]).dU1_dalpha;
+  g[2] = k2.closing_margin;
+  return 0;
+}
+
+void on_error(int, const char*, const char*, char* msg, void* user) {
+  static_cast<Context*>(user)->last_error = msg ? msg : "";
+}
+
+std::string flag_name(int flag) {
+  char* name = CVodeGetReturnFlagName(flag);
+  std::string out = name ? name : fmt::format("CVODE flag {}", flag);
+  std::free(name);
+  return out;
+}
+
+// owners of the SUNDIALS objects, released in reverse order
+struct Sundials {
+  SUNContext sunctx = nullptr;
+  N_Vector y = nullptr, abstol = nullptr;
+  SUNMatrix A = nullptr;
+  SUNLinearSolver LS = nullptr;
+  void* mem = nullptr;
+  ~Sundials() {
+    if (mem) CVodeFree(&mem);
+    if (LS) SUNLinSolFree(LS);
+    if (A) SUNMatDestroy(A);
+    if (abstol) N_VDestroy(abstol);
+    if (y) N_VDestroy(y);
+    if (sunctx) SUNContext_Free(&sunctx);
+  }
+};
+
+void add_stats(void* mem, SolverStats& st) {
+  long v = 0;
+  CVodeGetNumSteps(mem, &v), st.steps += v;
+  CVodeGetNumRhsEvals(mem, &v), st.rhs_evals += v;
+  CVodeGetNumLinRhsEvals(mem, &v), st.rhs_evals += v;
+  CVodeGetNumJacEvals(mem, &v), st.jac_evals += v;
+  CVodeGetNumErrTestFails(mem, &v), st.error_test_failures += v;
+  CVodeGetNumNonlinSolvIters(mem, &v), st.nonlinear_iterations += v;
+  CVodeGetNumNonlinSolvConvFails(mem, &v), st.convergence_failures += v;
+}
+
+}  // namespace
+
+SimulationResult simulate(const Scenario& sc, const SimulationOptions& opt) {
+  const auto wall0 = std::chrono::steady_clock::now();
+  SimulationResult res;
+  const SolverSettings& ss = sc.solver;
+  const std::vector<Segment> segs = segments(sc);
+  Context ctx{&sc, segs.front().open, {}};
+
+  // output grid t_k = k dt, and t_end itself when it falls between two grid points
+  const long n_grid = static_cast<long>(std::floor(ss.t_end / ss.output_dt * (1.0 + 1e-12)));
+  auto grid_time = [&](long k) { return k == n_grid + 1 ? ss.t_end : double(k) * ss.output_dt; };
+  const long n_out = n_grid + (grid_time(n_grid) < ss.t_end * (1.0 - 1e-12) ? 2 : 1);
+  if (opt.record_samples) res.samples.reserve(static_cast<std::size_t>(n_out));
+
+  // SUNDIALS objects
+  Sundials sun;
+  SUNContext_Create(nullptr, &sun.sunctx);
+  sun.y = N_VNew_Serial(kStateSize, sun.sunctx);
+  sun.abstol = N_VNew_Serial(kStateSize, sun.sunctx);
+  double* y = N_VGetArrayPointer(sun.y);
+  const InitialState& x0 = sc.initial;
+  const double init[kStateSize] = {x0.alpha,     x0.beta,     x0.u3,     x0.nu, x0.alpha_dot,
+                                   x0.beta_dot, x0.u3_dot, x0.nu_dot, 0.0};
+  std::copy(init, init + kStateSize, y);
+  // the work state W is in joules: its absolute tolerance is scaled by a typical force
+  double* at = N_VGetArrayPointer(sun.abstol);
+  for (int k = 0; k < 8; ++k) at[k] = ss.atol;
+  at[8] = ss.atol * sc.crane.hydraulics.pn * sc.crane.cylinders[0].area;
+
+  sun.mem = CVodeCreate(CV_BDF, sun.sunctx);
+  CVodeInit(sun.mem, rhs, 0.0, sun.y);
+  CVodeSetUserData(sun.mem, &ctx);
+  CVodeSetErrHandlerFn(sun.mem, on_error, &ctx);
+  CVodeSVtolerances(sun.mem, ss.rtol, sun.abstol);
+  sun.A = SUNDenseMatrix(kStateSize, kStateSize, sun.sunctx);
+  sun.LS = SUNLinSol_Dense(sun.y, sun.A, sun.sunctx);
+  CVodeSetLinearSolver(sun.mem, sun.LS, sun.A);
+  CVodeSetMaxNumSteps(sun.mem, ss.max_steps);
+  // the drive's damping falls like 1/Q while a spool opens, so a Jacobian kept from
+  // earlier steps overstates the stiffness and lets Newton stop before it has
+  // converged: evaluate it at every linear-solver setup, and set up at every step
+  CVodeSetJacEvalFrequency(sun.mem, 1);
+  CVodeSetLSetupFrequency(sun.mem, 1);
+  CVodeRootInit(sun.mem, kRoots, roots);
+
+  auto record = [&](double t) {
+    if (opt.record_samples) res.samples.push_back(evaluate_sample(sc, t, y));
+  };
+  auto finish = [&](StopReason r, double t, std::string msg, std::string flag = {}) {
+    res.status = {r, t, std::move(flag), std::move(msg)};
+  };
+
+  record(0.0);
+  long k_next = 1;
+  double t = 0.0;
+  bool stopped = false;
+  for (std::size_t si = 0; si < segs.size() && !stopped; ++si) {
+    const Segment& seg = segs[si];
+    // restart at the corner with the valve states of this segment; valves that close
+    // here stop their rods by an impulse along the held coordinates
+    if (si > 0) {
+      add_stats(sun.mem, res.stats);
+      bool closing = false;
+      for (int i = 0; i < 3; ++i) closing |= ctx.open[i] && !seg.open[i];
+      ctx.open = seg.open;
+      if (closing) {
+        const Vec4 q(y[0], y[1], y[2], y[3]);
+        const Vec4 v = lock_velocities(sc, ctx.open, q, Vec4(y[4], y[5], y[6], y[7]));
+        for (int k = 0; k < 4; ++k) y[4 + k] = v[k];
+      }
+      CVodeReInit(sun.mem, seg.t0, sun.y);
+    }
+    ++res.stats.restarts;
+    CVodeSetStopTime(sun.mem, seg.t1);
+
+    while (t < seg.t1) {
+      if (opt.stop_flag && *opt.stop_flag) {
+        finish(StopReason::interrupted, t, fmt::format("interrupted at t = {:.6g} s", t));
+        stopped = true;
+        break;
+      }
+      const bool on_grid = k_next < n_out && grid_time(k_next) <= seg.t1;
+      const double tout = on_grid ? grid_time(k_next) : seg.t1;
+      const int flag = CVode(sun.mem, tout, sun.y, &t, CV_NORMAL);
+      if (flag == CV_ROOT_RETURN) {
+        // a geometric limit: record the state there and end the run
+        int found[kRoots] = {0, 0, 0};
+        CVodeGetRootInfo(sun.mem, found);
+        record(t);
+        if (found[2])
+          finish(StopReason::linkage_open, t,
+                 fmt::format("the four-bar linkage E-D-F-G stops closing at t = {:.6g} s "
+                             "(beta - alpha = {:.6g} rad)", t, y[kBeta] - y[kAlpha]));
+        else if (found[0])
+          finish(StopReason::toggle, t,
+                 fmt::format("cylinder 2 reached the toggle position at t = {:.6g} s "
+                             "(beta - alpha = {:.6g} rad, dU2/dgamma = 0): no lever arm left",
+                             t, y[kBeta] - y[kAlpha]));
+        else
+          finish(StopReason::lever_arm_lost, t,
+                 fmt::format("cylinder 1 lost its lever arm at t = {:.6g} s (alpha = {:.6g} rad)",
+                             t, y[kAlpha]));
+        stopped = true;
+        break;
+      }
+      if (flag < 0) {
+        CVodeGetCurrentTime(sun.mem, &t);
+        finish(StopReason::solver_failure, t,
+               fmt::format("CVODE failed at t = {:.6g} s: {}", t, ctx.last_error), flag_name(flag));
+        stopped = true;
+        break;
+      }
+      if (on_grid && t >= tout) {
+        record(t);
+        ++k_next;
+      }
+    }
+  }
+  add_stats(sun.mem, res.stats);
+  if (!stopped) {
+    // a final point between grid points is recorded once
+    if (opt.record_samples && (res.samples.empty() || res.samples.back().t < t)) record(t);
+    finish(StopReason::completed, t, fmt::format("completed at t = {:.6g} s", t));
+  }
+  res.stats.wall_time_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  return res;
+}
+
+}  // namespace jibsim

@@ -1,0 +1,203 @@
+// test_cli.cpp - the jibsim tool end to end: exit codes, the two output files,
+// messages for bad input that leave no files behind, and interruption.
+//
+// Each test runs the real binary (JIBSIM_BINARY) in a fresh temporary directory.
+// Runs are kept short (t_end <= 0.5 s of simulated time) since each costs real time.
+#include <gtest/gtest.h>
+
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <sstream>
+#include <string>
+#include <thread>
+
+#include <nlohmann/json.hpp>
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct Outcome {
+  int code;
+  std::string out;
+  std::string err;
+};
+
+std::string read_text(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::ostringstream os;
+  os << in.rdbuf();
+  return os.str();
+}
+
+std::string quoted(const std::string& s) { return "'" + s + "'"; }
+
+// a fresh directory per test, and a way to run the tool in it
+class Cli : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    std::random_device rd;
+    dir_ = fs::temp_directory_path() / ("jibsim_cli_" + std::to_string(rd()));
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  // runs `jibsim ARGS` with stdout and stderr captured
+  Outcome jibsim(const std::string& args) {
+    const fs::path out = dir_ / "stdout.txt";
+    const fs::path err = dir_ / "stderr.txt";
+    const std::string cmd = quoted(JIBSIM_BINARY) + " " + args + " >" + quoted(out.string()) +
+                            " 2>" + quoted(err.string());
+    const int status = std::system(cmd.c_str());
+    const int code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    return {code, read_text(out), read_text(err)};
+  }
+
+  // true when DIR holds neither output nor any temporary file
+  static bool no_outputs_in(const fs::path& dir) {
+    if (!fs::exists(dir)) return true;
+    for (const auto& entry : fs::directory_iterator(dir)) {
+      const std::string name = entry.path().filename().string();
+      if (name == "trajectory.csv" || name == "summary.json" || name.find(".tmp.") != std::string::npos)
+        return false;
+    }
+    return true;
+  }
+
+  fs::path dir_;
+};
+
+}  // namespace
+
+TEST_F(Cli, HelpAndVersion) {
+  Outcome r = jibsim("--help");
+  EXPECT_EQ(r.code, 0);
+  EXPECT_NE(r.out.find("run"), std::string::npos);
+  EXPECT_NE(r.out.find("calibrate"), std::string::npos);
+
+  EXPECT_EQ(jibsim("run --help").code, 0);
+  EXPECT_EQ(jibsim("calibrate --help").code, 0);
+
+  r = jibsim("--version");
+  EXPECT_EQ(r.code, 0);
+  EXPECT_EQ(r.out.rfind(std::string("jibsim ") + JIBSIM_VERSION, 0), 0u) << r.out;
+}
+
+TEST_F(Cli, UsageErrorsExitTwo) {
+  EXPECT_EQ(jibsim("").code, 2);
+  EXPECT_EQ(jibsim("frobnicate").code, 2);
+  EXPECT_EQ(jibsim("run --no-such-option").code, 2);
+  EXPECT_EQ(jibsim("calibrate --window abc").code, 2);
+  EXPECT_EQ(jibsim("calibrate --target alpha_dot").code, 2);
+}
+
+TEST_F(Cli, RunWritesTrajectoryAndSummary) {
+  const fs::path out = dir_ / "nested" / "out";
+  const Outcome r = jibsim("run --set solver.t_end=0.5 -o " + quoted(out.string()));
+  ASSERT_EQ(r.code, 0) << r.out << r.err;
+  EXPECT_NE(r.out.find("quantity"), std::string::npos);
+  EXPECT_NE(r.out.find("steps"), std::string::npos);
+
+  // the CSV: a header row and 501 samples every 1 ms
+  const std::string csv = read_text(out / "trajectory.csv");
+  EXPECT_EQ(csv.rfind("time,alpha,beta,u3,nu", 0), 0u) << csv.substr(0, 80);
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 1 + 501);
+  EXPECT_EQ(csv.find("nan"), std::string::npos);
+
+  // the summary: valid JSON with the paper's table and no NaN
+  const std::string text = read_text(out / "summary.json");
+  EXPECT_EQ(text.find("NaN"), std::string::npos);
+  const nlohmann::json j = nlohmann::json::parse(text);
+  EXPECT_TRUE(j.contains("paper_table"));
+  EXPECT_FALSE(j.at("paper_table").empty());
+  EXPECT_EQ(j.at("status").at("reason"), "completed");
+  EXPECT_EQ(j.at("scenario").at("solver").at("t_end"), 0.5);
+  EXPECT_EQ(j.at("columns").at("p1"), "Pa");
+  EXPECT_TRUE(j.at("extremes").contains("nu"));
+
+  // nothing else left in the directory
+  int entries = 0;
+  for ([[maybe_unused]] const auto& e : fs::directory_iterator(out)) ++entries;
+  EXPECT_EQ(entries, 2);
+}
+
+TEST_F(Cli, BadInputExitsThreeAndWritesNothing) {
+  const fs::path out = dir_ / "out";
+  const struct {
+    std::string args;
+    std::string named;  // what the message must name
+  } cases[] = {
+      {"--set crane.m9=1", "crane.m9"},
+      {"--set crane.m1=-1", "crane.m1"},
+      {"--set solver.t_end=0", "solver.t_end"},
+      {"--set initial.nu=nan", "initial.nu"},
+      {"--set linkage.DF=0.01 --set linkage.FG=0.01", "linkage"},
+      {quoted((dir_ / "missing.toml").string()), "missing.toml"},
+  };
+  for (const auto& c : cases) {
+    SCOPED_TRACE(c.args);
+    const Outcome r = jibsim("run " + c.args + " -o " + quoted(out.string()));
+    EXPECT_EQ(r.code, 3) << r.err;
+    EXPECT_EQ(r.err.rfind("jibsim: error: ", 0), 0u) << r.err;
+    EXPECT_NE(r.err.find(c.named), std::string::npos) << r.err;
+    EXPECT_TRUE(no_outputs_in(out));
+  }
+}
+
+TEST_F(Cli, UnwritableOutputDirectoryExitsThree) {
+  // a path below a regular file can never be a directory
+  std::ofstream(dir_ / "plain") << "x";
+  Outcome r = jibsim("run --set solver.t_end=0.1 -o " + quoted((dir_ / "plain" / "out").string()));
+  EXPECT_EQ(r.code, 3) << r.err;
+  EXPECT_NE(r.err.find("output"), std::string::npos) << r.err;
+
+  r = jibsim("run --set solver.t_end=0.1 -o /proc/jibsim_x");
+  EXPECT_EQ(r.code, 3) << r.err;
+  EXPECT_FALSE(fs::exists("/proc/jibsim_x/trajectory.csv"));
+}
+
+TEST_F(Cli, CalibrateRefusesBadTargets) {
+  Outcome r = jibsim("calibrate --target foo_dot=1 --target beta_dot=0.2 --target u3_dot=0.058");
+  EXPECT_EQ(r.code, 3) << r.err;
+  EXPECT_NE(r.err.find("foo_dot"), std::string::npos) << r.err;
+
+  r = jibsim("calibrate --target alpha_dot=0.077");
+  EXPECT_EQ(r.code, 3) << r.err;
+
+  r = jibsim("calibrate --window 0.4:0.2");
+  EXPECT_EQ(r.code, 3) << r.err;
+}
+
+TEST_F(Cli, InterruptedRunExits130AndWritesNothing) {
+  // a long swing with all valves shut, interrupted soon after it starts
+  const fs::path out = dir_ / "out";
+  const pid_t pid = fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    const std::string o = out.string();
+    std::freopen("/dev/null", "w", stdout);
+    std::freopen("/dev/null", "w", stderr);
+    execl(JIBSIM_BINARY, JIBSIM_BINARY, "run", "-o", o.c_str(), "--set", "solver.t_end=20000",
+          "--set", "solver.output_dt=0.1", "--set", "initial.nu=0.3", "--set",
+          "cylinder1.spool=[[0.0, 0.0]]", "--set", "cylinder2.spool=[[0.0, 0.0]]", "--set",
+          "cylinder3.spool=[[0.0, 0.0]]", static_cast<char*>(nullptr));
+    std::_Exit(127);
+  }
+  // the output directory appears once the handlers are installed and the scenario is read
+  for (int k = 0; k < 1000 && !fs::exists(out); ++k)
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  kill(pid, SIGINT);
+  int status = 0;
+  ASSERT_EQ(waitpid(pid, &status, 0), pid);
+  ASSERT_TRUE(WIFEXITED(status)) << "killed by signal " << (WIFSIGNALED(status) ? WTERMSIG(status) : 0);
+  EXPECT_EQ(WEXITSTATUS(status), 130);
+  EXPECT_TRUE(no_outputs_in(out));
+}
