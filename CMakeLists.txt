@@ -61,6 +61,33 @@ if(JIBSIM_BUILD_BENCH)
   file(GLOB JIBSIM_BENCH_SOURCES CONFIGURE_DEPENDS bench/*.cpp)
   if(JIBSIM_BENCH_SOURCES)
     add_executable(jibsim_bench ${JIBSIM_BENCH_SOURCES})
-    target_link_libraries(jibsim_bench PRIVATE jibsim_lib benchmark::benchmark)
+    target_include_directories(jibsim_bench PRIVATE src)  # the internal evaluate.hpp
+    target_link_libraries(jibsim_bench PRIVATE jibsim_lib benchmark::benchmark
+      nlohmann_json::nlohmann_json)
   endif()
+endif()
+
+# ---------------------------------------------------------------------------------------
+# reports (issue 3): the page's script and style embedded in the library, zlib for the
+# PNG checks of the tests, and the headless-Chromium test of report.html
+set(JIBSIM_REPORT_JS ${CMAKE_SOURCE_DIR}/src/io/report_assets/report.js)
+set(JIBSIM_REPORT_CSS ${CMAKE_SOURCE_DIR}/src/io/report_assets/report.css)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${JIBSIM_REPORT_JS} ${JIBSIM_REPORT_CSS})
+file(READ ${JIBSIM_REPORT_JS} JIBSIM_REPORT_JS_TEXT)
+file(READ ${JIBSIM_REPORT_CSS} JIBSIM_REPORT_CSS_TEXT)
+configure_file(cmake/report_assets.cpp.in ${CMAKE_BINARY_DIR}/generated/report_assets.cpp @ONLY)
+target_sources(jibsim_lib PRIVATE ${CMAKE_BINARY_DIR}/generated/report_assets.cpp)
+
+if(JIBSIM_BUILD_TESTS)
+  find_package(ZLIB REQUIRED)
+  target_link_libraries(jibsim_tests PRIVATE ZLIB::ZLIB)
+endif()
+
+option(JIBSIM_BROWSER_TESTS "Test report.html in headless Chromium (needs node, chromium, npm ci in tests/browser)" OFF)
+if(JIBSIM_BROWSER_TESTS AND JIBSIM_BUILD_TESTS)
+  find_program(JIBSIM_NODE node REQUIRED)
+  add_test(NAME browser.report_html
+    COMMAND ${JIBSIM_NODE} ${CMAKE_SOURCE_DIR}/tests/browser/report_test.mjs
+            $<TARGET_FILE:jibsim> ${CMAKE_BINARY_DIR}/browser-test)
+  set_tests_properties(browser.report_html PROPERTIES LABELS browser TIMEOUT 300)
 endif()

@@ -27,6 +27,7 @@ struct RunOptions {
   std::string scenario_path;  ///< empty: the embedded paper scenario
   std::string output_dir = "out";
   std::vector<std::string> overrides;
+  bool report = false;  ///< --report: also DIR/figures/ and DIR/report.html
 };
 int run_command(const RunOptions& options);
 

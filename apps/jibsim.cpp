@@ -16,6 +16,8 @@
 #include "commands.hpp"
 #include "jibsim/error.hpp"
 #include "jibsim/io/scenario_toml.hpp"
+#include "sweep_command.hpp"
+#include "report_command.hpp"
 
 namespace jibsim::cli {
 
@@ -108,6 +110,11 @@ int main(int argc, char** argv) {
       ->option_text("A:B [0.2:0.4]")
       ->check(CLI::Validator(check_window, "A:B", "window"));
 
+  SweepCommands sweep;  // `sweep` and `sweep-merge` (sweep_command.cpp)
+  add_sweep_commands(app, sweep);
+  ReportCommand report;  // `report DIR` and `run --report` (report_command.cpp)
+  add_report_command(app, report, run);
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -119,6 +126,8 @@ int main(int argc, char** argv) {
   try {
     if (run_app->parsed()) return run_command(run);
     if (cal_app->parsed()) return calibrate_command(cal);
+    if (sweep.parsed()) return sweep.run();
+    if (report.parsed()) return report.run();
   } catch (const jibsim::InputError& e) {
     fmt::print(stderr, "jibsim: error: {}\n", e.what());
     return kExitBadInput;

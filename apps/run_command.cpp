@@ -21,6 +21,7 @@
 #include "jibsim/io/writers.hpp"
 #include "jibsim/metrics.hpp"
 #include "jibsim/simulate.hpp"
+#include "report_command.hpp"
 
 namespace jibsim::cli {
 
@@ -146,6 +147,9 @@ int run_command(const RunOptions& options) {
       "{} convergence failures, {} restarts, wall time {:.3f} s\n",
       s.steps, s.rhs_evals, s.jac_evals, s.error_test_failures, s.convergence_failures,
       s.restarts, s.wall_time_s);
+
+  // --report: the figures and report.html from the files just written
+  if (options.report) write_run_report(options.output_dir);
 
   if (!st.ok()) {
     fmt::print(stderr, "jibsim: run ended early at t = {} s: {}\n", short_number(st.t),

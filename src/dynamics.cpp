@@ -1,63 +1,21 @@
-// dynamics.cpp - closed-form mass matrix, velocity-squared terms and gravity
-// forces of the Lagrangian (1)-(6), derived in docs/MODEL.md.
-//
-// Notation: gamma = beta - alpha; r2 = l2/2, r3 = l2/2 + u3, r4 = l2 + u3 are the
-// distances from the knuckle of the second section's centre, the telescope's
-// centre and the boom tip; S = m2 r2 + m3 r3 + m4 r4 is the first moment of
-// the outer boom about the knuckle along the jib, m34 = m3 + m4.
+// dynamics.cpp - the mechanics terms in double precision (the closed forms live in
+// mechanics_generic.hpp), the body points (1)-(3) and the energies (5)-(6).
 #include "jibsim/dynamics.hpp"
 
 #include <cmath>
 
+#include "mechanics_generic.hpp"
+
 namespace jibsim {
 
 void mechanics_terms(const Crane& c, const Vec4& q, const Vec4& qd, MechanicsTerms& out) {
-  const double alpha = q[kAlpha], beta = q[kBeta], u3 = q[kU3], nu = q[kNu];
-  const double ad = qd[kAlpha], bd = qd[kBeta], ud = qd[kU3], nd = qd[kNu];
-
-  const double r2 = 0.5 * c.l2, r3 = 0.5 * c.l2 + u3, r4 = c.l2 + u3;
-  const double m34 = c.m3 + c.m4;
-  const double m_outer = c.m2 + m34;  // everything beyond the knuckle
-  const double S = c.m2 * r2 + c.m3 * r3 + c.m4 * r4;
-  const double S34 = c.m3 * r3 + c.m4 * r4;
-  const double I = c.J2 + c.J3 + c.m2 * r2 * r2 + c.m3 * r3 * r3 + c.m4 * r4 * r4;
-
-  const double sg = std::sin(beta - alpha), cg = std::cos(beta - alpha);
-  const double s_na = std::sin(nu - alpha), c_na = std::cos(nu - alpha);
-  const double s_nb = std::sin(nu - beta), c_nb = std::cos(nu - beta);
-  const double l1 = c.l1, l3 = c.l3, m4 = c.m4;
-
-  // mass matrix: J1 + J2 + J3 terms plus sum of m_i J_i^T J_i of the point masses
-  Mat4& M = out.M;
-  M(0, 0) = c.J1 + m_outer * l1 * l1;
-  M(0, 1) = l1 * cg * S;
-  M(0, 2) = l1 * sg * m34;
-  M(0, 3) = m4 * l1 * l3 * s_na;
-  M(1, 1) = I;
-  M(1, 2) = 0.0;
-  M(1, 3) = m4 * r4 * l3 * s_nb;
-  M(2, 2) = m34;
-  M(2, 3) = m4 * l3 * c_nb;
-  M(3, 3) = m4 * l3 * l3;
-  M(1, 0) = M(0, 1);
-  M(2, 0) = M(0, 2);
-  M(3, 0) = M(0, 3);
-  M(2, 1) = M(1, 2);
-  M(3, 1) = M(1, 3);
-  M(3, 2) = M(2, 3);
-
-  // velocity-squared terms h = sum m_i J_i^T (J_i_dot q_dot): centripetal and Coriolis
-  const double ad2 = ad * ad, bd2 = bd * bd, nd2 = nd * nd;
-  out.h[kAlpha] = l1 * (-S * sg * bd2 + 2.0 * m34 * cg * ud * bd + m4 * l3 * c_na * nd2);
-  out.h[kBeta] = l1 * sg * S * ad2 + 2.0 * S34 * ud * bd + m4 * r4 * l3 * c_nb * nd2;
-  out.h[kU3] = -m34 * l1 * cg * ad2 - S34 * bd2 - m4 * l3 * s_nb * nd2;
-  out.h[kNu] = m4 * l3 * (-l1 * c_na * ad2 - r4 * c_nb * bd2 + 2.0 * s_nb * ud * bd);
-
-  // gravity forces G = dV/dq of (6)
-  out.G[kAlpha] = c.g * std::cos(alpha) * l1 * (0.5 * c.m1 + m_outer);
-  out.G[kBeta] = c.g * std::cos(beta) * S;
-  out.G[kU3] = c.g * std::sin(beta) * m34;
-  out.G[kNu] = c.g * m4 * l3 * std::sin(nu);
+  double M[4][4], h[4], G[4];
+  mechanics_terms_generic(c, q.data(), qd.data(), M, h, G);
+  for (int i = 0; i < 4; ++i) {
+    for (int j = 0; j < 4; ++j) out.M(i, j) = M[i][j];
+    out.h[i] = h[i];
+    out.G[i] = G[i];
+  }
 }
 
 BodyPoints body_points(const Crane& c, const Vec4& q) {

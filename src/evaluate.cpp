@@ -4,7 +4,9 @@
 #include <Eigen/Cholesky>
 #include <Eigen/LU>
 
+#include "dual.hpp"
 #include "jibsim/hydraulics.hpp"
+#include "mechanics_generic.hpp"
 
 namespace jibsim {
 
@@ -81,6 +83,64 @@ void evaluate(const Scenario& s, const std::array<bool, 3>& open, double t, cons
   for (int k = 0; k < 3; ++k) {
     if (!open[k]) e.force[k] = residual[k] / e.lever[k];
     e.power += e.force[k] * e.u_dot[k];
+  }
+}
+
+void rhs_jacobian(const Scenario& s, const std::array<bool, 3>& open, const Evaluation& e,
+                  double (&J)[9][9]) {
+  using D = Dual<8>;
+  const Crane& c = s.crane;
+  // exact partials of M, h, G along the 8 mechanical states by dual numbers
+  D q[4], qd[4], Md[4][4], hd[4], Gd[4];
+  for (int i = 0; i < 4; ++i) {
+    q[i] = D::seed(e.q[i], i);
+    qd[i] = D::seed(e.q_dot[i], 4 + i);
+  }
+  mechanics_terms_generic(c, q, qd, Md, hd, Gd);
+
+  const Mat4 T = relative_to_absolute();
+  Mat4 Tinv = Mat4::Identity();  // z = Tinv q: gamma = beta - alpha
+  Tinv(1, 0) = -1.0;
+  const Mat4 Mz = T.transpose() * e.terms.M * T;
+  const Eigen::LDLT<Mat4> A = masked(Mz, open).ldlt();
+  const Vec4 z_ddot = Tinv * e.q_ddot;
+  const Vec4 z_dot = Tinv * e.q_dot;
+  const double lever_slope[3] = {e.k1.d2U1_dalpha2, e.k2.d2U2_dgamma2, 0.0};
+
+  for (int i = 0; i < 9; ++i)
+    for (int j = 0; j < 9; ++j) J[i][j] = 0.0;
+  for (int i = 0; i < 4; ++i) J[i][4 + i] = 1.0;  // d(q)/dt = q_dot
+
+  for (int j = 0; j < 8; ++j) {
+    const bool is_position = j < 4;
+    const int col = is_position ? j : j - 4;
+    Mat4 dM;
+    Vec4 dhG;
+    for (int a = 0; a < 4; ++a) {
+      for (int b = 0; b < 4; ++b) dM(a, b) = Md[a][b].d[j];
+      dhG[a] = hd[a].d[j] + Gd[a].d[j];
+    }
+    // derivative of the cylinders' generalized forces and of their power
+    Vec4 dQz = Vec4::Zero();
+    double dpower = 0.0;
+    for (int k = 0; k < 3; ++k) {
+      const double dz = Tinv(k, col);  // dz_k / dq_col (or dz_dot_k / dq_dot_col)
+      if (dz == 0.0) continue;
+      const double du_dot = is_position ? lever_slope[k] * z_dot[k] * dz : e.lever[k] * dz;
+      if (open[k]) {
+        const double dforce = e.dforce_dspeed[k] * du_dot;
+        dQz[k] = dforce * e.lever[k] + (is_position ? e.force[k] * lever_slope[k] * dz : 0.0);
+        dpower += dforce * e.u_dot[k];
+      }
+      dpower += e.force[k] * du_dot;
+    }
+    // implicit differentiation of A z_ddot = r: A dz_ddot = dr - dA z_ddot
+    Vec4 rhs = dQz - T.transpose() * dhG - (T.transpose() * dM * T) * z_ddot;
+    for (int k = 0; k < 3; ++k)
+      if (!open[k]) rhs[k] = 0.0;
+    const Vec4 dq_ddot = T * A.solve(rhs);
+    for (int i = 0; i < 4; ++i) J[4 + i][j] = dq_ddot[i];
+    J[8][j] = dpower;
   }
 }
 

@@ -37,6 +37,13 @@ struct Evaluation {
 void evaluate(const Scenario& s, const std::array<bool, 3>& open, double t, const double* y,
               Evaluation& e);
 
+/// Analytic Jacobian df/dy of the right-hand side y' = f(t, y) at the state of `e`
+/// (which `evaluate` filled for the same open, t and y), row-major [9][9]. The
+/// mechanics terms are differentiated exactly by dual numbers, the cylinder
+/// forces with the analytic derivatives of the linkage and of (23).
+void rhs_jacobian(const Scenario& s, const std::array<bool, 3>& open, const Evaluation& e,
+                  double (&J)[9][9]);
+
 /// q = T z with z = (alpha, beta - alpha, u3, nu).
 Mat4 relative_to_absolute();
 

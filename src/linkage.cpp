@@ -46,12 +46,15 @@ Cylinder2Kinematics cylinder2_kinematics(const LinkageGeometry& g, double gamma)
   const double dc = dc_dDG * dDG;
   const double d2c = d2c_dDG2 * dDG * dDG + dc_dDG * d2DG;
   k.closing_margin = 1.0 - std::abs(c);
-  // past the closing limit the angle is clamped so that every field stays finite
+  // at and past the closing limit the angle is clamped (and its slope taken as zero)
+  // so that every field stays finite; the simulator stops there
   const double cc = std::clamp(c, -1.0, 1.0);
-  const double one_minus_c2 = std::max(1.0 - cc * cc, std::numeric_limits<double>::min());
+  const double one_minus_c2 = 1.0 - cc * cc;
   k.angle_FDG = std::acos(cc);
-  const double dFDG = -dc / std::sqrt(one_minus_c2);
-  const double d2FDG = -(d2c * one_minus_c2 + cc * dc * dc) / (one_minus_c2 * std::sqrt(one_minus_c2));
+  const bool closes = k.closing_margin > 0.0;
+  const double dFDG = closes ? -dc / std::sqrt(one_minus_c2) : 0.0;
+  const double d2FDG =
+      closes ? -(d2c * one_minus_c2 + cc * dc * dc) / (one_minus_c2 * std::sqrt(one_minus_c2)) : 0.0;
 
   // (20): angle EDF = EDG + FDG
   k.angle_EDF = k.angle_EDG + k.angle_FDG;

@@ -8,6 +8,7 @@
 
 #include "jibsim/error.hpp"
 #include "jibsim/linkage.hpp"
+#include "jibsim/simulate.hpp"
 #include "segments.hpp"
 
 namespace jibsim {
@@ -150,7 +151,7 @@ void validate(const Scenario& s, const std::string& source) {
                      "cylinder 1 has no lever arm at this pose (dU1/dalpha = 0)");
   const double gamma = x.beta - x.alpha;
   const Cylinder2Kinematics k2 = cylinder2_kinematics(g, gamma);
-  if (!(k2.closing_margin > 0.0))
+  if (!(k2.closing_margin > kLinkageMarginStop))
     throw InputError(source, "initial.beta", num(x.beta),
                      fmt::format("the four-bar linkage E-D-F-G cannot close at beta - alpha = {} rad",
                                  gamma));

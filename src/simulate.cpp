@@ -102,7 +102,23 @@ int rhs(sunrealtype t, N_Vector y, N_Vector ydot, void* user) {
   return 0;
 }
 
+int jacobian(sunrealtype t, N_Vector y, N_Vector, SUNMatrix Jm, void* user, N_Vector, N_Vector,
+             N_Vector) {
+  const Context& ctx = *static_cast<Context*>(user);
+  Evaluation e;
+  evaluate(*ctx.scenario, ctx.open, t, N_VGetArrayPointer(y), e);
+  double J[kStateSize][kStateSize];
+  rhs_jacobian(*ctx.scenario, ctx.open, e, J);
+  for (int i = 0; i < kStateSize; ++i)
+    for (int j = 0; j < kStateSize; ++j) {
+      if (!std::isfinite(J[i][j])) return 1;
+      SM_ELEMENT_D(Jm, i, j) = J[i][j];
+    }
+  return 0;
+}
+
 // roots: g0 = dU2/dgamma (toggle), g1 = dU1/dalpha (lever arm), g2 = closing margin
+// above the stop value
 constexpr int kRoots = 3;
 int roots(sunrealtype, N_Vector y, sunrealtype* g, void* user) {
   const Context& ctx = *static_cast<Context*>(user);
@@ -111,7 +127,7 @@ int roots(sunrealtype, N_Vector y, sunrealtype* g, void* user) {
   const Cylinder2Kinematics k2 = cylinder2_kinematics(lg, yy[kBeta] - yy[kAlpha]);
   g[0] = k2.dU2_dgamma;
   g[1] = cylinder1_kinematics(lg, yy[kAlpha]).dU1_dalpha;
-  g[2] = k2.closing_margin;
+  g[2] = k2.closing_margin - kLinkageMarginStop;
   return 0;
 }
 
@@ -192,13 +208,15 @@ SimulationResult simulate(const Scenario& sc, const SimulationOptions& opt) {
   sun.A = SUNDenseMatrix(kStateSize, kStateSize, sun.sunctx);
   sun.LS = SUNLinSol_Dense(sun.y, sun.A, sun.sunctx);
   CVodeSetLinearSolver(sun.mem, sun.LS, sun.A);
+  if (opt.analytic_jacobian) CVodeSetJacFn(sun.mem, jacobian);
   CVodeSetMaxNumSteps(sun.mem, ss.max_steps);
-  // the drive's damping falls like 1/Q while a spool opens, so a Jacobian kept from
-  // earlier steps overstates the stiffness and lets Newton stop before it has
-  // converged: evaluate it at every linear-solver setup, and set up at every step
+  CVodeRootInit(sun.mem, kRoots, roots);
+  // the drive's damping changes like 1/Q while a spool opens and like 1/sqrt(s) with
+  // the load, so a Jacobian kept from earlier steps misstates the stiffness and lets
+  // Newton stop before it has converged (seen as repeated error-test failures):
+  // a fresh Jacobian at every step costs less than the failures it prevents
   CVodeSetJacEvalFrequency(sun.mem, 1);
   CVodeSetLSetupFrequency(sun.mem, 1);
-  CVodeRootInit(sun.mem, kRoots, roots);
 
   auto record = [&](double t) {
     if (opt.record_samples) res.samples.push_back(evaluate_sample(sc, t, y));
@@ -246,8 +264,9 @@ SimulationResult simulate(const Scenario& sc, const SimulationOptions& opt) {
         record(t);
         if (found[2])
           finish(StopReason::linkage_open, t,
-                 fmt::format("the four-bar linkage E-D-F-G stops closing at t = {:.6g} s "
-                             "(beta - alpha = {:.6g} rad)", t, y[kBeta] - y[kAlpha]));
+                 fmt::format("the four-bar linkage E-D-F-G is about to stop closing at t = {:.6g} s "
+                             "(beta - alpha = {:.6g} rad, triangle D-F-G within {} of flat)",
+                             t, y[kBeta] - y[kAlpha], kLinkageMarginStop));
         else if (found[0])
           finish(StopReason::toggle, t,
                  fmt::format("cylinder 2 reached the toggle position at t = {:.6g} s "

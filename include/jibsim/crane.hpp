@@ -69,7 +69,7 @@ struct Hydraulics {
   /// Half-width of the smoothing band of sqrt in (23), expressed as a working-chamber
   /// pressure [Pa]: below it the characteristic is a smooth odd cubic instead of
   /// sgn(s) sqrt(|s|) (MODEL-NOTES item 7; docs/MODEL.md, "Drive characteristic").
-  double smoothing_pressure = 1e5;
+  double smoothing_pressure = 5e4;
   /// Flow floor as a fraction of qmax while a valve is open [-]: keeps s = 1 - A w / Q
   /// finite at the instant a spool starts to open (Q = 0, w = 0).
   double flow_floor_fraction = 1e-7;

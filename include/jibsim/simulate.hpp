@@ -45,7 +45,7 @@ enum class StopReason {
   completed,       ///< reached t_end
   toggle,          ///< cylinder 2 reached the toggle position (dU2/dgamma = 0)
   lever_arm_lost,  ///< cylinder 1 lost its lever arm (dU1/dalpha = 0)
-  linkage_open,    ///< the four-bar linkage cannot close (triangle D-F-G flat)
+  linkage_open,    ///< the four-bar linkage nearly cannot close (triangle D-F-G almost flat)
   solver_failure,  ///< CVODE returned an error flag
   interrupted,     ///< the caller asked the run to stop
 };
@@ -74,7 +74,7 @@ struct SolverStats {
 /// How to integrate: which Jacobian, and whether to keep the samples.
 struct SimulationOptions {
   bool record_samples = true;
-  bool analytic_jacobian = false;  ///< false: CVODE's difference quotients
+  bool analytic_jacobian = true;  ///< false: CVODE's difference quotients
   /// Polled between output times; a run whose flag becomes true stops with
   /// StopReason::interrupted. May be null.
   const volatile bool* stop_flag = nullptr;
@@ -93,6 +93,11 @@ SimulationResult simulate(const Scenario& scenario, const SimulationOptions& opt
 /// Evaluates every derived output of a Sample for one state (used by the
 /// simulator and by tests). `work` is copied from the state.
 Sample evaluate_sample(const Scenario& scenario, double t, const double* y);
+
+/// Closing margin of the four-bar linkage (1 - |cos FDG|) at which a run stops
+/// [-]: nearer the flat position the lever arm dU2/dgamma grows without bound and
+/// the drive's stiffness with it.
+inline constexpr double kLinkageMarginStop = 1e-3;
 
 /// Number of entries in the state vector y.
 inline constexpr int kStateSize = 9;

@@ -1,0 +1,208 @@
+// sweep_command.cpp - `jibsim sweep`: run many cases of one scenario on a thread
+// pool into DIR (sweep.json, journal.csv, results.csv), resumable and shardable;
+// `jibsim sweep-merge`: join shard directories. The work is in the library
+// (jibsim/sweep.hpp); this file parses, shows progress and prints.
+//
+// Exit codes: 0 every case of the shard has a row (failed cases are rows, not
+// errors), 2 usage (a malformed --grid, --random or --shard), 3 bad input (unknown
+// key, bad base scenario, a directory of another sweep, shards that do not fit),
+// 130 / 143 interrupted by SIGINT / SIGTERM (rerun the same command to resume).
+#include "sweep_command.hpp"
+
+#include <unistd.h>
+
+#include <chrono>
+#include <csignal>
+#include <fstream>
+#include <sstream>
+
+#include <fmt/format.h>
+
+#include "commands.hpp"
+#include "jibsim/error.hpp"
+#include "jibsim/io/scenario_toml.hpp"
+#include "jibsim/sweep.hpp"
+
+namespace jibsim::cli {
+
+namespace {
+
+// set by the signal handler, polled by the runner between cases and inside runs
+volatile bool g_sweep_stop = false;
+volatile std::sig_atomic_t g_sweep_signal = 0;
+
+extern "C" void on_sweep_signal(int sig) {
+  g_sweep_signal = sig;
+  g_sweep_stop = true;
+}
+
+// SIGINT / SIGTERM handlers for the lifetime of the object
+class SweepSignals {
+ public:
+  SweepSignals() {
+    struct sigaction action {};
+    action.sa_handler = on_sweep_signal;
+    sigemptyset(&action.sa_mask);
+    sigaction(SIGINT, &action, &old_int_);
+    sigaction(SIGTERM, &action, &old_term_);
+  }
+  ~SweepSignals() {
+    sigaction(SIGINT, &old_int_, nullptr);
+    sigaction(SIGTERM, &old_term_, nullptr);
+  }
+  SweepSignals(const SweepSignals&) = delete;
+  SweepSignals& operator=(const SweepSignals&) = delete;
+
+ private:
+  struct sigaction old_int_ {};
+  struct sigaction old_term_ {};
+};
+
+// CLI11 checks: a malformed spec is a usage error (exit 2) with the library's message
+template <class Parse>
+CLI::Validator spec_check(Parse parse, const char* name) {
+  return CLI::Validator(
+      [parse](const std::string& text) -> std::string {
+        try {
+          parse(text);
+        } catch (const InputError& e) {
+          return e.problem();
+        }
+        return {};
+      },
+      "", name);
+}
+
+// a progress bar on one terminal line, redrawn at most every 0.1 s
+class ProgressBar {
+ public:
+  void update(long done, long total, long failed) {
+    const auto now = std::chrono::steady_clock::now();
+    if (done < total && now - last_ < std::chrono::milliseconds(100)) return;
+    last_ = now;
+    const double elapsed = std::chrono::duration<double>(now - start_).count();
+    if (first_done_ < 0) first_done_ = done - 1;
+    const double rate = elapsed > 0 ? (done - first_done_) / elapsed : 0.0;
+    const double eta = rate > 0 ? (total - done) / rate : 0.0;
+    constexpr int kWidth = 30;
+    const int filled = total > 0 ? static_cast<int>(kWidth * done / total) : kWidth;
+    fmt::print(stderr, "\r[{:#<{}}{:<{}}] {}/{} cases, {} failed, {:.1f} cases/s, eta {:.0f} s ",
+               "", filled, "", kWidth - filled, done, total, failed, rate, eta);
+    if (done == total) fmt::print(stderr, "\n");
+  }
+
+ private:
+  std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
+  std::chrono::steady_clock::time_point last_{};
+  long first_done_ = -1;
+};
+
+}  // namespace
+
+int sweep_command(const SweepOptions& o) {
+  SweepSignals signals;
+
+  // the definition: the base scenario as text, its overrides and the varied keys
+  sweep::Definition d;
+  if (o.scenario_path.empty()) {
+    d.base_source = "<embedded paper2020>";
+    d.base_toml = std::string(io::embedded_paper_toml());
+  } else {
+    io::load_scenario_file(o.scenario_path);  // its checks and messages for the file itself
+    std::ifstream in(o.scenario_path, std::ios::binary);
+    std::ostringstream text;
+    text << in.rdbuf();
+    d.base_source = o.scenario_path;
+    d.base_toml = text.str();
+  }
+  d.base_overrides = o.overrides;
+  for (const std::string& g : o.grid) d.grid.push_back(sweep::parse_grid_axis(g));
+  for (const std::string& r : o.random) d.random.push_back(sweep::parse_random_axis(r));
+  d.samples = o.samples;
+  d.seed = o.seed;
+  sweep::check(d);
+
+  // the runner, with a progress bar when stderr is a terminal
+  sweep::RunOptions run;
+  sweep::parse_shard(o.shard, run.shard_index, run.shard_count);
+  run.threads = o.threads;
+  run.stop_flag = &g_sweep_stop;
+  ProgressBar bar;
+  if (::isatty(STDERR_FILENO)) run.progress = [&bar](long done, long total, long failed) {
+    bar.update(done, total, failed);
+  };
+  const sweep::RunSummary s = sweep::run_sweep(d, o.output_dir, run);
+
+  if (!s.complete) {
+    const int sig = g_sweep_signal != 0 ? static_cast<int>(g_sweep_signal) : SIGINT;
+    fmt::print(stderr,
+               "\njibsim: sweep interrupted: {} of {} cases of shard {} done; rerun the same "
+               "command to resume\n",
+               s.resumed + s.ran, s.shard_cases, o.shard);
+    return 128 + sig;
+  }
+  fmt::print("jibsim: sweep {}: shard {}, {} cases ({} resumed, {} run), {} not completed; "
+             "wrote {}/results.csv in {:.3f} s\n",
+             sweep::definition_hash(d), o.shard, s.shard_cases, s.resumed, s.ran, s.failed,
+             o.output_dir, s.wall_time_s);
+  return kExitOk;
+}
+
+int sweep_merge_command(const SweepMergeOptions& o) {
+  const long rows = sweep::merge(o.dirs, o.output_dir);
+  fmt::print("jibsim: merged {} directories, {} cases; wrote {}/results.csv\n", o.dirs.size(),
+             rows, o.output_dir);
+  return kExitOk;
+}
+
+void add_sweep_commands(CLI::App& app, SweepCommands& c) {
+  SweepOptions& o = c.sweep;
+  c.sweep_app = app.add_subcommand(
+      "sweep",
+      "Run many cases of a scenario: the product of the --grid axes, each with the\n"
+      "--samples draws of the --random axes. One row per case in DIR/results.csv;\n"
+      "rerunning the same command after an interruption resumes it.\n"
+      "Without SCENARIO, the paper's case embedded in the binary is the base.");
+  CLI::App* s = c.sweep_app;
+  s->add_option("scenario", o.scenario_path, "Base scenario file (TOML, format_version = 1)")
+      ->option_text("SCENARIO");
+  s->add_option("-o,--output", o.output_dir, "Sweep directory, created if missing")
+      ->option_text("DIR")
+      ->required();
+  s->add_option("--grid", o.grid,
+                "A grid axis: COUNT values from START to STOP inclusive; repeatable, the\n"
+                "cases are the product of the axes (the first varies slowest)")
+      ->option_text("KEY=START:STOP:COUNT")
+      ->allow_extra_args(false)
+      ->check(spec_check(sweep::parse_grid_axis, "grid"));
+  s->add_option("--random", o.random,
+                "A random axis, KEY=uniform(A,B) or KEY=normal(MU,SIGMA); repeatable")
+      ->option_text("KEY=DIST(A,B)")
+      ->allow_extra_args(false)
+      ->check(spec_check(sweep::parse_random_axis, "random"));
+  s->add_option("--samples", o.samples, "Random draws per grid point")->option_text("N [0]");
+  s->add_option("--seed", o.seed, "Seed of the random draws (same seed, same cases)")
+      ->option_text("S [0]");
+  s->add_option("--set", o.overrides, "Override a key of the base, e.g. --set solver.t_end=5")
+      ->option_text("KEY=VALUE")
+      ->allow_extra_args(false);
+  s->add_option("--threads", o.threads, "Worker threads (one simulation each)")
+      ->option_text("T [all cores]")
+      ->check(CLI::NonNegativeNumber);
+  s->add_option("--shard", o.shard,
+                "Run only the cases k with k mod N == I; 0-based, 0 <= I < N\n"
+                "(Slurm: --array=0-(N-1) with $SLURM_ARRAY_TASK_ID/$SLURM_ARRAY_TASK_COUNT)")
+      ->option_text("I/N [0/1]")
+      ->check(spec_check([](const std::string& t) { long i, n; sweep::parse_shard(t, i, n); }, "shard"));
+
+  c.merge_app = app.add_subcommand(
+      "sweep-merge",
+      "Join the shard directories of one sweep into OUT/results.csv (case order);\n"
+      "they must come from the same sweep definition and cover every case once.");
+  c.merge_app->add_option("dirs", c.merge.dirs, "Shard directories")->option_text("DIR...")->required();
+  c.merge_app->add_option("-o,--output", c.merge.output_dir, "Merged directory")
+      ->option_text("OUT")
+      ->required();
+}
+
+}  // namespace jibsim::cli

@@ -1,0 +1,216 @@
+// bench_jibsim.cpp - Google Benchmark suite of the simulator (STYLE item 10:
+// benchmarks apart from the tests, never in the pass/fail path).
+//
+// What is measured, on the paper's scenario (scenarios/paper2020.toml):
+//   Rhs            one right-hand-side evaluation (evaluate.hpp), all valves open,
+//                  at the state of t = 0.2 s; counter allocs_per_call
+//   Jacobian/DQ    the 9 x 9 Jacobian by forward difference quotients from 1 + 9
+//                  right-hand sides, CVODE's dense increments
+//   Jacobian/Analytic  evaluate + rhs_jacobian (what CVODE's Jacobian callback does)
+//   PaperRun       the 10 s run at rtol 1e-8, with and without samples, with the
+//                  analytic and the difference-quotient Jacobian
+//   ClosedValveSwing  all spools [[0, 0]], cargo released at nu = 0.3 rad, 10 s
+//   SweepThroughput   16 paper-size cases through sweep::run_sweep on 1 and 2 threads
+// Counters: steps, rhs_evals and jac_evals per run, sim_s_per_wall_s (simulated
+// seconds per wall second), allocs_per_rhs / allocs_per_run (operator new calls,
+// counted by the replaced global operator new below; C allocations inside
+// SUNDIALS, which use malloc, are not seen).
+#include <benchmark/benchmark.h>
+
+#include <atomic>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <new>
+#include <random>
+#include <string>
+
+#include "evaluate.hpp"
+#include "jibsim/io/scenario_toml.hpp"
+#include "jibsim/simulate.hpp"
+#include "jibsim/sweep.hpp"
+
+// ---------------------------------------------------------------------------------------
+// counting heap allocations: every operator new of the process goes through here
+
+namespace {
+std::atomic<long> g_allocations{0};
+}
+
+void* operator new(std::size_t n) {
+  g_allocations.fetch_add(1, std::memory_order_relaxed);
+  if (void* p = std::malloc(n ? n : 1)) return p;
+  throw std::bad_alloc();
+}
+void* operator new[](std::size_t n) { return ::operator new(n); }
+void* operator new(std::size_t n, const std::nothrow_t&) noexcept {
+  g_allocations.fetch_add(1, std::memory_order_relaxed);
+  return std::malloc(n ? n : 1);
+}
+void* operator new[](std::size_t n, const std::nothrow_t& t) noexcept { return ::operator new(n, t); }
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete[](void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+
+namespace {
+
+using namespace jibsim;
+
+constexpr std::array<bool, 3> kAllOpen{true, true, true};
+constexpr double kStateTime = 0.2;  // mid-run state for the single evaluations [s]
+
+// the paper's scenario with overrides, as the tool would build it
+Scenario paper(const std::vector<std::string>& overrides = {}) {
+  return io::parse_scenario(io::embedded_paper_toml(), "<embedded paper2020>", overrides);
+}
+
+// the state vector y = (q, q_dot, W) of the paper's run at kStateTime
+std::array<double, kStateSize> paper_state() {
+  const SimulationResult r = simulate(paper({"solver.t_end=" + std::to_string(kStateTime)}));
+  const Sample& s = r.samples.back();
+  return {s.alpha, s.beta, s.u3, s.nu, s.alpha_dot, s.beta_dot, s.u3_dot, s.nu_dot, s.work};
+}
+
+// f(t, y) into out, as CVODE's callback computes it
+void rhs(const Scenario& s, double t, const double* y, double* out, Evaluation& e) {
+  evaluate(s, kAllOpen, t, y, e);
+  for (int k = 0; k < 4; ++k) {
+    out[k] = e.q_dot[k];
+    out[4 + k] = e.q_ddot[k];
+  }
+  out[8] = e.power;
+}
+
+void BM_Rhs(benchmark::State& state) {
+  const Scenario s = paper();
+  const auto y = paper_state();
+  double out[kStateSize];
+  Evaluation e;
+  const long before = g_allocations.load();
+  for (auto _ : state) {
+    rhs(s, kStateTime, y.data(), out, e);
+    benchmark::DoNotOptimize(out);
+  }
+  state.counters["allocs_per_call"] =
+      static_cast<double>(g_allocations.load() - before) / static_cast<double>(state.iterations());
+}
+BENCHMARK(BM_Rhs);
+
+// forward differences with CVODE's dense increments: sigma_j = max(sqrt(uround) |y_j|,
+// min_inc), min_inc from the weighted norm of f (here a fixed small floor)
+void BM_JacobianDQ(benchmark::State& state) {
+  const Scenario s = paper();
+  const auto y0 = paper_state();
+  const double sqrt_uround = std::sqrt(2.220446049250313e-16);
+  double f0[kStateSize], f1[kStateSize], J[kStateSize][kStateSize];
+  Evaluation e;
+  const long before = g_allocations.load();
+  for (auto _ : state) {
+    auto y = y0;
+    rhs(s, kStateTime, y.data(), f0, e);
+    for (int j = 0; j < kStateSize; ++j) {
+      const double inc = std::max(sqrt_uround * std::abs(y[j]), 1e-10);
+      const double saved = y[j];
+      y[j] += inc;
+      rhs(s, kStateTime, y.data(), f1, e);
+      for (int i = 0; i < kStateSize; ++i) J[i][j] = (f1[i] - f0[i]) / inc;
+      y[j] = saved;
+    }
+    benchmark::DoNotOptimize(J);
+  }
+  state.counters["rhs_per_jacobian"] = 1 + kStateSize;
+  state.counters["allocs_per_call"] =
+      static_cast<double>(g_allocations.load() - before) / static_cast<double>(state.iterations());
+}
+BENCHMARK(BM_JacobianDQ)->Name("Jacobian/DQ");
+
+void BM_JacobianAnalytic(benchmark::State& state) {
+  const Scenario s = paper();
+  const auto y = paper_state();
+  double J[kStateSize][kStateSize];
+  Evaluation e;
+  const long before = g_allocations.load();
+  for (auto _ : state) {
+    evaluate(s, kAllOpen, kStateTime, y.data(), e);
+    rhs_jacobian(s, kAllOpen, e, J);
+    benchmark::DoNotOptimize(J);
+  }
+  state.counters["allocs_per_call"] =
+      static_cast<double>(g_allocations.load() - before) / static_cast<double>(state.iterations());
+}
+BENCHMARK(BM_JacobianAnalytic)->Name("Jacobian/Analytic");
+
+// one whole run per iteration, with CVODE's effort as counters
+void run_benchmark(benchmark::State& state, const Scenario& s, const SimulationOptions& opt) {
+  SimulationResult r;
+  const long before = g_allocations.load();
+  for (auto _ : state) {
+    r = simulate(s, opt);
+    benchmark::DoNotOptimize(r.samples.data());
+  }
+  if (!r.status.ok()) state.SkipWithError(r.status.message.c_str());
+  const double runs = static_cast<double>(state.iterations());
+  state.counters["steps"] = static_cast<double>(r.stats.steps);
+  state.counters["rhs_evals"] = static_cast<double>(r.stats.rhs_evals);
+  state.counters["jac_evals"] = static_cast<double>(r.stats.jac_evals);
+  state.counters["allocs_per_run"] = static_cast<double>(g_allocations.load() - before) / runs;
+  state.counters["sim_s_per_wall_s"] =
+      benchmark::Counter(s.solver.t_end, benchmark::Counter::kIsIterationInvariantRate);
+}
+
+// args: record_samples (0/1), analytic_jacobian (0/1)
+void BM_PaperRun(benchmark::State& state) {
+  const Scenario s = paper();
+  SimulationOptions opt;
+  opt.record_samples = state.range(0) != 0;
+  opt.analytic_jacobian = state.range(1) != 0;
+  run_benchmark(state, s, opt);
+}
+BENCHMARK(BM_PaperRun)
+    ->ArgNames({"record", "analytic"})
+    ->Args({0, 1})
+    ->Args({1, 1})
+    ->Args({0, 0})
+    ->Args({1, 0})
+    ->Unit(benchmark::kMillisecond);
+
+// args: analytic_jacobian (0/1); no samples
+void BM_ClosedValveSwing(benchmark::State& state) {
+  const Scenario s = paper({"cylinder1.spool=[[0.0, 0.0]]", "cylinder2.spool=[[0.0, 0.0]]",
+                            "cylinder3.spool=[[0.0, 0.0]]", "initial.nu=0.3"});
+  SimulationOptions opt;
+  opt.record_samples = false;
+  opt.analytic_jacobian = state.range(0) != 0;
+  run_benchmark(state, s, opt);
+}
+BENCHMARK(BM_ClosedValveSwing)->ArgName("analytic")->Arg(1)->Arg(0)->Unit(benchmark::kMillisecond);
+
+// a sweep of paper-size cases (10 s each, cargo mass varied) into a fresh directory
+// per iteration; arg: threads
+void BM_SweepThroughput(benchmark::State& state) {
+  constexpr long kCases = 16;
+  sweep::Definition d;
+  d.base_source = "<embedded paper2020>";
+  d.base_toml = std::string(io::embedded_paper_toml());
+  d.grid.push_back(sweep::parse_grid_axis("crane.m4=300:700:" + std::to_string(kCases)));
+  sweep::RunOptions opt;
+  opt.threads = static_cast<int>(state.range(0));
+  const auto root = std::filesystem::temp_directory_path() /
+                    ("jibsim_bench_" + std::to_string(std::random_device{}()));
+  long iteration = 0;
+  for (auto _ : state) {
+    const sweep::RunSummary sum = sweep::run_sweep(d, (root / std::to_string(iteration++)).string(), opt);
+    if (!sum.complete || sum.failed) state.SkipWithError("sweep incomplete or a case failed");
+  }
+  std::filesystem::remove_all(root);
+  state.counters["cases_per_s"] =
+      benchmark::Counter(kCases, benchmark::Counter::kIsIterationInvariantRate);
+  state.counters["sim_s_per_wall_s"] =
+      benchmark::Counter(kCases * 10.0, benchmark::Counter::kIsIterationInvariantRate);
+}
+BENCHMARK(BM_SweepThroughput)->ArgName("threads")->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+}  // namespace
+
+BENCHMARK_MAIN();

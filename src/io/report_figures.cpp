@@ -1,0 +1,399 @@
+// report_figures.cpp - writes one gnuplot script with the thinned data inline,
+// runs gnuplot on it in a private temporary directory (no shell), and reads back
+// the SVG and PNG files and the plot areas gnuplot reports.
+#include "jibsim/io/report_figures.hpp"
+
+#include <fcntl.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <map>
+#include <sstream>
+
+#include <fmt/format.h>
+
+#include "jibsim/error.hpp"
+
+namespace jibsim::io {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+// ---------------------------------------------------------------------------------------
+// the temporary directory and the child process
+
+// a directory removed with everything in it when the guard goes
+class TemporaryDirectory {
+ public:
+  explicit TemporaryDirectory(const fs::path& parent) {
+    path_ = parent / fmt::format(".figures.tmp.{}", ::getpid());
+    std::error_code ec;
+    fs::remove_all(path_, ec);
+    if (!fs::create_directory(path_, ec))
+      throw InputError(parent.string(), "output", "", "cannot create a temporary directory: " + ec.message());
+  }
+  ~TemporaryDirectory() {
+    std::error_code ec;
+    fs::remove_all(path_, ec);
+  }
+  TemporaryDirectory(const TemporaryDirectory&) = delete;
+  TemporaryDirectory& operator=(const TemporaryDirectory&) = delete;
+  const fs::path& path() const { return path_; }
+
+ private:
+  fs::path path_;
+};
+
+std::string read_file(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::ostringstream os;
+  os << in.rdbuf();
+  return os.str();
+}
+
+// the last lines of gnuplot's messages, enough to say what went wrong
+std::string tail_lines(const std::string& text, std::size_t max_lines) {
+  std::vector<std::string> lines;
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);)
+    if (!line.empty()) lines.push_back(line);
+  const std::size_t from = lines.size() > max_lines ? lines.size() - max_lines : 0;
+  std::string out;
+  for (std::size_t i = from; i < lines.size(); ++i) out += (out.empty() ? "" : "\n  ") + lines[i];
+  return out;
+}
+
+// runs `program script` in `dir` with stdout and stderr to files there; returns
+// gnuplot's messages, throws when it cannot be started or fails
+void run_gnuplot(const std::string& program, const fs::path& dir, const std::string& script) {
+  // a close-on-exec pipe tells the parent why execvp failed
+  int report[2];
+  if (::pipe2(report, O_CLOEXEC) != 0)
+    throw InputError("gnuplot", "", "", std::string("cannot create a pipe: ") + std::strerror(errno));
+  const std::string out_path = (dir / "gnuplot.out").string();
+  const std::string err_path = (dir / "gnuplot.err").string();
+
+  const pid_t pid = ::fork();
+  if (pid < 0) {
+    ::close(report[0]);
+    ::close(report[1]);
+    throw InputError("gnuplot", "", "", std::string("cannot start a process: ") + std::strerror(errno));
+  }
+  if (pid == 0) {
+    // the child: into the directory, messages to files, then gnuplot itself
+    int err = 0;
+    if (::chdir(dir.c_str()) != 0) err = errno;
+    const int out_fd = ::open(out_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    const int err_fd = ::open(err_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    const int null_fd = ::open("/dev/null", O_RDONLY);
+    if (!err && (out_fd < 0 || err_fd < 0 || null_fd < 0)) err = errno;
+    if (!err && (::dup2(null_fd, 0) < 0 || ::dup2(out_fd, 1) < 0 || ::dup2(err_fd, 2) < 0)) err = errno;
+    if (!err) {
+      char* argv[] = {const_cast<char*>(program.c_str()), const_cast<char*>(script.c_str()), nullptr};
+      ::execvp(program.c_str(), argv);
+      err = errno;
+    }
+    [[maybe_unused]] const ssize_t n = ::write(report[1], &err, sizeof err);
+    ::_exit(127);
+  }
+
+  // the parent: did exec work, and how did gnuplot end
+  ::close(report[1]);
+  int child_errno = 0;
+  ssize_t got;
+  do got = ::read(report[0], &child_errno, sizeof child_errno);
+  while (got < 0 && errno == EINTR);
+  ::close(report[0]);
+  int status = 0;
+  while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+  }
+  if (got == static_cast<ssize_t>(sizeof child_errno)) {
+    if (child_errno == ENOENT)
+      throw InputError("gnuplot", "program", program,
+                       "not found; install the Debian package gnuplot-nox (scripts/setup.sh does)");
+    throw InputError("gnuplot", "program", program,
+                     std::string("cannot be started: ") + std::strerror(child_errno));
+  }
+  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
+    const std::string messages = tail_lines(read_file(err_path), 6);
+    throw InputError("gnuplot", "program", program,
+                     fmt::format("failed ({}){}",
+                                 WIFEXITED(status) ? fmt::format("exit code {}", WEXITSTATUS(status))
+                                                   : fmt::format("signal {}", WTERMSIG(status)),
+                                 messages.empty() ? "" : ":\n  " + messages));
+  }
+}
+
+// ---------------------------------------------------------------------------------------
+// the script
+
+// text for a single-quoted gnuplot string: quotes doubled, control characters dropped
+std::string gp_quote(const std::string& text) {
+  std::string out = "'";
+  for (const char c : text) {
+    if (c == '\'')
+      out += "''";
+    else if (static_cast<unsigned char>(c) < 0x20)
+      out += ' ';
+    else
+      out += c;
+  }
+  return out + "'";
+}
+
+std::string gp_number(double v) { return std::isfinite(v) ? fmt::format("{:.9g}", v) : "NaN"; }
+
+// the settings every figure shares; they come back after each `reset`
+const char* kCommonSettings = R"gp(set encoding utf8
+set style line 100 lc rgb '#c4c4c4' lw 1 dt 1
+set grid xtics ytics back ls 100
+set border lw 1.2
+set key outside bottom center horizontal noopaque samplen 2.5 spacing 1.2 width 1
+set linetype 1 lc rgb '#0072b2' lw 2
+set linetype 2 lc rgb '#d55e00' lw 2
+set linetype 3 lc rgb '#009e73' lw 2
+set linetype 4 lc rgb '#555555' lw 1.5 dt 2
+set tics out nomirror
+set mxtics
+set mytics
+set format y '%g'
+)gp";
+
+// the plot command of one figure, its data in the datablock `block`
+std::string plot_command(const FigureSpec& f, const std::string& block, std::size_t points) {
+  std::vector<std::string> parts;
+  if (f.path) {
+    // pairs of columns (x, y); a circle at the start, a square at the end
+    for (std::size_t s = 0; s + 1 < f.series.size(); s += 2) {
+      const std::size_t cx = s + 1, cy = s + 2;
+      parts.push_back(fmt::format("{} using {}:{} with lines lt {} title {}", block, cx, cy,
+                                  s / 2 + 1, gp_quote(f.series[s].label)));
+    }
+    for (std::size_t s = 0; s + 1 < f.series.size(); s += 2) {
+      parts.push_back(fmt::format("{} every ::0::0 using {}:{} with points pt 7 ps 1.4 lt {} notitle",
+                                  block, s + 1, s + 2, s / 2 + 1));
+      parts.push_back(fmt::format("{} every ::{}::{} using {}:{} with points pt 5 ps 1.4 lt {} notitle",
+                                  block, points - 1, points - 1, s + 1, s + 2, s / 2 + 1));
+    }
+    parts.push_back(fmt::format("{} every ::0::0 using (0):(0) with points pt 6 ps 2 lw 2 "
+                                "lc rgb '#333333' title 'pivot O'", block));
+    parts.push_back("NaN with points pt 7 ps 1.4 lc rgb '#333333' title 'start'");
+    parts.push_back("NaN with points pt 5 ps 1.4 lc rgb '#333333' title 'end'");
+  } else {
+    for (std::size_t s = 0; s < f.series.size(); ++s)
+      parts.push_back(fmt::format("{} using 1:{} with lines lt {} title {}", block, s + 2, s + 1,
+                                  gp_quote(f.series[s].label)));
+  }
+  std::string cmd = "plot ";
+  for (std::size_t i = 0; i < parts.size(); ++i) cmd += (i ? ", \\\n     " : "") + parts[i];
+  return cmd + "\n";
+}
+
+// a round step (1, 2 or 5 times a power of ten) for about six degree tics over the
+// figure's series; gnuplot's own choice for a linked axis follows the radian tics
+double degree_tick_step(const RunOutputs& run, const FigureSpec& f) {
+  double lo = INFINITY, hi = -INFINITY;
+  for (const SeriesSpec& s : f.series)
+    for (const double v : run.column(s.column))
+      if (std::isfinite(v)) lo = std::min(lo, v), hi = std::max(hi, v);
+  const double span = hi > lo ? (hi - lo) * 180.0 / M_PI : 1.0;
+  const double raw = span / 6.0;
+  const double decade = std::pow(10.0, std::floor(std::log10(raw)));
+  for (const double m : {1.0, 2.0, 5.0})
+    if (m * decade >= raw) return m * decade;
+  return 10.0 * decade;
+}
+
+}  // namespace
+
+// ---------------------------------------------------------------------------------------
+// the figures
+
+const std::vector<FigureSpec>& report_figure_specs() {
+  static const std::vector<FigureSpec> specs = {
+      {"fig3_angles", "Fig. 3: angles of the jib sections", "time t [s]", "angle [rad]", "time",
+       {{"alpha", "α, first section", 1.0}, {"beta", "β, second section", 1.0}}, false, true},
+      {"fig4_rod_speeds", "Fig. 4: rod speeds of the cylinders", "time t [s]", "rod speed [m/s]",
+       "time",
+       {{"u1_dot", "dU1/dt, cylinder 1", 1.0},
+        {"u2_dot", "dU2/dt, cylinder 2", 1.0},
+        {"u3_dot", "dU3/dt, telescope", 1.0}},
+       false, false},
+      {"fig5_angular_speeds", "Fig. 5: angular speeds of the jib sections", "time t [s]",
+       "angular speed [rad/s]", "time",
+       {{"alpha_dot", "dα/dt, first section", 1.0}, {"beta_dot", "dβ/dt, second section", 1.0}},
+       false, false},
+      {"fig6_pressures", "Fig. 6: working-chamber pressures", "time t [s]", "pressure [MPa]", "time",
+       {{"p1", "p1, cylinder 1", 1e-6}, {"p2", "p2, cylinder 2", 1e-6}, {"p3", "p3, telescope", 1e-6}},
+       false, false},
+      {"fig7_cargo_angle", "Fig. 7: cargo rope angle from the vertical", "time t [s]", "ν [rad]",
+       "time", {{"nu", "ν, cargo", 1.0}}, false, true},
+      {"cargo_path", "Path of the cargo and the boom tip", "horizontal x from the pivot O [m]",
+       "height y above the pivot O [m]", "cargo_x",
+       {{"cargo_x", "cargo", 1.0}, {"cargo_y", "", 1.0}, {"tip_x", "boom tip", 1.0}, {"tip_y", "", 1.0}},
+       true, false},
+      {"outreach", "Outreach: horizontal distance from the column axis", "time t [s]",
+       "outreach [m]", "time", {{"cargo_x", "cargo", 1.0}, {"tip_x", "boom tip", 1.0}}, false, false},
+  };
+  return specs;
+}
+
+std::vector<std::size_t> thin_for_plot(const std::vector<const std::vector<double>*>& series,
+                                       std::size_t max_points) {
+  const std::size_t n = series.empty() ? 0 : series.front()->size();
+  std::vector<std::size_t> keep;
+  if (n <= max_points || series.empty()) {
+    keep.resize(n);
+    for (std::size_t i = 0; i < n; ++i) keep[i] = i;
+    return keep;
+  }
+
+  // per bucket, where each series is lowest and highest
+  const std::size_t buckets = std::max<std::size_t>(1, max_points / (2 * series.size()));
+  keep.push_back(0);
+  for (std::size_t b = 0; b < buckets; ++b) {
+    const std::size_t lo = b * n / buckets, hi = (b + 1) * n / buckets;
+    std::vector<std::size_t> picks;
+    for (const std::vector<double>* s : series) {
+      std::size_t i_min = lo, i_max = lo;
+      for (std::size_t i = lo; i < hi; ++i) {
+        const double v = (*s)[i];
+        if (std::isnan(v)) continue;
+        if (std::isnan((*s)[i_min]) || v < (*s)[i_min]) i_min = i;
+        if (std::isnan((*s)[i_max]) || v > (*s)[i_max]) i_max = i;
+      }
+      picks.push_back(i_min);
+      picks.push_back(i_max);
+    }
+    std::sort(picks.begin(), picks.end());
+    for (std::size_t i : picks)
+      if (i != keep.back()) keep.push_back(i);
+  }
+  if (keep.back() != n - 1) keep.push_back(n - 1);
+  return keep;
+}
+
+std::vector<Figure> make_figures(const RunOutputs& run, const FigureOptions& options) {
+  const std::vector<FigureSpec>& specs = report_figure_specs();
+  std::string program = options.gnuplot;
+  if (program.empty()) {
+    const char* env = std::getenv("JIBSIM_GNUPLOT");
+    program = env && *env ? env : "gnuplot";
+  }
+  TemporaryDirectory temp(options.work_dir);
+
+  // the time range of every time plot
+  const std::vector<double>& time = run.column("time");
+  double t0 = time.front(), t1 = time.back();
+  if (!(t1 > t0)) t0 -= 0.5, t1 += 0.5;
+
+  std::string script = "# jibsim report figures, generated; data inline\n";
+  script += kCommonSettings;
+  std::vector<std::size_t> points(specs.size());
+
+  // the thinned data of each figure as a datablock
+  for (std::size_t k = 0; k < specs.size(); ++k) {
+    const FigureSpec& f = specs[k];
+    std::vector<const std::vector<double>*> cols;
+    if (!f.path) cols.push_back(&run.column(f.x_column));
+    for (const SeriesSpec& s : f.series) cols.push_back(&run.column(s.column));
+    std::vector<const std::vector<double>*> thinned_by(cols.begin() + (f.path ? 0 : 1), cols.end());
+    const std::vector<std::size_t> keep = thin_for_plot(thinned_by, options.max_points);
+    points[k] = keep.size();
+    script += fmt::format("$d{} << EOD\n", k);
+    auto it = std::back_inserter(script);
+    for (std::size_t i : keep) {
+      for (std::size_t c = 0; c < cols.size(); ++c) {
+        const double scale = f.path ? f.series[c].scale : (c == 0 ? 1.0 : f.series[c - 1].scale);
+        fmt::format_to(it, "{}{}", c ? " " : "", gp_number((*cols[c])[i] * scale));
+      }
+      script += '\n';
+    }
+    script += "EOD\n";
+  }
+
+  // each figure as SVG (then its plot area is printed) and as PNG
+  const std::string title_tail = " — scenario " + run.scenario_name;
+  script += "set print 'areas.txt'\n";
+  for (std::size_t k = 0; k < specs.size(); ++k) {
+    const FigureSpec& f = specs[k];
+    script += "reset\n";
+    script += kCommonSettings;
+    script += fmt::format(
+        "set terminal svg size {},{} fixed font 'DejaVu Sans,13' noenhanced background rgb 'white'\n",
+        kSvgWidth, kSvgHeight);
+    script += fmt::format("set output {}\n", gp_quote(f.id + ".svg"));
+    script += fmt::format("set title {} font ',15'\n", gp_quote(f.caption + title_tail));
+    script += fmt::format("set xlabel {}\nset ylabel {}\n", gp_quote(f.x_label), gp_quote(f.y_label));
+    if (f.path) {
+      script += "set size ratio -1\nset autoscale xfix\nset autoscale yfix\n";
+      script += "set offsets graph 0.05, graph 0.05, graph 0.05, graph 0.05\n";
+    } else {
+      script += fmt::format("set xrange [{}:{}]\n", gp_number(t0), gp_number(t1));
+      script += "set offsets 0, 0, graph 0.04, graph 0.04\n";
+    }
+    if (f.degrees_on_y2)
+      script += fmt::format(
+          "set link y2 via y*180/pi inverse y*pi/180\nset y2tics {}\nset my2tics\n"
+          "set y2label 'angle [deg]'\n",
+          gp_number(degree_tick_step(run, f)));
+    script += plot_command(f, fmt::format("$d{}", k), points[k]);
+    script += fmt::format(
+        "print sprintf('{} %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g', GPVAL_X_MIN, "
+        "GPVAL_X_MAX, GPVAL_Y_MIN, GPVAL_Y_MAX, GPVAL_TERM_XMIN, GPVAL_TERM_XMAX, "
+        "GPVAL_TERM_YMIN, GPVAL_TERM_YMAX)\n",
+        f.id);
+    script += "unset output\n";
+    script += fmt::format(
+        "set terminal pngcairo size {},{} font 'DejaVu Sans,12' noenhanced background rgb 'white'\n",
+        kPngWidth, kPngHeight);
+    script += fmt::format("set output {}\nreplot\nunset output\n", gp_quote(f.id + ".png"));
+  }
+  script += "set print\n";
+
+  {
+    std::ofstream out(temp.path() / "figures.gp", std::ios::binary);
+    out << script;
+    if (!out) throw InputError((temp.path() / "figures.gp").string(), "output", "", "cannot write the gnuplot script");
+  }
+  run_gnuplot(program, temp.path(), "figures.gp");
+
+  // the plot areas: svg y counts from the top, gnuplot's terminal y from the bottom
+  std::map<std::string, PlotArea> areas;
+  std::istringstream in(read_file(temp.path() / "areas.txt"));
+  for (std::string line; std::getline(in, line);) {
+    std::istringstream ls(line);
+    std::string id;
+    double x0, x1, y0, y1, tx0, tx1, ty0, ty1;
+    if (ls >> id >> x0 >> x1 >> y0 >> y1 >> tx0 >> tx1 >> ty0 >> ty1)
+      areas[id] = {x0, x1, y0, y1, tx0, tx1, kSvgHeight - ty1, kSvgHeight - ty0};
+  }
+
+  // the files gnuplot wrote
+  std::vector<Figure> figures;
+  for (std::size_t k = 0; k < specs.size(); ++k) {
+    Figure fig;
+    fig.spec = specs[k];
+    fig.svg = read_file(temp.path() / (specs[k].id + ".svg"));
+    fig.png = read_file(temp.path() / (specs[k].id + ".png"));
+    if (fig.svg.empty() || fig.png.empty() || !areas.count(specs[k].id))
+      throw InputError("gnuplot", "program", program,
+                       "did not write " + specs[k].id + ".svg/.png:\n  " +
+                           tail_lines(read_file(temp.path() / "gnuplot.err"), 6));
+    fig.area = areas[specs[k].id];
+    fig.points = points[k];
+    figures.push_back(std::move(fig));
+  }
+  return figures;
+}
+
+}  // namespace jibsim::io

@@ -1,0 +1,288 @@
+// test_sweep.cpp - parameter sweeps (sweep.hpp and `jibsim sweep`): the cases a
+// definition makes, identical rows whatever the threads or the shards, resuming
+// after a stop or a kill without lost or duplicated rows, failed cases as rows,
+// and the messages and exit codes of bad specs.
+//
+// Runs are short (solver.t_end = 0.5 s or less, a few cases) since each costs real time.
+#include <gtest/gtest.h>
+
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <set>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "jibsim/error.hpp"
+#include "jibsim/io/scenario_toml.hpp"
+#include "jibsim/sweep.hpp"
+
+namespace fs = std::filesystem;
+using namespace jibsim;
+
+namespace {
+
+std::string read_text(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::ostringstream os;
+  os << in.rdbuf();
+  return os.str();
+}
+
+std::vector<std::string> lines_of(const std::string& text) {
+  std::vector<std::string> out;
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);) out.push_back(line);
+  return out;
+}
+
+// a results file without its last column (wall_time_s, which differs from run to run)
+std::string without_wall_time(const std::string& text) {
+  std::string out;
+  for (const std::string& line : lines_of(text)) out += line.substr(0, line.rfind(',')) + "\n";
+  return out;
+}
+
+// the paper's case, short, with two grid axes and one random axis: 3 x 2 x 2 = 12 cases
+sweep::Definition small_sweep() {
+  sweep::Definition d;
+  d.base_source = "<embedded paper2020>";
+  d.base_toml = std::string(io::embedded_paper_toml());
+  d.base_overrides = {"solver.t_end=0.3"};
+  d.grid = {sweep::parse_grid_axis("crane.m4=300:700:3"), sweep::parse_grid_axis("crane.l3=0.6:1.0:2")};
+  d.random = {sweep::parse_random_axis("initial.nu=uniform(0,0.1)")};
+  d.samples = 2;
+  d.seed = 42;
+  return d;
+}
+
+class Sweep : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() / ("jibsim_sweep_" + std::to_string(std::random_device{}()));
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  // runs `jibsim ARGS`, stderr captured; returns the exit code
+  int jibsim(const std::string& args, std::string* err = nullptr) {
+    const fs::path e = dir_ / "stderr.txt";
+    const std::string cmd = std::string("'") + JIBSIM_BINARY + "' " + args + " >/dev/null 2>'" +
+                            e.string() + "'";
+    const int status = std::system(cmd.c_str());
+    if (err) *err = read_text(e);
+    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  }
+
+  fs::path dir_;
+};
+
+}  // namespace
+
+TEST(SweepCases, GridIsTheProductWithEndpointsExact) {
+  sweep::Definition d = small_sweep();
+  ASSERT_EQ(sweep::case_count(d), 12);
+  // the first axis varies slowest, the random draw fastest
+  EXPECT_EQ(sweep::case_values(d, 0)[0], 300.0);
+  EXPECT_EQ(sweep::case_values(d, 0)[1], 0.6);
+  EXPECT_EQ(sweep::case_values(d, 2)[1], 1.0);
+  EXPECT_EQ(sweep::case_values(d, 4)[0], 500.0);
+  EXPECT_EQ(sweep::case_values(d, 11)[0], 700.0);
+  // every grid point sees the same random draws
+  EXPECT_EQ(sweep::case_values(d, 0)[2], sweep::case_values(d, 6)[2]);
+  EXPECT_NE(sweep::case_values(d, 0)[2], sweep::case_values(d, 1)[2]);
+  EXPECT_EQ(sweep::case_overrides(d, 4)[0], "crane.m4=500");
+}
+
+TEST(SweepCases, RandomDrawsAreDeterministicAndInRange) {
+  sweep::Definition d = small_sweep();
+  d.grid.clear();
+  d.random = {sweep::parse_random_axis("crane.m4=uniform(100, 200)"),
+              sweep::parse_random_axis("initial.nu=normal(0.1,0.02)")};
+  d.samples = 2000;
+  sweep::Definition other = d;
+  other.seed = 43;
+  double mean = 0.0, var = 0.0;
+  for (long k = 0; k < d.samples; ++k) {
+    const std::vector<double> v = sweep::case_values(d, k);
+    EXPECT_EQ(v, sweep::case_values(d, k));  // the same case gives the same values
+    EXPECT_GE(v[0], 100.0);
+    EXPECT_LT(v[0], 200.0);
+    mean += v[1] / d.samples;
+    var += (v[1] - 0.1) * (v[1] - 0.1) / d.samples;
+  }
+  // loose statistical checks: 2000 draws, 5 standard errors
+  EXPECT_NEAR(mean, 0.1, 5 * 0.02 / std::sqrt(2000.0));
+  EXPECT_NEAR(std::sqrt(var), 0.02, 0.02 * 0.1);
+  EXPECT_NE(sweep::case_values(d, 0), sweep::case_values(other, 0));
+  EXPECT_NE(sweep::definition_hash(d), sweep::definition_hash(other));
+}
+
+TEST(SweepCases, SpecParseErrorsNameTheProblem) {
+  EXPECT_THROW(sweep::parse_grid_axis("crane.m4=1:2"), InputError);
+  EXPECT_THROW(sweep::parse_grid_axis("crane.m4=1:x:3"), InputError);
+  EXPECT_THROW(sweep::parse_grid_axis("crane.m4=1:2:0"), InputError);
+  EXPECT_THROW(sweep::parse_grid_axis("=1:2:3"), InputError);
+  EXPECT_THROW(sweep::parse_random_axis("crane.m4=uniform(2,1)"), InputError);
+  EXPECT_THROW(sweep::parse_random_axis("crane.m4=normal(1,-1)"), InputError);
+  EXPECT_THROW(sweep::parse_random_axis("crane.m4=cauchy(1,1)"), InputError);
+  long i, n;
+  EXPECT_THROW(sweep::parse_shard("2/2", i, n), InputError);
+  EXPECT_THROW(sweep::parse_shard("1", i, n), InputError);
+  sweep::parse_shard("1/4", i, n);
+  EXPECT_EQ(i, 1);
+  EXPECT_EQ(n, 4);
+  try {
+    sweep::parse_grid_axis("crane.m4=1:2:0");
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("COUNT"), std::string::npos) << e.what();
+  }
+  // a key that is not a number of the format
+  sweep::Definition d = small_sweep();
+  d.grid.push_back(sweep::parse_grid_axis("crane.m44=1:2:2"));
+  EXPECT_THROW(sweep::check(d), InputError);
+}
+
+TEST_F(Sweep, SameRowsWithOneAndTwoThreadsAndTwoMergedShards) {
+  const sweep::Definition d = small_sweep();
+  sweep::RunOptions one;
+  one.threads = 1;
+  sweep::RunOptions two;
+  two.threads = 2;
+  ASSERT_TRUE(sweep::run_sweep(d, (dir_ / "t1").string(), one).complete);
+  ASSERT_TRUE(sweep::run_sweep(d, (dir_ / "t2").string(), two).complete);
+  for (long i = 0; i < 2; ++i) {
+    sweep::RunOptions shard;
+    shard.shard_index = i;
+    shard.shard_count = 2;
+    ASSERT_TRUE(sweep::run_sweep(d, (dir_ / ("s" + std::to_string(i))).string(), shard).complete);
+  }
+  EXPECT_EQ(sweep::merge({(dir_ / "s1").string(), (dir_ / "s0").string()}, (dir_ / "m").string()), 12);
+
+  const std::string rows = without_wall_time(read_text(dir_ / "t1" / "results.csv"));
+  EXPECT_EQ(lines_of(rows).size(), 13u);
+  EXPECT_EQ(rows, without_wall_time(read_text(dir_ / "t2" / "results.csv")));
+  EXPECT_EQ(rows, without_wall_time(read_text(dir_ / "m" / "results.csv")));
+  EXPECT_EQ(rows.find("input_error"), std::string::npos);
+}
+
+TEST_F(Sweep, StoppedSweepResumesWithNoLostOrDuplicatedRows) {
+  const sweep::Definition d = small_sweep();
+  const std::string dir = (dir_ / "r").string();
+
+  // stop after 3 finished cases, then leave a partial line as a kill would
+  sweep::RunOptions opt;
+  opt.threads = 2;
+  opt.stop_after = 3;
+  const sweep::RunSummary first = sweep::run_sweep(d, dir, opt);
+  EXPECT_FALSE(first.complete);
+  EXPECT_GE(first.ran, 3);
+  EXPECT_FALSE(fs::exists(fs::path(dir) / "results.csv"));
+  { std::ofstream(fs::path(dir) / "journal.csv", std::ios::app) << "11,700,1,0.0"; }
+
+  // the rerun does only the rest
+  opt.stop_after = -1;
+  const sweep::RunSummary second = sweep::run_sweep(d, dir, opt);
+  EXPECT_TRUE(second.complete);
+  EXPECT_EQ(second.resumed, first.ran);
+  EXPECT_EQ(second.resumed + second.ran, 12);
+
+  // every case once, in order, the same rows as an uninterrupted sweep
+  sweep::RunOptions plain;
+  ASSERT_TRUE(sweep::run_sweep(d, (dir_ / "plain").string(), plain).complete);
+  EXPECT_EQ(without_wall_time(read_text(fs::path(dir) / "results.csv")),
+            without_wall_time(read_text(dir_ / "plain" / "results.csv")));
+  EXPECT_EQ(lines_of(read_text(fs::path(dir) / "journal.csv")).size(), 13u);
+
+  // a third run finds nothing to do
+  const sweep::RunSummary third = sweep::run_sweep(d, dir, opt);
+  EXPECT_EQ(third.ran, 0);
+  EXPECT_TRUE(third.complete);
+}
+
+TEST_F(Sweep, KilledProcessResumesWithNoLostOrDuplicatedRows) {
+  constexpr int kCases = 40;
+  const std::string args = "sweep -o '" + (dir_ / "k").string() +
+                           "' --set solver.t_end=0.5 --threads 1 --grid crane.m4=300:700:" +
+                           std::to_string(kCases);
+  const fs::path journal = dir_ / "k" / "journal.csv";
+
+  // start the sweep, SIGKILL it once a few rows are in the journal
+  const pid_t pid = fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    const std::string cmd = std::string("exec '") + JIBSIM_BINARY + "' " + args + " >/dev/null 2>&1";
+    execl("/bin/sh", "sh", "-c", cmd.c_str(), static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(30);
+  while (std::chrono::steady_clock::now() < deadline) {
+    if (fs::exists(journal) && lines_of(read_text(journal)).size() >= 4) break;
+    std::this_thread::sleep_for(std::chrono::microseconds(200));
+  }
+  kill(pid, SIGKILL);
+  int status = 0;
+  waitpid(pid, &status, 0);
+
+  // the rerun completes it: every case exactly once, in order
+  ASSERT_EQ(jibsim(args), 0);
+  const std::vector<std::string> rows = lines_of(read_text(dir_ / "k" / "results.csv"));
+  ASSERT_EQ(rows.size(), kCases + 1u);
+  for (int k = 0; k < kCases; ++k)
+    EXPECT_EQ(rows[k + 1].substr(0, rows[k + 1].find(',')), std::to_string(k));
+  EXPECT_EQ(lines_of(read_text(journal)).size(), kCases + 1u);
+}
+
+TEST_F(Sweep, FailedCasesAreRowsAndTheOthersComplete) {
+  // DF = 0.01 and 0.2175: the linkage cannot close; a negative cargo mass is refused
+  ASSERT_EQ(jibsim("sweep -o '" + (dir_ / "f").string() +
+                   "' --set solver.t_end=0.3 --grid linkage.DF=0.01:0.425:3 --grid crane.m4=-500:500:2"),
+            0);
+  const std::vector<std::string> rows = lines_of(read_text(dir_ / "f" / "results.csv"));
+  ASSERT_EQ(rows.size(), 7u);
+  int input_errors = 0, completed = 0;
+  for (std::size_t i = 1; i < rows.size(); ++i) {
+    if (rows[i].find(",input_error,") != std::string::npos) ++input_errors;
+    if (rows[i].find(",completed,") != std::string::npos) ++completed;
+  }
+  EXPECT_EQ(input_errors, 5);
+  EXPECT_EQ(completed, 1);  // DF = 0.425, m4 = 500
+  EXPECT_NE(rows[2].find("cannot close"), std::string::npos) << rows[2];  // DF = 0.01, m4 = 500
+  EXPECT_NE(rows[6].find(",completed,"), std::string::npos) << rows[6];
+  EXPECT_NE(rows[5].find("crane.m4"), std::string::npos) << rows[5];  // DF = 0.425, m4 = -500
+}
+
+TEST_F(Sweep, BadSpecsGiveExitCodesAndMessages) {
+  const std::string out = " -o '" + (dir_ / "x").string() + "'";
+  std::string err;
+  EXPECT_EQ(jibsim("sweep" + out + " --grid crane.m4=1:2", &err), 2);
+  EXPECT_NE(err.find("KEY=START:STOP:COUNT"), std::string::npos) << err;
+  EXPECT_EQ(jibsim("sweep" + out + " --random 'crane.m4=cauchy(1,2)' --samples 2", &err), 2);
+  EXPECT_NE(err.find("unknown distribution"), std::string::npos) << err;
+  EXPECT_EQ(jibsim("sweep" + out + " --shard 3/3", &err), 2);
+  EXPECT_NE(err.find("0-based"), std::string::npos) << err;
+  EXPECT_EQ(jibsim("sweep" + out + " --grid crane.mass=1:2:3", &err), 3);
+  EXPECT_NE(err.find("crane.mass"), std::string::npos) << err;
+  EXPECT_EQ(jibsim("sweep" + out + " --random 'crane.m4=uniform(1,2)'", &err), 3);
+  EXPECT_NE(err.find("--samples"), std::string::npos) << err;
+  EXPECT_EQ(jibsim("sweep" + out + " --set crane.m1=-1", &err), 3);
+  EXPECT_NE(err.find("crane.m1"), std::string::npos) << err;
+
+  // a directory of another sweep, and shards that do not cover the sweep
+  const std::string a = " -o '" + (dir_ / "a").string() + "' --set solver.t_end=0.2";
+  ASSERT_EQ(jibsim("sweep" + a + " --grid crane.m4=300:700:2 --shard 0/2"), 0);
+  EXPECT_EQ(jibsim("sweep" + a + " --grid crane.m4=300:700:3 --shard 0/2", &err), 3);
+  EXPECT_NE(err.find("another sweep"), std::string::npos) << err;
+  EXPECT_EQ(jibsim("sweep-merge '" + (dir_ / "a").string() + "' -o '" + (dir_ / "m").string() + "'", &err), 3);
+  EXPECT_NE(err.find("missing"), std::string::npos) << err;
+  EXPECT_FALSE(fs::exists(dir_ / "m" / "results.csv"));
+}
