@@ -57,7 +57,7 @@ namespace {
 
 using namespace jibsim;
 
-constexpr std::array<bool, 3> kAllOpen{true, true, true};
+constexpr ValveStates kAllOpen{1, 1, 1};
 constexpr double kStateTime = 0.2;  // mid-run state for the single evaluations [s]
 
 // the paper's scenario with overrides, as the tool would build it

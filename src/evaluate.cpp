@@ -20,7 +20,7 @@ namespace {
 
 // the mass matrix in z with the held coordinates replaced by identity rows and
 // columns, so that one fixed-size factorisation serves every valve pattern
-Mat4 masked(const Mat4& Mz, const std::array<bool, 3>& open) {
+Mat4 masked(const Mat4& Mz, const ValveStates& open) {
   Mat4 A = Mz;
   for (int k = 0; k < 3; ++k) {
     if (open[k]) continue;
@@ -33,7 +33,7 @@ Mat4 masked(const Mat4& Mz, const std::array<bool, 3>& open) {
 
 }  // namespace
 
-void evaluate(const Scenario& s, const std::array<bool, 3>& open, double t, const double* y,
+void evaluate(const Scenario& s, const ValveStates& open, double t, const double* y,
               Evaluation& e) {
   const Crane& c = s.crane;
   e.q = Vec4(y[0], y[1], y[2], y[3]);
@@ -55,7 +55,8 @@ void evaluate(const Scenario& s, const std::array<bool, 3>& open, double t, cons
     e.u_dot[i] = e.lever[i] * z_dot[i];
     e.opening[i] = c.cylinders[i].spool.opening(t);
     if (open[i]) {
-      const CylinderForce f = open_cylinder_force(c.cylinders[i], c.hydraulics, e.opening[i], e.u_dot[i]);
+      const CylinderForce f =
+          open_cylinder_force(c.cylinders[i], c.hydraulics, e.opening[i], open[i], e.u_dot[i]);
       e.force[i] = f.force;
       e.dforce_dspeed[i] = f.dforce_dspeed;
       e.flow[i] = f.flow;
@@ -86,7 +87,7 @@ void evaluate(const Scenario& s, const std::array<bool, 3>& open, double t, cons
   }
 }
 
-void rhs_jacobian(const Scenario& s, const std::array<bool, 3>& open, const Evaluation& e,
+void rhs_jacobian(const Scenario& s, const ValveStates& open, const Evaluation& e,
                   double (&J)[9][9]) {
   using D = Dual<8>;
   const Crane& c = s.crane;
@@ -144,7 +145,7 @@ void rhs_jacobian(const Scenario& s, const std::array<bool, 3>& open, const Eval
   }
 }
 
-Vec4 lock_velocities(const Scenario& s, const std::array<bool, 3>& open, const Vec4& q,
+Vec4 lock_velocities(const Scenario& s, const ValveStates& open, const Vec4& q,
                      const Vec4& q_dot) {
   MechanicsTerms t;
   mechanics_terms(s.crane, q, q_dot, t);

@@ -14,6 +14,7 @@
 #include "jibsim/dynamics.hpp"
 #include "jibsim/linkage.hpp"
 #include "jibsim/scenario.hpp"
+#include "segments.hpp"
 
 namespace jibsim {
 
@@ -32,16 +33,17 @@ struct Evaluation {
   double power;                   ///< sum F_i U_i_dot [W]
 };
 
-/// Evaluates the model for the valve states `open` at time t and state y
+/// Evaluates the model for the valve states `open` (0 closed, +1 or -1 open in that
+/// sense) at time t and state y
 /// (y = q, q_dot, W).
-void evaluate(const Scenario& s, const std::array<bool, 3>& open, double t, const double* y,
+void evaluate(const Scenario& s, const ValveStates& open, double t, const double* y,
               Evaluation& e);
 
 /// Analytic Jacobian df/dy of the right-hand side y' = f(t, y) at the state of `e`
 /// (which `evaluate` filled for the same open, t and y), row-major [9][9]. The
 /// mechanics terms are differentiated exactly by dual numbers, the cylinder
 /// forces with the analytic derivatives of the linkage and of (23).
-void rhs_jacobian(const Scenario& s, const std::array<bool, 3>& open, const Evaluation& e,
+void rhs_jacobian(const Scenario& s, const ValveStates& open, const Evaluation& e,
                   double (&J)[9][9]);
 
 /// q = T z with z = (alpha, beta - alpha, u3, nu).
@@ -49,7 +51,7 @@ Mat4 relative_to_absolute();
 
 /// Velocity after valves close abruptly: the held relative rates become zero by an
 /// impulse along the held coordinates only (momentum is kept in the free ones).
-Vec4 lock_velocities(const Scenario& s, const std::array<bool, 3>& open, const Vec4& q,
+Vec4 lock_velocities(const Scenario& s, const ValveStates& open, const Vec4& q,
                      const Vec4& q_dot);
 
 }  // namespace jibsim

@@ -22,22 +22,24 @@ DriveValue drive_characteristic(double s, double eps) {
 }
 
 CylinderForce open_cylinder_force(const Cylinder& cyl, const Hydraulics& hyd, double opening,
-                                  double u_dot) {
-  // (24) replaced by Q = Qmax * opening, floored so that s stays finite as a spool opens
-  const double d = sign_of(cyl.direction);
-  const double q = std::max(cyl.qmax * opening, cyl.qmax * hyd.flow_floor_fraction);
+                                  int sense, double u_dot) {
+  // a spool open the other way drives the rod the other way, with the other chamber's area
+  const double d = cyl.drive_sign(sense);
+  const double area = cyl.working_area(sense);
+  // (24) replaced by Q = Qmax |opening|, floored so that s stays finite as a spool opens
+  const double q = std::max(cyl.qmax * std::abs(opening), cyl.qmax * hyd.flow_floor_fraction);
   // rod speed in the commanded direction, and the flow ratio s of (23)
   const double w = d * u_dot;
-  const double s = 1.0 - cyl.area * w / q;
+  const double s = 1.0 - area * w / q;
   const double band = hyd.smoothing_pressure / hyd.pn;
   const DriveValue v = drive_characteristic(s, band * band);
-  const double f0 = hyd.pn * cyl.area;
+  const double f0 = hyd.pn * area;
   // F along the commanded direction; ds/du_dot = -A d / Q
-  return {d * f0 * v.phi, d * f0 * v.dphi_ds * (-cyl.area * d / q), q};
+  return {d * f0 * v.phi, d * f0 * v.dphi_ds * (-area * d / q), q};
 }
 
-double working_pressure(const Cylinder& cyl, double force) {
-  return sign_of(cyl.direction) * force / cyl.area;
+double working_pressure(const Cylinder& cyl, double force, int sense) {
+  return cyl.drive_sign(sense) * force / cyl.working_area(sense);
 }
 
 }  // namespace jibsim

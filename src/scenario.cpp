@@ -3,6 +3,7 @@
 #include "jibsim/scenario.hpp"
 
 #include <cmath>
+#include <limits>
 
 #include <fmt/format.h>
 
@@ -47,11 +48,51 @@ void check_spool(const Checker& ck, const std::string& key, const SpoolSchedule&
     if (!std::isfinite(p.t) || !std::isfinite(p.opening))
       throw InputError(ck.source, pk, pv, "must be finite numbers");
     if (p.t < 0.0) throw InputError(ck.source, pk, pv, "time must be >= 0");
-    if (p.opening < 0.0 || p.opening > 1.0)
-      throw InputError(ck.source, pk, pv, "opening must be in [0, 1]");
+    if (p.opening < -1.0 || p.opening > 1.0)
+      throw InputError(ck.source, pk, pv, "opening must be in [-1, 1] (negative: the other way)");
     if (k > 0 && !(p.t > sp.points[k - 1].t))
       throw InputError(ck.source, pk, pv, "times must be strictly increasing");
   }
+}
+
+// the range a target coordinate can take with this crane [rad or m]
+struct Range {
+  double lo, hi;
+};
+Range reachable(const Crane& c, const std::string& coordinate) {
+  const LinkageGeometry& g = c.linkage;
+  const double lever_lost = g.theta3 - g.theta2;  // angle A-O-B = 0
+  if (coordinate == "alpha") return {lever_lost, lever_lost + M_PI};
+  if (coordinate == "u1") return {std::abs(g.AO - g.OB), g.AO + g.OB};
+  if (coordinate == "u3") return {-0.5 * c.l2, std::numeric_limits<double>::infinity()};
+  if (coordinate == "beta") return {-std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity()};
+  // u2: between the toggle length and the length where the linkage stops closing
+  return {0.0, g.CD + g.DF};
+}
+
+void check_target(const Checker& ck, const std::string& table, const Crane& c, const InitialState& x,
+                  const TargetClose& tc) {
+  const std::string& name = tc.coordinate;
+  if (name.empty()) return;
+  if (name != "alpha" && name != "beta" && name != "u3" && name != "u1" && name != "u2")
+    throw InputError(ck.source, table + ".close_when", "\"" + name + "\"",
+                     "must be one of \"alpha\", \"beta\", \"u3\", \"u1\", \"u2\" (or \"\" for none)");
+  ck.finite(table + ".close_at", tc.value);
+  ck.positive(table + ".close_ramp", tc.ramp);
+  const Range r = reachable(c, name);
+  if (!(tc.value > r.lo && tc.value < r.hi))
+    throw InputError(ck.source, table + ".close_at", num(tc.value),
+                     fmt::format("{} cannot reach this value with this crane (it stays within ({}, {}))",
+                                 name, r.lo, r.hi));
+  // the target must lie ahead: not where the run starts
+  const double start = name == "alpha" ? x.alpha
+                       : name == "beta" ? x.beta
+                       : name == "u3"   ? x.u3
+                       : name == "u1"   ? cylinder1_kinematics(c.linkage, x.alpha).U1
+                                        : cylinder2_kinematics(c.linkage, x.beta - x.alpha).U2;
+  if (tc.value == start)
+    throw InputError(ck.source, table + ".close_at", num(tc.value),
+                     fmt::format("equals the initial {}: the valve would close at once", name));
 }
 
 }  // namespace
@@ -104,7 +145,9 @@ void validate(const Scenario& s, const std::string& source) {
     const std::string t = fmt::format("cylinder{}", i + 1);
     ck.positive(t + ".area", c.cylinders[i].area);
     ck.positive(t + ".qmax", c.cylinders[i].qmax);
+    ck.non_negative(t + ".reverse_area", c.cylinders[i].reverse_area);
     check_spool(ck, t + ".spool", c.cylinders[i].spool);
+    check_target(ck, t, c, s.initial, c.cylinders[i].close_at);
   }
 
   // initial state

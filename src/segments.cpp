@@ -5,23 +5,36 @@
 
 namespace jibsim {
 
-std::vector<Segment> segments(const Scenario& s) {
+std::vector<Segment> segments(const Scenario& s, double t_from) {
   const double t_end = s.solver.t_end;
-  // every corner strictly inside the run, sorted and unique
-  std::vector<double> cuts{0.0, t_end};
-  for (const Cylinder& c : s.crane.cylinders)
-    for (const SpoolPoint& p : c.spool.points)
-      if (p.t > 0.0 && p.t < t_end) cuts.push_back(p.t);
+  // every corner and zero crossing strictly inside the run, sorted and unique
+  std::vector<double> cuts{t_from, t_end};
+  auto cut = [&](double t) {
+    if (t > t_from && t < t_end) cuts.push_back(t);
+  };
+  for (const Cylinder& c : s.crane.cylinders) {
+    const std::vector<SpoolPoint>& pts = c.spool.points;
+    for (std::size_t k = 0; k < pts.size(); ++k) {
+      cut(pts[k].t);
+      if (k > 0 && pts[k - 1].opening * pts[k].opening < 0.0) {
+        const double w = pts[k - 1].opening / (pts[k - 1].opening - pts[k].opening);
+        cut(pts[k - 1].t + w * (pts[k].t - pts[k - 1].t));
+      }
+    }
+  }
   std::sort(cuts.begin(), cuts.end());
   cuts.erase(std::unique(cuts.begin(), cuts.end()), cuts.end());
 
-  // a valve is open over a segment when its opening at the midpoint is > 0: the
-  // opening is linear between corners, so it is then > 0 everywhere inside
+  // a valve's state over a segment is the sign of its opening at the midpoint: the
+  // opening is linear between cuts and keeps its sign inside
   std::vector<Segment> out;
   for (std::size_t k = 0; k + 1 < cuts.size(); ++k) {
     Segment seg{cuts[k], cuts[k + 1], {}};
     const double mid = 0.5 * (seg.t0 + seg.t1);
-    for (int i = 0; i < 3; ++i) seg.open[i] = s.crane.cylinders[i].spool.opening(mid) > 0.0;
+    for (int i = 0; i < 3; ++i) {
+      const double o = s.crane.cylinders[i].spool.opening(mid);
+      seg.open[i] = o > 0.0 ? 1 : (o < 0.0 ? -1 : 0);
+    }
     out.push_back(seg);
   }
   return out;

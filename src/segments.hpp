@@ -9,13 +9,17 @@
 
 namespace jibsim {
 
+/// Per valve: 0 closed, +1 open along the cylinder's direction, -1 open the other way.
+using ValveStates = std::array<int, 3>;
+
 struct Segment {
-  double t0, t1;              ///< [s]
-  std::array<bool, 3> open;   ///< valve i open somewhere inside (t0, t1)
+  double t0, t1;      ///< [s]
+  ValveStates open;   ///< the valves' states throughout (t0, t1)
 };
 
-/// Segments covering [0, t_end], cut at every spool corner inside (0, t_end).
-std::vector<Segment> segments(const Scenario& s);
+/// Segments covering [t_from, t_end], cut at every spool corner and every sign change
+/// of an opening inside (t_from, t_end).
+std::vector<Segment> segments(const Scenario& s, double t_from = 0.0);
 
 /// The segment that holds t, right-continuous (a corner belongs to the segment it starts).
 Segment segment_at(const Scenario& s, double t);

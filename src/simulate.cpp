@@ -43,9 +43,12 @@ const char* to_string(StopReason r) {
   return "unknown";
 }
 
-Sample evaluate_sample(const Scenario& s, double t, const double* y) {
+namespace {
+
+// every output of one state for known valve states
+Sample make_sample(const Scenario& s, const ValveStates& open, double t, const double* y) {
   Evaluation e;
-  evaluate(s, segment_at(s, t).open, t, y, e);
+  evaluate(s, open, t, y, e);
   Sample out{};
   out.t = t;
   out.alpha = e.q[kAlpha];
@@ -63,7 +66,7 @@ Sample evaluate_sample(const Scenario& s, double t, const double* y) {
   out.u = e.u;
   out.u_dot = e.u_dot;
   out.f = e.force;
-  for (int i = 0; i < 3; ++i) out.p[i] = working_pressure(s.crane.cylinders[i], e.force[i]);
+  for (int i = 0; i < 3; ++i) out.p[i] = working_pressure(s.crane.cylinders[i], e.force[i], open[i]);
   out.opening = e.opening;
   out.flow = e.flow;
   const BodyPoints b = body_points(s.crane, e.q);
@@ -76,12 +79,20 @@ Sample evaluate_sample(const Scenario& s, double t, const double* y) {
   return out;
 }
 
+}  // namespace
+
+Sample evaluate_sample(const Scenario& s, double t, const double* y) {
+  return make_sample(s, segment_at(s, t).open, t, y);
+}
+
 namespace {
 
 // what the CVODE callbacks see
 struct Context {
-  const Scenario* scenario;
-  std::array<bool, 3> open;
+  const Scenario* scenario;  // the run's own copy: target commands rewrite its spools
+  std::array<int, 3> targets{};  // cylinders whose target-based close is armed, in root order
+  int n_targets = 0;
+  ValveStates open;
   std::string last_error;  // CVODE's last error message
 };
 
@@ -117,18 +128,51 @@ int jacobian(sunrealtype t, N_Vector y, N_Vector, SUNMatrix Jm, void* user, N_Ve
   return 0;
 }
 
+// value of a target coordinate at state y [rad or m]
+double coordinate(const Crane& c, const std::string& name, const double* y) {
+  if (name == "alpha") return y[kAlpha];
+  if (name == "beta") return y[kBeta];
+  if (name == "u3") return y[kU3];
+  if (name == "u1") return cylinder1_kinematics(c.linkage, y[kAlpha]).U1;
+  return cylinder2_kinematics(c.linkage, y[kBeta] - y[kAlpha]).U2;
+}
+
 // roots: g0 = dU2/dgamma (toggle), g1 = dU1/dalpha (lever arm), g2 = closing margin
-// above the stop value
-constexpr int kRoots = 3;
+// above the stop value; then one per armed target, coordinate - target
+constexpr int kGeometricRoots = 3;
 int roots(sunrealtype, N_Vector y, sunrealtype* g, void* user) {
   const Context& ctx = *static_cast<Context*>(user);
   const double* yy = N_VGetArrayPointer(y);
-  const LinkageGeometry& lg = ctx.scenario->crane.linkage;
-  const Cylinder2Kinematics k2 = cylinder2_kinematics(lg, yy[kBeta] - yy[kAlpha]);
+  const Crane& c = ctx.scenario->crane;
+  const Cylinder2Kinematics k2 = cylinder2_kinematics(c.linkage, yy[kBeta] - yy[kAlpha]);
   g[0] = k2.dU2_dgamma;
-  g[1] = cylinder1_kinematics(lg, yy[kAlpha]).dU1_dalpha;
+  g[1] = cylinder1_kinematics(c.linkage, yy[kAlpha]).dU1_dalpha;
   g[2] = k2.closing_margin - kLinkageMarginStop;
+  for (int j = 0; j < ctx.n_targets; ++j) {
+    const TargetClose& tc = c.cylinders[ctx.targets[j]].close_at;
+    g[kGeometricRoots + j] = coordinate(c, tc.coordinate, yy) - tc.value;
+  }
   return 0;
+}
+
+// arms the root functions for the targets still pending
+void arm_targets(void* mem, Context& ctx) {
+  ctx.n_targets = 0;
+  for (int i = 0; i < 3; ++i)
+    if (ctx.scenario->crane.cylinders[i].close_at.enabled()) ctx.targets[ctx.n_targets++] = i;
+  CVodeRootInit(mem, kGeometricRoots + ctx.n_targets, roots);
+}
+
+// a target reached at time t: the spool runs from its opening to 0 over the ramp
+void start_closing(Cylinder& cyl, double t) {
+  const double from = cyl.spool.opening(t);
+  std::vector<SpoolPoint> kept;
+  for (const SpoolPoint& p : cyl.spool.points)
+    if (p.t < t) kept.push_back(p);
+  kept.push_back({t, from});
+  kept.push_back({t + cyl.close_at.ramp, 0.0});
+  cyl.spool.points = std::move(kept);
+  cyl.close_at = TargetClose{};
 }
 
 void on_error(int, const char*, const char*, char* msg, void* user) {
@@ -176,8 +220,10 @@ SimulationResult simulate(const Scenario& sc, const SimulationOptions& opt) {
   const auto wall0 = std::chrono::steady_clock::now();
   SimulationResult res;
   const SolverSettings& ss = sc.solver;
-  const std::vector<Segment> segs = segments(sc);
-  Context ctx{&sc, segs.front().open, {}};
+  // the run's workspace: its own spool schedules, rewritten when a target is reached
+  Scenario run = sc;
+  std::vector<Segment> segs = segments(run);
+  Context ctx{&run, {}, 0, segs.front().open, {}};
 
   // output grid t_k = k dt, and t_end itself when it falls between two grid points
   const long n_grid = static_cast<long>(std::floor(ss.t_end / ss.output_dt * (1.0 + 1e-12)));
@@ -210,7 +256,7 @@ SimulationResult simulate(const Scenario& sc, const SimulationOptions& opt) {
   CVodeSetLinearSolver(sun.mem, sun.LS, sun.A);
   if (opt.analytic_jacobian) CVodeSetJacFn(sun.mem, jacobian);
   CVodeSetMaxNumSteps(sun.mem, ss.max_steps);
-  CVodeRootInit(sun.mem, kRoots, roots);
+  arm_targets(sun.mem, ctx);
   // the drive's damping changes like 1/Q while a spool opens and like 1/sqrt(s) with
   // the load, so a Jacobian kept from earlier steps misstates the stiffness and lets
   // Newton stop before it has converged (seen as repeated error-test failures):
@@ -219,7 +265,7 @@ SimulationResult simulate(const Scenario& sc, const SimulationOptions& opt) {
   CVodeSetLSetupFrequency(sun.mem, 1);
 
   auto record = [&](double t) {
-    if (opt.record_samples) res.samples.push_back(evaluate_sample(sc, t, y));
+    if (opt.record_samples) res.samples.push_back(make_sample(run, ctx.open, t, y));
   };
   auto finish = [&](StopReason r, double t, std::string msg, std::string flag = {}) {
     res.status = {r, t, std::move(flag), std::move(msg)};
@@ -229,11 +275,12 @@ SimulationResult simulate(const Scenario& sc, const SimulationOptions& opt) {
   long k_next = 1;
   double t = 0.0;
   bool stopped = false;
+  bool restart = false;
   for (std::size_t si = 0; si < segs.size() && !stopped; ++si) {
-    const Segment& seg = segs[si];
+    const Segment seg = segs[si];
     // restart at the corner with the valve states of this segment; valves that close
     // here stop their rods by an impulse along the held coordinates
-    if (si > 0) {
+    if (restart) {
       add_stats(sun.mem, res.stats);
       bool closing = false;
       for (int i = 0; i < 3; ++i) closing |= ctx.open[i] && !seg.open[i];
@@ -245,6 +292,7 @@ SimulationResult simulate(const Scenario& sc, const SimulationOptions& opt) {
       }
       CVodeReInit(sun.mem, seg.t0, sun.y);
     }
+    restart = true;
     ++res.stats.restarts;
     CVodeSetStopTime(sun.mem, seg.t1);
 
@@ -254,13 +302,31 @@ SimulationResult simulate(const Scenario& sc, const SimulationOptions& opt) {
         stopped = true;
         break;
       }
-      const bool on_grid = k_next < n_out && grid_time(k_next) <= seg.t1;
+      // with samples: to the next grid time; without: one step at a time to the corner
+      const bool on_grid = opt.record_samples && k_next < n_out && grid_time(k_next) <= seg.t1;
       const double tout = on_grid ? grid_time(k_next) : seg.t1;
-      const int flag = CVode(sun.mem, tout, sun.y, &t, CV_NORMAL);
+      const int flag = CVode(sun.mem, tout, sun.y, &t, opt.record_samples ? CV_NORMAL : CV_ONE_STEP);
       if (flag == CV_ROOT_RETURN) {
-        // a geometric limit: record the state there and end the run
-        int found[kRoots] = {0, 0, 0};
+        int found[kGeometricRoots + 3] = {0, 0, 0, 0, 0, 0};
         CVodeGetRootInfo(sun.mem, found);
+        // a target reached: that valve starts closing; cut the time axis anew from here
+        bool target = false;
+        for (int j = 0; j < ctx.n_targets; ++j) {
+          if (!found[kGeometricRoots + j]) continue;
+          start_closing(run.crane.cylinders[ctx.targets[j]], t);
+          target = true;
+        }
+        if (target && !found[0] && !found[1] && !found[2]) {
+          add_stats(sun.mem, res.stats);
+          CVodeReInit(sun.mem, t, sun.y);
+          ++res.stats.restarts;
+          arm_targets(sun.mem, ctx);
+          segs = segments(run, t);
+          si = static_cast<std::size_t>(-1);  // the loop's ++si starts the new list
+          restart = false;
+          break;
+        }
+        // a geometric limit: record the state there and end the run
         record(t);
         if (found[2])
           finish(StopReason::linkage_open, t,

@@ -51,7 +51,7 @@ TEST(Drive, OpenRodAtRestPushesWithSupplyPressure) {
   const Hydraulics hyd;
   for (Direction d : {Direction::extend, Direction::retract}) {
     const Cylinder cyl{0.01, d, 3e-4, {}};
-    const CylinderForce f = open_cylinder_force(cyl, hyd, 0.37, 0.0);
+    const CylinderForce f = open_cylinder_force(cyl, hyd, 0.37, 1, 0.0);
     EXPECT_DOUBLE_EQ(f.force, sign_of(d) * hyd.pn * cyl.area);
     EXPECT_DOUBLE_EQ(working_pressure(cyl, f.force), hyd.pn);
   }
@@ -62,9 +62,9 @@ TEST(Drive, FlowLimitedSpeedAndBraking) {
   const Hydraulics hyd;
   const Cylinder cyl{0.01, Direction::retract, 2e-4, {}};
   const double w_free = 2e-4 * 0.5 / 0.01;  // opening 0.5
-  EXPECT_NEAR(open_cylinder_force(cyl, hyd, 0.5, -w_free).force, 0.0, 1e-9);
-  EXPECT_GT(open_cylinder_force(cyl, hyd, 0.5, -1.5 * w_free).force, 0.0);  // braking pushes
-  EXPECT_LT(open_cylinder_force(cyl, hyd, 0.5, -0.5 * w_free).force, 0.0);  // driving pulls
+  EXPECT_NEAR(open_cylinder_force(cyl, hyd, 0.5, 1, -w_free).force, 0.0, 1e-9);
+  EXPECT_GT(open_cylinder_force(cyl, hyd, 0.5, 1, -1.5 * w_free).force, 0.0);  // braking pushes
+  EXPECT_LT(open_cylinder_force(cyl, hyd, 0.5, 1, -0.5 * w_free).force, 0.0);  // driving pulls
 }
 
 TEST(Drive, SpeedDerivativeMatchesFiniteDifferences) {
@@ -73,10 +73,10 @@ TEST(Drive, SpeedDerivativeMatchesFiniteDifferences) {
     const Cylinder cyl{0.00915, d, 3e-4, {}};
     for (double u_dot : {-0.05, -0.01, 0.0, 0.012, 0.03}) {
       const double h = 1e-9;
-      const double fd = (open_cylinder_force(cyl, hyd, 0.8, u_dot + h).force -
-                         open_cylinder_force(cyl, hyd, 0.8, u_dot - h).force) /
+      const double fd = (open_cylinder_force(cyl, hyd, 0.8, 1, u_dot + h).force -
+                         open_cylinder_force(cyl, hyd, 0.8, 1, u_dot - h).force) /
                         (2 * h);
-      EXPECT_NEAR(open_cylinder_force(cyl, hyd, 0.8, u_dot).dforce_dspeed, fd, 1e-5 * std::abs(fd));
+      EXPECT_NEAR(open_cylinder_force(cyl, hyd, 0.8, 1, u_dot).dforce_dspeed, fd, 1e-5 * std::abs(fd));
     }
   }
 }

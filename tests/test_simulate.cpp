@@ -111,8 +111,8 @@ TEST(Simulate, AnalyticJacobianMatchesFiniteDifferences) {
   const Scenario paper;
   const SimulationResult r = simulate(paper);
   ASSERT_TRUE(r.status.ok());
-  const std::array<std::array<bool, 3>, 4> patterns{
-      {{true, true, true}, {false, true, true}, {true, false, false}, {false, false, true}}};
+  const std::array<ValveStates, 5> patterns{
+      {{1, 1, 1}, {0, 1, 1}, {1, 0, 0}, {0, 0, 1}, {-1, 1, -1}}};
   for (double t : {0.0005, 0.05, 0.3, 4.0, 9.5}) {
     auto y = state_of(r.samples[static_cast<std::size_t>(std::lround(t / paper.solver.output_dt))]);
     for (const auto& open : patterns) {
@@ -140,8 +140,10 @@ TEST(Simulate, AnalyticJacobianMatchesFiniteDifferences) {
         fd[8] = (ep.power - em.power) / (2 * h);
         for (int i = 0; i < 8; ++i) scale = std::max(scale, std::abs(fd[i]));
         // truncation ~h^2 f''' and rounding ~1e-16 f / h: 1e-6 of the column's size
+        // and rounding is ~1e-16 |f| / h, large where the reversed drive brakes hard
+        const double rounding = 1e-15 * std::max(1.0, e.q_ddot.cwiseAbs().maxCoeff()) / h;
         for (int i = 0; i < 8; ++i)
-          EXPECT_NEAR(J[i][j], fd[i], 1e-6 * scale + 1e-9) << "t " << t << " row " << i << " col " << j;
+          EXPECT_NEAR(J[i][j], fd[i], 1e-6 * scale + rounding) << "t " << t << " row " << i << " col " << j;
         EXPECT_NEAR(J[8][j], fd[8], 1e-6 * std::max(1.0, std::abs(fd[8]))) << "t " << t << " col " << j;
       }
     }

@@ -41,7 +41,9 @@ constexpr double sign_of(Direction d) { return d == Direction::extend ? 1.0 : -1
 /// One corner of a spool schedule: at time t the valve is open by `opening`.
 struct SpoolPoint {
   double t = 0.0;        ///< time [s]
-  double opening = 0.0;  ///< relative spool opening, 0 (closed) .. 1 (fully open) [-]
+  /// relative spool opening [-]: 0 closed, 1 fully open in the cylinder's `direction`,
+  /// -1 fully open the other way
+  double opening = 0.0;
 };
 
 /// Piecewise-linear spool opening over time, held constant after the last point
@@ -54,12 +56,32 @@ struct SpoolSchedule {
   double opening(double t) const;
 };
 
+/// A command that closes a valve when a coordinate reaches a target: from the
+/// instant the coordinate crosses `value`, the spool runs linearly from its opening
+/// then to 0 over `ramp` seconds; the rest of the spool schedule is dropped.
+struct TargetClose {
+  std::string coordinate;  ///< "alpha", "beta", "u3" (= "u3"), "u1" or "u2"; empty: no target
+  double value = 0.0;      ///< target [rad or m]
+  double ramp = 0.1;       ///< closing time of the spool [s]
+  bool enabled() const { return !coordinate.empty(); }
+};
+
 /// One hydraulic cylinder with its valve.
 struct Cylinder {
   double area = 0.0;        ///< A_i, piston area of the working chamber [m^2]
   Direction direction = Direction::extend;  ///< commanded sense of motion
   double qmax = 0.0;        ///< Qmax_i, valve flow at full opening [m^3/s]
   SpoolSchedule spool;      ///< spool opening over time
+  /// Working area when the spool is open the other way (negative opening), e.g. the
+  /// rod-side annulus [m^2]; 0 means the same as `area`.
+  double reverse_area = 0.0;
+  TargetClose close_at;     ///< optional target-based close
+
+  /// Area of the working chamber for a spool open in `sense` (+1 as `direction`,
+  /// -1 the other way; 0, closed, counts as +1) [m^2].
+  double working_area(int sense) const { return sense < 0 && reverse_area > 0.0 ? reverse_area : area; }
+  /// +1 or -1: the sense in which the rod is driven, along U_i, for a spool open in `sense`.
+  double drive_sign(int sense) const { return sense < 0 ? -sign_of(direction) : sign_of(direction); }
 };
 
 /// Supply side of the drive characteristic (23).
@@ -93,9 +115,9 @@ struct Crane {
   /// Cylinders 1 (first section), 2 (second section), 3 (telescope). Areas and
   /// directions are the paper's; qmax are the calibrated values of scenarios/paper2020.toml.
   std::array<Cylinder, 3> cylinders{{
-      {0.012265, Direction::extend, 4.8151978695831576e-4, {}},
-      {0.00915, Direction::retract, 3.012353741443583e-4, {}},
-      {0.00185, Direction::extend, 1.0559677575293606e-4, {}},
+      {0.012265, Direction::extend, 4.8151978695831576e-4, {}, 0.0, {}},
+      {0.00915, Direction::retract, 3.012353741443583e-4, {}, 0.0, {}},
+      {0.00185, Direction::extend, 1.0559677575293606e-4, {}, 0.0, {}},
   }};
 };
 

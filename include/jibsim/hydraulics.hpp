@@ -29,12 +29,16 @@ struct CylinderForce {
   double flow;           ///< Q_i, the valve flow used [m^3/s]
 };
 
-/// (23) for cylinder `cyl` with valve opening `opening` > 0 and rod speed `u_dot` [m/s].
+/// (23) for cylinder `cyl` with valve opening `opening` in [-1, 1], open in `sense`
+/// (+1 along `direction`, -1 the other way, with `reverse_area`; the sign of the
+/// segment, so that it is known while the opening is still 0 at a ramp's start),
+/// and rod speed `u_dot` [m/s].
 CylinderForce open_cylinder_force(const Cylinder& cyl, const Hydraulics& hyd, double opening,
-                                  double u_dot);
+                                  int sense, double u_dot);
 
 /// The working-chamber pressure of (23) for a cylinder force [Pa]: p = d F / A,
-/// with d = +1 (extend) or -1 (retract). It equals Pn while an open rod is at rest.
-double working_pressure(const Cylinder& cyl, double force);
+/// with d = +1 (extend) or -1 (retract) for sense +1 (or a closed valve), reversed
+/// with the reverse area for sense -1. It equals Pn while an open rod is at rest.
+double working_pressure(const Cylinder& cyl, double force, int sense = 1);
 
 }  // namespace jibsim

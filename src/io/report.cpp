@@ -296,10 +296,11 @@ std::string page_data(const RunOutputs& run, const std::vector<Figure>& figures,
 std::vector<std::size_t> animation_frames(std::size_t rows, std::size_t max_frames) {
   std::vector<std::size_t> out;
   if (rows == 0) return out;
-  max_frames = std::max<std::size_t>(max_frames, 2);
-  const std::size_t stride = (rows + max_frames - 2) / (max_frames - 1);  // ceil((rows-1)/(max-1))
-  for (std::size_t i = 0; i < rows; i += std::max<std::size_t>(stride, 1)) out.push_back(i);
-  if (out.back() != rows - 1) out.push_back(rows - 1);
+  // m frames at the rounded positions k (rows - 1) / (m - 1)
+  const std::size_t m = std::min(rows, std::max<std::size_t>(max_frames, 2));
+  if (m == 1) return {0};
+  for (std::size_t k = 0; k < m; ++k)
+    out.push_back(static_cast<std::size_t>(std::llround(double(k) * double(rows - 1) / double(m - 1))));
   return out;
 }
 

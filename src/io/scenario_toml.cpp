@@ -103,6 +103,10 @@ std::vector<Binding> bindings(Scenario& s) {
     b.push_back({t, "direction", &cyl.direction});
     b.push_back({t, "qmax", &cyl.qmax});
     b.push_back({t, "spool", &cyl.spool});
+    b.push_back({t, "reverse_area", &cyl.reverse_area});
+    b.push_back({t, "close_when", &cyl.close_at.coordinate});
+    b.push_back({t, "close_at", &cyl.close_at.value});
+    b.push_back({t, "close_ramp", &cyl.close_at.ramp});
   }
   const std::vector<Binding> rest{
       {"initial", "alpha", &i.alpha},

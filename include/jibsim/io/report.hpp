@@ -33,7 +33,7 @@ struct ReportResult {
   double max_u2_error = 0.0;  ///< max over all samples of | |CF| - u2 | [m]
 };
 
-/// Indices of at most `max_frames` samples evenly spaced in the row order (the
+/// Indices of min(rows, max_frames) samples evenly spaced in the row order (the
 /// samples are evenly spaced in time), always with the first and the last.
 std::vector<std::size_t> animation_frames(std::size_t rows, std::size_t max_frames);
 
