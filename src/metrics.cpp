@@ -1,8 +1,13 @@
 // metrics.cpp - the trajectory columns, their extremes and the paper's table.
 #include "jibsim/metrics.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
+
+#include "evaluate.hpp"
+#include "segments.hpp"
+#include "jibsim/loads.hpp"
 
 namespace jibsim {
 
@@ -45,6 +50,11 @@ const std::vector<Column>& trajectory_columns() {
       {"flow3", "m^3/s", [](const Sample& s) { return s.flow[2]; }},
       {"tip_x", "m", [](const Sample& s) { return s.tip_x; }},
       {"tip_y", "m", [](const Sample& s) { return s.tip_y; }},
+      {"reaction_O_x", "N", [](const Sample& s) { return s.reaction_O_x; }},
+      {"reaction_O_y", "N", [](const Sample& s) { return s.reaction_O_y; }},
+      {"reaction_E_x", "N", [](const Sample& s) { return s.reaction_E_x; }},
+      {"reaction_E_y", "N", [](const Sample& s) { return s.reaction_E_y; }},
+      {"rope_tension", "N", [](const Sample& s) { return s.rope_tension; }},
       {"energy", "J", [](const Sample& s) { return s.energy; }},
       {"work", "J", [](const Sample& s) { return s.work; }},
   };
@@ -130,6 +140,120 @@ std::vector<PaperRow> paper_table(const std::vector<Sample>& samples, double t_a
     if (std::isnan(nu_max) || std::abs(s.nu) > nu_max) nu_max = std::abs(s.nu), t_max = s.t;
   rows.push_back({"largest cargo deviation |nu|", "rad", 0.34, nu_max, t_max, "predicted"});
   return rows;
+}
+
+std::array<double, 3> holding_forces(const Scenario& s, double alpha, double beta, double u3) {
+  // statics: every valve closed, no motion, the cargo hanging straight down
+  const double y[kStateSize] = {alpha, beta, u3, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
+  Evaluation e;
+  evaluate(s, ValveStates{0, 0, 0}, 0.0, y, e);
+  return e.force;
+}
+
+namespace {
+
+// |R| at a pose at rest with every valve closed
+std::array<double, 2> static_reactions(const Scenario& s) {
+  const InitialState& x = s.initial;
+  const Vec4 q(x.alpha, x.beta, x.u3, 0.0), z = Vec4::Zero();
+  const JointLoads L = joint_loads(s.crane, q, z, z, holding_forces(s, x.alpha, x.beta, x.u3));
+  return {L.reaction_O.norm(), L.reaction_E.norm()};
+}
+
+}  // namespace
+
+LoadSummary load_summary(const Scenario& s, const SimulationResult& r) {
+  LoadSummary out{};
+  const std::vector<Sample>& v = r.samples;
+  const InitialState& x = s.initial;
+  const std::array<double, 3> before = holding_forces(s, x.alpha, x.beta, x.u3);
+  const std::array<double, 3> after =
+      v.empty() ? std::array<double, 3>{kNaN, kNaN, kNaN} : holding_forces(s, v.back().alpha, v.back().beta, v.back().u3);
+  const std::array<double, 2> stat = static_reactions(s);
+  out.static_reaction_O = stat[0];
+  out.static_reaction_E = stat[1];
+
+  // extremes over the samples
+  for (int i = 0; i < 3; ++i) out.cylinders[i] = {0.0, kNaN, -HUGE_VAL, kNaN, before[i], after[i], kNaN};
+  out.min_rope_tension = HUGE_VAL;
+  out.max_rope_tension = -HUGE_VAL;
+  // a spool that starts to open at t = 0 makes the first sample the instant of the
+  // model's jump from the holding force to Pn A at zero rod speed, (23) with s = 1; it
+  // lasts microseconds (until the rod runs at the flow's speed) and is left out of
+  // the peaks, which it would otherwise always set
+  bool skip_first = false;
+  for (int i = 0; i < 3; ++i) {
+    const SpoolSchedule& sp = s.crane.cylinders[i].spool;
+    skip_first |= sp.opening(0.0) == 0.0 && segment_at(s, 0.0).open[i] != 0;
+  }
+  for (const Sample& m : v) {
+    if (skip_first && &m == &v.front()) continue;
+    for (int i = 0; i < 3; ++i) {
+      CylinderLoads& c = out.cylinders[i];
+      if (std::abs(m.f[i]) > c.peak_force) c.peak_force = std::abs(m.f[i]), c.t_peak_force = m.t;
+      if (m.p[i] > c.peak_pressure) c.peak_pressure = m.p[i], c.t_peak_pressure = m.t;
+    }
+    const double ro = std::hypot(m.reaction_O_x, m.reaction_O_y), re = std::hypot(m.reaction_E_x, m.reaction_E_y);
+    if (ro > out.peak_reaction_O) out.peak_reaction_O = ro, out.t_peak_reaction_O = m.t;
+    if (re > out.peak_reaction_E) out.peak_reaction_E = re, out.t_peak_reaction_E = m.t;
+    out.min_rope_tension = std::min(out.min_rope_tension, m.rope_tension);
+    out.max_rope_tension = std::max(out.max_rope_tension, m.rope_tension);
+    if (std::abs(m.nu) > out.largest_sway) out.largest_sway = std::abs(m.nu), out.t_largest_sway = m.t;
+  }
+  for (CylinderLoads& c : out.cylinders) c.dynamic_coefficient = c.peak_force / std::abs(c.holding_before);
+
+  // the instant after which every valve stays shut: the last corner past which all
+  // openings are zero, if the schedules end closed before the run does
+  out.t_all_closed = kNaN;
+  out.residual_sway = kNaN;
+  out.residual_amplitude = kNaN;
+  if (!v.empty()) {
+    const double t_end = v.back().t;
+    double t_closed = 0.0;
+    bool closed_at_end = true;
+    for (const Cylinder& c : s.crane.cylinders) {
+      closed_at_end &= c.spool.points.back().opening == 0.0 && !c.close_at.enabled();
+      for (std::size_t k = c.spool.points.size(); k-- > 0 && k + 1 < c.spool.points.size();)
+        if (c.spool.points[k].opening != 0.0) {
+          t_closed = std::max(t_closed, c.spool.points[k + 1].t);
+          break;
+        }
+    }
+    // a valve closed by a target: its opening is zero once the flows in the samples are
+    if (!closed_at_end) {
+      bool all_zero = true;
+      for (int i = 0; i < 3; ++i) all_zero &= v.back().opening[i] == 0.0;
+      if (all_zero) {
+        closed_at_end = true;
+        for (std::size_t k = v.size(); k-- > 0;) {
+          bool any = false;
+          for (int i = 0; i < 3; ++i) any |= v[k].opening[i] != 0.0;
+          if (any) {
+            t_closed = std::max(t_closed, v[std::min(k + 1, v.size() - 1)].t);
+            break;
+          }
+        }
+      }
+    }
+    if (closed_at_end && t_closed < t_end) {
+      out.t_all_closed = t_closed;
+      out.residual_sway = 0.0;
+      for (const Sample& m : v)
+        if (m.t >= t_closed) out.residual_sway = std::max(out.residual_sway, std::abs(m.nu));
+      const Sample& m = v.back();
+      const double c = std::cos(m.nu) - s.crane.l3 * m.nu_dot * m.nu_dot / (2.0 * s.crane.g);
+      out.residual_amplitude = std::acos(std::clamp(c, -1.0, 1.0));
+    }
+    out.final_outreach = v.back().cargo_x;
+    out.final_height = v.back().cargo_y;
+    out.max_outreach = -HUGE_VAL;
+    out.max_height = -HUGE_VAL;
+    for (const Sample& m : v) {
+      out.max_outreach = std::max(out.max_outreach, m.cargo_x);
+      out.max_height = std::max(out.max_height, m.cargo_y);
+    }
+  }
+  return out;
 }
 
 }  // namespace jibsim

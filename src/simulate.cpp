@@ -26,6 +26,7 @@
 
 #include "evaluate.hpp"
 #include "jibsim/hydraulics.hpp"
+#include "jibsim/loads.hpp"
 #include "jibsim/dynamics.hpp"
 #include "segments.hpp"
 
@@ -74,7 +75,13 @@ Sample make_sample(const Scenario& s, const ValveStates& open, double t, const d
   out.cargo_y = b.cargo.y();
   out.tip_x = b.tip.x();
   out.tip_y = b.tip.y();
-  out.energy = kinetic_energy(s.crane, e.q, e.q_dot) + potential_energy(s.crane, e.q);
+  const JointLoads loads = joint_loads(s.crane, e.q, e.q_dot, e.q_ddot, e.force);
+  out.reaction_O_x = loads.reaction_O.x();
+  out.reaction_O_y = loads.reaction_O.y();
+  out.reaction_E_x = loads.reaction_E.x();
+  out.reaction_E_y = loads.reaction_E.y();
+  out.rope_tension = loads.rope_tension;
+  out.energy = 0.5 * e.q_dot.dot(e.terms.M * e.q_dot) + potential_energy(s.crane, e.q);
   out.work = y[8];
   return out;
 }

@@ -2,6 +2,7 @@
 // the paper's table (reported values beside computed ones).
 #pragma once
 
+#include <array>
 #include <string>
 #include <vector>
 
@@ -39,6 +40,41 @@ struct PaperRow {
 /// largest |nu| with its time.
 std::vector<PaperRow> paper_table(const std::vector<Sample>& samples, double window_start = 0.2,
                                   double window_end = 0.4);
+
+/// Loads of one run: what a designer checks against the steel and the hydraulics.
+struct CylinderLoads {
+  double peak_force, t_peak_force;        ///< largest |F_i| and its time [N, s]
+  double peak_pressure, t_peak_pressure;  ///< largest p_i and its time [Pa, s]
+  double holding_before;  ///< static holding force at the start pose, cargo hanging still [N]
+  double holding_after;   ///< the same at the final pose [N]
+  double dynamic_coefficient;  ///< peak |F_i| / |holding_before| [-]
+};
+struct LoadSummary {
+  std::array<CylinderLoads, 3> cylinders;
+  double peak_reaction_O, t_peak_reaction_O;  ///< largest |R_O| [N, s]
+  double static_reaction_O;                   ///< |R_O| of the start pose at rest [N]
+  double peak_reaction_E, t_peak_reaction_E;  ///< largest |R_E| [N, s]
+  double static_reaction_E;                   ///< |R_E| of the start pose at rest [N]
+  double min_rope_tension, max_rope_tension;  ///< [N]
+  double largest_sway, t_largest_sway;        ///< largest |nu| [rad, s]
+  /// Time after which every valve stays closed [s]; NaN when some valve is open at the end.
+  double t_all_closed;
+  /// Largest |nu| after t_all_closed [rad] (NaN if never all closed).
+  double residual_sway;
+  /// Swing amplitude of the cargo at the end of the run from its energy with the
+  /// boom held, acos(cos nu - l3 nu_dot^2 / (2 g)) [rad]; NaN while a valve is open.
+  double residual_amplitude;
+  double max_outreach, final_outreach;  ///< cargo x from the pivot O [m]
+  double max_height, final_height;      ///< cargo y from the pivot O [m]
+};
+
+/// The static holding forces at a pose: every valve closed, the cargo hanging
+/// still below the tip [N].
+std::array<double, 3> holding_forces(const Scenario& s, double alpha, double beta, double u3);
+
+/// Loads over a run (needs the samples). Peaks leave out the first sample when a
+/// spool starts to open at t = 0: that instant holds the model's jump to Pn A.
+LoadSummary load_summary(const Scenario& s, const SimulationResult& r);
 
 /// Mean of a column over [t_a, t_b] by the trapezoidal rule on the samples, NaN
 /// when the samples do not cover the window.

@@ -36,6 +36,9 @@ struct Sample {
   std::array<double, 3> flow;         ///< valve flows Q_i (0 when closed) [m^3/s]
   double cargo_x, cargo_y;            ///< cargo position, origin at the pivot O [m]
   double tip_x, tip_y;                ///< boom-tip position [m]
+  double reaction_O_x, reaction_O_y;  ///< force of the column on the first section at O [N]
+  double reaction_E_x, reaction_E_y;  ///< force of the first on the second section at E [N]
+  double rope_tension;                ///< [N]
   double energy;                      ///< kinetic + potential energy (5)+(6) [J]
   double work;                        ///< work done by the cylinders since t = 0 [J]
 };

@@ -165,6 +165,46 @@ std::string trajectory_csv(const std::vector<Sample>& samples) {
 // ---------------------------------------------------------------------------------------
 // summary.json
 
+namespace {
+
+// the loads of issue 4, SI units, NaN as null
+nlohmann::json loads_json(const LoadSummary& L) {
+  auto num = [](double x) -> nlohmann::json {
+    if (!std::isfinite(x)) return nullptr;
+    return x;
+  };
+  nlohmann::json cyl = nlohmann::json::array();
+  for (const CylinderLoads& c : L.cylinders)
+    cyl.push_back({{"peak_force_N", num(c.peak_force)},
+                   {"t_peak_force_s", num(c.t_peak_force)},
+                   {"peak_pressure_Pa", num(c.peak_pressure)},
+                   {"t_peak_pressure_s", num(c.t_peak_pressure)},
+                   {"holding_force_before_N", num(c.holding_before)},
+                   {"holding_force_after_N", num(c.holding_after)},
+                   {"dynamic_coefficient", num(c.dynamic_coefficient)}});
+  return {{"cylinders", cyl},
+          {"pivot_O", {{"peak_reaction_N", num(L.peak_reaction_O)},
+                       {"t_peak_s", num(L.t_peak_reaction_O)},
+                       {"static_reaction_N", num(L.static_reaction_O)},
+                       {"dynamic_coefficient", num(L.peak_reaction_O / L.static_reaction_O)}}},
+          {"knuckle_E", {{"peak_reaction_N", num(L.peak_reaction_E)},
+                         {"t_peak_s", num(L.t_peak_reaction_E)},
+                         {"static_reaction_N", num(L.static_reaction_E)},
+                         {"dynamic_coefficient", num(L.peak_reaction_E / L.static_reaction_E)}}},
+          {"rope", {{"min_tension_N", num(L.min_rope_tension)}, {"max_tension_N", num(L.max_rope_tension)}}},
+          {"cargo", {{"largest_sway_rad", num(L.largest_sway)},
+                     {"t_largest_sway_s", num(L.t_largest_sway)},
+                     {"t_all_valves_closed_s", num(L.t_all_closed)},
+                     {"residual_sway_rad", num(L.residual_sway)},
+                     {"residual_amplitude_rad", num(L.residual_amplitude)},
+                     {"max_outreach_m", num(L.max_outreach)},
+                     {"final_outreach_m", num(L.final_outreach)},
+                     {"max_height_m", num(L.max_height)},
+                     {"final_height_m", num(L.final_height)}}}};
+}
+
+}  // namespace
+
 nlohmann::json summary_json(const Scenario& s, const SimulationResult& r) {
   const std::vector<Column>& cols = trajectory_columns();
   nlohmann::json j;
@@ -175,9 +215,11 @@ nlohmann::json summary_json(const Scenario& s, const SimulationResult& r) {
   for (const Column& c : cols) units[c.name] = c.unit;
   j["columns"] = units;
 
-  // how the run ended
+  // how the run ended; "partial": the trajectory stops at status.t, before t_end, because
+  // the run ended early (a geometric limit or a solver failure, see docs/ROBUSTNESS.md)
   j["status"] = {
       {"reason", to_string(r.status.reason)},
+      {"partial", !r.status.ok()},
       {"t", number_or_null(r.status.t)},
       {"cvode_flag", r.status.cvode_flag},
       {"message", r.status.message},
@@ -223,6 +265,7 @@ nlohmann::json summary_json(const Scenario& s, const SimulationResult& r) {
     });
   }
   j["paper_table"] = table;
+  j["loads"] = loads_json(load_summary(s, r));
   return j;
 }
 
