@@ -2,8 +2,8 @@
 //
 // Problem: y' = f(t, y), y = (q, q_dot, W) in R^9, from (4) solved for q_ddot
 // (evaluate.cpp). Stiff near the start of every valve opening, so BDF with a
-// dense direct linear solver and CVODE's difference-quotient Jacobian (or the
-// analytic one on request). The time axis is cut at the spool corners: CVODE
+// dense direct linear solver and the analytic Jacobian (or CVODE's difference
+// quotients on request). The time axis is cut at the spool corners: CVODE
 // stops exactly at each (CVodeSetStopTime) and is re-initialised there, since
 // the right-hand side is only piecewise smooth in t and the set of held
 // coordinates may change. Root functions stop the run at the toggle position of
@@ -293,9 +293,11 @@ SimulationResult simulate(const Scenario& sc, const SimulationOptions& opt) {
       for (int i = 0; i < 3; ++i) closing |= ctx.open[i] && !seg.open[i];
       ctx.open = seg.open;
       if (closing) {
-        const Vec4 q(y[0], y[1], y[2], y[3]);
-        const Vec4 v = lock_velocities(sc, ctx.open, q, Vec4(y[4], y[5], y[6], y[7]));
+        const Vec4 q(y[0], y[1], y[2], y[3]), v0(y[4], y[5], y[6], y[7]);
+        const Vec4 v = lock_velocities(run, ctx.open, q, v0);
         for (int k = 0; k < 4; ++k) y[4 + k] = v[k];
+        // the kinetic energy the impulse takes out, kept so that E - E0 = W - losses
+        res.stats.lock_loss_J += kinetic_energy(run.crane, q, v0) - kinetic_energy(run.crane, q, v);
       }
       CVodeReInit(sun.mem, seg.t0, sun.y);
     }

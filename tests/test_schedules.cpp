@@ -112,3 +112,26 @@ TEST(Schedules, ImpossibleSchedulesAreRefused) {
 
 }  // namespace
 }  // namespace jibsim
+
+namespace jibsim {
+namespace {
+
+TEST(Schedules, AValveClosedByAStepStopsItsRodByAnImpulseWhoseLossIsCounted) {
+  // closing cylinder 3 at once while the telescope runs: the held coordinate stops,
+  // momentum is kept in the others, and E - E0 = W - lock losses
+  Scenario s;
+  s.solver.t_end = 1.5;
+  s.solver.rtol = 1e-10;
+  s.solver.atol = 1e-12;
+  s.crane.cylinders[2].spool.points = {{0.0, 0.0}, {0.1, 1.0}, {1.0, 1.0}, {1.0 + 1e-9, 0.0}};
+  const SimulationResult r = simulate(s);
+  ASSERT_TRUE(r.status.ok()) << r.status.message;
+  EXPECT_GT(r.stats.lock_loss_J, 0.0);
+  const double e0 = r.samples.front().energy;
+  const Sample& last = r.samples.back();
+  EXPECT_NEAR(last.energy - e0, last.work - r.stats.lock_loss_J, 1e-6 * std::abs(last.work));
+  EXPECT_EQ(last.u3_dot, 0.0);
+}
+
+}  // namespace
+}  // namespace jibsim

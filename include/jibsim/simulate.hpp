@@ -71,6 +71,9 @@ struct SolverStats {
   long nonlinear_iterations = 0;
   long convergence_failures = 0;  ///< nonlinear-solver convergence failures
   long restarts = 0;         ///< CVODE (re)initialisations at schedule corners
+  /// Kinetic energy taken out by the impulses that stop rods whose valves close
+  /// while they move (a valve closed by a step; next to nothing after a ramp) [J].
+  double lock_loss_J = 0.0;
   double wall_time_s = 0.0;  ///< [s]
 };
 

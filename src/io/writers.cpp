@@ -236,6 +236,7 @@ nlohmann::json summary_json(const Scenario& s, const SimulationResult& r) {
       {"nonlinear_iterations", st.nonlinear_iterations},
       {"convergence_failures", st.convergence_failures},
       {"restarts", st.restarts},
+      {"lock_loss_J", st.lock_loss_J},
       {"wall_time_s", number_or_null(st.wall_time_s)},
   };
 
