@@ -11,6 +11,25 @@ endif()
 option(JIBSIM_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(JIBSIM_BUILD_BENCH "Build the Google Benchmark suite" ON)
 
+# robustness builds (issue 6, docs/ROBUSTNESS.md): every target with AddressSanitizer and
+# UndefinedBehaviorSanitizer (any undefined behaviour aborts), or only the library and the
+# libFuzzer target fuzz_scenario (clang), also with both sanitizers
+option(JIBSIM_SANITIZE "Build every target with -fsanitize=address,undefined" OFF)
+option(JIBSIM_FUZZ "Build only the library and tests/fuzz/fuzz_scenario (needs clang)" OFF)
+if(JIBSIM_SANITIZE OR JIBSIM_FUZZ)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all
+                      -fno-omit-frame-pointer -g)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+if(JIBSIM_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "JIBSIM_FUZZ needs clang: -DCMAKE_CXX_COMPILER=clang++")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link)
+  set(JIBSIM_BUILD_TESTS OFF CACHE BOOL "" FORCE)
+  set(JIBSIM_BUILD_BENCH OFF CACHE BOOL "" FORCE)
+endif()
+
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(SUNDIALS 6 REQUIRED)
 find_package(tomlplusplus REQUIRED)
@@ -90,4 +109,14 @@ if(JIBSIM_BROWSER_TESTS AND JIBSIM_BUILD_TESTS)
     COMMAND ${JIBSIM_NODE} ${CMAKE_SOURCE_DIR}/tests/browser/report_test.mjs
             $<TARGET_FILE:jibsim> ${CMAKE_BINARY_DIR}/browser-test)
   set_tests_properties(browser.report_html PROPERTIES LABELS browser TIMEOUT 300)
+endif()
+
+# ---------------------------------------------------------------------------------------
+# the libFuzzer target of the scenario parser and the --set overrides (issue 6); the tool
+# itself is left out of this build
+if(JIBSIM_FUZZ)
+  set_target_properties(jibsim PROPERTIES EXCLUDE_FROM_ALL ON)
+  add_executable(fuzz_scenario tests/fuzz/fuzz_scenario.cpp)
+  target_link_libraries(fuzz_scenario PRIVATE jibsim_lib nlohmann_json::nlohmann_json)
+  target_link_options(fuzz_scenario PRIVATE -fsanitize=fuzzer)
 endif()

@@ -287,6 +287,7 @@ TEST(ReportData, CorruptCsvIsAnInputError) {
   bad.replace(bad.size() - 1, 1, "x1");
   EXPECT_NE(message(header + "\n" + bad + "\n").find("not a number"), std::string::npos);
   EXPECT_NE(message(header + "\n" + good_row + "\n" + good_row + "\n").find("increase"), std::string::npos);
+  EXPECT_NE(message(header + "\n" + good_row).find("cut short"), std::string::npos);
   EXPECT_EQ(message(header + "\n" + good_row + "\n"), "no error");
 }
 

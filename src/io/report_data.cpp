@@ -23,13 +23,18 @@ namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-std::string read_whole_file(const fs::path& path) {
+std::ifstream open_input(const fs::path& path) {
   std::error_code ec;
   if (!fs::exists(path, ec))
     throw InputError(path.string(), "", "", "missing (not the output directory of `jibsim run`?)");
   if (!fs::is_regular_file(path, ec)) throw InputError(path.string(), "", "", "not a regular file");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path.string(), "", "", "cannot be opened for reading");
+  return in;
+}
+
+std::string read_whole_file(const fs::path& path) {
+  std::ifstream in = open_input(path);
   std::ostringstream os;
   os << in.rdbuf();
   return os.str();
@@ -90,18 +95,19 @@ const std::vector<double>& RunOutputs::column(const std::string& name) const {
   return it->second;
 }
 
-void parse_trajectory_csv(const std::string& text, const std::string& source, RunOutputs& out) {
-  // the header: every needed column must be present, once
-  std::size_t pos = 0;
+void parse_trajectory_csv(std::istream& in, const std::string& source, RunOutputs& out) {
+  // lines one at a time, so that a long run is never held twice in memory
+  std::string text_line;
+  bool complete = true;  // the line read last ended with a newline
   auto next_line = [&](std::string_view& line) {
-    if (pos >= text.size()) return false;
-    std::size_t nl = text.find('\n', pos);
-    if (nl == std::string::npos) nl = text.size();
-    line = std::string_view(text).substr(pos, nl - pos);
+    if (!std::getline(in, text_line)) return false;
+    complete = !in.eof();
+    line = text_line;
     if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
-    pos = nl + 1;
     return true;
   };
+
+  // the header: every needed column must be present, once
   std::string_view line;
   if (!next_line(line) || line.empty()) throw InputError(source, "line 1", "", "empty file, no header row");
   std::vector<std::string_view> cells;
@@ -119,21 +125,20 @@ void parse_trajectory_csv(const std::string& text, const std::string& source, Ru
     }
   }
   for (std::size_t w = 0; w < wanted.size(); ++w)
-    if (!target[w]) throw InputError(source, "header", std::string(line.substr(0, 60)), "no column '" + wanted[w] + "'");
+    if (!target[w])
+      throw InputError(source, "header", std::string(line.substr(0, 60)), "no column '" + wanted[w] + "'");
 
-  // the rows: the same number of cells, numbers, time strictly increasing
+  // the rows: complete lines, the same number of cells, numbers, time increasing
   std::size_t line_no = 1;
   double t_prev = -std::numeric_limits<double>::infinity();
   while (next_line(line)) {
     ++line_no;
-    if (line.empty()) {
-      if (pos >= text.size()) break;  // the final newline
-      throw InputError(source, fmt::format("line {}", line_no), "", "empty line inside the data");
-    }
+    const std::string where = fmt::format("line {}", line_no);
+    if (!complete) throw InputError(source, where, "", "the last line has no newline (file cut short?)");
+    if (line.empty()) throw InputError(source, where, "", "empty line inside the data");
     split(line, cells);
     if (cells.size() != width)
-      throw InputError(source, fmt::format("line {}", line_no), "",
-                       fmt::format("{} cells, the header has {}", cells.size(), width));
+      throw InputError(source, where, "", fmt::format("{} cells, the header has {}", cells.size(), width));
     for (std::size_t c = 0; c < width; ++c) {
       if (slot[c] < 0) continue;
       double v;
@@ -148,8 +153,14 @@ void parse_trajectory_csv(const std::string& text, const std::string& source, Ru
                        "time must be finite and increase from row to row");
     t_prev = t;
   }
+  if (in.bad()) throw InputError(source, "", "", "read error");
   out.rows = target[0]->size();
   if (out.rows == 0) throw InputError(source, "", "", "no data rows after the header");
+}
+
+void parse_trajectory_csv(const std::string& text, const std::string& source, RunOutputs& out) {
+  std::istringstream in(text);
+  parse_trajectory_csv(in, source, out);
 }
 
 RunOutputs read_run_outputs(const std::string& dir) {
@@ -194,7 +205,8 @@ RunOutputs read_run_outputs(const std::string& dir) {
 
   // trajectory.csv
   const fs::path csv_path = fs::path(dir) / "trajectory.csv";
-  parse_trajectory_csv(read_whole_file(csv_path), csv_path.string(), out);
+  std::ifstream csv = open_input(csv_path);
+  parse_trajectory_csv(csv, csv_path.string(), out);
   return out;
 }
 

@@ -8,6 +8,7 @@
 // key and the value.
 #pragma once
 
+#include <istream>
 #include <map>
 #include <string>
 #include <vector>
@@ -38,7 +39,9 @@ struct RunOutputs {
 /// Reads DIR/trajectory.csv and DIR/summary.json. Throws InputError.
 RunOutputs read_run_outputs(const std::string& dir);
 
-/// Reads the CSV text (`source` names it in messages). Throws InputError.
+/// Reads the CSV from `in` line by line (`source` names it in messages) into
+/// out.columns and out.rows. Throws InputError.
+void parse_trajectory_csv(std::istream& in, const std::string& source, RunOutputs& out);
 void parse_trajectory_csv(const std::string& text, const std::string& source, RunOutputs& out);
 
 }  // namespace jibsim::io
