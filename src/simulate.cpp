@@ -15,6 +15,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <memory>
+#include <stdexcept>
 
 #include <cvode/cvode.h>
 #include <nvector/nvector_serial.h>
@@ -253,23 +254,29 @@ SimulationResult simulate(const Scenario& sc, const SimulationOptions& opt) {
   for (int k = 0; k < 8; ++k) at[k] = ss.atol;
   at[8] = ss.atol * sc.crane.hydraulics.pn * sc.crane.cylinders[0].area;
 
+  // CVODE: BDF, dense Newton, analytic Jacobian, roots; a setup failure here is a bug
+  // (or no memory), not a property of the scenario
+  auto setup = [](int flag, const char* what) {
+    if (flag < 0) throw std::runtime_error(fmt::format("{} failed: {}", what, flag_name(flag)));
+  };
   sun.mem = CVodeCreate(CV_BDF, sun.sunctx);
-  CVodeInit(sun.mem, rhs, 0.0, sun.y);
-  CVodeSetUserData(sun.mem, &ctx);
-  CVodeSetErrHandlerFn(sun.mem, on_error, &ctx);
-  CVodeSVtolerances(sun.mem, ss.rtol, sun.abstol);
   sun.A = SUNDenseMatrix(kStateSize, kStateSize, sun.sunctx);
   sun.LS = SUNLinSol_Dense(sun.y, sun.A, sun.sunctx);
-  CVodeSetLinearSolver(sun.mem, sun.LS, sun.A);
-  if (opt.analytic_jacobian) CVodeSetJacFn(sun.mem, jacobian);
-  CVodeSetMaxNumSteps(sun.mem, ss.max_steps);
+  if (!sun.mem || !sun.A || !sun.LS) throw std::runtime_error("cannot allocate the CVODE solver");
+  setup(CVodeInit(sun.mem, rhs, 0.0, sun.y), "CVodeInit");
+  setup(CVodeSetUserData(sun.mem, &ctx), "CVodeSetUserData");
+  setup(CVodeSetErrHandlerFn(sun.mem, on_error, &ctx), "CVodeSetErrHandlerFn");
+  setup(CVodeSVtolerances(sun.mem, ss.rtol, sun.abstol), "CVodeSVtolerances");
+  setup(CVodeSetLinearSolver(sun.mem, sun.LS, sun.A), "CVodeSetLinearSolver");
+  if (opt.analytic_jacobian) setup(CVodeSetJacFn(sun.mem, jacobian), "CVodeSetJacFn");
+  setup(CVodeSetMaxNumSteps(sun.mem, ss.max_steps), "CVodeSetMaxNumSteps");
   arm_targets(sun.mem, ctx);
   // the drive's damping changes like 1/Q while a spool opens and like 1/sqrt(s) with
   // the load, so a Jacobian kept from earlier steps misstates the stiffness and lets
   // Newton stop before it has converged (seen as repeated error-test failures):
   // a fresh Jacobian at every step costs less than the failures it prevents
-  CVodeSetJacEvalFrequency(sun.mem, 1);
-  CVodeSetLSetupFrequency(sun.mem, 1);
+  setup(CVodeSetJacEvalFrequency(sun.mem, 1), "CVodeSetJacEvalFrequency");
+  setup(CVodeSetLSetupFrequency(sun.mem, 1), "CVodeSetLSetupFrequency");
 
   auto record = [&](double t) {
     if (opt.record_samples) res.samples.push_back(make_sample(run, ctx.open, t, y));
