@@ -222,6 +222,24 @@ void add_stats(void* mem, SolverStats& st) {
   CVodeGetNumNonlinSolvConvFails(mem, &v), st.convergence_failures += v;
 }
 
+// the status of a run stopped by one of the geometric roots found at time t
+RunStatus geometric_stop(const int* found, double t, const double* y) {
+  const double gamma = y[kBeta] - y[kAlpha];
+  if (found[2])
+    return {StopReason::linkage_open, t, {},
+            fmt::format("the four-bar linkage E-D-F-G is about to stop closing at t = {:.6g} s "
+                        "(beta - alpha = {:.6g} rad, triangle D-F-G within {} of flat)",
+                        t, gamma, kLinkageMarginStop)};
+  if (found[0])
+    return {StopReason::toggle, t, {},
+            fmt::format("cylinder 2 reached the toggle position at t = {:.6g} s "
+                        "(beta - alpha = {:.6g} rad, dU2/dgamma = 0): no lever arm left",
+                        t, gamma)};
+  return {StopReason::lever_arm_lost, t, {},
+          fmt::format("cylinder 1 lost its lever arm at t = {:.6g} s (alpha = {:.6g} rad)", t,
+                      y[kAlpha])};
+}
+
 }  // namespace
 
 SimulationResult simulate(const Scenario& sc, const SimulationOptions& opt) {
@@ -344,20 +362,7 @@ SimulationResult simulate(const Scenario& sc, const SimulationOptions& opt) {
         }
         // a geometric limit: record the state there and end the run
         record(t);
-        if (found[2])
-          finish(StopReason::linkage_open, t,
-                 fmt::format("the four-bar linkage E-D-F-G is about to stop closing at t = {:.6g} s "
-                             "(beta - alpha = {:.6g} rad, triangle D-F-G within {} of flat)",
-                             t, y[kBeta] - y[kAlpha], kLinkageMarginStop));
-        else if (found[0])
-          finish(StopReason::toggle, t,
-                 fmt::format("cylinder 2 reached the toggle position at t = {:.6g} s "
-                             "(beta - alpha = {:.6g} rad, dU2/dgamma = 0): no lever arm left",
-                             t, y[kBeta] - y[kAlpha]));
-        else
-          finish(StopReason::lever_arm_lost, t,
-                 fmt::format("cylinder 1 lost its lever arm at t = {:.6g} s (alpha = {:.6g} rad)",
-                             t, y[kAlpha]));
+        res.status = geometric_stop(found, t, y);
         stopped = true;
         break;
       }
