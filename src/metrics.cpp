@@ -175,19 +175,21 @@ LoadSummary load_summary(const Scenario& s, const SimulationResult& r) {
 
   // extremes over the samples
   for (int i = 0; i < 3; ++i) out.cylinders[i] = {0.0, kNaN, -HUGE_VAL, kNaN, before[i], after[i], kNaN};
+  out.t_rope_slack = kNaN;
   out.min_rope_tension = HUGE_VAL;
   out.max_rope_tension = -HUGE_VAL;
-  // a spool that starts to open at t = 0 makes the first sample the instant of the
-  // model's jump from the holding force to Pn A at zero rod speed, (23) with s = 1; it
-  // lasts microseconds (until the rod runs at the flow's speed) and is left out of
-  // the peaks, which it would otherwise always set
-  bool skip_first = false;
-  for (int i = 0; i < 3; ++i) {
-    const SpoolSchedule& sp = s.crane.cylinders[i].spool;
-    skip_first |= sp.opening(0.0) == 0.0 && segment_at(s, 0.0).open[i] != 0;
-  }
+  // a sample at the very instant a spool starts to open or ends closing (opening 0
+  // while the valve counts as open: only the flow floor passes) shows the model's
+  // jump of (23): Pn A at zero rod speed, or the braking spike of a rod still moving
+  // as the flow vanishes. It lasts microseconds in the incompressible model and is
+  // left out of the peaks, which it would otherwise set
+  auto at_valve_instant = [](const Sample& m) {
+    for (int i = 0; i < 3; ++i)
+      if (m.opening[i] == 0.0 && m.flow[i] > 0.0) return true;
+    return false;
+  };
   for (const Sample& m : v) {
-    if (skip_first && &m == &v.front()) continue;
+    if (at_valve_instant(m)) continue;
     for (int i = 0; i < 3; ++i) {
       CylinderLoads& c = out.cylinders[i];
       if (std::abs(m.f[i]) > c.peak_force) c.peak_force = std::abs(m.f[i]), c.t_peak_force = m.t;
@@ -197,6 +199,7 @@ LoadSummary load_summary(const Scenario& s, const SimulationResult& r) {
     if (ro > out.peak_reaction_O) out.peak_reaction_O = ro, out.t_peak_reaction_O = m.t;
     if (re > out.peak_reaction_E) out.peak_reaction_E = re, out.t_peak_reaction_E = m.t;
     out.min_rope_tension = std::min(out.min_rope_tension, m.rope_tension);
+    if (m.rope_tension < 0.0 && std::isnan(out.t_rope_slack)) out.t_rope_slack = m.t;
     out.max_rope_tension = std::max(out.max_rope_tension, m.rope_tension);
     if (std::abs(m.nu) > out.largest_sway) out.largest_sway = std::abs(m.nu), out.t_largest_sway = m.t;
   }

@@ -222,6 +222,9 @@ void add_stats(void* mem, SolverStats& st) {
   CVodeGetNumNonlinSolvConvFails(mem, &v), st.convergence_failures += v;
 }
 
+// times closer than this (relative) are one instant: rounding of corner and grid times
+constexpr double kTimeEps = 1e-12;
+
 // the status of a run stopped by one of the geometric roots found at time t
 RunStatus geometric_stop(const int* found, double t, const double* y) {
   const double gamma = y[kBeta] - y[kAlpha];
@@ -331,6 +334,14 @@ SimulationResult simulate(const Scenario& sc, const SimulationOptions& opt) {
     CVodeSetStopTime(sun.mem, seg.t1);
 
     while (t < seg.t1) {
+      // grid times that rounding put at or behind the current time (a corner or a
+      // target a few ulps past a grid point): record the state here instead of asking
+      // CVODE for a time it has passed
+      while (opt.record_samples && k_next < n_out && grid_time(k_next) <= t + kTimeEps * (1.0 + t)) {
+        record(t);
+        ++k_next;
+      }
+      if (seg.t1 - t <= kTimeEps * (1.0 + t)) break;
       if (opt.stop_flag && *opt.stop_flag) {
         finish(StopReason::interrupted, t, fmt::format("interrupted at t = {:.6g} s", t));
         stopped = true;

@@ -135,3 +135,32 @@ TEST(Schedules, AValveClosedByAStepStopsItsRodByAnImpulseWhoseLossIsCounted) {
 
 }  // namespace
 }  // namespace jibsim
+
+namespace jibsim {
+namespace {
+
+TEST(Schedules, CornersAndTargetsWithinRoundingOfAnOutputTimeRunThrough) {
+  // a corner a few ulps off the grid (0.25 + 0.1 is not 350 * 0.001), and targets
+  // that are reached on a grid time: both once made CVODE refuse the next output time
+  Scenario s;
+  s.solver.t_end = 1.0;
+  s.crane.cylinders[0].spool.points = {{0.25, 0.0}, {0.25 + 0.1, 1.0}};
+  const SimulationResult a = simulate(s);
+  EXPECT_TRUE(a.status.ok()) << a.status.message;
+  EXPECT_EQ(a.samples.size(), 1001u);
+
+  Scenario paper;
+  paper.solver.t_end = 5.0;
+  const Sample at5 = simulate(paper).samples.back();
+  Scenario t = Scenario{};
+  t.solver.t_end = 7.0;
+  t.crane.cylinders[0].close_at = {"alpha", at5.alpha, 0.1};
+  t.crane.cylinders[2].close_at = {"u3", at5.u3, 0.1};
+  const SimulationResult b = simulate(t);
+  EXPECT_TRUE(b.status.ok()) << b.status.message;
+  EXPECT_EQ(b.samples.size(), 7001u);
+  for (std::size_t k = 1; k < b.samples.size(); ++k) EXPECT_GT(b.samples[k].t, b.samples[k - 1].t);
+}
+
+}  // namespace
+}  // namespace jibsim

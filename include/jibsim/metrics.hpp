@@ -56,6 +56,9 @@ struct LoadSummary {
   double peak_reaction_E, t_peak_reaction_E;  ///< largest |R_E| [N, s]
   double static_reaction_E;                   ///< |R_E| of the start pose at rest [N]
   double min_rope_tension, max_rope_tension;  ///< [N]
+  /// First time the rope tension is negative [s], NaN if never: the model assumes a
+  /// taut rope, so results after it are not physical.
+  double t_rope_slack;
   double largest_sway, t_largest_sway;        ///< largest |nu| [rad, s]
   /// Time after which every valve stays closed [s]; NaN when some valve is open at the end.
   double t_all_closed;
@@ -72,8 +75,9 @@ struct LoadSummary {
 /// still below the tip [N].
 std::array<double, 3> holding_forces(const Scenario& s, double alpha, double beta, double u3);
 
-/// Loads over a run (needs the samples). Peaks leave out the first sample when a
-/// spool starts to open at t = 0: that instant holds the model's jump to Pn A.
+/// Loads over a run (needs the samples). Peaks leave out samples taken at the very
+/// instant a spool starts to open or ends closing: they hold the model's jump to
+/// Pn A or its braking spike, which last microseconds.
 LoadSummary load_summary(const Scenario& s, const SimulationResult& r);
 
 /// Mean of a column over [t_a, t_b] by the trapezoidal rule on the samples, NaN
