@@ -36,6 +36,7 @@ find_package(tomlplusplus REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(fmt REQUIRED)
+find_package(NLopt 2.7 REQUIRED)  # valve timing optimisation (issue 5)
 
 # the shipped paper scenario, embedded in the binary as the default
 set(JIBSIM_PAPER_TOML ${CMAKE_SOURCE_DIR}/scenarios/paper2020.toml)
@@ -53,6 +54,7 @@ target_link_libraries(jibsim_lib
   PRIVATE SUNDIALS::cvode_shared SUNDIALS::nvecserial_shared
           SUNDIALS::sunmatrixdense_shared SUNDIALS::sunlinsoldense_shared
           tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json fmt::fmt)
+target_link_libraries(jibsim_lib PRIVATE ${NLOPT_LIBRARIES})
 
 file(GLOB JIBSIM_APP_SOURCES CONFIGURE_DEPENDS apps/*.cpp)
 add_executable(jibsim ${JIBSIM_APP_SOURCES})

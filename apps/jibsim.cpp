@@ -18,6 +18,8 @@
 #include "jibsim/io/scenario_toml.hpp"
 #include "sweep_command.hpp"
 #include "report_command.hpp"
+#include "study_command.hpp"
+#include "optimize_command.hpp"
 
 namespace jibsim::cli {
 
@@ -114,6 +116,10 @@ int main(int argc, char** argv) {
   add_sweep_commands(app, sweep);
   ReportCommand report;  // `report DIR` and `run --report` (report_command.cpp)
   add_report_command(app, report, run);
+  StudyCommand study;  // `study combinations` (study_command.cpp)
+  add_study_command(app, study);
+  OptimizeCommand optimize;  // `optimize` (optimize_command.cpp)
+  add_optimize_command(app, optimize);
 
   try {
     app.parse(argc, argv);
@@ -128,6 +134,8 @@ int main(int argc, char** argv) {
     if (cal_app->parsed()) return calibrate_command(cal);
     if (sweep.parsed()) return sweep.run();
     if (report.parsed()) return report.run();
+    if (study.parsed()) return study.run();
+    if (optimize.parsed()) return optimize.run();
   } catch (const jibsim::InputError& e) {
     fmt::print(stderr, "jibsim: error: {}\n", e.what());
     return kExitBadInput;

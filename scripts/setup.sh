@@ -4,7 +4,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 packages=(g++ cmake make libeigen3-dev libsundials-dev libtomlplusplus-dev nlohmann-json3-dev
-          libcli11-dev libfmt-dev libgtest-dev libbenchmark-dev
+          libcli11-dev libfmt-dev libgtest-dev libbenchmark-dev libnlopt-cxx-dev
           gnuplot-nox fonts-dejavu-core zlib1g-dev)  # reports: figures, their font, PNG checks
 missing=()
 for p in "${packages[@]}"; do

@@ -1,0 +1,322 @@
+// optimize_command.cpp - `jibsim optimize`: valve timings by NLopt for a move to a
+// target pose (jibsim/optimize.hpp does the work). Parses the options, shows
+// progress on a terminal, writes DIR/best.toml, convergence.csv, comparison.csv,
+// comparison.md and result.json as one atomic set, and with --report also
+// DIR/sway.svg and DIR/sway.png (nu(t) of the baseline and the optimum, gnuplot).
+//
+// Exit codes: 0 converged or budget spent (the best point is written either way),
+// 2 usage, 3 bad input (bounds, objective, infeasible pressure limit, ...),
+// 4 no feasible candidate found, 128 + signal when interrupted (best so far written).
+#include "optimize_command.hpp"
+
+#include <fcntl.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <csignal>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <system_error>
+
+#include <fmt/format.h>
+
+#include "commands.hpp"
+#include "jibsim/error.hpp"
+#include "jibsim/io/file_set.hpp"
+#include "jibsim/io/scenario_toml.hpp"
+#include "jibsim/optimize.hpp"
+
+extern char** environ;
+
+namespace jibsim::cli {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+volatile bool g_optimize_stop = false;
+volatile std::sig_atomic_t g_optimize_signal = 0;
+
+extern "C" void on_optimize_signal(int sig) {
+  g_optimize_signal = sig;
+  g_optimize_stop = true;
+}
+
+// SIGINT / SIGTERM handlers for the lifetime of the object
+class OptimizeSignals {
+ public:
+  OptimizeSignals() {
+    struct sigaction action {};
+    action.sa_handler = on_optimize_signal;
+    sigemptyset(&action.sa_mask);
+    sigaction(SIGINT, &action, &old_int_);
+    sigaction(SIGTERM, &action, &old_term_);
+  }
+  ~OptimizeSignals() {
+    sigaction(SIGINT, &old_int_, nullptr);
+    sigaction(SIGTERM, &old_term_, nullptr);
+  }
+  OptimizeSignals(const OptimizeSignals&) = delete;
+  OptimizeSignals& operator=(const OptimizeSignals&) = delete;
+
+ private:
+  struct sigaction old_int_ {};
+  struct sigaction old_term_ {};
+};
+
+// "A:B:C" or one number for all three
+std::array<double, 3> parse_triple(const std::string& text, const char* option, bool allow_single) {
+  std::array<double, 3> v{};
+  std::vector<std::string> parts;
+  std::stringstream in(text);
+  for (std::string p; std::getline(in, p, ':');) parts.push_back(p);
+  if (allow_single && parts.size() == 1 && parse_number(parts[0], v[0])) return {v[0], v[0], v[0]};
+  if (parts.size() != 3 || !parse_number(parts[0], v[0]) || !parse_number(parts[1], v[1]) ||
+      !parse_number(parts[2], v[2]))
+    throw InputError(option, option + 2, text,
+                     allow_single ? "expected one number or three, A:B:C" : "expected three numbers ALPHA:BETA:U3");
+  return v;
+}
+
+void prepare_output_dir(const std::string& dir) {
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec) throw InputError(dir, "output", "", "cannot create the output directory: " + ec.message());
+  if (!fs::is_directory(dir, ec)) throw InputError(dir, "output", "", "not a directory");
+  if (::access(dir.c_str(), W_OK | X_OK) != 0)
+    throw InputError(dir, "output", "", "the output directory is not writable");
+}
+
+std::string read_whole(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// text inside a single-quoted gnuplot string
+std::string gp_quote(const std::string& text) {
+  std::string out;
+  for (char c : text)
+    if (c == '\'') out += "''";
+    else if (static_cast<unsigned char>(c) >= 0x20) out += c;
+  return out;
+}
+
+// nu(t) of the baseline and the optimum as SVG and PNG, drawn by gnuplot in a
+// private temporary directory under `dir`
+std::pair<std::string, std::string> sway_figure(const optimize::Result& r, const std::string& dir) {
+  SimulationOptions so;
+  const SimulationResult base = simulate(r.baseline_scenario, so);
+  const SimulationResult best = simulate(r.best_scenario, so);
+  std::string tmpl = (fs::absolute(dir) / ".optimize-figure-XXXXXX").string();
+  if (!::mkdtemp(tmpl.data())) throw InputError(dir, "output", "", "cannot create a temporary directory");
+  const fs::path tmp = tmpl;
+  struct Cleanup {
+    fs::path p;
+    ~Cleanup() {
+      std::error_code ec;
+      fs::remove_all(p, ec);
+    }
+  } cleanup{tmp};
+
+  // the script with the data inline, every 10th sample
+  const double deg = 180.0 / M_PI;
+  std::string script = fmt::format(
+      "set terminal svg size 800,500 dynamic font 'DejaVu Sans,12'\n"
+      "set output '{}'\n"
+      "set title 'Cargo sway: simultaneous opening vs optimised valve timing'\n"
+      "set xlabel 't [s]'\nset ylabel 'nu [deg]'\nset grid\nset key top right\n"
+      "$base << EOD\n",
+      gp_quote((tmp / "sway.svg").string()));
+  for (std::size_t k = 0; k < base.samples.size(); k += 10)
+    script += fmt::format("{} {}\n", base.samples[k].t, deg * base.samples[k].nu);
+  script += "EOD\n$best << EOD\n";
+  for (std::size_t k = 0; k < best.samples.size(); k += 10)
+    script += fmt::format("{} {}\n", best.samples[k].t, deg * best.samples[k].nu);
+  script += "EOD\n";
+  const std::string plot = fmt::format(
+      "set arrow 1 from {0},graph 0 to {0},graph 1 nohead dt 2 lc rgb '#1f77b4'\n"
+      "set arrow 2 from {1},graph 0 to {1},graph 1 nohead dt 2 lc rgb '#d62728'\n"
+      "plot $base with lines lw 1.5 lc rgb '#1f77b4' title 'simultaneous opening (all closed at {0:.2f} s)', "
+      "$best with lines lw 1.5 lc rgb '#d62728' title 'optimum (all closed at {1:.2f} s)'\n",
+      r.baseline.measures.cycle_time, r.best.measures.cycle_time);
+  script += plot;
+  script += fmt::format("set terminal pngcairo size 1000,625 font 'DejaVu Sans,11'\nset output '{}'\n",
+                        gp_quote((tmp / "sway.png").string()));
+  script += "replot\nunset output\n";
+  const fs::path script_path = tmp / "sway.gp";
+  {
+    std::ofstream out(script_path);
+    out << script;
+    if (!out) throw InputError(dir, "output", "", "cannot write the gnuplot script");
+  }
+
+  // gnuplot without a shell, its messages to a file
+  const char* env = std::getenv("JIBSIM_GNUPLOT");
+  const std::string program = env && *env ? env : "gnuplot";
+  const std::string err_path = (tmp / "gnuplot.err").string();
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addopen(&actions, 0, "/dev/null", O_RDONLY, 0);
+  posix_spawn_file_actions_addopen(&actions, 1, "/dev/null", O_WRONLY, 0);
+  posix_spawn_file_actions_addopen(&actions, 2, err_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  std::string script_arg = script_path.string();
+  char* argv[] = {const_cast<char*>(program.c_str()), script_arg.data(), nullptr};
+  pid_t pid = 0;
+  const int rc = ::posix_spawnp(&pid, program.c_str(), &actions, nullptr, argv, environ);
+  posix_spawn_file_actions_destroy(&actions);
+  if (rc != 0)
+    throw InputError("gnuplot", "program", program,
+                     rc == ENOENT ? "not found; install the Debian package gnuplot-nox (scripts/setup.sh does)"
+                                  : std::string("cannot be started: ") + std::strerror(rc));
+  int status = 0;
+  while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+  }
+  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0)
+    throw InputError("gnuplot", "program", program, "failed: " + read_whole(err_path));
+  return {read_whole(tmp / "sway.svg"), read_whole(tmp / "sway.png")};
+}
+
+// a one-line progress display, redrawn at most every 0.1 s
+class Progress {
+ public:
+  void update(long done, long total, double best) {
+    const auto now = std::chrono::steady_clock::now();
+    if (done < total && now - last_ < std::chrono::milliseconds(100)) return;
+    last_ = now;
+    const double elapsed = std::chrono::duration<double>(now - start_).count();
+    fmt::print(stderr, "\roptimize: {}/{} evaluations, best {}, {:.1f} s ", done, total,
+               std::isfinite(best) ? fmt::format("{:.6g}", best) : std::string("(none feasible)"), elapsed);
+  }
+
+ private:
+  std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
+  std::chrono::steady_clock::time_point last_{};
+};
+
+}  // namespace
+
+int optimize_command(const OptimizeOptions& o) {
+  OptimizeSignals signals;
+  g_optimize_stop = false;
+  g_optimize_signal = 0;
+
+  // the problem
+  const Scenario base = load_scenario(o.scenario_path, o.overrides);
+  optimize::Options opt;
+  for (const std::string& v : o.vary) opt.variables.push_back(optimize::parse_variable(v));
+  for (const std::string& f : o.fix) optimize::apply_fixed(f, opt.fixed);
+  opt.objective = optimize::parse_objective(o.objective);
+  opt.method = o.method;
+  opt.target_time = o.target_time;
+  if (!o.target.empty()) {
+    const std::array<double, 3> t = parse_triple(o.target, "--target", false);
+    opt.has_target = true;
+    opt.target = {t[0], t[1], t[2]};
+  }
+  opt.max_pressure = o.max_pressure;
+  opt.pose_tolerance = parse_triple(o.pose_tolerance, "--pose-tolerance", true);
+  opt.settle = o.settle;
+  opt.t_end = o.t_end;
+  opt.starts = o.starts;
+  opt.threads = o.threads;
+  opt.seed = o.seed;
+  opt.max_evals = o.max_evals;
+  opt.max_time = o.max_time;
+  opt.xtol = o.xtol;
+  opt.stop_flag = &g_optimize_stop;
+  optimize::check(base, opt);
+  prepare_output_dir(o.output_dir);
+
+  Progress bar;
+  const bool tty = ::isatty(STDERR_FILENO);
+  if (tty) opt.progress = [&bar](long done, long total, double best) { bar.update(done, total, best); };
+  const optimize::Result r = optimize::run(base, opt);
+  if (tty) fmt::print(stderr, "\n");
+
+  // the outputs as one set
+  const fs::path dir = o.output_dir;
+  std::vector<io::OutputFile> files;
+  if (!r.best.x.empty()) files.push_back({(dir / "best.toml").string(), io::to_toml(r.best_scenario)});
+  files.push_back({(dir / "convergence.csv").string(), optimize::convergence_csv(r)});
+  files.push_back({(dir / "comparison.csv").string(), optimize::comparison_csv(r)});
+  files.push_back({(dir / "comparison.md").string(), optimize::comparison_markdown(r)});
+  files.push_back({(dir / "result.json").string(), optimize::result_json(r)});
+  if (o.report && !r.best.x.empty()) {
+    const auto [svg, png] = sway_figure(r, o.output_dir);
+    files.push_back({(dir / "sway.svg").string(), svg});
+    files.push_back({(dir / "sway.png").string(), png});
+  }
+  io::write_files_atomically(files);
+
+  // what happened
+  fmt::print("jibsim: optimize: {} - {}\n", r.status, r.message);
+  fmt::print("objective {}: baseline {}, optimum {} ({} evaluations, {:.1f} s)\n", o.objective,
+             short_number(r.baseline.objective), short_number(r.best.objective), r.history.size(), r.wall_time_s);
+  fmt::print("residual sway {} rad -> {} rad, cycle time {} s -> {} s\n",
+             short_number(r.baseline.measures.residual_sway), short_number(r.best.measures.residual_sway),
+             short_number(r.baseline.measures.cycle_time), short_number(r.best.measures.cycle_time));
+  fmt::print("wrote {}\n", o.output_dir);
+
+  if (r.status == "interrupted") return 128 + (g_optimize_signal ? static_cast<int>(g_optimize_signal) : SIGINT);
+  if (r.status == "infeasible") {
+    fmt::print(stderr, "jibsim: optimize: infeasible: {}\n", r.message);
+    return kExitEndedEarly;
+  }
+  return kExitOk;
+}
+
+void add_optimize_command(CLI::App& app, OptimizeCommand& c) {
+  OptimizeOptions& o = c.options;
+  CLI::App* a = app.add_subcommand(
+      "optimize",
+      "Choose valve timings with NLopt for a move from the scenario's start pose to a\n"
+      "target pose (default: where its own motion is at --target-time): each valve opens\n"
+      "at its start over its opening ramp to its level and closes on its target over its\n"
+      "closing ramp. Writes DIR/best.toml, convergence.csv, comparison.csv/.md, result.json.\n"
+      "Without SCENARIO, the paper's case embedded in the binary is the base.");
+  c.app = a;
+  a->add_option("scenario", o.scenario_path, "Base scenario file (TOML, format_version = 1)")->option_text("SCENARIO");
+  a->add_option("-o,--output", o.output_dir, "Output directory, created if missing")->option_text("DIR")->required();
+  a->add_option("--set", o.overrides, "Override a key of the base scenario")->option_text("KEY=VALUE")->allow_extra_args(false);
+  a->add_option("--vary", o.vary,
+                "A decision variable within bounds, optionally with the initial value of\n"
+                "start 0; PARAM: start, open_ramp, close_ramp [s], level (0-1], close_shift\n"
+                "[rad or m]; repeatable, e.g. --vary cylinder1.start=0:2")
+      ->option_text("cylinderN.PARAM=LO:HI[:X0]")
+      ->allow_extra_args(false)
+      ->required();
+  a->add_option("--fix", o.fix, "A parameter held at a value other than the paper's, e.g. cylinder3.level=0.8")
+      ->option_text("cylinderN.PARAM=VALUE")
+      ->allow_extra_args(false);
+  a->add_option("--objective", o.objective,
+                "A measure or a weighted sum W*NAME+W*NAME: residual_sway, residual_peak,\n"
+                "largest_sway [rad], cycle_time [s], peak_pressure[1-3] [MPa],\n"
+                "dynamic_coefficient[1-3] [-]")
+      ->option_text("EXPR [residual_sway]");
+  a->add_option("--method", o.method,
+                "cobyla (default), bobyqa, neldermead, sbplx (local); isres, direct, crs (global)")
+      ->option_text("M [cobyla]");
+  a->add_option("--target-time", o.target_time, "Target pose: the base motion at this time [s]")->option_text("T [5]");
+  a->add_option("--target", o.target, "Target pose given directly [rad, rad, m]")->option_text("ALPHA:BETA:U3");
+  a->add_option("--max-pressure", o.max_pressure, "Limit on every working pressure [Pa]")->option_text("P [none]");
+  a->add_option("--pose-tolerance", o.pose_tolerance, "Final pose tolerance for alpha, beta [rad] and u3 [m]")
+      ->option_text("T or TA:TB:TU [0.02]");
+  a->add_option("--settle", o.settle, "Run time after the latest possible close [s]")->option_text("S [3]");
+  a->add_option("--t-end", o.t_end, "End of every run [s] instead of the automatic one")->option_text("T");
+  a->add_option("--starts", o.starts, "Starting points (start 0 at X0 or the box centre)")->option_text("N [4]");
+  a->add_option("--threads", o.threads, "Worker threads, one start each")->option_text("T [all cores]")
+      ->check(CLI::NonNegativeNumber);
+  a->add_option("--seed", o.seed, "Seed of the starting points and of NLopt")->option_text("S [0]");
+  a->add_option("--max-evals", o.max_evals, "Simulations over all starts, split evenly")->option_text("N [400]");
+  a->add_option("--max-time", o.max_time, "Wall-time budget [s]")->option_text("T [none]");
+  a->add_option("--xtol", o.xtol, "Stop a start when its step is below XTOL times the box width")->option_text("X [1e-4]");
+  a->add_flag("--report", o.report, "Also draw DIR/sway.svg and DIR/sway.png with gnuplot");
+}
+
+}  // namespace jibsim::cli

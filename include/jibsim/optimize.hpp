@@ -1,0 +1,226 @@
+// optimize.hpp - valve timing optimisation (issue 5): per-valve start times,
+// opening and closing ramps, opening levels and close-target shifts chosen by
+// NLopt so that the cargo reaches a target pose with the least residual sway (or
+// another objective), within pressure and pose constraints.
+//
+// Every candidate is one scenario: the base crane and start pose, each valve
+// opened toward the target at `start` over `open_ramp` to `level`, and closed by a
+// TargetClose on its own coordinate (cylinder 1 on alpha*, cylinder 2 on
+// u2* = U2(beta* - alpha*), cylinder 3 on u3*, each plus `close_shift`) over
+// `close_ramp`. Reaching the pose is therefore structural; the final pose is still
+// checked against a tolerance, because a closing ramp lets each link run on past
+// its target by about rate * ramp / 2.
+//
+// Constraints are g <= 0, scaled to be dimensionless: peak pressure / limit - 1
+// and |final - target| / tolerance - 1 for alpha, beta and u3. COBYLA and ISRES
+// take them as NLopt inequality constraints; the other methods minimise the
+// objective plus kPenaltyWeight * sum(max(g, 0)). A candidate whose run ends early
+// or whose valves do not all close before t_end is "failed": objective
+// kFailedObjective and every constraint +1.
+//
+// Multi-start: start 0 is the given initial point (the box centre by default),
+// the others are uniform in the box from a counter-based generator of the seed.
+// Each start runs whole on one thread with its own NLopt instance and NLopt seed,
+// so a run with an evaluation budget is reproducible whatever the thread count.
+// Everything is SI; bad options throw InputError with the option as source.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "jibsim/metrics.hpp"
+#include "jibsim/scenario.hpp"
+#include "jibsim/simulate.hpp"
+
+namespace jibsim::optimize {
+
+/// The timing of one valve.
+struct ValveTiming {
+  double start = 0.0;        ///< time the spool starts to open [s]
+  double open_ramp = 0.1;    ///< opening time of the spool [s]
+  double close_ramp = 0.1;   ///< closing time once the target is crossed [s]
+  double level = 1.0;        ///< spool opening held between the ramps, (0, 1] [-]
+  double close_shift = 0.0;  ///< close target minus the target coordinate [rad or m]
+};
+/// The paper's simultaneous opening: every valve as ValveTiming{}.
+using Timings = std::array<ValveTiming, 3>;
+
+/// Which field of a ValveTiming a decision variable sets.
+enum class Parameter { start, open_ramp, close_ramp, level, close_shift };
+const char* to_string(Parameter p);
+
+/// One decision variable: `cylinderN.PARAM=LO:HI` or `cylinderN.PARAM=LO:HI:X0`.
+struct Variable {
+  int cylinder = 0;  ///< 0, 1, 2
+  Parameter parameter = Parameter::start;
+  double lo = 0.0, hi = 0.0;
+  double x0 = 0.0;        ///< initial value of start 0
+  bool has_x0 = false;    ///< false: the centre of [lo, hi]
+  std::string spec;       ///< as given
+  std::string name() const;  ///< "cylinder1.start"
+};
+
+/// Parses a --vary spec; bad syntax, lo >= hi, non-finite numbers or bounds outside
+/// the physical range of the parameter throw InputError("--vary", spec, ...).
+/// Ranges: start in [0, 60] s, ramps in [1e-3, 10] s, level in (0, 1], close_shift
+/// within +-0.5 (rad or m).
+Variable parse_variable(const std::string& spec);
+
+/// A fixed value `cylinderN.PARAM=VALUE` (--fix), same ranges.
+void apply_fixed(const std::string& spec, Timings& timings);
+
+/// The objective: a weighted sum of named measures. Names (units in which they
+/// enter the sum): residual_sway (energy swing amplitude after all valves closed,
+/// rad), residual_peak (largest |nu| after all closed, rad), largest_sway (rad),
+/// cycle_time (s), peak_pressure (largest of the three, MPa), peak_pressure1..3,
+/// dynamic_coefficient (largest of the three, -), dynamic_coefficient1..3.
+struct Term {
+  double weight = 1.0;
+  std::string name;
+};
+struct Objective {
+  std::vector<Term> terms;
+  std::string text;  ///< as given
+};
+/// "residual_sway" or "1*residual_sway+0.1*cycle_time"; throws InputError("--objective", ...).
+Objective parse_objective(const std::string& text);
+/// The names parse_objective accepts.
+const std::vector<std::string>& measure_names();
+
+/// NLopt algorithms offered: local (derivative-free) cobyla (default), bobyqa,
+/// neldermead, sbplx; global isres, direct (DIRECT-L), crs (CRS2 with local mutation).
+const std::vector<std::string>& method_names();
+bool is_global(const std::string& method);
+/// true for methods that take the constraints natively (cobyla, isres).
+bool takes_constraints(const std::string& method);
+
+/// The target pose.
+struct TargetPose {
+  double alpha = 0.0, beta = 0.0, u3 = 0.0;  ///< [rad, rad, m]
+};
+
+struct Options {
+  std::vector<Variable> variables;
+  Timings fixed;                 ///< values of every parameter not varied
+  Objective objective = parse_objective("residual_sway");
+  std::string method = "cobyla";
+  /// Target: where the simultaneous opening (every valve opened over 0.1 s at t = 0,
+  /// the paper's motion) is at target_time (half an output step later when that is
+  /// an output time, as the combination study does), unless `target` is given.
+  double target_time = 5.0;
+  bool has_target = false;
+  TargetPose target;
+  double max_pressure = 0.0;     ///< pressure limit [Pa]; 0: none
+  /// Final-pose tolerances for alpha, beta [rad] and u3 [m].
+  std::array<double, 3> pose_tolerance{0.02, 0.02, 0.02};
+  double settle = 3.0;           ///< run time beyond the latest possible close [s]
+  double t_end = 0.0;            ///< end of every run [s]; 0: from the bounds and settle
+  int starts = 4;                ///< multi-start count
+  int threads = 0;               ///< 0: min(starts, hardware threads)
+  std::uint64_t seed = 0;
+  long max_evals = 400;          ///< total simulations over all starts; split evenly
+  double max_time = 0.0;         ///< wall-time budget [s]; 0: none
+  double xtol = 1e-4;            ///< stop when a step is below xtol * (hi - lo)
+  /// Polled in every evaluation; when true every start stops. May be null.
+  const volatile bool* stop_flag = nullptr;
+  /// Called after every evaluation with (evaluations done, budget, best objective
+  /// so far or NaN), from one thread at a time.
+  std::function<void(long, long, double)> progress;
+};
+
+inline constexpr double kPenaltyWeight = 10.0;
+inline constexpr double kFailedObjective = 1e3;
+/// Constraint names, in the order of Evaluation::constraints.
+inline constexpr std::array<const char*, 4> kConstraintNames{"pressure", "pose_alpha",
+                                                             "pose_beta", "pose_u3"};
+
+/// The measures of one run.
+struct Measures {
+  double residual_sway = 0, residual_peak = 0, largest_sway = 0, cycle_time = 0;
+  std::array<double, 3> peak_pressure{}, dynamic_coefficient{};
+  std::array<double, 3> final_pose{};  ///< alpha, beta, u3 at the end [rad, rad, m]
+};
+
+/// One evaluated candidate.
+struct Evaluation {
+  int start = 0;        ///< which start
+  long index = 0;       ///< evaluation number within its start, from 1
+  std::vector<double> x;
+  bool failed = false;  ///< run ended early or a valve did not close
+  std::string note;     ///< why it failed; else empty
+  Measures measures;
+  double objective = kFailedObjective;  ///< the weighted sum (no penalty)
+  std::array<double, 4> constraints{1, 1, 1, 1};  ///< g <= 0 feasible
+  bool feasible = false;  ///< not failed and every g <= kFeasibilityTolerance
+};
+inline constexpr double kFeasibilityTolerance = 1e-6;
+
+/// Why a start ended: NLopt's result in words.
+struct StartResult {
+  int start = 0;
+  std::string nlopt_result;  ///< e.g. "XTOL_REACHED", "MAXEVAL_REACHED"
+  bool budget = false;       ///< stopped by the evaluation or time budget
+  long evaluations = 0;
+};
+
+struct Result {
+  /// "converged" (every start stopped by its tolerances), "budget" (some start
+  /// hit the evaluation or time budget), "infeasible" (no feasible candidate), or
+  /// "interrupted" (the stop flag).
+  std::string status;
+  std::string message;          ///< one sentence for people
+  TargetPose start_pose, target;
+  double u2_target = 0.0;       ///< [m]
+  double t_end = 0.0;           ///< of every run [s]
+  std::vector<Variable> variables;
+  Timings best_timings, baseline_timings;
+  Evaluation best;              ///< the best feasible candidate (the best failed-free one if none)
+  Evaluation baseline;          ///< the paper's simultaneous opening, same target and t_end
+  Scenario best_scenario, baseline_scenario;
+  std::vector<Evaluation> history;  ///< every evaluation, ordered by (start, index)
+  std::vector<StartResult> starts;
+  double wall_time_s = 0.0;
+};
+
+/// The target pose of the options (explicit, or the base motion at target_time).
+/// Throws InputError("--target-time", ...) when the base run ends before it.
+TargetPose target_pose(const Scenario& base, const Options& options);
+
+/// The scenario of one set of timings: see the file comment. A valve whose
+/// coordinate already sits at its target stays shut. Throws InputError from validate.
+Scenario timed_scenario(const Scenario& base, const TargetPose& target, const Timings& timings,
+                        double t_end);
+
+/// Timings with the decision variables set to x.
+Timings timings_at(const Options& options, const std::vector<double>& x);
+
+/// Simulates one scenario and measures it against the options (objective and
+/// constraints); never throws for a failed run.
+Evaluation evaluate(const Scenario& scenario, const TargetPose& target, const Options& options);
+
+/// The value of a measure by name (units of parse_objective).
+double measure(const Measures& m, const std::string& name);
+
+/// Checks the options against the base scenario: variables given once, bounds
+/// that give valid scenarios, a pressure limit above the static holding pressure
+/// at the start and target poses (else the problem is infeasible), budgets > 0.
+/// Throws InputError.
+void check(const Scenario& base, const Options& options);
+
+/// Runs the optimisation. Throws InputError for bad options.
+Result run(const Scenario& base, const Options& options);
+
+/// convergence.csv: start, evaluation (global, in file order), index within the
+/// start, the variables, objective, every measure, the constraints, feasible,
+/// failed, best_so_far (best feasible objective over the rows so far).
+std::string convergence_csv(const Result& r);
+/// comparison.csv (SI) and comparison.md: the baseline beside the optimum.
+std::string comparison_csv(const Result& r);
+std::string comparison_markdown(const Result& r);
+/// result.json: status, target, variables, best x, objective, measures, starts.
+std::string result_json(const Result& r);
+
+}  // namespace jibsim::optimize

@@ -1,0 +1,151 @@
+// study.hpp - the combination study of issue 4: one start pose, one target pose,
+// and the standard ways of getting from one to the other with the three valves
+// (each link alone, one after another, pairs at once, all at once, staggered
+// starts), each simulated to rest and compared by cycle time, sway and loads.
+//
+// A strategy is a list of stages; the valves of a stage open (each after its own
+// delay from the stage's start) when every valve of the stage before has closed.
+// Every valve closes on its own target by a ramp (crane.hpp, TargetClose):
+// cylinder 1 on alpha*, cylinder 2 on u2* = U2(beta* - alpha*) (it drives gamma =
+// beta - alpha only, so the pose ends at the target whatever cylinder 1 does
+// before or after), cylinder 3 on u3*. A later stage's opening time is read off
+// a run of the stages before it: valves of later stages are shut until then, so
+// that run is exactly the start of the full one, and no iteration is needed.
+//
+// By default the target pose is where the all-at-once motion (every valve opened
+// over the opening ramp at t = 0, the paper's case) is at t = 5 s.
+//
+// Everything is SI. Bad options and unreachable targets throw InputError with
+// source "study" and the option's name as key.
+#pragma once
+
+#include <array>
+#include <limits>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "jibsim/metrics.hpp"
+#include "jibsim/scenario.hpp"
+#include "jibsim/simulate.hpp"
+
+namespace jibsim::study {
+
+/// The pose to reach: the three driven coordinates.
+struct TargetPose {
+  double alpha = 0.0;  ///< alpha* [rad]
+  double beta = 0.0;   ///< beta* [rad]
+  double u3 = 0.0;     ///< u3* [m]
+  /// Time of the all-at-once motion the pose was taken from; NaN when given [s].
+  double from_time = std::numeric_limits<double>::quiet_NaN();
+};
+
+/// What the study runs.
+struct Options {
+  /// The target pose is where the all-at-once motion is at this time [s] ...
+  double target_time = 5.0;
+  /// ... unless given here, coordinate by coordinate [rad, rad, m].
+  std::optional<double> target_alpha, target_beta, target_u3;
+  double close_ramp = 0.1;  ///< spool closing time when a link reaches its target [s]
+  double open_ramp = 0.1;   ///< spool opening time, the paper's 0.1 s [s]
+  double settle = 5.0;      ///< run time after the last valve has closed [s]
+  /// Delays between the valve openings of the staggered strategies (1, then 2
+  /// after d, then 3 after 2 d) [s].
+  std::vector<double> stagger_delays{0.25, 0.5};
+  /// Names or kinds of the strategies to run (see strategy_names()); empty: all.
+  std::vector<std::string> strategies;
+};
+
+/// One valve of a stage: which cylinder (0, 1, 2), opened this long after the
+/// stage starts [s].
+struct StageValve {
+  int cylinder = 0;
+  double delay = 0.0;
+};
+
+/// A way of moving the links: stages run one after another.
+struct Strategy {
+  std::string name;   ///< e.g. "seq-2-1-3"
+  std::string kind;   ///< "single", "sequential", "pair", "simultaneous", "staggered"
+  std::string description;  ///< one line for people
+  std::vector<std::vector<StageValve>> stages;
+};
+
+/// The standard strategies of issue 4 with these stagger delays: each link alone,
+/// the six orders one after another, the three pairs with the third link after,
+/// all at once, and the staggered starts.
+std::vector<Strategy> standard_strategies(const std::vector<double>& stagger_delays);
+
+/// The names and kinds `Options::strategies` accepts.
+std::vector<std::string> strategy_names(const std::vector<double>& stagger_delays);
+
+/// The outcome of one strategy.
+struct StrategyResult {
+  Strategy strategy;
+  RunStatus status;  ///< of the last run of the strategy
+  bool all_closed = false;  ///< every valve that opened reached its target and closed
+  std::string note;  ///< why the strategy fell short (run ended, valve never closed); else empty
+  std::array<double, 3> open_time;   ///< when each valve starts to open, NaN if never [s]
+  std::array<double, 3> close_time;  ///< when each valve is shut again, NaN if never [s]
+  double cycle_time;  ///< time at which the last valve has closed [s]; NaN if one never did
+  /// The whole target pose reached: every link within its closing ramp's travel (for
+  /// single-link strategies always false: they move one link only).
+  bool target_reached = false;
+  std::array<double, 3> final_error;  ///< final alpha - alpha*, beta - beta*, u3 - u3* [rad, rad, m]
+  std::array<double, 3> tolerance;    ///< the ramp's travel for alpha, beta, u3 [rad, rad, m]
+  double largest_sway;        ///< largest |nu| [rad]
+  double residual_sway;       ///< largest |nu| after the last close [rad]
+  double residual_amplitude;  ///< swing amplitude at the end of the run [rad]
+  std::array<double, 3> peak_pressure;        ///< largest p_i [Pa]
+  std::array<double, 3> peak_force;           ///< largest |F_i| [N]
+  std::array<double, 3> dynamic_coefficient;  ///< peak |F_i| / |holding force at the start| [-]
+  /// peak |F_i| over the larger of the holding forces at the start and at the end: the
+  /// part of the peak that the change of pose does not explain [-]
+  std::array<double, 3> dynamic_coefficient_larger_holding;
+  double peak_reaction_O, peak_reaction_E;    ///< largest |R_O|, |R_E| [N]
+  double static_reaction_O, static_reaction_E;  ///< at the start pose at rest [N]
+  double max_rope_tension;    ///< [N]
+  double final_outreach, final_height;  ///< cargo from the pivot O at the end [m]
+  double t_end;               ///< end of the final run [s]
+  int runs = 0;               ///< simulations this strategy needed (cached stages not counted)
+};
+
+struct StudyResult {
+  Options options;
+  TargetPose start;   ///< the scenario's initial pose
+  TargetPose target;
+  std::string target_source;  ///< how the target was set, for people
+  double u2_target;   ///< U2(beta* - alpha*), the close value of cylinder 2 [m]
+  std::vector<StrategyResult> rows;  ///< one per strategy, in the order run
+};
+
+/// Checks the options (names the option as key) and that the target pose can be
+/// reached from the start pose: alpha* inside the lever-arm range of cylinder 1,
+/// no toggle of cylinder 2 and a closing linkage between gamma_0 and gamma*, u3*
+/// above -l2/2. Throws InputError.
+void check(const Scenario& base, const Options& options, const TargetPose& target);
+
+/// The target pose of the options: the explicit values, the rest from the
+/// all-at-once motion at options.target_time. When that time is an output time
+/// (k output_dt), the pose is taken half an output step later: the all-at-once
+/// strategy reaches all three targets at that instant, and simulate cannot yet
+/// handle a target reached within rounding of an output time. Throws InputError.
+TargetPose target_pose(const Scenario& base, const Options& options);
+
+/// The scenario of one strategy: base crane and start pose, valves opened at
+/// `open_time` (NaN: shut throughout) with the opening sign toward the target,
+/// closing on their targets; run until t_end.
+Scenario strategy_scenario(const Scenario& base, const TargetPose& target,
+                           const std::array<double, 3>& open_time, double open_ramp,
+                           double close_ramp, double t_end);
+
+/// Time at which valve i is shut for good in a run (between samples, from the
+/// slope of its closing ramp); NaN while it is open at the end, `if_never` when it
+/// never opened [s].
+double close_time(const std::vector<Sample>& samples, int i, double if_never);
+
+/// Runs the study. Throws InputError for bad options or targets; a strategy whose
+/// run fails is a row with its status, not an exception.
+StudyResult run_study(const Scenario& base, const Options& options);
+
+}  // namespace jibsim::study

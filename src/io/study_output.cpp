@@ -1,0 +1,364 @@
+// study_output.cpp - study.csv, study.md and study.json from a StudyResult, and the
+// comparison figure: a gnuplot script with the numbers inline as data blocks,
+// run without a shell (posix_spawnp) in a private temporary directory.
+#include "jibsim/io/study_output.hpp"
+
+#include <fcntl.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include "jibsim/error.hpp"
+
+extern char** environ;
+
+namespace jibsim::io {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr double kDeg = 180.0 / M_PI;
+
+// a number for CSV: full precision, "nan" when not finite
+std::string csv_number(double x) { return std::isfinite(x) ? fmt::format("{:.10g}", x) : "nan"; }
+
+// a number for people: d decimals, "-" when not finite
+std::string fixed(double x, int d) { return std::isfinite(x) ? fmt::format("{:.{}f}", x, d) : "-"; }
+
+nlohmann::json number_or_null(double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); }
+
+nlohmann::json triple(const std::array<double, 3>& v) {
+  return {number_or_null(v[0]), number_or_null(v[1]), number_or_null(v[2])};
+}
+
+double max3(const std::array<double, 3>& v) { return std::max({v[0], v[1], v[2]}); }
+
+// CSV text field: quoted when it holds a comma or a quote
+std::string csv_text(const std::string& s) {
+  if (s.find_first_of(",\"\n") == std::string::npos) return s;
+  std::string q = "\"";
+  for (char c : s) q += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return q + "\"";
+}
+
+// the row that is best by a measure, among those that reached the target
+const study::StrategyResult* best_by(const study::StudyResult& r, double (*measure)(const study::StrategyResult&)) {
+  const study::StrategyResult* best = nullptr;
+  for (const study::StrategyResult& row : r.rows)
+    if (row.target_reached && std::isfinite(measure(row)) && (!best || measure(row) < measure(*best))) best = &row;
+  return best;
+}
+
+}  // namespace
+
+// ---------------------------------------------------------------------------------------
+// study.csv
+
+std::string study_csv(const study::StudyResult& r) {
+  std::string out =
+      "strategy,kind,status,target_reached,cycle_time_s,open1_s,open2_s,open3_s,close1_s,close2_s,close3_s,"
+      "largest_sway_rad,residual_sway_rad,residual_amplitude_rad,p1_peak_Pa,p2_peak_Pa,p3_peak_Pa,"
+      "f1_peak_N,f2_peak_N,f3_peak_N,kd1,kd2,kd3,kd1_larger_holding,kd2_larger_holding,kd3_larger_holding,reaction_O_peak_N,reaction_E_peak_N,reaction_O_static_N,"
+      "reaction_E_static_N,rope_tension_max_N,alpha_error_rad,beta_error_rad,u3_error_m,alpha_tolerance_rad,"
+      "beta_tolerance_rad,u3_tolerance_m,final_outreach_m,final_height_m,t_end_s,runs,note\n";
+  for (const study::StrategyResult& w : r.rows) {
+    std::vector<std::string> f{w.strategy.name, w.strategy.kind, to_string(w.status.reason),
+                               w.target_reached ? "yes" : "no", csv_number(w.cycle_time)};
+    for (double t : w.open_time) f.push_back(csv_number(t));
+    for (double t : w.close_time) f.push_back(csv_number(t));
+    for (double x : {w.largest_sway, w.residual_sway, w.residual_amplitude}) f.push_back(csv_number(x));
+    for (double x : w.peak_pressure) f.push_back(csv_number(x));
+    for (double x : w.peak_force) f.push_back(csv_number(x));
+    for (double x : w.dynamic_coefficient) f.push_back(csv_number(x));
+    for (double x : w.dynamic_coefficient_larger_holding) f.push_back(csv_number(x));
+    for (double x : {w.peak_reaction_O, w.peak_reaction_E, w.static_reaction_O, w.static_reaction_E,
+                     w.max_rope_tension})
+      f.push_back(csv_number(x));
+    for (double x : w.final_error) f.push_back(csv_number(x));
+    for (double x : w.tolerance) f.push_back(csv_number(x));
+    for (double x : {w.final_outreach, w.final_height, w.t_end}) f.push_back(csv_number(x));
+    f.push_back(std::to_string(w.runs));
+    f.push_back(csv_text(w.note));
+    for (std::size_t k = 0; k < f.size(); ++k) out += (k ? "," : "") + f[k];
+    out += "\n";
+  }
+  return out;
+}
+
+// ---------------------------------------------------------------------------------------
+// study.md
+
+std::string study_markdown(const study::StudyResult& r) {
+  const study::Options& o = r.options;
+  std::string md = "# Combination study\n\n";
+  md += fmt::format(
+      "Start pose: alpha = {:.4f} rad, beta = {:.4f} rad, u3 = {:.4f} m. Target pose ({}): alpha* = {:.4f} rad, "
+      "beta* = {:.4f} rad, u3* = {:.4f} m; cylinder 2 closes on U2 = {:.4f} m.\n\n",
+      r.start.alpha, r.start.beta, r.start.u3, r.target_source, r.target.alpha, r.target.beta, r.target.u3,
+      r.u2_target);
+  md += fmt::format(
+      "Valves open over {} s and close over {} s when their link reaches its target; each run goes on {} s "
+      "after the last valve has closed. Cycle time: when the last valve has closed. Residual amplitude: the "
+      "cargo's swing amplitude with the boom held, at the end. k_i: peak |F_i| over the holding force at the "
+      "start; k_i': over the larger of the holding forces at the start and at the target pose. Peaks leave out the instants (within 1 us) at which a spool starts to open or ends closing, where the drive model jumps for well under a microsecond.\n\n",
+      o.open_ramp, o.close_ramp, o.settle);
+
+  md += "| strategy | cycle [s] | target reached | largest sway [deg] | residual sway [deg] | residual amplitude "
+        "[deg] | p1, p2, p3 peak [MPa] | k1, k2, k3 | k1', k2', k3' | R_O peak [kN] | R_E peak [kN] | rope max [kN] | status |\n";
+  md += "|---|---:|:---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|\n";
+  for (const study::StrategyResult& w : r.rows) {
+    md += fmt::format(
+        "| {} | {} | {} | {} | {} | {} | {}, {}, {} | {}, {}, {} | {}, {}, {} | {} | {} | {} | {} |\n", w.strategy.name,
+        fixed(w.cycle_time, 2), w.strategy.kind == "single" ? "one link" : (w.target_reached ? "yes" : "**no**"),
+        fixed(w.largest_sway * kDeg, 2), fixed(w.residual_sway * kDeg, 2), fixed(w.residual_amplitude * kDeg, 2),
+        fixed(w.peak_pressure[0] * 1e-6, 2), fixed(w.peak_pressure[1] * 1e-6, 2),
+        fixed(w.peak_pressure[2] * 1e-6, 2), fixed(w.dynamic_coefficient[0], 2),
+        fixed(w.dynamic_coefficient[1], 2), fixed(w.dynamic_coefficient[2], 2),
+        fixed(w.dynamic_coefficient_larger_holding[0], 2), fixed(w.dynamic_coefficient_larger_holding[1], 2),
+        fixed(w.dynamic_coefficient_larger_holding[2], 2), fixed(w.peak_reaction_O * 1e-3, 2),
+        fixed(w.peak_reaction_E * 1e-3, 2), fixed(w.max_rope_tension * 1e-3, 2),
+        w.note.empty() ? std::string(to_string(w.status.reason)) : std::string(to_string(w.status.reason)) + ": " + w.note);
+  }
+  if (!r.rows.empty())
+    md += fmt::format("\nAt rest in the start pose: R_O = {:.2f} kN, R_E = {:.2f} kN.\n",
+                      r.rows.front().static_reaction_O * 1e-3, r.rows.front().static_reaction_E * 1e-3);
+
+  // the best by each measure, among the strategies that reach the whole target
+  md += "\nBest among the strategies that reach the target pose:\n\n";
+  struct Measure {
+    const char* what;
+    double (*get)(const study::StrategyResult&);
+    const char* unit;
+    double scale;
+  };
+  const Measure measures[] = {
+      {"shortest cycle time", [](const study::StrategyResult& w) { return w.cycle_time; }, "s", 1.0},
+      {"least residual sway amplitude", [](const study::StrategyResult& w) { return w.residual_amplitude; }, "deg", kDeg},
+      {"least largest sway", [](const study::StrategyResult& w) { return w.largest_sway; }, "deg", kDeg},
+      {"lowest largest dynamic coefficient k_i", [](const study::StrategyResult& w) { return max3(w.dynamic_coefficient); }, "", 1.0},
+      {"lowest largest k_i'", [](const study::StrategyResult& w) { return max3(w.dynamic_coefficient_larger_holding); }, "", 1.0},
+      {"lowest peak reaction at O", [](const study::StrategyResult& w) { return w.peak_reaction_O; }, "kN", 1e-3},
+      {"lowest peak reaction at E", [](const study::StrategyResult& w) { return w.peak_reaction_E; }, "kN", 1e-3},
+      {"lowest peak rope tension", [](const study::StrategyResult& w) { return w.max_rope_tension; }, "kN", 1e-3},
+  };
+  bool any = false;
+  for (const Measure& m : measures)
+    if (const study::StrategyResult* b = best_by(r, m.get)) {
+      md += fmt::format("- {}: {} ({:.3g}{}{})\n", m.what, b->strategy.name, m.get(*b) * m.scale,
+                        *m.unit ? " " : "", m.unit);
+      any = true;
+    }
+  if (!any) md += "- none of the strategies run reached the target pose\n";
+
+  md += "\nStrategies:\n\n";
+  for (const study::StrategyResult& w : r.rows) md += fmt::format("- {}: {}\n", w.strategy.name, w.strategy.description);
+  return md;
+}
+
+// ---------------------------------------------------------------------------------------
+// study.json
+
+nlohmann::json study_json(const study::StudyResult& r) {
+  const study::Options& o = r.options;
+  nlohmann::json j;
+  j["options"] = {{"target_time_s", o.target_time},   {"close_ramp_s", o.close_ramp},
+                  {"open_ramp_s", o.open_ramp},       {"settle_s", o.settle},
+                  {"stagger_delays_s", o.stagger_delays}, {"strategies", o.strategies}};
+  j["start"] = {{"alpha_rad", r.start.alpha}, {"beta_rad", r.start.beta}, {"u3_m", r.start.u3}};
+  j["target"] = {{"alpha_rad", r.target.alpha}, {"beta_rad", r.target.beta}, {"u3_m", r.target.u3},
+                 {"u2_m", r.u2_target},         {"source", r.target_source}};
+  nlohmann::json rows = nlohmann::json::array();
+  for (const study::StrategyResult& w : r.rows) {
+    nlohmann::json stages = nlohmann::json::array();
+    for (const auto& stage : w.strategy.stages) {
+      nlohmann::json s = nlohmann::json::array();
+      for (const study::StageValve& v : stage) s.push_back({{"cylinder", v.cylinder + 1}, {"delay_s", v.delay}});
+      stages.push_back(s);
+    }
+    rows.push_back({
+        {"strategy", w.strategy.name},
+        {"kind", w.strategy.kind},
+        {"description", w.strategy.description},
+        {"stages", stages},
+        {"status", {{"reason", to_string(w.status.reason)}, {"t", w.status.t}, {"message", w.status.message},
+                    {"cvode_flag", w.status.cvode_flag}}},
+        {"note", w.note},
+        {"all_closed", w.all_closed},
+        {"target_reached", w.target_reached},
+        {"open_time_s", triple(w.open_time)},
+        {"close_time_s", triple(w.close_time)},
+        {"cycle_time_s", number_or_null(w.cycle_time)},
+        {"final_error", triple(w.final_error)},
+        {"tolerance", triple(w.tolerance)},
+        {"largest_sway_rad", number_or_null(w.largest_sway)},
+        {"residual_sway_rad", number_or_null(w.residual_sway)},
+        {"residual_amplitude_rad", number_or_null(w.residual_amplitude)},
+        {"peak_pressure_Pa", triple(w.peak_pressure)},
+        {"peak_force_N", triple(w.peak_force)},
+        {"dynamic_coefficient", triple(w.dynamic_coefficient)},
+        {"dynamic_coefficient_larger_holding", triple(w.dynamic_coefficient_larger_holding)},
+        {"peak_reaction_O_N", number_or_null(w.peak_reaction_O)},
+        {"peak_reaction_E_N", number_or_null(w.peak_reaction_E)},
+        {"static_reaction_O_N", number_or_null(w.static_reaction_O)},
+        {"static_reaction_E_N", number_or_null(w.static_reaction_E)},
+        {"max_rope_tension_N", number_or_null(w.max_rope_tension)},
+        {"final_outreach_m", number_or_null(w.final_outreach)},
+        {"final_height_m", number_or_null(w.final_height)},
+        {"t_end_s", w.t_end},
+        {"runs", w.runs},
+    });
+  }
+  j["strategies"] = rows;
+  return j;
+}
+
+// ---------------------------------------------------------------------------------------
+// the figure
+
+namespace {
+
+// text for a single-quoted gnuplot string
+std::string gp_string(const std::string& s) {
+  std::string q = "'";
+  for (char c : s) {
+    if (c == '\'') q += "''";
+    else if (static_cast<unsigned char>(c) >= 0x20) q += c;
+  }
+  return q + "'";
+}
+
+std::string read_all(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::ostringstream os;
+  os << in.rdbuf();
+  return os.str();
+}
+
+// a gnuplot number: "NaN" (a gap) when not finite
+std::string gp_number(double x) { return std::isfinite(x) ? fmt::format("{:.6g}", x) : "NaN"; }
+
+// the script: the numbers as data blocks, one terminal after the other
+std::string figure_script(const study::StudyResult& r, const fs::path& dir) {
+  const char* kinds[] = {"single", "sequential", "pair", "simultaneous", "staggered"};
+  auto kind_index = [&](const std::string& k) {
+    for (int i = 0; i < 5; ++i)
+      if (k == kinds[i]) return i + 1;
+    return 1;
+  };
+  // row index, name, cycle [s], residual amplitude [deg], kind, k1..k3, R_O and R_E over static
+  std::string data = "$rows << EOD\n";
+  for (std::size_t k = 0; k < r.rows.size(); ++k) {
+    const study::StrategyResult& w = r.rows[k];
+    data += fmt::format("{} {} {} {} {} {} {} {} {} {}\n", k, w.strategy.name, gp_number(w.cycle_time),
+                        gp_number(w.residual_amplitude * kDeg), kind_index(w.strategy.kind),
+                        gp_number(w.dynamic_coefficient[0]), gp_number(w.dynamic_coefficient[1]),
+                        gp_number(w.dynamic_coefficient[2]), gp_number(w.peak_reaction_O / w.static_reaction_O),
+                        gp_number(w.peak_reaction_E / w.static_reaction_E));
+  }
+  data += "EOD\n";
+
+  std::string plot = data;
+  plot += "set multiplot layout 2,1\n";
+  // the trade-off: how long against how much the cargo swings afterwards
+  plot += "set title 'Cycle time and residual sway of each strategy' font ',14'\n";
+  plot += "set xlabel 'cycle time: last valve closed [s]'\nset ylabel 'residual sway amplitude [deg]'\n";
+  plot += "set yrange [0:*]\nset grid\nset key outside right top\nset offsets graph 0.06, graph 0.12, graph 0.12, graph 0.06\n";
+  plot += "set style line 1 lc rgb '#999999' pt 7 ps 1.4\nset style line 2 lc rgb '#1f77b4' pt 7 ps 1.4\n"
+          "set style line 3 lc rgb '#2ca02c' pt 7 ps 1.4\nset style line 4 lc rgb '#d62728' pt 7 ps 1.8\n"
+          "set style line 5 lc rgb '#9467bd' pt 7 ps 1.4\n";
+  plot += "kinds = 'single sequential pair simultaneous staggered'\n";
+  plot += "plot for [k=1:5] $rows using ($5==k ? $3 : NaN):4 with points ls k title word(kinds, k), \\\n"
+          "     $rows using 3:4:2 with labels offset char 0,0.9 font ',9' notitle\n";
+  // the loads: peak over static, per cylinder and at the joints
+  plot += "set title 'Peak loads over their static values (start pose at rest)' font ',14'\n";
+  plot += "set xlabel ''\nset ylabel 'peak / static [-]'\nset offsets 0, 0, graph 0.05, 0\nset yrange [0:*]\n";
+  plot += "set style data histograms\nset style histogram clustered gap 1\nset style fill solid 0.85 border -1\n"
+          "set boxwidth 0.9\nset xtics rotate by -35 font ',9' nomirror\nset grid ytics\n";
+  plot += "plot $rows using 6:xtic(2) title 'cylinder 1 (k1)' lc rgb '#1f77b4', '' using 7 title 'cylinder 2 (k2)' "
+          "lc rgb '#ff7f0e', '' using 8 title 'cylinder 3 (k3)' lc rgb '#2ca02c', '' using 9 title 'joint O' lc rgb "
+          "'#7f7f7f', '' using 10 title 'knuckle E' lc rgb '#8c564b'\n";
+  plot += "unset multiplot\n";
+
+  std::string script;
+  script += "set terminal svg size 1200,1000 fixed font 'DejaVu Sans,12' noenhanced background rgb 'white'\n";
+  script += fmt::format("set output {}\n", gp_string((dir / "study.svg").string()));
+  script += plot + "unset output\n";
+  script += "reset\n";
+  script += "set terminal pngcairo size 1400,1150 font 'DejaVu Sans,11' noenhanced background rgb 'white'\n";
+  script += fmt::format("set output {}\n", gp_string((dir / "study.png").string()));
+  script += plot + "unset output\n";
+  return script;
+}
+
+// runs `program script` with its messages to a file; throws when it fails
+void run_program(const std::string& program, const fs::path& script, const fs::path& messages) {
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addopen(&actions, 0, "/dev/null", O_RDONLY, 0);
+  posix_spawn_file_actions_addopen(&actions, 1, messages.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_adddup2(&actions, 1, 2);
+  const std::string script_path = script.string();
+  char* argv[] = {const_cast<char*>(program.c_str()), const_cast<char*>(script_path.c_str()), nullptr};
+  pid_t pid = 0;
+  const int err = posix_spawnp(&pid, program.c_str(), &actions, nullptr, argv, environ);
+  posix_spawn_file_actions_destroy(&actions);
+  if (err == ENOENT)
+    throw InputError("gnuplot", "program", program,
+                     "not found; install the Debian package gnuplot-nox (scripts/setup.sh does)");
+  if (err != 0) throw InputError("gnuplot", "program", program, std::string("cannot be started: ") + std::strerror(err));
+  int status = 0;
+  while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+  }
+  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
+    std::string text = read_all(messages);
+    if (text.size() > 600) text = "..." + text.substr(text.size() - 600);
+    throw InputError("gnuplot", "program", program,
+                     fmt::format("failed (exit status {}): {}", WIFEXITED(status) ? WEXITSTATUS(status) : -1, text));
+  }
+}
+
+}  // namespace
+
+StudyFigure study_figure(const study::StudyResult& r, const std::string& gnuplot, const std::string& work_dir) {
+  std::string program = gnuplot;
+  if (program.empty()) {
+    const char* env = std::getenv("JIBSIM_GNUPLOT");
+    program = env && *env ? env : "gnuplot";
+  }
+  // a private directory for the script and gnuplot's files, removed afterwards
+  std::string pattern = (fs::absolute(work_dir) / ".study-figure-XXXXXX").string();
+  if (!::mkdtemp(pattern.data()))
+    throw InputError(work_dir, "output", "", std::string("cannot create a temporary directory: ") + std::strerror(errno));
+  const fs::path dir = pattern;
+  struct Cleanup {
+    fs::path dir;
+    ~Cleanup() {
+      std::error_code ec;
+      fs::remove_all(dir, ec);
+    }
+  } cleanup{dir};
+
+  {
+    std::ofstream out(dir / "study.gp", std::ios::binary);
+    out << figure_script(r, dir);
+  }
+  run_program(program, dir / "study.gp", dir / "gnuplot.log");
+  StudyFigure f{read_all(dir / "study.svg"), read_all(dir / "study.png")};
+  if (f.svg.empty() || f.png.empty())
+    throw InputError("gnuplot", "program", program, "wrote no figure: " + read_all(dir / "gnuplot.log"));
+  return f;
+}
+
+}  // namespace jibsim::io

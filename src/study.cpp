@@ -1,0 +1,461 @@
+// study.cpp - the combination study: builds the valve schedules of each strategy,
+// finds the opening time of every later stage from a run of the stages before it,
+// runs the whole strategy to rest and reduces the run to the study's numbers.
+#include "jibsim/study.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <map>
+
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+
+#include "jibsim/error.hpp"
+#include "jibsim/linkage.hpp"
+
+namespace jibsim::study {
+
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+constexpr const char* kSource = "study";
+
+// a link whose target is closer than this to its start does not move [m or rad]
+constexpr double kNoMotion = 1e-12;
+// slack on the ramp's travel when checking the final pose, for rounding [m or rad]
+constexpr double kPoseSlack = 1e-9;
+// the drive's transients at the instant a spool starts to open (the jump to Pn A)
+// and in the last instant of a closing ramp (Q -> 0 in (23)) last well under a
+// microsecond; samples this close to such an instant are left out of the peaks [s]
+constexpr double kInstantGuard = 1e-6;
+// a time this close to an output time (relative) is moved onto it, see on_grid [-]
+constexpr double kGridSnap = 1e-9;
+// attempts to find a stage's end, each with twice the time of the one before
+constexpr int kHorizonAttempts = 3;
+
+std::string num(double v) { return fmt::format("{}", v); }
+
+// the start pose of a scenario
+TargetPose start_pose(const Scenario& s) { return {s.initial.alpha, s.initial.beta, s.initial.u3}; }
+
+// per cylinder: the rod length now and at the target [m]
+std::array<double, 2> rod_lengths(const Crane& c, int i, const TargetPose& from, const TargetPose& to) {
+  if (i == 0) return {cylinder1_kinematics(c.linkage, from.alpha).U1, cylinder1_kinematics(c.linkage, to.alpha).U1};
+  if (i == 1)
+    return {cylinder2_kinematics(c.linkage, from.beta - from.alpha).U2,
+            cylinder2_kinematics(c.linkage, to.beta - to.alpha).U2};
+  return {from.u3, to.u3};
+}
+
+// +1 / -1: the sense the rod must move to reach the target; 0 when it is there
+int rod_sense(const Crane& c, int i, const TargetPose& from, const TargetPose& to) {
+  const auto [now, goal] = rod_lengths(c, i, from, to);
+  if (std::abs(goal - now) <= kNoMotion) return 0;
+  return goal > now ? 1 : -1;
+}
+
+// a rough time for a rod to travel to its target at the valve's full flow [s]
+double travel_time(const Crane& c, int i, const TargetPose& from, const TargetPose& to) {
+  const auto [now, goal] = rod_lengths(c, i, from, to);
+  const Cylinder& cyl = c.cylinders[i];
+  const int sense = (goal > now ? 1 : -1) * static_cast<int>(sign_of(cyl.direction));
+  return std::abs(goal - now) / (cyl.qmax / cyl.working_area(sense));
+}
+
+// the all-at-once motion without targets: every valve opened at t = 0
+Scenario all_open(const Scenario& base, double open_ramp, double t_end) {
+  Scenario s = base;
+  for (Cylinder& c : s.crane.cylinders) {
+    c.spool.points = {{0.0, 0.0}, {open_ramp, 1.0}};
+    c.close_at = TargetClose{};
+  }
+  s.solver.t_end = t_end;
+  return s;
+}
+
+// t moved onto the output grid k dt when it is within rounding of it: simulate cuts
+// its time axis at spool corners and at k dt, and a corner a few ulps off a grid time
+// makes a segment too short for CVODE ("tout too close to t0")
+double on_grid(double t, double dt) {
+  const double k = std::round(t / dt);
+  const double grid = k * dt;
+  return std::abs(t - grid) <= kGridSnap * std::max(1.0, std::abs(t)) ? grid : t;
+}
+
+// the cache key: a run is known by its valves' opening times
+std::string cache_key(const std::array<double, 3>& open_time) {
+  return fmt::format("{:.17g}|{:.17g}|{:.17g}", open_time[0], open_time[1], open_time[2]);
+}
+
+}  // namespace
+
+// ---------------------------------------------------------------------------------------
+// the strategies
+
+std::vector<Strategy> standard_strategies(const std::vector<double>& delays) {
+  std::vector<Strategy> out;
+  // each link alone, the other two valves shut
+  for (int i = 0; i < 3; ++i)
+    out.push_back({fmt::format("alone-{}", i + 1), "single",
+                   fmt::format("link {} alone, the others held (reference, not the whole pose)", i + 1),
+                   {{{i, 0.0}}}});
+  // one after another: every order, since each link moves under the loads the others leave
+  std::array<int, 3> order{0, 1, 2};
+  do {
+    out.push_back({fmt::format("seq-{}-{}-{}", order[0] + 1, order[1] + 1, order[2] + 1), "sequential",
+                   fmt::format("link {}, then {}, then {}, each when the one before has stopped",
+                               order[0] + 1, order[1] + 1, order[2] + 1),
+                   {{{order[0], 0.0}}, {{order[1], 0.0}}, {{order[2], 0.0}}}});
+  } while (std::next_permutation(order.begin(), order.end()));
+  // two at once, the third when both have stopped
+  for (int third = 2; third >= 0; --third) {
+    const int a = third == 0 ? 1 : 0, b = third == 2 ? 1 : 2;
+    out.push_back({fmt::format("pair-{}{}-then-{}", a + 1, b + 1, third + 1), "pair",
+                   fmt::format("links {} and {} at once, then {}", a + 1, b + 1, third + 1),
+                   {{{a, 0.0}, {b, 0.0}}, {{third, 0.0}}}});
+  }
+  // the paper's case, each valve closing on its own target
+  out.push_back({"all-at-once", "simultaneous", "all three links at once (the paper's case)",
+                 {{{0, 0.0}, {1, 0.0}, {2, 0.0}}}});
+  // staggered starts: 1, then 2 after d, then 3 after 2 d, all in one stage
+  for (double d : delays)
+    out.push_back({fmt::format("stagger-{}", d), "staggered",
+                   fmt::format("link 1 at 0, link 2 at {} s, link 3 at {} s", d, 2 * d),
+                   {{{0, 0.0}, {1, d}, {2, 2 * d}}}});
+  return out;
+}
+
+std::vector<std::string> strategy_names(const std::vector<double>& delays) {
+  std::vector<std::string> names{"single", "sequential", "pair", "simultaneous", "staggered"};
+  for (const Strategy& s : standard_strategies(delays)) names.push_back(s.name);
+  return names;
+}
+
+// ---------------------------------------------------------------------------------------
+// the checks and the target
+
+namespace {
+
+// the options that do not depend on the target
+void check_options(const Options& o) {
+  auto positive = [](const char* key, double v) {
+    if (!std::isfinite(v) || !(v > 0.0)) throw InputError(kSource, key, num(v), "must be a finite number > 0");
+  };
+  positive("target-time", o.target_time);
+  positive("ramp", o.close_ramp);
+  positive("open-ramp", o.open_ramp);
+  positive("settle", o.settle);
+  for (double d : o.stagger_delays) positive("stagger", d);
+  const std::vector<std::string> known = strategy_names(o.stagger_delays);
+  for (const std::string& name : o.strategies)
+    if (std::find(known.begin(), known.end(), name) == known.end())
+      throw InputError(kSource, "strategies", name,
+                       fmt::format("unknown strategy; one of {}", fmt::join(known, ", ")));
+}
+
+}  // namespace
+
+void check(const Scenario& base, const Options& o, const TargetPose& target) {
+  check_options(o);
+
+  // the target pose: finite, and reachable from the start along each drive
+  const Crane& c = base.crane;
+  const LinkageGeometry& g = c.linkage;
+  const TargetPose from = start_pose(base);
+  if (!std::isfinite(target.alpha)) throw InputError(kSource, "target-alpha", num(target.alpha), "must be finite");
+  if (!std::isfinite(target.beta)) throw InputError(kSource, "target-beta", num(target.beta), "must be finite");
+  if (!std::isfinite(target.u3)) throw InputError(kSource, "target-u3", num(target.u3), "must be finite");
+  // cylinder 1 keeps its lever arm while the angle A-O-B = theta2 + alpha - theta3 is in (0, pi)
+  const double lever_lost = g.theta3 - g.theta2;
+  if (!(target.alpha > lever_lost && target.alpha < lever_lost + M_PI) ||
+      std::abs(cylinder1_kinematics(g, target.alpha).dU1_dalpha) < 1e-6)
+    throw InputError(kSource, "target-alpha", num(target.alpha),
+                     fmt::format("cylinder 1 has no lever arm there: alpha must stay within ({:.4f}, {:.4f}) rad",
+                                 lever_lost, lever_lost + M_PI));
+  // cylinder 2: no toggle and a linkage that closes all the way from gamma_0 to gamma*
+  const double gamma0 = from.beta - from.alpha, gamma1 = target.beta - target.alpha;
+  const double sense0 = cylinder2_kinematics(g, gamma0).dU2_dgamma;
+  constexpr double kScan = 1e-3;  // [rad], finer than any feature of U2
+  const int n = std::max(1, static_cast<int>(std::ceil(std::abs(gamma1 - gamma0) / kScan)));
+  for (int k = 1; k <= n; ++k) {
+    const double gamma = gamma0 + (gamma1 - gamma0) * k / n;
+    const Cylinder2Kinematics k2 = cylinder2_kinematics(g, gamma);
+    if (k2.closing_margin <= kLinkageMarginStop)
+      throw InputError(kSource, "target-beta", num(target.beta),
+                       fmt::format("the four-bar linkage of cylinder 2 cannot close at gamma = beta - alpha = "
+                                   "{:.4f} rad on the way to gamma* = {:.4f} rad",
+                                   gamma, gamma1));
+    if ((k2.dU2_dgamma < 0.0) != (sense0 < 0.0) || std::abs(k2.dU2_dgamma) < 1e-6)
+      throw InputError(kSource, "target-beta", num(target.beta),
+                       fmt::format("cylinder 2 passes its toggle position at gamma = beta - alpha = {:.4f} rad "
+                                   "on the way to gamma* = {:.4f} rad",
+                                   gamma, gamma1));
+  }
+  if (!(target.u3 > -0.5 * c.l2))
+    throw InputError(kSource, "target-u3", num(target.u3),
+                     fmt::format("the telescope cannot reach it (u3 > -l2/2 = {} m)", -0.5 * c.l2));
+}
+
+TargetPose target_pose(const Scenario& base, const Options& o) {
+  check_options(o);
+  TargetPose t{};
+  if (!o.target_alpha || !o.target_beta || !o.target_u3) {
+    // where the all-at-once motion is at target_time, or half an output step later
+    // when that is an output time (header)
+    const double dt = base.solver.output_dt;
+    const double t_pose = on_grid(o.target_time, dt) == std::round(o.target_time / dt) * dt
+                              ? std::round(o.target_time / dt) * dt + 0.5 * dt
+                              : o.target_time;
+    Scenario s = all_open(base, o.open_ramp, t_pose);
+    validate(s, kSource);
+    const SimulationResult r = simulate(s);
+    if (!r.status.ok() || r.samples.empty())
+      throw InputError(kSource, "target-time", num(o.target_time),
+                       fmt::format("the all-at-once motion ends at t = {:.4g} s ({}: {}) before this time; "
+                                   "choose an earlier --target-time or give the target pose",
+                                   r.status.t, to_string(r.status.reason), r.status.message));
+    const Sample& m = r.samples.back();
+    t = {m.alpha, m.beta, m.u3, t_pose};
+  }
+  if (o.target_alpha) t.alpha = *o.target_alpha;
+  if (o.target_beta) t.beta = *o.target_beta;
+  if (o.target_u3) t.u3 = *o.target_u3;
+  return t;
+}
+
+// ---------------------------------------------------------------------------------------
+// one strategy's scenario and its reading
+
+Scenario strategy_scenario(const Scenario& base, const TargetPose& target, const std::array<double, 3>& open_time,
+                           double open_ramp, double close_ramp, double t_end) {
+  Scenario s = base;
+  const TargetPose from = start_pose(base);
+  const double u2_target = cylinder2_kinematics(base.crane.linkage, target.beta - target.alpha).U2;
+  const std::array<TargetClose, 3> closes{{{"alpha", target.alpha, close_ramp},
+                                           {"u2", u2_target, close_ramp},
+                                           {"u3", target.u3, close_ramp}}};
+  for (int i = 0; i < 3; ++i) {
+    Cylinder& c = s.crane.cylinders[i];
+    const int rod = rod_sense(base.crane, i, from, target);
+    c.close_at = TargetClose{};
+    if (!std::isfinite(open_time[i]) || rod == 0) {
+      c.spool.points = {{0.0, 0.0}};  // shut throughout
+      continue;
+    }
+    // the opening's sign: +1 drives the rod along U in the cylinder's direction
+    const double sign = rod * sign_of(c.direction);
+    const double dt = base.solver.output_dt;
+    const double t0 = on_grid(open_time[i], dt);
+    if (t0 > 0.0)
+      c.spool.points = {{0.0, 0.0}, {t0, 0.0}, {on_grid(t0 + open_ramp, dt), sign}};
+    else
+      c.spool.points = {{0.0, 0.0}, {open_ramp, sign}};
+    c.close_at = closes[i];
+  }
+  s.solver.t_end = t_end;
+  return s;
+}
+
+double close_time(const std::vector<Sample>& v, int i, double if_never) {
+  // the last sample with the valve open
+  std::size_t k = v.size();
+  while (k-- > 0)
+    if (v[k].opening[i] != 0.0) break;
+  if (k == static_cast<std::size_t>(-1)) return if_never;
+  if (k + 1 == v.size()) return kNaN;  // still open at the end
+  // on the closing ramp the opening falls linearly: extend the last step to zero
+  const double t_next = v[k + 1].t;
+  if (k > 0) {
+    const double slope = (v[k - 1].opening[i] - v[k].opening[i]) / (v[k].t - v[k - 1].t);
+    if (slope * v[k].opening[i] > 0.0) return std::min(t_next, v[k].t + v[k].opening[i] / slope);
+  }
+  return t_next;
+}
+
+namespace {
+
+// the numbers of one run (the last one of a strategy)
+void reduce(const Scenario& s, const SimulationResult& r, const TargetPose& target, double close_ramp,
+            StrategyResult& out) {
+  const std::vector<Sample>& v = r.samples;
+  const LoadSummary L = load_summary(s, r);
+  out.status = r.status;
+  out.t_end = s.solver.t_end;
+  out.residual_sway = L.residual_sway;
+  out.residual_amplitude = L.residual_amplitude;
+  out.static_reaction_O = L.static_reaction_O;
+  out.static_reaction_E = L.static_reaction_E;
+  out.final_outreach = L.final_outreach;
+  out.final_height = L.final_height;
+
+  // peaks, leaving out the instants at which a spool starts to open or ends closing
+  // (kInstantGuard; load_summary leaves out only t = 0, but here valves open later and
+  // close too)
+  out.peak_pressure.fill(-HUGE_VAL);
+  out.peak_force.fill(0.0);
+  out.peak_reaction_O = out.peak_reaction_E = 0.0;
+  out.max_rope_tension = -HUGE_VAL;
+  out.largest_sway = 0.0;
+  double max_rate[3] = {0.0, 0.0, 0.0};  // |alpha_dot|, |gamma_dot|, |u3_dot|
+  for (const Sample& m : v) {
+    max_rate[0] = std::max(max_rate[0], std::abs(m.alpha_dot));
+    max_rate[1] = std::max(max_rate[1], std::abs(m.beta_dot - m.alpha_dot));
+    max_rate[2] = std::max(max_rate[2], std::abs(m.u3_dot));
+    out.largest_sway = std::max(out.largest_sway, std::abs(m.nu));
+    bool valve_instant = false;
+    for (int i = 0; i < 3; ++i)
+      valve_instant |= std::abs(m.t - out.open_time[i]) <= kInstantGuard ||
+                       std::abs(m.t - out.close_time[i]) <= kInstantGuard;
+    if (valve_instant) continue;
+    for (int i = 0; i < 3; ++i) {
+      out.peak_pressure[i] = std::max(out.peak_pressure[i], m.p[i]);
+      out.peak_force[i] = std::max(out.peak_force[i], std::abs(m.f[i]));
+    }
+    out.peak_reaction_O = std::max(out.peak_reaction_O, std::hypot(m.reaction_O_x, m.reaction_O_y));
+    out.peak_reaction_E = std::max(out.peak_reaction_E, std::hypot(m.reaction_E_x, m.reaction_E_y));
+    out.max_rope_tension = std::max(out.max_rope_tension, m.rope_tension);
+  }
+  for (int i = 0; i < 3; ++i) {
+    out.dynamic_coefficient[i] = out.peak_force[i] / std::abs(L.cylinders[i].holding_before);
+    out.dynamic_coefficient_larger_holding[i] =
+        out.peak_force[i] / std::max(std::abs(L.cylinders[i].holding_before), std::abs(L.cylinders[i].holding_after));
+  }
+
+  // the final pose against the target, and the travel a closing ramp allows
+  if (v.empty()) return;
+  const Sample& e = v.back();
+  out.final_error = {e.alpha - target.alpha, e.beta - target.beta, e.u3 - target.u3};
+  const double gamma_error = (e.beta - e.alpha) - (target.beta - target.alpha);
+  const double tol_alpha = max_rate[0] * close_ramp + kPoseSlack;
+  const double tol_gamma = max_rate[1] * close_ramp + kPoseSlack;
+  out.tolerance = {tol_alpha, tol_alpha + tol_gamma, max_rate[2] * close_ramp + kPoseSlack};
+  out.target_reached = out.strategy.kind != "single" && out.all_closed && r.status.ok() &&
+                       std::abs(out.final_error[0]) <= tol_alpha && std::abs(gamma_error) <= tol_gamma &&
+                       std::abs(out.final_error[2]) <= out.tolerance[2];
+}
+
+// a study in progress: the base, the target, and the close times of runs already made
+struct Runner {
+  const Scenario& base;
+  const Options& o;
+  TargetPose target;
+  std::map<std::string, std::array<double, 3>> closes;  // open times -> close times
+
+  Scenario scenario(const std::array<double, 3>& open_time, double t_end) const {
+    Scenario s = strategy_scenario(base, target, open_time, o.open_ramp, o.close_ramp, t_end);
+    validate(s, kSource);
+    return s;
+  }
+
+  // close times of every valve from one run; NaN where a valve was still open
+  std::array<double, 3> read_closes(const SimulationResult& r, const std::array<double, 3>& open_time) const {
+    std::array<double, 3> c{};
+    for (int i = 0; i < 3; ++i)
+      c[i] = std::isfinite(open_time[i]) ? close_time(r.samples, i, open_time[i]) : kNaN;
+    return c;
+  }
+
+  StrategyResult run(const Strategy& st) {
+    StrategyResult out{};
+    out.strategy = st;
+    out.open_time.fill(kNaN);
+    out.close_time.fill(kNaN);
+    out.final_error.fill(kNaN);
+    out.tolerance.fill(kNaN);
+    out.cycle_time = kNaN;
+    const TargetPose from = start_pose(base);
+
+    // stage by stage: open its valves, then find when the last of them has shut
+    double t_stage = 0.0;
+    Scenario last;
+    SimulationResult last_run;
+    for (const std::vector<StageValve>& stage : st.stages) {
+      double horizon = 0.0;
+      std::vector<int> moving;
+      for (const StageValve& sv : stage) {
+        if (rod_sense(base.crane, sv.cylinder, from, target) == 0) continue;
+        out.open_time[sv.cylinder] = on_grid(t_stage + sv.delay, base.solver.output_dt);
+        moving.push_back(sv.cylinder);
+        horizon = std::max(horizon, sv.delay + o.open_ramp + 3.0 * travel_time(base.crane, sv.cylinder, from, target) +
+                                        o.close_ramp + 1.0);
+      }
+      if (moving.empty()) continue;
+
+      // the close times, from an earlier run with the same openings or from new runs
+      // with longer and longer horizons
+      const std::string key = cache_key(out.open_time);
+      auto stage_end = [&](const std::array<double, 3>& c) {
+        double t = t_stage;
+        for (int i : moving) t = std::isfinite(t) && std::isfinite(c[i]) ? std::max(t, c[i]) : kNaN;
+        return t;
+      };
+      double t_next = kNaN;
+      if (auto it = closes.find(key); it != closes.end()) t_next = stage_end(it->second);
+      for (int attempt = 0; attempt < kHorizonAttempts && !std::isfinite(t_next); ++attempt, horizon *= 2.0) {
+        last = scenario(out.open_time, t_stage + horizon);
+        last_run = simulate(last);
+        ++out.runs;
+        const std::array<double, 3> c = read_closes(last_run, out.open_time);
+        t_next = stage_end(c);
+        if (std::isfinite(t_next)) closes[key] = c;
+        if (!last_run.status.ok()) break;
+      }
+      if (!std::isfinite(t_next)) {
+        // the run ended early, or a valve never reached its target
+        out.close_time = read_closes(last_run, out.open_time);
+        out.note = last_run.status.ok()
+                       ? fmt::format("a valve of stage {} did not reach its target by t = {:.4g} s",
+                                     &stage - st.stages.data() + 1, last.solver.t_end)
+                       : fmt::format("the run ended at t = {:.4g} s: {}", last_run.status.t, last_run.status.message);
+        reduce(last, last_run, target, o.close_ramp, out);
+        return out;
+      }
+      t_stage = t_next;
+    }
+
+    // the whole strategy, on to settle seconds after the last valve has shut
+    last = scenario(out.open_time, t_stage + o.settle);
+    last_run = simulate(last);
+    ++out.runs;
+    out.close_time = read_closes(last_run, out.open_time);
+    out.all_closed = last_run.status.ok();
+    for (int i = 0; i < 3; ++i)
+      if (std::isfinite(out.open_time[i]) && !std::isfinite(out.close_time[i])) out.all_closed = false;
+    out.cycle_time = out.all_closed ? t_stage : kNaN;
+    if (out.all_closed) closes[cache_key(out.open_time)] = out.close_time;
+    if (!last_run.status.ok())
+      out.note = fmt::format("the run ended at t = {:.4g} s: {}", last_run.status.t, last_run.status.message);
+    reduce(last, last_run, target, o.close_ramp, out);
+    return out;
+  }
+};
+
+}  // namespace
+
+StudyResult run_study(const Scenario& base, const Options& o) {
+  StudyResult res;
+  res.options = o;
+  res.start = start_pose(base);
+  res.target = target_pose(base, o);
+  check(base, o, res.target);
+  res.target_source =
+      o.target_alpha && o.target_beta && o.target_u3
+          ? std::string("given")
+          : fmt::format("the all-at-once motion at t = {} s{}", res.target.from_time,
+                        o.target_alpha || o.target_beta || o.target_u3 ? ", with the given coordinates" : "");
+  res.u2_target = cylinder2_kinematics(base.crane.linkage, res.target.beta - res.target.alpha).U2;
+
+  // the selected strategies, in the standard order
+  Runner runner{base, o, res.target, {}};
+  for (const Strategy& st : standard_strategies(o.stagger_delays)) {
+    const bool wanted = o.strategies.empty() ||
+                        std::find_if(o.strategies.begin(), o.strategies.end(), [&](const std::string& n) {
+                          return n == st.name || n == st.kind;
+                        }) != o.strategies.end();
+    if (wanted) res.rows.push_back(runner.run(st));
+  }
+  return res;
+}
+
+}  // namespace jibsim::study

@@ -1,0 +1,196 @@
+// test_optimize.cpp - valve timing optimisation (issue 5): on the paper's crane the
+// optimised start times leave a tenth of the simultaneous opening's residual sway,
+// best.toml rerun by `jibsim run` reproduces the objective, a spent budget returns
+// the best point with status "budget", the search is the same on one thread or two,
+// and bad bounds, objectives and infeasible pressure limits are refused clearly.
+#include <gtest/gtest.h>
+
+#include <sys/wait.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <random>
+#include <sstream>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "jibsim/error.hpp"
+#include "jibsim/io/scenario_toml.hpp"
+#include "jibsim/optimize.hpp"
+
+namespace fs = std::filesystem;
+
+namespace jibsim::optimize {
+namespace {
+
+std::string read_text(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::ostringstream os;
+  os << in.rdbuf();
+  return os.str();
+}
+
+// the paper's move (start pose to the pose of the simultaneous opening at 5 s) with
+// the three start times as the decision variables
+Options start_time_problem(long max_evals, int starts) {
+  Options o;
+  for (const char* spec : {"cylinder1.start=0:2", "cylinder2.start=0:2", "cylinder3.start=0:2"})
+    o.variables.push_back(parse_variable(spec));
+  o.max_evals = max_evals;
+  o.starts = starts;
+  o.threads = 2;
+  o.seed = 7;
+  return o;
+}
+
+int run_tool(const std::string& args, const fs::path& dir) {
+  const std::string cmd = std::string("'") + JIBSIM_BINARY + "' " + args + " >'" + (dir / "out.txt").string() +
+                          "' 2>'" + (dir / "err.txt").string() + "'";
+  const int status = std::system(cmd.c_str());
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+class OptimizeCli : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    std::random_device rd;
+    dir_ = fs::temp_directory_path() / ("jibsim_optimize_" + std::to_string(rd()));
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  fs::path dir_;
+};
+
+TEST_F(OptimizeCli, StartTimesCutTheResidualSwayTenfoldAndBestTomlReproducesTheObjective) {
+  const fs::path out = dir_ / "opt";
+  ASSERT_EQ(run_tool("optimize -o '" + out.string() +
+                         "' --vary cylinder1.start=0:2 --vary cylinder2.start=0:2 --vary cylinder3.start=0:2"
+                         " --max-evals 80 --starts 2 --threads 2 --seed 7",
+                     dir_),
+            0)
+      << read_text(dir_ / "err.txt");
+  const nlohmann::json r = nlohmann::json::parse(read_text(out / "result.json"));
+  const double baseline = r["baseline"]["measures"]["residual_sway"];
+  const double best = r["objective"];
+  EXPECT_GT(baseline, 0.1);  // the simultaneous opening swings the cargo by ~13 degrees
+  EXPECT_LT(best, 0.1 * baseline) << "baseline " << baseline << " rad, optimum " << best << " rad";
+  EXPECT_TRUE(r["feasible"].get<bool>());
+  EXPECT_TRUE(r["status"] == "budget" || r["status"] == "converged") << r["status"];
+
+  // `jibsim run best.toml` leaves the same swing amplitude
+  ASSERT_EQ(run_tool("run '" + (out / "best.toml").string() + "' -o '" + (dir_ / "rerun").string() + "'", dir_), 0)
+      << read_text(dir_ / "err.txt");
+  const nlohmann::json s = nlohmann::json::parse(read_text(dir_ / "rerun" / "summary.json"));
+  const double rerun = s["loads"]["cargo"]["residual_amplitude_rad"];
+  EXPECT_NEAR(rerun, best, 1e-6 * best);
+
+  // the other outputs: one convergence row per evaluation, both sides of the comparison
+  const std::string csv = read_text(out / "convergence.csv");
+  EXPECT_EQ(static_cast<long>(std::count(csv.begin(), csv.end(), '\n')), r["evaluations"].get<long>() + 1);
+  EXPECT_EQ(csv.rfind("start,evaluation,index,cylinder1.start,", 0), 0u);
+  const std::string md = read_text(out / "comparison.md");
+  EXPECT_NE(md.find("| residual_sway | rad |"), std::string::npos);
+  EXPECT_NE(read_text(out / "comparison.csv").find("cycle_time,s,"), std::string::npos);
+}
+
+TEST(Optimize, BestScenarioParsedBackGivesTheReportedObjective) {
+  const Scenario base = paper_scenario();
+  Options o = start_time_problem(12, 1);
+  const Result r = run(base, o);
+  ASSERT_FALSE(r.best.x.empty());
+  const Scenario again = io::parse_scenario(io::to_toml(r.best_scenario), "best.toml");
+  const Evaluation e = evaluate(again, r.target, o);
+  EXPECT_NEAR(e.objective, r.best.objective, 1e-6 * std::abs(r.best.objective));
+  // the best is the least feasible objective of the history
+  for (const Evaluation& h : r.history)
+    if (h.feasible) EXPECT_GE(h.objective, r.best.objective);
+}
+
+TEST(Optimize, ASpentBudgetReturnsTheBestPointWithStatusBudget) {
+  Options o = start_time_problem(4, 1);
+  const Result r = run(paper_scenario(), o);
+  EXPECT_EQ(r.status, "budget") << r.message;
+  ASSERT_EQ(r.history.size(), 4u);
+  ASSERT_EQ(r.starts.size(), 1u);
+  EXPECT_EQ(r.starts[0].nlopt_result, "MAXEVAL_REACHED");
+  EXPECT_TRUE(r.best.feasible);
+  for (const Evaluation& h : r.history) EXPECT_GE(h.objective, r.best.objective);
+  EXPECT_EQ(r.best_scenario.crane.cylinders[0].close_at.coordinate, "alpha");
+  EXPECT_EQ(r.best_scenario.crane.cylinders[1].close_at.coordinate, "u2");
+}
+
+TEST(Optimize, SameSeedSameSearchOnOneThreadOrTwo) {
+  Options o = start_time_problem(8, 2);
+  o.method = "isres";  // stochastic: NLopt's generator is seeded per start
+  o.threads = 1;
+  const Result one = run(paper_scenario(), o);
+  o.threads = 2;
+  const Result two = run(paper_scenario(), o);
+  EXPECT_EQ(convergence_csv(one), convergence_csv(two));
+}
+
+void expect_input_error(const std::function<void()>& f, const std::string& source, const std::string& words) {
+  try {
+    f();
+    ADD_FAILURE() << "accepted; expected an error from " << source;
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.source(), source) << e.what();
+    EXPECT_NE(std::string(e.what()).find(words), std::string::npos) << e.what();
+  }
+}
+
+TEST(Optimize, BadBoundsAreRefused) {
+  expect_input_error([] { parse_variable("cylinder1.start=2:1"); }, "--vary", "lower bound must be below");
+  expect_input_error([] { parse_variable("cylinder1.start=1:1"); }, "--vary", "lower bound must be below");
+  expect_input_error([] { parse_variable("cylinder2.start=0:inf"); }, "--vary", "finite");
+  expect_input_error([] { parse_variable("cylinder2.start=0:nan"); }, "--vary", "finite");
+  expect_input_error([] { parse_variable("cylinder1.start=-1:1"); }, "--vary", "physical range");
+  expect_input_error([] { parse_variable("cylinder3.level=0:1"); }, "--vary", "physical range");
+  expect_input_error([] { parse_variable("cylinder3.level=0.5:1.5"); }, "--vary", "physical range");
+  expect_input_error([] { parse_variable("cylinder1.close_ramp=0:1"); }, "--vary", "physical range");
+  expect_input_error([] { parse_variable("cylinder4.start=0:1"); }, "--vary", "cylinderN.PARAM");
+  expect_input_error([] { parse_variable("cylinder1.speed=0:1"); }, "--vary", "unknown parameter");
+  expect_input_error([] { parse_variable("cylinder1.start=0:1:2"); }, "--vary", "within LO:HI");
+  Options o = start_time_problem(10, 1);
+  o.variables.push_back(parse_variable("cylinder1.start=0:1"));
+  expect_input_error([&] { check(paper_scenario(), o); }, "--vary", "given twice");
+  const Variable v = parse_variable("cylinder2.close_ramp=0.05:0.5:0.2");
+  EXPECT_EQ(v.cylinder, 1);
+  EXPECT_EQ(v.parameter, Parameter::close_ramp);
+  EXPECT_DOUBLE_EQ(v.x0, 0.2);
+}
+
+TEST(Optimize, ObjectivesParseAsWeightedSums) {
+  const Objective o = parse_objective("1*residual_sway + 0.1*cycle_time+2e+0*peak_pressure2");
+  ASSERT_EQ(o.terms.size(), 3u);
+  EXPECT_EQ(o.terms[0].name, "residual_sway");
+  EXPECT_DOUBLE_EQ(o.terms[1].weight, 0.1);
+  EXPECT_EQ(o.terms[2].name, "peak_pressure2");
+  EXPECT_DOUBLE_EQ(o.terms[2].weight, 2.0);
+  expect_input_error([] { parse_objective("sway"); }, "--objective", "unknown measure");
+  expect_input_error([] { parse_objective("-1*cycle_time"); }, "--objective", "weight");
+  expect_input_error([] { parse_objective(""); }, "--objective", "empty");
+}
+
+TEST(Optimize, APressureLimitBelowTheHoldingPressureIsInfeasible) {
+  Options o = start_time_problem(10, 1);
+  o.max_pressure = 5e6;  // cylinder 1 holds the jib at ~8 MPa
+  expect_input_error([&] { check(paper_scenario(), o); }, "--max-pressure", "infeasible");
+}
+
+TEST_F(OptimizeCli, BadInputExitsWithCode3) {
+  EXPECT_EQ(run_tool("optimize -o '" + (dir_ / "a").string() + "' --vary cylinder1.open_ramp=0.5:0.1", dir_), 3);
+  EXPECT_NE(read_text(dir_ / "err.txt").find("lower bound must be below"), std::string::npos);
+  EXPECT_EQ(run_tool("optimize -o '" + (dir_ / "a").string() + "' --vary cylinder1.start=0:1 --max-pressure 1e6", dir_),
+            3);
+  EXPECT_NE(read_text(dir_ / "err.txt").find("infeasible"), std::string::npos);
+  EXPECT_FALSE(fs::exists(dir_ / "a" / "best.toml"));
+}
+
+}  // namespace
+}  // namespace jibsim::optimize

@@ -1,0 +1,217 @@
+// test_study.cpp - the combination study: the all-at-once strategy ends on the
+// target pose within the closing ramp's travel, one-after-another strategies take
+// longer than all at once, every strategy gives one row of finite numbers, bad
+// options and unreachable targets are refused by name, and `jibsim study
+// combinations` writes its files. Targets are short (1 s of motion) to keep the
+// runs quick.
+#include <gtest/gtest.h>
+
+#include <sys/wait.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <set>
+#include <sstream>
+
+#include "jibsim/error.hpp"
+#include "jibsim/io/study_output.hpp"
+#include "jibsim/linkage.hpp"
+#include "jibsim/study.hpp"
+
+namespace jibsim {
+namespace {
+
+namespace fs = std::filesystem;
+
+// a short study: the target is where the all-at-once motion is after about a second
+study::Options short_study(std::vector<std::string> strategies) {
+  study::Options o;
+  o.target_time = 1.0;
+  o.settle = 0.5;
+  o.strategies = std::move(strategies);
+  return o;
+}
+
+const study::StrategyResult& row(const study::StudyResult& r, const std::string& name) {
+  for (const study::StrategyResult& w : r.rows)
+    if (w.strategy.name == name) return w;
+  throw std::runtime_error("no row " + name);
+}
+
+TEST(Study, AllAtOnceEndsOnTheTargetWithinTheRampsTravel) {
+  const Scenario base;
+  const study::StudyResult r = study::run_study(base, short_study({"all-at-once"}));
+  ASSERT_EQ(r.rows.size(), 1u);
+  const study::StrategyResult& w = r.rows.front();
+  ASSERT_TRUE(w.status.ok()) << w.status.message;
+  EXPECT_TRUE(w.all_closed);
+  EXPECT_TRUE(w.target_reached);
+  // the motion up to the targets is the one the target was taken from, so all three
+  // links reach their targets at that time and are shut one ramp later (to a sample)
+  for (int i = 0; i < 3; ++i) EXPECT_NEAR(w.close_time[i], r.target.from_time + 0.1, 2e-3) << i;
+  EXPECT_NEAR(w.cycle_time, r.target.from_time + 0.1, 2e-3);
+  // the closing ramp lets each link run on by less than its rate times the ramp; the
+  // tolerances are those rates from the run, so check them against an independent
+  // bound: the rates of the links never exceed the flow-limited rod speeds
+  const Crane& c = base.crane;
+  const double w1 = c.cylinders[0].qmax / c.cylinders[0].area;  // rod speeds [m/s]
+  const double w3 = c.cylinders[2].qmax / c.cylinders[2].area;
+  const double lever1 = std::abs(cylinder1_kinematics(c.linkage, r.target.alpha).dU1_dalpha);
+  EXPECT_GT(w.final_error[0], 0.0);  // overshoot in the sense of motion
+  EXPECT_LT(w.final_error[0], 1.5 * w1 / lever1 * 0.1);
+  EXPECT_GT(w.final_error[2], 0.0);
+  EXPECT_LT(w.final_error[2], w3 * 0.1);
+  for (int k = 0; k < 3; ++k) EXPECT_LE(std::abs(w.final_error[k]), w.tolerance[k]) << k;
+}
+
+TEST(Study, OneAfterAnotherTakesLongerThanAllAtOnce) {
+  const study::StudyResult r = study::run_study(Scenario{}, short_study({"all-at-once", "sequential", "pair"}));
+  const study::StrategyResult& all = row(r, "all-at-once");
+  ASSERT_TRUE(all.target_reached);
+  for (const study::StrategyResult& w : r.rows) {
+    if (w.strategy.kind == "simultaneous") continue;
+    ASSERT_TRUE(w.target_reached) << w.strategy.name << ": " << w.note;
+    // the links run in turn, each over a good part of the time all of them take together
+    EXPECT_GT(w.cycle_time, all.cycle_time + 0.5) << w.strategy.name;
+    // a later stage opens only once the one before has shut
+    const auto& stages = w.strategy.stages;
+    for (std::size_t k = 1; k < stages.size(); ++k)
+      for (const study::StageValve& later : stages[k])
+        for (const study::StageValve& before : stages[k - 1])
+          EXPECT_GE(w.open_time[later.cylinder], w.close_time[before.cylinder] - 1e-12) << w.strategy.name;
+  }
+}
+
+TEST(Study, EveryStrategyGivesOneRowOfFiniteNumbers) {
+  const study::StudyResult r = study::run_study(Scenario{}, short_study({}));
+  const std::vector<study::Strategy> all = study::standard_strategies(r.options.stagger_delays);
+  ASSERT_EQ(r.rows.size(), all.size());
+  EXPECT_EQ(all.size(), 3u + 6u + 3u + 1u + 2u);
+  std::set<std::string> names;
+  for (const study::StrategyResult& w : r.rows) {
+    names.insert(w.strategy.name);
+    EXPECT_TRUE(w.status.ok()) << w.strategy.name << ": " << w.status.message;
+    EXPECT_TRUE(w.all_closed) << w.strategy.name;
+    EXPECT_EQ(w.target_reached, w.strategy.kind != "single") << w.strategy.name;
+    for (double x : {w.cycle_time, w.largest_sway, w.residual_sway, w.residual_amplitude, w.peak_reaction_O,
+                     w.peak_reaction_E, w.max_rope_tension})
+      EXPECT_TRUE(std::isfinite(x)) << w.strategy.name;
+    for (int i = 0; i < 3; ++i) {
+      EXPECT_TRUE(std::isfinite(w.peak_pressure[i])) << w.strategy.name;
+      EXPECT_TRUE(std::isfinite(w.dynamic_coefficient[i])) << w.strategy.name;
+      EXPECT_TRUE(std::isfinite(w.final_error[i])) << w.strategy.name;
+    }
+    // the cargo swings no more after the stop than it can: the residual is within the largest
+    EXPECT_LE(w.residual_sway, w.largest_sway + 1e-12);
+  }
+  EXPECT_EQ(names.size(), r.rows.size());
+
+  // the CSV: a header and one row per strategy, every row as wide as the header, and
+  // numbers everywhere but in the opening and closing times of valves that stay shut
+  std::istringstream csv(io::study_csv(r));
+  const auto split = [](const std::string& l) {
+    std::vector<std::string> f;
+    std::stringstream in(l);
+    for (std::string x; std::getline(in, x, ',');) f.push_back(x);
+    if (!l.empty() && l.back() == ',') f.push_back("");
+    return f;
+  };
+  std::string line;
+  std::getline(csv, line);
+  const std::vector<std::string> header = split(line);
+  std::size_t rows = 0;
+  while (std::getline(csv, line)) {
+    const std::vector<std::string> f = split(line);
+    ASSERT_EQ(f.size(), header.size()) << line;
+    for (std::size_t k = 0; k < f.size(); ++k)
+      if (header[k].rfind("open", 0) != 0 && header[k].rfind("close", 0) != 0)
+        EXPECT_NE(f[k], "nan") << header[k] << " in " << line;
+    ++rows;
+  }
+  EXPECT_EQ(rows, r.rows.size());
+}
+
+void expect_refused(const study::Options& o, const std::string& key) {
+  try {
+    study::run_study(Scenario{}, o);
+    ADD_FAILURE() << "accepted a bad " << key;
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.key(), key) << e.what();
+    EXPECT_EQ(e.source(), "study");
+  }
+}
+
+TEST(Study, BadOptionsAndUnreachableTargetsAreRefused) {
+  study::Options o = short_study({"all-at-once"});
+  o.target_alpha = 3.0;  // past the lever-arm loss of cylinder 1
+  expect_refused(o, "target-alpha");
+  o = short_study({"all-at-once"});
+  o.target_alpha = 0.0;
+  o.target_beta = 2.5;  // gamma = 2.5 rad: past the toggle or where the linkage opens
+  expect_refused(o, "target-beta");
+  o = short_study({"all-at-once"});
+  o.target_u3 = -2.0;
+  expect_refused(o, "target-u3");
+  o = short_study({"all-at-once"});
+  o.close_ramp = 0.0;
+  expect_refused(o, "ramp");
+  o = short_study({"no-such-strategy"});
+  expect_refused(o, "strategies");
+  o = short_study({"all-at-once"});
+  o.target_time = 60.0;  // the all-at-once motion runs into a limit long before
+  expect_refused(o, "target-time");
+}
+
+// the tool in a fresh directory: exit code, files
+class StudyCli : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    std::random_device rd;
+    dir_ = fs::temp_directory_path() / ("jibsim_study_" + std::to_string(rd()));
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  int run(const std::string& args) {
+    const std::string cmd = std::string("'") + JIBSIM_BINARY + "' " + args + " >'" + (dir_ / "stdout").string() +
+                            "' 2>'" + (dir_ / "stderr").string() + "'";
+    const int status = std::system(cmd.c_str());
+    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  }
+  std::string read(const fs::path& p) {
+    std::ifstream in(p);
+    std::ostringstream os;
+    os << in.rdbuf();
+    return os.str();
+  }
+  fs::path dir_;
+};
+
+TEST_F(StudyCli, WritesTheTableTheJsonAndTheFigure) {
+  const fs::path out = dir_ / "study";
+  ASSERT_EQ(run("study combinations -o '" + out.string() +
+                "' --target-time 1 --settle 0.5 --strategies all-at-once,seq-1-2-3"),
+            0)
+      << read(dir_ / "stderr");
+  for (const char* f : {"study.csv", "study.md", "study.json", "figures/study_comparison.svg",
+                        "figures/study_comparison.png"})
+    EXPECT_GT(fs::file_size(out / f), 100u) << f;
+  const std::string md = read(out / "study.md");
+  EXPECT_NE(md.find("| all-at-once |"), std::string::npos);
+  EXPECT_NE(md.find("| seq-1-2-3 |"), std::string::npos);
+  // no temporaries left behind
+  for (const auto& e : fs::recursive_directory_iterator(out))
+    EXPECT_EQ(e.path().filename().string().find(".tmp"), std::string::npos) << e.path();
+}
+
+TEST_F(StudyCli, BadInputIsExitCodeThreeWithTheOptionsName) {
+  EXPECT_EQ(run("study combinations -o '" + (dir_ / "s").string() + "' --target-alpha 3"), 3);
+  EXPECT_NE(read(dir_ / "stderr").find("target-alpha"), std::string::npos) << read(dir_ / "stderr");
+  EXPECT_EQ(run("study combinations -o '" + (dir_ / "s").string() + "' --strategies bogus"), 3);
+  EXPECT_NE(read(dir_ / "stderr").find("strategies"), std::string::npos);
+  EXPECT_FALSE(fs::exists(dir_ / "s" / "study.csv"));
+}
+
+}  // namespace
+}  // namespace jibsim
