@@ -78,6 +78,7 @@ int study_command(const StudyOptions& o) {
       {(d / "study.csv").string(), io::study_csv(r)},
       {(d / "study.md").string(), io::study_markdown(r)},
       {(d / "study.json").string(), io::study_json(r).dump(2) + "\n"},
+      {(d / "study.html").string(), io::study_html(r, fig.svg)},
       {(d / "figures" / "study_comparison.svg").string(), fig.svg},
       {(d / "figures" / "study_comparison.png").string(), fig.png},
   });
@@ -95,10 +96,9 @@ int study_command(const StudyOptions& o) {
                short_number(std::max({w.dynamic_coefficient[0], w.dynamic_coefficient[1], w.dynamic_coefficient[2]})),
                short_number(w.peak_reaction_O * 1e-3), to_string(w.status.reason),
                w.note.empty() ? "" : " (" + w.note + ")");
-  fmt::print("\nwrote {0}/study.csv, {0}/study.md, {0}/study.json, {0}/figures/study_comparison.svg and .png\n",
+  fmt::print("\nwrote {0}/study.csv, {0}/study.md, {0}/study.json, {0}/study.html (the table and the figure "
+             "in one page) and {0}/figures/study_comparison.svg and .png\n",
              o.output_dir);
-  if (fs::exists(d / "report.html"))
-    fmt::print("note: {}/report.html does not include the study; see study.md beside it\n", o.output_dir);
   return kExitOk;
 }
 

@@ -200,6 +200,12 @@ TEST_F(StudyCli, WritesTheTableTheJsonAndTheFigure) {
   const std::string md = read(out / "study.md");
   EXPECT_NE(md.find("| all-at-once |"), std::string::npos);
   EXPECT_NE(md.find("| seq-1-2-3 |"), std::string::npos);
+  // the same table as one self-contained page with the figure inlined
+  const std::string html = read(out / "study.html");
+  EXPECT_NE(html.find("<td>all-at-once</td>"), std::string::npos);
+  EXPECT_NE(html.find("<svg"), std::string::npos);
+  EXPECT_EQ(html.find("http://"), html.find("http://www.w3.org"));  // only SVG namespaces
+  EXPECT_EQ(html.find("<script"), std::string::npos);
   // no temporaries left behind
   for (const auto& e : fs::recursive_directory_iterator(out))
     EXPECT_EQ(e.path().filename().string().find(".tmp"), std::string::npos) << e.path();

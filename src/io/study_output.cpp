@@ -168,6 +168,108 @@ std::string study_markdown(const study::StudyResult& r) {
 }
 
 // ---------------------------------------------------------------------------------------
+// study.html: study.md turned into HTML (it knows only what study_markdown writes:
+// a heading, paragraphs, one table, bullet lists and **bold**), with the figure
+
+namespace {
+
+std::string html_escape(const std::string& text) {
+  std::string out;
+  for (char c : text) {
+    switch (c) {
+      case '&': out += "&amp;"; break;
+      case '<': out += "&lt;"; break;
+      case '>': out += "&gt;"; break;
+      case '"': out += "&quot;"; break;
+      default: out += c;
+    }
+  }
+  return out;
+}
+
+// inline markup of one escaped line: **bold**
+std::string inline_html(const std::string& line) {
+  std::string out, text = html_escape(line);
+  bool open = false;
+  for (std::size_t k = 0; k < text.size(); ++k) {
+    if (text.compare(k, 2, "**") == 0) {
+      out += open ? "</b>" : "<b>";
+      open = !open;
+      ++k;
+    } else {
+      out += text[k];
+    }
+  }
+  return open ? out + "</b>" : out;
+}
+
+std::vector<std::string> table_cells(const std::string& line) {
+  std::vector<std::string> cells;
+  std::size_t start = 1;
+  for (std::size_t k = 1; k < line.size(); ++k)
+    if (line[k] == '|') {
+      cells.push_back(line.substr(start, k - start));
+      start = k + 1;
+    }
+  for (std::string& c : cells) {
+    const auto a = c.find_first_not_of(' '), b = c.find_last_not_of(' ');
+    c = a == std::string::npos ? "" : c.substr(a, b - a + 1);
+  }
+  return cells;
+}
+
+}  // namespace
+
+std::string study_html(const study::StudyResult& r, const std::string& figure_svg) {
+  std::string body;
+  bool in_list = false, in_table = false, header_row = true;
+  auto close_blocks = [&]() {
+    if (in_list) body += "</ul>\n";
+    if (in_table) body += "</table>\n";
+    in_list = in_table = false;
+  };
+  std::size_t pos = 0;
+  const std::string md = study_markdown(r);
+  while (pos < md.size()) {
+    const std::size_t end = md.find('\n', pos);
+    const std::string line = md.substr(pos, end == std::string::npos ? std::string::npos : end - pos);
+    pos = end == std::string::npos ? md.size() : end + 1;
+    if (line.rfind("# ", 0) == 0) {
+      close_blocks();
+      body += "<h1>" + inline_html(line.substr(2)) + "</h1>\n";
+    } else if (line.rfind("|", 0) == 0) {
+      if (line.rfind("|---", 0) == 0) continue;  // the alignment row
+      if (!in_table) close_blocks(), body += "<table>\n", in_table = true, header_row = true;
+      body += "<tr>";
+      for (const std::string& c : table_cells(line))
+        body += (header_row ? "<th>" : "<td>") + inline_html(c) + (header_row ? "</th>" : "</td>");
+      body += "</tr>\n";
+      header_row = false;
+    } else if (line.rfind("- ", 0) == 0) {
+      if (!in_list) close_blocks(), body += "<ul>\n", in_list = true;
+      body += "<li>" + inline_html(line.substr(2)) + "</li>\n";
+    } else if (!line.empty()) {
+      close_blocks();
+      body += "<p>" + inline_html(line) + "</p>\n";
+    } else {
+      close_blocks();
+    }
+  }
+  close_blocks();
+  // the figure after the table: gnuplot's SVG, inlined as it is
+  const std::size_t svg_at = figure_svg.find("<svg");
+  const std::string svg = svg_at == std::string::npos ? std::string() : figure_svg.substr(svg_at);
+  return "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">\n"
+         "<meta http-equiv=\"Content-Security-Policy\" content=\"default-src 'none'; style-src 'unsafe-inline'; img-src data:\">\n"
+         "<title>jibsim combination study</title>\n<style>\n"
+         "body{font-family:sans-serif;margin:2em;max-width:110em;color:#222}"
+         "table{border-collapse:collapse;font-size:0.9em}th,td{border:1px solid #ccc;padding:0.25em 0.5em;text-align:right}"
+         "th{background:#f3f4f6}td:first-child,th:first-child{text-align:left}.figure svg{max-width:100%;height:auto}\n"
+         "</style></head><body>\n" +
+         body + "<div class=\"figure\">" + svg + "</div>\n</body></html>\n";
+}
+
+// ---------------------------------------------------------------------------------------
 // study.json
 
 nlohmann::json study_json(const study::StudyResult& r) {

@@ -23,6 +23,10 @@ std::string study_csv(const study::StudyResult& r);
 /// strategies by cycle time, residual sway, dynamic coefficient and joint reaction.
 std::string study_markdown(const study::StudyResult& r);
 
+/// study.html: the same content as study.md with the comparison figure inlined,
+/// one self-contained page that opens from disk.
+std::string study_html(const study::StudyResult& r, const std::string& figure_svg);
+
 /// study.json: options, poses and every number of every row; NaN becomes null.
 nlohmann::json study_json(const study::StudyResult& r);
 
