@@ -81,10 +81,87 @@ void evaluate(const Scenario& s, const ValveStates& open, double t, const double
   // holding forces from the multipliers: lambda_k = (Mz z_ddot - rhs)_k = F_k dU_k/dz_k
   const Vec4 residual = Mz * z_ddot - rhs;
   e.power = 0.0;
+  e.pa = e.pb = e.qa = e.qb = e.q_relief = {0.0, 0.0, 0.0};
   for (int k = 0; k < 3; ++k) {
     if (!open[k]) e.force[k] = residual[k] / e.lever[k];
     e.power += e.force[k] * e.u_dot[k];
   }
+}
+
+std::array<ChamberGeometry, 3> chamber_geometries(const Scenario& s) {
+  const Crane& c = s.crane;
+  const InitialState& x = s.initial;
+  const double u0[3] = {cylinder1_kinematics(c.linkage, x.alpha).U1,
+                        cylinder2_kinematics(c.linkage, x.beta - x.alpha).U2, x.u3};
+  std::array<ChamberGeometry, 3> geo{};
+  for (int i = 0; i < 3; ++i) geo[i] = chamber_geometry(c.cylinders[i], u0[i]);
+  return geo;
+}
+
+void evaluate_compressible(const Scenario& s, const std::array<ChamberGeometry, 3>& geo, double t,
+                           const double* y, Evaluation& e) {
+  const Crane& c = s.crane;
+  e.q = Vec4(y[0], y[1], y[2], y[3]);
+  e.q_dot = Vec4(y[4], y[5], y[6], y[7]);
+  mechanics_terms(c, e.q, e.q_dot, e.terms);
+
+  // cylinder lengths and lever arms, as in the paper's model
+  const double gamma = e.q[kBeta] - e.q[kAlpha];
+  const double gamma_dot = e.q_dot[kBeta] - e.q_dot[kAlpha];
+  e.k1 = cylinder1_kinematics(c.linkage, e.q[kAlpha]);
+  e.k2 = cylinder2_kinematics(c.linkage, gamma);
+  e.lever = {e.k1.dU1_dalpha, e.k2.dU2_dgamma, 1.0};
+  e.u = {e.k1.U1, e.k2.U2, e.q[kU3]};
+  const double z_dot[3] = {e.q_dot[kAlpha], gamma_dot, e.q_dot[kU3]};
+  const double* hyd = y + kStateSize;
+
+  // every cylinder pushes with its chamber pressures; the spool follows its schedule
+  // with a first-order lag when it has a time constant
+  Vec4 Qz = Vec4::Zero();
+  e.power = 0.0;
+  for (int i = 0; i < 3; ++i) {
+    const Cylinder& cyl = c.cylinders[i];
+    const double commanded = cyl.spool.opening(t);
+    const double tau = cyl.spool_time_constant;
+    e.opening[i] = tau > 0.0 ? hyd[6 + i] : commanded;
+    e.hyd_dot[6 + i] = tau > 0.0 ? (commanded - hyd[6 + i]) / tau : 0.0;
+    e.u_dot[i] = e.lever[i] * z_dot[i];
+    e.pa[i] = hyd[2 * i];
+    e.pb[i] = hyd[2 * i + 1];
+    const ChamberState ch =
+        chamber_state(cyl, c.hydraulics, geo[i], e.opening[i], e.u[i], e.u_dot[i], e.pa[i], e.pb[i]);
+    e.force[i] = ch.force;
+    e.dforce_dspeed[i] = 0.0;
+    e.qa[i] = ch.qa;
+    e.qb[i] = ch.qb;
+    e.q_relief[i] = ch.q_relief;
+    e.flow[i] = cyl.direction == Direction::extend ? ch.qa : ch.qb;
+    e.hyd_dot[2 * i] = ch.pa_dot;
+    e.hyd_dot[2 * i + 1] = ch.pb_dot;
+    Qz[i] = ch.force * e.lever[i];
+    e.power += ch.force * e.u_dot[i];
+  }
+
+  // (4) in z with every coordinate free
+  const Mat4 T = relative_to_absolute();
+  const Mat4 Mz = T.transpose() * e.terms.M * T;
+  const Vec4 rhs = Qz - T.transpose() * (e.terms.h + e.terms.G);
+  e.q_ddot = T * Mz.ldlt().solve(rhs);
+}
+
+std::array<double, kHydraulicStates> initial_hydraulic_states(
+    const Scenario& s, const std::array<ChamberGeometry, 3>& geo, const double* y_mech) {
+  // holding forces of the start state with every valve closed (the multipliers)
+  Evaluation e;
+  evaluate(s, ValveStates{0, 0, 0}, 0.0, y_mech, e);
+  std::array<double, kHydraulicStates> h{};
+  for (int i = 0; i < 3; ++i) {
+    const ChamberPressures p = holding_pressures(s.crane.hydraulics, geo[i], e.force[i]);
+    h[2 * i] = p.pa;
+    h[2 * i + 1] = p.pb;
+    h[6 + i] = s.crane.cylinders[i].spool.opening(0.0);
+  }
+  return h;
 }
 
 void rhs_jacobian(const Scenario& s, const ValveStates& open, const Evaluation& e,

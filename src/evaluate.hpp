@@ -12,7 +12,9 @@
 #include <array>
 
 #include "jibsim/dynamics.hpp"
+#include "jibsim/hydraulics.hpp"
 #include "jibsim/linkage.hpp"
+#include "jibsim/simulate.hpp"
 #include "jibsim/scenario.hpp"
 #include "segments.hpp"
 
@@ -31,7 +33,29 @@ struct Evaluation {
   std::array<double, 3> opening;  ///< [-]
   std::array<double, 3> flow;     ///< [m^3/s], 0 when closed
   double power;                   ///< sum F_i U_i_dot [W]
+  // the compressible model only (zero for the paper's)
+  std::array<double, 3> pa, pb;    ///< chamber pressures, cap and rod side [Pa]
+  std::array<double, 3> qa, qb;    ///< valve flows into the chambers [m^3/s]
+  std::array<double, 3> q_relief;  ///< relief flows to tank [m^3/s]
+  /// time derivatives of the hydraulic states: pA1, pB1, pA2, pB2, pA3, pB3 [Pa/s],
+  /// then the three spool openings [1/s]
+  std::array<double, kHydraulicStates> hyd_dot;
 };
+
+/// Chamber geometry of the three cylinders, resolved at the scenario's start pose.
+std::array<ChamberGeometry, 3> chamber_geometries(const Scenario& s);
+
+/// The compressible model at time t and state y (size kCompressibleStateSize: the
+/// paper's nine, then pA1, pB1, pA2, pB2, pA3, pB3 [Pa], then the spool openings [-]).
+/// No constraint: a closed valve traps its chambers' oil and the oil holds the rod.
+void evaluate_compressible(const Scenario& s, const std::array<ChamberGeometry, 3>& geo, double t,
+                           const double* y, Evaluation& e);
+
+/// Initial hydraulic states of the compressible model: the chamber pressures that hold
+/// the start pose still with every valve closed (holding forces from the closed-valve
+/// evaluation, the unloaded chamber at tank pressure), then the spool openings at t = 0.
+std::array<double, kHydraulicStates> initial_hydraulic_states(
+    const Scenario& s, const std::array<ChamberGeometry, 3>& geo, const double* y_mech);
 
 /// Evaluates the model for the valve states `open` (0 closed, +1 or -1 open in that
 /// sense) at time t and state y

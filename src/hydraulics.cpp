@@ -1,5 +1,7 @@
 // hydraulics.cpp - the drive characteristic (23), continuously extended and
-// smoothed near s = 0 (MODEL-NOTES item 7).
+// smoothed near s = 0 (MODEL-NOTES item 7); and the compressible two-chamber
+// cylinder with its 4/3 valve, relief valves, friction and end stops
+// (docs/HYDRAULICS.md).
 #include "jibsim/hydraulics.hpp"
 
 #include <algorithm>
@@ -40,6 +42,106 @@ CylinderForce open_cylinder_force(const Cylinder& cyl, const Hydraulics& hyd, do
 
 double working_pressure(const Cylinder& cyl, double force, int sense) {
   return cyl.drive_sign(sense) * force / cyl.working_area(sense);
+}
+
+ChamberGeometry chamber_geometry(const Cylinder& cyl, double u_start) {
+  ChamberGeometry g{};
+  // `area` is the working chamber of the commanded direction: the cap side of an
+  // extending cylinder, the rod side of a retracting one; the other chamber has the
+  // reverse area, or the area ratio's share
+  const double other = cyl.reverse_area > 0.0 ? cyl.reverse_area : 0.0;
+  if (cyl.direction == Direction::extend) {
+    g.area_a = cyl.area;
+    g.area_b = other > 0.0 ? other : cyl.rod_area_ratio * cyl.area;
+  } else {
+    g.area_b = cyl.area;
+    g.area_a = other > 0.0 ? other : cyl.area / cyl.rod_area_ratio;
+  }
+  // the stroke: given, or derived so that the start lies a third of the way out
+  if (cyl.stroke > 0.0) {
+    g.u_retracted = cyl.retracted_length;
+    g.stroke = cyl.stroke;
+  } else {
+    g.u_retracted = 0.5 * u_start;
+    g.stroke = 1.5 * u_start;
+  }
+  return g;
+}
+
+double orifice_characteristic(double dp, double dp_nominal, double band) {
+  const double eps = band / dp_nominal;
+  return drive_characteristic(dp / dp_nominal, eps).phi;
+}
+
+double smooth_ramp(double d, double w, double* slope) {
+  double v, dv;
+  if (d <= 0.0) {
+    v = 0.0, dv = 0.0;
+  } else if (d < w) {
+    v = 0.5 * d * d / w, dv = d / w;
+  } else {
+    v = d - 0.5 * w, dv = 1.0;
+  }
+  if (slope) *slope = dv;
+  return v;
+}
+
+ChamberState chamber_state(const Cylinder& cyl, const Hydraulics& hyd, const ChamberGeometry& geo,
+                           double opening, double u, double u_dot, double pa, double pb) {
+  ChamberState out{};
+  const double pn = hyd.pn, pt = hyd.tank_pressure;
+  // the nominal drop: qmax passes a fully open edge from supply to tank pressure
+  const double dpn = pn - pt;
+  const double band = hyd.laminar_pressure;
+  auto edge = [&](double dp) { return cyl.qmax * orifice_characteristic(dp, dpn, band); };
+
+  // opening towards extension: positive connects P-A and B-T, negative P-B and A-T
+  const double e = sign_of(cyl.direction) * opening;
+  const double e_pos = e > 0.0 ? e : 0.0, e_neg = e < 0.0 ? -e : 0.0;
+  if (hyd.valve_law == "paper") {
+    // (23) read as a flow law for the working chamber; the other chamber to tank
+    auto paper = [&](double p) { return cyl.qmax * (1.0 - p * std::abs(p) / (pn * pn)); };
+    out.qa = e_pos * paper(pa) - e_neg * edge(pa - pt);
+    out.qb = e_neg * paper(pb) - e_pos * edge(pb - pt);
+  } else {
+    out.qa = e_pos * edge(pn - pa) - e_neg * edge(pa - pt);
+    out.qb = e_neg * edge(pn - pb) - e_pos * edge(pb - pt);
+  }
+
+  // relief valves to tank, exactly shut below their settings
+  const double g_relief = cyl.qmax / hyd.relief_override;
+  const double qra = g_relief * smooth_ramp(pa - cyl.relief_pressure_a, band);
+  const double qrb = g_relief * smooth_ramp(pb - cyl.relief_pressure_b, band);
+  out.q_relief = qra + qrb;
+  out.q_leak = cyl.leakage * (pa - pb);
+
+  // chamber volumes and the pressure build-up
+  const double x = u - geo.u_retracted;
+  const double va = cyl.dead_volume_a + geo.area_a * x;
+  const double vb = cyl.dead_volume_b + geo.area_b * (geo.stroke - x);
+  const double k = hyd.effective_bulk_modulus();
+  out.pa_dot = k / va * (out.qa - qra - out.q_leak - geo.area_a * u_dot);
+  out.pb_dot = k / vb * (out.qb - qrb + out.q_leak + geo.area_b * u_dot);
+
+  // end stops at x = 0 and x = stroke: a spring-damper that ramps in over the width
+  double s_lo, s_hi;
+  const double d_lo = smooth_ramp(-x, hyd.end_stop_width, &s_lo);
+  const double d_hi = smooth_ramp(x - geo.stroke, hyd.end_stop_width, &s_hi);
+  out.f_stop = hyd.end_stop_stiffness * (d_lo - d_hi) - hyd.end_stop_damping * (s_lo + s_hi) * u_dot;
+
+  // force along U: chamber pressures, friction, end stops
+  const double friction = cyl.viscous_friction * u_dot +
+                          cyl.coulomb_friction * std::tanh(u_dot / hyd.friction_velocity);
+  out.force = pa * geo.area_a - pb * geo.area_b - friction + out.f_stop;
+  return out;
+}
+
+ChamberPressures holding_pressures(const Hydraulics& hyd, const ChamberGeometry& geo,
+                                   double holding_force) {
+  // the unloaded chamber at tank pressure; the other balances the force
+  const double pt = hyd.tank_pressure;
+  if (holding_force >= 0.0) return {(holding_force + pt * geo.area_b) / geo.area_a, pt};
+  return {pt, (pt * geo.area_a - holding_force) / geo.area_b};
 }
 
 }  // namespace jibsim

@@ -57,6 +57,22 @@ const std::vector<Column>& trajectory_columns() {
       {"rope_tension", "N", [](const Sample& s) { return s.rope_tension; }},
       {"energy", "J", [](const Sample& s) { return s.energy; }},
       {"work", "J", [](const Sample& s) { return s.work; }},
+      // chambers (docs/HYDRAULICS.md); for the paper's model its equivalents, never NaN
+      {"pA1", "Pa", [](const Sample& s) { return s.pa[0]; }},
+      {"pB1", "Pa", [](const Sample& s) { return s.pb[0]; }},
+      {"pA2", "Pa", [](const Sample& s) { return s.pa[1]; }},
+      {"pB2", "Pa", [](const Sample& s) { return s.pb[1]; }},
+      {"pA3", "Pa", [](const Sample& s) { return s.pa[2]; }},
+      {"pB3", "Pa", [](const Sample& s) { return s.pb[2]; }},
+      {"QA1", "m^3/s", [](const Sample& s) { return s.qa[0]; }},
+      {"QB1", "m^3/s", [](const Sample& s) { return s.qb[0]; }},
+      {"QA2", "m^3/s", [](const Sample& s) { return s.qa[1]; }},
+      {"QB2", "m^3/s", [](const Sample& s) { return s.qb[1]; }},
+      {"QA3", "m^3/s", [](const Sample& s) { return s.qa[2]; }},
+      {"QB3", "m^3/s", [](const Sample& s) { return s.qb[2]; }},
+      {"relief1", "m^3/s", [](const Sample& s) { return s.q_relief[0]; }},
+      {"relief2", "m^3/s", [](const Sample& s) { return s.q_relief[1]; }},
+      {"relief3", "m^3/s", [](const Sample& s) { return s.q_relief[2]; }},
   };
   return cols;
 }

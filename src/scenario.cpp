@@ -141,6 +141,48 @@ void validate(const Scenario& s, const std::string& source) {
   if (h.flow_floor_fraction > 1e-3)
     throw InputError(source, "hydraulics.flow_floor_fraction", num(h.flow_floor_fraction),
                      "must be <= 1e-3");
+  // the compressible model's keys are checked whichever model is chosen, so that a
+  // file stays valid when only the model changes
+  if (h.model != "paper" && h.model != "compressible")
+    throw InputError(source, "hydraulics.model", "\"" + h.model + "\"",
+                     "must be \"paper\" or \"compressible\"");
+  if (h.valve_law != "orifice" && h.valve_law != "paper")
+    throw InputError(source, "hydraulics.valve_law", "\"" + h.valve_law + "\"",
+                     "must be \"orifice\" or \"paper\"");
+  ck.positive("hydraulics.oil_bulk_modulus", h.oil_bulk_modulus);
+  ck.positive("hydraulics.hose_bulk_modulus", h.hose_bulk_modulus);
+  ck.positive("hydraulics.steel_bulk_modulus", h.steel_bulk_modulus);
+  ck.non_negative("hydraulics.tank_pressure", h.tank_pressure);
+  if (h.tank_pressure >= h.pn)
+    throw InputError(source, "hydraulics.tank_pressure", num(h.tank_pressure),
+                     fmt::format("must be below hydraulics.pn = {} Pa", h.pn));
+  ck.positive("hydraulics.laminar_pressure", h.laminar_pressure);
+  if (h.laminar_pressure >= 0.1 * (h.pn - h.tank_pressure))
+    throw InputError(source, "hydraulics.laminar_pressure", num(h.laminar_pressure),
+                     "must be below a tenth of hydraulics.pn - hydraulics.tank_pressure");
+  ck.positive("hydraulics.relief_override", h.relief_override);
+  ck.non_negative("hydraulics.end_stop_stiffness", h.end_stop_stiffness);
+  ck.non_negative("hydraulics.end_stop_damping", h.end_stop_damping);
+  ck.positive("hydraulics.end_stop_width", h.end_stop_width);
+  ck.positive("hydraulics.friction_velocity", h.friction_velocity);
+  for (int i = 0; i < 3; ++i) {
+    const std::string t = fmt::format("cylinder{}", i + 1);
+    const Cylinder& cy = c.cylinders[i];
+    ck.positive(t + ".rod_area_ratio", cy.rod_area_ratio);
+    if (cy.rod_area_ratio >= 1.0)
+      throw InputError(source, t + ".rod_area_ratio", num(cy.rod_area_ratio),
+                       "must be < 1 (the rod side is the smaller annulus)");
+    ck.finite(t + ".retracted_length", cy.retracted_length);
+    ck.non_negative(t + ".stroke", cy.stroke);
+    ck.positive(t + ".dead_volume_a", cy.dead_volume_a);
+    ck.positive(t + ".dead_volume_b", cy.dead_volume_b);
+    ck.positive(t + ".relief_pressure_a", cy.relief_pressure_a);
+    ck.positive(t + ".relief_pressure_b", cy.relief_pressure_b);
+    ck.non_negative(t + ".leakage", cy.leakage);
+    ck.non_negative(t + ".spool_time_constant", cy.spool_time_constant);
+    ck.non_negative(t + ".viscous_friction", cy.viscous_friction);
+    ck.non_negative(t + ".coulomb_friction", cy.coulomb_friction);
+  }
   for (int i = 0; i < 3; ++i) {
     const std::string t = fmt::format("cylinder{}", i + 1);
     ck.positive(t + ".area", c.cylinders[i].area);
@@ -202,16 +244,36 @@ void validate(const Scenario& s, const std::string& source) {
     throw InputError(source, "initial.beta", num(x.beta),
                      fmt::format("cylinder 2 is at its toggle position at beta - alpha = {} rad", gamma));
 
-  // a valve closed at the start holds its rod: the held coordinate cannot move
+  // a valve closed at the start holds its rod: the held coordinate cannot move (in the
+  // compressible model the trapped oil is a spring, so the rod may start moving)
   const Segment first = segment_at(s, 0.0);
   const double held_rate[3] = {x.alpha_dot, x.beta_dot - x.alpha_dot, x.u3_dot};
   const char* rate_key[3] = {"initial.alpha_dot", "initial.beta_dot", "initial.u3_dot"};
   for (int i = 0; i < 3; ++i) {
-    if (!first.open[i] && held_rate[i] != 0.0)
+    if (!first.open[i] && held_rate[i] != 0.0 && !h.compressible())
       throw InputError(source, rate_key[i], num(i == 1 ? x.beta_dot : held_rate[i]),
                        fmt::format("cylinder {}'s valve is closed at t = 0, so its rod is held and "
                                    "this rate must be {}",
                                    i + 1, i == 1 ? "equal to initial.alpha_dot" : "0"));
+  }
+
+  if (h.compressible()) {
+    // the start must lie inside every stroke
+    const double u0[3] = {cylinder1_kinematics(g, x.alpha).U1,
+                          cylinder2_kinematics(g, x.beta - x.alpha).U2, x.u3};
+    for (int i = 0; i < 3; ++i) {
+      const Cylinder& cy = c.cylinders[i];
+      if (cy.stroke == 0.0 && !(u0[i] > 0.0))
+        throw InputError(source, fmt::format("cylinder{}.stroke", i + 1), num(cy.stroke),
+                         fmt::format("cannot be derived from the start length U{} = {} m: give "
+                                     "stroke and retracted_length",
+                                     i + 1, u0[i]));
+      if (cy.stroke > 0.0 && !(u0[i] > cy.retracted_length && u0[i] < cy.retracted_length + cy.stroke))
+        throw InputError(source, fmt::format("cylinder{}.stroke", i + 1), num(cy.stroke),
+                         fmt::format("the start length U{} = {} m lies outside [retracted_length, "
+                                     "retracted_length + stroke] = [{}, {}] m",
+                                     i + 1, u0[i], cy.retracted_length, cy.retracted_length + cy.stroke));
+    }
   }
 }
 

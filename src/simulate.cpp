@@ -48,9 +48,16 @@ const char* to_string(StopReason r) {
 namespace {
 
 // every output of one state for known valve states
-Sample make_sample(const Scenario& s, const ValveStates& open, double t, const double* y) {
+Sample make_sample(const Scenario& s, const ValveStates& open, double t, const double* y,
+                   const std::array<ChamberGeometry, 3>* geo = nullptr) {
   Evaluation e;
-  evaluate(s, open, t, y, e);
+  const bool compressible = s.crane.hydraulics.compressible();
+  if (compressible) {
+    const std::array<ChamberGeometry, 3> own = geo ? *geo : chamber_geometries(s);
+    evaluate_compressible(s, own, t, y, e);
+  } else {
+    evaluate(s, open, t, y, e);
+  }
   Sample out{};
   out.t = t;
   out.alpha = e.q[kAlpha];
@@ -68,7 +75,26 @@ Sample make_sample(const Scenario& s, const ValveStates& open, double t, const d
   out.u = e.u;
   out.u_dot = e.u_dot;
   out.f = e.force;
-  for (int i = 0; i < 3; ++i) out.p[i] = working_pressure(s.crane.cylinders[i], e.force[i], open[i]);
+  for (int i = 0; i < 3; ++i) {
+    const Cylinder& cyl = s.crane.cylinders[i];
+    if (compressible) {
+      // the pressure of the chamber the commanded direction pressurises
+      out.p[i] = cyl.direction == Direction::extend ? e.pa[i] : e.pb[i];
+      out.pa[i] = e.pa[i], out.pb[i] = e.pb[i];
+      out.qa[i] = e.qa[i], out.qb[i] = e.qb[i];
+      out.q_relief[i] = e.q_relief[i];
+      continue;
+    }
+    out.p[i] = working_pressure(cyl, e.force[i], open[i]);
+    // the paper's equivalents: the working chamber at p taking in A w, the other at tank
+    const double d = cyl.drive_sign(open[i]);
+    const double q_work = cyl.working_area(open[i]) * d * e.u_dot[i];
+    out.pa[i] = d > 0.0 ? out.p[i] : 0.0;
+    out.pb[i] = d > 0.0 ? 0.0 : out.p[i];
+    out.qa[i] = d > 0.0 ? q_work : 0.0;
+    out.qb[i] = d > 0.0 ? 0.0 : q_work;
+    out.q_relief[i] = 0.0;
+  }
   out.opening = e.opening;
   out.flow = e.flow;
   const BodyPoints b = body_points(s.crane, e.q);
@@ -102,6 +128,9 @@ struct Context {
   int n_targets = 0;
   ValveStates open;
   std::string last_error;  // CVODE's last error message
+  bool compressible = false;  // [hydraulics] model = "compressible"
+  int n = kStateSize;         // size of the state vector
+  std::array<ChamberGeometry, 3> geo{};  // chambers of the compressible model
 };
 
 int rhs(sunrealtype t, N_Vector y, N_Vector ydot, void* user) {
@@ -109,14 +138,19 @@ int rhs(sunrealtype t, N_Vector y, N_Vector ydot, void* user) {
   const double* yy = N_VGetArrayPointer(y);
   double* yd = N_VGetArrayPointer(ydot);
   Evaluation e;
-  evaluate(*ctx.scenario, ctx.open, t, yy, e);
+  if (ctx.compressible)
+    evaluate_compressible(*ctx.scenario, ctx.geo, t, yy, e);
+  else
+    evaluate(*ctx.scenario, ctx.open, t, yy, e);
   for (int k = 0; k < 4; ++k) {
     yd[k] = e.q_dot[k];
     yd[4 + k] = e.q_ddot[k];
   }
   yd[8] = e.power;
+  if (ctx.compressible)
+    for (int k = 0; k < kHydraulicStates; ++k) yd[kStateSize + k] = e.hyd_dot[k];
   // a non-finite derivative is a recoverable failure: CVODE retries with a smaller step
-  for (int k = 0; k < kStateSize; ++k)
+  for (int k = 0; k < ctx.n; ++k)
     if (!std::isfinite(yd[k])) return 1;
   return 0;
 }
@@ -253,6 +287,10 @@ SimulationResult simulate(const Scenario& sc, const SimulationOptions& opt) {
   Scenario run = sc;
   std::vector<Segment> segs = segments(run);
   Context ctx{&run, {}, 0, segs.front().open, {}};
+  ctx.compressible = sc.crane.hydraulics.compressible();
+  ctx.n = state_size(sc);
+  if (ctx.compressible) ctx.geo = chamber_geometries(sc);
+  const int n = ctx.n;
 
   // output grid t_k = k dt, and t_end itself when it falls between two grid points
   const long n_grid = static_cast<long>(std::floor(ss.t_end / ss.output_dt * (1.0 + 1e-12)));
@@ -263,17 +301,24 @@ SimulationResult simulate(const Scenario& sc, const SimulationOptions& opt) {
   // SUNDIALS objects
   Sundials sun;
   SUNContext_Create(nullptr, &sun.sunctx);
-  sun.y = N_VNew_Serial(kStateSize, sun.sunctx);
-  sun.abstol = N_VNew_Serial(kStateSize, sun.sunctx);
+  sun.y = N_VNew_Serial(n, sun.sunctx);
+  sun.abstol = N_VNew_Serial(n, sun.sunctx);
   double* y = N_VGetArrayPointer(sun.y);
   const InitialState& x0 = sc.initial;
   const double init[kStateSize] = {x0.alpha,     x0.beta,     x0.u3,     x0.nu, x0.alpha_dot,
                                    x0.beta_dot, x0.u3_dot, x0.nu_dot, 0.0};
   std::copy(init, init + kStateSize, y);
-  // the work state W is in joules: its absolute tolerance is scaled by a typical force
+  // the compressible model starts from the chamber pressures that hold the start pose
+  if (ctx.compressible) {
+    const std::array<double, kHydraulicStates> h = initial_hydraulic_states(sc, ctx.geo, init);
+    std::copy(h.begin(), h.end(), y + kStateSize);
+  }
+  // the work state W is in joules: its absolute tolerance is scaled by a typical force;
+  // pressures by the supply pressure
   double* at = N_VGetArrayPointer(sun.abstol);
   for (int k = 0; k < 8; ++k) at[k] = ss.atol;
   at[8] = ss.atol * sc.crane.hydraulics.pn * sc.crane.cylinders[0].area;
+  for (int k = kStateSize; k < n; ++k) at[k] = k < kStateSize + 6 ? ss.atol * sc.crane.hydraulics.pn : ss.atol;
 
   // CVODE: BDF, dense Newton, analytic Jacobian, roots; a setup failure here is a bug
   // (or no memory), not a property of the scenario
@@ -281,7 +326,7 @@ SimulationResult simulate(const Scenario& sc, const SimulationOptions& opt) {
     if (flag < 0) throw std::runtime_error(fmt::format("{} failed: {}", what, flag_name(flag)));
   };
   sun.mem = CVodeCreate(CV_BDF, sun.sunctx);
-  sun.A = SUNDenseMatrix(kStateSize, kStateSize, sun.sunctx);
+  sun.A = SUNDenseMatrix(n, n, sun.sunctx);
   sun.LS = SUNLinSol_Dense(sun.y, sun.A, sun.sunctx);
   if (!sun.mem || !sun.A || !sun.LS) throw std::runtime_error("cannot allocate the CVODE solver");
   setup(CVodeInit(sun.mem, rhs, 0.0, sun.y), "CVodeInit");
@@ -289,18 +334,21 @@ SimulationResult simulate(const Scenario& sc, const SimulationOptions& opt) {
   setup(CVodeSetErrHandlerFn(sun.mem, on_error, &ctx), "CVodeSetErrHandlerFn");
   setup(CVodeSVtolerances(sun.mem, ss.rtol, sun.abstol), "CVodeSVtolerances");
   setup(CVodeSetLinearSolver(sun.mem, sun.LS, sun.A), "CVodeSetLinearSolver");
-  if (opt.analytic_jacobian) setup(CVodeSetJacFn(sun.mem, jacobian), "CVodeSetJacFn");
+  // the compressible model uses CVODE's difference-quotient Jacobian
+  if (opt.analytic_jacobian && !ctx.compressible) setup(CVodeSetJacFn(sun.mem, jacobian), "CVodeSetJacFn");
   setup(CVodeSetMaxNumSteps(sun.mem, ss.max_steps), "CVodeSetMaxNumSteps");
   arm_targets(sun.mem, ctx);
   // the drive's damping changes like 1/Q while a spool opens and like 1/sqrt(s) with
   // the load, so a Jacobian kept from earlier steps misstates the stiffness and lets
   // Newton stop before it has converged (seen as repeated error-test failures):
   // a fresh Jacobian at every step costs less than the failures it prevents
-  setup(CVodeSetJacEvalFrequency(sun.mem, 1), "CVodeSetJacEvalFrequency");
-  setup(CVodeSetLSetupFrequency(sun.mem, 1), "CVodeSetLSetupFrequency");
+  if (!ctx.compressible) {
+    setup(CVodeSetJacEvalFrequency(sun.mem, 1), "CVodeSetJacEvalFrequency");
+    setup(CVodeSetLSetupFrequency(sun.mem, 1), "CVodeSetLSetupFrequency");
+  }
 
   auto record = [&](double t) {
-    if (opt.record_samples) res.samples.push_back(make_sample(run, ctx.open, t, y));
+    if (opt.record_samples) res.samples.push_back(make_sample(run, ctx.open, t, y, &ctx.geo));
   };
   auto finish = [&](StopReason r, double t, std::string msg, std::string flag = {}) {
     res.status = {r, t, std::move(flag), std::move(msg)};
@@ -318,7 +366,8 @@ SimulationResult simulate(const Scenario& sc, const SimulationOptions& opt) {
     if (restart) {
       add_stats(sun.mem, res.stats);
       bool closing = false;
-      for (int i = 0; i < 3; ++i) closing |= ctx.open[i] && !seg.open[i];
+      // (in the compressible model a closed valve traps the oil: no constraint, no impulse)
+      for (int i = 0; i < 3; ++i) closing |= ctx.open[i] && !seg.open[i] && !ctx.compressible;
       ctx.open = seg.open;
       if (closing) {
         const Vec4 q(y[0], y[1], y[2], y[3]), v0(y[4], y[5], y[6], y[7]);

@@ -77,6 +77,27 @@ struct Cylinder {
   double reverse_area = 0.0;
   TargetClose close_at;     ///< optional target-based close
 
+  // the compressible two-chamber model only (docs/HYDRAULICS.md); the paper's model
+  // ignores these. Chamber A is the cap side (its volume grows as U_i extends),
+  // chamber B the rod side.
+  /// Area of the chamber that is not the working one, as a fraction of `area`, when
+  /// `reverse_area` is 0 [-]: for an extending cylinder A_B = ratio * area, for a
+  /// retracting one A_A = area / ratio (default 0.5: a 2:1 cylinder).
+  double rod_area_ratio = 0.5;
+  /// U_i at x = 0, the fully retracted rod [m]; used only when `stroke` > 0.
+  double retracted_length = 0.0;
+  /// Stroke [m]; 0 derives both from the start length U_i(0): retracted_length =
+  /// U_i(0) / 2, stroke = 1.5 U_i(0), so the run starts a third of the way out.
+  double stroke = 0.0;
+  double dead_volume_a = 5e-4;  ///< V_A0, cap-side volume at x = 0, with hoses and ports [m^3]
+  double dead_volume_b = 5e-4;  ///< V_B0, rod-side volume at x = stroke, with hoses [m^3]
+  double relief_pressure_a = 25e6;  ///< setting of the cap-side relief valve [Pa]
+  double relief_pressure_b = 25e6;  ///< setting of the rod-side relief valve [Pa]
+  double leakage = 0.0;     ///< internal leakage A -> B per pressure difference [m^3/(s Pa)]
+  double spool_time_constant = 0.0;  ///< first-order lag of the spool, 0 = none [s]
+  double viscous_friction = 0.0;     ///< c_v, friction per rod speed [N s/m]
+  double coulomb_friction = 0.0;     ///< F_c, Coulomb friction, smoothed by tanh [N]
+
   /// Area of the working chamber for a spool open in `sense` (+1 as `direction`,
   /// -1 the other way; 0, closed, counts as +1) [m^2].
   double working_area(int sense) const { return sense < 0 && reverse_area > 0.0 ? reverse_area : area; }
@@ -95,6 +116,35 @@ struct Hydraulics {
   /// Flow floor as a fraction of qmax while a valve is open [-]: keeps s = 1 - A w / Q
   /// finite at the instant a spool starts to open (Q = 0, w = 0).
   double flow_floor_fraction = 1e-7;
+
+  /// "paper": one pressure per cylinder, (23) (the default); "compressible": two
+  /// chamber pressures per cylinder as states, 4/3 valves, relief valves, end stops
+  /// (docs/HYDRAULICS.md).
+  std::string model = "paper";
+  // the compressible model only
+  /// "orifice": turbulent orifice edges P-A, B-T (and reverse); "paper": flow into the
+  /// working chamber Q (1 - p|p| / Pn^2) as (23), the other chamber to tank by orifice.
+  std::string valve_law = "orifice";
+  double oil_bulk_modulus = 1.4e9;     ///< K_oil [Pa]
+  double hose_bulk_modulus = 1.0e9;    ///< K_hose, compliance of the hoses as a modulus [Pa]
+  double steel_bulk_modulus = 2.0e10;  ///< K_steel, compliance of tubes and barrels [Pa]
+  double tank_pressure = 1e5;          ///< p_T, return line (gauge, as Pn) [Pa]
+  /// Half-width of the laminar band of the orifice law [Pa]: below it the flow is a
+  /// smooth odd cubic of the pressure drop instead of its signed square root.
+  double laminar_pressure = 1e5;
+  /// Pressure rise above a relief setting at which the relief valve passes qmax [Pa];
+  /// the onset is smoothed over `laminar_pressure`.
+  double relief_override = 1e6;
+  double end_stop_stiffness = 1e8;  ///< k_s of the end stops [N/m]
+  double end_stop_damping = 1e6;    ///< c_s of the end stops [N s/m]
+  double end_stop_width = 1e-3;     ///< penetration over which the stop's force ramps in [m]
+  double friction_velocity = 1e-3;  ///< v_s of tanh(U_dot / v_s) in the Coulomb law [m/s]
+
+  bool compressible() const { return model == "compressible"; }
+  /// 1/K_eff = 1/K_oil + 1/K_hose + 1/K_steel [Pa]
+  double effective_bulk_modulus() const {
+    return 1.0 / (1.0 / oil_bulk_modulus + 1.0 / hose_bulk_modulus + 1.0 / steel_bulk_modulus);
+  }
 };
 
 /// The whole crane: the rigid links, the cargo, the linkages and the drives.

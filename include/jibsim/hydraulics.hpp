@@ -1,4 +1,5 @@
-// hydraulics.hpp - the paper's drive characteristic (23) with valve flow (24).
+// hydraulics.hpp - the paper's drive characteristic (23) with valve flow (24), and
+// the compressible two-chamber cylinder with its 4/3 valve (docs/HYDRAULICS.md).
 //
 // With w the rod speed in the commanded direction and Q the valve flow,
 // s = 1 - A w / Q and the force along the commanded direction is
@@ -40,5 +41,59 @@ CylinderForce open_cylinder_force(const Cylinder& cyl, const Hydraulics& hyd, do
 /// with d = +1 (extend) or -1 (retract) for sense +1 (or a closed valve), reversed
 /// with the reverse area for sense -1. It equals Pn while an open rod is at rest.
 double working_pressure(const Cylinder& cyl, double force, int sense = 1);
+
+// ---------------------------------------------------------------------------------------
+// the compressible model: per cylinder a cap-side chamber A (its volume grows as U
+// extends) and a rod-side chamber B, each with its pressure as a state,
+//     dpA/dt = K_eff / V_A (Q_A - A_A dU/dt),   dpB/dt = K_eff / V_B (Q_B + A_B dU/dt),
+//     V_A = V_A0 + A_A x,  V_B = V_B0 + A_B (stroke - x),  x = U - U_retracted,
+// and the force F = pA A_A - pB A_B - friction + end stops along U.
+
+/// The chamber geometry of one cylinder, with the defaults resolved.
+struct ChamberGeometry {
+  double area_a;       ///< A_A, cap side [m^2]
+  double area_b;       ///< A_B, rod side [m^2]
+  double u_retracted;  ///< U at x = 0 [m]
+  double stroke;       ///< [m]
+};
+
+/// Resolves areas, retracted length and stroke for a cylinder whose length at the
+/// start pose is `u_start` [m] (Cylinder's doc comments give the defaults).
+ChamberGeometry chamber_geometry(const Cylinder& cyl, double u_start);
+
+/// The smooth, odd orifice characteristic sgn(r) sqrt(|r|) of a relative pressure
+/// drop r = dp / dp_nominal, replaced on |dp| < band by the cubic of
+/// `drive_characteristic` (continuous in value and slope) [-].
+double orifice_characteristic(double dp, double dp_nominal, double band);
+
+/// C1 ramp: 0 for d <= 0, d^2 / (2 w) on (0, w), d - w / 2 beyond [same unit as d];
+/// `slope` receives its derivative in [0, 1].
+double smooth_ramp(double d, double w, double* slope = nullptr);
+
+/// Flows, pressure rates and force of one cylinder of the compressible model.
+struct ChamberState {
+  double force;     ///< F along U, pushing the ends apart [N]
+  double pa_dot;    ///< dpA/dt [Pa/s]
+  double pb_dot;    ///< dpB/dt [Pa/s]
+  double qa;        ///< valve flow into chamber A [m^3/s]
+  double qb;        ///< valve flow into chamber B [m^3/s]
+  double q_relief;  ///< flow through both relief valves to tank [m^3/s]
+  double q_leak;    ///< internal leakage A -> B [m^3/s]
+  double f_stop;    ///< force of the end stops [N]
+};
+
+/// The compressible model of one cylinder at spool opening `opening` in [-1, 1]
+/// (positive: along `direction`), length `u` [m], rod speed `u_dot` [m/s] and chamber
+/// pressures `pa`, `pb` [Pa].
+ChamberState chamber_state(const Cylinder& cyl, const Hydraulics& hyd, const ChamberGeometry& geo,
+                           double opening, double u, double u_dot, double pa, double pb);
+
+/// Chamber pressures that balance a force `holding_force` [N] at rest: the chamber
+/// that does not carry the load is at the tank pressure, the other one carries it.
+struct ChamberPressures {
+  double pa, pb;  ///< [Pa]
+};
+ChamberPressures holding_pressures(const Hydraulics& hyd, const ChamberGeometry& geo,
+                                   double holding_force);
 
 }  // namespace jibsim

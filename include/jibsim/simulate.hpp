@@ -41,6 +41,12 @@ struct Sample {
   double rope_tension;                ///< [N]
   double energy;                      ///< kinetic + potential energy (5)+(6) [J]
   double work;                        ///< work done by the cylinders since t = 0 [J]
+  // chambers (docs/HYDRAULICS.md): states of the compressible model; for the paper's
+  // model the working chamber shows p and the rod's displacement flow A w, the other
+  // chamber 0 (tank), relief 0
+  std::array<double, 3> pa, pb;       ///< cap- and rod-side pressures [Pa]
+  std::array<double, 3> qa, qb;       ///< flows into chambers A and B [m^3/s]
+  std::array<double, 3> q_relief;     ///< relief-valve flows to tank [m^3/s]
 };
 
 /// Why a run ended.
@@ -97,7 +103,8 @@ struct SimulationResult {
 SimulationResult simulate(const Scenario& scenario, const SimulationOptions& options = {});
 
 /// Evaluates every derived output of a Sample for one state (used by the
-/// simulator and by tests). `work` is copied from the state.
+/// simulator and by tests). `work` is copied from the state. y has
+/// state_size(scenario) entries.
 Sample evaluate_sample(const Scenario& scenario, double t, const double* y);
 
 /// Closing margin of the four-bar linkage (1 - |cos FDG|) at which a run stops
@@ -105,7 +112,17 @@ Sample evaluate_sample(const Scenario& scenario, double t, const double* y);
 /// the drive's stiffness with it.
 inline constexpr double kLinkageMarginStop = 1e-3;
 
-/// Number of entries in the state vector y.
+/// Number of entries in the state vector y of the paper's model.
 inline constexpr int kStateSize = 9;
+/// Hydraulic states the compressible model adds: pA, pB of each cylinder [Pa], then
+/// the three spool openings [-] (which follow the schedule with a first-order lag).
+inline constexpr int kHydraulicStates = 9;
+/// Number of entries in the state vector y of the compressible model.
+inline constexpr int kCompressibleStateSize = kStateSize + kHydraulicStates;
+
+/// kStateSize or kCompressibleStateSize, by the scenario's [hydraulics] model.
+inline int state_size(const Scenario& s) {
+  return s.crane.hydraulics.compressible() ? kCompressibleStateSize : kStateSize;
+}
 
 }  // namespace jibsim

@@ -94,6 +94,18 @@ std::vector<Binding> bindings(Scenario& s) {
       {"hydraulics", "rho", &h.rho},
       {"hydraulics", "smoothing_pressure", &h.smoothing_pressure},
       {"hydraulics", "flow_floor_fraction", &h.flow_floor_fraction},
+      {"hydraulics", "model", &h.model},
+      {"hydraulics", "valve_law", &h.valve_law},
+      {"hydraulics", "oil_bulk_modulus", &h.oil_bulk_modulus},
+      {"hydraulics", "hose_bulk_modulus", &h.hose_bulk_modulus},
+      {"hydraulics", "steel_bulk_modulus", &h.steel_bulk_modulus},
+      {"hydraulics", "tank_pressure", &h.tank_pressure},
+      {"hydraulics", "laminar_pressure", &h.laminar_pressure},
+      {"hydraulics", "relief_override", &h.relief_override},
+      {"hydraulics", "end_stop_stiffness", &h.end_stop_stiffness},
+      {"hydraulics", "end_stop_damping", &h.end_stop_damping},
+      {"hydraulics", "end_stop_width", &h.end_stop_width},
+      {"hydraulics", "friction_velocity", &h.friction_velocity},
   };
   // the three cylinders share one set of keys
   for (std::size_t k = 0; k < c.cylinders.size(); ++k) {
@@ -107,6 +119,17 @@ std::vector<Binding> bindings(Scenario& s) {
     b.push_back({t, "close_when", &cyl.close_at.coordinate});
     b.push_back({t, "close_at", &cyl.close_at.value});
     b.push_back({t, "close_ramp", &cyl.close_at.ramp});
+    b.push_back({t, "rod_area_ratio", &cyl.rod_area_ratio});
+    b.push_back({t, "retracted_length", &cyl.retracted_length});
+    b.push_back({t, "stroke", &cyl.stroke});
+    b.push_back({t, "dead_volume_a", &cyl.dead_volume_a});
+    b.push_back({t, "dead_volume_b", &cyl.dead_volume_b});
+    b.push_back({t, "relief_pressure_a", &cyl.relief_pressure_a});
+    b.push_back({t, "relief_pressure_b", &cyl.relief_pressure_b});
+    b.push_back({t, "leakage", &cyl.leakage});
+    b.push_back({t, "spool_time_constant", &cyl.spool_time_constant});
+    b.push_back({t, "viscous_friction", &cyl.viscous_friction});
+    b.push_back({t, "coulomb_friction", &cyl.coulomb_friction});
   }
   const std::vector<Binding> rest{
       {"initial", "alpha", &i.alpha},
@@ -314,6 +337,46 @@ std::string trim(std::string_view text) {
   return std::string(text.substr(first, last - first + 1));
 }
 
+// true when `text` is well-formed UTF-8 (shortest forms, no surrogates, at most U+10FFFF)
+bool valid_utf8(std::string_view text) {
+  std::size_t k = 0;
+  while (k < text.size()) {
+    const auto byte = [&](std::size_t j) { return static_cast<unsigned char>(text[j]); };
+    const unsigned char b = byte(k);
+    std::size_t extra;
+    std::uint32_t code;
+    if (b < 0x80) { ++k; continue; }
+    if ((b & 0xE0) == 0xC0) extra = 1, code = b & 0x1F;
+    else if ((b & 0xF0) == 0xE0) extra = 2, code = b & 0x0F;
+    else if ((b & 0xF8) == 0xF0) extra = 3, code = b & 0x07;
+    else return false;
+    if (extra >= text.size() - k) return false;  // cut short
+    for (std::size_t j = 1; j <= extra; ++j) {
+      if ((byte(k + j) & 0xC0) != 0x80) return false;
+      code = (code << 6) | (byte(k + j) & 0x3F);
+    }
+    static constexpr std::uint32_t kSmallest[4] = {0, 0x80, 0x800, 0x10000};
+    if (code < kSmallest[extra] || code > 0x10FFFF || (code >= 0xD800 && code <= 0xDFFF))
+      return false;
+    k += extra + 1;
+  }
+  return true;
+}
+
+// the text with control characters and bytes outside ASCII as \xNN, for a message
+std::string printable(std::string_view text) {
+  std::string out;
+  for (const char ch : text) {
+    const auto b = static_cast<unsigned char>(ch);
+    if (b < 0x20 || b >= 0x7F)
+      out += fmt::format("\\x{:02X}", b);
+    else
+      out += ch;
+  }
+  if (out.size() > kMaxValueText) out = out.substr(0, kMaxValueText) + "...";
+  return out;
+}
+
 // puts one "key=value" into the document; records the key as coming from --set
 void apply_override(toml::table& doc, const std::string& text, Provenance& where) {
   const auto eq = text.find('=');
@@ -350,10 +413,14 @@ void apply_override(toml::table& doc, const std::string& text, Provenance& where
     target = existing->as_table();
     if (!target) throw where.error(table, existing, "expected a table [" + table + "]");
   }
-  if (parsed)
+  if (parsed) {
     target->insert_or_assign(key, std::move(*parsed->get("v")));
-  else
+  } else {
+    // a bare string ends up in summary.json and in resolved TOML: text only
+    if (!valid_utf8(raw))
+      throw InputError("--set", dotted, printable(raw), "the value is not valid UTF-8 text");
     target->insert_or_assign(key, raw);
+  }
   where.set_override(dotted, raw);
 }
 
@@ -454,7 +521,9 @@ Scenario parse_scenario(std::string_view toml_text, const std::string& source,
   try {
     validate(s, source);
   } catch (const InputError& e) {
-    if (where.overridden(e.key())) throw InputError("--set", e.key(), e.value(), e.problem());
+    // "cylinder1.spool[2]" is a point of the key "cylinder1.spool"
+    const std::string key = e.key().substr(0, e.key().find('['));
+    if (where.overridden(key)) throw InputError("--set", e.key(), e.value(), e.problem());
     throw;
   }
   return s;
