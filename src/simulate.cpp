@@ -14,6 +14,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
+#include <limits>
 #include <memory>
 #include <stdexcept>
 
@@ -49,7 +50,7 @@ namespace {
 
 // every output of one state for known valve states
 Sample make_sample(const Scenario& s, const ValveStates& open, double t, const double* y,
-                   const std::array<ChamberGeometry, 3>* geo = nullptr) {
+                   const std::array<ChamberGeometry, 3>* geo = nullptr, bool with_loads = true) {
   Evaluation e;
   const bool compressible = s.crane.hydraulics.compressible();
   if (compressible) {
@@ -102,6 +103,14 @@ Sample make_sample(const Scenario& s, const ValveStates& open, double t, const d
   out.cargo_y = b.cargo.y();
   out.tip_x = b.tip.x();
   out.tip_y = b.tip.y();
+  out.work = y[8];
+  if (!with_loads) {
+    // a light sample: the caller needs states, forces and pressures only
+    constexpr double kNotComputed = std::numeric_limits<double>::quiet_NaN();
+    out.reaction_O_x = out.reaction_O_y = out.reaction_E_x = out.reaction_E_y = kNotComputed;
+    out.rope_tension = out.energy = kNotComputed;
+    return out;
+  }
   const JointLoads loads = joint_loads(s.crane, e.q, e.q_dot, e.q_ddot, e.force);
   out.reaction_O_x = loads.reaction_O.x();
   out.reaction_O_y = loads.reaction_O.y();
@@ -109,7 +118,6 @@ Sample make_sample(const Scenario& s, const ValveStates& open, double t, const d
   out.reaction_E_y = loads.reaction_E.y();
   out.rope_tension = loads.rope_tension;
   out.energy = 0.5 * e.q_dot.dot(e.terms.M * e.q_dot) + potential_energy(s.crane, e.q);
-  out.work = y[8];
   return out;
 }
 
@@ -231,7 +239,7 @@ std::string flag_name(int flag) {
 // owners of the SUNDIALS objects, released in reverse order
 struct Sundials {
   SUNContext sunctx = nullptr;
-  N_Vector y = nullptr, abstol = nullptr;
+  N_Vector y = nullptr, abstol = nullptr, y_out = nullptr;
   SUNMatrix A = nullptr;
   SUNLinearSolver LS = nullptr;
   void* mem = nullptr;
@@ -240,6 +248,7 @@ struct Sundials {
     if (LS) SUNLinSolFree(LS);
     if (A) SUNMatDestroy(A);
     if (abstol) N_VDestroy(abstol);
+    if (y_out) N_VDestroy(y_out);
     if (y) N_VDestroy(y);
     if (sunctx) SUNContext_Free(&sunctx);
   }
@@ -347,15 +356,20 @@ SimulationResult simulate(const Scenario& sc, const SimulationOptions& opt) {
     setup(CVodeSetLSetupFrequency(sun.mem, 1), "CVodeSetLSetupFrequency");
   }
 
-  auto record = [&](double t) {
-    if (opt.record_samples) res.samples.push_back(make_sample(run, ctx.open, t, y, &ctx.geo));
+  // samples between CVODE's steps come from its interpolating polynomial
+  sun.y_out = N_VClone(sun.y);
+  auto record_state = [&](double t, const double* state) {
+    if (opt.record_samples)
+      res.samples.push_back(make_sample(run, ctx.open, t, state, &ctx.geo, opt.sample_loads));
   };
+  auto record = [&](double t) { record_state(t, y); };
   auto finish = [&](StopReason r, double t, std::string msg, std::string flag = {}) {
     res.status = {r, t, std::move(flag), std::move(msg)};
   };
 
   record(0.0);
   long k_next = 1;
+  long steps_since_output = 0;
   double t = 0.0;
   bool stopped = false;
   bool restart = false;
@@ -396,10 +410,28 @@ SimulationResult simulate(const Scenario& sc, const SimulationOptions& opt) {
         stopped = true;
         break;
       }
-      // with samples: to the next grid time; without: one step at a time to the corner
-      const bool on_grid = opt.record_samples && k_next < n_out && grid_time(k_next) <= seg.t1;
-      const double tout = on_grid ? grid_time(k_next) : seg.t1;
-      const int flag = CVode(sun.mem, tout, sun.y, &t, opt.record_samples ? CV_NORMAL : CV_ONE_STEP);
+      // one step at a time to the corner; the grid times the step passed (before a
+      // root, if it found one) are sampled from CVODE's interpolant
+      const int flag = CVode(sun.mem, seg.t1, sun.y, &t, CV_ONE_STEP);
+      ++steps_since_output;
+      while (flag >= 0 && opt.record_samples && k_next < n_out &&
+             grid_time(k_next) < t - kTimeEps * (1.0 + t)) {
+        CVodeGetDky(sun.mem, grid_time(k_next), 0, sun.y_out);
+        record_state(grid_time(k_next), N_VGetArrayPointer(sun.y_out));
+        ++k_next;
+        steps_since_output = 0;
+      }
+      // solver.max_steps bounds the work between two outputs, as CVODE's own limit
+      // would in its normal mode
+      if (flag >= 0 && steps_since_output > ss.max_steps) {
+        finish(StopReason::solver_failure, t,
+               fmt::format("CVODE failed at t = {:.6g} s: more than solver.max_steps = {} steps "
+                           "since the last output",
+                           t, ss.max_steps),
+               "CV_TOO_MUCH_WORK");
+        stopped = true;
+        break;
+      }
       if (flag == CV_ROOT_RETURN) {
         int found[kGeometricRoots + 3] = {0, 0, 0, 0, 0, 0};
         CVodeGetRootInfo(sun.mem, found);
@@ -432,10 +464,6 @@ SimulationResult simulate(const Scenario& sc, const SimulationOptions& opt) {
                fmt::format("CVODE failed at t = {:.6g} s: {}", t, ctx.last_error), flag_name(flag));
         stopped = true;
         break;
-      }
-      if (on_grid && t >= tout) {
-        record(t);
-        ++k_next;
       }
     }
   }

@@ -449,6 +449,7 @@ CaseResult run_case(const Definition& d, long k, const volatile bool* stop_flag)
   // the run, with the samples the metrics need
   SimulationOptions options;
   options.record_samples = true;
+  options.sample_loads = false;  // the metrics below use states and pressures only
   options.stop_flag = stop_flag;
   SimulationResult run;
   try {

@@ -75,12 +75,13 @@ TEST(Study, OneAfterAnotherTakesLongerThanAllAtOnce) {
     ASSERT_TRUE(w.target_reached) << w.strategy.name << ": " << w.note;
     // the links run in turn, each over a good part of the time all of them take together
     EXPECT_GT(w.cycle_time, all.cycle_time + 0.5) << w.strategy.name;
-    // a later stage opens only once the one before has shut
+    // a later stage opens only once the one before has shut (up to the snap of an
+    // opening time onto the output grid, 1e-9 relative)
     const auto& stages = w.strategy.stages;
     for (std::size_t k = 1; k < stages.size(); ++k)
       for (const study::StageValve& later : stages[k])
         for (const study::StageValve& before : stages[k - 1])
-          EXPECT_GE(w.open_time[later.cylinder], w.close_time[before.cylinder] - 1e-12) << w.strategy.name;
+          EXPECT_GE(w.open_time[later.cylinder], w.close_time[before.cylinder] * (1.0 - 1e-9)) << w.strategy.name;
   }
 }
 

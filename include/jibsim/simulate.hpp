@@ -87,6 +87,10 @@ struct SolverStats {
 struct SimulationOptions {
   bool record_samples = true;
   bool analytic_jacobian = true;  ///< false: CVODE's difference quotients
+  /// false: samples leave out the joint reactions, the rope tension and the energy
+  /// (NaN there), for callers that need states, forces and pressures only (sweeps);
+  /// such samples are never written as a trajectory.
+  bool sample_loads = true;
   /// Polled between output times; a run whose flag becomes true stops with
   /// StopReason::interrupted. May be null.
   const volatile bool* stop_flag = nullptr;
