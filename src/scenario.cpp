@@ -21,6 +21,10 @@ namespace {
 // smallest lever arm dU/d(angle) accepted at the start pose [m/rad]
 constexpr double kMinLeverArm = 1e-6;
 
+// most trajectory rows any scenario may ask for [-]: a run holds its samples in memory
+// (about 300 bytes a row) and then their CSV text (about 400 bytes a row)
+constexpr long kMaxSamplesLimit = 20'000'000;
+
 std::string num(double v) { return fmt::format("{}", v); }
 
 struct Checker {
@@ -222,6 +226,10 @@ void validate(const Scenario& s, const std::string& source) {
   if (v.max_steps <= 0) throw InputError(source, "solver.max_steps", num(double(v.max_steps)), "must be > 0");
   if (v.max_samples <= 0)
     throw InputError(source, "solver.max_samples", num(double(v.max_samples)), "must be > 0");
+  if (v.max_samples > kMaxSamplesLimit)
+    throw InputError(source, "solver.max_samples", num(double(v.max_samples)),
+                     fmt::format("must be <= {} (a run keeps its whole trajectory in memory)",
+                                 kMaxSamplesLimit));
   const double rows = std::floor(v.t_end / v.output_dt) + 1.0;
   if (rows > double(v.max_samples))
     throw InputError(source, "solver.output_dt", num(v.output_dt),
@@ -243,6 +251,14 @@ void validate(const Scenario& s, const std::string& source) {
   if (std::abs(k2.dU2_dgamma) < kMinLeverArm)
     throw InputError(source, "initial.beta", num(x.beta),
                      fmt::format("cylinder 2 is at its toggle position at beta - alpha = {} rad", gamma));
+  // past the toggle U2 grows with beta - alpha: the linkage works the other way round and
+  // the commanded motion drives the jib back into the toggle
+  if (k2.dU2_dgamma > 0.0)
+    throw InputError(source, "initial.beta", num(x.beta),
+                     fmt::format("the pose is past cylinder 2's toggle position: at beta - alpha = {} rad, "
+                                 "dU2/d(beta - alpha) = {:.4g} m/rad > 0, so the linkage works the other "
+                                 "way round (it works where U2 shortens as beta - alpha grows)",
+                                 gamma, k2.dU2_dgamma));
 
   // a valve closed at the start holds its rod: the held coordinate cannot move (in the
   // compressible model the trapped oil is a spring, so the rod may start moving)

@@ -1,0 +1,50 @@
+#!/usr/bin/env bash
+# robustness.sh - the robustness checks of issue 6 for CI (docs/ROBUSTNESS.md):
+#   1. the whole test suite built with AddressSanitizer and UndefinedBehaviorSanitizer
+#      (gcc, -DJIBSIM_SANITIZE=ON, in ./build-asan) and run through CTest: any report fails;
+#   2. the libFuzzer target of the scenario parser and the --set overrides (clang,
+#      -DJIBSIM_FUZZ=ON, in ./build-fuzz), run for JIBSIM_FUZZ_SECONDS (default 60 s) from
+#      the seed corpus tests/fuzz/corpus/: a crash, a sanitizer report or a hang fails.
+# Installs clang and its fuzzer/sanitizer runtimes from Debian's archive when missing (as
+# root); the other build dependencies come from scripts/setup.sh. Safe to run again.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+fuzz_seconds=${JIBSIM_FUZZ_SECONDS:-60}
+jobs=$(nproc)
+
+# clang and libclang-rt (libFuzzer, ASan and UBSan runtimes for clang)
+packages=(clang libclang-rt-14-dev)
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if ((${#missing[@]})); then
+  if [ "$(id -u)" -ne 0 ]; then
+    echo "robustness: missing packages: ${missing[*]} (run as root, or install them)" >&2
+    exit 1
+  fi
+  echo "robustness: installing ${missing[*]}"
+  export DEBIAN_FRONTEND=noninteractive
+  apt-get update -qq
+  apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+fi
+
+# 1. the tests under AddressSanitizer + UndefinedBehaviorSanitizer; leaks are errors too
+echo "robustness: sanitizer build (build-asan)"
+cmake -S . -B build-asan -DJIBSIM_SANITIZE=ON -DJIBSIM_BUILD_BENCH=OFF >/dev/null
+cmake --build build-asan -j"$jobs"
+export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:strict_string_checks=1:detect_stack_use_after_return=1
+export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
+ctest --test-dir build-asan --output-on-failure -j"$jobs" --timeout 600
+
+# 2. a short fuzz run; the corpus it grows stays in build-fuzz/, the seeds are not touched
+echo "robustness: fuzzing the scenario parser for ${fuzz_seconds} s (build-fuzz)"
+cmake -S . -B build-fuzz -DJIBSIM_FUZZ=ON -DCMAKE_CXX_COMPILER=clang++ >/dev/null
+cmake --build build-fuzz -j"$jobs"
+mkdir -p build-fuzz/corpus build-fuzz/artifacts
+build-fuzz/fuzz_scenario -max_total_time="$fuzz_seconds" -max_len=8192 -timeout=10 \
+  -rss_limit_mb=2048 -print_final_stats=1 -dict=tests/fuzz/scenario.dict \
+  -artifact_prefix=build-fuzz/artifacts/ build-fuzz/corpus tests/fuzz/corpus 2>build-fuzz/fuzz.log \
+  || { tail -n 60 build-fuzz/fuzz.log >&2; echo "robustness: the fuzzer found a failure" >&2; exit 1; }
+grep -E "^(Done|stat::number_of_executed_units)" build-fuzz/fuzz.log || true
+echo "robustness: all checks passed"
