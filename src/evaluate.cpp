@@ -31,23 +31,30 @@ Mat4 masked(const Mat4& Mz, const ValveStates& open) {
   return A;
 }
 
+// the state, the mechanics terms, the cylinder lengths and lever arms, and the
+// rates z_dot = (alpha_dot, gamma_dot, u3_dot): shared by both hydraulics models
+void mechanics_and_kinematics(const Crane& c, const double* y, Evaluation& e, double (&z_dot)[3]) {
+  e.q = Vec4(y[0], y[1], y[2], y[3]);
+  e.q_dot = Vec4(y[4], y[5], y[6], y[7]);
+  mechanics_terms(c, e.q, e.q_dot, e.terms);
+  // U1(alpha), U2(gamma), U3 = u3
+  const double gamma = e.q[kBeta] - e.q[kAlpha];
+  e.k1 = cylinder1_kinematics(c.linkage, e.q[kAlpha]);
+  e.k2 = cylinder2_kinematics(c.linkage, gamma);
+  e.lever = {e.k1.dU1_dalpha, e.k2.dU2_dgamma, 1.0};
+  e.u = {e.k1.U1, e.k2.U2, e.q[kU3]};
+  z_dot[0] = e.q_dot[kAlpha];
+  z_dot[1] = e.q_dot[kBeta] - e.q_dot[kAlpha];
+  z_dot[2] = e.q_dot[kU3];
+}
+
 }  // namespace
 
 void evaluate(const Scenario& s, const ValveStates& open, double t, const double* y,
               Evaluation& e) {
   const Crane& c = s.crane;
-  e.q = Vec4(y[0], y[1], y[2], y[3]);
-  e.q_dot = Vec4(y[4], y[5], y[6], y[7]);
-  mechanics_terms(c, e.q, e.q_dot, e.terms);
-
-  // cylinder lengths and lever arms: U1(alpha), U2(gamma), U3 = u3
-  const double gamma = e.q[kBeta] - e.q[kAlpha];
-  const double gamma_dot = e.q_dot[kBeta] - e.q_dot[kAlpha];
-  e.k1 = cylinder1_kinematics(c.linkage, e.q[kAlpha]);
-  e.k2 = cylinder2_kinematics(c.linkage, gamma);
-  e.lever = {e.k1.dU1_dalpha, e.k2.dU2_dgamma, 1.0};
-  e.u = {e.k1.U1, e.k2.U2, e.q[kU3]};
-  const double z_dot[3] = {e.q_dot[kAlpha], gamma_dot, e.q_dot[kU3]};
+  double z_dot[3];
+  mechanics_and_kinematics(c, y, e, z_dot);
 
   // forces of the open cylinders, (23), as generalized forces in z by virtual work
   Vec4 Qz = Vec4::Zero();
@@ -101,18 +108,8 @@ std::array<ChamberGeometry, 3> chamber_geometries(const Scenario& s) {
 void evaluate_compressible(const Scenario& s, const std::array<ChamberGeometry, 3>& geo, double t,
                            const double* y, Evaluation& e) {
   const Crane& c = s.crane;
-  e.q = Vec4(y[0], y[1], y[2], y[3]);
-  e.q_dot = Vec4(y[4], y[5], y[6], y[7]);
-  mechanics_terms(c, e.q, e.q_dot, e.terms);
-
-  // cylinder lengths and lever arms, as in the paper's model
-  const double gamma = e.q[kBeta] - e.q[kAlpha];
-  const double gamma_dot = e.q_dot[kBeta] - e.q_dot[kAlpha];
-  e.k1 = cylinder1_kinematics(c.linkage, e.q[kAlpha]);
-  e.k2 = cylinder2_kinematics(c.linkage, gamma);
-  e.lever = {e.k1.dU1_dalpha, e.k2.dU2_dgamma, 1.0};
-  e.u = {e.k1.U1, e.k2.U2, e.q[kU3]};
-  const double z_dot[3] = {e.q_dot[kAlpha], gamma_dot, e.q_dot[kU3]};
+  double z_dot[3];
+  mechanics_and_kinematics(c, y, e, z_dot);
   const double* hyd = y + kStateSize;
 
   // every cylinder pushes with its chamber pressures; the spool follows its schedule
