@@ -8,6 +8,7 @@
 // 2 usage, 3 bad input (bounds, objective, infeasible pressure limit, ...),
 // 4 no feasible candidate found, 128 + signal when interrupted (best so far written).
 #include "optimize_command.hpp"
+#include "stop_signals.hpp"
 
 #include <fcntl.h>
 #include <spawn.h>
@@ -37,36 +38,6 @@ namespace jibsim::cli {
 namespace {
 
 namespace fs = std::filesystem;
-
-volatile bool g_optimize_stop = false;
-volatile std::sig_atomic_t g_optimize_signal = 0;
-
-extern "C" void on_optimize_signal(int sig) {
-  g_optimize_signal = sig;
-  g_optimize_stop = true;
-}
-
-// SIGINT / SIGTERM handlers for the lifetime of the object
-class OptimizeSignals {
- public:
-  OptimizeSignals() {
-    struct sigaction action {};
-    action.sa_handler = on_optimize_signal;
-    sigemptyset(&action.sa_mask);
-    sigaction(SIGINT, &action, &old_int_);
-    sigaction(SIGTERM, &action, &old_term_);
-  }
-  ~OptimizeSignals() {
-    sigaction(SIGINT, &old_int_, nullptr);
-    sigaction(SIGTERM, &old_term_, nullptr);
-  }
-  OptimizeSignals(const OptimizeSignals&) = delete;
-  OptimizeSignals& operator=(const OptimizeSignals&) = delete;
-
- private:
-  struct sigaction old_int_ {};
-  struct sigaction old_term_ {};
-};
 
 // "A:B:C" or one number for all three
 std::array<double, 3> parse_triple(const std::string& text, const char* option, bool allow_single) {
@@ -202,9 +173,7 @@ class Progress {
 }  // namespace
 
 int optimize_command(const OptimizeOptions& o) {
-  OptimizeSignals signals;
-  g_optimize_stop = false;
-  g_optimize_signal = 0;
+  StopSignals signals;
 
   // the problem
   const Scenario base = load_scenario(o.scenario_path, o.overrides);
@@ -229,7 +198,7 @@ int optimize_command(const OptimizeOptions& o) {
   opt.max_evals = o.max_evals;
   opt.max_time = o.max_time;
   opt.xtol = o.xtol;
-  opt.stop_flag = &g_optimize_stop;
+  opt.stop_flag = StopSignals::flag();
   optimize::check(base, opt);
   prepare_output_dir(o.output_dir);
 
@@ -263,7 +232,7 @@ int optimize_command(const OptimizeOptions& o) {
              short_number(r.baseline.measures.cycle_time), short_number(r.best.measures.cycle_time));
   fmt::print("wrote {}\n", o.output_dir);
 
-  if (r.status == "interrupted") return 128 + (g_optimize_signal ? static_cast<int>(g_optimize_signal) : SIGINT);
+  if (r.status == "interrupted") return StopSignals::exit_code();
   if (r.status == "infeasible") {
     fmt::print(stderr, "jibsim: optimize: infeasible: {}\n", r.message);
     return kExitEndedEarly;

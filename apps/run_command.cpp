@@ -22,45 +22,13 @@
 #include "jibsim/metrics.hpp"
 #include "jibsim/simulate.hpp"
 #include "report_command.hpp"
+#include "stop_signals.hpp"
 
 namespace jibsim::cli {
 
 namespace {
 
 namespace fs = std::filesystem;
-
-// set by the signal handler, polled by the simulator between output times
-volatile bool g_stop_requested = false;
-volatile std::sig_atomic_t g_stop_signal = 0;
-
-extern "C" void on_stop_signal(int sig) {
-  g_stop_signal = sig;
-  g_stop_requested = true;
-}
-
-// SIGINT and SIGTERM handlers for the lifetime of the object, the old ones restored after
-class StopSignals {
- public:
-  StopSignals() {
-    g_stop_requested = false;
-    g_stop_signal = 0;
-    struct sigaction action {};
-    action.sa_handler = on_stop_signal;
-    sigemptyset(&action.sa_mask);
-    sigaction(SIGINT, &action, &old_int_);
-    sigaction(SIGTERM, &action, &old_term_);
-  }
-  ~StopSignals() {
-    sigaction(SIGINT, &old_int_, nullptr);
-    sigaction(SIGTERM, &old_term_, nullptr);
-  }
-  StopSignals(const StopSignals&) = delete;
-  StopSignals& operator=(const StopSignals&) = delete;
-
- private:
-  struct sigaction old_int_ {};
-  struct sigaction old_term_ {};
-};
 
 // the output directory exists (created with its parents) and can be written to
 void prepare_output_dir(const std::string& dir) {
@@ -111,12 +79,12 @@ int run_command(const RunOptions& options) {
 
   // the run, interruptible by SIGINT / SIGTERM
   SimulationOptions sim_options;
-  sim_options.stop_flag = &g_stop_requested;
+  sim_options.stop_flag = StopSignals::flag();
   const SimulationResult result = simulate(scenario, sim_options);
 
   // interrupted: nothing is written
-  if (g_stop_requested || result.status.reason == StopReason::interrupted) {
-    const int sig = g_stop_signal != 0 ? static_cast<int>(g_stop_signal) : SIGINT;
+  if (StopSignals::requested() || result.status.reason == StopReason::interrupted) {
+    const int sig = StopSignals::exit_code() - 128;
     fmt::print(stderr, "jibsim: interrupted at t = {} s; no output written\n",
                short_number(result.status.t));
     return 128 + sig;

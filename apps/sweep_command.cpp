@@ -8,6 +8,7 @@
 // key, bad base scenario, a directory of another sweep, shards that do not fit),
 // 130 / 143 interrupted by SIGINT / SIGTERM (rerun the same command to resume).
 #include "sweep_command.hpp"
+#include "stop_signals.hpp"
 
 #include <unistd.h>
 
@@ -26,37 +27,6 @@
 namespace jibsim::cli {
 
 namespace {
-
-// set by the signal handler, polled by the runner between cases and inside runs
-volatile bool g_sweep_stop = false;
-volatile std::sig_atomic_t g_sweep_signal = 0;
-
-extern "C" void on_sweep_signal(int sig) {
-  g_sweep_signal = sig;
-  g_sweep_stop = true;
-}
-
-// SIGINT / SIGTERM handlers for the lifetime of the object
-class SweepSignals {
- public:
-  SweepSignals() {
-    struct sigaction action {};
-    action.sa_handler = on_sweep_signal;
-    sigemptyset(&action.sa_mask);
-    sigaction(SIGINT, &action, &old_int_);
-    sigaction(SIGTERM, &action, &old_term_);
-  }
-  ~SweepSignals() {
-    sigaction(SIGINT, &old_int_, nullptr);
-    sigaction(SIGTERM, &old_term_, nullptr);
-  }
-  SweepSignals(const SweepSignals&) = delete;
-  SweepSignals& operator=(const SweepSignals&) = delete;
-
- private:
-  struct sigaction old_int_ {};
-  struct sigaction old_term_ {};
-};
 
 // CLI11 checks: a malformed spec is a usage error (exit 2) with the library's message
 template <class Parse>
@@ -100,7 +70,7 @@ class ProgressBar {
 }  // namespace
 
 int sweep_command(const SweepOptions& o) {
-  SweepSignals signals;
+  StopSignals signals;
 
   // the definition: the base scenario as text, its overrides and the varied keys
   sweep::Definition d;
@@ -126,7 +96,7 @@ int sweep_command(const SweepOptions& o) {
   sweep::RunOptions run;
   sweep::parse_shard(o.shard, run.shard_index, run.shard_count);
   run.threads = o.threads;
-  run.stop_flag = &g_sweep_stop;
+  run.stop_flag = StopSignals::flag();
   ProgressBar bar;
   if (::isatty(STDERR_FILENO)) run.progress = [&bar](long done, long total, long failed) {
     bar.update(done, total, failed);
@@ -134,7 +104,7 @@ int sweep_command(const SweepOptions& o) {
   const sweep::RunSummary s = sweep::run_sweep(d, o.output_dir, run);
 
   if (!s.complete) {
-    const int sig = g_sweep_signal != 0 ? static_cast<int>(g_sweep_signal) : SIGINT;
+    const int sig = StopSignals::exit_code() - 128;
     fmt::print(stderr,
                "\njibsim: sweep interrupted: {} of {} cases of shard {} done; rerun the same "
                "command to resume\n",
