@@ -50,4 +50,8 @@ bool parse_number(const std::string& text, double& value);
 /// A number for people: 4 significant digits, "-" when it is not finite.
 std::string short_number(double x);
 
+/// Creates an output directory (with its parents) and checks that it can be written
+/// to; an InputError naming the directory otherwise.
+void prepare_output_dir(const std::string& dir);
+
 }  // namespace jibsim::cli

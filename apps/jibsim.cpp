@@ -7,8 +7,11 @@
 #include <charconv>
 #include <cmath>
 #include <exception>
+#include <filesystem>
 #include <string>
 #include <vector>
+
+#include <unistd.h>
 
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
@@ -40,6 +43,16 @@ bool parse_number(const std::string& text, double& value) {
 std::string short_number(double x) {
   if (!std::isfinite(x)) return "-";
   return fmt::format("{:.4g}", x);
+}
+
+void prepare_output_dir(const std::string& dir) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec) throw InputError(dir, "output", "", "cannot create the output directory: " + ec.message());
+  if (!fs::is_directory(dir, ec)) throw InputError(dir, "output", "", "not a directory");
+  if (::access(dir.c_str(), W_OK | X_OK) != 0)
+    throw InputError(dir, "output", "", "the output directory is not writable");
 }
 
 namespace {

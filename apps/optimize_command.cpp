@@ -53,15 +53,6 @@ std::array<double, 3> parse_triple(const std::string& text, const char* option, 
   return v;
 }
 
-void prepare_output_dir(const std::string& dir) {
-  std::error_code ec;
-  fs::create_directories(dir, ec);
-  if (ec) throw InputError(dir, "output", "", "cannot create the output directory: " + ec.message());
-  if (!fs::is_directory(dir, ec)) throw InputError(dir, "output", "", "not a directory");
-  if (::access(dir.c_str(), W_OK | X_OK) != 0)
-    throw InputError(dir, "output", "", "the output directory is not writable");
-}
-
 std::string read_whole(const fs::path& p) {
   std::ifstream in(p, std::ios::binary);
   std::ostringstream s;

@@ -30,16 +30,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// the output directory exists (created with its parents) and can be written to
-void prepare_output_dir(const std::string& dir) {
-  std::error_code ec;
-  fs::create_directories(dir, ec);
-  if (ec) throw InputError(dir, "output", "", "cannot create the output directory: " + ec.message());
-  if (!fs::is_directory(dir, ec)) throw InputError(dir, "output", "", "not a directory");
-  if (::access(dir.c_str(), W_OK | X_OK) != 0)
-    throw InputError(dir, "output", "", "the output directory is not writable");
-}
-
 // the paper's table as aligned text
 void print_paper_table(const std::vector<PaperRow>& rows) {
   std::vector<std::vector<std::string>> cells{

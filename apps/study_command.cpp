@@ -30,15 +30,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// the directory exists (with its parents) and can be written to
-void prepare_dir(const std::string& dir) {
-  std::error_code ec;
-  fs::create_directories(dir, ec);
-  if (ec) throw InputError(dir, "output", "", "cannot create the output directory: " + ec.message());
-  if (!fs::is_directory(dir, ec)) throw InputError(dir, "output", "", "not a directory");
-  if (::access(dir.c_str(), W_OK | X_OK) != 0) throw InputError(dir, "output", "", "the output directory is not writable");
-}
-
 // "a,b,c" and repeated options into one list of names
 std::vector<std::string> split_names(const std::vector<std::string>& given) {
   std::vector<std::string> out;
@@ -69,9 +60,9 @@ int study_command(const StudyOptions& o) {
   const study::StudyResult r = study::run_study(base, so);
 
   // the files, all or none
-  prepare_dir(o.output_dir);
+  prepare_output_dir(o.output_dir);
   const std::string figures = (fs::path(o.output_dir) / "figures").string();
-  prepare_dir(figures);
+  prepare_output_dir(figures);
   const io::StudyFigure fig = io::study_figure(r, "", o.output_dir);
   const fs::path d(o.output_dir);
   io::write_files_atomically({
