@@ -86,6 +86,25 @@ double smooth_ramp(double d, double w, double* slope) {
   return v;
 }
 
+void EnergyFlows::to_array(double* out) const {
+  const double v[kTerms] = {supply,   tank,         throttling,  relief, leakage,
+                            compression, friction, stop_damping, stop_spring, work};
+  std::copy(v, v + kTerms, out);
+}
+
+EnergyFlows EnergyFlows::from_array(const double* in) {
+  return {in[0], in[1], in[2], in[3], in[4], in[5], in[6], in[7], in[8], in[9]};
+}
+
+double friction_force(const Cylinder& cyl, const Hydraulics& hyd, double u_dot) {
+  double sliding = cyl.coulomb_friction;
+  if (cyl.static_friction > 0.0) {
+    const double r = u_dot / hyd.stribeck_velocity;
+    sliding += (cyl.static_friction - cyl.coulomb_friction) * std::exp(-r * r);
+  }
+  return cyl.viscous_friction * u_dot + sliding * std::tanh(u_dot / hyd.friction_velocity);
+}
+
 ChamberState chamber_state(const Cylinder& cyl, const Hydraulics& hyd, const ChamberGeometry& geo,
                            double opening, double u, double u_dot, double pa, double pb) {
   ChamberState out{};
@@ -98,15 +117,20 @@ ChamberState chamber_state(const Cylinder& cyl, const Hydraulics& hyd, const Cha
   // opening towards extension: positive connects P-A and B-T, negative P-B and A-T
   const double e = sign_of(cyl.direction) * opening;
   const double e_pos = e > 0.0 ? e : 0.0, e_neg = e < 0.0 ? -e : 0.0;
+  // the four metering edges: supply to A and B, A and B to tank
+  double q_pa, q_pb;
   if (hyd.valve_law == "paper") {
     // (23) read as a flow law for the working chamber; the other chamber to tank
     auto paper = [&](double p) { return cyl.qmax * (1.0 - p * std::abs(p) / (pn * pn)); };
-    out.qa = e_pos * paper(pa) - e_neg * edge(pa - pt);
-    out.qb = e_neg * paper(pb) - e_pos * edge(pb - pt);
+    q_pa = e_pos * paper(pa);
+    q_pb = e_neg * paper(pb);
   } else {
-    out.qa = e_pos * edge(pn - pa) - e_neg * edge(pa - pt);
-    out.qb = e_neg * edge(pn - pb) - e_pos * edge(pb - pt);
+    q_pa = e_pos * edge(pn - pa);
+    q_pb = e_neg * edge(pn - pb);
   }
+  const double q_at = e_neg * edge(pa - pt), q_bt = e_pos * edge(pb - pt);
+  out.qa = q_pa - q_at;
+  out.qb = q_pb - q_bt;
 
   // relief valves to tank, exactly shut below their settings
   const double g_relief = cyl.qmax / hyd.relief_override;
@@ -127,12 +151,25 @@ ChamberState chamber_state(const Cylinder& cyl, const Hydraulics& hyd, const Cha
   double s_lo, s_hi;
   const double d_lo = smooth_ramp(-x, hyd.end_stop_width, &s_lo);
   const double d_hi = smooth_ramp(x - geo.stroke, hyd.end_stop_width, &s_hi);
-  out.f_stop = hyd.end_stop_stiffness * (d_lo - d_hi) - hyd.end_stop_damping * (s_lo + s_hi) * u_dot;
+  const double f_spring = hyd.end_stop_stiffness * (d_lo - d_hi);
+  const double f_damper = hyd.end_stop_damping * (s_lo + s_hi) * u_dot;
+  out.f_stop = f_spring - f_damper;
 
   // force along U: chamber pressures, friction, end stops
-  const double friction = cyl.viscous_friction * u_dot +
-                          cyl.coulomb_friction * std::tanh(u_dot / hyd.friction_velocity);
+  const double friction = friction_force(cyl, hyd, u_dot);
   out.force = pa * geo.area_a - pb * geo.area_b - friction + out.f_stop;
+
+  EnergyFlows& w = out.power;
+  w.supply = pn * (q_pa + q_pb);
+  w.tank = pt * (q_at + q_bt + out.q_relief);
+  w.throttling = (pn - pa) * q_pa + (pn - pb) * q_pb + (pa - pt) * q_at + (pb - pt) * q_bt;
+  w.relief = (pa - pt) * qra + (pb - pt) * qrb;
+  w.leakage = (pa - pb) * out.q_leak;
+  w.compression = pa * va / k * out.pa_dot + pb * vb / k * out.pb_dot;
+  w.friction = friction * u_dot;
+  w.stop_damping = f_damper * u_dot;
+  w.stop_spring = -f_spring * u_dot;
+  w.work = out.force * u_dot;
   return out;
 }
 

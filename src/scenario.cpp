@@ -169,6 +169,7 @@ void validate(const Scenario& s, const std::string& source) {
   ck.non_negative("hydraulics.end_stop_damping", h.end_stop_damping);
   ck.positive("hydraulics.end_stop_width", h.end_stop_width);
   ck.positive("hydraulics.friction_velocity", h.friction_velocity);
+  ck.positive("hydraulics.stribeck_velocity", h.stribeck_velocity);
   for (int i = 0; i < 3; ++i) {
     const std::string t = fmt::format("cylinder{}", i + 1);
     const Cylinder& cy = c.cylinders[i];
@@ -186,6 +187,11 @@ void validate(const Scenario& s, const std::string& source) {
     ck.non_negative(t + ".spool_time_constant", cy.spool_time_constant);
     ck.non_negative(t + ".viscous_friction", cy.viscous_friction);
     ck.non_negative(t + ".coulomb_friction", cy.coulomb_friction);
+    ck.non_negative(t + ".static_friction", cy.static_friction);
+    if (cy.static_friction > 0.0 && cy.static_friction < cy.coulomb_friction)
+      throw InputError(source, t + ".static_friction", num(cy.static_friction),
+                       fmt::format("must be 0 (no Stribeck peak) or at least {}.coulomb_friction = {} N",
+                                   t, cy.coulomb_friction));
   }
   for (int i = 0; i < 3; ++i) {
     const std::string t = fmt::format("cylinder{}", i + 1);

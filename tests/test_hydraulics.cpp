@@ -90,5 +90,38 @@ TEST(Spool, LinearBetweenCornersHeldOutside) {
   EXPECT_DOUBLE_EQ(sp.opening(9.0), 0.2);
 }
 
+// The friction law of the compressible model: without a static friction it is
+// viscous plus tanh-smoothed Coulomb; with one, the force peaks near F_s at low speed
+// (v_s << v_st) and falls to F_c + c_v v once the speed is many v_st.
+TEST(Friction, StribeckPeakAtLowSpeedCoulombBeyond) {
+  Cylinder cyl;
+  Hydraulics hyd;
+  hyd.friction_velocity = 1e-4;
+  hyd.stribeck_velocity = 1e-2;
+  cyl.viscous_friction = 2e3;
+  cyl.coulomb_friction = 1e3;
+  // no Stribeck peak: exactly the viscous + Coulomb law, odd in the speed
+  for (double v : {-0.3, -1e-4, 0.0, 3e-5, 0.02, 0.5}) {
+    EXPECT_DOUBLE_EQ(friction_force(cyl, hyd, v),
+                     2e3 * v + 1e3 * std::tanh(v / 1e-4));
+  }
+  cyl.static_friction = 2.5e3;
+  double peak = 0.0, v_peak = 0.0;
+  for (double v = 1e-6; v < 0.2; v *= 1.01) {
+    const double f = friction_force(cyl, hyd, v);
+    EXPECT_DOUBLE_EQ(friction_force(cyl, hyd, -v), -f);  // odd
+    if (f > peak) peak = f, v_peak = v;
+  }
+  // the peak: tanh saturated (v >> v_s) while exp(-(v/v_st)^2) is still near 1; the
+  // bound 0.98 F_s allows tanh(5) and exp(-(0.05)^2) at the speeds between
+  EXPECT_GT(peak, 0.98 * 2.5e3);
+  EXPECT_LT(peak, 2.5e3 + 2e3 * v_peak);
+  EXPECT_GT(v_peak, 3.0 * hyd.friction_velocity);
+  EXPECT_LT(v_peak, 0.2 * hyd.stribeck_velocity);
+  // many v_st on: the peak has decayed (exp(-100) ~ 4e-44)
+  const double v = 10.0 * hyd.stribeck_velocity;
+  EXPECT_NEAR(friction_force(cyl, hyd, v), 1e3 + 2e3 * v, 1e-9);
+}
+
 }  // namespace
 }  // namespace jibsim

@@ -97,6 +97,9 @@ struct Cylinder {
   double spool_time_constant = 0.0;  ///< first-order lag of the spool, 0 = none [s]
   double viscous_friction = 0.0;     ///< c_v, friction per rod speed [N s/m]
   double coulomb_friction = 0.0;     ///< F_c, Coulomb friction, smoothed by tanh [N]
+  /// F_s, breakaway (static) friction of the Stribeck law [N]; 0 = no Stribeck peak,
+  /// else at least `coulomb_friction`.
+  double static_friction = 0.0;
 
   /// Area of the working chamber for a spool open in `sense` (+1 as `direction`,
   /// -1 the other way; 0, closed, counts as +1) [m^2].
@@ -139,6 +142,8 @@ struct Hydraulics {
   double end_stop_damping = 1e6;    ///< c_s of the end stops [N s/m]
   double end_stop_width = 1e-3;     ///< penetration over which the stop's force ramps in [m]
   double friction_velocity = 1e-3;  ///< v_s of tanh(U_dot / v_s) in the Coulomb law [m/s]
+  /// v_st, speed over which the Stribeck peak decays, exp(-(U_dot / v_st)^2) [m/s]
+  double stribeck_velocity = 1e-2;
 
   bool compressible() const { return model == "compressible"; }
   /// 1/K_eff = 1/K_oil + 1/K_hose + 1/K_steel [Pa]

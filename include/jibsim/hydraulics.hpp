@@ -70,6 +70,36 @@ double orifice_characteristic(double dp, double dp_nominal, double band);
 /// `slope` receives its derivative in [0, 1].
 double smooth_ramp(double d, double w, double* slope = nullptr);
 
+/// Friction force of a rod moving at `u_dot` [m/s], opposing the motion [N]:
+///     c_v U_dot + (F_c + (F_s - F_c) exp(-(U_dot / v_st)^2)) tanh(U_dot / v_s),
+/// viscous, Coulomb and the Stribeck peak (none when static_friction is 0).
+double friction_force(const Cylinder& cyl, const Hydraulics& hyd, double u_dot);
+
+/// Power flows of one cylinder and its valve: rates [W] in ChamberState, their time
+/// integrals [J] in SimulationResult. With the net flows the pressure rates imply,
+///     supply - tank = throttling + relief + leakage + compression + friction
+///                     + stop_damping + stop_spring + work
+/// holds identically (docs/HYDRAULICS.md, §6).
+struct EnergyFlows {
+  double supply;        ///< p_n times the flow drawn from the supply line
+  double tank;          ///< p_T times the flow returned to tank (metering edges, reliefs)
+  double throttling;    ///< pressure drop times flow over the valve's metering edges
+  double relief;        ///< (p - p_T) times the relief flows
+  double leakage;       ///< (p_A - p_B) times the leakage across the piston
+  double compression;   ///< p V / K_eff dp/dt of both chambers: into the oil's elasticity
+  double friction;      ///< friction force times rod speed, dissipated
+  double stop_damping;  ///< end-stop damper force times rod speed, dissipated
+  double stop_spring;   ///< rate of the elastic energy of the end-stop springs
+  double work;          ///< F dU/dt: to the crane
+
+  /// The terms in the order above, for integration as one vector.
+  static constexpr int kTerms = 10;
+  void to_array(double* out) const;
+  static EnergyFlows from_array(const double* in);
+  /// throttling + relief + leakage + friction + stop_damping: turned into heat
+  double dissipated() const { return throttling + relief + leakage + friction + stop_damping; }
+};
+
 /// Flows, pressure rates and force of one cylinder of the compressible model.
 struct ChamberState {
   double force;     ///< F along U, pushing the ends apart [N]
@@ -80,6 +110,7 @@ struct ChamberState {
   double q_relief;  ///< flow through both relief valves to tank [m^3/s]
   double q_leak;    ///< internal leakage A -> B [m^3/s]
   double f_stop;    ///< force of the end stops [N]
+  EnergyFlows power;  ///< [W]
 };
 
 /// The compressible model of one cylinder at spool opening `opening` in [-1, 1]

@@ -106,6 +106,7 @@ std::vector<Binding> bindings(Scenario& s) {
       {"hydraulics", "end_stop_damping", &h.end_stop_damping},
       {"hydraulics", "end_stop_width", &h.end_stop_width},
       {"hydraulics", "friction_velocity", &h.friction_velocity},
+      {"hydraulics", "stribeck_velocity", &h.stribeck_velocity},
   };
   // the three cylinders share one set of keys
   for (std::size_t k = 0; k < c.cylinders.size(); ++k) {
@@ -130,6 +131,7 @@ std::vector<Binding> bindings(Scenario& s) {
     b.push_back({t, "spool_time_constant", &cyl.spool_time_constant});
     b.push_back({t, "viscous_friction", &cyl.viscous_friction});
     b.push_back({t, "coulomb_friction", &cyl.coulomb_friction});
+    b.push_back({t, "static_friction", &cyl.static_friction});
   }
   const std::vector<Binding> rest{
       {"initial", "alpha", &i.alpha},
