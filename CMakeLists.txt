@@ -51,7 +51,7 @@ target_compile_definitions(jibsim_lib PUBLIC JIBSIM_VERSION="${PROJECT_VERSION}"
 target_compile_options(jibsim_lib PRIVATE -Wall -Wextra -Wpedantic)
 target_link_libraries(jibsim_lib
   PUBLIC Eigen3::Eigen
-  PRIVATE SUNDIALS::cvode_shared SUNDIALS::nvecserial_shared
+  PRIVATE SUNDIALS::cvodes_shared SUNDIALS::nvecserial_shared
           SUNDIALS::sunmatrixdense_shared SUNDIALS::sunlinsoldense_shared
           tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json fmt::fmt)
 target_link_libraries(jibsim_lib PRIVATE ${NLOPT_LIBRARIES})

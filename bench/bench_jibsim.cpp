@@ -165,14 +165,16 @@ void BM_PaperRun(benchmark::State& state) {
   SimulationOptions opt;
   opt.record_samples = state.range(0) != 0;
   opt.analytic_jacobian = state.range(1) != 0;
+  opt.energy_account = state.range(2) != 0;
   run_benchmark(state, s, opt);
 }
 BENCHMARK(BM_PaperRun)
-    ->ArgNames({"record", "analytic"})
-    ->Args({0, 1})
-    ->Args({1, 1})
-    ->Args({0, 0})
-    ->Args({1, 0})
+    ->ArgNames({"record", "analytic", "energy"})
+    ->Args({0, 1, 1})
+    ->Args({0, 1, 0})
+    ->Args({1, 1, 1})
+    ->Args({0, 0, 1})
+    ->Args({1, 0, 1})
     ->Unit(benchmark::kMillisecond);
 
 // args: analytic_jacobian (0/1); no samples

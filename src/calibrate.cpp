@@ -39,7 +39,7 @@ double mean_rate(const Scenario& s, const std::string& rate, double t_a, double 
   if (!pos) throw InputError("--target", rate, "", "unknown rate (alpha_dot, beta_dot, u3_dot, u1_dot, u2_dot)");
   Scenario run = s;
   run.solver.t_end = t_b;
-  const SimulationResult r = simulate(run);
+  const SimulationResult r = simulate(run, {.sample_loads = false, .energy_account = false});
   if (!r.status.ok()) return std::numeric_limits<double>::quiet_NaN();
   return (interpolate(r.samples, pos, t_b) - interpolate(r.samples, pos, t_a)) / (t_b - t_a);
 }
@@ -67,7 +67,7 @@ CalibrationResult calibrate(const Scenario& s, const CalibrationRequest& req) {
     for (int i = 0; i < 3; ++i) run.crane.cylinders[i].qmax = std::exp(lx[i]);
     run.solver.t_end = req.window_end;
     run.solver.output_dt = std::min(run.solver.output_dt, req.window_end - req.window_start);
-    const SimulationResult r = simulate(run);
+    const SimulationResult r = simulate(run, {.sample_loads = false, .energy_account = false});
     ++out.simulations;
     Eigen::Vector3d res;
     for (int k = 0; k < 3; ++k) {

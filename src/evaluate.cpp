@@ -132,6 +132,7 @@ void evaluate_compressible(const Scenario& s, const std::array<ChamberGeometry, 
     e.qa[i] = ch.qa;
     e.qb[i] = ch.qb;
     e.q_relief[i] = ch.q_relief;
+    e.flows[i] = ch.power;
     e.flow[i] = cyl.direction == Direction::extend ? ch.qa : ch.qb;
     e.hyd_dot[2 * i] = ch.pa_dot;
     e.hyd_dot[2 * i + 1] = ch.pb_dot;

@@ -37,6 +37,7 @@ struct Evaluation {
   std::array<double, 3> pa, pb;    ///< chamber pressures, cap and rod side [Pa]
   std::array<double, 3> qa, qb;    ///< valve flows into the chambers [m^3/s]
   std::array<double, 3> q_relief;  ///< relief flows to tank [m^3/s]
+  std::array<EnergyFlows, 3> flows;  ///< power flows of each cylinder and valve [W]
   /// time derivatives of the hydraulic states: pA1, pB1, pA2, pB2, pA3, pB3 [Pa/s],
   /// then the three spool openings [1/s]
   std::array<double, kHydraulicStates> hyd_dot;

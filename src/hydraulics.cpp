@@ -96,6 +96,14 @@ EnergyFlows EnergyFlows::from_array(const double* in) {
   return {in[0], in[1], in[2], in[3], in[4], in[5], in[6], in[7], in[8], in[9]};
 }
 
+EnergyFlows& EnergyFlows::operator+=(const EnergyFlows& o) {
+  double a[kTerms], b[kTerms];
+  to_array(a);
+  o.to_array(b);
+  for (int k = 0; k < kTerms; ++k) a[k] += b[k];
+  return *this = from_array(a);
+}
+
 double friction_force(const Cylinder& cyl, const Hydraulics& hyd, double u_dot) {
   double sliding = cyl.coulomb_friction;
   if (cyl.static_friction > 0.0) {

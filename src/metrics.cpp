@@ -73,6 +73,9 @@ const std::vector<Column>& trajectory_columns() {
       {"relief1", "m^3/s", [](const Sample& s) { return s.q_relief[0]; }},
       {"relief2", "m^3/s", [](const Sample& s) { return s.q_relief[1]; }},
       {"relief3", "m^3/s", [](const Sample& s) { return s.q_relief[2]; }},
+      // energy since t = 0 over all cylinders (docs/HYDRAULICS.md §6)
+      {"energy_supplied", "J", [](const Sample& s) { return s.energy_supplied; }},
+      {"energy_dissipated", "J", [](const Sample& s) { return s.energy_dissipated; }},
   };
   return cols;
 }

@@ -18,7 +18,7 @@
 #include <memory>
 #include <stdexcept>
 
-#include <cvode/cvode.h>
+#include <cvodes/cvodes.h>
 #include <nvector/nvector_serial.h>
 #include <sundials/sundials_context.h>
 #include <sunlinsol/sunlinsol_dense.h>
@@ -48,9 +48,11 @@ const char* to_string(StopReason r) {
 
 namespace {
 
-// every output of one state for known valve states
+// every output of one state for known valve states; `energy` holds the integrals of
+// the cylinders' EnergyFlows since t = 0 (3 kTerms entries), null when not known
 Sample make_sample(const Scenario& s, const ValveStates& open, double t, const double* y,
-                   const std::array<ChamberGeometry, 3>* geo = nullptr, bool with_loads = true) {
+                   const double* energy, const std::array<ChamberGeometry, 3>* geo = nullptr,
+                   bool with_loads = true) {
   Evaluation e;
   const bool compressible = s.crane.hydraulics.compressible();
   if (compressible) {
@@ -104,6 +106,15 @@ Sample make_sample(const Scenario& s, const ValveStates& open, double t, const d
   out.tip_x = b.tip.x();
   out.tip_y = b.tip.y();
   out.work = y[8];
+  out.energy_supplied = out.energy_dissipated = std::numeric_limits<double>::quiet_NaN();
+  if (energy) {
+    out.energy_supplied = out.energy_dissipated = 0.0;
+    for (int i = 0; i < 3; ++i) {
+      const EnergyFlows f = EnergyFlows::from_array(energy + i * EnergyFlows::kTerms);
+      out.energy_supplied += f.supply - f.tank;
+      out.energy_dissipated += f.dissipated();
+    }
+  }
   if (!with_loads) {
     // a light sample: the caller needs states, forces and pressures only
     constexpr double kNotComputed = std::numeric_limits<double>::quiet_NaN();
@@ -124,7 +135,7 @@ Sample make_sample(const Scenario& s, const ValveStates& open, double t, const d
 }  // namespace
 
 Sample evaluate_sample(const Scenario& s, double t, const double* y) {
-  return make_sample(s, segment_at(s, t).open, t, y);
+  return make_sample(s, segment_at(s, t).open, t, y, nullptr);
 }
 
 namespace {
@@ -160,6 +171,35 @@ int rhs(sunrealtype t, N_Vector y, N_Vector ydot, void* user) {
   // a non-finite derivative is a recoverable failure: CVODE retries with a smaller step
   for (int k = 0; k < ctx.n; ++k)
     if (!std::isfinite(yd[k])) return 1;
+  return 0;
+}
+
+// the cylinders' EnergyFlows, integrated by CVODE as quadratures beside the state
+constexpr int kEnergyTerms = 3 * EnergyFlows::kTerms;
+int energy_rhs(sunrealtype t, N_Vector y, N_Vector yq_dot, void* user) {
+  const Context& ctx = *static_cast<Context*>(user);
+  const Scenario& s = *ctx.scenario;
+  const double* yy = N_VGetArrayPointer(y);
+  double* out = N_VGetArrayPointer(yq_dot);
+  Evaluation e;
+  if (ctx.compressible) {
+    evaluate_compressible(s, ctx.geo, t, yy, e);
+  } else {
+    evaluate(s, ctx.open, t, yy, e);
+    // the paper's model: the working chamber at p takes the displaced flow A w
+    for (int i = 0; i < 3; ++i) {
+      const Cylinder& cyl = s.crane.cylinders[i];
+      const double p = working_pressure(cyl, e.force[i], ctx.open[i]);
+      const double q_work = cyl.working_area(ctx.open[i]) * cyl.drive_sign(ctx.open[i]) * e.u_dot[i];
+      e.flows[i] = EnergyFlows{};
+      e.flows[i].supply = s.crane.hydraulics.pn * q_work;
+      e.flows[i].throttling = (s.crane.hydraulics.pn - p) * q_work;
+      e.flows[i].work = e.force[i] * e.u_dot[i];
+    }
+  }
+  for (int i = 0; i < 3; ++i) e.flows[i].to_array(out + i * EnergyFlows::kTerms);
+  for (int k = 0; k < kEnergyTerms; ++k)
+    if (!std::isfinite(out[k])) return 1;
   return 0;
 }
 
@@ -240,6 +280,7 @@ std::string flag_name(int flag) {
 struct Sundials {
   SUNContext sunctx = nullptr;
   N_Vector y = nullptr, abstol = nullptr, y_out = nullptr;
+  N_Vector energy = nullptr, energy_out = nullptr;  // quadratures
   SUNMatrix A = nullptr;
   SUNLinearSolver LS = nullptr;
   void* mem = nullptr;
@@ -249,6 +290,8 @@ struct Sundials {
     if (A) SUNMatDestroy(A);
     if (abstol) N_VDestroy(abstol);
     if (y_out) N_VDestroy(y_out);
+    if (energy_out) N_VDestroy(energy_out);
+    if (energy) N_VDestroy(energy);
     if (y) N_VDestroy(y);
     if (sunctx) SUNContext_Free(&sunctx);
   }
@@ -343,6 +386,17 @@ SimulationResult simulate(const Scenario& sc, const SimulationOptions& opt) {
   setup(CVodeSetErrHandlerFn(sun.mem, on_error, &ctx), "CVodeSetErrHandlerFn");
   setup(CVodeSVtolerances(sun.mem, ss.rtol, sun.abstol), "CVodeSVtolerances");
   setup(CVodeSetLinearSolver(sun.mem, sun.LS, sun.A), "CVodeSetLinearSolver");
+  // the energy account as quadratures: integrated with the state's steps, not part of
+  // its error test, so that the steps (and every other output) are the same without it
+  sun.energy = N_VNew_Serial(kEnergyTerms, sun.sunctx);
+  sun.energy_out = N_VClone(sun.energy);
+  if (!sun.energy || !sun.energy_out) throw std::runtime_error("cannot allocate the CVODE solver");
+  N_VConst(opt.energy_account ? 0.0 : std::numeric_limits<double>::quiet_NaN(), sun.energy);
+  N_VConst(std::numeric_limits<double>::quiet_NaN(), sun.energy_out);
+  if (opt.energy_account) {
+    setup(CVodeQuadInit(sun.mem, energy_rhs, sun.energy), "CVodeQuadInit");
+    setup(CVodeSetQuadErrCon(sun.mem, SUNFALSE), "CVodeSetQuadErrCon");
+  }
   // the compressible model uses CVODE's difference-quotient Jacobian
   if (opt.analytic_jacobian && !ctx.compressible) setup(CVodeSetJacFn(sun.mem, jacobian), "CVodeSetJacFn");
   setup(CVodeSetMaxNumSteps(sun.mem, ss.max_steps), "CVodeSetMaxNumSteps");
@@ -358,11 +412,18 @@ SimulationResult simulate(const Scenario& sc, const SimulationOptions& opt) {
 
   // samples between CVODE's steps come from its interpolating polynomial
   sun.y_out = N_VClone(sun.y);
-  auto record_state = [&](double t, const double* state) {
+  auto record_state = [&](double t, const double* state, const double* energy) {
     if (opt.record_samples)
-      res.samples.push_back(make_sample(run, ctx.open, t, state, &ctx.geo, opt.sample_loads));
+      res.samples.push_back(
+          make_sample(run, ctx.open, t, state, energy, &ctx.geo, opt.sample_loads));
   };
-  auto record = [&](double t) { record_state(t, y); };
+  double* energy = N_VGetArrayPointer(sun.energy);
+  auto record = [&](double t) { record_state(t, y, energy); };
+  // CVODE restarted at time t from y and the energy integrals so far
+  auto reinit = [&](double t) {
+    CVodeReInit(sun.mem, t, sun.y);
+    if (opt.energy_account) CVodeQuadReInit(sun.mem, sun.energy);
+  };
   auto finish = [&](StopReason r, double t, std::string msg, std::string flag = {}) {
     res.status = {r, t, std::move(flag), std::move(msg)};
   };
@@ -390,7 +451,7 @@ SimulationResult simulate(const Scenario& sc, const SimulationOptions& opt) {
         // the kinetic energy the impulse takes out, kept so that E - E0 = W - losses
         res.stats.lock_loss_J += kinetic_energy(run.crane, q, v0) - kinetic_energy(run.crane, q, v);
       }
-      CVodeReInit(sun.mem, seg.t0, sun.y);
+      reinit(seg.t0);
     }
     restart = true;
     ++res.stats.restarts;
@@ -414,10 +475,16 @@ SimulationResult simulate(const Scenario& sc, const SimulationOptions& opt) {
       // root, if it found one) are sampled from CVODE's interpolant
       const int flag = CVode(sun.mem, seg.t1, sun.y, &t, CV_ONE_STEP);
       ++steps_since_output;
+      if (flag >= 0 && opt.energy_account) {
+        double t_quad;
+        CVodeGetQuad(sun.mem, &t_quad, sun.energy);
+      }
       while (flag >= 0 && opt.record_samples && k_next < n_out &&
              grid_time(k_next) < t - kTimeEps * (1.0 + t)) {
         CVodeGetDky(sun.mem, grid_time(k_next), 0, sun.y_out);
-        record_state(grid_time(k_next), N_VGetArrayPointer(sun.y_out));
+        if (opt.energy_account) CVodeGetQuadDky(sun.mem, grid_time(k_next), 0, sun.energy_out);
+        record_state(grid_time(k_next), N_VGetArrayPointer(sun.y_out),
+                     N_VGetArrayPointer(sun.energy_out));
         ++k_next;
         steps_since_output = 0;
       }
@@ -444,7 +511,7 @@ SimulationResult simulate(const Scenario& sc, const SimulationOptions& opt) {
         }
         if (target && !found[0] && !found[1] && !found[2]) {
           add_stats(sun.mem, res.stats);
-          CVodeReInit(sun.mem, t, sun.y);
+          reinit(t);
           ++res.stats.restarts;
           arm_targets(sun.mem, ctx);
           segs = segments(run, t);
@@ -472,6 +539,15 @@ SimulationResult simulate(const Scenario& sc, const SimulationOptions& opt) {
     // a final point between grid points is recorded once
     if (opt.record_samples && (res.samples.empty() || res.samples.back().t < t)) record(t);
     finish(StopReason::completed, t, fmt::format("completed at t = {:.6g} s", t));
+  }
+  // the energy account up to the end of the run
+  for (int i = 0; i < 3; ++i) res.energy[i] = EnergyFlows::from_array(energy + i * EnergyFlows::kTerms);
+  res.mechanical_energy_change = std::numeric_limits<double>::quiet_NaN();
+  if (opt.energy_account) {
+    const Vec4 q0(init[0], init[1], init[2], init[3]), v0(init[4], init[5], init[6], init[7]);
+    const Vec4 q(y[0], y[1], y[2], y[3]), v(y[4], y[5], y[6], y[7]);
+    res.mechanical_energy_change = kinetic_energy(run.crane, q, v) + potential_energy(run.crane, q) -
+                                   kinetic_energy(run.crane, q0, v0) - potential_energy(run.crane, q0);
   }
   res.stats.wall_time_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();

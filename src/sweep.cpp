@@ -450,6 +450,7 @@ CaseResult run_case(const Definition& d, long k, const volatile bool* stop_flag)
   SimulationOptions options;
   options.record_samples = true;
   options.sample_loads = false;  // the metrics below use states and pressures only
+  options.energy_account = false;
   options.stop_flag = stop_flag;
   SimulationResult run;
   try {

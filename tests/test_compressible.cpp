@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 
 #include "evaluate.hpp"
 #include "jibsim/hydraulics.hpp"
@@ -232,6 +233,161 @@ TEST(Compressible, ThePapersModelHasChamberColumnsWithoutNaN) {
   EXPECT_EQ(m.pa[1], 0.0);
   EXPECT_NEAR(m.qa[2], s.crane.cylinders[2].area * m.u3_dot, 1e-15);
   EXPECT_EQ(m.q_relief[0], 0.0);
+}
+
+// the sum of every term of the account (its scale, for relative tolerances) [J]
+double account_scale(const SimulationResult& r) {
+  double sum = 0.0;
+  for (const EnergyFlows& f : r.energy) {
+    double v[EnergyFlows::kTerms];
+    f.to_array(v);
+    for (double x : v) sum += std::abs(x);
+  }
+  return sum;
+}
+
+TEST(CompressibleEnergy, TheAccountBalancesWithEveryLossActive) {
+  // the paper's schedule with friction (viscous, Coulomb, Stribeck), leakage and a
+  // spool lag on every cylinder, and the telescope run into its end stop against a
+  // relief set at half the supply pressure, so that every term is at work
+  Scenario s = telescope_to_its_end_stop();
+  s.crane.cylinders[0].spool.points = {{0.0, 0.0}, {0.1, 1.0}};
+  s.crane.cylinders[1].spool.points = {{0.0, 0.0}, {0.1, 1.0}};
+  s.crane.cylinders[2].relief_pressure_a = 10e6;
+  for (Cylinder& c : s.crane.cylinders) {
+    c.viscous_friction = 1e4;
+    c.coulomb_friction = 2e3;
+    c.static_friction = 4e3;
+    c.leakage = 1e-12;  // 1e-5 m^3/s at 10 MPa across the piston
+    c.spool_time_constant = 0.03;
+  }
+  const SimulationResult r = simulate(s, {.record_samples = false});
+  ASSERT_TRUE(r.status.ok()) << r.status.message;
+
+  // the second law: what is dissipated is never negative, and each loss is at work
+  for (int i = 0; i < 3; ++i) {
+    const EnergyFlows& f = r.energy[i];
+    EXPECT_GT(f.throttling, 0.0) << i;
+    EXPECT_GT(f.friction, 0.0) << i;
+    EXPECT_GT(f.leakage, 0.0) << i;
+    EXPECT_GE(f.relief, 0.0) << i;
+    EXPECT_GE(f.stop_damping, 0.0) << i;
+    EXPECT_GT(f.supply, 0.0) << i;
+    EXPECT_GT(f.tank, 0.0) << i;  // the return flow at tank pressure
+  }
+  EXPECT_GT(r.energy[2].relief, 1.0);
+  EXPECT_GT(r.energy[2].stop_damping, 1e-3);
+  EXPECT_GT(std::abs(r.energy[2].stop_spring), 1e-3);
+
+  // hydraulic: supply - tank = dissipated + stored in the oil + end-stop springs +
+  // work, term by term per cylinder; the rates balance identically, so only rounding
+  // of the integration (1e-12 of the account) may remain
+  const double scale = account_scale(r);
+  double work = 0.0;
+  for (const EnergyFlows& f : r.energy) {
+    const double residual = f.supply - f.tank - f.dissipated() - f.compression - f.stop_spring - f.work;
+    EXPECT_LT(std::abs(residual), 1e-12 * scale) << residual;
+    work += f.work;
+  }
+  // mechanical: the cylinders' work is the change of kinetic + potential energy; the
+  // work is integrated beside the state, not error-controlled, so it carries the
+  // integration error, of order rtol = 1e-8 of the work: bound 1e-6
+  EXPECT_NEAR(work, r.mechanical_energy_change, 1e-6 * std::abs(work))
+      << work << " vs " << r.mechanical_energy_change;
+  std::printf("work %.6g J, mechanical residual %.3g of it; relief %.4g J, end-stop damping %.4g J\n",
+              work, (work - r.mechanical_energy_change) / work, r.energy[2].relief,
+              r.energy[2].stop_damping);
+}
+
+TEST(CompressibleEnergy, WorkQuadratureMatchesTheWorkStateAndTheSampledPower) {
+  // one integrand, three integrals: the error-controlled state W, the quadrature, and
+  // the trapezoidal rule over samples 1 ms apart (its error ~ dt^2/12 |P''| T, below
+  // 1e-4 of the work here; estimated by halving dt, printed)
+  Scenario s = compressible();
+  s.solver.t_end = 4.0;
+  const SimulationResult r = simulate(s);
+  ASSERT_TRUE(r.status.ok()) << r.status.message;
+  const double work = r.energy[0].work + r.energy[1].work + r.energy[2].work;
+  EXPECT_NEAR(work, r.samples.back().work, 1e-6 * std::abs(work));
+  auto trapezoid = [&](std::size_t stride) {
+    double sum = 0.0;
+    auto power = [](const Sample& m) { return m.f[0] * m.u_dot[0] + m.f[1] * m.u_dot[1] + m.f[2] * m.u_dot[2]; };
+    for (std::size_t k = stride; k < r.samples.size(); k += stride)
+      sum += 0.5 * (power(r.samples[k]) + power(r.samples[k - stride])) * (r.samples[k].t - r.samples[k - stride].t);
+    return sum;
+  };
+  const double fine = trapezoid(1), coarse = trapezoid(2);
+  EXPECT_NEAR(fine, work, 1e-4 * std::abs(work)) << "halving estimate " << (coarse - fine) / 3;
+  // the sampled cumulative columns follow the account
+  EXPECT_NEAR(r.samples.back().energy_supplied,
+              r.energy[0].supply + r.energy[1].supply + r.energy[2].supply -
+                  (r.energy[0].tank + r.energy[1].tank + r.energy[2].tank),
+              1e-9 * account_scale(r));
+  EXPECT_EQ(r.samples.front().energy_supplied, 0.0);
+}
+
+TEST(CompressibleMass, IntegratedValveFlowsMatchTheOilInEachChamberWithOpenValves) {
+  // the model is a mass balance with density rho0 exp(p / K): d/dt (exp(p/K) V) =
+  // exp(p/K) Q_net exactly, so the valve flows integrated over the paper's run must
+  // give the oil in each chamber at the end. Trapezoidal rule over samples 0.1 ms
+  // apart; measured |flows - oil| <= 5e-10 of the flow through the chamber (rule and
+  // integration error), bound 1e-8 of it; a wrong area or sign would be O(1). No
+  // relief opens and no leak is set, so Q_net is the valve flow alone.
+  Scenario s = compressible();
+  s.solver.t_end = 3.0;
+  s.solver.output_dt = 1e-4;
+  const SimulationResult r = simulate(s, {.sample_loads = false});
+  ASSERT_TRUE(r.status.ok()) << r.status.message;
+  const double K = s.crane.hydraulics.effective_bulk_modulus();
+  const std::array<ChamberGeometry, 3> geo = chamber_geometries(s);
+  for (int i = 0; i < 3; ++i) {
+    const Cylinder& c = s.crane.cylinders[i];
+    for (int side = 0; side < 2; ++side) {
+      auto p = [&](const Sample& m) { return side == 0 ? m.pa[i] : m.pb[i]; };
+      auto q = [&](const Sample& m) { return side == 0 ? m.qa[i] : m.qb[i]; };
+      auto volume = [&](const Sample& m) {
+        const double x = m.u[i] - geo[i].u_retracted;
+        return side == 0 ? c.dead_volume_a + geo[i].area_a * x
+                         : c.dead_volume_b + geo[i].area_b * (geo[i].stroke - x);
+      };
+      auto oil = [&](const Sample& m) { return std::exp(p(m) / K) * volume(m); };
+      auto rate = [&](const Sample& m) { return std::exp(p(m) / K) * q(m); };
+      double in = 0.0, throughput = 0.0;
+      for (std::size_t k = 1; k < r.samples.size(); ++k) {
+        const Sample &a = r.samples[k - 1], &b = r.samples[k];
+        ASSERT_EQ(a.q_relief[i], 0.0);
+        in += 0.5 * (rate(a) + rate(b)) * (b.t - a.t);
+        throughput += 0.5 * (std::abs(rate(a)) + std::abs(rate(b))) * (b.t - a.t);
+      }
+      const double change = oil(r.samples.back()) - oil(r.samples.front());
+      EXPECT_GT(throughput, 1e-4) << "cylinder " << i + 1 << " side " << side;  // > 0.1 L moves
+      std::printf("cylinder %d %c: |flows - oil| = %.3g of the throughput %.4g m^3\n", i + 1,
+                  side == 0 ? 'A' : 'B', std::abs(in - change) / throughput, throughput);
+      EXPECT_NEAR(in, change, 1e-8 * throughput)
+          << "cylinder " << i + 1 << (side == 0 ? " A" : " B") << ": flows " << in
+          << " m^3, oil " << change << " m^3";
+    }
+  }
+}
+
+TEST(PaperEnergy, SupplyMinusThrottlingIsTheWorkAndLockImpulsesAreCounted) {
+  // the paper's model with valves that close by a step while the rods move: the
+  // impulses take kinetic energy out (SolverStats::lock_loss_J); work - lock loss is
+  // the change of the crane's energy to the integration error (1e-6 of the work)
+  Scenario s;
+  s.solver.t_end = 3.0;
+  for (Cylinder& c : s.crane.cylinders) c.spool.points = {{0.0, 0.0}, {0.1, 1.0}, {1.5, 1.0}, {1.5, 0.0}};
+  const SimulationResult r = simulate(s, {.record_samples = false});
+  ASSERT_TRUE(r.status.ok()) << r.status.message;
+  EXPECT_GT(r.stats.lock_loss_J, 1.0);
+  double work = 0.0;
+  for (const EnergyFlows& f : r.energy) {
+    EXPECT_NEAR(f.supply - f.throttling, f.work, 1e-12 * account_scale(r));
+    EXPECT_GT(f.throttling, 0.0);
+    EXPECT_EQ(f.compression, 0.0);
+    work += f.work;
+  }
+  EXPECT_NEAR(work - r.stats.lock_loss_J, r.mechanical_energy_change, 1e-6 * std::abs(work));
 }
 
 }  // namespace

@@ -240,6 +240,20 @@ TEST(ScenarioToml, NonPhysicalOverrideNamesSet) {
   EXPECT_EQ(e.key(), "crane.m1");
 }
 
+TEST(ScenarioToml, StribeckPeakBelowTheCoulombLevelIsRefused) {
+  const InputError e =
+      parse_error("", {"cylinder2.coulomb_friction=3000", "cylinder2.static_friction=1000"});
+  EXPECT_EQ(e.key(), "cylinder2.static_friction");
+  EXPECT_EQ(e.value(), "1000");
+  EXPECT_NE(e.problem().find("at least cylinder2.coulomb_friction = 3000 N"), std::string::npos)
+      << e.problem();
+  EXPECT_EQ(parse_error("", {"hydraulics.stribeck_velocity=0"}).key(), "hydraulics.stribeck_velocity");
+  // 0 means no peak; a peak at or above the Coulomb level is fine
+  EXPECT_NO_THROW(parse_scenario("", "s.toml", {"cylinder2.coulomb_friction=3000"}));
+  EXPECT_NO_THROW(parse_scenario(
+      "", "s.toml", {"cylinder2.coulomb_friction=3000", "cylinder2.static_friction=3000"}));
+}
+
 // ---------------------------------------------------------------------------------------
 // bad input in the file
 

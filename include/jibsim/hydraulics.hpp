@@ -96,6 +96,7 @@ struct EnergyFlows {
   static constexpr int kTerms = 10;
   void to_array(double* out) const;
   static EnergyFlows from_array(const double* in);
+  EnergyFlows& operator+=(const EnergyFlows& o);
   /// throttling + relief + leakage + friction + stop_damping: turned into heat
   double dissipated() const { return throttling + relief + leakage + friction + stop_damping; }
 };

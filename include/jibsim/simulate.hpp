@@ -18,6 +18,7 @@
 #include <string>
 #include <vector>
 
+#include "jibsim/hydraulics.hpp"
 #include "jibsim/scenario.hpp"
 
 namespace jibsim {
@@ -47,6 +48,9 @@ struct Sample {
   std::array<double, 3> pa, pb;       ///< cap- and rod-side pressures [Pa]
   std::array<double, 3> qa, qb;       ///< flows into chambers A and B [m^3/s]
   std::array<double, 3> q_relief;     ///< relief-valve flows to tank [m^3/s]
+  // energy since t = 0, summed over the cylinders (EnergyFlows, docs/HYDRAULICS.md §6)
+  double energy_supplied;             ///< supply - tank: hydraulic energy put in [J]
+  double energy_dissipated;           ///< EnergyFlows::dissipated(): turned into heat [J]
 };
 
 /// Why a run ended.
@@ -91,6 +95,9 @@ struct SimulationOptions {
   /// (NaN there), for callers that need states, forces and pressures only (sweeps);
   /// such samples are never written as a trajectory.
   bool sample_loads = true;
+  /// false: no energy account (SimulationResult::energy, the samples' cumulative
+  /// energies and mechanical_energy_change are NaN), for callers that do not read it.
+  bool energy_account = true;
   /// Polled between output times; a run whose flag becomes true stops with
   /// StopReason::interrupted. May be null.
   const volatile bool* stop_flag = nullptr;
@@ -100,6 +107,14 @@ struct SimulationResult {
   std::vector<Sample> samples;  ///< every output_dt, plus the final time if it falls between
   RunStatus status;
   SolverStats stats;
+  /// The energy account of each cylinder and its valve up to status.t: the time
+  /// integrals of its EnergyFlows [J], integrated by CVODE beside the state. For the
+  /// paper's model the working chamber takes the displaced flow A w at p:
+  /// supply = Pn A w, throttling = (Pn - p) A w, work = F U_dot, the rest 0.
+  std::array<EnergyFlows, 3> energy{};
+  /// Kinetic + potential energy at status.t minus that at t = 0 [J]; equals the
+  /// cylinders' work minus SolverStats::lock_loss_J up to the integration error.
+  double mechanical_energy_change = 0.0;
 };
 
 /// Integrates the scenario from t = 0 to solver.t_end. The scenario must have
@@ -107,8 +122,8 @@ struct SimulationResult {
 SimulationResult simulate(const Scenario& scenario, const SimulationOptions& options = {});
 
 /// Evaluates every derived output of a Sample for one state (used by the
-/// simulator and by tests). `work` is copied from the state. y has
-/// state_size(scenario) entries.
+/// simulator and by tests). `work` is copied from the state; the energies since
+/// t = 0, which a state alone does not give, are NaN. y has state_size(scenario) entries.
 Sample evaluate_sample(const Scenario& scenario, double t, const double* y);
 
 /// Closing margin of the four-bar linkage (1 - |cos FDG|) at which a run stops

@@ -169,10 +169,7 @@ namespace {
 
 // the loads of issue 4, SI units, NaN as null
 nlohmann::json loads_json(const LoadSummary& L) {
-  auto num = [](double x) -> nlohmann::json {
-    if (!std::isfinite(x)) return nullptr;
-    return x;
-  };
+  const auto num = number_or_null;
   nlohmann::json cyl = nlohmann::json::array();
   for (const CylinderLoads& c : L.cylinders)
     cyl.push_back({{"peak_force_N", num(c.peak_force)},
@@ -206,6 +203,42 @@ nlohmann::json loads_json(const LoadSummary& L) {
 }
 
 }  // namespace
+
+// the energy account (docs/HYDRAULICS.md §6): per cylinder the integrals of its
+// EnergyFlows, the totals, and the two balances with what is left of them
+nlohmann::json energy_json(const SimulationResult& r) {
+  const auto num = number_or_null;
+  nlohmann::json cyl = nlohmann::json::array();
+  EnergyFlows sum{};
+  double hydraulic_residual = 0.0;
+  for (const EnergyFlows& f : r.energy) {
+    cyl.push_back({{"supply_J", num(f.supply)},
+                   {"tank_J", num(f.tank)},
+                   {"throttling_J", num(f.throttling)},
+                   {"relief_J", num(f.relief)},
+                   {"leakage_J", num(f.leakage)},
+                   {"compression_J", num(f.compression)},
+                   {"friction_J", num(f.friction)},
+                   {"end_stop_damping_J", num(f.stop_damping)},
+                   {"end_stop_spring_J", num(f.stop_spring)},
+                   {"work_J", num(f.work)}});
+    sum += f;
+    hydraulic_residual += f.supply - f.tank - f.dissipated() - f.compression - f.stop_spring - f.work;
+  }
+  const double net = sum.supply - sum.tank;
+  return {{"cylinders", cyl},
+          {"hydraulic_input_J", num(net)},
+          {"dissipated_J", num(sum.dissipated())},
+          {"stored_in_oil_J", num(sum.compression)},
+          {"work_J", num(sum.work)},
+          {"lock_loss_J", num(r.stats.lock_loss_J)},
+          {"mechanical_change_J", num(r.mechanical_energy_change)},
+          // input - dissipated - stored - end-stop springs - work: zero up to rounding
+          {"hydraulic_balance_residual_J", num(hydraulic_residual)},
+          // work - lock losses - change of kinetic + potential: the integration error
+          {"mechanical_balance_residual_J",
+           num(sum.work - r.stats.lock_loss_J - r.mechanical_energy_change)}};
+}
 
 nlohmann::json summary_json(const Scenario& s, const SimulationResult& r) {
   const std::vector<Column>& cols = trajectory_columns();
@@ -269,6 +302,7 @@ nlohmann::json summary_json(const Scenario& s, const SimulationResult& r) {
   }
   j["paper_table"] = table;
   j["loads"] = loads_json(load_summary(s, r));
+  j["energy"] = energy_json(r);
   return j;
 }
 
