@@ -8,6 +8,8 @@
 #include <cstdio>
 
 #include "evaluate.hpp"
+#include "jibsim/calibrate.hpp"
+#include "jibsim/io/scenario_toml.hpp"
 #include "jibsim/hydraulics.hpp"
 #include "jibsim/linkage.hpp"
 #include "jibsim/simulate.hpp"
@@ -388,6 +390,22 @@ TEST(PaperEnergy, SupplyMinusThrottlingIsTheWorkAndLockImpulsesAreCounted) {
     work += f.work;
   }
   EXPECT_NEAR(work - r.stats.lock_loss_J, r.mechanical_energy_change, 1e-6 * std::abs(work));
+}
+
+TEST(Compressible, TheShippedCalibratedScenarioMeetsThePapersSpeeds) {
+  // scenarios/paper2020_compressible.toml holds the flows `calibrate` finds for this
+  // model; calibrating again from them must return them (to 1e-3, as for the paper's
+  // model) with the rates met to the calibration's tolerance
+  const Scenario s =
+      io::load_scenario_file(std::string(JIBSIM_SOURCE_DIR) + "/scenarios/paper2020_compressible.toml", {});
+  ASSERT_TRUE(s.crane.hydraulics.compressible());
+  const CalibrationRequest req;
+  const CalibrationResult cal = calibrate(s, req);
+  ASSERT_TRUE(cal.converged) << cal.message;
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_NEAR(cal.qmax[i], s.crane.cylinders[i].qmax, 1e-3 * s.crane.cylinders[i].qmax) << i;
+    EXPECT_NEAR(cal.achieved[i], req.targets[i].value, 1e-6 * std::abs(req.targets[i].value)) << i;
+  }
 }
 
 }  // namespace
