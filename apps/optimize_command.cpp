@@ -10,28 +10,22 @@
 #include "optimize_command.hpp"
 #include "stop_signals.hpp"
 
-#include <fcntl.h>
-#include <spawn.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <chrono>
 #include <cmath>
 #include <csignal>
 #include <filesystem>
-#include <fstream>
 #include <sstream>
-#include <system_error>
 
 #include <fmt/format.h>
 
 #include "commands.hpp"
 #include "jibsim/error.hpp"
+#include "jibsim/io/external_program.hpp"
 #include "jibsim/io/file_set.hpp"
 #include "jibsim/io/scenario_toml.hpp"
 #include "jibsim/optimize.hpp"
-
-extern char** environ;
 
 namespace jibsim::cli {
 
@@ -53,13 +47,6 @@ std::array<double, 3> parse_triple(const std::string& text, const char* option, 
   return v;
 }
 
-std::string read_whole(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 // text inside a single-quoted gnuplot string
 std::string gp_quote(const std::string& text) {
   std::string out;
@@ -75,16 +62,8 @@ std::pair<std::string, std::string> sway_figure(const optimize::Result& r, const
   SimulationOptions so;
   const SimulationResult base = simulate(r.baseline_scenario, so);
   const SimulationResult best = simulate(r.best_scenario, so);
-  std::string tmpl = (fs::absolute(dir) / ".optimize-figure-XXXXXX").string();
-  if (!::mkdtemp(tmpl.data())) throw InputError(dir, "output", "", "cannot create a temporary directory");
-  const fs::path tmp = tmpl;
-  struct Cleanup {
-    fs::path p;
-    ~Cleanup() {
-      std::error_code ec;
-      fs::remove_all(p, ec);
-    }
-  } cleanup{tmp};
+  const io::TemporaryDirectory temp(dir, ".optimize-figure");
+  const fs::path& tmp = temp.path();
 
   // the script with the data inline, every 10th sample
   const double deg = 180.0 / M_PI;
@@ -111,37 +90,10 @@ std::pair<std::string, std::string> sway_figure(const optimize::Result& r, const
   script += fmt::format("set terminal pngcairo size 1000,625 font 'DejaVu Sans,11'\nset output '{}'\n",
                         gp_quote((tmp / "sway.png").string()));
   script += "replot\nunset output\n";
-  const fs::path script_path = tmp / "sway.gp";
-  {
-    std::ofstream out(script_path);
-    out << script;
-    if (!out) throw InputError(dir, "output", "", "cannot write the gnuplot script");
-  }
 
-  // gnuplot without a shell, its messages to a file
-  const char* env = std::getenv("JIBSIM_GNUPLOT");
-  const std::string program = env && *env ? env : "gnuplot";
-  const std::string err_path = (tmp / "gnuplot.err").string();
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_addopen(&actions, 0, "/dev/null", O_RDONLY, 0);
-  posix_spawn_file_actions_addopen(&actions, 1, "/dev/null", O_WRONLY, 0);
-  posix_spawn_file_actions_addopen(&actions, 2, err_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  std::string script_arg = script_path.string();
-  char* argv[] = {const_cast<char*>(program.c_str()), script_arg.data(), nullptr};
-  pid_t pid = 0;
-  const int rc = ::posix_spawnp(&pid, program.c_str(), &actions, nullptr, argv, environ);
-  posix_spawn_file_actions_destroy(&actions);
-  if (rc != 0)
-    throw InputError("gnuplot", "program", program,
-                     rc == ENOENT ? "not found; install the Debian package gnuplot-nox (scripts/setup.sh does)"
-                                  : std::string("cannot be started: ") + std::strerror(rc));
-  int status = 0;
-  while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
-  }
-  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0)
-    throw InputError("gnuplot", "program", program, "failed: " + read_whole(err_path));
-  return {read_whole(tmp / "sway.svg"), read_whole(tmp / "sway.png")};
+  // gnuplot without a shell, in the temporary directory
+  io::run_gnuplot(io::gnuplot_program(), tmp, "sway.gp", script);
+  return {io::read_file_bytes(tmp / "sway.svg"), io::read_file_bytes(tmp / "sway.png")};
 }
 
 // a one-line progress display, redrawn at most every 0.1 s

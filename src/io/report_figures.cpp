@@ -3,17 +3,9 @@
 // the SVG and PNG files and the plot areas gnuplot reports.
 #include "jibsim/io/report_figures.hpp"
 
-#include <fcntl.h>
-#include <sys/wait.h>
-#include <unistd.h>
-
 #include <algorithm>
-#include <cerrno>
 #include <cmath>
-#include <cstdlib>
-#include <cstring>
 #include <filesystem>
-#include <fstream>
 #include <iterator>
 #include <map>
 #include <sstream>
@@ -21,117 +13,11 @@
 #include <fmt/format.h>
 
 #include "jibsim/error.hpp"
+#include "jibsim/io/external_program.hpp"
 
 namespace jibsim::io {
 
-namespace fs = std::filesystem;
-
 namespace {
-
-// ---------------------------------------------------------------------------------------
-// the temporary directory and the child process
-
-// a directory removed with everything in it when the guard goes
-class TemporaryDirectory {
- public:
-  explicit TemporaryDirectory(const fs::path& parent) {
-    path_ = parent / fmt::format(".figures.tmp.{}", ::getpid());
-    std::error_code ec;
-    fs::remove_all(path_, ec);
-    if (!fs::create_directory(path_, ec))
-      throw InputError(parent.string(), "output", "", "cannot create a temporary directory: " + ec.message());
-  }
-  ~TemporaryDirectory() {
-    std::error_code ec;
-    fs::remove_all(path_, ec);
-  }
-  TemporaryDirectory(const TemporaryDirectory&) = delete;
-  TemporaryDirectory& operator=(const TemporaryDirectory&) = delete;
-  const fs::path& path() const { return path_; }
-
- private:
-  fs::path path_;
-};
-
-std::string read_file(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream os;
-  os << in.rdbuf();
-  return os.str();
-}
-
-// the last lines of gnuplot's messages, enough to say what went wrong
-std::string tail_lines(const std::string& text, std::size_t max_lines) {
-  std::vector<std::string> lines;
-  std::istringstream in(text);
-  for (std::string line; std::getline(in, line);)
-    if (!line.empty()) lines.push_back(line);
-  const std::size_t from = lines.size() > max_lines ? lines.size() - max_lines : 0;
-  std::string out;
-  for (std::size_t i = from; i < lines.size(); ++i) out += (out.empty() ? "" : "\n  ") + lines[i];
-  return out;
-}
-
-// runs `program script` in `dir` with stdout and stderr to files there; returns
-// gnuplot's messages, throws when it cannot be started or fails
-void run_gnuplot(const std::string& program, const fs::path& dir, const std::string& script) {
-  // a close-on-exec pipe tells the parent why execvp failed
-  int report[2];
-  if (::pipe2(report, O_CLOEXEC) != 0)
-    throw InputError("gnuplot", "", "", std::string("cannot create a pipe: ") + std::strerror(errno));
-  const std::string out_path = (dir / "gnuplot.out").string();
-  const std::string err_path = (dir / "gnuplot.err").string();
-
-  const pid_t pid = ::fork();
-  if (pid < 0) {
-    ::close(report[0]);
-    ::close(report[1]);
-    throw InputError("gnuplot", "", "", std::string("cannot start a process: ") + std::strerror(errno));
-  }
-  if (pid == 0) {
-    // the child: into the directory, messages to files, then gnuplot itself
-    int err = 0;
-    if (::chdir(dir.c_str()) != 0) err = errno;
-    const int out_fd = ::open(out_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    const int err_fd = ::open(err_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    const int null_fd = ::open("/dev/null", O_RDONLY);
-    if (!err && (out_fd < 0 || err_fd < 0 || null_fd < 0)) err = errno;
-    if (!err && (::dup2(null_fd, 0) < 0 || ::dup2(out_fd, 1) < 0 || ::dup2(err_fd, 2) < 0)) err = errno;
-    if (!err) {
-      char* argv[] = {const_cast<char*>(program.c_str()), const_cast<char*>(script.c_str()), nullptr};
-      ::execvp(program.c_str(), argv);
-      err = errno;
-    }
-    [[maybe_unused]] const ssize_t n = ::write(report[1], &err, sizeof err);
-    ::_exit(127);
-  }
-
-  // the parent: did exec work, and how did gnuplot end
-  ::close(report[1]);
-  int child_errno = 0;
-  ssize_t got;
-  do got = ::read(report[0], &child_errno, sizeof child_errno);
-  while (got < 0 && errno == EINTR);
-  ::close(report[0]);
-  int status = 0;
-  while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
-  }
-  if (got == static_cast<ssize_t>(sizeof child_errno)) {
-    if (child_errno == ENOENT)
-      throw InputError("gnuplot", "program", program,
-                       "not found; install the Debian package gnuplot-nox (scripts/setup.sh does)");
-    throw InputError("gnuplot", "program", program,
-                     std::string("cannot be started: ") + std::strerror(child_errno));
-  }
-  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
-    const std::string messages = tail_lines(read_file(err_path), 6);
-    throw InputError("gnuplot", "program", program,
-                     fmt::format("failed ({}){}",
-                                 WIFEXITED(status) ? fmt::format("exit code {}", WEXITSTATUS(status))
-                                                   : fmt::format("signal {}", WTERMSIG(status)),
-                                 messages.empty() ? "" : ":\n  " + messages));
-  }
-}
 
 // ---------------------------------------------------------------------------------------
 // the script
@@ -284,12 +170,8 @@ std::vector<std::size_t> thin_for_plot(const std::vector<const std::vector<doubl
 
 std::vector<Figure> make_figures(const RunOutputs& run, const FigureOptions& options) {
   const std::vector<FigureSpec>& specs = report_figure_specs();
-  std::string program = options.gnuplot;
-  if (program.empty()) {
-    const char* env = std::getenv("JIBSIM_GNUPLOT");
-    program = env && *env ? env : "gnuplot";
-  }
-  TemporaryDirectory temp(options.work_dir);
+  const std::string program = gnuplot_program(options.gnuplot);
+  const TemporaryDirectory temp(options.work_dir, ".figures.tmp");
 
   // the time range of every time plot
   const std::vector<double>& time = run.column("time");
@@ -360,16 +242,11 @@ std::vector<Figure> make_figures(const RunOutputs& run, const FigureOptions& opt
   }
   script += "set print\n";
 
-  {
-    std::ofstream out(temp.path() / "figures.gp", std::ios::binary);
-    out << script;
-    if (!out) throw InputError((temp.path() / "figures.gp").string(), "output", "", "cannot write the gnuplot script");
-  }
-  run_gnuplot(program, temp.path(), "figures.gp");
+  run_gnuplot(program, temp.path(), "figures.gp", script);
 
   // the plot areas: svg y counts from the top, gnuplot's terminal y from the bottom
   std::map<std::string, PlotArea> areas;
-  std::istringstream in(read_file(temp.path() / "areas.txt"));
+  std::istringstream in(read_file_bytes(temp.path() / "areas.txt"));
   for (std::string line; std::getline(in, line);) {
     std::istringstream ls(line);
     std::string id;
@@ -383,12 +260,11 @@ std::vector<Figure> make_figures(const RunOutputs& run, const FigureOptions& opt
   for (std::size_t k = 0; k < specs.size(); ++k) {
     Figure fig;
     fig.spec = specs[k];
-    fig.svg = read_file(temp.path() / (specs[k].id + ".svg"));
-    fig.png = read_file(temp.path() / (specs[k].id + ".png"));
+    fig.svg = read_file_bytes(temp.path() / (specs[k].id + ".svg"));
+    fig.png = read_file_bytes(temp.path() / (specs[k].id + ".png"));
     if (fig.svg.empty() || fig.png.empty() || !areas.count(specs[k].id))
       throw InputError("gnuplot", "program", program,
-                       "did not write " + specs[k].id + ".svg/.png:\n  " +
-                           tail_lines(read_file(temp.path() / "gnuplot.err"), 6));
+                       "did not write " + specs[k].id + ".svg/.png:\n  " + gnuplot_messages(temp.path()));
     fig.area = areas[specs[k].id];
     fig.points = points[k];
     figures.push_back(std::move(fig));

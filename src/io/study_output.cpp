@@ -1,27 +1,20 @@
 // study_output.cpp - study.csv, study.md and study.json from a StudyResult, and the
 // comparison figure: a gnuplot script with the numbers inline as data blocks,
-// run without a shell (posix_spawnp) in a private temporary directory.
+// run without a shell in a private temporary directory (external_program.hpp).
 #include "jibsim/io/study_output.hpp"
 
-#include <fcntl.h>
-#include <spawn.h>
-#include <sys/wait.h>
-#include <unistd.h>
-
-#include <cerrno>
+#include <algorithm>
+#include <array>
 #include <cmath>
-#include <cstdlib>
-#include <cstring>
 #include <filesystem>
-#include <fstream>
-#include <sstream>
+#include <string>
+#include <vector>
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
 #include "jibsim/error.hpp"
-
-extern char** environ;
+#include "jibsim/io/external_program.hpp"
 
 namespace jibsim::io {
 
@@ -341,13 +334,6 @@ std::string gp_string(const std::string& s) {
   return q + "'";
 }
 
-std::string read_all(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream os;
-  os << in.rdbuf();
-  return os.str();
-}
-
 // a gnuplot number: "NaN" (a gap) when not finite
 std::string gp_number(double x) { return std::isfinite(x) ? fmt::format("{:.6g}", x) : "NaN"; }
 
@@ -404,62 +390,17 @@ std::string figure_script(const study::StudyResult& r, const fs::path& dir) {
   return script;
 }
 
-// runs `program script` with its messages to a file; throws when it fails
-void run_program(const std::string& program, const fs::path& script, const fs::path& messages) {
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_addopen(&actions, 0, "/dev/null", O_RDONLY, 0);
-  posix_spawn_file_actions_addopen(&actions, 1, messages.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  posix_spawn_file_actions_adddup2(&actions, 1, 2);
-  const std::string script_path = script.string();
-  char* argv[] = {const_cast<char*>(program.c_str()), const_cast<char*>(script_path.c_str()), nullptr};
-  pid_t pid = 0;
-  const int err = posix_spawnp(&pid, program.c_str(), &actions, nullptr, argv, environ);
-  posix_spawn_file_actions_destroy(&actions);
-  if (err == ENOENT)
-    throw InputError("gnuplot", "program", program,
-                     "not found; install the Debian package gnuplot-nox (scripts/setup.sh does)");
-  if (err != 0) throw InputError("gnuplot", "program", program, std::string("cannot be started: ") + std::strerror(err));
-  int status = 0;
-  while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
-  }
-  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
-    std::string text = read_all(messages);
-    if (text.size() > 600) text = "..." + text.substr(text.size() - 600);
-    throw InputError("gnuplot", "program", program,
-                     fmt::format("failed (exit status {}): {}", WIFEXITED(status) ? WEXITSTATUS(status) : -1, text));
-  }
-}
-
 }  // namespace
 
 StudyFigure study_figure(const study::StudyResult& r, const std::string& gnuplot, const std::string& work_dir) {
-  std::string program = gnuplot;
-  if (program.empty()) {
-    const char* env = std::getenv("JIBSIM_GNUPLOT");
-    program = env && *env ? env : "gnuplot";
-  }
+  const std::string program = gnuplot_program(gnuplot);
   // a private directory for the script and gnuplot's files, removed afterwards
-  std::string pattern = (fs::absolute(work_dir) / ".study-figure-XXXXXX").string();
-  if (!::mkdtemp(pattern.data()))
-    throw InputError(work_dir, "output", "", std::string("cannot create a temporary directory: ") + std::strerror(errno));
-  const fs::path dir = pattern;
-  struct Cleanup {
-    fs::path dir;
-    ~Cleanup() {
-      std::error_code ec;
-      fs::remove_all(dir, ec);
-    }
-  } cleanup{dir};
-
-  {
-    std::ofstream out(dir / "study.gp", std::ios::binary);
-    out << figure_script(r, dir);
-  }
-  run_program(program, dir / "study.gp", dir / "gnuplot.log");
-  StudyFigure f{read_all(dir / "study.svg"), read_all(dir / "study.png")};
+  const TemporaryDirectory temp(work_dir, ".study-figure");
+  const fs::path& dir = temp.path();
+  run_gnuplot(program, dir, "study.gp", figure_script(r, dir));
+  StudyFigure f{read_file_bytes(dir / "study.svg"), read_file_bytes(dir / "study.png")};
   if (f.svg.empty() || f.png.empty())
-    throw InputError("gnuplot", "program", program, "wrote no figure: " + read_all(dir / "gnuplot.log"));
+    throw InputError("gnuplot", "program", program, "wrote no figure: " + gnuplot_messages(dir));
   return f;
 }
 

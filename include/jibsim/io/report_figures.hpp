@@ -3,7 +3,8 @@
 //
 // gnuplot runs as a child process without a shell: the data go inline into a
 // script written to a private temporary directory, the script names its output
-// files relative to that directory, and the program is started with execvp.
+// files relative to that directory, and run_gnuplot (external_program.hpp) starts
+// the program there.
 // Long runs are thinned for plotting by keeping, in each of a bounded number of
 // time buckets, the samples where a plotted series has its minimum or maximum,
 // so that peaks and ripple survive the thinning.

@@ -1,0 +1,54 @@
+// external_program.hpp - the figures' gnuplot, run as a child process without a
+// shell in a private temporary directory.
+//
+// The report, the study and the optimiser each write a gnuplot script with their
+// data inline. The script goes into a directory that mkdtemp(3) made under the
+// output directory; gnuplot runs there (posix_spawnp, stdin from /dev/null, its
+// messages to files in that directory), and the directory is removed with all
+// it holds however the run ends. Nothing here waits with a timeout: gnuplot on a
+// script with inline data ends by itself.
+#pragma once
+
+#include <filesystem>
+#include <string>
+
+namespace jibsim::io {
+
+/// A fresh directory PARENT/PREFIX.XXXXXX (mkdtemp(3): mode 0700, a name no other
+/// process holds), removed with everything in it when the object goes. Throws
+/// InputError(parent, "output", ...) when it cannot be made.
+class TemporaryDirectory {
+ public:
+  TemporaryDirectory(const std::filesystem::path& parent, const std::string& prefix);
+  ~TemporaryDirectory();
+  TemporaryDirectory(const TemporaryDirectory&) = delete;
+  TemporaryDirectory& operator=(const TemporaryDirectory&) = delete;
+
+  /// The directory, absolute.
+  const std::filesystem::path& path() const { return path_; }
+
+ private:
+  std::filesystem::path path_;
+};
+
+/// The gnuplot to run: `configured` when not empty, else $JIBSIM_GNUPLOT when set
+/// and not empty, else "gnuplot" from PATH.
+std::string gnuplot_program(const std::string& configured = "");
+
+/// Writes `script` to DIR/NAME and runs `program NAME` in DIR without a shell:
+/// stdin from /dev/null, stdout to DIR/gnuplot.out, stderr to DIR/gnuplot.err.
+/// Returns when the program has exited with code 0. Throws
+/// InputError(DIR/NAME, "output", ...) when the script cannot be written, and
+/// InputError("gnuplot", "program", program, ...) when the program is not found,
+/// cannot be started, or ends otherwise (its exit code or signal, with the last
+/// lines of its messages).
+void run_gnuplot(const std::string& program, const std::filesystem::path& dir, const std::string& name,
+                 const std::string& script);
+
+/// The last lines of what gnuplot wrote to stderr in `dir`, joined for a message.
+std::string gnuplot_messages(const std::filesystem::path& dir);
+
+/// The bytes of a file; "" when it is missing or cannot be read.
+std::string read_file_bytes(const std::filesystem::path& path);
+
+}  // namespace jibsim::io
