@@ -39,6 +39,7 @@
 #include "jibsim/io/scenario_toml.hpp"
 #include "jibsim/linkage.hpp"
 #include "jibsim/scenario.hpp"
+#include "support.hpp"
 
 namespace fs = std::filesystem;
 
@@ -47,22 +48,9 @@ namespace {
 // a run of the tool may take this long before a test calls it hung [s]
 constexpr int kRunTimeoutSeconds = 120;
 
-struct Outcome {
-  int code = -1;     // exit code, or -1 when killed by a signal
-  int signal = 0;    // the signal that killed it
-  std::string out, err;
-};
-
-std::string read_text(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream os;
-  os << in.rdbuf();
-  return os.str();
-}
-
-void write_text(const fs::path& p, const std::string& text) {
-  std::ofstream(p, std::ios::binary) << text;
-}
+using jibsim::test::Outcome;
+using jibsim::test::read_text;
+using jibsim::test::write_text;
 
 // names of every entry of a directory ("" when it does not exist)
 std::vector<std::string> entries_of(const fs::path& dir) {
@@ -81,20 +69,16 @@ std::string joined(const std::vector<std::string>& names) {
 }
 
 // a fresh temporary directory per test and a way to run the tool without a shell
-class Tool : public ::testing::Test {
+class Tool : public jibsim::test::DirectoryTest {
  protected:
+  Tool() : DirectoryTest("jibsim_bad_") {}
   void SetUp() override {
-    std::random_device rd;
-    dir_ = fs::temp_directory_path() / ("jibsim_bad_" + std::to_string(rd()));
-    fs::create_directories(dir_);
+    DirectoryTest::SetUp();
     out_ = dir_ / "out";
   }
-  void TearDown() override {
-    std::error_code ec;
-    fs::remove_all(dir_, ec);
-  }
 
-  // runs `jibsim ARGS...`; `in_child` runs in the child just before exec (limits,
+  // runs `jibsim ARGS...` without a shell (unlike DirectoryTest::jibsim, which it
+  // hides); `in_child` runs in the child just before exec (limits,
   // signal dispositions); `after_start` runs in the parent while the child runs
   Outcome jibsim(const std::vector<std::string>& args,
                  const std::function<void()>& in_child = {},
@@ -131,12 +115,7 @@ class Tool : public ::testing::Test {
       }
       std::this_thread::sleep_for(std::chrono::milliseconds(5));
     }
-    Outcome r;
-    if (WIFEXITED(status)) r.code = WEXITSTATUS(status);
-    if (WIFSIGNALED(status)) r.signal = WTERMSIG(status);
-    r.out = read_text(out);
-    r.err = read_text(err);
-    return r;
+    return jibsim::test::outcome_of(status, out, err);
   }
 
   // `jibsim run SCENARIO -o OUT` for a scenario text written to DIR/NAME
@@ -159,7 +138,7 @@ class Tool : public ::testing::Test {
     EXPECT_TRUE(entries_of(out_).empty()) << "left in the output directory: " << joined(entries_of(out_));
   }
 
-  fs::path dir_, out_;
+  fs::path out_;
 };
 
 // ---------------------------------------------------------------------------------------

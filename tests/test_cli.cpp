@@ -10,55 +10,29 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <random>
-#include <sstream>
 #include <string>
 #include <thread>
 
 #include <nlohmann/json.hpp>
 
+#include "support.hpp"
+
 namespace fs = std::filesystem;
 
 namespace {
 
-struct Outcome {
-  int code;
-  std::string out;
-  std::string err;
-};
+using jibsim::test::Outcome;
+using jibsim::test::quoted;
+using jibsim::test::read_text;
 
-std::string read_text(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream os;
-  os << in.rdbuf();
-  return os.str();
-}
-
-std::string quoted(const std::string& s) { return "'" + s + "'"; }
-
-// a fresh directory per test, and a way to run the tool in it
-class Cli : public ::testing::Test {
+// a fresh directory per test, and the tool run in it
+class Cli : public jibsim::test::DirectoryTest {
  protected:
-  void SetUp() override {
-    std::random_device rd;
-    dir_ = fs::temp_directory_path() / ("jibsim_cli_" + std::to_string(rd()));
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-
-  // runs `jibsim ARGS` with stdout and stderr captured
-  Outcome jibsim(const std::string& args) {
-    const fs::path out = dir_ / "stdout.txt";
-    const fs::path err = dir_ / "stderr.txt";
-    const std::string cmd = quoted(JIBSIM_BINARY) + " " + args + " >" + quoted(out.string()) +
-                            " 2>" + quoted(err.string());
-    const int status = std::system(cmd.c_str());
-    const int code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    return {code, read_text(out), read_text(err)};
-  }
+  Cli() : DirectoryTest("jibsim_cli_") {}
 
   // true when DIR holds neither output nor any temporary file
   static bool no_outputs_in(const fs::path& dir) {
@@ -70,8 +44,6 @@ class Cli : public ::testing::Test {
     }
     return true;
   }
-
-  fs::path dir_;
 };
 
 }  // namespace

@@ -5,16 +5,10 @@
 // and bad bounds, objectives and infeasible pressure limits are refused clearly.
 #include <gtest/gtest.h>
 
-#include <sys/wait.h>
-
 #include <algorithm>
 #include <cmath>
-#include <cstdlib>
 #include <filesystem>
-#include <fstream>
 #include <functional>
-#include <random>
-#include <sstream>
 #include <string>
 
 #include <nlohmann/json.hpp>
@@ -22,18 +16,15 @@
 #include "jibsim/error.hpp"
 #include "jibsim/io/scenario_toml.hpp"
 #include "jibsim/optimize.hpp"
+#include "support.hpp"
 
 namespace fs = std::filesystem;
 
 namespace jibsim::optimize {
 namespace {
 
-std::string read_text(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream os;
-  os << in.rdbuf();
-  return os.str();
-}
+using test::Outcome;
+using test::read_text;
 
 // the paper's move (start pose to the pose of the simultaneous opening at 5 s) with
 // the three start times as the decision variables
@@ -48,32 +39,17 @@ Options start_time_problem(long max_evals, int starts) {
   return o;
 }
 
-int run_tool(const std::string& args, const fs::path& dir) {
-  const std::string cmd = std::string("'") + JIBSIM_BINARY + "' " + args + " >'" + (dir / "out.txt").string() +
-                          "' 2>'" + (dir / "err.txt").string() + "'";
-  const int status = std::system(cmd.c_str());
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
-
-class OptimizeCli : public ::testing::Test {
+class OptimizeCli : public test::DirectoryTest {
  protected:
-  void SetUp() override {
-    std::random_device rd;
-    dir_ = fs::temp_directory_path() / ("jibsim_optimize_" + std::to_string(rd()));
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-  fs::path dir_;
+  OptimizeCli() : DirectoryTest("jibsim_optimize_") {}
 };
 
 TEST_F(OptimizeCli, StartTimesCutTheResidualSwayTenfoldAndBestTomlReproducesTheObjective) {
   const fs::path out = dir_ / "opt";
-  ASSERT_EQ(run_tool("optimize -o '" + out.string() +
-                         "' --vary cylinder1.start=0:2 --vary cylinder2.start=0:2 --vary cylinder3.start=0:2"
-                         " --max-evals 80 --starts 2 --threads 2 --seed 7",
-                     dir_),
-            0)
-      << read_text(dir_ / "err.txt");
+  const Outcome opt = jibsim("optimize -o '" + out.string() +
+                             "' --vary cylinder1.start=0:2 --vary cylinder2.start=0:2 --vary cylinder3.start=0:2"
+                             " --max-evals 80 --starts 2 --threads 2 --seed 7");
+  ASSERT_EQ(opt.code, 0) << opt.err;
   const nlohmann::json r = nlohmann::json::parse(read_text(out / "result.json"));
   const double baseline = r["baseline"]["measures"]["residual_sway"];
   const double best = r["objective"];
@@ -83,8 +59,8 @@ TEST_F(OptimizeCli, StartTimesCutTheResidualSwayTenfoldAndBestTomlReproducesTheO
   EXPECT_TRUE(r["status"] == "budget" || r["status"] == "converged") << r["status"];
 
   // `jibsim run best.toml` leaves the same swing amplitude
-  ASSERT_EQ(run_tool("run '" + (out / "best.toml").string() + "' -o '" + (dir_ / "rerun").string() + "'", dir_), 0)
-      << read_text(dir_ / "err.txt");
+  const Outcome run = jibsim("run '" + (out / "best.toml").string() + "' -o '" + (dir_ / "rerun").string() + "'");
+  ASSERT_EQ(run.code, 0) << run.err;
   const nlohmann::json s = nlohmann::json::parse(read_text(dir_ / "rerun" / "summary.json"));
   const double rerun = s["loads"]["cargo"]["residual_amplitude_rad"];
   EXPECT_NEAR(rerun, best, 1e-6 * best);
@@ -184,11 +160,12 @@ TEST(Optimize, APressureLimitBelowTheHoldingPressureIsInfeasible) {
 }
 
 TEST_F(OptimizeCli, BadInputExitsWithCode3) {
-  EXPECT_EQ(run_tool("optimize -o '" + (dir_ / "a").string() + "' --vary cylinder1.open_ramp=0.5:0.1", dir_), 3);
-  EXPECT_NE(read_text(dir_ / "err.txt").find("lower bound must be below"), std::string::npos);
-  EXPECT_EQ(run_tool("optimize -o '" + (dir_ / "a").string() + "' --vary cylinder1.start=0:1 --max-pressure 1e6", dir_),
-            3);
-  EXPECT_NE(read_text(dir_ / "err.txt").find("infeasible"), std::string::npos);
+  Outcome r = jibsim("optimize -o '" + (dir_ / "a").string() + "' --vary cylinder1.open_ramp=0.5:0.1");
+  EXPECT_EQ(r.code, 3);
+  EXPECT_NE(r.err.find("lower bound must be below"), std::string::npos);
+  r = jibsim("optimize -o '" + (dir_ / "a").string() + "' --vary cylinder1.start=0:1 --max-pressure 1e6");
+  EXPECT_EQ(r.code, 3);
+  EXPECT_NE(r.err.find("infeasible"), std::string::npos);
   EXPECT_FALSE(fs::exists(dir_ / "a" / "best.toml"));
 }
 

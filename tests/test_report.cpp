@@ -6,18 +6,12 @@
 #include <gtest/gtest.h>
 #include <zlib.h>
 
-#include <sys/wait.h>
-
 #include <algorithm>
 #include <cmath>
-#include <functional>
 #include <cstdint>
 #include <cstdlib>
 #include <filesystem>
-#include <fstream>
-#include <random>
 #include <set>
-#include <sstream>
 #include <string>
 #include <vector>
 
@@ -27,6 +21,7 @@
 #include "jibsim/linkage.hpp"
 #include "jibsim/scenario.hpp"
 #include "jibsim/simulate.hpp"
+#include "support.hpp"
 
 namespace fs = std::filesystem;
 using namespace jibsim;
@@ -37,17 +32,9 @@ namespace {
 // the pins are built from the same triangles as (11) and (22): only rounding differs
 constexpr double kPinTol = 1e-9;  // [m]
 
-std::string read_text(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream os;
-  os << in.rdbuf();
-  return os.str();
-}
-
-void write_text(const fs::path& p, const std::string& text) {
-  std::ofstream out(p, std::ios::binary);
-  out << text;
-}
+using jibsim::test::Outcome;
+using jibsim::test::read_text;
+using jibsim::test::write_text;
 
 // ---------------------------------------------------------------------------------------
 // a PNG reader just big enough for the figures: size from IHDR, pixels via zlib
@@ -133,27 +120,9 @@ bool decode_png(const std::string& bytes, Png& png, std::string& why) {
 // ---------------------------------------------------------------------------------------
 // the tool in a fresh directory
 
-struct Outcome {
-  int code;
-  std::string out, err;
-};
-
-class ReportCli : public ::testing::Test {
+class ReportCli : public jibsim::test::DirectoryTest {
  protected:
-  void SetUp() override {
-    std::random_device rd;
-    dir_ = fs::temp_directory_path() / ("jibsim_report_" + std::to_string(rd()));
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-
-  Outcome jibsim(const std::string& args, const std::string& env = "") {
-    const fs::path out = dir_ / "stdout.txt", err = dir_ / "stderr.txt";
-    const std::string cmd = env + (env.empty() ? "" : " ") + "'" + JIBSIM_BINARY + "' " + args + " >'" +
-                            out.string() + "' 2>'" + err.string() + "'";
-    const int status = std::system(cmd.c_str());
-    return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, read_text(out), read_text(err)};
-  }
+  ReportCli() : DirectoryTest("jibsim_report_") {}
 
   // a short run of the paper's case in DIR/name
   fs::path short_run(const std::string& name, const std::string& extra = "") {
@@ -166,8 +135,6 @@ class ReportCli : public ::testing::Test {
   static bool no_report_in(const fs::path& d) {
     return !fs::exists(d / "report.html") && !fs::exists(d / "figures" / "fig3_angles.png");
   }
-
-  fs::path dir_;
 };
 
 }  // namespace

@@ -5,7 +5,6 @@
 
 #include <filesystem>
 #include <fstream>
-#include <random>
 #include <string>
 #include <vector>
 
@@ -14,6 +13,7 @@
 #include "jibsim/error.hpp"
 #include "jibsim/io/scenario_toml.hpp"
 #include "jibsim/scenario.hpp"
+#include "support.hpp"
 
 namespace fs = std::filesystem;
 using jibsim::InputError;
@@ -101,22 +101,15 @@ InputError parse_error(const std::string& text, const std::vector<std::string>& 
 }
 
 // a fresh directory for files, removed at the end of the test
-class ScenarioFiles : public ::testing::Test {
+class ScenarioFiles : public jibsim::test::DirectoryTest {
  protected:
-  void SetUp() override {
-    std::random_device rd;
-    dir_ = fs::temp_directory_path() / ("jibsim_toml_" + std::to_string(rd()));
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
+  ScenarioFiles() : DirectoryTest("jibsim_toml_") {}
 
   std::string write(const std::string& name, const std::string& content) {
     const fs::path p = dir_ / name;
-    std::ofstream(p, std::ios::binary) << content;
+    jibsim::test::write_text(p, content);
     return p.string();
   }
-
-  fs::path dir_;
 };
 
 }  // namespace

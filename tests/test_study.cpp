@@ -6,12 +6,8 @@
 // runs quick.
 #include <gtest/gtest.h>
 
-#include <sys/wait.h>
-
 #include <cmath>
 #include <filesystem>
-#include <fstream>
-#include <random>
 #include <set>
 #include <sstream>
 
@@ -19,6 +15,7 @@
 #include "jibsim/io/study_output.hpp"
 #include "jibsim/linkage.hpp"
 #include "jibsim/study.hpp"
+#include "support.hpp"
 
 namespace jibsim {
 namespace {
@@ -166,57 +163,42 @@ TEST(Study, BadOptionsAndUnreachableTargetsAreRefused) {
 }
 
 // the tool in a fresh directory: exit code, files
-class StudyCli : public ::testing::Test {
+class StudyCli : public test::DirectoryTest {
  protected:
-  void SetUp() override {
-    std::random_device rd;
-    dir_ = fs::temp_directory_path() / ("jibsim_study_" + std::to_string(rd()));
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-  int run(const std::string& args) {
-    const std::string cmd = std::string("'") + JIBSIM_BINARY + "' " + args + " >'" + (dir_ / "stdout").string() +
-                            "' 2>'" + (dir_ / "stderr").string() + "'";
-    const int status = std::system(cmd.c_str());
-    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  }
-  std::string read(const fs::path& p) {
-    std::ifstream in(p);
-    std::ostringstream os;
-    os << in.rdbuf();
-    return os.str();
-  }
-  fs::path dir_;
+  StudyCli() : DirectoryTest("jibsim_study_") {}
 };
 
 TEST_F(StudyCli, WritesTheTableTheJsonAndTheFigure) {
   const fs::path out = dir_ / "study";
-  ASSERT_EQ(run("study combinations -o '" + out.string() +
-                "' --target-time 1 --settle 0.5 --strategies all-at-once,seq-1-2-3"),
-            0)
-      << read(dir_ / "stderr");
+  const test::Outcome r =
+      jibsim("study combinations -o '" + out.string() + "' --target-time 1 --settle 0.5 --strategies all-at-once,seq-1-2-3");
+  ASSERT_EQ(r.code, 0) << r.err;
   for (const char* f : {"study.csv", "study.md", "study.json", "figures/study_comparison.svg",
                         "figures/study_comparison.png"})
     EXPECT_GT(fs::file_size(out / f), 100u) << f;
-  const std::string md = read(out / "study.md");
+  const std::string md = test::read_text(out / "study.md");
   EXPECT_NE(md.find("| all-at-once |"), std::string::npos);
   EXPECT_NE(md.find("| seq-1-2-3 |"), std::string::npos);
   // the same table as one self-contained page with the figure inlined
-  const std::string html = read(out / "study.html");
+  const std::string html = test::read_text(out / "study.html");
   EXPECT_NE(html.find("<td>all-at-once</td>"), std::string::npos);
   EXPECT_NE(html.find("<svg"), std::string::npos);
   EXPECT_EQ(html.find("http://"), html.find("http://www.w3.org"));  // only SVG namespaces
   EXPECT_EQ(html.find("<script"), std::string::npos);
-  // no temporaries left behind
-  for (const auto& e : fs::recursive_directory_iterator(out))
+  // no temporaries left behind: neither the files' nor the figure's directory
+  for (const auto& e : fs::recursive_directory_iterator(out)) {
     EXPECT_EQ(e.path().filename().string().find(".tmp"), std::string::npos) << e.path();
+    EXPECT_NE(e.path().filename().string().rfind(".study-figure", 0), 0u) << e.path();
+  }
 }
 
 TEST_F(StudyCli, BadInputIsExitCodeThreeWithTheOptionsName) {
-  EXPECT_EQ(run("study combinations -o '" + (dir_ / "s").string() + "' --target-alpha 3"), 3);
-  EXPECT_NE(read(dir_ / "stderr").find("target-alpha"), std::string::npos) << read(dir_ / "stderr");
-  EXPECT_EQ(run("study combinations -o '" + (dir_ / "s").string() + "' --strategies bogus"), 3);
-  EXPECT_NE(read(dir_ / "stderr").find("strategies"), std::string::npos);
+  test::Outcome r = jibsim("study combinations -o '" + (dir_ / "s").string() + "' --target-alpha 3");
+  EXPECT_EQ(r.code, 3);
+  EXPECT_NE(r.err.find("target-alpha"), std::string::npos) << r.err;
+  r = jibsim("study combinations -o '" + (dir_ / "s").string() + "' --strategies bogus");
+  EXPECT_EQ(r.code, 3);
+  EXPECT_NE(r.err.find("strategies"), std::string::npos);
   EXPECT_FALSE(fs::exists(dir_ / "s" / "study.csv"));
 }
 

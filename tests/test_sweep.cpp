@@ -11,10 +11,8 @@
 #include <unistd.h>
 
 #include <chrono>
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <random>
 #include <set>
 #include <sstream>
 #include <string>
@@ -24,18 +22,14 @@
 #include "jibsim/error.hpp"
 #include "jibsim/io/scenario_toml.hpp"
 #include "jibsim/sweep.hpp"
+#include "support.hpp"
 
 namespace fs = std::filesystem;
 using namespace jibsim;
 
 namespace {
 
-std::string read_text(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream os;
-  os << in.rdbuf();
-  return os.str();
-}
+using test::read_text;
 
 std::vector<std::string> lines_of(const std::string& text) {
   std::vector<std::string> out;
@@ -64,25 +58,9 @@ sweep::Definition small_sweep() {
   return d;
 }
 
-class Sweep : public ::testing::Test {
+class Sweep : public test::DirectoryTest {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("jibsim_sweep_" + std::to_string(std::random_device{}()));
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-
-  // runs `jibsim ARGS`, stderr captured; returns the exit code
-  int jibsim(const std::string& args, std::string* err = nullptr) {
-    const fs::path e = dir_ / "stderr.txt";
-    const std::string cmd = std::string("'") + JIBSIM_BINARY + "' " + args + " >/dev/null 2>'" +
-                            e.string() + "'";
-    const int status = std::system(cmd.c_str());
-    if (err) *err = read_text(e);
-    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  }
-
-  fs::path dir_;
+  Sweep() : DirectoryTest("jibsim_sweep_") {}
 };
 
 }  // namespace
@@ -234,7 +212,7 @@ TEST_F(Sweep, KilledProcessResumesWithNoLostOrDuplicatedRows) {
   waitpid(pid, &status, 0);
 
   // the rerun completes it: every case exactly once, in order
-  ASSERT_EQ(jibsim(args), 0);
+  ASSERT_EQ(jibsim(args).code, 0);
   const std::vector<std::string> rows = lines_of(read_text(dir_ / "k" / "results.csv"));
   ASSERT_EQ(rows.size(), kCases + 1u);
   for (int k = 0; k < kCases; ++k)
@@ -245,7 +223,8 @@ TEST_F(Sweep, KilledProcessResumesWithNoLostOrDuplicatedRows) {
 TEST_F(Sweep, FailedCasesAreRowsAndTheOthersComplete) {
   // DF = 0.01 and 0.2175: the linkage cannot close; a negative cargo mass is refused
   ASSERT_EQ(jibsim("sweep -o '" + (dir_ / "f").string() +
-                   "' --set solver.t_end=0.3 --grid linkage.DF=0.01:0.425:3 --grid crane.m4=-500:500:2"),
+                   "' --set solver.t_end=0.3 --grid linkage.DF=0.01:0.425:3 --grid crane.m4=-500:500:2")
+                .code,
             0);
   const std::vector<std::string> rows = lines_of(read_text(dir_ / "f" / "results.csv"));
   ASSERT_EQ(rows.size(), 7u);
@@ -263,26 +242,34 @@ TEST_F(Sweep, FailedCasesAreRowsAndTheOthersComplete) {
 
 TEST_F(Sweep, BadSpecsGiveExitCodesAndMessages) {
   const std::string out = " -o '" + (dir_ / "x").string() + "'";
-  std::string err;
-  EXPECT_EQ(jibsim("sweep" + out + " --grid crane.m4=1:2", &err), 2);
-  EXPECT_NE(err.find("KEY=START:STOP:COUNT"), std::string::npos) << err;
-  EXPECT_EQ(jibsim("sweep" + out + " --random 'crane.m4=cauchy(1,2)' --samples 2", &err), 2);
-  EXPECT_NE(err.find("unknown distribution"), std::string::npos) << err;
-  EXPECT_EQ(jibsim("sweep" + out + " --shard 3/3", &err), 2);
-  EXPECT_NE(err.find("0-based"), std::string::npos) << err;
-  EXPECT_EQ(jibsim("sweep" + out + " --grid crane.mass=1:2:3", &err), 3);
-  EXPECT_NE(err.find("crane.mass"), std::string::npos) << err;
-  EXPECT_EQ(jibsim("sweep" + out + " --random 'crane.m4=uniform(1,2)'", &err), 3);
-  EXPECT_NE(err.find("--samples"), std::string::npos) << err;
-  EXPECT_EQ(jibsim("sweep" + out + " --set crane.m1=-1", &err), 3);
-  EXPECT_NE(err.find("crane.m1"), std::string::npos) << err;
+  test::Outcome r;
+  r = jibsim("sweep" + out + " --grid crane.m4=1:2");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("KEY=START:STOP:COUNT"), std::string::npos) << r.err;
+  r = jibsim("sweep" + out + " --random 'crane.m4=cauchy(1,2)' --samples 2");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("unknown distribution"), std::string::npos) << r.err;
+  r = jibsim("sweep" + out + " --shard 3/3");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("0-based"), std::string::npos) << r.err;
+  r = jibsim("sweep" + out + " --grid crane.mass=1:2:3");
+  EXPECT_EQ(r.code, 3);
+  EXPECT_NE(r.err.find("crane.mass"), std::string::npos) << r.err;
+  r = jibsim("sweep" + out + " --random 'crane.m4=uniform(1,2)'");
+  EXPECT_EQ(r.code, 3);
+  EXPECT_NE(r.err.find("--samples"), std::string::npos) << r.err;
+  r = jibsim("sweep" + out + " --set crane.m1=-1");
+  EXPECT_EQ(r.code, 3);
+  EXPECT_NE(r.err.find("crane.m1"), std::string::npos) << r.err;
 
   // a directory of another sweep, and shards that do not cover the sweep
   const std::string a = " -o '" + (dir_ / "a").string() + "' --set solver.t_end=0.2";
-  ASSERT_EQ(jibsim("sweep" + a + " --grid crane.m4=300:700:2 --shard 0/2"), 0);
-  EXPECT_EQ(jibsim("sweep" + a + " --grid crane.m4=300:700:3 --shard 0/2", &err), 3);
-  EXPECT_NE(err.find("another sweep"), std::string::npos) << err;
-  EXPECT_EQ(jibsim("sweep-merge '" + (dir_ / "a").string() + "' -o '" + (dir_ / "m").string() + "'", &err), 3);
-  EXPECT_NE(err.find("missing"), std::string::npos) << err;
+  ASSERT_EQ(jibsim("sweep" + a + " --grid crane.m4=300:700:2 --shard 0/2").code, 0);
+  r = jibsim("sweep" + a + " --grid crane.m4=300:700:3 --shard 0/2");
+  EXPECT_EQ(r.code, 3);
+  EXPECT_NE(r.err.find("another sweep"), std::string::npos) << r.err;
+  r = jibsim("sweep-merge '" + (dir_ / "a").string() + "' -o '" + (dir_ / "m").string() + "'");
+  EXPECT_EQ(r.code, 3);
+  EXPECT_NE(r.err.find("missing"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(dir_ / "m" / "results.csv"));
 }
