@@ -1,22 +1,19 @@
 #!/usr/bin/env bash
 # Runs the headless-Chromium test of report.html (tests/browser/report_test.mjs)
-# through CTest: installs Debian's chromium when missing (as root), installs
-# playwright-core from the npm registry with `npm ci` (tests/browser/package-lock.json),
-# and configures ./build with -DJIBSIM_BROWSER_TESTS=ON. Safe to run again.
+# through CTest: installs the build dependencies (scripts/lib.sh), Debian's chromium
+# and npm when missing (as root), installs playwright-core from the npm registry with
+# `npm ci` (tests/browser/package-lock.json), and configures ./build with
+# -DJIBSIM_BROWSER_TESTS=ON. Safe to run again.
 set -euo pipefail
 cd "$(dirname "$0")/.."
+. scripts/lib.sh
 
-# Chromium from Debian's archive
-if ! command -v chromium >/dev/null 2>&1; then
-  if [ "$(id -u)" -ne 0 ]; then
-    echo "browser_test: chromium is missing (run as root, or apt-get install chromium)" >&2
-    exit 1
-  fi
-  echo "browser_test: installing chromium"
-  export DEBIAN_FRONTEND=noninteractive
-  apt-get update -qq
-  apt-get install -y -qq --no-install-recommends chromium >/dev/null
-fi
+# the build dependencies, and Chromium and npm from Debian's archive (a chromium or an
+# npm found on PATH will do, however it came)
+extra=()
+command -v chromium >/dev/null 2>&1 || extra+=(chromium)
+command -v npm >/dev/null 2>&1 || extra+=(npm)
+require_packages browser_test "${jibsim_build_packages[@]}" "${extra[@]}"
 
 # playwright-core, driving that Chromium (it never downloads a browser of its own)
 (cd tests/browser && npm ci --no-audit --no-fund)

@@ -5,29 +5,16 @@
 #   2. the libFuzzer target of the scenario parser and the --set overrides (clang,
 #      -DJIBSIM_FUZZ=ON, in ./build-fuzz), run for JIBSIM_FUZZ_SECONDS (default 60 s) from
 #      the seed corpus tests/fuzz/corpus/: a crash, a sanitizer report or a hang fails.
-# Installs clang and its fuzzer/sanitizer runtimes from Debian's archive when missing (as
-# root); the other build dependencies come from scripts/setup.sh. Safe to run again.
+# Installs the build dependencies (scripts/lib.sh), clang and its fuzzer/sanitizer
+# runtimes from Debian's archive when missing (as root). Safe to run again.
 set -euo pipefail
 cd "$(dirname "$0")/.."
+. scripts/lib.sh
 fuzz_seconds=${JIBSIM_FUZZ_SECONDS:-60}
 jobs=$(nproc)
 
-# clang and libclang-rt (libFuzzer, ASan and UBSan runtimes for clang)
-packages=(clang libclang-rt-14-dev)
-missing=()
-for p in "${packages[@]}"; do
-  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
-done
-if ((${#missing[@]})); then
-  if [ "$(id -u)" -ne 0 ]; then
-    echo "robustness: missing packages: ${missing[*]} (run as root, or install them)" >&2
-    exit 1
-  fi
-  echo "robustness: installing ${missing[*]}"
-  export DEBIAN_FRONTEND=noninteractive
-  apt-get update -qq
-  apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
-fi
+# the build dependencies, clang and libclang-rt (libFuzzer, ASan and UBSan runtimes for clang)
+require_packages robustness "${jibsim_build_packages[@]}" clang libclang-rt-14-dev
 
 # 1. the tests under AddressSanitizer + UndefinedBehaviorSanitizer; leaks are errors too
 echo "robustness: sanitizer build (build-asan)"

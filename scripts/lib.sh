@@ -1,0 +1,30 @@
+# lib.sh - what the scripts share; sourced (from the repository's top directory) by
+# setup.sh, robustness.sh and browser_test.sh: the Debian packages jibsim builds
+# with, and how a script gets the packages it needs.
+
+# the build dependencies, all from Debian 12's archive
+jibsim_build_packages=(g++ cmake make libeigen3-dev libsundials-dev libtomlplusplus-dev nlohmann-json3-dev
+                       libcli11-dev libfmt-dev libgtest-dev libbenchmark-dev libnlopt-cxx-dev
+                       gnuplot-nox fonts-dejavu-core zlib1g-dev)  # reports: figures, their font, PNG checks
+
+# require_packages WHO PACKAGE...: installs those of the Debian packages that are not
+# installed, with apt-get when run as root; as another user, names the missing ones
+# (WHO: ...) and exits 1. Returns at once when all are installed, so a user who has
+# them needs no root.
+require_packages() {
+  local who=$1 p
+  shift
+  local missing=()
+  for p in "$@"; do
+    dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+  done
+  ((${#missing[@]})) || return 0
+  if [ "$(id -u)" -ne 0 ]; then
+    echo "$who: missing packages: ${missing[*]} (run as root, or install them)" >&2
+    exit 1
+  fi
+  echo "$who: installing ${missing[*]}"
+  export DEBIAN_FRONTEND=noninteractive
+  apt-get update -qq
+  apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+}
