@@ -68,21 +68,24 @@ ChamberGeometry chamber_geometry(const Cylinder& cyl, double u_start) {
   return g;
 }
 
-double orifice_characteristic(double dp, double dp_nominal, double band) {
+double orifice_characteristic(double dp, double dp_nominal, double band, double* slope) {
   const double eps = band / dp_nominal;
-  return drive_characteristic(dp / dp_nominal, eps).phi;
+  const DriveValue v = drive_characteristic(dp / dp_nominal, eps);
+  if (slope) *slope = v.dphi_ds / dp_nominal;
+  return v.phi;
 }
 
-double smooth_ramp(double d, double w, double* slope) {
-  double v, dv;
+double smooth_ramp(double d, double w, double* slope, double* curvature) {
+  double v, dv, d2v;
   if (d <= 0.0) {
-    v = 0.0, dv = 0.0;
+    v = 0.0, dv = 0.0, d2v = 0.0;
   } else if (d < w) {
-    v = 0.5 * d * d / w, dv = d / w;
+    v = 0.5 * d * d / w, dv = d / w, d2v = 1.0 / w;
   } else {
-    v = d - 0.5 * w, dv = 1.0;
+    v = d - 0.5 * w, dv = 1.0, d2v = 0.0;
   }
   if (slope) *slope = dv;
+  if (curvature) *curvature = d2v;
   return v;
 }
 
@@ -96,46 +99,78 @@ EnergyFlows EnergyFlows::from_array(const double* in) {
   return {in[0], in[1], in[2], in[3], in[4], in[5], in[6], in[7], in[8], in[9]};
 }
 
-double friction_force(const Cylinder& cyl, const Hydraulics& hyd, double u_dot) {
-  double sliding = cyl.coulomb_friction;
+double friction_force(const Cylinder& cyl, const Hydraulics& hyd, double u_dot, double* slope) {
+  // the sliding force: Coulomb, plus the Stribeck peak decaying with the speed
+  double sliding = cyl.coulomb_friction, dsliding = 0.0;
   if (cyl.static_friction > 0.0) {
     const double r = u_dot / hyd.stribeck_velocity;
-    sliding += (cyl.static_friction - cyl.coulomb_friction) * std::exp(-r * r);
+    const double peak = (cyl.static_friction - cyl.coulomb_friction) * std::exp(-r * r);
+    sliding += peak;
+    dsliding = -2.0 * r / hyd.stribeck_velocity * peak;
   }
-  return cyl.viscous_friction * u_dot + sliding * std::tanh(u_dot / hyd.friction_velocity);
+  // smoothed by tanh through zero speed; d tanh(v) / dv = 1 / cosh(v)^2
+  const double v = u_dot / hyd.friction_velocity;
+  const double th = std::tanh(v);
+  if (slope) {
+    const double ch = std::cosh(v);
+    *slope = cyl.viscous_friction + dsliding * th + sliding / (ch * ch * hyd.friction_velocity);
+  }
+  return cyl.viscous_friction * u_dot + sliding * th;
 }
 
-ChamberState chamber_state(const Cylinder& cyl, const Hydraulics& hyd, const ChamberGeometry& geo,
-                           double opening, double u, double u_dot, double pa, double pb) {
+namespace {
+
+// chamber_state; with `d` also its partials (chamber_partials)
+ChamberState chamber_model(const Cylinder& cyl, const Hydraulics& hyd, const ChamberGeometry& geo,
+                           double opening, double u, double u_dot, double pa, double pb,
+                           ChamberPartials* d) {
   ChamberState out{};
   const double pn = hyd.pn, pt = hyd.tank_pressure;
   // the nominal drop: qmax passes a fully open edge from supply to tank pressure
   const double dpn = pn - pt;
   const double band = hyd.laminar_pressure;
-  auto edge = [&](double dp) { return cyl.qmax * orifice_characteristic(dp, dpn, band); };
+  // a fully open edge's flow, and its slope per pressure drop
+  auto edge = [&](double dp, double& slope) {
+    const double q = cyl.qmax * orifice_characteristic(dp, dpn, band, &slope);
+    slope *= cyl.qmax;
+    return q;
+  };
 
-  // opening towards extension: positive connects P-A and B-T, negative P-B and A-T
-  const double e = sign_of(cyl.direction) * opening;
+  // opening towards extension: positive connects P-A and B-T, negative P-B and A-T;
+  // the slopes of its two parts per opening, at 0 those of an opening along `direction`
+  const double sense = sign_of(cyl.direction);
+  const double e = sense * opening;
   const double e_pos = e > 0.0 ? e : 0.0, e_neg = e < 0.0 ? -e : 0.0;
-  // the four metering edges: supply to A and B, A and B to tank
-  double q_pa, q_pb;
+  const bool towards_a = e > 0.0 || (e == 0.0 && sense > 0.0);
+  const double de_pos = towards_a ? sense : 0.0, de_neg = towards_a ? 0.0 : -sense;
+  // the four metering edges fully open: supply to A and B, A and B to tank, with their
+  // slopes per chamber pressure
+  double f_pa, f_pb, s_pa, s_pb;
   if (hyd.valve_law == "paper") {
     // (23) read as a flow law for the working chamber; the other chamber to tank
-    auto paper = [&](double p) { return cyl.qmax * (1.0 - p * std::abs(p) / (pn * pn)); };
-    q_pa = e_pos * paper(pa);
-    q_pb = e_neg * paper(pb);
+    auto paper = [&](double p, double& slope) {
+      slope = -2.0 * cyl.qmax * std::abs(p) / (pn * pn);
+      return cyl.qmax * (1.0 - p * std::abs(p) / (pn * pn));
+    };
+    f_pa = paper(pa, s_pa);
+    f_pb = paper(pb, s_pb);
   } else {
-    q_pa = e_pos * edge(pn - pa);
-    q_pb = e_neg * edge(pn - pb);
+    f_pa = edge(pn - pa, s_pa);
+    f_pb = edge(pn - pb, s_pb);
+    s_pa = -s_pa, s_pb = -s_pb;
   }
-  const double q_at = e_neg * edge(pa - pt), q_bt = e_pos * edge(pb - pt);
+  double s_at, s_bt;
+  const double f_at = edge(pa - pt, s_at), f_bt = edge(pb - pt, s_bt);
+  const double q_pa = e_pos * f_pa, q_pb = e_neg * f_pb;
+  const double q_at = e_neg * f_at, q_bt = e_pos * f_bt;
   out.qa = q_pa - q_at;
   out.qb = q_pb - q_bt;
 
   // relief valves to tank, exactly shut below their settings
   const double g_relief = cyl.qmax / hyd.relief_override;
-  const double qra = g_relief * smooth_ramp(pa - cyl.relief_pressure_a, band);
-  const double qrb = g_relief * smooth_ramp(pb - cyl.relief_pressure_b, band);
+  double r_a, r_b;
+  const double qra = g_relief * smooth_ramp(pa - cyl.relief_pressure_a, band, &r_a);
+  const double qrb = g_relief * smooth_ramp(pb - cyl.relief_pressure_b, band, &r_b);
   out.q_relief = qra + qrb;
   out.q_leak = cyl.leakage * (pa - pb);
 
@@ -148,15 +183,16 @@ ChamberState chamber_state(const Cylinder& cyl, const Hydraulics& hyd, const Cha
   out.pb_dot = k / vb * (out.qb - qrb + out.q_leak + geo.area_b * u_dot);
 
   // end stops at x = 0 and x = stroke: a spring-damper that ramps in over the width
-  double s_lo, s_hi;
-  const double d_lo = smooth_ramp(-x, hyd.end_stop_width, &s_lo);
-  const double d_hi = smooth_ramp(x - geo.stroke, hyd.end_stop_width, &s_hi);
+  double s_lo, s_hi, c_lo, c_hi;
+  const double d_lo = smooth_ramp(-x, hyd.end_stop_width, &s_lo, &c_lo);
+  const double d_hi = smooth_ramp(x - geo.stroke, hyd.end_stop_width, &s_hi, &c_hi);
   const double f_spring = hyd.end_stop_stiffness * (d_lo - d_hi);
   const double f_damper = hyd.end_stop_damping * (s_lo + s_hi) * u_dot;
   out.f_stop = f_spring - f_damper;
 
   // force along U: chamber pressures, friction, end stops
-  const double friction = friction_force(cyl, hyd, u_dot);
+  double friction_slope;
+  const double friction = friction_force(cyl, hyd, u_dot, &friction_slope);
   out.force = pa * geo.area_a - pb * geo.area_b - friction + out.f_stop;
 
   EnergyFlows& w = out.power;
@@ -170,7 +206,38 @@ ChamberState chamber_state(const Cylinder& cyl, const Hydraulics& hyd, const Cha
   w.stop_damping = f_damper * u_dot;
   w.stop_spring = -f_spring * u_dot;
   w.work = out.force * u_dot;
+  if (!d) return out;
+
+  // the force: dx/dU = 1; the stops' spring and damper slopes change with x
+  const double ks = hyd.end_stop_stiffness, cs = hyd.end_stop_damping;
+  d->force = {0.0, -ks * (s_lo + s_hi) - cs * (c_hi - c_lo) * u_dot,
+              -friction_slope - cs * (s_lo + s_hi), geo.area_a, -geo.area_b};
+  // the pressure rates K / V (net flow): the valve flows per opening and per pressure,
+  // the volumes dV_A/dU = A_A, dV_B/dU = -A_B
+  const double ka = k / va, kb = k / vb;
+  const double dqa_do = de_pos * f_pa - de_neg * f_at, dqb_do = de_neg * f_pb - de_pos * f_bt;
+  const double dqa_dpa = e_pos * s_pa - e_neg * s_at, dqb_dpb = e_neg * s_pb - e_pos * s_bt;
+  const double c = cyl.leakage;
+  d->pa_dot = {ka * dqa_do, -out.pa_dot * geo.area_a / va, -ka * geo.area_a,
+               ka * (dqa_dpa - g_relief * r_a - c), ka * c};
+  d->pb_dot = {kb * dqb_do, out.pb_dot * geo.area_b / vb, kb * geo.area_b, kb * c,
+               kb * (dqb_dpb - g_relief * r_b - c)};
   return out;
+}
+
+}  // namespace
+
+ChamberState chamber_state(const Cylinder& cyl, const Hydraulics& hyd, const ChamberGeometry& geo,
+                           double opening, double u, double u_dot, double pa, double pb) {
+  return chamber_model(cyl, hyd, geo, opening, u, u_dot, pa, pb, nullptr);
+}
+
+ChamberPartials chamber_partials(const Cylinder& cyl, const Hydraulics& hyd,
+                                 const ChamberGeometry& geo, double opening, double u,
+                                 double u_dot, double pa, double pb) {
+  ChamberPartials d{};
+  chamber_model(cyl, hyd, geo, opening, u, u_dot, pa, pb, &d);
+  return d;
 }
 
 ChamberPressures holding_pressures(const Hydraulics& hyd, const ChamberGeometry& geo,

@@ -63,17 +63,21 @@ ChamberGeometry chamber_geometry(const Cylinder& cyl, double u_start);
 
 /// The smooth, odd orifice characteristic sgn(r) sqrt(|r|) of a relative pressure
 /// drop r = dp / dp_nominal, replaced on |dp| < band by the cubic of
-/// `drive_characteristic` (continuous in value and slope) [-].
-double orifice_characteristic(double dp, double dp_nominal, double band);
+/// `drive_characteristic` (continuous in value and slope) [-]; `slope` receives its
+/// derivative with respect to dp [1/Pa].
+double orifice_characteristic(double dp, double dp_nominal, double band, double* slope = nullptr);
 
 /// C1 ramp: 0 for d <= 0, d^2 / (2 w) on (0, w), d - w / 2 beyond [same unit as d];
-/// `slope` receives its derivative in [0, 1].
-double smooth_ramp(double d, double w, double* slope = nullptr);
+/// `slope` receives its derivative in [0, 1], `curvature` its second derivative
+/// (1 / w on (0, w), else 0: the value of the side the branches above take at a corner).
+double smooth_ramp(double d, double w, double* slope = nullptr, double* curvature = nullptr);
 
 /// Friction force of a rod moving at `u_dot` [m/s], opposing the motion [N]:
 ///     c_v U_dot + (F_c + (F_s - F_c) exp(-(U_dot / v_st)^2)) tanh(U_dot / v_s),
-/// viscous, Coulomb and the Stribeck peak (none when static_friction is 0).
-double friction_force(const Cylinder& cyl, const Hydraulics& hyd, double u_dot);
+/// viscous, Coulomb and the Stribeck peak (none when static_friction is 0);
+/// `slope` receives its derivative with respect to U_dot [N s/m].
+double friction_force(const Cylinder& cyl, const Hydraulics& hyd, double u_dot,
+                      double* slope = nullptr);
 
 /// Power flows of one cylinder and its valve: rates [W] in ChamberState, their time
 /// integrals [J] in SimulationResult. With the net flows the pressure rates imply,
@@ -118,6 +122,27 @@ struct ChamberState {
 /// pressures `pa`, `pb` [Pa].
 ChamberState chamber_state(const Cylinder& cyl, const Hydraulics& hyd, const ChamberGeometry& geo,
                            double opening, double u, double u_dot, double pa, double pb);
+
+/// Partial derivatives of one output of `chamber_state` with respect to its inputs.
+struct ChamberSensitivity {
+  double opening;  ///< per unit spool opening [unit of the output]
+  double u;        ///< per metre of length U [unit / m]
+  double u_dot;    ///< per rod speed [unit s / m]
+  double pa, pb;   ///< per chamber pressure [unit / Pa]
+};
+
+/// The partials of the force and of both pressure rates of `chamber_state` at the same
+/// inputs, exact: every piece of the model is C1 (the laminar band, the ramps, tanh and
+/// exp), except the metering edges in the opening at opening = 0, where the value for
+/// an opening towards `direction` (opening -> 0+) is given.
+struct ChamberPartials {
+  ChamberSensitivity force;   ///< of F [N]
+  ChamberSensitivity pa_dot;  ///< of dpA/dt [Pa/s]
+  ChamberSensitivity pb_dot;  ///< of dpB/dt [Pa/s]
+};
+ChamberPartials chamber_partials(const Cylinder& cyl, const Hydraulics& hyd,
+                                 const ChamberGeometry& geo, double opening, double u,
+                                 double u_dot, double pa, double pb);
 
 /// Chamber pressures that balance a force `holding_force` [N] at rest: the chamber
 /// that does not carry the load is at the tank pressure, the other one carries it.
