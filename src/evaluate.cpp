@@ -161,10 +161,40 @@ std::array<double, kHydraulicStates> initial_hydraulic_states(
   return h;
 }
 
-void rhs_jacobian(const Scenario& s, const ValveStates& open, const Evaluation& e,
-                  double (&J)[9][9]) {
+namespace {
+
+// z = Tinv q: gamma = beta - alpha
+Mat4 absolute_to_relative() {
+  Mat4 Tinv = Mat4::Identity();
+  Tinv(1, 0) = -1.0;
+  return Tinv;
+}
+
+// how cylinder k's length, rod speed and lever arm change along the mechanical state j
+// (0-3: q, 4-7: q_dot), through z = Tinv q and U_dot = lever(z_k) z_dot_k
+struct CylinderChain {
+  double du;      ///< dU_k/dy_j
+  double du_dot;  ///< dU_dot_k/dy_j
+  double dlever;  ///< d(dU_k/dz_k)/dy_j
+};
+CylinderChain cylinder_chain(const Evaluation& e, int k, int j) {
+  const Mat4 Tinv = absolute_to_relative();
+  const bool is_position = j < 4;
+  const double dz = Tinv(k, is_position ? j : j - 4);  // dz_k / dq_j (or dz_dot_k / dq_dot_j)
+  const double lever_slope[3] = {e.k1.d2U1_dalpha2, e.k2.d2U2_dgamma2, 0.0};
+  if (!is_position) return {0.0, e.lever[k] * dz, 0.0};
+  const double z_dot = (Tinv * e.q_dot)[k];
+  return {e.lever[k] * dz, lever_slope[k] * z_dot * dz, lever_slope[k] * dz};
+}
+
+// rows 0-8 of an N x N Jacobian (q_dot, q_ddot, power), the other rows zeroed, from the
+// derivatives dF[k][j] of the cylinder forces along every state j. M, h, G depend on
+// the 8 mechanical states only: their exact partials come from dual numbers. The held
+// coordinates of `open` (none in the compressible model) keep their identity rows.
+template <int N>
+void mechanics_rows(const Crane& c, const ValveStates& open, const Evaluation& e,
+                    const double (&dF)[3][N], double (&J)[N][N]) {
   using D = Dual<8>;
-  const Crane& c = s.crane;
   // exact partials of M, h, G along the 8 mechanical states by dual numbers
   D q[4], qd[4], Md[4][4], hd[4], Gd[4];
   for (int i = 0; i < 4; ++i) {
@@ -174,48 +204,104 @@ void rhs_jacobian(const Scenario& s, const ValveStates& open, const Evaluation& 
   mechanics_terms_generic(c, q, qd, Md, hd, Gd);
 
   const Mat4 T = relative_to_absolute();
-  Mat4 Tinv = Mat4::Identity();  // z = Tinv q: gamma = beta - alpha
-  Tinv(1, 0) = -1.0;
   const Mat4 Mz = T.transpose() * e.terms.M * T;
   const Eigen::LDLT<Mat4> A = masked(Mz, open).ldlt();
-  const Vec4 z_ddot = Tinv * e.q_ddot;
-  const Vec4 z_dot = Tinv * e.q_dot;
-  const double lever_slope[3] = {e.k1.d2U1_dalpha2, e.k2.d2U2_dgamma2, 0.0};
+  const Vec4 z_ddot = absolute_to_relative() * e.q_ddot;
 
-  for (int i = 0; i < 9; ++i)
-    for (int j = 0; j < 9; ++j) J[i][j] = 0.0;
+  for (int i = 0; i < N; ++i)
+    for (int j = 0; j < N; ++j) J[i][j] = 0.0;
   for (int i = 0; i < 4; ++i) J[i][4 + i] = 1.0;  // d(q)/dt = q_dot
 
-  for (int j = 0; j < 8; ++j) {
-    const bool is_position = j < 4;
-    const int col = is_position ? j : j - 4;
-    Mat4 dM;
-    Vec4 dhG;
-    for (int a = 0; a < 4; ++a) {
-      for (int b = 0; b < 4; ++b) dM(a, b) = Md[a][b].d[j];
-      dhG[a] = hd[a].d[j] + Gd[a].d[j];
-    }
-    // derivative of the cylinders' generalized forces and of their power
+  for (int j = 0; j < N; ++j) {
+    const bool mechanical = j < 8;
+    // derivative of the cylinders' generalized forces F_k lever_k and of their power
     Vec4 dQz = Vec4::Zero();
     double dpower = 0.0;
     for (int k = 0; k < 3; ++k) {
-      const double dz = Tinv(k, col);  // dz_k / dq_col (or dz_dot_k / dq_dot_col)
-      if (dz == 0.0) continue;
-      const double du_dot = is_position ? lever_slope[k] * z_dot[k] * dz : e.lever[k] * dz;
-      if (open[k]) {
-        const double dforce = e.dforce_dspeed[k] * du_dot;
-        dQz[k] = dforce * e.lever[k] + (is_position ? e.force[k] * lever_slope[k] * dz : 0.0);
-        dpower += dforce * e.u_dot[k];
-      }
-      dpower += e.force[k] * du_dot;
+      const CylinderChain ch = mechanical ? cylinder_chain(e, k, j) : CylinderChain{};
+      dQz[k] = dF[k][j] * e.lever[k] + e.force[k] * ch.dlever;
+      dpower += dF[k][j] * e.u_dot[k];
+      dpower += e.force[k] * ch.du_dot;
     }
+    J[8][j] = dpower;
+    if (!mechanical && (dQz.array() == 0.0).all()) continue;
     // implicit differentiation of A z_ddot = r: A dz_ddot = dr - dA z_ddot
-    Vec4 rhs = dQz - T.transpose() * dhG - (T.transpose() * dM * T) * z_ddot;
+    Vec4 rhs = dQz;
+    if (mechanical) {
+      Mat4 dM;
+      Vec4 dhG;
+      for (int a = 0; a < 4; ++a) {
+        for (int b = 0; b < 4; ++b) dM(a, b) = Md[a][b].d[j];
+        dhG[a] = hd[a].d[j] + Gd[a].d[j];
+      }
+      rhs = dQz - T.transpose() * dhG - (T.transpose() * dM * T) * z_ddot;
+    }
     for (int k = 0; k < 3; ++k)
       if (!open[k]) rhs[k] = 0.0;
     const Vec4 dq_ddot = T * A.solve(rhs);
     for (int i = 0; i < 4; ++i) J[4 + i][j] = dq_ddot[i];
-    J[8][j] = dpower;
+  }
+}
+
+// d(out)/dy_j of one chamber output along the mechanical state j, through U and U_dot
+double along(const ChamberSensitivity& s, const CylinderChain& ch) {
+  return s.u * ch.du + s.u_dot * ch.du_dot;
+}
+
+}  // namespace
+
+void rhs_jacobian(const Scenario& s, const ValveStates& open, const Evaluation& e,
+                  double (&J)[9][9]) {
+  // an open cylinder's force (23) depends on its rod speed only; a held one's is a
+  // multiplier, whose rows the mechanics replace
+  double dF[3][kStateSize] = {};
+  for (int k = 0; k < 3; ++k)
+    for (int j = 0; j < 8; ++j)
+      if (open[k]) dF[k][j] = e.dforce_dspeed[k] * cylinder_chain(e, k, j).du_dot;
+  mechanics_rows(s.crane, open, e, dF, J);
+}
+
+void rhs_jacobian_compressible(const Scenario& s, const std::array<ChamberGeometry, 3>& geo,
+                               const Evaluation& e,
+                               double (&J)[kCompressibleStateSize][kCompressibleStateSize]) {
+  constexpr int N = kCompressibleStateSize;
+  const Crane& c = s.crane;
+  // the partials of each cylinder's force and pressure rates at its inputs
+  std::array<ChamberPartials, 3> cp;
+  for (int k = 0; k < 3; ++k)
+    cp[k] = chamber_partials(c.cylinders[k], c.hydraulics, geo[k], e.opening[k], e.u[k],
+                             e.u_dot[k], e.pa[k], e.pb[k]);
+
+  // state indices of cylinder k's chambers and spool
+  auto ia = [](int k) { return kStateSize + 2 * k; };
+  auto ib = [](int k) { return kStateSize + 2 * k + 1; };
+  auto io = [](int k) { return kStateSize + 6 + k; };
+  auto lagged = [&](int k) { return c.cylinders[k].spool_time_constant > 0.0; };
+
+  // the forces along every state: the mechanical ones through U and U_dot, the own
+  // chambers and (with a lag) the own spool directly
+  double dF[3][N] = {};
+  for (int k = 0; k < 3; ++k) {
+    for (int j = 0; j < 8; ++j) dF[k][j] = along(cp[k].force, cylinder_chain(e, k, j));
+    dF[k][ia(k)] = cp[k].force.pa;
+    dF[k][ib(k)] = cp[k].force.pb;
+    if (lagged(k)) dF[k][io(k)] = cp[k].force.opening;
+  }
+  const ValveStates all_free{1, 1, 1};
+  mechanics_rows(c, all_free, e, dF, J);
+
+  // the pressure rates, the same way; a lagged spool's rate (o_cmd - o) / tau
+  for (int k = 0; k < 3; ++k) {
+    const ChamberSensitivity* rows[2] = {&cp[k].pa_dot, &cp[k].pb_dot};
+    for (int r = 0; r < 2; ++r) {
+      const ChamberSensitivity& d = *rows[r];
+      double* Jr = J[ia(k) + r];
+      for (int j = 0; j < 8; ++j) Jr[j] = along(d, cylinder_chain(e, k, j));
+      Jr[ia(k)] = d.pa;
+      Jr[ib(k)] = d.pb;
+      if (lagged(k)) Jr[io(k)] = d.opening;
+    }
+    if (lagged(k)) J[io(k)][io(k)] = -1.0 / c.cylinders[k].spool_time_constant;
   }
 }
 

@@ -70,6 +70,15 @@ void evaluate(const Scenario& s, const ValveStates& open, double t, const double
 void rhs_jacobian(const Scenario& s, const ValveStates& open, const Evaluation& e,
                   double (&J)[9][9]);
 
+/// Analytic Jacobian df/dy of the compressible model's right-hand side at the state of
+/// `e` (which `evaluate_compressible` filled with the same geometries), row-major
+/// [18][18]. The mechanics as in `rhs_jacobian`; each cylinder's force and pressure
+/// rates by `chamber_partials`, chained through U(z), U_dot = lever z_dot and the
+/// lever's slope; a spool with a lag adds -1 / tau on its diagonal.
+void rhs_jacobian_compressible(const Scenario& s, const std::array<ChamberGeometry, 3>& geo,
+                               const Evaluation& e,
+                               double (&J)[kCompressibleStateSize][kCompressibleStateSize]);
+
 /// q = T z with z = (alpha, beta - alpha, u3, nu).
 Mat4 relative_to_absolute();
 
