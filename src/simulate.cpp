@@ -163,19 +163,31 @@ int rhs(sunrealtype t, N_Vector y, N_Vector ydot, void* user) {
   return 0;
 }
 
-int jacobian(sunrealtype t, N_Vector y, N_Vector, SUNMatrix Jm, void* user, N_Vector, N_Vector,
-             N_Vector) {
-  const Context& ctx = *static_cast<Context*>(user);
-  Evaluation e;
-  evaluate(*ctx.scenario, ctx.open, t, N_VGetArrayPointer(y), e);
-  double J[kStateSize][kStateSize];
-  rhs_jacobian(*ctx.scenario, ctx.open, e, J);
-  for (int i = 0; i < kStateSize; ++i)
-    for (int j = 0; j < kStateSize; ++j) {
+// copies an N x N Jacobian into CVODE's matrix; a non-finite entry is recoverable
+template <int N>
+int store_jacobian(const double (&J)[N][N], SUNMatrix Jm) {
+  for (int i = 0; i < N; ++i)
+    for (int j = 0; j < N; ++j) {
       if (!std::isfinite(J[i][j])) return 1;
       SM_ELEMENT_D(Jm, i, j) = J[i][j];
     }
   return 0;
+}
+
+int jacobian(sunrealtype t, N_Vector y, N_Vector, SUNMatrix Jm, void* user, N_Vector, N_Vector,
+             N_Vector) {
+  const Context& ctx = *static_cast<Context*>(user);
+  Evaluation e;
+  if (ctx.compressible) {
+    evaluate_compressible(*ctx.scenario, ctx.geo, t, N_VGetArrayPointer(y), e);
+    double J[kCompressibleStateSize][kCompressibleStateSize];
+    rhs_jacobian_compressible(*ctx.scenario, ctx.geo, e, J);
+    return store_jacobian(J, Jm);
+  }
+  evaluate(*ctx.scenario, ctx.open, t, N_VGetArrayPointer(y), e);
+  double J[kStateSize][kStateSize];
+  rhs_jacobian(*ctx.scenario, ctx.open, e, J);
+  return store_jacobian(J, Jm);
 }
 
 // value of a target coordinate at state y [rad or m]
@@ -343,14 +355,16 @@ SimulationResult simulate(const Scenario& sc, const SimulationOptions& opt) {
   setup(CVodeSetErrHandlerFn(sun.mem, on_error, &ctx), "CVodeSetErrHandlerFn");
   setup(CVodeSVtolerances(sun.mem, ss.rtol, sun.abstol), "CVodeSVtolerances");
   setup(CVodeSetLinearSolver(sun.mem, sun.LS, sun.A), "CVodeSetLinearSolver");
-  // the compressible model uses CVODE's difference-quotient Jacobian
-  if (opt.analytic_jacobian && !ctx.compressible) setup(CVodeSetJacFn(sun.mem, jacobian), "CVodeSetJacFn");
+  // both models have an analytic Jacobian; without it CVODE takes difference quotients
+  if (opt.analytic_jacobian) setup(CVodeSetJacFn(sun.mem, jacobian), "CVodeSetJacFn");
   setup(CVodeSetMaxNumSteps(sun.mem, ss.max_steps), "CVodeSetMaxNumSteps");
   arm_targets(sun.mem, ctx);
   // the drive's damping changes like 1/Q while a spool opens and like 1/sqrt(s) with
   // the load, so a Jacobian kept from earlier steps misstates the stiffness and lets
   // Newton stop before it has converged (seen as repeated error-test failures):
-  // a fresh Jacobian at every step costs less than the failures it prevents
+  // a fresh Jacobian at every step costs less than the failures it prevents. The
+  // compressible model keeps CVODE's reuse: there a Jacobian every step took 2-3 times
+  // the CPU time for the same steps (docs/HYDRAULICS.md §4)
   if (!ctx.compressible) {
     setup(CVodeSetJacEvalFrequency(sun.mem, 1), "CVodeSetJacEvalFrequency");
     setup(CVodeSetLSetupFrequency(sun.mem, 1), "CVodeSetLSetupFrequency");
