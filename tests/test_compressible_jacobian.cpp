@@ -260,5 +260,39 @@ TEST(CompressibleJacobian, MatchesCentralDifferencesAtRandomStates) {
   std::printf("largest error %.3g of the tolerance's relative term, at %s\n", worst, worst_at.c_str());
 }
 
+TEST(CompressibleJacobian, ARunWithItMatchesARunWithDifferenceQuotients) {
+  // the paper's case with the compressible model: both Jacobians only steer Newton's
+  // iteration, so the two runs differ by their integration errors, each a local error
+  // of rtol grown over 10 s (measured: the runs differ by 1e-8, one rtol); 100 rtol,
+  // in coordinates of order 1 rad or m and pressures of order p_n, leaves room for
+  // that growth without letting a run that went astray pass
+  Scenario s;
+  s.crane.hydraulics.model = "compressible";
+  SimulationOptions analytic, dq;
+  dq.analytic_jacobian = false;
+  const SimulationResult a = simulate(s, analytic), b = simulate(s, dq);
+  ASSERT_TRUE(a.status.ok()) << a.status.message;
+  ASSERT_TRUE(b.status.ok()) << b.status.message;
+  const double tol = 100 * s.solver.rtol;
+  const Sample &x = a.samples.back(), &y = b.samples.back();
+  EXPECT_EQ(x.t, y.t);
+  const double coordinates[][2] = {{x.alpha, y.alpha}, {x.beta, y.beta}, {x.u3, y.u3}, {x.nu, y.nu}};
+  double worst = 0.0;
+  for (const auto& c : coordinates) {
+    EXPECT_NEAR(c[0], c[1], tol);
+    worst = std::max(worst, std::abs(c[0] - c[1]));
+  }
+  const double pn = s.crane.hydraulics.pn;
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_NEAR(x.pa[i], y.pa[i], tol * pn);
+    EXPECT_NEAR(x.pb[i], y.pb[i], tol * pn);
+    worst = std::max({worst, std::abs(x.pa[i] - y.pa[i]) / pn, std::abs(x.pb[i] - y.pb[i]) / pn});
+  }
+  // and the analytic one does the work with fewer right-hand sides
+  EXPECT_LT(a.stats.rhs_evals, b.stats.rhs_evals);
+  RecordProperty("largest_deviation", std::to_string(worst));
+  std::printf("largest deviation %.3g (rad, m or of p_n), tolerance %.3g\n", worst, tol);
+}
+
 }  // namespace
 }  // namespace jibsim
