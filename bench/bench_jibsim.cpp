@@ -9,6 +9,9 @@
 //   Jacobian/Analytic  evaluate + rhs_jacobian (what CVODE's Jacobian callback does)
 //   PaperRun       the 10 s run at rtol 1e-8, with and without samples, with the
 //                  analytic and the difference-quotient Jacobian
+//   CompressibleRun   the 10 s run with [hydraulics] model = "compressible" (18
+//                  states), no samples, with the analytic and the difference-quotient
+//                  Jacobian
 //   ClosedValveSwing  all spools [[0, 0]], cargo released at nu = 0.3 rad, 10 s
 //   SweepThroughput   16 paper-size cases through sweep::run_sweep on 1 and 2 threads
 // Counters: steps, rhs_evals and jac_evals per run, sim_s_per_wall_s (simulated
@@ -174,6 +177,16 @@ BENCHMARK(BM_PaperRun)
     ->Args({0, 0})
     ->Args({1, 0})
     ->Unit(benchmark::kMillisecond);
+
+// args: analytic_jacobian (0/1); no samples
+void BM_CompressibleRun(benchmark::State& state) {
+  const Scenario s = paper({"hydraulics.model=\"compressible\""});
+  SimulationOptions opt;
+  opt.record_samples = false;
+  opt.analytic_jacobian = state.range(0) != 0;
+  run_benchmark(state, s, opt);
+}
+BENCHMARK(BM_CompressibleRun)->ArgName("analytic")->Arg(1)->Arg(0)->Unit(benchmark::kMillisecond);
 
 // args: analytic_jacobian (0/1); no samples
 void BM_ClosedValveSwing(benchmark::State& state) {
