@@ -281,16 +281,13 @@ TargetPose target_pose(const Scenario& base, const Options& o) {
   if (!(o.target_time > 0.0) || !std::isfinite(o.target_time))
     throw InputError("--target-time", "target_time", fmt::format("{}", o.target_time), "must be a positive time");
   // the simultaneous opening (every valve opened over 0.1 s at t = 0, no target
-  // closes) run to target_time, or half an output step later when that is an output
-  // time: a target crossed exactly on an output time trips the simulator
+  // closes) run to target_time
   Scenario s = base;
   for (Cylinder& c : s.crane.cylinders) {
     c.spool.points = {{0.0, 0.0}, {0.1, 1.0}};
     c.close_at = {};
   }
-  const double dt = base.solver.output_dt;
-  const double steps = o.target_time / dt;
-  s.solver.t_end = std::abs(steps - std::round(steps)) < 1e-9 ? (std::round(steps) + 0.5) * dt : o.target_time;
+  s.solver.t_end = o.target_time;
   SimulationOptions so;
   so.stop_flag = o.stop_flag;
   const SimulationResult r = simulate(s, so);

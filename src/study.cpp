@@ -201,13 +201,8 @@ TargetPose target_pose(const Scenario& base, const Options& o) {
   check_options(o);
   TargetPose t{};
   if (!o.target_alpha || !o.target_beta || !o.target_u3) {
-    // where the all-at-once motion is at target_time, or half an output step later
-    // when that is an output time (header)
-    const double dt = base.solver.output_dt;
-    const double t_pose = on_grid(o.target_time, dt) == std::round(o.target_time / dt) * dt
-                              ? std::round(o.target_time / dt) * dt + 0.5 * dt
-                              : o.target_time;
-    Scenario s = all_open(base, o.open_ramp, t_pose);
+    // where the all-at-once motion is at target_time
+    Scenario s = all_open(base, o.open_ramp, o.target_time);
     validate(s, kSource);
     const SimulationResult r = simulate(s);
     if (!r.status.ok() || r.samples.empty())
@@ -216,7 +211,7 @@ TargetPose target_pose(const Scenario& base, const Options& o) {
                                    "choose an earlier --target-time or give the target pose",
                                    r.status.t, to_string(r.status.reason), r.status.message));
     const Sample& m = r.samples.back();
-    t = {m.alpha, m.beta, m.u3, t_pose};
+    t = {m.alpha, m.beta, m.u3, o.target_time};
   }
   if (o.target_alpha) t.alpha = *o.target_alpha;
   if (o.target_beta) t.beta = *o.target_beta;

@@ -108,8 +108,7 @@ struct Options {
   Objective objective = parse_objective("residual_sway");
   std::string method = "cobyla";
   /// Target: where the simultaneous opening (every valve opened over 0.1 s at t = 0,
-  /// the paper's motion) is at target_time (half an output step later when that is
-  /// an output time, as the combination study does), unless `target` is given.
+  /// the paper's motion) is at target_time, unless `target` is given.
   double target_time = 5.0;
   bool has_target = false;
   TargetPose target;

@@ -126,10 +126,7 @@ struct StudyResult {
 void check(const Scenario& base, const Options& options, const TargetPose& target);
 
 /// The target pose of the options: the explicit values, the rest from the
-/// all-at-once motion at options.target_time. When that time is an output time
-/// (k output_dt), the pose is taken half an output step later: the all-at-once
-/// strategy reaches all three targets at that instant, and simulate cannot yet
-/// handle a target reached within rounding of an output time. Throws InputError.
+/// all-at-once motion at options.target_time. Throws InputError.
 TargetPose target_pose(const Scenario& base, const Options& options);
 
 /// The scenario of one strategy: base crane and start pose, valves opened at
