@@ -20,12 +20,15 @@
 
 #include "jibsim/error.hpp"
 #include "jibsim/linkage.hpp"
+#include "jibsim/target_move.hpp"
 
 namespace jibsim::optimize {
 
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+// a drive this close to its target length does not move [m]
+constexpr double kStill = 1e-9;
 
 // whole-string number parse; false for junk or non-finite values
 bool parse_finite(const std::string& text, double& value) {
@@ -282,12 +285,7 @@ TargetPose target_pose(const Scenario& base, const Options& o) {
     throw InputError("--target-time", "target_time", fmt::format("{}", o.target_time), "must be a positive time");
   // the simultaneous opening (every valve opened over 0.1 s at t = 0, no target
   // closes) run to target_time
-  Scenario s = base;
-  for (Cylinder& c : s.crane.cylinders) {
-    c.spool.points = {{0.0, 0.0}, {0.1, 1.0}};
-    c.close_at = {};
-  }
-  s.solver.t_end = o.target_time;
+  const Scenario s = simultaneous_opening(base, 0.1, o.target_time);
   SimulationOptions so;
   so.stop_flag = o.stop_flag;
   const SimulationResult r = simulate(s, so);
@@ -301,33 +299,12 @@ TargetPose target_pose(const Scenario& base, const Options& o) {
 
 Scenario timed_scenario(const Scenario& base, const TargetPose& target, const Timings& timings,
                         double t_end) {
-  Scenario s = base;
-  s.solver.t_end = t_end;
-  const LinkageGeometry& g = base.crane.linkage;
-  const InitialState& x = base.initial;
-  // each drive's length now and at the target: the sign of the opening follows
-  const std::array<double, 3> u_now{cylinder1_kinematics(g, x.alpha).U1,
-                                    cylinder2_kinematics(g, x.beta - x.alpha).U2, x.u3};
-  const std::array<double, 3> u_target{cylinder1_kinematics(g, target.alpha).U1,
-                                       cylinder2_kinematics(g, target.beta - target.alpha).U2, target.u3};
-  const std::array<const char*, 3> coordinate{"alpha", "u2", "u3"};
-  const std::array<double, 3> value{target.alpha, u_target[1], target.u3};
+  std::array<TargetMove, 3> moves;
   for (int i = 0; i < 3; ++i) {
-    Cylinder& c = s.crane.cylinders[i];
     const ValveTiming& v = timings[i];
-    const double travel = (u_target[i] - u_now[i]) * sign_of(c.direction);
-    if (std::abs(u_target[i] - u_now[i]) < 1e-9) {  // already there: the valve stays shut
-      c.spool.points = {{0.0, 0.0}};
-      c.close_at = {};
-      continue;
-    }
-    const double open = travel > 0.0 ? v.level : -v.level;
-    if (v.start > 0.0)
-      c.spool.points = {{0.0, 0.0}, {v.start, 0.0}, {v.start + v.open_ramp, open}};
-    else
-      c.spool.points = {{0.0, 0.0}, {v.open_ramp, open}};
-    c.close_at = {coordinate[i], value[i] + v.close_shift, v.close_ramp};
+    moves[i] = {v.start, v.start > 0.0 ? v.start + v.open_ramp : v.open_ramp, v.level, v.close_ramp, v.close_shift};
   }
+  Scenario s = target_move_scenario(base, {target.alpha, target.beta, target.u3}, moves, kStill, t_end);
   validate(s, "optimize");
   return s;
 }

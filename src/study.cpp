@@ -13,6 +13,7 @@
 
 #include "jibsim/error.hpp"
 #include "jibsim/linkage.hpp"
+#include "jibsim/target_move.hpp"
 
 namespace jibsim::study {
 
@@ -39,13 +40,11 @@ std::string num(double v) { return fmt::format("{}", v); }
 // the start pose of a scenario
 TargetPose start_pose(const Scenario& s) { return {s.initial.alpha, s.initial.beta, s.initial.u3}; }
 
+DrivenPose driven(const TargetPose& p) { return {p.alpha, p.beta, p.u3}; }
+
 // per cylinder: the rod length now and at the target [m]
 std::array<double, 2> rod_lengths(const Crane& c, int i, const TargetPose& from, const TargetPose& to) {
-  if (i == 0) return {cylinder1_kinematics(c.linkage, from.alpha).U1, cylinder1_kinematics(c.linkage, to.alpha).U1};
-  if (i == 1)
-    return {cylinder2_kinematics(c.linkage, from.beta - from.alpha).U2,
-            cylinder2_kinematics(c.linkage, to.beta - to.alpha).U2};
-  return {from.u3, to.u3};
+  return {drive_lengths(c.linkage, driven(from))[i], drive_lengths(c.linkage, driven(to))[i]};
 }
 
 // +1 / -1: the sense the rod must move to reach the target; 0 when it is there
@@ -61,17 +60,6 @@ double travel_time(const Crane& c, int i, const TargetPose& from, const TargetPo
   const Cylinder& cyl = c.cylinders[i];
   const int sense = (goal > now ? 1 : -1) * static_cast<int>(sign_of(cyl.direction));
   return std::abs(goal - now) / (cyl.qmax / cyl.working_area(sense));
-}
-
-// the all-at-once motion without targets: every valve opened at t = 0
-Scenario all_open(const Scenario& base, double open_ramp, double t_end) {
-  Scenario s = base;
-  for (Cylinder& c : s.crane.cylinders) {
-    c.spool.points = {{0.0, 0.0}, {open_ramp, 1.0}};
-    c.close_at = TargetClose{};
-  }
-  s.solver.t_end = t_end;
-  return s;
 }
 
 // t moved onto the output grid k dt when it is within rounding of it: simulate cuts
@@ -202,7 +190,7 @@ TargetPose target_pose(const Scenario& base, const Options& o) {
   TargetPose t{};
   if (!o.target_alpha || !o.target_beta || !o.target_u3) {
     // where the all-at-once motion is at target_time
-    Scenario s = all_open(base, o.open_ramp, o.target_time);
+    Scenario s = simultaneous_opening(base, o.open_ramp, o.target_time);
     validate(s, kSource);
     const SimulationResult r = simulate(s);
     if (!r.status.ok() || r.samples.empty())
@@ -224,32 +212,18 @@ TargetPose target_pose(const Scenario& base, const Options& o) {
 
 Scenario strategy_scenario(const Scenario& base, const TargetPose& target, const std::array<double, 3>& open_time,
                            double open_ramp, double close_ramp, double t_end) {
-  Scenario s = base;
-  const TargetPose from = start_pose(base);
-  const double u2_target = cylinder2_kinematics(base.crane.linkage, target.beta - target.alpha).U2;
-  const std::array<TargetClose, 3> closes{{{"alpha", target.alpha, close_ramp},
-                                           {"u2", u2_target, close_ramp},
-                                           {"u3", target.u3, close_ramp}}};
+  // each valve opens at its time, snapped onto the output grid with the end of its
+  // opening ramp (on_grid), and closes over close_ramp on its target
+  const double dt = base.solver.output_dt;
+  std::array<TargetMove, 3> moves;
   for (int i = 0; i < 3; ++i) {
-    Cylinder& c = s.crane.cylinders[i];
-    const int rod = rod_sense(base.crane, i, from, target);
-    c.close_at = TargetClose{};
-    if (!std::isfinite(open_time[i]) || rod == 0) {
-      c.spool.points = {{0.0, 0.0}};  // shut throughout
-      continue;
-    }
-    // the opening's sign: +1 drives the rod along U in the cylinder's direction
-    const double sign = rod * sign_of(c.direction);
-    const double dt = base.solver.output_dt;
-    const double t0 = on_grid(open_time[i], dt);
-    if (t0 > 0.0)
-      c.spool.points = {{0.0, 0.0}, {t0, 0.0}, {on_grid(t0 + open_ramp, dt), sign}};
-    else
-      c.spool.points = {{0.0, 0.0}, {open_ramp, sign}};
-    c.close_at = closes[i];
+    TargetMove& m = moves[i];
+    m.close_ramp = close_ramp;
+    if (!std::isfinite(open_time[i])) continue;  // shut throughout
+    m.start = on_grid(open_time[i], dt);
+    m.full_open = m.start > 0.0 ? on_grid(m.start + open_ramp, dt) : open_ramp;
   }
-  s.solver.t_end = t_end;
-  return s;
+  return target_move_scenario(base, driven(target), moves, kNoMotion, t_end);
 }
 
 double close_time(const std::vector<Sample>& v, int i, double if_never) {
