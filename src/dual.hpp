@@ -1,9 +1,10 @@
 // dual.hpp (internal) - a forward-mode dual number with a fixed number of
 // directions, just enough arithmetic for the closed-form mechanics terms.
 //
-// Used by the analytic Jacobian (rhs_jacobian and rhs_jacobian_compressible in evaluate.cpp): evaluating M(q), h(q, q_dot) and
-// G(q) on duals seeded with unit directions gives their exact partial
-// derivatives with respect to the 8 mechanical states, with no allocation.
+// Used by the analytic Jacobians (rhs_jacobian, rhs_jacobian_compressible in
+// evaluate.cpp): evaluating M(q), h(q, q_dot) and G(q) on duals seeded with unit
+// directions gives their exact partial derivatives with respect to the 8
+// mechanical states, with no allocation.
 #pragma once
 
 #include <array>
