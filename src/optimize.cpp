@@ -288,6 +288,7 @@ TargetPose target_pose(const Scenario& base, const Options& o) {
   const Scenario s = simultaneous_opening(base, 0.1, o.target_time);
   SimulationOptions so;
   so.stop_flag = o.stop_flag;
+  so.energy_account = false;  // the objective reads states, pressures and loads only
   const SimulationResult r = simulate(s, so);
   if (!r.status.ok() || r.samples.empty())
     throw InputError("--target-time", "target_time", fmt::format("{}", o.target_time),
@@ -334,6 +335,7 @@ Evaluation evaluate(const Scenario& scenario, const TargetPose& target, const Op
   Evaluation e;
   SimulationOptions so;
   so.stop_flag = o.stop_flag;
+  so.energy_account = false;  // the objective reads states, pressures and loads only
   const SimulationResult r = simulate(scenario, so);
   if (!r.status.ok()) {
     e.failed = true;
@@ -561,6 +563,7 @@ Result run(const Scenario& base, const Options& o) {
   const Scenario probe = timed_scenario(base, r.target, r.baseline_timings, probe_end);
   SimulationOptions so;
   so.stop_flag = o.stop_flag;
+  so.energy_account = false;  // the objective reads states, pressures and loads only
   const SimulationResult pr = simulate(probe, so);
   std::array<double, 3> travel_time{};
   for (int i = 0; i < 3; ++i) {

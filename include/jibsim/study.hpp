@@ -106,6 +106,10 @@ struct StrategyResult {
   double static_reaction_O, static_reaction_E;  ///< at the start pose at rest [N]
   double max_rope_tension;    ///< [N]
   double final_outreach, final_height;  ///< cargo from the pivot O at the end [m]
+  /// Hydraulic energy put in over the run, supply - tank (docs/HYDRAULICS.md §6) [J]
+  double hydraulic_energy;
+  /// Of it, turned into heat in the valves, reliefs, leakage and friction [J]
+  double dissipated_energy;
   double t_end;               ///< end of the final run [s]
   int runs = 0;               ///< simulations this strategy needed (cached stages not counted)
 };

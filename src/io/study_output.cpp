@@ -65,7 +65,8 @@ std::string study_csv(const study::StudyResult& r) {
       "largest_sway_rad,residual_sway_rad,residual_amplitude_rad,p1_peak_Pa,p2_peak_Pa,p3_peak_Pa,"
       "f1_peak_N,f2_peak_N,f3_peak_N,kd1,kd2,kd3,kd1_larger_holding,kd2_larger_holding,kd3_larger_holding,reaction_O_peak_N,reaction_E_peak_N,reaction_O_static_N,"
       "reaction_E_static_N,rope_tension_max_N,alpha_error_rad,beta_error_rad,u3_error_m,alpha_tolerance_rad,"
-      "beta_tolerance_rad,u3_tolerance_m,final_outreach_m,final_height_m,t_end_s,runs,note\n";
+      "beta_tolerance_rad,u3_tolerance_m,final_outreach_m,final_height_m,hydraulic_energy_J,"
+      "dissipated_energy_J,t_end_s,runs,note\n";
   for (const study::StrategyResult& w : r.rows) {
     std::vector<std::string> f{w.strategy.name, w.strategy.kind, to_string(w.status.reason),
                                w.target_reached ? "yes" : "no", csv_number(w.cycle_time)};
@@ -81,7 +82,8 @@ std::string study_csv(const study::StudyResult& r) {
       f.push_back(csv_number(x));
     for (double x : w.final_error) f.push_back(csv_number(x));
     for (double x : w.tolerance) f.push_back(csv_number(x));
-    for (double x : {w.final_outreach, w.final_height, w.t_end}) f.push_back(csv_number(x));
+    for (double x : {w.final_outreach, w.final_height, w.hydraulic_energy, w.dissipated_energy, w.t_end})
+      f.push_back(csv_number(x));
     f.push_back(std::to_string(w.runs));
     f.push_back(csv_text(w.note));
     for (std::size_t k = 0; k < f.size(); ++k) out += (k ? "," : "") + f[k];
@@ -109,11 +111,13 @@ std::string study_markdown(const study::StudyResult& r) {
       o.open_ramp, o.close_ramp, o.settle);
 
   md += "| strategy | cycle [s] | target reached | largest sway [deg] | residual sway [deg] | residual amplitude "
-        "[deg] | p1, p2, p3 peak [MPa] | k1, k2, k3 | k1', k2', k3' | R_O peak [kN] | R_E peak [kN] | rope max [kN] | status |\n";
-  md += "|---|---:|:---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|\n";
+        "[deg] | p1, p2, p3 peak [MPa] | k1, k2, k3 | k1', k2', k3' | R_O peak [kN] | R_E peak [kN] | rope max [kN] | "
+        "hydraulic energy [kJ] | dissipated [kJ] | status |\n";
+  md += "|---|---:|:---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|\n";
   for (const study::StrategyResult& w : r.rows) {
     md += fmt::format(
-        "| {} | {} | {} | {} | {} | {} | {}, {}, {} | {}, {}, {} | {}, {}, {} | {} | {} | {} | {} |\n", w.strategy.name,
+        "| {} | {} | {} | {} | {} | {} | {}, {}, {} | {}, {}, {} | {}, {}, {} | {} | {} | {} | {} | {} | {} |\n",
+        w.strategy.name,
         fixed(w.cycle_time, 2), w.strategy.kind == "single" ? "one link" : (w.target_reached ? "yes" : "**no**"),
         fixed(w.largest_sway * kDeg, 2), fixed(w.residual_sway * kDeg, 2), fixed(w.residual_amplitude * kDeg, 2),
         fixed(w.peak_pressure[0] * 1e-6, 2), fixed(w.peak_pressure[1] * 1e-6, 2),
@@ -122,6 +126,7 @@ std::string study_markdown(const study::StudyResult& r) {
         fixed(w.dynamic_coefficient_larger_holding[0], 2), fixed(w.dynamic_coefficient_larger_holding[1], 2),
         fixed(w.dynamic_coefficient_larger_holding[2], 2), fixed(w.peak_reaction_O * 1e-3, 2),
         fixed(w.peak_reaction_E * 1e-3, 2), fixed(w.max_rope_tension * 1e-3, 2),
+        fixed(w.hydraulic_energy * 1e-3, 1), fixed(w.dissipated_energy * 1e-3, 1),
         w.note.empty() ? std::string(to_string(w.status.reason)) : std::string(to_string(w.status.reason)) + ": " + w.note);
   }
   if (!r.rows.empty())
@@ -311,6 +316,8 @@ nlohmann::json study_json(const study::StudyResult& r) {
         {"max_rope_tension_N", number_or_null(w.max_rope_tension)},
         {"final_outreach_m", number_or_null(w.final_outreach)},
         {"final_height_m", number_or_null(w.final_height)},
+        {"hydraulic_energy_J", number_or_null(w.hydraulic_energy)},
+        {"dissipated_energy_J", number_or_null(w.dissipated_energy)},
         {"t_end_s", w.t_end},
         {"runs", w.runs},
     });
