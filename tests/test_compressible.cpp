@@ -379,14 +379,20 @@ TEST(PaperEnergy, SupplyMinusThrottlingIsTheWorkAndLockImpulsesAreCounted) {
   Scenario s;
   s.solver.t_end = 3.0;
   for (Cylinder& c : s.crane.cylinders) c.spool.points = {{0.0, 0.0}, {0.1, 1.0}, {1.5, 1.0}, {1.5, 0.0}};
-  const SimulationResult r = simulate(s, {.record_samples = false});
+  const SimulationResult r = simulate(s);
   ASSERT_TRUE(r.status.ok()) << r.status.message;
   EXPECT_GT(r.stats.lock_loss_J, 1.0);
   double work = 0.0;
-  for (const EnergyFlows& f : r.energy) {
+  for (int i = 0; i < 3; ++i) {
+    const EnergyFlows& f = r.energy[i];
     EXPECT_NEAR(f.supply - f.throttling, f.work, 1e-12 * account_scale(r));
     EXPECT_GT(f.throttling, 0.0);
     EXPECT_EQ(f.compression, 0.0);
+    // the supply delivers the displaced oil at Pn: Pn A d (U_end - U_0), whatever the
+    // path (integration error only: 1e-7 of it)
+    const Cylinder& c = s.crane.cylinders[i];
+    const double displaced = c.area * c.drive_sign(1) * (r.samples.back().u[i] - r.samples.front().u[i]);
+    EXPECT_NEAR(f.supply, s.crane.hydraulics.pn * displaced, 1e-7 * std::abs(f.supply)) << i;
     work += f.work;
   }
   EXPECT_NEAR(work - r.stats.lock_loss_J, r.mechanical_energy_change, 1e-6 * std::abs(work));
