@@ -82,7 +82,7 @@ int run_command(const RunOptions& options) {
 
   // both files as one set: either both new ones appear or neither
   io::write_files_atomically({
-      {csv_path, io::trajectory_csv(result.samples)},
+      {csv_path, io::trajectory_csv_writer(result.samples)},
       {json_path, io::summary_json(scenario, result).dump(2) + "\n"},
   });
 

@@ -22,7 +22,7 @@ namespace {
 constexpr double kMinLeverArm = 1e-6;
 
 // most trajectory rows any scenario may ask for [-]: a run holds its samples in memory
-// (about 300 bytes a row) and then their CSV text (about 400 bytes a row)
+// (sizeof(Sample) = 472 bytes a row); trajectory.csv is streamed, not held
 constexpr long kMaxSamplesLimit = 20'000'000;
 
 std::string num(double v) { return fmt::format("{}", v); }

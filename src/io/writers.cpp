@@ -59,25 +59,41 @@ void check_directory(const std::string& path) {
     throw output_error(path, dir.string() + " is not a directory");
 }
 
-// writes all of `content` to a new file `temp` and flushes it to disk
-void write_temporary(const std::string& temp, const std::string& path, const std::string& content) {
+// writes the content of `f` to a new file `temp` and flushes it to disk
+void write_temporary(const std::string& temp, const OutputFile& f) {
+  const std::string& path = f.path;
   const int fd = ::open(temp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
   if (fd < 0) throw output_error(path, "cannot create a file in its directory: " + errno_text(errno));
 
-  // the whole content, resuming after short writes and signals
-  const char* data = content.data();
-  std::size_t left = content.size();
-  while (left > 0) {
-    const ssize_t n = ::write(fd, data, left);
-    if (n < 0 && errno == EINTR) continue;
-    if (n <= 0) {
-      const int err = n < 0 ? errno : EIO;
+  // each piece whole, resuming after short writes and signals
+  auto emit = [&](std::string_view piece) {
+    const char* data = piece.data();
+    std::size_t left = piece.size();
+    while (left > 0) {
+      const ssize_t n = ::write(fd, data, left);
+      if (n < 0 && errno == EINTR) continue;
+      if (n <= 0) {
+        const int err = n < 0 ? errno : EIO;
+        ::close(fd);
+        std::remove(temp.c_str());
+        throw output_error(path, "write failed: " + errno_text(err));
+      }
+      data += n;
+      left -= static_cast<std::size_t>(n);
+    }
+  };
+  if (f.writer) {
+    try {
+      f.writer(emit);
+    } catch (const InputError&) {
+      throw;  // emit has closed and removed the file
+    } catch (...) {
       ::close(fd);
       std::remove(temp.c_str());
-      throw output_error(path, "write failed: " + errno_text(err));
+      throw;
     }
-    data += n;
-    left -= static_cast<std::size_t>(n);
+  } else {
+    emit(f.content);
   }
 
   // on disk before the rename makes it visible
@@ -111,7 +127,7 @@ void write_files_atomically(const std::vector<OutputFile>& files) {
     for (const OutputFile& f : files) {
       check_directory(f.path);
       const std::string temp = temporary_path(f.path);
-      write_temporary(temp, f.path, f.content);
+      write_temporary(temp, f);
       temps.push_back(temp);
     }
   } catch (...) {
@@ -137,29 +153,39 @@ void write_file_atomically(const std::string& path, const std::string& content) 
 // ---------------------------------------------------------------------------------------
 // trajectory.csv
 
-std::string trajectory_csv(const std::vector<Sample>& samples) {
-  const std::vector<Column>& cols = trajectory_columns();
-  std::string out;
-  out.reserve((samples.size() + 1) * cols.size() * 14);
-  auto it = std::back_inserter(out);
+ContentWriter trajectory_csv_writer(const std::vector<Sample>& samples) {
+  return [&samples](const std::function<void(std::string_view)>& emit) {
+    constexpr std::size_t kPiece = 1 << 20;  // [bytes]
+    const std::vector<Column>& cols = trajectory_columns();
+    std::string out;
+    out.reserve(kPiece + 64 * cols.size());
+    auto it = std::back_inserter(out);
 
-  // header: the column names
-  for (std::size_t c = 0; c < cols.size(); ++c) {
-    if (c) out += ',';
-    out += cols[c].name;
-  }
-  out += '\n';
-
-  // one row per sample, 10 significant digits; a non-finite value is an empty cell
-  for (const Sample& s : samples) {
+    // header: the column names
     for (std::size_t c = 0; c < cols.size(); ++c) {
       if (c) out += ',';
-      const double v = cols[c].get(s);
-      if (std::isfinite(v)) fmt::format_to(it, "{:.10g}", v == 0.0 ? 0.0 : v);  // no "-0"
+      out += cols[c].name;
     }
     out += '\n';
-  }
-  return out;
+
+    // one row per sample, 10 significant digits; a non-finite value is an empty cell
+    for (const Sample& s : samples) {
+      for (std::size_t c = 0; c < cols.size(); ++c) {
+        if (c) out += ',';
+        const double v = cols[c].get(s);
+        if (std::isfinite(v)) fmt::format_to(it, "{:.10g}", v == 0.0 ? 0.0 : v);  // no "-0"
+      }
+      out += '\n';
+      if (out.size() >= kPiece) emit(out), out.clear();
+    }
+    emit(out);
+  };
+}
+
+std::string trajectory_csv(const std::vector<Sample>& samples) {
+  std::string text;
+  trajectory_csv_writer(samples)([&](std::string_view piece) { text += piece; });
+  return text;
 }
 
 // ---------------------------------------------------------------------------------------

@@ -6,15 +6,25 @@
 // file, nor a new trajectory.csv beside an old summary.json.
 #pragma once
 
+#include <functional>
 #include <string>
+#include <string_view>
+#include <utility>
 #include <vector>
 
 namespace jibsim::io {
 
+/// Produces a file's content piece by piece, passing each piece to `emit` in order:
+/// a large file is then never held in memory whole.
+using ContentWriter = std::function<void(const std::function<void(std::string_view)>& emit)>;
+
 /// One file of a set: where it goes and what it holds.
 struct OutputFile {
+  OutputFile(std::string path, std::string content) : path(std::move(path)), content(std::move(content)) {}
+  OutputFile(std::string path, ContentWriter writer) : path(std::move(path)), writer(std::move(writer)) {}
   std::string path;
-  std::string content;
+  std::string content;   ///< the whole content, unless `writer` is set
+  ContentWriter writer;  ///< if set, streams the content instead of `content`
 };
 
 /// Writes every file via a temporary and rename(2). Throws InputError(path,

@@ -9,6 +9,8 @@
 
 #include <nlohmann/json_fwd.hpp>
 
+#include "jibsim/io/file_set.hpp"
+
 #include "jibsim/simulate.hpp"
 
 namespace jibsim::io {
@@ -19,6 +21,9 @@ void write_file_atomically(const std::string& path, const std::string& content);
 
 /// The CSV text: header row of trajectory_columns() names, one row per sample.
 std::string trajectory_csv(const std::vector<Sample>& samples);
+/// The same text in pieces of about 1 MB, for write_files_atomically: a long run's
+/// CSV (about 600 bytes a row) is never held in memory whole. `samples` must outlive it.
+ContentWriter trajectory_csv_writer(const std::vector<Sample>& samples);
 
 /// summary.json: resolved scenario, column units, status, solver statistics,
 /// extremes of every column, the paper's table.
