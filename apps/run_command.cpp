@@ -81,9 +81,10 @@ int run_command(const RunOptions& options) {
   }
 
   // both files as one set: either both new ones appear or neither
+  const nlohmann::json summary = io::summary_json(scenario, result);
   io::write_files_atomically({
       {csv_path, io::trajectory_csv_writer(result.samples)},
-      {json_path, io::summary_json(scenario, result).dump(2) + "\n"},
+      {json_path, summary.dump(2) + "\n"},
   });
 
   // what happened
@@ -105,6 +106,9 @@ int run_command(const RunOptions& options) {
       "{} convergence failures, {} restarts, wall time {:.3f} s\n",
       s.steps, s.rhs_evals, s.jac_evals, s.error_test_failures, s.convergence_failures,
       s.restarts, s.wall_time_s);
+
+  // what the model does not cover, if the run got there
+  for (const auto& w : summary["warnings"]) fmt::print(stderr, "jibsim: warning: {}\n", w.get<std::string>());
 
   // --report: the figures and report.html from the files just written
   if (options.report) write_run_report(options.output_dir);

@@ -107,6 +107,26 @@ EnergyFlows& EnergyFlows::operator+=(const EnergyFlows& o) {
   return *this = from_array(a);
 }
 
+double mixture_bulk_modulus(const Hydraulics& hyd, double p, double* slope) {
+  const double kl = hyd.effective_bulk_modulus(), x0 = hyd.air_fraction;
+  if (slope) *slope = 0.0;
+  if (x0 == 0.0) return kl;
+  constexpr double kFloor = 1.0;  // [Pa] absolute
+  const double p0 = kAtmosphericPressure;
+  const bool floored = p + p0 < kFloor;
+  const double P = floored ? kFloor : p + p0;
+  const double den = (1.0 - x0) * P + x0 * p0;
+  const double phi = x0 * p0 / den;
+  const double inv = (1.0 - phi) / kl + phi / P;
+  const double k = 1.0 / inv;
+  if (slope && !floored) {
+    const double dphi = -x0 * p0 * (1.0 - x0) / (den * den);
+    const double dinv = -dphi / kl + dphi / P - phi / (P * P);
+    *slope = -k * k * dinv;
+  }
+  return k;
+}
+
 double friction_force(const Cylinder& cyl, const Hydraulics& hyd, double u_dot, double* slope) {
   // the sliding force: Coulomb, plus the Stribeck peak decaying with the speed
   double sliding = cyl.coulomb_friction, dsliding = 0.0;
@@ -186,9 +206,10 @@ ChamberState chamber_model(const Cylinder& cyl, const Hydraulics& hyd, const Cha
   const double x = u - geo.u_retracted;
   const double va = cyl.dead_volume_a + geo.area_a * x;
   const double vb = cyl.dead_volume_b + geo.area_b * (geo.stroke - x);
-  const double k = hyd.effective_bulk_modulus();
-  out.pa_dot = k / va * (out.qa - qra - out.q_leak - geo.area_a * u_dot);
-  out.pb_dot = k / vb * (out.qb - qrb + out.q_leak + geo.area_b * u_dot);
+  double dk_a, dk_b;  // dK/dp of each chamber [-]
+  const double k_a = mixture_bulk_modulus(hyd, pa, &dk_a), k_b = mixture_bulk_modulus(hyd, pb, &dk_b);
+  out.pa_dot = k_a / va * (out.qa - qra - out.q_leak - geo.area_a * u_dot);
+  out.pb_dot = k_b / vb * (out.qb - qrb + out.q_leak + geo.area_b * u_dot);
 
   // end stops at x = 0 and x = stroke: a spring-damper that ramps in over the width
   double s_lo, s_hi, c_lo, c_hi;
@@ -209,7 +230,7 @@ ChamberState chamber_model(const Cylinder& cyl, const Hydraulics& hyd, const Cha
   w.throttling = (pn - pa) * q_pa + (pn - pb) * q_pb + (pa - pt) * q_at + (pb - pt) * q_bt;
   w.relief = (pa - pt) * qra + (pb - pt) * qrb;
   w.leakage = (pa - pb) * out.q_leak;
-  w.compression = pa * va / k * out.pa_dot + pb * vb / k * out.pb_dot;
+  w.compression = pa * va / k_a * out.pa_dot + pb * vb / k_b * out.pb_dot;
   w.friction = friction * u_dot;
   w.stop_damping = f_damper * u_dot;
   w.stop_spring = -f_spring * u_dot;
@@ -220,16 +241,16 @@ ChamberState chamber_model(const Cylinder& cyl, const Hydraulics& hyd, const Cha
   const double ks = hyd.end_stop_stiffness, cs = hyd.end_stop_damping;
   d->force = {0.0, -ks * (s_lo + s_hi) - cs * (c_hi - c_lo) * u_dot,
               -friction_slope - cs * (s_lo + s_hi), geo.area_a, -geo.area_b};
-  // the pressure rates K / V (net flow): the valve flows per opening and per pressure,
-  // the volumes dV_A/dU = A_A, dV_B/dU = -A_B
-  const double ka = k / va, kb = k / vb;
+  // the pressure rates K(p) / V (net flow): the valve flows per opening and per
+  // pressure, the volumes dV_A/dU = A_A, dV_B/dU = -A_B, and K's own slope in p
+  const double ka = k_a / va, kb = k_b / vb;
   const double dqa_do = de_pos * f_pa - de_neg * f_at, dqb_do = de_neg * f_pb - de_pos * f_bt;
   const double dqa_dpa = e_pos * s_pa - e_neg * s_at, dqb_dpb = e_neg * s_pb - e_pos * s_bt;
   const double c = cyl.leakage;
   d->pa_dot = {ka * dqa_do, -out.pa_dot * geo.area_a / va, -ka * geo.area_a,
-               ka * (dqa_dpa - g_relief * r_a - c), ka * c};
+               ka * (dqa_dpa - g_relief * r_a - c) + dk_a / k_a * out.pa_dot, ka * c};
   d->pb_dot = {kb * dqb_do, out.pb_dot * geo.area_b / vb, kb * geo.area_b, kb * c,
-               kb * (dqb_dpb - g_relief * r_b - c)};
+               kb * (dqb_dpb - g_relief * r_b - c) + dk_b / k_b * out.pb_dot};
   return out;
 }
 

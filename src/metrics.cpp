@@ -4,6 +4,9 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <tuple>
+
+#include <fmt/format.h>
 
 #include "evaluate.hpp"
 #include "segments.hpp"
@@ -90,6 +93,46 @@ std::vector<Extremum> column_extremes(const std::vector<Sample>& samples) {
       if (std::isnan(out[c].max) || v > out[c].max) out[c].max = v, out[c].t_max = s.t;
     }
   }
+  return out;
+}
+
+HydraulicSummary hydraulic_summary(const Scenario& s, const SimulationResult& r) {
+  HydraulicSummary out;
+  for (ChamberSummary& c : out.cylinders)
+    c = {-HUGE_VAL, kNaN, -HUGE_VAL, kNaN, HUGE_VAL, kNaN, HUGE_VAL, kNaN, 0.0, kNaN};
+  double t_slack = kNaN;
+  for (const Sample& m : r.samples) {
+    for (int i = 0; i < 3; ++i) {
+      ChamberSummary& c = out.cylinders[i];
+      if (m.pa[i] > c.peak_pa) c.peak_pa = m.pa[i], c.t_peak_pa = m.t;
+      if (m.pb[i] > c.peak_pb) c.peak_pb = m.pb[i], c.t_peak_pb = m.t;
+      if (m.pa[i] < c.min_pa) c.min_pa = m.pa[i], c.t_min_pa = m.t;
+      if (m.pb[i] < c.min_pb) c.min_pb = m.pb[i], c.t_min_pb = m.t;
+      c.peak_relief_flow = std::max(c.peak_relief_flow, m.q_relief[i]);
+      if (m.q_relief[i] > 0.0 && std::isnan(c.t_first_relief)) c.t_first_relief = m.t;
+    }
+    if (m.rope_tension < 0.0 && std::isnan(t_slack)) t_slack = m.t;
+  }
+  if (r.samples.empty())
+    for (ChamberSummary& c : out.cylinders) c.peak_pa = c.peak_pb = c.min_pa = c.min_pb = kNaN;
+
+  // the compressible model lets a chamber fall below tank pressure, and nothing stops
+  // it at vacuum: past that the oil would cavitate, which the model does not have
+  if (s.crane.hydraulics.compressible())
+    for (int i = 0; i < 3; ++i) {
+      const ChamberSummary& c = out.cylinders[i];
+      for (const auto& [side, p, t] : {std::tuple{'A', c.min_pa, c.t_min_pa}, std::tuple{'B', c.min_pb, c.t_min_pb}})
+        if (p < kVacuumGauge)
+          out.warnings.push_back(fmt::format(
+              "chamber {} of cylinder {} falls to {:.3g} bar gauge at t = {:.4g} s, below absolute vacuum "
+              "({:.4g} bar): the model has no cavitation, so the pressures from there on are not physical",
+              side, i + 1, p * 1e-5, t, kVacuumGauge * 1e-5));
+    }
+  if (!std::isnan(t_slack))
+    out.warnings.push_back(fmt::format(
+        "the rope goes slack (tension < 0) at t = {:.4g} s: the model assumes a taut rope, so the cargo's "
+        "motion from there on is not physical",
+        t_slack));
   return out;
 }
 

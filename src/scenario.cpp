@@ -160,6 +160,10 @@ void validate(const Scenario& s, const std::string& source) {
   if (h.tank_pressure >= h.pn)
     throw InputError(source, "hydraulics.tank_pressure", num(h.tank_pressure),
                      fmt::format("must be below hydraulics.pn = {} Pa", h.pn));
+  ck.non_negative("hydraulics.air_fraction", h.air_fraction);
+  if (h.air_fraction >= 0.2)
+    throw InputError(source, "hydraulics.air_fraction", num(h.air_fraction),
+                     "must be below 0.2 (a volume fraction of undissolved air; above it the oil is foam)");
   ck.positive("hydraulics.laminar_pressure", h.laminar_pressure);
   if (h.laminar_pressure >= 0.1 * (h.pn - h.tank_pressure))
     throw InputError(source, "hydraulics.laminar_pressure", num(h.laminar_pressure),

@@ -57,15 +57,17 @@ struct Coverage {
   int stop_low = 0, stop_high = 0;           // x < 0, x > stroke
   int stribeck = 0;                          // |U_dot| < 3 v_st with a Stribeck peak
   int lagged_zero = 0;                       // a lagged spool exactly at 0 (one-sided)
+  int near_vacuum = 0;                       // a chamber near vacuum with entrained air
 };
 
 // the scenario variants: valve law, and with or without the extras (Stribeck friction,
-// viscous friction, leakage, a spool lag, low relief settings)
+// viscous friction, leakage, a spool lag, low relief settings, entrained air)
 Scenario variant(const std::string& law, bool extras) {
   Scenario s;
   s.crane.hydraulics.model = "compressible";
   s.crane.hydraulics.valve_law = law;
   if (!extras) return s;
+  s.crane.hydraulics.air_fraction = 0.01;
   for (Cylinder& c : s.crane.cylinders) {
     c.static_friction = 3000.0;  // F_s > F_c > 0
     c.coulomb_friction = 1000.0;
@@ -117,15 +119,18 @@ RandomCase random_case(const Scenario& base, std::mt19937& rng, Coverage& cov) {
     }
     (o == 0.0 ? cov.closed : o > 0.0 ? cov.extend : cov.retract)++;
     // chamber pressures: anywhere, in the laminar band of the supply or tank edge, or
-    // above the relief setting (within and beyond its quadratic onset)
+    // above the relief setting (within and beyond its quadratic onset), or near vacuum
+    // where entrained air softens the oil (absolute 0.2-1 bar: K changes over some
+    // 1e4 Pa there, far above the difference step of 2 Pa)
     const double band = h.laminar_pressure;
     const double settings[2] = {cyl.relief_pressure_a, cyl.relief_pressure_b};
     for (int side = 0; side < 2; ++side) {
       double& p = y[kStateSize + 2 * k + side];
-      switch (pick(4)) {
+      switch (pick(5)) {
         case 0: p = uniform(h.tank_pressure - 5e5, 1.1 * h.pn); break;
         case 1: p = h.pn + uniform(-0.9, 0.9) * band; break;
         case 2: p = h.tank_pressure + uniform(-0.9, 0.9) * band; break;
+        case 3: p = -kAtmosphericPressure + uniform(2e4, 1e5), cov.near_vacuum += h.air_fraction > 0.0; break;
         default: p = settings[side] + uniform(0.05, 3.0) * band; break;
       }
       cov.laminar_supply += o != 0.0 && std::abs(h.pn - p) < band;
@@ -169,9 +174,9 @@ State term_scales(const Scenario& s, const std::array<ChamberGeometry, 3>& geo, 
     const double x = e.u[k] - g.u_retracted;
     const double va = cyl.dead_volume_a + g.area_a * x, vb = cyl.dead_volume_b + g.area_b * (g.stroke - x);
     const double common = e.q_relief[k] + std::abs(cyl.leakage * (e.pa[k] - e.pb[k]));
-    const double K = h.effective_bulk_modulus();
-    out[kStateSize + 2 * k] = K / va * (std::abs(e.qa[k]) + common + g.area_a * std::abs(e.u_dot[k]));
-    out[kStateSize + 2 * k + 1] = K / vb * (std::abs(e.qb[k]) + common + g.area_b * std::abs(e.u_dot[k]));
+    const double Ka = mixture_bulk_modulus(h, e.pa[k]), Kb = mixture_bulk_modulus(h, e.pb[k]);
+    out[kStateSize + 2 * k] = Ka / va * (std::abs(e.qa[k]) + common + g.area_a * std::abs(e.u_dot[k]));
+    out[kStateSize + 2 * k + 1] = Kb / vb * (std::abs(e.qb[k]) + common + g.area_b * std::abs(e.u_dot[k]));
     const double tau = cyl.spool_time_constant;
     if (tau > 0.0) out[kStateSize + 6 + k] = (1.0 + std::abs(y[kStateSize + 6 + k])) / tau;
   }
@@ -255,6 +260,7 @@ TEST(CompressibleJacobian, MatchesCentralDifferencesAtRandomStates) {
   EXPECT_GE(cov.stop_high, kVisits);
   EXPECT_GE(cov.stribeck, kVisits);
   EXPECT_GE(cov.lagged_zero, kVisits);
+  EXPECT_GE(cov.near_vacuum, kVisits);
   RecordProperty("largest_relative_error", std::to_string(worst));
   RecordProperty("largest_error_at", worst_at);
   std::printf("largest error %.3g of the tolerance's relative term, at %s\n", worst, worst_at.c_str());

@@ -131,6 +131,10 @@ struct Hydraulics {
   double oil_bulk_modulus = 1.4e9;     ///< K_oil [Pa]
   double hose_bulk_modulus = 1.0e9;    ///< K_hose, compliance of the hoses as a modulus [Pa]
   double steel_bulk_modulus = 2.0e10;  ///< K_steel, compliance of tubes and barrels [Pa]
+  /// Volume fraction of undissolved air in the oil at atmospheric pressure [-], 0 = none;
+  /// isothermal: it softens the oil at low pressure and keeps the absolute pressure
+  /// above zero (mixture_bulk_modulus in hydraulics.hpp).
+  double air_fraction = 0.0;
   double tank_pressure = 1e5;          ///< p_T, return line (gauge, as Pn) [Pa]
   /// Half-width of the laminar band of the orifice law [Pa]: below it the flow is a
   /// smooth odd cubic of the pressure drop instead of its signed square root.

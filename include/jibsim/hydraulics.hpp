@@ -49,6 +49,18 @@ double working_pressure(const Cylinder& cyl, double force, int sense = 1);
 //     V_A = V_A0 + A_A x,  V_B = V_B0 + A_B (stroke - x),  x = U - U_retracted,
 // and the force F = pA A_A - pB A_B - friction + end stops along U.
 
+/// Atmospheric pressure, the zero of the gauge pressures [Pa].
+inline constexpr double kAtmosphericPressure = 101'325.0;
+
+/// Bulk modulus of the oil with its undissolved air at gauge pressure `p` [Pa]: with
+/// K_l = effective_bulk_modulus(), air fraction x0 at atmospheric pressure p0 and the
+/// absolute pressure P = p + p0, the air takes the volume share
+///     phi = x0 p0 / ((1 - x0) P + x0 p0)   (isothermal)
+/// and 1/K = (1 - phi)/K_l + phi/P, so K -> P as P -> 0: the oil cannot be drawn below
+/// vacuum. K_l when x0 = 0. `slope` receives dK/dp [-] (0 below P = 1 Pa, where P is
+/// held at 1 Pa).
+double mixture_bulk_modulus(const Hydraulics& hyd, double p, double* slope = nullptr);
+
 /// The chamber geometry of one cylinder, with the defaults resolved.
 struct ChamberGeometry {
   double area_a;       ///< A_A, cap side [m^2]

@@ -80,6 +80,26 @@ std::array<double, 3> holding_forces(const Scenario& s, double alpha, double bet
 /// Pn A or its braking spike, which last microseconds.
 LoadSummary load_summary(const Scenario& s, const SimulationResult& r);
 
+/// The two chambers of one cylinder over a run (docs/HYDRAULICS.md §5), from the
+/// samples; for the paper's model its equivalents (the working chamber at p).
+struct ChamberSummary {
+  double peak_pa, t_peak_pa, peak_pb, t_peak_pb;  ///< largest pressures, gauge [Pa, s]
+  double min_pa, t_min_pa, min_pb, t_min_pb;      ///< smallest pressures, gauge [Pa, s]
+  double peak_relief_flow;  ///< largest relief flow of both sides [m^3/s]
+  double t_first_relief;    ///< first sample with a relief open [s], NaN if none opened
+};
+struct HydraulicSummary {
+  std::array<ChamberSummary, 3> cylinders;
+  /// Conditions the model does not cover, one sentence each: a chamber of the
+  /// compressible model below absolute vacuum (no cavitation is modelled), a slack rope.
+  std::vector<std::string> warnings;
+};
+
+/// Gauge pressure of absolute vacuum [Pa]: the chamber pressures are gauge, like Pn.
+inline constexpr double kVacuumGauge = -kAtmosphericPressure;
+
+HydraulicSummary hydraulic_summary(const Scenario& s, const SimulationResult& r);
+
 /// Mean of a column over [t_a, t_b] by the trapezoidal rule on the samples, NaN
 /// when the samples do not cover the window.
 double window_mean(const std::vector<Sample>& samples, double (*get)(const Sample&), double t_a,

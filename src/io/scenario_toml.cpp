@@ -107,6 +107,7 @@ std::vector<Binding> bindings(Scenario& s) {
       {"hydraulics", "end_stop_width", &h.end_stop_width},
       {"hydraulics", "friction_velocity", &h.friction_velocity},
       {"hydraulics", "stribeck_velocity", &h.stribeck_velocity},
+      {"hydraulics", "air_fraction", &h.air_fraction},
   };
   // the three cylinders share one set of keys
   for (std::size_t k = 0; k < c.cylinders.size(); ++k) {

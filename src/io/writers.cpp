@@ -230,6 +230,24 @@ nlohmann::json loads_json(const LoadSummary& L) {
 
 }  // namespace
 
+// the chambers of each cylinder (docs/HYDRAULICS.md §5), SI units, NaN as null
+nlohmann::json hydraulics_json(const HydraulicSummary& h) {
+  const auto num = number_or_null;
+  nlohmann::json cyl = nlohmann::json::array();
+  for (const ChamberSummary& c : h.cylinders)
+    cyl.push_back({{"peak_pA_Pa", num(c.peak_pa)},
+                   {"t_peak_pA_s", num(c.t_peak_pa)},
+                   {"peak_pB_Pa", num(c.peak_pb)},
+                   {"t_peak_pB_s", num(c.t_peak_pb)},
+                   {"min_pA_Pa", num(c.min_pa)},
+                   {"t_min_pA_s", num(c.t_min_pa)},
+                   {"min_pB_Pa", num(c.min_pb)},
+                   {"t_min_pB_s", num(c.t_min_pb)},
+                   {"peak_relief_flow_m3_s", num(c.peak_relief_flow)},
+                   {"t_first_relief_s", num(c.t_first_relief)}});
+  return {{"cylinders", cyl}};
+}
+
 // the energy account (docs/HYDRAULICS.md §6): per cylinder the integrals of its
 // EnergyFlows, the totals, and the two balances with what is left of them
 nlohmann::json energy_json(const SimulationResult& r) {
@@ -329,6 +347,9 @@ nlohmann::json summary_json(const Scenario& s, const SimulationResult& r) {
   j["paper_table"] = table;
   j["loads"] = loads_json(load_summary(s, r));
   j["energy"] = energy_json(r);
+  const HydraulicSummary hs = hydraulic_summary(s, r);
+  j["hydraulics"] = hydraulics_json(hs);
+  j["warnings"] = hs.warnings;
   return j;
 }
 
