@@ -8,7 +8,8 @@
 // the right-hand side is only piecewise smooth in t and the set of held
 // coordinates may change. Root functions stop the run at the toggle position of
 // cylinder 2, at the lever-arm loss of cylinder 1 and where the four-bar linkage
-// stops closing.
+// stops closing. simulate() below cuts the time axis; the class Run integrates
+// it segment by segment.
 #include "jibsim/simulate.hpp"
 
 #include <chrono>
@@ -341,231 +342,325 @@ RunStatus geometric_stop(const int* found, double t, const double* y) {
                       y[kAlpha])};
 }
 
-}  // namespace
+// a CVODE set-up call that fails is a bug (or no memory), not a property of the scenario
+void check_setup(int flag, const char* what) {
+  if (flag < 0) throw std::runtime_error(fmt::format("{} failed: {}", what, flag_name(flag)));
+}
 
-SimulationResult simulate(const Scenario& sc, const SimulationOptions& opt) {
-  const auto wall0 = std::chrono::steady_clock::now();
-  SimulationResult res;
-  const SolverSettings& ss = sc.solver;
-  // the run's workspace: its own spool schedules, rewritten when a target is reached
-  Scenario run = sc;
-  std::vector<Segment> segs = segments(run);
-  Context ctx{&run, {}, 0, segs.front().open, {}};
-  ctx.compressible = sc.crane.hydraulics.compressible();
-  ctx.n = state_size(sc);
-  if (ctx.compressible) ctx.geo = chamber_geometries(sc);
-  const int n = ctx.n;
+// one run of simulate(): the SUNDIALS objects, the state, the output grid and the result
+// being built. It integrates one segment of the time axis at a time; simulate() cuts the
+// axis and says when to restart. Neither copied nor moved: CVODE holds a pointer to ctx_.
+class Run {
+ public:
+  // how a segment ended: at its corner, at a target (CVODE restarted there, the spools
+  // of the workspace rewritten), or with the end of the run (res_.status set)
+  enum class End { corner, target, stopped };
+
+  // the solver set up at t = 0 for the workspace `s` (the run's own copy of the
+  // scenario) with the valve states of its first segment; the sample at t = 0 recorded
+  Run(Scenario& s, const ValveStates& open, const SimulationOptions& opt);
+  Run(const Run&) = delete;
+  Run& operator=(const Run&) = delete;
+
+  double t() const { return t_; }
+  void restart_at_corner(const Segment& seg);
+  End integrate_segment(double t1);
+  void complete();
+  SimulationResult finish(std::chrono::steady_clock::time_point wall0);
+
+ private:
+  void create_state();
+  void set_up_cvode();
+  double grid_time(long k) const;
+  void record_sample(double t, const double* state, const double* energy);
+  void record_current() { record_sample(t_, y_, energy_); }  // the state at t_
+  void record_grid_times_reached();
+  int step(double t1);
+  End on_root();
+  void reinit(double t);
+  End stop(StopReason r, std::string msg, std::string flag = {});
+
+  Scenario& s_;  // the workspace: target closes rewrite its spools
+  const SolverSettings& ss_;
+  const SimulationOptions& opt_;
+  SimulationResult res_;
+  Context ctx_;
+  Sundials sun_;
+  double* y_ = nullptr;       // the state in sun_.y
+  double* energy_ = nullptr;  // the energy integrals in sun_.energy
+  long n_grid_ = 0, n_out_ = 0;  // output grid: the last whole k, and the number of outputs
+  long k_next_ = 1;              // the next grid point to record
+  long steps_since_output_ = 0;
+  double t_ = 0.0;
+};
+
+Run::Run(Scenario& s, const ValveStates& open, const SimulationOptions& opt)
+    : s_(s), ss_(s.solver), opt_(opt), ctx_{&s, {}, 0, open, {}} {
+  ctx_.compressible = s.crane.hydraulics.compressible();
+  ctx_.n = state_size(s);
+  if (ctx_.compressible) ctx_.geo = chamber_geometries(s);
 
   // output grid t_k = k dt, and t_end itself when it falls between two grid points
-  const long n_grid = static_cast<long>(std::floor(ss.t_end / ss.output_dt * (1.0 + 1e-12)));
-  auto grid_time = [&](long k) { return k == n_grid + 1 ? ss.t_end : double(k) * ss.output_dt; };
-  const long n_out = n_grid + (grid_time(n_grid) < ss.t_end * (1.0 - 1e-12) ? 2 : 1);
-  if (opt.record_samples) res.samples.reserve(static_cast<std::size_t>(n_out));
+  n_grid_ = static_cast<long>(std::floor(ss_.t_end / ss_.output_dt * (1.0 + 1e-12)));
+  n_out_ = n_grid_ + (grid_time(n_grid_) < ss_.t_end * (1.0 - 1e-12) ? 2 : 1);
+  if (opt_.record_samples) res_.samples.reserve(static_cast<std::size_t>(n_out_));
 
-  // SUNDIALS objects
-  Sundials sun;
-  SUNContext_Create(nullptr, &sun.sunctx);
-  sun.y = N_VNew_Serial(n, sun.sunctx);
-  sun.abstol = N_VNew_Serial(n, sun.sunctx);
-  double* y = N_VGetArrayPointer(sun.y);
-  const InitialState& x0 = sc.initial;
+  create_state();
+  set_up_cvode();
+  record_current();
+}
+
+// the SUNDIALS context, the initial state and its absolute tolerances
+void Run::create_state() {
+  const int n = ctx_.n;
+  SUNContext_Create(nullptr, &sun_.sunctx);
+  sun_.y = N_VNew_Serial(n, sun_.sunctx);
+  sun_.abstol = N_VNew_Serial(n, sun_.sunctx);
+  y_ = N_VGetArrayPointer(sun_.y);
+  const InitialState& x0 = s_.initial;
   const double init[kStateSize] = {x0.alpha,     x0.beta,     x0.u3,     x0.nu, x0.alpha_dot,
                                    x0.beta_dot, x0.u3_dot, x0.nu_dot, 0.0};
-  std::copy(init, init + kStateSize, y);
+  std::copy(init, init + kStateSize, y_);
   // the compressible model starts from the chamber pressures that hold the start pose
-  if (ctx.compressible) {
-    const std::array<double, kHydraulicStates> h = initial_hydraulic_states(sc, ctx.geo, init);
-    std::copy(h.begin(), h.end(), y + kStateSize);
+  if (ctx_.compressible) {
+    const std::array<double, kHydraulicStates> h = initial_hydraulic_states(s_, ctx_.geo, init);
+    std::copy(h.begin(), h.end(), y_ + kStateSize);
   }
   // the work state W is in joules: its absolute tolerance is scaled by a typical force;
   // pressures by the supply pressure
-  double* at = N_VGetArrayPointer(sun.abstol);
-  for (int k = 0; k < 8; ++k) at[k] = ss.atol;
-  at[8] = ss.atol * sc.crane.hydraulics.pn * sc.crane.cylinders[0].area;
-  for (int k = kStateSize; k < n; ++k) at[k] = k < kStateSize + 6 ? ss.atol * sc.crane.hydraulics.pn : ss.atol;
+  double* at = N_VGetArrayPointer(sun_.abstol);
+  for (int k = 0; k < 8; ++k) at[k] = ss_.atol;
+  at[8] = ss_.atol * s_.crane.hydraulics.pn * s_.crane.cylinders[0].area;
+  for (int k = kStateSize; k < n; ++k)
+    at[k] = k < kStateSize + 6 ? ss_.atol * s_.crane.hydraulics.pn : ss_.atol;
+}
 
-  // CVODE: BDF, dense Newton, analytic Jacobian, roots; a setup failure here is a bug
-  // (or no memory), not a property of the scenario
-  auto setup = [](int flag, const char* what) {
-    if (flag < 0) throw std::runtime_error(fmt::format("{} failed: {}", what, flag_name(flag)));
-  };
-  sun.mem = CVodeCreate(CV_BDF, sun.sunctx);
-  sun.A = SUNDenseMatrix(n, n, sun.sunctx);
-  sun.LS = SUNLinSol_Dense(sun.y, sun.A, sun.sunctx);
-  if (!sun.mem || !sun.A || !sun.LS) throw std::runtime_error("cannot allocate the CVODE solver");
-  setup(CVodeInit(sun.mem, rhs, 0.0, sun.y), "CVodeInit");
-  setup(CVodeSetUserData(sun.mem, &ctx), "CVodeSetUserData");
-  setup(CVodeSetErrHandlerFn(sun.mem, on_error, &ctx), "CVodeSetErrHandlerFn");
-  setup(CVodeSVtolerances(sun.mem, ss.rtol, sun.abstol), "CVodeSVtolerances");
-  setup(CVodeSetLinearSolver(sun.mem, sun.LS, sun.A), "CVodeSetLinearSolver");
+// CVODE: BDF, dense Newton, analytic Jacobian, roots, the energy quadratures
+void Run::set_up_cvode() {
+  const int n = ctx_.n;
+  sun_.mem = CVodeCreate(CV_BDF, sun_.sunctx);
+  sun_.A = SUNDenseMatrix(n, n, sun_.sunctx);
+  sun_.LS = SUNLinSol_Dense(sun_.y, sun_.A, sun_.sunctx);
+  if (!sun_.mem || !sun_.A || !sun_.LS)
+    throw std::runtime_error("cannot allocate the CVODE solver");
+  check_setup(CVodeInit(sun_.mem, rhs, 0.0, sun_.y), "CVodeInit");
+  check_setup(CVodeSetUserData(sun_.mem, &ctx_), "CVodeSetUserData");
+  check_setup(CVodeSetErrHandlerFn(sun_.mem, on_error, &ctx_), "CVodeSetErrHandlerFn");
+  check_setup(CVodeSVtolerances(sun_.mem, ss_.rtol, sun_.abstol), "CVodeSVtolerances");
+  check_setup(CVodeSetLinearSolver(sun_.mem, sun_.LS, sun_.A), "CVodeSetLinearSolver");
   // the energy account as quadratures: integrated with the state's steps, not part of
   // its error test, so that the steps (and every other output) are the same without it
-  sun.energy = N_VNew_Serial(kEnergyTerms, sun.sunctx);
-  sun.energy_out = N_VClone(sun.energy);
-  if (!sun.energy || !sun.energy_out) throw std::runtime_error("cannot allocate the CVODE solver");
-  N_VConst(opt.energy_account ? 0.0 : std::numeric_limits<double>::quiet_NaN(), sun.energy);
-  N_VConst(std::numeric_limits<double>::quiet_NaN(), sun.energy_out);
-  if (opt.energy_account) {
-    setup(CVodeQuadInit(sun.mem, energy_rhs, sun.energy), "CVodeQuadInit");
-    setup(CVodeSetQuadErrCon(sun.mem, SUNFALSE), "CVodeSetQuadErrCon");
+  sun_.energy = N_VNew_Serial(kEnergyTerms, sun_.sunctx);
+  sun_.energy_out = N_VClone(sun_.energy);
+  if (!sun_.energy || !sun_.energy_out)
+    throw std::runtime_error("cannot allocate the CVODE solver");
+  N_VConst(opt_.energy_account ? 0.0 : std::numeric_limits<double>::quiet_NaN(), sun_.energy);
+  N_VConst(std::numeric_limits<double>::quiet_NaN(), sun_.energy_out);
+  if (opt_.energy_account) {
+    check_setup(CVodeQuadInit(sun_.mem, energy_rhs, sun_.energy), "CVodeQuadInit");
+    check_setup(CVodeSetQuadErrCon(sun_.mem, SUNFALSE), "CVodeSetQuadErrCon");
   }
+  energy_ = N_VGetArrayPointer(sun_.energy);
   // both models have an analytic Jacobian; without it CVODE takes difference quotients
-  if (opt.analytic_jacobian) setup(CVodeSetJacFn(sun.mem, jacobian), "CVodeSetJacFn");
-  setup(CVodeSetMaxNumSteps(sun.mem, ss.max_steps), "CVodeSetMaxNumSteps");
-  arm_targets(sun.mem, ctx);
+  if (opt_.analytic_jacobian) check_setup(CVodeSetJacFn(sun_.mem, jacobian), "CVodeSetJacFn");
+  check_setup(CVodeSetMaxNumSteps(sun_.mem, ss_.max_steps), "CVodeSetMaxNumSteps");
+  arm_targets(sun_.mem, ctx_);
   // the drive's damping changes like 1/Q while a spool opens and like 1/sqrt(s) with
   // the load, so a Jacobian kept from earlier steps misstates the stiffness and lets
   // Newton stop before it has converged (seen as repeated error-test failures):
   // a fresh Jacobian at every step costs less than the failures it prevents. The
   // compressible model keeps CVODE's reuse: there a Jacobian every step took 2-3 times
   // the CPU time for the same steps (docs/HYDRAULICS.md §4)
-  if (!ctx.compressible) {
-    setup(CVodeSetJacEvalFrequency(sun.mem, 1), "CVodeSetJacEvalFrequency");
-    setup(CVodeSetLSetupFrequency(sun.mem, 1), "CVodeSetLSetupFrequency");
+  if (!ctx_.compressible) {
+    check_setup(CVodeSetJacEvalFrequency(sun_.mem, 1), "CVodeSetJacEvalFrequency");
+    check_setup(CVodeSetLSetupFrequency(sun_.mem, 1), "CVodeSetLSetupFrequency");
   }
-
   // samples between CVODE's steps come from its interpolating polynomial
-  sun.y_out = N_VClone(sun.y);
-  auto record_state = [&](double t, const double* state, const double* energy) {
-    if (opt.record_samples)
-      res.samples.push_back(
-          make_sample(run, ctx.open, t, state, energy, &ctx.geo, opt.sample_loads));
-  };
-  double* energy = N_VGetArrayPointer(sun.energy);
-  auto record = [&](double t) { record_state(t, y, energy); };
-  // CVODE restarted at time t from y and the energy integrals so far
-  auto reinit = [&](double t) {
-    CVodeReInit(sun.mem, t, sun.y);
-    if (opt.energy_account) CVodeQuadReInit(sun.mem, sun.energy);
-  };
-  auto finish = [&](StopReason r, double t, std::string msg, std::string flag = {}) {
-    res.status = {r, t, std::move(flag), std::move(msg)};
-  };
+  sun_.y_out = N_VClone(sun_.y);
+}
 
-  record(0.0);
-  long k_next = 1;
-  long steps_since_output = 0;
-  double t = 0.0;
-  bool stopped = false;
-  bool restart = false;
-  for (std::size_t si = 0; si < segs.size() && !stopped; ++si) {
-    const Segment seg = segs[si];
-    // restart at the corner with the valve states of this segment; valves that close
-    // here stop their rods by an impulse along the held coordinates
-    if (restart) {
-      add_stats(sun.mem, res.stats);
-      bool closing = false;
-      // (in the compressible model a closed valve traps the oil: no constraint, no impulse)
-      for (int i = 0; i < 3; ++i) closing |= ctx.open[i] && !seg.open[i] && !ctx.compressible;
-      ctx.open = seg.open;
-      if (closing) {
-        const Vec4 q(y[0], y[1], y[2], y[3]), v0(y[4], y[5], y[6], y[7]);
-        const Vec4 v = lock_velocities(run, ctx.open, q, v0);
-        for (int k = 0; k < 4; ++k) y[4 + k] = v[k];
-        // the kinetic energy the impulse takes out, kept so that E - E0 = W - losses
-        res.stats.lock_loss_J += kinetic_energy(run.crane, q, v0) - kinetic_energy(run.crane, q, v);
-      }
-      reinit(seg.t0);
-    }
-    restart = true;
-    ++res.stats.restarts;
-    CVodeSetStopTime(sun.mem, seg.t1);
+double Run::grid_time(long k) const {
+  return k == n_grid_ + 1 ? ss_.t_end : double(k) * ss_.output_dt;
+}
 
-    while (t < seg.t1) {
-      // grid times that rounding put at or behind the current time (a corner or a
-      // target a few ulps past a grid point): record the state here instead of asking
-      // CVODE for a time it has passed
-      while (opt.record_samples && k_next < n_out && grid_time(k_next) <= t + kTimeEps * (1.0 + t)) {
-        record(t);
-        ++k_next;
-      }
-      if (seg.t1 - t <= kTimeEps * (1.0 + t)) break;
-      if (opt.stop_flag && *opt.stop_flag) {
-        finish(StopReason::interrupted, t, fmt::format("interrupted at t = {:.6g} s", t));
-        stopped = true;
-        break;
-      }
-      // one step at a time to the corner; the grid times the step passed (before a
-      // root, if it found one) are sampled from CVODE's interpolant
-      const int flag = CVode(sun.mem, seg.t1, sun.y, &t, CV_ONE_STEP);
-      ++steps_since_output;
-      if (flag >= 0 && opt.energy_account) {
-        double t_quad;
-        CVodeGetQuad(sun.mem, &t_quad, sun.energy);
-      }
-      while (flag >= 0 && opt.record_samples && k_next < n_out &&
-             grid_time(k_next) < t - kTimeEps * (1.0 + t)) {
-        CVodeGetDky(sun.mem, grid_time(k_next), 0, sun.y_out);
-        if (opt.energy_account) CVodeGetQuadDky(sun.mem, grid_time(k_next), 0, sun.energy_out);
-        record_state(grid_time(k_next), N_VGetArrayPointer(sun.y_out),
-                     N_VGetArrayPointer(sun.energy_out));
-        ++k_next;
-        steps_since_output = 0;
-      }
-      // solver.max_steps bounds the work between two outputs, as CVODE's own limit
-      // would in its normal mode
-      if (flag >= 0 && steps_since_output > ss.max_steps) {
-        finish(StopReason::solver_failure, t,
-               fmt::format("CVODE failed at t = {:.6g} s: more than solver.max_steps = {} steps "
-                           "since the last output",
-                           t, ss.max_steps),
-               "CV_TOO_MUCH_WORK");
-        stopped = true;
-        break;
-      }
-      if (flag == CV_ROOT_RETURN) {
-        int found[kGeometricRoots + 3] = {0, 0, 0, 0, 0, 0};
-        CVodeGetRootInfo(sun.mem, found);
-        // a target reached: that valve starts closing; cut the time axis anew from here
-        bool target = false;
-        for (int j = 0; j < ctx.n_targets; ++j) {
-          if (!found[kGeometricRoots + j]) continue;
-          start_closing(run.crane.cylinders[ctx.targets[j]], t);
-          target = true;
-        }
-        if (target && !found[0] && !found[1] && !found[2]) {
-          add_stats(sun.mem, res.stats);
-          reinit(t);
-          ++res.stats.restarts;
-          arm_targets(sun.mem, ctx);
-          segs = segments(run, t);
-          si = static_cast<std::size_t>(-1);  // the loop's ++si starts the new list
-          restart = false;
-          break;
-        }
-        // a geometric limit: record the state there and end the run
-        record(t);
-        res.status = geometric_stop(found, t, y);
-        stopped = true;
-        break;
-      }
-      if (flag < 0) {
-        CVodeGetCurrentTime(sun.mem, &t);
-        finish(StopReason::solver_failure, t,
-               fmt::format("CVODE failed at t = {:.6g} s: {}", t, ctx.last_error), flag_name(flag));
-        stopped = true;
-        break;
-      }
+void Run::record_sample(double t, const double* state, const double* energy) {
+  if (opt_.record_samples)
+    res_.samples.push_back(
+        make_sample(s_, ctx_.open, t, state, energy, &ctx_.geo, opt_.sample_loads));
+}
+
+// CVODE restarted at time t from y and the energy integrals so far
+void Run::reinit(double t) {
+  CVodeReInit(sun_.mem, t, sun_.y);
+  if (opt_.energy_account) CVodeQuadReInit(sun_.mem, sun_.energy);
+}
+
+Run::End Run::stop(StopReason r, std::string msg, std::string flag) {
+  res_.status = {r, t_, std::move(flag), std::move(msg)};
+  return End::stopped;
+}
+
+// restart at the corner with the valve states of this segment; valves that close
+// here stop their rods by an impulse along the held coordinates
+void Run::restart_at_corner(const Segment& seg) {
+  add_stats(sun_.mem, res_.stats);
+  bool closing = false;
+  // (in the compressible model a closed valve traps the oil: no constraint, no impulse)
+  for (int i = 0; i < 3; ++i) closing |= ctx_.open[i] && !seg.open[i] && !ctx_.compressible;
+  ctx_.open = seg.open;
+  if (closing) {
+    const Vec4 q(y_[0], y_[1], y_[2], y_[3]), v0(y_[4], y_[5], y_[6], y_[7]);
+    const Vec4 v = lock_velocities(s_, ctx_.open, q, v0);
+    for (int k = 0; k < 4; ++k) y_[4 + k] = v[k];
+    // the kinetic energy the impulse takes out, kept so that E - E0 = W - losses
+    res_.stats.lock_loss_J += kinetic_energy(s_.crane, q, v0) - kinetic_energy(s_.crane, q, v);
+  }
+  reinit(seg.t0);
+}
+
+// integrates from t_ to the corner t1, where CVODE stops exactly
+Run::End Run::integrate_segment(double t1) {
+  // every segment counts as a start in the statistics (a restart at a target counts
+  // once more, in on_root)
+  ++res_.stats.restarts;
+  CVodeSetStopTime(sun_.mem, t1);
+  while (t_ < t1) {
+    record_grid_times_reached();
+    if (t1 - t_ <= kTimeEps * (1.0 + t_)) break;
+    if (opt_.stop_flag && *opt_.stop_flag)
+      return stop(StopReason::interrupted, fmt::format("interrupted at t = {:.6g} s", t_));
+    const int flag = step(t1);
+    if (flag < 0) {
+      CVodeGetCurrentTime(sun_.mem, &t_);
+      return stop(StopReason::solver_failure,
+                  fmt::format("CVODE failed at t = {:.6g} s: {}", t_, ctx_.last_error),
+                  flag_name(flag));
     }
+    // solver.max_steps bounds the work between two outputs, as CVODE's own limit
+    // would in its normal mode
+    if (steps_since_output_ > ss_.max_steps)
+      return stop(StopReason::solver_failure,
+                  fmt::format("CVODE failed at t = {:.6g} s: more than solver.max_steps = {} "
+                              "steps since the last output",
+                              t_, ss_.max_steps),
+                  "CV_TOO_MUCH_WORK");
+    if (flag == CV_ROOT_RETURN) return on_root();
   }
-  add_stats(sun.mem, res.stats);
-  if (!stopped) {
-    // a final point between grid points is recorded once
-    if (opt.record_samples && (res.samples.empty() || res.samples.back().t < t)) record(t);
-    finish(StopReason::completed, t, fmt::format("completed at t = {:.6g} s", t));
+  return End::corner;
+}
+
+// grid times that rounding put at or behind the current time (a corner or a target a
+// few ulps past a grid point): record the state here instead of asking CVODE for a
+// time it has passed
+void Run::record_grid_times_reached() {
+  while (opt_.record_samples && k_next_ < n_out_ &&
+         grid_time(k_next_) <= t_ + kTimeEps * (1.0 + t_)) {
+    record_current();
+    ++k_next_;
   }
-  // the energy account up to the end of the run
-  for (int i = 0; i < 3; ++i) res.energy[i] = EnergyFlows::from_array(energy + i * EnergyFlows::kTerms);
-  res.mechanical_energy_change = std::numeric_limits<double>::quiet_NaN();
-  if (opt.energy_account) {
-    const Vec4 q0(init[0], init[1], init[2], init[3]), v0(init[4], init[5], init[6], init[7]);
-    const Vec4 q(y[0], y[1], y[2], y[3]), v(y[4], y[5], y[6], y[7]);
-    res.mechanical_energy_change = kinetic_energy(run.crane, q, v) + potential_energy(run.crane, q) -
-                                   kinetic_energy(run.crane, q0, v0) - potential_energy(run.crane, q0);
+}
+
+// one step towards the corner t1; the grid times the step passed (before a root, if it
+// found one) are sampled from CVODE's interpolant. Returns CVODE's flag.
+int Run::step(double t1) {
+  const int flag = CVode(sun_.mem, t1, sun_.y, &t_, CV_ONE_STEP);
+  ++steps_since_output_;
+  if (flag < 0) return flag;
+  if (opt_.energy_account) {
+    double t_quad;
+    CVodeGetQuad(sun_.mem, &t_quad, sun_.energy);
   }
-  res.stats.wall_time_s =
+  while (opt_.record_samples && k_next_ < n_out_ &&
+         grid_time(k_next_) < t_ - kTimeEps * (1.0 + t_)) {
+    const double tk = grid_time(k_next_);
+    CVodeGetDky(sun_.mem, tk, 0, sun_.y_out);
+    if (opt_.energy_account) CVodeGetQuadDky(sun_.mem, tk, 0, sun_.energy_out);
+    record_sample(tk, N_VGetArrayPointer(sun_.y_out), N_VGetArrayPointer(sun_.energy_out));
+    ++k_next_;
+    steps_since_output_ = 0;
+  }
+  return flag;
+}
+
+// a root at t_: targets reached and no geometric limit restart CVODE here; a geometric
+// limit ends the run
+Run::End Run::on_root() {
+  int found[kGeometricRoots + 3] = {0, 0, 0, 0, 0, 0};
+  CVodeGetRootInfo(sun_.mem, found);
+  // a target reached: that valve starts closing; CVODE restarts here and simulate()
+  // cuts the time axis anew
+  bool target = false;
+  for (int j = 0; j < ctx_.n_targets; ++j) {
+    if (!found[kGeometricRoots + j]) continue;
+    start_closing(s_.crane.cylinders[ctx_.targets[j]], t_);
+    target = true;
+  }
+  if (target && !found[0] && !found[1] && !found[2]) {
+    add_stats(sun_.mem, res_.stats);
+    reinit(t_);
+    ++res_.stats.restarts;
+    arm_targets(sun_.mem, ctx_);
+    return End::target;
+  }
+  // a geometric limit: record the state there and end the run
+  record_current();
+  res_.status = geometric_stop(found, t_, y_);
+  return End::stopped;
+}
+
+// the run reached t_end
+void Run::complete() {
+  // a final point between grid points is recorded once
+  if (opt_.record_samples && (res_.samples.empty() || res_.samples.back().t < t_)) record_current();
+  stop(StopReason::completed, fmt::format("completed at t = {:.6g} s", t_));
+}
+
+// the statistics, the energy account up to the end of the run and the wall time
+SimulationResult Run::finish(std::chrono::steady_clock::time_point wall0) {
+  add_stats(sun_.mem, res_.stats);
+  for (int i = 0; i < 3; ++i)
+    res_.energy[i] = EnergyFlows::from_array(energy_ + i * EnergyFlows::kTerms);
+  res_.mechanical_energy_change = std::numeric_limits<double>::quiet_NaN();
+  if (opt_.energy_account) {
+    const InitialState& x0 = s_.initial;
+    const Vec4 q0(x0.alpha, x0.beta, x0.u3, x0.nu);
+    const Vec4 v0(x0.alpha_dot, x0.beta_dot, x0.u3_dot, x0.nu_dot);
+    const Vec4 q(y_[0], y_[1], y_[2], y_[3]), v(y_[4], y_[5], y_[6], y_[7]);
+    const Crane& c = s_.crane;
+    res_.mechanical_energy_change = kinetic_energy(c, q, v) + potential_energy(c, q) -
+                                    kinetic_energy(c, q0, v0) - potential_energy(c, q0);
+  }
+  res_.stats.wall_time_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
-  return res;
+  return std::move(res_);
+}
+
+}  // namespace
+
+SimulationResult simulate(const Scenario& sc, const SimulationOptions& opt) {
+  const auto wall0 = std::chrono::steady_clock::now();
+  // the run's workspace: its own spool schedules, rewritten when a target is reached
+  Scenario own = sc;
+  std::vector<Segment> segs = segments(own);
+  Run run(own, segs.front().open, opt);
+  // the time axis is cut at the spool corners; CVODE integrates one segment after the
+  // other and restarts at each corner but the first of a list
+  for (std::size_t si = 0; si < segs.size(); ++si) {
+    if (si > 0) run.restart_at_corner(segs[si]);
+    switch (run.integrate_segment(segs[si].t1)) {
+      case Run::End::corner:
+        break;
+      case Run::End::target:
+        // a valve started closing at its target: cut the time axis anew from here
+        segs = segments(own, run.t());
+        si = static_cast<std::size_t>(-1);  // the loop's ++si starts the new list
+        break;
+      case Run::End::stopped:
+        return run.finish(wall0);
+    }
+  }
+  run.complete();
+  return run.finish(wall0);
 }
 
 }  // namespace jibsim
