@@ -520,8 +520,8 @@ void Run::restart_at_corner(const Segment& seg) {
 
 // integrates from t_ to the corner t1, where CVODE stops exactly
 Run::End Run::integrate_segment(double t1) {
-  // every segment counts as a start in the statistics (a restart at a target counts
-  // once more, in on_root)
+  // every segment counts as one start in the statistics: the first CVodeInit, then a
+  // restart at each corner or target
   ++res_.stats.restarts;
   CVodeSetStopTime(sun_.mem, t1);
   while (t_ < t1) {
@@ -598,7 +598,6 @@ Run::End Run::on_root() {
   if (target && !found[0] && !found[1] && !found[2]) {
     add_stats(sun_.mem, res_.stats);
     reinit(t_);
-    ++res_.stats.restarts;
     arm_targets(sun_.mem, ctx_);
     return End::target;
   }

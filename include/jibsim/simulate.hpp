@@ -80,7 +80,7 @@ struct SolverStats {
   long error_test_failures = 0;
   long nonlinear_iterations = 0;
   long convergence_failures = 0;  ///< nonlinear-solver convergence failures
-  long restarts = 0;         ///< CVODE (re)initialisations at schedule corners
+  long restarts = 0;         ///< CVODE starts: the first, then one per schedule corner or target reached
   /// Kinetic energy taken out by the impulses that stop rods whose valves close
   /// while they move (a valve closed by a step; next to nothing after a ramp) [J].
   double lock_loss_J = 0.0;
