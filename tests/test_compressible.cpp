@@ -12,6 +12,7 @@
 #include "jibsim/io/scenario_toml.hpp"
 #include "jibsim/hydraulics.hpp"
 #include "jibsim/linkage.hpp"
+#include "jibsim/metrics.hpp"
 #include "jibsim/simulate.hpp"
 
 namespace jibsim {
@@ -328,19 +329,33 @@ TEST(CompressibleEnergy, WorkQuadratureMatchesTheWorkStateAndTheSampledPower) {
   EXPECT_EQ(r.samples.front().energy_supplied, 0.0);
 }
 
-TEST(CompressibleMass, IntegratedValveFlowsMatchTheOilInEachChamberWithOpenValves) {
-  // the model is a mass balance with density rho0 exp(p / K): d/dt (exp(p/K) V) =
-  // exp(p/K) Q_net exactly, so the valve flows integrated over the paper's run must
-  // give the oil in each chamber at the end. Trapezoidal rule over samples 0.1 ms
-  // apart; measured |flows - oil| <= 5e-10 of the flow through the chamber (rule and
-  // integration error), bound 1e-8 of it; a wrong area or sign would be O(1). No
-  // relief opens and no leak is set, so Q_net is the valve flow alone.
+// ln of the mixture's density over a reference, the integral of dp / K(p) with the
+// bulk modulus of mixture_bulk_modulus in closed form: with P = p + p0, a = x0 p0,
+// b = 1 - x0, 1/K = (1 - phi)/K_l + phi/P and phi = a / (b P + a),
+//     int dP / K = (P - (a/b) ln(b P + a)) / K_l + ln P - ln(b P + a)   (+ const);
+// for x0 = 0 it is P / K_l
+double log_density(const Hydraulics& h, double p) {
+  const double P = p + kAtmosphericPressure, x0 = h.air_fraction;
+  const double a = x0 * kAtmosphericPressure, b = 1.0 - x0;
+  const double Kl = h.effective_bulk_modulus();
+  if (x0 == 0.0) return P / Kl;
+  return (P - a / b * std::log(b * P + a)) / Kl + std::log(P) - std::log(b * P + a);
+}
+
+// the model is a mass balance with a density rho(p), d rho / rho = dp / K(p):
+// d/dt (rho V) = rho Q_net exactly, so the valve flows integrated over the paper's run
+// must give the oil in each chamber at the end. Trapezoidal rule over samples 0.1 ms
+// apart; measured |flows - oil| <= 5e-10 of the flow through the chamber (rule and
+// integration error), bound 1e-8 of it; a wrong area, sign or modulus would be far
+// larger. No relief opens and no leak is set, so Q_net is the valve flow alone.
+void check_mass_balance(double air_fraction) {
   Scenario s = compressible();
+  s.crane.hydraulics.air_fraction = air_fraction;
   s.solver.t_end = 3.0;
   s.solver.output_dt = 1e-4;
   const SimulationResult r = simulate(s, {.sample_loads = false});
   ASSERT_TRUE(r.status.ok()) << r.status.message;
-  const double K = s.crane.hydraulics.effective_bulk_modulus();
+  const Hydraulics& h = s.crane.hydraulics;
   const std::array<ChamberGeometry, 3> geo = chamber_geometries(s);
   for (int i = 0; i < 3; ++i) {
     const Cylinder& c = s.crane.cylinders[i];
@@ -352,8 +367,8 @@ TEST(CompressibleMass, IntegratedValveFlowsMatchTheOilInEachChamberWithOpenValve
         return side == 0 ? c.dead_volume_a + geo[i].area_a * x
                          : c.dead_volume_b + geo[i].area_b * (geo[i].stroke - x);
       };
-      auto oil = [&](const Sample& m) { return std::exp(p(m) / K) * volume(m); };
-      auto rate = [&](const Sample& m) { return std::exp(p(m) / K) * q(m); };
+      auto oil = [&](const Sample& m) { return std::exp(log_density(h, p(m))) * volume(m); };
+      auto rate = [&](const Sample& m) { return std::exp(log_density(h, p(m))) * q(m); };
       double in = 0.0, throughput = 0.0;
       for (std::size_t k = 1; k < r.samples.size(); ++k) {
         const Sample &a = r.samples[k - 1], &b = r.samples[k];
@@ -363,13 +378,69 @@ TEST(CompressibleMass, IntegratedValveFlowsMatchTheOilInEachChamberWithOpenValve
       }
       const double change = oil(r.samples.back()) - oil(r.samples.front());
       EXPECT_GT(throughput, 1e-4) << "cylinder " << i + 1 << " side " << side;  // > 0.1 L moves
-      std::printf("cylinder %d %c: |flows - oil| = %.3g of the throughput %.4g m^3\n", i + 1,
-                  side == 0 ? 'A' : 'B', std::abs(in - change) / throughput, throughput);
+      std::printf("air %g, cylinder %d %c: |flows - oil| = %.3g of the throughput %.4g m^3\n",
+                  air_fraction, i + 1, side == 0 ? 'A' : 'B', std::abs(in - change) / throughput,
+                  throughput);
       EXPECT_NEAR(in, change, 1e-8 * throughput)
           << "cylinder " << i + 1 << (side == 0 ? " A" : " B") << ": flows " << in
           << " m^3, oil " << change << " m^3";
     }
   }
+}
+
+TEST(CompressibleMass, IntegratedValveFlowsMatchTheOilInEachChamberWithOpenValves) {
+  check_mass_balance(0.0);
+}
+
+TEST(CompressibleMass, TheSameWithEntrainedAir) {
+  // 0.5 % air: the modulus falls to a third of the oil's at tank pressure
+  check_mass_balance(0.005);
+}
+
+TEST(CompressibleAir, TheMixtureModulusIsTheOilsAtHighPressureAndVanishesAtVacuum) {
+  Hydraulics h;
+  const double Kl = h.effective_bulk_modulus();
+  EXPECT_EQ(mixture_bulk_modulus(h, 1e5), Kl);  // no air: the oil's
+  h.air_fraction = 0.01;
+  // at 20 MPa the air is compressed to 1/198 of its volume: within 1e-2 of K_l
+  EXPECT_NEAR(mixture_bulk_modulus(h, 20e6), Kl, 1e-2 * Kl);
+  EXPECT_LT(mixture_bulk_modulus(h, 20e6), Kl);
+  // near vacuum the air dominates: K = P / phi -> P once P << x0 p0 = 1013 Pa (at 10 Pa
+  // absolute phi = 0.990)
+  const double P = 10.0;  // [Pa] absolute
+  EXPECT_NEAR(mixture_bulk_modulus(h, P - kAtmosphericPressure), P, 0.015 * P);
+  EXPECT_GT(mixture_bulk_modulus(h, P - kAtmosphericPressure), P);
+  // the slope against central differences (steps 1e-6 of the absolute pressure)
+  for (double p : {-9e4, -5e4, 0.0, 1e5, 1e6, 1e7}) {
+    double slope;
+    mixture_bulk_modulus(h, p, &slope);
+    const double d = 1e-6 * (p + kAtmosphericPressure);
+    const double fd = (mixture_bulk_modulus(h, p + d) - mixture_bulk_modulus(h, p - d)) / (2 * d);
+    EXPECT_NEAR(slope, fd, 1e-6 * std::abs(fd) + 1e-9) << p;
+  }
+}
+
+TEST(CompressibleAir, TheTelescopeCavitatesWithoutAirAndTheSummaryWarns) {
+  // the paper's case: gravity pulls the telescope out ahead of its supply, and its cap
+  // side falls below vacuum at about 0.19 s (the model has no cavitation); with 0.5 %
+  // air the absolute pressure stays positive and there is no warning
+  Scenario s = compressible();
+  s.solver.t_end = 1.0;
+  const HydraulicSummary dry = hydraulic_summary(s, simulate(s));
+  EXPECT_LT(dry.cylinders[2].min_pa, kVacuumGauge);
+  ASSERT_EQ(dry.warnings.size(), 1u);
+  EXPECT_NE(dry.warnings[0].find("chamber A of cylinder 3"), std::string::npos) << dry.warnings[0];
+  s.crane.hydraulics.air_fraction = 0.005;
+  const SimulationResult r = simulate(s);
+  const HydraulicSummary wet = hydraulic_summary(s, r);
+  EXPECT_TRUE(wet.warnings.empty());
+  for (const Sample& m : r.samples)
+    for (int i = 0; i < 3; ++i) {
+      ASSERT_GT(m.pa[i], kVacuumGauge) << m.t;
+      ASSERT_GT(m.pb[i], kVacuumGauge) << m.t;
+    }
+  RecordProperty("min_pA3_dry_Pa", std::to_string(dry.cylinders[2].min_pa));
+  RecordProperty("min_pA3_air_Pa", std::to_string(wet.cylinders[2].min_pa));
 }
 
 TEST(PaperEnergy, SupplyMinusThrottlingIsTheWorkAndLockImpulsesAreCounted) {

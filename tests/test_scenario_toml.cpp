@@ -233,6 +233,14 @@ TEST(ScenarioToml, NonPhysicalOverrideNamesSet) {
   EXPECT_EQ(e.key(), "crane.m1");
 }
 
+TEST(ScenarioToml, AirFractionOutsideItsRangeIsRefused) {
+  for (const char* bad : {"hydraulics.air_fraction=-0.01", "hydraulics.air_fraction=0.2"}) {
+    const InputError e = parse_error("", {bad});
+    EXPECT_EQ(e.key(), "hydraulics.air_fraction") << bad;
+  }
+  EXPECT_NO_THROW(parse_scenario("", "s.toml", {"hydraulics.air_fraction=0.01"}));
+}
+
 TEST(ScenarioToml, StribeckPeakBelowTheCoulombLevelIsRefused) {
   const InputError e =
       parse_error("", {"cylinder2.coulomb_friction=3000", "cylinder2.static_friction=1000"});
