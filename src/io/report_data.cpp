@@ -89,6 +89,13 @@ const std::vector<std::string>& report_columns() {
   return names;
 }
 
+const std::vector<std::string>& optional_report_columns() {
+  static const std::vector<std::string> names = {
+      "pA1", "pB1", "pA2", "pB2", "pA3", "pB3", "QA1", "QB1", "QA2", "QB2", "QA3", "QB3",
+      "relief1", "relief2", "relief3", "energy_supplied", "energy_dissipated", "energy", "work"};
+  return names;
+}
+
 const std::vector<double>& RunOutputs::column(const std::string& name) const {
   const auto it = columns.find(name);
   assert(it != columns.end());
@@ -107,14 +114,19 @@ void parse_trajectory_csv(std::istream& in, const std::string& source, RunOutput
     return true;
   };
 
-  // the header: every needed column must be present, once
+  // the header: every needed column must be present, once; the optional ones at most once
   std::string_view line;
   if (!next_line(line) || line.empty()) throw InputError(source, "line 1", "", "empty file, no header row");
   std::vector<std::string_view> cells;
   split(line, cells);
   const std::size_t width = cells.size();
   std::vector<int> slot(width, -1);  // cell index -> index into report_columns(), or -1
-  const std::vector<std::string>& wanted = report_columns();
+  static const std::vector<std::string> wanted = [] {
+    std::vector<std::string> all = report_columns();
+    all.insert(all.end(), optional_report_columns().begin(), optional_report_columns().end());
+    return all;
+  }();
+  const std::size_t needed = report_columns().size();  // the first `needed` of `wanted`
   std::vector<std::vector<double>*> target(wanted.size(), nullptr);
   for (std::size_t c = 0; c < width; ++c) {
     for (std::size_t w = 0; w < wanted.size(); ++w) {
@@ -124,7 +136,7 @@ void parse_trajectory_csv(std::istream& in, const std::string& source, RunOutput
       slot[c] = static_cast<int>(w);
     }
   }
-  for (std::size_t w = 0; w < wanted.size(); ++w)
+  for (std::size_t w = 0; w < needed; ++w)
     if (!target[w])
       throw InputError(source, "header", std::string(line.substr(0, 60)), "no column '" + wanted[w] + "'");
 
@@ -185,6 +197,10 @@ RunOutputs read_run_outputs(const std::string& dir) {
     throw InputError(source, "scenario", "", "missing (not a summary.json of `jibsim run`?)");
   const nlohmann::json& sc = out.summary["scenario"];
   out.scenario_name = sc.contains("name") && sc["name"].is_string() ? sc["name"].get<std::string>() : "unnamed";
+  const nlohmann::json* hyd = sc.contains("hydraulics") ? &sc["hydraulics"] : nullptr;
+  out.hydraulics_model = hyd && hyd->is_object() && hyd->contains("model") && (*hyd)["model"].is_string()
+                             ? (*hyd)["model"].get<std::string>()
+                             : "paper";
   for (const char* key : {"status", "solver", "paper_table"})
     if (!out.summary.contains(key)) throw InputError(source, key, "", "missing");
 
