@@ -267,7 +267,7 @@ TEST_F(ReportCli, FiguresArePngsOfTheRightSizeAndNotBlank) {
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.out.find("report.html"), std::string::npos);
 
-  for (const FigureSpec& f : report_figure_specs()) {
+  for (const FigureSpec& f : report_figure_specs(read_run_outputs(run.string()))) {
     const fs::path png_path = run / "figures" / (f.id + ".png");
     const fs::path svg_path = run / "figures" / (f.id + ".svg");
     ASSERT_TRUE(fs::exists(png_path)) << png_path;
@@ -311,7 +311,7 @@ TEST_F(ReportCli, ReportHtmlIsSelfContained) {
   // one inlined image per figure
   std::size_t images = 0;
   for (std::size_t at = 0; (at = html.find("data:image/svg+xml;base64,", at)) != std::string::npos; ++at) ++images;
-  EXPECT_EQ(images, report_figure_specs().size());
+  EXPECT_EQ(images, report_figure_specs(read_run_outputs(run.string())).size());
 }
 
 TEST_F(ReportCli, MissingDirectoryIsExit3) {

@@ -47,7 +47,14 @@ set key outside bottom center horizontal noopaque samplen 2.5 spacing 1.2 width 
 set linetype 1 lc rgb '#0072b2' lw 2
 set linetype 2 lc rgb '#d55e00' lw 2
 set linetype 3 lc rgb '#009e73' lw 2
-set linetype 4 lc rgb '#555555' lw 1.5 dt 2
+set linetype 4 lc rgb '#222222' lw 1.5 dt (7,5)
+set linetype 5 lc rgb '#0072b2' lw 2 dt 2
+set linetype 6 lc rgb '#d55e00' lw 2 dt 2
+set linetype 7 lc rgb '#009e73' lw 2 dt 2
+set linetype 8 lc rgb '#56b4e9' lw 3 dt 3
+set linetype 9 lc rgb '#e69f00' lw 3 dt 3
+set linetype 10 lc rgb '#7fd8b4' lw 3 dt 3
+set linetype 11 lc rgb '#8fd6bd' lw 6
 set tics out nomirror
 set mxtics
 set mytics
@@ -76,7 +83,8 @@ std::string plot_command(const FigureSpec& f, const std::string& block, std::siz
     parts.push_back("NaN with points pt 5 ps 1.4 lc rgb '#333333' title 'end'");
   } else {
     for (std::size_t s = 0; s < f.series.size(); ++s)
-      parts.push_back(fmt::format("{} using 1:{} with lines lt {} title {}", block, s + 2, s + 1,
+      parts.push_back(fmt::format("{} using 1:{} with lines lt {} title {}", block, s + 2,
+                                  f.series[s].line ? f.series[s].line : int(s) + 1,
                                   gp_quote(f.series[s].label)));
   }
   std::string cmd = "plot ";
@@ -104,33 +112,73 @@ double degree_tick_step(const RunOutputs& run, const FigureSpec& f) {
 // ---------------------------------------------------------------------------------------
 // the figures
 
-const std::vector<FigureSpec>& report_figure_specs() {
+const std::vector<FigureSpec>& all_figure_specs() {
+  constexpr double kMPa = 1e-6, kLitresPerMinute = 6e4, kKiloJoule = 1e-3;  // per SI unit
   static const std::vector<FigureSpec> specs = {
       {"fig3_angles", "Fig. 3: angles of the jib sections", "time t [s]", "angle [rad]", "time",
-       {{"alpha", "α, first section", 1.0}, {"beta", "β, second section", 1.0}}, false, true},
+       {{"alpha", "α, first section", 1.0}, {"beta", "β, second section", 1.0}}, false, true, ""},
       {"fig4_rod_speeds", "Fig. 4: rod speeds of the cylinders", "time t [s]", "rod speed [m/s]",
        "time",
        {{"u1_dot", "dU1/dt, cylinder 1", 1.0},
         {"u2_dot", "dU2/dt, cylinder 2", 1.0},
         {"u3_dot", "dU3/dt, telescope", 1.0}},
-       false, false},
+       false, false, ""},
       {"fig5_angular_speeds", "Fig. 5: angular speeds of the jib sections", "time t [s]",
        "angular speed [rad/s]", "time",
        {{"alpha_dot", "dα/dt, first section", 1.0}, {"beta_dot", "dβ/dt, second section", 1.0}},
-       false, false},
+       false, false, ""},
       {"fig6_pressures", "Fig. 6: working-chamber pressures", "time t [s]", "pressure [MPa]", "time",
        {{"p1", "p1, cylinder 1", 1e-6}, {"p2", "p2, cylinder 2", 1e-6}, {"p3", "p3, telescope", 1e-6}},
-       false, false},
+       false, false, ""},
       {"fig7_cargo_angle", "Fig. 7: cargo rope angle from the vertical", "time t [s]", "ν [rad]",
-       "time", {{"nu", "ν, cargo", 1.0}}, false, true},
+       "time", {{"nu", "ν, cargo", 1.0}}, false, true, ""},
       {"cargo_path", "Path of the cargo and the boom tip", "horizontal x from the pivot O [m]",
        "height y above the pivot O [m]", "cargo_x",
        {{"cargo_x", "cargo", 1.0}, {"cargo_y", "", 1.0}, {"tip_x", "boom tip", 1.0}, {"tip_y", "", 1.0}},
-       true, false},
+       true, false, ""},
       {"outreach", "Outreach: horizontal distance from the column axis", "time t [s]",
-       "outreach [m]", "time", {{"cargo_x", "cargo", 1.0}, {"tip_x", "boom tip", 1.0}}, false, false},
+       "outreach [m]", "time", {{"cargo_x", "cargo", 1.0}, {"tip_x", "boom tip", 1.0}}, false, false, ""},
+      // the compressible model's chambers (docs/HYDRAULICS.md §5): a colour per cylinder,
+      // A (cap side) solid, B (rod side) dashed, relief dotted
+      {"chamber_pressures", "Chamber pressures, A cap side, B rod side", "time t [s]",
+       "pressure [MPa]", "time",
+       {{"pA1", "pA1", kMPa, false, 1}, {"pB1", "pB1", kMPa, false, 5},
+        {"pA2", "pA2", kMPa, false, 2}, {"pB2", "pB2", kMPa, false, 6},
+        {"pA3", "pA3", kMPa, false, 3}, {"pB3", "pB3", kMPa, false, 7}},
+       false, false, "compressible"},
+      {"valve_flows", "Valve flows into the chambers and relief flows", "time t [s]",
+       "flow [L/min]", "time",
+       {{"QA1", "QA1", kLitresPerMinute, false, 1}, {"QB1", "QB1", kLitresPerMinute, false, 5},
+        {"QA2", "QA2", kLitresPerMinute, false, 2}, {"QB2", "QB2", kLitresPerMinute, false, 6},
+        {"QA3", "QA3", kLitresPerMinute, false, 3}, {"QB3", "QB3", kLitresPerMinute, false, 7},
+        {"relief1", "relief 1", kLitresPerMinute, false, 8},
+        {"relief2", "relief 2", kLitresPerMinute, false, 9},
+        {"relief3", "relief 3", kLitresPerMinute, false, 10}},
+       false, false, "compressible"},
+      // the energy account (docs/HYDRAULICS.md §6); the work, dashed, lies on the crane's
+      // gain, a broad pale line, when the mechanical balance closes
+      {"energy", "Energy since the start", "time t [s]", "energy [kJ]", "time",
+       {{"energy_supplied", "hydraulic input (supply − tank)", kKiloJoule},
+        {"energy_dissipated", "dissipated", kKiloJoule},
+        {"energy", "crane's gain (kinetic + potential)", kKiloJoule, true, 11},
+        {"work", "work of the cylinders", kKiloJoule}},
+       false, false, ""},
   };
   return specs;
+}
+
+std::vector<FigureSpec> report_figure_specs(const RunOutputs& run) {
+  auto drawable = [&](const SeriesSpec& s) {
+    if (!run.has_column(s.column)) return false;
+    const std::vector<double>& v = run.column(s.column);
+    return std::any_of(v.begin(), v.end(), [](double x) { return std::isfinite(x); });
+  };
+  std::vector<FigureSpec> out;
+  for (const FigureSpec& f : all_figure_specs())
+    if ((f.model.empty() || f.model == run.hydraulics_model) &&
+        std::all_of(f.series.begin(), f.series.end(), drawable))
+      out.push_back(f);
+  return out;
 }
 
 std::vector<std::size_t> thin_for_plot(const std::vector<const std::vector<double>*>& series,
@@ -169,7 +217,7 @@ std::vector<std::size_t> thin_for_plot(const std::vector<const std::vector<doubl
 }
 
 std::vector<Figure> make_figures(const RunOutputs& run, const FigureOptions& options) {
-  const std::vector<FigureSpec>& specs = report_figure_specs();
+  const std::vector<FigureSpec> specs = report_figure_specs(run);
   const std::string program = gnuplot_program(options.gnuplot);
   const TemporaryDirectory temp(options.work_dir, ".figures.tmp");
 
@@ -191,13 +239,21 @@ std::vector<Figure> make_figures(const RunOutputs& run, const FigureOptions& opt
     std::vector<const std::vector<double>*> thinned_by(cols.begin() + (f.path ? 0 : 1), cols.end());
     const std::vector<std::size_t> keep = thin_for_plot(thinned_by, options.max_points);
     points[k] = keep.size();
+
+    // per column the factor to the axis unit and what is subtracted first
+    std::vector<double> scale(cols.size(), 1.0), origin(cols.size(), 0.0);
+    for (std::size_t c = f.path ? 0 : 1; c < cols.size(); ++c) {
+      const SeriesSpec& s = f.series[f.path ? c : c - 1];
+      scale[c] = s.scale;
+      if (!s.from_start) continue;
+      const auto first = std::find_if(cols[c]->begin(), cols[c]->end(), [](double x) { return std::isfinite(x); });
+      if (first != cols[c]->end()) origin[c] = *first;
+    }
     script += fmt::format("$d{} << EOD\n", k);
     auto it = std::back_inserter(script);
     for (std::size_t i : keep) {
-      for (std::size_t c = 0; c < cols.size(); ++c) {
-        const double scale = f.path ? f.series[c].scale : (c == 0 ? 1.0 : f.series[c - 1].scale);
-        fmt::format_to(it, "{}{}", c ? " " : "", gp_number((*cols[c])[i] * scale));
-      }
+      for (std::size_t c = 0; c < cols.size(); ++c)
+        fmt::format_to(it, "{}{}", c ? " " : "", gp_number(((*cols[c])[i] - origin[c]) * scale[c]));
       script += '\n';
     }
     script += "EOD\n";

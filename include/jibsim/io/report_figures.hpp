@@ -1,5 +1,10 @@
-// report_figures.hpp - the paper's figures (Fig. 3-7) and the cargo's path and
-// outreach, drawn by gnuplot as SVG and PNG from a run's outputs.
+// report_figures.hpp - the paper's figures (Fig. 3-7), the cargo's path and
+// outreach, the chambers of the compressible model and the energy account,
+// drawn by gnuplot as SVG and PNG from a run's outputs.
+//
+// Which figures a run gets depends on the run: the chamber pressures and valve
+// flows only for the compressible model, the energy figure only when the CSV has
+// the energy columns (older trajectories lack them).
 //
 // gnuplot runs as a child process without a shell: the data go inline into a
 // script written to a private temporary directory, the script names its output
@@ -29,6 +34,8 @@ struct SeriesSpec {
   std::string column;
   std::string label;
   double scale = 1.0;
+  bool from_start = false;  ///< plot the change since the first finite value
+  int line = 0;             ///< gnuplot linetype of the figures' settings; 0: the series' place
 };
 
 /// What one figure shows.
@@ -40,10 +47,15 @@ struct FigureSpec {
   std::vector<SeriesSpec> series;  ///< for a path: pairs (x, y) of columns
   bool path = false;               ///< an x-y path drawn with equal scales
   bool degrees_on_y2 = false;      ///< a second y axis in degrees for angles in rad
+  std::string model;               ///< only for runs of this hydraulics model; empty: every run
 };
 
-/// The figures of the report, in order.
-const std::vector<FigureSpec>& report_figure_specs();
+/// Every figure a report can have, in order.
+const std::vector<FigureSpec>& all_figure_specs();
+
+/// The figures of `run`'s report, in order: those of all_figure_specs() of its
+/// hydraulics model whose columns are all in the CSV with some finite value.
+std::vector<FigureSpec> report_figure_specs(const RunOutputs& run);
 
 /// Where gnuplot put the plot area in the SVG: axis ranges and the matching
 /// SVG coordinates (y down), so that a page can place a cursor on the figure.
@@ -76,7 +88,7 @@ struct FigureOptions {
 std::vector<std::size_t> thin_for_plot(const std::vector<const std::vector<double>*>& series,
                                        std::size_t max_points);
 
-/// Draws every figure of report_figure_specs(). Throws InputError("gnuplot", ...)
+/// Draws every figure of report_figure_specs(run). Throws InputError("gnuplot", ...)
 /// when gnuplot cannot be started or fails, with its own message.
 std::vector<Figure> make_figures(const RunOutputs& run, const FigureOptions& options);
 
