@@ -1,7 +1,8 @@
 // report.cpp - puts a run's report together: reads the outputs, draws the
-// figures with gnuplot, places the crane's pins for the thinned animation
-// frames, checks them against the CSV's cylinder lengths, and writes
-// DIR/figures/ and DIR/report.html as one set of files.
+// figures with gnuplot, tabulates the loads and the energy (report_tables.hpp),
+// places the crane's pins for the thinned animation frames, checks them against
+// the CSV's cylinder lengths, and writes DIR/figures/ and DIR/report.html as one
+// set of files.
 #include "jibsim/io/report.hpp"
 
 #include <algorithm>
@@ -14,6 +15,7 @@
 #include "jibsim/error.hpp"
 #include "jibsim/io/file_set.hpp"
 #include "jibsim/io/report_pose.hpp"
+#include "jibsim/io/report_tables.hpp"
 
 namespace jibsim::io {
 
@@ -319,7 +321,8 @@ std::string report_html(const RunOutputs& run, const std::vector<Figure>& figure
   // header and status
   h += fmt::format("<header><h1>jibsim report <span class=\"scenario\">{}</span></h1>\n", name);
   h += status_section(run);
-  h += "<nav><a href=\"#animation\">Animation</a> <a href=\"#figures\">Figures</a> "
+  h += "<nav><a href=\"#animation\">Animation</a> <a href=\"#loads\">Loads</a> "
+       "<a href=\"#energy\">Energy</a> <a href=\"#figures\">Figures</a> "
        "<a href=\"#paper\">Paper's table</a> <a href=\"#solver\">Solver</a> "
        "<a href=\"#scenario\">Scenario</a></nav></header>\n<main>\n";
 
@@ -343,7 +346,9 @@ std::string report_html(const RunOutputs& run, const std::vector<Figure>& figure
       "click a time figure to jump there.</p>\n</section>\n",
       frames.size(), run.rows, max_u1_error, max_u2_error);
 
-  // the figures, the paper's table, solver and scenario
+  // loads and energy, the figures, the paper's table, solver and scenario
+  h += "<section id=\"loads\"><h2>Loads</h2>\n" + loads_tables(run.summary) + "</section>\n";
+  h += "<section id=\"energy\"><h2>Energy account</h2>\n" + energy_tables(run.summary) + "</section>\n";
   h += "<section id=\"figures\"><h2>Figures</h2>\n" + figures_section(figures) + "</section>\n";
   h += "<section id=\"paper\"><h2>The paper's table: reported beside computed</h2>\n" +
        paper_table_section(run) + "</section>\n";

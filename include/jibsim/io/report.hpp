@@ -2,7 +2,8 @@
 // made from DIR/trajectory.csv and DIR/summary.json.
 //
 // report.html is one self-contained page (no network): the run's status and
-// solver statistics, the paper's table, the gnuplot figures inlined as images
+// solver statistics, the loads and the energy account, the paper's table, the
+// gnuplot figures inlined as images
 // with a time cursor, and the crane animated to scale from thinned frames whose
 // pin positions come from report_pose.hpp. All files of a report are written as
 // one set (file_set.hpp): after an error none of them is new.
