@@ -1,8 +1,10 @@
 // test_report.cpp - the report of a run (report.hpp and its parts): the drawing's
 // pins reproduce the linkage model's cylinder lengths, the thinning keeps the
-// peaks, the figures are PNGs of the right size with something drawn on them,
-// report.html is self-contained, and `jibsim report` on a missing or corrupt
-// directory says what is wrong and exits 3 without writing anything.
+// peaks, the figures are PNGs of the right size with something drawn on them and
+// depend on the run's model and columns, the Loads and Energy tables show the
+// summary's numbers (a null as "–", an old summary with a note), report.html is
+// self-contained, and `jibsim report` on a missing or corrupt directory says what
+// is wrong and exits 3 without writing anything.
 #include <gtest/gtest.h>
 #include <zlib.h>
 
@@ -11,9 +13,14 @@
 #include <cstdint>
 #include <cstdlib>
 #include <filesystem>
+#include <regex>
 #include <set>
+#include <sstream>
 #include <string>
 #include <vector>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
 
 #include "jibsim/error.hpp"
 #include "jibsim/io/report.hpp"
@@ -115,6 +122,106 @@ bool decode_png(const std::string& bytes, Png& png, std::string& why) {
     }
   }
   return true;
+}
+
+// a figure of the report in DIR/figures: SVG and PNG, the PNG of the right size and
+// not blank (a few per cent of the pixels differ from the background, in many shades)
+void expect_figure_drawn(const fs::path& run, const std::string& id) {
+  const fs::path png_path = run / "figures" / (id + ".png");
+  const fs::path svg_path = run / "figures" / (id + ".svg");
+  ASSERT_TRUE(fs::exists(png_path)) << png_path;
+  ASSERT_TRUE(fs::exists(svg_path)) << svg_path;
+  EXPECT_NE(read_text(svg_path).find("<svg"), std::string::npos);
+
+  Png png;
+  std::string why;
+  ASSERT_TRUE(decode_png(read_text(png_path), png, why)) << id << ": " << why;
+  EXPECT_EQ(png.width, std::uint32_t(kPngWidth)) << id;
+  EXPECT_EQ(png.height, std::uint32_t(kPngHeight)) << id;
+  std::set<std::uint32_t> colours;
+  std::size_t ink = 0;
+  const std::size_t n = std::size_t(png.width) * png.height;
+  for (std::size_t i = 0; i < n; ++i) {
+    std::uint32_t key = 0;
+    for (int c = 0; c < std::min(png.channels, 3); ++c) key = key << 8 | png.pixels[i * png.channels + c];
+    colours.insert(key);
+    const unsigned char* px = &png.pixels[i * png.channels];
+    if (px[0] < 200 || px[std::min(png.channels, 3) - 1] < 200) ++ink;
+  }
+  const double share = double(ink) / double(n);
+  EXPECT_GT(share, 0.01) << id << " looks blank";
+  EXPECT_LT(share, 0.5) << id << " looks filled";
+  EXPECT_GT(colours.size(), 20u) << id;
+}
+
+// ---------------------------------------------------------------------------------------
+// reading the page: table cells, visible text
+
+// the text of each cell of row `row` (0: the first of tbody) of the table `id`, tags removed
+std::vector<std::string> table_row(const std::string& html, const std::string& id, std::size_t row) {
+  std::vector<std::string> cells;
+  std::size_t at = html.find("id=\"" + id + "\"");
+  if (at == std::string::npos) return cells;
+  at = html.find("<tbody>", at);
+  for (std::size_t r = 0; r <= row && at != std::string::npos; ++r) at = html.find("<tr", at + 1);
+  if (at == std::string::npos) return cells;
+  const std::size_t end = html.find("</tr>", at);
+  for (std::size_t c = html.find("<t", at + 3); c < end; c = html.find("<t", c + 1)) {
+    const std::size_t open = html.find('>', c) + 1, close = html.find("</t", open);
+    cells.push_back(std::regex_replace(html.substr(open, close - open), std::regex("<[^>]*>"), ""));
+    c = close;
+  }
+  return cells;
+}
+
+// what a reader sees: the page without its scripts and inlined images (by hand:
+// std::regex recurses per character and a page holds megabytes of them)
+std::string visible_text(const std::string& html) {
+  std::string t;
+  for (std::size_t at = 0; at < html.size();) {
+    const std::size_t script = html.find("<script", at), image = html.find("data:image/", at);
+    const std::size_t next = std::min(script, image);
+    t += html.substr(at, next - at);
+    if (next == std::string::npos) break;
+    at = next == script ? html.find("</script>", next) : html.find('"', next);
+    if (at == std::string::npos) break;
+  }
+  return t;
+}
+
+// whether the text shows a non-finite number as "nan" or "inf"
+bool shows_non_finite(const std::string& text) {
+  return std::regex_search(text, std::regex("\\b(nan|inf|infinity)\\b", std::regex::icase));
+}
+
+// the CSV without the columns `drop`, as written before they existed
+std::string without_columns(const std::string& csv, const std::set<std::string>& drop) {
+  std::istringstream in(csv);
+  std::string out, line;
+  std::vector<bool> keep;
+  while (std::getline(in, line)) {
+    std::vector<std::string> cells;
+    std::istringstream ls(line);
+    for (std::string cell; std::getline(ls, cell, ',');) cells.push_back(cell);
+    if (!line.empty() && line.back() == ',') cells.push_back("");
+    if (keep.empty())
+      for (const std::string& name : cells) keep.push_back(!drop.count(name));
+    std::string row;
+    for (std::size_t c = 0; c < cells.size(); ++c)
+      if (keep[c]) row += (row.empty() ? "" : ",") + cells[c];
+    out += row + "\n";
+  }
+  return out;
+}
+
+std::vector<std::string> figure_ids(const std::vector<FigureSpec>& specs) {
+  std::vector<std::string> ids;
+  for (const FigureSpec& f : specs) ids.push_back(f.id);
+  return ids;
+}
+
+bool contains(const std::vector<std::string>& v, const std::string& x) {
+  return std::find(v.begin(), v.end(), x) != v.end();
 }
 
 // ---------------------------------------------------------------------------------------
@@ -267,35 +374,8 @@ TEST_F(ReportCli, FiguresArePngsOfTheRightSizeAndNotBlank) {
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.out.find("report.html"), std::string::npos);
 
-  for (const FigureSpec& f : report_figure_specs(read_run_outputs(run.string()))) {
-    const fs::path png_path = run / "figures" / (f.id + ".png");
-    const fs::path svg_path = run / "figures" / (f.id + ".svg");
-    ASSERT_TRUE(fs::exists(png_path)) << png_path;
-    ASSERT_TRUE(fs::exists(svg_path)) << svg_path;
-    EXPECT_NE(read_text(svg_path).find("<svg"), std::string::npos);
-
-    Png png;
-    std::string why;
-    ASSERT_TRUE(decode_png(read_text(png_path), png, why)) << f.id << ": " << why;
-    EXPECT_EQ(png.width, std::uint32_t(kPngWidth)) << f.id;
-    EXPECT_EQ(png.height, std::uint32_t(kPngHeight)) << f.id;
-
-    // not blank: a few per cent of the pixels differ from the background, in many shades
-    std::set<std::uint32_t> colours;
-    std::size_t ink = 0;
-    const std::size_t n = std::size_t(png.width) * png.height;
-    for (std::size_t i = 0; i < n; ++i) {
-      std::uint32_t key = 0;
-      for (int c = 0; c < std::min(png.channels, 3); ++c) key = key << 8 | png.pixels[i * png.channels + c];
-      colours.insert(key);
-      const unsigned char* px = &png.pixels[i * png.channels];
-      if (px[0] < 200 || px[std::min(png.channels, 3) - 1] < 200) ++ink;
-    }
-    const double share = double(ink) / double(n);
-    EXPECT_GT(share, 0.01) << f.id << " looks blank";
-    EXPECT_LT(share, 0.5) << f.id << " looks filled";
-    EXPECT_GT(colours.size(), 20u) << f.id;
-  }
+  for (const FigureSpec& f : report_figure_specs(read_run_outputs(run.string())))
+    expect_figure_drawn(run, f.id);
 }
 
 TEST_F(ReportCli, ReportHtmlIsSelfContained) {
@@ -312,6 +392,167 @@ TEST_F(ReportCli, ReportHtmlIsSelfContained) {
   std::size_t images = 0;
   for (std::size_t at = 0; (at = html.find("data:image/svg+xml;base64,", at)) != std::string::npos; ++at) ++images;
   EXPECT_EQ(images, report_figure_specs(read_run_outputs(run.string())).size());
+  EXPECT_FALSE(shows_non_finite(visible_text(html)));
+  for (const char* link : {"#animation", "#loads", "#energy", "#figures", "#paper", "#solver", "#scenario"})
+    EXPECT_NE(html.find(std::string("href=\"") + link + "\""), std::string::npos) << link;
+}
+
+// ---------------------------------------------------------------------------------------
+// the Loads and Energy sections
+
+namespace {
+
+// the summary's number in the table's units, formatted as the page does
+std::string as_shown(const nlohmann::json& v, double scale = 1.0, int digits = 4) {
+  return fmt::format("{:.{}g}", v.get<double>() * scale, digits);
+}
+
+}  // namespace
+
+TEST_F(ReportCli, LoadsAndEnergyShowTheSummarysNumbers) {
+  const fs::path run = short_run("sections", "--report");
+  const std::string html = read_text(run / "report.html");
+  const nlohmann::json summary = nlohmann::json::parse(read_text(run / "summary.json"));
+  const nlohmann::json& L = summary["loads"];
+  const nlohmann::json& E = summary["energy"];
+
+  // cylinders: kN, MPa, the dynamic coefficient to two decimals
+  for (std::size_t i = 0; i < 3; ++i) {
+    const std::vector<std::string> row = table_row(html, "loads-cylinders", i);
+    const nlohmann::json& c = L["cylinders"][i];
+    ASSERT_EQ(row.size(), 8u) << i;
+    EXPECT_EQ(row[1], as_shown(c["peak_force_N"], 1e-3)) << i;
+    EXPECT_EQ(row[3], as_shown(c["peak_pressure_Pa"], 1e-6)) << i;
+    EXPECT_EQ(row[5], as_shown(c["holding_force_before_N"], 1e-3)) << i;
+    EXPECT_EQ(row[7], fmt::format("{:.2f}", c["dynamic_coefficient"].get<double>())) << i;
+  }
+  EXPECT_EQ(table_row(html, "loads-joints", 0)[1], as_shown(L["pivot_O"]["peak_reaction_N"], 1e-3));
+  EXPECT_EQ(table_row(html, "loads-joints", 1)[3], as_shown(L["knuckle_E"]["static_reaction_N"], 1e-3));
+  EXPECT_EQ(table_row(html, "loads-rope", 0)[1], as_shown(L["rope"]["min_tension_N"], 1e-3));
+  EXPECT_NE(html.find("id=\"rope-taut\""), std::string::npos);
+  EXPECT_EQ(html.find("id=\"rope-slack\""), std::string::npos);
+  EXPECT_EQ(table_row(html, "loads-cargo", 0)[1],
+            as_shown(L["cargo"]["largest_sway_rad"]) + " / " +
+                as_shown(L["cargo"]["largest_sway_rad"], 180.0 / M_PI));
+
+  // energy per cylinder in kJ, the totals the sums of the cylinders
+  double throttling = 0.0;
+  for (std::size_t i = 0; i < 3; ++i) {
+    const std::vector<std::string> row = table_row(html, "energy-table", i);
+    ASSERT_EQ(row.size(), 11u) << i;
+    EXPECT_EQ(row[1], as_shown(E["cylinders"][i]["supply_J"], 1e-3)) << i;
+    EXPECT_EQ(row[10], as_shown(E["cylinders"][i]["work_J"], 1e-3)) << i;
+    throttling += E["cylinders"][i]["throttling_J"].get<double>();
+  }
+  const std::vector<std::string> total = table_row(html, "energy-table", 3);
+  ASSERT_EQ(total.size(), 11u);
+  EXPECT_EQ(total[0], "total");
+  EXPECT_EQ(total[3], fmt::format("{:.4g}", throttling * 1e-3));
+  EXPECT_EQ(table_row(html, "energy-totals", 0)[1], as_shown(E["hydraulic_input_J"], 1e-3));
+  const double share = 100.0 * E["dissipated_J"].get<double>() / E["hydraulic_input_J"].get<double>();
+  EXPECT_EQ(table_row(html, "energy-totals", 2)[1], fmt::format("{:.3g}", share));
+  EXPECT_GT(share, 50.0);  // the paper's case throttles most of the pump's energy
+
+  // the balances as residual / scale: tiny, the account closes
+  const double mechanical = E["mechanical_balance_residual_J"].get<double>() / E["work_J"].get<double>();
+  const std::vector<std::string> balance = table_row(html, "energy-balance", 1);
+  ASSERT_EQ(balance.size(), 5u);
+  EXPECT_EQ(balance[4], fmt::format("{:.1e}", mechanical));
+  EXPECT_LT(std::abs(std::stod(balance[4])), 1e-6);
+  EXPECT_LT(std::abs(std::stod(table_row(html, "energy-balance", 0)[4])), 1e-9);
+  EXPECT_FALSE(shows_non_finite(visible_text(html)));
+}
+
+TEST_F(ReportCli, NullValuesOldSummariesAndASlackRope) {
+  const fs::path run = short_run("nulls");
+  RunOutputs out = read_run_outputs(run.string());
+  const std::vector<std::size_t> frames = animation_frames(out.rows, 20);
+  auto page = [&] { return report_html(out, {}, frames, 0.0, 0.0); };
+
+  ASSERT_TRUE(shows_non_finite("p = nan MPa, t = INF s"));  // the check below can fail
+
+  // null values (NaN in the run) are "–", and their totals too
+  out.summary["loads"]["cylinders"][0]["peak_force_N"] = nullptr;
+  out.summary["loads"]["pivot_O"]["dynamic_coefficient"] = nullptr;
+  out.summary["energy"]["cylinders"][1]["relief_J"] = nullptr;
+  out.summary["energy"]["hydraulic_input_J"] = nullptr;
+  std::string html = page();
+  EXPECT_EQ(table_row(html, "loads-cylinders", 0)[1], "–");
+  EXPECT_EQ(table_row(html, "loads-joints", 0)[4], "–");
+  EXPECT_EQ(table_row(html, "energy-table", 1)[4], "–");
+  EXPECT_EQ(table_row(html, "energy-table", 3)[4], "–");
+  EXPECT_EQ(table_row(html, "energy-totals", 2)[1], "–");  // the share needs the input
+  EXPECT_EQ(table_row(html, "energy-balance", 0)[4], "–");
+  EXPECT_EQ(table_row(html, "energy-table", 0)[4], "0");  // the others are still numbers
+  EXPECT_FALSE(shows_non_finite(visible_text(html)));
+
+  // a rope that went slack is flagged
+  out.summary["loads"]["rope"]["min_tension_N"] = -120.0;
+  out.summary["loads"]["rope"]["t_first_slack_s"] = 1.25;
+  html = page();
+  EXPECT_NE(html.find("id=\"rope-slack\""), std::string::npos);
+  EXPECT_NE(html.find("went slack</strong> at t = 1.25 s"), std::string::npos);
+  EXPECT_EQ(table_row(html, "loads-rope", 2)[1], "1.25");
+
+  // a summary from before the energy account (and the loads) renders with notes
+  out.summary.erase("energy");
+  out.summary.erase("loads");
+  html = page();
+  EXPECT_NE(html.find("id=\"energy-none\""), std::string::npos);
+  EXPECT_NE(html.find("id=\"loads-none\""), std::string::npos);
+  EXPECT_EQ(html.find("id=\"energy-table\""), std::string::npos);
+  EXPECT_NE(html.find("id=\"paper-table\""), std::string::npos);
+  EXPECT_FALSE(shows_non_finite(visible_text(html)));
+}
+
+// ---------------------------------------------------------------------------------------
+// the figures depend on the run
+
+TEST_F(ReportCli, PaperModelHasTheEnergyFigureAndNoChambers) {
+  const fs::path run = short_run("paper", "--report");
+  const std::vector<std::string> ids = figure_ids(report_figure_specs(read_run_outputs(run.string())));
+  EXPECT_TRUE(contains(ids, "energy"));
+  EXPECT_FALSE(contains(ids, "chamber_pressures"));
+  EXPECT_FALSE(contains(ids, "valve_flows"));
+  EXPECT_EQ(ids.size(), all_figure_specs().size() - 2);
+  EXPECT_FALSE(fs::exists(run / "figures" / "chamber_pressures.png"));
+  const std::string html = read_text(run / "report.html");
+  EXPECT_NE(html.find("data-fig=\"energy\""), std::string::npos);
+  EXPECT_EQ(html.find("data-fig=\"chamber_pressures\""), std::string::npos);
+}
+
+TEST_F(ReportCli, CompressibleModelHasTheChamberFigures) {
+  const fs::path run = short_run("compressible", "--report --set hydraulics.model='\"compressible\"'");
+  const std::vector<std::string> ids = figure_ids(report_figure_specs(read_run_outputs(run.string())));
+  EXPECT_EQ(ids, figure_ids(all_figure_specs()));
+  const std::string html = read_text(run / "report.html");
+  for (const char* id : {"chamber_pressures", "valve_flows", "energy"}) {
+    expect_figure_drawn(run, id);
+    // in the page, with a plot area for the cursor
+    EXPECT_NE(html.find(std::string("data-fig=\"") + id + "\""), std::string::npos) << id;
+    EXPECT_NE(html.find(std::string("{\"id\":\"") + id + "\",\"kind\":\"time\""), std::string::npos) << id;
+  }
+  EXPECT_FALSE(shows_non_finite(visible_text(html)));
+}
+
+TEST_F(ReportCli, OldOutputsWithoutEnergyStillGetAReport) {
+  // the outputs of a jibsim from before the energy account: no columns, no section
+  const fs::path run = short_run("old");
+  write_text(run / "trajectory.csv",
+             without_columns(read_text(run / "trajectory.csv"), {"energy_supplied", "energy_dissipated"}));
+  nlohmann::json summary = nlohmann::json::parse(read_text(run / "summary.json"));
+  summary.erase("energy");
+  write_text(run / "summary.json", summary.dump(2));
+
+  const Outcome r = jibsim("report '" + run.string() + "'");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const std::vector<std::string> ids = figure_ids(report_figure_specs(read_run_outputs(run.string())));
+  EXPECT_FALSE(contains(ids, "energy"));
+  EXPECT_TRUE(contains(ids, "fig6_pressures"));
+  EXPECT_FALSE(fs::exists(run / "figures" / "energy.png"));
+  const std::string html = read_text(run / "report.html");
+  EXPECT_NE(html.find("has no energy account"), std::string::npos);
+  EXPECT_NE(html.find("id=\"loads-cylinders\""), std::string::npos);
 }
 
 TEST_F(ReportCli, MissingDirectoryIsExit3) {
