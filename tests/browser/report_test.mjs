@@ -1,7 +1,8 @@
 // report_test.mjs - opens a report.html made by `jibsim run --report` in headless
 // Chromium (Debian's /usr/bin/chromium, driven by playwright-core) from disk and
 // checks what a person would: no console errors and no network requests, the
-// status and tables are there, every figure and the crane are drawn (not blank),
+// status and tables (loads and energy too) are there, every figure of the paper's
+// model and the crane are drawn (not blank),
 // moving the time slider redraws the crane and moves the figures' cursors, and
 // Play advances the time.
 //
@@ -74,11 +75,14 @@ try {
   check(await page.locator('#paper-table tbody tr').count() >= 6, "the paper's table has its rows");
   check(await page.locator('#solver-table tr').count() >= 8, 'the solver statistics are shown');
   check(await page.locator('#readout tr').count() >= 10, 'the readout beside the crane is filled');
+  check(await page.locator('#loads-cylinders tbody tr').count() === 3, 'the loads table has the three cylinders');
+  check(await page.locator('#energy-table tbody tr').count() === 4, 'the energy table has the cylinders and the total');
 
   // every figure loaded and has ink
   const figures = page.locator('.fig .plot');
   const nFig = await figures.count();
-  check(nFig === 7, `seven figures (got ${nFig})`);
+  // Fig. 3-7, cargo path, outreach and energy; the chamber figures are for the compressible model
+  check(nFig === 8, `eight figures (got ${nFig})`);
   for (let i = 0; i < nFig; i++) {
     const id = await figures.nth(i).evaluate((el) => el.parentElement.dataset.fig);
     const loaded = await figures.nth(i).locator('img').evaluate((img) => img.complete && img.naturalWidth > 0);
@@ -100,9 +104,10 @@ try {
   check(sFull.ink > 0.05, `the page is not blank (ink ${(100 * sFull.ink).toFixed(1)} %)`);
 
   // moving the slider redraws the crane and moves the cursors
-  const cursorX = () => page.evaluate(() => document.querySelector('.fig[data-fig="fig3_angles"] svg.cursor line').getAttribute('x1'));
+  const cursorX = (id = 'fig3_angles') => page.evaluate((id) => document.querySelector(`.fig[data-fig="${id}"] svg.cursor line`).getAttribute('x1'), id);
   const time0 = await page.textContent('#time');
   const x0 = await cursorX();
+  const e0 = await cursorX('energy');
   const slider = page.locator('#slider');
   await slider.focus();
   const max = Number(await slider.getAttribute('max'));
@@ -115,6 +120,8 @@ try {
   check(!crane1.equals(crane0) && (await canvasStats()).ink > 0.03, 'the crane drawing changed with the slider');
   const x1 = await cursorX();
   check(Number(x1) > Number(x0), `the cursor on Fig. 3 moved right (${x0} -> ${x1})`);
+  const e1 = await cursorX('energy');
+  check(Number(e1) > Number(e0), `the cursor on the energy figure moved right (${e0} -> ${e1})`);
   await slider.press('ArrowRight');
   check((await page.textContent('#time')) !== time1, 'the arrow key steps the slider');
 
