@@ -14,9 +14,11 @@ namespace jibsim::cli {
 void add_report_command(CLI::App& app, ReportCommand& report, RunOptions& run) {
   report.app = app.add_subcommand(
       "report",
-      "Write DIR/figures/ (the paper's Fig. 3-7, the cargo's path and outreach, as SVG\n"
-      "and PNG, by gnuplot) and DIR/report.html (one self-contained page with the\n"
-      "crane animated) from DIR/trajectory.csv and DIR/summary.json of `jibsim run`.");
+      "Write DIR/figures/ (the paper's Fig. 3-7, the cargo's path and outreach, the\n"
+      "energy, and for the compressible model the chamber pressures and valve flows,\n"
+      "as SVG and PNG, by gnuplot) and DIR/report.html (one self-contained page with\n"
+      "the crane animated, the loads and the energy account) from DIR/trajectory.csv\n"
+      "and DIR/summary.json of `jibsim run`.");
   report.app->add_option("dir", report.dir, "Output directory of `jibsim run -o DIR`")
       ->option_text("DIR")
       ->required();
