@@ -220,6 +220,11 @@ std::vector<std::string> figure_ids(const std::vector<FigureSpec>& specs) {
   return ids;
 }
 
+// the figures of the report of the run in `dir`
+std::vector<FigureSpec> figures_of(const fs::path& dir) {
+  return report_figure_specs(read_run_outputs(dir.string()));
+}
+
 bool contains(const std::vector<std::string>& v, const std::string& x) {
   return std::find(v.begin(), v.end(), x) != v.end();
 }
@@ -374,7 +379,7 @@ TEST_F(ReportCli, FiguresArePngsOfTheRightSizeAndNotBlank) {
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.out.find("report.html"), std::string::npos);
 
-  for (const FigureSpec& f : report_figure_specs(read_run_outputs(run.string())))
+  for (const FigureSpec& f : figures_of(run))
     expect_figure_drawn(run, f.id);
 }
 
@@ -391,7 +396,7 @@ TEST_F(ReportCli, ReportHtmlIsSelfContained) {
   // one inlined image per figure
   std::size_t images = 0;
   for (std::size_t at = 0; (at = html.find("data:image/svg+xml;base64,", at)) != std::string::npos; ++at) ++images;
-  EXPECT_EQ(images, report_figure_specs(read_run_outputs(run.string())).size());
+  EXPECT_EQ(images, figures_of(run).size());
   EXPECT_FALSE(shows_non_finite(visible_text(html)));
   for (const char* link : {"#animation", "#loads", "#energy", "#figures", "#paper", "#solver", "#scenario"})
     EXPECT_NE(html.find(std::string("href=\"") + link + "\""), std::string::npos) << link;
@@ -510,7 +515,7 @@ TEST_F(ReportCli, NullValuesOldSummariesAndASlackRope) {
 
 TEST_F(ReportCli, PaperModelHasTheEnergyFigureAndNoChambers) {
   const fs::path run = short_run("paper", "--report");
-  const std::vector<std::string> ids = figure_ids(report_figure_specs(read_run_outputs(run.string())));
+  const std::vector<std::string> ids = figure_ids(figures_of(run));
   EXPECT_TRUE(contains(ids, "energy"));
   EXPECT_FALSE(contains(ids, "chamber_pressures"));
   EXPECT_FALSE(contains(ids, "valve_flows"));
@@ -523,7 +528,7 @@ TEST_F(ReportCli, PaperModelHasTheEnergyFigureAndNoChambers) {
 
 TEST_F(ReportCli, CompressibleModelHasTheChamberFigures) {
   const fs::path run = short_run("compressible", "--report --set hydraulics.model='\"compressible\"'");
-  const std::vector<std::string> ids = figure_ids(report_figure_specs(read_run_outputs(run.string())));
+  const std::vector<std::string> ids = figure_ids(figures_of(run));
   EXPECT_EQ(ids, figure_ids(all_figure_specs()));
   const std::string html = read_text(run / "report.html");
   for (const char* id : {"chamber_pressures", "valve_flows", "energy"}) {
@@ -546,7 +551,7 @@ TEST_F(ReportCli, OldOutputsWithoutEnergyStillGetAReport) {
 
   const Outcome r = jibsim("report '" + run.string() + "'");
   ASSERT_EQ(r.code, 0) << r.err;
-  const std::vector<std::string> ids = figure_ids(report_figure_specs(read_run_outputs(run.string())));
+  const std::vector<std::string> ids = figure_ids(figures_of(run));
   EXPECT_FALSE(contains(ids, "energy"));
   EXPECT_TRUE(contains(ids, "fig6_pressures"));
   EXPECT_FALSE(fs::exists(run / "figures" / "energy.png"));

@@ -120,7 +120,7 @@ void parse_trajectory_csv(std::istream& in, const std::string& source, RunOutput
   std::vector<std::string_view> cells;
   split(line, cells);
   const std::size_t width = cells.size();
-  std::vector<int> slot(width, -1);  // cell index -> index into report_columns(), or -1
+  std::vector<int> slot(width, -1);  // cell index -> index into `wanted`, or -1
   static const std::vector<std::string> wanted = [] {
     std::vector<std::string> all = report_columns();
     all.insert(all.end(), optional_report_columns().begin(), optional_report_columns().end());
