@@ -538,6 +538,18 @@ TEST_F(ReportCli, CompressibleModelHasTheChamberFigures) {
     EXPECT_NE(html.find(std::string("{\"id\":\"") + id + "\",\"kind\":\"time\""), std::string::npos) << id;
   }
   EXPECT_FALSE(shows_non_finite(visible_text(html)));
+  // the chambers table, and the warning of the summary: without entrained air the
+  // telescope's cap side falls below vacuum early in the paper's case
+  const nlohmann::json summary = nlohmann::json::parse(read_text(run / "summary.json"));
+  ASSERT_EQ(summary["warnings"].size(), 1u);
+  EXPECT_NE(html.find("id=\"loads-chambers\""), std::string::npos);
+  EXPECT_NE(html.find("<strong>Warning</strong>: chamber A of cylinder 3 falls to"), std::string::npos);
+  const double min_pa3 = summary["hydraulics"]["cylinders"][2]["min_pA_Pa"].get<double>();
+  EXPECT_NE(html.find(fmt::format("<td class=\"num\">{:.4g}</td>", min_pa3 * 1e-6)), std::string::npos);
+  // with 0.5 % air none
+  const fs::path wet =
+      short_run("air", "--report --set hydraulics.model='\"compressible\"' --set hydraulics.air_fraction=0.005");
+  EXPECT_EQ(read_text(wet / "report.html").find("<strong>Warning</strong>"), std::string::npos);
 }
 
 TEST_F(ReportCli, OldOutputsWithoutEnergyStillGetAReport) {

@@ -111,12 +111,20 @@ std::string status_section(const RunOutputs& run) {
                                  ? st["reason"].get<std::string>()
                                  : "unknown";
   const bool ok = reason == "completed";
-  if (ok)
-    return fmt::format("<p class=\"status ok\" id=\"status\"><strong>Completed</strong>: {}, {} samples</p>\n",
-                       cell(st, "message"), cell(st, "samples"));
-  return fmt::format(
-      "<p class=\"status early\" id=\"status\"><strong>Ended early ({})</strong> at t = {} s: {}</p>\n",
-      html_escape(reason), cell(st, "t"), cell(st, "message"));
+  std::string s =
+      ok ? fmt::format("<p class=\"status ok\" id=\"status\"><strong>Completed</strong>: {}, {} samples</p>\n",
+                       cell(st, "message"), cell(st, "samples"))
+         : fmt::format(
+               "<p class=\"status early\" id=\"status\"><strong>Ended early ({})</strong> at t = {} s: {}</p>\n",
+               html_escape(reason), cell(st, "t"), cell(st, "message"));
+  // what the model does not cover, if the run got there (summary.json "warnings")
+  const nlohmann::json& warnings = run.summary.contains("warnings") ? run.summary["warnings"] : nlohmann::json();
+  if (warnings.is_array())
+    for (const nlohmann::json& w : warnings)
+      if (w.is_string())
+        s += "<p class=\"status early warning\"><strong>Warning</strong>: " + html_escape(w.get<std::string>()) +
+             "</p>\n";
+  return s;
 }
 
 std::string paper_table_section(const RunOutputs& run) {

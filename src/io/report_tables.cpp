@@ -19,6 +19,7 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kKilo = 1e-3;              // N -> kN, J -> kJ
 constexpr double kMega = 1e-6;              // Pa -> MPa
 constexpr double kDegrees = 180.0 / M_PI;  // rad -> deg
+constexpr double kLitresPerMinute = 6e4;    // m^3/s -> L/min
 const char* const kNone = "–";              // a null or missing value
 
 const char* const kCylinderNames[] = {"1, first section", "2, second section", "3, telescope"};
@@ -138,6 +139,28 @@ std::string loads_tables(const nlohmann::json& summary) {
        "every valve closed and the cargo hanging still, in the start pose (before) and the end "
        "pose (after). Dynamic coefficient: peak |F| / |holding force before|. Pressure: the working "
        "chamber of the commanded direction.</p>\n";
+
+  // the chambers (summary.json "hydraulics"): pressures in MPa, relief flows in L/min
+  if (has_section(summary, "hydraulics")) {
+    rows.clear();
+    for (std::size_t i = 0; i < 3; ++i) {
+      const nlohmann::json& c = element(member(summary["hydraulics"], "cylinders"), i);
+      rows.push_back({kCylinderNames[i], shown(number(c, "peak_pA_Pa"), kMega), shown_time(number(c, "t_peak_pA_s")),
+                      shown(number(c, "peak_pB_Pa"), kMega), shown_time(number(c, "t_peak_pB_s")),
+                      shown(number(c, "min_pA_Pa"), kMega), shown(number(c, "min_pB_Pa"), kMega),
+                      shown(number(c, "peak_relief_flow_m3_s"), kLitresPerMinute),
+                      shown_time(number(c, "t_first_relief_s"))});
+    }
+    s += "<h3>Chambers</h3>\n";
+    s += table("loads-chambers",
+               {"cylinder", "peak pA [MPa]", "at t [s]", "peak pB [MPa]", "at t [s]", "least pA [MPa]",
+                "least pB [MPa]", "peak relief flow [L/min]", "relief first open at t [s]"},
+               rows);
+    s += "<p class=\"note\">A: the cap side, B: the rod side; gauge pressures. For the paper's model the "
+         "working chamber shows its pressure p and the other 0. Absolute vacuum is −0.101 MPa: the "
+         "compressible model has no cavitation, so a chamber below it is flagged at the top of the page "
+         "(hydraulics.air_fraction keeps the pressure above it).</p>\n";
+  }
 
   // the joints: peak and static reaction
   rows.clear();
