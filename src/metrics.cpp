@@ -16,6 +16,17 @@ namespace jibsim {
 
 namespace {
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+// a sample at the very instant a spool starts to open or ends closing (opening 0 while
+// the valve counts as open: only the flow floor passes) shows the paper's model's
+// jump of (23): Pn A at zero rod speed, or the braking spike of a rod still moving as
+// the flow vanishes. It lasts microseconds in the incompressible model and is left out
+// of the peaks, which it would otherwise set
+bool at_valve_instant(const Sample& m) {
+  for (int i = 0; i < 3; ++i)
+    if (m.opening[i] == 0.0 && m.flow[i] > 0.0) return true;
+  return false;
+}
 }
 
 const std::vector<Column>& trajectory_columns() {
@@ -96,12 +107,12 @@ std::vector<Extremum> column_extremes(const std::vector<Sample>& samples) {
   return out;
 }
 
-HydraulicSummary hydraulic_summary(const Scenario& s, const SimulationResult& r) {
+HydraulicSummary hydraulic_summary(const Scenario&, const SimulationResult& r) {
   HydraulicSummary out;
   for (ChamberSummary& c : out.cylinders)
     c = {-HUGE_VAL, kNaN, -HUGE_VAL, kNaN, HUGE_VAL, kNaN, HUGE_VAL, kNaN, 0.0, kNaN};
-  double t_slack = kNaN;
   for (const Sample& m : r.samples) {
+    if (at_valve_instant(m)) continue;
     for (int i = 0; i < 3; ++i) {
       ChamberSummary& c = out.cylinders[i];
       if (m.pa[i] > c.peak_pa) c.peak_pa = m.pa[i], c.t_peak_pa = m.t;
@@ -111,28 +122,33 @@ HydraulicSummary hydraulic_summary(const Scenario& s, const SimulationResult& r)
       c.peak_relief_flow = std::max(c.peak_relief_flow, m.q_relief[i]);
       if (m.q_relief[i] > 0.0 && std::isnan(c.t_first_relief)) c.t_first_relief = m.t;
     }
-    if (m.rope_tension < 0.0 && std::isnan(t_slack)) t_slack = m.t;
   }
-  if (r.samples.empty())
-    for (ChamberSummary& c : out.cylinders) c.peak_pa = c.peak_pb = c.min_pa = c.min_pb = kNaN;
+  for (ChamberSummary& c : out.cylinders)
+    if (!std::isfinite(c.peak_pa)) c.peak_pa = c.peak_pb = c.min_pa = c.min_pb = kNaN;
+  return out;
+}
+
+std::vector<std::string> model_warnings(const Scenario& s, const LoadSummary& loads,
+                                        const HydraulicSummary& chambers) {
+  std::vector<std::string> out;
 
   // the compressible model lets a chamber fall below tank pressure, and nothing stops
   // it at vacuum: past that the oil would cavitate, which the model does not have
   if (s.crane.hydraulics.compressible())
     for (int i = 0; i < 3; ++i) {
-      const ChamberSummary& c = out.cylinders[i];
+      const ChamberSummary& c = chambers.cylinders[i];
       for (const auto& [side, p, t] : {std::tuple{'A', c.min_pa, c.t_min_pa}, std::tuple{'B', c.min_pb, c.t_min_pb}})
         if (p < kVacuumGauge)
-          out.warnings.push_back(fmt::format(
+          out.push_back(fmt::format(
               "chamber {} of cylinder {} falls to {:.3g} bar gauge at t = {:.4g} s, below absolute vacuum "
               "({:.4g} bar): the model has no cavitation, so the pressures from there on are not physical",
               side, i + 1, p * 1e-5, t, kVacuumGauge * 1e-5));
     }
-  if (!std::isnan(t_slack))
-    out.warnings.push_back(fmt::format(
+  if (!std::isnan(loads.t_rope_slack))
+    out.push_back(fmt::format(
         "the rope goes slack (tension < 0) at t = {:.4g} s: the model assumes a taut rope, so the cargo's "
         "motion from there on is not physical",
-        t_slack));
+        loads.t_rope_slack));
   return out;
 }
 
@@ -240,16 +256,7 @@ LoadSummary load_summary(const Scenario& s, const SimulationResult& r) {
   out.t_rope_slack = kNaN;
   out.min_rope_tension = HUGE_VAL;
   out.max_rope_tension = -HUGE_VAL;
-  // a sample at the very instant a spool starts to open or ends closing (opening 0
-  // while the valve counts as open: only the flow floor passes) shows the model's
-  // jump of (23): Pn A at zero rod speed, or the braking spike of a rod still moving
-  // as the flow vanishes. It lasts microseconds in the incompressible model and is
-  // left out of the peaks, which it would otherwise set
-  auto at_valve_instant = [](const Sample& m) {
-    for (int i = 0; i < 3; ++i)
-      if (m.opening[i] == 0.0 && m.flow[i] > 0.0) return true;
-    return false;
-  };
+  // samples at a valve instant are left out (at_valve_instant)
   for (const Sample& m : v) {
     if (at_valve_instant(m)) continue;
     for (int i = 0; i < 3; ++i) {

@@ -420,20 +420,32 @@ TEST(CompressibleAir, TheMixtureModulusIsTheOilsAtHighPressureAndVanishesAtVacuu
   }
 }
 
+TEST(Warnings, ThePapersCaseHasNone) {
+  // the paper's model jumps at the instant the spools start to open (t = 0): those
+  // samples are left out of the chamber extremes and of the rope check, as of the peaks
+  const Scenario s;
+  const SimulationResult r = simulate(s);
+  ASSERT_TRUE(r.status.ok());
+  const std::vector<std::string> w = model_warnings(s, load_summary(s, r), hydraulic_summary(s, r));
+  EXPECT_TRUE(w.empty()) << w.front();
+}
+
 TEST(CompressibleAir, TheTelescopeCavitatesWithoutAirAndTheSummaryWarns) {
   // the paper's case: gravity pulls the telescope out ahead of its supply, and its cap
   // side falls below vacuum at about 0.19 s (the model has no cavitation); with 0.5 %
   // air the absolute pressure stays positive and there is no warning
   Scenario s = compressible();
   s.solver.t_end = 1.0;
-  const HydraulicSummary dry = hydraulic_summary(s, simulate(s));
+  const SimulationResult r_dry = simulate(s);
+  const HydraulicSummary dry = hydraulic_summary(s, r_dry);
   EXPECT_LT(dry.cylinders[2].min_pa, kVacuumGauge);
-  ASSERT_EQ(dry.warnings.size(), 1u);
-  EXPECT_NE(dry.warnings[0].find("chamber A of cylinder 3"), std::string::npos) << dry.warnings[0];
+  const std::vector<std::string> warnings = model_warnings(s, load_summary(s, r_dry), dry);
+  ASSERT_EQ(warnings.size(), 1u);
+  EXPECT_NE(warnings[0].find("chamber A of cylinder 3"), std::string::npos) << warnings[0];
   s.crane.hydraulics.air_fraction = 0.005;
   const SimulationResult r = simulate(s);
   const HydraulicSummary wet = hydraulic_summary(s, r);
-  EXPECT_TRUE(wet.warnings.empty());
+  EXPECT_TRUE(model_warnings(s, load_summary(s, r), wet).empty());
   for (const Sample& m : r.samples)
     for (int i = 0; i < 3; ++i) {
       ASSERT_GT(m.pa[i], kVacuumGauge) << m.t;

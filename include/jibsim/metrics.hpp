@@ -90,15 +90,20 @@ struct ChamberSummary {
 };
 struct HydraulicSummary {
   std::array<ChamberSummary, 3> cylinders;
-  /// Conditions the model does not cover, one sentence each: a chamber of the
-  /// compressible model below absolute vacuum (no cavitation is modelled), a slack rope.
-  std::vector<std::string> warnings;
 };
 
 /// Gauge pressure of absolute vacuum [Pa]: the chamber pressures are gauge, like Pn.
 inline constexpr double kVacuumGauge = -kAtmosphericPressure;
 
+/// The chambers over a run; like load_summary it leaves out the samples at the very
+/// instant a spool starts to open or ends closing (the paper's model jumps there).
 HydraulicSummary hydraulic_summary(const Scenario& s, const SimulationResult& r);
+
+/// Conditions of a run the model does not cover, one sentence each: a chamber of the
+/// compressible model below absolute vacuum (no cavitation is modelled), a slack rope
+/// (the model assumes it taut). Empty when there are none.
+std::vector<std::string> model_warnings(const Scenario& s, const LoadSummary& loads,
+                                        const HydraulicSummary& chambers);
 
 /// Mean of a column over [t_a, t_b] by the trapezoidal rule on the samples, NaN
 /// when the samples do not cover the window.

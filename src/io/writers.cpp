@@ -345,11 +345,12 @@ nlohmann::json summary_json(const Scenario& s, const SimulationResult& r) {
     });
   }
   j["paper_table"] = table;
-  j["loads"] = loads_json(load_summary(s, r));
+  const LoadSummary loads = load_summary(s, r);
+  const HydraulicSummary chambers = hydraulic_summary(s, r);
+  j["loads"] = loads_json(loads);
   j["energy"] = energy_json(r);
-  const HydraulicSummary hs = hydraulic_summary(s, r);
-  j["hydraulics"] = hydraulics_json(hs);
-  j["warnings"] = hs.warnings;
+  j["hydraulics"] = hydraulics_json(chambers);
+  j["warnings"] = model_warnings(s, loads, chambers);
   return j;
 }
 
