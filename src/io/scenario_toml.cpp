@@ -29,6 +29,7 @@
 #include <nlohmann/json.hpp>
 
 #include "jibsim/error.hpp"
+#include "toml_text.hpp"
 
 namespace jibsim::io {
 
@@ -179,16 +180,6 @@ std::string known_keys(const std::vector<Binding>& all, const std::string& table
 // ---------------------------------------------------------------------------------------
 // reading values out of the document
 
-// a value as the user wrote it, short enough for a message
-std::string node_text(const toml::node& n) {
-  if (n.is_table()) return "{...}";
-  std::ostringstream os;
-  n.visit([&os](const auto& concrete) { os << concrete; });
-  std::string text = os.str();
-  if (text.size() > kMaxValueText) text = text.substr(0, kMaxValueText) + "...";
-  return text;
-}
-
 const char* direction_name(Direction d) { return d == Direction::extend ? "extend" : "retract"; }
 
 // where values came from: the file, or --set for the keys an override replaced
@@ -281,7 +272,7 @@ void read_binding(const Binding& b, const toml::node& n, const Provenance& where
 // ---------------------------------------------------------------------------------------
 // document to Scenario
 
-Scenario convert(const toml::table& doc, const Provenance& where) {
+Scenario convert(const toml::table& doc, const Provenance& where, std::string_view extra_table) {
   Scenario s;
   const std::vector<Binding> all = bindings(s);
   std::set<std::string> given;
@@ -299,12 +290,14 @@ Scenario convert(const toml::table& doc, const Provenance& where) {
       read_binding(*b, node, where);
       continue;
     }
+    if (!extra_table.empty() && key == extra_table) continue;  // the caller's table
     const bool known_table =
         std::find(table_names().begin(), table_names().end(), key) != table_names().end();
     if (!known_table) {
-      if (node.is_table())
-        throw where.error(key, nullptr, "unknown table (known: " + known_keys(all, "") + ")");
-      throw where.error(key, &node, "unknown key (known: " + known_keys(all, "") + ")");
+      std::string known = known_keys(all, "");
+      if (!extra_table.empty()) known += ", [" + std::string(extra_table) + "]";
+      if (node.is_table()) throw where.error(key, nullptr, "unknown table (known: " + known + ")");
+      throw where.error(key, &node, "unknown key (known: " + known + ")");
     }
     const auto* table = node.as_table();
     if (!table) throw where.error(key, &node, "expected a table [" + key + "]");
@@ -430,6 +423,8 @@ void apply_override(toml::table& doc, const std::string& text, Provenance& where
 // ---------------------------------------------------------------------------------------
 // writing
 
+}  // namespace
+
 // a float that reads back exactly (shortest round-trip form) and stays a TOML float
 std::string toml_number(double x) {
   if (std::isnan(x)) return "nan";
@@ -444,6 +439,19 @@ std::string toml_string(const std::string& text) {
   os << toml::value<std::string>(text);
   return os.str();
 }
+
+// a value as the user wrote it, short enough for a message
+std::string node_text(const toml::node& n) {
+  if (n.is_table()) return "{...}";
+  std::ostringstream os;
+  n.visit([&os](const auto& concrete) { os << concrete; });
+  std::string text = os.str();
+  if (text.size() > kMaxValueText) text = text.substr(0, kMaxValueText) + "...";
+  return text;
+}
+
+
+namespace {
 
 std::string toml_value(const Binding& b) {
   return std::visit(
@@ -502,7 +510,7 @@ nlohmann::json json_value(const Binding& b) {
 // ---------------------------------------------------------------------------------------
 
 Scenario parse_scenario(std::string_view toml_text, const std::string& source,
-                        const std::vector<std::string>& overrides) {
+                        const std::vector<std::string>& overrides, std::string_view extra_table) {
   // parse, reporting syntax errors with their position
   toml::table doc;
   try {
@@ -518,7 +526,7 @@ Scenario parse_scenario(std::string_view toml_text, const std::string& source,
   Provenance where(source);
   for (const std::string& text : overrides) apply_override(doc, text, where);
 
-  Scenario s = convert(doc, where);
+  Scenario s = convert(doc, where, extra_table);
 
   // physical checks; a bad value that came from --set is reported as such
   try {
@@ -532,7 +540,7 @@ Scenario parse_scenario(std::string_view toml_text, const std::string& source,
   return s;
 }
 
-Scenario load_scenario_file(const std::string& path, const std::vector<std::string>& overrides) {
+std::string read_input_file(const std::string& path) {
   namespace fs = std::filesystem;
 
   // only a regular file of sensible size
@@ -560,8 +568,11 @@ Scenario load_scenario_file(const std::string& path, const std::vector<std::stri
   if (text.empty()) throw InputError(path, "", "", "file is empty");
   if (text.find('\0') != std::string::npos)
     throw InputError(path, "", "", "binary file (contains NUL bytes), expected a TOML scenario");
+  return text;
+}
 
-  return parse_scenario(text, path, overrides);
+Scenario load_scenario_file(const std::string& path, const std::vector<std::string>& overrides) {
+  return parse_scenario(read_input_file(path), path, overrides);
 }
 
 std::string to_toml(const Scenario& s) {

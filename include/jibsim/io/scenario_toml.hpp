@@ -22,9 +22,16 @@ namespace jibsim::io {
 /// The text of scenarios/paper2020.toml, embedded at build time.
 std::string_view embedded_paper_toml();
 
-/// Parses and validates a scenario. `source` names the file in messages.
+/// Parses and validates a scenario. `source` names the file in messages. A
+/// top-level table named `extra_table` (e.g. "optimize" in a problem file) is
+/// left to the caller; any other unknown table is refused as usual.
 Scenario parse_scenario(std::string_view toml_text, const std::string& source,
-                        const std::vector<std::string>& overrides = {});
+                        const std::vector<std::string>& overrides = {},
+                        std::string_view extra_table = {});
+
+/// The text of an input file; refuses missing, unreadable, empty, binary or
+/// oversized (> 1 MiB) files with an InputError naming the path.
+std::string read_input_file(const std::string& path);
 
 /// Reads a file and parses it; refuses missing, unreadable, empty, binary or
 /// oversized (> 1 MiB) files with an InputError.
@@ -32,6 +39,11 @@ Scenario load_scenario_file(const std::string& path, const std::vector<std::stri
 
 /// The resolved scenario (every value used) as a TOML document that parse_scenario accepts.
 std::string to_toml(const Scenario& s);
+
+/// A float as TOML text that reads back exactly (shortest round-trip form, always a float).
+std::string toml_number(double x);
+/// A string as a quoted TOML string.
+std::string toml_string(const std::string& text);
 
 /// The resolved scenario as JSON, same structure as the TOML tables.
 nlohmann::json to_json(const Scenario& s);
