@@ -122,7 +122,7 @@ int optimize_command(const OptimizeOptions& o) {
   const Scenario base = load_scenario(o.scenario_path, o.overrides);
   optimize::Options opt;
   for (const std::string& v : o.vary) opt.variables.push_back(optimize::parse_variable(v));
-  for (const std::string& f : o.fix) optimize::apply_fixed(f, opt.fixed);
+  for (const std::string& f : o.fix) optimize::apply_fixed(optimize::parse_fixed(f), opt.fixed);
   opt.objective = optimize::parse_objective(o.objective);
   opt.method = o.method;
   opt.target_time = o.target_time;

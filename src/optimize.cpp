@@ -149,9 +149,11 @@ const char* to_string(Parameter p) {
   return "?";
 }
 
-std::string Variable::name() const {
-  return fmt::format("cylinder{}.{}", cylinder + 1, to_string(parameter));
+std::string parameter_name(int cylinder, Parameter p) {
+  return fmt::format("cylinder{}.{}", cylinder + 1, to_string(p));
 }
+std::string Variable::name() const { return parameter_name(cylinder, parameter); }
+std::string Fixed::name() const { return parameter_name(cylinder, parameter); }
 
 Variable parse_variable(const std::string& spec) {
   const std::size_t eq = spec.find('=');
@@ -179,21 +181,24 @@ Variable parse_variable(const std::string& spec) {
   return v;
 }
 
-void apply_fixed(const std::string& spec, Timings& timings) {
+Fixed parse_fixed(const std::string& spec) {
   const std::size_t eq = spec.find('=');
   if (eq == std::string::npos)
     throw InputError("--fix", spec, spec, "expected cylinderN.PARAM=VALUE, e.g. cylinder2.level=0.8");
-  int cylinder = 0;
+  Fixed f;
+  f.spec = spec;
   const ParameterInfo* info = nullptr;
-  parse_key(spec.substr(0, eq), "--fix", spec, cylinder, info);
-  double value = 0.0;
-  if (!parse_finite(spec.substr(eq + 1), value))
+  parse_key(spec.substr(0, eq), "--fix", spec, f.cylinder, info);
+  f.parameter = info->parameter;
+  if (!parse_finite(spec.substr(eq + 1), f.value))
     throw InputError("--fix", spec.substr(0, eq), spec, "the value must be a finite number");
-  if (!in_range(*info, value))
+  if (!in_range(*info, f.value))
     throw InputError("--fix", spec.substr(0, eq), spec,
                      fmt::format("outside the physical range {} of {}", range_text(*info), info->name));
-  field_of(timings[cylinder], info->parameter) = value;
+  return f;
 }
+
+void apply_fixed(const Fixed& f, Timings& timings) { field_of(timings[f.cylinder], f.parameter) = f.value; }
 
 const std::vector<std::string>& measure_names() {
   static const std::vector<std::string> names{
@@ -310,6 +315,21 @@ Scenario timed_scenario(const Scenario& base, const TargetPose& target, const Ti
   return s;
 }
 
+std::vector<Fixed> fixed_values(const Options& o) {
+  std::vector<Fixed> out;
+  for (int i = 0; i < 3; ++i)
+    for (const ParameterInfo& info : parameter_infos()) {
+      ValveTiming given = o.fixed[i], baseline;
+      const double value = field_of(given, info.parameter);
+      const bool varied = std::any_of(o.variables.begin(), o.variables.end(), [&](const Variable& v) {
+        return v.cylinder == i && v.parameter == info.parameter;
+      });
+      if (!varied && value != field_of(baseline, info.parameter))
+        out.push_back({i, info.parameter, value, fmt::format("{}={}", parameter_name(i, info.parameter), value)});
+    }
+  return out;
+}
+
 Timings timings_at(const Options& o, const std::vector<double>& x) {
   Timings t = o.fixed;
   for (std::size_t j = 0; j < o.variables.size(); ++j)
@@ -374,7 +394,9 @@ Evaluation evaluate(const Scenario& scenario, const TargetPose& target, const Op
 
 void check(const Scenario& base, const Options& o) {
   if (o.variables.empty())
-    throw InputError("--vary", "", "", "no decision variables; give at least one --vary cylinderN.PARAM=LO:HI");
+    throw InputError("--vary", "", "",
+                     "no decision variables; give at least one --vary cylinderN.PARAM=LO:HI "
+                     "(or vary = [...] in the [optimize] table of a problem file)");
   for (std::size_t a = 0; a < o.variables.size(); ++a)
     for (std::size_t b = a + 1; b < o.variables.size(); ++b)
       if (o.variables[a].name() == o.variables[b].name())
@@ -386,6 +408,8 @@ void check(const Scenario& base, const Options& o) {
   if (o.max_evals < o.starts)
     throw InputError("--max-evals", "max_evals", fmt::format("{}", o.max_evals),
                      fmt::format("must allow at least one evaluation per start ({} starts)", o.starts));
+  if (o.seed > static_cast<std::uint64_t>(std::numeric_limits<std::int64_t>::max()))
+    throw InputError("--seed", "seed", fmt::format("{}", o.seed), "must be below 2^63 (a TOML integer)");
   if (!(o.max_time >= 0.0) || !std::isfinite(o.max_time))
     throw InputError("--max-time", "max_time", fmt::format("{}", o.max_time), "must be a time >= 0 (0: none)");
   if (!(o.max_pressure >= 0.0) || !std::isfinite(o.max_pressure))
@@ -395,6 +419,8 @@ void check(const Scenario& base, const Options& o) {
     if (!(o.pose_tolerance[k] > 0.0) || !std::isfinite(o.pose_tolerance[k]))
       throw InputError("--pose-tolerance", "pose_tolerance", fmt::format("{}", o.pose_tolerance[k]),
                        "must be positive");
+  if (!(o.xtol >= 0.0) || !std::isfinite(o.xtol))
+    throw InputError("--xtol", "xtol", fmt::format("{}", o.xtol), "must be a relative step >= 0");
   if (!(o.settle > 0.0) || !std::isfinite(o.settle))
     throw InputError("--settle", "settle", fmt::format("{}", o.settle), "must be a positive time");
   if (!(o.t_end >= 0.0) || !std::isfinite(o.t_end))

@@ -69,8 +69,21 @@ struct Variable {
 /// within +-0.5 (rad or m).
 Variable parse_variable(const std::string& spec);
 
-/// A fixed value `cylinderN.PARAM=VALUE` (--fix), same ranges.
-void apply_fixed(const std::string& spec, Timings& timings);
+/// "cylinder1.start": the name of a parameter of one valve.
+std::string parameter_name(int cylinder, Parameter p);
+
+/// A parameter held at a value other than the baseline's: `cylinderN.PARAM=VALUE` (--fix).
+struct Fixed {
+  int cylinder = 0;  ///< 0, 1, 2
+  Parameter parameter = Parameter::start;
+  double value = 0.0;
+  std::string spec;          ///< as given
+  std::string name() const;  ///< "cylinder3.level"
+};
+/// Parses a --fix spec; same ranges as parse_variable; throws InputError("--fix", ...).
+Fixed parse_fixed(const std::string& spec);
+/// Sets the fixed value in the timings.
+void apply_fixed(const Fixed& f, Timings& timings);
 
 /// The objective: a weighted sum of named measures. Names (units in which they
 /// enter the sum): residual_sway (energy swing amplitude after all valves closed,
@@ -193,6 +206,10 @@ TargetPose target_pose(const Scenario& base, const Options& options);
 Scenario timed_scenario(const Scenario& base, const TargetPose& target, const Timings& timings,
                         double t_end);
 
+/// The parameters not varied whose fixed value differs from the baseline's
+/// (ValveTiming{}), in cylinder and parameter order: what --fix has set.
+std::vector<Fixed> fixed_values(const Options& options);
+
 /// Timings with the decision variables set to x.
 Timings timings_at(const Options& options, const std::vector<double>& x);
 
@@ -205,7 +222,8 @@ double measure(const Measures& m, const std::string& name);
 
 /// Checks the options against the base scenario: variables given once, bounds
 /// that give valid scenarios, a pressure limit above the static holding pressure
-/// at the start and target poses (else the problem is infeasible), budgets > 0.
+/// at the start and target poses (else the problem is infeasible), budgets > 0,
+/// a seed below 2^63 (a TOML integer, so that problem.toml can carry it).
 /// Throws InputError.
 void check(const Scenario& base, const Options& options);
 
