@@ -1,8 +1,10 @@
 // optimize_command.cpp - `jibsim optimize`: valve timings by NLopt for a move to a
-// target pose (jibsim/optimize.hpp does the work). Parses the options, shows
-// progress on a terminal, writes DIR/best.toml, convergence.csv, comparison.csv,
-// comparison.md and result.json as one atomic set, and with --report also
-// DIR/sway.svg and DIR/sway.png (nu(t) of the baseline and the optimum, gnuplot).
+// target pose (jibsim/optimize.hpp does the work). Reads the problem file of
+// --problem (jibsim/io/problem_toml.hpp) and lays the options given on the command
+// line over it, shows progress on a terminal, writes DIR/best.toml, problem.toml,
+// convergence.csv, comparison.csv, comparison.md and result.json as one atomic set,
+// and with --report also DIR/sway.svg and DIR/sway.png (nu(t) of the baseline and
+// the optimum, gnuplot).
 //
 // Exit codes: 0 converged or budget spent (the best point is written either way),
 // 2 usage, 3 bad input (bounds, objective, infeasible pressure limit, ...),
@@ -12,6 +14,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <csignal>
@@ -24,6 +27,7 @@
 #include "jibsim/error.hpp"
 #include "jibsim/io/external_program.hpp"
 #include "jibsim/io/file_set.hpp"
+#include "jibsim/io/problem_toml.hpp"
 #include "jibsim/io/scenario_toml.hpp"
 #include "jibsim/optimize.hpp"
 
@@ -113,48 +117,102 @@ class Progress {
   std::chrono::steady_clock::time_point last_{};
 };
 
+// the options given on the command line over the problem file's (docs/OPTIMIZE.md,
+// "Problem files"); a key the command line sets is no longer the file's
+optimize::Options merged_options(const OptimizeOptions& o, io::Problem& file) {
+  optimize::Options opt = file.options;
+  const auto given = [&](const char* key) {
+    if (!o.given.count(key)) return false;
+    file.given.erase(key);
+    return true;
+  };
+
+  // --vary replaces the file's variable of the same name or adds one; --fix holds a
+  // parameter, taking it out of the file's variables
+  std::vector<optimize::Fixed> fixes;
+  for (const std::string& f : o.fix) fixes.push_back(optimize::parse_fixed(f));
+  const std::size_t from_file = opt.variables.size();
+  for (const std::string& spec : o.vary) {
+    const optimize::Variable v = optimize::parse_variable(spec);
+    for (const optimize::Fixed& f : fixes)
+      if (f.name() == v.name())
+        throw InputError("--fix", f.name(), f.spec, "this parameter is also given to --vary; it is either varied or fixed");
+    const auto end = opt.variables.begin() + static_cast<std::ptrdiff_t>(from_file);
+    const auto same = std::find_if(opt.variables.begin(), end, [&](const optimize::Variable& w) { return w.name() == v.name(); });
+    if (same != end) *same = v;
+    else opt.variables.push_back(v);
+  }
+  for (const optimize::Fixed& f : fixes) {
+    std::erase_if(opt.variables, [&](const optimize::Variable& w) { return w.name() == f.name(); });
+    optimize::apply_fixed(f, opt.fixed);
+  }
+
+  // one value each; --target and --target-time both set the target pose
+  if (given("objective")) opt.objective = optimize::parse_objective(o.objective);
+  if (given("method")) opt.method = o.method;
+  const bool target = given("target"), target_time = given("target_time");
+  if (target || target_time) {
+    file.given.erase("target");
+    file.given.erase("target_time");
+    opt.has_target = false;
+    opt.target_time = o.target_time;
+  }
+  if (target) {
+    const std::array<double, 3> t = parse_triple(o.target, "--target", false);
+    opt.has_target = true;
+    opt.target = {t[0], t[1], t[2]};
+  }
+  if (given("max_pressure")) opt.max_pressure = o.max_pressure;
+  if (given("pose_tolerance")) opt.pose_tolerance = parse_triple(o.pose_tolerance, "--pose-tolerance", true);
+  if (given("settle")) opt.settle = o.settle;
+  if (given("t_end")) opt.t_end = o.t_end;
+  if (given("starts")) opt.starts = o.starts;
+  if (given("seed")) opt.seed = o.seed;
+  if (given("max_evals")) opt.max_evals = o.max_evals;
+  if (given("max_time")) opt.max_time = o.max_time;
+  if (given("xtol")) opt.xtol = o.xtol;
+  opt.threads = o.threads;
+  return opt;
+}
+
 }  // namespace
 
 int optimize_command(const OptimizeOptions& o) {
   StopSignals signals;
 
-  // the problem
-  const Scenario base = load_scenario(o.scenario_path, o.overrides);
-  optimize::Options opt;
-  for (const std::string& v : o.vary) opt.variables.push_back(optimize::parse_variable(v));
-  for (const std::string& f : o.fix) optimize::apply_fixed(optimize::parse_fixed(f), opt.fixed);
-  opt.objective = optimize::parse_objective(o.objective);
-  opt.method = o.method;
-  opt.target_time = o.target_time;
-  if (!o.target.empty()) {
-    const std::array<double, 3> t = parse_triple(o.target, "--target", false);
-    opt.has_target = true;
-    opt.target = {t[0], t[1], t[2]};
-  }
-  opt.max_pressure = o.max_pressure;
-  opt.pose_tolerance = parse_triple(o.pose_tolerance, "--pose-tolerance", true);
-  opt.settle = o.settle;
-  opt.t_end = o.t_end;
-  opt.starts = o.starts;
-  opt.threads = o.threads;
-  opt.seed = o.seed;
-  opt.max_evals = o.max_evals;
-  opt.max_time = o.max_time;
-  opt.xtol = o.xtol;
+  // the problem: the file's (its scenario unless SCENARIO is given), the command line over it
+  io::Problem file;
+  if (!o.problem_path.empty())
+    file = io::load_problem_file(o.problem_path, o.scenario_path.empty() ? o.overrides : std::vector<std::string>{});
+  const Scenario base = o.problem_path.empty() || !o.scenario_path.empty()
+                            ? load_scenario(o.scenario_path, o.overrides)
+                            : file.base;
+  optimize::Options opt = merged_options(o, file);
   opt.stop_flag = StopSignals::flag();
-  optimize::check(base, opt);
+  try {
+    optimize::check(base, opt);
+  } catch (const InputError& e) {
+    throw file.attributed(e);
+  }
   prepare_output_dir(o.output_dir);
 
   Progress bar;
   const bool tty = ::isatty(STDERR_FILENO);
   if (tty) opt.progress = [&bar](long done, long total, double best) { bar.update(done, total, best); };
-  const optimize::Result r = optimize::run(base, opt);
+  const optimize::Result r = [&] {
+    try {
+      return optimize::run(base, opt);
+    } catch (const InputError& e) {
+      throw file.attributed(e);
+    }
+  }();
   if (tty) fmt::print(stderr, "\n");
 
   // the outputs as one set
   const fs::path dir = o.output_dir;
   std::vector<io::OutputFile> files;
   if (!r.best.x.empty()) files.push_back({(dir / "best.toml").string(), io::to_toml(r.best_scenario)});
+  files.push_back({(dir / "problem.toml").string(), io::problem_toml(base, opt, r)});
   files.push_back({(dir / "convergence.csv").string(), optimize::convergence_csv(r)});
   files.push_back({(dir / "comparison.csv").string(), optimize::comparison_csv(r)});
   files.push_back({(dir / "comparison.md").string(), optimize::comparison_markdown(r)});
@@ -168,7 +226,7 @@ int optimize_command(const OptimizeOptions& o) {
 
   // what happened
   fmt::print("jibsim: optimize: {} - {}\n", r.status, r.message);
-  fmt::print("objective {}: baseline {}, optimum {} ({} evaluations, {:.1f} s)\n", o.objective,
+  fmt::print("objective {}: baseline {}, optimum {} ({} evaluations, {:.1f} s)\n", opt.objective.text,
              short_number(r.baseline.objective), short_number(r.best.objective), r.history.size(), r.wall_time_s);
   fmt::print("residual sway {} rad -> {} rad, cycle time {} s -> {} s\n",
              short_number(r.baseline.measures.residual_sway), short_number(r.best.measures.residual_sway),
@@ -196,13 +254,16 @@ void add_optimize_command(CLI::App& app, OptimizeCommand& c) {
   a->add_option("scenario", o.scenario_path, "Base scenario file (TOML, format_version = 1)")->option_text("SCENARIO");
   a->add_option("-o,--output", o.output_dir, "Output directory, created if missing")->option_text("DIR")->required();
   a->add_option("--set", o.overrides, "Override a key of the base scenario")->option_text("KEY=VALUE")->allow_extra_args(false);
+  a->add_option("--problem", o.problem_path,
+                "The problem in a file: a scenario file with an [optimize] table (the keys\n"
+                "of the options below); options given here override it; see docs/OPTIMIZE.md")
+      ->option_text("FILE");
   a->add_option("--vary", o.vary,
                 "A decision variable within bounds, optionally with the initial value of\n"
                 "start 0; PARAM: start, open_ramp, close_ramp [s], level (0-1], close_shift\n"
                 "[rad or m]; repeatable, e.g. --vary cylinder1.start=0:2")
       ->option_text("cylinderN.PARAM=LO:HI[:X0]")
-      ->allow_extra_args(false)
-      ->required();
+      ->allow_extra_args(false);
   a->add_option("--fix", o.fix, "A parameter held at a value other than the paper's, e.g. cylinder3.level=0.8")
       ->option_text("cylinderN.PARAM=VALUE")
       ->allow_extra_args(false);
@@ -229,6 +290,13 @@ void add_optimize_command(CLI::App& app, OptimizeCommand& c) {
   a->add_option("--max-time", o.max_time, "Wall-time budget [s]")->option_text("T [none]");
   a->add_option("--xtol", o.xtol, "Stop a start when its step is below XTOL times the box width")->option_text("X [1e-4]");
   a->add_flag("--report", o.report, "Also draw DIR/sway.svg and DIR/sway.png with gnuplot");
+
+  // which options of the problem were given; the variables come from --vary or the file
+  a->callback([a, &o] {
+    for (const std::string& key : io::problem_keys())
+      if (a->count(io::problem_option(key)) > 0) o.given.insert(key);
+    if (o.problem_path.empty() && o.vary.empty()) throw CLI::RequiredError("--vary");
+  });
 }
 
 }  // namespace jibsim::cli

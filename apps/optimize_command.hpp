@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstdint>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -11,12 +12,15 @@
 
 namespace jibsim::cli {
 
-/// `jibsim optimize [SCENARIO] -o DIR [--vary cylinderN.PARAM=LO:HI[:X0]]... [--fix ...]
-/// [--objective EXPR] [--method M] [--max-pressure P] [--starts N] [--seed S]
-/// [--max-evals N] [--max-time T] [--report] ...`
+/// `jibsim optimize [SCENARIO] -o DIR [--problem FILE] [--vary cylinderN.PARAM=LO:HI[:X0]]...
+/// [--fix ...] [--objective EXPR] [--method M] [--max-pressure P] [--starts N] [--seed S]
+/// [--max-evals N] [--max-time T] [--report] ...`. The defaults shown are those of
+/// optimize::Options; an option counts only when `given` holds its key.
 struct OptimizeOptions {
-  std::string scenario_path;  ///< empty: the embedded paper scenario
+  std::string scenario_path;  ///< empty: the problem file's scenario, or the embedded paper scenario
   std::string output_dir;
+  std::string problem_path;   ///< --problem; empty: none
+  std::set<std::string> given;  ///< keys of io::problem_keys() given on the command line
   std::vector<std::string> overrides, vary, fix;
   std::string objective = "residual_sway";
   std::string method = "cobyla";
