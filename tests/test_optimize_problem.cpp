@@ -142,9 +142,9 @@ TEST_F(ProblemFile, TheCommandLineOverridesTheFile) {
   EXPECT_NE(both.err.find("--fix: cylinder2.open_ramp = cylinder2.open_ramp=0.5: "), std::string::npos) << both.err;
 }
 
-// one bad problem: the lines of [optimize] (the whole file after format_version
-// when they start with a table header or with `optimize`), the key and value the
-// message must name
+// one bad problem: the lines of [optimize] (with one variable unless they give
+// `vary`; the whole file after format_version when they start with a table header
+// or with `optimize`), the key and value the message must name
 struct BadProblem {
   const char* name;
   const char* text;
@@ -158,48 +158,42 @@ void PrintTo(const BadProblem& b, std::ostream* os) { *os << b.name; }
 std::string problem_text(const BadProblem& b) {
   const std::string text = b.text;
   const bool whole = text.rfind('[', 0) == 0 || text.rfind("optimize", 0) == 0;
-  return "format_version = 1\n" + (whole ? text : "[optimize]\n" + text);
+  const std::string vary = text.find("vary") == std::string::npos ? "vary = [\"cylinder1.start=0:2\"]\n" : "";
+  return "format_version = 1\n" + (whole ? text : "[optimize]\n" + vary + text);
 }
 
 const std::vector<BadProblem>& bad_problems() {
   static const std::vector<BadProblem> cases{
       // unknown keys and tables
-      {"UnknownKey", "vary = [\"cylinder1.start=0:2\"]\nmax_eval = 10\n", "optimize.max_eval", "10", "unknown key"},
+      {"UnknownKey", "max_eval = 10\n", "optimize.max_eval", "10", "unknown key"},
       {"UnknownTable", "[optimise]\nvary = []\n", "optimise", "", "unknown table"},
       {"NoOptimizeTable", "[crane]\nm4 = 400.0\n", "optimize", "", "no [optimize] table"},
       {"OptimizeNotATable", "optimize = 3\n", "optimize", "3", "expected a table"},
       // wrong types
       {"VaryNotAnArray", "vary = \"cylinder1.start=0:2\"\n", "optimize.vary", "'cylinder1.start=0:2'", "array of strings"},
       {"VaryEntryNotAString", "vary = [\"cylinder1.start=0:2\", 3]\n", "optimize.vary", "3", "expected a string"},
-      {"StartsNotAnInteger", "vary = [\"cylinder1.start=0:2\"]\nstarts = 2.5\n", "optimize.starts", "2.5", "integer"},
-      {"SeedNegative", "vary = [\"cylinder1.start=0:2\"]\nseed = -1\n", "optimize.seed", "-1", "integer from 0"},
-      {"MaxEvalsZero", "vary = [\"cylinder1.start=0:2\"]\nmax_evals = 0\n", "optimize.max_evals", "0", "integer from 1"},
-      {"PressureAString", "vary = [\"cylinder1.start=0:2\"]\nmax_pressure = \"12 MPa\"\n", "optimize.max_pressure",
-       "'12 MPa'", "expected a number"},
-      {"PressureInfinite", "vary = [\"cylinder1.start=0:2\"]\nmax_pressure = inf\n", "optimize.max_pressure", "inf",
-       "finite"},
-      {"ObjectiveNotAString", "vary = [\"cylinder1.start=0:2\"]\nobjective = 1\n", "optimize.objective", "1",
-       "expected a string"},
-      {"TargetTwoNumbers", "vary = [\"cylinder1.start=0:2\"]\ntarget = [0.5, -0.5]\n", "optimize.target",
-       "[ 0.5, -0.5 ]", "three numbers"},
-      {"ToleranceFourNumbers", "vary = [\"cylinder1.start=0:2\"]\npose_tolerance = [0.5, 0.5, 0.5, 0.5]\n",
+      {"StartsNotAnInteger", "starts = 2.5\n", "optimize.starts", "2.5", "integer"},
+      {"SeedNegative", "seed = -1\n", "optimize.seed", "-1", "integer from 0"},
+      {"MaxEvalsZero", "max_evals = 0\n", "optimize.max_evals", "0", "integer from 1"},
+      {"PressureAString", "max_pressure = \"12 MPa\"\n", "optimize.max_pressure", "'12 MPa'", "expected a number"},
+      {"PressureInfinite", "max_pressure = inf\n", "optimize.max_pressure", "inf", "finite"},
+      {"ObjectiveNotAString", "objective = 1\n", "optimize.objective", "1", "expected a string"},
+      {"TargetTwoNumbers", "target = [0.5, -0.5]\n", "optimize.target", "[ 0.5, -0.5 ]", "three numbers"},
+      {"ToleranceFourNumbers", "pose_tolerance = [0.5, 0.5, 0.5, 0.5]\n",
        "optimize.pose_tolerance", "[ 0.5, 0.5, 0.5, 0.5 ]", "a number or three"},
       // bad specs, by the optimiser's own parsers
       {"BoundsReversed", "vary = [\"cylinder1.start=2:1\"]\n", "optimize.vary", "cylinder1.start=2:1",
        "lower bound must be below"},
       {"UnknownParameter", "vary = [\"cylinder1.speed=0:1\"]\n", "optimize.vary", "cylinder1.speed=0:1",
        "unknown parameter"},
-      {"FixOutOfRange", "vary = [\"cylinder1.start=0:2\"]\nfix = [\"cylinder3.level=1.5\"]\n", "optimize.fix",
-       "cylinder3.level=1.5", "physical range"},
-      {"UnknownMeasure", "vary = [\"cylinder1.start=0:2\"]\nobjective = \"sway\"\n", "optimize.objective", "sway",
-       "unknown measure"},
+      {"FixOutOfRange", "fix = [\"cylinder3.level=1.5\"]\n", "optimize.fix", "cylinder3.level=1.5", "physical range"},
+      {"UnknownMeasure", "objective = \"sway\"\n", "optimize.objective", "sway", "unknown measure"},
       // contradictions within the file
       {"VariableTwice", "vary = [\"cylinder1.start=0:2\", \"cylinder1.start=0:1\"]\n", "optimize.vary",
        "cylinder1.start=0:1", "given twice"},
-      {"VariedAndFixed", "vary = [\"cylinder1.start=0:2\"]\nfix = [\"cylinder1.start=1\"]\n", "optimize.fix",
+      {"VariedAndFixed", "fix = [\"cylinder1.start=1\"]\n", "optimize.fix",
        "cylinder1.start=1", "either varied or fixed"},
-      {"TargetTwice", "vary = [\"cylinder1.start=0:2\"]\ntarget = [0.0, -0.4, 1.2]\ntarget_time = 4.0\n",
-       "optimize.target_time", "4.0", "not both"},
+      {"TargetTwice", "target = [0.0, -0.4, 1.2]\ntarget_time = 4.0\n", "optimize.target_time", "4.0", "not both"},
       // the scenario tables of a problem file are read as strictly as a scenario file
       {"BadScenarioKey", "[crane]\nm4 = \"heavy\"\n[optimize]\nvary = [\"cylinder1.start=0:2\"]\n", "crane.m4",
        "'heavy'", "expected a number"},
