@@ -17,14 +17,18 @@ namespace jibsim {
 namespace {
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-// a sample at the very instant a spool starts to open or ends closing (opening 0 while
-// the valve counts as open: only the flow floor passes) shows the paper's model's
-// jump of (23): Pn A at zero rod speed, or the braking spike of a rod still moving as
-// the flow vanishes. It lasts microseconds in the incompressible model and is left out
-// of the peaks, which it would otherwise set
+// a sample at the very instant a spool starts to open or ends closing (an opening
+// below kInstantOpening while the valve counts as open: little more than the flow
+// floor passes) shows the paper's model's jump of (23): Pn A at zero rod speed, or the
+// braking spike of a rod still moving as the flow vanishes. It lasts microseconds in
+// the incompressible model and is left out of the peaks, which it would otherwise set.
+// The bound is not 0: a grid time that rounding puts a few 1e-11 s before the end of
+// a closing ramp sees an opening of 1e-11, and the spike (7.6 MPa against 5.6 MPa in
+// cylinder 2 of the paper's motion closed at targets); 1e-6 is 0.1 us of a 0.1 s ramp
+constexpr double kInstantOpening = 1e-6;  // [-]
 bool at_valve_instant(const Sample& m) {
   for (int i = 0; i < 3; ++i)
-    if (m.opening[i] == 0.0 && m.flow[i] > 0.0) return true;
+    if (std::abs(m.opening[i]) < kInstantOpening && m.flow[i] > 0.0) return true;
   return false;
 }
 }

@@ -8,6 +8,8 @@
 
 #include "jibsim/io/report_pose.hpp"
 #include "jibsim/loads.hpp"
+#include "jibsim/metrics.hpp"
+#include "jibsim/target_move.hpp"
 #include "jibsim/simulate.hpp"
 
 namespace jibsim {
@@ -111,6 +113,31 @@ TEST(Loads, RopeTensionOfASwingingCargo) {
     // second differences over 1 ms: truncation ~dt^2 |a''| / 12, of order 1e-3 N here
     EXPECT_NEAR(m.rope_tension, expected, 1e-3 * c.m4 * c.g) << m.t;
   }
+}
+
+TEST(Loads, PeaksLeaveOutTheClosingInstantWhenRoundingPutsASampleOnIt) {
+  // the paper's motion closed at the targets it reaches at 5 s: all three closing ramps
+  // end at 5.1 s, and the sample taken there lies 1e-11 s before the ends (openings of
+  // 1e-11), in the paper's model's braking spike. It must not set the peak: the peak
+  // p2 is that of the samples around it (the cargo swinging at the target, 5.56 MPa),
+  // not the spike's 7.6 MPa
+  const Scenario base;
+  const Scenario at5 = simultaneous_opening(base, 0.1, 5.0);
+  const SimulationResult r5 = simulate(at5);
+  ASSERT_TRUE(r5.status.ok());
+  const Sample& e = r5.samples.back();
+  std::array<TargetMove, 3> moves;
+  for (TargetMove& m : moves) m.start = 0.0;
+  const Scenario s = target_move_scenario(base, {e.alpha, e.beta, e.u3}, moves, 1e-9, 8.0);
+  const SimulationResult r = simulate(s);
+  ASSERT_TRUE(r.status.ok()) << r.status.message;
+  bool spike_sampled = false;
+  for (const Sample& m : r.samples)
+    spike_sampled |= m.flow[1] > 0.0 && m.opening[1] > 0.0 && m.opening[1] < 1e-9 && m.p[1] > 7e6;
+  EXPECT_TRUE(spike_sampled) << "the case no longer samples the spike; the test needs another one";
+  const LoadSummary L = load_summary(s, r);
+  EXPECT_LT(L.cylinders[1].peak_pressure, 6e6);
+  EXPECT_GT(L.cylinders[1].peak_pressure, 5e6);
 }
 
 }  // namespace
