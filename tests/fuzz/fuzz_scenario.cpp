@@ -1,5 +1,6 @@
 // fuzz_scenario.cpp - libFuzzer target for the scenario parser and the --set overrides
-// (issue 6). Built only with -DJIBSIM_FUZZ=ON (clang, -fsanitize=fuzzer,address,undefined).
+// (issue 6), and for the optimisation problem files that add an [optimize] table to a
+// scenario. Built only with -DJIBSIM_FUZZ=ON (clang, -fsanitize=fuzzer,address,undefined).
 //
 // The input is one scenario text. Its lines that start with "#set " are also taken as
 // --set overrides ("#set initial.nu=0.3"); being TOML comments they leave the document
@@ -22,6 +23,7 @@
 #include <nlohmann/json.hpp>
 
 #include "jibsim/error.hpp"
+#include "jibsim/io/problem_toml.hpp"
 #include "jibsim/io/scenario_toml.hpp"
 
 namespace {
@@ -54,6 +56,19 @@ std::vector<std::string> overrides_of(std::string_view text) {
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string_view text(reinterpret_cast<const char*>(data), size);
   const std::vector<std::string> overrides = overrides_of(text);
+
+  // a problem file (a scenario with [optimize]): a problem, or an InputError
+  if (text.find("[optimize]") != std::string_view::npos) {
+    try {
+      (void)jibsim::io::parse_problem(text, "<fuzz problem>", overrides);
+    } catch (const jibsim::InputError& e) {
+      if (std::string_view(e.what()).empty()) finding("InputError without a message", "");
+    } catch (const std::exception& e) {
+      finding("exception other than InputError from parse_problem", e.what());
+    } catch (...) {
+      finding("non-standard exception from parse_problem", "");
+    }
+  }
 
   // parse and validate: a scenario, or an InputError with a message
   jibsim::Scenario scenario;
