@@ -221,6 +221,10 @@ std::vector<BadFile> bad_files() {
       {"AreaZero", v + "[cylinder3]\narea = 0.0\n", {"cylinder3.area = 0", "must be > 0"}},
       {"InertiaZero", v + "[crane]\nJ1 = 0.0\n", {"crane.J1 = 0", "must be > 0"}},
       {"DensityNegative", v + "[hydraulics]\nrho = -850.0\n", {"hydraulics.rho = -850", "must be > 0"}},
+      // the compressible model's friction and air
+      {"StribeckPeakBelowCoulomb", v + "[cylinder1]\ncoulomb_friction = 2000.0\nstatic_friction = 500.0\n",
+       {"cylinder1.static_friction = 500", "at least cylinder1.coulomb_friction = 2000 N"}},
+      {"AirFractionFoam", v + "[hydraulics]\nair_fraction = 0.5\n", {"hydraulics.air_fraction = 0.5", "must be below 0.2"}},
       // geometry at the initial pose
       {"LinkageCannotClose", v + "[linkage]\nDF = 0.01\nFG = 0.01\n",
        {"initial.beta = -1.2", "four-bar linkage E-D-F-G cannot close"}},
