@@ -180,15 +180,22 @@ BENCHMARK(BM_PaperRun)
     ->Args({1, 0, 1})
     ->Unit(benchmark::kMillisecond);
 
-// args: analytic_jacobian (0/1); no samples
+// args: analytic_jacobian (0/1), energy account (0/1); no samples
 void BM_CompressibleRun(benchmark::State& state) {
   const Scenario s = paper({"hydraulics.model=\"compressible\""});
   SimulationOptions opt;
   opt.record_samples = false;
   opt.analytic_jacobian = state.range(0) != 0;
+  opt.energy_account = state.range(1) != 0;
   run_benchmark(state, s, opt);
 }
-BENCHMARK(BM_CompressibleRun)->ArgName("analytic")->Arg(1)->Arg(0)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_CompressibleRun)
+    ->ArgNames({"analytic", "energy"})
+    ->Args({1, 1})
+    ->Args({1, 0})
+    ->Args({0, 1})
+    ->Args({0, 0})
+    ->Unit(benchmark::kMillisecond);
 
 // args: analytic_jacobian (0/1); no samples
 void BM_ClosedValveSwing(benchmark::State& state) {
