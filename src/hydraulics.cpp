@@ -44,6 +44,11 @@ double working_pressure(const Cylinder& cyl, double force, int sense) {
   return cyl.drive_sign(sense) * force / cyl.working_area(sense);
 }
 
+WorkingChamber working_chamber(const Cylinder& cyl, double force, int sense, double u_dot) {
+  const double d = cyl.drive_sign(sense);
+  return {working_pressure(cyl, force, sense), cyl.working_area(sense) * d * u_dot, d};
+}
+
 ChamberGeometry chamber_geometry(const Cylinder& cyl, double u_start) {
   ChamberGeometry g{};
   // `area` is the working chamber of the commanded direction: the cap side of an

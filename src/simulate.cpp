@@ -89,14 +89,13 @@ Sample make_sample(const Scenario& s, const ValveStates& open, double t, const d
       out.q_relief[i] = e.q_relief[i];
       continue;
     }
-    out.p[i] = working_pressure(cyl, e.force[i], open[i]);
     // the paper's equivalents: the working chamber at p taking in A w, the other at tank
-    const double d = cyl.drive_sign(open[i]);
-    const double q_work = cyl.working_area(open[i]) * d * e.u_dot[i];
-    out.pa[i] = d > 0.0 ? out.p[i] : 0.0;
-    out.pb[i] = d > 0.0 ? 0.0 : out.p[i];
-    out.qa[i] = d > 0.0 ? q_work : 0.0;
-    out.qb[i] = d > 0.0 ? 0.0 : q_work;
+    const WorkingChamber w = working_chamber(cyl, e.force[i], open[i], e.u_dot[i]);
+    out.p[i] = w.pressure;
+    out.pa[i] = w.drive > 0.0 ? w.pressure : 0.0;
+    out.pb[i] = w.drive > 0.0 ? 0.0 : w.pressure;
+    out.qa[i] = w.drive > 0.0 ? w.flow : 0.0;
+    out.qb[i] = w.drive > 0.0 ? 0.0 : w.flow;
     out.q_relief[i] = 0.0;
   }
   out.opening = e.opening;
@@ -188,13 +187,12 @@ int energy_rhs(sunrealtype t, N_Vector y, N_Vector yq_dot, void* user) {
   } else {
     evaluate(s, ctx.open, t, yy, e);
     // the paper's model: the working chamber at p takes the displaced flow A w
+    const double pn = s.crane.hydraulics.pn;
     for (int i = 0; i < 3; ++i) {
-      const Cylinder& cyl = s.crane.cylinders[i];
-      const double p = working_pressure(cyl, e.force[i], ctx.open[i]);
-      const double q_work = cyl.working_area(ctx.open[i]) * cyl.drive_sign(ctx.open[i]) * e.u_dot[i];
+      const WorkingChamber w = working_chamber(s.crane.cylinders[i], e.force[i], ctx.open[i], e.u_dot[i]);
       e.flows[i] = EnergyFlows{};
-      e.flows[i].supply = s.crane.hydraulics.pn * q_work;
-      e.flows[i].throttling = (s.crane.hydraulics.pn - p) * q_work;
+      e.flows[i].supply = pn * w.flow;
+      e.flows[i].throttling = (pn - w.pressure) * w.flow;
       e.flows[i].work = e.force[i] * e.u_dot[i];
     }
   }

@@ -42,10 +42,21 @@ CylinderForce open_cylinder_force(const Cylinder& cyl, const Hydraulics& hyd, do
 /// with the reverse area for sense -1. It equals Pn while an open rod is at rest.
 double working_pressure(const Cylinder& cyl, double force, int sense = 1);
 
+/// The paper's model read as one working chamber: the pressure p of `working_pressure`
+/// and the flow A w the chamber takes in at rod speed `u_dot` [m/s] (the displaced
+/// volume per time; negative when the rod is pushed back). `drive` is the sense in
+/// which that chamber drives the rod along U (Cylinder::drive_sign).
+struct WorkingChamber {
+  double pressure;  ///< [Pa]
+  double flow;      ///< [m^3/s]
+  double drive;     ///< +1 or -1
+};
+WorkingChamber working_chamber(const Cylinder& cyl, double force, int sense, double u_dot);
+
 // ---------------------------------------------------------------------------------------
 // the compressible model: per cylinder a cap-side chamber A (its volume grows as U
 // extends) and a rod-side chamber B, each with its pressure as a state,
-//     dpA/dt = K_eff / V_A (Q_A - A_A dU/dt),   dpB/dt = K_eff / V_B (Q_B + A_B dU/dt),
+//     dpA/dt = K(pA) / V_A (Q_A - A_A dU/dt),   dpB/dt = K(pB) / V_B (Q_B + A_B dU/dt),
 //     V_A = V_A0 + A_A x,  V_B = V_B0 + A_B (stroke - x),  x = U - U_retracted,
 // and the force F = pA A_A - pB A_B - friction + end stops along U.
 
@@ -102,7 +113,7 @@ struct EnergyFlows {
   double throttling;    ///< pressure drop times flow over the valve's metering edges
   double relief;        ///< (p - p_T) times the relief flows
   double leakage;       ///< (p_A - p_B) times the leakage across the piston
-  double compression;   ///< p V / K_eff dp/dt of both chambers: into the oil's elasticity
+  double compression;   ///< p V / K(p) dp/dt of both chambers: into the oil's elasticity
   double friction;      ///< friction force times rod speed, dissipated
   double stop_damping;  ///< end-stop damper force times rod speed, dissipated
   double stop_spring;   ///< rate of the elastic energy of the end-stop springs

@@ -118,9 +118,8 @@ std::string status_section(const RunOutputs& run) {
                "<p class=\"status early\" id=\"status\"><strong>Ended early ({})</strong> at t = {} s: {}</p>\n",
                html_escape(reason), cell(st, "t"), cell(st, "message"));
   // what the model does not cover, if the run got there (summary.json "warnings")
-  const nlohmann::json& warnings = run.summary.contains("warnings") ? run.summary["warnings"] : nlohmann::json();
-  if (warnings.is_array())
-    for (const nlohmann::json& w : warnings)
+  if (run.summary.contains("warnings") && run.summary["warnings"].is_array())
+    for (const nlohmann::json& w : run.summary["warnings"])
       if (w.is_string())
         s += "<p class=\"status early warning\"><strong>Warning</strong>: " + html_escape(w.get<std::string>()) +
              "</p>\n";
