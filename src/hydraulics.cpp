@@ -112,6 +112,12 @@ EnergyFlows& EnergyFlows::operator+=(const EnergyFlows& o) {
   return *this = from_array(a);
 }
 
+EnergyFlows total(const std::array<EnergyFlows, 3>& cylinders) {
+  EnergyFlows sum{};
+  for (const EnergyFlows& f : cylinders) sum += f;
+  return sum;
+}
+
 double mixture_bulk_modulus(const Hydraulics& hyd, double p, double* slope) {
   const double kl = hyd.effective_bulk_modulus(), x0 = hyd.air_fraction;
   if (slope) *slope = 0.0;

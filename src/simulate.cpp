@@ -108,12 +108,11 @@ Sample make_sample(const Scenario& s, const ValveStates& open, double t, const d
   out.work = y[8];
   out.energy_supplied = out.energy_dissipated = std::numeric_limits<double>::quiet_NaN();
   if (energy) {
-    out.energy_supplied = out.energy_dissipated = 0.0;
-    for (int i = 0; i < 3; ++i) {
-      const EnergyFlows f = EnergyFlows::from_array(energy + i * EnergyFlows::kTerms);
-      out.energy_supplied += f.supply - f.tank;
-      out.energy_dissipated += f.dissipated();
-    }
+    std::array<EnergyFlows, 3> cylinders;
+    for (int i = 0; i < 3; ++i) cylinders[i] = EnergyFlows::from_array(energy + i * EnergyFlows::kTerms);
+    const EnergyFlows sum = total(cylinders);
+    out.energy_supplied = sum.input();
+    out.energy_dissipated = sum.dissipated();
   }
   if (!with_loads) {
     // a light sample: the caller needs states, forces and pressures only

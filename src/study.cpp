@@ -257,11 +257,9 @@ void reduce(const Scenario& s, const SimulationResult& r, const TargetPose& targ
   out.static_reaction_E = L.static_reaction_E;
   out.final_outreach = L.final_outreach;
   out.final_height = L.final_height;
-  out.hydraulic_energy = out.dissipated_energy = 0.0;
-  for (const EnergyFlows& f : r.energy) {
-    out.hydraulic_energy += f.supply - f.tank;
-    out.dissipated_energy += f.dissipated();
-  }
+  const EnergyFlows energy = total(r.energy);
+  out.hydraulic_energy = energy.input();
+  out.dissipated_energy = energy.dissipated();
 
   // peaks, leaving out the instants at which a spool starts to open or ends closing
   // (kInstantGuard; load_summary leaves out only t = 0, but here valves open later and

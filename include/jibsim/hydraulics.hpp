@@ -11,6 +11,8 @@
 // replaces (24), whose orifice data the paper does not give (item 8).
 #pragma once
 
+#include <array>
+
 #include "jibsim/crane.hpp"
 
 namespace jibsim {
@@ -126,7 +128,12 @@ struct EnergyFlows {
   EnergyFlows& operator+=(const EnergyFlows& o);
   /// throttling + relief + leakage + friction + stop_damping: turned into heat
   double dissipated() const { return throttling + relief + leakage + friction + stop_damping; }
+  /// supply - tank: the hydraulic power (energy) put in
+  double input() const { return supply - tank; }
 };
+
+/// The flows of the three cylinders added up.
+EnergyFlows total(const std::array<EnergyFlows, 3>& cylinders);
 
 /// Flows, pressure rates and force of one cylinder of the compressible model.
 struct ChamberState {

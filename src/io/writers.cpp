@@ -253,7 +253,6 @@ nlohmann::json hydraulics_json(const HydraulicSummary& h) {
 nlohmann::json energy_json(const SimulationResult& r) {
   const auto num = number_or_null;
   nlohmann::json cyl = nlohmann::json::array();
-  EnergyFlows sum{};
   double hydraulic_residual = 0.0;
   for (const EnergyFlows& f : r.energy) {
     cyl.push_back({{"supply_J", num(f.supply)},
@@ -266,12 +265,11 @@ nlohmann::json energy_json(const SimulationResult& r) {
                    {"end_stop_damping_J", num(f.stop_damping)},
                    {"end_stop_spring_J", num(f.stop_spring)},
                    {"work_J", num(f.work)}});
-    sum += f;
-    hydraulic_residual += f.supply - f.tank - f.dissipated() - f.compression - f.stop_spring - f.work;
+    hydraulic_residual += f.input() - f.dissipated() - f.compression - f.stop_spring - f.work;
   }
-  const double net = sum.supply - sum.tank;
+  const EnergyFlows sum = total(r.energy);
   return {{"cylinders", cyl},
-          {"hydraulic_input_J", num(net)},
+          {"hydraulic_input_J", num(sum.input())},
           {"dissipated_J", num(sum.dissipated())},
           {"stored_in_oil_J", num(sum.compression)},
           {"work_J", num(sum.work)},
