@@ -72,28 +72,22 @@ void write_temporary(const std::string& temp, const OutputFile& f) {
     while (left > 0) {
       const ssize_t n = ::write(fd, data, left);
       if (n < 0 && errno == EINTR) continue;
-      if (n <= 0) {
-        const int err = n < 0 ? errno : EIO;
-        ::close(fd);
-        std::remove(temp.c_str());
-        throw output_error(path, "write failed: " + errno_text(err));
-      }
+      if (n <= 0) throw output_error(path, "write failed: " + errno_text(n < 0 ? errno : EIO));
       data += n;
       left -= static_cast<std::size_t>(n);
     }
   };
-  if (f.writer) {
-    try {
+  // whatever fails while the content is written (a write, or the writer itself) leaves
+  // no temporary behind
+  try {
+    if (f.writer)
       f.writer(emit);
-    } catch (const InputError&) {
-      throw;  // emit has closed and removed the file
-    } catch (...) {
-      ::close(fd);
-      std::remove(temp.c_str());
-      throw;
-    }
-  } else {
-    emit(f.content);
+    else
+      emit(f.content);
+  } catch (...) {
+    ::close(fd);
+    std::remove(temp.c_str());
+    throw;
   }
 
   // on disk before the rename makes it visible
