@@ -109,14 +109,11 @@ int run_command(const RunOptions& options) {
       s.restarts, s.wall_time_s);
 
   // the energy account in one line (summary.json "energy" has it per cylinder)
-  const nlohmann::json& energy = summary["energy"];
-  auto joules = [&](const char* key) {  // null (not finite) as NaN
-    return energy[key].is_number() ? energy[key].get<double>() : NAN;
-  };
-  const double input = joules("hydraulic_input_J"), heat = joules("dissipated_J"), work = joules("work_J");
-  if (std::isfinite(input) && std::isfinite(heat) && std::isfinite(work))
+  const EnergyFlows energy = total(result.energy);
+  const double input = energy.input(), heat = energy.dissipated();
+  if (std::isfinite(input) && std::isfinite(heat) && std::isfinite(energy.work))
     fmt::print("energy: {:.4g} kJ from the supply, {:.4g} kJ ({:.0f} %) turned into heat, {:.4g} kJ of work on the crane\n",
-               input * 1e-3, heat * 1e-3, input > 0.0 ? 100.0 * heat / input : NAN, work * 1e-3);
+               input * 1e-3, heat * 1e-3, input > 0.0 ? 100.0 * heat / input : NAN, energy.work * 1e-3);
 
   // what the model does not cover, if the run got there
   for (const auto& w : summary["warnings"]) fmt::print(stderr, "jibsim: warning: {}\n", w.get<std::string>());
