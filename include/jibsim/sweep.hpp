@@ -116,6 +116,8 @@ CaseResult run_case(const Definition& d, long k, const volatile bool* stop_flag 
 /// that do not exist (run ended before the window) are empty fields.
 std::string csv_header(const Definition& d);
 std::string csv_row(const CaseResult& r);
+/// The fixed columns of a row after the case index and the varied inputs.
+const std::vector<std::string>& metric_columns();
 
 /// How to run a shard.
 struct RunOptions {
