@@ -29,6 +29,7 @@
 #include "jibsim/io/file_set.hpp"
 #include "jibsim/io/problem_toml.hpp"
 #include "jibsim/io/scenario_toml.hpp"
+#include "jibsim/io/optimize_output.hpp"
 #include "jibsim/optimize.hpp"
 
 namespace jibsim::cli {

@@ -14,6 +14,7 @@
 #include <nlohmann/json.hpp>
 
 #include "jibsim/error.hpp"
+#include "jibsim/io/optimize_output.hpp"
 #include "jibsim/io/scenario_toml.hpp"
 #include "jibsim/optimize.hpp"
 #include "support.hpp"

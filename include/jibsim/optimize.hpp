@@ -227,17 +227,8 @@ double measure(const Measures& m, const std::string& name);
 /// Throws InputError.
 void check(const Scenario& base, const Options& options);
 
-/// Runs the optimisation. Throws InputError for bad options.
+/// Runs the optimisation. Throws InputError for bad options. Its files are written
+/// by jibsim/io/optimize_output.hpp.
 Result run(const Scenario& base, const Options& options);
-
-/// convergence.csv: start, evaluation (global, in file order), index within the
-/// start, the variables, objective, every measure, the constraints, feasible,
-/// failed, best_so_far (best feasible objective over the rows so far).
-std::string convergence_csv(const Result& r);
-/// comparison.csv (SI) and comparison.md: the baseline beside the optimum.
-std::string comparison_csv(const Result& r);
-std::string comparison_markdown(const Result& r);
-/// result.json: status, target, variables, best x, objective, measures, starts.
-std::string result_json(const Result& r);
 
 }  // namespace jibsim::optimize

@@ -1,0 +1,140 @@
+// optimize_output.cpp - the optimiser's files as text: convergence.csv,
+// comparison.csv, comparison.md and result.json (see jibsim/io/optimize_output.hpp).
+#include "jibsim/io/optimize_output.hpp"
+
+#include <cmath>
+#include <limits>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+namespace jibsim::optimize {
+
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+nlohmann::json num(double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); }
+std::string csv_num(double x) { return std::isfinite(x) ? fmt::format("{}", x) : "nan"; }
+
+}  // namespace
+
+std::string convergence_csv(const Result& r) {
+  std::string out = "start,evaluation,index";
+  for (const Variable& v : r.variables) out += "," + v.name();
+  out += ",objective";
+  for (const std::string& m : measure_names()) out += "," + m;
+  for (const char* g : kConstraintNames) out += fmt::format(",g_{}", g);
+  out += ",feasible,failed,best_so_far\n";
+  double best = kNaN;
+  long k = 0;
+  for (const Evaluation& e : r.history) {
+    if (e.feasible && !(e.objective >= best)) best = e.objective;
+    out += fmt::format("{},{},{}", e.start, ++k, e.index);
+    for (double x : e.x) out += "," + csv_num(x);
+    out += "," + csv_num(e.objective);
+    for (const std::string& m : measure_names()) out += "," + (e.failed ? "nan" : csv_num(measure(e.measures, m)));
+    for (double g : e.constraints) out += "," + csv_num(g);
+    out += fmt::format(",{},{},{}\n", e.feasible ? 1 : 0, e.failed ? 1 : 0, csv_num(best));
+  }
+  return out;
+}
+
+namespace {
+
+struct ComparisonRow {
+  std::string quantity, unit;
+  double baseline, optimum;
+  double md_scale;
+  std::string md_unit;
+};
+
+std::vector<ComparisonRow> comparison_rows(const Result& r) {
+  const Measures& b = r.baseline.measures;
+  const Measures& o = r.best.measures;
+  std::vector<ComparisonRow> rows{
+      {"objective", "-", r.baseline.objective, r.best.objective, 1.0, "-"},
+      {"cycle_time", "s", b.cycle_time, o.cycle_time, 1.0, "s"},
+      {"largest_sway", "rad", b.largest_sway, o.largest_sway, 1.0, "rad"},
+      {"residual_sway", "rad", b.residual_sway, o.residual_sway, 1.0, "rad"},
+      {"residual_peak", "rad", b.residual_peak, o.residual_peak, 1.0, "rad"},
+  };
+  for (int i = 0; i < 3; ++i)
+    rows.push_back({fmt::format("peak_pressure{}", i + 1), "Pa", b.peak_pressure[i], o.peak_pressure[i], 1e-6, "MPa"});
+  for (int i = 0; i < 3; ++i)
+    rows.push_back({fmt::format("dynamic_coefficient{}", i + 1), "-", b.dynamic_coefficient[i],
+                    o.dynamic_coefficient[i], 1.0, "-"});
+  const std::array<const char*, 3> pose{"final_alpha", "final_beta", "final_u3"};
+  const std::array<const char*, 3> unit{"rad", "rad", "m"};
+  for (int k = 0; k < 3; ++k) rows.push_back({pose[k], unit[k], b.final_pose[k], o.final_pose[k], 1.0, unit[k]});
+  return rows;
+}
+
+std::string timing_text(const ValveTiming& v) {
+  return fmt::format("start {:.4g} s, open ramp {:.4g} s, level {:.4g}, close ramp {:.4g} s, close shift {:.4g}",
+                     v.start, v.open_ramp, v.level, v.close_ramp, v.close_shift);
+}
+
+}  // namespace
+
+std::string comparison_csv(const Result& r) {
+  std::string out = "quantity,unit,baseline,optimum\n";
+  for (const ComparisonRow& row : comparison_rows(r))
+    out += fmt::format("{},{},{},{}\n", row.quantity, row.unit, csv_num(row.baseline), csv_num(row.optimum));
+  return out;
+}
+
+std::string comparison_markdown(const Result& r) {
+  std::string out = "# Valve timing: the paper's simultaneous opening against the optimum\n\n";
+  out += fmt::format("Move from alpha = {:.4f} rad, beta = {:.4f} rad, u3 = {:.4f} m to alpha* = {:.4f} rad, "
+                     "beta* = {:.4f} rad, u3* = {:.4f} m (u2* = {:.4f} m); every run ends at t = {:.4g} s.\n\n",
+                     r.start_pose.alpha, r.start_pose.beta, r.start_pose.u3, r.target.alpha, r.target.beta,
+                     r.target.u3, r.u2_target, r.t_end);
+  out += fmt::format("Status: **{}** - {}. Wall time {:.1f} s.\n\n", r.status, r.message, r.wall_time_s);
+  out += "| quantity | unit | baseline | optimum | optimum / baseline |\n|---|---|---:|---:|---:|\n";
+  for (const ComparisonRow& row : comparison_rows(r)) {
+    const double ratio = row.baseline != 0.0 ? row.optimum / row.baseline : kNaN;
+    out += fmt::format("| {} | {} | {:.5g} | {:.5g} | {} |\n", row.quantity, row.md_unit, row.baseline * row.md_scale,
+                       row.optimum * row.md_scale, std::isfinite(ratio) ? fmt::format("{:.3g}", ratio) : "-");
+  }
+  out += "\nTimings (baseline: every valve start 0 s, open ramp 0.1 s, level 1, close ramp 0.1 s):\n\n";
+  for (int i = 0; i < 3; ++i) out += fmt::format("- cylinder {}: {}\n", i + 1, timing_text(r.best_timings[i]));
+  return out;
+}
+
+std::string result_json(const Result& r) {
+  nlohmann::json j;
+  j["status"] = r.status;
+  j["message"] = r.message;
+  j["objective"] = num(r.best.objective);
+  j["baseline_objective"] = num(r.baseline.objective);
+  j["feasible"] = r.best.feasible;
+  j["t_end_s"] = r.t_end;
+  j["start_pose"] = {{"alpha", r.start_pose.alpha}, {"beta", r.start_pose.beta}, {"u3", r.start_pose.u3}};
+  j["target"] = {{"alpha", r.target.alpha}, {"beta", r.target.beta}, {"u3", r.target.u3}, {"u2", r.u2_target}};
+  nlohmann::json vars = nlohmann::json::array();
+  for (std::size_t k = 0; k < r.variables.size(); ++k) {
+    const Variable& v = r.variables[k];
+    vars.push_back({{"name", v.name()}, {"lo", v.lo}, {"hi", v.hi},
+                    {"best", k < r.best.x.size() ? num(r.best.x[k]) : nlohmann::json(nullptr)}});
+  }
+  j["variables"] = vars;
+  auto measures_json = [](const Evaluation& e) {
+    nlohmann::json m;
+    for (const std::string& name : measure_names()) m[name] = e.failed ? nlohmann::json(nullptr) : num(measure(e.measures, name));
+    nlohmann::json g;
+    for (std::size_t k = 0; k < kConstraintNames.size(); ++k) g[kConstraintNames[k]] = num(e.constraints[k]);
+    return nlohmann::json{{"measures", m}, {"constraints", g}, {"feasible", e.feasible}};
+  };
+  j["best"] = measures_json(r.best);
+  j["baseline"] = measures_json(r.baseline);
+  nlohmann::json starts = nlohmann::json::array();
+  for (const StartResult& s : r.starts)
+    starts.push_back({{"start", s.start}, {"nlopt_result", s.nlopt_result}, {"budget", s.budget},
+                      {"evaluations", s.evaluations}});
+  j["starts"] = starts;
+  j["evaluations"] = r.history.size();
+  j["wall_time_s"] = r.wall_time_s;
+  return j.dump(2) + "\n";
+}
+}  // namespace jibsim::optimize

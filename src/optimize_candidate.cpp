@@ -1,0 +1,109 @@
+// optimize_candidate.cpp - one candidate of the optimiser: the target pose, the
+// scenario of a set of timings (each valve opened toward the target and closed on its
+// own coordinate), and its evaluation: one simulation, its measures, the objective
+// and the constraints (see jibsim/optimize.hpp).
+#include "jibsim/optimize.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include <fmt/format.h>
+
+#include "jibsim/error.hpp"
+#include "jibsim/target_move.hpp"
+
+namespace jibsim::optimize {
+
+namespace {
+
+// a drive this close to its target length does not move [m]
+constexpr double kStill = 1e-9;
+
+}  // namespace
+
+TargetPose target_pose(const Scenario& base, const Options& o) {
+  if (o.has_target) return o.target;
+  if (!(o.target_time > 0.0) || !std::isfinite(o.target_time))
+    throw InputError("--target-time", "target_time", fmt::format("{}", o.target_time), "must be a positive time");
+  // the simultaneous opening (every valve opened over 0.1 s at t = 0, no target
+  // closes) run to target_time
+  const Scenario s = simultaneous_opening(base, 0.1, o.target_time);
+  SimulationOptions so;
+  so.stop_flag = o.stop_flag;
+  so.energy_account = false;  // the objective reads states, pressures and loads only
+  const SimulationResult r = simulate(s, so);
+  if (!r.status.ok() || r.samples.empty())
+    throw InputError("--target-time", "target_time", fmt::format("{}", o.target_time),
+                     fmt::format("the base scenario's own motion ends early at t = {:.4g} s ({})",
+                                 r.status.t, r.status.message));
+  const Sample& m = r.samples.back();
+  return {m.alpha, m.beta, m.u3};
+}
+
+Scenario timed_scenario(const Scenario& base, const TargetPose& target, const Timings& timings,
+                        double t_end) {
+  std::array<TargetMove, 3> moves;
+  for (int i = 0; i < 3; ++i) {
+    const ValveTiming& v = timings[i];
+    moves[i] = {v.start, v.start > 0.0 ? v.start + v.open_ramp : v.open_ramp, v.level, v.close_ramp, v.close_shift};
+  }
+  Scenario s = target_move_scenario(base, {target.alpha, target.beta, target.u3}, moves, kStill, t_end);
+  validate(s, "optimize");
+  return s;
+}
+
+double measure(const Measures& m, const std::string& name) {
+  if (name == "residual_sway") return m.residual_sway;
+  if (name == "residual_peak") return m.residual_peak;
+  if (name == "largest_sway") return m.largest_sway;
+  if (name == "cycle_time") return m.cycle_time;
+  if (name == "peak_pressure")
+    return 1e-6 * std::max({m.peak_pressure[0], m.peak_pressure[1], m.peak_pressure[2]});
+  if (name == "dynamic_coefficient")
+    return std::max({m.dynamic_coefficient[0], m.dynamic_coefficient[1], m.dynamic_coefficient[2]});
+  const int i = name.back() - '1';
+  if (name.rfind("peak_pressure", 0) == 0) return 1e-6 * m.peak_pressure[i];
+  return m.dynamic_coefficient[i];
+}
+
+Evaluation evaluate(const Scenario& scenario, const TargetPose& target, const Options& o) {
+  Evaluation e;
+  SimulationOptions so;
+  so.stop_flag = o.stop_flag;
+  so.energy_account = false;  // the objective reads states, pressures and loads only
+  const SimulationResult r = simulate(scenario, so);
+  if (!r.status.ok()) {
+    e.failed = true;
+    e.note = fmt::format("run ended early at t = {:.4g} s: {}", r.status.t, r.status.message);
+    return e;
+  }
+  const LoadSummary L = load_summary(scenario, r);
+  if (!std::isfinite(L.t_all_closed)) {
+    e.failed = true;
+    e.note = "a valve had not closed by t_end";
+    return e;
+  }
+  Measures& m = e.measures;
+  m.residual_sway = L.residual_amplitude;
+  m.residual_peak = L.residual_sway;
+  m.largest_sway = L.largest_sway;
+  m.cycle_time = L.t_all_closed;
+  for (int i = 0; i < 3; ++i) {
+    m.peak_pressure[i] = L.cylinders[i].peak_pressure;
+    m.dynamic_coefficient[i] = L.cylinders[i].dynamic_coefficient;
+  }
+  const Sample& last = r.samples.back();
+  m.final_pose = {last.alpha, last.beta, last.u3};
+  e.objective = 0.0;
+  for (const Term& t : o.objective.terms) e.objective += t.weight * measure(m, t.name);
+  // constraints, g <= 0 when met
+  const double p_peak = std::max({m.peak_pressure[0], m.peak_pressure[1], m.peak_pressure[2]});
+  e.constraints[0] = o.max_pressure > 0.0 ? p_peak / o.max_pressure - 1.0 : -1.0;
+  const std::array<double, 3> goal{target.alpha, target.beta, target.u3};
+  for (int k = 0; k < 3; ++k)
+    e.constraints[k + 1] = std::abs(m.final_pose[k] - goal[k]) / o.pose_tolerance[k] - 1.0;
+  e.feasible = std::isfinite(e.objective);
+  for (double g : e.constraints) e.feasible &= g <= kFeasibilityTolerance;
+  return e;
+}
+}  // namespace jibsim::optimize
