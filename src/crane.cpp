@@ -23,7 +23,7 @@ double SpoolSchedule::opening(double t) const {
 }
 
 SlenderRodInertias slender_rod_inertias(double l1, double l2, double m1, double m2, double m3) {
-  // MODEL-NOTES item 2: J1 about the pivot O, J2 and J3 about the centres of mass
+  // docs/MODEL.md §10, deviation 2: J1 about the pivot O, J2 and J3 about the centres of mass
   return {m1 * l1 * l1 / 3.0, m2 * l2 * l2 / 12.0, m3 * l2 * l2 / 12.0};
 }
 

@@ -26,7 +26,7 @@ BodyPoints body_points(const Crane& c, const Vec4& q) {
   p.c1 = 0.5 * c.l1 * a;                           // (1)
   p.knuckle = c.l1 * a;
   p.c2 = p.knuckle + 0.5 * c.l2 * b;               // (2)
-  p.c3 = p.knuckle + (0.5 * c.l2 + q[kU3]) * b;    // (3), MODEL-NOTES item 1
+  p.c3 = p.knuckle + (0.5 * c.l2 + q[kU3]) * b;    // (3), docs/MODEL.md §10, deviation 1
   p.tip = p.knuckle + (c.l2 + q[kU3]) * b;
   p.cargo = p.tip + c.l3 * rope;                   // (3)
   return p;

@@ -2,8 +2,8 @@
 // intermediate quantity the outputs need.
 //
 // Solves M q_ddot + h + G = Q_open + Q_hold, where Q_open comes from the open
-// cylinders by virtual work (MODEL-NOTES item 3) and Q_hold are the multipliers of
-// the closed cylinders' constraints. The constraints are written in the relative
+// cylinders by virtual work (docs/MODEL.md §5; §10, deviation 3) and Q_hold are the
+// multipliers of the closed cylinders' constraints. The constraints are written in the relative
 // coordinates z = (alpha, gamma = beta - alpha, u3, nu), q = T z: a closed cylinder
 // fixes one z_k, since U1, U2, U3 are monotone functions of alpha, gamma, u3
 // between the lever-arm losses at which a run stops.

@@ -1,5 +1,6 @@
 // linkage.cpp - U1(alpha) of (11) and U2(gamma) of (13)-(22), corrected as in
-// MODEL-NOTES items 5-6, with first and second derivatives by the chain rule.
+// docs/MODEL.md §10, deviations 5-6, with first and second derivatives by the
+// chain rule (docs/MODEL.md §4).
 #include "jibsim/linkage.hpp"
 
 #include <algorithm>
@@ -24,7 +25,7 @@ Cylinder2Kinematics cylinder2_kinematics(const LinkageGeometry& g, double gamma)
   const double psi = g.theta5 + gamma;  // (14): angle DEG = pi - psi
   const double sp = std::sin(psi), cp = std::cos(psi);
 
-  // (13) with (14), MODEL-NOTES item 5: DG^2 = EG^2 + DE^2 + 2 EG DE cos(psi)
+  // (13) with (14), docs/MODEL.md §10, deviation 5: DG^2 = EG^2 + DE^2 + 2 EG DE cos(psi)
   const double DG = std::sqrt(g.EG * g.EG + g.DE * g.DE + 2.0 * g.EG * g.DE * cp);
   const double dDG = -g.EG * g.DE * sp / DG;
   const double d2DG = (-g.EG * g.DE * cp - dDG * dDG) / DG;

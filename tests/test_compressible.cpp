@@ -65,7 +65,7 @@ TEST(Compressible, ClosedValvesKeepTheStartPoseStill) {
   }
   // the loaded chambers carry the statics, the others sit at tank pressure
   const Hydraulics& h = s.crane.hydraulics;
-  EXPECT_GT(first.pa[0], 7e6);  // about 8 MPa on the cap side of cylinder 1 (MODEL-NOTES)
+  EXPECT_GT(first.pa[0], 7e6);  // about 8 MPa on the cap side of cylinder 1 (docs/MODEL.md §11)
   EXPECT_EQ(first.pb[0], h.tank_pressure);
   EXPECT_EQ(first.pa[1], h.tank_pressure);  // cylinder 2 pulls: its rod side carries
   EXPECT_GT(first.pb[1], h.tank_pressure);

@@ -20,7 +20,7 @@ using C = std::complex<double>;
 constexpr double kCs = 1e-30;   // complex-step size: exact to rounding for any small value
 constexpr double kRel = 1e-12;  // relative agreement of two exact formulations
 
-// positions of the four point masses, (1)-(3) with MODEL-NOTES item 1, for any scalar
+// positions of the four point masses, (1)-(3) with docs/MODEL.md §10, deviation 1, for any scalar
 template <typename T>
 std::array<std::array<T, 2>, 4> points(const Crane& c, const std::array<T, 4>& q) {
   using std::cos;
@@ -182,7 +182,7 @@ TEST(Dynamics, KineticEnergyFromBodyVelocities) {
 }
 
 TEST(Dynamics, TelescopeDoesNotSwingWithTheCargo) {
-  // MODEL-NOTES item 1: nu moves the cargo only
+  // docs/MODEL.md §10, deviation 1: nu moves the cargo only
   const Crane c;
   const Vec4 q(-0.3, -1.2, 1.0, 0.0), q2(-0.3, -1.2, 1.0, 0.7);
   EXPECT_EQ(body_points(c, q).c3, body_points(c, q2).c3);

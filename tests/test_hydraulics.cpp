@@ -1,4 +1,4 @@
-// test_hydraulics.cpp - the drive characteristic (23) as extended in MODEL-NOTES
+// test_hydraulics.cpp - the drive characteristic (23) as extended in docs/MODEL.md §6
 // item 7: continuity and slope at the edges of the smoothing band, oddness, the
 // force of an open rod at rest, and the speed derivative by finite differences.
 #include <gtest/gtest.h>
@@ -47,7 +47,7 @@ TEST(Drive, SlopeMatchesFiniteDifferences) {
 }
 
 TEST(Drive, OpenRodAtRestPushesWithSupplyPressure) {
-  // MODEL-NOTES item 10: p = Pn while the rod is at rest, in the commanded direction
+  // docs/MODEL.md §6 (§10, deviation 15): p = Pn while the rod is at rest, in the commanded direction
   const Hydraulics hyd;
   for (Direction d : {Direction::extend, Direction::retract}) {
     const Cylinder cyl{0.01, d, 3e-4, {}};

@@ -1,7 +1,7 @@
 // test_linkage.cpp - cylinder lengths U1(alpha), U2(gamma): finite differences of
 // every analytic derivative, an independent geometric construction of the
 // four-bar linkage, continuity through the 90-degree point of angle EDG and the
-// toggle position reported in MODEL-NOTES item 6.
+// toggle position of docs/MODEL.md §4.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -29,7 +29,7 @@ TEST(Linkage, Cylinder1DerivativesMatchFiniteDifferences) {
 }
 
 TEST(Linkage, Cylinder1LeverArmAtThePaperPose) {
-  // MODEL-NOTES: dU1/dalpha = 0.407 m/rad at alpha = -0.3 (three digits given)
+  // docs/MODEL.md §4: dU1/dalpha = 0.407 m/rad at alpha = -0.3 (three digits given)
   EXPECT_NEAR(cylinder1_kinematics(LinkageGeometry{}, -0.3).dU1_dalpha, 0.407, 5e-4);
 }
 
@@ -71,7 +71,7 @@ TEST(Linkage, Cylinder2EqualsAGeometricConstruction) {
 }
 
 TEST(Linkage, AngleEdgPassesNinetyDegreesWithoutAJump) {
-  // MODEL-NOTES item 6: angle EDG = 90 degrees at beta - alpha = 0.644 with the paper's
+  // docs/MODEL.md §4 (§10, deviation 6): angle EDG = 90 degrees at beta - alpha = 0.644 with the paper's
   // dimensions, where the printed arcsin would switch branch
   const LinkageGeometry g;
   const double g90 = std::acos(-g.DE / g.EG) - g.theta5;  // DE + EG cos(psi) = 0
@@ -86,7 +86,7 @@ TEST(Linkage, AngleEdgPassesNinetyDegreesWithoutAJump) {
 }
 
 TEST(Linkage, ToggleWhereU2IsSmallest) {
-  // MODEL-NOTES item 6: U2 has its minimum (dU2/dbeta = 0) at beta - alpha = 1.022
+  // docs/MODEL.md §4 (§10, deviation 9): U2 has its minimum (dU2/dbeta = 0) at beta - alpha = 1.022
   const LinkageGeometry g;
   const double gt = find_toggle_gamma(g, -1.2, 2.0);
   EXPECT_NEAR(gt, 1.022, 5e-4);
@@ -94,7 +94,7 @@ TEST(Linkage, ToggleWhereU2IsSmallest) {
   const double u = cylinder2_kinematics(g, gt).U2;
   EXPECT_LT(u, cylinder2_kinematics(g, gt - 0.01).U2);
   EXPECT_LT(u, cylinder2_kinematics(g, gt + 0.01).U2);
-  // U2 shortens as beta rises before the toggle (MODEL-NOTES item 9)
+  // U2 shortens as beta rises before the toggle (docs/MODEL.md §4; §10, deviation 14)
   EXPECT_LT(cylinder2_kinematics(g, -0.9).dU2_dgamma, 0.0);
 }
 

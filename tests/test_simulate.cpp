@@ -96,14 +96,14 @@ TEST(Simulate, HoldingForcesEqualHandStatics) {
   const double f1 = moment_O / cylinder1_kinematics(c.linkage, a).dU1_dalpha;
   const double f2 = moment_E / cylinder2_kinematics(c.linkage, b - a).dU2_dgamma;
   const double f3 = (c.m3 + c.m4) * c.g * std::sin(b);
-  EXPECT_NEAR(moment_O, 39.9e3, 0.05e3);  // MODEL-NOTES: about 39.9 kN m
+  EXPECT_NEAR(moment_O, 39.9e3, 0.05e3);  // docs/MODEL.md §11: about 39.9 kN m
   for (const Sample& smp : {r.samples.front(), r.samples.back()}) {
     EXPECT_NEAR(smp.f[0], f1, 1e-9 * std::abs(f1));
     EXPECT_NEAR(smp.f[1], f2, 1e-9 * std::abs(f2));
     EXPECT_NEAR(smp.f[2], f3, 1e-9 * std::abs(f3));
     EXPECT_EQ(smp.nu, 0.0);
   }
-  // MODEL-NOTES: about 8 MPa in cylinder 1 to hold the boom
+  // docs/MODEL.md §11: about 8 MPa in cylinder 1 to hold the boom
   EXPECT_NEAR(r.samples.front().p[0], 8.0e6, 0.2e6);
 }
 
@@ -190,7 +190,7 @@ TEST(Simulate, PaperTableStartPressuresAndCalibratedRates) {
     EXPECT_EQ(rows[k].role, "calibrated");
     EXPECT_NEAR(rows[k].computed, rows[k].reported, 1e-6 * rows[k].reported) << rows[k].quantity;
   }
-  // an open rod at rest pushes with Pn (MODEL-NOTES item 10)
+  // an open rod at rest pushes with Pn (docs/MODEL.md §6; §10, deviation 15)
   for (int k = 3; k < 6; ++k) EXPECT_DOUBLE_EQ(rows[k].computed, s.crane.hydraulics.pn);
   // the other rows are predictions: reported, not asserted against the paper
   for (std::size_t k = 6; k < rows.size(); ++k) {
@@ -227,8 +227,8 @@ double worst_scaled_change(const SimulationResult& a, const SimulationResult& b,
 }
 
 TEST(Simulate, SmoothingBandAndFlowFloorChangeLessThanTheSolverTolerance) {
-  // MODEL-NOTES item 7: halving the band (or cutting the flow floor 100-fold) moves
-  // every coordinate by less than the default rtol times its size; computed at
+  // docs/MODEL.md §10, deviations 11-12: halving the band (or cutting the flow
+  // floor 100-fold) moves every coordinate by less than the default rtol times its size; computed at
   // rtol 1e-10 so that integration error does not mask the effect
   const SimulationResult base = simulate(tight(Scenario{}));
   Scenario half = tight(Scenario{});

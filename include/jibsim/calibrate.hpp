@@ -1,6 +1,6 @@
 // calibrate.hpp - find the three valve flows Qmax_i that give target mean rates.
 //
-// The paper does not give the valve data of (24) (MODEL-NOTES item 8); it
+// The paper does not give the valve data of (24) (docs/MODEL.md §10, deviation 13); it
 // reports the steady speeds instead. Calibration solves the 3x3 system
 //     mean_rate_k(Qmax_1, Qmax_2, Qmax_3) = target_k,   k = 1..3,
 // where a mean rate over the window [t_a, t_b] is the change of the coordinate

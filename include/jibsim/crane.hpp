@@ -4,7 +4,7 @@
 // A Crane is an immutable value during a run (STYLE item 1): the simulator
 // reads it, never writes it. Defaults are the paper's values (Loveikin et al.
 // 2020, p. 183); the inertias default to the slender-rod values of
-// MODEL-NOTES item 2 and are resolved from the masses and lengths by
+// docs/MODEL.md §10, deviation 2 and are resolved from the masses and lengths by
 // `resolve_slender_rod_inertias` when the scenario does not give them.
 #pragma once
 
@@ -48,7 +48,7 @@ struct SpoolPoint {
 
 /// Piecewise-linear spool opening over time, held constant after the last point
 /// and before the first. Points are strictly increasing in time (checked by
-/// `validate`). The paper's law (MODEL-NOTES item 8) is {{0, 0}, {0.1, 1}}.
+/// `validate`). The paper's law (docs/MODEL.md §6) is {{0, 0}, {0.1, 1}}.
 struct SpoolSchedule {
   std::vector<SpoolPoint> points{{0.0, 0.0}, {0.1, 1.0}};
 
@@ -114,7 +114,7 @@ struct Hydraulics {
   double rho = 850.0;  ///< oil density [kg/m^3]; used by (24) only, kept for reference
   /// Half-width of the smoothing band of sqrt in (23), expressed as a working-chamber
   /// pressure [Pa]: below it the characteristic is a smooth odd cubic instead of
-  /// sgn(s) sqrt(|s|) (MODEL-NOTES item 7; docs/MODEL.md, "Drive characteristic").
+  /// sgn(s) sqrt(|s|) (docs/MODEL.md §6; §10, deviation 11).
   double smoothing_pressure = 5e4;
   /// Flow floor as a fraction of qmax while a valve is open [-]: keeps s = 1 - A w / Q
   /// finite at the instant a spool starts to open (Q = 0, w = 0).
@@ -180,7 +180,7 @@ struct Crane {
   }};
 };
 
-/// Slender-rod inertias of MODEL-NOTES item 2: J1 = m1 l1^2 / 3 (about O),
+/// Slender-rod inertias of docs/MODEL.md §10, deviation 2: J1 = m1 l1^2 / 3 (about O),
 /// J2 = m2 l2^2 / 12 and J3 = m3 l2^2 / 12 (about the centres of mass).
 struct SlenderRodInertias {
   double J1, J2, J3;

@@ -7,9 +7,9 @@
 //     M(q) q_ddot + h(q, q_dot) + G(q) = Q
 //
 // with M the mass matrix, h the velocity-squared (Coriolis and centripetal)
-// terms that the printed (10) hides inside x_ddot, y_ddot (MODEL-NOTES item 4),
+// terms that the printed (10) hides inside x_ddot, y_ddot (docs/MODEL.md §10, deviation 4),
 // G = dV/dq the gravity forces and Q the generalized cylinder forces. The
-// telescope's centre of mass does not swing with the cargo (MODEL-NOTES item 1).
+// telescope's centre of mass does not swing with the cargo (docs/MODEL.md §10, deviation 1).
 // M, h and G are hand-derived closed forms (docs/MODEL.md, "Equations of
 // motion"), tested against an assembly from body-point Jacobians and against
 // complex-step derivatives of the Lagrangian (tests/test_dynamics.cpp).

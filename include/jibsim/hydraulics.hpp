@@ -3,7 +3,7 @@
 //
 // With w the rod speed in the commanded direction and Q the valve flow,
 // s = 1 - A w / Q and the force along the commanded direction is
-//     F = Pn A phi(s),   phi(s) = sgn(s) sqrt(|s|)            (MODEL-NOTES item 7)
+//     F = Pn A phi(s),   phi(s) = sgn(s) sqrt(|s|)   (docs/MODEL.md §6; §10, deviation 10)
 // A negative phi is the braking force of the meter-out side. Near s = 0, where
 // sqrt has an infinite slope, phi is replaced by the odd cubic that meets
 // sqrt in value and slope at |s| = eps, with eps = (p_band / Pn)^2 so that the

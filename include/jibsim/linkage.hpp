@@ -2,7 +2,7 @@
 //
 // U1(alpha) is the triangle A-O-B of (11). U2(gamma), gamma = beta - alpha, is
 // the four-bar linkage E-D-F-G followed by the triangle C-D-F, (13)-(22) with
-// the corrections of MODEL-NOTES items 5-6: the diagonal DG takes a plus sign,
+// the corrections of docs/MODEL.md §10, deviations 5-6: the diagonal DG takes a plus sign,
 // and the angle EDG comes from atan2 so that it passes 90 degrees without a
 // branch jump. U3 is the generalized coordinate u3 itself.
 //

@@ -29,7 +29,7 @@ std::vector<Extremum> column_extremes(const std::vector<Sample>& samples);
 struct PaperRow {
   std::string quantity;
   std::string unit;
-  double reported;        ///< read off the paper's Fig. 4-7 (MODEL-NOTES)
+  double reported;        ///< read off the paper's Fig. 4-7 (docs/MODEL.md §11)
   double computed;        ///< NaN when the run did not reach the window
   double at_time;         ///< time of the computed value where meaningful, else NaN [s]
   std::string role;       ///< "calibrated" (an input) or "predicted"

@@ -1,7 +1,7 @@
 // scenario.hpp - one simulation case: a crane, its initial state, the valve
 // schedules (inside the crane's cylinders) and the solver settings.
 //
-// Defaults are the paper's case (MODEL-NOTES; p. 183 of the paper). A Scenario
+// Defaults are the paper's case (p. 183 of the paper; docs/MODEL.md §11). A Scenario
 // is plain data; `validate` checks every physical constraint that does not need
 // the simulator and throws InputError naming the key and the value.
 #pragma once
