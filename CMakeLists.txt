@@ -65,8 +65,9 @@ if(JIBSIM_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)
   file(GLOB JIBSIM_TEST_SOURCES CONFIGURE_DEPENDS tests/*.cpp)
-  add_executable(jibsim_tests ${JIBSIM_TEST_SOURCES})
-  target_include_directories(jibsim_tests PRIVATE src)
+  # the tool's table of option flags is tested with the library's errors
+  add_executable(jibsim_tests ${JIBSIM_TEST_SOURCES} apps/option_names.cpp)
+  target_include_directories(jibsim_tests PRIVATE src apps)
   target_link_libraries(jibsim_tests PRIVATE jibsim_lib GTest::gtest_main
     tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json fmt::fmt)
   target_compile_definitions(jibsim_tests PRIVATE

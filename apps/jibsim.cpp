@@ -23,6 +23,7 @@
 #include "report_command.hpp"
 #include "study_command.hpp"
 #include "optimize_command.hpp"
+#include "option_names.hpp"
 
 namespace jibsim::cli {
 
@@ -150,7 +151,7 @@ int main(int argc, char** argv) {
     if (study.parsed()) return study.run();
     if (optimize.parsed()) return optimize.run();
   } catch (const jibsim::InputError& e) {
-    fmt::print(stderr, "jibsim: error: {}\n", e.what());
+    fmt::print(stderr, "jibsim: error: {}\n", cli_message(e));
     return kExitBadInput;
   } catch (const std::exception& e) {
     fmt::print(stderr, "jibsim: internal error: {}\n", e.what());

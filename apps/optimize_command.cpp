@@ -10,6 +10,7 @@
 // 2 usage, 3 bad input (bounds, objective, infeasible pressure limit, ...),
 // 4 no feasible candidate found, 128 + signal when interrupted (best so far written).
 #include "optimize_command.hpp"
+#include "option_names.hpp"
 #include "stop_signals.hpp"
 
 #include <unistd.h>
@@ -295,7 +296,7 @@ void add_optimize_command(CLI::App& app, OptimizeCommand& c) {
   // which options of the problem were given; the variables come from --vary or the file
   a->callback([a, &o] {
     for (const std::string& key : io::problem_keys())
-      if (a->count(io::problem_option(key)) > 0) o.given.insert(key);
+      if (a->count(option_flag("optimize", key)) > 0) o.given.insert(key);
     if (o.problem_path.empty() && o.vary.empty()) throw CLI::RequiredError("--vary");
   });
 }

@@ -36,7 +36,7 @@ constexpr double kLogStep = 1e-5;
 
 double mean_rate(const Scenario& s, const std::string& rate, double t_a, double t_b) {
   const PositionFn pos = position_of(rate);
-  if (!pos) throw InputError("--target", rate, "", "unknown rate (alpha_dot, beta_dot, u3_dot, u1_dot, u2_dot)");
+  if (!pos) throw InputError("calibrate", "target", rate, "unknown rate (alpha_dot, beta_dot, u3_dot, u1_dot, u2_dot)");
   Scenario run = s;
   run.solver.t_end = t_b;
   const SimulationResult r = simulate(run, {.sample_loads = false, .energy_account = false});
@@ -48,13 +48,13 @@ CalibrationResult calibrate(const Scenario& s, const CalibrationRequest& req) {
   // check the request before spending any simulation on it
   for (const RateTarget& tg : req.targets) {
     if (!position_of(tg.rate))
-      throw InputError("--target", tg.rate, fmt::format("{}", tg.value),
+      throw InputError("calibrate", "target", fmt::format("{}={}", tg.rate, tg.value),
                        "unknown rate (alpha_dot, beta_dot, u3_dot, u1_dot, u2_dot)");
     if (!std::isfinite(tg.value) || tg.value == 0.0)
-      throw InputError("--target", tg.rate, fmt::format("{}", tg.value), "must be finite and non-zero");
+      throw InputError("calibrate", "target", fmt::format("{}={}", tg.rate, tg.value), "the rate must be finite and non-zero");
   }
   if (!(req.window_start >= 0.0 && req.window_end > req.window_start))
-    throw InputError("--window", "window", fmt::format("{}:{}", req.window_start, req.window_end),
+    throw InputError("calibrate", "window", fmt::format("{}:{}", req.window_start, req.window_end),
                      "needs 0 <= start < end");
 
   CalibrationResult out;

@@ -24,7 +24,7 @@ constexpr double kStill = 1e-9;
 TargetPose target_pose(const Scenario& base, const Options& o) {
   if (o.has_target) return o.target;
   if (!(o.target_time > 0.0) || !std::isfinite(o.target_time))
-    throw InputError("--target-time", "target_time", fmt::format("{}", o.target_time), "must be a positive time");
+    throw InputError("optimize", "target_time", fmt::format("{}", o.target_time), "must be a positive time");
   // the simultaneous opening (every valve opened over 0.1 s at t = 0, no target
   // closes) run to target_time
   const Scenario s = simultaneous_opening(base, 0.1, o.target_time);
@@ -33,7 +33,7 @@ TargetPose target_pose(const Scenario& base, const Options& o) {
   so.energy_account = false;  // the objective reads states, pressures and loads only
   const SimulationResult r = simulate(s, so);
   if (!r.status.ok() || r.samples.empty())
-    throw InputError("--target-time", "target_time", fmt::format("{}", o.target_time),
+    throw InputError("optimize", "target_time", fmt::format("{}", o.target_time),
                      fmt::format("the base scenario's own motion ends early at t = {:.4g} s ({})",
                                  r.status.t, r.status.message));
   const Sample& m = r.samples.back();

@@ -30,37 +30,37 @@ std::array<double, 3> static_pressures(const Scenario& s, double alpha, double b
 
 void check(const Scenario& base, const Options& o) {
   if (o.variables.empty())
-    throw InputError("--vary", "", "",
-                     "no decision variables; give at least one --vary cylinderN.PARAM=LO:HI "
+    throw InputError("optimize", "vary", "",
+                     "no decision variables; give at least one, as cylinderN.PARAM=LO:HI "
                      "(or vary = [...] in the [optimize] table of a problem file)");
   for (std::size_t a = 0; a < o.variables.size(); ++a)
     for (std::size_t b = a + 1; b < o.variables.size(); ++b)
       if (o.variables[a].name() == o.variables[b].name())
-        throw InputError("--vary", o.variables[b].name(), o.variables[b].spec, "this variable is given twice");
+        throw InputError("optimize", "vary", o.variables[b].spec, o.variables[b].name() + " is given twice");
   if (std::find(method_names().begin(), method_names().end(), o.method) == method_names().end())
-    throw InputError("--method", "method", o.method,
+    throw InputError("optimize", "method", o.method,
                      "unknown method; expected cobyla, bobyqa, neldermead, sbplx, isres, direct or crs");
-  if (o.starts < 1) throw InputError("--starts", "starts", fmt::format("{}", o.starts), "must be at least 1");
+  if (o.starts < 1) throw InputError("optimize", "starts", fmt::format("{}", o.starts), "must be at least 1");
   if (o.max_evals < o.starts)
-    throw InputError("--max-evals", "max_evals", fmt::format("{}", o.max_evals),
+    throw InputError("optimize", "max_evals", fmt::format("{}", o.max_evals),
                      fmt::format("must allow at least one evaluation per start ({} starts)", o.starts));
   if (o.seed > static_cast<std::uint64_t>(std::numeric_limits<std::int64_t>::max()))
-    throw InputError("--seed", "seed", fmt::format("{}", o.seed), "must be below 2^63 (a TOML integer)");
+    throw InputError("optimize", "seed", fmt::format("{}", o.seed), "must be below 2^63 (a TOML integer)");
   if (!(o.max_time >= 0.0) || !std::isfinite(o.max_time))
-    throw InputError("--max-time", "max_time", fmt::format("{}", o.max_time), "must be a time >= 0 (0: none)");
+    throw InputError("optimize", "max_time", fmt::format("{}", o.max_time), "must be a time >= 0 (0: none)");
   if (!(o.max_pressure >= 0.0) || !std::isfinite(o.max_pressure))
-    throw InputError("--max-pressure", "max_pressure", fmt::format("{}", o.max_pressure),
+    throw InputError("optimize", "max_pressure", fmt::format("{}", o.max_pressure),
                      "must be a pressure > 0 in Pa (0: none)");
   for (int k = 0; k < 3; ++k)
     if (!(o.pose_tolerance[k] > 0.0) || !std::isfinite(o.pose_tolerance[k]))
-      throw InputError("--pose-tolerance", "pose_tolerance", fmt::format("{}", o.pose_tolerance[k]),
+      throw InputError("optimize", "pose_tolerance", fmt::format("{}", o.pose_tolerance[k]),
                        "must be positive");
   if (!(o.xtol >= 0.0) || !std::isfinite(o.xtol))
-    throw InputError("--xtol", "xtol", fmt::format("{}", o.xtol), "must be a relative step >= 0");
+    throw InputError("optimize", "xtol", fmt::format("{}", o.xtol), "must be a relative step >= 0");
   if (!(o.settle > 0.0) || !std::isfinite(o.settle))
-    throw InputError("--settle", "settle", fmt::format("{}", o.settle), "must be a positive time");
+    throw InputError("optimize", "settle", fmt::format("{}", o.settle), "must be a positive time");
   if (!(o.t_end >= 0.0) || !std::isfinite(o.t_end))
-    throw InputError("--t-end", "t_end", fmt::format("{}", o.t_end), "must be a time > 0 (0: automatic)");
+    throw InputError("optimize", "t_end", fmt::format("{}", o.t_end), "must be a time > 0 (0: automatic)");
 
   // a pressure limit below what the crane needs to hold its cargo at rest can never be met
   if (o.max_pressure > 0.0) {
@@ -71,7 +71,7 @@ void check(const Scenario& base, const Options& o) {
     for (int w = 0; w < 2; ++w)
       for (int i = 0; i < 3; ++i)
         if (poses[w][i] >= o.max_pressure)
-          throw InputError("--max-pressure", "max_pressure", fmt::format("{}", o.max_pressure),
+          throw InputError("optimize", "max_pressure", fmt::format("{}", o.max_pressure),
                            fmt::format("infeasible: cylinder {} needs {:.4g} MPa just to hold the cargo at "
                                        "rest at the {} pose, above the limit of {:.4g} MPa",
                                        i + 1, 1e-6 * poses[w][i], w == 0 ? "start" : "target",

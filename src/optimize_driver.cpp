@@ -209,7 +209,7 @@ Result run(const Scenario& base, const Options& o) {
       try {
         timed_scenario(base, r.target, t, 1.0);
       } catch (const InputError& e) {
-        throw InputError("--vary", v.name(), v.spec,
+        throw InputError("optimize", "vary", v.spec,
                          fmt::format("at {} = {} the scenario is refused: {}", v.name(), value, e.what()));
       }
     }

@@ -63,14 +63,14 @@ double& field_of(ValveTiming& v, Parameter p) {
 
 namespace {
 
-// "cylinderN.param" -> cylinder index and parameter; throws InputError(source, spec, ...)
-void parse_key(const std::string& key, const std::string& source, const std::string& spec,
+// "cylinderN.param" -> cylinder index and parameter; throws InputError("optimize", option, spec, ...)
+void parse_key(const std::string& key, const char* option, const std::string& spec,
                int& cylinder, const ParameterInfo*& info) {
   const std::size_t dot = key.find('.');
   const std::string head = key.substr(0, dot);
   if (dot == std::string::npos || head.size() != 9 || head.rfind("cylinder", 0) != 0 ||
       head[8] < '1' || head[8] > '3')
-    throw InputError(source, key, spec,
+    throw InputError("optimize", option, spec,
                      "expected cylinderN.PARAM with N = 1, 2 or 3, e.g. cylinder1.start");
   cylinder = head[8] - '1';
   const std::string param = key.substr(dot + 1);
@@ -79,7 +79,7 @@ void parse_key(const std::string& key, const std::string& source, const std::str
       info = &i;
       return;
     }
-  throw InputError(source, key, spec,
+  throw InputError("optimize", option, spec,
                    "unknown parameter; expected start, open_ramp, close_ramp, level or close_shift");
 }
 
@@ -108,25 +108,25 @@ std::string Fixed::name() const { return parameter_name(cylinder, parameter); }
 Variable parse_variable(const std::string& spec) {
   const std::size_t eq = spec.find('=');
   if (eq == std::string::npos)
-    throw InputError("--vary", spec, spec, "expected cylinderN.PARAM=LO:HI, e.g. cylinder1.start=0:2");
+    throw InputError("optimize", "vary", spec, "expected cylinderN.PARAM=LO:HI, e.g. cylinder1.start=0:2");
   Variable v;
   v.spec = spec;
   const ParameterInfo* info = nullptr;
-  parse_key(spec.substr(0, eq), "--vary", spec, v.cylinder, info);
+  parse_key(spec.substr(0, eq), "vary", spec, v.cylinder, info);
   v.parameter = info->parameter;
   const std::vector<std::string> parts = split(spec.substr(eq + 1), ':');
   if (parts.size() < 2 || parts.size() > 3 || !parse_finite(parts[0], v.lo) ||
       !parse_finite(parts[1], v.hi) || (parts.size() == 3 && !parse_finite(parts[2], v.x0)))
-    throw InputError("--vary", v.name(), spec,
+    throw InputError("optimize", "vary", spec,
                      "bounds must be finite numbers LO:HI or LO:HI:X0, e.g. 0:2 or 0:2:0.5");
   v.has_x0 = parts.size() == 3;
   if (!(v.lo < v.hi))
-    throw InputError("--vary", v.name(), spec, "the lower bound must be below the upper bound");
+    throw InputError("optimize", "vary", spec, "the lower bound must be below the upper bound");
   if (!in_range(*info, v.lo) || !in_range(*info, v.hi))
-    throw InputError("--vary", v.name(), spec,
+    throw InputError("optimize", "vary", spec,
                      fmt::format("bounds outside the physical range {} of {}", range_text(*info), info->name));
   if (v.has_x0 && (v.x0 < v.lo || v.x0 > v.hi))
-    throw InputError("--vary", v.name(), spec, "the initial value X0 must lie within LO:HI");
+    throw InputError("optimize", "vary", spec, "the initial value X0 must lie within LO:HI");
   if (!v.has_x0) v.x0 = 0.5 * (v.lo + v.hi);
   return v;
 }
@@ -134,16 +134,16 @@ Variable parse_variable(const std::string& spec) {
 Fixed parse_fixed(const std::string& spec) {
   const std::size_t eq = spec.find('=');
   if (eq == std::string::npos)
-    throw InputError("--fix", spec, spec, "expected cylinderN.PARAM=VALUE, e.g. cylinder2.level=0.8");
+    throw InputError("optimize", "fix", spec, "expected cylinderN.PARAM=VALUE, e.g. cylinder2.level=0.8");
   Fixed f;
   f.spec = spec;
   const ParameterInfo* info = nullptr;
-  parse_key(spec.substr(0, eq), "--fix", spec, f.cylinder, info);
+  parse_key(spec.substr(0, eq), "fix", spec, f.cylinder, info);
   f.parameter = info->parameter;
   if (!parse_finite(spec.substr(eq + 1), f.value))
-    throw InputError("--fix", spec.substr(0, eq), spec, "the value must be a finite number");
+    throw InputError("optimize", "fix", spec, "the value must be a finite number");
   if (!in_range(*info, f.value))
-    throw InputError("--fix", spec.substr(0, eq), spec,
+    throw InputError("optimize", "fix", spec,
                      fmt::format("outside the physical range {} of {}", range_text(*info), info->name));
   return f;
 }
@@ -164,7 +164,7 @@ Objective parse_objective(const std::string& text) {
   std::string compact;
   for (char c : text)
     if (c != ' ' && c != '\t') compact += c;
-  if (compact.empty()) throw InputError("--objective", "", text, "empty objective");
+  if (compact.empty()) throw InputError("optimize", "objective", text, "empty objective");
   // terms are split at '+' signs that do not belong to a number's exponent
   std::vector<std::string> pieces;
   std::string piece;
@@ -185,10 +185,11 @@ Objective parse_objective(const std::string& text) {
     const std::size_t star = p.find('*');
     t.name = star == std::string::npos ? p : p.substr(star + 1);
     if (star != std::string::npos && (!parse_finite(p.substr(0, star), t.weight) || t.weight < 0.0))
-      throw InputError("--objective", p, text, "a weight must be a finite number >= 0, as in 0.1*cycle_time");
+      throw InputError("optimize", "objective", text,
+                       "the weight of " + p + " must be a finite number >= 0, as in 0.1*cycle_time");
     if (std::find(measure_names().begin(), measure_names().end(), t.name) == measure_names().end())
-      throw InputError("--objective", t.name, text,
-                       "unknown measure; expected one of residual_sway, residual_peak, largest_sway, "
+      throw InputError("optimize", "objective", text,
+                       "unknown measure " + t.name + "; expected one of residual_sway, residual_peak, largest_sway, "
                        "cycle_time, peak_pressure[1-3], dynamic_coefficient[1-3]");
     o.terms.push_back(t);
   }

@@ -196,7 +196,7 @@ TargetPose target_pose(const Scenario& base, const Options& o) {
     if (!r.status.ok() || r.samples.empty())
       throw InputError(kSource, "target-time", num(o.target_time),
                        fmt::format("the all-at-once motion ends at t = {:.4g} s ({}: {}) before this time; "
-                                   "choose an earlier --target-time or give the target pose",
+                                   "choose an earlier target time or give the target pose",
                                    r.status.t, to_string(r.status.reason), r.status.message));
     const Sample& m = r.samples.back();
     t = {m.alpha, m.beta, m.u3, o.target_time};

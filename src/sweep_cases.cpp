@@ -41,24 +41,24 @@ void check(const Definition& d) {
   // every varied key names a number of the resolved scenario, once
   const toml::table resolved = toml::parse(io::to_toml(base));
   std::set<std::string> seen;
-  auto check_key = [&](const std::string& option, const std::string& key) {
+  auto check_key = [&](const char* option, const std::string& key) {
     const toml::node* node = resolved.at_path(key).node();
     if (key.find('.') == std::string::npos || !node || !(node->is_floating_point() || node->is_integer()))
-      throw InputError(option, key, "", "not a numeric key of the scenario format (e.g. crane.m4, initial.nu)");
-    if (!seen.insert(key).second) throw InputError(option, key, "", "the key is varied twice");
+      throw InputError("sweep", option, key, "not a numeric key of the scenario format (e.g. crane.m4, initial.nu)");
+    if (!seen.insert(key).second) throw InputError("sweep", option, key, "the key is varied twice");
   };
-  for (const GridAxis& g : d.grid) check_key("--grid", g.key);
-  for (const RandomAxis& r : d.random) check_key("--random", r.key);
+  for (const GridAxis& g : d.grid) check_key("grid", g.key);
+  for (const RandomAxis& r : d.random) check_key("random", r.key);
   if (!d.random.empty() && d.samples < 1)
-    throw InputError("--samples", std::to_string(d.samples), "", "--random needs --samples N with N >= 1");
+    throw InputError("sweep", "samples", std::to_string(d.samples), "the random axes need at least one sample");
   if (d.random.empty() && d.samples != 0)
-    throw InputError("--samples", std::to_string(d.samples), "", "--samples needs at least one --random axis");
+    throw InputError("sweep", "samples", std::to_string(d.samples), "there is no random axis to draw samples of");
 
   // a batch of a size that can be counted
   double n = std::max<double>(1.0, static_cast<double>(d.samples));
   for (const GridAxis& g : d.grid) n *= static_cast<double>(g.count);
   if (n > static_cast<double>(kMaxCases))
-    throw InputError("--grid", fmt::format("{:.3g} cases", n), "", "too many cases");
+    throw InputError("sweep", "grid", fmt::format("{:.3g} cases", n), "too many cases");
 }
 
 std::vector<std::string> varied_keys(const Definition& d) {

@@ -111,31 +111,33 @@ TEST(Optimize, SameSeedSameSearchOnOneThreadOrTwo) {
   EXPECT_EQ(convergence_csv(one), convergence_csv(two));
 }
 
-void expect_input_error(const std::function<void()>& f, const std::string& source, const std::string& words) {
+// an error of optimize about option `key`, whose message holds `words`
+void expect_input_error(const std::function<void()>& f, const std::string& key, const std::string& words) {
   try {
     f();
-    ADD_FAILURE() << "accepted; expected an error from " << source;
+    ADD_FAILURE() << "accepted; expected an error about " << key;
   } catch (const InputError& e) {
-    EXPECT_EQ(e.source(), source) << e.what();
+    EXPECT_EQ(e.source(), "optimize") << e.what();
+    EXPECT_EQ(e.key(), key) << e.what();
     EXPECT_NE(std::string(e.what()).find(words), std::string::npos) << e.what();
   }
 }
 
 TEST(Optimize, BadBoundsAreRefused) {
-  expect_input_error([] { parse_variable("cylinder1.start=2:1"); }, "--vary", "lower bound must be below");
-  expect_input_error([] { parse_variable("cylinder1.start=1:1"); }, "--vary", "lower bound must be below");
-  expect_input_error([] { parse_variable("cylinder2.start=0:inf"); }, "--vary", "finite");
-  expect_input_error([] { parse_variable("cylinder2.start=0:nan"); }, "--vary", "finite");
-  expect_input_error([] { parse_variable("cylinder1.start=-1:1"); }, "--vary", "physical range");
-  expect_input_error([] { parse_variable("cylinder3.level=0:1"); }, "--vary", "physical range");
-  expect_input_error([] { parse_variable("cylinder3.level=0.5:1.5"); }, "--vary", "physical range");
-  expect_input_error([] { parse_variable("cylinder1.close_ramp=0:1"); }, "--vary", "physical range");
-  expect_input_error([] { parse_variable("cylinder4.start=0:1"); }, "--vary", "cylinderN.PARAM");
-  expect_input_error([] { parse_variable("cylinder1.speed=0:1"); }, "--vary", "unknown parameter");
-  expect_input_error([] { parse_variable("cylinder1.start=0:1:2"); }, "--vary", "within LO:HI");
+  expect_input_error([] { parse_variable("cylinder1.start=2:1"); }, "vary", "lower bound must be below");
+  expect_input_error([] { parse_variable("cylinder1.start=1:1"); }, "vary", "lower bound must be below");
+  expect_input_error([] { parse_variable("cylinder2.start=0:inf"); }, "vary", "finite");
+  expect_input_error([] { parse_variable("cylinder2.start=0:nan"); }, "vary", "finite");
+  expect_input_error([] { parse_variable("cylinder1.start=-1:1"); }, "vary", "physical range");
+  expect_input_error([] { parse_variable("cylinder3.level=0:1"); }, "vary", "physical range");
+  expect_input_error([] { parse_variable("cylinder3.level=0.5:1.5"); }, "vary", "physical range");
+  expect_input_error([] { parse_variable("cylinder1.close_ramp=0:1"); }, "vary", "physical range");
+  expect_input_error([] { parse_variable("cylinder4.start=0:1"); }, "vary", "cylinderN.PARAM");
+  expect_input_error([] { parse_variable("cylinder1.speed=0:1"); }, "vary", "unknown parameter");
+  expect_input_error([] { parse_variable("cylinder1.start=0:1:2"); }, "vary", "within LO:HI");
   Options o = start_time_problem(10, 1);
   o.variables.push_back(parse_variable("cylinder1.start=0:1"));
-  expect_input_error([&] { check(paper_scenario(), o); }, "--vary", "given twice");
+  expect_input_error([&] { check(paper_scenario(), o); }, "vary", "given twice");
   const Variable v = parse_variable("cylinder2.close_ramp=0.05:0.5:0.2");
   EXPECT_EQ(v.cylinder, 1);
   EXPECT_EQ(v.parameter, Parameter::close_ramp);
@@ -149,15 +151,15 @@ TEST(Optimize, ObjectivesParseAsWeightedSums) {
   EXPECT_DOUBLE_EQ(o.terms[1].weight, 0.1);
   EXPECT_EQ(o.terms[2].name, "peak_pressure2");
   EXPECT_DOUBLE_EQ(o.terms[2].weight, 2.0);
-  expect_input_error([] { parse_objective("sway"); }, "--objective", "unknown measure");
-  expect_input_error([] { parse_objective("-1*cycle_time"); }, "--objective", "weight");
-  expect_input_error([] { parse_objective(""); }, "--objective", "empty");
+  expect_input_error([] { parse_objective("sway"); }, "objective", "unknown measure");
+  expect_input_error([] { parse_objective("-1*cycle_time"); }, "objective", "weight");
+  expect_input_error([] { parse_objective(""); }, "objective", "empty");
 }
 
 TEST(Optimize, APressureLimitBelowTheHoldingPressureIsInfeasible) {
   Options o = start_time_problem(10, 1);
   o.max_pressure = 5e6;  // cylinder 1 holds the jib at ~8 MPa
-  expect_input_error([&] { check(paper_scenario(), o); }, "--max-pressure", "infeasible");
+  expect_input_error([&] { check(paper_scenario(), o); }, "max_pressure", "infeasible");
 }
 
 TEST_F(OptimizeCli, BadInputExitsWithCode3) {

@@ -247,7 +247,7 @@ TEST_F(ProblemFile, ValuesRefusedLaterStillNameTheFileAndWriteNothing) {
   const std::string problem = file("p.toml", std::string("format_version = 1\n") + kStartTimes);
   const Outcome r = optimize("out", "--problem " + quoted(problem) + " --method newton");
   EXPECT_EQ(r.code, 3);
-  EXPECT_NE(r.err.find("--method: method = newton: unknown method"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("--method newton: unknown method"), std::string::npos) << r.err;
 }
 
 }  // namespace

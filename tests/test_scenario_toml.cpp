@@ -209,27 +209,27 @@ TEST(ScenarioToml, OverrideCreatesAMissingTable) {
 
 TEST(ScenarioToml, OverrideOfAnUnknownKeyIsRefused) {
   const InputError e = parse_error("", {"crane.m9=3"});
-  EXPECT_EQ(e.source(), "--set");
+  EXPECT_EQ(e.source(), jibsim::kOverrideSource);
   EXPECT_EQ(e.key(), "crane.m9");
   EXPECT_NE(std::string(e.what()).find("unknown key"), std::string::npos);
 }
 
 TEST(ScenarioToml, MalformedOverrideIsRefused) {
   const InputError e = parse_error("", {"initial.nu"});
-  EXPECT_EQ(e.source(), "--set");
+  EXPECT_EQ(e.source(), jibsim::kOverrideSource);
 }
 
-TEST(ScenarioToml, OverrideWithAWrongTypeNamesSet) {
+TEST(ScenarioToml, OverrideWithAWrongTypeNamesTheOverride) {
   const InputError e = parse_error("", {"initial.nu=abc"});
-  EXPECT_EQ(e.source(), "--set");
+  EXPECT_EQ(e.source(), jibsim::kOverrideSource);
   EXPECT_EQ(e.key(), "initial.nu");
   EXPECT_EQ(e.value(), "abc");
   EXPECT_NE(e.problem().find("expected a number"), std::string::npos);
 }
 
-TEST(ScenarioToml, NonPhysicalOverrideNamesSet) {
+TEST(ScenarioToml, NonPhysicalOverrideNamesTheOverride) {
   const InputError e = parse_error("", {"crane.m1=-1"});
-  EXPECT_EQ(e.source(), "--set");
+  EXPECT_EQ(e.source(), jibsim::kOverrideSource);
   EXPECT_EQ(e.key(), "crane.m1");
 }
 

@@ -254,10 +254,10 @@ TEST_F(Sweep, BadSpecsGiveExitCodesAndMessages) {
   EXPECT_NE(r.err.find("0-based"), std::string::npos) << r.err;
   r = jibsim("sweep" + out + " --grid crane.mass=1:2:3");
   EXPECT_EQ(r.code, 3);
-  EXPECT_NE(r.err.find("crane.mass"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("--grid crane.mass: not a numeric key"), std::string::npos) << r.err;
   r = jibsim("sweep" + out + " --random 'crane.m4=uniform(1,2)'");
   EXPECT_EQ(r.code, 3);
-  EXPECT_NE(r.err.find("--samples"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("--samples 0: the random axes need at least one sample"), std::string::npos) << r.err;
   r = jibsim("sweep" + out + " --set crane.m1=-1");
   EXPECT_EQ(r.code, 3);
   EXPECT_NE(r.err.find("crane.m1"), std::string::npos) << r.err;

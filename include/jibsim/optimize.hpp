@@ -22,7 +22,8 @@
 // the others are uniform in the box from a counter-based generator of the seed.
 // Each start runs whole on one thread with its own NLopt instance and NLopt seed,
 // so a run with an evaluation budget is reproducible whatever the thread count.
-// Everything is SI; bad options throw InputError with the option as source.
+// Everything is SI; bad options throw InputError("optimize", KEY, value, reason) with
+// KEY the option's name in Options (and in the [optimize] table of a problem file).
 #pragma once
 
 #include <array>
@@ -63,8 +64,8 @@ struct Variable {
   std::string name() const;  ///< "cylinder1.start"
 };
 
-/// Parses a --vary spec; bad syntax, lo >= hi, non-finite numbers or bounds outside
-/// the physical range of the parameter throw InputError("--vary", spec, ...).
+/// Parses a variable spec; bad syntax, lo >= hi, non-finite numbers or bounds outside
+/// the physical range of the parameter throw InputError("optimize", "vary", spec, ...).
 /// Ranges: start in [0, 60] s, ramps in [1e-3, 10] s, level in (0, 1], close_shift
 /// within +-0.5 (rad or m).
 Variable parse_variable(const std::string& spec);
@@ -72,7 +73,7 @@ Variable parse_variable(const std::string& spec);
 /// "cylinder1.start": the name of a parameter of one valve.
 std::string parameter_name(int cylinder, Parameter p);
 
-/// A parameter held at a value other than the baseline's: `cylinderN.PARAM=VALUE` (--fix).
+/// A parameter held at a value other than the baseline's: `cylinderN.PARAM=VALUE`.
 struct Fixed {
   int cylinder = 0;  ///< 0, 1, 2
   Parameter parameter = Parameter::start;
@@ -80,7 +81,8 @@ struct Fixed {
   std::string spec;          ///< as given
   std::string name() const;  ///< "cylinder3.level"
 };
-/// Parses a --fix spec; same ranges as parse_variable; throws InputError("--fix", ...).
+/// Parses a fixed-value spec; same ranges as parse_variable; throws
+/// InputError("optimize", "fix", spec, ...).
 Fixed parse_fixed(const std::string& spec);
 /// Sets the fixed value in the timings.
 void apply_fixed(const Fixed& f, Timings& timings);
@@ -98,7 +100,8 @@ struct Objective {
   std::vector<Term> terms;
   std::string text;  ///< as given
 };
-/// "residual_sway" or "1*residual_sway+0.1*cycle_time"; throws InputError("--objective", ...).
+/// "residual_sway" or "1*residual_sway+0.1*cycle_time"; throws
+/// InputError("optimize", "objective", text, ...).
 Objective parse_objective(const std::string& text);
 /// The names parse_objective accepts.
 const std::vector<std::string>& measure_names();
@@ -198,7 +201,7 @@ struct Result {
 };
 
 /// The target pose of the options (explicit, or the base motion at target_time).
-/// Throws InputError("--target-time", ...) when the base run ends before it.
+/// Throws InputError("optimize", "target_time", ...) when the base run ends before it.
 TargetPose target_pose(const Scenario& base, const Options& options);
 
 /// The scenario of one set of timings: see the file comment. A valve whose
@@ -207,7 +210,7 @@ Scenario timed_scenario(const Scenario& base, const TargetPose& target, const Ti
                         double t_end);
 
 /// The parameters not varied whose fixed value differs from the baseline's
-/// (ValveTiming{}), in cylinder and parameter order: what --fix has set.
+/// (ValveTiming{}), in cylinder and parameter order: what the fixed values have set.
 std::vector<Fixed> fixed_values(const Options& options);
 
 /// Timings with the decision variables set to x.

@@ -1,7 +1,7 @@
 // sweep.hpp - parameter sweeps: many cases of one base scenario, run on a thread
 // pool, split into shards across machines, resumable, and merged again.
 //
-// A sweep is a base scenario (its TOML text and --set overrides) and the varied
+// A sweep is a base scenario (its TOML text and overrides) and the varied
 // keys: grid axes `key=start:stop:count` whose product is taken in the order given
 // (the first axis varies slowest), and random axes `key=uniform(a,b)` or
 // `key=normal(mu,sigma)` drawn `samples` times from `seed`. With both, every grid
@@ -11,7 +11,7 @@
 // thread, the shard or the platform.
 //
 // Each case is the base scenario with the varied keys applied as overrides through
-// io::parse_scenario, so that its checks and messages are those of --set. A case
+// io::parse_scenario, so that its checks and messages are those of any override. A case
 // whose input is refused, or whose run ends early, is a row with its status and
 // reason, never the end of the batch.
 //
@@ -50,18 +50,19 @@ struct RandomAxis {
   double a = 0.0, b = 0.0;  ///< (a, b) or (mu, sigma)
 };
 
-/// Parses a --grid spec; throws InputError("--grid", spec, ...) on bad syntax or values.
+/// Parses a grid axis spec; throws InputError("sweep", "grid", spec, reason) on bad
+/// syntax or values.
 GridAxis parse_grid_axis(const std::string& spec);
-/// Parses a --random spec; throws InputError("--random", spec, ...).
+/// Parses a random axis spec; throws InputError("sweep", "random", spec, reason).
 RandomAxis parse_random_axis(const std::string& spec);
-/// Parses "i/N" with 0 <= i < N; throws InputError("--shard", spec, ...).
+/// Parses "i/N" with 0 <= i < N; throws InputError("sweep", "shard", spec, reason).
 void parse_shard(const std::string& spec, long& index, long& count);
 
 /// What a sweep is: everything that decides its cases and their rows.
 struct Definition {
   std::string base_source;   ///< file path, or "<embedded paper2020>"
   std::string base_toml;     ///< the scenario text as read
-  std::vector<std::string> base_overrides;  ///< --set, applied before the varied keys
+  std::vector<std::string> base_overrides;  ///< "key=value", applied before the varied keys
   std::vector<GridAxis> grid;
   std::vector<RandomAxis> random;
   long samples = 0;          ///< random draws; 0 without random axes
@@ -70,7 +71,7 @@ struct Definition {
 
 /// Checks the definition against its base scenario: the base parses, every varied
 /// key is a numeric key of the scenario format and appears once, random axes come
-/// with samples >= 1. Throws InputError.
+/// with samples >= 1. Throws InputError("sweep", "grid" | "random" | "samples", ...).
 void check(const Definition& d);
 
 /// Names of the varied keys: grid axes first, then random axes.

@@ -171,15 +171,9 @@ const std::vector<std::string>& problem_keys() {
   return keys;
 }
 
-std::string problem_option(const std::string& key) {
-  std::string option = "--" + key;
-  std::replace(option.begin(), option.end(), '_', '-');
-  return option;
-}
-
 InputError Problem::attributed(const InputError& e) const {
   for (const std::string& key : given) {
-    if (e.source() != problem_option(key)) continue;
+    if (e.source() != "optimize" || e.key() != key) continue;
     // a variable: only when the file's list holds the spec
     const bool from_file = key != "vary" || std::any_of(options.variables.begin(), options.variables.end(),
                                                         [&](const optimize::Variable& v) { return v.spec == e.value(); });

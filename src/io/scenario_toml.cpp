@@ -4,7 +4,7 @@
 // its field of a Scenario and its kind (number, integer, string, direction, spool).
 // Reading walks the parsed document and refuses anything the bindings do not know;
 // writing (TOML and JSON) walks the bindings, so all three stay in step. Overrides
-// from --set are parsed as TOML values and put into the document before conversion.
+// ("key=value") are parsed as TOML values and put into the document before conversion.
 // Physical checks are jibsim::validate's (scenario.hpp); this file checks form only.
 #include "jibsim/io/scenario_toml.hpp"
 
@@ -182,7 +182,7 @@ std::string known_keys(const std::vector<Binding>& all, const std::string& table
 
 const char* direction_name(Direction d) { return d == Direction::extend ? "extend" : "retract"; }
 
-// where values came from: the file, or --set for the keys an override replaced
+// where values came from: the file, or the overrides for the keys an override replaced
 class Provenance {
  public:
   explicit Provenance(std::string source) : source_(std::move(source)) {}
@@ -194,7 +194,7 @@ class Provenance {
   InputError error(const std::string& dotted, const toml::node* n,
                    const std::string& problem) const {
     auto it = raw_.find(dotted);
-    if (it != raw_.end()) return InputError("--set", dotted, it->second, problem);
+    if (it != raw_.end()) return InputError(kOverrideSource, dotted, it->second, problem);
     return InputError(source_, dotted, n ? node_text(*n) : "", problem);
   }
 
@@ -324,7 +324,7 @@ Scenario convert(const toml::table& doc, const Provenance& where, std::string_vi
 }
 
 // ---------------------------------------------------------------------------------------
-// --set overrides
+// overrides ("key=value" laid over the file)
 
 std::string trim(std::string_view text) {
   const auto first = text.find_first_not_of(" \t");
@@ -373,11 +373,11 @@ std::string printable(std::string_view text) {
   return out;
 }
 
-// puts one "key=value" into the document; records the key as coming from --set
+// puts one "key=value" into the document; records the key as coming from an override
 void apply_override(toml::table& doc, const std::string& text, Provenance& where) {
   const auto eq = text.find('=');
   if (eq == std::string::npos)
-    throw InputError("--set", text, "", "expected key=value, e.g. initial.nu=0.3");
+    throw InputError(kOverrideSource, text, "", "expected key=value, e.g. initial.nu=0.3");
   const std::string dotted = trim(std::string_view(text).substr(0, eq));
   const std::string raw = trim(std::string_view(text).substr(eq + 1));
 
@@ -388,13 +388,13 @@ void apply_override(toml::table& doc, const std::string& text, Provenance& where
   const std::string table = dot == std::string::npos ? "" : dotted.substr(0, dot);
   const std::string key = dot == std::string::npos ? dotted : dotted.substr(dot + 1);
   if (dotted.empty() || !find_binding(all, table, key))
-    throw InputError("--set", dotted, raw, "unknown key");
+    throw InputError(kOverrideSource, dotted, raw, "unknown key");
 
   // the value is a TOML value when it parses as one, else a bare string
   std::optional<toml::table> parsed;
   if (raw.find_first_of("\r\n") == std::string::npos) {
     try {
-      parsed = toml::parse(std::string_view("v = " + raw), std::string_view("--set"));
+      parsed = toml::parse(std::string_view("v = " + raw), std::string_view(kOverrideSource));
       if (parsed->size() != 1 || !parsed->get("v")) parsed.reset();
     } catch (const toml::parse_error&) {
       parsed.reset();  // not a TOML value: taken as a string below
@@ -414,7 +414,7 @@ void apply_override(toml::table& doc, const std::string& text, Provenance& where
   } else {
     // a bare string ends up in summary.json and in resolved TOML: text only
     if (!valid_utf8(raw))
-      throw InputError("--set", dotted, printable(raw), "the value is not valid UTF-8 text");
+      throw InputError(kOverrideSource, dotted, printable(raw), "the value is not valid UTF-8 text");
     target->insert_or_assign(key, raw);
   }
   where.set_override(dotted, raw);
@@ -528,13 +528,13 @@ Scenario parse_scenario(std::string_view toml_text, const std::string& source,
 
   Scenario s = convert(doc, where, extra_table);
 
-  // physical checks; a bad value that came from --set is reported as such
+  // physical checks; a bad value that came from an override is reported as such
   try {
     validate(s, source);
   } catch (const InputError& e) {
     // "cylinder1.spool[2]" is a point of the key "cylinder1.spool"
     const std::string key = e.key().substr(0, e.key().find('['));
-    if (where.overridden(key)) throw InputError("--set", e.key(), e.value(), e.problem());
+    if (where.overridden(key)) throw InputError(kOverrideSource, e.key(), e.value(), e.problem());
     throw;
   }
   return s;

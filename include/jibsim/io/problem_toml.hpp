@@ -32,8 +32,6 @@ namespace jibsim::io {
 
 /// The keys of [optimize], in the order problem_toml writes them.
 const std::vector<std::string>& problem_keys();
-/// The command-line option of a key: "--" and the key with '-' for '_' ("--max-evals").
-std::string problem_option(const std::string& key);
 
 /// One problem file read.
 struct Problem {
@@ -43,7 +41,7 @@ struct Problem {
   std::set<std::string> given; ///< the keys of [optimize] the file sets
 
   /// `e` with this file and "optimize.KEY" as its source and key when it is about
-  /// an option whose value came from the file (its --option in `given`); else `e`.
+  /// an option of optimize whose value came from the file (KEY in `given`); else `e`.
   InputError attributed(const InputError& e) const;
 };
 
