@@ -50,8 +50,19 @@ void mechanics_and_kinematics(const Crane& c, const double* y, Evaluation& e, do
 
 }  // namespace
 
+Openings scheduled_openings(const Scenario& s, double t) {
+  const Crane& c = s.crane;
+  return {c.cylinders[0].spool.opening(t), c.cylinders[1].spool.opening(t),
+          c.cylinders[2].spool.opening(t)};
+}
+
 void evaluate(const Scenario& s, const ValveStates& open, double t, const double* y,
               Evaluation& e) {
+  evaluate(s, open, scheduled_openings(s, t), y, e);
+}
+
+void evaluate(const Scenario& s, const ValveStates& open, const Openings& opening,
+              const double* y, Evaluation& e) {
   const Crane& c = s.crane;
   double z_dot[3];
   mechanics_and_kinematics(c, y, e, z_dot);
@@ -60,7 +71,7 @@ void evaluate(const Scenario& s, const ValveStates& open, double t, const double
   Vec4 Qz = Vec4::Zero();
   for (int i = 0; i < 3; ++i) {
     e.u_dot[i] = e.lever[i] * z_dot[i];
-    e.opening[i] = c.cylinders[i].spool.opening(t);
+    e.opening[i] = opening[i];
     if (open[i]) {
       const CylinderForce f =
           open_cylinder_force(c.cylinders[i], c.hydraulics, e.opening[i], open[i], e.u_dot[i]);
@@ -107,6 +118,11 @@ std::array<ChamberGeometry, 3> chamber_geometries(const Scenario& s) {
 
 void evaluate_compressible(const Scenario& s, const std::array<ChamberGeometry, 3>& geo, double t,
                            const double* y, Evaluation& e) {
+  evaluate_compressible(s, geo, scheduled_openings(s, t), y, e);
+}
+
+void evaluate_compressible(const Scenario& s, const std::array<ChamberGeometry, 3>& geo,
+                           const Openings& commanded_opening, const double* y, Evaluation& e) {
   const Crane& c = s.crane;
   double z_dot[3];
   mechanics_and_kinematics(c, y, e, z_dot);
@@ -118,7 +134,7 @@ void evaluate_compressible(const Scenario& s, const std::array<ChamberGeometry, 
   e.power = 0.0;
   for (int i = 0; i < 3; ++i) {
     const Cylinder& cyl = c.cylinders[i];
-    const double commanded = cyl.spool.opening(t);
+    const double commanded = commanded_opening[i];
     const double tau = cyl.spool_time_constant;
     e.opening[i] = tau > 0.0 ? hyd[6 + i] : commanded;
     e.hyd_dot[6 + i] = tau > 0.0 ? (commanded - hyd[6 + i]) / tau : 0.0;

@@ -43,6 +43,12 @@ struct Evaluation {
   std::array<double, kHydraulicStates> hyd_dot;
 };
 
+/// The spool openings of the three valves at one instant [-], in [-1, 1].
+using Openings = std::array<double, 3>;
+
+/// The openings the scenario's own spool schedules give at time t [-].
+Openings scheduled_openings(const Scenario& s, double t);
+
 /// Chamber geometry of the three cylinders, resolved at the scenario's start pose.
 std::array<ChamberGeometry, 3> chamber_geometries(const Scenario& s);
 
@@ -51,6 +57,10 @@ std::array<ChamberGeometry, 3> chamber_geometries(const Scenario& s);
 /// No constraint: a closed valve traps its chambers' oil and the oil holds the rod.
 void evaluate_compressible(const Scenario& s, const std::array<ChamberGeometry, 3>& geo, double t,
                            const double* y, Evaluation& e);
+/// The same with the commanded spool openings given (a simulator's valve commands) instead
+/// of the scenario's schedules at t.
+void evaluate_compressible(const Scenario& s, const std::array<ChamberGeometry, 3>& geo,
+                           const Openings& commanded_opening, const double* y, Evaluation& e);
 
 /// Initial hydraulic states of the compressible model: the chamber pressures that hold
 /// the start pose still with every valve closed (holding forces from the closed-valve
@@ -63,6 +73,9 @@ std::array<double, kHydraulicStates> initial_hydraulic_states(
 /// (y = q, q_dot, W).
 void evaluate(const Scenario& s, const ValveStates& open, double t, const double* y,
               Evaluation& e);
+/// The same with the spool openings given instead of the scenario's schedules at t.
+void evaluate(const Scenario& s, const ValveStates& open, const Openings& opening,
+              const double* y, Evaluation& e);
 
 /// Analytic Jacobian df/dy of the right-hand side y' = f(t, y) at the state of `e`
 /// (which `evaluate` filled for the same open, t and y), row-major [9][9]. The

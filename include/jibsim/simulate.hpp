@@ -61,6 +61,7 @@ enum class StopReason {
   linkage_open,    ///< the four-bar linkage nearly cannot close (triangle D-F-G almost flat)
   solver_failure,  ///< CVODE returned an error flag
   interrupted,     ///< the caller asked the run to stop
+  running,         ///< not ended: a Simulator reached the time it was asked for (simulator.hpp)
 };
 const char* to_string(StopReason r);
 
@@ -69,7 +70,8 @@ struct RunStatus {
   double t = 0.0;           ///< time at which the run ended [s]
   std::string cvode_flag;   ///< CVODE's flag name for solver_failure, else empty
   std::string message;      ///< one sentence for people
-  bool ok() const { return reason == StopReason::completed; }
+  /// completed, or (a Simulator between two advance_to) still running
+  bool ok() const { return reason == StopReason::completed || reason == StopReason::running; }
 };
 
 /// CVODE's counters summed over all segments, and the wall time.
@@ -115,10 +117,15 @@ struct SimulationResult {
   /// Kinetic + potential energy at status.t minus that at t = 0 [J]; equals the
   /// cylinders' work minus SolverStats::lock_loss_J up to the integration error.
   double mechanical_energy_change = 0.0;
+  /// Each valve's spool schedule as the run followed it: the scenario's, with the closes
+  /// at targets and a Simulator's commands written in (a step is two points at one time,
+  /// the later one holding from then on; points after status.t were never reached).
+  std::array<std::vector<SpoolPoint>, 3> followed_schedules;
 };
 
-/// Integrates the scenario from t = 0 to solver.t_end. The scenario must have
-/// passed `validate`. Never throws for solver trouble: that is in `status`.
+/// Integrates the scenario from t = 0 to solver.t_end: a Simulator (simulator.hpp)
+/// advanced to t_end. The scenario must have passed `validate`. Never throws for
+/// solver trouble: that is in `status`.
 SimulationResult simulate(const Scenario& scenario, const SimulationOptions& options = {});
 
 /// Evaluates every derived output of a Sample for one state (used by the

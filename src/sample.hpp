@@ -1,0 +1,21 @@
+// sample.hpp (internal) - every output of one state: a row of trajectory.csv.
+#pragma once
+
+#include <array>
+
+#include "evaluate.hpp"
+#include "jibsim/simulate.hpp"
+#include "segments.hpp"
+
+namespace jibsim {
+
+/// The Sample at time t of state y for the valves' states `open` and spool openings
+/// `opening`; `energy` holds the integrals of the cylinders' EnergyFlows since t = 0 (3
+/// kTerms entries), null when not known (NaN then); `geo` the chambers of the
+/// compressible model (null: resolved from the scenario). Without loads the joint
+/// reactions, the rope tension and the energy are NaN.
+Sample make_sample(const Scenario& s, const ValveStates& open, const Openings& opening, double t,
+                   const double* y, const double* energy,
+                   const std::array<ChamberGeometry, 3>* geo = nullptr, bool with_loads = true);
+
+}  // namespace jibsim

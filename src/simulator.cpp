@@ -1,0 +1,798 @@
+// simulator.cpp - the Model and the Simulator: integration of the crane with SUNDIALS
+// CVODE, one segment of the time axis at a time.
+//
+// Problem: y' = f(t, y), y = (q, q_dot, W) in R^9 (the paper's model) or R^18 (the
+// compressible one), from (4) solved for q_ddot (evaluate.cpp). Stiff near the start of
+// every valve opening, so BDF with a dense direct linear solver and the analytic
+// Jacobian (or CVODE's difference quotients on request). The time axis is cut at the
+// corners of the valves' schedules: CVODE stops exactly at each (CVodeSetStopTime) and is
+// re-initialised there, since the right-hand side is only piecewise smooth in t and the
+// set of held coordinates may change. Root functions stop the run at the toggle position
+// of cylinder 2, at the lever-arm loss of cylinder 1 and where the four-bar linkage stops
+// closing, and start a valve's closing ramp when its coordinate reaches its target.
+//
+// The run's workspace is the Simulator's: the schedules it follows (the model's, then
+// rewritten by targets and commands), the valves' states of the current segment, the
+// CVODE memory and the samples. The Model is only read.
+#include "jibsim/simulator.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <cstdlib>
+#include <limits>
+#include <stdexcept>
+
+#include <cvodes/cvodes.h>
+#include <nvector/nvector_serial.h>
+#include <sundials/sundials_context.h>
+#include <sunlinsol/sunlinsol_dense.h>
+#include <sunmatrix/sunmatrix_dense.h>
+
+#include <fmt/format.h>
+
+#include "evaluate.hpp"
+#include "jibsim/dynamics.hpp"
+#include "jibsim/error.hpp"
+#include "jibsim/loads.hpp"
+#include "sample.hpp"
+#include "segments.hpp"
+
+namespace jibsim {
+
+// ---------------------------------------------------------------------------------------
+// the model
+
+Model::Model(Scenario scenario, const std::string& source) : Model(std::move(scenario), Unchecked{}) {
+  validate(scenario_, source);
+}
+
+Model::Model(Scenario scenario, Unchecked) : scenario_(std::move(scenario)) {
+  state_size_ = jibsim::state_size(scenario_);
+  if (scenario_.crane.hydraulics.compressible()) chambers_ = chamber_geometries(scenario_);
+}
+
+std::shared_ptr<const Model> Model::of_validated(Scenario scenario) {
+  return std::shared_ptr<const Model>(new Model(std::move(scenario), Unchecked{}));
+}
+
+// ---------------------------------------------------------------------------------------
+// the CVODE callbacks
+
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+// times closer than this (relative) are one instant: rounding of corner and grid times
+constexpr double kTimeEps = 1e-12;
+bool same_time(double a, double b) { return std::abs(a - b) <= kTimeEps * (1.0 + std::abs(b)); }
+
+// what the CVODE callbacks see: the model and the run's valve plan
+struct Context {
+  const Model* model = nullptr;
+  Spools spools;                          // the schedules followed from now on
+  std::array<TargetClose, 3> targets{};   // target closes still armed
+  std::array<int, 3> armed{};             // cylinders whose target is armed, in root order
+  int n_armed = 0;
+  ValveStates open{};                     // the valves' states over the current segment
+  std::string last_error;                 // CVODE's last error message
+
+  const Scenario& scenario() const { return model->scenario(); }
+  bool compressible() const { return model->state_size() == kCompressibleStateSize; }
+  Openings openings(double t) const {
+    return {spools[0].opening(t), spools[1].opening(t), spools[2].opening(t)};
+  }
+  void evaluate_at(double t, const double* y, Evaluation& e) const {
+    if (compressible())
+      evaluate_compressible(scenario(), model->chambers(), openings(t), y, e);
+    else
+      evaluate(scenario(), open, openings(t), y, e);
+  }
+};
+
+int rhs(sunrealtype t, N_Vector y, N_Vector ydot, void* user) {
+  const Context& ctx = *static_cast<Context*>(user);
+  const double* yy = N_VGetArrayPointer(y);
+  double* yd = N_VGetArrayPointer(ydot);
+  Evaluation e;
+  ctx.evaluate_at(t, yy, e);
+  for (int k = 0; k < 4; ++k) {
+    yd[k] = e.q_dot[k];
+    yd[4 + k] = e.q_ddot[k];
+  }
+  yd[8] = e.power;
+  if (ctx.compressible())
+    for (int k = 0; k < kHydraulicStates; ++k) yd[kStateSize + k] = e.hyd_dot[k];
+  // a non-finite derivative is a recoverable failure: CVODE retries with a smaller step
+  for (int k = 0; k < ctx.model->state_size(); ++k)
+    if (!std::isfinite(yd[k])) return 1;
+  return 0;
+}
+
+// the cylinders' EnergyFlows, integrated by CVODE as quadratures beside the state
+constexpr int kEnergyTerms = 3 * EnergyFlows::kTerms;
+int energy_rhs(sunrealtype t, N_Vector y, N_Vector yq_dot, void* user) {
+  const Context& ctx = *static_cast<Context*>(user);
+  const Scenario& s = ctx.scenario();
+  const double* yy = N_VGetArrayPointer(y);
+  double* out = N_VGetArrayPointer(yq_dot);
+  Evaluation e;
+  ctx.evaluate_at(t, yy, e);
+  if (!ctx.compressible()) {
+    // the paper's model: the working chamber at p takes the displaced flow A w
+    const double pn = s.crane.hydraulics.pn;
+    for (int i = 0; i < 3; ++i) {
+      const WorkingChamber w = working_chamber(s.crane.cylinders[i], e.force[i], ctx.open[i], e.u_dot[i]);
+      e.flows[i] = EnergyFlows{};
+      e.flows[i].supply = pn * w.flow;
+      e.flows[i].throttling = (pn - w.pressure) * w.flow;
+      e.flows[i].work = e.force[i] * e.u_dot[i];
+    }
+  }
+  for (int i = 0; i < 3; ++i) e.flows[i].to_array(out + i * EnergyFlows::kTerms);
+  for (int k = 0; k < kEnergyTerms; ++k)
+    if (!std::isfinite(out[k])) return 1;
+  return 0;
+}
+
+// copies an N x N Jacobian into CVODE's matrix; a non-finite entry is recoverable
+template <int N>
+int store_jacobian(const double (&J)[N][N], SUNMatrix Jm) {
+  for (int i = 0; i < N; ++i)
+    for (int j = 0; j < N; ++j) {
+      if (!std::isfinite(J[i][j])) return 1;
+      SM_ELEMENT_D(Jm, i, j) = J[i][j];
+    }
+  return 0;
+}
+
+int jacobian(sunrealtype t, N_Vector y, N_Vector, SUNMatrix Jm, void* user, N_Vector, N_Vector,
+             N_Vector) {
+  const Context& ctx = *static_cast<Context*>(user);
+  Evaluation e;
+  ctx.evaluate_at(t, N_VGetArrayPointer(y), e);
+  if (ctx.compressible()) {
+    double J[kCompressibleStateSize][kCompressibleStateSize];
+    rhs_jacobian_compressible(ctx.scenario(), ctx.model->chambers(), e, J);
+    return store_jacobian(J, Jm);
+  }
+  double J[kStateSize][kStateSize];
+  rhs_jacobian(ctx.scenario(), ctx.open, e, J);
+  return store_jacobian(J, Jm);
+}
+
+// value of a target coordinate at state y [rad or m]
+double coordinate(const Crane& c, const std::string& name, const double* y) {
+  if (name == "alpha") return y[kAlpha];
+  if (name == "beta") return y[kBeta];
+  if (name == "u3") return y[kU3];
+  if (name == "u1") return cylinder1_kinematics(c.linkage, y[kAlpha]).U1;
+  return cylinder2_kinematics(c.linkage, y[kBeta] - y[kAlpha]).U2;
+}
+
+// roots: g0 = dU2/dgamma (toggle), g1 = dU1/dalpha (lever arm), g2 = closing margin
+// above the stop value; then one per armed target, coordinate - target
+constexpr int kGeometricRoots = 3;
+int roots(sunrealtype, N_Vector y, sunrealtype* g, void* user) {
+  const Context& ctx = *static_cast<Context*>(user);
+  const double* yy = N_VGetArrayPointer(y);
+  const Crane& c = ctx.scenario().crane;
+  const Cylinder2Kinematics k2 = cylinder2_kinematics(c.linkage, yy[kBeta] - yy[kAlpha]);
+  g[0] = k2.dU2_dgamma;
+  g[1] = cylinder1_kinematics(c.linkage, yy[kAlpha]).dU1_dalpha;
+  g[2] = k2.closing_margin - kLinkageMarginStop;
+  for (int j = 0; j < ctx.n_armed; ++j) {
+    const TargetClose& tc = ctx.targets[ctx.armed[j]];
+    g[kGeometricRoots + j] = coordinate(c, tc.coordinate, yy) - tc.value;
+  }
+  return 0;
+}
+
+void on_error(int, const char*, const char*, char* msg, void* user) {
+  static_cast<Context*>(user)->last_error = msg ? msg : "";
+}
+
+std::string flag_name(int flag) {
+  char* name = CVodeGetReturnFlagName(flag);
+  std::string out = name ? name : fmt::format("CVODE flag {}", flag);
+  std::free(name);
+  return out;
+}
+
+// a CVODE set-up call that fails is a bug (or no memory), not a property of the scenario
+void check_setup(int flag, const char* what) {
+  if (flag < 0) throw std::runtime_error(fmt::format("{} failed: {}", what, flag_name(flag)));
+}
+
+// the status of a run stopped by one of the geometric roots found at time t
+RunStatus geometric_stop(const int* found, double t, const double* y) {
+  const double gamma = y[kBeta] - y[kAlpha];
+  if (found[2])
+    return {StopReason::linkage_open, t, {},
+            fmt::format("the four-bar linkage E-D-F-G is about to stop closing at t = {:.6g} s "
+                        "(beta - alpha = {:.6g} rad, triangle D-F-G within {} of flat)",
+                        t, gamma, kLinkageMarginStop)};
+  if (found[0])
+    return {StopReason::toggle, t, {},
+            fmt::format("cylinder 2 reached the toggle position at t = {:.6g} s "
+                        "(beta - alpha = {:.6g} rad, dU2/dgamma = 0): no lever arm left",
+                        t, gamma)};
+  return {StopReason::lever_arm_lost, t, {},
+          fmt::format("cylinder 1 lost its lever arm at t = {:.6g} s (alpha = {:.6g} rad)", t,
+                      y[kAlpha])};
+}
+
+// owners of the SUNDIALS objects, released in reverse order
+struct Sundials {
+  SUNContext sunctx = nullptr;
+  N_Vector y = nullptr, abstol = nullptr, y_out = nullptr, y_now = nullptr;
+  N_Vector energy = nullptr, energy_out = nullptr, energy_now = nullptr;  // quadratures
+  SUNMatrix A = nullptr;
+  SUNLinearSolver LS = nullptr;
+  void* mem = nullptr;
+  Sundials() = default;
+  Sundials(const Sundials&) = delete;
+  Sundials& operator=(const Sundials&) = delete;
+  ~Sundials() {
+    if (mem) CVodeFree(&mem);
+    if (LS) SUNLinSolFree(LS);
+    if (A) SUNMatDestroy(A);
+    for (N_Vector* v : {&abstol, &y_out, &y_now, &energy_out, &energy_now, &energy, &y})
+      if (*v) N_VDestroy(*v);
+    if (sunctx) SUNContext_Free(&sunctx);
+  }
+};
+
+void add_counters(void* mem, SolverStats& st) {
+  long v = 0;
+  CVodeGetNumSteps(mem, &v), st.steps += v;
+  CVodeGetNumRhsEvals(mem, &v), st.rhs_evals += v;
+  CVodeGetNumLinRhsEvals(mem, &v), st.rhs_evals += v;
+  CVodeGetNumJacEvals(mem, &v), st.jac_evals += v;
+  CVodeGetNumErrTestFails(mem, &v), st.error_test_failures += v;
+  CVodeGetNumNonlinSolvIters(mem, &v), st.nonlinear_iterations += v;
+  CVodeGetNumNonlinSolvConvFails(mem, &v), st.convergence_failures += v;
+}
+
+}  // namespace
+
+// ---------------------------------------------------------------------------------------
+// the simulator's data
+
+struct Simulator::Impl {
+  Impl(std::shared_ptr<const Model> m, const SimulationOptions& o);
+  Impl(const Impl&) = delete;
+  Impl& operator=(const Impl&) = delete;
+
+  std::shared_ptr<const Model> model;
+  SimulationOptions opt;
+  Context ctx;  // CVODE holds a pointer to it: Impl is never moved (it lives behind a unique_ptr)
+  Sundials sun;
+  double* y = nullptr;       // CVODE's state at t_int, in sun.y
+  double* energy = nullptr;  // the energy integrals at t_int, in sun.energy
+
+  // the time axis
+  double t = 0.0;          // the simulator's time
+  double t_int = 0.0;      // CVODE's time (>= t; the state at t comes from its interpolant)
+  double seg_end = 0.0;    // the corner that ends the current segment
+  bool pending_root = false;  // CVODE returned a root at t_int > t, not handled yet
+  int root_found[kGeometricRoots + 3] = {};
+
+  // the output grid t_k = k dt, and t_end itself when it falls between two grid points
+  long n_grid = 0, n_out = 0;
+  long k_next = 1;  // the next grid point to record
+  long steps_since_output = 0;
+
+  // what the run gives
+  std::vector<Sample> samples;
+  RunStatus status;
+  SolverStats stats;  // counters of the CVODE starts before the current one
+  double wall_s = 0.0;
+  std::array<std::vector<SpoolPoint>, 3> followed;
+
+  const Scenario& scenario() const { return model->scenario(); }
+  const SolverSettings& solver() const { return model->scenario().solver; }
+  bool finished() const { return status.reason != StopReason::running; }
+  bool synced() const { return t == t_int; }
+
+  void build_solver();
+  void set_tolerances();
+  void start();
+  double grid_time(long k) const {
+    return k == n_grid + 1 ? solver().t_end : double(k) * solver().output_dt;
+  }
+  // the state and energy integrals at t (CVODE's, or interpolated)
+  const double* state_now() const { return synced() ? y : N_VGetArrayPointer(sun.y_now); }
+  const double* energy_now() const {
+    return synced() ? energy : N_VGetArrayPointer(sun.energy_now);
+  }
+  Sample make(double at, const double* state, const double* en, bool with_loads) const {
+    return make_sample(scenario(), ctx.open, ctx.openings(at), at, state,
+                       opt.energy_account ? en : nullptr, &model->chambers(), with_loads);
+  }
+  void record(double at, const double* state, const double* en) {
+    if (opt.record_samples) samples.push_back(make(at, state, en, opt.sample_loads));
+  }
+
+  RunStatus advance_to(double target);
+  void record_grid_times_reached(double limit);
+  int step(double limit);
+  void record_interpolated(double limit);
+  void handle_root();
+  void begin_segment(double t0, bool first);
+  void reinit(double at);
+  void restart_here();
+  void sync();
+  void stop(StopReason r, std::string msg, std::string flag = {});
+  void complete();
+  void arm_targets();
+  void start_closing(int i, double at);
+  void plan(int i, std::vector<SpoolPoint> from_now, double at);
+  SolverStats current_stats() const;
+  SimulationResult result(bool move_samples);
+};
+
+Simulator::Impl::Impl(std::shared_ptr<const Model> m, const SimulationOptions& o)
+    : model(std::move(m)), opt(o) {
+  ctx.model = model.get();
+  build_solver();
+  start();
+}
+
+// the SUNDIALS objects for the model's state size: CVODE BDF with a dense Newton
+// solver, the analytic Jacobian, the root functions and the energy quadratures
+void Simulator::Impl::build_solver() {
+  const int n = model->state_size();
+  check_setup(SUNContext_Create(nullptr, &sun.sunctx), "SUNContext_Create");
+  sun.y = N_VNew_Serial(n, sun.sunctx);
+  sun.abstol = N_VNew_Serial(n, sun.sunctx);
+  sun.mem = CVodeCreate(CV_BDF, sun.sunctx);
+  sun.A = SUNDenseMatrix(n, n, sun.sunctx);
+  sun.LS = SUNLinSol_Dense(sun.y, sun.A, sun.sunctx);
+  sun.energy = N_VNew_Serial(kEnergyTerms, sun.sunctx);
+  if (!sun.y || !sun.abstol || !sun.mem || !sun.A || !sun.LS || !sun.energy)
+    throw std::runtime_error("cannot allocate the CVODE solver");
+  sun.y_out = N_VClone(sun.y);
+  sun.y_now = N_VClone(sun.y);
+  sun.energy_out = N_VClone(sun.energy);
+  sun.energy_now = N_VClone(sun.energy);
+  if (!sun.y_out || !sun.y_now || !sun.energy_out || !sun.energy_now)
+    throw std::runtime_error("cannot allocate the CVODE solver");
+  y = N_VGetArrayPointer(sun.y);
+  energy = N_VGetArrayPointer(sun.energy);
+  N_VConst(0.0, sun.y);
+  check_setup(CVodeInit(sun.mem, rhs, 0.0, sun.y), "CVodeInit");
+  check_setup(CVodeSetUserData(sun.mem, &ctx), "CVodeSetUserData");
+  check_setup(CVodeSetErrHandlerFn(sun.mem, on_error, &ctx), "CVodeSetErrHandlerFn");
+  set_tolerances();
+  check_setup(CVodeSetLinearSolver(sun.mem, sun.LS, sun.A), "CVodeSetLinearSolver");
+  // the energy account as quadratures: integrated with the state's steps, not part of
+  // its error test, so that the steps (and every other output) are the same without it
+  N_VConst(0.0, sun.energy);
+  if (opt.energy_account) {
+    check_setup(CVodeQuadInit(sun.mem, energy_rhs, sun.energy), "CVodeQuadInit");
+    check_setup(CVodeSetQuadErrCon(sun.mem, SUNFALSE), "CVodeSetQuadErrCon");
+  }
+  // both models have an analytic Jacobian; without it CVODE takes difference quotients
+  if (opt.analytic_jacobian) check_setup(CVodeSetJacFn(sun.mem, jacobian), "CVodeSetJacFn");
+  // the drive's damping changes like 1/Q while a spool opens and like 1/sqrt(s) with
+  // the load, so a Jacobian kept from earlier steps misstates the stiffness and lets
+  // Newton stop before it has converged (seen as repeated error-test failures):
+  // a fresh Jacobian at every step costs less than the failures it prevents. The
+  // compressible model keeps CVODE's reuse: there a Jacobian every step took 2-3 times
+  // the CPU time for the same steps (docs/HYDRAULICS.md §4)
+  if (!ctx.compressible()) {
+    check_setup(CVodeSetJacEvalFrequency(sun.mem, 1), "CVodeSetJacEvalFrequency");
+    check_setup(CVodeSetLSetupFrequency(sun.mem, 1), "CVodeSetLSetupFrequency");
+  }
+}
+
+// the tolerances and the step limit of the model's solver settings; the work state W is
+// in joules: its absolute tolerance is scaled by a typical force; pressures by the supply
+void Simulator::Impl::set_tolerances() {
+  const SolverSettings& ss = solver();
+  const Scenario& s = scenario();
+  const int n = model->state_size();
+  double* at = N_VGetArrayPointer(sun.abstol);
+  for (int k = 0; k < 8; ++k) at[k] = ss.atol;
+  at[8] = ss.atol * s.crane.hydraulics.pn * s.crane.cylinders[0].area;
+  for (int k = kStateSize; k < n; ++k)
+    at[k] = k < kStateSize + 6 ? ss.atol * s.crane.hydraulics.pn : ss.atol;
+  check_setup(CVodeSVtolerances(sun.mem, ss.rtol, sun.abstol), "CVodeSVtolerances");
+  check_setup(CVodeSetMaxNumSteps(sun.mem, ss.max_steps), "CVodeSetMaxNumSteps");
+}
+
+// t = 0: the initial state, the model's schedules, the first sample, the first segment
+void Simulator::Impl::start() {
+  const Scenario& s = scenario();
+  const SolverSettings& ss = solver();
+  for (int i = 0; i < 3; ++i) {
+    ctx.spools[i] = s.crane.cylinders[i].spool;
+    ctx.targets[i] = s.crane.cylinders[i].close_at;
+    followed[i] = ctx.spools[i].points;
+  }
+  ctx.last_error.clear();
+  const InitialState& x0 = s.initial;
+  const double init[kStateSize] = {x0.alpha,     x0.beta,     x0.u3,     x0.nu, x0.alpha_dot,
+                                   x0.beta_dot, x0.u3_dot, x0.nu_dot, 0.0};
+  std::copy(init, init + kStateSize, y);
+  // the compressible model starts from the chamber pressures that hold the start pose
+  if (ctx.compressible()) {
+    const std::array<double, kHydraulicStates> h = initial_hydraulic_states(s, model->chambers(), init);
+    std::copy(h.begin(), h.end(), y + kStateSize);
+  }
+  N_VConst(opt.energy_account ? 0.0 : kNaN, sun.energy);
+  N_VConst(kNaN, sun.energy_out);
+  t = t_int = 0.0;
+  pending_root = false;
+  n_grid = static_cast<long>(std::floor(ss.t_end / ss.output_dt * (1.0 + 1e-12)));
+  n_out = n_grid + (grid_time(n_grid) < ss.t_end * (1.0 - 1e-12) ? 2 : 1);
+  k_next = 1;
+  steps_since_output = 0;
+  samples.clear();
+  if (opt.record_samples) samples.reserve(static_cast<std::size_t>(n_out));
+  status = {StopReason::running, 0.0, {}, "running"};
+  stats = SolverStats{};
+  wall_s = 0.0;
+  reinit(0.0);
+  begin_segment(0.0, true);
+  record(0.0, y, energy);
+}
+
+void Simulator::Impl::reinit(double at) {
+  CVodeReInit(sun.mem, at, sun.y);
+  if (opt.energy_account) CVodeQuadReInit(sun.mem, sun.energy);
+}
+
+// the root functions for the targets still armed
+void Simulator::Impl::arm_targets() {
+  ctx.n_armed = 0;
+  for (int i = 0; i < 3; ++i)
+    if (ctx.targets[i].enabled()) ctx.armed[ctx.n_armed++] = i;
+  CVodeRootInit(sun.mem, kGeometricRoots + ctx.n_armed, roots);
+}
+
+// a segment of the time axis starts at t0: it runs to the next corner of the schedules,
+// with the valves' states over it; CVODE stops exactly there. Not the first: CVODE
+// restarts at t0, and valves that close here stop their rods by an impulse along the
+// held coordinates
+void Simulator::Impl::begin_segment(double t0, bool first) {
+  // every segment counts as one start in the statistics
+  ++stats.restarts;
+  seg_end = next_corner(ctx.spools, t0, solver().t_end);
+  const ValveStates open = valve_states(ctx.spools, t0, seg_end);
+  if (!first) {
+    add_counters(sun.mem, stats);
+    // (in the compressible model a closed valve traps the oil: no constraint, no impulse)
+    bool closing = false;
+    for (int i = 0; i < 3; ++i) closing |= ctx.open[i] && !open[i] && !ctx.compressible();
+    ctx.open = open;
+    if (closing) {
+      const Vec4 q(y[0], y[1], y[2], y[3]), v0(y[4], y[5], y[6], y[7]);
+      const Vec4 v = lock_velocities(scenario(), ctx.open, q, v0);
+      for (int k = 0; k < 4; ++k) y[4 + k] = v[k];
+      // the kinetic energy the impulse takes out, kept so that E - E0 = W - losses
+      stats.lock_loss_J += kinetic_energy(scenario().crane, q, v0) - kinetic_energy(scenario().crane, q, v);
+    }
+    reinit(t0);
+  } else {
+    ctx.open = open;
+  }
+  arm_targets();
+  CVodeSetStopTime(sun.mem, seg_end);
+}
+
+// moves CVODE to the simulator's time: the interpolated state becomes CVODE's, to
+// restart there
+void Simulator::Impl::sync() {
+  if (synced()) return;
+  N_VScale(1.0, sun.y_now, sun.y);
+  N_VScale(1.0, sun.energy_now, sun.energy);
+  t_int = t;
+  pending_root = false;
+}
+
+// a command at t: CVODE restarts here with the new plan
+void Simulator::Impl::restart_here() {
+  sync();
+  begin_segment(t, false);
+}
+
+void Simulator::Impl::stop(StopReason r, std::string msg, std::string flag) {
+  status = {r, t, std::move(flag), std::move(msg)};
+}
+
+// grid times that rounding put at or behind CVODE's time (a corner or a target a few
+// ulps past a grid point), up to `limit`: recorded with CVODE's state instead of asking
+// for a time it has passed
+void Simulator::Impl::record_grid_times_reached(double limit) {
+  while (opt.record_samples && k_next < n_out && grid_time(k_next) <= t_int + kTimeEps * (1.0 + t_int) &&
+         grid_time(k_next) <= limit) {
+    record(t_int, y, energy);
+    ++k_next;
+  }
+}
+
+// one step towards the corner; the grid times the step passed (before a root, if it
+// found one), up to `limit`, are sampled from CVODE's interpolant. Returns CVODE's flag.
+int Simulator::Impl::step(double limit) {
+  const int flag = CVode(sun.mem, seg_end, sun.y, &t_int, CV_ONE_STEP);
+  ++steps_since_output;
+  if (flag < 0) return flag;
+  if (opt.energy_account) {
+    double t_quad;
+    CVodeGetQuad(sun.mem, &t_quad, sun.energy);
+  }
+  record_interpolated(limit);
+  return flag;
+}
+
+// the grid times strictly before CVODE's time, up to `limit`, from the interpolant of
+// its last step
+void Simulator::Impl::record_interpolated(double limit) {
+  while (opt.record_samples && k_next < n_out && grid_time(k_next) < t_int - kTimeEps * (1.0 + t_int) &&
+         grid_time(k_next) <= limit) {
+    const double tk = grid_time(k_next);
+    CVodeGetDky(sun.mem, tk, 0, sun.y_out);
+    if (opt.energy_account) CVodeGetQuadDky(sun.mem, tk, 0, sun.energy_out);
+    record(tk, N_VGetArrayPointer(sun.y_out), N_VGetArrayPointer(sun.energy_out));
+    ++k_next;
+    steps_since_output = 0;
+  }
+}
+
+// the root CVODE returned at t_int: targets reached and no geometric limit start their
+// valves' closing ramps and restart CVODE there; a geometric limit ends the run
+void Simulator::Impl::handle_root() {
+  pending_root = false;
+  t = t_int;
+  const int* found = root_found;
+  bool target = false;
+  for (int j = 0; j < ctx.n_armed; ++j)
+    if (found[kGeometricRoots + j]) start_closing(ctx.armed[j], t), target = true;
+  if (target && !found[0] && !found[1] && !found[2]) {
+    // the closing valve is still open over the new segment: no impulse
+    add_counters(sun.mem, stats);
+    reinit(t);
+    ++stats.restarts;
+    seg_end = next_corner(ctx.spools, t, solver().t_end);
+    arm_targets();
+    CVodeSetStopTime(sun.mem, seg_end);
+    return;
+  }
+  // a geometric limit: record the state there and end the run
+  record(t, y, energy);
+  status = geometric_stop(found, t, y);
+}
+
+// valve i's schedule from `at` on is `from_now`; the followed record keeps what came before
+void Simulator::Impl::plan(int i, std::vector<SpoolPoint> from_now, double at) {
+  std::vector<SpoolPoint>& f = followed[i];
+  while (!f.empty() && f.back().t > at) f.pop_back();
+  f.push_back({at, ctx.spools[i].opening(at)});
+  f.insert(f.end(), from_now.begin(), from_now.end());
+}
+
+// a target reached at time `at`: the spool runs from its opening then to 0 over the ramp
+void Simulator::Impl::start_closing(int i, double at) {
+  SpoolSchedule& sp = ctx.spools[i];
+  const double from = sp.opening(at);
+  const double ramp = ctx.targets[i].ramp;
+  plan(i, {{at + ramp, 0.0}}, at);
+  std::vector<SpoolPoint> kept;
+  for (const SpoolPoint& p : sp.points)
+    if (p.t < at) kept.push_back(p);
+  kept.push_back({at, from});
+  kept.push_back({at + ramp, 0.0});
+  sp.points = std::move(kept);
+  ctx.targets[i] = TargetClose{};
+}
+
+void Simulator::Impl::complete() {
+  // a final point between grid points is recorded once
+  t = t_int;
+  if (opt.record_samples && (samples.empty() || samples.back().t < t)) record(t, y, energy);
+  stop(StopReason::completed, fmt::format("completed at t = {:.6g} s", t));
+}
+
+RunStatus Simulator::Impl::advance_to(double target) {
+  const auto wall0 = std::chrono::steady_clock::now();
+  const double t_end = solver().t_end;
+  const double eps = kTimeEps * (1.0 + target);
+  while (!finished()) {
+    // grid times CVODE has passed, up to the target (left by an earlier call that
+    // stopped short of CVODE's time), from the interpolant of its last step
+    record_interpolated(target);
+    // a root CVODE found past the previous target time, now reached
+    if (pending_root && t_int <= target + eps) {
+      handle_root();
+      continue;
+    }
+    // CVODE past the target: the state there from its interpolant
+    if (t_int > target + eps) {
+      CVodeGetDky(sun.mem, target, 0, sun.y_now);
+      if (opt.energy_account)
+        CVodeGetQuadDky(sun.mem, target, 0, sun.energy_now);
+      else
+        N_VConst(kNaN, sun.energy_now);
+      t = target;
+      break;
+    }
+    // the corner that ends the segment: the end of the run, or the next segment
+    if (t_int >= seg_end || same_time(t_int, seg_end)) {
+      // CVODE a rounding short of the corner: grid times it has reached are sampled
+      // before the restart, with the valves as they were (one at a corner itself after it)
+      if (t_int < seg_end) {
+        t = t_int;
+        record_grid_times_reached(target);
+      }
+      if (seg_end >= t_end) {
+        complete();
+        break;
+      }
+      const double corner = seg_end;
+      t = t_int = corner;
+      begin_segment(corner, false);
+      continue;
+    }
+    t = t_int;
+    record_grid_times_reached(target);
+    if (same_time(t_int, target)) break;
+    // one more step towards the corner
+    if (opt.stop_flag && *opt.stop_flag) {
+      stop(StopReason::interrupted, fmt::format("interrupted at t = {:.6g} s", t));
+      break;
+    }
+    const int flag = step(target);
+    if (flag < 0) {
+      CVodeGetCurrentTime(sun.mem, &t_int);
+      t = t_int;
+      stop(StopReason::solver_failure,
+           fmt::format("CVODE failed at t = {:.6g} s: {}", t, ctx.last_error), flag_name(flag));
+      break;
+    }
+    // solver.max_steps bounds the work between two outputs, as CVODE's own limit
+    // would in its normal mode
+    if (steps_since_output > solver().max_steps) {
+      t = t_int;
+      stop(StopReason::solver_failure,
+           fmt::format("CVODE failed at t = {:.6g} s: more than solver.max_steps = {} "
+                       "steps since the last output",
+                       t, solver().max_steps),
+           "CV_TOO_MUCH_WORK");
+      break;
+    }
+    // a root: handled at the top of the loop (at once, unless it lies past the target)
+    if (flag == CV_ROOT_RETURN) {
+      CVodeGetRootInfo(sun.mem, root_found);
+      pending_root = true;
+    }
+  }
+  if (!finished()) status = {StopReason::running, t, {}, fmt::format("running at t = {:.6g} s", t)};
+  wall_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  return status;
+}
+
+SolverStats Simulator::Impl::current_stats() const {
+  SolverStats st = stats;
+  add_counters(sun.mem, st);
+  st.wall_time_s = wall_s;
+  return st;
+}
+
+SimulationResult Simulator::Impl::result(bool move_samples) {
+  SimulationResult r;
+  if (move_samples)
+    r.samples = std::move(samples);
+  else
+    r.samples = samples;
+  r.status = status;
+  r.stats = current_stats();
+  const double* en = energy_now();
+  for (int i = 0; i < 3; ++i) r.energy[i] = EnergyFlows::from_array(en + i * EnergyFlows::kTerms);
+  r.mechanical_energy_change = kNaN;
+  if (opt.energy_account) {
+    const InitialState& x0 = scenario().initial;
+    const Crane& c = scenario().crane;
+    const double* yy = state_now();
+    const Vec4 q0(x0.alpha, x0.beta, x0.u3, x0.nu);
+    const Vec4 v0(x0.alpha_dot, x0.beta_dot, x0.u3_dot, x0.nu_dot);
+    const Vec4 q(yy[0], yy[1], yy[2], yy[3]), v(yy[4], yy[5], yy[6], yy[7]);
+    r.mechanical_energy_change = kinetic_energy(c, q, v) + potential_energy(c, q) -
+                                 kinetic_energy(c, q0, v0) - potential_energy(c, q0);
+  }
+  r.followed_schedules = followed;
+  return r;
+}
+
+// ---------------------------------------------------------------------------------------
+// the public face
+
+Simulator::Simulator(std::shared_ptr<const Model> model, const SimulationOptions& options)
+    : impl_(std::make_unique<Impl>(std::move(model), options)) {}
+Simulator::~Simulator() = default;
+Simulator::Simulator(Simulator&&) noexcept = default;
+Simulator& Simulator::operator=(Simulator&&) noexcept = default;
+
+const Model& Simulator::model() const { return *impl_->model; }
+const std::shared_ptr<const Model>& Simulator::model_ptr() const { return impl_->model; }
+
+RunStatus Simulator::advance_to(double t) {
+  Impl& m = *impl_;
+  if (m.finished()) return m.status;
+  const double t_end = m.solver().t_end;
+  if (!std::isfinite(t) || t < m.t || t > t_end * (1.0 + kTimeEps) + kTimeEps)
+    throw InputError("simulator", "t", fmt::format("{}", t),
+                     fmt::format("the time to advance to must lie in [{}, {}] s (now to solver.t_end)",
+                                 m.t, t_end));
+  return m.advance_to(std::min(t, t_end));
+}
+
+double Simulator::time() const { return impl_->t; }
+const RunStatus& Simulator::status() const { return impl_->status; }
+bool Simulator::finished() const { return impl_->finished(); }
+
+std::vector<double> Simulator::state() const {
+  const double* y = impl_->state_now();
+  return std::vector<double>(y, y + impl_->model->state_size());
+}
+
+Sample Simulator::sample() const {
+  const Impl& m = *impl_;
+  return m.make(m.t, m.state_now(), m.energy_now(), true);
+}
+
+double Simulator::opening(int cylinder) const {
+  if (cylinder < 0 || cylinder > 2)
+    throw InputError("simulator", "cylinder", std::to_string(cylinder), "must be 0, 1 or 2");
+  return impl_->ctx.spools[cylinder].opening(impl_->t);
+}
+
+void Simulator::set_valve(int cylinder, double opening, double ramp) {
+  Impl& m = *impl_;
+  if (cylinder < 0 || cylinder > 2)
+    throw InputError("simulator", "cylinder", std::to_string(cylinder), "must be 0, 1 or 2");
+  if (!std::isfinite(opening) || opening < -1.0 || opening > 1.0)
+    throw InputError("simulator", "opening", fmt::format("{}", opening),
+                     "must be in [-1, 1] (negative: the other way)");
+  if (!std::isfinite(ramp) || ramp < 0.0)
+    throw InputError("simulator", "ramp", fmt::format("{}", ramp), "must be >= 0 s");
+  if (m.finished())
+    throw InputError("simulator", "cylinder", std::to_string(cylinder),
+                     fmt::format("the run has ended ({}): reset it first", m.status.message));
+  // the new schedule from now on: a step, or a ramp from the present opening
+  m.sync();
+  const double now = m.t, from = m.ctx.spools[cylinder].opening(now);
+  std::vector<SpoolPoint> next;
+  if (ramp > 0.0) next = {{now, from}, {now + ramp, opening}};
+  else next = {{now, opening}};
+  m.plan(cylinder, ramp > 0.0 ? std::vector<SpoolPoint>{{now + ramp, opening}}
+                              : std::vector<SpoolPoint>{{now, opening}},
+         now);
+  m.ctx.spools[cylinder].points = std::move(next);
+  m.ctx.targets[cylinder] = TargetClose{};
+  m.restart_here();
+}
+
+void Simulator::reset() { impl_->start(); }
+
+void Simulator::reset(std::shared_ptr<const Model> model) {
+  Impl& m = *impl_;
+  if (model->state_size() != m.model->state_size()) {
+    impl_ = std::make_unique<Impl>(std::move(model), m.opt);
+    return;
+  }
+  m.model = std::move(model);
+  m.ctx.model = m.model.get();
+  m.set_tolerances();
+  m.start();
+}
+
+const std::vector<Sample>& Simulator::samples() const { return impl_->samples; }
+SolverStats Simulator::stats() const { return impl_->current_stats(); }
+std::array<std::vector<SpoolPoint>, 3> Simulator::followed_schedules() const {
+  return impl_->followed;
+}
+SimulationResult Simulator::result() const { return impl_->result(false); }
+SimulationResult Simulator::take_result() { return impl_->result(true); }
+
+}  // namespace jibsim
