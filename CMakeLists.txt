@@ -30,6 +30,8 @@ if(JIBSIM_FUZZ)
   set(JIBSIM_BUILD_BENCH OFF CACHE BOOL "" FORCE)
 endif()
 
+include(GNUInstallDirs)
+
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(SUNDIALS 6 REQUIRED)
 find_package(tomlplusplus REQUIRED)
@@ -46,18 +48,24 @@ configure_file(cmake/embedded_scenario.cpp.in ${CMAKE_BINARY_DIR}/generated/embe
 
 file(GLOB JIBSIM_LIB_SOURCES CONFIGURE_DEPENDS src/*.cpp src/io/*.cpp)
 add_library(jibsim_lib STATIC ${JIBSIM_LIB_SOURCES} ${CMAKE_BINARY_DIR}/generated/embedded_scenario.cpp)
-target_include_directories(jibsim_lib PUBLIC include PRIVATE src)
+add_library(jibsim::jibsim ALIAS jibsim_lib)
+# include/ holds the public headers only (installed); src/ the internal ones
+target_include_directories(jibsim_lib
+  PUBLIC $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
+  PRIVATE src)
 target_compile_definitions(jibsim_lib PUBLIC JIBSIM_VERSION="${PROJECT_VERSION}")
 target_compile_options(jibsim_lib PRIVATE -Wall -Wextra -Wpedantic)
+# Eigen and nlohmann_json appear in the public headers; the others only in src/
 target_link_libraries(jibsim_lib
-  PUBLIC Eigen3::Eigen
+  PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
   PRIVATE SUNDIALS::cvodes_shared SUNDIALS::nvecserial_shared
           SUNDIALS::sunmatrixdense_shared SUNDIALS::sunlinsoldense_shared
-          tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json fmt::fmt)
+          tomlplusplus::tomlplusplus fmt::fmt)
 target_link_libraries(jibsim_lib PRIVATE ${NLOPT_LIBRARIES})
 
 file(GLOB JIBSIM_APP_SOURCES CONFIGURE_DEPENDS apps/*.cpp)
 add_executable(jibsim ${JIBSIM_APP_SOURCES})
+target_include_directories(jibsim PRIVATE src)  # the internal io/ headers (report, file sets)
 target_link_libraries(jibsim PRIVATE jibsim_lib CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json)
 target_compile_options(jibsim PRIVATE -Wall -Wextra -Wpedantic)
 
@@ -122,3 +130,7 @@ if(JIBSIM_FUZZ)
   target_link_libraries(fuzz_scenario PRIVATE jibsim_lib nlohmann_json::nlohmann_json)
   target_link_options(fuzz_scenario PRIVATE -fsanitize=fuzzer)
 endif()
+
+# ---------------------------------------------------------------------------------------
+# the installable C++ package (issue 12): cmake --install build --prefix P
+include(cmake/install.cmake)

@@ -25,8 +25,8 @@
 
 #include "commands.hpp"
 #include "jibsim/error.hpp"
-#include "jibsim/io/external_program.hpp"
-#include "jibsim/io/file_set.hpp"
+#include "io/external_program.hpp"
+#include "io/file_set.hpp"
 #include "jibsim/io/problem_toml.hpp"
 #include "jibsim/io/scenario_toml.hpp"
 #include "jibsim/optimize.hpp"

@@ -7,7 +7,7 @@
 
 #include <fmt/format.h>
 
-#include "jibsim/io/report.hpp"
+#include "io/report.hpp"
 
 namespace jibsim::cli {
 

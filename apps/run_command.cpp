@@ -18,7 +18,7 @@
 
 #include "commands.hpp"
 #include "jibsim/error.hpp"
-#include "jibsim/io/file_set.hpp"
+#include "io/file_set.hpp"
 #include "jibsim/io/writers.hpp"
 #include "jibsim/metrics.hpp"
 #include "jibsim/simulate.hpp"

@@ -20,7 +20,7 @@
 
 #include "commands.hpp"
 #include "jibsim/error.hpp"
-#include "jibsim/io/file_set.hpp"
+#include "io/file_set.hpp"
 #include "jibsim/io/study_output.hpp"
 #include "jibsim/study.hpp"
 

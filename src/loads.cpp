@@ -3,7 +3,7 @@
 
 #include <cmath>
 
-#include "jibsim/io/report_pose.hpp"
+#include "io/report_pose.hpp"
 
 namespace jibsim {
 

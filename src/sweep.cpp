@@ -35,7 +35,7 @@
 #include <toml++/toml.h>
 
 #include "jibsim/error.hpp"
-#include "jibsim/io/file_set.hpp"
+#include "io/file_set.hpp"
 #include "jibsim/io/scenario_toml.hpp"
 #include "jibsim/io/writers.hpp"
 #include "jibsim/metrics.hpp"

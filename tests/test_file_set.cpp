@@ -7,7 +7,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "jibsim/io/file_set.hpp"
+#include "io/file_set.hpp"
 #include "jibsim/io/writers.hpp"
 #include "jibsim/simulate.hpp"
 #include "support.hpp"

@@ -6,7 +6,7 @@
 
 #include <cmath>
 
-#include "jibsim/io/report_pose.hpp"
+#include "io/report_pose.hpp"
 #include "jibsim/loads.hpp"
 #include "jibsim/metrics.hpp"
 #include "jibsim/target_move.hpp"

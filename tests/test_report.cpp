@@ -23,8 +23,8 @@
 #include <nlohmann/json.hpp>
 
 #include "jibsim/error.hpp"
-#include "jibsim/io/report.hpp"
-#include "jibsim/io/report_pose.hpp"
+#include "io/report.hpp"
+#include "io/report_pose.hpp"
 #include "jibsim/linkage.hpp"
 #include "jibsim/scenario.hpp"
 #include "jibsim/simulate.hpp"

@@ -1,6 +1,6 @@
 // external_program.cpp - a private temporary directory (mkdtemp) and gnuplot run
 // in it by posix_spawnp, so that no shell ever sees a file name or the script.
-#include "jibsim/io/external_program.hpp"
+#include "io/external_program.hpp"
 
 #include <fcntl.h>
 #include <spawn.h>

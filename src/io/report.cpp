@@ -3,7 +3,7 @@
 // places the crane's pins for the thinned animation frames, checks them against
 // the CSV's cylinder lengths, and writes DIR/figures/ and DIR/report.html as one
 // set of files.
-#include "jibsim/io/report.hpp"
+#include "io/report.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -13,9 +13,9 @@
 #include <fmt/format.h>
 
 #include "jibsim/error.hpp"
-#include "jibsim/io/file_set.hpp"
-#include "jibsim/io/report_pose.hpp"
-#include "jibsim/io/report_tables.hpp"
+#include "io/file_set.hpp"
+#include "io/report_pose.hpp"
+#include "io/report_tables.hpp"
 
 namespace jibsim::io {
 

@@ -1,6 +1,6 @@
 // report_data.cpp - reads a run's trajectory.csv and summary.json back for the
 // report, checking every cell and every key it uses.
-#include "jibsim/io/report_data.hpp"
+#include "io/report_data.hpp"
 
 #include <cassert>
 #include <charconv>

@@ -1,7 +1,7 @@
 // report_figures.cpp - writes one gnuplot script with the thinned data inline,
 // runs gnuplot on it in a private temporary directory (no shell), and reads back
 // the SVG and PNG files and the plot areas gnuplot reports.
-#include "jibsim/io/report_figures.hpp"
+#include "io/report_figures.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -13,7 +13,7 @@
 #include <fmt/format.h>
 
 #include "jibsim/error.hpp"
-#include "jibsim/io/external_program.hpp"
+#include "io/external_program.hpp"
 
 namespace jibsim::io {
 

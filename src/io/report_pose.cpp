@@ -1,6 +1,6 @@
 // report_pose.cpp - the pins of the crane at one pose, from the triangles of the
 // linkage model (see report_pose.hpp for the construction).
-#include "jibsim/io/report_pose.hpp"
+#include "io/report_pose.hpp"
 
 #include <cmath>
 

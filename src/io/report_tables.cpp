@@ -1,7 +1,7 @@
 // report_tables.cpp - the Loads and Energy tables of the report, made from the
 // "loads" and "energy" sections of summary.json: SI values shown in kN, MPa, kJ
 // and degrees, a null or missing value as "–".
-#include "jibsim/io/report_tables.hpp"
+#include "io/report_tables.hpp"
 
 #include <cmath>
 #include <cstddef>

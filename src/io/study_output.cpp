@@ -14,7 +14,7 @@
 #include <nlohmann/json.hpp>
 
 #include "jibsim/error.hpp"
-#include "jibsim/io/external_program.hpp"
+#include "io/external_program.hpp"
 
 namespace jibsim::io {
 

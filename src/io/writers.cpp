@@ -23,7 +23,7 @@
 #include <nlohmann/json.hpp>
 
 #include "jibsim/error.hpp"
-#include "jibsim/io/file_set.hpp"
+#include "io/file_set.hpp"
 #include "jibsim/io/scenario_toml.hpp"
 #include "jibsim/metrics.hpp"
 

@@ -5,15 +5,19 @@
 // interruption no half-written output remains.
 #pragma once
 
+#include <functional>
 #include <string>
+#include <string_view>
 
 #include <nlohmann/json_fwd.hpp>
-
-#include "jibsim/io/file_set.hpp"
 
 #include "jibsim/simulate.hpp"
 
 namespace jibsim::io {
+
+/// Produces a file's content piece by piece, passing each piece to `emit` in order:
+/// a large file is then never held in memory whole.
+using ContentWriter = std::function<void(const std::function<void(std::string_view)>& emit)>;
 
 /// Writes `content` to `path` via a temporary file in the same directory and
 /// rename(2). Throws InputError(path, "output", ...) when it cannot.

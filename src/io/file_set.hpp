@@ -12,11 +12,9 @@
 #include <utility>
 #include <vector>
 
-namespace jibsim::io {
+#include "jibsim/io/writers.hpp"  // ContentWriter
 
-/// Produces a file's content piece by piece, passing each piece to `emit` in order:
-/// a large file is then never held in memory whole.
-using ContentWriter = std::function<void(const std::function<void(std::string_view)>& emit)>;
+namespace jibsim::io {
 
 /// One file of a set: where it goes and what it holds.
 struct OutputFile {

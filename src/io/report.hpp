@@ -14,8 +14,8 @@
 #include <string_view>
 #include <vector>
 
-#include "jibsim/io/report_data.hpp"
-#include "jibsim/io/report_figures.hpp"
+#include "io/report_data.hpp"
+#include "io/report_figures.hpp"
 
 namespace jibsim::io {
 

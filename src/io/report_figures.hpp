@@ -19,7 +19,7 @@
 #include <string>
 #include <vector>
 
-#include "jibsim/io/report_data.hpp"
+#include "io/report_data.hpp"
 
 namespace jibsim::io {
 
