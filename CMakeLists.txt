@@ -83,6 +83,18 @@ if(JIBSIM_BUILD_TESTS)
   add_dependencies(jibsim_tests jibsim)
   include(GoogleTest)
   gtest_discover_tests(jibsim_tests DISCOVERY_TIMEOUT 60)
+
+  # the installed package (cmake/install.cmake): examples/cpp and every public header
+  # built against a temporary install prefix, the example's output checked by
+  # jibsim_check_example against simulate()
+  add_executable(jibsim_check_example tests/install/check_example.cpp)
+  target_link_libraries(jibsim_check_example PRIVATE jibsim_lib)
+  target_compile_options(jibsim_check_example PRIVATE -Wall -Wextra -Wpedantic)
+  add_dependencies(jibsim_tests jibsim_check_example)
+  add_test(NAME install.example
+    COMMAND bash ${CMAKE_SOURCE_DIR}/tests/install/run.sh ${CMAKE_BINARY_DIR}
+            $<TARGET_FILE:jibsim_check_example> "${CMAKE_CXX_COMPILER_LAUNCHER}")
+  set_tests_properties(install.example PROPERTIES TIMEOUT 600)
 endif()
 
 if(JIBSIM_BUILD_BENCH)

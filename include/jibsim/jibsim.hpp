@@ -16,6 +16,7 @@
 #include "jibsim/error.hpp"
 #include "jibsim/scenario.hpp"
 #include "jibsim/simulate.hpp"
+#include "jibsim/simulator.hpp"
 #include "jibsim/metrics.hpp"
 
 // the studies built on runs
