@@ -1,7 +1,7 @@
 // optimize_output.hpp - the optimiser's result as files: convergence.csv (every
 // evaluation), comparison.csv (SI) and comparison.md (the baseline beside the optimum)
 // and result.json. The writers only turn a finished optimize::Result into text; the
-// caller writes the files (atomically, jibsim/io/file_set.hpp).
+// caller writes the files (atomically, src/io/file_set.hpp).
 #pragma once
 
 #include <string>
