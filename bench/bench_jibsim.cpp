@@ -31,6 +31,7 @@
 #include "evaluate.hpp"
 #include "jibsim/io/scenario_toml.hpp"
 #include "jibsim/simulate.hpp"
+#include "jibsim/simulator.hpp"
 #include "jibsim/sweep.hpp"
 
 // ---------------------------------------------------------------------------------------
@@ -179,6 +180,25 @@ BENCHMARK(BM_PaperRun)
     ->Args({0, 0, 1})
     ->Args({1, 0, 1})
     ->Unit(benchmark::kMillisecond);
+
+// the paper's run through a Simulator advanced in steps of `period` microseconds (a
+// controller's sampling period; 0: one advance_to(t_end)) and reset between runs
+// instead of built anew: what a control loop or a sweep thread pays per run
+void BM_SimulatorSteps(benchmark::State& state) {
+  const auto model = std::make_shared<const Model>(paper());
+  SimulationOptions opt;
+  opt.record_samples = false;
+  opt.energy_account = false;
+  Simulator sim(model, opt);
+  const double period = state.range(0) * 1e-6, t_end = model->scenario().solver.t_end;
+  for (auto _ : state) {
+    sim.reset();
+    if (period > 0.0)
+      for (double t = period; t < t_end; t += period) sim.advance_to(t);
+    benchmark::DoNotOptimize(sim.advance_to(t_end));
+  }
+}
+BENCHMARK(BM_SimulatorSteps)->ArgName("period_us")->Arg(0)->Arg(10000)->Arg(1000)->Unit(benchmark::kMillisecond);
 
 // args: analytic_jacobian (0/1), energy account (0/1); no samples
 void BM_CompressibleRun(benchmark::State& state) {

@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <memory>
 
 #include "evaluate.hpp"
 #include "jibsim/dynamics.hpp"
@@ -118,9 +119,16 @@ Sample evaluate_sample(const Scenario& s, double t, const double* y) {
 
 SimulationResult simulate(const Scenario& sc, const SimulationOptions& opt) {
   const auto wall0 = std::chrono::steady_clock::now();
-  Simulator sim(Model::of_validated(sc), opt);
-  sim.advance_to(sc.solver.t_end);
-  SimulationResult r = sim.take_result();
+  // one Simulator per calling thread, reset for every run: sweeps, studies and the
+  // optimiser, which call this once per case on their worker threads, reuse its memory
+  thread_local std::unique_ptr<Simulator> sim;
+  std::shared_ptr<const Model> model = Model::of_validated(sc);
+  if (sim)
+    sim->reset(std::move(model), opt);
+  else
+    sim = std::make_unique<Simulator>(std::move(model), opt);
+  sim->advance_to(sc.solver.t_end);
+  SimulationResult r = sim->take_result();
   r.stats.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   return r;
 }

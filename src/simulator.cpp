@@ -667,7 +667,7 @@ RunStatus Simulator::Impl::advance_to(double target) {
       pending_root = true;
     }
   }
-  if (!finished()) status = {StopReason::running, t, {}, fmt::format("running at t = {:.6g} s", t)};
+  if (!finished()) status = {StopReason::running, t, {}, "running"};
   wall_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   return status;
 }
@@ -775,13 +775,20 @@ void Simulator::set_valve(int cylinder, double opening, double ramp) {
 
 void Simulator::reset() { impl_->start(); }
 
-void Simulator::reset(std::shared_ptr<const Model> model) {
+void Simulator::reset(std::shared_ptr<const Model> model) { reset(std::move(model), impl_->opt); }
+
+void Simulator::reset(std::shared_ptr<const Model> model, const SimulationOptions& options) {
   Impl& m = *impl_;
-  if (model->state_size() != m.model->state_size()) {
-    impl_ = std::make_unique<Impl>(std::move(model), m.opt);
+  // the solver is set up for a state size, a Jacobian and the energy quadratures: a
+  // change of any of them builds it anew
+  if (model->state_size() != m.model->state_size() ||
+      options.analytic_jacobian != m.opt.analytic_jacobian ||
+      options.energy_account != m.opt.energy_account) {
+    impl_ = std::make_unique<Impl>(std::move(model), options);
     return;
   }
   m.model = std::move(model);
+  m.opt = options;
   m.ctx.model = m.model.get();
   m.set_tolerances();
   m.start();

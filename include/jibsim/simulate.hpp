@@ -124,8 +124,9 @@ struct SimulationResult {
 };
 
 /// Integrates the scenario from t = 0 to solver.t_end: a Simulator (simulator.hpp)
-/// advanced to t_end. The scenario must have passed `validate`. Never throws for
-/// solver trouble: that is in `status`.
+/// advanced to t_end, one per calling thread, reset for each call (so that a worker
+/// thread running many cases reuses the solver's memory). The scenario must have passed
+/// `validate`. Never throws for solver trouble: that is in `status`.
 SimulationResult simulate(const Scenario& scenario, const SimulationOptions& options = {});
 
 /// Evaluates every derived output of a Sample for one state (used by the

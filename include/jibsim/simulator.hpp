@@ -110,6 +110,8 @@ class Simulator {
   void reset();
   /// The same with another model (its state size may differ: then the solver is rebuilt).
   void reset(std::shared_ptr<const Model> model);
+  /// The same with other options too (another Jacobian or energy account: rebuilt).
+  void reset(std::shared_ptr<const Model> model, const SimulationOptions& options);
 
   /// The samples recorded so far (every solver.output_dt up to time(), and the final
   /// time of a run that has ended).
