@@ -12,7 +12,7 @@
 
 #include "io/sweep_journal.hpp"
 #include "jibsim/error.hpp"
-#include "jibsim/io/file_set.hpp"
+#include "io/file_set.hpp"
 #include "jibsim/io/text.hpp"
 
 namespace jibsim::sweep {

@@ -4,7 +4,7 @@
 // drawn by gnuplot as SVG and PNG.
 //
 // The writers only turn a finished StudyResult into text and pictures; the
-// caller writes the files (atomically, jibsim/io/file_set.hpp).
+// caller writes the files (atomically, src/io/file_set.hpp).
 #pragma once
 
 #include <string>
