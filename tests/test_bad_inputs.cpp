@@ -357,32 +357,24 @@ TEST_F(Tool, InitialPosePastTheToggleIsRefused) {
   ASSERT_LT(paper_toggle_gamma(), gamma);
   ASSERT_GT(jibsim::cylinder2_kinematics(paper.crane.linkage, gamma).dU2_dgamma, 0.0);
 
-  // this needs the validate() change proposed in docs/ROBUSTNESS.md; until it is in,
-  // the run starts and ends at the toggle with exit code 4
+  // validate() refuses it before a run starts (without that check the run would start
+  // and end at the toggle with exit code 4), and so does the tool
   jibsim::Scenario s = paper;
   s.initial.beta = 0.9;  // -0.3 + 1.2, written so that the file holds "0.9"
   ASSERT_NEAR(s.initial.beta - s.initial.alpha, gamma, 1e-12);
-  try {
-    jibsim::validate(s, "probe");
-    GTEST_SKIP() << "validate() accepts a pose past the toggle (proposed change not applied)";
-  } catch (const jibsim::InputError&) {
-  }
+  EXPECT_THROW(jibsim::validate(s, "probe"), jibsim::InputError);
   const Outcome r = run_file("past.toml", fmt_beta(s.initial.beta));
   expect_refused(r, {"past.toml: initial.beta = 0.9", "past cylinder 2's toggle position"});
 }
 
 TEST_F(Tool, MaxSamplesAboveTheLimitIsRefused) {
   // a raised solver.max_samples lets t_end / output_dt ask for more rows than memory holds:
-  // 1e18 samples end as "internal error: vector::reserve" (exit 1) unless validate()
-  // caps max_samples (the change proposed in docs/ROBUSTNESS.md)
+  // 1e18 samples would end as "internal error: vector::reserve" (exit 1); validate()
+  // caps max_samples, and the tool refuses the run
   jibsim::Scenario s;
   s.solver.max_samples = 9'000'000'000'000'000'000;
   s.solver.t_end = 1e15;
-  try {
-    jibsim::validate(s, "probe");
-    GTEST_SKIP() << "validate() accepts max_samples = 9e18 (proposed change not applied)";
-  } catch (const jibsim::InputError&) {
-  }
+  EXPECT_THROW(jibsim::validate(s, "probe"), jibsim::InputError);
   const Outcome r = jibsim({"run", "-o", out_.string(), "--set", "solver.max_samples=9000000000000000000",
                             "--set", "solver.t_end=1e15"});
   expect_refused(r, {"--set: solver.max_samples = 9e+18", "must be <= 20000000"});

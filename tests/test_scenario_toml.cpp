@@ -22,71 +22,44 @@ using jibsim::io::parse_scenario;
 
 namespace {
 
-// every field of two scenarios, compared exactly (the files carry exact decimals)
-void expect_same_values(const Scenario& a, const Scenario& b) {
-  const auto& ca = a.crane;
-  const auto& cb = b.crane;
-  EXPECT_EQ(ca.l1, cb.l1);
-  EXPECT_EQ(ca.l2, cb.l2);
-  EXPECT_EQ(ca.l3, cb.l3);
-  EXPECT_EQ(ca.m1, cb.m1);
-  EXPECT_EQ(ca.m2, cb.m2);
-  EXPECT_EQ(ca.m3, cb.m3);
-  EXPECT_EQ(ca.m4, cb.m4);
-  EXPECT_EQ(ca.J1, cb.J1);
-  EXPECT_EQ(ca.J2, cb.J2);
-  EXPECT_EQ(ca.J3, cb.J3);
-  EXPECT_EQ(ca.g, cb.g);
-
-  const auto& la = ca.linkage;
-  const auto& lb = cb.linkage;
-  EXPECT_EQ(la.AO, lb.AO);
-  EXPECT_EQ(la.OB, lb.OB);
-  EXPECT_EQ(la.CD, lb.CD);
-  EXPECT_EQ(la.DF, lb.DF);
-  EXPECT_EQ(la.FG, lb.FG);
-  EXPECT_EQ(la.EG, lb.EG);
-  EXPECT_EQ(la.DE, lb.DE);
-  EXPECT_EQ(la.theta1, lb.theta1);
-  EXPECT_EQ(la.theta2, lb.theta2);
-  EXPECT_EQ(la.theta3, lb.theta3);
-  EXPECT_EQ(la.theta4, lb.theta4);
-  EXPECT_EQ(la.theta5, lb.theta5);
-
-  EXPECT_EQ(ca.hydraulics.pn, cb.hydraulics.pn);
-  EXPECT_EQ(ca.hydraulics.rho, cb.hydraulics.rho);
-  EXPECT_EQ(ca.hydraulics.smoothing_pressure, cb.hydraulics.smoothing_pressure);
-  EXPECT_EQ(ca.hydraulics.flow_floor_fraction, cb.hydraulics.flow_floor_fraction);
-
-  for (std::size_t i = 0; i < 3; ++i) {
-    SCOPED_TRACE("cylinder" + std::to_string(i + 1));
-    const auto& ya = ca.cylinders[i];
-    const auto& yb = cb.cylinders[i];
-    EXPECT_EQ(ya.area, yb.area);
-    EXPECT_EQ(ya.direction, yb.direction);
-    EXPECT_EQ(ya.qmax, yb.qmax);
-    ASSERT_EQ(ya.spool.points.size(), yb.spool.points.size());
-    for (std::size_t k = 0; k < ya.spool.points.size(); ++k) {
-      EXPECT_EQ(ya.spool.points[k].t, yb.spool.points[k].t);
-      EXPECT_EQ(ya.spool.points[k].opening, yb.spool.points[k].opening);
+// Every key of the format: to_json writes one entry per row of the bindings table of
+// src/io/scenario_toml.cpp, the table that reading and to_toml walk too, so a key
+// added to the format is compared here without a change to this file.
+std::vector<std::string> format_keys(const nlohmann::json& j) {
+  std::vector<std::string> keys;
+  for (const auto& [name, value] : j.items()) {
+    if (name == "format_version") continue;
+    if (!value.is_object()) {
+      keys.push_back(name);
+      continue;
     }
+    for (const auto& entry : value.items()) keys.push_back(name + "." + entry.key());
   }
+  return keys;
+}
 
-  EXPECT_EQ(a.initial.alpha, b.initial.alpha);
-  EXPECT_EQ(a.initial.beta, b.initial.beta);
-  EXPECT_EQ(a.initial.u3, b.initial.u3);
-  EXPECT_EQ(a.initial.nu, b.initial.nu);
-  EXPECT_EQ(a.initial.alpha_dot, b.initial.alpha_dot);
-  EXPECT_EQ(a.initial.beta_dot, b.initial.beta_dot);
-  EXPECT_EQ(a.initial.u3_dot, b.initial.u3_dot);
-  EXPECT_EQ(a.initial.nu_dot, b.initial.nu_dot);
+// the value of a dotted key ("crane.m1", "name") in to_json's document
+const nlohmann::json& value_of(const nlohmann::json& j, const std::string& dotted) {
+  const std::size_t dot = dotted.find('.');
+  if (dot == std::string::npos) return j.at(dotted);
+  return j.at(dotted.substr(0, dot)).at(dotted.substr(dot + 1));
+}
 
-  EXPECT_EQ(a.solver.t_end, b.solver.t_end);
-  EXPECT_EQ(a.solver.rtol, b.solver.rtol);
-  EXPECT_EQ(a.solver.atol, b.solver.atol);
-  EXPECT_EQ(a.solver.output_dt, b.solver.output_dt);
-  EXPECT_EQ(a.solver.max_steps, b.solver.max_steps);
-  EXPECT_EQ(a.solver.max_samples, b.solver.max_samples);
+// the number of keys of format_version 1: 1 top-level, 11 crane, 12 linkage,
+// 18 hydraulics, 20 per cylinder, 8 initial, 6 solver
+constexpr std::size_t kFormatKeys = 1 + 11 + 12 + 18 + 3 * 20 + 8 + 6;
+
+// every key of two scenarios except the name, compared exactly (the files carry
+// exact decimals)
+void expect_same_values(const Scenario& a, const Scenario& b) {
+  const nlohmann::json ja = jibsim::io::to_json(a), jb = jibsim::io::to_json(b);
+  const std::vector<std::string> keys = format_keys(ja);
+  EXPECT_EQ(keys.size(), kFormatKeys);
+  EXPECT_EQ(keys, format_keys(jb));
+  for (const std::string& key : keys) {
+    if (key == "name") continue;
+    EXPECT_EQ(value_of(ja, key), value_of(jb, key)) << key;
+  }
 }
 
 // the InputError a parse throws; fails the test when there is none
@@ -121,6 +94,57 @@ TEST(ScenarioToml, EmbeddedPaperScenarioEqualsTheDefaults) {
   const Scenario parsed = parse_scenario(jibsim::io::embedded_paper_toml(), "<embedded>");
   EXPECT_EQ(parsed.name, "paper2020");
   expect_same_values(parsed, Scenario{});
+}
+
+TEST(ScenarioToml, EveryKeyIsRead) {
+  // each key of the format, alone in a document with a value other than its default,
+  // comes back from parsing with that value: no key of the bindings table is ignored
+  const nlohmann::json defaults = jibsim::io::to_json(Scenario{});
+  const std::vector<std::string> keys = format_keys(defaults);
+  ASSERT_EQ(keys.size(), kFormatKeys);
+  for (const std::string& dotted : keys) {
+    SCOPED_TRACE(dotted);
+    const std::size_t dot = dotted.find('.');
+    const std::string table = dot == std::string::npos ? "" : dotted.substr(0, dot);
+    const std::string key = dot == std::string::npos ? dotted : dotted.substr(dot + 1);
+    const nlohmann::json& old = value_of(defaults, dotted);
+
+    // a valid value of the same kind, not the default
+    nlohmann::json value;
+    if (key == "name") value = "other";
+    else if (key == "model") value = "compressible";
+    else if (key == "valve_law") value = old == "paper" ? "orifice" : "paper";
+    else if (key == "direction") value = old == "extend" ? "retract" : "extend";
+    else if (key == "close_when") value = "alpha";
+    else if (key == "spool") value = nlohmann::json::array({{0.0, 0.0}, {0.25, 0.5}});
+    else if (key == "stroke") value = 2.5;           // 0 means "from the start pose"
+    else if (key == "retracted_length") value = 0.5;  // 0 likewise
+    else if (old.is_number_integer()) value = old.get<long>() - 1;  // max_samples is at its cap
+    else if (old.is_number() && old.get<double>() != 0.0) value = old.get<double>() * (1.0 + 1.0 / 64);
+    else value = 1e-3;
+    ASSERT_NE(value, old);
+
+    // the document: the value as TOML text under its table
+    std::string text;
+    if (value.is_string()) {
+      text = jibsim::io::toml_string(value.get<std::string>());
+    } else if (value.is_array()) {
+      text = "[[0.0, 0.0], [0.25, 0.5]]";
+    } else if (value.is_number_integer()) {
+      text = std::to_string(value.get<long>());
+    } else {
+      text = jibsim::io::toml_number(value.get<double>());
+    }
+    const std::string doc = (table.empty() ? "" : "[" + table + "]\n") + key + " = " + text + "\n";
+    Scenario parsed;
+    try {
+      parsed = parse_scenario(doc, "key.toml");
+    } catch (const InputError& e) {
+      ADD_FAILURE() << doc << e.what();
+      continue;
+    }
+    EXPECT_EQ(value_of(jibsim::io::to_json(parsed), dotted), value) << doc;
+  }
 }
 
 TEST(ScenarioToml, ShippedFileEqualsTheEmbeddedText) {
@@ -159,6 +183,11 @@ TEST(ScenarioToml, ToTomlRoundTripIsExact) {
   s.crane.cylinders[2].qmax = 1.0703e-4 * (1.0 + 1e-15);
   s.crane.cylinders[0].spool.points = {{0.0, 0.0}, {0.05, 0.3}, {0.25, 1.0}};
   s.crane.cylinders[2].spool.points = {{0.0, 0.0}};
+  s.crane.hydraulics.oil_bulk_modulus = 1.4e9 / 3.0;
+  s.crane.hydraulics.air_fraction = 1.0 / 3.0e3;
+  s.crane.cylinders[0].close_at = {"u1", 1.3 + 1.0 / 3.0, 0.07};
+  s.crane.cylinders[1].dead_volume_a = 5e-4 / 3.0;
+  s.crane.cylinders[2].static_friction = 100.0 / 7.0;
   s.initial.nu = 0.1 + 0.2;
   s.initial.u3 = 1e-3;
   s.solver.t_end = 2.5;
