@@ -27,4 +27,48 @@ SlenderRodInertias slender_rod_inertias(double l1, double l2, double m1, double 
   return {m1 * l1 * l1 / 3.0, m2 * l2 * l2 / 12.0, m3 * l2 * l2 / 12.0};
 }
 
+// ---------------------------------------------------------------------------------------
+// the names of the enums in the scenario format: one table each, read and written
+
+namespace {
+
+template <class E>
+struct Named {
+  E value;
+  const char* name;
+};
+
+constexpr Named<TargetCoordinate> kCoordinateNames[] = {
+    {TargetCoordinate::none, ""},  {TargetCoordinate::alpha, "alpha"}, {TargetCoordinate::beta, "beta"},
+    {TargetCoordinate::u3, "u3"},  {TargetCoordinate::u1, "u1"},       {TargetCoordinate::u2, "u2"}};
+constexpr Named<HydraulicsModel> kModelNames[] = {{HydraulicsModel::paper, "paper"},
+                                                  {HydraulicsModel::compressible, "compressible"}};
+constexpr Named<ValveLaw> kValveLawNames[] = {{ValveLaw::orifice, "orifice"}, {ValveLaw::paper, "paper"}};
+
+template <class E, std::size_t N>
+const char* name_of(const Named<E> (&table)[N], E e) {
+  for (const Named<E>& n : table)
+    if (n.value == e) return n.name;
+  return "?";
+}
+
+template <class E, std::size_t N>
+bool value_of(const Named<E> (&table)[N], std::string_view name, E& e) {
+  for (const Named<E>& n : table)
+    if (name == n.name) {
+      e = n.value;
+      return true;
+    }
+  return false;
+}
+
+}  // namespace
+
+const char* to_string(TargetCoordinate c) { return name_of(kCoordinateNames, c); }
+bool from_string(std::string_view name, TargetCoordinate& c) { return value_of(kCoordinateNames, name, c); }
+const char* to_string(HydraulicsModel m) { return name_of(kModelNames, m); }
+bool from_string(std::string_view name, HydraulicsModel& m) { return value_of(kModelNames, name, m); }
+const char* to_string(ValveLaw l) { return name_of(kValveLawNames, l); }
+bool from_string(std::string_view name, ValveLaw& l) { return value_of(kValveLawNames, name, l); }
+
 }  // namespace jibsim

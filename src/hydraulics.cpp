@@ -185,7 +185,7 @@ ChamberState chamber_model(const Cylinder& cyl, const Hydraulics& hyd, const Cha
   // the four metering edges fully open: supply to A and B, A and B to tank, with their
   // slopes per chamber pressure
   double f_pa, f_pb, s_pa, s_pb;
-  if (hyd.valve_law == "paper") {
+  if (hyd.valve_law == ValveLaw::paper) {
     // (23) read as a flow law for the working chamber; the other chamber to tank
     auto paper = [&](double p, double& slope) {
       slope = -2.0 * cyl.qmax * std::abs(p) / (pn * pn);

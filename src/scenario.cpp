@@ -63,37 +63,36 @@ void check_spool(const Checker& ck, const std::string& key, const SpoolSchedule&
 struct Range {
   double lo, hi;
 };
-Range reachable(const Crane& c, const std::string& coordinate) {
+Range reachable(const Crane& c, TargetCoordinate coordinate) {
   const LinkageGeometry& g = c.linkage;
   const double lever_lost = g.theta3 - g.theta2;  // angle A-O-B = 0
-  if (coordinate == "alpha") return {lever_lost, lever_lost + M_PI};
-  if (coordinate == "u1") return {std::abs(g.AO - g.OB), g.AO + g.OB};
-  if (coordinate == "u3") return {-0.5 * c.l2, std::numeric_limits<double>::infinity()};
-  if (coordinate == "beta") return {-std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity()};
+  if (coordinate == TargetCoordinate::alpha) return {lever_lost, lever_lost + M_PI};
+  if (coordinate == TargetCoordinate::u1) return {std::abs(g.AO - g.OB), g.AO + g.OB};
+  if (coordinate == TargetCoordinate::u3) return {-0.5 * c.l2, std::numeric_limits<double>::infinity()};
+  if (coordinate == TargetCoordinate::beta)
+    return {-std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity()};
   // u2: between the toggle length and the length where the linkage stops closing
   return {0.0, g.CD + g.DF};
 }
 
 void check_target(const Checker& ck, const std::string& table, const Crane& c, const InitialState& x,
                   const TargetClose& tc) {
-  const std::string& name = tc.coordinate;
-  if (name.empty()) return;
-  if (name != "alpha" && name != "beta" && name != "u3" && name != "u1" && name != "u2")
-    throw InputError(ck.source, table + ".close_when", "\"" + name + "\"",
-                     "must be one of \"alpha\", \"beta\", \"u3\", \"u1\", \"u2\" (or \"\" for none)");
+  if (!tc.enabled()) return;
+  const char* name = to_string(tc.coordinate);
   ck.finite(table + ".close_at", tc.value);
   ck.positive(table + ".close_ramp", tc.ramp);
-  const Range r = reachable(c, name);
+  const Range r = reachable(c, tc.coordinate);
   if (!(tc.value > r.lo && tc.value < r.hi))
     throw InputError(ck.source, table + ".close_at", num(tc.value),
                      fmt::format("{} cannot reach this value with this crane (it stays within ({}, {}))",
                                  name, r.lo, r.hi));
   // the target must lie ahead: not where the run starts
-  const double start = name == "alpha" ? x.alpha
-                       : name == "beta" ? x.beta
-                       : name == "u3"   ? x.u3
-                       : name == "u1"   ? cylinder1_kinematics(c.linkage, x.alpha).U1
-                                        : cylinder2_kinematics(c.linkage, x.beta - x.alpha).U2;
+  const TargetCoordinate k = tc.coordinate;
+  const double start = k == TargetCoordinate::alpha ? x.alpha
+                       : k == TargetCoordinate::beta ? x.beta
+                       : k == TargetCoordinate::u3   ? x.u3
+                       : k == TargetCoordinate::u1   ? cylinder1_kinematics(c.linkage, x.alpha).U1
+                                                     : cylinder2_kinematics(c.linkage, x.beta - x.alpha).U2;
   if (tc.value == start)
     throw InputError(ck.source, table + ".close_at", num(tc.value),
                      fmt::format("equals the initial {}: the valve would close at once", name));
@@ -147,12 +146,6 @@ void validate(const Scenario& s, const std::string& source) {
                      "must be <= 1e-3");
   // the compressible model's keys are checked whichever model is chosen, so that a
   // file stays valid when only the model changes
-  if (h.model != "paper" && h.model != "compressible")
-    throw InputError(source, "hydraulics.model", "\"" + h.model + "\"",
-                     "must be \"paper\" or \"compressible\"");
-  if (h.valve_law != "orifice" && h.valve_law != "paper")
-    throw InputError(source, "hydraulics.valve_law", "\"" + h.valve_law + "\"",
-                     "must be \"orifice\" or \"paper\"");
   ck.positive("hydraulics.oil_bulk_modulus", h.oil_bulk_modulus);
   ck.positive("hydraulics.hose_bulk_modulus", h.hose_bulk_modulus);
   ck.positive("hydraulics.steel_bulk_modulus", h.steel_bulk_modulus);

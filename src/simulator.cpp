@@ -161,11 +161,15 @@ int jacobian(sunrealtype t, N_Vector y, N_Vector, SUNMatrix Jm, void* user, N_Ve
 }
 
 // value of a target coordinate at state y [rad or m]
-double coordinate(const Crane& c, const std::string& name, const double* y) {
-  if (name == "alpha") return y[kAlpha];
-  if (name == "beta") return y[kBeta];
-  if (name == "u3") return y[kU3];
-  if (name == "u1") return cylinder1_kinematics(c.linkage, y[kAlpha]).U1;
+double coordinate(const Crane& c, TargetCoordinate name, const double* y) {
+  switch (name) {
+    case TargetCoordinate::alpha: return y[kAlpha];
+    case TargetCoordinate::beta: return y[kBeta];
+    case TargetCoordinate::u3: return y[kU3];
+    case TargetCoordinate::u1: return cylinder1_kinematics(c.linkage, y[kAlpha]).U1;
+    case TargetCoordinate::u2:
+    case TargetCoordinate::none: break;  // none is never armed
+  }
   return cylinder2_kinematics(c.linkage, y[kBeta] - y[kAlpha]).U2;
 }
 

@@ -30,7 +30,7 @@ Scenario target_move_scenario(const Scenario& base, const DrivenPose& target,
   const std::array<double, 3> u_now = drive_lengths(g, {base.initial.alpha, base.initial.beta, base.initial.u3});
   const std::array<double, 3> u_target = drive_lengths(g, target);
   // cylinder 2 closes on its own length, the others on their coordinates
-  const std::array<const char*, 3> coordinate{"alpha", "u2", "u3"};
+  const std::array<TargetCoordinate, 3> coordinate{TargetCoordinate::alpha, TargetCoordinate::u2, TargetCoordinate::u3};
   const std::array<double, 3> value{target.alpha, u_target[1], target.u3};
   for (int i = 0; i < 3; ++i) {
     Cylinder& c = s.crane.cylinders[i];

@@ -19,7 +19,7 @@ namespace jibsim {
 namespace {
 
 Scenario compressible(Scenario s = {}) {
-  s.crane.hydraulics.model = "compressible";
+  s.crane.hydraulics.model = HydraulicsModel::compressible;
   return s;
 }
 
@@ -117,7 +117,7 @@ TEST(Compressible, StiffOilWithThePaperValveLawTendsToThePapersModel) {
 
   auto deviation = [&](double k) {
     Scenario s = compressible(paper);
-    s.crane.hydraulics.valve_law = "paper";
+    s.crane.hydraulics.valve_law = ValveLaw::paper;
     s.crane.hydraulics.oil_bulk_modulus = 3 * k;
     s.crane.hydraulics.hose_bulk_modulus = 3 * k;
     s.crane.hydraulics.steel_bulk_modulus = 3 * k;  // K_eff = k

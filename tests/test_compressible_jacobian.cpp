@@ -62,9 +62,9 @@ struct Coverage {
 
 // the scenario variants: valve law, and with or without the extras (Stribeck friction,
 // viscous friction, leakage, a spool lag, low relief settings, entrained air)
-Scenario variant(const std::string& law, bool extras) {
+Scenario variant(ValveLaw law, bool extras) {
   Scenario s;
-  s.crane.hydraulics.model = "compressible";
+  s.crane.hydraulics.model = HydraulicsModel::compressible;
   s.crane.hydraulics.valve_law = law;
   if (!extras) return s;
   s.crane.hydraulics.air_fraction = 0.01;
@@ -240,12 +240,12 @@ TEST(CompressibleJacobian, MatchesCentralDifferencesAtRandomStates) {
   Coverage cov;
   double worst = 0.0;
   std::string worst_at;
-  for (const std::string law : {"orifice", "paper"})
+  for (const ValveLaw law : {ValveLaw::orifice, ValveLaw::paper})
     for (bool extras : {false, true}) {
       const Scenario base = variant(law, extras);
       for (int n = 0; n < kStatesPerVariant; ++n) {
         const RandomCase c = random_case(base, rng, cov);
-        check_case(c, kTol, kRounding, worst, worst_at, law + (extras ? "+extras" : "") + " state " + std::to_string(n));
+        check_case(c, kTol, kRounding, worst, worst_at, std::string(to_string(law)) + (extras ? "+extras" : "") + " state " + std::to_string(n));
       }
     }
   // every feature was visited, several times
@@ -273,7 +273,7 @@ TEST(CompressibleJacobian, ARunWithItMatchesARunWithDifferenceQuotients) {
   // in coordinates of order 1 rad or m and pressures of order p_n, leaves room for
   // that growth without letting a run that went astray pass
   Scenario s;
-  s.crane.hydraulics.model = "compressible";
+  s.crane.hydraulics.model = HydraulicsModel::compressible;
   SimulationOptions analytic, dq;
   dq.analytic_jacobian = false;
   const SimulationResult a = simulate(s, analytic), b = simulate(s, dq);

@@ -84,7 +84,7 @@ TEST(Loads, AtRestTheReactionsBalanceTheWeightsAndTheCylinders) {
 TEST(Loads, InMotionNewtonEulerAgreesWithTheLagrangeSolution) {
   Scenario s;
   s.solver.t_end = 3.0;
-  s.crane.cylinders[0].close_at = {"alpha", -0.2, 0.1};  // a stop as well
+  s.crane.cylinders[0].close_at = {TargetCoordinate::alpha, -0.2, 0.1};  // a stop as well
   const SimulationResult r = simulate(s);
   ASSERT_TRUE(r.status.ok());
   for (std::size_t k = 0; k < r.samples.size(); k += 7) expect_balanced(s.crane, r.samples[k]);

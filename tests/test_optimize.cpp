@@ -97,8 +97,8 @@ TEST(Optimize, ASpentBudgetReturnsTheBestPointWithStatusBudget) {
   EXPECT_EQ(r.starts[0].nlopt_result, "MAXEVAL_REACHED");
   EXPECT_TRUE(r.best.feasible);
   for (const Evaluation& h : r.history) EXPECT_GE(h.objective, r.best.objective);
-  EXPECT_EQ(r.best_scenario.crane.cylinders[0].close_at.coordinate, "alpha");
-  EXPECT_EQ(r.best_scenario.crane.cylinders[1].close_at.coordinate, "u2");
+  EXPECT_EQ(r.best_scenario.crane.cylinders[0].close_at.coordinate, TargetCoordinate::alpha);
+  EXPECT_EQ(r.best_scenario.crane.cylinders[1].close_at.coordinate, TargetCoordinate::u2);
 }
 
 TEST(Optimize, SameSeedSameSearchOnOneThreadOrTwo) {

@@ -185,7 +185,7 @@ TEST(ScenarioToml, ToTomlRoundTripIsExact) {
   s.crane.cylinders[2].spool.points = {{0.0, 0.0}};
   s.crane.hydraulics.oil_bulk_modulus = 1.4e9 / 3.0;
   s.crane.hydraulics.air_fraction = 1.0 / 3.0e3;
-  s.crane.cylinders[0].close_at = {"u1", 1.3 + 1.0 / 3.0, 0.07};
+  s.crane.cylinders[0].close_at = {jibsim::TargetCoordinate::u1, 1.3 + 1.0 / 3.0, 0.07};
   s.crane.cylinders[1].dead_volume_a = 5e-4 / 3.0;
   s.crane.cylinders[2].static_friction = 100.0 / 7.0;
   s.initial.nu = 0.1 + 0.2;
@@ -439,4 +439,42 @@ TEST_F(ScenarioFiles, ErrorsInAFileNameThePath) {
     EXPECT_EQ(e.source(), path);
     EXPECT_EQ(e.key(), "crane.m2");
   }
+}
+
+TEST(ScenarioToml, UnknownNamesOfTheEnumsAreRefusedWithTheChoices) {
+  struct Case {
+    const char* text;
+    const char* key;
+    const char* problem;
+  };
+  const Case cases[] = {
+      {"[hydraulics]\nmodel = \"stiff\"\n", "hydraulics.model", "must be \"paper\" or \"compressible\""},
+      {"[hydraulics]\nvalve_law = \"linear\"\n", "hydraulics.valve_law", "must be \"orifice\" or \"paper\""},
+      {"[cylinder3]\nclose_when = \"gamma\"\nclose_at = 1.0\n", "cylinder3.close_when",
+       "must be one of \"alpha\", \"beta\", \"u3\", \"u1\", \"u2\" (or \"\" for none)"},
+      {"[hydraulics]\nmodel = 1\n", "hydraulics.model", "expected a string"},
+  };
+  for (const Case& c : cases) {
+    const InputError e = parse_error(c.text);
+    EXPECT_EQ(e.source(), "test.toml") << c.text;
+    EXPECT_EQ(e.key(), c.key) << c.text;
+    EXPECT_EQ(e.problem(), c.problem) << c.text;
+  }
+}
+
+TEST(ScenarioToml, EveryNameOfTheEnumsReadsBackAsItsValue) {
+  for (const char* name : {"paper", "compressible"}) {
+    const jibsim::Scenario s = parse_scenario(std::string("[hydraulics]\nmodel = \"") + name + "\"\n", "t.toml");
+    EXPECT_STREQ(jibsim::to_string(s.crane.hydraulics.model), name);
+  }
+  for (const char* name : {"orifice", "paper"}) {
+    const jibsim::Scenario s = parse_scenario(std::string("[hydraulics]\nvalve_law = \"") + name + "\"\n", "t.toml");
+    EXPECT_STREQ(jibsim::to_string(s.crane.hydraulics.valve_law), name);
+  }
+  jibsim::TargetCoordinate c;
+  for (const char* name : {"", "alpha", "beta", "u3", "u1", "u2"}) {
+    ASSERT_TRUE(jibsim::from_string(name, c)) << name;
+    EXPECT_STREQ(jibsim::to_string(c), name);
+  }
+  EXPECT_FALSE(jibsim::from_string("gamma", c));
 }

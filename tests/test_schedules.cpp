@@ -19,7 +19,7 @@ TEST(Schedules, TargetCloseStopsTheLinkWithinTheRampsTravelAndHolds) {
   Scenario s;
   s.solver.t_end = 4.0;
   Cylinder& c1 = s.crane.cylinders[0];
-  c1.close_at = {"alpha", -0.2, 0.1};
+  c1.close_at = {TargetCoordinate::alpha, -0.2, 0.1};
   const SimulationResult r = simulate(s);
   ASSERT_TRUE(r.status.ok()) << r.status.message;
   // the instant of the crossing and the rate then
@@ -47,7 +47,7 @@ TEST(Schedules, TargetCloseOnACylinderLength) {
   Scenario s;
   s.solver.t_end = 3.0;
   const double u2_0 = cylinder2_kinematics(s.crane.linkage, s.initial.beta - s.initial.alpha).U2;
-  s.crane.cylinders[1].close_at = {"u2", u2_0 - 0.05, 0.05};  // retracts by 5 cm
+  s.crane.cylinders[1].close_at = {TargetCoordinate::u2, u2_0 - 0.05, 0.05};  // retracts by 5 cm
   const SimulationResult r = simulate(s);
   ASSERT_TRUE(r.status.ok()) << r.status.message;
   const double u2_end = r.samples.back().u[1];
@@ -97,16 +97,13 @@ TEST(Schedules, ImpossibleSchedulesAreRefused) {
   s.crane.cylinders[1].spool.points = {{0.0, 0.0}, {0.1, 1.5}};
   expect_refused(s, "cylinder2.spool[1]");
   s = Scenario{};
-  s.crane.cylinders[2].close_at = {"gamma", 1.0, 0.1};
-  expect_refused(s, "cylinder3.close_when");
-  s = Scenario{};
-  s.crane.cylinders[0].close_at = {"alpha", 3.0, 0.1};  // past the lever-arm loss
+  s.crane.cylinders[0].close_at = {TargetCoordinate::alpha, 3.0, 0.1};  // past the lever-arm loss
   expect_refused(s, "cylinder1.close_at");
   s = Scenario{};
-  s.crane.cylinders[0].close_at = {"u1", 5.0, 0.1};  // longer than AO + OB
+  s.crane.cylinders[0].close_at = {TargetCoordinate::u1, 5.0, 0.1};  // longer than AO + OB
   expect_refused(s, "cylinder1.close_at");
   s = Scenario{};
-  s.crane.cylinders[0].close_at = {"alpha", 0.2, 0.0};
+  s.crane.cylinders[0].close_at = {TargetCoordinate::alpha, 0.2, 0.0};
   expect_refused(s, "cylinder1.close_ramp");
 }
 
@@ -154,8 +151,8 @@ TEST(Schedules, CornersAndTargetsWithinRoundingOfAnOutputTimeRunThrough) {
   const Sample at5 = simulate(paper).samples.back();
   Scenario t = Scenario{};
   t.solver.t_end = 7.0;
-  t.crane.cylinders[0].close_at = {"alpha", at5.alpha, 0.1};
-  t.crane.cylinders[2].close_at = {"u3", at5.u3, 0.1};
+  t.crane.cylinders[0].close_at = {TargetCoordinate::alpha, at5.alpha, 0.1};
+  t.crane.cylinders[2].close_at = {TargetCoordinate::u3, at5.u3, 0.1};
   const SimulationResult b = simulate(t);
   EXPECT_TRUE(b.status.ok()) << b.status.message;
   EXPECT_EQ(b.samples.size(), 7001u);

@@ -163,7 +163,7 @@ TEST(Simulator, CommandsAtTimesOfTheirOwnGiveTheScheduledRunToTheTolerance) {
 }
 
 TEST(Simulator, ResetRepeatsTheRunBitForBit) {
-  for (const char* model : {"paper", "compressible"}) {
+  for (const HydraulicsModel model : {HydraulicsModel::paper, HydraulicsModel::compressible}) {
     Scenario s = cornered();
     s.crane.hydraulics.model = model;
     s.solver.t_end = 2.0;
@@ -177,17 +177,17 @@ TEST(Simulator, ResetRepeatsTheRunBitForBit) {
     sim.advance_to(0.8), sim.set_valve(2, 0.0, 0.0);
     sim.advance_to(2.0);
     const SimulationResult again = sim.result();
-    EXPECT_TRUE(same_samples(again.samples, first.samples)) << model;
-    EXPECT_EQ(again.stats.steps, first.stats.steps) << model;
+    EXPECT_TRUE(same_samples(again.samples, first.samples)) << to_string(model);
+    EXPECT_EQ(again.stats.steps, first.stats.steps) << to_string(model);
     for (int i = 0; i < 3; ++i)
-      EXPECT_EQ(std::memcmp(&again.energy[i], &first.energy[i], sizeof(EnergyFlows)), 0) << model;
+      EXPECT_EQ(std::memcmp(&again.energy[i], &first.energy[i], sizeof(EnergyFlows)), 0) << to_string(model);
   }
 }
 
 TEST(Simulator, ResetToAnotherModelOfAnotherSizeRunsIt) {
   Scenario paper = cornered(), comp = cornered();
   paper.solver.t_end = comp.solver.t_end = 1.0;
-  comp.crane.hydraulics.model = "compressible";
+  comp.crane.hydraulics.model = HydraulicsModel::compressible;
   Simulator sim(std::make_shared<const Model>(paper));
   sim.advance_to(1.0);
   sim.reset(std::make_shared<const Model>(comp));
@@ -259,7 +259,7 @@ TEST(Simulator, AValveClosedByAStepHoldsItsRodAndTheEnergyBalanceCloses) {
 
 TEST(Simulator, ACommandDropsTheValvesTargetClose) {
   Scenario s = paper_scenario();
-  s.crane.cylinders[2].close_at = {"u3", 1.1, 0.1};
+  s.crane.cylinders[2].close_at = {TargetCoordinate::u3, 1.1, 0.1};
   Simulator sim(std::make_shared<const Model>(s));
   sim.advance_to(0.5);
   sim.set_valve(2, 0.5, 0.05);  // from now on half open: the target no longer closes it
@@ -271,7 +271,7 @@ TEST(Simulator, ACommandDropsTheValvesTargetClose) {
 TEST(Simulator, CompressibleModelFollowsACommandedOpening) {
   // every valve shut: the start pressures hold the pose; then cylinder 1 opened by a ramp
   Scenario s;
-  s.crane.hydraulics.model = "compressible";
+  s.crane.hydraulics.model = HydraulicsModel::compressible;
   s.solver.t_end = 1.0;
   for (Cylinder& c : s.crane.cylinders) c.spool.points = {{0.0, 0.0}};
   Simulator sim(std::make_shared<const Model>(s));

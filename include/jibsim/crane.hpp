@@ -10,6 +10,7 @@
 
 #include <array>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace jibsim {
@@ -56,14 +57,21 @@ struct SpoolSchedule {
   double opening(double t) const;
 };
 
+/// The coordinate a TargetClose watches; `none`: no target.
+enum class TargetCoordinate { none, alpha, beta, u3, u1, u2 };
+/// "alpha", "beta", "u3", "u1", "u2"; "" for none: its name in the scenario format.
+const char* to_string(TargetCoordinate c);
+/// The coordinate named `name` (as to_string gives it); false for any other text.
+bool from_string(std::string_view name, TargetCoordinate& c);
+
 /// A command that closes a valve when a coordinate reaches a target: from the
 /// instant the coordinate crosses `value`, the spool runs linearly from its opening
 /// then to 0 over `ramp` seconds; the rest of the spool schedule is dropped.
 struct TargetClose {
-  std::string coordinate;  ///< "alpha", "beta", "u3" (= "u3"), "u1" or "u2"; empty: no target
+  TargetCoordinate coordinate = TargetCoordinate::none;  ///< alpha, beta, u3, u1 or u2; none: no target
   double value = 0.0;      ///< target [rad or m]
   double ramp = 0.1;       ///< closing time of the spool [s]
-  bool enabled() const { return !coordinate.empty(); }
+  bool enabled() const { return coordinate != TargetCoordinate::none; }
 };
 
 /// One hydraulic cylinder with its valve.
@@ -108,6 +116,24 @@ struct Cylinder {
   double drive_sign(int sense) const { return sense < 0 ? -sign_of(direction) : sign_of(direction); }
 };
 
+/// The model of the hydraulic drives.
+enum class HydraulicsModel {
+  paper,         ///< one pressure per cylinder, (23) (the default)
+  compressible,  ///< two chamber pressures per cylinder as states (docs/HYDRAULICS.md)
+};
+/// "paper" or "compressible": its name in the scenario format.
+const char* to_string(HydraulicsModel m);
+bool from_string(std::string_view name, HydraulicsModel& m);
+
+/// How the compressible model's valve meters the flow.
+enum class ValveLaw {
+  orifice,  ///< turbulent orifice edges P-A, B-T (and reverse) (the default)
+  paper,    ///< flow into the working chamber Q (1 - p|p| / Pn^2) as (23), the other to tank by orifice
+};
+/// "orifice" or "paper": its name in the scenario format.
+const char* to_string(ValveLaw l);
+bool from_string(std::string_view name, ValveLaw& l);
+
 /// Supply side of the drive characteristic (23).
 struct Hydraulics {
   double pn = 20e6;    ///< P_n, pressure of the working fluid in the system [Pa]
@@ -123,11 +149,11 @@ struct Hydraulics {
   /// "paper": one pressure per cylinder, (23) (the default); "compressible": two
   /// chamber pressures per cylinder as states, 4/3 valves, relief valves, end stops
   /// (docs/HYDRAULICS.md).
-  std::string model = "paper";
+  HydraulicsModel model = HydraulicsModel::paper;
   // the compressible model only
   /// "orifice": turbulent orifice edges P-A, B-T (and reverse); "paper": flow into the
   /// working chamber Q (1 - p|p| / Pn^2) as (23), the other chamber to tank by orifice.
-  std::string valve_law = "orifice";
+  ValveLaw valve_law = ValveLaw::orifice;
   double oil_bulk_modulus = 1.4e9;     ///< K_oil [Pa]
   double hose_bulk_modulus = 1.0e9;    ///< K_hose, compliance of the hoses as a modulus [Pa]
   double steel_bulk_modulus = 2.0e10;  ///< K_steel, compliance of tubes and barrels [Pa]
@@ -149,7 +175,7 @@ struct Hydraulics {
   /// v_st, speed over which the Stribeck peak decays, exp(-(U_dot / v_st)^2) [m/s]
   double stribeck_velocity = 1e-2;
 
-  bool compressible() const { return model == "compressible"; }
+  bool compressible() const { return model == HydraulicsModel::compressible; }
   /// 1/K_eff = 1/K_oil + 1/K_hose + 1/K_steel [Pa]
   double effective_bulk_modulus() const {
     return 1.0 / (1.0 / oil_bulk_modulus + 1.0 / hose_bulk_modulus + 1.0 / steel_bulk_modulus);

@@ -42,7 +42,20 @@ constexpr std::size_t kMaxValueText = 80;              // longest value quoted i
 // ---------------------------------------------------------------------------------------
 // bindings: every key of the format, its table and the field it fills
 
-using Target = std::variant<double*, long*, std::string*, Direction*, SpoolSchedule*>;
+using Target = std::variant<double*, long*, std::string*, Direction*, HydraulicsModel*, ValveLaw*,
+                            TargetCoordinate*, SpoolSchedule*>;
+
+// the enums with names of their own (crane.hpp's to_string / from_string)
+template <class T>
+constexpr bool kNamedEnum = std::is_same_v<T, HydraulicsModel> || std::is_same_v<T, ValveLaw> ||
+                            std::is_same_v<T, TargetCoordinate>;
+
+// what an unknown name of such an enum is told
+const char* choices(HydraulicsModel) { return "must be \"paper\" or \"compressible\""; }
+const char* choices(ValveLaw) { return "must be \"orifice\" or \"paper\""; }
+const char* choices(TargetCoordinate) {
+  return "must be one of \"alpha\", \"beta\", \"u3\", \"u1\", \"u2\" (or \"\" for none)";
+}
 
 struct Binding {
   std::string table;  // "" for a top-level key
@@ -262,6 +275,10 @@ void read_binding(const Binding& b, const toml::node& n, const Provenance& where
             *field = Direction::retract;
           else
             throw where.error(dotted, &n, "expected \"extend\" or \"retract\"");
+        } else if constexpr (kNamedEnum<Field>) {
+          const auto* text = n.as_string();
+          if (!text) throw where.error(dotted, &n, "expected a string");
+          if (!from_string(text->get(), *field)) throw where.error(dotted, &n, choices(*field));
         } else {
           *field = read_spool(n, dotted, where);
         }
@@ -465,6 +482,8 @@ std::string toml_value(const Binding& b) {
           return toml_string(*field);
         } else if constexpr (std::is_same_v<Field, Direction>) {
           return toml_string(direction_name(*field));
+        } else if constexpr (kNamedEnum<Field>) {
+          return toml_string(to_string(*field));
         } else {
           std::string out = "[";
           for (std::size_t k = 0; k < field->points.size(); ++k) {
@@ -495,6 +514,8 @@ nlohmann::json json_value(const Binding& b) {
           return *field;
         } else if constexpr (std::is_same_v<Field, Direction>) {
           return direction_name(*field);
+        } else if constexpr (kNamedEnum<Field>) {
+          return to_string(*field);
         } else {
           nlohmann::json points = nlohmann::json::array();
           for (const SpoolPoint& p : field->points)
