@@ -12,6 +12,7 @@
 #include "jibsim/io/scenario_toml.hpp"
 #include "jibsim/hydraulics.hpp"
 #include "jibsim/linkage.hpp"
+#include "jibsim/measures.hpp"
 #include "jibsim/metrics.hpp"
 #include "jibsim/simulate.hpp"
 
@@ -426,7 +427,7 @@ TEST(Warnings, ThePapersCaseHasNone) {
   const Scenario s;
   const SimulationResult r = simulate(s);
   ASSERT_TRUE(r.status.ok());
-  const std::vector<std::string> w = model_warnings(s, load_summary(s, r), hydraulic_summary(s, r));
+  const std::vector<std::string> w = model_warnings(s, measure_run(s, r));
   EXPECT_TRUE(w.empty()) << w.front();
 }
 
@@ -437,22 +438,22 @@ TEST(CompressibleAir, TheTelescopeCavitatesWithoutAirAndTheSummaryWarns) {
   Scenario s = compressible();
   s.solver.t_end = 1.0;
   const SimulationResult r_dry = simulate(s);
-  const HydraulicSummary dry = hydraulic_summary(s, r_dry);
-  EXPECT_LT(dry.cylinders[2].min_pa, kVacuumGauge);
-  const std::vector<std::string> warnings = model_warnings(s, load_summary(s, r_dry), dry);
+  const Measures dry = measure_run(s, r_dry);
+  EXPECT_LT(dry.value("min_pA3"), kVacuumGauge);
+  const std::vector<std::string> warnings = model_warnings(s, dry);
   ASSERT_EQ(warnings.size(), 1u);
   EXPECT_NE(warnings[0].find("chamber A of cylinder 3"), std::string::npos) << warnings[0];
   s.crane.hydraulics.air_fraction = 0.005;
   const SimulationResult r = simulate(s);
-  const HydraulicSummary wet = hydraulic_summary(s, r);
-  EXPECT_TRUE(model_warnings(s, load_summary(s, r), wet).empty());
+  const Measures wet = measure_run(s, r);
+  EXPECT_TRUE(model_warnings(s, wet).empty());
   for (const Sample& m : r.samples)
     for (int i = 0; i < 3; ++i) {
       ASSERT_GT(m.pa[i], kVacuumGauge) << m.t;
       ASSERT_GT(m.pb[i], kVacuumGauge) << m.t;
     }
-  RecordProperty("min_pA3_dry_Pa", std::to_string(dry.cylinders[2].min_pa));
-  RecordProperty("min_pA3_air_Pa", std::to_string(wet.cylinders[2].min_pa));
+  RecordProperty("min_pA3_dry_Pa", std::to_string(dry.value("min_pA3")));
+  RecordProperty("min_pA3_air_Pa", std::to_string(wet.value("min_pA3")));
 }
 
 TEST(PaperEnergy, SupplyMinusThrottlingIsTheWorkAndLockImpulsesAreCounted) {

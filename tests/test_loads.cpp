@@ -8,6 +8,7 @@
 
 #include "jibsim/io/report_pose.hpp"
 #include "jibsim/loads.hpp"
+#include "jibsim/measures.hpp"
 #include "jibsim/metrics.hpp"
 #include "jibsim/target_move.hpp"
 #include "jibsim/simulate.hpp"
@@ -135,9 +136,9 @@ TEST(Loads, PeaksLeaveOutTheClosingInstantWhenRoundingPutsASampleOnIt) {
   for (const Sample& m : r.samples)
     spike_sampled |= m.flow[1] > 0.0 && m.opening[1] > 0.0 && m.opening[1] < 1e-9 && m.p[1] > 7e6;
   EXPECT_TRUE(spike_sampled) << "the case no longer samples the spike; the test needs another one";
-  const LoadSummary L = load_summary(s, r);
-  EXPECT_LT(L.cylinders[1].peak_pressure, 6e6);
-  EXPECT_GT(L.cylinders[1].peak_pressure, 5e6);
+  const Measures m = measure_run(s, r);
+  EXPECT_LT(m.value("peak_pressure2"), 6e6);
+  EXPECT_GT(m.value("peak_pressure2"), 5e6);
 }
 
 }  // namespace

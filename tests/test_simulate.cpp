@@ -11,6 +11,7 @@
 #include "jibsim/calibrate.hpp"
 #include "jibsim/dynamics.hpp"
 #include "jibsim/linkage.hpp"
+#include "jibsim/measures.hpp"
 #include "jibsim/metrics.hpp"
 #include "jibsim/simulate.hpp"
 
@@ -184,7 +185,7 @@ TEST(Simulate, PaperTableStartPressuresAndCalibratedRates) {
   const Scenario s;
   const SimulationResult r = simulate(s);
   ASSERT_TRUE(r.status.ok());
-  const auto rows = paper_table(r.samples);
+  const auto rows = paper_table(measure_run(s, r));
   // rates are the calibration targets; the embedded qmax were found by `calibrate`
   for (int k = 0; k < 3; ++k) {
     EXPECT_EQ(rows[k].role, "calibrated");
