@@ -20,6 +20,7 @@
 #include "jibsim/error.hpp"
 #include "jibsim/io/file_set.hpp"
 #include "jibsim/io/writers.hpp"
+#include "jibsim/measures.hpp"
 #include "jibsim/metrics.hpp"
 #include "jibsim/simulate.hpp"
 #include "report_command.hpp"
@@ -53,6 +54,29 @@ void print_paper_table(const std::vector<PaperRow>& rows) {
     }
     while (!line.empty() && line.back() == ' ') line.pop_back();
     fmt::print("{}\n", line);
+  }
+}
+
+// the measures a designer looks at first, by their names in summary.json (SI, with
+// degrees and MPa for people); an absent one with its reason
+void print_key_measures(const Measures& m) {
+  fmt::print("\n");
+  auto line = [&](const std::string& name, const std::string& people) {
+    const std::string& why = m.absent_reason(name);
+    if (!why.empty()) {
+      fmt::print("{}: absent ({})\n", name, why);
+      return;
+    }
+    const MeasureInfo& info = measure_table()[measure_index(name)];
+    fmt::print("{} = {} {}{}\n", name, short_number(m.value(name)), info.unit, people);
+  };
+  auto deg = [&](const char* name) { return fmt::format(" ({:.2f} deg)", m.value(name) * 180.0 / M_PI); };
+  line("largest_sway", deg("largest_sway") + fmt::format(" at t = {} s", short_number(m.value("t_largest_sway"))));
+  line("cycle_time", "");
+  line("residual_sway_amplitude", deg("residual_sway_amplitude"));
+  for (const char* n : {"1", "2", "3"}) {
+    const std::string p = std::string("peak_pressure") + n;
+    line(p, fmt::format(" ({:.3f} MPa) at t = {} s", m.value(p) * 1e-6, short_number(m.value("t_" + p))));
   }
 }
 
@@ -99,8 +123,10 @@ int run_command(const RunOptions& options) {
                st.cvode_flag.empty() ? "" : ", " + st.cvode_flag, st.message);
   fmt::print("wrote {} and {}\n\n", csv_path, json_path);
 
-  // the paper's table and the solver's effort
-  print_paper_table(paper_table(result.samples));
+  // the paper's table, the sway and peaks under their measure names, the solver's effort
+  const Measures measures = measure_run(scenario, result);
+  print_paper_table(paper_table(measures));
+  print_key_measures(measures);
   const SolverStats& s = result.stats;
   fmt::print(
       "\nsolver: {} steps, {} rhs evals, {} jac evals, {} error-test failures, "

@@ -30,7 +30,8 @@ def run(jibsim, out, args):
                    stderr=subprocess.DEVNULL)
     with open(os.path.join(out, "trajectory.csv"), newline="") as f:
         rows = list(csv.DictReader(f))
-    cols = {k: [float(r[k]) for r in rows] for k in rows[0]}
+    # headers are name[unit] (docs/MEASURES.md), all SI; an empty field is absent
+    cols = {k.split("[")[0]: [float(r[k]) if r[k] else math.nan for r in rows] for k in rows[0]}
     with open(os.path.join(out, "summary.json")) as f:
         return cols, json.load(f)
 
@@ -63,9 +64,10 @@ def main():
         for col in ["pA1", "pB1", "pA2", "pB2", "pA3", "pB3"]:
             i = max((i for i in range(len(t)) if t[i] > 0), key=lambda i: c[col][i])
             print(f"  peak {col}: {c[col][i] * 1e-6:.2f} MPa at {t[i]:.3f} s")
-        for i, h in enumerate(j["hydraulics"]["cylinders"]):
-            print(f"  least pA{i + 1} {h['min_pA_Pa'] * 1e-6:.3f} MPa at {h['t_min_pA_s']} s, "
-                  f"least pB{i + 1} {h['min_pB_Pa'] * 1e-6:.3f} MPa at {h['t_min_pB_s']} s")
+        m = j["measures"]
+        for i in range(1, 4):
+            print(f"  least pA{i} {m[f'min_pA{i}'] * 1e-6:.3f} MPa at {m[f't_min_pA{i}']} s, "
+                  f"least pB{i} {m[f'min_pB{i}'] * 1e-6:.3f} MPa at {m[f't_min_pB{i}']} s")
         for col in ["p1", "p2", "p3"]:
             f, rms = ripple(t, c[col])
             print(f"  ripple {col}: {f:.2f} Hz, rms {rms * 1e-6:.3f} MPa")

@@ -13,6 +13,7 @@
 
 #include "jibsim/error.hpp"
 #include "jibsim/linkage.hpp"
+#include "jibsim/measures.hpp"
 #include "jibsim/target_move.hpp"
 
 namespace jibsim::study {
@@ -26,10 +27,6 @@ constexpr const char* kSource = "study";
 constexpr double kNoMotion = 1e-12;
 // slack on the ramp's travel when checking the final pose, for rounding [m or rad]
 constexpr double kPoseSlack = 1e-9;
-// the drive's transients at the instant a spool starts to open (the jump to Pn A)
-// and in the last instant of a closing ramp (Q -> 0 in (23)) last well under a
-// microsecond; samples this close to such an instant are left out of the peaks [s]
-constexpr double kInstantGuard = 1e-6;
 // a time this close to an output time (relative) is moved onto it, see on_grid [-]
 constexpr double kGridSnap = 1e-9;
 // attempts to find a stage's end, each with twice the time of the one before
@@ -226,72 +223,44 @@ Scenario strategy_scenario(const Scenario& base, const TargetPose& target, const
   return target_move_scenario(base, driven(target), moves, kNoMotion, t_end);
 }
 
-double close_time(const std::vector<Sample>& v, int i, double if_never) {
-  // the last sample with the valve open
-  std::size_t k = v.size();
-  while (k-- > 0)
-    if (v[k].opening[i] != 0.0) break;
-  if (k == static_cast<std::size_t>(-1)) return if_never;
-  if (k + 1 == v.size()) return kNaN;  // still open at the end
-  // on the closing ramp the opening falls linearly: extend the last step to zero
-  const double t_next = v[k + 1].t;
-  if (k > 0) {
-    const double slope = (v[k - 1].opening[i] - v[k].opening[i]) / (v[k].t - v[k - 1].t);
-    if (slope * v[k].opening[i] > 0.0) return std::min(t_next, v[k].t + v[k].opening[i] / slope);
-  }
-  return t_next;
-}
-
 namespace {
 
 // the numbers of one run (the last one of a strategy)
 void reduce(const Scenario& s, const SimulationResult& r, const TargetPose& target, double close_ramp,
             StrategyResult& out) {
   const std::vector<Sample>& v = r.samples;
-  const LoadSummary L = load_summary(s, r);
+  out.measures = measure_run(s, r);
+  const Measures& m = out.measures;
   out.status = r.status;
   out.t_end = s.solver.t_end;
-  out.residual_sway = L.residual_sway;
-  out.residual_amplitude = L.residual_amplitude;
-  out.static_reaction_O = L.static_reaction_O;
-  out.static_reaction_E = L.static_reaction_E;
-  out.final_outreach = L.final_outreach;
-  out.final_height = L.final_height;
-  const EnergyFlows energy = total(r.energy);
-  out.hydraulic_energy = energy.input();
-  out.dissipated_energy = energy.dissipated();
 
-  // peaks, leaving out the instants at which a spool starts to open or ends closing
-  // (kInstantGuard; load_summary leaves out only t = 0, but here valves open later and
-  // close too)
-  out.peak_pressure.fill(-HUGE_VAL);
-  out.peak_force.fill(0.0);
-  out.peak_reaction_O = out.peak_reaction_E = 0.0;
-  out.max_rope_tension = -HUGE_VAL;
-  out.largest_sway = 0.0;
-  double max_rate[3] = {0.0, 0.0, 0.0};  // |alpha_dot|, |gamma_dot|, |u3_dot|
-  for (const Sample& m : v) {
-    max_rate[0] = std::max(max_rate[0], std::abs(m.alpha_dot));
-    max_rate[1] = std::max(max_rate[1], std::abs(m.beta_dot - m.alpha_dot));
-    max_rate[2] = std::max(max_rate[2], std::abs(m.u3_dot));
-    out.largest_sway = std::max(out.largest_sway, std::abs(m.nu));
-    bool valve_instant = false;
-    for (int i = 0; i < 3; ++i)
-      valve_instant |= std::abs(m.t - out.open_time[i]) <= kInstantGuard ||
-                       std::abs(m.t - out.close_time[i]) <= kInstantGuard;
-    if (valve_instant) continue;
-    for (int i = 0; i < 3; ++i) {
-      out.peak_pressure[i] = std::max(out.peak_pressure[i], m.p[i]);
-      out.peak_force[i] = std::max(out.peak_force[i], std::abs(m.f[i]));
-    }
-    out.peak_reaction_O = std::max(out.peak_reaction_O, std::hypot(m.reaction_O_x, m.reaction_O_y));
-    out.peak_reaction_E = std::max(out.peak_reaction_E, std::hypot(m.reaction_E_x, m.reaction_E_y));
-    out.max_rope_tension = std::max(out.max_rope_tension, m.rope_tension);
-  }
+  // the measures the study's tables show (measures.hpp: one definition each)
+  out.largest_sway = m.value("largest_sway");
+  out.residual_sway = m.value("residual_sway_peak");
+  out.residual_amplitude = m.value("residual_sway_amplitude");
   for (int i = 0; i < 3; ++i) {
-    out.dynamic_coefficient[i] = out.peak_force[i] / std::abs(L.cylinders[i].holding_before);
-    out.dynamic_coefficient_larger_holding[i] =
-        out.peak_force[i] / std::max(std::abs(L.cylinders[i].holding_before), std::abs(L.cylinders[i].holding_after));
+    const std::string n = std::to_string(i + 1);
+    out.peak_pressure[i] = m.value("peak_pressure" + n);
+    out.peak_force[i] = m.value("peak_force" + n);
+    out.dynamic_coefficient[i] = m.value("dynamic_coefficient" + n);
+    out.dynamic_coefficient_larger_holding[i] = m.value("dynamic_coefficient_larger_holding" + n);
+  }
+  out.peak_reaction_O = m.value("peak_reaction_O");
+  out.peak_reaction_E = m.value("peak_reaction_E");
+  out.static_reaction_O = m.value("static_reaction_O");
+  out.static_reaction_E = m.value("static_reaction_E");
+  out.max_rope_tension = m.value("max_rope_tension");
+  out.final_outreach = m.value("final_outreach");
+  out.final_height = m.value("final_height");
+  out.hydraulic_energy = m.value("hydraulic_energy");
+  out.dissipated_energy = m.value("dissipated_energy");
+
+  // the largest rates of the driven coordinates, for the ramp's travel below
+  double max_rate[3] = {0.0, 0.0, 0.0};  // |alpha_dot|, |gamma_dot|, |u3_dot|
+  for (const Sample& e : v) {
+    max_rate[0] = std::max(max_rate[0], std::abs(e.alpha_dot));
+    max_rate[1] = std::max(max_rate[1], std::abs(e.beta_dot - e.alpha_dot));
+    max_rate[2] = std::max(max_rate[2], std::abs(e.u3_dot));
   }
 
   // the final pose against the target, and the travel a closing ramp allows
@@ -324,7 +293,7 @@ struct Runner {
   std::array<double, 3> read_closes(const SimulationResult& r, const std::array<double, 3>& open_time) const {
     std::array<double, 3> c{};
     for (int i = 0; i < 3; ++i)
-      c[i] = std::isfinite(open_time[i]) ? close_time(r.samples, i, open_time[i]) : kNaN;
+      c[i] = std::isfinite(open_time[i]) ? valve_close_time(r.samples, i, open_time[i]) : kNaN;
     return c;
   }
 
@@ -381,6 +350,9 @@ struct Runner {
                                      &stage - st.stages.data() + 1, last.solver.t_end)
                        : fmt::format("the run ended at t = {:.4g} s: {}", last_run.status.t, last_run.status.message);
         reduce(last, last_run, target, o.close_ramp, out);
+        for (const char* n : {"cycle_time", "residual_sway_amplitude", "residual_sway_peak"})
+          out.measures.set_absent(n, "the strategy did not close every valve it opened");
+        out.residual_sway = out.residual_amplitude = kNaN;
         return out;
       }
       t_stage = t_next;
@@ -394,11 +366,17 @@ struct Runner {
     out.all_closed = last_run.status.ok();
     for (int i = 0; i < 3; ++i)
       if (std::isfinite(out.open_time[i]) && !std::isfinite(out.close_time[i])) out.all_closed = false;
-    out.cycle_time = out.all_closed ? t_stage : kNaN;
     if (out.all_closed) closes[cache_key(out.open_time)] = out.close_time;
     if (!last_run.status.ok())
       out.note = fmt::format("the run ended at t = {:.4g} s: {}", last_run.status.t, last_run.status.message);
     reduce(last, last_run, target, o.close_ramp, out);
+    if (!out.all_closed)
+      // the strategy fell short: no cycle, so nothing after it either
+      for (const char* n : {"cycle_time", "residual_sway_amplitude", "residual_sway_peak"})
+        out.measures.set_absent(n, "the strategy did not close every valve it opened");
+    out.cycle_time = out.measures.value("cycle_time");
+    out.residual_sway = out.measures.value("residual_sway_peak");
+    out.residual_amplitude = out.measures.value("residual_sway_amplitude");
     return out;
   }
 };

@@ -524,7 +524,7 @@ TEST_P(SolverFaults, EndWithExitFourAndAPartialTrajectory) {
   std::istringstream lines(csv);
   std::string line;
   std::getline(lines, line);
-  EXPECT_EQ(line.rfind("time,", 0), 0u);
+  EXPECT_EQ(line.rfind("time[s],", 0), 0u);
   const auto columns = std::count(line.begin(), line.end(), ',') + 1;
   long rows = 0;
   double t_prev = -1.0;

@@ -79,7 +79,7 @@ TEST_F(Cli, RunWritesTrajectoryAndSummary) {
 
   // the CSV: a header row and 501 samples every 1 ms
   const std::string csv = read_text(out / "trajectory.csv");
-  EXPECT_EQ(csv.rfind("time,alpha,beta,u3,nu", 0), 0u) << csv.substr(0, 80);
+  EXPECT_EQ(csv.rfind("time[s],alpha[rad],beta[rad],u3[m],nu[rad]", 0), 0u) << csv.substr(0, 80);
   EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 1 + 501);
   EXPECT_EQ(csv.find("nan"), std::string::npos);
 

@@ -62,7 +62,7 @@ TEST_F(OptimizeCli, StartTimesCutTheResidualSwayTenfoldAndBestTomlReproducesTheO
   const Outcome run = jibsim("run '" + (out / "best.toml").string() + "' -o '" + (dir_ / "rerun").string() + "'");
   ASSERT_EQ(run.code, 0) << run.err;
   const nlohmann::json s = nlohmann::json::parse(read_text(dir_ / "rerun" / "summary.json"));
-  const double rerun = s["loads"]["cargo"]["residual_amplitude_rad"];
+  const double rerun = s["measures"]["residual_sway_amplitude"];
   EXPECT_NEAR(rerun, best, 1e-6 * best);
 
   // the other outputs: one convergence row per evaluation, both sides of the comparison

@@ -26,6 +26,7 @@
 #include "jibsim/io/report.hpp"
 #include "jibsim/io/report_pose.hpp"
 #include "jibsim/linkage.hpp"
+#include "jibsim/metrics.hpp"
 #include "jibsim/scenario.hpp"
 #include "jibsim/simulate.hpp"
 #include "support.hpp"
@@ -205,7 +206,7 @@ std::string without_columns(const std::string& csv, const std::set<std::string>&
     for (std::string cell; std::getline(ls, cell, ',');) cells.push_back(cell);
     if (!line.empty() && line.back() == ',') cells.push_back("");
     if (keep.empty())
-      for (const std::string& name : cells) keep.push_back(!drop.count(name));
+      for (const std::string& head : cells) keep.push_back(!drop.count(head.substr(0, head.find('['))));
     std::string row;
     for (std::size_t c = 0; c < cells.size(); ++c)
       if (keep[c]) row += (row.empty() ? "" : ",") + cells[c];
@@ -352,14 +353,25 @@ TEST(ReportData, CorruptCsvIsAnInputError) {
     }
     return std::string("no error");
   };
+  // the headers as the writer puts them, name[unit]
+  auto unit_of = [](const std::string& name) {
+    for (const Column& c : trajectory_columns())
+      if (name == c.name) return std::string(c.unit);
+    return std::string("?");
+  };
   std::string header;
-  for (const std::string& c : report_columns()) header += (header.empty() ? "" : ",") + c;
+  for (const std::string& c : report_columns()) header += (header.empty() ? "" : ",") + c + "[" + unit_of(c) + "]";
   const std::string row0(report_columns().size() - 1, ',');
   std::string good_row = "0";
   for (std::size_t i = 1; i < report_columns().size(); ++i) good_row += ",1";
 
   EXPECT_NE(message("").find("no header"), std::string::npos);
-  EXPECT_NE(message("time,alpha\n0,1\n").find("no column 'beta'"), std::string::npos);
+  EXPECT_NE(message("time[s],alpha[rad]\n0,1\n").find("no column 'beta'"), std::string::npos);
+  // a header without units (older files) or with another unit is refused, naming the convention
+  EXPECT_NE(message("time,alpha\n0,1\n").find("not name[unit]"), std::string::npos);
+  std::string wrong_unit = header;
+  wrong_unit.replace(wrong_unit.find("p1[Pa]"), 6, "p1[MPa]");
+  EXPECT_NE(message(wrong_unit + "\n" + good_row + "\n").find("the unit of p1 must be [Pa]"), std::string::npos);
   EXPECT_NE(message(header + "\n").find("no data rows"), std::string::npos);
   EXPECT_NE(message(header + "\n" + good_row + ",7\n").find("line 2"), std::string::npos);
   std::string bad = good_row;
@@ -418,27 +430,26 @@ TEST_F(ReportCli, LoadsAndEnergyShowTheSummarysNumbers) {
   const fs::path run = short_run("sections", "--report");
   const std::string html = read_text(run / "report.html");
   const nlohmann::json summary = nlohmann::json::parse(read_text(run / "summary.json"));
-  const nlohmann::json& L = summary["loads"];
+  const nlohmann::json& M = summary["measures"];
   const nlohmann::json& E = summary["energy"];
 
   // cylinders: kN, MPa, the dynamic coefficient to two decimals
   for (std::size_t i = 0; i < 3; ++i) {
     const std::vector<std::string> row = table_row(html, "loads-cylinders", i);
-    const nlohmann::json& c = L["cylinders"][i];
+    const std::string n = std::to_string(i + 1);
     ASSERT_EQ(row.size(), 8u) << i;
-    EXPECT_EQ(row[1], as_shown(c["peak_force_N"], 1e-3)) << i;
-    EXPECT_EQ(row[3], as_shown(c["peak_pressure_Pa"], 1e-6)) << i;
-    EXPECT_EQ(row[5], as_shown(c["holding_force_before_N"], 1e-3)) << i;
-    EXPECT_EQ(row[7], fmt::format("{:.2f}", c["dynamic_coefficient"].get<double>())) << i;
+    EXPECT_EQ(row[1], as_shown(M["peak_force" + n], 1e-3)) << i;
+    EXPECT_EQ(row[3], as_shown(M["peak_pressure" + n], 1e-6)) << i;
+    EXPECT_EQ(row[5], as_shown(M["holding_force_before" + n], 1e-3)) << i;
+    EXPECT_EQ(row[7], fmt::format("{:.2f}", M["dynamic_coefficient" + n].get<double>())) << i;
   }
-  EXPECT_EQ(table_row(html, "loads-joints", 0)[1], as_shown(L["pivot_O"]["peak_reaction_N"], 1e-3));
-  EXPECT_EQ(table_row(html, "loads-joints", 1)[3], as_shown(L["knuckle_E"]["static_reaction_N"], 1e-3));
-  EXPECT_EQ(table_row(html, "loads-rope", 0)[1], as_shown(L["rope"]["min_tension_N"], 1e-3));
+  EXPECT_EQ(table_row(html, "loads-joints", 0)[1], as_shown(M["peak_reaction_O"], 1e-3));
+  EXPECT_EQ(table_row(html, "loads-joints", 1)[3], as_shown(M["static_reaction_E"], 1e-3));
+  EXPECT_EQ(table_row(html, "loads-rope", 0)[1], as_shown(M["min_rope_tension"], 1e-3));
   EXPECT_NE(html.find("id=\"rope-taut\""), std::string::npos);
   EXPECT_EQ(html.find("id=\"rope-slack\""), std::string::npos);
   EXPECT_EQ(table_row(html, "loads-cargo", 0)[1],
-            as_shown(L["cargo"]["largest_sway_rad"]) + " / " +
-                as_shown(L["cargo"]["largest_sway_rad"], 180.0 / M_PI));
+            as_shown(M["largest_sway"]) + " / " + as_shown(M["largest_sway"], 180.0 / M_PI));
 
   // energy per cylinder in kJ, the totals the sums of the cylinders
   double throttling = 0.0;
@@ -477,8 +488,8 @@ TEST_F(ReportCli, NullValuesOldSummariesAndASlackRope) {
   ASSERT_TRUE(shows_non_finite("p = nan MPa, t = INF s"));  // the check below can fail
 
   // null values (NaN in the run) are "–", and their totals too
-  out.summary["loads"]["cylinders"][0]["peak_force_N"] = nullptr;
-  out.summary["loads"]["pivot_O"]["dynamic_coefficient"] = nullptr;
+  out.summary["measures"].erase("peak_force1");
+  out.summary["measures"].erase("dynamic_coefficient_O");
   out.summary["energy"]["cylinders"][1]["relief_J"] = nullptr;
   out.summary["energy"]["hydraulic_input_J"] = nullptr;
   std::string html = page();
@@ -492,16 +503,16 @@ TEST_F(ReportCli, NullValuesOldSummariesAndASlackRope) {
   EXPECT_FALSE(shows_non_finite(visible_text(html)));
 
   // a rope that went slack is flagged
-  out.summary["loads"]["rope"]["min_tension_N"] = -120.0;
-  out.summary["loads"]["rope"]["t_first_slack_s"] = 1.25;
+  out.summary["measures"]["min_rope_tension"] = -120.0;
+  out.summary["measures"]["t_rope_slack"] = 1.25;
   html = page();
   EXPECT_NE(html.find("id=\"rope-slack\""), std::string::npos);
   EXPECT_NE(html.find("went slack</strong> at t = 1.25 s"), std::string::npos);
   EXPECT_EQ(table_row(html, "loads-rope", 2)[1], "1.25");
 
-  // a summary from before the energy account (and the loads) renders with notes
+  // a summary from before the energy account (and the measures) renders with notes
   out.summary.erase("energy");
-  out.summary.erase("loads");
+  out.summary.erase("measures");
   html = page();
   EXPECT_NE(html.find("id=\"energy-none\""), std::string::npos);
   EXPECT_NE(html.find("id=\"loads-none\""), std::string::npos);
@@ -544,7 +555,7 @@ TEST_F(ReportCli, CompressibleModelHasTheChamberFigures) {
   ASSERT_EQ(summary["warnings"].size(), 1u);
   EXPECT_NE(html.find("id=\"loads-chambers\""), std::string::npos);
   EXPECT_NE(html.find("<strong>Warning</strong>: chamber A of cylinder 3 falls to"), std::string::npos);
-  const double min_pa3 = summary["hydraulics"]["cylinders"][2]["min_pA_Pa"].get<double>();
+  const double min_pa3 = summary["measures"]["min_pA3"].get<double>();
   EXPECT_NE(html.find(fmt::format("<td class=\"num\">{:.4g}</td>", min_pa3 * 1e-6)), std::string::npos);
   // with 0.5 % air none
   const fs::path wet =
@@ -610,7 +621,7 @@ TEST_F(ReportCli, CorruptFilesAreExit3AndWriteNothing) {
   write_text(run / "trajectory.csv", "\x89PNG garbage\n\x01\x02\n");
   r = jibsim("report '" + run.string() + "'");
   EXPECT_EQ(r.code, 3);
-  EXPECT_NE(r.err.find("no column"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("not name[unit]"), std::string::npos) << r.err;
   EXPECT_TRUE(no_report_in(run));
 
   // a scenario without its geometry

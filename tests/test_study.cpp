@@ -14,6 +14,7 @@
 #include "jibsim/error.hpp"
 #include "jibsim/io/study_output.hpp"
 #include "jibsim/linkage.hpp"
+#include "jibsim/measures.hpp"
 #include "jibsim/study.hpp"
 #include "support.hpp"
 
@@ -123,9 +124,19 @@ TEST(Study, EveryStrategyGivesOneRowOfFiniteNumbers) {
   while (std::getline(csv, line)) {
     const std::vector<std::string> f = split(line);
     ASSERT_EQ(f.size(), header.size()) << line;
-    for (std::size_t k = 0; k < f.size(); ++k)
-      if (header[k].rfind("open", 0) != 0 && header[k].rfind("close", 0) != 0)
-        EXPECT_NE(f[k], "nan") << header[k] << " in " << line;
+    ASSERT_LT(rows, r.rows.size());
+    const study::StrategyResult& w = r.rows[rows];
+    for (std::size_t k = 0; k < f.size(); ++k) {
+      // every header is name[unit]; a measure's field is empty exactly when it is absent
+      ASSERT_EQ(header[k].back(), ']') << header[k];
+      const std::string name = header[k].substr(0, header[k].find('['));
+      const int m = measure_index(name);
+      if (m >= 0)
+        EXPECT_EQ(f[k].empty(), !w.measures.present(m)) << name << " in " << line;
+      else if (name.rfind("open", 0) != 0 && name.rfind("close", 0) != 0 && name != "note")
+        EXPECT_FALSE(f[k].empty()) << name << " in " << line;
+      EXPECT_NE(f[k], "nan") << name;
+    }
     ++rows;
   }
   EXPECT_EQ(rows, r.rows.size());

@@ -25,7 +25,7 @@
 #include <string>
 #include <vector>
 
-#include "jibsim/metrics.hpp"
+#include "jibsim/measures.hpp"
 #include "jibsim/scenario.hpp"
 #include "jibsim/simulate.hpp"
 
@@ -87,16 +87,20 @@ struct StrategyResult {
   std::string note;  ///< why the strategy fell short (run ended, valve never closed); else empty
   std::array<double, 3> open_time;   ///< when each valve starts to open, NaN if never [s]
   std::array<double, 3> close_time;  ///< when each valve is shut again, NaN if never [s]
-  double cycle_time;  ///< time at which the last valve has closed [s]; NaN if one never did
+  /// cycle_time of the final run [s]; NaN when a valve never closed or the strategy fell short
+  double cycle_time;
   /// The whole target pose reached: every link within its closing ramp's travel (for
   /// single-link strategies always false: they move one link only).
   bool target_reached = false;
   std::array<double, 3> final_error;  ///< final alpha - alpha*, beta - beta*, u3 - u3* [rad, rad, m]
   std::array<double, 3> tolerance;    ///< the ramp's travel for alpha, beta, u3 [rad, rad, m]
-  double largest_sway;        ///< largest |nu| [rad]
-  double residual_sway;       ///< largest |nu| after the last close [rad]
-  double residual_amplitude;  ///< swing amplitude at the end of the run [rad]
-  std::array<double, 3> peak_pressure;        ///< largest p_i [Pa]
+  /// Every measure of the final run (measures.hpp); the fields below are the ones
+  /// the study's tables show, copied from it under their measure names.
+  Measures measures;
+  double largest_sway;        ///< largest_sway [rad]
+  double residual_sway;       ///< residual_sway_peak [rad]
+  double residual_amplitude;  ///< residual_sway_amplitude [rad]
+  std::array<double, 3> peak_pressure;        ///< peak_pressure_i, largest |p_i| [Pa]
   std::array<double, 3> peak_force;           ///< largest |F_i| [N]
   std::array<double, 3> dynamic_coefficient;  ///< peak |F_i| / |holding force at the start| [-]
   /// peak |F_i| over the larger of the holding forces at the start and at the end: the
@@ -139,11 +143,6 @@ TargetPose target_pose(const Scenario& base, const Options& options);
 Scenario strategy_scenario(const Scenario& base, const TargetPose& target,
                            const std::array<double, 3>& open_time, double open_ramp,
                            double close_ramp, double t_end);
-
-/// Time at which valve i is shut for good in a run (between samples, from the
-/// slope of its closing ramp); NaN while it is open at the end, `if_never` when it
-/// never opened [s].
-double close_time(const std::vector<Sample>& samples, int i, double if_never);
 
 /// Runs the study. Throws InputError for bad options or targets; a strategy whose
 /// run fails is a row with its status, not an exception.

@@ -14,6 +14,7 @@
 #include <fmt/format.h>
 
 #include "jibsim/error.hpp"
+#include "jibsim/metrics.hpp"
 
 namespace jibsim::io {
 
@@ -79,6 +80,13 @@ double scenario_number(const nlohmann::json& scenario, const std::string& source
   return x;
 }
 
+// the unit of a trajectory column, as the writer puts it in the header
+std::string_view unit_of(const std::string& name) {
+  for (const Column& c : trajectory_columns())
+    if (name == c.name) return c.unit;
+  return {};
+}
+
 }  // namespace
 
 const std::vector<std::string>& report_columns() {
@@ -129,8 +137,18 @@ void parse_trajectory_csv(std::istream& in, const std::string& source, RunOutput
   const std::size_t needed = report_columns().size();  // the first `needed` of `wanted`
   std::vector<std::vector<double>*> target(wanted.size(), nullptr);
   for (std::size_t c = 0; c < width; ++c) {
+    // every header cell is name[unit] (docs/MEASURES.md); a wanted column in its unit
+    const std::string_view cell = cells[c];
+    const std::size_t open = cell.find('[');
+    if (open == std::string_view::npos || cell.back() != ']')
+      throw InputError(source, "header", std::string(cell.substr(0, 60)),
+                       "not name[unit] (trajectory.csv headers carry their unit, e.g. time[s]; docs/MEASURES.md)");
+    const std::string_view name = cell.substr(0, open), unit = cell.substr(open + 1, cell.size() - open - 2);
     for (std::size_t w = 0; w < wanted.size(); ++w) {
-      if (cells[c] != wanted[w]) continue;
+      if (name != wanted[w]) continue;
+      if (unit != unit_of(wanted[w]))
+        throw InputError(source, "header", std::string(cell),
+                         fmt::format("the unit of {} must be [{}]", wanted[w], unit_of(wanted[w])));
       if (target[w]) throw InputError(source, "header", wanted[w], "column appears twice");
       target[w] = &out.columns[wanted[w]];
       slot[c] = static_cast<int>(w);

@@ -1,5 +1,5 @@
 // report_tables.cpp - the Loads and Energy tables of the report, made from the
-// "loads" and "energy" sections of summary.json: SI values shown in kN, MPa, kJ
+// "measures" and "energy" sections of summary.json: SI values shown in kN, MPa, kJ
 // and degrees, a null or missing value as "–".
 #include "jibsim/io/report_tables.hpp"
 
@@ -115,41 +115,40 @@ bool has_section(const nlohmann::json& summary, const char* key) {
 // loads
 
 std::string loads_tables(const nlohmann::json& summary) {
-  if (!has_section(summary, "loads")) return no_section_note("loads-none", "load summary", "loads");
-  const nlohmann::json& L = summary["loads"];
+  if (!has_section(summary, "measures")) return no_section_note("loads-none", "load summary", "measures");
+  // every number is a measure of summary.json "measures" (docs/MEASURES.md)
+  const nlohmann::json& M = summary["measures"];
+  auto m = [&](const std::string& name) { return number(M, name.c_str()); };
   std::string s;
 
   // the cylinders: forces in kN, pressures in MPa
   std::vector<Row> rows;
   for (std::size_t i = 0; i < 3; ++i) {
-    const nlohmann::json& c = element(member(L, "cylinders"), i);
-    rows.push_back({kCylinderNames[i], shown(number(c, "peak_force_N"), kKilo),
-                    shown_time(number(c, "t_peak_force_s")), shown(number(c, "peak_pressure_Pa"), kMega),
-                    shown_time(number(c, "t_peak_pressure_s")),
-                    shown(number(c, "holding_force_before_N"), kKilo),
-                    shown(number(c, "holding_force_after_N"), kKilo),
-                    shown_coefficient(number(c, "dynamic_coefficient"))});
+    const std::string n = std::to_string(i + 1);
+    rows.push_back({kCylinderNames[i], shown(m("peak_force" + n), kKilo), shown_time(m("t_peak_force" + n)),
+                    shown(m("peak_pressure" + n), kMega), shown_time(m("t_peak_pressure" + n)),
+                    shown(m("holding_force_before" + n), kKilo), shown(m("holding_force_after" + n), kKilo),
+                    shown_coefficient(m("dynamic_coefficient" + n))});
   }
   s += "<h3>Cylinders</h3>\n";
   s += table("loads-cylinders",
-             {"cylinder", "peak force |F| [kN]", "at t [s]", "peak pressure [MPa]", "at t [s]",
+             {"cylinder", "peak force |F| [kN]", "at t [s]", "peak pressure |p| [MPa]", "at t [s]",
               "holding force before [kN]", "holding force after [kN]", "dynamic coefficient [–]"},
              rows);
   s += "<p class=\"note\">F pushes the cylinder's ends apart (negative: it pulls). Holding force: "
        "every valve closed and the cargo hanging still, in the start pose (before) and the end "
        "pose (after). Dynamic coefficient: peak |F| / |holding force before|. Pressure: the working "
-       "chamber of the commanded direction.</p>\n";
+       "chamber of the commanded direction. Peaks leave out the valve instants (docs/MEASURES.md).</p>\n";
 
-  // the chambers (summary.json "hydraulics"): pressures in MPa, relief flows in L/min
-  if (has_section(summary, "hydraulics")) {
+  // the chambers: pressures in MPa, relief flows in L/min
+  {
     rows.clear();
     for (std::size_t i = 0; i < 3; ++i) {
-      const nlohmann::json& c = element(member(summary["hydraulics"], "cylinders"), i);
-      rows.push_back({kCylinderNames[i], shown(number(c, "peak_pA_Pa"), kMega), shown_time(number(c, "t_peak_pA_s")),
-                      shown(number(c, "peak_pB_Pa"), kMega), shown_time(number(c, "t_peak_pB_s")),
-                      shown(number(c, "min_pA_Pa"), kMega), shown(number(c, "min_pB_Pa"), kMega),
-                      shown(number(c, "peak_relief_flow_m3_s"), kLitresPerMinute),
-                      shown_time(number(c, "t_first_relief_s"))});
+      const std::string n = std::to_string(i + 1);
+      rows.push_back({kCylinderNames[i], shown(m("max_pA" + n), kMega), shown_time(m("t_max_pA" + n)),
+                      shown(m("max_pB" + n), kMega), shown_time(m("t_max_pB" + n)), shown(m("min_pA" + n), kMega),
+                      shown(m("min_pB" + n), kMega), shown(m("peak_relief_flow" + n), kLitresPerMinute),
+                      shown_time(m("t_first_relief" + n))});
     }
     s += "<h3>Chambers</h3>\n";
     s += table("loads-chambers",
@@ -164,12 +163,11 @@ std::string loads_tables(const nlohmann::json& summary) {
 
   // the joints: peak and static reaction
   rows.clear();
-  for (const auto& [key, name] : {std::pair{"pivot_O", "pivot O, column – first section"},
-                                  std::pair{"knuckle_E", "knuckle E, first – second section"}}) {
-    const nlohmann::json& j = member(L, key);
-    rows.push_back({name, shown(number(j, "peak_reaction_N"), kKilo), shown_time(number(j, "t_peak_s")),
-                    shown(number(j, "static_reaction_N"), kKilo),
-                    shown_coefficient(number(j, "dynamic_coefficient"))});
+  for (const auto& [J, name] : {std::pair{"O", "pivot O, column – first section"},
+                                std::pair{"E", "knuckle E, first – second section"}}) {
+    const std::string j = J;
+    rows.push_back({name, shown(m("peak_reaction_" + j), kKilo), shown_time(m("t_peak_reaction_" + j)),
+                    shown(m("static_reaction_" + j), kKilo), shown_coefficient(m("dynamic_coefficient_" + j))});
   }
   s += "<h3>Joint reactions</h3>\n";
   s += table("loads-joints",
@@ -178,12 +176,11 @@ std::string loads_tables(const nlohmann::json& summary) {
              rows);
 
   // the rope, flagged when it went slack: the model assumes it taut
-  const nlohmann::json& rope = member(L, "rope");
-  const double t_slack = number(rope, "t_first_slack_s"), t_min = number(rope, "min_tension_N");
+  const double t_slack = m("t_rope_slack"), t_min = m("min_rope_tension");
   s += "<h3>Rope</h3>\n";
   s += table("loads-rope", {},
              {{"least tension [kN]", shown(t_min, kKilo)},
-              {"largest tension [kN]", shown(number(rope, "max_tension_N"), kKilo)},
+              {"largest tension [kN]", shown(m("max_rope_tension"), kKilo)},
               {"first slack at t [s]", shown_time(t_slack)}});
   if (std::isfinite(t_slack) || t_min < 0.0)
     s += fmt::format(
@@ -195,19 +192,18 @@ std::string loads_tables(const nlohmann::json& summary) {
     s += "<p class=\"note\" id=\"rope-taut\">The rope stayed taut throughout, as the model assumes.</p>\n";
 
   // the cargo: sway and where it went
-  const nlohmann::json& cargo = member(L, "cargo");
   auto largest_and_final = [&](const char* largest, const char* final) {
-    return shown(number(cargo, largest)) + " / " + shown(number(cargo, final));
+    return shown(m(largest)) + " / " + shown(m(final));
   };
   s += "<h3>Cargo</h3>\n";
   s += table("loads-cargo", {},
-             {{"largest sway |ν| [rad] / [deg]", rad_deg(number(cargo, "largest_sway_rad"))},
-              {"at t [s]", shown_time(number(cargo, "t_largest_sway_s"))},
-              {"all valves closed from t [s]", shown_time(number(cargo, "t_all_valves_closed_s"))},
-              {"residual sway after that, largest |ν| [rad] / [deg]", rad_deg(number(cargo, "residual_sway_rad"))},
-              {"residual swing amplitude at the end [rad] / [deg]", rad_deg(number(cargo, "residual_amplitude_rad"))},
-              {"outreach from the pivot O, largest / at the end [m]", largest_and_final("max_outreach_m", "final_outreach_m")},
-              {"height above the pivot O, largest / at the end [m]", largest_and_final("max_height_m", "final_height_m")}});
+             {{"largest sway |ν| [rad] / [deg]", rad_deg(m("largest_sway"))},
+              {"at t [s]", shown_time(m("t_largest_sway"))},
+              {"cycle time: all valves closed from t [s]", shown_time(m("cycle_time"))},
+              {"residual sway peak after that, largest |ν| [rad] / [deg]", rad_deg(m("residual_sway_peak"))},
+              {"residual sway amplitude at the end [rad] / [deg]", rad_deg(m("residual_sway_amplitude"))},
+              {"outreach from the pivot O, largest / at the end [m]", largest_and_final("max_outreach", "final_outreach")},
+              {"height above the pivot O, largest / at the end [m]", largest_and_final("max_height", "final_height")}});
   s += "<p class=\"note\">The residual sway needs every valve closed before the run ends; while one is "
        "still open it is “–”.</p>\n";
   return s;

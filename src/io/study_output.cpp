@@ -15,6 +15,7 @@
 
 #include "jibsim/error.hpp"
 #include "jibsim/io/external_program.hpp"
+#include "jibsim/measures.hpp"
 
 namespace jibsim::io {
 
@@ -24,8 +25,8 @@ namespace {
 
 constexpr double kDeg = 180.0 / M_PI;
 
-// a number for CSV: full precision, "nan" when not finite
-std::string csv_number(double x) { return std::isfinite(x) ? fmt::format("{:.10g}", x) : "nan"; }
+// a number for CSV: 10 significant digits, an empty field when not finite (docs/MEASURES.md)
+std::string csv_number(double x) { return std::isfinite(x) ? fmt::format("{:.10g}", x) : ""; }
 
 // a number for people: d decimals, "-" when not finite
 std::string fixed(double x, int d) { return std::isfinite(x) ? fmt::format("{:.{}f}", x, d) : "-"; }
@@ -60,30 +61,32 @@ const study::StrategyResult* best_by(const study::StudyResult& r, double (*measu
 // study.csv
 
 std::string study_csv(const study::StudyResult& r) {
-  std::string out =
-      "strategy,kind,status,target_reached,cycle_time_s,open1_s,open2_s,open3_s,close1_s,close2_s,close3_s,"
-      "largest_sway_rad,residual_sway_rad,residual_amplitude_rad,p1_peak_Pa,p2_peak_Pa,p3_peak_Pa,"
-      "f1_peak_N,f2_peak_N,f3_peak_N,kd1,kd2,kd3,kd1_larger_holding,kd2_larger_holding,kd3_larger_holding,reaction_O_peak_N,reaction_E_peak_N,reaction_O_static_N,"
-      "reaction_E_static_N,rope_tension_max_N,alpha_error_rad,beta_error_rad,u3_error_m,alpha_tolerance_rad,"
-      "beta_tolerance_rad,u3_tolerance_m,final_outreach_m,final_height_m,hydraulic_energy_J,"
-      "dissipated_energy_J,t_end_s,runs,note\n";
+  // the header: every column name[unit] (docs/MEASURES.md); the measures in the order
+  // of measure_table(), between the strategy's own columns
+  const std::vector<MeasureInfo>& table = measure_table();
+  std::vector<std::string> head = {"strategy[text]", "kind[text]", "status[text]", "target_reached[text]"};
+  for (const char* what : {"open_time", "close_time"})
+    for (int i = 1; i <= 3; ++i) head.push_back(unit_header(what + std::to_string(i), "s"));
+  for (const MeasureInfo& m : table)
+    if (m.outputs & kInStudy) head.push_back(unit_header(m.name, m.unit));
+  for (const char* what : {"alpha_error[rad]", "beta_error[rad]", "u3_error[m]", "alpha_tolerance[rad]",
+                           "beta_tolerance[rad]", "u3_tolerance[m]", "t_end[s]", "runs[1]", "note[text]"})
+    head.push_back(what);
+  std::string out;
+  for (std::size_t k = 0; k < head.size(); ++k) out += (k ? "," : "") + head[k];
+  out += "\n";
+
+  // one row per strategy; an absent measure is an empty field
   for (const study::StrategyResult& w : r.rows) {
     std::vector<std::string> f{w.strategy.name, w.strategy.kind, to_string(w.status.reason),
-                               w.target_reached ? "yes" : "no", csv_number(w.cycle_time)};
+                               w.target_reached ? "yes" : "no"};
     for (double t : w.open_time) f.push_back(csv_number(t));
     for (double t : w.close_time) f.push_back(csv_number(t));
-    for (double x : {w.largest_sway, w.residual_sway, w.residual_amplitude}) f.push_back(csv_number(x));
-    for (double x : w.peak_pressure) f.push_back(csv_number(x));
-    for (double x : w.peak_force) f.push_back(csv_number(x));
-    for (double x : w.dynamic_coefficient) f.push_back(csv_number(x));
-    for (double x : w.dynamic_coefficient_larger_holding) f.push_back(csv_number(x));
-    for (double x : {w.peak_reaction_O, w.peak_reaction_E, w.static_reaction_O, w.static_reaction_E,
-                     w.max_rope_tension})
-      f.push_back(csv_number(x));
+    for (std::size_t k = 0; k < table.size(); ++k)
+      if (table[k].outputs & kInStudy) f.push_back(csv_number(w.measures.value(k)));
     for (double x : w.final_error) f.push_back(csv_number(x));
     for (double x : w.tolerance) f.push_back(csv_number(x));
-    for (double x : {w.final_outreach, w.final_height, w.hydraulic_energy, w.dissipated_energy, w.t_end})
-      f.push_back(csv_number(x));
+    f.push_back(csv_number(w.t_end));
     f.push_back(std::to_string(w.runs));
     f.push_back(csv_text(w.note));
     for (std::size_t k = 0; k < f.size(); ++k) out += (k ? "," : "") + f[k];
@@ -287,6 +290,16 @@ nlohmann::json study_json(const study::StudyResult& r) {
       for (const study::StageValve& v : stage) s.push_back({{"cylinder", v.cylinder + 1}, {"delay_s", v.delay}});
       stages.push_back(s);
     }
+    // the measures of the final run, by their names (docs/MEASURES.md)
+    nlohmann::json measures = nlohmann::json::object(), absent = nlohmann::json::object();
+    const std::vector<MeasureInfo>& table = measure_table();
+    for (std::size_t k = 0; k < table.size(); ++k) {
+      if (!(table[k].outputs & kInStudy)) continue;
+      if (w.measures.present(k))
+        measures[table[k].name] = w.measures.value(k);
+      else
+        absent[table[k].name] = w.measures.absent_reason(k);
+    }
     rows.push_back({
         {"strategy", w.strategy.name},
         {"kind", w.strategy.kind},
@@ -299,25 +312,10 @@ nlohmann::json study_json(const study::StudyResult& r) {
         {"target_reached", w.target_reached},
         {"open_time_s", triple(w.open_time)},
         {"close_time_s", triple(w.close_time)},
-        {"cycle_time_s", number_or_null(w.cycle_time)},
         {"final_error", triple(w.final_error)},
         {"tolerance", triple(w.tolerance)},
-        {"largest_sway_rad", number_or_null(w.largest_sway)},
-        {"residual_sway_rad", number_or_null(w.residual_sway)},
-        {"residual_amplitude_rad", number_or_null(w.residual_amplitude)},
-        {"peak_pressure_Pa", triple(w.peak_pressure)},
-        {"peak_force_N", triple(w.peak_force)},
-        {"dynamic_coefficient", triple(w.dynamic_coefficient)},
-        {"dynamic_coefficient_larger_holding", triple(w.dynamic_coefficient_larger_holding)},
-        {"peak_reaction_O_N", number_or_null(w.peak_reaction_O)},
-        {"peak_reaction_E_N", number_or_null(w.peak_reaction_E)},
-        {"static_reaction_O_N", number_or_null(w.static_reaction_O)},
-        {"static_reaction_E_N", number_or_null(w.static_reaction_E)},
-        {"max_rope_tension_N", number_or_null(w.max_rope_tension)},
-        {"final_outreach_m", number_or_null(w.final_outreach)},
-        {"final_height_m", number_or_null(w.final_height)},
-        {"hydraulic_energy_J", number_or_null(w.hydraulic_energy)},
-        {"dissipated_energy_J", number_or_null(w.dissipated_energy)},
+        {"measures", measures},
+        {"measures_absent", absent},
         {"t_end_s", w.t_end},
         {"runs", w.runs},
     });

@@ -25,6 +25,7 @@
 #include "jibsim/error.hpp"
 #include "jibsim/io/file_set.hpp"
 #include "jibsim/io/scenario_toml.hpp"
+#include "jibsim/measures.hpp"
 #include "jibsim/metrics.hpp"
 
 namespace jibsim::io {
@@ -155,10 +156,10 @@ ContentWriter trajectory_csv_writer(const std::vector<Sample>& samples) {
     out.reserve(kPiece + 64 * cols.size());
     auto it = std::back_inserter(out);
 
-    // header: the column names
+    // header: the column names with their units, name[unit] (docs/MEASURES.md)
     for (std::size_t c = 0; c < cols.size(); ++c) {
       if (c) out += ',';
-      out += cols[c].name;
+      out += unit_header(cols[c].name, cols[c].unit);
     }
     out += '\n';
 
@@ -187,60 +188,25 @@ std::string trajectory_csv(const std::vector<Sample>& samples) {
 
 namespace {
 
-// the loads of issue 4, SI units, NaN as null
-nlohmann::json loads_json(const LoadSummary& L) {
-  const auto num = number_or_null;
-  nlohmann::json cyl = nlohmann::json::array();
-  for (const CylinderLoads& c : L.cylinders)
-    cyl.push_back({{"peak_force_N", num(c.peak_force)},
-                   {"t_peak_force_s", num(c.t_peak_force)},
-                   {"peak_pressure_Pa", num(c.peak_pressure)},
-                   {"t_peak_pressure_s", num(c.t_peak_pressure)},
-                   {"holding_force_before_N", num(c.holding_before)},
-                   {"holding_force_after_N", num(c.holding_after)},
-                   {"dynamic_coefficient", num(c.dynamic_coefficient)}});
-  return {{"cylinders", cyl},
-          {"pivot_O", {{"peak_reaction_N", num(L.peak_reaction_O)},
-                       {"t_peak_s", num(L.t_peak_reaction_O)},
-                       {"static_reaction_N", num(L.static_reaction_O)},
-                       {"dynamic_coefficient", num(L.peak_reaction_O / L.static_reaction_O)}}},
-          {"knuckle_E", {{"peak_reaction_N", num(L.peak_reaction_E)},
-                         {"t_peak_s", num(L.t_peak_reaction_E)},
-                         {"static_reaction_N", num(L.static_reaction_E)},
-                         {"dynamic_coefficient", num(L.peak_reaction_E / L.static_reaction_E)}}},
-          {"rope", {{"min_tension_N", num(L.min_rope_tension)},
-                    {"max_tension_N", num(L.max_rope_tension)},
-                    {"t_first_slack_s", num(L.t_rope_slack)}}},
-          {"cargo", {{"largest_sway_rad", num(L.largest_sway)},
-                     {"t_largest_sway_s", num(L.t_largest_sway)},
-                     {"t_all_valves_closed_s", num(L.t_all_closed)},
-                     {"residual_sway_rad", num(L.residual_sway)},
-                     {"residual_amplitude_rad", num(L.residual_amplitude)},
-                     {"max_outreach_m", num(L.max_outreach)},
-                     {"final_outreach_m", num(L.final_outreach)},
-                     {"max_height_m", num(L.max_height)},
-                     {"final_height_m", num(L.final_height)}}}};
+// the flat vocabulary: values in SI, their units, and why the others are absent
+void measures_json(const Measures& m, nlohmann::json& j) {
+  nlohmann::json values = nlohmann::json::object(), units = nlohmann::json::object(),
+                 absent = nlohmann::json::object();
+  const std::vector<MeasureInfo>& table = measure_table();
+  for (std::size_t k = 0; k < table.size(); ++k) {
+    if (!(table[k].outputs & kInSummary)) continue;
+    units[table[k].name] = table[k].unit;
+    if (m.present(k))
+      values[table[k].name] = m.value(k);
+    else
+      absent[table[k].name] = m.absent_reason(k);
+  }
+  j["measures"] = values;
+  j["measure_units"] = units;
+  j["measures_absent"] = absent;
 }
 
 }  // namespace
-
-// the chambers of each cylinder (docs/HYDRAULICS.md §5), SI units, NaN as null
-nlohmann::json hydraulics_json(const HydraulicSummary& h) {
-  const auto num = number_or_null;
-  nlohmann::json cyl = nlohmann::json::array();
-  for (const ChamberSummary& c : h.cylinders)
-    cyl.push_back({{"peak_pA_Pa", num(c.peak_pa)},
-                   {"t_peak_pA_s", num(c.t_peak_pa)},
-                   {"peak_pB_Pa", num(c.peak_pb)},
-                   {"t_peak_pB_s", num(c.t_peak_pb)},
-                   {"min_pA_Pa", num(c.min_pa)},
-                   {"t_min_pA_s", num(c.t_min_pa)},
-                   {"min_pB_Pa", num(c.min_pb)},
-                   {"t_min_pB_s", num(c.t_min_pb)},
-                   {"peak_relief_flow_m3_s", num(c.peak_relief_flow)},
-                   {"t_first_relief_s", num(c.t_first_relief)}});
-  return {{"cylinders", cyl}};
-}
 
 // the energy account (docs/HYDRAULICS.md §6): per cylinder the integrals of its
 // EnergyFlows, the totals, and the two balances with what is left of them
@@ -278,7 +244,9 @@ nlohmann::json energy_json(const SimulationResult& r) {
 
 nlohmann::json summary_json(const Scenario& s, const SimulationResult& r) {
   const std::vector<Column>& cols = trajectory_columns();
+  const Measures m = measure_run(s, r);
   nlohmann::json j;
+  measures_json(m, j);
 
   // the scenario as resolved, and the units of the CSV columns
   j["scenario"] = to_json(s);
@@ -326,9 +294,10 @@ nlohmann::json summary_json(const Scenario& s, const SimulationResult& r) {
 
   // the paper's table, reported beside computed
   nlohmann::json table = nlohmann::json::array();
-  for (const PaperRow& row : paper_table(r.samples)) {
+  for (const PaperRow& row : paper_table(m)) {
     table.push_back({
         {"quantity", row.quantity},
+        {"measure", row.measure},
         {"unit", row.unit},
         {"reported", number_or_null(row.reported)},
         {"computed", number_or_null(row.computed)},
@@ -337,12 +306,8 @@ nlohmann::json summary_json(const Scenario& s, const SimulationResult& r) {
     });
   }
   j["paper_table"] = table;
-  const LoadSummary loads = load_summary(s, r);
-  const HydraulicSummary chambers = hydraulic_summary(s, r);
-  j["loads"] = loads_json(loads);
   j["energy"] = energy_json(r);
-  j["hydraulics"] = hydraulics_json(chambers);
-  j["warnings"] = model_warnings(s, loads, chambers);
+  j["warnings"] = model_warnings(s, m);
   return j;
 }
 

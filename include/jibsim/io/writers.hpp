@@ -19,14 +19,17 @@ namespace jibsim::io {
 /// rename(2). Throws InputError(path, "output", ...) when it cannot.
 void write_file_atomically(const std::string& path, const std::string& content);
 
-/// The CSV text: header row of trajectory_columns() names, one row per sample.
+/// The CSV text: a header row of trajectory_columns() as name[unit] (docs/MEASURES.md),
+/// one row per sample, a non-finite value as an empty field.
 std::string trajectory_csv(const std::vector<Sample>& samples);
 /// The same text in pieces of about 1 MB, for write_files_atomically: a long run's
 /// CSV (about 600 bytes a row) is never held in memory whole. `samples` must outlive it.
 ContentWriter trajectory_csv_writer(const std::vector<Sample>& samples);
 
 /// summary.json: resolved scenario, column units, status, solver statistics,
-/// extremes of every column, the paper's table.
+/// extremes of every column, the paper's table, the energy account, and the
+/// measures of the run (measures.hpp): "measures" {name: SI value}, "measure_units"
+/// {name: unit} and "measures_absent" {name: reason}.
 nlohmann::json summary_json(const Scenario& s, const SimulationResult& r);
 
 }  // namespace jibsim::io
