@@ -15,6 +15,7 @@
 
 #include "jibsim/error.hpp"
 #include "jibsim/io/external_program.hpp"
+#include "jibsim/io/text.hpp"
 #include "jibsim/measures.hpp"
 
 namespace jibsim::io {
@@ -25,8 +26,6 @@ namespace {
 
 constexpr double kDeg = 180.0 / M_PI;
 
-// a number for CSV: 10 significant digits, an empty field when not finite (docs/MEASURES.md)
-std::string csv_number(double x) { return std::isfinite(x) ? fmt::format("{:.10g}", x) : ""; }
 
 // a number for people: d decimals, "-" when not finite
 std::string fixed(double x, int d) { return std::isfinite(x) ? fmt::format("{:.{}f}", x, d) : "-"; }
