@@ -14,7 +14,7 @@
 #include <nlohmann/json.hpp>
 
 #include "jibsim/error.hpp"
-#include "jibsim/io/external_program.hpp"
+#include "io/external_program.hpp"
 #include "jibsim/io/text.hpp"
 #include "jibsim/measures.hpp"
 

@@ -17,7 +17,7 @@
 #include <nlohmann/json.hpp>
 
 #include "jibsim/error.hpp"
-#include "jibsim/io/file_set.hpp"
+#include "io/file_set.hpp"
 #include "jibsim/io/text.hpp"
 #include "jibsim/io/writers.hpp"
 
