@@ -16,9 +16,10 @@ namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-// the outputs of most measures; the sweep carries those of states, forces and pressures
-constexpr unsigned kAll = kInSummary | kInSweep | kInStudy | kInOptimize;
-constexpr unsigned kNoSweep = kInSummary | kInStudy | kInOptimize;
+// the outputs of most measures: summary.json and the study (the sweep's results.csv
+// and the optimiser keep their own columns until they read this module)
+constexpr unsigned kAll = kInSummary | kInStudy;
+constexpr unsigned kNoSweep = kInSummary | kInStudy;
 constexpr unsigned kSummaryOnly = kInSummary;
 
 // reasons a measure is absent

@@ -349,6 +349,14 @@ TEST(Measures, TheTableNamesEveryMeasureOnceWithAUnitAndADefinition) {
   EXPECT_EQ(unit_header("p1", "Pa"), "p1[Pa]");
 }
 
+TEST(Measures, DocsListEveryMeasureWithItsUnit) {
+  // docs/MEASURES.md's table has one row per measure: | `name` | unit | ...
+  const std::string doc = test::read_text(fs::path(JIBSIM_SOURCE_DIR) / "docs" / "MEASURES.md");
+  ASSERT_FALSE(doc.empty());
+  for (const MeasureInfo& i : measure_table())
+    EXPECT_NE(doc.find("| `" + i.name + "` | " + i.unit + " |"), std::string::npos) << i.name;
+}
+
 // ---------------------------------------------------------------------------------------
 // one run, every output: the same value under the same name
 
