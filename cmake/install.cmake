@@ -38,3 +38,9 @@ write_basic_package_version_file(${CMAKE_BINARY_DIR}/generated/jibsim-config-ver
 install(FILES ${CMAKE_BINARY_DIR}/generated/jibsim-config.cmake
               ${CMAKE_BINARY_DIR}/generated/jibsim-config-version.cmake
         DESTINATION ${JIBSIM_CMAKE_DIR})
+
+# a sanitized library (JIBSIM_SANITIZE) needs the sanitizer runtimes in its consumers'
+# link too, so the exported target carries the option
+if(JIBSIM_SANITIZE)
+  target_link_options(jibsim_lib INTERFACE -fsanitize=address,undefined)
+endif()
