@@ -229,8 +229,9 @@ int optimize_command(const OptimizeOptions& o) {
   fmt::print("jibsim: optimize: {} - {}\n", r.status, r.message);
   fmt::print("objective {}: baseline {}, optimum {} ({} evaluations, {:.1f} s)\n", opt.objective.text,
              short_number(r.baseline.objective), short_number(r.best.objective), r.history.size(), r.wall_time_s);
-  fmt::print("residual sway {} rad -> {} rad, cycle time {} s -> {} s\n",
-             short_number(r.baseline.measures.residual_sway), short_number(r.best.measures.residual_sway),
+  fmt::print("residual_sway_amplitude {} rad -> {} rad, cycle_time {} s -> {} s\n",
+             short_number(r.baseline.measures.residual_sway_amplitude),
+             short_number(r.best.measures.residual_sway_amplitude),
              short_number(r.baseline.measures.cycle_time), short_number(r.best.measures.cycle_time));
   fmt::print("wrote {}\n", o.output_dir);
 
@@ -269,10 +270,11 @@ void add_optimize_command(CLI::App& app, OptimizeCommand& c) {
       ->option_text("cylinderN.PARAM=VALUE")
       ->allow_extra_args(false);
   a->add_option("--objective", o.objective,
-                "A measure or a weighted sum W*NAME+W*NAME: residual_sway, residual_peak,\n"
-                "largest_sway [rad], cycle_time [s], peak_pressure[1-3] [MPa],\n"
+                "A measure or a weighted sum W*NAME+W*NAME (docs/MEASURES.md, SI):\n"
+                "residual_sway_amplitude, residual_sway_peak, largest_sway [rad], cycle_time [s],\n"
+                "largest_peak_pressure, peak_pressure[1-3] [Pa], largest_dynamic_coefficient,\n"
                 "dynamic_coefficient[1-3] [-]")
-      ->option_text("EXPR [residual_sway]");
+      ->option_text("EXPR [residual_sway_amplitude]");
   a->add_option("--method", o.method,
                 "cobyla (default), bobyqa, neldermead, sbplx (local); isres, direct, crs (global)")
       ->option_text("M [cobyla]");

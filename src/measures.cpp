@@ -17,7 +17,7 @@ namespace {
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 // the outputs of most measures: summary.json and the study (the sweep's results.csv
-// and the optimiser keep their own columns until they read this module)
+// keeps its own columns until it reads this module; the optimiser's terms are below)
 constexpr unsigned kAll = kInSummary | kInStudy;
 constexpr unsigned kNoSweep = kInSummary | kInStudy;
 constexpr unsigned kSummaryOnly = kInSummary;
@@ -114,6 +114,14 @@ std::vector<MeasureInfo> build_table() {
   per_cylinder("mean_p", "Pa", "mean p_i over the paper's window", kAll, N::states);
   per_cylinder("start_pressure", "Pa", "p_i at the first sample (t = 0, the jump to Pn of (23))", kSummaryOnly,
                N::states);
+
+  // the optimiser's objective terms and comparison rows
+  for (MeasureInfo& i : t)
+    for (const char* n : {"residual_sway_amplitude", "residual_sway_peak", "largest_sway", "cycle_time",
+                          "largest_peak_pressure", "peak_pressure1", "peak_pressure2", "peak_pressure3",
+                          "largest_dynamic_coefficient", "dynamic_coefficient1", "dynamic_coefficient2",
+                          "dynamic_coefficient3", "final_alpha", "final_beta", "final_u3"})
+      if (i.name == n) i.outputs |= kInOptimize;
   return t;
 }
 

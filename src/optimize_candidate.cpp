@@ -4,6 +4,8 @@
 // and the constraints (see jibsim/optimize.hpp).
 #include "jibsim/optimize.hpp"
 
+#include "jibsim/measures.hpp"
+
 #include <algorithm>
 #include <cmath>
 
@@ -53,16 +55,16 @@ Scenario timed_scenario(const Scenario& base, const TargetPose& target, const Ti
 }
 
 double measure(const Measures& m, const std::string& name) {
-  if (name == "residual_sway") return m.residual_sway;
-  if (name == "residual_peak") return m.residual_peak;
+  // the measures of measures.hpp under their names, in SI
+  if (name == "residual_sway_amplitude") return m.residual_sway_amplitude;
+  if (name == "residual_sway_peak") return m.residual_sway_peak;
   if (name == "largest_sway") return m.largest_sway;
   if (name == "cycle_time") return m.cycle_time;
-  if (name == "peak_pressure")
-    return 1e-6 * std::max({m.peak_pressure[0], m.peak_pressure[1], m.peak_pressure[2]});
-  if (name == "dynamic_coefficient")
+  if (name == "largest_peak_pressure") return std::max({m.peak_pressure[0], m.peak_pressure[1], m.peak_pressure[2]});
+  if (name == "largest_dynamic_coefficient")
     return std::max({m.dynamic_coefficient[0], m.dynamic_coefficient[1], m.dynamic_coefficient[2]});
   const int i = name.back() - '1';
-  if (name.rfind("peak_pressure", 0) == 0) return 1e-6 * m.peak_pressure[i];
+  if (name.rfind("peak_pressure", 0) == 0) return m.peak_pressure[i];
   return m.dynamic_coefficient[i];
 }
 
@@ -77,20 +79,22 @@ Evaluation evaluate(const Scenario& scenario, const TargetPose& target, const Op
     e.note = fmt::format("run ended early at t = {:.4g} s: {}", r.status.t, r.status.message);
     return e;
   }
-  const LoadSummary L = load_summary(scenario, r);
-  if (!std::isfinite(L.t_all_closed)) {
+  // the measures of the run (measures.hpp); the objective reads no loads or energy
+  const jibsim::Measures all = measure_run(scenario, r, {.loads = false, .energy = false});
+  if (!std::isfinite(all.value("cycle_time"))) {
     e.failed = true;
     e.note = "a valve had not closed by t_end";
     return e;
   }
   Measures& m = e.measures;
-  m.residual_sway = L.residual_amplitude;
-  m.residual_peak = L.residual_sway;
-  m.largest_sway = L.largest_sway;
-  m.cycle_time = L.t_all_closed;
+  m.residual_sway_amplitude = all.value("residual_sway_amplitude");
+  m.residual_sway_peak = all.value("residual_sway_peak");
+  m.largest_sway = all.value("largest_sway");
+  m.cycle_time = all.value("cycle_time");
   for (int i = 0; i < 3; ++i) {
-    m.peak_pressure[i] = L.cylinders[i].peak_pressure;
-    m.dynamic_coefficient[i] = L.cylinders[i].dynamic_coefficient;
+    const std::string n = std::to_string(i + 1);
+    m.peak_pressure[i] = all.value("peak_pressure" + n);
+    m.dynamic_coefficient[i] = all.value("dynamic_coefficient" + n);
   }
   const Sample& last = r.samples.back();
   m.final_pose = {last.alpha, last.beta, last.u3};

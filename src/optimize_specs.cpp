@@ -151,10 +151,11 @@ Fixed parse_fixed(const std::string& spec) {
 void apply_fixed(const Fixed& f, Timings& timings) { field_of(timings[f.cylinder], f.parameter) = f.value; }
 
 const std::vector<std::string>& measure_names() {
+  // names of measures.hpp's vocabulary (docs/MEASURES.md), values in SI
   static const std::vector<std::string> names{
-      "residual_sway",        "residual_peak",        "largest_sway",        "cycle_time",
-      "peak_pressure",        "peak_pressure1",       "peak_pressure2",      "peak_pressure3",
-      "dynamic_coefficient",  "dynamic_coefficient1", "dynamic_coefficient2", "dynamic_coefficient3"};
+      "residual_sway_amplitude", "residual_sway_peak", "largest_sway",   "cycle_time",
+      "largest_peak_pressure",   "peak_pressure1",     "peak_pressure2", "peak_pressure3",
+      "largest_dynamic_coefficient", "dynamic_coefficient1", "dynamic_coefficient2", "dynamic_coefficient3"};
   return names;
 }
 
@@ -186,10 +187,20 @@ Objective parse_objective(const std::string& text) {
     t.name = star == std::string::npos ? p : p.substr(star + 1);
     if (star != std::string::npos && (!parse_finite(p.substr(0, star), t.weight) || t.weight < 0.0))
       throw InputError("--objective", p, text, "a weight must be a finite number >= 0, as in 0.1*cycle_time");
+    // the names before the one vocabulary, refused with the name that replaced them
+    static const std::pair<const char*, const char*> kOld[] = {
+        {"residual_sway", "residual_sway_amplitude"},
+        {"residual_peak", "residual_sway_peak"},
+        {"peak_pressure", "largest_peak_pressure (in Pa now: an MPa weight times 1e-6)"},
+        {"dynamic_coefficient", "largest_dynamic_coefficient"}};
+    for (const auto& [old, now] : kOld)
+      if (t.name == old)
+        throw InputError("--objective", t.name, text, fmt::format("renamed: use {} (docs/MEASURES.md)", now));
     if (std::find(measure_names().begin(), measure_names().end(), t.name) == measure_names().end())
       throw InputError("--objective", t.name, text,
-                       "unknown measure; expected one of residual_sway, residual_peak, largest_sway, "
-                       "cycle_time, peak_pressure[1-3], dynamic_coefficient[1-3]");
+                       "unknown measure; expected one of residual_sway_amplitude, residual_sway_peak, largest_sway, "
+                       "cycle_time, largest_peak_pressure, peak_pressure[1-3] (Pa), largest_dynamic_coefficient, "
+                       "dynamic_coefficient[1-3]");
     o.terms.push_back(t);
   }
   return o;

@@ -2,8 +2,8 @@
 // held boom with a swinging cargo (a pendulum with an exact energy integral, its
 // amplitude, outreach and rope tension known in closed form), trajectories built
 // by hand (ramps, peaks, valve instants, windows) whose measures are arithmetic,
-// and the same run through `jibsim run` and the study, which must report the same
-// value under the same name.
+// and the same run through `jibsim run`, the study and an optimiser evaluation, which
+// must report the same value under the same name.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -17,6 +17,7 @@
 #include "jibsim/io/study_output.hpp"
 #include "jibsim/measures.hpp"
 #include "jibsim/metrics.hpp"
+#include "jibsim/optimize.hpp"
 #include "jibsim/simulate.hpp"
 #include "jibsim/study.hpp"
 #include "support.hpp"
@@ -365,7 +366,7 @@ class MeasuresCli : public test::DirectoryTest {
   MeasuresCli() : DirectoryTest("jibsim_measures_") {}
 };
 
-TEST_F(MeasuresCli, TheStudyAndRunReportTheSameMeasuresOfOneRun) {
+TEST_F(MeasuresCli, RunStudyAndOptimiserReportTheSameMeasuresOfOneRun) {
   // the study's all-at-once strategy to a near target: its valves close on targets
   study::Options o;
   o.target_time = 1.0;
@@ -402,6 +403,15 @@ TEST_F(MeasuresCli, TheStudyAndRunReportTheSameMeasuresOfOneRun) {
   EXPECT_TRUE(std::isfinite(summary["measures"]["cycle_time"].get<double>()));
   EXPECT_EQ(summary["measures"]["cycle_time"].get<double>(), w.cycle_time);
   EXPECT_EQ(summary["measures"]["residual_sway_amplitude"].get<double>(), w.residual_amplitude);
+
+  // an optimiser evaluation of the same scenario: its objective terms by the same names
+  optimize::Options oo;
+  const optimize::Evaluation e =
+      optimize::evaluate(s, {res.target.alpha, res.target.beta, res.target.u3}, oo);
+  ASSERT_FALSE(e.failed) << e.note;
+  for (const std::string& name : optimize::measure_names())
+    EXPECT_EQ(optimize::measure(e.measures, name), summary["measures"][name].get<double>()) << name;
+  EXPECT_EQ(e.objective, summary["measures"]["residual_sway_amplitude"].get<double>());  // the default objective
 }
 
 }  // namespace

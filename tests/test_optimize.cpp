@@ -52,7 +52,7 @@ TEST_F(OptimizeCli, StartTimesCutTheResidualSwayTenfoldAndBestTomlReproducesTheO
                              " --max-evals 80 --starts 2 --threads 2 --seed 7");
   ASSERT_EQ(opt.code, 0) << opt.err;
   const nlohmann::json r = nlohmann::json::parse(read_text(out / "result.json"));
-  const double baseline = r["baseline"]["measures"]["residual_sway"];
+  const double baseline = r["baseline"]["measures"]["residual_sway_amplitude"];
   const double best = r["objective"];
   EXPECT_GT(baseline, 0.1);  // the simultaneous opening swings the cargo by ~13 degrees
   EXPECT_LT(best, 0.1 * baseline) << "baseline " << baseline << " rad, optimum " << best << " rad";
@@ -69,9 +69,9 @@ TEST_F(OptimizeCli, StartTimesCutTheResidualSwayTenfoldAndBestTomlReproducesTheO
   // the other outputs: one convergence row per evaluation, both sides of the comparison
   const std::string csv = read_text(out / "convergence.csv");
   EXPECT_EQ(static_cast<long>(std::count(csv.begin(), csv.end(), '\n')), r["evaluations"].get<long>() + 1);
-  EXPECT_EQ(csv.rfind("start,evaluation,index,cylinder1.start,", 0), 0u);
+  EXPECT_EQ(csv.rfind("start[1],evaluation[1],index[1],cylinder1.start[s],", 0), 0u);
   const std::string md = read_text(out / "comparison.md");
-  EXPECT_NE(md.find("| residual_sway | rad |"), std::string::npos);
+  EXPECT_NE(md.find("| residual_sway_amplitude | rad |"), std::string::npos);
   EXPECT_NE(read_text(out / "comparison.csv").find("cycle_time,s,"), std::string::npos);
 }
 
@@ -143,13 +143,17 @@ TEST(Optimize, BadBoundsAreRefused) {
 }
 
 TEST(Optimize, ObjectivesParseAsWeightedSums) {
-  const Objective o = parse_objective("1*residual_sway + 0.1*cycle_time+2e+0*peak_pressure2");
+  const Objective o = parse_objective("1*residual_sway_amplitude + 0.1*cycle_time+2e-6*peak_pressure2");
   ASSERT_EQ(o.terms.size(), 3u);
-  EXPECT_EQ(o.terms[0].name, "residual_sway");
+  EXPECT_EQ(o.terms[0].name, "residual_sway_amplitude");
   EXPECT_DOUBLE_EQ(o.terms[1].weight, 0.1);
   EXPECT_EQ(o.terms[2].name, "peak_pressure2");
-  EXPECT_DOUBLE_EQ(o.terms[2].weight, 2.0);
+  EXPECT_DOUBLE_EQ(o.terms[2].weight, 2e-6);
   expect_input_error([] { parse_objective("sway"); }, "--objective", "unknown measure");
+  // the names before the one vocabulary are refused with the new one
+  expect_input_error([] { parse_objective("residual_sway"); }, "--objective", "use residual_sway_amplitude");
+  expect_input_error([] { parse_objective("residual_peak"); }, "--objective", "use residual_sway_peak");
+  expect_input_error([] { parse_objective("1e-3*peak_pressure"); }, "--objective", "use largest_peak_pressure");
   expect_input_error([] { parse_objective("-1*cycle_time"); }, "--objective", "weight");
   expect_input_error([] { parse_objective(""); }, "--objective", "empty");
 }

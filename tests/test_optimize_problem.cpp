@@ -75,7 +75,7 @@ TEST_F(ProblemFile, TheWrittenProblemRerunsToTheIdenticalBestValue) {
   // weighted objective, a pressure limit, per-coordinate tolerances, an explicit x0
   const Outcome first =
       optimize("first", "--set crane.m4=450 --vary cylinder1.start=0:2:0.4 --vary cylinder2.start=0:2"
-                        " --fix cylinder3.level=0.9 --objective '1*residual_sway+0.01*cycle_time'"
+                        " --fix cylinder3.level=0.9 --objective '1*residual_sway_amplitude+0.01*cycle_time'"
                         " --max-pressure 14e6 --pose-tolerance 0.03:0.02:0.025 --target-time 4.5"
                         " --max-evals 8 --starts 2 --seed 3");
   ASSERT_EQ(first.code, 0) << first.err;
@@ -92,7 +92,7 @@ TEST_F(ProblemFile, TheWrittenProblemRerunsToTheIdenticalBestValue) {
   ASSERT_EQ(p.options.variables.size(), 2u);
   EXPECT_EQ(p.options.variables[0].spec, "cylinder1.start=0:2:0.4");
   EXPECT_DOUBLE_EQ(p.options.fixed[2].level, 0.9);
-  EXPECT_EQ(p.options.objective.text, "1*residual_sway+0.01*cycle_time");
+  EXPECT_EQ(p.options.objective.text, "1*residual_sway_amplitude+0.01*cycle_time");
   EXPECT_DOUBLE_EQ(p.options.max_pressure, 14e6);
   EXPECT_DOUBLE_EQ(p.options.pose_tolerance[2], 0.025);
   EXPECT_DOUBLE_EQ(p.options.target_time, 4.5);

@@ -85,11 +85,12 @@ Fixed parse_fixed(const std::string& spec);
 /// Sets the fixed value in the timings.
 void apply_fixed(const Fixed& f, Timings& timings);
 
-/// The objective: a weighted sum of named measures. Names (units in which they
-/// enter the sum): residual_sway (energy swing amplitude after all valves closed,
-/// rad), residual_peak (largest |nu| after all closed, rad), largest_sway (rad),
-/// cycle_time (s), peak_pressure (largest of the three, MPa), peak_pressure1..3,
-/// dynamic_coefficient (largest of the three, -), dynamic_coefficient1..3.
+/// The objective: a weighted sum of measures (measures.hpp, docs/MEASURES.md), by
+/// their names and in SI: residual_sway_amplitude, residual_sway_peak, largest_sway
+/// [rad], cycle_time [s], largest_peak_pressure, peak_pressure1..3 [Pa],
+/// largest_dynamic_coefficient, dynamic_coefficient1..3 [-]. The older names
+/// residual_sway, residual_peak, peak_pressure (MPa) and dynamic_coefficient are refused
+/// with the new name.
 struct Term {
   double weight = 1.0;
   std::string name;
@@ -98,7 +99,7 @@ struct Objective {
   std::vector<Term> terms;
   std::string text;  ///< as given
 };
-/// "residual_sway" or "1*residual_sway+0.1*cycle_time"; throws InputError("--objective", ...).
+/// "residual_sway_amplitude" or "1*residual_sway_amplitude+0.1*cycle_time"; throws InputError("--objective", ...).
 Objective parse_objective(const std::string& text);
 /// The names parse_objective accepts.
 const std::vector<std::string>& measure_names();
@@ -118,7 +119,7 @@ struct TargetPose {
 struct Options {
   std::vector<Variable> variables;
   Timings fixed;                 ///< values of every parameter not varied
-  Objective objective = parse_objective("residual_sway");
+  Objective objective = parse_objective("residual_sway_amplitude");
   std::string method = "cobyla";
   /// Target: where the simultaneous opening (every valve opened over 0.1 s at t = 0,
   /// the paper's motion) is at target_time, unless `target` is given.
@@ -151,7 +152,8 @@ inline constexpr std::array<const char*, 4> kConstraintNames{"pressure", "pose_a
 
 /// The measures of one run.
 struct Measures {
-  double residual_sway = 0, residual_peak = 0, largest_sway = 0, cycle_time = 0;
+  /// the measures of measures.hpp under their names, SI [rad, rad, rad, s]
+  double residual_sway_amplitude = 0, residual_sway_peak = 0, largest_sway = 0, cycle_time = 0;
   std::array<double, 3> peak_pressure{}, dynamic_coefficient{};
   std::array<double, 3> final_pose{};  ///< alpha, beta, u3 at the end [rad, rad, m]
 };

@@ -8,6 +8,9 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
+#include "jibsim/io/text.hpp"
+#include "jibsim/measures.hpp"
+
 namespace jibsim::optimize {
 
 namespace {
@@ -15,17 +18,34 @@ namespace {
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 nlohmann::json num(double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); }
-std::string csv_num(double x) { return std::isfinite(x) ? fmt::format("{}", x) : "nan"; }
+// CSV numbers in SI, an empty field when not finite (docs/MEASURES.md)
+std::string csv_num(double x) { return io::csv_number(x); }
+
+// the unit of a decision variable: times, the level, a close shift in alpha / gamma or u3
+std::string unit_of_variable(const Variable& v) {
+  switch (v.parameter) {
+    case Parameter::level: return "1";
+    case Parameter::close_shift: return v.cylinder == 2 ? "m" : "rad";
+    default: return "s";
+  }
+}
+
+// the unit of a measure of the vocabulary
+std::string unit_of(const std::string& name) {
+  const int k = measure_index(name);
+  return k >= 0 ? measure_table()[k].unit : std::string("1");
+}
 
 }  // namespace
 
 std::string convergence_csv(const Result& r) {
-  std::string out = "start,evaluation,index";
-  for (const Variable& v : r.variables) out += "," + v.name();
-  out += ",objective";
-  for (const std::string& m : measure_names()) out += "," + m;
-  for (const char* g : kConstraintNames) out += fmt::format(",g_{}", g);
-  out += ",feasible,failed,best_so_far\n";
+  // every header name[unit]; the measures under their names, in SI
+  std::string out = "start[1],evaluation[1],index[1]";
+  for (const Variable& v : r.variables) out += "," + v.name() + "[" + unit_of_variable(v) + "]";
+  out += ",objective[1]";
+  for (const std::string& m : measure_names()) out += "," + unit_header(m, unit_of(m));
+  for (const char* g : kConstraintNames) out += fmt::format(",g_{}[1]", g);
+  out += ",feasible[1],failed[1],best_so_far[1]\n";
   double best = kNaN;
   long k = 0;
   for (const Evaluation& e : r.history) {
@@ -33,7 +53,7 @@ std::string convergence_csv(const Result& r) {
     out += fmt::format("{},{},{}", e.start, ++k, e.index);
     for (double x : e.x) out += "," + csv_num(x);
     out += "," + csv_num(e.objective);
-    for (const std::string& m : measure_names()) out += "," + (e.failed ? "nan" : csv_num(measure(e.measures, m)));
+    for (const std::string& m : measure_names()) out += "," + (e.failed ? "" : csv_num(measure(e.measures, m)));
     for (double g : e.constraints) out += "," + csv_num(g);
     out += fmt::format(",{},{},{}\n", e.feasible ? 1 : 0, e.failed ? 1 : 0, csv_num(best));
   }
@@ -53,16 +73,16 @@ std::vector<ComparisonRow> comparison_rows(const Result& r) {
   const Measures& b = r.baseline.measures;
   const Measures& o = r.best.measures;
   std::vector<ComparisonRow> rows{
-      {"objective", "-", r.baseline.objective, r.best.objective, 1.0, "-"},
+      {"objective", "1", r.baseline.objective, r.best.objective, 1.0, "-"},
       {"cycle_time", "s", b.cycle_time, o.cycle_time, 1.0, "s"},
       {"largest_sway", "rad", b.largest_sway, o.largest_sway, 1.0, "rad"},
-      {"residual_sway", "rad", b.residual_sway, o.residual_sway, 1.0, "rad"},
-      {"residual_peak", "rad", b.residual_peak, o.residual_peak, 1.0, "rad"},
+      {"residual_sway_amplitude", "rad", b.residual_sway_amplitude, o.residual_sway_amplitude, 1.0, "rad"},
+      {"residual_sway_peak", "rad", b.residual_sway_peak, o.residual_sway_peak, 1.0, "rad"},
   };
   for (int i = 0; i < 3; ++i)
     rows.push_back({fmt::format("peak_pressure{}", i + 1), "Pa", b.peak_pressure[i], o.peak_pressure[i], 1e-6, "MPa"});
   for (int i = 0; i < 3; ++i)
-    rows.push_back({fmt::format("dynamic_coefficient{}", i + 1), "-", b.dynamic_coefficient[i],
+    rows.push_back({fmt::format("dynamic_coefficient{}", i + 1), "1", b.dynamic_coefficient[i],
                     o.dynamic_coefficient[i], 1.0, "-"});
   const std::array<const char*, 3> pose{"final_alpha", "final_beta", "final_u3"};
   const std::array<const char*, 3> unit{"rad", "rad", "m"};
@@ -78,7 +98,7 @@ std::string timing_text(const ValveTiming& v) {
 }  // namespace
 
 std::string comparison_csv(const Result& r) {
-  std::string out = "quantity,unit,baseline,optimum\n";
+  std::string out = "quantity[text],unit[text],baseline[SI],optimum[SI]\n";
   for (const ComparisonRow& row : comparison_rows(r))
     out += fmt::format("{},{},{},{}\n", row.quantity, row.unit, csv_num(row.baseline), csv_num(row.optimum));
   return out;
