@@ -21,6 +21,7 @@
 #include <set>
 #include <sstream>
 #include <string>
+#include <system_error>
 #include <type_traits>
 #include <variant>
 #include <vector>
@@ -29,6 +30,7 @@
 #include <nlohmann/json.hpp>
 
 #include "jibsim/error.hpp"
+#include "toml_shape.hpp"
 #include "toml_text.hpp"
 
 namespace jibsim::io {
@@ -393,6 +395,7 @@ void apply_override(toml::table& doc, const std::string& text, Provenance& where
   // the value is a TOML value when it parses as one, else a bare string
   std::optional<toml::table> parsed;
   if (raw.find_first_of("\r\n") == std::string::npos) {
+    check_toml_shape(raw, "--set");  // a dotted key in an inline table, before toml++ recurses
     try {
       parsed = toml::parse(std::string_view("v = " + raw), std::string_view("--set"));
       if (parsed->size() != 1 || !parsed->get("v")) parsed.reset();
@@ -505,13 +508,27 @@ nlohmann::json json_value(const Binding& b) {
       b.target);
 }
 
+// false when the text is only whitespace, comments and a UTF-8 byte-order mark: such a
+// file is refused like an empty one rather than read as the paper's scenario
+bool holds_toml_content(std::string_view text) {
+  if (text.substr(0, 3) == "\xEF\xBB\xBF") text.remove_prefix(3);
+  bool comment = false;
+  for (const char c : text) {
+    if (c == '\n') comment = false;
+    else if (c == '#') comment = true;
+    else if (!comment && c != ' ' && c != '\t' && c != '\r') return true;
+  }
+  return false;
+}
+
 }  // namespace
 
 // ---------------------------------------------------------------------------------------
 
 Scenario parse_scenario(std::string_view toml_text, const std::string& source,
                         const std::vector<std::string>& overrides, std::string_view extra_table) {
-  // parse, reporting syntax errors with their position
+  // parse, reporting syntax errors with their position (keys bounded first: toml_shape.hpp)
+  check_toml_shape(toml_text, source);
   toml::table doc;
   try {
     doc = toml::parse(toml_text, source);
@@ -546,7 +563,9 @@ std::string read_input_file(const std::string& path) {
   // only a regular file of sensible size
   std::error_code ec;
   const fs::file_status status = fs::status(path, ec);
-  if (ec || !fs::exists(status)) throw InputError(path, "", "", "no such file");
+  if (ec && ec != std::errc::no_such_file_or_directory)  // a symlink loop, "file.toml/"
+    throw InputError(path, "", "", "cannot be opened: " + ec.message());
+  if (!fs::exists(status)) throw InputError(path, "", "", "no such file");
   if (!fs::is_regular_file(status)) throw InputError(path, "", "", "not a regular file");
   const std::uintmax_t size = fs::file_size(path, ec);
   if (ec) throw InputError(path, "", "", "cannot read the file size: " + ec.message());
@@ -568,6 +587,8 @@ std::string read_input_file(const std::string& path) {
   if (text.empty()) throw InputError(path, "", "", "file is empty");
   if (text.find('\0') != std::string::npos)
     throw InputError(path, "", "", "binary file (contains NUL bytes), expected a TOML scenario");
+  if (!holds_toml_content(text))
+    throw InputError(path, "", "", "file holds no key (only whitespace, comments or a byte-order mark)");
   return text;
 }
 
