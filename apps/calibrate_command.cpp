@@ -13,6 +13,7 @@
 #include <fmt/format.h>
 
 #include "commands.hpp"
+#include "console.hpp"
 #include "jibsim/calibrate.hpp"
 #include "jibsim/error.hpp"
 
@@ -125,7 +126,7 @@ int calibrate_command(const CalibrateOptions& options) {
     fmt::print("[cylinder{}]\nqmax = {:.17g}\n", k + 1, result.qmax[k]);
 
   if (!result.converged) {
-    fmt::print(stderr, "jibsim: calibration did not converge: {}\n", result.message);
+    print_stderr("jibsim: calibration did not converge: {}\n", result.message);
     return kExitEndedEarly;
   }
   return kExitOk;
