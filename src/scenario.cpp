@@ -181,7 +181,7 @@ void validate(const Scenario& s, const std::string& source) {
     if (cy.rod_area_ratio >= 1.0)
       throw InputError(source, t + ".rod_area_ratio", num(cy.rod_area_ratio),
                        "must be < 1 (the rod side is the smaller annulus)");
-    ck.finite(t + ".retracted_length", cy.retracted_length);
+    ck.non_negative(t + ".retracted_length", cy.retracted_length);
     ck.non_negative(t + ".stroke", cy.stroke);
     ck.positive(t + ".dead_volume_a", cy.dead_volume_a);
     ck.positive(t + ".dead_volume_b", cy.dead_volume_b);
@@ -294,8 +294,11 @@ void validate(const Scenario& s, const std::string& source) {
                          fmt::format("cannot be derived from the start length U{} = {} m: give "
                                      "stroke and retracted_length",
                                      i + 1, u0[i]));
-      if (cy.stroke > 0.0 && !(u0[i] > cy.retracted_length && u0[i] < cy.retracted_length + cy.stroke))
-        throw InputError(source, fmt::format("cylinder{}.stroke", i + 1), num(cy.stroke),
+      // below the retracted end retracted_length is wrong, beyond the extended end the stroke
+      const bool below = !(u0[i] > cy.retracted_length);
+      if (cy.stroke > 0.0 && (below || !(u0[i] < cy.retracted_length + cy.stroke)))
+        throw InputError(source, fmt::format("cylinder{}.{}", i + 1, below ? "retracted_length" : "stroke"),
+                         num(below ? cy.retracted_length : cy.stroke),
                          fmt::format("the start length U{} = {} m lies outside [retracted_length, "
                                      "retracted_length + stroke] = [{}, {}] m",
                                      i + 1, u0[i], cy.retracted_length, cy.retracted_length + cy.stroke));
