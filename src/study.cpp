@@ -185,6 +185,19 @@ void check(const Scenario& base, const Options& o, const TargetPose& target) {
                      fmt::format("the telescope cannot reach it (u3 > -l2/2 = {} m)", -0.5 * c.l2));
 }
 
+namespace {
+
+// one run of the study, stopped by the stop flag: an interrupted study keeps nothing
+SimulationResult run_once(const Scenario& s, const Options& o) {
+  SimulationOptions so;
+  so.stop_flag = o.stop_flag;
+  SimulationResult r = simulate(s, so);
+  if (o.stop_flag && *o.stop_flag) throw Interrupted(fmt::format("the study stopped at t = {:.4g} s of a run", r.status.t));
+  return r;
+}
+
+}  // namespace
+
 TargetPose target_pose(const Scenario& base, const Options& o) {
   check_options(o);
   TargetPose t{};
@@ -192,7 +205,7 @@ TargetPose target_pose(const Scenario& base, const Options& o) {
     // where the all-at-once motion is at target_time
     Scenario s = simultaneous_opening(base, o.open_ramp, o.target_time);
     validate(s, kSource);
-    const SimulationResult r = simulate(s);
+    const SimulationResult r = run_once(s, o);
     if (!r.status.ok() || r.samples.empty())
       throw InputError(kSource, "target-time", num(o.target_time),
                        fmt::format("the all-at-once motion ends at t = {:.4g} s ({}: {}) before this time; "
@@ -366,7 +379,7 @@ struct Runner {
       if (auto it = closes.find(key); it != closes.end()) t_next = stage_end(it->second);
       for (int attempt = 0; attempt < kHorizonAttempts && !std::isfinite(t_next); ++attempt, horizon *= 2.0) {
         last = scenario(out.open_time, t_stage + horizon);
-        last_run = simulate(last);
+        last_run = run_once(last, o);
         ++out.runs;
         const std::array<double, 3> c = read_closes(last_run, out.open_time);
         t_next = stage_end(c);
@@ -388,7 +401,7 @@ struct Runner {
 
     // the whole strategy, on to settle seconds after the last valve has shut
     last = scenario(out.open_time, t_stage + o.settle);
-    last_run = simulate(last);
+    last_run = run_once(last, o);
     ++out.runs;
     out.close_time = read_closes(last_run, out.open_time);
     out.all_closed = last_run.status.ok();

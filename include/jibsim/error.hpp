@@ -24,4 +24,12 @@ class InputError : public std::runtime_error {
   std::string source_, key_, value_, problem_;
 };
 
+/// A command's work stopped by its stop flag (SIGINT / SIGTERM in the tool) at a point
+/// where nothing can be kept: the tool answers 128 + the signal. What was written before
+/// stays; temporaries go as the exception unwinds.
+class Interrupted : public std::runtime_error {
+ public:
+  explicit Interrupted(const std::string& what) : std::runtime_error(what) {}
+};
+
 }  // namespace jibsim

@@ -54,6 +54,8 @@ struct Options {
   std::vector<double> stagger_delays{0.25, 0.5};
   /// Names or kinds of the strategies to run (see strategy_names()); empty: all.
   std::vector<std::string> strategies;
+  /// Polled by every run; once true the study throws jibsim::Interrupted. nullptr: none.
+  const volatile bool* stop_flag = nullptr;
 };
 
 /// One valve of a stage: which cylinder (0, 1, 2), opened this long after the

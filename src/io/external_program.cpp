@@ -7,6 +7,10 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <signal.h>
+#include <time.h>
+
+#include <atomic>
 #include <cerrno>
 #include <cstdlib>
 #include <cstring>
@@ -27,6 +31,43 @@ namespace fs = std::filesystem;
 namespace {
 
 constexpr std::size_t kMessageLines = 6;  // lines of gnuplot's stderr quoted in an error
+constexpr long kPollNanoseconds = 10'000'000;  // how often a running child is looked at [ns]
+constexpr int kGracePolls = 100;               // polls from SIGTERM to SIGKILL (1 s)
+
+std::atomic<const volatile bool*> g_stop_flag{nullptr};
+
+bool stop_requested() {
+  const volatile bool* flag = g_stop_flag.load();
+  return flag && *flag;
+}
+
+void pause_one_poll() {
+  const timespec ts{0, kPollNanoseconds};
+  ::nanosleep(&ts, nullptr);
+}
+
+// the child's end, waited for; false while it runs
+bool reaped(pid_t pid, int& status) {
+  const pid_t r = ::waitpid(pid, &status, WNOHANG);
+  return r == pid || (r < 0 && errno != EINTR);
+}
+
+// a child that must go: asked with SIGTERM, then killed, and reaped either way
+void end_child(pid_t pid) {
+  int status = 0;
+  ::kill(pid, SIGTERM);
+  for (int k = 0; k < kGracePolls; ++k, pause_one_poll())
+    if (reaped(pid, status)) return;
+  ::kill(pid, SIGKILL);
+  while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+  }
+}
+
+// the error for a program that cannot be found
+InputError not_found(const std::string& program) {
+  return InputError("gnuplot", "program", program,
+                    "not found; install the Debian package gnuplot-nox (scripts/setup.sh does)");
+}
 
 // the last `max_lines` non-empty lines of `text`, one per line after the first
 std::string tail_lines(const std::string& text, std::size_t max_lines) {
@@ -61,6 +102,21 @@ TemporaryDirectory::~TemporaryDirectory() {
 // ---------------------------------------------------------------------------------------
 // the program
 
+void set_stop_flag(const volatile bool* flag) { g_stop_flag.store(flag); }
+
+void require_program(const std::string& program) {
+  // a path is taken as it is; a bare name is looked for in every PATH entry
+  if (program.find('/') != std::string::npos) {
+    if (::access(program.c_str(), X_OK) != 0) throw not_found(program);
+    return;
+  }
+  const char* path = std::getenv("PATH");
+  std::istringstream dirs(path ? path : "");
+  for (std::string dir; std::getline(dirs, dir, ':');)
+    if (::access(((dir.empty() ? "." : dir) + "/" + program).c_str(), X_OK) == 0) return;
+  throw not_found(program);
+}
+
 std::string gnuplot_program(const std::string& configured) {
   if (!configured.empty()) return configured;
   const char* env = std::getenv("JIBSIM_GNUPLOT");
@@ -90,19 +146,26 @@ void run_gnuplot(const std::string& program, const fs::path& dir, const std::str
       program.find('/') != std::string::npos ? fs::absolute(program).string() : program;
   std::string script_arg = name;
   char* argv[] = {const_cast<char*>(program.c_str()), script_arg.data(), nullptr};
+  // in a process group of its own: a terminal's Ctrl-C goes to jibsim, which ends it
+  posix_spawnattr_t attr;
+  posix_spawnattr_init(&attr);
+  posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETPGROUP);
+  posix_spawnattr_setpgroup(&attr, 0);
   pid_t pid = 0;
-  const int err = ::posix_spawnp(&pid, file.c_str(), &actions, nullptr, argv, environ);
+  const int err = ::posix_spawnp(&pid, file.c_str(), &actions, &attr, argv, environ);
+  posix_spawnattr_destroy(&attr);
   posix_spawn_file_actions_destroy(&actions);
-  if (err == ENOENT)
-    throw InputError("gnuplot", "program", program,
-                     "not found; install the Debian package gnuplot-nox (scripts/setup.sh does)");
+  if (err == ENOENT) throw not_found(program);
   if (err != 0)
     throw InputError("gnuplot", "program", program, std::string("cannot be started: ") + std::strerror(err));
 
-  // how it ended
+  // how it ended, or a stop request that ends it
   int status = 0;
-  while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
-  }
+  for (; !reaped(pid, status); pause_one_poll())
+    if (stop_requested()) {
+      end_child(pid);
+      throw Interrupted("gnuplot ended before drawing its figure");
+    }
   if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
     const std::string messages = gnuplot_messages(dir);
     throw InputError("gnuplot", "program", program,

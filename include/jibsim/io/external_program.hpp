@@ -5,8 +5,10 @@
 // data inline. The script goes into a directory that mkdtemp(3) made under the
 // output directory; gnuplot runs there (posix_spawnp, stdin from /dev/null, its
 // messages to files in that directory), and the directory is removed with all
-// it holds however the run ends. Nothing here waits with a timeout: gnuplot on a
-// script with inline data ends by itself.
+// it holds however the run ends. gnuplot runs in a process group of its own (a
+// terminal's Ctrl-C reaches only jibsim); while it runs the stop flag is polled, and
+// once it is set the child is ended (SIGTERM, SIGKILL after a grace time) and waited
+// for, and run_gnuplot throws jibsim::Interrupted.
 #pragma once
 
 #include <filesystem>
@@ -31,6 +33,14 @@ class TemporaryDirectory {
   std::filesystem::path path_;
 };
 
+/// The flag run_gnuplot polls while its child runs (the tool's SIGINT / SIGTERM flag);
+/// nullptr: none. Set once per process, before any figure is drawn.
+void set_stop_flag(const volatile bool* flag);
+
+/// Throws the "not found" InputError of run_gnuplot when `program` is neither an
+/// executable path nor on PATH, so that a command can refuse before its work.
+void require_program(const std::string& program);
+
 /// The gnuplot to run: `configured` when not empty, else $JIBSIM_GNUPLOT when set
 /// and not empty, else "gnuplot" from PATH.
 std::string gnuplot_program(const std::string& configured = "");
@@ -41,7 +51,8 @@ std::string gnuplot_program(const std::string& configured = "");
 /// InputError(DIR/NAME, "output", ...) when the script cannot be written, and
 /// InputError("gnuplot", "program", program, ...) when the program is not found,
 /// cannot be started, or ends otherwise (its exit code or signal, with the last
-/// lines of its messages).
+/// lines of its messages). Throws jibsim::Interrupted when the stop flag is set
+/// while it runs, after the child has ended.
 void run_gnuplot(const std::string& program, const std::filesystem::path& dir, const std::string& name,
                  const std::string& script);
 
