@@ -6,8 +6,11 @@
 // by main(); usage errors are CLI11's and give exit code 2.
 #pragma once
 
+#include <cstdint>
 #include <string>
 #include <vector>
+
+#include <CLI/CLI.hpp>
 
 #include "jibsim/scenario.hpp"
 
@@ -20,7 +23,11 @@ enum ExitCode : int {
   kExitUsage = 2,       ///< the command line does not parse
   kExitBadInput = 3,    ///< an InputError: bad scenario, override or output directory
   kExitEndedEarly = 4,  ///< the run ended before t_end / calibration did not converge
+  kExitReportFailed = 5,  ///< `run --report`: the run's files are written, the report failed
 };
+
+/// Most worker threads a command takes (--threads) [-].
+inline constexpr std::uint64_t kMaxThreads = 1024;
 
 /// `jibsim run [SCENARIO] [-o DIR] [--set k=v]...`
 struct RunOptions {
@@ -47,11 +54,11 @@ Scenario load_scenario(const std::string& path, const std::vector<std::string>& 
 /// Parses a whole string as a finite number; false when it is not one.
 bool parse_number(const std::string& text, double& value);
 
+/// CLI11 check for a whole number from `lo` to `hi` written as digits only (no sign, so
+/// "-1" is not wrapped into an unsigned 2^64 - 1); the bound is in the message.
+CLI::Validator whole_number_in(std::uint64_t lo, std::uint64_t hi);
+
 /// A number for people: 4 significant digits, "-" when it is not finite.
 std::string short_number(double x);
-
-/// Creates an output directory (with its parents) and checks that it can be written
-/// to; an InputError naming the directory otherwise.
-void prepare_output_dir(const std::string& dir);
 
 }  // namespace jibsim::cli

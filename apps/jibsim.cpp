@@ -4,10 +4,13 @@
 // Exit codes: 0 success, 2 usage error, 3 bad input (the message names the
 // source, key and value), 4 the run ended early or calibration did not converge,
 // 130 / 143 interrupted by SIGINT / SIGTERM, 1 an internal error.
+#include <cerrno>
 #include <charconv>
 #include <cmath>
+#include <cstring>
 #include <exception>
 #include <filesystem>
+#include <new>
 #include <string>
 #include <vector>
 
@@ -17,12 +20,14 @@
 #include <fmt/format.h>
 
 #include "commands.hpp"
+#include "console.hpp"
 #include "jibsim/error.hpp"
 #include "jibsim/io/scenario_toml.hpp"
 #include "sweep_command.hpp"
 #include "report_command.hpp"
 #include "study_command.hpp"
 #include "optimize_command.hpp"
+#include "stop_signals.hpp"
 
 namespace jibsim::cli {
 
@@ -40,19 +45,21 @@ bool parse_number(const std::string& text, double& value) {
   return err == std::errc() && end == last && first != last && std::isfinite(value);
 }
 
+CLI::Validator whole_number_in(std::uint64_t lo, std::uint64_t hi) {
+  const auto check = [lo, hi](const std::string& text) -> std::string {
+    std::uint64_t v = 0;
+    const char* last = text.data() + text.size();
+    const auto [end, err] = std::from_chars(text.data(), last, v);
+    if (text.empty() || err != std::errc() || end != last || v < lo || v > hi)
+      return fmt::format("expected a whole number from {} to {}", lo, hi);
+    return {};
+  };
+  return CLI::Validator(check, fmt::format("{}..{}", lo, hi), "whole number");
+}
+
 std::string short_number(double x) {
   if (!std::isfinite(x)) return "-";
   return fmt::format("{:.4g}", x);
-}
-
-void prepare_output_dir(const std::string& dir) {
-  namespace fs = std::filesystem;
-  std::error_code ec;
-  fs::create_directories(dir, ec);
-  if (ec) throw InputError(dir, "output", "", "cannot create the output directory: " + ec.message());
-  if (!fs::is_directory(dir, ec)) throw InputError(dir, "output", "", "not a directory");
-  if (::access(dir.c_str(), W_OK | X_OK) != 0)
-    throw InputError(dir, "output", "", "the output directory is not writable");
 }
 
 namespace {
@@ -74,6 +81,32 @@ std::string check_window(const std::string& text) {
       !parse_number(text.substr(colon + 1), b))
     return "expected START:END in seconds, e.g. 0.2:0.4";
   return {};
+}
+
+// an empty file or directory name (`run ""`) names nothing: refused as a missing file,
+// never taken for "no file given"
+void refuse_empty_paths(const CLI::App& app) {
+  static const char* const kPathOptions[] = {"scenario", "--output", "--problem", "dir", "dirs"};
+  for (const CLI::App* sub : app.get_subcommands()) {
+    for (const CLI::Option* opt : sub->get_options())
+      for (const char* name : kPathOptions)
+        if (opt->get_name() == name)
+          for (const std::string& r : opt->results())
+            if (r.empty())
+              throw jibsim::InputError("''", "", "", fmt::format("no such file or directory (an empty name for {})", name));
+    refuse_empty_paths(*sub);  // `study combinations`
+  }
+}
+
+// the exit code once stdout has taken what was printed: a full or closed stdout
+// (> /dev/full) turns a success into exit 3, since the text was lost
+int finish_stdout(int code) {
+  errno = 0;
+  if (stdout_ok() || code != kExitOk) return code;
+  const int err = errno;
+  print_stderr("jibsim: error: <stdout>: write failed: {}\n",
+               err != 0 ? std::strerror(err) : "the stream refused a write");
+  return kExitBadInput;
 }
 
 }  // namespace
@@ -134,27 +167,45 @@ int main(int argc, char** argv) {
   OptimizeCommand optimize;  // `optimize` (optimize_command.cpp)
   add_optimize_command(app, optimize);
 
+  int code = kExitUsage;
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     // help and version are "errors" with code 0; anything else is a usage error
-    return app.exit(e) == 0 ? kExitOk : kExitUsage;
+    code = app.exit(e) == 0 ? kExitOk : kExitUsage;
+    return finish_stdout(code);
   }
 
   // the subcommand; bad input becomes one line on stderr and exit code 3
   try {
-    if (run_app->parsed()) return run_command(run);
-    if (cal_app->parsed()) return calibrate_command(cal);
-    if (sweep.parsed()) return sweep.run();
-    if (report.parsed()) return report.run();
-    if (study.parsed()) return study.run();
-    if (optimize.parsed()) return optimize.run();
+    refuse_empty_paths(app);
+    if (run_app->parsed()) code = run_command(run);
+    else if (cal_app->parsed()) code = calibrate_command(cal);
+    else if (sweep.parsed()) code = sweep.run();
+    else if (report.parsed()) code = report.run();
+    else if (study.parsed()) code = study.run();
+    else if (optimize.parsed()) code = optimize.run();
+  } catch (const jibsim::Interrupted& e) {
+    print_stderr("jibsim: interrupted: {}; temporaries removed\n", e.what());
+    code = StopSignals::exit_code();
   } catch (const jibsim::InputError& e) {
-    fmt::print(stderr, "jibsim: error: {}\n", e.what());
-    return kExitBadInput;
+    // an error that a stop request caused (a run cut short) is the interruption
+    if (StopSignals::requested()) {
+      print_stderr("jibsim: interrupted: {}\n", e.what());
+      return finish_stdout(StopSignals::exit_code());
+    }
+    print_stderr("jibsim: error: {}\n", e.what());
+    code = kExitBadInput;
+  } catch (const std::bad_alloc&) {
+    // a run keeps its whole trajectory: what did not fit is the input's size
+    print_stderr("jibsim: error: out of memory: shorten solver.t_end or raise solver.output_dt "
+                 "(a run keeps every output row in memory, about 500 bytes each)\n");
+    code = kExitBadInput;
   } catch (const std::exception& e) {
-    fmt::print(stderr, "jibsim: internal error: {}\n", e.what());
-    return kExitInternal;
+    // a write to stdout that fmt refused is the output's fault, not a bug
+    if (std::ferror(stdout)) return finish_stdout(kExitOk);
+    print_stderr("jibsim: internal error: {}\n", e.what());
+    code = kExitInternal;
   }
-  return kExitUsage;
+  return finish_stdout(code);
 }

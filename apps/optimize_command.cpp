@@ -24,6 +24,8 @@
 #include <fmt/format.h>
 
 #include "commands.hpp"
+#include "output_directory.hpp"
+#include "console.hpp"
 #include "jibsim/error.hpp"
 #include "jibsim/io/external_program.hpp"
 #include "jibsim/io/file_set.hpp"
@@ -108,7 +110,7 @@ class Progress {
     if (done < total && now - last_ < std::chrono::milliseconds(100)) return;
     last_ = now;
     const double elapsed = std::chrono::duration<double>(now - start_).count();
-    fmt::print(stderr, "\roptimize: {}/{} evaluations, best {}, {:.1f} s ", done, total,
+    print_stderr("\roptimize: {}/{} evaluations, best {}, {:.1f} s ", done, total,
                std::isfinite(best) ? fmt::format("{:.6g}", best) : std::string("(none feasible)"), elapsed);
   }
 
@@ -175,6 +177,20 @@ optimize::Options merged_options(const OptimizeOptions& o, io::Problem& file) {
   return opt;
 }
 
+// the longest run of the search, the baseline probe of 2 T + 2 s (optimize.cpp), keeps
+// every output row in memory: a target time whose probe would hold more than
+// solver.max_samples rows is refused before anything is allocated
+void check_target_time(const Scenario& base, const optimize::Options& opt) {
+  if (opt.has_target || !(opt.target_time > 0.0)) return;  // the library words the rest
+  const double longest = (double(base.solver.max_samples) - 1.0) * base.solver.output_dt;
+  const double bound = std::floor(0.5 * (longest - 2.0) * 1e3) / 1e3;  // [s], to the millisecond below
+  if (opt.target_time > bound)
+    throw InputError("--target-time", "target_time", fmt::format("{}", opt.target_time),
+                     fmt::format("must be at most {} s: the baseline run of 2 T + 2 s would keep more than "
+                                 "solver.max_samples = {} rows at solver.output_dt = {} s",
+                                 bound, base.solver.max_samples, base.solver.output_dt));
+}
+
 }  // namespace
 
 int optimize_command(const OptimizeOptions& o) {
@@ -190,11 +206,12 @@ int optimize_command(const OptimizeOptions& o) {
   optimize::Options opt = merged_options(o, file);
   opt.stop_flag = StopSignals::flag();
   try {
+    check_target_time(base, opt);
     optimize::check(base, opt);
   } catch (const InputError& e) {
     throw file.attributed(e);
   }
-  prepare_output_dir(o.output_dir);
+  const OutputDirectory out(o.output_dir);  // locked until the command ends
 
   Progress bar;
   const bool tty = ::isatty(STDERR_FILENO);
@@ -206,7 +223,7 @@ int optimize_command(const OptimizeOptions& o) {
       throw file.attributed(e);
     }
   }();
-  if (tty) fmt::print(stderr, "\n");
+  if (tty) print_stderr("\n");
 
   // the outputs as one set
   const fs::path dir = o.output_dir;
@@ -235,7 +252,7 @@ int optimize_command(const OptimizeOptions& o) {
 
   if (r.status == "interrupted") return StopSignals::exit_code();
   if (r.status == "infeasible") {
-    fmt::print(stderr, "jibsim: optimize: infeasible: {}\n", r.message);
+    print_stderr("jibsim: optimize: infeasible: {}\n", r.message);
     return kExitEndedEarly;
   }
   return kExitOk;
@@ -284,8 +301,9 @@ void add_optimize_command(CLI::App& app, OptimizeCommand& c) {
   a->add_option("--t-end", o.t_end, "End of every run [s] instead of the automatic one")->option_text("T");
   a->add_option("--starts", o.starts, "Starting points (start 0 at X0 or the box centre)")->option_text("N [4]");
   a->add_option("--threads", o.threads, "Worker threads, one start each")->option_text("T [all cores]")
-      ->check(CLI::NonNegativeNumber);
-  a->add_option("--seed", o.seed, "Seed of the starting points and of NLopt")->option_text("S [0]");
+      ->check(whole_number_in(0, kMaxThreads));
+  a->add_option("--seed", o.seed, "Seed of the starting points and of NLopt")->option_text("S [0]")
+      ->check(whole_number_in(0, INT64_MAX));  // NLopt's seed is below 2^63
   a->add_option("--max-evals", o.max_evals, "Simulations over all starts, split evenly")->option_text("N [400]");
   a->add_option("--max-time", o.max_time, "Wall-time budget [s]")->option_text("T [none]");
   a->add_option("--xtol", o.xtol, "Stop a start when its step is below XTOL times the box width")->option_text("X [1e-4]");

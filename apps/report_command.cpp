@@ -7,6 +7,9 @@
 
 #include <fmt/format.h>
 
+#include "console.hpp"
+#include "output_directory.hpp"
+#include "stop_signals.hpp"
 #include "jibsim/io/report.hpp"
 
 namespace jibsim::cli {
@@ -45,13 +48,15 @@ void write_run_report(const std::string& dir, std::size_t max_frames, std::size_
   // the drawing must reproduce the simulated cylinder lengths
   constexpr double kDrawingTolerance = 1e-6;  // [m]; the CSV carries 10 significant digits
   if (r.max_u1_error > kDrawingTolerance || r.max_u2_error > kDrawingTolerance)
-    fmt::print(stderr,
+    print_stderr(
                "jibsim: warning: the drawn cylinders differ from the CSV's lengths by up to "
                "{:.3g} m (U1) and {:.3g} m (U2): was the CSV edited?\n",
                r.max_u1_error, r.max_u2_error);
 }
 
 int ReportCommand::run() const {
+  StopSignals signals;  // SIGINT / SIGTERM end gnuplot: jibsim::Interrupted
+  const OutputDirectory out(dir, OutputDirectory::Create::no);  // locked while the report is written
   write_run_report(dir, max_frames, max_points);
   return kExitOk;
 }

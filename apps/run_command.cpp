@@ -17,11 +17,14 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.hpp"
+#include "console.hpp"
 #include "jibsim/error.hpp"
+#include "jibsim/io/external_program.hpp"
 #include "jibsim/io/file_set.hpp"
 #include "jibsim/io/writers.hpp"
 #include "jibsim/metrics.hpp"
 #include "jibsim/simulate.hpp"
+#include "output_directory.hpp"
 #include "report_command.hpp"
 #include "stop_signals.hpp"
 
@@ -56,6 +59,20 @@ void print_paper_table(const std::vector<PaperRow>& rows) {
   }
 }
 
+// a report of an earlier run in DIR (report.html, figures/*.svg|png) would look like
+// the report of the files just written: it goes, and figures/ with it when emptied
+void remove_stale_report(const fs::path& dir) {
+  std::error_code ec;
+  fs::remove(dir / "report.html", ec);
+  const fs::path figures = dir / "figures";
+  if (!fs::is_directory(figures, ec)) return;
+  for (const auto& entry : fs::directory_iterator(figures, ec)) {
+    const std::string ext = entry.path().extension().string();
+    if (ext == ".svg" || ext == ".png") fs::remove(entry.path(), ec);
+  }
+  fs::remove(figures, ec);  // only when empty
+}
+
 }  // namespace
 
 int run_command(const RunOptions& options) {
@@ -64,7 +81,8 @@ int run_command(const RunOptions& options) {
 
   // the scenario and the output directory, both checked before the run
   const Scenario scenario = load_scenario(options.scenario_path, options.overrides);
-  prepare_output_dir(options.output_dir);
+  if (options.report) io::require_program(io::gnuplot_program());  // before the run, not after
+  const OutputDirectory out(options.output_dir);  // locked until the command ends
   const std::string csv_path = (fs::path(options.output_dir) / "trajectory.csv").string();
   const std::string json_path = (fs::path(options.output_dir) / "summary.json").string();
 
@@ -76,7 +94,7 @@ int run_command(const RunOptions& options) {
   // interrupted: nothing is written
   if (StopSignals::requested() || result.status.reason == StopReason::interrupted) {
     const int sig = StopSignals::exit_code() - 128;
-    fmt::print(stderr, "jibsim: interrupted at t = {} s; no output written\n",
+    print_stderr("jibsim: interrupted at t = {} s; no output written\n",
                short_number(result.status.t));
     return 128 + sig;
   }
@@ -87,6 +105,7 @@ int run_command(const RunOptions& options) {
       {csv_path, io::trajectory_csv_writer(result.samples)},
       {json_path, summary.dump(2) + "\n"},
   });
+  remove_stale_report(options.output_dir);
 
   // what happened
   const RunStatus& st = result.status;
@@ -116,13 +135,22 @@ int run_command(const RunOptions& options) {
                input * 1e-3, heat * 1e-3, input > 0.0 ? 100.0 * heat / input : NAN, energy.work * 1e-3);
 
   // what the model does not cover, if the run got there
-  for (const auto& w : summary["warnings"]) fmt::print(stderr, "jibsim: warning: {}\n", w.get<std::string>());
+  for (const auto& w : summary["warnings"]) print_stderr("jibsim: warning: {}\n", w.get<std::string>());
 
-  // --report: the figures and report.html from the files just written
-  if (options.report) write_run_report(options.output_dir);
+  // --report: the figures and report.html from the files just written; a failure
+  // here keeps them (exit 5), an interruption is the caller's
+  if (options.report) {
+    try {
+      write_run_report(options.output_dir);
+    } catch (const InputError& e) {
+      if (StopSignals::requested()) throw;
+      print_stderr("jibsim: error: {}\njibsim: the run's files are written, the report is not\n", e.what());
+      return kExitReportFailed;
+    }
+  }
 
   if (!st.ok()) {
-    fmt::print(stderr, "jibsim: run ended early at t = {} s: {}\n", short_number(st.t),
+    print_stderr("jibsim: run ended early at t = {} s: {}\n", short_number(st.t),
                st.message);
     return kExitEndedEarly;
   }

@@ -1,6 +1,8 @@
 // stop_signals.cpp - the one signal handler of the tool: it only sets two flags.
 #include "stop_signals.hpp"
 
+#include "jibsim/io/external_program.hpp"
+
 namespace jibsim::cli {
 
 namespace {
@@ -21,9 +23,11 @@ StopSignals::StopSignals() {
   sigemptyset(&action.sa_mask);
   sigaction(SIGINT, &action, &old_int_);
   sigaction(SIGTERM, &action, &old_term_);
+  io::set_stop_flag(&g_stop);  // a running gnuplot is ended too
 }
 
 StopSignals::~StopSignals() {
+  io::set_stop_flag(nullptr);
   sigaction(SIGINT, &old_int_, nullptr);
   sigaction(SIGTERM, &old_term_, nullptr);
 }

@@ -19,6 +19,8 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.hpp"
+#include "output_directory.hpp"
+#include "stop_signals.hpp"
 #include "jibsim/error.hpp"
 #include "jibsim/io/file_set.hpp"
 #include "jibsim/io/study_output.hpp"
@@ -44,6 +46,7 @@ std::vector<std::string> split_names(const std::vector<std::string>& given) {
 }  // namespace
 
 int study_command(const StudyOptions& o) {
+  StopSignals signals;  // SIGINT / SIGTERM: jibsim::Interrupted, nothing written
   const Scenario base = load_scenario(o.scenario_path, o.overrides);
 
   // the study's options; a target coordinate not given comes from the all-at-once motion
@@ -57,12 +60,13 @@ int study_command(const StudyOptions& o) {
   so.settle = o.settle;
   so.stagger_delays = o.stagger;
   so.strategies = split_names(o.strategies);
+  so.stop_flag = StopSignals::flag();
   const study::StudyResult r = study::run_study(base, so);
 
   // the files, all or none
-  prepare_output_dir(o.output_dir);
-  const std::string figures = (fs::path(o.output_dir) / "figures").string();
-  prepare_output_dir(figures);
+  const OutputDirectory out(o.output_dir);  // locked until the command ends
+  const OutputDirectory figures((fs::path(o.output_dir) / "figures").string(), OutputDirectory::Create::yes,
+                                OutputDirectory::Lock::no);
   const io::StudyFigure fig = io::study_figure(r, "", o.output_dir);
   const fs::path d(o.output_dir);
   io::write_files_atomically({

@@ -20,6 +20,8 @@
 #include <fmt/format.h>
 
 #include "commands.hpp"
+#include "output_directory.hpp"
+#include "console.hpp"
 #include "jibsim/error.hpp"
 #include "jibsim/io/scenario_toml.hpp"
 #include "jibsim/sweep.hpp"
@@ -56,9 +58,9 @@ class ProgressBar {
     const double eta = rate > 0 ? (total - done) / rate : 0.0;
     constexpr int kWidth = 30;
     const int filled = total > 0 ? static_cast<int>(kWidth * done / total) : kWidth;
-    fmt::print(stderr, "\r[{:#<{}}{:<{}}] {}/{} cases, {} failed, {:.1f} cases/s, eta {:.0f} s ",
+    print_stderr("\r[{:#<{}}{:<{}}] {}/{} cases, {} failed, {:.1f} cases/s, eta {:.0f} s ",
                "", filled, "", kWidth - filled, done, total, failed, rate, eta);
-    if (done == total) fmt::print(stderr, "\n");
+    if (done == total) print_stderr("\n");
   }
 
  private:
@@ -101,11 +103,12 @@ int sweep_command(const SweepOptions& o) {
   if (::isatty(STDERR_FILENO)) run.progress = [&bar](long done, long total, long failed) {
     bar.update(done, total, failed);
   };
+  const OutputDirectory out(o.output_dir);  // locked until the command ends
   const sweep::RunSummary s = sweep::run_sweep(d, o.output_dir, run);
 
   if (!s.complete) {
     const int sig = StopSignals::exit_code() - 128;
-    fmt::print(stderr,
+    print_stderr(
                "\njibsim: sweep interrupted: {} of {} cases of shard {} done; rerun the same "
                "command to resume\n",
                s.resumed + s.ran, s.shard_cases, o.shard);
@@ -119,6 +122,7 @@ int sweep_command(const SweepOptions& o) {
 }
 
 int sweep_merge_command(const SweepMergeOptions& o) {
+  const OutputDirectory out(o.output_dir);  // locked until the command ends
   const long rows = sweep::merge(o.dirs, o.output_dir);
   fmt::print("jibsim: merged {} directories, {} cases; wrote {}/results.csv\n", o.dirs.size(),
              rows, o.output_dir);
@@ -152,13 +156,14 @@ void add_sweep_commands(CLI::App& app, SweepCommands& c) {
       ->check(spec_check(sweep::parse_random_axis, "random"));
   s->add_option("--samples", o.samples, "Random draws per grid point")->option_text("N [0]");
   s->add_option("--seed", o.seed, "Seed of the random draws (same seed, same cases)")
-      ->option_text("S [0]");
+      ->option_text("S [0]")
+      ->check(whole_number_in(0, UINT64_MAX));
   s->add_option("--set", o.overrides, "Override a key of the base, e.g. --set solver.t_end=5")
       ->option_text("KEY=VALUE")
       ->allow_extra_args(false);
   s->add_option("--threads", o.threads, "Worker threads (one simulation each)")
       ->option_text("T [all cores]")
-      ->check(CLI::NonNegativeNumber);
+      ->check(whole_number_in(0, kMaxThreads));
   s->add_option("--shard", o.shard,
                 "Run only the cases k with k mod N == I; 0-based, 0 <= I < N\n"
                 "(Slurm: --array=0-(N-1) with $SLURM_ARRAY_TASK_ID/$SLURM_ARRAY_TASK_COUNT)")
