@@ -1,0 +1,406 @@
+// test_robustness.cpp - the second round of hostile inputs and faults (issue 17,
+// docs/ROBUSTNESS.md "The catalogue"): deep keys, closed and full standard streams,
+// empty and odd paths, locked and stale output directories, signals while gnuplot or
+// a study runs, and command-line numbers out of range.
+//
+// Every test runs the real binary (JIBSIM_BINARY) as a user would and checks the exit
+// code, the message and the files left behind.
+#include <gtest/gtest.h>
+
+#include <signal.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "support.hpp"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+using jibsim::test::Outcome;
+using jibsim::test::outcome_of;
+using jibsim::test::quoted;
+using jibsim::test::read_text;
+using jibsim::test::write_text;
+
+// a run short enough for a test: 0.2 s of the paper's motion
+const std::string kShort = "--set solver.t_end=0.2";
+// a run that goes on until it is stopped: every valve shut, the cargo swinging
+const std::vector<std::string> kEndless = {
+    "--set", "solver.t_end=20000", "--set", "solver.output_dt=0.1", "--set", "initial.nu=0.3",
+    "--set", "cylinder1.spool=[[0.0, 0.0]]", "--set", "cylinder2.spool=[[0.0, 0.0]]",
+    "--set", "cylinder3.spool=[[0.0, 0.0]]"};
+
+class Robustness : public jibsim::test::DirectoryTest {
+ protected:
+  Robustness() : DirectoryTest("jibsim_robust_") {}
+
+  // `jibsim ARGS` with the shell redirections REDIRECT instead of the captured ones;
+  // what it wrote to a captured stream is in the outcome
+  Outcome jibsim_raw(const std::string& args, const std::string& redirect) const {
+    const fs::path out = dir_ / "stdout.txt", err = dir_ / "stderr.txt";
+    const std::string cmd = quoted(JIBSIM_BINARY) + " " + args + " " + redirect;
+    return outcome_of(std::system(cmd.c_str()), out, err);
+  }
+  std::string out_file() const { return quoted((dir_ / "stdout.txt").string()); }
+  std::string err_file() const { return quoted((dir_ / "stderr.txt").string()); }
+
+  // the names in a directory, "" when there is none
+  static std::vector<std::string> names_in(const fs::path& dir) {
+    std::vector<std::string> names;
+    std::error_code ec;
+    if (fs::is_directory(dir, ec))
+      for (const auto& e : fs::directory_iterator(dir)) names.push_back(e.path().filename().string());
+    return names;
+  }
+
+  // `jibsim ARGS...` started in a process group of its own, stdout and stderr to files
+  pid_t start(const std::vector<std::string>& args, const std::string& env_gnuplot = "") const {
+    const std::string out = (dir_ / "stdout.txt").string(), err = (dir_ / "stderr.txt").string();
+    const pid_t pid = fork();
+    if (pid == 0) {
+      setpgid(0, 0);
+      if (!env_gnuplot.empty()) setenv("JIBSIM_GNUPLOT", env_gnuplot.c_str(), 1);
+      std::freopen(out.c_str(), "w", stdout);
+      std::freopen(err.c_str(), "w", stderr);
+      std::vector<char*> argv{const_cast<char*>(JIBSIM_BINARY)};
+      for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+      argv.push_back(nullptr);
+      execv(JIBSIM_BINARY, argv.data());
+      std::_Exit(127);
+    }
+    setpgid(pid, pid);
+    return pid;
+  }
+
+  // waits for a path to appear, at most `seconds`
+  static bool wait_for(const fs::path& p, double seconds) {
+    const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
+    while (!fs::exists(p)) {
+      if (std::chrono::steady_clock::now() > until) return false;
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+    return true;
+  }
+
+  // the exit code of a started child, -128 - signal when a signal ended it
+  static int wait_exit(pid_t pid) {
+    int status = 0;
+    if (waitpid(pid, &status, 0) != pid) return -1;
+    return WIFEXITED(status) ? WEXITSTATUS(status) : -128 - WTERMSIG(status);
+  }
+
+  // a stand-in for gnuplot: a shell script that writes its pid to DIR/gnuplot.pid and
+  // then does `body`
+  fs::path fake_gnuplot(const std::string& body) const {
+    const fs::path p = dir_ / "fake-gnuplot";
+    write_text(p, "#!/bin/sh\necho $$ > " + quoted((dir_ / "gnuplot.pid").string()) + "\n" + body + "\n");
+    fs::permissions(p, fs::perms::owner_all);
+    return p;
+  }
+  bool gnuplot_still_runs() const {
+    const std::string pid = read_text(dir_ / "gnuplot.pid");
+    return !pid.empty() && ::kill(std::stoi(pid), 0) == 0;
+  }
+};
+
+// true when no name in the list holds `part`
+bool none_holds(const std::vector<std::string>& names, const std::string& part) {
+  for (const std::string& n : names)
+    if (n.find(part) != std::string::npos) return false;
+  return true;
+}
+
+}  // namespace
+
+// ---------------------------------------------------------------------------------------
+// 1: keys of tens of thousands of parts are refused before toml++ recurses into them
+
+TEST_F(Robustness, DottedKeyOf40000PartsIsRefused) {
+  std::string key = "a";
+  for (int i = 0; i < 40000; ++i) key += ".a";
+  const fs::path out = dir_ / "out";
+  for (const std::string& text : {key + " = 1\n", "format_version = 1\n[" + key + "]\n"}) {
+    write_text(dir_ / "case.toml", text);
+    const Outcome r = jibsim("run " + quoted((dir_ / "case.toml").string()) + " -o " + quoted(out.string()));
+    EXPECT_EQ(r.code, 3) << r.err;
+    EXPECT_NE(r.err.find("case.toml: a.a.a.a"), std::string::npos) << r.err.substr(0, 300);
+    EXPECT_NE(r.err.find("a dotted key of 40001 parts at line"), std::string::npos) << r.err.substr(0, 300);
+    EXPECT_LT(r.err.size(), 300u) << "the key is cut in the message";
+    EXPECT_FALSE(fs::exists(out));
+  }
+  // the same in an inline table given to --set
+  const Outcome r = jibsim("run -o " + quoted(out.string()) + " --set " + quoted("crane.m1={" + key + "=1}"));
+  EXPECT_EQ(r.code, 3) << r.err.substr(0, 300);
+  EXPECT_EQ(r.err.rfind("jibsim: error: --set: a.a.a", 0), 0u) << r.err.substr(0, 300);
+  EXPECT_FALSE(fs::exists(out));
+}
+
+TEST_F(Robustness, KeysOfTheFormatAndFloatsPassTheBound) {
+  // dots in strings, comments and numbers are no key parts
+  write_text(dir_ / "case.toml",
+             "format_version = 1\nname = \"a.b.c.d.e.f.g.h.i.j.k.l.m.n.o.p.q.r\" # a.b.c.d.e.f.g.h.i.j.k.l.m.n.o.p.q\n"
+             "[crane]\nm1 = 350.0\n[cylinder1]\nspool = [[0.0, 0.0], [0.1, 1.0], [0.2, 0.5], [0.3, 0.25], [0.4, 0.125],"
+             " [0.5, 0.0625], [0.6, 0.0], [0.7, 0.0], [0.8, 0.0], [0.9, 0.0], [1.0, 0.0], [1.1, 0.0], [1.2, 0.0],"
+             " [1.3, 0.0], [1.4, 0.0], [1.5, 0.0], [1.6, 0.0], [1.7, 0.0]]\n"
+             "[solver]\nt_end = 0.2\n");
+  const Outcome r = jibsim("run " + quoted((dir_ / "case.toml").string()) + " -o " + quoted((dir_ / "out").string()));
+  EXPECT_EQ(r.code, 0) << r.err;
+}
+
+// ---------------------------------------------------------------------------------------
+// 2, 22: a closed or full stderr keeps the exit code; a full stdout is an error
+
+TEST_F(Robustness, ClosedOrFullStderrKeepsTheExitCode) {
+  const std::string out = quoted((dir_ / "out").string());
+  for (const std::string& redirect : {std::string("2>&-"), std::string("2>/dev/full")}) {
+    SCOPED_TRACE(redirect);
+    // bad input, a run that ends early, and a good run
+    EXPECT_EQ(jibsim_raw("run --set crane.m1=-1 -o " + out, ">/dev/null " + redirect).code, 3);
+    EXPECT_EQ(jibsim_raw("run --set solver.max_steps=5 -o " + out, ">/dev/null " + redirect).code, 4);
+    EXPECT_EQ(jibsim_raw("run " + kShort + " -o " + out, ">/dev/null " + redirect).code, 0);
+  }
+}
+
+TEST_F(Robustness, FullOrClosedStdoutIsAnErrorExit) {
+  const std::string out = quoted((dir_ / "out").string());
+  Outcome r = jibsim_raw("run " + kShort + " -o " + out, ">/dev/full 2>" + err_file());
+  EXPECT_EQ(r.code, 3);
+  EXPECT_EQ(r.err, "jibsim: error: <stdout>: write failed: No space left on device\n");
+  r = jibsim_raw("run " + kShort + " -o " + out, ">&- 2>" + err_file());
+  EXPECT_EQ(r.code, 3);
+  EXPECT_EQ(r.err.rfind("jibsim: error: <stdout>: write failed: ", 0), 0u) << r.err;
+  // help text too
+  r = jibsim_raw("--help", ">/dev/full 2>" + err_file());
+  EXPECT_EQ(r.code, 3) << r.err;
+}
+
+// ---------------------------------------------------------------------------------------
+// 4, 16: one writer per output directory; nothing left by a refused or stopped command
+
+TEST_F(Robustness, SecondCommandOnALockedDirectoryIsRefused) {
+  const fs::path out = dir_ / "out";
+  std::vector<std::string> args{"run", "-o", out.string()};
+  args.insert(args.end(), kEndless.begin(), kEndless.end());
+  const pid_t first = start(args);
+  ASSERT_TRUE(wait_for(out, 10.0));
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+
+  // the second run is refused at once and leaves the first one's directory alone
+  const Outcome r = jibsim("run " + kShort + " -o " + quoted(out.string()));
+  EXPECT_EQ(r.code, 3);
+  EXPECT_EQ(r.err, "jibsim: error: " + out.string() +
+                       ": output: another jibsim command is writing to this directory; wait for it to end "
+                       "or choose another\n");
+  EXPECT_TRUE(fs::is_directory(out));
+
+  // the first, stopped, leaves no empty directory either
+  kill(first, SIGTERM);
+  EXPECT_EQ(wait_exit(first), 143);
+  EXPECT_FALSE(fs::exists(out)) << "the stopped run's empty directory is removed";
+}
+
+TEST_F(Robustness, RefusedOptimizeLeavesNoDirectory) {
+  const fs::path out = dir_ / "deep" / "opt";
+  for (const std::string& bad : {"--target-time 0", "--target-time -1", "--target 3:3:9"}) {
+    SCOPED_TRACE(bad);
+    const Outcome r = jibsim("optimize -o " + quoted(out.string()) +
+                             " --vary cylinder1.start=0:0.5 --max-evals 8 --starts 1 " + bad);
+    EXPECT_EQ(r.code, 3) << r.err;
+    EXPECT_FALSE(fs::exists(dir_ / "deep")) << "the directories made for it are gone";
+  }
+}
+
+TEST_F(Robustness, TargetTimeBeyondTheRowLimitIsRefusedBeforeAllocating) {
+  const fs::path out = dir_ / "opt";
+  for (const std::string& t : {"1e6", "3e4"}) {
+    const Outcome r = jibsim("optimize -o " + quoted(out.string()) + " --vary cylinder1.start=0:0.5 --target-time " + t);
+    EXPECT_EQ(r.code, 3) << r.err;
+    EXPECT_NE(r.err.find("--target-time: target_time = " + std::string(t == std::string("1e6") ? "1000000" : "30000") +
+                         ": must be at most 9998.999 s: the baseline run of 2 T + 2 s would keep more than "
+                         "solver.max_samples = 20000000 rows at solver.output_dt = 0.001 s"),
+              std::string::npos)
+        << r.err;
+    EXPECT_FALSE(fs::exists(out));
+  }
+}
+
+// ---------------------------------------------------------------------------------------
+// 3: sweep-merge into a directory that holds another sweep
+
+// ---------------------------------------------------------------------------------------
+// 5, 9: no stale report beside new results; a report that cannot be made
+
+TEST_F(Robustness, NewRunRemovesTheOldReport) {
+  const fs::path out = dir_ / "out";
+  fs::create_directories(out / "figures");
+  write_text(out / "report.html", "<html>an earlier run</html>");
+  write_text(out / "figures" / "fig3_angles.svg", "<svg/>");
+  write_text(out / "figures" / "fig3_angles.png", "png");
+  const Outcome r = jibsim("run " + kShort + " -o " + quoted(out.string()));
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_FALSE(fs::exists(out / "report.html"));
+  EXPECT_FALSE(fs::exists(out / "figures"));
+  EXPECT_TRUE(fs::exists(out / "trajectory.csv"));
+}
+
+TEST_F(Robustness, ReportWithoutGnuplotWritesNothing) {
+  const fs::path out = dir_ / "out";
+  const Outcome r = jibsim("run " + kShort + " --report -o " + quoted(out.string()), "JIBSIM_GNUPLOT=/nonexistent/gnuplot");
+  EXPECT_EQ(r.code, 3);
+  EXPECT_EQ(r.err, "jibsim: error: gnuplot: program = /nonexistent/gnuplot: not found; install the Debian "
+                   "package gnuplot-nox (scripts/setup.sh does)\n");
+  EXPECT_FALSE(fs::exists(out));
+  // not on PATH either
+  const Outcome p = jibsim("run " + kShort + " --report -o " + quoted(out.string()), "PATH=/nonexistent");
+  EXPECT_EQ(p.code, 3) << p.err;
+  EXPECT_FALSE(fs::exists(out));
+}
+
+TEST_F(Robustness, FailingReportAfterTheRunExitsFive) {
+  const fs::path out = dir_ / "out";
+  const fs::path gp = fake_gnuplot("echo 'plot: broken' >&2\nexit 1");
+  const Outcome r = jibsim("run " + kShort + " --report -o " + quoted(out.string()), "JIBSIM_GNUPLOT=" + quoted(gp.string()));
+  EXPECT_EQ(r.code, 5);
+  EXPECT_NE(r.err.find("gnuplot: program = " + gp.string() + ": failed (exit code 1):\n  plot: broken\n"),
+            std::string::npos)
+      << r.err;
+  EXPECT_NE(r.err.find("jibsim: the run's files are written, the report is not\n"), std::string::npos) << r.err;
+  EXPECT_TRUE(fs::exists(out / "trajectory.csv"));
+  EXPECT_TRUE(fs::exists(out / "summary.json"));
+  EXPECT_FALSE(fs::exists(out / "report.html"));
+  EXPECT_TRUE(none_holds(names_in(out), ".tmp"));
+}
+
+// ---------------------------------------------------------------------------------------
+// 7, 8, 10: signals while gnuplot runs or hangs, and during a study
+
+TEST_F(Robustness, SignalWhileGnuplotHangsEndsItAndCleansUp) {
+  // a gnuplot that ignores SIGTERM and never ends; SIGTERM to jibsim alone, then SIGINT
+  // to the whole process group as a terminal's Ctrl-C does
+  const fs::path gp = fake_gnuplot("trap '' TERM INT\nwhile :; do sleep 0.05; done");
+  for (const int sig : {SIGTERM, SIGINT}) {
+    SCOPED_TRACE(sig);
+    const fs::path out = dir_ / ("out" + std::to_string(sig));
+    fs::remove(dir_ / "gnuplot.pid");
+    const pid_t pid = start({"run", "--set", "solver.t_end=0.2", "--report", "-o", out.string()}, gp.string());
+    ASSERT_TRUE(wait_for(dir_ / "gnuplot.pid", 30.0));
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    const auto t0 = std::chrono::steady_clock::now();
+    if (sig == SIGTERM) kill(pid, sig);
+    else kill(-pid, sig);
+    EXPECT_EQ(wait_exit(pid), 128 + sig);
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    EXPECT_LT(seconds, 5.0) << "SIGTERM, a grace second, SIGKILL";
+    EXPECT_FALSE(gnuplot_still_runs());
+    EXPECT_NE(read_text(dir_ / "stderr.txt").find("jibsim: interrupted: "), std::string::npos)
+        << read_text(dir_ / "stderr.txt");
+    // the run's files are written; no report and no temporary directory
+    EXPECT_TRUE(fs::exists(out / "trajectory.csv"));
+    EXPECT_FALSE(fs::exists(out / "report.html"));
+    EXPECT_TRUE(none_holds(names_in(out), ".figures.tmp"));
+  }
+}
+
+TEST_F(Robustness, InterruptedStudyExitsWithTheSignalAndLeavesNothing) {
+  for (const int sig : {SIGINT, SIGTERM}) {
+    SCOPED_TRACE(sig);
+    const fs::path out = dir_ / ("study" + std::to_string(sig));
+    const pid_t pid = start({"study", "combinations", "-o", out.string(), "--settle", "200"});
+    std::this_thread::sleep_for(std::chrono::milliseconds(700));
+    kill(pid, sig);
+    EXPECT_EQ(wait_exit(pid), 128 + sig);
+    EXPECT_NE(read_text(dir_ / "stderr.txt").find("jibsim: interrupted: "), std::string::npos)
+        << read_text(dir_ / "stderr.txt");
+    EXPECT_FALSE(fs::exists(out));
+    EXPECT_TRUE(none_holds(names_in(dir_), ".study-figure"));
+  }
+}
+
+// ---------------------------------------------------------------------------------------
+// 13, 18, 19, 21: file names and files that hold no scenario
+
+TEST_F(Robustness, EmptyFileNameIsNoSuchFile) {
+  const std::string out = quoted((dir_ / "out").string());
+  for (const std::string& cmd : std::vector<std::string>{"run '' -o " + out, "calibrate ''", "run -o ''",
+                                                         "study combinations '' -o " + out}) {
+    SCOPED_TRACE(cmd);
+    const Outcome r = jibsim(cmd);
+    EXPECT_EQ(r.code, 3);
+    EXPECT_EQ(r.err.rfind("jibsim: error: '': no such file or directory (an empty name for ", 0), 0u) << r.err;
+    EXPECT_FALSE(fs::exists(dir_ / "out"));
+  }
+}
+
+TEST_F(Robustness, FileWithoutAnyKeyIsRefusedLikeAnEmptyOne) {
+  const fs::path out = dir_ / "out";
+  for (const std::string& text : {std::string(" \n\t\r\n"), std::string("# only a comment\n"),
+                                  std::string("\xEF\xBB\xBF"), std::string("\xEF\xBB\xBF  # c\n\n")}) {
+    write_text(dir_ / "case.toml", text);
+    const Outcome r = jibsim("run " + quoted((dir_ / "case.toml").string()) + " -o " + quoted(out.string()));
+    EXPECT_EQ(r.code, 3);
+    EXPECT_EQ(r.err, "jibsim: error: " + (dir_ / "case.toml").string() +
+                         ": file holds no key (only whitespace, comments or a byte-order mark)\n");
+    EXPECT_FALSE(fs::exists(out));
+  }
+}
+
+TEST_F(Robustness, SymlinkLoopAndTrailingSlashSayWhatTheyAre) {
+  fs::create_symlink(dir_ / "loop_b", dir_ / "loop_a");
+  fs::create_symlink(dir_ / "loop_a", dir_ / "loop_b");
+  write_text(dir_ / "file.toml", "format_version = 1\n");
+  const std::string out = quoted((dir_ / "out").string());
+  Outcome r = jibsim("run " + quoted((dir_ / "loop_a").string()) + " -o " + out);
+  EXPECT_EQ(r.code, 3);
+  EXPECT_EQ(r.err, "jibsim: error: " + (dir_ / "loop_a").string() +
+                       ": cannot be opened: Too many levels of symbolic links\n");
+  r = jibsim("run " + quoted((dir_ / "file.toml").string() + "/") + " -o " + out);
+  EXPECT_EQ(r.code, 3);
+  EXPECT_EQ(r.err, "jibsim: error: " + (dir_ / "file.toml").string() + "/: cannot be opened: Not a directory\n");
+  EXPECT_FALSE(fs::exists(dir_ / "out"));
+}
+
+TEST_F(Robustness, NegativeRetractedLengthNamesItsKey) {
+  const Outcome r = jibsim("run -o " + quoted((dir_ / "out").string()) + " --set cylinder1.retracted_length=-5");
+  EXPECT_EQ(r.code, 3);
+  EXPECT_EQ(r.err, "jibsim: error: --set: cylinder1.retracted_length = -5: must be >= 0\n");
+}
+
+// ---------------------------------------------------------------------------------------
+// 17, 20: command-line numbers out of range, with a readable bound
+
+TEST_F(Robustness, SeedOutOfRangeIsRefused) {
+  const std::string out = quoted((dir_ / "sweep").string());
+  for (const std::string& seed : {"-1", "99999999999999999999999", "1.5", "+3"}) {
+    SCOPED_TRACE(seed);
+    const Outcome r = jibsim("sweep -o " + out + " --grid crane.m4=400:500:2 --seed " + quoted(seed));
+    EXPECT_EQ(r.code, 2);
+    EXPECT_NE(r.err.find("expected a whole number from 0 to 18446744073709551615"), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(dir_ / "sweep"));
+  }
+  const Outcome r = jibsim("optimize -o " + out + " --vary cylinder1.start=0:1 --seed 9223372036854775808");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("expected a whole number from 0 to 9223372036854775807"), std::string::npos) << r.err;
+}
+
+TEST_F(Robustness, ThreadsOutOfRangeGiveAReadableBound) {
+  const std::string out = quoted((dir_ / "sweep").string());
+  for (const std::string& cmd : {"sweep -o " + out + " --grid crane.m4=400:500:2 --threads -2",
+                                 "optimize -o " + out + " --vary cylinder1.start=0:1 --threads -2",
+                                 "sweep -o " + out + " --grid crane.m4=400:500:2 --threads 5000"}) {
+    SCOPED_TRACE(cmd);
+    const Outcome r = jibsim(cmd);
+    EXPECT_EQ(r.code, 2);
+    EXPECT_NE(r.err.find("expected a whole number from 0 to 1024"), std::string::npos) << r.err;
+    EXPECT_LT(r.err.size(), 200u) << r.err;
+  }
+}
