@@ -28,6 +28,8 @@ OutputDirectory::OutputDirectory(const std::string& dir, Create create, Lock loc
     fs::create_directories(dir, ec);
     if (ec) throw InputError(dir, "output", "", "cannot create the output directory: " + ec.message());
   }
+  if (create == Create::no && !fs::exists(dir, ec))
+    throw InputError(dir, "", "", "no such directory");
   if (!fs::is_directory(dir, ec)) throw InputError(dir, "output", "", "not a directory");
   if (::access(dir.c_str(), W_OK | X_OK) != 0)
     throw InputError(dir, "output", "", "the output directory is not writable");

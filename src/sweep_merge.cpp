@@ -19,6 +19,32 @@ namespace jibsim::sweep {
 
 namespace fs = std::filesystem;
 
+namespace {
+
+// what `sweep` refuses too: a directory holding another sweep, a shard (whose journal
+// the merge would replace) or a journal without its sweep.json
+void refuse_other_sweep(const std::string& out_dir, const std::string& hash) {
+  const fs::path json_path = fs::path(out_dir) / "sweep.json";
+  if (!fs::exists(json_path)) {
+    if (fs::exists(fs::path(out_dir) / "journal.csv"))
+      throw InputError(out_dir, "journal.csv", "", "a journal without sweep.json; remove it or use a new directory");
+    return;
+  }
+  const nlohmann::json old = read_sweep_json(json_path, out_dir);
+  const std::string old_hash = old.value("hash", "");
+  if (old_hash != hash)
+    throw InputError(out_dir, "sweep.json", old_hash,
+                     "the directory holds another sweep (hash " + old_hash + ", this one " + hash +
+                         "); use a new directory or remove it");
+  if (!old.contains("merged_from"))
+    throw InputError(out_dir, "sweep.json", old_hash,
+                     fmt::format("the directory holds shard {}/{} of this sweep; merge into a new directory",
+                                 old.contains("shard") ? old["shard"].value("index", -1L) : -1L,
+                                 old.contains("shard") ? old["shard"].value("count", -1L) : -1L));
+}
+
+}  // namespace
+
 long merge(const std::vector<std::string>& dirs, const std::string& out_dir) {
   if (dirs.empty()) throw InputError("sweep-merge", "DIR", "", "no shard directories given");
   nlohmann::json first;
@@ -54,7 +80,7 @@ long merge(const std::vector<std::string>& dirs, const std::string& out_dir) {
     if (h != header) throw InputError(dir, "results.csv", "", "its header differs from " + dirs.front());
     std::vector<std::string> cols;
     io::split_csv(header, cols);
-    const RowFile f = read_rows(text, cols.size(), [&](long k) { return k >= 0 && k < n_cases; });
+    const RowFile f = read_rows(text, cols.size(), [&](long k, const std::vector<std::string>&) { return k >= 0 && k < n_cases; });
     if (f.valid_bytes != text.size())
       throw InputError(dir, "results.csv", "", "a malformed row after case " +
                        (f.rows.empty() ? std::string("(none)") : std::to_string(f.rows.rbegin()->first)));
@@ -77,7 +103,9 @@ long merge(const std::vector<std::string>& dirs, const std::string& out_dir) {
                                  "is a shard directory left out?", rows.size(), n_cases, missing));
   }
 
-  // the merged directory is itself a complete shard 0/1
+  // the merged directory is itself a complete shard 0/1: a new one, or an earlier merge
+  // of this sweep, never another sweep's or a shard's directory
+  refuse_other_sweep(out_dir, first.value("hash", ""));
   std::error_code ec;
   fs::create_directories(out_dir, ec);
   if (ec || !fs::is_directory(out_dir))

@@ -8,12 +8,14 @@
 // Definition, which is only read. Finished rows go to the journal under a mutex.
 #include "jibsim/sweep.hpp"
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <mutex>
 #include <vector>
 
 #include "io/sweep_journal.hpp"
+#include "jibsim/io/text.hpp"
 #include "thread_pool.hpp"
 
 namespace jibsim::sweep {
@@ -26,7 +28,16 @@ RunSummary run_sweep(const Definition& d, const std::string& dir, const RunOptio
   const std::string header = csv_header(d);
   const std::size_t n_inputs = varied_keys(d).size();
   const std::size_t n_fields = n_inputs + 1 + metric_columns().size();
-  auto in_shard = [&](long k) { return k >= 0 && k < n_cases && k % opt.shard_count == opt.shard_index; };
+  // a journal row is kept when it is of this shard, its inputs are those of its case
+  // (as csv_row writes them) and its status a name: an edited or damaged row is rerun
+  auto in_shard = [&](long k, const std::vector<std::string>& fields) {
+    if (!(k >= 0 && k < n_cases && k % opt.shard_count == opt.shard_index)) return false;
+    const std::vector<double> values = case_values(d, k);
+    for (std::size_t i = 0; i < n_inputs; ++i)
+      if (fields[1 + i] != io::csv_number(values[i])) return false;
+    const std::string& status = fields[1 + n_inputs];
+    return !status.empty() && std::all_of(status.begin(), status.end(), [](char c) { return (c >= 'a' && c <= 'z') || c == '_'; });
+  };
 
   // the directory and its journal: the rows of an earlier call are kept
   claim_directory(d, dir, hash, opt.shard_index, opt.shard_count);

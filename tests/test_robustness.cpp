@@ -404,3 +404,62 @@ TEST_F(Robustness, ThreadsOutOfRangeGiveAReadableBound) {
     EXPECT_LT(r.err.size(), 200u) << r.err;
   }
 }
+
+// ---------------------------------------------------------------------------------------
+// 3, 14, 15: sweep directories: a merge into another sweep, damaged or edited journal rows
+
+namespace {
+
+// `sweep` of two short cases (crane.m4 = 400, 500) into DIR with extra arguments
+std::string two_case_sweep(const fs::path& dir, const std::string& extra = "") {
+  return "sweep -o " + quoted(dir.string()) + " --grid crane.m4=400:500:2 --set solver.t_end=0.1 --threads 1 " + extra;
+}
+
+}  // namespace
+
+TEST_F(Robustness, SweepMergeIntoAnotherSweepIsRefused) {
+  ASSERT_EQ(jibsim(two_case_sweep(dir_ / "s0", "--shard 0/2")).code, 0);
+  ASSERT_EQ(jibsim(two_case_sweep(dir_ / "s1", "--shard 1/2")).code, 0);
+  ASSERT_EQ(jibsim("sweep -o " + quoted((dir_ / "other").string()) + " --grid crane.m4=300:350:2 --set solver.t_end=0.1").code, 0);
+  const std::string other_json = read_text(dir_ / "other" / "sweep.json");
+  const std::string shards = quoted((dir_ / "s0").string()) + " " + quoted((dir_ / "s1").string());
+
+  // another sweep's directory, and a shard's own
+  Outcome r = jibsim("sweep-merge " + shards + " -o " + quoted((dir_ / "other").string()));
+  EXPECT_EQ(r.code, 3);
+  EXPECT_NE(r.err.find("other: sweep.json = "), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find(": the directory holds another sweep (hash "), std::string::npos) << r.err;
+  EXPECT_EQ(read_text(dir_ / "other" / "sweep.json"), other_json);
+  r = jibsim("sweep-merge " + shards + " -o " + quoted((dir_ / "s0").string()));
+  EXPECT_EQ(r.code, 3);
+  EXPECT_NE(r.err.find("the directory holds shard 0/2 of this sweep; merge into a new directory"), std::string::npos) << r.err;
+
+  // a new directory, and the same merge again into it
+  EXPECT_EQ(jibsim("sweep-merge " + shards + " -o " + quoted((dir_ / "m").string())).code, 0);
+  EXPECT_EQ(jibsim("sweep-merge " + shards + " -o " + quoted((dir_ / "m").string())).code, 0);
+}
+
+TEST_F(Robustness, DamagedOrEditedJournalRowsAreRerun) {
+  const fs::path dir = dir_ / "sw";
+  ASSERT_EQ(jibsim(two_case_sweep(dir)).code, 0);
+  const std::string journal = read_text(dir / "journal.csv");
+  const std::string results = read_text(dir / "results.csv");
+  const auto row1 = journal.find("\n1,500,completed,");
+  ASSERT_NE(row1, std::string::npos) << journal;
+
+  // NUL bytes in the status, then a varied value that is not its case's
+  const std::string nul = journal.substr(0, row1) + "\n1,500,com" + std::string(3, '\0') + "pleted," +
+                          journal.substr(row1 + std::string("\n1,500,completed,").size());
+  const std::string edited = journal.substr(0, row1) + "\n1,450," + journal.substr(row1 + std::string("\n1,500,").size());
+  for (const std::string& bad : {nul, edited}) {
+    write_text(dir / "journal.csv", bad);
+    fs::remove(dir / "results.csv");
+    const Outcome r = jibsim(two_case_sweep(dir));
+    EXPECT_EQ(r.code, 0) << r.err;
+    EXPECT_NE(r.out.find("2 cases (1 resumed, 1 run)"), std::string::npos) << r.out;
+    const std::string now = read_text(dir / "results.csv");
+    EXPECT_EQ(now.find('\0'), std::string::npos);
+    EXPECT_NE(now.find("\n1,500,completed,"), std::string::npos) << now;
+    EXPECT_EQ(now.find("\n1,450,"), std::string::npos) << now;
+  }
+}

@@ -7,6 +7,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstring>
 #include <fstream>
@@ -45,7 +46,7 @@ bool write_all(int fd, const std::string& text) {
 
 }  // namespace
 
-RowFile read_rows(const std::string& text, std::size_t n_fields, const std::function<bool(long)>& accept) {
+RowFile read_rows(const std::string& text, std::size_t n_fields, const RowCheck& accept) {
   RowFile f;
   std::size_t pos = 0;
   std::vector<std::string> fields;
@@ -58,9 +59,13 @@ RowFile read_rows(const std::string& text, std::size_t n_fields, const std::func
       f.header = line;
       first = false;
     } else {
+      // text only: a NUL or another control byte is a damaged row
+      const bool text_only = std::none_of(line.begin(), line.end(), [](char c) {
+        return (static_cast<unsigned char>(c) < 0x20 && c != '\t') || c == '\x7f';
+      });
       long k = -1;
-      if (!io::split_csv(line, fields) || fields.size() != n_fields || !io::parse_long(fields[0], k) ||
-          !accept(k) || f.rows.count(k))
+      if (!text_only || !io::split_csv(line, fields) || fields.size() != n_fields || !io::parse_long(fields[0], k) ||
+          !accept(k, fields) || f.rows.count(k))
         break;
       f.rows.emplace(k, line);
     }
@@ -123,8 +128,7 @@ void claim_directory(const Definition& d, const std::string& dir, const std::str
   }
 }
 
-Journal::Journal(const std::string& dir, const std::string& header, std::size_t n_fields,
-                 const std::function<bool(long)>& in_shard)
+Journal::Journal(const std::string& dir, const std::string& header, std::size_t n_fields, const RowCheck& in_shard)
     : path_((fs::path(dir) / "journal.csv").string()) {
   // keep the valid rows, cut off a partial or broken tail
   RowFile done;

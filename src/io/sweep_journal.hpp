@@ -11,6 +11,7 @@
 #include <functional>
 #include <map>
 #include <string>
+#include <vector>
 
 #include <nlohmann/json_fwd.hpp>
 
@@ -25,9 +26,14 @@ struct RowFile {
   std::size_t valid_bytes = 0;       ///< length of the prefix made of valid lines
 };
 
+/// Whether a row of case k with these fields belongs: its case, and its values those
+/// of the case.
+using RowCheck = std::function<bool(long k, const std::vector<std::string>& fields)>;
+
 /// The complete, well-formed lines of `text`, stopping at the first line that is
-/// partial (no '\n'), malformed, a duplicate or a case outside `accept`.
-RowFile read_rows(const std::string& text, std::size_t n_fields, const std::function<bool(long)>& accept);
+/// partial (no '\n'), malformed (a control byte such as NUL, the wrong number of
+/// fields), a duplicate or refused by `accept`.
+RowFile read_rows(const std::string& text, std::size_t n_fields, const RowCheck& accept);
 
 /// The status field of a row with n_inputs varied keys.
 std::string row_status(const std::string& line, std::size_t n_inputs);
@@ -49,8 +55,7 @@ void claim_directory(const Definition& d, const std::string& dir, const std::str
 class Journal {
  public:
   /// Throws InputError when the journal holds another header or cannot be opened.
-  Journal(const std::string& dir, const std::string& header, std::size_t n_fields,
-          const std::function<bool(long)>& in_shard);
+  Journal(const std::string& dir, const std::string& header, std::size_t n_fields, const RowCheck& in_shard);
   ~Journal();
   Journal(const Journal&) = delete;
   Journal& operator=(const Journal&) = delete;
