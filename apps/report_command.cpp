@@ -10,7 +10,7 @@
 #include "console.hpp"
 #include "output_directory.hpp"
 #include "stop_signals.hpp"
-#include "jibsim/io/report.hpp"
+#include "io/report.hpp"
 
 namespace jibsim::cli {
 

@@ -1,7 +1,7 @@
 // stop_signals.cpp - the one signal handler of the tool: it only sets two flags.
 #include "stop_signals.hpp"
 
-#include "jibsim/io/external_program.hpp"
+#include "io/external_program.hpp"
 
 namespace jibsim::cli {
 

@@ -22,7 +22,7 @@
 #include "output_directory.hpp"
 #include "stop_signals.hpp"
 #include "jibsim/error.hpp"
-#include "jibsim/io/file_set.hpp"
+#include "io/file_set.hpp"
 #include "jibsim/io/study_output.hpp"
 #include "jibsim/study.hpp"
 
