@@ -141,6 +141,10 @@ if(JIBSIM_FUZZ)
   add_executable(fuzz_scenario tests/fuzz/fuzz_scenario.cpp)
   target_link_libraries(fuzz_scenario PRIVATE jibsim_lib nlohmann_json::nlohmann_json)
   target_link_options(fuzz_scenario PRIVATE -fsanitize=fuzzer)
+  add_executable(fuzz_cli tests/fuzz/fuzz_cli.cpp)  # --set values, sweep axes, specs, journal rows
+  target_include_directories(fuzz_cli PRIVATE src)   # the internal io/sweep_journal.hpp
+  target_link_libraries(fuzz_cli PRIVATE jibsim_lib)
+  target_link_options(fuzz_cli PRIVATE -fsanitize=fuzzer)
 endif()
 
 # ---------------------------------------------------------------------------------------

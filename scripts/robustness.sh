@@ -2,9 +2,11 @@
 # robustness.sh - the robustness checks of issue 6 for CI (docs/ROBUSTNESS.md):
 #   1. the whole test suite built with AddressSanitizer and UndefinedBehaviorSanitizer
 #      (gcc, -DJIBSIM_SANITIZE=ON, in ./build-asan) and run through CTest: any report fails;
-#   2. the libFuzzer target of the scenario parser and the --set overrides (clang,
-#      -DJIBSIM_FUZZ=ON, in ./build-fuzz), run for JIBSIM_FUZZ_SECONDS (default 60 s) from
-#      the seed corpus tests/fuzz/corpus/: a crash, a sanitizer report or a hang fails.
+#   2. the libFuzzer targets (clang, -DJIBSIM_FUZZ=ON, in ./build-fuzz), each run for
+#      JIBSIM_FUZZ_SECONDS (default 60 s) with inputs up to 128 KiB: fuzz_scenario (scenario
+#      text and --set overrides, seeds tests/fuzz/corpus/) and fuzz_cli (--set values, sweep
+#      axes, optimiser specs, journal rows; seeds tests/fuzz/corpus_cli/). A crash, a
+#      sanitizer report or a hang fails.
 # Installs the build dependencies (scripts/lib.sh), clang and its fuzzer/sanitizer
 # runtimes from Debian's archive when missing (as root). Safe to run again.
 set -euo pipefail
@@ -24,14 +26,22 @@ export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:strict_string_checks=1:detec
 export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 ctest --test-dir build-asan --output-on-failure -j"$jobs" --timeout 600
 
-# 2. a short fuzz run; the corpus it grows stays in build-fuzz/, the seeds are not touched
-echo "robustness: fuzzing the scenario parser for ${fuzz_seconds} s (build-fuzz)"
+# 2. short fuzz runs; the corpora they grow stay in build-fuzz/, the seeds are not touched.
+#    Inputs up to 128 KiB (libFuzzer's default cap is 4 KiB), so that deep keys and nesting
+#    (tests/fuzz/scenario.dict, corpus/deep_structures.toml) fit.
 cmake -S . -B build-fuzz -DJIBSIM_FUZZ=ON -DCMAKE_CXX_COMPILER=clang++ >/dev/null
 cmake --build build-fuzz -j"$jobs"
-mkdir -p build-fuzz/corpus build-fuzz/artifacts
-build-fuzz/fuzz_scenario -max_total_time="$fuzz_seconds" -max_len=8192 -timeout=10 \
-  -rss_limit_mb=2048 -print_final_stats=1 -dict=tests/fuzz/scenario.dict \
-  -artifact_prefix=build-fuzz/artifacts/ build-fuzz/corpus tests/fuzz/corpus 2>build-fuzz/fuzz.log \
-  || { tail -n 60 build-fuzz/fuzz.log >&2; echo "robustness: the fuzzer found a failure" >&2; exit 1; }
-grep -E "^(Done|stat::number_of_executed_units)" build-fuzz/fuzz.log || true
+mkdir -p build-fuzz/artifacts
+fuzz() {  # fuzz TARGET SEEDS [DICT]
+  local target=$1 seeds=$2 dict=${3:-}
+  echo "robustness: fuzzing ${target} for ${fuzz_seconds} s (build-fuzz)"
+  mkdir -p "build-fuzz/corpus-${target}"
+  build-fuzz/"${target}" -max_total_time="$fuzz_seconds" -max_len=131072 -timeout=10 \
+    -rss_limit_mb=2048 -print_final_stats=1 ${dict:+-dict="$dict"} \
+    -artifact_prefix=build-fuzz/artifacts/ "build-fuzz/corpus-${target}" "$seeds" 2>"build-fuzz/${target}.log" \
+    || { tail -n 60 "build-fuzz/${target}.log" >&2; echo "robustness: ${target} found a failure" >&2; exit 1; }
+  grep -E "^(Done|stat::number_of_executed_units)" "build-fuzz/${target}.log" || true
+}
+fuzz fuzz_scenario tests/fuzz/corpus tests/fuzz/scenario.dict
+fuzz fuzz_cli tests/fuzz/corpus_cli tests/fuzz/scenario.dict
 echo "robustness: all checks passed"
