@@ -16,9 +16,9 @@ namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-// the outputs of most measures: summary.json and the study (the sweep's results.csv
-// keeps its own columns until it reads this module; the optimiser's terms are below)
-constexpr unsigned kAll = kInSummary | kInStudy;
+// the outputs of most measures; the sweep's results.csv carries those the light
+// samples give (states, forces, pressures); the optimiser's terms are below
+constexpr unsigned kAll = kInSummary | kInSweep | kInStudy;
 constexpr unsigned kNoSweep = kInSummary | kInStudy;
 constexpr unsigned kSummaryOnly = kInSummary;
 

@@ -10,20 +10,13 @@
 #include <limits>
 
 #include "jibsim/error.hpp"
-#include "jibsim/metrics.hpp"
+#include "jibsim/measures.hpp"
 #include "jibsim/simulate.hpp"
 
 namespace jibsim::sweep {
 
 namespace {
-
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-// the paper table's averaging window for steady rates and pressures [s]
-constexpr double kWindowStart = 0.2;
-constexpr double kWindowEnd = 0.4;
-// residual sway is taken over this last stretch of the run [s]
-constexpr double kResidualWindow = 1.0;
-
 }  // namespace
 
 CaseResult run_case(const Definition& d, long k, const volatile bool* stop_flag) {
@@ -31,11 +24,8 @@ CaseResult run_case(const Definition& d, long k, const volatile bool* stop_flag)
   CaseResult r;
   r.index = k;
   r.inputs = case_values(d, k);
-  // metrics that a case does not reach stay empty
-  r.t_final = r.nu_abs_max = r.t_nu_abs_max = r.residual_sway = kNaN;
-  r.p_abs_max[0] = r.p_abs_max[1] = r.p_abs_max[2] = kNaN;
-  r.p_steady[0] = r.p_steady[1] = kNaN;
-  r.alpha_dot_steady = r.beta_dot_steady = r.u3_dot_steady = kNaN;
+  // measures that a case does not reach stay absent (Measures starts so)
+  r.t_final = kNaN;
   auto stamp = [&] {
     r.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   };
@@ -74,31 +64,8 @@ CaseResult run_case(const Definition& d, long k, const volatile bool* stop_flag)
   r.steps = run.stats.steps;
   r.rhs_evals = run.stats.rhs_evals;
 
-  // extremes over the run and over its last second
-  const std::vector<Sample>& ss = run.samples;
-  if (!ss.empty()) {
-    r.nu_abs_max = r.residual_sway = 0.0;
-    r.t_nu_abs_max = ss.front().t;
-    r.p_abs_max[0] = r.p_abs_max[1] = r.p_abs_max[2] = 0.0;
-    const double t_residual = ss.back().t - kResidualWindow;
-    for (const Sample& s : ss) {
-      const double a = std::abs(s.nu);
-      if (a > r.nu_abs_max) r.nu_abs_max = a, r.t_nu_abs_max = s.t;
-      if (s.t >= t_residual) r.residual_sway = std::max(r.residual_sway, a);
-      for (int i = 0; i < 3; ++i) r.p_abs_max[i] = std::max(r.p_abs_max[i], std::abs(s.p[i]));
-    }
-  }
-
-  // the paper table's steady values (NaN when the run ends before the window)
-  auto rate = [&](double (*pos)(const Sample&)) {
-    return (interpolate(ss, pos, kWindowEnd) - interpolate(ss, pos, kWindowStart)) /
-           (kWindowEnd - kWindowStart);
-  };
-  r.alpha_dot_steady = rate([](const Sample& s) { return s.alpha; });
-  r.beta_dot_steady = rate([](const Sample& s) { return s.beta; });
-  r.u3_dot_steady = rate([](const Sample& s) { return s.u3; });
-  r.p_steady[0] = window_mean(ss, [](const Sample& s) { return s.p[0]; }, kWindowStart, kWindowEnd);
-  r.p_steady[1] = window_mean(ss, [](const Sample& s) { return s.p[1]; }, kWindowStart, kWindowEnd);
+  // the measures of measures.hpp, from the states and pressures sampled
+  r.measures = measure_run(scenario, run, {.loads = false, .energy = false, .not_computed = "not computed in sweeps"});
   stamp();
   return r;
 }

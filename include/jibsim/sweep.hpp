@@ -29,6 +29,7 @@
 
 #include <nlohmann/json_fwd.hpp>
 
+#include "jibsim/measures.hpp"
 #include "jibsim/scenario.hpp"
 
 namespace jibsim::sweep {
@@ -96,14 +97,9 @@ struct CaseResult {
   std::string status;          ///< StopReason name, or "input_error"
   std::string message;         ///< one sentence: why the run ended
   double t_final = 0.0;        ///< time the run reached (0 for input errors)
-  double nu_abs_max = 0.0, t_nu_abs_max = 0.0;  ///< largest |nu| [rad] and its time
-  /// residual sway: max |nu| over the last second of the run, [t_final - 1, t_final]
-  /// (the whole run when it is shorter) [rad]
-  double residual_sway = 0.0;
-  double p_abs_max[3] = {0, 0, 0};  ///< peak |p_i| over the run [Pa]
-  double p_steady[2] = {0, 0};      ///< paper table: mean p1, p2 over 0.2-0.4 s [Pa]
-  /// paper table: mean alpha_dot, beta_dot, u3_dot over 0.2-0.4 s
-  double alpha_dot_steady = 0.0, beta_dot_steady = 0.0, u3_dot_steady = 0.0;
+  /// The measures of the run (measures.hpp) from the light samples: those that need
+  /// loads or the energy account are absent, "not computed in sweeps".
+  Measures measures;
   long steps = 0, rhs_evals = 0;
   double wall_time_s = 0.0;
   bool interrupted = false;    ///< stopped by the caller: not a result, not journaled
@@ -112,8 +108,9 @@ struct CaseResult {
 /// Runs case k (never throws for bad input or solver trouble: that is the row).
 CaseResult run_case(const Definition& d, long k, const volatile bool* stop_flag = nullptr);
 
-/// results.csv / journal.csv: the header, and one row (ending in '\n'). Metrics
-/// that do not exist (run ended before the window) are empty fields.
+/// results.csv / journal.csv: the header, and one row (ending in '\n'). The measures
+/// with kInSweep (docs/MEASURES.md) under their names, name[unit]; a measure a case
+/// does not reach is an empty field.
 std::string csv_header(const Definition& d);
 std::string csv_row(const CaseResult& r);
 /// The fixed columns of a row after the case index and the varied inputs.

@@ -6,23 +6,26 @@
 #include <fmt/format.h>
 
 #include "jibsim/io/text.hpp"
+#include "jibsim/measures.hpp"
 
 namespace jibsim::sweep {
 
-// the fixed columns after the case index and the varied inputs
+// the fixed columns after the case index and the varied inputs, name[unit]
 const std::vector<std::string>& metric_columns() {
-  static const std::vector<std::string> cols = {
-      "status",       "message",          "t_final",         "nu_abs_max",
-      "t_nu_abs_max", "residual_sway",    "p1_abs_max",      "p2_abs_max",
-      "p3_abs_max",   "p1_steady",        "p2_steady",       "alpha_dot_steady",
-      "beta_dot_steady", "u3_dot_steady", "steps",           "rhs_evals",
-      "wall_time_s"};
+  static const std::vector<std::string> cols = [] {
+    std::vector<std::string> c = {"status[text]", "message[text]", "t_final[s]"};
+    for (const MeasureInfo& m : measure_table())
+      if (m.outputs & kInSweep) c.push_back(unit_header(m.name, m.unit));
+    for (const char* n : {"steps[1]", "rhs_evals[1]", "wall_time[s]"}) c.push_back(n);
+    return c;
+  }();
   return cols;
 }
 
 std::string csv_header(const Definition& d) {
-  std::string h = "case";
-  for (const std::string& k : varied_keys(d)) h += "," + k;
+  // the varied keys are scenario keys in their file units (SI)
+  std::string h = "case[1]";
+  for (const std::string& k : varied_keys(d)) h += "," + k + "[SI]";
   for (const std::string& c : metric_columns()) h += "," + c;
   return h;
 }
@@ -37,10 +40,10 @@ std::string csv_row(const CaseResult& r) {
   for (double v : r.inputs) field(io::csv_number(v));
   field(r.status);
   field(io::csv_quoted(r.message));
-  for (double v : {r.t_final, r.nu_abs_max, r.t_nu_abs_max, r.residual_sway, r.p_abs_max[0],
-                   r.p_abs_max[1], r.p_abs_max[2], r.p_steady[0], r.p_steady[1],
-                   r.alpha_dot_steady, r.beta_dot_steady, r.u3_dot_steady})
-    field(io::csv_number(v));
+  field(io::csv_number(r.t_final));
+  const std::vector<MeasureInfo>& table = measure_table();
+  for (std::size_t k = 0; k < table.size(); ++k)
+    if (table[k].outputs & kInSweep) field(io::csv_number(r.measures.value(k)));
   field(std::to_string(r.steps));
   field(std::to_string(r.rhs_evals));
   field(fmt::format("{:.6g}", r.wall_time_s));
