@@ -2,8 +2,8 @@
 // held boom with a swinging cargo (a pendulum with an exact energy integral, its
 // amplitude, outreach and rope tension known in closed form), trajectories built
 // by hand (ramps, peaks, valve instants, windows) whose measures are arithmetic,
-// and the same run through `jibsim run`, the study and an optimiser evaluation, which
-// must report the same value under the same name.
+// and the same run through `jibsim run`, a one-case sweep, the study and an optimiser
+// evaluation, which must report the same value under the same name.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -11,10 +11,14 @@
 #include <limits>
 #include <set>
 
+#include <fmt/format.h>
 #include <nlohmann/json.hpp>
+
+#include <sstream>
 
 #include "jibsim/io/scenario_toml.hpp"
 #include "jibsim/io/study_output.hpp"
+#include "jibsim/io/text.hpp"
 #include "jibsim/measures.hpp"
 #include "jibsim/metrics.hpp"
 #include "jibsim/optimize.hpp"
@@ -366,7 +370,7 @@ class MeasuresCli : public test::DirectoryTest {
   MeasuresCli() : DirectoryTest("jibsim_measures_") {}
 };
 
-TEST_F(MeasuresCli, RunStudyAndOptimiserReportTheSameMeasuresOfOneRun) {
+TEST_F(MeasuresCli, RunSweepStudyAndOptimiserReportTheSameMeasuresOfOneRun) {
   // the study's all-at-once strategy to a near target: its valves close on targets
   study::Options o;
   o.target_time = 1.0;
@@ -412,6 +416,30 @@ TEST_F(MeasuresCli, RunStudyAndOptimiserReportTheSameMeasuresOfOneRun) {
   for (const std::string& name : optimize::measure_names())
     EXPECT_EQ(optimize::measure(e.measures, name), summary["measures"][name].get<double>()) << name;
   EXPECT_EQ(e.objective, summary["measures"]["residual_sway_amplitude"].get<double>());  // the default objective
+
+  // a one-case sweep of the same file (m4 set to its own value): every results.csv column
+  // that is a measure holds the summary's number, written to read back exactly
+  const double m4 = s.crane.m4;
+  const test::Outcome sw = jibsim(fmt::format("sweep '{}' -o '{}' --grid crane.m4={}:{}:1",
+                                              (dir_ / "final.toml").string(), (dir_ / "sweep").string(), m4, m4));
+  ASSERT_EQ(sw.code, 0) << sw.err;
+  std::istringstream csv(test::read_text(dir_ / "sweep" / "results.csv"));
+  std::string head_line, row_line;
+  ASSERT_TRUE(std::getline(csv, head_line) && std::getline(csv, row_line));
+  std::vector<std::string> head, fields;
+  ASSERT_TRUE(io::split_csv(head_line, head) && io::split_csv(row_line, fields));
+  ASSERT_EQ(head.size(), fields.size());
+  int in_sweep = 0;
+  for (std::size_t k = 0; k < head.size(); ++k) {
+    const std::string name = head[k].substr(0, head[k].find('['));
+    if (measure_index(name) < 0) continue;
+    ASSERT_TRUE(summary["measures"].contains(name)) << name;
+    double v = kNaN;
+    ASSERT_TRUE(io::parse_double(fields[k], v)) << name << " = '" << fields[k] << "'";
+    EXPECT_EQ(v, summary["measures"][name].get<double>()) << name;
+    ++in_sweep;
+  }
+  EXPECT_GT(in_sweep, 30);
 }
 
 }  // namespace
