@@ -248,8 +248,12 @@ def compare_study(old_dir, new_dir, rep):
             if new_name not in nh:
                 rep.regressions.append((f"study.csv:{name}", "column", "missing", f"no {new_name}"))
                 continue
-            rep.compare(f"study.csv.{row[0]}.{name}", row[c], nrow[nh.index(new_name)],
-                        f"study.{row[0]}.{new_name}")
+            # the old study.csv had 10 significant digits, the new one every digit: compare at
+            # the old precision (study.json below compares the full doubles)
+            new_value = nrow[nh.index(new_name)]
+            if number(new_value) is not None and number(row[c]) is not None:
+                new_value = f"{float(new_value):.10g}"
+            rep.compare(f"study.csv.{row[0]}.{name}", row[c], new_value, f"study.{row[0]}.{new_name}")
 
     # study.json, full precision
     old = json.load(open(os.path.join(old_dir, "study.json")))
