@@ -7,6 +7,7 @@
 
 #include <fmt/format.h>
 
+#include "jibsim/control_settings.hpp"
 #include "jibsim/error.hpp"
 #include "jibsim/linkage.hpp"
 #include "jibsim/simulate.hpp"
@@ -301,6 +302,8 @@ void validate(const Scenario& s, const std::string& source) {
                                      i + 1, u0[i], cy.retracted_length, cy.retracted_length + cy.stroke));
     }
   }
+
+  validate_control(s, source);
 }
 
 }  // namespace jibsim

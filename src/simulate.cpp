@@ -8,6 +8,7 @@
 #include <memory>
 
 #include "evaluate.hpp"
+#include "jibsim/control.hpp"
 #include "jibsim/dynamics.hpp"
 #include "jibsim/hydraulics.hpp"
 #include "jibsim/loads.hpp"
@@ -127,7 +128,11 @@ SimulationResult simulate(const Scenario& sc, const SimulationOptions& opt) {
     sim->reset(std::move(model), opt);
   else
     sim = std::make_unique<Simulator>(std::move(model), opt);
-  sim->advance_to(sc.solver.t_end);
+  // open loop to t_end, or closed loop with the [control] table's law
+  if (sc.control.enabled())
+    run_scenario_control(*sim);
+  else
+    sim->advance_to(sc.solver.t_end);
   SimulationResult r = sim->take_result();
   r.stats.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   return r;

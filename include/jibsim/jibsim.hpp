@@ -17,6 +17,8 @@
 #include "jibsim/scenario.hpp"
 #include "jibsim/simulate.hpp"
 #include "jibsim/simulator.hpp"
+#include "jibsim/control.hpp"
+#include "jibsim/control_laws.hpp"
 #include "jibsim/metrics.hpp"
 
 // the studies built on runs

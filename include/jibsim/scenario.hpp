@@ -8,6 +8,7 @@
 
 #include <string>
 
+#include "jibsim/control_settings.hpp"
 #include "jibsim/crane.hpp"
 
 namespace jibsim {
@@ -41,6 +42,7 @@ struct Scenario {
   Crane crane;
   InitialState initial;
   SolverSettings solver;
+  ControlSettings control;  ///< closed-loop control; law none: open loop (control_settings.hpp)
 };
 
 /// The paper's case with the calibrated valve flows: the scenario embedded in the
