@@ -11,6 +11,7 @@
 #include <toml++/toml.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -42,7 +43,9 @@ constexpr std::size_t kMaxValueText = 80;              // longest value quoted i
 // ---------------------------------------------------------------------------------------
 // bindings: every key of the format, its table and the field it fills
 
-using Target = std::variant<double*, long*, std::string*, Direction*, SpoolSchedule*>;
+using Target = std::variant<double*, long*, std::string*, Direction*, SpoolSchedule*,
+                             // the [control] table (docs/CONTROL.md §5)
+                             bool*, ControlLaw*, std::array<double, 3>*, std::vector<PathPoint>*>;
 
 struct Binding {
   std::string table;  // "" for a top-level key
@@ -56,7 +59,8 @@ struct Binding {
 const std::vector<std::string>& table_names() {
   static const std::vector<std::string> names{"crane",     "linkage",   "hydraulics",
                                               "cylinder1", "cylinder2", "cylinder3",
-                                              "initial",   "solver"};
+                                              "initial",   "solver",
+                                              "control"};
   return names;
 }
 
@@ -152,6 +156,25 @@ std::vector<Binding> bindings(Scenario& s) {
       {"solver", "max_samples", &o.max_samples},
   };
   b.insert(b.end(), rest.begin(), rest.end());
+  // closed-loop control, docs/CONTROL.md §5 (written only when a law is set)
+  ControlSettings& k = s.control;
+  const std::vector<Binding> control{
+      {"control", "law", &k.law},
+      {"control", "period", &k.period},
+      {"control", "ramp", &k.ramp},
+      {"control", "target", &k.target},
+      {"control", "kp", &k.kp},
+      {"control", "ki", &k.ki},
+      {"control", "anti_windup", &k.anti_windup},
+      {"control", "path", &k.path},
+      {"control", "tip_kp", &k.tip_kp},
+      {"control", "weights", &k.weights},
+      {"control", "damping", &k.damping},
+      {"control", "sway_damping", &k.sway_damping},
+      {"control", "sway_gain", &k.sway_gain},
+      {"control", "sway_rate_gain", &k.sway_rate_gain},
+  };
+  b.insert(b.end(), control.begin(), control.end());
   return b;
 }
 
@@ -240,6 +263,39 @@ SpoolSchedule read_spool(const toml::node& n, const std::string& dotted,
   return spool;
 }
 
+// `[a, b, c]`: three numbers (a control target, gains, weights)
+std::array<double, 3> read_triple(const toml::node& n, const std::string& dotted,
+                                  const Provenance& where) {
+  const auto* a = n.as_array();
+  if (!a || a->size() != 3) throw where.error(dotted, &n, "expected an array of three numbers");
+  return {read_number(*a->get(0), dotted, where), read_number(*a->get(1), dotted, where),
+          read_number(*a->get(2), dotted, where)};
+}
+
+// `[[t, x, y], ...]`: a tip path
+std::vector<PathPoint> read_path(const toml::node& n, const std::string& dotted,
+                                 const Provenance& where) {
+  const char* shape = "expected an array of [t, x, y] points, e.g. [[0.0, 5.0, 1.0], [5.0, 6.0, 1.0]]";
+  const auto* points = n.as_array();
+  if (!points) throw where.error(dotted, &n, shape);
+  std::vector<PathPoint> path;
+  for (const toml::node& p : *points) {
+    const auto* a = p.as_array();
+    if (!a || a->size() != 3) throw where.error(dotted, &n, shape);
+    path.push_back({read_number(*a->get(0), dotted, where), read_number(*a->get(1), dotted, where),
+                    read_number(*a->get(2), dotted, where)});
+  }
+  return path;
+}
+
+// "none" | "joint" | "tip"
+ControlLaw read_law(const toml::node& n, const std::string& dotted, const Provenance& where) {
+  const auto* text = n.as_string();
+  for (ControlLaw law : {ControlLaw::none, ControlLaw::joint, ControlLaw::tip})
+    if (text && text->get() == to_string(law)) return law;
+  throw where.error(dotted, &n, "expected \"none\", \"joint\" or \"tip\"");
+}
+
 // stores the value of node `n` into the field of binding `b`
 void read_binding(const Binding& b, const toml::node& n, const Provenance& where) {
   const std::string dotted = b.dotted();
@@ -262,6 +318,16 @@ void read_binding(const Binding& b, const toml::node& n, const Provenance& where
             *field = Direction::retract;
           else
             throw where.error(dotted, &n, "expected \"extend\" or \"retract\"");
+        } else if constexpr (std::is_same_v<Field, bool>) {
+          const auto* flag = n.as_boolean();
+          if (!flag) throw where.error(dotted, &n, "expected true or false");
+          *field = flag->get();
+        } else if constexpr (std::is_same_v<Field, ControlLaw>) {
+          *field = read_law(n, dotted, where);
+        } else if constexpr (std::is_same_v<Field, std::array<double, 3>>) {
+          *field = read_triple(n, dotted, where);
+        } else if constexpr (std::is_same_v<Field, std::vector<PathPoint>>) {
+          *field = read_path(n, dotted, where);
         } else {
           *field = read_spool(n, dotted, where);
         }
@@ -465,6 +531,19 @@ std::string toml_value(const Binding& b) {
           return toml_string(*field);
         } else if constexpr (std::is_same_v<Field, Direction>) {
           return toml_string(direction_name(*field));
+        } else if constexpr (std::is_same_v<Field, bool>) {
+          return *field ? "true" : "false";
+        } else if constexpr (std::is_same_v<Field, ControlLaw>) {
+          return toml_string(to_string(*field));
+        } else if constexpr (std::is_same_v<Field, std::array<double, 3>>) {
+          return fmt::format("[{}, {}, {}]", toml_number((*field)[0]), toml_number((*field)[1]),
+                             toml_number((*field)[2]));
+        } else if constexpr (std::is_same_v<Field, std::vector<PathPoint>>) {
+          std::string out = "[";
+          for (std::size_t k = 0; k < field->size(); ++k)
+            out += fmt::format("{}[{}, {}, {}]", k ? ", " : "", toml_number((*field)[k].t),
+                               toml_number((*field)[k].x), toml_number((*field)[k].y));
+          return out + "]";
         } else {
           std::string out = "[";
           for (std::size_t k = 0; k < field->points.size(); ++k) {
@@ -495,6 +574,17 @@ nlohmann::json json_value(const Binding& b) {
           return *field;
         } else if constexpr (std::is_same_v<Field, Direction>) {
           return direction_name(*field);
+        } else if constexpr (std::is_same_v<Field, bool>) {
+          return *field;
+        } else if constexpr (std::is_same_v<Field, ControlLaw>) {
+          return to_string(*field);
+        } else if constexpr (std::is_same_v<Field, std::array<double, 3>>) {
+          return {json_number((*field)[0]), json_number((*field)[1]), json_number((*field)[2])};
+        } else if constexpr (std::is_same_v<Field, std::vector<PathPoint>>) {
+          nlohmann::json points = nlohmann::json::array();
+          for (const PathPoint& p : *field)
+            points.push_back({json_number(p.t), json_number(p.x), json_number(p.y)});
+          return points;
         } else {
           nlohmann::json points = nlohmann::json::array();
           for (const SpoolPoint& p : field->points)
@@ -585,6 +675,7 @@ std::string to_toml(const Scenario& s) {
   for (const Binding& b : all)
     if (b.table.empty()) out += b.key + " = " + toml_value(b) + "\n";
   for (const std::string& table : table_names()) {
+    if (table == "control" && !s.control.enabled()) continue;  // open loop: no [control]
     out += "\n[" + table + "]\n";
     for (const Binding& b : all)
       if (b.table == table) out += b.key + " = " + toml_value(b) + "\n";
@@ -598,6 +689,7 @@ nlohmann::json to_json(const Scenario& s) {
   nlohmann::json j;
   j["format_version"] = kFormatVersion;
   for (const Binding& b : all) {
+    if (b.table == "control" && !s.control.enabled()) continue;  // open loop: no [control]
     if (b.table.empty())
       j[b.key] = json_value(b);
     else
