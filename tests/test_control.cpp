@@ -1,0 +1,370 @@
+// test_control.cpp - closed-loop control on the paper's crane: the tip Jacobian and
+// its damped inverse against finite differences, the feed-forward against the free rod
+// speed, the joint law reaching and holding a target, anti-windup against plain PI,
+// the tip law following a line, sway damping against the same law without it, a
+// user's callable called at the period, and bad [control] values refused.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "jibsim/control.hpp"
+#include "jibsim/control_laws.hpp"
+#include "jibsim/dynamics.hpp"
+#include "jibsim/error.hpp"
+#include "jibsim/io/scenario_toml.hpp"
+#include "jibsim/linkage.hpp"
+#include "jibsim/simulator.hpp"
+
+namespace jibsim {
+namespace {
+
+// central differences of smooth trigonometric functions with h = 1e-6: truncation
+// O(h^2) ~ 1e-12 times the third derivative (~ l1 + l2 + u3 < 10 m), rounding ~ 1e-16 / h
+constexpr double kFdStep = 1e-6;
+constexpr double kFdTol = 1e-8;
+
+Vec4 pose(double alpha, double beta, double u3) { return {alpha, beta, u3, 0.0}; }
+
+Eigen::Vector2d tip_of(const Crane& c, double alpha, double beta, double u3) {
+  return body_points(c, pose(alpha, beta, u3)).tip;
+}
+
+// the paper's pose at t = 5 s of its simultaneous motion (docs/MODEL.md §11)
+std::array<double, 3> paper_pose_at_5s() {
+  Scenario s;
+  s.solver.t_end = 5.0;
+  const SimulationResult r = simulate(s);
+  EXPECT_TRUE(r.status.ok()) << r.status.message;
+  const Sample& last = r.samples.back();
+  return {last.alpha, last.beta, last.u3};
+}
+
+// the paper's crane under the joint law towards `target` for t_end seconds
+Scenario joint_scenario(const std::array<double, 3>& target, double t_end) {
+  Scenario s;
+  s.solver.t_end = t_end;
+  s.solver.output_dt = 1e-2;
+  s.control.law = ControlLaw::joint;
+  s.control.target = target;
+  return s;
+}
+
+// largest |nu| over the samples with t >= from [rad]
+double sway_after(const std::vector<Sample>& samples, double from) {
+  double m = 0.0;
+  for (const Sample& x : samples)
+    if (x.t >= from) m = std::max(m, std::abs(x.nu));
+  return m;
+}
+
+TEST(ControlKinematics, TipJacobianMatchesFiniteDifferences) {
+  const Crane c;
+  for (const auto& q : {std::array<double, 3>{-0.3, -1.2, 1.0}, {0.2, 0.1, 1.4}, {0.6, -0.4, 0.3}}) {
+    const Mat23 J = tip_jacobian(c, q[0], q[1], q[2]);
+    for (int j = 0; j < 3; ++j) {
+      std::array<double, 3> up = q, dn = q;
+      up[j] += kFdStep, dn[j] -= kFdStep;
+      const Eigen::Vector2d fd = (tip_of(c, up[0], up[1], up[2]) - tip_of(c, dn[0], dn[1], dn[2])) / (2 * kFdStep);
+      EXPECT_NEAR(J(0, j), fd.x(), kFdTol) << "column " << j;
+      EXPECT_NEAR(J(1, j), fd.y(), kFdTol) << "column " << j;
+    }
+  }
+}
+
+TEST(ControlKinematics, DampedInverseReproducesTheTipVelocity) {
+  // at a non-singular pose the weighted inverse gives J q_dot = v up to the damping's
+  // bias lambda^2 / sigma_min^2; the tip moved along q_dot (finite differences) does too
+  const Crane c;
+  const double a = -0.3, b = -1.2, u3 = 1.0;
+  const Mat23 J = tip_jacobian(c, a, b, u3);
+  const Eigen::Vector2d v(0.2, -0.1);
+  const std::array<double, 3> w{1.0, 2.0, 5.0};
+  const Vec3 exact = dls_joint_rates(J, w, 0.0, v);
+  const Eigen::Vector2d moved = (tip_of(c, a + kFdStep * exact[0], b + kFdStep * exact[1], u3 + kFdStep * exact[2]) -
+                                 tip_of(c, a - kFdStep * exact[0], b - kFdStep * exact[1], u3 - kFdStep * exact[2])) /
+                                (2 * kFdStep);
+  EXPECT_NEAR((moved - v).norm(), 0.0, kFdTol);
+  // the weights: of all exact solutions the one of least sum w_j q_dot_j^2, so a
+  // step along the null space of J costs more
+  Eigen::FullPivLU<Mat23> lu(J);
+  const Vec3 n = lu.kernel().col(0);
+  const auto cost = [&](const Vec3& x) { return w[0] * x[0] * x[0] + w[1] * x[1] * x[1] + w[2] * x[2] * x[2]; };
+  EXPECT_LT(cost(exact), cost(exact + 1e-3 * n));
+  EXPECT_LT(cost(exact), cost(exact - 1e-3 * n));
+  // a small damping leaves a bias of the order of lambda^2 / sigma_min^2 (sigma_min ~ 1 m)
+  const double lambda = 0.05;
+  const Vec3 damped = dls_joint_rates(J, w, lambda, v);
+  const double sigma_min = Eigen::JacobiSVD<Mat23>(J * Vec3(1 / std::sqrt(w[0]), 1 / std::sqrt(w[1]), 1 / std::sqrt(w[2])).asDiagonal()).singularValues()[1];
+  EXPECT_LT((J * damped - v).norm(), v.norm() * lambda * lambda / (sigma_min * sigma_min));
+}
+
+TEST(ControlKinematics, FeedforwardOpeningGivesTheRateAtFreeRodSpeed) {
+  // o_i Qmax_i / A_i is the free rod speed; it must equal U_i' z_dot_i with the lever
+  // arm by finite differences of U_i(z_i), in the sense of the cylinder's direction
+  const Crane c = paper_scenario().crane;
+  const double a = -0.3, g = -0.9;
+  const Vec3 z_dot(0.05, -0.1, 0.02);
+  const std::array<double, 3> o = feedforward_openings(c, a, g, z_dot);
+  const double dU1 = (cylinder1_kinematics(c.linkage, a + kFdStep).U1 - cylinder1_kinematics(c.linkage, a - kFdStep).U1) / (2 * kFdStep);
+  const double dU2 = (cylinder2_kinematics(c.linkage, g + kFdStep).U2 - cylinder2_kinematics(c.linkage, g - kFdStep).U2) / (2 * kFdStep);
+  const double u_dot[3] = {dU1 * z_dot[0], dU2 * z_dot[1], z_dot[2]};
+  for (int i = 0; i < 3; ++i) {
+    const Cylinder& cyl = c.cylinders[i];
+    const int sense = o[i] >= 0 ? 1 : -1;
+    const double free_speed = cyl.drive_sign(sense) * std::abs(o[i]) * cyl.qmax / cyl.working_area(sense);
+    EXPECT_NEAR(free_speed, u_dot[i], 1e-7) << "cylinder " << i + 1;  // FD error of the lever
+  }
+}
+
+TEST(ControlLoop, UserCallableIsCalledAtThePeriodAndItsCommandsAppear) {
+  Scenario s;
+  s.solver.t_end = 1.0;
+  constexpr double kPeriod = 0.05;
+  std::vector<double> times;
+  auto f = [&](double t, const Sample& x) -> ValveCommands {
+    EXPECT_EQ(x.t, t);
+    times.push_back(t);
+    // cylinder 1 alternates between 0.5 and 0.25; the others left to their schedules
+    return {times.size() % 2 ? 0.5 : 0.25, std::nullopt, std::nullopt};
+  };
+  const SimulationResult r = simulate_closed_loop(std::make_shared<const Model>(s), f, {kPeriod, 0.0});
+  ASSERT_TRUE(r.status.ok()) << r.status.message;
+  // t_k = k T for k = 0 .. 19: the run ends at t_end = 20 T, no call there
+  ASSERT_EQ(times.size(), 20u);
+  for (std::size_t k = 0; k < times.size(); ++k) EXPECT_NEAR(times[k], k * kPeriod, 1e-12);
+  // a sample in (t_k, t_k+1] shows the command of t_k (one at t_k itself was recorded
+  // before the command: the opening just before); cylinder 2 its schedule throughout
+  for (const Sample& x : r.samples) {
+    const long k = long(std::ceil(x.t / kPeriod - 1e-6)) - 1;  // 1e-6: grid rounding
+    if (k < 0) continue;
+    EXPECT_EQ(x.opening[0], k % 2 == 0 ? 0.5 : 0.25) << "t = " << x.t;
+    EXPECT_NEAR(x.opening[1], std::min(1.0, x.t / 0.1), 1e-12) << "t = " << x.t;
+  }
+}
+
+TEST(ControlJoint, BringsEachLinkToThePaperPoseAtFiveSecondsAndHoldsIt) {
+  const std::array<double, 3> target = paper_pose_at_5s();
+  const Scenario s = joint_scenario(target, 14.0);
+  const SimulationResult r = simulate(s);
+  ASSERT_TRUE(r.status.ok()) << r.status.message;
+  // the tolerance, 0.005 rad / 0.005 m, from 10 s on (the paper's open-loop
+  // move takes 5 s at full opening; the PI law slows down near the target)
+  constexpr double kTol = 0.005, kSettled = 10.0;
+  double worst[3] = {0, 0, 0};
+  for (const Sample& x : r.samples) {
+    if (x.t < kSettled) continue;
+    worst[0] = std::max(worst[0], std::abs(x.alpha - target[0]));
+    worst[1] = std::max(worst[1], std::abs(x.beta - target[1]));
+    worst[2] = std::max(worst[2], std::abs(x.u3 - target[2]));
+  }
+  std::printf("joint law: largest error after %g s: %.3g rad, %.3g rad, %.3g m\n", kSettled, worst[0], worst[1], worst[2]);
+  for (int i = 0; i < 3; ++i) EXPECT_LT(worst[i], kTol) << "coordinate " << i;
+}
+
+// the largest overshoot of each driven coordinate past its target, in the direction of
+// the move from the start [rad, rad, m]
+std::array<double, 3> overshoot(const std::vector<Sample>& samples, const std::array<double, 3>& target) {
+  const Sample& x0 = samples.front();
+  const double z0[3] = {x0.alpha, x0.beta - x0.alpha, x0.u3};
+  const double zt[3] = {target[0], target[1] - target[0], target[2]};
+  std::array<double, 3> worst{0, 0, 0};
+  for (const Sample& x : samples) {
+    const double z[3] = {x.alpha, x.beta - x.alpha, x.u3};
+    for (int i = 0; i < 3; ++i)
+      worst[i] = std::max(worst[i], (z[i] - zt[i]) * (zt[i] > z0[i] ? 1.0 : -1.0));
+  }
+  return worst;
+}
+
+TEST(ControlJoint, AntiWindupKeepsTheOvershootSmallWherePlainPiOvershoots) {
+  // the move to the paper's 5 s pose saturates every valve for seconds (a demand of
+  // kp e = 0.8 rad/s against the 0.077 rad/s of a fully open valve 1); a strong integral
+  // gain then winds up without anti-windup and carries the links past their targets
+  const std::array<double, 3> target = paper_pose_at_5s();
+  Scenario s = joint_scenario(target, 14.0);
+  s.control.ki = {2.0, 2.0, 2.0};
+  const SimulationResult with = simulate(s);
+  s.control.anti_windup = false;
+  const SimulationResult without = simulate(s);
+  ASSERT_TRUE(with.status.ok()) << with.status.message;
+  ASSERT_TRUE(without.status.ok()) << without.status.message;
+  const std::array<double, 3> o_with = overshoot(with.samples, target), o_without = overshoot(without.samples, target);
+  std::printf("overshoot alpha, gamma, u3: anti-windup %.3g %.3g %.3g, plain PI %.3g %.3g %.3g\n", o_with[0],
+              o_with[1], o_with[2], o_without[0], o_without[1], o_without[2]);
+  // bound: 5 % of each coordinate's step, a well-damped response; plain PI exceeds it
+  const Sample& x0 = with.samples.front();
+  const double step[3] = {std::abs(target[0] - x0.alpha), std::abs(target[1] - target[0] - (x0.beta - x0.alpha)),
+                          std::abs(target[2] - x0.u3)};
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_LT(o_with[i], 0.05 * step[i]) << "coordinate " << i;
+    EXPECT_GT(o_without[i], 0.05 * step[i]) << "coordinate " << i;
+  }
+}
+
+// the tip of the paper's start pose, and a line of 1.2 m from it at 0.2 m/s
+struct Line {
+  Eigen::Vector2d a, b;
+  double t0, t1;
+};
+Line tip_line() {
+  const Crane c;
+  const InitialState x;
+  const Eigen::Vector2d a = tip_of(c, x.alpha, x.beta, x.u3);
+  const Eigen::Vector2d dir(std::cos(0.5), std::sin(0.5));  // outwards and up
+  return {a, a + 1.2 * dir, 0.5, 0.5 + 1.2 / 0.2};
+}
+
+Scenario tip_scenario(bool sway) {
+  const Line l = tip_line();
+  Scenario s;
+  s.solver.t_end = 12.0;
+  s.solver.output_dt = 1e-2;
+  s.control.law = ControlLaw::tip;
+  s.control.path = {{0.0, l.a.x(), l.a.y()}, {l.t0, l.a.x(), l.a.y()}, {l.t1, l.b.x(), l.b.y()}};
+  s.control.sway_damping = sway;
+  return s;
+}
+
+// largest distance of the tip from the line segment [rad]
+double off_line(const std::vector<Sample>& samples, const Line& l) {
+  const Eigen::Vector2d d = (l.b - l.a).normalized();
+  double m = 0.0;
+  for (const Sample& x : samples) {
+    const Eigen::Vector2d p(x.tip_x - l.a.x(), x.tip_y - l.a.y());
+    m = std::max(m, std::abs(d.x() * p.y() - d.y() * p.x()));
+  }
+  return m;
+}
+
+TEST(ControlTip, FollowsAStraightLineAndStopsAtItsEnd) {
+  const Line l = tip_line();
+  const SimulationResult r = simulate(tip_scenario(false));
+  ASSERT_TRUE(r.status.ok()) << r.status.message;
+  // tracking error against the moving reference after 1 s of settling past the start
+  double track = 0.0;
+  for (const Sample& x : r.samples) {
+    if (x.t < l.t0 + 1.0) continue;
+    const PathState p = path_at(tip_scenario(false).control.path, x.t);
+    track = std::max(track, (p.position - Eigen::Vector2d(x.tip_x, x.tip_y)).norm());
+  }
+  const Sample& last = r.samples.back();
+  const double end = (Eigen::Vector2d(last.tip_x, last.tip_y) - l.b).norm();
+  const double line = off_line(r.samples, l);
+  std::printf("tip law: largest distance from the line %.3g m, tracking error %.3g m, end %.3g m\n", line, track, end);
+  // the bounds: 2 cm off the line, 1 cm at the end
+  EXPECT_LT(line, 0.02);
+  EXPECT_LT(end, 0.01);
+}
+
+TEST(ControlTip, SwayDampingLeavesFarLessResidualSway) {
+  const Line l = tip_line();
+  const SimulationResult plain = simulate(tip_scenario(false));
+  const SimulationResult damped = simulate(tip_scenario(true));
+  ASSERT_TRUE(plain.status.ok()) << plain.status.message;
+  ASSERT_TRUE(damped.status.ok()) << damped.status.message;
+  // residual sway: from 2 s after the path's end (the tip then stands still)
+  const double from = l.t1 + 2.0;
+  const double a_plain = sway_after(plain.samples, from), a_damped = sway_after(damped.samples, from);
+  const Sample& last = damped.samples.back();
+  const double end = (Eigen::Vector2d(last.tip_x, last.tip_y) - l.b).norm();
+  std::printf("residual sway: %.3g rad without, %.3g rad with damping (factor %.3g); damped run off the line %.3g m, end %.3g m\n",
+              a_plain, a_damped, a_plain / a_damped, off_line(damped.samples, l), end);
+  EXPECT_GT(a_plain, 5.0 * a_damped);  // the factor 5
+  EXPECT_LT(end, 0.01);
+}
+
+TEST(ControlJoint, SwayDampingLeavesFarLessResidualSway) {
+  const std::array<double, 3> target = paper_pose_at_5s();
+  Scenario s = joint_scenario(target, 18.0);
+  const SimulationResult plain = simulate(s);
+  s.control.sway_damping = true;
+  const SimulationResult damped = simulate(s);
+  ASSERT_TRUE(plain.status.ok()) << plain.status.message;
+  ASSERT_TRUE(damped.status.ok()) << damped.status.message;
+  const double a_plain = sway_after(plain.samples, 12.0), a_damped = sway_after(damped.samples, 12.0);
+  const Sample& last = damped.samples.back();
+  std::printf("joint law residual sway after 12 s: %.3g rad without, %.3g rad with damping (factor %.3g); end errors %.3g %.3g %.3g\n",
+              a_plain, a_damped, a_plain / a_damped, last.alpha - target[0], last.beta - target[1], last.u3 - target[2]);
+  EXPECT_GT(a_plain, 5.0 * a_damped);
+  EXPECT_LT(std::abs(last.alpha - target[0]), 0.005);
+  EXPECT_LT(std::abs(last.beta - target[1]), 0.005);
+  EXPECT_LT(std::abs(last.u3 - target[2]), 0.005);
+}
+
+// ---------------------------------------------------------------------------------------
+// the [control] table
+
+// the InputError of parsing `text`; fails the test when there is none
+InputError parse_error(const std::string& text) {
+  try {
+    io::parse_scenario(text, "ctl.toml");
+  } catch (const InputError& e) {
+    return e;
+  }
+  ADD_FAILURE() << "no InputError for:\n" << text;
+  return InputError("", "", "", "none");
+}
+
+TEST(ControlToml, EveryKeyRoundTrips) {
+  Scenario s;
+  s.control.law = ControlLaw::tip;
+  s.control.period = 0.02;
+  s.control.ramp = 0.005;
+  s.control.target = {-0.2, -1.0, 1.1};
+  s.control.kp = {1.5, 2.5, 3.5};
+  s.control.ki = {0.25, 0.125, 1.0 / 3.0};
+  s.control.anti_windup = false;
+  s.control.path = {{0.0, 4.9, -4.0}, {1.0 / 3.0, 5.0, -3.9}};
+  s.control.tip_kp = 1.25;
+  s.control.weights = {1.0, 2.0, 0.1};
+  s.control.damping = 0.01;
+  s.control.sway_damping = true;
+  s.control.sway_gain = 3.0;
+  s.control.sway_rate_gain = 0.2;
+  const std::string text = io::to_toml(s);
+  const Scenario back = io::parse_scenario(text, "roundtrip.toml");
+  EXPECT_EQ(io::to_json(back).at("control"), io::to_json(s).at("control"));
+  EXPECT_EQ(io::to_toml(back), text);
+  EXPECT_EQ(io::to_json(back).at("control").size(), 14u);  // every key of docs/CONTROL.md §5
+  // an open-loop scenario writes no [control] table
+  EXPECT_FALSE(io::to_json(Scenario{}).contains("control"));
+}
+
+TEST(ControlToml, BadInputNamesFileKeyAndValue) {
+  const std::string tip = "[control]\nlaw = \"tip\"\npath = [[0.0, 4.9, -4.0], [5.0, 5.9, -4.0]]\n";
+  struct Case {
+    std::string text, key, value;
+  };
+  const std::vector<Case> cases{
+      {"[control]\nlaw = \"pid\"\n", "control.law", "'pid'"},
+      {"[control]\nlaww = \"tip\"\n", "control.laww", "'tip'"},
+      {tip + "period = 0.0\n", "control.period", "0"},
+      {tip + "period = 11.0\n", "control.period", "11"},
+      {tip + "period = nan\n", "control.period", "nan"},
+      {tip + "ramp = 0.5\n", "control.ramp", "0.5"},
+      {tip + "tip_kp = -1.0\n", "control.tip_kp", "-1"},
+      {tip + "kp = [1.0, -2.0, 1.0]\n", "control.kp[1]", "-2"},
+      {tip + "kp = [1.0, 2.0]\n", "control.kp", "[ 1.0, 2.0 ]"},
+      {tip + "weights = [1.0, 0.0, 1.0]\n", "control.weights[1]", "0"},
+      {tip + "sway_damping = 1\n", "control.sway_damping", "1"},
+      {"[control]\nlaw = \"tip\"\npath = [[1.0, 4.9, -4.0], [1.0, 5.9, -4.0]]\n", "control.path[1]", "[1, 5.9, -4]"},
+      {"[control]\nlaw = \"tip\"\n", "control.path", "[]"},
+      {"[control]\nlaw = \"joint\"\ntarget = [-0.3, 0.9, 1.0]\n", "control.target", "[-0.3, 0.9, 1]"},
+      {"[control]\nlaw = \"joint\"\ntarget = [2.5, 1.0, 1.0]\n", "control.target", "[2.5, 1, 1]"},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.text);
+    const InputError e = parse_error(c.text);
+    EXPECT_EQ(e.source(), "ctl.toml");
+    EXPECT_EQ(e.key(), c.key);
+    EXPECT_EQ(e.value(), c.value);
+  }
+}
+
+}  // namespace
+}  // namespace jibsim
