@@ -19,6 +19,7 @@
 #include "jibsim/simulator.hpp"
 #include "jibsim/control.hpp"
 #include "jibsim/control_laws.hpp"
+#include "jibsim/control_settings.hpp"
 #include "jibsim/measures.hpp"
 #include "jibsim/metrics.hpp"
 
