@@ -17,6 +17,9 @@
 #include "jibsim/scenario.hpp"
 #include "jibsim/simulate.hpp"
 #include "jibsim/simulator.hpp"
+#include "jibsim/control.hpp"
+#include "jibsim/control_laws.hpp"
+#include "jibsim/control_settings.hpp"
 #include "jibsim/measures.hpp"
 #include "jibsim/metrics.hpp"
 
