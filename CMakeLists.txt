@@ -144,5 +144,18 @@ if(JIBSIM_FUZZ)
 endif()
 
 # ---------------------------------------------------------------------------------------
+# the Python module (issue 14, python/): on when Debian's pybind11-dev is installed; built
+# for Debian's interpreter unless -DPython_EXECUTABLE says otherwise
+if(NOT Python_EXECUTABLE AND EXISTS /usr/bin/python3)
+  set(Python_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "The Python the module is built for")
+endif()
+set(PYBIND11_FINDPYTHON ON)
+find_package(pybind11 CONFIG QUIET)
+option(JIBSIM_BUILD_PYTHON "Build the Python module jibsim (python/)" ${pybind11_FOUND})
+if(JIBSIM_BUILD_PYTHON)
+  add_subdirectory(python)
+endif()
+
+# ---------------------------------------------------------------------------------------
 # the installable C++ package (issue 12): cmake --install build --prefix P
 include(cmake/install.cmake)

@@ -1,0 +1,62 @@
+// bindings.hpp - what the files of the Python module share: the Python-side scenario and
+// result types, the interruptible advance, and the JSON-to-Python conversion.
+//
+// The module (module.cpp) binds the library API (include/jibsim/) and adds no physics:
+// every number comes from simulate.hpp / simulator.hpp, every check from the scenario
+// parser, every summary from io/writers.hpp.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+#include <pybind11/pybind11.h>
+
+#include "jibsim/scenario.hpp"
+#include "jibsim/simulate.hpp"
+#include "jibsim/simulator.hpp"
+
+namespace jibsim::python {
+
+namespace py = pybind11;
+
+/// A scenario as Python sees it: the TOML text it came from, the item assignments made
+/// since (each a "key=value" override, applied as `--set` applies them), and the parsed,
+/// validated result of both.
+struct PyScenario {
+  std::string text;                    ///< the TOML document
+  std::string source;                  ///< file path or a label, for messages
+  std::vector<std::string> overrides;  ///< "key=value", in the order given
+  Scenario scenario;                   ///< parse_scenario(text, source, overrides)
+
+  static PyScenario parse(std::string text, std::string source);
+  /// Sets one key through the library's override parser; throws InputError and leaves
+  /// this scenario unchanged when the value is refused.
+  void set(const std::string& key, const std::string& value_text);
+};
+
+/// A finished (or interrupted, or failed) run and the scenario it ran.
+struct PyResult {
+  std::shared_ptr<const Model> model;
+  SimulationResult result;
+};
+
+/// Advances `sim` to t [s] with the GIL released, in pieces of wall time of a few tens of
+/// milliseconds; between pieces it runs Python's signal handlers (so Ctrl-C raises
+/// KeyboardInterrupt, throwing py::error_already_set). Returns the simulator's status.
+RunStatus advance_interruptible(Simulator& sim, double t);
+
+/// A JSON value as the Python value json.loads would give (NaN written as null).
+py::object to_python(const nlohmann::json& j);
+
+/// A Sample as {column name: value} over trajectory_columns().
+py::dict sample_dict(const Sample& s);
+
+void bind_errors(py::module_& m);
+void bind_scenario(py::module_& m);
+void bind_result(py::module_& m);
+void bind_simulator(py::module_& m);
+void bind_sweep(py::module_& m);
+
+}  // namespace jibsim::python

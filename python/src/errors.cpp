@@ -1,0 +1,36 @@
+// errors.cpp - jibsim.InputError: the library's InputError as a ValueError subclass that
+// keeps its source, key, value and reason as attributes.
+#include "bindings.hpp"
+
+#include "jibsim/error.hpp"
+
+namespace jibsim::python {
+
+void bind_errors(py::module_& m) {
+  // the exception type, made once and kept alive by the module
+  static py::handle type;
+  const std::string doc =
+      "Bad input (a scenario value, a key, a time): a ValueError naming where the value came\n"
+      "from (.source: a file path, \"--set\" for an item assignment, \"simulator\"), the\n"
+      "dotted key (.key, e.g. \"crane.m1\"), the value as given (.value) and what is wrong\n"
+      "(.reason).";
+  type = PyErr_NewExceptionWithDoc("jibsim.InputError", doc.c_str(), PyExc_ValueError, nullptr);
+  if (!type) throw py::error_already_set();
+  m.attr("InputError") = py::handle(type);
+
+  // a C++ InputError becomes an instance carrying its fields
+  py::register_exception_translator([](std::exception_ptr p) {
+    try {
+      if (p) std::rethrow_exception(p);
+    } catch (const InputError& e) {
+      py::object error = py::reinterpret_borrow<py::object>(type)(e.what());
+      error.attr("source") = e.source();
+      error.attr("key") = e.key();
+      error.attr("value") = e.value();
+      error.attr("reason") = e.problem();
+      PyErr_SetObject(type.ptr(), error.ptr());
+    }
+  });
+}
+
+}  // namespace jibsim::python

@@ -1,0 +1,222 @@
+// simulator.cpp - jibsim.simulate and jibsim.Simulator: runs integrated with the GIL
+// released, in pieces between which Python's signal handlers run (Ctrl-C), and a Python
+// controller called at a control period that commands the valves.
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+#include <fmt/format.h>
+#include <pybind11/numpy.h>
+#include <pybind11/stl.h>
+
+#include "bindings.hpp"
+#include "jibsim/error.hpp"
+
+namespace jibsim::python {
+
+namespace {
+
+// wall time of one piece of integration between two signal checks [s]: short enough
+// that Ctrl-C is felt at once, long enough that taking the GIL back costs nothing
+constexpr double kPieceWallMin = 0.01;
+constexpr double kPieceWallMax = 0.05;
+// simulated time of the first piece [s]; later pieces adapt to the wall time they take
+constexpr double kFirstPiece = 0.02;
+
+SimulationOptions options_of(bool analytic_jacobian, bool sample_loads, bool energy_account) {
+  SimulationOptions o;
+  o.analytic_jacobian = analytic_jacobian;
+  o.sample_loads = sample_loads;
+  o.energy_account = energy_account;
+  return o;
+}
+
+// the opening a controller returned for one valve, or none (keep it as it is)
+std::optional<double> opening_of(const py::handle& v) {
+  if (v.is_none()) return std::nullopt;
+  return v.cast<double>();
+}
+
+// the controller's answer as up to three new openings: None, a sequence of three
+// (None entries keep a valve as it is) or a dict {cylinder: opening}
+std::array<std::optional<double>, 3> commands_of(const py::object& answer) {
+  std::array<std::optional<double>, 3> out;
+  if (answer.is_none()) return out;
+  if (py::isinstance<py::dict>(answer)) {
+    for (const auto& [key, value] : answer.cast<py::dict>()) {
+      const int c = key.cast<int>();
+      if (c < 0 || c > 2)
+        throw InputError("controller", "cylinder", std::to_string(c), "a cylinder is 0, 1 or 2");
+      out[c] = opening_of(value);
+    }
+    return out;
+  }
+  const py::sequence seq = answer.cast<py::sequence>();
+  if (seq.size() != 3)
+    throw InputError("controller", "openings", std::to_string(seq.size()) + " values",
+                     "a controller returns None, three openings or {cylinder: opening}");
+  for (int c = 0; c < 3; ++c) out[c] = opening_of(seq[c]);
+  return out;
+}
+
+// jibsim.Simulator: the library's Simulator and the model it runs
+struct PySimulator {
+  std::shared_ptr<const Model> model;
+  Simulator sim;
+  SimulationOptions options;
+
+  PySimulator(std::shared_ptr<const Model> m, const SimulationOptions& o)
+      : model(m), sim(std::move(m), o), options(o) {}
+
+  // calls `controller(t, sample)` at time(), time() + period, ... before t_end and
+  // applies the openings it returns; integrates in between
+  PyResult run(const py::function& controller, double period) {
+    if (!(period > 0.0) || !std::isfinite(period))
+      throw InputError("simulator", "period", fmt::format("{}", period),
+                       "the control period must be a positive number of seconds");
+    const double t0 = sim.time(), t_end = model->scenario().solver.t_end;
+    for (long k = 0; !sim.finished(); ++k) {
+      // the controller's commands at this control instant, valves that change only
+      const auto commands = commands_of(controller(sim.time(), sample_dict(sim.sample())));
+      for (int c = 0; c < 3; ++c)
+        if (commands[c] && *commands[c] != sim.opening(c)) sim.set_valve(c, *commands[c]);
+      // on to the next instant (t0 + k period, not a running sum: no drift)
+      advance_interruptible(sim, std::min(t0 + static_cast<double>(k + 1) * period, t_end));
+    }
+    return PyResult{model, sim.result()};
+  }
+};
+
+}  // namespace
+
+RunStatus advance_interruptible(Simulator& sim, double t) {
+  // a target the simulator refuses, or nothing to do: its own answer
+  const double t_end = sim.model().scenario().solver.t_end;
+  if (sim.finished() || !(t > sim.time()) || !(t <= t_end)) return sim.advance_to(t);
+
+  // pieces with the GIL released; signal handlers between them
+  double piece = kFirstPiece;
+  while (!sim.finished() && sim.time() < t) {
+    const double target = std::min(t, sim.time() + piece);
+    const auto start = std::chrono::steady_clock::now();
+    {
+      py::gil_scoped_release release;
+      sim.advance_to(target);
+    }
+    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    if (PyErr_CheckSignals() != 0) throw py::error_already_set();  // KeyboardInterrupt
+    if (wall < kPieceWallMin) piece *= 2.0;
+    else if (wall > kPieceWallMax) piece *= 0.5;
+  }
+  return sim.status();
+}
+
+void bind_simulator(py::module_& m) {
+  m.def(
+      "simulate",
+      [](const PyScenario& sc, bool analytic_jacobian, bool sample_loads, bool energy_account) {
+        auto model = Model::of_validated(sc.scenario);
+        const SimulationOptions o = options_of(analytic_jacobian, sample_loads, energy_account);
+        std::optional<Simulator> sim;
+        {
+          py::gil_scoped_release release;
+          sim.emplace(model, o);
+        }
+        advance_interruptible(*sim, model->scenario().solver.t_end);
+        return PyResult{model, sim->take_result()};
+      },
+      py::arg("scenario"), py::kw_only(), py::arg("analytic_jacobian") = true,
+      py::arg("sample_loads") = true, py::arg("energy_account") = true,
+      "Integrates `scenario` from t = 0 to solver.t_end with SUNDIALS CVODE (BDF, dense\n"
+      "Newton), as `jibsim run` does, and returns a Result: result.time and result['nu']\n"
+      "as numpy arrays (SI units, every solver.output_dt), result.summary (summary.json),\n"
+      "result.status. The GIL is released while it integrates; Ctrl-C raises\n"
+      "KeyboardInterrupt. A run that ends early (a geometric limit, a solver failure) is a\n"
+      "status, not an exception.\n\n"
+      "analytic_jacobian: False uses CVODE's difference quotients.\n"
+      "sample_loads: False leaves joint reactions, rope tension and energy out (NaN).\n"
+      "energy_account: False skips the energy integrals (NaN).");
+
+  py::class_<PySimulator>(m, "Simulator",
+                          "A run you step: advance_to(t), read state / sample, command valves with\n"
+                          "set_valve between two steps, or let run(controller, period) call a Python\n"
+                          "controller. Stepping without commands gives simulate()'s samples bit for\n"
+                          "bit. Cylinders are numbered 0, 1, 2 (cylinders 1, 2, 3 of the paper). Use\n"
+                          "one Simulator from one thread at a time.")
+      .def(py::init([](const PyScenario& sc, bool analytic_jacobian, bool sample_loads, bool energy_account) {
+             auto model = Model::of_validated(sc.scenario);
+             const SimulationOptions o = options_of(analytic_jacobian, sample_loads, energy_account);
+             py::gil_scoped_release release;
+             return std::make_unique<PySimulator>(std::move(model), o);
+           }),
+           py::arg("scenario"), py::kw_only(), py::arg("analytic_jacobian") = true,
+           py::arg("sample_loads") = true, py::arg("energy_account") = true,
+           "A run of `scenario` at t = 0 with its first sample recorded; options as for simulate().")
+      .def(
+          "advance_to", [](PySimulator& s, double t) { return advance_interruptible(s.sim, t); },
+          py::arg("t"),
+          "Integrates up to t [s] (time <= t <= solver.t_end) with the GIL released and returns\n"
+          "the status: 'running' when t was reached, 'completed' at t_end, else why the run\n"
+          "ended. Raises InputError for a t outside [time, t_end]; Ctrl-C raises KeyboardInterrupt\n"
+          "and leaves the run where it got to.")
+      .def_property_readonly(
+          "time", [](const PySimulator& s) { return s.sim.time(); }, "Current time [s].")
+      .def_property_readonly(
+          "state",
+          [](const PySimulator& s) {
+            const std::vector<double> y = s.sim.state();
+            return py::array_t<double>(static_cast<py::ssize_t>(y.size()), y.data());
+          },
+          "The state y at time: (alpha, beta, u3, nu, their rates, W) and for the compressible\n"
+          "model pA1, pB1, pA2, pB2, pA3, pB3 [Pa] and the three spool openings; SI units.")
+      .def_property_readonly(
+          "sample", [](const PySimulator& s) { return sample_dict(s.sim.sample()); },
+          "Every output at time as {column: value} (a row of trajectory.csv, Result.units).")
+      .def_property_readonly(
+          "status", [](const PySimulator& s) { return s.sim.status(); }, "The status so far.")
+      .def_property_readonly(
+          "finished", [](const PySimulator& s) { return s.sim.finished(); },
+          "True once the run has ended (t_end, a limit, a solver failure).")
+      .def(
+          "opening", [](const PySimulator& s, int cylinder) { return s.sim.opening(cylinder); },
+          py::arg("cylinder"), "The commanded spool opening of valve `cylinder` (0, 1, 2) at time [-].")
+      .def(
+          "set_valve",
+          [](PySimulator& s, int cylinder, double opening, double ramp) {
+            s.sim.set_valve(cylinder, opening, ramp);
+          },
+          py::arg("cylinder"), py::arg("opening"), py::arg("ramp") = 0.0,
+          "From time on, valve `cylinder` (0, 1, 2) goes linearly to `opening` in [-1, 1] over\n"
+          "`ramp` seconds (0: a step) and holds it; the rest of its schedule is dropped. Raises\n"
+          "InputError for values out of range or a run that has ended.")
+      .def(
+          "run", &PySimulator::run, py::arg("controller"), py::arg("period"),
+          "Closes the loop to t_end: calls controller(t, sample) at time, time + period, ...\n"
+          "(sample as Simulator.sample) and applies what it returns: None (no change), three\n"
+          "openings (None keeps a valve) or {cylinder: opening}; a valve whose opening changes\n"
+          "gets a step there. Returns the Result of the whole run. Ctrl-C raises KeyboardInterrupt.")
+      .def(
+          "reset",
+          [](PySimulator& s, const std::optional<PyScenario>& sc) {
+            py::gil_scoped_release release;
+            if (sc) {
+              s.model = Model::of_validated(sc->scenario);
+              s.sim.reset(s.model, s.options);
+            } else {
+              s.sim.reset();
+            }
+          },
+          py::arg("scenario") = py::none(),
+          "Back to t = 0 with the model's own schedules (or another scenario's); a reset run\n"
+          "repeats the first bit for bit.")
+      .def(
+          "result", [](const PySimulator& s) { return PyResult{s.model, s.sim.result()}; },
+          "Everything so far as a Result (the samples recorded up to time).")
+      .def("__repr__", [](const PySimulator& s) {
+        return "<jibsim.Simulator '" + s.model->scenario().name + "' at t = " +
+               py::repr(py::float_(s.sim.time())).cast<std::string>() + " s, " +
+               to_string(s.sim.status().reason) + ">";
+      });
+}
+
+}  // namespace jibsim::python
