@@ -5,7 +5,8 @@
 # the build dependencies, all from Debian 12's archive
 jibsim_build_packages=(g++ cmake make libeigen3-dev libsundials-dev libtomlplusplus-dev nlohmann-json3-dev
                        libcli11-dev libfmt-dev libgtest-dev libbenchmark-dev libnlopt-cxx-dev
-                       gnuplot-nox fonts-dejavu-core zlib1g-dev)  # reports: figures, their font, PNG checks
+                       gnuplot-nox fonts-dejavu-core zlib1g-dev  # reports: figures, their font, PNG checks
+                       pybind11-dev python3-dev python3-numpy python3-venv)  # the Python module, its .venv
 
 # require_packages WHO PACKAGE...: installs those of the Debian packages that are not
 # installed, with apt-get when run as root; as another user, names the missing ones
