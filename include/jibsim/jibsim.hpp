@@ -17,6 +17,7 @@
 #include "jibsim/scenario.hpp"
 #include "jibsim/simulate.hpp"
 #include "jibsim/simulator.hpp"
+#include "jibsim/measures.hpp"
 #include "jibsim/metrics.hpp"
 
 // the studies built on runs
