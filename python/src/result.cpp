@@ -101,8 +101,9 @@ void bind_result(py::module_& m) {
               throw py::attribute_error("this build's summary.json has no \"measures\"");
             return to_python(*it);
           },
-          "summary.json's \"measures\": every named measure of the run (docs/MEASURES.md),\n"
-          "SI units; an absent measure is None.")
+          "summary.json's \"measures\": {name: value} of every measure of the run\n"
+          "(measures.hpp, docs/MEASURES.md), SI units; an absent measure is None, its reason\n"
+          "in summary['measures_absent'], the units in summary['measure_units'].")
       .def(
           "to_pandas",
           [](const PyResult& r) {

@@ -76,7 +76,9 @@ class PaperCase(unittest.TestCase):
 
     def test_arrays_have_the_trajectory_length(self):
         header, data = self.cli_rows[0], self.cli_rows[1:]
-        self.assertEqual(header, self.result.columns)
+        # trajectory.csv names its columns name[unit] (docs/MEASURES.md)
+        units = self.result.units
+        self.assertEqual(header, [f"{c}[{units[c]}]" for c in self.result.columns])
         self.assertEqual(len(self.result), len(data))
         for name in self.result.columns:
             a = self.result[name]
@@ -84,7 +86,7 @@ class PaperCase(unittest.TestCase):
             self.assertEqual(a.dtype, np.float64)
             self.assertEqual(a.shape, (len(data),))
         # nu against the CSV's 10 digits
-        col = header.index("nu")
+        col = header.index("nu[rad]")
         cli_nu = np.array([float(r[col]) for r in data])
         np.testing.assert_allclose(self.result["nu"], cli_nu, rtol=CSV_REL, atol=1e-300)
 
@@ -93,6 +95,11 @@ class PaperCase(unittest.TestCase):
         self.assertEqual(self.result.units["time"], "s")
         self.assertEqual(self.result.summary["status"], self.cli_summary["status"])
         self.assertEqual(self.result.summary["paper_table"], self.cli_summary["paper_table"])
+
+    def test_measures(self):
+        measures = self.result.measures
+        self.assertEqual(measures, self.cli_summary["measures"])
+        self.assertEqual(measures["largest_sway"], np.max(np.abs(self.result["nu"])))
 
     def test_to_pandas(self):
         try:
