@@ -1,7 +1,7 @@
 """A small sweep into pandas: the paper's case with the cargo mass m4 from 200 to 800 kg
 through jibsim.sweep (the library's sweep, as `jibsim sweep --grid crane.m4=200:800:7`),
-its results.csv as a DataFrame, and a plot of the largest sway and the peak pressure of
-steady pressure of cylinder 1 against the mass.
+its results.csv as a DataFrame, and a plot of the largest and the residual sway against
+the mass.
 
     .venv/bin/python examples/python/sweep_pandas.py [out.png]
 
@@ -17,7 +17,9 @@ import jibsim
 def main(out="sweep_m4.png"):
     # seven cases on two threads, one row each (SI units)
     df = jibsim.sweep(jibsim.Scenario.paper(), grid=["crane.m4=200:800:7"], threads=2)
-    table = df[["crane.m4", "status", "nu_abs_max", "t_nu_abs_max", "p1_steady", "residual_sway"]]
+    wanted = ["crane.m4[SI]", "status[text]", "largest_sway[rad]", "t_largest_sway[s]",
+              "mean_pressure1[Pa]", "residual_sway_peak[rad]"]
+    table = df[[c for c in wanted if c in df.columns]]
     print(table.to_string(index=False))
 
     # the plot, when matplotlib is there
@@ -30,14 +32,13 @@ def main(out="sweep_m4.png"):
         print("matplotlib is not installed (python3-matplotlib): no figure written")
         return
     fig, ax = plt.subplots(figsize=(7, 4))
-    ax.plot(df["crane.m4"], df["nu_abs_max"], "o-", label="largest |nu| [rad]")
+    ax.plot(df["crane.m4[SI]"], df["largest_sway[rad]"], "o-", label="largest |nu| [rad]")
     ax.set_xlabel("cargo mass m4 [kg]")
     ax.set_ylabel("largest |nu| [rad]")
-    ax2 = ax.twinx()
-    ax2.plot(df["crane.m4"], df["p1_steady"] * 1e-6, "s--", color="tab:red", label="steady p1 [MPa]")
-    ax2.set_ylabel("steady p1 (mean over 0.2-0.4 s) [MPa]")
+    if "residual_sway_peak[rad]" in df.columns:
+        ax.plot(df["crane.m4[SI]"], df["residual_sway_peak[rad]"], "s--", label="residual sway [rad]")
     ax.grid(True, alpha=0.4)
-    fig.legend(loc="upper left", bbox_to_anchor=(0.12, 0.88))
+    ax.legend()
     ax.set_title("The paper's case over the cargo mass")
     fig.tight_layout()
     fig.savefig(out, dpi=120)

@@ -184,8 +184,9 @@ class Sweep(unittest.TestCase):
         rows = jibsim.sweep(sc, grid=["crane.m4=300:700:3"], threads=2)
         if not isinstance(rows, dict):  # a DataFrame
             rows = {c: [str(v) for v in rows[c]] for c in rows.columns}
-        self.assertEqual(len(rows["status"]), 3)
-        for m4, nu_max in zip(rows["crane.m4"], rows["nu_abs_max"]):
+        # results.csv names its columns name[unit] (docs/MEASURES.md)
+        self.assertEqual(len(rows["status[text]"]), 3)
+        for m4, nu_max in zip(rows["crane.m4[SI]"], rows["largest_sway[rad]"]):
             case = sc.copy()
             case["crane.m4"] = float(m4)
             nu = np.max(np.abs(jibsim.simulate(case)["nu"]))
