@@ -9,7 +9,7 @@ __version__: str
 
 class InputError(ValueError):
     """Bad input: where it came from, the dotted key, the value as given, what is wrong."""
-    source: str  # a file path, "--set" for an item assignment, "simulator", "controller"
+    source: str  # a file path, "override" for an item assignment, "simulator", "controller"
     key: str  # e.g. "crane.m1"
     value: str
     reason: str

@@ -11,7 +11,7 @@ void bind_errors(py::module_& m) {
   static py::handle type;
   const std::string doc =
       "Bad input (a scenario value, a key, a time): a ValueError naming where the value came\n"
-      "from (.source: a file path, \"--set\" for an item assignment, \"simulator\"), the\n"
+      "from (.source: a file path, \"override\" for an item assignment, \"simulator\"), the\n"
       "dotted key (.key, e.g. \"crane.m1\"), the value as given (.value) and what is wrong\n"
       "(.reason).";
   type = PyErr_NewExceptionWithDoc("jibsim.InputError", doc.c_str(), PyExc_ValueError, nullptr);

@@ -138,7 +138,7 @@ class ScenarioItems(unittest.TestCase):
         e = caught.exception
         self.assertIsInstance(e, ValueError)
         self.assertEqual(e.key, "crane.m1")
-        self.assertEqual(e.source, "--set")
+        self.assertEqual(e.source, "override")
         self.assertIn("-5", e.value)
         self.assertTrue(e.reason)
         # refused: the scenario is unchanged

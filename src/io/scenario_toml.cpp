@@ -478,7 +478,7 @@ void apply_override(toml::table& doc, const std::string& text, Provenance& where
   // the value is a TOML value when it parses as one, else a bare string
   std::optional<toml::table> parsed;
   if (raw.find_first_of("\r\n") == std::string::npos) {
-    check_toml_shape(raw, "--set");  // a dotted key in an inline table, before toml++ recurses
+    check_toml_shape(raw, kOverrideSource);  // a dotted key in an inline table, before toml++ recurses
     try {
       parsed = toml::parse(std::string_view("v = " + raw), std::string_view(kOverrideSource));
       if (parsed->size() != 1 || !parsed->get("v")) parsed.reset();
