@@ -200,6 +200,22 @@ void BM_SimulatorSteps(benchmark::State& state) {
 }
 BENCHMARK(BM_SimulatorSteps)->ArgName("period_us")->Arg(0)->Arg(10000)->Arg(1000)->Unit(benchmark::kMillisecond);
 
+// a 10 s closed-loop run of the paper's crane under the tip law at a 10 ms period
+// (docs/CONTROL.md): the tip held 0.5 s, then 1 m up in 5 s; no samples, no energy
+// account (as BM_PaperRun/record:0/analytic:1/energy:0, the open-loop reference).
+// arg: each command's ramp as a fraction of the period in percent (0: steps)
+void BM_ClosedLoopRun(benchmark::State& state) {
+  Scenario s = paper();
+  s.control.law = ControlLaw::tip;
+  s.control.path = {{0.0, 4.9084, -3.9782}, {0.5, 4.9084, -3.9782}, {5.5, 4.9084, -2.9782}};
+  s.control.ramp = s.control.period * static_cast<double>(state.range(0)) / 100.0;
+  SimulationOptions opt;
+  opt.record_samples = false;
+  opt.energy_account = false;
+  run_benchmark(state, s, opt);
+}
+BENCHMARK(BM_ClosedLoopRun)->ArgName("ramp_pct")->Arg(0)->Arg(100)->Unit(benchmark::kMillisecond);
+
 // args: analytic_jacobian (0/1), energy account (0/1); no samples
 void BM_CompressibleRun(benchmark::State& state) {
   const Scenario s = paper({"hydraulics.model=\"compressible\""});

@@ -33,18 +33,10 @@ void run_closed_loop(Simulator& sim, Controller& controller, const ControlLoop& 
                      fmt::format("must be in [0, period = {}] s", loop.period));
   controller.reset();
   const double t_end = sim.model().scenario().solver.t_end;
-  std::array<bool, 3> driven{false, false, false};
   for (long k = 0; !sim.finished(); ++k) {
-    // the measured sample at t_k and the controller's commands from t_k on
-    const double t_k = sim.time();
-    const ValveCommands cmd = controller.command(t_k, sim.sample());
-    for (int i = 0; i < 3; ++i) {
-      if (!cmd[i]) continue;
-      // an unchanged opening of a valve already driven needs no restart
-      if (driven[i] && *cmd[i] == sim.opening(i)) continue;
-      sim.set_valve(i, *cmd[i], loop.ramp);
-      driven[i] = true;
-    }
+    // the measured sample at t_k and the controller's commands from t_k on, sent
+    // together (one solver restart; none when every valve holds its command)
+    sim.set_valves(controller.command(sim.time(), sim.sample()), loop.ramp);
     // on to the next sampling instant (k T, not a sum of periods: no drift)
     const double next = std::min(double(k + 1) * loop.period, t_end);
     sim.advance_to(next);

@@ -114,6 +114,7 @@ void validate_control(const Scenario& s, const std::string& source) {
   ck.non_negative("damping", c.damping);
   ck.non_negative("sway_gain", c.sway_gain);
   ck.non_negative("sway_rate_gain", c.sway_rate_gain);
+  ck.positive("settle_tolerance", c.settle_tolerance);
 
   // what the law moves to
   if (c.law == ControlLaw::joint) check_target(ck, s);

@@ -8,6 +8,7 @@
 #include <unordered_map>
 
 #include "evaluate.hpp"
+#include "jibsim/control_laws.hpp"
 #include "jibsim/loads.hpp"
 
 namespace jibsim {
@@ -30,19 +31,34 @@ constexpr const char* kNoClean = "no sample outside the valve instants";
 constexpr const char* kNeverSlack = "the rope never goes slack";
 constexpr const char* kNoRelief = "no relief valve of this cylinder opens";
 constexpr const char* kZeroHolding = "the holding force at the start is zero";
+constexpr const char* kNoPath = "no tip path (control.law is not \"tip\")";
+constexpr const char* kNotControlled = "an open-loop run (no [control] law)";
+constexpr const char* kNotSettled = "not within control.settle_tolerance of the end of the commanded motion at the end";
+constexpr const char* kMotionNotEnded = "the run ends before its commanded motion does (the links never settle, or "
+                                        "before the path's last point)";
 
 std::vector<MeasureInfo> build_table() {
   using N = MeasureNeeds;
   std::vector<MeasureInfo> t = {
       {"largest_sway", "rad", "largest |nu| over the run", kAll, N::states},
       {"t_largest_sway", "s", "time of largest_sway", kAll, N::states},
-      {"cycle_time", "s", "instant after which every valve stays closed (end of the last closing ramp)", kAll,
-       N::states},
+      {"cycle_time", "s",
+       "end of the move: open loop, the instant after which every valve stays closed (end of the last closing "
+       "ramp); under control, the end of the commanded motion (tip: the path's last time; joint: settling_time)",
+       kAll, N::states},
       {"residual_sway_amplitude", "rad",
        "swing amplitude with the boom held, acos(cos nu - l3 nu_dot^2 / (2 g)), at the end of the run, after "
        "cycle_time",
        kAll, N::states},
       {"residual_sway_peak", "rad", "largest |nu| at or after cycle_time", kAll, N::states},
+      {"tip_error_max", "m", "largest distance of the boom tip from the path's point at that time (control.law = tip)",
+       kAll, N::states},
+      {"tip_error_rms", "m", "root mean square of that distance over the run (trapezoidal rule in time)", kAll,
+       N::states},
+      {"settling_time", "s",
+       "under control, the first sample time from which the tip (tip law, not before the path's last time) or "
+       "every coordinate (joint law) stays within control.settle_tolerance of its final command",
+       kAll, N::states},
   };
   auto per_cylinder = [&](const std::string& name, const std::string& unit, const std::string& def,
                           unsigned outputs, N needs) {
@@ -247,6 +263,62 @@ double residual_sway_peak(const std::vector<Sample>& v, double t_closed) {
   return peak;
 }
 
+double tip_error(const ControlSettings& k, const Sample& m) {
+  const PathState p = path_at(k.path, m.t);
+  return std::hypot(m.tip_x - p.position.x(), m.tip_y - p.position.y());
+}
+
+Peak tip_error_max(const ControlSettings& k, const std::vector<Sample>& v) {
+  Peak out;
+  if (k.law != ControlLaw::tip) return out;
+  for (const Sample& m : v)
+    if (const double e = tip_error(k, m); std::isnan(out.value) || e > out.value) out = {e, m.t};
+  return out;
+}
+
+double tip_error_rms(const ControlSettings& k, const std::vector<Sample>& v) {
+  if (k.law != ControlLaw::tip || v.size() < 2 || !(v.back().t > v.front().t)) return kNaN;
+  // the mean of e^2 over the run by the trapezoidal rule
+  double integral = 0.0, e2_prev = std::pow(tip_error(k, v.front()), 2);
+  for (std::size_t j = 1; j < v.size(); ++j) {
+    const double e2 = std::pow(tip_error(k, v[j]), 2);
+    integral += 0.5 * (e2 + e2_prev) * (v[j].t - v[j - 1].t);
+    e2_prev = e2;
+  }
+  return std::sqrt(integral / (v.back().t - v.front().t));
+}
+
+namespace {
+
+// the distance of a sample from the final command: the tip's from the path's last
+// point [m] (tip), the largest of the coordinates' from their targets [rad | m] (joint)
+double final_command_error(const ControlSettings& k, const Sample& m) {
+  if (k.law == ControlLaw::tip) return std::hypot(m.tip_x - k.path.back().x, m.tip_y - k.path.back().y);
+  const std::array<double, 3>& q = k.target;
+  return std::max({std::abs(m.alpha - q[0]), std::abs((m.beta - m.alpha) - (q[1] - q[0])), std::abs(m.u3 - q[2])});
+}
+
+}  // namespace
+
+double settling_time(const ControlSettings& k, const std::vector<Sample>& v) {
+  if (!k.enabled() || v.empty() || (k.law == ControlLaw::tip && k.path.empty())) return kNaN;
+  const double from = k.law == ControlLaw::tip ? k.path.back().t : 0.0;
+  if (v.back().t < from || !(final_command_error(k, v.back()) <= k.settle_tolerance)) return kNaN;
+  // back from the end to the last sample outside the band: the next one settles
+  double settled = v.back().t;
+  for (std::size_t j = v.size(); j-- > 0 && v[j].t >= from;) {
+    if (!(final_command_error(k, v[j]) <= k.settle_tolerance)) break;
+    settled = v[j].t;
+  }
+  return std::max(settled, from);
+}
+
+double controlled_motion_end(const ControlSettings& k, const std::vector<Sample>& v) {
+  if (k.law == ControlLaw::tip)
+    return !k.path.empty() && !v.empty() && v.back().t >= k.path.back().t ? k.path.back().t : kNaN;
+  return settling_time(k, v);
+}
+
 Peak peak_abs(const std::vector<Sample>& v, double (*get)(const Sample&, int), int i) {
   Peak p = extreme(v, get, i, [](double x, double best) { return std::abs(x) > std::abs(best); });
   p.value = std::abs(p.value);
@@ -364,11 +436,19 @@ Measures measure_run(const Scenario& s, const SimulationResult& r, const Measure
   const Peak sway = largest_sway(v);
   out.set("largest_sway", sway.value, kNoSamples);
   out.set("t_largest_sway", sway.t, kNoSamples);
-  const double t_closed = cycle_time(v);
-  const char* open = v.empty() ? kNoSamples : kOpenAtEnd;
+  const ControlSettings& k = s.control;
+  const double t_closed = k.enabled() ? controlled_motion_end(k, v) : cycle_time(v);
+  const char* open = v.empty() ? kNoSamples : (k.enabled() ? kMotionNotEnded : kOpenAtEnd);
   out.set("cycle_time", t_closed, open);
   out.set("residual_sway_amplitude", residual_sway_amplitude(s.crane, v, t_closed), open);
   out.set("residual_sway_peak", residual_sway_peak(v, t_closed), open);
+
+  // closed-loop control: how well the commanded motion was followed
+  const char* no_path = v.empty() ? kNoSamples : kNoPath;
+  const Peak tip_error = tip_error_max(k, v);
+  out.set("tip_error_max", tip_error.value, no_path);
+  out.set("tip_error_rms", tip_error_rms(k, v), no_path);
+  out.set("settling_time", settling_time(k, v), k.enabled() ? kNotSettled : kNotControlled);
 
   // the cylinders: peaks, holding forces and their ratios
   const InitialState& x0 = s.initial;

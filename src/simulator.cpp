@@ -329,7 +329,8 @@ struct Simulator::Impl {
   void stop(StopReason r, std::string msg, std::string flag = {});
   void complete();
   void arm_targets();
-  void start_closing(int i, double at);
+  void command(int i, double to, double ramp);
+  bool holds(int i, double opening) const;
   void plan(int i, std::vector<SpoolPoint> from_now, double at);
   SolverStats current_stats() const;
   SimulationResult result(bool move_samples);
@@ -552,7 +553,12 @@ void Simulator::Impl::handle_root() {
   const int* found = root_found;
   bool target = false;
   for (int j = 0; j < ctx.n_armed; ++j)
-    if (found[kGeometricRoots + j]) start_closing(ctx.armed[j], t), target = true;
+    if (found[kGeometricRoots + j]) {
+      // the target reached: the valve closes over its ramp from here
+      const int i = ctx.armed[j];
+      command(i, 0.0, ctx.targets[i].ramp);
+      target = true;
+    }
   if (target && !found[0] && !found[1] && !found[2]) {
     // the closing valve is still open over the new segment: no impulse
     add_counters(sun.mem, stats);
@@ -576,19 +582,27 @@ void Simulator::Impl::plan(int i, std::vector<SpoolPoint> from_now, double at) {
   f.insert(f.end(), from_now.begin(), from_now.end());
 }
 
-// a target reached at time `at`: the spool runs from its opening then to 0 over the ramp
-void Simulator::Impl::start_closing(int i, double at) {
+// valve i from t on: its spool runs linearly from its opening at t to `to` over `ramp`
+// seconds (0: a step) and holds it; the rest of its schedule and its target are dropped
+void Simulator::Impl::command(int i, double to, double ramp) {
   SpoolSchedule& sp = ctx.spools[i];
-  const double from = sp.opening(at);
-  const double ramp = ctx.targets[i].ramp;
-  plan(i, {{at + ramp, 0.0}}, at);
-  std::vector<SpoolPoint> kept;
-  for (const SpoolPoint& p : sp.points)
-    if (p.t < at) kept.push_back(p);
-  kept.push_back({at, from});
-  kept.push_back({at + ramp, 0.0});
-  sp.points = std::move(kept);
+  const double from = sp.opening(t);
+  plan(i, {{t + ramp, to}}, t);
+  if (ramp > 0.0)
+    sp.points = {{t, from}, {t + ramp, to}};
+  else
+    sp.points = {{t, to}};
   ctx.targets[i] = TargetClose{};
+}
+
+// true when valve i holds `opening` from t on: no target armed and no corner ahead
+bool Simulator::Impl::holds(int i, double opening) const {
+  if (ctx.targets[i].enabled()) return false;
+  const SpoolSchedule& sp = ctx.spools[i];
+  if (sp.opening(t) != opening) return false;
+  for (const SpoolPoint& p : sp.points)
+    if (p.t > t && p.opening != opening) return false;
+  return true;
 }
 
 void Simulator::Impl::complete() {
@@ -745,35 +759,47 @@ Sample Simulator::sample() const {
   return m.make(m.t, m.state_now(), m.energy_now(), true);
 }
 
-double Simulator::opening(int cylinder) const {
+namespace {
+
+void check_cylinder(int cylinder) {
   if (cylinder < 0 || cylinder > 2)
     throw InputError("simulator", "cylinder", std::to_string(cylinder), "must be 0, 1 or 2");
+}
+
+}  // namespace
+
+double Simulator::opening(int cylinder) const {
+  check_cylinder(cylinder);
   return impl_->ctx.spools[cylinder].opening(impl_->t);
 }
 
 void Simulator::set_valve(int cylinder, double opening, double ramp) {
+  check_cylinder(cylinder);
+  ValveCommands c;
+  c[cylinder] = opening;
+  set_valves(c, ramp);
+}
+
+void Simulator::set_valves(const ValveCommands& openings, double ramp) {
   Impl& m = *impl_;
-  if (cylinder < 0 || cylinder > 2)
-    throw InputError("simulator", "cylinder", std::to_string(cylinder), "must be 0, 1 or 2");
-  if (!std::isfinite(opening) || opening < -1.0 || opening > 1.0)
-    throw InputError("simulator", "opening", fmt::format("{}", opening),
-                     "must be in [-1, 1] (negative: the other way)");
+  for (const std::optional<double>& o : openings)
+    if (o && (!std::isfinite(*o) || *o < -1.0 || *o > 1.0))
+      throw InputError("simulator", "opening", fmt::format("{}", *o),
+                       "must be in [-1, 1] (negative: the other way)");
   if (!std::isfinite(ramp) || ramp < 0.0)
     throw InputError("simulator", "ramp", fmt::format("{}", ramp), "must be >= 0 s");
   if (m.finished())
-    throw InputError("simulator", "cylinder", std::to_string(cylinder),
+    throw InputError("simulator", "t", fmt::format("{}", m.t),
                      fmt::format("the run has ended ({}): reset it first", m.status.message));
-  // the new schedule from now on: a step, or a ramp from the present opening
-  m.sync();
-  const double now = m.t, from = m.ctx.spools[cylinder].opening(now);
-  std::vector<SpoolPoint> next;
-  if (ramp > 0.0) next = {{now, from}, {now + ramp, opening}};
-  else next = {{now, opening}};
-  m.plan(cylinder, ramp > 0.0 ? std::vector<SpoolPoint>{{now + ramp, opening}}
-                              : std::vector<SpoolPoint>{{now, opening}},
-         now);
-  m.ctx.spools[cylinder].points = std::move(next);
-  m.ctx.targets[cylinder] = TargetClose{};
+  // the valves whose plan changes (a step to the opening a valve holds changes
+  // nothing); none: no restart
+  std::array<bool, 3> change{};
+  bool any = false;
+  for (int i = 0; i < 3; ++i) any |= change[i] = openings[i] && !(ramp == 0.0 && m.holds(i, *openings[i]));
+  if (!any) return;
+  // the new schedules from now on, then one restart for them all
+  for (int i = 0; i < 3; ++i)
+    if (change[i]) m.command(i, *openings[i], ramp);
   m.restart_here();
 }
 

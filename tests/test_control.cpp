@@ -18,7 +18,9 @@
 #include "jibsim/error.hpp"
 #include "jibsim/io/scenario_toml.hpp"
 #include "jibsim/linkage.hpp"
+#include "jibsim/measures.hpp"
 #include "jibsim/simulator.hpp"
+#include "support.hpp"
 
 namespace jibsim {
 namespace {
@@ -326,11 +328,12 @@ TEST(ControlToml, EveryKeyRoundTrips) {
   s.control.sway_damping = true;
   s.control.sway_gain = 3.0;
   s.control.sway_rate_gain = 0.2;
+  s.control.settle_tolerance = 0.01;
   const std::string text = io::to_toml(s);
   const Scenario back = io::parse_scenario(text, "roundtrip.toml");
   EXPECT_EQ(io::to_json(back).at("control"), io::to_json(s).at("control"));
   EXPECT_EQ(io::to_toml(back), text);
-  EXPECT_EQ(io::to_json(back).at("control").size(), 14u);  // every key of docs/CONTROL.md §5
+  EXPECT_EQ(io::to_json(back).at("control").size(), 15u);  // every key of docs/CONTROL.md §5
   // an open-loop scenario writes no [control] table
   EXPECT_FALSE(io::to_json(Scenario{}).contains("control"));
 }
@@ -351,6 +354,7 @@ TEST(ControlToml, BadInputNamesFileKeyAndValue) {
       {tip + "kp = [1.0, -2.0, 1.0]\n", "control.kp[1]", "-2"},
       {tip + "kp = [1.0, 2.0]\n", "control.kp", "[ 1.0, 2.0 ]"},
       {tip + "weights = [1.0, 0.0, 1.0]\n", "control.weights[1]", "0"},
+      {tip + "settle_tolerance = 0.0\n", "control.settle_tolerance", "0"},
       {tip + "sway_damping = 1\n", "control.sway_damping", "1"},
       {"[control]\nlaw = \"tip\"\npath = [[1.0, 4.9, -4.0], [1.0, 5.9, -4.0]]\n", "control.path[1]", "[1, 5.9, -4]"},
       {"[control]\nlaw = \"tip\"\n", "control.path", "[]"},
@@ -364,6 +368,134 @@ TEST(ControlToml, BadInputNamesFileKeyAndValue) {
     EXPECT_EQ(e.key(), c.key);
     EXPECT_EQ(e.value(), c.value);
   }
+}
+
+// ---------------------------------------------------------------------------------------
+// the control measures (docs/MEASURES.md)
+
+// samples every dt over [0, t_end] whose tip is `offset(t)` [m] above the path's point
+std::vector<Sample> tip_samples(const ControlSettings& k, double t_end, double dt, double (*offset)(double)) {
+  std::vector<Sample> v;
+  const long n = std::lround(t_end / dt);
+  for (long j = 0; j <= n; ++j) {
+    Sample m{};
+    m.t = double(j) * dt;
+    const PathState p = path_at(k.path, m.t);
+    m.tip_x = p.position.x();
+    m.tip_y = p.position.y() + offset(m.t);
+    v.push_back(m);
+  }
+  return v;
+}
+
+ControlSettings tip_settings() {
+  ControlSettings k;
+  k.law = ControlLaw::tip;
+  k.path = {{0.0, 4.9, -4.0}, {2.0, 5.9, -3.5}, {3.0, 5.9, -3.5}};
+  return k;
+}
+
+TEST(ControlMeasures, TipErrorOfConstructedTrajectories) {
+  const ControlSettings k = tip_settings();
+  // a constant offset of 3 cm: largest and RMS error 0.03 m (rounding only)
+  const std::vector<Sample> flat = tip_samples(k, 4.0, 0.01, [](double) { return 0.03; });
+  EXPECT_NEAR(tip_error_max(k, flat).value, 0.03, 1e-12);
+  EXPECT_NEAR(tip_error_rms(k, flat), 0.03, 1e-12);
+  // e = c t over [0, T] with n intervals: max c T; the trapezoidal rule integrates
+  // t^2 to T^3/3 + T^3/(6 n^2) exactly, so the RMS is c T sqrt(1/3 + 1/(6 n^2))
+  const std::vector<Sample> growing = tip_samples(k, 4.0, 0.01, [](double t) { return 0.01 * t; });
+  const double T = 4.0, n = 400.0;
+  EXPECT_NEAR(tip_error_max(k, growing).value, 0.01 * T, 1e-12);
+  EXPECT_NEAR(tip_error_max(k, growing).t, T, 1e-12);
+  EXPECT_NEAR(tip_error_rms(k, growing), 0.01 * T * std::sqrt(1.0 / 3.0 + 1.0 / (6.0 * n * n)), 1e-12);
+  // not the tip law: absent
+  ControlSettings joint = k;
+  joint.law = ControlLaw::joint;
+  EXPECT_TRUE(std::isnan(tip_error_max(joint, flat).value));
+  EXPECT_TRUE(std::isnan(tip_error_rms(joint, flat)));
+}
+
+TEST(ControlMeasures, SettlingTimeOfAnExponentialApproach) {
+  // the joint law's alpha approaches its target as e0 exp(-t / tau): within the band
+  // from t* = tau ln(e0 / tol) on, so the settling time is the first sample after t*
+  ControlSettings k;
+  k.law = ControlLaw::joint;
+  k.target = {-0.3, -1.2, 1.0};
+  k.settle_tolerance = 0.005;
+  const double e0 = 0.2, tau = 0.7, dt = 0.01;
+  std::vector<Sample> v;
+  for (int j = 0; j <= 1000; ++j) {
+    Sample m{};
+    m.t = j * dt;
+    m.alpha = k.target[0] + e0 * std::exp(-m.t / tau);
+    m.beta = k.target[1] + (m.alpha - k.target[0]);  // gamma = beta - alpha on its target
+    m.u3 = k.target[2];
+    v.push_back(m);
+  }
+  const double t_star = tau * std::log(e0 / k.settle_tolerance);
+  EXPECT_NEAR(settling_time(k, v), std::ceil(t_star / dt) * dt, 1e-9);
+  EXPECT_NEAR(controlled_motion_end(k, v), settling_time(k, v), 0.0);
+  // leaving the band again at the end: not settled
+  v.back().u3 += 0.01;
+  EXPECT_TRUE(std::isnan(settling_time(k, v)));
+  // the tip law settles no earlier than the path's last time
+  const ControlSettings tip = tip_settings();
+  const std::vector<Sample> on_path = tip_samples(tip, 4.0, 0.01, [](double) { return 0.0; });
+  EXPECT_NEAR(settling_time(tip, on_path), 3.0, 1e-9);
+  EXPECT_NEAR(controlled_motion_end(tip, on_path), 3.0, 0.0);
+  // open loop: absent
+  EXPECT_TRUE(std::isnan(settling_time(ControlSettings{}, on_path)));
+}
+
+TEST(ControlMeasures, ControlledRunsCountTheResidualSwayFromTheEndOfTheirMotion) {
+  // the tip law: cycle_time is the path's last time, residual_sway_peak the largest |nu|
+  // from then on; the tip measures as recomputed from the samples here
+  const Scenario s = tip_scenario(true);
+  const SimulationResult r = simulate(s);
+  ASSERT_TRUE(r.status.ok()) << r.status.message;
+  const Measures m = measure_run(s, r);
+  const double t_end_path = s.control.path.back().t;
+  EXPECT_EQ(m.value("cycle_time"), t_end_path);
+  EXPECT_EQ(m.value("residual_sway_peak"), sway_after(r.samples, t_end_path));
+  const Sample& last = r.samples.back();
+  EXPECT_EQ(m.value("residual_sway_amplitude"), sway_amplitude(s.crane.l3, s.crane.g, last.nu, last.nu_dot));
+  double largest = 0.0;
+  for (const Sample& x : r.samples) largest = std::max(largest, tip_error(s.control, x));
+  EXPECT_EQ(m.value("tip_error_max"), largest);
+  EXPECT_GT(m.value("tip_error_rms"), 0.0);
+  EXPECT_LT(m.value("tip_error_rms"), largest);
+  EXPECT_GE(m.value("settling_time"), t_end_path);
+  std::printf("tip law with sway damping: tip error max %.3g m, RMS %.3g m, settled (5 mm) at %.3g s, residual "
+              "amplitude %.3g rad\n",
+              m.value("tip_error_max"), m.value("tip_error_rms"), m.value("settling_time"),
+              m.value("residual_sway_amplitude"));
+  // the joint law: the motion ends when the links have settled
+  const Scenario j = joint_scenario(paper_pose_at_5s(), 12.0);
+  const Measures mj = measure_run(j, simulate(j));
+  EXPECT_GT(mj.value("settling_time"), 0.0);
+  EXPECT_EQ(mj.value("cycle_time"), mj.value("settling_time"));
+  EXPECT_TRUE(std::isnan(mj.value("tip_error_max")));
+  EXPECT_FALSE(mj.absent_reason("tip_error_max").empty());
+  // open loop: no control measure, cycle_time from the valves
+  const Measures open = measure_run(Scenario{}, simulate(Scenario{}));
+  EXPECT_FALSE(open.absent_reason("settling_time").empty());
+}
+
+class ControlCli : public test::DirectoryTest {
+ protected:
+  ControlCli() : DirectoryTest("jibsim_control_cli_") {}
+};
+
+TEST_F(ControlCli, RunRefusesBadControlWithExitThreeNamingKeyAndValue) {
+  const std::filesystem::path f = dir_ / "bad.toml";
+  test::write_text(f, "format_version = 1\n[control]\nlaw = \"tip\"\nperiod = -0.01\n"
+                      "path = [[0.0, 4.9, -4.0]]\n");
+  const test::Outcome r = jibsim("run " + test::quoted(f.string()) + " -o " + test::quoted((dir_ / "out").string()));
+  EXPECT_EQ(r.code, 3) << r.err;
+  EXPECT_NE(r.err.find("control.period"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("-0.01"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("bad.toml"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(dir_ / "out" / "summary.json"));
 }
 
 }  // namespace

@@ -283,6 +283,31 @@ TEST(Simulator, CompressibleModelFollowsACommandedOpening) {
   EXPECT_GT(sim.samples().back().alpha, s.initial.alpha + 0.01);  // it lifts
 }
 
+TEST(Simulator, CommandsOfOneInstantRestartOnceAndAgreeWithSeparateOnes) {
+  // three valves commanded at 0.5 s: set_valves restarts CVODE once, three set_valve
+  // calls three times; both solve the same problem, to the solver's tolerance
+  const auto model = std::make_shared<const Model>(cornered());
+  Simulator together(model), apart(model);
+  together.advance_to(0.5), apart.advance_to(0.5);
+  const long before = together.stats().restarts;
+  together.set_valves({0.5, -0.3, 0.2}, 0.05);
+  EXPECT_EQ(together.stats().restarts, before + 1);
+  apart.set_valve(0, 0.5, 0.05), apart.set_valve(1, -0.3, 0.05), apart.set_valve(2, 0.2, 0.05);
+  EXPECT_EQ(apart.stats().restarts, before + 3);
+  together.advance_to(2.0), apart.advance_to(2.0);
+  const std::vector<double> a = together.state(), b = apart.state();
+  for (std::size_t k = 0; k < 8; ++k) EXPECT_NEAR(a[k], b[k], 1e-6 * (1.0 + std::abs(b[k]))) << "state " << k;
+  // a step to the opening a valve already holds changes nothing: no restart
+  const long held = together.stats().restarts;
+  together.set_valves({together.opening(0), std::nullopt, std::nullopt});
+  EXPECT_EQ(together.stats().restarts, held);
+  // one bad command refuses them all, before anything changes
+  const double o0 = together.opening(0);
+  EXPECT_THROW(together.set_valves({0.1, 2.0, 0.1}), InputError);
+  EXPECT_EQ(together.stats().restarts, held);
+  EXPECT_EQ(together.opening(0), o0);
+}
+
 TEST(Simulator, BadArgumentsAreInputErrorsNamingThem) {
   Simulator sim(std::make_shared<const Model>(cornered()));
   auto key_of = [](auto&& f) {
@@ -302,7 +327,7 @@ TEST(Simulator, BadArgumentsAreInputErrorsNamingThem) {
   sim.advance_to(1.0);
   EXPECT_EQ(key_of([&] { sim.advance_to(0.5); }), "t");  // backwards
   sim.advance_to(4.0);
-  EXPECT_EQ(key_of([&] { sim.set_valve(0, 0.0); }), "cylinder");  // the run has ended
+  EXPECT_EQ(key_of([&] { sim.set_valve(0, 0.0); }), "t");  // the run has ended
   EXPECT_EQ(sim.advance_to(4.0).reason, StopReason::completed);    // and stays ended
 }
 

@@ -4,13 +4,13 @@
 // Sampled data, as a crane's controller runs: at t_k = k T (k = 0, 1, ...; T the
 // control period) the controller sees the time and the Sample there (states, rates,
 // the rope angle nu and nu_dot, tip_x/tip_y, pressures) and returns one command per
-// valve. A command is an opening in [-1, 1] applied from t_k by Simulator::set_valve,
+// valve. A command is an opening in [-1, 1] applied from t_k by Simulator::set_valves,
 // as a step or as a linear ramp from the present opening (ControlLoop::ramp <= T),
 // and held until the next call. std::nullopt leaves a valve alone: a valve that was
 // never commanded follows its spool schedule (and its target close); one that was
 // commanded keeps its last command. So the valves a controller drives ignore their
-// schedules from its first command on. A command equal to the present opening is not
-// sent again (no solver restart).
+// schedules from its first command on. The commands of one instant restart the solver
+// once; none when every valve already holds the opening it is commanded.
 //
 // The built-in laws of the [control] table are in control_laws.hpp; their equations
 // in docs/CONTROL.md. Thread safety: as for the Simulator, one run per thread; a
@@ -27,8 +27,7 @@
 
 namespace jibsim {
 
-/// One command per valve (cylinders 1, 2, 3): an opening in [-1, 1], or nullopt.
-using ValveCommands = std::array<std::optional<double>, 3>;
+// ValveCommands (one optional opening per valve) is declared in simulator.hpp.
 
 /// A controller object: called at every t_k with the sample there.
 class Controller {

@@ -56,6 +56,11 @@ struct ControlSettings {
   double sway_gain = 4.0;       ///< k_nu: tip speed l3 k_nu sin(nu) along x [1/s]
   double sway_rate_gain = 0.0;  ///< k_nu_dot: tip speed l3 k_nu_dot nu_dot along x [-]
 
+  /// The band of the settling_time measure (docs/MEASURES.md): the tip's distance from
+  /// the path's last point [m] (tip), or each coordinate's distance from its target
+  /// [rad, rad, m] (joint). > 0.
+  double settle_tolerance = 0.005;
+
   bool enabled() const { return law != ControlLaw::none; }
 };
 

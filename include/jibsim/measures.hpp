@@ -120,6 +120,24 @@ double residual_sway_amplitude(const Crane& crane, const std::vector<Sample>& sa
 /// Largest |nu| over the samples at or after cycle_time [rad], NaN if cycle_time is.
 double residual_sway_peak(const std::vector<Sample>& samples, double cycle_time);
 
+/// Closed-loop control (docs/CONTROL.md). The distance of the boom tip from the path's
+/// point at the sample's time [m] (control.law = tip).
+double tip_error(const ControlSettings& control, const Sample& m);
+/// Largest tip_error and its time; NaN unless control.law is tip [m, s].
+Peak tip_error_max(const ControlSettings& control, const std::vector<Sample>& samples);
+/// Root mean square of tip_error over the run, trapezoidal rule in time; NaN unless
+/// control.law is tip or with fewer than two samples [m].
+double tip_error_rms(const ControlSettings& control, const std::vector<Sample>& samples);
+/// The first sample time from which every later sample is within control.settle_tolerance
+/// of the final command: the tip's distance from the path's last point (tip law, not
+/// before the path's last time), the largest distance of alpha, gamma = beta - alpha and
+/// u3 from their targets (joint law) [s]. NaN for open loop, or when the last sample is
+/// outside the band.
+double settling_time(const ControlSettings& control, const std::vector<Sample>& samples);
+/// The end of a controlled run's commanded motion, from which its residual sway counts:
+/// the path's last time (tip; NaN when the run ends before it), settling_time (joint) [s].
+double controlled_motion_end(const ControlSettings& control, const std::vector<Sample>& samples);
+
 /// Largest |value| over the samples outside valve instants, and its time.
 Peak peak_abs(const std::vector<Sample>& samples, double (*get)(const Sample&, int), int i);
 /// Largest / smallest value over the samples outside valve instants, and its time.

@@ -26,6 +26,7 @@
 
 #include <array>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -34,6 +35,10 @@
 #include "jibsim/simulate.hpp"
 
 namespace jibsim {
+
+/// One command per valve (cylinders 1, 2, 3): an opening in [-1, 1], or nullopt to
+/// leave that valve alone.
+using ValveCommands = std::array<std::optional<double>, 3>;
 
 /// A validated scenario and what a run derives from it once; immutable.
 class Model {
@@ -102,8 +107,14 @@ class Simulator {
   /// CVODE restarts here; a valve that closes by a step stops its rod by an impulse
   /// (docs/MODEL.md §7), as at a corner of a schedule. Throws InputError (source
   /// "simulator", key "cylinder", "opening" or "ramp") for values out of range, and
-  /// for a run that has ended.
+  /// (key "t") for a run that has ended.
   void set_valve(int cylinder, double opening, double ramp = 0.0);
+  /// The same for every valve with a command, all from time() on, with one CVODE restart
+  /// for them all (a controller's commands of one sampling instant). A step (ramp 0) to
+  /// the opening a valve holds from now on (no corner ahead, no target armed) changes
+  /// nothing; when every command is such a step, CVODE goes on without a restart.
+  /// Checks every command before it changes anything.
+  void set_valves(const ValveCommands& openings, double ramp = 0.0);
 
   /// Back to t = 0 with the model's own schedules and nothing recorded but the first
   /// sample; the solver's memory is reused. A reset run repeats the first bit for bit.

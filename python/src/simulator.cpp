@@ -76,10 +76,9 @@ struct PySimulator {
                        "the control period must be a positive number of seconds");
     const double t0 = sim.time(), t_end = model->scenario().solver.t_end;
     for (long k = 0; !sim.finished(); ++k) {
-      // the controller's commands at this control instant, valves that change only
-      const auto commands = commands_of(controller(sim.time(), sample_dict(sim.sample())));
-      for (int c = 0; c < 3; ++c)
-        if (commands[c] && *commands[c] != sim.opening(c)) sim.set_valve(c, *commands[c]);
+      // the controller's commands at this control instant, sent together (one restart,
+      // none when every valve already holds its command)
+      sim.set_valves(commands_of(controller(sim.time(), sample_dict(sim.sample()))));
       // on to the next instant (t0 + k period, not a running sum: no drift)
       advance_interruptible(sim, std::min(t0 + static_cast<double>(k + 1) * period, t_end));
     }

@@ -188,6 +188,7 @@ std::vector<Binding> bindings(Scenario& s) {
       {"control", "sway_damping", &k.sway_damping},
       {"control", "sway_gain", &k.sway_gain},
       {"control", "sway_rate_gain", &k.sway_rate_gain},
+      {"control", "settle_tolerance", &k.settle_tolerance},
   };
   b.insert(b.end(), control.begin(), control.end());
   return b;
