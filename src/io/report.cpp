@@ -16,6 +16,7 @@
 #include "io/file_set.hpp"
 #include "io/report_pose.hpp"
 #include "io/report_tables.hpp"
+#include "jibsim/io/text.hpp"
 
 namespace jibsim::io {
 
@@ -25,22 +26,6 @@ namespace {
 
 // ---------------------------------------------------------------------------------------
 // text helpers
-
-std::string html_escape(const std::string& s) {
-  std::string out;
-  out.reserve(s.size());
-  for (const char c : s) {
-    switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      case '\'': out += "&#39;"; break;
-      default: out += c;
-    }
-  }
-  return out;
-}
 
 std::string base64(const std::string& bytes) {
   static constexpr char kDigits[] =

@@ -1,5 +1,5 @@
-// text.cpp - whole-string number parsing, round-trip number text and CSV fields
-// (see jibsim/io/text.hpp for the conventions).
+// text.cpp - whole-string number parsing, round-trip number text, CSV fields and
+// HTML escaping (see jibsim/io/text.hpp for the conventions).
 #include "jibsim/io/text.hpp"
 
 #include <charconv>
@@ -71,6 +71,22 @@ bool split_csv(const std::string& line, std::vector<std::string>& fields) {
   if (quoted) return false;
   fields.push_back(field);
   return true;
+}
+
+std::string html_escape(std::string_view text) {
+  std::string out;
+  out.reserve(text.size());
+  for (const char c : text) {
+    switch (c) {
+      case '&': out += "&amp;"; break;
+      case '<': out += "&lt;"; break;
+      case '>': out += "&gt;"; break;
+      case '"': out += "&quot;"; break;
+      case '\'': out += "&#39;"; break;
+      default: out += c;
+    }
+  }
+  return out;
 }
 
 }  // namespace jibsim::io

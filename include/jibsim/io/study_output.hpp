@@ -16,7 +16,7 @@
 namespace jibsim::io {
 
 /// study.csv: a header row of names with SI units, one row per strategy; a number
-/// that is not finite is written "nan".
+/// that is not finite (an absent measure) is an empty field (jibsim/io/text.hpp).
 std::string study_csv(const study::StudyResult& r);
 
 /// study.md: the start and target pose, the settings, the table and the best

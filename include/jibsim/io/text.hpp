@@ -1,9 +1,11 @@
 // text.hpp - the text helpers every writer and reader shares: numbers read from a
-// whole string, numbers written so that they read back exactly, and CSV fields.
+// whole string, numbers written so that they read back exactly, CSV fields and
+// HTML text.
 //
-// CSV convention: a number that does not exist (NaN, a measure a run does not
-// reach) is an empty field; numbers are written in the shortest form that reads
-// back to the same double; text fields are quoted with "" for a quote inside.
+// CSV convention (docs/MEASURES.md): a number that does not exist (NaN, a measure
+// a run does not reach, a failed optimiser run) is an empty field, in every CSV
+// jibsim writes; numbers are written in the shortest form that reads back to the
+// same double; text fields are quoted with "" for a quote inside.
 #pragma once
 
 #include <string>
@@ -31,5 +33,9 @@ std::string csv_number(double x);
 std::string csv_quoted(const std::string& s);
 /// The fields of one CSV line (quoted fields with "" escapes); false if malformed.
 bool split_csv(const std::string& line, std::vector<std::string>& fields);
+
+/// `text` safe inside HTML element text and quoted attribute values alike: & < > " '
+/// become &amp; &lt; &gt; &quot; &#39;.
+std::string html_escape(std::string_view text);
 
 }  // namespace jibsim::io
