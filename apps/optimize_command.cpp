@@ -93,7 +93,7 @@ std::pair<std::string, std::string> sway_figure(const optimize::Result& r, const
       "set arrow 2 from {1},graph 0 to {1},graph 1 nohead dt 2 lc rgb '#d62728'\n"
       "plot $base with lines lw 1.5 lc rgb '#1f77b4' title 'simultaneous opening (all closed at {0:.2f} s)', "
       "$best with lines lw 1.5 lc rgb '#d62728' title 'optimum (all closed at {1:.2f} s)'\n",
-      r.baseline.measures.cycle_time, r.best.measures.cycle_time);
+      r.baseline.measures.value("cycle_time"), r.best.measures.value("cycle_time"));
   script += plot;
   script += fmt::format("set terminal pngcairo size 1000,625 font 'DejaVu Sans,11'\nset output '{}'\n",
                         gp_quote((tmp / "sway.png").string()));
@@ -153,7 +153,7 @@ optimize::Options merged_options(const OptimizeOptions& o, io::Problem& file) {
 
   // one value each; --target and --target-time both set the target pose
   if (given("objective")) opt.objective = optimize::parse_objective(o.objective);
-  if (given("method")) opt.method = o.method;
+  if (given("method")) opt.method = optimize::parse_method(o.method);
   const bool target = given("target"), target_time = given("target_time");
   if (target || target_time) {
     file.given.erase("target");
@@ -244,17 +244,17 @@ int optimize_command(const OptimizeOptions& o) {
   io::write_files_atomically(files);
 
   // what happened
-  fmt::print("jibsim: optimize: {} - {}\n", r.status, r.message);
+  fmt::print("jibsim: optimize: {} - {}\n", optimize::to_string(r.status), r.message);
   fmt::print("objective {}: baseline {}, optimum {} ({} evaluations, {:.1f} s)\n", opt.objective.text,
              short_number(r.baseline.objective), short_number(r.best.objective), r.history.size(), r.wall_time_s);
   fmt::print("residual_sway_amplitude {} rad -> {} rad, cycle_time {} s -> {} s\n",
-             short_number(r.baseline.measures.residual_sway_amplitude),
-             short_number(r.best.measures.residual_sway_amplitude),
-             short_number(r.baseline.measures.cycle_time), short_number(r.best.measures.cycle_time));
+             short_number(r.baseline.measures.value("residual_sway_amplitude")),
+             short_number(r.best.measures.value("residual_sway_amplitude")),
+             short_number(r.baseline.measures.value("cycle_time")), short_number(r.best.measures.value("cycle_time")));
   fmt::print("wrote {}\n", o.output_dir);
 
-  if (r.status == "interrupted") return StopSignals::exit_code();
-  if (r.status == "infeasible") {
+  if (r.status == optimize::Status::interrupted) return StopSignals::exit_code();
+  if (r.status == optimize::Status::infeasible) {
     print_stderr("jibsim: optimize: infeasible: {}\n", r.message);
     return kExitEndedEarly;
   }
@@ -291,7 +291,7 @@ void add_optimize_command(CLI::App& app, OptimizeCommand& c) {
                 "A measure or a weighted sum W*NAME+W*NAME (docs/MEASURES.md, SI):\n"
                 "residual_sway_amplitude, residual_sway_peak, largest_sway [rad], cycle_time [s],\n"
                 "largest_peak_pressure, peak_pressure[1-3] [Pa], largest_dynamic_coefficient,\n"
-                "dynamic_coefficient[1-3] [-]")
+                "dynamic_coefficient[1-3] [-], final_alpha, final_beta [rad], final_u3 [m]")
       ->option_text("EXPR [residual_sway_amplitude]");
   a->add_option("--method", o.method,
                 "cobyla (default), bobyqa, neldermead, sbplx (local); isres, direct, crs (global)")

@@ -84,13 +84,15 @@ int study_command(const StudyOptions& o) {
   fmt::print("{:<16} {:>9} {:>8} {:>13} {:>13} {:>8} {:>10}  {}\n", "strategy", "cycle [s]", "reached",
              "res. sway[deg]", "max sway[deg]", "max k_i", "R_O [kN]", "status");
   constexpr double kDeg = 180.0 / M_PI;
-  for (const study::StrategyResult& w : r.rows)
-    fmt::print("{:<16} {:>9} {:>8} {:>13} {:>13} {:>8} {:>10}  {}{}\n", w.strategy.name, short_number(w.cycle_time),
-               w.strategy.kind == "single" ? "one link" : (w.target_reached ? "yes" : "NO"),
-               short_number(w.residual_amplitude * kDeg), short_number(w.largest_sway * kDeg),
-               short_number(std::max({w.dynamic_coefficient[0], w.dynamic_coefficient[1], w.dynamic_coefficient[2]})),
-               short_number(w.peak_reaction_O * 1e-3), to_string(w.status.reason),
-               w.note.empty() ? "" : " (" + w.note + ")");
+  for (const study::StrategyResult& w : r.rows) {
+    const Measures& m = w.measures;
+    fmt::print("{:<16} {:>9} {:>8} {:>13} {:>13} {:>8} {:>10}  {}{}\n", w.strategy.name,
+               short_number(m.value("cycle_time")),
+               w.strategy.kind == study::StrategyKind::single ? "one link" : (w.target_reached ? "yes" : "NO"),
+               short_number(m.value("residual_sway_amplitude") * kDeg), short_number(m.value("largest_sway") * kDeg),
+               short_number(m.value("largest_dynamic_coefficient")), short_number(m.value("peak_reaction_O") * 1e-3),
+               to_string(w.status.reason), w.note.empty() ? "" : " (" + w.note + ")");
+  }
   fmt::print("\nwrote {0}/study.csv, {0}/study.md, {0}/study.json, {0}/study.html (the table and the figure "
              "in one page) and {0}/figures/study_comparison.svg and .png\n",
              o.output_dir);

@@ -10,7 +10,7 @@
 #include <fmt/format.h>
 
 #include "jibsim/error.hpp"
-#include "jibsim/metrics.hpp"
+#include "jibsim/measures.hpp"
 #include "jibsim/simulate.hpp"
 
 namespace jibsim {
@@ -41,7 +41,7 @@ double mean_rate(const Scenario& s, const std::string& rate, double t_a, double 
   run.solver.t_end = t_b;
   const SimulationResult r = simulate(run, {.sample_loads = false, .energy_account = false});
   if (!r.status.ok()) return std::numeric_limits<double>::quiet_NaN();
-  return (interpolate(r.samples, pos, t_b) - interpolate(r.samples, pos, t_a)) / (t_b - t_a);
+  return window_rate(r.samples, pos, {t_a, t_b});
 }
 
 CalibrationResult calibrate(const Scenario& s, const CalibrationRequest& req) {
@@ -61,6 +61,11 @@ CalibrationResult calibrate(const Scenario& s, const CalibrationRequest& req) {
   Eigen::Vector3d x;  // log(qmax)
   for (int i = 0; i < 3; ++i) x[i] = std::log(s.crane.cylinders[i].qmax);
 
+  // the coordinate of each target, looked up once
+  std::array<PositionFn, 3> positions{};
+  for (int k = 0; k < 3; ++k) positions[k] = position_of(req.targets[k].rate);
+  const TimeWindow window{req.window_start, req.window_end};
+
   // residuals: relative deviations of the three mean rates from their targets
   auto residual = [&](const Eigen::Vector3d& lx, std::array<double, 3>* achieved) {
     Scenario run = s;
@@ -71,12 +76,8 @@ CalibrationResult calibrate(const Scenario& s, const CalibrationRequest& req) {
     ++out.simulations;
     Eigen::Vector3d res;
     for (int k = 0; k < 3; ++k) {
-      const PositionFn pos = position_of(req.targets[k].rate);
-      const double rate = r.status.ok()
-                              ? (interpolate(r.samples, pos, req.window_end) -
-                                 interpolate(r.samples, pos, req.window_start)) /
-                                    (req.window_end - req.window_start)
-                              : std::numeric_limits<double>::quiet_NaN();
+      const double rate = r.status.ok() ? window_rate(r.samples, positions[k], window)
+                                        : std::numeric_limits<double>::quiet_NaN();
       if (achieved) (*achieved)[k] = rate;
       res[k] = rate / req.targets[k].value - 1.0;
     }

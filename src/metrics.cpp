@@ -143,29 +143,4 @@ std::vector<PaperRow> paper_table(const Measures& m) {
   return rows;
 }
 
-double window_mean(const std::vector<Sample>& samples, double (*get)(const Sample&), double t_a, double t_b) {
-  return window_mean(samples, get, TimeWindow{t_a, t_b});
-}
-
-LoadSummary load_summary(const Scenario& s, const SimulationResult& r) {
-  const Measures m = measure_run(s, r, {.loads = false, .energy = false});
-  LoadSummary out{};
-  for (int i = 0; i < 3; ++i) {
-    const std::string n = std::to_string(i + 1);
-    out.cylinders[i] = {m.value("peak_force" + n),           m.value("t_peak_force" + n),
-                        m.value("peak_pressure" + n),        m.value("t_peak_pressure" + n),
-                        m.value("holding_force_before" + n), m.value("holding_force_after" + n),
-                        m.value("dynamic_coefficient" + n)};
-  }
-  out.static_reaction_O = m.value("static_reaction_O");
-  out.static_reaction_E = m.value("static_reaction_E");
-  out.largest_sway = m.value("largest_sway");
-  out.t_all_closed = m.value("cycle_time");
-  out.residual_sway = m.value("residual_sway_peak");
-  out.residual_amplitude = m.value("residual_sway_amplitude");
-  out.final_outreach = m.value("final_outreach");
-  out.final_height = m.value("final_height");
-  return out;
-}
-
 }  // namespace jibsim

@@ -54,20 +54,6 @@ Scenario timed_scenario(const Scenario& base, const TargetPose& target, const Ti
   return s;
 }
 
-double measure(const Measures& m, const std::string& name) {
-  // the measures of measures.hpp under their names, in SI
-  if (name == "residual_sway_amplitude") return m.residual_sway_amplitude;
-  if (name == "residual_sway_peak") return m.residual_sway_peak;
-  if (name == "largest_sway") return m.largest_sway;
-  if (name == "cycle_time") return m.cycle_time;
-  if (name == "largest_peak_pressure") return std::max({m.peak_pressure[0], m.peak_pressure[1], m.peak_pressure[2]});
-  if (name == "largest_dynamic_coefficient")
-    return std::max({m.dynamic_coefficient[0], m.dynamic_coefficient[1], m.dynamic_coefficient[2]});
-  const int i = name.back() - '1';
-  if (name.rfind("peak_pressure", 0) == 0) return m.peak_pressure[i];
-  return m.dynamic_coefficient[i];
-}
-
 Evaluation evaluate(const Scenario& scenario, const TargetPose& target, const Options& o) {
   Evaluation e;
   SimulationOptions so;
@@ -80,32 +66,22 @@ Evaluation evaluate(const Scenario& scenario, const TargetPose& target, const Op
     return e;
   }
   // the measures of the run (measures.hpp); the objective reads no loads or energy
-  const jibsim::Measures all = measure_run(scenario, r, {.loads = false, .energy = false});
-  if (!std::isfinite(all.value("cycle_time"))) {
+  Measures m = measure_run(scenario, r, {.loads = false, .energy = false});
+  if (!std::isfinite(m.value("cycle_time"))) {
     e.failed = true;
     e.note = "a valve had not closed by t_end";
     return e;
   }
-  Measures& m = e.measures;
-  m.residual_sway_amplitude = all.value("residual_sway_amplitude");
-  m.residual_sway_peak = all.value("residual_sway_peak");
-  m.largest_sway = all.value("largest_sway");
-  m.cycle_time = all.value("cycle_time");
-  for (int i = 0; i < 3; ++i) {
-    const std::string n = std::to_string(i + 1);
-    m.peak_pressure[i] = all.value("peak_pressure" + n);
-    m.dynamic_coefficient[i] = all.value("dynamic_coefficient" + n);
-  }
-  const Sample& last = r.samples.back();
-  m.final_pose = {last.alpha, last.beta, last.u3};
   e.objective = 0.0;
-  for (const Term& t : o.objective.terms) e.objective += t.weight * measure(m, t.name);
+  for (const Term& t : o.objective.terms) e.objective += t.weight * m.value(t.measure);
   // constraints, g <= 0 when met
-  const double p_peak = std::max({m.peak_pressure[0], m.peak_pressure[1], m.peak_pressure[2]});
+  const double p_peak = m.value("largest_peak_pressure");
   e.constraints[0] = o.max_pressure > 0.0 ? p_peak / o.max_pressure - 1.0 : -1.0;
+  const std::array<double, 3> final_pose{m.value("final_alpha"), m.value("final_beta"), m.value("final_u3")};
   const std::array<double, 3> goal{target.alpha, target.beta, target.u3};
   for (int k = 0; k < 3; ++k)
-    e.constraints[k + 1] = std::abs(m.final_pose[k] - goal[k]) / o.pose_tolerance[k] - 1.0;
+    e.constraints[k + 1] = std::abs(final_pose[k] - goal[k]) / o.pose_tolerance[k] - 1.0;
+  e.measures = std::move(m);
   e.feasible = std::isfinite(e.objective);
   for (double g : e.constraints) e.feasible &= g <= kFeasibilityTolerance;
   return e;

@@ -1,5 +1,5 @@
 // optimize_check.cpp - the options of an optimisation checked before any run:
-// variables given once, a known method, budgets and tolerances in range, and a
+// variables given once, budgets and tolerances in range, and a
 // pressure limit above what holding the cargo at rest needs (see jibsim/optimize.hpp).
 #include "jibsim/optimize.hpp"
 
@@ -37,9 +37,6 @@ void check(const Scenario& base, const Options& o) {
     for (std::size_t b = a + 1; b < o.variables.size(); ++b)
       if (o.variables[a].name() == o.variables[b].name())
         throw InputError("optimize", "vary", o.variables[b].spec, o.variables[b].name() + " is given twice");
-  if (std::find(method_names().begin(), method_names().end(), o.method) == method_names().end())
-    throw InputError("optimize", "method", o.method,
-                     "unknown method; expected cobyla, bobyqa, neldermead, sbplx, isres, direct or crs");
   if (o.starts < 1) throw InputError("optimize", "starts", fmt::format("{}", o.starts), "must be at least 1");
   if (o.max_evals < o.starts)
     throw InputError("optimize", "max_evals", fmt::format("{}", o.max_evals),

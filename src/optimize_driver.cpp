@@ -18,6 +18,7 @@
 #include "counter_random.hpp"
 #include "jibsim/error.hpp"
 #include "jibsim/linkage.hpp"
+#include "jibsim/measures.hpp"
 #include "optimize_parameters.hpp"
 #include "thread_pool.hpp"
 
@@ -27,14 +28,6 @@ namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-// time after which valve i stays shut in a run, NaN while open at the end
-double valve_close_time(const std::vector<Sample>& v, int i) {
-  if (v.empty() || v.back().opening[i] != 0.0) return kNaN;
-  for (std::size_t k = v.size(); k-- > 0;)
-    if (v[k].opening[i] != 0.0) return v[std::min(k + 1, v.size() - 1)].t;
-  return 0.0;
-}
-
 }  // namespace
 
 const std::vector<std::string>& method_names() {
@@ -42,19 +35,41 @@ const std::vector<std::string>& method_names() {
                                               "isres",  "direct", "crs"};
   return names;
 }
-bool is_global(const std::string& m) { return m == "isres" || m == "direct" || m == "crs"; }
-bool takes_constraints(const std::string& m) { return m == "cobyla" || m == "isres"; }
+const char* to_string(Method m) { return method_names()[static_cast<std::size_t>(m)].c_str(); }
+Method parse_method(const std::string& text) {
+  const std::vector<std::string>& names = method_names();
+  const auto it = std::find(names.begin(), names.end(), text);
+  if (it == names.end())
+    throw InputError("optimize", "method", text,
+                     "unknown method; expected cobyla, bobyqa, neldermead, sbplx, isres, direct or crs");
+  return static_cast<Method>(it - names.begin());
+}
+bool is_global(Method m) { return m == Method::isres || m == Method::direct || m == Method::crs; }
+bool takes_constraints(Method m) { return m == Method::cobyla || m == Method::isres; }
+
+const char* to_string(Status s) {
+  switch (s) {
+    case Status::converged: return "converged";
+    case Status::budget: return "budget";
+    case Status::infeasible: return "infeasible";
+    case Status::interrupted: return "interrupted";
+  }
+  return "?";
+}
 
 namespace {
 
-nlopt_algorithm algorithm_of(const std::string& m) {
-  if (m == "cobyla") return NLOPT_LN_COBYLA;
-  if (m == "bobyqa") return NLOPT_LN_BOBYQA;
-  if (m == "neldermead") return NLOPT_LN_NELDERMEAD;
-  if (m == "sbplx") return NLOPT_LN_SBPLX;
-  if (m == "isres") return NLOPT_GN_ISRES;
-  if (m == "direct") return NLOPT_GN_DIRECT_L;
-  return NLOPT_GN_CRS2_LM;
+nlopt_algorithm algorithm_of(Method m) {
+  switch (m) {
+    case Method::cobyla: return NLOPT_LN_COBYLA;
+    case Method::bobyqa: return NLOPT_LN_BOBYQA;
+    case Method::neldermead: return NLOPT_LN_NELDERMEAD;
+    case Method::sbplx: return NLOPT_LN_SBPLX;
+    case Method::isres: return NLOPT_GN_ISRES;
+    case Method::direct: return NLOPT_GN_DIRECT_L;
+    case Method::crs: return NLOPT_GN_CRS2_LM;
+  }
+  return NLOPT_LN_COBYLA;
 }
 
 const char* result_name(nlopt_result r) {
@@ -192,6 +207,137 @@ StartResult run_start(StartContext& c, long max_evals, double seconds_left, cons
 
 }  // namespace
 
+namespace {
+
+// every variable at its lower and upper bounds must give a valid scenario
+void check_bounds_give_scenarios(const Scenario& base, const Options& o, const TargetPose& target) {
+  for (const Variable& v : o.variables)
+    for (double value : {v.lo, v.hi}) {
+      Timings t = o.fixed;
+      field_of(t[v.cylinder], v.parameter) = value;
+      try {
+        timed_scenario(base, target, t, 1.0);
+      } catch (const InputError& e) {
+        throw InputError("optimize", "vary", v.spec,
+                         fmt::format("at {} = {} the scenario is refused: {}", v.name(), value, e.what()));
+      }
+    }
+}
+
+// the baseline (the simultaneous opening), run long enough to see when each valve
+// closes: the time each valve's travel takes [s]; throws InputError when a valve
+// never reaches its target
+std::array<double, 3> baseline_travel_times(const Scenario& base, const Options& o, const TargetPose& target) {
+  const double probe_end = o.has_target ? 60.0 : 2.0 * o.target_time + 2.0;
+  const Scenario probe = timed_scenario(base, target, Timings{}, probe_end);
+  SimulationOptions so;
+  so.stop_flag = o.stop_flag;
+  so.energy_account = false;  // the objective reads states, pressures and loads only
+  const SimulationResult pr = simulate(probe, so);
+  std::array<double, 3> travel_time{};
+  for (int i = 0; i < 3; ++i) {
+    travel_time[i] = pr.samples.empty() ? kNaN : valve_close_time(pr.samples, i);
+    if (!pr.status.ok() || !std::isfinite(travel_time[i]))
+      throw InputError("optimize", "target", fmt::format("alpha={}, beta={}, u3={}", target.alpha, target.beta, target.u3),
+                       fmt::format("the simultaneous opening does not bring cylinder {} to its target within {} s{}",
+                                   i + 1, probe_end, pr.status.ok() ? "" : ": " + pr.status.message));
+  }
+  return travel_time;
+}
+
+// t_end: the latest close the bounds allow (slowest level, latest start, longest
+// ramps), then settle, rounded up to 0.1 s [s]
+double automatic_t_end(const Options& o, const std::array<double, 3>& travel_time) {
+  double latest = 0.0;
+  for (int i = 0; i < 3; ++i) {
+    ValveTiming worst = o.fixed[i];
+    double level_lo = worst.level;
+    for (const Variable& v : o.variables) {
+      if (v.cylinder != i) continue;
+      if (v.parameter == Parameter::level) level_lo = v.lo;
+      else if (v.parameter != Parameter::close_shift) field_of(worst, v.parameter) = v.hi;
+    }
+    latest = std::max(latest, worst.start + worst.open_ramp + 1.15 * travel_time[i] / level_lo + worst.close_ramp);
+  }
+  return std::ceil(10.0 * (latest + o.settle)) / 10.0;
+}
+
+// the starting points: start 0 given (or the centre), the others uniform in the box
+std::vector<std::vector<double>> starting_points(const Options& o) {
+  const std::size_t n = o.variables.size();
+  std::vector<std::vector<double>> x0(o.starts, std::vector<double>(n));
+  for (int s = 0; s < o.starts; ++s)
+    for (std::size_t j = 0; j < n; ++j) {
+      const Variable& v = o.variables[j];
+      x0[s][j] = s == 0 ? v.x0 : v.lo + (v.hi - v.lo) * uniform_closed_open(o.seed, s, j);
+    }
+  return x0;
+}
+
+// the starts on worker threads, each start whole on one thread with its share of the
+// evaluation budget and what is left of the time budget since t0; the history in
+// (start, index) order
+void run_starts(const Scenario& base, const Options& o, std::chrono::steady_clock::time_point t0, Result& r) {
+  const std::vector<std::vector<double>> x0 = starting_points(o);
+  std::mutex mutex;
+  long done = 0;
+  double best_so_far = kNaN;
+  std::vector<StartContext> contexts(o.starts);
+  std::vector<StartResult> results(o.starts);
+  for (int s = 0; s < o.starts; ++s)
+    contexts[s] = {&base, &o, r.target, r.t_end, s, nullptr, {}, &mutex, &done, &best_so_far};
+  auto run_one = [&](std::size_t s) {
+    const long share = o.max_evals / o.starts + (static_cast<long>(s) < o.max_evals % o.starts ? 1 : 0);
+    const double left = o.max_time - std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    results[s] = run_start(contexts[s], share, left, x0[s]);
+  };
+  run_jobs(static_cast<std::size_t>(o.starts), worker_threads(o.threads, static_cast<std::size_t>(o.starts)), run_one);
+  for (StartContext& c : contexts)
+    for (Evaluation& e : c.history) r.history.push_back(std::move(e));
+  r.starts = std::move(results);
+}
+
+// the sum of the violated constraints
+double violation(const Evaluation& e) {
+  double v = 0.0;
+  for (double g : e.constraints) v += std::max(g, 0.0);
+  return v;
+}
+
+// the best feasible candidate, else the run with the least violation, else null
+const Evaluation* best_candidate(const std::vector<Evaluation>& history) {
+  const Evaluation* best = nullptr;
+  for (const Evaluation& e : history)
+    if (e.feasible && (!best || e.objective < best->objective)) best = &e;
+  if (best) return best;
+  for (const Evaluation& e : history)
+    if (!e.failed && (!best || violation(e) < violation(*best))) best = &e;
+  return best;
+}
+
+// the status and its sentence, from how the starts ended and the best candidate
+void set_status(const Options& o, const Evaluation* best, Result& r) {
+  bool budget = false;
+  for (const StartResult& s : r.starts) budget |= s.budget;
+  if (o.stop_flag && *o.stop_flag) {
+    r.status = Status::interrupted;
+    r.message = "stopped on request; the best candidate so far is reported";
+  } else if (!best || !best->feasible) {
+    r.status = Status::infeasible;
+    r.message = best ? "no candidate met every constraint; the least violating one is reported"
+                     : "every candidate run failed";
+  } else if (budget) {
+    r.status = Status::budget;
+    r.message = fmt::format("the evaluation or time budget ended the search; the best of {} evaluations is reported",
+                            r.history.size());
+  } else {
+    r.status = Status::converged;
+    r.message = fmt::format("every start met its tolerance after {} evaluations in all", r.history.size());
+  }
+}
+
+}  // namespace
+
 Result run(const Scenario& base, const Options& o) {
   const auto t0 = std::chrono::steady_clock::now();
   check(base, o);
@@ -200,124 +346,25 @@ Result run(const Scenario& base, const Options& o) {
   r.target = target_pose(base, o);
   r.start_pose = {base.initial.alpha, base.initial.beta, base.initial.u3};
   r.u2_target = cylinder2_kinematics(base.crane.linkage, r.target.beta - r.target.alpha).U2;
+  check_bounds_give_scenarios(base, o, r.target);
 
-  // every variable at its lower and upper bounds must give a valid scenario
-  for (const Variable& v : o.variables)
-    for (double value : {v.lo, v.hi}) {
-      Timings t = o.fixed;
-      field_of(t[v.cylinder], v.parameter) = value;
-      try {
-        timed_scenario(base, r.target, t, 1.0);
-      } catch (const InputError& e) {
-        throw InputError("optimize", "vary", v.spec,
-                         fmt::format("at {} = {} the scenario is refused: {}", v.name(), value, e.what()));
-      }
-    }
-
-  // the baseline, run long enough to see when each valve closes
+  // the end of every run (the baseline must reach the target in any case), and the baseline on it
+  const std::array<double, 3> travel_time = baseline_travel_times(base, o, r.target);
+  r.t_end = o.t_end > 0.0 ? o.t_end : automatic_t_end(o, travel_time);
   r.baseline_timings = Timings{};
-  const double probe_end = o.has_target ? 60.0 : 2.0 * o.target_time + 2.0;
-  Options probe_options = o;
-  probe_options.max_pressure = 0.0;
-  const Scenario probe = timed_scenario(base, r.target, r.baseline_timings, probe_end);
-  SimulationOptions so;
-  so.stop_flag = o.stop_flag;
-  so.energy_account = false;  // the objective reads states, pressures and loads only
-  const SimulationResult pr = simulate(probe, so);
-  std::array<double, 3> travel_time{};
-  for (int i = 0; i < 3; ++i) {
-    travel_time[i] = valve_close_time(pr.samples, i);
-    if (!pr.status.ok() || !std::isfinite(travel_time[i]))
-      throw InputError("optimize", "target", fmt::format("alpha={}, beta={}, u3={}", r.target.alpha, r.target.beta, r.target.u3),
-                       fmt::format("the simultaneous opening does not bring cylinder {} to its target within {} s{}",
-                                   i + 1, probe_end, pr.status.ok() ? "" : ": " + pr.status.message));
-  }
-
-  // t_end: the latest close the bounds allow (slowest level, latest start, longest ramps), then settle
-  r.t_end = o.t_end;
-  if (r.t_end <= 0.0) {
-    double latest = 0.0;
-    for (int i = 0; i < 3; ++i) {
-      ValveTiming worst = o.fixed[i];
-      double level_lo = worst.level;
-      for (const Variable& v : o.variables) {
-        if (v.cylinder != i) continue;
-        if (v.parameter == Parameter::level) level_lo = v.lo;
-        else if (v.parameter != Parameter::close_shift) field_of(worst, v.parameter) = v.hi;
-      }
-      latest = std::max(latest, worst.start + worst.open_ramp + 1.15 * travel_time[i] / level_lo + worst.close_ramp);
-    }
-    r.t_end = std::ceil(10.0 * (latest + o.settle)) / 10.0;
-  }
   r.baseline_scenario = timed_scenario(base, r.target, r.baseline_timings, r.t_end);
   r.baseline = evaluate(r.baseline_scenario, r.target, o);
 
-  // the starting points: start 0 given (or the centre), the others uniform in the box
-  const std::size_t n = o.variables.size();
-  std::vector<std::vector<double>> x0(o.starts, std::vector<double>(n));
-  for (int s = 0; s < o.starts; ++s)
-    for (std::size_t j = 0; j < n; ++j) {
-      const Variable& v = o.variables[j];
-      x0[s][j] = s == 0 ? v.x0 : v.lo + (v.hi - v.lo) * uniform_closed_open(o.seed, s, j);
-    }
-
-  // the starts on worker threads, each start whole on one thread
-  std::mutex mutex;
-  long done = 0;
-  double best_so_far = kNaN;
-  std::vector<StartContext> contexts(o.starts);
-  std::vector<StartResult> results(o.starts);
-  for (int s = 0; s < o.starts; ++s)
-    contexts[s] = {&base, &o, r.target, r.t_end, s, nullptr, {}, &mutex, &done, &best_so_far};
-  const double deadline = o.max_time;
-  auto run_one = [&](std::size_t s) {
-    const long share = o.max_evals / o.starts + (static_cast<long>(s) < o.max_evals % o.starts ? 1 : 0);
-    const double left = deadline - std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    results[s] = run_start(contexts[s], share, left, x0[s]);
-  };
-  run_jobs(static_cast<std::size_t>(o.starts), worker_threads(o.threads, static_cast<std::size_t>(o.starts)), run_one);
-
-  // the history in (start, index) order and the best candidate
-  for (StartContext& c : contexts)
-    for (Evaluation& e : c.history) r.history.push_back(std::move(e));
-  r.starts = results;
-  const Evaluation* best = nullptr;
-  for (const Evaluation& e : r.history)
-    if (e.feasible && (!best || e.objective < best->objective)) best = &e;
-  const bool feasible = best != nullptr;
-  if (!best) {  // no feasible point: the run with the least violation
-    auto violation = [](const Evaluation& e) {
-      double v = 0.0;
-      for (double g : e.constraints) v += std::max(g, 0.0);
-      return v;
-    };
-    for (const Evaluation& e : r.history)
-      if (!e.failed && (!best || violation(e) < violation(*best))) best = &e;
-  }
-  const bool interrupted = o.stop_flag && *o.stop_flag;
-  bool budget = false;
-  for (const StartResult& s : r.starts) budget |= s.budget;
+  // the search, and the best candidate it found
+  run_starts(base, o, t0, r);
+  const Evaluation* best = best_candidate(r.history);
   if (best) {
     r.best = *best;
     r.best_timings = timings_at(o, best->x);
     r.best_scenario = timed_scenario(base, r.target, r.best_timings, r.t_end);
     r.best_scenario.name = base.name + "-optimized";
   }
-  if (interrupted) {
-    r.status = "interrupted";
-    r.message = "stopped on request; the best candidate so far is reported";
-  } else if (!feasible) {
-    r.status = "infeasible";
-    r.message = best ? "no candidate met every constraint; the least violating one is reported"
-                     : "every candidate run failed";
-  } else if (budget) {
-    r.status = "budget";
-    r.message = fmt::format("the evaluation or time budget ended the search; the best of {} evaluations is reported",
-                            r.history.size());
-  } else {
-    r.status = "converged";
-    r.message = fmt::format("every start met its tolerance after {} evaluations in all", r.history.size());
-  }
+  set_status(o, best, r);
   r.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return r;
 }

@@ -7,24 +7,18 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
-#include <cstdlib>
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include "jibsim/error.hpp"
+#include "jibsim/io/text.hpp"
+#include "jibsim/measures.hpp"
 #include "optimize_parameters.hpp"
 
 namespace jibsim::optimize {
 
 namespace {
-
-// whole-string number parse; false for junk or non-finite values
-bool parse_finite(const std::string& text, double& value) {
-  if (text.empty()) return false;
-  char* end = nullptr;
-  value = std::strtod(text.c_str(), &end);
-  return end == text.c_str() + text.size() && std::isfinite(value);
-}
 
 std::vector<std::string> split(const std::string& text, char sep) {
   std::vector<std::string> parts;
@@ -105,57 +99,85 @@ std::string parameter_name(int cylinder, Parameter p) {
 std::string Variable::name() const { return parameter_name(cylinder, parameter); }
 std::string Fixed::name() const { return parameter_name(cylinder, parameter); }
 
-Variable parse_variable(const std::string& spec) {
+namespace {
+
+// the parts of `cylinderN.PARAM=X[:Y[:Z]]` that a variable and a fixed value share
+struct Spec {
+  int cylinder = 0;
+  const ParameterInfo* info = nullptr;
+  std::vector<double> numbers;  ///< X, Y, Z as given
+};
+
+// what a spec of one kind looks like, for its messages
+struct SpecForm {
+  const char* option;       ///< "vary" or "fix"
+  const char* syntax;       ///< message when there is no '='
+  std::size_t min_numbers, max_numbers;
+  const char* bad_numbers;  ///< message when the numbers are not min..max finite numbers
+};
+
+// splits and checks a spec: the key, then min..max finite numbers separated by ':',
+// each within the parameter's physical range; throws InputError("optimize", form.option, spec, ...)
+Spec parse_spec(const std::string& spec, const SpecForm& form) {
   const std::size_t eq = spec.find('=');
-  if (eq == std::string::npos)
-    throw InputError("optimize", "vary", spec, "expected cylinderN.PARAM=LO:HI, e.g. cylinder1.start=0:2");
+  if (eq == std::string::npos) throw InputError("optimize", form.option, spec, form.syntax);
+  Spec out;
+  parse_key(spec.substr(0, eq), form.option, spec, out.cylinder, out.info);
+  const std::vector<std::string> parts = split(spec.substr(eq + 1), ':');
+  bool ok = parts.size() >= form.min_numbers && parts.size() <= form.max_numbers;
+  for (std::size_t k = 0; ok && k < parts.size(); ++k) ok = io::parse_double(parts[k], out.numbers.emplace_back());
+  if (!ok) throw InputError("optimize", form.option, spec, form.bad_numbers);
+  return out;
+}
+
+// a value outside the parameter's physical range throws InputError("optimize", option, spec, ...)
+void check_range(const Spec& s, double value, const char* option, const std::string& spec, const char* what) {
+  if (!in_range(*s.info, value))
+    throw InputError("optimize", option, spec,
+                     fmt::format("{}outside the physical range {} of {}", what, range_text(*s.info), s.info->name));
+}
+
+}  // namespace
+
+Variable parse_variable(const std::string& spec) {
+  const SpecForm form{"vary", "expected cylinderN.PARAM=LO:HI, e.g. cylinder1.start=0:2", 2, 3,
+                      "bounds must be finite numbers LO:HI or LO:HI:X0, e.g. 0:2 or 0:2:0.5"};
+  const Spec s = parse_spec(spec, form);
   Variable v;
   v.spec = spec;
-  const ParameterInfo* info = nullptr;
-  parse_key(spec.substr(0, eq), "vary", spec, v.cylinder, info);
-  v.parameter = info->parameter;
-  const std::vector<std::string> parts = split(spec.substr(eq + 1), ':');
-  if (parts.size() < 2 || parts.size() > 3 || !parse_finite(parts[0], v.lo) ||
-      !parse_finite(parts[1], v.hi) || (parts.size() == 3 && !parse_finite(parts[2], v.x0)))
-    throw InputError("optimize", "vary", spec,
-                     "bounds must be finite numbers LO:HI or LO:HI:X0, e.g. 0:2 or 0:2:0.5");
-  v.has_x0 = parts.size() == 3;
+  v.cylinder = s.cylinder;
+  v.parameter = s.info->parameter;
+  v.lo = s.numbers[0];
+  v.hi = s.numbers[1];
+  v.has_x0 = s.numbers.size() == 3;
   if (!(v.lo < v.hi))
     throw InputError("optimize", "vary", spec, "the lower bound must be below the upper bound");
-  if (!in_range(*info, v.lo) || !in_range(*info, v.hi))
-    throw InputError("optimize", "vary", spec,
-                     fmt::format("bounds outside the physical range {} of {}", range_text(*info), info->name));
+  check_range(s, v.lo, "vary", spec, "bounds ");
+  check_range(s, v.hi, "vary", spec, "bounds ");
+  v.x0 = v.has_x0 ? s.numbers[2] : 0.5 * (v.lo + v.hi);
   if (v.has_x0 && (v.x0 < v.lo || v.x0 > v.hi))
     throw InputError("optimize", "vary", spec, "the initial value X0 must lie within LO:HI");
-  if (!v.has_x0) v.x0 = 0.5 * (v.lo + v.hi);
   return v;
 }
 
 Fixed parse_fixed(const std::string& spec) {
-  const std::size_t eq = spec.find('=');
-  if (eq == std::string::npos)
-    throw InputError("optimize", "fix", spec, "expected cylinderN.PARAM=VALUE, e.g. cylinder2.level=0.8");
-  Fixed f;
-  f.spec = spec;
-  const ParameterInfo* info = nullptr;
-  parse_key(spec.substr(0, eq), "fix", spec, f.cylinder, info);
-  f.parameter = info->parameter;
-  if (!parse_finite(spec.substr(eq + 1), f.value))
-    throw InputError("optimize", "fix", spec, "the value must be a finite number");
-  if (!in_range(*info, f.value))
-    throw InputError("optimize", "fix", spec,
-                     fmt::format("outside the physical range {} of {}", range_text(*info), info->name));
-  return f;
+  const SpecForm form{"fix", "expected cylinderN.PARAM=VALUE, e.g. cylinder2.level=0.8", 1, 1,
+                      "the value must be a finite number"};
+  const Spec s = parse_spec(spec, form);
+  check_range(s, s.numbers[0], "fix", spec, "");
+  return {s.cylinder, s.info->parameter, s.numbers[0], spec};
 }
 
 void apply_fixed(const Fixed& f, Timings& timings) { field_of(timings[f.cylinder], f.parameter) = f.value; }
 
 const std::vector<std::string>& measure_names() {
-  // names of measures.hpp's vocabulary (docs/MEASURES.md), values in SI
-  static const std::vector<std::string> names{
-      "residual_sway_amplitude", "residual_sway_peak", "largest_sway",   "cycle_time",
-      "largest_peak_pressure",   "peak_pressure1",     "peak_pressure2", "peak_pressure3",
-      "largest_dynamic_coefficient", "dynamic_coefficient1", "dynamic_coefficient2", "dynamic_coefficient3"};
+  // the optimiser's part of measures.hpp's vocabulary (docs/MEASURES.md), values in SI
+  static const std::vector<std::string> names = [] {
+    std::vector<std::string> out;
+    for (const MeasureInfo& m : measure_table())
+      if (m.outputs & kInOptimize) out.push_back(m.name);
+    return out;
+  }();
   return names;
 }
 
@@ -185,7 +207,7 @@ Objective parse_objective(const std::string& text) {
     Term t;
     const std::size_t star = p.find('*');
     t.name = star == std::string::npos ? p : p.substr(star + 1);
-    if (star != std::string::npos && (!parse_finite(p.substr(0, star), t.weight) || t.weight < 0.0))
+    if (star != std::string::npos && (!io::parse_double(p.substr(0, star), t.weight) || t.weight < 0.0))
       throw InputError("optimize", "objective", text,
                        "the weight of " + p + " must be a finite number >= 0, as in 0.1*cycle_time");
     // the names before the one vocabulary, refused with the name that replaced them
@@ -200,9 +222,9 @@ Objective parse_objective(const std::string& text) {
                          fmt::format("{} is renamed: use {} (docs/MEASURES.md)", old, now));
     if (std::find(measure_names().begin(), measure_names().end(), t.name) == measure_names().end())
       throw InputError("optimize", "objective", text,
-                       "unknown measure " + t.name + "; expected one of residual_sway_amplitude, residual_sway_peak, largest_sway, "
-                       "cycle_time, largest_peak_pressure, peak_pressure[1-3] (Pa), largest_dynamic_coefficient, "
-                       "dynamic_coefficient[1-3]");
+                       fmt::format("unknown measure {}; expected one of {} (SI, docs/MEASURES.md)", t.name,
+                                   fmt::join(measure_names(), ", ")));
+    t.measure = static_cast<std::size_t>(measure_index(t.name));
     o.terms.push_back(t);
   }
   return o;

@@ -78,17 +78,29 @@ std::string cache_key(const std::array<double, 3>& open_time) {
 // ---------------------------------------------------------------------------------------
 // the strategies
 
+const char* to_string(StrategyKind k) {
+  switch (k) {
+    case StrategyKind::single: return "single";
+    case StrategyKind::sequential: return "sequential";
+    case StrategyKind::pair: return "pair";
+    case StrategyKind::simultaneous: return "simultaneous";
+    case StrategyKind::staggered: return "staggered";
+  }
+  return "?";
+}
+
 std::vector<Strategy> standard_strategies(const std::vector<double>& delays) {
+  using K = StrategyKind;
   std::vector<Strategy> out;
   // each link alone, the other two valves shut
   for (int i = 0; i < 3; ++i)
-    out.push_back({fmt::format("alone-{}", i + 1), "single",
+    out.push_back({fmt::format("alone-{}", i + 1), K::single,
                    fmt::format("link {} alone, the others held (reference, not the whole pose)", i + 1),
                    {{{i, 0.0}}}});
   // one after another: every order, since each link moves under the loads the others leave
   std::array<int, 3> order{0, 1, 2};
   do {
-    out.push_back({fmt::format("seq-{}-{}-{}", order[0] + 1, order[1] + 1, order[2] + 1), "sequential",
+    out.push_back({fmt::format("seq-{}-{}-{}", order[0] + 1, order[1] + 1, order[2] + 1), K::sequential,
                    fmt::format("link {}, then {}, then {}, each when the one before has stopped",
                                order[0] + 1, order[1] + 1, order[2] + 1),
                    {{{order[0], 0.0}}, {{order[1], 0.0}}, {{order[2], 0.0}}}});
@@ -96,23 +108,26 @@ std::vector<Strategy> standard_strategies(const std::vector<double>& delays) {
   // two at once, the third when both have stopped
   for (int third = 2; third >= 0; --third) {
     const int a = third == 0 ? 1 : 0, b = third == 2 ? 1 : 2;
-    out.push_back({fmt::format("pair-{}{}-then-{}", a + 1, b + 1, third + 1), "pair",
+    out.push_back({fmt::format("pair-{}{}-then-{}", a + 1, b + 1, third + 1), K::pair,
                    fmt::format("links {} and {} at once, then {}", a + 1, b + 1, third + 1),
                    {{{a, 0.0}, {b, 0.0}}, {{third, 0.0}}}});
   }
   // the paper's case, each valve closing on its own target
-  out.push_back({"all-at-once", "simultaneous", "all three links at once (the paper's case)",
+  out.push_back({"all-at-once", K::simultaneous, "all three links at once (the paper's case)",
                  {{{0, 0.0}, {1, 0.0}, {2, 0.0}}}});
   // staggered starts: 1, then 2 after d, then 3 after 2 d, all in one stage
   for (double d : delays)
-    out.push_back({fmt::format("stagger-{}", d), "staggered",
+    out.push_back({fmt::format("stagger-{}", d), K::staggered,
                    fmt::format("link 1 at 0, link 2 at {} s, link 3 at {} s", d, 2 * d),
                    {{{0, 0.0}, {1, d}, {2, 2 * d}}}});
   return out;
 }
 
 std::vector<std::string> strategy_names(const std::vector<double>& delays) {
-  std::vector<std::string> names{"single", "sequential", "pair", "simultaneous", "staggered"};
+  std::vector<std::string> names;
+  for (StrategyKind k : {StrategyKind::single, StrategyKind::sequential, StrategyKind::pair,
+                         StrategyKind::simultaneous, StrategyKind::staggered})
+    names.push_back(to_string(k));
   for (const Strategy& s : standard_strategies(delays)) names.push_back(s.name);
   return names;
 }
@@ -243,30 +258,8 @@ void reduce(const Scenario& s, const SimulationResult& r, const TargetPose& targ
             StrategyResult& out) {
   const std::vector<Sample>& v = r.samples;
   out.measures = measure_run(s, r);
-  const Measures& m = out.measures;
   out.status = r.status;
   out.t_end = s.solver.t_end;
-
-  // the measures the study's tables show (measures.hpp: one definition each)
-  out.largest_sway = m.value("largest_sway");
-  out.residual_sway = m.value("residual_sway_peak");
-  out.residual_amplitude = m.value("residual_sway_amplitude");
-  for (int i = 0; i < 3; ++i) {
-    const std::string n = std::to_string(i + 1);
-    out.peak_pressure[i] = m.value("peak_pressure" + n);
-    out.peak_force[i] = m.value("peak_force" + n);
-    out.dynamic_coefficient[i] = m.value("dynamic_coefficient" + n);
-    out.dynamic_coefficient_larger_holding[i] = m.value("dynamic_coefficient_larger_holding" + n);
-  }
-  out.peak_reaction_O = m.value("peak_reaction_O");
-  out.peak_reaction_E = m.value("peak_reaction_E");
-  out.static_reaction_O = m.value("static_reaction_O");
-  out.static_reaction_E = m.value("static_reaction_E");
-  out.max_rope_tension = m.value("max_rope_tension");
-  out.final_outreach = m.value("final_outreach");
-  out.final_height = m.value("final_height");
-  out.hydraulic_energy = m.value("hydraulic_energy");
-  out.dissipated_energy = m.value("dissipated_energy");
 
   // the largest rates of the driven coordinates, for the ramp's travel below
   double max_rate[3] = {0.0, 0.0, 0.0};  // |alpha_dot|, |gamma_dot|, |u3_dot|
@@ -284,9 +277,15 @@ void reduce(const Scenario& s, const SimulationResult& r, const TargetPose& targ
   const double tol_alpha = max_rate[0] * close_ramp + kPoseSlack;
   const double tol_gamma = max_rate[1] * close_ramp + kPoseSlack;
   out.tolerance = {tol_alpha, tol_alpha + tol_gamma, max_rate[2] * close_ramp + kPoseSlack};
-  out.target_reached = out.strategy.kind != "single" && out.all_closed && r.status.ok() &&
+  out.target_reached = out.strategy.kind != StrategyKind::single && out.all_closed && r.status.ok() &&
                        std::abs(out.final_error[0]) <= tol_alpha && std::abs(gamma_error) <= tol_gamma &&
                        std::abs(out.final_error[2]) <= out.tolerance[2];
+}
+
+// a strategy that fell short has no cycle, so nothing after it either
+void set_no_cycle(Measures& m) {
+  for (const char* n : {"cycle_time", "residual_sway_amplitude", "residual_sway_peak"})
+    m.set_absent(n, "the strategy did not close every valve it opened");
 }
 
 // a study in progress: the base, the target, and the close times of runs already made
@@ -317,7 +316,6 @@ struct Runner {
     out.close_time.fill(kNaN);
     out.final_error.fill(kNaN);
     out.tolerance.fill(kNaN);
-    out.cycle_time = kNaN;
     const TargetPose from = start_pose(base);
 
     // stage by stage: open its valves, then find when the last of them has shut
@@ -363,9 +361,7 @@ struct Runner {
                                      &stage - st.stages.data() + 1, last.solver.t_end)
                        : fmt::format("the run ended at t = {:.4g} s: {}", last_run.status.t, last_run.status.message);
         reduce(last, last_run, target, o.close_ramp, out);
-        for (const char* n : {"cycle_time", "residual_sway_amplitude", "residual_sway_peak"})
-          out.measures.set_absent(n, "the strategy did not close every valve it opened");
-        out.residual_sway = out.residual_amplitude = kNaN;
+        set_no_cycle(out.measures);
         return out;
       }
       t_stage = t_next;
@@ -383,13 +379,7 @@ struct Runner {
     if (!last_run.status.ok())
       out.note = fmt::format("the run ended at t = {:.4g} s: {}", last_run.status.t, last_run.status.message);
     reduce(last, last_run, target, o.close_ramp, out);
-    if (!out.all_closed)
-      // the strategy fell short: no cycle, so nothing after it either
-      for (const char* n : {"cycle_time", "residual_sway_amplitude", "residual_sway_peak"})
-        out.measures.set_absent(n, "the strategy did not close every valve it opened");
-    out.cycle_time = out.measures.value("cycle_time");
-    out.residual_sway = out.measures.value("residual_sway_peak");
-    out.residual_amplitude = out.measures.value("residual_sway_amplitude");
+    if (!out.all_closed) set_no_cycle(out.measures);
     return out;
   }
 };
@@ -414,7 +404,7 @@ StudyResult run_study(const Scenario& base, const Options& o) {
   for (const Strategy& st : standard_strategies(o.stagger_delays)) {
     const bool wanted = o.strategies.empty() ||
                         std::find_if(o.strategies.begin(), o.strategies.end(), [&](const std::string& n) {
-                          return n == st.name || n == st.kind;
+                          return n == st.name || n == to_string(st.kind);
                         }) != o.strategies.end();
     if (wanted) res.rows.push_back(runner.run(st));
   }

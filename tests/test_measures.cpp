@@ -405,8 +405,6 @@ TEST_F(MeasuresCli, RunSweepStudyAndOptimiserReportTheSameMeasuresOfOneRun) {
   }
   EXPECT_GT(compared, 40);
   EXPECT_TRUE(std::isfinite(summary["measures"]["cycle_time"].get<double>()));
-  EXPECT_EQ(summary["measures"]["cycle_time"].get<double>(), w.cycle_time);
-  EXPECT_EQ(summary["measures"]["residual_sway_amplitude"].get<double>(), w.residual_amplitude);
 
   // an optimiser evaluation of the same scenario: its objective terms by the same names
   optimize::Options oo;
@@ -414,7 +412,7 @@ TEST_F(MeasuresCli, RunSweepStudyAndOptimiserReportTheSameMeasuresOfOneRun) {
       optimize::evaluate(s, {res.target.alpha, res.target.beta, res.target.u3}, oo);
   ASSERT_FALSE(e.failed) << e.note;
   for (const std::string& name : optimize::measure_names())
-    EXPECT_EQ(optimize::measure(e.measures, name), summary["measures"][name].get<double>()) << name;
+    EXPECT_EQ(e.measures.value(name), summary["measures"][name].get<double>()) << name;
   EXPECT_EQ(e.objective, summary["measures"]["residual_sway_amplitude"].get<double>());  // the default objective
 
   // a one-case sweep of the same file (m4 set to its own value): every results.csv column

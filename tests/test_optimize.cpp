@@ -91,7 +91,7 @@ TEST(Optimize, BestScenarioParsedBackGivesTheReportedObjective) {
 TEST(Optimize, ASpentBudgetReturnsTheBestPointWithStatusBudget) {
   Options o = start_time_problem(4, 1);
   const Result r = run(paper_scenario(), o);
-  EXPECT_EQ(r.status, "budget") << r.message;
+  EXPECT_EQ(r.status, Status::budget) << r.message;
   ASSERT_EQ(r.history.size(), 4u);
   ASSERT_EQ(r.starts.size(), 1u);
   EXPECT_EQ(r.starts[0].nlopt_result, "MAXEVAL_REACHED");
@@ -103,7 +103,7 @@ TEST(Optimize, ASpentBudgetReturnsTheBestPointWithStatusBudget) {
 
 TEST(Optimize, SameSeedSameSearchOnOneThreadOrTwo) {
   Options o = start_time_problem(8, 2);
-  o.method = "isres";  // stochastic: NLopt's generator is seeded per start
+  o.method = Method::isres;  // stochastic: NLopt's generator is seeded per start
   o.threads = 1;
   const Result one = run(paper_scenario(), o);
   o.threads = 2;

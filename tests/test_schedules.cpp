@@ -7,6 +7,7 @@
 
 #include "jibsim/error.hpp"
 #include "jibsim/linkage.hpp"
+#include "jibsim/measures.hpp"
 #include "jibsim/metrics.hpp"
 #include "jibsim/simulate.hpp"
 

@@ -49,7 +49,7 @@ TEST(Study, AllAtOnceEndsOnTheTargetWithinTheRampsTravel) {
   // the motion up to the targets is the one the target was taken from, so all three
   // links reach their targets at that time and are shut one ramp later (to a sample)
   for (int i = 0; i < 3; ++i) EXPECT_NEAR(w.close_time[i], r.target.from_time + 0.1, 2e-3) << i;
-  EXPECT_NEAR(w.cycle_time, r.target.from_time + 0.1, 2e-3);
+  EXPECT_NEAR(w.measures.value("cycle_time"), r.target.from_time + 0.1, 2e-3);
   // the closing ramp lets each link run on by less than its rate times the ramp; the
   // tolerances are those rates from the run, so check them against an independent
   // bound: the rates of the links never exceed the flow-limited rod speeds
@@ -69,10 +69,10 @@ TEST(Study, OneAfterAnotherTakesLongerThanAllAtOnce) {
   const study::StrategyResult& all = row(r, "all-at-once");
   ASSERT_TRUE(all.target_reached);
   for (const study::StrategyResult& w : r.rows) {
-    if (w.strategy.kind == "simultaneous") continue;
+    if (w.strategy.kind == study::StrategyKind::simultaneous) continue;
     ASSERT_TRUE(w.target_reached) << w.strategy.name << ": " << w.note;
     // the links run in turn, each over a good part of the time all of them take together
-    EXPECT_GT(w.cycle_time, all.cycle_time + 0.5) << w.strategy.name;
+    EXPECT_GT(w.measures.value("cycle_time"), all.measures.value("cycle_time") + 0.5) << w.strategy.name;
     // a later stage opens only once the one before has shut (up to the snap of an
     // opening time onto the output grid, 1e-9 relative)
     const auto& stages = w.strategy.stages;
@@ -93,17 +93,16 @@ TEST(Study, EveryStrategyGivesOneRowOfFiniteNumbers) {
     names.insert(w.strategy.name);
     EXPECT_TRUE(w.status.ok()) << w.strategy.name << ": " << w.status.message;
     EXPECT_TRUE(w.all_closed) << w.strategy.name;
-    EXPECT_EQ(w.target_reached, w.strategy.kind != "single") << w.strategy.name;
-    for (double x : {w.cycle_time, w.largest_sway, w.residual_sway, w.residual_amplitude, w.peak_reaction_O,
-                     w.peak_reaction_E, w.max_rope_tension})
-      EXPECT_TRUE(std::isfinite(x)) << w.strategy.name;
-    for (int i = 0; i < 3; ++i) {
-      EXPECT_TRUE(std::isfinite(w.peak_pressure[i])) << w.strategy.name;
-      EXPECT_TRUE(std::isfinite(w.dynamic_coefficient[i])) << w.strategy.name;
-      EXPECT_TRUE(std::isfinite(w.final_error[i])) << w.strategy.name;
-    }
+    EXPECT_EQ(w.target_reached, w.strategy.kind != study::StrategyKind::single) << w.strategy.name;
+    const Measures& m = w.measures;
+    for (const char* n : {"cycle_time", "largest_sway", "residual_sway_peak", "residual_sway_amplitude",
+                          "peak_reaction_O", "peak_reaction_E", "max_rope_tension", "peak_pressure1",
+                          "peak_pressure2", "peak_pressure3", "dynamic_coefficient1", "dynamic_coefficient2",
+                          "dynamic_coefficient3"})
+      EXPECT_TRUE(std::isfinite(m.value(n))) << w.strategy.name << " " << n;
+    for (int i = 0; i < 3; ++i) EXPECT_TRUE(std::isfinite(w.final_error[i])) << w.strategy.name;
     // the cargo swings no more after the stop than it can: the residual is within the largest
-    EXPECT_LE(w.residual_sway, w.largest_sway + 1e-12);
+    EXPECT_LE(m.value("residual_sway_peak"), m.value("largest_sway") + 1e-12);
   }
   EXPECT_EQ(names.size(), r.rows.size());
 

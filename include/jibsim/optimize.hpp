@@ -32,7 +32,7 @@
 #include <string>
 #include <vector>
 
-#include "jibsim/metrics.hpp"
+#include "jibsim/measures.hpp"
 #include "jibsim/scenario.hpp"
 #include "jibsim/simulate.hpp"
 
@@ -88,14 +88,15 @@ Fixed parse_fixed(const std::string& spec);
 void apply_fixed(const Fixed& f, Timings& timings);
 
 /// The objective: a weighted sum of measures (measures.hpp, docs/MEASURES.md), by
-/// their names and in SI: residual_sway_amplitude, residual_sway_peak, largest_sway
-/// [rad], cycle_time [s], largest_peak_pressure, peak_pressure1..3 [Pa],
+/// their names and in SI: those of measure_names(), e.g. residual_sway_amplitude,
+/// largest_sway [rad], cycle_time [s], largest_peak_pressure, peak_pressure1..3 [Pa],
 /// largest_dynamic_coefficient, dynamic_coefficient1..3 [-]. The older names
 /// residual_sway, residual_peak, peak_pressure (MPa) and dynamic_coefficient are refused
 /// with the new name.
 struct Term {
   double weight = 1.0;
   std::string name;
+  std::size_t measure = 0;  ///< index of `name` in measure_table()
 };
 struct Objective {
   std::vector<Term> terms;
@@ -104,15 +105,21 @@ struct Objective {
 /// "residual_sway_amplitude" or "1*residual_sway_amplitude+0.1*cycle_time"; throws
 /// InputError("optimize", "objective", text, ...).
 Objective parse_objective(const std::string& text);
-/// The names parse_objective accepts.
+/// The names parse_objective accepts: the measures of measure_table() that the
+/// optimiser's outputs carry (kInOptimize), in the table's order.
 const std::vector<std::string>& measure_names();
 
 /// NLopt algorithms offered: local (derivative-free) cobyla (default), bobyqa,
 /// neldermead, sbplx; global isres, direct (DIRECT-L), crs (CRS2 with local mutation).
+enum class Method { cobyla, bobyqa, neldermead, sbplx, isres, direct, crs };
+/// The methods' names, in the order of Method.
 const std::vector<std::string>& method_names();
-bool is_global(const std::string& method);
+const char* to_string(Method m);
+/// "cobyla" -> Method::cobyla; throws InputError("optimize", "method", text, ...).
+Method parse_method(const std::string& text);
+bool is_global(Method m);
 /// true for methods that take the constraints natively (cobyla, isres).
-bool takes_constraints(const std::string& method);
+bool takes_constraints(Method m);
 
 /// The target pose.
 struct TargetPose {
@@ -123,7 +130,7 @@ struct Options {
   std::vector<Variable> variables;
   Timings fixed;                 ///< values of every parameter not varied
   Objective objective = parse_objective("residual_sway_amplitude");
-  std::string method = "cobyla";
+  Method method = Method::cobyla;
   /// Target: where the simultaneous opening (every valve opened over 0.1 s at t = 0,
   /// the paper's motion) is at target_time, unless `target` is given.
   double target_time = 5.0;
@@ -153,14 +160,6 @@ inline constexpr double kFailedObjective = 1e3;
 inline constexpr std::array<const char*, 4> kConstraintNames{"pressure", "pose_alpha",
                                                              "pose_beta", "pose_u3"};
 
-/// The measures of one run.
-struct Measures {
-  /// the measures of measures.hpp under their names, SI [rad, rad, rad, s]
-  double residual_sway_amplitude = 0, residual_sway_peak = 0, largest_sway = 0, cycle_time = 0;
-  std::array<double, 3> peak_pressure{}, dynamic_coefficient{};
-  std::array<double, 3> final_pose{};  ///< alpha, beta, u3 at the end [rad, rad, m]
-};
-
 /// One evaluated candidate.
 struct Evaluation {
   int start = 0;        ///< which start
@@ -168,6 +167,8 @@ struct Evaluation {
   std::vector<double> x;
   bool failed = false;  ///< run ended early or a valve did not close
   std::string note;     ///< why it failed; else empty
+  /// The measures of the run (measure_run without loads and energy); every one
+  /// absent when the run failed.
   Measures measures;
   double objective = kFailedObjective;  ///< the weighted sum (no penalty)
   std::array<double, 4> constraints{1, 1, 1, 1};  ///< g <= 0 feasible
@@ -183,11 +184,15 @@ struct StartResult {
   long evaluations = 0;
 };
 
+/// How an optimisation ended: converged (every start stopped by its tolerances),
+/// budget (some start hit the evaluation or time budget), infeasible (no feasible
+/// candidate), interrupted (the stop flag).
+enum class Status { converged, budget, infeasible, interrupted };
+/// "converged", "budget", "infeasible", "interrupted" (result.json's status).
+const char* to_string(Status s);
+
 struct Result {
-  /// "converged" (every start stopped by its tolerances), "budget" (some start
-  /// hit the evaluation or time budget), "infeasible" (no feasible candidate), or
-  /// "interrupted" (the stop flag).
-  std::string status;
+  Status status = Status::converged;
   std::string message;          ///< one sentence for people
   TargetPose start_pose, target;
   double u2_target = 0.0;       ///< [m]
@@ -221,9 +226,6 @@ Timings timings_at(const Options& options, const std::vector<double>& x);
 /// Simulates one scenario and measures it against the options (objective and
 /// constraints); never throws for a failed run.
 Evaluation evaluate(const Scenario& scenario, const TargetPose& target, const Options& options);
-
-/// The value of a measure by name (units of parse_objective).
-double measure(const Measures& m, const std::string& name);
 
 /// Checks the options against the base scenario: variables given once, bounds
 /// that give valid scenarios, a pressure limit above the static holding pressure

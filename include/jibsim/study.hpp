@@ -65,10 +65,15 @@ struct StageValve {
   double delay = 0.0;
 };
 
+/// The families of strategies.
+enum class StrategyKind { single, sequential, pair, simultaneous, staggered };
+/// "single", "sequential", "pair", "simultaneous", "staggered" (study.csv's kind).
+const char* to_string(StrategyKind k);
+
 /// A way of moving the links: stages run one after another.
 struct Strategy {
   std::string name;   ///< e.g. "seq-2-1-3"
-  std::string kind;   ///< "single", "sequential", "pair", "simultaneous", "staggered"
+  StrategyKind kind = StrategyKind::single;
   std::string description;  ///< one line for people
   std::vector<std::vector<StageValve>> stages;
 };
@@ -89,33 +94,15 @@ struct StrategyResult {
   std::string note;  ///< why the strategy fell short (run ended, valve never closed); else empty
   std::array<double, 3> open_time;   ///< when each valve starts to open, NaN if never [s]
   std::array<double, 3> close_time;  ///< when each valve is shut again, NaN if never [s]
-  /// cycle_time of the final run [s]; NaN when a valve never closed or the strategy fell short
-  double cycle_time;
   /// The whole target pose reached: every link within its closing ramp's travel (for
   /// single-link strategies always false: they move one link only).
   bool target_reached = false;
   std::array<double, 3> final_error;  ///< final alpha - alpha*, beta - beta*, u3 - u3* [rad, rad, m]
   std::array<double, 3> tolerance;    ///< the ramp's travel for alpha, beta, u3 [rad, rad, m]
-  /// Every measure of the final run (measures.hpp); the fields below are the ones
-  /// the study's tables show, copied from it under their measure names.
+  /// Every measure of the final run (measures.hpp), read by name; cycle_time and the
+  /// residual sway after it are absent when the strategy did not close every valve
+  /// it opened.
   Measures measures;
-  double largest_sway;        ///< largest_sway [rad]
-  double residual_sway;       ///< residual_sway_peak [rad]
-  double residual_amplitude;  ///< residual_sway_amplitude [rad]
-  std::array<double, 3> peak_pressure;        ///< peak_pressure_i, largest |p_i| [Pa]
-  std::array<double, 3> peak_force;           ///< largest |F_i| [N]
-  std::array<double, 3> dynamic_coefficient;  ///< peak |F_i| / |holding force at the start| [-]
-  /// peak |F_i| over the larger of the holding forces at the start and at the end: the
-  /// part of the peak that the change of pose does not explain [-]
-  std::array<double, 3> dynamic_coefficient_larger_holding;
-  double peak_reaction_O, peak_reaction_E;    ///< largest |R_O|, |R_E| [N]
-  double static_reaction_O, static_reaction_E;  ///< at the start pose at rest [N]
-  double max_rope_tension;    ///< [N]
-  double final_outreach, final_height;  ///< cargo from the pivot O at the end [m]
-  /// Hydraulic energy put in over the run, supply - tank (docs/HYDRAULICS.md §6) [J]
-  double hydraulic_energy;
-  /// Of it, turned into heat in the valves, reliefs, leakage and friction [J]
-  double dissipated_energy;
   double t_end;               ///< end of the final run [s]
   int runs = 0;               ///< simulations this strategy needed (cached stages not counted)
 };

@@ -19,7 +19,7 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 nlohmann::json num(double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); }
 // CSV numbers in SI, an empty field when not finite (docs/MEASURES.md)
-std::string csv_num(double x) { return io::csv_number(x); }
+using io::csv_number;
 
 // the unit of a decision variable: times, the level, a close shift in alpha / gamma or u3
 std::string unit_of_variable(const Variable& v) {
@@ -31,10 +31,7 @@ std::string unit_of_variable(const Variable& v) {
 }
 
 // the unit of a measure of the vocabulary
-std::string unit_of(const std::string& name) {
-  const int k = measure_index(name);
-  return k >= 0 ? measure_table()[k].unit : std::string("1");
-}
+const std::string& unit_of(const std::string& name) { return measure_table()[measure_index(name)].unit; }
 
 }  // namespace
 
@@ -51,11 +48,11 @@ std::string convergence_csv(const Result& r) {
   for (const Evaluation& e : r.history) {
     if (e.feasible && !(e.objective >= best)) best = e.objective;
     out += fmt::format("{},{},{}", e.start, ++k, e.index);
-    for (double x : e.x) out += "," + csv_num(x);
-    out += "," + csv_num(e.objective);
-    for (const std::string& m : measure_names()) out += "," + (e.failed ? "" : csv_num(measure(e.measures, m)));
-    for (double g : e.constraints) out += "," + csv_num(g);
-    out += fmt::format(",{},{},{}\n", e.feasible ? 1 : 0, e.failed ? 1 : 0, csv_num(best));
+    for (double x : e.x) out += "," + csv_number(x);
+    out += "," + csv_number(e.objective);
+    for (const std::string& m : measure_names()) out += "," + csv_number(e.measures.value(m));
+    for (double g : e.constraints) out += "," + csv_number(g);
+    out += fmt::format(",{},{},{}\n", e.feasible ? 1 : 0, e.failed ? 1 : 0, csv_number(best));
   }
   return out;
 }
@@ -69,24 +66,16 @@ struct ComparisonRow {
   std::string md_unit;
 };
 
+// the objective, then every measure of the optimiser's outputs (measure_names()),
+// pressures shown in MPa in comparison.md
 std::vector<ComparisonRow> comparison_rows(const Result& r) {
-  const Measures& b = r.baseline.measures;
-  const Measures& o = r.best.measures;
-  std::vector<ComparisonRow> rows{
-      {"objective", "1", r.baseline.objective, r.best.objective, 1.0, "-"},
-      {"cycle_time", "s", b.cycle_time, o.cycle_time, 1.0, "s"},
-      {"largest_sway", "rad", b.largest_sway, o.largest_sway, 1.0, "rad"},
-      {"residual_sway_amplitude", "rad", b.residual_sway_amplitude, o.residual_sway_amplitude, 1.0, "rad"},
-      {"residual_sway_peak", "rad", b.residual_sway_peak, o.residual_sway_peak, 1.0, "rad"},
-  };
-  for (int i = 0; i < 3; ++i)
-    rows.push_back({fmt::format("peak_pressure{}", i + 1), "Pa", b.peak_pressure[i], o.peak_pressure[i], 1e-6, "MPa"});
-  for (int i = 0; i < 3; ++i)
-    rows.push_back({fmt::format("dynamic_coefficient{}", i + 1), "1", b.dynamic_coefficient[i],
-                    o.dynamic_coefficient[i], 1.0, "-"});
-  const std::array<const char*, 3> pose{"final_alpha", "final_beta", "final_u3"};
-  const std::array<const char*, 3> unit{"rad", "rad", "m"};
-  for (int k = 0; k < 3; ++k) rows.push_back({pose[k], unit[k], b.final_pose[k], o.final_pose[k], 1.0, unit[k]});
+  std::vector<ComparisonRow> rows{{"objective", "1", r.baseline.objective, r.best.objective, 1.0, "-"}};
+  for (const std::string& m : measure_names()) {
+    const std::string& unit = unit_of(m);
+    const bool pressure = unit == "Pa";
+    rows.push_back({m, unit, r.baseline.measures.value(m), r.best.measures.value(m), pressure ? 1e-6 : 1.0,
+                    pressure ? "MPa" : unit == "1" ? "-" : unit});
+  }
   return rows;
 }
 
@@ -100,7 +89,7 @@ std::string timing_text(const ValveTiming& v) {
 std::string comparison_csv(const Result& r) {
   std::string out = "quantity[text],unit[text],baseline[SI],optimum[SI]\n";
   for (const ComparisonRow& row : comparison_rows(r))
-    out += fmt::format("{},{},{},{}\n", row.quantity, row.unit, csv_num(row.baseline), csv_num(row.optimum));
+    out += fmt::format("{},{},{},{}\n", row.quantity, row.unit, csv_number(row.baseline), csv_number(row.optimum));
   return out;
 }
 
@@ -110,7 +99,7 @@ std::string comparison_markdown(const Result& r) {
                      "beta* = {:.4f} rad, u3* = {:.4f} m (u2* = {:.4f} m); every run ends at t = {:.4g} s.\n\n",
                      r.start_pose.alpha, r.start_pose.beta, r.start_pose.u3, r.target.alpha, r.target.beta,
                      r.target.u3, r.u2_target, r.t_end);
-  out += fmt::format("Status: **{}** - {}. Wall time {:.1f} s.\n\n", r.status, r.message, r.wall_time_s);
+  out += fmt::format("Status: **{}** - {}. Wall time {:.1f} s.\n\n", to_string(r.status), r.message, r.wall_time_s);
   out += "| quantity | unit | baseline | optimum | optimum / baseline |\n|---|---|---:|---:|---:|\n";
   for (const ComparisonRow& row : comparison_rows(r)) {
     const double ratio = row.baseline != 0.0 ? row.optimum / row.baseline : kNaN;
@@ -124,7 +113,7 @@ std::string comparison_markdown(const Result& r) {
 
 std::string result_json(const Result& r) {
   nlohmann::json j;
-  j["status"] = r.status;
+  j["status"] = to_string(r.status);
   j["message"] = r.message;
   j["objective"] = num(r.best.objective);
   j["baseline_objective"] = num(r.baseline.objective);
@@ -141,7 +130,7 @@ std::string result_json(const Result& r) {
   j["variables"] = vars;
   auto measures_json = [](const Evaluation& e) {
     nlohmann::json m;
-    for (const std::string& name : measure_names()) m[name] = e.failed ? nlohmann::json(nullptr) : num(measure(e.measures, name));
+    for (const std::string& name : measure_names()) m[name] = num(e.measures.value(name));
     nlohmann::json g;
     for (std::size_t k = 0; k < kConstraintNames.size(); ++k) g[kConstraintNames[k]] = num(e.constraints[k]);
     return nlohmann::json{{"measures", m}, {"constraints", g}, {"feasible", e.feasible}};

@@ -122,7 +122,7 @@ void read_key(const std::string& key, const Value& v, optimize::Options& o) {
   } else if (key == "objective") {
     o.objective = v.spec(v.string(), parse_objective);
   } else if (key == "method") {
-    o.method = v.string();
+    o.method = v.spec(v.string(), parse_method);
   } else if (key == "target_time") {
     o.target_time = v.number();
   } else if (key == "target") {
@@ -244,7 +244,7 @@ std::string problem_toml(const Scenario& base, const optimize::Options& o, const
   out += "vary = " + spec_list(vary) + "\n";
   out += "fix = " + spec_list(fix) + "\n";
   out += "objective = " + toml_string(o.objective.text) + "\n";
-  out += "method = " + toml_string(o.method) + "\n";
+  out += "method = " + toml_string(optimize::to_string(o.method)) + "\n";
   const std::string resolved = fmt::format("alpha* = {:.6g} rad, beta* = {:.6g} rad, u3* = {:.6g} m", r.target.alpha,
                                            r.target.beta, r.target.u3);
   if (o.has_target)

@@ -36,21 +36,19 @@ nlohmann::json triple(const std::array<double, 3>& v) {
   return {number_or_null(v[0]), number_or_null(v[1]), number_or_null(v[2])};
 }
 
-double max3(const std::array<double, 3>& v) { return std::max({v[0], v[1], v[2]}); }
+// a measure of a row by name (measures.hpp), NaN when absent
+double measure(const study::StrategyResult& w, const std::string& name) { return w.measures.value(name); }
 
-// CSV text field: quoted when it holds a comma or a quote
-std::string csv_text(const std::string& s) {
-  if (s.find_first_of(",\"\n") == std::string::npos) return s;
-  std::string q = "\"";
-  for (char c : s) q += c == '"' ? std::string("\"\"") : std::string(1, c);
-  return q + "\"";
+// the largest of a per-cylinder measure over the three cylinders
+double largest(const study::StrategyResult& w, const std::string& name) {
+  return std::max({measure(w, name + "1"), measure(w, name + "2"), measure(w, name + "3")});
 }
 
 // the row that is best by a measure, among those that reached the target
-const study::StrategyResult* best_by(const study::StudyResult& r, double (*measure)(const study::StrategyResult&)) {
+const study::StrategyResult* best_by(const study::StudyResult& r, double (*get)(const study::StrategyResult&)) {
   const study::StrategyResult* best = nullptr;
   for (const study::StrategyResult& row : r.rows)
-    if (row.target_reached && std::isfinite(measure(row)) && (!best || measure(row) < measure(*best))) best = &row;
+    if (row.target_reached && std::isfinite(get(row)) && (!best || get(row) < get(*best))) best = &row;
   return best;
 }
 
@@ -77,7 +75,7 @@ std::string study_csv(const study::StudyResult& r) {
 
   // one row per strategy; an absent measure is an empty field
   for (const study::StrategyResult& w : r.rows) {
-    std::vector<std::string> f{w.strategy.name, w.strategy.kind, to_string(w.status.reason),
+    std::vector<std::string> f{w.strategy.name, study::to_string(w.strategy.kind), to_string(w.status.reason),
                                w.target_reached ? "yes" : "no"};
     for (double t : w.open_time) f.push_back(csv_number(t));
     for (double t : w.close_time) f.push_back(csv_number(t));
@@ -87,7 +85,7 @@ std::string study_csv(const study::StudyResult& r) {
     for (double x : w.tolerance) f.push_back(csv_number(x));
     f.push_back(csv_number(w.t_end));
     f.push_back(std::to_string(w.runs));
-    f.push_back(csv_text(w.note));
+    f.push_back(w.note.empty() ? std::string() : csv_quoted(w.note));
     for (std::size_t k = 0; k < f.size(); ++k) out += (k ? "," : "") + f[k];
     out += "\n";
   }
@@ -109,7 +107,7 @@ std::string study_markdown(const study::StudyResult& r) {
       "Valves open over {} s and close over {} s when their link reaches its target; each run goes on {} s "
       "after the last valve has closed. Cycle time: when the last valve has closed. Residual amplitude: the "
       "cargo's swing amplitude with the boom held, at the end. k_i: peak |F_i| over the holding force at the "
-      "start; k_i': over the larger of the holding forces at the start and at the target pose. Peaks leave out the instants (within 1 us) at which a spool starts to open or ends closing, where the drive model jumps for well under a microsecond.\n\n",
+      "start; k_i': over the larger of the holding forces at the start and at the target pose. Peaks leave out the valve instants, the samples at which a spool starts to open or ends closing, where the drive model jumps for well under a microsecond (docs/MEASURES.md).\n\n",
       o.open_ramp, o.close_ramp, o.settle);
 
   md += "| strategy | cycle [s] | target reached | largest sway [deg] | residual sway [deg] | residual amplitude "
@@ -117,23 +115,25 @@ std::string study_markdown(const study::StudyResult& r) {
         "hydraulic energy [kJ] | dissipated [kJ] | status |\n";
   md += "|---|---:|:---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|\n";
   for (const study::StrategyResult& w : r.rows) {
+    // a measure for people: scaled, d decimals
+    const auto m = [&](const char* name, double scale, int d) { return fixed(measure(w, name) * scale, d); };
     md += fmt::format(
         "| {} | {} | {} | {} | {} | {} | {}, {}, {} | {}, {}, {} | {}, {}, {} | {} | {} | {} | {} | {} | {} |\n",
-        w.strategy.name,
-        fixed(w.cycle_time, 2), w.strategy.kind == "single" ? "one link" : (w.target_reached ? "yes" : "**no**"),
-        fixed(w.largest_sway * kDeg, 2), fixed(w.residual_sway * kDeg, 2), fixed(w.residual_amplitude * kDeg, 2),
-        fixed(w.peak_pressure[0] * 1e-6, 2), fixed(w.peak_pressure[1] * 1e-6, 2),
-        fixed(w.peak_pressure[2] * 1e-6, 2), fixed(w.dynamic_coefficient[0], 2),
-        fixed(w.dynamic_coefficient[1], 2), fixed(w.dynamic_coefficient[2], 2),
-        fixed(w.dynamic_coefficient_larger_holding[0], 2), fixed(w.dynamic_coefficient_larger_holding[1], 2),
-        fixed(w.dynamic_coefficient_larger_holding[2], 2), fixed(w.peak_reaction_O * 1e-3, 2),
-        fixed(w.peak_reaction_E * 1e-3, 2), fixed(w.max_rope_tension * 1e-3, 2),
-        fixed(w.hydraulic_energy * 1e-3, 1), fixed(w.dissipated_energy * 1e-3, 1),
+        w.strategy.name, m("cycle_time", 1.0, 2),
+        w.strategy.kind == study::StrategyKind::single ? "one link" : (w.target_reached ? "yes" : "**no**"),
+        m("largest_sway", kDeg, 2), m("residual_sway_peak", kDeg, 2), m("residual_sway_amplitude", kDeg, 2),
+        m("peak_pressure1", 1e-6, 2), m("peak_pressure2", 1e-6, 2), m("peak_pressure3", 1e-6, 2),
+        m("dynamic_coefficient1", 1.0, 2), m("dynamic_coefficient2", 1.0, 2), m("dynamic_coefficient3", 1.0, 2),
+        m("dynamic_coefficient_larger_holding1", 1.0, 2), m("dynamic_coefficient_larger_holding2", 1.0, 2),
+        m("dynamic_coefficient_larger_holding3", 1.0, 2), m("peak_reaction_O", 1e-3, 2),
+        m("peak_reaction_E", 1e-3, 2), m("max_rope_tension", 1e-3, 2), m("hydraulic_energy", 1e-3, 1),
+        m("dissipated_energy", 1e-3, 1),
         w.note.empty() ? std::string(to_string(w.status.reason)) : std::string(to_string(w.status.reason)) + ": " + w.note);
   }
   if (!r.rows.empty())
     md += fmt::format("\nAt rest in the start pose: R_O = {:.2f} kN, R_E = {:.2f} kN.\n",
-                      r.rows.front().static_reaction_O * 1e-3, r.rows.front().static_reaction_E * 1e-3);
+                      measure(r.rows.front(), "static_reaction_O") * 1e-3,
+                      measure(r.rows.front(), "static_reaction_E") * 1e-3);
 
   // the best by each measure, among the strategies that reach the whole target
   md += "\nBest among the strategies that reach the target pose:\n\n";
@@ -144,14 +144,20 @@ std::string study_markdown(const study::StudyResult& r) {
     double scale;
   };
   const Measure measures[] = {
-      {"shortest cycle time", [](const study::StrategyResult& w) { return w.cycle_time; }, "s", 1.0},
-      {"least residual sway amplitude", [](const study::StrategyResult& w) { return w.residual_amplitude; }, "deg", kDeg},
-      {"least largest sway", [](const study::StrategyResult& w) { return w.largest_sway; }, "deg", kDeg},
-      {"lowest largest dynamic coefficient k_i", [](const study::StrategyResult& w) { return max3(w.dynamic_coefficient); }, "", 1.0},
-      {"lowest largest k_i'", [](const study::StrategyResult& w) { return max3(w.dynamic_coefficient_larger_holding); }, "", 1.0},
-      {"lowest peak reaction at O", [](const study::StrategyResult& w) { return w.peak_reaction_O; }, "kN", 1e-3},
-      {"lowest peak reaction at E", [](const study::StrategyResult& w) { return w.peak_reaction_E; }, "kN", 1e-3},
-      {"lowest peak rope tension", [](const study::StrategyResult& w) { return w.max_rope_tension; }, "kN", 1e-3},
+      {"shortest cycle time", [](const study::StrategyResult& w) { return measure(w, "cycle_time"); }, "s", 1.0},
+      {"least residual sway amplitude",
+       [](const study::StrategyResult& w) { return measure(w, "residual_sway_amplitude"); }, "deg", kDeg},
+      {"least largest sway", [](const study::StrategyResult& w) { return measure(w, "largest_sway"); }, "deg", kDeg},
+      {"lowest largest dynamic coefficient k_i",
+       [](const study::StrategyResult& w) { return measure(w, "largest_dynamic_coefficient"); }, "", 1.0},
+      {"lowest largest k_i'",
+       [](const study::StrategyResult& w) { return largest(w, "dynamic_coefficient_larger_holding"); }, "", 1.0},
+      {"lowest peak reaction at O", [](const study::StrategyResult& w) { return measure(w, "peak_reaction_O"); }, "kN",
+       1e-3},
+      {"lowest peak reaction at E", [](const study::StrategyResult& w) { return measure(w, "peak_reaction_E"); }, "kN",
+       1e-3},
+      {"lowest peak rope tension", [](const study::StrategyResult& w) { return measure(w, "max_rope_tension"); }, "kN",
+       1e-3},
   };
   bool any = false;
   for (const Measure& m : measures)
@@ -172,20 +178,6 @@ std::string study_markdown(const study::StudyResult& r) {
 // a heading, paragraphs, one table, bullet lists and **bold**), with the figure
 
 namespace {
-
-std::string html_escape(const std::string& text) {
-  std::string out;
-  for (char c : text) {
-    switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      default: out += c;
-    }
-  }
-  return out;
-}
 
 // inline markup of one escaped line: **bold**
 std::string inline_html(const std::string& line) {
@@ -301,7 +293,7 @@ nlohmann::json study_json(const study::StudyResult& r) {
     }
     rows.push_back({
         {"strategy", w.strategy.name},
-        {"kind", w.strategy.kind},
+        {"kind", study::to_string(w.strategy.kind)},
         {"description", w.strategy.description},
         {"stages", stages},
         {"status", {{"reason", to_string(w.status.reason)}, {"t", w.status.t}, {"message", w.status.message},
@@ -343,21 +335,18 @@ std::string gp_number(double x) { return std::isfinite(x) ? fmt::format("{:.6g}"
 
 // the script: the numbers as data blocks, one terminal after the other
 std::string figure_script(const study::StudyResult& r, const fs::path& dir) {
-  const char* kinds[] = {"single", "sequential", "pair", "simultaneous", "staggered"};
-  auto kind_index = [&](const std::string& k) {
-    for (int i = 0; i < 5; ++i)
-      if (k == kinds[i]) return i + 1;
-    return 1;
-  };
+  // the kind as gnuplot's 1-based index into `kinds` below (the order of StrategyKind)
+  auto kind_index = [](study::StrategyKind k) { return static_cast<int>(k) + 1; };
   // row index, name, cycle [s], residual amplitude [deg], kind, k1..k3, R_O and R_E over static
   std::string data = "$rows << EOD\n";
   for (std::size_t k = 0; k < r.rows.size(); ++k) {
     const study::StrategyResult& w = r.rows[k];
-    data += fmt::format("{} {} {} {} {} {} {} {} {} {}\n", k, w.strategy.name, gp_number(w.cycle_time),
-                        gp_number(w.residual_amplitude * kDeg), kind_index(w.strategy.kind),
-                        gp_number(w.dynamic_coefficient[0]), gp_number(w.dynamic_coefficient[1]),
-                        gp_number(w.dynamic_coefficient[2]), gp_number(w.peak_reaction_O / w.static_reaction_O),
-                        gp_number(w.peak_reaction_E / w.static_reaction_E));
+    data += fmt::format("{} {} {} {} {} {} {} {} {} {}\n", k, w.strategy.name, gp_number(measure(w, "cycle_time")),
+                        gp_number(measure(w, "residual_sway_amplitude") * kDeg), kind_index(w.strategy.kind),
+                        gp_number(measure(w, "dynamic_coefficient1")), gp_number(measure(w, "dynamic_coefficient2")),
+                        gp_number(measure(w, "dynamic_coefficient3")),
+                        gp_number(measure(w, "peak_reaction_O") / measure(w, "static_reaction_O")),
+                        gp_number(measure(w, "peak_reaction_E") / measure(w, "static_reaction_E")));
   }
   data += "EOD\n";
 
