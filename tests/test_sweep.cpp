@@ -220,6 +220,84 @@ TEST_F(Sweep, KilledProcessResumesWithNoLostOrDuplicatedRows) {
   EXPECT_EQ(lines_of(read_text(journal)).size(), kCases + 1u);
 }
 
+namespace {
+
+// starts `jibsim ARGS` as a child process of its own (stdout, stderr to /dev/null)
+pid_t start_jibsim(const std::string& args) {
+  const pid_t pid = fork();
+  if (pid == 0) {
+    const std::string cmd = std::string("exec '") + JIBSIM_BINARY + "' " + args + " >/dev/null 2>&1";
+    execl("/bin/sh", "sh", "-c", cmd.c_str(), static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  return pid;
+}
+
+// a field of /proc/PID/status in kB ("VmRSS", "VmHWM"), -1 when it cannot be read
+long proc_status_kb(pid_t pid, const std::string& field) {
+  std::ifstream in("/proc/" + std::to_string(pid) + "/status");
+  for (std::string line; std::getline(in, line);)
+    if (line.rfind(field + ":", 0) == 0) return std::stol(line.substr(field.size() + 1));
+  return -1;
+}
+
+// waits until the journal holds `rows` rows or `seconds` have passed; the largest
+// resident set of the process seen meanwhile [kB]
+long wait_for_rows(pid_t pid, const fs::path& journal, std::size_t rows, int seconds) {
+  long peak = 0;
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(seconds);
+  while (std::chrono::steady_clock::now() < deadline) {
+    peak = std::max(peak, proc_status_kb(pid, "VmHWM"));
+    if (fs::exists(journal) && lines_of(read_text(journal)).size() >= rows + 1) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  return std::max(peak, proc_status_kb(pid, "VmHWM"));
+}
+
+}  // namespace
+
+TEST_F(Sweep, HugeGridRunsInBoundedMemoryAndResumesAfterSigterm) {
+  // 10^12 cases: generated as they are run, never listed
+  constexpr long kMaxResidentKb = 50 * 1024;  // the bound for a sweep of any size
+  const std::string args = "sweep -o '" + (dir_ / "huge").string() +
+                           "' --set solver.t_end=0.05 --threads 2 --grid crane.m4=300:700:1000000000000";
+  const fs::path journal = dir_ / "huge" / "journal.csv";
+
+  // the first run: rows appear at once, memory stays bounded, SIGTERM ends it with 143
+  const pid_t first = start_jibsim(args);
+  ASSERT_GT(first, 0);
+  const long peak1 = wait_for_rows(first, journal, 20, 60);
+  kill(first, SIGTERM);
+  int status = 0;
+  waitpid(first, &status, 0);
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 143);
+  EXPECT_GT(peak1, 0);
+  EXPECT_LT(peak1, kMaxResidentKb) << "peak resident set " << peak1 << " kB";
+  const std::vector<std::string> rows1 = lines_of(read_text(journal));
+  ASSERT_GE(rows1.size(), 21u);
+  EXPECT_FALSE(fs::exists(dir_ / "huge" / "results.csv"));
+
+  // the rerun resumes: the first run's rows stay, no case runs twice
+  const pid_t second = start_jibsim(args);
+  ASSERT_GT(second, 0);
+  const long peak2 = wait_for_rows(second, journal, rows1.size() + 20, 60);
+  kill(second, SIGTERM);
+  waitpid(second, &status, 0);
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 143);
+  EXPECT_LT(peak2, kMaxResidentKb) << "peak resident set " << peak2 << " kB";
+  const std::vector<std::string> rows2 = lines_of(read_text(journal));
+  ASSERT_GE(rows2.size(), rows1.size() + 20);
+  std::set<long> cases;
+  for (std::size_t i = 1; i < rows2.size(); ++i) {
+    if (i < rows1.size()) EXPECT_EQ(rows2[i], rows1[i]);
+    EXPECT_TRUE(cases.insert(std::stol(rows2[i].substr(0, rows2[i].find(',')))).second) << rows2[i];
+  }
+  // the cases done are the first ones (the workers take them in order)
+  EXPECT_LT(*cases.rbegin(), static_cast<long>(cases.size()) + 2);
+}
+
 TEST_F(Sweep, FailedCasesAreRowsAndTheOthersComplete) {
   // DF = 0.01 and 0.2175: the linkage cannot close; a negative cargo mass is refused
   ASSERT_EQ(jibsim("sweep -o '" + (dir_ / "f").string() +

@@ -11,14 +11,16 @@
 #include <cerrno>
 #include <cstring>
 #include <fstream>
+#include <iterator>
+#include <queue>
 #include <sstream>
 #include <vector>
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
-#include "jibsim/error.hpp"
 #include "io/file_set.hpp"
+#include "jibsim/error.hpp"
 #include "jibsim/io/text.hpp"
 #include "jibsim/io/writers.hpp"
 
@@ -46,32 +48,80 @@ bool write_all(int fd, const std::string& text) {
 
 }  // namespace
 
+// ---------------------------------------------------------------------------------------
+// sets of cases and rows read a line at a time
+
+bool IntervalSet::contains(long p) const {
+  auto it = iv_.upper_bound(p);  // the first interval starting after p
+  if (it == iv_.begin()) return false;
+  --it;
+  return p < it->second;
+}
+
+bool IntervalSet::insert(long p) {
+  if (contains(p)) return false;
+  ++size_;
+  auto next = iv_.lower_bound(p + 1);  // starts after p (none starts at p)
+  const bool joins_next = next != iv_.end() && next->first == p + 1;
+  auto prev = next == iv_.begin() ? iv_.end() : std::prev(next);
+  const bool joins_prev = prev != iv_.end() && prev->second == p;
+  if (joins_prev && joins_next) {
+    prev->second = next->second;
+    iv_.erase(next);
+  } else if (joins_prev) {
+    prev->second = p + 1;
+  } else if (joins_next) {
+    const long end = next->second;
+    iv_.erase(next);
+    iv_.emplace(p, end);
+  } else {
+    iv_.emplace(p, p + 1);
+  }
+  return true;
+}
+
+RowReader::RowReader(std::istream& in, std::size_t n_fields, RowCheck accept)
+    : in_(in), n_fields_(n_fields), accept_(std::move(accept)) {
+  // the header: a complete first line
+  if (std::getline(in_, header_) && !in_.eof()) {
+    valid_bytes_ = header_.size() + 1;
+  } else {
+    header_.clear();
+    stopped_ = true;
+  }
+}
+
+bool RowReader::next(long& k, std::string& line) {
+  if (stopped_) return false;
+  if (!std::getline(in_, line) || in_.eof()) {  // the end, or a partial last line
+    stopped_ = true;
+    return false;
+  }
+  // text only: a NUL or another control byte is a damaged row
+  const bool text_only = std::none_of(line.begin(), line.end(), [](char c) {
+    return (static_cast<unsigned char>(c) < 0x20 && c != '\t') || c == '\x7f';
+  });
+  k = -1;
+  if (!text_only || !io::split_csv(line, fields_) || fields_.size() != n_fields_ || !io::parse_long(fields_[0], k) ||
+      !accept_(k, fields_)) {
+    stopped_ = true;
+    return false;
+  }
+  valid_bytes_ += line.size() + 1;
+  return true;
+}
+
 RowFile read_rows(const std::string& text, std::size_t n_fields, const RowCheck& accept) {
   RowFile f;
-  std::size_t pos = 0;
-  std::vector<std::string> fields;
-  bool first = true;
-  while (pos < text.size()) {
-    const auto nl = text.find('\n', pos);
-    if (nl == std::string::npos) break;  // a partial last line
-    const std::string line = text.substr(pos, nl - pos);
-    if (first) {
-      f.header = line;
-      first = false;
-    } else {
-      // text only: a NUL or another control byte is a damaged row
-      const bool text_only = std::none_of(line.begin(), line.end(), [](char c) {
-        return (static_cast<unsigned char>(c) < 0x20 && c != '\t') || c == '\x7f';
-      });
-      long k = -1;
-      if (!text_only || !io::split_csv(line, fields) || fields.size() != n_fields || !io::parse_long(fields[0], k) ||
-          !accept(k, fields) || f.rows.count(k))
-        break;
-      f.rows.emplace(k, line);
-    }
-    pos = nl + 1;
-    f.valid_bytes = pos;
-  }
+  std::istringstream in(text);
+  RowReader reader(in, n_fields, [&](long k, const std::vector<std::string>& fields) {
+    return !f.rows.count(k) && accept(k, fields);
+  });
+  f.header = reader.header();
+  long k;
+  std::string line;
+  while (reader.next(k, line)) f.rows.emplace(k, line);
+  f.valid_bytes = reader.valid_bytes();
   return f;
 }
 
@@ -128,23 +178,30 @@ void claim_directory(const Definition& d, const std::string& dir, const std::str
   }
 }
 
-Journal::Journal(const std::string& dir, const std::string& header, std::size_t n_fields, const RowCheck& in_shard)
-    : path_((fs::path(dir) / "journal.csv").string()) {
+Journal::Journal(const std::string& dir, const std::string& header, std::size_t n_fields, long shard_count,
+                 const RowCheck& in_shard)
+    : path_((fs::path(dir) / "journal.csv").string()), shard_count_(shard_count) {
   // keep the valid rows, cut off a partial or broken tail
-  RowFile done;
+  std::size_t valid_bytes = 0;
   if (fs::exists(path_)) {
-    const std::string text = read_text(path_);
-    done = read_rows(text, n_fields, in_shard);
-    if (done.valid_bytes > 0 && done.header != header)
-      throw InputError(dir, "journal.csv", done.header.substr(0, 60), "the journal's header does not match this sweep");
-    if (done.valid_bytes < text.size()) fs::resize_file(path_, done.valid_bytes);
+    std::ifstream in(path_, std::ios::binary);
+    RowReader reader(in, n_fields, [&](long k, const std::vector<std::string>& fields) {
+      return !done_.contains(k / shard_count_) && in_shard(k, fields);
+    });
+    long k;
+    std::string line;
+    while (reader.next(k, line)) done_.insert(k / shard_count_);
+    valid_bytes = reader.valid_bytes();
+    if (valid_bytes > 0 && reader.header() != header)
+      throw InputError(dir, "journal.csv", reader.header().substr(0, 60), "the journal's header does not match this sweep");
+    in.close();
+    if (valid_bytes < fs::file_size(path_)) fs::resize_file(path_, valid_bytes);
   }
-  rows_ = std::move(done.rows);
 
   // append from here on; a new journal starts with the header
   fd_ = ::open(path_.c_str(), O_WRONLY | O_APPEND | O_CREAT | O_CLOEXEC, 0644);
   if (fd_ < 0) throw InputError(path_, "output", "", std::strerror(errno));
-  if (done.valid_bytes == 0 && !write_all(fd_, header + "\n")) {
+  if (valid_bytes == 0 && !write_all(fd_, header + "\n")) {
     const int err = errno;
     ::close(fd_);
     throw InputError(path_, "output", "", std::strerror(err));
@@ -155,15 +212,50 @@ Journal::~Journal() { ::close(fd_); }
 
 void Journal::append(long k, const std::string& line) {
   if (!write_all(fd_, line)) throw InputError(path_, "output", "", std::strerror(errno));
-  rows_.emplace(k, line.substr(0, line.size() - 1));
+  done_.insert(k / shard_count_);
 }
 
 void Journal::sync() { ::fsync(fd_); }
 
-void write_results(const std::string& dir, const std::string& header, const std::map<long, std::string>& rows) {
-  std::string text = header + "\n";
-  for (const auto& [k, line] : rows) text += line + "\n";
-  io::write_file_atomically((fs::path(dir) / "results.csv").string(), text);
+io::ContentWriter sorted_journal_writer(const std::string& journal_path, const std::string& header,
+                                        std::size_t n_fields, long shard_index, long shard_count, long expected) {
+  return [=](const std::function<void(std::string_view)>& emit) {
+    std::ifstream in(journal_path, std::ios::binary);
+    RowReader reader(in, n_fields, [](long, const std::vector<std::string>&) { return true; });
+    emit(header);
+    emit("\n");
+    // rows ahead of the next case wait in a min-heap until it comes
+    using Row = std::pair<long, std::string>;
+    std::priority_queue<Row, std::vector<Row>, std::greater<>> ahead;
+    long next = shard_index, written = 0;
+    auto write_ready = [&] {
+      while (!ahead.empty() && ahead.top().first == next) {
+        emit(ahead.top().second);
+        emit("\n");
+        ahead.pop();
+        next += shard_count;
+        ++written;
+      }
+    };
+    long k;
+    std::string line;
+    while (reader.next(k, line)) {
+      if (k < next || (k - shard_index) % shard_count != 0)
+        throw InputError(journal_path, "journal.csv", std::to_string(k), "a row of another shard or a duplicate");
+      ahead.emplace(k, std::move(line));
+      write_ready();
+    }
+    if (written != expected || !ahead.empty())
+      throw InputError(journal_path, "journal.csv", std::to_string(written),
+                       fmt::format("the journal holds {} of the shard's {} cases in order", written, expected));
+  };
+}
+
+void write_results(const std::string& dir, const std::string& header, std::size_t n_fields, long shard_index,
+                   long shard_count, long expected) {
+  const std::string journal = (fs::path(dir) / "journal.csv").string();
+  io::write_files_atomically({{(fs::path(dir) / "results.csv").string(),
+                               sorted_journal_writer(journal, header, n_fields, shard_index, shard_count, expected)}});
 }
 
 }  // namespace jibsim::sweep
