@@ -166,7 +166,8 @@ void add_sweep_commands(CLI::App& app, SweepCommands& c) {
       ->check(whole_number_in(0, kMaxThreads));
   s->add_option("--shard", o.shard,
                 "Run only the cases k with k mod N == I; 0-based, 0 <= I < N\n"
-                "(Slurm: --array=0-(N-1) with $SLURM_ARRAY_TASK_ID/$SLURM_ARRAY_TASK_COUNT)")
+                "(Slurm: --array=0-(N-1) with $SLURM_ARRAY_TASK_ID/N, N fixed by the sweep,\n"
+                "not the size of the submitted array: examples/slurm_sweep.sh)")
       ->option_text("I/N [0/1]")
       ->check(spec_check([](const std::string& t) { long i, n; sweep::parse_shard(t, i, n); }, "shard"));
 

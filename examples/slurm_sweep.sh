@@ -4,13 +4,22 @@
 #
 # Each array task runs one shard of the same sweep into its own directory, on all the
 # cores Slurm gives it; shards are 0-based (shard I/N holds the cases k with
-# k mod N == I), which matches --array=0-(N-1) and $SLURM_ARRAY_TASK_ID. A task that
-# is killed (time limit, preemption) is resumed by resubmitting the same task: the
-# journal in its directory keeps every finished case.
+# k mod N == I), which matches --array=0-(N-1) and $SLURM_ARRAY_TASK_ID. The shard
+# count N is SHARDS (default 8), never the size of the submitted array: a task that
+# failed or was killed (time limit, preemption) is resumed by resubmitting just that
+# task, `sbatch --array=3 examples/slurm_sweep.sh`, and still runs shard 3/8; the
+# journal in its directory keeps every case it had finished.
+#
+# The lowest task of each submission submits the merge, to run after every task of
+# that submission has ended (afterany): it joins all N shard directories, or, when one
+# is not complete, fails at once naming it (it never waits on a task that failed).
+# After resubmitting the failed tasks, their submission's merge joins the whole sweep.
 #
 # Submit from the directory that should hold the results:
-#   sbatch examples/slurm_sweep.sh            # 8 shards, then the merge
-# Override the shard count with: SHARDS=16 sbatch --array=0-15 examples/slurm_sweep.sh
+#   sbatch examples/slurm_sweep.sh                     # 8 shards, then the merge
+#   SHARDS=16 sbatch --array=0-15 examples/slurm_sweep.sh
+# Environment: JIBSIM (the binary), OUT (results directory, default ./sweep), SHARDS,
+# SWEEP_ARGS (replaces the sweep definition below, split on spaces).
 #
 #SBATCH --job-name=jibsim-sweep
 #SBATCH --array=0-7
@@ -21,29 +30,40 @@ set -euo pipefail
 
 JIBSIM=${JIBSIM:-jibsim}
 OUT=${OUT:-sweep}
-SHARDS=${SLURM_ARRAY_TASK_COUNT:-${SHARDS:-8}}
+SHARDS=${SHARDS:-8}
 
 # the sweep definition: every shard must run exactly this command (same hash)
-sweep_args=(
-  sweep                                 # base: the embedded paper scenario
-  --set solver.t_end=10
-  --grid crane.m4=200:800:100           # cargo mass [kg]
-  --grid crane.l3=0.5:1.2:100           # rope length [m]
-)
-
-if [[ -n "${SLURM_ARRAY_TASK_ID:-}" ]]; then
-  # one shard of the array
-  "$JIBSIM" "${sweep_args[@]}" \
-    --shard "${SLURM_ARRAY_TASK_ID}/${SHARDS}" \
-    --threads "${SLURM_CPUS_PER_TASK:-1}" \
-    -o "$OUT/shard-${SLURM_ARRAY_TASK_ID}"
-
-  # the first task submits the merge, to run once every task of the array has succeeded
-  if [[ "${SLURM_ARRAY_TASK_ID}" == 0 ]]; then
-    sbatch --dependency="afterok:${SLURM_ARRAY_JOB_ID}" --job-name=jibsim-merge \
-      --output=merge-%j.log --wrap="$JIBSIM sweep-merge $OUT/shard-* -o $OUT/merged"
-  fi
+if [[ -n "${SWEEP_ARGS:-}" ]]; then
+  read -r -a sweep_args <<<"sweep $SWEEP_ARGS"
 else
+  sweep_args=(
+    sweep                                 # base: the embedded paper scenario
+    --set solver.t_end=10
+    --grid crane.m4=200:800:100           # cargo mass [kg]
+    --grid crane.l3=0.5:1.2:100           # rope length [m]
+  )
+fi
+
+if [[ -z "${SLURM_ARRAY_TASK_ID:-}" ]]; then
   echo "run this script with sbatch (it is a job array), or set SLURM_ARRAY_TASK_ID" >&2
   exit 2
 fi
+if ((SLURM_ARRAY_TASK_ID >= SHARDS)); then
+  echo "array task ${SLURM_ARRAY_TASK_ID} is not a shard of SHARDS=${SHARDS} (0-based); set SHARDS" >&2
+  exit 2
+fi
+
+# the lowest task of this submission submits the merge first, so that it runs whatever
+# becomes of the tasks
+if [[ "${SLURM_ARRAY_TASK_ID}" == "${SLURM_ARRAY_TASK_MIN:-0}" ]]; then
+  dirs=()
+  for ((i = 0; i < SHARDS; ++i)); do dirs+=("$OUT/shard-$i"); done
+  sbatch --dependency="afterany:${SLURM_ARRAY_JOB_ID}" --job-name=jibsim-merge \
+    --output=merge-%j.log --wrap="$JIBSIM sweep-merge ${dirs[*]} -o $OUT/merged"
+fi
+
+# one shard of the array
+"$JIBSIM" "${sweep_args[@]}" \
+  --shard "${SLURM_ARRAY_TASK_ID}/${SHARDS}" \
+  --threads "${SLURM_CPUS_PER_TASK:-1}" \
+  -o "$OUT/shard-${SLURM_ARRAY_TASK_ID}"

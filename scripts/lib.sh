@@ -1,12 +1,17 @@
 # lib.sh - what the scripts share; sourced (from the repository's top directory) by
-# setup.sh, robustness.sh and browser_test.sh: the Debian packages jibsim builds
-# with, and how a script gets the packages it needs.
+# setup.sh, robustness.sh, browser_test.sh, slurm_test.sh and parallel_test.sh: the
+# Debian packages jibsim builds and is tested with, and how a script gets the packages
+# it needs.
 
 # the build dependencies, all from Debian 12's archive
 jibsim_build_packages=(g++ cmake make libeigen3-dev libsundials-dev libtomlplusplus-dev nlohmann-json3-dev
                        libcli11-dev libfmt-dev libgtest-dev libbenchmark-dev libnlopt-cxx-dev
                        gnuplot-nox fonts-dejavu-core zlib1g-dev  # reports: figures, their font, PNG checks
                        pybind11-dev python3-dev python3-numpy python3-venv)  # the Python module, its .venv
+
+# the cluster paths of docs/PERFORMANCE.md, run by scripts/slurm_test.sh and
+# scripts/parallel_test.sh: a one-host Slurm (its daemons, munge) and GNU parallel
+jibsim_cluster_packages=(slurm-wlm munge parallel python3)
 
 # require_packages WHO PACKAGE...: installs those of the Debian packages that are not
 # installed, with apt-get when run as root; as another user, names the missing ones
