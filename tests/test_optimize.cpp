@@ -144,6 +144,35 @@ TEST(Optimize, BadBoundsAreRefused) {
   EXPECT_DOUBLE_EQ(v.x0, 0.2);
 }
 
+TEST(Optimize, FixedValuesShareTheVariablesKeyAndRangeChecks) {
+  const Fixed f = parse_fixed("cylinder3.level=0.8");
+  EXPECT_EQ(f.cylinder, 2);
+  EXPECT_EQ(f.parameter, Parameter::level);
+  EXPECT_DOUBLE_EQ(f.value, 0.8);
+  expect_input_error([] { parse_fixed("cylinder3.level"); }, "fix", "cylinderN.PARAM=VALUE");
+  expect_input_error([] { parse_fixed("cylinder4.level=0.8"); }, "fix", "cylinderN.PARAM");
+  expect_input_error([] { parse_fixed("cylinder1.speed=1"); }, "fix", "unknown parameter");
+  expect_input_error([] { parse_fixed("cylinder3.level=0.5:1"); }, "fix", "finite number");
+  expect_input_error([] { parse_fixed("cylinder3.level=nan"); }, "fix", "finite number");
+  expect_input_error([] { parse_fixed("cylinder3.level=0"); }, "fix", "physical range");
+  expect_input_error([] { parse_fixed("cylinder1.close_shift=0.6"); }, "fix", "physical range");
+}
+
+TEST(Optimize, MethodsParseOnceToTheirEnum) {
+  // every name back to itself, in the order of Method
+  for (std::size_t k = 0; k < method_names().size(); ++k) {
+    const Method m = parse_method(method_names()[k]);
+    EXPECT_EQ(static_cast<std::size_t>(m), k);
+    EXPECT_EQ(to_string(m), method_names()[k]);
+  }
+  EXPECT_TRUE(is_global(Method::direct));
+  EXPECT_FALSE(is_global(Method::cobyla));
+  EXPECT_TRUE(takes_constraints(Method::isres));
+  EXPECT_FALSE(takes_constraints(Method::bobyqa));
+  expect_input_error([] { parse_method("newton"); }, "method", "unknown method");
+  expect_input_error([] { parse_method("COBYLA"); }, "method", "unknown method");
+}
+
 TEST(Optimize, ObjectivesParseAsWeightedSums) {
   const Objective o = parse_objective("1*residual_sway_amplitude + 0.1*cycle_time+2e-6*peak_pressure2");
   ASSERT_EQ(o.terms.size(), 3u);
@@ -152,6 +181,11 @@ TEST(Optimize, ObjectivesParseAsWeightedSums) {
   EXPECT_EQ(o.terms[2].name, "peak_pressure2");
   EXPECT_DOUBLE_EQ(o.terms[2].weight, 2e-6);
   expect_input_error([] { parse_objective("sway"); }, "objective", "unknown measure");
+  // a term is the measure's index in the one table, found once
+  for (const Term& t : o.terms) EXPECT_EQ(measure_table()[t.measure].name, t.name);
+  // every measure the optimiser's outputs carry is an objective term
+  for (const MeasureInfo& m : measure_table())
+    if (m.outputs & kInOptimize) EXPECT_NO_THROW(parse_objective(m.name)) << m.name;
   // the names before the one vocabulary are refused with the new one
   expect_input_error([] { parse_objective("residual_sway"); }, "objective", "use residual_sway_amplitude");
   expect_input_error([] { parse_objective("residual_peak"); }, "objective", "use residual_sway_peak");

@@ -1,5 +1,6 @@
-// test_text.cpp - the shared text helpers of jibsim/io/text.hpp: the CSV number
-// convention (shortest round-trip text, an empty field for what does not exist),
+// test_text.cpp - the shared text helpers of jibsim/io/text.hpp: the number
+// convention (shortest round-trip CSV text, an empty CSV field and a JSON null for
+// what does not exist),
 // quoted CSV text read back by split_csv, and HTML escaping of the five characters
 // HTML gives a meaning.
 #include <gtest/gtest.h>
@@ -8,6 +9,8 @@
 #include <limits>
 #include <string>
 #include <vector>
+
+#include <nlohmann/json.hpp>
 
 #include "jibsim/io/text.hpp"
 
@@ -28,6 +31,13 @@ TEST(CsvNumber, ReadsBackToTheSameDouble) {
     EXPECT_EQ(back, x) << t;
   }
   EXPECT_EQ(csv_number(20.0), "20");  // integral values have no point
+}
+
+TEST(JsonNumber, NotFiniteIsNull) {
+  EXPECT_TRUE(json_number(std::numeric_limits<double>::quiet_NaN()).is_null());
+  EXPECT_TRUE(json_number(std::numeric_limits<double>::infinity()).is_null());
+  EXPECT_EQ(json_number(0.1).get<double>(), 0.1);
+  EXPECT_EQ(json_number(-3.0).dump(), "-3.0");
 }
 
 TEST(CsvQuoted, SplitCsvReadsTheTextBack) {

@@ -17,9 +17,9 @@ namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-nlohmann::json num(double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); }
-// CSV numbers in SI, an empty field when not finite (docs/MEASURES.md)
+// numbers in SI: an empty CSV field, a JSON null when not finite (docs/MEASURES.md)
 using io::csv_number;
+using io::json_number;
 
 // the unit of a decision variable: times, the level, a close shift in alpha / gamma or u3
 std::string unit_of_variable(const Variable& v) {
@@ -115,8 +115,8 @@ std::string result_json(const Result& r) {
   nlohmann::json j;
   j["status"] = to_string(r.status);
   j["message"] = r.message;
-  j["objective"] = num(r.best.objective);
-  j["baseline_objective"] = num(r.baseline.objective);
+  j["objective"] = json_number(r.best.objective);
+  j["baseline_objective"] = json_number(r.baseline.objective);
   j["feasible"] = r.best.feasible;
   j["t_end_s"] = r.t_end;
   j["start_pose"] = {{"alpha", r.start_pose.alpha}, {"beta", r.start_pose.beta}, {"u3", r.start_pose.u3}};
@@ -125,14 +125,14 @@ std::string result_json(const Result& r) {
   for (std::size_t k = 0; k < r.variables.size(); ++k) {
     const Variable& v = r.variables[k];
     vars.push_back({{"name", v.name()}, {"lo", v.lo}, {"hi", v.hi},
-                    {"best", k < r.best.x.size() ? num(r.best.x[k]) : nlohmann::json(nullptr)}});
+                    {"best", k < r.best.x.size() ? json_number(r.best.x[k]) : nlohmann::json(nullptr)}});
   }
   j["variables"] = vars;
   auto measures_json = [](const Evaluation& e) {
     nlohmann::json m;
-    for (const std::string& name : measure_names()) m[name] = num(e.measures.value(name));
+    for (const std::string& name : measure_names()) m[name] = json_number(e.measures.value(name));
     nlohmann::json g;
-    for (std::size_t k = 0; k < kConstraintNames.size(); ++k) g[kConstraintNames[k]] = num(e.constraints[k]);
+    for (std::size_t k = 0; k < kConstraintNames.size(); ++k) g[kConstraintNames[k]] = json_number(e.constraints[k]);
     return nlohmann::json{{"measures", m}, {"constraints", g}, {"feasible", e.feasible}};
   };
   j["best"] = measures_json(r.best);

@@ -30,10 +30,8 @@ constexpr double kDeg = 180.0 / M_PI;
 // a number for people: d decimals, "-" when not finite
 std::string fixed(double x, int d) { return std::isfinite(x) ? fmt::format("{:.{}f}", x, d) : "-"; }
 
-nlohmann::json number_or_null(double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); }
-
 nlohmann::json triple(const std::array<double, 3>& v) {
-  return {number_or_null(v[0]), number_or_null(v[1]), number_or_null(v[2])};
+  return {json_number(v[0]), json_number(v[1]), json_number(v[2])};
 }
 
 // a measure of a row by name (measures.hpp), NaN when absent

@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include <fmt/format.h>
+#include <nlohmann/json.hpp>
 
 namespace jibsim::io {
 
@@ -34,6 +35,8 @@ bool parse_long(const std::string& text, long& x) {
 std::string number_text(double x) { return fmt::format("{}", x); }
 
 std::string csv_number(double x) { return std::isfinite(x) ? number_text(x) : std::string(); }
+
+nlohmann::json json_number(double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); }
 
 std::string csv_quoted(const std::string& s) {
   std::string out = "\"";

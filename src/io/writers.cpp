@@ -25,6 +25,7 @@
 #include "jibsim/error.hpp"
 #include "io/file_set.hpp"
 #include "jibsim/io/scenario_toml.hpp"
+#include "jibsim/io/text.hpp"
 #include "jibsim/measures.hpp"
 #include "jibsim/metrics.hpp"
 
@@ -103,11 +104,6 @@ void write_temporary(const std::string& temp, const OutputFile& f) {
     std::remove(temp.c_str());
     throw output_error(path, "close failed: " + errno_text(err));
   }
-}
-
-nlohmann::json number_or_null(double x) {
-  if (!std::isfinite(x)) return nullptr;
-  return x;
 }
 
 }  // namespace
@@ -211,7 +207,7 @@ void measures_json(const Measures& m, nlohmann::json& j) {
 // the energy account (docs/HYDRAULICS.md §6): per cylinder the integrals of its
 // EnergyFlows, the totals, and the two balances with what is left of them
 nlohmann::json energy_json(const SimulationResult& r) {
-  const auto num = number_or_null;
+  const auto num = json_number;
   nlohmann::json cyl = nlohmann::json::array();
   double hydraulic_residual = 0.0;
   for (const EnergyFlows& f : r.energy) {
@@ -259,7 +255,7 @@ nlohmann::json summary_json(const Scenario& s, const SimulationResult& r) {
   j["status"] = {
       {"reason", to_string(r.status.reason)},
       {"partial", !r.status.ok()},
-      {"t", number_or_null(r.status.t)},
+      {"t", json_number(r.status.t)},
       {"cvode_flag", r.status.cvode_flag},
       {"message", r.status.message},
       {"samples", r.samples.size()},
@@ -276,7 +272,7 @@ nlohmann::json summary_json(const Scenario& s, const SimulationResult& r) {
       {"convergence_failures", st.convergence_failures},
       {"restarts", st.restarts},
       {"lock_loss_J", st.lock_loss_J},
-      {"wall_time_s", number_or_null(st.wall_time_s)},
+      {"wall_time_s", json_number(st.wall_time_s)},
   };
 
   // min and max of every column with their times
@@ -284,10 +280,10 @@ nlohmann::json summary_json(const Scenario& s, const SimulationResult& r) {
   nlohmann::json extremes = nlohmann::json::object();
   for (std::size_t c = 0; c < cols.size() && c < ext.size(); ++c) {
     extremes[cols[c].name] = {
-        {"min", number_or_null(ext[c].min)},
-        {"t_min", number_or_null(ext[c].t_min)},
-        {"max", number_or_null(ext[c].max)},
-        {"t_max", number_or_null(ext[c].t_max)},
+        {"min", json_number(ext[c].min)},
+        {"t_min", json_number(ext[c].t_min)},
+        {"max", json_number(ext[c].max)},
+        {"t_max", json_number(ext[c].t_max)},
     };
   }
   j["extremes"] = extremes;
@@ -299,9 +295,9 @@ nlohmann::json summary_json(const Scenario& s, const SimulationResult& r) {
         {"quantity", row.quantity},
         {"measure", row.measure},
         {"unit", row.unit},
-        {"reported", number_or_null(row.reported)},
-        {"computed", number_or_null(row.computed)},
-        {"at_time", number_or_null(row.at_time)},
+        {"reported", json_number(row.reported)},
+        {"computed", json_number(row.computed)},
+        {"at_time", json_number(row.at_time)},
         {"role", row.role},
     });
   }

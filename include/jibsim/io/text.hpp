@@ -12,6 +12,8 @@
 #include <string_view>
 #include <vector>
 
+#include <nlohmann/json_fwd.hpp>
+
 namespace jibsim::io {
 
 /// `text` without leading and trailing blanks and tabs.
@@ -29,6 +31,8 @@ std::string number_text(double x);
 
 /// A CSV number field: number_text(x), empty when x is not finite.
 std::string csv_number(double x);
+/// A JSON number, null when x is not finite (the JSON side of the same convention).
+nlohmann::json json_number(double x);
 /// A CSV text field, always quoted; line breaks become spaces.
 std::string csv_quoted(const std::string& s);
 /// The fields of one CSV line (quoted fields with "" escapes); false if malformed.
