@@ -61,4 +61,9 @@ CLI::Validator whole_number_in(std::uint64_t lo, std::uint64_t hi);
 /// A number for people: 4 significant digits, "-" when it is not finite.
 std::string short_number(double x);
 
+/// The SCENARIO positional and the repeatable `--set KEY=VALUE` every command that
+/// loads a scenario takes (load_scenario), with their help lines.
+void add_scenario_options(CLI::App& app, std::string& scenario_path, std::vector<std::string>& overrides,
+                          const std::string& scenario_help, const std::string& set_help);
+
 }  // namespace jibsim::cli

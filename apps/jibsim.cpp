@@ -63,6 +63,12 @@ std::string short_number(double x) {
   return fmt::format("{:.4g}", x);
 }
 
+void add_scenario_options(CLI::App& app, std::string& scenario_path, std::vector<std::string>& overrides,
+                          const std::string& scenario_help, const std::string& set_help) {
+  app.add_option("scenario", scenario_path, scenario_help)->option_text("SCENARIO");
+  app.add_option("--set", overrides, set_help)->option_text("KEY=VALUE")->allow_extra_args(false);
+}
+
 namespace {
 
 // CLI11 check for "NAME=VALUE" with a numeric value (a syntax error is exit 2)
@@ -130,24 +136,18 @@ int main(int argc, char** argv) {
       "run",
       "Simulate a scenario and write DIR/trajectory.csv and DIR/summary.json.\n"
       "Without SCENARIO, the paper's case embedded in the binary is run.");
-  run_app->add_option("scenario", run.scenario_path, "Scenario file (TOML, format_version = 1)")
-      ->option_text("SCENARIO");
+  add_scenario_options(*run_app, run.scenario_path, run.overrides, "Scenario file (TOML, format_version = 1)",
+                       "Override a key, e.g. --set initial.nu=0.3");
   run_app->add_option("-o,--output", run.output_dir, "Output directory, created if missing")
       ->option_text("DIR [out]");
-  run_app->add_option("--set", run.overrides, "Override a key, e.g. --set initial.nu=0.3")
-      ->option_text("KEY=VALUE")
-      ->allow_extra_args(false);
 
   CalibrateOptions cal;
   CLI::App* cal_app = app.add_subcommand(
       "calibrate",
       "Find the three valve flows qmax so that the mean rates over the window\n"
       "equal the targets (default: the paper's steady speeds).");
-  cal_app->add_option("scenario", cal.scenario_path, "Scenario file (TOML, format_version = 1)")
-      ->option_text("SCENARIO");
-  cal_app->add_option("--set", cal.overrides, "Override a key, e.g. --set crane.m4=400")
-      ->option_text("KEY=VALUE")
-      ->allow_extra_args(false);
+  add_scenario_options(*cal_app, cal.scenario_path, cal.overrides, "Scenario file (TOML, format_version = 1)",
+                       "Override a key, e.g. --set crane.m4=400");
   cal_app
       ->add_option("--target", cal.targets,
                    "A mean rate to match, one per cylinder; three replace the defaults\n"

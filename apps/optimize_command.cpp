@@ -271,9 +271,9 @@ void add_optimize_command(CLI::App& app, OptimizeCommand& c) {
       "closing ramp. Writes DIR/best.toml, convergence.csv, comparison.csv/.md, result.json.\n"
       "Without SCENARIO, the paper's case embedded in the binary is the base.");
   c.app = a;
-  a->add_option("scenario", o.scenario_path, "Base scenario file (TOML, format_version = 1)")->option_text("SCENARIO");
+  add_scenario_options(*a, o.scenario_path, o.overrides, "Base scenario file (TOML, format_version = 1)",
+                       "Override a key of the base scenario");
   a->add_option("-o,--output", o.output_dir, "Output directory, created if missing")->option_text("DIR")->required();
-  a->add_option("--set", o.overrides, "Override a key of the base scenario")->option_text("KEY=VALUE")->allow_extra_args(false);
   a->add_option("--problem", o.problem_path,
                 "The problem in a file: a scenario file with an [optimize] table (the keys\n"
                 "of the options below); options given here override it; see docs/OPTIMIZE.md")

@@ -115,11 +115,9 @@ void add_study_command(CLI::App& app, StudyCommand& c) {
         return parse_number(text, v) ? std::string() : std::string("expected a finite number");
       },
       "NUMBER", "finite");
-  s->add_option("scenario", o.scenario_path, "Scenario file (TOML, format_version = 1)")->option_text("SCENARIO");
+  add_scenario_options(*s, o.scenario_path, o.overrides, "Scenario file (TOML, format_version = 1)",
+                       "Override a key of the scenario, e.g. --set crane.m4=400");
   s->add_option("-o,--output", o.output_dir, "Output directory, created if missing")->option_text("DIR [study]");
-  s->add_option("--set", o.overrides, "Override a key of the scenario, e.g. --set crane.m4=400")
-      ->option_text("KEY=VALUE")
-      ->allow_extra_args(false);
   s->add_option("--target-alpha", o.target_alpha, "Target alpha* [rad]")->option_text("A")->check(finite);
   s->add_option("--target-beta", o.target_beta, "Target beta* [rad]")->option_text("B")->check(finite);
   s->add_option("--target-u3", o.target_u3, "Target u3* [m]")->option_text("U")->check(finite);
