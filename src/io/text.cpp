@@ -1,11 +1,12 @@
-// text.cpp - whole-string number parsing, round-trip number text and CSV fields
-// (see jibsim/io/text.hpp for the conventions).
+// text.cpp - whole-string number parsing, round-trip number text, CSV fields and
+// HTML escaping (see jibsim/io/text.hpp for the conventions).
 #include "jibsim/io/text.hpp"
 
 #include <charconv>
 #include <cmath>
 
 #include <fmt/format.h>
+#include <nlohmann/json.hpp>
 
 namespace jibsim::io {
 
@@ -34,6 +35,8 @@ bool parse_long(const std::string& text, long& x) {
 std::string number_text(double x) { return fmt::format("{}", x); }
 
 std::string csv_number(double x) { return std::isfinite(x) ? number_text(x) : std::string(); }
+
+nlohmann::json json_number(double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); }
 
 std::string csv_quoted(const std::string& s) {
   std::string out = "\"";
@@ -71,6 +74,22 @@ bool split_csv(const std::string& line, std::vector<std::string>& fields) {
   if (quoted) return false;
   fields.push_back(field);
   return true;
+}
+
+std::string html_escape(std::string_view text) {
+  std::string out;
+  out.reserve(text.size());
+  for (const char c : text) {
+    switch (c) {
+      case '&': out += "&amp;"; break;
+      case '<': out += "&lt;"; break;
+      case '>': out += "&gt;"; break;
+      case '"': out += "&quot;"; break;
+      case '\'': out += "&#39;"; break;
+      default: out += c;
+    }
+  }
+  return out;
 }
 
 }  // namespace jibsim::io
