@@ -136,7 +136,8 @@ std::vector<MeasureInfo> build_table() {
     for (const char* n : {"residual_sway_amplitude", "residual_sway_peak", "largest_sway", "cycle_time",
                           "largest_peak_pressure", "peak_pressure1", "peak_pressure2", "peak_pressure3",
                           "largest_dynamic_coefficient", "dynamic_coefficient1", "dynamic_coefficient2",
-                          "dynamic_coefficient3", "final_alpha", "final_beta", "final_u3"})
+                          "dynamic_coefficient3", "final_alpha", "final_beta", "final_u3", "tip_error_max",
+                          "tip_error_rms", "settling_time"})
       if (i.name == n) i.outputs |= kInOptimize;
   return t;
 }

@@ -411,8 +411,13 @@ TEST_F(MeasuresCli, RunSweepStudyAndOptimiserReportTheSameMeasuresOfOneRun) {
   const optimize::Evaluation e =
       optimize::evaluate(s, {res.target.alpha, res.target.beta, res.target.u3}, oo);
   ASSERT_FALSE(e.failed) << e.note;
-  for (const std::string& name : optimize::measure_names())
-    EXPECT_EQ(e.measures.value(name), summary["measures"][name].get<double>()) << name;
+  for (const std::string& name : optimize::measure_names()) {
+    // absent in both (a control measure of this open-loop run), or the same number
+    if (summary["measures"][name].is_null())
+      EXPECT_TRUE(std::isnan(e.measures.value(name))) << name;
+    else
+      EXPECT_EQ(e.measures.value(name), summary["measures"][name].get<double>()) << name;
+  }
   EXPECT_EQ(e.objective, summary["measures"]["residual_sway_amplitude"].get<double>());  // the default objective
 
   // a one-case sweep of the same file (m4 set to its own value): every results.csv column
@@ -431,6 +436,11 @@ TEST_F(MeasuresCli, RunSweepStudyAndOptimiserReportTheSameMeasuresOfOneRun) {
   for (std::size_t k = 0; k < head.size(); ++k) {
     const std::string name = head[k].substr(0, head[k].find('['));
     if (measure_index(name) < 0) continue;
+    // absent in both (an empty field, and in measures_absent with its reason), or equal
+    if (fields[k].empty()) {
+      EXPECT_TRUE(summary["measures_absent"].contains(name)) << name;
+      continue;
+    }
     ASSERT_TRUE(summary["measures"].contains(name)) << name;
     double v = kNaN;
     ASSERT_TRUE(io::parse_double(fields[k], v)) << name << " = '" << fields[k] << "'";
