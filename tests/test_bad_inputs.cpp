@@ -201,30 +201,30 @@ std::vector<BadFile> bad_files() {
       {"NegativeInfinityInSpool", v + "[cylinder3]\nspool = [[0.0, 0.0], [-inf, 1.0]]\n",
        {"cylinder3.spool", "expected a finite number"}},
       // out of range
-      {"RtolTooLarge", v + "[solver]\nrtol = 0.5\n", {"solver.rtol = 0.5", "must be <= 1e-2"}},
-      {"RtolTooSmall", v + "[solver]\nrtol = 1e-20\n", {"solver.rtol = 1e-20", "must be >= 1e-14"}},
-      {"AtolZero", v + "[solver]\natol = 0.0\n", {"solver.atol = 0", "must be > 0"}},
-      {"RopeAboveTheTip", v + "[initial]\nnu = 2.0\n", {"initial.nu = 2", "|nu| < pi/2"}},
+      {"RtolTooLarge", v + "[solver]\nrtol = 0.5\n", {"solver.rtol = 0.5", "must be in [1e-12, 0.01] -"}},
+      {"RtolTooSmall", v + "[solver]\nrtol = 1e-20\n", {"solver.rtol = 1e-20", "must be in [1e-12, 0.01] -"}},
+      {"AtolZero", v + "[solver]\natol = 0.0\n", {"solver.atol = 0", "must be in [1e-14, 0.01] SI"}},
+      {"RopeAboveTheTip", v + "[initial]\nnu = 2.0\n", {"initial.nu = 2", "must be in [-1.570796, 1.570796] rad (the rope hangs below the tip)"}},
       {"SpoolOpeningTooLarge", v + "[cylinder1]\nspool = [[0.0, 0.0], [0.1, 1.5]]\n",
-       {"cylinder1.spool[1] = [0.1, 1.5]", "opening must be in"}},
+       {"cylinder1.spool[1].opening = 1.5", "must be in [-1, 1] -"}},
       {"SpoolNegativeTime", v + "[cylinder1]\nspool = [[-1.0, 0.0]]\n",
-       {"cylinder1.spool[0] = [-1, 0]", "time must be >= 0"}},
+       {"cylinder1.spool[0].t = -1", "must be in [0, 1e5] s"}},
       {"SpoolEmpty", v + "[cylinder1]\nspool = []\n", {"cylinder1.spool", "at least one"}},
-      {"MaxStepsZero", v + "[solver]\nmax_steps = 0\n", {"solver.max_steps = 0", "must be > 0"}},
+      {"MaxStepsZero", v + "[solver]\nmax_steps = 0\n", {"solver.max_steps = 0", "must be in [1, 1e6] -"}},
       {"MovingWhileHeld", v + "[cylinder1]\nspool = [[0.0, 0.0]]\n[initial]\nalpha_dot = 0.1\n",
        {"initial.alpha_dot = 0.1", "valve is closed at t = 0"}},
       // masses, lengths, areas, inertias <= 0
-      {"MassZero", v + "[crane]\nm4 = 0.0\n", {"crane.m4 = 0", "must be > 0"}},
-      {"MassNegative", v + "[crane]\nm1 = -350.0\n", {"crane.m1 = -350", "must be > 0"}},
-      {"LengthZero", v + "[crane]\nl3 = 0.0\n", {"crane.l3 = 0", "must be > 0"}},
-      {"LinkageLengthNegative", v + "[linkage]\nDE = -0.255\n", {"linkage.DE = -0.255", "must be > 0"}},
-      {"AreaZero", v + "[cylinder3]\narea = 0.0\n", {"cylinder3.area = 0", "must be > 0"}},
-      {"InertiaZero", v + "[crane]\nJ1 = 0.0\n", {"crane.J1 = 0", "must be > 0"}},
-      {"DensityNegative", v + "[hydraulics]\nrho = -850.0\n", {"hydraulics.rho = -850", "must be > 0"}},
+      {"MassZero", v + "[crane]\nm4 = 0.0\n", {"crane.m4 = 0", "must be in [1, 1e5] kg"}},
+      {"MassNegative", v + "[crane]\nm1 = -350.0\n", {"crane.m1 = -350", "must be in [10, 1e5] kg"}},
+      {"LengthZero", v + "[crane]\nl3 = 0.0\n", {"crane.l3 = 0", "must be in [0.1, 50] m"}},
+      {"LinkageLengthNegative", v + "[linkage]\nDE = -0.255\n", {"linkage.DE = -0.255", "must be in [0.01, 10] m"}},
+      {"AreaZero", v + "[cylinder3]\narea = 0.0\n", {"cylinder3.area = 0", "must be in [1e-4, 0.05] m^2"}},
+      {"InertiaZero", v + "[crane]\nJ1 = 0.0\n", {"crane.J1 = 0", "must be in [0.001, 1e8] kg m^2"}},
+      {"DensityNegative", v + "[hydraulics]\nrho = -850.0\n", {"hydraulics.rho = -850", "must be in [500, 2000] kg/m^3"}},
       // the compressible model's friction and air
       {"StribeckPeakBelowCoulomb", v + "[cylinder1]\ncoulomb_friction = 2000.0\nstatic_friction = 500.0\n",
        {"cylinder1.static_friction = 500", "at least cylinder1.coulomb_friction = 2000 N"}},
-      {"AirFractionFoam", v + "[hydraulics]\nair_fraction = 0.5\n", {"hydraulics.air_fraction = 0.5", "must be below 0.2"}},
+      {"AirFractionFoam", v + "[hydraulics]\nair_fraction = 0.5\n", {"hydraulics.air_fraction = 0.5", "must be in [0, 0.2] -"}},
       // geometry at the initial pose
       {"LinkageCannotClose", v + "[linkage]\nDF = 0.01\nFG = 0.01\n",
        {"initial.beta = -1.2", "four-bar linkage E-D-F-G cannot close"}},
@@ -239,17 +239,19 @@ std::vector<BadFile> bad_files() {
       {"SpoolTimesDecreasing", v + "[cylinder2]\nspool = [[0.0, 0.0], [0.2, 1.0], [0.1, 0.5]]\n",
        {"cylinder2.spool[2] = [0.1, 0.5]", "strictly increasing"}},
       // output spacing and size
-      {"OutputDtZero", v + "[solver]\noutput_dt = 0.0\n", {"solver.output_dt = 0", "must be > 0"}},
-      {"OutputDtNegative", v + "[solver]\noutput_dt = -0.001\n", {"solver.output_dt = -0.001", "must be > 0"}},
+      {"OutputDtZero", v + "[solver]\noutput_dt = 0.0\n", {"solver.output_dt = 0", "must be in [1e-6, 1e5] s"}},
+      {"OutputDtNegative", v + "[solver]\noutput_dt = -0.001\n", {"solver.output_dt = -0.001", "must be in [1e-6, 1e5] s"}},
       {"OutputDtAboveTEnd", v + "[solver]\nt_end = 1.0\noutput_dt = 2.0\n",
        {"solver.output_dt = 2", "must not exceed solver.t_end = 1 s"}},
-      {"TEndZero", v + "[solver]\nt_end = 0.0\n", {"solver.t_end = 0", "must be > 0"}},
+      {"TEndZero", v + "[solver]\nt_end = 0.0\n", {"solver.t_end = 0", "must be in [0.001, 1e5] s"}},
       {"TEndTooLong", v + "[solver]\nt_end = 1e9\n",
-       {"solver.output_dt = 0.001", "above solver.max_samples = 20000000"}},
+       {"solver.t_end = 1000000000", "must be in [0.001, 1e5] s"}},
       {"OutputDtTooSmall", v + "[solver]\noutput_dt = 1e-12\n",
-       {"solver.output_dt = 1e-12", "above solver.max_samples"}},
+       {"solver.output_dt = 1e-12", "must be in [1e-6, 1e5] s"}},
       {"OutputDtDenormal", v + "[solver]\noutput_dt = 5e-324\n",
-       {"solver.output_dt = 5e-324", "above solver.max_samples"}},
+       {"solver.output_dt = 5e-324", "must be in [1e-6, 1e5] s"}},
+      {"RowsAboveTheLimit", v + "[solver]\nt_end = 1e5\n",
+       {"solver.output_dt = 0.001", "gives 100000001 trajectory rows", "above solver.max_samples = 20000000"}},
       {"MaxSamplesLowered", v + "[solver]\nmax_samples = 100\n",
        {"solver.output_dt = 0.001", "gives 10001 trajectory rows", "solver.max_samples = 100"}},
   };
@@ -376,8 +378,8 @@ TEST_F(Tool, MaxSamplesAboveTheLimitIsRefused) {
   s.solver.t_end = 1e15;
   EXPECT_THROW(jibsim::validate(s, "probe"), jibsim::InputError);
   const Outcome r = jibsim({"run", "-o", out_.string(), "--set", "solver.max_samples=9000000000000000000",
-                            "--set", "solver.t_end=1e15"});
-  expect_refused(r, {"--set: solver.max_samples = 9e+18", "must be <= 20000000"});
+                            "--set", "solver.t_end=1e5"});
+  expect_refused(r, {"--set: solver.max_samples = 9e+18", "must be in [1, 2e7] -"});
 }
 
 // ---------------------------------------------------------------------------------------
@@ -538,7 +540,9 @@ TEST_P(SolverFaults, EndWithExitFourAndAPartialTrajectory) {
   EXPECT_EQ(joined(entries_of(out_)), "summary.json trajectory.csv");
 }
 
-// absurd but accepted values, each of which makes CVODE give up in its own way
+// values that make CVODE give up: too little work allowed between two outputs (the
+// absurd magnitudes that made it fail in its other ways are refused by the plausible
+// ranges: AbsurdMagnitudesAreRefusedBeforeTheSolver)
 const SolverFault kSolverFaults[] = {
     {"TooMuchWork", {"solver.max_steps=5"}, "CV_TOO_MUCH_WORK"},
     {"TooMuchWorkAfterHalfASecond",
@@ -546,14 +550,24 @@ const SolverFault kSolverFaults[] = {
       "cylinder2.spool=[[0.0, 0.0], [0.5, 0.0], [0.6, 1.0]]",
       "cylinder3.spool=[[0.0, 0.0], [0.5, 0.0], [0.6, 1.0]]"},
      "CV_TOO_MUCH_WORK"},
-    {"ErrorTestFailures", {"cylinder1.area=1e-300"}, "CV_ERR_FAILURE"},
-    {"ConvergenceFailures", {"solver.atol=1e-320"}, "CV_CONV_FAILURE"},
-    {"RhsFailsAtTheFirstCall", {"initial.nu_dot=1e200"}, "CV_FIRST_RHSFUNC_ERR", false},
-    {"RhsFailsRepeatedly", {"hydraulics.pn=1e300"}, "CV_REPTD_RHSFUNC_ERR"},
 };
 
 INSTANTIATE_TEST_SUITE_P(Catalogue, SolverFaults, ::testing::ValuesIn(kSolverFaults),
                          [](const ::testing::TestParamInfo<SolverFault>& info) { return std::string(info.param.id); });
+
+TEST_F(Tool, AbsurdMagnitudesAreRefusedBeforeTheSolver) {
+  // each of these once ended in its own CVODE failure (CV_ERR_FAILURE, CV_CONV_FAILURE,
+  // CV_FIRST_RHSFUNC_ERR, CV_REPTD_RHSFUNC_ERR, CV_ILL_INPUT); now exit 3, nothing written
+  for (const auto& [set, key] : {std::pair{"cylinder1.area=1e-300", "cylinder1.area"},
+                                 {"solver.atol=1e-320", "solver.atol"},
+                                 {"initial.nu_dot=1e200", "initial.nu_dot"},
+                                 {"hydraulics.pn=1e300", "hydraulics.pn"},
+                                 {"crane.g=1e300", "crane.g"}}) {
+    SCOPED_TRACE(set);
+    const Outcome r = jibsim({"run", "-o", out_.string(), "--set", set});
+    expect_refused(r, {std::string("--set: ") + key + " = ", ": must be in ["});
+  }
+}
 
 TEST_F(Tool, TrajectoryAfterHalfASecondIsKept) {
   // the failure at t = 0.5 s keeps the 501 rows before it

@@ -12,6 +12,7 @@
 
 #include "jibsim/error.hpp"
 #include "jibsim/io/scenario_toml.hpp"
+#include "jibsim/plausible_ranges.hpp"
 #include "jibsim/scenario.hpp"
 #include "support.hpp"
 
@@ -121,7 +122,7 @@ TEST(ScenarioToml, EveryKeyIsRead) {
     else if (key == "retracted_length") value = 0.5;  // 0 likewise
     else if (old.is_number_integer()) value = old.get<long>() - 1;  // max_samples is at its cap
     else if (old.is_number() && old.get<double>() != 0.0) value = old.get<double>() * (1.0 + 1.0 / 64);
-    else value = 1e-3;
+    else value = std::min(1e-3, jibsim::plausible_range(dotted)->hi);  // within its range
     ASSERT_NE(value, old);
 
     // the document: the value as TOML text under its table
@@ -263,7 +264,7 @@ TEST(ScenarioToml, NonPhysicalOverrideNamesTheOverride) {
 }
 
 TEST(ScenarioToml, AirFractionOutsideItsRangeIsRefused) {
-  for (const char* bad : {"hydraulics.air_fraction=-0.01", "hydraulics.air_fraction=0.2"}) {
+  for (const char* bad : {"hydraulics.air_fraction=-0.01", "hydraulics.air_fraction=0.25"}) {
     const InputError e = parse_error("", {bad});
     EXPECT_EQ(e.key(), "hydraulics.air_fraction") << bad;
   }

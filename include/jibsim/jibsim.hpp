@@ -14,6 +14,7 @@
 
 // a case and its run
 #include "jibsim/error.hpp"
+#include "jibsim/plausible_ranges.hpp"
 #include "jibsim/scenario.hpp"
 #include "jibsim/simulate.hpp"
 #include "jibsim/simulator.hpp"

@@ -725,6 +725,29 @@ std::string to_toml(const Scenario& s) {
   return out;
 }
 
+std::vector<std::string> numeric_keys() {
+  Scenario scratch;
+  std::vector<std::string> keys;
+  for (const Binding& b : bindings(scratch)) {
+    const std::string d = b.dotted();
+    std::visit(
+        [&](auto* field) {
+          using Field = std::remove_pointer_t<decltype(field)>;
+          if constexpr (std::is_same_v<Field, double> || std::is_same_v<Field, long>) {
+            keys.push_back(d);
+          } else if constexpr (std::is_same_v<Field, std::array<double, 3>>) {
+            for (int i = 0; i < 3; ++i) keys.push_back(fmt::format("{}[{}]", d, i));
+          } else if constexpr (std::is_same_v<Field, std::vector<PathPoint>>) {
+            for (const char* f : {"t", "x", "y"}) keys.push_back(d + "[0]." + f);
+          } else if constexpr (std::is_same_v<Field, SpoolSchedule>) {
+            for (const char* f : {"t", "opening"}) keys.push_back(d + "[0]." + f);
+          }
+        },
+        b.target);
+  }
+  return keys;
+}
+
 nlohmann::json to_json(const Scenario& s) {
   Scenario copy = s;
   const std::vector<Binding> all = bindings(copy);

@@ -45,6 +45,11 @@ std::string toml_number(double x);
 /// A string as a quoted TOML string.
 std::string toml_string(const std::string& text);
 
+/// The key of every number of the format as plausible_range() (plausible_ranges.hpp)
+/// names it: "crane.l1", "control.kp[0]" to "[2]", and for a list the fields of its
+/// first point, "cylinder1.spool[0].t". Strings, names and flags have none.
+std::vector<std::string> numeric_keys();
+
 /// The resolved scenario as JSON, same structure as the TOML tables.
 nlohmann::json to_json(const Scenario& s);
 
