@@ -48,6 +48,7 @@ std::vector<std::string> split_names(const std::vector<std::string>& given) {
 int study_command(const StudyOptions& o) {
   StopSignals signals;  // SIGINT / SIGTERM: jibsim::Interrupted, nothing written
   const Scenario base = load_scenario(o.scenario_path, o.overrides);
+  const OutputDirectory out(o.output_dir);  // locked from before the study until the command ends
 
   // the study's options; a target coordinate not given comes from the all-at-once motion
   study::Options so;
@@ -64,7 +65,6 @@ int study_command(const StudyOptions& o) {
   const study::StudyResult r = study::run_study(base, so);
 
   // the files, all or none
-  const OutputDirectory out(o.output_dir);  // locked until the command ends
   const OutputDirectory figures((fs::path(o.output_dir) / "figures").string(), OutputDirectory::Create::yes,
                                 OutputDirectory::Lock::no);
   const io::StudyFigure fig = io::study_figure(r, "", o.output_dir);

@@ -7,17 +7,21 @@
 // code, the message and the files left behind.
 #include <gtest/gtest.h>
 
+#include <fcntl.h>
 #include <signal.h>
+#include <sys/file.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <string>
 #include <thread>
+#include <tuple>
 #include <vector>
 
 #include "support.hpp"
@@ -372,7 +376,7 @@ TEST_F(Robustness, SymlinkLoopAndTrailingSlashSayWhatTheyAre) {
 TEST_F(Robustness, NegativeRetractedLengthNamesItsKey) {
   const Outcome r = jibsim("run -o " + quoted((dir_ / "out").string()) + " --set cylinder1.retracted_length=-5");
   EXPECT_EQ(r.code, 3);
-  EXPECT_EQ(r.err, "jibsim: error: --set: cylinder1.retracted_length = -5: must be >= 0\n");
+  EXPECT_EQ(r.err, "jibsim: error: --set: cylinder1.retracted_length = -5: must be in [0, 50] m (a cylinder no longer than a jib section)\n");
 }
 
 // ---------------------------------------------------------------------------------------
@@ -461,5 +465,157 @@ TEST_F(Robustness, DamagedOrEditedJournalRowsAreRerun) {
     EXPECT_EQ(now.find('\0'), std::string::npos);
     EXPECT_NE(now.find("\n1,500,completed,"), std::string::npos) << now;
     EXPECT_EQ(now.find("\n1,450,"), std::string::npos) << now;
+  }
+}
+
+// ---------------------------------------------------------------------------------------
+// 11, 12: implausible magnitudes are refused with their range (docs/RANGES.md)
+
+TEST_F(Robustness, TimesTooShortToResolveAreRefusedAndTheShortestReachesTEnd) {
+  const fs::path out = dir_ / "out";
+  Outcome r = jibsim("run --set solver.t_end=1e-12 --set solver.output_dt=1e-12 -o " + quoted(out.string()));
+  EXPECT_EQ(r.code, 3);
+  EXPECT_EQ(r.err.rfind("jibsim: error: --set: solver.t_end = 1e-12: must be in [0.001, 1e5] s (", 0), 0u) << r.err;
+  EXPECT_FALSE(fs::exists(out));
+  r = jibsim("run --set solver.t_end=1e-3 --set solver.output_dt=1e-10 -o " + quoted(out.string()));
+  EXPECT_EQ(r.code, 3);
+  EXPECT_EQ(r.err.rfind("jibsim: error: --set: solver.output_dt = 1e-10: must be in [1e-6, 1e5] s (", 0), 0u)
+      << r.err;
+  EXPECT_FALSE(fs::exists(out));
+
+  // the shortest accepted run ends at t_end exactly, on the grid or between two points
+  for (const auto& [t_end, dt, rows] : {std::tuple{"1e-3", "1e-3", 2}, {"1e-3", "1e-6", 1001}, {"1.05e-3", "1e-4", 12}}) {
+    SCOPED_TRACE(std::string(t_end) + " " + dt);
+    r = jibsim(std::string("run --set solver.t_end=") + t_end + " --set solver.output_dt=" + dt + " -o " +
+               quoted(out.string()));
+    ASSERT_EQ(r.code, 0) << r.err;
+    const std::string csv = read_text(out / "trajectory.csv");
+    EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), rows + 1) << "a header and the rows";
+    const std::string last = csv.substr(csv.rfind('\n', csv.size() - 2) + 1);
+    EXPECT_EQ(std::stod(last.substr(0, last.find(','))), std::stod(t_end)) << last.substr(0, 40);
+    EXPECT_NE(r.out.find(std::string("completed at t = ") + (std::string(t_end) == "1e-3" ? "0.001" : "0.00105") + " s"),
+              std::string::npos)
+        << r.out;
+  }
+}
+
+TEST_F(Robustness, ImplausibleRopeLengthIsRefusedWithTheBound) {
+  const fs::path out = dir_ / "out";
+  const Outcome r = jibsim("run --set crane.l3=1e-12 -o " + quoted(out.string()));
+  EXPECT_EQ(r.code, 3);
+  EXPECT_EQ(r.err.rfind("jibsim: error: --set: crane.l3 = 1e-12: must be in [0.1, 50] m (rope from tip to cargo", 0), 0u)
+      << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << "one line";
+  EXPECT_FALSE(fs::exists(out));
+  // from a file, the file is named
+  write_text(dir_ / "case.toml", "format_version = 1\n[crane]\nl3 = 60.0\n");
+  const Outcome f = jibsim("run " + quoted((dir_ / "case.toml").string()) + " -o " + quoted(out.string()));
+  EXPECT_EQ(f.code, 3);
+  EXPECT_EQ(f.err.rfind("jibsim: error: " + (dir_ / "case.toml").string() + ": crane.l3 = 60: must be in [0.1, 50] m (", 0),
+            0u)
+      << f.err;
+  EXPECT_FALSE(fs::exists(out));
+}
+
+// ---------------------------------------------------------------------------------------
+// 8: a gnuplot ends with jibsim, even when jibsim is killed by SIGKILL
+
+namespace {
+
+// true while a process runs (a zombie has ended: only its parent's wait is missing)
+bool process_runs(pid_t pid) {
+  const std::string stat = read_text("/proc/" + std::to_string(pid) + "/stat");
+  if (stat.empty()) return false;
+  const auto close = stat.rfind(')');
+  return close != std::string::npos && close + 2 < stat.size() && stat[close + 2] != 'Z';
+}
+
+}  // namespace
+
+TEST_F(Robustness, KilledRunLeavesNoGnuplotBehind) {
+  // the real gnuplot, told to pause 60 s before its script, through a wrapper that
+  // records its pid and then becomes gnuplot (exec keeps the pid)
+  const fs::path gp = fake_gnuplot("exec gnuplot -e 'pause 60' \"$@\"");
+  const fs::path out = dir_ / "out";
+  const pid_t pid = start({"run", "--set", "solver.t_end=0.2", "--report", "-o", out.string()}, gp.string());
+  ASSERT_TRUE(wait_for(dir_ / "gnuplot.pid", 30.0));
+  const pid_t gnuplot = std::stoi(read_text(dir_ / "gnuplot.pid"));
+  std::string comm;
+  for (int k = 0; k < 200 && comm != "gnuplot\n"; ++k) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    comm = read_text("/proc/" + std::to_string(gnuplot) + "/comm");
+  }
+  ASSERT_EQ(comm, "gnuplot\n") << "gnuplot is installed (scripts/setup.sh) and runs";
+
+  // SIGKILL: jibsim cannot clean up, gnuplot must still end
+  kill(pid, SIGKILL);
+  EXPECT_EQ(wait_exit(pid), -128 - SIGKILL);
+  bool gone = false;
+  for (int k = 0; k < 500 && !gone; ++k) {
+    gone = !process_runs(gnuplot);
+    if (!gone) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  EXPECT_TRUE(gone) << "gnuplot " << gnuplot << " outlived the jibsim that started it";
+  if (!gone) kill(gnuplot, SIGKILL);
+}
+
+// ---------------------------------------------------------------------------------------
+// 4: every command that writes a directory refuses one another command holds
+
+namespace {
+
+// the arguments of each writing command, DIR standing for the directory
+struct WritingCommand {
+  const char* name;
+  std::string args;
+};
+const std::vector<WritingCommand>& writing_commands() {
+  static const std::vector<WritingCommand> commands{
+      {"run", "run --set solver.t_end=0.2 -o DIR"},
+      {"run --report", "run --set solver.t_end=0.2 --report -o DIR"},
+      {"sweep", "sweep --grid crane.m4=400:500:2 --set solver.t_end=0.1 -o DIR"},
+      {"sweep-merge", "sweep-merge SHARD0 SHARD1 -o DIR"},
+      {"study combinations", "study combinations -o DIR"},
+      {"optimize", "optimize --vary cylinder1.start=0:0.5 --max-evals 4 --starts 1 -o DIR"},
+      {"report", "report DIR"},
+  };
+  return commands;
+}
+
+std::string replaced(std::string text, const std::string& from, const std::string& to) {
+  for (auto at = text.find(from); at != std::string::npos; at = text.find(from, at + to.size()))
+    text.replace(at, from.size(), to);
+  return text;
+}
+
+}  // namespace
+
+TEST_F(Robustness, EveryWritingCommandRefusesALockedDirectory) {
+  // two shards to merge, made before the lock
+  ASSERT_EQ(jibsim(two_case_sweep(dir_ / "s0", "--shard 0/2")).code, 0);
+  ASSERT_EQ(jibsim(two_case_sweep(dir_ / "s1", "--shard 1/2")).code, 0);
+  for (const WritingCommand& c : writing_commands()) {
+    SCOPED_TRACE(c.name);
+    // a directory with a run in it (what `report` needs), held as another command holds it
+    const fs::path dir = dir_ / "locked";
+    fs::remove_all(dir);
+    ASSERT_EQ(jibsim("run --set solver.t_end=0.2 -o " + quoted(dir.string())).code, 0);
+    const std::string csv = read_text(dir / "trajectory.csv");
+    const std::vector<std::string> before = names_in(dir);
+    const int fd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+    ASSERT_GE(fd, 0);
+    ASSERT_EQ(::flock(fd, LOCK_EX | LOCK_NB), 0);
+
+    std::string args = replaced(c.args, "DIR", quoted(dir.string()));
+    args = replaced(args, "SHARD0", quoted((dir_ / "s0").string()));
+    args = replaced(args, "SHARD1", quoted((dir_ / "s1").string()));
+    const Outcome r = jibsim(args);
+    ::close(fd);
+    EXPECT_EQ(r.code, 3) << r.err;
+    EXPECT_EQ(r.err, "jibsim: error: " + dir.string() +
+                         ": output: another jibsim command is writing to this directory; wait for it to end or "
+                         "choose another\n");
+    EXPECT_EQ(names_in(dir), before) << "nothing added or removed";
+    EXPECT_EQ(read_text(dir / "trajectory.csv"), csv) << "nothing rewritten";
   }
 }

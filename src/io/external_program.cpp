@@ -1,9 +1,10 @@
 // external_program.cpp - a private temporary directory (mkdtemp) and gnuplot run
-// in it by posix_spawnp, so that no shell ever sees a file name or the script.
+// in it by fork and execve, so that no shell ever sees a file name or the script, and
+// so that gnuplot dies with jibsim (PR_SET_PDEATHSIG).
 #include "io/external_program.hpp"
 
 #include <fcntl.h>
-#include <spawn.h>
+#include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -81,6 +82,85 @@ std::string tail_lines(const std::string& text, std::size_t max_lines) {
   return out;
 }
 
+// the file to execute: an executable path as given (made absolute, since the child runs
+// in another directory), a bare name looked for in every PATH entry as execvp(3) does;
+// "" when there is none
+std::string resolve_program(const std::string& program) {
+  if (program.find('/') != std::string::npos)
+    return ::access(program.c_str(), X_OK) == 0 ? fs::absolute(program).string() : "";
+  const char* path = std::getenv("PATH");
+  std::istringstream dirs(path ? path : "");
+  for (std::string dir; std::getline(dirs, dir, ':');) {
+    const std::string file = (dir.empty() ? "." : dir) + "/" + program;
+    if (::access(file.c_str(), X_OK) == 0) return fs::absolute(file).string();
+  }
+  return "";
+}
+
+// fork and exec `file NAME` in `dir`, with stdin from /dev/null and stdout, stderr to
+// DIR/gnuplot.out, DIR/gnuplot.err; its pid, or -errno when it could not be started.
+// The child is in a process group of its own (a terminal's Ctrl-C goes to jibsim, which
+// ends it) and gets SIGKILL when jibsim dies (PR_SET_PDEATHSIG: even a SIGKILL of jibsim
+// leaves no gnuplot behind; the signal follows the calling thread, which waits for the
+// child). Between fork and exec the child makes only
+// async-signal-safe calls; everything it needs is prepared here.
+pid_t start_child(const std::string& file, const std::string& program, const fs::path& dir,
+                  const std::string& name) {
+  if (file.empty()) return -ENOENT;
+  const std::string dir_path = dir.string();
+  const std::string out_path = (dir / "gnuplot.out").string();
+  const std::string err_path = (dir / "gnuplot.err").string();
+  std::string arg0 = program, arg1 = name;
+  char* argv[] = {arg0.data(), arg1.data(), nullptr};
+  const pid_t parent = ::getpid();
+
+  // the child reports a failed exec through a pipe that the exec closes
+  int report[2];
+  if (::pipe2(report, O_CLOEXEC) != 0) return -errno;
+  const pid_t pid = ::fork();
+  if (pid < 0) {
+    const int err = errno;
+    ::close(report[0]);
+    ::close(report[1]);
+    return -err;
+  }
+  if (pid == 0) {
+    // the child: it dies with jibsim (the check after prctl closes the race with an
+    // early death), in its own group, in the directory, with its streams redirected
+    int err = 0;
+    if (::prctl(PR_SET_PDEATHSIG, SIGKILL) != 0 || ::getppid() != parent) ::_exit(127);
+    ::setpgid(0, 0);
+    const int in = ::open("/dev/null", O_RDONLY);
+    const int out = ::open(out_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    const int errf = ::open(err_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    if (::chdir(dir_path.c_str()) != 0 || in < 0 || out < 0 || errf < 0 || ::dup2(in, 0) < 0 ||
+        ::dup2(out, 1) < 0 || ::dup2(errf, 2) < 0)
+      err = errno;
+    if (err == 0) {
+      ::execve(file.c_str(), argv, environ);
+      err = errno;
+    }
+    while (::write(report[1], &err, sizeof err) < 0 && errno == EINTR) {
+    }
+    ::_exit(127);
+  }
+
+  // the parent: no report means the exec went through
+  ::close(report[1]);
+  int err = 0;
+  ssize_t n;
+  while ((n = ::read(report[0], &err, sizeof err)) < 0 && errno == EINTR) {
+  }
+  ::close(report[0]);
+  if (n == static_cast<ssize_t>(sizeof err)) {
+    int status = 0;
+    while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+    }
+    return -(err != 0 ? err : ECHILD);
+  }
+  return pid;
+}
+
 }  // namespace
 
 // ---------------------------------------------------------------------------------------
@@ -105,16 +185,7 @@ TemporaryDirectory::~TemporaryDirectory() {
 void set_stop_flag(const volatile bool* flag) { g_stop_flag.store(flag); }
 
 void require_program(const std::string& program) {
-  // a path is taken as it is; a bare name is looked for in every PATH entry
-  if (program.find('/') != std::string::npos) {
-    if (::access(program.c_str(), X_OK) != 0) throw not_found(program);
-    return;
-  }
-  const char* path = std::getenv("PATH");
-  std::istringstream dirs(path ? path : "");
-  for (std::string dir; std::getline(dirs, dir, ':');)
-    if (::access(((dir.empty() ? "." : dir) + "/" + program).c_str(), X_OK) == 0) return;
-  throw not_found(program);
+  if (resolve_program(program).empty()) throw not_found(program);
 }
 
 std::string gnuplot_program(const std::string& configured) {
@@ -133,31 +204,12 @@ void run_gnuplot(const std::string& program, const fs::path& dir, const std::str
   }
 
   // the child: in the directory, stdin empty, its messages to files there
-  const std::string out_path = (dir / "gnuplot.out").string();
-  const std::string err_path = (dir / "gnuplot.err").string();
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_addchdir_np(&actions, dir.c_str());
-  posix_spawn_file_actions_addopen(&actions, 0, "/dev/null", O_RDONLY, 0);
-  posix_spawn_file_actions_addopen(&actions, 1, out_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  posix_spawn_file_actions_addopen(&actions, 2, err_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  // a relative path names a program from here, not from the directory it runs in
-  const std::string file =
-      program.find('/') != std::string::npos ? fs::absolute(program).string() : program;
-  std::string script_arg = name;
-  char* argv[] = {const_cast<char*>(program.c_str()), script_arg.data(), nullptr};
-  // in a process group of its own: a terminal's Ctrl-C goes to jibsim, which ends it
-  posix_spawnattr_t attr;
-  posix_spawnattr_init(&attr);
-  posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETPGROUP);
-  posix_spawnattr_setpgroup(&attr, 0);
-  pid_t pid = 0;
-  const int err = ::posix_spawnp(&pid, file.c_str(), &actions, &attr, argv, environ);
-  posix_spawnattr_destroy(&attr);
-  posix_spawn_file_actions_destroy(&actions);
-  if (err == ENOENT) throw not_found(program);
-  if (err != 0)
+  const pid_t pid = start_child(resolve_program(program), program, dir, name);
+  if (pid < 0) {
+    const int err = -pid;
+    if (err == ENOENT) throw not_found(program);
     throw InputError("gnuplot", "program", program, std::string("cannot be started: ") + std::strerror(err));
+  }
 
   // how it ended, or a stop request that ends it
   int status = 0;

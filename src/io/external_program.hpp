@@ -3,10 +3,11 @@
 //
 // The report, the study and the optimiser each write a gnuplot script with their
 // data inline. The script goes into a directory that mkdtemp(3) made under the
-// output directory; gnuplot runs there (posix_spawnp, stdin from /dev/null, its
+// output directory; gnuplot runs there (fork and execve, stdin from /dev/null, its
 // messages to files in that directory), and the directory is removed with all
 // it holds however the run ends. gnuplot runs in a process group of its own (a
-// terminal's Ctrl-C reaches only jibsim); while it runs the stop flag is polled, and
+// terminal's Ctrl-C reaches only jibsim) and is killed when jibsim dies, even by
+// SIGKILL (PR_SET_PDEATHSIG); while it runs the stop flag is polled, and
 // once it is set the child is ended (SIGTERM, SIGKILL after a grace time) and waited
 // for, and run_gnuplot throws jibsim::Interrupted.
 #pragma once
