@@ -8,7 +8,8 @@
 // each (a journal is taken whole). Every parser may only return or throw
 // jibsim::InputError with a message; anything else aborts and is a finding (another
 // exception, a crash, a sanitizer report, a hang). An accepted sweep definition must
-// also give its case count and the values of its first and last case without a throw.
+// also give its case count and the values of its first and last case without a throw,
+// and the scenarios of those cases (their values through validate()) only an InputError.
 #include <cstddef>
 #include <cstdint>
 #include <cstdio>
@@ -95,6 +96,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         const long n = sweep::case_count(d);
         (void)sweep::case_values(d, 0);
         (void)sweep::case_values(d, n - 1);
+        // the scenario of the first and the last case: its values meet validate() and the
+        // plausible ranges as a sweep meets them (an InputError refuses the case)
+        for (const long k : {0L, n - 1}) only_input_errors("sweep case", [&] { (void)sweep::case_scenario(d, k); });
       });
       break;
     case 2:  // optimiser specs: --vary, --fix, --objective
