@@ -129,6 +129,7 @@ constexpr std::array kRanges{
     PlausibleRange{"control.damping", 0.0, 100.0, "m/rad", "none to a damping that swamps a 50 m jib's Jacobian"},
     PlausibleRange{"control.sway_gain", 0.0, 1e3, "1/s", "as kp"},
     PlausibleRange{"control.sway_rate_gain", 0.0, 1e3, "-", "as kp, per rad/s"},
+    PlausibleRange{"control.settle_tolerance", 1e-6, 10.0, "m or rad", "a micrometre to a band wider than any move"},
     PlausibleRange{"control.path[k].t", 0.0, 1e5, "s", "a time of the run (solver.t_end)"},
     PlausibleRange{"control.path[k].x", -100.0, 100.0, "m", "a tip within twice the longest jib"},
     PlausibleRange{"control.path[k].y", -100.0, 100.0, "m", "as x"},

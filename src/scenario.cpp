@@ -189,7 +189,8 @@ void check_solver(const Checker& ck, const SolverSettings& v) {
 void check_control_ranges(const Checker& ck, const ControlSettings& k) {
   for (const auto& [key, v] : {std::pair{"control.period", k.period}, {"control.ramp", k.ramp},
                                {"control.tip_kp", k.tip_kp}, {"control.damping", k.damping},
-                               {"control.sway_gain", k.sway_gain}, {"control.sway_rate_gain", k.sway_rate_gain}})
+                               {"control.sway_gain", k.sway_gain}, {"control.sway_rate_gain", k.sway_rate_gain},
+                               {"control.settle_tolerance", k.settle_tolerance}})
     ck.range(key, v);
   ck.range3("control.target", k.target);
   ck.range3("control.kp", k.kp);

@@ -413,7 +413,7 @@ TEST_F(MeasuresCli, RunSweepStudyAndOptimiserReportTheSameMeasuresOfOneRun) {
   ASSERT_FALSE(e.failed) << e.note;
   for (const std::string& name : optimize::measure_names()) {
     // absent in both (a control measure of this open-loop run), or the same number
-    if (summary["measures"][name].is_null())
+    if (!summary["measures"].contains(name))
       EXPECT_TRUE(std::isnan(e.measures.value(name))) << name;
     else
       EXPECT_EQ(e.measures.value(name), summary["measures"][name].get<double>()) << name;

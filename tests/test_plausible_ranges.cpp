@@ -93,7 +93,7 @@ std::optional<InputError> refusal(const std::string& set) {
 TEST(PlausibleRanges, EveryNumberOfTheFormatHasOne) {
   const std::vector<std::string> keys = jibsim::io::numeric_keys();
   EXPECT_GT(keys.size(), 100u);
-  for (const std::string& k : keys) EXPECT_NE(plausible_range(k), nullptr) << k;
+  for (const std::string& k : keys) ASSERT_NE(plausible_range(k), nullptr) << k;
   // and every row stands for a key of the format
   std::set<std::string> used;
   for (const std::string& k : keys) used.insert(std::string(plausible_range(k)->key));
