@@ -15,7 +15,7 @@ struct OptionName {
 };
 
 // every option a library call refuses by key, with the flag that sets it
-constexpr std::array<OptionName, 21> kOptionNames{{
+constexpr std::array<OptionName, 22> kOptionNames{{
     {"optimize", "vary", "--vary"},
     {"optimize", "fix", "--fix"},
     {"optimize", "objective", "--objective"},
@@ -35,6 +35,7 @@ constexpr std::array<OptionName, 21> kOptionNames{{
     {"sweep", "random", "--random"},
     {"sweep", "samples", "--samples"},
     {"sweep", "shard", "--shard"},
+    {"sweep", "measures", "--measures"},
     {"calibrate", "target", "--target"},
     {"calibrate", "window", "--window"},
 }};

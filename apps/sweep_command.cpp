@@ -92,6 +92,7 @@ int sweep_command(const SweepOptions& o) {
   for (const std::string& r : o.random) d.random.push_back(sweep::parse_random_axis(r));
   d.samples = o.samples;
   d.seed = o.seed;
+  d.measures = o.measures;
   sweep::check(d);
 
   // the runner, with a progress bar when stderr is a terminal
@@ -170,6 +171,13 @@ void add_sweep_commands(CLI::App& app, SweepCommands& c) {
                 "not the size of the submitted array: examples/slurm_sweep.sh)")
       ->option_text("I/N [0/1]")
       ->check(spec_check([](const std::string& t) { long i, n; sweep::parse_shard(t, i, n); }, "shard"));
+
+  s->add_option("--measures", o.measures,
+                "The measure columns of the rows, in this order, by their names in\n"
+                "docs/MEASURES.md (comma-separated or repeated); default: every measure")
+      ->option_text("NAME[,NAME...]")
+      ->delimiter(',')
+      ->allow_extra_args(false);
 
   c.merge_app = app.add_subcommand(
       "sweep-merge",

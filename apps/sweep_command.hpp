@@ -12,7 +12,7 @@
 namespace jibsim::cli {
 
 /// `jibsim sweep [SCENARIO] -o DIR [--grid k=a:b:n]... [--random k=dist(a,b)]...
-/// [--samples N] [--seed S] [--set k=v]... [--threads T] [--shard I/N]`
+/// [--samples N] [--seed S] [--set k=v]... [--threads T] [--shard I/N] [--measures a,b,...]`
 struct SweepOptions {
   std::string scenario_path;  ///< empty: the embedded paper scenario
   std::string output_dir;
@@ -21,6 +21,7 @@ struct SweepOptions {
   std::uint64_t seed = 0;
   int threads = 0;            ///< 0: std::thread::hardware_concurrency()
   std::string shard = "0/1";  ///< 0-based I/N
+  std::vector<std::string> measures;  ///< the measure columns; empty: all
 };
 int sweep_command(const SweepOptions& options);
 

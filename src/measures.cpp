@@ -16,11 +16,11 @@ namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-// the outputs of most measures; the sweep's results.csv carries those the light
-// samples give (states, forces, pressures); the optimiser's terms are below
+// the outputs of the measures: every one is in summary.json and in a sweep's rows;
+// the study leaves out the times of the chamber extremes and the stored energies;
+// the optimiser's terms are below
 constexpr unsigned kAll = kInSummary | kInSweep | kInStudy;
-constexpr unsigned kNoSweep = kInSummary | kInStudy;
-constexpr unsigned kSummaryOnly = kInSummary;
+constexpr unsigned kNotInStudy = kInSummary | kInSweep;
 
 // reasons a measure is absent
 constexpr const char* kOpenAtEnd = "a valve is still open at the end of the run";
@@ -62,44 +62,44 @@ std::vector<MeasureInfo> build_table() {
   per_cylinder("dynamic_coefficient_larger_holding", "1",
                "peak_force / max(|holding_force_before|, |holding_force_after|)", kAll, N::states);
   t.push_back({"largest_dynamic_coefficient", "1", "largest of dynamic_coefficient1..3", kAll, N::states});
-  per_cylinder("max_pA", "Pa", "largest chamber-A (cap side) gauge pressure", kNoSweep, N::states);
-  per_cylinder("t_max_pA", "s", "time of max_pA", kSummaryOnly, N::states);
-  per_cylinder("max_pB", "Pa", "largest chamber-B (rod side) gauge pressure", kNoSweep, N::states);
-  per_cylinder("t_max_pB", "s", "time of max_pB", kSummaryOnly, N::states);
-  per_cylinder("min_pA", "Pa", "least chamber-A gauge pressure", kNoSweep, N::states);
-  per_cylinder("t_min_pA", "s", "time of min_pA", kSummaryOnly, N::states);
-  per_cylinder("min_pB", "Pa", "least chamber-B gauge pressure", kNoSweep, N::states);
-  per_cylinder("t_min_pB", "s", "time of min_pB", kSummaryOnly, N::states);
-  per_cylinder("peak_relief_flow", "m^3/s", "largest relief-valve flow of both chambers", kNoSweep, N::states);
-  per_cylinder("t_first_relief", "s", "first sample with a relief valve open", kSummaryOnly, N::states);
+  per_cylinder("max_pA", "Pa", "largest chamber-A (cap side) gauge pressure", kAll, N::states);
+  per_cylinder("t_max_pA", "s", "time of max_pA", kNotInStudy, N::states);
+  per_cylinder("max_pB", "Pa", "largest chamber-B (rod side) gauge pressure", kAll, N::states);
+  per_cylinder("t_max_pB", "s", "time of max_pB", kNotInStudy, N::states);
+  per_cylinder("min_pA", "Pa", "least chamber-A gauge pressure", kAll, N::states);
+  per_cylinder("t_min_pA", "s", "time of min_pA", kNotInStudy, N::states);
+  per_cylinder("min_pB", "Pa", "least chamber-B gauge pressure", kAll, N::states);
+  per_cylinder("t_min_pB", "s", "time of min_pB", kNotInStudy, N::states);
+  per_cylinder("peak_relief_flow", "m^3/s", "largest relief-valve flow of both chambers", kAll, N::states);
+  per_cylinder("t_first_relief", "s", "first sample with a relief valve open", kNotInStudy, N::states);
   for (const char* j : {"O", "E"}) {
     const std::string J = j;
-    t.push_back({"peak_reaction_" + J, "N", "largest |R_" + J + "|, the joint reaction at " + J, kNoSweep, N::loads});
-    t.push_back({"t_peak_reaction_" + J, "s", "time of peak_reaction_" + J, kSummaryOnly, N::loads});
+    t.push_back({"peak_reaction_" + J, "N", "largest |R_" + J + "|, the joint reaction at " + J, kAll, N::loads});
+    t.push_back({"t_peak_reaction_" + J, "s", "time of peak_reaction_" + J, kNotInStudy, N::loads});
     t.push_back({"static_reaction_" + J, "N", "|R_" + J + "| at the start pose at rest, every valve closed",
-                 kNoSweep, N::states});
-    t.push_back({"dynamic_coefficient_" + J, "1", "peak_reaction_" + J + " / static_reaction_" + J, kNoSweep,
+                 kAll, N::states});
+    t.push_back({"dynamic_coefficient_" + J, "1", "peak_reaction_" + J + " / static_reaction_" + J, kAll,
                  N::loads});
   }
   t.insert(t.end(), {
-      {"min_rope_tension", "N", "least rope tension", kNoSweep, N::loads},
-      {"max_rope_tension", "N", "largest rope tension", kNoSweep, N::loads},
-      {"t_rope_slack", "s", "first sample with a negative rope tension (the model assumes a taut rope)", kNoSweep,
+      {"min_rope_tension", "N", "least rope tension", kAll, N::loads},
+      {"max_rope_tension", "N", "largest rope tension", kAll, N::loads},
+      {"t_rope_slack", "s", "first sample with a negative rope tension (the model assumes a taut rope)", kAll,
        N::loads},
-      {"hydraulic_energy", "J", "hydraulic energy put in, supply - tank, summed over the cylinders", kNoSweep,
+      {"hydraulic_energy", "J", "hydraulic energy put in, supply - tank, summed over the cylinders", kAll,
        N::energy},
       {"dissipated_energy", "J", "of it turned into heat (throttling, relief, leakage, friction, end-stop damping)",
-       kNoSweep, N::energy},
-      {"stored_energy", "J", "stored in the oil's compression at the end", kSummaryOnly, N::energy},
-      {"cylinder_work", "J", "work of the cylinders on the crane", kNoSweep, N::energy},
+       kAll, N::energy},
+      {"stored_energy", "J", "stored in the oil's compression at the end", kNotInStudy, N::energy},
+      {"cylinder_work", "J", "work of the cylinders on the crane", kAll, N::energy},
       {"lock_loss", "J", "kinetic energy taken out by the impulses of valves closing while rods move",
-       kSummaryOnly, N::states},
-      {"mechanical_energy_change", "J", "kinetic + potential energy at the end minus at t = 0", kSummaryOnly,
+       kNotInStudy, N::states},
+      {"mechanical_energy_change", "J", "kinetic + potential energy at the end minus at t = 0", kNotInStudy,
        N::energy},
       {"hydraulic_balance_residual", "J", "input - dissipated - stored - end-stop springs - work (rounding only)",
-       kSummaryOnly, N::energy},
+       kNotInStudy, N::energy},
       {"mechanical_balance_residual", "J", "work - lock_loss - mechanical_energy_change (integration error)",
-       kSummaryOnly, N::energy},
+       kNotInStudy, N::energy},
       {"max_outreach", "m", "largest cargo x from the pivot O", kAll, N::states},
       {"final_outreach", "m", "cargo x from the pivot O at the end", kAll, N::states},
       {"max_height", "m", "largest cargo y from the pivot O", kAll, N::states},
@@ -112,7 +112,7 @@ std::vector<MeasureInfo> build_table() {
       {"mean_u3_dot", "m/s", "mean rate of u3 over the paper's window", kAll, N::states},
   });
   per_cylinder("mean_p", "Pa", "mean p_i over the paper's window", kAll, N::states);
-  per_cylinder("start_pressure", "Pa", "p_i at the first sample (t = 0, the jump to Pn of (23))", kSummaryOnly,
+  per_cylinder("start_pressure", "Pa", "p_i at the first sample (t = 0, the jump to Pn of (23))", kNotInStudy,
                N::states);
 
   // the optimiser's objective terms and comparison rows

@@ -1,5 +1,5 @@
-// sweep_case.cpp - one case of a sweep: its scenario, its run (samples of states and
-// pressures only) and the measures of its row; a refused input or a failed run is
+// sweep_case.cpp - one case of a sweep: its scenario, its run (the samples and the
+// energy account of `jibsim run`) and the measures of its row; a refused input or a failed run is
 // the row's status, never an exception (see jibsim/sweep.hpp).
 #include "jibsim/sweep.hpp"
 
@@ -41,11 +41,8 @@ CaseResult run_case(const Definition& d, long k, const volatile bool* stop_flag)
     return r;
   }
 
-  // the run, with the samples the metrics need
+  // the run, with what every measure needs: samples with loads, the energy account
   SimulationOptions options;
-  options.record_samples = true;
-  options.sample_loads = false;  // the metrics below use states and pressures only
-  options.energy_account = false;
   options.stop_flag = stop_flag;
   SimulationResult run;
   try {
@@ -64,8 +61,8 @@ CaseResult run_case(const Definition& d, long k, const volatile bool* stop_flag)
   r.steps = run.stats.steps;
   r.rhs_evals = run.stats.rhs_evals;
 
-  // the measures of measures.hpp, from the states and pressures sampled
-  r.measures = measure_run(scenario, run, {.loads = false, .energy = false, .not_computed = "not computed in sweeps"});
+  // every measure of measures.hpp, as `jibsim run` computes them
+  r.measures = measure_run(scenario, run);
   stamp();
   return r;
 }

@@ -16,6 +16,7 @@
 #include "jibsim/error.hpp"
 #include "jibsim/io/scenario_toml.hpp"
 #include "jibsim/io/text.hpp"
+#include "jibsim/measures.hpp"
 
 namespace jibsim::sweep {
 
@@ -53,6 +54,14 @@ void check(const Definition& d) {
     throw InputError("sweep", "samples", std::to_string(d.samples), "the random axes need at least one sample");
   if (d.random.empty() && d.samples != 0)
     throw InputError("sweep", "samples", std::to_string(d.samples), "there is no random axis to draw samples of");
+
+  // the chosen measure columns: measures of the vocabulary, each once
+  std::set<std::string> chosen;
+  for (const std::string& name : d.measures) {
+    if (measure_index(name) < 0)
+      throw InputError("sweep", "measures", name, "not a measure (docs/MEASURES.md lists them, e.g. cycle_time)");
+    if (!chosen.insert(name).second) throw InputError("sweep", "measures", name, "the measure is chosen twice");
+  }
 
   // a batch of a size that can be counted
   double n = std::max<double>(1.0, static_cast<double>(d.samples));
@@ -134,6 +143,8 @@ nlohmann::json definition_json(const Definition& d) {
   }
   j["samples"] = d.samples;
   j["seed"] = d.seed;
+  j["measures"] = nlohmann::json::array();
+  for (std::size_t k : measure_columns(d)) j["measures"].push_back(measure_table()[k].name);
   j["cases"] = case_count(d);
   return j;
 }

@@ -63,7 +63,7 @@ RunSummary run_sweep(const Definition& d, const std::string& dir, const RunOptio
   const std::string hash = definition_hash(d);
   const std::string header = csv_header(d);
   const std::size_t n_inputs = varied_keys(d).size();
-  const std::size_t n_fields = n_inputs + 1 + metric_columns().size();
+  const std::size_t n_fields = n_inputs + 1 + metric_columns(d).size();
   RunSummary sum;
   // a journal row is kept when it is of this shard, its inputs are those of its case
   // (as csv_row writes them) and its status a name: an edited or damaged row is rerun
@@ -100,7 +100,7 @@ RunSummary run_sweep(const Definition& d, const std::string& dir, const RunOptio
     const long k = opt.shard_index + pending.position(static_cast<long>(i)) * opt.shard_count;
     const CaseResult r = run_case(d, k, opt.stop_flag);
     if (r.interrupted) return;  // dropped: the rerun does it again
-    const std::string line = csv_row(r);
+    const std::string line = csv_row(d, r);
     std::lock_guard lock(journal_mutex);
     journal.append(k, line);
     ++sum.ran;

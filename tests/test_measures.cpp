@@ -433,13 +433,15 @@ TEST_F(MeasuresCli, RunSweepStudyAndOptimiserReportTheSameMeasuresOfOneRun) {
   for (std::size_t k = 0; k < head.size(); ++k) {
     const std::string name = head[k].substr(0, head[k].find('['));
     if (measure_index(name) < 0) continue;
-    ASSERT_TRUE(summary["measures"].contains(name)) << name;
+    // absent from the summary, an empty field
+    ASSERT_EQ(summary["measures"].contains(name), !fields[k].empty()) << name;
+    if (fields[k].empty()) continue;
     double v = kNaN;
     ASSERT_TRUE(io::parse_double(fields[k], v)) << name << " = '" << fields[k] << "'";
     EXPECT_EQ(v, summary["measures"][name].get<double>()) << name;
     ++in_sweep;
   }
-  EXPECT_GT(in_sweep, 30);
+  EXPECT_GT(in_sweep, 80);
 }
 
 }  // namespace

@@ -19,7 +19,11 @@
 #include <thread>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "jibsim/error.hpp"
+#include "jibsim/io/text.hpp"
+#include "jibsim/measures.hpp"
 #include "jibsim/io/scenario_toml.hpp"
 #include "jibsim/sweep.hpp"
 #include "support.hpp"
@@ -350,4 +354,69 @@ TEST_F(Sweep, BadSpecsGiveExitCodesAndMessages) {
   EXPECT_EQ(r.code, 3);
   EXPECT_NE(r.err.find("missing"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(dir_ / "m" / "results.csv"));
+}
+
+TEST_F(Sweep, EveryMeasureEqualsAFullRunOfTheSameCase) {
+  // 20 random paper-size cases: cargo mass, rope length and start sway drawn at once
+  constexpr double kRelTol = 1e-6;  // the bound; both write every digit, so equal in practice
+  constexpr int kCases = 20;
+  const std::string sweep_dir = (dir_ / "sw").string();
+  const test::Outcome sw = jibsim("sweep -o '" + sweep_dir +
+                                  "' --threads 2 --random 'crane.m4=uniform(200,800)' --random "
+                                  "'crane.l3=uniform(0.5,1.2)' --random 'initial.nu=uniform(-0.05,0.05)' --samples " +
+                                  std::to_string(kCases) + " --seed 11");
+  ASSERT_EQ(sw.code, 0) << sw.err;
+  const std::vector<std::string> rows = lines_of(read_text(fs::path(sweep_dir) / "results.csv"));
+  ASSERT_EQ(rows.size(), kCases + 1u);
+  std::vector<std::string> head;
+  ASSERT_TRUE(io::split_csv(rows[0], head));
+
+  // every measure of the vocabulary is a column, name[unit]
+  for (const MeasureInfo& m : measure_table())
+    EXPECT_NE(std::find(head.begin(), head.end(), unit_header(m.name, m.unit)), head.end()) << m.name;
+
+  for (int k = 0; k < kCases; ++k) {
+    std::vector<std::string> f;
+    ASSERT_TRUE(io::split_csv(rows[k + 1], f));
+    ASSERT_EQ(f.size(), head.size());
+    // the same case through `jibsim run`, its overrides as the row's inputs
+    const std::string run_dir = (dir_ / ("run" + std::to_string(k))).string();
+    const test::Outcome run = jibsim("run -o '" + run_dir + "' --set crane.m4=" + f[1] + " --set crane.l3=" + f[2] +
+                                     " --set initial.nu=" + f[3]);
+    ASSERT_EQ(run.code, 0) << run.err;
+    const nlohmann::json summary = nlohmann::json::parse(read_text(fs::path(run_dir) / "summary.json"));
+    const nlohmann::json& measures = summary["measures"];
+    int compared = 0;
+    for (std::size_t c = 0; c < head.size(); ++c) {
+      const std::string name = head[c].substr(0, head[c].find('['));
+      if (measure_index(name) < 0) continue;
+      // absent in both, or present in both and equal
+      ASSERT_EQ(f[c].empty(), !measures.contains(name) || measures[name].is_null()) << "case " << k << " " << name;
+      if (f[c].empty()) continue;
+      double v = 0.0;
+      ASSERT_TRUE(io::parse_double(f[c], v)) << name << " = " << f[c];
+      const double w = measures[name].get<double>();
+      EXPECT_LE(std::abs(v - w), kRelTol * std::max(std::abs(w), 1e-300)) << "case " << k << " " << name << ": " << v
+                                                                             << " vs " << w;
+      ++compared;
+    }
+    // all but those no paper-size case reaches (rope slack, relief valves)
+    EXPECT_GT(compared, 80) << "case " << k;
+  }
+}
+
+TEST_F(Sweep, MeasuresOptionChoosesTheColumnsInItsOrder) {
+  const std::string out = (dir_ / "cols").string();
+  const test::Outcome r = jibsim("sweep -o '" + out +
+                                 "' --set solver.t_end=0.3 --grid crane.m4=300:700:2 --measures "
+                                 "peak_pressure2,largest_sway --measures hydraulic_energy");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const std::vector<std::string> rows = lines_of(read_text(fs::path(out) / "results.csv"));
+  ASSERT_EQ(rows.size(), 3u);
+  EXPECT_EQ(rows[0],
+            "case[1],crane.m4[SI],status[text],message[text],t_final[s],peak_pressure2[Pa],largest_sway[rad],"
+            "hydraulic_energy[J],steps[1],rhs_evals[1],wall_time[s]");
+  const test::Outcome bad = jibsim("sweep -o '" + (dir_ / "bad").string() + "' --measures peak_presure2");
+  EXPECT_EQ(bad.code, 3);
+  EXPECT_NE(bad.err.find("--measures peak_presure2: not a measure"), std::string::npos) << bad.err;
 }

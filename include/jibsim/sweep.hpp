@@ -68,11 +68,15 @@ struct Definition {
   std::vector<RandomAxis> random;
   long samples = 0;          ///< random draws; 0 without random axes
   std::uint64_t seed = 0;
+  /// The measure columns of the rows, names of measure_table() in the order wanted;
+  /// empty: every measure (docs/MEASURES.md).
+  std::vector<std::string> measures;
 };
 
 /// Checks the definition against its base scenario: the base parses, every varied
 /// key is a numeric key of the scenario format and appears once, random axes come
-/// with samples >= 1. Throws InputError("sweep", "grid" | "random" | "samples", ...).
+/// with samples >= 1, every chosen measure is a measure, once. Throws
+/// InputError("sweep", "grid" | "random" | "samples" | "measures", ...).
 void check(const Definition& d);
 
 /// Names of the varied keys: grid axes first, then random axes.
@@ -98,8 +102,7 @@ struct CaseResult {
   std::string status;          ///< StopReason name, or "input_error"
   std::string message;         ///< one sentence: why the run ended
   double t_final = 0.0;        ///< time the run reached (0 for input errors)
-  /// The measures of the run (measures.hpp) from the light samples: those that need
-  /// loads or the energy account are absent, "not computed in sweeps".
+  /// The measures of the run (measures.hpp), as `jibsim run` reports them.
   Measures measures;
   long steps = 0, rhs_evals = 0;
   double wall_time_s = 0.0;
@@ -109,13 +112,15 @@ struct CaseResult {
 /// Runs case k (never throws for bad input or solver trouble: that is the row).
 CaseResult run_case(const Definition& d, long k, const volatile bool* stop_flag = nullptr);
 
-/// results.csv / journal.csv: the header, and one row (ending in '\n'). The measures
-/// with kInSweep (docs/MEASURES.md) under their names, name[unit]; a measure a case
-/// does not reach is an empty field.
+/// The indices into measure_table() of the definition's measure columns, in order.
+std::vector<std::size_t> measure_columns(const Definition& d);
+/// results.csv / journal.csv: the header, and one row (ending in '\n'). The chosen
+/// measures (all by default) under their names, name[unit]; a measure a case does
+/// not reach is an empty field.
 std::string csv_header(const Definition& d);
-std::string csv_row(const CaseResult& r);
-/// The fixed columns of a row after the case index and the varied inputs.
-const std::vector<std::string>& metric_columns();
+std::string csv_row(const Definition& d, const CaseResult& r);
+/// The columns of a row after the case index and the varied inputs.
+std::vector<std::string> metric_columns(const Definition& d);
 
 /// How to run a shard.
 struct RunOptions {
