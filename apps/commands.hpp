@@ -35,6 +35,9 @@ struct RunOptions {
   std::string output_dir = "out";
   std::vector<std::string> overrides;
   bool report = false;  ///< --report: also DIR/figures/ and DIR/report.html
+  /// --compare-paper: print the paper's table for any scenario (without it, only for
+  /// the paper's case: the embedded scenario's crane, initial state and control)
+  bool compare_paper = false;
 };
 int run_command(const RunOptions& options);
 

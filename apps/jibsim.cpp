@@ -140,6 +140,9 @@ int main(int argc, char** argv) {
                        "Override a key, e.g. --set initial.nu=0.3");
   run_app->add_option("-o,--output", run.output_dir, "Output directory, created if missing")
       ->option_text("DIR [out]");
+  run_app->add_flag("--compare-paper", run.compare_paper,
+                    "Print the paper's table (reported beside computed values) for any scenario;\n"
+                    "without it the table is printed only for the paper's case");
 
   CalibrateOptions cal;
   CLI::App* cal_app = app.add_subcommand(

@@ -1,5 +1,6 @@
 // run_command.cpp - `jibsim run`: load a scenario, simulate it, write
-// trajectory.csv and summary.json as one atomic set, print the paper's table.
+// trajectory.csv and summary.json as one atomic set, print the run's measures (and
+// the paper's table for the paper's case or with --compare-paper).
 //
 // SIGINT and SIGTERM during the run set the simulator's stop flag; the run then
 // ends as "interrupted", nothing is written, and the exit code is 128 + signal.
@@ -11,6 +12,7 @@
 #include <filesystem>
 #include <string>
 #include <system_error>
+#include <utility>
 #include <vector>
 
 #include <fmt/format.h>
@@ -21,6 +23,7 @@
 #include "jibsim/error.hpp"
 #include "io/external_program.hpp"
 #include "io/file_set.hpp"
+#include "jibsim/io/scenario_toml.hpp"
 #include "jibsim/io/writers.hpp"
 #include "jibsim/measures.hpp"
 #include "jibsim/metrics.hpp"
@@ -35,29 +38,97 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// the paper's table as aligned text
-void print_paper_table(const std::vector<PaperRow>& rows) {
-  std::vector<std::vector<std::string>> cells{
-      {"quantity", "unit", "reported", "computed", "at t [s]", "role"}};
-  for (const PaperRow& r : rows)
-    cells.push_back({r.quantity, r.unit, short_number(r.reported), short_number(r.computed),
-                     short_number(r.at_time), r.role});
-
-  // widths from the longest cell of each column; text left, numbers right
+// rows of cells as aligned text: the first row is the header; the columns in
+// `numeric` are right-aligned, the others left-aligned
+void print_aligned(const std::vector<std::vector<std::string>>& cells, const std::vector<bool>& numeric) {
   std::vector<std::size_t> width(cells.front().size(), 0);
   for (const auto& row : cells)
     for (std::size_t c = 0; c < row.size(); ++c) width[c] = std::max(width[c], row[c].size());
   for (const auto& row : cells) {
     std::string line;
     for (std::size_t c = 0; c < row.size(); ++c) {
-      const bool numeric = c >= 2 && c <= 4;
       if (c) line += "  ";
-      line += numeric ? fmt::format("{:>{}}", row[c], width[c])
-                      : fmt::format("{:<{}}", row[c], width[c]);
+      line += numeric[c] ? fmt::format("{:>{}}", row[c], width[c]) : fmt::format("{:<{}}", row[c], width[c]);
     }
     while (!line.empty() && line.back() == ' ') line.pop_back();
     fmt::print("{}\n", line);
   }
+}
+
+// the paper's table: its reported values beside the computed ones
+void print_paper_table(const std::vector<PaperRow>& rows) {
+  std::vector<std::vector<std::string>> cells{
+      {"quantity", "unit", "reported", "computed", "at t [s]", "role"}};
+  for (const PaperRow& r : rows)
+    cells.push_back({r.quantity, r.unit, short_number(r.reported), short_number(r.computed),
+                     short_number(r.at_time), r.role});
+  print_aligned(cells, {false, false, true, true, true, false});
+}
+
+// the same physical case as the paper's: crane, initial state and control equal to
+// the embedded scenario's (the name and the solver settings may differ)
+bool is_paper_case(const Scenario& s) {
+  Scenario paper = load_scenario("", {});
+  paper.name = s.name;
+  paper.solver = s.solver;
+  return io::to_toml(paper) == io::to_toml(s);
+}
+
+// a measure's value, or "-" when it is absent
+std::string value_text(const Measures& m, const std::string& name, double scale = 1.0) {
+  return m.absent_reason(name).empty() ? short_number(m.value(name) * scale) : "-";
+}
+
+// the run's measures for any scenario, by their names in summary.json (SI, with
+// degrees, MPa and kN for people); an absent one with its reason
+void print_run_table(const Measures& m) {
+  constexpr double kDeg = 180.0 / M_PI;
+  const std::vector<MeasureInfo>& table = measure_table();
+  auto unit = [&](const std::string& name) { return table[measure_index(name)].unit; };
+
+  // the sway and the cycle, one row each
+  std::vector<std::vector<std::string>> cells{{"measure", "unit", "value", "at t [s]", "for people"}};
+  std::vector<std::pair<std::string, std::string>> absent;  // reason, names
+  auto row = [&](const std::string& name, const std::string& t_name, double people_scale,
+                 const std::string& people_unit) {
+    const std::string& why = m.absent_reason(name);
+    if (!why.empty()) {
+      auto same = std::find_if(absent.begin(), absent.end(), [&](const auto& a) { return a.first == why; });
+      if (same == absent.end()) absent.push_back({why, name});
+      else same->second += ", " + name;
+    }
+    cells.push_back({name, unit(name), value_text(m, name), t_name.empty() ? "" : value_text(m, t_name),
+                     people_unit.empty() || !why.empty()
+                         ? ""
+                         : fmt::format("{} {}", short_number(m.value(name) * people_scale), people_unit)});
+  };
+  row("largest_sway", "t_largest_sway", kDeg, "deg");
+  row("cycle_time", "", 1.0, "");
+  row("residual_sway_amplitude", "", kDeg, "deg");
+  row("residual_sway_peak", "", kDeg, "deg");
+  print_aligned(cells, {false, false, true, true, true});
+  for (const auto& [why, names] : absent) fmt::print("absent: {} ({})\n", names, why);
+
+  // per cylinder: peaks with their times, holding forces, dynamic coefficients
+  fmt::print("\n");
+  std::vector<std::vector<std::string>> cyl{{"per cylinder", "unit", "1", "2", "3", "for people"}};
+  auto per_cylinder = [&](const std::string& stem, double people_scale, const std::string& people_unit) {
+    std::vector<std::string> r{stem + "1..3", unit(stem + "1")};
+    std::string people;
+    for (const char* i : {"1", "2", "3"}) {
+      r.push_back(value_text(m, stem + i));
+      if (!people_unit.empty()) people += (people.empty() ? "" : " / ") + value_text(m, stem + i, people_scale);
+    }
+    r.push_back(people_unit.empty() ? "" : people + " " + people_unit);
+    cyl.push_back(r);
+  };
+  per_cylinder("peak_pressure", 1e-6, "MPa");
+  per_cylinder("t_peak_pressure", 1.0, "");
+  per_cylinder("peak_force", 1e-3, "kN");
+  per_cylinder("t_peak_force", 1.0, "");
+  per_cylinder("holding_force_before", 1e-3, "kN");
+  per_cylinder("dynamic_coefficient", 1.0, "");
+  print_aligned(cyl, {false, false, true, true, true, false});
 }
 
 // a report of an earlier run in DIR (report.html, figures/*.svg|png) would look like
@@ -72,29 +143,6 @@ void remove_stale_report(const fs::path& dir) {
     if (ext == ".svg" || ext == ".png") fs::remove(entry.path(), ec);
   }
   fs::remove(figures, ec);  // only when empty
-}
-
-// the measures a designer looks at first, by their names in summary.json (SI, with
-// degrees and MPa for people); an absent one with its reason
-void print_key_measures(const Measures& m) {
-  fmt::print("\n");
-  auto line = [&](const std::string& name, const std::string& people) {
-    const std::string& why = m.absent_reason(name);
-    if (!why.empty()) {
-      fmt::print("{}: absent ({})\n", name, why);
-      return;
-    }
-    const MeasureInfo& info = measure_table()[measure_index(name)];
-    fmt::print("{} = {} {}{}\n", name, short_number(m.value(name)), info.unit, people);
-  };
-  auto deg = [&](const char* name) { return fmt::format(" ({:.2f} deg)", m.value(name) * 180.0 / M_PI); };
-  line("largest_sway", deg("largest_sway") + fmt::format(" at t = {} s", short_number(m.value("t_largest_sway"))));
-  line("cycle_time", "");
-  line("residual_sway_amplitude", deg("residual_sway_amplitude"));
-  for (const char* n : {"1", "2", "3"}) {
-    const std::string p = std::string("peak_pressure") + n;
-    line(p, fmt::format(" ({:.3f} MPa) at t = {} s", m.value(p) * 1e-6, short_number(m.value("t_" + p))));
-  }
 }
 
 }  // namespace
@@ -142,10 +190,14 @@ int run_command(const RunOptions& options) {
                st.cvode_flag.empty() ? "" : ", " + st.cvode_flag, st.message);
   fmt::print("wrote {} and {}\n\n", csv_path, json_path);
 
-  // the paper's table, the sway and peaks under their measure names, the solver's effort
+  // the run's measures; the paper's table for the paper's case or on request; the
+  // solver's effort
   const Measures measures = measure_run(scenario, result);
-  print_paper_table(paper_table(measures));
-  print_key_measures(measures);
+  print_run_table(measures);
+  if (options.compare_paper || is_paper_case(scenario)) {
+    fmt::print("\nthe paper's table (docs/MODEL.md §11):\n");
+    print_paper_table(paper_table(measures));
+  }
   const SolverStats& s = result.stats;
   fmt::print(
       "\nsolver: {} steps, {} rhs evals, {} jac evals, {} error-test failures, "

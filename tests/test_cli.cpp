@@ -29,6 +29,13 @@ using jibsim::test::Outcome;
 using jibsim::test::quoted;
 using jibsim::test::read_text;
 
+// a measure as the run prints it: 4 significant digits
+std::string fmt_measure(const nlohmann::json& v) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.4g", v.get<double>());
+  return text;
+}
+
 // a fresh directory per test, and the tool run in it
 class Cli : public jibsim::test::DirectoryTest {
  protected:
@@ -98,6 +105,55 @@ TEST_F(Cli, RunWritesTrajectoryAndSummary) {
   int entries = 0;
   for ([[maybe_unused]] const auto& e : fs::directory_iterator(out)) ++entries;
   EXPECT_EQ(entries, 2);
+}
+
+// the run's measures for any scenario; the paper's table for the paper's case (the
+// embedded scenario, the shipped file, other solver settings) or with --compare-paper
+TEST_F(Cli, RunPrintsItsMeasuresAndThePapersTableOnlyForThePapersCase) {
+  const std::string out = " -o " + quoted((dir_ / "out").string());
+  const std::string paper_file = quoted(std::string(JIBSIM_SOURCE_DIR) + "/scenarios/paper2020.toml");
+  const struct {
+    std::string args;
+    bool paper_table;
+  } cases[] = {
+      {"--set solver.t_end=0.3", true},
+      {paper_file + " --set solver.t_end=0.3 --set solver.rtol=1e-7", true},
+      {"--set solver.t_end=0.3 --set crane.m4=1000", false},
+      {"--set solver.t_end=0.3 --set 'cylinder3.spool=[[0.0, 0.0]]'", false},
+      {"--set solver.t_end=0.3 --set crane.m4=1000 --compare-paper", true},
+  };
+  for (const auto& c : cases) {
+    SCOPED_TRACE(c.args);
+    const Outcome r = jibsim("run " + c.args + out);
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_EQ(r.out.find("reported") != std::string::npos, c.paper_table) << r.out;
+    EXPECT_EQ(r.out.find("calibrated") != std::string::npos, c.paper_table) << r.out;
+    for (const char* name : {"largest_sway ", "residual_sway_amplitude ", "peak_pressure1..3 ", "peak_force1..3 ",
+                             "dynamic_coefficient1..3 "})
+      EXPECT_NE(r.out.find(name), std::string::npos) << name << "\n" << r.out;
+  }
+
+  // the printed values are the summary's measures; an absent one is "-" with its reason
+  const Outcome r = jibsim("run --set solver.t_end=0.3 --set crane.m4=1000" + out);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const nlohmann::json summary = nlohmann::json::parse(read_text(dir_ / "out" / "summary.json"));
+  const nlohmann::json& m = summary.at("measures");
+  EXPECT_NE(r.out.find(fmt_measure(m.at("largest_sway"))), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find(fmt_measure(m.at("peak_force1"))), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find(fmt_measure(m.at("dynamic_coefficient2"))), std::string::npos) << r.out;
+  EXPECT_FALSE(m.contains("residual_sway_amplitude"));
+  EXPECT_TRUE(summary.at("measures_absent").contains("residual_sway_amplitude"));
+  EXPECT_NE(r.out.find("absent: cycle_time, residual_sway_amplitude"), std::string::npos) << r.out;
+
+  // valves that close give the residual sway a value
+  const std::string closing = "[[0.0, 0.0], [0.1, 1.0], [0.2, 1.0], [0.3, 0.0]]";
+  const Outcome c = jibsim("run --set solver.t_end=0.5 --set 'cylinder1.spool=" + closing +
+                           "' --set 'cylinder2.spool=" + closing + "' --set 'cylinder3.spool=" + closing + "'" + out);
+  ASSERT_EQ(c.code, 0) << c.err;
+  const nlohmann::json mc = nlohmann::json::parse(read_text(dir_ / "out" / "summary.json")).at("measures");
+  ASSERT_TRUE(mc.at("residual_sway_amplitude").is_number());
+  EXPECT_NE(c.out.find(fmt_measure(mc.at("residual_sway_amplitude"))), std::string::npos) << c.out;
+  EXPECT_EQ(c.out.find("absent: cycle_time"), std::string::npos) << c.out;
 }
 
 TEST_F(Cli, BadInputExitsThreeAndWritesNothing) {
