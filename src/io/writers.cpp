@@ -11,6 +11,7 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -150,7 +151,6 @@ ContentWriter trajectory_csv_writer(const std::vector<Sample>& samples) {
     const std::vector<Column>& cols = trajectory_columns();
     std::string out;
     out.reserve(kPiece + 64 * cols.size());
-    auto it = std::back_inserter(out);
 
     // header: the column names with their units, name[unit] (docs/MEASURES.md)
     for (std::size_t c = 0; c < cols.size(); ++c) {
@@ -159,12 +159,18 @@ ContentWriter trajectory_csv_writer(const std::vector<Sample>& samples) {
     }
     out += '\n';
 
-    // one row per sample, 10 significant digits; a non-finite value is an empty cell
+    // one row per sample, 10 significant digits (printf's %.10g, by std::to_chars into
+    // one buffer: fmt's format-string path was a third of a paper run's CPU time); a
+    // non-finite value is an empty cell
+    char digits[32];
     for (const Sample& s : samples) {
       for (std::size_t c = 0; c < cols.size(); ++c) {
         if (c) out += ',';
         const double v = cols[c].get(s);
-        if (std::isfinite(v)) fmt::format_to(it, "{:.10g}", v == 0.0 ? 0.0 : v);  // no "-0"
+        if (!std::isfinite(v)) continue;
+        const auto r = std::to_chars(digits, digits + sizeof digits, v == 0.0 ? 0.0 : v,  // no "-0"
+                                     std::chars_format::general, 10);
+        out.append(digits, r.ptr);
       }
       out += '\n';
       if (out.size() >= kPiece) emit(out), out.clear();
