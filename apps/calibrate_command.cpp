@@ -1,12 +1,13 @@
-// calibrate_command.cpp - `jibsim calibrate`: find the valve flows qmax of the
-// three cylinders that give target mean rates, and print them with the lines to
-// paste into a scenario file.
+// calibrate_command.cpp - `jibsim calibrate`: find the valve flows qmax of one to
+// three cylinders that give target mean rates (the others keep their flows), and
+// print them with the lines to paste into a scenario file when it converged.
 //
-// Each target belongs to one cylinder: alpha_dot or u1_dot to cylinder 1,
-// beta_dot or u2_dot to cylinder 2, u3_dot to cylinder 3. The targets are put in
-// cylinder order before jibsim::calibrate sees them.
+// Each target belongs to one cylinder (jibsim::rate_cylinder): alpha_dot or u1_dot
+// to cylinder 1, beta_dot or u2_dot to cylinder 2, u3_dot to cylinder 3. The
+// targets are put in cylinder order before jibsim::calibrate sees them.
+#include <algorithm>
 #include <array>
-#include <optional>
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -16,6 +17,7 @@
 #include "console.hpp"
 #include "jibsim/calibrate.hpp"
 #include "jibsim/error.hpp"
+#include "progress.hpp"
 
 namespace jibsim::cli {
 
@@ -23,17 +25,17 @@ namespace {
 
 constexpr double kLitresPerMinute = 1000.0 * 60.0;  // 1 m^3/s in L/min
 
+// the rates a target may name, with their units for people
 struct RateName {
   const char* name;
-  int cylinder;  // 0, 1, 2
   const char* unit;
 };
 constexpr std::array<RateName, 5> kRates{{
-    {"alpha_dot", 0, "rad/s"},
-    {"u1_dot", 0, "m/s"},
-    {"beta_dot", 1, "rad/s"},
-    {"u2_dot", 1, "m/s"},
-    {"u3_dot", 2, "m/s"},
+    {"alpha_dot", "rad/s"},
+    {"u1_dot", "m/s"},
+    {"beta_dot", "rad/s"},
+    {"u2_dot", "m/s"},
+    {"u3_dot", "m/s"},
 }};
 
 const RateName* find_rate(const std::string& name) {
@@ -42,35 +44,23 @@ const RateName* find_rate(const std::string& name) {
   return nullptr;
 }
 
-// "--target NAME=VALUE" x 3 into one target per cylinder, in cylinder order
-std::array<RateTarget, 3> parse_targets(const std::vector<std::string>& texts) {
-  if (texts.size() != 3) {
-    std::string given;
-    for (const std::string& t : texts) given += (given.empty() ? "" : " ") + t;
-    throw InputError("--target", "target", given,
-                     fmt::format("expected exactly three targets, one per cylinder (got {})",
-                                 texts.size()));
-  }
-  std::array<std::optional<RateTarget>, 3> by_cylinder;
+// "--target NAME=VALUE" (one to three) into targets in cylinder order; what they
+// mean (known rates, one per cylinder) is checked by jibsim::calibrate
+std::vector<RateTarget> parse_targets(const std::vector<std::string>& texts) {
+  std::vector<RateTarget> targets;
   for (const std::string& text : texts) {
-    // the syntax was checked by CLI11; here the meaning
+    // the syntax was checked by CLI11
     const auto eq = text.find('=');
     const std::string name = text.substr(0, eq);
     const std::string value_text = text.substr(eq + 1);
     double value = 0.0;
-    if (!parse_number(value_text, value))
-      throw InputError("--target", name, value_text, "expected a number");
-    const RateName* rate = find_rate(name);
-    if (!rate)
-      throw InputError("--target", name, value_text,
-                       "unknown rate (known: alpha_dot, beta_dot, u3_dot, u1_dot, u2_dot)");
-    if (by_cylinder[rate->cylinder])
-      throw InputError("--target", name, value_text,
-                       fmt::format("a second target for cylinder {}; give one per cylinder",
-                                   rate->cylinder + 1));
-    by_cylinder[rate->cylinder] = RateTarget{name, value};
+    if (!parse_number(value_text, value)) throw InputError("--target", name, value_text, "expected a number");
+    targets.push_back({name, value});
   }
-  return {*by_cylinder[0], *by_cylinder[1], *by_cylinder[2]};
+  std::stable_sort(targets.begin(), targets.end(), [](const RateTarget& a, const RateTarget& b) {
+    return rate_cylinder(a.rate) < rate_cylinder(b.rate);
+  });
+  return targets;
 }
 
 // "A:B" into the window; the form was checked by CLI11
@@ -97,7 +87,17 @@ int calibrate_command(const CalibrateOptions& options) {
   if (!options.targets.empty()) req.targets = parse_targets(options.targets);
   parse_window(options.window, req);
 
+  // the search, with a progress line on a terminal (the number of runs is not known
+  // ahead: Newton's iterations and their step halvings)
+  ProgressLine bar("calibrate");
+  if (bar.shown()) req.progress = [&bar](int simulations, int iterations, double largest_error) {
+    bar.update(simulations, 0, "runs", [&] {
+      return fmt::format("iteration {}, largest relative error {}", iterations + 1,
+                         std::isfinite(largest_error) ? fmt::format("{:.2e}", largest_error) : std::string("-"));
+    });
+  };
   const CalibrationResult result = calibrate(scenario, req);
+  bar.finish();
 
   // the achieved rates beside the targets
   fmt::print("jibsim calibrate: {}: mean rates over {}-{} s, {} after {} iterations ({} runs)\n",
@@ -106,29 +106,33 @@ int calibrate_command(const CalibrateOptions& options) {
              result.simulations);
   fmt::print("\n  {:<10}  {:<6}  {:>14}  {:>14}  {:>10}\n", "rate", "unit", "target", "achieved",
              "rel. error");
-  for (std::size_t k = 0; k < 3; ++k) {
+  std::array<bool, 3> calibrated{};
+  for (std::size_t k = 0; k < req.targets.size(); ++k) {
     const RateTarget& t = req.targets[k];
-    const double achieved = result.achieved[k];
-    const double rel = t.value != 0.0 ? (achieved - t.value) / t.value : achieved;
+    calibrated[rate_cylinder(t.rate)] = true;
+    const double achieved = k < result.achieved.size() ? result.achieved[k] : NAN;
+    const double rel = (achieved - t.value) / t.value;
     fmt::print("  {:<10}  {:<6}  {:>14.8g}  {:>14.8g}  {:>10.2e}\n", t.rate, unit_of(t.rate),
                t.value, achieved, rel);
   }
 
-  // the valve flows in SI and in L/min
+  // the valve flows in SI and in L/min; a cylinder without a target keeps its flow
   fmt::print("\n  {:<10}  {:>24}  {:>10}\n", "valve", "qmax [m^3/s]", "[L/min]");
   for (std::size_t k = 0; k < 3; ++k)
-    fmt::print("  cylinder{}   {:>24.17g}  {:>10.4f}\n", k + 1, result.qmax[k],
-               result.qmax[k] * kLitresPerMinute);
+    fmt::print("  cylinder{}   {:>24.17g}  {:>10.4f}{}\n", k + 1, result.qmax[k],
+               result.qmax[k] * kLitresPerMinute, calibrated[k] ? "" : "  (kept: no target)");
 
-  // the lines for the scenario file
-  fmt::print("\nlines to paste into the scenario:\n");
-  for (std::size_t k = 0; k < 3; ++k)
-    fmt::print("[cylinder{}]\nqmax = {:.17g}\n", k + 1, result.qmax[k]);
-
+  // not converged: the flows are no answer, and nothing is offered to paste
   if (!result.converged) {
-    print_stderr("jibsim: calibration did not converge: {}\n", result.message);
+    print_stderr("jibsim: calibration did not converge: {}; the flows above are the last iterate, "
+                 "not a calibration\n", result.message);
     return kExitEndedEarly;
   }
+
+  // the lines for the scenario file: the calibrated cylinders only
+  fmt::print("\nlines to paste into the scenario:\n");
+  for (std::size_t k = 0; k < 3; ++k)
+    if (calibrated[k]) fmt::print("[cylinder{}]\nqmax = {:.17g}\n", k + 1, result.qmax[k]);
   return kExitOk;
 }
 

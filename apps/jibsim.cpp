@@ -147,13 +147,15 @@ int main(int argc, char** argv) {
   CalibrateOptions cal;
   CLI::App* cal_app = app.add_subcommand(
       "calibrate",
-      "Find the three valve flows qmax so that the mean rates over the window\n"
-      "equal the targets (default: the paper's steady speeds).");
+      "Find the valve flows qmax so that the mean rates over the window equal the\n"
+      "targets (default: the paper's steady speeds); cylinders without a target keep\n"
+      "their flows.");
   add_scenario_options(*cal_app, cal.scenario_path, cal.overrides, "Scenario file (TOML, format_version = 1)",
                        "Override a key, e.g. --set crane.m4=400");
   cal_app
       ->add_option("--target", cal.targets,
-                   "A mean rate to match, one per cylinder; three replace the defaults\n"
+                   "A mean rate to match, at most one per cylinder (alpha_dot or u1_dot,\n"
+                   "beta_dot or u2_dot, u3_dot); one to three replace the defaults\n"
                    "alpha_dot=0.077 beta_dot=0.2 u3_dot=0.058 [rad/s, rad/s, m/s]")
       ->option_text("NAME=VALUE")
       ->allow_extra_args(false)

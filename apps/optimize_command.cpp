@@ -13,10 +13,7 @@
 #include "option_names.hpp"
 #include "stop_signals.hpp"
 
-#include <unistd.h>
-
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <csignal>
 #include <filesystem>
@@ -26,6 +23,7 @@
 
 #include "commands.hpp"
 #include "output_directory.hpp"
+#include "progress.hpp"
 #include "console.hpp"
 #include "jibsim/error.hpp"
 #include "io/external_program.hpp"
@@ -103,23 +101,6 @@ std::pair<std::string, std::string> sway_figure(const optimize::Result& r, const
   io::run_gnuplot(io::gnuplot_program(), tmp, "sway.gp", script);
   return {io::read_file_bytes(tmp / "sway.svg"), io::read_file_bytes(tmp / "sway.png")};
 }
-
-// a one-line progress display, redrawn at most every 0.1 s
-class Progress {
- public:
-  void update(long done, long total, double best) {
-    const auto now = std::chrono::steady_clock::now();
-    if (done < total && now - last_ < std::chrono::milliseconds(100)) return;
-    last_ = now;
-    const double elapsed = std::chrono::duration<double>(now - start_).count();
-    print_stderr("\roptimize: {}/{} evaluations, best {}, {:.1f} s ", done, total,
-               std::isfinite(best) ? fmt::format("{:.6g}", best) : std::string("(none feasible)"), elapsed);
-  }
-
- private:
-  std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
-  std::chrono::steady_clock::time_point last_{};
-};
 
 // the options given on the command line over the problem file's (docs/OPTIMIZE.md,
 // "Problem files"); a key the command line sets is no longer the file's
@@ -215,9 +196,12 @@ int optimize_command(const OptimizeOptions& o) {
   }
   const OutputDirectory out(o.output_dir);  // locked until the command ends
 
-  Progress bar;
-  const bool tty = ::isatty(STDERR_FILENO);
-  if (tty) opt.progress = [&bar](long done, long total, double best) { bar.update(done, total, best); };
+  ProgressLine bar("optimize");
+  if (bar.shown()) opt.progress = [&bar](long done, long total, double best) {
+    bar.update(done, total, "evaluations", [&] {
+      return "best " + (std::isfinite(best) ? fmt::format("{:.6g}", best) : std::string("(none feasible)"));
+    });
+  };
   const optimize::Result r = [&] {
     try {
       return optimize::run(base, opt);
@@ -225,7 +209,7 @@ int optimize_command(const OptimizeOptions& o) {
       throw file.attributed(e);
     }
   }();
-  if (tty) print_stderr("\n");
+  bar.finish();
 
   // the outputs as one set
   const fs::path dir = o.output_dir;

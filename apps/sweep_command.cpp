@@ -10,9 +10,6 @@
 #include "sweep_command.hpp"
 #include "stop_signals.hpp"
 
-#include <unistd.h>
-
-#include <chrono>
 #include <csignal>
 #include <fstream>
 #include <sstream>
@@ -21,6 +18,7 @@
 
 #include "commands.hpp"
 #include "output_directory.hpp"
+#include "progress.hpp"
 #include "console.hpp"
 #include "jibsim/error.hpp"
 #include "jibsim/io/scenario_toml.hpp"
@@ -44,30 +42,6 @@ CLI::Validator spec_check(Parse parse, const char* name) {
       },
       "", name);
 }
-
-// a progress bar on one terminal line, redrawn at most every 0.1 s
-class ProgressBar {
- public:
-  void update(long done, long total, long failed) {
-    const auto now = std::chrono::steady_clock::now();
-    if (done < total && now - last_ < std::chrono::milliseconds(100)) return;
-    last_ = now;
-    const double elapsed = std::chrono::duration<double>(now - start_).count();
-    if (first_done_ < 0) first_done_ = done - 1;
-    const double rate = elapsed > 0 ? (done - first_done_) / elapsed : 0.0;
-    const double eta = rate > 0 ? (total - done) / rate : 0.0;
-    constexpr int kWidth = 30;
-    const int filled = total > 0 ? static_cast<int>(kWidth * done / total) : kWidth;
-    print_stderr("\r[{:#<{}}{:<{}}] {}/{} cases, {} failed, {:.1f} cases/s, eta {:.0f} s ",
-               "", filled, "", kWidth - filled, done, total, failed, rate, eta);
-    if (done == total) print_stderr("\n");
-  }
-
- private:
-  std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
-  std::chrono::steady_clock::time_point last_{};
-  long first_done_ = -1;
-};
 
 }  // namespace
 
@@ -99,17 +73,18 @@ int sweep_command(const SweepOptions& o) {
   sweep::parse_shard(o.shard, run.shard_index, run.shard_count);
   run.threads = o.threads;
   run.stop_flag = StopSignals::flag();
-  ProgressBar bar;
-  if (::isatty(STDERR_FILENO)) run.progress = [&bar](long done, long total, long failed) {
-    bar.update(done, total, failed);
+  ProgressLine bar("sweep");
+  if (bar.shown()) run.progress = [&bar](long done, long total, long failed) {
+    bar.update(done, total, "cases", [&] { return fmt::format("{} failed", failed); });
   };
   const OutputDirectory out(o.output_dir);  // locked until the command ends
   const sweep::RunSummary s = sweep::run_sweep(d, o.output_dir, run);
+  bar.finish();
 
   if (!s.complete) {
     const int sig = StopSignals::exit_code() - 128;
     print_stderr(
-               "\njibsim: sweep interrupted: {} of {} cases of shard {} done; rerun the same "
+               "jibsim: sweep interrupted: {} of {} cases of shard {} done; rerun the same "
                "command to resume\n",
                s.resumed + s.ran, s.shard_cases, o.shard);
     return 128 + sig;

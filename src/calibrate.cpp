@@ -1,5 +1,5 @@
-// calibrate.cpp - Newton's method on the three valve flows, in log(Qmax), with a
-// forward-difference Jacobian of whole simulations.
+// calibrate.cpp - Newton's method on the valve flows of the calibrated cylinders, in
+// log(Qmax), with a forward-difference Jacobian of whole simulations.
 #include "jibsim/calibrate.hpp"
 
 #include <algorithm>
@@ -34,6 +34,13 @@ constexpr double kLogStep = 1e-5;
 
 }  // namespace
 
+int rate_cylinder(const std::string& rate) {
+  if (rate == "alpha_dot" || rate == "u1_dot") return 0;
+  if (rate == "beta_dot" || rate == "u2_dot") return 1;
+  if (rate == "u3_dot") return 2;
+  return -1;
+}
+
 double mean_rate(const Scenario& s, const std::string& rate, double t_a, double t_b) {
   const PositionFn pos = position_of(rate);
   if (!pos) throw InputError("calibrate", "target", rate, "unknown rate (alpha_dot, beta_dot, u3_dot, u1_dot, u2_dot)");
@@ -46,71 +53,89 @@ double mean_rate(const Scenario& s, const std::string& rate, double t_a, double 
 
 CalibrationResult calibrate(const Scenario& s, const CalibrationRequest& req) {
   // check the request before spending any simulation on it
+  const std::size_t n = req.targets.size();
+  if (n == 0 || n > 3)
+    throw InputError("calibrate", "target", std::to_string(n) + " targets",
+                     "expected one to three targets, at most one per cylinder");
+  std::array<bool, 3> taken{};
   for (const RateTarget& tg : req.targets) {
-    if (!position_of(tg.rate))
-      throw InputError("calibrate", "target", fmt::format("{}={}", tg.rate, tg.value),
-                       "unknown rate (alpha_dot, beta_dot, u3_dot, u1_dot, u2_dot)");
+    const std::string given = fmt::format("{}={}", tg.rate, tg.value);
+    const int cyl = rate_cylinder(tg.rate);
+    if (cyl < 0 || !position_of(tg.rate))
+      throw InputError("calibrate", "target", given, "unknown rate (alpha_dot, beta_dot, u3_dot, u1_dot, u2_dot)");
+    if (taken[cyl])
+      throw InputError("calibrate", "target", given,
+                       fmt::format("a second target for cylinder {}; give one per cylinder", cyl + 1));
+    taken[cyl] = true;
     if (!std::isfinite(tg.value) || tg.value == 0.0)
-      throw InputError("calibrate", "target", fmt::format("{}={}", tg.rate, tg.value), "the rate must be finite and non-zero");
+      throw InputError("calibrate", "target", given, "the rate must be finite and non-zero");
   }
   if (!(req.window_start >= 0.0 && req.window_end > req.window_start))
     throw InputError("calibrate", "window", fmt::format("{}:{}", req.window_start, req.window_end),
                      "needs 0 <= start < end");
 
+  // the unknowns: log(qmax) of the targets' cylinders, in the targets' order
   CalibrationResult out;
-  Eigen::Vector3d x;  // log(qmax)
-  for (int i = 0; i < 3; ++i) x[i] = std::log(s.crane.cylinders[i].qmax);
-
-  // the coordinate of each target, looked up once
-  std::array<PositionFn, 3> positions{};
-  for (int k = 0; k < 3; ++k) positions[k] = position_of(req.targets[k].rate);
+  std::vector<int> cylinder(n);
+  std::vector<PositionFn> positions(n);
+  Eigen::VectorXd x(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    cylinder[k] = rate_cylinder(req.targets[k].rate);
+    positions[k] = position_of(req.targets[k].rate);
+    x[k] = std::log(s.crane.cylinders[cylinder[k]].qmax);
+  }
   const TimeWindow window{req.window_start, req.window_end};
+  double largest_error = std::numeric_limits<double>::quiet_NaN();  // of the accepted point
 
-  // residuals: relative deviations of the three mean rates from their targets
-  auto residual = [&](const Eigen::Vector3d& lx, std::array<double, 3>* achieved) {
+  // residuals: relative deviations of the mean rates from their targets
+  auto residual = [&](const Eigen::VectorXd& lx, std::vector<double>* achieved) {
     Scenario run = s;
-    for (int i = 0; i < 3; ++i) run.crane.cylinders[i].qmax = std::exp(lx[i]);
+    for (std::size_t k = 0; k < n; ++k) run.crane.cylinders[cylinder[k]].qmax = std::exp(lx[k]);
     run.solver.t_end = req.window_end;
     run.solver.output_dt = std::min(run.solver.output_dt, req.window_end - req.window_start);
     const SimulationResult r = simulate(run, {.sample_loads = false, .energy_account = false});
     ++out.simulations;
-    Eigen::Vector3d res;
-    for (int k = 0; k < 3; ++k) {
+    Eigen::VectorXd res(n);
+    if (achieved) achieved->assign(n, 0.0);
+    for (std::size_t k = 0; k < n; ++k) {
       const double rate = r.status.ok() ? window_rate(r.samples, positions[k], window)
                                         : std::numeric_limits<double>::quiet_NaN();
       if (achieved) (*achieved)[k] = rate;
       res[k] = rate / req.targets[k].value - 1.0;
     }
+    if (req.progress) req.progress(out.simulations, out.iterations, largest_error);
     return res;
   };
 
-  Eigen::Vector3d r = residual(x, &out.achieved);
+  Eigen::VectorXd r = residual(x, &out.achieved);
   for (out.iterations = 0; out.iterations < req.max_iterations; ++out.iterations) {
     if (!r.allFinite()) {
       out.message = "a calibration run failed or did not reach the window";
       break;
     }
-    if (r.cwiseAbs().maxCoeff() <= req.rel_tol) {
+    largest_error = r.cwiseAbs().maxCoeff();
+    if (largest_error <= req.rel_tol) {
       out.converged = true;
       break;
     }
     // forward-difference Jacobian of the residuals in log(qmax)
-    Eigen::Matrix3d J;
-    for (int j = 0; j < 3; ++j) {
-      Eigen::Vector3d xp = x;
+    Eigen::MatrixXd J(n, n);
+    for (std::size_t j = 0; j < n; ++j) {
+      Eigen::VectorXd xp = x;
       xp[j] += kLogStep;
       J.col(j) = (residual(xp, nullptr) - r) / kLogStep;
     }
-    Eigen::Vector3d step = J.fullPivLu().solve(-r);
-    if (!step.allFinite()) {
+    const Eigen::FullPivLU<Eigen::MatrixXd> lu(J);
+    Eigen::VectorXd step = lu.solve(-r);
+    if (lu.rank() < static_cast<Eigen::Index>(n) || !step.allFinite()) {
       out.message = "the rates do not depend on the valve flows (singular Jacobian)";
       break;
     }
     // damped step: halve until the residual falls, at most a factor e per iteration
     const double cap = step.cwiseAbs().maxCoeff();
     if (cap > 1.0) step /= cap;
-    std::array<double, 3> ach{};
-    Eigen::Vector3d x_new = x + step, r_new = residual(x_new, &ach);
+    std::vector<double> ach;
+    Eigen::VectorXd x_new = x + step, r_new = residual(x_new, &ach);
     for (int h = 0; h < 8 && !(r_new.allFinite() && r_new.norm() < r.norm()); ++h) {
       step *= 0.5;
       x_new = x + step;
@@ -118,7 +143,8 @@ CalibrationResult calibrate(const Scenario& s, const CalibrationRequest& req) {
     }
     x = x_new, r = r_new, out.achieved = ach;
   }
-  for (int i = 0; i < 3; ++i) out.qmax[i] = std::exp(x[i]);
+  for (int i = 0; i < 3; ++i) out.qmax[i] = s.crane.cylinders[i].qmax;
+  for (std::size_t k = 0; k < n; ++k) out.qmax[cylinder[k]] = std::exp(x[k]);
   if (out.converged)
     out.message = fmt::format("converged in {} iterations ({} simulations)", out.iterations, out.simulations);
   else if (out.message.empty())

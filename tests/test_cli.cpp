@@ -196,11 +196,52 @@ TEST_F(Cli, CalibrateRefusesBadTargets) {
   EXPECT_EQ(r.code, 3) << r.err;
   EXPECT_NE(r.err.find("foo_dot"), std::string::npos) << r.err;
 
-  r = jibsim("calibrate --target alpha_dot=0.077");
+  // two targets for cylinder 1: the message names the flag and the second one
+  r = jibsim("calibrate --target alpha_dot=0.077 --target u1_dot=0.1");
   EXPECT_EQ(r.code, 3) << r.err;
+  EXPECT_NE(r.err.find("--target"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("cylinder 1"), std::string::npos) << r.err;
 
   r = jibsim("calibrate --window 0.4:0.2");
   EXPECT_EQ(r.code, 3) << r.err;
+}
+
+TEST_F(Cli, CalibrateASubsetOfTheCylinders) {
+  // one target: cylinder 1 calibrated and pasted, the others kept and not pasted
+  Outcome r = jibsim("calibrate --target alpha_dot=0.06");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("converged"), std::string::npos) << r.out;
+  const auto paste = r.out.find("lines to paste");
+  ASSERT_NE(paste, std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("[cylinder1]", paste), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find("[cylinder2]", paste), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find("[cylinder3]", paste), std::string::npos) << r.out;
+  // the kept flows are the scenario's, to every digit
+  EXPECT_NE(r.out.find("0.0003012353741443583"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("0.00010559677575293606"), std::string::npos) << r.out;
+  int kept = 0;
+  for (auto at = r.out.find("(kept: no target)"); at != std::string::npos; at = r.out.find("(kept: no target)", at + 1))
+    ++kept;
+  EXPECT_EQ(kept, 2) << r.out;
+  // no terminal: no progress line
+  EXPECT_EQ(r.err.find("calibrate:"), std::string::npos) << r.err;
+
+  // two targets given out of cylinder order
+  r = jibsim("calibrate --target u3_dot=0.05 --target alpha_dot=0.07");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("[cylinder1]"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("[cylinder3]"), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find("[cylinder2]"), std::string::npos) << r.out;
+}
+
+TEST_F(Cli, CalibrateThatDoesNotConvergeOffersNothingToPaste) {
+  // the telescope's valve stays shut: no flow gives it a rate
+  const Outcome r = jibsim("calibrate --target u3_dot=0.058 --set 'cylinder3.spool=[[0.0, 0.0]]'");
+  EXPECT_EQ(r.code, 4) << r.err;
+  EXPECT_NE(r.out.find("NOT converged"), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find("lines to paste"), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find("qmax = "), std::string::npos) << r.out;
+  EXPECT_NE(r.err.find("did not converge"), std::string::npos) << r.err;
 }
 
 TEST_F(Cli, InterruptedRunExits130AndWritesNothing) {

@@ -9,6 +9,7 @@
 
 #include "evaluate.hpp"
 #include "jibsim/calibrate.hpp"
+#include "jibsim/error.hpp"
 #include "jibsim/dynamics.hpp"
 #include "jibsim/linkage.hpp"
 #include "jibsim/measures.hpp"
@@ -209,6 +210,53 @@ TEST(Simulate, CalibrationReproducesTheEmbeddedFlows) {
     ASSERT_TRUE(cal.converged) << cal.message;
     for (int i = 0; i < 3; ++i)
       EXPECT_NEAR(cal.qmax[i], Scenario{}.crane.cylinders[i].qmax, 1e-3 * Scenario{}.crane.cylinders[i].qmax);
+  }
+}
+
+TEST(Simulate, CalibrationOfOneCylinderKeepsTheOthersFlows) {
+  // cylinder 1 alone, from a flow 30 % off: the embedded flow back, the other two
+  // untouched (bit for bit), the rate met
+  Scenario off;
+  off.crane.cylinders[0].qmax *= 1.3;
+  off.crane.cylinders[2].qmax *= 0.8;  // not calibrated: must stay as given
+  CalibrationRequest req;
+  req.targets = {{"alpha_dot", 0.077}};
+  int calls = 0;
+  req.progress = [&calls](int simulations, int, double) { EXPECT_EQ(simulations, ++calls); };
+  const CalibrationResult cal = calibrate(off, req);
+  ASSERT_TRUE(cal.converged) << cal.message;
+  EXPECT_EQ(calls, cal.simulations);
+  ASSERT_EQ(cal.achieved.size(), 1u);
+  EXPECT_NEAR(cal.achieved[0], 0.077, 1e-6 * 0.077);
+  EXPECT_EQ(cal.qmax[1], off.crane.cylinders[1].qmax);
+  EXPECT_EQ(cal.qmax[2], off.crane.cylinders[2].qmax);
+  // the rate of alpha depends a little on the telescope's flow: not the embedded
+  // value exactly, but within the 0.1 % of the three-cylinder calibration
+  EXPECT_NEAR(cal.qmax[0], Scenario{}.crane.cylinders[0].qmax, 1e-2 * Scenario{}.crane.cylinders[0].qmax);
+  EXPECT_NE(cal.qmax[0], off.crane.cylinders[0].qmax);
+}
+
+TEST(Simulate, CalibrationOfAShutValveFailsFastAsSingular) {
+  // a valve that never opens: its rate does not depend on its flow
+  Scenario s;
+  s.crane.cylinders[2].spool = SpoolSchedule{{{0.0, 0.0}}};
+  CalibrationRequest req;
+  req.targets = {{"u3_dot", 0.058}};
+  const CalibrationResult cal = calibrate(s, req);
+  EXPECT_FALSE(cal.converged);
+  EXPECT_NE(cal.message.find("singular"), std::string::npos) << cal.message;
+  EXPECT_LE(cal.simulations, 3);
+}
+
+TEST(Simulate, CalibrationRefusesTargetsThatAreNotOnePerCylinder) {
+  CalibrationRequest req;
+  for (const std::vector<RateTarget>& bad : std::vector<std::vector<RateTarget>>{
+           {},
+           {{"alpha_dot", 0.077}, {"u1_dot", 0.1}},
+           {{"alpha_dot", 0.077}, {"beta_dot", 0.2}, {"u3_dot", 0.058}, {"u2_dot", 0.1}},
+           {{"nu_dot", 0.1}}}) {
+    req.targets = bad;
+    EXPECT_THROW(calibrate(Scenario{}, req), InputError) << bad.size();
   }
 }
 
