@@ -29,6 +29,13 @@ using jibsim::test::Outcome;
 using jibsim::test::quoted;
 using jibsim::test::read_text;
 
+// a measure as the run prints it: 4 significant digits
+std::string fmt_measure(const nlohmann::json& v) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.4g", v.get<double>());
+  return text;
+}
+
 // a fresh directory per test, and the tool run in it
 class Cli : public jibsim::test::DirectoryTest {
  protected:
@@ -100,6 +107,55 @@ TEST_F(Cli, RunWritesTrajectoryAndSummary) {
   EXPECT_EQ(entries, 2);
 }
 
+// the run's measures for any scenario; the paper's table for the paper's case (the
+// embedded scenario, the shipped file, other solver settings) or with --compare-paper
+TEST_F(Cli, RunPrintsItsMeasuresAndThePapersTableOnlyForThePapersCase) {
+  const std::string out = " -o " + quoted((dir_ / "out").string());
+  const std::string paper_file = quoted(std::string(JIBSIM_SOURCE_DIR) + "/scenarios/paper2020.toml");
+  const struct {
+    std::string args;
+    bool paper_table;
+  } cases[] = {
+      {"--set solver.t_end=0.3", true},
+      {paper_file + " --set solver.t_end=0.3 --set solver.rtol=1e-7", true},
+      {"--set solver.t_end=0.3 --set crane.m4=1000", false},
+      {"--set solver.t_end=0.3 --set 'cylinder3.spool=[[0.0, 0.0]]'", false},
+      {"--set solver.t_end=0.3 --set crane.m4=1000 --compare-paper", true},
+  };
+  for (const auto& c : cases) {
+    SCOPED_TRACE(c.args);
+    const Outcome r = jibsim("run " + c.args + out);
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_EQ(r.out.find("reported") != std::string::npos, c.paper_table) << r.out;
+    EXPECT_EQ(r.out.find("calibrated") != std::string::npos, c.paper_table) << r.out;
+    for (const char* name : {"largest_sway ", "residual_sway_amplitude ", "peak_pressure1..3 ", "peak_force1..3 ",
+                             "dynamic_coefficient1..3 "})
+      EXPECT_NE(r.out.find(name), std::string::npos) << name << "\n" << r.out;
+  }
+
+  // the printed values are the summary's measures; an absent one is "-" with its reason
+  const Outcome r = jibsim("run --set solver.t_end=0.3 --set crane.m4=1000" + out);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const nlohmann::json summary = nlohmann::json::parse(read_text(dir_ / "out" / "summary.json"));
+  const nlohmann::json& m = summary.at("measures");
+  EXPECT_NE(r.out.find(fmt_measure(m.at("largest_sway"))), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find(fmt_measure(m.at("peak_force1"))), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find(fmt_measure(m.at("dynamic_coefficient2"))), std::string::npos) << r.out;
+  EXPECT_FALSE(m.contains("residual_sway_amplitude"));
+  EXPECT_TRUE(summary.at("measures_absent").contains("residual_sway_amplitude"));
+  EXPECT_NE(r.out.find("absent: cycle_time, residual_sway_amplitude"), std::string::npos) << r.out;
+
+  // valves that close give the residual sway a value
+  const std::string closing = "[[0.0, 0.0], [0.1, 1.0], [0.2, 1.0], [0.3, 0.0]]";
+  const Outcome c = jibsim("run --set solver.t_end=0.5 --set 'cylinder1.spool=" + closing +
+                           "' --set 'cylinder2.spool=" + closing + "' --set 'cylinder3.spool=" + closing + "'" + out);
+  ASSERT_EQ(c.code, 0) << c.err;
+  const nlohmann::json mc = nlohmann::json::parse(read_text(dir_ / "out" / "summary.json")).at("measures");
+  ASSERT_TRUE(mc.at("residual_sway_amplitude").is_number());
+  EXPECT_NE(c.out.find(fmt_measure(mc.at("residual_sway_amplitude"))), std::string::npos) << c.out;
+  EXPECT_EQ(c.out.find("absent: cycle_time"), std::string::npos) << c.out;
+}
+
 TEST_F(Cli, BadInputExitsThreeAndWritesNothing) {
   const fs::path out = dir_ / "out";
   const struct {
@@ -140,11 +196,52 @@ TEST_F(Cli, CalibrateRefusesBadTargets) {
   EXPECT_EQ(r.code, 3) << r.err;
   EXPECT_NE(r.err.find("foo_dot"), std::string::npos) << r.err;
 
-  r = jibsim("calibrate --target alpha_dot=0.077");
+  // two targets for cylinder 1: the message names the flag and the second one
+  r = jibsim("calibrate --target alpha_dot=0.077 --target u1_dot=0.1");
   EXPECT_EQ(r.code, 3) << r.err;
+  EXPECT_NE(r.err.find("--target"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("cylinder 1"), std::string::npos) << r.err;
 
   r = jibsim("calibrate --window 0.4:0.2");
   EXPECT_EQ(r.code, 3) << r.err;
+}
+
+TEST_F(Cli, CalibrateASubsetOfTheCylinders) {
+  // one target: cylinder 1 calibrated and pasted, the others kept and not pasted
+  Outcome r = jibsim("calibrate --target alpha_dot=0.06");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("converged"), std::string::npos) << r.out;
+  const auto paste = r.out.find("lines to paste");
+  ASSERT_NE(paste, std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("[cylinder1]", paste), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find("[cylinder2]", paste), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find("[cylinder3]", paste), std::string::npos) << r.out;
+  // the kept flows are the scenario's, to every digit
+  EXPECT_NE(r.out.find("0.0003012353741443583"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("0.00010559677575293606"), std::string::npos) << r.out;
+  int kept = 0;
+  for (auto at = r.out.find("(kept: no target)"); at != std::string::npos; at = r.out.find("(kept: no target)", at + 1))
+    ++kept;
+  EXPECT_EQ(kept, 2) << r.out;
+  // no terminal: no progress line
+  EXPECT_EQ(r.err.find("calibrate:"), std::string::npos) << r.err;
+
+  // two targets given out of cylinder order
+  r = jibsim("calibrate --target u3_dot=0.05 --target alpha_dot=0.07");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("[cylinder1]"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("[cylinder3]"), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find("[cylinder2]"), std::string::npos) << r.out;
+}
+
+TEST_F(Cli, CalibrateThatDoesNotConvergeOffersNothingToPaste) {
+  // the telescope's valve stays shut: no flow gives it a rate
+  const Outcome r = jibsim("calibrate --target u3_dot=0.058 --set 'cylinder3.spool=[[0.0, 0.0]]'");
+  EXPECT_EQ(r.code, 4) << r.err;
+  EXPECT_NE(r.out.find("NOT converged"), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find("lines to paste"), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find("qmax = "), std::string::npos) << r.out;
+  EXPECT_NE(r.err.find("did not converge"), std::string::npos) << r.err;
 }
 
 TEST_F(Cli, InterruptedRunExits130AndWritesNothing) {

@@ -437,17 +437,17 @@ TEST_F(MeasuresCli, RunSweepStudyAndOptimiserReportTheSameMeasuresOfOneRun) {
     const std::string name = head[k].substr(0, head[k].find('['));
     if (measure_index(name) < 0) continue;
     // absent in both (an empty field, and in measures_absent with its reason), or equal
+    ASSERT_EQ(summary["measures"].contains(name), !fields[k].empty()) << name;
     if (fields[k].empty()) {
       EXPECT_TRUE(summary["measures_absent"].contains(name)) << name;
       continue;
     }
-    ASSERT_TRUE(summary["measures"].contains(name)) << name;
     double v = kNaN;
     ASSERT_TRUE(io::parse_double(fields[k], v)) << name << " = '" << fields[k] << "'";
     EXPECT_EQ(v, summary["measures"][name].get<double>()) << name;
     ++in_sweep;
   }
-  EXPECT_GT(in_sweep, 30);
+  EXPECT_GT(in_sweep, 80);
 }
 
 }  // namespace
