@@ -181,6 +181,7 @@ void validate(const Scenario& s, const std::string& source) {
     ck.positive(t + ".dead_volume_b", cy.dead_volume_b);
     ck.positive(t + ".relief_pressure_a", cy.relief_pressure_a);
     ck.positive(t + ".relief_pressure_b", cy.relief_pressure_b);
+    ck.positive(t + ".pressure_limit", cy.pressure_limit);
     ck.non_negative(t + ".leakage", cy.leakage);
     ck.non_negative(t + ".spool_time_constant", cy.spool_time_constant);
     ck.non_negative(t + ".viscous_friction", cy.viscous_friction);
@@ -277,8 +278,9 @@ void validate(const Scenario& s, const std::string& source) {
                                    i + 1, i == 1 ? "equal to initial.alpha_dot" : "0"));
   }
 
-  if (h.compressible()) {
-    // the start must lie inside every stroke
+  {
+    // the start must lie inside every stroke (one set of keys for every model: the
+    // compressible model's end stops and the charts' working range)
     const double u0[3] = {cylinder1_kinematics(g, x.alpha).U1,
                           cylinder2_kinematics(g, x.beta - x.alpha).U2, x.u3};
     for (int i = 0; i < 3; ++i) {

@@ -92,15 +92,23 @@ struct Cylinder {
   /// `reverse_area` is 0 [-]: for an extending cylinder A_B = ratio * area, for a
   /// retracting one A_A = area / ratio (default 0.5: a 2:1 cylinder).
   double rod_area_ratio = 0.5;
-  /// U_i at x = 0, the fully retracted rod [m]; used only when `stroke` > 0.
+  /// U_i at x = 0, the fully retracted rod: the shortest length [m]; used only when
+  /// `stroke` > 0. The stroke keys are one set for every model: the compressible
+  /// model's end stops and the working range of the charts (docs/CHARTS.md);
+  /// `chamber_geometry` resolves them.
   double retracted_length = 0.0;
-  /// Stroke [m]; 0 derives both from the start length U_i(0): retracted_length =
-  /// U_i(0) / 2, stroke = 1.5 U_i(0), so the run starts a third of the way out.
+  /// Stroke [m]: the longest length is retracted_length + stroke; 0 derives both
+  /// from the start length U_i(0): retracted_length = U_i(0) / 2, stroke = 1.5 U_i(0),
+  /// so the run starts a third of the way out.
   double stroke = 0.0;
   double dead_volume_a = 5e-4;  ///< V_A0, cap-side volume at x = 0, with hoses and ports [m^3]
   double dead_volume_b = 5e-4;  ///< V_B0, rod-side volume at x = stroke, with hoses [m^3]
   double relief_pressure_a = 25e6;  ///< setting of the cap-side relief valve [Pa]
   double relief_pressure_b = 25e6;  ///< setting of the rod-side relief valve [Pa]
+  /// Largest |working pressure| the cylinder may hold statically, the rating of the
+  /// load charts (docs/CHARTS.md) [Pa]; the default is the paper's P_n = 20 MPa: its
+  /// drive cannot hold more than its supply. Used by the charts under either model.
+  double pressure_limit = 20e6;
   double leakage = 0.0;     ///< internal leakage A -> B per pressure difference [m^3/(s Pa)]
   double spool_time_constant = 0.0;  ///< first-order lag of the spool, 0 = none [s]
   double viscous_friction = 0.0;     ///< c_v, friction per rod speed [N s/m]

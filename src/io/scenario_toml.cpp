@@ -148,6 +148,7 @@ std::vector<Binding> bindings(Scenario& s) {
     b.push_back({t, "dead_volume_b", &cyl.dead_volume_b});
     b.push_back({t, "relief_pressure_a", &cyl.relief_pressure_a});
     b.push_back({t, "relief_pressure_b", &cyl.relief_pressure_b});
+    b.push_back({t, "pressure_limit", &cyl.pressure_limit});
     b.push_back({t, "leakage", &cyl.leakage});
     b.push_back({t, "spool_time_constant", &cyl.spool_time_constant});
     b.push_back({t, "viscous_friction", &cyl.viscous_friction});
