@@ -47,6 +47,9 @@ struct CalibrateOptions {
 };
 int calibrate_command(const CalibrateOptions& options);
 
+/// The name messages give the scenario at `path`: the path, or "<embedded paper2020>".
+std::string scenario_source(const std::string& path);
+
 /// The scenario file at `path` with the overrides, or the embedded paper scenario
 /// when `path` is empty. Throws InputError.
 Scenario load_scenario(const std::string& path, const std::vector<std::string>& overrides);

@@ -19,6 +19,7 @@
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
+#include "chart_command.hpp"
 #include "commands.hpp"
 #include "console.hpp"
 #include "jibsim/error.hpp"
@@ -32,9 +33,11 @@
 
 namespace jibsim::cli {
 
+std::string scenario_source(const std::string& path) { return path.empty() ? "<embedded paper2020>" : path; }
+
 Scenario load_scenario(const std::string& path, const std::vector<std::string>& overrides) {
   if (path.empty())
-    return io::parse_scenario(io::embedded_paper_toml(), "<embedded paper2020>", overrides);
+    return io::parse_scenario(io::embedded_paper_toml(), scenario_source(path), overrides);
   return io::load_scenario_file(path, overrides);
 }
 
@@ -167,6 +170,8 @@ int main(int argc, char** argv) {
   add_study_command(app, study);
   OptimizeCommand optimize;  // `optimize` (optimize_command.cpp)
   add_optimize_command(app, optimize);
+  ChartCommands chart;  // `chart load`, `chart levers` (chart_command.cpp)
+  add_chart_commands(app, chart);
 
   int code = kExitUsage;
   try {
@@ -186,6 +191,7 @@ int main(int argc, char** argv) {
     else if (report.parsed()) code = report.run();
     else if (study.parsed()) code = study.run();
     else if (optimize.parsed()) code = optimize.run();
+    else if (chart.parsed()) code = chart.run();
   } catch (const jibsim::Interrupted& e) {
     print_stderr("jibsim: interrupted: {}; temporaries removed\n", e.what());
     code = StopSignals::exit_code();

@@ -15,7 +15,7 @@ struct OptionName {
 };
 
 // every option a library call refuses by key, with the flag that sets it
-constexpr std::array<OptionName, 21> kOptionNames{{
+constexpr std::array<OptionName, 26> kOptionNames{{
     {"optimize", "vary", "--vary"},
     {"optimize", "fix", "--fix"},
     {"optimize", "objective", "--objective"},
@@ -37,6 +37,11 @@ constexpr std::array<OptionName, 21> kOptionNames{{
     {"sweep", "shard", "--shard"},
     {"calibrate", "target", "--target"},
     {"calibrate", "window", "--window"},
+    {"chart", "alpha_points", "--alpha-points"},
+    {"chart", "gamma_points", "--gamma-points"},
+    {"chart", "u3_points", "--u3-points"},
+    {"chart", "pose", "--pose"},
+    {"chart", "points", "--points"},
 }};
 
 }  // namespace

@@ -14,6 +14,8 @@
 //                  Jacobian
 //   ClosedValveSwing  all spools [[0, 0]], cargo released at nu = 0.3 rad, 10 s
 //   SweepThroughput   16 paper-size cases through sweep::run_sweep on 1 and 2 threads
+//   LoadChart      the default load chart of the paper's crane (charts.hpp: 41 x 41 x 5
+//                  poses, two holding_forces each), target under 1 s
 // Counters: steps, rhs_evals and jac_evals per run, sim_s_per_wall_s (simulated
 // seconds per wall second), allocs_per_rhs / allocs_per_run (operator new calls,
 // counted by the replaced global operator new below; C allocations inside
@@ -29,6 +31,7 @@
 #include <string>
 
 #include "evaluate.hpp"
+#include "jibsim/charts.hpp"
 #include "jibsim/io/scenario_toml.hpp"
 #include "jibsim/simulate.hpp"
 #include "jibsim/simulator.hpp"
@@ -252,6 +255,20 @@ void BM_SweepThroughput(benchmark::State& state) {
       benchmark::Counter(kCases * 10.0, benchmark::Counter::kIsIterationInvariantRate);
 }
 BENCHMARK(BM_SweepThroughput)->ArgName("threads")->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// the default load chart of the paper's crane: every pose's statics and the envelopes
+void BM_LoadChart(benchmark::State& state) {
+  const Scenario s = paper_scenario();
+  std::size_t poses = 0;
+  for (auto _ : state) {
+    const LoadChart chart = load_chart(s, ChartGrid{}, "bench");
+    poses = chart.poses.size();
+    benchmark::DoNotOptimize(chart.curves.data());
+  }
+  state.counters["poses"] = double(poses);
+}
+BENCHMARK(BM_LoadChart)->Unit(benchmark::kMillisecond);
+
 
 }  // namespace
 

@@ -25,6 +25,7 @@
 
 // the studies built on runs
 #include "jibsim/calibrate.hpp"
+#include "jibsim/charts.hpp"
 #include "jibsim/optimize.hpp"
 #include "jibsim/study.hpp"
 #include "jibsim/sweep.hpp"

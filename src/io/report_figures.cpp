@@ -17,11 +17,6 @@
 
 namespace jibsim::io {
 
-namespace {
-
-// ---------------------------------------------------------------------------------------
-// the script
-
 // text for a single-quoted gnuplot string: quotes doubled, control characters dropped
 std::string gp_quote(const std::string& text) {
   std::string out = "'";
@@ -39,7 +34,7 @@ std::string gp_quote(const std::string& text) {
 std::string gp_number(double v) { return std::isfinite(v) ? fmt::format("{:.9g}", v) : "NaN"; }
 
 // the settings every figure shares; they come back after each `reset`
-const char* kCommonSettings = R"gp(set encoding utf8
+const char* const kCommonSettings = R"gp(set encoding utf8
 set style line 100 lc rgb '#c4c4c4' lw 1 dt 1
 set grid xtics ytics back ls 100
 set border lw 1.2
@@ -60,6 +55,11 @@ set mxtics
 set mytics
 set format y '%g'
 )gp";
+
+namespace {
+
+// ---------------------------------------------------------------------------------------
+// the script
 
 // the plot command of one figure, its data in the datablock `block`
 std::string plot_command(const FigureSpec& f, const std::string& block, std::size_t points) {

@@ -28,6 +28,14 @@ constexpr int kPngHeight = 625;
 constexpr int kSvgWidth = 800;  ///< size of the SVG figures [SVG user units]
 constexpr int kSvgHeight = 500;
 
+/// Text for a single-quoted gnuplot string: quotes doubled, control characters dropped.
+std::string gp_quote(const std::string& text);
+/// A gnuplot number, "NaN" (a gap in a curve) when not finite.
+std::string gp_number(double v);
+/// The settings every figure of jibsim shares (grid, key, line types); a script
+/// repeats them after each `reset`.
+extern const char* const kCommonSettings;
+
 /// One curve of a figure: a CSV column, its legend text, and the factor from SI to
 /// the unit on the axis (1e-6 for MPa).
 struct SeriesSpec {

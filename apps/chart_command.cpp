@@ -1,0 +1,131 @@
+// chart_command.cpp - `jibsim chart load` and `jibsim chart levers`: load the scenario,
+// compute the chart (jibsim/charts.hpp), write its CSV tables and SVG figure as one
+// atomic set in a locked output directory, and print the main numbers.
+//
+// Exit codes: 0 written, 2 usage, 3 bad input (scenario, a grid below 2 points, a
+// --pose outside the working range, the output directory, gnuplot missing).
+#include "chart_command.hpp"
+
+#include <chrono>
+#include <filesystem>
+
+#include <fmt/format.h>
+
+#include "commands.hpp"
+#include "io/chart_output.hpp"
+#include "io/file_set.hpp"
+#include "jibsim/error.hpp"
+#include "output_directory.hpp"
+#include "stop_signals.hpp"
+
+namespace jibsim::cli {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+// "ALPHA:BETA:U3" as a pose inside the working range; InputError("chart", "pose") else
+PoseCapacity given_pose(const Scenario& s, const std::string& text) {
+  double v[3];
+  std::size_t from = 0;
+  for (int k = 0; k < 3; ++k) {
+    const std::size_t colon = k < 2 ? text.find(':', from) : text.size();
+    if (colon == std::string::npos || !parse_number(text.substr(from, colon - from), v[k]))
+      throw InputError("chart", "pose", text, "expected ALPHA:BETA:U3 in rad, rad and m, e.g. -0.3:-1.2:1");
+    from = colon + 1;
+  }
+  const std::string why = outside_working_range(s, v[0], v[1], v[2]);
+  if (!why.empty()) throw InputError("chart", "pose", text, "outside the working range: " + why);
+  return pose_capacity(s, v[0], v[1], v[2]);
+}
+
+std::string source_of(const ChartOptions& o) { return scenario_source(o.scenario_path); }
+
+}  // namespace
+
+int chart_load_command(const ChartOptions& o) {
+  StopSignals signals;  // SIGINT / SIGTERM: nothing written
+  const Scenario s = load_scenario(o.scenario_path, o.overrides);
+  const auto t0 = std::chrono::steady_clock::now();
+  const LoadChart chart = load_chart(s, o.grid, source_of(o));
+  std::vector<PoseCapacity> given;
+  for (const std::string& p : o.poses) given.push_back(given_pose(s, p));
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+
+  // the files, all or none
+  const OutputDirectory out(o.output_dir);  // locked until the command ends
+  const fs::path d(o.output_dir);
+  std::vector<io::OutputFile> files{
+      {(d / "load_grid.csv").string(), io::pose_capacity_csv(chart.poses)},
+      {(d / "load_chart.csv").string(), io::load_chart_csv(chart)},
+      {(d / "load_chart.svg").string(),
+       io::load_chart_svg(chart, "load chart — scenario " + s.name, "", o.output_dir)},
+  };
+  if (!given.empty()) files.push_back({(d / "load_poses.csv").string(), io::pose_capacity_csv(given)});
+  io::write_files_atomically(files);
+
+  // the main numbers for people
+  const WorkingRange& r = chart.range;
+  const PoseCapacity start = pose_capacity(s, s.initial.alpha, s.initial.beta, s.initial.u3);
+  fmt::print("working range: alpha {:.4f} to {:.4f} rad, beta - alpha {:.4f} to {:.4f} rad, u3 {:.4f} to {:.4f} m\n",
+             r.alpha.lo, r.alpha.hi, r.gamma.lo, r.gamma.hi, r.u3.lo, r.u3.hi);
+  fmt::print("{} poses in {:.3f} s; at the start pose: capacity {} kg at outreach {} m, limited by cylinder {}\n",
+             chart.poses.size(), seconds, short_number(start.capacity), short_number(start.outreach),
+             start.limiting + 1);
+  for (const PoseCapacity& p : given)
+    fmt::print("pose {:.4g}:{:.4g}:{:.4g}: capacity {} kg at outreach {} m, limited by cylinder {}\n", p.alpha,
+               p.beta, p.u3, short_number(p.capacity), short_number(p.outreach), p.limiting + 1);
+  fmt::print("wrote {0}/load_grid.csv, {0}/load_chart.csv, {0}/load_chart.svg{1}\n", o.output_dir,
+             given.empty() ? "" : fmt::format(" and {}/load_poses.csv", o.output_dir));
+  return kExitOk;
+}
+
+int chart_levers_command(const ChartOptions& o) {
+  StopSignals signals;
+  const Scenario s = load_scenario(o.scenario_path, o.overrides);
+  const LeverChart chart = lever_chart(s, o.lever_points, source_of(o));
+  const OutputDirectory out(o.output_dir);
+  const fs::path d(o.output_dir);
+  io::write_files_atomically({
+      {(d / "lever_chart.csv").string(), io::lever_chart_csv(chart)},
+      {(d / "lever_chart.svg").string(),
+       io::lever_chart_svg(chart, "lever arms — scenario " + s.name, "", o.output_dir)},
+  });
+  fmt::print("cylinder 1 loses its lever arm at alpha = {:.4f} and {:.4f} rad; cylinder 2's toggle at beta - "
+             "alpha = {:.6f} rad\n",
+             chart.lever_loss_alpha[0], chart.lever_loss_alpha[1], chart.toggle_gamma);
+  fmt::print("wrote {0}/lever_chart.csv and {0}/lever_chart.svg\n", o.output_dir);
+  return kExitOk;
+}
+
+void add_chart_commands(CLI::App& app, ChartCommands& c) {
+  CLI::App* chart = app.add_subcommand("chart", "Design charts of the crane: load chart and lever arms (docs/CHARTS.md).");
+  chart->require_subcommand(1);
+  auto common = [](CLI::App& a, ChartOptions& o) {
+    add_scenario_options(a, o.scenario_path, o.overrides, "Scenario file (TOML, format_version = 1)",
+                         "Override a key of the scenario, e.g. --set cylinder1.pressure_limit=25e6");
+    a.add_option("-o,--output", o.output_dir, "Output directory, created if missing")->option_text("DIR [chart]");
+  };
+  CLI::App* l = c.load_app = chart->add_subcommand(
+      "load",
+      "The largest cargo mass each pose of a grid over the working range holds with every\n"
+      "|working pressure| within its cylinder's pressure_limit, and the load chart from it:\n"
+      "capacity and lifting moment against outreach, one curve per telescope extension.\n"
+      "Writes DIR/load_grid.csv, load_chart.csv, load_chart.svg (and load_poses.csv with --pose).");
+  common(*l, c.load);
+  l->add_option("--alpha-points", c.load.grid.alpha_points, "Grid points over alpha")->option_text("N [41]");
+  l->add_option("--gamma-points", c.load.grid.gamma_points, "Grid points over beta - alpha")->option_text("N [41]");
+  l->add_option("--u3-points", c.load.grid.u3_points, "Grid points over u3, one curve each")->option_text("N [5]");
+  l->add_option("--pose", c.load.poses, "Also evaluate this pose, repeatable [rad:rad:m]")
+      ->option_text("ALPHA:BETA:U3")
+      ->allow_extra_args(false);
+  CLI::App* v = c.levers_app = chart->add_subcommand(
+      "levers",
+      "Each cylinder's lever arm dU_i/dq over its coordinate and the force and pressure that\n"
+      "hold the scenario's cargo m4, the other coordinates at the start pose, with the\n"
+      "lever-arm losses and the toggle marked. Writes DIR/lever_chart.csv and lever_chart.svg.");
+  common(*v, c.levers);
+  v->add_option("--points", c.levers.lever_points, "Rows per cylinder")->option_text("N [201]");
+}
+
+}  // namespace jibsim::cli

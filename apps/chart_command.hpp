@@ -1,0 +1,39 @@
+// chart_command.hpp - `jibsim chart load` and `jibsim chart levers`: their options and
+// how they hook into the tool's command line (jibsim.cpp calls add_chart_commands
+// before parsing and ChartCommands::run after).
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+#include "jibsim/charts.hpp"
+
+namespace jibsim::cli {
+
+/// `jibsim chart load [SCENARIO] [-o DIR] [--set k=v]... [--alpha-points N]
+/// [--gamma-points N] [--u3-points N] [--pose ALPHA:BETA:U3]...` and
+/// `jibsim chart levers [SCENARIO] [-o DIR] [--set k=v]... [--points N]`
+struct ChartOptions {
+  std::string scenario_path;  ///< empty: the embedded paper scenario
+  std::string output_dir = "chart";
+  std::vector<std::string> overrides;
+  ChartGrid grid;
+  std::vector<std::string> poses;  ///< "ALPHA:BETA:U3" [rad, rad, m]
+  int lever_points = 201;          ///< rows per cylinder of `chart levers`
+};
+int chart_load_command(const ChartOptions& options);
+int chart_levers_command(const ChartOptions& options);
+
+/// The `chart` subcommand with `load` and `levers`; the object must outlive app.parse().
+struct ChartCommands {
+  CLI::App* load_app = nullptr;
+  CLI::App* levers_app = nullptr;
+  ChartOptions load, levers;
+  bool parsed() const { return (load_app && load_app->parsed()) || (levers_app && levers_app->parsed()); }
+  int run() const { return load_app->parsed() ? chart_load_command(load) : chart_levers_command(levers); }
+};
+void add_chart_commands(CLI::App& app, ChartCommands& command);
+
+}  // namespace jibsim::cli

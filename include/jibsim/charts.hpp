@@ -1,0 +1,139 @@
+// charts.hpp - the crane's design charts: the statics of every pose of its working
+// range, the load chart (rated capacity against outreach) and the lever arms.
+//
+// Problem. At a pose (alpha, beta, u3) with every valve closed, the cargo hanging
+// still below the tip, the holding forces F_i (measures.hpp `holding_forces`) are
+// affine in the cargo mass m4, and so are the working pressures p_i = d_i F_i / A_i
+// (docs/MODEL.md §5-7):
+//     p_i(m4) = a_i + b_i m4.
+// The capacity of the pose is the largest m4 >= 0 with |p_i(m4)| <= pressure_limit_i
+// for every cylinder; the cylinder whose limit binds first limits it. a_i and b_i
+// come from holding_forces at two masses (one definition of the statics).
+//
+// Working range. The poses within every cylinder's stroke (Cylinder::retracted_length,
+// stroke, resolved by `chamber_geometry`), with both lever arms at least
+// kChartMinLeverArm (away from cylinder 1's lever-arm loss and cylinder 2's toggle),
+// before the toggle (dU2/dgamma < 0) and with the linkage closing. Since U1 is
+// monotone in alpha and U2 in gamma = beta - alpha between those limits, the range is
+// a box in (alpha, gamma, u3); the grid of a chart spans it.
+//
+// Load chart. Outreach is the horizontal distance from the pivot O to the cargo
+// (positive away from the column); for each telescope extension of the grid, the
+// envelope is the set of poses no other pose of that extension beats in both outreach
+// and capacity: capacity against outreach, the largest mass held at that outreach or
+// beyond. docs/CHARTS.md gives the definitions.
+//
+// Pure functions of the scenario; thread-safe.
+#pragma once
+
+#include <array>
+#include <string>
+#include <vector>
+
+#include "jibsim/scenario.hpp"
+
+namespace jibsim {
+
+/// Smallest lever arm |dU1/dalpha|, |dU2/dgamma| of a pose in a chart [m/rad]: below
+/// 1 mm/rad holding the paper's empty boom alone takes more than 30 MN in cylinder 1.
+inline constexpr double kChartMinLeverArm = 1e-3;
+
+/// An interval of one coordinate [rad or m].
+struct CoordinateRange {
+  double lo, hi;
+};
+
+/// The working range as a box in the relative coordinates.
+struct WorkingRange {
+  CoordinateRange alpha;  ///< [rad]
+  CoordinateRange gamma;  ///< beta - alpha [rad]
+  CoordinateRange u3;     ///< [m]
+  std::array<CoordinateRange, 3> stroke;  ///< shortest and longest U_i of the strokes [m]
+};
+
+/// The working range of the scenario's crane, the box around its start pose.
+/// Throws InputError(source, key, value) when the start pose lies outside it.
+WorkingRange working_range(const Scenario& s, const std::string& source);
+
+/// Why a pose is outside the working range; empty when it is inside.
+std::string outside_working_range(const Scenario& s, double alpha, double beta, double u3);
+
+/// The holding pressures of a pose as p_i = empty[i] + per_kg[i] m4.
+struct HoldingPressures {
+  std::array<double, 3> empty;   ///< a_i, with no cargo [Pa]
+  std::array<double, 3> per_kg;  ///< b_i [Pa/kg]
+};
+HoldingPressures holding_pressures(const Scenario& s, double alpha, double beta, double u3);
+
+/// The statics of one pose at its capacity.
+struct PoseCapacity {
+  double alpha, beta, u3;  ///< the pose [rad, rad, m]
+  double outreach;         ///< horizontal distance from O to the cargo [m]
+  double height;           ///< height of the cargo above O [m]
+  double tip_x, tip_y;     ///< the boom tip relative to O [m]
+  /// Largest cargo mass held with every |p_i| <= its limit [kg]; 0 when even the
+  /// empty crane exceeds a limit.
+  double capacity;
+  int limiting;            ///< the cylinder (0, 1, 2) whose limit binds; -1 none
+  std::array<double, 3> pressure;  ///< p_i at the capacity [Pa]
+  double lifting_moment;   ///< capacity g outreach, the cargo's moment about O [N m]
+};
+/// The capacity of one pose (inside the working range or not: the caller checks).
+PoseCapacity pose_capacity(const Scenario& s, double alpha, double beta, double u3);
+
+/// Points of the chart's grid over the working range, each at least 2.
+struct ChartGrid {
+  int alpha_points = 41;
+  int gamma_points = 41;
+  int u3_points = 5;  ///< one curve of the load chart each
+};
+
+/// One point of a load chart's envelope: a pose of the grid.
+struct EnvelopePoint {
+  double outreach;  ///< [m]
+  double capacity;  ///< [kg]
+  std::size_t pose; ///< index into LoadChart::poses
+};
+
+struct LoadChart {
+  WorkingRange range;
+  ChartGrid grid;
+  /// Every grid pose, u3 slowest, alpha fastest.
+  std::vector<PoseCapacity> poses;
+  std::vector<double> u3_values;  ///< [m], one per curve
+  /// One curve per u3 value: the envelope, by increasing outreach.
+  std::vector<std::vector<EnvelopePoint>> curves;
+};
+
+/// The load chart over `grid`. Throws InputError("chart", "alpha_points" ...) for a
+/// grid below 2 points, and as working_range.
+LoadChart load_chart(const Scenario& s, const ChartGrid& grid, const std::string& source);
+
+/// The envelope of a set of poses: those no other beats in both outreach and
+/// capacity, by increasing outreach (indices into `poses`).
+std::vector<EnvelopePoint> capacity_envelope(const std::vector<PoseCapacity>& poses,
+                                             const std::vector<std::size_t>& which);
+
+/// One row of a cylinder's lever-arm chart: its coordinate moved over the range
+/// between its lever-arm losses, the other two held at the start pose.
+struct LeverRow {
+  double q;          ///< alpha, gamma or u3 [rad or m]
+  double length;     ///< U_i [m]
+  double lever_arm;  ///< dU_i/dq [m/rad, or 1 for the telescope]
+  double force;      ///< holding force at the rated load m4 [N]
+  double pressure;   ///< holding pressure at the rated load [Pa]
+  bool in_range;     ///< inside the working range (stroke, lever arm, toggle)
+};
+struct LeverChart {
+  std::array<std::vector<LeverRow>, 3> rows;
+  /// Where the lever arm is lost: cylinder 1's dU1/dalpha = 0 (both ends) [rad];
+  /// cylinder 2's toggle dU2/dgamma = 0 (gamma, NaN when none) [rad].
+  std::array<double, 2> lever_loss_alpha;
+  double toggle_gamma;
+  double rated_load;  ///< m4 of the scenario [kg]
+  std::array<double, 3> pressure_limit;  ///< Cylinder::pressure_limit [Pa]
+};
+/// The lever-arm chart with `points` rows per cylinder (at least 2).
+LeverChart lever_chart(const Scenario& s, int points, const std::string& source);
+
+}  // namespace jibsim

@@ -1,0 +1,164 @@
+// chart_output.cpp - CSV tables and gnuplot figures of the charts (chart_output.hpp).
+#include "io/chart_output.hpp"
+
+#include <iterator>
+
+#include <fmt/format.h>
+
+#include "io/external_program.hpp"
+#include "io/report_figures.hpp"
+#include "jibsim/error.hpp"
+#include "jibsim/io/text.hpp"
+#include "jibsim/measures.hpp"
+
+namespace jibsim::io {
+
+namespace {
+
+// the header line of a table from (name, unit) pairs
+std::string header(std::initializer_list<std::pair<const char*, const char*>> columns) {
+  std::string out;
+  for (const auto& [name, unit] : columns) out += (out.empty() ? "" : ",") + unit_header(name, unit);
+  return out + "\n";
+}
+
+// a cylinder's number 1-3 as a CSV field, empty for none
+std::string cylinder_field(int i) { return i < 0 ? std::string() : std::to_string(i + 1); }
+
+// runs `script` (which writes NAME.svg in its own directory) and returns the SVG
+std::string draw(const std::string& script, const std::string& name, const std::string& gnuplot,
+                 const std::string& work_dir) {
+  const std::string program = gnuplot_program(gnuplot);
+  const TemporaryDirectory temp(work_dir, ".chart-figure");
+  run_gnuplot(program, temp.path(), name + ".gp", script);
+  std::string svg = read_file_bytes(temp.path() / (name + ".svg"));
+  if (svg.empty()) throw InputError("gnuplot", "program", program, "wrote no figure: " + gnuplot_messages(temp.path()));
+  return svg;
+}
+
+std::string svg_terminal(const std::string& name, int height) {
+  return fmt::format("set terminal svg size {},{} fixed font 'DejaVu Sans,13' noenhanced background rgb 'white'\n"
+                     "set output {}\n",
+                     kSvgWidth, height, gp_quote(name + ".svg"));
+}
+
+}  // namespace
+
+std::string pose_capacity_csv(const std::vector<PoseCapacity>& poses) {
+  std::string out = header({{"alpha", "rad"}, {"beta", "rad"}, {"u3", "m"}, {"outreach", "m"}, {"height", "m"},
+                            {"tip_x", "m"}, {"tip_y", "m"}, {"capacity", "kg"}, {"limiting_cylinder", "1"},
+                            {"p1", "Pa"}, {"p2", "Pa"}, {"p3", "Pa"}, {"lifting_moment", "N m"}});
+  auto it = std::back_inserter(out);
+  for (const PoseCapacity& p : poses)
+    fmt::format_to(it, "{},{},{},{},{},{},{},{},{},{},{},{},{}\n", csv_number(p.alpha), csv_number(p.beta),
+                   csv_number(p.u3), csv_number(p.outreach), csv_number(p.height), csv_number(p.tip_x),
+                   csv_number(p.tip_y), csv_number(p.capacity), cylinder_field(p.limiting),
+                   csv_number(p.pressure[0]), csv_number(p.pressure[1]), csv_number(p.pressure[2]),
+                   csv_number(p.lifting_moment));
+  return out;
+}
+
+std::string load_chart_csv(const LoadChart& chart) {
+  std::string out = header({{"u3", "m"}, {"outreach", "m"}, {"capacity", "kg"}, {"lifting_moment", "N m"},
+                            {"limiting_cylinder", "1"}, {"alpha", "rad"}, {"beta", "rad"}, {"height", "m"}});
+  auto it = std::back_inserter(out);
+  for (std::size_t k = 0; k < chart.curves.size(); ++k)
+    for (const EnvelopePoint& e : chart.curves[k]) {
+      const PoseCapacity& p = chart.poses[e.pose];
+      fmt::format_to(it, "{},{},{},{},{},{},{},{}\n", csv_number(chart.u3_values[k]), csv_number(p.outreach),
+                     csv_number(p.capacity), csv_number(p.lifting_moment), cylinder_field(p.limiting),
+                     csv_number(p.alpha), csv_number(p.beta), csv_number(p.height));
+    }
+  return out;
+}
+
+std::string lever_chart_csv(const LeverChart& chart) {
+  std::string out = header({{"cylinder", "1"}, {"coordinate", "rad or m"}, {"length", "m"},
+                            {"lever_arm", "m/rad or 1"}, {"holding_force", "N"}, {"holding_pressure", "Pa"},
+                            {"in_working_range", "1"}});
+  auto it = std::back_inserter(out);
+  for (int i = 0; i < 3; ++i)
+    for (const LeverRow& r : chart.rows[i])
+      fmt::format_to(it, "{},{},{},{},{},{},{}\n", i + 1, csv_number(r.q), csv_number(r.length),
+                     csv_number(r.lever_arm), csv_number(r.force), csv_number(r.pressure), r.in_range ? 1 : 0);
+  return out;
+}
+
+std::string load_chart_svg(const LoadChart& chart, const std::string& title, const std::string& gnuplot,
+                           const std::string& work_dir) {
+  // the envelopes as datablocks: capacity [t] and moment [kN m] against outreach
+  std::string script = "# jibsim load chart, generated; data inline\n";
+  script += kCommonSettings;
+  auto it = std::back_inserter(script);
+  for (std::size_t k = 0; k < chart.curves.size(); ++k) {
+    fmt::format_to(it, "$c{} << EOD\n", k);
+    for (const EnvelopePoint& e : chart.curves[k])
+      fmt::format_to(it, "{} {} {}\n", gp_number(e.outreach), gp_number(e.capacity * 1e-3),
+                     gp_number(chart.poses[e.pose].lifting_moment * 1e-3));
+    script += "EOD\n";
+  }
+  script += svg_terminal("load_chart", 2 * kSvgHeight);
+  script += "set multiplot layout 2,1 title " + gp_quote(title) + " font ',15'\n";
+  // each curve holds its capacity out to its outreach: steps drawn first up, then across
+  auto plot = [&](int column, const char* ylabel) {
+    script += fmt::format("set xlabel 'outreach from the pivot O [m]'\nset ylabel {}\n", gp_quote(ylabel));
+    script += "set yrange [0:*]\nplot ";
+    for (std::size_t k = 0; k < chart.curves.size(); ++k)
+      script += fmt::format("{}$c{} using 1:{} with fsteps lt {} title {}", k ? ", " : "", k, column, k % 10 + 1,
+                            gp_quote(fmt::format("u3 = {:.3g} m", chart.u3_values[k])));
+    script += "\n";
+  };
+  plot(2, "rated capacity [t]");
+  plot(3, "lifting moment [kN m]");
+  script += "unset multiplot\nunset output\n";
+  return draw(script, "load_chart", gnuplot, work_dir);
+}
+
+std::string lever_chart_svg(const LeverChart& chart, const std::string& title, const std::string& gnuplot,
+                            const std::string& work_dir) {
+  std::string script = "# jibsim lever-arm chart, generated; data inline\n";
+  script += kCommonSettings;
+  auto it = std::back_inserter(script);
+  // per cylinder: coordinate, |lever arm|, pressure [MPa], the pressure inside the working range
+  for (int i = 0; i < 3; ++i) {
+    fmt::format_to(it, "$l{} << EOD\n", i);
+    for (const LeverRow& r : chart.rows[i])
+      fmt::format_to(it, "{} {} {} {}\n", gp_number(r.q), gp_number(r.lever_arm), gp_number(r.pressure * 1e-6),
+                     gp_number(r.in_range ? r.pressure * 1e-6 : NAN));
+    script += "EOD\n";
+  }
+  script += svg_terminal("lever_chart", 3 * kSvgHeight);
+  script += "set multiplot layout 3,1 title " + gp_quote(title) + " font ',15'\n";
+  const char* xlabels[3] = {"alpha [rad]", "gamma = beta - alpha [rad]", "u3 [m]"};
+  const char* arms[3] = {"dU1/dalpha [m/rad]", "dU2/dgamma [m/rad]", "dU3/du3 [-]"};
+  for (int i = 0; i < 3; ++i) {
+    script += "unset arrow\nunset label\n";
+    // the lever-arm losses: cylinder 1 at both ends of alpha's range, cylinder 2's toggle
+    if (i == 0)
+      for (double a : chart.lever_loss_alpha)
+        script += fmt::format("set arrow from {0}, graph 0 to {0}, graph 1 nohead lt 4\n", gp_number(a));
+    if (i == 1 && std::isfinite(chart.toggle_gamma))
+      script += fmt::format("set arrow from {0}, graph 0 to {0}, graph 1 nohead lt 4\n"
+                            "set label 'toggle' at {0}, graph 0.92 right offset -0.5,0\n",
+                            gp_number(chart.toggle_gamma));
+    script += fmt::format("set title {}\nset xlabel {}\nset ylabel {}\nset y2label 'holding pressure [MPa]'\n",
+                          gp_quote(fmt::format("cylinder {} at the rated load {:.4g} kg", i + 1, chart.rated_load)),
+                          gp_quote(xlabels[i]), gp_quote(arms[i]));
+    // the pressure grows without bound at a lever-arm loss: the axis shows twice the limit
+    const double lim = chart.pressure_limit[i] * 1e-6;
+    script += fmt::format("set ytics nomirror\nset y2tics\nset y2range [{}:{}]\n", gp_number(-2.0 * lim),
+                          gp_number(2.0 * lim));
+    script += fmt::format("set arrow from graph 0, second {0} to graph 1, second {0} nohead lt 3\n"
+                          "set arrow from graph 0, second -{0} to graph 1, second -{0} nohead lt 3\n",
+                          gp_number(lim));
+    script += fmt::format(
+        "plot $l{0} using 1:2 with lines lt 1 title 'lever arm', "
+        "$l{0} using 1:3 axes x1y2 with lines lt 6 title 'pressure', "
+        "$l{0} using 1:4 axes x1y2 with lines lt 2 title 'pressure in the working range'\n",
+        i);
+  }
+  script += "unset multiplot\nunset output\n";
+  return draw(script, "lever_chart", gnuplot, work_dir);
+}
+
+}  // namespace jibsim::io
