@@ -112,7 +112,7 @@ void check_cylinder(const Checker& ck, int i, const Cylinder& cy) {
         {"close_at", cy.close_at.value}, {"close_ramp", cy.close_at.ramp}, {"rod_area_ratio", cy.rod_area_ratio},
         {"retracted_length", cy.retracted_length}, {"stroke", cy.stroke}, {"dead_volume_a", cy.dead_volume_a},
         {"dead_volume_b", cy.dead_volume_b}, {"relief_pressure_a", cy.relief_pressure_a},
-        {"relief_pressure_b", cy.relief_pressure_b}, {"leakage", cy.leakage},
+        {"relief_pressure_b", cy.relief_pressure_b}, {"pressure_limit", cy.pressure_limit}, {"leakage", cy.leakage},
         {"spool_time_constant", cy.spool_time_constant}, {"viscous_friction", cy.viscous_friction},
         {"coulomb_friction", cy.coulomb_friction}, {"static_friction", cy.static_friction}})
     ck.range(t + key, v);
@@ -240,9 +240,9 @@ void check_held_rates(const Checker& ck, const Scenario& s) {
                             i + 1, i == 1 ? "equal to initial.alpha_dot" : "0"));
 }
 
-// the compressible model: the start lies inside every stroke
+// the start lies inside every stroke, under either model: one set of keys for the
+// compressible model's end stops and the charts' working range (docs/CHARTS.md)
 void check_strokes(const Checker& ck, const Scenario& s) {
-  if (!s.crane.hydraulics.compressible()) return;
   const LinkageGeometry& g = s.crane.linkage;
   const InitialState& x = s.initial;
   const double u0[3] = {cylinder1_kinematics(g, x.alpha).U1, cylinder2_kinematics(g, x.beta - x.alpha).U2, x.u3};
