@@ -203,7 +203,13 @@ const std::vector<Corner>& stiff_corners() {
 }  // namespace
 
 TEST(PlausibleRangeCorners, TenSecondRunsEndWithinAMinuteSanityTimeLimit) {
-  constexpr double kSanityLimit = 60.0;  // [s] of wall time for a 10 s run (issue 17)
+  // [s] of wall time for a 10 s run (issue 17); ten times that under AddressSanitizer
+  // (scripts/robustness.sh), which runs this code several times slower
+#if defined(__SANITIZE_ADDRESS__)
+  constexpr double kSanityLimit = 600.0;
+#else
+  constexpr double kSanityLimit = 60.0;
+#endif
   for (const Corner& c : stiff_corners()) {
     SCOPED_TRACE(c.name);
     const jibsim::Scenario s = jibsim::io::parse_scenario(jibsim::io::embedded_paper_toml(), "<corner>",
