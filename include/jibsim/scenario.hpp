@@ -3,7 +3,8 @@
 //
 // Defaults are the paper's case (p. 183 of the paper; docs/MODEL.md §11). A Scenario
 // is plain data; `validate` checks every physical constraint that does not need
-// the simulator and throws InputError naming the key and the value.
+// the simulator (every number in its plausible range first) and throws InputError
+// naming the key and the value.
 #pragma once
 
 #include <string>
@@ -49,11 +50,13 @@ struct Scenario {
 /// binary, identical to scenarios/paper2020.toml.
 Scenario paper_scenario();
 
-/// Checks what can be checked without integrating: positive masses, lengths and
-/// areas, finite values, increasing spool schedules with openings in [0, 1],
-/// solver settings, a linkage that closes at the initial pose, a cylinder-2 lever
-/// arm at the initial pose, and zero initial rates where a valve is closed at t = 0.
-/// `source` names the file for the messages. Throws InputError.
+/// Checks what can be checked without integrating: every number within its plausible
+/// range (plausible_ranges.hpp, docs/RANGES.md), then the relations between keys:
+/// increasing spool schedules, solver settings and the size of the output, a linkage
+/// that closes at the initial pose, a cylinder-2 lever arm at the initial pose, zero
+/// initial rates where a valve is closed at t = 0, a start inside the strokes and the
+/// [control] table (validate_control). `source` names the file for the messages.
+/// Throws InputError.
 void validate(const Scenario& s, const std::string& source);
 
 }  // namespace jibsim
