@@ -202,8 +202,11 @@ const std::vector<Corner>& stiff_corners() {
 
 }  // namespace
 
-TEST(PlausibleRangeCorners, TenSecondRunsEndWithinAMinuteSanityTimeLimit) {
-  constexpr double kSanityLimit = 60.0;  // [s] of wall time for a 10 s run (issue 17)
+TEST(PlausibleRangeCorners, TenSecondRunsEndWithinABoundedNumberOfSteps) {
+  // the work of a 10 s run at the stiffest corners of the ranges, in CVODE steps (a
+  // count, the same on every machine; docs/RANGES.md gives their times on this one):
+  // the slowest measured corner takes about 0.9 M steps, a few seconds to twenty
+  constexpr long kStepBound = 2'000'000;
   for (const Corner& c : stiff_corners()) {
     SCOPED_TRACE(c.name);
     const jibsim::Scenario s = jibsim::io::parse_scenario(jibsim::io::embedded_paper_toml(), "<corner>",
@@ -212,13 +215,11 @@ TEST(PlausibleRangeCorners, TenSecondRunsEndWithinAMinuteSanityTimeLimit) {
     jibsim::SimulationOptions options;
     options.sample_loads = false;
     options.energy_account = false;
-    const auto t0 = std::chrono::steady_clock::now();
     const jibsim::SimulationResult r = jibsim::simulate(s, options);
-    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     // it ends, one way or another (completed, a geometric limit, or CVODE's own limit of
-    // solver.max_steps between two outputs), within the limit
-    EXPECT_LT(wall, kSanityLimit) << r.stats.steps << " steps";
-    std::printf("  %-70s %-15s t = %-10.4g %8ld steps %6.2f s\n", c.name, to_string(r.status.reason), r.status.t,
-                r.stats.steps, wall);
+    // solver.max_steps between two outputs), within the bound
+    EXPECT_LT(r.stats.steps, kStepBound) << to_string(r.status.reason);
+    std::printf("  %-70s %-15s t = %-10.4g %8ld steps\n", c.name, to_string(r.status.reason), r.status.t,
+                r.stats.steps);
   }
 }
