@@ -8,6 +8,7 @@
 #include <cmath>
 #include <limits>
 #include <span>
+#include <utility>
 
 #include <fmt/format.h>
 
@@ -113,6 +114,19 @@ std::vector<std::string> model_warnings(const Scenario& s, const Measures& m) {
               "({:.4g} bar): the model has no cavitation, so the pressures from there on are not physical",
               side, i + 1, p * 1e-5, t, kVacuumGauge * 1e-5));
       }
+  // a relief valve set at or below the supply opens whenever its valve drives the
+  // chamber: the drive is capped below pn (the paper's model has no relief valves)
+  if (s.crane.hydraulics.compressible())
+    for (int i = 0; i < 3; ++i) {
+      const Cylinder& c = s.crane.cylinders[i];
+      for (const auto& [side, setting] : {std::pair{'a', c.relief_pressure_a}, std::pair{'b', c.relief_pressure_b}})
+        if (setting <= s.crane.hydraulics.pn)
+          out.push_back(fmt::format(
+              "cylinder{}.relief_pressure_{} = {:.4g} MPa is at or below the supply hydraulics.pn = {:.4g} MPa: "
+              "that relief valve opens whenever the valve drives its chamber (left out, a relief setting is "
+              "{} pn)",
+              i + 1, side, setting * 1e-6, s.crane.hydraulics.pn * 1e-6, kReliefFactor));
+    }
   const double t_slack = m.value("t_rope_slack");
   if (!std::isnan(t_slack))
     out.push_back(fmt::format(

@@ -156,6 +156,28 @@ TEST_F(Cli, RunPrintsItsMeasuresAndThePapersTableOnlyForThePapersCase) {
   EXPECT_EQ(c.out.find("absent: cycle_time"), std::string::npos) << c.out;
 }
 
+// the relief settings in use are the summary's; one at or below the supply is a warning
+// of the compressible model, which has relief valves
+TEST_F(Cli, ReliefSettingsFollowTheSupplyAndOneBelowItIsWarnedAbout) {
+  const fs::path out = dir_ / "out";
+  const std::string base = "run --set 'hydraulics.model=\"compressible\"' --set solver.t_end=0.2 -o " + quoted(out.string());
+  Outcome r = jibsim(base + " --set hydraulics.pn=30e6");
+  ASSERT_EQ(r.code, 0) << r.err;
+  nlohmann::json j = nlohmann::json::parse(read_text(out / "summary.json"));
+  EXPECT_EQ(j.at("scenario").at("cylinder2").at("relief_pressure_a"), 37.5e6);
+  EXPECT_EQ(r.err.find("relief_pressure"), std::string::npos) << r.err;
+
+  r = jibsim(base + " --set cylinder2.relief_pressure_b=20e6");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.err.find("jibsim: warning: cylinder2.relief_pressure_b = 20 MPa is at or below the supply"),
+            std::string::npos) << r.err;
+  j = nlohmann::json::parse(read_text(out / "summary.json"));
+  EXPECT_EQ(j.at("scenario").at("cylinder2").at("relief_pressure_b"), 20e6);
+  bool warned = false;
+  for (const auto& w : j.at("warnings")) warned |= w.get<std::string>().find("cylinder2.relief_pressure_b") == 0;
+  EXPECT_TRUE(warned) << j.at("warnings").dump();
+}
+
 TEST_F(Cli, BadInputExitsThreeAndWritesNothing) {
   const fs::path out = dir_ / "out";
   const struct {

@@ -148,6 +148,30 @@ TEST(ScenarioToml, EveryKeyIsRead) {
   }
 }
 
+TEST(ScenarioToml, ReliefSettingsNotGivenFollowTheSupply) {
+  // left out: kReliefFactor times the pn in use, the paper's 25 MPa for its 20 MPa
+  const Scenario paper = parse_scenario(jibsim::io::embedded_paper_toml(), "paper.toml");
+  for (const jibsim::Cylinder& c : paper.crane.cylinders) {
+    EXPECT_EQ(c.relief_pressure_a, 25e6);
+    EXPECT_EQ(c.relief_pressure_b, 25e6);
+  }
+  const Scenario higher = parse_scenario(jibsim::io::embedded_paper_toml(), "paper.toml", {"hydraulics.pn=30e6"});
+  for (const jibsim::Cylinder& c : higher.crane.cylinders) {
+    EXPECT_EQ(c.relief_pressure_a, 1.25 * 30e6);
+    EXPECT_EQ(c.relief_pressure_b, 1.25 * 30e6);
+  }
+  // given: kept, in the file or by an override
+  const Scenario given = parse_scenario("[hydraulics]\npn = 30e6\n[cylinder2]\nrelief_pressure_a = 28e6\n", "given.toml",
+                                        {"cylinder3.relief_pressure_b=35e6"});
+  EXPECT_EQ(given.crane.cylinders[1].relief_pressure_a, 28e6);
+  EXPECT_EQ(given.crane.cylinders[1].relief_pressure_b, 37.5e6);
+  EXPECT_EQ(given.crane.cylinders[2].relief_pressure_b, 35e6);
+  // the values in use are what the scenario writes: TOML and JSON read back the same
+  EXPECT_EQ(jibsim::io::to_json(given)["cylinder2"]["relief_pressure_b"], 37.5e6);
+  const Scenario back = parse_scenario(jibsim::io::to_toml(given), "back.toml", {"hydraulics.pn=20e6"});
+  EXPECT_EQ(back.crane.cylinders[0].relief_pressure_a, 37.5e6);  // written, so given: kept
+}
+
 TEST(ScenarioToml, ShippedFileEqualsTheEmbeddedText) {
   std::ifstream in(std::string(JIBSIM_SOURCE_DIR) + "/scenarios/paper2020.toml", std::ios::binary);
   ASSERT_TRUE(in);

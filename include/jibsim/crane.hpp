@@ -74,6 +74,11 @@ struct TargetClose {
   bool enabled() const { return coordinate != TargetCoordinate::none; }
 };
 
+/// Relief setting over supply pressure of a relief valve a scenario does not set
+/// (docs/HYDRAULICS.md): 1.25 pn, clear of the supply so that a valve drive never
+/// opens it, low enough to cap a pressure spike [-].
+inline constexpr double kReliefFactor = 1.25;
+
 /// One hydraulic cylinder with its valve.
 struct Cylinder {
   double area = 0.0;        ///< A_i, piston area of the working chamber [m^2]
@@ -99,8 +104,10 @@ struct Cylinder {
   double stroke = 0.0;
   double dead_volume_a = 5e-4;  ///< V_A0, cap-side volume at x = 0, with hoses and ports [m^3]
   double dead_volume_b = 5e-4;  ///< V_B0, rod-side volume at x = stroke, with hoses [m^3]
-  double relief_pressure_a = 25e6;  ///< setting of the cap-side relief valve [Pa]
-  double relief_pressure_b = 25e6;  ///< setting of the rod-side relief valve [Pa]
+  /// Setting of the cap-side relief valve [Pa]; a scenario file that does not give it
+  /// takes kReliefFactor * pn (25 MPa for the paper's 20 MPa).
+  double relief_pressure_a = 25e6;
+  double relief_pressure_b = 25e6;  ///< the rod side's, as relief_pressure_a [Pa]
   double leakage = 0.0;     ///< internal leakage A -> B per pressure difference [m^3/(s Pa)]
   double spool_time_constant = 0.0;  ///< first-order lag of the spool, 0 = none [s]
   double viscous_friction = 0.0;     ///< c_v, friction per rod speed [N s/m]

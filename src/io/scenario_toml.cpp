@@ -405,6 +405,12 @@ Scenario convert(const toml::table& doc, const Provenance& where, std::string_vi
   if (!given.count("crane.J1")) c.J1 = rod.J1;
   if (!given.count("crane.J2")) c.J2 = rod.J2;
   if (!given.count("crane.J3")) c.J3 = rod.J3;
+  // relief settings not given follow the supply pressure in use
+  for (std::size_t k = 0; k < c.cylinders.size(); ++k) {
+    const std::string t = "cylinder" + std::to_string(k + 1);
+    if (!given.count(t + ".relief_pressure_a")) c.cylinders[k].relief_pressure_a = kReliefFactor * c.hydraulics.pn;
+    if (!given.count(t + ".relief_pressure_b")) c.cylinders[k].relief_pressure_b = kReliefFactor * c.hydraulics.pn;
+  }
   return s;
 }
 
