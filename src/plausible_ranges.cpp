@@ -87,6 +87,8 @@ constexpr std::array kRanges{
     PlausibleRange{"cylinderN.dead_volume_b", 1e-5, 1.0, "m^3", "as dead_volume_a"},
     PlausibleRange{"cylinderN.relief_pressure_a", 1e6, 1.25e8, "Pa", "10 to 1250 bar (1.25 times the largest hydraulics.pn)"},
     PlausibleRange{"cylinderN.relief_pressure_b", 1e6, 1.25e8, "Pa", "as relief_pressure_a"},
+    PlausibleRange{"cylinderN.pressure_limit", 1e6, 1e8, "Pa",
+                   "10 to 1000 bar, as the relief settings: the rating of the load charts (paper: pn, 200 bar)"},
     PlausibleRange{"cylinderN.leakage", 0.0, 1e-9, "m^3/(s Pa)", "none to 6 L/min per bar, a cylinder with no seals"},
     PlausibleRange{"cylinderN.spool_time_constant", 0.0, 10.0, "s", "none to a spool ten seconds slow"},
     PlausibleRange{"cylinderN.viscous_friction", 0.0, 1e8, "N s/m",
