@@ -74,6 +74,11 @@ struct TargetClose {
   bool enabled() const { return coordinate != TargetCoordinate::none; }
 };
 
+/// Relief setting over supply pressure of a relief valve a scenario does not set
+/// (docs/HYDRAULICS.md): 1.25 pn, clear of the supply so that a valve drive never
+/// opens it, low enough to cap a pressure spike [-].
+inline constexpr double kReliefFactor = 1.25;
+
 /// One hydraulic cylinder with its valve.
 struct Cylinder {
   double area = 0.0;        ///< A_i, piston area of the working chamber [m^2]
@@ -103,8 +108,10 @@ struct Cylinder {
   double stroke = 0.0;
   double dead_volume_a = 5e-4;  ///< V_A0, cap-side volume at x = 0, with hoses and ports [m^3]
   double dead_volume_b = 5e-4;  ///< V_B0, rod-side volume at x = stroke, with hoses [m^3]
-  double relief_pressure_a = 25e6;  ///< setting of the cap-side relief valve [Pa]
-  double relief_pressure_b = 25e6;  ///< setting of the rod-side relief valve [Pa]
+  /// Setting of the cap-side relief valve [Pa]; a scenario file that does not give it
+  /// takes kReliefFactor * pn (25 MPa for the paper's 20 MPa).
+  double relief_pressure_a = 25e6;
+  double relief_pressure_b = 25e6;  ///< the rod side's, as relief_pressure_a [Pa]
   /// Largest |working pressure| the cylinder may hold statically, the rating of the
   /// load charts (docs/CHARTS.md) [Pa]; the default is the paper's P_n = 20 MPa: its
   /// drive cannot hold more than its supply. Used by the charts under either model.
