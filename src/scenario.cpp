@@ -11,6 +11,7 @@
 
 #include "jibsim/control_settings.hpp"
 #include "jibsim/error.hpp"
+#include "jibsim/io/scenario_toml.hpp"
 #include "jibsim/linkage.hpp"
 #include "jibsim/plausible_ranges.hpp"
 #include "jibsim/simulate.hpp"
@@ -34,52 +35,15 @@ struct Checker {
 
   // `v` within the range of `key`
   void range(const std::string& key, double v) const { check_plausible(source, key, v); }
-  // the three elements of an array key "control.kp" as "control.kp[i]"
-  void range3(const std::string& key, const std::array<double, 3>& v) const {
-    for (int i = 0; i < 3; ++i) range(fmt::format("{}[{}]", key, i), v[i]);
-  }
   // a relation between keys that does not hold
   [[noreturn]] void refuse(const std::string& key, double v, const std::string& problem) const {
     throw InputError(source, key, num(v), problem);
   }
 };
 
-// masses, lengths, inertias and gravity
-void check_crane(const Checker& ck, const Crane& c) {
-  for (const auto& [key, v] : {std::pair{"crane.l1", c.l1}, {"crane.l2", c.l2}, {"crane.l3", c.l3},
-                               {"crane.m1", c.m1}, {"crane.m2", c.m2}, {"crane.m3", c.m3},
-                               {"crane.m4", c.m4}, {"crane.J1", c.J1}, {"crane.J2", c.J2},
-                               {"crane.J3", c.J3}, {"crane.g", c.g}})
-    ck.range(key, v);
-}
-
-// the dimensions of the two drive mechanisms
-void check_linkage(const Checker& ck, const LinkageGeometry& g) {
-  for (const auto& [key, v] : {std::pair{"linkage.AO", g.AO}, {"linkage.OB", g.OB}, {"linkage.CD", g.CD},
-                               {"linkage.DF", g.DF}, {"linkage.FG", g.FG}, {"linkage.EG", g.EG},
-                               {"linkage.DE", g.DE}, {"linkage.theta1", g.theta1},
-                               {"linkage.theta2", g.theta2}, {"linkage.theta3", g.theta3},
-                               {"linkage.theta4", g.theta4}, {"linkage.theta5", g.theta5}})
-    ck.range(key, v);
-}
-
-// the supply and the fluid; the compressible model's keys are checked whichever model
-// is chosen, so that a file stays valid when only the model changes
+// the supply and the fluid (the compressible model's numbers are range-checked whichever
+// model is chosen, so that a file stays valid when only the model changes)
 void check_hydraulics(const Checker& ck, const Hydraulics& h) {
-  for (const auto& [key, v] :
-       {std::pair{"hydraulics.pn", h.pn}, {"hydraulics.rho", h.rho},
-        {"hydraulics.smoothing_pressure", h.smoothing_pressure},
-        {"hydraulics.flow_floor_fraction", h.flow_floor_fraction},
-        {"hydraulics.oil_bulk_modulus", h.oil_bulk_modulus}, {"hydraulics.hose_bulk_modulus", h.hose_bulk_modulus},
-        {"hydraulics.steel_bulk_modulus", h.steel_bulk_modulus}, {"hydraulics.air_fraction", h.air_fraction},
-        {"hydraulics.tank_pressure", h.tank_pressure}, {"hydraulics.laminar_pressure", h.laminar_pressure},
-        {"hydraulics.relief_override", h.relief_override},
-        {"hydraulics.end_stop_stiffness", h.end_stop_stiffness},
-        {"hydraulics.end_stop_damping", h.end_stop_damping}, {"hydraulics.end_stop_width", h.end_stop_width},
-        {"hydraulics.friction_velocity", h.friction_velocity},
-        {"hydraulics.stribeck_velocity", h.stribeck_velocity}})
-    ck.range(key, v);
-
   // the smoothing bands are small beside the pressures they smooth
   if (h.smoothing_pressure >= 0.1 * h.pn)
     ck.refuse("hydraulics.smoothing_pressure", h.smoothing_pressure,
@@ -91,31 +55,20 @@ void check_hydraulics(const Checker& ck, const Hydraulics& h) {
               "must be below a tenth of hydraulics.pn - hydraulics.tank_pressure");
 }
 
-// a spool schedule: points in range, times strictly increasing
+// a spool schedule: at least one point, times strictly increasing
 void check_spool(const Checker& ck, const std::string& key, const SpoolSchedule& sp) {
   if (sp.points.empty()) throw InputError(ck.source, key, "[]", "needs at least one [t, opening] point");
   for (std::size_t k = 0; k < sp.points.size(); ++k) {
     const SpoolPoint& p = sp.points[k];
     const std::string pk = fmt::format("{}[{}]", key, k);
-    ck.range(pk + ".t", p.t);
-    ck.range(pk + ".opening", p.opening);
     if (k > 0 && !(p.t > sp.points[k - 1].t))
       throw InputError(ck.source, pk, fmt::format("[{}, {}]", p.t, p.opening), "times must be strictly increasing");
   }
 }
 
-// one cylinder and its valve: every number in range, its friction law and schedule
+// one cylinder and its valve: its friction law and schedule
 void check_cylinder(const Checker& ck, int i, const Cylinder& cy) {
   const std::string t = fmt::format("cylinder{}.", i + 1);
-  for (const auto& [key, v] :
-       {std::pair{"area", cy.area}, {"qmax", cy.qmax}, {"reverse_area", cy.reverse_area},
-        {"close_at", cy.close_at.value}, {"close_ramp", cy.close_at.ramp}, {"rod_area_ratio", cy.rod_area_ratio},
-        {"retracted_length", cy.retracted_length}, {"stroke", cy.stroke}, {"dead_volume_a", cy.dead_volume_a},
-        {"dead_volume_b", cy.dead_volume_b}, {"relief_pressure_a", cy.relief_pressure_a},
-        {"relief_pressure_b", cy.relief_pressure_b}, {"pressure_limit", cy.pressure_limit}, {"leakage", cy.leakage},
-        {"spool_time_constant", cy.spool_time_constant}, {"viscous_friction", cy.viscous_friction},
-        {"coulomb_friction", cy.coulomb_friction}, {"static_friction", cy.static_friction}})
-    ck.range(t + key, v);
   if (cy.static_friction > 0.0 && cy.static_friction < cy.coulomb_friction)
     ck.refuse(t + "static_friction", cy.static_friction,
               fmt::format("must be 0 (no Stribeck peak) or at least {}coulomb_friction = {} N", t,
@@ -158,12 +111,8 @@ void check_target_close(const Checker& ck, const std::string& table, const Crane
     ck.refuse(table + ".close_at", tc.value, fmt::format("equals the initial {}: the valve would close at once", name));
 }
 
-// the initial state: in range, the telescope in its section, the rope below the tip
+// the initial state: the telescope in its section, the rope below the tip
 void check_initial(const Checker& ck, const Crane& c, const InitialState& x) {
-  for (const auto& [key, v] : {std::pair{"initial.alpha", x.alpha}, {"initial.beta", x.beta}, {"initial.u3", x.u3},
-                               {"initial.nu", x.nu}, {"initial.alpha_dot", x.alpha_dot}, {"initial.beta_dot", x.beta_dot},
-                               {"initial.u3_dot", x.u3_dot}, {"initial.nu_dot", x.nu_dot}})
-    ck.range(key, v);
   if (std::abs(x.nu) >= 0.5 * M_PI)
     ck.refuse("initial.nu", x.nu, "the rope must hang below the tip (|nu| < pi/2)");
   if (x.u3 <= -0.5 * c.l2)
@@ -172,10 +121,6 @@ void check_initial(const Checker& ck, const Crane& c, const InitialState& x) {
 
 // solver settings and the size of the output
 void check_solver(const Checker& ck, const SolverSettings& v) {
-  for (const auto& [key, x] : {std::pair{"solver.t_end", v.t_end}, {"solver.rtol", v.rtol}, {"solver.atol", v.atol},
-                               {"solver.output_dt", v.output_dt}, {"solver.max_steps", double(v.max_steps)},
-                               {"solver.max_samples", double(v.max_samples)}})
-    ck.range(key, x);
   if (v.output_dt > v.t_end)
     ck.refuse("solver.output_dt", v.output_dt, fmt::format("must not exceed solver.t_end = {} s", v.t_end));
   const double rows = std::floor(v.t_end / v.output_dt) + 1.0;
@@ -183,22 +128,6 @@ void check_solver(const Checker& ck, const SolverSettings& v) {
     ck.refuse("solver.output_dt", v.output_dt,
               fmt::format("gives {:.0f} trajectory rows over t_end = {} s, above solver.max_samples = {}", rows,
                           v.t_end, v.max_samples));
-}
-
-// the [control] table's numbers, whichever law is chosen (its relations: validate_control)
-void check_control_ranges(const Checker& ck, const ControlSettings& k) {
-  for (const auto& [key, v] : {std::pair{"control.period", k.period}, {"control.ramp", k.ramp},
-                               {"control.tip_kp", k.tip_kp}, {"control.damping", k.damping},
-                               {"control.sway_gain", k.sway_gain}, {"control.sway_rate_gain", k.sway_rate_gain},
-                               {"control.settle_tolerance", k.settle_tolerance}})
-    ck.range(key, v);
-  ck.range3("control.target", k.target);
-  ck.range3("control.kp", k.kp);
-  ck.range3("control.ki", k.ki);
-  ck.range3("control.weights", k.weights);
-  for (std::size_t i = 0; i < k.path.size(); ++i)
-    for (const auto& [field, v] : {std::pair{"t", k.path[i].t}, {"x", k.path[i].x}, {"y", k.path[i].y}})
-      ck.range(fmt::format("control.path[{}].{}", i, field), v);
 }
 
 // the start pose: both drives have a lever arm, the linkage closes, and cylinder 2 is on
@@ -269,14 +198,14 @@ void validate(const Scenario& s, const std::string& source) {
   const Checker ck{source};
   const Crane& c = s.crane;
 
-  // each table's numbers in range and their relations, in the order of the format
-  check_crane(ck, c);
-  check_linkage(ck, c.linkage);
+  // every number in its plausible range (docs/RANGES.md), in the order of the format
+  io::for_each_number(s, [&](const std::string& key, double v) { ck.range(key, v); });
+
+  // each table's relations, in the order of the format
   check_hydraulics(ck, c.hydraulics);
   for (int i = 0; i < 3; ++i) check_cylinder(ck, i, c.cylinders[i]);
   check_initial(ck, c, s.initial);
   check_solver(ck, s.solver);
-  check_control_ranges(ck, s.control);
 
   // what needs several tables: the start pose, the targets, the held rods, the strokes
   check_start_pose(ck, c.linkage, s.initial);

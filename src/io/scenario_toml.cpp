@@ -17,6 +17,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <map>
 #include <optional>
 #include <set>
@@ -733,26 +734,44 @@ std::string to_toml(const Scenario& s) {
   return out;
 }
 
-std::vector<std::string> numeric_keys() {
-  Scenario scratch;
-  std::vector<std::string> keys;
-  for (const Binding& b : bindings(scratch)) {
+void for_each_number(const Scenario& s, const std::function<void(const std::string& key, double value)>& f) {
+  // the bindings only read here: they point into a Scenario they never write
+  for (const Binding& b : bindings(const_cast<Scenario&>(s))) {
     const std::string d = b.dotted();
     std::visit(
         [&](auto* field) {
           using Field = std::remove_pointer_t<decltype(field)>;
-          if constexpr (std::is_same_v<Field, double> || std::is_same_v<Field, long>) {
-            keys.push_back(d);
+          if constexpr (std::is_same_v<Field, double>) {
+            f(d, *field);
+          } else if constexpr (std::is_same_v<Field, long>) {
+            f(d, static_cast<double>(*field));
           } else if constexpr (std::is_same_v<Field, std::array<double, 3>>) {
-            for (int i = 0; i < 3; ++i) keys.push_back(fmt::format("{}[{}]", d, i));
+            for (int i = 0; i < 3; ++i) f(fmt::format("{}[{}]", d, i), (*field)[i]);
           } else if constexpr (std::is_same_v<Field, std::vector<PathPoint>>) {
-            for (const char* f : {"t", "x", "y"}) keys.push_back(d + "[0]." + f);
+            for (std::size_t k = 0; k < field->size(); ++k) {
+              const PathPoint& p = (*field)[k];
+              for (const auto& [name, v] : {std::pair{"t", p.t}, {"x", p.x}, {"y", p.y}})
+                f(fmt::format("{}[{}].{}", d, k, name), v);
+            }
           } else if constexpr (std::is_same_v<Field, SpoolSchedule>) {
-            for (const char* f : {"t", "opening"}) keys.push_back(d + "[0]." + f);
+            for (std::size_t k = 0; k < field->points.size(); ++k) {
+              const SpoolPoint& p = field->points[k];
+              for (const auto& [name, v] : {std::pair{"t", p.t}, {"opening", p.opening}})
+                f(fmt::format("{}[{}].{}", d, k, name), v);
+            }
           }
         },
         b.target);
   }
+}
+
+std::vector<std::string> numeric_keys() {
+  // a scenario whose every list has one point: each of its numbers once
+  Scenario one;
+  one.control.path.assign(1, PathPoint{});
+  for (Cylinder& c : one.crane.cylinders) c.spool.points.resize(1);
+  std::vector<std::string> keys;
+  for_each_number(one, [&](const std::string& key, double) { keys.push_back(key); });
   return keys;
 }
 

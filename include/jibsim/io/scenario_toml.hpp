@@ -9,6 +9,7 @@
 // applied to the parsed document before conversion, so they obey the same rules.
 #pragma once
 
+#include <functional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -44,6 +45,11 @@ std::string to_toml(const Scenario& s);
 std::string toml_number(double x);
 /// A string as a quoted TOML string.
 std::string toml_string(const std::string& text);
+
+/// Calls f(key, value) for every number of `s` in the order of the format: "crane.l1",
+/// "control.kp[0]" to "[2]", each point of a list as "cylinder1.spool[3].t"; integers as
+/// doubles. Strings, names and flags are not numbers.
+void for_each_number(const Scenario& s, const std::function<void(const std::string& key, double value)>& f);
 
 /// The key of every number of the format as plausible_range() (plausible_ranges.hpp)
 /// names it: "crane.l1", "control.kp[0]" to "[2]", and for a list the fields of its
