@@ -309,6 +309,88 @@ struct Runner {
     return c;
   }
 
+  // the last run made for a strategy, and its scenario
+  struct LastRun {
+    Scenario scenario;
+    SimulationResult result;
+  };
+
+  // the valves of one stage, opened: the cylinders that move and a horizon long enough
+  // for them to arrive [s]
+  struct OpenedStage {
+    std::vector<int> moving;
+    double horizon = 0.0;
+  };
+
+  // opens the valves of `stage` that have a way to go at t_stage + their delay
+  OpenedStage open_stage(const std::vector<StageValve>& stage, double t_stage, const TargetPose& from,
+                         StrategyResult& out) const {
+    OpenedStage opened;
+    for (const StageValve& sv : stage) {
+      if (rod_sense(base.crane, sv.cylinder, from, target) == 0) continue;
+      out.open_time[sv.cylinder] = on_grid(t_stage + sv.delay, base.solver.output_dt);
+      opened.moving.push_back(sv.cylinder);
+      opened.horizon = std::max(opened.horizon, sv.delay + o.open_ramp +
+                                                    3.0 * travel_time(base.crane, sv.cylinder, from, target) +
+                                                    o.close_ramp + 1.0);
+    }
+    return opened;
+  }
+
+  // when the last valve of an opened stage has shut, from an earlier run with the same
+  // openings or from new runs with longer and longer horizons; NaN when it does not
+  double stage_end(const OpenedStage& opened, double t_stage, StrategyResult& out, LastRun& last) {
+    auto end_of = [&](const std::array<double, 3>& c) {
+      double t = t_stage;
+      for (int i : opened.moving) t = std::isfinite(t) && std::isfinite(c[i]) ? std::max(t, c[i]) : kNaN;
+      return t;
+    };
+    const std::string key = cache_key(out.open_time);
+    double t_next = kNaN;
+    if (auto it = closes.find(key); it != closes.end()) t_next = end_of(it->second);
+    double horizon = opened.horizon;
+    for (int attempt = 0; attempt < kHorizonAttempts && !std::isfinite(t_next); ++attempt, horizon *= 2.0) {
+      last.scenario = scenario(out.open_time, t_stage + horizon);
+      last.result = run_once(last.scenario, o);
+      ++out.runs;
+      const std::array<double, 3> c = read_closes(last.result, out.open_time);
+      t_next = end_of(c);
+      if (std::isfinite(t_next)) closes[key] = c;
+      if (!last.result.status.ok()) break;
+    }
+    return t_next;
+  }
+
+  // a strategy stopped at stage `stage_number` (from 1): the run ended early, or a valve
+  // never reached its target
+  void stopped(std::size_t stage_number, const LastRun& last, StrategyResult& out) const {
+    out.close_time = read_closes(last.result, out.open_time);
+    const RunStatus& status = last.result.status;
+    out.note = status.ok() ? fmt::format("a valve of stage {} did not reach its target by t = {:.4g} s",
+                                         stage_number, last.scenario.solver.t_end)
+                           : fmt::format("the run ended at t = {:.4g} s: {}", status.t, status.message);
+    reduce(last.scenario, last.result, target, o.close_ramp, out);
+    set_no_cycle(out.measures);
+  }
+
+  // the whole strategy, on to settle seconds after the last valve has shut at t_last
+  void final_run(double t_last, StrategyResult& out) {
+    LastRun last;
+    last.scenario = scenario(out.open_time, t_last + o.settle);
+    last.result = run_once(last.scenario, o);
+    ++out.runs;
+    out.close_time = read_closes(last.result, out.open_time);
+    out.all_closed = last.result.status.ok();
+    for (int i = 0; i < 3; ++i)
+      if (std::isfinite(out.open_time[i]) && !std::isfinite(out.close_time[i])) out.all_closed = false;
+    if (out.all_closed) closes[cache_key(out.open_time)] = out.close_time;
+    if (!last.result.status.ok())
+      out.note = fmt::format("the run ended at t = {:.4g} s: {}", last.result.status.t, last.result.status.message);
+    reduce(last.scenario, last.result, target, o.close_ramp, out);
+    if (!out.all_closed) set_no_cycle(out.measures);
+  }
+
+  // stage by stage: open its valves, then find when the last of them has shut
   StrategyResult run(const Strategy& st) {
     StrategyResult out{};
     out.strategy = st;
@@ -317,69 +399,19 @@ struct Runner {
     out.final_error.fill(kNaN);
     out.tolerance.fill(kNaN);
     const TargetPose from = start_pose(base);
-
-    // stage by stage: open its valves, then find when the last of them has shut
     double t_stage = 0.0;
-    Scenario last;
-    SimulationResult last_run;
-    for (const std::vector<StageValve>& stage : st.stages) {
-      double horizon = 0.0;
-      std::vector<int> moving;
-      for (const StageValve& sv : stage) {
-        if (rod_sense(base.crane, sv.cylinder, from, target) == 0) continue;
-        out.open_time[sv.cylinder] = on_grid(t_stage + sv.delay, base.solver.output_dt);
-        moving.push_back(sv.cylinder);
-        horizon = std::max(horizon, sv.delay + o.open_ramp + 3.0 * travel_time(base.crane, sv.cylinder, from, target) +
-                                        o.close_ramp + 1.0);
-      }
-      if (moving.empty()) continue;
-
-      // the close times, from an earlier run with the same openings or from new runs
-      // with longer and longer horizons
-      const std::string key = cache_key(out.open_time);
-      auto stage_end = [&](const std::array<double, 3>& c) {
-        double t = t_stage;
-        for (int i : moving) t = std::isfinite(t) && std::isfinite(c[i]) ? std::max(t, c[i]) : kNaN;
-        return t;
-      };
-      double t_next = kNaN;
-      if (auto it = closes.find(key); it != closes.end()) t_next = stage_end(it->second);
-      for (int attempt = 0; attempt < kHorizonAttempts && !std::isfinite(t_next); ++attempt, horizon *= 2.0) {
-        last = scenario(out.open_time, t_stage + horizon);
-        last_run = run_once(last, o);
-        ++out.runs;
-        const std::array<double, 3> c = read_closes(last_run, out.open_time);
-        t_next = stage_end(c);
-        if (std::isfinite(t_next)) closes[key] = c;
-        if (!last_run.status.ok()) break;
-      }
+    for (std::size_t k = 0; k < st.stages.size(); ++k) {
+      const OpenedStage opened = open_stage(st.stages[k], t_stage, from, out);
+      if (opened.moving.empty()) continue;
+      LastRun last;
+      const double t_next = stage_end(opened, t_stage, out, last);
       if (!std::isfinite(t_next)) {
-        // the run ended early, or a valve never reached its target
-        out.close_time = read_closes(last_run, out.open_time);
-        out.note = last_run.status.ok()
-                       ? fmt::format("a valve of stage {} did not reach its target by t = {:.4g} s",
-                                     &stage - st.stages.data() + 1, last.solver.t_end)
-                       : fmt::format("the run ended at t = {:.4g} s: {}", last_run.status.t, last_run.status.message);
-        reduce(last, last_run, target, o.close_ramp, out);
-        set_no_cycle(out.measures);
+        stopped(k + 1, last, out);
         return out;
       }
       t_stage = t_next;
     }
-
-    // the whole strategy, on to settle seconds after the last valve has shut
-    last = scenario(out.open_time, t_stage + o.settle);
-    last_run = run_once(last, o);
-    ++out.runs;
-    out.close_time = read_closes(last_run, out.open_time);
-    out.all_closed = last_run.status.ok();
-    for (int i = 0; i < 3; ++i)
-      if (std::isfinite(out.open_time[i]) && !std::isfinite(out.close_time[i])) out.all_closed = false;
-    if (out.all_closed) closes[cache_key(out.open_time)] = out.close_time;
-    if (!last_run.status.ok())
-      out.note = fmt::format("the run ended at t = {:.4g} s: {}", last_run.status.t, last_run.status.message);
-    reduce(last, last_run, target, o.close_ramp, out);
-    if (!out.all_closed) set_no_cycle(out.measures);
+    final_run(t_stage, out);
     return out;
   }
 };
