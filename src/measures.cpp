@@ -264,25 +264,22 @@ double residual_sway_peak(const std::vector<Sample>& v, double t_closed) {
   return peak;
 }
 
-double tip_error(const ControlSettings& k, const Sample& m) {
-  const PathState p = path_at(k.path, m.t);
-  return std::hypot(m.tip_x - p.position.x(), m.tip_y - p.position.y());
-}
+double tip_error(const Sample& m) { return std::hypot(m.tip_x - m.tip_x_command, m.tip_y - m.tip_y_command); }
 
 Peak tip_error_max(const ControlSettings& k, const std::vector<Sample>& v) {
   Peak out;
   if (k.law != ControlLaw::tip) return out;
   for (const Sample& m : v)
-    if (const double e = tip_error(k, m); std::isnan(out.value) || e > out.value) out = {e, m.t};
+    if (const double e = tip_error(m); std::isnan(out.value) || e > out.value) out = {e, m.t};
   return out;
 }
 
 double tip_error_rms(const ControlSettings& k, const std::vector<Sample>& v) {
   if (k.law != ControlLaw::tip || v.size() < 2 || !(v.back().t > v.front().t)) return kNaN;
   // the mean of e^2 over the run by the trapezoidal rule
-  double integral = 0.0, e2_prev = std::pow(tip_error(k, v.front()), 2);
+  double integral = 0.0, e2_prev = std::pow(tip_error(v.front()), 2);
   for (std::size_t j = 1; j < v.size(); ++j) {
-    const double e2 = std::pow(tip_error(k, v[j]), 2);
+    const double e2 = std::pow(tip_error(v[j]), 2);
     integral += 0.5 * (e2 + e2_prev) * (v[j].t - v[j - 1].t);
     e2_prev = e2;
   }

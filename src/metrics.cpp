@@ -54,6 +54,10 @@ const std::vector<Column>& trajectory_columns() {
       {"flow3", "m^3/s", [](const Sample& s) { return s.flow[2]; }},
       {"tip_x", "m", [](const Sample& s) { return s.tip_x; }},
       {"tip_y", "m", [](const Sample& s) { return s.tip_y; }},
+      // control.law = tip (docs/CONTROL.md), else empty
+      {"tip_x_command", "m", [](const Sample& s) { return s.tip_x_command; }},
+      {"tip_y_command", "m", [](const Sample& s) { return s.tip_y_command; }},
+      {"tip_error", "m", [](const Sample& s) { return tip_error(s); }},
       {"reaction_O_x", "N", [](const Sample& s) { return s.reaction_O_x; }, true},
       {"reaction_O_y", "N", [](const Sample& s) { return s.reaction_O_y; }, true},
       {"reaction_E_x", "N", [](const Sample& s) { return s.reaction_E_x; }, true},

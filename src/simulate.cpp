@@ -9,6 +9,7 @@
 
 #include "evaluate.hpp"
 #include "jibsim/control.hpp"
+#include "jibsim/control_laws.hpp"
 #include "jibsim/dynamics.hpp"
 #include "jibsim/hydraulics.hpp"
 #include "jibsim/loads.hpp"
@@ -87,6 +88,12 @@ Sample make_sample(const Scenario& s, const ValveStates& open, const Openings& o
   out.cargo_y = b.cargo.y();
   out.tip_x = b.tip.x();
   out.tip_y = b.tip.y();
+  out.tip_x_command = out.tip_y_command = std::numeric_limits<double>::quiet_NaN();
+  if (s.control.law == ControlLaw::tip) {
+    const PathState commanded = path_at(s.control.path, t);
+    out.tip_x_command = commanded.position.x();
+    out.tip_y_command = commanded.position.y();
+  }
   out.work = y[8];
   out.energy_supplied = out.energy_dissipated = std::numeric_limits<double>::quiet_NaN();
   if (energy) {

@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <string>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -17,8 +18,10 @@
 #include "jibsim/dynamics.hpp"
 #include "jibsim/error.hpp"
 #include "jibsim/io/scenario_toml.hpp"
+#include "jibsim/io/writers.hpp"
 #include "jibsim/linkage.hpp"
 #include "jibsim/measures.hpp"
+#include "jibsim/metrics.hpp"
 #include "jibsim/simulator.hpp"
 #include "support.hpp"
 
@@ -263,6 +266,47 @@ TEST(ControlTip, FollowsAStraightLineAndStopsAtItsEnd) {
   EXPECT_LT(end, 0.01);
 }
 
+TEST(ControlTip, TrajectoryCarriesTheCommandedTipAndItsError) {
+  // the commanded tip is the line's point at each row's time, found here from the line's
+  // ends (held at a before t0 and at b after t1); the error is its distance from the tip
+  const Line l = tip_line();
+  const SimulationResult r = simulate(tip_scenario(false));
+  ASSERT_TRUE(r.status.ok()) << r.status.message;
+  const std::vector<Column>& cols = trajectory_columns();
+  auto column = [&](const char* name) {
+    const auto it = std::find_if(cols.begin(), cols.end(), [&](const Column& c) { return std::string(c.name) == name; });
+    EXPECT_NE(it, cols.end()) << name;
+    return it == cols.end() ? nullptr : it->get;
+  };
+  const auto x_command = column("tip_x_command"), y_command = column("tip_y_command"), error = column("tip_error");
+  ASSERT_TRUE(x_command && y_command && error);
+  for (const Sample& x : r.samples) {
+    const double f = std::clamp((x.t - l.t0) / (l.t1 - l.t0), 0.0, 1.0);
+    const Eigen::Vector2d commanded = l.a + f * (l.b - l.a);
+    ASSERT_NEAR(x_command(x), commanded.x(), 1e-12) << "t = " << x.t;
+    ASSERT_NEAR(y_command(x), commanded.y(), 1e-12) << "t = " << x.t;
+    ASSERT_NEAR(error(x), (commanded - Eigen::Vector2d(x.tip_x, x.tip_y)).norm(), 1e-12) << "t = " << x.t;
+  }
+  // the CSV header names them; an open-loop run leaves them empty
+  const std::string csv = io::trajectory_csv(r.samples);
+  EXPECT_NE(csv.find("tip_x_command[m],tip_y_command[m],tip_error[m]"), std::string::npos);
+  Scenario open_loop;
+  open_loop.solver.t_end = 0.01;
+  const SimulationResult paper = simulate(open_loop);
+  ASSERT_TRUE(paper.status.ok());
+  for (const Sample& x : paper.samples) {
+    EXPECT_TRUE(std::isnan(x_command(x)) && std::isnan(y_command(x)) && std::isnan(error(x)));
+  }
+  const std::string paper_csv = io::trajectory_csv(paper.samples);
+  const std::string row = paper_csv.substr(paper_csv.find('\n') + 1);
+  std::size_t tip_y_field = 0;
+  for (std::size_t i = 0; i < cols.size(); ++i)
+    if (std::string(cols[i].name) == "tip_y") tip_y_field = i;
+  std::size_t at = 0;
+  for (std::size_t i = 0; i <= tip_y_field; ++i) at = row.find(',', at) + 1;
+  EXPECT_EQ(row.substr(at, 3), ",,,") << row;
+}
+
 TEST(ControlTip, SwayDampingLeavesFarLessResidualSway) {
   const Line l = tip_line();
   const SimulationResult plain = simulate(tip_scenario(false));
@@ -381,7 +425,8 @@ std::vector<Sample> tip_samples(const ControlSettings& k, double t_end, double d
     Sample m{};
     m.t = double(j) * dt;
     const PathState p = path_at(k.path, m.t);
-    m.tip_x = p.position.x();
+    m.tip_x_command = m.tip_x = p.position.x();
+    m.tip_y_command = p.position.y();
     m.tip_y = p.position.y() + offset(m.t);
     v.push_back(m);
   }
@@ -460,7 +505,7 @@ TEST(ControlMeasures, ControlledRunsCountTheResidualSwayFromTheEndOfTheirMotion)
   const Sample& last = r.samples.back();
   EXPECT_EQ(m.value("residual_sway_amplitude"), sway_amplitude(s.crane.l3, s.crane.g, last.nu, last.nu_dot));
   double largest = 0.0;
-  for (const Sample& x : r.samples) largest = std::max(largest, tip_error(s.control, x));
+  for (const Sample& x : r.samples) largest = std::max(largest, tip_error(x));
   EXPECT_EQ(m.value("tip_error_max"), largest);
   EXPECT_GT(m.value("tip_error_rms"), 0.0);
   EXPECT_LT(m.value("tip_error_rms"), largest);

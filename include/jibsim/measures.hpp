@@ -120,9 +120,10 @@ double residual_sway_amplitude(const Crane& crane, const std::vector<Sample>& sa
 /// Largest |nu| over the samples at or after cycle_time [rad], NaN if cycle_time is.
 double residual_sway_peak(const std::vector<Sample>& samples, double cycle_time);
 
-/// Closed-loop control (docs/CONTROL.md). The distance of the boom tip from the path's
-/// point at the sample's time [m] (control.law = tip).
-double tip_error(const ControlSettings& control, const Sample& m);
+/// Closed-loop control (docs/CONTROL.md). The distance of the boom tip from the
+/// commanded tip position, the path's point at the sample's time [m]; NaN unless
+/// control.law = tip (the trajectory's tip_error column).
+double tip_error(const Sample& m);
 /// Largest tip_error and its time; NaN unless control.law is tip [m, s].
 Peak tip_error_max(const ControlSettings& control, const std::vector<Sample>& samples);
 /// Root mean square of tip_error over the run, trapezoidal rule in time; NaN unless

@@ -37,6 +37,9 @@ struct Sample {
   std::array<double, 3> flow;         ///< valve flows Q_i (0 when closed) [m^3/s]
   double cargo_x, cargo_y;            ///< cargo position, origin at the pivot O [m]
   double tip_x, tip_y;                ///< boom-tip position [m]
+  /// the commanded tip position: the point of control.path at t (control.law = tip,
+  /// docs/CONTROL.md), else NaN [m]
+  double tip_x_command, tip_y_command;
   double reaction_O_x, reaction_O_y;  ///< force of the column on the first section at O [N]
   double reaction_E_x, reaction_E_y;  ///< force of the first on the second section at E [N]
   double rope_tension;                ///< [N]
