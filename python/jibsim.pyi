@@ -101,3 +101,44 @@ class Simulator:
 
 def sweep(scenario: Scenario, *, grid: Sequence[str] = (), random: Sequence[str] = (),
           samples: int = 0, seed: int = 0, threads: int = 1) -> Any: ...  # pandas.DataFrame
+
+class OptimizeResult:
+    """A finished optimisation: what `jibsim optimize` writes, and the values behind it."""
+    @property
+    def status(self) -> str: ...  # 'converged', 'budget', 'infeasible'
+    @property
+    def message(self) -> str: ...
+    @property
+    def summary(self) -> dict[str, Any]: ...  # result.json
+    @property
+    def objective(self) -> float: ...
+    @property
+    def x(self) -> dict[str, float]: ...  # {'cylinder1.start': value} [s, -, rad or m]
+    @property
+    def history(self) -> dict[str, npt.NDArray[np.float64]]: ...  # convergence.csv
+    @property
+    def best(self) -> Optional[Scenario]: ...  # best.toml
+    @property
+    def baseline(self) -> Scenario: ...
+    @property
+    def evaluations(self) -> int: ...
+    @property
+    def files(self) -> dict[str, str]: ...  # {file name: text} as the CLI writes them
+    def write(self, directory: str) -> None: ...
+
+def optimize(scenario: Scenario, *, vary: Sequence[str], fix: Sequence[str] = (),
+             objective: Optional[str] = None, method: Optional[str] = None,
+             target_time: Optional[float] = None,
+             target: Optional[tuple[float, float, float]] = None,
+             max_pressure: Optional[float] = None,
+             pose_tolerance: Union[None, float, tuple[float, float, float]] = None,
+             settle: Optional[float] = None, t_end: Optional[float] = None,
+             starts: Optional[int] = None, threads: Optional[int] = None,
+             seed: Optional[int] = None, max_evals: Optional[int] = None,
+             max_time: Optional[float] = None, xtol: Optional[float] = None) -> OptimizeResult: ...
+
+# the dict's keys: qmax (3 floats [m^3/s]), calibrated (3 bools), targets and achieved
+# ({rate: value}), window, converged, iterations, simulations, message
+def calibrate(scenario: Scenario, *, targets: Optional[Mapping[str, float]] = None,
+              window: Optional[tuple[float, float]] = None, rel_tol: Optional[float] = None,
+              max_iterations: Optional[int] = None) -> dict[str, Any]: ...

@@ -6,6 +6,7 @@
 // parser, every summary from io/writers.hpp.
 #pragma once
 
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -47,6 +48,12 @@ struct PyResult {
 /// KeyboardInterrupt, throwing py::error_already_set). Returns the simulator's status.
 RunStatus advance_interruptible(Simulator& sim, double t);
 
+/// Runs `work` (a long library call that polls `stop`) in a worker thread with the GIL
+/// released; the calling thread runs Python's signal handlers every few tens of
+/// milliseconds and on Ctrl-C sets `stop`, waits for `work` to return and raises
+/// KeyboardInterrupt (py::error_already_set). An exception of `work` is rethrown here.
+void run_interruptible(const std::function<void()>& work, volatile bool& stop);
+
 /// A JSON value as the Python value json.loads would give (NaN written as null).
 py::object to_python(const nlohmann::json& j);
 
@@ -58,5 +65,7 @@ void bind_scenario(py::module_& m);
 void bind_result(py::module_& m);
 void bind_simulator(py::module_& m);
 void bind_sweep(py::module_& m);
+void bind_optimize(py::module_& m);
+void bind_calibrate(py::module_& m);
 
 }  // namespace jibsim::python

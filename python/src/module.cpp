@@ -9,7 +9,10 @@ PYBIND11_MODULE(jibsim, m) {
       "  sc = jibsim.Scenario.paper()        # the paper's case; also load(path), from_toml(text)\n"
       "  sc['crane.m4'] = 700                # validated like `jibsim run --set crane.m4=700`\n"
       "  r = jibsim.simulate(sc)             # r.time, r['nu'] (numpy), r.summary, r.status\n"
-      "  sim = jibsim.Simulator(sc)          # advance_to, sample, set_valve, run(controller, period)\n\n"
+      "  sim = jibsim.Simulator(sc)          # advance_to, sample, set_valve, run(controller, period)\n"
+      "  jibsim.sweep(sc, grid=[...])        # many cases: a DataFrame like results.csv\n"
+      "  jibsim.optimize(sc, vary=[...])     # valve timings by NLopt, the files of `jibsim optimize`\n"
+      "  jibsim.calibrate(sc, targets={...}) # valve flows for target mean rates\n\n"
       "Bad input raises jibsim.InputError (a ValueError with .source, .key, .value, .reason);\n"
       "solver trouble is result.status, not an exception.";
   m.attr("__version__") = JIBSIM_VERSION;
@@ -18,4 +21,6 @@ PYBIND11_MODULE(jibsim, m) {
   jibsim::python::bind_result(m);
   jibsim::python::bind_simulator(m);
   jibsim::python::bind_sweep(m);
+  jibsim::python::bind_optimize(m);
+  jibsim::python::bind_calibrate(m);
 }

@@ -1,18 +1,11 @@
 // sweep.cpp - jibsim.sweep: the library's parameter sweep (sweep.hpp) of a Scenario, its
 // results.csv as a pandas DataFrame (or a dict of columns without pandas).
 //
-// The sweep runs on the library's thread pool in a worker thread, into a temporary
-// directory, with the GIL released; the calling thread wakes every few tens of
-// milliseconds to run Python's signal handlers and, on Ctrl-C, sets the sweep's stop
-// flag, waits for the workers and raises KeyboardInterrupt.
+// The sweep runs on the library's thread pool into a temporary directory, with the GIL
+// released and Ctrl-C felt (run_interruptible, interrupt.cpp).
 #include <cstdint>
 #include <cstdlib>
-#include <chrono>
-#include <condition_variable>
-#include <exception>
 #include <filesystem>
-#include <mutex>
-#include <thread>
 
 #include <pybind11/stl.h>
 
@@ -23,9 +16,6 @@
 namespace jibsim::python {
 
 namespace {
-
-// how often the calling thread looks for Ctrl-C while the sweep runs [s]
-constexpr auto kSignalPoll = std::chrono::milliseconds(30);
 
 // a temporary directory removed with its content when it goes out of scope
 struct TempDir {
@@ -74,47 +64,13 @@ py::object run(const PyScenario& sc, const std::vector<std::string>& grid,
   d.seed = seed;
   sweep::check(d);
 
-  // the sweep in a worker thread, the GIL released
+  // the sweep in a worker thread, the GIL released; Ctrl-C sets its stop flag
   TempDir dir;
   volatile bool stop = false;
   sweep::RunOptions options;
   options.threads = threads;
   options.stop_flag = &stop;
-  std::exception_ptr failure;
-  std::mutex m;
-  std::condition_variable cv;
-  bool done = false;
-  std::thread worker([&] {
-    try {
-      sweep::run_sweep(d, dir.path.string(), options);
-    } catch (...) {
-      failure = std::current_exception();
-    }
-    std::lock_guard<std::mutex> lock(m);
-    done = true;
-    cv.notify_one();
-  });
-
-  // signal handlers every kSignalPoll until the worker is done
-  bool interrupted = false;
-  for (;;) {
-    {
-      py::gil_scoped_release release;
-      std::unique_lock<std::mutex> lock(m);
-      if (cv.wait_for(lock, kSignalPoll, [&] { return done; })) break;
-    }
-    if (PyErr_CheckSignals() != 0) {
-      interrupted = true;
-      stop = true;
-      break;
-    }
-  }
-  {
-    py::gil_scoped_release release;
-    worker.join();
-  }
-  if (interrupted) throw py::error_already_set();  // KeyboardInterrupt, still set
-  if (failure) std::rethrow_exception(failure);
+  run_interruptible([&] { sweep::run_sweep(d, dir.path.string(), options); }, stop);
   return read_results((dir.path / "results.csv").string());
 }
 

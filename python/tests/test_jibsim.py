@@ -7,11 +7,14 @@ against the scenario parser's checks, stepping against simulate(), a Python cont
 against the trajectory it commands, and Ctrl-C against a run that would take minutes.
 """
 import csv
+import io
 import json
 import math
 import os
+import re
 import signal
 import subprocess
+import sys
 import tempfile
 import threading
 import time
@@ -317,10 +320,285 @@ class Interrupt(unittest.TestCase):
         self.assertLess(time.monotonic() - start, self.DELAY + self.REACTION)
 
 
+def cli_optimize(args):
+    """Runs `jibsim optimize` with `args`; returns {file name: text} of its output."""
+    with tempfile.TemporaryDirectory() as out:
+        subprocess.run([os.environ["JIBSIM_BINARY"], "optimize", "-o", out] + args, check=True,
+                       stdout=subprocess.DEVNULL)
+        files = {}
+        for name in os.listdir(out):
+            with open(os.path.join(out, name)) as f:
+                files[name] = f.read()
+    return files
+
+
+def without_wall_time(name, text):
+    """A file of the optimiser with its wall time (which differs between runs) taken out."""
+    if name == "result.json":
+        doc = json.loads(text)
+        doc.pop("wall_time_s")
+        return doc
+    return re.sub(r"Wall time [0-9.]+ s", "Wall time - s", text)
+
+
+def csv_float(cell):
+    """A CSV cell of round-trip digits as the double it was written from (empty: NaN)."""
+    return float(cell) if cell else math.nan
+
+
+class Optimize(unittest.TestCase):
+    # a small problem: two variables, two starts, a few evaluations of 3 s runs
+    VARY = ["cylinder1.start=0:0.5", "cylinder2.start=0:0.5:0.1"]
+    KEYWORDS = dict(fix=["cylinder3.level=0.8"], target_time=1.0, starts=2, max_evals=6, t_end=3.0,
+                    threads=1, seed=3)
+    CLI = ["--vary", VARY[0], "--vary", VARY[1], "--fix", "cylinder3.level=0.8", "--target-time", "1",
+           "--starts", "2", "--max-evals", "6", "--t-end", "3", "--threads", "1", "--seed", "3"]
+
+    @classmethod
+    def setUpClass(cls):
+        cls.result = jibsim.optimize(jibsim.Scenario.paper(), vary=cls.VARY, **cls.KEYWORDS)
+        cls.cli_files = cli_optimize(cls.CLI)
+
+    def test_files_equal_the_cli(self):
+        self.assertEqual(sorted(self.result.files), sorted(self.cli_files))
+        for name, text in self.cli_files.items():
+            self.assertEqual(without_wall_time(name, self.result.files[name]), without_wall_time(name, text), name)
+
+    def test_values_equal_the_cli_files(self):
+        # result.json through Python's json (round-trip digits) and the values behind it
+        cli = json.loads(self.cli_files["result.json"])
+        summary = self.result.summary
+        self.assertEqual(summary["objective"], cli["objective"])
+        self.assertEqual(self.result.objective, cli["objective"])
+        self.assertEqual(self.result.status, cli["status"])
+        self.assertEqual(self.result.x, {v["name"]: v["best"] for v in cli["variables"]})
+        self.assertEqual(self.result.evaluations, cli["evaluations"])
+        # convergence.csv as arrays, to the last bit
+        rows = list(csv.reader(io.StringIO(self.cli_files["convergence.csv"])))
+        header, data = rows[0], rows[1:]
+        history = self.result.history
+        self.assertEqual(list(history), header)
+        for k, name in enumerate(header):
+            np.testing.assert_array_equal(history[name], [csv_float(r[k]) for r in data], name)
+        self.assertEqual(len(data), self.result.evaluations)
+
+    def test_best_scenario_gives_its_measures(self):
+        # the optimum's scenario run again through simulate gives the measures it was chosen by
+        best = self.result.best
+        self.assertEqual(best.to_toml(), self.cli_files["best.toml"])
+        for scenario, which in ((best, "best"), (self.result.baseline, "baseline")):
+            r = jibsim.simulate(scenario, sample_loads=False, energy_account=False)
+            expected = self.result.summary[which]["measures"]["residual_sway_amplitude"]
+            self.assertEqual(r.measures["residual_sway_amplitude"], expected, which)
+
+    def test_write(self):
+        with tempfile.TemporaryDirectory() as out:
+            self.result.write(out)
+            with open(os.path.join(out, "convergence.csv")) as f:
+                self.assertEqual(f.read(), self.result.files["convergence.csv"])
+
+    def test_bad_options_are_input_errors(self):
+        sc = jibsim.Scenario.paper()
+        for kwargs, key, value in (
+                (dict(vary=["cylinder1.start=1:0"]), "vary", "cylinder1.start=1:0"),
+                (dict(vary=self.VARY, method="newton"), "method", "newton"),
+                (dict(vary=self.VARY, objective="no_such_measure"), "objective", "no_such_measure"),
+                (dict(vary=self.VARY, fix=["cylinder1.start=0.2"]), "fix", "cylinder1.start=0.2")):
+            with self.assertRaises(jibsim.InputError) as caught:
+                jibsim.optimize(sc, **kwargs)
+            self.assertIsInstance(caught.exception, ValueError)
+            self.assertEqual(caught.exception.key, key, kwargs)
+            self.assertEqual(caught.exception.value, value, kwargs)
+
+
+class Calibrate(unittest.TestCase):
+    TARGET = 0.08  # mean alpha_dot over the window [rad/s], near the paper's 0.077
+    WINDOW = (0.2, 0.4)  # [s]
+
+    @classmethod
+    def setUpClass(cls):
+        cls.result = jibsim.calibrate(jibsim.Scenario.paper(), targets={"alpha_dot": cls.TARGET})
+
+    def test_equals_the_cli(self):
+        out = subprocess.run([os.environ["JIBSIM_BINARY"], "calibrate", "--target", f"alpha_dot={self.TARGET}"],
+                             check=True, capture_output=True, text=True).stdout
+        # the command prints every flow with round-trip digits ("{:.17g}")
+        printed = [float(m) for m in re.findall(r"^\s+cylinder[123]\s+(\S+)", out, re.M)]
+        self.assertEqual(printed, self.result["qmax"])
+        self.assertEqual(self.result["calibrated"], [True, False, False])
+        self.assertTrue(self.result["converged"])
+        self.assertIn(f"after {self.result['iterations']} iterations ({self.result['simulations']} runs)", out)
+
+    def test_flow_gives_the_rate(self):
+        # the calibrated flow in a scenario, run by simulate: its mean rate over the window
+        sc = jibsim.Scenario.paper()
+        sc["cylinder1.qmax"] = self.result["qmax"][0]
+        sc["solver.t_end"] = self.WINDOW[1]
+        r = jibsim.simulate(sc)
+        alpha = np.interp(self.WINDOW, r.time, r["alpha"])
+        rate = (alpha[1] - alpha[0]) / (self.WINDOW[1] - self.WINDOW[0])
+        # Newton stops within rel_tol = 1e-9; samples on the window's ends (output_dt 1 ms)
+        self.assertAlmostEqual(rate, self.TARGET, delta=1e-8 * self.TARGET)
+        self.assertAlmostEqual(self.result["achieved"]["alpha_dot"], self.TARGET, delta=1e-9 * self.TARGET)
+        # the other cylinders keep the paper's flows
+        self.assertEqual(self.result["qmax"][1:], [sc["cylinder2.qmax"], sc["cylinder3.qmax"]])
+
+    def test_bad_input_is_an_input_error(self):
+        sc = jibsim.Scenario.paper()
+        for kwargs, key in ((dict(targets={"gamma_dot": 0.1}), "target"),
+                            (dict(targets={"alpha_dot": 0.1}, window=(0.4, 0.2)), "window")):
+            with self.assertRaises(jibsim.InputError) as caught:
+                jibsim.calibrate(sc, **kwargs)
+            self.assertEqual(caught.exception.key, key, kwargs)
+
+
+class SolverFailure(unittest.TestCase):
+    def test_too_much_work_is_a_status(self):
+        sc = jibsim.Scenario.paper()
+        sc["solver.max_steps"] = 1  # CVODE steps allowed between two outputs
+        r = jibsim.simulate(sc)
+        self.assertEqual(r.status.reason, "solver_failure")
+        self.assertEqual(r.status.cvode_flag, "CV_TOO_MUCH_WORK")
+        self.assertFalse(r.status)
+        # the samples up to the failure are kept
+        self.assertLessEqual(r.time[-1], r.status.t)
+        self.assertEqual(r.summary["status"]["reason"], "solver_failure")
+        self.assertEqual(r.summary["status"]["cvode_flag"], "CV_TOO_MUCH_WORK")
+
+
+class Threads(unittest.TestCase):
+    """A second Python thread keeps running while the first is inside simulate: the GIL
+    is released while C++ integrates. (Two threads against one after the other would say
+    the same on an idle machine; on a shared 2-core one the library's own scaling is lost
+    in the load, so the other thread's progress is measured instead.)"""
+    WORK = 3000000  # loop iterations of the Python thread, about 0.2 s alone
+    REPEAT = 3  # measurements of each kind; the fastest counts (the machine is shared)
+    # with a switch interval of 0.1 ms, a thread that held the GIL through its integration
+    # pieces (10-50 ms of wall time each) would leave the other a small fraction of its
+    # speed (a thread holding it through 30 ms C calls slowed this loop 12-fold when
+    # tried); released, the loop took about twice its time alone on the loaded machine
+    # (the GIL still changes hands between pieces and runs)
+    SWITCH_INTERVAL = 1e-4  # [s]
+    SLOWDOWN = 5.0
+
+    def counting(self):
+        start = time.perf_counter()
+        n = 0
+        for _ in range(self.WORK):
+            n += 1
+        return time.perf_counter() - start
+
+    def test_other_thread_runs_during_simulate(self):
+        sc = jibsim.Scenario.paper()
+        done = threading.Event()
+        inside = threading.Event()
+
+        def simulating():
+            while not done.is_set():
+                inside.set()
+                jibsim.simulate(sc)
+
+        old = sys.getswitchinterval()
+        sys.setswitchinterval(self.SWITCH_INTERVAL)
+        try:
+            alone, beside = [], []
+            for _ in range(self.REPEAT):
+                alone.append(self.counting())
+                done.clear()
+                inside.clear()
+                worker = threading.Thread(target=simulating)
+                worker.start()
+                inside.wait()
+                beside.append(self.counting())
+                done.set()
+                worker.join()
+        finally:
+            sys.setswitchinterval(old)
+        self.assertLess(min(beside), self.SLOWDOWN * min(alone), (alone, beside))
+
+
+class Memory(unittest.TestCase):
+    CALLS = 10000
+    WARM_UP = 500
+    GROWTH = 20 * 1024  # [kB]
+
+    @staticmethod
+    def resident_kb():
+        with open("/proc/self/status") as f:
+            return next(int(line.split()[1]) for line in f if line.startswith("VmRSS:"))
+
+    def test_many_runs_do_not_grow(self):
+        sc = jibsim.Scenario.paper()
+        sc["solver.t_end"] = 0.01
+
+        def call():
+            r = jibsim.simulate(sc)
+            return r["nu"][-1] + r.measures["largest_sway"]
+
+        for _ in range(self.WARM_UP):
+            call()
+        before = self.resident_kb()
+        for _ in range(self.CALLS):
+            call()
+        self.assertLess(self.resident_kb() - before, self.GROWTH)
+
+
+# a child that starts a long call and says which way it ended
+INTERRUPTED_CHILD = """
+import sys, jibsim
+sc = jibsim.Scenario.paper()
+print("started", flush=True)
+try:
+    if sys.argv[1] == "sweep":
+        jibsim.sweep(sc, grid=["crane.m4=300:700:100000"], threads=1)
+    else:
+        jibsim.optimize(sc, vary=["cylinder1.start=0:2", "cylinder2.start=0:2"], method="isres",
+                        starts=1, threads=1, max_evals=1000000)
+except KeyboardInterrupt:
+    print("KeyboardInterrupt", flush=True)
+    sys.exit(0)
+print("finished", flush=True)
+sys.exit(1)
+"""
+
+
+class InterruptChild(unittest.TestCase):
+    DELAY = 1.0  # [s] after the child has started the call
+    # SIGINT to exit: the signal is seen within 30 ms, then the cases or evaluations under
+    # way finish (a paper run is about 0.1 s); the rest is slack for a loaded machine
+    REACTION = 5.0  # [s]
+
+    def interrupt(self, call):
+        child = subprocess.Popen([sys.executable, "-c", INTERRUPTED_CHILD, call], stdout=subprocess.PIPE,
+                                 text=True, env=os.environ)
+        try:
+            self.assertEqual(child.stdout.readline().strip(), "started")
+            time.sleep(self.DELAY)
+            self.assertIsNone(child.poll(), "the call ended before the signal")
+            child.send_signal(signal.SIGINT)
+            sent = time.monotonic()
+            out, _ = child.communicate(timeout=60)
+            reaction = time.monotonic() - sent
+        finally:
+            if child.poll() is None:
+                child.kill()
+                child.wait()
+        self.assertEqual(out.strip(), "KeyboardInterrupt")
+        self.assertEqual(child.returncode, 0)
+        self.assertLess(reaction, self.REACTION)
+
+    def test_sweep(self):
+        self.interrupt("sweep")
+
+    def test_optimize(self):
+        self.interrupt("optimize")
+
+
 class Docs(unittest.TestCase):
     def test_docstrings(self):
         for obj in (jibsim.simulate, jibsim.Scenario, jibsim.Simulator, jibsim.Result,
-                    jibsim.Simulator.run, jibsim.Simulator.set_valve, jibsim.InputError):
+                    jibsim.Simulator.run, jibsim.Simulator.set_valve, jibsim.InputError, jibsim.sweep,
+                    jibsim.optimize, jibsim.OptimizeResult, jibsim.calibrate, jibsim.RunStatus):
             self.assertTrue(obj.__doc__ and len(obj.__doc__) > 40, obj)
 
 

@@ -1,0 +1,98 @@
+// calibrate.cpp - jibsim.calibrate: the valve flows qmax that give target mean rates
+// (calibrate.hpp), with the options of `jibsim calibrate` as keyword arguments, as a
+// dict of the values the command prints.
+//
+// The calibration runs with the GIL released; Ctrl-C stops it after the simulation
+// under way (the library polls no stop flag: its progress callback, called after every
+// simulation, ends it with an exception of this file).
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <optional>
+#include <utility>
+
+#include <pybind11/stl.h>
+
+#include "bindings.hpp"
+#include "jibsim/calibrate.hpp"
+
+namespace jibsim::python {
+
+namespace {
+
+// thrown from the progress callback once Ctrl-C has set the stop flag
+struct Stopped {};
+
+py::dict run(const PyScenario& sc, const std::optional<std::map<std::string, double>>& targets,
+             const std::optional<std::pair<double, double>>& window, const std::optional<double>& rel_tol,
+             const std::optional<int>& max_iterations) {
+  // the request over CalibrationRequest's defaults; targets in cylinder order, as the
+  // command puts them (the library checks what they mean)
+  CalibrationRequest req;
+  if (targets) {
+    req.targets.clear();
+    for (const auto& [rate, value] : *targets) req.targets.push_back({rate, value});
+    std::stable_sort(req.targets.begin(), req.targets.end(), [](const RateTarget& a, const RateTarget& b) {
+      return rate_cylinder(a.rate) < rate_cylinder(b.rate);
+    });
+  }
+  if (window) std::tie(req.window_start, req.window_end) = *window;
+  if (rel_tol) req.rel_tol = *rel_tol;
+  if (max_iterations) req.max_iterations = *max_iterations;
+
+  // the search in a worker thread; Ctrl-C ends it after the simulation under way
+  volatile bool stop = false;
+  req.progress = [&stop](int, int, double) {
+    if (stop) throw Stopped{};
+  };
+  CalibrationResult r;
+  run_interruptible(
+      [&] {
+        try {
+          r = calibrate(sc.scenario, req);
+        } catch (const Stopped&) {
+        }
+      },
+      stop);
+
+  // what the command prints: targets, achieved rates, every cylinder's flow
+  py::dict target_dict, achieved;
+  std::array<bool, 3> calibrated{};
+  for (std::size_t k = 0; k < req.targets.size(); ++k) {
+    target_dict[py::str(req.targets[k].rate)] = req.targets[k].value;
+    achieved[py::str(req.targets[k].rate)] = k < r.achieved.size() ? r.achieved[k] : NAN;
+    calibrated[rate_cylinder(req.targets[k].rate)] = true;
+  }
+  py::dict out;
+  out["qmax"] = std::vector<double>(r.qmax.begin(), r.qmax.end());
+  out["calibrated"] = std::vector<bool>(calibrated.begin(), calibrated.end());
+  out["targets"] = target_dict;
+  out["achieved"] = achieved;
+  out["window"] = py::make_tuple(req.window_start, req.window_end);
+  out["converged"] = r.converged;
+  out["iterations"] = r.iterations;
+  out["simulations"] = r.simulations;
+  out["message"] = r.message;
+  return out;
+}
+
+}  // namespace
+
+void bind_calibrate(py::module_& m) {
+  m.def("calibrate", &run, py::arg("scenario"), py::kw_only(), py::arg("targets") = py::none(),
+        py::arg("window") = py::none(), py::arg("rel_tol") = py::none(), py::arg("max_iterations") = py::none(),
+        "Finds the valve flows qmax [m^3/s] of one to three cylinders that give target mean\n"
+        "rates over a time window, as `jibsim calibrate` does (Newton's method on whole\n"
+        "simulations; the cylinders without a target keep their flows).\n\n"
+        "targets: {rate: value}, rate one of alpha_dot, beta_dot [rad/s], u3_dot, u1_dot,\n"
+        "  u2_dot [m/s], at most one per cylinder; default: the paper's steady speeds.\n"
+        "window: (start, end) [s] of the mean, default (0.2, 0.4).\n"
+        "rel_tol (1e-9), max_iterations (30): when Newton stops.\n"
+        "Returns a dict: qmax (the three flows), calibrated (which were), targets and achieved\n"
+        "({rate: value}), window, converged, iterations, simulations, message. Not converged is\n"
+        "converged=False with the last iterate, not an exception; bad targets or window raise\n"
+        "InputError. The GIL is released; Ctrl-C raises KeyboardInterrupt after the simulation\n"
+        "under way.");
+}
+
+}  // namespace jibsim::python

@@ -1,0 +1,246 @@
+// optimize.cpp - jibsim.optimize: the library's valve-timing optimisation (optimize.hpp)
+// of a Scenario with the options of `jibsim optimize` as keyword arguments, and its
+// result: the files the command writes (as text, written by the same writers,
+// jibsim/io/optimize_output.hpp), result.json as a dict, convergence.csv as numpy arrays
+// and the best and baseline scenarios.
+//
+// The search runs with the GIL released and Ctrl-C felt (run_interruptible).
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdlib>
+#include <limits>
+#include <map>
+#include <optional>
+#include <sstream>
+#include <variant>
+
+#include <fmt/format.h>
+#include <pybind11/numpy.h>
+#include <pybind11/stl.h>
+
+#include "bindings.hpp"
+#include "jibsim/error.hpp"
+#include "jibsim/io/optimize_output.hpp"
+#include "jibsim/io/problem_toml.hpp"
+#include "jibsim/io/scenario_toml.hpp"
+#include "jibsim/io/text.hpp"
+#include "jibsim/io/writers.hpp"
+#include "jibsim/optimize.hpp"
+
+namespace jibsim::python {
+
+namespace {
+
+// a finished optimisation: what `jibsim optimize` writes, and the values behind it
+struct PyOptimizeResult {
+  optimize::Result result;
+  std::map<std::string, std::string> files;  ///< file name -> text, as the CLI writes them
+};
+
+// a tolerance given as one number or three (alpha, beta [rad], u3 [m])
+using Tolerance = std::variant<double, std::array<double, 3>>;
+
+// the keyword arguments of jibsim.optimize besides vary and fix; none given keeps
+// optimize::Options' default
+struct Keywords {
+  std::optional<std::string> objective, method;
+  std::optional<double> target_time;
+  std::optional<std::array<double, 3>> target;
+  std::optional<double> max_pressure;
+  std::optional<Tolerance> pose_tolerance;
+  std::optional<double> settle, t_end;
+  std::optional<int> starts, threads;
+  std::optional<std::uint64_t> seed;
+  std::optional<long> max_evals;
+  std::optional<double> max_time, xtol;
+};
+
+// the keyword arguments over optimize::Options' defaults, as the command line lays its
+// options over them (apps/optimize_command.cpp)
+optimize::Options options_of(const std::vector<std::string>& vary, const std::vector<std::string>& fix,
+                             const Keywords& kw) {
+  optimize::Options opt;
+  // fixed parameters leave the variables; one given both ways is refused
+  std::vector<optimize::Fixed> fixes;
+  for (const std::string& f : fix) fixes.push_back(optimize::parse_fixed(f));
+  for (const std::string& spec : vary) {
+    const optimize::Variable v = optimize::parse_variable(spec);
+    for (const optimize::Fixed& f : fixes)
+      if (f.name() == v.name())
+        throw InputError("optimize", "fix", f.spec, "this parameter is also in vary; it is either varied or fixed");
+    opt.variables.push_back(v);
+  }
+  for (const optimize::Fixed& f : fixes) optimize::apply_fixed(f, opt.fixed);
+
+  // the others by their names in optimize::Options
+  if (kw.objective) opt.objective = optimize::parse_objective(*kw.objective);
+  if (kw.method) opt.method = optimize::parse_method(*kw.method);
+  if (kw.target_time) opt.target_time = *kw.target_time;
+  if (kw.target) {
+    opt.has_target = true;
+    opt.target = {(*kw.target)[0], (*kw.target)[1], (*kw.target)[2]};
+  }
+  if (kw.max_pressure) opt.max_pressure = *kw.max_pressure;
+  if (kw.pose_tolerance) {
+    if (const double* one = std::get_if<double>(&*kw.pose_tolerance)) opt.pose_tolerance = {*one, *one, *one};
+    else opt.pose_tolerance = std::get<std::array<double, 3>>(*kw.pose_tolerance);
+  }
+  if (kw.settle) opt.settle = *kw.settle;
+  if (kw.t_end) opt.t_end = *kw.t_end;
+  if (kw.starts) opt.starts = *kw.starts;
+  if (kw.threads) opt.threads = *kw.threads;
+  if (kw.seed) opt.seed = *kw.seed;
+  if (kw.max_evals) opt.max_evals = *kw.max_evals;
+  if (kw.max_time) opt.max_time = *kw.max_time;
+  if (kw.xtol) opt.xtol = *kw.xtol;
+  return opt;
+}
+
+// a CSV text of numbers (empty cells NaN) as {header: float64 array}
+py::dict csv_arrays(const std::string& csv) {
+  std::istringstream in(csv);
+  std::string line;
+  std::vector<std::string> header, fields;
+  std::getline(in, line);
+  io::split_csv(line, header);
+  std::vector<std::vector<double>> columns(header.size());
+  while (std::getline(in, line)) {
+    io::split_csv(line, fields);
+    for (std::size_t k = 0; k < header.size() && k < fields.size(); ++k)
+      columns[k].push_back(fields[k].empty() ? std::numeric_limits<double>::quiet_NaN()
+                                             : std::strtod(fields[k].c_str(), nullptr));
+  }
+  py::dict out;
+  for (std::size_t k = 0; k < header.size(); ++k)
+    out[py::str(header[k])] = py::array_t<double>(static_cast<py::ssize_t>(columns[k].size()), columns[k].data());
+  return out;
+}
+
+PyOptimizeResult run(const PyScenario& sc, const std::vector<std::string>& vary,
+                     const std::vector<std::string>& fix, const Keywords& kw) {
+  // the problem, checked before any simulation
+  optimize::Options opt = options_of(vary, fix, kw);
+  optimize::check(sc.scenario, opt);
+
+  // the search in a worker thread, the GIL released; Ctrl-C sets its stop flag
+  volatile bool stop = false;
+  opt.stop_flag = &stop;
+  PyOptimizeResult out;
+  run_interruptible([&] { out.result = optimize::run(sc.scenario, opt); }, stop);
+
+  // the files of `jibsim optimize`, by its writers
+  const optimize::Result& r = out.result;
+  if (!r.best.x.empty()) out.files["best.toml"] = io::to_toml(r.best_scenario);
+  out.files["problem.toml"] = io::problem_toml(sc.scenario, opt, r);
+  out.files["convergence.csv"] = optimize::convergence_csv(r);
+  out.files["comparison.csv"] = optimize::comparison_csv(r);
+  out.files["comparison.md"] = optimize::comparison_markdown(r);
+  out.files["result.json"] = optimize::result_json(r);
+  return out;
+}
+
+}  // namespace
+
+void bind_optimize(py::module_& m) {
+  py::class_<PyOptimizeResult>(m, "OptimizeResult",
+                               "A finished optimisation: .status and .message, .summary (result.json as a\n"
+                               "dict), .history (convergence.csv as {column: numpy array}, one row per\n"
+                               "evaluation), .best and .baseline (Scenarios), and .files: the text of\n"
+                               "every file `jibsim optimize` writes for the same problem, by its writers.")
+      .def_property_readonly(
+          "status", [](const PyOptimizeResult& o) { return std::string(optimize::to_string(o.result.status)); },
+          "'converged', 'budget' (an evaluation or time budget spent) or 'infeasible'.")
+      .def_property_readonly(
+          "message", [](const PyOptimizeResult& o) { return o.result.message; }, "How it ended, for people.")
+      .def_property_readonly(
+          "summary", [](const PyOptimizeResult& o) { return to_python(nlohmann::json::parse(o.files.at("result.json"))); },
+          "result.json as a dict: status, objective, target pose, variables with their best\n"
+          "values, the measures of the optimum and of the baseline, the starts (SI units).")
+      .def_property_readonly(
+          "objective", [](const PyOptimizeResult& o) { return o.result.best.objective; },
+          "The objective of the optimum (without penalty).")
+      .def_property_readonly(
+          "x",
+          [](const PyOptimizeResult& o) {
+            py::dict x;
+            for (std::size_t k = 0; k < o.result.variables.size() && k < o.result.best.x.size(); ++k)
+              x[py::str(o.result.variables[k].name())] = o.result.best.x[k];
+            return x;
+          },
+          "The optimum's decision variables as {'cylinder1.start': value} [s, -, rad or m].")
+      .def_property_readonly(
+          "history", [](const PyOptimizeResult& o) { return csv_arrays(o.files.at("convergence.csv")); },
+          "convergence.csv as {header: float64 array}: every evaluation in order, its variables,\n"
+          "objective, measures, constraints g (<= 0 feasible), feasible, failed, best_so_far\n"
+          "(headers name[unit], NaN where the file has an empty cell). pandas.DataFrame(history)\n"
+          "makes a table of it.")
+      .def_property_readonly(
+          "best",
+          [](const PyOptimizeResult& o) -> std::optional<PyScenario> {
+            if (o.result.best.x.empty()) return std::nullopt;
+            return PyScenario::parse(o.files.at("best.toml"), "optimize best.toml");
+          },
+          "The optimum as a Scenario (best.toml), or None when no candidate was evaluated.")
+      .def_property_readonly(
+          "baseline",
+          [](const PyOptimizeResult& o) {
+            return PyScenario::parse(io::to_toml(o.result.baseline_scenario), "optimize baseline");
+          },
+          "The paper's simultaneous opening to the same target, as a Scenario.")
+      .def_property_readonly(
+          "evaluations", [](const PyOptimizeResult& o) { return o.result.history.size(); },
+          "Simulations of candidates over all starts.")
+      .def_property_readonly(
+          "files", [](const PyOptimizeResult& o) { return o.files; },
+          "{file name: text} of best.toml, problem.toml, convergence.csv, comparison.csv,\n"
+          "comparison.md and result.json, as `jibsim optimize -o DIR` writes them.")
+      .def(
+          "write",
+          [](const PyOptimizeResult& o, const std::string& directory) {
+            for (const auto& [name, text] : o.files) io::write_file_atomically(directory + "/" + name, text);
+          },
+          py::arg("directory"), "Writes .files into an existing directory.")
+      .def("__repr__", [](const PyOptimizeResult& o) {
+        return fmt::format("<jibsim.OptimizeResult {}: objective {} after {} evaluations>",
+                           optimize::to_string(o.result.status), o.result.best.objective, o.result.history.size());
+      });
+
+  m.def(
+      "optimize",
+      [](const PyScenario& sc, const std::vector<std::string>& vary, const std::vector<std::string>& fix,
+         std::optional<std::string> objective, std::optional<std::string> method,
+         std::optional<double> target_time, std::optional<std::array<double, 3>> target,
+         std::optional<double> max_pressure, std::optional<Tolerance> pose_tolerance,
+         std::optional<double> settle, std::optional<double> t_end, std::optional<int> starts,
+         std::optional<int> threads, std::optional<std::uint64_t> seed, std::optional<long> max_evals,
+         std::optional<double> max_time, std::optional<double> xtol) {
+        return run(sc, vary, fix,
+                   Keywords{objective, method, target_time, target, max_pressure, pose_tolerance, settle,
+                            t_end, starts, threads, seed, max_evals, max_time, xtol});
+      },
+      py::arg("scenario"), py::kw_only(), py::arg("vary"), py::arg("fix") = std::vector<std::string>{},
+      py::arg("objective") = py::none(), py::arg("method") = py::none(), py::arg("target_time") = py::none(),
+      py::arg("target") = py::none(), py::arg("max_pressure") = py::none(),
+      py::arg("pose_tolerance") = py::none(), py::arg("settle") = py::none(), py::arg("t_end") = py::none(),
+      py::arg("starts") = py::none(), py::arg("threads") = py::none(), py::arg("seed") = py::none(),
+      py::arg("max_evals") = py::none(), py::arg("max_time") = py::none(), py::arg("xtol") = py::none(),
+        "Chooses valve timings with NLopt, as `jibsim optimize` does, for a move from the\n"
+        "scenario's start pose to a target pose: each valve opens at its start over its\n"
+        "opening ramp to its level and closes on its target over its closing ramp; the\n"
+        "objective (least residual sway by default) is minimised within the pressure and\n"
+        "pose constraints (docs/OPTIMIZE.md). Returns an OptimizeResult.\n\n"
+        "vary: decision variables 'cylinderN.PARAM=LO:HI[:X0]', PARAM one of start,\n"
+        "  open_ramp, close_ramp [s], level (0-1], close_shift [rad or m].\n"
+        "fix: 'cylinderN.PARAM=VALUE', parameters held at other values than the paper's.\n"
+        "Keywords of the command line's options (None or absent: the command's default):\n"
+        "  objective='residual_sway_amplitude' (a measure or 'W*NAME+W*NAME'), method='cobyla'\n"
+        "  (bobyqa, neldermead, sbplx, isres, direct, crs), target_time=5 [s] or\n"
+        "  target=(alpha, beta, u3) [rad, rad, m], max_pressure [Pa], pose_tolerance=0.02\n"
+        "  (one number or three), settle=3 [s], t_end [s], starts=4, threads (0: all cores),\n"
+        "  seed=0, max_evals=400, max_time [s], xtol=1e-4.\n"
+        "Bad options raise InputError (source 'optimize', the option's name as key). The GIL\n"
+        "is released while it runs; Ctrl-C raises KeyboardInterrupt.");
+}
+
+}  // namespace jibsim::python
