@@ -459,6 +459,7 @@ class SolverFailure(unittest.TestCase):
         r = jibsim.simulate(sc)
         self.assertEqual(r.status.reason, "solver_failure")
         self.assertEqual(r.status.cvode_flag, "CV_TOO_MUCH_WORK")
+        self.assertIn("max_steps", r.status.message)
         self.assertFalse(r.status)
         # the samples up to the failure are kept
         self.assertLessEqual(r.time[-1], r.status.t)
@@ -592,6 +593,75 @@ class InterruptChild(unittest.TestCase):
 
     def test_optimize(self):
         self.interrupt("optimize")
+
+
+class EveryBinding(unittest.TestCase):
+    """What the other tests do not reach: keys, names, reprs, the version, a Simulator
+    reset onto another scenario, a random sweep against the CLI's."""
+
+    def test_keys_and_names(self):
+        sc = jibsim.Scenario.paper()
+        keys = sc.keys()
+        self.assertIn("crane.m4", keys)
+        self.assertIn("solver.t_end", keys)
+        for key in keys:
+            self.assertIn(key, sc)
+            sc[key]  # every key reads back
+        self.assertNotIn("crane.no_such_key", sc)
+        self.assertEqual(sc.name, "paper2020")
+        self.assertEqual(sc.to_dict()["name"], sc.name)
+        self.assertEqual(jibsim.Scenario.from_toml(sc.to_toml(), "mine").source, "mine")
+
+    def test_version_is_the_cli_version(self):
+        out = subprocess.run([os.environ["JIBSIM_BINARY"], "--version"], check=True, capture_output=True,
+                             text=True).stdout
+        self.assertEqual(out.split(), ["jibsim", jibsim.__version__])
+
+    def test_reprs(self):
+        sc = jibsim.Scenario.paper()
+        sc["solver.t_end"] = 0.1
+        r = jibsim.simulate(sc)
+        sim = jibsim.Simulator(sc)
+        for obj, text in ((sc, "jibsim.Scenario 'paper2020'"), (r.status, "jibsim.RunStatus completed"),
+                          (sim, "jibsim.Simulator 'paper2020' at t = 0.0 s")):
+            self.assertIn(text, repr(obj))
+        self.assertEqual(len(r), len(r.time))
+        self.assertIn("nu", r)
+        self.assertNotIn("no_such_column", r)
+        self.assertTrue(r.status.message)
+
+    def test_reset_onto_another_scenario(self):
+        short = jibsim.Scenario.paper()
+        short["solver.t_end"] = 1.0
+        heavy = short.copy()
+        heavy["crane.m4"] = 700
+        sim = jibsim.Simulator(short)
+        sim.advance_to(0.5)
+        sim.reset(heavy)
+        self.assertEqual(sim.time, 0.0)
+        sim.advance_to(1.0)
+        np.testing.assert_array_equal(sim.result()["nu"], jibsim.simulate(heavy)["nu"])
+        # and the two masses swing differently
+        self.assertFalse(np.array_equal(sim.result()["nu"], jibsim.simulate(short)["nu"]))
+
+    def test_random_sweep_equals_the_cli(self):
+        sc = jibsim.Scenario.paper()
+        sc["solver.t_end"] = 1.0
+        rows = jibsim.sweep(sc, random=["crane.m4=uniform(300,700)"], samples=3, seed=5)
+        with tempfile.TemporaryDirectory() as out:
+            subprocess.run([os.environ["JIBSIM_BINARY"], "sweep", "--set", "solver.t_end=1", "--random",
+                            "crane.m4=uniform(300,700)", "--samples", "3", "--seed", "5", "--threads", "1",
+                            "-o", out], check=True, stdout=subprocess.DEVNULL)
+            with open(os.path.join(out, "results.csv"), newline="") as f:
+                cli = list(csv.DictReader(f))
+        self.assertEqual(len(cli), 3)
+        if isinstance(rows, dict):  # without pandas: the file's text, cell for cell
+            rows.pop("wall_time[s]")  # of each case's run: differs between runs
+            self.assertEqual(rows, {k: [r[k] for r in cli] for k in cli[0] if k != "wall_time[s]"})
+        else:
+            np.testing.assert_array_equal(rows["crane.m4[SI]"].to_numpy(), [float(r["crane.m4[SI]"]) for r in cli])
+        for r in cli:
+            self.assertTrue(300 <= float(r["crane.m4[SI]"]) <= 700)
 
 
 class Docs(unittest.TestCase):
