@@ -55,9 +55,9 @@ const std::vector<Column>& trajectory_columns() {
       {"tip_x", "m", [](const Sample& s) { return s.tip_x; }},
       {"tip_y", "m", [](const Sample& s) { return s.tip_y; }},
       // control.law = tip (docs/CONTROL.md), else empty
-      {"tip_x_command", "m", [](const Sample& s) { return s.tip_x_command; }},
-      {"tip_y_command", "m", [](const Sample& s) { return s.tip_y_command; }},
-      {"tip_error", "m", [](const Sample& s) { return tip_error(s); }},
+      {"tip_x_command", "m", [](const Sample& s) { return s.tip_x_command; }, false, true},
+      {"tip_y_command", "m", [](const Sample& s) { return s.tip_y_command; }, false, true},
+      {"tip_error", "m", [](const Sample& s) { return tip_error(s); }, false, true},
       {"reaction_O_x", "N", [](const Sample& s) { return s.reaction_O_x; }, true},
       {"reaction_O_y", "N", [](const Sample& s) { return s.reaction_O_y; }, true},
       {"reaction_E_x", "N", [](const Sample& s) { return s.reaction_E_x; }, true},

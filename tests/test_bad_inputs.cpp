@@ -38,6 +38,7 @@
 #include "jibsim/error.hpp"
 #include "jibsim/io/scenario_toml.hpp"
 #include "jibsim/linkage.hpp"
+#include "jibsim/metrics.hpp"
 #include "jibsim/scenario.hpp"
 #include "support.hpp"
 
@@ -526,8 +527,13 @@ TEST_P(SolverFaults, EndWithExitFourAndAPartialTrajectory) {
     ++rows;
     EXPECT_EQ(std::count(line.begin(), line.end(), ',') + 1, columns);
     if (c.finite_rows) {
-      EXPECT_EQ(line.find(",,"), std::string::npos) << "empty (non-finite) cell in row " << rows;
-      EXPECT_NE(line.back(), ',') << "empty (non-finite) cell in row " << rows;
+      // every field but those of the tip law's columns, empty in an open-loop run
+      std::istringstream fields(line);
+      std::string field;
+      for (const jibsim::Column& col : jibsim::trajectory_columns()) {
+        std::getline(fields, field, ',');
+        EXPECT_EQ(field.empty(), col.tip_law_only) << col.name << " in row " << rows;
+      }
     }
     EXPECT_EQ(line.find("nan"), std::string::npos);
     const double t = std::stod(line.substr(0, line.find(',')));

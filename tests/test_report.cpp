@@ -530,17 +530,36 @@ TEST_F(ReportCli, PaperModelHasTheEnergyFigureAndNoChambers) {
   EXPECT_TRUE(contains(ids, "energy"));
   EXPECT_FALSE(contains(ids, "chamber_pressures"));
   EXPECT_FALSE(contains(ids, "valve_flows"));
-  EXPECT_EQ(ids.size(), all_figure_specs().size() - 2);
+  EXPECT_FALSE(contains(ids, "tip_path"));  // open loop: no commanded tip
+  EXPECT_FALSE(contains(ids, "tip_error"));
+  EXPECT_EQ(ids.size(), all_figure_specs().size() - 4);
   EXPECT_FALSE(fs::exists(run / "figures" / "chamber_pressures.png"));
   const std::string html = read_text(run / "report.html");
   EXPECT_NE(html.find("data-fig=\"energy\""), std::string::npos);
   EXPECT_EQ(html.find("data-fig=\"chamber_pressures\""), std::string::npos);
 }
 
+TEST_F(ReportCli, TipLawRunHasTheCommandedTipPathAndItsError) {
+  // the tip along a short line from the start pose (docs/CONTROL.md)
+  const fs::path run = short_run("tip", "--report --set control.law='\"tip\"' "
+                                        "--set control.path='[[0.0, 4.9084, -3.9782], [1.0, 5.1, -3.9]]'");
+  const std::vector<std::string> ids = figure_ids(figures_of(run));
+  EXPECT_TRUE(contains(ids, "tip_path"));
+  EXPECT_TRUE(contains(ids, "tip_error"));
+  const std::string html = read_text(run / "report.html");
+  for (const char* id : {"tip_path", "tip_error"}) {
+    expect_figure_drawn(run, id);
+    EXPECT_NE(html.find(std::string("data-fig=\"") + id + "\""), std::string::npos) << id;
+  }
+  EXPECT_FALSE(shows_non_finite(visible_text(html)));
+}
+
 TEST_F(ReportCli, CompressibleModelHasTheChamberFigures) {
   const fs::path run = short_run("compressible", "--report --set hydraulics.model='\"compressible\"'");
   const std::vector<std::string> ids = figure_ids(figures_of(run));
-  EXPECT_EQ(ids, figure_ids(all_figure_specs()));
+  std::vector<std::string> all_but_tip = figure_ids(all_figure_specs());
+  std::erase_if(all_but_tip, [](const std::string& id) { return id == "tip_path" || id == "tip_error"; });
+  EXPECT_EQ(ids, all_but_tip);
   const std::string html = read_text(run / "report.html");
   for (const char* id : {"chamber_pressures", "valve_flows", "energy"}) {
     expect_figure_drawn(run, id);

@@ -346,7 +346,8 @@ TEST(Simulate, OutputsAreFiniteAndOnTheGrid) {
   ASSERT_EQ(r.samples.size(), 10001u);
   for (std::size_t k = 0; k < r.samples.size(); ++k) {
     EXPECT_NEAR(r.samples[k].t, double(k) * s.solver.output_dt, 1e-12);
-    for (const Column& c : trajectory_columns()) ASSERT_TRUE(std::isfinite(c.get(r.samples[k]))) << c.name;
+    for (const Column& c : trajectory_columns())
+      ASSERT_TRUE(c.tip_law_only ? std::isnan(c.get(r.samples[k])) : std::isfinite(c.get(r.samples[k]))) << c.name;
   }
 }
 

@@ -20,6 +20,9 @@ struct Column {
   /// The column jumps at valve instants (pressures, forces, accelerations, loads):
   /// its extremes leave those samples out (measures.hpp).
   bool jumps = false;
+  /// Only a run under control.law = tip has it (docs/CONTROL.md); elsewhere NaN, an
+  /// empty field in trajectory.csv.
+  bool tip_law_only = false;
 };
 /// Every trajectory.csv column in order, `time` first.
 const std::vector<Column>& trajectory_columns();
