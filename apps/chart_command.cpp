@@ -1,11 +1,12 @@
-// chart_command.cpp - `jibsim chart load` and `jibsim chart levers`: load the scenario,
-// compute the chart (jibsim/charts.hpp), write its CSV tables and SVG figure as one
+// chart_command.cpp - `jibsim chart load`, `range` and `levers`: load the scenario,
+// compute the chart (jibsim/charts.hpp), write its CSV tables and SVG/PNG figure as one
 // atomic set in a locked output directory, and print the main numbers.
 //
-// Exit codes: 0 written, 2 usage, 3 bad input (scenario, a grid below 2 points, a
-// --pose outside the working range, the output directory, gnuplot missing).
+// Exit codes: 0 written, 2 usage, 3 bad input (scenario, a grid below 2 points, fewer
+// than 4 sectors, a --pose outside the working range, the output directory, gnuplot missing).
 #include "chart_command.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <filesystem>
 
@@ -41,6 +42,13 @@ PoseCapacity given_pose(const Scenario& s, const std::string& text) {
 
 std::string source_of(const ChartOptions& o) { return scenario_source(o.scenario_path); }
 
+// a figure's two files, DIR/NAME.svg and DIR/NAME.png
+void add_figure(std::vector<io::OutputFile>& files, const fs::path& dir, const std::string& name,
+                const io::ChartFigure& figure) {
+  files.push_back({(dir / (name + ".svg")).string(), figure.svg});
+  files.push_back({(dir / (name + ".png")).string(), figure.png});
+}
+
 }  // namespace
 
 int chart_load_command(const ChartOptions& o) {
@@ -58,9 +66,8 @@ int chart_load_command(const ChartOptions& o) {
   std::vector<io::OutputFile> files{
       {(d / "load_grid.csv").string(), io::pose_capacity_csv(chart.poses)},
       {(d / "load_chart.csv").string(), io::load_chart_csv(chart)},
-      {(d / "load_chart.svg").string(),
-       io::load_chart_svg(chart, "load chart — scenario " + s.name, "", o.output_dir)},
   };
+  add_figure(files, d, "load_chart", io::load_chart_figure(chart, "load chart — scenario " + s.name, "", o.output_dir));
   if (!given.empty()) files.push_back({(d / "load_poses.csv").string(), io::pose_capacity_csv(given)});
   io::write_files_atomically(files);
 
@@ -75,8 +82,35 @@ int chart_load_command(const ChartOptions& o) {
   for (const PoseCapacity& p : given)
     fmt::print("pose {:.4g}:{:.4g}:{:.4g}: capacity {} kg at outreach {} m, limited by cylinder {}\n", p.alpha,
                p.beta, p.u3, short_number(p.capacity), short_number(p.outreach), p.limiting + 1);
-  fmt::print("wrote {0}/load_grid.csv, {0}/load_chart.csv, {0}/load_chart.svg{1}\n", o.output_dir,
+  fmt::print("wrote {0}/load_grid.csv, {0}/load_chart.csv, {0}/load_chart.svg and .png{1}\n", o.output_dir,
              given.empty() ? "" : fmt::format(" and {}/load_poses.csv", o.output_dir));
+  return kExitOk;
+}
+
+int chart_range_command(const ChartOptions& o) {
+  StopSignals signals;
+  const Scenario s = load_scenario(o.scenario_path, o.overrides);
+  const RangeChart chart = range_chart(s, o.grid, o.sectors, source_of(o));
+  const OutputDirectory out(o.output_dir);
+  const fs::path d(o.output_dir);
+  std::vector<io::OutputFile> files{
+      {(d / "load_grid.csv").string(), io::pose_capacity_csv(chart.load.poses)},
+      {(d / "range_outline.csv").string(), io::range_outline_csv(chart)},
+  };
+  add_figure(files, d, "range_chart",
+             io::range_chart_figure(chart, "working range — scenario " + s.name, "", o.output_dir));
+  io::write_files_atomically(files);
+  // the farthest reach of the tip and of the cargo
+  auto farthest = [](const ReachOutline& r) {
+    const auto it = std::max_element(r.outer.begin(), r.outer.end(),
+                                     [](const OutlinePoint& a, const OutlinePoint& b) { return a.distance < b.distance; });
+    return it == r.outer.end() ? OutlinePoint{} : *it;
+  };
+  const OutlinePoint tip = farthest(chart.tip), cargo = farthest(chart.cargo);
+  fmt::print("{} poses; the tip reaches {} m from O (at {} m, {} m), the cargo {} m (at {} m, {} m)\n",
+             chart.load.poses.size(), short_number(tip.distance), short_number(tip.x), short_number(tip.y),
+             short_number(cargo.distance), short_number(cargo.x), short_number(cargo.y));
+  fmt::print("wrote {0}/load_grid.csv, {0}/range_outline.csv, {0}/range_chart.svg and .png\n", o.output_dir);
   return kExitOk;
 }
 
@@ -86,20 +120,19 @@ int chart_levers_command(const ChartOptions& o) {
   const LeverChart chart = lever_chart(s, o.lever_points, source_of(o));
   const OutputDirectory out(o.output_dir);
   const fs::path d(o.output_dir);
-  io::write_files_atomically({
-      {(d / "lever_chart.csv").string(), io::lever_chart_csv(chart)},
-      {(d / "lever_chart.svg").string(),
-       io::lever_chart_svg(chart, "lever arms — scenario " + s.name, "", o.output_dir)},
-  });
+  std::vector<io::OutputFile> files{{(d / "lever_chart.csv").string(), io::lever_chart_csv(chart)}};
+  add_figure(files, d, "lever_chart", io::lever_chart_figure(chart, "lever arms — scenario " + s.name, "", o.output_dir));
+  io::write_files_atomically(files);
   fmt::print("cylinder 1 loses its lever arm at alpha = {:.4f} and {:.4f} rad; cylinder 2's toggle at beta - "
              "alpha = {:.6f} rad\n",
              chart.lever_loss_alpha[0], chart.lever_loss_alpha[1], chart.toggle_gamma);
-  fmt::print("wrote {0}/lever_chart.csv and {0}/lever_chart.svg\n", o.output_dir);
+  fmt::print("wrote {0}/lever_chart.csv, {0}/lever_chart.svg and .png\n", o.output_dir);
   return kExitOk;
 }
 
 void add_chart_commands(CLI::App& app, ChartCommands& c) {
-  CLI::App* chart = app.add_subcommand("chart", "Design charts of the crane: load chart and lever arms (docs/CHARTS.md).");
+  CLI::App* chart = app.add_subcommand(
+      "chart", "Design charts of the crane: load chart, working range and lever arms (docs/CHARTS.md).");
   chart->require_subcommand(1);
   auto common = [](CLI::App& a, ChartOptions& o) {
     add_scenario_options(a, o.scenario_path, o.overrides, "Scenario file (TOML, format_version = 1)",
@@ -111,19 +144,30 @@ void add_chart_commands(CLI::App& app, ChartCommands& c) {
       "The largest cargo mass each pose of a grid over the working range holds with every\n"
       "|working pressure| within its cylinder's pressure_limit, and the load chart from it:\n"
       "capacity and lifting moment against outreach, one curve per telescope extension.\n"
-      "Writes DIR/load_grid.csv, load_chart.csv, load_chart.svg (and load_poses.csv with --pose).");
+      "Writes DIR/load_grid.csv, load_chart.csv, load_chart.svg|png (and load_poses.csv with --pose).");
   common(*l, c.load);
-  l->add_option("--alpha-points", c.load.grid.alpha_points, "Grid points over alpha")->option_text("N [41]");
-  l->add_option("--gamma-points", c.load.grid.gamma_points, "Grid points over beta - alpha")->option_text("N [41]");
-  l->add_option("--u3-points", c.load.grid.u3_points, "Grid points over u3, one curve each")->option_text("N [5]");
+  auto grid = [](CLI::App& a, ChartGrid& g) {
+    a.add_option("--alpha-points", g.alpha_points, "Grid points over alpha")->option_text("N [41]");
+    a.add_option("--gamma-points", g.gamma_points, "Grid points over beta - alpha")->option_text("N [41]");
+    a.add_option("--u3-points", g.u3_points, "Grid points over u3, one curve each")->option_text("N [5]");
+  };
+  grid(*l, c.load.grid);
   l->add_option("--pose", c.load.poses, "Also evaluate this pose, repeatable [rad:rad:m]")
       ->option_text("ALPHA:BETA:U3")
       ->allow_extra_args(false);
+  CLI::App* g = c.range_app = chart->add_subcommand(
+      "range",
+      "The working-range diagram: where the boom tip and the cargo reach in the x-y plane\n"
+      "over the load chart's grid, the outline of each region, and contours of the capacity.\n"
+      "Writes DIR/load_grid.csv, range_outline.csv and range_chart.svg|png.");
+  common(*g, c.range);
+  grid(*g, c.range.grid);
+  g->add_option("--sectors", c.range.sectors, "Sectors of direction from O for the outlines")->option_text("N [72]");
   CLI::App* v = c.levers_app = chart->add_subcommand(
       "levers",
       "Each cylinder's lever arm dU_i/dq over its coordinate and the force and pressure that\n"
       "hold the scenario's cargo m4, the other coordinates at the start pose, with the\n"
-      "lever-arm losses and the toggle marked. Writes DIR/lever_chart.csv and lever_chart.svg.");
+      "lever-arm losses and the toggle marked. Writes DIR/lever_chart.csv and lever_chart.svg|png.");
   common(*v, c.levers);
   v->add_option("--points", c.levers.lever_points, "Rows per cylinder")->option_text("N [201]");
 }

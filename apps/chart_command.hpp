@@ -1,4 +1,4 @@
-// chart_command.hpp - `jibsim chart load` and `jibsim chart levers`: their options and
+// chart_command.hpp - `jibsim chart load`, `range` and `levers`: their options and
 // how they hook into the tool's command line (jibsim.cpp calls add_chart_commands
 // before parsing and ChartCommands::run after).
 #pragma once
@@ -14,6 +14,8 @@ namespace jibsim::cli {
 
 /// `jibsim chart load [SCENARIO] [-o DIR] [--set k=v]... [--alpha-points N]
 /// [--gamma-points N] [--u3-points N] [--pose ALPHA:BETA:U3]...` and
+/// `jibsim chart range [SCENARIO] [-o DIR] [--set k=v]... [--alpha-points N]
+/// [--gamma-points N] [--u3-points N] [--sectors N]`,
 /// `jibsim chart levers [SCENARIO] [-o DIR] [--set k=v]... [--points N]`
 struct ChartOptions {
   std::string scenario_path;  ///< empty: the embedded paper scenario
@@ -22,17 +24,28 @@ struct ChartOptions {
   ChartGrid grid;
   std::vector<std::string> poses;  ///< "ALPHA:BETA:U3" [rad, rad, m]
   int lever_points = 201;          ///< rows per cylinder of `chart levers`
+  int sectors = 72;                ///< sectors of direction of `chart range`'s outlines
 };
 int chart_load_command(const ChartOptions& options);
 int chart_levers_command(const ChartOptions& options);
+int chart_range_command(const ChartOptions& options);
 
-/// The `chart` subcommand with `load` and `levers`; the object must outlive app.parse().
+/// The `chart` subcommand with `load`, `range` and `levers`; the object must outlive
+/// app.parse().
 struct ChartCommands {
   CLI::App* load_app = nullptr;
+  CLI::App* range_app = nullptr;
   CLI::App* levers_app = nullptr;
-  ChartOptions load, levers;
-  bool parsed() const { return (load_app && load_app->parsed()) || (levers_app && levers_app->parsed()); }
-  int run() const { return load_app->parsed() ? chart_load_command(load) : chart_levers_command(levers); }
+  ChartOptions load, range, levers;
+  bool parsed() const {
+    return (load_app && load_app->parsed()) || (range_app && range_app->parsed()) ||
+           (levers_app && levers_app->parsed());
+  }
+  int run() const {
+    if (load_app->parsed()) return chart_load_command(load);
+    if (range_app->parsed()) return chart_range_command(range);
+    return chart_levers_command(levers);
+  }
 };
 void add_chart_commands(CLI::App& app, ChartCommands& command);
 

@@ -15,7 +15,7 @@ struct OptionName {
 };
 
 // every option a library call refuses by key, with the flag that sets it
-constexpr std::array<OptionName, 27> kOptionNames{{
+constexpr std::array<OptionName, 28> kOptionNames{{
     {"optimize", "vary", "--vary"},
     {"optimize", "fix", "--fix"},
     {"optimize", "objective", "--objective"},
@@ -43,6 +43,7 @@ constexpr std::array<OptionName, 27> kOptionNames{{
     {"chart", "u3_points", "--u3-points"},
     {"chart", "pose", "--pose"},
     {"chart", "points", "--points"},
+    {"chart", "sectors", "--sectors"},
 }};
 
 }  // namespace

@@ -3,6 +3,7 @@
 #include "jibsim/charts.hpp"
 
 #include <algorithm>
+#include <cassert>
 #include <cmath>
 #include <functional>
 #include <limits>
@@ -228,6 +229,48 @@ LoadChart load_chart(const Scenario& s, const ChartGrid& grid, const std::string
     }
     chart.curves.push_back(capacity_envelope(chart.poses, curve));
   }
+  return chart;
+}
+
+ReachOutline reach_outline(const std::vector<std::array<double, 2>>& points, int sectors) {
+  assert(sectors >= 1);
+  // the farthest and nearest point of each sector
+  const double width = 2.0 * M_PI / sectors;
+  constexpr std::size_t kNone = std::numeric_limits<std::size_t>::max();
+  std::vector<std::size_t> far(sectors, kNone), near(sectors, kNone);
+  std::vector<double> r(points.size());
+  for (std::size_t k = 0; k < points.size(); ++k) {
+    const auto [x, y] = points[k];
+    r[k] = std::hypot(x, y);
+    const int sector = std::clamp(int(std::floor((std::atan2(y, x) + M_PI) / width)), 0, sectors - 1);
+    if (far[sector] == kNone || r[k] > r[far[sector]]) far[sector] = k;
+    if (near[sector] == kNone || r[k] < r[near[sector]]) near[sector] = k;
+  }
+  // by increasing direction: sectors in order
+  ReachOutline out;
+  auto point = [&](std::size_t k) {
+    return OutlinePoint{std::atan2(points[k][1], points[k][0]), r[k], points[k][0], points[k][1], k};
+  };
+  for (int sector = 0; sector < sectors; ++sector)
+    if (far[sector] != kNone) {
+      out.outer.push_back(point(far[sector]));
+      out.inner.push_back(point(near[sector]));
+    }
+  return out;
+}
+
+RangeChart range_chart(const Scenario& s, const ChartGrid& grid, int sectors, const std::string& source) {
+  if (sectors < 4) throw InputError("chart", "sectors", std::to_string(sectors), "an outline needs at least 4 sectors");
+  RangeChart chart{load_chart(s, grid, source), sectors, {}, {}};
+  std::vector<std::array<double, 2>> tips, cargo;
+  tips.reserve(chart.load.poses.size());
+  cargo.reserve(chart.load.poses.size());
+  for (const PoseCapacity& p : chart.load.poses) {
+    tips.push_back({p.tip_x, p.tip_y});
+    cargo.push_back({p.outreach, p.height});
+  }
+  chart.tip = reach_outline(tips, sectors);
+  chart.cargo = reach_outline(cargo, sectors);
   return chart;
 }
 

@@ -2,6 +2,7 @@
 // simulation and a brute-force search; the working range; bad input of `jibsim chart`.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 
@@ -206,6 +207,100 @@ TEST(Charts, PosesPastTheToggleOrTheLeverArmLossOrOutsideTheStrokesAreNeverInACh
   EXPECT_NE(outside_working_range(paper, 0.0, toggle + 0.01, 1.0).find("toggle"), std::string::npos);
 }
 
+// the outline of a sector of a finer grid, against the chart's: the finer grid holds
+// every coarse pose, so its outer bound reaches at least as far and its inner bound
+// as near; the coarse one is short of it by at most the coarse grid's resolution
+TEST(Charts, RangeOutlineAgainstABruteForceSearchOverAFinerGrid) {
+  const Scenario s = paper_scenario();
+  const ChartGrid coarse{9, 9, 3};
+  constexpr int kSectors = 36;
+  const RangeChart chart = range_chart(s, coarse, kSectors, "test");
+  const WorkingRange& w = chart.load.range;
+  const int na = 4 * (coarse.alpha_points - 1) + 1, ng = 4 * (coarse.gamma_points - 1) + 1,
+            nu = 4 * (coarse.u3_points - 1) + 1;
+  std::vector<std::array<double, 2>> tips, cargo;
+  for (int k = 0; k < nu; ++k)
+    for (int j = 0; j < ng; ++j)
+      for (int i = 0; i < na; ++i) {
+        const double a = w.alpha.lo + (w.alpha.hi - w.alpha.lo) * i / (na - 1);
+        const double gm = w.gamma.lo + (w.gamma.hi - w.gamma.lo) * j / (ng - 1);
+        const double u3 = w.u3.lo + (w.u3.hi - w.u3.lo) * k / (nu - 1);
+        const PoseCapacity p = pose_capacity(s, a, a + gm, u3);
+        tips.push_back({p.tip_x, p.tip_y});
+        cargo.push_back({p.outreach, p.height});
+      }
+  // the coarse grid's resolution: the largest step between neighbouring poses' points,
+  // over the three directions of the grid (a cell's diagonal)
+  const int ca = coarse.alpha_points, cg = coarse.gamma_points, cu = coarse.u3_points;
+  auto resolution = [&](auto point) {
+    double res = 0.0;
+    for (int dir = 0; dir < 3; ++dir) {
+      double d = 0.0;
+      for (int k = 0; k < cu; ++k)
+        for (int j = 0; j < cg; ++j)
+          for (int i = 0; i < ca; ++i) {
+            const int i2 = i + (dir == 0), j2 = j + (dir == 1), k2 = k + (dir == 2);
+            if (i2 >= ca || j2 >= cg || k2 >= cu) continue;
+            const auto p = point(chart.load.poses[(k * cg + j) * ca + i]);
+            const auto q = point(chart.load.poses[(k2 * cg + j2) * ca + i2]);
+            d = std::max(d, std::hypot(p[0] - q[0], p[1] - q[1]));
+          }
+      res += d;
+    }
+    return res;
+  };
+  struct Case {
+    const char* name;
+    const ReachOutline& outline;
+    const std::vector<std::array<double, 2>>& fine;
+    double resolution;
+  } cases[] = {
+      {"tip", chart.tip, tips, resolution([](const PoseCapacity& p) { return std::array{p.tip_x, p.tip_y}; })},
+      {"cargo", chart.cargo, cargo, resolution([](const PoseCapacity& p) { return std::array{p.outreach, p.height}; })},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.name);
+    const ReachOutline brute = reach_outline(c.fine, kSectors);
+    ASSERT_FALSE(c.outline.outer.empty());
+    EXPECT_EQ(c.outline.outer.size(), c.outline.inner.size());
+    // the sector of a direction, as the outline's definition
+    auto sector = [](double direction) { return int(std::floor((direction + M_PI) / (2 * M_PI / kSectors))); };
+    for (std::size_t b = 0; b < brute.outer.size(); ++b) {
+      const int k = sector(brute.outer[b].direction);
+      const auto same = std::find_if(c.outline.outer.begin(), c.outline.outer.end(),
+                                     [&](const OutlinePoint& o) { return sector(o.direction) == k; });
+      if (same == c.outline.outer.end()) {
+        // a sector the coarse grid misses: a coarse point lies within the resolution
+        double nearest = INFINITY;
+        for (const OutlinePoint& o : c.outline.outer)
+          nearest = std::min(nearest, std::hypot(o.x - brute.outer[b].x, o.y - brute.outer[b].y));
+        EXPECT_LE(nearest, c.resolution) << k;
+        continue;
+      }
+      const OutlinePoint& inner = c.outline.inner[same - c.outline.outer.begin()];
+      EXPECT_LE(same->distance, brute.outer[b].distance * (1 + 1e-12)) << k;
+      EXPECT_GE(same->distance + c.resolution, brute.outer[b].distance) << k;
+      EXPECT_GE(inner.distance * (1 + 1e-12), brute.inner[b].distance) << k;
+      EXPECT_LE(inner.distance, brute.inner[b].distance + c.resolution) << k;
+    }
+    // the outline's points are grid points of their own sectors, in order
+    for (std::size_t e = 0; e < c.outline.outer.size(); ++e) {
+      const auto p = c.name[0] == 't' ? std::array{chart.load.poses[c.outline.outer[e].pose].tip_x,
+                                                   chart.load.poses[c.outline.outer[e].pose].tip_y}
+                                      : std::array{chart.load.poses[c.outline.outer[e].pose].outreach,
+                                                   chart.load.poses[c.outline.outer[e].pose].height};
+      EXPECT_EQ(p[0], c.outline.outer[e].x);
+      EXPECT_EQ(p[1], c.outline.outer[e].y);
+      if (e) EXPECT_LT(sector(c.outline.outer[e - 1].direction), sector(c.outline.outer[e].direction));
+    }
+  }
+  // the cargo hangs l3 below the tip
+  for (const PoseCapacity& p : chart.load.poses) {
+    EXPECT_NEAR(p.outreach, p.tip_x, 1e-12);
+    EXPECT_NEAR(p.height, p.tip_y - s.crane.l3, 1e-12);
+  }
+}
+
 TEST(Charts, LeverChartMarksTheLossesAndHoldsTheRatedLoad) {
   const Scenario s = paper_scenario();
   const LeverChart c = lever_chart(s, 101, "test");
@@ -231,6 +326,20 @@ class ChartCommand : public jibsim::test::DirectoryTest {
  protected:
   ChartCommand() : DirectoryTest("jibsim_chart_") {}
   std::string out() const { return jibsim::test::quoted((dir_ / "out").string()); }
+
+  // each case of `command` is exit 3 with the expected text and leaves no `file`
+  struct BadCase {
+    std::string args, expected;
+  };
+  void expect_exit_three(const std::string& command, const std::vector<BadCase>& cases, const char* file) {
+    for (const BadCase& c : cases) {
+      SCOPED_TRACE(c.args);
+      const auto r = jibsim(command + " -o " + out() + " " + c.args);
+      EXPECT_EQ(r.code, 3);
+      EXPECT_NE(r.err.find(c.expected), std::string::npos) << r.err;
+      EXPECT_FALSE(std::filesystem::exists(dir_ / "out" / file));
+    }
+  }
 };
 
 TEST_F(ChartCommand, WritesTheChartAndTheGivenPoses) {
@@ -256,10 +365,72 @@ TEST_F(ChartCommand, WritesTheChartAndTheGivenPoses) {
   EXPECT_TRUE(std::filesystem::exists(dir_ / "out" / "lever_chart.svg"));
 }
 
+// the rows of a CSV file after its header, split into fields
+std::vector<std::vector<std::string>> csv_rows(const std::filesystem::path& path, std::string* header = nullptr) {
+  const std::string text = jibsim::test::read_text(path);
+  std::vector<std::vector<std::string>> rows;
+  std::size_t from = text.find('\n') + 1;
+  if (header) *header = text.substr(0, from - 1);
+  while (from < text.size()) {
+    const std::size_t end = text.find('\n', from);
+    std::vector<std::string> f;
+    EXPECT_TRUE(jibsim::io::split_csv(text.substr(from, end - from), f));
+    rows.push_back(f);
+    from = end + 1;
+  }
+  return rows;
+}
+
+TEST_F(ChartCommand, EveryReachablePointOfTheRangeChartComesFromAFeasiblePose) {
+  const auto r = jibsim("chart range -o " + out() + " --alpha-points 7 --gamma-points 6 --u3-points 3 --sectors 24");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_TRUE(std::filesystem::exists(dir_ / "out" / "range_chart.svg"));
+  const Scenario s = paper_scenario();
+  // every grid row: a pose inside the working range, its tip and cargo where the pose puts them
+  const auto grid = csv_rows(dir_ / "out" / "load_grid.csv");
+  EXPECT_EQ(grid.size(), 7u * 6u * 3u);
+  for (const auto& f : grid) {
+    ASSERT_EQ(f.size(), 13u);
+    const double alpha = std::stod(f[0]), beta = std::stod(f[1]), u3 = std::stod(f[2]);
+    EXPECT_EQ(outside_working_range(s, alpha, beta, u3), "") << f[0] << " " << f[1] << " " << f[2];
+    const PoseCapacity p = pose_capacity(s, alpha, beta, u3);
+    EXPECT_DOUBLE_EQ(std::stod(f[3]), p.outreach);
+    EXPECT_DOUBLE_EQ(std::stod(f[5]), p.tip_x);
+    EXPECT_DOUBLE_EQ(std::stod(f[6]), p.tip_y);
+  }
+  // every outline row: a feasible pose whose tip or cargo is the row's point
+  std::string header;
+  const auto outline = csv_rows(dir_ / "out" / "range_outline.csv", &header);
+  EXPECT_EQ(header, "point[text],bound[text],direction[rad],distance[m],x[m],y[m],alpha[rad],beta[rad],u3[m],"
+                    "capacity[kg]");
+  ASSERT_FALSE(outline.empty());
+  for (const auto& f : outline) {
+    ASSERT_EQ(f.size(), 10u);
+    const double alpha = std::stod(f[6]), beta = std::stod(f[7]), u3 = std::stod(f[8]);
+    EXPECT_EQ(outside_working_range(s, alpha, beta, u3), "");
+    const PoseCapacity p = pose_capacity(s, alpha, beta, u3);
+    const bool tip = f[0] == "tip";
+    EXPECT_TRUE(tip || f[0] == "cargo");
+    EXPECT_DOUBLE_EQ(std::stod(f[4]), tip ? p.tip_x : p.outreach);
+    EXPECT_DOUBLE_EQ(std::stod(f[5]), tip ? p.tip_y : p.height);
+    EXPECT_DOUBLE_EQ(std::stod(f[9]), p.capacity);
+  }
+}
+
+TEST_F(ChartCommand, RangeBadInputIsExitThree) {
+  expect_exit_three("chart range",
+                    {
+                        {"--sectors 3", "--sectors 3: an outline needs at least 4 sectors"},
+                        {"--gamma-points 1", "--gamma-points 1: a grid needs at least 2 points"},
+                        {"--set cylinder2.retracted_length=2.0 --set cylinder2.stroke=1",
+                         "cylinder2.retracted_length = 2"},
+                        {"--set cylinder3.pressure_limit=0", "cylinder3.pressure_limit = 0: "},
+                    },
+                    "range_outline.csv");
+}
+
 TEST_F(ChartCommand, BadInputIsExitThreeNamingTheKeyAndTheValue) {
-  struct Case {
-    std::string args, expected;
-  } cases[] = {
+  expect_exit_three("chart load", {
       {"--set cylinder2.pressure_limit=0", "cylinder2.pressure_limit = 0: "},
       {"--set cylinder1.pressure_limit=-2e7", "cylinder1.pressure_limit = -20000000: "},
       {"--alpha-points 0", "--alpha-points 0: a grid needs at least 2 points"},
@@ -269,14 +440,7 @@ TEST_F(ChartCommand, BadInputIsExitThreeNamingTheKeyAndTheValue) {
       {"--pose -0.3:x:1", "--pose -0.3:x:1: expected ALPHA:BETA:U3"},
       // u3 = 1 m lies outside the stroke [0.2, 0.7] m, under the paper's model too
       {"--set cylinder3.retracted_length=0.2 --set cylinder3.stroke=0.5", "cylinder3.stroke = 0.5"},
-  };
-  for (const Case& c : cases) {
-    SCOPED_TRACE(c.args);
-    const auto r = jibsim("chart load -o " + out() + " " + c.args);
-    EXPECT_EQ(r.code, 3);
-    EXPECT_NE(r.err.find(c.expected), std::string::npos) << r.err;
-    EXPECT_FALSE(std::filesystem::exists(dir_ / "out" / "load_chart.csv"));
-  }
+  }, "load_chart.csv");
   // the stroke check holds for a run of the paper's model as well
   const auto r = jibsim("run -o " + out() + " --set cylinder1.retracted_length=1.3 --set cylinder1.stroke=0.5");
   EXPECT_EQ(r.code, 3);

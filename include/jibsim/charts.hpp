@@ -23,6 +23,10 @@
 // and capacity: capacity against outreach, the largest mass held at that outreach or
 // beyond. docs/CHARTS.md gives the definitions.
 //
+// Working-range diagram. The same grid's boom tips and cargo positions in the x-y
+// plane (origin O), and the outline of each region: in each of a number of equal
+// sectors of direction seen from O, the farthest and the nearest point of the grid.
+//
 // Pure functions of the scenario; thread-safe.
 #pragma once
 
@@ -113,6 +117,33 @@ LoadChart load_chart(const Scenario& s, const ChartGrid& grid, const std::string
 /// capacity, by increasing outreach (indices into `poses`).
 std::vector<EnvelopePoint> capacity_envelope(const std::vector<PoseCapacity>& poses,
                                              const std::vector<std::size_t>& which);
+
+/// One point of a region's outline: the grid pose whose point lies farthest from (or
+/// nearest to) O in its sector of direction.
+struct OutlinePoint {
+  double direction;  ///< atan2(y, x) of the point seen from O [rad]
+  double distance;   ///< from O [m]
+  double x, y;       ///< relative to O [m]
+  std::size_t pose;  ///< index into the points (LoadChart::poses)
+};
+/// The outline of a set of points: for each sector of direction that holds one, the
+/// farthest point (outer) and the nearest (inner), both by increasing direction.
+struct ReachOutline {
+  std::vector<OutlinePoint> outer, inner;
+};
+/// The outline of `points` (x, y relative to O [m]) over `sectors` equal sectors of the
+/// full turn (sectors >= 1), sector k covering directions [-pi + k w, -pi + (k + 1) w), w = 2 pi / sectors.
+ReachOutline reach_outline(const std::vector<std::array<double, 2>>& points, int sectors);
+
+/// The working-range diagram: the load chart's grid (its poses are the reachable
+/// points, one definition of the range) and the outlines of the tips and the cargo.
+struct RangeChart {
+  LoadChart load;
+  int sectors;
+  ReachOutline tip, cargo;
+};
+/// Throws InputError("chart", "sectors", ...) for fewer than 4 sectors, and as load_chart.
+RangeChart range_chart(const Scenario& s, const ChartGrid& grid, int sectors, const std::string& source);
 
 /// One row of a cylinder's lever-arm chart: its coordinate moved over the range
 /// between its lever-arm losses, the other two held at the start pose.

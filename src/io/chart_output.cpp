@@ -1,6 +1,8 @@
 // chart_output.cpp - CSV tables and gnuplot figures of the charts (chart_output.hpp).
 #include "io/chart_output.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <iterator>
 
 #include <fmt/format.h>
@@ -25,21 +27,34 @@ std::string header(std::initializer_list<std::pair<const char*, const char*>> co
 // a cylinder's number 1-3 as a CSV field, empty for none
 std::string cylinder_field(int i) { return i < 0 ? std::string() : std::to_string(i + 1); }
 
-// runs `script` (which writes NAME.svg in its own directory) and returns the SVG
-std::string draw(const std::string& script, const std::string& name, const std::string& gnuplot,
+// a figure's script in two parts: the data (datablocks, contour tables) and the plot
+// commands, which run once for the SVG and once for the PNG
+struct FigureScript {
+  std::string data, plot;
+};
+
+// runs the script for NAME.svg and NAME.png (`rows` panels of the standard height) in a
+// private directory under work_dir and returns both files
+ChartFigure draw(const FigureScript& f, const std::string& name, int rows, const std::string& gnuplot,
                  const std::string& work_dir) {
   const std::string program = gnuplot_program(gnuplot);
   const TemporaryDirectory temp(work_dir, ".chart-figure");
+  const std::string script =
+      f.data +
+      fmt::format("set terminal svg size {},{} fixed font 'DejaVu Sans,13' noenhanced background rgb 'white'\n"
+                  "set output {}\n",
+                  kSvgWidth, rows * kSvgHeight, gp_quote(name + ".svg")) +
+      f.plot + "unset output\n" +
+      fmt::format("set terminal pngcairo size {},{} font 'DejaVu Sans,12' noenhanced background rgb 'white'\n"
+                  "set output {}\n",
+                  kPngWidth, rows * kPngHeight, gp_quote(name + ".png")) +
+      f.plot + "unset output\n";
   run_gnuplot(program, temp.path(), name + ".gp", script);
-  std::string svg = read_file_bytes(temp.path() / (name + ".svg"));
-  if (svg.empty()) throw InputError("gnuplot", "program", program, "wrote no figure: " + gnuplot_messages(temp.path()));
-  return svg;
-}
-
-std::string svg_terminal(const std::string& name, int height) {
-  return fmt::format("set terminal svg size {},{} fixed font 'DejaVu Sans,13' noenhanced background rgb 'white'\n"
-                     "set output {}\n",
-                     kSvgWidth, height, gp_quote(name + ".svg"));
+  ChartFigure out{read_file_bytes(temp.path() / (name + ".svg")), read_file_bytes(temp.path() / (name + ".png"))};
+  if (out.svg.empty() || out.png.empty())
+    throw InputError("gnuplot", "program", program,
+                     "did not write " + name + ".svg/.png: " + gnuplot_messages(temp.path()));
+  return out;
 }
 
 }  // namespace
@@ -72,6 +87,26 @@ std::string load_chart_csv(const LoadChart& chart) {
   return out;
 }
 
+std::string range_outline_csv(const RangeChart& chart) {
+  std::string out = header({{"point", "text"}, {"bound", "text"}, {"direction", "rad"}, {"distance", "m"},
+                            {"x", "m"}, {"y", "m"}, {"alpha", "rad"}, {"beta", "rad"}, {"u3", "m"},
+                            {"capacity", "kg"}});
+  auto it = std::back_inserter(out);
+  auto rows = [&](const char* point, const char* bound, const std::vector<OutlinePoint>& points) {
+    for (const OutlinePoint& o : points) {
+      const PoseCapacity& p = chart.load.poses[o.pose];
+      fmt::format_to(it, "{},{},{},{},{},{},{},{},{},{}\n", point, bound, csv_number(o.direction),
+                     csv_number(o.distance), csv_number(o.x), csv_number(o.y), csv_number(p.alpha),
+                     csv_number(p.beta), csv_number(p.u3), csv_number(p.capacity));
+    }
+  };
+  rows("tip", "outer", chart.tip.outer);
+  rows("tip", "inner", chart.tip.inner);
+  rows("cargo", "outer", chart.cargo.outer);
+  rows("cargo", "inner", chart.cargo.inner);
+  return out;
+}
+
 std::string lever_chart_csv(const LeverChart& chart) {
   std::string out = header({{"cylinder", "1"}, {"coordinate", "rad or m"}, {"length", "m"},
                             {"lever_arm", "m/rad or 1"}, {"holding_force", "N"}, {"holding_pressure", "Pa"},
@@ -84,7 +119,7 @@ std::string lever_chart_csv(const LeverChart& chart) {
   return out;
 }
 
-std::string load_chart_svg(const LoadChart& chart, const std::string& title, const std::string& gnuplot,
+ChartFigure load_chart_figure(const LoadChart& chart, const std::string& title, const std::string& gnuplot,
                            const std::string& work_dir) {
   // the envelopes as datablocks: capacity [t] and moment [kN m] against outreach
   std::string script = "# jibsim load chart, generated; data inline\n";
@@ -97,7 +132,8 @@ std::string load_chart_svg(const LoadChart& chart, const std::string& title, con
                      gp_number(chart.poses[e.pose].lifting_moment * 1e-3));
     script += "EOD\n";
   }
-  script += svg_terminal("load_chart", 2 * kSvgHeight);
+  FigureScript f{script, ""};
+  script.clear();
   script += "set multiplot layout 2,1 title " + gp_quote(title) + " font ',15'\n";
   // each curve holds its capacity out to its outreach: steps drawn first up, then across
   auto plot = [&](int column, const char* ylabel) {
@@ -110,11 +146,72 @@ std::string load_chart_svg(const LoadChart& chart, const std::string& title, con
   };
   plot(2, "rated capacity [t]");
   plot(3, "lifting moment [kN m]");
-  script += "unset multiplot\nunset output\n";
-  return draw(script, "load_chart", gnuplot, work_dir);
+  script += "unset multiplot\n";
+  f.plot = script;
+  return draw(f, "load_chart", 2, gnuplot, work_dir);
 }
 
-std::string lever_chart_svg(const LeverChart& chart, const std::string& title, const std::string& gnuplot,
+ChartFigure range_chart_figure(const RangeChart& chart, const std::string& title, const std::string& gnuplot,
+                            const std::string& work_dir) {
+  const LoadChart& load = chart.load;
+  std::string script = "# jibsim working-range diagram, generated; data inline\n";
+  script += kCommonSettings;
+  auto it = std::back_inserter(script);
+  // each outline closed: the outer bound by increasing direction, the inner back
+  auto outline = [&](const char* name, const ReachOutline& o) {
+    fmt::format_to(it, "${} << EOD\n", name);
+    for (const OutlinePoint& p : o.outer) fmt::format_to(it, "{} {}\n", gp_number(p.x), gp_number(p.y));
+    for (auto p = o.inner.rbegin(); p != o.inner.rend(); ++p)
+      fmt::format_to(it, "{} {}\n", gp_number(p->x), gp_number(p->y));
+    if (!o.outer.empty()) fmt::format_to(it, "{} {}\n", gp_number(o.outer[0].x), gp_number(o.outer[0].y));
+    script += "EOD\n";
+  };
+  outline("tip", chart.tip);
+  outline("cargo", chart.cargo);
+  // the cargo positions and capacities [t] of the shortest and the longest extension
+  // as meshes (one block per beta - alpha, alpha along it) for gnuplot's contours: the
+  // layers between overlap them and would hide them
+  const int na = load.grid.alpha_points, ng = load.grid.gamma_points;
+  const std::size_t layers[2] = {0, load.u3_values.size() - 1};
+  double largest = 0.0;
+  for (const PoseCapacity& p : load.poses) largest = std::max(largest, p.capacity * 1e-3);
+  for (int l = 0; l < 2; ++l) {
+    fmt::format_to(it, "$m{} << EOD\n", l);
+    for (int j = 0; j < ng; ++j) {
+      for (int i = 0; i < na; ++i) {
+        const PoseCapacity& p = load.poses[(layers[l] * ng + j) * na + i];
+        fmt::format_to(it, "{} {} {}\n", gp_number(p.outreach), gp_number(p.height), gp_number(p.capacity * 1e-3));
+      }
+      script += "\n";
+    }
+    script += "EOD\n";
+  }
+  // contour levels at a round step, about eight below the largest capacity
+  const double raw = std::max(largest / 8.0, 1e-3), decade = std::pow(10.0, std::floor(std::log10(raw)));
+  const double step = raw / decade < 2 ? 2 * decade : raw / decade < 5 ? 5 * decade : 10 * decade;
+  script += fmt::format("set view map\nunset surface\nset contour base\nset cntrparam linear\n"
+                        "set cntrparam levels incremental {},{},{}\n",
+                        gp_number(step), gp_number(step), gp_number(largest));
+  for (int l = 0; l < 2; ++l) script += fmt::format("set table $c{0}\nsplot $m{0} using 1:2:3 with lines\nunset table\n", l);
+  script += "unset contour\nset surface\n";
+  FigureScript f{script, ""};
+  script.clear();
+  script += fmt::format("set title {} font ',15'\nset size ratio -1\n", gp_quote(title));
+  script += "set xlabel 'x from the pivot O [m]'\nset ylabel 'y above the pivot O [m]'\n";
+  script += "plot $tip using 1:2 with lines lt 1 lw 2 title 'boom tip reach', "
+            "$cargo using 1:2 with lines lt 2 lw 2 title 'cargo reach'";
+  const int contour_line[2] = {3, 9};
+  for (int l = 0; l < 2; ++l)
+    script += fmt::format(", $c{0} using 1:2 with lines lt {1} lw 1 title {2}, "
+                          "$c{0} using 1:2:(sprintf('%g', $3)) every 50 with labels font ',9' tc lt {1} notitle",
+                          l, contour_line[l],
+                          gp_quote(fmt::format("capacity [t] at u3 = {:.3g} m", load.u3_values[layers[l]])));
+  script += "\n";
+  f.plot = script;
+  return draw(f, "range_chart", 2, gnuplot, work_dir);
+}
+
+ChartFigure lever_chart_figure(const LeverChart& chart, const std::string& title, const std::string& gnuplot,
                             const std::string& work_dir) {
   std::string script = "# jibsim lever-arm chart, generated; data inline\n";
   script += kCommonSettings;
@@ -127,7 +224,8 @@ std::string lever_chart_svg(const LeverChart& chart, const std::string& title, c
                      gp_number(r.in_range ? r.pressure * 1e-6 : NAN));
     script += "EOD\n";
   }
-  script += svg_terminal("lever_chart", 3 * kSvgHeight);
+  FigureScript f{script, ""};
+  script.clear();
   script += "set multiplot layout 3,1 title " + gp_quote(title) + " font ',15'\n";
   const char* xlabels[3] = {"alpha [rad]", "gamma = beta - alpha [rad]", "u3 [m]"};
   const char* arms[3] = {"dU1/dalpha [m/rad]", "dU2/dgamma [m/rad]", "dU3/du3 [-]"};
@@ -157,8 +255,9 @@ std::string lever_chart_svg(const LeverChart& chart, const std::string& title, c
         "$l{0} using 1:4 axes x1y2 with lines lt 2 title 'pressure in the working range'\n",
         i);
   }
-  script += "unset multiplot\nunset output\n";
-  return draw(script, "lever_chart", gnuplot, work_dir);
+  script += "unset multiplot\n";
+  f.plot = script;
+  return draw(f, "lever_chart", 3, gnuplot, work_dir);
 }
 
 }  // namespace jibsim::io
