@@ -3,7 +3,7 @@
 // atomic set in a locked output directory, and print the main numbers.
 //
 // Exit codes: 0 written, 2 usage, 3 bad input (scenario, a grid below 2 points, fewer
-// than 4 sectors, a --pose outside the working range, the output directory, gnuplot missing).
+// than 4 sectors, a --dynamic-factor below 1, a --pose outside the working range, the output directory, gnuplot missing).
 #include "chart_command.hpp"
 
 #include <algorithm>
@@ -26,7 +26,7 @@ namespace {
 namespace fs = std::filesystem;
 
 // "ALPHA:BETA:U3" as a pose inside the working range; InputError("chart", "pose") else
-PoseCapacity given_pose(const Scenario& s, const std::string& text) {
+PoseCapacity given_pose(const Scenario& s, const std::string& text, double dynamic_factor) {
   double v[3];
   std::size_t from = 0;
   for (int k = 0; k < 3; ++k) {
@@ -37,10 +37,39 @@ PoseCapacity given_pose(const Scenario& s, const std::string& text) {
   }
   const std::string why = outside_working_range(s, v[0], v[1], v[2]);
   if (!why.empty()) throw InputError("chart", "pose", text, "outside the working range: " + why);
-  return pose_capacity(s, v[0], v[1], v[2]);
+  return pose_capacity(s, v[0], v[1], v[2], dynamic_factor);
 }
 
 std::string source_of(const ChartOptions& o) { return scenario_source(o.scenario_path); }
+
+// what the capacities are divided by, and a line for people saying where it came from
+struct Factor {
+  double value = 1.0;
+  std::string origin;
+};
+Factor dynamic_factor(const Scenario& s, const ChartOptions& o) {
+  if (o.dynamic_factor.empty()) return {};
+  if (o.dynamic_factor == "move") {
+    // the standard move carrying the start pose's rated mass
+    const MoveFactor f = standard_move_factor(s, source_of(o));
+    return {f.factor, fmt::format("the largest dynamic coefficient of the scenario's move carrying {} kg, the start "
+                                  "pose's static capacity {} kg divided by it; {} runs",
+                                  short_number(f.carried), short_number(f.static_capacity), f.iterations)};
+  }
+  double k = 0.0;
+  if (!parse_number(o.dynamic_factor, k) || !(k >= 1.0) || !std::isfinite(k))
+    throw InputError("chart", "dynamic_factor", o.dynamic_factor, "expected a number >= 1 or `move`");
+  return {k, "given"};
+}
+
+// the figure's title, with the factor when there is one
+std::string title(const std::string& what, const Scenario& s, const Factor& f) {
+  return what + " — scenario " + s.name + (f.origin.empty() ? "" : fmt::format(", divided by {:.4g}", f.value));
+}
+
+void print_factor(const Factor& f) {
+  if (!f.origin.empty()) fmt::print("capacities divided by the dynamic factor {:.6g} ({})\n", f.value, f.origin);
+}
 
 // a figure's two files, DIR/NAME.svg and DIR/NAME.png
 void add_figure(std::vector<io::OutputFile>& files, const fs::path& dir, const std::string& name,
@@ -54,10 +83,11 @@ void add_figure(std::vector<io::OutputFile>& files, const fs::path& dir, const s
 int chart_load_command(const ChartOptions& o) {
   StopSignals signals;  // SIGINT / SIGTERM: nothing written
   const Scenario s = load_scenario(o.scenario_path, o.overrides);
+  const Factor factor = dynamic_factor(s, o);
   const auto t0 = std::chrono::steady_clock::now();
-  const LoadChart chart = load_chart(s, o.grid, source_of(o));
+  const LoadChart chart = load_chart(s, o.grid, source_of(o), factor.value);
   std::vector<PoseCapacity> given;
-  for (const std::string& p : o.poses) given.push_back(given_pose(s, p));
+  for (const std::string& p : o.poses) given.push_back(given_pose(s, p, factor.value));
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
   // the files, all or none
@@ -67,13 +97,14 @@ int chart_load_command(const ChartOptions& o) {
       {(d / "load_grid.csv").string(), io::pose_capacity_csv(chart.poses)},
       {(d / "load_chart.csv").string(), io::load_chart_csv(chart)},
   };
-  add_figure(files, d, "load_chart", io::load_chart_figure(chart, "load chart — scenario " + s.name, "", o.output_dir));
+  add_figure(files, d, "load_chart", io::load_chart_figure(chart, title("load chart", s, factor), "", o.output_dir));
   if (!given.empty()) files.push_back({(d / "load_poses.csv").string(), io::pose_capacity_csv(given)});
   io::write_files_atomically(files);
 
   // the main numbers for people
   const WorkingRange& r = chart.range;
-  const PoseCapacity start = pose_capacity(s, s.initial.alpha, s.initial.beta, s.initial.u3);
+  const PoseCapacity start = pose_capacity(s, s.initial.alpha, s.initial.beta, s.initial.u3, factor.value);
+  print_factor(factor);
   fmt::print("working range: alpha {:.4f} to {:.4f} rad, beta - alpha {:.4f} to {:.4f} rad, u3 {:.4f} to {:.4f} m\n",
              r.alpha.lo, r.alpha.hi, r.gamma.lo, r.gamma.hi, r.u3.lo, r.u3.hi);
   fmt::print("{} poses in {:.3f} s; at the start pose: capacity {} kg at outreach {} m, limited by cylinder {}\n",
@@ -90,7 +121,8 @@ int chart_load_command(const ChartOptions& o) {
 int chart_range_command(const ChartOptions& o) {
   StopSignals signals;
   const Scenario s = load_scenario(o.scenario_path, o.overrides);
-  const RangeChart chart = range_chart(s, o.grid, o.sectors, source_of(o));
+  const Factor factor = dynamic_factor(s, o);
+  const RangeChart chart = range_chart(s, o.grid, o.sectors, source_of(o), factor.value);
   const OutputDirectory out(o.output_dir);
   const fs::path d(o.output_dir);
   std::vector<io::OutputFile> files{
@@ -98,7 +130,7 @@ int chart_range_command(const ChartOptions& o) {
       {(d / "range_outline.csv").string(), io::range_outline_csv(chart)},
   };
   add_figure(files, d, "range_chart",
-             io::range_chart_figure(chart, "working range — scenario " + s.name, "", o.output_dir));
+             io::range_chart_figure(chart, title("working range", s, factor), "", o.output_dir));
   io::write_files_atomically(files);
   // the farthest reach of the tip and of the cargo
   auto farthest = [](const ReachOutline& r) {
@@ -107,6 +139,7 @@ int chart_range_command(const ChartOptions& o) {
     return it == r.outer.end() ? OutlinePoint{} : *it;
   };
   const OutlinePoint tip = farthest(chart.tip), cargo = farthest(chart.cargo);
+  print_factor(factor);
   fmt::print("{} poses; the tip reaches {} m from O (at {} m, {} m), the cargo {} m (at {} m, {} m)\n",
              chart.load.poses.size(), short_number(tip.distance), short_number(tip.x), short_number(tip.y),
              short_number(cargo.distance), short_number(cargo.x), short_number(cargo.y));
@@ -151,7 +184,14 @@ void add_chart_commands(CLI::App& app, ChartCommands& c) {
     a.add_option("--gamma-points", g.gamma_points, "Grid points over beta - alpha")->option_text("N [41]");
     a.add_option("--u3-points", g.u3_points, "Grid points over u3, one curve each")->option_text("N [5]");
   };
+  auto factor = [](CLI::App& a, ChartOptions& o) {
+    a.add_option("--dynamic-factor", o.dynamic_factor,
+                 "Divide every capacity by K (>= 1), or by the largest dynamic coefficient k of the scenario's "
+                 "move carrying the start pose's rated mass (static capacity / k)")
+        ->option_text("K|move");
+  };
   grid(*l, c.load.grid);
+  factor(*l, c.load);
   l->add_option("--pose", c.load.poses, "Also evaluate this pose, repeatable [rad:rad:m]")
       ->option_text("ALPHA:BETA:U3")
       ->allow_extra_args(false);
@@ -162,6 +202,7 @@ void add_chart_commands(CLI::App& app, ChartCommands& c) {
       "Writes DIR/load_grid.csv, range_outline.csv and range_chart.svg|png.");
   common(*g, c.range);
   grid(*g, c.range.grid);
+  factor(*g, c.range);
   g->add_option("--sectors", c.range.sectors, "Sectors of direction from O for the outlines")->option_text("N [72]");
   CLI::App* v = c.levers_app = chart->add_subcommand(
       "levers",

@@ -15,7 +15,7 @@ struct OptionName {
 };
 
 // every option a library call refuses by key, with the flag that sets it
-constexpr std::array<OptionName, 28> kOptionNames{{
+constexpr std::array<OptionName, 29> kOptionNames{{
     {"optimize", "vary", "--vary"},
     {"optimize", "fix", "--fix"},
     {"optimize", "objective", "--objective"},
@@ -44,6 +44,7 @@ constexpr std::array<OptionName, 28> kOptionNames{{
     {"chart", "pose", "--pose"},
     {"chart", "points", "--points"},
     {"chart", "sectors", "--sectors"},
+    {"chart", "dynamic_factor", "--dynamic-factor"},
 }};
 
 }  // namespace

@@ -153,7 +153,8 @@ HoldingPressures holding_pressures(const Scenario& s, double alpha, double beta,
   return h;
 }
 
-PoseCapacity pose_capacity(const Scenario& s, double alpha, double beta, double u3) {
+PoseCapacity pose_capacity(const Scenario& s, double alpha, double beta, double u3, double dynamic_factor) {
+  assert(dynamic_factor >= 1.0);
   PoseCapacity c{};
   c.alpha = alpha, c.beta = beta, c.u3 = u3;
   const io::CranePose pose = io::crane_pose(s.crane, alpha, beta, u3, 0.0);
@@ -174,10 +175,30 @@ PoseCapacity pose_capacity(const Scenario& s, double alpha, double beta, double 
     else if (b < 0.0) mi = (-limit - a) / b;
     if (mi < m) m = mi, c.limiting = i;
   }
-  c.capacity = m;
-  for (int i = 0; i < 3; ++i) c.pressure[i] = h.empty[i] + h.per_kg[i] * m;
-  c.lifting_moment = m * s.crane.g * c.outreach;
+  // the rated capacity, and the pressures and the moment at it
+  c.dynamic_factor = dynamic_factor;
+  c.capacity = m / dynamic_factor;
+  for (int i = 0; i < 3; ++i) c.pressure[i] = h.empty[i] + h.per_kg[i] * c.capacity;
+  c.lifting_moment = c.capacity * s.crane.g * c.outreach;
   return c;
+}
+
+double standard_move_coefficient(const Scenario& s, double mass, const std::string& source) {
+  Scenario move = s;
+  move.crane.m4 = mass;
+  const SimulationResult r = simulate(move);
+  const std::string value = num(mass);
+  if (!r.status.ok())
+    throw InputError(source, "crane.m4", value,
+                     fmt::format("the standard move for the dynamic factor failed at t = {} s: {}", r.status.t,
+                                 r.status.message));
+  const Measures m = measure_run(move, r);
+  const double k = m.value("largest_dynamic_coefficient");
+  if (!std::isfinite(k))
+    throw InputError(source, "crane.m4", value,
+                     "the standard move gives no dynamic coefficient: " +
+                         m.absent_reason("largest_dynamic_coefficient"));
+  return k;
 }
 
 std::vector<EnvelopePoint> capacity_envelope(const std::vector<PoseCapacity>& poses,
@@ -200,7 +221,23 @@ std::vector<EnvelopePoint> capacity_envelope(const std::vector<PoseCapacity>& po
   return out;
 }
 
-LoadChart load_chart(const Scenario& s, const ChartGrid& grid, const std::string& source) {
+MoveFactor standard_move_factor(const Scenario& s, const std::string& source) {
+  // the fixed point of m <- static / k(m): k changes slowly with m (its slope times
+  // static / k^2 is well below 1 on the paper's crane), so the iteration contracts
+  const double m0 = pose_capacity(s, s.initial.alpha, s.initial.beta, s.initial.u3).capacity;
+  double m = 0.5 * m0;
+  for (int n = 1; n <= 40; ++n) {
+    const double k = standard_move_coefficient(s, m, source);
+    const double next = m0 / k;
+    if (std::abs(next - m) <= kMoveFactorTol * m0) return {k, m0, m, n};
+    m = next;
+  }
+  throw InputError(source, "crane.m4", num(m), "the dynamic factor of the standard move does not settle in 40 runs");
+}
+
+LoadChart load_chart(const Scenario& s, const ChartGrid& grid, const std::string& source, double dynamic_factor) {
+  if (!(dynamic_factor >= 1.0) || !std::isfinite(dynamic_factor))
+    throw InputError("chart", "dynamic_factor", num(dynamic_factor), "a dynamic factor is a number >= 1");
   const int counts[3] = {grid.alpha_points, grid.gamma_points, grid.u3_points};
   const char* keys[3] = {"alpha_points", "gamma_points", "u3_points"};
   for (int k = 0; k < 3; ++k)
@@ -208,6 +245,7 @@ LoadChart load_chart(const Scenario& s, const ChartGrid& grid, const std::string
       throw InputError("chart", keys[k], std::to_string(counts[k]), "a grid needs at least 2 points");
   LoadChart chart;
   chart.grid = grid;
+  chart.dynamic_factor = dynamic_factor;
   chart.range = working_range(s, source);
   const WorkingRange& r = chart.range;
   // the ends exactly (lo + (hi - lo) can round past hi, out of the range)
@@ -224,7 +262,7 @@ LoadChart load_chart(const Scenario& s, const ChartGrid& grid, const std::string
       for (int i = 0; i < counts[0]; ++i) {
         const double alpha = at(r.alpha, i, counts[0]);
         curve.push_back(chart.poses.size());
-        chart.poses.push_back(pose_capacity(s, alpha, alpha + gamma, u3));
+        chart.poses.push_back(pose_capacity(s, alpha, alpha + gamma, u3, dynamic_factor));
       }
     }
     chart.curves.push_back(capacity_envelope(chart.poses, curve));
@@ -259,9 +297,10 @@ ReachOutline reach_outline(const std::vector<std::array<double, 2>>& points, int
   return out;
 }
 
-RangeChart range_chart(const Scenario& s, const ChartGrid& grid, int sectors, const std::string& source) {
+RangeChart range_chart(const Scenario& s, const ChartGrid& grid, int sectors, const std::string& source,
+                       double dynamic_factor) {
   if (sectors < 4) throw InputError("chart", "sectors", std::to_string(sectors), "an outline needs at least 4 sectors");
-  RangeChart chart{load_chart(s, grid, source), sectors, {}, {}};
+  RangeChart chart{load_chart(s, grid, source, dynamic_factor), sectors, {}, {}};
   std::vector<std::array<double, 2>> tips, cargo;
   tips.reserve(chart.load.poses.size());
   cargo.reserve(chart.load.poses.size());

@@ -10,6 +10,7 @@
 #include "jibsim/hydraulics.hpp"
 #include "jibsim/io/text.hpp"
 #include "jibsim/linkage.hpp"
+#include "jibsim/measures.hpp"
 #include "jibsim/simulate.hpp"
 #include "support.hpp"
 
@@ -85,6 +86,42 @@ TEST(Charts, AHeldRunAtTheCapacityHasItsLimitingPressureAtTheLimit) {
     EXPECT_NEAR(std::abs(m.p[c.limiting]), limit, kHeldTol * limit) << m.t;
     for (int i = 0; i < 3; ++i) EXPECT_LE(std::abs(m.p[i]), limit * (1 + kHeldTol)) << i;
   }
+}
+
+// the standard move's factor against a run of that move: the scenario's own schedule
+// carrying the mass the factor names; its peak |f_i| over the hand statics' holding
+// force at the start, the largest over the cylinders, is the factor, and that mass is
+// the start's static capacity divided by it (samples at a valve's switching instant
+// left out, as the measures leave them out)
+TEST(Charts, MoveFactorIsTheDynamicCoefficientOfARunOfTheMove) {
+  const Scenario paper = paper_scenario();
+  const MoveFactor f = standard_move_factor(paper, "test");
+  EXPECT_GT(f.factor, 1.0);
+  EXPECT_NEAR(f.carried * f.factor, f.static_capacity, 2 * kMoveFactorTol * f.static_capacity);
+  EXPECT_DOUBLE_EQ(f.static_capacity,
+                   pose_capacity(paper, paper.initial.alpha, paper.initial.beta, paper.initial.u3).capacity);
+
+  Scenario s = paper;
+  s.crane.m4 = f.carried;
+  const SimulationResult r = simulate(s);
+  ASSERT_TRUE(r.status.ok()) << r.status.message;
+  const auto hand = hand_pressures(s, s.initial.alpha, s.initial.beta, s.initial.u3);
+  double k = 0.0;
+  for (int i = 0; i < 3; ++i) {
+    const Cylinder& cyl = s.crane.cylinders[i];
+    const double held = std::abs((hand[i][0] + hand[i][1] * f.carried) * cyl.area);  // |F_i| = |p_i| A_i
+    for (const Sample& m : r.samples)
+      if (!at_valve_instant(m)) k = std::max(k, std::abs(m.f[i]) / held);  // as the peaks of measures.hpp
+  }
+  EXPECT_NEAR(f.factor, k, kStaticsTol * k);
+  // the rated capacity of every pose is its static one divided by the factor, with the
+  // pressures at it
+  const PoseCapacity stat = pose_capacity(paper, -0.2, -1.0, 1.5), rated = pose_capacity(paper, -0.2, -1.0, 1.5, f.factor);
+  EXPECT_NEAR(rated.capacity * f.factor, stat.capacity, 1e-12 * stat.capacity);
+  EXPECT_EQ(rated.limiting, stat.limiting);
+  const HoldingPressures h = holding_pressures(paper, -0.2, -1.0, 1.5);
+  for (int i = 0; i < 3; ++i) EXPECT_DOUBLE_EQ(rated.pressure[i], h.empty[i] + h.per_kg[i] * rated.capacity);
+  EXPECT_LT(std::abs(rated.pressure[rated.limiting]), paper.crane.cylinders[rated.limiting].pressure_limit);
 }
 
 // the brute-force load chart: the largest capacity over `poses` of outreach >= r
@@ -350,16 +387,27 @@ TEST_F(ChartCommand, WritesTheChartAndTheGivenPoses) {
   const std::string poses = jibsim::test::read_text(dir_ / "out" / "load_poses.csv");
   EXPECT_EQ(poses.substr(0, poses.find('\n')),
             "alpha[rad],beta[rad],u3[m],outreach[m],height[m],tip_x[m],tip_y[m],capacity[kg],"
-            "limiting_cylinder[1],p1[Pa],p2[Pa],p3[Pa],lifting_moment[N m]");
+            "limiting_cylinder[1],p1[Pa],p2[Pa],p3[Pa],lifting_moment[N m],dynamic_factor[1]");
   // the given pose's capacity is the library's
   const Scenario s = paper_scenario();
   const PoseCapacity c = pose_capacity(s, -0.3, -1.2, 1.0);
   std::vector<std::string> f;
   const std::string row = poses.substr(poses.find('\n') + 1);
   ASSERT_TRUE(jibsim::io::split_csv(row.substr(0, row.find('\n')), f));
-  ASSERT_EQ(f.size(), 13u);
+  ASSERT_EQ(f.size(), 14u);
   EXPECT_DOUBLE_EQ(std::stod(f[7]), c.capacity);
   EXPECT_EQ(f[8], "1");
+  EXPECT_EQ(f[13], "1");
+  // a given dynamic factor divides every capacity and is in its column
+  const auto d = jibsim("chart load -o " + out() + " --alpha-points 3 --gamma-points 3 --u3-points 2 --pose -0.3:-1.2:1 "
+                        "--dynamic-factor 1.25");
+  ASSERT_EQ(d.code, 0) << d.err;
+  const std::string divided = jibsim::test::read_text(dir_ / "out" / "load_poses.csv");
+  const std::string drow = divided.substr(divided.find('\n') + 1);
+  ASSERT_TRUE(jibsim::io::split_csv(drow.substr(0, drow.find('\n')), f));
+  ASSERT_EQ(f.size(), 14u);
+  EXPECT_DOUBLE_EQ(std::stod(f[7]), c.capacity / 1.25);
+  EXPECT_EQ(f[13], "1.25");
   const auto v = jibsim("chart levers -o " + out());
   ASSERT_EQ(v.code, 0) << v.err;
   EXPECT_TRUE(std::filesystem::exists(dir_ / "out" / "lever_chart.svg"));
@@ -390,7 +438,7 @@ TEST_F(ChartCommand, EveryReachablePointOfTheRangeChartComesFromAFeasiblePose) {
   const auto grid = csv_rows(dir_ / "out" / "load_grid.csv");
   EXPECT_EQ(grid.size(), 7u * 6u * 3u);
   for (const auto& f : grid) {
-    ASSERT_EQ(f.size(), 13u);
+    ASSERT_EQ(f.size(), 14u);
     const double alpha = std::stod(f[0]), beta = std::stod(f[1]), u3 = std::stod(f[2]);
     EXPECT_EQ(outside_working_range(s, alpha, beta, u3), "") << f[0] << " " << f[1] << " " << f[2];
     const PoseCapacity p = pose_capacity(s, alpha, beta, u3);
@@ -438,6 +486,9 @@ TEST_F(ChartCommand, BadInputIsExitThreeNamingTheKeyAndTheValue) {
       {"--pose 3:0:1", "--pose 3:0:1: outside the working range"},
       {"--pose -0.3:-1.2:5", "--pose -0.3:-1.2:5: outside the working range: u3 = 5 m"},
       {"--pose -0.3:x:1", "--pose -0.3:x:1: expected ALPHA:BETA:U3"},
+      {"--dynamic-factor 0.5", "--dynamic-factor 0.5: expected a number >= 1 or `move`"},
+      {"--dynamic-factor nan", "--dynamic-factor nan: expected a number >= 1 or `move`"},
+      {"--dynamic-factor moves", "--dynamic-factor moves: expected a number >= 1 or `move`"},
       // u3 = 1 m lies outside the stroke [0.2, 0.7] m, under the paper's model too
       {"--set cylinder3.retracted_length=0.2 --set cylinder3.stroke=0.5", "cylinder3.stroke = 0.5"},
   }, "load_chart.csv");

@@ -23,6 +23,12 @@
 // and capacity: capacity against outreach, the largest mass held at that outreach or
 // beyond. docs/CHARTS.md gives the definitions.
 //
+// Dynamic factor. A rated capacity may be the static one divided by a factor >= 1:
+// a given number, or the dynamic coefficient k(m) of the standard move (the scenario's
+// own valve schedule from its start pose carrying m; its measure
+// `largest_dynamic_coefficient`, measures.hpp) at the rated mass of the start pose:
+// the m with m k(m) = the start pose's static capacity. One number for the chart.
+//
 // Working-range diagram. The same grid's boom tips and cargo positions in the x-y
 // plane (origin O), and the outline of each region: in each of a number of equal
 // sectors of direction seen from O, the farthest and the nearest point of the grid.
@@ -75,15 +81,40 @@ struct PoseCapacity {
   double outreach;         ///< horizontal distance from O to the cargo [m]
   double height;           ///< height of the cargo above O [m]
   double tip_x, tip_y;     ///< the boom tip relative to O [m]
-  /// Largest cargo mass held with every |p_i| <= its limit [kg]; 0 when even the
-  /// empty crane exceeds a limit.
+  /// Largest cargo mass held with every |p_i| <= its limit, divided by the dynamic
+  /// factor [kg]; 0 when even the empty crane exceeds a limit.
   double capacity;
+  double dynamic_factor;   ///< what the static capacity was divided by [1]
   int limiting;            ///< the cylinder (0, 1, 2) whose limit binds; -1 none
   std::array<double, 3> pressure;  ///< p_i at the capacity [Pa]
   double lifting_moment;   ///< capacity g outreach, the cargo's moment about O [N m]
 };
-/// The capacity of one pose (inside the working range or not: the caller checks).
-PoseCapacity pose_capacity(const Scenario& s, double alpha, double beta, double u3);
+/// The capacity of one pose (inside the working range or not: the caller checks),
+/// the static capacity divided by `dynamic_factor` (>= 1).
+PoseCapacity pose_capacity(const Scenario& s, double alpha, double beta, double u3, double dynamic_factor = 1.0);
+
+/// The dynamic coefficient of the standard move at cargo mass `mass` [kg]: the scenario
+/// run as it stands (its valve schedule from its start pose; for the paper's scenario the
+/// 10 s move of docs/MODEL.md §11) with crane.m4 = mass, and of that run the measure
+/// largest_dynamic_coefficient. Throws InputError(source, "crane.m4", mass) when the run
+/// fails or the measure is absent.
+double standard_move_coefficient(const Scenario& s, double mass, const std::string& source);
+
+/// The standard move's dynamic factor at the start pose's rated mass.
+struct MoveFactor {
+  double factor;           ///< k(carried), the measure of the last run [1]
+  double static_capacity;  ///< of the start pose [kg]
+  double carried;          ///< m4 of the last run: static_capacity / factor to kMoveFactorTol [kg]
+  int iterations;          ///< runs of the move
+};
+/// Solves m k(m) = static capacity of the start pose by the iteration
+/// m <- static / k(m) from m = static / 2, to kMoveFactorTol relative. Throws as
+/// standard_move_coefficient, and InputError(source, "crane.m4", ...) when it does not
+/// settle in 40 runs.
+MoveFactor standard_move_factor(const Scenario& s, const std::string& source);
+/// Relative change of the rated mass at which the iteration stops [1]: far above the
+/// run's own tolerances' effect on a peak force (rtol 1e-8), far below a chart's digits.
+inline constexpr double kMoveFactorTol = 1e-7;
 
 /// Points of the chart's grid over the working range, each at least 2.
 struct ChartGrid {
@@ -102,6 +133,7 @@ struct EnvelopePoint {
 struct LoadChart {
   WorkingRange range;
   ChartGrid grid;
+  double dynamic_factor = 1.0;  ///< every capacity's divisor [1]
   /// Every grid pose, u3 slowest, alpha fastest.
   std::vector<PoseCapacity> poses;
   std::vector<double> u3_values;  ///< [m], one per curve
@@ -109,9 +141,11 @@ struct LoadChart {
   std::vector<std::vector<EnvelopePoint>> curves;
 };
 
-/// The load chart over `grid`. Throws InputError("chart", "alpha_points" ...) for a
-/// grid below 2 points, and as working_range.
-LoadChart load_chart(const Scenario& s, const ChartGrid& grid, const std::string& source);
+/// The load chart over `grid`, every capacity divided by `dynamic_factor`. Throws
+/// InputError("chart", "alpha_points" ...) for a grid below 2 points,
+/// InputError("chart", "dynamic_factor", ...) for a factor below 1, and as working_range.
+LoadChart load_chart(const Scenario& s, const ChartGrid& grid, const std::string& source,
+                     double dynamic_factor = 1.0);
 
 /// The envelope of a set of poses: those no other beats in both outreach and
 /// capacity, by increasing outreach (indices into `poses`).
@@ -143,7 +177,8 @@ struct RangeChart {
   ReachOutline tip, cargo;
 };
 /// Throws InputError("chart", "sectors", ...) for fewer than 4 sectors, and as load_chart.
-RangeChart range_chart(const Scenario& s, const ChartGrid& grid, int sectors, const std::string& source);
+RangeChart range_chart(const Scenario& s, const ChartGrid& grid, int sectors, const std::string& source,
+                       double dynamic_factor = 1.0);
 
 /// One row of a cylinder's lever-arm chart: its coordinate moved over the range
 /// between its lever-arm losses, the other two held at the start pose.

@@ -62,14 +62,15 @@ ChartFigure draw(const FigureScript& f, const std::string& name, int rows, const
 std::string pose_capacity_csv(const std::vector<PoseCapacity>& poses) {
   std::string out = header({{"alpha", "rad"}, {"beta", "rad"}, {"u3", "m"}, {"outreach", "m"}, {"height", "m"},
                             {"tip_x", "m"}, {"tip_y", "m"}, {"capacity", "kg"}, {"limiting_cylinder", "1"},
-                            {"p1", "Pa"}, {"p2", "Pa"}, {"p3", "Pa"}, {"lifting_moment", "N m"}});
+                            {"p1", "Pa"}, {"p2", "Pa"}, {"p3", "Pa"}, {"lifting_moment", "N m"},
+                            {"dynamic_factor", "1"}});
   auto it = std::back_inserter(out);
   for (const PoseCapacity& p : poses)
-    fmt::format_to(it, "{},{},{},{},{},{},{},{},{},{},{},{},{}\n", csv_number(p.alpha), csv_number(p.beta),
+    fmt::format_to(it, "{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", csv_number(p.alpha), csv_number(p.beta),
                    csv_number(p.u3), csv_number(p.outreach), csv_number(p.height), csv_number(p.tip_x),
                    csv_number(p.tip_y), csv_number(p.capacity), cylinder_field(p.limiting),
                    csv_number(p.pressure[0]), csv_number(p.pressure[1]), csv_number(p.pressure[2]),
-                   csv_number(p.lifting_moment));
+                   csv_number(p.lifting_moment), csv_number(p.dynamic_factor));
   return out;
 }
 
