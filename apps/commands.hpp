@@ -50,6 +50,13 @@ struct CalibrateOptions {
 };
 int calibrate_command(const CalibrateOptions& options);
 
+/// `jibsim new FILE [--force]`
+struct NewOptions {
+  std::string path;    ///< the scenario file to write
+  bool force = false;  ///< --force: replace an existing FILE
+};
+int new_command(const NewOptions& options);
+
 /// The name messages give the scenario at `path`: the path, or "<embedded paper2020>".
 std::string scenario_source(const std::string& path);
 

@@ -96,7 +96,7 @@ std::string check_window(const std::string& text) {
 // an empty file or directory name (`run ""`) names nothing: refused as a missing file,
 // never taken for "no file given"
 void refuse_empty_paths(const CLI::App& app) {
-  static const char* const kPathOptions[] = {"scenario", "--output", "--problem", "dir", "dirs"};
+  static const char* const kPathOptions[] = {"scenario", "--output", "--problem", "dir", "dirs", "file"};
   for (const CLI::App* sub : app.get_subcommands()) {
     for (const CLI::Option* opt : sub->get_options())
       for (const char* name : kPathOptions)
@@ -167,6 +167,14 @@ int main(int argc, char** argv) {
       ->option_text("A:B [0.2:0.4]")
       ->check(CLI::Validator(check_window, "A:B", "window"));
 
+  NewOptions new_file;
+  CLI::App* new_app = app.add_subcommand(
+      "new",
+      "Write a scenario file to start your own crane from: every key with its meaning,\n"
+      "unit and plausible range, the paper's values as the example.");
+  new_app->add_option("file", new_file.path, "The scenario file to write (TOML)")->option_text("FILE")->required();
+  new_app->add_flag("--force", new_file.force, "Replace FILE if it exists");
+
   SweepCommands sweep;  // `sweep` and `sweep-merge` (sweep_command.cpp)
   add_sweep_commands(app, sweep);
   ReportCommand report;  // `report DIR` and `run --report` (report_command.cpp)
@@ -192,6 +200,7 @@ int main(int argc, char** argv) {
     refuse_empty_paths(app);
     if (run_app->parsed()) code = run_command(run);
     else if (cal_app->parsed()) code = calibrate_command(cal);
+    else if (new_app->parsed()) code = new_command(new_file);
     else if (sweep.parsed()) code = sweep.run();
     else if (report.parsed()) code = report.run();
     else if (study.parsed()) code = study.run();

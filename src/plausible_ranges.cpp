@@ -149,15 +149,14 @@ std::string generic_key(std::string_view key) {
   return k.substr(0, open) + (close + 1 < k.size() ? "[k]" : "[i]") + k.substr(close + 1);
 }
 
-// a bound as messages and the docs show it: 7 digits, powers of ten as 1e5 and 2e-3
-std::string bound(double x) {
+}  // namespace
+
+std::string bound_text(double x) {
   if (x == 0.0) return "0";
   const int e = static_cast<int>(std::floor(std::log10(std::abs(x)) + 1e-12));
   if (e >= -3 && e < 4) return fmt::format("{:.7g}", x);
   return fmt::format("{:.7g}e{}", x / std::pow(10.0, e), e);
 }
-
-}  // namespace
 
 std::span<const PlausibleRange> plausible_ranges() { return kRanges; }
 
@@ -179,13 +178,13 @@ void check_plausible(const std::string& source, std::string_view range_key, doub
   if (std::isfinite(v) && v >= r->lo && v <= r->hi) return;
   throw InputError(source, key.empty() ? std::string(range_key) : key,
                    value.empty() ? fmt::format("{}", v) : value,
-                   fmt::format("must be in [{}, {}] {} ({})", bound(r->lo), bound(r->hi), r->unit, r->why));
+                   fmt::format("must be in [{}, {}] {} ({})", bound_text(r->lo), bound_text(r->hi), r->unit, r->why));
 }
 
 std::string plausible_ranges_markdown() {
   std::string out = "| key | lower | upper | unit | why |\n|---|---|---|---|---|\n";
   for (const PlausibleRange& r : kRanges)
-    out += fmt::format("| `{}` | {} | {} | {} | {} |\n", r.key, bound(r.lo), bound(r.hi), r.unit, r.why);
+    out += fmt::format("| `{}` | {} | {} | {} | {} |\n", r.key, bound_text(r.lo), bound_text(r.hi), r.unit, r.why);
   return out;
 }
 

@@ -292,3 +292,38 @@ TEST_F(Cli, InterruptedRunExits130AndWritesNothing) {
   EXPECT_EQ(WEXITSTATUS(status), 130);
   EXPECT_TRUE(no_outputs_in(out));
 }
+
+// `jibsim new`: a template that runs as the paper's case, never written over an
+// existing file without --force
+TEST_F(Cli, NewWritesATemplateAndKeepsAnExistingFile) {
+  const fs::path file = dir_ / "my crane.toml";
+  Outcome r = jibsim("new " + quoted(file.string()));
+  ASSERT_EQ(r.code, 0) << r.err;
+  const std::string text = read_text(file);
+  EXPECT_NE(text.find("name = 'my crane'"), std::string::npos);
+  EXPECT_NE(text.find("# length of the first jib section [m]"), std::string::npos);
+
+  // it runs, and as the paper's case it prints the paper's table
+  r = jibsim("run " + quoted(file.string()) + " --set solver.t_end=0.3 -o " + quoted((dir_ / "out").string()));
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("reported"), std::string::npos) << r.out;
+
+  // again: refused, naming the file, the file unchanged; --force replaces it
+  jibsim::test::write_text(file, "# mine\n[crane]\nl1 = 5.0\n");
+  r = jibsim("new " + quoted(file.string()));
+  EXPECT_EQ(r.code, 3);
+  EXPECT_NE(r.err.find(file.string() + ": already exists; give --force"), std::string::npos) << r.err;
+  EXPECT_EQ(read_text(file), "# mine\n[crane]\nl1 = 5.0\n");
+  r = jibsim("new --force " + quoted(file.string()));
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(read_text(file), text);
+
+  // a directory, or a directory that does not exist: exit 3, nothing written
+  r = jibsim("new " + quoted(dir_.string()));
+  EXPECT_EQ(r.code, 3) << r.err;
+  r = jibsim("new " + quoted((dir_ / "missing" / "my.toml").string()));
+  EXPECT_EQ(r.code, 3) << r.err;
+  EXPECT_FALSE(fs::exists(dir_ / "missing"));
+  for (const auto& e : fs::directory_iterator(dir_))
+    EXPECT_EQ(e.path().filename().string().find(".tmp."), std::string::npos) << e.path();
+}

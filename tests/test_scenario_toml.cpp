@@ -5,6 +5,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -226,6 +227,109 @@ TEST(ScenarioToml, ToTomlRoundTripIsExact) {
 
   // and the document is stable: writing it again gives the same text
   EXPECT_EQ(jibsim::io::to_toml(back), text);
+}
+
+// ---------------------------------------------------------------------------------------
+// the template of `jibsim new`
+
+namespace {
+
+// the [control] table of a scenario as to_json writes it once a law is set
+nlohmann::json control_json(Scenario s) {
+  s.control.law = jibsim::ControlLaw::joint;
+  return jibsim::io::to_json(s).at("control");
+}
+
+// "table.key" of every line "key = value" or "# key = value" of a TOML text, with the
+// comment lines between it and the key or table before it (one text, joined by spaces)
+struct TemplateKey {
+  std::string dotted;
+  bool commented = false;
+  std::string comment;
+};
+std::vector<TemplateKey> template_keys(const std::string& text) {
+  std::vector<TemplateKey> keys;
+  std::istringstream in(text);
+  std::string table, comment;
+  for (std::string line; std::getline(in, line);) {
+    if (line.rfind("[", 0) == 0) {
+      table = line.substr(1, line.find(']') - 1);
+      comment.clear();
+      continue;
+    }
+    const bool commented = line.rfind("# ", 0) == 0;
+    const std::string body = commented ? line.substr(2) : line;
+    const std::size_t eq = body.find(" = ");
+    if (eq == std::string::npos || body.find(' ') < eq) {  // prose, not a key
+      if (commented) comment += body.substr(body.find_first_not_of(' ')) + " ";
+      continue;
+    }
+    const std::string key = body.substr(0, eq);
+    if (key != "format_version") keys.push_back({table.empty() ? key : table + "." + key, commented, comment});
+    comment.clear();
+  }
+  return keys;
+}
+
+}  // namespace
+
+TEST(ScenarioToml, TemplateReadsBackAsThePapersScenario) {
+  Scenario paper = parse_scenario(jibsim::io::embedded_paper_toml(), "<embedded>");
+  paper.name = "mine";
+  const std::string text = jibsim::io::scenario_template(paper);
+  const Scenario back = parse_scenario(text, "mine.toml");
+  EXPECT_EQ(back.name, "mine");
+  expect_same_values(back, Scenario{});
+  EXPECT_EQ(back.control.law, jibsim::ControlLaw::none);
+  EXPECT_EQ(control_json(back), control_json(Scenario{}));
+}
+
+TEST(ScenarioToml, TemplateHasEveryKeyWithItsUnitAndRange) {
+  const std::string text = jibsim::io::scenario_template(Scenario{});
+  const std::vector<TemplateKey> found = template_keys(text);
+
+  // every key of the format, in its order: those of scenario_keys() and, independently,
+  // those to_toml writes for a scenario with a control law
+  std::vector<std::string> dotted;
+  for (const TemplateKey& k : found) dotted.push_back(k.dotted);
+  EXPECT_EQ(dotted, jibsim::io::scenario_keys());
+  Scenario controlled;
+  controlled.control.law = jibsim::ControlLaw::joint;
+  std::vector<std::string> written;
+  for (const TemplateKey& k : template_keys(jibsim::io::to_toml(controlled))) written.push_back(k.dotted);
+  EXPECT_EQ(dotted, written);
+
+  // a meaning above each key; a number's unit and plausible range as plausible_ranges.hpp has them
+  for (const TemplateKey& k : found) {
+    SCOPED_TRACE(k.dotted);
+    EXPECT_GT(k.comment.size(), 12u);
+    if (const jibsim::PlausibleRange* r = jibsim::plausible_range(k.dotted)) {
+      EXPECT_NE(k.comment.find("[" + std::string(r->unit) + "]"), std::string::npos) << k.comment;
+      EXPECT_NE(k.comment.find("plausible " + jibsim::bound_text(r->lo) + " to " + jibsim::bound_text(r->hi)),
+                std::string::npos)
+          << k.comment;
+    }
+  }
+  // (J1-J3 and the relief settings follow other keys: they are written as comments)
+  for (const TemplateKey& k : found)
+    EXPECT_EQ(k.commented, k.dotted.find(".J") != std::string::npos || k.dotted.find(".relief_pressure_") != std::string::npos)
+        << k.dotted;
+}
+
+TEST(ScenarioToml, TemplateWritesKeysThatFollowOthersWhenTheyDoNot) {
+  // an inertia and a relief setting other than those they follow are written as keys,
+  // and every value reads back exactly (numbers in the template's 20.0e6 form too)
+  Scenario s = parse_scenario(jibsim::io::embedded_paper_toml(), "<embedded>");
+  s.crane.J1 = 2000.0 / 3.0;
+  s.crane.cylinders[1].relief_pressure_b = 2.2e7 + 1.0 / 7.0;
+  s.crane.hydraulics.pn = 1.0 / 3.0 * 6.1e7;
+  s.crane.cylinders[0].qmax = 4.8151978695831576e-4 * (1.0 + 1e-15);
+  s.solver.atol = 1.2345678901234567e-11;
+  const std::string text = jibsim::io::scenario_template(s);
+  EXPECT_NE(text.find("\nJ1 = "), std::string::npos);
+  EXPECT_NE(text.find("\n# J2 = "), std::string::npos);
+  const Scenario back = parse_scenario(text, "pinned.toml");
+  expect_same_values(back, s);
 }
 
 TEST(ScenarioToml, ToJsonHasTheTablesOfTheFile) {

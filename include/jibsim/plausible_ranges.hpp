@@ -38,6 +38,10 @@ const PlausibleRange* plausible_range(std::string_view key);
 void check_plausible(const std::string& source, std::string_view range_key, double v,
                      const std::string& key = "", const std::string& value = "");
 
+/// A bound as messages, docs/RANGES.md and the scenario template show it: 7 significant
+/// digits, powers of ten as 1e5 and 2e-3.
+std::string bound_text(double x);
+
 /// The table as Markdown (| key | lower | upper | unit | why |), as docs/RANGES.md holds it.
 std::string plausible_ranges_markdown();
 

@@ -15,6 +15,7 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <charconv>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -31,6 +32,7 @@
 #include <nlohmann/json.hpp>
 
 #include "jibsim/error.hpp"
+#include "jibsim/plausible_ranges.hpp"
 #include "toml_shape.hpp"
 #include "toml_text.hpp"
 
@@ -66,16 +68,35 @@ struct Binding {
   std::string table;  // "" for a top-level key
   std::string key;
   Target target;
+  const char* meaning;  // what the value is, for the template (`jibsim new`); units: unit_text()
+  bool follows = false;  // left out, it follows other keys (convert()): commented out in the template
 
   std::string dotted() const { return table.empty() ? key : table + "." + key; }
 };
 
-// the tables of the format, in the order they are written
+// the tables of the format, in the order they are written, with what each holds
+struct TableInfo {
+  const char* name;
+  const char* meaning;
+};
+constexpr std::array<TableInfo, 9> kTables{{
+    {"crane", "the rigid links and the cargo"},
+    {"linkage", "dimensions of Fig. 1-2 of the paper used by (11)-(22): the two drive mechanisms"},
+    {"hydraulics", "the supply and, for the compressible model, the oil, the valves and the end stops"},
+    {"cylinder1", "lifts the first jib section (triangle A-O-B, (11))"},
+    {"cylinder2", "drives the second jib section through the four-bar linkage, (13)-(22)"},
+    {"cylinder3", "the telescope: U3 is the coordinate u3 itself"},
+    {"initial", "the state at t = 0"},
+    {"solver", "CVODE's settings and the size of the output"},
+    {"control", "closed-loop control (docs/CONTROL.md); law = \"none\" is open loop and ignores the rest"},
+}};
+
 const std::vector<std::string>& table_names() {
-  static const std::vector<std::string> names{"crane",     "linkage",   "hydraulics",
-                                              "cylinder1", "cylinder2", "cylinder3",
-                                              "initial",   "solver",
-                                              "control"};
+  static const std::vector<std::string> names = [] {
+    std::vector<std::string> n;
+    for (const TableInfo& t : kTables) n.push_back(t.name);
+    return n;
+  }();
   return names;
 }
 
@@ -86,110 +107,154 @@ std::vector<Binding> bindings(Scenario& s) {
   InitialState& i = s.initial;
   SolverSettings& o = s.solver;
   std::vector<Binding> b{
-      {"", "name", &s.name},
-      {"crane", "l1", &c.l1},
-      {"crane", "l2", &c.l2},
-      {"crane", "l3", &c.l3},
-      {"crane", "m1", &c.m1},
-      {"crane", "m2", &c.m2},
-      {"crane", "m3", &c.m3},
-      {"crane", "m4", &c.m4},
-      {"crane", "J1", &c.J1},
-      {"crane", "J2", &c.J2},
-      {"crane", "J3", &c.J3},
-      {"crane", "g", &c.g},
-      {"linkage", "AO", &g.AO},
-      {"linkage", "OB", &g.OB},
-      {"linkage", "CD", &g.CD},
-      {"linkage", "DF", &g.DF},
-      {"linkage", "FG", &g.FG},
-      {"linkage", "EG", &g.EG},
-      {"linkage", "DE", &g.DE},
-      {"linkage", "theta1", &g.theta1},
-      {"linkage", "theta2", &g.theta2},
-      {"linkage", "theta3", &g.theta3},
-      {"linkage", "theta4", &g.theta4},
-      {"linkage", "theta5", &g.theta5},
-      {"hydraulics", "pn", &h.pn},
-      {"hydraulics", "rho", &h.rho},
-      {"hydraulics", "smoothing_pressure", &h.smoothing_pressure},
-      {"hydraulics", "flow_floor_fraction", &h.flow_floor_fraction},
-      {"hydraulics", "model", &h.model},
-      {"hydraulics", "valve_law", &h.valve_law},
-      {"hydraulics", "oil_bulk_modulus", &h.oil_bulk_modulus},
-      {"hydraulics", "hose_bulk_modulus", &h.hose_bulk_modulus},
-      {"hydraulics", "steel_bulk_modulus", &h.steel_bulk_modulus},
-      {"hydraulics", "tank_pressure", &h.tank_pressure},
-      {"hydraulics", "laminar_pressure", &h.laminar_pressure},
-      {"hydraulics", "relief_override", &h.relief_override},
-      {"hydraulics", "end_stop_stiffness", &h.end_stop_stiffness},
-      {"hydraulics", "end_stop_damping", &h.end_stop_damping},
-      {"hydraulics", "end_stop_width", &h.end_stop_width},
-      {"hydraulics", "friction_velocity", &h.friction_velocity},
-      {"hydraulics", "stribeck_velocity", &h.stribeck_velocity},
-      {"hydraulics", "air_fraction", &h.air_fraction},
+      {"", "name", &s.name, "shown in outputs and plot titles"},
+      {"crane", "l1", &c.l1, "length of the first jib section"},
+      {"crane", "l2", &c.l2, "length of the second jib section"},
+      {"crane", "l3", &c.l3, "rope length, boom tip to cargo"},
+      {"crane", "m1", &c.m1, "mass of the first jib section"},
+      {"crane", "m2", &c.m2, "mass of the second jib section"},
+      {"crane", "m3", &c.m3, "mass of the telescopic section"},
+      {"crane", "m4", &c.m4, "mass of the cargo, a point mass"},
+      {"crane", "J1", &c.J1, "inertia of the first section about the pivot O; left out, m1 l1^2 / 3", true},
+      {"crane", "J2", &c.J2,
+          "inertia of the second section about its centre of mass; left out, m2 l2^2 / 12", true},
+      {"crane", "J3", &c.J3,
+          "inertia of the telescope about its centre of mass; left out, m3 l2^2 / 12", true},
+      {"crane", "g", &c.g, "gravitational acceleration"},
+      {"linkage", "AO", &g.AO, "column anchor A of cylinder 1 to the pivot O"},
+      {"linkage", "OB", &g.OB, "pivot O to the rod eye B on the first section"},
+      {"linkage", "CD", &g.CD, "cylinder-2 anchor C to the linkage pivot D on the first section"},
+      {"linkage", "DF", &g.DF, "rocker D-F; F carries the rod eye of cylinder 2"},
+      {"linkage", "FG", &g.FG, "coupler F-G"},
+      {"linkage", "EG", &g.EG, "knuckle E to G on the second section"},
+      {"linkage", "DE", &g.DE, "D to the knuckle E along the first section"},
+      {"linkage", "theta1", &g.theta1, "angle of the paper's Fig. 1, not used by (11)-(22)"},
+      {"linkage", "theta2", &g.theta2, "angle in (11)"},
+      {"linkage", "theta3", &g.theta3, "angle in (11)"},
+      {"linkage", "theta4", &g.theta4, "angle between D-C and the first section, (21)-(22)"},
+      {"linkage", "theta5", &g.theta5, "angle of E-G to the second section, (14)"},
+      {"hydraulics", "pn", &h.pn, "P_n, supply pressure of the working fluid, (23)"},
+      {"hydraulics", "rho", &h.rho, "oil density, (24); kept for reference, qmax replaces (24)"},
+      {"hydraulics", "smoothing_pressure", &h.smoothing_pressure,
+          "half-width of the smoothing band of sqrt in (23), as a working-chamber pressure"},
+      {"hydraulics", "flow_floor_fraction", &h.flow_floor_fraction,
+          "flow floor while a valve is open, as a fraction of qmax"},
+      {"hydraulics", "model", &h.model,
+          "model of the drives: one pressure per cylinder, (23), or two chamber pressures "
+          "(docs/HYDRAULICS.md)"},
+      {"hydraulics", "valve_law", &h.valve_law,
+          "compressible model: orifice edges P-A, B-T, or (23) as a flow law"},
+      {"hydraulics", "oil_bulk_modulus", &h.oil_bulk_modulus, "compressible model: K_oil"},
+      {"hydraulics", "hose_bulk_modulus", &h.hose_bulk_modulus,
+          "compressible model: K_hose; 1/K_eff = 1/K_oil + 1/K_hose + 1/K_steel"},
+      {"hydraulics", "steel_bulk_modulus", &h.steel_bulk_modulus,
+          "compressible model: K_steel of tubes and barrels"},
+      {"hydraulics", "tank_pressure", &h.tank_pressure,
+          "compressible model: p_T, return line, gauge like pn"},
+      {"hydraulics", "laminar_pressure", &h.laminar_pressure,
+          "compressible model: half-width of the laminar band of the orifice law"},
+      {"hydraulics", "relief_override", &h.relief_override,
+          "compressible model: rise above a relief setting at which it passes qmax"},
+      {"hydraulics", "end_stop_stiffness", &h.end_stop_stiffness,
+          "compressible model: stiffness k_s of the end stops"},
+      {"hydraulics", "end_stop_damping", &h.end_stop_damping,
+          "compressible model: damping c_s of the end stops"},
+      {"hydraulics", "end_stop_width", &h.end_stop_width,
+          "compressible model: penetration over which an end stop ramps in"},
+      {"hydraulics", "friction_velocity", &h.friction_velocity,
+          "compressible model: v_s of the Coulomb law F_c tanh(U_dot / v_s)"},
+      {"hydraulics", "stribeck_velocity", &h.stribeck_velocity,
+          "compressible model: v_st, decay of the Stribeck peak exp(-(U_dot / v_st)^2)"},
+      {"hydraulics", "air_fraction", &h.air_fraction,
+          "compressible model: undissolved air at atmospheric pressure, isothermal"},
   };
   // the three cylinders share one set of keys
   for (std::size_t k = 0; k < c.cylinders.size(); ++k) {
     Cylinder& cyl = c.cylinders[k];
     const std::string t = "cylinder" + std::to_string(k + 1);
-    b.push_back({t, "area", &cyl.area});
-    b.push_back({t, "direction", &cyl.direction});
-    b.push_back({t, "qmax", &cyl.qmax});
-    b.push_back({t, "spool", &cyl.spool});
-    b.push_back({t, "reverse_area", &cyl.reverse_area});
-    b.push_back({t, "close_when", &cyl.close_at.coordinate});
-    b.push_back({t, "close_at", &cyl.close_at.value});
-    b.push_back({t, "close_ramp", &cyl.close_at.ramp});
-    b.push_back({t, "rod_area_ratio", &cyl.rod_area_ratio});
-    b.push_back({t, "retracted_length", &cyl.retracted_length});
-    b.push_back({t, "stroke", &cyl.stroke});
-    b.push_back({t, "dead_volume_a", &cyl.dead_volume_a});
-    b.push_back({t, "dead_volume_b", &cyl.dead_volume_b});
-    b.push_back({t, "relief_pressure_a", &cyl.relief_pressure_a});
-    b.push_back({t, "relief_pressure_b", &cyl.relief_pressure_b});
-    b.push_back({t, "pressure_limit", &cyl.pressure_limit});
-    b.push_back({t, "leakage", &cyl.leakage});
-    b.push_back({t, "spool_time_constant", &cyl.spool_time_constant});
-    b.push_back({t, "viscous_friction", &cyl.viscous_friction});
-    b.push_back({t, "coulomb_friction", &cyl.coulomb_friction});
-    b.push_back({t, "static_friction", &cyl.static_friction});
+    b.push_back({t, "area", &cyl.area, "A_i, piston area of the working chamber"});
+    b.push_back({t, "direction", &cyl.direction, "commanded sense of the rod when the spool opens"});
+    b.push_back({t, "qmax", &cyl.qmax,
+        "valve flow at full opening, replacing (24); `jibsim calibrate` finds it from target speeds"});
+    b.push_back({t, "spool", &cyl.spool,
+        "relative spool opening over time, [[t, opening], ...], linear between points, held after the "
+        "last; [[0.0, 0.0]] keeps the valve shut"});
+    b.push_back({t, "reverse_area", &cyl.reverse_area,
+        "working area for a spool open the other way (negative opening); 0: the same as area"});
+    b.push_back({t, "close_when", &cyl.close_at.coordinate,
+        "coordinate whose target closes the valve (a target-based close)"});
+    b.push_back({t, "close_at", &cyl.close_at.value,
+        "target of close_when: from the instant it is crossed the spool ramps to 0"});
+    b.push_back({t, "close_ramp", &cyl.close_at.ramp, "closing time of the spool at the target"});
+    b.push_back({t, "rod_area_ratio", &cyl.rod_area_ratio,
+        "area of the other chamber over the working area (or its inverse for a retracting cylinder)"});
+    b.push_back({t, "retracted_length", &cyl.retracted_length,
+        "U_i of the fully retracted rod; used when stroke > 0"});
+    b.push_back({t, "stroke", &cyl.stroke,
+        "stroke; 0: retracted_length = U_i(0) / 2, stroke = 1.5 U_i(0); both also bound the load charts"});
+    b.push_back({t, "dead_volume_a", &cyl.dead_volume_a,
+        "compressible model: cap-side volume at x = 0, with hoses and ports"});
+    b.push_back({t, "dead_volume_b", &cyl.dead_volume_b,
+        "compressible model: rod-side volume at x = stroke, with hoses"});
+    b.push_back({t, "relief_pressure_a", &cyl.relief_pressure_a,
+        "compressible model: cap-side relief setting; left out, 1.25 hydraulics.pn", true});
+    b.push_back({t, "relief_pressure_b", &cyl.relief_pressure_b,
+        "compressible model: rod-side relief setting; left out, 1.25 hydraulics.pn", true});
+    b.push_back({t, "pressure_limit", &cyl.pressure_limit,
+        "largest |working pressure| the cylinder may hold statically, the rating of the load charts"});
+    b.push_back({t, "leakage", &cyl.leakage,
+        "compressible model: internal leakage A -> B per pressure difference"});
+    b.push_back({t, "spool_time_constant", &cyl.spool_time_constant,
+        "compressible model: first-order lag of the spool, 0 = none"});
+    b.push_back({t, "viscous_friction", &cyl.viscous_friction,
+        "compressible model: c_v, friction per rod speed"});
+    b.push_back({t, "coulomb_friction", &cyl.coulomb_friction, "compressible model: F_c, Coulomb friction"});
+    b.push_back({t, "static_friction", &cyl.static_friction,
+        "compressible model: F_s, breakaway force of the Stribeck law, 0 = no peak"});
   }
   const std::vector<Binding> rest{
-      {"initial", "alpha", &i.alpha},
-      {"initial", "beta", &i.beta},
-      {"initial", "u3", &i.u3},
-      {"initial", "nu", &i.nu},
-      {"initial", "alpha_dot", &i.alpha_dot},
-      {"initial", "beta_dot", &i.beta_dot},
-      {"initial", "u3_dot", &i.u3_dot},
-      {"initial", "nu_dot", &i.nu_dot},
-      {"solver", "t_end", &o.t_end},
-      {"solver", "rtol", &o.rtol},
-      {"solver", "atol", &o.atol},
-      {"solver", "output_dt", &o.output_dt},
-      {"solver", "max_steps", &o.max_steps},
-      {"solver", "max_samples", &o.max_samples},
+      {"initial", "alpha", &i.alpha, "angle of the first section from the x axis"},
+      {"initial", "beta", &i.beta, "angle of the second section from the x axis"},
+      {"initial", "u3", &i.u3, "telescope extension U3"},
+      {"initial", "nu", &i.nu, "rope angle from the vertical"},
+      {"initial", "alpha_dot", &i.alpha_dot, "rate of alpha"},
+      {"initial", "beta_dot", &i.beta_dot, "rate of beta"},
+      {"initial", "u3_dot", &i.u3_dot, "rate of u3"},
+      {"initial", "nu_dot", &i.nu_dot, "rate of nu"},
+      {"solver", "t_end", &o.t_end, "end of the run"},
+      {"solver", "rtol", &o.rtol, "CVODE relative tolerance"},
+      {"solver", "atol", &o.atol, "CVODE absolute tolerance, every state"},
+      {"solver", "output_dt", &o.output_dt, "spacing of the trajectory samples"},
+      {"solver", "max_steps", &o.max_steps, "CVODE steps allowed between two outputs"},
+      {"solver", "max_samples", &o.max_samples, "largest number of trajectory rows a run may produce"},
   };
   b.insert(b.end(), rest.begin(), rest.end());
   // closed-loop control, docs/CONTROL.md §5 (written only when a law is set)
   ControlSettings& k = s.control;
   const std::vector<Binding> control{
-      {"control", "law", &k.law},
-      {"control", "period", &k.period},
-      {"control", "ramp", &k.ramp},
-      {"control", "target", &k.target},
-      {"control", "kp", &k.kp},
-      {"control", "ki", &k.ki},
-      {"control", "anti_windup", &k.anti_windup},
-      {"control", "path", &k.path},
-      {"control", "tip_kp", &k.tip_kp},
-      {"control", "weights", &k.weights},
-      {"control", "damping", &k.damping},
-      {"control", "sway_damping", &k.sway_damping},
-      {"control", "sway_gain", &k.sway_gain},
-      {"control", "sway_rate_gain", &k.sway_rate_gain},
-      {"control", "settle_tolerance", &k.settle_tolerance},
+      {"control", "law", &k.law,
+          "closed-loop law driving the valves; \"none\" leaves them to their spool schedules "
+          "(docs/CONTROL.md)"},
+      {"control", "period", &k.period, "T, control period: the law is called at t = k T"},
+      {"control", "ramp", &k.ramp,
+          "ramp of each command from the present opening, 0 = a step; at most period"},
+      {"control", "target", &k.target, "law joint: alpha, beta, u3 to reach"},
+      {"control", "kp", &k.kp, "law joint: proportional gains on alpha, gamma, u3"},
+      {"control", "ki", &k.ki, "law joint: integral gains"},
+      {"control", "anti_windup", &k.anti_windup,
+          "law joint: true stops an integral while its valve saturates"},
+      {"control", "path", &k.path,
+          "law tip: the tip path [[t, x, y], ...], linear between points, held after the last"},
+      {"control", "tip_kp", &k.tip_kp, "law tip: K, feedback on the tip error"},
+      {"control", "weights", &k.weights, "law tip: w_alpha, w_beta, w_u3, relative cost of each joint rate"},
+      {"control", "damping", &k.damping, "law tip: lambda of the damped inverse"},
+      {"control", "sway_damping", &k.sway_damping,
+          "either law: true adds sway damping through the tip speed"},
+      {"control", "sway_gain", &k.sway_gain, "either law: k_nu, tip speed l3 k_nu sin(nu) along x"},
+      {"control", "sway_rate_gain", &k.sway_rate_gain,
+          "either law: k_nu_dot, tip speed l3 k_nu_dot nu_dot along x"},
+      {"control", "settle_tolerance", &k.settle_tolerance,
+          "band of the settling_time measure: tip distance (tip) or each coordinate's (joint)"},
   };
   b.insert(b.end(), control.begin(), control.end());
   return b;
@@ -359,6 +424,22 @@ void read_binding(const Binding& b, const toml::node& n, const Provenance& where
 // ---------------------------------------------------------------------------------------
 // document to Scenario
 
+// the keys that follow others when not given (the bindings marked `follows`)
+void fill_followers(Scenario& s, const std::set<std::string>& given) {
+  // inertias not given follow the slender-rod formulas of the resolved values
+  Crane& c = s.crane;
+  const SlenderRodInertias rod = slender_rod_inertias(c.l1, c.l2, c.m1, c.m2, c.m3);
+  if (!given.count("crane.J1")) c.J1 = rod.J1;
+  if (!given.count("crane.J2")) c.J2 = rod.J2;
+  if (!given.count("crane.J3")) c.J3 = rod.J3;
+  // relief settings not given follow the supply pressure in use
+  for (std::size_t k = 0; k < c.cylinders.size(); ++k) {
+    const std::string t = "cylinder" + std::to_string(k + 1);
+    if (!given.count(t + ".relief_pressure_a")) c.cylinders[k].relief_pressure_a = kReliefFactor * c.hydraulics.pn;
+    if (!given.count(t + ".relief_pressure_b")) c.cylinders[k].relief_pressure_b = kReliefFactor * c.hydraulics.pn;
+  }
+}
+
 Scenario convert(const toml::table& doc, const Provenance& where, std::string_view extra_table) {
   Scenario s;
   const std::vector<Binding> all = bindings(s);
@@ -401,18 +482,7 @@ Scenario convert(const toml::table& doc, const Provenance& where, std::string_vi
     }
   }
 
-  // inertias not given follow the slender-rod formulas of the resolved values
-  Crane& c = s.crane;
-  const SlenderRodInertias rod = slender_rod_inertias(c.l1, c.l2, c.m1, c.m2, c.m3);
-  if (!given.count("crane.J1")) c.J1 = rod.J1;
-  if (!given.count("crane.J2")) c.J2 = rod.J2;
-  if (!given.count("crane.J3")) c.J3 = rod.J3;
-  // relief settings not given follow the supply pressure in use
-  for (std::size_t k = 0; k < c.cylinders.size(); ++k) {
-    const std::string t = "cylinder" + std::to_string(k + 1);
-    if (!given.count(t + ".relief_pressure_a")) c.cylinders[k].relief_pressure_a = kReliefFactor * c.hydraulics.pn;
-    if (!given.count(t + ".relief_pressure_b")) c.cylinders[k].relief_pressure_b = kReliefFactor * c.hydraulics.pn;
-  }
+  fill_followers(s, given);
   return s;
 }
 
@@ -587,6 +657,103 @@ std::string toml_value(const Binding& b) {
       b.target);
 }
 
+// the keys plausible_range() knows for the numbers of a binding: the key itself, its
+// three elements, or the fields of a list's first point; none for text, names and flags
+std::vector<std::string> element_keys(const Binding& b) {
+  const std::string d = b.dotted();
+  std::vector<std::string> keys;
+  std::visit(
+      [&](auto* field) {
+        using Field = std::remove_pointer_t<decltype(field)>;
+        if constexpr (std::is_same_v<Field, double> || std::is_same_v<Field, long>) {
+          keys.push_back(d);
+        } else if constexpr (std::is_same_v<Field, std::array<double, 3>>) {
+          for (int i = 0; i < 3; ++i) keys.push_back(fmt::format("{}[{}]", d, i));
+        } else if constexpr (std::is_same_v<Field, std::vector<PathPoint>>) {
+          for (const char* f : {"t", "x", "y"}) keys.push_back(d + "[0]." + f);
+        } else if constexpr (std::is_same_v<Field, SpoolSchedule>) {
+          for (const char* f : {"t", "opening"}) keys.push_back(d + "[0]." + f);
+        }
+      },
+      b.target);
+  return keys;
+}
+
+// one text per element, or the one text all elements share: "m", "rad, rad, m"
+std::string joined_or_shared(const std::vector<std::string>& parts) {
+  if (parts.empty()) return {};
+  if (std::all_of(parts.begin(), parts.end(), [&](const std::string& p) { return p == parts[0]; }))
+    return parts[0];
+  std::string out;
+  for (const std::string& p : parts) out += (out.empty() ? "" : ", ") + p;
+  return out;
+}
+
+// the unit of a binding's value as plausible_ranges.cpp gives it, or the names it takes
+std::string unit_text(const Binding& b) {
+  std::vector<std::string> units;
+  for (const std::string& k : element_keys(b))
+    if (const PlausibleRange* r = plausible_range(k)) units.emplace_back(r->unit);
+  if (!units.empty()) return joined_or_shared(units);
+  return std::visit(
+      [](auto* field) -> std::string {
+        using Field = std::remove_pointer_t<decltype(field)>;
+        if constexpr (std::is_same_v<Field, Direction>) return "\"extend\" or \"retract\"";
+        else if constexpr (kNamedEnum<Field>) return std::string(choices(*field)).substr(std::string("must be ").size());
+        else if constexpr (std::is_same_v<Field, ControlLaw>) return "\"none\", \"joint\" or \"tip\"";
+        else if constexpr (std::is_same_v<Field, bool>) return "true or false";
+        else return "text";
+      },
+      b.target);
+}
+
+// "lo to hi" of each element's plausible range, or the one range all share
+std::string range_text(const Binding& b) {
+  std::vector<std::string> ranges;
+  for (const std::string& k : element_keys(b))
+    if (const PlausibleRange* r = plausible_range(k))
+      ranges.push_back(bound_text(r->lo) + " to " + bound_text(r->hi));
+  return joined_or_shared(ranges);
+}
+
+// `text` as comment lines of at most kTemplateWidth characters, broken at spaces
+std::string comment_lines(const std::string& text) {
+  constexpr std::size_t kTemplateWidth = 96;  // [characters]
+  std::string out, line = "#";
+  std::istringstream words(text);
+  for (std::string w; words >> w;) {
+    if (line.size() > 2 && line.size() + 1 + w.size() > kTemplateWidth) out += line + "\n", line = "#  ";
+    line += " " + w;
+  }
+  return out + line + "\n";
+}
+
+// a number as an engineer writes it, 20.0e6 rather than 20000000.0: the shortest digits
+// that read back exactly (as toml_number), the exponent a multiple of three
+std::string engineering_number(double x) {
+  const double a = std::abs(x);
+  if (!std::isfinite(x) || a == 0.0 || (a >= 1e-3 && a < 1e5)) return toml_number(x);
+  // "d.ddde-07" -> the digits and the exponent
+  char buf[64];
+  const auto r = std::to_chars(buf, buf + sizeof buf, a, std::chars_format::scientific);
+  const std::string sci(buf, r.ptr);
+  const std::size_t e_at = sci.find('e');
+  std::string digits = sci.substr(0, e_at);
+  digits.erase(std::remove(digits.begin(), digits.end(), '.'), digits.end());
+  const int e = std::stoi(sci.substr(e_at + 1));
+  // the point moved right by e mod 3
+  const int e3 = 3 * static_cast<int>(std::floor(e / 3.0));
+  const std::size_t lead = static_cast<std::size_t>(e - e3) + 1;
+  if (digits.size() < lead + 1) digits.append(lead + 1 - digits.size(), '0');
+  return fmt::format("{}{}.{}e{}", x < 0 ? "-" : "", digits.substr(0, lead), digits.substr(lead), e3);
+}
+
+// the value of a binding as the template writes it: as to_toml, numbers as engineers do
+std::string template_value(const Binding& b) {
+  if (const auto* x = std::get_if<double*>(&b.target)) return engineering_number(**x);
+  return toml_value(b);
+}
+
 nlohmann::json json_number(double x) {
   if (!std::isfinite(x)) return nullptr;  // JSON has no NaN or infinity
   return x;
@@ -736,24 +903,62 @@ std::string to_toml(const Scenario& s) {
 std::vector<std::string> numeric_keys() {
   Scenario scratch;
   std::vector<std::string> keys;
-  for (const Binding& b : bindings(scratch)) {
-    const std::string d = b.dotted();
-    std::visit(
-        [&](auto* field) {
-          using Field = std::remove_pointer_t<decltype(field)>;
-          if constexpr (std::is_same_v<Field, double> || std::is_same_v<Field, long>) {
-            keys.push_back(d);
-          } else if constexpr (std::is_same_v<Field, std::array<double, 3>>) {
-            for (int i = 0; i < 3; ++i) keys.push_back(fmt::format("{}[{}]", d, i));
-          } else if constexpr (std::is_same_v<Field, std::vector<PathPoint>>) {
-            for (const char* f : {"t", "x", "y"}) keys.push_back(d + "[0]." + f);
-          } else if constexpr (std::is_same_v<Field, SpoolSchedule>) {
-            for (const char* f : {"t", "opening"}) keys.push_back(d + "[0]." + f);
-          }
-        },
-        b.target);
-  }
+  for (const Binding& b : bindings(scratch))
+    for (const std::string& k : element_keys(b)) keys.push_back(k);
   return keys;
+}
+
+std::vector<std::string> scenario_keys() {
+  Scenario scratch;
+  std::vector<std::string> keys;
+  for (const Binding& b : bindings(scratch)) keys.push_back(b.dotted());
+  return keys;
+}
+
+std::string scenario_template(const Scenario& example) {
+  Scenario copy = example;
+  const std::vector<Binding> all = bindings(copy);
+  // the values the keys marked `follows` take when they are left out
+  Scenario followed = example;
+  fill_followers(followed, {});
+  const std::vector<Binding> derived = bindings(followed);
+
+  // what the file is and how to use it
+  std::string out = fmt::format(
+      "# {0}.toml - a scenario of a crane of your own (written by `jibsim new`, jibsim " JIBSIM_VERSION ").\n"
+      "#\n"
+      "# Every key of the format is here, with its meaning, its unit and its plausible range\n"
+      "# (docs/RANGES.md) in the comment above it. The values are the paper's case\n"
+      "# (scenarios/paper2020.toml): as written, this file runs the paper's crane. Change what\n"
+      "# differs for yours; a key you delete takes the paper's value. SI units throughout\n"
+      "# (m, kg, s, rad, Pa, m^2, m^3/s); symbols and equation numbers as in docs/MODEL.md.\n"
+      "# Keys written as comments follow other keys while they stay comments.\n"
+      "#\n"
+      "# Next: `jibsim run {0}.toml` checks and runs it; `jibsim calibrate {0}.toml --target ...`\n"
+      "# finds the valve flows qmax that give your crane's speeds.\n\n"
+      "format_version = {1}\n",
+      copy.name, kFormatVersion);
+
+  // one block per table, a comment over each key: the meaning with the unit after its
+  // first clause, then the plausible range
+  const auto write_key = [&](const Binding& b, const Binding& d) {
+    std::string text = b.meaning;
+    const std::string unit = unit_text(b);
+    if (!unit.empty()) text.insert(std::min(text.find(';'), text.size()), " [" + unit + "]");
+    const std::string range = range_text(b);
+    if (!range.empty()) text += "; plausible " + range;
+    out += comment_lines(text);
+    const bool as_comment = b.follows && toml_value(b) == toml_value(d);
+    out += (as_comment ? "# " : "") + b.key + " = " + template_value(b) + "\n";
+  };
+  for (std::size_t k = 0; k < all.size(); ++k)
+    if (all[k].table.empty()) write_key(all[k], derived[k]);
+  for (const TableInfo& t : kTables) {
+    out += fmt::format("\n[{}]  # {}\n", t.name, t.meaning);
+    for (std::size_t k = 0; k < all.size(); ++k)
+      if (all[k].table == t.name) write_key(all[k], derived[k]);
+  }
+  return out;
 }
 
 nlohmann::json to_json(const Scenario& s) {

@@ -50,6 +50,17 @@ std::string toml_string(const std::string& text);
 /// first point, "cylinder1.spool[0].t". Strings, names and flags have none.
 std::vector<std::string> numeric_keys();
 
+/// Every dotted key of the format ("name", "crane.l1", ..., "control.settle_tolerance"),
+/// in the order of the file.
+std::vector<std::string> scenario_keys();
+
+/// A scenario file to start a crane of one's own from (`jibsim new`): every key of the
+/// format with, in a comment above it, its meaning, unit and plausible range
+/// (plausible_ranges.hpp), and the value of `example`; J1-J3 and the relief settings are
+/// written as comments when `example`'s values are those they follow when left out.
+/// parse_scenario of the text gives `example` back.
+std::string scenario_template(const Scenario& example);
+
 /// The resolved scenario as JSON, same structure as the TOML tables.
 nlohmann::json to_json(const Scenario& s);
 
