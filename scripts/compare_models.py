@@ -3,7 +3,8 @@
 compressible one on the paper's case, from `jibsim run` outputs.
 
 Usage: python3 scripts/compare_models.py [JIBSIM] [WORKDIR]
-(default build/jibsim and a fresh temporary directory). Standard library only.
+(default the repository's build/jibsim and a fresh temporary directory), from any
+directory: the shipped scenario is found beside this script. Standard library only.
 
 Ripple: the pressure minus its centred 0.1 s moving mean over 0.5-2.5 s (after the
 start transients), its strongest line between 3 and 60 Hz on a 0.25 Hz grid (a direct
@@ -18,10 +19,13 @@ import subprocess
 import sys
 import tempfile
 
+# the repository: this script is its scripts/
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+
 CASES = [
     ("paper", []),
     ("compressible", ["--set", 'hydraulics.model="compressible"']),
-    ("compressible, calibrated, 0.5 % air", ["scenarios/paper2020_compressible.toml"]),
+    ("compressible, calibrated, 0.5 % air", [os.path.join(ROOT, "scenarios", "paper2020_compressible.toml")]),
 ]
 
 
@@ -55,7 +59,7 @@ def ripple(t, p, t_a=0.5, t_b=2.5, window=0.1):
 
 
 def main():
-    jibsim = sys.argv[1] if len(sys.argv) > 1 else "build/jibsim"
+    jibsim = sys.argv[1] if len(sys.argv) > 1 else os.path.join(ROOT, "build", "jibsim")
     work = sys.argv[2] if len(sys.argv) > 2 else tempfile.mkdtemp(prefix="jibsim-compare-")
     for k, (name, args) in enumerate(CASES):
         c, j = run(jibsim, os.path.join(work, str(k)), args)
