@@ -18,6 +18,7 @@
 
 #include "commands.hpp"
 #include "output_directory.hpp"
+#include "option_names.hpp"
 #include "progress.hpp"
 #include "console.hpp"
 #include "jibsim/error.hpp"
@@ -74,6 +75,7 @@ int sweep_command(const SweepOptions& o) {
   sweep::parse_shard(o.shard, run.shard_index, run.shard_count);
   run.threads = o.threads;
   run.stop_flag = StopSignals::flag();
+  run.describe = [](const InputError& e) { return cli_message(e); };  // "--grid crane.m4=-100: ..."
   ProgressLine bar("sweep");
   if (bar.shown()) run.progress = [&bar](long done, long total, long failed) {
     bar.update(done, total, "cases", [&] { return fmt::format("{} failed", failed); });

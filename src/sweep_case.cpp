@@ -19,7 +19,7 @@ namespace {
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 }  // namespace
 
-CaseResult run_case(const Definition& d, long k, const volatile bool* stop_flag) {
+CaseResult run_case(const Definition& d, long k, const volatile bool* stop_flag, const InputErrorText& describe) {
   const auto wall0 = std::chrono::steady_clock::now();
   CaseResult r;
   r.index = k;
@@ -36,7 +36,7 @@ CaseResult run_case(const Definition& d, long k, const volatile bool* stop_flag)
     scenario = case_scenario(d, k);
   } catch (const InputError& e) {
     r.status = "input_error";
-    r.message = e.what();
+    r.message = describe ? describe(e) : e.what();
     stamp();
     return r;
   }

@@ -121,8 +121,20 @@ std::vector<std::string> case_overrides(const Definition& d, long k) {
 
 Scenario case_scenario(const Definition& d, long k) {
   std::vector<std::string> overrides = d.base_overrides;
-  for (std::string& o : case_overrides(d, k)) overrides.push_back(std::move(o));
-  return io::parse_scenario(d.base_toml, d.base_source, overrides);
+  const std::vector<std::string> varied = case_overrides(d, k);
+  overrides.insert(overrides.end(), varied.begin(), varied.end());
+  try {
+    return io::parse_scenario(d.base_toml, d.base_source, overrides);
+  } catch (const InputError& e) {
+    // a varied key's value: the axis's error, "grid" "crane.m4=-100" (the key of a list
+    // point, "cylinder1.spool[0].t", is varied as itself)
+    const std::vector<std::string> keys = varied_keys(d);
+    if (e.source() != kOverrideSource) throw;
+    for (std::size_t i = 0; i < keys.size(); ++i)
+      if (keys[i] == e.key())
+        throw InputError("sweep", i < d.grid.size() ? "grid" : "random", varied[i], e.problem());
+    throw;
+  }
 }
 
 nlohmann::json definition_json(const Definition& d) {

@@ -98,7 +98,7 @@ RunSummary run_sweep(const Definition& d, const std::string& dir, const RunOptio
   };
   auto run_one = [&](std::size_t i) {
     const long k = opt.shard_index + pending.position(static_cast<long>(i)) * opt.shard_count;
-    const CaseResult r = run_case(d, k, opt.stop_flag);
+    const CaseResult r = run_case(d, k, opt.stop_flag, opt.describe);
     if (r.interrupted) return;  // dropped: the rerun does it again
     const std::string line = csv_row(d, r);
     std::lock_guard lock(journal_mutex);

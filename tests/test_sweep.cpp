@@ -335,7 +335,36 @@ TEST_F(Sweep, FailedCasesAreRowsAndTheOthersComplete) {
   EXPECT_EQ(completed, 1);  // DF = 0.425, m4 = 500
   EXPECT_NE(rows[2].find("cannot close"), std::string::npos) << rows[2];  // DF = 0.01, m4 = 500
   EXPECT_NE(rows[6].find(",completed,"), std::string::npos) << rows[6];
-  EXPECT_NE(rows[5].find("crane.m4"), std::string::npos) << rows[5];  // DF = 0.425, m4 = -500
+  // DF = 0.425, m4 = -500: named as the user gave it, the axis and the case's value
+  EXPECT_NE(rows[5].find("\"--grid crane.m4=-500: must be in [1, 1e5] kg"), std::string::npos) << rows[5];
+  EXPECT_EQ(rows[5].find("--set"), std::string::npos) << rows[5];
+}
+
+TEST(SweepCases, AVariedValueTheScenarioRefusesIsTheAxissError) {
+  sweep::Definition d;
+  d.base_toml = std::string(io::embedded_paper_toml());
+  d.base_source = "<embedded>";
+  d.base_overrides = {"solver.t_end=0.3"};
+  d.grid = {sweep::parse_grid_axis("crane.m4=-100:100:3")};
+  d.random = {sweep::parse_random_axis("initial.nu=uniform(5,6)")};
+  d.samples = 1;
+  try {
+    (void)sweep::case_scenario(d, 2);  // m4 = 100, nu refused: a random axis
+    ADD_FAILURE() << "no InputError";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.source(), "sweep");
+    EXPECT_EQ(e.key(), "random");
+    EXPECT_EQ(e.value().rfind("initial.nu=5", 0), 0u) << e.value();
+  }
+  try {
+    (void)sweep::case_scenario(d, 0);  // m4 = -100
+    ADD_FAILURE() << "no InputError";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.source(), "sweep");
+    EXPECT_EQ(e.key(), "grid");
+    EXPECT_EQ(e.value(), "crane.m4=-100");
+    EXPECT_EQ(e.problem().rfind("must be in [1, 1e5] kg", 0), 0u) << e.problem();
+  }
 }
 
 TEST_F(Sweep, BadSpecsGiveExitCodesAndMessages) {

@@ -30,6 +30,7 @@
 #include <nlohmann/json_fwd.hpp>
 
 #include "jibsim/measures.hpp"
+#include "jibsim/error.hpp"
 #include "jibsim/scenario.hpp"
 
 namespace jibsim::sweep {
@@ -87,7 +88,9 @@ long case_count(const Definition& d);
 std::vector<double> case_values(const Definition& d, long k);
 /// The overrides of case k ("key=value", shortest round-trip numbers).
 std::vector<std::string> case_overrides(const Definition& d, long k);
-/// Base scenario of case k with its overrides; throws InputError.
+/// Base scenario of case k with its overrides; throws InputError. A value of a varied
+/// key that the scenario refuses is the axis's error: InputError("sweep", "grid" or
+/// "random", "KEY=VALUE", reason), e.g. ("sweep", "grid", "crane.m4=-100", "must be in ...").
 Scenario case_scenario(const Definition& d, long k);
 
 /// The definition as JSON (what sweep.json holds besides the shard), and a hash of
@@ -109,8 +112,13 @@ struct CaseResult {
   bool interrupted = false;    ///< stopped by the caller: not a result, not journaled
 };
 
-/// Runs case k (never throws for bad input or solver trouble: that is the row).
-CaseResult run_case(const Definition& d, long k, const volatile bool* stop_flag = nullptr);
+/// The text of a case's InputError in its row; empty: e.what().
+using InputErrorText = std::function<std::string(const InputError&)>;
+
+/// Runs case k (never throws for bad input or solver trouble: that is the row, its
+/// message `describe(e)` for an InputError e).
+CaseResult run_case(const Definition& d, long k, const volatile bool* stop_flag = nullptr,
+                    const InputErrorText& describe = {});
 
 /// The indices into measure_table() of the definition's measure columns, in order.
 std::vector<std::size_t> measure_columns(const Definition& d);
@@ -133,6 +141,9 @@ struct RunOptions {
   long stop_after = -1;
   /// Called after every finished case with (done, total, failed), from one thread at a time.
   std::function<void(long, long, long)> progress;
+  /// The message of a case's InputError in results.csv (the tool words it with its flags);
+  /// empty: e.what(). Called from the worker threads.
+  InputErrorText describe;
 };
 
 struct RunSummary {
