@@ -137,7 +137,7 @@ void add_chart_commands(CLI::App& app, ChartCommands& c) {
   auto common = [](CLI::App& a, ChartOptions& o) {
     add_scenario_options(a, o.scenario_path, o.overrides, "Scenario file (TOML, format_version = 1)",
                          "Override a key of the scenario, e.g. --set cylinder1.pressure_limit=25e6");
-    a.add_option("-o,--output", o.output_dir, "Output directory, created if missing")->option_text("DIR [chart]");
+    add_output_option(a, o.output_dir);
   };
   CLI::App* l = c.load_app = chart->add_subcommand(
       "load",

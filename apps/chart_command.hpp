@@ -8,6 +8,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "commands.hpp"
 #include "jibsim/charts.hpp"
 
 namespace jibsim::cli {
@@ -17,10 +18,7 @@ namespace jibsim::cli {
 /// `jibsim chart range [SCENARIO] [-o DIR] [--set k=v]... [--alpha-points N]
 /// [--gamma-points N] [--u3-points N] [--sectors N]`,
 /// `jibsim chart levers [SCENARIO] [-o DIR] [--set k=v]... [--points N]`
-struct ChartOptions {
-  std::string scenario_path;  ///< empty: the embedded paper scenario
-  std::string output_dir = "chart";
-  std::vector<std::string> overrides;
+struct ChartOptions : ScenarioCommand {
   ChartGrid grid;
   std::vector<std::string> poses;  ///< "ALPHA:BETA:U3" [rad, rad, m]
   int lever_points = 201;          ///< rows per cylinder of `chart levers`

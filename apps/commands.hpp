@@ -29,11 +29,24 @@ enum ExitCode : int {
 /// Most worker threads a command takes (--threads) [-].
 inline constexpr std::uint64_t kMaxThreads = 1024;
 
+/// The directory every writing command (run, study, sweep, optimize, chart) writes to
+/// when -o is not given.
+inline constexpr const char* kDefaultOutputDir = "out";
+
+/// The scenario a command reads: one definition for the options of every command
+/// (the structs below and in apps/*_command.hpp derive from it).
+struct ScenarioInput {
+  std::string scenario_path;           ///< SCENARIO; empty: the embedded paper scenario
+  std::vector<std::string> overrides;  ///< --set KEY=VALUE, in the order given
+};
+
+/// A scenario read and a directory written.
+struct ScenarioCommand : ScenarioInput {
+  std::string output_dir = kDefaultOutputDir;  ///< -o DIR
+};
+
 /// `jibsim run [SCENARIO] [-o DIR] [--set k=v]...`
-struct RunOptions {
-  std::string scenario_path;  ///< empty: the embedded paper scenario
-  std::string output_dir = "out";
-  std::vector<std::string> overrides;
+struct RunOptions : ScenarioCommand {
   bool report = false;  ///< --report: also DIR/figures/ and DIR/report.html
   /// --compare-paper: print the paper's table for any scenario (without it, only for
   /// the paper's case: the embedded scenario's crane, initial state and control)
@@ -42,9 +55,7 @@ struct RunOptions {
 int run_command(const RunOptions& options);
 
 /// `jibsim calibrate [SCENARIO] [--set k=v]... [--target NAME=VALUE]... [--window A:B]`
-struct CalibrateOptions {
-  std::string scenario_path;  ///< empty: the embedded paper scenario
-  std::vector<std::string> overrides;
+struct CalibrateOptions : ScenarioInput {
   std::vector<std::string> targets;  ///< "NAME=VALUE"; empty: the paper's rates
   std::string window = "0.2:0.4";    ///< "START:END" [s]
 };
@@ -78,5 +89,14 @@ std::string short_number(double x);
 /// loads a scenario takes (load_scenario), with their help lines.
 void add_scenario_options(CLI::App& app, std::string& scenario_path, std::vector<std::string>& overrides,
                           const std::string& scenario_help, const std::string& set_help);
+
+/// `-o,--output DIR`, the same for every writing command: created if missing, default
+/// kDefaultOutputDir (`what` says what goes there, e.g. "Output directory").
+void add_output_option(CLI::App& app, std::string& output_dir, const std::string& what = "Output directory");
+
+/// `--threads T`, the same for every command that runs simulations in parallel: worker
+/// threads, 0 (the default) one per hardware thread, at most kMaxThreads; `each` says what
+/// one thread does, e.g. "one simulation at a time".
+void add_threads_option(CLI::App& app, int& threads, const std::string& each);
 
 }  // namespace jibsim::cli

@@ -72,6 +72,19 @@ void add_scenario_options(CLI::App& app, std::string& scenario_path, std::vector
   app.add_option("--set", overrides, set_help)->option_text("KEY=VALUE")->allow_extra_args(false);
 }
 
+void add_output_option(CLI::App& app, std::string& output_dir, const std::string& what) {
+  output_dir = kDefaultOutputDir;
+  app.add_option("-o,--output", output_dir, what + ", created if missing")
+      ->option_text(fmt::format("DIR [{}]", kDefaultOutputDir));
+}
+
+void add_threads_option(CLI::App& app, int& threads, const std::string& each) {
+  threads = 0;
+  app.add_option("--threads", threads, "Worker threads, " + each + "; 0: one per hardware thread")
+      ->option_text("T [0]")
+      ->check(whole_number_in(0, kMaxThreads));
+}
+
 namespace {
 
 // CLI11 check for "NAME=VALUE" with a numeric value (a syntax error is exit 2)
@@ -141,8 +154,7 @@ int main(int argc, char** argv) {
       "Without SCENARIO, the paper's case embedded in the binary is run.");
   add_scenario_options(*run_app, run.scenario_path, run.overrides, "Scenario file (TOML, format_version = 1)",
                        "Override a key, e.g. --set initial.nu=0.3");
-  run_app->add_option("-o,--output", run.output_dir, "Output directory, created if missing")
-      ->option_text("DIR [out]");
+  add_output_option(*run_app, run.output_dir);
   run_app->add_flag("--compare-paper", run.compare_paper,
                     "Print the paper's table (reported beside computed values) for any scenario;\n"
                     "without it the table is printed only for the paper's case");

@@ -257,7 +257,7 @@ void add_optimize_command(CLI::App& app, OptimizeCommand& c) {
   c.app = a;
   add_scenario_options(*a, o.scenario_path, o.overrides, "Base scenario file (TOML, format_version = 1)",
                        "Override a key of the base scenario");
-  a->add_option("-o,--output", o.output_dir, "Output directory, created if missing")->option_text("DIR")->required();
+  add_output_option(*a, o.output_dir);
   a->add_option("--problem", o.problem_path,
                 "The problem in a file: a scenario file with an [optimize] table (the keys\n"
                 "of the options below); options given here override it; see docs/OPTIMIZE.md")
@@ -285,11 +285,11 @@ void add_optimize_command(CLI::App& app, OptimizeCommand& c) {
   a->add_option("--max-pressure", o.max_pressure, "Limit on every working pressure [Pa]")->option_text("P [none]");
   a->add_option("--pose-tolerance", o.pose_tolerance, "Final pose tolerance for alpha, beta [rad] and u3 [m]")
       ->option_text("T or TA:TB:TU [0.02]");
-  a->add_option("--settle", o.settle, "Run time after the latest possible close [s]")->option_text("S [3]");
+  a->add_option("--settle", o.settle, "Run time after the latest possible close [s]")
+      ->option_text(fmt::format("S [{}]", kSettleTime));
   a->add_option("--t-end", o.t_end, "End of every run [s] instead of the automatic one")->option_text("T");
   a->add_option("--starts", o.starts, "Starting points (start 0 at X0 or the box centre)")->option_text("N [4]");
-  a->add_option("--threads", o.threads, "Worker threads, one start each")->option_text("T [all cores]")
-      ->check(whole_number_in(0, kMaxThreads));
+  add_threads_option(*a, o.threads, "each running one start at a time");
   a->add_option("--seed", o.seed, "Seed of the starting points and of NLopt")->option_text("S [0]")
       ->check(whole_number_in(0, INT64_MAX));  // NLopt's seed is below 2^63
   a->add_option("--max-evals", o.max_evals, "Simulations over all starts, split evenly")->option_text("N [400]");

@@ -10,25 +10,26 @@
 
 #include <CLI/CLI.hpp>
 
+#include "commands.hpp"
+#include "jibsim/target_move.hpp"
+
 namespace jibsim::cli {
 
 /// `jibsim optimize [SCENARIO] -o DIR [--problem FILE] [--vary cylinderN.PARAM=LO:HI[:X0]]...
 /// [--fix ...] [--objective EXPR] [--method M] [--max-pressure P] [--starts N] [--seed S]
 /// [--max-evals N] [--max-time T] [--report] ...`. The defaults shown are those of
 /// optimize::Options; an option counts only when `given` holds its key.
-struct OptimizeOptions {
-  std::string scenario_path;  ///< empty: the problem file's scenario, or the embedded paper scenario
-  std::string output_dir;
+struct OptimizeOptions : ScenarioCommand {  ///< scenario_path empty: the problem file's, or the embedded paper scenario
   std::string problem_path;   ///< --problem; empty: none
   std::set<std::string> given;  ///< keys of io::problem_keys() given on the command line
-  std::vector<std::string> overrides, vary, fix;
+  std::vector<std::string> vary, fix;
   std::string objective = "residual_sway";
   std::string method = "cobyla";
   double target_time = 5.0;
   std::string target;          ///< "ALPHA:BETA:U3"; empty: the base motion at target_time
   double max_pressure = 0.0;   ///< [Pa]; 0: none
   std::string pose_tolerance = "0.02";  ///< "T" or "TA:TB:TU"
-  double settle = 3.0, t_end = 0.0;
+  double settle = kSettleTime, t_end = 0.0;
   int starts = 4, threads = 0;
   std::uint64_t seed = 0;
   long max_evals = 400;

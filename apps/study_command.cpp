@@ -117,7 +117,7 @@ void add_study_command(CLI::App& app, StudyCommand& c) {
       "NUMBER", "finite");
   add_scenario_options(*s, o.scenario_path, o.overrides, "Scenario file (TOML, format_version = 1)",
                        "Override a key of the scenario, e.g. --set crane.m4=400");
-  s->add_option("-o,--output", o.output_dir, "Output directory, created if missing")->option_text("DIR [study]");
+  add_output_option(*s, o.output_dir);
   s->add_option("--target-alpha", o.target_alpha, "Target alpha* [rad]")->option_text("A")->check(finite);
   s->add_option("--target-beta", o.target_beta, "Target beta* [rad]")->option_text("B")->check(finite);
   s->add_option("--target-u3", o.target_u3, "Target u3* [m]")->option_text("U")->check(finite);
@@ -127,7 +127,9 @@ void add_study_command(CLI::App& app, StudyCommand& c) {
       ->check(finite);
   s->add_option("--ramp", o.close_ramp, "Closing ramp of a valve at its target [s]")->option_text("R [0.1]")->check(finite);
   s->add_option("--open-ramp", o.open_ramp, "Opening ramp of a valve [s]")->option_text("R [0.1]")->check(finite);
-  s->add_option("--settle", o.settle, "Run time after the last valve has closed [s]")->option_text("S [5]")->check(finite);
+  s->add_option("--settle", o.settle, "Run time after the last valve has closed [s]")
+      ->option_text(fmt::format("S [{}]", kSettleTime))
+      ->check(finite);
   s->add_option("--stagger", o.stagger, "Delays of the staggered strategies, repeatable [s]")
       ->option_text("D [0.25 0.5]")
       ->allow_extra_args(false)

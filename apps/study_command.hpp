@@ -9,15 +9,15 @@
 
 #include <CLI/CLI.hpp>
 
+#include "commands.hpp"
+#include "jibsim/target_move.hpp"
+
 namespace jibsim::cli {
 
 /// `jibsim study combinations [SCENARIO] [-o DIR] [--set k=v]... [--target-alpha A]
 /// [--target-beta B] [--target-u3 U] [--target-time T] [--ramp R] [--open-ramp R]
 /// [--settle S] [--stagger D]... [--strategies NAME,...]`
-struct StudyOptions {
-  std::string scenario_path;  ///< empty: the embedded paper scenario
-  std::string output_dir = "study";
-  std::vector<std::string> overrides;
+struct StudyOptions : ScenarioCommand {
   /// the target pose; NaN: from the all-at-once motion at target_time [rad, rad, m]
   double target_alpha = std::numeric_limits<double>::quiet_NaN();
   double target_beta = std::numeric_limits<double>::quiet_NaN();
@@ -25,7 +25,7 @@ struct StudyOptions {
   double target_time = 5.0;   ///< [s]
   double close_ramp = 0.1;    ///< [s]
   double open_ramp = 0.1;     ///< [s]
-  double settle = 5.0;        ///< [s]
+  double settle = kSettleTime;  ///< [s]
   std::vector<double> stagger{0.25, 0.5};  ///< [s]
   std::vector<std::string> strategies;     ///< empty: all
 };

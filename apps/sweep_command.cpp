@@ -116,11 +116,9 @@ void add_sweep_commands(CLI::App& app, SweepCommands& c) {
       "rerunning the same command after an interruption resumes it.\n"
       "Without SCENARIO, the paper's case embedded in the binary is the base.");
   CLI::App* s = c.sweep_app;
-  s->add_option("scenario", o.scenario_path, "Base scenario file (TOML, format_version = 1)")
-      ->option_text("SCENARIO");
-  s->add_option("-o,--output", o.output_dir, "Sweep directory, created if missing")
-      ->option_text("DIR")
-      ->required();
+  add_scenario_options(*s, o.scenario_path, o.overrides, "Base scenario file (TOML, format_version = 1)",
+                       "Override a key of the base, e.g. --set solver.t_end=5");
+  add_output_option(*s, o.output_dir, "Sweep directory");
   s->add_option("--grid", o.grid,
                 "A grid axis: COUNT values from START to STOP inclusive; repeatable, the\n"
                 "cases are the product of the axes (the first varies slowest)")
@@ -136,12 +134,7 @@ void add_sweep_commands(CLI::App& app, SweepCommands& c) {
   s->add_option("--seed", o.seed, "Seed of the random draws (same seed, same cases)")
       ->option_text("S [0]")
       ->check(whole_number_in(0, UINT64_MAX));
-  s->add_option("--set", o.overrides, "Override a key of the base, e.g. --set solver.t_end=5")
-      ->option_text("KEY=VALUE")
-      ->allow_extra_args(false);
-  s->add_option("--threads", o.threads, "Worker threads (one simulation each)")
-      ->option_text("T [all cores]")
-      ->check(whole_number_in(0, kMaxThreads));
+  add_threads_option(*s, o.threads, "each running one case at a time");
   s->add_option("--shard", o.shard,
                 "Run only the cases k with k mod N == I; 0-based, 0 <= I < N\n"
                 "(Slurm: --array=0-(N-1) with $SLURM_ARRAY_TASK_ID/N, N fixed by the sweep,\n"

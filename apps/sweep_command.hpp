@@ -9,14 +9,14 @@
 
 #include <CLI/CLI.hpp>
 
+#include "commands.hpp"
+
 namespace jibsim::cli {
 
 /// `jibsim sweep [SCENARIO] -o DIR [--grid k=a:b:n]... [--random k=dist(a,b)]...
 /// [--samples N] [--seed S] [--set k=v]... [--threads T] [--shard I/N] [--measures a,b,...]`
-struct SweepOptions {
-  std::string scenario_path;  ///< empty: the embedded paper scenario
-  std::string output_dir;
-  std::vector<std::string> grid, random, overrides;
+struct SweepOptions : ScenarioCommand {
+  std::vector<std::string> grid, random;
   long samples = 0;
   std::uint64_t seed = 0;
   int threads = 0;            ///< 0: std::thread::hardware_concurrency()

@@ -327,3 +327,38 @@ TEST_F(Cli, NewWritesATemplateAndKeepsAnExistingFile) {
   for (const auto& e : fs::directory_iterator(dir_))
     EXPECT_EQ(e.path().filename().string().find(".tmp."), std::string::npos) << e.path();
 }
+
+// one set of defaults: every writing command writes to ./out without -o, --settle is the
+// same in study and optimize, --threads has one meaning
+TEST_F(Cli, EveryWritingCommandDefaultsToOut) {
+  const struct {
+    const char* name;
+    std::string args;
+    const char* file;  // one of the files the command writes
+  } commands[] = {
+      {"run", "run --set solver.t_end=0.1", "summary.json"},
+      {"study", "study combinations --strategies all-at-once", "study.csv"},
+      {"sweep", "sweep --grid crane.m4=400:500:2 --set solver.t_end=0.1", "results.csv"},
+      {"optimize", "optimize --vary cylinder1.start=0:0.5 --starts 1 --max-evals 2", "result.json"},
+      {"chart", "chart levers --points 11", "lever_chart.csv"},
+  };
+  for (const auto& c : commands) {
+    SCOPED_TRACE(c.name);
+    const fs::path cwd = dir_ / c.name;
+    fs::create_directories(cwd);
+    const Outcome r = jibsim(c.args, "cd " + quoted(cwd.string()) + " &&");
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_TRUE(fs::exists(cwd / "out" / c.file));
+  }
+
+  // the same default and help for the options the commands share
+  const std::string study = jibsim("study combinations --help").out, optimize = jibsim("optimize --help").out,
+                    sweep = jibsim("sweep --help").out;
+  EXPECT_NE(study.find("--settle S [3]"), std::string::npos) << study;
+  EXPECT_NE(optimize.find("--settle S [3]"), std::string::npos) << optimize;
+  for (const std::string* help : {&optimize, &sweep}) {
+    EXPECT_NE(help->find("--threads T [0]"), std::string::npos) << *help;
+    EXPECT_NE(help->find("0: one per hardware thread"), std::string::npos) << *help;
+  }
+  for (const std::string* help : {&study, &optimize, &sweep}) EXPECT_NE(help->find("-o,--output DIR [out]"), std::string::npos) << *help;
+}

@@ -35,6 +35,7 @@
 #include "jibsim/measures.hpp"
 #include "jibsim/scenario.hpp"
 #include "jibsim/simulate.hpp"
+#include "jibsim/target_move.hpp"
 
 namespace jibsim::optimize {
 
@@ -139,7 +140,7 @@ struct Options {
   double max_pressure = 0.0;     ///< pressure limit [Pa]; 0: none
   /// Final-pose tolerances for alpha, beta [rad] and u3 [m].
   std::array<double, 3> pose_tolerance{0.02, 0.02, 0.02};
-  double settle = 3.0;           ///< run time beyond the latest possible close [s]
+  double settle = kSettleTime;   ///< run time beyond the latest possible close [s]
   double t_end = 0.0;            ///< end of every run [s]; 0: from the bounds and settle
   int starts = 4;                ///< multi-start count
   int threads = 0;               ///< 0: min(starts, hardware threads)

@@ -28,6 +28,7 @@
 #include "jibsim/measures.hpp"
 #include "jibsim/scenario.hpp"
 #include "jibsim/simulate.hpp"
+#include "jibsim/target_move.hpp"
 
 namespace jibsim::study {
 
@@ -48,7 +49,7 @@ struct Options {
   std::optional<double> target_alpha, target_beta, target_u3;
   double close_ramp = 0.1;  ///< spool closing time when a link reaches its target [s]
   double open_ramp = 0.1;   ///< spool opening time, the paper's 0.1 s [s]
-  double settle = 5.0;      ///< run time after the last valve has closed [s]
+  double settle = kSettleTime;  ///< run time after the last valve has closed [s]
   /// Delays between the valve openings of the staggered strategies (1, then 2
   /// after d, then 3 after 2 d) [s].
   std::vector<double> stagger_delays{0.25, 0.5};

@@ -12,6 +12,12 @@
 
 namespace jibsim {
 
+/// How long a move's runs go on after its valves have closed, the same in the study and
+/// the optimiser (their option `settle`) [s]: residual_sway_amplitude is the swing's
+/// amplitude from its energy with the boom held (docs/MEASURES.md), so it needs no long
+/// tail; 3 s shows more than one and a half swings of the paper's 1.79 s pendulum.
+inline constexpr double kSettleTime = 3.0;
+
 /// The driven coordinates of a pose.
 struct DrivenPose {
   double alpha = 0.0;  ///< [rad]
