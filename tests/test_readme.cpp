@@ -1,0 +1,101 @@
+// test_readme.cpp - the commands README.md shows print the numbers it quotes.
+//
+// README.md marks the code blocks this test checks with a line
+// `<!-- test_readme: ... -->` right above the fence. In such a block a line
+// "$ jibsim ARGS" is a command, run here in a fresh directory (relative -o DIRs land
+// there), and every line after it up to the next command is a line of its stdout,
+// compared verbatim (trailing spaces aside): the quoted numbers are the printed ones.
+// Every marked command runs, the optimiser's default budget too (about 15 s): it is the
+// line the issue found quoted wrong, so it is not shortened.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <set>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "support.hpp"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct Check {
+  std::string args;                 // after "jibsim "
+  std::vector<std::string> lines;   // of its stdout
+  int readme_line = 0;
+};
+
+std::string trim_right(std::string s) {
+  s.erase(s.find_last_not_of(" \t\r") + 1);
+  return s;
+}
+
+// the commands of every marked block, in the order of the file
+std::vector<Check> marked_commands(const std::string& readme) {
+  std::vector<Check> checks;
+  std::istringstream in(readme);
+  bool marked = false, inside = false;
+  int n = 0;
+  for (std::string line; std::getline(in, line);) {
+    ++n;
+    if (!inside && line.rfind("<!-- test_readme:", 0) == 0) {
+      marked = true;
+      continue;
+    }
+    if (line.rfind("```", 0) == 0) {
+      inside = !inside && marked;
+      marked = false;
+      continue;
+    }
+    if (!inside) {
+      marked = false;
+      continue;
+    }
+    if (line.rfind("$ jibsim ", 0) == 0 || line == "$ jibsim") {
+      checks.push_back({line.size() > 9 ? line.substr(9) : "", {}, n});
+    } else if (!checks.empty()) {
+      checks.back().lines.push_back(trim_right(line));
+    } else {
+      ADD_FAILURE() << "README.md:" << n << ": a marked block must start with a \"$ jibsim\" line";
+    }
+  }
+  return checks;
+}
+
+class Readme : public jibsim::test::DirectoryTest {
+ protected:
+  Readme() : DirectoryTest("jibsim_readme_") {}
+};
+
+}  // namespace
+
+TEST(ReadmeBlocks, TheMarkedBlocksAreFound) {
+  // the run's two tables and the three optimize commands at least
+  const std::vector<Check> checks = marked_commands(jibsim::test::read_text(fs::path(JIBSIM_SOURCE_DIR) / "README.md"));
+  ASSERT_GE(checks.size(), 5u);
+  for (const Check& c : checks) EXPECT_FALSE(c.lines.empty()) << "README.md:" << c.readme_line;
+  // a block outside a marker is not taken, nor one whose command is not jibsim
+  EXPECT_TRUE(marked_commands("```\n$ jibsim run\nx\n```\n").empty());
+  const std::vector<Check> one = marked_commands("<!-- test_readme: -->\n```\n$ jibsim run -o a\nx  \ny\n```\n");
+  ASSERT_EQ(one.size(), 1u);
+  EXPECT_EQ(one[0].args, "run -o a");
+  EXPECT_EQ(one[0].lines, (std::vector<std::string>{"x", "y"}));
+}
+
+TEST_F(Readme, EveryMarkedCommandPrintsTheQuotedLines) {
+  const std::vector<Check> checks = marked_commands(jibsim::test::read_text(fs::path(JIBSIM_SOURCE_DIR) / "README.md"));
+  int k = 0;
+  for (const Check& c : checks) {
+    SCOPED_TRACE("README.md:" + std::to_string(c.readme_line) + ": jibsim " + c.args);
+    const fs::path cwd = dir_ / std::to_string(k++);
+    fs::create_directories(cwd);
+    const jibsim::test::Outcome r = jibsim(c.args, "cd " + jibsim::test::quoted(cwd.string()) + " &&");
+    ASSERT_EQ(r.code, 0) << r.err;
+    std::set<std::string> printed;
+    std::istringstream out(r.out);
+    for (std::string line; std::getline(out, line);) printed.insert(trim_right(line));
+    for (const std::string& line : c.lines) EXPECT_TRUE(printed.count(line)) << "not printed: " << line << "\n" << r.out;
+  }
+}
