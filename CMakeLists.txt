@@ -96,6 +96,17 @@ if(JIBSIM_BUILD_TESTS)
     COMMAND bash ${CMAKE_SOURCE_DIR}/tests/install/run.sh ${CMAKE_BINARY_DIR}
             $<TARGET_FILE:jibsim_check_example> "${CMAKE_CXX_COMPILER_LAUNCHER}")
   set_tests_properties(install.example PROPERTIES TIMEOUT 600)
+
+  # scripts/compare_models.py (docs/MODEL.md §13) from a directory other than the
+  # repository's: it finds the shipped scenario beside itself
+  find_program(JIBSIM_PYTHON3 python3)
+  if(JIBSIM_PYTHON3)
+    add_test(NAME scripts.compare_models_from_another_directory
+      COMMAND ${JIBSIM_PYTHON3} ${CMAKE_SOURCE_DIR}/scripts/compare_models.py $<TARGET_FILE:jibsim>
+              ${CMAKE_BINARY_DIR}/compare-models
+      WORKING_DIRECTORY ${CMAKE_BINARY_DIR})
+    set_tests_properties(scripts.compare_models_from_another_directory PROPERTIES TIMEOUT 300)
+  endif()
 endif()
 
 if(JIBSIM_BUILD_BENCH)
