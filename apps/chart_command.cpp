@@ -14,6 +14,7 @@
 
 #include "commands.hpp"
 #include "io/chart_output.hpp"
+#include "io/chart_report.hpp"
 #include "io/file_set.hpp"
 #include "jibsim/error.hpp"
 #include "output_directory.hpp"
@@ -67,6 +68,18 @@ std::string title(const std::string& what, const Scenario& s, const Factor& f) {
   return what + " — scenario " + s.name + (f.origin.empty() ? "" : fmt::format(", divided by {:.4g}", f.value));
 }
 
+io::ChartPageInfo page_info(const Scenario& s, const Factor& f) { return {s.name, f.origin, f.value}; }
+
+// the page's file when --report asks for it
+void add_page(std::vector<io::OutputFile>& files, const ChartOptions& o, const std::string& name,
+              const std::string& html) {
+  if (o.report) files.push_back({(fs::path(o.output_dir) / (name + ".html")).string(), html});
+}
+
+void print_page(const ChartOptions& o, const std::string& name) {
+  if (o.report) fmt::print("wrote {}/{}.html\n", o.output_dir, name);
+}
+
 void print_factor(const Factor& f) {
   if (!f.origin.empty()) fmt::print("capacities divided by the dynamic factor {:.6g} ({})\n", f.value, f.origin);
 }
@@ -97,13 +110,15 @@ int chart_load_command(const ChartOptions& o) {
       {(d / "load_grid.csv").string(), io::pose_capacity_csv(chart.poses)},
       {(d / "load_chart.csv").string(), io::load_chart_csv(chart)},
   };
-  add_figure(files, d, "load_chart", io::load_chart_figure(chart, title("load chart", s, factor), "", o.output_dir));
+  const io::ChartFigure figure = io::load_chart_figure(chart, title("load chart", s, factor), "", o.output_dir);
+  add_figure(files, d, "load_chart", figure);
   if (!given.empty()) files.push_back({(d / "load_poses.csv").string(), io::pose_capacity_csv(given)});
+  const PoseCapacity start = pose_capacity(s, s.initial.alpha, s.initial.beta, s.initial.u3, factor.value);
+  add_page(files, o, "load_chart", io::load_chart_html(chart, start, figure, page_info(s, factor)));
   io::write_files_atomically(files);
 
   // the main numbers for people
   const WorkingRange& r = chart.range;
-  const PoseCapacity start = pose_capacity(s, s.initial.alpha, s.initial.beta, s.initial.u3, factor.value);
   print_factor(factor);
   fmt::print("working range: alpha {:.4f} to {:.4f} rad, beta - alpha {:.4f} to {:.4f} rad, u3 {:.4f} to {:.4f} m\n",
              r.alpha.lo, r.alpha.hi, r.gamma.lo, r.gamma.hi, r.u3.lo, r.u3.hi);
@@ -115,6 +130,7 @@ int chart_load_command(const ChartOptions& o) {
                p.beta, p.u3, short_number(p.capacity), short_number(p.outreach), p.limiting + 1);
   fmt::print("wrote {0}/load_grid.csv, {0}/load_chart.csv, {0}/load_chart.svg and .png{1}\n", o.output_dir,
              given.empty() ? "" : fmt::format(" and {}/load_poses.csv", o.output_dir));
+  print_page(o, "load_chart");
   return kExitOk;
 }
 
@@ -129,8 +145,9 @@ int chart_range_command(const ChartOptions& o) {
       {(d / "load_grid.csv").string(), io::pose_capacity_csv(chart.load.poses)},
       {(d / "range_outline.csv").string(), io::range_outline_csv(chart)},
   };
-  add_figure(files, d, "range_chart",
-             io::range_chart_figure(chart, title("working range", s, factor), "", o.output_dir));
+  const io::ChartFigure figure = io::range_chart_figure(chart, title("working range", s, factor), "", o.output_dir);
+  add_figure(files, d, "range_chart", figure);
+  add_page(files, o, "range_chart", io::range_chart_html(chart, figure, page_info(s, factor)));
   io::write_files_atomically(files);
   // the farthest reach of the tip and of the cargo
   auto farthest = [](const ReachOutline& r) {
@@ -144,6 +161,7 @@ int chart_range_command(const ChartOptions& o) {
              chart.load.poses.size(), short_number(tip.distance), short_number(tip.x), short_number(tip.y),
              short_number(cargo.distance), short_number(cargo.x), short_number(cargo.y));
   fmt::print("wrote {0}/load_grid.csv, {0}/range_outline.csv, {0}/range_chart.svg and .png\n", o.output_dir);
+  print_page(o, "range_chart");
   return kExitOk;
 }
 
@@ -154,12 +172,15 @@ int chart_levers_command(const ChartOptions& o) {
   const OutputDirectory out(o.output_dir);
   const fs::path d(o.output_dir);
   std::vector<io::OutputFile> files{{(d / "lever_chart.csv").string(), io::lever_chart_csv(chart)}};
-  add_figure(files, d, "lever_chart", io::lever_chart_figure(chart, "lever arms — scenario " + s.name, "", o.output_dir));
+  const io::ChartFigure figure = io::lever_chart_figure(chart, "lever arms — scenario " + s.name, "", o.output_dir);
+  add_figure(files, d, "lever_chart", figure);
+  add_page(files, o, "lever_chart", io::lever_chart_html(chart, figure, page_info(s, {})));
   io::write_files_atomically(files);
   fmt::print("cylinder 1 loses its lever arm at alpha = {:.4f} and {:.4f} rad; cylinder 2's toggle at beta - "
              "alpha = {:.6f} rad\n",
              chart.lever_loss_alpha[0], chart.lever_loss_alpha[1], chart.toggle_gamma);
   fmt::print("wrote {0}/lever_chart.csv, {0}/lever_chart.svg and .png\n", o.output_dir);
+  print_page(o, "lever_chart");
   return kExitOk;
 }
 
@@ -171,6 +192,7 @@ void add_chart_commands(CLI::App& app, ChartCommands& c) {
     add_scenario_options(a, o.scenario_path, o.overrides, "Scenario file (TOML, format_version = 1)",
                          "Override a key of the scenario, e.g. --set cylinder1.pressure_limit=25e6");
     a.add_option("-o,--output", o.output_dir, "Output directory, created if missing")->option_text("DIR [chart]");
+    a.add_flag("--report", o.report, "Also write DIR/NAME.html: the figure and the main numbers on one page");
   };
   CLI::App* l = c.load_app = chart->add_subcommand(
       "load",

@@ -15,8 +15,8 @@ namespace jibsim::cli {
 /// `jibsim chart load [SCENARIO] [-o DIR] [--set k=v]... [--alpha-points N]
 /// [--gamma-points N] [--u3-points N] [--pose ALPHA:BETA:U3]...` and
 /// `jibsim chart range [SCENARIO] [-o DIR] [--set k=v]... [--alpha-points N]
-/// [--gamma-points N] [--u3-points N] [--sectors N] [--dynamic-factor K|move]` and
-/// `jibsim chart levers [SCENARIO] [-o DIR] [--set k=v]... [--points N]`
+/// [--gamma-points N] [--u3-points N] [--sectors N] [--dynamic-factor K|move] [--report]` and
+/// `jibsim chart levers [SCENARIO] [-o DIR] [--set k=v]... [--points N] [--report]`
 struct ChartOptions {
   std::string scenario_path;  ///< empty: the embedded paper scenario
   std::string output_dir = "chart";
@@ -26,6 +26,7 @@ struct ChartOptions {
   int lever_points = 201;          ///< rows per cylinder of `chart levers`
   int sectors = 72;                ///< sectors of direction of `chart range`'s outlines
   std::string dynamic_factor;      ///< a number >= 1, "move" (the standard move's), empty: 1
+  bool report = false;             ///< also DIR/NAME.html (chart_report.hpp)
 };
 int chart_load_command(const ChartOptions& options);
 int chart_levers_command(const ChartOptions& options);

@@ -235,6 +235,13 @@ MoveFactor standard_move_factor(const Scenario& s, const std::string& source) {
   throw InputError(source, "crane.m4", num(m), "the dynamic factor of the standard move does not settle in 40 runs");
 }
 
+double capacity_at(const std::vector<EnvelopePoint>& curve, double r) {
+  double best = kNaN;
+  for (const EnvelopePoint& e : curve)
+    if (e.outreach >= r && !(e.capacity <= best)) best = e.capacity;
+  return best;
+}
+
 LoadChart load_chart(const Scenario& s, const ChartGrid& grid, const std::string& source, double dynamic_factor) {
   if (!(dynamic_factor >= 1.0) || !std::isfinite(dynamic_factor))
     throw InputError("chart", "dynamic_factor", num(dynamic_factor), "a dynamic factor is a number >= 1");

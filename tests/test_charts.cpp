@@ -2,6 +2,8 @@
 // simulation and a brute-force search; the working range; bad input of `jibsim chart`.
 #include <gtest/gtest.h>
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
@@ -170,10 +172,8 @@ TEST(Charts, EnvelopeAgainstABruteForceSearchOverAFinerGrid) {
     const std::vector<EnvelopePoint>& curve = chart.curves[k];
     ASSERT_FALSE(curve.empty());
     auto chart_at = [&](double r) {
-      double best = -1.0;
-      for (const EnvelopePoint& e : curve)
-        if (e.outreach >= r) best = std::max(best, e.capacity);
-      return best;
+      const double c = capacity_at(curve, r);
+      return std::isnan(c) ? -1.0 : c;
     };
     for (const PoseCapacity& p : fine) {
       const double r = p.outreach;
@@ -463,6 +463,28 @@ TEST_F(ChartCommand, EveryReachablePointOfTheRangeChartComesFromAFeasiblePose) {
     EXPECT_DOUBLE_EQ(std::stod(f[5]), tip ? p.tip_y : p.height);
     EXPECT_DOUBLE_EQ(std::stod(f[9]), p.capacity);
   }
+}
+
+TEST_F(ChartCommand, ReportPagesHoldTheFigureAndTheChartsNumbers) {
+  const auto r = jibsim("chart load -o " + out() + " --alpha-points 9 --gamma-points 9 --u3-points 2 --report");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const std::string html = jibsim::test::read_text(dir_ / "out" / "load_chart.html");
+  EXPECT_NE(html.find("src=\"data:image/svg+xml;base64,"), std::string::npos);
+  // the table's row at 4 m outreach: the library's chart read at 4 m, in t to 3 digits
+  const LoadChart chart = load_chart(paper_scenario(), {9, 9, 2}, "test");
+  std::string row = "<tr><td>4</td>";
+  for (const auto& curve : chart.curves) row += fmt::format("<td class=\"num\">{:.3g}</td>", capacity_at(curve, 4.0) * 1e-3);
+  EXPECT_NE(html.find(row + "</tr>"), std::string::npos) << row;
+  // every figure comes as PNG too
+  const std::string png = jibsim::test::read_text(dir_ / "out" / "load_chart.png");
+  EXPECT_EQ(png.substr(1, 3), "PNG");
+  for (const char* c : {"range", "levers"}) {
+    const auto p = jibsim(std::string("chart ") + c + " -o " + out() + " --report");
+    ASSERT_EQ(p.code, 0) << p.err;
+  }
+  for (const char* f : {"range_chart.html", "range_chart.png", "lever_chart.html", "lever_chart.png"})
+    EXPECT_TRUE(std::filesystem::exists(dir_ / "out" / f)) << f;
+  EXPECT_NE(jibsim::test::read_text(dir_ / "out" / "lever_chart.html").find("toggle"), std::string::npos);
 }
 
 TEST_F(ChartCommand, RangeBadInputIsExitThree) {

@@ -180,6 +180,10 @@ struct RangeChart {
 RangeChart range_chart(const Scenario& s, const ChartGrid& grid, int sectors, const std::string& source,
                        double dynamic_factor = 1.0);
 
+/// The load chart read as a function: the largest capacity of the curve's points at
+/// outreach >= r [kg]; NaN when none reaches r.
+double capacity_at(const std::vector<EnvelopePoint>& curve, double r);
+
 /// One row of a cylinder's lever-arm chart: its coordinate moved over the range
 /// between its lever-arm losses, the other two held at the start pose.
 struct LeverRow {

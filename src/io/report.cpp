@@ -22,11 +22,6 @@ namespace jibsim::io {
 
 namespace fs = std::filesystem;
 
-namespace {
-
-// ---------------------------------------------------------------------------------------
-// text helpers
-
 std::string base64(const std::string& bytes) {
   static constexpr char kDigits[] =
       "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
@@ -52,6 +47,11 @@ std::string base64(const std::string& bytes) {
   }
   return out;
 }
+
+namespace {
+
+// ---------------------------------------------------------------------------------------
+// text helpers
 
 // a number for a JSON array: compact, null when not finite
 void append_number(std::string& out, double v, int digits) {

@@ -48,6 +48,9 @@ std::string report_html(const RunOutputs& run, const std::vector<Figure>& figure
 /// when gnuplot fails.
 ReportResult write_report(const std::string& dir, const ReportOptions& options = {});
 
+/// `bytes` in base64 (RFC 4648, padded), for data: URLs.
+std::string base64(const std::string& bytes);
+
 /// The page's script and style sheet, embedded at build time from
 /// src/io/report_assets/ (generated/report_assets.cpp).
 std::string_view report_script();

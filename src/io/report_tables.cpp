@@ -51,13 +51,6 @@ double number(const nlohmann::json& j, const char* key) {
 // ---------------------------------------------------------------------------------------
 // numbers as text
 
-// v * scale to `digits` significant digits; "–" when not finite
-std::string shown(double v, double scale = 1.0, int digits = 4) {
-  const double x = v * scale;
-  if (!std::isfinite(x)) return kNone;
-  return fmt::format("{:.{}g}", x == 0.0 ? 0.0 : x, digits);  // no "-0"
-}
-
 // a time [s]: to the millisecond of a 10 s run
 std::string shown_time(double t) { return shown(t, 1.0, 5); }
 
@@ -67,18 +60,36 @@ std::string shown_coefficient(double v) { return std::isfinite(v) ? fmt::format(
 // a small ratio in scientific notation
 std::string shown_ratio(double v) { return std::isfinite(v) ? fmt::format("{:.1e}", v) : kNone; }
 
-// an angle [rad] as "rad / deg"
-std::string rad_deg(double v) { return std::isfinite(v) ? shown(v) + " / " + shown(v, kDegrees) : kNone; }
 
 // ---------------------------------------------------------------------------------------
 // tables
 
 using Row = std::vector<std::string>;
 
-// a table whose rows start with their name; with an empty `head` a name-value table
-// (class kv), else one with a header row, its last row a total when `total_last`
-std::string table(const std::string& id, const Row& head, const std::vector<Row>& rows,
-                  bool total_last = false) {
+// the note for a summary written before it had `section`
+std::string no_section_note(const char* id, const char* what, const char* section) {
+  return fmt::format(
+      "<p class=\"note\" id=\"{}\">This run has no {}: its summary.json has no \"{}\" section "
+      "(written by an older jibsim).</p>\n",
+      id, what, section);
+}
+
+bool has_section(const nlohmann::json& summary, const char* key) {
+  return summary.is_object() && summary.contains(key) && summary[key].is_object();
+}
+
+}  // namespace
+
+std::string shown(double v, double scale, int digits) {
+  const double x = v * scale;
+  if (!std::isfinite(x)) return kNone;
+  return fmt::format("{:.{}g}", x == 0.0 ? 0.0 : x, digits);  // no "-0"
+}
+
+std::string rad_deg(double v) { return std::isfinite(v) ? shown(v) + " / " + shown(v, kDegrees) : kNone; }
+
+std::string html_table(const std::string& id, const std::vector<std::string>& head,
+                       const std::vector<std::vector<std::string>>& rows, bool total_last) {
   const bool kv = head.empty();
   std::string s = fmt::format("<table class=\"data {}\" id=\"{}\">\n", kv ? "kv" : "numeric", id);
   if (!kv) {
@@ -97,19 +108,6 @@ std::string table(const std::string& id, const Row& head, const std::vector<Row>
   return s + "</tbody>\n</table>\n";
 }
 
-// the note for a summary written before it had `section`
-std::string no_section_note(const char* id, const char* what, const char* section) {
-  return fmt::format(
-      "<p class=\"note\" id=\"{}\">This run has no {}: its summary.json has no \"{}\" section "
-      "(written by an older jibsim).</p>\n",
-      id, what, section);
-}
-
-bool has_section(const nlohmann::json& summary, const char* key) {
-  return summary.is_object() && summary.contains(key) && summary[key].is_object();
-}
-
-}  // namespace
 
 // ---------------------------------------------------------------------------------------
 // loads
@@ -131,7 +129,7 @@ std::string loads_tables(const nlohmann::json& summary) {
                     shown_coefficient(m("dynamic_coefficient" + n))});
   }
   s += "<h3>Cylinders</h3>\n";
-  s += table("loads-cylinders",
+  s += html_table("loads-cylinders",
              {"cylinder", "peak force |F| [kN]", "at t [s]", "peak pressure |p| [MPa]", "at t [s]",
               "holding force before [kN]", "holding force after [kN]", "dynamic coefficient [–]"},
              rows);
@@ -151,7 +149,7 @@ std::string loads_tables(const nlohmann::json& summary) {
                       shown_time(m("t_first_relief" + n))});
     }
     s += "<h3>Chambers</h3>\n";
-    s += table("loads-chambers",
+    s += html_table("loads-chambers",
                {"cylinder", "peak pA [MPa]", "at t [s]", "peak pB [MPa]", "at t [s]", "least pA [MPa]",
                 "least pB [MPa]", "peak relief flow [L/min]", "relief first open at t [s]"},
                rows);
@@ -170,7 +168,7 @@ std::string loads_tables(const nlohmann::json& summary) {
                     shown(m("static_reaction_" + j), kKilo), shown_coefficient(m("dynamic_coefficient_" + j))});
   }
   s += "<h3>Joint reactions</h3>\n";
-  s += table("loads-joints",
+  s += html_table("loads-joints",
              {"joint", "peak reaction |R| [kN]", "at t [s]", "static reaction [kN]",
               "dynamic coefficient [–]"},
              rows);
@@ -178,7 +176,7 @@ std::string loads_tables(const nlohmann::json& summary) {
   // the rope, flagged when it went slack: the model assumes it taut
   const double t_slack = m("t_rope_slack"), t_min = m("min_rope_tension");
   s += "<h3>Rope</h3>\n";
-  s += table("loads-rope", {},
+  s += html_table("loads-rope", {},
              {{"least tension [kN]", shown(t_min, kKilo)},
               {"largest tension [kN]", shown(m("max_rope_tension"), kKilo)},
               {"first slack at t [s]", shown_time(t_slack)}});
@@ -196,7 +194,7 @@ std::string loads_tables(const nlohmann::json& summary) {
     return shown(m(largest)) + " / " + shown(m(final));
   };
   s += "<h3>Cargo</h3>\n";
-  s += table("loads-cargo", {},
+  s += html_table("loads-cargo", {},
              {{"largest sway |ν| [rad] / [deg]", rad_deg(m("largest_sway"))},
               {"at t [s]", shown_time(m("t_largest_sway"))},
               {"cycle time: all valves closed from t [s]", shown_time(m("cycle_time"))},
@@ -242,13 +240,13 @@ std::string energy_tables(const nlohmann::json& summary) {
   for (const double v : total) total_row.push_back(shown(v, kKilo));
   rows.push_back(total_row);
   s += "<h3>Per cylinder and valve</h3>\n";
-  s += table("energy-table", head, rows, true);
+  s += html_table("energy-table", head, rows, true);
 
   // where the hydraulic input went
   s += "<h3>Where the hydraulic input went</h3>\n";
   const double input = number(E, "hydraulic_input_J"), dissipated = number(E, "dissipated_J");
   const double work = number(E, "work_J");
-  s += table("energy-totals", {},
+  s += html_table("energy-totals", {},
              {{"hydraulic input, supply − tank [kJ]", shown(input, kKilo)},
               {"dissipated as heat: throttling, relief, leakage, friction, end-stop damping [kJ]",
                shown(dissipated, kKilo)},
@@ -263,7 +261,7 @@ std::string energy_tables(const nlohmann::json& summary) {
   const double hydraulic = number(E, "hydraulic_balance_residual_J");
   const double mechanical = number(E, "mechanical_balance_residual_J");
   s += "<h3>Does the account close?</h3>\n";
-  s += table("energy-balance",
+  s += html_table("energy-balance",
              {"balance", "what is left", "residual [J]", "scale [kJ]", "residual / scale [–]"},
              {{"hydraulic, scale: the hydraulic input",
                "input − dissipated − stored − end-stop springs − work", shown(hydraulic, 1.0, 2),

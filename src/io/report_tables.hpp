@@ -8,10 +8,22 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
 namespace jibsim::io {
+
+/// v * scale to `digits` significant digits, "–" when not finite (never "-0").
+std::string shown(double v, double scale = 1.0, int digits = 4);
+/// An angle [rad] as "rad / deg", each to 4 digits.
+std::string rad_deg(double v);
+
+/// A table whose rows start with their name: with an empty `head` a name-value table
+/// (class kv), else one with a header row, its last row a total when `total_last`.
+/// The cells are HTML already (escape text with html_escape).
+std::string html_table(const std::string& id, const std::vector<std::string>& head,
+                       const std::vector<std::vector<std::string>>& rows, bool total_last = false);
 
 /// The Loads section's body: cylinder forces and pressures, the joint reactions
 /// at O and E, the rope's tension (flagged when it went slack) and the cargo.
