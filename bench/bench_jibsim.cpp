@@ -16,6 +16,10 @@
 //   SweepThroughput   16 paper-size cases through sweep::run_sweep on 1 and 2 threads
 //   LoadChart      the default load chart of the paper's crane (charts.hpp: 41 x 41 x 5
 //                  poses, two holding_forces each), target under 1 s
+//   RangeChart     the default working-range diagram (the load chart and two outlines
+//                  of 72 sectors)
+//   MoveFactor     the standard move's dynamic factor of the paper's case (the
+//                  iteration m <- static / k(m), a 10 s run each)
 // Counters: steps, rhs_evals and jac_evals per run, sim_s_per_wall_s (simulated
 // seconds per wall second), allocs_per_rhs / allocs_per_run (operator new calls,
 // counted by the replaced global operator new below; C allocations inside
@@ -284,6 +288,27 @@ void BM_LoadChart(benchmark::State& state) {
   state.counters["poses"] = double(poses);
 }
 BENCHMARK(BM_LoadChart)->Unit(benchmark::kMillisecond);
+
+void BM_RangeChart(benchmark::State& state) {
+  const Scenario s = paper_scenario();
+  for (auto _ : state) {
+    const RangeChart chart = range_chart(s, ChartGrid{}, 72, "bench");
+    benchmark::DoNotOptimize(chart.cargo.outer.data());
+  }
+}
+BENCHMARK(BM_RangeChart)->Unit(benchmark::kMillisecond);
+
+void BM_MoveFactor(benchmark::State& state) {
+  const Scenario s = paper_scenario();
+  int runs = 0;
+  for (auto _ : state) {
+    const MoveFactor f = standard_move_factor(s, "bench");
+    runs = f.iterations;
+    benchmark::DoNotOptimize(f.factor);
+  }
+  state.counters["runs"] = runs;
+}
+BENCHMARK(BM_MoveFactor)->Unit(benchmark::kMillisecond);
 
 
 }  // namespace
