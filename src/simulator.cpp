@@ -311,7 +311,7 @@ struct Simulator::Impl {
   }
   Sample make(double at, const double* state, const double* en, bool with_loads) const {
     return make_sample(scenario(), ctx.open, ctx.openings(at), at, state,
-                       opt.energy_account ? en : nullptr, &model->chambers(), with_loads);
+                       opt.energy_account && opt.sample_energy ? en : nullptr, &model->chambers(), with_loads);
   }
   void record(double at, const double* state, const double* en) {
     if (opt.record_samples) samples.push_back(make(at, state, en, opt.sample_loads));
@@ -538,7 +538,7 @@ void Simulator::Impl::record_interpolated(double limit) {
          grid_time(k_next) <= limit) {
     const double tk = grid_time(k_next);
     CVodeGetDky(sun.mem, tk, 0, sun.y_out);
-    if (opt.energy_account) CVodeGetQuadDky(sun.mem, tk, 0, sun.energy_out);
+    if (opt.energy_account && opt.sample_energy) CVodeGetQuadDky(sun.mem, tk, 0, sun.energy_out);
     record(tk, N_VGetArrayPointer(sun.y_out), N_VGetArrayPointer(sun.energy_out));
     ++k_next;
     steps_since_output = 0;

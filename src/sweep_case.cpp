@@ -41,8 +41,10 @@ CaseResult run_case(const Definition& d, long k, const volatile bool* stop_flag,
     return r;
   }
 
-  // the run, with what every measure needs: samples with loads, the energy account
+  // the run, with what every measure needs: samples with loads, the energy account's
+  // totals (no measure reads the samples' cumulative energies)
   SimulationOptions options;
+  options.sample_energy = false;
   options.stop_flag = stop_flag;
   SimulationResult run;
   try {

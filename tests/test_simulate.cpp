@@ -351,6 +351,28 @@ TEST(Simulate, OutputsAreFiniteAndOnTheGrid) {
   }
 }
 
+TEST(Simulate, SamplesWithoutEnergiesKeepTheEnergyAccount) {
+  // sample_energy = false: the same states and totals to the bit, NaN cumulative energies
+  Scenario s;
+  s.solver.t_end = 2.0;
+  SimulationOptions light;
+  light.sample_energy = false;
+  const SimulationResult full = simulate(s), r = simulate(s, light);
+  ASSERT_TRUE(full.status.ok() && r.status.ok());
+  ASSERT_EQ(r.samples.size(), full.samples.size());
+  for (std::size_t k = 0; k < r.samples.size(); ++k) {
+    EXPECT_EQ(r.samples[k].nu, full.samples[k].nu);
+    EXPECT_EQ(r.samples[k].p, full.samples[k].p);
+    EXPECT_TRUE(std::isnan(r.samples[k].energy_supplied) && std::isnan(r.samples[k].energy_dissipated));
+    EXPECT_TRUE(std::isfinite(full.samples[k].energy_supplied));
+  }
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_EQ(r.energy[i].input(), full.energy[i].input());
+    EXPECT_EQ(r.energy[i].dissipated(), full.energy[i].dissipated());
+  }
+  EXPECT_EQ(r.mechanical_energy_change, full.mechanical_energy_change);
+}
+
 TEST(Simulate, StopFlagEndsTheRun) {
   const volatile bool stop = true;
   SimulationOptions o;

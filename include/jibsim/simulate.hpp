@@ -103,6 +103,11 @@ struct SimulationOptions {
   /// false: no energy account (SimulationResult::energy, the samples' cumulative
   /// energies and mechanical_energy_change are NaN), for callers that do not read it.
   bool energy_account = true;
+  /// false: the samples leave out the cumulative energies (energy_supplied and
+  /// energy_dissipated NaN) while the run keeps its energy account
+  /// (SimulationResult::energy), for callers that read only the account's totals, as
+  /// every measure does (sweeps); such samples are never written as a trajectory.
+  bool sample_energy = true;
   /// Polled between output times; a run whose flag becomes true stops with
   /// StopReason::interrupted. May be null.
   const volatile bool* stop_flag = nullptr;
