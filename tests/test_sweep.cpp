@@ -284,8 +284,6 @@ TEST_F(Sweep, HugeGridRunsInBoundedMemoryAndResumesAfterSigterm) {
   ASSERT_GT(small, 0);
   const long bound_kb = small + small / 4 + 8 * 1024;
   SCOPED_TRACE("transparent huge pages: " + read_text("/sys/kernel/mm/transparent_hugepage/enabled"));
-  const std::string args = "sweep -o '" + (dir_ / "huge").string() +
-                           "' --set solver.t_end=0.05 --threads 2 --grid crane.m4=300:700:1000000000000";
   const fs::path journal = dir_ / "huge" / "journal.csv";
 
   // the first run: rows appear at once, memory stays bounded, SIGTERM ends it with 143
@@ -299,11 +297,8 @@ TEST_F(Sweep, HugeGridRunsInBoundedMemoryAndResumesAfterSigterm) {
   EXPECT_FALSE(fs::exists(dir_ / "huge" / "results.csv"));
 
   // the rerun resumes: the first run's rows stay, no case runs twice
-  const pid_t second = start_jibsim(args);
-  ASSERT_GT(second, 0);
-  const long peak2 = wait_for_rows(second, journal, rows1.size() + 20, 60);
-  kill(second, SIGTERM);
-  waitpid(second, &status, 0);
+  const long peak2 = peak_of_stopped_sweep(dir_ / "huge", 1000000000000LL, rows1.size() + 20, status);
+  ASSERT_GT(peak2, 0);
   ASSERT_TRUE(WIFEXITED(status));
   EXPECT_EQ(WEXITSTATUS(status), 143);
   EXPECT_LT(peak2, bound_kb) << "peak resident set " << peak2 << " kB; of 1000 cases " << small << " kB";
