@@ -143,6 +143,11 @@ if(JIBSIM_BROWSER_TESTS AND JIBSIM_BUILD_TESTS)
     COMMAND ${JIBSIM_NODE} ${CMAKE_SOURCE_DIR}/tests/browser/report_test.mjs
             $<TARGET_FILE:jibsim> ${CMAKE_BINARY_DIR}/browser-test)
   set_tests_properties(browser.report_html PROPERTIES LABELS browser TIMEOUT 300)
+  # the layout of report.html and study.html at 900, 1400 and 1920 px wide
+  add_test(NAME browser.layout
+    COMMAND ${JIBSIM_NODE} ${CMAKE_SOURCE_DIR}/tests/browser/layout_test.mjs
+            $<TARGET_FILE:jibsim> ${CMAKE_BINARY_DIR}/browser-layout-test)
+  set_tests_properties(browser.layout PROPERTIES LABELS browser TIMEOUT 300)
 endif()
 
 # ---------------------------------------------------------------------------------------

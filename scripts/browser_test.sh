@@ -1,6 +1,9 @@
 #!/usr/bin/env bash
-# Runs the headless-Chromium test of report.html (tests/browser/report_test.mjs)
-# through CTest: installs the build dependencies (scripts/lib.sh), Debian's chromium
+# Runs the headless-Chromium tests of the pages jibsim writes through CTest:
+# tests/browser/report_test.mjs (report.html works: tables, figures, crane, slider,
+# Play) and tests/browser/layout_test.mjs (report.html and study.html at 900, 1400
+# and 1920 px wide: no text clipped, no labels overlapping). Installs the build
+# dependencies (scripts/lib.sh), Debian's chromium
 # and npm when missing (as root), installs playwright-core from the npm registry with
 # `npm ci` (tests/browser/package-lock.json), and configures ./build with
 # -DJIBSIM_BROWSER_TESTS=ON. Safe to run again.
@@ -18,7 +21,7 @@ require_packages browser_test "${jibsim_build_packages[@]}" "${extra[@]}"
 # playwright-core, driving that Chromium (it never downloads a browser of its own)
 (cd tests/browser && npm ci --no-audit --no-fund)
 
-# the test, registered with CTest under the label "browser"
+# the tests, registered with CTest under the label "browser"
 cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DJIBSIM_BROWSER_TESTS=ON >/dev/null
 cmake --build build -j"$(nproc)"
 ctest --test-dir build -L browser --output-on-failure

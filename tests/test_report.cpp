@@ -575,11 +575,33 @@ TEST_F(ReportCli, CompressibleModelHasTheChamberFigures) {
   EXPECT_NE(html.find("id=\"loads-chambers\""), std::string::npos);
   EXPECT_NE(html.find("<strong>Warning</strong>: chamber A of cylinder 3 falls to"), std::string::npos);
   const double min_pa3 = summary["measures"]["min_pA3"].get<double>();
-  EXPECT_NE(html.find(fmt::format("<td class=\"num\">{:.4g}</td>", min_pa3 * 1e-6)), std::string::npos);
+  EXPECT_LT(min_pa3, kVacuumGauge);
+  EXPECT_NE(html.find(fmt::format("<span class=\"below-vacuum\" title=\"below absolute vacuum\">⚠ {:.4g}</span>",
+                                  min_pa3 * 1e-6)),
+            std::string::npos);
+  EXPECT_NE(html.find("id=\"below-vacuum\""), std::string::npos);
   // with 0.5 % air none
   const fs::path wet =
       short_run("air", "--report --set hydraulics.model='\"compressible\"' --set hydraulics.air_fraction=0.005");
   EXPECT_EQ(read_text(wet / "report.html").find("<strong>Warning</strong>"), std::string::npos);
+}
+
+TEST_F(ReportCli, AChamberBelowVacuumIsMarkedInThePapersModelToo) {
+  // the paper's case: the telescope's working chamber goes below absolute vacuum as
+  // the motion starts (its p3 pulls), which the chambers table marks and names
+  const fs::path run = short_run("vacuum", "--report");
+  const nlohmann::json summary = nlohmann::json::parse(read_text(run / "summary.json"));
+  const double min_pa3 = summary["measures"]["min_pA3"].get<double>();
+  ASSERT_LT(min_pa3, kVacuumGauge);
+  const std::string html = read_text(run / "report.html");
+  EXPECT_NE(html.find(fmt::format("⚠ {:.4g}</span>", min_pa3 * 1e-6)), std::string::npos);
+  const std::size_t flag = html.find("id=\"below-vacuum\"");
+  ASSERT_NE(flag, std::string::npos);
+  EXPECT_NE(html.find("chamber A of cylinder 3, telescope", flag), std::string::npos);
+  // the other chambers stay above it: one mark in the table
+  std::size_t marks = 0;
+  for (std::size_t at = 0; (at = html.find("class=\"below-vacuum\"", at)) != std::string::npos; ++at) ++marks;
+  EXPECT_EQ(marks, 1u);
 }
 
 TEST_F(ReportCli, OldOutputsWithoutEnergyStillGetAReport) {

@@ -212,6 +212,17 @@ std::string figures_section(const std::vector<Figure>& figures) {
   return s;
 }
 
+// whether the run has the tip law's commanded tip (trajectory.csv's tip_x_command,
+// tip_y_command, tip_error with some finite value)
+bool has_tip_command(const RunOutputs& run) {
+  for (const char* c : {"tip_x_command", "tip_y_command", "tip_error"}) {
+    if (!run.has_column(c)) return false;
+    const std::vector<double>& v = run.column(c);
+    if (std::none_of(v.begin(), v.end(), [](double x) { return std::isfinite(x); })) return false;
+  }
+  return true;
+}
+
 // the data the script needs: frames with pin positions, figure plot areas
 std::string page_data(const RunOutputs& run, const std::vector<Figure>& figures,
                       const std::vector<std::size_t>& frames) {
@@ -258,6 +269,24 @@ std::string page_data(const RunOutputs& run, const std::vector<Figure>& figures,
       append_number(j, (poses[k].*member).x, 7);
       j += ',';
       append_number(j, (poses[k].*member).y, 7);
+    }
+    j += ']';
+  }
+  // under the tip law (docs/CONTROL.md): the commanded tip and its distance from the tip
+  if (has_tip_command(run)) {
+    const std::vector<double>&x = run.column("tip_x_command"), &y = run.column("tip_y_command"),
+                          &e = run.column("tip_error");
+    j += ",\"tip_command\":[";
+    for (std::size_t k = 0; k < frames.size(); ++k) {
+      if (k) j += ',';
+      append_number(j, x[frames[k]], 7);
+      j += ',';
+      append_number(j, y[frames[k]], 7);
+    }
+    j += "],\"tip_error\":[";
+    for (std::size_t k = 0; k < frames.size(); ++k) {
+      if (k) j += ',';
+      append_number(j, e[frames[k]], 7);
     }
     j += ']';
   }
@@ -323,8 +352,11 @@ std::string report_html(const RunOutputs& run, const std::vector<Figure>& figure
        "<div class=\"stage\"><canvas id=\"crane\" aria-label=\"crane animation\"></canvas></div>\n"
        "<aside><table class=\"data kv\" id=\"readout\"><tbody></tbody></table>\n"
        "<label class=\"check\"><input type=\"checkbox\" id=\"labels\" checked> pin letters</label>\n"
-       "<label class=\"check\"><input type=\"checkbox\" id=\"trail\" checked> cargo path</label>\n"
-       "</aside></div>\n"
+       "<label class=\"check\"><input type=\"checkbox\" id=\"trail\" checked> cargo path</label>\n";
+  if (has_tip_command(run))
+    h += "<label class=\"check\"><input type=\"checkbox\" id=\"tip-path\" checked> boom-tip path: "
+         "<span class=\"swatch commanded\"></span> commanded, <span class=\"swatch actual\"></span> actual</label>\n";
+  h += "</aside></div>\n"
        "<div class=\"controls\"><button id=\"play\" type=\"button\">Play</button>\n"
        "<label>speed <select id=\"speed\"><option value=\"0.1\">0.1×</option><option value=\"0.25\">0.25×</option>"
        "<option value=\"0.5\">0.5×</option><option value=\"1\" selected>1×</option><option value=\"2\">2×</option>"

@@ -11,6 +11,8 @@
 
 #include <fmt/format.h>
 
+#include "jibsim/metrics.hpp"
+
 namespace jibsim::io {
 
 namespace {
@@ -138,25 +140,41 @@ std::string loads_tables(const nlohmann::json& summary) {
        "pose (after). Dynamic coefficient: peak |F| / |holding force before|. Pressure: the working "
        "chamber of the commanded direction. Peaks leave out the valve instants (docs/MEASURES.md).</p>\n";
 
-  // the chambers: pressures in MPa, relief flows in L/min
+  // the chambers: pressures in MPa, relief flows in L/min; a least pressure below
+  // absolute vacuum is marked, and named under the table
   {
     rows.clear();
+    std::vector<std::string> below_vacuum;
+    auto least = [&](char side, std::size_t i) {
+      const std::string n = fmt::format("min_p{}{}", side, i + 1);
+      const double p = m(n);
+      if (!(p < kVacuumGauge)) return shown(p, kMega);
+      below_vacuum.push_back(fmt::format("chamber {} of cylinder {} ({} MPa at t = {} s)", side, kCylinderNames[i],
+                                         shown(p, kMega), shown_time(m("t_" + n))));
+      return "<span class=\"below-vacuum\" title=\"below absolute vacuum\">⚠ " + shown(p, kMega) + "</span>";
+    };
     for (std::size_t i = 0; i < 3; ++i) {
       const std::string n = std::to_string(i + 1);
       rows.push_back({kCylinderNames[i], shown(m("max_pA" + n), kMega), shown_time(m("t_max_pA" + n)),
-                      shown(m("max_pB" + n), kMega), shown_time(m("t_max_pB" + n)), shown(m("min_pA" + n), kMega),
-                      shown(m("min_pB" + n), kMega), shown(m("peak_relief_flow" + n), kLitresPerMinute),
-                      shown_time(m("t_first_relief" + n))});
+                      shown(m("max_pB" + n), kMega), shown_time(m("t_max_pB" + n)), least('A', i), least('B', i),
+                      shown(m("peak_relief_flow" + n), kLitresPerMinute), shown_time(m("t_first_relief" + n))});
     }
     s += "<h3>Chambers</h3>\n";
     s += html_table("loads-chambers",
                {"cylinder", "peak pA [MPa]", "at t [s]", "peak pB [MPa]", "at t [s]", "least pA [MPa]",
                 "least pB [MPa]", "peak relief flow [L/min]", "relief first open at t [s]"},
                rows);
+    if (!below_vacuum.empty()) {
+      s += "<p class=\"status early\" id=\"below-vacuum\"><strong>Below absolute vacuum</strong>: ";
+      for (std::size_t k = 0; k < below_vacuum.size(); ++k) s += (k ? "; " : "") + below_vacuum[k];
+      s += ". Oil would cavitate there, which the model does not have: the pressures and forces of "
+           "that cylinder are not physical while it is below.</p>\n";
+    }
     s += "<p class=\"note\">A: the cap side, B: the rod side; gauge pressures. For the paper's model the "
-         "working chamber shows its pressure p and the other 0. Absolute vacuum is −0.101 MPa: the "
-         "compressible model has no cavitation, so a chamber below it is flagged at the top of the page "
-         "(hydraulics.air_fraction keeps the pressure above it).</p>\n";
+         "working chamber shows its pressure p and the other 0. Absolute vacuum is −0.101 MPa: neither "
+         "model has cavitation, so a chamber below it is marked ⚠ here and named above this note (for the "
+         "compressible model also at the top of the page; hydraulics.air_fraction keeps its pressure "
+         "above vacuum).</p>\n";
   }
 
   // the joints: peak and static reaction

@@ -15,6 +15,8 @@
 
 #include "jibsim/error.hpp"
 #include "io/external_program.hpp"
+#include "io/report.hpp"
+#include "io/report_figures.hpp"
 #include "jibsim/io/text.hpp"
 #include "jibsim/measures.hpp"
 
@@ -215,7 +217,7 @@ std::string study_html(const study::StudyResult& r, const std::string& figure_sv
   bool in_list = false, in_table = false, header_row = true;
   auto close_blocks = [&]() {
     if (in_list) body += "</ul>\n";
-    if (in_table) body += "</table>\n";
+    if (in_table) body += "</tbody></table>\n";
     in_list = in_table = false;
   };
   std::size_t pos = 0;
@@ -229,11 +231,17 @@ std::string study_html(const study::StudyResult& r, const std::string& figure_sv
       body += "<h1>" + inline_html(line.substr(2)) + "</h1>\n";
     } else if (line.rfind("|", 0) == 0) {
       if (line.rfind("|---", 0) == 0) continue;  // the alignment row
-      if (!in_table) close_blocks(), body += "<table>\n", in_table = true, header_row = true;
-      body += "<tr>";
-      for (const std::string& c : table_cells(line))
-        body += (header_row ? "<th>" : "<td>") + inline_html(c) + (header_row ? "</th>" : "</td>");
-      body += "</tr>\n";
+      if (!in_table)
+        close_blocks(), body += "<table class=\"data numeric\" id=\"study-table\">\n", in_table = true,
+                        header_row = true;
+      body += header_row ? "<thead><tr>" : "<tr>";
+      // the strategy and its status are words, the columns between numbers
+      const std::vector<std::string> cells = table_cells(line);
+      for (std::size_t c = 0; c < cells.size(); ++c)
+        body += header_row ? "<th>" + inline_html(cells[c]) + "</th>"
+                : (c == 0 || c + 1 == cells.size()) ? "<td>" + inline_html(cells[c]) + "</td>"
+                                                    : "<td class=\"num\">" + inline_html(cells[c]) + "</td>";
+      body += header_row ? "</tr></thead>\n<tbody>\n" : "</tr>\n";
       header_row = false;
     } else if (line.rfind("- ", 0) == 0) {
       if (!in_list) close_blocks(), body += "<ul>\n", in_list = true;
@@ -249,14 +257,16 @@ std::string study_html(const study::StudyResult& r, const std::string& figure_sv
   // the figure after the table: gnuplot's SVG, inlined as it is
   const std::size_t svg_at = figure_svg.find("<svg");
   const std::string svg = svg_at == std::string::npos ? std::string() : figure_svg.substr(svg_at);
-  return "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">\n"
+  // the page: the report's head and style sheet (report.css), the figure in a frame
+  return "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n"
+         "<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n"
          "<meta http-equiv=\"Content-Security-Policy\" content=\"default-src 'none'; style-src 'unsafe-inline'; img-src data:\">\n"
-         "<title>jibsim combination study</title>\n<style>\n"
-         "body{font-family:sans-serif;margin:2em;max-width:110em;color:#222}"
-         "table{border-collapse:collapse;font-size:0.9em}th,td{border:1px solid #ccc;padding:0.25em 0.5em;text-align:right}"
-         "th{background:#f3f4f6}td:first-child,th:first-child{text-align:left}.figure svg{max-width:100%;height:auto}\n"
-         "</style></head><body>\n" +
-         body + "<div class=\"figure\">" + svg + "</div>\n</body></html>\n";
+         "<title>jibsim combination study</title>\n<style>\n" +
+         std::string(report_style()) + "</style>\n</head>\n<body>\n<main class=\"study\">\n" + body +
+         "<figure class=\"fig study-figure\">" + svg +
+         "<figcaption>The figure as figures/study_comparison.* beside this page</figcaption></figure>\n</main>\n"
+         "<footer>Made by jibsim " JIBSIM_VERSION " from the study's runs (docs/STUDY.md); figure by gnuplot.</footer>\n"
+         "</body>\n</html>\n";
 }
 
 // ---------------------------------------------------------------------------------------
@@ -318,18 +328,87 @@ nlohmann::json study_json(const study::StudyResult& r) {
 
 namespace {
 
-// text for a single-quoted gnuplot string
-std::string gp_string(const std::string& s) {
-  std::string q = "'";
-  for (char c : s) {
-    if (c == '\'') q += "''";
-    else if (static_cast<unsigned char>(c) >= 0x20) q += c;
-  }
-  return q + "'";
-}
+// ---------------------------------------------------------------------------------------
+// the strategies' names beside their points, none over another or over a point
 
-// a gnuplot number: "NaN" (a gap) when not finite
-std::string gp_number(double x) { return std::isfinite(x) ? fmt::format("{:.6g}", x) : "NaN"; }
+// the top panel's plot area on the canvas [fractions of its width and height]
+constexpr double kPanelLeft = 0.09, kPanelRight = 0.80, kPanelBottom = 0.58, kPanelTop = 0.94;
+constexpr double kLabelFontPt = 9.0;    // the names' font [pt]
+constexpr double kCharWidthEm = 0.62;   // a generous mean width of DejaVu Sans' characters [em]
+constexpr double kMarkRadiusPt = 5.0;   // what a point's marker covers [pt]
+constexpr double kWidthPt = 1200, kHeightPt = 1000;  // the canvas [pt; SVG units]
+
+struct Box {
+  double left, right, bottom, top;  // [pt], y up
+  bool overlaps(const Box& o) const {
+    return std::min(right, o.right) > std::max(left, o.left) && std::min(top, o.top) > std::max(bottom, o.bottom);
+  }
+  double overlap(const Box& o) const {
+    return std::max(0.0, std::min(right, o.right) - std::max(left, o.left)) *
+           std::max(0.0, std::min(top, o.top) - std::max(bottom, o.bottom));
+  }
+};
+
+// gnuplot commands that put each name beside its point (x, y) [data units] in the
+// panel of the data ranges [x0, x1] x [y0, y1] on a canvas of width x height [pt]:
+// of the places around the point, nearest first, the first where the name covers
+// no other name and no point and stays in the panel; a name away from its point
+// gets a thin line to it
+std::string placed_labels(const std::vector<std::string>& names, const std::vector<double>& xs,
+                          const std::vector<double>& ys, double x0, double x1, double y0, double y1, double width,
+                          double height) {
+  const double L = kPanelLeft * width, R = kPanelRight * width, B = kPanelBottom * height, T = kPanelTop * height;
+  auto to_pt = [&](double x, double y) {
+    return std::pair{L + (x - x0) / (x1 - x0) * (R - L), B + (y - y0) / (y1 - y0) * (T - B)};
+  };
+  std::vector<Box> marks, placed;
+  for (std::size_t k = 0; k < xs.size(); ++k)
+    if (std::isfinite(xs[k]) && std::isfinite(ys[k])) {
+      const auto [px, py] = to_pt(xs[k], ys[k]);
+      marks.push_back({px - kMarkRadiusPt, px + kMarkRadiusPt, py - kMarkRadiusPt, py + kMarkRadiusPt});
+    }
+  const Box panel{L, R, B, T};
+  std::string out;
+  for (std::size_t k = 0; k < names.size(); ++k) {
+    if (!std::isfinite(xs[k]) || !std::isfinite(ys[k])) continue;
+    const auto [px, py] = to_pt(xs[k], ys[k]);
+    const double w = kCharWidthEm * kLabelFontPt * double(names[k].size()), h = 1.25 * kLabelFontPt;
+    // the candidates: above, below, right, left, then the diagonals, at growing distance
+    const std::array<std::pair<double, double>, 8> dirs = {
+        std::pair{0.0, 1.0}, {0.0, -1.0}, {1.0, 0.0}, {-1.0, 0.0}, {1.0, 1.0}, {-1.0, 1.0}, {1.0, -1.0}, {-1.0, -1.0}};
+    Box best{};
+    double best_cost = INFINITY;
+    int best_ring = 0;
+    for (int ring = 1; ring <= 6 && best_cost > 0.0; ++ring)
+      for (const auto& [dx, dy] : dirs) {
+        const double gap = kMarkRadiusPt + 1.0 + (ring - 1) * 0.9 * h;
+        const double cx = px + dx * (gap + w / 2), cy = py + dy * (gap + h / 2);
+        const Box b{cx - w / 2, cx + w / 2, cy - h / 2, cy + h / 2};
+        double cost = 0.0;
+        for (const Box& o : placed) cost += b.overlap(o);
+        for (const Box& o : marks) cost += b.overlap(o);
+        cost += w * h - b.overlap(panel);
+        if (cost < best_cost) best_cost = cost, best = b, best_ring = ring;
+        if (cost == 0.0) break;
+      }
+    placed.push_back(best);
+    // back to data units: the box's centre
+    const double cx = (best.left + best.right) / 2, cy = (best.bottom + best.top) / 2;
+    const double lx = x0 + (cx - L) / (R - L) * (x1 - x0), ly = y0 + (cy - B) / (T - B) * (y1 - y0);
+    out += fmt::format("set label {} at {},{} center font ',{}' front\n", gp_quote(names[k]), gp_number(lx),
+                       gp_number(ly), kLabelFontPt);
+    if (best_ring > 1) {
+      // a leader from the marker's edge to the nearest point of the name's box
+      const double ex = std::clamp(px, best.left, best.right), ey = std::clamp(py, best.bottom, best.top);
+      const double d = std::hypot(ex - px, ey - py);
+      const double sx = px + (ex - px) / d * kMarkRadiusPt, sy = py + (ey - py) / d * kMarkRadiusPt;
+      out += fmt::format("set arrow from {},{} to {},{} nohead lw 0.5 lc rgb '#808080' back\n",
+                         gp_number(x0 + (sx - L) / (R - L) * (x1 - x0)), gp_number(y0 + (sy - B) / (T - B) * (y1 - y0)),
+                         gp_number(x0 + (ex - L) / (R - L) * (x1 - x0)), gp_number(y0 + (ey - B) / (T - B) * (y1 - y0)));
+    }
+  }
+  return out;
+}
 
 // the script: the numbers as data blocks, one terminal after the other
 std::string figure_script(const study::StudyResult& r, const fs::path& dir) {
@@ -337,10 +416,15 @@ std::string figure_script(const study::StudyResult& r, const fs::path& dir) {
   auto kind_index = [](study::StrategyKind k) { return static_cast<int>(k) + 1; };
   // row index, name, cycle [s], residual amplitude [deg], kind, k1..k3, R_O and R_E over static
   std::string data = "$rows << EOD\n";
+  std::vector<std::string> names;
+  std::vector<double> xs, ys;
   for (std::size_t k = 0; k < r.rows.size(); ++k) {
     const study::StrategyResult& w = r.rows[k];
-    data += fmt::format("{} {} {} {} {} {} {} {} {} {}\n", k, w.strategy.name, gp_number(measure(w, "cycle_time")),
-                        gp_number(measure(w, "residual_sway_amplitude") * kDeg), kind_index(w.strategy.kind),
+    names.push_back(w.strategy.name);
+    xs.push_back(measure(w, "cycle_time"));
+    ys.push_back(measure(w, "residual_sway_amplitude") * kDeg);
+    data += fmt::format("{} {} {} {} {} {} {} {} {} {}\n", k, w.strategy.name, gp_number(xs.back()),
+                        gp_number(ys.back()), kind_index(w.strategy.kind),
                         gp_number(measure(w, "dynamic_coefficient1")), gp_number(measure(w, "dynamic_coefficient2")),
                         gp_number(measure(w, "dynamic_coefficient3")),
                         gp_number(measure(w, "peak_reaction_O") / measure(w, "static_reaction_O")),
@@ -348,23 +432,39 @@ std::string figure_script(const study::StudyResult& r, const fs::path& dir) {
   }
   data += "EOD\n";
 
+  // the top panel's ranges: the points with a margin for their names
+  double x0 = INFINITY, x1 = -INFINITY, y1 = 0.0;
+  for (std::size_t k = 0; k < xs.size(); ++k)
+    if (std::isfinite(xs[k]) && std::isfinite(ys[k])) x0 = std::min(x0, xs[k]), x1 = std::max(x1, xs[k]), y1 = std::max(y1, ys[k]);
+  if (!(x1 > x0)) x0 = std::isfinite(x0) ? x0 - 1.0 : 0.0, x1 = x0 + 2.0;
+  if (!(y1 > 0.0)) y1 = 1.0;
+  const double xspan = x1 - x0;
+  x0 -= 0.08 * xspan, x1 += 0.08 * xspan, y1 *= 1.15;
+  const double y0 = -0.05 * y1;
+
   std::string plot = data;
-  plot += "set multiplot layout 2,1\n";
+  plot += "set multiplot\n";
   // the trade-off: how long against how much the cargo swings afterwards
+  plot += fmt::format("set lmargin at screen {}\nset rmargin at screen {}\nset bmargin at screen {}\nset tmargin at screen {}\n",
+                      kPanelLeft, kPanelRight, kPanelBottom, kPanelTop);
   plot += "set title 'Cycle time and residual sway of each strategy' font ',14'\n";
   plot += "set xlabel 'cycle time: last valve closed [s]'\nset ylabel 'residual sway amplitude [deg]'\n";
-  plot += "set yrange [0:*]\nset grid\nset key outside right top\nset offsets graph 0.06, graph 0.12, graph 0.12, graph 0.06\n";
+  plot += fmt::format("set xrange [{}:{}]\nset yrange [{}:{}]\nset grid\nset key outside right top\n", gp_number(x0),
+                      gp_number(x1), gp_number(y0), gp_number(y1));
   plot += "set style line 1 lc rgb '#999999' pt 7 ps 1.4\nset style line 2 lc rgb '#1f77b4' pt 7 ps 1.4\n"
           "set style line 3 lc rgb '#2ca02c' pt 7 ps 1.4\nset style line 4 lc rgb '#d62728' pt 7 ps 1.8\n"
           "set style line 5 lc rgb '#9467bd' pt 7 ps 1.4\n";
   plot += "kinds = 'single sequential pair simultaneous staggered'\n";
-  plot += "plot for [k=1:5] $rows using ($5==k ? $3 : NaN):4 with points ls k title word(kinds, k), \\\n"
-          "     $rows using 3:4:2 with labels offset char 0,0.9 font ',9' notitle\n";
+  plot += placed_labels(names, xs, ys, x0, x1, y0, y1, kWidthPt, kHeightPt);
+  plot += "plot for [k=1:5] $rows using ($5==k ? $3 : NaN):4 with points ls k title word(kinds, k)\n";
+  plot += "unset label\nunset arrow\n";
+  plot += fmt::format("set lmargin at screen {}\nset rmargin at screen {}\nset bmargin at screen 0.1\nset tmargin at screen {}\n",
+                      kPanelLeft, kPanelRight, kPanelBottom - 0.13);
   // the loads: peak over static, per cylinder and at the joints
   plot += "set title 'Peak loads over their static values (start pose at rest)' font ',14'\n";
-  plot += "set xlabel ''\nset ylabel 'peak / static [-]'\nset offsets 0, 0, graph 0.05, 0\nset yrange [0:*]\n";
+  plot += "set xlabel ''\nset ylabel 'peak / static [-]'\nset offsets 0, 0, graph 0.05, 0\nset autoscale x\nset yrange [0:*]\n";
   plot += "set style data histograms\nset style histogram clustered gap 1\nset style fill solid 0.85 border -1\n"
-          "set boxwidth 0.9\nset xtics rotate by -35 font ',9' nomirror\nset grid ytics\n";
+          "set boxwidth 0.9\nset xtics rotate by 90 right font ',9' nomirror\nset grid ytics\n";
   plot += "plot $rows using 6:xtic(2) title 'cylinder 1 (k1)' lc rgb '#1f77b4', '' using 7 title 'cylinder 2 (k2)' "
           "lc rgb '#ff7f0e', '' using 8 title 'cylinder 3 (k3)' lc rgb '#2ca02c', '' using 9 title 'joint O' lc rgb "
           "'#7f7f7f', '' using 10 title 'knuckle E' lc rgb '#8c564b'\n";
@@ -372,11 +472,11 @@ std::string figure_script(const study::StudyResult& r, const fs::path& dir) {
 
   std::string script;
   script += "set terminal svg size 1200,1000 fixed font 'DejaVu Sans,12' noenhanced background rgb 'white'\n";
-  script += fmt::format("set output {}\n", gp_string((dir / "study.svg").string()));
+  script += fmt::format("set output {}\n", gp_quote((dir / "study.svg").string()));
   script += plot + "unset output\n";
   script += "reset\n";
   script += "set terminal pngcairo size 1400,1150 font 'DejaVu Sans,11' noenhanced background rgb 'white'\n";
-  script += fmt::format("set output {}\n", gp_string((dir / "study.png").string()));
+  script += fmt::format("set output {}\n", gp_quote((dir / "study.png").string()));
   script += plot + "unset output\n";
   return script;
 }

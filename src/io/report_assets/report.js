@@ -3,7 +3,16 @@
 // Reads the run's thinned frames from the JSON block #jibsim-data, draws the crane
 // to scale on a canvas (pins placed in C++ from the linkage triangles, in metres,
 // origin at the pivot O, y up), plays the frames in simulated time at a chosen
-// speed, and keeps a cursor on every gnuplot figure at the shown time.
+// speed, and keeps a cursor on every gnuplot figure at the shown time. Under the
+// boom-tip law (docs/CONTROL.md) it draws the commanded and the actual tip path
+// over the crane.
+//
+// The canvas keeps margins for the grid's labels, its height follows the drawing's
+// proportions, and each pin letter goes where it covers no other text, pin or part.
+// What it drew is left in canvas.layout for the browser test (tests/browser/
+// layout_test.mjs): every text with its box and kind ('pin', 'grid', 'time',
+// 'scale'), the pins and the parts as dots and segments, and the drawing's box,
+// all in CSS px of the canvas.
 (function () {
   'use strict';
 
@@ -12,6 +21,7 @@
   const n = fr.time.length;
   const t0 = fr.time[0];
   const t1 = fr.time[n - 1];
+  const hasTipCommand = Array.isArray(fr.tip_command);
 
   const canvas = document.getElementById('crane');
   const ctx = canvas.getContext('2d');
@@ -21,6 +31,7 @@
   const timeOut = document.getElementById('time');
   const labelsBox = document.getElementById('labels');
   const trailBox = document.getElementById('trail');
+  const tipPathBox = document.getElementById('tip-path');
   const readout = document.querySelector('#readout tbody');
 
   // a pin of frame k as {x, y} in metres
@@ -35,7 +46,8 @@
 
   const column = { half: 0.14, foot: data.fixed.A[1] - 0.6 };
   const world = { xmin: -0.8, xmax: 0.8, ymin: column.foot - 0.2, ymax: 0.6 };
-  for (const name of ['B', 'E', 'D', 'C', 'F', 'G', 'S', 'T', 'tip', 'cargo']) {
+  const moving = ['B', 'E', 'D', 'C', 'F', 'G', 'S', 'T', 'tip', 'cargo'].concat(hasTipCommand ? ['tip_command'] : []);
+  for (const name of moving) {
     const a = fr[name];
     for (let i = 0; i < a.length; i += 2) {
       if (a[i] === null || a[i + 1] === null) continue;
@@ -45,7 +57,7 @@
       world.ymax = Math.max(world.ymax, a[i + 1]);
     }
   }
-  const pad = 0.45;
+  const pad = 0.45;  // room around the drawing for the pin letters and the cargo [m]
   world.xmin -= pad; world.xmax += pad; world.ymin -= pad; world.ymax += pad;
 
   // the fixed barrel length of each cylinder: a little shorter than its shortest length
@@ -54,27 +66,62 @@
   const barrel2 = 0.62 * minOf(fr.u2);
 
   // ---------------------------------------------------------------------------
-  // drawing
+  // the canvas: margins for the grid's labels (left, bottom) and the time and scale
+  // (top) [CSS px]; the height follows the world's proportions within bounds
 
+  const margin = { left: 44, right: 12, top: 34, bottom: 24 };
+  const kMinHeight = 320;  // [CSS px]
   let view = { s: 1, ox: 0, oy: 0, w: 0, h: 0 };
 
   function fitCanvas() {
     const ratio = window.devicePixelRatio || 1;
-    const w = canvas.clientWidth;
-    const h = canvas.clientHeight;
+    const aspect = (world.ymax - world.ymin) / (world.xmax - world.xmin);
+    const room = canvas.parentElement.clientWidth;
+    const maxHeight = Math.max(kMinHeight, 0.8 * window.innerHeight);
+    // as wide as the stage, as high as that width needs; narrower when too high
+    let w = room;
+    let h = margin.top + margin.bottom + aspect * (w - margin.left - margin.right);
+    if (h > maxHeight) {
+      h = maxHeight;
+      w = Math.min(room, margin.left + margin.right + (h - margin.top - margin.bottom) / aspect);
+    }
+    h = Math.max(kMinHeight, Math.round(h));
+    w = Math.round(w);
+    canvas.style.width = w + 'px';
+    canvas.style.height = h + 'px';
     canvas.width = Math.max(1, Math.round(w * ratio));
     canvas.height = Math.max(1, Math.round(h * ratio));
     ctx.setTransform(ratio, 0, 0, ratio, 0, 0);
     // one scale for both axes: the crane is drawn to scale
-    const s = Math.min(w / (world.xmax - world.xmin), h / (world.ymax - world.ymin));
+    const iw = w - margin.left - margin.right, ih = h - margin.top - margin.bottom;
+    const s = Math.min(iw / (world.xmax - world.xmin), ih / (world.ymax - world.ymin));
     view = {
       s: s, w: w, h: h,
-      ox: (w - s * (world.xmax - world.xmin)) / 2 - s * world.xmin,
-      oy: (h - s * (world.ymax - world.ymin)) / 2 + s * world.ymax,
+      ox: margin.left + (iw - s * (world.xmax - world.xmin)) / 2 - s * world.xmin,
+      oy: margin.top + (ih - s * (world.ymax - world.ymin)) / 2 + s * world.ymax,
     };
   }
 
   function px(p) { return [view.ox + view.s * p.x, view.oy - view.s * p.y]; }
+
+  // what was drawn, for the layout checks and the placing of the pin letters
+  let layout = { texts: [], dots: [], segments: [], drawing: null };
+  canvas.layout = layout;
+
+  function text(str, x, y, kind) {
+    const m = ctx.measureText(str);
+    ctx.fillText(str, x, y);
+    const box = { text: str, kind: kind, left: x - m.actualBoundingBoxLeft, right: x + m.actualBoundingBoxRight,
+                  top: y - m.actualBoundingBoxAscent, bottom: y + m.actualBoundingBoxDescent };
+    layout.texts.push(box);
+    return box;
+  }
+
+  function segment(p, q, width) {
+    const [x1, y1] = px(p);
+    const [x2, y2] = px(q);
+    layout.segments.push({ x1: x1, y1: y1, x2: x2, y2: y2, w: width });
+  }
 
   // a bar of width w [m] from p to q
   function bar(p, q, w, fill, stroke) {
@@ -89,6 +136,7 @@
     ctx.lineWidth = Math.max(1, w * view.s);
     ctx.beginPath(); ctx.moveTo(x1, y1); ctx.lineTo(x2, y2); ctx.stroke();
     ctx.restore();
+    segment(p, q, Math.max(2, w * view.s) + 2);
   }
 
   function line(p, q, width, color, dash) {
@@ -100,6 +148,7 @@
     if (dash) ctx.setLineDash(dash);
     ctx.beginPath(); ctx.moveTo(x1, y1); ctx.lineTo(x2, y2); ctx.stroke();
     ctx.restore();
+    segment(p, q, width);
   }
 
   // a hydraulic cylinder from its anchor p to its rod eye q: barrel, then rod
@@ -113,35 +162,95 @@
 
   function dot(p, r, fill, stroke) {
     const [x, y] = px(p);
+    const R = Math.max(2.5, r * view.s);
     ctx.beginPath();
-    ctx.arc(x, y, Math.max(2.5, r * view.s), 0, 2 * Math.PI);
+    ctx.arc(x, y, R, 0, 2 * Math.PI);
     ctx.fillStyle = fill; ctx.fill();
     ctx.lineWidth = 1.2; ctx.strokeStyle = stroke; ctx.stroke();
+    layout.dots.push({ x: x, y: y, r: R + 0.6 });
   }
 
-  function label(p, text, dx, dy) {
+  // ---------------------------------------------------------------------------
+  // placing the pin letters: the first of the places around the pin, nearest first,
+  // where the letter stays on the canvas and covers no text, pin or part
+
+  function overlaps(a, b) {
+    return Math.min(a.right, b.right) > Math.max(a.left, b.left) && Math.min(a.bottom, b.bottom) > Math.max(a.top, b.top);
+  }
+  // whether the segment s, a line of width s.w, comes within `gap` of the box b: the
+  // segment clipped to the box grown by half the width and the gap (Liang-Barsky)
+  function boxTouchesSegment(b, s, gap) {
+    const g = s.w / 2 + gap;
+    const dx = s.x2 - s.x1, dy = s.y2 - s.y1;
+    let u0 = 0, u1 = 1;
+    for (const [p, q] of [[-dx, s.x1 - (b.left - g)], [dx, b.right + g - s.x1],
+                          [-dy, s.y1 - (b.top - g)], [dy, b.bottom + g - s.y1]]) {
+      if (p === 0) { if (q < 0) return false; continue; }
+      const u = q / p;
+      if (p < 0) u0 = Math.max(u0, u); else u1 = Math.min(u1, u);
+      if (u0 > u1) return false;
+    }
+    return true;
+  }
+  function boxTouchesDot(b, d, gap) {
+    const x = Math.max(b.left, Math.min(b.right, d.x)), y = Math.max(b.top, Math.min(b.bottom, d.y));
+    return Math.hypot(x - d.x, y - d.y) < d.r + gap;
+  }
+  const kGap = 1.5;  // clearance of a pin letter from the parts [CSS px]
+
+  // the letter `str` beside the point p [m], whose mark has the radius r0 [CSS px]
+  function pinLabel(p, str, r0) {
     const [x, y] = px(p);
+    const m = ctx.measureText(str);
+    const w = m.actualBoundingBoxRight + m.actualBoundingBoxLeft;
+    const asc = m.actualBoundingBoxAscent, desc = m.actualBoundingBoxDescent;
+    let best = null;
+    for (const r of [7, 11, 16, 22, 30].map((d) => d + r0)) {
+      for (let a = 0; a < 16; a++) {
+        const phi = -Math.PI / 4 + a * Math.PI / 8;  // from up-right, clockwise on screen
+        const cx = x + r * Math.cos(phi), cy = y + r * Math.sin(phi);
+        const box = { left: cx - w / 2, right: cx + w / 2, top: cy - (asc + desc) / 2, bottom: cy + (asc + desc) / 2 };
+        const free = box.left >= 0 && box.top >= 0 && box.right <= view.w && box.bottom <= view.h &&
+          !layout.texts.some((t) => overlaps(box, t)) && !layout.dots.some((d) => boxTouchesDot(box, d, kGap)) &&
+          !layout.segments.some((s) => boxTouchesSegment(box, s, kGap));
+        if (free) { best = box; break; }
+      }
+      if (best) break;
+    }
+    if (!best) best = { left: x + 6, top: y - 6 - asc };  // nowhere free: the test will say so
     ctx.fillStyle = '#1d2430';
-    ctx.font = '12px "DejaVu Sans", sans-serif';
-    ctx.fillText(text, x + dx, y + dy);
+    text(str, best.left + m.actualBoundingBoxLeft, best.top + asc, 'pin');
   }
 
-  // a metre grid with labels and a scale bar
+  // ---------------------------------------------------------------------------
+  // the parts of the drawing
+
+  // a metre grid with its labels in the margins
   function drawGrid() {
     ctx.save();
     ctx.strokeStyle = '#e6e9ee';
     ctx.lineWidth = 1;
-    ctx.fillStyle = '#8a93a0';
+    ctx.fillStyle = '#6b7480';
     ctx.font = '11px "DejaVu Sans", sans-serif';
+    const [left, top] = px({ x: world.xmin, y: world.ymax });
+    const [right, bottom] = px({ x: world.xmax, y: world.ymin });
+    let lastRight = -Infinity;
     for (let x = Math.ceil(world.xmin); x <= world.xmax; x++) {
       const [X] = px({ x: x, y: 0 });
-      ctx.beginPath(); ctx.moveTo(X, 0); ctx.lineTo(X, view.h); ctx.stroke();
-      ctx.fillText(x + ' m', X + 3, view.h - 6);
+      ctx.beginPath(); ctx.moveTo(X, top); ctx.lineTo(X, bottom); ctx.stroke();
+      // centred under its line, and only where it fits beside the last one
+      const str = x + ' m';
+      const w = ctx.measureText(str).width;
+      const at = Math.min(view.w - w - 2, Math.max(2, X - w / 2));
+      if (at > lastRight + 4) lastRight = text(str, at, view.h - 8, 'grid').right;
     }
+    let lastTop = Infinity;
     for (let y = Math.ceil(world.ymin); y <= world.ymax; y++) {
       const [, Y] = px({ x: 0, y: y });
-      ctx.beginPath(); ctx.moveTo(0, Y); ctx.lineTo(view.w, Y); ctx.stroke();
-      ctx.fillText(y + ' m', 4, Y - 3);
+      ctx.beginPath(); ctx.moveTo(left, Y); ctx.lineTo(right, Y); ctx.stroke();
+      const str = y + ' m';
+      const w = ctx.measureText(str).width;
+      if (Y + 4 < lastTop - 4) lastTop = text(str, margin.left - 6 - w, Y + 4, 'grid').top;
     }
     ctx.restore();
   }
@@ -156,11 +265,13 @@
     ctx.lineWidth = 1.5;
     ctx.fillRect(x1, y1, x2 - x1, y2 - y1);
     ctx.strokeRect(x1, y1, x2 - x1, y2 - y1);
+    segment({ x: 0, y: 0.18 }, { x: 0, y: column.foot }, x2 - x1);
     // the base plate and the lug that carries A
     const [bx1, by1] = px({ x: -0.45, y: column.foot });
     const [bx2, by2] = px({ x: 0.45, y: column.foot - 0.1 });
     ctx.fillStyle = '#6b7480';
     ctx.fillRect(bx1, by1, bx2 - bx1, by2 - by1);
+    segment({ x: -0.45, y: column.foot - 0.05 }, { x: 0.45, y: column.foot - 0.05 }, by2 - by1);
     const lug = [{ x: h, y: A.y + 0.16 }, { x: A.x + 0.06, y: A.y + 0.05 },
                  { x: A.x + 0.06, y: A.y - 0.05 }, { x: h, y: A.y - 0.16 }];
     ctx.beginPath();
@@ -169,27 +280,45 @@
     ctx.fillStyle = '#8c96a3';
     ctx.fill();
     ctx.stroke();
+    segment({ x: h, y: A.y }, { x: A.x + 0.06, y: A.y }, 0.3 * view.s);
   }
 
-  function drawTrail(k) {
-    const a = fr.cargo;
+  // the path of the pin series `name` over every frame (faint) and up to frame k
+  function drawPath(name, k, faint, strong, width, dash) {
+    const a = fr[name];
     ctx.save();
-    ctx.lineWidth = 1.5;
-    ctx.strokeStyle = 'rgba(214, 39, 40, 0.18)';
-    ctx.beginPath();
-    for (let i = 0; i < n; i++) {
-      const [x, y] = px({ x: a[2 * i], y: a[2 * i + 1] });
-      if (i === 0) ctx.moveTo(x, y); else ctx.lineTo(x, y);
+    ctx.lineWidth = width;
+    if (dash) ctx.setLineDash(dash);
+    for (const [color, last] of [[faint, n - 1], [strong, k]]) {
+      if (!color) continue;
+      ctx.strokeStyle = color;
+      ctx.beginPath();
+      let open = false;
+      for (let i = 0; i <= last; i++) {
+        if (a[2 * i] === null || a[2 * i + 1] === null) { open = false; continue; }
+        const [x, y] = px({ x: a[2 * i], y: a[2 * i + 1] });
+        if (open) ctx.lineTo(x, y); else ctx.moveTo(x, y);
+        open = true;
+      }
+      ctx.stroke();
     }
-    ctx.stroke();
-    ctx.strokeStyle = 'rgba(214, 39, 40, 0.65)';
-    ctx.beginPath();
-    for (let i = 0; i <= k; i++) {
-      const [x, y] = px({ x: a[2 * i], y: a[2 * i + 1] });
-      if (i === 0) ctx.moveTo(x, y); else ctx.lineTo(x, y);
-    }
-    ctx.stroke();
     ctx.restore();
+  }
+
+  // the commanded tip: its whole path dashed, where it is now a ring with a cross
+  function drawTipCommand(k) {
+    drawPath('tip_command', k, 'rgba(0, 114, 178, 0.9)', null, 2, [7, 4]);
+    drawPath('tip', k, null, 'rgba(213, 94, 0, 0.95)', 2.5);
+    const c = pin('tip_command', k);
+    if (c.x === null || c.y === null) return;
+    const [x, y] = px(c);
+    ctx.save();
+    ctx.strokeStyle = '#0072b2';
+    ctx.lineWidth = 2;
+    ctx.beginPath(); ctx.arc(x, y, 6, 0, 2 * Math.PI); ctx.stroke();
+    ctx.beginPath(); ctx.moveTo(x - 9, y); ctx.lineTo(x + 9, y); ctx.moveTo(x, y - 9); ctx.lineTo(x, y + 9); ctx.stroke();
+    ctx.restore();
+    layout.dots.push({ x: x, y: y, r: 9 });
   }
 
   // the cargo: a box hanging from the rope, turned with it
@@ -207,12 +336,30 @@
     ctx.fillRect(-side / 2, -side / 2, side, side);
     ctx.strokeRect(-side / 2, -side / 2, side, side);
     ctx.restore();
+    layout.dots.push({ x: xc, y: yc, r: side * Math.SQRT1_2 });
+    return side * Math.SQRT1_2;
   }
 
   function draw(k) {
+    layout = { texts: [], dots: [], segments: [], drawing: null };
+    canvas.layout = layout;
     ctx.clearRect(0, 0, view.w, view.h);
+    const [dl, dt] = px({ x: world.xmin + pad, y: world.ymax - pad });
+    const [dr, db] = px({ x: world.xmax - pad, y: world.ymin + pad });
+    layout.drawing = { left: dl, top: dt, right: dr, bottom: db };
+
+    // the time and a scale bar of one metre in the top margin
+    ctx.font = '14px "DejaVu Sans", sans-serif';
+    ctx.fillStyle = '#1d2430';
+    text('t = ' + fr.time[k].toFixed(3) + ' s', 10, 22, 'time');
+    const [sx, sy] = [view.w - margin.right - view.s, 22];
+    ctx.fillRect(sx, sy - 3, view.s, 3);
+    ctx.font = '12px "DejaVu Sans", sans-serif';
+    const mw = ctx.measureText('1 m').width;
+    text('1 m', sx - mw - 6, sy, 'scale');
+
     drawGrid();
-    if (trailBox.checked) drawTrail(k);
+    if (trailBox.checked) drawPath('cargo', k, 'rgba(214, 39, 40, 0.18)', 'rgba(214, 39, 40, 0.65)', 1.5);
     drawColumn();
 
     const O = pin('O', k), A = pin('A', k), B = pin('B', k), E = pin('E', k), D = pin('D', k);
@@ -236,27 +383,16 @@
     cylinder(C, F, barrel2);
     // rope and cargo
     line(tip, cargo, 1.5, '#222');
-    drawCargo(tip, cargo);
+    const cargoRadius = drawCargo(tip, cargo);
 
     for (const p of [O, A, B, C, D, E, F, G, tip]) dot(p, 0.035, '#fff', '#222');
+    // the tip law's commanded path, and the tip's own, over the crane
+    if (hasTipCommand && tipPathBox && tipPathBox.checked) drawTipCommand(k);
     if (labelsBox.checked) {
-      const names = { O: O, A: A, B: B, C: C, D: D, E: E, F: F, G: G };
-      for (const key in names) label(names[key], key, 6, -6);
-      label(tip, 'tip', 6, -6);
-      label(cargo, 'cargo', 14, 16);
+      ctx.font = '12px "DejaVu Sans", sans-serif';
+      const names = { O: O, A: A, B: B, C: C, D: D, E: E, F: F, G: G, tip: tip, cargo: cargo };
+      for (const key in names) pinLabel(names[key], key, key === 'cargo' ? cargoRadius : 0);
     }
-
-    // a scale bar of one metre and the time
-    const [sx, sy] = [view.w - 20 - view.s, 24];
-    ctx.fillStyle = '#1d2430';
-    ctx.fillRect(sx, sy, view.s, 3);
-    ctx.font = '12px "DejaVu Sans", sans-serif';
-    ctx.fillText('1 m', sx + view.s / 2 - 10, sy - 5);
-    ctx.font = '14px "DejaVu Sans", sans-serif';
-    ctx.fillStyle = 'rgba(251, 252, 253, 0.85)';
-    ctx.fillRect(6, 6, 118, 24);
-    ctx.fillStyle = '#1d2430';
-    ctx.fillText('t = ' + fr.time[k].toFixed(3) + ' s', 12, 23);
   }
 
   // ---------------------------------------------------------------------------
@@ -277,6 +413,7 @@
     ['cargo x [m]', (k) => fmt(fr.cargo[2 * k], 3)],
     ['cargo y [m]', (k) => fmt(fr.cargo[2 * k + 1], 3)],
   ];
+  if (hasTipCommand) rows.push(['tip error [mm]', (k) => fmt(fr.tip_error[k] * 1e3, 1)]);
   function fmt(v, digits) { return v === null || !isFinite(v) ? '-' : v.toFixed(digits); }
   const cells = rows.map(([name]) => {
     const tr = document.createElement('tr');
@@ -416,6 +553,7 @@
   playButton.addEventListener('click', () => setPlaying(!playing));
   labelsBox.addEventListener('change', () => draw(shown));
   trailBox.addEventListener('change', () => draw(shown));
+  if (tipPathBox) tipPathBox.addEventListener('change', () => draw(shown));
   document.addEventListener('keydown', (ev) => {
     const tag = ev.target && ev.target.tagName;
     if (ev.code === 'Space' && tag !== 'BUTTON' && tag !== 'SELECT' && tag !== 'INPUT') {
