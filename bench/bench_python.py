@@ -10,7 +10,11 @@ machine falls on both; the medians of wall and CPU time and their ratios are pri
 a shared machine the CPU time is the steadier of the two). This is a measurement, never
 a pass/fail test (docs/PERFORMANCE.md, "From Python").
 
-    .venv/bin/python bench/bench_python.py [--bench build/jibsim_bench] [--repeat 5]
+With --threads it also times the GIL's release: RUNS calls one after the other against
+the same calls split over two Python threads (threading.Thread), in turns, and prints the
+median wall times and their ratio (about 2 on two idle cores; 1 if the GIL were held).
+
+    .venv/bin/python bench/bench_python.py [--bench build/jibsim_bench] [--repeat 5] [--threads]
 """
 import argparse
 import json
@@ -18,6 +22,7 @@ import os
 import statistics
 import subprocess
 import sys
+import threading
 import time
 
 HERE = os.path.dirname(os.path.abspath(__file__))
@@ -45,6 +50,22 @@ def python_run_ms(jibsim, scenario, runs, arrays):
     return 1e3 * (time.perf_counter() - start) / runs, 1e3 * (time.process_time() - cpu) / runs
 
 
+def serial_and_threaded_s(jibsim, scenario, runs):
+    """Wall seconds of RUNS simulate calls in this thread, then split over two threads."""
+    start = time.perf_counter()
+    for _ in range(runs):
+        jibsim.simulate(scenario)
+    serial = time.perf_counter() - start
+    threads = [threading.Thread(target=lambda n=n: [jibsim.simulate(scenario) for _ in range(n)])
+               for n in (runs // 2, runs - runs // 2)]
+    start = time.perf_counter()
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    return serial, time.perf_counter() - start
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--bench", default=os.path.join(HERE, "..", "build", "jibsim_bench"),
@@ -52,6 +73,8 @@ def main():
     parser.add_argument("--repeat", type=int, default=5, help="turns of each measurement [5]")
     parser.add_argument("--runs", type=int, default=20, help="Python calls per turn [20]")
     parser.add_argument("--min-time", type=float, default=1.0, help="seconds of C++ runs per turn [1]")
+    parser.add_argument("--threads", action="store_true",
+                        help="also time RUNS calls serially against the same over two threads")
     args = parser.parse_args()
     try:
         import jibsim
@@ -75,6 +98,16 @@ def main():
     for n in names:
         print(f"  {n:<31} wall {wall[n]:6.2f} ms ({wall[n] / wall[names[0]]:.3f} x C++), "
               f"CPU {cpu[n]:6.2f} ms ({cpu[n] / cpu[names[0]]:.3f} x C++)")
+    if args.threads:
+        pairs = []
+        for turn in range(args.repeat):
+            pairs.append(serial_and_threaded_s(jibsim, scenario, args.runs))
+            print(f"turn {turn + 1}: {args.runs} calls serially {pairs[-1][0]:.3f} s, "
+                  f"on two threads {pairs[-1][1]:.3f} s", flush=True)
+        serial = statistics.median(p[0] for p in pairs)
+        threaded = statistics.median(p[1] for p in pairs)
+        print(f"median of {args.repeat} turns: serially {serial:.3f} s, two threads {threaded:.3f} s, "
+              f"{serial / threaded:.2f} x faster on two threads (load average {os.getloadavg()[0]:.1f})")
 
 if __name__ == "__main__":
     main()

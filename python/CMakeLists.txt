@@ -38,4 +38,11 @@ if(JIBSIM_BUILD_TESTS)
   set_tests_properties(python.jibsim PROPERTIES
     ENVIRONMENT "PYTHONPATH=${JIBSIM_PYTHON_DIR};JIBSIM_SOURCE_DIR=${CMAKE_SOURCE_DIR};JIBSIM_BINARY=$<TARGET_FILE:jibsim>"
     TIMEOUT 300)
+  # examples/python run as scripts, their output checked (pandas, matplotlib)
+  add_test(NAME python.examples
+    COMMAND ${Python_EXECUTABLE} -m unittest -v test_examples
+    WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/tests)
+  set_tests_properties(python.examples PROPERTIES
+    ENVIRONMENT "PYTHONPATH=${JIBSIM_PYTHON_DIR};JIBSIM_SOURCE_DIR=${CMAKE_SOURCE_DIR}"
+    TIMEOUT 600)
 endif()

@@ -7,7 +7,8 @@
 jibsim_build_packages=(g++ cmake make libeigen3-dev libsundials-dev libtomlplusplus-dev nlohmann-json3-dev
                        libcli11-dev libfmt-dev libgtest-dev libbenchmark-dev libnlopt-cxx-dev
                        gnuplot-nox fonts-dejavu-core zlib1g-dev  # reports: figures, their font, PNG checks
-                       pybind11-dev python3-dev python3-numpy python3-venv)  # the Python module, its .venv
+                       pybind11-dev python3-dev python3-numpy python3-venv  # the Python module, its .venv
+                       python3-pandas python3-matplotlib)  # Result.to_pandas, sweeps as DataFrames, examples/python
 
 # the cluster paths of docs/PERFORMANCE.md, run by scripts/slurm_test.sh and
 # scripts/parallel_test.sh: a one-host Slurm (its daemons, munge) and GNU parallel

@@ -1,7 +1,8 @@
 """A small sweep into pandas: the paper's case with the cargo mass m4 from 200 to 800 kg
 through jibsim.sweep (the library's sweep, as `jibsim sweep --grid crane.m4=200:800:7`),
-its results.csv as a DataFrame, and a plot of the largest and the residual sway against
-the mass.
+its results.csv as a DataFrame, and a plot of the largest sway and the largest working
+pressure against the mass. (The paper's valves never close, so its runs have no residual
+sway: that column is empty, docs/MEASURES.md.)
 
     .venv/bin/python examples/python/sweep_pandas.py [out.png]
 
@@ -17,9 +18,9 @@ import jibsim
 def main(out="sweep_m4.png"):
     # seven cases on two threads, one row each (SI units)
     df = jibsim.sweep(jibsim.Scenario.paper(), grid=["crane.m4=200:800:7"], threads=2)
-    wanted = ["crane.m4[SI]", "status[text]", "largest_sway[rad]", "t_largest_sway[s]",
-              "mean_pressure1[Pa]", "residual_sway_peak[rad]"]
-    table = df[[c for c in wanted if c in df.columns]]
+    # columns by their results.csv headers, name[unit] (docs/MEASURES.md)
+    table = df[["crane.m4[SI]", "status[text]", "largest_sway[rad]", "t_largest_sway[s]",
+                "mean_p1[Pa]", "largest_peak_pressure[Pa]"]]
     print(table.to_string(index=False))
 
     # the plot, when matplotlib is there
@@ -32,13 +33,17 @@ def main(out="sweep_m4.png"):
         print("matplotlib is not installed (python3-matplotlib): no figure written")
         return
     fig, ax = plt.subplots(figsize=(7, 4))
-    ax.plot(df["crane.m4[SI]"], df["largest_sway[rad]"], "o-", label="largest |nu| [rad]")
+    ax.plot(df["crane.m4[SI]"], df["largest_sway[rad]"], "o-", color="C0", label="largest |nu|")
     ax.set_xlabel("cargo mass m4 [kg]")
     ax.set_ylabel("largest |nu| [rad]")
-    if "residual_sway_peak[rad]" in df.columns:
-        ax.plot(df["crane.m4[SI]"], df["residual_sway_peak[rad]"], "s--", label="residual sway [rad]")
     ax.grid(True, alpha=0.4)
-    ax.legend()
+    # the pressure on a second axis, in MPa for the reader
+    ax2 = ax.twinx()
+    ax2.plot(df["crane.m4[SI]"], df["largest_peak_pressure[Pa]"] / 1e6, "s--", color="C1",
+             label="largest peak |p|")
+    ax2.set_ylabel("largest peak |p| [MPa]")
+    lines = ax.get_lines() + ax2.get_lines()
+    ax.legend(lines, [line.get_label() for line in lines], loc="upper center")
     ax.set_title("The paper's case over the cargo mass")
     fig.tight_layout()
     fig.savefig(out, dpi=120)

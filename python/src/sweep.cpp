@@ -34,7 +34,8 @@ struct TempDir {
 // results.csv as a DataFrame, or as {column: list} without pandas
 py::object read_results(const std::string& csv) {
   try {
-    return py::module_::import("pandas").attr("read_csv")(csv);
+    // round_trip: the numbers exactly as written (the default parser can be an ulp off)
+    return py::module_::import("pandas").attr("read_csv")(csv, py::arg("float_precision") = "round_trip");
   } catch (py::error_already_set& e) {
     if (!e.matches(PyExc_ImportError)) throw;
   }

@@ -16,6 +16,7 @@ import signal
 import subprocess
 import sys
 import tempfile
+import textwrap
 import threading
 import time
 import unittest
@@ -105,15 +106,44 @@ class PaperCase(unittest.TestCase):
         self.assertEqual(measures["largest_sway"], np.max(np.abs(self.result["nu"])))
 
     def test_to_pandas(self):
-        try:
-            import pandas  # noqa: F401
-        except ImportError:
-            with self.assertRaises(ImportError):
-                self.result.to_pandas()
-            return
+        import pandas  # python3-pandas, installed with the build packages (scripts/lib.sh)
+
         df = self.result.to_pandas()
+        self.assertIsInstance(df, pandas.DataFrame)
         self.assertEqual(list(df.columns), self.result.columns)
-        np.testing.assert_array_equal(df["nu"].to_numpy(), self.result["nu"])
+        self.assertEqual(len(df), len(self.result))
+        for name in self.result.columns:
+            np.testing.assert_array_equal(df[name].to_numpy(), self.result[name])
+
+    def test_without_pandas(self):
+        # a user without pandas: the import fails (a None entry in sys.modules makes
+        # `import pandas` raise ImportError), to_pandas says what to install and sweep
+        # returns the columns of results.csv as text
+        script = textwrap.dedent("""
+            import json, sys
+            sys.modules["pandas"] = None
+            import jibsim
+            sc = jibsim.Scenario.paper()
+            sc["solver.t_end"] = 0.5
+            r = jibsim.simulate(sc)
+            try:
+                r.to_pandas()
+                message = None
+            except ImportError as e:
+                message = str(e)
+            rows = jibsim.sweep(sc, grid=["crane.m4=300:700:2"])
+            print(json.dumps({"message": message, "type": type(rows).__name__,
+                              "m4": rows["crane.m4[SI]"], "sway": rows["largest_sway[rad]"]}))
+        """)
+        done = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, check=True)
+        got = json.loads(done.stdout)
+        self.assertIn("python3-pandas", got["message"])
+        self.assertEqual(got["type"], "dict")
+        self.assertEqual([float(v) for v in got["m4"]], [300.0, 700.0])
+        sc = jibsim.Scenario.paper()
+        sc["solver.t_end"] = 0.5
+        sc["crane.m4"] = 700.0
+        self.assertEqual(float(got["sway"][1]), jibsim.simulate(sc).measures["largest_sway"])
 
     def test_bad_column(self):
         with self.assertRaises(KeyError):
@@ -655,11 +685,18 @@ class EveryBinding(unittest.TestCase):
             with open(os.path.join(out, "results.csv"), newline="") as f:
                 cli = list(csv.DictReader(f))
         self.assertEqual(len(cli), 3)
-        if isinstance(rows, dict):  # without pandas: the file's text, cell for cell
-            rows.pop("wall_time[s]")  # of each case's run: differs between runs
-            self.assertEqual(rows, {k: [r[k] for r in cli] for k in cli[0] if k != "wall_time[s]"})
-        else:
-            np.testing.assert_array_equal(rows["crane.m4[SI]"].to_numpy(), [float(r["crane.m4[SI]"]) for r in cli])
+        # a DataFrame of results.csv: every column of the CLI's file, cell for cell
+        self.assertEqual(list(rows.columns), list(cli[0].keys()))
+        for name in rows.columns:
+            if name == "wall_time[s]":  # of each case's run: differs between runs
+                continue
+            for got, want in zip(rows[name].tolist(), [r[name] for r in cli]):
+                if want == "":
+                    self.assertTrue(got != got, (name, got))  # NaN for an empty cell
+                elif isinstance(got, str):
+                    self.assertEqual(got, want, name)
+                else:
+                    self.assertEqual(got, float(want), name)
         for r in cli:
             self.assertTrue(300 <= float(r["crane.m4[SI]"]) <= 700)
 
