@@ -22,10 +22,11 @@
 // usage: node layout_test.mjs JIBSIM_BINARY WORK_DIR
 // exit code 0 when every check passes; each failed check is printed with what it found.
 import { spawnSync } from 'node:child_process';
-import { mkdirSync, mkdtempSync, rmSync, existsSync, readdirSync } from 'node:fs';
+import { mkdtempSync, rmSync, existsSync, readdirSync } from 'node:fs';
 import { join, resolve, dirname } from 'node:path';
 import { pathToFileURL, fileURLToPath } from 'node:url';
 import { chromium } from 'playwright-core';
+import { checks, freshDirectory } from './checks.mjs';
 
 const [binary, workArg] = process.argv.slice(2);
 if (!binary || !workArg) {
@@ -39,15 +40,10 @@ const kWidths = [900, 1400, 1920];  // window widths [CSS px]
 const kFill = 0.75;                 // least share of the canvas the crane's drawing spans [-]
 const kSlack = 1;                   // rounding of layout boxes [CSS px]
 
-const failures = [];
-function check(ok, what) {
-  console.log(`${ok ? 'ok  ' : 'FAIL'} ${what}`);
-  if (!ok) failures.push(what);
-}
+const { check, failures } = checks();
 
-// the outputs: the paper's case, a boom-tip-control run, the combination study
-rmSync(work, { recursive: true, force: true });
-mkdirSync(work, { recursive: true });
+// the outputs: the paper's case, a boom-tip-control run, a crane of one's own, the study
+freshDirectory(work);
 function jibsim(args, what) {
   const r = spawnSync(binary, args, { encoding: 'utf8' });
   check(r.status === 0, `${what} exits 0 (got ${r.status}: ${(r.stderr || '').trim().slice(-300)})`);

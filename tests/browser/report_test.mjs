@@ -9,11 +9,12 @@
 // usage: node report_test.mjs JIBSIM_BINARY WORK_DIR [--screenshot PNG]
 // exit code 0 when every check passes; each failed check is printed.
 import { spawnSync } from 'node:child_process';
-import { mkdirSync, mkdtempSync, rmSync, existsSync, writeFileSync } from 'node:fs';
+import { mkdtempSync, rmSync, existsSync, writeFileSync } from 'node:fs';
 import { join, resolve } from 'node:path';
 import { pathToFileURL } from 'node:url';
 import { chromium } from 'playwright-core';
 import { decodePng, inkStats } from './png.mjs';
+import { checks, freshDirectory } from './checks.mjs';
 
 const [binary, workArg, ...rest] = process.argv.slice(2);
 if (!binary || !workArg) {
@@ -25,15 +26,10 @@ const docShot = shotArg >= 0 ? resolve(rest[shotArg + 1]) : null;
 const work = resolve(workArg);
 const executablePath = process.env.CHROMIUM || '/usr/bin/chromium';
 
-const failures = [];
-function check(ok, what) {
-  console.log(`${ok ? 'ok  ' : 'FAIL'} ${what}`);
-  if (!ok) failures.push(what);
-}
+const { check, failures } = checks();
 
 // a fresh run of the paper's case with its report
-rmSync(work, { recursive: true, force: true });
-mkdirSync(work, { recursive: true });
+freshDirectory(work);
 const outDir = join(work, 'out');
 const run = spawnSync(binary, ['run', '-o', outDir, '--report'], { encoding: 'utf8' });
 check(run.status === 0, `jibsim run --report exits 0 (got ${run.status}: ${run.stderr.trim()})`);
