@@ -20,6 +20,7 @@
 
 #include "commands.hpp"
 #include "output_directory.hpp"
+#include "progress.hpp"
 #include "stop_signals.hpp"
 #include "jibsim/error.hpp"
 #include "io/file_set.hpp"
@@ -62,7 +63,14 @@ int study_command(const StudyOptions& o) {
   so.stagger_delays = o.stagger;
   so.strategies = split_names(o.strategies);
   so.stop_flag = StopSignals::flag();
+  so.threads = o.threads;
+  ProgressLine bar("study");
+  if (bar.shown())
+    so.progress = [&bar](std::size_t done, std::size_t total) {
+      bar.update(static_cast<long>(done), static_cast<long>(total), "strategies", [] { return std::string(); });
+    };
   const study::StudyResult r = study::run_study(base, so);
+  bar.finish();
 
   // the files, all or none
   const OutputDirectory figures((fs::path(o.output_dir) / "figures").string(), OutputDirectory::Create::yes,
@@ -139,6 +147,7 @@ void add_study_command(CLI::App& app, StudyCommand& c) {
                 "simultaneous, staggered, or names such as all-at-once, seq-1-2-3")
       ->option_text("NAME,...")
       ->allow_extra_args(false);
+  add_threads_option(*s, o.threads, "each running one strategy at a time");
 }
 
 }  // namespace jibsim::cli

@@ -16,7 +16,7 @@ namespace jibsim::cli {
 
 /// `jibsim study combinations [SCENARIO] [-o DIR] [--set k=v]... [--target-alpha A]
 /// [--target-beta B] [--target-u3 U] [--target-time T] [--ramp R] [--open-ramp R]
-/// [--settle S] [--stagger D]... [--strategies NAME,...]`
+/// [--settle S] [--stagger D]... [--strategies NAME,...] [--threads T]`
 struct StudyOptions : ScenarioCommand {
   /// the target pose; NaN: from the all-at-once motion at target_time [rad, rad, m]
   double target_alpha = std::numeric_limits<double>::quiet_NaN();
@@ -28,6 +28,7 @@ struct StudyOptions : ScenarioCommand {
   double settle = kSettleTime;  ///< [s]
   std::vector<double> stagger{0.25, 0.5};  ///< [s]
   std::vector<std::string> strategies;     ///< empty: all
+  int threads = 0;                         ///< 0: one per hardware thread
 };
 int study_command(const StudyOptions& options);
 

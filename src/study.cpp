@@ -6,7 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <map>
+#include <mutex>
 
 #include <fmt/format.h>
 #include <fmt/ranges.h>
@@ -15,6 +15,7 @@
 #include "jibsim/linkage.hpp"
 #include "jibsim/measures.hpp"
 #include "jibsim/target_move.hpp"
+#include "thread_pool.hpp"
 
 namespace jibsim::study {
 
@@ -66,11 +67,6 @@ double on_grid(double t, double dt) {
   const double k = std::round(t / dt);
   const double grid = k * dt;
   return std::abs(t - grid) <= kGridSnap * std::max(1.0, std::abs(t)) ? grid : t;
-}
-
-// the cache key: a run is known by its valves' opening times
-std::string cache_key(const std::array<double, 3>& open_time) {
-  return fmt::format("{:.17g}|{:.17g}|{:.17g}", open_time[0], open_time[1], open_time[2]);
 }
 
 }  // namespace
@@ -288,12 +284,11 @@ void set_no_cycle(Measures& m) {
     m.set_absent(n, "the strategy did not close every valve it opened");
 }
 
-// a study in progress: the base, the target, and the close times of runs already made
+// one strategy in progress: the base, the options and the target
 struct Runner {
   const Scenario& base;
   const Options& o;
   TargetPose target;
-  std::map<std::string, std::array<double, 3>> closes;  // open times -> close times
 
   Scenario scenario(const std::array<double, 3>& open_time, double t_end) const {
     Scenario s = strategy_scenario(base, target, open_time, o.open_ramp, o.close_ramp, t_end);
@@ -337,17 +332,15 @@ struct Runner {
     return opened;
   }
 
-  // when the last valve of an opened stage has shut, from an earlier run with the same
-  // openings or from new runs with longer and longer horizons; NaN when it does not
+  // when the last valve of an opened stage has shut, from runs with longer and longer
+  // horizons; NaN when it does not
   double stage_end(const OpenedStage& opened, double t_stage, StrategyResult& out, LastRun& last) {
     auto end_of = [&](const std::array<double, 3>& c) {
       double t = t_stage;
       for (int i : opened.moving) t = std::isfinite(t) && std::isfinite(c[i]) ? std::max(t, c[i]) : kNaN;
       return t;
     };
-    const std::string key = cache_key(out.open_time);
     double t_next = kNaN;
-    if (auto it = closes.find(key); it != closes.end()) t_next = end_of(it->second);
     double horizon = opened.horizon;
     for (int attempt = 0; attempt < kHorizonAttempts && !std::isfinite(t_next); ++attempt, horizon *= 2.0) {
       last.scenario = scenario(out.open_time, t_stage + horizon);
@@ -355,7 +348,6 @@ struct Runner {
       ++out.runs;
       const std::array<double, 3> c = read_closes(last.result, out.open_time);
       t_next = end_of(c);
-      if (std::isfinite(t_next)) closes[key] = c;
       if (!last.result.status.ok()) break;
     }
     return t_next;
@@ -383,7 +375,6 @@ struct Runner {
     out.all_closed = last.result.status.ok();
     for (int i = 0; i < 3; ++i)
       if (std::isfinite(out.open_time[i]) && !std::isfinite(out.close_time[i])) out.all_closed = false;
-    if (out.all_closed) closes[cache_key(out.open_time)] = out.close_time;
     if (!last.result.status.ok())
       out.note = fmt::format("the run ended at t = {:.4g} s: {}", last.result.status.t, last.result.status.message);
     reduce(last.scenario, last.result, target, o.close_ramp, out);
@@ -432,14 +423,30 @@ StudyResult run_study(const Scenario& base, const Options& o) {
   res.u2_target = cylinder2_kinematics(base.crane.linkage, res.target.beta - res.target.alpha).U2;
 
   // the selected strategies, in the standard order
-  Runner runner{base, o, res.target, {}};
-  for (const Strategy& st : standard_strategies(o.stagger_delays)) {
-    const bool wanted = o.strategies.empty() ||
-                        std::find_if(o.strategies.begin(), o.strategies.end(), [&](const std::string& n) {
-                          return n == st.name || n == to_string(st.kind);
-                        }) != o.strategies.end();
-    if (wanted) res.rows.push_back(runner.run(st));
-  }
+  std::vector<Strategy> wanted;
+  for (const Strategy& st : standard_strategies(o.stagger_delays))
+    if (o.strategies.empty() ||
+        std::find_if(o.strategies.begin(), o.strategies.end(), [&](const std::string& n) {
+          return n == st.name || n == to_string(st.kind);
+        }) != o.strategies.end())
+      wanted.push_back(st);
+
+  // one strategy per job, each with a runner of its own: no run depends on which
+  // strategies another thread ran before, so the rows are the same for any thread count
+  res.rows.resize(wanted.size());
+  std::mutex progress_mutex;
+  std::size_t done = 0;
+  run_jobs(
+      wanted.size(), worker_threads(o.threads, wanted.size()),
+      [&](std::size_t k) {
+        Runner runner{base, o, res.target};
+        res.rows[k] = runner.run(wanted[k]);
+        const std::lock_guard<std::mutex> lock(progress_mutex);
+        ++done;
+        if (o.progress) o.progress(done, wanted.size());
+      },
+      [&] { return !(o.stop_flag && *o.stop_flag); });
+  if (done < wanted.size()) throw Interrupted("the study stopped between two strategies");
   return res;
 }
 

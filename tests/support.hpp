@@ -73,9 +73,13 @@ class DirectoryTest : public ::testing::Test {
   /// Runs `ENV JIBSIM_BINARY ARGS` through /bin/sh (ARGS quoted for it), stdout
   /// and stderr to dir_/stdout.txt and dir_/stderr.txt.
   Outcome jibsim(const std::string& args, const std::string& env = "") const {
+    return shell(env + (env.empty() ? "" : " ") + quoted(JIBSIM_BINARY) + " " + args);
+  }
+
+  /// Runs a /bin/sh command line, stdout and stderr to dir_/stdout.txt and dir_/stderr.txt.
+  Outcome shell(const std::string& command) const {
     const std::filesystem::path out = dir_ / "stdout.txt", err = dir_ / "stderr.txt";
-    const std::string cmd = env + (env.empty() ? "" : " ") + quoted(JIBSIM_BINARY) + " " + args + " >" +
-                            quoted(out.string()) + " 2>" + quoted(err.string());
+    const std::string cmd = command + " >" + quoted(out.string()) + " 2>" + quoted(err.string());
     return outcome_of(std::system(cmd.c_str()), out, err);
   }
 

@@ -173,6 +173,56 @@ TEST(Study, BadOptionsAndUnreachableTargetsAreRefused) {
 }
 
 // the tool in a fresh directory: exit code, files
+// every row of two studies, bit for bit (NaN equal to NaN)
+void expect_same_rows(const study::StudyResult& a, const study::StudyResult& b) {
+  ASSERT_EQ(a.rows.size(), b.rows.size());
+  const auto same = [](double x, double y) { return (std::isnan(x) && std::isnan(y)) || x == y; };
+  for (std::size_t k = 0; k < a.rows.size(); ++k) {
+    const study::StrategyResult &x = a.rows[k], &y = b.rows[k];
+    ASSERT_EQ(x.strategy.name, y.strategy.name);
+    EXPECT_EQ(x.status.reason, y.status.reason) << x.strategy.name;
+    EXPECT_EQ(x.runs, y.runs) << x.strategy.name;
+    EXPECT_EQ(x.note, y.note) << x.strategy.name;
+    for (int i = 0; i < 3; ++i) {
+      EXPECT_TRUE(same(x.open_time[i], y.open_time[i])) << x.strategy.name;
+      EXPECT_TRUE(same(x.close_time[i], y.close_time[i])) << x.strategy.name;
+    }
+    for (std::size_t m = 0; m < measure_table().size(); ++m)
+      EXPECT_TRUE(same(x.measures.value(m), y.measures.value(m)))
+          << x.strategy.name << " " << measure_table()[m].name << ": " << x.measures.value(m) << " against "
+          << y.measures.value(m);
+  }
+}
+
+TEST(Study, TwoThreadsGiveTheRowsOfOneAndReportEachStrategyDone) {
+  // strategies whose stages repeat each other's runs (seq-2-1-3 starts as single-2)
+  study::Options o = short_study({"single", "seq-2-1-3", "pair"});
+  o.threads = 1;
+  const study::StudyResult one = study::run_study(Scenario{}, o);
+  std::vector<std::pair<std::size_t, std::size_t>> calls;
+  o.threads = 2;
+  o.progress = [&calls](std::size_t done, std::size_t total) { calls.emplace_back(done, total); };
+  const study::StudyResult two = study::run_study(Scenario{}, o);
+  ASSERT_EQ(one.rows.size(), 7u);
+  expect_same_rows(one, two);
+  // one call per strategy, the count rising by one, the total fixed
+  ASSERT_EQ(calls.size(), 7u);
+  for (std::size_t k = 0; k < calls.size(); ++k) {
+    EXPECT_EQ(calls[k].first, k + 1);
+    EXPECT_EQ(calls[k].second, 7u);
+  }
+}
+
+TEST(Study, ASetStopFlagEndsTheStudyWithInterrupted) {
+  study::Options o = short_study({"all-at-once", "single"});
+  volatile bool stop = true;
+  o.stop_flag = &stop;
+  for (int threads : {1, 2}) {
+    o.threads = threads;
+    EXPECT_THROW(study::run_study(Scenario{}, o), Interrupted) << threads << " threads";
+  }
+}
+
 class StudyCli : public test::DirectoryTest {
  protected:
   StudyCli() : DirectoryTest("jibsim_study_") {}
@@ -200,6 +250,23 @@ TEST_F(StudyCli, WritesTheTableTheJsonAndTheFigure) {
     EXPECT_EQ(e.path().filename().string().find(".tmp"), std::string::npos) << e.path();
     EXPECT_NE(e.path().filename().string().rfind(".study-figure", 0), 0u) << e.path();
   }
+}
+
+TEST_F(StudyCli, ShowsProgressOnATerminalOnly) {
+  // on a terminal (script(1) runs the command on a pseudo-terminal): the progress line
+  // up to the last strategy
+  const std::string cmd = test::quoted(JIBSIM_BINARY) + " study combinations -o " + test::quoted((dir_ / "a").string()) +
+                          " --target-time 1 --settle 0.5 --strategies single --threads 2";
+  test::Outcome r = shell("script -qec " + test::quoted(cmd) + " /dev/null");
+  ASSERT_EQ(r.code, 0) << r.out << r.err;
+  EXPECT_NE(r.out.find("study: ["), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("3/3 strategies"), std::string::npos) << r.out;
+  // not on a terminal: no progress line, the same table
+  r = jibsim("study combinations -o '" + (dir_ / "b").string() +
+             "' --target-time 1 --settle 0.5 --strategies single --threads 2");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(r.err.find("study:"), std::string::npos) << r.err;
+  EXPECT_EQ(test::read_text(dir_ / "a" / "study.csv"), test::read_text(dir_ / "b" / "study.csv"));
 }
 
 TEST_F(StudyCli, BadInputIsExitCodeThreeWithTheOptionsName) {

@@ -20,6 +20,8 @@
 #pragma once
 
 #include <array>
+#include <cstddef>
+#include <functional>
 #include <limits>
 #include <optional>
 #include <string>
@@ -57,6 +59,12 @@ struct Options {
   std::vector<std::string> strategies;
   /// Polled by every run; once true the study throws jibsim::Interrupted. nullptr: none.
   const volatile bool* stop_flag = nullptr;
+  /// Worker threads, each running one strategy at a time (0 or less: every hardware
+  /// thread). The strategies share nothing, so the result is the same for any count.
+  int threads = 0;
+  /// Called after each strategy with the strategies done and their total, one call at
+  /// a time, from the worker that finished it. May be empty.
+  std::function<void(std::size_t done, std::size_t total)> progress;
 };
 
 /// One valve of a stage: which cylinder (0, 1, 2), opened this long after the
@@ -105,7 +113,7 @@ struct StrategyResult {
   /// it opened.
   Measures measures;
   double t_end;               ///< end of the final run [s]
-  int runs = 0;               ///< simulations this strategy needed (cached stages not counted)
+  int runs = 0;               ///< simulations this strategy needed
 };
 
 struct StudyResult {
