@@ -30,19 +30,16 @@ install(TARGETS jibsim_python LIBRARY DESTINATION ${JIBSIM_PYTHON_INSTALL_DIR}
 install(FILES jibsim.pyi DESTINATION ${JIBSIM_PYTHON_INSTALL_DIR}
         COMPONENT python EXCLUDE_FROM_ALL)
 
-# the Python tests with the interpreter the module was built for
+# the Python tests with the interpreter the module was built for: python.jibsim (every
+# binding, test_jibsim.py) and python.examples (examples/python run as scripts, their
+# output checked; pandas, matplotlib)
 if(JIBSIM_BUILD_TESTS)
-  add_test(NAME python.jibsim
-    COMMAND ${Python_EXECUTABLE} -m unittest -v test_jibsim
-    WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/tests)
-  set_tests_properties(python.jibsim PROPERTIES
-    ENVIRONMENT "PYTHONPATH=${JIBSIM_PYTHON_DIR};JIBSIM_SOURCE_DIR=${CMAKE_SOURCE_DIR};JIBSIM_BINARY=$<TARGET_FILE:jibsim>"
-    TIMEOUT 300)
-  # examples/python run as scripts, their output checked (pandas, matplotlib)
-  add_test(NAME python.examples
-    COMMAND ${Python_EXECUTABLE} -m unittest -v test_examples
-    WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/tests)
-  set_tests_properties(python.examples PROPERTIES
-    ENVIRONMENT "PYTHONPATH=${JIBSIM_PYTHON_DIR};JIBSIM_SOURCE_DIR=${CMAKE_SOURCE_DIR}"
-    TIMEOUT 600)
+  foreach(suite jibsim examples)
+    add_test(NAME python.${suite}
+      COMMAND ${Python_EXECUTABLE} -m unittest -v test_${suite}
+      WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/tests)
+    set_tests_properties(python.${suite} PROPERTIES
+      ENVIRONMENT "PYTHONPATH=${JIBSIM_PYTHON_DIR};JIBSIM_SOURCE_DIR=${CMAKE_SOURCE_DIR};JIBSIM_BINARY=$<TARGET_FILE:jibsim>"
+      TIMEOUT 600)
+  endforeach()
 endif()
