@@ -1,6 +1,7 @@
 // calibrate_command.cpp - `jibsim calibrate`: find the valve flows qmax of one to
 // three cylinders that give target mean rates (the others keep their flows), and
-// print them with the lines to paste into a scenario file when it converged.
+// print them with the lines to paste into a scenario file when it converged; with
+// -o DIR also the calibrated scenario and the calibration as JSON.
 //
 // Each target belongs to one cylinder (jibsim::rate_cylinder): alpha_dot or u1_dot
 // to cylinder 1, beta_dot or u2_dot to cylinder 2, u3_dot to cylinder 3. The
@@ -8,15 +9,21 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include <fmt/format.h>
+#include <nlohmann/json.hpp>
 
 #include "commands.hpp"
 #include "console.hpp"
 #include "jibsim/calibrate.hpp"
+#include "io/file_set.hpp"
 #include "jibsim/error.hpp"
+#include "jibsim/io/scenario_toml.hpp"
+#include "output_directory.hpp"
 #include "progress.hpp"
 
 namespace jibsim::cli {
@@ -78,6 +85,33 @@ const char* unit_of(const std::string& rate) {
   return r ? r->unit : "";
 }
 
+// calibration.json: the request, each target with its achieved rate, and every
+// cylinder's flow (SI)
+nlohmann::json calibration_json(const Scenario& s, const CalibrationRequest& req, const CalibrationResult& r,
+                                const std::array<bool, 3>& calibrated) {
+  nlohmann::json targets = nlohmann::json::array();
+  for (std::size_t k = 0; k < req.targets.size(); ++k) {
+    const RateTarget& t = req.targets[k];
+    const double achieved = r.achieved.at(k);
+    targets.push_back({{"rate", t.rate},
+                       {"unit", unit_of(t.rate)},
+                       {"cylinder", rate_cylinder(t.rate) + 1},
+                       {"target", t.value},
+                       {"achieved", achieved},
+                       {"relative_error", (achieved - t.value) / t.value}});
+  }
+  nlohmann::json cylinders = nlohmann::json::array();
+  for (std::size_t k = 0; k < 3; ++k)
+    cylinders.push_back({{"cylinder", k + 1}, {"qmax_m3_per_s", r.qmax[k]}, {"calibrated", calibrated[k]}});
+  return {{"scenario", s.name},
+          {"window_s", {req.window_start, req.window_end}},
+          {"converged", r.converged},
+          {"iterations", r.iterations},
+          {"simulations", r.simulations},
+          {"targets", targets},
+          {"cylinders", cylinders}};
+}
+
 }  // namespace
 
 int calibrate_command(const CalibrateOptions& options) {
@@ -86,6 +120,8 @@ int calibrate_command(const CalibrateOptions& options) {
   CalibrationRequest req;
   if (!options.targets.empty()) req.targets = parse_targets(options.targets);
   parse_window(options.window, req);
+  std::optional<OutputDirectory> out;  // checked and locked before the search
+  if (!options.output_dir.empty()) out.emplace(options.output_dir);
 
   // the search, with a progress line on a terminal (the number of runs is not known
   // ahead: Newton's iterations and their step halvings)
@@ -122,11 +158,24 @@ int calibrate_command(const CalibrateOptions& options) {
     fmt::print("  cylinder{}   {:>24.17g}  {:>10.4f}{}\n", k + 1, result.qmax[k],
                result.qmax[k] * kLitresPerMinute, calibrated[k] ? "" : "  (kept: no target)");
 
-  // not converged: the flows are no answer, and nothing is offered to paste
+  // not converged: the flows are no answer, and nothing is offered to paste or written
   if (!result.converged) {
     print_stderr("jibsim: calibration did not converge: {}; the flows above are the last iterate, "
-                 "not a calibration\n", result.message);
+                 "not a calibration{}\n", result.message, out ? "; nothing written" : "");
     return kExitEndedEarly;
+  }
+
+  // the calibrated scenario and the calibration, as one set
+  if (out) {
+    Scenario calibrated_scenario = scenario;
+    for (std::size_t k = 0; k < 3; ++k) calibrated_scenario.crane.cylinders[k].qmax = result.qmax[k];
+    const std::filesystem::path dir(options.output_dir);
+    io::write_files_atomically({
+        {(dir / "calibrated.toml").string(), io::to_toml(calibrated_scenario)},
+        {(dir / "calibration.json").string(), calibration_json(scenario, req, result, calibrated).dump(2) + "\n"},
+    });
+    fmt::print("\nwrote {0}/calibrated.toml (the scenario with these flows) and {0}/calibration.json\n",
+               options.output_dir);
   }
 
   // the lines for the scenario file: the calibrated cylinders only

@@ -58,6 +58,9 @@ int run_command(const RunOptions& options);
 struct CalibrateOptions : ScenarioInput {
   std::vector<std::string> targets;  ///< "NAME=VALUE"; empty: the paper's rates
   std::string window = "0.2:0.4";    ///< "START:END" [s]
+  /// -o DIR: also write DIR/calibrated.toml and DIR/calibration.json when it
+  /// converges; empty: print only
+  std::string output_dir;
 };
 int calibrate_command(const CalibrateOptions& options);
 

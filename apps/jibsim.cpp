@@ -178,6 +178,10 @@ int main(int argc, char** argv) {
   cal_app->add_option("--window", cal.window, "Averaging window [s]")
       ->option_text("A:B [0.2:0.4]")
       ->check(CLI::Validator(check_window, "A:B", "window"));
+  cal_app->add_option("-o,--output", cal.output_dir,
+                      "Also write DIR/calibrated.toml (the scenario with the calibrated flows)\n"
+                      "and DIR/calibration.json when it converges; without it, print only")
+      ->option_text("DIR");
 
   NewOptions new_file;
   CLI::App* new_app = app.add_subcommand(

@@ -17,8 +17,10 @@
 #include <string>
 #include <thread>
 
+#include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
+#include "jibsim/scenario.hpp"
 #include "support.hpp"
 
 namespace fs = std::filesystem;
@@ -256,10 +258,35 @@ TEST_F(Cli, CalibrateASubsetOfTheCylinders) {
   EXPECT_EQ(r.out.find("[cylinder2]"), std::string::npos) << r.out;
 }
 
+TEST_F(Cli, CalibrateWritesTheCalibratedScenarioThatNeedsNoFurtherIteration) {
+  const fs::path out = dir_ / "cal";
+  Outcome r = jibsim("calibrate --target alpha_dot=0.06 -o " + quoted(out.string()));
+  ASSERT_EQ(r.code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(read_text(out / "calibration.json"));
+  EXPECT_TRUE(j["converged"].get<bool>());
+  ASSERT_EQ(j["targets"].size(), 1u);
+  EXPECT_EQ(j["targets"][0]["rate"], "alpha_dot");
+  EXPECT_NEAR(j["targets"][0]["achieved"].get<double>(), 0.06, 1e-9);
+  // the printed flow is the file's, to every digit, and the other two are kept
+  const double q1 = j["cylinders"][0]["qmax_m3_per_s"].get<double>();
+  EXPECT_NE(r.out.find(fmt::format("qmax = {:.17g}", q1)), std::string::npos) << r.out;
+  EXPECT_FALSE(j["cylinders"][1]["calibrated"].get<bool>());
+  EXPECT_EQ(j["cylinders"][1]["qmax_m3_per_s"].get<double>(), jibsim::Scenario{}.crane.cylinders[1].qmax);
+  // calibrated.toml holds that flow: calibrating it again takes no iteration
+  r = jibsim("calibrate " + quoted((out / "calibrated.toml").string()) + " --target alpha_dot=0.06");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("converged after 0 iterations"), std::string::npos) << r.out;
+}
+
 TEST_F(Cli, CalibrateThatDoesNotConvergeOffersNothingToPaste) {
-  // the telescope's valve stays shut: no flow gives it a rate
-  const Outcome r = jibsim("calibrate --target u3_dot=0.058 --set 'cylinder3.spool=[[0.0, 0.0]]'");
+  // the telescope's valve stays shut: no flow gives it a rate; with -o nothing is written
+  const fs::path out = dir_ / "cal";
+  const Outcome r =
+      jibsim("calibrate --target u3_dot=0.058 --set 'cylinder3.spool=[[0.0, 0.0]]' -o " + quoted(out.string()));
   EXPECT_EQ(r.code, 4) << r.err;
+  EXPECT_FALSE(fs::exists(out / "calibration.json"));
+  EXPECT_FALSE(fs::exists(out / "calibrated.toml"));
+  EXPECT_NE(r.err.find("nothing written"), std::string::npos) << r.err;
   EXPECT_NE(r.out.find("NOT converged"), std::string::npos) << r.out;
   EXPECT_EQ(r.out.find("lines to paste"), std::string::npos) << r.out;
   EXPECT_EQ(r.out.find("qmax = "), std::string::npos) << r.out;
