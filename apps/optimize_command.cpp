@@ -30,6 +30,8 @@
 #include "io/file_set.hpp"
 #include "jibsim/io/problem_toml.hpp"
 #include "jibsim/io/scenario_toml.hpp"
+#include "jibsim/io/text.hpp"
+#include "jibsim/measures.hpp"
 #include "jibsim/io/optimize_output.hpp"
 #include "jibsim/optimize.hpp"
 
@@ -51,6 +53,20 @@ std::array<double, 3> parse_triple(const std::string& text, const char* option, 
     throw InputError(option, option + 2, text,
                      allow_single ? "expected one number or three, A:B:C" : "expected three numbers ALPHA:BETA:U3");
   return v;
+}
+
+// "A:G:U", three whole numbers: the grid of the design measures' load chart
+ChartGrid parse_chart_grid(const std::string& text) {
+  std::vector<std::string> parts;
+  std::stringstream in(text);
+  for (std::string p; std::getline(in, p, ':');) parts.push_back(p);
+  std::array<long, 3> n{};
+  bool ok = parts.size() == 3;
+  for (std::size_t k = 0; ok && k < 3; ++k) ok = io::parse_long(parts[k], n[k]) && n[k] >= 2 && n[k] <= 100000;
+  if (!ok)
+    throw InputError("optimize", "chart_grid", text,
+                     "expected three whole numbers from 2 to 100000, ALPHA:GAMMA:U3 points, e.g. 41:41:5");
+  return {int(n[0]), int(n[1]), int(n[2])};
 }
 
 // text inside a single-quoted gnuplot string
@@ -156,6 +172,7 @@ optimize::Options merged_options(const OptimizeOptions& o, io::Problem& file) {
   if (given("max_evals")) opt.max_evals = o.max_evals;
   if (given("max_time")) opt.max_time = o.max_time;
   if (given("xtol")) opt.xtol = o.xtol;
+  if (given("chart_grid")) opt.chart_grid = parse_chart_grid(o.chart_grid);
   opt.threads = o.threads;
   return opt;
 }
@@ -231,10 +248,21 @@ int optimize_command(const OptimizeOptions& o) {
   fmt::print("jibsim: optimize: {} - {}\n", optimize::to_string(r.status), r.message);
   fmt::print("objective {}: baseline {}, optimum {} ({} evaluations, {:.1f} s)\n", opt.objective.text,
              short_number(r.baseline.objective), short_number(r.best.objective), r.history.size(), r.wall_time_s);
-  fmt::print("residual_sway_amplitude {} rad -> {} rad, cycle_time {} s -> {} s\n",
-             short_number(r.baseline.measures.value("residual_sway_amplitude")),
-             short_number(r.best.measures.value("residual_sway_amplitude")),
-             short_number(r.baseline.measures.value("cycle_time")), short_number(r.best.measures.value("cycle_time")));
+  if (optimize::needs_run(opt))
+    fmt::print("residual_sway_amplitude {} rad -> {} rad, cycle_time {} s -> {} s\n",
+               short_number(r.baseline.measures.value("residual_sway_amplitude")),
+               short_number(r.best.measures.value("residual_sway_amplitude")),
+               short_number(r.baseline.measures.value("cycle_time")), short_number(r.best.measures.value("cycle_time")));
+  // the design measures and the design variables, baseline -> optimum
+  if (optimize::needs_chart(opt))
+    for (const MeasureInfo& m : measure_table())
+      if (m.needs == MeasureNeeds::chart)
+        fmt::print("{} {} {} -> {} {}\n", m.name, short_number(r.baseline.measures.value(m.name)), m.unit,
+                   short_number(r.best.measures.value(m.name)), m.unit);
+  for (std::size_t k = 0; k < r.variables.size() && k < r.best.x.size(); ++k)
+    if (!r.variables[k].timing())
+      fmt::print("{} {} -> {}\n", r.variables[k].key, short_number(optimize::design_value(r.baseline_scenario, r.variables[k].key)),
+                 short_number(r.best.x[k]));
   fmt::print("wrote {}\n", o.output_dir);
 
   if (r.status == optimize::Status::interrupted) return StopSignals::exit_code();
@@ -264,9 +292,11 @@ void add_optimize_command(CLI::App& app, OptimizeCommand& c) {
       ->option_text("FILE");
   a->add_option("--vary", o.vary,
                 "A decision variable within bounds, optionally with the initial value of\n"
-                "start 0; PARAM: start, open_ramp, close_ramp [s], level (0-1], close_shift\n"
-                "[rad or m]; repeatable, e.g. --vary cylinder1.start=0:2")
-      ->option_text("cylinderN.PARAM=LO:HI[:X0]")
+                "start 0: a valve's PARAM: start, open_ramp, close_ramp [s], level (0-1],\n"
+                "close_shift [rad or m]; or a number of [crane], [linkage], [cylinderN]\n"
+                "within its plausible range (SI); repeatable, e.g. --vary cylinder1.start=0:2\n"
+                "--vary linkage.OB=0.4:0.6")
+      ->option_text("cylinderN.PARAM|KEY=LO:HI[:X0]")
       ->allow_extra_args(false);
   a->add_option("--fix", o.fix, "A parameter held at a value other than the paper's, e.g. cylinder3.level=0.8")
       ->option_text("cylinderN.PARAM=VALUE")
@@ -275,7 +305,10 @@ void add_optimize_command(CLI::App& app, OptimizeCommand& c) {
                 "A measure or a weighted sum W*NAME+W*NAME (docs/MEASURES.md, SI):\n"
                 "residual_sway_amplitude, residual_sway_peak, largest_sway [rad], cycle_time [s],\n"
                 "largest_peak_pressure, peak_pressure[1-3] [Pa], largest_dynamic_coefficient,\n"
-                "dynamic_coefficient[1-3] [-], final_alpha, final_beta [rad], final_u3 [m]")
+                "dynamic_coefficient[1-3] [-], final_alpha, final_beta [rad], final_u3 [m];\n"
+                "design measures of the load chart: working_range_peak_pressure [Pa],\n"
+                "full_outreach_capacity [kg], maximised by a negative weight (the objective\n"
+                "is minimised), e.g. -1e-3*full_outreach_capacity")
       ->option_text("EXPR [residual_sway_amplitude]");
   a->add_option("--method", o.method,
                 "cobyla (default), bobyqa, neldermead, sbplx (local); isres, direct, crs (global)")
@@ -295,6 +328,9 @@ void add_optimize_command(CLI::App& app, OptimizeCommand& c) {
   a->add_option("--max-evals", o.max_evals, "Simulations over all starts, split evenly")->option_text("N [400]");
   a->add_option("--max-time", o.max_time, "Wall-time budget [s]")->option_text("T [none]");
   a->add_option("--xtol", o.xtol, "Stop a start when its step is below XTOL times the box width")->option_text("X [1e-4]");
+  a->add_option("--chart-grid", o.chart_grid,
+                "Points of the load chart of the design measures in alpha, gamma, u3")
+      ->option_text("A:G:U [41:41:5]");
   a->add_flag("--report", o.report, "Also draw DIR/sway.svg and DIR/sway.png with gnuplot");
 
   // which options of the problem were given; the variables come from --vary or the file

@@ -34,6 +34,7 @@ struct OptimizeOptions : ScenarioCommand {  ///< scenario_path empty: the proble
   std::uint64_t seed = 0;
   long max_evals = 400;
   double max_time = 0.0, xtol = 1e-4;
+  std::string chart_grid;      ///< "A:G:U" points of the design measures' load chart
   bool report = false;
 };
 

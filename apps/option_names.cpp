@@ -15,7 +15,7 @@ struct OptionName {
 };
 
 // every option a library call refuses by key, with the flag that sets it
-constexpr std::array<OptionName, 29> kOptionNames{{
+constexpr std::array<OptionName, 30> kOptionNames{{
     {"optimize", "vary", "--vary"},
     {"optimize", "fix", "--fix"},
     {"optimize", "objective", "--objective"},
@@ -31,6 +31,7 @@ constexpr std::array<OptionName, 29> kOptionNames{{
     {"optimize", "max_evals", "--max-evals"},
     {"optimize", "max_time", "--max-time"},
     {"optimize", "xtol", "--xtol"},
+    {"optimize", "chart_grid", "--chart-grid"},
     {"sweep", "grid", "--grid"},
     {"sweep", "random", "--random"},
     {"sweep", "samples", "--samples"},

@@ -20,6 +20,9 @@
 //                  of 72 sectors)
 //   MoveFactor     the standard move's dynamic factor of the paper's case (the
 //                  iteration m <- static / k(m), a 10 s run each)
+//   DesignObjective  one evaluation of `jibsim optimize` for a design objective:
+//                  linkage.OB set in the paper's crane (io::with_numbers, validate), its
+//                  default load chart and full_outreach_capacity, no run
 // Counters: steps, rhs_evals and jac_evals per run, sim_s_per_wall_s (simulated
 // seconds per wall second), allocs_per_rhs / allocs_per_run (operator new calls,
 // counted by the replaced global operator new below; C allocations inside
@@ -37,6 +40,7 @@
 #include "evaluate.hpp"
 #include "jibsim/charts.hpp"
 #include "jibsim/io/scenario_toml.hpp"
+#include "jibsim/optimize.hpp"
 #include "jibsim/simulate.hpp"
 #include "jibsim/simulator.hpp"
 #include "jibsim/sweep.hpp"
@@ -309,6 +313,23 @@ void BM_MoveFactor(benchmark::State& state) {
   state.counters["runs"] = runs;
 }
 BENCHMARK(BM_MoveFactor)->Unit(benchmark::kMillisecond);
+
+// one design-objective candidate of the optimiser: the crane with OB set, its chart's measure
+void BM_DesignObjective(benchmark::State& state) {
+  const Scenario base = paper_scenario();
+  optimize::Options o;
+  o.variables.push_back(optimize::parse_variable("linkage.OB=0.4:0.6"));
+  o.objective = optimize::parse_objective("-1e-3*full_outreach_capacity");
+  const optimize::TargetPose target{base.initial.alpha, base.initial.beta, base.initial.u3};
+  double objective = 0.0;
+  for (auto _ : state) {
+    const Scenario s = optimize::design_scenario(base, o, {0.55});
+    objective = optimize::evaluate(s, target, o).objective;
+    benchmark::DoNotOptimize(objective);
+  }
+  state.counters["objective"] = objective;
+}
+BENCHMARK(BM_DesignObjective)->Unit(benchmark::kMillisecond);
 
 
 }  // namespace

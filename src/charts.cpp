@@ -165,6 +165,7 @@ PoseCapacity pose_capacity(const Scenario& s, double alpha, double beta, double 
 
   // the largest m4 >= 0 with |a_i + b_i m4| <= limit_i for every cylinder
   const HoldingPressures h = holding_pressures(s, alpha, beta, u3);
+  c.holding = h;
   double m = std::numeric_limits<double>::infinity();
   c.limiting = -1;
   for (int i = 0; i < 3; ++i) {

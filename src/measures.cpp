@@ -8,6 +8,7 @@
 #include <unordered_map>
 
 #include "evaluate.hpp"
+#include "jibsim/charts.hpp"
 #include "jibsim/control_laws.hpp"
 #include "jibsim/loads.hpp"
 
@@ -130,6 +131,18 @@ std::vector<MeasureInfo> build_table() {
   per_cylinder("mean_p", "Pa", "mean p_i over the paper's window", kAll, N::states);
   per_cylinder("start_pressure", "Pa", "p_i at the first sample (t = 0, the jump to Pn of (23))", kNotInStudy,
                N::states);
+
+  // the design measures of the load chart (docs/CHARTS.md §4), the optimiser's only
+  t.insert(t.end(), {
+      {"full_outreach_capacity", "kg",
+       "load chart's rated capacity at its largest outreach: the largest capacity of the grid poses that reach "
+       "farthest (docs/CHARTS.md §4; the chart, not a run)",
+       kInOptimize, N::chart},
+      {"working_range_peak_pressure", "Pa",
+       "largest holding |p_i| over the load chart's grid poses and the cylinders with the scenario's cargo mass m4 "
+       "(docs/CHARTS.md §3; the chart, not a run)",
+       kInOptimize, N::chart},
+  });
 
   // the optimiser's objective terms and comparison rows
   for (MeasureInfo& i : t)
@@ -401,6 +414,24 @@ double window_rate(const std::vector<Sample>& samples, double (*position)(const 
 // ---------------------------------------------------------------------------------------
 // the set of one run
 
+double full_outreach_capacity(const LoadChart& chart) {
+  // the farthest reach, then the largest capacity among the poses at it
+  double reach = -std::numeric_limits<double>::infinity(), capacity = kNaN;
+  for (const PoseCapacity& p : chart.poses)
+    if (p.outreach > reach || (p.outreach == reach && p.capacity > capacity)) reach = p.outreach, capacity = p.capacity;
+  return capacity;
+}
+
+double working_range_peak_pressure(const LoadChart& chart, double mass) {
+  double peak = kNaN;
+  for (const PoseCapacity& p : chart.poses)
+    for (int i = 0; i < 3; ++i) {
+      const double pi = std::abs(p.holding.empty[i] + p.holding.per_kg[i] * mass);
+      if (!(pi <= peak)) peak = pi;
+    }
+  return peak;
+}
+
 Measures::Measures() : values_(measure_table().size(), kNaN), reasons_(measure_table().size(), "not set") {}
 
 void Measures::set(std::string_view name, double value, std::string_view reason_if_nan) {
@@ -530,6 +561,10 @@ Measures measure_run(const Scenario& s, const SimulationResult& r, const Measure
   } else {
     for (const char* n : energy_names) out.set_absent(n, req.not_computed);
   }
+
+  // the design measures belong to the load chart, not to a run
+  for (const MeasureInfo& i : measure_table())
+    if (i.needs == MeasureNeeds::chart) out.set_absent(i.name, "a design measure of the load chart, not of a run");
 
   // where the cargo went (states: every sample)
   if (!v.empty()) {

@@ -1,5 +1,6 @@
 // optimize_check.cpp - the options of an optimisation checked before any run:
-// variables given once, budgets and tolerances in range, and a
+// variables given once, budgets and tolerances in range, a design objective with
+// something to vary that changes it, and a
 // pressure limit above what holding the cargo at rest needs (see jibsim/optimize.hpp).
 #include "jibsim/optimize.hpp"
 
@@ -37,6 +38,26 @@ void check(const Scenario& base, const Options& o) {
     for (std::size_t b = a + 1; b < o.variables.size(); ++b)
       if (o.variables[a].name() == o.variables[b].name())
         throw InputError("optimize", "vary", o.variables[b].spec, o.variables[b].name() + " is given twice");
+  // a design measure changes with the crane only, and the chart reads no valve
+  if (needs_chart(o)) {
+    const auto design = std::find_if(o.variables.begin(), o.variables.end(), [](const Variable& v) { return !v.timing(); });
+    if (design == o.variables.end())
+      throw InputError("optimize", "objective", o.objective.text,
+                       "a design measure of the load chart does not change with the valve timings; vary a number of "
+                       "[crane], [linkage] or [cylinderN] too, e.g. linkage.OB=0.4:0.6");
+    if (!needs_run(o))
+      for (const Variable& v : o.variables)
+        if (v.timing())
+          throw InputError("optimize", "vary", v.spec,
+                           fmt::format("{} does not change the load chart, and the objective {} reads nothing else",
+                                       v.name(), o.objective.text));
+    const int counts[3] = {o.chart_grid.alpha_points, o.chart_grid.gamma_points, o.chart_grid.u3_points};
+    for (int c : counts)
+      if (c < 2)
+        throw InputError("optimize", "chart_grid",
+                         fmt::format("{}:{}:{}", counts[0], counts[1], counts[2]),
+                         "a chart's grid needs at least 2 points in each of alpha, gamma and u3");
+  }
   if (o.starts < 1) throw InputError("optimize", "starts", fmt::format("{}", o.starts), "must be at least 1");
   if (o.max_evals < o.starts)
     throw InputError("optimize", "max_evals", fmt::format("{}", o.max_evals),

@@ -100,6 +100,9 @@ struct StartContext {
   TargetPose target;
   double t_end;
   int start;
+  /// the largest |objective| of a candidate that did not fail, from the baseline's on:
+  /// a failed candidate counts above it (objective_callback)
+  double worst;
   nlopt_opt opt = nullptr;
   std::vector<Evaluation> history;
   // shared between starts
@@ -120,7 +123,9 @@ const Evaluation& evaluate_at(StartContext& c, const double* x) {
     e.note = "interrupted";
   } else {
     try {
-      const Scenario s = timed_scenario(*c.base, c.target, timings_at(*c.options, xv), c.t_end);
+      // the candidate's crane (a geometry the checks refuse fails here), then its move
+      const Scenario design = design_scenario(*c.base, *c.options, xv);
+      const Scenario s = timed_scenario(design, c.target, timings_at(*c.options, xv), c.t_end);
       e = evaluate(s, c.target, *c.options);
     } catch (const InputError& err) {
       e.failed = true;
@@ -147,10 +152,15 @@ double objective_callback(unsigned n, const double* x, double* grad, void* data)
   (void)grad;  // derivative-free methods only
   StartContext& c = *static_cast<StartContext*>(data);
   const Evaluation& e = evaluate_at(c, x);
-  if (takes_constraints(c.options->method)) return e.objective;
+  // a failed candidate (no run, a refused geometry) counts kFailedObjective, or twice
+  // the largest |objective| seen when that is larger: worse than every candidate seen,
+  // whatever the objective's scale
+  if (!e.failed && std::isfinite(e.objective)) c.worst = std::max(c.worst, std::abs(e.objective));
+  const double objective = e.failed ? std::max(kFailedObjective, 2.0 * c.worst) : e.objective;
+  if (takes_constraints(c.options->method)) return objective;
   double penalty = 0.0;
   for (double g : e.constraints) penalty += std::max(g, 0.0);
-  return e.objective + kPenaltyWeight * penalty;
+  return objective + kPenaltyWeight * penalty;
 }
 
 void constraint_callback(unsigned m, double* result, unsigned n, const double* x, double* grad, void* data) {
@@ -209,10 +219,12 @@ StartResult run_start(StartContext& c, long max_evals, double seconds_left, cons
 
 namespace {
 
-// every variable at its lower and upper bounds must give a valid scenario
+// every valve variable at its lower and upper bounds must give a valid scenario (a
+// design variable's candidates are checked one by one: a refused one fails)
 void check_bounds_give_scenarios(const Scenario& base, const Options& o, const TargetPose& target) {
   for (const Variable& v : o.variables)
     for (double value : {v.lo, v.hi}) {
+      if (!v.timing()) continue;
       Timings t = o.fixed;
       field_of(t[v.cylinder], v.parameter) = value;
       try {
@@ -253,7 +265,7 @@ double automatic_t_end(const Options& o, const std::array<double, 3>& travel_tim
     ValveTiming worst = o.fixed[i];
     double level_lo = worst.level;
     for (const Variable& v : o.variables) {
-      if (v.cylinder != i) continue;
+      if (!v.timing() || v.cylinder != i) continue;
       if (v.parameter == Parameter::level) level_lo = v.lo;
       else if (v.parameter != Parameter::close_shift) field_of(worst, v.parameter) = v.hi;
     }
@@ -285,7 +297,8 @@ void run_starts(const Scenario& base, const Options& o, std::chrono::steady_cloc
   std::vector<StartContext> contexts(o.starts);
   std::vector<StartResult> results(o.starts);
   for (int s = 0; s < o.starts; ++s)
-    contexts[s] = {&base, &o, r.target, r.t_end, s, nullptr, {}, &mutex, &done, &best_so_far};
+    contexts[s] = {&base, &o, r.target, r.t_end, s, std::isfinite(r.baseline.objective) ? std::abs(r.baseline.objective) : 0.0,
+                   nullptr, {}, &mutex, &done, &best_so_far};
   auto run_one = [&](std::size_t s) {
     const long share = o.max_evals / o.starts + (static_cast<long>(s) < o.max_evals % o.starts ? 1 : 0);
     const double left = o.max_time - std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -361,7 +374,7 @@ Result run(const Scenario& base, const Options& o) {
   if (best) {
     r.best = *best;
     r.best_timings = timings_at(o, best->x);
-    r.best_scenario = timed_scenario(base, r.target, r.best_timings, r.t_end);
+    r.best_scenario = timed_scenario(design_scenario(base, o, best->x), r.target, r.best_timings, r.t_end);
     r.best_scenario.name = base.name + "-optimized";
   }
   set_status(o, best, r);

@@ -1,19 +1,23 @@
 // optimize_specs.cpp - the specs of an optimisation problem: decision variables
-// `cylinderN.PARAM=LO:HI[:X0]`, fixed values `cylinderN.PARAM=VALUE`, the parameter
-// table they are checked against, and the objective `w*measure+...`; also the
-// timings that the variables and fixed values give (see jibsim/optimize.hpp).
+// `cylinderN.PARAM=LO:HI[:X0]` or `KEY=LO:HI[:X0]` (a scenario key), fixed values
+// `cylinderN.PARAM=VALUE`, the parameter table and the plausible ranges they are
+// checked against, and the objective `w*measure+...`; also the timings and the
+// scenario that the variables and fixed values give (see jibsim/optimize.hpp).
 #include "jibsim/optimize.hpp"
 
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <limits>
 
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
 #include "jibsim/error.hpp"
+#include "jibsim/io/scenario_toml.hpp"
 #include "jibsim/io/text.hpp"
 #include "jibsim/measures.hpp"
+#include "jibsim/plausible_ranges.hpp"
 #include "optimize_parameters.hpp"
 
 namespace jibsim::optimize {
@@ -65,7 +69,11 @@ void parse_key(const std::string& key, const char* option, const std::string& sp
   if (dot == std::string::npos || head.size() != 9 || head.rfind("cylinder", 0) != 0 ||
       head[8] < '1' || head[8] > '3')
     throw InputError("optimize", option, spec,
-                     "expected cylinderN.PARAM with N = 1, 2 or 3, e.g. cylinder1.start");
+                     std::string(option) == "vary"
+                         ? "unknown parameter or key; expected cylinderN.PARAM with N = 1, 2 or 3 (e.g. cylinder1.start) or a "
+                           "number of [crane], [linkage] or [cylinderN] (e.g. linkage.OB)"
+                         : "expected cylinderN.PARAM with N = 1, 2 or 3, e.g. cylinder1.start (a scenario key is "
+                           "held with --set KEY=VALUE)");
   cylinder = head[8] - '1';
   const std::string param = key.substr(dot + 1);
   for (const ParameterInfo& i : parameter_infos())
@@ -74,7 +82,11 @@ void parse_key(const std::string& key, const char* option, const std::string& sp
       return;
     }
   throw InputError("optimize", option, spec,
-                   "unknown parameter; expected start, open_ramp, close_ramp, level or close_shift");
+                   std::string(option) == "vary"
+                       ? "unknown parameter or key; expected a valve's start, open_ramp, close_ramp, level or close_shift, or a "
+                         "number of [crane], [linkage] or [cylinderN] (e.g. linkage.OB)"
+                       : "unknown parameter; expected start, open_ramp, close_ramp, level or close_shift (a scenario "
+                         "key is held with --set KEY=VALUE)");
 }
 
 bool in_range(const ParameterInfo& i, double v) {
@@ -96,7 +108,7 @@ const char* to_string(Parameter p) {
 std::string parameter_name(int cylinder, Parameter p) {
   return fmt::format("cylinder{}.{}", cylinder + 1, to_string(p));
 }
-std::string Variable::name() const { return parameter_name(cylinder, parameter); }
+std::string Variable::name() const { return timing() ? parameter_name(cylinder, parameter) : key; }
 std::string Fixed::name() const { return parameter_name(cylinder, parameter); }
 
 namespace {
@@ -139,24 +151,80 @@ void check_range(const Spec& s, double value, const char* option, const std::str
 
 }  // namespace
 
+namespace {
+
+// the scenario keys a design variable may name: the numbers of [crane], [linkage] and
+// [cylinderN], one definition of them (io::numeric_keys), without the points of a list
+// and without a cylinder's close_at and close_ramp: every candidate's valve schedule is
+// the timings' (timed_scenario), and the valve parameter close_ramp has that name
+const std::vector<std::string>& design_keys() {
+  static const std::vector<std::string> keys = [] {
+    std::vector<std::string> out;
+    for (const std::string& k : io::numeric_keys()) {
+      const std::string table = k.substr(0, k.find('.')), field = k.substr(k.find('.') + 1);
+      const bool cylinder = table.rfind("cylinder", 0) == 0;
+      const bool timing = cylinder && (field == "close_at" || field == "close_ramp");
+      const bool design = table == "crane" || table == "linkage" || cylinder;
+      if (design && !timing && k.find('[') == std::string::npos) out.push_back(k);
+    }
+    return out;
+  }();
+  return keys;
+}
+
+bool is_design_key(const std::string& key) {
+  return std::find(design_keys().begin(), design_keys().end(), key) != design_keys().end();
+}
+
+// the bounds and X0 of a variable from LO:HI[:X0] (numbers already finite):
+// LO < HI, each bound accepted by `check_bound`, X0 (default the centre) within them;
+// throws InputError("optimize", "vary", spec, ...)
+template <class CheckBound>
+void set_bounds(Variable& v, const std::string& spec, const std::vector<double>& x, CheckBound check_bound) {
+  v.spec = spec;
+  v.lo = x[0];
+  v.hi = x[1];
+  v.has_x0 = x.size() == 3;
+  if (!(v.lo < v.hi)) throw InputError("optimize", "vary", spec, "the lower bound must be below the upper bound");
+  check_bound(v.lo);
+  check_bound(v.hi);
+  v.x0 = v.has_x0 ? x[2] : 0.5 * (v.lo + v.hi);
+  if (v.has_x0 && (v.x0 < v.lo || v.x0 > v.hi))
+    throw InputError("optimize", "vary", spec, "the initial value X0 must lie within LO:HI");
+}
+
+// `KEY=LO:HI[:X0]` of a scenario key, its bounds within the key's plausible range
+Variable parse_design_variable(const std::string& spec, const std::string& key) {
+  Variable v;
+  v.key = key;
+  const std::vector<std::string> parts = split(spec.substr(spec.find('=') + 1), ':');
+  std::vector<double> x;
+  bool ok = parts.size() == 2 || parts.size() == 3;
+  for (std::size_t k = 0; ok && k < parts.size(); ++k) ok = io::parse_double(parts[k], x.emplace_back());
+  if (!ok) throw InputError("optimize", "vary", spec, "bounds must be finite numbers LO:HI or LO:HI:X0, e.g. 0.4:0.6");
+  const PlausibleRange* r = plausible_range(key);
+  set_bounds(v, spec, x, [&](double b) {
+    if (r && (b < r->lo || b > r->hi))
+      throw InputError("optimize", "vary", spec,
+                       fmt::format("bounds outside the plausible range [{}, {}] {} of {} ({})", bound_text(r->lo),
+                                   bound_text(r->hi), r->unit, key, r->why));
+  });
+  return v;
+}
+
+}  // namespace
+
 Variable parse_variable(const std::string& spec) {
+  const std::size_t eq = spec.find('=');
+  if (eq != std::string::npos && is_design_key(io::trim(spec.substr(0, eq))))
+    return parse_design_variable(spec, io::trim(spec.substr(0, eq)));
   const SpecForm form{"vary", "expected cylinderN.PARAM=LO:HI, e.g. cylinder1.start=0:2", 2, 3,
                       "bounds must be finite numbers LO:HI or LO:HI:X0, e.g. 0:2 or 0:2:0.5"};
   const Spec s = parse_spec(spec, form);
   Variable v;
-  v.spec = spec;
   v.cylinder = s.cylinder;
   v.parameter = s.info->parameter;
-  v.lo = s.numbers[0];
-  v.hi = s.numbers[1];
-  v.has_x0 = s.numbers.size() == 3;
-  if (!(v.lo < v.hi))
-    throw InputError("optimize", "vary", spec, "the lower bound must be below the upper bound");
-  check_range(s, v.lo, "vary", spec, "bounds ");
-  check_range(s, v.hi, "vary", spec, "bounds ");
-  v.x0 = v.has_x0 ? s.numbers[2] : 0.5 * (v.lo + v.hi);
-  if (v.has_x0 && (v.x0 < v.lo || v.x0 > v.hi))
-    throw InputError("optimize", "vary", spec, "the initial value X0 must lie within LO:HI");
+  set_bounds(v, spec, s.numbers, [&](double b) { check_range(s, b, "vary", spec, "bounds "); });
   return v;
 }
 
@@ -169,6 +237,8 @@ Fixed parse_fixed(const std::string& spec) {
 }
 
 void apply_fixed(const Fixed& f, Timings& timings) { field_of(timings[f.cylinder], f.parameter) = f.value; }
+
+bool maximised(std::string_view measure) { return measure == "full_outreach_capacity"; }
 
 const std::vector<std::string>& measure_names() {
   // the optimiser's part of measures.hpp's vocabulary (docs/MEASURES.md), values in SI
@@ -188,7 +258,8 @@ Objective parse_objective(const std::string& text) {
   for (char c : text)
     if (c != ' ' && c != '\t') compact += c;
   if (compact.empty()) throw InputError("optimize", "objective", text, "empty objective");
-  // terms are split at '+' signs that do not belong to a number's exponent
+  // terms are split at '+' and '-' signs that do not belong to a number's exponent; a
+  // '-' starts the next term's weight (a - 2*b is a + -2*b)
   std::vector<std::string> pieces;
   std::string piece;
   for (std::size_t k = 0; k < compact.size(); ++k) {
@@ -198,6 +269,9 @@ Objective parse_objective(const std::string& text) {
     if (c == '+' && !exponent_sign) {
       pieces.push_back(piece);
       piece.clear();
+    } else if (c == '-' && !exponent_sign && !piece.empty()) {
+      pieces.push_back(piece);
+      piece = "-";
     } else {
       piece += c;
     }
@@ -207,7 +281,17 @@ Objective parse_objective(const std::string& text) {
     Term t;
     const std::size_t star = p.find('*');
     t.name = star == std::string::npos ? p : p.substr(star + 1);
-    if (star != std::string::npos && (!io::parse_double(p.substr(0, star), t.weight) || t.weight < 0.0))
+    if (star == std::string::npos && !t.name.empty() && t.name[0] == '-') t.name.erase(0, 1), t.weight = -1.0;
+    if (star != std::string::npos && !io::parse_double(p.substr(0, star), t.weight))
+      throw InputError("optimize", "objective", text,
+                       "the weight of " + p + " must be a finite number, as in 0.1*cycle_time");
+    // the objective is minimised: a measure better when larger takes a negative weight
+    if (maximised(t.name) && !(t.weight < 0.0))
+      throw InputError("optimize", "objective", text,
+                       fmt::format("{} is maximised: give it a negative weight (the objective is minimised), "
+                                   "as in -1e-3*{}",
+                                   t.name, t.name));
+    if (!maximised(t.name) && t.weight < 0.0)
       throw InputError("optimize", "objective", text,
                        "the weight of " + p + " must be a finite number >= 0, as in 0.1*cycle_time");
     // the names before the one vocabulary, refused with the name that replaced them
@@ -237,7 +321,7 @@ std::vector<Fixed> fixed_values(const Options& o) {
       ValveTiming given = o.fixed[i], baseline;
       const double value = field_of(given, info.parameter);
       const bool varied = std::any_of(o.variables.begin(), o.variables.end(), [&](const Variable& v) {
-        return v.cylinder == i && v.parameter == info.parameter;
+        return v.timing() && v.cylinder == i && v.parameter == info.parameter;
       });
       if (!varied && value != field_of(baseline, info.parameter))
         out.push_back({i, info.parameter, value, fmt::format("{}={}", parameter_name(i, info.parameter), value)});
@@ -248,7 +332,33 @@ std::vector<Fixed> fixed_values(const Options& o) {
 Timings timings_at(const Options& o, const std::vector<double>& x) {
   Timings t = o.fixed;
   for (std::size_t j = 0; j < o.variables.size(); ++j)
-    field_of(t[o.variables[j].cylinder], o.variables[j].parameter) = x[j];
+    if (o.variables[j].timing()) field_of(t[o.variables[j].cylinder], o.variables[j].parameter) = x[j];
   return t;
+}
+
+Scenario design_scenario(const Scenario& base, const Options& o, const std::vector<double>& x) {
+  std::vector<std::pair<std::string, double>> values;
+  for (std::size_t j = 0; j < o.variables.size(); ++j)
+    if (!o.variables[j].timing()) values.emplace_back(o.variables[j].key, x[j]);
+  return values.empty() ? base : io::with_numbers(base, values, "optimize");
+}
+
+double design_value(const Scenario& s, const std::string& key) {
+  double value = std::numeric_limits<double>::quiet_NaN();
+  io::for_each_number(s, [&](const std::string& k, double v) {
+    if (k == key) value = v;
+  });
+  return value;
+}
+
+bool needs_chart(const Options& o) {
+  return std::any_of(o.objective.terms.begin(), o.objective.terms.end(),
+                     [](const Term& t) { return measure_table()[t.measure].needs == MeasureNeeds::chart; });
+}
+
+bool needs_run(const Options& o) {
+  return o.max_pressure > 0.0 ||
+         std::any_of(o.objective.terms.begin(), o.objective.terms.end(),
+                     [](const Term& t) { return measure_table()[t.measure].needs != MeasureNeeds::chart; });
 }
 }  // namespace jibsim::optimize

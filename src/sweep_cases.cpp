@@ -60,6 +60,8 @@ void check(const Definition& d) {
   for (const std::string& name : d.measures) {
     if (measure_index(name) < 0)
       throw InputError("sweep", "measures", name, "not a measure (docs/MEASURES.md lists them, e.g. cycle_time)");
+    if (!(measure_table()[measure_index(name)].outputs & kInSweep))
+      throw InputError("sweep", "measures", name, "a design measure of the load chart, not of a run (jibsim optimize)");
     if (!chosen.insert(name).second) throw InputError("sweep", "measures", name, "the measure is chosen twice");
   }
 

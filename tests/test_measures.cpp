@@ -345,7 +345,8 @@ TEST(Measures, TheTableNamesEveryMeasureOnceWithAUnitAndADefinition) {
     EXPECT_FALSE(i.unit.empty()) << i.name;
     EXPECT_FALSE(i.definition.empty()) << i.name;
     EXPECT_EQ(i.name.find_first_of("[], "), std::string::npos) << i.name;
-    EXPECT_TRUE(i.outputs & kInSummary) << i.name;
+    // every run measure is in summary.json; the design measures are the load chart's
+    EXPECT_TRUE((i.outputs & kInSummary) || i.needs == MeasureNeeds::chart) << i.name;
   }
   // a fresh set knows every name and says each is not yet set
   const Measures m;

@@ -184,8 +184,12 @@ TEST(Optimize, ObjectivesParseAsWeightedSums) {
   // a term is the measure's index in the one table, found once
   for (const Term& t : o.terms) EXPECT_EQ(measure_table()[t.measure].name, t.name);
   // every measure the optimiser's outputs carry is an objective term
+  // (a maximised one with a negative weight, and only so)
   for (const MeasureInfo& m : measure_table())
-    if (m.outputs & kInOptimize) EXPECT_NO_THROW(parse_objective(m.name)) << m.name;
+    if (m.outputs & kInOptimize) EXPECT_NO_THROW(parse_objective((maximised(m.name) ? "-" : "") + m.name)) << m.name;
+  expect_input_error([] { parse_objective("full_outreach_capacity"); }, "objective", "negative weight");
+  EXPECT_DOUBLE_EQ(parse_objective("cycle_time-2e-3*full_outreach_capacity").terms[1].weight, -2e-3);
+  EXPECT_DOUBLE_EQ(parse_objective("-full_outreach_capacity").terms[0].weight, -1.0);
   // the names before the one vocabulary are refused with the new one
   expect_input_error([] { parse_objective("residual_sway"); }, "objective", "use residual_sway_amplitude");
   expect_input_error([] { parse_objective("residual_peak"); }, "objective", "use residual_sway_peak");

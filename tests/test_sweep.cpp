@@ -411,9 +411,10 @@ TEST_F(Sweep, EveryMeasureEqualsAFullRunOfTheSameCase) {
   std::vector<std::string> head;
   ASSERT_TRUE(io::split_csv(rows[0], head));
 
-  // every measure of the vocabulary is a column, name[unit]
+  // every run measure of the vocabulary is a column, name[unit] (the load chart's design
+  // measures are the optimiser's only)
   for (const MeasureInfo& m : measure_table())
-    EXPECT_NE(std::find(head.begin(), head.end(), unit_header(m.name, m.unit)), head.end()) << m.name;
+    if (m.outputs & kInSweep) EXPECT_NE(std::find(head.begin(), head.end(), unit_header(m.name, m.unit)), head.end()) << m.name;
 
   for (int k = 0; k < kCases; ++k) {
     std::vector<std::string> f;

@@ -88,6 +88,7 @@ struct PoseCapacity {
   int limiting;            ///< the cylinder (0, 1, 2) whose limit binds; -1 none
   std::array<double, 3> pressure;  ///< p_i at the capacity [Pa]
   double lifting_moment;   ///< capacity g outreach, the cargo's moment about O [N m]
+  HoldingPressures holding;  ///< the pose's affine holding pressures p_i(m4) [Pa, Pa/kg]
 };
 /// The capacity of one pose (inside the working range or not: the caller checks),
 /// the static capacity divided by `dynamic_factor` (>= 1).

@@ -54,6 +54,8 @@ enum class MeasureNeeds {
   states,  ///< any samples (also SimulationOptions::sample_loads = false)
   loads,   ///< joint reactions and rope tension (SimulationOptions::sample_loads)
   energy,  ///< the energy account (SimulationOptions::energy_account)
+  chart,   ///< not a run's: the load chart of the scenario's crane (charts.hpp), the
+           ///< design measures of `jibsim optimize`; measure_run leaves them absent
 };
 
 /// One row of the vocabulary.
@@ -162,6 +164,19 @@ double first_relief_time(const std::vector<Sample>& samples, int i);
 std::array<double, 3> holding_forces(const Scenario& s, double alpha, double beta, double u3);
 /// |R_O| and |R_E| at the start pose at rest, every valve closed [N].
 std::array<double, 2> static_reactions(const Scenario& s);
+
+// ---------------------------------------------------------------------------------------
+// design measures: of the crane's load chart, not of a run (docs/CHARTS.md)
+
+struct LoadChart;  // charts.hpp
+
+/// The rated capacity at the largest outreach of the chart's grid: of the grid poses
+/// that reach farthest, the largest capacity [kg]; NaN for a chart without poses.
+double full_outreach_capacity(const LoadChart& chart);
+/// The largest holding |p_i| over the chart's grid poses and the three cylinders with the
+/// cargo mass `mass` [kg] hanging still, from each pose's affine holding pressures [Pa];
+/// NaN for a chart without poses.
+double working_range_peak_pressure(const LoadChart& chart, double mass);
 
 /// Value of a column at time t by linear interpolation between samples, NaN outside.
 double interpolate(const std::vector<Sample>& samples, double (*get)(const Sample&), double t);

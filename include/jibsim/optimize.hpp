@@ -1,7 +1,26 @@
-// optimize.hpp - valve timing optimisation (issue 5): per-valve start times,
-// opening and closing ramps, opening levels and close-target shifts chosen by
-// NLopt so that the cargo reaches a target pose with the least residual sway (or
-// another objective), within pressure and pose constraints.
+// optimize.hpp - valve timing and crane design optimisation (issues 5 and 15):
+// per-valve start times, opening and closing ramps, opening levels and close-target
+// shifts, and any number of the crane, linkage or cylinder tables of the scenario
+// (linkage.OB, crane.l1, cylinder1.area, ...), chosen by NLopt so that the cargo
+// reaches a target pose with the least residual sway (or another objective), within
+// pressure and pose constraints, or so that the load chart is best.
+//
+// Design variables. A scenario key is set in the base scenario as --set would set it
+// (io::with_numbers: its checks, J1-J3 following the lengths and masses); its bounds lie
+// within the key's plausible range (plausible_ranges.hpp). A candidate the scenario
+// checks refuse (a stroke that no longer holds the start pose, ...) or whose start pose
+// lies outside the chart's working range (past the toggle, a linkage that does not
+// close) is a failed evaluation with the reason in its note, never an error.
+//
+// Design objectives. The measures of kind MeasureNeeds::chart (measures.hpp):
+// full_outreach_capacity [kg] and working_range_peak_pressure [Pa], of the load chart
+// (charts.hpp) of the candidate over `chart_grid`. The objective is always minimised:
+// a measure better when larger (full_outreach_capacity, the only one) takes a negative
+// weight, e.g. -1e-3*full_outreach_capacity, every other a weight >= 0. The dynamic
+// coefficient of the standard move is the run measure largest_dynamic_coefficient of
+// the move every candidate is simulated for. An objective of design measures alone,
+// without a pressure limit, simulates nothing: the pose constraints are then met by
+// definition (-1) and the run's measures are absent.
 //
 // Every candidate is one scenario: the base crane and start pose, each valve
 // opened toward the target at `start` over `open_ramp` to `level`, and closed by a
@@ -16,7 +35,8 @@
 // take them as NLopt inequality constraints; the other methods minimise the
 // objective plus kPenaltyWeight * sum(max(g, 0)). A candidate whose run ends early
 // or whose valves do not all close before t_end is "failed": objective
-// kFailedObjective and every constraint +1.
+// kFailedObjective and every constraint +1 (NLopt sees twice the largest |objective| of
+// the start instead when that is larger, so that a failure never looks better).
 //
 // Multi-start: start 0 is the given initial point (the box centre by default),
 // the others are uniform in the box from a counter-based generator of the seed.
@@ -30,8 +50,10 @@
 #include <cstdint>
 #include <functional>
 #include <string>
+#include <string_view>
 #include <vector>
 
+#include "jibsim/charts.hpp"
 #include "jibsim/measures.hpp"
 #include "jibsim/scenario.hpp"
 #include "jibsim/simulate.hpp"
@@ -54,21 +76,27 @@ using Timings = std::array<ValveTiming, 3>;
 enum class Parameter { start, open_ramp, close_ramp, level, close_shift };
 const char* to_string(Parameter p);
 
-/// One decision variable: `cylinderN.PARAM=LO:HI` or `cylinderN.PARAM=LO:HI:X0`.
+/// One decision variable: `NAME=LO:HI` or `NAME=LO:HI:X0`, NAME a valve's parameter
+/// (cylinderN.PARAM) or a number of the scenario's crane, linkage or cylinder tables.
 struct Variable {
-  int cylinder = 0;  ///< 0, 1, 2
+  int cylinder = 0;  ///< 0, 1, 2 (a valve's parameter)
   Parameter parameter = Parameter::start;
+  std::string key;   ///< the scenario key ("linkage.OB"); empty for a valve's parameter
   double lo = 0.0, hi = 0.0;
   double x0 = 0.0;        ///< initial value of start 0
   bool has_x0 = false;    ///< false: the centre of [lo, hi]
   std::string spec;       ///< as given
-  std::string name() const;  ///< "cylinder1.start"
+  bool timing() const { return key.empty(); }  ///< a valve's parameter
+  std::string name() const;  ///< "cylinder1.start", "linkage.OB"
 };
 
-/// Parses a variable spec; bad syntax, lo >= hi, non-finite numbers or bounds outside
-/// the physical range of the parameter throw InputError("optimize", "vary", spec, ...).
-/// Ranges: start in [0, 60] s, ramps in [1e-3, 10] s, level in (0, 1], close_shift
-/// within +-0.5 (rad or m).
+/// Parses a variable spec; bad syntax, an unknown name, lo >= hi, non-finite numbers
+/// or bounds outside the range of the parameter throw InputError("optimize", "vary",
+/// spec, ...). Valve ranges: start in [0, 60] s, ramps in [1e-3, 10] s, level in (0, 1],
+/// close_shift within +-0.5 (rad or m); a scenario key's: its plausible range. The
+/// scenario keys are the numbers of [crane], [linkage] and [cylinderN] as
+/// io::numeric_keys() names them, without the points of a list (the spools are the
+/// timings').
 Variable parse_variable(const std::string& spec);
 
 /// "cylinder1.start": the name of a parameter of one valve.
@@ -88,12 +116,13 @@ Fixed parse_fixed(const std::string& spec);
 /// Sets the fixed value in the timings.
 void apply_fixed(const Fixed& f, Timings& timings);
 
-/// The objective: a weighted sum of measures (measures.hpp, docs/MEASURES.md), by
+/// The objective, minimised: a weighted sum of measures (measures.hpp, docs/MEASURES.md), by
 /// their names and in SI: those of measure_names(), e.g. residual_sway_amplitude,
 /// largest_sway [rad], cycle_time [s], largest_peak_pressure, peak_pressure1..3 [Pa],
 /// largest_dynamic_coefficient, dynamic_coefficient1..3 [-]. The older names
 /// residual_sway, residual_peak, peak_pressure (MPa) and dynamic_coefficient are refused
-/// with the new name.
+/// with the new name. Weights are >= 0, except that a measure better when larger
+/// (maximised(), full_outreach_capacity) needs a weight < 0; a bare `-NAME` is -1*NAME.
 struct Term {
   double weight = 1.0;
   std::string name;
@@ -106,6 +135,8 @@ struct Objective {
 /// "residual_sway_amplitude" or "1*residual_sway_amplitude+0.1*cycle_time"; throws
 /// InputError("optimize", "objective", text, ...).
 Objective parse_objective(const std::string& text);
+/// The measures the objective maximises with a negative weight: full_outreach_capacity.
+bool maximised(std::string_view measure);
 /// The names parse_objective accepts: the measures of measure_table() that the
 /// optimiser's outputs carry (kInOptimize), in the table's order.
 const std::vector<std::string>& measure_names();
@@ -148,6 +179,8 @@ struct Options {
   long max_evals = 400;          ///< total simulations over all starts; split evenly
   double max_time = 0.0;         ///< wall-time budget [s]; 0: none
   double xtol = 1e-4;            ///< stop when a step is below xtol * (hi - lo)
+  /// The load chart's grid of the design measures (charts.hpp; jibsim chart load's default).
+  ChartGrid chart_grid;
   /// Polled in every evaluation; when true every start stops. May be null.
   const volatile bool* stop_flag = nullptr;
   /// Called after every evaluation with (evaluations done, budget, best objective
@@ -224,12 +257,28 @@ std::vector<Fixed> fixed_values(const Options& options);
 /// Timings with the decision variables set to x.
 Timings timings_at(const Options& options, const std::vector<double>& x);
 
-/// Simulates one scenario and measures it against the options (objective and
-/// constraints); never throws for a failed run.
+/// The base scenario with the scenario-key variables set to x (io::with_numbers, source
+/// "optimize"); throws the InputError of a scenario the checks refuse.
+Scenario design_scenario(const Scenario& base, const Options& options, const std::vector<double>& x);
+
+/// The value of a number of the scenario by its key ("linkage.OB"), as for_each_number
+/// names it; NaN for a key that is not one.
+double design_value(const Scenario& s, const std::string& key);
+
+/// The objective or the constraints read a run: a term that is not a design measure,
+/// or a pressure limit.
+bool needs_run(const Options& options);
+/// The objective has a design measure (MeasureNeeds::chart).
+bool needs_chart(const Options& options);
+
+/// Simulates one scenario (when needs_run) and takes its load chart (when needs_chart),
+/// and measures it against the options (objective and constraints); never throws for a
+/// failed run or a start pose outside the chart's working range.
 Evaluation evaluate(const Scenario& scenario, const TargetPose& target, const Options& options);
 
-/// Checks the options against the base scenario: variables given once, bounds
-/// that give valid scenarios, a pressure limit above the static holding pressure
+/// Checks the options against the base scenario: variables given once, timing bounds
+/// that give valid scenarios, a design objective with a scenario-key variable and, without
+/// a run to read, no valve timing variable, a chart grid of at least 2 points a coordinate, a pressure limit above the static holding pressure
 /// at the start and target poses (else the problem is infeasible), budgets > 0,
 /// a seed below 2^63 (a TOML integer, so that problem.toml can carry it).
 /// Throws InputError.

@@ -2,6 +2,7 @@
 // comparison.csv, comparison.md and result.json (see jibsim/io/optimize_output.hpp).
 #include "jibsim/io/optimize_output.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -10,19 +11,27 @@
 
 #include "jibsim/io/text.hpp"
 #include "jibsim/measures.hpp"
+#include "jibsim/plausible_ranges.hpp"
 
 namespace jibsim::optimize {
 
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+// failed evaluations whose notes result.json lists
+constexpr long kListedFailures = 20;
 
 // numbers in SI: an empty CSV field, a JSON null when not finite (docs/MEASURES.md)
 using io::csv_number;
 using io::json_number;
 
-// the unit of a decision variable: times, the level, a close shift in alpha / gamma or u3
+// the unit of a decision variable: a scenario key's (its plausible range's), times, the
+// level, a close shift in alpha / gamma or u3
 std::string unit_of_variable(const Variable& v) {
+  if (!v.timing()) {
+    const PlausibleRange* r = plausible_range(v.key);
+    return r ? (r->unit == "-" ? std::string("1") : std::string(r->unit)) : std::string("1");
+  }
   switch (v.parameter) {
     case Parameter::level: return "1";
     case Parameter::close_shift: return v.cylinder == 2 ? "m" : "rad";
@@ -94,7 +103,9 @@ std::string comparison_csv(const Result& r) {
 }
 
 std::string comparison_markdown(const Result& r) {
-  std::string out = "# Valve timing: the paper's simultaneous opening against the optimum\n\n";
+  const bool design = std::any_of(r.variables.begin(), r.variables.end(), [](const Variable& v) { return !v.timing(); });
+  std::string out = design ? "# Crane design: the base scenario against the optimum\n\n"
+                           : "# Valve timing: the paper's simultaneous opening against the optimum\n\n";
   out += fmt::format("Move from alpha = {:.4f} rad, beta = {:.4f} rad, u3 = {:.4f} m to alpha* = {:.4f} rad, "
                      "beta* = {:.4f} rad, u3* = {:.4f} m (u2* = {:.4f} m); every run ends at t = {:.4g} s.\n\n",
                      r.start_pose.alpha, r.start_pose.beta, r.start_pose.u3, r.target.alpha, r.target.beta,
@@ -103,8 +114,19 @@ std::string comparison_markdown(const Result& r) {
   out += "| quantity | unit | baseline | optimum | optimum / baseline |\n|---|---|---:|---:|---:|\n";
   for (const ComparisonRow& row : comparison_rows(r)) {
     const double ratio = row.baseline != 0.0 ? row.optimum / row.baseline : kNaN;
-    out += fmt::format("| {} | {} | {:.5g} | {:.5g} | {} |\n", row.quantity, row.md_unit, row.baseline * row.md_scale,
-                       row.optimum * row.md_scale, std::isfinite(ratio) ? fmt::format("{:.3g}", ratio) : "-");
+    // an absent measure (not simulated, not reached) as "-", never "nan"
+    const auto cell = [](double x) { return std::isfinite(x) ? fmt::format("{:.5g}", x) : std::string("-"); };
+    out += fmt::format("| {} | {} | {} | {} | {} |\n", row.quantity, row.md_unit, cell(row.baseline * row.md_scale),
+                       cell(row.optimum * row.md_scale), std::isfinite(ratio) ? fmt::format("{:.3g}", ratio) : "-");
+  }
+  if (design) {
+    out += "\nDesign (baseline: the base scenario's values, SI):\n\n";
+    for (std::size_t k = 0; k < r.variables.size(); ++k)
+      if (!r.variables[k].timing())
+        out += fmt::format("- {}: {:.6g} -> {} {} (bounds {:.6g} to {:.6g})\n", r.variables[k].key,
+                           design_value(r.baseline_scenario, r.variables[k].key),
+                           k < r.best.x.size() ? fmt::format("{:.6g}", r.best.x[k]) : std::string("-"),
+                           unit_of_variable(r.variables[k]), r.variables[k].lo, r.variables[k].hi);
   }
   out += "\nTimings (baseline: every valve start 0 s, open ramp 0.1 s, level 1, close ramp 0.1 s):\n\n";
   for (int i = 0; i < 3; ++i) out += fmt::format("- cylinder {}: {}\n", i + 1, timing_text(r.best_timings[i]));
@@ -124,7 +146,8 @@ std::string result_json(const Result& r) {
   nlohmann::json vars = nlohmann::json::array();
   for (std::size_t k = 0; k < r.variables.size(); ++k) {
     const Variable& v = r.variables[k];
-    vars.push_back({{"name", v.name()}, {"lo", v.lo}, {"hi", v.hi},
+    vars.push_back({{"name", v.name()}, {"unit", unit_of_variable(v)}, {"lo", v.lo}, {"hi", v.hi},
+                    {"baseline", v.timing() ? nlohmann::json(nullptr) : json_number(design_value(r.baseline_scenario, v.key))},
                     {"best", k < r.best.x.size() ? json_number(r.best.x[k]) : nlohmann::json(nullptr)}});
   }
   j["variables"] = vars;
@@ -142,6 +165,14 @@ std::string result_json(const Result& r) {
     starts.push_back({{"start", s.start}, {"nlopt_result", s.nlopt_result}, {"budget", s.budget},
                       {"evaluations", s.evaluations}});
   j["starts"] = starts;
+  // why candidates failed (a refused geometry, a run that ended early), the first few
+  nlohmann::json failures = nlohmann::json::array();
+  long failed = 0;
+  for (const Evaluation& e : r.history)
+    if (e.failed && ++failed <= kListedFailures)
+      failures.push_back({{"start", e.start}, {"index", e.index}, {"note", e.note}});
+  j["failed_evaluations"] = failed;
+  j["failures"] = failures;
   j["evaluations"] = r.history.size();
   j["wall_time_s"] = r.wall_time_s;
   return j.dump(2) + "\n";

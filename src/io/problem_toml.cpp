@@ -79,6 +79,20 @@ class Value {
     return {number_of(*a->get(0)), number_of(*a->get(1)), number_of(*a->get(2))};
   }
 
+  // three integers [A, B, C] from lo up
+  std::array<int, 3> integers(int lo) const {
+    const auto* a = node_.as_array();
+    std::array<int, 3> out{};
+    bool ok = a && a->size() == 3;
+    for (std::size_t k = 0; ok && k < 3; ++k) {
+      const auto* i = a->get(k)->as_integer();
+      ok = i && i->get() >= lo && i->get() <= std::numeric_limits<int>::max();
+      if (ok) out[k] = static_cast<int>(i->get());
+    }
+    if (!ok) throw error(fmt::format("expected three integers >= {}, e.g. [41, 41, 5]", lo));
+    return out;
+  }
+
   // a spec parsed by the optimiser's parser; its error names this file and key
   template <typename Parse>
   auto spec(const std::string& text, Parse parse) const {
@@ -147,6 +161,9 @@ void read_key(const std::string& key, const Value& v, optimize::Options& o) {
     o.max_time = v.number();
   } else if (key == "xtol") {
     o.xtol = v.number();
+  } else if (key == "chart_grid") {
+    const std::array<int, 3> n = v.integers(2);
+    o.chart_grid = {n[0], n[1], n[2]};
   }
 }
 
@@ -167,7 +184,7 @@ std::string spec_list(const std::vector<std::string>& specs) {
 const std::vector<std::string>& problem_keys() {
   static const std::vector<std::string> keys{
       "vary",     "fix",   "objective", "method", "target_time", "target",    "max_pressure", "pose_tolerance",
-      "settle",   "t_end", "starts",    "seed",   "max_evals",   "max_time",  "xtol"};
+      "settle",   "t_end", "starts",    "seed",   "max_evals",   "max_time",  "xtol",         "chart_grid"};
   return keys;
 }
 
@@ -259,6 +276,8 @@ std::string problem_toml(const Scenario& base, const optimize::Options& o, const
   out += fmt::format("starts = {}\nseed = {}\nmax_evals = {}\n", o.starts, o.seed, o.max_evals);
   out += "max_time = " + toml_number(o.max_time) + "  # [s]; 0: none\n";
   out += "xtol = " + toml_number(o.xtol) + "\n";
+  out += fmt::format("chart_grid = [{}, {}, {}]  # alpha, gamma, u3 points of the design measures' load chart\n",
+                     o.chart_grid.alpha_points, o.chart_grid.gamma_points, o.chart_grid.u3_points);
   return out;
 }
 

@@ -921,6 +921,34 @@ void for_each_number(const Scenario& s, const std::function<void(const std::stri
   }
 }
 
+Scenario with_numbers(const Scenario& s, const std::vector<std::pair<std::string, double>>& values,
+                      const std::string& source) {
+  // the followers that hold the value they follow in `s` count as not given
+  Scenario followed = s;
+  fill_followers(followed, {});
+  Scenario out = s;
+  const std::vector<Binding> all = bindings(out);
+  const std::vector<Binding> derived = bindings(followed);
+  std::set<std::string> given;
+  for (std::size_t k = 0; k < all.size(); ++k)
+    if (all[k].follows && toml_value(all[k]) != toml_value(derived[k])) given.insert(all[k].dotted());
+
+  // each number through its binding
+  for (const auto& [key, value] : values) {
+    const auto dot = key.find('.');
+    const Binding* b = dot == std::string::npos ? nullptr : find_binding(all, key.substr(0, dot), key.substr(dot + 1));
+    double* number = nullptr;
+    if (b)
+      if (double* const* field = std::get_if<double*>(&b->target)) number = *field;
+    if (!number) throw InputError(source, key, fmt::format("{}", value), "not a number of the scenario format");
+    *number = value;
+    if (b->follows) given.insert(key);
+  }
+  fill_followers(out, given);
+  validate(out, source);
+  return out;
+}
+
 std::vector<std::string> numeric_keys() {
   // a scenario whose every list has one point: each of its numbers once
   Scenario one;

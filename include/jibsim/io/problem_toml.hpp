@@ -10,6 +10,7 @@
 //   starts = 2
 //   seed = 7
 //   max_evals = 80
+//   chart_grid = [41, 41, 5]     # the load chart of design objectives (linkage.OB=...)
 //
 // Strict like a scenario file (STYLE item 11): an unknown key, a wrong type or a
 // bad spec is an InputError naming the file, the dotted key ("optimize.vary") and
