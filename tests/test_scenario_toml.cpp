@@ -607,3 +607,29 @@ TEST(ScenarioToml, EveryNameOfTheEnumsReadsBackAsItsValue) {
   }
   EXPECT_FALSE(jibsim::from_string("gamma", c));
 }
+
+TEST(ScenarioToml, NumbersSetInAScenarioFollowAsThoseOfSetDo) {
+  // with_numbers is --set without the text: the same scenario to the bit, J1-J3 following
+  // the changed lengths and masses, the same checks
+  const std::string paper(jibsim::io::embedded_paper_toml());
+  const Scenario set = parse_scenario(paper, "test", {"crane.l1=4.5", "linkage.OB=0.55"});
+  const Scenario with = jibsim::io::with_numbers(parse_scenario(paper, "test"), {{"crane.l1", 4.5}, {"linkage.OB", 0.55}}, "test");
+  EXPECT_EQ(jibsim::io::to_toml(with), jibsim::io::to_toml(set));
+  EXPECT_NE(with.crane.J1, parse_scenario(paper, "test").crane.J1);  // J1 = m1 l1^2 / 3 followed l1
+  // a J1 that the scenario gives is kept
+  const Scenario given = parse_scenario(paper, "test", {"crane.J1=2000"});
+  EXPECT_EQ(jibsim::io::with_numbers(given, {{"crane.l1", 4.5}}, "test").crane.J1, 2000.0);
+  // not a number of the format, or a value the checks refuse
+  try {
+    jibsim::io::with_numbers(given, {{"crane.name", 1.0}}, "test");
+    ADD_FAILURE() << "accepted crane.name";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.key(), "crane.name");
+  }
+  try {
+    jibsim::io::with_numbers(given, {{"linkage.OB", -0.5}}, "test");
+    ADD_FAILURE() << "accepted OB < 0";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.key(), "linkage.OB") << e.what();
+  }
+}
