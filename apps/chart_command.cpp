@@ -84,10 +84,11 @@ void print_factor(const Factor& f) {
   if (!f.origin.empty()) fmt::print("capacities divided by the dynamic factor {:.6g} ({})\n", f.value, f.origin);
 }
 
-// a figure's two files, DIR/NAME.svg and DIR/NAME.png
+// a figure's three files, DIR/NAME.svg, .pdf and .png
 void add_figure(std::vector<io::OutputFile>& files, const fs::path& dir, const std::string& name,
                 const io::ChartFigure& figure) {
   files.push_back({(dir / (name + ".svg")).string(), figure.svg});
+  files.push_back({(dir / (name + ".pdf")).string(), figure.pdf});
   files.push_back({(dir / (name + ".png")).string(), figure.png});
 }
 
@@ -128,7 +129,7 @@ int chart_load_command(const ChartOptions& o) {
   for (const PoseCapacity& p : given)
     fmt::print("pose {:.4g}:{:.4g}:{:.4g}: capacity {} kg at outreach {} m, limited by cylinder {}\n", p.alpha,
                p.beta, p.u3, short_number(p.capacity), short_number(p.outreach), p.limiting + 1);
-  fmt::print("wrote {0}/load_grid.csv, {0}/load_chart.csv, {0}/load_chart.svg and .png{1}\n", o.output_dir,
+  fmt::print("wrote {0}/load_grid.csv, {0}/load_chart.csv, {0}/load_chart.svg, .pdf and .png{1}\n", o.output_dir,
              given.empty() ? "" : fmt::format(" and {}/load_poses.csv", o.output_dir));
   print_page(o, "load_chart");
   return kExitOk;
@@ -160,7 +161,7 @@ int chart_range_command(const ChartOptions& o) {
   fmt::print("{} poses; the tip reaches {} m from O (at {} m, {} m), the cargo {} m (at {} m, {} m)\n",
              chart.load.poses.size(), short_number(tip.distance), short_number(tip.x), short_number(tip.y),
              short_number(cargo.distance), short_number(cargo.x), short_number(cargo.y));
-  fmt::print("wrote {0}/load_grid.csv, {0}/range_outline.csv, {0}/range_chart.svg and .png\n", o.output_dir);
+  fmt::print("wrote {0}/load_grid.csv, {0}/range_outline.csv, {0}/range_chart.svg, .pdf and .png\n", o.output_dir);
   print_page(o, "range_chart");
   return kExitOk;
 }
@@ -179,7 +180,7 @@ int chart_levers_command(const ChartOptions& o) {
   fmt::print("cylinder 1 loses its lever arm at alpha = {:.4f} and {:.4f} rad; cylinder 2's toggle at beta - "
              "alpha = {:.6f} rad\n",
              chart.lever_loss_alpha[0], chart.lever_loss_alpha[1], chart.toggle_gamma);
-  fmt::print("wrote {0}/lever_chart.csv, {0}/lever_chart.svg and .png\n", o.output_dir);
+  fmt::print("wrote {0}/lever_chart.csv, {0}/lever_chart.svg, .pdf and .png\n", o.output_dir);
   print_page(o, "lever_chart");
   return kExitOk;
 }
@@ -199,7 +200,7 @@ void add_chart_commands(CLI::App& app, ChartCommands& c) {
       "The largest cargo mass each pose of a grid over the working range holds with every\n"
       "|working pressure| within its cylinder's pressure_limit, and the load chart from it:\n"
       "capacity and lifting moment against outreach, one curve per telescope extension.\n"
-      "Writes DIR/load_grid.csv, load_chart.csv, load_chart.svg|png (and load_poses.csv with --pose).");
+      "Writes DIR/load_grid.csv, load_chart.csv, load_chart.svg|pdf|png (and load_poses.csv with --pose).");
   common(*l, c.load);
   auto grid = [](CLI::App& a, ChartGrid& g) {
     a.add_option("--alpha-points", g.alpha_points, "Grid points over alpha")->option_text("N [41]");
@@ -221,7 +222,7 @@ void add_chart_commands(CLI::App& app, ChartCommands& c) {
       "range",
       "The working-range diagram: where the boom tip and the cargo reach in the x-y plane\n"
       "over the load chart's grid, the outline of each region, and contours of the capacity.\n"
-      "Writes DIR/load_grid.csv, range_outline.csv and range_chart.svg|png.");
+      "Writes DIR/load_grid.csv, range_outline.csv and range_chart.svg|pdf|png.");
   common(*g, c.range);
   grid(*g, c.range.grid);
   factor(*g, c.range);
@@ -230,7 +231,7 @@ void add_chart_commands(CLI::App& app, ChartCommands& c) {
       "levers",
       "Each cylinder's lever arm dU_i/dq over its coordinate and the force and pressure that\n"
       "hold the scenario's cargo m4, the other coordinates at the start pose, with the\n"
-      "lever-arm losses and the toggle marked. Writes DIR/lever_chart.csv and lever_chart.svg|png.");
+      "lever-arm losses and the toggle marked. Writes DIR/lever_chart.csv and lever_chart.svg|pdf|png.");
   common(*v, c.levers);
   v->add_option("--points", c.levers.lever_points, "Rows per cylinder")->option_text("N [201]");
 }

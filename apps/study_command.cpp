@@ -83,6 +83,7 @@ int study_command(const StudyOptions& o) {
       {(d / "study.json").string(), io::study_json(r).dump(2) + "\n"},
       {(d / "study.html").string(), io::study_html(r, fig.svg)},
       {(d / "figures" / "study_comparison.svg").string(), fig.svg},
+      {(d / "figures" / "study_comparison.pdf").string(), fig.pdf},
       {(d / "figures" / "study_comparison.png").string(), fig.png},
   });
 
@@ -102,7 +103,7 @@ int study_command(const StudyOptions& o) {
                to_string(w.status.reason), w.note.empty() ? "" : " (" + w.note + ")");
   }
   fmt::print("\nwrote {0}/study.csv, {0}/study.md, {0}/study.json, {0}/study.html (the table and the figure "
-             "in one page) and {0}/figures/study_comparison.svg and .png\n",
+             "in one page) and {0}/figures/study_comparison.svg, .pdf and .png\n",
              o.output_dir);
   return kExitOk;
 }

@@ -475,14 +475,24 @@ TEST_F(ChartCommand, ReportPagesHoldTheFigureAndTheChartsNumbers) {
   std::string row = "<tr><td>4</td>";
   for (const auto& curve : chart.curves) row += fmt::format("<td class=\"num\">{:.3g}</td>", capacity_at(curve, 4.0) * 1e-3);
   EXPECT_NE(html.find(row + "</tr>"), std::string::npos) << row;
-  // every figure comes as PNG too
+  // every figure comes as PDF and PNG too, two journal columns (7 in) wide at 300 dpi
   const std::string png = jibsim::test::read_text(dir_ / "out" / "load_chart.png");
+  ASSERT_GT(png.size(), 24u);
   EXPECT_EQ(png.substr(1, 3), "PNG");
+  const auto be32 = [&](std::size_t at) {
+    return std::uint32_t(static_cast<unsigned char>(png[at])) << 24 | std::uint32_t(static_cast<unsigned char>(png[at + 1])) << 16 |
+           std::uint32_t(static_cast<unsigned char>(png[at + 2])) << 8 | std::uint32_t(static_cast<unsigned char>(png[at + 3]));
+  };
+  EXPECT_EQ(be32(16), 2100u);                 // IHDR width [px]: 7 in at 300 dpi
+  EXPECT_EQ(png.compare(37, 4, "pHYs"), 0);   // right after IHDR
+  EXPECT_EQ(be32(41), 11811u);                // [1/m]: 300 dpi
+  EXPECT_EQ(jibsim::test::read_text(dir_ / "out" / "load_chart.pdf").substr(0, 5), "%PDF-");
   for (const char* c : {"range", "levers"}) {
     const auto p = jibsim(std::string("chart ") + c + " -o " + out() + " --report");
     ASSERT_EQ(p.code, 0) << p.err;
   }
-  for (const char* f : {"range_chart.html", "range_chart.png", "lever_chart.html", "lever_chart.png"})
+  for (const char* f : {"range_chart.html", "range_chart.png", "range_chart.pdf", "lever_chart.html", "lever_chart.png",
+                        "lever_chart.pdf"})
     EXPECT_TRUE(std::filesystem::exists(dir_ / "out" / f)) << f;
   EXPECT_NE(jibsim::test::read_text(dir_ / "out" / "lever_chart.html").find("toggle"), std::string::npos);
 }

@@ -125,14 +125,37 @@ bool decode_png(const std::string& bytes, Png& png, std::string& why) {
   return true;
 }
 
-// a figure of the report in DIR/figures: SVG and PNG, the PNG of the right size and
-// not blank (a few per cent of the pixels differ from the background, in many shades)
+// the resolution a PNG declares in its pHYs chunk [1/in], 0 when it has none
+double png_dpi(const std::string& bytes) {
+  for (std::size_t pos = 8; pos + 12 <= bytes.size();) {
+    const std::uint32_t length = be32(bytes, pos);
+    if (bytes.compare(pos + 4, 4, "pHYs") == 0 && length == 9 && bytes[pos + 16] == 1 &&
+        be32(bytes, pos + 8) == be32(bytes, pos + 12))
+      return be32(bytes, pos + 8) * 0.0254;
+    pos += 12 + length;
+  }
+  return 0.0;
+}
+
+// a figure of the report in DIR/figures: SVG, PDF and PNG, the PNG of the right size
+// at 300 dpi and not blank (a few per cent of the pixels differ from the background,
+// in many shades), the SVG of its size in points
 void expect_figure_drawn(const fs::path& run, const std::string& id) {
   const fs::path png_path = run / "figures" / (id + ".png");
   const fs::path svg_path = run / "figures" / (id + ".svg");
+  const fs::path pdf_path = run / "figures" / (id + ".pdf");
   ASSERT_TRUE(fs::exists(png_path)) << png_path;
   ASSERT_TRUE(fs::exists(svg_path)) << svg_path;
-  EXPECT_NE(read_text(svg_path).find("<svg"), std::string::npos);
+  ASSERT_TRUE(fs::exists(pdf_path)) << pdf_path;
+  const std::string svg = read_text(svg_path);
+  EXPECT_NE(svg.find("<svg"), std::string::npos);
+  EXPECT_NE(svg.find(fmt::format("viewBox=\"0 0 {} {}\"", kSvgWidth, kSvgHeight)), std::string::npos) << id;
+  const std::string pdf = read_text(pdf_path);
+  EXPECT_EQ(pdf.compare(0, 5, "%PDF-"), 0) << id;
+  EXPECT_NE(pdf.find("%%EOF"), std::string::npos) << id;
+  // 3.5 in wide: one journal column, at 300 dpi
+  EXPECT_EQ(kPngWidth, 1050);
+  EXPECT_NEAR(png_dpi(read_text(png_path)), 300.0, 0.01) << id;
 
   Png png;
   std::string why;
@@ -530,9 +553,13 @@ TEST_F(ReportCli, PaperModelHasTheEnergyFigureAndNoChambers) {
   EXPECT_TRUE(contains(ids, "energy"));
   EXPECT_FALSE(contains(ids, "chamber_pressures"));
   EXPECT_FALSE(contains(ids, "valve_flows"));
-  EXPECT_FALSE(contains(ids, "tip_path"));  // open loop: no commanded tip
-  EXPECT_FALSE(contains(ids, "tip_error"));
+  for (const FigureSpec& f : all_figure_specs())
+    if (f.tip_law_only) EXPECT_FALSE(contains(ids, f.id)) << f.id;  // open loop: no commanded tip
   EXPECT_EQ(ids.size(), all_figure_specs().size() - 4);
+  // Fig. 6's axis from the motion: the jump to pn at t = 0 (a valve instant) is off it
+  const std::string fig6 = read_text(run / "figures" / "fig6_pressures.svg");
+  EXPECT_NE(fig6.find("clipped jump"), std::string::npos);
+  EXPECT_NE(fig6.find(">20 MPa<"), std::string::npos);
   EXPECT_FALSE(fs::exists(run / "figures" / "chamber_pressures.png"));
   const std::string html = read_text(run / "report.html");
   EXPECT_NE(html.find("data-fig=\"energy\""), std::string::npos);
@@ -544,21 +571,29 @@ TEST_F(ReportCli, TipLawRunHasTheCommandedTipPathAndItsError) {
   const fs::path run = short_run("tip", "--report --set control.law='\"tip\"' "
                                         "--set control.path='[[0.0, 4.9084, -3.9782], [1.0, 5.1, -3.9]]'");
   const std::vector<std::string> ids = figure_ids(figures_of(run));
-  EXPECT_TRUE(contains(ids, "tip_path"));
-  EXPECT_TRUE(contains(ids, "tip_error"));
+  // every figure of the tip law (the flag says which), and the crane's page data
+  // carries the commanded tip for the drawing
+  std::vector<std::string> tip_only;
+  for (const FigureSpec& f : all_figure_specs())
+    if (f.tip_law_only) tip_only.push_back(f.id);
+  ASSERT_FALSE(tip_only.empty());
   const std::string html = read_text(run / "report.html");
-  for (const char* id : {"tip_path", "tip_error"}) {
+  for (const std::string& id : tip_only) {
+    EXPECT_TRUE(contains(ids, id)) << id;
     expect_figure_drawn(run, id);
-    EXPECT_NE(html.find(std::string("data-fig=\"") + id + "\""), std::string::npos) << id;
+    EXPECT_NE(html.find("data-fig=\"" + id + "\""), std::string::npos) << id;
   }
+  EXPECT_NE(html.find("\"tip_command\":["), std::string::npos);
+  EXPECT_NE(html.find("id=\"tip-path\""), std::string::npos);
   EXPECT_FALSE(shows_non_finite(visible_text(html)));
 }
 
 TEST_F(ReportCli, CompressibleModelHasTheChamberFigures) {
   const fs::path run = short_run("compressible", "--report --set hydraulics.model='\"compressible\"'");
   const std::vector<std::string> ids = figure_ids(figures_of(run));
-  std::vector<std::string> all_but_tip = figure_ids(all_figure_specs());
-  std::erase_if(all_but_tip, [](const std::string& id) { return id == "tip_path" || id == "tip_error"; });
+  std::vector<std::string> all_but_tip;
+  for (const FigureSpec& f : all_figure_specs())
+    if (!f.tip_law_only) all_but_tip.push_back(f.id);
   EXPECT_EQ(ids, all_but_tip);
   const std::string html = read_text(run / "report.html");
   for (const char* id : {"chamber_pressures", "valve_flows", "energy"}) {

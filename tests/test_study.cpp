@@ -233,7 +233,7 @@ TEST_F(StudyCli, WritesTheTableTheJsonAndTheFigure) {
   const test::Outcome r =
       jibsim("study combinations -o '" + out.string() + "' --target-time 1 --settle 0.5 --strategies all-at-once,seq-1-2-3");
   ASSERT_EQ(r.code, 0) << r.err;
-  for (const char* f : {"study.csv", "study.md", "study.json", "figures/study_comparison.svg",
+  for (const char* f : {"study.csv", "study.md", "study.json", "figures/study_comparison.svg", "figures/study_comparison.pdf",
                         "figures/study_comparison.png"})
     EXPECT_GT(fs::file_size(out / f), 100u) << f;
   const std::string md = test::read_text(out / "study.md");

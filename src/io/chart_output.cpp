@@ -33,28 +33,18 @@ struct FigureScript {
   std::string data, plot;
 };
 
-// runs the script for NAME.svg and NAME.png (`rows` panels of the standard height) in a
-// private directory under work_dir and returns both files
+// the height of one panel of a chart [in]; the charts are two columns wide
+constexpr double kPanelHeight = 2.6;
+
+// runs the script for NAME.svg, .pdf and .png (`rows` panels) in a private directory
+// under work_dir and returns the three files
 ChartFigure draw(const FigureScript& f, const std::string& name, int rows, const std::string& gnuplot,
                  const std::string& work_dir) {
   const std::string program = gnuplot_program(gnuplot);
   const TemporaryDirectory temp(work_dir, ".chart-figure");
-  const std::string script =
-      f.data +
-      fmt::format("set terminal svg size {},{} fixed font 'DejaVu Sans,13' noenhanced background rgb 'white'\n"
-                  "set output {}\n",
-                  kSvgWidth, rows * kSvgHeight, gp_quote(name + ".svg")) +
-      f.plot + "unset output\n" +
-      fmt::format("set terminal pngcairo size {},{} font 'DejaVu Sans,12' noenhanced background rgb 'white'\n"
-                  "set output {}\n",
-                  kPngWidth, rows * kPngHeight, gp_quote(name + ".png")) +
-      f.plot + "unset output\n";
-  run_gnuplot(program, temp.path(), name + ".gp", script);
-  ChartFigure out{read_file_bytes(temp.path() / (name + ".svg")), read_file_bytes(temp.path() / (name + ".png"))};
-  if (out.svg.empty() || out.png.empty())
-    throw InputError("gnuplot", "program", program,
-                     "did not write " + name + ".svg/.png: " + gnuplot_messages(temp.path()));
-  return out;
+  run_gnuplot(program, temp.path(), name + ".gp",
+              f.data + figure_terminals(name, {kTwoColumn.width_in, rows * kPanelHeight}, f.plot));
+  return read_figure_files(temp.path(), name, program);
 }
 
 }  // namespace
@@ -135,7 +125,7 @@ ChartFigure load_chart_figure(const LoadChart& chart, const std::string& title, 
   }
   FigureScript f{script, ""};
   script.clear();
-  script += "set multiplot layout 2,1 title " + gp_quote(title) + " font ',15'\n";
+  script += "set multiplot layout 2,1 title " + gp_quote(title) + fmt::format(" font ',{}'\n", kTitleFontPt);
   // each curve holds its capacity out to its outreach: steps drawn first up, then across
   auto plot = [&](int column, const char* ylabel) {
     script += fmt::format("set xlabel 'outreach from the pivot O [m]'\nset ylabel {}\n", gp_quote(ylabel));
@@ -197,14 +187,14 @@ ChartFigure range_chart_figure(const RangeChart& chart, const std::string& title
   script += "unset contour\nset surface\n";
   FigureScript f{script, ""};
   script.clear();
-  script += fmt::format("set title {} font ',15'\nset size ratio -1\n", gp_quote(title));
+  script += fmt::format("set title {} font ',{}'\nset size ratio -1\n", gp_quote(title), kTitleFontPt);
   script += "set xlabel 'x from the pivot O [m]'\nset ylabel 'y above the pivot O [m]'\n";
   script += "plot $tip using 1:2 with lines lt 1 lw 2 title 'boom tip reach', "
             "$cargo using 1:2 with lines lt 2 lw 2 title 'cargo reach'";
   const int contour_line[2] = {3, 9};
   for (int l = 0; l < 2; ++l)
     script += fmt::format(", $c{0} using 1:2 with lines lt {1} lw 1 title {2}, "
-                          "$c{0} using 1:2:(sprintf('%g', $3)) every 50 with labels font ',9' tc lt {1} notitle",
+                          "$c{0} using 1:2:(sprintf('%g', $3)) every 50 with labels font ',7' tc lt {1} notitle",
                           l, contour_line[l],
                           gp_quote(fmt::format("capacity [t] at u3 = {:.3g} m", load.u3_values[layers[l]])));
   script += "\n";
@@ -227,7 +217,7 @@ ChartFigure lever_chart_figure(const LeverChart& chart, const std::string& title
   }
   FigureScript f{script, ""};
   script.clear();
-  script += "set multiplot layout 3,1 title " + gp_quote(title) + " font ',15'\n";
+  script += "set multiplot layout 3,1 title " + gp_quote(title) + fmt::format(" font ',{}'\n", kTitleFontPt);
   const char* xlabels[3] = {"alpha [rad]", "gamma = beta - alpha [rad]", "u3 [m]"};
   const char* arms[3] = {"dU1/dalpha [m/rad]", "dU2/dgamma [m/rad]", "dU3/du3 [-]"};
   for (int i = 0; i < 3; ++i) {

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "io/report_figures.hpp"
 #include "jibsim/charts.hpp"
 
 namespace jibsim::io {
@@ -22,9 +23,7 @@ std::string range_outline_csv(const RangeChart& chart);
 std::string lever_chart_csv(const LeverChart& chart);
 
 /// A figure as SVG text and PNG bytes, drawn from one gnuplot script.
-struct ChartFigure {
-  std::string svg, png;
-};
+using ChartFigure = FigureFiles;
 
 /// The load chart's figure: capacity and lifting moment against outreach, one curve
 /// per telescope extension. gnuplot runs in a private directory under `work_dir`.

@@ -204,23 +204,12 @@ std::string figures_section(const std::vector<Figure>& figures) {
     s += fmt::format(
         "<figure class=\"fig\" data-fig=\"{0}\"><div class=\"plot\"><img alt=\"{1}\" width=\"{2}\" "
         "height=\"{3}\" src=\"data:image/svg+xml;base64,{4}\"></div>\n<figcaption>{1} "
-        "<span class=\"links\"><a href=\"figures/{0}.svg\">SVG</a> · <a href=\"figures/{0}.png\">PNG</a>"
+        "<span class=\"links\"><a href=\"figures/{0}.svg\">SVG</a> · <a href=\"figures/{0}.pdf\">PDF</a> · <a href=\"figures/{0}.png\">PNG</a>"
         "</span></figcaption></figure>\n",
         f.spec.id, html_escape(f.spec.caption), kSvgWidth, kSvgHeight, base64(f.svg));
   }
   s += "</div>\n";
   return s;
-}
-
-// whether the run has the tip law's commanded tip (trajectory.csv's tip_x_command,
-// tip_y_command, tip_error with some finite value)
-bool has_tip_command(const RunOutputs& run) {
-  for (const char* c : {"tip_x_command", "tip_y_command", "tip_error"}) {
-    if (!run.has_column(c)) return false;
-    const std::vector<double>& v = run.column(c);
-    if (std::none_of(v.begin(), v.end(), [](double x) { return std::isfinite(x); })) return false;
-  }
-  return true;
 }
 
 // the data the script needs: frames with pin positions, figure plot areas
@@ -273,7 +262,7 @@ std::string page_data(const RunOutputs& run, const std::vector<Figure>& figures,
     j += ']';
   }
   // under the tip law (docs/CONTROL.md): the commanded tip and its distance from the tip
-  if (has_tip_command(run)) {
+  if (under_tip_law(run)) {
     const std::vector<double>&x = run.column("tip_x_command"), &y = run.column("tip_y_command"),
                           &e = run.column("tip_error");
     j += ",\"tip_command\":[";
@@ -353,7 +342,7 @@ std::string report_html(const RunOutputs& run, const std::vector<Figure>& figure
        "<aside><table class=\"data kv\" id=\"readout\"><tbody></tbody></table>\n"
        "<label class=\"check\"><input type=\"checkbox\" id=\"labels\" checked> pin letters</label>\n"
        "<label class=\"check\"><input type=\"checkbox\" id=\"trail\" checked> cargo path</label>\n";
-  if (has_tip_command(run))
+  if (under_tip_law(run))
     h += "<label class=\"check\"><input type=\"checkbox\" id=\"tip-path\" checked> boom-tip path: "
          "<span class=\"swatch commanded\"></span> commanded, <span class=\"swatch actual\"></span> actual</label>\n";
   h += "</aside></div>\n"
@@ -420,10 +409,10 @@ ReportResult write_report(const std::string& dir, const ReportOptions& options) 
     throw InputError(fig_dir.string(), "output", "", "cannot create the figures directory: " + ec.message());
   std::vector<OutputFile> files;
   for (const Figure& f : figures) {
-    files.push_back({(fig_dir / (f.spec.id + ".svg")).string(), f.svg});
-    files.push_back({(fig_dir / (f.spec.id + ".png")).string(), f.png});
-    result.figure_paths.push_back(files[files.size() - 2].path);
-    result.figure_paths.push_back(files.back().path);
+    for (const auto& [ext, bytes] : {std::pair{".svg", &f.svg}, std::pair{".pdf", &f.pdf}, std::pair{".png", &f.png}}) {
+      files.push_back({(fig_dir / (f.spec.id + ext)).string(), *bytes});
+      result.figure_paths.push_back(files.back().path);
+    }
   }
   result.html_path = (fs::path(dir) / "report.html").string();
   files.push_back({result.html_path, report_html(run, figures, frames, result.max_u1_error, result.max_u2_error)});

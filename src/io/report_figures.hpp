@@ -1,6 +1,7 @@
 // report_figures.hpp - the paper's figures (Fig. 3-7), the cargo's path and
 // outreach, the chambers of the compressible model and the energy account,
-// drawn by gnuplot as SVG and PNG from a run's outputs.
+// drawn by gnuplot as SVG, PDF and PNG from a run's outputs; and the figure format
+// that every figure of jibsim shares (size, fonts, resolution, kCommonSettings).
 //
 // Which figures a run gets depends on the run: the chamber pressures and valve
 // flows only for the compressible model, the energy figure only when the CSV has
@@ -16,6 +17,7 @@
 #pragma once
 
 #include <cstddef>
+#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -23,13 +25,56 @@
 
 namespace jibsim::io {
 
-constexpr int kPngWidth = 1000;  ///< size of the PNG figures [px]
-constexpr int kPngHeight = 625;
-constexpr int kSvgWidth = 800;  ///< size of the SVG figures [SVG user units]
-constexpr int kSvgHeight = 500;
+// ---------------------------------------------------------------------------------------
+// the format of every figure of jibsim (report, charts, study): one definition
+
+/// A figure's printed size [in]: a journal's one column (3.5 in, 89 mm) or two
+/// columns (7.0 in, 178 mm) wide.
+struct FigureSize {
+  double width_in;   ///< [in]
+  double height_in;  ///< [in]
+};
+inline constexpr FigureSize kOneColumn{3.5, 3.0};
+inline constexpr FigureSize kTwoColumn{7.0, 4.2};
+inline constexpr double kFontPt = 8.0;       ///< tics, axis labels, legends [pt]
+inline constexpr double kTitleFontPt = 9.0;  ///< titles [pt]
+inline constexpr int kPngDpi = 300;          ///< resolution of the PNGs [1/in]
+/// SVG user units per inch: points, so that the SVG's font sizes are points.
+inline constexpr double kSvgUnitsPerInch = 72.0;
+
+/// Size of a figure's SVG [SVG user units] and PNG [px].
+constexpr int svg_units(double inches) { return int(inches * kSvgUnitsPerInch + 0.5); }
+constexpr int png_pixels(double inches) { return int(inches * kPngDpi + 0.5); }
+/// The report's figures: one column wide.
+inline constexpr int kSvgWidth = svg_units(kOneColumn.width_in), kSvgHeight = svg_units(kOneColumn.height_in);
+inline constexpr int kPngWidth = png_pixels(kOneColumn.width_in), kPngHeight = png_pixels(kOneColumn.height_in);
+
+/// The three files of one figure: vector SVG and PDF, and a PNG at kPngDpi that
+/// says so (pHYs).
+struct FigureFiles {
+  std::string svg;  ///< SVG text
+  std::string pdf;  ///< PDF bytes
+  std::string png;  ///< PNG bytes
+};
+
+/// gnuplot commands that run `plot` (settings and plot commands) once for each
+/// terminal, each time after `reset` and kCommonSettings (datablocks stay), writing NAME.svg, NAME.pdf and NAME.png
+/// of `size` in the working directory; `after_svg` runs right after the SVG's plot
+/// (while its GPVAL_ values hold).
+std::string figure_terminals(const std::string& name, FigureSize size, const std::string& plot,
+                             const std::string& after_svg = "");
+/// Reads NAME.svg, .pdf and .png that figure_terminals wrote in `dir`, the PNG with
+/// its resolution set; throws InputError("gnuplot", "program", program, ...) with
+/// gnuplot's messages when one is missing or empty.
+FigureFiles read_figure_files(const std::filesystem::path& dir, const std::string& name, const std::string& program);
+/// The PNG `png` with a pHYs chunk of `dpi` [1/in] after its IHDR (replacing one there).
+std::string png_with_resolution(const std::string& png, int dpi);
 
 /// Text for a single-quoted gnuplot string: quotes doubled, control characters dropped.
 std::string gp_quote(const std::string& text);
+/// Lines for a double-quoted gnuplot string (a title on several lines; for a
+/// terminal set `noenhanced`): quotes and backslashes escaped, control characters dropped.
+std::string gp_quote_lines(const std::vector<std::string>& lines);
 /// A gnuplot number, "NaN" (a gap in a curve) when not finite.
 std::string gp_number(double v);
 /// The settings every figure of jibsim shares (grid, key, line types); a script
@@ -56,13 +101,23 @@ struct FigureSpec {
   bool path = false;               ///< an x-y path drawn with equal scales
   bool degrees_on_y2 = false;      ///< a second y axis in degrees for angles in rad
   std::string model;               ///< only for runs of this hydraulics model; empty: every run
+  /// Only a run under the tip law (control.law = "tip", docs/CONTROL.md) has it.
+  bool tip_law_only = false;
+  /// The y axis from the samples outside the valve instants (at_valve_instant,
+  /// measures.hpp): the jump there is drawn to the axis's edge and marked.
+  bool scale_to_motion = false;
 };
 
 /// Every figure a report can have, in order.
 const std::vector<FigureSpec>& all_figure_specs();
 
+/// Whether `run` ran under the tip law: its CSV has the commanded tip
+/// (tip_x_command, tip_y_command, tip_error) with some finite value.
+bool under_tip_law(const RunOutputs& run);
+
 /// The figures of `run`'s report, in order: those of all_figure_specs() of its
-/// hydraulics model whose columns are all in the CSV with some finite value.
+/// hydraulics model (and the tip law's only under it) whose columns are all in the
+/// CSV with some finite value.
 std::vector<FigureSpec> report_figure_specs(const RunOutputs& run);
 
 /// Where gnuplot put the plot area in the SVG: axis ranges and the matching
@@ -76,6 +131,7 @@ struct PlotArea {
 struct Figure {
   FigureSpec spec;
   std::string svg;  ///< SVG text
+  std::string pdf;  ///< PDF bytes
   std::string png;  ///< PNG bytes
   PlotArea area;    ///< of the SVG
   std::size_t points = 0;  ///< samples plotted per series after thinning

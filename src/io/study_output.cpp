@@ -333,10 +333,11 @@ namespace {
 
 // the top panel's plot area on the canvas [fractions of its width and height]
 constexpr double kPanelLeft = 0.09, kPanelRight = 0.80, kPanelBottom = 0.58, kPanelTop = 0.94;
-constexpr double kLabelFontPt = 9.0;    // the names' font [pt]
+constexpr double kLabelFontPt = 7.0;    // the names' font [pt]
 constexpr double kCharWidthEm = 0.62;   // a generous mean width of DejaVu Sans' characters [em]
-constexpr double kMarkRadiusPt = 5.0;   // what a point's marker covers [pt]
-constexpr double kWidthPt = 1200, kHeightPt = 1000;  // the canvas [pt; SVG units]
+constexpr double kMarkRadiusPt = 3.5;   // what a point's marker covers [pt]
+constexpr FigureSize kStudySize{kTwoColumn.width_in, 6.0};  // two panels, two columns wide
+constexpr double kWidthPt = kStudySize.width_in * 72, kHeightPt = kStudySize.height_in * 72;  // [pt]
 
 struct Box {
   double left, right, bottom, top;  // [pt], y up
@@ -411,7 +412,7 @@ std::string placed_labels(const std::vector<std::string>& names, const std::vect
 }
 
 // the script: the numbers as data blocks, one terminal after the other
-std::string figure_script(const study::StudyResult& r, const fs::path& dir) {
+std::string figure_script(const study::StudyResult& r) {
   // the kind as gnuplot's 1-based index into `kinds` below (the order of StrategyKind)
   auto kind_index = [](study::StrategyKind k) { return static_cast<int>(k) + 1; };
   // row index, name, cycle [s], residual amplitude [deg], kind, k1..k3, R_O and R_E over static
@@ -439,7 +440,7 @@ std::string figure_script(const study::StudyResult& r, const fs::path& dir) {
   if (!(x1 > x0)) x0 = std::isfinite(x0) ? x0 - 1.0 : 0.0, x1 = x0 + 2.0;
   if (!(y1 > 0.0)) y1 = 1.0;
   const double xspan = x1 - x0;
-  x0 -= 0.08 * xspan, x1 += 0.08 * xspan, y1 *= 1.15;
+  x0 -= 0.08 * xspan, x1 += 0.14 * xspan, y1 *= 1.15;
   const double y0 = -0.05 * y1;
 
   std::string plot = data;
@@ -447,38 +448,30 @@ std::string figure_script(const study::StudyResult& r, const fs::path& dir) {
   // the trade-off: how long against how much the cargo swings afterwards
   plot += fmt::format("set lmargin at screen {}\nset rmargin at screen {}\nset bmargin at screen {}\nset tmargin at screen {}\n",
                       kPanelLeft, kPanelRight, kPanelBottom, kPanelTop);
-  plot += "set title 'Cycle time and residual sway of each strategy' font ',14'\n";
+  plot += fmt::format("set title 'Cycle time and residual sway of each strategy' font ',{}'\n", kTitleFontPt);
   plot += "set xlabel 'cycle time: last valve closed [s]'\nset ylabel 'residual sway amplitude [deg]'\n";
-  plot += fmt::format("set xrange [{}:{}]\nset yrange [{}:{}]\nset grid\nset key outside right top\n", gp_number(x0),
+  plot += fmt::format("set xrange [{}:{}]\nset yrange [{}:{}]\nset grid\nset key outside right top vertical maxrows auto\n", gp_number(x0),
                       gp_number(x1), gp_number(y0), gp_number(y1));
-  plot += "set style line 1 lc rgb '#999999' pt 7 ps 1.4\nset style line 2 lc rgb '#1f77b4' pt 7 ps 1.4\n"
-          "set style line 3 lc rgb '#2ca02c' pt 7 ps 1.4\nset style line 4 lc rgb '#d62728' pt 7 ps 1.8\n"
-          "set style line 5 lc rgb '#9467bd' pt 7 ps 1.4\n";
+  plot += "set style line 1 lc rgb '#999999' pt 7 ps 1.2\nset style line 2 lc rgb '#1f77b4' pt 7 ps 1.2\n"
+          "set style line 3 lc rgb '#2ca02c' pt 7 ps 1.2\nset style line 4 lc rgb '#d62728' pt 7 ps 1.6\n"
+          "set style line 5 lc rgb '#9467bd' pt 7 ps 1.2\n";
   plot += "kinds = 'single sequential pair simultaneous staggered'\n";
   plot += placed_labels(names, xs, ys, x0, x1, y0, y1, kWidthPt, kHeightPt);
   plot += "plot for [k=1:5] $rows using ($5==k ? $3 : NaN):4 with points ls k title word(kinds, k)\n";
   plot += "unset label\nunset arrow\n";
-  plot += fmt::format("set lmargin at screen {}\nset rmargin at screen {}\nset bmargin at screen 0.1\nset tmargin at screen {}\n",
-                      kPanelLeft, kPanelRight, kPanelBottom - 0.13);
+  plot += fmt::format("set lmargin at screen {}\nset rmargin at screen {}\nset bmargin at screen 0.21\nset tmargin at screen {}\n",
+                      kPanelLeft, kPanelRight, kPanelBottom - 0.18);
   // the loads: peak over static, per cylinder and at the joints
-  plot += "set title 'Peak loads over their static values (start pose at rest)' font ',14'\n";
+  plot += fmt::format("set title 'Peak loads over their static values (start pose at rest)' font ',{}'\n", kTitleFontPt);
   plot += "set xlabel ''\nset ylabel 'peak / static [-]'\nset offsets 0, 0, graph 0.05, 0\nset autoscale x\nset yrange [0:*]\n";
   plot += "set style data histograms\nset style histogram clustered gap 1\nset style fill solid 0.85 border -1\n"
-          "set boxwidth 0.9\nset xtics rotate by 90 right font ',9' nomirror\nset grid ytics\n";
-  plot += "plot $rows using 6:xtic(2) title 'cylinder 1 (k1)' lc rgb '#1f77b4', '' using 7 title 'cylinder 2 (k2)' "
-          "lc rgb '#ff7f0e', '' using 8 title 'cylinder 3 (k3)' lc rgb '#2ca02c', '' using 9 title 'joint O' lc rgb "
-          "'#7f7f7f', '' using 10 title 'knuckle E' lc rgb '#8c564b'\n";
+          "set boxwidth 0.9\nset xtics rotate by 90 right font ',7' nomirror\nset grid ytics\n";
+  plot += "plot $rows using 6:xtic(2) title 'cylinder 1 (k1)' lc rgb '#1f77b4' dt 1, '' using 7 title 'cylinder 2 (k2)' "
+          "lc rgb '#ff7f0e' dt 1, '' using 8 title 'cylinder 3 (k3)' lc rgb '#2ca02c' dt 1, '' using 9 title 'joint O' lc rgb "
+          "'#7f7f7f' dt 1, '' using 10 title 'knuckle E' lc rgb '#8c564b' dt 1\n";
   plot += "unset multiplot\n";
 
-  std::string script;
-  script += "set terminal svg size 1200,1000 fixed font 'DejaVu Sans,12' noenhanced background rgb 'white'\n";
-  script += fmt::format("set output {}\n", gp_quote((dir / "study.svg").string()));
-  script += plot + "unset output\n";
-  script += "reset\n";
-  script += "set terminal pngcairo size 1400,1150 font 'DejaVu Sans,11' noenhanced background rgb 'white'\n";
-  script += fmt::format("set output {}\n", gp_quote((dir / "study.png").string()));
-  script += plot + "unset output\n";
-  return script;
+  return figure_terminals("study", kStudySize, plot);
 }
 
 }  // namespace
@@ -488,11 +481,9 @@ StudyFigure study_figure(const study::StudyResult& r, const std::string& gnuplot
   // a private directory for the script and gnuplot's files, removed afterwards
   const TemporaryDirectory temp(work_dir, ".study-figure");
   const fs::path& dir = temp.path();
-  run_gnuplot(program, dir, "study.gp", figure_script(r, dir));
-  StudyFigure f{read_file_bytes(dir / "study.svg"), read_file_bytes(dir / "study.png")};
-  if (f.svg.empty() || f.png.empty())
-    throw InputError("gnuplot", "program", program, "wrote no figure: " + gnuplot_messages(dir));
-  return f;
+  run_gnuplot(program, dir, "study.gp", figure_script(r));
+  FigureFiles f = read_figure_files(dir, "study", program);
+  return {std::move(f.svg), std::move(f.pdf), std::move(f.png)};
 }
 
 }  // namespace jibsim::io

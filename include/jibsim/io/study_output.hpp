@@ -35,7 +35,8 @@ nlohmann::json study_json(const study::StudyResult& r);
 /// reactions of each strategy as grouped bars.
 struct StudyFigure {
   std::string svg;  ///< SVG text
-  std::string png;  ///< PNG bytes
+  std::string pdf;  ///< PDF bytes
+  std::string png;  ///< PNG bytes at 300 dpi
 };
 
 /// Draws the figure with `gnuplot` (empty: $JIBSIM_GNUPLOT, else "gnuplot" from
