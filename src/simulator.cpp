@@ -34,6 +34,7 @@
 #include "jibsim/dynamics.hpp"
 #include "jibsim/error.hpp"
 #include "jibsim/loads.hpp"
+#include "jibsim/measures.hpp"
 #include "sample.hpp"
 #include "segments.hpp"
 
@@ -228,7 +229,7 @@ RunStatus geometric_stop(const int* found, double t, const double* y) {
 // owners of the SUNDIALS objects, released in reverse order
 struct Sundials {
   SUNContext sunctx = nullptr;
-  N_Vector y = nullptr, abstol = nullptr, y_out = nullptr, y_now = nullptr;
+  N_Vector y = nullptr, abstol = nullptr, y_out = nullptr, y_now = nullptr, y_measure = nullptr;
   N_Vector energy = nullptr, energy_out = nullptr, energy_now = nullptr;  // quadratures
   SUNMatrix A = nullptr;
   SUNLinearSolver LS = nullptr;
@@ -240,7 +241,7 @@ struct Sundials {
     if (mem) CVodeFree(&mem);
     if (LS) SUNLinSolFree(LS);
     if (A) SUNMatDestroy(A);
-    for (N_Vector* v : {&abstol, &y_out, &y_now, &energy_out, &energy_now, &energy, &y})
+    for (N_Vector* v : {&abstol, &y_out, &y_now, &y_measure, &energy_out, &energy_now, &energy, &y})
       if (*v) N_VDestroy(*v);
     if (sunctx) SUNContext_Free(&sunctx);
   }
@@ -293,6 +294,21 @@ struct Simulator::Impl {
   double wall_s = 0.0;
   std::array<std::vector<SpoolPoint>, 3> followed;
 
+  // the measures, taken as the run goes up to fed_t: every CVODE step is a stretch,
+  // looked into through the interpolant of the step; a stretch ends where CVODE's step
+  // does, or at a command, never where advance_to stops (so that a run advanced in
+  // pieces takes the measures of one advanced at once)
+  struct Interpolant final : SampleSource {
+    const Impl* m = nullptr;
+    Sample at(double at_t) const override {
+      CVodeGetDky(m->sun.mem, at_t, 0, m->sun.y_measure);
+      return m->make(at_t, N_VGetArrayPointer(m->sun.y_measure), nullptr, true);
+    }
+  };
+  MeasureAccumulator measures;
+  Interpolant interpolant;
+  double fed_t = 0.0;
+
   const Scenario& scenario() const { return model->scenario(); }
   const SolverSettings& solver() const { return model->scenario().solver; }
   bool finished() const { return status.reason != StopReason::running; }
@@ -316,6 +332,23 @@ struct Simulator::Impl {
   void record(double at, const double* state, const double* en) {
     if (opt.record_samples) samples.push_back(make(at, state, en, opt.sample_loads));
   }
+  // the run from fed_t to x (at most CVODE's time, within its last step) to the measures
+  void feed_to(double x) {
+    if (!opt.measure || !(x > fed_t)) return;
+    const double* state = y;
+    if (x != t_int) {
+      CVodeGetDky(sun.mem, x, 0, sun.y_measure);
+      state = N_VGetArrayPointer(sun.y_measure);
+    }
+    measures.add_stretch(make(x, state, nullptr, true), interpolant);
+    fed_t = x;
+  }
+  // the state where a segment starts (after a corner's impulse, with its valves)
+  void feed_point(double x) {
+    if (!opt.measure) return;
+    measures.add_point(make(x, y, nullptr, true));
+    fed_t = x;
+  }
 
   RunStatus advance_to(double target);
   void record_grid_times_reached(double limit);
@@ -337,8 +370,9 @@ struct Simulator::Impl {
 };
 
 Simulator::Impl::Impl(std::shared_ptr<const Model> m, const SimulationOptions& o)
-    : model(std::move(m)), opt(o) {
+    : model(std::move(m)), opt(o), measures(model->scenario()) {
   ctx.model = model.get();
+  interpolant.m = this;
   build_solver();
   start();
 }
@@ -358,9 +392,10 @@ void Simulator::Impl::build_solver() {
     throw std::runtime_error("cannot allocate the CVODE solver");
   sun.y_out = N_VClone(sun.y);
   sun.y_now = N_VClone(sun.y);
+  sun.y_measure = N_VClone(sun.y);
   sun.energy_out = N_VClone(sun.energy);
   sun.energy_now = N_VClone(sun.energy);
-  if (!sun.y_out || !sun.y_now || !sun.energy_out || !sun.energy_now)
+  if (!sun.y_out || !sun.y_now || !sun.y_measure || !sun.energy_out || !sun.energy_now)
     throw std::runtime_error("cannot allocate the CVODE solver");
   y = N_VGetArrayPointer(sun.y);
   energy = N_VGetArrayPointer(sun.energy);
@@ -438,6 +473,8 @@ void Simulator::Impl::start() {
   status = {StopReason::running, 0.0, {}, "running"};
   stats = SolverStats{};
   wall_s = 0.0;
+  measures.reset(s);
+  fed_t = 0.0;
   reinit(0.0);
   begin_segment(0.0, true);
   record(0.0, y, energy);
@@ -484,6 +521,7 @@ void Simulator::Impl::begin_segment(double t0, bool first) {
   }
   arm_targets();
   CVodeSetStopTime(sun.mem, seg_end);
+  feed_point(t0);
 }
 
 // moves CVODE to the simulator's time: the interpolated state becomes CVODE's, to
@@ -496,8 +534,10 @@ void Simulator::Impl::sync() {
   pending_root = false;
 }
 
-// a command at t: CVODE restarts here with the new plan
+// a command at t: CVODE restarts here with the new plan (the measures take the run up
+// to t from the old one)
 void Simulator::Impl::restart_here() {
+  feed_to(t);
   sync();
   begin_segment(t, false);
 }
@@ -550,6 +590,7 @@ void Simulator::Impl::record_interpolated(double limit) {
 void Simulator::Impl::handle_root() {
   pending_root = false;
   t = t_int;
+  feed_to(t);
   const int* found = root_found;
   bool target = false;
   for (int j = 0; j < ctx.n_armed; ++j)
@@ -608,6 +649,7 @@ bool Simulator::Impl::holds(int i, double opening) const {
 void Simulator::Impl::complete() {
   // a final point between grid points is recorded once
   t = t_int;
+  feed_to(t);
   if (opt.record_samples && (samples.empty() || samples.back().t < t)) record(t, y, energy);
   stop(StopReason::completed, fmt::format("completed at t = {:.6g} s", t));
 }
@@ -648,11 +690,13 @@ RunStatus Simulator::Impl::advance_to(double target) {
         break;
       }
       const double corner = seg_end;
+      feed_to(t_int);
       t = t_int = corner;
       begin_segment(corner, false);
       continue;
     }
     t = t_int;
+    feed_to(t_int);
     record_grid_times_reached(target);
     if (same_time(t_int, target)) break;
     // one more step towards the corner
@@ -719,6 +763,19 @@ SimulationResult Simulator::Impl::result(bool move_samples) {
                                  kinetic_energy(c, q0, v0) - potential_energy(c, q0);
   }
   r.followed_schedules = followed;
+  if (opt.measure) {
+    // the run up to t; a piece of CVODE's last step before t is taken on a copy
+    const RunTotals totals{r.energy, r.mechanical_energy_change, r.stats.lock_loss_J};
+    const MeasureRequest request{.loads = true, .energy = opt.energy_account};
+    if (fed_t < t) {
+      MeasureAccumulator upto_t = measures;
+      CVodeGetDky(sun.mem, t, 0, sun.y_measure);
+      upto_t.add_stretch(make(t, N_VGetArrayPointer(sun.y_measure), nullptr, true), interpolant);
+      r.measures = std::make_shared<const Measures>(upto_t.finish(totals, request));
+    } else {
+      r.measures = std::make_shared<const Measures>(measures.finish(totals, request));
+    }
+  }
   return r;
 }
 

@@ -1,6 +1,7 @@
-// sweep_case.cpp - one case of a sweep: its scenario, its run (the samples and the
-// energy account of `jibsim run`) and the measures of its row; a refused input or a failed run is
-// the row's status, never an exception (see jibsim/sweep.hpp).
+// sweep_case.cpp - one case of a sweep: its scenario, its run (without samples: the
+// measures taken during the integration, as `jibsim run` takes them) and the measures
+// of its row; a refused input or a failed run is the row's status, never an exception
+// (see jibsim/sweep.hpp).
 #include "jibsim/sweep.hpp"
 
 #include <algorithm>
@@ -41,10 +42,10 @@ CaseResult run_case(const Definition& d, long k, const volatile bool* stop_flag,
     return r;
   }
 
-  // the run, with what every measure needs: samples with loads, the energy account's
-  // totals (no measure reads the samples' cumulative energies)
+  // the run, with what every measure needs: the measures taken during the integration
+  // (SimulationOptions::measure) and the energy account's totals; no samples
   SimulationOptions options;
-  options.sample_energy = false;
+  options.record_samples = false;
   options.stop_flag = stop_flag;
   SimulationResult run;
   try {

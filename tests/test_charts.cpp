@@ -115,7 +115,11 @@ TEST(Charts, MoveFactorIsTheDynamicCoefficientOfARunOfTheMove) {
     for (const Sample& m : r.samples)
       if (!at_valve_instant(m)) k = std::max(k, std::abs(m.f[i]) / held);  // as the peaks of measures.hpp
   }
-  EXPECT_NEAR(f.factor, k, kStaticsTol * k);
+  // the measures locate the peak force in continuous time: at least the samples' peak,
+  // above it by the crest between two 1 ms samples (a few 1e-9 here)
+  constexpr double kBetweenSamples = 1e-6;  // relative
+  EXPECT_GE(f.factor, k * (1.0 - kStaticsTol));
+  EXPECT_NEAR(f.factor, k, kBetweenSamples * k);
   // the rated capacity of every pose is its static one divided by the factor, with the
   // pressures at it
   const PoseCapacity stat = pose_capacity(paper, -0.2, -1.0, 1.5), rated = pose_capacity(paper, -0.2, -1.0, 1.5, f.factor);

@@ -501,12 +501,20 @@ TEST(ControlMeasures, ControlledRunsCountTheResidualSwayFromTheEndOfTheirMotion)
   const Measures m = measure_run(s, r);
   const double t_end_path = s.control.path.back().t;
   EXPECT_EQ(m.value("cycle_time"), t_end_path);
-  EXPECT_EQ(m.value("residual_sway_peak"), sway_after(r.samples, t_end_path));
+  // the measures' extremes are located in continuous time: at least the samples' (every
+  // sample is a point of the run), above them by a crest between two samples, which a
+  // 10 ms grid misses by (omega dt)^2 / 8 of it: 5e-5 for the cargo's omega of 2 rad/s;
+  // the tip error's crests are sharper, the controller's commands every 10 ms
+  constexpr double kBetweenSamples = 1e-3;  // relative
+  const double sampled_sway = sway_after(r.samples, t_end_path);
+  EXPECT_GE(m.value("residual_sway_peak"), sampled_sway);
+  EXPECT_NEAR(m.value("residual_sway_peak"), sampled_sway, kBetweenSamples * sampled_sway);
   const Sample& last = r.samples.back();
   EXPECT_EQ(m.value("residual_sway_amplitude"), sway_amplitude(s.crane.l3, s.crane.g, last.nu, last.nu_dot));
   double largest = 0.0;
   for (const Sample& x : r.samples) largest = std::max(largest, tip_error(x));
-  EXPECT_EQ(m.value("tip_error_max"), largest);
+  EXPECT_GE(m.value("tip_error_max"), largest);
+  EXPECT_NEAR(m.value("tip_error_max"), largest, kBetweenSamples * largest);
   EXPECT_GT(m.value("tip_error_rms"), 0.0);
   EXPECT_LT(m.value("tip_error_rms"), largest);
   EXPECT_GE(m.value("settling_time"), t_end_path);

@@ -315,6 +315,87 @@ TEST(Measures, PaperWindowMeansAreExactForLinearMotion) {
   }
 }
 
+// a trajectory given in closed form at every instant, as the solver's interpolant gives
+// the run's: the sway a sinusoid about 0.01 rad (so that its crest, which falls between
+// two stretch ends, is the largest |nu|, not its trough), the rope
+// tension a line through zero between two of them, p1 a sinusoid over the window
+struct ClosedForm final : SampleSource {
+  static constexpr double kA = 0.2, kOmega = 2.0 * M_PI * 1.3, kMid = 0.01;  // [rad, rad/s, rad]
+  static constexpr double kT0 = 1000.0, kSlope = 2000.0 / 1.0137;  // [N, N/s]: zero at 0.50685 s
+  static constexpr double kP = 1e6;                                // [Pa]
+  Sample at(double t) const override {
+    Sample m{};
+    m.t = t;
+    m.nu = kMid + kA * std::sin(kOmega * t);
+    m.nu_dot = kA * kOmega * std::cos(kOmega * t);
+    m.rope_tension = kT0 - kSlope * t;
+    m.p[0] = kP * std::sin(kOmega * t);
+    return m;
+  }
+};
+
+TEST(Measures, TheRunsExtremesFirstInstantsAndMeansAreThoseOfContinuousTime) {
+  // fed in stretches of 10 ms (the steps of a run), the accumulator finds the crest of
+  // the sway between stretch ends, the slack instant between them and the window's
+  // exact mean; the same trajectory fed as 10 ms samples misses the crest by
+  // A (omega dt)^2 / 8 at most and puts the slack at the next sample
+  const ClosedForm f;
+  const Scenario s;
+  MeasureAccumulator cont(s), sampled(s);
+  constexpr double kDt = 0.01;  // [s]
+  cont.add_point(f.at(0.0));
+  sampled.add_point(f.at(0.0));
+  for (int k = 1; k <= 100; ++k) {
+    cont.add_stretch(f.at(k * kDt), f);
+    sampled.add_point(f.at(k * kDt));
+  }
+  const Measures mc = cont.finish({}), ms = sampled.finish({});
+  const double t_crest = M_PI / (2.0 * ClosedForm::kOmega);  // 0.1923 s, between 0.19 and 0.20
+  const double t_slack = ClosedForm::kT0 / ClosedForm::kSlope;  // 0.50685 s
+  // located to 1e-6 of a stretch: the crest's value to (1e-6 omega dt)^2 / 2 of it
+  constexpr double kValueTol = 1e-10, kTimeTol = 1e-7;  // [-, s]
+  const double crest = ClosedForm::kMid + ClosedForm::kA;
+  EXPECT_NEAR(mc.value("largest_sway"), crest, kValueTol * crest);
+  EXPECT_NEAR(mc.value("t_largest_sway"), t_crest, kTimeTol);
+  EXPECT_NEAR(mc.value("t_rope_slack"), t_slack, kTimeTol);
+  // the samples' answers are the grid's: below the crest, the slack at the next sample
+  EXPECT_LT(ms.value("largest_sway"), crest * (1.0 - 1e-5));
+  EXPECT_NEAR(ms.value("t_rope_slack"), 0.51, 1e-12);
+  // the mean over the window by Simpson's rule on every stretch: off by (dt/2)^4
+  // omega^4 / 180 of it, 2e-8
+  const TimeWindow w = kPaperWindow;
+  const double exact = ClosedForm::kP * (std::cos(ClosedForm::kOmega * w.start) - std::cos(ClosedForm::kOmega * w.end)) /
+                       (ClosedForm::kOmega * (w.end - w.start));
+  EXPECT_NEAR(mc.value("mean_p1"), exact, 1e-7 * std::abs(exact));
+  EXPECT_GT(std::abs(ms.value("mean_p1") - exact), 1e-5 * std::abs(exact));  // the trapezoids' error
+  EXPECT_GT(cont.evaluations(), 100);
+}
+
+TEST(Measures, ARunsMeasuresDoNotDependOnItsOutputGrid) {
+  // the measures are taken during the integration: the same with samples every 1 ms,
+  // every 13.7 ms and with none at all (a sweep's case), bit for bit
+  Scenario fine = Scenario{};
+  Scenario coarse = fine;
+  coarse.solver.output_dt = 0.0137;
+  const SimulationResult a = simulate(fine), b = simulate(coarse), c = simulate(fine, {.record_samples = false});
+  ASSERT_TRUE(a.status.ok() && b.status.ok() && c.status.ok());
+  ASSERT_TRUE(c.samples.empty());
+  const Measures ma = measure_run(fine, a), mb = measure_run(coarse, b), mc = measure_run(fine, c);
+  for (std::size_t k = 0; k < measure_table().size(); ++k) {
+    const std::string& n = measure_table()[k].name;
+    EXPECT_EQ(ma.present(k), mc.present(k)) << n;
+    if (!ma.present(k)) continue;
+    EXPECT_EQ(ma.value(k), mb.value(k)) << n;
+    EXPECT_EQ(ma.value(k), mc.value(k)) << n;
+  }
+  // while the samples, taken as points, miss the telescope's pressure crest just after
+  // its opening ramp ends (0.1002 s, between the samples at 0.100 and 0.101 s)
+  SimulationResult points = a;
+  points.measures = nullptr;
+  const Measures mp = measure_run(fine, points);
+  EXPECT_GT(ma.value("peak_pressure3"), mp.value("peak_pressure3") * (1.0 + 1e-3));
+}
+
 TEST(Measures, DynamicCoefficientsArePeakOverHolding) {
   const Scenario s;
   SimulationOptions o;

@@ -19,17 +19,36 @@
 // values at a stated instant (start_pressure at t = 0, final values) take the
 // samples as they are.
 //
+// In continuous time. A run's measures are taken during the integration, not from
+// its output samples (MeasureAccumulator): the simulator feeds every CVODE step, and
+// the accumulator evaluates the solver's interpolating polynomial inside it. An
+// extreme is the best over the step's ends and its midpoint, refined by a bounded
+// 1-D search (Brent's method) wherever the parabola through those three points puts a
+// new running extreme inside the step; a first instant (rope slack, first relief,
+// the start of the settled stretch) is found by bisection between the evaluated
+// points around it; the window means by Simpson's rule on each step (three-point
+// Gauss-Legendre on the steps the window's ends cut); the window's end values and
+// the valve close times (corners of the schedules, where CVODE stops) are exact
+// points. So the measures do not depend on solver.output_dt. The valve-instant rule
+// is the same in continuous time: a point whose opening is below kInstantOpening
+// while the valve passes flow is left out of the extremes of jumping quantities
+// (the jump of (23) is a single instant: just after it the pressure is continuous).
+// The functions of single measures below take samples as points, linear between
+// them, through the same trackers; measure_run feeds samples to the accumulator when
+// a result carries no measures of its own (a trajectory built by hand, a file).
+//
 // Absent measures. A measure the run does not reach (no valve closes, the run ends
 // before the window, the rope never goes slack, loads not sampled) is absent with
 // a reason, never a number from another definition; Measures::value gives NaN for
 // it, and writers put null in JSON and an empty field in CSV.
 //
-// Everything here is a pure function of the samples, the scenario and the energy
-// account; thread-safe.
+// The functions are pure functions of the samples, the scenario and the energy
+// account, thread-safe; a MeasureAccumulator belongs to one run (one thread).
 #pragma once
 
 #include <array>
 #include <limits>
+#include <memory>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -203,7 +222,60 @@ struct MeasureRequest {
   std::string not_computed = "not computed";  ///< reason for the measures left out
 };
 
-/// Every measure of measure_table() for one run.
+/// Every measure of measure_table() for one run: the measures the run took during its
+/// integration (SimulationResult::measures, from a Simulator), else those of its samples
+/// taken as points (a trajectory built by hand). The request's loads and energy left out
+/// are absent with its reason.
 Measures measure_run(const Scenario& s, const SimulationResult& r, const MeasureRequest& request = {});
+
+// ---------------------------------------------------------------------------------------
+// the accumulator: every measure of one run, as the run goes
+
+/// The trajectory over the stretch being fed: the solver's interpolant.
+class SampleSource {
+ public:
+  /// Every output at time t of the stretch, loads included.
+  virtual Sample at(double t) const = 0;
+
+ protected:
+  ~SampleSource() = default;
+};
+
+/// What a run adds up beside its trajectory.
+struct RunTotals {
+  std::array<EnergyFlows, 3> energy{};  ///< SimulationResult::energy [J]
+  double mechanical_energy_change = std::numeric_limits<double>::quiet_NaN();  ///< [J]
+  double lock_loss_J = 0.0;             ///< SolverStats::lock_loss_J [J]
+};
+
+/// Takes every measure of measure_table() while a run goes: fed its points in time
+/// order (add_point: a sample, or the state where a segment starts) and the stretches
+/// between them (add_stretch: a CVODE step, with the interpolant to look inside it).
+/// The scenario must outlive it. Not thread-safe: one per run.
+class MeasureAccumulator {
+ public:
+  explicit MeasureAccumulator(const Scenario& s);
+  ~MeasureAccumulator();
+  MeasureAccumulator(const MeasureAccumulator& other);
+  MeasureAccumulator(MeasureAccumulator&&) noexcept;
+  MeasureAccumulator& operator=(MeasureAccumulator&&) noexcept;
+
+  /// Back to an empty run of `s` (its memory reused).
+  void reset(const Scenario& s);
+  /// A point of the trajectory, later than (or at) the last one; between the two the
+  /// measures take every column as linear in time.
+  void add_point(const Sample& m);
+  /// The trajectory from the last point to `end` (end.t later), any time between them
+  /// given by `source`.
+  void add_stretch(const Sample& end, const SampleSource& source);
+  /// The measures of the run so far.
+  Measures finish(const RunTotals& totals, const MeasureRequest& request = {}) const;
+  /// Points evaluated inside stretches so far (midpoints, refinements, quadrature nodes).
+  long evaluations() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
 
 }  // namespace jibsim

@@ -15,6 +15,7 @@
 #pragma once
 
 #include <array>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -22,6 +23,8 @@
 #include "jibsim/scenario.hpp"
 
 namespace jibsim {
+
+class Measures;  // measures.hpp
 
 /// One row of the trajectory: states and derived outputs at time t (SI units).
 struct Sample {
@@ -108,6 +111,10 @@ struct SimulationOptions {
   /// (SimulationResult::energy), for callers that read only the account's totals, as
   /// every measure does (sweeps); such samples are never written as a trajectory.
   bool sample_energy = true;
+  /// true: every measure of measures.hpp is taken during the integration
+  /// (MeasureAccumulator, at every CVODE step from the solver's interpolant) into
+  /// SimulationResult::measures; they need no samples and do not depend on output_dt.
+  bool measure = true;
   /// Polled between output times; a run whose flag becomes true stops with
   /// StopReason::interrupted. May be null.
   const volatile bool* stop_flag = nullptr;
@@ -129,6 +136,9 @@ struct SimulationResult {
   /// at targets and a Simulator's commands written in (a step is two points at one time,
   /// the later one holding from then on; points after status.t were never reached).
   std::array<std::vector<SpoolPoint>, 3> followed_schedules;
+  /// Every measure of the run, taken during the integration (SimulationOptions::measure),
+  /// else null; measure_run (measures.hpp) reads them.
+  std::shared_ptr<const Measures> measures;
 };
 
 /// Integrates the scenario from t = 0 to solver.t_end: a Simulator (simulator.hpp)

@@ -30,6 +30,10 @@ CSV_REL = 1e-9
 # the README's numbers for the paper's case are rounded to 4 digits
 README_NU = 0.2421  # largest |nu| [rad]
 README_T = 1.381  # its time [s]
+# the measures locate extremes in continuous time (docs/MEASURES.md): the largest |nu|
+# of the 1 ms samples is below it by at most the crest missed between two samples,
+# (omega dt)^2 / 8 of it for the cargo's swing (omega about 2 rad/s): 5e-7
+BETWEEN_SAMPLES_REL = 1e-6
 
 
 def cli_run(scenario_path=None, overrides=()):
@@ -70,9 +74,11 @@ class PaperCase(unittest.TestCase):
         nu = self.result["nu"]
         k = int(np.argmax(np.abs(nu)))
         row = largest_sway_row(self.cli_summary)
-        # the same library run, written by the CLI through JSON (round-trip digits)
-        self.assertEqual(abs(nu[k]), row["computed"])
-        self.assertEqual(self.result.time[k], row["at_time"])
+        # the same library run, written by the CLI through JSON; its measure is the crest
+        # in continuous time, the samples' largest a little below it, within a sample
+        self.assertLessEqual(abs(nu[k]), row["computed"])
+        self.assertAlmostEqual(abs(nu[k]), row["computed"], delta=BETWEEN_SAMPLES_REL * row["computed"])
+        self.assertAlmostEqual(self.result.time[k], row["at_time"], delta=1e-3)
         # and the README's rounded numbers
         self.assertAlmostEqual(abs(nu[k]), README_NU, delta=0.5e-4)
         self.assertAlmostEqual(self.result.time[k], README_T, delta=0.5e-3)
@@ -102,7 +108,9 @@ class PaperCase(unittest.TestCase):
     def test_measures(self):
         measures = self.result.measures
         self.assertEqual(measures, self.cli_summary["measures"])
-        self.assertEqual(measures["largest_sway"], np.max(np.abs(self.result["nu"])))
+        sampled = np.max(np.abs(self.result["nu"]))
+        self.assertGreaterEqual(measures["largest_sway"], sampled)
+        self.assertAlmostEqual(measures["largest_sway"], sampled, delta=BETWEEN_SAMPLES_REL * sampled)
 
     def test_to_pandas(self):
         try:
@@ -192,7 +200,7 @@ class Sweep(unittest.TestCase):
         for m4, nu_max in zip(rows["crane.m4[SI]"], rows["largest_sway[rad]"]):
             case = sc.copy()
             case["crane.m4"] = float(m4)
-            nu = np.max(np.abs(jibsim.simulate(case)["nu"]))
+            nu = jibsim.simulate(case).measures["largest_sway"]
             self.assertAlmostEqual(float(nu_max), nu, delta=CSV_REL * nu)
 
     def test_bad_axis(self):
