@@ -464,6 +464,10 @@ Measures MeasureAccumulator::Impl::finish(const RunTotals& totals, const Measure
       out.set_absent(n, req.not_computed);
   }
 
+  // the design measures belong to the load chart, not to a run
+  for (const MeasureInfo& i : measure_table())
+    if (i.needs == MeasureNeeds::chart) out.set_absent(i.name, "a design measure of the load chart, not of a run");
+
   // where the cargo went (states: every point)
   out.set("max_outreach", channels[kOutreach].best.value, kNoSamples);
   out.set("max_height", channels[kHeight].best.value, kNoSamples);
