@@ -119,61 +119,35 @@ std::pair<std::string, std::string> sway_figure(const optimize::Result& r, const
 }
 
 // the options given on the command line over the problem file's (docs/OPTIMIZE.md,
-// "Problem files"); a key the command line sets is no longer the file's
+// "Problem files"; optimize::layered_options); a key the command line sets is no
+// longer the file's
 optimize::Options merged_options(const OptimizeOptions& o, io::Problem& file) {
-  optimize::Options opt = file.options;
-  const auto given = [&](const char* key) {
-    if (!o.given.count(key)) return false;
-    file.given.erase(key);
-    return true;
-  };
-
-  // --vary replaces the file's variable of the same name or adds one; --fix holds a
-  // parameter, taking it out of the file's variables
-  std::vector<optimize::Fixed> fixes;
-  for (const std::string& f : o.fix) fixes.push_back(optimize::parse_fixed(f));
-  const std::size_t from_file = opt.variables.size();
-  for (const std::string& spec : o.vary) {
-    const optimize::Variable v = optimize::parse_variable(spec);
-    for (const optimize::Fixed& f : fixes)
-      if (f.name() == v.name())
-        throw InputError("--fix", f.name(), f.spec, "this parameter is also given to --vary; it is either varied or fixed");
-    const auto end = opt.variables.begin() + static_cast<std::ptrdiff_t>(from_file);
-    const auto same = std::find_if(opt.variables.begin(), end, [&](const optimize::Variable& w) { return w.name() == v.name(); });
-    if (same != end) *same = v;
-    else opt.variables.push_back(v);
-  }
-  for (const optimize::Fixed& f : fixes) {
-    std::erase_if(opt.variables, [&](const optimize::Variable& w) { return w.name() == f.name(); });
-    optimize::apply_fixed(f, opt.fixed);
-  }
-
-  // one value each; --target and --target-time both set the target pose
-  if (given("objective")) opt.objective = optimize::parse_objective(o.objective);
-  if (given("method")) opt.method = optimize::parse_method(o.method);
-  const bool target = given("target"), target_time = given("target_time");
-  if (target || target_time) {
-    file.given.erase("target");
-    file.given.erase("target_time");
-    opt.has_target = false;
-    opt.target_time = o.target_time;
-  }
-  if (target) {
+  optimize::OptionOverrides ov;
+  ov.vary = o.vary;
+  ov.fix = o.fix;
+  const auto given = [&](const char* key) { return o.given.count(key) > 0; };
+  if (given("objective")) ov.objective = o.objective;
+  if (given("method")) ov.method = o.method;
+  // either target option sets both: --target the pose, --target-time (or its default) the time
+  if (given("target") || given("target_time")) ov.target_time = o.target_time;
+  if (given("target")) {
     const std::array<double, 3> t = parse_triple(o.target, "--target", false);
-    opt.has_target = true;
-    opt.target = {t[0], t[1], t[2]};
+    ov.target = optimize::TargetPose{t[0], t[1], t[2]};
   }
-  if (given("max_pressure")) opt.max_pressure = o.max_pressure;
-  if (given("pose_tolerance")) opt.pose_tolerance = parse_triple(o.pose_tolerance, "--pose-tolerance", true);
-  if (given("settle")) opt.settle = o.settle;
-  if (given("t_end")) opt.t_end = o.t_end;
-  if (given("starts")) opt.starts = o.starts;
-  if (given("seed")) opt.seed = o.seed;
-  if (given("max_evals")) opt.max_evals = o.max_evals;
-  if (given("max_time")) opt.max_time = o.max_time;
-  if (given("xtol")) opt.xtol = o.xtol;
-  if (given("chart_grid")) opt.chart_grid = parse_chart_grid(o.chart_grid);
-  opt.threads = o.threads;
+  if (given("max_pressure")) ov.max_pressure = o.max_pressure;
+  if (given("pose_tolerance")) ov.pose_tolerance = parse_triple(o.pose_tolerance, "--pose-tolerance", true);
+  if (given("settle")) ov.settle = o.settle;
+  if (given("t_end")) ov.t_end = o.t_end;
+  if (given("starts")) ov.starts = o.starts;
+  if (given("seed")) ov.seed = o.seed;
+  if (given("max_evals")) ov.max_evals = o.max_evals;
+  if (given("max_time")) ov.max_time = o.max_time;
+  if (given("xtol")) ov.xtol = o.xtol;
+  if (given("chart_grid")) ov.chart_grid = parse_chart_grid(o.chart_grid);
+  ov.threads = o.threads;
+  std::set<std::string> replaced;
+  optimize::Options opt = optimize::layered_options(file.options, ov, &replaced);
+  for (const std::string& key : replaced) file.given.erase(key);
   return opt;
 }
 

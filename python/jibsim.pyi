@@ -126,7 +126,8 @@ class OptimizeResult:
     def files(self) -> dict[str, str]: ...  # {file name: text} as the CLI writes them
     def write(self, directory: str) -> None: ...
 
-def optimize(scenario: Scenario, *, vary: Sequence[str], fix: Sequence[str] = (),
+def optimize(scenario: Optional[Scenario] = None, *, problem: Optional[str] = None,
+             vary: Sequence[str] = (), fix: Sequence[str] = (),
              objective: Optional[str] = None, method: Optional[str] = None,
              target_time: Optional[float] = None,
              target: Optional[tuple[float, float, float]] = None,
@@ -135,7 +136,8 @@ def optimize(scenario: Scenario, *, vary: Sequence[str], fix: Sequence[str] = ()
              settle: Optional[float] = None, t_end: Optional[float] = None,
              starts: Optional[int] = None, threads: Optional[int] = None,
              seed: Optional[int] = None, max_evals: Optional[int] = None,
-             max_time: Optional[float] = None, xtol: Optional[float] = None) -> OptimizeResult: ...
+             max_time: Optional[float] = None, xtol: Optional[float] = None,
+             chart_grid: Optional[tuple[int, int, int]] = None) -> OptimizeResult: ...
 
 # the dict's keys: qmax (3 floats [m^3/s]), calibrated (3 bools), targets and achieved
 # ({rate: value}), window, converged, iterations, simulations, message

@@ -139,7 +139,8 @@ TEST_F(ProblemFile, TheCommandLineOverridesTheFile) {
   const Outcome both = optimize("b", "--problem " + quoted(problem) + " --vary cylinder2.open_ramp=0.1:1"
                                       " --fix cylinder2.open_ramp=0.5");
   EXPECT_EQ(both.code, 3);
-  EXPECT_NE(both.err.find("--fix: cylinder2.open_ramp = cylinder2.open_ramp=0.5: "), std::string::npos) << both.err;
+  EXPECT_NE(both.err.find("--fix cylinder2.open_ramp=0.5: this parameter is also in vary"), std::string::npos)
+      << both.err;
 }
 
 // one bad problem: the lines of [optimize] (with one variable unless they give

@@ -49,6 +49,8 @@
 #include <array>
 #include <cstdint>
 #include <functional>
+#include <optional>
+#include <set>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -187,6 +189,36 @@ struct Options {
   /// so far or NaN), from one thread at a time.
   std::function<void(long, long, double)> progress;
 };
+
+/// Options laid over a base problem (a problem file's options, or the defaults):
+/// what the command line or a Python call gives on top of it (docs/OPTIMIZE.md,
+/// "Problem files"). An option left empty keeps the base's value.
+struct OptionOverrides {
+  /// "NAME=LO:HI[:X0]": replaces the base's variable of that name, or adds one.
+  std::vector<std::string> vary;
+  /// "NAME=VALUE": holds the parameter, taking it out of the base's variables;
+  /// a name also in `vary` is refused.
+  std::vector<std::string> fix;
+  std::optional<std::string> objective, method;
+  /// Either sets the target pose: target_time alone the base motion at that time,
+  /// target the pose itself.
+  std::optional<double> target_time;
+  std::optional<TargetPose> target;
+  std::optional<double> max_pressure;               ///< [Pa]
+  std::optional<std::array<double, 3>> pose_tolerance;  ///< [rad, rad, m]
+  std::optional<double> settle, t_end, max_time, xtol;  ///< [s, s, s, -]
+  std::optional<int> starts, threads;
+  std::optional<std::uint64_t> seed;
+  std::optional<long> max_evals;
+  std::optional<ChartGrid> chart_grid;
+};
+
+/// `base` with the overrides laid over it. `replaced`, when given, receives the keys
+/// of problem_keys() (io/problem_toml.hpp) whose base value the overrides replaced;
+/// both target keys when either target option is given. Throws InputError("optimize",
+/// "vary" / "fix" / "objective" / "method", ...) for a bad specification.
+Options layered_options(Options base, const OptionOverrides& overrides,
+                        std::set<std::string>* replaced = nullptr);
 
 inline constexpr double kPenaltyWeight = 10.0;
 inline constexpr double kFailedObjective = 1e3;

@@ -41,62 +41,6 @@ struct PyOptimizeResult {
 // a tolerance given as one number or three (alpha, beta [rad], u3 [m])
 using Tolerance = std::variant<double, std::array<double, 3>>;
 
-// the keyword arguments of jibsim.optimize besides vary and fix; none given keeps
-// optimize::Options' default
-struct Keywords {
-  std::optional<std::string> objective, method;
-  std::optional<double> target_time;
-  std::optional<std::array<double, 3>> target;
-  std::optional<double> max_pressure;
-  std::optional<Tolerance> pose_tolerance;
-  std::optional<double> settle, t_end;
-  std::optional<int> starts, threads;
-  std::optional<std::uint64_t> seed;
-  std::optional<long> max_evals;
-  std::optional<double> max_time, xtol;
-};
-
-// the keyword arguments over optimize::Options' defaults, as the command line lays its
-// options over them (apps/optimize_command.cpp)
-optimize::Options options_of(const std::vector<std::string>& vary, const std::vector<std::string>& fix,
-                             const Keywords& kw) {
-  optimize::Options opt;
-  // fixed parameters leave the variables; one given both ways is refused
-  std::vector<optimize::Fixed> fixes;
-  for (const std::string& f : fix) fixes.push_back(optimize::parse_fixed(f));
-  for (const std::string& spec : vary) {
-    const optimize::Variable v = optimize::parse_variable(spec);
-    for (const optimize::Fixed& f : fixes)
-      if (f.name() == v.name())
-        throw InputError("optimize", "fix", f.spec, "this parameter is also in vary; it is either varied or fixed");
-    opt.variables.push_back(v);
-  }
-  for (const optimize::Fixed& f : fixes) optimize::apply_fixed(f, opt.fixed);
-
-  // the others by their names in optimize::Options
-  if (kw.objective) opt.objective = optimize::parse_objective(*kw.objective);
-  if (kw.method) opt.method = optimize::parse_method(*kw.method);
-  if (kw.target_time) opt.target_time = *kw.target_time;
-  if (kw.target) {
-    opt.has_target = true;
-    opt.target = {(*kw.target)[0], (*kw.target)[1], (*kw.target)[2]};
-  }
-  if (kw.max_pressure) opt.max_pressure = *kw.max_pressure;
-  if (kw.pose_tolerance) {
-    if (const double* one = std::get_if<double>(&*kw.pose_tolerance)) opt.pose_tolerance = {*one, *one, *one};
-    else opt.pose_tolerance = std::get<std::array<double, 3>>(*kw.pose_tolerance);
-  }
-  if (kw.settle) opt.settle = *kw.settle;
-  if (kw.t_end) opt.t_end = *kw.t_end;
-  if (kw.starts) opt.starts = *kw.starts;
-  if (kw.threads) opt.threads = *kw.threads;
-  if (kw.seed) opt.seed = *kw.seed;
-  if (kw.max_evals) opt.max_evals = *kw.max_evals;
-  if (kw.max_time) opt.max_time = *kw.max_time;
-  if (kw.xtol) opt.xtol = *kw.xtol;
-  return opt;
-}
-
 // a CSV text of numbers (empty cells NaN) as {header: float64 array}
 py::dict csv_arrays(const std::string& csv) {
   std::istringstream in(csv);
@@ -117,22 +61,33 @@ py::dict csv_arrays(const std::string& csv) {
   return out;
 }
 
-PyOptimizeResult run(const PyScenario& sc, const std::vector<std::string>& vary,
-                     const std::vector<std::string>& fix, const Keywords& kw) {
-  // the problem, checked before any simulation
-  optimize::Options opt = options_of(vary, fix, kw);
-  optimize::check(sc.scenario, opt);
+// the problem: the file's (its scenario unless one is given) or the defaults, with the
+// keyword arguments laid over it as `jibsim optimize` lays its command line
+// (optimize::layered_options); checked before any simulation
+PyOptimizeResult run(const std::optional<PyScenario>& sc, const std::optional<std::string>& problem,
+                     const optimize::OptionOverrides& overrides) {
+  if (!sc && !problem)
+    throw InputError("optimize", "scenario", "None", "give a scenario, a problem file, or both");
+  io::Problem file;
+  if (problem) file = io::load_problem_file(*problem);
+  const Scenario base = sc ? sc->scenario : file.base;
+  optimize::Options opt = optimize::layered_options(problem ? file.options : optimize::Options{}, overrides);
+  try {
+    optimize::check(base, opt);
+  } catch (const InputError& e) {
+    throw file.attributed(e);
+  }
 
   // the search in a worker thread, the GIL released; Ctrl-C sets its stop flag
   volatile bool stop = false;
   opt.stop_flag = &stop;
   PyOptimizeResult out;
-  run_interruptible([&] { out.result = optimize::run(sc.scenario, opt); }, stop);
+  run_interruptible([&] { out.result = optimize::run(base, opt); }, stop);
 
   // the files of `jibsim optimize`, by its writers
   const optimize::Result& r = out.result;
   if (!r.best.x.empty()) out.files["best.toml"] = io::to_toml(r.best_scenario);
-  out.files["problem.toml"] = io::problem_toml(sc.scenario, opt, r);
+  out.files["problem.toml"] = io::problem_toml(base, opt, r);
   out.files["convergence.csv"] = optimize::convergence_csv(r);
   out.files["comparison.csv"] = optimize::comparison_csv(r);
   out.files["comparison.md"] = optimize::comparison_markdown(r);
@@ -208,37 +163,68 @@ void bind_optimize(py::module_& m) {
 
   m.def(
       "optimize",
-      [](const PyScenario& sc, const std::vector<std::string>& vary, const std::vector<std::string>& fix,
+      [](const std::optional<PyScenario>& sc, const std::optional<std::string>& problem,
+         const std::vector<std::string>& vary, const std::vector<std::string>& fix,
          std::optional<std::string> objective, std::optional<std::string> method,
          std::optional<double> target_time, std::optional<std::array<double, 3>> target,
          std::optional<double> max_pressure, std::optional<Tolerance> pose_tolerance,
          std::optional<double> settle, std::optional<double> t_end, std::optional<int> starts,
          std::optional<int> threads, std::optional<std::uint64_t> seed, std::optional<long> max_evals,
-         std::optional<double> max_time, std::optional<double> xtol) {
-        return run(sc, vary, fix,
-                   Keywords{objective, method, target_time, target, max_pressure, pose_tolerance, settle,
-                            t_end, starts, threads, seed, max_evals, max_time, xtol});
+         std::optional<double> max_time, std::optional<double> xtol,
+         std::optional<std::array<int, 3>> chart_grid) {
+        optimize::OptionOverrides ov;
+        ov.vary = vary;
+        ov.fix = fix;
+        ov.objective = objective;
+        ov.method = method;
+        ov.target_time = target_time;
+        if (target) ov.target = optimize::TargetPose{(*target)[0], (*target)[1], (*target)[2]};
+        ov.max_pressure = max_pressure;
+        if (pose_tolerance) {
+          if (const double* one = std::get_if<double>(&*pose_tolerance))
+            ov.pose_tolerance = std::array<double, 3>{*one, *one, *one};
+          else
+            ov.pose_tolerance = std::get<std::array<double, 3>>(*pose_tolerance);
+        }
+        ov.settle = settle;
+        ov.t_end = t_end;
+        ov.starts = starts;
+        ov.threads = threads;
+        ov.seed = seed;
+        ov.max_evals = max_evals;
+        ov.max_time = max_time;
+        ov.xtol = xtol;
+        if (chart_grid) ov.chart_grid = ChartGrid{(*chart_grid)[0], (*chart_grid)[1], (*chart_grid)[2]};
+        return run(sc, problem, ov);
       },
-      py::arg("scenario"), py::kw_only(), py::arg("vary"), py::arg("fix") = std::vector<std::string>{},
+      py::arg("scenario") = py::none(), py::kw_only(), py::arg("problem") = py::none(),
+      py::arg("vary") = std::vector<std::string>{}, py::arg("fix") = std::vector<std::string>{},
       py::arg("objective") = py::none(), py::arg("method") = py::none(), py::arg("target_time") = py::none(),
       py::arg("target") = py::none(), py::arg("max_pressure") = py::none(),
       py::arg("pose_tolerance") = py::none(), py::arg("settle") = py::none(), py::arg("t_end") = py::none(),
       py::arg("starts") = py::none(), py::arg("threads") = py::none(), py::arg("seed") = py::none(),
       py::arg("max_evals") = py::none(), py::arg("max_time") = py::none(), py::arg("xtol") = py::none(),
+      py::arg("chart_grid") = py::none(),
         "Chooses valve timings with NLopt, as `jibsim optimize` does, for a move from the\n"
         "scenario's start pose to a target pose: each valve opens at its start over its\n"
         "opening ramp to its level and closes on its target over its closing ramp; the\n"
         "objective (least residual sway by default) is minimised within the pressure and\n"
         "pose constraints (docs/OPTIMIZE.md). Returns an OptimizeResult.\n\n"
-        "vary: decision variables 'cylinderN.PARAM=LO:HI[:X0]', PARAM one of start,\n"
-        "  open_ramp, close_ramp [s], level (0-1], close_shift [rad or m].\n"
+        "scenario: the base Scenario; None: the problem file's.\n"
+        "problem: a problem file (a scenario file with an [optimize] table, docs/OPTIMIZE.md,\n"
+        "  as `jibsim optimize --problem FILE`); the keywords below are laid over it.\n"
+        "vary: decision variables 'NAME=LO:HI[:X0]': cylinderN.PARAM with PARAM one of start,\n"
+        "  open_ramp, close_ramp [s], level (0-1], close_shift [rad or m], or a numeric crane,\n"
+        "  linkage or cylinder key of the scenario; each replaces the problem's variable of\n"
+        "  that name or adds one.\n"
         "fix: 'cylinderN.PARAM=VALUE', parameters held at other values than the paper's.\n"
-        "Keywords of the command line's options (None or absent: the command's default):\n"
+        "Keywords of the command line's options (None or absent: the problem's value, else the command's default):\n"
         "  objective='residual_sway_amplitude' (a measure or 'W*NAME+W*NAME'), method='cobyla'\n"
         "  (bobyqa, neldermead, sbplx, isres, direct, crs), target_time=5 [s] or\n"
         "  target=(alpha, beta, u3) [rad, rad, m], max_pressure [Pa], pose_tolerance=0.02\n"
         "  (one number or three), settle=3 [s], t_end [s], starts=4, threads (0: all cores),\n"
-        "  seed=0, max_evals=400, max_time [s], xtol=1e-4.\n"
+        "  seed=0, max_evals=400, max_time [s], xtol=1e-4, chart_grid=(41, 41, 5) (the load\n"
+        "  chart's grid of the design measures).\n"
         "Bad options raise InputError (source 'optimize', the option's name as key). The GIL\n"
         "is released while it runs; Ctrl-C raises KeyboardInterrupt.");
 }

@@ -441,6 +441,82 @@ class Optimize(unittest.TestCase):
             self.assertEqual(caught.exception.value, value, kwargs)
 
 
+class OptimizeProblem(unittest.TestCase):
+    """A problem file through problem= against `jibsim optimize --problem`, with options
+    laid over it the same way on both sides."""
+    PROBLEM = textwrap.dedent("""\
+        format_version = 1
+
+        [crane]
+        m4 = 450.0
+
+        [optimize]
+        vary = ["cylinder1.start=0:0.5", "cylinder2.start=0:0.5:0.1"]
+        fix = ["cylinder3.level=0.8"]
+        target_time = 1.0
+        starts = 2
+        max_evals = 8
+        t_end = 3.0
+        seed = 3
+        """)
+
+    def setUp(self):
+        self.dir = tempfile.TemporaryDirectory()
+        self.addCleanup(self.dir.cleanup)
+        self.path = os.path.join(self.dir.name, "problem.toml")
+        with open(self.path, "w") as f:
+            f.write(self.PROBLEM)
+
+    def assert_files_equal(self, result, cli_files):
+        self.assertEqual(sorted(result.files), sorted(cli_files))
+        for name, text in cli_files.items():
+            self.assertEqual(without_wall_time(name, result.files[name]), without_wall_time(name, text), name)
+
+    def test_the_file_alone_equals_the_cli(self):
+        result = jibsim.optimize(problem=self.path, threads=1)
+        self.assert_files_equal(result, cli_optimize(["--problem", self.path, "--threads", "1"]))
+        # the file's scenario is the base: its cargo mass, not the paper's
+        self.assertEqual(result.baseline["crane.m4"], 450.0)
+        self.assertEqual(result.evaluations, 8)
+
+    def test_keywords_over_the_file_equal_the_cli_options_over_it(self):
+        # a variable replaced by name, one added, a budget and the seed changed
+        result = jibsim.optimize(problem=self.path, vary=["cylinder2.start=0:0.4", "cylinder3.start=0:0.3"],
+                                 max_evals=9, seed=5, threads=1)
+        cli = cli_optimize(["--problem", self.path, "--vary", "cylinder2.start=0:0.4", "--vary",
+                            "cylinder3.start=0:0.3", "--max-evals", "9", "--seed", "5", "--threads", "1"])
+        self.assert_files_equal(result, cli)
+        self.assertEqual(list(result.x), ["cylinder1.start", "cylinder2.start", "cylinder3.start"])
+        self.assertEqual(result.evaluations, 9)
+
+    def test_a_design_optimisation_equals_the_cli(self):
+        # a linkage dimension for the capacity at full outreach on a coarse chart grid
+        args = dict(vary=["linkage.OB=0.4:0.6"], objective="-1e-3*full_outreach_capacity", starts=1,
+                    max_evals=6, chart_grid=(11, 11, 3), threads=1)
+        result = jibsim.optimize(jibsim.Scenario.paper(), **args)
+        cli = cli_optimize(["--vary", "linkage.OB=0.4:0.6", "--objective", "-1e-3*full_outreach_capacity",
+                            "--starts", "1", "--max-evals", "6", "--chart-grid", "11:11:3", "--threads", "1"])
+        self.assert_files_equal(result, cli)
+        self.assertIn("chart_grid = [11, 11, 3]", result.files["problem.toml"])
+        # the capacity grows with OB (docs/OPTIMIZE.md): the optimum is at the upper bound
+        self.assertGreater(result.x["linkage.OB"], 0.55)
+
+    def test_a_given_scenario_replaces_the_files(self):
+        result = jibsim.optimize(jibsim.Scenario.paper(), problem=self.path, threads=1)
+        self.assertEqual(result.baseline["crane.m4"], jibsim.Scenario.paper()["crane.m4"])
+
+    def test_bad_problems_are_input_errors(self):
+        with self.assertRaises(jibsim.InputError) as caught:
+            jibsim.optimize()
+        self.assertEqual(caught.exception.key, "scenario")
+        with open(self.path, "a") as f:
+            f.write('method = "newton"\n')
+        with self.assertRaises(jibsim.InputError) as caught:
+            jibsim.optimize(problem=self.path)
+        self.assertEqual(caught.exception.value, "newton")
+        self.assertIn("problem.toml", str(caught.exception))
+
+
 class Calibrate(unittest.TestCase):
     TARGET = 0.08  # mean alpha_dot over the window [rad/s], near the paper's 0.077
     WINDOW = (0.2, 0.4)  # [s]
