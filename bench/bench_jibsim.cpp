@@ -174,22 +174,25 @@ void run_benchmark(benchmark::State& state, const Scenario& s, const SimulationO
       benchmark::Counter(s.solver.t_end, benchmark::Counter::kIsIterationInvariantRate);
 }
 
-// args: record_samples (0/1), analytic_jacobian (0/1)
+// args: record_samples (0/1), analytic_jacobian (0/1), energy account (0/1), the
+// measures taken during the integration (0/1, SimulationOptions::measure)
 void BM_PaperRun(benchmark::State& state) {
   const Scenario s = paper();
   SimulationOptions opt;
   opt.record_samples = state.range(0) != 0;
   opt.analytic_jacobian = state.range(1) != 0;
   opt.energy_account = state.range(2) != 0;
+  opt.measure = state.range(3) != 0;
   run_benchmark(state, s, opt);
 }
 BENCHMARK(BM_PaperRun)
-    ->ArgNames({"record", "analytic", "energy"})
-    ->Args({0, 1, 1})
-    ->Args({0, 1, 0})
-    ->Args({1, 1, 1})
-    ->Args({0, 0, 1})
-    ->Args({1, 0, 1})
+    ->ArgNames({"record", "analytic", "energy", "measure"})
+    ->Args({0, 1, 1, 1})
+    ->Args({0, 1, 1, 0})
+    ->Args({0, 1, 0, 0})
+    ->Args({1, 1, 1, 1})
+    ->Args({0, 0, 1, 1})
+    ->Args({1, 0, 1, 1})
     ->Unit(benchmark::kMillisecond);
 
 // the paper's run through a Simulator advanced in steps of `period` microseconds (a

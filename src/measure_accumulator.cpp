@@ -291,7 +291,9 @@ struct MeasureAccumulator::Impl {
     ordered.assign(extra.begin(), extra.end());
     ordered.push_back(mid);
     ordered.push_back(b);
-    std::stable_sort(ordered.begin(), ordered.end(), [](const Sample& x, const Sample& y) { return x.t < y.t; });
+    // (an insertion sort: a few points, and std::stable_sort would allocate every step)
+    for (std::size_t j = 1; j < ordered.size(); ++j)
+      for (std::size_t k = j; k > 0 && ordered[k].t < ordered[k - 1].t; --k) std::swap(ordered[k], ordered[k - 1]);
     const bool residual_before = residual_gate.on;
     bool residual_through = residual_before;
     const Sample* prev = &a;
