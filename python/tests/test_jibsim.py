@@ -31,6 +31,10 @@ CSV_REL = 1e-9
 # the README's numbers for the paper's case are rounded to 4 digits
 README_NU = 0.2421  # largest |nu| [rad]
 README_T = 1.381  # its time [s]
+# the measures locate extremes in continuous time (docs/MEASURES.md): the largest |nu|
+# of the 1 ms samples is below it by at most the crest missed between two samples,
+# (omega dt)^2 / 8 of it for the cargo's swing (omega about 2 rad/s): 5e-7
+BETWEEN_SAMPLES_REL = 1e-6
 
 
 def cli_run(scenario_path=None, overrides=()):
@@ -71,9 +75,11 @@ class PaperCase(unittest.TestCase):
         nu = self.result["nu"]
         k = int(np.argmax(np.abs(nu)))
         row = largest_sway_row(self.cli_summary)
-        # the same library run, written by the CLI through JSON (round-trip digits)
-        self.assertEqual(abs(nu[k]), row["computed"])
-        self.assertEqual(self.result.time[k], row["at_time"])
+        # the same library run, written by the CLI through JSON; its measure is the crest
+        # in continuous time, the samples' largest a little below it, within a sample
+        self.assertLessEqual(abs(nu[k]), row["computed"])
+        self.assertAlmostEqual(abs(nu[k]), row["computed"], delta=BETWEEN_SAMPLES_REL * row["computed"])
+        self.assertAlmostEqual(self.result.time[k], row["at_time"], delta=1e-3)
         # and the README's rounded numbers
         self.assertAlmostEqual(abs(nu[k]), README_NU, delta=0.5e-4)
         self.assertAlmostEqual(self.result.time[k], README_T, delta=0.5e-3)
@@ -103,7 +109,9 @@ class PaperCase(unittest.TestCase):
     def test_measures(self):
         measures = self.result.measures
         self.assertEqual(measures, self.cli_summary["measures"])
-        self.assertEqual(measures["largest_sway"], np.max(np.abs(self.result["nu"])))
+        sampled = np.max(np.abs(self.result["nu"]))
+        self.assertGreaterEqual(measures["largest_sway"], sampled)
+        self.assertAlmostEqual(measures["largest_sway"], sampled, delta=BETWEEN_SAMPLES_REL * sampled)
 
     def test_to_pandas(self):
         import pandas  # python3-pandas, installed with the build packages (scripts/lib.sh)
@@ -222,7 +230,7 @@ class Sweep(unittest.TestCase):
         for m4, nu_max in zip(rows["crane.m4[SI]"], rows["largest_sway[rad]"]):
             case = sc.copy()
             case["crane.m4"] = float(m4)
-            nu = np.max(np.abs(jibsim.simulate(case)["nu"]))
+            nu = jibsim.simulate(case).measures["largest_sway"]
             self.assertAlmostEqual(float(nu_max), nu, delta=CSV_REL * nu)
 
     def test_bad_axis(self):
@@ -439,6 +447,82 @@ class Optimize(unittest.TestCase):
             self.assertIsInstance(caught.exception, ValueError)
             self.assertEqual(caught.exception.key, key, kwargs)
             self.assertEqual(caught.exception.value, value, kwargs)
+
+
+class OptimizeProblem(unittest.TestCase):
+    """A problem file through problem= against `jibsim optimize --problem`, with options
+    laid over it the same way on both sides."""
+    PROBLEM = textwrap.dedent("""\
+        format_version = 1
+
+        [crane]
+        m4 = 450.0
+
+        [optimize]
+        vary = ["cylinder1.start=0:0.5", "cylinder2.start=0:0.5:0.1"]
+        fix = ["cylinder3.level=0.8"]
+        target_time = 1.0
+        starts = 2
+        max_evals = 8
+        t_end = 3.0
+        seed = 3
+        """)
+
+    def setUp(self):
+        self.dir = tempfile.TemporaryDirectory()
+        self.addCleanup(self.dir.cleanup)
+        self.path = os.path.join(self.dir.name, "problem.toml")
+        with open(self.path, "w") as f:
+            f.write(self.PROBLEM)
+
+    def assert_files_equal(self, result, cli_files):
+        self.assertEqual(sorted(result.files), sorted(cli_files))
+        for name, text in cli_files.items():
+            self.assertEqual(without_wall_time(name, result.files[name]), without_wall_time(name, text), name)
+
+    def test_the_file_alone_equals_the_cli(self):
+        result = jibsim.optimize(problem=self.path, threads=1)
+        self.assert_files_equal(result, cli_optimize(["--problem", self.path, "--threads", "1"]))
+        # the file's scenario is the base: its cargo mass, not the paper's
+        self.assertEqual(result.baseline["crane.m4"], 450.0)
+        self.assertEqual(result.evaluations, 8)
+
+    def test_keywords_over_the_file_equal_the_cli_options_over_it(self):
+        # a variable replaced by name, one added, a budget and the seed changed
+        result = jibsim.optimize(problem=self.path, vary=["cylinder2.start=0:0.4", "cylinder3.start=0:0.3"],
+                                 max_evals=9, seed=5, threads=1)
+        cli = cli_optimize(["--problem", self.path, "--vary", "cylinder2.start=0:0.4", "--vary",
+                            "cylinder3.start=0:0.3", "--max-evals", "9", "--seed", "5", "--threads", "1"])
+        self.assert_files_equal(result, cli)
+        self.assertEqual(list(result.x), ["cylinder1.start", "cylinder2.start", "cylinder3.start"])
+        self.assertEqual(result.evaluations, 9)
+
+    def test_a_design_optimisation_equals_the_cli(self):
+        # a linkage dimension for the capacity at full outreach on a coarse chart grid
+        args = dict(vary=["linkage.OB=0.4:0.6"], objective="-1e-3*full_outreach_capacity", starts=1,
+                    max_evals=6, chart_grid=(11, 11, 3), threads=1)
+        result = jibsim.optimize(jibsim.Scenario.paper(), **args)
+        cli = cli_optimize(["--vary", "linkage.OB=0.4:0.6", "--objective", "-1e-3*full_outreach_capacity",
+                            "--starts", "1", "--max-evals", "6", "--chart-grid", "11:11:3", "--threads", "1"])
+        self.assert_files_equal(result, cli)
+        self.assertIn("chart_grid = [11, 11, 3]", result.files["problem.toml"])
+        # the capacity grows with OB (docs/OPTIMIZE.md): the optimum is at the upper bound
+        self.assertGreater(result.x["linkage.OB"], 0.55)
+
+    def test_a_given_scenario_replaces_the_files(self):
+        result = jibsim.optimize(jibsim.Scenario.paper(), problem=self.path, threads=1)
+        self.assertEqual(result.baseline["crane.m4"], jibsim.Scenario.paper()["crane.m4"])
+
+    def test_bad_problems_are_input_errors(self):
+        with self.assertRaises(jibsim.InputError) as caught:
+            jibsim.optimize()
+        self.assertEqual(caught.exception.key, "scenario")
+        with open(self.path, "a") as f:
+            f.write('method = "newton"\n')
+        with self.assertRaises(jibsim.InputError) as caught:
+            jibsim.optimize(problem=self.path)
+        self.assertEqual(caught.exception.value, "newton")
+        self.assertIn("problem.toml", str(caught.exception))
 
 
 class Calibrate(unittest.TestCase):
