@@ -25,6 +25,7 @@
 #include "jibsim/io/text.hpp"
 #include "jibsim/measures.hpp"
 #include "jibsim/io/scenario_toml.hpp"
+#include "jibsim/simulate.hpp"
 #include "jibsim/sweep.hpp"
 #include "support.hpp"
 
@@ -442,6 +443,48 @@ TEST_F(Sweep, EveryMeasureEqualsAFullRunOfTheSameCase) {
       ++compared;
     }
     // all but those no paper-size case reaches (rope slack, relief valves)
+    EXPECT_GT(compared, 80) << "case " << k;
+  }
+}
+
+TEST(SweepTolerance, EveryMeasureAtRtol1e7StaysWithin1e4OfRtol1e8) {
+  // docs/PERFORMANCE.md: the loosest tolerance measured to keep every measure of random
+  // paper-like cases within 1e-4 relative of rtol 1e-8 is rtol 1e-7 (atol 1e-9); 3e-7
+  // already misses peaks by a factor (this test then fails 14 times). The study's 30
+  // seeded random cases (seed 5); floors for
+  // values that are themselves errors or ties: joules within 1e-4 of the cylinders'
+  // work (the balance residuals are integration errors), seconds within 1e-4 of t_end
+  // (the time of an extreme of a constant quantity is its first point)
+  constexpr double kRel = 1e-4;
+  constexpr int kCases = 30;  // the study of docs/PERFORMANCE.md
+  sweep::Definition d;
+  d.base_source = "<embedded paper2020>";
+  d.base_toml = std::string(io::embedded_paper_toml());
+  d.random = {sweep::parse_random_axis("crane.m4=uniform(200,800)"), sweep::parse_random_axis("crane.l3=uniform(0.5,1.2)"),
+              sweep::parse_random_axis("initial.nu=uniform(-0.05,0.05)")};
+  d.samples = kCases;
+  d.seed = 5;
+  const SimulationOptions no_samples{.record_samples = false};
+  for (long k = 0; k < kCases; ++k) {
+    Scenario tight = sweep::case_scenario(d, k);
+    Scenario loose = tight;
+    loose.solver.rtol = 1e-7;
+    loose.solver.atol = 1e-9;
+    const SimulationResult a = simulate(tight, no_samples), b = simulate(loose, no_samples);
+    ASSERT_TRUE(a.status.ok() && b.status.ok()) << k;
+    const Measures ma = measure_run(tight, a), mb = measure_run(loose, b);
+    const double joules = kRel * std::abs(ma.value("cylinder_work")), seconds = kRel * tight.solver.t_end;
+    int compared = 0;
+    for (std::size_t j = 0; j < measure_table().size(); ++j) {
+      const MeasureInfo& info = measure_table()[j];
+      ASSERT_EQ(ma.present(j), mb.present(j)) << "case " << k << " " << info.name;
+      if (!ma.present(j)) continue;
+      const double floor = info.unit == "J" ? joules : info.unit == "s" ? seconds : 0.0;
+      EXPECT_LE(std::abs(ma.value(j) - mb.value(j)), kRel * std::abs(ma.value(j)) + floor)
+          << "case " << k << " " << info.name << ": " << ma.value(j) << " at rtol 1e-8, " << mb.value(j)
+          << " at 1e-7";
+      ++compared;
+    }
     EXPECT_GT(compared, 80) << "case " << k;
   }
 }
