@@ -1,8 +1,8 @@
 #!/usr/bin/env python3
 """The paper's run from Python against the same run from C++, timed in one session.
 
-C++: bench/bench_jibsim.cpp's BM_PaperRun/record:1/analytic:1/energy:1 (simulate() with
-the samples kept, the analytic Jacobian and the energy account), run by the jibsim_bench
+C++: bench/bench_jibsim.cpp's BM_PaperRun/record:1/analytic:1/energy:1/measure:1 (simulate() with
+the samples kept, the analytic Jacobian, the energy account and the measures), run by the jibsim_bench
 binary. Python: jibsim.simulate(Scenario.paper()) with the same options (the module's
 defaults), once as the bare call and once with every trajectory column turned into a
 numpy array. The two are measured in turns, REPEAT times, so that a change of load on the
@@ -26,7 +26,7 @@ import threading
 import time
 
 HERE = os.path.dirname(os.path.abspath(__file__))
-CPP_BENCHMARK = "BM_PaperRun/record:1/analytic:1/energy:1"
+CPP_BENCHMARK = "BM_PaperRun/record:1/analytic:1/energy:1/measure:1"
 
 
 def cpp_run_ms(binary, min_time_s):
