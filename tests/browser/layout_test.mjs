@@ -22,11 +22,10 @@
 // usage: node layout_test.mjs JIBSIM_BINARY WORK_DIR
 // exit code 0 when every check passes; each failed check is printed with what it found.
 import { spawnSync } from 'node:child_process';
-import { mkdtempSync, rmSync, existsSync, readdirSync } from 'node:fs';
+import { readdirSync } from 'node:fs';
 import { join, resolve, dirname } from 'node:path';
 import { pathToFileURL, fileURLToPath } from 'node:url';
-import { chromium } from 'playwright-core';
-import { checks, freshDirectory } from './checks.mjs';
+import { checks, freshDirectory, launchChromium, requireChromium } from './checks.mjs';
 
 const [binary, workArg] = process.argv.slice(2);
 if (!binary || !workArg) {
@@ -35,7 +34,6 @@ if (!binary || !workArg) {
 }
 const work = resolve(workArg);
 const repo = resolve(dirname(fileURLToPath(import.meta.url)), '..', '..');
-const executablePath = process.env.CHROMIUM || '/usr/bin/chromium';
 const kWidths = [900, 1400, 1920];  // window widths [CSS px]
 const kFill = 0.75;                 // least share of the canvas the crane's drawing spans [-]
 const kSlack = 1;                   // rounding of layout boxes [CSS px]
@@ -56,10 +54,7 @@ jibsim(['run', '-o', own, '--set', 'crane.l1=5', '--set', 'crane.m4=1000', '--se
 jibsim(['run', join(repo, 'scenarios', 'paper2020_tip_control.toml'), '-o', tip, '--report'],
        'jibsim run paper2020_tip_control.toml --report');
 jibsim(['study', 'combinations', '-o', study], 'jibsim study combinations');
-if (!existsSync(executablePath)) {
-  console.error(`no Chromium at ${executablePath} (apt-get install chromium)`);
-  process.exit(1);
-}
+requireChromium();
 
 // ---------------------------------------------------------------------------
 // the checks that run in the page; each returns a list of problems as text
@@ -170,14 +165,8 @@ function report(what, problems) {
         (unique.length > 12 ? `\n       ... and ${unique.length - 12} more` : '') : ''}`);
 }
 
-const profile = mkdtempSync(join(work, 'profile-'));
-const context = await chromium.launchPersistentContext(profile, {
-  executablePath,
-  headless: true,
-  viewport: { width: 1400, height: 1000 },
-  args: ['--no-sandbox', '--disable-gpu', '--no-first-run', '--disable-background-networking',
-         '--disable-component-update', '--disable-sync'],
-});
+// Chromium with a fresh profile and no background traffic
+const { context, close } = await launchChromium(work);
 const page = context.pages()[0] || await context.newPage();
 
 try {
@@ -224,8 +213,7 @@ try {
 } catch (err) {
   check(false, `the test ran through: ${err && err.stack || err}`);
 } finally {
-  await context.close();
-  rmSync(profile, { recursive: true, force: true });
+  await close();
 }
 
 if (failures.length) {

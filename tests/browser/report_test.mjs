@@ -9,12 +9,11 @@
 // usage: node report_test.mjs JIBSIM_BINARY WORK_DIR [--screenshot PNG]
 // exit code 0 when every check passes; each failed check is printed.
 import { spawnSync } from 'node:child_process';
-import { mkdtempSync, rmSync, existsSync, writeFileSync } from 'node:fs';
+import { existsSync, writeFileSync } from 'node:fs';
 import { join, resolve } from 'node:path';
 import { pathToFileURL } from 'node:url';
-import { chromium } from 'playwright-core';
 import { decodePng, inkStats } from './png.mjs';
-import { checks, freshDirectory } from './checks.mjs';
+import { checks, freshDirectory, launchChromium, requireChromium } from './checks.mjs';
 
 const [binary, workArg, ...rest] = process.argv.slice(2);
 if (!binary || !workArg) {
@@ -24,7 +23,6 @@ if (!binary || !workArg) {
 const shotArg = rest.indexOf('--screenshot');
 const docShot = shotArg >= 0 ? resolve(rest[shotArg + 1]) : null;
 const work = resolve(workArg);
-const executablePath = process.env.CHROMIUM || '/usr/bin/chromium';
 
 const { check, failures } = checks();
 
@@ -38,20 +36,10 @@ if (!existsSync(reportPath)) {
   console.error('no report.html; giving up');
   process.exit(1);
 }
-if (!existsSync(executablePath)) {
-  console.error(`no Chromium at ${executablePath} (apt-get install chromium)`);
-  process.exit(1);
-}
+requireChromium();
 
 // Chromium with a fresh profile and no background traffic
-const profile = mkdtempSync(join(work, 'profile-'));
-const context = await chromium.launchPersistentContext(profile, {
-  executablePath,
-  headless: true,
-  viewport: { width: 1400, height: 1000 },
-  args: ['--no-sandbox', '--disable-gpu', '--disable-quic', '--no-first-run',
-         '--disable-background-networking', '--disable-component-update', '--disable-sync'],
-});
+const { context, close } = await launchChromium(work);
 const page = context.pages()[0] || await context.newPage();
 const consoleErrors = [];
 const requests = [];
@@ -144,8 +132,7 @@ try {
 } catch (err) {
   check(false, `the test ran through: ${err && err.stack || err}`);
 } finally {
-  await context.close();
-  rmSync(profile, { recursive: true, force: true });
+  await close();
 }
 
 writeFileSync(join(work, 'result.txt'), failures.length ? failures.join('\n') + '\n' : 'ok\n');
