@@ -216,25 +216,38 @@ BENCHMARK(BM_SimulatorSteps)->ArgName("period_us")->Arg(0)->Arg(10000)->Arg(1000
 
 // a 10 s closed-loop run of the paper's crane under the tip law at a 10 ms period
 // (docs/CONTROL.md): the tip held 0.5 s, then 1 m up in 5 s; no samples, no energy
-// account (as BM_PaperRun/record:0/analytic:1/energy:0, the open-loop reference).
-// arg: each command's ramp as a fraction of the period in percent (0: steps)
+// account, no measures (as BM_PaperRun/record:0/analytic:1/energy:0/measure:0 and, for
+// the compressible model, BM_CompressibleRun/analytic:1/energy:0: the open-loop references).
+// args: each command's ramp as a fraction of the period in percent (0: steps); the
+// compressible model (0/1); ramp continuation (0: never, 1: automatic, which continues
+// in the compressible model only: SimulationOptions::ramp_continuation)
 void BM_ClosedLoopRun(benchmark::State& state) {
-  Scenario s = paper();
+  Scenario s = state.range(1) != 0 ? paper({"hydraulics.model=\"compressible\""}) : paper();
   s.control.law = ControlLaw::tip;
   s.control.path = {{0.0, 4.9084, -3.9782}, {0.5, 4.9084, -3.9782}, {5.5, 4.9084, -2.9782}};
   s.control.ramp = s.control.period * static_cast<double>(state.range(0)) / 100.0;
   SimulationOptions opt;
   opt.record_samples = false;
   opt.energy_account = false;
+  opt.measure = false;
+  opt.ramp_continuation = state.range(2) != 0 ? RampContinuation::automatic : RampContinuation::never;
   run_benchmark(state, s, opt);
 }
-BENCHMARK(BM_ClosedLoopRun)->ArgName("ramp_pct")->Arg(0)->Arg(100)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ClosedLoopRun)
+    ->ArgNames({"ramp_pct", "compressible", "continue"})
+    ->Args({0, 0, 1})
+    ->Args({100, 0, 1})
+    ->Args({0, 1, 1})
+    ->Args({100, 1, 0})
+    ->Args({100, 1, 1})
+    ->Unit(benchmark::kMillisecond);
 
-// args: analytic_jacobian (0/1), energy account (0/1); no samples
+// args: analytic_jacobian (0/1), energy account (0/1); no samples, no measures
 void BM_CompressibleRun(benchmark::State& state) {
   const Scenario s = paper({"hydraulics.model=\"compressible\""});
   SimulationOptions opt;
   opt.record_samples = false;
+  opt.measure = false;
   opt.analytic_jacobian = state.range(0) != 0;
   opt.energy_account = state.range(1) != 0;
   run_benchmark(state, s, opt);

@@ -279,6 +279,11 @@ struct Simulator::Impl {
   double t = 0.0;          // the simulator's time
   double t_int = 0.0;      // CVODE's time (>= t; the state at t comes from its interpolant)
   double seg_end = 0.0;    // the corner that ends the current segment
+  // the valves that follow a Simulator's command (their corners are the ends of its
+  // ramps, never a scenario's corner), and whether the current segment goes on from
+  // CVODE's history before its start instead of a restart
+  std::array<bool, 3> commanded{};
+  bool continued = false;
   bool pending_root = false;  // CVODE returned a root at t_int > t, not handled yet
   int root_found[kGeometricRoots + 3] = {};
 
@@ -355,9 +360,11 @@ struct Simulator::Impl {
   int step(double limit);
   void record_interpolated(double limit);
   void handle_root();
-  void begin_segment(double t0, bool first);
+  void begin_segment(double t0, bool first, bool may_continue = false);
+  bool continues_at(double t0, const ValveStates& open) const;
+  bool only_ramp_ends_at(double corner) const;
   void reinit(double at);
-  void restart_here();
+  void restart_here(bool continuous);
   void sync();
   void stop(StopReason r, std::string msg, std::string flag = {});
   void complete();
@@ -449,6 +456,7 @@ void Simulator::Impl::start() {
     ctx.spools[i] = s.crane.cylinders[i].spool;
     ctx.targets[i] = s.crane.cylinders[i].close_at;
     followed[i] = ctx.spools[i].points;
+    commanded[i] = false;
   }
   ctx.last_error.clear();
   const InitialState& x0 = s.initial;
@@ -493,15 +501,49 @@ void Simulator::Impl::arm_targets() {
   CVodeRootInit(sun.mem, kGeometricRoots + ctx.n_armed, roots);
 }
 
+// true when CVODE may go on at t0 with the history of its steps before it: the options
+// want it for this model (SimulationOptions::ramp_continuation), it stands exactly at
+// t0, every opening is continuous there (the caller's word: `may_continue`), no valve
+// changes its state and no target is armed. Then the right-hand side only changes its
+// slope in time at t0 (a ramp's corner), which CVODE's error test follows at less cost
+// than a restart from order 1 (docs/CONTROL.md, "Cost").
+bool Simulator::Impl::continues_at(double t0, const ValveStates& open) const {
+  const bool wanted = opt.ramp_continuation == RampContinuation::always ||
+                      (opt.ramp_continuation == RampContinuation::automatic && ctx.compressible());
+  if (!wanted || t_int != t0 || open != ctx.open || ctx.n_armed > 0) return false;
+  for (const TargetClose& tc : ctx.targets)
+    if (tc.enabled()) return false;
+  return true;
+}
+
+// true when no valve but one following a command has a corner at `corner`: then the
+// corner is the end of a commanded ramp, where the opening is continuous
+bool Simulator::Impl::only_ramp_ends_at(double corner) const {
+  for (int i = 0; i < 3; ++i) {
+    if (commanded[i]) continue;
+    for (const SpoolPoint& p : ctx.spools[i].points)
+      if (same_time(p.t, corner)) return false;
+  }
+  return true;
+}
+
 // a segment of the time axis starts at t0: it runs to the next corner of the schedules,
 // with the valves' states over it; CVODE stops exactly there. Not the first: CVODE
 // restarts at t0, and valves that close here stop their rods by an impulse along the
-// held coordinates
-void Simulator::Impl::begin_segment(double t0, bool first) {
-  // every segment counts as one start in the statistics
-  ++stats.restarts;
+// held coordinates; or, where the caller says the openings are continuous at t0 and
+// `continues_at` allows it, CVODE goes on without a restart
+void Simulator::Impl::begin_segment(double t0, bool first, bool may_continue) {
   seg_end = next_corner(ctx.spools, t0, solver().t_end);
   const ValveStates open = valve_states(ctx.spools, t0, seg_end);
+  continued = !first && may_continue && continues_at(t0, open);
+  if (continued) {
+    ++stats.continued;
+    CVodeSetStopTime(sun.mem, seg_end);
+    feed_point(t0);
+    return;
+  }
+  // every other segment counts as one start in the statistics
+  ++stats.restarts;
   if (!first) {
     add_counters(sun.mem, stats);
     // (in the compressible model a closed valve traps the oil: no constraint, no impulse)
@@ -536,10 +578,11 @@ void Simulator::Impl::sync() {
 
 // a command at t: CVODE restarts here with the new plan (the measures take the run up
 // to t from the old one)
-void Simulator::Impl::restart_here() {
+void Simulator::Impl::restart_here(bool continuous) {
   feed_to(t);
+  const bool at_cvode_time = synced();
   sync();
-  begin_segment(t, false);
+  begin_segment(t, false, continuous && at_cvode_time);
 }
 
 void Simulator::Impl::stop(StopReason r, std::string msg, std::string flag) {
@@ -629,6 +672,7 @@ void Simulator::Impl::command(int i, double to, double ramp) {
   SpoolSchedule& sp = ctx.spools[i];
   const double from = sp.opening(t);
   plan(i, {{t + ramp, to}}, t);
+  commanded[i] = true;
   if (ramp > 0.0)
     sp.points = {{t, from}, {t + ramp, to}};
   else
@@ -691,8 +735,10 @@ RunStatus Simulator::Impl::advance_to(double target) {
       }
       const double corner = seg_end;
       feed_to(t_int);
+      // (CVODE a rounding short of the corner cannot go on from there)
+      const bool at_corner = t_int == corner;
       t = t_int = corner;
-      begin_segment(corner, false);
+      begin_segment(corner, false, at_corner && only_ramp_ends_at(corner));
       continue;
     }
     t = t_int;
@@ -705,6 +751,16 @@ RunStatus Simulator::Impl::advance_to(double target) {
       break;
     }
     const int flag = step(target);
+    if (flag < 0 && continued) {
+      // the history CVODE went on with failed it (the corrector at a ramp's corner where
+      // the drive is very stiff): a restart from its last step, once
+      CVodeGetCurrentTime(sun.mem, &t_int);
+      CVodeGetDky(sun.mem, t_int, 0, sun.y);
+      if (opt.energy_account) CVodeGetQuadDky(sun.mem, t_int, 0, sun.energy);
+      t = t_int;
+      begin_segment(t_int, false);
+      continue;
+    }
     if (flag < 0) {
       CVodeGetCurrentTime(sun.mem, &t_int);
       t = t_int;
@@ -857,7 +913,8 @@ void Simulator::set_valves(const ValveCommands& openings, double ramp) {
   // the new schedules from now on, then one restart for them all
   for (int i = 0; i < 3; ++i)
     if (change[i]) m.command(i, *openings[i], ramp);
-  m.restart_here();
+  // a ramp starts from the present opening: continuous, so CVODE may go on
+  m.restart_here(ramp > 0.0);
 }
 
 void Simulator::reset() { impl_->start(); }

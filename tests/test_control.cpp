@@ -266,6 +266,156 @@ TEST(ControlTip, FollowsAStraightLineAndStopsAtItsEnd) {
   EXPECT_LT(end, 0.01);
 }
 
+// the tip law along tip_line() with each command ramped over the whole period (so that
+// the openings are continuous), for t_end seconds, samples every 1 ms (an error after a
+// corner lasts a few milliseconds)
+Scenario ramped_tip_scenario(HydraulicsModel model, double t_end, double rtol) {
+  Scenario s = tip_scenario(false);
+  s.crane.hydraulics.model = model;
+  s.solver.output_dt = 1e-3;
+  s.solver.t_end = t_end;
+  s.solver.rtol = rtol;
+  s.solver.atol = rtol / 100.0;
+  s.control.ramp = s.control.period;
+  return s;
+}
+
+struct RampedRun {
+  std::vector<double> end;  // the state at t_end
+  std::vector<Sample> samples;
+  SolverStats stats;
+  long commands = 0;
+};
+
+RampedRun run_ramped(const Scenario& s, RampContinuation c = RampContinuation::automatic) {
+  SimulationOptions opt;
+  opt.ramp_continuation = c;
+  Simulator sim(std::make_shared<const Model>(s), opt);
+  run_scenario_control(sim);
+  EXPECT_TRUE(sim.status().ok()) << sim.status().message;
+  return {sim.state(), sim.samples(), sim.stats(), std::lround(s.solver.t_end / s.control.period)};
+}
+
+// largest difference of alpha, beta, u3 at the end [rad or m]
+double end_pose_difference(const RampedRun& a, const RampedRun& b) {
+  double d = 0.0;
+  for (int k = 0; k < 3; ++k) d = std::max(d, std::abs(a.end[k] - b.end[k]));
+  return d;
+}
+
+// largest difference of a trajectory column over the samples, relative to that column's
+// largest magnitude in `ref` (columns that are zero throughout left out): of every
+// column, or of those named in `only`
+double worst_column_difference(const RampedRun& a, const RampedRun& ref, std::string& where,
+                               const std::vector<std::string>& only = {}) {
+  double worst = 0.0;
+  for (const Column& c : trajectory_columns()) {
+    if (!only.empty() && std::find(only.begin(), only.end(), c.name) == only.end()) continue;
+    double scale = 0.0, diff = 0.0;
+    for (std::size_t k = 0; k < ref.samples.size() && k < a.samples.size(); ++k) {
+      scale = std::max(scale, std::abs(c.get(ref.samples[k])));
+      diff = std::max(diff, std::abs(c.get(a.samples[k]) - c.get(ref.samples[k])));
+    }
+    if (scale > 0.0 && diff / scale > worst) worst = diff / scale, where = c.name;
+  }
+  return worst;
+}
+
+// A ramped command starts from the present opening, so in the compressible model CVODE
+// goes on with its history at the command and at the ramp's end instead of restarting
+// from order 1 (docs/CONTROL.md, "Cost"); the paper's drive restarts (see the next
+// test). Checked against the same run at rtol 1e-11: the end pose within 1e-5 (the loop
+// feeds each period's integration error back, so the pose differs by more than rtol;
+// 1e-5 rad is 0.1 mm at the tip, against the law's centimetres), every column within
+// 2e-4 of its range (measured on 3 s of the benchmark's path, 1 ms samples: 4.8e-5 at most,
+// u3_ddot, against 1.0e-4 with a restart at every command; here 1.6e-5).
+TEST(ControlLoop, RampedCommandsContinueTheCompressibleIntegration) {
+  const RampedRun r = run_ramped(ramped_tip_scenario(HydraulicsModel::compressible, 3.0, 1e-8));
+  const RampedRun ref = run_ramped(ramped_tip_scenario(HydraulicsModel::compressible, 3.0, 1e-11));
+  std::string where;
+  const double worst = worst_column_difference(r, ref, where);
+  const double d = end_pose_difference(r, ref);
+  std::printf("compressible, %ld ramped commands: %ld continued, %ld restarts, %ld steps; end pose %.2g, "
+              "%s %.2g of its range from rtol 1e-11\n",
+              r.commands, r.stats.continued, r.stats.restarts, r.stats.steps, d, where.c_str(), worst);
+  EXPECT_LT(d, 1e-5);
+  EXPECT_LT(worst, 2e-4) << where;
+  // each period continues at its command and at its ramp's end (the same instant as
+  // the next command, so once or twice); restarts only where a valve changes state
+  // (a valve the hold kept closed starts to open)
+  EXPECT_GT(r.stats.continued, r.commands - 10);
+  EXPECT_LT(r.stats.restarts, 10);
+}
+
+// The paper's drive makes its force of the rod speed with a damping that grows as 1/Q:
+// the speed error a continued history leaves at a ramp's corner, within the error test,
+// puts its forces, pressures and loads far off. Continued anyway (`always`): some force,
+// pressure or joint load more than 1e-5 of its range from rtol 1e-11 (measured 8.5e-5);
+// with the restarts of `automatic`, below 1e-6 (measured 4e-8). And where the drive
+// holds the start pose with openings of 1e-5 (the path's first 0.5 s) the continued
+// corrector fails as the path starts to move: CVODE restarts from its last step there
+// (without that the run ends in a solver failure at t = 0.5 s).
+TEST(ControlLoop, ThePaperDriveRestartsAtRampsForItsForces) {
+  auto scenario = [](double rtol) {
+    Scenario s = ramped_tip_scenario(HydraulicsModel::paper, 3.0, rtol);
+    s.control.path = {{0.0, 4.9084, -3.9782}, {0.5, 4.9084, -3.9782}, {5.5, 4.9084, -2.9782}};
+    return s;
+  };
+  const RampedRun ref = run_ramped(scenario(1e-11));
+  const RampedRun restarted = run_ramped(scenario(1e-8));
+  const RampedRun continued = run_ramped(scenario(1e-8), RampContinuation::always);
+  const std::vector<std::string> loads{"f1", "f2", "f3", "p1", "p2", "p3", "reaction_O_x", "reaction_O_y",
+                                       "reaction_E_x", "reaction_E_y", "rope_tension"};
+  std::string w_restarted, w_continued;
+  const double e_restarted = worst_column_difference(restarted, ref, w_restarted, loads);
+  const double e_continued = worst_column_difference(continued, ref, w_continued, loads);
+  std::printf("paper drive from the hold: restarted %s %.2g, continued %s %.2g of its range from rtol 1e-11; "
+              "continued %ld, restarts %ld\n",
+              w_restarted.c_str(), e_restarted, w_continued.c_str(), e_continued, continued.stats.continued,
+              continued.stats.restarts);
+  EXPECT_EQ(restarted.stats.continued, 0);
+  EXPECT_LT(e_restarted, 1e-6) << w_restarted;
+  EXPECT_GT(e_continued, 1e-5) << w_continued;
+  // the continued run reached t_end (run_ramped checks the status) with one restart
+  // from its last step where the hold ends, and every other instant continued
+  EXPECT_GT(continued.stats.continued, continued.commands);
+  EXPECT_LT(end_pose_difference(continued, ref), 1e-5);
+}
+
+// Which instants continue: cylinder 1 alternating between 0.5 and 0.25 every 0.05 s for
+// 1 s, the others on the paper's schedules (a corner at 0.1 s, the end of their ramps),
+// continued wherever allowed (`always`). Ramped, every command and every end of a
+// commanded ramp continues, and the scenario's corner at 0.1 s restarts; stepped, every
+// command restarts.
+TEST(ControlLoop, OnlyContinuousCommandsContinueAndScenarioCornersRestart) {
+  Scenario s;
+  s.solver.t_end = 1.0;
+  constexpr double kPeriod = 0.05;
+  long calls = 0;
+  auto f = [&](double, const Sample&) -> ValveCommands {
+    return {++calls % 2 ? 0.5 : 0.25, std::nullopt, std::nullopt};
+  };
+  const auto model = std::make_shared<const Model>(s);
+  SimulationOptions opt;
+  opt.record_samples = false;
+  opt.ramp_continuation = RampContinuation::always;
+  const SolverStats ramped = simulate_closed_loop(model, f, {kPeriod, kPeriod}, opt).stats;
+  calls = 0;
+  const SolverStats stepped = simulate_closed_loop(model, f, {kPeriod, 0.0}, opt).stats;
+  // 20 commands, and 19 ends of a ramp at the next command (the last ends at t_end),
+  // but the one at 0.1 s is the scenario's corner too, which restarts
+  EXPECT_EQ(ramped.restarts, 2);  // t = 0 and the scenario's corner at 0.1 s
+  EXPECT_EQ(ramped.continued, 20 + 18);
+  EXPECT_EQ(stepped.continued, 0);
+  EXPECT_EQ(stepped.restarts, 1 + 20 + 1);  // t = 0, each command, the corner at 0.1 s
+  // never: the same ramps restart at every command
+  opt.ramp_continuation = RampContinuation::never;
+  calls = 0;
+  const SolverStats never = simulate_closed_loop(model, f, {kPeriod, kPeriod}, opt).stats;
+  EXPECT_EQ(never.continued, 0);
+  EXPECT_GE(never.restarts, 1 + 20);
+}
+
 TEST(ControlTip, TrajectoryCarriesTheCommandedTipAndItsError) {
   // the commanded tip is the line's point at each row's time, found here from the line's
   // ends (held at a before t0 and at b after t1); the error is its distance from the tip

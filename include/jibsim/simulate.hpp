@@ -88,11 +88,28 @@ struct SolverStats {
   long error_test_failures = 0;
   long nonlinear_iterations = 0;
   long convergence_failures = 0;  ///< nonlinear-solver convergence failures
-  long restarts = 0;         ///< CVODE starts: the first, then one per schedule corner or target reached
+  /// CVODE starts: the first, then one per schedule corner, target reached or command,
+  /// except where it goes on (`continued`)
+  long restarts = 0;
+  /// Commands and ends of commanded ramps at which CVODE went on with the history of its
+  /// steps instead of a restart (the opening continuous there, no valve changing state)
+  long continued = 0;
   /// Kinetic energy taken out by the impulses that stop rods whose valves close
   /// while they move (a valve closed by a step; next to nothing after a ramp) [J].
   double lock_loss_J = 0.0;
   double wall_time_s = 0.0;  ///< [s]
+};
+
+/// Whether CVODE goes on with the history of its steps, instead of a restart, at a
+/// ramped command and at the end of a commanded ramp, where the opening is continuous
+/// and no valve changes its state (docs/CONTROL.md, "Cost").
+enum class RampContinuation {
+  /// in the compressible model, where it takes 0.6 of the steps of a closed-loop run
+  /// at the same accuracy; not in the paper's drive, whose forces it leaves up to 1e-4
+  /// of their range off (against 1e-7 with restarts)
+  automatic,
+  always,
+  never,
 };
 
 /// How to integrate: which Jacobian, and whether to keep the samples.
@@ -111,6 +128,7 @@ struct SimulationOptions {
   /// (SimulationResult::energy), for callers that read only the account's totals, as
   /// every measure does (sweeps); such samples are never written as a trajectory.
   bool sample_energy = true;
+  RampContinuation ramp_continuation = RampContinuation::automatic;
   /// true: every measure of measures.hpp is taken during the integration
   /// (MeasureAccumulator, at every CVODE step from the solver's interpolant) into
   /// SimulationResult::measures; they need no samples and do not depend on output_dt.

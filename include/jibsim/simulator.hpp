@@ -17,7 +17,8 @@
 // Integration is not disturbed by where `advance_to` stops: CVODE takes its own steps
 // (it stops exactly only at the corners of the valve schedules, at targets and at the
 // geometric limits), and the state at an intermediate t comes from its interpolating
-// polynomial. Only a command restarts CVODE at the current time. So a run advanced in
+// polynomial. Only a command restarts CVODE at the current time (or, a ramp, lets it
+// go on with its history). So a run advanced in
 // many small pieces without commands gives the same samples as one advance_to(t_end),
 // bit for bit, and so does simulate().
 //
@@ -104,8 +105,9 @@ class Simulator {
   /// From time() on, the spool of valve `cylinder` (0, 1, 2) runs linearly from its
   /// present opening to `opening` in [-1, 1] over `ramp` seconds (0: a step) and holds
   /// it; the rest of its schedule, and a target close still armed for it, are dropped.
-  /// CVODE restarts here; a valve that closes by a step stops its rod by an impulse
-  /// (docs/MODEL.md §7), as at a corner of a schedule. Throws InputError (source
+  /// CVODE restarts here (a ramp, which keeps the opening continuous, may let it go
+  /// on: SimulationOptions::ramp_continuation); a valve that closes by a step stops its
+  /// rod by an impulse (docs/MODEL.md §7), as at a corner of a schedule. Throws InputError (source
   /// "simulator", key "cylinder", "opening" or "ramp") for values out of range, and
   /// (key "t") for a run that has ended.
   void set_valve(int cylinder, double opening, double ramp = 0.0);

@@ -277,6 +277,7 @@ nlohmann::json summary_json(const Scenario& s, const SimulationResult& r) {
       {"nonlinear_iterations", st.nonlinear_iterations},
       {"convergence_failures", st.convergence_failures},
       {"restarts", st.restarts},
+      {"continued", st.continued},
       {"lock_loss_J", st.lock_loss_J},
       {"wall_time_s", json_number(st.wall_time_s)},
   };
