@@ -37,6 +37,7 @@
 #include "jibsim/measures.hpp"
 #include "sample.hpp"
 #include "segments.hpp"
+#include "sundials_kernels.hpp"
 
 namespace jibsim {
 
@@ -390,6 +391,12 @@ void Simulator::Impl::build_solver() {
   sun.energy = N_VNew_Serial(kEnergyTerms, sun.sunctx);
   if (!sun.y || !sun.abstol || !sun.mem || !sun.A || !sun.LS || !sun.energy)
     throw std::runtime_error("cannot allocate the CVODE solver");
+  // CVODE's arithmetic compiled with the project, the same to the bit (sundials_kernels.hpp);
+  // CVODE's own vectors, cloned from these two, inherit the operations
+  use_compiled_vector_ops(sun.y);
+  use_compiled_vector_ops(sun.energy);
+  use_compiled_dense_matrix_ops(sun.A);
+  use_compiled_dense_solver(sun.LS);
   sun.y_out = N_VClone(sun.y);
   sun.y_now = N_VClone(sun.y);
   sun.y_measure = N_VClone(sun.y);
