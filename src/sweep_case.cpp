@@ -41,6 +41,8 @@ CaseResult run_case(const Definition& d, long k, const volatile bool* stop_flag,
     stamp();
     return r;
   }
+  r.rtol = scenario.solver.rtol;
+  r.atol = scenario.solver.atol;
 
   // the run, with what every measure needs: the measures taken during the integration
   // (SimulationOptions::measure) and the energy account's totals; no samples

@@ -10,6 +10,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <filesystem>
 #include <fstream>
@@ -489,6 +490,55 @@ TEST(SweepTolerance, EveryMeasureAtRtol1e7StaysWithin1e4OfRtol1e8) {
   }
 }
 
+// the field of column `name` in each data row of a results.csv
+std::vector<std::string> column(const std::vector<std::string>& rows, const std::string& name) {
+  // fields split at commas outside quotes (the message is quoted)
+  auto split = [](const std::string& line) {
+    std::vector<std::string> f(1);
+    bool quoted = false;
+    for (const char c : line) {
+      if (c == '"') quoted = !quoted;
+      if (c == ',' && !quoted)
+        f.emplace_back();
+      else
+        f.back().push_back(c);
+    }
+    return f;
+  };
+  const std::vector<std::string> head = split(rows.at(0));
+  const auto at = std::find(head.begin(), head.end(), name);
+  std::vector<std::string> out;
+  if (at == head.end()) return out;
+  for (std::size_t r = 1; r < rows.size(); ++r) out.push_back(split(rows[r]).at(at - head.begin()));
+  return out;
+}
+
+TEST_F(Sweep, RowsSayWhichToleranceTheCaseRanWith) {
+  // the paper's scenario's own (1e-8, 1e-10), a --set, and the tolerance as an axis
+  const std::string base = "--set solver.t_end=0.3 --measures largest_sway ";
+  const std::string dirs[3] = {(dir_ / "tol_default").string(), (dir_ / "tol_set").string(),
+                               (dir_ / "tol_axis").string()};
+  ASSERT_EQ(jibsim("sweep -o '" + dirs[0] + "' " + base + "--grid crane.m4=300:700:2").code, 0);
+  ASSERT_EQ(jibsim("sweep -o '" + dirs[1] + "' " + base +
+                   "--set solver.rtol=1e-7 --set solver.atol=1e-9 --grid crane.m4=300:700:2")
+                .code,
+            0);
+  ASSERT_EQ(jibsim("sweep -o '" + dirs[2] + "' " + base + "--grid solver.rtol=1e-8:1e-7:2").code, 0);
+  auto rows = [&](int i) { return lines_of(read_text(fs::path(dirs[i]) / "results.csv")); };
+  using V = std::vector<std::string>;
+  EXPECT_EQ(column(rows(0), "rtol[1]"), (V{"1e-08", "1e-08"}));
+  EXPECT_EQ(column(rows(0), "atol[SI]"), (V{"1e-10", "1e-10"}));
+  EXPECT_EQ(column(rows(1), "rtol[1]"), (V{"1e-07", "1e-07"}));
+  EXPECT_EQ(column(rows(1), "atol[SI]"), (V{"1e-09", "1e-09"}));
+  EXPECT_EQ(column(rows(2), "rtol[1]"), column(rows(2), "solver.rtol[SI]"));
+  // a refused case has no tolerance of its own: empty fields
+  ASSERT_EQ(jibsim("sweep -o '" + (dir_ / "tol_bad").string() + "' " + base + "--grid crane.m4=-1:300:2").code, 0);
+  const V bad = column(lines_of(read_text(dir_ / "tol_bad" / "results.csv")), "rtol[1]");
+  ASSERT_EQ(bad.size(), 2u);
+  EXPECT_EQ(bad[0], "");
+  EXPECT_EQ(bad[1], "1e-08");
+}
+
 TEST_F(Sweep, MeasuresOptionChoosesTheColumnsInItsOrder) {
   const std::string out = (dir_ / "cols").string();
   const test::Outcome r = jibsim("sweep -o '" + out +
@@ -499,7 +549,7 @@ TEST_F(Sweep, MeasuresOptionChoosesTheColumnsInItsOrder) {
   ASSERT_EQ(rows.size(), 3u);
   EXPECT_EQ(rows[0],
             "case[1],crane.m4[SI],status[text],message[text],t_final[s],peak_pressure2[Pa],largest_sway[rad],"
-            "hydraulic_energy[J],steps[1],rhs_evals[1],wall_time[s]");
+            "hydraulic_energy[J],rtol[1],atol[SI],steps[1],rhs_evals[1],wall_time[s]");
   const test::Outcome bad = jibsim("sweep -o '" + (dir_ / "bad").string() + "' --measures peak_presure2");
   EXPECT_EQ(bad.code, 3);
   EXPECT_NE(bad.err.find("--measures peak_presure2: not a measure"), std::string::npos) << bad.err;

@@ -24,6 +24,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -107,6 +108,9 @@ struct CaseResult {
   double t_final = 0.0;        ///< time the run reached (0 for input errors)
   /// The measures of the run (measures.hpp), as `jibsim run` reports them.
   Measures measures;
+  /// The solver's tolerances the case ran with: solver.rtol [1] and solver.atol [SI, the
+  /// states' own units]; NaN when its scenario was refused.
+  double rtol = std::numeric_limits<double>::quiet_NaN(), atol = std::numeric_limits<double>::quiet_NaN();
   long steps = 0, rhs_evals = 0;
   double wall_time_s = 0.0;
   bool interrupted = false;    ///< stopped by the caller: not a result, not journaled

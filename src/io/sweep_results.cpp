@@ -1,7 +1,7 @@
 // sweep_results.cpp - the row format of a sweep's journal.csv and results.csv: the
 // header (case, the varied keys, status and message, the chosen measures, the
-// solver's counters) and one case's row (see jibsim/sweep.hpp; empty fields for
-// measures a case does not reach).
+// tolerances the case ran with, the solver's counters) and one case's row (see
+// jibsim/sweep.hpp; empty fields for measures a case does not reach).
 #include "jibsim/sweep.hpp"
 
 #include <fmt/format.h>
@@ -27,7 +27,8 @@ std::vector<std::size_t> measure_columns(const Definition& d) {
 std::vector<std::string> metric_columns(const Definition& d) {
   std::vector<std::string> c = {"status[text]", "message[text]", "t_final[s]"};
   for (std::size_t k : measure_columns(d)) c.push_back(unit_header(measure_table()[k].name, measure_table()[k].unit));
-  for (const char* n : {"steps[1]", "rhs_evals[1]", "wall_time[s]"}) c.push_back(n);
+  // the tolerances the case ran with, then the solver's counters
+  for (const char* n : {"rtol[1]", "atol[SI]", "steps[1]", "rhs_evals[1]", "wall_time[s]"}) c.push_back(n);
   return c;
 }
 
@@ -51,6 +52,8 @@ std::string csv_row(const Definition& d, const CaseResult& r) {
   field(io::csv_quoted(r.message));
   field(io::csv_number(r.t_final));
   for (std::size_t k : measure_columns(d)) field(io::csv_number(r.measures.value(k)));
+  field(io::csv_number(r.rtol));
+  field(io::csv_number(r.atol));
   field(std::to_string(r.steps));
   field(std::to_string(r.rhs_evals));
   field(fmt::format("{:.6g}", r.wall_time_s));
