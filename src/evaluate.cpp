@@ -18,6 +18,25 @@ Mat4 relative_to_absolute() {
 
 namespace {
 
+// the products with T of q = T z written out: T is the identity with a 1 at (beta,
+// alpha), so T^T A T adds column beta to column alpha, then row beta to row alpha
+Mat4 relative_matrix(const Mat4& A) {
+  Mat4 R = A;
+  R.col(kAlpha) += R.col(kBeta);
+  R.row(kAlpha) += R.row(kBeta);
+  return R;
+}
+// T^T v: the generalized force along alpha gains the one along beta
+Vec4 relative_force(Vec4 v) {
+  v[kAlpha] += v[kBeta];
+  return v;
+}
+// T z: beta = alpha + gamma
+Vec4 absolute_of(Vec4 z) {
+  z[kBeta] += z[kAlpha];
+  return z;
+}
+
 // the mass matrix in z with the held coordinates replaced by identity rows and
 // columns, so that one fixed-size factorisation serves every valve pattern
 Mat4 masked(const Mat4& Mz, const ValveStates& open) {
@@ -87,14 +106,13 @@ void evaluate(const Scenario& s, const ValveStates& open, const Openings& openin
   }
 
   // (4) in z: T^T M T z_ddot = T^T (Q - h - G) + multipliers on the held coordinates
-  const Mat4 T = relative_to_absolute();
-  const Mat4 Mz = T.transpose() * e.terms.M * T;
-  Vec4 rhs = Qz - T.transpose() * (e.terms.h + e.terms.G);
+  const Mat4 Mz = relative_matrix(e.terms.M);
+  Vec4 rhs = Qz - relative_force(e.terms.h + e.terms.G);
   Vec4 rhs_free = rhs;
   for (int k = 0; k < 3; ++k)
     if (!open[k]) rhs_free[k] = 0.0;
   const Vec4 z_ddot = masked(Mz, open).ldlt().solve(rhs_free);
-  e.q_ddot = T * z_ddot;
+  e.q_ddot = absolute_of(z_ddot);
 
   // holding forces from the multipliers: lambda_k = (Mz z_ddot - rhs)_k = F_k dU_k/dz_k
   const Vec4 residual = Mz * z_ddot - rhs;
@@ -157,10 +175,9 @@ void evaluate_compressible(const Scenario& s, const std::array<ChamberGeometry, 
   }
 
   // (4) in z with every coordinate free
-  const Mat4 T = relative_to_absolute();
-  const Mat4 Mz = T.transpose() * e.terms.M * T;
-  const Vec4 rhs = Qz - T.transpose() * (e.terms.h + e.terms.G);
-  e.q_ddot = T * Mz.ldlt().solve(rhs);
+  const Mat4 Mz = relative_matrix(e.terms.M);
+  const Vec4 rhs = Qz - relative_force(e.terms.h + e.terms.G);
+  e.q_ddot = absolute_of(Mz.ldlt().solve(rhs));
 }
 
 std::array<double, kHydraulicStates> initial_hydraulic_states(
@@ -220,8 +237,7 @@ void mechanics_rows(const Crane& c, const ValveStates& open, const Evaluation& e
   }
   mechanics_terms_generic(c, q, qd, Md, hd, Gd);
 
-  const Mat4 T = relative_to_absolute();
-  const Mat4 Mz = T.transpose() * e.terms.M * T;
+  const Mat4 Mz = relative_matrix(e.terms.M);
   const Eigen::LDLT<Mat4> A = masked(Mz, open).ldlt();
   const Vec4 z_ddot = absolute_to_relative() * e.q_ddot;
 
@@ -251,11 +267,11 @@ void mechanics_rows(const Crane& c, const ValveStates& open, const Evaluation& e
         for (int b = 0; b < 4; ++b) dM(a, b) = Md[a][b].d[j];
         dhG[a] = hd[a].d[j] + Gd[a].d[j];
       }
-      rhs = dQz - T.transpose() * dhG - (T.transpose() * dM * T) * z_ddot;
+      rhs = dQz - relative_force(dhG) - relative_matrix(dM) * z_ddot;
     }
     for (int k = 0; k < 3; ++k)
       if (!open[k]) rhs[k] = 0.0;
-    const Vec4 dq_ddot = T * A.solve(rhs);
+    const Vec4 dq_ddot = absolute_of(A.solve(rhs));
     for (int i = 0; i < 4; ++i) J[4 + i][j] = dq_ddot[i];
   }
 }
@@ -326,14 +342,13 @@ Vec4 lock_velocities(const Scenario& s, const ValveStates& open, const Vec4& q,
                      const Vec4& q_dot) {
   MechanicsTerms t;
   mechanics_terms(s.crane, q, q_dot, t);
-  const Mat4 T = relative_to_absolute();
-  const Mat4 Mz = T.transpose() * t.M * T;
-  const Vec4 z_dot = T.inverse() * q_dot;
+  const Mat4 Mz = relative_matrix(t.M);
+  const Vec4 z_dot = absolute_to_relative() * q_dot;
   // momentum of the free coordinates is kept; the held ones stop
   Vec4 p = Mz * z_dot;
   for (int k = 0; k < 3; ++k)
     if (!open[k]) p[k] = 0.0;
-  return T * masked(Mz, open).ldlt().solve(p);
+  return absolute_of(masked(Mz, open).ldlt().solve(p));
 }
 
 }  // namespace jibsim

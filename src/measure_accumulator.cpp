@@ -208,9 +208,11 @@ struct MeasureAccumulator::Impl {
     ++evaluations;
     return src.at(t);
   }
-  void offer_extremes(const Sample& m) {
-    for (Channel& c : channels) c.offer(m);
+  // a point to every channel, its valve instant decided once
+  void offer_extremes(const Sample& m, bool instant) {
+    for (Channel& c : channels) c.offer(m, instant);
   }
+  void offer_extremes(const Sample& m) { offer_extremes(m, at_valve_instant(m)); }
 
   // the points in time order: the trackers that care about order
   void offer_ordered(const Sample& m) {
@@ -235,9 +237,10 @@ struct MeasureAccumulator::Impl {
 
   // the extreme of channel c inside the stretch a..b, when the parabola through a, mid,
   // b puts a new one there: a Brent search, every point it evaluates offered to all
-  void refine(Channel& c, const Sample& a, const Sample& mid, const Sample& b, const SampleSource& src,
-              bool offer_all) {
-    const double sa = c.score_of(a), sm = c.score_of(mid), sb = c.score_of(b);
+  // (the valve instants of the three points given, `instants`)
+  void refine(Channel& c, const Sample& a, const Sample& mid, const Sample& b, const std::array<bool, 3>& instants,
+              const SampleSource& src, bool offer_all) {
+    const double sa = c.score_of(a, instants[0]), sm = c.score_of(mid, instants[1]), sb = c.score_of(b, instants[2]);
     if (!std::isfinite(sa) || !std::isfinite(sm) || !std::isfinite(sb)) return;
     const double curvature = sa + sb - 2.0 * sm;  // < 0: a crest
     if (!(curvature < 0.0)) return;
@@ -247,12 +250,13 @@ struct MeasureAccumulator::Impl {
     if (!c.beats(crest + kBumpMargin * (crest - std::max(sa, sb)))) return;
     auto g = [&](double t) {
       Sample p = eval(src, t);
-      const double sc = c.score_of(p);
+      const bool instant = at_valve_instant(p);
+      const double sc = c.score_of(p, instant);
       if (offer_all) {
-        offer_extremes(p);
+        offer_extremes(p, instant);
         extra.push_back(p);
       } else {
-        c.offer(p);
+        c.offer(p, instant);
       }
       return std::isfinite(sc) ? -sc : std::numeric_limits<double>::infinity();
     };
@@ -282,9 +286,10 @@ struct MeasureAccumulator::Impl {
     extra.clear();
 
     // the extremes: the three points, then a search where one lies inside
-    offer_extremes(mid);
-    offer_extremes(b);
-    for (Channel& c : channels) refine(c, a, mid, b, src, true);
+    const std::array<bool, 3> instants = {at_valve_instant(a), at_valve_instant(mid), at_valve_instant(b)};
+    offer_extremes(mid, instants[1]);
+    offer_extremes(b, instants[2]);
+    for (Channel& c : channels) refine(c, a, mid, b, instants, src, true);
 
     // the trackers of order, over the points in time order, with the first instants
     // found between two of them
@@ -318,7 +323,7 @@ struct MeasureAccumulator::Impl {
       settle_gate.offer(p.t, settled);
       prev = &p;
     }
-    if (residual_through) refine(residual, a, mid, b, src, false);
+    if (residual_through) refine(residual, a, mid, b, instants, src, false);
 
     // the window: Simpson's rule on a stretch inside it, Gauss-Legendre where its ends
     // cut the stretch, the end values from the interpolant

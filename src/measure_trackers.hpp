@@ -54,17 +54,21 @@ struct Channel {
 
   /// The value to maximise: |v|, v or -v.
   double score(double v) const { return kind == ExtremeKind::abs_max ? std::abs(v) : kind == ExtremeKind::max ? v : -v; }
-  /// The point takes part (the rule of valve instants, measures.hpp).
+  /// The point takes part (the rule of valve instants, measures.hpp); `instant` is
+  /// at_valve_instant(m), for callers that offer one point to many channels.
+  bool counts(bool instant) const { return !(jumps && instant); }
   bool counts(const Sample& m) const { return !(jumps && at_valve_instant(m)); }
   /// The score of a point, NaN when it is left out.
-  double score_of(const Sample& m) const { return counts(m) ? score(get(m, i)) : kNaN; }
+  double score_of(const Sample& m, bool instant) const { return counts(instant) ? score(get(m, i)) : kNaN; }
+  double score_of(const Sample& m) const { return score_of(m, jumps && at_valve_instant(m)); }
   /// true when a point of this score would be the new extreme.
   bool beats(double s) const { return std::isnan(best.value) || s > score(best.value); }
-  void offer(const Sample& m) {
-    if (!counts(m)) return;
+  void offer(const Sample& m, bool instant) {
+    if (!counts(instant)) return;
     const double x = get(m, i);
     if (beats(score(x))) best = {kind == ExtremeKind::abs_max ? std::abs(x) : x, m.t};
   }
+  void offer(const Sample& m) { offer(m, jumps && at_valve_instant(m)); }
 };
 
 /// The instant valve i is shut for good (valve_close_time, measures.hpp): the last
