@@ -13,7 +13,8 @@
 //                  states), no samples, with the analytic and the difference-quotient
 //                  Jacobian
 //   ClosedValveSwing  all spools [[0, 0]], cargo released at nu = 0.3 rad, 10 s
-//   SweepThroughput   16 paper-size cases through sweep::run_sweep on 1 and 2 threads
+//   SweepThroughput   16 paper-size cases through sweep::run_sweep on 1 and 2 threads, at
+//                  rtol 1e-8 and at the sweep tolerance rtol 1e-7
 //   LoadChart      the default load chart of the paper's crane (charts.hpp: 41 x 41 x 5
 //                  poses, two holding_forces each), target under 1 s
 //   RangeChart     the default working-range diagram (the load chart and two outlines
@@ -259,12 +260,14 @@ void BM_ClosedValveSwing(benchmark::State& state) {
 BENCHMARK(BM_ClosedValveSwing)->ArgName("analytic")->Arg(1)->Arg(0)->Unit(benchmark::kMillisecond);
 
 // a sweep of paper-size cases (10 s each, cargo mass varied) into a fresh directory
-// per iteration; arg: threads
+// per iteration; args: threads, and -log10 of solver.rtol (8: the scenario's 1e-8 with
+// atol 1e-10; 7: the sweep tolerance of docs/PERFORMANCE.md, rtol 1e-7 with atol 1e-9)
 void BM_SweepThroughput(benchmark::State& state) {
   constexpr long kCases = 16;
   sweep::Definition d;
   d.base_source = "<embedded paper2020>";
   d.base_toml = std::string(io::embedded_paper_toml());
+  if (state.range(1) == 7) d.base_overrides = {"solver.rtol=1e-7", "solver.atol=1e-9"};
   d.grid.push_back(sweep::parse_grid_axis("crane.m4=300:700:" + std::to_string(kCases)));
   sweep::RunOptions opt;
   opt.threads = static_cast<int>(state.range(0));
@@ -281,7 +284,14 @@ void BM_SweepThroughput(benchmark::State& state) {
   state.counters["sim_s_per_wall_s"] =
       benchmark::Counter(kCases * 10.0, benchmark::Counter::kIsIterationInvariantRate);
 }
-BENCHMARK(BM_SweepThroughput)->ArgName("threads")->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_SweepThroughput)
+    ->ArgNames({"threads", "rtol_exp"})
+    ->Args({1, 8})
+    ->Args({2, 8})
+    ->Args({1, 7})
+    ->Args({2, 7})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 // the default load chart of the paper's crane: every pose's statics and the envelopes
 void BM_LoadChart(benchmark::State& state) {

@@ -16,9 +16,11 @@
 // CVODE memory and the samples. The Model is only read.
 #include "jibsim/simulator.hpp"
 
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
+#include <cstring>
 #include <limits>
 #include <stdexcept>
 
@@ -89,14 +91,31 @@ struct Context {
     else
       evaluate(scenario(), open, openings(t), y, e);
   }
+
+  // the last right-hand side's evaluation, for CVODE's Jacobian at the same t and state
+  // (Newton's first iterate: the predicted state, whose right-hand side CVODE has just
+  // asked for); forgotten whenever the valve plan or the model may have changed
+  mutable Evaluation last;
+  mutable double last_t = 0.0;
+  mutable std::array<double, kCompressibleStateSize> last_y{};
+  mutable bool last_valid = false;
+  const Evaluation& evaluate_reusing(double t, const double* y) const {
+    const std::size_t bytes = sizeof(double) * static_cast<std::size_t>(model->state_size());
+    if (last_valid && t == last_t && std::memcmp(y, last_y.data(), bytes) == 0) return last;
+    evaluate_at(t, y, last);
+    last_t = t;
+    std::memcpy(last_y.data(), y, bytes);
+    last_valid = true;
+    return last;
+  }
+  void forget() const { last_valid = false; }
 };
 
 int rhs(sunrealtype t, N_Vector y, N_Vector ydot, void* user) {
   const Context& ctx = *static_cast<Context*>(user);
   const double* yy = N_VGetArrayPointer(y);
   double* yd = N_VGetArrayPointer(ydot);
-  Evaluation e;
-  ctx.evaluate_at(t, yy, e);
+  const Evaluation& e = ctx.evaluate_reusing(t, yy);
   for (int k = 0; k < 4; ++k) {
     yd[k] = e.q_dot[k];
     yd[4 + k] = e.q_ddot[k];
@@ -150,8 +169,7 @@ int store_jacobian(const double (&J)[N][N], SUNMatrix Jm) {
 int jacobian(sunrealtype t, N_Vector y, N_Vector, SUNMatrix Jm, void* user, N_Vector, N_Vector,
              N_Vector) {
   const Context& ctx = *static_cast<Context*>(user);
-  Evaluation e;
-  ctx.evaluate_at(t, N_VGetArrayPointer(y), e);
+  const Evaluation& e = ctx.evaluate_reusing(t, N_VGetArrayPointer(y));
   if (ctx.compressible()) {
     double J[kCompressibleStateSize][kCompressibleStateSize];
     rhs_jacobian_compressible(ctx.scenario(), ctx.model->chambers(), e, J);
@@ -488,6 +506,7 @@ void Simulator::Impl::start() {
 }
 
 void Simulator::Impl::reinit(double at) {
+  ctx.forget();
   CVodeReInit(sun.mem, at, sun.y);
   if (opt.energy_account) CVodeQuadReInit(sun.mem, sun.energy);
 }
@@ -526,6 +545,7 @@ void Simulator::Impl::begin_segment(double t0, bool first) {
   } else {
     ctx.open = open;
   }
+  ctx.forget();
   arm_targets();
   CVodeSetStopTime(sun.mem, seg_end);
   feed_point(t0);
@@ -633,6 +653,7 @@ void Simulator::Impl::plan(int i, std::vector<SpoolPoint> from_now, double at) {
 // valve i from t on: its spool runs linearly from its opening at t to `to` over `ramp`
 // seconds (0: a step) and holds it; the rest of its schedule and its target are dropped
 void Simulator::Impl::command(int i, double to, double ramp) {
+  ctx.forget();
   SpoolSchedule& sp = ctx.spools[i];
   const double from = sp.opening(t);
   plan(i, {{t + ramp, to}}, t);
