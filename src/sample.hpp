@@ -13,9 +13,11 @@ namespace jibsim {
 /// `opening`; `energy` holds the integrals of the cylinders' EnergyFlows since t = 0 (3
 /// kTerms entries), null when not known (NaN then); `geo` the chambers of the
 /// compressible model (null: resolved from the scenario). Without loads the joint
-/// reactions, the rope tension and the energy are NaN.
+/// reactions, the rope tension and the energy are NaN; without `mechanical_energy` the
+/// energy T + V is NaN (a trajectory column that no measure reads).
 Sample make_sample(const Scenario& s, const ValveStates& open, const Openings& opening, double t,
                    const double* y, const double* energy,
-                   const std::array<ChamberGeometry, 3>* geo = nullptr, bool with_loads = true);
+                   const std::array<ChamberGeometry, 3>* geo = nullptr, bool with_loads = true,
+                   bool mechanical_energy = true);
 
 }  // namespace jibsim

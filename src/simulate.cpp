@@ -36,7 +36,7 @@ const char* to_string(StopReason r) {
 // the cylinders' EnergyFlows since t = 0 (3 kTerms entries), null when not known
 Sample make_sample(const Scenario& s, const ValveStates& open, const Openings& opening, double t,
                    const double* y, const double* energy, const std::array<ChamberGeometry, 3>* geo,
-                   bool with_loads) {
+                   bool with_loads, bool mechanical_energy) {
   Evaluation e;
   const bool compressible = s.crane.hydraulics.compressible();
   if (compressible) {
@@ -116,7 +116,8 @@ Sample make_sample(const Scenario& s, const ValveStates& open, const Openings& o
   out.reaction_E_x = loads.reaction_E.x();
   out.reaction_E_y = loads.reaction_E.y();
   out.rope_tension = loads.rope_tension;
-  out.energy = 0.5 * e.q_dot.dot(e.terms.M * e.q_dot) + potential_energy(s.crane, e.q);
+  out.energy = mechanical_energy ? 0.5 * e.q_dot.dot(e.terms.M * e.q_dot) + potential_energy(s.crane, e.q)
+                                 : std::numeric_limits<double>::quiet_NaN();
   return out;
 }
 

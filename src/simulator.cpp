@@ -321,7 +321,7 @@ struct Simulator::Impl {
     const Impl* m = nullptr;
     Sample at(double at_t) const override {
       CVodeGetDky(m->sun.mem, at_t, 0, m->sun.y_measure);
-      return m->make(at_t, N_VGetArrayPointer(m->sun.y_measure), nullptr, true);
+      return m->measure_point(at_t, N_VGetArrayPointer(m->sun.y_measure));
     }
   };
   MeasureAccumulator measures;
@@ -348,6 +348,11 @@ struct Simulator::Impl {
     return make_sample(scenario(), ctx.open, ctx.openings(at), at, state,
                        opt.energy_account && opt.sample_energy ? en : nullptr, &model->chambers(), with_loads);
   }
+  // a point for the measures: the sample with its loads, without what no measure reads
+  // (the cumulative energies, the mechanical energy T + V)
+  Sample measure_point(double at, const double* state) const {
+    return make_sample(scenario(), ctx.open, ctx.openings(at), at, state, nullptr, &model->chambers(), true, false);
+  }
   void record(double at, const double* state, const double* en) {
     if (opt.record_samples) samples.push_back(make(at, state, en, opt.sample_loads));
   }
@@ -359,13 +364,13 @@ struct Simulator::Impl {
       CVodeGetDky(sun.mem, x, 0, sun.y_measure);
       state = N_VGetArrayPointer(sun.y_measure);
     }
-    measures.add_stretch(make(x, state, nullptr, true), interpolant);
+    measures.add_stretch(measure_point(x, state), interpolant);
     fed_t = x;
   }
   // the state where a segment starts (after a corner's impulse, with its valves)
   void feed_point(double x) {
     if (!opt.measure) return;
-    measures.add_point(make(x, y, nullptr, true));
+    measures.add_point(measure_point(x, y));
     fed_t = x;
   }
 
@@ -798,7 +803,7 @@ SimulationResult Simulator::Impl::result(bool move_samples) {
     if (fed_t < t) {
       MeasureAccumulator upto_t = measures;
       CVodeGetDky(sun.mem, t, 0, sun.y_measure);
-      upto_t.add_stretch(make(t, N_VGetArrayPointer(sun.y_measure), nullptr, true), interpolant);
+      upto_t.add_stretch(measure_point(t, N_VGetArrayPointer(sun.y_measure)), interpolant);
       r.measures = std::make_shared<const Measures>(upto_t.finish(totals, request));
     } else {
       r.measures = std::make_shared<const Measures>(measures.finish(totals, request));
