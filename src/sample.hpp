@@ -20,4 +20,9 @@ Sample make_sample(const Scenario& s, const ValveStates& open, const Openings& o
                    const std::array<ChamberGeometry, 3>* geo = nullptr, bool with_loads = true,
                    bool mechanical_energy = true);
 
+/// The same from the evaluation `e` of the model at t and y (as make_sample makes it, for
+/// the same open and openings): for a caller that has just evaluated the state.
+Sample sample_of(const Scenario& s, const ValveStates& open, const Evaluation& e, double t, const double* y,
+                 const double* energy, bool with_loads, bool mechanical_energy);
+
 }  // namespace jibsim

@@ -38,13 +38,18 @@ Sample make_sample(const Scenario& s, const ValveStates& open, const Openings& o
                    const double* y, const double* energy, const std::array<ChamberGeometry, 3>* geo,
                    bool with_loads, bool mechanical_energy) {
   Evaluation e;
-  const bool compressible = s.crane.hydraulics.compressible();
-  if (compressible) {
+  if (s.crane.hydraulics.compressible()) {
     const std::array<ChamberGeometry, 3> own = geo ? *geo : chamber_geometries(s);
     evaluate_compressible(s, own, opening, y, e);
   } else {
     evaluate(s, open, opening, y, e);
   }
+  return sample_of(s, open, e, t, y, energy, with_loads, mechanical_energy);
+}
+
+Sample sample_of(const Scenario& s, const ValveStates& open, const Evaluation& e, double t, const double* y,
+                 const double* energy, bool with_loads, bool mechanical_energy) {
+  const bool compressible = s.crane.hydraulics.compressible();
   Sample out{};
   out.t = t;
   out.alpha = e.q[kAlpha];

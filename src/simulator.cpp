@@ -92,9 +92,10 @@ struct Context {
       evaluate(scenario(), open, openings(t), y, e);
   }
 
-  // the last right-hand side's evaluation, for CVODE's Jacobian at the same t and state
-  // (Newton's first iterate: the predicted state, whose right-hand side CVODE has just
-  // asked for); forgotten whenever the valve plan or the model may have changed
+  // the last evaluation, for the next one at the same t and state: CVODE's Jacobian at
+  // Newton's first iterate (the predicted state, whose right-hand side CVODE has just
+  // asked for), the measures' point at a step's end (where CVODES has just evaluated the
+  // energy flows); forgotten whenever the valve plan or the model may have changed
   mutable Evaluation last;
   mutable double last_t = 0.0;
   mutable std::array<double, kCompressibleStateSize> last_y{};
@@ -136,20 +137,21 @@ int energy_rhs(sunrealtype t, N_Vector y, N_Vector yq_dot, void* user) {
   const Scenario& s = ctx.scenario();
   const double* yy = N_VGetArrayPointer(y);
   double* out = N_VGetArrayPointer(yq_dot);
-  Evaluation e;
-  ctx.evaluate_at(t, yy, e);
+  // (CVODES asks at the step's end, where the measures take their point next: kept)
+  const Evaluation& e = ctx.evaluate_reusing(t, yy);
+  std::array<EnergyFlows, 3> flows = e.flows;
   if (!ctx.compressible()) {
     // the paper's model: the working chamber at p takes the displaced flow A w
     const double pn = s.crane.hydraulics.pn;
     for (int i = 0; i < 3; ++i) {
       const WorkingChamber w = working_chamber(s.crane.cylinders[i], e.force[i], ctx.open[i], e.u_dot[i]);
-      e.flows[i] = EnergyFlows{};
-      e.flows[i].supply = pn * w.flow;
-      e.flows[i].throttling = (pn - w.pressure) * w.flow;
-      e.flows[i].work = e.force[i] * e.u_dot[i];
+      flows[i] = EnergyFlows{};
+      flows[i].supply = pn * w.flow;
+      flows[i].throttling = (pn - w.pressure) * w.flow;
+      flows[i].work = e.force[i] * e.u_dot[i];
     }
   }
-  for (int i = 0; i < 3; ++i) e.flows[i].to_array(out + i * EnergyFlows::kTerms);
+  for (int i = 0; i < 3; ++i) flows[i].to_array(out + i * EnergyFlows::kTerms);
   for (int k = 0; k < kEnergyTerms; ++k)
     if (!std::isfinite(out[k])) return 1;
   return 0;
@@ -351,7 +353,7 @@ struct Simulator::Impl {
   // a point for the measures: the sample with its loads, without what no measure reads
   // (the cumulative energies, the mechanical energy T + V)
   Sample measure_point(double at, const double* state) const {
-    return make_sample(scenario(), ctx.open, ctx.openings(at), at, state, nullptr, &model->chambers(), true, false);
+    return sample_of(scenario(), ctx.open, ctx.evaluate_reusing(at, state), at, state, nullptr, true, false);
   }
   void record(double at, const double* state, const double* en) {
     if (opt.record_samples) samples.push_back(make(at, state, en, opt.sample_loads));
