@@ -1,14 +1,21 @@
 // test_file_set.cpp - output files written as a set, including streamed content:
 // the streamed trajectory equals its text, and a writer that fails half-way leaves
-// neither its file nor any other file of the set behind.
+// neither its file nor any other file of the set behind; the trajectory's text is the
+// same for any number of threads, and every cell is printf's %.10g of its value.
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <cstdio>
 #include <filesystem>
+#include <sstream>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "io/file_set.hpp"
+#include "jibsim/io/text.hpp"
 #include "jibsim/io/writers.hpp"
+#include "jibsim/metrics.hpp"
 #include "jibsim/simulate.hpp"
 #include "support.hpp"
 
@@ -38,6 +45,46 @@ TEST_F(FileSet, StreamedTrajectoryEqualsItsTextOverManyPieces) {
   const fs::path csv = dir_ / "trajectory.csv";
   io::write_files_atomically({{csv.string(), io::trajectory_csv_writer(r.samples)}});
   EXPECT_EQ(test::read_text(csv), text);
+}
+
+TEST(TrajectoryCsv, TheSameTextForAnyNumberOfThreads) {
+  // 2.5 s at 1 ms: 2501 rows, three pieces of rows; more threads than pieces too
+  Scenario s;
+  s.solver.t_end = 2.5;
+  const SimulationResult r = simulate(s);
+  ASSERT_TRUE(r.status.ok());
+  const std::string one = io::trajectory_csv(r.samples, 1);
+  for (const int threads : {2, 3, 4, 7, 0}) {
+    EXPECT_EQ(io::trajectory_csv(r.samples, threads), one) << threads << " threads";
+    std::string streamed;
+    io::trajectory_csv_writer(r.samples, threads)([&](std::string_view piece) { streamed += piece; });
+    EXPECT_EQ(streamed, one) << threads << " threads";
+  }
+}
+
+TEST(TrajectoryCsv, EveryCellIsPrintfsTenDigitsOfItsValue) {
+  // the rows against snprintf("%.10g") of every column, -0 as "0", NaN as an empty cell
+  Scenario s;
+  s.solver.t_end = 1.5;
+  const SimulationResult r = simulate(s);
+  ASSERT_TRUE(r.status.ok());
+  std::istringstream text(io::trajectory_csv(r.samples, 2));
+  std::string line;
+  std::getline(text, line);  // the header
+  const std::vector<Column>& cols = trajectory_columns();
+  for (const Sample& sample : r.samples) {
+    ASSERT_TRUE(std::getline(text, line));
+    std::string expected;
+    for (std::size_t c = 0; c < cols.size(); ++c) {
+      if (c) expected += ',';
+      const double v = cols[c].get(sample);
+      char cell[64];
+      std::snprintf(cell, sizeof cell, "%.10g", v == 0.0 ? 0.0 : v);
+      if (std::isfinite(v)) expected += cell;
+    }
+    ASSERT_EQ(line, expected) << "t = " << sample.t;
+  }
+  EXPECT_FALSE(std::getline(text, line));
 }
 
 TEST_F(FileSet, AWriterThatFailsHalfWayLeavesNothing) {

@@ -10,13 +10,14 @@
 #include <fcntl.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
-#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <iterator>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -29,6 +30,7 @@
 #include "jibsim/io/text.hpp"
 #include "jibsim/measures.hpp"
 #include "jibsim/metrics.hpp"
+#include "thread_pool.hpp"
 
 namespace jibsim::io {
 
@@ -145,43 +147,69 @@ void write_file_atomically(const std::string& path, const std::string& content) 
 // ---------------------------------------------------------------------------------------
 // trajectory.csv
 
-ContentWriter trajectory_csv_writer(const std::vector<Sample>& samples) {
-  return [&samples](const std::function<void(std::string_view)>& emit) {
-    constexpr std::size_t kPiece = 1 << 20;  // [bytes]
-    const std::vector<Column>& cols = trajectory_columns();
-    std::string out;
-    out.reserve(kPiece + 64 * cols.size());
+namespace {
 
-    // header: the column names with their units, name[unit] (docs/MEASURES.md)
+// rows per piece of trajectory.csv: about 0.6 MB of text for the paper's columns
+constexpr std::size_t kPieceRows = 1024;
+
+// the header: the column names with their units, name[unit] (docs/MEASURES.md)
+std::string trajectory_header() {
+  const std::vector<Column>& cols = trajectory_columns();
+  std::string out;
+  for (std::size_t c = 0; c < cols.size(); ++c) {
+    if (c) out += ',';
+    out += unit_header(cols[c].name, cols[c].unit);
+  }
+  return out + '\n';
+}
+
+// the rows of samples [first, last) written from `out`, which has room for
+// (last - first) rows of every column at its widest; returns the end of the text.
+// 10 significant digits (printf's %.10g, write_general10), "0" for -0, a non-finite
+// value an empty cell
+char* write_rows(const std::vector<Sample>& samples, std::size_t first, std::size_t last, char* out) {
+  const std::vector<Column>& cols = trajectory_columns();
+  for (std::size_t k = first; k < last; ++k) {
+    const Sample& s = samples[k];
     for (std::size_t c = 0; c < cols.size(); ++c) {
-      if (c) out += ',';
-      out += unit_header(cols[c].name, cols[c].unit);
+      if (c) *out++ = ',';
+      const double v = cols[c].get(s);
+      if (std::isfinite(v)) out = write_general10(out, v == 0.0 ? 0.0 : v);
     }
-    out += '\n';
+    *out++ = '\n';
+  }
+  return out;
+}
 
-    // one row per sample, 10 significant digits (printf's %.10g, by std::to_chars into
-    // one buffer: fmt's format-string path was a third of a paper run's CPU time); a
-    // non-finite value is an empty cell
-    char digits[32];
-    for (const Sample& s : samples) {
-      for (std::size_t c = 0; c < cols.size(); ++c) {
-        if (c) out += ',';
-        const double v = cols[c].get(s);
-        if (!std::isfinite(v)) continue;
-        const auto r = std::to_chars(digits, digits + sizeof digits, v == 0.0 ? 0.0 : v,  // no "-0"
-                                     std::chars_format::general, 10);
-        out.append(digits, r.ptr);
-      }
-      out += '\n';
-      if (out.size() >= kPiece) emit(out), out.clear();
+}  // namespace
+
+ContentWriter trajectory_csv_writer(const std::vector<Sample>& samples, int threads) {
+  return [&samples, threads](const std::function<void(std::string_view)>& emit) {
+    emit(trajectory_header());
+
+    // pieces of kPieceRows rows, a round of one piece per thread formatted at once,
+    // then emitted in order: the text does not depend on the number of threads
+    const std::size_t pieces = (samples.size() + kPieceRows - 1) / kPieceRows;
+    const std::size_t n = worker_threads(threads, pieces);
+    const std::size_t room = kPieceRows * (trajectory_columns().size() * (kGeneral10Chars + 1) + 1);
+    std::vector<std::unique_ptr<char[]>> buffers;  // one per thread, reused by every round
+    std::vector<std::size_t> length(n);
+    for (std::size_t k = 0; k < n; ++k) buffers.push_back(std::make_unique_for_overwrite<char[]>(room));
+    for (std::size_t round = 0; round < pieces; round += n) {
+      const std::size_t count = std::min(n, pieces - round);
+      run_jobs(count, count, [&](std::size_t j) {
+        const std::size_t first = (round + j) * kPieceRows;
+        const std::size_t last = std::min(samples.size(), first + kPieceRows);
+        length[j] = static_cast<std::size_t>(write_rows(samples, first, last, buffers[j].get()) - buffers[j].get());
+      });
+      for (std::size_t j = 0; j < count; ++j) emit({buffers[j].get(), length[j]});
     }
-    emit(out);
   };
 }
 
-std::string trajectory_csv(const std::vector<Sample>& samples) {
+std::string trajectory_csv(const std::vector<Sample>& samples, int threads) {
   std::string text;
-  trajectory_csv_writer(samples)([&](std::string_view piece) { text += piece; });
+  trajectory_csv_writer(samples, threads)([&](std::string_view piece) { text += piece; });
   return text;
 }
 

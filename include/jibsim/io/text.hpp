@@ -8,6 +8,7 @@
 // same double; text fields are quoted with "" for a quote inside.
 #pragma once
 
+#include <cstddef>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -28,6 +29,17 @@ bool parse_long(const std::string& text, long& x);
 /// The shortest text that reads back to x exactly; integral values have no point
 /// (TOML readers here take them for floats too).
 std::string number_text(double x);
+
+/// Room write_general10 needs: "-1.234567891e-308" and a margin [characters].
+inline constexpr std::size_t kGeneral10Chars = 24;
+/// printf's "%.10g" of x (10 significant digits of the exact value, rounded to
+/// nearest, trailing zeros and a bare point dropped, the exponent form below 1e-4 and
+/// from 1e10 on): the same characters as std::to_chars(first, last, x,
+/// std::chars_format::general, 10), several times faster: one multiplication by an
+/// exact power of ten, the exact route only where that could round wrong (docs/MEASURES.md).
+/// Uses at most kGeneral10Chars characters from `first` (the text, then scratch past
+/// its end); returns the end of the text.
+char* write_general10(char* first, double x);
 
 /// A CSV number field: number_text(x), empty when x is not finite.
 std::string csv_number(double x);

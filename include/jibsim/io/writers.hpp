@@ -24,11 +24,14 @@ using ContentWriter = std::function<void(const std::function<void(std::string_vi
 void write_file_atomically(const std::string& path, const std::string& content);
 
 /// The CSV text: a header row of trajectory_columns() as name[unit] (docs/MEASURES.md),
-/// one row per sample, a non-finite value as an empty field.
-std::string trajectory_csv(const std::vector<Sample>& samples);
-/// The same text in pieces of about 1 MB, for write_files_atomically: a long run's
-/// CSV (about 600 bytes a row) is never held in memory whole. `samples` must outlive it.
-ContentWriter trajectory_csv_writer(const std::vector<Sample>& samples);
+/// one row per sample with every number to 10 significant digits (printf's %.10g,
+/// write_general10), a non-finite value as an empty field. `threads` format the rows
+/// (0: every hardware thread); the text is the same for any number of them.
+std::string trajectory_csv(const std::vector<Sample>& samples, int threads = 0);
+/// The same text in pieces (the header, then about 0.6 MB each), for
+/// write_files_atomically: a long run's CSV (about 600 bytes a row) is never held in
+/// memory whole, only one piece per thread. `samples` must outlive it.
+ContentWriter trajectory_csv_writer(const std::vector<Sample>& samples, int threads = 0);
 
 /// summary.json: resolved scenario, column units, status, solver statistics,
 /// extremes of every column, the paper's table, the energy account, and the
