@@ -91,12 +91,16 @@ const std::vector<Column>& trajectory_columns() {
 std::vector<Extremum> column_extremes(const std::vector<Sample>& samples) {
   const std::vector<Column>& cols = trajectory_columns();
   std::vector<Extremum> out(cols.size(), Extremum{kNaN, kNaN, kNaN, kNaN});
-  for (std::size_t c = 0; c < cols.size(); ++c) {
-    for (const Sample& s : samples) {
-      if (cols[c].jumps && at_valve_instant(s)) continue;
+  // one pass over the samples, every column of each: whether a sample lies at a valve
+  // instant is asked once per sample, not once per column
+  for (const Sample& s : samples) {
+    const bool instant = at_valve_instant(s);
+    for (std::size_t c = 0; c < cols.size(); ++c) {
+      if (cols[c].jumps && instant) continue;
       const double v = cols[c].get(s);
-      if (std::isnan(out[c].min) || v < out[c].min) out[c].min = v, out[c].t_min = s.t;
-      if (std::isnan(out[c].max) || v > out[c].max) out[c].max = v, out[c].t_max = s.t;
+      Extremum& e = out[c];
+      if (std::isnan(e.min) || v < e.min) e.min = v, e.t_min = s.t;
+      if (std::isnan(e.max) || v > e.max) e.max = v, e.t_max = s.t;
     }
   }
   return out;

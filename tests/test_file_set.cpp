@@ -48,7 +48,7 @@ TEST_F(FileSet, StreamedTrajectoryEqualsItsTextOverManyPieces) {
 }
 
 TEST(TrajectoryCsv, TheSameTextForAnyNumberOfThreads) {
-  // 2.5 s at 1 ms: 2501 rows, three pieces of rows; more threads than pieces too
+  // 2.5 s at 1 ms: 2501 rows, ten pieces of 256 rows; one to seven threads
   Scenario s;
   s.solver.t_end = 2.5;
   const SimulationResult r = simulate(s);
@@ -59,6 +59,22 @@ TEST(TrajectoryCsv, TheSameTextForAnyNumberOfThreads) {
     std::string streamed;
     io::trajectory_csv_writer(r.samples, threads)([&](std::string_view piece) { streamed += piece; });
     EXPECT_EQ(streamed, one) << threads << " threads";
+  }
+}
+
+TEST(TrajectoryCsv, AnEmitThatFailsStopsEveryThread) {
+  // the third piece cannot be written: the failure comes back, no thread is left waiting
+  Scenario s;
+  s.solver.t_end = 2.5;
+  const SimulationResult r = simulate(s);
+  ASSERT_TRUE(r.status.ok());
+  for (const int threads : {1, 2, 3}) {
+    int calls = 0;
+    auto emit = [&](std::string_view) {
+      if (++calls == 3) throw std::runtime_error("disk full");
+    };
+    EXPECT_THROW(io::trajectory_csv_writer(r.samples, threads)(emit), std::runtime_error) << threads;
+    EXPECT_EQ(calls, 3) << threads << " threads";
   }
 }
 

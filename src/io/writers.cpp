@@ -12,12 +12,14 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <condition_variable>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <iterator>
 #include <memory>
+#include <mutex>
 #include <string>
 #include <vector>
 
@@ -149,8 +151,8 @@ void write_file_atomically(const std::string& path, const std::string& content) 
 
 namespace {
 
-// rows per piece of trajectory.csv: about 0.6 MB of text for the paper's columns
-constexpr std::size_t kPieceRows = 1024;
+// rows per piece of trajectory.csv: about 150 kB of text for the paper's columns
+constexpr std::size_t kPieceRows = 256;
 
 // the header: the column names with their units, name[unit] (docs/MEASURES.md)
 std::string trajectory_header() {
@@ -187,23 +189,47 @@ ContentWriter trajectory_csv_writer(const std::vector<Sample>& samples, int thre
   return [&samples, threads](const std::function<void(std::string_view)>& emit) {
     emit(trajectory_header());
 
-    // pieces of kPieceRows rows, a round of one piece per thread formatted at once,
-    // then emitted in order: the text does not depend on the number of threads
+    // pieces of kPieceRows rows: a thread takes the next piece, writes it into a buffer
+    // and emits it once every earlier piece has been emitted, so the text does not
+    // depend on the number of threads and each thread holds one buffer at a time
     const std::size_t pieces = (samples.size() + kPieceRows - 1) / kPieceRows;
-    const std::size_t n = worker_threads(threads, pieces);
     const std::size_t room = kPieceRows * (trajectory_columns().size() * (kGeneral10Chars + 1) + 1);
-    std::vector<std::unique_ptr<char[]>> buffers;  // one per thread, reused by every round
-    std::vector<std::size_t> length(n);
-    for (std::size_t k = 0; k < n; ++k) buffers.push_back(std::make_unique_for_overwrite<char[]>(room));
-    for (std::size_t round = 0; round < pieces; round += n) {
-      const std::size_t count = std::min(n, pieces - round);
-      run_jobs(count, count, [&](std::size_t j) {
-        const std::size_t first = (round + j) * kPieceRows;
-        const std::size_t last = std::min(samples.size(), first + kPieceRows);
-        length[j] = static_cast<std::size_t>(write_rows(samples, first, last, buffers[j].get()) - buffers[j].get());
-      });
-      for (std::size_t j = 0; j < count; ++j) emit({buffers[j].get(), length[j]});
-    }
+    std::mutex mutex;
+    std::condition_variable turn;
+    std::size_t emitted = 0;  // pieces emitted so far
+    bool failed = false;      // a piece failed: the others stop
+    std::vector<std::unique_ptr<char[]>> spare;  // buffers of emitted pieces
+    run_jobs(pieces, worker_threads(threads, pieces), [&](std::size_t i) {
+      try {
+        std::unique_ptr<char[]> buffer;
+        {
+          std::lock_guard lock(mutex);
+          if (!spare.empty()) buffer = std::move(spare.back()), spare.pop_back();
+        }
+        if (!buffer) buffer = std::make_unique_for_overwrite<char[]>(room);
+        const std::size_t first = i * kPieceRows, last = std::min(samples.size(), first + kPieceRows);
+        const char* end = write_rows(samples, first, last, buffer.get());
+        {
+          std::unique_lock lock(mutex);
+          turn.wait(lock, [&] { return emitted == i || failed; });
+          if (failed) return;
+        }
+        emit({buffer.get(), static_cast<std::size_t>(end - buffer.get())});  // alone: its turn
+        {
+          std::lock_guard lock(mutex);
+          ++emitted;
+          spare.push_back(std::move(buffer));
+        }
+        turn.notify_all();
+      } catch (...) {
+        {
+          std::lock_guard lock(mutex);
+          failed = true;
+        }
+        turn.notify_all();
+        throw;
+      }
+    });
   };
 }
 

@@ -28,9 +28,11 @@ void write_file_atomically(const std::string& path, const std::string& content);
 /// write_general10), a non-finite value as an empty field. `threads` format the rows
 /// (0: every hardware thread); the text is the same for any number of them.
 std::string trajectory_csv(const std::vector<Sample>& samples, int threads = 0);
-/// The same text in pieces (the header, then about 0.6 MB each), for
+/// The same text in pieces (the header, then 256 rows, about 150 kB, each), for
 /// write_files_atomically: a long run's CSV (about 600 bytes a row) is never held in
-/// memory whole, only one piece per thread. `samples` must outlive it.
+/// memory whole, only one piece per thread. `emit` is called from the formatting
+/// threads, one piece at a time and in order; an exception from it stops every thread
+/// and is rethrown. `samples` must outlive the writer.
 ContentWriter trajectory_csv_writer(const std::vector<Sample>& samples, int threads = 0);
 
 /// summary.json: resolved scenario, column units, status, solver statistics,
