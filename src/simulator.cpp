@@ -344,7 +344,18 @@ struct Simulator::Impl {
   // the state and energy integrals at t (CVODE's, or interpolated)
   const double* state_now() const { return synced() ? y : N_VGetArrayPointer(sun.y_now); }
   const double* energy_now() const {
-    return synced() ? energy : N_VGetArrayPointer(sun.energy_now);
+    if (!synced()) return N_VGetArrayPointer(sun.energy_now);
+    fetch_energy();
+    return energy;
+  }
+  // the energy integrals at CVODE's time are fetched from it only when something reads
+  // them (a sample, the result, a restart), not after every step
+  mutable bool energy_behind = false;
+  void fetch_energy() const {
+    if (!energy_behind) return;
+    double t_quad;
+    CVodeGetQuad(sun.mem, &t_quad, sun.energy);
+    energy_behind = false;
   }
   Sample make(double at, const double* state, const double* en, bool with_loads) const {
     return make_sample(scenario(), ctx.open, ctx.openings(at), at, state,
@@ -356,7 +367,9 @@ struct Simulator::Impl {
     return sample_of(scenario(), ctx.open, ctx.evaluate_reusing(at, state), at, state, nullptr, true, false);
   }
   void record(double at, const double* state, const double* en) {
-    if (opt.record_samples) samples.push_back(make(at, state, en, opt.sample_loads));
+    if (!opt.record_samples) return;
+    if (en == energy) fetch_energy();
+    samples.push_back(make(at, state, en, opt.sample_loads));
   }
   // the run from fed_t to x (at most CVODE's time, within its last step) to the measures
   void feed_to(double x) {
@@ -493,6 +506,7 @@ void Simulator::Impl::start() {
     std::copy(h.begin(), h.end(), y + kStateSize);
   }
   N_VConst(opt.energy_account ? 0.0 : kNaN, sun.energy);
+  energy_behind = false;
   N_VConst(kNaN, sun.energy_out);
   t = t_int = 0.0;
   pending_root = false;
@@ -514,6 +528,7 @@ void Simulator::Impl::start() {
 
 void Simulator::Impl::reinit(double at) {
   ctx.forget();
+  fetch_energy();
   CVodeReInit(sun.mem, at, sun.y);
   if (opt.energy_account) CVodeQuadReInit(sun.mem, sun.energy);
 }
@@ -564,6 +579,7 @@ void Simulator::Impl::sync() {
   if (synced()) return;
   N_VScale(1.0, sun.y_now, sun.y);
   N_VScale(1.0, sun.energy_now, sun.energy);
+  energy_behind = false;
   t_int = t;
   pending_root = false;
 }
@@ -597,10 +613,7 @@ int Simulator::Impl::step(double limit) {
   const int flag = CVode(sun.mem, seg_end, sun.y, &t_int, CV_ONE_STEP);
   ++steps_since_output;
   if (flag < 0) return flag;
-  if (opt.energy_account) {
-    double t_quad;
-    CVodeGetQuad(sun.mem, &t_quad, sun.energy);
-  }
+  if (opt.energy_account) energy_behind = true;
   record_interpolated(limit);
   return flag;
 }
