@@ -5,7 +5,8 @@
 // CSV convention (docs/MEASURES.md): a number that does not exist (NaN, a measure
 // a run does not reach, a failed optimiser run) is an empty field, in every CSV
 // jibsim writes; numbers are written in the shortest form that reads back to the
-// same double; text fields are quoted with "" for a quote inside.
+// same double (trajectory.csv: printf's %.10g, write_general10); text fields are
+// quoted with "" for a quote inside.
 #pragma once
 
 #include <cstddef>
