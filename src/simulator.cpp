@@ -92,9 +92,10 @@ struct Context {
       evaluate(scenario(), open, openings(t), y, e);
   }
 
-  // the last right-hand side's evaluation, for CVODE's Jacobian at the same t and state
-  // (Newton's first iterate: the predicted state, whose right-hand side CVODE has just
-  // asked for); forgotten whenever the valve plan or the model may have changed
+  // the last evaluation, for the next one at the same t and state: CVODE's Jacobian at
+  // Newton's first iterate (the predicted state, whose right-hand side CVODE has just
+  // asked for), the measures' point at a step's end (where CVODES has just evaluated the
+  // energy flows); forgotten whenever the valve plan or the model may have changed
   mutable Evaluation last;
   mutable double last_t = 0.0;
   mutable std::array<double, kCompressibleStateSize> last_y{};
@@ -136,20 +137,21 @@ int energy_rhs(sunrealtype t, N_Vector y, N_Vector yq_dot, void* user) {
   const Scenario& s = ctx.scenario();
   const double* yy = N_VGetArrayPointer(y);
   double* out = N_VGetArrayPointer(yq_dot);
-  Evaluation e;
-  ctx.evaluate_at(t, yy, e);
+  // (CVODES asks at the step's end, where the measures take their point next: kept)
+  const Evaluation& e = ctx.evaluate_reusing(t, yy);
+  std::array<EnergyFlows, 3> flows = e.flows;
   if (!ctx.compressible()) {
     // the paper's model: the working chamber at p takes the displaced flow A w
     const double pn = s.crane.hydraulics.pn;
     for (int i = 0; i < 3; ++i) {
       const WorkingChamber w = working_chamber(s.crane.cylinders[i], e.force[i], ctx.open[i], e.u_dot[i]);
-      e.flows[i] = EnergyFlows{};
-      e.flows[i].supply = pn * w.flow;
-      e.flows[i].throttling = (pn - w.pressure) * w.flow;
-      e.flows[i].work = e.force[i] * e.u_dot[i];
+      flows[i] = EnergyFlows{};
+      flows[i].supply = pn * w.flow;
+      flows[i].throttling = (pn - w.pressure) * w.flow;
+      flows[i].work = e.force[i] * e.u_dot[i];
     }
   }
-  for (int i = 0; i < 3; ++i) e.flows[i].to_array(out + i * EnergyFlows::kTerms);
+  for (int i = 0; i < 3; ++i) flows[i].to_array(out + i * EnergyFlows::kTerms);
   for (int k = 0; k < kEnergyTerms; ++k)
     if (!std::isfinite(out[k])) return 1;
   return 0;
@@ -321,7 +323,7 @@ struct Simulator::Impl {
     const Impl* m = nullptr;
     Sample at(double at_t) const override {
       CVodeGetDky(m->sun.mem, at_t, 0, m->sun.y_measure);
-      return m->make(at_t, N_VGetArrayPointer(m->sun.y_measure), nullptr, true);
+      return m->measure_point(at_t, N_VGetArrayPointer(m->sun.y_measure));
     }
   };
   MeasureAccumulator measures;
@@ -348,6 +350,11 @@ struct Simulator::Impl {
     return make_sample(scenario(), ctx.open, ctx.openings(at), at, state,
                        opt.energy_account && opt.sample_energy ? en : nullptr, &model->chambers(), with_loads);
   }
+  // a point for the measures: the sample with its loads, without what no measure reads
+  // (the cumulative energies, the mechanical energy T + V)
+  Sample measure_point(double at, const double* state) const {
+    return sample_of(scenario(), ctx.open, ctx.evaluate_reusing(at, state), at, state, nullptr, true, false);
+  }
   void record(double at, const double* state, const double* en) {
     if (opt.record_samples) samples.push_back(make(at, state, en, opt.sample_loads));
   }
@@ -359,13 +366,13 @@ struct Simulator::Impl {
       CVodeGetDky(sun.mem, x, 0, sun.y_measure);
       state = N_VGetArrayPointer(sun.y_measure);
     }
-    measures.add_stretch(make(x, state, nullptr, true), interpolant);
+    measures.add_stretch(measure_point(x, state), interpolant);
     fed_t = x;
   }
   // the state where a segment starts (after a corner's impulse, with its valves)
   void feed_point(double x) {
     if (!opt.measure) return;
-    measures.add_point(make(x, y, nullptr, true));
+    measures.add_point(measure_point(x, y));
     fed_t = x;
   }
 
@@ -798,7 +805,7 @@ SimulationResult Simulator::Impl::result(bool move_samples) {
     if (fed_t < t) {
       MeasureAccumulator upto_t = measures;
       CVodeGetDky(sun.mem, t, 0, sun.y_measure);
-      upto_t.add_stretch(make(t, N_VGetArrayPointer(sun.y_measure), nullptr, true), interpolant);
+      upto_t.add_stretch(measure_point(t, N_VGetArrayPointer(sun.y_measure)), interpolant);
       r.measures = std::make_shared<const Measures>(upto_t.finish(totals, request));
     } else {
       r.measures = std::make_shared<const Measures>(measures.finish(totals, request));
