@@ -16,9 +16,11 @@
 // CVODE memory and the samples. The Model is only read.
 #include "jibsim/simulator.hpp"
 
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
+#include <cstring>
 #include <limits>
 #include <stdexcept>
 
@@ -37,6 +39,7 @@
 #include "jibsim/measures.hpp"
 #include "sample.hpp"
 #include "segments.hpp"
+#include "sundials_kernels.hpp"
 
 namespace jibsim {
 
@@ -88,14 +91,32 @@ struct Context {
     else
       evaluate(scenario(), open, openings(t), y, e);
   }
+
+  // the last evaluation, for the next one at the same t and state: CVODE's Jacobian at
+  // Newton's first iterate (the predicted state, whose right-hand side CVODE has just
+  // asked for), the measures' point at a step's end (where CVODES has just evaluated the
+  // energy flows); forgotten whenever the valve plan or the model may have changed
+  mutable Evaluation last;
+  mutable double last_t = 0.0;
+  mutable std::array<double, kCompressibleStateSize> last_y{};
+  mutable bool last_valid = false;
+  const Evaluation& evaluate_reusing(double t, const double* y) const {
+    const std::size_t bytes = sizeof(double) * static_cast<std::size_t>(model->state_size());
+    if (last_valid && t == last_t && std::memcmp(y, last_y.data(), bytes) == 0) return last;
+    evaluate_at(t, y, last);
+    last_t = t;
+    std::memcpy(last_y.data(), y, bytes);
+    last_valid = true;
+    return last;
+  }
+  void forget() const { last_valid = false; }
 };
 
 int rhs(sunrealtype t, N_Vector y, N_Vector ydot, void* user) {
   const Context& ctx = *static_cast<Context*>(user);
   const double* yy = N_VGetArrayPointer(y);
   double* yd = N_VGetArrayPointer(ydot);
-  Evaluation e;
-  ctx.evaluate_at(t, yy, e);
+  const Evaluation& e = ctx.evaluate_reusing(t, yy);
   for (int k = 0; k < 4; ++k) {
     yd[k] = e.q_dot[k];
     yd[4 + k] = e.q_ddot[k];
@@ -116,20 +137,21 @@ int energy_rhs(sunrealtype t, N_Vector y, N_Vector yq_dot, void* user) {
   const Scenario& s = ctx.scenario();
   const double* yy = N_VGetArrayPointer(y);
   double* out = N_VGetArrayPointer(yq_dot);
-  Evaluation e;
-  ctx.evaluate_at(t, yy, e);
+  // (CVODES asks at the step's end, where the measures take their point next: kept)
+  const Evaluation& e = ctx.evaluate_reusing(t, yy);
+  std::array<EnergyFlows, 3> flows = e.flows;
   if (!ctx.compressible()) {
     // the paper's model: the working chamber at p takes the displaced flow A w
     const double pn = s.crane.hydraulics.pn;
     for (int i = 0; i < 3; ++i) {
       const WorkingChamber w = working_chamber(s.crane.cylinders[i], e.force[i], ctx.open[i], e.u_dot[i]);
-      e.flows[i] = EnergyFlows{};
-      e.flows[i].supply = pn * w.flow;
-      e.flows[i].throttling = (pn - w.pressure) * w.flow;
-      e.flows[i].work = e.force[i] * e.u_dot[i];
+      flows[i] = EnergyFlows{};
+      flows[i].supply = pn * w.flow;
+      flows[i].throttling = (pn - w.pressure) * w.flow;
+      flows[i].work = e.force[i] * e.u_dot[i];
     }
   }
-  for (int i = 0; i < 3; ++i) e.flows[i].to_array(out + i * EnergyFlows::kTerms);
+  for (int i = 0; i < 3; ++i) flows[i].to_array(out + i * EnergyFlows::kTerms);
   for (int k = 0; k < kEnergyTerms; ++k)
     if (!std::isfinite(out[k])) return 1;
   return 0;
@@ -149,8 +171,7 @@ int store_jacobian(const double (&J)[N][N], SUNMatrix Jm) {
 int jacobian(sunrealtype t, N_Vector y, N_Vector, SUNMatrix Jm, void* user, N_Vector, N_Vector,
              N_Vector) {
   const Context& ctx = *static_cast<Context*>(user);
-  Evaluation e;
-  ctx.evaluate_at(t, N_VGetArrayPointer(y), e);
+  const Evaluation& e = ctx.evaluate_reusing(t, N_VGetArrayPointer(y));
   if (ctx.compressible()) {
     double J[kCompressibleStateSize][kCompressibleStateSize];
     rhs_jacobian_compressible(ctx.scenario(), ctx.model->chambers(), e, J);
@@ -307,7 +328,7 @@ struct Simulator::Impl {
     const Impl* m = nullptr;
     Sample at(double at_t) const override {
       CVodeGetDky(m->sun.mem, at_t, 0, m->sun.y_measure);
-      return m->make(at_t, N_VGetArrayPointer(m->sun.y_measure), nullptr, true);
+      return m->measure_point(at_t, N_VGetArrayPointer(m->sun.y_measure));
     }
   };
   MeasureAccumulator measures;
@@ -328,14 +349,32 @@ struct Simulator::Impl {
   // the state and energy integrals at t (CVODE's, or interpolated)
   const double* state_now() const { return synced() ? y : N_VGetArrayPointer(sun.y_now); }
   const double* energy_now() const {
-    return synced() ? energy : N_VGetArrayPointer(sun.energy_now);
+    if (!synced()) return N_VGetArrayPointer(sun.energy_now);
+    fetch_energy();
+    return energy;
+  }
+  // the energy integrals at CVODE's time are fetched from it only when something reads
+  // them (a sample, the result, a restart), not after every step
+  mutable bool energy_behind = false;
+  void fetch_energy() const {
+    if (!energy_behind) return;
+    double t_quad;
+    CVodeGetQuad(sun.mem, &t_quad, sun.energy);
+    energy_behind = false;
   }
   Sample make(double at, const double* state, const double* en, bool with_loads) const {
     return make_sample(scenario(), ctx.open, ctx.openings(at), at, state,
                        opt.energy_account && opt.sample_energy ? en : nullptr, &model->chambers(), with_loads);
   }
+  // a point for the measures: the sample with its loads, without what no measure reads
+  // (the cumulative energies, the mechanical energy T + V)
+  Sample measure_point(double at, const double* state) const {
+    return sample_of(scenario(), ctx.open, ctx.evaluate_reusing(at, state), at, state, nullptr, true, false);
+  }
   void record(double at, const double* state, const double* en) {
-    if (opt.record_samples) samples.push_back(make(at, state, en, opt.sample_loads));
+    if (!opt.record_samples) return;
+    if (en == energy) fetch_energy();
+    samples.push_back(make(at, state, en, opt.sample_loads));
   }
   // the run from fed_t to x (at most CVODE's time, within its last step) to the measures
   void feed_to(double x) {
@@ -345,13 +384,13 @@ struct Simulator::Impl {
       CVodeGetDky(sun.mem, x, 0, sun.y_measure);
       state = N_VGetArrayPointer(sun.y_measure);
     }
-    measures.add_stretch(make(x, state, nullptr, true), interpolant);
+    measures.add_stretch(measure_point(x, state), interpolant);
     fed_t = x;
   }
   // the state where a segment starts (after a corner's impulse, with its valves)
   void feed_point(double x) {
     if (!opt.measure) return;
-    measures.add_point(make(x, y, nullptr, true));
+    measures.add_point(measure_point(x, y));
     fed_t = x;
   }
 
@@ -397,6 +436,12 @@ void Simulator::Impl::build_solver() {
   sun.energy = N_VNew_Serial(kEnergyTerms, sun.sunctx);
   if (!sun.y || !sun.abstol || !sun.mem || !sun.A || !sun.LS || !sun.energy)
     throw std::runtime_error("cannot allocate the CVODE solver");
+  // CVODE's arithmetic compiled with the project, the same to the bit (sundials_kernels.hpp);
+  // CVODE's own vectors, cloned from these two, inherit the operations
+  use_compiled_vector_ops(sun.y);
+  use_compiled_vector_ops(sun.energy);
+  use_compiled_dense_matrix_ops(sun.A);
+  use_compiled_dense_solver(sun.LS);
   sun.y_out = N_VClone(sun.y);
   sun.y_now = N_VClone(sun.y);
   sun.y_measure = N_VClone(sun.y);
@@ -469,6 +514,7 @@ void Simulator::Impl::start() {
     std::copy(h.begin(), h.end(), y + kStateSize);
   }
   N_VConst(opt.energy_account ? 0.0 : kNaN, sun.energy);
+  energy_behind = false;
   N_VConst(kNaN, sun.energy_out);
   t = t_int = 0.0;
   pending_root = false;
@@ -489,6 +535,8 @@ void Simulator::Impl::start() {
 }
 
 void Simulator::Impl::reinit(double at) {
+  ctx.forget();
+  fetch_energy();
   CVodeReInit(sun.mem, at, sun.y);
   if (opt.energy_account) CVodeQuadReInit(sun.mem, sun.energy);
 }
@@ -561,6 +609,7 @@ void Simulator::Impl::begin_segment(double t0, bool first, bool may_continue) {
   } else {
     ctx.open = open;
   }
+  ctx.forget();
   arm_targets();
   CVodeSetStopTime(sun.mem, seg_end);
   feed_point(t0);
@@ -572,6 +621,7 @@ void Simulator::Impl::sync() {
   if (synced()) return;
   N_VScale(1.0, sun.y_now, sun.y);
   N_VScale(1.0, sun.energy_now, sun.energy);
+  energy_behind = false;
   t_int = t;
   pending_root = false;
 }
@@ -606,10 +656,7 @@ int Simulator::Impl::step(double limit) {
   const int flag = CVode(sun.mem, seg_end, sun.y, &t_int, CV_ONE_STEP);
   ++steps_since_output;
   if (flag < 0) return flag;
-  if (opt.energy_account) {
-    double t_quad;
-    CVodeGetQuad(sun.mem, &t_quad, sun.energy);
-  }
+  if (opt.energy_account) energy_behind = true;
   record_interpolated(limit);
   return flag;
 }
@@ -669,6 +716,7 @@ void Simulator::Impl::plan(int i, std::vector<SpoolPoint> from_now, double at) {
 // valve i from t on: its spool runs linearly from its opening at t to `to` over `ramp`
 // seconds (0: a step) and holds it; the rest of its schedule and its target are dropped
 void Simulator::Impl::command(int i, double to, double ramp) {
+  ctx.forget();
   SpoolSchedule& sp = ctx.spools[i];
   const double from = sp.opening(t);
   plan(i, {{t + ramp, to}}, t);
@@ -826,7 +874,7 @@ SimulationResult Simulator::Impl::result(bool move_samples) {
     if (fed_t < t) {
       MeasureAccumulator upto_t = measures;
       CVodeGetDky(sun.mem, t, 0, sun.y_measure);
-      upto_t.add_stretch(make(t, N_VGetArrayPointer(sun.y_measure), nullptr, true), interpolant);
+      upto_t.add_stretch(measure_point(t, N_VGetArrayPointer(sun.y_measure)), interpolant);
       r.measures = std::make_shared<const Measures>(upto_t.finish(totals, request));
     } else {
       r.measures = std::make_shared<const Measures>(measures.finish(totals, request));

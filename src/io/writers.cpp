@@ -10,13 +10,16 @@
 #include <fcntl.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
-#include <charconv>
+#include <condition_variable>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <iterator>
+#include <memory>
+#include <mutex>
 #include <string>
 #include <vector>
 
@@ -29,6 +32,7 @@
 #include "jibsim/io/text.hpp"
 #include "jibsim/measures.hpp"
 #include "jibsim/metrics.hpp"
+#include "thread_pool.hpp"
 
 namespace jibsim::io {
 
@@ -145,43 +149,93 @@ void write_file_atomically(const std::string& path, const std::string& content) 
 // ---------------------------------------------------------------------------------------
 // trajectory.csv
 
-ContentWriter trajectory_csv_writer(const std::vector<Sample>& samples) {
-  return [&samples](const std::function<void(std::string_view)>& emit) {
-    constexpr std::size_t kPiece = 1 << 20;  // [bytes]
-    const std::vector<Column>& cols = trajectory_columns();
-    std::string out;
-    out.reserve(kPiece + 64 * cols.size());
+namespace {
 
-    // header: the column names with their units, name[unit] (docs/MEASURES.md)
+// rows per piece of trajectory.csv: about 150 kB of text for the paper's columns
+constexpr std::size_t kPieceRows = 256;
+
+// the header: the column names with their units, name[unit] (docs/MEASURES.md)
+std::string trajectory_header() {
+  const std::vector<Column>& cols = trajectory_columns();
+  std::string out;
+  for (std::size_t c = 0; c < cols.size(); ++c) {
+    if (c) out += ',';
+    out += unit_header(cols[c].name, cols[c].unit);
+  }
+  return out + '\n';
+}
+
+// the rows of samples [first, last) written from `out`, which has room for
+// (last - first) rows of every column at its widest; returns the end of the text.
+// 10 significant digits (printf's %.10g, write_general10), "0" for -0, a non-finite
+// value an empty cell
+char* write_rows(const std::vector<Sample>& samples, std::size_t first, std::size_t last, char* out) {
+  const std::vector<Column>& cols = trajectory_columns();
+  for (std::size_t k = first; k < last; ++k) {
+    const Sample& s = samples[k];
     for (std::size_t c = 0; c < cols.size(); ++c) {
-      if (c) out += ',';
-      out += unit_header(cols[c].name, cols[c].unit);
+      if (c) *out++ = ',';
+      const double v = cols[c].get(s);
+      if (std::isfinite(v)) out = write_general10(out, v == 0.0 ? 0.0 : v);
     }
-    out += '\n';
+    *out++ = '\n';
+  }
+  return out;
+}
 
-    // one row per sample, 10 significant digits (printf's %.10g, by std::to_chars into
-    // one buffer: fmt's format-string path was a third of a paper run's CPU time); a
-    // non-finite value is an empty cell
-    char digits[32];
-    for (const Sample& s : samples) {
-      for (std::size_t c = 0; c < cols.size(); ++c) {
-        if (c) out += ',';
-        const double v = cols[c].get(s);
-        if (!std::isfinite(v)) continue;
-        const auto r = std::to_chars(digits, digits + sizeof digits, v == 0.0 ? 0.0 : v,  // no "-0"
-                                     std::chars_format::general, 10);
-        out.append(digits, r.ptr);
+}  // namespace
+
+ContentWriter trajectory_csv_writer(const std::vector<Sample>& samples, int threads) {
+  return [&samples, threads](const std::function<void(std::string_view)>& emit) {
+    emit(trajectory_header());
+
+    // pieces of kPieceRows rows: a thread takes the next piece, writes it into a buffer
+    // and emits it once every earlier piece has been emitted, so the text does not
+    // depend on the number of threads and each thread holds one buffer at a time
+    const std::size_t pieces = (samples.size() + kPieceRows - 1) / kPieceRows;
+    const std::size_t room = kPieceRows * (trajectory_columns().size() * (kGeneral10Chars + 1) + 1);
+    std::mutex mutex;
+    std::condition_variable turn;
+    std::size_t emitted = 0;  // pieces emitted so far
+    bool failed = false;      // a piece failed: the others stop
+    std::vector<std::unique_ptr<char[]>> spare;  // buffers of emitted pieces
+    run_jobs(pieces, worker_threads(threads, pieces), [&](std::size_t i) {
+      try {
+        std::unique_ptr<char[]> buffer;
+        {
+          std::lock_guard lock(mutex);
+          if (!spare.empty()) buffer = std::move(spare.back()), spare.pop_back();
+        }
+        if (!buffer) buffer = std::make_unique_for_overwrite<char[]>(room);
+        const std::size_t first = i * kPieceRows, last = std::min(samples.size(), first + kPieceRows);
+        const char* end = write_rows(samples, first, last, buffer.get());
+        {
+          std::unique_lock lock(mutex);
+          turn.wait(lock, [&] { return emitted == i || failed; });
+          if (failed) return;
+        }
+        emit({buffer.get(), static_cast<std::size_t>(end - buffer.get())});  // alone: its turn
+        {
+          std::lock_guard lock(mutex);
+          ++emitted;
+          spare.push_back(std::move(buffer));
+        }
+        turn.notify_all();
+      } catch (...) {
+        {
+          std::lock_guard lock(mutex);
+          failed = true;
+        }
+        turn.notify_all();
+        throw;
       }
-      out += '\n';
-      if (out.size() >= kPiece) emit(out), out.clear();
-    }
-    emit(out);
+    });
   };
 }
 
-std::string trajectory_csv(const std::vector<Sample>& samples) {
+std::string trajectory_csv(const std::vector<Sample>& samples, int threads) {
   std::string text;
-  trajectory_csv_writer(samples)([&](std::string_view piece) { text += piece; });
+  trajectory_csv_writer(samples, threads)([&](std::string_view piece) { text += piece; });
   return text;
 }
 
