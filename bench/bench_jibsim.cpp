@@ -12,6 +12,8 @@
 //   CompressibleRun   the 10 s run with [hydraulics] model = "compressible" (18
 //                  states), no samples, with the analytic and the difference-quotient
 //                  Jacobian
+//   TrajectoryCsv  trajectory.csv's text of the paper's run on 1 and 2 threads (the run
+//                  outside the timing)
 //   ClosedValveSwing  all spools [[0, 0]], cargo released at nu = 0.3 rad, 10 s
 //   SweepThroughput   16 paper-size cases through sweep::run_sweep on 1 and 2 threads, at
 //                  rtol 1e-8 and at the sweep tolerance rtol 1e-7
@@ -41,6 +43,7 @@
 #include "evaluate.hpp"
 #include "jibsim/charts.hpp"
 #include "jibsim/io/scenario_toml.hpp"
+#include "jibsim/io/writers.hpp"
 #include "jibsim/optimize.hpp"
 #include "jibsim/simulate.hpp"
 #include "jibsim/simulator.hpp"
@@ -195,6 +198,21 @@ BENCHMARK(BM_PaperRun)
     ->Args({0, 0, 1, 1})
     ->Args({1, 0, 1, 1})
     ->Unit(benchmark::kMillisecond);
+
+// trajectory.csv's text of the paper's run (10 001 rows) on `threads` threads, the run
+// itself outside the timing: what `jibsim run` spends on the file before writing it
+void BM_TrajectoryCsv(benchmark::State& state) {
+  static const SimulationResult r = simulate(paper());
+  std::size_t bytes = 0;
+  for (auto _ : state) {
+    bytes = 0;
+    io::trajectory_csv_writer(r.samples, static_cast<int>(state.range(0)))(
+        [&](std::string_view piece) { bytes += piece.size(); });
+    benchmark::DoNotOptimize(bytes);
+  }
+  state.counters["bytes"] = static_cast<double>(bytes);
+}
+BENCHMARK(BM_TrajectoryCsv)->ArgName("threads")->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 // the paper's run through a Simulator advanced in steps of `period` microseconds (a
 // controller's sampling period; 0: one advance_to(t_end)) and reset between runs
