@@ -10,7 +10,7 @@
 
 #include <fmt/format.h>
 
-#include "io/report_pose.hpp"
+#include "jibsim/crane_pose.hpp"
 #include "jibsim/error.hpp"
 #include "jibsim/hydraulics.hpp"
 #include "jibsim/linkage.hpp"
@@ -157,7 +157,7 @@ PoseCapacity pose_capacity(const Scenario& s, double alpha, double beta, double 
   assert(dynamic_factor >= 1.0);
   PoseCapacity c{};
   c.alpha = alpha, c.beta = beta, c.u3 = u3;
-  const io::CranePose pose = io::crane_pose(s.crane, alpha, beta, u3, 0.0);
+  const CranePose pose = crane_pose(s.crane, alpha, beta, u3, 0.0);
   c.outreach = pose.cargo.x - pose.O.x;
   c.height = pose.cargo.y - pose.O.y;
   c.tip_x = pose.tip.x - pose.O.x;

@@ -3,13 +3,13 @@
 
 #include <cmath>
 
-#include "io/report_pose.hpp"
+#include "jibsim/crane_pose.hpp"
 
 namespace jibsim {
 
 namespace {
 double cross(const Vec2& a, const Vec2& b) { return a.x() * b.y() - a.y() * b.x(); }
-Vec2 vec(const io::Point2& p) { return {p.x, p.y}; }
+Vec2 vec(const Point2& p) { return {p.x, p.y}; }
 }  // namespace
 
 PointAccelerations point_accelerations(const Crane& c, const Vec4& q, const Vec4& qd, const Vec4& qdd) {
@@ -37,7 +37,7 @@ JointLoads joint_loads(const Crane& c, const Vec4& q, const Vec4& qd, const Vec4
                        const std::array<double, 3>& force) {
   const PointAccelerations acc = point_accelerations(c, q, qd, qdd);
   const Vec2 g(0.0, -c.g);
-  const io::CranePose pose = io::crane_pose(c, q[kAlpha], q[kBeta], q[kU3], q[kNu]);
+  const CranePose pose = crane_pose(c, q[kAlpha], q[kBeta], q[kU3], q[kNu]);
   const Vec2 A = vec(pose.A), B = vec(pose.B), C = vec(pose.C), D = vec(pose.D), F = vec(pose.F),
              G = vec(pose.G);
   JointLoads out;

@@ -6,7 +6,7 @@
 
 #include <cmath>
 
-#include "io/report_pose.hpp"
+#include "jibsim/crane_pose.hpp"
 #include "jibsim/loads.hpp"
 #include "jibsim/measures.hpp"
 #include "jibsim/metrics.hpp"
@@ -30,7 +30,7 @@ Residuals newton_euler(const Crane& c, const Sample& m) {
   const PointAccelerations a = point_accelerations(c, q, qd, qdd);
   const JointLoads L = joint_loads(c, q, qd, qdd, m.f);
   const BodyPoints p = body_points(c, q);
-  const io::CranePose pose = io::crane_pose(c, m.alpha, m.beta, m.u3, m.nu);
+  const CranePose pose = crane_pose(c, m.alpha, m.beta, m.u3, m.nu);
   const Vec2 g(0, -c.g), B(pose.B.x, pose.B.y), G(pose.G.x, pose.G.y), E = p.knuckle;
   const Vec2 b(std::cos(m.beta), std::sin(m.beta));
   Residuals r{};

@@ -24,7 +24,7 @@
 
 #include "jibsim/error.hpp"
 #include "io/report.hpp"
-#include "io/report_pose.hpp"
+#include "jibsim/crane_pose.hpp"
 #include "jibsim/linkage.hpp"
 #include "jibsim/metrics.hpp"
 #include "jibsim/scenario.hpp"

@@ -7,6 +7,7 @@
 
 // the model: parameters, kinematics, mechanics, drives, loads
 #include "jibsim/crane.hpp"
+#include "jibsim/crane_pose.hpp"
 #include "jibsim/dynamics.hpp"
 #include "jibsim/hydraulics.hpp"
 #include "jibsim/linkage.hpp"

@@ -14,7 +14,7 @@
 
 #include "jibsim/error.hpp"
 #include "io/file_set.hpp"
-#include "io/report_pose.hpp"
+#include "jibsim/crane_pose.hpp"
 #include "io/report_tables.hpp"
 #include "jibsim/io/text.hpp"
 

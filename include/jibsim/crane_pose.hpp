@@ -1,5 +1,6 @@
-// report_pose.hpp - where every pin of the crane is at one instant, for drawing
-// the crane to scale in the report's animation.
+// crane_pose.hpp - where every pin of the crane is at one instant: for the joint loads
+// (loads.hpp), the load chart's outreach (charts.hpp) and the report's drawing of the
+// crane to scale.
 //
 // The points follow the triangles of the linkage model (linkage.hpp) exactly, so
 // that |AB| equals U1(alpha) of (11) and |CF| equals U2(beta - alpha) of (22):
@@ -11,7 +12,7 @@
 
 #include "jibsim/crane.hpp"
 
-namespace jibsim::io {
+namespace jibsim {
 
 /// A point of the crane's plane [m].
 struct Point2 {
@@ -50,4 +51,4 @@ CranePose crane_pose(const Crane& crane, double alpha, double beta, double u3, d
 /// Euclidean distance between two points [m].
 double distance(const Point2& p, const Point2& q);
 
-}  // namespace jibsim::io
+}  // namespace jibsim

@@ -1,12 +1,12 @@
-// report_pose.cpp - the pins of the crane at one pose, from the triangles of the
-// linkage model (see report_pose.hpp for the construction).
-#include "io/report_pose.hpp"
+// crane_pose.cpp - the pins of the crane at one pose, from the triangles of the
+// linkage model (see crane_pose.hpp for the construction).
+#include "jibsim/crane_pose.hpp"
 
 #include <cmath>
 
 #include "jibsim/linkage.hpp"
 
-namespace jibsim::io {
+namespace jibsim {
 
 namespace {
 
@@ -50,4 +50,4 @@ CranePose crane_pose(const Crane& crane, double alpha, double beta, double u3, d
   return p;
 }
 
-}  // namespace jibsim::io
+}  // namespace jibsim
