@@ -22,6 +22,7 @@
 #include "jibsim/calibrate.hpp"
 #include "io/file_set.hpp"
 #include "jibsim/error.hpp"
+#include "jibsim/io/calibrate_output.hpp"
 #include "jibsim/io/scenario_toml.hpp"
 #include "output_directory.hpp"
 #include "progress.hpp"
@@ -31,25 +32,6 @@ namespace jibsim::cli {
 namespace {
 
 constexpr double kLitresPerMinute = 1000.0 * 60.0;  // 1 m^3/s in L/min
-
-// the rates a target may name, with their units for people
-struct RateName {
-  const char* name;
-  const char* unit;
-};
-constexpr std::array<RateName, 5> kRates{{
-    {"alpha_dot", "rad/s"},
-    {"u1_dot", "m/s"},
-    {"beta_dot", "rad/s"},
-    {"u2_dot", "m/s"},
-    {"u3_dot", "m/s"},
-}};
-
-const RateName* find_rate(const std::string& name) {
-  for (const RateName& r : kRates)
-    if (name == r.name) return &r;
-  return nullptr;
-}
 
 // "--target NAME=VALUE" (one to three) into targets in cylinder order; what they
 // mean (known rates, one per cylinder) is checked by jibsim::calibrate
@@ -64,9 +46,7 @@ std::vector<RateTarget> parse_targets(const std::vector<std::string>& texts) {
     if (!parse_number(value_text, value)) throw InputError("--target", name, value_text, "expected a number");
     targets.push_back({name, value});
   }
-  std::stable_sort(targets.begin(), targets.end(), [](const RateTarget& a, const RateTarget& b) {
-    return rate_cylinder(a.rate) < rate_cylinder(b.rate);
-  });
+  order_by_cylinder(targets);
   return targets;
 }
 
@@ -78,38 +58,6 @@ void parse_window(const std::string& text, CalibrationRequest& req) {
     throw InputError("--window", "window", text, "expected START:END in seconds, e.g. 0.2:0.4");
   if (!(req.window_start < req.window_end))
     throw InputError("--window", "window", text, "the start must come before the end");
-}
-
-const char* unit_of(const std::string& rate) {
-  const RateName* r = find_rate(rate);
-  return r ? r->unit : "";
-}
-
-// calibration.json: the request, each target with its achieved rate, and every
-// cylinder's flow (SI)
-nlohmann::json calibration_json(const Scenario& s, const CalibrationRequest& req, const CalibrationResult& r,
-                                const std::array<bool, 3>& calibrated) {
-  nlohmann::json targets = nlohmann::json::array();
-  for (std::size_t k = 0; k < req.targets.size(); ++k) {
-    const RateTarget& t = req.targets[k];
-    const double achieved = r.achieved.at(k);
-    targets.push_back({{"rate", t.rate},
-                       {"unit", unit_of(t.rate)},
-                       {"cylinder", rate_cylinder(t.rate) + 1},
-                       {"target", t.value},
-                       {"achieved", achieved},
-                       {"relative_error", (achieved - t.value) / t.value}});
-  }
-  nlohmann::json cylinders = nlohmann::json::array();
-  for (std::size_t k = 0; k < 3; ++k)
-    cylinders.push_back({{"cylinder", k + 1}, {"qmax_m3_per_s", r.qmax[k]}, {"calibrated", calibrated[k]}});
-  return {{"scenario", s.name},
-          {"window_s", {req.window_start, req.window_end}},
-          {"converged", r.converged},
-          {"iterations", r.iterations},
-          {"simulations", r.simulations},
-          {"targets", targets},
-          {"cylinders", cylinders}};
 }
 
 }  // namespace
@@ -148,7 +96,7 @@ int calibrate_command(const CalibrateOptions& options) {
     calibrated[rate_cylinder(t.rate)] = true;
     const double achieved = k < result.achieved.size() ? result.achieved[k] : NAN;
     const double rel = (achieved - t.value) / t.value;
-    fmt::print("  {:<10}  {:<6}  {:>14.8g}  {:>14.8g}  {:>10.2e}\n", t.rate, unit_of(t.rate),
+    fmt::print("  {:<10}  {:<6}  {:>14.8g}  {:>14.8g}  {:>10.2e}\n", t.rate, rate_unit(t.rate),
                t.value, achieved, rel);
   }
 
@@ -172,7 +120,7 @@ int calibrate_command(const CalibrateOptions& options) {
     const std::filesystem::path dir(options.output_dir);
     io::write_files_atomically({
         {(dir / "calibrated.toml").string(), io::to_toml(calibrated_scenario)},
-        {(dir / "calibration.json").string(), calibration_json(scenario, req, result, calibrated).dump(2) + "\n"},
+        {(dir / "calibration.json").string(), io::calibration_json(scenario, req, result).dump(2) + "\n"},
     });
     fmt::print("\nwrote {0}/calibrated.toml (the scenario with these flows) and {0}/calibration.json\n",
                options.output_dir);

@@ -139,8 +139,9 @@ def optimize(scenario: Optional[Scenario] = None, *, problem: Optional[str] = No
              max_time: Optional[float] = None, xtol: Optional[float] = None,
              chart_grid: Optional[tuple[int, int, int]] = None) -> OptimizeResult: ...
 
-# the dict's keys: qmax (3 floats [m^3/s]), calibrated (3 bools), targets and achieved
-# ({rate: value}), window, converged, iterations, simulations, message
+# calibration.json of `jibsim calibrate -o DIR` as a dict: scenario, window_s, converged,
+# iterations, simulations, message, targets (list of {rate, unit, cylinder, target,
+# achieved, relative_error}), cylinders (list of {cylinder, qmax_m3_per_s, calibrated})
 def calibrate(scenario: Scenario, *, targets: Optional[Mapping[str, float]] = None,
               window: Optional[tuple[float, float]] = None, rel_tol: Optional[float] = None,
               max_iterations: Optional[int] = None) -> dict[str, Any]: ...

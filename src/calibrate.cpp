@@ -11,6 +11,7 @@
 
 #include "jibsim/error.hpp"
 #include "jibsim/measures.hpp"
+#include "jibsim/metrics.hpp"
 #include "jibsim/simulate.hpp"
 
 namespace jibsim {
@@ -39,6 +40,19 @@ int rate_cylinder(const std::string& rate) {
   if (rate == "beta_dot" || rate == "u2_dot") return 1;
   if (rate == "u3_dot") return 2;
   return -1;
+}
+
+const char* rate_unit(const std::string& rate) {
+  if (rate_cylinder(rate) < 0) return "";
+  for (const Column& c : trajectory_columns())
+    if (rate == c.name) return c.unit;
+  return "";
+}
+
+void order_by_cylinder(std::vector<RateTarget>& targets) {
+  std::stable_sort(targets.begin(), targets.end(), [](const RateTarget& a, const RateTarget& b) {
+    return rate_cylinder(a.rate) < rate_cylinder(b.rate);
+  });
 }
 
 double mean_rate(const Scenario& s, const std::string& rate, double t_a, double t_b) {

@@ -28,6 +28,12 @@ struct RateTarget {
 /// The cylinder (0, 1, 2) whose flow drives a rate: alpha_dot and u1_dot cylinder 1,
 /// beta_dot and u2_dot cylinder 2, u3_dot cylinder 3; -1 for an unknown name.
 int rate_cylinder(const std::string& rate);
+/// The unit of a rate, that of its trajectory.csv column ("rad/s" or "m/s"); "" for an
+/// unknown name.
+const char* rate_unit(const std::string& rate);
+/// The targets in cylinder order (rate_cylinder, stable), as `jibsim calibrate` and
+/// `jibsim.calibrate` give them to calibrate (CalibrationResult::achieved follows it).
+void order_by_cylinder(std::vector<RateTarget>& targets);
 
 struct CalibrationRequest {
   /// One to three targets, at most one per cylinder (rate_cylinder); the cylinders

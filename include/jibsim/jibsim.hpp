@@ -34,6 +34,7 @@
 #include "jibsim/target_move.hpp"
 
 // files: scenario and problem files in, results out
+#include "jibsim/io/calibrate_output.hpp"
 #include "jibsim/io/optimize_output.hpp"
 #include "jibsim/io/problem_toml.hpp"
 #include "jibsim/io/scenario_toml.hpp"

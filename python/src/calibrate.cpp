@@ -1,12 +1,10 @@
 // calibrate.cpp - jibsim.calibrate: the valve flows qmax that give target mean rates
-// (calibrate.hpp), with the options of `jibsim calibrate` as keyword arguments, as a
-// dict of the values the command prints.
+// (calibrate.hpp), with the options of `jibsim calibrate` as keyword arguments, as the
+// dict of the command's calibration.json (jibsim/io/calibrate_output.hpp).
 //
 // The calibration runs with the GIL released; Ctrl-C stops it after the simulation
 // under way (the library polls no stop flag: its progress callback, called after every
 // simulation, ends it with an exception of this file).
-#include <algorithm>
-#include <cmath>
 #include <map>
 #include <optional>
 #include <utility>
@@ -15,6 +13,7 @@
 
 #include "bindings.hpp"
 #include "jibsim/calibrate.hpp"
+#include "jibsim/io/calibrate_output.hpp"
 
 namespace jibsim::python {
 
@@ -32,9 +31,7 @@ py::dict run(const PyScenario& sc, const std::optional<std::map<std::string, dou
   if (targets) {
     req.targets.clear();
     for (const auto& [rate, value] : *targets) req.targets.push_back({rate, value});
-    std::stable_sort(req.targets.begin(), req.targets.end(), [](const RateTarget& a, const RateTarget& b) {
-      return rate_cylinder(a.rate) < rate_cylinder(b.rate);
-    });
+    order_by_cylinder(req.targets);
   }
   if (window) std::tie(req.window_start, req.window_end) = *window;
   if (rel_tol) req.rel_tol = *rel_tol;
@@ -55,25 +52,8 @@ py::dict run(const PyScenario& sc, const std::optional<std::map<std::string, dou
       },
       stop);
 
-  // what the command prints: targets, achieved rates, every cylinder's flow
-  py::dict target_dict, achieved;
-  std::array<bool, 3> calibrated{};
-  for (std::size_t k = 0; k < req.targets.size(); ++k) {
-    target_dict[py::str(req.targets[k].rate)] = req.targets[k].value;
-    achieved[py::str(req.targets[k].rate)] = k < r.achieved.size() ? r.achieved[k] : NAN;
-    calibrated[rate_cylinder(req.targets[k].rate)] = true;
-  }
-  py::dict out;
-  out["qmax"] = std::vector<double>(r.qmax.begin(), r.qmax.end());
-  out["calibrated"] = std::vector<bool>(calibrated.begin(), calibrated.end());
-  out["targets"] = target_dict;
-  out["achieved"] = achieved;
-  out["window"] = py::make_tuple(req.window_start, req.window_end);
-  out["converged"] = r.converged;
-  out["iterations"] = r.iterations;
-  out["simulations"] = r.simulations;
-  out["message"] = r.message;
-  return out;
+  // calibration.json of `jibsim calibrate -o DIR`, as a dict
+  return py::cast<py::dict>(to_python(io::calibration_json(sc.scenario, req, r)));
 }
 
 }  // namespace
@@ -88,8 +68,10 @@ void bind_calibrate(py::module_& m) {
         "  u2_dot [m/s], at most one per cylinder; default: the paper's steady speeds.\n"
         "window: (start, end) [s] of the mean, default (0.2, 0.4).\n"
         "rel_tol (1e-9), max_iterations (30): when Newton stops.\n"
-        "Returns a dict: qmax (the three flows), calibrated (which were), targets and achieved\n"
-        "({rate: value}), window, converged, iterations, simulations, message. Not converged is\n"
+        "Returns calibration.json of `jibsim calibrate -o DIR` as a dict: scenario, window_s,\n"
+        "converged, iterations, simulations, message, targets (each a dict of rate, unit,\n"
+        "cylinder 1-3, target, achieved, relative_error) and cylinders (each a dict of\n"
+        "cylinder, qmax_m3_per_s, calibrated). Not converged is\n"
         "converged=False with the last iterate, not an exception; bad targets or window raise\n"
         "InputError. The GIL is released; Ctrl-C raises KeyboardInterrupt after the simulation\n"
         "under way.");

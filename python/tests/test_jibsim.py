@@ -538,24 +538,35 @@ class Calibrate(unittest.TestCase):
                              check=True, capture_output=True, text=True).stdout
         # the command prints every flow with round-trip digits ("{:.17g}")
         printed = [float(m) for m in re.findall(r"^\s+cylinder[123]\s+(\S+)", out, re.M)]
-        self.assertEqual(printed, self.result["qmax"])
-        self.assertEqual(self.result["calibrated"], [True, False, False])
+        self.assertEqual(printed, [c["qmax_m3_per_s"] for c in self.result["cylinders"]])
+        self.assertEqual([c["calibrated"] for c in self.result["cylinders"]], [True, False, False])
         self.assertTrue(self.result["converged"])
         self.assertIn(f"after {self.result['iterations']} iterations ({self.result['simulations']} runs)", out)
+
+    def test_is_the_clis_calibration_json(self):
+        with tempfile.TemporaryDirectory() as d:
+            subprocess.run([os.environ["JIBSIM_BINARY"], "calibrate", "--target", f"alpha_dot={self.TARGET}",
+                            "-o", d], check=True, capture_output=True)
+            with open(os.path.join(d, "calibration.json")) as f:
+                written = json.load(f)
+        self.assertEqual(self.result, written)
+        target, = self.result["targets"]
+        self.assertEqual((target["rate"], target["unit"], target["cylinder"]), ("alpha_dot", "rad/s", 1))
 
     def test_flow_gives_the_rate(self):
         # the calibrated flow in a scenario, run by simulate: its mean rate over the window
         sc = jibsim.Scenario.paper()
-        sc["cylinder1.qmax"] = self.result["qmax"][0]
+        qmax = [c["qmax_m3_per_s"] for c in self.result["cylinders"]]
+        sc["cylinder1.qmax"] = qmax[0]
         sc["solver.t_end"] = self.WINDOW[1]
         r = jibsim.simulate(sc)
         alpha = np.interp(self.WINDOW, r.time, r["alpha"])
         rate = (alpha[1] - alpha[0]) / (self.WINDOW[1] - self.WINDOW[0])
         # Newton stops within rel_tol = 1e-9; samples on the window's ends (output_dt 1 ms)
         self.assertAlmostEqual(rate, self.TARGET, delta=1e-8 * self.TARGET)
-        self.assertAlmostEqual(self.result["achieved"]["alpha_dot"], self.TARGET, delta=1e-9 * self.TARGET)
+        self.assertAlmostEqual(self.result["targets"][0]["achieved"], self.TARGET, delta=1e-9 * self.TARGET)
         # the other cylinders keep the paper's flows
-        self.assertEqual(self.result["qmax"][1:], [sc["cylinder2.qmax"], sc["cylinder3.qmax"]])
+        self.assertEqual(qmax[1:], [sc["cylinder2.qmax"], sc["cylinder3.qmax"]])
 
     def test_bad_input_is_an_input_error(self):
         sc = jibsim.Scenario.paper()

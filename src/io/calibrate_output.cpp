@@ -1,0 +1,46 @@
+// calibrate_output.cpp - a finished calibration as JSON (calibrate_output.hpp).
+#include "jibsim/io/calibrate_output.hpp"
+
+#include <array>
+#include <cmath>
+#include <limits>
+
+#include <nlohmann/json.hpp>
+
+namespace jibsim::io {
+
+namespace {
+
+nlohmann::json number_or_null(double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(); }
+
+}  // namespace
+
+nlohmann::json calibration_json(const Scenario& s, const CalibrationRequest& req, const CalibrationResult& r) {
+  nlohmann::json targets = nlohmann::json::array();
+  std::array<bool, 3> calibrated{};
+  for (std::size_t k = 0; k < req.targets.size(); ++k) {
+    const RateTarget& t = req.targets[k];
+    const int cylinder = rate_cylinder(t.rate);
+    if (cylinder >= 0) calibrated[cylinder] = true;
+    const double achieved = k < r.achieved.size() ? r.achieved[k] : std::numeric_limits<double>::quiet_NaN();
+    targets.push_back({{"rate", t.rate},
+                       {"unit", rate_unit(t.rate)},
+                       {"cylinder", cylinder + 1},
+                       {"target", t.value},
+                       {"achieved", number_or_null(achieved)},
+                       {"relative_error", number_or_null((achieved - t.value) / t.value)}});
+  }
+  nlohmann::json cylinders = nlohmann::json::array();
+  for (std::size_t k = 0; k < 3; ++k)
+    cylinders.push_back({{"cylinder", k + 1}, {"qmax_m3_per_s", r.qmax[k]}, {"calibrated", calibrated[k]}});
+  return {{"scenario", s.name},
+          {"window_s", {req.window_start, req.window_end}},
+          {"converged", r.converged},
+          {"iterations", r.iterations},
+          {"simulations", r.simulations},
+          {"message", r.message},
+          {"targets", targets},
+          {"cylinders", cylinders}};
+}
+
+}  // namespace jibsim::io
