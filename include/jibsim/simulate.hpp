@@ -105,8 +105,8 @@ struct SolverStats {
 /// and no valve changes its state (docs/CONTROL.md, "Cost").
 enum class RampContinuation {
   /// in the compressible model, where it takes 0.6 of the steps of a closed-loop run
-  /// at the same accuracy; not in the paper's drive, whose forces it leaves up to 1e-4
-  /// of their range off (against 1e-7 with restarts)
+  /// at a comparable accuracy (docs/CONTROL.md); not in the paper's drive, whose forces
+  /// it leaves up to 1e-4 of their range off (against 1e-7 with restarts)
   automatic,
   always,
   never,
