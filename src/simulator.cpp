@@ -552,16 +552,15 @@ void Simulator::Impl::arm_targets() {
 // true when CVODE may go on at t0 with the history of its steps before it: the options
 // want it for this model (SimulationOptions::ramp_continuation), it stands exactly at
 // t0, every opening is continuous there (the caller's word: `may_continue`), no valve
-// changes its state and no target is armed. Then the right-hand side only changes its
+// changes its state and no target is armed (a target is enabled only by start(), and
+// every enabled one is armed, so n_armed counts them, or more after a command dropped one
+// since: its root function is gone only after a restart). Then the right-hand side only changes its
 // slope in time at t0 (a ramp's corner), which CVODE's error test follows at less cost
 // than a restart from order 1 (docs/CONTROL.md, "Cost").
 bool Simulator::Impl::continues_at(double t0, const ValveStates& open) const {
   const bool wanted = opt.ramp_continuation == RampContinuation::always ||
                       (opt.ramp_continuation == RampContinuation::automatic && ctx.compressible());
-  if (!wanted || t_int != t0 || open != ctx.open || ctx.n_armed > 0) return false;
-  for (const TargetClose& tc : ctx.targets)
-    if (tc.enabled()) return false;
-  return true;
+  return wanted && t_int == t0 && open == ctx.open && ctx.n_armed == 0;
 }
 
 // true when no valve but one following a command has a corner at `corner`: then the
@@ -626,8 +625,9 @@ void Simulator::Impl::sync() {
   pending_root = false;
 }
 
-// a command at t: CVODE restarts here with the new plan (the measures take the run up
-// to t from the old one)
+// a command at t: CVODE restarts here with the new plan, or goes on where the command
+// is `continuous` and begin_segment allows it (the measures take the run up to t from
+// the old one)
 void Simulator::Impl::restart_here(bool continuous) {
   feed_to(t);
   const bool at_cvode_time = synced();
@@ -802,9 +802,9 @@ RunStatus Simulator::Impl::advance_to(double target) {
     if (flag < 0 && continued) {
       // the history CVODE went on with failed it (the corrector at a ramp's corner where
       // the drive is very stiff): a restart from its last step, once
+      // (the energy integrals there come with the restart: reinit fetches them)
       CVodeGetCurrentTime(sun.mem, &t_int);
       CVodeGetDky(sun.mem, t_int, 0, sun.y);
-      if (opt.energy_account) CVodeGetQuadDky(sun.mem, t_int, 0, sun.energy);
       t = t_int;
       begin_segment(t_int, false);
       continue;

@@ -2,18 +2,13 @@
 #include "jibsim/io/calibrate_output.hpp"
 
 #include <array>
-#include <cmath>
 #include <limits>
 
 #include <nlohmann/json.hpp>
 
+#include "jibsim/io/text.hpp"
+
 namespace jibsim::io {
-
-namespace {
-
-nlohmann::json number_or_null(double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(); }
-
-}  // namespace
 
 nlohmann::json calibration_json(const Scenario& s, const CalibrationRequest& req, const CalibrationResult& r) {
   nlohmann::json targets = nlohmann::json::array();
@@ -27,8 +22,8 @@ nlohmann::json calibration_json(const Scenario& s, const CalibrationRequest& req
                        {"unit", rate_unit(t.rate)},
                        {"cylinder", cylinder + 1},
                        {"target", t.value},
-                       {"achieved", number_or_null(achieved)},
-                       {"relative_error", number_or_null((achieved - t.value) / t.value)}});
+                       {"achieved", json_number(achieved)},
+                       {"relative_error", json_number((achieved - t.value) / t.value)}});
   }
   nlohmann::json cylinders = nlohmann::json::array();
   for (std::size_t k = 0; k < 3; ++k)

@@ -33,6 +33,7 @@
 #include <nlohmann/json.hpp>
 
 #include "jibsim/error.hpp"
+#include "jibsim/io/text.hpp"
 #include "jibsim/plausible_ranges.hpp"
 #include "toml_shape.hpp"
 #include "toml_text.hpp"
@@ -742,11 +743,6 @@ std::string engineering_number(double x) {
 std::string template_value(const Binding& b) {
   if (const auto* x = std::get_if<double*>(&b.target)) return engineering_number(**x);
   return toml_value(b);
-}
-
-nlohmann::json json_number(double x) {
-  if (!std::isfinite(x)) return nullptr;  // JSON has no NaN or infinity
-  return x;
 }
 
 nlohmann::json json_value(const Binding& b) {
