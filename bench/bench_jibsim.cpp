@@ -199,6 +199,16 @@ BENCHMARK(BM_PaperRun)
     ->Args({1, 0, 1, 1})
     ->Unit(benchmark::kMillisecond);
 
+// the paper's run with its 10 001 samples (loads, energies, measures: what `jibsim run`
+// asks for) built on `threads` threads (SimulationOptions::sample_threads; 1: on the
+// integrating thread); wall time, since the workers' CPU is not the main thread's
+void BM_PaperRunSampleThreads(benchmark::State& state) {
+  SimulationOptions opt;
+  opt.sample_threads = static_cast<int>(state.range(0));
+  run_benchmark(state, paper(), opt);
+}
+BENCHMARK(BM_PaperRunSampleThreads)->ArgName("threads")->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+
 // trajectory.csv's text of the paper's run (10 001 rows) on `threads` threads, the run
 // itself outside the timing: what `jibsim run` spends on the file before writing it
 void BM_TrajectoryCsv(benchmark::State& state) {

@@ -38,8 +38,10 @@
 #include "jibsim/loads.hpp"
 #include "jibsim/measures.hpp"
 #include "sample.hpp"
+#include "sample_pipeline.hpp"
 #include "segments.hpp"
 #include "sundials_kernels.hpp"
+#include "thread_pool.hpp"
 
 namespace jibsim {
 
@@ -315,6 +317,11 @@ struct Simulator::Impl {
 
   // what the run gives
   std::vector<Sample> samples;
+  double last_record_t = -std::numeric_limits<double>::infinity();  // the latest sample's time
+  // the samples of a long advance_to, built on worker threads as the run captures them
+  // (SimulationOptions::sample_threads); active only within advance_to, so that outside
+  // it `samples` holds every sample recorded
+  SamplePipeline pipeline;
   RunStatus status;
   SolverStats stats;  // counters of the CVODE starts before the current one
   double wall_s = 0.0;
@@ -374,8 +381,18 @@ struct Simulator::Impl {
   void record(double at, const double* state, const double* en) {
     if (!opt.record_samples) return;
     if (en == energy) fetch_energy();
+    last_record_t = at;
+    if (pipeline.active()) {
+      if (!pipeline.full()) {
+        pipeline.capture(at, ctx.open, ctx.openings(at), state, model->state_size(),
+                         opt.energy_account && opt.sample_energy ? en : nullptr);
+        return;
+      }
+      pipeline.finish();  // (more samples than foreseen: the rest built here)
+    }
     samples.push_back(make(at, state, en, opt.sample_loads));
   }
+  void start_pipeline(double target);
   // the run from fed_t to x (at most CVODE's time, within its last step) to the measures
   void feed_to(double x) {
     if (!opt.measure || !(x > fed_t)) return;
@@ -523,6 +540,7 @@ void Simulator::Impl::start() {
   k_next = 1;
   steps_since_output = 0;
   samples.clear();
+  last_record_t = -std::numeric_limits<double>::infinity();
   if (opt.record_samples) samples.reserve(static_cast<std::size_t>(n_out));
   status = {StopReason::running, 0.0, {}, "running"};
   stats = SolverStats{};
@@ -742,12 +760,41 @@ void Simulator::Impl::complete() {
   // a final point between grid points is recorded once
   t = t_int;
   feed_to(t);
-  if (opt.record_samples && (samples.empty() || samples.back().t < t)) record(t, y, energy);
+  if (opt.record_samples && last_record_t < t) record(t, y, energy);
   stop(StopReason::completed, fmt::format("completed at t = {:.6g} s", t));
+}
+
+// the samples of an advance to `target` on worker threads, when it passes enough
+// output times to pay for them: room for every grid time up to the target and the
+// final point of a run that ends (more would be built on this thread)
+void Simulator::Impl::start_pipeline(double target) {
+  // (fewer output times: starting and joining the threads would take much of what they save)
+  constexpr long kPipelineMin = 256;
+  if (!opt.record_samples || opt.sample_threads == 1 || finished()) return;
+  const double span = (target - t) / solver().output_dt;
+  const long room = std::min(n_out - k_next, static_cast<long>(std::min(span, double(n_out))) + 2) + 2;
+  if (room < kPipelineMin) return;
+  const int workers = static_cast<int>(worker_threads(opt.sample_threads, static_cast<std::size_t>(room))) - 1;
+  if (workers < 1) return;
+  pipeline.start(scenario(), &model->chambers(), opt.sample_loads, samples, static_cast<std::size_t>(room),
+                 workers);
 }
 
 RunStatus Simulator::Impl::advance_to(double target) {
   const auto wall0 = std::chrono::steady_clock::now();
+  start_pipeline(target);
+  // the pipeline's samples are all built when this returns, or throws
+  struct Finish {
+    SamplePipeline& p;
+    ~Finish() {
+      if (!p.active()) return;
+      try {
+        p.finish();
+      } catch (...) {
+        // (the exception that is propagating is the one to see)
+      }
+    }
+  } finish_samples{pipeline};
   const double t_end = solver().t_end;
   const double eps = kTimeEps * (1.0 + target);
   while (!finished()) {
@@ -833,6 +880,7 @@ RunStatus Simulator::Impl::advance_to(double target) {
       pending_root = true;
     }
   }
+  if (pipeline.active()) pipeline.finish();
   if (!finished()) status = {StopReason::running, t, {}, "running"};
   wall_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   return status;

@@ -2,14 +2,17 @@
 // stepping does not disturb the integration (bit for bit), commands that restate a
 // schedule reproduce it, reset() repeats a run, two threads on one Model agree, a valve
 // closed by a command holds its rod and the energy balance still closes, and bad
-// arguments are InputErrors that name the argument.
+// arguments are InputErrors that name the argument; samples built on worker threads
+// (SimulationOptions::sample_threads) are the integrating thread's, bit for bit.
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstring>
 #include <thread>
 
+#include "jibsim/control_laws.hpp"
 #include "jibsim/dynamics.hpp"
 #include "jibsim/error.hpp"
 #include "jibsim/metrics.hpp"
@@ -329,6 +332,98 @@ TEST(Simulator, BadArgumentsAreInputErrorsNamingThem) {
   sim.advance_to(4.0);
   EXPECT_EQ(key_of([&] { sim.set_valve(0, 0.0); }), "t");  // the run has ended
   EXPECT_EQ(sim.advance_to(4.0).reason, StopReason::completed);    // and stays ended
+}
+
+// every column of two sample lists, bit for bit (a NaN as the same NaN, -0 apart from 0)
+testing::AssertionResult same_bits(const std::vector<Sample>& a, const std::vector<Sample>& b) {
+  if (a.size() != b.size()) return testing::AssertionFailure() << "rows " << a.size() << " vs " << b.size();
+  for (std::size_t k = 0; k < a.size(); ++k)
+    for (const Column& c : trajectory_columns()) {
+      const double x = c.get(a[k]), y = c.get(b[k]);
+      std::uint64_t bx, by;
+      std::memcpy(&bx, &x, sizeof bx), std::memcpy(&by, &y, sizeof by);
+      if (bx != by)
+        return testing::AssertionFailure()
+               << "row " << k << " (t = " << a[k].t << ") column " << c.name << ": " << x << " vs " << y;
+    }
+  return testing::AssertionSuccess();
+}
+
+// runs that reach every path of the recorder: the paper's case, corners, the
+// compressible model, a target closing a valve (a root inside the run), a stop at the
+// toggle (a last sample off the grid), a t_end between grid points, a closed loop
+SimulationOptions with_sample_threads(int n) {
+  SimulationOptions o;
+  o.sample_threads = n;
+  return o;
+}
+std::vector<std::pair<std::string, Scenario>> recorder_cases() {
+  std::vector<std::pair<std::string, Scenario>> cases;
+  cases.emplace_back("paper", paper_scenario());
+  cases.emplace_back("cornered", cornered());
+  Scenario comp = cornered();
+  comp.crane.hydraulics.model = HydraulicsModel::compressible;
+  comp.solver.t_end = 2.0;
+  cases.emplace_back("compressible", comp);
+  Scenario target;
+  target.solver.t_end = 3.0;
+  target.crane.cylinders[0].close_at = {TargetCoordinate::alpha, -0.2, 0.1};
+  cases.emplace_back("target", target);
+  Scenario toggle;
+  toggle.initial.alpha = 1.0;
+  toggle.initial.beta = 1.9;  // beta - alpha = 0.9, the toggle lies at 1.022
+  cases.emplace_back("toggle", toggle);
+  Scenario off_grid = cornered();
+  off_grid.solver.t_end = 1.2345;
+  cases.emplace_back("off_grid", off_grid);
+  Scenario loop = paper_scenario();
+  loop.control.law = ControlLaw::tip;
+  loop.control.path = {{0.0, 4.9084, -3.9782}, {0.5, 4.9084, -3.9782}, {5.5, 4.9084, -2.9782}};
+  loop.solver.t_end = 6.0;
+  cases.emplace_back("closed_loop", loop);
+  return cases;
+}
+
+TEST(Simulator, SamplesBuiltOnWorkerThreadsAreTheSerialOnesBitForBit) {
+  for (const auto& [name, s] : recorder_cases()) {
+    const SimulationResult serial = simulate(s, with_sample_threads(1));
+    // (the cases do reach their paths)
+    if (name == "toggle") EXPECT_EQ(serial.status.reason, StopReason::toggle);
+    if (name != "toggle") EXPECT_TRUE(serial.status.ok()) << name << ": " << serial.status.message;
+    if (name == "target")
+      EXPECT_GT(serial.followed_schedules[0].size(), s.crane.cylinders[0].spool.points.size());
+    if (name == "off_grid") EXPECT_EQ(serial.samples.back().t, s.solver.t_end);
+    for (const int threads : {2, 3, 5, 0}) {
+      const SimulationResult r = simulate(s, with_sample_threads(threads));
+      EXPECT_TRUE(same_bits(r.samples, serial.samples)) << name << ", " << threads << " threads";
+      EXPECT_EQ(r.status.reason, serial.status.reason) << name;
+      EXPECT_EQ(r.status.t, serial.status.t) << name;
+      EXPECT_EQ(r.stats.steps, serial.stats.steps) << name;
+    }
+  }
+}
+
+TEST(Simulator, SamplesBuiltOnWorkerThreadsAreCompleteBetweenAdvances) {
+  // a caller reads the samples between two advances and commands a valve: each
+  // advance hands over every sample up to its time, the same as the serial recorder's
+  for (const HydraulicsModel model : {HydraulicsModel::paper, HydraulicsModel::compressible}) {
+    Scenario s = cornered();
+    s.crane.hydraulics.model = model;
+    const auto m = std::make_shared<const Model>(s);
+    Simulator serial(m, with_sample_threads(1)), piped(m, with_sample_threads(3));
+    for (const double t : {0.0004, 0.9876, 1.5, 2.75}) {
+      serial.advance_to(t), piped.advance_to(t);
+      ASSERT_TRUE(same_bits(piped.samples(), serial.samples())) << to_string(model) << " at " << t;
+      EXPECT_EQ(piped.samples().back().t, serial.samples().back().t);
+      if (t == 0.9876) serial.set_valve(2, 0.3, 0.05), piped.set_valve(2, 0.3, 0.05);
+    }
+    serial.advance_to(s.solver.t_end), piped.advance_to(s.solver.t_end);
+    EXPECT_TRUE(same_bits(piped.samples(), serial.samples())) << to_string(model);
+    // and a run without the command after a reset, reusing the pipeline
+    piped.reset();
+    piped.advance_to(s.solver.t_end);
+    EXPECT_TRUE(same_bits(piped.take_result().samples, simulate(s).samples)) << to_string(model);
+  }
 }
 
 TEST(Simulator, ModelValidatesItsScenario) {

@@ -133,6 +133,13 @@ struct SimulationOptions {
   /// (MeasureAccumulator, at every CVODE step from the solver's interpolant) into
   /// SimulationResult::measures; they need no samples and do not depend on output_dt.
   bool measure = true;
+  /// Threads that turn the run's recorded states into samples (the outputs and loads of
+  /// make_sample): 1 builds each on the integrating thread as the run reaches it; n > 1
+  /// (0: every hardware thread) has the integrating thread only capture the state at
+  /// each output time, and n - 1 worker threads build the samples meanwhile, all n at
+  /// the end of advance_to (for an advance of 256 output times or more). The samples
+  /// are the same to the bit. Batch runners, whose cases already use every core, keep 1.
+  int sample_threads = 1;
   /// Polled between output times; a run whose flag becomes true stops with
   /// StopReason::interrupted. May be null.
   const volatile bool* stop_flag = nullptr;

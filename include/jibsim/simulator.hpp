@@ -12,7 +12,9 @@
 // ramp), which is what a controller or the user's own code needs between two calls of
 // `advance_to`. `reset()` goes back to t = 0 and the model's own schedules, reusing the
 // solver's memory. The trajectory samples (every solver.output_dt) are recorded as the
-// run passes them; a command never changes a sample already recorded.
+// run passes them; a command never changes a sample already recorded. With
+// SimulationOptions::sample_threads they are built on worker threads during a long
+// advance_to, all of them there when it returns.
 //
 // Integration is not disturbed by where `advance_to` stops: CVODE takes its own steps
 // (it stops exactly only at the corners of the valve schedules, at targets and at the

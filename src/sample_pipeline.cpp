@@ -1,0 +1,185 @@
+// sample_pipeline.cpp - the captures of a run turned into its samples on worker threads
+// (see sample_pipeline.hpp): the integrating thread publishes a count of captures, every
+// thread claims the next piece of them from a shared counter and builds each into its
+// slot of the sample vector; a capture's ring entry is written again only once every
+// thread has gone past it.
+#include "sample_pipeline.hpp"
+
+#include <algorithm>
+#include <cstring>
+
+#include "sample.hpp"
+
+namespace jibsim {
+
+namespace {
+
+// captures a thread claims at once, and how often the integrating thread wakes a
+// waiting worker: a piece costs about 20 us to build, small beside the run
+constexpr std::size_t kPiece = 16;
+
+}  // namespace
+
+SamplePipeline::~SamplePipeline() {
+  if (!active()) return;
+  abort_.store(true);
+  stop_workers();
+}
+
+void SamplePipeline::start(const Scenario& s, const std::array<ChamberGeometry, 3>* geo, bool with_loads,
+                           std::vector<Sample>& out, std::size_t capacity, int workers) {
+  scenario_ = &s;
+  geo_ = geo;
+  with_loads_ = with_loads;
+  base_ = out.size();
+  capacity_ = capacity;
+  count_ = 0;
+  slots_ = nullptr;
+  published_.store(0);
+  next_.store(0);
+  busy_ = std::make_unique<std::atomic<std::size_t>[]>(static_cast<std::size_t>(workers) + 1);
+  for (int w = 0; w <= workers; ++w) busy_[w].store(kIdle);
+  ready_.store(false);
+  abort_.store(false);
+  failed_.store(false);
+  failure_ = nullptr;
+  out_ = &out;
+  // the first worker sizes the sample vector (its pages are faulted in off the
+  // integrating thread); every thread builds once it is sized
+  try {
+    for (int w = 0; w < workers; ++w)
+      threads_.emplace_back([this, self = static_cast<std::size_t>(w)] {
+        if (self == 0) {
+          try {
+            out_->resize(base_ + capacity_);
+            slots_ = out_->data() + base_;
+          } catch (...) {
+            fail(std::current_exception());
+          }
+          ready_.store(true);
+          ready_.notify_all();
+        }
+        try {
+          build_published(self);
+        } catch (...) {
+          fail(std::current_exception());
+        }
+      });
+  } catch (...) {
+    // a thread that cannot start: the ones started are stopped, nothing was captured
+    abort_.store(true);
+    ready_.store(true);
+    ready_.notify_all();
+    stop_workers();
+    out.resize(base_);
+    out_ = nullptr;
+    throw;
+  }
+}
+
+void SamplePipeline::capture(double t, const ValveStates& open, const Openings& opening, const double* y,
+                             int n, const double* energy) {
+  // the ring entry of the capture kRing before is free once that one is built; until
+  // then this thread builds pieces itself (or, none left to claim, lets the others run)
+  if (count_ >= kRing) {
+    const std::size_t self = threads_.size();
+    wait_ready();
+    try {
+      while (!abort_.load() && !consumed(count_ - kRing))
+        if (!build_piece(self, count_)) std::this_thread::yield();
+    } catch (...) {
+      fail(std::current_exception());
+      throw;
+    }
+  }
+  // a thread failed: nothing more is built, finish() reports it
+  if (abort_.load()) return;
+  SampleCapture& c = ring_[count_ % kRing];
+  c.t = t;
+  c.open = open;
+  c.opening = opening;
+  std::memcpy(c.y.data(), y, sizeof(double) * static_cast<std::size_t>(n));
+  c.has_energy = energy != nullptr;
+  if (energy) std::memcpy(c.energy.data(), energy, sizeof(c.energy));
+  // published for the workers; a waiting one is woken once a piece is there
+  ++count_;
+  published_.store(count_, std::memory_order_release);
+  if (count_ % kPiece == 0) published_.notify_all();
+}
+
+void SamplePipeline::finish() {
+  published_.store(count_ | kDone, std::memory_order_release);
+  published_.notify_all();
+  // what is left is built here too; then every worker has ended
+  std::exception_ptr own;
+  try {
+    build_published(threads_.size());
+  } catch (...) {
+    own = std::current_exception();
+    abort_.store(true);
+  }
+  stop_workers();
+  const bool ok = !own && !failure_;
+  out_->resize(base_ + (ok ? count_ : 0));
+  out_ = nullptr;
+  if (own) std::rethrow_exception(own);
+  if (failure_) std::rethrow_exception(failure_);
+}
+
+void SamplePipeline::wait_ready() const {
+  while (!ready_.load()) ready_.wait(false);
+}
+
+void SamplePipeline::build_published(std::size_t self) {
+  wait_ready();
+  for (;;) {
+    if (abort_.load(std::memory_order_relaxed)) return;
+    const std::size_t p = published_.load(std::memory_order_acquire);
+    if (build_piece(self, p & ~kDone)) continue;
+    if (p & kDone) return;
+    published_.wait(p, std::memory_order_acquire);
+  }
+}
+
+bool SamplePipeline::build_piece(std::size_t self, std::size_t n) {
+  // (the claim is announced in busy_ before the counter moves, so that whoever sees
+  // the counter past a capture also sees every thread that may still read it)
+  std::size_t i = next_.load();
+  while (i < n) {
+    busy_[self].store(i);
+    const std::size_t j = std::min(n, i + kPiece);
+    if (next_.compare_exchange_weak(i, j)) {
+      for (std::size_t k = i; k < j; ++k) {
+        const SampleCapture& c = ring_[k % kRing];
+        slots_[k] = make_sample(*scenario_, c.open, c.opening, c.t, c.y.data(),
+                                c.has_energy ? c.energy.data() : nullptr, geo_, with_loads_);
+      }
+      busy_[self].store(kIdle);
+      return true;
+    }
+  }
+  busy_[self].store(kIdle);
+  return false;
+}
+
+bool SamplePipeline::consumed(std::size_t c) const {
+  if (next_.load() <= c) return false;
+  for (std::size_t w = 0; w <= threads_.size(); ++w)
+    if (busy_[w].load() <= c) return false;
+  return true;
+}
+
+void SamplePipeline::fail(std::exception_ptr e) {
+  bool first = false;
+  if (failed_.compare_exchange_strong(first, true)) failure_ = std::move(e);
+  abort_.store(true);
+}
+
+void SamplePipeline::stop_workers() {
+  published_.fetch_or(kDone);
+  published_.notify_all();
+  for (std::thread& t : threads_) t.join();
+  threads_.clear();
+}
+
+}  // namespace jibsim
