@@ -111,7 +111,8 @@ void evaluate(const Scenario& s, const ValveStates& open, const Openings& openin
   Vec4 rhs_free = rhs;
   for (int k = 0; k < 3; ++k)
     if (!open[k]) rhs_free[k] = 0.0;
-  const Vec4 z_ddot = masked(Mz, open).ldlt().solve(rhs_free);
+  e.mass_z.compute(masked(Mz, open));
+  const Vec4 z_ddot = e.mass_z.solve(rhs_free);
   e.q_ddot = absolute_of(z_ddot);
 
   // holding forces from the multipliers: lambda_k = (Mz z_ddot - rhs)_k = F_k dU_k/dz_k
@@ -177,7 +178,8 @@ void evaluate_compressible(const Scenario& s, const std::array<ChamberGeometry, 
   // (4) in z with every coordinate free
   const Mat4 Mz = relative_matrix(e.terms.M);
   const Vec4 rhs = Qz - relative_force(e.terms.h + e.terms.G);
-  e.q_ddot = absolute_of(Mz.ldlt().solve(rhs));
+  e.mass_z.compute(Mz);
+  e.q_ddot = absolute_of(e.mass_z.solve(rhs));
 }
 
 std::array<double, kHydraulicStates> initial_hydraulic_states(
@@ -211,15 +213,21 @@ struct CylinderChain {
   double du_dot;  ///< dU_dot_k/dy_j
   double dlever;  ///< d(dU_k/dz_k)/dy_j
 };
-CylinderChain cylinder_chain(const Evaluation& e, int k, int j) {
-  const Mat4 Tinv = absolute_to_relative();
-  const bool is_position = j < 4;
-  const double dz = Tinv(k, is_position ? j : j - 4);  // dz_k / dq_j (or dz_dot_k / dq_dot_j)
-  const double lever_slope[3] = {e.k1.d2U1_dalpha2, e.k2.d2U2_dgamma2, 0.0};
-  if (!is_position) return {0.0, e.lever[k] * dz, 0.0};
-  const double z_dot = (Tinv * e.q_dot)[k];
-  return {e.lever[k] * dz, lever_slope[k] * z_dot * dz, lever_slope[k] * dz};
-}
+// every cylinder's chain along every mechanical state, for one evaluation
+struct CylinderChains {
+  CylinderChain of[3][8];
+  explicit CylinderChains(const Evaluation& e) {
+    const Mat4 Tinv = absolute_to_relative();
+    const Vec4 z_dot = Tinv * e.q_dot;
+    const double lever_slope[3] = {e.k1.d2U1_dalpha2, e.k2.d2U2_dgamma2, 0.0};
+    for (int k = 0; k < 3; ++k)
+      for (int j = 0; j < 4; ++j) {
+        const double dz = Tinv(k, j);  // dz_k / dq_j, and dz_dot_k / dq_dot_j
+        of[k][j] = {e.lever[k] * dz, lever_slope[k] * z_dot[k] * dz, lever_slope[k] * dz};
+        of[k][4 + j] = {0.0, e.lever[k] * dz, 0.0};
+      }
+  }
+};
 
 // rows 0-8 of an N x N Jacobian (q_dot, q_ddot, power), the other rows zeroed, from the
 // derivatives dF[k][j] of the cylinder forces along every state j. M, h, G depend on
@@ -227,7 +235,7 @@ CylinderChain cylinder_chain(const Evaluation& e, int k, int j) {
 // coordinates of `open` (none in the compressible model) keep their identity rows.
 template <int N>
 void mechanics_rows(const Crane& c, const ValveStates& open, const Evaluation& e,
-                    const double (&dF)[3][N], double (&J)[N][N]) {
+                    const CylinderChains& chains, const double (&dF)[3][N], double (&J)[N][N]) {
   using D = Dual<8>;
   // exact partials of M, h, G along the 8 mechanical states by dual numbers
   D q[4], qd[4], Md[4][4], hd[4], Gd[4];
@@ -237,8 +245,8 @@ void mechanics_rows(const Crane& c, const ValveStates& open, const Evaluation& e
   }
   mechanics_terms_generic(c, q, qd, Md, hd, Gd);
 
-  const Mat4 Mz = relative_matrix(e.terms.M);
-  const Eigen::LDLT<Mat4> A = masked(Mz, open).ldlt();
+  // the evaluation's factorisation of masked(Mz, open)
+  const Eigen::LDLT<Mat4>& A = e.mass_z;
   const Vec4 z_ddot = absolute_to_relative() * e.q_ddot;
 
   for (int i = 0; i < N; ++i)
@@ -251,7 +259,7 @@ void mechanics_rows(const Crane& c, const ValveStates& open, const Evaluation& e
     Vec4 dQz = Vec4::Zero();
     double dpower = 0.0;
     for (int k = 0; k < 3; ++k) {
-      const CylinderChain ch = mechanical ? cylinder_chain(e, k, j) : CylinderChain{};
+      const CylinderChain ch = mechanical ? chains.of[k][j] : CylinderChain{};
       dQz[k] = dF[k][j] * e.lever[k] + e.force[k] * ch.dlever;
       dpower += dF[k][j] * e.u_dot[k];
       dpower += e.force[k] * ch.du_dot;
@@ -287,11 +295,12 @@ void rhs_jacobian(const Scenario& s, const ValveStates& open, const Evaluation& 
                   double (&J)[9][9]) {
   // an open cylinder's force (23) depends on its rod speed only; a held one's is a
   // multiplier, whose rows the mechanics replace
+  const CylinderChains chains(e);
   double dF[3][kStateSize] = {};
   for (int k = 0; k < 3; ++k)
     for (int j = 0; j < 8; ++j)
-      if (open[k]) dF[k][j] = e.dforce_dspeed[k] * cylinder_chain(e, k, j).du_dot;
-  mechanics_rows(s.crane, open, e, dF, J);
+      if (open[k]) dF[k][j] = e.dforce_dspeed[k] * chains.of[k][j].du_dot;
+  mechanics_rows(s.crane, open, e, chains, dF, J);
 }
 
 void rhs_jacobian_compressible(const Scenario& s, const std::array<ChamberGeometry, 3>& geo,
@@ -313,15 +322,16 @@ void rhs_jacobian_compressible(const Scenario& s, const std::array<ChamberGeomet
 
   // the forces along every state: the mechanical ones through U and U_dot, the own
   // chambers and (with a lag) the own spool directly
+  const CylinderChains chains(e);
   double dF[3][N] = {};
   for (int k = 0; k < 3; ++k) {
-    for (int j = 0; j < 8; ++j) dF[k][j] = along(cp[k].force, cylinder_chain(e, k, j));
+    for (int j = 0; j < 8; ++j) dF[k][j] = along(cp[k].force, chains.of[k][j]);
     dF[k][ia(k)] = cp[k].force.pa;
     dF[k][ib(k)] = cp[k].force.pb;
     if (lagged(k)) dF[k][io(k)] = cp[k].force.opening;
   }
   const ValveStates all_free{1, 1, 1};
-  mechanics_rows(c, all_free, e, dF, J);
+  mechanics_rows(c, all_free, e, chains, dF, J);
 
   // the pressure rates, the same way; a lagged spool's rate (o_cmd - o) / tau
   for (int k = 0; k < 3; ++k) {
@@ -329,7 +339,7 @@ void rhs_jacobian_compressible(const Scenario& s, const std::array<ChamberGeomet
     for (int r = 0; r < 2; ++r) {
       const ChamberSensitivity& d = *rows[r];
       double* Jr = J[ia(k) + r];
-      for (int j = 0; j < 8; ++j) Jr[j] = along(d, cylinder_chain(e, k, j));
+      for (int j = 0; j < 8; ++j) Jr[j] = along(d, chains.of[k][j]);
       Jr[ia(k)] = d.pa;
       Jr[ib(k)] = d.pb;
       if (lagged(k)) Jr[io(k)] = d.opening;

@@ -11,6 +11,8 @@
 
 #include <array>
 
+#include <Eigen/Cholesky>
+
 #include "jibsim/dynamics.hpp"
 #include "jibsim/hydraulics.hpp"
 #include "jibsim/linkage.hpp"
@@ -23,6 +25,10 @@ namespace jibsim {
 struct Evaluation {
   Vec4 q, q_dot, q_ddot;
   MechanicsTerms terms;
+  /// the factorisation the accelerations were solved with: the mass matrix in z with
+  /// the held coordinates' rows and columns replaced by identity ones (every coordinate
+  /// free in the compressible model); the Jacobian solves with it again
+  Eigen::LDLT<Mat4> mass_z;
   Cylinder1Kinematics k1;
   Cylinder2Kinematics k2;
   std::array<double, 3> lever;    ///< dU_i/dz_i: dU1/dalpha, dU2/dgamma, 1 [m/rad | -]
