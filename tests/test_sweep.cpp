@@ -448,42 +448,52 @@ TEST_F(Sweep, EveryMeasureEqualsAFullRunOfTheSameCase) {
   }
 }
 
-TEST(SweepTolerance, EveryMeasureAtRtol1e7StaysWithin1e4OfRtol1e8) {
-  // docs/PERFORMANCE.md: the loosest tolerance measured to keep every measure of random
-  // paper-like cases within 1e-4 relative of rtol 1e-8 is rtol 1e-7 (atol 1e-9); 3e-7
-  // already misses peaks by a factor (this test then fails 14 times). The study's 30
-  // seeded random cases (seed 5); floors for
-  // values that are themselves errors or ties: joules within 1e-4 of the cylinders'
-  // work (the balance residuals are integration errors), seconds within 1e-4 of t_end
-  // (the time of an extreme of a constant quantity is its first point)
-  constexpr double kRel = 1e-4;
-  constexpr int kCases = 30;  // the study of docs/PERFORMANCE.md
+TEST(SweepTolerance, EveryMeasureAtAtol1e11StaysWithin1e4OfRtol1e11) {
+  // docs/MODEL.md §8, "Peaks at the start of an opening", and docs/PERFORMANCE.md: 100
+  // seeded random paper-like cases (seed 8), every measure against the same case at
+  // rtol 1e-11 / atol 1e-13 (4e-8 from rtol 1e-12 on the worst peak). At rtol 1e-8
+  // with atol 1e-11 every measure holds 1e-4; with the scenario's atol 1e-10 case 41's
+  // first steps overshoot cylinder 3's pressure by 9.4e-4 (the speeds' absolute
+  // tolerance times the drive's damping): the default holds 1e-3. Floors for values
+  // that are themselves errors or ties: joules within 1e-4 of the cylinders' work (the
+  // balance residuals are integration errors), seconds within 1e-4 of t_end (the time
+  // of an extreme of a constant quantity is its first point)
+  constexpr int kCases = 100;  // the study of docs/MODEL.md §8
   sweep::Definition d;
   d.base_source = "<embedded paper2020>";
   d.base_toml = std::string(io::embedded_paper_toml());
   d.random = {sweep::parse_random_axis("crane.m4=uniform(200,800)"), sweep::parse_random_axis("crane.l3=uniform(0.5,1.2)"),
               sweep::parse_random_axis("initial.nu=uniform(-0.05,0.05)")};
   d.samples = kCases;
-  d.seed = 5;
+  d.seed = 8;
   const SimulationOptions no_samples{.record_samples = false};
   for (long k = 0; k < kCases; ++k) {
-    Scenario tight = sweep::case_scenario(d, k);
-    Scenario loose = tight;
-    loose.solver.rtol = 1e-7;
-    loose.solver.atol = 1e-9;
-    const SimulationResult a = simulate(tight, no_samples), b = simulate(loose, no_samples);
-    ASSERT_TRUE(a.status.ok() && b.status.ok()) << k;
-    const Measures ma = measure_run(tight, a), mb = measure_run(loose, b);
-    const double joules = kRel * std::abs(ma.value("cylinder_work")), seconds = kRel * tight.solver.t_end;
+    const Scenario as_drawn = sweep::case_scenario(d, k);
+    ASSERT_EQ(as_drawn.solver.rtol, 1e-8);
+    ASSERT_EQ(as_drawn.solver.atol, 1e-10);
+    Scenario reference = as_drawn, tight_atol = as_drawn;
+    reference.solver.rtol = 1e-11;
+    reference.solver.atol = 1e-13;
+    tight_atol.solver.atol = 1e-11;
+    const SimulationResult r = simulate(reference, no_samples), a = simulate(tight_atol, no_samples),
+                           b = simulate(as_drawn, no_samples);
+    ASSERT_TRUE(r.status.ok() && a.status.ok() && b.status.ok()) << k;
+    const Measures &mr = *r.measures, &ma = *a.measures, &mb = *b.measures;
+    const double joules = 1e-4 * std::abs(mr.value("cylinder_work")), seconds = 1e-4 * reference.solver.t_end;
     int compared = 0;
     for (std::size_t j = 0; j < measure_table().size(); ++j) {
       const MeasureInfo& info = measure_table()[j];
-      ASSERT_EQ(ma.present(j), mb.present(j)) << "case " << k << " " << info.name;
-      if (!ma.present(j)) continue;
+      ASSERT_EQ(mr.present(j), ma.present(j)) << "case " << k << " " << info.name;
+      ASSERT_EQ(mr.present(j), mb.present(j)) << "case " << k << " " << info.name;
+      if (!mr.present(j)) continue;
       const double floor = info.unit == "J" ? joules : info.unit == "s" ? seconds : 0.0;
-      EXPECT_LE(std::abs(ma.value(j) - mb.value(j)), kRel * std::abs(ma.value(j)) + floor)
-          << "case " << k << " " << info.name << ": " << ma.value(j) << " at rtol 1e-8, " << mb.value(j)
-          << " at 1e-7";
+      const double bound = 1e-4 * std::abs(mr.value(j)) + floor;
+      EXPECT_LE(std::abs(ma.value(j) - mr.value(j)), bound)
+          << "case " << k << " " << info.name << ": " << mr.value(j) << " at rtol 1e-11, " << ma.value(j)
+          << " at atol 1e-11";
+      EXPECT_LE(std::abs(mb.value(j) - mr.value(j)), 10.0 * bound)
+          << "case " << k << " " << info.name << ": " << mr.value(j) << " at rtol 1e-11, " << mb.value(j)
+          << " at the default";
       ++compared;
     }
     EXPECT_GT(compared, 80) << "case " << k;
