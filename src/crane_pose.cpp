@@ -19,6 +19,11 @@ Point2 polar(const Point2& from, double length, double angle) {
 double distance(const Point2& p, const Point2& q) { return std::hypot(p.x - q.x, p.y - q.y); }
 
 CranePose crane_pose(const Crane& crane, double alpha, double beta, double u3, double nu) {
+  return crane_pose(crane, alpha, beta, u3, nu, cylinder2_kinematics(crane.linkage, beta - alpha));
+}
+
+CranePose crane_pose(const Crane& crane, double alpha, double beta, double u3, double nu,
+                     const Cylinder2Kinematics& k) {
   const LinkageGeometry& g = crane.linkage;
   CranePose p;
 
@@ -35,7 +40,6 @@ CranePose crane_pose(const Crane& crane, double alpha, double beta, double u3, d
   p.G = polar(p.E, g.EG, beta + g.theta5);
 
   // F from the linkage angles of (17)-(20): EDF measured from DE towards G
-  const Cylinder2Kinematics k = cylinder2_kinematics(g, beta - alpha);
   p.linkage_closes = k.closing_margin > 0.0;
   p.F = polar(p.D, g.DF, alpha + k.angle_EDF);
 

@@ -35,9 +35,14 @@ PointAccelerations point_accelerations(const Crane& c, const Vec4& q, const Vec4
 
 JointLoads joint_loads(const Crane& c, const Vec4& q, const Vec4& qd, const Vec4& qdd,
                        const std::array<double, 3>& force) {
+  return joint_loads(c, q, qd, qdd, force, cylinder2_kinematics(c.linkage, q[kBeta] - q[kAlpha]));
+}
+
+JointLoads joint_loads(const Crane& c, const Vec4& q, const Vec4& qd, const Vec4& qdd,
+                       const std::array<double, 3>& force, const Cylinder2Kinematics& k2) {
   const PointAccelerations acc = point_accelerations(c, q, qd, qdd);
   const Vec2 g(0.0, -c.g);
-  const CranePose pose = crane_pose(c, q[kAlpha], q[kBeta], q[kU3], q[kNu]);
+  const CranePose pose = crane_pose(c, q[kAlpha], q[kBeta], q[kU3], q[kNu], k2);
   const Vec2 A = vec(pose.A), B = vec(pose.B), C = vec(pose.C), D = vec(pose.D), F = vec(pose.F),
              G = vec(pose.G);
   JointLoads out;

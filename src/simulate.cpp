@@ -115,7 +115,8 @@ Sample sample_of(const Scenario& s, const ValveStates& open, const Evaluation& e
     out.rope_tension = out.energy = kNotComputed;
     return out;
   }
-  const JointLoads loads = joint_loads(s.crane, e.q, e.q_dot, e.q_ddot, e.force);
+  // the linkage angles of the evaluation: the loads without solving the linkage again
+  const JointLoads loads = joint_loads(s.crane, e.q, e.q_dot, e.q_ddot, e.force, e.k2);
   out.reaction_O_x = loads.reaction_O.x();
   out.reaction_O_y = loads.reaction_O.y();
   out.reaction_E_x = loads.reaction_E.x();

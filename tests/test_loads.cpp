@@ -116,6 +116,34 @@ TEST(Loads, RopeTensionOfASwingingCargo) {
   }
 }
 
+// the samples (and the measures' points, made the same way) take the joint loads with the
+// linkage angles of the run's evaluation instead of solving the linkage again: the loads
+// must be those of the sample's own state to the bit, in both hydraulics models
+void expect_loads_of_own_state(const Scenario& s) {
+  const SimulationResult r = simulate(s);
+  ASSERT_TRUE(r.status.ok()) << r.status.message;
+  ASSERT_GT(r.samples.size(), 100u);
+  for (const Sample& m : r.samples) {
+    const Vec4 q(m.alpha, m.beta, m.u3, m.nu), qd(m.alpha_dot, m.beta_dot, m.u3_dot, m.nu_dot),
+        qdd(m.alpha_ddot, m.beta_ddot, m.u3_ddot, m.nu_ddot);
+    const JointLoads L = joint_loads(s.crane, q, qd, qdd, m.f);
+    ASSERT_EQ(m.reaction_O_x, L.reaction_O.x()) << "t " << m.t;
+    ASSERT_EQ(m.reaction_O_y, L.reaction_O.y()) << "t " << m.t;
+    ASSERT_EQ(m.reaction_E_x, L.reaction_E.x()) << "t " << m.t;
+    ASSERT_EQ(m.reaction_E_y, L.reaction_E.y()) << "t " << m.t;
+    ASSERT_EQ(m.rope_tension, L.rope_tension) << "t " << m.t;
+  }
+}
+
+TEST(Loads, ASampleHoldsTheLoadsOfItsOwnStateToTheBit) {
+  Scenario paper;
+  paper.solver.t_end = 3.0;
+  expect_loads_of_own_state(paper);
+  Scenario compressible = paper;
+  compressible.crane.hydraulics.model = HydraulicsModel::compressible;
+  expect_loads_of_own_state(compressible);
+}
+
 TEST(Loads, PeaksLeaveOutTheClosingInstantWhenRoundingPutsASampleOnIt) {
   // the paper's motion closed at the targets it reaches at 5 s: all three closing ramps
   // end at 5.1 s, and the sample taken there lies 1e-11 s before the ends (openings of

@@ -11,6 +11,7 @@
 #include <array>
 
 #include "jibsim/crane.hpp"
+#include "jibsim/linkage.hpp"
 
 namespace jibsim {
 
@@ -47,6 +48,12 @@ struct CranePose {
 /// CD from D, theta4 below the first section towards O, so that the angle CDF is
 /// pi - (EDF - theta4) and |CF| is U2 of (22).
 CranePose crane_pose(const Crane& crane, double alpha, double beta, double u3, double nu);
+
+/// The same with the linkage angles of (17)-(20) already known: `k2` is
+/// cylinder2_kinematics(crane.linkage, beta - alpha), as an evaluated state holds it. The
+/// same points to the bit, without solving the linkage again.
+CranePose crane_pose(const Crane& crane, double alpha, double beta, double u3, double nu,
+                     const Cylinder2Kinematics& k2);
 
 /// Euclidean distance between two points [m].
 double distance(const Point2& p, const Point2& q);

@@ -16,6 +16,7 @@
 
 #include "jibsim/crane.hpp"
 #include "jibsim/dynamics.hpp"
+#include "jibsim/linkage.hpp"
 
 namespace jibsim {
 
@@ -39,5 +40,11 @@ struct JointLoads {
 /// Loads at one state. `q_ddot` and `force` must come from the same solution.
 JointLoads joint_loads(const Crane& crane, const Vec4& q, const Vec4& q_dot, const Vec4& q_ddot,
                        const std::array<double, 3>& force);
+/// The same with the linkage angles of the state known: `k2` is
+/// cylinder2_kinematics(crane.linkage, beta - alpha), as an evaluation holds it. The same
+/// loads to the bit, without solving the linkage again (the samples and the measures'
+/// points of a run).
+JointLoads joint_loads(const Crane& crane, const Vec4& q, const Vec4& q_dot, const Vec4& q_ddot,
+                       const std::array<double, 3>& force, const Cylinder2Kinematics& k2);
 
 }  // namespace jibsim
