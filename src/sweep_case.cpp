@@ -20,8 +20,10 @@ namespace {
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 }  // namespace
 
-CaseResult run_case(const Definition& d, long k, const volatile bool* stop_flag, const InputErrorText& describe) {
+CaseResult run_case(const CaseScenarios& cases, long k, const volatile bool* stop_flag,
+                    const InputErrorText& describe) {
   const auto wall0 = std::chrono::steady_clock::now();
+  const Definition& d = cases.definition();
   CaseResult r;
   r.index = k;
   r.inputs = case_values(d, k);
@@ -31,10 +33,10 @@ CaseResult run_case(const Definition& d, long k, const volatile bool* stop_flag,
     r.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   };
 
-  // the scenario: a refused input is this case's row
+  // the scenario, from the base parsed once: a refused input is this case's row
   Scenario scenario;
   try {
-    scenario = case_scenario(d, k);
+    scenario = cases.scenario(k);
   } catch (const InputError& e) {
     r.status = "input_error";
     r.message = describe ? describe(e) : e.what();

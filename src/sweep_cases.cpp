@@ -121,20 +121,22 @@ std::vector<std::string> case_overrides(const Definition& d, long k) {
   return out;
 }
 
-Scenario case_scenario(const Definition& d, long k) {
-  std::vector<std::string> overrides = d.base_overrides;
-  const std::vector<std::string> varied = case_overrides(d, k);
-  overrides.insert(overrides.end(), varied.begin(), varied.end());
+Scenario case_scenario(const Definition& d, long k) { return CaseScenarios(d).scenario(k); }
+
+CaseScenarios::CaseScenarios(const Definition& d) : d_(d), base_(d.base_toml, d.base_source, d.base_overrides) {}
+
+Scenario CaseScenarios::scenario(long k) const {
+  const std::vector<std::string> varied = case_overrides(d_, k);
   try {
-    return io::parse_scenario(d.base_toml, d.base_source, overrides);
+    return base_.scenario(varied);
   } catch (const InputError& e) {
     // a varied key's value: the axis's error, "grid" "crane.m4=-100" (the key of a list
     // point, "cylinder1.spool[0].t", is varied as itself)
-    const std::vector<std::string> keys = varied_keys(d);
+    const std::vector<std::string> keys = varied_keys(d_);
     if (e.source() != kOverrideSource) throw;
     for (std::size_t i = 0; i < keys.size(); ++i)
       if (keys[i] == e.key())
-        throw InputError("sweep", i < d.grid.size() ? "grid" : "random", varied[i], e.problem());
+        throw InputError("sweep", i < d_.grid.size() ? "grid" : "random", varied[i], e.problem());
     throw;
   }
 }

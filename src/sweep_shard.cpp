@@ -4,10 +4,10 @@
 //
 // The pending cases are never listed: the i-th is found from the gaps between the
 // journal's done intervals, so a shard of 10^12 cases starts at once and runs in
-// constant memory. Each worker takes the next pending case, builds its Scenario through
-// io::parse_scenario (one Scenario per case, read-only during its run) and calls
-// simulate, which reuses the thread's Simulator: nothing is shared between runs but the
-// Definition, which is only read. Finished rows go to the journal under a mutex.
+// constant memory. Each worker takes the next pending case, builds its Scenario from the
+// base document parsed once (CaseScenarios: one Scenario per case, read-only during its
+// run) and calls simulate, which reuses the thread's Simulator: nothing is shared between
+// runs but the Definition and the base document, which are only read. Finished rows go to the journal under a mutex.
 #include "jibsim/sweep.hpp"
 
 #include <algorithm>
@@ -59,6 +59,7 @@ class PendingCases {
 RunSummary run_sweep(const Definition& d, const std::string& dir, const RunOptions& opt) {
   const auto wall0 = std::chrono::steady_clock::now();
   check(d);
+  const CaseScenarios cases(d);  // the base parsed once for every case
   const long n_cases = case_count(d);
   const std::string hash = definition_hash(d);
   const std::string header = csv_header(d);
@@ -98,7 +99,7 @@ RunSummary run_sweep(const Definition& d, const std::string& dir, const RunOptio
   };
   auto run_one = [&](std::size_t i) {
     const long k = opt.shard_index + pending.position(static_cast<long>(i)) * opt.shard_count;
-    const CaseResult r = run_case(d, k, opt.stop_flag, opt.describe);
+    const CaseResult r = run_case(cases, k, opt.stop_flag, opt.describe);
     if (r.interrupted) return;  // dropped: the rerun does it again
     const std::string line = csv_row(d, r);
     std::lock_guard lock(journal_mutex);

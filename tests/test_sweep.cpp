@@ -364,6 +364,74 @@ TEST(SweepCases, AVariedValueTheScenarioRefusesIsTheAxissError) {
   }
 }
 
+// a sweep's cases come from a copy of its base document parsed once (CaseScenarios);
+// each must be the Scenario that parsing the case's file whole gives, io::parse_scenario
+// of the base text with the base and the case's overrides: every value (to_toml writes
+// them all, round-trip exact) and every refusal. The keys that follow others when left
+// out (J1-J3 the masses and lengths, the relief settings the supply pressure) must follow
+// where the base leaves them out and stay where it writes them, even at the value they
+// would follow to
+void expect_cases_as_parsed_whole(const sweep::Definition& d) {
+  const sweep::CaseScenarios cases(d);
+  for (long k = 0; k < sweep::case_count(d); ++k) {
+    std::vector<std::string> overrides = d.base_overrides;
+    for (const std::string& o : sweep::case_overrides(d, k)) overrides.push_back(o);
+    std::string whole, once;
+    try {
+      whole = io::to_toml(io::parse_scenario(d.base_toml, d.base_source, overrides));
+    } catch (const InputError& e) {
+      whole = std::string("refused: ") + e.problem();
+    }
+    try {
+      once = io::to_toml(cases.scenario(k));
+    } catch (const InputError& e) {
+      once = std::string("refused: ") + e.problem();
+    }
+    ASSERT_EQ(once, whole) << "case " << k;
+  }
+}
+
+TEST(SweepCases, CasesFromTheBaseParsedOnceEqualParsingEachCase) {
+  sweep::Definition d;
+  d.base_source = "<embedded paper2020>";
+  d.base_toml = std::string(io::embedded_paper_toml());
+  d.base_overrides = {"crane.J3=7.5"};  // given by an override: stays
+  // l1 and m1 move J1, l2 and m2 J2, pn the relief settings; one m4 refused
+  d.grid = {sweep::parse_grid_axis("crane.l1=3:4:3"), sweep::parse_grid_axis("hydraulics.pn=15e6:25e6:2"),
+            sweep::parse_grid_axis("crane.m4=-100:400:2")};
+  d.random = {sweep::parse_random_axis("crane.m1=uniform(100,300)"), sweep::parse_random_axis("crane.l2=normal(3,0.1)")};
+  d.samples = 3;
+  d.seed = 7;
+  expect_cases_as_parsed_whole(d);
+
+  // the paper's text leaves J1 and the relief settings out: they follow each case
+  const sweep::CaseScenarios from_text(d);
+  // case k is grid point k / 3 (l1, pn, m4 in mixed radix, m4 fastest), draw k % 3
+  const Scenario a = from_text.scenario(3), b = from_text.scenario(15);  // another l1
+  EXPECT_NE(a.crane.l1, b.crane.l1);
+  EXPECT_NE(a.crane.J1, b.crane.J1);
+  EXPECT_EQ(a.crane.J3, 7.5);
+  const Scenario c = from_text.scenario(9);  // another pn
+  EXPECT_NE(a.crane.hydraulics.pn, c.crane.hydraulics.pn);
+  EXPECT_NE(a.crane.cylinders[0].relief_pressure_a, c.crane.cylinders[0].relief_pressure_a);
+
+  // a base written out whole (to_toml: J1 and the relief settings at the values they
+  // follow to) keeps them in every case
+  const Scenario written = io::parse_scenario(d.base_toml, d.base_source);
+  d.base_toml = io::to_toml(written);
+  d.base_source = "written.toml";
+  d.base_overrides.clear();
+  expect_cases_as_parsed_whole(d);
+  const sweep::CaseScenarios from_written(d);
+  EXPECT_EQ(from_written.scenario(15).crane.J1, written.crane.J1);
+  EXPECT_EQ(from_written.scenario(9).crane.cylinders[0].relief_pressure_a, written.crane.cylinders[0].relief_pressure_a);
+
+  // and a follower varied itself
+  d.grid = {sweep::parse_grid_axis("crane.J1=1000:3000:3"), sweep::parse_grid_axis("crane.l1=3:4:2")};
+  d.base_toml = std::string(io::embedded_paper_toml());
+  expect_cases_as_parsed_whole(d);
+}
+
 TEST_F(Sweep, BadSpecsGiveExitCodesAndMessages) {
   const std::string out = " -o '" + (dir_ / "x").string() + "'";
   test::Outcome r;

@@ -10,8 +10,9 @@
 // (splitmix64 of seed, draw and axis), so a case's values do not depend on the
 // thread, the shard or the platform.
 //
-// Each case is the base scenario with the varied keys applied as overrides through
-// io::parse_scenario, so that its checks and messages are those of any override. A case
+// Each case is the base scenario with the varied keys applied as overrides, as
+// io::parse_scenario applies them (to a copy of the base document parsed once), so that
+// its checks and messages are those of any override. A case
 // whose input is refused, or whose run ends early, is a row with its status and
 // reason, never the end of the batch.
 //
@@ -32,6 +33,7 @@
 
 #include "jibsim/measures.hpp"
 #include "jibsim/error.hpp"
+#include "jibsim/io/scenario_toml.hpp"
 #include "jibsim/scenario.hpp"
 
 namespace jibsim::sweep {
@@ -94,6 +96,23 @@ std::vector<std::string> case_overrides(const Definition& d, long k);
 /// "random", "KEY=VALUE", reason), e.g. ("sweep", "grid", "crane.m4=-100", "must be in ...").
 Scenario case_scenario(const Definition& d, long k);
 
+/// The scenarios of a sweep's cases from its base parsed once (the base text with the
+/// base overrides, io::ScenarioDocument): scenario(k) is case_scenario(d, k), the same
+/// Scenario and the same errors, without parsing the base text for each case. `d` must
+/// outlive it; read-only, shared by the worker threads.
+class CaseScenarios {
+ public:
+  /// Throws the base's InputError, as check(d) does.
+  explicit CaseScenarios(const Definition& d);
+  explicit CaseScenarios(Definition&&) = delete;  // kept by reference
+  const Definition& definition() const { return d_; }
+  Scenario scenario(long k) const;
+
+ private:
+  const Definition& d_;
+  io::ScenarioDocument base_;
+};
+
 /// The definition as JSON (what sweep.json holds besides the shard), and a hash of
 /// it (16 hex digits, FNV-1a 64 of the compact JSON) that names the sweep.
 nlohmann::json definition_json(const Definition& d);
@@ -119,9 +138,9 @@ struct CaseResult {
 /// The text of a case's InputError in its row; empty: e.what().
 using InputErrorText = std::function<std::string(const InputError&)>;
 
-/// Runs case k (never throws for bad input or solver trouble: that is the row, its
+/// Runs case k of cases.definition() (never throws for bad input or solver trouble: that is the row, its
 /// message `describe(e)` for an InputError e).
-CaseResult run_case(const Definition& d, long k, const volatile bool* stop_flag = nullptr,
+CaseResult run_case(const CaseScenarios& cases, long k, const volatile bool* stop_flag = nullptr,
                     const InputErrorText& describe = {});
 
 /// The indices into measure_table() of the definition's measure columns, in order.

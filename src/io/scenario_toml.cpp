@@ -797,29 +797,29 @@ bool holds_toml_content(std::string_view text) {
 
 // ---------------------------------------------------------------------------------------
 
-Scenario parse_scenario(std::string_view toml_text, const std::string& source,
-                        const std::vector<std::string>& overrides, std::string_view extra_table) {
-  // parse, reporting syntax errors with their position (keys bounded first: toml_shape.hpp)
+namespace {
+
+// the text as a document, reporting syntax errors with their position (keys bounded
+// first: toml_shape.hpp)
+toml::table parse_document(std::string_view toml_text, const std::string& source) {
   check_toml_shape(toml_text, source);
-  toml::table doc;
   try {
-    doc = toml::parse(toml_text, source);
+    return toml::parse(toml_text, source);
   } catch (const toml::parse_error& e) {
     const auto& at = e.source().begin;
     throw InputError(source, "(syntax)", "",
                      fmt::format("TOML syntax error at line {}, column {}: {}", at.line, at.column,
                                  e.description()));
   }
+}
 
-  // overrides go into the document, so that they meet the same checks
-  Provenance where(source);
-  for (const std::string& text : overrides) apply_override(doc, text, where);
-
+// the document with its overrides in place to a checked Scenario
+Scenario resolve(const toml::table& doc, const Provenance& where, std::string_view extra_table) {
   Scenario s = convert(doc, where, extra_table);
 
   // physical checks; a bad value that came from an override is reported as such
   try {
-    validate(s, source);
+    validate(s, where.source());
   } catch (const InputError& e) {
     // "cylinder1.spool[2]" is a point of the key "cylinder1.spool"
     const std::string key = e.key().substr(0, e.key().find('['));
@@ -827,6 +827,41 @@ Scenario parse_scenario(std::string_view toml_text, const std::string& source,
     throw;
   }
   return s;
+}
+
+}  // namespace
+
+Scenario parse_scenario(std::string_view toml_text, const std::string& source,
+                        const std::vector<std::string>& overrides, std::string_view extra_table) {
+  toml::table doc = parse_document(toml_text, source);
+  // overrides go into the document, so that they meet the same checks
+  Provenance where(source);
+  for (const std::string& text : overrides) apply_override(doc, text, where);
+  return resolve(doc, where, extra_table);
+}
+
+struct ScenarioDocument::Impl {
+  toml::table doc;   ///< the text parsed, the first overrides in place
+  Provenance where;  ///< the source, and the keys those overrides set
+};
+
+ScenarioDocument::ScenarioDocument(std::string_view toml_text, const std::string& source,
+                                   const std::vector<std::string>& overrides) {
+  auto impl = std::make_unique<Impl>(Impl{parse_document(toml_text, source), Provenance(source)});
+  for (const std::string& text : overrides) apply_override(impl->doc, text, impl->where);
+  impl_ = std::move(impl);
+}
+
+ScenarioDocument::ScenarioDocument(ScenarioDocument&&) noexcept = default;
+ScenarioDocument& ScenarioDocument::operator=(ScenarioDocument&&) noexcept = default;
+ScenarioDocument::~ScenarioDocument() = default;
+
+Scenario ScenarioDocument::scenario(const std::vector<std::string>& more, std::string_view extra_table) const {
+  // a copy of the document for these overrides: the parsed one stays as it is
+  toml::table doc = impl_->doc;
+  Provenance where = impl_->where;
+  for (const std::string& text : more) apply_override(doc, text, where);
+  return resolve(doc, where, extra_table);
 }
 
 std::string read_input_file(const std::string& path) {
