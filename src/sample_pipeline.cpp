@@ -27,38 +27,30 @@ SamplePipeline::~SamplePipeline() {
 }
 
 void SamplePipeline::start(const Scenario& s, const std::array<ChamberGeometry, 3>* geo, bool with_loads,
-                           std::vector<Sample>& out, std::size_t capacity, int workers) {
+                           std::vector<Sample>& out, std::size_t capacity, int workers, std::size_t ring) {
   scenario_ = &s;
   geo_ = geo;
   with_loads_ = with_loads;
   base_ = out.size();
   capacity_ = capacity;
+  if (ring_.size() != ring) ring_.assign(std::max<std::size_t>(ring, 1), SampleCapture{});
   count_ = 0;
   slots_ = nullptr;
   published_.store(0);
   next_.store(0);
   busy_ = std::make_unique<std::atomic<std::size_t>[]>(static_cast<std::size_t>(workers) + 1);
   for (int w = 0; w <= workers; ++w) busy_[w].store(kIdle);
+  sizing_.store(false);
   ready_.store(false);
   abort_.store(false);
   failed_.store(false);
   failure_ = nullptr;
   out_ = &out;
-  // the first worker sizes the sample vector (its pages are faulted in off the
-  // integrating thread); every thread builds once it is sized
+  // the first worker to run sizes the sample vector (its pages faulted in off the
+  // integrating thread, unless that one needs the slots first)
   try {
     for (int w = 0; w < workers; ++w)
       threads_.emplace_back([this, self = static_cast<std::size_t>(w)] {
-        if (self == 0) {
-          try {
-            out_->resize(base_ + capacity_);
-            slots_ = out_->data() + base_;
-          } catch (...) {
-            fail(std::current_exception());
-          }
-          ready_.store(true);
-          ready_.notify_all();
-        }
         try {
           build_published(self);
         } catch (...) {
@@ -79,28 +71,32 @@ void SamplePipeline::start(const Scenario& s, const std::array<ChamberGeometry, 
 
 void SamplePipeline::capture(double t, const ValveStates& open, const Openings& opening, const double* y,
                              int n, const double* energy) {
-  // the ring entry of the capture kRing before is free once that one is built; until
-  // then this thread builds pieces itself (or, none left to claim, lets the others run)
-  if (count_ >= kRing) {
-    const std::size_t self = threads_.size();
-    wait_ready();
+  if (abort_.load()) return;  // a thread failed: nothing more is built, finish() reports it
+  // the ring entry of the capture a ring's length before is still read (a worker behind, or
+  // descheduled in the middle of a piece): this thread claims and builds what is
+  // published, then this sample from its arguments, and never waits for a worker
+  if (count_ >= ring_.size() && !consumed(count_ - ring_.size())) {
     try {
-      while (!abort_.load() && !consumed(count_ - kRing))
-        if (!build_piece(self, count_)) std::this_thread::yield();
+      ensure_ready();
+      if (abort_.load()) return;
+      while (build_piece(threads_.size(), count_)) {
+      }
+      // (every capture published is claimed: the counter stands at count_)
+      next_.store(count_ + 1);
+      slots_[count_] = make_sample(*scenario_, open, opening, t, y, energy, geo_, with_loads_);
     } catch (...) {
       fail(std::current_exception());
       throw;
     }
+  } else {
+    SampleCapture& c = ring_[count_ % ring_.size()];
+    c.t = t;
+    c.open = open;
+    c.opening = opening;
+    std::memcpy(c.y.data(), y, sizeof(double) * static_cast<std::size_t>(n));
+    c.has_energy = energy != nullptr;
+    if (energy) std::memcpy(c.energy.data(), energy, sizeof(c.energy));
   }
-  // a thread failed: nothing more is built, finish() reports it
-  if (abort_.load()) return;
-  SampleCapture& c = ring_[count_ % kRing];
-  c.t = t;
-  c.open = open;
-  c.opening = opening;
-  std::memcpy(c.y.data(), y, sizeof(double) * static_cast<std::size_t>(n));
-  c.has_energy = energy != nullptr;
-  if (energy) std::memcpy(c.energy.data(), energy, sizeof(c.energy));
   // published for the workers; a waiting one is woken once a piece is there
   ++count_;
   published_.store(count_, std::memory_order_release);
@@ -126,12 +122,24 @@ void SamplePipeline::finish() {
   if (failure_) std::rethrow_exception(failure_);
 }
 
-void SamplePipeline::wait_ready() const {
+void SamplePipeline::ensure_ready() {
+  // the first thread here sizes the sample vector, the others wait for it
+  bool sized = false;
+  if (sizing_.compare_exchange_strong(sized, true)) {
+    try {
+      out_->resize(base_ + capacity_);
+      slots_ = out_->data() + base_;
+    } catch (...) {
+      fail(std::current_exception());
+    }
+    ready_.store(true);
+    ready_.notify_all();
+  }
   while (!ready_.load()) ready_.wait(false);
 }
 
 void SamplePipeline::build_published(std::size_t self) {
-  wait_ready();
+  ensure_ready();
   for (;;) {
     if (abort_.load(std::memory_order_relaxed)) return;
     const std::size_t p = published_.load(std::memory_order_acquire);
@@ -150,7 +158,7 @@ bool SamplePipeline::build_piece(std::size_t self, std::size_t n) {
     const std::size_t j = std::min(n, i + kPiece);
     if (next_.compare_exchange_weak(i, j)) {
       for (std::size_t k = i; k < j; ++k) {
-        const SampleCapture& c = ring_[k % kRing];
+        const SampleCapture& c = ring_[k % ring_.size()];
         slots_[k] = make_sample(*scenario_, c.open, c.opening, c.t, c.y.data(),
                                 c.has_energy ? c.energy.data() : nullptr, geo_, with_loads_);
       }

@@ -5,7 +5,8 @@
 // energy integrals, the valves' states and spool openings in force then); worker threads
 // turn the captures into Samples by make_sample (sample.hpp), each into its own slot of
 // the run's sample vector, so the samples are those the integrating thread would have
-// made, bit for bit and in order, whatever the number of threads. When the run stops
+// made, bit for bit and in order, whatever the number of threads; the integrating
+// thread never waits for a worker but at the end. When the run stops
 // (finish), the integrating thread builds what is left together with the workers, and
 // the workers are joined. Between start and finish nothing but the pipeline touches the
 // sample vector.
@@ -45,19 +46,25 @@ class SamplePipeline {
 
   /// Starts `workers` (>= 1) threads that build the samples of `s` (with the chambers
   /// `geo` of the compressible model, with or without loads) appended to `out`, for at
-  /// most `capacity` captures. `s`, `geo` and `out` must outlive finish().
+  /// most `capacity` captures, through a ring of `ring` captures. `s`, `geo` and `out`
+  /// must outlive finish().
   void start(const Scenario& s, const std::array<ChamberGeometry, 3>* geo, bool with_loads,
-             std::vector<Sample>& out, std::size_t capacity, int workers);
+             std::vector<Sample>& out, std::size_t capacity, int workers, std::size_t ring = kRing);
   bool active() const { return out_ != nullptr; }
   /// true when no further capture fits: finish, then build samples directly.
   bool full() const { return count_ == capacity_; }
   /// The sample at t of state y (`n` entries) and energy integrals `energy` (null: NaN).
-  /// Waits (building samples itself) while the oldest capture in the ring is unbuilt.
+  /// While the ring's oldest capture is still being read, this thread builds the
+  /// samples published and this one itself instead of waiting.
   void capture(double t, const ValveStates& open, const Openings& opening, const double* y, int n,
                const double* energy);
   /// Every capture built into `out` (the calling thread helps), the workers joined;
   /// rethrows the first exception of a worker. The pipeline is inactive afterwards.
   void finish();
+
+  /// The captures not yet built live in a ring of kRing entries by default: written
+  /// and read while they are in the cache, whatever the length of the run.
+  static constexpr std::size_t kRing = 512;
 
  private:
   // the workers' loop, also the finishing thread's: claims pieces of the captures
@@ -68,15 +75,12 @@ class SamplePipeline {
   bool build_piece(std::size_t self, std::size_t n);
   // true when capture c is built and no thread reads its ring entry any more
   bool consumed(std::size_t c) const;
-  void wait_ready() const;
+  void ensure_ready();  // the sample vector sized (by the first thread to ask)
   void fail(std::exception_ptr e);  // keeps the first exception, stops every thread
   void stop_workers();
 
   static constexpr std::size_t kDone = std::size_t{1} << (sizeof(std::size_t) * 8 - 1);
   static constexpr std::size_t kIdle = ~std::size_t{0};
-  // the captures not yet built live in a ring of kRing entries: written and read while
-  // they are in the cache, whatever the length of the run
-  static constexpr std::size_t kRing = 512;
   const Scenario* scenario_ = nullptr;
   const std::array<ChamberGeometry, 3>* geo_ = nullptr;
   bool with_loads_ = true;
@@ -84,7 +88,7 @@ class SamplePipeline {
   std::size_t base_ = 0;                     // out's size at start
   std::size_t capacity_ = 0;                 // room for captures (out's slots from base)
   std::size_t count_ = 0;                    // captures so far (the integrating thread's)
-  std::vector<SampleCapture> ring_ = std::vector<SampleCapture>(kRing);
+  std::vector<SampleCapture> ring_;          // capture k in entry k % ring_.size()
   Sample* slots_ = nullptr;                  // out's slots from base on, once ready
   std::atomic<std::size_t> published_{0};    // captures written, | kDone when no more come
   std::atomic<std::size_t> next_{0};         // the next capture to claim
@@ -92,7 +96,8 @@ class SamplePipeline {
   // piece it builds, kIdle when none: a ring entry is reused only once no thread is
   // at or before it
   std::unique_ptr<std::atomic<std::size_t>[]> busy_;
-  std::atomic<bool> ready_{false};           // out sized by the first worker
+  std::atomic<bool> sizing_{false};          // a thread has taken on sizing out
+  std::atomic<bool> ready_{false};           // out sized
   std::atomic<bool> abort_{false};
   std::atomic<bool> failed_{false};
   std::exception_ptr failure_;               // the first exception (read after the join)
