@@ -167,7 +167,12 @@ struct MeasureAccumulator::Impl {
   bool any = false;
   Sample first{}, last{};
   long evaluations = 0;
-  std::vector<Sample> extra, ordered;  // points evaluated in the current stretch
+  std::vector<Sample> extra, ordered;  // points the searches offered in the current stretch
+  // every point evaluated in the current stretch, and its instant: the source gives the
+  // same point for the same instant, so a search that comes back to one another took
+  // (those of related channels, peak_pressure and max_pA, often do) reuses it
+  std::vector<Sample> evaluated;
+  std::vector<double> evaluated_t;
 
   void reset(const Scenario& sc) {
     s = &sc;
@@ -205,8 +210,12 @@ struct MeasureAccumulator::Impl {
   bool residual_refined() const { return control().enabled(); }
 
   Sample eval(const SampleSource& src, double t) {
+    for (std::size_t k = 0; k < evaluated_t.size(); ++k)
+      if (evaluated_t[k] == t) return evaluated[k];
     ++evaluations;
-    return src.at(t);
+    evaluated.push_back(src.at(t));
+    evaluated_t.push_back(t);
+    return evaluated.back();
   }
   // a point to every channel, its valve instant decided once
   void offer_extremes(const Sample& m, bool instant) {
@@ -282,6 +291,8 @@ struct MeasureAccumulator::Impl {
       return;
     }
     const Sample a = last;
+    evaluated.clear();
+    evaluated_t.clear();
     const Sample mid = eval(src, 0.5 * (a.t + b.t));
     extra.clear();
 

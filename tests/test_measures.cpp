@@ -6,6 +6,7 @@
 // evaluation, which must report the same value under the same name.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <limits>
@@ -369,6 +370,56 @@ TEST(Measures, TheRunsExtremesFirstInstantsAndMeansAreThoseOfContinuousTime) {
   EXPECT_NEAR(mc.value("mean_p1"), exact, 1e-7 * std::abs(exact));
   EXPECT_GT(std::abs(ms.value("mean_p1") - exact), 1e-5 * std::abs(exact));  // the trapezoids' error
   EXPECT_GT(cont.evaluations(), 100);
+}
+
+// the closed form with p1 also as the cap side's pressure pA1 (the paper's model writes
+// the working chamber's pressure into one of them): the searches for peak_pressure1 and
+// for max_pA1 maximise the same values and so ask for the same instants
+struct TwinPressures final : SampleSource {
+  ClosedForm f;
+  Sample at(double t) const override {
+    Sample m = f.at(t);
+    m.p[0] = m.pa[0] = ClosedForm::kP * (2.0 + std::sin(ClosedForm::kOmega * t));
+    return m;
+  }
+};
+
+// a source that counts the instants asked of it more than once in a stretch
+struct CountingSource final : SampleSource {
+  const SampleSource& inner;
+  mutable std::vector<double> asked;
+  mutable long repeats = 0;
+  explicit CountingSource(const SampleSource& s) : inner(s) {}
+  Sample at(double t) const override {
+    repeats += std::count(asked.begin(), asked.end(), t) > 0;
+    asked.push_back(t);
+    return inner.at(t);
+  }
+};
+
+TEST(Measures, AStretchAsksItsSourceForEachInstantOnce) {
+  // the interpolant gives the same point for the same instant, so a search that comes
+  // back to an instant another took (here: two channels of the same values) reuses it
+  const TwinPressures f;
+  const Scenario s;
+  MeasureAccumulator acc(s);
+  CountingSource counting(f);
+  acc.add_point(f.at(0.0));
+  long asked = 0;
+  constexpr double kDt = 0.01;  // [s]
+  for (int k = 1; k <= 100; ++k) {
+    counting.asked.clear();
+    acc.add_stretch(f.at(k * kDt), counting);
+    asked += static_cast<long>(counting.asked.size());
+  }
+  EXPECT_EQ(counting.repeats, 0);
+  EXPECT_EQ(acc.evaluations(), asked);
+  // both searches found the crest of p1, at the same instant, between stretch ends
+  const Measures m = acc.finish({});
+  EXPECT_EQ(m.value("peak_pressure1"), m.value("max_pA1"));
+  EXPECT_EQ(m.value("t_peak_pressure1"), m.value("t_max_pA1"));
+  EXPECT_NE(std::fmod(m.value("t_peak_pressure1"), kDt), 0.0);
+  EXPECT_NEAR(m.value("peak_pressure1"), 3.0 * ClosedForm::kP, 1e-9 * ClosedForm::kP);
 }
 
 TEST(Measures, ARunsMeasuresDoNotDependOnItsOutputGrid) {

@@ -249,7 +249,8 @@ Measures measure_run(const Scenario& s, const SimulationResult& r, const Measure
 /// The trajectory over the stretch being fed: the solver's interpolant.
 class SampleSource {
  public:
-  /// Every output at time t of the stretch, loads included.
+  /// Every output at time t of the stretch, loads included: a function of t (the
+  /// accumulator asks for each instant of a stretch once and reuses the point).
   virtual Sample at(double t) const = 0;
 
  protected:
@@ -285,7 +286,8 @@ class MeasureAccumulator {
   void add_stretch(const Sample& end, const SampleSource& source);
   /// The measures of the run so far.
   Measures finish(const RunTotals& totals, const MeasureRequest& request = {}) const;
-  /// Points evaluated inside stretches so far (midpoints, refinements, quadrature nodes).
+  /// Points evaluated inside stretches so far (midpoints, refinements, quadrature nodes),
+  /// each instant of a stretch once.
   long evaluations() const;
 
  private:
