@@ -14,9 +14,12 @@ namespace jibsim {
 
 namespace {
 
-// captures a thread claims at once, and how often the integrating thread wakes a
-// waiting worker: a piece costs about 20 us to build, small beside the run
+// captures a thread claims at once: a piece costs about 20 us to build, small beside
+// the run
 constexpr std::size_t kPiece = 16;
+// captures between two wake-ups of the workers that wait for more: fewer wake-ups cost
+// less (each is a system call and a context switch), a ring's length holds several
+constexpr std::size_t kWake = 128;
 
 }  // namespace
 
@@ -34,6 +37,7 @@ void SamplePipeline::start(const Scenario& s, const std::array<ChamberGeometry, 
   base_ = out.size();
   capacity_ = capacity;
   if (ring_.size() != ring) ring_.assign(std::max<std::size_t>(ring, 1), SampleCapture{});
+  built_here_.assign(capacity, 0);
   count_ = 0;
   slots_ = nullptr;
   published_.store(0);
@@ -72,23 +76,31 @@ void SamplePipeline::start(const Scenario& s, const std::array<ChamberGeometry, 
 void SamplePipeline::capture(double t, const ValveStates& open, const Openings& opening, const double* y,
                              int n, const double* energy) {
   if (abort_.load()) return;  // a thread failed: nothing more is built, finish() reports it
-  // the ring entry of the capture a ring's length before is still read (a worker behind, or
-  // descheduled in the middle of a piece): this thread claims and builds what is
-  // published, then this sample from its arguments, and never waits for a worker
-  if (count_ >= ring_.size() && !consumed(count_ - ring_.size())) {
+  // the ring entry of the capture a ring's length before is still to be read: this
+  // thread builds the oldest piece not yet claimed (the workers are behind), or, that
+  // one being built by a worker (perhaps descheduled), this sample itself at once
+  bool here = false;
+  if (count_ >= ring_.size()) {
+    const std::size_t oldest = count_ - ring_.size();
     try {
-      ensure_ready();
-      if (abort_.load()) return;
-      while (build_piece(threads_.size(), count_)) {
+      while (!consumed(oldest)) {
+        ensure_ready();
+        if (abort_.load()) return;
+        if (next_.load() <= oldest) {
+          build_piece(threads_.size(), count_);
+          continue;
+        }
+        slots_[count_] = make_sample(*scenario_, open, opening, t, y, energy, geo_, with_loads_);
+        here = true;
+        break;
       }
-      // (every capture published is claimed: the counter stands at count_)
-      next_.store(count_ + 1);
-      slots_[count_] = make_sample(*scenario_, open, opening, t, y, energy, geo_, with_loads_);
     } catch (...) {
       fail(std::current_exception());
       throw;
     }
-  } else {
+  }
+  built_here_[count_] = here;
+  if (!here) {
     SampleCapture& c = ring_[count_ % ring_.size()];
     c.t = t;
     c.open = open;
@@ -97,10 +109,10 @@ void SamplePipeline::capture(double t, const ValveStates& open, const Openings& 
     c.has_energy = energy != nullptr;
     if (energy) std::memcpy(c.energy.data(), energy, sizeof(c.energy));
   }
-  // published for the workers; a waiting one is woken once a piece is there
+  // published for the workers; waiting ones are woken every kWake captures
   ++count_;
   published_.store(count_, std::memory_order_release);
-  if (count_ % kPiece == 0) published_.notify_all();
+  if (count_ % kWake == 0) published_.notify_all();
 }
 
 void SamplePipeline::finish() {
@@ -158,6 +170,7 @@ bool SamplePipeline::build_piece(std::size_t self, std::size_t n) {
     const std::size_t j = std::min(n, i + kPiece);
     if (next_.compare_exchange_weak(i, j)) {
       for (std::size_t k = i; k < j; ++k) {
+        if (built_here_[k]) continue;  // (by the capturing thread, its entry not written)
         const SampleCapture& c = ring_[k % ring_.size()];
         slots_[k] = make_sample(*scenario_, c.open, c.opening, c.t, c.y.data(),
                                 c.has_energy ? c.energy.data() : nullptr, geo_, with_loads_);

@@ -54,8 +54,9 @@ class SamplePipeline {
   /// true when no further capture fits: finish, then build samples directly.
   bool full() const { return count_ == capacity_; }
   /// The sample at t of state y (`n` entries) and energy integrals `energy` (null: NaN).
-  /// While the ring's oldest capture is still being read, this thread builds the
-  /// samples published and this one itself instead of waiting.
+  /// While the ring's oldest capture is still to be read, this thread builds the oldest
+  /// piece not yet claimed, or, that one being built, this sample itself: it never
+  /// waits for a worker.
   void capture(double t, const ValveStates& open, const Openings& opening, const double* y, int n,
                const double* energy);
   /// Every capture built into `out` (the calling thread helps), the workers joined;
@@ -89,6 +90,7 @@ class SamplePipeline {
   std::size_t capacity_ = 0;                 // room for captures (out's slots from base)
   std::size_t count_ = 0;                    // captures so far (the integrating thread's)
   std::vector<SampleCapture> ring_;          // capture k in entry k % ring_.size()
+  std::vector<unsigned char> built_here_;    // per capture: built by the capturing thread
   Sample* slots_ = nullptr;                  // out's slots from base on, once ready
   std::atomic<std::size_t> published_{0};    // captures written, | kDone when no more come
   std::atomic<std::size_t> next_{0};         // the next capture to claim
