@@ -37,6 +37,21 @@ void linear_sum(sunrealtype a, N_Vector x, sunrealtype b, N_Vector y, N_Vector z
   }
 }
 
+// Z_k = a_k x + Y_k for k < n, one vector after the other: what the library's generic
+// N_VScaleAddMulti does without a fused operation (a linear sum with b = 1 each), in
+// one call instead of n
+int scale_add_multi(int n, sunrealtype* a, N_Vector x, N_Vector* Y, N_Vector* Z) {
+  const sunindextype len = length(x);
+  const sunrealtype* xd = data(x);
+  for (int k = 0; k < n; ++k) {
+    const sunrealtype ak = a[k];
+    const sunrealtype* yd = data(Y[k]);
+    sunrealtype* zd = data(Z[k]);
+    for (sunindextype i = 0; i < len; ++i) zd[i] = ak * xd[i] + 1.0 * yd[i];
+  }
+  return 0;
+}
+
 void constant(sunrealtype c, N_Vector z) {
   sunrealtype* zd = data(z);
   for (sunindextype i = 0, n = length(z); i < n; ++i) zd[i] = c;
@@ -217,6 +232,7 @@ void lu_solve(sunrealtype** cols, sunindextype n, const sunindextype* pivots, su
 void use_compiled_vector_ops(N_Vector v) {
   N_Vector_Ops o = v->ops;
   o->nvlinearsum = linear_sum;
+  o->nvscaleaddmulti = scale_add_multi;
   o->nvconst = constant;
   o->nvprod = product;
   o->nvdiv = divide;

@@ -4,7 +4,9 @@
 // library treats apart (1, -1, a = b, a = -b).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstring>
+#include <iterator>
 #include <random>
 #include <vector>
 
@@ -65,6 +67,42 @@ TEST(SundialsKernels, VectorOperationsEqualTheLibrarysToTheBit) {
         EXPECT_TRUE(same_bits(yl, yo)) << "in place, a = " << a << ", b = " << b;
         N_VDestroy(yl), N_VDestroy(yo);
       }
+    {
+      // Z_k = a_k x + Y_k: the library's generic operation without a fused one (its
+      // serial vectors have none by default) against the compiled fused one, also in
+      // place (Z = Y)
+      ASSERT_EQ(lib->ops->nvscaleaddmulti, nullptr);
+      ASSERT_NE(own->ops->nvscaleaddmulti, nullptr);
+      constexpr int kVectors = 8;
+      double a[kVectors];
+      std::copy(std::begin(coefficients), std::end(coefficients), a);
+      N_Vector Y[kVectors], Zl[kVectors], Zo[kVectors];
+      for (int k = 0; k < kVectors; ++k) {
+        Y[k] = random_vector(s.ctx, n, rng);
+        Zl[k] = N_VClone(lib);
+        Zo[k] = N_VClone(own);
+      }
+      N_Vector xo = N_VClone(own);
+      N_VScale_Serial(1.0, x, xo);
+      EXPECT_EQ(N_VScaleAddMulti(kVectors, a, x, Y, Zl), 0);
+      EXPECT_EQ(N_VScaleAddMulti(kVectors, a, xo, Y, Zo), 0);
+      for (int k = 0; k < kVectors; ++k) {
+        EXPECT_TRUE(same_bits(Zl[k], Zo[k])) << "scale-add " << k << ", n = " << n;
+        N_VScaleAddMulti_Serial(1, &a[k], x, &Y[k], &Zl[k]);  // the library's fused one
+        EXPECT_TRUE(same_bits(Zl[k], Zo[k])) << "fused scale-add " << k;
+      }
+      // in place: Y_k overwritten
+      N_Vector Yo[kVectors];
+      for (int k = 0; k < kVectors; ++k) {
+        Yo[k] = N_VClone(own);
+        N_VScale_Serial(1.0, Y[k], Yo[k]);
+      }
+      N_VScaleAddMulti(kVectors, a, x, Y, Y);
+      N_VScaleAddMulti(kVectors, a, xo, Yo, Yo);
+      for (int k = 0; k < kVectors; ++k) EXPECT_TRUE(same_bits(Y[k], Yo[k])) << "in place " << k;
+      for (int k = 0; k < kVectors; ++k) N_VDestroy(Y[k]), N_VDestroy(Yo[k]), N_VDestroy(Zl[k]), N_VDestroy(Zo[k]);
+      N_VDestroy(xo);
+    }
     for (const double c : coefficients) {
       N_VScale_Serial(c, x, lib), own->ops->nvscale(c, x, own);
       EXPECT_TRUE(same_bits(lib, own)) << "scale " << c;
