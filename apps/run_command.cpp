@@ -161,7 +161,6 @@ int run_command(const RunOptions& options) {
   // the run, interruptible by SIGINT / SIGTERM
   SimulationOptions sim_options;
   sim_options.stop_flag = StopSignals::flag();
-  sim_options.sample_threads = 0;  // the samples built on the other cores during the run
   const SimulationResult result = simulate(scenario, sim_options);
 
   // interrupted: nothing is written

@@ -4,14 +4,12 @@
 // thread builds most samples itself; a run's worth of captures and a pipeline reused.
 #include <gtest/gtest.h>
 
-#include <cstdint>
-#include <cstring>
 #include <vector>
 
-#include "jibsim/metrics.hpp"
 #include "jibsim/simulate.hpp"
 #include "sample.hpp"
 #include "sample_pipeline.hpp"
+#include "sample_bits.hpp"
 #include "segments.hpp"
 
 namespace jibsim {
@@ -42,18 +40,7 @@ std::vector<Input> inputs_of_a_run(const Scenario& s) {
   return in;
 }
 
-// every column of two sample lists, bit for bit
-testing::AssertionResult same_bits(const std::vector<Sample>& a, const std::vector<Sample>& b) {
-  if (a.size() != b.size()) return testing::AssertionFailure() << "rows " << a.size() << " vs " << b.size();
-  for (std::size_t k = 0; k < a.size(); ++k)
-    for (const Column& c : trajectory_columns()) {
-      const double x = c.get(a[k]), y = c.get(b[k]);
-      std::uint64_t bx, by;
-      std::memcpy(&bx, &x, sizeof bx), std::memcpy(&by, &y, sizeof by);
-      if (bx != by) return testing::AssertionFailure() << "row " << k << " column " << c.name << ": " << x << " vs " << y;
-    }
-  return testing::AssertionSuccess();
-}
+using test::same_bits;
 
 TEST(SamplePipeline, BuildsTheSamplesOfMakeSampleInOrderForAnyWorkersAndRing) {
   const Scenario s = paper_scenario();

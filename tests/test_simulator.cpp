@@ -8,7 +8,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdint>
 #include <cstring>
 #include <thread>
 
@@ -17,6 +16,7 @@
 #include "jibsim/error.hpp"
 #include "jibsim/metrics.hpp"
 #include "jibsim/simulator.hpp"
+#include "sample_bits.hpp"
 
 namespace jibsim {
 namespace {
@@ -334,20 +334,7 @@ TEST(Simulator, BadArgumentsAreInputErrorsNamingThem) {
   EXPECT_EQ(sim.advance_to(4.0).reason, StopReason::completed);    // and stays ended
 }
 
-// every column of two sample lists, bit for bit (a NaN as the same NaN, -0 apart from 0)
-testing::AssertionResult same_bits(const std::vector<Sample>& a, const std::vector<Sample>& b) {
-  if (a.size() != b.size()) return testing::AssertionFailure() << "rows " << a.size() << " vs " << b.size();
-  for (std::size_t k = 0; k < a.size(); ++k)
-    for (const Column& c : trajectory_columns()) {
-      const double x = c.get(a[k]), y = c.get(b[k]);
-      std::uint64_t bx, by;
-      std::memcpy(&bx, &x, sizeof bx), std::memcpy(&by, &y, sizeof by);
-      if (bx != by)
-        return testing::AssertionFailure()
-               << "row " << k << " (t = " << a[k].t << ") column " << c.name << ": " << x << " vs " << y;
-    }
-  return testing::AssertionSuccess();
-}
+using test::same_bits;
 
 // runs that reach every path of the recorder: the paper's case, corners, the
 // compressible model, a target closing a valve (a root inside the run), a stop at the
