@@ -9,9 +9,11 @@
 #include <algorithm>
 #include <cmath>
 #include <csignal>
+#include <cstdlib>
 #include <filesystem>
 #include <string>
 #include <system_error>
+#include <thread>
 #include <utility>
 #include <vector>
 
@@ -145,6 +147,15 @@ void remove_stale_report(const fs::path& dir) {
   fs::remove(figures, ec);  // only when empty
 }
 
+// true when another core is likely free for the samples (the 1-minute load average
+// below the hardware threads): then building them on worker threads was measured faster,
+// on busy cores slower (docs/PERFORMANCE.md, "The samples on worker threads")
+bool likely_free_core() {
+  double load = 0.0;
+  const unsigned hw = std::thread::hardware_concurrency();
+  return hw > 1 && getloadavg(&load, 1) == 1 && load < double(hw);
+}
+
 }  // namespace
 
 int run_command(const RunOptions& options) {
@@ -161,6 +172,7 @@ int run_command(const RunOptions& options) {
   // the run, interruptible by SIGINT / SIGTERM
   SimulationOptions sim_options;
   sim_options.stop_flag = StopSignals::flag();
+  sim_options.sample_threads = likely_free_core() ? 0 : 1;
   const SimulationResult result = simulate(scenario, sim_options);
 
   // interrupted: nothing is written

@@ -138,9 +138,9 @@ struct SimulationOptions {
   /// (0: every hardware thread) has the integrating thread only capture the state at
   /// each output time, and n - 1 worker threads build the samples meanwhile, all n at
   /// the end of advance_to (for an advance of 256 output times or more). The samples
-  /// are the same to the bit. Batch runners, whose cases already use every core, keep 1,
-  /// and so does `jibsim run`: on the 2 shared cores measured it was no faster
-  /// (docs/PERFORMANCE.md, "The samples on worker threads").
+  /// are the same to the bit. Batch runners, whose cases already use every core, keep 1;
+  /// `jibsim run` asks for more only when a core looks free (docs/PERFORMANCE.md, "The
+  /// samples on worker threads").
   int sample_threads = 1;
   /// Polled between output times; a run whose flag becomes true stops with
   /// StopReason::interrupted. May be null.
