@@ -21,6 +21,12 @@ namespace {
 sunrealtype* data(N_Vector v) { return NV_DATA_S(v); }
 sunindextype length(N_Vector v) { return NV_LENGTH_S(v); }
 
+// z_i = a x_i + b y_i for i < n, each entry read before it is written (z may be x or y)
+void axpby(sunindextype n, sunrealtype a, const sunrealtype* xd, sunrealtype b, const sunrealtype* yd,
+           sunrealtype* zd) {
+  for (sunindextype i = 0; i < n; ++i) zd[i] = a * xd[i] + b * yd[i];
+}
+
 // z = a x + b y; the library scales the sum (or difference) when |a| = |b| != 1, which
 // rounds differently from a x + b y
 void linear_sum(sunrealtype a, N_Vector x, sunrealtype b, N_Vector y, N_Vector z) {
@@ -33,22 +39,15 @@ void linear_sum(sunrealtype a, N_Vector x, sunrealtype b, N_Vector y, N_Vector z
   } else if (!unit && a == -b) {
     for (sunindextype i = 0; i < n; ++i) zd[i] = a * (xd[i] - yd[i]);
   } else {
-    for (sunindextype i = 0; i < n; ++i) zd[i] = a * xd[i] + b * yd[i];
+    axpby(n, a, xd, b, yd, zd);
   }
 }
 
 // Z_k = a_k x + Y_k for k < n, one vector after the other: what the library's generic
-// N_VScaleAddMulti does without a fused operation (a linear sum with b = 1 each), in
-// one call instead of n
+// N_VScaleAddMulti does without a fused operation (linear_sum with b = 1 each, whose
+// unit case this is), in one call instead of n through the library's unoptimised dispatch
 int scale_add_multi(int n, sunrealtype* a, N_Vector x, N_Vector* Y, N_Vector* Z) {
-  const sunindextype len = length(x);
-  const sunrealtype* xd = data(x);
-  for (int k = 0; k < n; ++k) {
-    const sunrealtype ak = a[k];
-    const sunrealtype* yd = data(Y[k]);
-    sunrealtype* zd = data(Z[k]);
-    for (sunindextype i = 0; i < len; ++i) zd[i] = ak * xd[i] + 1.0 * yd[i];
-  }
+  for (int k = 0; k < n; ++k) axpby(length(x), a[k], data(x), 1.0, data(Y[k]), data(Z[k]));
   return 0;
 }
 
