@@ -46,7 +46,7 @@ set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${JIBSIM_PAPER_TO
 file(READ ${JIBSIM_PAPER_TOML} JIBSIM_PAPER_TOML_TEXT)
 configure_file(cmake/embedded_scenario.cpp.in ${CMAKE_BINARY_DIR}/generated/embedded_scenario.cpp @ONLY)
 
-file(GLOB JIBSIM_LIB_SOURCES CONFIGURE_DEPENDS src/*.cpp src/io/*.cpp)
+file(GLOB_RECURSE JIBSIM_LIB_SOURCES CONFIGURE_DEPENDS src/*.cpp)
 add_library(jibsim_lib STATIC ${JIBSIM_LIB_SOURCES} ${CMAKE_BINARY_DIR}/generated/embedded_scenario.cpp)
 add_library(jibsim::jibsim ALIAS jibsim_lib)
 # include/ holds the public headers only (installed); src/ the internal ones
@@ -63,9 +63,9 @@ target_link_libraries(jibsim_lib
           tomlplusplus::tomlplusplus fmt::fmt)
 target_link_libraries(jibsim_lib PRIVATE ${NLOPT_LIBRARIES})
 
-file(GLOB JIBSIM_APP_SOURCES CONFIGURE_DEPENDS apps/*.cpp)
+file(GLOB JIBSIM_APP_SOURCES CONFIGURE_DEPENDS cli/*.cpp)
+# the command line on the public headers only (include/, through jibsim_lib)
 add_executable(jibsim ${JIBSIM_APP_SOURCES})
-target_include_directories(jibsim PRIVATE src)  # the internal io/ headers (report, file sets)
 target_link_libraries(jibsim PRIVATE jibsim_lib CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json)
 target_compile_options(jibsim PRIVATE -Wall -Wextra -Wpedantic)
 
@@ -74,8 +74,8 @@ if(JIBSIM_BUILD_TESTS)
   find_package(GTest REQUIRED)
   file(GLOB JIBSIM_TEST_SOURCES CONFIGURE_DEPENDS tests/*.cpp)
   # the tool's table of option flags is tested with the library's errors
-  add_executable(jibsim_tests ${JIBSIM_TEST_SOURCES} apps/option_names.cpp)
-  target_include_directories(jibsim_tests PRIVATE src apps)
+  add_executable(jibsim_tests ${JIBSIM_TEST_SOURCES} cli/option_names.cpp)
+  target_include_directories(jibsim_tests PRIVATE src cli)
   target_link_libraries(jibsim_tests PRIVATE jibsim_lib GTest::gtest_main
     tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json fmt::fmt)
   target_compile_definitions(jibsim_tests PRIVATE
@@ -96,6 +96,16 @@ if(JIBSIM_BUILD_TESTS)
     COMMAND bash ${CMAKE_SOURCE_DIR}/tests/install/run.sh ${CMAKE_BINARY_DIR}
             $<TARGET_FILE:jibsim_check_example> "${CMAKE_CXX_COMPILER_LAUNCHER}")
   set_tests_properties(install.example PROPERTIES TIMEOUT 600)
+
+  # the rule of the layers (docs/ARCHITECTURE.md): no include of a layer above, cli/ and
+  # python/ on the public headers only
+  add_test(NAME layers.includes_point_down
+    COMMAND python3 ${CMAKE_SOURCE_DIR}/scripts/check_layers.py ${CMAKE_SOURCE_DIR})
+  # what jibsim run writes for every shipped scenario, byte for byte as tests/output_digests.txt
+  add_test(NAME outputs.shipped_scenarios
+    COMMAND bash ${CMAKE_SOURCE_DIR}/scripts/output_digests.sh $<TARGET_FILE:jibsim>
+            ${CMAKE_BINARY_DIR}/output-digests ${CMAKE_SOURCE_DIR}/tests/output_digests.txt)
+  set_tests_properties(outputs.shipped_scenarios PROPERTIES TIMEOUT 300)
 
   # scripts/compare_models.py (docs/MODEL.md §13) from a directory other than the
   # repository's: it finds the shipped scenario beside itself
@@ -123,8 +133,8 @@ endif()
 # ---------------------------------------------------------------------------------------
 # reports (issue 3): the page's script and style embedded in the library, zlib for the
 # PNG checks of the tests, and the headless-Chromium test of report.html
-set(JIBSIM_REPORT_JS ${CMAKE_SOURCE_DIR}/src/io/report_assets/report.js)
-set(JIBSIM_REPORT_CSS ${CMAKE_SOURCE_DIR}/src/io/report_assets/report.css)
+set(JIBSIM_REPORT_JS ${CMAKE_SOURCE_DIR}/src/report/assets/report.js)
+set(JIBSIM_REPORT_CSS ${CMAKE_SOURCE_DIR}/src/report/assets/report.css)
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${JIBSIM_REPORT_JS} ${JIBSIM_REPORT_CSS})
 file(READ ${JIBSIM_REPORT_JS} JIBSIM_REPORT_JS_TEXT)
 file(READ ${JIBSIM_REPORT_CSS} JIBSIM_REPORT_CSS_TEXT)

@@ -24,7 +24,7 @@
 //   MoveFactor     the standard move's dynamic factor of the paper's case (the
 //                  iteration m <- static / k(m), a 10 s run each)
 //   DesignObjective  one evaluation of `jibsim optimize` for a design objective:
-//                  linkage.OB set in the paper's crane (io::with_numbers, validate), its
+//                  linkage.OB set in the paper's crane (with_numbers, validate), its
 //                  default load chart and full_outreach_capacity, no run
 // Counters: steps, rhs_evals and jac_evals per run, sim_s_per_wall_s (simulated
 // seconds per wall second), allocs_per_rhs / allocs_per_run (operator new calls,
@@ -40,14 +40,14 @@
 #include <random>
 #include <string>
 
-#include "evaluate.hpp"
-#include "jibsim/charts.hpp"
+#include "ode/evaluate.hpp"
+#include "jibsim/studies/charts.hpp"
 #include "jibsim/io/scenario_toml.hpp"
 #include "jibsim/io/writers.hpp"
-#include "jibsim/optimize.hpp"
-#include "jibsim/simulate.hpp"
-#include "jibsim/simulator.hpp"
-#include "jibsim/sweep.hpp"
+#include "jibsim/studies/optimize.hpp"
+#include "jibsim/sim/simulator.hpp"
+#include "jibsim/sim/simulator.hpp"
+#include "jibsim/studies/sweep.hpp"
 
 // ---------------------------------------------------------------------------------------
 // counting heap allocations: every operator new of the process goes through here

@@ -8,8 +8,8 @@
 #include <cstring>
 #include <vector>
 
-#include "jibsim/metrics.hpp"
-#include "jibsim/simulate.hpp"
+#include "jibsim/measures/metrics.hpp"
+#include "jibsim/sim/simulator.hpp"
 
 namespace jibsim::test {
 

@@ -35,11 +35,11 @@
 
 #include <nlohmann/json.hpp>
 
-#include "jibsim/error.hpp"
+#include "jibsim/util/error.hpp"
 #include "jibsim/io/scenario_toml.hpp"
-#include "jibsim/linkage.hpp"
-#include "jibsim/metrics.hpp"
-#include "jibsim/scenario.hpp"
+#include "jibsim/model/linkage.hpp"
+#include "jibsim/measures/metrics.hpp"
+#include "jibsim/model/scenario.hpp"
 #include "support.hpp"
 
 namespace fs = std::filesystem;

@@ -8,12 +8,12 @@
 #include <cmath>
 #include <filesystem>
 
-#include "jibsim/charts.hpp"
-#include "jibsim/hydraulics.hpp"
-#include "jibsim/io/text.hpp"
-#include "jibsim/linkage.hpp"
-#include "jibsim/measures.hpp"
-#include "jibsim/simulate.hpp"
+#include "jibsim/studies/charts.hpp"
+#include "jibsim/model/hydraulics.hpp"
+#include "jibsim/util/text.hpp"
+#include "jibsim/model/linkage.hpp"
+#include "jibsim/measures/measures.hpp"
+#include "jibsim/sim/simulator.hpp"
 #include "support.hpp"
 
 namespace {
@@ -397,7 +397,7 @@ TEST_F(ChartCommand, WritesTheChartAndTheGivenPoses) {
   const PoseCapacity c = pose_capacity(s, -0.3, -1.2, 1.0);
   std::vector<std::string> f;
   const std::string row = poses.substr(poses.find('\n') + 1);
-  ASSERT_TRUE(jibsim::io::split_csv(row.substr(0, row.find('\n')), f));
+  ASSERT_TRUE(split_csv(row.substr(0, row.find('\n')), f));
   ASSERT_EQ(f.size(), 14u);
   EXPECT_DOUBLE_EQ(std::stod(f[7]), c.capacity);
   EXPECT_EQ(f[8], "1");
@@ -408,7 +408,7 @@ TEST_F(ChartCommand, WritesTheChartAndTheGivenPoses) {
   ASSERT_EQ(d.code, 0) << d.err;
   const std::string divided = jibsim::test::read_text(dir_ / "out" / "load_poses.csv");
   const std::string drow = divided.substr(divided.find('\n') + 1);
-  ASSERT_TRUE(jibsim::io::split_csv(drow.substr(0, drow.find('\n')), f));
+  ASSERT_TRUE(split_csv(drow.substr(0, drow.find('\n')), f));
   ASSERT_EQ(f.size(), 14u);
   EXPECT_DOUBLE_EQ(std::stod(f[7]), c.capacity / 1.25);
   EXPECT_EQ(f[13], "1.25");
@@ -426,7 +426,7 @@ std::vector<std::vector<std::string>> csv_rows(const std::filesystem::path& path
   while (from < text.size()) {
     const std::size_t end = text.find('\n', from);
     std::vector<std::string> f;
-    EXPECT_TRUE(jibsim::io::split_csv(text.substr(from, end - from), f));
+    EXPECT_TRUE(split_csv(text.substr(from, end - from), f));
     rows.push_back(f);
     from = end + 1;
   }

@@ -20,7 +20,7 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
-#include "jibsim/scenario.hpp"
+#include "jibsim/model/scenario.hpp"
 #include "support.hpp"
 
 namespace fs = std::filesystem;

@@ -7,14 +7,14 @@
 #include <cmath>
 #include <cstdio>
 
-#include "evaluate.hpp"
-#include "jibsim/calibrate.hpp"
+#include "ode/evaluate.hpp"
+#include "jibsim/studies/calibrate.hpp"
 #include "jibsim/io/scenario_toml.hpp"
-#include "jibsim/hydraulics.hpp"
-#include "jibsim/linkage.hpp"
-#include "jibsim/measures.hpp"
-#include "jibsim/metrics.hpp"
-#include "jibsim/simulate.hpp"
+#include "jibsim/model/hydraulics.hpp"
+#include "jibsim/model/linkage.hpp"
+#include "jibsim/measures/measures.hpp"
+#include "jibsim/measures/metrics.hpp"
+#include "jibsim/sim/simulator.hpp"
 
 namespace jibsim {
 namespace {

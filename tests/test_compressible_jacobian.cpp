@@ -17,9 +17,9 @@
 #include <random>
 #include <string>
 
-#include "evaluate.hpp"
-#include "jibsim/hydraulics.hpp"
-#include "jibsim/simulate.hpp"
+#include "ode/evaluate.hpp"
+#include "jibsim/model/hydraulics.hpp"
+#include "jibsim/sim/simulator.hpp"
 
 namespace jibsim {
 namespace {

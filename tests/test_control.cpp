@@ -13,16 +13,16 @@
 
 #include <nlohmann/json.hpp>
 
-#include "jibsim/control.hpp"
-#include "jibsim/control_laws.hpp"
-#include "jibsim/dynamics.hpp"
-#include "jibsim/error.hpp"
+#include "jibsim/sim/control.hpp"
+#include "jibsim/sim/control_laws.hpp"
+#include "jibsim/model/dynamics.hpp"
+#include "jibsim/util/error.hpp"
 #include "jibsim/io/scenario_toml.hpp"
 #include "jibsim/io/writers.hpp"
-#include "jibsim/linkage.hpp"
-#include "jibsim/measures.hpp"
-#include "jibsim/metrics.hpp"
-#include "jibsim/simulator.hpp"
+#include "jibsim/model/linkage.hpp"
+#include "jibsim/measures/measures.hpp"
+#include "jibsim/measures/metrics.hpp"
+#include "jibsim/sim/simulator.hpp"
 #include "support.hpp"
 
 namespace jibsim {

@@ -11,7 +11,7 @@
 #include <complex>
 #include <random>
 
-#include "jibsim/dynamics.hpp"
+#include "jibsim/model/dynamics.hpp"
 
 namespace jibsim {
 namespace {

@@ -12,11 +12,11 @@
 #include <string>
 #include <vector>
 
-#include "io/file_set.hpp"
-#include "jibsim/io/text.hpp"
 #include "jibsim/io/writers.hpp"
-#include "jibsim/metrics.hpp"
-#include "jibsim/simulate.hpp"
+#include "jibsim/util/text.hpp"
+#include "jibsim/io/writers.hpp"
+#include "jibsim/measures/metrics.hpp"
+#include "jibsim/sim/simulator.hpp"
 #include "support.hpp"
 
 namespace jibsim {

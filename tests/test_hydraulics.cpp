@@ -5,8 +5,8 @@
 
 #include <cmath>
 
-#include "jibsim/crane.hpp"
-#include "jibsim/hydraulics.hpp"
+#include "jibsim/model/crane.hpp"
+#include "jibsim/model/hydraulics.hpp"
 
 namespace jibsim {
 namespace {

@@ -7,8 +7,8 @@
 #include <cmath>
 #include <complex>
 
-#include "jibsim/crane.hpp"
-#include "jibsim/linkage.hpp"
+#include "jibsim/model/crane.hpp"
+#include "jibsim/model/linkage.hpp"
 
 namespace jibsim {
 namespace {

@@ -6,12 +6,12 @@
 
 #include <cmath>
 
-#include "jibsim/crane_pose.hpp"
-#include "jibsim/loads.hpp"
-#include "jibsim/measures.hpp"
-#include "jibsim/metrics.hpp"
-#include "jibsim/target_move.hpp"
-#include "jibsim/simulate.hpp"
+#include "jibsim/model/crane_pose.hpp"
+#include "jibsim/model/loads.hpp"
+#include "jibsim/measures/measures.hpp"
+#include "jibsim/measures/metrics.hpp"
+#include "jibsim/model/target_move.hpp"
+#include "jibsim/sim/simulator.hpp"
 
 namespace jibsim {
 namespace {

@@ -18,13 +18,14 @@
 #include <sstream>
 
 #include "jibsim/io/scenario_toml.hpp"
-#include "jibsim/io/study_output.hpp"
-#include "jibsim/io/text.hpp"
-#include "jibsim/measures.hpp"
-#include "jibsim/metrics.hpp"
-#include "jibsim/optimize.hpp"
-#include "jibsim/simulate.hpp"
-#include "jibsim/study.hpp"
+#include "jibsim/report/study_output.hpp"
+#include "jibsim/util/text.hpp"
+#include "jibsim/measures/measures.hpp"
+#include "measures/accumulator.hpp"
+#include "jibsim/measures/metrics.hpp"
+#include "jibsim/studies/optimize.hpp"
+#include "jibsim/sim/simulator.hpp"
+#include "jibsim/studies/study.hpp"
 #include "support.hpp"
 
 namespace jibsim {
@@ -563,7 +564,7 @@ TEST_F(MeasuresCli, RunSweepStudyAndOptimiserReportTheSameMeasuresOfOneRun) {
   std::string head_line, row_line;
   ASSERT_TRUE(std::getline(csv, head_line) && std::getline(csv, row_line));
   std::vector<std::string> head, fields;
-  ASSERT_TRUE(io::split_csv(head_line, head) && io::split_csv(row_line, fields));
+  ASSERT_TRUE(split_csv(head_line, head) && split_csv(row_line, fields));
   ASSERT_EQ(head.size(), fields.size());
   int in_sweep = 0;
   for (std::size_t k = 0; k < head.size(); ++k) {
@@ -576,7 +577,7 @@ TEST_F(MeasuresCli, RunSweepStudyAndOptimiserReportTheSameMeasuresOfOneRun) {
       continue;
     }
     double v = kNaN;
-    ASSERT_TRUE(io::parse_double(fields[k], v)) << name << " = '" << fields[k] << "'";
+    ASSERT_TRUE(parse_double(fields[k], v)) << name << " = '" << fields[k] << "'";
     EXPECT_EQ(v, summary["measures"][name].get<double>()) << name;
     ++in_sweep;
   }

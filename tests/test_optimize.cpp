@@ -13,10 +13,10 @@
 
 #include <nlohmann/json.hpp>
 
-#include "jibsim/error.hpp"
+#include "jibsim/util/error.hpp"
 #include "jibsim/io/optimize_output.hpp"
 #include "jibsim/io/scenario_toml.hpp"
-#include "jibsim/optimize.hpp"
+#include "jibsim/studies/optimize.hpp"
 #include "support.hpp"
 
 namespace fs = std::filesystem;

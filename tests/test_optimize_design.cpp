@@ -15,13 +15,13 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
-#include "jibsim/charts.hpp"
-#include "jibsim/error.hpp"
+#include "jibsim/studies/charts.hpp"
+#include "jibsim/util/error.hpp"
 #include "jibsim/io/scenario_toml.hpp"
-#include "jibsim/io/text.hpp"
-#include "jibsim/linkage.hpp"
-#include "jibsim/measures.hpp"
-#include "jibsim/optimize.hpp"
+#include "jibsim/util/text.hpp"
+#include "jibsim/model/linkage.hpp"
+#include "jibsim/measures/measures.hpp"
+#include "jibsim/studies/optimize.hpp"
 #include "support.hpp"
 
 namespace fs = std::filesystem;
@@ -134,14 +134,14 @@ TEST_F(OptimizeDesignCli, TheCapacityObjectiveIsChartLoadsCapacityAtFullOutreach
   std::string line;
   ASSERT_TRUE(std::getline(csv, line));
   std::vector<std::string> head;
-  ASSERT_TRUE(io::split_csv(line, head));
+  ASSERT_TRUE(split_csv(line, head));
   ASSERT_EQ(head[1], "outreach[m]");
   ASSERT_EQ(head[2], "capacity[kg]");
   double reach = -1.0, capacity = -1.0;
   while (std::getline(csv, line)) {
     std::vector<std::string> f;
     double r = 0.0, c = 0.0;
-    ASSERT_TRUE(io::split_csv(line, f) && io::parse_double(f[1], r) && io::parse_double(f[2], c)) << line;
+    ASSERT_TRUE(split_csv(line, f) && parse_double(f[1], r) && parse_double(f[2], c)) << line;
     if (r > reach || (r == reach && c > capacity)) reach = r, capacity = c;
   }
 

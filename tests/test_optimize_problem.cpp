@@ -13,7 +13,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "jibsim/error.hpp"
+#include "jibsim/util/error.hpp"
 #include "jibsim/io/problem_toml.hpp"
 #include "jibsim/io/scenario_toml.hpp"
 #include "support.hpp"

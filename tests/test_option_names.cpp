@@ -7,11 +7,11 @@
 #include <fstream>
 #include <string>
 
-#include "jibsim/error.hpp"
+#include "jibsim/util/error.hpp"
 #include "jibsim/io/problem_toml.hpp"
 #include "jibsim/io/scenario_toml.hpp"
-#include "jibsim/optimize.hpp"
-#include "jibsim/sweep.hpp"
+#include "jibsim/studies/optimize.hpp"
+#include "jibsim/studies/sweep.hpp"
 #include "option_names.hpp"
 
 namespace {

@@ -15,11 +15,11 @@
 
 #include <fmt/format.h>
 
-#include "jibsim/error.hpp"
+#include "jibsim/util/error.hpp"
 #include "jibsim/io/scenario_toml.hpp"
-#include "jibsim/plausible_ranges.hpp"
-#include "jibsim/scenario.hpp"
-#include "jibsim/simulate.hpp"
+#include "jibsim/model/plausible_ranges.hpp"
+#include "jibsim/model/scenario.hpp"
+#include "jibsim/sim/simulator.hpp"
 #include "support.hpp"
 
 namespace fs = std::filesystem;
@@ -91,7 +91,7 @@ std::optional<InputError> refusal(const std::string& set) {
 }  // namespace
 
 TEST(PlausibleRanges, EveryNumberOfTheFormatHasOne) {
-  const std::vector<std::string> keys = jibsim::io::numeric_keys();
+  const std::vector<std::string> keys = jibsim::numeric_keys();
   EXPECT_GT(keys.size(), 100u);
   for (const std::string& k : keys) ASSERT_NE(plausible_range(k), nullptr) << k;
   // and every row stands for a key of the format

@@ -22,13 +22,13 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
-#include "jibsim/error.hpp"
-#include "io/report.hpp"
-#include "jibsim/crane_pose.hpp"
-#include "jibsim/linkage.hpp"
-#include "jibsim/metrics.hpp"
-#include "jibsim/scenario.hpp"
-#include "jibsim/simulate.hpp"
+#include "jibsim/util/error.hpp"
+#include "jibsim/report/report.hpp"
+#include "jibsim/model/crane_pose.hpp"
+#include "jibsim/model/linkage.hpp"
+#include "jibsim/measures/metrics.hpp"
+#include "jibsim/model/scenario.hpp"
+#include "jibsim/sim/simulator.hpp"
 #include "support.hpp"
 
 namespace fs = std::filesystem;

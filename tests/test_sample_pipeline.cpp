@@ -6,11 +6,11 @@
 
 #include <vector>
 
-#include "jibsim/simulate.hpp"
-#include "sample.hpp"
-#include "sample_pipeline.hpp"
+#include "jibsim/sim/simulator.hpp"
+#include "ode/make_sample.hpp"
+#include "sim/sample_pipeline.hpp"
 #include "sample_bits.hpp"
-#include "segments.hpp"
+#include "model/segments.hpp"
 
 namespace jibsim {
 namespace {

@@ -11,10 +11,10 @@
 
 #include <nlohmann/json.hpp>
 
-#include "jibsim/error.hpp"
+#include "jibsim/util/error.hpp"
 #include "jibsim/io/scenario_toml.hpp"
-#include "jibsim/plausible_ranges.hpp"
-#include "jibsim/scenario.hpp"
+#include "jibsim/model/plausible_ranges.hpp"
+#include "jibsim/model/scenario.hpp"
 #include "support.hpp"
 
 namespace fs = std::filesystem;
@@ -292,7 +292,7 @@ TEST(ScenarioToml, TemplateHasEveryKeyWithItsUnitAndRange) {
   // those to_toml writes for a scenario with a control law
   std::vector<std::string> dotted;
   for (const TemplateKey& k : found) dotted.push_back(k.dotted);
-  EXPECT_EQ(dotted, jibsim::io::scenario_keys());
+  EXPECT_EQ(dotted, jibsim::scenario_keys());
   Scenario controlled;
   controlled.control.law = jibsim::ControlLaw::joint;
   std::vector<std::string> written;
@@ -613,21 +613,21 @@ TEST(ScenarioToml, NumbersSetInAScenarioFollowAsThoseOfSetDo) {
   // the changed lengths and masses, the same checks
   const std::string paper(jibsim::io::embedded_paper_toml());
   const Scenario set = parse_scenario(paper, "test", {"crane.l1=4.5", "linkage.OB=0.55"});
-  const Scenario with = jibsim::io::with_numbers(parse_scenario(paper, "test"), {{"crane.l1", 4.5}, {"linkage.OB", 0.55}}, "test");
+  const Scenario with = jibsim::with_numbers(parse_scenario(paper, "test"), {{"crane.l1", 4.5}, {"linkage.OB", 0.55}}, "test");
   EXPECT_EQ(jibsim::io::to_toml(with), jibsim::io::to_toml(set));
   EXPECT_NE(with.crane.J1, parse_scenario(paper, "test").crane.J1);  // J1 = m1 l1^2 / 3 followed l1
   // a J1 that the scenario gives is kept
   const Scenario given = parse_scenario(paper, "test", {"crane.J1=2000"});
-  EXPECT_EQ(jibsim::io::with_numbers(given, {{"crane.l1", 4.5}}, "test").crane.J1, 2000.0);
+  EXPECT_EQ(jibsim::with_numbers(given, {{"crane.l1", 4.5}}, "test").crane.J1, 2000.0);
   // not a number of the format, or a value the checks refuse
   try {
-    jibsim::io::with_numbers(given, {{"crane.name", 1.0}}, "test");
+    jibsim::with_numbers(given, {{"crane.name", 1.0}}, "test");
     ADD_FAILURE() << "accepted crane.name";
   } catch (const InputError& e) {
     EXPECT_EQ(e.key(), "crane.name");
   }
   try {
-    jibsim::io::with_numbers(given, {{"linkage.OB", -0.5}}, "test");
+    jibsim::with_numbers(given, {{"linkage.OB", -0.5}}, "test");
     ADD_FAILURE() << "accepted OB < 0";
   } catch (const InputError& e) {
     EXPECT_EQ(e.key(), "linkage.OB") << e.what();

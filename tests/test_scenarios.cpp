@@ -10,8 +10,8 @@
 #include <string>
 
 #include "jibsim/io/scenario_toml.hpp"
-#include "jibsim/measures.hpp"
-#include "jibsim/simulate.hpp"
+#include "jibsim/measures/measures.hpp"
+#include "jibsim/sim/simulator.hpp"
 
 namespace {
 

@@ -5,11 +5,11 @@
 
 #include <cmath>
 
-#include "jibsim/error.hpp"
-#include "jibsim/linkage.hpp"
-#include "jibsim/measures.hpp"
-#include "jibsim/metrics.hpp"
-#include "jibsim/simulate.hpp"
+#include "jibsim/util/error.hpp"
+#include "jibsim/model/linkage.hpp"
+#include "jibsim/measures/measures.hpp"
+#include "jibsim/measures/metrics.hpp"
+#include "jibsim/sim/simulator.hpp"
 
 namespace jibsim {
 namespace {

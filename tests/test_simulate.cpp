@@ -7,14 +7,14 @@
 
 #include <cmath>
 
-#include "evaluate.hpp"
-#include "jibsim/calibrate.hpp"
-#include "jibsim/error.hpp"
-#include "jibsim/dynamics.hpp"
-#include "jibsim/linkage.hpp"
-#include "jibsim/measures.hpp"
-#include "jibsim/metrics.hpp"
-#include "jibsim/simulate.hpp"
+#include "ode/evaluate.hpp"
+#include "jibsim/studies/calibrate.hpp"
+#include "jibsim/util/error.hpp"
+#include "jibsim/model/dynamics.hpp"
+#include "jibsim/model/linkage.hpp"
+#include "jibsim/measures/measures.hpp"
+#include "jibsim/measures/metrics.hpp"
+#include "jibsim/sim/simulator.hpp"
 
 namespace jibsim {
 namespace {

@@ -11,11 +11,11 @@
 #include <cstring>
 #include <thread>
 
-#include "jibsim/control_laws.hpp"
-#include "jibsim/dynamics.hpp"
-#include "jibsim/error.hpp"
-#include "jibsim/metrics.hpp"
-#include "jibsim/simulator.hpp"
+#include "jibsim/sim/control_laws.hpp"
+#include "jibsim/model/dynamics.hpp"
+#include "jibsim/util/error.hpp"
+#include "jibsim/measures/metrics.hpp"
+#include "jibsim/sim/simulator.hpp"
 #include "sample_bits.hpp"
 
 namespace jibsim {

@@ -11,11 +11,11 @@
 #include <set>
 #include <sstream>
 
-#include "jibsim/error.hpp"
-#include "jibsim/io/study_output.hpp"
-#include "jibsim/linkage.hpp"
-#include "jibsim/measures.hpp"
-#include "jibsim/study.hpp"
+#include "jibsim/util/error.hpp"
+#include "jibsim/report/study_output.hpp"
+#include "jibsim/model/linkage.hpp"
+#include "jibsim/measures/measures.hpp"
+#include "jibsim/studies/study.hpp"
 #include "support.hpp"
 
 namespace jibsim {

@@ -16,7 +16,7 @@
 #include <sunlinsol/sunlinsol_dense.h>
 #include <sunmatrix/sunmatrix_dense.h>
 
-#include "sundials_kernels.hpp"
+#include "sim/sundials_kernels.hpp"
 
 namespace jibsim {
 namespace {

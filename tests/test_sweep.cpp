@@ -22,12 +22,12 @@
 
 #include <nlohmann/json.hpp>
 
-#include "jibsim/error.hpp"
-#include "jibsim/io/text.hpp"
-#include "jibsim/measures.hpp"
+#include "jibsim/util/error.hpp"
+#include "jibsim/util/text.hpp"
+#include "jibsim/measures/measures.hpp"
 #include "jibsim/io/scenario_toml.hpp"
-#include "jibsim/simulate.hpp"
-#include "jibsim/sweep.hpp"
+#include "jibsim/sim/simulator.hpp"
+#include "jibsim/studies/sweep.hpp"
 #include "support.hpp"
 
 namespace fs = std::filesystem;
@@ -479,7 +479,7 @@ TEST_F(Sweep, EveryMeasureEqualsAFullRunOfTheSameCase) {
   const std::vector<std::string> rows = lines_of(read_text(fs::path(sweep_dir) / "results.csv"));
   ASSERT_EQ(rows.size(), kCases + 1u);
   std::vector<std::string> head;
-  ASSERT_TRUE(io::split_csv(rows[0], head));
+  ASSERT_TRUE(split_csv(rows[0], head));
 
   // every run measure of the vocabulary is a column, name[unit] (the load chart's design
   // measures are the optimiser's only)
@@ -488,7 +488,7 @@ TEST_F(Sweep, EveryMeasureEqualsAFullRunOfTheSameCase) {
 
   for (int k = 0; k < kCases; ++k) {
     std::vector<std::string> f;
-    ASSERT_TRUE(io::split_csv(rows[k + 1], f));
+    ASSERT_TRUE(split_csv(rows[k + 1], f));
     ASSERT_EQ(f.size(), head.size());
     // the same case through `jibsim run`, its overrides as the row's inputs
     const std::string run_dir = (dir_ / ("run" + std::to_string(k))).string();
@@ -505,7 +505,7 @@ TEST_F(Sweep, EveryMeasureEqualsAFullRunOfTheSameCase) {
       ASSERT_EQ(f[c].empty(), !measures.contains(name) || measures[name].is_null()) << "case " << k << " " << name;
       if (f[c].empty()) continue;
       double v = 0.0;
-      ASSERT_TRUE(io::parse_double(f[c], v)) << name << " = " << f[c];
+      ASSERT_TRUE(parse_double(f[c], v)) << name << " = " << f[c];
       const double w = measures[name].get<double>();
       EXPECT_LE(std::abs(v - w), kRelTol * std::max(std::abs(w), 1e-300)) << "case " << k << " " << name << ": " << v
                                                                              << " vs " << w;

@@ -14,9 +14,9 @@
 #include <nlohmann/json.hpp>
 #include <pybind11/pybind11.h>
 
-#include "jibsim/scenario.hpp"
-#include "jibsim/simulate.hpp"
-#include "jibsim/simulator.hpp"
+#include "jibsim/model/scenario.hpp"
+#include "jibsim/sim/simulator.hpp"
+#include "jibsim/sim/simulator.hpp"
 
 namespace jibsim::python {
 

@@ -12,7 +12,7 @@
 #include <pybind11/stl.h>
 
 #include "bindings.hpp"
-#include "jibsim/calibrate.hpp"
+#include "jibsim/studies/calibrate.hpp"
 #include "jibsim/io/calibrate_output.hpp"
 
 namespace jibsim::python {

@@ -2,7 +2,7 @@
 // Sample as a dict of its trajectory columns.
 #include "bindings.hpp"
 
-#include "jibsim/metrics.hpp"
+#include "jibsim/measures/metrics.hpp"
 
 namespace jibsim::python {
 

@@ -2,7 +2,7 @@
 // keeps its source, key, value and reason as attributes.
 #include "bindings.hpp"
 
-#include "jibsim/error.hpp"
+#include "jibsim/util/error.hpp"
 
 namespace jibsim::python {
 

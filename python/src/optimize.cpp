@@ -20,13 +20,13 @@
 #include <pybind11/stl.h>
 
 #include "bindings.hpp"
-#include "jibsim/error.hpp"
+#include "jibsim/util/error.hpp"
 #include "jibsim/io/optimize_output.hpp"
 #include "jibsim/io/problem_toml.hpp"
 #include "jibsim/io/scenario_toml.hpp"
-#include "jibsim/io/text.hpp"
+#include "jibsim/util/text.hpp"
 #include "jibsim/io/writers.hpp"
-#include "jibsim/optimize.hpp"
+#include "jibsim/studies/optimize.hpp"
 
 namespace jibsim::python {
 
@@ -47,10 +47,10 @@ py::dict csv_arrays(const std::string& csv) {
   std::string line;
   std::vector<std::string> header, fields;
   std::getline(in, line);
-  io::split_csv(line, header);
+  split_csv(line, header);
   std::vector<std::vector<double>> columns(header.size());
   while (std::getline(in, line)) {
-    io::split_csv(line, fields);
+    split_csv(line, fields);
     for (std::size_t k = 0; k < header.size() && k < fields.size(); ++k)
       columns[k].push_back(fields[k].empty() ? std::numeric_limits<double>::quiet_NaN()
                                              : std::strtod(fields[k].c_str(), nullptr));

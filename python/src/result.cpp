@@ -7,7 +7,7 @@
 
 #include "bindings.hpp"
 #include "jibsim/io/writers.hpp"
-#include "jibsim/metrics.hpp"
+#include "jibsim/measures/metrics.hpp"
 
 namespace jibsim::python {
 

@@ -10,7 +10,7 @@
 #include <pybind11/stl.h>
 
 #include "bindings.hpp"
-#include "jibsim/error.hpp"
+#include "jibsim/util/error.hpp"
 
 namespace jibsim::python {
 

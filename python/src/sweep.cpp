@@ -11,7 +11,7 @@
 
 #include "bindings.hpp"
 #include "jibsim/io/scenario_toml.hpp"
-#include "jibsim/sweep.hpp"
+#include "jibsim/studies/sweep.hpp"
 
 namespace jibsim::python {
 

@@ -6,7 +6,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "jibsim/io/text.hpp"
+#include "jibsim/util/text.hpp"
 
 namespace jibsim::io {
 

@@ -9,9 +9,9 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
-#include "jibsim/io/text.hpp"
-#include "jibsim/measures.hpp"
-#include "jibsim/plausible_ranges.hpp"
+#include "jibsim/util/text.hpp"
+#include "jibsim/measures/measures.hpp"
+#include "jibsim/model/plausible_ranges.hpp"
 
 namespace jibsim::optimize {
 
@@ -22,8 +22,6 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr long kListedFailures = 20;
 
 // numbers in SI: an empty CSV field, a JSON null when not finite (docs/MEASURES.md)
-using io::csv_number;
-using io::json_number;
 
 // the unit of a decision variable: a scenario key's (its plausible range's), times, the
 // level, a close shift in alpha / gamma or u3

@@ -18,7 +18,7 @@
 #include <fmt/format.h>
 
 #include "jibsim/io/scenario_toml.hpp"
-#include "toml_text.hpp"
+#include "io/toml_text.hpp"
 
 namespace jibsim::io {
 

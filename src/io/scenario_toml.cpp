@@ -32,11 +32,12 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
-#include "jibsim/error.hpp"
-#include "jibsim/io/text.hpp"
-#include "jibsim/plausible_ranges.hpp"
-#include "toml_shape.hpp"
-#include "toml_text.hpp"
+#include "jibsim/util/error.hpp"
+#include "jibsim/util/text.hpp"
+#include "jibsim/model/plausible_ranges.hpp"
+#include "jibsim/model/scenario_keys.hpp"
+#include "io/toml_shape.hpp"
+#include "io/toml_text.hpp"
 
 namespace jibsim::io {
 
@@ -47,12 +48,7 @@ constexpr std::uintmax_t kMaxFileBytes = 1024 * 1024;  // larger files are refus
 constexpr std::size_t kMaxValueText = 80;              // longest value quoted in a message
 
 // ---------------------------------------------------------------------------------------
-// bindings: every key of the format, its table and the field it fills
-
-using Target = std::variant<double*, long*, std::string*, Direction*, HydraulicsModel*, ValveLaw*,
-                            TargetCoordinate*, SpoolSchedule*,
-                            // the [control] table (docs/CONTROL.md §5)
-                            bool*, ControlLaw*, std::array<double, 3>*, std::vector<PathPoint>*>;
+// the kinds of the table of scenario keys (model/scenario_keys.hpp)
 
 // the enums with names of their own (crane.hpp's to_string / from_string)
 template <class T>
@@ -64,224 +60,6 @@ const char* choices(HydraulicsModel) { return "must be \"paper\" or \"compressib
 const char* choices(ValveLaw) { return "must be \"orifice\" or \"paper\""; }
 const char* choices(TargetCoordinate) {
   return "must be one of \"alpha\", \"beta\", \"u3\", \"u1\", \"u2\" (or \"\" for none)";
-}
-
-struct Binding {
-  std::string table;  // "" for a top-level key
-  std::string key;
-  Target target;
-  const char* meaning;  // what the value is, for the template (`jibsim new`); units: unit_text()
-  bool follows = false;  // left out, it follows other keys (convert()): commented out in the template
-
-  std::string dotted() const { return table.empty() ? key : table + "." + key; }
-};
-
-// the tables of the format, in the order they are written, with what each holds
-struct TableInfo {
-  const char* name;
-  const char* meaning;
-};
-constexpr std::array<TableInfo, 9> kTables{{
-    {"crane", "the rigid links and the cargo"},
-    {"linkage", "dimensions of Fig. 1-2 of the paper used by (11)-(22): the two drive mechanisms"},
-    {"hydraulics", "the supply and, for the compressible model, the oil, the valves and the end stops"},
-    {"cylinder1", "lifts the first jib section (triangle A-O-B, (11))"},
-    {"cylinder2", "drives the second jib section through the four-bar linkage, (13)-(22)"},
-    {"cylinder3", "the telescope: U3 is the coordinate u3 itself"},
-    {"initial", "the state at t = 0"},
-    {"solver", "CVODE's settings and the size of the output"},
-    {"control", "closed-loop control (docs/CONTROL.md); law = \"none\" is open loop and ignores the rest"},
-}};
-
-const std::vector<std::string>& table_names() {
-  static const std::vector<std::string> names = [] {
-    std::vector<std::string> n;
-    for (const TableInfo& t : kTables) n.push_back(t.name);
-    return n;
-  }();
-  return names;
-}
-
-std::vector<Binding> bindings(Scenario& s) {
-  Crane& c = s.crane;
-  LinkageGeometry& g = c.linkage;
-  Hydraulics& h = c.hydraulics;
-  InitialState& i = s.initial;
-  SolverSettings& o = s.solver;
-  std::vector<Binding> b{
-      {"", "name", &s.name, "shown in outputs and plot titles"},
-      {"crane", "l1", &c.l1, "length of the first jib section"},
-      {"crane", "l2", &c.l2, "length of the second jib section"},
-      {"crane", "l3", &c.l3, "rope length, boom tip to cargo"},
-      {"crane", "m1", &c.m1, "mass of the first jib section"},
-      {"crane", "m2", &c.m2, "mass of the second jib section"},
-      {"crane", "m3", &c.m3, "mass of the telescopic section"},
-      {"crane", "m4", &c.m4, "mass of the cargo, a point mass"},
-      {"crane", "J1", &c.J1, "inertia of the first section about the pivot O; left out, m1 l1^2 / 3", true},
-      {"crane", "J2", &c.J2,
-          "inertia of the second section about its centre of mass; left out, m2 l2^2 / 12", true},
-      {"crane", "J3", &c.J3,
-          "inertia of the telescope about its centre of mass; left out, m3 l2^2 / 12", true},
-      {"crane", "g", &c.g, "gravitational acceleration"},
-      {"linkage", "AO", &g.AO, "column anchor A of cylinder 1 to the pivot O"},
-      {"linkage", "OB", &g.OB, "pivot O to the rod eye B on the first section"},
-      {"linkage", "CD", &g.CD, "cylinder-2 anchor C to the linkage pivot D on the first section"},
-      {"linkage", "DF", &g.DF, "rocker D-F; F carries the rod eye of cylinder 2"},
-      {"linkage", "FG", &g.FG, "coupler F-G"},
-      {"linkage", "EG", &g.EG, "knuckle E to G on the second section"},
-      {"linkage", "DE", &g.DE, "D to the knuckle E along the first section"},
-      {"linkage", "theta1", &g.theta1, "angle of the paper's Fig. 1, not used by (11)-(22)"},
-      {"linkage", "theta2", &g.theta2, "angle in (11)"},
-      {"linkage", "theta3", &g.theta3, "angle in (11)"},
-      {"linkage", "theta4", &g.theta4, "angle between D-C and the first section, (21)-(22)"},
-      {"linkage", "theta5", &g.theta5, "angle of E-G to the second section, (14)"},
-      {"hydraulics", "pn", &h.pn, "P_n, supply pressure of the working fluid, (23)"},
-      {"hydraulics", "rho", &h.rho, "oil density, (24); kept for reference, qmax replaces (24)"},
-      {"hydraulics", "smoothing_pressure", &h.smoothing_pressure,
-          "half-width of the smoothing band of sqrt in (23), as a working-chamber pressure"},
-      {"hydraulics", "flow_floor_fraction", &h.flow_floor_fraction,
-          "flow floor while a valve is open, as a fraction of qmax"},
-      {"hydraulics", "model", &h.model,
-          "model of the drives: one pressure per cylinder, (23), or two chamber pressures "
-          "(docs/HYDRAULICS.md)"},
-      {"hydraulics", "valve_law", &h.valve_law,
-          "compressible model: orifice edges P-A, B-T, or (23) as a flow law"},
-      {"hydraulics", "oil_bulk_modulus", &h.oil_bulk_modulus, "compressible model: K_oil"},
-      {"hydraulics", "hose_bulk_modulus", &h.hose_bulk_modulus,
-          "compressible model: K_hose; 1/K_eff = 1/K_oil + 1/K_hose + 1/K_steel"},
-      {"hydraulics", "steel_bulk_modulus", &h.steel_bulk_modulus,
-          "compressible model: K_steel of tubes and barrels"},
-      {"hydraulics", "tank_pressure", &h.tank_pressure,
-          "compressible model: p_T, return line, gauge like pn"},
-      {"hydraulics", "laminar_pressure", &h.laminar_pressure,
-          "compressible model: half-width of the laminar band of the orifice law"},
-      {"hydraulics", "relief_override", &h.relief_override,
-          "compressible model: rise above a relief setting at which it passes qmax"},
-      {"hydraulics", "end_stop_stiffness", &h.end_stop_stiffness,
-          "compressible model: stiffness k_s of the end stops"},
-      {"hydraulics", "end_stop_damping", &h.end_stop_damping,
-          "compressible model: damping c_s of the end stops"},
-      {"hydraulics", "end_stop_width", &h.end_stop_width,
-          "compressible model: penetration over which an end stop ramps in"},
-      {"hydraulics", "friction_velocity", &h.friction_velocity,
-          "compressible model: v_s of the Coulomb law F_c tanh(U_dot / v_s)"},
-      {"hydraulics", "stribeck_velocity", &h.stribeck_velocity,
-          "compressible model: v_st, decay of the Stribeck peak exp(-(U_dot / v_st)^2)"},
-      {"hydraulics", "air_fraction", &h.air_fraction,
-          "compressible model: undissolved air at atmospheric pressure, isothermal"},
-  };
-  // the three cylinders share one set of keys
-  for (std::size_t k = 0; k < c.cylinders.size(); ++k) {
-    Cylinder& cyl = c.cylinders[k];
-    const std::string t = "cylinder" + std::to_string(k + 1);
-    b.push_back({t, "area", &cyl.area, "A_i, piston area of the working chamber"});
-    b.push_back({t, "direction", &cyl.direction, "commanded sense of the rod when the spool opens"});
-    b.push_back({t, "qmax", &cyl.qmax,
-        "valve flow at full opening, replacing (24); `jibsim calibrate` finds it from target speeds"});
-    b.push_back({t, "spool", &cyl.spool,
-        "relative spool opening over time, [[t, opening], ...], linear between points, held after the "
-        "last; [[0.0, 0.0]] keeps the valve shut"});
-    b.push_back({t, "reverse_area", &cyl.reverse_area,
-        "working area for a spool open the other way (negative opening); 0: the same as area"});
-    b.push_back({t, "close_when", &cyl.close_at.coordinate,
-        "coordinate whose target closes the valve (a target-based close)"});
-    b.push_back({t, "close_at", &cyl.close_at.value,
-        "target of close_when: from the instant it is crossed the spool ramps to 0"});
-    b.push_back({t, "close_ramp", &cyl.close_at.ramp, "closing time of the spool at the target"});
-    b.push_back({t, "rod_area_ratio", &cyl.rod_area_ratio,
-        "area of the other chamber over the working area (or its inverse for a retracting cylinder)"});
-    b.push_back({t, "retracted_length", &cyl.retracted_length,
-        "U_i of the fully retracted rod; used when stroke > 0"});
-    b.push_back({t, "stroke", &cyl.stroke,
-        "stroke; 0: retracted_length = U_i(0) / 2, stroke = 1.5 U_i(0); both also bound the load charts"});
-    b.push_back({t, "dead_volume_a", &cyl.dead_volume_a,
-        "compressible model: cap-side volume at x = 0, with hoses and ports"});
-    b.push_back({t, "dead_volume_b", &cyl.dead_volume_b,
-        "compressible model: rod-side volume at x = stroke, with hoses"});
-    b.push_back({t, "relief_pressure_a", &cyl.relief_pressure_a,
-        "compressible model: cap-side relief setting; left out, 1.25 hydraulics.pn", true});
-    b.push_back({t, "relief_pressure_b", &cyl.relief_pressure_b,
-        "compressible model: rod-side relief setting; left out, 1.25 hydraulics.pn", true});
-    b.push_back({t, "pressure_limit", &cyl.pressure_limit,
-        "largest |working pressure| the cylinder may hold statically, the rating of the load charts"});
-    b.push_back({t, "leakage", &cyl.leakage,
-        "compressible model: internal leakage A -> B per pressure difference"});
-    b.push_back({t, "spool_time_constant", &cyl.spool_time_constant,
-        "compressible model: first-order lag of the spool, 0 = none"});
-    b.push_back({t, "viscous_friction", &cyl.viscous_friction,
-        "compressible model: c_v, friction per rod speed"});
-    b.push_back({t, "coulomb_friction", &cyl.coulomb_friction, "compressible model: F_c, Coulomb friction"});
-    b.push_back({t, "static_friction", &cyl.static_friction,
-        "compressible model: F_s, breakaway force of the Stribeck law, 0 = no peak"});
-  }
-  const std::vector<Binding> rest{
-      {"initial", "alpha", &i.alpha, "angle of the first section from the x axis"},
-      {"initial", "beta", &i.beta, "angle of the second section from the x axis"},
-      {"initial", "u3", &i.u3, "telescope extension U3"},
-      {"initial", "nu", &i.nu, "rope angle from the vertical"},
-      {"initial", "alpha_dot", &i.alpha_dot, "rate of alpha"},
-      {"initial", "beta_dot", &i.beta_dot, "rate of beta"},
-      {"initial", "u3_dot", &i.u3_dot, "rate of u3"},
-      {"initial", "nu_dot", &i.nu_dot, "rate of nu"},
-      {"solver", "t_end", &o.t_end, "end of the run"},
-      {"solver", "rtol", &o.rtol, "CVODE relative tolerance"},
-      {"solver", "atol", &o.atol, "CVODE absolute tolerance, every state"},
-      {"solver", "output_dt", &o.output_dt, "spacing of the trajectory samples"},
-      {"solver", "max_steps", &o.max_steps, "CVODE steps allowed between two outputs"},
-      {"solver", "max_samples", &o.max_samples, "largest number of trajectory rows a run may produce"},
-  };
-  b.insert(b.end(), rest.begin(), rest.end());
-  // closed-loop control, docs/CONTROL.md §5 (written only when a law is set)
-  ControlSettings& k = s.control;
-  const std::vector<Binding> control{
-      {"control", "law", &k.law,
-          "closed-loop law driving the valves; \"none\" leaves them to their spool schedules "
-          "(docs/CONTROL.md)"},
-      {"control", "period", &k.period, "T, control period: the law is called at t = k T"},
-      {"control", "ramp", &k.ramp,
-          "ramp of each command from the present opening, 0 = a step; at most period"},
-      {"control", "target", &k.target, "law joint: alpha, beta, u3 to reach"},
-      {"control", "kp", &k.kp, "law joint: proportional gains on alpha, gamma, u3"},
-      {"control", "ki", &k.ki, "law joint: integral gains"},
-      {"control", "anti_windup", &k.anti_windup,
-          "law joint: true stops an integral while its valve saturates"},
-      {"control", "path", &k.path,
-          "law tip: the tip path [[t, x, y], ...], linear between points, held after the last"},
-      {"control", "tip_kp", &k.tip_kp, "law tip: K, feedback on the tip error"},
-      {"control", "weights", &k.weights, "law tip: w_alpha, w_beta, w_u3, relative cost of each joint rate"},
-      {"control", "damping", &k.damping, "law tip: lambda of the damped inverse"},
-      {"control", "sway_damping", &k.sway_damping,
-          "either law: true adds sway damping through the tip speed"},
-      {"control", "sway_gain", &k.sway_gain, "either law: k_nu, tip speed l3 k_nu sin(nu) along x"},
-      {"control", "sway_rate_gain", &k.sway_rate_gain,
-          "either law: k_nu_dot, tip speed l3 k_nu_dot nu_dot along x"},
-      {"control", "settle_tolerance", &k.settle_tolerance,
-          "band of the settling_time measure: tip distance (tip) or each coordinate's (joint)"},
-  };
-  b.insert(b.end(), control.begin(), control.end());
-  return b;
-}
-
-const Binding* find_binding(const std::vector<Binding>& all, std::string_view table,
-                            std::string_view key) {
-  for (const Binding& b : all)
-    if (b.table == table && b.key == key) return &b;
-  return nullptr;
-}
-
-// "l1, l2, ..." for a message about an unknown key
-std::string known_keys(const std::vector<Binding>& all, const std::string& table) {
-  std::string list;
-  for (const Binding& b : all) {
-    if (b.table != table) continue;
-    if (!list.empty()) list += ", ";
-    list += b.key;
-  }
-  if (table.empty()) {
-    list = "format_version, " + list;
-    for (const std::string& t : table_names()) list += ", [" + t + "]";
-  }
-  return list;
 }
 
 // ---------------------------------------------------------------------------------------
@@ -381,7 +159,7 @@ ControlLaw read_law(const toml::node& n, const std::string& dotted, const Proven
 }
 
 // stores the value of node `n` into the field of binding `b`
-void read_binding(const Binding& b, const toml::node& n, const Provenance& where) {
+void read_binding(const ScenarioKey& b, const toml::node& n, const Provenance& where) {
   const std::string dotted = b.dotted();
   std::visit(
       [&](auto* field) {
@@ -426,25 +204,10 @@ void read_binding(const Binding& b, const toml::node& n, const Provenance& where
 // ---------------------------------------------------------------------------------------
 // document to Scenario
 
-// the keys that follow others when not given (the bindings marked `follows`)
-void fill_followers(Scenario& s, const std::set<std::string>& given) {
-  // inertias not given follow the slender-rod formulas of the resolved values
-  Crane& c = s.crane;
-  const SlenderRodInertias rod = slender_rod_inertias(c.l1, c.l2, c.m1, c.m2, c.m3);
-  if (!given.count("crane.J1")) c.J1 = rod.J1;
-  if (!given.count("crane.J2")) c.J2 = rod.J2;
-  if (!given.count("crane.J3")) c.J3 = rod.J3;
-  // relief settings not given follow the supply pressure in use
-  for (std::size_t k = 0; k < c.cylinders.size(); ++k) {
-    const std::string t = "cylinder" + std::to_string(k + 1);
-    if (!given.count(t + ".relief_pressure_a")) c.cylinders[k].relief_pressure_a = kReliefFactor * c.hydraulics.pn;
-    if (!given.count(t + ".relief_pressure_b")) c.cylinders[k].relief_pressure_b = kReliefFactor * c.hydraulics.pn;
-  }
-}
 
 Scenario convert(const toml::table& doc, const Provenance& where, std::string_view extra_table) {
   Scenario s;
-  const std::vector<Binding> all = bindings(s);
+  const std::vector<ScenarioKey> all = bind_keys(s);
   std::set<std::string> given;
 
   // top level: the format version, the name and the known tables
@@ -456,13 +219,13 @@ Scenario convert(const toml::table& doc, const Provenance& where, std::string_vi
         throw where.error(key, &node, "unsupported format_version (this jibsim reads 1)");
       continue;
     }
-    if (const Binding* b = find_binding(all, "", key)) {
+    if (const ScenarioKey* b = find_key(all, "", key)) {
       read_binding(*b, node, where);
       continue;
     }
     if (!extra_table.empty() && key == extra_table) continue;  // the caller's table
     const bool known_table =
-        std::find(table_names().begin(), table_names().end(), key) != table_names().end();
+        std::any_of(scenario_tables().begin(), scenario_tables().end(), [&](const ScenarioTable& t) { return key == t.name; });
     if (!known_table) {
       std::string known = known_keys(all, "");
       if (!extra_table.empty()) known += ", [" + std::string(extra_table) + "]";
@@ -475,7 +238,7 @@ Scenario convert(const toml::table& doc, const Provenance& where, std::string_vi
     // inside a table: only the keys of its bindings
     for (const auto& [sub, value] : *table) {
       const std::string dotted = key + "." + std::string(sub.str());
-      const Binding* b = find_binding(all, key, sub.str());
+      const ScenarioKey* b = find_key(all, key, sub.str());
       if (!b)
         throw where.error(dotted, value.is_table() ? nullptr : &value,
                           "unknown key (known in [" + key + "]: " + known_keys(all, key) + ")");
@@ -484,19 +247,12 @@ Scenario convert(const toml::table& doc, const Provenance& where, std::string_vi
     }
   }
 
-  fill_followers(s, given);
+  resolve_followers(s, given);
   return s;
 }
 
 // ---------------------------------------------------------------------------------------
 // overrides ("key=value" laid over the file)
-
-std::string trim(std::string_view text) {
-  const auto first = text.find_first_not_of(" \t");
-  if (first == std::string_view::npos) return {};
-  const auto last = text.find_last_not_of(" \t");
-  return std::string(text.substr(first, last - first + 1));
-}
 
 // true when `text` is well-formed UTF-8 (shortest forms, no surrogates, at most U+10FFFF)
 bool valid_utf8(std::string_view text) {
@@ -548,11 +304,11 @@ void apply_override(toml::table& doc, const std::string& text, Provenance& where
 
   // the key must be one of the format (a table.key, or the top-level name)
   Scenario scratch;
-  const std::vector<Binding> all = bindings(scratch);
+  const std::vector<ScenarioKey> all = bind_keys(scratch);
   const auto dot = dotted.find('.');
   const std::string table = dot == std::string::npos ? "" : dotted.substr(0, dot);
   const std::string key = dot == std::string::npos ? dotted : dotted.substr(dot + 1);
-  if (dotted.empty() || !find_binding(all, table, key))
+  if (dotted.empty() || !find_key(all, table, key))
     throw InputError(kOverrideSource, dotted, raw, "unknown key");
 
   // the value is a TOML value when it parses as one, else a bare string
@@ -619,7 +375,7 @@ std::string node_text(const toml::node& n) {
 
 namespace {
 
-std::string toml_value(const Binding& b) {
+std::string toml_value(const ScenarioKey& b) {
   return std::visit(
       [](auto* field) -> std::string {
         using Field = std::remove_pointer_t<decltype(field)>;
@@ -662,7 +418,7 @@ std::string toml_value(const Binding& b) {
 // the keys plausible_range() knows for the numbers of a binding (numeric_keys): the key
 // itself, its three elements, or the fields of a list's first point; none for text,
 // names and flags
-std::vector<std::string> element_keys(const Binding& b) {
+std::vector<std::string> element_keys(const ScenarioKey& b) {
   const std::string d = b.dotted();
   std::vector<std::string> keys;
   for (const std::string& k : numeric_keys())
@@ -681,7 +437,7 @@ std::string joined_or_shared(const std::vector<std::string>& parts) {
 }
 
 // the unit of a binding's value as plausible_ranges.cpp gives it, or the names it takes
-std::string unit_text(const Binding& b) {
+std::string unit_text(const ScenarioKey& b) {
   std::vector<std::string> units;
   for (const std::string& k : element_keys(b))
     if (const PlausibleRange* r = plausible_range(k)) units.emplace_back(r->unit);
@@ -699,7 +455,7 @@ std::string unit_text(const Binding& b) {
 }
 
 // "lo to hi" of each element's plausible range, or the one range all share
-std::string range_text(const Binding& b) {
+std::string range_text(const ScenarioKey& b) {
   std::vector<std::string> ranges;
   for (const std::string& k : element_keys(b))
     if (const PlausibleRange* r = plausible_range(k))
@@ -740,12 +496,12 @@ std::string engineering_number(double x) {
 }
 
 // the value of a binding as the template writes it: as to_toml, numbers as engineers do
-std::string template_value(const Binding& b) {
+std::string template_value(const ScenarioKey& b) {
   if (const auto* x = std::get_if<double*>(&b.target)) return engineering_number(**x);
   return toml_value(b);
 }
 
-nlohmann::json json_value(const Binding& b) {
+nlohmann::json json_value(const ScenarioKey& b) {
   return std::visit(
       [](auto* field) -> nlohmann::json {
         using Field = std::remove_pointer_t<decltype(field)>;
@@ -905,105 +661,31 @@ Scenario load_scenario_file(const std::string& path, const std::vector<std::stri
 
 std::string to_toml(const Scenario& s) {
   Scenario copy = s;
-  const std::vector<Binding> all = bindings(copy);
+  const std::vector<ScenarioKey> all = bind_keys(copy);
 
-  // top level first, then one block per table in the order of table_names()
+  // top level first, then one block per table in the order of scenario_tables()
   std::string out = "# resolved scenario written by jibsim " JIBSIM_VERSION " (SI units)\n";
   out += fmt::format("format_version = {}\n", kFormatVersion);
-  for (const Binding& b : all)
+  for (const ScenarioKey& b : all)
     if (b.table.empty()) out += b.key + " = " + toml_value(b) + "\n";
-  for (const std::string& table : table_names()) {
+  for (const ScenarioTable& tab : scenario_tables()) {
+    const std::string table = tab.name;
     if (table == "control" && !s.control.enabled()) continue;  // open loop: no [control]
     out += "\n[" + table + "]\n";
-    for (const Binding& b : all)
+    for (const ScenarioKey& b : all)
       if (b.table == table) out += b.key + " = " + toml_value(b) + "\n";
   }
   return out;
 }
 
-void for_each_number(const Scenario& s, const std::function<void(const std::string& key, double value)>& f) {
-  // the bindings only read here: they point into a Scenario they never write
-  for (const Binding& b : bindings(const_cast<Scenario&>(s))) {
-    const std::string d = b.dotted();
-    std::visit(
-        [&](auto* field) {
-          using Field = std::remove_pointer_t<decltype(field)>;
-          if constexpr (std::is_same_v<Field, double>) {
-            f(d, *field);
-          } else if constexpr (std::is_same_v<Field, long>) {
-            f(d, static_cast<double>(*field));
-          } else if constexpr (std::is_same_v<Field, std::array<double, 3>>) {
-            for (int i = 0; i < 3; ++i) f(fmt::format("{}[{}]", d, i), (*field)[i]);
-          } else if constexpr (std::is_same_v<Field, std::vector<PathPoint>>) {
-            for (std::size_t k = 0; k < field->size(); ++k) {
-              const PathPoint& p = (*field)[k];
-              for (const auto& [name, v] : {std::pair{"t", p.t}, {"x", p.x}, {"y", p.y}})
-                f(fmt::format("{}[{}].{}", d, k, name), v);
-            }
-          } else if constexpr (std::is_same_v<Field, SpoolSchedule>) {
-            for (std::size_t k = 0; k < field->points.size(); ++k) {
-              const SpoolPoint& p = field->points[k];
-              for (const auto& [name, v] : {std::pair{"t", p.t}, {"opening", p.opening}})
-                f(fmt::format("{}[{}].{}", d, k, name), v);
-            }
-          }
-        },
-        b.target);
-  }
-}
-
-Scenario with_numbers(const Scenario& s, const std::vector<std::pair<std::string, double>>& values,
-                      const std::string& source) {
-  // the followers that hold the value they follow in `s` count as not given
-  Scenario followed = s;
-  fill_followers(followed, {});
-  Scenario out = s;
-  const std::vector<Binding> all = bindings(out);
-  const std::vector<Binding> derived = bindings(followed);
-  std::set<std::string> given;
-  for (std::size_t k = 0; k < all.size(); ++k)
-    if (all[k].follows && toml_value(all[k]) != toml_value(derived[k])) given.insert(all[k].dotted());
-
-  // each number through its binding
-  for (const auto& [key, value] : values) {
-    const auto dot = key.find('.');
-    const Binding* b = dot == std::string::npos ? nullptr : find_binding(all, key.substr(0, dot), key.substr(dot + 1));
-    double* number = nullptr;
-    if (b)
-      if (double* const* field = std::get_if<double*>(&b->target)) number = *field;
-    if (!number) throw InputError(source, key, fmt::format("{}", value), "not a number of the scenario format");
-    *number = value;
-    if (b->follows) given.insert(key);
-  }
-  fill_followers(out, given);
-  validate(out, source);
-  return out;
-}
-
-std::vector<std::string> numeric_keys() {
-  // a scenario whose every list has one point: each of its numbers once
-  Scenario one;
-  one.control.path.assign(1, PathPoint{});
-  for (Cylinder& c : one.crane.cylinders) c.spool.points.resize(1);
-  std::vector<std::string> keys;
-  for_each_number(one, [&](const std::string& key, double) { keys.push_back(key); });
-  return keys;
-}
-
-std::vector<std::string> scenario_keys() {
-  Scenario scratch;
-  std::vector<std::string> keys;
-  for (const Binding& b : bindings(scratch)) keys.push_back(b.dotted());
-  return keys;
-}
 
 std::string scenario_template(const Scenario& example) {
   Scenario copy = example;
-  const std::vector<Binding> all = bindings(copy);
+  const std::vector<ScenarioKey> all = bind_keys(copy);
   // the values the keys marked `follows` take when they are left out
   Scenario followed = example;
-  fill_followers(followed, {});
-  const std::vector<Binding> derived = bindings(followed);
+  resolve_followers(followed, {});
+  const std::vector<ScenarioKey> derived = bind_keys(followed);
 
   // what the file is and how to use it
   std::string out = fmt::format(
@@ -1023,7 +705,7 @@ std::string scenario_template(const Scenario& example) {
 
   // one block per table, a comment over each key: the meaning with the unit after its
   // first clause, then the plausible range
-  const auto write_key = [&](const Binding& b, const Binding& d) {
+  const auto write_key = [&](const ScenarioKey& b, const ScenarioKey& d) {
     std::string text = b.meaning;
     const std::string unit = unit_text(b);
     if (!unit.empty()) text.insert(std::min(text.find(';'), text.size()), " [" + unit + "]");
@@ -1035,7 +717,7 @@ std::string scenario_template(const Scenario& example) {
   };
   for (std::size_t k = 0; k < all.size(); ++k)
     if (all[k].table.empty()) write_key(all[k], derived[k]);
-  for (const TableInfo& t : kTables) {
+  for (const ScenarioTable& t : scenario_tables()) {
     out += fmt::format("\n[{}]  # {}\n", t.name, t.meaning);
     for (std::size_t k = 0; k < all.size(); ++k)
       if (all[k].table == t.name) write_key(all[k], derived[k]);
@@ -1045,10 +727,10 @@ std::string scenario_template(const Scenario& example) {
 
 nlohmann::json to_json(const Scenario& s) {
   Scenario copy = s;
-  const std::vector<Binding> all = bindings(copy);
+  const std::vector<ScenarioKey> all = bind_keys(copy);
   nlohmann::json j;
   j["format_version"] = kFormatVersion;
-  for (const Binding& b : all) {
+  for (const ScenarioKey& b : all) {
     if (b.table == "control" && !s.control.enabled()) continue;  // open loop: no [control]
     if (b.table.empty())
       j[b.key] = json_value(b);

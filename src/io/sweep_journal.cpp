@@ -19,9 +19,9 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
-#include "io/file_set.hpp"
-#include "jibsim/error.hpp"
-#include "jibsim/io/text.hpp"
+#include "jibsim/io/writers.hpp"
+#include "jibsim/util/error.hpp"
+#include "jibsim/util/text.hpp"
 #include "jibsim/io/writers.hpp"
 
 namespace jibsim::sweep {
@@ -102,7 +102,7 @@ bool RowReader::next(long& k, std::string& line) {
     return (static_cast<unsigned char>(c) < 0x20 && c != '\t') || c == '\x7f';
   });
   k = -1;
-  if (!text_only || !io::split_csv(line, fields_) || fields_.size() != n_fields_ || !io::parse_long(fields_[0], k) ||
+  if (!text_only || !split_csv(line, fields_) || fields_.size() != n_fields_ || !parse_long(fields_[0], k) ||
       !accept_(k, fields_)) {
     stopped_ = true;
     return false;
@@ -127,7 +127,7 @@ RowFile read_rows(const std::string& text, std::size_t n_fields, const RowCheck&
 
 std::string row_status(const std::string& line, std::size_t n_inputs) {
   std::vector<std::string> fields;
-  io::split_csv(line, fields);
+  split_csv(line, fields);
   return fields.size() > n_inputs + 1 ? fields[n_inputs + 1] : std::string();
 }
 

@@ -23,7 +23,7 @@
 #include <nlohmann/json_fwd.hpp>
 
 #include "jibsim/io/writers.hpp"
-#include "jibsim/sweep.hpp"
+#include "jibsim/studies/sweep.hpp"
 
 namespace jibsim::sweep {
 

@@ -2,12 +2,12 @@
 // header (case, the varied keys, status and message, the chosen measures, the
 // tolerances the case ran with, the solver's counters) and one case's row (see
 // jibsim/sweep.hpp; empty fields for measures a case does not reach).
-#include "jibsim/sweep.hpp"
+#include "jibsim/studies/sweep.hpp"
 
 #include <fmt/format.h>
 
-#include "jibsim/io/text.hpp"
-#include "jibsim/measures.hpp"
+#include "jibsim/util/text.hpp"
+#include "jibsim/measures/measures.hpp"
 
 namespace jibsim::sweep {
 
@@ -47,13 +47,13 @@ std::string csv_row(const Definition& d, const CaseResult& r) {
     line.push_back(',');
     line.append(f);
   };
-  for (double v : r.inputs) field(io::csv_number(v));
+  for (double v : r.inputs) field(csv_number(v));
   field(r.status);
-  field(io::csv_quoted(r.message));
-  field(io::csv_number(r.t_final));
-  for (std::size_t k : measure_columns(d)) field(io::csv_number(r.measures.value(k)));
-  field(io::csv_number(r.rtol));
-  field(io::csv_number(r.atol));
+  field(csv_quoted(r.message));
+  field(csv_number(r.t_final));
+  for (std::size_t k : measure_columns(d)) field(csv_number(r.measures.value(k)));
+  field(csv_number(r.rtol));
+  field(csv_number(r.atol));
   field(std::to_string(r.steps));
   field(std::to_string(r.rhs_evals));
   field(fmt::format("{:.6g}", r.wall_time_s));

@@ -1,10 +1,10 @@
 // toml_shape.cpp - the parts of every dotted key counted in one pass over the text,
 // outside strings and comments, before toml++ recurses into them (toml_shape.hpp).
-#include "toml_shape.hpp"
+#include "io/toml_shape.hpp"
 
 #include <fmt/format.h>
 
-#include "jibsim/error.hpp"
+#include "jibsim/util/error.hpp"
 
 namespace jibsim::io {
 

@@ -26,13 +26,13 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
-#include "jibsim/error.hpp"
-#include "io/file_set.hpp"
+#include "jibsim/util/error.hpp"
+#include "jibsim/io/writers.hpp"
 #include "jibsim/io/scenario_toml.hpp"
-#include "jibsim/io/text.hpp"
-#include "jibsim/measures.hpp"
-#include "jibsim/metrics.hpp"
-#include "thread_pool.hpp"
+#include "jibsim/util/text.hpp"
+#include "jibsim/measures/measures.hpp"
+#include "jibsim/measures/metrics.hpp"
+#include "util/thread_pool.hpp"
 
 namespace jibsim::io {
 

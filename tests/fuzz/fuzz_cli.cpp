@@ -20,10 +20,10 @@
 #include <vector>
 
 #include "io/sweep_journal.hpp"
-#include "jibsim/error.hpp"
+#include "jibsim/util/error.hpp"
 #include "jibsim/io/scenario_toml.hpp"
-#include "jibsim/optimize.hpp"
-#include "jibsim/sweep.hpp"
+#include "jibsim/studies/optimize.hpp"
+#include "jibsim/studies/sweep.hpp"
 
 namespace {
 

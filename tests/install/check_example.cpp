@@ -18,8 +18,8 @@
 #include <vector>
 
 #include "jibsim/io/scenario_toml.hpp"
-#include "jibsim/scenario.hpp"
-#include "jibsim/simulate.hpp"
+#include "jibsim/model/scenario.hpp"
+#include "jibsim/sim/simulator.hpp"
 
 namespace {
 

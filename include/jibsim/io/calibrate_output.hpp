@@ -5,7 +5,7 @@
 
 #include <nlohmann/json_fwd.hpp>
 
-#include "jibsim/calibrate.hpp"
+#include "jibsim/studies/calibrate.hpp"
 
 namespace jibsim::io {
 

@@ -6,7 +6,7 @@
 
 #include <string>
 
-#include "jibsim/optimize.hpp"
+#include "jibsim/studies/optimize.hpp"
 
 namespace jibsim::optimize {
 

@@ -25,9 +25,9 @@
 #include <string_view>
 #include <vector>
 
-#include "jibsim/error.hpp"
-#include "jibsim/optimize.hpp"
-#include "jibsim/scenario.hpp"
+#include "jibsim/util/error.hpp"
+#include "jibsim/studies/optimize.hpp"
+#include "jibsim/model/scenario.hpp"
 
 namespace jibsim::io {
 

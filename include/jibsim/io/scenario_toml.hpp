@@ -18,7 +18,7 @@
 
 #include <nlohmann/json_fwd.hpp>
 
-#include "jibsim/scenario.hpp"
+#include "jibsim/model/scenario.hpp"
 
 namespace jibsim::io {
 
@@ -69,29 +69,6 @@ std::string to_toml(const Scenario& s);
 std::string toml_number(double x);
 /// A string as a quoted TOML string.
 std::string toml_string(const std::string& text);
-
-/// Calls f(key, value) for every number of `s` in the order of the format: "crane.l1",
-/// "control.kp[0]" to "[2]", each point of a list as "cylinder1.spool[3].t"; integers as
-/// doubles. Strings, names and flags are not numbers.
-void for_each_number(const Scenario& s, const std::function<void(const std::string& key, double value)>& f);
-
-/// `s` with some of its numbers set, as `--set` would set them in its file: each
-/// (key, value) is a number of the format as for_each_number names it ("linkage.OB",
-/// "crane.l1"; not the points of a list); the keys that follow others when left out (J1-J3,
-/// the relief settings) follow again where `s` holds the value they follow; then
-/// validate(result, source). Throws InputError(source, key, value, ...) for a key that is
-/// not such a number, and validate's InputError for a scenario it refuses.
-Scenario with_numbers(const Scenario& s, const std::vector<std::pair<std::string, double>>& values,
-                      const std::string& source);
-
-/// The key of every number of the format as plausible_range() (plausible_ranges.hpp)
-/// names it: "crane.l1", "control.kp[0]" to "[2]", and for a list the fields of its
-/// first point, "cylinder1.spool[0].t". Strings, names and flags have none.
-std::vector<std::string> numeric_keys();
-
-/// Every dotted key of the format ("name", "crane.l1", ..., "control.settle_tolerance"),
-/// in the order of the file.
-std::vector<std::string> scenario_keys();
 
 /// A scenario file to start a crane of one's own from (`jibsim new`): every key of the
 /// format with, in a comment above it, its meaning, unit and plausible range

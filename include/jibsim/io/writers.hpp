@@ -11,7 +11,7 @@
 
 #include <nlohmann/json_fwd.hpp>
 
-#include "jibsim/simulate.hpp"
+#include "jibsim/sim/simulator.hpp"
 
 namespace jibsim::io {
 
@@ -40,5 +40,24 @@ ContentWriter trajectory_csv_writer(const std::vector<Sample>& samples, int thre
 /// measures of the run (measures.hpp): "measures" {name: SI value}, "measure_units"
 /// {name: unit} and "measures_absent" {name: reason}.
 nlohmann::json summary_json(const Scenario& s, const SimulationResult& r);
+
+// ---------------------------------------------------------------------------------------
+// several output files written as one set: all of them or none (each to a temporary
+// name in its own directory first, renamed over the final names only when every
+// temporary is complete; on any failure the temporaries are removed)
+/// One file of a set: where it goes and what it holds.
+struct OutputFile {
+  OutputFile(std::string path, std::string content) : path(std::move(path)), content(std::move(content)) {}
+  OutputFile(std::string path, ContentWriter writer) : path(std::move(path)), writer(std::move(writer)) {}
+  std::string path;
+  std::string content;   ///< the whole content, unless `writer` is set
+  ContentWriter writer;  ///< if set, streams the content instead of `content`
+};
+
+/// Writes every file via a temporary and rename(2). Throws InputError(path,
+/// "output", ...) naming the file that could not be written; files already
+/// renamed into place by a set whose later rename fails are removed again.
+void write_files_atomically(const std::vector<OutputFile>& files);
+
 
 }  // namespace jibsim::io

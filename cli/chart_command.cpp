@@ -1,0 +1,239 @@
+// chart_command.cpp - `jibsim chart load`, `range` and `levers`: load the scenario,
+// compute the chart (jibsim/charts.hpp), write its CSV tables and SVG/PNG figure as one
+// atomic set in a locked output directory, and print the main numbers.
+//
+// Exit codes: 0 written, 2 usage, 3 bad input (scenario, a grid below 2 points, fewer
+// than 4 sectors, a --dynamic-factor below 1, a --pose outside the working range, the output directory, gnuplot missing).
+#include "chart_command.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <filesystem>
+
+#include <fmt/format.h>
+
+#include "commands.hpp"
+#include "jibsim/report/chart_output.hpp"
+#include "jibsim/report/chart_report.hpp"
+#include "jibsim/io/writers.hpp"
+#include "jibsim/util/error.hpp"
+#include "output_directory.hpp"
+#include "stop_signals.hpp"
+
+namespace jibsim::cli {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+// "ALPHA:BETA:U3" as a pose inside the working range; InputError("chart", "pose") else
+PoseCapacity given_pose(const Scenario& s, const std::string& text, double dynamic_factor) {
+  double v[3];
+  std::size_t from = 0;
+  for (int k = 0; k < 3; ++k) {
+    const std::size_t colon = k < 2 ? text.find(':', from) : text.size();
+    if (colon == std::string::npos || !parse_number(text.substr(from, colon - from), v[k]))
+      throw InputError("chart", "pose", text, "expected ALPHA:BETA:U3 in rad, rad and m, e.g. -0.3:-1.2:1");
+    from = colon + 1;
+  }
+  const std::string why = outside_working_range(s, v[0], v[1], v[2]);
+  if (!why.empty()) throw InputError("chart", "pose", text, "outside the working range: " + why);
+  return pose_capacity(s, v[0], v[1], v[2], dynamic_factor);
+}
+
+std::string source_of(const ChartOptions& o) { return scenario_source(o.scenario_path); }
+
+// what the capacities are divided by, and a line for people saying where it came from
+struct Factor {
+  double value = 1.0;
+  std::string origin;
+};
+Factor dynamic_factor(const Scenario& s, const ChartOptions& o) {
+  if (o.dynamic_factor.empty()) return {};
+  if (o.dynamic_factor == "move") {
+    // the standard move carrying the start pose's rated mass
+    const MoveFactor f = standard_move_factor(s, source_of(o));
+    return {f.factor, fmt::format("the largest dynamic coefficient of the scenario's move carrying {} kg, the start "
+                                  "pose's static capacity {} kg divided by it; {} runs",
+                                  short_number(f.carried), short_number(f.static_capacity), f.iterations)};
+  }
+  double k = 0.0;
+  if (!parse_number(o.dynamic_factor, k) || !(k >= 1.0) || !std::isfinite(k))
+    throw InputError("chart", "dynamic_factor", o.dynamic_factor, "expected a number >= 1 or `move`");
+  return {k, "given"};
+}
+
+// the figure's title, with the factor when there is one
+std::string title(const std::string& what, const Scenario& s, const Factor& f) {
+  return what + " — scenario " + s.name + (f.origin.empty() ? "" : fmt::format(", divided by {:.4g}", f.value));
+}
+
+io::ChartPageInfo page_info(const Scenario& s, const Factor& f) { return {s.name, f.origin, f.value}; }
+
+// the page's file when --report asks for it
+void add_page(std::vector<io::OutputFile>& files, const ChartOptions& o, const std::string& name,
+              const std::string& html) {
+  if (o.report) files.push_back({(fs::path(o.output_dir) / (name + ".html")).string(), html});
+}
+
+void print_page(const ChartOptions& o, const std::string& name) {
+  if (o.report) fmt::print("wrote {}/{}.html\n", o.output_dir, name);
+}
+
+void print_factor(const Factor& f) {
+  if (!f.origin.empty()) fmt::print("capacities divided by the dynamic factor {:.6g} ({})\n", f.value, f.origin);
+}
+
+// a figure's three files, DIR/NAME.svg, .pdf and .png
+void add_figure(std::vector<io::OutputFile>& files, const fs::path& dir, const std::string& name,
+                const io::ChartFigure& figure) {
+  files.push_back({(dir / (name + ".svg")).string(), figure.svg});
+  files.push_back({(dir / (name + ".pdf")).string(), figure.pdf});
+  files.push_back({(dir / (name + ".png")).string(), figure.png});
+}
+
+}  // namespace
+
+int chart_load_command(const ChartOptions& o) {
+  StopSignals signals;  // SIGINT / SIGTERM: nothing written
+  const Scenario s = load_scenario(o.scenario_path, o.overrides);
+  const Factor factor = dynamic_factor(s, o);
+  const auto t0 = std::chrono::steady_clock::now();
+  const LoadChart chart = load_chart(s, o.grid, source_of(o), factor.value);
+  std::vector<PoseCapacity> given;
+  for (const std::string& p : o.poses) given.push_back(given_pose(s, p, factor.value));
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+
+  // the files, all or none
+  const OutputDirectory out(o.output_dir);  // locked until the command ends
+  const fs::path d(o.output_dir);
+  std::vector<io::OutputFile> files{
+      {(d / "load_grid.csv").string(), io::pose_capacity_csv(chart.poses)},
+      {(d / "load_chart.csv").string(), io::load_chart_csv(chart)},
+  };
+  const io::ChartFigure figure = io::load_chart_figure(chart, title("load chart", s, factor), "", o.output_dir);
+  add_figure(files, d, "load_chart", figure);
+  if (!given.empty()) files.push_back({(d / "load_poses.csv").string(), io::pose_capacity_csv(given)});
+  const PoseCapacity start = pose_capacity(s, s.initial.alpha, s.initial.beta, s.initial.u3, factor.value);
+  add_page(files, o, "load_chart", io::load_chart_html(chart, start, figure, page_info(s, factor)));
+  io::write_files_atomically(files);
+
+  // the main numbers for people
+  const WorkingRange& r = chart.range;
+  print_factor(factor);
+  fmt::print("working range: alpha {:.4f} to {:.4f} rad, beta - alpha {:.4f} to {:.4f} rad, u3 {:.4f} to {:.4f} m\n",
+             r.alpha.lo, r.alpha.hi, r.gamma.lo, r.gamma.hi, r.u3.lo, r.u3.hi);
+  fmt::print("{} poses in {:.3f} s; at the start pose: capacity {} kg at outreach {} m, limited by cylinder {}\n",
+             chart.poses.size(), seconds, short_number(start.capacity), short_number(start.outreach),
+             start.limiting + 1);
+  for (const PoseCapacity& p : given)
+    fmt::print("pose {:.4g}:{:.4g}:{:.4g}: capacity {} kg at outreach {} m, limited by cylinder {}\n", p.alpha,
+               p.beta, p.u3, short_number(p.capacity), short_number(p.outreach), p.limiting + 1);
+  fmt::print("wrote {0}/load_grid.csv, {0}/load_chart.csv, {0}/load_chart.svg, .pdf and .png{1}\n", o.output_dir,
+             given.empty() ? "" : fmt::format(" and {}/load_poses.csv", o.output_dir));
+  print_page(o, "load_chart");
+  return kExitOk;
+}
+
+int chart_range_command(const ChartOptions& o) {
+  StopSignals signals;
+  const Scenario s = load_scenario(o.scenario_path, o.overrides);
+  const Factor factor = dynamic_factor(s, o);
+  const RangeChart chart = range_chart(s, o.grid, o.sectors, source_of(o), factor.value);
+  const OutputDirectory out(o.output_dir);
+  const fs::path d(o.output_dir);
+  std::vector<io::OutputFile> files{
+      {(d / "load_grid.csv").string(), io::pose_capacity_csv(chart.load.poses)},
+      {(d / "range_outline.csv").string(), io::range_outline_csv(chart)},
+  };
+  const io::ChartFigure figure = io::range_chart_figure(chart, title("working range", s, factor), "", o.output_dir);
+  add_figure(files, d, "range_chart", figure);
+  add_page(files, o, "range_chart", io::range_chart_html(chart, figure, page_info(s, factor)));
+  io::write_files_atomically(files);
+  // the farthest reach of the tip and of the cargo
+  auto farthest = [](const ReachOutline& r) {
+    const auto it = std::max_element(r.outer.begin(), r.outer.end(),
+                                     [](const OutlinePoint& a, const OutlinePoint& b) { return a.distance < b.distance; });
+    return it == r.outer.end() ? OutlinePoint{} : *it;
+  };
+  const OutlinePoint tip = farthest(chart.tip), cargo = farthest(chart.cargo);
+  print_factor(factor);
+  fmt::print("{} poses; the tip reaches {} m from O (at {} m, {} m), the cargo {} m (at {} m, {} m)\n",
+             chart.load.poses.size(), short_number(tip.distance), short_number(tip.x), short_number(tip.y),
+             short_number(cargo.distance), short_number(cargo.x), short_number(cargo.y));
+  fmt::print("wrote {0}/load_grid.csv, {0}/range_outline.csv, {0}/range_chart.svg, .pdf and .png\n", o.output_dir);
+  print_page(o, "range_chart");
+  return kExitOk;
+}
+
+int chart_levers_command(const ChartOptions& o) {
+  StopSignals signals;
+  const Scenario s = load_scenario(o.scenario_path, o.overrides);
+  const LeverChart chart = lever_chart(s, o.lever_points, source_of(o));
+  const OutputDirectory out(o.output_dir);
+  const fs::path d(o.output_dir);
+  std::vector<io::OutputFile> files{{(d / "lever_chart.csv").string(), io::lever_chart_csv(chart)}};
+  const io::ChartFigure figure = io::lever_chart_figure(chart, "lever arms — scenario " + s.name, "", o.output_dir);
+  add_figure(files, d, "lever_chart", figure);
+  add_page(files, o, "lever_chart", io::lever_chart_html(chart, figure, page_info(s, {})));
+  io::write_files_atomically(files);
+  fmt::print("cylinder 1 loses its lever arm at alpha = {:.4f} and {:.4f} rad; cylinder 2's toggle at beta - "
+             "alpha = {:.6f} rad\n",
+             chart.lever_loss_alpha[0], chart.lever_loss_alpha[1], chart.toggle_gamma);
+  fmt::print("wrote {0}/lever_chart.csv, {0}/lever_chart.svg, .pdf and .png\n", o.output_dir);
+  print_page(o, "lever_chart");
+  return kExitOk;
+}
+
+void add_chart_commands(CLI::App& app, ChartCommands& c) {
+  CLI::App* chart = app.add_subcommand(
+      "chart", "Design charts of the crane: load chart, working range and lever arms (docs/CHARTS.md).");
+  chart->require_subcommand(1);
+  auto common = [](CLI::App& a, ChartOptions& o) {
+    add_scenario_options(a, o.scenario_path, o.overrides, "Scenario file (TOML, format_version = 1)",
+                         "Override a key of the scenario, e.g. --set cylinder1.pressure_limit=25e6");
+    add_output_option(a, o.output_dir);
+    a.add_flag("--report", o.report, "Also write DIR/NAME.html: the figure and the main numbers on one page");
+  };
+  CLI::App* l = c.load_app = chart->add_subcommand(
+      "load",
+      "The largest cargo mass each pose of a grid over the working range holds with every\n"
+      "|working pressure| within its cylinder's pressure_limit, and the load chart from it:\n"
+      "capacity and lifting moment against outreach, one curve per telescope extension.\n"
+      "Writes DIR/load_grid.csv, load_chart.csv, load_chart.svg|pdf|png (and load_poses.csv with --pose).");
+  common(*l, c.load);
+  auto grid = [](CLI::App& a, ChartGrid& g) {
+    a.add_option("--alpha-points", g.alpha_points, "Grid points over alpha")->option_text("N [41]");
+    a.add_option("--gamma-points", g.gamma_points, "Grid points over beta - alpha")->option_text("N [41]");
+    a.add_option("--u3-points", g.u3_points, "Grid points over u3, one curve each")->option_text("N [5]");
+  };
+  auto factor = [](CLI::App& a, ChartOptions& o) {
+    a.add_option("--dynamic-factor", o.dynamic_factor,
+                 "Divide every capacity by K (>= 1), or by the largest dynamic coefficient k of the scenario's "
+                 "move carrying the start pose's rated mass (static capacity / k)")
+        ->option_text("K|move");
+  };
+  grid(*l, c.load.grid);
+  factor(*l, c.load);
+  l->add_option("--pose", c.load.poses, "Also evaluate this pose, repeatable [rad:rad:m]")
+      ->option_text("ALPHA:BETA:U3")
+      ->allow_extra_args(false);
+  CLI::App* g = c.range_app = chart->add_subcommand(
+      "range",
+      "The working-range diagram: where the boom tip and the cargo reach in the x-y plane\n"
+      "over the load chart's grid, the outline of each region, and contours of the capacity.\n"
+      "Writes DIR/load_grid.csv, range_outline.csv and range_chart.svg|pdf|png.");
+  common(*g, c.range);
+  grid(*g, c.range.grid);
+  factor(*g, c.range);
+  g->add_option("--sectors", c.range.sectors, "Sectors of direction from O for the outlines")->option_text("N [72]");
+  CLI::App* v = c.levers_app = chart->add_subcommand(
+      "levers",
+      "Each cylinder's lever arm dU_i/dq over its coordinate and the force and pressure that\n"
+      "hold the scenario's cargo m4, the other coordinates at the start pose, with the\n"
+      "lever-arm losses and the toggle marked. Writes DIR/lever_chart.csv and lever_chart.svg|pdf|png.");
+  common(*v, c.levers);
+  v->add_option("--points", c.levers.lever_points, "Rows per cylinder")->option_text("N [201]");
+}
+
+}  // namespace jibsim::cli

@@ -1,0 +1,105 @@
+// commands.hpp - the subcommands of the jibsim tool and what they share: the exit
+// codes, the options each one takes, and how a scenario is found.
+//
+// The tool is thin (STYLE, "apps/"): it parses the command line, calls the library
+// and prints. Bad input anywhere is a jibsim::InputError, turned into exit code 3
+// by main(); usage errors are CLI11's and give exit code 2.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+#include "jibsim/model/scenario.hpp"
+
+namespace jibsim::cli {
+
+/// Exit codes of the tool (issue 2, "Commands").
+enum ExitCode : int {
+  kExitOk = 0,          ///< success
+  kExitInternal = 1,    ///< a bug: an unexpected exception
+  kExitUsage = 2,       ///< the command line does not parse
+  kExitBadInput = 3,    ///< an InputError: bad scenario, override or output directory
+  kExitEndedEarly = 4,  ///< the run ended before t_end / calibration did not converge
+  kExitReportFailed = 5,  ///< `run --report`: the run's files are written, the report failed
+};
+
+/// Most worker threads a command takes (--threads) [-].
+inline constexpr std::uint64_t kMaxThreads = 1024;
+
+/// The directory every writing command (run, study, sweep, optimize, chart) writes to
+/// when -o is not given.
+inline constexpr const char* kDefaultOutputDir = "out";
+
+/// The scenario a command reads: one definition for the options of every command
+/// (the structs below and in apps/*_command.hpp derive from it).
+struct ScenarioInput {
+  std::string scenario_path;           ///< SCENARIO; empty: the embedded paper scenario
+  std::vector<std::string> overrides;  ///< --set KEY=VALUE, in the order given
+};
+
+/// A scenario read and a directory written.
+struct ScenarioCommand : ScenarioInput {
+  std::string output_dir = kDefaultOutputDir;  ///< -o DIR
+};
+
+/// `jibsim run [SCENARIO] [-o DIR] [--set k=v]...`
+struct RunOptions : ScenarioCommand {
+  bool report = false;  ///< --report: also DIR/figures/ and DIR/report.html
+  /// --compare-paper: print the paper's table for any scenario (without it, only for
+  /// the paper's case: the embedded scenario's crane, initial state and control)
+  bool compare_paper = false;
+};
+int run_command(const RunOptions& options);
+
+/// `jibsim calibrate [SCENARIO] [--set k=v]... [--target NAME=VALUE]... [--window A:B]`
+struct CalibrateOptions : ScenarioInput {
+  std::vector<std::string> targets;  ///< "NAME=VALUE"; empty: the paper's rates
+  std::string window = "0.2:0.4";    ///< "START:END" [s]
+  /// -o DIR: also write DIR/calibrated.toml and DIR/calibration.json when it
+  /// converges; empty: print only
+  std::string output_dir;
+};
+int calibrate_command(const CalibrateOptions& options);
+
+/// `jibsim new FILE [--force]`
+struct NewOptions {
+  std::string path;    ///< the scenario file to write
+  bool force = false;  ///< --force: replace an existing FILE
+};
+int new_command(const NewOptions& options);
+
+/// The name messages give the scenario at `path`: the path, or "<embedded paper2020>".
+std::string scenario_source(const std::string& path);
+
+/// The scenario file at `path` with the overrides, or the embedded paper scenario
+/// when `path` is empty. Throws InputError.
+Scenario load_scenario(const std::string& path, const std::vector<std::string>& overrides);
+
+/// Parses a whole string as a finite number; false when it is not one.
+bool parse_number(const std::string& text, double& value);
+
+/// CLI11 check for a whole number from `lo` to `hi` written as digits only (no sign, so
+/// "-1" is not wrapped into an unsigned 2^64 - 1); the bound is in the message.
+CLI::Validator whole_number_in(std::uint64_t lo, std::uint64_t hi);
+
+/// A number for people: 4 significant digits, "-" when it is not finite.
+std::string short_number(double x);
+
+/// The SCENARIO positional and the repeatable `--set KEY=VALUE` every command that
+/// loads a scenario takes (load_scenario), with their help lines.
+void add_scenario_options(CLI::App& app, std::string& scenario_path, std::vector<std::string>& overrides,
+                          const std::string& scenario_help, const std::string& set_help);
+
+/// `-o,--output DIR`, the same for every writing command: created if missing, default
+/// kDefaultOutputDir (`what` says what goes there, e.g. "Output directory").
+void add_output_option(CLI::App& app, std::string& output_dir, const std::string& what = "Output directory");
+
+/// `--threads T`, the same for every command that runs simulations in parallel: worker
+/// threads, 0 (the default) one per hardware thread, at most kMaxThreads; `each` says what
+/// one thread does, e.g. "one simulation at a time".
+void add_threads_option(CLI::App& app, int& threads, const std::string& each);
+
+}  // namespace jibsim::cli

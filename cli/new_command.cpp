@@ -1,0 +1,38 @@
+// new_command.cpp - `jibsim new FILE`: write a commented scenario template for a crane
+// of one's own (io::scenario_template), the paper's values as the example, named after
+// the file. An existing FILE is kept unless --force is given (exit 3 naming it); the file
+// is written atomically (io::write_file_atomically), so it is either complete or absent.
+#include <filesystem>
+#include <system_error>
+
+#include <fmt/format.h>
+
+#include "commands.hpp"
+#include "jibsim/util/error.hpp"
+#include "jibsim/io/scenario_toml.hpp"
+#include "jibsim/io/writers.hpp"
+
+namespace jibsim::cli {
+
+int new_command(const NewOptions& o) {
+  namespace fs = std::filesystem;
+
+  // an existing file (or a dangling link, or a directory) is not replaced without --force
+  std::error_code ec;
+  const fs::file_status status = fs::symlink_status(o.path, ec);
+  if (fs::exists(status)) {
+    if (fs::is_directory(fs::status(o.path, ec))) throw InputError(o.path, "", "", "is a directory");
+    if (!o.force) throw InputError(o.path, "", "", "already exists; give --force to replace it");
+  }
+
+  // the paper's case under the file's name
+  Scenario example = load_scenario("", {});
+  example.name = fs::path(o.path).stem().string();
+  io::write_file_atomically(o.path, io::scenario_template(example));
+  fmt::print("wrote {}: the paper's crane, every key with its meaning, unit and plausible range.\n"
+             "Edit it for your crane, then: jibsim run {}\n",
+             o.path, o.path);
+  return kExitOk;
+}
+
+}  // namespace jibsim::cli

@@ -1,0 +1,250 @@
+// run_command.cpp - `jibsim run`: load a scenario, simulate it, write
+// trajectory.csv and summary.json as one atomic set, print the run's measures (and
+// the paper's table for the paper's case or with --compare-paper).
+//
+// SIGINT and SIGTERM during the run set the simulator's stop flag; the run then
+// ends as "interrupted", nothing is written, and the exit code is 128 + signal.
+#include <unistd.h>
+
+#include <algorithm>
+#include <cmath>
+#include <csignal>
+#include <cstdlib>
+#include <filesystem>
+#include <string>
+#include <system_error>
+#include <thread>
+#include <utility>
+#include <vector>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include "commands.hpp"
+#include "console.hpp"
+#include "jibsim/util/error.hpp"
+#include "jibsim/report/external_program.hpp"
+#include "jibsim/io/writers.hpp"
+#include "jibsim/io/scenario_toml.hpp"
+#include "jibsim/io/writers.hpp"
+#include "jibsim/measures/measures.hpp"
+#include "jibsim/measures/metrics.hpp"
+#include "jibsim/sim/simulator.hpp"
+#include "output_directory.hpp"
+#include "report_command.hpp"
+#include "stop_signals.hpp"
+
+namespace jibsim::cli {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+// rows of cells as aligned text: the first row is the header; the columns in
+// `numeric` are right-aligned, the others left-aligned
+void print_aligned(const std::vector<std::vector<std::string>>& cells, const std::vector<bool>& numeric) {
+  std::vector<std::size_t> width(cells.front().size(), 0);
+  for (const auto& row : cells)
+    for (std::size_t c = 0; c < row.size(); ++c) width[c] = std::max(width[c], row[c].size());
+  for (const auto& row : cells) {
+    std::string line;
+    for (std::size_t c = 0; c < row.size(); ++c) {
+      if (c) line += "  ";
+      line += numeric[c] ? fmt::format("{:>{}}", row[c], width[c]) : fmt::format("{:<{}}", row[c], width[c]);
+    }
+    while (!line.empty() && line.back() == ' ') line.pop_back();
+    fmt::print("{}\n", line);
+  }
+}
+
+// the paper's table: its reported values beside the computed ones
+void print_paper_table(const std::vector<PaperRow>& rows) {
+  std::vector<std::vector<std::string>> cells{
+      {"quantity", "unit", "reported", "computed", "at t [s]", "role"}};
+  for (const PaperRow& r : rows)
+    cells.push_back({r.quantity, r.unit, short_number(r.reported), short_number(r.computed),
+                     short_number(r.at_time), r.role});
+  print_aligned(cells, {false, false, true, true, true, false});
+}
+
+// the same physical case as the paper's: crane, initial state and control equal to
+// the embedded scenario's (the name and the solver settings may differ)
+bool is_paper_case(const Scenario& s) {
+  Scenario paper = load_scenario("", {});
+  paper.name = s.name;
+  paper.solver = s.solver;
+  return io::to_toml(paper) == io::to_toml(s);
+}
+
+// a measure's value, or "-" when it is absent
+std::string value_text(const Measures& m, const std::string& name, double scale = 1.0) {
+  return m.absent_reason(name).empty() ? short_number(m.value(name) * scale) : "-";
+}
+
+// the run's measures for any scenario, by their names in summary.json (SI, with
+// degrees, MPa and kN for people); an absent one with its reason
+void print_run_table(const Measures& m) {
+  constexpr double kDeg = 180.0 / M_PI;
+  const std::vector<MeasureInfo>& table = measure_table();
+  auto unit = [&](const std::string& name) { return table[measure_index(name)].unit; };
+
+  // the sway and the cycle, one row each
+  std::vector<std::vector<std::string>> cells{{"measure", "unit", "value", "at t [s]", "for people"}};
+  std::vector<std::pair<std::string, std::string>> absent;  // reason, names
+  auto row = [&](const std::string& name, const std::string& t_name, double people_scale,
+                 const std::string& people_unit) {
+    const std::string& why = m.absent_reason(name);
+    if (!why.empty()) {
+      auto same = std::find_if(absent.begin(), absent.end(), [&](const auto& a) { return a.first == why; });
+      if (same == absent.end()) absent.push_back({why, name});
+      else same->second += ", " + name;
+    }
+    cells.push_back({name, unit(name), value_text(m, name), t_name.empty() ? "" : value_text(m, t_name),
+                     people_unit.empty() || !why.empty()
+                         ? ""
+                         : fmt::format("{} {}", short_number(m.value(name) * people_scale), people_unit)});
+  };
+  row("largest_sway", "t_largest_sway", kDeg, "deg");
+  row("cycle_time", "", 1.0, "");
+  row("residual_sway_amplitude", "", kDeg, "deg");
+  row("residual_sway_peak", "", kDeg, "deg");
+  print_aligned(cells, {false, false, true, true, true});
+  for (const auto& [why, names] : absent) fmt::print("absent: {} ({})\n", names, why);
+
+  // per cylinder: peaks with their times, holding forces, dynamic coefficients
+  fmt::print("\n");
+  std::vector<std::vector<std::string>> cyl{{"per cylinder", "unit", "1", "2", "3", "for people"}};
+  auto per_cylinder = [&](const std::string& stem, double people_scale, const std::string& people_unit) {
+    std::vector<std::string> r{stem + "1..3", unit(stem + "1")};
+    std::string people;
+    for (const char* i : {"1", "2", "3"}) {
+      r.push_back(value_text(m, stem + i));
+      if (!people_unit.empty()) people += (people.empty() ? "" : " / ") + value_text(m, stem + i, people_scale);
+    }
+    r.push_back(people_unit.empty() ? "" : people + " " + people_unit);
+    cyl.push_back(r);
+  };
+  per_cylinder("peak_pressure", 1e-6, "MPa");
+  per_cylinder("t_peak_pressure", 1.0, "");
+  per_cylinder("peak_force", 1e-3, "kN");
+  per_cylinder("t_peak_force", 1.0, "");
+  per_cylinder("holding_force_before", 1e-3, "kN");
+  per_cylinder("dynamic_coefficient", 1.0, "");
+  print_aligned(cyl, {false, false, true, true, true, false});
+}
+
+// a report of an earlier run in DIR (report.html, figures/*.svg|png) would look like
+// the report of the files just written: it goes, and figures/ with it when emptied
+void remove_stale_report(const fs::path& dir) {
+  std::error_code ec;
+  fs::remove(dir / "report.html", ec);
+  const fs::path figures = dir / "figures";
+  if (!fs::is_directory(figures, ec)) return;
+  for (const auto& entry : fs::directory_iterator(figures, ec)) {
+    const std::string ext = entry.path().extension().string();
+    if (ext == ".svg" || ext == ".png") fs::remove(entry.path(), ec);
+  }
+  fs::remove(figures, ec);  // only when empty
+}
+
+// true when another core is likely free for the samples (the 1-minute load average
+// below the hardware threads): then building them on worker threads was measured faster,
+// on busy cores slower (docs/PERFORMANCE.md, "The samples on worker threads")
+bool likely_free_core() {
+  double load = 0.0;
+  const unsigned hw = std::thread::hardware_concurrency();
+  return hw > 1 && getloadavg(&load, 1) == 1 && load < double(hw);
+}
+
+}  // namespace
+
+int run_command(const RunOptions& options) {
+  // stop requests count from here on: SIGINT / SIGTERM end the run, nothing is written
+  StopSignals signals;
+
+  // the scenario and the output directory, both checked before the run
+  const Scenario scenario = load_scenario(options.scenario_path, options.overrides);
+  if (options.report) io::require_program(io::gnuplot_program());  // before the run, not after
+  const OutputDirectory out(options.output_dir);  // locked until the command ends
+  const std::string csv_path = (fs::path(options.output_dir) / "trajectory.csv").string();
+  const std::string json_path = (fs::path(options.output_dir) / "summary.json").string();
+
+  // the run, interruptible by SIGINT / SIGTERM
+  SimulationOptions sim_options;
+  sim_options.stop_flag = StopSignals::flag();
+  sim_options.sample_threads = likely_free_core() ? 0 : 1;
+  const SimulationResult result = simulate(scenario, sim_options);
+
+  // interrupted: nothing is written
+  if (StopSignals::requested() || result.status.reason == StopReason::interrupted) {
+    const int sig = StopSignals::exit_code() - 128;
+    print_stderr("jibsim: interrupted at t = {} s; no output written\n",
+               short_number(result.status.t));
+    return 128 + sig;
+  }
+
+  // both files as one set: either both new ones appear or neither
+  const nlohmann::json summary = io::summary_json(scenario, result);
+  io::write_files_atomically({
+      {csv_path, io::trajectory_csv_writer(result.samples)},
+      {json_path, summary.dump(2) + "\n"},
+  });
+  remove_stale_report(options.output_dir);
+
+  // what happened
+  const RunStatus& st = result.status;
+  if (st.ok())
+    fmt::print("jibsim: {}: completed at t = {} s ({} samples)\n", scenario.name,
+               short_number(st.t), result.samples.size());
+  else
+    fmt::print("jibsim: {}: run ended early at t = {} s ({}{}): {}\n", scenario.name,
+               short_number(st.t), to_string(st.reason),
+               st.cvode_flag.empty() ? "" : ", " + st.cvode_flag, st.message);
+  fmt::print("wrote {} and {}\n\n", csv_path, json_path);
+
+  // the run's measures; the paper's table for the paper's case or on request; the
+  // solver's effort
+  const Measures measures = measure_run(scenario, result);
+  print_run_table(measures);
+  if (options.compare_paper || is_paper_case(scenario)) {
+    fmt::print("\nthe paper's table (docs/MODEL.md §11):\n");
+    print_paper_table(paper_table(measures));
+  }
+  const SolverStats& s = result.stats;
+  fmt::print(
+      "\nsolver: {} steps, {} rhs evals, {} jac evals, {} error-test failures, "
+      "{} convergence failures, {} restarts, wall time {:.3f} s\n",
+      s.steps, s.rhs_evals, s.jac_evals, s.error_test_failures, s.convergence_failures,
+      s.restarts, s.wall_time_s);
+
+  // the energy account in one line (summary.json "energy" has it per cylinder)
+  const EnergyFlows energy = total(result.energy);
+  const double input = energy.input(), heat = energy.dissipated();
+  if (std::isfinite(input) && std::isfinite(heat) && std::isfinite(energy.work))
+    fmt::print("energy: {:.4g} kJ from the supply, {:.4g} kJ ({:.0f} %) turned into heat, {:.4g} kJ of work on the crane\n",
+               input * 1e-3, heat * 1e-3, input > 0.0 ? 100.0 * heat / input : NAN, energy.work * 1e-3);
+
+  // what the model does not cover, if the run got there
+  for (const auto& w : summary["warnings"]) print_stderr("jibsim: warning: {}\n", w.get<std::string>());
+
+  // --report: the figures and report.html from the files just written; a failure
+  // here keeps them (exit 5), an interruption is the caller's
+  if (options.report) {
+    try {
+      write_run_report(options.output_dir);
+    } catch (const InputError& e) {
+      if (StopSignals::requested()) throw;
+      print_stderr("jibsim: error: {}\njibsim: the run's files are written, the report is not\n", e.what());
+      return kExitReportFailed;
+    }
+  }
+
+  if (!st.ok()) {
+    print_stderr("jibsim: run ended early at t = {} s: {}\n", short_number(st.t),
+               st.message);
+    return kExitEndedEarly;
+  }
+  return kExitOk;
+}
+
+}  // namespace jibsim::cli

@@ -1,0 +1,84 @@
+// control_settings.hpp - the [control] table of a scenario: which built-in closed-loop
+// law drives the valves, at what period, with which target or path, gains and weights.
+//
+// Plain data with the defaults of docs/CONTROL.md; `validate_control` checks it (called
+// by validate(), scenario.hpp). The laws themselves are in control_laws.hpp, the loop
+// that calls a controller at its period in control.hpp.
+#pragma once
+
+#include <array>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+namespace jibsim {
+
+struct Scenario;
+
+/// The built-in closed-loop laws (docs/CONTROL.md §2-3).
+enum class ControlLaw {
+  none,   ///< open loop: the valves follow their spool schedules
+  joint,  ///< each link to a target by PI control of its valve
+  tip,    ///< the boom tip along a path, through the tip Jacobian
+};
+const char* to_string(ControlLaw law);
+
+/// One point of a tip path: at time t the boom tip should be at (x, y).
+struct PathPoint {
+  double t = 0.0;  ///< [s]
+  double x = 0.0;  ///< tip_x [m]
+  double y = 0.0;  ///< tip_y [m]
+};
+
+struct ControlSettings {
+  ControlLaw law = ControlLaw::none;
+  double period = 0.01;  ///< T, control period: the law is called at t = k T [s]
+  /// Each command's ramp from the present opening [s], 0 = a step; at most `period`.
+  double ramp = 0.0;
+
+  // law = joint (docs/CONTROL.md §2)
+  std::array<double, 3> target{-0.3, -1.2, 1.0};  ///< alpha, beta, u3 to reach [rad, rad, m]
+  std::array<double, 3> kp{2.0, 2.0, 2.0};  ///< proportional gains on alpha, gamma, u3 [1/s]
+  std::array<double, 3> ki{0.5, 0.5, 0.5};  ///< integral gains [1/s^2]
+  /// true: conditional integration (the integral stops while its valve saturates and
+  /// the error would drive it further); false: plain PI, for comparison.
+  bool anti_windup = true;
+
+  // law = tip (docs/CONTROL.md §3)
+  std::vector<PathPoint> path;  ///< the tip's path; linear between points, held after the last
+  double tip_kp = 2.0;          ///< K, feedback on the tip error [1/s]
+  /// w_alpha, w_beta, w_u3 of the weighted least-squares inverse: the cost of each joint
+  /// rate [s^2/rad^2, s^2/rad^2, s^2/m^2], relative to one another.
+  std::array<double, 3> weights{1.0, 1.0, 1.0};
+  double damping = 0.05;  ///< lambda of the damped inverse [m/rad]
+
+  // either law (docs/CONTROL.md §4)
+  bool sway_damping = false;
+  double sway_gain = 4.0;       ///< k_nu: tip speed l3 k_nu sin(nu) along x [1/s]
+  double sway_rate_gain = 0.0;  ///< k_nu_dot: tip speed l3 k_nu_dot nu_dot along x [-]
+
+  /// The band of the settling_time measure (docs/MEASURES.md): the tip's distance from
+  /// the path's last point [m] (tip), or each coordinate's distance from its target
+  /// [rad, rad, m] (joint). > 0.
+  double settle_tolerance = 0.005;
+
+  bool enabled() const { return law != ControlLaw::none; }
+};
+
+/// Checks s.control against the crane and the solver settings: period in (0, t_end],
+/// ramp in [0, period], gains >= 0 and finite, weights > 0, a joint target the linkage
+/// reaches on the start pose's side of the toggle, a path with strictly increasing
+/// times >= 0 and finite points. Throws InputError naming `source`, the key
+/// ("control.kp[1]", ...) and the value. Nothing is checked when law is none.
+void validate_control(const Scenario& s, const std::string& source);
+
+/// The path's position and velocity at time t (linear between points, held before the
+/// first and after the last: velocity 0 there).
+struct PathState {
+  Eigen::Vector2d position;  ///< [m]
+  Eigen::Vector2d velocity;  ///< [m/s]
+};
+PathState path_at(const std::vector<PathPoint>& path, double t);
+
+}  // namespace jibsim

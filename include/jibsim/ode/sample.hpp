@@ -1,0 +1,67 @@
+// sample.hpp - the state vector of a run and every output of one state (a row of
+// trajectory.csv).
+//
+// The state is y = (q, q_dot, W): q = (alpha, beta, u3, nu), W the work done on the
+// crane by the three cylinders [J]; the compressible model appends the six chamber
+// pressures and the three spool openings (docs/MODEL.md).
+#pragma once
+
+#include <array>
+
+#include "jibsim/model/hydraulics.hpp"
+#include "jibsim/model/scenario.hpp"
+
+namespace jibsim {
+
+/// One row of the trajectory: states and derived outputs at time t (SI units).
+struct Sample {
+  double t;                           ///< [s]
+  double alpha, beta, u3, nu;         ///< [rad, rad, m, rad]
+  double alpha_dot, beta_dot, u3_dot, nu_dot;  ///< [rad/s, rad/s, m/s, rad/s]
+  double alpha_ddot, beta_ddot, u3_ddot, nu_ddot;  ///< [rad/s^2, ..., m/s^2, ...]
+  std::array<double, 3> u;            ///< cylinder lengths U1, U2, U3 [m]
+  std::array<double, 3> u_dot;        ///< rod speeds [m/s]
+  std::array<double, 3> f;            ///< force pushing each cylinder's ends apart [N]
+  std::array<double, 3> p;            ///< working-chamber pressure of (23), d f / A [Pa]
+  std::array<double, 3> opening;      ///< spool openings [-]
+  std::array<double, 3> flow;         ///< valve flows Q_i (0 when closed) [m^3/s]
+  double cargo_x, cargo_y;            ///< cargo position, origin at the pivot O [m]
+  double tip_x, tip_y;                ///< boom-tip position [m]
+  /// the commanded tip position: the point of control.path at t (control.law = tip,
+  /// docs/CONTROL.md), else NaN [m]
+  double tip_x_command, tip_y_command;
+  double reaction_O_x, reaction_O_y;  ///< force of the column on the first section at O [N]
+  double reaction_E_x, reaction_E_y;  ///< force of the first on the second section at E [N]
+  double rope_tension;                ///< [N]
+  double energy;                      ///< kinetic + potential energy (5)+(6) [J]
+  double work;                        ///< work done by the cylinders since t = 0 [J]
+  // chambers (docs/HYDRAULICS.md): states of the compressible model; for the paper's
+  // model the working chamber shows p and the rod's displacement flow A w, the other
+  // chamber 0 (tank), relief 0
+  std::array<double, 3> pa, pb;       ///< cap- and rod-side pressures [Pa]
+  std::array<double, 3> qa, qb;       ///< flows into chambers A and B [m^3/s]
+  std::array<double, 3> q_relief;     ///< relief-valve flows to tank [m^3/s]
+  // energy since t = 0, summed over the cylinders (EnergyFlows, docs/HYDRAULICS.md §6)
+  double energy_supplied;             ///< supply - tank: hydraulic energy put in [J]
+  double energy_dissipated;           ///< EnergyFlows::dissipated(): turned into heat [J]
+};
+
+/// Evaluates every derived output of a Sample for one state (used by the
+/// simulator and by tests). `work` is copied from the state; the energies since
+/// t = 0, which a state alone does not give, are NaN. y has state_size(scenario) entries.
+Sample evaluate_sample(const Scenario& scenario, double t, const double* y);
+
+/// Number of entries in the state vector y of the paper's model.
+inline constexpr int kStateSize = 9;
+/// Hydraulic states the compressible model adds: pA, pB of each cylinder [Pa], then
+/// the three spool openings [-] (which follow the schedule with a first-order lag).
+inline constexpr int kHydraulicStates = 9;
+/// Number of entries in the state vector y of the compressible model.
+inline constexpr int kCompressibleStateSize = kStateSize + kHydraulicStates;
+
+/// kStateSize or kCompressibleStateSize, by the scenario's [hydraulics] model.
+inline int state_size(const Scenario& s) {
+  return s.crane.hydraulics.compressible() ? kCompressibleStateSize : kStateSize;
+}
+
+}  // namespace jibsim

@@ -1,0 +1,56 @@
+// report_data.hpp - the outputs of a finished run read back from its directory:
+// the columns of trajectory.csv that the report uses and summary.json.
+// Columns that older trajectories lack (the chambers, the energies) are read
+// when present and left out when not.
+//
+// Reading is strict: a missing directory or file, a CSV whose header lacks a
+// needed column, a row with the wrong number of cells, a cell that is not a
+// number, time that does not increase, or a summary.json that is not JSON or
+// lacks the scenario's geometry is an InputError naming the file, the line or
+// key and the value.
+#pragma once
+
+#include <istream>
+#include <map>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "jibsim/model/crane.hpp"
+
+namespace jibsim::io {
+
+/// The trajectory columns a report needs, in SI units.
+const std::vector<std::string>& report_columns();
+
+/// The trajectory columns a report uses when the CSV has them, in SI units: the
+/// chamber pressures and valve flows (docs/HYDRAULICS.md §5) and the energies.
+const std::vector<std::string>& optional_report_columns();
+
+/// One run's outputs as the report sees them.
+struct RunOutputs {
+  std::string dir;                  ///< the output directory
+  std::string scenario_name;        ///< summary.json scenario.name
+  std::string hydraulics_model;     ///< scenario.hydraulics.model; "paper" when absent
+  Crane crane;                      ///< lengths and linkage from summary.json, the rest default
+  nlohmann::json summary;           ///< the whole of summary.json
+  /// Column name -> values, one per CSV row; a non-finite (empty) cell is NaN.
+  std::map<std::string, std::vector<double>> columns;
+  std::size_t rows = 0;             ///< number of samples
+
+  /// The column `name`; asserts that it was read.
+  const std::vector<double>& column(const std::string& name) const;
+  /// Whether the CSV had the column `name` (always for report_columns()).
+  bool has_column(const std::string& name) const { return columns.count(name) != 0; }
+};
+
+/// Reads DIR/trajectory.csv and DIR/summary.json. Throws InputError.
+RunOutputs read_run_outputs(const std::string& dir);
+
+/// Reads the CSV from `in` line by line (`source` names it in messages) into
+/// out.columns and out.rows. Throws InputError.
+void parse_trajectory_csv(std::istream& in, const std::string& source, RunOutputs& out);
+void parse_trajectory_csv(const std::string& text, const std::string& source, RunOutputs& out);
+
+}  // namespace jibsim::io

@@ -1,0 +1,291 @@
+// hydraulics.cpp - the drive characteristic (23), continuously extended and
+// smoothed near s = 0 (docs/MODEL.md §6; §10, deviations 10-11); and the
+// compressible two-chamber cylinder with its 4/3 valve, relief valves, friction
+// and end stops (docs/HYDRAULICS.md).
+#include "jibsim/model/hydraulics.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace jibsim {
+
+DriveValue drive_characteristic(double s, double eps) {
+  // outside the band: sgn(s) sqrt(|s|)
+  const double a = std::abs(s);
+  if (a >= eps) {
+    const double r = std::sqrt(a);
+    return {s > 0.0 ? r : -r, 0.5 / r};
+  }
+  // inside: the odd cubic phi = (s / sqrt(eps)) (5/4 - s^2 / (4 eps^2)), which meets
+  // sqrt in value and slope at |s| = eps
+  const double re = std::sqrt(eps);
+  const double x2 = (s * s) / (eps * eps);
+  return {(s / re) * (1.25 - 0.25 * x2), (1.25 - 0.75 * x2) / re};
+}
+
+CylinderForce open_cylinder_force(const Cylinder& cyl, const Hydraulics& hyd, double opening,
+                                  int sense, double u_dot) {
+  // a spool open the other way drives the rod the other way, with the other chamber's area
+  const double d = cyl.drive_sign(sense);
+  const double area = cyl.working_area(sense);
+  // (24) replaced by Q = Qmax |opening|, floored so that s stays finite as a spool opens
+  const double q = std::max(cyl.qmax * std::abs(opening), cyl.qmax * hyd.flow_floor_fraction);
+  // rod speed in the commanded direction, and the flow ratio s of (23)
+  const double w = d * u_dot;
+  const double s = 1.0 - area * w / q;
+  const double band = hyd.smoothing_pressure / hyd.pn;
+  const DriveValue v = drive_characteristic(s, band * band);
+  const double f0 = hyd.pn * area;
+  // F along the commanded direction; ds/du_dot = -A d / Q
+  return {d * f0 * v.phi, d * f0 * v.dphi_ds * (-area * d / q), q};
+}
+
+double working_pressure(const Cylinder& cyl, double force, int sense) {
+  return cyl.drive_sign(sense) * force / cyl.working_area(sense);
+}
+
+WorkingChamber working_chamber(const Cylinder& cyl, double force, int sense, double u_dot) {
+  const double d = cyl.drive_sign(sense);
+  return {working_pressure(cyl, force, sense), cyl.working_area(sense) * d * u_dot, d};
+}
+
+ChamberGeometry chamber_geometry(const Cylinder& cyl, double u_start) {
+  ChamberGeometry g{};
+  // `area` is the working chamber of the commanded direction: the cap side of an
+  // extending cylinder, the rod side of a retracting one; the other chamber has the
+  // reverse area, or the area ratio's share
+  const double other = cyl.reverse_area > 0.0 ? cyl.reverse_area : 0.0;
+  if (cyl.direction == Direction::extend) {
+    g.area_a = cyl.area;
+    g.area_b = other > 0.0 ? other : cyl.rod_area_ratio * cyl.area;
+  } else {
+    g.area_b = cyl.area;
+    g.area_a = other > 0.0 ? other : cyl.area / cyl.rod_area_ratio;
+  }
+  // the stroke: given, or derived so that the start lies a third of the way out
+  if (cyl.stroke > 0.0) {
+    g.u_retracted = cyl.retracted_length;
+    g.stroke = cyl.stroke;
+  } else {
+    g.u_retracted = 0.5 * u_start;
+    g.stroke = 1.5 * u_start;
+  }
+  return g;
+}
+
+double orifice_characteristic(double dp, double dp_nominal, double band, double* slope) {
+  const double eps = band / dp_nominal;
+  const DriveValue v = drive_characteristic(dp / dp_nominal, eps);
+  if (slope) *slope = v.dphi_ds / dp_nominal;
+  return v.phi;
+}
+
+double smooth_ramp(double d, double w, double* slope, double* curvature) {
+  double v, dv, d2v;
+  if (d <= 0.0) {
+    v = 0.0, dv = 0.0, d2v = 0.0;
+  } else if (d < w) {
+    v = 0.5 * d * d / w, dv = d / w, d2v = 1.0 / w;
+  } else {
+    v = d - 0.5 * w, dv = 1.0, d2v = 0.0;
+  }
+  if (slope) *slope = dv;
+  if (curvature) *curvature = d2v;
+  return v;
+}
+
+void EnergyFlows::to_array(double* out) const {
+  const double v[kTerms] = {supply,   tank,         throttling,  relief, leakage,
+                            compression, friction, stop_damping, stop_spring, work};
+  std::copy(v, v + kTerms, out);
+}
+
+EnergyFlows EnergyFlows::from_array(const double* in) {
+  return {in[0], in[1], in[2], in[3], in[4], in[5], in[6], in[7], in[8], in[9]};
+}
+
+EnergyFlows& EnergyFlows::operator+=(const EnergyFlows& o) {
+  double a[kTerms], b[kTerms];
+  to_array(a);
+  o.to_array(b);
+  for (int k = 0; k < kTerms; ++k) a[k] += b[k];
+  return *this = from_array(a);
+}
+
+EnergyFlows total(const std::array<EnergyFlows, 3>& cylinders) {
+  EnergyFlows sum{};
+  for (const EnergyFlows& f : cylinders) sum += f;
+  return sum;
+}
+
+double mixture_bulk_modulus(const Hydraulics& hyd, double p, double* slope) {
+  const double kl = hyd.effective_bulk_modulus(), x0 = hyd.air_fraction;
+  if (slope) *slope = 0.0;
+  if (x0 == 0.0) return kl;
+  constexpr double kFloor = 1.0;  // [Pa] absolute
+  const double p0 = kAtmosphericPressure;
+  const bool floored = p + p0 < kFloor;
+  const double P = floored ? kFloor : p + p0;
+  const double den = (1.0 - x0) * P + x0 * p0;
+  const double phi = x0 * p0 / den;
+  const double inv = (1.0 - phi) / kl + phi / P;
+  const double k = 1.0 / inv;
+  if (slope && !floored) {
+    const double dphi = -x0 * p0 * (1.0 - x0) / (den * den);
+    const double dinv = -dphi / kl + dphi / P - phi / (P * P);
+    *slope = -k * k * dinv;
+  }
+  return k;
+}
+
+double friction_force(const Cylinder& cyl, const Hydraulics& hyd, double u_dot, double* slope) {
+  // the sliding force: Coulomb, plus the Stribeck peak decaying with the speed
+  double sliding = cyl.coulomb_friction, dsliding = 0.0;
+  if (cyl.static_friction > 0.0) {
+    const double r = u_dot / hyd.stribeck_velocity;
+    const double peak = (cyl.static_friction - cyl.coulomb_friction) * std::exp(-r * r);
+    sliding += peak;
+    dsliding = -2.0 * r / hyd.stribeck_velocity * peak;
+  }
+  // smoothed by tanh through zero speed; d tanh(v) / dv = 1 / cosh(v)^2
+  const double v = u_dot / hyd.friction_velocity;
+  const double th = std::tanh(v);
+  if (slope) {
+    const double ch = std::cosh(v);
+    *slope = cyl.viscous_friction + dsliding * th + sliding / (ch * ch * hyd.friction_velocity);
+  }
+  return cyl.viscous_friction * u_dot + sliding * th;
+}
+
+namespace {
+
+// chamber_state; with `d` also its partials (chamber_partials)
+ChamberState chamber_model(const Cylinder& cyl, const Hydraulics& hyd, const ChamberGeometry& geo,
+                           double opening, double u, double u_dot, double pa, double pb,
+                           ChamberPartials* d) {
+  ChamberState out{};
+  const double pn = hyd.pn, pt = hyd.tank_pressure;
+  // the nominal drop: qmax passes a fully open edge from supply to tank pressure
+  const double dpn = pn - pt;
+  const double band = hyd.laminar_pressure;
+  // a fully open edge's flow, and its slope per pressure drop
+  auto edge = [&](double dp, double& slope) {
+    const double q = cyl.qmax * orifice_characteristic(dp, dpn, band, &slope);
+    slope *= cyl.qmax;
+    return q;
+  };
+
+  // opening towards extension: positive connects P-A and B-T, negative P-B and A-T;
+  // the slopes of its two parts per opening, at 0 those of an opening along `direction`
+  const double sense = sign_of(cyl.direction);
+  const double e = sense * opening;
+  const double e_pos = e > 0.0 ? e : 0.0, e_neg = e < 0.0 ? -e : 0.0;
+  const bool towards_a = e > 0.0 || (e == 0.0 && sense > 0.0);
+  const double de_pos = towards_a ? sense : 0.0, de_neg = towards_a ? 0.0 : -sense;
+  // the four metering edges fully open: supply to A and B, A and B to tank, with their
+  // slopes per chamber pressure
+  double f_pa, f_pb, s_pa, s_pb;
+  if (hyd.valve_law == ValveLaw::paper) {
+    // (23) read as a flow law for the working chamber; the other chamber to tank
+    auto paper = [&](double p, double& slope) {
+      slope = -2.0 * cyl.qmax * std::abs(p) / (pn * pn);
+      return cyl.qmax * (1.0 - p * std::abs(p) / (pn * pn));
+    };
+    f_pa = paper(pa, s_pa);
+    f_pb = paper(pb, s_pb);
+  } else {
+    f_pa = edge(pn - pa, s_pa);
+    f_pb = edge(pn - pb, s_pb);
+    s_pa = -s_pa, s_pb = -s_pb;
+  }
+  double s_at, s_bt;
+  const double f_at = edge(pa - pt, s_at), f_bt = edge(pb - pt, s_bt);
+  const double q_pa = e_pos * f_pa, q_pb = e_neg * f_pb;
+  const double q_at = e_neg * f_at, q_bt = e_pos * f_bt;
+  out.qa = q_pa - q_at;
+  out.qb = q_pb - q_bt;
+
+  // relief valves to tank, exactly shut below their settings
+  const double g_relief = cyl.qmax / hyd.relief_override;
+  double r_a, r_b;
+  const double qra = g_relief * smooth_ramp(pa - cyl.relief_pressure_a, band, &r_a);
+  const double qrb = g_relief * smooth_ramp(pb - cyl.relief_pressure_b, band, &r_b);
+  out.q_relief = qra + qrb;
+  out.q_leak = cyl.leakage * (pa - pb);
+
+  // chamber volumes and the pressure build-up
+  const double x = u - geo.u_retracted;
+  const double va = cyl.dead_volume_a + geo.area_a * x;
+  const double vb = cyl.dead_volume_b + geo.area_b * (geo.stroke - x);
+  double dk_a, dk_b;  // dK/dp of each chamber [-]
+  const double k_a = mixture_bulk_modulus(hyd, pa, &dk_a), k_b = mixture_bulk_modulus(hyd, pb, &dk_b);
+  out.pa_dot = k_a / va * (out.qa - qra - out.q_leak - geo.area_a * u_dot);
+  out.pb_dot = k_b / vb * (out.qb - qrb + out.q_leak + geo.area_b * u_dot);
+
+  // end stops at x = 0 and x = stroke: a spring-damper that ramps in over the width
+  double s_lo, s_hi, c_lo, c_hi;
+  const double d_lo = smooth_ramp(-x, hyd.end_stop_width, &s_lo, &c_lo);
+  const double d_hi = smooth_ramp(x - geo.stroke, hyd.end_stop_width, &s_hi, &c_hi);
+  const double f_spring = hyd.end_stop_stiffness * (d_lo - d_hi);
+  const double f_damper = hyd.end_stop_damping * (s_lo + s_hi) * u_dot;
+  out.f_stop = f_spring - f_damper;
+
+  // force along U: chamber pressures, friction, end stops
+  double friction_slope;
+  const double friction = friction_force(cyl, hyd, u_dot, &friction_slope);
+  out.force = pa * geo.area_a - pb * geo.area_b - friction + out.f_stop;
+
+  EnergyFlows& w = out.power;
+  w.supply = pn * (q_pa + q_pb);
+  w.tank = pt * (q_at + q_bt + out.q_relief);
+  w.throttling = (pn - pa) * q_pa + (pn - pb) * q_pb + (pa - pt) * q_at + (pb - pt) * q_bt;
+  w.relief = (pa - pt) * qra + (pb - pt) * qrb;
+  w.leakage = (pa - pb) * out.q_leak;
+  w.compression = pa * va / k_a * out.pa_dot + pb * vb / k_b * out.pb_dot;
+  w.friction = friction * u_dot;
+  w.stop_damping = f_damper * u_dot;
+  w.stop_spring = -f_spring * u_dot;
+  w.work = out.force * u_dot;
+  if (!d) return out;
+
+  // the force: dx/dU = 1; the stops' spring and damper slopes change with x
+  const double ks = hyd.end_stop_stiffness, cs = hyd.end_stop_damping;
+  d->force = {0.0, -ks * (s_lo + s_hi) - cs * (c_hi - c_lo) * u_dot,
+              -friction_slope - cs * (s_lo + s_hi), geo.area_a, -geo.area_b};
+  // the pressure rates K(p) / V (net flow): the valve flows per opening and per
+  // pressure, the volumes dV_A/dU = A_A, dV_B/dU = -A_B, and K's own slope in p
+  const double ka = k_a / va, kb = k_b / vb;
+  const double dqa_do = de_pos * f_pa - de_neg * f_at, dqb_do = de_neg * f_pb - de_pos * f_bt;
+  const double dqa_dpa = e_pos * s_pa - e_neg * s_at, dqb_dpb = e_neg * s_pb - e_pos * s_bt;
+  const double c = cyl.leakage;
+  d->pa_dot = {ka * dqa_do, -out.pa_dot * geo.area_a / va, -ka * geo.area_a,
+               ka * (dqa_dpa - g_relief * r_a - c) + dk_a / k_a * out.pa_dot, ka * c};
+  d->pb_dot = {kb * dqb_do, out.pb_dot * geo.area_b / vb, kb * geo.area_b, kb * c,
+               kb * (dqb_dpb - g_relief * r_b - c) + dk_b / k_b * out.pb_dot};
+  return out;
+}
+
+}  // namespace
+
+ChamberState chamber_state(const Cylinder& cyl, const Hydraulics& hyd, const ChamberGeometry& geo,
+                           double opening, double u, double u_dot, double pa, double pb) {
+  return chamber_model(cyl, hyd, geo, opening, u, u_dot, pa, pb, nullptr);
+}
+
+ChamberPartials chamber_partials(const Cylinder& cyl, const Hydraulics& hyd,
+                                 const ChamberGeometry& geo, double opening, double u,
+                                 double u_dot, double pa, double pb) {
+  ChamberPartials d{};
+  chamber_model(cyl, hyd, geo, opening, u, u_dot, pa, pb, &d);
+  return d;
+}
+
+ChamberPressures holding_pressures(const Hydraulics& hyd, const ChamberGeometry& geo,
+                                   double holding_force) {
+  // the unloaded chamber at tank pressure; the other balances the force
+  const double pt = hyd.tank_pressure;
+  if (holding_force >= 0.0) return {(holding_force + pt * geo.area_b) / geo.area_a, pt};
+  return {pt, (pt * geo.area_a - holding_force) / geo.area_b};
+}
+
+}  // namespace jibsim

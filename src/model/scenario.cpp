@@ -1,0 +1,219 @@
+// scenario.cpp - the paper's default scenario and the checks a scenario must pass
+// before it is integrated.
+#include "jibsim/model/scenario.hpp"
+
+#include <array>
+#include <cmath>
+#include <limits>
+#include <utility>
+
+#include <fmt/format.h>
+
+#include "jibsim/model/control_settings.hpp"
+#include "jibsim/util/error.hpp"
+#include "jibsim/model/linkage.hpp"
+#include "jibsim/model/plausible_ranges.hpp"
+#include "jibsim/model/scenario_keys.hpp"
+#include "model/segments.hpp"
+
+namespace jibsim {
+
+Scenario paper_scenario() { return Scenario{}; }
+
+namespace {
+
+// smallest lever arm dU/d(angle) accepted at the start pose [m/rad]
+constexpr double kMinLeverArm = 1e-6;
+
+std::string num(double v) { return fmt::format("{}", v); }
+
+// the checks of one source: every number in its plausible range (plausible_ranges.hpp),
+// then the relations between keys
+struct Checker {
+  const std::string& source;
+
+  // `v` within the range of `key`
+  void range(const std::string& key, double v) const { check_plausible(source, key, v); }
+  // a relation between keys that does not hold
+  [[noreturn]] void refuse(const std::string& key, double v, const std::string& problem) const {
+    throw InputError(source, key, num(v), problem);
+  }
+};
+
+// the supply and the fluid (the compressible model's numbers are range-checked whichever
+// model is chosen, so that a file stays valid when only the model changes)
+void check_hydraulics(const Checker& ck, const Hydraulics& h) {
+  // the smoothing bands are small beside the pressures they smooth
+  if (h.smoothing_pressure >= 0.1 * h.pn)
+    ck.refuse("hydraulics.smoothing_pressure", h.smoothing_pressure,
+              fmt::format("must be below a tenth of hydraulics.pn = {} Pa", h.pn));
+  if (h.tank_pressure >= h.pn)
+    ck.refuse("hydraulics.tank_pressure", h.tank_pressure, fmt::format("must be below hydraulics.pn = {} Pa", h.pn));
+  if (h.laminar_pressure >= 0.1 * (h.pn - h.tank_pressure))
+    ck.refuse("hydraulics.laminar_pressure", h.laminar_pressure,
+              "must be below a tenth of hydraulics.pn - hydraulics.tank_pressure");
+}
+
+// a spool schedule: at least one point, times strictly increasing
+void check_spool(const Checker& ck, const std::string& key, const SpoolSchedule& sp) {
+  if (sp.points.empty()) throw InputError(ck.source, key, "[]", "needs at least one [t, opening] point");
+  for (std::size_t k = 0; k < sp.points.size(); ++k) {
+    const SpoolPoint& p = sp.points[k];
+    const std::string pk = fmt::format("{}[{}]", key, k);
+    if (k > 0 && !(p.t > sp.points[k - 1].t))
+      throw InputError(ck.source, pk, fmt::format("[{}, {}]", p.t, p.opening), "times must be strictly increasing");
+  }
+}
+
+// one cylinder and its valve: its friction law and schedule
+void check_cylinder(const Checker& ck, int i, const Cylinder& cy) {
+  const std::string t = fmt::format("cylinder{}.", i + 1);
+  if (cy.static_friction > 0.0 && cy.static_friction < cy.coulomb_friction)
+    ck.refuse(t + "static_friction", cy.static_friction,
+              fmt::format("must be 0 (no Stribeck peak) or at least {}coulomb_friction = {} N", t,
+                          cy.coulomb_friction));
+  check_spool(ck, t + "spool", cy.spool);
+}
+
+// the range a target coordinate can take with this crane [rad or m]
+struct Range {
+  double lo, hi;
+};
+Range reachable(const Crane& c, TargetCoordinate coordinate) {
+  const LinkageGeometry& g = c.linkage;
+  const double lever_lost = g.theta3 - g.theta2;  // angle A-O-B = 0
+  if (coordinate == TargetCoordinate::alpha) return {lever_lost, lever_lost + M_PI};
+  if (coordinate == TargetCoordinate::u1) return {std::abs(g.AO - g.OB), g.AO + g.OB};
+  if (coordinate == TargetCoordinate::u3) return {-0.5 * c.l2, std::numeric_limits<double>::infinity()};
+  if (coordinate == TargetCoordinate::beta)
+    return {-std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity()};
+  // u2: between the toggle length and the length where the linkage stops closing
+  return {0.0, g.CD + g.DF};
+}
+
+// a target-based close: reachable with this crane, and ahead of the start
+void check_target_close(const Checker& ck, const std::string& table, const Crane& c, const InitialState& x,
+                        const TargetClose& tc) {
+  if (!tc.enabled()) return;
+  const char* name = to_string(tc.coordinate);
+  const Range r = reachable(c, tc.coordinate);
+  if (!(tc.value > r.lo && tc.value < r.hi))
+    ck.refuse(table + ".close_at", tc.value,
+              fmt::format("{} cannot reach this value with this crane (it stays within ({}, {}))", name, r.lo, r.hi));
+  const TargetCoordinate k = tc.coordinate;
+  const double start = k == TargetCoordinate::alpha ? x.alpha
+                       : k == TargetCoordinate::beta ? x.beta
+                       : k == TargetCoordinate::u3   ? x.u3
+                       : k == TargetCoordinate::u1   ? cylinder1_kinematics(c.linkage, x.alpha).U1
+                                                     : cylinder2_kinematics(c.linkage, x.beta - x.alpha).U2;
+  if (tc.value == start)
+    ck.refuse(table + ".close_at", tc.value, fmt::format("equals the initial {}: the valve would close at once", name));
+}
+
+// the initial state: the telescope in its section, the rope below the tip
+void check_initial(const Checker& ck, const Crane& c, const InitialState& x) {
+  if (std::abs(x.nu) >= 0.5 * M_PI)
+    ck.refuse("initial.nu", x.nu, "the rope must hang below the tip (|nu| < pi/2)");
+  if (x.u3 <= -0.5 * c.l2)
+    ck.refuse("initial.u3", x.u3, "puts the telescope's centre behind the knuckle (needs u3 > -l2/2)");
+}
+
+// solver settings and the size of the output
+void check_solver(const Checker& ck, const SolverSettings& v) {
+  if (v.output_dt > v.t_end)
+    ck.refuse("solver.output_dt", v.output_dt, fmt::format("must not exceed solver.t_end = {} s", v.t_end));
+  const double rows = std::floor(v.t_end / v.output_dt) + 1.0;
+  if (rows > double(v.max_samples))
+    ck.refuse("solver.output_dt", v.output_dt,
+              fmt::format("gives {:.0f} trajectory rows over t_end = {} s, above solver.max_samples = {}", rows,
+                          v.t_end, v.max_samples));
+}
+
+// the start pose: both drives have a lever arm, the linkage closes, and cylinder 2 is on
+// the working side of its toggle
+void check_start_pose(const Checker& ck, const LinkageGeometry& g, const InitialState& x) {
+  const Cylinder1Kinematics k1 = cylinder1_kinematics(g, x.alpha);
+  if (!std::isfinite(k1.dU1_dalpha) || std::abs(k1.dU1_dalpha) < kMinLeverArm)
+    ck.refuse("initial.alpha", x.alpha, "cylinder 1 has no lever arm at this pose (dU1/dalpha = 0)");
+  const double gamma = x.beta - x.alpha;
+  const Cylinder2Kinematics k2 = cylinder2_kinematics(g, gamma);
+  if (!(k2.closing_margin > kLinkageMarginStop))
+    ck.refuse("initial.beta", x.beta,
+              fmt::format("the four-bar linkage E-D-F-G cannot close at beta - alpha = {} rad", gamma));
+  if (std::abs(k2.dU2_dgamma) < kMinLeverArm)
+    ck.refuse("initial.beta", x.beta,
+              fmt::format("cylinder 2 is at its toggle position at beta - alpha = {} rad", gamma));
+  // past the toggle U2 grows with beta - alpha: the linkage works the other way round and
+  // the commanded motion drives the jib back into the toggle
+  if (k2.dU2_dgamma > 0.0)
+    ck.refuse("initial.beta", x.beta,
+              fmt::format("the pose is past cylinder 2's toggle position: at beta - alpha = {} rad, "
+                          "dU2/d(beta - alpha) = {:.4g} m/rad > 0, so the linkage works the other "
+                          "way round (it works where U2 shortens as beta - alpha grows)",
+                          gamma, k2.dU2_dgamma));
+}
+
+// a valve closed at the start holds its rod: the held coordinate cannot move (in the
+// compressible model the trapped oil is a spring, so the rod may start moving)
+void check_held_rates(const Checker& ck, const Scenario& s) {
+  if (s.crane.hydraulics.compressible()) return;
+  const InitialState& x = s.initial;
+  const Segment first = segment_at(s, 0.0);
+  const double held_rate[3] = {x.alpha_dot, x.beta_dot - x.alpha_dot, x.u3_dot};
+  const char* rate_key[3] = {"initial.alpha_dot", "initial.beta_dot", "initial.u3_dot"};
+  for (int i = 0; i < 3; ++i)
+    if (!first.open[i] && held_rate[i] != 0.0)
+      ck.refuse(rate_key[i], i == 1 ? x.beta_dot : held_rate[i],
+                fmt::format("cylinder {}'s valve is closed at t = 0, so its rod is held and this rate must be {}",
+                            i + 1, i == 1 ? "equal to initial.alpha_dot" : "0"));
+}
+
+// the start lies inside every stroke, under either model: one set of keys for the
+// compressible model's end stops and the charts' working range (docs/CHARTS.md)
+void check_strokes(const Checker& ck, const Scenario& s) {
+  const LinkageGeometry& g = s.crane.linkage;
+  const InitialState& x = s.initial;
+  const double u0[3] = {cylinder1_kinematics(g, x.alpha).U1, cylinder2_kinematics(g, x.beta - x.alpha).U2, x.u3};
+  for (int i = 0; i < 3; ++i) {
+    const Cylinder& cy = s.crane.cylinders[i];
+    if (cy.stroke == 0.0 && !(u0[i] > 0.0))
+      ck.refuse(fmt::format("cylinder{}.stroke", i + 1), cy.stroke,
+                fmt::format("cannot be derived from the start length U{} = {} m: give stroke and retracted_length",
+                            i + 1, u0[i]));
+    // below the retracted end retracted_length is wrong, beyond the extended end the stroke
+    const bool below = !(u0[i] > cy.retracted_length);
+    if (cy.stroke > 0.0 && (below || !(u0[i] < cy.retracted_length + cy.stroke)))
+      ck.refuse(fmt::format("cylinder{}.{}", i + 1, below ? "retracted_length" : "stroke"),
+                below ? cy.retracted_length : cy.stroke,
+                fmt::format("the start length U{} = {} m lies outside [retracted_length, retracted_length + "
+                            "stroke] = [{}, {}] m",
+                            i + 1, u0[i], cy.retracted_length, cy.retracted_length + cy.stroke));
+  }
+}
+
+}  // namespace
+
+void validate(const Scenario& s, const std::string& source) {
+  const Checker ck{source};
+  const Crane& c = s.crane;
+
+  // every number in its plausible range (docs/RANGES.md), in the order of the format
+  for_each_number(s, [&](const std::string& key, double v) { ck.range(key, v); });
+
+  // each table's relations, in the order of the format
+  check_hydraulics(ck, c.hydraulics);
+  for (int i = 0; i < 3; ++i) check_cylinder(ck, i, c.cylinders[i]);
+  check_initial(ck, c, s.initial);
+  check_solver(ck, s.solver);
+
+  // what needs several tables: the start pose, the targets, the held rods, the strokes
+  check_start_pose(ck, c.linkage, s.initial);
+  for (int i = 0; i < 3; ++i)
+    check_target_close(ck, fmt::format("cylinder{}", i + 1), c, s.initial, c.cylinders[i].close_at);
+  check_held_rates(ck, s);
+  check_strokes(ck, s);
+
+  validate_control(s, source);
+}
+
+}  // namespace jibsim

@@ -1,0 +1,317 @@
+// scenario_keys.cpp - the table of scenario keys (scenario_keys.hpp): every key of the
+// format bound to its field, the keys that follow others, and the numbers by key.
+#include "jibsim/model/scenario_keys.hpp"
+
+#include <cstring>
+#include <string>
+#include <type_traits>
+#include <variant>
+
+#include <fmt/format.h>
+
+#include "jibsim/util/error.hpp"
+
+namespace jibsim {
+
+namespace {
+
+constexpr std::array<ScenarioTable, 9> kTables{{
+    {"crane", "the rigid links and the cargo"},
+    {"linkage", "dimensions of Fig. 1-2 of the paper used by (11)-(22): the two drive mechanisms"},
+    {"hydraulics", "the supply and, for the compressible model, the oil, the valves and the end stops"},
+    {"cylinder1", "lifts the first jib section (triangle A-O-B, (11))"},
+    {"cylinder2", "drives the second jib section through the four-bar linkage, (13)-(22)"},
+    {"cylinder3", "the telescope: U3 is the coordinate u3 itself"},
+    {"initial", "the state at t = 0"},
+    {"solver", "CVODE's settings and the size of the output"},
+    {"control", "closed-loop control (docs/CONTROL.md); law = \"none\" is open loop and ignores the rest"},
+}};
+
+}  // namespace
+
+const std::array<ScenarioTable, 9>& scenario_tables() { return kTables; }
+
+std::vector<ScenarioKey> bind_keys(Scenario& s) {
+  Crane& c = s.crane;
+  LinkageGeometry& g = c.linkage;
+  Hydraulics& h = c.hydraulics;
+  InitialState& i = s.initial;
+  SolverSettings& o = s.solver;
+  std::vector<ScenarioKey> b{
+      {"", "name", &s.name, "shown in outputs and plot titles"},
+      {"crane", "l1", &c.l1, "length of the first jib section"},
+      {"crane", "l2", &c.l2, "length of the second jib section"},
+      {"crane", "l3", &c.l3, "rope length, boom tip to cargo"},
+      {"crane", "m1", &c.m1, "mass of the first jib section"},
+      {"crane", "m2", &c.m2, "mass of the second jib section"},
+      {"crane", "m3", &c.m3, "mass of the telescopic section"},
+      {"crane", "m4", &c.m4, "mass of the cargo, a point mass"},
+      {"crane", "J1", &c.J1, "inertia of the first section about the pivot O; left out, m1 l1^2 / 3", true},
+      {"crane", "J2", &c.J2,
+          "inertia of the second section about its centre of mass; left out, m2 l2^2 / 12", true},
+      {"crane", "J3", &c.J3,
+          "inertia of the telescope about its centre of mass; left out, m3 l2^2 / 12", true},
+      {"crane", "g", &c.g, "gravitational acceleration"},
+      {"linkage", "AO", &g.AO, "column anchor A of cylinder 1 to the pivot O"},
+      {"linkage", "OB", &g.OB, "pivot O to the rod eye B on the first section"},
+      {"linkage", "CD", &g.CD, "cylinder-2 anchor C to the linkage pivot D on the first section"},
+      {"linkage", "DF", &g.DF, "rocker D-F; F carries the rod eye of cylinder 2"},
+      {"linkage", "FG", &g.FG, "coupler F-G"},
+      {"linkage", "EG", &g.EG, "knuckle E to G on the second section"},
+      {"linkage", "DE", &g.DE, "D to the knuckle E along the first section"},
+      {"linkage", "theta1", &g.theta1, "angle of the paper's Fig. 1, not used by (11)-(22)"},
+      {"linkage", "theta2", &g.theta2, "angle in (11)"},
+      {"linkage", "theta3", &g.theta3, "angle in (11)"},
+      {"linkage", "theta4", &g.theta4, "angle between D-C and the first section, (21)-(22)"},
+      {"linkage", "theta5", &g.theta5, "angle of E-G to the second section, (14)"},
+      {"hydraulics", "pn", &h.pn, "P_n, supply pressure of the working fluid, (23)"},
+      {"hydraulics", "rho", &h.rho, "oil density, (24); kept for reference, qmax replaces (24)"},
+      {"hydraulics", "smoothing_pressure", &h.smoothing_pressure,
+          "half-width of the smoothing band of sqrt in (23), as a working-chamber pressure"},
+      {"hydraulics", "flow_floor_fraction", &h.flow_floor_fraction,
+          "flow floor while a valve is open, as a fraction of qmax"},
+      {"hydraulics", "model", &h.model,
+          "model of the drives: one pressure per cylinder, (23), or two chamber pressures "
+          "(docs/HYDRAULICS.md)"},
+      {"hydraulics", "valve_law", &h.valve_law,
+          "compressible model: orifice edges P-A, B-T, or (23) as a flow law"},
+      {"hydraulics", "oil_bulk_modulus", &h.oil_bulk_modulus, "compressible model: K_oil"},
+      {"hydraulics", "hose_bulk_modulus", &h.hose_bulk_modulus,
+          "compressible model: K_hose; 1/K_eff = 1/K_oil + 1/K_hose + 1/K_steel"},
+      {"hydraulics", "steel_bulk_modulus", &h.steel_bulk_modulus,
+          "compressible model: K_steel of tubes and barrels"},
+      {"hydraulics", "tank_pressure", &h.tank_pressure,
+          "compressible model: p_T, return line, gauge like pn"},
+      {"hydraulics", "laminar_pressure", &h.laminar_pressure,
+          "compressible model: half-width of the laminar band of the orifice law"},
+      {"hydraulics", "relief_override", &h.relief_override,
+          "compressible model: rise above a relief setting at which it passes qmax"},
+      {"hydraulics", "end_stop_stiffness", &h.end_stop_stiffness,
+          "compressible model: stiffness k_s of the end stops"},
+      {"hydraulics", "end_stop_damping", &h.end_stop_damping,
+          "compressible model: damping c_s of the end stops"},
+      {"hydraulics", "end_stop_width", &h.end_stop_width,
+          "compressible model: penetration over which an end stop ramps in"},
+      {"hydraulics", "friction_velocity", &h.friction_velocity,
+          "compressible model: v_s of the Coulomb law F_c tanh(U_dot / v_s)"},
+      {"hydraulics", "stribeck_velocity", &h.stribeck_velocity,
+          "compressible model: v_st, decay of the Stribeck peak exp(-(U_dot / v_st)^2)"},
+      {"hydraulics", "air_fraction", &h.air_fraction,
+          "compressible model: undissolved air at atmospheric pressure, isothermal"},
+  };
+  // the three cylinders share one set of keys
+  for (std::size_t k = 0; k < c.cylinders.size(); ++k) {
+    Cylinder& cyl = c.cylinders[k];
+    const std::string t = "cylinder" + std::to_string(k + 1);
+    b.push_back({t, "area", &cyl.area, "A_i, piston area of the working chamber"});
+    b.push_back({t, "direction", &cyl.direction, "commanded sense of the rod when the spool opens"});
+    b.push_back({t, "qmax", &cyl.qmax,
+        "valve flow at full opening, replacing (24); `jibsim calibrate` finds it from target speeds"});
+    b.push_back({t, "spool", &cyl.spool,
+        "relative spool opening over time, [[t, opening], ...], linear between points, held after the "
+        "last; [[0.0, 0.0]] keeps the valve shut"});
+    b.push_back({t, "reverse_area", &cyl.reverse_area,
+        "working area for a spool open the other way (negative opening); 0: the same as area"});
+    b.push_back({t, "close_when", &cyl.close_at.coordinate,
+        "coordinate whose target closes the valve (a target-based close)"});
+    b.push_back({t, "close_at", &cyl.close_at.value,
+        "target of close_when: from the instant it is crossed the spool ramps to 0"});
+    b.push_back({t, "close_ramp", &cyl.close_at.ramp, "closing time of the spool at the target"});
+    b.push_back({t, "rod_area_ratio", &cyl.rod_area_ratio,
+        "area of the other chamber over the working area (or its inverse for a retracting cylinder)"});
+    b.push_back({t, "retracted_length", &cyl.retracted_length,
+        "U_i of the fully retracted rod; used when stroke > 0"});
+    b.push_back({t, "stroke", &cyl.stroke,
+        "stroke; 0: retracted_length = U_i(0) / 2, stroke = 1.5 U_i(0); both also bound the load charts"});
+    b.push_back({t, "dead_volume_a", &cyl.dead_volume_a,
+        "compressible model: cap-side volume at x = 0, with hoses and ports"});
+    b.push_back({t, "dead_volume_b", &cyl.dead_volume_b,
+        "compressible model: rod-side volume at x = stroke, with hoses"});
+    b.push_back({t, "relief_pressure_a", &cyl.relief_pressure_a,
+        "compressible model: cap-side relief setting; left out, 1.25 hydraulics.pn", true});
+    b.push_back({t, "relief_pressure_b", &cyl.relief_pressure_b,
+        "compressible model: rod-side relief setting; left out, 1.25 hydraulics.pn", true});
+    b.push_back({t, "pressure_limit", &cyl.pressure_limit,
+        "largest |working pressure| the cylinder may hold statically, the rating of the load charts"});
+    b.push_back({t, "leakage", &cyl.leakage,
+        "compressible model: internal leakage A -> B per pressure difference"});
+    b.push_back({t, "spool_time_constant", &cyl.spool_time_constant,
+        "compressible model: first-order lag of the spool, 0 = none"});
+    b.push_back({t, "viscous_friction", &cyl.viscous_friction,
+        "compressible model: c_v, friction per rod speed"});
+    b.push_back({t, "coulomb_friction", &cyl.coulomb_friction, "compressible model: F_c, Coulomb friction"});
+    b.push_back({t, "static_friction", &cyl.static_friction,
+        "compressible model: F_s, breakaway force of the Stribeck law, 0 = no peak"});
+  }
+  const std::vector<ScenarioKey> rest{
+      {"initial", "alpha", &i.alpha, "angle of the first section from the x axis"},
+      {"initial", "beta", &i.beta, "angle of the second section from the x axis"},
+      {"initial", "u3", &i.u3, "telescope extension U3"},
+      {"initial", "nu", &i.nu, "rope angle from the vertical"},
+      {"initial", "alpha_dot", &i.alpha_dot, "rate of alpha"},
+      {"initial", "beta_dot", &i.beta_dot, "rate of beta"},
+      {"initial", "u3_dot", &i.u3_dot, "rate of u3"},
+      {"initial", "nu_dot", &i.nu_dot, "rate of nu"},
+      {"solver", "t_end", &o.t_end, "end of the run"},
+      {"solver", "rtol", &o.rtol, "CVODE relative tolerance"},
+      {"solver", "atol", &o.atol, "CVODE absolute tolerance, every state"},
+      {"solver", "output_dt", &o.output_dt, "spacing of the trajectory samples"},
+      {"solver", "max_steps", &o.max_steps, "CVODE steps allowed between two outputs"},
+      {"solver", "max_samples", &o.max_samples, "largest number of trajectory rows a run may produce"},
+  };
+  b.insert(b.end(), rest.begin(), rest.end());
+  // closed-loop control, docs/CONTROL.md §5 (written only when a law is set)
+  ControlSettings& k = s.control;
+  const std::vector<ScenarioKey> control{
+      {"control", "law", &k.law,
+          "closed-loop law driving the valves; \"none\" leaves them to their spool schedules "
+          "(docs/CONTROL.md)"},
+      {"control", "period", &k.period, "T, control period: the law is called at t = k T"},
+      {"control", "ramp", &k.ramp,
+          "ramp of each command from the present opening, 0 = a step; at most period"},
+      {"control", "target", &k.target, "law joint: alpha, beta, u3 to reach"},
+      {"control", "kp", &k.kp, "law joint: proportional gains on alpha, gamma, u3"},
+      {"control", "ki", &k.ki, "law joint: integral gains"},
+      {"control", "anti_windup", &k.anti_windup,
+          "law joint: true stops an integral while its valve saturates"},
+      {"control", "path", &k.path,
+          "law tip: the tip path [[t, x, y], ...], linear between points, held after the last"},
+      {"control", "tip_kp", &k.tip_kp, "law tip: K, feedback on the tip error"},
+      {"control", "weights", &k.weights, "law tip: w_alpha, w_beta, w_u3, relative cost of each joint rate"},
+      {"control", "damping", &k.damping, "law tip: lambda of the damped inverse"},
+      {"control", "sway_damping", &k.sway_damping,
+          "either law: true adds sway damping through the tip speed"},
+      {"control", "sway_gain", &k.sway_gain, "either law: k_nu, tip speed l3 k_nu sin(nu) along x"},
+      {"control", "sway_rate_gain", &k.sway_rate_gain,
+          "either law: k_nu_dot, tip speed l3 k_nu_dot nu_dot along x"},
+      {"control", "settle_tolerance", &k.settle_tolerance,
+          "band of the settling_time measure: tip distance (tip) or each coordinate's (joint)"},
+  };
+  b.insert(b.end(), control.begin(), control.end());
+  return b;
+}
+
+const ScenarioKey* find_key(const std::vector<ScenarioKey>& all, std::string_view table, std::string_view key) {
+  for (const ScenarioKey& b : all)
+    if (b.table == table && b.key == key) return &b;
+  return nullptr;
+}
+
+std::string known_keys(const std::vector<ScenarioKey>& all, const std::string& table) {
+  std::string list;
+  for (const ScenarioKey& b : all) {
+    if (b.table != table) continue;
+    if (!list.empty()) list += ", ";
+    list += b.key;
+  }
+  if (table.empty()) {
+    list = "format_version, " + list;
+    for (const ScenarioTable& t : kTables) list += ", [" + std::string(t.name) + "]";
+  }
+  return list;
+}
+
+void resolve_followers(Scenario& s, const std::set<std::string>& given) {
+  // inertias not given follow the slender-rod formulas of the resolved values
+  Crane& c = s.crane;
+  const SlenderRodInertias rod = slender_rod_inertias(c.l1, c.l2, c.m1, c.m2, c.m3);
+  if (!given.count("crane.J1")) c.J1 = rod.J1;
+  if (!given.count("crane.J2")) c.J2 = rod.J2;
+  if (!given.count("crane.J3")) c.J3 = rod.J3;
+  // relief settings not given follow the supply pressure in use
+  for (std::size_t k = 0; k < c.cylinders.size(); ++k) {
+    const std::string t = "cylinder" + std::to_string(k + 1);
+    if (!given.count(t + ".relief_pressure_a")) c.cylinders[k].relief_pressure_a = kReliefFactor * c.hydraulics.pn;
+    if (!given.count(t + ".relief_pressure_b")) c.cylinders[k].relief_pressure_b = kReliefFactor * c.hydraulics.pn;
+  }
+}
+
+namespace {
+
+// two keys that follow others hold the same number (to the bit: the one value a file
+// writes the same way)
+bool same_number(const ScenarioKey& a, const ScenarioKey& b) {
+  const double* const* x = std::get_if<double*>(&a.target);
+  const double* const* y = std::get_if<double*>(&b.target);
+  return x && y && std::memcmp(*x, *y, sizeof(double)) == 0;
+}
+
+}  // namespace
+
+void for_each_number(const Scenario& s, const std::function<void(const std::string& key, double value)>& f) {
+  // the keys only read here: they point into a Scenario they never write
+  for (const ScenarioKey& b : bind_keys(const_cast<Scenario&>(s))) {
+    const std::string d = b.dotted();
+    std::visit(
+        [&](auto* field) {
+          using Field = std::remove_pointer_t<decltype(field)>;
+          if constexpr (std::is_same_v<Field, double>) {
+            f(d, *field);
+          } else if constexpr (std::is_same_v<Field, long>) {
+            f(d, static_cast<double>(*field));
+          } else if constexpr (std::is_same_v<Field, std::array<double, 3>>) {
+            for (int i = 0; i < 3; ++i) f(fmt::format("{}[{}]", d, i), (*field)[i]);
+          } else if constexpr (std::is_same_v<Field, std::vector<PathPoint>>) {
+            for (std::size_t k = 0; k < field->size(); ++k) {
+              const PathPoint& p = (*field)[k];
+              for (const auto& [name, v] : {std::pair{"t", p.t}, {"x", p.x}, {"y", p.y}})
+                f(fmt::format("{}[{}].{}", d, k, name), v);
+            }
+          } else if constexpr (std::is_same_v<Field, SpoolSchedule>) {
+            for (std::size_t k = 0; k < field->points.size(); ++k) {
+              const SpoolPoint& p = field->points[k];
+              for (const auto& [name, v] : {std::pair{"t", p.t}, {"opening", p.opening}})
+                f(fmt::format("{}[{}].{}", d, k, name), v);
+            }
+          }
+        },
+        b.target);
+  }
+}
+
+Scenario with_numbers(const Scenario& s, const std::vector<std::pair<std::string, double>>& values,
+                      const std::string& source) {
+  // the followers that hold the value they follow in `s` count as not given
+  Scenario followed = s;
+  resolve_followers(followed, {});
+  Scenario out = s;
+  const std::vector<ScenarioKey> all = bind_keys(out);
+  const std::vector<ScenarioKey> derived = bind_keys(followed);
+  std::set<std::string> given;
+  for (std::size_t k = 0; k < all.size(); ++k)
+    if (all[k].follows && !same_number(all[k], derived[k])) given.insert(all[k].dotted());
+
+  // each number through its key
+  for (const auto& [key, value] : values) {
+    const auto dot = key.find('.');
+    const ScenarioKey* b = dot == std::string::npos ? nullptr : find_key(all, key.substr(0, dot), key.substr(dot + 1));
+    double* number = nullptr;
+    if (b)
+      if (double* const* field = std::get_if<double*>(&b->target)) number = *field;
+    if (!number) throw InputError(source, key, fmt::format("{}", value), "not a number of the scenario format");
+    *number = value;
+    if (b->follows) given.insert(key);
+  }
+  resolve_followers(out, given);
+  validate(out, source);
+  return out;
+}
+
+std::vector<std::string> numeric_keys() {
+  // a scenario whose every list has one point: each of its numbers once
+  Scenario one;
+  one.control.path.assign(1, PathPoint{});
+  for (Cylinder& c : one.crane.cylinders) c.spool.points.resize(1);
+  std::vector<std::string> keys;
+  for_each_number(one, [&](const std::string& key, double) { keys.push_back(key); });
+  return keys;
+}
+
+std::vector<std::string> scenario_keys() {
+  Scenario scratch;
+  std::vector<std::string> keys;
+  for (const ScenarioKey& b : bind_keys(scratch)) keys.push_back(b.dotted());
+  return keys;
+}
+
+}  // namespace jibsim

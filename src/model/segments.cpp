@@ -1,0 +1,72 @@
+// segments.cpp - cutting the time axis at the corners of the spool schedules.
+#include "model/segments.hpp"
+
+#include <algorithm>
+
+namespace jibsim {
+
+namespace {
+
+// calls cut(t) for every corner and zero crossing of the schedules (any order)
+template <class F>
+void for_each_cut(const Spools& spools, F&& cut) {
+  for (const SpoolSchedule& sp : spools) {
+    const std::vector<SpoolPoint>& pts = sp.points;
+    for (std::size_t k = 0; k < pts.size(); ++k) {
+      cut(pts[k].t);
+      if (k > 0 && pts[k - 1].opening * pts[k].opening < 0.0) {
+        const double w = pts[k - 1].opening / (pts[k - 1].opening - pts[k].opening);
+        cut(pts[k - 1].t + w * (pts[k].t - pts[k - 1].t));
+      }
+    }
+  }
+}
+
+}  // namespace
+
+double next_corner(const Spools& spools, double t_from, double t_end) {
+  double next = t_end;
+  for_each_cut(spools, [&](double t) {
+    if (t > t_from && t < next) next = t;
+  });
+  return next;
+}
+
+ValveStates valve_states(const Spools& spools, double t0, double t1) {
+  const double mid = 0.5 * (t0 + t1);
+  ValveStates open{};
+  for (int i = 0; i < 3; ++i) {
+    const double o = spools[i].opening(mid);
+    open[i] = o > 0.0 ? 1 : (o < 0.0 ? -1 : 0);
+  }
+  return open;
+}
+
+Spools scenario_spools(const Scenario& s) {
+  return {s.crane.cylinders[0].spool, s.crane.cylinders[1].spool, s.crane.cylinders[2].spool};
+}
+
+std::vector<Segment> segments(const Scenario& s, double t_from) {
+  const double t_end = s.solver.t_end;
+  const Spools spools = scenario_spools(s);
+  // every corner and zero crossing strictly inside the run, sorted and unique
+  std::vector<double> cuts{t_from, t_end};
+  for_each_cut(spools, [&](double t) {
+    if (t > t_from && t < t_end) cuts.push_back(t);
+  });
+  std::sort(cuts.begin(), cuts.end());
+  cuts.erase(std::unique(cuts.begin(), cuts.end()), cuts.end());
+  std::vector<Segment> out;
+  for (std::size_t k = 0; k + 1 < cuts.size(); ++k)
+    out.push_back({cuts[k], cuts[k + 1], valve_states(spools, cuts[k], cuts[k + 1])});
+  return out;
+}
+
+Segment segment_at(const Scenario& s, double t) {
+  const std::vector<Segment> all = segments(s);
+  for (const Segment& seg : all)
+    if (t < seg.t1) return seg;
+  return all.back();
+}
+
+}  // namespace jibsim

@@ -1,0 +1,41 @@
+// segments.hpp (internal) - the time axis cut at every corner of the spool
+// schedules; over one segment each valve is either open or closed throughout.
+#pragma once
+
+#include <array>
+#include <vector>
+
+#include "jibsim/model/scenario.hpp"
+
+namespace jibsim {
+
+/// Per valve: 0 closed, +1 open along the cylinder's direction, -1 open the other way.
+using ValveStates = std::array<int, 3>;
+
+/// The spool schedules of the three valves that a run follows.
+using Spools = std::array<SpoolSchedule, 3>;
+
+struct Segment {
+  double t0, t1;      ///< [s]
+  ValveStates open;   ///< the valves' states throughout (t0, t1)
+};
+
+/// The first cut of the time axis after t_from [s]: the earliest spool corner or sign
+/// change of an opening strictly inside (t_from, t_end), else t_end.
+double next_corner(const Spools& spools, double t_from, double t_end);
+
+/// The valves' states over (t0, t1), a segment without a cut inside: the sign of each
+/// opening at the midpoint (the opening is linear there and keeps its sign).
+ValveStates valve_states(const Spools& spools, double t0, double t1);
+
+/// The scenario's own spool schedules.
+Spools scenario_spools(const Scenario& s);
+
+/// Segments covering [t_from, t_end], cut at every spool corner and every sign change
+/// of an opening inside (t_from, t_end).
+std::vector<Segment> segments(const Scenario& s, double t_from = 0.0);
+
+/// The segment that holds t, right-continuous (a corner belongs to the segment it starts).
+Segment segment_at(const Scenario& s, double t);
+
+}  // namespace jibsim

@@ -1,0 +1,364 @@
+// evaluate.cpp - the right-hand side of the crane's equations of motion.
+#include "ode/evaluate.hpp"
+
+#include <Eigen/Cholesky>
+#include <Eigen/LU>
+
+#include "util/dual.hpp"
+#include "jibsim/model/hydraulics.hpp"
+#include "model/mechanics_generic.hpp"
+
+namespace jibsim {
+
+Mat4 relative_to_absolute() {
+  Mat4 T = Mat4::Identity();
+  T(kBeta, 0) = 1.0;  // beta = alpha + gamma
+  return T;
+}
+
+namespace {
+
+// the products with T of q = T z written out: T is the identity with a 1 at (beta,
+// alpha), so T^T A T adds column beta to column alpha, then row beta to row alpha
+Mat4 relative_matrix(const Mat4& A) {
+  Mat4 R = A;
+  R.col(kAlpha) += R.col(kBeta);
+  R.row(kAlpha) += R.row(kBeta);
+  return R;
+}
+// T^T v: the generalized force along alpha gains the one along beta
+Vec4 relative_force(Vec4 v) {
+  v[kAlpha] += v[kBeta];
+  return v;
+}
+// T z: beta = alpha + gamma
+Vec4 absolute_of(Vec4 z) {
+  z[kBeta] += z[kAlpha];
+  return z;
+}
+
+// the mass matrix in z with the held coordinates replaced by identity rows and
+// columns, so that one fixed-size factorisation serves every valve pattern
+Mat4 masked(const Mat4& Mz, const ValveStates& open) {
+  Mat4 A = Mz;
+  for (int k = 0; k < 3; ++k) {
+    if (open[k]) continue;
+    A.row(k).setZero();
+    A.col(k).setZero();
+    A(k, k) = 1.0;
+  }
+  return A;
+}
+
+// the state, the mechanics terms, the cylinder lengths and lever arms, and the
+// rates z_dot = (alpha_dot, gamma_dot, u3_dot): shared by both hydraulics models
+void mechanics_and_kinematics(const Crane& c, const double* y, Evaluation& e, double (&z_dot)[3]) {
+  e.q = Vec4(y[0], y[1], y[2], y[3]);
+  e.q_dot = Vec4(y[4], y[5], y[6], y[7]);
+  mechanics_terms(c, e.q, e.q_dot, e.terms);
+  // U1(alpha), U2(gamma), U3 = u3
+  const double gamma = e.q[kBeta] - e.q[kAlpha];
+  e.k1 = cylinder1_kinematics(c.linkage, e.q[kAlpha]);
+  e.k2 = cylinder2_kinematics(c.linkage, gamma);
+  e.lever = {e.k1.dU1_dalpha, e.k2.dU2_dgamma, 1.0};
+  e.u = {e.k1.U1, e.k2.U2, e.q[kU3]};
+  z_dot[0] = e.q_dot[kAlpha];
+  z_dot[1] = e.q_dot[kBeta] - e.q_dot[kAlpha];
+  z_dot[2] = e.q_dot[kU3];
+}
+
+}  // namespace
+
+Openings scheduled_openings(const Scenario& s, double t) {
+  const Crane& c = s.crane;
+  return {c.cylinders[0].spool.opening(t), c.cylinders[1].spool.opening(t),
+          c.cylinders[2].spool.opening(t)};
+}
+
+void evaluate(const Scenario& s, const ValveStates& open, double t, const double* y,
+              Evaluation& e) {
+  evaluate(s, open, scheduled_openings(s, t), y, e);
+}
+
+void evaluate(const Scenario& s, const ValveStates& open, const Openings& opening,
+              const double* y, Evaluation& e) {
+  const Crane& c = s.crane;
+  double z_dot[3];
+  mechanics_and_kinematics(c, y, e, z_dot);
+
+  // forces of the open cylinders, (23), as generalized forces in z by virtual work
+  Vec4 Qz = Vec4::Zero();
+  for (int i = 0; i < 3; ++i) {
+    e.u_dot[i] = e.lever[i] * z_dot[i];
+    e.opening[i] = opening[i];
+    if (open[i]) {
+      const CylinderForce f =
+          open_cylinder_force(c.cylinders[i], c.hydraulics, e.opening[i], open[i], e.u_dot[i]);
+      e.force[i] = f.force;
+      e.dforce_dspeed[i] = f.dforce_dspeed;
+      e.flow[i] = f.flow;
+      Qz[i] = f.force * e.lever[i];
+    } else {
+      e.force[i] = 0.0;
+      e.dforce_dspeed[i] = 0.0;
+      e.flow[i] = 0.0;
+    }
+  }
+
+  // (4) in z: T^T M T z_ddot = T^T (Q - h - G) + multipliers on the held coordinates
+  const Mat4 Mz = relative_matrix(e.terms.M);
+  Vec4 rhs = Qz - relative_force(e.terms.h + e.terms.G);
+  Vec4 rhs_free = rhs;
+  for (int k = 0; k < 3; ++k)
+    if (!open[k]) rhs_free[k] = 0.0;
+  e.mass_z.compute(masked(Mz, open));
+  const Vec4 z_ddot = e.mass_z.solve(rhs_free);
+  e.q_ddot = absolute_of(z_ddot);
+
+  // holding forces from the multipliers: lambda_k = (Mz z_ddot - rhs)_k = F_k dU_k/dz_k
+  const Vec4 residual = Mz * z_ddot - rhs;
+  e.power = 0.0;
+  e.pa = e.pb = e.qa = e.qb = e.q_relief = {0.0, 0.0, 0.0};
+  for (int k = 0; k < 3; ++k) {
+    if (!open[k]) e.force[k] = residual[k] / e.lever[k];
+    e.power += e.force[k] * e.u_dot[k];
+  }
+}
+
+std::array<ChamberGeometry, 3> chamber_geometries(const Scenario& s) {
+  const Crane& c = s.crane;
+  const InitialState& x = s.initial;
+  const double u0[3] = {cylinder1_kinematics(c.linkage, x.alpha).U1,
+                        cylinder2_kinematics(c.linkage, x.beta - x.alpha).U2, x.u3};
+  std::array<ChamberGeometry, 3> geo{};
+  for (int i = 0; i < 3; ++i) geo[i] = chamber_geometry(c.cylinders[i], u0[i]);
+  return geo;
+}
+
+void evaluate_compressible(const Scenario& s, const std::array<ChamberGeometry, 3>& geo, double t,
+                           const double* y, Evaluation& e) {
+  evaluate_compressible(s, geo, scheduled_openings(s, t), y, e);
+}
+
+void evaluate_compressible(const Scenario& s, const std::array<ChamberGeometry, 3>& geo,
+                           const Openings& commanded_opening, const double* y, Evaluation& e) {
+  const Crane& c = s.crane;
+  double z_dot[3];
+  mechanics_and_kinematics(c, y, e, z_dot);
+  const double* hyd = y + kStateSize;
+
+  // every cylinder pushes with its chamber pressures; the spool follows its schedule
+  // with a first-order lag when it has a time constant
+  Vec4 Qz = Vec4::Zero();
+  e.power = 0.0;
+  for (int i = 0; i < 3; ++i) {
+    const Cylinder& cyl = c.cylinders[i];
+    const double commanded = commanded_opening[i];
+    const double tau = cyl.spool_time_constant;
+    e.opening[i] = tau > 0.0 ? hyd[6 + i] : commanded;
+    e.hyd_dot[6 + i] = tau > 0.0 ? (commanded - hyd[6 + i]) / tau : 0.0;
+    e.u_dot[i] = e.lever[i] * z_dot[i];
+    e.pa[i] = hyd[2 * i];
+    e.pb[i] = hyd[2 * i + 1];
+    const ChamberState ch =
+        chamber_state(cyl, c.hydraulics, geo[i], e.opening[i], e.u[i], e.u_dot[i], e.pa[i], e.pb[i]);
+    e.force[i] = ch.force;
+    e.dforce_dspeed[i] = 0.0;
+    e.qa[i] = ch.qa;
+    e.qb[i] = ch.qb;
+    e.q_relief[i] = ch.q_relief;
+    e.flows[i] = ch.power;
+    e.flow[i] = cyl.direction == Direction::extend ? ch.qa : ch.qb;
+    e.hyd_dot[2 * i] = ch.pa_dot;
+    e.hyd_dot[2 * i + 1] = ch.pb_dot;
+    Qz[i] = ch.force * e.lever[i];
+    e.power += ch.force * e.u_dot[i];
+  }
+
+  // (4) in z with every coordinate free
+  const Mat4 Mz = relative_matrix(e.terms.M);
+  const Vec4 rhs = Qz - relative_force(e.terms.h + e.terms.G);
+  e.mass_z.compute(Mz);
+  e.q_ddot = absolute_of(e.mass_z.solve(rhs));
+}
+
+std::array<double, kHydraulicStates> initial_hydraulic_states(
+    const Scenario& s, const std::array<ChamberGeometry, 3>& geo, const double* y_mech) {
+  // holding forces of the start state with every valve closed (the multipliers)
+  Evaluation e;
+  evaluate(s, ValveStates{0, 0, 0}, 0.0, y_mech, e);
+  std::array<double, kHydraulicStates> h{};
+  for (int i = 0; i < 3; ++i) {
+    const ChamberPressures p = holding_pressures(s.crane.hydraulics, geo[i], e.force[i]);
+    h[2 * i] = p.pa;
+    h[2 * i + 1] = p.pb;
+    h[6 + i] = s.crane.cylinders[i].spool.opening(0.0);
+  }
+  return h;
+}
+
+namespace {
+
+// z = Tinv q: gamma = beta - alpha
+Mat4 absolute_to_relative() {
+  Mat4 Tinv = Mat4::Identity();
+  Tinv(1, 0) = -1.0;
+  return Tinv;
+}
+
+// how cylinder k's length, rod speed and lever arm change along the mechanical state j
+// (0-3: q, 4-7: q_dot), through z = Tinv q and U_dot = lever(z_k) z_dot_k
+struct CylinderChain {
+  double du;      ///< dU_k/dy_j
+  double du_dot;  ///< dU_dot_k/dy_j
+  double dlever;  ///< d(dU_k/dz_k)/dy_j
+};
+// every cylinder's chain along every mechanical state, for one evaluation
+struct CylinderChains {
+  CylinderChain of[3][8];
+  explicit CylinderChains(const Evaluation& e) {
+    const Mat4 Tinv = absolute_to_relative();
+    const Vec4 z_dot = Tinv * e.q_dot;
+    const double lever_slope[3] = {e.k1.d2U1_dalpha2, e.k2.d2U2_dgamma2, 0.0};
+    for (int k = 0; k < 3; ++k)
+      for (int j = 0; j < 4; ++j) {
+        const double dz = Tinv(k, j);  // dz_k / dq_j, and dz_dot_k / dq_dot_j
+        of[k][j] = {e.lever[k] * dz, lever_slope[k] * z_dot[k] * dz, lever_slope[k] * dz};
+        of[k][4 + j] = {0.0, e.lever[k] * dz, 0.0};
+      }
+  }
+};
+
+// rows 0-8 of an N x N Jacobian (q_dot, q_ddot, power), the other rows zeroed, from the
+// derivatives dF[k][j] of the cylinder forces along every state j. M, h, G depend on
+// the 8 mechanical states only: their exact partials come from dual numbers. The held
+// coordinates of `open` (none in the compressible model) keep their identity rows.
+template <int N>
+void mechanics_rows(const Crane& c, const ValveStates& open, const Evaluation& e,
+                    const CylinderChains& chains, const double (&dF)[3][N], double (&J)[N][N]) {
+  using D = Dual<8>;
+  // exact partials of M, h, G along the 8 mechanical states by dual numbers
+  D q[4], qd[4], Md[4][4], hd[4], Gd[4];
+  for (int i = 0; i < 4; ++i) {
+    q[i] = D::seed(e.q[i], i);
+    qd[i] = D::seed(e.q_dot[i], 4 + i);
+  }
+  mechanics_terms_generic(c, q, qd, Md, hd, Gd);
+
+  // the evaluation's factorisation of masked(Mz, open)
+  const Eigen::LDLT<Mat4>& A = e.mass_z;
+  const Vec4 z_ddot = absolute_to_relative() * e.q_ddot;
+
+  for (int i = 0; i < N; ++i)
+    for (int j = 0; j < N; ++j) J[i][j] = 0.0;
+  for (int i = 0; i < 4; ++i) J[i][4 + i] = 1.0;  // d(q)/dt = q_dot
+
+  for (int j = 0; j < N; ++j) {
+    const bool mechanical = j < 8;
+    // derivative of the cylinders' generalized forces F_k lever_k and of their power
+    Vec4 dQz = Vec4::Zero();
+    double dpower = 0.0;
+    for (int k = 0; k < 3; ++k) {
+      const CylinderChain ch = mechanical ? chains.of[k][j] : CylinderChain{};
+      dQz[k] = dF[k][j] * e.lever[k] + e.force[k] * ch.dlever;
+      dpower += dF[k][j] * e.u_dot[k];
+      dpower += e.force[k] * ch.du_dot;
+    }
+    J[8][j] = dpower;
+    if (!mechanical && (dQz.array() == 0.0).all()) continue;
+    // implicit differentiation of A z_ddot = r: A dz_ddot = dr - dA z_ddot
+    Vec4 rhs = dQz;
+    if (mechanical) {
+      Mat4 dM;
+      Vec4 dhG;
+      for (int a = 0; a < 4; ++a) {
+        for (int b = 0; b < 4; ++b) dM(a, b) = Md[a][b].d[j];
+        dhG[a] = hd[a].d[j] + Gd[a].d[j];
+      }
+      rhs = dQz - relative_force(dhG) - relative_matrix(dM) * z_ddot;
+    }
+    for (int k = 0; k < 3; ++k)
+      if (!open[k]) rhs[k] = 0.0;
+    const Vec4 dq_ddot = absolute_of(A.solve(rhs));
+    for (int i = 0; i < 4; ++i) J[4 + i][j] = dq_ddot[i];
+  }
+}
+
+// d(out)/dy_j of one chamber output along the mechanical state j, through U and U_dot
+double along(const ChamberSensitivity& s, const CylinderChain& ch) {
+  return s.u * ch.du + s.u_dot * ch.du_dot;
+}
+
+}  // namespace
+
+void rhs_jacobian(const Scenario& s, const ValveStates& open, const Evaluation& e,
+                  double (&J)[9][9]) {
+  // an open cylinder's force (23) depends on its rod speed only; a held one's is a
+  // multiplier, whose rows the mechanics replace
+  const CylinderChains chains(e);
+  double dF[3][kStateSize] = {};
+  for (int k = 0; k < 3; ++k)
+    for (int j = 0; j < 8; ++j)
+      if (open[k]) dF[k][j] = e.dforce_dspeed[k] * chains.of[k][j].du_dot;
+  mechanics_rows(s.crane, open, e, chains, dF, J);
+}
+
+void rhs_jacobian_compressible(const Scenario& s, const std::array<ChamberGeometry, 3>& geo,
+                               const Evaluation& e,
+                               double (&J)[kCompressibleStateSize][kCompressibleStateSize]) {
+  constexpr int N = kCompressibleStateSize;
+  const Crane& c = s.crane;
+  // the partials of each cylinder's force and pressure rates at its inputs
+  std::array<ChamberPartials, 3> cp;
+  for (int k = 0; k < 3; ++k)
+    cp[k] = chamber_partials(c.cylinders[k], c.hydraulics, geo[k], e.opening[k], e.u[k],
+                             e.u_dot[k], e.pa[k], e.pb[k]);
+
+  // state indices of cylinder k's chambers and spool
+  auto ia = [](int k) { return kStateSize + 2 * k; };
+  auto ib = [](int k) { return kStateSize + 2 * k + 1; };
+  auto io = [](int k) { return kStateSize + 6 + k; };
+  auto lagged = [&](int k) { return c.cylinders[k].spool_time_constant > 0.0; };
+
+  // the forces along every state: the mechanical ones through U and U_dot, the own
+  // chambers and (with a lag) the own spool directly
+  const CylinderChains chains(e);
+  double dF[3][N] = {};
+  for (int k = 0; k < 3; ++k) {
+    for (int j = 0; j < 8; ++j) dF[k][j] = along(cp[k].force, chains.of[k][j]);
+    dF[k][ia(k)] = cp[k].force.pa;
+    dF[k][ib(k)] = cp[k].force.pb;
+    if (lagged(k)) dF[k][io(k)] = cp[k].force.opening;
+  }
+  const ValveStates all_free{1, 1, 1};
+  mechanics_rows(c, all_free, e, chains, dF, J);
+
+  // the pressure rates, the same way; a lagged spool's rate (o_cmd - o) / tau
+  for (int k = 0; k < 3; ++k) {
+    const ChamberSensitivity* rows[2] = {&cp[k].pa_dot, &cp[k].pb_dot};
+    for (int r = 0; r < 2; ++r) {
+      const ChamberSensitivity& d = *rows[r];
+      double* Jr = J[ia(k) + r];
+      for (int j = 0; j < 8; ++j) Jr[j] = along(d, chains.of[k][j]);
+      Jr[ia(k)] = d.pa;
+      Jr[ib(k)] = d.pb;
+      if (lagged(k)) Jr[io(k)] = d.opening;
+    }
+    if (lagged(k)) J[io(k)][io(k)] = -1.0 / c.cylinders[k].spool_time_constant;
+  }
+}
+
+Vec4 lock_velocities(const Scenario& s, const ValveStates& open, const Vec4& q,
+                     const Vec4& q_dot) {
+  MechanicsTerms t;
+  mechanics_terms(s.crane, q, q_dot, t);
+  const Mat4 Mz = relative_matrix(t.M);
+  const Vec4 z_dot = absolute_to_relative() * q_dot;
+  // momentum of the free coordinates is kept; the held ones stop
+  Vec4 p = Mz * z_dot;
+  for (int k = 0; k < 3; ++k)
+    if (!open[k]) p[k] = 0.0;
+  return absolute_of(masked(Mz, open).ldlt().solve(p));
+}
+
+}  // namespace jibsim

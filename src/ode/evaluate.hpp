@@ -1,0 +1,110 @@
+// evaluate.hpp (internal) - the equations of motion at one state, with every
+// intermediate quantity the outputs need.
+//
+// Solves M q_ddot + h + G = Q_open + Q_hold, where Q_open comes from the open
+// cylinders by virtual work (docs/MODEL.md §5; §10, deviation 3) and Q_hold are the
+// multipliers of the closed cylinders' constraints. The constraints are written in the relative
+// coordinates z = (alpha, gamma = beta - alpha, u3, nu), q = T z: a closed cylinder
+// fixes one z_k, since U1, U2, U3 are monotone functions of alpha, gamma, u3
+// between the lever-arm losses at which a run stops.
+#pragma once
+
+#include <array>
+
+#include <Eigen/Cholesky>
+
+#include "jibsim/model/dynamics.hpp"
+#include "jibsim/model/hydraulics.hpp"
+#include "jibsim/model/linkage.hpp"
+#include "jibsim/ode/sample.hpp"
+#include "jibsim/model/scenario.hpp"
+#include "model/segments.hpp"
+
+namespace jibsim {
+
+struct Evaluation {
+  Vec4 q, q_dot, q_ddot;
+  MechanicsTerms terms;
+  /// the factorisation the accelerations were solved with: the mass matrix in z with
+  /// the held coordinates' rows and columns replaced by identity ones (every coordinate
+  /// free in the compressible model); the Jacobian solves with it again
+  Eigen::LDLT<Mat4> mass_z;
+  Cylinder1Kinematics k1;
+  Cylinder2Kinematics k2;
+  std::array<double, 3> lever;    ///< dU_i/dz_i: dU1/dalpha, dU2/dgamma, 1 [m/rad | -]
+  std::array<double, 3> u;        ///< U_i [m]
+  std::array<double, 3> u_dot;    ///< [m/s]
+  std::array<double, 3> force;    ///< F_i: drive force (open) or holding force (closed) [N]
+  std::array<double, 3> dforce_dspeed;  ///< dF_i/dU_i_dot of an open cylinder, else 0 [N s/m]
+  std::array<double, 3> opening;  ///< [-]
+  std::array<double, 3> flow;     ///< [m^3/s], 0 when closed
+  double power;                   ///< sum F_i U_i_dot [W]
+  // the compressible model only (zero for the paper's)
+  std::array<double, 3> pa, pb;    ///< chamber pressures, cap and rod side [Pa]
+  std::array<double, 3> qa, qb;    ///< valve flows into the chambers [m^3/s]
+  std::array<double, 3> q_relief;  ///< relief flows to tank [m^3/s]
+  std::array<EnergyFlows, 3> flows;  ///< power flows of each cylinder and valve [W]
+  /// time derivatives of the hydraulic states: pA1, pB1, pA2, pB2, pA3, pB3 [Pa/s],
+  /// then the three spool openings [1/s]
+  std::array<double, kHydraulicStates> hyd_dot;
+};
+
+/// The spool openings of the three valves at one instant [-], in [-1, 1].
+using Openings = std::array<double, 3>;
+
+/// The openings the scenario's own spool schedules give at time t [-].
+Openings scheduled_openings(const Scenario& s, double t);
+
+/// Chamber geometry of the three cylinders, resolved at the scenario's start pose.
+std::array<ChamberGeometry, 3> chamber_geometries(const Scenario& s);
+
+/// The compressible model at time t and state y (size kCompressibleStateSize: the
+/// paper's nine, then pA1, pB1, pA2, pB2, pA3, pB3 [Pa], then the spool openings [-]).
+/// No constraint: a closed valve traps its chambers' oil and the oil holds the rod.
+void evaluate_compressible(const Scenario& s, const std::array<ChamberGeometry, 3>& geo, double t,
+                           const double* y, Evaluation& e);
+/// The same with the commanded spool openings given (a simulator's valve commands) instead
+/// of the scenario's schedules at t.
+void evaluate_compressible(const Scenario& s, const std::array<ChamberGeometry, 3>& geo,
+                           const Openings& commanded_opening, const double* y, Evaluation& e);
+
+/// Initial hydraulic states of the compressible model: the chamber pressures that hold
+/// the start pose still with every valve closed (holding forces from the closed-valve
+/// evaluation, the unloaded chamber at tank pressure), then the spool openings at t = 0.
+std::array<double, kHydraulicStates> initial_hydraulic_states(
+    const Scenario& s, const std::array<ChamberGeometry, 3>& geo, const double* y_mech);
+
+/// Evaluates the model for the valve states `open` (0 closed, +1 or -1 open in that
+/// sense) at time t and state y
+/// (y = q, q_dot, W).
+void evaluate(const Scenario& s, const ValveStates& open, double t, const double* y,
+              Evaluation& e);
+/// The same with the spool openings given instead of the scenario's schedules at t.
+void evaluate(const Scenario& s, const ValveStates& open, const Openings& opening,
+              const double* y, Evaluation& e);
+
+/// Analytic Jacobian df/dy of the right-hand side y' = f(t, y) at the state of `e`
+/// (which `evaluate` filled for the same open, t and y), row-major [9][9]. The
+/// mechanics terms are differentiated exactly by dual numbers, the cylinder
+/// forces with the analytic derivatives of the linkage and of (23).
+void rhs_jacobian(const Scenario& s, const ValveStates& open, const Evaluation& e,
+                  double (&J)[9][9]);
+
+/// Analytic Jacobian df/dy of the compressible model's right-hand side at the state of
+/// `e` (which `evaluate_compressible` filled with the same geometries), row-major
+/// [18][18]. The mechanics as in `rhs_jacobian`; each cylinder's force and pressure
+/// rates by `chamber_partials`, chained through U(z), U_dot = lever z_dot and the
+/// lever's slope; a spool with a lag adds -1 / tau on its diagonal.
+void rhs_jacobian_compressible(const Scenario& s, const std::array<ChamberGeometry, 3>& geo,
+                               const Evaluation& e,
+                               double (&J)[kCompressibleStateSize][kCompressibleStateSize]);
+
+/// q = T z with z = (alpha, beta - alpha, u3, nu).
+Mat4 relative_to_absolute();
+
+/// Velocity after valves close abruptly: the held relative rates become zero by an
+/// impulse along the held coordinates only (momentum is kept in the free ones).
+Vec4 lock_velocities(const Scenario& s, const ValveStates& open, const Vec4& q,
+                     const Vec4& q_dot);
+
+}  // namespace jibsim

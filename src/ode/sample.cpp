@@ -1,0 +1,117 @@
+// sample.cpp - every output of one state: a row of trajectory.csv (ode/sample.hpp).
+#include "jibsim/ode/sample.hpp"
+
+#include <array>
+#include <cmath>
+#include <limits>
+
+#include "jibsim/model/dynamics.hpp"
+#include "jibsim/model/hydraulics.hpp"
+#include "jibsim/model/loads.hpp"
+#include "model/segments.hpp"
+#include "ode/evaluate.hpp"
+#include "ode/make_sample.hpp"
+
+namespace jibsim {
+
+// every output of one state for known valve states; `energy` holds the integrals of
+// the cylinders' EnergyFlows since t = 0 (3 kTerms entries), null when not known
+Sample make_sample(const Scenario& s, const ValveStates& open, const Openings& opening, double t,
+                   const double* y, const double* energy, const std::array<ChamberGeometry, 3>* geo,
+                   bool with_loads, bool mechanical_energy) {
+  Evaluation e;
+  if (s.crane.hydraulics.compressible()) {
+    const std::array<ChamberGeometry, 3> own = geo ? *geo : chamber_geometries(s);
+    evaluate_compressible(s, own, opening, y, e);
+  } else {
+    evaluate(s, open, opening, y, e);
+  }
+  return sample_of(s, open, e, t, y, energy, with_loads, mechanical_energy);
+}
+
+Sample sample_of(const Scenario& s, const ValveStates& open, const Evaluation& e, double t, const double* y,
+                 const double* energy, bool with_loads, bool mechanical_energy) {
+  const bool compressible = s.crane.hydraulics.compressible();
+  Sample out{};
+  out.t = t;
+  out.alpha = e.q[kAlpha];
+  out.beta = e.q[kBeta];
+  out.u3 = e.q[kU3];
+  out.nu = e.q[kNu];
+  out.alpha_dot = e.q_dot[kAlpha];
+  out.beta_dot = e.q_dot[kBeta];
+  out.u3_dot = e.q_dot[kU3];
+  out.nu_dot = e.q_dot[kNu];
+  out.alpha_ddot = e.q_ddot[kAlpha];
+  out.beta_ddot = e.q_ddot[kBeta];
+  out.u3_ddot = e.q_ddot[kU3];
+  out.nu_ddot = e.q_ddot[kNu];
+  out.u = e.u;
+  out.u_dot = e.u_dot;
+  out.f = e.force;
+  for (int i = 0; i < 3; ++i) {
+    const Cylinder& cyl = s.crane.cylinders[i];
+    if (compressible) {
+      // the pressure of the chamber the commanded direction pressurises
+      out.p[i] = cyl.direction == Direction::extend ? e.pa[i] : e.pb[i];
+      out.pa[i] = e.pa[i], out.pb[i] = e.pb[i];
+      out.qa[i] = e.qa[i], out.qb[i] = e.qb[i];
+      out.q_relief[i] = e.q_relief[i];
+      continue;
+    }
+    // the paper's equivalents: the working chamber at p taking in A w, the other at tank
+    const WorkingChamber w = working_chamber(cyl, e.force[i], open[i], e.u_dot[i]);
+    out.p[i] = w.pressure;
+    out.pa[i] = w.drive > 0.0 ? w.pressure : 0.0;
+    out.pb[i] = w.drive > 0.0 ? 0.0 : w.pressure;
+    out.qa[i] = w.drive > 0.0 ? w.flow : 0.0;
+    out.qb[i] = w.drive > 0.0 ? 0.0 : w.flow;
+    out.q_relief[i] = 0.0;
+  }
+  out.opening = e.opening;
+  out.flow = e.flow;
+  const BodyPoints b = body_points(s.crane, e.q);
+  out.cargo_x = b.cargo.x();
+  out.cargo_y = b.cargo.y();
+  out.tip_x = b.tip.x();
+  out.tip_y = b.tip.y();
+  out.tip_x_command = out.tip_y_command = std::numeric_limits<double>::quiet_NaN();
+  if (s.control.law == ControlLaw::tip) {
+    const PathState commanded = path_at(s.control.path, t);
+    out.tip_x_command = commanded.position.x();
+    out.tip_y_command = commanded.position.y();
+  }
+  out.work = y[8];
+  out.energy_supplied = out.energy_dissipated = std::numeric_limits<double>::quiet_NaN();
+  if (energy) {
+    std::array<EnergyFlows, 3> cylinders;
+    for (int i = 0; i < 3; ++i) cylinders[i] = EnergyFlows::from_array(energy + i * EnergyFlows::kTerms);
+    const EnergyFlows sum = total(cylinders);
+    out.energy_supplied = sum.input();
+    out.energy_dissipated = sum.dissipated();
+  }
+  if (!with_loads) {
+    // a light sample: the caller needs states, forces and pressures only
+    constexpr double kNotComputed = std::numeric_limits<double>::quiet_NaN();
+    out.reaction_O_x = out.reaction_O_y = out.reaction_E_x = out.reaction_E_y = kNotComputed;
+    out.rope_tension = out.energy = kNotComputed;
+    return out;
+  }
+  // the linkage angles of the evaluation: the loads without solving the linkage again
+  const JointLoads loads = joint_loads(s.crane, e.q, e.q_dot, e.q_ddot, e.force, e.k2);
+  out.reaction_O_x = loads.reaction_O.x();
+  out.reaction_O_y = loads.reaction_O.y();
+  out.reaction_E_x = loads.reaction_E.x();
+  out.reaction_E_y = loads.reaction_E.y();
+  out.rope_tension = loads.rope_tension;
+  out.energy = mechanical_energy ? 0.5 * e.q_dot.dot(e.terms.M * e.q_dot) + potential_energy(s.crane, e.q)
+                                 : std::numeric_limits<double>::quiet_NaN();
+  return out;
+}
+
+
+Sample evaluate_sample(const Scenario& s, double t, const double* y) {
+  return make_sample(s, segment_at(s, t).open, scheduled_openings(s, t), t, y, nullptr);
+}
+
+}  // namespace jibsim

@@ -1,0 +1,395 @@
+// charts.cpp - the working range, the capacity of a pose, the load chart and the
+// lever-arm chart (charts.hpp; definitions in docs/CHARTS.md).
+#include "jibsim/studies/charts.hpp"
+
+#include <algorithm>
+#include <cassert>
+#include <cmath>
+#include <functional>
+#include <limits>
+
+#include <fmt/format.h>
+
+#include "jibsim/model/crane_pose.hpp"
+#include "jibsim/util/error.hpp"
+#include "jibsim/model/hydraulics.hpp"
+#include "jibsim/model/linkage.hpp"
+#include "jibsim/measures/measures.hpp"
+#include "jibsim/sim/simulator.hpp"
+
+namespace jibsim {
+
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+// step of the scan that brackets an end of the working range [rad or m]: finer than
+// any feature of U1, U2 and their lever arms
+constexpr double kScanStep = 1e-3;
+// the two cargo masses the affine holding pressures are taken from [kg]: far enough
+// apart that the difference loses no digit of b_i worth having
+// how far inside its last point an end of the range is put [rad or m]: so that a pose
+// at the end, whose beta - alpha is rounded again, stays inside (a margin changes by
+// far less than 1 per rad or m over it)
+constexpr double kEdgeInset = 1e-9;
+constexpr double kMassA = 0.0, kMassB = 1000.0;
+
+// the shortest and longest length of cylinder i's stroke, resolved as the compressible
+// model's end stops resolve them (chamber_geometry) from the start length
+std::array<CoordinateRange, 3> strokes(const Scenario& s) {
+  const LinkageGeometry& g = s.crane.linkage;
+  const InitialState& x = s.initial;
+  const double u0[3] = {cylinder1_kinematics(g, x.alpha).U1, cylinder2_kinematics(g, x.beta - x.alpha).U2, x.u3};
+  std::array<CoordinateRange, 3> out{};
+  for (int i = 0; i < 3; ++i) {
+    const ChamberGeometry geo = chamber_geometry(s.crane.cylinders[i], u0[i]);
+    out[i] = {geo.u_retracted, geo.u_retracted + geo.stroke};
+  }
+  return out;
+}
+
+// margins of each condition of the working range for one coordinate, >= 0 inside
+double alpha_margin(const LinkageGeometry& g, const CoordinateRange& stroke, double alpha) {
+  const Cylinder1Kinematics k = cylinder1_kinematics(g, alpha);
+  return std::min({k.dU1_dalpha - kChartMinLeverArm, k.U1 - stroke.lo, stroke.hi - k.U1});
+}
+double gamma_margin(const LinkageGeometry& g, const CoordinateRange& stroke, double gamma) {
+  const Cylinder2Kinematics k = cylinder2_kinematics(g, gamma);
+  // before the toggle U2 shortens as gamma grows (dU2/dgamma < 0)
+  return std::min({-k.dU2_dgamma - kChartMinLeverArm, k.closing_margin - kLinkageMarginStop, k.U2 - stroke.lo,
+                   stroke.hi - k.U2});
+}
+
+// the interval around `start` (where margin >= 0) on which margin stays >= 0, each end
+// bracketed by a scan of kScanStep within `reach` and refined by bisection to the
+// last point inside
+CoordinateRange interval_around(const std::function<double(double)>& margin, double start, double reach) {
+  auto end = [&](double dir) {
+    double inside = start;
+    for (double step = kScanStep; step <= reach; step += kScanStep) {
+      const double q = start + dir * step;
+      if (!(margin(q) >= 0.0)) {
+        // bisection between the last point inside and the first outside
+        double outside = q;
+        for (int k = 0; k < 60; ++k) {
+          const double mid = 0.5 * (inside + outside);
+          (margin(mid) >= 0.0 ? inside : outside) = mid;
+        }
+        return inside - dir * kEdgeInset;
+      }
+      inside = q;
+    }
+    return start + dir * reach;
+  };
+  return {end(-1.0), end(+1.0)};
+}
+
+std::string num(double v) { return fmt::format("{}", v); }
+
+}  // namespace
+
+WorkingRange working_range(const Scenario& s, const std::string& source) {
+  const LinkageGeometry& g = s.crane.linkage;
+  const InitialState& x = s.initial;
+  WorkingRange r{};
+  r.stroke = strokes(s);
+  // alpha: cylinder 1 works over half a turn of the triangle A-O-B at most
+  const auto ma = [&](double a) { return alpha_margin(g, r.stroke[0], a); };
+  if (!(ma(x.alpha) >= 0.0))
+    throw InputError(source, "initial.alpha", num(x.alpha),
+                     fmt::format("lies outside the charts' working range (cylinder 1's stroke [{}, {}] m and "
+                                 "a lever arm of at least {} m/rad)",
+                                 r.stroke[0].lo, r.stroke[0].hi, kChartMinLeverArm));
+  r.alpha = interval_around(ma, x.alpha, M_PI);
+  // gamma: the stretch before the toggle that holds the start
+  const double gamma0 = x.beta - x.alpha;
+  const auto mg = [&](double q) { return gamma_margin(g, r.stroke[1], q); };
+  if (!(mg(gamma0) >= 0.0))
+    throw InputError(source, "initial.beta", num(x.beta),
+                     fmt::format("lies outside the charts' working range at beta - alpha = {} rad (cylinder 2's "
+                                 "stroke [{}, {}] m, before the toggle with a lever arm of at least {} m/rad)",
+                                 gamma0, r.stroke[1].lo, r.stroke[1].hi, kChartMinLeverArm));
+  r.gamma = interval_around(mg, gamma0, 2.0 * M_PI);
+  // u3: the telescope's stroke
+  r.u3 = r.stroke[2];
+  return r;
+}
+
+std::string outside_working_range(const Scenario& s, double alpha, double beta, double u3) {
+  const LinkageGeometry& g = s.crane.linkage;
+  const std::array<CoordinateRange, 3> st = strokes(s);
+  if (!std::isfinite(alpha) || !std::isfinite(beta) || !std::isfinite(u3)) return "not a finite pose";
+  const Cylinder1Kinematics k1 = cylinder1_kinematics(g, alpha);
+  if (!(k1.dU1_dalpha >= kChartMinLeverArm))
+    return fmt::format("cylinder 1 has a lever arm dU1/dalpha = {:.4g} m/rad below {} m/rad", k1.dU1_dalpha,
+                       kChartMinLeverArm);
+  if (k1.U1 < st[0].lo || k1.U1 > st[0].hi)
+    return fmt::format("U1 = {:.6g} m lies outside cylinder 1's stroke [{:.6g}, {:.6g}] m", k1.U1, st[0].lo, st[0].hi);
+  const Cylinder2Kinematics k2 = cylinder2_kinematics(g, beta - alpha);
+  if (!(k2.closing_margin > kLinkageMarginStop)) return "the four-bar linkage E-D-F-G cannot close";
+  if (!(-k2.dU2_dgamma >= kChartMinLeverArm))
+    return fmt::format("cylinder 2 is at or past its toggle (dU2/dgamma = {:.4g} m/rad, needs <= -{} m/rad)",
+                       k2.dU2_dgamma, kChartMinLeverArm);
+  if (k2.U2 < st[1].lo || k2.U2 > st[1].hi)
+    return fmt::format("U2 = {:.6g} m lies outside cylinder 2's stroke [{:.6g}, {:.6g}] m", k2.U2, st[1].lo, st[1].hi);
+  if (u3 < st[2].lo || u3 > st[2].hi)
+    return fmt::format("u3 = {:.6g} m lies outside cylinder 3's stroke [{:.6g}, {:.6g}] m", u3, st[2].lo, st[2].hi);
+  return {};
+}
+
+HoldingPressures holding_pressures(const Scenario& s, double alpha, double beta, double u3) {
+  // holding_forces at two cargo masses; p_i = d_i F_i / A_i of a closed valve
+  Scenario at = s;
+  at.crane.m4 = kMassA;
+  const std::array<double, 3> fa = holding_forces(at, alpha, beta, u3);
+  at.crane.m4 = kMassB;
+  const std::array<double, 3> fb = holding_forces(at, alpha, beta, u3);
+  HoldingPressures h{};
+  for (int i = 0; i < 3; ++i) {
+    const Cylinder& cyl = s.crane.cylinders[i];
+    const double pa = working_pressure(cyl, fa[i], 0), pb = working_pressure(cyl, fb[i], 0);
+    h.per_kg[i] = (pb - pa) / (kMassB - kMassA);
+    h.empty[i] = pa - h.per_kg[i] * kMassA;
+  }
+  return h;
+}
+
+PoseCapacity pose_capacity(const Scenario& s, double alpha, double beta, double u3, double dynamic_factor) {
+  assert(dynamic_factor >= 1.0);
+  PoseCapacity c{};
+  c.alpha = alpha, c.beta = beta, c.u3 = u3;
+  const CranePose pose = crane_pose(s.crane, alpha, beta, u3, 0.0);
+  c.outreach = pose.cargo.x - pose.O.x;
+  c.height = pose.cargo.y - pose.O.y;
+  c.tip_x = pose.tip.x - pose.O.x;
+  c.tip_y = pose.tip.y - pose.O.y;
+
+  // the largest m4 >= 0 with |a_i + b_i m4| <= limit_i for every cylinder
+  const HoldingPressures h = holding_pressures(s, alpha, beta, u3);
+  c.holding = h;
+  double m = std::numeric_limits<double>::infinity();
+  c.limiting = -1;
+  for (int i = 0; i < 3; ++i) {
+    const double limit = s.crane.cylinders[i].pressure_limit, a = h.empty[i], b = h.per_kg[i];
+    double mi = std::numeric_limits<double>::infinity();
+    if (std::abs(a) > limit) mi = 0.0;  // the empty crane is already beyond it
+    else if (b > 0.0) mi = (limit - a) / b;
+    else if (b < 0.0) mi = (-limit - a) / b;
+    if (mi < m) m = mi, c.limiting = i;
+  }
+  // the rated capacity, and the pressures and the moment at it
+  c.dynamic_factor = dynamic_factor;
+  c.capacity = m / dynamic_factor;
+  for (int i = 0; i < 3; ++i) c.pressure[i] = h.empty[i] + h.per_kg[i] * c.capacity;
+  c.lifting_moment = c.capacity * s.crane.g * c.outreach;
+  return c;
+}
+
+double standard_move_coefficient(const Scenario& s, double mass, const std::string& source) {
+  Scenario move = s;
+  move.crane.m4 = mass;
+  const SimulationResult r = simulate(move);
+  const std::string value = num(mass);
+  if (!r.status.ok())
+    throw InputError(source, "crane.m4", value,
+                     fmt::format("the standard move for the dynamic factor failed at t = {} s: {}", r.status.t,
+                                 r.status.message));
+  const Measures m = measure_run(move, r);
+  const double k = m.value("largest_dynamic_coefficient");
+  if (!std::isfinite(k))
+    throw InputError(source, "crane.m4", value,
+                     "the standard move gives no dynamic coefficient: " +
+                         m.absent_reason("largest_dynamic_coefficient"));
+  return k;
+}
+
+std::vector<EnvelopePoint> capacity_envelope(const std::vector<PoseCapacity>& poses,
+                                             const std::vector<std::size_t>& which) {
+  // by decreasing outreach (larger capacity first on a tie), keep each pose that holds
+  // more than every pose reaching at least as far
+  std::vector<std::size_t> order = which;
+  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    if (poses[a].outreach != poses[b].outreach) return poses[a].outreach > poses[b].outreach;
+    return poses[a].capacity > poses[b].capacity;
+  });
+  std::vector<EnvelopePoint> out;
+  double best = -1.0;
+  for (std::size_t k : order)
+    if (poses[k].capacity > best) {
+      best = poses[k].capacity;
+      out.push_back({poses[k].outreach, poses[k].capacity, k});
+    }
+  std::reverse(out.begin(), out.end());
+  return out;
+}
+
+MoveFactor standard_move_factor(const Scenario& s, const std::string& source) {
+  // the fixed point of m <- static / k(m): k changes slowly with m (its slope times
+  // static / k^2 is well below 1 on the paper's crane), so the iteration contracts
+  const double m0 = pose_capacity(s, s.initial.alpha, s.initial.beta, s.initial.u3).capacity;
+  double m = 0.5 * m0;
+  for (int n = 1; n <= 40; ++n) {
+    const double k = standard_move_coefficient(s, m, source);
+    const double next = m0 / k;
+    if (std::abs(next - m) <= kMoveFactorTol * m0) return {k, m0, m, n};
+    m = next;
+  }
+  throw InputError(source, "crane.m4", num(m), "the dynamic factor of the standard move does not settle in 40 runs");
+}
+
+double capacity_at(const std::vector<EnvelopePoint>& curve, double r) {
+  double best = kNaN;
+  for (const EnvelopePoint& e : curve)
+    if (e.outreach >= r && !(e.capacity <= best)) best = e.capacity;
+  return best;
+}
+
+LoadChart load_chart(const Scenario& s, const ChartGrid& grid, const std::string& source, double dynamic_factor) {
+  if (!(dynamic_factor >= 1.0) || !std::isfinite(dynamic_factor))
+    throw InputError("chart", "dynamic_factor", num(dynamic_factor), "a dynamic factor is a number >= 1");
+  const int counts[3] = {grid.alpha_points, grid.gamma_points, grid.u3_points};
+  const char* keys[3] = {"alpha_points", "gamma_points", "u3_points"};
+  for (int k = 0; k < 3; ++k)
+    if (counts[k] < 2)
+      throw InputError("chart", keys[k], std::to_string(counts[k]), "a grid needs at least 2 points");
+  LoadChart chart;
+  chart.grid = grid;
+  chart.dynamic_factor = dynamic_factor;
+  chart.range = working_range(s, source);
+  const WorkingRange& r = chart.range;
+  // the ends exactly (lo + (hi - lo) can round past hi, out of the range)
+  auto at = [](const CoordinateRange& c, int k, int n) { return k == n - 1 ? c.hi : c.lo + (c.hi - c.lo) * k / (n - 1); };
+
+  // every pose of the box, u3 slowest
+  chart.poses.reserve(std::size_t(counts[0]) * counts[1] * counts[2]);
+  for (int k = 0; k < counts[2]; ++k) {
+    const double u3 = at(r.u3, k, counts[2]);
+    chart.u3_values.push_back(u3);
+    std::vector<std::size_t> curve;
+    for (int j = 0; j < counts[1]; ++j) {
+      const double gamma = at(r.gamma, j, counts[1]);
+      for (int i = 0; i < counts[0]; ++i) {
+        const double alpha = at(r.alpha, i, counts[0]);
+        curve.push_back(chart.poses.size());
+        chart.poses.push_back(pose_capacity(s, alpha, alpha + gamma, u3, dynamic_factor));
+      }
+    }
+    chart.curves.push_back(capacity_envelope(chart.poses, curve));
+  }
+  return chart;
+}
+
+ReachOutline reach_outline(const std::vector<std::array<double, 2>>& points, int sectors) {
+  assert(sectors >= 1);
+  // the farthest and nearest point of each sector
+  const double width = 2.0 * M_PI / sectors;
+  constexpr std::size_t kNone = std::numeric_limits<std::size_t>::max();
+  std::vector<std::size_t> far(sectors, kNone), near(sectors, kNone);
+  std::vector<double> r(points.size());
+  for (std::size_t k = 0; k < points.size(); ++k) {
+    const auto [x, y] = points[k];
+    r[k] = std::hypot(x, y);
+    const int sector = std::clamp(int(std::floor((std::atan2(y, x) + M_PI) / width)), 0, sectors - 1);
+    if (far[sector] == kNone || r[k] > r[far[sector]]) far[sector] = k;
+    if (near[sector] == kNone || r[k] < r[near[sector]]) near[sector] = k;
+  }
+  // by increasing direction: sectors in order
+  ReachOutline out;
+  auto point = [&](std::size_t k) {
+    return OutlinePoint{std::atan2(points[k][1], points[k][0]), r[k], points[k][0], points[k][1], k};
+  };
+  for (int sector = 0; sector < sectors; ++sector)
+    if (far[sector] != kNone) {
+      out.outer.push_back(point(far[sector]));
+      out.inner.push_back(point(near[sector]));
+    }
+  return out;
+}
+
+RangeChart range_chart(const Scenario& s, const ChartGrid& grid, int sectors, const std::string& source,
+                       double dynamic_factor) {
+  if (sectors < 4) throw InputError("chart", "sectors", std::to_string(sectors), "an outline needs at least 4 sectors");
+  RangeChart chart{load_chart(s, grid, source, dynamic_factor), sectors, {}, {}};
+  std::vector<std::array<double, 2>> tips, cargo;
+  tips.reserve(chart.load.poses.size());
+  cargo.reserve(chart.load.poses.size());
+  for (const PoseCapacity& p : chart.load.poses) {
+    tips.push_back({p.tip_x, p.tip_y});
+    cargo.push_back({p.outreach, p.height});
+  }
+  chart.tip = reach_outline(tips, sectors);
+  chart.cargo = reach_outline(cargo, sectors);
+  return chart;
+}
+
+LeverChart lever_chart(const Scenario& s, int points, const std::string& source) {
+  if (points < 2) throw InputError("chart", "points", std::to_string(points), "a chart needs at least 2 points");
+  const LinkageGeometry& g = s.crane.linkage;
+  const InitialState& x = s.initial;
+  const WorkingRange r = working_range(s, source);
+  LeverChart out{};
+  out.rated_load = s.crane.m4;
+  for (int i = 0; i < 3; ++i) out.pressure_limit[i] = s.crane.cylinders[i].pressure_limit;
+  // cylinder 1 loses its lever arm where A, O and B fall on one line: phi1 = 0 and pi
+  const double a0 = g.theta3 - g.theta2;
+  out.lever_loss_alpha = {a0, a0 + M_PI};
+  // cylinder 2: from where U2 is longest (U2' = 0 below the start) to the toggle
+  const double gamma0 = x.beta - x.alpha;
+  out.toggle_gamma = find_toggle_gamma(g, gamma0, gamma0 + 2.0 * M_PI);
+  const auto before_toggle = [&](double q) {
+    const Cylinder2Kinematics k = cylinder2_kinematics(g, q);
+    return std::min(-k.dU2_dgamma, k.closing_margin - kLinkageMarginStop);
+  };
+  const CoordinateRange gamma_span = interval_around(before_toggle, gamma0, 2.0 * M_PI);
+  const CoordinateRange spans[3] = {{a0, a0 + M_PI}, gamma_span, {r.stroke[2].lo, r.stroke[2].hi}};
+
+  for (int i = 0; i < 3; ++i) {
+    for (int k = 0; k < points; ++k) {
+      const double q = k == points - 1 ? spans[i].hi : spans[i].lo + (spans[i].hi - spans[i].lo) * k / (points - 1);
+      double alpha = x.alpha, gamma = gamma0, u3 = x.u3;
+      LeverRow row{};
+      row.q = q;
+      if (i == 0) {
+        alpha = q;
+        const Cylinder1Kinematics k1 = cylinder1_kinematics(g, q);
+        row.length = k1.U1, row.lever_arm = k1.dU1_dalpha;
+      } else if (i == 1) {
+        gamma = q;
+        const Cylinder2Kinematics k2 = cylinder2_kinematics(g, q);
+        row.length = k2.U2, row.lever_arm = k2.dU2_dgamma;
+      } else {
+        u3 = q;
+        row.length = q, row.lever_arm = 1.0;
+      }
+      // the holding force of this cylinder at the rated load; none where its lever arm is lost
+      const bool lost = std::abs(row.lever_arm) < kChartMinLeverArm;
+      const std::array<double, 3> f = holding_forces(s, alpha, alpha + gamma, u3);
+      row.force = lost ? kNaN : f[i];
+      row.pressure = lost ? kNaN : working_pressure(s.crane.cylinders[i], f[i], 0);
+      row.in_range = outside_working_range(s, alpha, alpha + gamma, u3).empty();
+      out.rows[i].push_back(row);
+    }
+  }
+  return out;
+}
+
+// the design measures of the load chart (docs/CHARTS.md §4)
+
+double full_outreach_capacity(const LoadChart& chart) {
+  // the farthest reach, then the largest capacity among the poses at it
+  double reach = -std::numeric_limits<double>::infinity(), capacity = std::numeric_limits<double>::quiet_NaN();
+  for (const PoseCapacity& p : chart.poses)
+    if (p.outreach > reach || (p.outreach == reach && p.capacity > capacity)) reach = p.outreach, capacity = p.capacity;
+  return capacity;
+}
+
+double working_range_peak_pressure(const LoadChart& chart, double mass) {
+  double peak = std::numeric_limits<double>::quiet_NaN();
+  for (const PoseCapacity& p : chart.poses)
+    for (int i = 0; i < 3; ++i) {
+      const double pi = std::abs(p.holding.empty[i] + p.holding.per_kg[i] * mass);
+      if (!(pi <= peak)) peak = pi;
+    }
+  return peak;
+}
+
+}  // namespace jibsim
