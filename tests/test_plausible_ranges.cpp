@@ -149,10 +149,10 @@ TEST(PlausibleRanges, TheShippedScenariosLieInside) {
 }
 
 TEST(PlausibleRanges, TheDocsHoldTheTableOfTheCode) {
-  const std::string doc = jibsim::test::read_text(fs::path(JIBSIM_SOURCE_DIR) / "docs" / "RANGES.md");
+  const std::string doc = jibsim::test::read_text(fs::path(JIBSIM_SOURCE_DIR) / "docs" / "SCENARIO.md");
   const std::string table = jibsim::plausible_ranges_markdown();
   EXPECT_NE(doc.find(table), std::string::npos)
-      << "docs/RANGES.md does not hold the table of src/plausible_ranges.cpp; it should read:\n"
+      << "docs/SCENARIO.md does not hold the table of src/plausible_ranges.cpp; it should read:\n"
       << table;
 }
 
