@@ -15,7 +15,7 @@
 //   TrajectoryCsv  trajectory.csv's text of the paper's run on 1 and 2 threads (the run
 //                  outside the timing)
 //   ClosedValveSwing  all spools [[0, 0]], cargo released at nu = 0.3 rad, 10 s
-//   SweepThroughput   16 paper-size cases through sweep::run_sweep on 1 and 2 threads, at
+//   SweepThroughput   16 paper-size cases through io::run_sweep on 1 and 2 threads, at
 //                  rtol 1e-8 and at the sweep tolerance rtol 1e-7
 //   LoadChart      the default load chart of the paper's crane (charts.hpp: 41 x 41 x 5
 //                  poses, two holding_forces each), target under 1 s
@@ -47,6 +47,7 @@
 #include "jibsim/studies/optimize.hpp"
 #include "jibsim/sim/simulator.hpp"
 #include "jibsim/sim/simulator.hpp"
+#include "jibsim/io/sweep_shard.hpp"
 #include "jibsim/studies/sweep.hpp"
 
 // ---------------------------------------------------------------------------------------
@@ -310,13 +311,14 @@ void BM_SweepThroughput(benchmark::State& state) {
   d.base_toml = std::string(io::embedded_paper_toml());
   if (state.range(1) == 7) d.base_overrides = {"solver.rtol=1e-7", "solver.atol=1e-9"};
   d.grid.push_back(sweep::parse_grid_axis("crane.m4=300:700:" + std::to_string(kCases)));
-  sweep::RunOptions opt;
+  io::parse_sweep_base(d);
+  io::SweepOptions opt;
   opt.threads = static_cast<int>(state.range(0));
   const auto root = std::filesystem::temp_directory_path() /
                     ("jibsim_bench_" + std::to_string(std::random_device{}()));
   long iteration = 0;
   for (auto _ : state) {
-    const sweep::RunSummary sum = sweep::run_sweep(d, (root / std::to_string(iteration++)).string(), opt);
+    const io::SweepSummary sum = io::run_sweep(d, (root / std::to_string(iteration++)).string(), opt);
     if (!sum.complete || sum.failed) state.SkipWithError("sweep incomplete or a case failed");
   }
   std::filesystem::remove_all(root);

@@ -23,6 +23,7 @@
 #include "console.hpp"
 #include "jibsim/util/error.hpp"
 #include "jibsim/io/scenario_toml.hpp"
+#include "jibsim/io/sweep_shard.hpp"
 #include "jibsim/studies/sweep.hpp"
 
 namespace jibsim::cli {
@@ -68,10 +69,11 @@ int sweep_command(const SweepOptions& o) {
   d.samples = o.samples;
   d.seed = o.seed;
   d.measures = o.measures;
+  io::parse_sweep_base(d);
   sweep::check(d);
 
   // the runner, with a progress bar when stderr is a terminal
-  sweep::RunOptions run;
+  io::SweepOptions run;
   sweep::parse_shard(o.shard, run.shard_index, run.shard_count);
   run.threads = o.threads;
   run.stop_flag = StopSignals::flag();
@@ -81,7 +83,7 @@ int sweep_command(const SweepOptions& o) {
     bar.update(done, total, "cases", [&] { return fmt::format("{} failed", failed); });
   };
   const OutputDirectory out(o.output_dir);  // locked until the command ends
-  const sweep::RunSummary s = sweep::run_sweep(d, o.output_dir, run);
+  const io::SweepSummary s = io::run_sweep(d, o.output_dir, run);
   bar.finish();
 
   if (!s.complete) {
@@ -101,7 +103,7 @@ int sweep_command(const SweepOptions& o) {
 
 int sweep_merge_command(const SweepMergeOptions& o) {
   const OutputDirectory out(o.output_dir);  // locked until the command ends
-  const long rows = sweep::merge(o.dirs, o.output_dir);
+  const long rows = io::merge_sweeps(o.dirs, o.output_dir);
   fmt::print("jibsim: merged {} directories, {} cases; wrote {}/results.csv\n", o.dirs.size(),
              rows, o.output_dir);
   return kExitOk;

@@ -15,6 +15,7 @@
 
 #include <fmt/format.h>
 
+#include "jibsim/model/scenario_keys.hpp"
 #include "jibsim/util/error.hpp"
 #include "jibsim/io/scenario_toml.hpp"
 #include "jibsim/model/plausible_ranges.hpp"

@@ -11,6 +11,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "jibsim/model/scenario_keys.hpp"
 #include "jibsim/util/error.hpp"
 #include "jibsim/io/scenario_toml.hpp"
 #include "jibsim/model/plausible_ranges.hpp"

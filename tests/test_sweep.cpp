@@ -27,6 +27,7 @@
 #include "jibsim/measures/measures.hpp"
 #include "jibsim/io/scenario_toml.hpp"
 #include "jibsim/sim/simulator.hpp"
+#include "jibsim/io/sweep_shard.hpp"
 #include "jibsim/studies/sweep.hpp"
 #include "support.hpp"
 
@@ -61,6 +62,7 @@ sweep::Definition small_sweep() {
   d.random = {sweep::parse_random_axis("initial.nu=uniform(0,0.1)")};
   d.samples = 2;
   d.seed = 42;
+  io::parse_sweep_base(d);
   return d;
 }
 
@@ -138,19 +140,19 @@ TEST(SweepCases, SpecParseErrorsNameTheProblem) {
 
 TEST_F(Sweep, SameRowsWithOneAndTwoThreadsAndTwoMergedShards) {
   const sweep::Definition d = small_sweep();
-  sweep::RunOptions one;
+  io::SweepOptions one;
   one.threads = 1;
-  sweep::RunOptions two;
+  io::SweepOptions two;
   two.threads = 2;
-  ASSERT_TRUE(sweep::run_sweep(d, (dir_ / "t1").string(), one).complete);
-  ASSERT_TRUE(sweep::run_sweep(d, (dir_ / "t2").string(), two).complete);
+  ASSERT_TRUE(io::run_sweep(d, (dir_ / "t1").string(), one).complete);
+  ASSERT_TRUE(io::run_sweep(d, (dir_ / "t2").string(), two).complete);
   for (long i = 0; i < 2; ++i) {
-    sweep::RunOptions shard;
+    io::SweepOptions shard;
     shard.shard_index = i;
     shard.shard_count = 2;
-    ASSERT_TRUE(sweep::run_sweep(d, (dir_ / ("s" + std::to_string(i))).string(), shard).complete);
+    ASSERT_TRUE(io::run_sweep(d, (dir_ / ("s" + std::to_string(i))).string(), shard).complete);
   }
-  EXPECT_EQ(sweep::merge({(dir_ / "s1").string(), (dir_ / "s0").string()}, (dir_ / "m").string()), 12);
+  EXPECT_EQ(io::merge_sweeps({(dir_ / "s1").string(), (dir_ / "s0").string()}, (dir_ / "m").string()), 12);
 
   const std::string rows = without_wall_time(read_text(dir_ / "t1" / "results.csv"));
   EXPECT_EQ(lines_of(rows).size(), 13u);
@@ -164,10 +166,10 @@ TEST_F(Sweep, StoppedSweepResumesWithNoLostOrDuplicatedRows) {
   const std::string dir = (dir_ / "r").string();
 
   // stop after 3 finished cases, then leave a partial line as a kill would
-  sweep::RunOptions opt;
+  io::SweepOptions opt;
   opt.threads = 2;
   opt.stop_after = 3;
-  const sweep::RunSummary first = sweep::run_sweep(d, dir, opt);
+  const io::SweepSummary first = io::run_sweep(d, dir, opt);
   EXPECT_FALSE(first.complete);
   EXPECT_GE(first.ran, 3);
   EXPECT_FALSE(fs::exists(fs::path(dir) / "results.csv"));
@@ -175,20 +177,20 @@ TEST_F(Sweep, StoppedSweepResumesWithNoLostOrDuplicatedRows) {
 
   // the rerun does only the rest
   opt.stop_after = -1;
-  const sweep::RunSummary second = sweep::run_sweep(d, dir, opt);
+  const io::SweepSummary second = io::run_sweep(d, dir, opt);
   EXPECT_TRUE(second.complete);
   EXPECT_EQ(second.resumed, first.ran);
   EXPECT_EQ(second.resumed + second.ran, 12);
 
   // every case once, in order, the same rows as an uninterrupted sweep
-  sweep::RunOptions plain;
-  ASSERT_TRUE(sweep::run_sweep(d, (dir_ / "plain").string(), plain).complete);
+  io::SweepOptions plain;
+  ASSERT_TRUE(io::run_sweep(d, (dir_ / "plain").string(), plain).complete);
   EXPECT_EQ(without_wall_time(read_text(fs::path(dir) / "results.csv")),
             without_wall_time(read_text(dir_ / "plain" / "results.csv")));
   EXPECT_EQ(lines_of(read_text(fs::path(dir) / "journal.csv")).size(), 13u);
 
   // a third run finds nothing to do
-  const sweep::RunSummary third = sweep::run_sweep(d, dir, opt);
+  const io::SweepSummary third = io::run_sweep(d, dir, opt);
   EXPECT_EQ(third.ran, 0);
   EXPECT_TRUE(third.complete);
 }
@@ -342,6 +344,7 @@ TEST(SweepCases, AVariedValueTheScenarioRefusesIsTheAxissError) {
   d.base_toml = std::string(io::embedded_paper_toml());
   d.base_source = "<embedded>";
   d.base_overrides = {"solver.t_end=0.3"};
+  io::parse_sweep_base(d);
   d.grid = {sweep::parse_grid_axis("crane.m4=-100:100:3")};
   d.random = {sweep::parse_random_axis("initial.nu=uniform(5,6)")};
   d.samples = 1;
@@ -364,7 +367,7 @@ TEST(SweepCases, AVariedValueTheScenarioRefusesIsTheAxissError) {
   }
 }
 
-// a sweep's cases come from a copy of its base document parsed once (CaseScenarios);
+// a sweep's cases are its base Scenario with the varied numbers set (CaseScenarios);
 // each must be the Scenario that parsing the case's file whole gives, io::parse_scenario
 // of the base text with the base and the case's overrides: every value (to_toml writes
 // them all, round-trip exact) and every refusal. The keys that follow others when left
@@ -402,6 +405,7 @@ TEST(SweepCases, CasesFromTheBaseParsedOnceEqualParsingEachCase) {
   d.random = {sweep::parse_random_axis("crane.m1=uniform(100,300)"), sweep::parse_random_axis("crane.l2=normal(3,0.1)")};
   d.samples = 3;
   d.seed = 7;
+  io::parse_sweep_base(d);
   expect_cases_as_parsed_whole(d);
 
   // the paper's text leaves J1 and the relief settings out: they follow each case
@@ -421,6 +425,7 @@ TEST(SweepCases, CasesFromTheBaseParsedOnceEqualParsingEachCase) {
   d.base_toml = io::to_toml(written);
   d.base_source = "written.toml";
   d.base_overrides.clear();
+  io::parse_sweep_base(d);
   expect_cases_as_parsed_whole(d);
   const sweep::CaseScenarios from_written(d);
   EXPECT_EQ(from_written.scenario(15).crane.J1, written.crane.J1);
@@ -429,6 +434,7 @@ TEST(SweepCases, CasesFromTheBaseParsedOnceEqualParsingEachCase) {
   // and a follower varied itself
   d.grid = {sweep::parse_grid_axis("crane.J1=1000:3000:3"), sweep::parse_grid_axis("crane.l1=3:4:2")};
   d.base_toml = std::string(io::embedded_paper_toml());
+  io::parse_sweep_base(d);
   expect_cases_as_parsed_whole(d);
 }
 
@@ -534,6 +540,7 @@ TEST(SweepTolerance, EveryMeasureAtAtol1e11StaysWithin1e4OfRtol1e11) {
               sweep::parse_random_axis("initial.nu=uniform(-0.05,0.05)")};
   d.samples = kCases;
   d.seed = 8;
+  io::parse_sweep_base(d);
   const SimulationOptions no_samples{.record_samples = false};
   for (long k = 0; k < kCases; ++k) {
     const Scenario as_drawn = sweep::case_scenario(d, k);

@@ -1,8 +1,8 @@
-// optimize.cpp - jibsim.optimize: the library's valve-timing optimisation (optimize.hpp)
-// of a Scenario with the options of `jibsim optimize` as keyword arguments, and its
-// result: the files the command writes (as text, written by the same writers,
-// jibsim/io/optimize_output.hpp), result.json as a dict, convergence.csv as numpy arrays
-// and the best and baseline scenarios.
+// optimize.cpp - jibsim.optimize: the library's valve-timing optimisation
+// (studies/optimize.hpp) of a Scenario with the options of `jibsim optimize` as keyword
+// arguments, and its result: the summary (result.json's content) and the history
+// (convergence.csv's table) from the library's structs (io/optimize_output.hpp), the
+// best and baseline scenarios, and the files the command writes, as text.
 //
 // The search runs with the GIL released and Ctrl-C felt (run_interruptible).
 #include <algorithm>
@@ -40,26 +40,6 @@ struct PyOptimizeResult {
 
 // a tolerance given as one number or three (alpha, beta [rad], u3 [m])
 using Tolerance = std::variant<double, std::array<double, 3>>;
-
-// a CSV text of numbers (empty cells NaN) as {header: float64 array}
-py::dict csv_arrays(const std::string& csv) {
-  std::istringstream in(csv);
-  std::string line;
-  std::vector<std::string> header, fields;
-  std::getline(in, line);
-  split_csv(line, header);
-  std::vector<std::vector<double>> columns(header.size());
-  while (std::getline(in, line)) {
-    split_csv(line, fields);
-    for (std::size_t k = 0; k < header.size() && k < fields.size(); ++k)
-      columns[k].push_back(fields[k].empty() ? std::numeric_limits<double>::quiet_NaN()
-                                             : std::strtod(fields[k].c_str(), nullptr));
-  }
-  py::dict out;
-  for (std::size_t k = 0; k < header.size(); ++k)
-    out[py::str(header[k])] = py::array_t<double>(static_cast<py::ssize_t>(columns[k].size()), columns[k].data());
-  return out;
-}
 
 // the problem: the file's (its scenario unless one is given) or the defaults, with the
 // keyword arguments laid over it as `jibsim optimize` lays its command line
@@ -109,7 +89,7 @@ void bind_optimize(py::module_& m) {
       .def_property_readonly(
           "message", [](const PyOptimizeResult& o) { return o.result.message; }, "How it ended, for people.")
       .def_property_readonly(
-          "summary", [](const PyOptimizeResult& o) { return to_python(nlohmann::json::parse(o.files.at("result.json"))); },
+          "summary", [](const PyOptimizeResult& o) { return to_python(optimize::result_summary(o.result)); },
           "result.json as a dict: status, objective, target pose, variables with their best\n"
           "values, the measures of the optimum and of the baseline, the starts (SI units).")
       .def_property_readonly(
@@ -125,7 +105,17 @@ void bind_optimize(py::module_& m) {
           },
           "The optimum's decision variables as {'cylinder1.start': value} [s, -, rad or m].")
       .def_property_readonly(
-          "history", [](const PyOptimizeResult& o) { return csv_arrays(o.files.at("convergence.csv")); },
+          "history",
+          [](const PyOptimizeResult& o) {
+            const optimize::ConvergenceTable c = optimize::convergence_table(o.result);
+            py::dict out;
+            for (std::size_t k = 0; k < c.columns.size(); ++k) {
+              py::array_t<double> a(static_cast<py::ssize_t>(c.rows.size()));
+              for (std::size_t i = 0; i < c.rows.size(); ++i) a.mutable_at(i) = c.rows[i][k];
+              out[py::str(c.columns[k])] = a;
+            }
+            return out;
+          },
           "convergence.csv as {header: float64 array}: every evaluation in order, its variables,\n"
           "objective, measures, constraints g (<= 0 feasible), feasible, failed, best_so_far\n"
           "(headers name[unit], NaN where the file has an empty cell). pandas.DataFrame(history)\n"

@@ -58,7 +58,7 @@ class Examples(unittest.TestCase):
     def test_sweep_pandas_prints_one_row_per_mass(self):
         out = os.path.join(self.dir.name, "sweep.png")
         text = run_example("sweep_pandas", out, cwd=self.dir.name)
-        rows = [line.split() for line in text.splitlines() if re.match(r"\s*\d+\s+completed", line)]
+        rows = [line.split() for line in text.splitlines() if re.match(r"\s*\d+(\.\d*)?\s+completed", line)]
         self.assertEqual([float(r[0]) for r in rows], [200, 300, 400, 500, 600, 700, 800])
         # the largest sway of each row, as a single run of that mass gives it
         for r in rows[::3]:

@@ -42,24 +42,40 @@ const std::string& unit_of(const std::string& name) { return measure_table()[mea
 
 }  // namespace
 
-std::string convergence_csv(const Result& r) {
+ConvergenceTable convergence_table(const Result& r) {
   // every header name[unit]; the measures under their names, in SI
-  std::string out = "start[1],evaluation[1],index[1]";
-  for (const Variable& v : r.variables) out += "," + v.name() + "[" + unit_of_variable(v) + "]";
-  out += ",objective[1]";
-  for (const std::string& m : measure_names()) out += "," + unit_header(m, unit_of(m));
-  for (const char* g : kConstraintNames) out += fmt::format(",g_{}[1]", g);
-  out += ",feasible[1],failed[1],best_so_far[1]\n";
+  ConvergenceTable c;
+  c.columns = {"start[1]", "evaluation[1]", "index[1]"};
+  for (const Variable& v : r.variables) c.columns.push_back(v.name() + "[" + unit_of_variable(v) + "]");
+  c.columns.push_back("objective[1]");
+  for (const std::string& m : measure_names()) c.columns.push_back(unit_header(m, unit_of(m)));
+  for (const char* g : kConstraintNames) c.columns.push_back(fmt::format("g_{}[1]", g));
+  for (const char* n : {"feasible[1]", "failed[1]", "best_so_far[1]"}) c.columns.push_back(n);
   double best = kNaN;
   long k = 0;
   for (const Evaluation& e : r.history) {
     if (e.feasible && !(e.objective >= best)) best = e.objective;
-    out += fmt::format("{},{},{}", e.start, ++k, e.index);
-    for (double x : e.x) out += "," + csv_number(x);
-    out += "," + csv_number(e.objective);
-    for (const std::string& m : measure_names()) out += "," + csv_number(e.measures.value(m));
-    for (double g : e.constraints) out += "," + csv_number(g);
-    out += fmt::format(",{},{},{}\n", e.feasible ? 1 : 0, e.failed ? 1 : 0, csv_number(best));
+    std::vector<double>& row = c.rows.emplace_back();
+    row.reserve(c.columns.size());
+    for (const long i : {static_cast<long>(e.start), ++k, static_cast<long>(e.index)}) row.push_back(static_cast<double>(i));
+    row.insert(row.end(), e.x.begin(), e.x.end());
+    row.push_back(e.objective);
+    for (const std::string& m : measure_names()) row.push_back(e.measures.value(m));
+    row.insert(row.end(), e.constraints.begin(), e.constraints.end());
+    for (const bool b : {e.feasible, e.failed}) row.push_back(b ? 1.0 : 0.0);
+    row.push_back(best);
+  }
+  return c;
+}
+
+std::string convergence_csv(const Result& r) {
+  const ConvergenceTable c = convergence_table(r);
+  std::string out;
+  for (const std::string& name : c.columns) out += (out.empty() ? "" : ",") + name;
+  out += "\n";
+  for (const std::vector<double>& row : c.rows) {
+    for (std::size_t i = 0; i < row.size(); ++i) out += (i ? "," : "") + csv_number(row[i]);
+    out += "\n";
   }
   return out;
 }
@@ -131,7 +147,7 @@ std::string comparison_markdown(const Result& r) {
   return out;
 }
 
-std::string result_json(const Result& r) {
+nlohmann::json result_summary(const Result& r) {
   nlohmann::json j;
   j["status"] = to_string(r.status);
   j["message"] = r.message;
@@ -173,6 +189,8 @@ std::string result_json(const Result& r) {
   j["failures"] = failures;
   j["evaluations"] = r.history.size();
   j["wall_time_s"] = r.wall_time_s;
-  return j.dump(2) + "\n";
+  return j;
 }
+
+std::string result_json(const Result& r) { return result_summary(r).dump(2) + "\n"; }
 }  // namespace jibsim::optimize

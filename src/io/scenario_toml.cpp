@@ -248,6 +248,8 @@ Scenario convert(const toml::table& doc, const Provenance& where, std::string_vi
   }
 
   resolve_followers(s, given);
+  for (const ScenarioKey& b : all)
+    if (b.follows && given.count(b.dotted())) s.given_followers.insert(b.dotted());
   return s;
 }
 
@@ -593,30 +595,6 @@ Scenario parse_scenario(std::string_view toml_text, const std::string& source,
   // overrides go into the document, so that they meet the same checks
   Provenance where(source);
   for (const std::string& text : overrides) apply_override(doc, text, where);
-  return resolve(doc, where, extra_table);
-}
-
-struct ScenarioDocument::Impl {
-  toml::table doc;   ///< the text parsed, the first overrides in place
-  Provenance where;  ///< the source, and the keys those overrides set
-};
-
-ScenarioDocument::ScenarioDocument(std::string_view toml_text, const std::string& source,
-                                   const std::vector<std::string>& overrides) {
-  auto impl = std::make_unique<Impl>(Impl{parse_document(toml_text, source), Provenance(source)});
-  for (const std::string& text : overrides) apply_override(impl->doc, text, impl->where);
-  impl_ = std::move(impl);
-}
-
-ScenarioDocument::ScenarioDocument(ScenarioDocument&&) noexcept = default;
-ScenarioDocument& ScenarioDocument::operator=(ScenarioDocument&&) noexcept = default;
-ScenarioDocument::~ScenarioDocument() = default;
-
-Scenario ScenarioDocument::scenario(const std::vector<std::string>& more, std::string_view extra_table) const {
-  // a copy of the document for these overrides: the parsed one stays as it is
-  toml::table doc = impl_->doc;
-  Provenance where = impl_->where;
-  for (const std::string& text : more) apply_override(doc, text, where);
   return resolve(doc, where, extra_table);
 }
 

@@ -24,7 +24,9 @@
 #include "jibsim/util/text.hpp"
 #include "jibsim/io/writers.hpp"
 
-namespace jibsim::sweep {
+namespace jibsim::io {
+
+using sweep::Definition;
 
 namespace fs = std::filesystem;
 
@@ -217,7 +219,7 @@ void Journal::append(long k, const std::string& line) {
 
 void Journal::sync() { ::fsync(fd_); }
 
-io::ContentWriter sorted_journal_writer(const std::string& journal_path, const std::string& header,
+ContentWriter sorted_journal_writer(const std::string& journal_path, const std::string& header,
                                         std::size_t n_fields, long shard_index, long shard_count, long expected) {
   return [=](const std::function<void(std::string_view)>& emit) {
     std::ifstream in(journal_path, std::ios::binary);
@@ -254,8 +256,8 @@ io::ContentWriter sorted_journal_writer(const std::string& journal_path, const s
 void write_results(const std::string& dir, const std::string& header, std::size_t n_fields, long shard_index,
                    long shard_count, long expected) {
   const std::string journal = (fs::path(dir) / "journal.csv").string();
-  io::write_files_atomically({{(fs::path(dir) / "results.csv").string(),
+  write_files_atomically({{(fs::path(dir) / "results.csv").string(),
                                sorted_journal_writer(journal, header, n_fields, shard_index, shard_count, expected)}});
 }
 
-}  // namespace jibsim::sweep
+}  // namespace jibsim::io

@@ -25,7 +25,9 @@
 #include "jibsim/io/writers.hpp"
 #include "jibsim/studies/sweep.hpp"
 
-namespace jibsim::sweep {
+namespace jibsim::io {
+
+using sweep::Definition;
 
 /// Whether a row of case k with these fields belongs: its case, and its values those
 /// of the case.
@@ -130,7 +132,7 @@ class Journal {
 /// each line with its '\n'): a min-heap holds the rows that arrived ahead of a case
 /// still missing. Throws InputError when the rows are not exactly the shard's
 /// `expected` cases.
-io::ContentWriter sorted_journal_writer(const std::string& journal_path, const std::string& header,
+ContentWriter sorted_journal_writer(const std::string& journal_path, const std::string& header,
                                         std::size_t n_fields, long shard_index, long shard_count, long expected);
 
 /// DIR/results.csv from DIR/journal.csv: the header and the rows in case order,
@@ -138,4 +140,4 @@ io::ContentWriter sorted_journal_writer(const std::string& journal_path, const s
 void write_results(const std::string& dir, const std::string& header, std::size_t n_fields, long shard_index,
                    long shard_count, long expected);
 
-}  // namespace jibsim::sweep
+}  // namespace jibsim::io

@@ -2,6 +2,7 @@
 // format bound to its field, the keys that follow others, and the numbers by key.
 #include "jibsim/model/scenario_keys.hpp"
 
+#include <cmath>
 #include <cstring>
 #include <string>
 #include <type_traits>
@@ -271,28 +272,36 @@ void for_each_number(const Scenario& s, const std::function<void(const std::stri
 
 Scenario with_numbers(const Scenario& s, const std::vector<std::pair<std::string, double>>& values,
                       const std::string& source) {
-  // the followers that hold the value they follow in `s` count as not given
+  // a follower is given when the file gave it, or when it holds another value than the
+  // one it follows to in `s`
   Scenario followed = s;
   resolve_followers(followed, {});
   Scenario out = s;
   const std::vector<ScenarioKey> all = bind_keys(out);
   const std::vector<ScenarioKey> derived = bind_keys(followed);
-  std::set<std::string> given;
+  std::set<std::string> given = s.given_followers;
   for (std::size_t k = 0; k < all.size(); ++k)
     if (all[k].follows && !same_number(all[k], derived[k])) given.insert(all[k].dotted());
 
-  // each number through its key
+  // each number through its key: a float, or an integer given by an integral value
   for (const auto& [key, value] : values) {
     const auto dot = key.find('.');
     const ScenarioKey* b = dot == std::string::npos ? nullptr : find_key(all, key.substr(0, dot), key.substr(dot + 1));
-    double* number = nullptr;
-    if (b)
-      if (double* const* field = std::get_if<double*>(&b->target)) number = *field;
-    if (!number) throw InputError(source, key, fmt::format("{}", value), "not a number of the scenario format");
-    *number = value;
+    const std::string text = fmt::format("{}", value);
+    if (double* const* number = b ? std::get_if<double*>(&b->target) : nullptr) {
+      **number = value;
+    } else if (long* const* integer = b ? std::get_if<long*>(&b->target) : nullptr) {
+      if (!(std::isfinite(value) && value == std::trunc(value) && std::abs(value) < 9.0e18))
+        throw InputError(source, key, text, "expected an integer");
+      **integer = static_cast<long>(value);
+    } else {
+      throw InputError(source, key, text, "not a number of the scenario format");
+    }
     if (b->follows) given.insert(key);
   }
   resolve_followers(out, given);
+  for (const ScenarioKey& b : all)
+    if (b.follows && given.count(b.dotted())) out.given_followers.insert(b.dotted());
   validate(out, source);
   return out;
 }

@@ -23,6 +23,7 @@
 #include "jibsim/util/error.hpp"
 #include "jibsim/io/scenario_toml.hpp"
 #include "jibsim/studies/optimize.hpp"
+#include "jibsim/io/sweep_shard.hpp"
 #include "jibsim/studies/sweep.hpp"
 
 namespace {
@@ -92,6 +93,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
             d.grid.push_back(sweep::parse_grid_axis(line));
           }
         }
+        io::parse_sweep_base(d);
         sweep::check(d);
         const long n = sweep::case_count(d);
         (void)sweep::case_values(d, 0);
@@ -110,7 +112,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       break;
     default:  // a journal: its valid rows, whatever the bytes
       only_input_errors("journal rows", [&] {
-        const sweep::RowFile f = sweep::read_rows(std::string(text), kJournalFields,
+        const io::RowFile f = io::read_rows(std::string(text), kJournalFields,
                                                   [](long k, const std::vector<std::string>&) { return k >= 0; });
         if (f.valid_bytes > text.size()) finding("journal", "valid prefix longer than the text");
         for (const auto& [k, line] : f.rows)

@@ -32,28 +32,6 @@ Scenario parse_scenario(std::string_view toml_text, const std::string& source,
                         const std::vector<std::string>& overrides = {},
                         std::string_view extra_table = {});
 
-/// A scenario file parsed once, with overrides laid over it, for many scenarios that
-/// differ only by further overrides (the cases of a sweep): scenario(more) is
-/// parse_scenario(toml_text, source, overrides followed by more, extra_table) without
-/// parsing the text again. Each call lays `more` over its own copy of the document, so
-/// that a key left out keeps following (J1-J3, the relief settings) exactly as when the
-/// case's file is parsed whole. The constructor throws what parse_scenario throws for the
-/// text and the first overrides; read-only afterwards, one document serves every thread.
-class ScenarioDocument {
- public:
-  ScenarioDocument(std::string_view toml_text, const std::string& source,
-                   const std::vector<std::string>& overrides = {});
-  ScenarioDocument(ScenarioDocument&&) noexcept;
-  ScenarioDocument& operator=(ScenarioDocument&&) noexcept;
-  ~ScenarioDocument();
-
-  Scenario scenario(const std::vector<std::string>& more = {}, std::string_view extra_table = {}) const;
-
- private:
-  struct Impl;
-  std::unique_ptr<const Impl> impl_;
-};
-
 /// The text of an input file; refuses missing, unreadable, empty, binary or
 /// oversized (> 1 MiB) files with an InputError naming the path.
 std::string read_input_file(const std::string& path);

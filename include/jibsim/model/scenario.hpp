@@ -7,6 +7,7 @@
 // naming the key and the value.
 #pragma once
 
+#include <set>
 #include <string>
 
 #include "jibsim/model/control_settings.hpp"
@@ -44,6 +45,10 @@ struct Scenario {
   InitialState initial;
   SolverSettings solver;
   ControlSettings control;  ///< closed-loop control; law none: open loop (control_settings.hpp)
+  /// The keys that follow others when left out (J1-J3, the relief settings;
+  /// scenario_keys.hpp) which the scenario's file gave: they keep their value when the
+  /// keys they follow change (with_numbers). A Scenario built in code gives none.
+  std::set<std::string> given_followers;
 };
 
 /// The paper's case with the calibrated valve flows: the scenario embedded in the

@@ -10,19 +10,18 @@
 // (splitmix64 of seed, draw and axis), so a case's values do not depend on the
 // thread, the shard or the platform.
 //
-// Each case is the base scenario with the varied keys applied as overrides, as
-// io::parse_scenario applies them (to a copy of the base document parsed once), so that
-// its checks and messages are those of any override. A case
+// Each case is the base Scenario with the varied keys set (with_numbers,
+// model/scenario_keys.hpp: the keys that follow others follow again unless the base gave
+// them), then validated, so that its checks and messages are those of any scenario. A case
 // whose input is refused, or whose run ends early, is a row with its status and
 // reason, never the end of the batch.
 //
-// Output directory of one shard: sweep.json (the definition, its hash and the
-// shard), journal.csv (one row per finished case, appended and flushed as each
-// case ends; the resume source), results.csv (every case of the shard in case
-// order, written atomically once the shard is complete). Shards are 0-based:
-// shard i/N holds the cases k with k mod N == i, 0 <= i < N.
+// Shards are 0-based: shard i/N holds the cases k with k mod N == i, 0 <= i < N.
+// run_cases runs them in memory; io/sweep_shard.hpp runs a shard into a directory
+// (journal, resume, results.csv) and merges shards.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <functional>
 #include <limits>
@@ -33,7 +32,8 @@
 
 #include "jibsim/measures/measures.hpp"
 #include "jibsim/util/error.hpp"
-#include "jibsim/io/scenario_toml.hpp"
+#include <optional>
+
 #include "jibsim/model/scenario.hpp"
 
 namespace jibsim::sweep {
@@ -66,8 +66,13 @@ void parse_shard(const std::string& spec, long& index, long& count);
 /// What a sweep is: everything that decides its cases and their rows.
 struct Definition {
   std::string base_source;   ///< file path, or "<embedded paper2020>"
-  std::string base_toml;     ///< the scenario text as read
-  std::vector<std::string> base_overrides;  ///< "key=value", applied before the varied keys
+  /// The base scenario resolved (its file with base_overrides): every case starts from
+  /// it. Set it with io::parse_sweep_base (io/sweep_files.hpp), or to a Scenario of one's own.
+  std::optional<Scenario> base;
+  /// The scenario text as read and its overrides ("key=value"): what sweep.json records
+  /// and definition_hash names; the cases are built from `base`, never from the text.
+  std::string base_toml;
+  std::vector<std::string> base_overrides;
   std::vector<GridAxis> grid;
   std::vector<RandomAxis> random;
   long samples = 0;          ///< random draws; 0 without random axes
@@ -77,7 +82,7 @@ struct Definition {
   std::vector<std::string> measures;
 };
 
-/// Checks the definition against its base scenario: the base parses, every varied
+/// Checks the definition against its base scenario: the base is set, every varied
 /// key is a numeric key of the scenario format and appears once, random axes come
 /// with samples >= 1, every chosen measure is a measure, once. Throws
 /// InputError("sweep", "grid" | "random" | "samples" | "measures", ...).
@@ -96,13 +101,11 @@ std::vector<std::string> case_overrides(const Definition& d, long k);
 /// "random", "KEY=VALUE", reason), e.g. ("sweep", "grid", "crane.m4=-100", "must be in ...").
 Scenario case_scenario(const Definition& d, long k);
 
-/// The scenarios of a sweep's cases from its base parsed once (the base text with the
-/// base overrides, io::ScenarioDocument): scenario(k) is case_scenario(d, k), the same
-/// Scenario and the same errors, without parsing the base text for each case. `d` must
+/// The scenarios of a sweep's cases: scenario(k) is case_scenario(d, k). `d` must
 /// outlive it; read-only, shared by the worker threads.
 class CaseScenarios {
  public:
-  /// Throws the base's InputError, as check(d) does.
+  /// Throws std::invalid_argument when d.base is not set.
   explicit CaseScenarios(const Definition& d);
   explicit CaseScenarios(Definition&&) = delete;  // kept by reference
   const Definition& definition() const { return d_; }
@@ -110,7 +113,6 @@ class CaseScenarios {
 
  private:
   const Definition& d_;
-  io::ScenarioDocument base_;
 };
 
 /// The definition as JSON (what sweep.json holds besides the shard), and a hash of
@@ -145,49 +147,40 @@ CaseResult run_case(const CaseScenarios& cases, long k, const volatile bool* sto
 
 /// The indices into measure_table() of the definition's measure columns, in order.
 std::vector<std::size_t> measure_columns(const Definition& d);
-/// results.csv / journal.csv: the header, and one row (ending in '\n'). The chosen
-/// measures (all by default) under their names, name[unit]; a measure a case does
-/// not reach is an empty field.
-std::string csv_header(const Definition& d);
-std::string csv_row(const Definition& d, const CaseResult& r);
-/// The columns of a row after the case index and the varied inputs.
-std::vector<std::string> metric_columns(const Definition& d);
 
-/// How to run a shard.
-struct RunOptions {
-  int threads = 1;
-  long shard_index = 0, shard_count = 1;
-  /// Polled between cases and inside runs; when it becomes true the sweep stops,
-  /// running cases are dropped (rerun later) and run_sweep returns. May be null.
+/// The columns of a sweep's rows, name[unit] (docs/MEASURES.md): case[1], each varied key
+/// as KEY[SI], status[text], message[text], t_final[s], the chosen measures (all by
+/// default), rtol[1], atol[SI], steps[1], rhs_evals[1], wall_time[s].
+std::vector<std::string> result_columns(const Definition& d);
+
+/// One field of a row: an integer or a number (NaN: absent, an empty CSV field), a name
+/// (the status) or a text (the message).
+struct RowField {
+  enum class Kind { integer, number, name, text };
+  Kind kind = Kind::number;
+  double number = std::numeric_limits<double>::quiet_NaN();
+  std::string text;
+};
+/// The row of case result r, in the order of result_columns(d).
+std::vector<RowField> result_row(const Definition& d, const CaseResult& r);
+/// A field as a CSV field holds it: an integer's digits, csv_number of a number
+/// (empty when absent), a name as it is, a text csv_quoted.
+std::string csv_field(const RowField& f);
+
+/// How to run a sweep's cases in memory.
+struct CaseRunOptions {
+  int threads = 1;  ///< worker threads; 0: one per hardware thread
+  long shard_index = 0, shard_count = 1;  ///< the cases k with k mod shard_count == shard_index
+  /// Polled between cases and inside runs; when it becomes true no case starts any
+  /// more and the cases it cut short are left out of the result. May be null.
   const volatile bool* stop_flag = nullptr;
-  /// Test hook: stop dispatching after this many cases finished in this call (< 0: no limit).
-  long stop_after = -1;
   /// Called after every finished case with (done, total, failed), from one thread at a time.
   std::function<void(long, long, long)> progress;
-  /// The message of a case's InputError in results.csv (the tool words it with its flags);
-  /// empty: e.what(). Called from the worker threads.
+  /// The message of a case's InputError in its row; empty: e.what(). Called from the workers.
   InputErrorText describe;
 };
-
-struct RunSummary {
-  long shard_cases = 0;   ///< cases in this shard
-  long resumed = 0;       ///< already in the journal before this call
-  long ran = 0;           ///< finished in this call
-  long failed = 0;        ///< rows whose status is not "completed" (whole shard)
-  bool complete = false;  ///< every case has a row; results.csv was written
-  double wall_time_s = 0.0;
-};
-
-/// Runs the cases of one shard into `dir` (created if missing). A directory that
-/// holds another sweep or another shard is refused (InputError). A journal left
-/// by an interrupted call is resumed: its complete rows are kept, a partial last
-/// line is cut off, and only the missing cases run.
-RunSummary run_sweep(const Definition& d, const std::string& dir, const RunOptions& options);
-
-/// Joins shard directories into `out_dir` (sweep.json and results.csv): every
-/// directory must hold a complete shard of the same sweep (same hash), and
-/// together they must cover every case exactly once. Throws InputError. Returns
-/// the number of rows.
-long merge(const std::vector<std::string>& dirs, const std::string& out_dir);
+/// Runs the cases of one shard on a thread pool and returns their rows in case order
+/// (a case the stop flag cut short is not among them).
+std::vector<CaseResult> run_cases(const CaseScenarios& cases, const CaseRunOptions& options = {});
 
 }  // namespace jibsim::sweep

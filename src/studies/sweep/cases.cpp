@@ -14,7 +14,7 @@
 
 #include "util/counter_random.hpp"
 #include "jibsim/util/error.hpp"
-#include "jibsim/io/scenario_toml.hpp"
+#include "jibsim/model/scenario_keys.hpp"
 #include "jibsim/util/text.hpp"
 #include "jibsim/measures/measures.hpp"
 
@@ -35,16 +35,20 @@ std::string fnv1a_hex(const std::string& text) {
 
 }  // namespace
 
-void check(const Definition& d) {
-  // the base must parse on its own
-  const Scenario base = io::parse_scenario(d.base_toml, d.base_source, d.base_overrides);
+const Scenario& base_of(const Definition& d) {
+  if (!d.base) throw std::invalid_argument("sweep::Definition::base is not set (io::parse_sweep_base)");
+  return *d.base;
+}
 
-  // every varied key names a number of the resolved scenario, once
-  const toml::table resolved = toml::parse(io::to_toml(base));
+void check(const Definition& d) {
+  // every varied key names a number of the scenario, once
+  Scenario scratch = base_of(d);
+  const std::vector<ScenarioKey> keys = bind_keys(scratch);
   std::set<std::string> seen;
   auto check_key = [&](const char* option, const std::string& key) {
-    const toml::node* node = resolved.at_path(key).node();
-    if (key.find('.') == std::string::npos || !node || !(node->is_floating_point() || node->is_integer()))
+    const auto dot = key.find('.');
+    const ScenarioKey* b = dot == std::string::npos ? nullptr : find_key(keys, key.substr(0, dot), key.substr(dot + 1));
+    if (!b || !(std::holds_alternative<double*>(b->target) || std::holds_alternative<long*>(b->target)))
       throw InputError("sweep", option, key, "not a numeric key of the scenario format (e.g. crane.m4, initial.nu)");
     if (!seen.insert(key).second) throw InputError("sweep", option, key, "the key is varied twice");
   };
@@ -123,20 +127,21 @@ std::vector<std::string> case_overrides(const Definition& d, long k) {
 
 Scenario case_scenario(const Definition& d, long k) { return CaseScenarios(d).scenario(k); }
 
-CaseScenarios::CaseScenarios(const Definition& d) : d_(d), base_(d.base_toml, d.base_source, d.base_overrides) {}
+CaseScenarios::CaseScenarios(const Definition& d) : d_(d) { base_of(d); }
 
 Scenario CaseScenarios::scenario(long k) const {
-  const std::vector<std::string> varied = case_overrides(d_, k);
+  const std::vector<std::string> keys = varied_keys(d_);
+  const std::vector<double> values = case_values(d_, k);
+  std::vector<std::pair<std::string, double>> set;
+  for (std::size_t i = 0; i < keys.size(); ++i) set.emplace_back(keys[i], values[i]);
   try {
-    return base_.scenario(varied);
+    return with_numbers(*d_.base, set, d_.base_source);
   } catch (const InputError& e) {
-    // a varied key's value: the axis's error, "grid" "crane.m4=-100" (the key of a list
-    // point, "cylinder1.spool[0].t", is varied as itself)
-    const std::vector<std::string> keys = varied_keys(d_);
-    if (e.source() != kOverrideSource) throw;
+    // a varied key's value: the axis's error, "grid" "crane.m4=-100"
     for (std::size_t i = 0; i < keys.size(); ++i)
       if (keys[i] == e.key())
-        throw InputError("sweep", i < d_.grid.size() ? "grid" : "random", varied[i], e.problem());
+        throw InputError("sweep", i < d_.grid.size() ? "grid" : "random", keys[i] + "=" + number_text(values[i]),
+                         e.problem());
     throw;
   }
 }

@@ -1,7 +1,7 @@
-// sweep_case.cpp - one case of a sweep: its scenario, its run (without samples: the
-// measures taken during the integration, as `jibsim run` takes them) and the measures
-// of its row; a refused input or a failed run is the row's status, never an exception
-// (see jibsim/sweep.hpp).
+// sweep.cpp - the cases of a sweep run in memory: one case's scenario, its run (without
+// samples: the measures taken during the integration, as `jibsim run` takes them) and
+// the measures of its row, a refused input or a failed run the row's status, never an
+// exception; a shard's cases on the thread pool (studies/sweep.hpp).
 #include "jibsim/studies/sweep.hpp"
 
 #include <algorithm>
@@ -9,10 +9,12 @@
 #include <cmath>
 #include <exception>
 #include <limits>
+#include <mutex>
 
 #include "jibsim/util/error.hpp"
 #include "jibsim/measures/measures.hpp"
 #include "jibsim/sim/simulator.hpp"
+#include "util/thread_pool.hpp"
 
 namespace jibsim::sweep {
 
@@ -72,6 +74,35 @@ CaseResult run_case(const CaseScenarios& cases, long k, const volatile bool* sto
   r.measures = measure_run(scenario, run);
   stamp();
   return r;
+}
+
+std::vector<CaseResult> run_cases(const CaseScenarios& cases, const CaseRunOptions& opt) {
+  const long n_cases = case_count(cases.definition());
+  const long n = n_cases > opt.shard_index ? (n_cases - opt.shard_index + opt.shard_count - 1) / opt.shard_count : 0;
+  std::vector<CaseResult> rows(static_cast<std::size_t>(n));
+  std::vector<char> kept(rows.size(), 0);
+  std::mutex progress_mutex;
+  long done = 0, failed = 0;
+  auto run_one = [&](std::size_t i) {
+    CaseResult r = run_case(cases, opt.shard_index + static_cast<long>(i) * opt.shard_count, opt.stop_flag, opt.describe);
+    if (r.interrupted) return;  // cut short: not a result
+    const bool ok = r.status == "completed";
+    rows[i] = std::move(r);
+    kept[i] = 1;
+    if (!opt.progress) return;
+    std::lock_guard lock(progress_mutex);
+    ++done;
+    if (!ok) ++failed;
+    opt.progress(done, n, failed);
+  };
+  auto keep_going = [&] { return !(opt.stop_flag && *opt.stop_flag); };
+  run_jobs(rows.size(), worker_threads(opt.threads, rows.size()), run_one, keep_going);
+  // in case order, without the cases never run or cut short
+  std::vector<CaseResult> out;
+  out.reserve(rows.size());
+  for (std::size_t i = 0; i < rows.size(); ++i)
+    if (kept[i]) out.push_back(std::move(rows[i]));
+  return out;
 }
 
 }  // namespace jibsim::sweep

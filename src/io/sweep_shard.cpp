@@ -1,14 +1,14 @@
 // sweep_shard.cpp - running one shard of a sweep: its directory claimed, the journal
 // resumed, the pending cases on the worker pool, results.csv once every case has a
-// row (see jibsim/sweep.hpp).
+// row (io/sweep_shard.hpp).
 //
 // The pending cases are never listed: the i-th is found from the gaps between the
 // journal's done intervals, so a shard of 10^12 cases starts at once and runs in
 // constant memory. Each worker takes the next pending case, builds its Scenario from the
-// base document parsed once (CaseScenarios: one Scenario per case, read-only during its
-// run) and calls simulate, which reuses the thread's Simulator: nothing is shared between
-// runs but the Definition and the base document, which are only read. Finished rows go to the journal under a mutex.
-#include "jibsim/studies/sweep.hpp"
+// base Scenario (CaseScenarios: one Scenario per case, read-only during its run) and
+// calls simulate, which reuses the thread's Simulator: nothing is shared between runs but
+// the Definition, which is only read. Finished rows go to the journal under a mutex.
+#include "jibsim/io/sweep_shard.hpp"
 
 #include <algorithm>
 #include <atomic>
@@ -18,10 +18,13 @@
 #include <vector>
 
 #include "io/sweep_journal.hpp"
+#include "jibsim/io/scenario_toml.hpp"
 #include "jibsim/util/text.hpp"
 #include "util/thread_pool.hpp"
 
-namespace jibsim::sweep {
+namespace jibsim::io {
+
+using namespace sweep;
 
 namespace {
 
@@ -56,16 +59,16 @@ class PendingCases {
 
 }  // namespace
 
-RunSummary run_sweep(const Definition& d, const std::string& dir, const RunOptions& opt) {
+SweepSummary run_sweep(const Definition& d, const std::string& dir, const SweepOptions& opt) {
   const auto wall0 = std::chrono::steady_clock::now();
   check(d);
-  const CaseScenarios cases(d);  // the base parsed once for every case
+  const CaseScenarios cases(d);
   const long n_cases = case_count(d);
   const std::string hash = definition_hash(d);
   const std::string header = csv_header(d);
   const std::size_t n_inputs = varied_keys(d).size();
-  const std::size_t n_fields = n_inputs + 1 + metric_columns(d).size();
-  RunSummary sum;
+  const std::size_t n_fields = result_columns(d).size();
+  SweepSummary sum;
   // a journal row is kept when it is of this shard, its inputs are those of its case
   // (as csv_row writes them) and its status a name: an edited or damaged row is rerun
   auto in_shard = [&](long k, const std::vector<std::string>& fields) {
@@ -120,4 +123,22 @@ RunSummary run_sweep(const Definition& d, const std::string& dir, const RunOptio
   return sum;
 }
 
-}  // namespace jibsim::sweep
+std::string csv_header(const Definition& d) {
+  std::string h;
+  for (const std::string& c : result_columns(d)) h += (h.empty() ? "" : ",") + c;
+  return h;
+}
+
+std::string csv_row(const Definition& d, const CaseResult& r) {
+  std::string line;
+  for (const RowField& f : result_row(d, r)) {
+    if (!line.empty()) line.push_back(',');
+    line += csv_field(f);
+  }
+  line.push_back('\n');
+  return line;
+}
+
+void parse_sweep_base(Definition& d) { d.base = parse_scenario(d.base_toml, d.base_source, d.base_overrides); }
+
+}  // namespace jibsim::io

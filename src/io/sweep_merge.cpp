@@ -3,7 +3,7 @@
 // directory is itself a complete shard 0/1 (see jibsim/sweep.hpp). The rows are
 // streamed, a k-way merge of the shards' sorted results.csv: memory does not grow
 // with the number of cases.
-#include "jibsim/studies/sweep.hpp"
+#include "jibsim/io/sweep_shard.hpp"
 
 #include <filesystem>
 #include <fstream>
@@ -20,7 +20,9 @@
 #include "jibsim/util/error.hpp"
 #include "jibsim/util/text.hpp"
 
-namespace jibsim::sweep {
+namespace jibsim::io {
+
+using namespace sweep;
 
 namespace fs = std::filesystem;
 
@@ -139,7 +141,7 @@ void merge_rows(const std::vector<std::string>& dirs, long n_cases,
 
 }  // namespace
 
-long merge(const std::vector<std::string>& dirs, const std::string& out_dir) {
+long merge_sweeps(const std::vector<std::string>& dirs, const std::string& out_dir) {
   if (dirs.empty()) throw InputError("sweep-merge", "DIR", "", "no shard directories given");
   // the same sweep in every directory
   nlohmann::json first;
@@ -169,12 +171,12 @@ long merge(const std::vector<std::string>& dirs, const std::string& out_dir) {
   j["shard"] = {{"index", 0}, {"count", 1}};
   j["merged_from"] = dirs;
   auto rows = [&dirs, n_cases](const std::function<void(std::string_view)>& emit) { merge_rows(dirs, n_cases, emit); };
-  io::write_files_atomically({
+  write_files_atomically({
       {(fs::path(out_dir) / "sweep.json").string(), j.dump(2) + "\n"},
-      {(fs::path(out_dir) / "journal.csv").string(), io::ContentWriter(rows)},
-      {(fs::path(out_dir) / "results.csv").string(), io::ContentWriter(rows)},
+      {(fs::path(out_dir) / "journal.csv").string(), ContentWriter(rows)},
+      {(fs::path(out_dir) / "results.csv").string(), ContentWriter(rows)},
   });
   return n_cases;
 }
 
-}  // namespace jibsim::sweep
+}  // namespace jibsim::io
