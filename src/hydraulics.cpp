@@ -23,13 +23,63 @@ DriveValue drive_characteristic(double s, double eps) {
   return {(s / re) * (1.25 - 0.25 * x2), (1.25 - 0.75 * x2) / re};
 }
 
+double metered_opening(double opening, double deadband, double* slope) {
+  if (deadband == 0.0) {
+    if (slope) *slope = 1.0;
+    return opening;
+  }
+  // (23b): the edge opens at the end of the overlap, fully at |opening| = 1
+  const double a = std::abs(opening);
+  if (a <= deadband) {
+    if (slope) *slope = 0.0;
+    return 0.0;
+  }
+  const double k = 1.0 / (1.0 - deadband);
+  if (slope) *slope = k;
+  const double m = (a - deadband) * k;
+  return opening > 0.0 ? m : -m;
+}
+
+ReliefSettings paper_relief(const Cylinder& cyl, int sense) {
+  // the working chamber drives the rod along +U: the cap side A; along -U: the rod side B
+  const bool cap_side = cyl.drive_sign(sense) > 0.0;
+  return cap_side ? ReliefSettings{cyl.relief_pressure_a, cyl.relief_pressure_b}
+                  : ReliefSettings{cyl.relief_pressure_b, cyl.relief_pressure_a};
+}
+
+double relief_capped_pressure(double p, const ReliefSettings& relief, double band, double* slope) {
+  // (23c): p - R(p - (p_r - band/2), band) with the C1 ramp R of smooth_ramp, which is
+  // exactly p below the blend and exactly p_r beyond it; the braking side likewise
+  const double h = 0.5 * band;
+  double r = 0.0;
+  // beyond the blend the setting itself, exactly (not p - (p - p_r) rounded)
+  if (p >= relief.drive + h || p <= -relief.brake - h) {
+    if (slope) *slope = 0.0;
+    return p > 0.0 ? relief.drive : -relief.brake;
+  }
+  if (p > relief.drive - h) {
+    const double v = p - smooth_ramp(p - (relief.drive - h), band, &r);
+    if (slope) *slope = 1.0 - r;
+    return v;
+  }
+  if (p < -relief.brake + h) {
+    const double v = p + smooth_ramp(-relief.brake + h - p, band, &r);
+    if (slope) *slope = 1.0 - r;
+    return v;
+  }
+  if (slope) *slope = 1.0;
+  return p;
+}
+
 CylinderForce open_cylinder_force(const Cylinder& cyl, const Hydraulics& hyd, double opening,
                                   int sense, double u_dot) {
   // a spool open the other way drives the rod the other way, with the other chamber's area
   const double d = cyl.drive_sign(sense);
   const double area = cyl.working_area(sense);
-  // (24) replaced by Q = Qmax |opening|, floored so that s stays finite as a spool opens
-  const double q = std::max(cyl.qmax * std::abs(opening), cyl.qmax * hyd.flow_floor_fraction);
+  // (24) replaced by Q = Qmax |opening| (metered past the overlap, (23b)), floored so
+  // that s stays finite as a spool opens
+  const double metered = metered_opening(opening, cyl.deadband);
+  const double q = std::max(cyl.qmax * std::abs(metered), cyl.qmax * hyd.flow_floor_fraction);
   // rod speed in the commanded direction, and the flow ratio s of (23)
   const double w = d * u_dot;
   const double s = 1.0 - area * w / q;
@@ -37,7 +87,18 @@ CylinderForce open_cylinder_force(const Cylinder& cyl, const Hydraulics& hyd, do
   const DriveValue v = drive_characteristic(s, band * band);
   const double f0 = hyd.pn * area;
   // F along the commanded direction; ds/du_dot = -A d / Q
-  return {d * f0 * v.phi, d * f0 * v.dphi_ds * (-area * d / q), q};
+  CylinderForce out{d * f0 * v.phi, d * f0 * v.dphi_ds * (-area * d / q), q};
+  // (23c): the working pressure Pn phi capped by the relief settings; below the blend
+  // the force is (23)'s, bit for bit
+  const ReliefSettings relief = paper_relief(cyl, sense);
+  const double p = hyd.pn * v.phi, h = 0.5 * hyd.smoothing_pressure;
+  if (p > relief.drive - h || p < -relief.brake + h) {
+    double slope;
+    const double pc = relief_capped_pressure(p, relief, hyd.smoothing_pressure, &slope);
+    out.force = d * area * pc;
+    out.dforce_dspeed *= slope;
+  }
+  return out;
 }
 
 double working_pressure(const Cylinder& cyl, double force, int sense) {
@@ -177,11 +238,15 @@ ChamberState chamber_model(const Cylinder& cyl, const Hydraulics& hyd, const Cha
 
   // opening towards extension: positive connects P-A and B-T, negative P-B and A-T;
   // the slopes of its two parts per opening, at 0 those of an opening along `direction`
+  // (the metering opening past the spool's overlap, (23b) of docs/MODEL.md; the opening
+  // itself without overlap)
   const double sense = sign_of(cyl.direction);
-  const double e = sense * opening;
+  double metering_slope;
+  const double e = sense * metered_opening(opening, cyl.deadband, &metering_slope);
   const double e_pos = e > 0.0 ? e : 0.0, e_neg = e < 0.0 ? -e : 0.0;
   const bool towards_a = e > 0.0 || (e == 0.0 && sense > 0.0);
-  const double de_pos = towards_a ? sense : 0.0, de_neg = towards_a ? 0.0 : -sense;
+  const double de_pos = towards_a ? sense * metering_slope : 0.0,
+               de_neg = towards_a ? 0.0 : -sense * metering_slope;
   // the four metering edges fully open: supply to A and B, A and B to tank, with their
   // slopes per chamber pressure
   double f_pa, f_pb, s_pa, s_pb;

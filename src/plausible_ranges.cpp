@@ -91,6 +91,8 @@ constexpr std::array kRanges{
                    "10 to 1000 bar, as the relief settings: the rating of the load charts (paper: pn, 200 bar)"},
     PlausibleRange{"cylinderN.leakage", 0.0, 1e-9, "m^3/(s Pa)", "none to 6 L/min per bar, a cylinder with no seals"},
     PlausibleRange{"cylinderN.spool_time_constant", 0.0, 10.0, "s", "none to a spool ten seconds slow"},
+    PlausibleRange{"cylinderN.deadband", 0.0, 0.5, "-",
+                   "no overlap to half the spool's travel (proportional valves: 5-20 %); at 1 the valve never opens"},
     PlausibleRange{"cylinderN.viscous_friction", 0.0, 1e8, "N s/m",
                    "none to a friction at 5 cm/s as large as the largest piston force (5 MN)"},
     PlausibleRange{"cylinderN.coulomb_friction", 0.0, 5e6, "N", "none to the force of the largest piston at the highest pressure"},

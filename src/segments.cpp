@@ -1,22 +1,31 @@
 // segments.cpp - cutting the time axis at the corners of the spool schedules.
 #include "segments.hpp"
 
+#include "jibsim/hydraulics.hpp"
+
 #include <algorithm>
 
 namespace jibsim {
 
 namespace {
 
-// calls cut(t) for every corner and zero crossing of the schedules (any order)
+// calls cut(t) for every corner and zero crossing of the schedules (any order), and
+// every crossing of an overlap's edges +-deadband
 template <class F>
-void for_each_cut(const Spools& spools, F&& cut) {
-  for (const SpoolSchedule& sp : spools) {
-    const std::vector<SpoolPoint>& pts = sp.points;
+void for_each_cut(const Spools& spools, const Deadbands& deadbands, F&& cut) {
+  for (std::size_t i = 0; i < spools.size(); ++i) {
+    const std::vector<SpoolPoint>& pts = spools[i].points;
+    const double db = deadbands[i];
     for (std::size_t k = 0; k < pts.size(); ++k) {
       cut(pts[k].t);
       if (k > 0 && pts[k - 1].opening * pts[k].opening < 0.0) {
         const double w = pts[k - 1].opening / (pts[k - 1].opening - pts[k].opening);
         cut(pts[k - 1].t + w * (pts[k].t - pts[k - 1].t));
+      }
+      if (k == 0 || db == 0.0) continue;
+      for (const double edge : {db, -db}) {
+        const double a = pts[k - 1].opening - edge, b = pts[k].opening - edge;
+        if (a * b < 0.0) cut(pts[k - 1].t + a / (a - b) * (pts[k].t - pts[k - 1].t));
       }
     }
   }
@@ -24,20 +33,20 @@ void for_each_cut(const Spools& spools, F&& cut) {
 
 }  // namespace
 
-double next_corner(const Spools& spools, double t_from, double t_end) {
+double next_corner(const Spools& spools, double t_from, double t_end, const Deadbands& deadbands) {
   double next = t_end;
-  for_each_cut(spools, [&](double t) {
+  for_each_cut(spools, deadbands, [&](double t) {
     if (t > t_from && t < next) next = t;
   });
   return next;
 }
 
-ValveStates valve_states(const Spools& spools, double t0, double t1) {
+ValveStates valve_states(const Spools& spools, double t0, double t1, const Deadbands& deadbands) {
   const double mid = 0.5 * (t0 + t1);
   ValveStates open{};
   for (int i = 0; i < 3; ++i) {
     const double o = spools[i].opening(mid);
-    open[i] = o > 0.0 ? 1 : (o < 0.0 ? -1 : 0);
+    open[i] = inside_overlap(o, deadbands[i]) ? 0 : (o > 0.0 ? 1 : -1);
   }
   return open;
 }
@@ -46,19 +55,24 @@ Spools scenario_spools(const Scenario& s) {
   return {s.crane.cylinders[0].spool, s.crane.cylinders[1].spool, s.crane.cylinders[2].spool};
 }
 
+Deadbands scenario_deadbands(const Scenario& s) {
+  return {s.crane.cylinders[0].deadband, s.crane.cylinders[1].deadband, s.crane.cylinders[2].deadband};
+}
+
 std::vector<Segment> segments(const Scenario& s, double t_from) {
   const double t_end = s.solver.t_end;
   const Spools spools = scenario_spools(s);
-  // every corner and zero crossing strictly inside the run, sorted and unique
+  const Deadbands deadbands = scenario_deadbands(s);
+  // every corner, zero crossing and overlap edge strictly inside the run, sorted and unique
   std::vector<double> cuts{t_from, t_end};
-  for_each_cut(spools, [&](double t) {
+  for_each_cut(spools, deadbands, [&](double t) {
     if (t > t_from && t < t_end) cuts.push_back(t);
   });
   std::sort(cuts.begin(), cuts.end());
   cuts.erase(std::unique(cuts.begin(), cuts.end()), cuts.end());
   std::vector<Segment> out;
   for (std::size_t k = 0; k + 1 < cuts.size(); ++k)
-    out.push_back({cuts[k], cuts[k + 1], valve_states(spools, cuts[k], cuts[k + 1])});
+    out.push_back({cuts[k], cuts[k + 1], valve_states(spools, cuts[k], cuts[k + 1], deadbands)});
   return out;
 }
 

@@ -20,19 +20,26 @@ struct Segment {
   ValveStates open;   ///< the valves' states throughout (t0, t1)
 };
 
-/// The first cut of the time axis after t_from [s]: the earliest spool corner or sign
-/// change of an opening strictly inside (t_from, t_end), else t_end.
-double next_corner(const Spools& spools, double t_from, double t_end);
+/// The spools' overlaps (Cylinder::deadband) [-]; all 0: no overlap.
+using Deadbands = std::array<double, 3>;
+
+/// The first cut of the time axis after t_from [s]: the earliest spool corner, sign
+/// change of an opening or crossing of its overlap's edges +-deadband (docs/MODEL.md
+/// (23b)) strictly inside (t_from, t_end), else t_end.
+double next_corner(const Spools& spools, double t_from, double t_end, const Deadbands& deadbands = {});
 
 /// The valves' states over (t0, t1), a segment without a cut inside: the sign of each
-/// opening at the midpoint (the opening is linear there and keeps its sign).
-ValveStates valve_states(const Spools& spools, double t0, double t1);
+/// opening at the midpoint (the opening is linear there and keeps its sign), 0 when it
+/// lies inside its overlap.
+ValveStates valve_states(const Spools& spools, double t0, double t1, const Deadbands& deadbands = {});
 
 /// The scenario's own spool schedules.
 Spools scenario_spools(const Scenario& s);
+/// The scenario's overlaps.
+Deadbands scenario_deadbands(const Scenario& s);
 
-/// Segments covering [t_from, t_end], cut at every spool corner and every sign change
-/// of an opening inside (t_from, t_end).
+/// Segments covering [t_from, t_end], cut at every spool corner, every sign change of
+/// an opening and every crossing of its overlap's edges inside (t_from, t_end).
 std::vector<Segment> segments(const Scenario& s, double t_from = 0.0);
 
 /// The segment that holds t, right-continuous (a corner belongs to the segment it starts).

@@ -598,8 +598,9 @@ bool Simulator::Impl::only_ramp_ends_at(double corner) const {
 // held coordinates; or, where the caller says the openings are continuous at t0 and
 // `continues_at` allows it, CVODE goes on without a restart
 void Simulator::Impl::begin_segment(double t0, bool first, bool may_continue) {
-  seg_end = next_corner(ctx.spools, t0, solver().t_end);
-  const ValveStates open = valve_states(ctx.spools, t0, seg_end);
+  const Deadbands overlaps = scenario_deadbands(scenario());
+  seg_end = next_corner(ctx.spools, t0, solver().t_end, overlaps);
+  const ValveStates open = valve_states(ctx.spools, t0, seg_end, overlaps);
   continued = !first && may_continue && continues_at(t0, open);
   if (continued) {
     ++stats.continued;
@@ -713,7 +714,7 @@ void Simulator::Impl::handle_root() {
     add_counters(sun.mem, stats);
     reinit(t);
     ++stats.restarts;
-    seg_end = next_corner(ctx.spools, t, solver().t_end);
+    seg_end = next_corner(ctx.spools, t, solver().t_end, scenario_deadbands(scenario()));
     arm_targets();
     CVodeSetStopTime(sun.mem, seg_end);
     return;

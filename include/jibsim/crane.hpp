@@ -109,7 +109,8 @@ struct Cylinder {
   double dead_volume_a = 5e-4;  ///< V_A0, cap-side volume at x = 0, with hoses and ports [m^3]
   double dead_volume_b = 5e-4;  ///< V_B0, rod-side volume at x = stroke, with hoses [m^3]
   /// Setting of the cap-side relief valve [Pa]; a scenario file that does not give it
-  /// takes kReliefFactor * pn (25 MPa for the paper's 20 MPa).
+  /// takes kReliefFactor * pn (25 MPa for the paper's 20 MPa). Both models: the
+  /// compressible one's relief flow, the cap of the paper's drive (docs/MODEL.md §6.1).
   double relief_pressure_a = 25e6;
   double relief_pressure_b = 25e6;  ///< the rod side's, as relief_pressure_a [Pa]
   /// Largest |working pressure| the cylinder may hold statically, the rating of the
@@ -118,6 +119,11 @@ struct Cylinder {
   double pressure_limit = 20e6;
   double leakage = 0.0;     ///< internal leakage A -> B per pressure difference [m^3/(s Pa)]
   double spool_time_constant = 0.0;  ///< first-order lag of the spool, 0 = none [s]
+  /// Overlap of the spool, as a fraction of its travel, in [0, 1) [-]: an opening with
+  /// |opening| <= deadband is closed (the paper's drive holds the rod, the compressible
+  /// model traps the oil); beyond it the metering edge opens by
+  /// (|opening| - deadband) / (1 - deadband) (docs/MODEL.md §6.1). 0: no overlap.
+  double deadband = 0.0;
   double viscous_friction = 0.0;     ///< c_v, friction per rod speed [N s/m]
   double coulomb_friction = 0.0;     ///< F_c, Coulomb friction, smoothed by tanh [N]
   /// F_s, breakaway (static) friction of the Stribeck law [N]; 0 = no Stribeck peak,

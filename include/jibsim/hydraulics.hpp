@@ -32,10 +32,40 @@ struct CylinderForce {
   double flow;           ///< Q_i, the valve flow used [m^3/s]
 };
 
+/// The metering opening of a spool with overlap `deadband` in [0, 1) at spool opening
+/// `opening` in [-1, 1] (docs/MODEL.md (23b)): 0 on |opening| <= deadband, else
+/// sgn(opening) (|opening| - deadband) / (1 - deadband), so that the edge opens at the
+/// end of the overlap and passes Qmax fully open [-]. `opening` itself when deadband is
+/// 0. `slope` receives its derivative (0 inside the overlap, 1 / (1 - deadband) beyond).
+double metered_opening(double opening, double deadband, double* slope = nullptr);
+
+/// true when a spool at `opening` lies inside its overlap `deadband`: |opening| <=
+/// deadband (opening == 0 without overlap), a closed valve (docs/MODEL.md (23b)).
+inline bool inside_overlap(double opening, double deadband) {
+  return deadband > 0.0 ? (opening <= deadband && opening >= -deadband) : opening == 0.0;
+}
+
+/// The relief settings the paper's drive is capped at for a spool open in `sense`
+/// (docs/MODEL.md (23c)): `drive` of the working chamber (relief_pressure_a when the rod
+/// is driven along +U, the cap side; relief_pressure_b along -U), `brake` of the other
+/// chamber, which holds the braking pressure of a negative phi [Pa].
+struct ReliefSettings {
+  double drive, brake;  ///< [Pa], > 0
+};
+ReliefSettings paper_relief(const Cylinder& cyl, int sense);
+
+/// The working-chamber pressure `p` of (23) capped by the relief valves (docs/MODEL.md
+/// (23c)): p itself on [-brake + band/2, drive - band/2], exactly `drive` for p >=
+/// drive + band/2 and -brake for p <= -brake - band/2, between them a quadratic blend
+/// (C1, never beyond the settings) [Pa]. `slope` receives dp_capped/dp in [0, 1].
+double relief_capped_pressure(double p, const ReliefSettings& relief, double band, double* slope = nullptr);
+
 /// (23) for cylinder `cyl` with valve opening `opening` in [-1, 1], open in `sense`
 /// (+1 along `direction`, -1 the other way, with `reverse_area`; the sign of the
 /// segment, so that it is known while the opening is still 0 at a ramp's start),
-/// and rod speed `u_dot` [m/s].
+/// and rod speed `u_dot` [m/s]. The opening is metered through the spool's overlap
+/// (23b) and the pressure capped by the relief settings (23c): with no overlap and the
+/// pressure below the settings' blend, (23) as the paper has it.
 CylinderForce open_cylinder_force(const Cylinder& cyl, const Hydraulics& hyd, double opening,
                                   int sense, double u_dot);
 

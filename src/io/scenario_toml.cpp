@@ -199,15 +199,18 @@ std::vector<Binding> bindings(Scenario& s) {
     b.push_back({t, "dead_volume_b", &cyl.dead_volume_b,
         "compressible model: rod-side volume at x = stroke, with hoses"});
     b.push_back({t, "relief_pressure_a", &cyl.relief_pressure_a,
-        "compressible model: cap-side relief setting; left out, 1.25 hydraulics.pn", true});
+        "cap-side relief setting (both models; the paper's drive is capped at it); left out, 1.25 hydraulics.pn", true});
     b.push_back({t, "relief_pressure_b", &cyl.relief_pressure_b,
-        "compressible model: rod-side relief setting; left out, 1.25 hydraulics.pn", true});
+        "rod-side relief setting (both models; the paper's drive is capped at it); left out, 1.25 hydraulics.pn", true});
     b.push_back({t, "pressure_limit", &cyl.pressure_limit,
         "largest |working pressure| the cylinder may hold statically, the rating of the load charts"});
     b.push_back({t, "leakage", &cyl.leakage,
         "compressible model: internal leakage A -> B per pressure difference"});
     b.push_back({t, "spool_time_constant", &cyl.spool_time_constant,
         "compressible model: first-order lag of the spool, 0 = none"});
+    b.push_back({t, "deadband", &cyl.deadband,
+        "overlap of the spool, a fraction of its travel in [0, 1): an opening with |opening| <= deadband "
+        "is closed; 0 = none"});
     b.push_back({t, "viscous_friction", &cyl.viscous_friction,
         "compressible model: c_v, friction per rod speed"});
     b.push_back({t, "coulomb_friction", &cyl.coulomb_friction, "compressible model: F_c, Coulomb friction"});
