@@ -24,6 +24,9 @@ enum ExitCode : int {
   kExitBadInput = 3,    ///< an InputError: bad scenario, override or output directory
   kExitEndedEarly = 4,  ///< the run ended before t_end / calibration did not converge
   kExitReportFailed = 5,  ///< `run --report`: the run's files are written, the report failed
+  /// `run --strict`: the run's files are written, and the run is not physical (a slack
+  /// rope, a chamber below vacuum, a pressure above relief, a force beyond the rating)
+  kExitNotPhysical = 6,
 };
 
 /// Most worker threads a command takes (--threads) [-].
@@ -51,6 +54,9 @@ struct RunOptions : ScenarioCommand {
   /// --compare-paper: print the paper's table for any scenario (without it, only for
   /// the paper's case: the embedded scenario's crane, initial state and control)
   bool compare_paper = false;
+  /// --strict: a run that is not physical (summary.json "physical": false) exits with
+  /// kExitNotPhysical once its files are written
+  bool strict = false;
 };
 int run_command(const RunOptions& options);
 

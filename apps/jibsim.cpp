@@ -158,6 +158,10 @@ int main(int argc, char** argv) {
   run_app->add_flag("--compare-paper", run.compare_paper,
                     "Print the paper's table (reported beside computed values) for any scenario;\n"
                     "without it the table is printed only for the paper's case");
+  run_app->add_flag("--strict", run.strict,
+                    "Exit with code 6 when the run is not physical (a slack rope, a chamber below\n"
+                    "vacuum, a pressure above a relief setting, a force beyond a cylinder's rating);\n"
+                    "the files are written either way");
 
   CalibrateOptions cal;
   CLI::App* cal_app = app.add_subcommand(

@@ -187,10 +187,21 @@ int run_command(const RunOptions& options) {
   const nlohmann::json summary = io::summary_json(scenario, result);
   io::write_files_atomically({
       {csv_path, io::trajectory_csv_writer(result.samples)},
-      {json_path, summary.dump(2) + "\n"},
+      {json_path, io::summary_text(summary)},
   });
   remove_stale_report(options.output_dir);
 
+  // physical or not, first of what the run shows (summary.json "physical")
+  const bool physical = summary.value("physical", true);
+  if (physical) {
+    fmt::print("jibsim: physical: yes (no slack rope, no chamber below vacuum, pressures within the relief "
+               "settings, forces within the ratings)\n");
+  } else {
+    const nlohmann::json& reasons = summary["physical_reasons"];
+    fmt::print("jibsim: physical: NO, {} condition{} the model does not cover:\n", reasons.size(),
+               reasons.size() == 1 ? "" : "s");
+    for (const auto& w : reasons) fmt::print("  - {}\n", w.get<std::string>());
+  }
   // what happened
   const RunStatus& st = result.status;
   if (st.ok())
@@ -243,6 +254,10 @@ int run_command(const RunOptions& options) {
     print_stderr("jibsim: run ended early at t = {} s: {}\n", short_number(st.t),
                st.message);
     return kExitEndedEarly;
+  }
+  if (options.strict && !physical) {
+    print_stderr("jibsim: --strict: the run is not physical (summary.json \"physical\": false)\n");
+    return kExitNotPhysical;
   }
   return kExitOk;
 }

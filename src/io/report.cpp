@@ -102,6 +102,18 @@ std::string status_section(const RunOutputs& run) {
          : fmt::format(
                "<p class=\"status early\" id=\"status\"><strong>Ended early ({})</strong> at t = {} s: {}</p>\n",
                html_escape(reason), cell(st, "t"), cell(st, "message"));
+  // physical or not, first (summary.json "physical"; absent in a summary of an older jibsim)
+  if (run.summary.contains("physical") && run.summary["physical"].is_boolean()) {
+    std::string p;
+    if (run.summary["physical"].get<bool>()) {
+      p = "<p class=\"status ok\" id=\"physical\"><strong>Physical</strong>: no slack rope, no chamber below "
+          "vacuum, pressures within the relief settings, forces within the ratings</p>\n";
+    } else {
+      p = "<p class=\"status early\" id=\"physical\"><strong>Not physical</strong>: the run left what the model "
+          "covers (the reasons are the warnings below)</p>\n";
+    }
+    s = p + s;
+  }
   // what the model does not cover, if the run got there (summary.json "warnings")
   if (run.summary.contains("warnings") && run.summary["warnings"].is_array())
     for (const nlohmann::json& w : run.summary["warnings"])

@@ -365,7 +365,21 @@ nlohmann::json summary_json(const Scenario& s, const SimulationResult& r) {
   j["paper_table"] = table;
   j["energy"] = energy_json(r);
   j["warnings"] = model_warnings(s, m);
+  // the run's status as physics: at the top of the file (summary_text)
+  const RunPhysics physics = run_physics(s, m);
+  j["physical"] = physics.physical;
+  j["physical_reasons"] = physics.reasons;
   return j;
+}
+
+std::string summary_text(const nlohmann::json& summary) {
+  // (nlohmann::json keeps its keys sorted: an ordered copy puts the status first)
+  nlohmann::ordered_json o = nlohmann::ordered_json::object();
+  for (const char* k : {"physical", "physical_reasons"})
+    if (summary.contains(k)) o[k] = nlohmann::ordered_json::parse(summary[k].dump());
+  for (auto it = summary.begin(); it != summary.end(); ++it)
+    if (!o.contains(it.key())) o[it.key()] = nlohmann::ordered_json::parse(it.value().dump());
+  return o.dump(2) + "\n";
 }
 
 }  // namespace jibsim::io

@@ -35,10 +35,16 @@ std::string trajectory_csv(const std::vector<Sample>& samples, int threads = 0);
 /// and is rethrown. `samples` must outlive the writer.
 ContentWriter trajectory_csv_writer(const std::vector<Sample>& samples, int threads = 0);
 
-/// summary.json: resolved scenario, column units, status, solver statistics,
-/// extremes of every column, the paper's table, the energy account, and the
-/// measures of the run (measures.hpp): "measures" {name: SI value}, "measure_units"
-/// {name: unit} and "measures_absent" {name: reason}.
+/// summary.json: whether the run stayed physical ("physical": true or false, with
+/// "physical_reasons", the non-physical findings of model_findings, metrics.hpp),
+/// resolved scenario, column units, status, solver statistics, extremes of every
+/// column, the paper's table, the energy account, the warnings (every finding), and
+/// the measures of the run (measures.hpp): "measures" {name: SI value},
+/// "measure_units" {name: unit} and "measures_absent" {name: reason}.
 nlohmann::json summary_json(const Scenario& s, const SimulationResult& r);
+
+/// The text of summary.json: "physical" and "physical_reasons" first, then the other
+/// keys in order, indented by 2, with a final newline.
+std::string summary_text(const nlohmann::json& summary);
 
 }  // namespace jibsim::io
