@@ -188,7 +188,8 @@ TEST(DriveLimits, OverlapClosesTheSpoolAndTheEdgeOpensFromZero) {
   EXPECT_FALSE(inside_overlap(1e-300, 0.0));
   EXPECT_TRUE(inside_overlap(0.0, 0.0));
   // the edge opens from zero at the overlap's end and fully at |o| = 1
-  EXPECT_NEAR(metered_opening(db + 1e-9, db), 1e-9 / (1 - db), 1e-20);
+  // (to the rounding of db + 1e-9: an ulp of 0.05 is 6.9e-18, divided by 1 - db)
+  EXPECT_NEAR(metered_opening(db + 1e-9, db), 1e-9 / (1 - db), 1e-17);
   EXPECT_DOUBLE_EQ(metered_opening(1.0, db), 1.0);
   EXPECT_DOUBLE_EQ(metered_opening(-1.0, db), -1.0);
   EXPECT_DOUBLE_EQ(metered_opening(-0.525, db), -0.5);

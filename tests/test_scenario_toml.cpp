@@ -48,8 +48,8 @@ const nlohmann::json& value_of(const nlohmann::json& j, const std::string& dotte
 }
 
 // the number of keys of format_version 1: 1 top-level, 11 crane, 12 linkage,
-// 18 hydraulics, 20 per cylinder, 8 initial, 6 solver
-constexpr std::size_t kFormatKeys = 1 + 11 + 12 + 18 + 3 * 21 + 8 + 6;
+// 18 hydraulics, 22 per cylinder (with deadband, issue 26), 8 initial, 6 solver
+constexpr std::size_t kFormatKeys = 1 + 11 + 12 + 18 + 3 * 22 + 8 + 6;
 
 // every key of two scenarios except the name, compared exactly (the files carry
 // exact decimals)
