@@ -17,6 +17,7 @@
 #include "jibsim/control_laws.hpp"
 #include "jibsim/dynamics.hpp"
 #include "jibsim/error.hpp"
+#include "jibsim/hydraulics.hpp"
 #include "jibsim/io/scenario_toml.hpp"
 #include "jibsim/io/writers.hpp"
 #include "jibsim/linkage.hpp"
@@ -684,6 +685,180 @@ TEST(ControlMeasures, ControlledRunsCountTheResidualSwayFromTheEndOfTheirMotion)
   EXPECT_FALSE(open.absent_reason("settling_time").empty());
 }
 
+// ---------------------------------------------------------------------------------------
+// controllers a crane could run (issue 26): physical loads on both hydraulic models
+
+// the shipped controlled scenario
+Scenario shipped_tip_scenario() {
+  return io::load_scenario_file(std::string(JIBSIM_SOURCE_DIR) + "/scenarios/paper2020_tip_control.toml", {});
+}
+
+// the largest dynamic coefficient a controlled move may show: a crane's structure is
+// sized for the static load times a factor of about 2 for hoisting with loader cranes
+// (the issue's bound) [-]
+constexpr double kDynamicCoefficientBound = 2.5;
+
+// a controlled run stays where the model is physical: no slack rope, no chamber below
+// vacuum, every chamber pressure within its relief setting (the compressible model's
+// relief valves not even opening), dynamic coefficients below the bound; and
+// run_physics, the status of summary.json, agrees
+void expect_physical(const Scenario& s, const SimulationResult& r, const std::string& what) {
+  SCOPED_TRACE(what);
+  ASSERT_TRUE(r.status.ok()) << r.status.message;
+  const Measures m = measure_run(s, r);
+  EXPECT_FALSE(m.absent_reason("t_rope_slack").empty()) << "rope slack at " << m.value("t_rope_slack");
+  EXPECT_GT(m.value("min_rope_tension"), 0.0);
+  const bool compressible = s.crane.hydraulics.compressible();
+  for (int i = 0; i < 3; ++i) {
+    const Cylinder& c = s.crane.cylinders[i];
+    const std::string n = std::to_string(i + 1);
+    if (compressible) {
+      EXPECT_GT(m.value("min_pA" + n), kVacuumGauge) << n;
+      EXPECT_GT(m.value("min_pB" + n), kVacuumGauge) << n;
+      EXPECT_LE(m.value("max_pA" + n), c.relief_pressure_a) << n;
+      EXPECT_LE(m.value("max_pB" + n), c.relief_pressure_b) << n;
+      EXPECT_FALSE(m.absent_reason("t_first_relief" + n).empty()) << "a relief valve opens, cylinder " << n;
+    } else {
+      // the working pressure of (23c): at most the larger setting either way
+      EXPECT_LE(m.value("peak_pressure" + n), std::max(c.relief_pressure_a, c.relief_pressure_b)) << n;
+    }
+    EXPECT_LT(m.value("dynamic_coefficient" + n), kDynamicCoefficientBound) << n;
+  }
+  const RunPhysics physics = run_physics(s, m);
+  EXPECT_TRUE(physics.physical) << (physics.reasons.empty() ? "" : physics.reasons.front());
+}
+
+// the tip at the path's last point: within this of it at the end, as the paper-drive
+// line test asks (1 cm) [m]
+constexpr double kEndTolerance = 0.01;
+
+TEST(ControlPhysical, TheShippedTipScenarioIsPhysicalOnBothHydraulicModels) {
+  for (HydraulicsModel model : {HydraulicsModel::compressible, HydraulicsModel::paper}) {
+    Scenario s = shipped_tip_scenario();
+    s.crane.hydraulics.model = model;
+    const SimulationResult r = simulate(s);
+    expect_physical(s, r, to_string(model));
+    const Measures m = measure_run(s, r);
+    const PathPoint& end = s.control.path.back();
+    const Sample& last = r.samples.back();
+    const double off = (Eigen::Vector2d(last.tip_x, last.tip_y) - Eigen::Vector2d(end.x, end.y)).norm();
+    std::printf("%s: peak p %.4g / %.4g / %.4g MPa, dynamic coefficients %.3g / %.3g / %.3g, tip error max %.3g m, "
+                "rms %.3g m, end %.3g m\n",
+                to_string(model), m.value("peak_pressure1") * 1e-6, m.value("peak_pressure2") * 1e-6,
+                m.value("peak_pressure3") * 1e-6, m.value("dynamic_coefficient1"), m.value("dynamic_coefficient2"),
+                m.value("dynamic_coefficient3"), m.value("tip_error_max"), m.value("tip_error_rms"), off);
+    EXPECT_LT(off, kEndTolerance) << to_string(model);
+  }
+}
+
+// the tip scenario as shipped before issue 26 (the paper's drive, a path whose velocity
+// jumps at its corners, tip_kp = 2 /s): its peak pressures were 105, 94 and 85 MPa
+// against a 20 MPa supply. With the relief cap (23c) they stay at the settings; the run
+// is still not physical (its rope goes slack as the valves open), and says so.
+TEST(ControlPhysical, TheFormerTipScenarioStaysWithinTheReliefSettingsAndSaysItIsNotPhysical) {
+  Scenario s;
+  s.solver.t_end = 16.0;
+  s.solver.output_dt = 0.005;
+  s.control.law = ControlLaw::tip;
+  s.control.path = {{0.0, 4.9084, -3.9782}, {0.5, 4.9084, -3.9782}, {5.5, 4.9084, -2.9782}, {10.5, 5.9084, -2.9782}};
+  s.control.tip_kp = 2.0;
+  s.control.sway_damping = true;
+  const SimulationResult r = simulate(s);
+  ASSERT_TRUE(r.status.ok()) << r.status.message;
+  const Measures m = measure_run(s, r);
+  for (int i = 0; i < 3; ++i) {
+    const Cylinder& c = s.crane.cylinders[i];
+    const std::string n = std::to_string(i + 1);
+    EXPECT_LE(m.value("peak_pressure" + n), std::max(c.relief_pressure_a, c.relief_pressure_b)) << n;
+    EXPECT_LE(m.value("peak_force" + n), rated_force(s, i)) << n;
+  }
+  const RunPhysics physics = run_physics(s, m);
+  EXPECT_FALSE(physics.physical);
+  bool slack = false;
+  for (const std::string& why : physics.reasons) slack |= why.find("rope goes slack") != std::string::npos;
+  EXPECT_TRUE(slack);
+}
+
+// A controller that holds the load with commands inside the overlap: the valves are
+// closed (23b), so the rods are locked exactly and the cylinders carry the statics; the
+// commands chatter in sign every period, which without overlap would open the valves
+// and push with Pn A each time. The compressible model's valves pass no flow.
+TEST(ControlOverlap, CommandsInsideTheDeadbandLockTheCylindersAtTheirStaticForces) {
+  constexpr double kDeadband = 0.05;
+  constexpr double kInside = 0.04;  // |command| inside the overlap
+  // a held run integrates a state at rest: its forces are the statics' to the solver's
+  // tolerances (rtol 1e-8), as tests/test_scenarios.cpp's held runs
+  constexpr double kHeldTol = 1e-6;
+  for (HydraulicsModel model : {HydraulicsModel::paper, HydraulicsModel::compressible}) {
+    SCOPED_TRACE(to_string(model));
+    Scenario s;
+    s.crane.hydraulics.model = model;
+    s.solver.t_end = 2.0;
+    s.solver.output_dt = 0.01;
+    for (Cylinder& c : s.crane.cylinders) {
+      c.deadband = kDeadband;
+      c.spool.points = {{0.0, 0.0}};
+    }
+    long k = 0;
+    auto chatter = [&](double, const Sample&) -> ValveCommands {
+      const double o = (k++ % 2 ? 1.0 : -1.0) * kInside;
+      return {o, -o, o};
+    };
+    const SimulationResult r = simulate_closed_loop(std::make_shared<const Model>(s), chatter, {0.01, 0.0});
+    ASSERT_TRUE(r.status.ok()) << r.status.message;
+    EXPECT_GE(k, 199);
+    const InitialState& x = s.initial;
+    const std::array<double, 3> F = holding_forces(s, x.alpha, x.beta, x.u3);
+    for (const Sample& m : r.samples) {
+      for (int i = 0; i < 3; ++i) {
+        ASSERT_LE(std::abs(m.opening[i]), kInside);
+        if (model == HydraulicsModel::compressible) {
+          // trapped oil: no valve flow at all (the rods rest on the oil's stiffness)
+          ASSERT_EQ(m.qa[i], 0.0) << m.t;
+          ASSERT_EQ(m.qb[i], 0.0) << m.t;
+          continue;
+        }
+        ASSERT_EQ(m.u_dot[i], 0.0) << "cylinder " << i + 1 << " at " << m.t;
+        EXPECT_NEAR(m.f[i], F[i], kHeldTol * std::abs(F[i])) << "cylinder " << i + 1 << " at " << m.t;
+        EXPECT_NEAR(m.p[i], working_pressure(s.crane.cylinders[i], F[i]), kHeldTol * std::abs(m.p[i])) << m.t;
+      }
+      if (model == HydraulicsModel::paper) {
+        ASSERT_EQ(m.alpha, x.alpha);
+        ASSERT_EQ(m.beta, x.beta);
+        ASSERT_EQ(m.u3, x.u3);
+      }
+    }
+    // the same commands without overlap move the rods: the test can tell
+    if (model == HydraulicsModel::paper) {
+      for (Cylinder& c : s.crane.cylinders) c.deadband = 0.0;
+      k = 0;
+      const SimulationResult open = simulate_closed_loop(std::make_shared<const Model>(s), chatter, {0.01, 0.0});
+      double moved = 0.0;
+      for (const Sample& m : open.samples) moved = std::max(moved, std::abs(m.u_dot[0]));
+      EXPECT_GT(moved, 0.0);
+    }
+  }
+}
+
+// The tip law's sway feedback on the shipped scenario, with against without, on both
+// models: the largest |nu| from 2 s after the path's end (the tip then stands still)
+TEST(ControlStability, SwayDampingLeavesAtLeastFiveTimesLessResidualSwayOnBothModels) {
+  for (HydraulicsModel model : {HydraulicsModel::compressible, HydraulicsModel::paper}) {
+    Scenario s = shipped_tip_scenario();
+    s.crane.hydraulics.model = model;
+    const double from = s.control.path.back().t + 2.0;
+    const SimulationResult damped = simulate(s);
+    s.control.sway_damping = false;
+    const SimulationResult plain = simulate(s);
+    ASSERT_TRUE(damped.status.ok()) << damped.status.message;
+    ASSERT_TRUE(plain.status.ok()) << plain.status.message;
+    const double a_plain = sway_after(plain.samples, from), a_damped = sway_after(damped.samples, from);
+    std::printf("%s: residual sway %.3g rad without, %.3g rad with damping (factor %.3g)\n", to_string(model),
+                a_plain, a_damped, a_plain / a_damped);
+    EXPECT_GT(a_plain, 5.0 * a_damped) << to_string(model);  // the issue's factor 5
+  }
+}
+
 class ControlCli : public test::DirectoryTest {
  protected:
   ControlCli() : DirectoryTest("jibsim_control_cli_") {}
@@ -699,6 +874,45 @@ TEST_F(ControlCli, RunRefusesBadControlWithExitThreeNamingKeyAndValue) {
   EXPECT_NE(r.err.find("-0.01"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("bad.toml"), std::string::npos) << r.err;
   EXPECT_FALSE(std::filesystem::exists(dir_ / "out" / "summary.json"));
+}
+
+// a run that is not physical says so first: the first keys of summary.json, the first
+// line printed; --strict makes it exit 6, a physical run exits 0 with it. The paper's
+// case on the compressible model without air: its telescope's cap side falls below
+// vacuum at about 0.19 s (tests/test_compressible.cpp)
+TEST_F(ControlCli, ANonPhysicalRunSaysSoFirstAndStrictExitsSix) {
+  const std::string out = " -o " + test::quoted((dir_ / "out").string());
+  const std::string vacuum = "run --set 'hydraulics.model=\"compressible\"' --set solver.t_end=0.5";
+  test::Outcome r = jibsim(vacuum + out);
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(r.out.rfind("jibsim: physical: NO, 1 condition the model does not cover:\n  - chamber A of cylinder 3", 0), 0u)
+      << r.out;
+  const std::string text = test::read_text(dir_ / "out" / "summary.json");
+  EXPECT_EQ(text.rfind("{\n  \"physical\": false,\n  \"physical_reasons\": [", 0), 0u) << text.substr(0, 200);
+  const nlohmann::json j = nlohmann::json::parse(text);
+  ASSERT_EQ(j.at("physical_reasons").size(), 1u);
+  EXPECT_EQ(j.at("physical_reasons")[0], j.at("warnings")[0]);
+  r = jibsim(vacuum + " --strict" + out);
+  EXPECT_EQ(r.code, 6) << r.err;
+  EXPECT_NE(r.err.find("--strict: the run is not physical"), std::string::npos) << r.err;
+  EXPECT_TRUE(std::filesystem::exists(dir_ / "out" / "trajectory.csv"));
+  // the paper's case is physical: --strict changes nothing
+  r = jibsim("run --strict --set solver.t_end=0.5" + out);
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(r.out.rfind("jibsim: physical: yes", 0), 0u) << r.out;
+  EXPECT_TRUE(nlohmann::json::parse(test::read_text(dir_ / "out" / "summary.json")).at("physical").get<bool>());
+}
+
+// the overlap is a key of its own, checked as every number: negative, or 1 and beyond
+// (a valve that never opens), refused naming the key and the value
+TEST(ControlOverlap, BadDeadbandNamesKeyAndValue) {
+  for (const char* v : {"-0.01", "1.0", "1.5"}) {
+    const std::string text = std::string("format_version = 1\n[cylinder2]\ndeadband = ") + v + "\n";
+    const InputError e = parse_error(text);
+    EXPECT_EQ(e.key(), "cylinder2.deadband") << e.what();
+    EXPECT_EQ(std::stod(e.value()), std::stod(v)) << e.what();
+    EXPECT_NE(std::string(e.what()).find(e.value()), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace
