@@ -117,6 +117,8 @@ if(JIBSIM_BUILD_BENCH)
     target_include_directories(jibsim_bench PRIVATE src)  # the internal evaluate.hpp
     target_link_libraries(jibsim_bench PRIVATE jibsim_lib benchmark::benchmark
       nlohmann_json::nlohmann_json)
+    # the shipped scenarios (BM_ClosedLoopCost reads scenarios/paper2020_tip_control.toml)
+    target_compile_definitions(jibsim_bench PRIVATE JIBSIM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   endif()
 endif()
 

@@ -14,6 +14,9 @@
 //                  Jacobian
 //   TrajectoryCsv  trajectory.csv's text of the paper's run on 1 and 2 threads (the run
 //                  outside the timing)
+//   ClosedLoopCost  a 10 s run of scenarios/paper2020_tip_control.toml under its tip law
+//                  against the same crane open loop, with measures, on the compressible
+//                  model and on the paper's drive with overlap and relief (issue 26)
 //   ClosedValveSwing  all spools [[0, 0]], cargo released at nu = 0.3 rad, 10 s
 //   SweepThroughput   16 paper-size cases through sweep::run_sweep on 1 and 2 threads, at
 //                  rtol 1e-8 and at the sweep tolerance rtol 1e-7
@@ -269,6 +272,40 @@ BENCHMARK(BM_ClosedLoopRun)
     ->Args({0, 1, 1})
     ->Args({100, 1, 0})
     ->Args({100, 1, 1})
+    ->Unit(benchmark::kMillisecond);
+
+// issue 26's cost of closed loop: a 10 s run of scenarios/paper2020_tip_control.toml
+// (the tip law at a 10 ms period, ramped commands) against the same crane open loop
+// (control.law = "none": the valves on their spool schedules, [[0, 0], [0.1, 1]]), each
+// with the measures and the energy account taken as `jibsim run` takes them, no samples.
+// args: setup 0, the compressible model as shipped; setup 1, the paper's drive (the
+// paper's flows) with a spool overlap of 2 % and the relief cap (docs/MODEL.md (23b),
+// (23c)); closed (0/1).
+// The ratio is of two rows of one run of the binary (docs/CONTROL.md §7, "Cost").
+void BM_ClosedLoopCost(benchmark::State& state) {
+  Scenario s = io::load_scenario_file(std::string(JIBSIM_SOURCE_DIR) + "/scenarios/paper2020_tip_control.toml", {});
+  s.solver.t_end = 10.0;
+  if (state.range(0) == 1) {
+    // the paper's drive with the paper's calibrated flows (the compressible model's are
+    // larger and take the open-loop run into cylinder 2's toggle at 7.1 s)
+    s.crane.hydraulics.model = HydraulicsModel::paper;
+    const Crane paper_crane;
+    for (int i = 0; i < 3; ++i) {
+      s.crane.cylinders[i].qmax = paper_crane.cylinders[i].qmax;
+      s.crane.cylinders[i].deadband = 0.02;
+    }
+  }
+  if (state.range(1) == 0) s.control.law = ControlLaw::none;
+  SimulationOptions opt;
+  opt.record_samples = false;
+  run_benchmark(state, s, opt);
+}
+BENCHMARK(BM_ClosedLoopCost)
+    ->ArgNames({"setup", "closed"})
+    ->Args({0, 0})
+    ->Args({0, 1})
+    ->Args({1, 0})
+    ->Args({1, 1})
     ->Unit(benchmark::kMillisecond);
 
 // args: analytic_jacobian (0/1), energy account (0/1); no samples, no measures
