@@ -751,6 +751,28 @@ TEST(ControlPhysical, TheShippedTipScenarioIsPhysicalOnBothHydraulicModels) {
   }
 }
 
+// The design of the shipped scenario (its [control] table and its 50 ms spools) on the
+// second crane the repository ships, with the path moved to that crane's start tip: a
+// 6 m + 3 m crane with 1.5 t at 280 bar, whose drives and pendulum (l3 = 1.5 m) differ
+TEST(ControlPhysical, TheShippedDesignIsPhysicalOnTheLargerCraneOnBothModels) {
+  const Scenario design = shipped_tip_scenario();
+  for (HydraulicsModel model : {HydraulicsModel::paper, HydraulicsModel::compressible}) {
+    Scenario s = io::load_scenario_file(std::string(JIBSIM_SOURCE_DIR) + "/scenarios/loader_crane_15tm.toml", {});
+    s.crane.hydraulics.model = model;
+    s.crane.hydraulics.air_fraction = design.crane.hydraulics.air_fraction;
+    for (int i = 0; i < 3; ++i) s.crane.cylinders[i].spool_time_constant = design.crane.cylinders[i].spool_time_constant;
+    s.solver.t_end = design.solver.t_end;
+    s.solver.output_dt = 0.01;
+    s.control = design.control;
+    // the path from this crane's start tip
+    const Eigen::Vector2d tip = tip_of(s.crane, s.initial.alpha, s.initial.beta, s.initial.u3);
+    const Eigen::Vector2d shift = tip - Eigen::Vector2d(design.control.path.front().x, design.control.path.front().y);
+    for (PathPoint& p : s.control.path) p.x += shift.x(), p.y += shift.y();
+    const SimulationResult r = simulate(s);
+    expect_physical(s, r, std::string("loader_crane_15tm, ") + to_string(model));
+  }
+}
+
 // the tip scenario as shipped before issue 26 (the paper's drive, a path whose velocity
 // jumps at its corners, tip_kp = 2 /s): its peak pressures were 105, 94 and 85 MPa
 // against a 20 MPa supply. With the relief cap (23c) they stay at the settings; the run
