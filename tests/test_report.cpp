@@ -609,6 +609,11 @@ TEST_F(ReportCli, CompressibleModelHasTheChamberFigures) {
   ASSERT_EQ(summary["warnings"].size(), 1u);
   EXPECT_NE(html.find("id=\"loads-chambers\""), std::string::npos);
   EXPECT_NE(html.find("<strong>Warning</strong>: chamber A of cylinder 3 falls to"), std::string::npos);
+  // the run's status as physics, first: before the run's own status line
+  const std::size_t not_physical = html.find("id=\"physical\"><strong>Not physical</strong>");
+  ASSERT_NE(not_physical, std::string::npos);
+  EXPECT_LT(not_physical, html.find("id=\"status\""));
+  EXPECT_FALSE(summary["physical"].get<bool>());
   const double min_pa3 = summary["measures"]["min_pA3"].get<double>();
   EXPECT_LT(min_pa3, kVacuumGauge);
   EXPECT_NE(html.find(fmt::format("<span class=\"below-vacuum\" title=\"below absolute vacuum\">⚠ {:.4g}</span>",
@@ -619,6 +624,7 @@ TEST_F(ReportCli, CompressibleModelHasTheChamberFigures) {
   const fs::path wet =
       short_run("air", "--report --set hydraulics.model='\"compressible\"' --set hydraulics.air_fraction=0.005");
   EXPECT_EQ(read_text(wet / "report.html").find("<strong>Warning</strong>"), std::string::npos);
+  EXPECT_NE(read_text(wet / "report.html").find("id=\"physical\"><strong>Physical</strong>"), std::string::npos);
 }
 
 TEST_F(ReportCli, AChamberBelowVacuumIsMarkedInThePapersModelToo) {
