@@ -111,7 +111,7 @@ TEST(Simulator, CommandsThatRestateTheScheduleReproduceIt) {
     for (int i = 0; i < 3; ++i) {
       const std::vector<SpoolPoint>& pts = s.crane.cylinders[i].spool.points;
       for (std::size_t k = 0; k + 1 < pts.size(); ++k)
-        if (pts[k].t == tc) sim.set_valve(i, pts[k + 1].opening, pts[k + 1].t - tc);
+        if (pts[k].t == tc) sim.set_valve(i + 1, pts[k + 1].opening, pts[k + 1].t - tc);
     }
   }
   sim.advance_to(s.solver.t_end);
@@ -146,12 +146,12 @@ TEST(Simulator, CommandsAtTimesOfTheirOwnGiveTheScheduledRunToTheTolerance) {
   Scenario shut = s;
   for (Cylinder& c : shut.crane.cylinders) c.spool.points = {{0.0, 0.0}};
   Simulator sim(std::make_shared<const Model>(shut));
-  sim.set_valve(0, 1.0, 0.1);
-  sim.set_valve(1, 0.8, 0.2);
-  sim.advance_to(0.7), sim.set_valve(2, 1.0, 0.2);
-  sim.advance_to(1.3), sim.set_valve(0, 0.0, 0.2);
-  sim.advance_to(2.0), sim.set_valve(1, 0.0, 0.1);
-  sim.advance_to(2.2), sim.set_valve(0, -0.5, 0.2);
+  sim.set_valve(1, 1.0, 0.1);
+  sim.set_valve(2, 0.8, 0.2);
+  sim.advance_to(0.7), sim.set_valve(3, 1.0, 0.2);
+  sim.advance_to(1.3), sim.set_valve(1, 0.0, 0.2);
+  sim.advance_to(2.0), sim.set_valve(2, 0.0, 0.1);
+  sim.advance_to(2.2), sim.set_valve(1, -0.5, 0.2);
   sim.advance_to(s.solver.t_end);
   ASSERT_TRUE(sim.status().ok()) << sim.status().message;
   double worst = 0.0;
@@ -171,13 +171,13 @@ TEST(Simulator, ResetRepeatsTheRunBitForBit) {
     s.crane.hydraulics.model = model;
     s.solver.t_end = 2.0;
     Simulator sim(std::make_shared<const Model>(s));
-    sim.advance_to(0.8), sim.set_valve(2, 0.0, 0.0);
+    sim.advance_to(0.8), sim.set_valve(3, 0.0, 0.0);
     sim.advance_to(2.0);
     const SimulationResult first = sim.result();
     sim.reset();
     EXPECT_EQ(sim.time(), 0.0);
     EXPECT_EQ(sim.samples().size(), 1u);
-    sim.advance_to(0.8), sim.set_valve(2, 0.0, 0.0);
+    sim.advance_to(0.8), sim.set_valve(3, 0.0, 0.0);
     sim.advance_to(2.0);
     const SimulationResult again = sim.result();
     EXPECT_TRUE(same_samples(again.samples, first.samples)) << to_string(model);
@@ -246,9 +246,9 @@ TEST(Simulator, AValveClosedByAStepHoldsItsRodAndTheEnergyBalanceCloses) {
   sim.advance_to(1.0);
   const double u3_at_close = sim.state()[kU3];
   ASSERT_GT(std::abs(sim.state()[4 + kU3]), 1e-3);  // it was moving
-  sim.set_valve(2, 0.0, 0.0);
+  sim.set_valve(3, 0.0, 0.0);
   EXPECT_EQ(sim.state()[4 + kU3], 0.0);  // stopped
-  EXPECT_EQ(sim.opening(2), 0.0);
+  EXPECT_EQ(sim.opening(3), 0.0);
   sim.advance_to(s.solver.t_end);
   ASSERT_TRUE(sim.status().ok()) << sim.status().message;
   for (const Sample& m : sim.samples())
@@ -265,7 +265,7 @@ TEST(Simulator, ACommandDropsTheValvesTargetClose) {
   s.crane.cylinders[2].close_at = {TargetCoordinate::u3, 1.1, 0.1};
   Simulator sim(std::make_shared<const Model>(s));
   sim.advance_to(0.5);
-  sim.set_valve(2, 0.5, 0.05);  // from now on half open: the target no longer closes it
+  sim.set_valve(3, 0.5, 0.05);  // from now on half open: the target no longer closes it
   sim.advance_to(s.solver.t_end);
   EXPECT_GT(sim.samples().back().u3, 1.2);
   EXPECT_EQ(sim.samples().back().opening[2], 0.5);
@@ -280,7 +280,7 @@ TEST(Simulator, CompressibleModelFollowsACommandedOpening) {
   Simulator sim(std::make_shared<const Model>(s));
   sim.advance_to(0.3);
   EXPECT_NEAR(sim.state()[kAlpha], s.initial.alpha, 1e-6);  // held by the oil
-  sim.set_valve(0, 1.0, 0.1);
+  sim.set_valve(1, 1.0, 0.1);
   sim.advance_to(1.0);
   ASSERT_TRUE(sim.status().ok()) << sim.status().message;
   EXPECT_GT(sim.samples().back().alpha, s.initial.alpha + 0.01);  // it lifts
@@ -295,20 +295,20 @@ TEST(Simulator, CommandsOfOneInstantRestartOnceAndAgreeWithSeparateOnes) {
   const long before = together.stats().restarts;
   together.set_valves({0.5, -0.3, 0.2}, 0.05);
   EXPECT_EQ(together.stats().restarts, before + 1);
-  apart.set_valve(0, 0.5, 0.05), apart.set_valve(1, -0.3, 0.05), apart.set_valve(2, 0.2, 0.05);
+  apart.set_valve(1, 0.5, 0.05), apart.set_valve(2, -0.3, 0.05), apart.set_valve(3, 0.2, 0.05);
   EXPECT_EQ(apart.stats().restarts, before + 3);
   together.advance_to(2.0), apart.advance_to(2.0);
   const std::vector<double> a = together.state(), b = apart.state();
   for (std::size_t k = 0; k < 8; ++k) EXPECT_NEAR(a[k], b[k], 1e-6 * (1.0 + std::abs(b[k]))) << "state " << k;
   // a step to the opening a valve already holds changes nothing: no restart
   const long held = together.stats().restarts;
-  together.set_valves({together.opening(0), std::nullopt, std::nullopt});
+  together.set_valves({together.opening(1), std::nullopt, std::nullopt});
   EXPECT_EQ(together.stats().restarts, held);
   // one bad command refuses them all, before anything changes
-  const double o0 = together.opening(0);
+  const double o0 = together.opening(1);
   EXPECT_THROW(together.set_valves({0.1, 2.0, 0.1}), InputError);
   EXPECT_EQ(together.stats().restarts, held);
-  EXPECT_EQ(together.opening(0), o0);
+  EXPECT_EQ(together.opening(1), o0);
 }
 
 TEST(Simulator, BadArgumentsAreInputErrorsNamingThem) {
@@ -321,16 +321,17 @@ TEST(Simulator, BadArgumentsAreInputErrorsNamingThem) {
     }
     return std::string("accepted");
   };
-  EXPECT_EQ(key_of([&] { sim.set_valve(3, 0.0); }), "cylinder");
-  EXPECT_EQ(key_of([&] { sim.set_valve(0, 1.5); }), "opening");
-  EXPECT_EQ(key_of([&] { sim.set_valve(0, NAN); }), "opening");
-  EXPECT_EQ(key_of([&] { sim.set_valve(0, 0.5, -1.0); }), "ramp");
+  EXPECT_EQ(key_of([&] { sim.set_valve(4, 0.0); }), "cylinder");
+  EXPECT_EQ(key_of([&] { sim.set_valve(0, 0.0); }), "cylinder");
+  EXPECT_EQ(key_of([&] { sim.set_valve(1, 1.5); }), "opening");
+  EXPECT_EQ(key_of([&] { sim.set_valve(1, NAN); }), "opening");
+  EXPECT_EQ(key_of([&] { sim.set_valve(1, 0.5, -1.0); }), "ramp");
   EXPECT_EQ(key_of([&] { sim.advance_to(NAN); }), "t");
   EXPECT_EQ(key_of([&] { sim.advance_to(5.0); }), "t");  // beyond t_end = 4
   sim.advance_to(1.0);
   EXPECT_EQ(key_of([&] { sim.advance_to(0.5); }), "t");  // backwards
   sim.advance_to(4.0);
-  EXPECT_EQ(key_of([&] { sim.set_valve(0, 0.0); }), "t");  // the run has ended
+  EXPECT_EQ(key_of([&] { sim.set_valve(1, 0.0); }), "t");  // the run has ended
   EXPECT_EQ(sim.advance_to(4.0).reason, StopReason::completed);    // and stays ended
 }
 
@@ -402,7 +403,7 @@ TEST(Simulator, SamplesBuiltOnWorkerThreadsAreCompleteBetweenAdvances) {
       serial.advance_to(t), piped.advance_to(t);
       ASSERT_TRUE(same_bits(piped.samples(), serial.samples())) << to_string(model) << " at " << t;
       EXPECT_EQ(piped.samples().back().t, serial.samples().back().t);
-      if (t == 0.9876) serial.set_valve(2, 0.3, 0.05), piped.set_valve(2, 0.3, 0.05);
+      if (t == 0.9876) serial.set_valve(3, 0.3, 0.05), piped.set_valve(3, 0.3, 0.05);
     }
     serial.advance_to(s.solver.t_end), piped.advance_to(s.solver.t_end);
     EXPECT_TRUE(same_bits(piped.samples(), serial.samples())) << to_string(model);

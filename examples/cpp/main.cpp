@@ -22,7 +22,7 @@
 
 namespace {
 
-constexpr int kCylinder = 1;         // cylinder 2: drives the second jib section
+constexpr int kCylinder = 2;         // drives the second jib section
 constexpr double kOpening = -1.0;    // open its valve fully the other way ...
 constexpr double kRampTime = 0.05;   // ... over 50 ms [s]
 
@@ -58,7 +58,7 @@ int main(int argc, char** argv) try {
   jibsim::RunStatus status = sim.advance_to(t_half);
   if (!sim.finished()) {
     std::printf("change: t = %.17g s, cylinder %d, opening %.17g, ramp %.17g s\n", sim.time(),
-                kCylinder + 1, kOpening, kRampTime);
+                kCylinder, kOpening, kRampTime);
     sim.set_valve(kCylinder, kOpening, kRampTime);
     status = sim.advance_to(model->scenario().solver.t_end);
   }

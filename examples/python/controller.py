@@ -31,8 +31,8 @@ def controller(t, sample):
     """Proportional command of cylinder 1's valve (index 0), closed near the target."""
     error = ALPHA_TARGET - sample["alpha"]
     if abs(error) < CLOSE_WITHIN:
-        return {0: 0.0}
-    return {0: float(np.clip(GAIN * error, -1.0, 1.0))}
+        return {1: 0.0}
+    return {1: float(np.clip(GAIN * error, -1.0, 1.0))}
 
 
 def report(name, r):
@@ -55,9 +55,9 @@ def main():
 
     # open loop: fully open, then a step shut at the same time
     sim = jibsim.Simulator(scenario())
-    sim.set_valve(0, 1.0)
+    sim.set_valve(1, 1.0)
     sim.advance_to(t_close)
-    sim.set_valve(0, 0.0)
+    sim.set_valve(1, 0.0)
     sim.advance_to(6.0)
     report("open loop", sim.result())
 

@@ -38,16 +38,16 @@ std::optional<double> opening_of(const py::handle& v) {
 }
 
 // the controller's answer as up to three new openings: None, a sequence of three
-// (None entries keep a valve as it is) or a dict {cylinder: opening}
+// (None entries keep a valve as it is) or a dict {cylinder: opening}, cylinders 1, 2, 3
 std::array<std::optional<double>, 3> commands_of(const py::object& answer) {
   std::array<std::optional<double>, 3> out;
   if (answer.is_none()) return out;
   if (py::isinstance<py::dict>(answer)) {
     for (const auto& [key, value] : answer.cast<py::dict>()) {
       const int c = key.cast<int>();
-      if (c < 0 || c > 2)
-        throw InputError("controller", "cylinder", std::to_string(c), "a cylinder is 0, 1 or 2");
-      out[c] = opening_of(value);
+      if (c < 1 || c > 3)
+        throw InputError("controller", "cylinder", std::to_string(c), "a cylinder is 1, 2 or 3");
+      out[static_cast<std::size_t>(c - 1)] = opening_of(value);
     }
     return out;
   }
@@ -178,21 +178,21 @@ void bind_simulator(py::module_& m) {
           "True once the run has ended (t_end, a limit, a solver failure).")
       .def(
           "opening", [](const PySimulator& s, int cylinder) { return s.sim.opening(cylinder); },
-          py::arg("cylinder"), "The commanded spool opening of valve `cylinder` (0, 1, 2) at time [-].")
+          py::arg("cylinder"), "The commanded spool opening of cylinder `cylinder`'s valve (1, 2, 3) at time [-].")
       .def(
           "set_valve",
           [](PySimulator& s, int cylinder, double opening, double ramp) {
             s.sim.set_valve(cylinder, opening, ramp);
           },
           py::arg("cylinder"), py::arg("opening"), py::arg("ramp") = 0.0,
-          "From time on, valve `cylinder` (0, 1, 2) goes linearly to `opening` in [-1, 1] over\n"
-          "`ramp` seconds (0: a step) and holds it; the rest of its schedule is dropped. Raises\n"
-          "InputError for values out of range or a run that has ended.")
+          "From time on, the valve of cylinder `cylinder` (1, 2, 3) goes linearly to `opening`\n"
+          "in [-1, 1] over `ramp` seconds (0: a step) and holds it; the rest of its schedule is\n"
+          "dropped. Raises InputError for values out of range or a run that has ended.")
       .def(
           "run", &PySimulator::run, py::arg("controller"), py::arg("period"),
           "Closes the loop to t_end: calls controller(t, sample) at time, time + period, ...\n"
           "(sample as Simulator.sample) and applies what it returns: None (no change), three\n"
-          "openings (None keeps a valve) or {cylinder: opening}; a valve whose opening changes\n"
+          "openings (None keeps a valve) or {cylinder (1, 2, 3): opening}; a valve whose opening changes\n"
           "gets a step there. Returns the Result of the whole run. Ctrl-C raises KeyboardInterrupt.")
       .def(
           "reset",

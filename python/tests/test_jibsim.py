@@ -276,13 +276,14 @@ class Stepping(unittest.TestCase):
     def test_set_valve(self):
         sim = jibsim.Simulator(self.short_paper())
         sim.advance_to(1.0)
-        sim.set_valve(2, 0.0)
+        sim.set_valve(3, 0.0)
         sim.advance_to(2.0)
-        self.assertEqual(sim.opening(2), 0.0)
-        # the telescope's valve closed at 1 s: its rod stands still after
+        self.assertEqual(sim.opening(3), 0.0)
+        # the telescope's valve (cylinder 3) closed at 1 s: its rod stands still after
         self.assertEqual(sim.sample["u3_dot"], 0.0)
-        with self.assertRaises(jibsim.InputError):
-            sim.set_valve(3, 0.5)
+        for wrong in (0, 4):
+            with self.assertRaises(jibsim.InputError):
+                sim.set_valve(wrong, 0.5)
 
 
 class Controller(unittest.TestCase):
@@ -300,7 +301,7 @@ class Controller(unittest.TestCase):
         def controller(t, sample):
             calls.append(t)
             if sample["alpha"] > -0.3 + 0.1:
-                return {0: 0.0}
+                return {1: 0.0}
             return None
 
         sim = jibsim.Simulator(sc)

@@ -972,22 +972,20 @@ Sample Simulator::sample() const {
 
 namespace {
 
-void check_cylinder(int cylinder) {
-  if (cylinder < 0 || cylinder > 2)
-    throw InputError("simulator", "cylinder", std::to_string(cylinder), "must be 0, 1 or 2");
+// a cylinder by its number, 1, 2 or 3, as the scenario's [cylinderN] tables name it
+std::size_t cylinder_index(int cylinder) {
+  if (cylinder < 1 || cylinder > 3)
+    throw InputError("simulator", "cylinder", std::to_string(cylinder), "must be 1, 2 or 3");
+  return static_cast<std::size_t>(cylinder - 1);
 }
 
 }  // namespace
 
-double Simulator::opening(int cylinder) const {
-  check_cylinder(cylinder);
-  return impl_->ctx.spools[cylinder].opening(impl_->t);
-}
+double Simulator::opening(int cylinder) const { return impl_->ctx.spools[cylinder_index(cylinder)].opening(impl_->t); }
 
 void Simulator::set_valve(int cylinder, double opening, double ramp) {
-  check_cylinder(cylinder);
   ValveCommands c;
-  c[cylinder] = opening;
+  c[cylinder_index(cylinder)] = opening;
   set_valves(c, ramp);
 }
 

@@ -219,10 +219,10 @@ class Simulator {
   std::vector<double> state() const;
   /// Every output at time() (a row of trajectory.csv), loads included.
   Sample sample() const;
-  /// The commanded spool opening of valve `cylinder` (0, 1, 2) at time() [-].
+  /// The commanded spool opening of the valve of cylinder `cylinder` (1, 2, 3) at time() [-].
   double opening(int cylinder) const;
 
-  /// From time() on, the spool of valve `cylinder` (0, 1, 2) runs linearly from its
+  /// From time() on, the spool of the valve of cylinder `cylinder` (1, 2, 3) runs linearly from its
   /// present opening to `opening` in [-1, 1] over `ramp` seconds (0: a step) and holds
   /// it; the rest of its schedule, and a target close still armed for it, are dropped.
   /// CVODE restarts here (a ramp, which keeps the opening continuous, may let it go
