@@ -20,6 +20,7 @@
 //   ClosedValveSwing  all spools [[0, 0]], cargo released at nu = 0.3 rad, 10 s
 //   SweepThroughput   16 paper-size cases through io::run_sweep on 1 and 2 threads, at
 //                  rtol 1e-8 and at the sweep tolerance rtol 1e-7
+//   SweepCaseCost  the same 16 cases: their runs alone, sweep::run_cases, io::run_sweep
 //   LoadChart      the default load chart of the paper's crane (charts.hpp: 41 x 41 x 5
 //                  poses, two holding_forces each), target under 1 s
 //   RangeChart     the default working-range diagram (the load chart and two outlines
@@ -42,13 +43,13 @@
 #include <new>
 #include <random>
 #include <string>
+#include <vector>
 
 #include "ode/evaluate.hpp"
 #include "jibsim/studies/charts.hpp"
 #include "jibsim/io/scenario_toml.hpp"
 #include "jibsim/io/writers.hpp"
 #include "jibsim/studies/optimize.hpp"
-#include "jibsim/sim/simulator.hpp"
 #include "jibsim/sim/simulator.hpp"
 #include "jibsim/io/sweep_shard.hpp"
 #include "jibsim/studies/sweep.hpp"
@@ -372,6 +373,43 @@ BENCHMARK(BM_SweepThroughput)
     ->Args({2, 7})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
+
+// what a sweep case costs beyond its run: the 16 cases of BM_SweepThroughput (rtol 1e-8,
+// one thread) as `path` 0, their runs alone (each case's Scenario built outside the
+// timing, simulate without samples and measure_run, as run_case does); 1, run_cases in
+// memory (the scenarios built by with_numbers, the rows); 2, run_sweep into a directory
+// (also the journal, results.csv and sweep.json). The ratios of one run of the binary
+// are the overhead of the scenarios and rows, and of the files.
+void BM_SweepCaseCost(benchmark::State& state) {
+  constexpr long kCases = 16;
+  sweep::Definition d;
+  d.base_source = "<embedded paper2020>";
+  d.base_toml = std::string(io::embedded_paper_toml());
+  d.grid.push_back(sweep::parse_grid_axis("crane.m4=300:700:" + std::to_string(kCases)));
+  io::parse_sweep_base(d);
+  const sweep::CaseScenarios cases(d);
+  std::vector<Scenario> scenarios;
+  for (long k = 0; k < kCases; ++k) scenarios.push_back(cases.scenario(k));
+  const auto root = std::filesystem::temp_directory_path() /
+                    ("jibsim_bench_cost_" + std::to_string(std::random_device{}()));
+  long iteration = 0;
+  for (auto _ : state) {
+    if (state.range(0) == 0) {
+      SimulationOptions opt;
+      opt.record_samples = false;
+      for (const Scenario& s : scenarios) benchmark::DoNotOptimize(measure_run(s, simulate(s, opt)));
+    } else if (state.range(0) == 1) {
+      benchmark::DoNotOptimize(sweep::run_cases(cases));
+    } else {
+      io::SweepOptions opt;
+      opt.threads = 1;
+      benchmark::DoNotOptimize(io::run_sweep(d, (root / std::to_string(iteration++)).string(), opt));
+    }
+  }
+  std::filesystem::remove_all(root);
+  state.counters["cases_per_s"] = benchmark::Counter(kCases, benchmark::Counter::kIsIterationInvariantRate);
+}
+BENCHMARK(BM_SweepCaseCost)->ArgNames({"path"})->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
 
 // the default load chart of the paper's crane: every pose's statics and the envelopes
 void BM_LoadChart(benchmark::State& state) {
