@@ -8,7 +8,9 @@
 #include <cstring>
 #include <vector>
 
-#include "jibsim/measures/metrics.hpp"
+#include "jibsim/measures/columns.hpp"
+#include "jibsim/measures/findings.hpp"
+#include "jibsim/measures/paper_table.hpp"
 #include "jibsim/sim/simulator.hpp"
 
 namespace jibsim::test {

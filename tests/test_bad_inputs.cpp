@@ -38,7 +38,9 @@
 #include "jibsim/util/error.hpp"
 #include "jibsim/io/scenario_toml.hpp"
 #include "jibsim/model/linkage.hpp"
-#include "jibsim/measures/metrics.hpp"
+#include "jibsim/measures/columns.hpp"
+#include "jibsim/measures/findings.hpp"
+#include "jibsim/measures/paper_table.hpp"
 #include "jibsim/model/scenario.hpp"
 #include "support.hpp"
 

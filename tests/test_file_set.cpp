@@ -15,7 +15,9 @@
 #include "jibsim/io/writers.hpp"
 #include "jibsim/util/text.hpp"
 #include "jibsim/io/writers.hpp"
-#include "jibsim/measures/metrics.hpp"
+#include "jibsim/measures/columns.hpp"
+#include "jibsim/measures/findings.hpp"
+#include "jibsim/measures/paper_table.hpp"
 #include "jibsim/sim/simulator.hpp"
 #include "support.hpp"
 

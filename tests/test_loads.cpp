@@ -9,7 +9,9 @@
 #include "jibsim/model/crane_pose.hpp"
 #include "jibsim/model/loads.hpp"
 #include "jibsim/measures/measures.hpp"
-#include "jibsim/measures/metrics.hpp"
+#include "jibsim/measures/columns.hpp"
+#include "jibsim/measures/findings.hpp"
+#include "jibsim/measures/paper_table.hpp"
 #include "jibsim/model/target_move.hpp"
 #include "jibsim/sim/simulator.hpp"
 

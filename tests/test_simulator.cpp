@@ -14,7 +14,9 @@
 #include "jibsim/sim/control_laws.hpp"
 #include "jibsim/model/dynamics.hpp"
 #include "jibsim/util/error.hpp"
-#include "jibsim/measures/metrics.hpp"
+#include "jibsim/measures/columns.hpp"
+#include "jibsim/measures/findings.hpp"
+#include "jibsim/measures/paper_table.hpp"
 #include "jibsim/sim/simulator.hpp"
 #include "sample_bits.hpp"
 

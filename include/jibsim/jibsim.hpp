@@ -26,8 +26,10 @@
 #include "jibsim/ode/sample.hpp"
 
 // the named measures and the trajectory columns
+#include "jibsim/measures/columns.hpp"
+#include "jibsim/measures/findings.hpp"
 #include "jibsim/measures/measures.hpp"
-#include "jibsim/measures/metrics.hpp"
+#include "jibsim/measures/paper_table.hpp"
 
 // the run: the Simulator, simulate, control
 #include "jibsim/sim/control.hpp"

@@ -2,7 +2,9 @@
 // Sample as a dict of its trajectory columns.
 #include "bindings.hpp"
 
-#include "jibsim/measures/metrics.hpp"
+#include "jibsim/measures/columns.hpp"
+#include "jibsim/measures/findings.hpp"
+#include "jibsim/measures/paper_table.hpp"
 
 namespace jibsim::python {
 

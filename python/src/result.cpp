@@ -7,7 +7,9 @@
 
 #include "bindings.hpp"
 #include "jibsim/io/writers.hpp"
-#include "jibsim/measures/metrics.hpp"
+#include "jibsim/measures/columns.hpp"
+#include "jibsim/measures/findings.hpp"
+#include "jibsim/measures/paper_table.hpp"
 
 namespace jibsim::python {
 

@@ -31,7 +31,9 @@
 #include "jibsim/io/scenario_toml.hpp"
 #include "jibsim/util/text.hpp"
 #include "jibsim/measures/measures.hpp"
-#include "jibsim/measures/metrics.hpp"
+#include "jibsim/measures/columns.hpp"
+#include "jibsim/measures/findings.hpp"
+#include "jibsim/measures/paper_table.hpp"
 #include "util/thread_pool.hpp"
 
 namespace jibsim::io {

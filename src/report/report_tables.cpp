@@ -11,7 +11,9 @@
 
 #include <fmt/format.h>
 
-#include "jibsim/measures/metrics.hpp"
+#include "jibsim/measures/columns.hpp"
+#include "jibsim/measures/findings.hpp"
+#include "jibsim/measures/paper_table.hpp"
 
 namespace jibsim::io {
 

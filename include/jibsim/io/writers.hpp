@@ -36,7 +36,7 @@ std::string trajectory_csv(const std::vector<Sample>& samples, int threads = 0);
 ContentWriter trajectory_csv_writer(const std::vector<Sample>& samples, int threads = 0);
 
 /// summary.json: whether the run stayed physical ("physical": true or false, with
-/// "physical_reasons", the non-physical findings of model_findings, metrics.hpp),
+/// "physical_reasons", the non-physical findings of model_findings, measures/findings.hpp),
 /// resolved scenario, column units, status, solver statistics, extremes of every
 /// column, the paper's table, the energy account, the warnings (every finding), and
 /// the measures of the run (measures.hpp): "measures" {name: SI value},

@@ -11,7 +11,9 @@
 
 #include "jibsim/util/error.hpp"
 #include "jibsim/measures/measures.hpp"
-#include "jibsim/measures/metrics.hpp"
+#include "jibsim/measures/columns.hpp"
+#include "jibsim/measures/findings.hpp"
+#include "jibsim/measures/paper_table.hpp"
 #include "jibsim/sim/simulator.hpp"
 
 namespace jibsim {

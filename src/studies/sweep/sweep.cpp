@@ -79,30 +79,23 @@ CaseResult run_case(const CaseScenarios& cases, long k, const volatile bool* sto
 std::vector<CaseResult> run_cases(const CaseScenarios& cases, const CaseRunOptions& opt) {
   const long n_cases = case_count(cases.definition());
   const long n = n_cases > opt.shard_index ? (n_cases - opt.shard_index + opt.shard_count - 1) / opt.shard_count : 0;
-  std::vector<CaseResult> rows(static_cast<std::size_t>(n));
-  std::vector<char> kept(rows.size(), 0);
-  std::mutex progress_mutex;
-  long done = 0, failed = 0;
+  // the rows as they finish (memory grows with the cases run, not with the shard's size)
+  std::vector<CaseResult> rows;
+  std::mutex rows_mutex;
+  long failed = 0;
   auto run_one = [&](std::size_t i) {
     CaseResult r = run_case(cases, opt.shard_index + static_cast<long>(i) * opt.shard_count, opt.stop_flag, opt.describe);
     if (r.interrupted) return;  // cut short: not a result
-    const bool ok = r.status == "completed";
-    rows[i] = std::move(r);
-    kept[i] = 1;
-    if (!opt.progress) return;
-    std::lock_guard lock(progress_mutex);
-    ++done;
-    if (!ok) ++failed;
-    opt.progress(done, n, failed);
+    std::lock_guard lock(rows_mutex);
+    if (r.status != "completed") ++failed;
+    rows.push_back(std::move(r));
+    if (opt.progress) opt.progress(static_cast<long>(rows.size()), n, failed);
   };
   auto keep_going = [&] { return !(opt.stop_flag && *opt.stop_flag); };
-  run_jobs(rows.size(), worker_threads(opt.threads, rows.size()), run_one, keep_going);
-  // in case order, without the cases never run or cut short
-  std::vector<CaseResult> out;
-  out.reserve(rows.size());
-  for (std::size_t i = 0; i < rows.size(); ++i)
-    if (kept[i]) out.push_back(std::move(rows[i]));
-  return out;
+  const auto jobs = static_cast<std::size_t>(n);
+  run_jobs(jobs, worker_threads(opt.threads, jobs), run_one, keep_going);
+  std::sort(rows.begin(), rows.end(), [](const CaseResult& a, const CaseResult& b) { return a.index < b.index; });
+  return rows;
 }
 
 }  // namespace jibsim::sweep

@@ -1,0 +1,108 @@
+// columns.cpp - the trajectory columns and their extremes.
+#include "jibsim/measures/columns.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <span>
+#include <utility>
+
+#include <fmt/format.h>
+
+#include "jibsim/measures/measures.hpp"
+#include "jibsim/model/hydraulics.hpp"
+
+namespace jibsim {
+
+namespace {
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+}  // namespace
+
+const std::vector<Column>& trajectory_columns() {
+  static const std::vector<Column> cols = {
+      {"time", "s", [](const Sample& s) { return s.t; }},
+      {"alpha", "rad", [](const Sample& s) { return s.alpha; }},
+      {"beta", "rad", [](const Sample& s) { return s.beta; }},
+      {"u3", "m", [](const Sample& s) { return s.u3; }},
+      {"nu", "rad", [](const Sample& s) { return s.nu; }},
+      {"alpha_dot", "rad/s", [](const Sample& s) { return s.alpha_dot; }},
+      {"beta_dot", "rad/s", [](const Sample& s) { return s.beta_dot; }},
+      {"u3_dot", "m/s", [](const Sample& s) { return s.u3_dot; }},
+      {"nu_dot", "rad/s", [](const Sample& s) { return s.nu_dot; }},
+      {"u1", "m", [](const Sample& s) { return s.u[0]; }},
+      {"u2", "m", [](const Sample& s) { return s.u[1]; }},
+      {"u1_dot", "m/s", [](const Sample& s) { return s.u_dot[0]; }},
+      {"u2_dot", "m/s", [](const Sample& s) { return s.u_dot[1]; }},
+      {"f1", "N", [](const Sample& s) { return s.f[0]; }, true},
+      {"f2", "N", [](const Sample& s) { return s.f[1]; }, true},
+      {"f3", "N", [](const Sample& s) { return s.f[2]; }, true},
+      {"p1", "Pa", [](const Sample& s) { return s.p[0]; }, true},
+      {"p2", "Pa", [](const Sample& s) { return s.p[1]; }, true},
+      {"p3", "Pa", [](const Sample& s) { return s.p[2]; }, true},
+      {"cargo_x", "m", [](const Sample& s) { return s.cargo_x; }},
+      {"cargo_y", "m", [](const Sample& s) { return s.cargo_y; }},
+      {"alpha_ddot", "rad/s^2", [](const Sample& s) { return s.alpha_ddot; }, true},
+      {"beta_ddot", "rad/s^2", [](const Sample& s) { return s.beta_ddot; }, true},
+      {"u3_ddot", "m/s^2", [](const Sample& s) { return s.u3_ddot; }, true},
+      {"nu_ddot", "rad/s^2", [](const Sample& s) { return s.nu_ddot; }, true},
+      {"opening1", "1", [](const Sample& s) { return s.opening[0]; }},
+      {"opening2", "1", [](const Sample& s) { return s.opening[1]; }},
+      {"opening3", "1", [](const Sample& s) { return s.opening[2]; }},
+      {"flow1", "m^3/s", [](const Sample& s) { return s.flow[0]; }},
+      {"flow2", "m^3/s", [](const Sample& s) { return s.flow[1]; }},
+      {"flow3", "m^3/s", [](const Sample& s) { return s.flow[2]; }},
+      {"tip_x", "m", [](const Sample& s) { return s.tip_x; }},
+      {"tip_y", "m", [](const Sample& s) { return s.tip_y; }},
+      // control.law = tip (docs/CONTROL.md), else empty
+      {"tip_x_command", "m", [](const Sample& s) { return s.tip_x_command; }, false, true},
+      {"tip_y_command", "m", [](const Sample& s) { return s.tip_y_command; }, false, true},
+      {"tip_error", "m", [](const Sample& s) { return tip_error(s); }, false, true},
+      {"reaction_O_x", "N", [](const Sample& s) { return s.reaction_O_x; }, true},
+      {"reaction_O_y", "N", [](const Sample& s) { return s.reaction_O_y; }, true},
+      {"reaction_E_x", "N", [](const Sample& s) { return s.reaction_E_x; }, true},
+      {"reaction_E_y", "N", [](const Sample& s) { return s.reaction_E_y; }, true},
+      {"rope_tension", "N", [](const Sample& s) { return s.rope_tension; }, true},
+      {"energy", "J", [](const Sample& s) { return s.energy; }},
+      {"work", "J", [](const Sample& s) { return s.work; }},
+      // chambers (docs/HYDRAULICS.md); for the paper's model its equivalents, never NaN
+      {"pA1", "Pa", [](const Sample& s) { return s.pa[0]; }, true},
+      {"pB1", "Pa", [](const Sample& s) { return s.pb[0]; }, true},
+      {"pA2", "Pa", [](const Sample& s) { return s.pa[1]; }, true},
+      {"pB2", "Pa", [](const Sample& s) { return s.pb[1]; }, true},
+      {"pA3", "Pa", [](const Sample& s) { return s.pa[2]; }, true},
+      {"pB3", "Pa", [](const Sample& s) { return s.pb[2]; }, true},
+      {"QA1", "m^3/s", [](const Sample& s) { return s.qa[0]; }, true},
+      {"QB1", "m^3/s", [](const Sample& s) { return s.qb[0]; }, true},
+      {"QA2", "m^3/s", [](const Sample& s) { return s.qa[1]; }, true},
+      {"QB2", "m^3/s", [](const Sample& s) { return s.qb[1]; }, true},
+      {"QA3", "m^3/s", [](const Sample& s) { return s.qa[2]; }, true},
+      {"QB3", "m^3/s", [](const Sample& s) { return s.qb[2]; }, true},
+      {"relief1", "m^3/s", [](const Sample& s) { return s.q_relief[0]; }, true},
+      {"relief2", "m^3/s", [](const Sample& s) { return s.q_relief[1]; }, true},
+      {"relief3", "m^3/s", [](const Sample& s) { return s.q_relief[2]; }, true},
+      // energy since t = 0 over all cylinders (docs/HYDRAULICS.md §6)
+      {"energy_supplied", "J", [](const Sample& s) { return s.energy_supplied; }},
+      {"energy_dissipated", "J", [](const Sample& s) { return s.energy_dissipated; }},
+  };
+  return cols;
+}
+
+std::vector<Extremum> column_extremes(const std::vector<Sample>& samples) {
+  const std::vector<Column>& cols = trajectory_columns();
+  std::vector<Extremum> out(cols.size(), Extremum{kNaN, kNaN, kNaN, kNaN});
+  // one pass over the samples, every column of each: whether a sample lies at a valve
+  // instant is asked once per sample, not once per column
+  for (const Sample& s : samples) {
+    const bool instant = at_valve_instant(s);
+    for (std::size_t c = 0; c < cols.size(); ++c) {
+      if (cols[c].jumps && instant) continue;
+      const double v = cols[c].get(s);
+      Extremum& e = out[c];
+      if (std::isnan(e.min) || v < e.min) e.min = v, e.t_min = s.t;
+      if (std::isnan(e.max) || v > e.max) e.max = v, e.t_max = s.t;
+    }
+  }
+  return out;
+}
+
+}  // namespace jibsim
