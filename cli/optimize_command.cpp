@@ -207,10 +207,10 @@ int optimize_command(const OptimizeOptions& o) {
   std::vector<io::OutputFile> files;
   if (!r.best.x.empty()) files.push_back({(dir / "best.toml").string(), io::to_toml(r.best_scenario)});
   files.push_back({(dir / "problem.toml").string(), io::problem_toml(base, opt, r)});
-  files.push_back({(dir / "convergence.csv").string(), optimize::convergence_csv(r)});
-  files.push_back({(dir / "comparison.csv").string(), optimize::comparison_csv(r)});
-  files.push_back({(dir / "comparison.md").string(), optimize::comparison_markdown(r)});
-  files.push_back({(dir / "result.json").string(), optimize::result_json(r)});
+  files.push_back({(dir / "convergence.csv").string(), io::convergence_csv(r)});
+  files.push_back({(dir / "comparison.csv").string(), io::comparison_csv(r)});
+  files.push_back({(dir / "comparison.md").string(), io::comparison_markdown(r)});
+  files.push_back({(dir / "result.json").string(), io::result_json(r)});
   if (o.report && !r.best.x.empty()) {
     const auto [svg, png] = sway_figure(r, o.output_dir);
     files.push_back({(dir / "sway.svg").string(), svg});

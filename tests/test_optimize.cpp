@@ -108,7 +108,7 @@ TEST(Optimize, SameSeedSameSearchOnOneThreadOrTwo) {
   const Result one = run(paper_scenario(), o);
   o.threads = 2;
   const Result two = run(paper_scenario(), o);
-  EXPECT_EQ(convergence_csv(one), convergence_csv(two));
+  EXPECT_EQ(io::convergence_csv(one), io::convergence_csv(two));
 }
 
 // an error of optimize about option `key`, whose message holds `words`

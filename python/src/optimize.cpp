@@ -68,10 +68,10 @@ PyOptimizeResult run(const std::optional<PyScenario>& sc, const std::optional<st
   const optimize::Result& r = out.result;
   if (!r.best.x.empty()) out.files["best.toml"] = io::to_toml(r.best_scenario);
   out.files["problem.toml"] = io::problem_toml(base, opt, r);
-  out.files["convergence.csv"] = optimize::convergence_csv(r);
-  out.files["comparison.csv"] = optimize::comparison_csv(r);
-  out.files["comparison.md"] = optimize::comparison_markdown(r);
-  out.files["result.json"] = optimize::result_json(r);
+  out.files["convergence.csv"] = io::convergence_csv(r);
+  out.files["comparison.csv"] = io::comparison_csv(r);
+  out.files["comparison.md"] = io::comparison_markdown(r);
+  out.files["result.json"] = io::result_json(r);
   return out;
 }
 
@@ -89,7 +89,7 @@ void bind_optimize(py::module_& m) {
       .def_property_readonly(
           "message", [](const PyOptimizeResult& o) { return o.result.message; }, "How it ended, for people.")
       .def_property_readonly(
-          "summary", [](const PyOptimizeResult& o) { return to_python(optimize::result_summary(o.result)); },
+          "summary", [](const PyOptimizeResult& o) { return to_python(io::result_summary(o.result)); },
           "result.json as a dict: status, objective, target pose, variables with their best\n"
           "values, the measures of the optimum and of the baseline, the starts (SI units).")
       .def_property_readonly(
@@ -107,7 +107,7 @@ void bind_optimize(py::module_& m) {
       .def_property_readonly(
           "history",
           [](const PyOptimizeResult& o) {
-            const optimize::ConvergenceTable c = optimize::convergence_table(o.result);
+            const io::ConvergenceTable c = io::convergence_table(o.result);
             py::dict out;
             for (std::size_t k = 0; k < c.columns.size(); ++k) {
               py::array_t<double> a(static_cast<py::ssize_t>(c.rows.size()));

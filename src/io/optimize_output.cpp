@@ -13,7 +13,9 @@
 #include "jibsim/measures/measures.hpp"
 #include "jibsim/model/plausible_ranges.hpp"
 
-namespace jibsim::optimize {
+namespace jibsim::io {
+
+using namespace optimize;
 
 namespace {
 
@@ -193,4 +195,4 @@ nlohmann::json result_summary(const Result& r) {
 }
 
 std::string result_json(const Result& r) { return result_summary(r).dump(2) + "\n"; }
-}  // namespace jibsim::optimize
+}  // namespace jibsim::io

@@ -70,6 +70,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const std::vector<std::string> lines = lines_of(text);
   namespace sweep = jibsim::sweep;
   namespace optimize = jibsim::optimize;
+  namespace io = jibsim::io;
 
   switch (data[0] % 4) {
     case 0:  // --set values on the embedded paper scenario

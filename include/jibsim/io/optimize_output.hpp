@@ -11,7 +11,7 @@
 
 #include "jibsim/studies/optimize.hpp"
 
-namespace jibsim::optimize {
+namespace jibsim::io {
 
 /// Every evaluation as a row of numbers under the columns (name[unit]): start,
 /// evaluation (global, in file order), index within the start, the variables,
@@ -21,15 +21,15 @@ struct ConvergenceTable {
   std::vector<std::string> columns;
   std::vector<std::vector<double>> rows;
 };
-ConvergenceTable convergence_table(const Result& r);
+ConvergenceTable convergence_table(const optimize::Result& r);
 /// convergence.csv: convergence_table as CSV (empty fields where NaN).
-std::string convergence_csv(const Result& r);
+std::string convergence_csv(const optimize::Result& r);
 /// comparison.csv (SI) and comparison.md: the baseline beside the optimum.
-std::string comparison_csv(const Result& r);
-std::string comparison_markdown(const Result& r);
+std::string comparison_csv(const optimize::Result& r);
+std::string comparison_markdown(const optimize::Result& r);
 /// result.json: status, target, variables, best x, objective, measures, starts; as JSON
 /// and as the file's text.
-nlohmann::json result_summary(const Result& r);
-std::string result_json(const Result& r);
+nlohmann::json result_summary(const optimize::Result& r);
+std::string result_json(const optimize::Result& r);
 
-}  // namespace jibsim::optimize
+}  // namespace jibsim::io
