@@ -11,9 +11,9 @@ endif()
 option(JIBSIM_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(JIBSIM_BUILD_BENCH "Build the Google Benchmark suite" ON)
 
-# robustness builds (issue 6, docs/ROBUSTNESS.md): every target with AddressSanitizer and
-# UndefinedBehaviorSanitizer (any undefined behaviour aborts), or only the library and the
-# libFuzzer target fuzz_scenario (clang), also with both sanitizers
+# robustness builds (docs/VERIFICATION.md, "The sanitizer build"): every target with
+# AddressSanitizer and UndefinedBehaviorSanitizer (any undefined behaviour aborts), or only
+# the library and the libFuzzer target fuzz_scenario (clang), also with both sanitizers
 option(JIBSIM_SANITIZE "Build every target with -fsanitize=address,undefined" OFF)
 option(JIBSIM_FUZZ "Build only the library and tests/fuzz/fuzz_scenario (needs clang)" OFF)
 if(JIBSIM_SANITIZE OR JIBSIM_FUZZ)

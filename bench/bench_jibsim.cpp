@@ -303,7 +303,8 @@ BENCHMARK(BM_ClosedValveSwing)->ArgName("analytic")->Arg(1)->Arg(0)->Unit(benchm
 
 // a sweep of paper-size cases (10 s each, cargo mass varied) into a fresh directory
 // per iteration; args: threads, and -log10 of solver.rtol (8: the scenario's 1e-8 with
-// atol 1e-10; 7: the sweep tolerance of docs/PERFORMANCE.md, rtol 1e-7 with atol 1e-9)
+// atol 1e-10; 7: rtol 1e-7 with atol 1e-9, looser than a
+// sweep may be: docs/MODEL.md §8, "Peaks at the start of an opening")
 void BM_SweepThroughput(benchmark::State& state) {
   constexpr long kCases = 16;
   sweep::Definition d;

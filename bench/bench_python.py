@@ -8,7 +8,7 @@ defaults), once as the bare call and once with every trajectory column turned in
 numpy array. The two are measured in turns, REPEAT times, so that a change of load on the
 machine falls on both; the medians of wall and CPU time and their ratios are printed (on
 a shared machine the CPU time is the steadier of the two). This is a measurement, never
-a pass/fail test (docs/PERFORMANCE.md, "From Python").
+a pass/fail test (docs/PERFORMANCE.md, "How to measure").
 
 With --threads it also times the GIL's release: RUNS calls one after the other against
 the same calls split over two Python threads (threading.Thread), in turns, and prints the

@@ -9,7 +9,7 @@ system, all its threads, from wait4's rusage) are taken; the medians and minima 
 with the load average before and after. The first run of each binary is a warm-up and not
 counted (page cache, dynamic loader). With two binaries, the files they write are compared
 byte for byte (summary.json without its wall_time_s). This is a measurement, never a
-pass/fail test (docs/PERFORMANCE.md, "Whole `jibsim run`").
+pass/fail test (docs/PERFORMANCE.md, "How to measure").
 
     python3 bench/bench_run.py [--runs 20] [BINARY ...]      (default: build/jibsim)
 """

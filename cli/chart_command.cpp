@@ -187,7 +187,7 @@ int chart_levers_command(const ChartOptions& o) {
 
 void add_chart_commands(CLI::App& app, ChartCommands& c) {
   CLI::App* chart = app.add_subcommand(
-      "chart", "Design charts of the crane: load chart, working range and lever arms (docs/CHARTS.md).");
+      "chart", "Design charts of the crane: load chart, working range and lever arms (docs/STUDIES.md §4).");
   chart->require_subcommand(1);
   auto common = [](CLI::App& a, ChartOptions& o) {
     add_scenario_options(a, o.scenario_path, o.overrides, "Scenario file (TOML, format_version = 1)",

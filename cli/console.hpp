@@ -1,5 +1,5 @@
 // console.hpp - messages to stderr that never throw, and the check that stdout took
-// everything printed to it (docs/ROBUSTNESS.md, "Exit codes").
+// everything printed to it (docs/VERIFICATION.md, "The rules of robustness").
 //
 // fmt::print throws when the stream refuses a write; with stderr closed or full that
 // happened inside main's error handler and ended the tool by std::terminate (exit 134

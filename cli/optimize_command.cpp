@@ -118,8 +118,8 @@ std::pair<std::string, std::string> sway_figure(const optimize::Result& r, const
   return {io::read_file_bytes(tmp / "sway.svg"), io::read_file_bytes(tmp / "sway.png")};
 }
 
-// the options given on the command line over the problem file's (docs/OPTIMIZE.md,
-// "Problem files"; optimize::layered_options); a key the command line sets is no
+// the options given on the command line over the problem file's (docs/STUDIES.md
+// §3.7; optimize::layered_options); a key the command line sets is no
 // longer the file's
 optimize::Options merged_options(const OptimizeOptions& o, io::Problem& file) {
   optimize::OptionOverrides ov;
@@ -262,7 +262,7 @@ void add_optimize_command(CLI::App& app, OptimizeCommand& c) {
   add_output_option(*a, o.output_dir);
   a->add_option("--problem", o.problem_path,
                 "The problem in a file: a scenario file with an [optimize] table (the keys\n"
-                "of the options below); options given here override it; see docs/OPTIMIZE.md")
+                "of the options below); options given here override it; see docs/STUDIES.md §3.7")
       ->option_text("FILE");
   a->add_option("--vary", o.vary,
                 "A decision variable within bounds, optionally with the initial value of\n"

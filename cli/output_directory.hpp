@@ -1,6 +1,6 @@
 // output_directory.hpp - the directory a command writes to: created if missing,
 // checked writable, and locked while the command runs, so that two commands never
-// write one directory at once (docs/ROBUSTNESS.md, "One directory, one writer").
+// write one directory at once (docs/VERIFICATION.md, "The rules of robustness").
 //
 // The lock is flock(2) on the directory itself (no lock file to leave behind); the
 // descriptor is close-on-exec, so a child such as gnuplot never holds it. A second

@@ -148,8 +148,8 @@ void remove_stale_report(const fs::path& dir) {
 }
 
 // true when another core is likely free for the samples (the 1-minute load average
-// below the hardware threads): then building them on worker threads was measured faster,
-// on busy cores slower (docs/PERFORMANCE.md, "The samples on worker threads")
+// below the hardware threads): worker threads build them faster only then; on busy
+// cores they are slower than the integrating thread alone
 bool likely_free_core() {
   double load = 0.0;
   const unsigned hw = std::thread::hardware_concurrency();

@@ -10,7 +10,7 @@ jibsim_build_packages=(g++ cmake make libeigen3-dev libsundials-dev libtomlplusp
                        pybind11-dev python3-dev python3-numpy python3-venv  # the Python module, its .venv
                        python3-pandas python3-matplotlib)  # Result.to_pandas, sweeps as DataFrames, examples/python
 
-# the cluster paths of docs/PERFORMANCE.md, run by scripts/slurm_test.sh and
+# the cluster paths of docs/STUDIES.md §1.1-1.2, run by scripts/slurm_test.sh and
 # scripts/parallel_test.sh: a one-host Slurm (its daemons, munge) and GNU parallel
 jibsim_cluster_packages=(slurm-wlm munge parallel python3)
 

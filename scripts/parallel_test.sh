@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# parallel_test.sh - the GNU parallel path of docs/PERFORMANCE.md: four shards of one
+# parallel_test.sh - the GNU parallel path of docs/STUDIES.md §1.2: four shards of one
 # sweep as four local processes under Debian's `parallel` (installed when missing, as
 # root), then `jibsim sweep-merge`; the merged results.csv must equal a local
 # `jibsim sweep` of the same definition cell for cell (wall_time aside).

@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# robustness.sh - the robustness checks of issue 6 for CI (docs/ROBUSTNESS.md):
+# robustness.sh - the robustness checks for CI (docs/VERIFICATION.md, "The sanitizer
+#   build" and "Fuzzing"):
 #   1. the whole test suite built with AddressSanitizer and UndefinedBehaviorSanitizer
 #      (gcc, -DJIBSIM_SANITIZE=ON, in ./build-asan) and run through CTest: any report fails;
 #   2. the libFuzzer targets (clang, -DJIBSIM_FUZZ=ON, in ./build-fuzz), each run for

@@ -6,7 +6,8 @@
 // key and the value, and no file of any kind in the output directory. A run that ends
 // early (a solver failure, the toggle position) ends with exit code 4 and writes both
 // files, the summary saying why, when and that the trajectory is partial. SIGINT and
-// SIGTERM end a run with 130 / 143 and no files. docs/ROBUSTNESS.md lists the same cases.
+// SIGTERM end a run with 130 / 143 and no files. docs/VERIFICATION.md, "The catalogue of bad
+// input", lists the same cases.
 // Unit-level checks of the parser live in test_scenario_toml.cpp and are not repeated.
 #include <gtest/gtest.h>
 
@@ -151,7 +152,8 @@ struct BadFile {
   std::vector<std::string> fragments;  // key, value and problem the message must name
 };
 
-// the toggle position of the paper's linkage, beta - alpha [rad] (docs/ROBUSTNESS.md)
+// the toggle position of the paper's linkage, beta - alpha [rad] (docs/VERIFICATION.md,
+// "The toggle position")
 double paper_toggle_gamma() {
   return jibsim::find_toggle_gamma(jibsim::Scenario{}.crane.linkage, 0.0, 2.0);
 }
@@ -349,7 +351,7 @@ TEST_F(Tool, NonRegularFilesAreRefusedWithoutBlocking) {
 }
 
 // ---------------------------------------------------------------------------------------
-// the initial pose past the toggle position (docs/ROBUSTNESS.md, "toggle")
+// the initial pose past the toggle position (docs/VERIFICATION.md, "The toggle position")
 
 TEST_F(Tool, InitialPosePastTheToggleIsRefused) {
   // past the toggle, dU2/d(beta - alpha) >= 0: cylinder 2's linkage works the other way

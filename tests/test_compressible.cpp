@@ -1,5 +1,5 @@
 // test_compressible.cpp - the compressible two-chamber model ([hydraulics] model =
-// "compressible", docs/HYDRAULICS.md) against physics: a still start, the hydraulic
+// "compressible", docs/MODEL.md Part II) against physics: a still start, the hydraulic
 // natural frequency of a locked cylinder, the stiff-oil limit against the paper's
 // model, mass balance of trapped oil, the relief valve and the end stops.
 #include <gtest/gtest.h>

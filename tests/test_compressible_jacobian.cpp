@@ -1,5 +1,5 @@
 // test_compressible_jacobian.cpp - the analytic Jacobian of the compressible model
-// (rhs_jacobian_compressible, docs/HYDRAULICS.md §4) against central finite differences
+// (rhs_jacobian_compressible, docs/MODEL.md §17) against central finite differences
 // of its right-hand side (evaluate_compressible) at random states, and a whole run with
 // it against a run with CVODE's difference quotients (STYLE item 7).
 //

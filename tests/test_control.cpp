@@ -323,7 +323,7 @@ double worst_column_difference(const RampedRun& a, const RampedRun& ref, std::st
 
 // A ramped command starts from the present opening, so in the compressible model CVODE
 // goes on with its history at the command and at the ramp's end instead of restarting
-// from order 1 (docs/CONTROL.md, "Cost"); the paper's drive restarts (see the next
+// from order 1 (docs/CONTROL.md §6); the paper's drive restarts (see the next
 // test). Checked against the same run at rtol 1e-11: the end pose within 1e-5 (the loop
 // feeds each period's integration error back, so the pose differs by more than rtol;
 // 1e-5 rad is 0.1 mm at the tip, against the law's centimetres), every column within

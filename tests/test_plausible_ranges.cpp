@@ -1,7 +1,8 @@
 // test_plausible_ranges.cpp - the table of plausible magnitudes (plausible_ranges.hpp,
-// docs/RANGES.md): every number of the format has a range, validate() refuses a value
-// just outside each one naming the source, the key, the value and the range, the
-// shipped scenarios lie inside, and the docs hold the table the code has.
+// docs/SCENARIO.md, "Plausible ranges"): every number of the format has a range,
+// validate() refuses a value just outside each one naming the source, the key, the value
+// and the range, the shipped scenarios lie inside, and the docs hold the table the code
+// has.
 #include <gtest/gtest.h>
 
 #include <chrono>
@@ -153,14 +154,14 @@ TEST(PlausibleRanges, TheDocsHoldTheTableOfTheCode) {
   const std::string doc = jibsim::test::read_text(fs::path(JIBSIM_SOURCE_DIR) / "docs" / "SCENARIO.md");
   const std::string table = jibsim::plausible_ranges_markdown();
   EXPECT_NE(doc.find(table), std::string::npos)
-      << "docs/SCENARIO.md does not hold the table of src/plausible_ranges.cpp; it should read:\n"
+      << "docs/SCENARIO.md does not hold the table of src/model/plausible_ranges.cpp; it should read:\n"
       << table;
 }
 
 // ---------------------------------------------------------------------------------------
 // the corners of the ranges that make the equations stiffest: a sanity time limit, not a
-// speed measurement (docs/RANGES.md gives the step counts and times measured at these and
-// more corners; bench/ measures speed)
+// speed measurement (docs/VERIFICATION.md, "The corners of the plausible ranges";
+// bench/ measures speed)
 
 namespace {
 
@@ -205,8 +206,7 @@ const std::vector<Corner>& stiff_corners() {
 
 TEST(PlausibleRangeCorners, TenSecondRunsEndWithinABoundedNumberOfSteps) {
   // the work of a 10 s run at the stiffest corners of the ranges, in CVODE steps (a
-  // count, the same on every machine; docs/RANGES.md gives their times on this one):
-  // the slowest measured corner takes about 0.9 M steps, a few seconds to twenty
+  // count, the same on every machine): the slowest corner takes about 0.9 M steps
   constexpr long kStepBound = 2'000'000;
   for (const Corner& c : stiff_corners()) {
     SCOPED_TRACE(c.name);

@@ -1,5 +1,5 @@
-// test_robustness.cpp - the second round of hostile inputs and faults (issue 17,
-// docs/ROBUSTNESS.md "The catalogue"): deep keys, closed and full standard streams,
+// test_robustness.cpp - hostile inputs and faults (docs/VERIFICATION.md, "Hostile inputs
+// and faults"): deep keys, closed and full standard streams,
 // empty and odd paths, locked and stale output directories, signals while gnuplot or
 // a study runs, and command-line numbers out of range.
 //
@@ -469,7 +469,7 @@ TEST_F(Robustness, DamagedOrEditedJournalRowsAreRerun) {
 }
 
 // ---------------------------------------------------------------------------------------
-// 11, 12: implausible magnitudes are refused with their range (docs/RANGES.md)
+// 11, 12: implausible magnitudes are refused with their range (docs/SCENARIO.md, "Plausible ranges")
 
 TEST_F(Robustness, TimesTooShortToResolveAreRefusedAndTheShortestReachesTEnd) {
   const fs::path out = dir_ / "out";

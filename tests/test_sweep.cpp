@@ -523,7 +523,7 @@ TEST_F(Sweep, EveryMeasureEqualsAFullRunOfTheSameCase) {
 }
 
 TEST(SweepTolerance, EveryMeasureAtAtol1e11StaysWithin1e4OfRtol1e11) {
-  // docs/MODEL.md §8, "Peaks at the start of an opening", and docs/PERFORMANCE.md: 100
+  // docs/MODEL.md §8, "Peaks at the start of an opening": 100
   // seeded random paper-like cases (seed 8), every measure against the same case at
   // rtol 1e-11 / atol 1e-13 (4e-8 from rtol 1e-12 on the worst peak). At rtol 1e-8
   // with atol 1e-11 every measure holds 1e-4; with the scenario's atol 1e-10 case 41's

@@ -506,7 +506,7 @@ class OptimizeProblem(unittest.TestCase):
                             "--starts", "1", "--max-evals", "6", "--chart-grid", "11:11:3", "--threads", "1"])
         self.assert_files_equal(result, cli)
         self.assertIn("chart_grid = [11, 11, 3]", result.files["problem.toml"])
-        # the capacity grows with OB (docs/OPTIMIZE.md): the optimum is at the upper bound
+        # the capacity grows with OB (docs/STUDIES.md §3.3): the optimum is at the upper bound
         self.assertGreater(result.x["linkage.OB"], 0.55)
 
     def test_a_given_scenario_replaces_the_files(self):

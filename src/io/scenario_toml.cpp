@@ -670,7 +670,7 @@ std::string scenario_template(const Scenario& example) {
       "# {0}.toml - a scenario of a crane of your own (written by `jibsim new`, jibsim " JIBSIM_VERSION ").\n"
       "#\n"
       "# Every key of the format is here, with its meaning, its unit and its plausible range\n"
-      "# (docs/RANGES.md) in the comment above it. The values are the paper's case\n"
+      "# (docs/SCENARIO.md) in the comment above it. The values are the paper's case\n"
       "# (scenarios/paper2020.toml): as written, this file runs the paper's crane. Change what\n"
       "# differs for yours; a key you delete takes the paper's value. SI units throughout\n"
       "# (m, kg, s, rad, Pa, m^2, m^3/s); symbols and equation numbers as in docs/MODEL.md.\n"

@@ -2,8 +2,8 @@
 //
 // toml++ follows a dotted key (`a.b.c = 1`, `[a.b.c]`, `{a.b = 1}`) by recursion with
 // no limit of its own, so a key of some ten thousand parts overflows the stack
-// (docs/ROBUSTNESS.md, issue 17 #1). Its nesting of arrays and inline tables is
-// bounded already (TOML_MAX_NESTED_VALUES = 256, a syntax error).
+// (docs/VERIFICATION.md, "Hostile inputs and faults"). Its nesting of arrays and inline
+// tables is bounded already (TOML_MAX_NESTED_VALUES = 256, a syntax error).
 #pragma once
 
 #include <cstddef>

@@ -264,7 +264,7 @@ void measures_json(const Measures& m, nlohmann::json& j) {
 
 }  // namespace
 
-// the energy account (docs/HYDRAULICS.md §6): per cylinder the integrals of its
+// the energy account (docs/MODEL.md §19): per cylinder the integrals of its
 // EnergyFlows, the totals, and the two balances with what is left of them
 nlohmann::json energy_json(const SimulationResult& r) {
   const auto num = json_number;
@@ -311,7 +311,8 @@ nlohmann::json summary_json(const Scenario& s, const SimulationResult& r) {
   j["columns"] = units;
 
   // how the run ended; "partial": the trajectory stops at status.t, before t_end, because
-  // the run ended early (a geometric limit or a solver failure, see docs/ROBUSTNESS.md)
+  // the run ended early (a geometric limit or a solver failure, see docs/VERIFICATION.md,
+  // "The rules of robustness")
   j["status"] = {
       {"reason", to_string(r.status.reason)},
       {"partial", !r.status.ok()},

@@ -431,7 +431,7 @@ Measures MeasureAccumulator::Impl::finish(const RunTotals& totals, const Measure
   out.set("largest_peak_pressure", largest_p, no_samples);
   out.set("largest_dynamic_coefficient", largest_k, no_samples);
 
-  // the chambers (docs/HYDRAULICS.md §5)
+  // the chambers (docs/MODEL.md §18)
   for (int i = 0; i < 3; ++i) {
     set_peak("max_pA" + I[i], "t_max_pA" + I[i], channels[kMaxPA + i].best, no_samples);
     set_peak("min_pA" + I[i], "t_min_pA" + I[i], channels[kMinPA + i].best, no_samples);
@@ -461,7 +461,7 @@ Measures MeasureAccumulator::Impl::finish(const RunTotals& totals, const Measure
       out.set_absent(n, req.not_computed);
   }
 
-  // the energy account (docs/HYDRAULICS.md §6)
+  // the energy account (docs/MODEL.md §19)
   out.set("lock_loss", totals.lock_loss_J, "not finite");
   if (req.energy) {
     const EnergyFlows sum = total(totals.energy);

@@ -120,15 +120,15 @@ std::vector<MeasureInfo> build_table() {
   per_cylinder("start_pressure", "Pa", "p_i at t = 0 (the jump to Pn of (23))", kNotInStudy,
                N::states);
 
-  // the design measures of the load chart (docs/CHARTS.md §4), the optimiser's only
+  // the design measures of the load chart (docs/STUDIES.md §4.4), the optimiser's only
   t.insert(t.end(), {
       {"full_outreach_capacity", "kg",
        "load chart's rated capacity at its largest outreach: the largest capacity of the grid poses that reach "
-       "farthest (docs/CHARTS.md §4; the chart, not a run)",
+       "farthest (docs/STUDIES.md §4.4; the chart, not a run)",
        kInOptimize, N::chart},
       {"working_range_peak_pressure", "Pa",
        "largest holding |p_i| over the load chart's grid poses and the cylinders with the scenario's cargo mass m4 "
-       "(docs/CHARTS.md §3; the chart, not a run)",
+       "(docs/STUDIES.md §4.3; the chart, not a run)",
        kInOptimize, N::chart},
   });
 

@@ -65,7 +65,7 @@ const std::vector<Column>& trajectory_columns() {
       {"rope_tension", "N", [](const Sample& s) { return s.rope_tension; }, true},
       {"energy", "J", [](const Sample& s) { return s.energy; }},
       {"work", "J", [](const Sample& s) { return s.work; }},
-      // chambers (docs/HYDRAULICS.md); for the paper's model its equivalents, never NaN
+      // chambers (docs/MODEL.md §18); for the paper's model its equivalents, never NaN
       {"pA1", "Pa", [](const Sample& s) { return s.pa[0]; }, true},
       {"pB1", "Pa", [](const Sample& s) { return s.pb[0]; }, true},
       {"pA2", "Pa", [](const Sample& s) { return s.pa[1]; }, true},
@@ -81,7 +81,7 @@ const std::vector<Column>& trajectory_columns() {
       {"relief1", "m^3/s", [](const Sample& s) { return s.q_relief[0]; }, true},
       {"relief2", "m^3/s", [](const Sample& s) { return s.q_relief[1]; }, true},
       {"relief3", "m^3/s", [](const Sample& s) { return s.q_relief[2]; }, true},
-      // energy since t = 0 over all cylinders (docs/HYDRAULICS.md §6)
+      // energy since t = 0 over all cylinders (docs/MODEL.md §19)
       {"energy_supplied", "J", [](const Sample& s) { return s.energy_supplied; }},
       {"energy_dissipated", "J", [](const Sample& s) { return s.energy_dissipated; }},
   };

@@ -1,7 +1,7 @@
 // hydraulics.cpp - the drive characteristic (23), continuously extended and
 // smoothed near s = 0 (docs/MODEL.md §6; §10, deviations 10-11); and the
 // compressible two-chamber cylinder with its 4/3 valve, relief valves, friction
-// and end stops (docs/HYDRAULICS.md).
+// and end stops (docs/MODEL.md Part II, §14-19).
 #include "jibsim/model/hydraulics.hpp"
 
 #include <algorithm>

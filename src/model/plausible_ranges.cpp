@@ -17,7 +17,8 @@ namespace {
 constexpr double kTurn = 2.0 * M_PI;  // one turn [rad]
 
 // the table: the scenario format's order (crane, linkage, hydraulics, cylinders, initial,
-// solver, control); docs/RANGES.md holds it as plausible_ranges_markdown() writes it
+// solver, control); docs/SCENARIO.md ("Plausible ranges") holds it as
+// plausible_ranges_markdown() writes it
 constexpr std::array kRanges{
     // [crane]
     PlausibleRange{"crane.l1", 0.1, 50.0, "m", "a jib section: from a bench model to beyond the longest loader-crane boom"},

@@ -169,7 +169,7 @@ void check_held_rates(const Checker& ck, const Scenario& s) {
 }
 
 // the start lies inside every stroke, under either model: one set of keys for the
-// compressible model's end stops and the charts' working range (docs/CHARTS.md)
+// compressible model's end stops and the charts' working range (docs/STUDIES.md §4.1)
 void check_strokes(const Checker& ck, const Scenario& s) {
   const LinkageGeometry& g = s.crane.linkage;
   const InitialState& x = s.initial;
@@ -197,7 +197,8 @@ void validate(const Scenario& s, const std::string& source) {
   const Checker ck{source};
   const Crane& c = s.crane;
 
-  // every number in its plausible range (docs/RANGES.md), in the order of the format
+  // every number in its plausible range (docs/SCENARIO.md, "Plausible ranges"), in the
+  // order of the format
   for_each_number(s, [&](const std::string& key, double v) { ck.range(key, v); });
 
   // each table's relations, in the order of the format

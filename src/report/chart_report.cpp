@@ -35,7 +35,7 @@ std::string page(const std::string& what, const std::string& stem, const ChartPa
                      shown(info.dynamic_factor, 1.0, 6), html_escape(info.factor));
   h += "</header>\n<main>\n" + body;
   h += fmt::format("</main>\n<footer>Made by jibsim {}; every number in SI in the CSV files beside {}.html "
-                   "(docs/CHARTS.md); figure by gnuplot.</footer>\n</body>\n</html>\n",
+                   "(docs/STUDIES.md §4); figure by gnuplot.</footer>\n</body>\n</html>\n",
                    JIBSIM_VERSION, html_escape(stem));
   return h;
 }
@@ -88,7 +88,7 @@ std::string load_chart_html(const LoadChart& chart, const PoseCapacity& start, c
     rows.push_back(row);
   }
   body += "<section id=\"table\"><h2>Rated capacity by outreach</h2>\n" + html_table("chart-capacity", head, rows) +
-          "<p class=\"note\">The largest mass held at that outreach or beyond (docs/CHARTS.md §4); – where the "
+          "<p class=\"note\">The largest mass held at that outreach or beyond (docs/STUDIES.md §4.4); – where the "
           "extension does not reach.</p>\n</section>\n";
   body += figure_section("load_chart", "capacity and lifting moment against outreach", figure);
   return page("load chart", "load_chart", info, body);

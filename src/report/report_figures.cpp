@@ -296,7 +296,7 @@ const std::vector<FigureSpec>& all_figure_specs() {
        {{"tip_error", "tip error", 1e3}}, false, false, "", true},
       {"outreach", "Outreach: horizontal distance from the column axis", "time t [s]",
        "outreach [m]", "time", {{"cargo_x", "cargo", 1.0}, {"tip_x", "boom tip", 1.0}}, false, false, ""},
-      // the compressible model's chambers (docs/HYDRAULICS.md §5): a colour per cylinder,
+      // the compressible model's chambers (docs/MODEL.md §18): a colour per cylinder,
       // A (cap side) solid, B (rod side) dashed, relief dotted
       {"chamber_pressures", "Chamber pressures, A cap side, B rod side", "time t [s]",
        "pressure [MPa]", "time",
@@ -313,7 +313,7 @@ const std::vector<FigureSpec>& all_figure_specs() {
         {"relief2", "relief 2", kLitresPerMinute, false, 9},
         {"relief3", "relief 3", kLitresPerMinute, false, 10}},
        false, false, "compressible"},
-      // the energy account (docs/HYDRAULICS.md §6); the work, dashed, lies on the crane's
+      // the energy account (docs/MODEL.md §19); the work, dashed, lies on the crane's
       // gain, a broad pale line, when the mechanical balance closes
       {"energy", "Energy since the start", "time t [s]", "energy [kJ]", "time",
        {{"energy_supplied", "hydraulic input (supply − tank)", kKiloJoule},

@@ -289,7 +289,7 @@ std::string energy_tables(const nlohmann::json& summary) {
                shown_ratio(mechanical / std::abs(work))}});
   s += fmt::format(
       "<p class=\"note\">The hydraulic residual is rounding only; the mechanical one is the "
-      "integration error of the run (relative tolerance rtol = {}). See docs/HYDRAULICS.md §6.</p>\n",
+      "integration error of the run (relative tolerance rtol = {}). See docs/MODEL.md §19.</p>\n",
       shown(number(member(member(summary, "scenario"), "solver"), "rtol"), 1.0, 2));
   return s;
 }

@@ -265,7 +265,7 @@ std::string study_html(const study::StudyResult& r, const std::string& figure_sv
          std::string(report_style()) + "</style>\n</head>\n<body>\n<main class=\"study\">\n" + body +
          "<figure class=\"fig study-figure\">" + svg +
          "<figcaption>The figure as figures/study_comparison.* beside this page</figcaption></figure>\n</main>\n"
-         "<footer>Made by jibsim " JIBSIM_VERSION " from the study's runs (docs/STUDY.md); figure by gnuplot.</footer>\n"
+         "<footer>Made by jibsim " JIBSIM_VERSION " from the study's runs (docs/STUDIES.md §2); figure by gnuplot.</footer>\n"
          "</body>\n</html>\n";
 }
 

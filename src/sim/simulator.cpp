@@ -486,10 +486,9 @@ void Simulator::Impl::build_solver() {
   if (opt.analytic_jacobian) check_setup(CVodeSetJacFn(sun.mem, jacobian), "CVodeSetJacFn");
   // the drive's damping changes like 1/Q while a spool opens and like 1/sqrt(s) with
   // the load, so a Jacobian kept from earlier steps misstates the stiffness and lets
-  // Newton stop before it has converged (seen as repeated error-test failures):
-  // a fresh Jacobian at every step costs less than the failures it prevents. The
-  // compressible model keeps CVODE's reuse: there a Jacobian every step took 2-3 times
-  // the CPU time for the same steps (docs/HYDRAULICS.md §4)
+  // Newton stop before it has converged: a fresh Jacobian at every step costs less than
+  // the error-test failures it prevents (docs/MODEL.md §8). The compressible model keeps
+  // CVODE's reuse: a Jacobian every step costs it more than it saves (docs/MODEL.md §17)
   if (!ctx.compressible()) {
     check_setup(CVodeSetJacEvalFrequency(sun.mem, 1), "CVodeSetJacEvalFrequency");
     check_setup(CVodeSetLSetupFrequency(sun.mem, 1), "CVodeSetLSetupFrequency");
@@ -575,7 +574,7 @@ void Simulator::Impl::arm_targets() {
 // every enabled one is armed, so n_armed counts them, or more after a command dropped one
 // since: its root function is gone only after a restart). Then the right-hand side only changes its
 // slope in time at t0 (a ramp's corner), which CVODE's error test follows at less cost
-// than a restart from order 1 (docs/CONTROL.md, "Cost").
+// than a restart from order 1 (docs/CONTROL.md §6).
 bool Simulator::Impl::continues_at(double t0, const ValveStates& open) const {
   const bool wanted = opt.ramp_continuation == RampContinuation::always ||
                       (opt.ramp_continuation == RampContinuation::automatic && ctx.compressible());

@@ -3,9 +3,9 @@
 // c A + I, the dense LU factorisation and solve), compiled with the project and put in
 // the place of the library's through the objects' operation tables.
 //
-// Why: the SUNDIALS 6.4.1 libraries Debian installs are built without optimisation
-// (their loops keep every variable on the stack), and these few loops were about 40 %
-// of a paper-size run's instructions (docs/PERFORMANCE.md, "CVODE's own arithmetic").
+// Why: the SUNDIALS libraries Debian installs are built without optimisation (their
+// loops keep every variable on the stack), and these few loops are a large part of a
+// run's instructions (docs/PERFORMANCE.md, "The targets").
 // Each operation does the same floating-point operations in the same order as the
 // library's serial/dense one, so a run gives the same numbers to the bit
 // (tests/test_sundials_kernels.cpp compares them with the library's own functions).

@@ -17,7 +17,7 @@
 // the value. Every key of [optimize] is optional and keeps the default of
 // optimize::Options; `given` records which the file sets, so that the command line
 // can override them. problem_toml writes a problem back that parse_problem reads
-// into the same problem. See docs/OPTIMIZE.md, "Problem files".
+// into the same problem. See docs/STUDIES.md §3.7.
 #pragma once
 
 #include <set>

@@ -75,7 +75,7 @@ struct TargetClose {
 };
 
 /// Relief setting over supply pressure of a relief valve a scenario does not set
-/// (docs/HYDRAULICS.md): 1.25 pn, clear of the supply so that a valve drive never
+/// (docs/MODEL.md §16): 1.25 pn, clear of the supply so that a valve drive never
 /// opens it, low enough to cap a pressure spike [-].
 inline constexpr double kReliefFactor = 1.25;
 
@@ -90,7 +90,7 @@ struct Cylinder {
   double reverse_area = 0.0;
   TargetClose close_at;     ///< optional target-based close
 
-  // the compressible two-chamber model only (docs/HYDRAULICS.md); the paper's model
+  // the compressible two-chamber model only (docs/MODEL.md Part II); the paper's model
   // ignores these. Chamber A is the cap side (its volume grows as U_i extends),
   // chamber B the rod side.
   /// Area of the chamber that is not the working one, as a fraction of `area`, when
@@ -99,7 +99,7 @@ struct Cylinder {
   double rod_area_ratio = 0.5;
   /// U_i at x = 0, the fully retracted rod: the shortest length [m]; used only when
   /// `stroke` > 0. The stroke keys are one set for every model: the compressible
-  /// model's end stops and the working range of the charts (docs/CHARTS.md);
+  /// model's end stops and the working range of the charts (docs/STUDIES.md §4.1);
   /// `chamber_geometry` resolves them.
   double retracted_length = 0.0;
   /// Stroke [m]: the longest length is retracted_length + stroke; 0 derives both
@@ -113,7 +113,7 @@ struct Cylinder {
   double relief_pressure_a = 25e6;
   double relief_pressure_b = 25e6;  ///< the rod side's, as relief_pressure_a [Pa]
   /// Largest |working pressure| the cylinder may hold statically, the rating of the
-  /// load charts (docs/CHARTS.md) [Pa]; the default is the paper's P_n = 20 MPa: its
+  /// load charts (docs/STUDIES.md §4.1) [Pa]; the default is the paper's P_n = 20 MPa: its
   /// drive cannot hold more than its supply. Used by the charts under either model.
   double pressure_limit = 20e6;
   double leakage = 0.0;     ///< internal leakage A -> B per pressure difference [m^3/(s Pa)]
@@ -134,7 +134,7 @@ struct Cylinder {
 /// The model of the hydraulic drives.
 enum class HydraulicsModel {
   paper,         ///< one pressure per cylinder, (23) (the default)
-  compressible,  ///< two chamber pressures per cylinder as states (docs/HYDRAULICS.md)
+  compressible,  ///< two chamber pressures per cylinder as states (docs/MODEL.md Part II)
 };
 /// "paper" or "compressible": its name in the scenario format.
 const char* to_string(HydraulicsModel m);
@@ -163,7 +163,7 @@ struct Hydraulics {
 
   /// "paper": one pressure per cylinder, (23) (the default); "compressible": two
   /// chamber pressures per cylinder as states, 4/3 valves, relief valves, end stops
-  /// (docs/HYDRAULICS.md).
+  /// (docs/MODEL.md Part II).
   HydraulicsModel model = HydraulicsModel::paper;
   // the compressible model only
   /// "orifice": turbulent orifice edges P-A, B-T (and reverse); "paper": flow into the

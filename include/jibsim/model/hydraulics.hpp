@@ -1,5 +1,5 @@
 // hydraulics.hpp - the paper's drive characteristic (23) with valve flow (24), and
-// the compressible two-chamber cylinder with its 4/3 valve (docs/HYDRAULICS.md).
+// the compressible two-chamber cylinder with its 4/3 valve (docs/MODEL.md Part II).
 //
 // With w the rod speed in the commanded direction and Q the valve flow,
 // s = 1 - A w / Q and the force along the commanded direction is
@@ -108,7 +108,7 @@ double friction_force(const Cylinder& cyl, const Hydraulics& hyd, double u_dot,
 /// integrals [J] in SimulationResult. With the net flows the pressure rates imply,
 ///     supply - tank = throttling + relief + leakage + compression + friction
 ///                     + stop_damping + stop_spring + work
-/// holds identically (docs/HYDRAULICS.md, §6).
+/// holds identically (docs/MODEL.md §19).
 struct EnergyFlows {
   double supply;        ///< p_n times the flow drawn from the supply line
   double tank;          ///< p_T times the flow returned to tank (metering edges, reliefs)

@@ -1,10 +1,12 @@
 // plausible_ranges.hpp - the magnitudes a scenario value may take: one table of
 // (key, lower bound, upper bound, unit, reason) for every number of the scenario
-// format, used by validate() (scenario.hpp) and written into docs/RANGES.md.
+// format, used by validate() (scenario.hpp) and written into docs/SCENARIO.md
+// ("Plausible ranges").
 //
 // The bounds are wide enough for any real loader crane and narrow enough that no
-// accepted scenario makes a 10 s run take more than about a minute (docs/RANGES.md
-// gives the reasons and the measured step counts at the corners). Relations between
+// accepted scenario makes a 10 s run take more than about a minute (docs/SCENARIO.md,
+// "Plausible ranges", gives the reasons; docs/VERIFICATION.md, "The corners of the
+// plausible ranges", the bound on the steps there). Relations between
 // keys (output_dt <= t_end, tank_pressure < pn, ...) are checked by validate() itself.
 #pragma once
 
@@ -38,11 +40,12 @@ const PlausibleRange* plausible_range(std::string_view key);
 void check_plausible(const std::string& source, std::string_view range_key, double v,
                      const std::string& key = "", const std::string& value = "");
 
-/// A bound as messages, docs/RANGES.md and the scenario template show it: 7 significant
+/// A bound as messages, docs/SCENARIO.md and the scenario template show it: 7 significant
 /// digits, powers of ten as 1e5 and 2e-3.
 std::string bound_text(double x);
 
-/// The table as Markdown (| key | lower | upper | unit | why |), as docs/RANGES.md holds it.
+/// The table as Markdown (| key | lower | upper | unit | why |), as docs/SCENARIO.md
+/// ("Plausible ranges") holds it.
 std::string plausible_ranges_markdown();
 
 }  // namespace jibsim

@@ -56,8 +56,8 @@ struct Scenario {
 Scenario paper_scenario();
 
 /// Checks what can be checked without integrating: every number within its plausible
-/// range (plausible_ranges.hpp, docs/RANGES.md), then the relations between keys:
-/// increasing spool schedules, solver settings and the size of the output, a linkage
+/// range (plausible_ranges.hpp; docs/SCENARIO.md, "Plausible ranges"), then the relations
+/// between keys: increasing spool schedules, solver settings and the size of the output, a linkage
 /// that closes at the initial pose, a cylinder-2 lever arm at the initial pose, zero
 /// initial rates where a valve is closed at t = 0, a start inside the strokes and the
 /// [control] table (validate_control). `source` names the file for the messages.

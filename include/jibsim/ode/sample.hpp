@@ -35,13 +35,13 @@ struct Sample {
   double rope_tension;                ///< [N]
   double energy;                      ///< kinetic + potential energy (5)+(6) [J]
   double work;                        ///< work done by the cylinders since t = 0 [J]
-  // chambers (docs/HYDRAULICS.md): states of the compressible model; for the paper's
+  // chambers (docs/MODEL.md §18): states of the compressible model; for the paper's
   // model the working chamber shows p and the rod's displacement flow A w, the other
   // chamber 0 (tank), relief 0
   std::array<double, 3> pa, pb;       ///< cap- and rod-side pressures [Pa]
   std::array<double, 3> qa, qb;       ///< flows into chambers A and B [m^3/s]
   std::array<double, 3> q_relief;     ///< relief-valve flows to tank [m^3/s]
-  // energy since t = 0, summed over the cylinders (EnergyFlows, docs/HYDRAULICS.md §6)
+  // energy since t = 0, summed over the cylinders (EnergyFlows, docs/MODEL.md §19)
   double energy_supplied;             ///< supply - tank: hydraulic energy put in [J]
   double energy_dissipated;           ///< EnergyFlows::dissipated(): turned into heat [J]
 };

@@ -25,7 +25,7 @@ namespace jibsim::io {
 const std::vector<std::string>& report_columns();
 
 /// The trajectory columns a report uses when the CSV has them, in SI units: the
-/// chamber pressures and valve flows (docs/HYDRAULICS.md §5) and the energies.
+/// chamber pressures and valve flows (docs/MODEL.md §18) and the energies.
 const std::vector<std::string>& optional_report_columns();
 
 /// One run's outputs as the report sees them.

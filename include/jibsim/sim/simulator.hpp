@@ -91,7 +91,7 @@ struct SolverStats {
 
 /// Whether CVODE goes on with the history of its steps, instead of a restart, at a
 /// ramped command and at the end of a commanded ramp, where the opening is continuous
-/// and no valve changes its state (docs/CONTROL.md, "Cost").
+/// and no valve changes its state (docs/CONTROL.md §6).
 enum class RampContinuation {
   /// in the compressible model, where it takes 0.6 of the steps of a closed-loop run
   /// at a comparable accuracy (docs/CONTROL.md); not in the paper's drive, whose forces
@@ -128,8 +128,7 @@ struct SimulationOptions {
   /// each output time, and n - 1 worker threads build the samples meanwhile, all n at
   /// the end of advance_to (for an advance of 256 output times or more). The samples
   /// are the same to the bit. Batch runners, whose cases already use every core, keep 1;
-  /// `jibsim run` asks for more only when a core looks free (docs/PERFORMANCE.md, "The
-  /// samples on worker threads").
+  /// `jibsim run` asks for more only when a core looks free.
   int sample_threads = 1;
   /// Polled between output times; a run whose flag becomes true stops with
   /// StopReason::interrupted. May be null.

@@ -21,7 +21,7 @@
 // (positive away from the column); for each telescope extension of the grid, the
 // envelope is the set of poses no other pose of that extension beats in both outreach
 // and capacity: capacity against outreach, the largest mass held at that outreach or
-// beyond. docs/CHARTS.md gives the definitions.
+// beyond. docs/STUDIES.md §4 gives the definitions.
 //
 // Dynamic factor. A rated capacity may be the static one divided by a factor >= 1:
 // a given number, or the dynamic coefficient k(m) of the standard move (the scenario's
@@ -207,7 +207,7 @@ struct LeverChart {
 /// The lever-arm chart with `points` rows per cylinder (at least 2).
 LeverChart lever_chart(const Scenario& s, int points, const std::string& source);
 
-// design measures: of the crane's load chart, not of a run (docs/CHARTS.md)
+// design measures: of the crane's load chart, not of a run (docs/STUDIES.md §4.8)
 
 /// The rated capacity at the largest outreach of the chart's grid: of the grid poses
 /// that reach farthest, the largest capacity [kg]; NaN for a chart without poses.

@@ -1,5 +1,5 @@
 // charts.cpp - the working range, the capacity of a pose, the load chart and the
-// lever-arm chart (charts.hpp; definitions in docs/CHARTS.md).
+// lever-arm chart (charts.hpp; definitions in docs/STUDIES.md §4).
 #include "jibsim/studies/charts.hpp"
 
 #include <algorithm>
@@ -372,7 +372,7 @@ LeverChart lever_chart(const Scenario& s, int points, const std::string& source)
   return out;
 }
 
-// the design measures of the load chart (docs/CHARTS.md §4)
+// the design measures of the load chart (docs/STUDIES.md §4.4, §4.8)
 
 double full_outreach_capacity(const LoadChart& chart) {
   // the farthest reach, then the largest capacity among the poses at it
