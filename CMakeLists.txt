@@ -38,7 +38,7 @@ find_package(tomlplusplus REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(fmt REQUIRED)
-find_package(NLopt 2.7 REQUIRED)  # valve timing optimisation (issue 5)
+find_package(NLopt 2.7 REQUIRED)  # valve timing optimisation
 
 # the shipped paper scenario, embedded in the binary as the default
 set(JIBSIM_PAPER_TOML ${CMAKE_SOURCE_DIR}/scenarios/paper2020.toml)
@@ -131,7 +131,7 @@ if(JIBSIM_BUILD_BENCH)
 endif()
 
 # ---------------------------------------------------------------------------------------
-# reports (issue 3): the page's script and style embedded in the library, zlib for the
+# reports: the page's script and style embedded in the library, zlib for the
 # PNG checks of the tests, and the headless-Chromium test of report.html
 set(JIBSIM_REPORT_JS ${CMAKE_SOURCE_DIR}/src/report/assets/report.js)
 set(JIBSIM_REPORT_CSS ${CMAKE_SOURCE_DIR}/src/report/assets/report.css)
@@ -161,7 +161,7 @@ if(JIBSIM_BROWSER_TESTS AND JIBSIM_BUILD_TESTS)
 endif()
 
 # ---------------------------------------------------------------------------------------
-# the libFuzzer target of the scenario parser and the --set overrides (issue 6); the tool
+# the libFuzzer target of the scenario parser and the --set overrides; the tool
 # itself is left out of this build
 if(JIBSIM_FUZZ)
   set_target_properties(jibsim PROPERTIES EXCLUDE_FROM_ALL ON)
@@ -175,7 +175,7 @@ if(JIBSIM_FUZZ)
 endif()
 
 # ---------------------------------------------------------------------------------------
-# the Python module (issue 14, python/): on when Debian's pybind11-dev is installed; built
+# the Python module (python/): on when Debian's pybind11-dev is installed; built
 # for Debian's interpreter unless -DPython_EXECUTABLE says otherwise
 if(NOT Python_EXECUTABLE AND EXISTS /usr/bin/python3)
   set(Python_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "The Python the module is built for")
@@ -194,5 +194,5 @@ if(JIBSIM_BUILD_PYTHON)
 endif()
 
 # ---------------------------------------------------------------------------------------
-# the installable C++ package (issue 12): cmake --install build --prefix P
+# the installable C++ package: cmake --install build --prefix P
 include(cmake/install.cmake)

@@ -1,5 +1,5 @@
-// bench_jibsim.cpp - Google Benchmark suite of the simulator (STYLE item 10:
-// benchmarks apart from the tests, never in the pass/fail path).
+// bench_jibsim.cpp - Google Benchmark suite of the simulator, apart from the tests and
+// never in the pass/fail path.
 //
 // What is measured, on the paper's scenario (scenarios/paper2020.toml):
 //   Rhs            one right-hand-side evaluation (evaluate.hpp), all valves open,

@@ -1,5 +1,5 @@
 // chart_command.cpp - `jibsim chart load`, `range` and `levers`: load the scenario,
-// compute the chart (jibsim/charts.hpp), write its CSV tables and SVG/PNG figure as one
+// compute the chart (jibsim/studies/charts.hpp), write its CSV tables and SVG/PNG figure as one
 // atomic set in a locked output directory, and print the main numbers.
 //
 // Exit codes: 0 written, 2 usage, 3 bad input (scenario, a grid below 2 points, fewer

@@ -1,7 +1,7 @@
 // commands.hpp - the subcommands of the jibsim tool and what they share: the exit
 // codes, the options each one takes, and how a scenario is found.
 //
-// The tool is thin (STYLE, "apps/"): it parses the command line, calls the library
+// The tool is thin: it parses the command line, calls the library
 // and prints. Bad input anywhere is a jibsim::InputError, turned into exit code 3
 // by main(); usage errors are CLI11's and give exit code 2.
 #pragma once
@@ -16,7 +16,7 @@
 
 namespace jibsim::cli {
 
-/// Exit codes of the tool (issue 2, "Commands").
+/// Exit codes of the tool (docs/VERIFICATION.md, "The rules of robustness").
 enum ExitCode : int {
   kExitOk = 0,          ///< success
   kExitInternal = 1,    ///< a bug: an unexpected exception
@@ -34,7 +34,7 @@ inline constexpr std::uint64_t kMaxThreads = 1024;
 inline constexpr const char* kDefaultOutputDir = "out";
 
 /// The scenario a command reads: one definition for the options of every command
-/// (the structs below and in apps/*_command.hpp derive from it).
+/// (the structs below and in the *_command.hpp files derive from it).
 struct ScenarioInput {
   std::string scenario_path;           ///< SCENARIO; empty: the embedded paper scenario
   std::vector<std::string> overrides;  ///< --set KEY=VALUE, in the order given

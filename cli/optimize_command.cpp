@@ -1,5 +1,5 @@
 // optimize_command.cpp - `jibsim optimize`: valve timings by NLopt for a move to a
-// target pose (jibsim/optimize.hpp does the work). Reads the problem file of
+// target pose (jibsim/studies/optimize.hpp does the work). Reads the problem file of
 // --problem (jibsim/io/problem_toml.hpp) and lays the options given on the command
 // line over it, shows progress on a terminal, writes DIR/best.toml, problem.toml,
 // convergence.csv, comparison.csv, comparison.md and result.json as one atomic set,

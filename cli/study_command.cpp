@@ -1,5 +1,5 @@
 // study_command.cpp - `jibsim study combinations`: load the scenario, run the
-// combination study (jibsim/study.hpp), write DIR/study.csv, DIR/study.md,
+// combination study (jibsim/studies/study.hpp), write DIR/study.csv, DIR/study.md,
 // DIR/study.json and DIR/figures/study_comparison.{svg,png} as one atomic set,
 // and print the table's main columns.
 //

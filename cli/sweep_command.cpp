@@ -1,7 +1,7 @@
 // sweep_command.cpp - `jibsim sweep`: run many cases of one scenario on a thread
 // pool into DIR (sweep.json, journal.csv, results.csv), resumable and shardable;
 // `jibsim sweep-merge`: join shard directories. The work is in the library
-// (jibsim/sweep.hpp); this file parses, shows progress and prints.
+// (jibsim/studies/sweep.hpp); this file parses, shows progress and prints.
 //
 // Exit codes: 0 every case of the shard has a row (failed cases are rows, not
 // errors), 2 usage (a malformed --grid, --random or --shard), 3 bad input (unknown

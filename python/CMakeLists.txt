@@ -1,4 +1,4 @@
-# python/ - the Python module `jibsim` (issue 14): pybind11 bindings over the library API,
+# python/ - the Python module `jibsim`: pybind11 bindings over the library API,
 # its type stub, and the unittest suite run by CTest with the real interpreter.
 #
 # The module is one extension module built into ${CMAKE_BINARY_DIR}/python with its stub

@@ -1,4 +1,4 @@
-// test_bad_inputs.cpp - the catalogue of bad inputs, faults and interruptions (issue 6),
+// test_bad_inputs.cpp - the catalogue of bad inputs, faults and interruptions,
 // run through the real tool (JIBSIM_BINARY) as a user meets them.
 //
 // Every bad scenario, override or output directory must end with exit code 3, one line

@@ -98,7 +98,7 @@ TEST(Compressible, LockedTelescopeOscillatesAtTheHydraulicNaturalFrequency) {
                      (g.area_a * g.area_a / va + g.area_b * g.area_b / vb);
   const double expected = 2 * M_PI * std::sqrt((c.m3 + c.m4) / k_h);
   const double period = period_of(r.samples, [](const Sample& m) { return m.u3; }, s.initial.u3);
-  // issue 7: within 1 %; the linearisation error at this amplitude is far smaller
+  // within 1 %; the linearisation error at this amplitude is far smaller
   EXPECT_NEAR(period / expected, 1.0, 1e-2) << "period " << period << " s, expected " << expected;
   RecordProperty("period_ratio", std::to_string(period / expected));
 }

@@ -1,7 +1,7 @@
 // test_compressible_jacobian.cpp - the analytic Jacobian of the compressible model
 // (rhs_jacobian_compressible, docs/MODEL.md §17) against central finite differences
 // of its right-hand side (evaluate_compressible) at random states, and a whole run with
-// it against a run with CVODE's difference quotients (STYLE item 7).
+// it against a run with CVODE's difference quotients.
 //
 // The random states cover open and closed valves in both directions, pressures inside
 // the laminar band of the supply and tank edges, relief valves passing oil, end-stop

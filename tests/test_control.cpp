@@ -157,7 +157,7 @@ TEST(ControlJoint, BringsEachLinkToThePaperPoseAtFiveSecondsAndHoldsIt) {
   const Scenario s = joint_scenario(target, 14.0);
   const SimulationResult r = simulate(s);
   ASSERT_TRUE(r.status.ok()) << r.status.message;
-  // the tolerance, 0.005 rad / 0.005 m, from 10 s on (the paper's open-loop
+  // the tolerance, 0.005 rad / 0.005 m, from 10 s on (the paper's open-loop
   // move takes 5 s at full opening; the PI law slows down near the target)
   constexpr double kTol = 0.005, kSettled = 10.0;
   double worst[3] = {0, 0, 0};
@@ -261,7 +261,7 @@ TEST(ControlTip, FollowsAStraightLineAndStopsAtItsEnd) {
   const double end = (Eigen::Vector2d(last.tip_x, last.tip_y) - l.b).norm();
   const double line = off_line(r.samples, l);
   std::printf("tip law: largest distance from the line %.3g m, tracking error %.3g m, end %.3g m\n", line, track, end);
-  // the bounds: 2 cm off the line, 1 cm at the end
+  // the bounds: 2 cm off the line, 1 cm at the end
   EXPECT_LT(line, 0.02);
   EXPECT_LT(end, 0.01);
 }
@@ -470,7 +470,7 @@ TEST(ControlTip, SwayDampingLeavesFarLessResidualSway) {
   const double end = (Eigen::Vector2d(last.tip_x, last.tip_y) - l.b).norm();
   std::printf("residual sway: %.3g rad without, %.3g rad with damping (factor %.3g); damped run off the line %.3g m, end %.3g m\n",
               a_plain, a_damped, a_plain / a_damped, off_line(damped.samples, l), end);
-  EXPECT_GT(a_plain, 5.0 * a_damped);  // the factor 5
+  EXPECT_GT(a_plain, 5.0 * a_damped);  // damping cuts the sway by more than a factor 5
   EXPECT_LT(end, 0.01);
 }
 

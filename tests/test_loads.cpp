@@ -52,7 +52,7 @@ Residuals newton_euler(const Crane& c, const Sample& m) {
   return r;
 }
 
-// 1e-8 relative, as issue 4 asks; the two formulations share only q, q_dot, q_ddot
+// 1e-8 relative; the two formulations share only q, q_dot, q_ddot
 constexpr double kRel = 1e-8;
 
 void expect_balanced(const Crane& c, const Sample& m) {

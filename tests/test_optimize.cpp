@@ -1,4 +1,4 @@
-// test_optimize.cpp - valve timing optimisation (issue 5): on the paper's crane the
+// test_optimize.cpp - valve timing optimisation: on the paper's crane the
 // optimised start times leave a tenth of the simultaneous opening's residual sway,
 // best.toml rerun by `jibsim run` reproduces the objective, a spent budget returns
 // the best point with status "budget", the search is the same on one thread or two,

@@ -1,4 +1,4 @@
-// test_optimize_design.cpp - crane design optimisation (issue 15): `jibsim optimize`
+// test_optimize_design.cpp - crane design optimisation: `jibsim optimize`
 // varying a linkage dimension for the load chart's design measures. The lever-arm
 // formula of (11) predicts how cylinder 1's capacity grows with OB, and so where the
 // optimum lies; the capacity objective is `jibsim chart load`'s number; refused

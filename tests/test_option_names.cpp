@@ -1,6 +1,6 @@
 // test_option_names.cpp - the library speaks no command line: no flag name in
 // src/ or include/, its option errors carry the option key, value and reason, and
-// the tool's one table (apps/option_names.cpp) words them with its flags.
+// the tool's one table (cli/option_names.cpp) words them with its flags.
 #include <gtest/gtest.h>
 
 #include <filesystem>

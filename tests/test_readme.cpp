@@ -5,8 +5,8 @@
 // "$ jibsim ARGS" is a command, run here in a fresh directory (relative -o DIRs land
 // there), and every line after it up to the next command is a line of its stdout,
 // compared verbatim (trailing spaces aside): the quoted numbers are the printed ones.
-// Every marked command runs, the optimiser's default budget too (about 15 s): it is the
-// line the issue found quoted wrong, so it is not shortened.
+// Every marked command runs, the optimiser's default budget too (about 15 s): a shortened
+// run would not check the line README quotes.
 #include <gtest/gtest.h>
 
 #include <filesystem>

@@ -127,7 +127,7 @@ bool none_holds(const std::vector<std::string>& names, const std::string& part) 
 }  // namespace
 
 // ---------------------------------------------------------------------------------------
-// 1: keys of tens of thousands of parts are refused before toml++ recurses into them
+// keys of tens of thousands of parts are refused before toml++ recurses into them
 
 TEST_F(Robustness, DottedKeyOf40000PartsIsRefused) {
   std::string key = "a";
@@ -162,7 +162,7 @@ TEST_F(Robustness, KeysOfTheFormatAndFloatsPassTheBound) {
 }
 
 // ---------------------------------------------------------------------------------------
-// 2, 22: a closed or full stderr keeps the exit code; a full stdout is an error
+// a closed or full stderr keeps the exit code; a full stdout is an error
 
 TEST_F(Robustness, ClosedOrFullStderrKeepsTheExitCode) {
   const std::string out = quoted((dir_ / "out").string());
@@ -189,7 +189,7 @@ TEST_F(Robustness, FullOrClosedStdoutIsAnErrorExit) {
 }
 
 // ---------------------------------------------------------------------------------------
-// 4, 16: one writer per output directory; nothing left by a refused or stopped command
+// one writer per output directory; nothing left by a refused or stopped command
 
 TEST_F(Robustness, SecondCommandOnALockedDirectoryIsRefused) {
   const fs::path out = dir_ / "out";
@@ -239,10 +239,10 @@ TEST_F(Robustness, TargetTimeBeyondTheRowLimitIsRefusedBeforeAllocating) {
 }
 
 // ---------------------------------------------------------------------------------------
-// 3: sweep-merge into a directory that holds another sweep
+// sweep-merge into a directory that holds another sweep
 
 // ---------------------------------------------------------------------------------------
-// 5, 9: no stale report beside new results; a report that cannot be made
+// no stale report beside new results; a report that cannot be made
 
 TEST_F(Robustness, NewRunRemovesTheOldReport) {
   const fs::path out = dir_ / "out";
@@ -286,7 +286,7 @@ TEST_F(Robustness, FailingReportAfterTheRunExitsFive) {
 }
 
 // ---------------------------------------------------------------------------------------
-// 7, 8, 10: signals while gnuplot runs or hangs, and during a study
+// signals while gnuplot runs or hangs, and during a study
 
 TEST_F(Robustness, SignalWhileGnuplotHangsEndsItAndCleansUp) {
   // a gnuplot that ignores SIGTERM and never ends; SIGTERM to jibsim alone, then SIGINT
@@ -331,7 +331,7 @@ TEST_F(Robustness, InterruptedStudyExitsWithTheSignalAndLeavesNothing) {
 }
 
 // ---------------------------------------------------------------------------------------
-// 13, 18, 19, 21: file names and files that hold no scenario
+// file names and files that hold no scenario
 
 TEST_F(Robustness, EmptyFileNameIsNoSuchFile) {
   const std::string out = quoted((dir_ / "out").string());
@@ -380,7 +380,7 @@ TEST_F(Robustness, NegativeRetractedLengthNamesItsKey) {
 }
 
 // ---------------------------------------------------------------------------------------
-// 17, 20: command-line numbers out of range, with a readable bound
+// command-line numbers out of range, with a readable bound
 
 TEST_F(Robustness, SeedOutOfRangeIsRefused) {
   const std::string out = quoted((dir_ / "sweep").string());
@@ -410,7 +410,7 @@ TEST_F(Robustness, ThreadsOutOfRangeGiveAReadableBound) {
 }
 
 // ---------------------------------------------------------------------------------------
-// 3, 14, 15: sweep directories: a merge into another sweep, damaged or edited journal rows
+// sweep directories: a merge into another sweep, damaged or edited journal rows
 
 namespace {
 
@@ -469,7 +469,7 @@ TEST_F(Robustness, DamagedOrEditedJournalRowsAreRerun) {
 }
 
 // ---------------------------------------------------------------------------------------
-// 11, 12: implausible magnitudes are refused with their range (docs/SCENARIO.md, "Plausible ranges")
+// implausible magnitudes are refused with their range (docs/SCENARIO.md, "Plausible ranges")
 
 TEST_F(Robustness, TimesTooShortToResolveAreRefusedAndTheShortestReachesTEnd) {
   const fs::path out = dir_ / "out";
@@ -518,7 +518,7 @@ TEST_F(Robustness, ImplausibleRopeLengthIsRefusedWithTheBound) {
 }
 
 // ---------------------------------------------------------------------------------------
-// 8: a gnuplot ends with jibsim, even when jibsim is killed by SIGKILL
+// a gnuplot ends with jibsim, even when jibsim is killed by SIGKILL
 
 namespace {
 
@@ -560,7 +560,7 @@ TEST_F(Robustness, KilledRunLeavesNoGnuplotBehind) {
 }
 
 // ---------------------------------------------------------------------------------------
-// 4: every command that writes a directory refuses one another command holds
+// every command that writes a directory refuses one another command holds
 
 namespace {
 

@@ -1,5 +1,5 @@
 // test_scenario_toml.cpp - scenario files: the embedded paper case, the round trip
-// through to_toml, and every kind of bad input (issue 2, tests item 7), each of
+// through to_toml, and every kind of bad input, each of
 // which must be an InputError naming the source and the key.
 #include <gtest/gtest.h>
 

@@ -53,7 +53,7 @@ TEST(Simulate, HeldBoomSwingingCargoConservesEnergyAndSwingsWithThePendulumPerio
     EXPECT_EQ(m.beta, s.initial.beta);
     EXPECT_EQ(m.u3, s.initial.u3);
   }
-  // total mechanical energy constant to 1e-8 relative (issue 2); nothing dissipates
+  // total mechanical energy constant to 1e-8 relative; nothing dissipates
   // and the constraint forces do no work, so only the integration error remains
   const double e0 = r.samples.front().energy;
   double de = 0;
@@ -202,7 +202,7 @@ TEST(Simulate, PaperTableStartPressuresAndCalibratedRates) {
 }
 
 TEST(Simulate, CalibrationReproducesTheEmbeddedFlows) {
-  // from the defaults, and from flows 30 % off: the same answer (issue 2: to 0.1 %)
+  // from the defaults, and from flows 30 % off: the same answer (to 0.1 %)
   Scenario off;
   for (Cylinder& c : off.crane.cylinders) c.qmax *= 1.3;
   for (const Scenario& start : {Scenario{}, off}) {

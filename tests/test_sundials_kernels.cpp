@@ -1,5 +1,5 @@
 // test_sundials_kernels.cpp - the compiled vector, dense matrix and LU operations
-// (src/sundials_kernels.hpp) give the same numbers to the bit as the SUNDIALS library's
+// (src/sim/sundials_kernels.hpp) give the same numbers to the bit as the SUNDIALS library's
 // own serial and dense functions, on random data and on the coefficient cases the
 // library treats apart (1, -1, a = b, a = -b).
 #include <gtest/gtest.h>

@@ -474,7 +474,7 @@ TEST_F(Sweep, BadSpecsGiveExitCodesAndMessages) {
 
 TEST_F(Sweep, EveryMeasureEqualsAFullRunOfTheSameCase) {
   // 20 random paper-size cases: cargo mass, rope length and start sway drawn at once
-  constexpr double kRelTol = 1e-6;  // the bound; both write every digit, so equal in practice
+  constexpr double kRelTol = 1e-6;  // both write every digit, so equal in practice
   constexpr int kCases = 20;
   const std::string sweep_dir = (dir_ / "sw").string();
   const test::Outcome sw = jibsim("sweep -o '" + sweep_dir +

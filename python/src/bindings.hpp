@@ -2,7 +2,7 @@
 // result types, the interruptible advance, and the JSON-to-Python conversion.
 //
 // The module (module.cpp) binds the library API (include/jibsim/) and adds no physics:
-// every number comes from simulate.hpp / simulator.hpp, every check from the scenario
+// every number comes from jibsim/sim/simulator.hpp, every check from the scenario
 // parser, every summary from io/writers.hpp.
 #pragma once
 

@@ -601,9 +601,8 @@ class Threads(unittest.TestCase):
     REPEAT = 3  # measurements of each kind; the fastest counts (the machine is shared)
     # with a switch interval of 0.1 ms, a thread that held the GIL through its integration
     # pieces (10-50 ms of wall time each) would leave the other a small fraction of its
-    # speed (a thread holding it through 30 ms C calls slowed this loop 12-fold when
-    # tried); released, the loop took about twice its time alone on the loaded machine
-    # (the GIL still changes hands between pieces and runs)
+    # speed; released, the GIL still changes hands between pieces and runs, so the loop
+    # is slowed, by far less than SLOWDOWN
     SWITCH_INTERVAL = 1e-4  # [s]
     SLOWDOWN = 5.0
 

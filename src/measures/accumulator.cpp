@@ -1,5 +1,5 @@
-// measure_accumulator.cpp - every measure of a run taken while it runs: the trackers of
-// measure_trackers.hpp fed the points of the trajectory, and inside each stretch (a
+// accumulator.cpp - every measure of a run taken while it runs: the trackers of
+// trackers.hpp fed the points of the trajectory, and inside each stretch (a
 // CVODE step) the points the measures need from the solver's interpolant: the
 // midpoint, a Brent search where a new running extreme lies inside, a bisection
 // where a condition starts to hold, quadrature nodes where the window cuts the step.

@@ -182,7 +182,7 @@ std::string unit_header(std::string_view name, std::string_view unit) {
 }
 
 // ---------------------------------------------------------------------------------------
-// single measures: the trackers of measure_trackers.hpp fed the samples as points
+// single measures: the trackers of trackers.hpp fed the samples as points
 
 bool at_valve_instant(const Sample& m) {
   for (int i = 0; i < 3; ++i)

@@ -1,10 +1,10 @@
-// measure_trackers.hpp (internal) - the running parts of the measures, each fed the
+// trackers.hpp (internal) - the running parts of the measures, each fed the
 // points of a trajectory one after another in time order: the best value of a
 // quantity, the instant a valve is shut for good, the start of the trailing stretch
 // on which a condition holds, the first instant a condition holds, a window's end
 // values and integral. The sample functions of measures.hpp feed them samples; the
 // MeasureAccumulator feeds them the points it evaluates on the solver's interpolant
-// and refines between them (measure_accumulator.cpp). One tracker per definition:
+// and refines between them (accumulator.cpp). One tracker per definition:
 // the rule of valve instants (measures.hpp) is applied here and nowhere else.
 #pragma once
 

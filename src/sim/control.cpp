@@ -1,4 +1,4 @@
-// control_loop.cpp - the sampled-data loop: a controller called at t_k = k T, its
+// control.cpp - the sampled-data loop: a controller called at t_k = k T, its
 // commands sent to the Simulator's valves, then the run advanced to t_{k+1}.
 #include <cmath>
 #include <utility>

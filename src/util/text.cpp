@@ -1,5 +1,5 @@
 // text.cpp - whole-string number parsing, round-trip number text, CSV fields and
-// HTML escaping (see jibsim/io/text.hpp for the conventions).
+// HTML escaping (see jibsim/util/text.hpp for the conventions).
 #include "jibsim/util/text.hpp"
 
 #include <array>

@@ -1,5 +1,5 @@
 // fuzz_cli.cpp - libFuzzer target for what the command line and a sweep directory feed
-// the library besides scenario files (issue 17): --set values on the paper's scenario,
+// the library besides scenario files: --set values on the paper's scenario,
 // sweep axes (--grid, --random, --shard), optimiser specs (--vary, --fix, --objective)
 // and journal rows of a sweep directory. Built with -DJIBSIM_FUZZ=ON beside
 // fuzz_scenario.cpp.

@@ -1,5 +1,5 @@
 // fuzz_scenario.cpp - libFuzzer target for the scenario parser and the --set overrides
-// (issue 6), and for the optimisation problem files that add an [optimize] table to a
+// and for the optimisation problem files that add an [optimize] table to a
 // scenario. Built only with -DJIBSIM_FUZZ=ON (clang, -fsanitize=fuzzer,address,undefined).
 //
 // The input is one scenario text. Its lines that start with "#set " are also taken as

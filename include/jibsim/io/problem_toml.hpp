@@ -12,7 +12,7 @@
 //   max_evals = 80
 //   chart_grid = [41, 41, 5]     # the load chart of design objectives (linkage.OB=...)
 //
-// Strict like a scenario file (STYLE item 11): an unknown key, a wrong type or a
+// Strict like a scenario file: an unknown key, a wrong type or a
 // bad spec is an InputError naming the file, the dotted key ("optimize.vary") and
 // the value. Every key of [optimize] is optional and keeps the default of
 // optimize::Options; `given` records which the file sets, so that the command line

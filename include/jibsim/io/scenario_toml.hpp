@@ -1,6 +1,6 @@
 // scenario_toml.hpp - scenario files (TOML, format_version = 1) to Scenario and back.
 //
-// Strict and typed (STYLE item 11): an unknown table or key, a wrong type, a
+// Strict and typed: an unknown table or key, a wrong type, a
 // non-finite value or a failed physical check is an InputError naming the
 // file, the dotted key and the value. Every key is optional; a missing one
 // keeps the default of the structs in crane.hpp / scenario.hpp (the paper's

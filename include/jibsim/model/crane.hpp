@@ -1,8 +1,8 @@
 // crane.hpp - the parameters of one loader crane: geometry, masses, inertias,
 // linkage dimensions and the three hydraulic cylinders.
 //
-// A Crane is an immutable value during a run (STYLE item 1): the simulator
-// reads it, never writes it. Defaults are the paper's values (Loveikin et al.
+// A Crane is an immutable value during a run, the model apart from the simulator's
+// workspace: the simulator reads it, never writes it. Defaults are the paper's values (Loveikin et al.
 // 2020, p. 183); the inertias default to the slender-rod values of
 // docs/MODEL.md §10, deviation 2 and are resolved from the masses and lengths by
 // `resolve_slender_rod_inertias` when the scenario does not give them.

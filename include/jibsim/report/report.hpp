@@ -5,8 +5,8 @@
 // solver statistics, the loads and the energy account, the paper's table, the
 // gnuplot figures inlined as images
 // with a time cursor, and the crane animated to scale from thinned frames whose
-// pin positions come from jibsim/crane_pose.hpp. All files of a report are written as
-// one set (file_set.hpp): after an error none of them is new.
+// pin positions come from jibsim/model/crane_pose.hpp. All files of a report are written as
+// one set (io::write_files_atomically): after an error none of them is new.
 #pragma once
 
 #include <cstddef>

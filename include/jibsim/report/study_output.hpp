@@ -4,7 +4,7 @@
 // drawn by gnuplot as SVG and PNG.
 //
 // The writers only turn a finished StudyResult into text and pictures; the
-// caller writes the files (atomically, src/io/file_set.hpp).
+// caller writes the files (atomically, io::write_files_atomically).
 #pragma once
 
 #include <string>
@@ -16,7 +16,7 @@
 namespace jibsim::io {
 
 /// study.csv: a header row of names with SI units, one row per strategy; a number
-/// that is not finite (an absent measure) is an empty field (jibsim/io/text.hpp).
+/// that is not finite (an absent measure) is an empty field (jibsim/util/text.hpp).
 std::string study_csv(const study::StudyResult& r);
 
 /// study.md: the start and target pose, the settings, the table and the best

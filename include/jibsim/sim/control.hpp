@@ -57,7 +57,7 @@ struct ControlLoop {
 void run_closed_loop(Simulator& sim, Controller& controller, const ControlLoop& loop);
 
 /// A whole closed-loop run of `model` as simulate() returns an open-loop one (statuses
-/// as in simulate.hpp; the commands are in the samples' openings and in
+/// as in simulator.hpp; the commands are in the samples' openings and in
 /// followed_schedules).
 SimulationResult simulate_closed_loop(std::shared_ptr<const Model> model, Controller& controller,
                                       const ControlLoop& loop,

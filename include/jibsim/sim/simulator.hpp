@@ -15,7 +15,7 @@
 // any number of threads, may share one through a shared_ptr<const Model>.
 //
 // A Simulator integrates the model forward in time with SUNDIALS CVODE as simulate()
-// does (simulate.hpp states the problem and the method): `advance_to(t)` integrates up
+// does (the problem and the method above): `advance_to(t)` integrates up
 // to t, `state()` and `sample()` give the state and every output there, and
 // `set_valve` changes a valve's opening from the current time on (a step, or a linear
 // ramp), which is what a controller or the user's own code needs between two calls of

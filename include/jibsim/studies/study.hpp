@@ -1,4 +1,4 @@
-// study.hpp - the combination study of issue 4: one start pose, one target pose,
+// study.hpp - the combination study: one start pose, one target pose,
 // and the standard ways of getting from one to the other with the three valves
 // (each link alone, one after another, pairs at once, all at once, staggered
 // starts), each simulated to rest and compared by cycle time, sway and loads.
@@ -87,7 +87,7 @@ struct Strategy {
   std::vector<std::vector<StageValve>> stages;
 };
 
-/// The standard strategies of issue 4 with these stagger delays: each link alone,
+/// The standard strategies with these stagger delays: each link alone,
 /// the six orders one after another, the three pairs with the third link after,
 /// all at once, and the staggered starts.
 std::vector<Strategy> standard_strategies(const std::vector<double>& stagger_delays);

@@ -1,4 +1,4 @@
-// error.hpp - the project's exception for bad user input (STYLE item 5).
+// error.hpp - the project's exception for bad user input.
 //
 // An InputError names where the bad value came from, the key and the offending
 // value, so that every message a user sees can say: file: key = value: what is
