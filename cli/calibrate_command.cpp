@@ -17,6 +17,8 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
+#include "calibrate_command.hpp"
+
 #include "commands.hpp"
 #include "console.hpp"
 #include "jibsim/studies/calibrate.hpp"
@@ -32,6 +34,25 @@ namespace jibsim::cli {
 namespace {
 
 constexpr double kLitresPerMinute = 1000.0 * 60.0;  // 1 m^3/s in L/min
+
+// CLI11 check for "NAME=VALUE" with a numeric value (a syntax error is exit 2)
+std::string check_target(const std::string& text) {
+  const auto eq = text.find('=');
+  double v;
+  if (eq == std::string::npos || eq == 0 || !parse_number(text.substr(eq + 1), v))
+    return "expected NAME=VALUE with a number, e.g. alpha_dot=0.077";
+  return {};
+}
+
+// CLI11 check for "START:END" in seconds
+std::string check_window(const std::string& text) {
+  const auto colon = text.find(':');
+  double a, b;
+  if (colon == std::string::npos || !parse_number(text.substr(0, colon), a) ||
+      !parse_number(text.substr(colon + 1), b))
+    return "expected START:END in seconds, e.g. 0.2:0.4";
+  return {};
+}
 
 // "--target NAME=VALUE" (one to three) into targets in cylinder order; what they
 // mean (known rates, one per cylinder) is checked by jibsim::calibrate
@@ -61,6 +82,31 @@ void parse_window(const std::string& text, CalibrationRequest& req) {
 }
 
 }  // namespace
+
+void add_calibrate_command(CLI::App& app, CalibrateCommand& command) {
+  CalibrateOptions& cal = command.options;
+  CLI::App* a = command.app = app.add_subcommand(
+      "calibrate",
+      "Find the valve flows qmax so that the mean rates over the window equal the\n"
+      "targets (default: the paper's steady speeds); cylinders without a target keep\n"
+      "their flows.");
+  add_scenario_options(*a, cal.scenario_path, cal.overrides, "Scenario file (TOML, format_version = 1)",
+                       "Override a key, e.g. --set crane.m4=400");
+  a->add_option("--target", cal.targets,
+                "A mean rate to match, at most one per cylinder (alpha_dot or u1_dot,\n"
+                "beta_dot or u2_dot, u3_dot); one to three replace the defaults\n"
+                "alpha_dot=0.077 beta_dot=0.2 u3_dot=0.058 [rad/s, rad/s, m/s]")
+      ->option_text("NAME=VALUE")
+      ->allow_extra_args(false)
+      ->check(CLI::Validator(check_target, "NAME=VALUE", "target"));
+  a->add_option("--window", cal.window, "Averaging window [s]")
+      ->option_text("A:B [0.2:0.4]")
+      ->check(CLI::Validator(check_window, "A:B", "window"));
+  a->add_option("-o,--output", cal.output_dir,
+                "Also write DIR/calibrated.toml (the scenario with the calibrated flows)\n"
+                "and DIR/calibration.json when it converges; without it, print only")
+      ->option_text("DIR");
+}
 
 int calibrate_command(const CalibrateOptions& options) {
   // the scenario, the targets and the window

@@ -1,9 +1,11 @@
-// commands.hpp - the subcommands of the jibsim tool and what they share: the exit
-// codes, the options each one takes, and how a scenario is found.
+// commands.hpp - what the subcommands of the jibsim tool share: the exit codes, the
+// scenario and output options, and how a scenario is found. Each command has its own
+// NAME_command.hpp: its options, a struct with parsed() and run(), and the function
+// that registers it on the command line (add_run_command, add_sweep_commands, ...).
 //
-// The tool is thin: it parses the command line, calls the library
-// and prints. Bad input anywhere is a jibsim::InputError, turned into exit code 3
-// by main(); usage errors are CLI11's and give exit code 2.
+// The tool is thin: it parses the command line, calls the library and prints. Bad
+// input anywhere is a jibsim::InputError, turned into exit code 3 by main(); usage
+// errors are CLI11's and give exit code 2.
 #pragma once
 
 #include <cstdint>
@@ -44,32 +46,6 @@ struct ScenarioInput {
 struct ScenarioCommand : ScenarioInput {
   std::string output_dir = kDefaultOutputDir;  ///< -o DIR
 };
-
-/// `jibsim run [SCENARIO] [-o DIR] [--set k=v]...`
-struct RunOptions : ScenarioCommand {
-  bool report = false;  ///< --report: also DIR/figures/ and DIR/report.html
-  /// --compare-paper: print the paper's table for any scenario (without it, only for
-  /// the paper's case: the embedded scenario's crane, initial state and control)
-  bool compare_paper = false;
-};
-int run_command(const RunOptions& options);
-
-/// `jibsim calibrate [SCENARIO] [--set k=v]... [--target NAME=VALUE]... [--window A:B]`
-struct CalibrateOptions : ScenarioInput {
-  std::vector<std::string> targets;  ///< "NAME=VALUE"; empty: the paper's rates
-  std::string window = "0.2:0.4";    ///< "START:END" [s]
-  /// -o DIR: also write DIR/calibrated.toml and DIR/calibration.json when it
-  /// converges; empty: print only
-  std::string output_dir;
-};
-int calibrate_command(const CalibrateOptions& options);
-
-/// `jibsim new FILE [--force]`
-struct NewOptions {
-  std::string path;    ///< the scenario file to write
-  bool force = false;  ///< --force: replace an existing FILE
-};
-int new_command(const NewOptions& options);
 
 /// The name messages give the scenario at `path`: the path, or "<embedded paper2020>".
 std::string scenario_source(const std::string& path);

@@ -1,5 +1,5 @@
-// jibsim.cpp - the command-line tool: parses the command line with CLI11 and
-// dispatches to `run` or `calibrate` (run_command.cpp, calibrate_command.cpp).
+// jibsim.cpp - the command-line tool: registers every command (NAME_command.hpp),
+// parses the command line with CLI11 and runs the command it names.
 //
 // Exit codes: 0 success, 2 usage error, 3 bad input (the message names the
 // source, key and value), 4 the run ended early or calibration did not converge,
@@ -10,6 +10,7 @@
 #include <cstring>
 #include <exception>
 #include <filesystem>
+#include <functional>
 #include <new>
 #include <string>
 #include <vector>
@@ -19,17 +20,20 @@
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
+#include "calibrate_command.hpp"
 #include "chart_command.hpp"
 #include "commands.hpp"
 #include "console.hpp"
 #include "jibsim/util/error.hpp"
 #include "jibsim/io/scenario_toml.hpp"
-#include "sweep_command.hpp"
-#include "report_command.hpp"
-#include "study_command.hpp"
+#include "new_command.hpp"
 #include "optimize_command.hpp"
 #include "option_names.hpp"
+#include "report_command.hpp"
+#include "run_command.hpp"
 #include "stop_signals.hpp"
+#include "study_command.hpp"
+#include "sweep_command.hpp"
 
 namespace jibsim::cli {
 
@@ -87,25 +91,6 @@ void add_threads_option(CLI::App& app, int& threads, const std::string& each) {
 
 namespace {
 
-// CLI11 check for "NAME=VALUE" with a numeric value (a syntax error is exit 2)
-std::string check_target(const std::string& text) {
-  const auto eq = text.find('=');
-  double v;
-  if (eq == std::string::npos || eq == 0 || !parse_number(text.substr(eq + 1), v))
-    return "expected NAME=VALUE with a number, e.g. alpha_dot=0.077";
-  return {};
-}
-
-// CLI11 check for "START:END" in seconds
-std::string check_window(const std::string& text) {
-  const auto colon = text.find(':');
-  double a, b;
-  if (colon == std::string::npos || !parse_number(text.substr(0, colon), a) ||
-      !parse_number(text.substr(colon + 1), b))
-    return "expected START:END in seconds, e.g. 0.2:0.4";
-  return {};
-}
-
 // an empty file or directory name (`run ""`) names nothing: refused as a missing file,
 // never taken for "no file given"
 void refuse_empty_paths(const CLI::App& app) {
@@ -119,6 +104,16 @@ void refuse_empty_paths(const CLI::App& app) {
               throw jibsim::InputError("''", "", "", fmt::format("no such file or directory (an empty name for {})", name));
     refuse_empty_paths(*sub);  // `study combinations`
   }
+}
+
+// one command as main() dispatches it: whether the command line named it, and its run
+struct Dispatch {
+  std::function<bool()> parsed;
+  std::function<int()> run;
+};
+template <class Command>
+Dispatch dispatch(const Command& command) {
+  return {[&command] { return command.parsed(); }, [&command] { return command.run(); }};
 }
 
 // the exit code once stdout has taken what was printed: a full or closed stdout
@@ -147,60 +142,25 @@ int main(int argc, char** argv) {
                        "Print the version and exit");
   app.require_subcommand(1);
 
-  RunOptions run;
-  CLI::App* run_app = app.add_subcommand(
-      "run",
-      "Simulate a scenario and write DIR/trajectory.csv and DIR/summary.json.\n"
-      "Without SCENARIO, the paper's case embedded in the binary is run.");
-  add_scenario_options(*run_app, run.scenario_path, run.overrides, "Scenario file (TOML, format_version = 1)",
-                       "Override a key, e.g. --set initial.nu=0.3");
-  add_output_option(*run_app, run.output_dir);
-  run_app->add_flag("--compare-paper", run.compare_paper,
-                    "Print the paper's table (reported beside computed values) for any scenario;\n"
-                    "without it the table is printed only for the paper's case");
-
-  CalibrateOptions cal;
-  CLI::App* cal_app = app.add_subcommand(
-      "calibrate",
-      "Find the valve flows qmax so that the mean rates over the window equal the\n"
-      "targets (default: the paper's steady speeds); cylinders without a target keep\n"
-      "their flows.");
-  add_scenario_options(*cal_app, cal.scenario_path, cal.overrides, "Scenario file (TOML, format_version = 1)",
-                       "Override a key, e.g. --set crane.m4=400");
-  cal_app
-      ->add_option("--target", cal.targets,
-                   "A mean rate to match, at most one per cylinder (alpha_dot or u1_dot,\n"
-                   "beta_dot or u2_dot, u3_dot); one to three replace the defaults\n"
-                   "alpha_dot=0.077 beta_dot=0.2 u3_dot=0.058 [rad/s, rad/s, m/s]")
-      ->option_text("NAME=VALUE")
-      ->allow_extra_args(false)
-      ->check(CLI::Validator(check_target, "NAME=VALUE", "target"));
-  cal_app->add_option("--window", cal.window, "Averaging window [s]")
-      ->option_text("A:B [0.2:0.4]")
-      ->check(CLI::Validator(check_window, "A:B", "window"));
-  cal_app->add_option("-o,--output", cal.output_dir,
-                      "Also write DIR/calibrated.toml (the scenario with the calibrated flows)\n"
-                      "and DIR/calibration.json when it converges; without it, print only")
-      ->option_text("DIR");
-
-  NewOptions new_file;
-  CLI::App* new_app = app.add_subcommand(
-      "new",
-      "Write a scenario file to start your own crane from: every key with its meaning,\n"
-      "unit and plausible range, the paper's values as the example.");
-  new_app->add_option("file", new_file.path, "The scenario file to write (TOML)")->option_text("FILE")->required();
-  new_app->add_flag("--force", new_file.force, "Replace FILE if it exists");
-
+  // every command, in the order of the help; `report` adds `run --report`
+  RunCommand run;  // `run` (run_command.cpp)
+  add_run_command(app, run);
+  CalibrateCommand calibrate;  // `calibrate` (calibrate_command.cpp)
+  add_calibrate_command(app, calibrate);
+  NewCommand new_file;  // `new` (new_command.cpp)
+  add_new_command(app, new_file);
   SweepCommands sweep;  // `sweep` and `sweep-merge` (sweep_command.cpp)
   add_sweep_commands(app, sweep);
   ReportCommand report;  // `report DIR` and `run --report` (report_command.cpp)
-  add_report_command(app, report, run);
+  add_report_command(app, report, run.options);
   StudyCommand study;  // `study combinations` (study_command.cpp)
   add_study_command(app, study);
   OptimizeCommand optimize;  // `optimize` (optimize_command.cpp)
   add_optimize_command(app, optimize);
-  ChartCommands chart;  // `chart load`, `chart levers` (chart_command.cpp)
+  ChartCommands chart;  // `chart load`, `chart range`, `chart levers` (chart_command.cpp)
   add_chart_commands(app, chart);
+  const Dispatch commands[] = {dispatch(run),    dispatch(calibrate), dispatch(new_file), dispatch(sweep),
+                               dispatch(report), dispatch(study),     dispatch(optimize), dispatch(chart)};
 
   int code = kExitUsage;
   try {
@@ -214,14 +174,11 @@ int main(int argc, char** argv) {
   // the subcommand; bad input becomes one line on stderr and exit code 3
   try {
     refuse_empty_paths(app);
-    if (run_app->parsed()) code = run_command(run);
-    else if (cal_app->parsed()) code = calibrate_command(cal);
-    else if (new_app->parsed()) code = new_command(new_file);
-    else if (sweep.parsed()) code = sweep.run();
-    else if (report.parsed()) code = report.run();
-    else if (study.parsed()) code = study.run();
-    else if (optimize.parsed()) code = optimize.run();
-    else if (chart.parsed()) code = chart.run();
+    for (const Dispatch& command : commands)
+      if (command.parsed()) {
+        code = command.run();
+        break;
+      }
   } catch (const jibsim::Interrupted& e) {
     print_stderr("jibsim: interrupted: {}; temporaries removed\n", e.what());
     code = StopSignals::exit_code();

@@ -7,12 +7,24 @@
 
 #include <fmt/format.h>
 
+#include "new_command.hpp"
+
 #include "commands.hpp"
 #include "jibsim/util/error.hpp"
 #include "jibsim/io/scenario_toml.hpp"
 #include "jibsim/io/writers.hpp"
 
 namespace jibsim::cli {
+
+void add_new_command(CLI::App& app, NewCommand& command) {
+  NewOptions& o = command.options;
+  command.app = app.add_subcommand(
+      "new",
+      "Write a scenario file to start your own crane from: every key with its meaning,\n"
+      "unit and plausible range, the paper's values as the example.");
+  command.app->add_option("file", o.path, "The scenario file to write (TOML)")->option_text("FILE")->required();
+  command.app->add_flag("--force", o.force, "Replace FILE if it exists");
+}
 
 int new_command(const NewOptions& o) {
   namespace fs = std::filesystem;

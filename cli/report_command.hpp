@@ -8,7 +8,7 @@
 
 #include <CLI/CLI.hpp>
 
-#include "commands.hpp"
+#include "run_command.hpp"
 
 namespace jibsim::cli {
 

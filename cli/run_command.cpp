@@ -20,6 +20,8 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
+#include "run_command.hpp"
+
 #include "commands.hpp"
 #include "console.hpp"
 #include "jibsim/util/error.hpp"
@@ -157,6 +159,20 @@ bool likely_free_core() {
 }
 
 }  // namespace
+
+void add_run_command(CLI::App& app, RunCommand& command) {
+  RunOptions& run = command.options;
+  command.app = app.add_subcommand(
+      "run",
+      "Simulate a scenario and write DIR/trajectory.csv and DIR/summary.json.\n"
+      "Without SCENARIO, the paper's case embedded in the binary is run.");
+  add_scenario_options(*command.app, run.scenario_path, run.overrides, "Scenario file (TOML, format_version = 1)",
+                       "Override a key, e.g. --set initial.nu=0.3");
+  add_output_option(*command.app, run.output_dir);
+  command.app->add_flag("--compare-paper", run.compare_paper,
+                        "Print the paper's table (reported beside computed values) for any scenario;\n"
+                        "without it the table is printed only for the paper's case");
+}
 
 int run_command(const RunOptions& options) {
   // stop requests count from here on: SIGINT / SIGTERM end the run, nothing is written
