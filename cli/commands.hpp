@@ -26,6 +26,9 @@ enum ExitCode : int {
   kExitBadInput = 3,    ///< an InputError: bad scenario, override or output directory
   kExitEndedEarly = 4,  ///< the run ended before t_end / calibration did not converge
   kExitReportFailed = 5,  ///< `run --report`: the run's files are written, the report failed
+  /// `run --strict`: the run's files are written, and the run is not physical (a slack
+  /// rope, a chamber below vacuum, a pressure above relief, a force beyond the rating)
+  kExitNotPhysical = 6,
 };
 
 /// Most worker threads a command takes (--threads) [-].

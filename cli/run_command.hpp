@@ -15,6 +15,9 @@ struct RunOptions : ScenarioCommand {
   /// --compare-paper: print the paper's table for any scenario (without it, only for
   /// the paper's case: the embedded scenario's crane, initial state and control)
   bool compare_paper = false;
+  /// --strict: a run that is not physical (summary.json "physical": false) exits with
+  /// kExitNotPhysical once its files are written
+  bool strict = false;
 };
 int run_command(const RunOptions& options);
 

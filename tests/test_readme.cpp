@@ -3,10 +3,10 @@
 // README.md marks the code blocks this test checks with a line
 // `<!-- test_readme: ... -->` right above the fence. In such a block a line
 // "$ jibsim ARGS" is a command, run here in a fresh directory (relative -o DIRs land
-// there), and every line after it up to the next command is a line of its stdout,
-// compared verbatim (trailing spaces aside): the quoted numbers are the printed ones.
-// Every marked command runs, the optimiser's default budget too (about 15 s): a shortened
-// run would not check the line README quotes.
+// there; its scenarios/ is the repository's), and every line after it up to the next
+// command is a line of its stdout, compared verbatim (trailing spaces aside): the quoted
+// numbers are the printed ones. Every marked command runs as quoted, the optimiser's
+// default budget too (about 15 s).
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -91,6 +91,8 @@ TEST_F(Readme, EveryMarkedCommandPrintsTheQuotedLines) {
     SCOPED_TRACE("README.md:" + std::to_string(c.readme_line) + ": jibsim " + c.args);
     const fs::path cwd = dir_ / std::to_string(k++);
     fs::create_directories(cwd);
+    // the shipped scenarios where a user who set up in the repository finds them
+    fs::create_directory_symlink(fs::path(JIBSIM_SOURCE_DIR) / "scenarios", cwd / "scenarios");
     const jibsim::test::Outcome r = jibsim(c.args, "cd " + jibsim::test::quoted(cwd.string()) + " &&");
     ASSERT_EQ(r.code, 0) << r.err;
     std::set<std::string> printed;

@@ -598,8 +598,9 @@ bool Simulator::Impl::only_ramp_ends_at(double corner) const {
 // held coordinates; or, where the caller says the openings are continuous at t0 and
 // `continues_at` allows it, CVODE goes on without a restart
 void Simulator::Impl::begin_segment(double t0, bool first, bool may_continue) {
-  seg_end = next_corner(ctx.spools, t0, solver().t_end);
-  const ValveStates open = valve_states(ctx.spools, t0, seg_end);
+  const Deadbands overlaps = scenario_deadbands(scenario());
+  seg_end = next_corner(ctx.spools, t0, solver().t_end, overlaps);
+  const ValveStates open = valve_states(ctx.spools, t0, seg_end, overlaps);
   continued = !first && may_continue && continues_at(t0, open);
   if (continued) {
     ++stats.continued;
@@ -713,7 +714,7 @@ void Simulator::Impl::handle_root() {
     add_counters(sun.mem, stats);
     reinit(t);
     ++stats.restarts;
-    seg_end = next_corner(ctx.spools, t, solver().t_end);
+    seg_end = next_corner(ctx.spools, t, solver().t_end, scenario_deadbands(scenario()));
     arm_targets();
     CVodeSetStopTime(sun.mem, seg_end);
     return;
@@ -970,22 +971,20 @@ Sample Simulator::sample() const {
 
 namespace {
 
-void check_cylinder(int cylinder) {
-  if (cylinder < 0 || cylinder > 2)
-    throw InputError("simulator", "cylinder", std::to_string(cylinder), "must be 0, 1 or 2");
+// a cylinder by its number, 1, 2 or 3, as the scenario's [cylinderN] tables name it
+std::size_t cylinder_index(int cylinder) {
+  if (cylinder < 1 || cylinder > 3)
+    throw InputError("simulator", "cylinder", std::to_string(cylinder), "must be 1, 2 or 3");
+  return static_cast<std::size_t>(cylinder - 1);
 }
 
 }  // namespace
 
-double Simulator::opening(int cylinder) const {
-  check_cylinder(cylinder);
-  return impl_->ctx.spools[cylinder].opening(impl_->t);
-}
+double Simulator::opening(int cylinder) const { return impl_->ctx.spools[cylinder_index(cylinder)].opening(impl_->t); }
 
 void Simulator::set_valve(int cylinder, double opening, double ramp) {
-  check_cylinder(cylinder);
   ValveCommands c;
-  c[cylinder] = opening;
+  c[cylinder_index(cylinder)] = opening;
   set_valves(c, ramp);
 }
 
