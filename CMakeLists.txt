@@ -11,9 +11,9 @@ endif()
 option(JIBSIM_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(JIBSIM_BUILD_BENCH "Build the Google Benchmark suite" ON)
 
-# robustness builds (issue 6, docs/ROBUSTNESS.md): every target with AddressSanitizer and
-# UndefinedBehaviorSanitizer (any undefined behaviour aborts), or only the library and the
-# libFuzzer target fuzz_scenario (clang), also with both sanitizers
+# robustness builds (docs/VERIFICATION.md, "The sanitizer build"): every target with
+# AddressSanitizer and UndefinedBehaviorSanitizer (any undefined behaviour aborts), or only
+# the library and the libFuzzer target fuzz_scenario (clang), also with both sanitizers
 option(JIBSIM_SANITIZE "Build every target with -fsanitize=address,undefined" OFF)
 option(JIBSIM_FUZZ "Build only the library and tests/fuzz/fuzz_scenario (needs clang)" OFF)
 if(JIBSIM_SANITIZE OR JIBSIM_FUZZ)
@@ -38,7 +38,7 @@ find_package(tomlplusplus REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(fmt REQUIRED)
-find_package(NLopt 2.7 REQUIRED)  # valve timing optimisation (issue 5)
+find_package(NLopt 2.7 REQUIRED)  # valve timing optimisation
 
 # the shipped paper scenario, embedded in the binary as the default
 set(JIBSIM_PAPER_TOML ${CMAKE_SOURCE_DIR}/scenarios/paper2020.toml)
@@ -133,7 +133,7 @@ if(JIBSIM_BUILD_BENCH)
 endif()
 
 # ---------------------------------------------------------------------------------------
-# reports (issue 3): the page's script and style embedded in the library, zlib for the
+# reports: the page's script and style embedded in the library, zlib for the
 # PNG checks of the tests, and the headless-Chromium test of report.html
 set(JIBSIM_REPORT_JS ${CMAKE_SOURCE_DIR}/src/report/assets/report.js)
 set(JIBSIM_REPORT_CSS ${CMAKE_SOURCE_DIR}/src/report/assets/report.css)
@@ -163,7 +163,7 @@ if(JIBSIM_BROWSER_TESTS AND JIBSIM_BUILD_TESTS)
 endif()
 
 # ---------------------------------------------------------------------------------------
-# the libFuzzer target of the scenario parser and the --set overrides (issue 6); the tool
+# the libFuzzer target of the scenario parser and the --set overrides; the tool
 # itself is left out of this build
 if(JIBSIM_FUZZ)
   set_target_properties(jibsim PROPERTIES EXCLUDE_FROM_ALL ON)
@@ -177,7 +177,7 @@ if(JIBSIM_FUZZ)
 endif()
 
 # ---------------------------------------------------------------------------------------
-# the Python module (issue 14, python/): on when Debian's pybind11-dev is installed; built
+# the Python module (python/): on when Debian's pybind11-dev is installed; built
 # for Debian's interpreter unless -DPython_EXECUTABLE says otherwise
 if(NOT Python_EXECUTABLE AND EXISTS /usr/bin/python3)
   set(Python_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "The Python the module is built for")
@@ -196,5 +196,5 @@ if(JIBSIM_BUILD_PYTHON)
 endif()
 
 # ---------------------------------------------------------------------------------------
-# the installable C++ package (issue 12): cmake --install build --prefix P
+# the installable C++ package: cmake --install build --prefix P
 include(cmake/install.cmake)

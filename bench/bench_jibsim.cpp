@@ -1,5 +1,5 @@
-// bench_jibsim.cpp - Google Benchmark suite of the simulator (STYLE item 10:
-// benchmarks apart from the tests, never in the pass/fail path).
+// bench_jibsim.cpp - Google Benchmark suite of the simulator, apart from the tests and
+// never in the pass/fail path.
 //
 // What is measured, on the paper's scenario (scenarios/paper2020.toml):
 //   Rhs            one right-hand-side evaluation (evaluate.hpp), all valves open,
@@ -16,7 +16,7 @@
 //                  outside the timing)
 //   ClosedLoopCost  a 10 s run of scenarios/paper2020_tip_control.toml under its tip law
 //                  against the same crane open loop, with measures, on the compressible
-//                  model and on the paper's drive with overlap and relief (issue 26)
+//                  model and on the paper's drive with overlap and relief
 //   ClosedValveSwing  all spools [[0, 0]], cargo released at nu = 0.3 rad, 10 s
 //   SweepThroughput   16 paper-size cases through io::run_sweep on 1 and 2 threads, at
 //                  rtol 1e-8 and at the sweep tolerance rtol 1e-7
@@ -276,7 +276,7 @@ BENCHMARK(BM_ClosedLoopRun)
     ->Args({100, 1, 1})
     ->Unit(benchmark::kMillisecond);
 
-// issue 26's cost of closed loop: a 10 s run of scenarios/paper2020_tip_control.toml
+// the cost of closed loop: a 10 s run of scenarios/paper2020_tip_control.toml
 // (the tip law at a 10 ms period, ramped commands) against the same crane open loop
 // (control.law = "none": the valves on their spool schedules, [[0, 0], [0.1, 1]]), each
 // with the measures and the energy account taken as `jibsim run` takes them, no samples.
@@ -341,7 +341,8 @@ BENCHMARK(BM_ClosedValveSwing)->ArgName("analytic")->Arg(1)->Arg(0)->Unit(benchm
 
 // a sweep of paper-size cases (10 s each, cargo mass varied) into a fresh directory
 // per iteration; args: threads, and -log10 of solver.rtol (8: the scenario's 1e-8 with
-// atol 1e-10; 7: the sweep tolerance of docs/PERFORMANCE.md, rtol 1e-7 with atol 1e-9)
+// atol 1e-10; 7: rtol 1e-7 with atol 1e-9, looser than a
+// sweep may be: docs/MODEL.md §8, "Peaks at the start of an opening")
 void BM_SweepThroughput(benchmark::State& state) {
   constexpr long kCases = 16;
   sweep::Definition d;

@@ -1,5 +1,5 @@
 // chart_command.cpp - `jibsim chart load`, `range` and `levers`: load the scenario,
-// compute the chart (jibsim/charts.hpp), write its CSV tables and SVG/PNG figure as one
+// compute the chart (jibsim/studies/charts.hpp), write its CSV tables and SVG/PNG figure as one
 // atomic set in a locked output directory, and print the main numbers.
 //
 // Exit codes: 0 written, 2 usage, 3 bad input (scenario, a grid below 2 points, fewer
@@ -187,7 +187,7 @@ int chart_levers_command(const ChartOptions& o) {
 
 void add_chart_commands(CLI::App& app, ChartCommands& c) {
   CLI::App* chart = app.add_subcommand(
-      "chart", "Design charts of the crane: load chart, working range and lever arms (docs/CHARTS.md).");
+      "chart", "Design charts of the crane: load chart, working range and lever arms (docs/STUDIES.md §4).");
   chart->require_subcommand(1);
   auto common = [](CLI::App& a, ChartOptions& o) {
     add_scenario_options(a, o.scenario_path, o.overrides, "Scenario file (TOML, format_version = 1)",

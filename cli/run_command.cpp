@@ -20,6 +20,8 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
+#include "run_command.hpp"
+
 #include "commands.hpp"
 #include "console.hpp"
 #include "jibsim/util/error.hpp"
@@ -150,8 +152,8 @@ void remove_stale_report(const fs::path& dir) {
 }
 
 // true when another core is likely free for the samples (the 1-minute load average
-// below the hardware threads): then building them on worker threads was measured faster,
-// on busy cores slower (docs/PERFORMANCE.md, "The samples on worker threads")
+// below the hardware threads): worker threads build them faster only then; on busy
+// cores they are slower than the integrating thread alone
 bool likely_free_core() {
   double load = 0.0;
   const unsigned hw = std::thread::hardware_concurrency();
@@ -159,6 +161,24 @@ bool likely_free_core() {
 }
 
 }  // namespace
+
+void add_run_command(CLI::App& app, RunCommand& command) {
+  RunOptions& run = command.options;
+  command.app = app.add_subcommand(
+      "run",
+      "Simulate a scenario and write DIR/trajectory.csv and DIR/summary.json.\n"
+      "Without SCENARIO, the paper's case embedded in the binary is run.");
+  add_scenario_options(*command.app, run.scenario_path, run.overrides, "Scenario file (TOML, format_version = 1)",
+                       "Override a key, e.g. --set initial.nu=0.3");
+  add_output_option(*command.app, run.output_dir);
+  command.app->add_flag("--compare-paper", run.compare_paper,
+                        "Print the paper's table (reported beside computed values) for any scenario;\n"
+                        "without it the table is printed only for the paper's case");
+  command.app->add_flag("--strict", run.strict,
+                        "Exit with code 6 when the run is not physical (a slack rope, a chamber below\n"
+                        "vacuum, a pressure above a relief setting, a force beyond a cylinder's rating);\n"
+                        "the files are written either way");
+}
 
 int run_command(const RunOptions& options) {
   // stop requests count from here on: SIGINT / SIGTERM end the run, nothing is written

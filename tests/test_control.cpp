@@ -160,7 +160,7 @@ TEST(ControlJoint, BringsEachLinkToThePaperPoseAtFiveSecondsAndHoldsIt) {
   const Scenario s = joint_scenario(target, 14.0);
   const SimulationResult r = simulate(s);
   ASSERT_TRUE(r.status.ok()) << r.status.message;
-  // the issue's tolerance, 0.005 rad / 0.005 m, from 10 s on (the paper's open-loop
+  // the tolerance, 0.005 rad / 0.005 m, from 10 s on (the paper's open-loop
   // move takes 5 s at full opening; the PI law slows down near the target)
   constexpr double kTol = 0.005, kSettled = 10.0;
   double worst[3] = {0, 0, 0};
@@ -264,7 +264,7 @@ TEST(ControlTip, FollowsAStraightLineAndStopsAtItsEnd) {
   const double end = (Eigen::Vector2d(last.tip_x, last.tip_y) - l.b).norm();
   const double line = off_line(r.samples, l);
   std::printf("tip law: largest distance from the line %.3g m, tracking error %.3g m, end %.3g m\n", line, track, end);
-  // the issue's bounds: 2 cm off the line, 1 cm at the end
+  // the bounds: 2 cm off the line, 1 cm at the end
   EXPECT_LT(line, 0.02);
   EXPECT_LT(end, 0.01);
 }
@@ -326,7 +326,7 @@ double worst_column_difference(const RampedRun& a, const RampedRun& ref, std::st
 
 // A ramped command starts from the present opening, so in the compressible model CVODE
 // goes on with its history at the command and at the ramp's end instead of restarting
-// from order 1 (docs/CONTROL.md, "Cost"); the paper's drive restarts (see the next
+// from order 1 (docs/CONTROL.md §6); the paper's drive restarts (see the next
 // test). Checked against the same run at rtol 1e-11: the end pose within 1e-5 (the loop
 // feeds each period's integration error back, so the pose differs by more than rtol;
 // 1e-5 rad is 0.1 mm at the tip, against the law's centimetres), every column within
@@ -473,7 +473,7 @@ TEST(ControlTip, SwayDampingLeavesFarLessResidualSway) {
   const double end = (Eigen::Vector2d(last.tip_x, last.tip_y) - l.b).norm();
   std::printf("residual sway: %.3g rad without, %.3g rad with damping (factor %.3g); damped run off the line %.3g m, end %.3g m\n",
               a_plain, a_damped, a_plain / a_damped, off_line(damped.samples, l), end);
-  EXPECT_GT(a_plain, 5.0 * a_damped);  // the issue's factor 5
+  EXPECT_GT(a_plain, 5.0 * a_damped);  // damping cuts the sway by more than a factor 5
   EXPECT_LT(end, 0.01);
 }
 
@@ -688,7 +688,7 @@ TEST(ControlMeasures, ControlledRunsCountTheResidualSwayFromTheEndOfTheirMotion)
 }
 
 // ---------------------------------------------------------------------------------------
-// controllers a crane could run (issue 26): physical loads on both hydraulic models
+// controllers a crane could run: physical loads on both hydraulic models
 
 // the shipped controlled scenario
 Scenario shipped_tip_scenario() {
@@ -697,7 +697,7 @@ Scenario shipped_tip_scenario() {
 
 // the largest dynamic coefficient a controlled move may show: a crane's structure is
 // sized for the static load times a factor of about 2 for hoisting with loader cranes
-// (the issue's bound) [-]
+// [-]
 constexpr double kDynamicCoefficientBound = 2.5;
 
 // a controlled run stays where the model is physical: no slack rope, no chamber below
@@ -775,8 +775,8 @@ TEST(ControlPhysical, TheShippedDesignIsPhysicalOnTheLargerCraneOnBothModels) {
   }
 }
 
-// the tip scenario as shipped before issue 26 (the paper's drive, a path whose velocity
-// jumps at its corners, tip_kp = 2 /s): its peak pressures were 105, 94 and 85 MPa
+// a tip scenario on the paper's drive with a path whose velocity jumps at its corners
+// (tip_kp = 2 /s): without the relief cap its peak pressures are 105, 94 and 85 MPa
 // against a 20 MPa supply. With the relief cap (23c) they stay at the settings; the run
 // is still not physical (its rope goes slack as the valves open), and says so.
 TEST(ControlPhysical, TheFormerTipScenarioStaysWithinTheReliefSettingsAndSaysItIsNotPhysical) {
@@ -879,7 +879,7 @@ TEST(ControlStability, SwayDampingLeavesAtLeastFiveTimesLessResidualSwayOnBothMo
     const double a_plain = sway_after(plain.samples, from), a_damped = sway_after(damped.samples, from);
     std::printf("%s: residual sway %.3g rad without, %.3g rad with damping (factor %.3g)\n", to_string(model),
                 a_plain, a_damped, a_plain / a_damped);
-    EXPECT_GT(a_plain, 5.0 * a_damped) << to_string(model);  // the issue's factor 5
+    EXPECT_GT(a_plain, 5.0 * a_damped) << to_string(model);  // damping cuts the sway by more than a factor 5
   }
 }
 

@@ -86,7 +86,7 @@ TEST(Drive, SpeedDerivativeMatchesFiniteDifferences) {
 // ---------------------------------------------------------------------------------------
 // the limits of a real circuit in the paper's drive (docs/MODEL.md §6.1, (23b), (23c))
 
-// (23) as the paper's drive had it before issue 26, written out again: the default
+// (23) without spool overlap and relief cap, written out again: the default
 // limits must leave it bit for bit
 CylinderForce paper_23(const Cylinder& cyl, const Hydraulics& hyd, double opening, int sense, double u_dot) {
   const double d = cyl.drive_sign(sense), area = cyl.working_area(sense);

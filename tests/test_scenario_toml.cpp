@@ -1,5 +1,5 @@
 // test_scenario_toml.cpp - scenario files: the embedded paper case, the round trip
-// through to_toml, and every kind of bad input (issue 2, tests item 7), each of
+// through to_toml, and every kind of bad input, each of
 // which must be an InputError naming the source and the key.
 #include <gtest/gtest.h>
 
@@ -49,7 +49,7 @@ const nlohmann::json& value_of(const nlohmann::json& j, const std::string& dotte
 }
 
 // the number of keys of format_version 1: 1 top-level, 11 crane, 12 linkage,
-// 18 hydraulics, 22 per cylinder (with deadband, issue 26), 8 initial, 6 solver
+// 18 hydraulics, 22 per cylinder (with deadband), 8 initial, 6 solver
 constexpr std::size_t kFormatKeys = 1 + 11 + 12 + 18 + 3 * 22 + 8 + 6;
 
 // every key of two scenarios except the name, compared exactly (the files carry

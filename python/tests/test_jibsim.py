@@ -507,7 +507,7 @@ class OptimizeProblem(unittest.TestCase):
                             "--starts", "1", "--max-evals", "6", "--chart-grid", "11:11:3", "--threads", "1"])
         self.assert_files_equal(result, cli)
         self.assertIn("chart_grid = [11, 11, 3]", result.files["problem.toml"])
-        # the capacity grows with OB (docs/OPTIMIZE.md): the optimum is at the upper bound
+        # the capacity grows with OB (docs/STUDIES.md §3.3): the optimum is at the upper bound
         self.assertGreater(result.x["linkage.OB"], 0.55)
 
     def test_a_given_scenario_replaces_the_files(self):
@@ -602,9 +602,8 @@ class Threads(unittest.TestCase):
     REPEAT = 3  # measurements of each kind; the fastest counts (the machine is shared)
     # with a switch interval of 0.1 ms, a thread that held the GIL through its integration
     # pieces (10-50 ms of wall time each) would leave the other a small fraction of its
-    # speed (a thread holding it through 30 ms C calls slowed this loop 12-fold when
-    # tried); released, the loop took about twice its time alone on the loaded machine
-    # (the GIL still changes hands between pieces and runs)
+    # speed; released, the GIL still changes hands between pieces and runs, so the loop
+    # is slowed, by far less than SLOWDOWN
     SWITCH_INTERVAL = 1e-4  # [s]
     SLOWDOWN = 5.0
 

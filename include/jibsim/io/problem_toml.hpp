@@ -12,12 +12,12 @@
 //   max_evals = 80
 //   chart_grid = [41, 41, 5]     # the load chart of design objectives (linkage.OB=...)
 //
-// Strict like a scenario file (STYLE item 11): an unknown key, a wrong type or a
+// Strict like a scenario file: an unknown key, a wrong type or a
 // bad spec is an InputError naming the file, the dotted key ("optimize.vary") and
 // the value. Every key of [optimize] is optional and keeps the default of
 // optimize::Options; `given` records which the file sets, so that the command line
 // can override them. problem_toml writes a problem back that parse_problem reads
-// into the same problem. See docs/OPTIMIZE.md, "Problem files".
+// into the same problem. See docs/STUDIES.md §3.7.
 #pragma once
 
 #include <set>

@@ -15,7 +15,7 @@
 // any number of threads, may share one through a shared_ptr<const Model>.
 //
 // A Simulator integrates the model forward in time with SUNDIALS CVODE as simulate()
-// does (simulate.hpp states the problem and the method): `advance_to(t)` integrates up
+// does (the problem and the method above): `advance_to(t)` integrates up
 // to t, `state()` and `sample()` give the state and every output there, and
 // `set_valve` changes a valve's opening from the current time on (a step, or a linear
 // ramp), which is what a controller or the user's own code needs between two calls of
@@ -91,7 +91,7 @@ struct SolverStats {
 
 /// Whether CVODE goes on with the history of its steps, instead of a restart, at a
 /// ramped command and at the end of a commanded ramp, where the opening is continuous
-/// and no valve changes its state (docs/CONTROL.md, "Cost").
+/// and no valve changes its state (docs/CONTROL.md §6).
 enum class RampContinuation {
   /// in the compressible model, where it takes 0.6 of the steps of a closed-loop run
   /// at a comparable accuracy (docs/CONTROL.md); not in the paper's drive, whose forces
@@ -128,8 +128,7 @@ struct SimulationOptions {
   /// each output time, and n - 1 worker threads build the samples meanwhile, all n at
   /// the end of advance_to (for an advance of 256 output times or more). The samples
   /// are the same to the bit. Batch runners, whose cases already use every core, keep 1;
-  /// `jibsim run` asks for more only when a core looks free (docs/PERFORMANCE.md, "The
-  /// samples on worker threads").
+  /// `jibsim run` asks for more only when a core looks free.
   int sample_threads = 1;
   /// Polled between output times; a run whose flag becomes true stops with
   /// StopReason::interrupted. May be null.
