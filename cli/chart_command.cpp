@@ -68,7 +68,7 @@ std::string title(const std::string& what, const Scenario& s, const Factor& f) {
   return what + " — scenario " + s.name + (f.origin.empty() ? "" : fmt::format(", divided by {:.4g}", f.value));
 }
 
-io::ChartPageInfo page_info(const Scenario& s, const Factor& f) { return {s.name, f.origin, f.value}; }
+report::ChartPageInfo page_info(const Scenario& s, const Factor& f) { return {s.name, f.origin, f.value}; }
 
 // the page's file when --report asks for it
 void add_page(std::vector<io::OutputFile>& files, const ChartOptions& o, const std::string& name,
@@ -86,7 +86,7 @@ void print_factor(const Factor& f) {
 
 // a figure's three files, DIR/NAME.svg, .pdf and .png
 void add_figure(std::vector<io::OutputFile>& files, const fs::path& dir, const std::string& name,
-                const io::ChartFigure& figure) {
+                const report::ChartFigure& figure) {
   files.push_back({(dir / (name + ".svg")).string(), figure.svg});
   files.push_back({(dir / (name + ".pdf")).string(), figure.pdf});
   files.push_back({(dir / (name + ".png")).string(), figure.png});
@@ -108,14 +108,14 @@ int chart_load_command(const ChartOptions& o) {
   const OutputDirectory out(o.output_dir);  // locked until the command ends
   const fs::path d(o.output_dir);
   std::vector<io::OutputFile> files{
-      {(d / "load_grid.csv").string(), io::pose_capacity_csv(chart.poses)},
-      {(d / "load_chart.csv").string(), io::load_chart_csv(chart)},
+      {(d / "load_grid.csv").string(), report::pose_capacity_csv(chart.poses)},
+      {(d / "load_chart.csv").string(), report::load_chart_csv(chart)},
   };
-  const io::ChartFigure figure = io::load_chart_figure(chart, title("load chart", s, factor), "", o.output_dir);
+  const report::ChartFigure figure = report::load_chart_figure(chart, title("load chart", s, factor), "", o.output_dir);
   add_figure(files, d, "load_chart", figure);
-  if (!given.empty()) files.push_back({(d / "load_poses.csv").string(), io::pose_capacity_csv(given)});
+  if (!given.empty()) files.push_back({(d / "load_poses.csv").string(), report::pose_capacity_csv(given)});
   const PoseCapacity start = pose_capacity(s, s.initial.alpha, s.initial.beta, s.initial.u3, factor.value);
-  add_page(files, o, "load_chart", io::load_chart_html(chart, start, figure, page_info(s, factor)));
+  add_page(files, o, "load_chart", report::load_chart_html(chart, start, figure, page_info(s, factor)));
   io::write_files_atomically(files);
 
   // the main numbers for people
@@ -143,12 +143,12 @@ int chart_range_command(const ChartOptions& o) {
   const OutputDirectory out(o.output_dir);
   const fs::path d(o.output_dir);
   std::vector<io::OutputFile> files{
-      {(d / "load_grid.csv").string(), io::pose_capacity_csv(chart.load.poses)},
-      {(d / "range_outline.csv").string(), io::range_outline_csv(chart)},
+      {(d / "load_grid.csv").string(), report::pose_capacity_csv(chart.load.poses)},
+      {(d / "range_outline.csv").string(), report::range_outline_csv(chart)},
   };
-  const io::ChartFigure figure = io::range_chart_figure(chart, title("working range", s, factor), "", o.output_dir);
+  const report::ChartFigure figure = report::range_chart_figure(chart, title("working range", s, factor), "", o.output_dir);
   add_figure(files, d, "range_chart", figure);
-  add_page(files, o, "range_chart", io::range_chart_html(chart, figure, page_info(s, factor)));
+  add_page(files, o, "range_chart", report::range_chart_html(chart, figure, page_info(s, factor)));
   io::write_files_atomically(files);
   // the farthest reach of the tip and of the cargo
   auto farthest = [](const ReachOutline& r) {
@@ -172,10 +172,10 @@ int chart_levers_command(const ChartOptions& o) {
   const LeverChart chart = lever_chart(s, o.lever_points, source_of(o));
   const OutputDirectory out(o.output_dir);
   const fs::path d(o.output_dir);
-  std::vector<io::OutputFile> files{{(d / "lever_chart.csv").string(), io::lever_chart_csv(chart)}};
-  const io::ChartFigure figure = io::lever_chart_figure(chart, "lever arms — scenario " + s.name, "", o.output_dir);
+  std::vector<io::OutputFile> files{{(d / "lever_chart.csv").string(), report::lever_chart_csv(chart)}};
+  const report::ChartFigure figure = report::lever_chart_figure(chart, "lever arms — scenario " + s.name, "", o.output_dir);
   add_figure(files, d, "lever_chart", figure);
-  add_page(files, o, "lever_chart", io::lever_chart_html(chart, figure, page_info(s, {})));
+  add_page(files, o, "lever_chart", report::lever_chart_html(chart, figure, page_info(s, {})));
   io::write_files_atomically(files);
   fmt::print("cylinder 1 loses its lever arm at alpha = {:.4f} and {:.4f} rad; cylinder 2's toggle at beta - "
              "alpha = {:.6f} rad\n",

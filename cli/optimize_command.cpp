@@ -84,7 +84,7 @@ std::pair<std::string, std::string> sway_figure(const optimize::Result& r, const
   SimulationOptions so;
   const SimulationResult base = simulate(r.baseline_scenario, so);
   const SimulationResult best = simulate(r.best_scenario, so);
-  const io::TemporaryDirectory temp(dir, ".optimize-figure");
+  const report::TemporaryDirectory temp(dir, ".optimize-figure");
   const fs::path& tmp = temp.path();
 
   // the script with the data inline, every 10th sample
@@ -114,8 +114,8 @@ std::pair<std::string, std::string> sway_figure(const optimize::Result& r, const
   script += "replot\nunset output\n";
 
   // gnuplot without a shell, in the temporary directory
-  io::run_gnuplot(io::gnuplot_program(), tmp, "sway.gp", script);
-  return {io::read_file_bytes(tmp / "sway.svg"), io::read_file_bytes(tmp / "sway.png")};
+  report::run_gnuplot(report::gnuplot_program(), tmp, "sway.gp", script);
+  return {report::read_file_bytes(tmp / "sway.svg"), report::read_file_bytes(tmp / "sway.png")};
 }
 
 // the options given on the command line over the problem file's (docs/STUDIES.md

@@ -39,10 +39,10 @@ void add_report_command(CLI::App& app, ReportCommand& report, RunOptions& run) {
 }
 
 void write_run_report(const std::string& dir, std::size_t max_frames, std::size_t max_points) {
-  io::ReportOptions options;
+  report::ReportOptions options;
   options.max_frames = max_frames;
   options.figures.max_points = max_points;
-  const io::ReportResult r = io::write_report(dir, options);
+  const report::ReportResult r = report::write_report(dir, options);
   fmt::print("wrote {} ({} frames of {} samples) and {} figure files in {}/figures\n", r.html_path,
              r.frames, r.samples, r.figure_paths.size(), dir);
   // the drawing must reproduce the simulated cylinder lengths

@@ -186,7 +186,7 @@ int run_command(const RunOptions& options) {
 
   // the scenario and the output directory, both checked before the run
   const Scenario scenario = load_scenario(options.scenario_path, options.overrides);
-  if (options.report) io::require_program(io::gnuplot_program());  // before the run, not after
+  if (options.report) report::require_program(report::gnuplot_program());  // before the run, not after
   const OutputDirectory out(options.output_dir);  // locked until the command ends
   const std::string csv_path = (fs::path(options.output_dir) / "trajectory.csv").string();
   const std::string json_path = (fs::path(options.output_dir) / "summary.json").string();

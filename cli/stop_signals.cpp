@@ -23,11 +23,11 @@ StopSignals::StopSignals() {
   sigemptyset(&action.sa_mask);
   sigaction(SIGINT, &action, &old_int_);
   sigaction(SIGTERM, &action, &old_term_);
-  io::set_stop_flag(&g_stop);  // a running gnuplot is ended too
+  report::set_stop_flag(&g_stop);  // a running gnuplot is ended too
 }
 
 StopSignals::~StopSignals() {
-  io::set_stop_flag(nullptr);
+  report::set_stop_flag(nullptr);
   sigaction(SIGINT, &old_int_, nullptr);
   sigaction(SIGTERM, &old_term_, nullptr);
 }

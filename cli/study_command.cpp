@@ -75,13 +75,13 @@ int study_command(const StudyOptions& o) {
   // the files, all or none
   const OutputDirectory figures((fs::path(o.output_dir) / "figures").string(), OutputDirectory::Create::yes,
                                 OutputDirectory::Lock::no);
-  const io::StudyFigure fig = io::study_figure(r, "", o.output_dir);
+  const report::StudyFigure fig = report::study_figure(r, "", o.output_dir);
   const fs::path d(o.output_dir);
   io::write_files_atomically({
-      {(d / "study.csv").string(), io::study_csv(r)},
-      {(d / "study.md").string(), io::study_markdown(r)},
-      {(d / "study.json").string(), io::study_json(r).dump(2) + "\n"},
-      {(d / "study.html").string(), io::study_html(r, fig.svg)},
+      {(d / "study.csv").string(), report::study_csv(r)},
+      {(d / "study.md").string(), report::study_markdown(r)},
+      {(d / "study.json").string(), report::study_json(r).dump(2) + "\n"},
+      {(d / "study.html").string(), report::study_html(r, fig.svg)},
       {(d / "figures" / "study_comparison.svg").string(), fig.svg},
       {(d / "figures" / "study_comparison.pdf").string(), fig.pdf},
       {(d / "figures" / "study_comparison.png").string(), fig.png},

@@ -525,7 +525,7 @@ TEST_F(MeasuresCli, RunSweepStudyAndOptimiserReportTheSameMeasuresOfOneRun) {
   const test::Outcome run = jibsim("run '" + (dir_ / "final.toml").string() + "' -o '" + (dir_ / "run").string() + "'");
   ASSERT_EQ(run.code, 0) << run.err;
   const nlohmann::json summary = nlohmann::json::parse(test::read_text(dir_ / "run" / "summary.json"));
-  const nlohmann::json row = io::study_json(res)["strategies"][0];
+  const nlohmann::json row = report::study_json(res)["strategies"][0];
 
   // every measure the study carries: present in both or absent in both, and equal
   int compared = 0;

@@ -35,7 +35,7 @@
 
 namespace fs = std::filesystem;
 using namespace jibsim;
-using namespace jibsim::io;
+using namespace jibsim::report;
 
 namespace {
 

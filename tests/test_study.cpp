@@ -108,7 +108,7 @@ TEST(Study, EveryStrategyGivesOneRowOfFiniteNumbers) {
 
   // the CSV: a header and one row per strategy, every row as wide as the header, and
   // numbers everywhere but in the opening and closing times of valves that stay shut
-  std::istringstream csv(io::study_csv(r));
+  std::istringstream csv(report::study_csv(r));
   const auto split = [](const std::string& l) {
     std::vector<std::string> f;
     std::stringstream in(l);

@@ -3,7 +3,7 @@
 // (one row per finished case, appended with one write(2) per row on an O_APPEND
 // descriptor, so that a killed process leaves at most a partial last line, which the
 // next open cuts off) and results.csv (every row in case order, written atomically).
-// See jibsim/sweep.hpp for the layout.
+// See jibsim/studies/sweep.hpp for the layout.
 //
 // Memory does not grow with the number of cases: files are read a line at a time,
 // the journal keeps which cases it holds as intervals of shard positions (a run

@@ -1,6 +1,6 @@
 // sweep_merge.cpp - joining shard directories into one: the same sweep (hash) in
 // every directory, each shard complete, every case exactly once; the merged
-// directory is itself a complete shard 0/1 (see jibsim/sweep.hpp). The rows are
+// directory is itself a complete shard 0/1 (studies/sweep.hpp). The rows are
 // streamed, a k-way merge of the shards' sorted results.csv: memory does not grow
 // with the number of cases.
 #include "jibsim/io/sweep_shard.hpp"

@@ -73,7 +73,7 @@ std::vector<ScenarioKey> bind_keys(Scenario& s) {
           "flow floor while a valve is open, as a fraction of qmax"},
       {"hydraulics", "model", &h.model,
           "model of the drives: one pressure per cylinder, (23), or two chamber pressures "
-          "(docs/HYDRAULICS.md)"},
+          "(docs/MODEL.md Part II)"},
       {"hydraulics", "valve_law", &h.valve_law,
           "compressible model: orifice edges P-A, B-T, or (23) as a flow law"},
       {"hydraulics", "oil_bulk_modulus", &h.oil_bulk_modulus, "compressible model: K_oil"},

@@ -13,7 +13,7 @@
 #include "jibsim/util/text.hpp"
 #include "jibsim/measures/measures.hpp"
 
-namespace jibsim::io {
+namespace jibsim::report {
 
 namespace {
 
@@ -251,4 +251,4 @@ ChartFigure lever_chart_figure(const LeverChart& chart, const std::string& title
   return draw(f, "lever_chart", 3, gnuplot, work_dir);
 }
 
-}  // namespace jibsim::io
+}  // namespace jibsim::report

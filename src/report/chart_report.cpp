@@ -11,7 +11,7 @@
 #include "jibsim/report/report_tables.hpp"
 #include "jibsim/util/text.hpp"
 
-namespace jibsim::io {
+namespace jibsim::report {
 
 namespace {
 
@@ -135,4 +135,4 @@ std::string lever_chart_html(const LeverChart& chart, const ChartFigure& figure,
   return page("lever arms", "lever_chart", info, body);
 }
 
-}  // namespace jibsim::io
+}  // namespace jibsim::report

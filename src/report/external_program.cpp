@@ -25,7 +25,7 @@
 
 extern char** environ;
 
-namespace jibsim::io {
+namespace jibsim::report {
 
 namespace fs = std::filesystem;
 
@@ -239,4 +239,4 @@ std::string read_file_bytes(const fs::path& path) {
   return os.str();
 }
 
-}  // namespace jibsim::io
+}  // namespace jibsim::report

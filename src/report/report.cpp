@@ -18,7 +18,9 @@
 #include "jibsim/report/report_tables.hpp"
 #include "jibsim/util/text.hpp"
 
-namespace jibsim::io {
+namespace jibsim::report {
+
+using namespace io;
 
 namespace fs = std::filesystem;
 
@@ -432,4 +434,4 @@ ReportResult write_report(const std::string& dir, const ReportOptions& options) 
   return result;
 }
 
-}  // namespace jibsim::io
+}  // namespace jibsim::report

@@ -18,7 +18,7 @@
 #include "jibsim/measures/findings.hpp"
 #include "jibsim/measures/paper_table.hpp"
 
-namespace jibsim::io {
+namespace jibsim::report {
 
 namespace fs = std::filesystem;
 
@@ -247,4 +247,4 @@ RunOutputs read_run_outputs(const std::string& dir) {
   return out;
 }
 
-}  // namespace jibsim::io
+}  // namespace jibsim::report

@@ -18,7 +18,7 @@
 #include "jibsim/report/external_program.hpp"
 #include "jibsim/measures/measures.hpp"
 
-namespace jibsim::io {
+namespace jibsim::report {
 
 // text for a single-quoted gnuplot string: quotes doubled, control characters dropped
 std::string gp_quote(const std::string& text) {
@@ -546,4 +546,4 @@ std::vector<Figure> make_figures(const RunOutputs& run, const FigureOptions& opt
   return figures;
 }
 
-}  // namespace jibsim::io
+}  // namespace jibsim::report

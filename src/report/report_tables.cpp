@@ -15,7 +15,7 @@
 #include "jibsim/measures/findings.hpp"
 #include "jibsim/measures/paper_table.hpp"
 
-namespace jibsim::io {
+namespace jibsim::report {
 
 namespace {
 
@@ -296,4 +296,4 @@ std::string energy_tables(const nlohmann::json& summary) {
   return s;
 }
 
-}  // namespace jibsim::io
+}  // namespace jibsim::report

@@ -20,7 +20,7 @@
 #include "jibsim/util/text.hpp"
 #include "jibsim/measures/measures.hpp"
 
-namespace jibsim::io {
+namespace jibsim::report {
 
 namespace fs = std::filesystem;
 
@@ -486,4 +486,4 @@ StudyFigure study_figure(const study::StudyResult& r, const std::string& gnuplot
   return {std::move(f.svg), std::move(f.pdf), std::move(f.png)};
 }
 
-}  // namespace jibsim::io
+}  // namespace jibsim::report

@@ -9,7 +9,7 @@
 #include "jibsim/report/report_figures.hpp"
 #include "jibsim/studies/charts.hpp"
 
-namespace jibsim::io {
+namespace jibsim::report {
 
 /// One row per pose: the pose, where the cargo and the tip are, the capacity, the
 /// limiting cylinder (1-3, empty for none), the pressures at the capacity, the moment.
@@ -39,4 +39,4 @@ ChartFigure range_chart_figure(const RangeChart& chart, const std::string& title
 ChartFigure lever_chart_figure(const LeverChart& chart, const std::string& title, const std::string& gnuplot,
                             const std::string& work_dir);
 
-}  // namespace jibsim::io
+}  // namespace jibsim::report

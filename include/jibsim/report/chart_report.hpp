@@ -12,7 +12,7 @@
 #include "jibsim/report/chart_output.hpp"
 #include "jibsim/studies/charts.hpp"
 
-namespace jibsim::io {
+namespace jibsim::report {
 
 /// What every chart page names: the scenario and where the capacities come from.
 struct ChartPageInfo {
@@ -30,4 +30,4 @@ std::string range_chart_html(const RangeChart& chart, const ChartFigure& figure,
 /// The lever-arm chart's page: where the lever arms are lost, the figure.
 std::string lever_chart_html(const LeverChart& chart, const ChartFigure& figure, const ChartPageInfo& info);
 
-}  // namespace jibsim::io
+}  // namespace jibsim::report

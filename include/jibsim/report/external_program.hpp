@@ -15,7 +15,7 @@
 #include <filesystem>
 #include <string>
 
-namespace jibsim::io {
+namespace jibsim::report {
 
 /// A fresh directory PARENT/PREFIX.XXXXXX (mkdtemp(3): mode 0700, a name no other
 /// process holds), removed with everything in it when the object goes. Throws
@@ -63,4 +63,4 @@ std::string gnuplot_messages(const std::filesystem::path& dir);
 /// The bytes of a file; "" when it is missing or cannot be read.
 std::string read_file_bytes(const std::filesystem::path& path);
 
-}  // namespace jibsim::io
+}  // namespace jibsim::report

@@ -17,7 +17,7 @@
 #include "jibsim/report/report_data.hpp"
 #include "jibsim/report/report_figures.hpp"
 
-namespace jibsim::io {
+namespace jibsim::report {
 
 struct ReportOptions {
   std::size_t max_frames = 2000;  ///< most animation frames embedded in the page [-]
@@ -56,4 +56,4 @@ std::string base64(const std::string& bytes);
 std::string_view report_script();
 std::string_view report_style();
 
-}  // namespace jibsim::io
+}  // namespace jibsim::report

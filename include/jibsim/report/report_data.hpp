@@ -19,7 +19,7 @@
 
 #include "jibsim/model/crane.hpp"
 
-namespace jibsim::io {
+namespace jibsim::report {
 
 /// The trajectory columns a report needs, in SI units.
 const std::vector<std::string>& report_columns();
@@ -53,4 +53,4 @@ RunOutputs read_run_outputs(const std::string& dir);
 void parse_trajectory_csv(std::istream& in, const std::string& source, RunOutputs& out);
 void parse_trajectory_csv(const std::string& text, const std::string& source, RunOutputs& out);
 
-}  // namespace jibsim::io
+}  // namespace jibsim::report

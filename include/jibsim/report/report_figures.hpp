@@ -23,7 +23,7 @@
 
 #include "jibsim/report/report_data.hpp"
 
-namespace jibsim::io {
+namespace jibsim::report {
 
 // ---------------------------------------------------------------------------------------
 // the format of every figure of jibsim (report, charts, study): one definition
@@ -156,4 +156,4 @@ std::vector<std::size_t> thin_for_plot(const std::vector<const std::vector<doubl
 /// when gnuplot cannot be started or fails, with its own message.
 std::vector<Figure> make_figures(const RunOutputs& run, const FigureOptions& options);
 
-}  // namespace jibsim::io
+}  // namespace jibsim::report

@@ -12,7 +12,7 @@
 
 #include <nlohmann/json.hpp>
 
-namespace jibsim::io {
+namespace jibsim::report {
 
 /// v * scale to `digits` significant digits, "–" when not finite (never "-0").
 std::string shown(double v, double scale = 1.0, int digits = 4);
@@ -33,4 +33,4 @@ std::string loads_tables(const nlohmann::json& summary);
 /// share of the hydraulic input dissipated, and both balances as residual / scale.
 std::string energy_tables(const nlohmann::json& summary);
 
-}  // namespace jibsim::io
+}  // namespace jibsim::report

@@ -13,7 +13,7 @@
 
 #include "jibsim/studies/study.hpp"
 
-namespace jibsim::io {
+namespace jibsim::report {
 
 /// study.csv: a header row of names with SI units, one row per strategy; a number
 /// that is not finite (an absent measure) is an empty field (jibsim/util/text.hpp).
@@ -44,4 +44,4 @@ struct StudyFigure {
 /// InputError("gnuplot", ...) when gnuplot is missing or fails.
 StudyFigure study_figure(const study::StudyResult& r, const std::string& gnuplot, const std::string& work_dir);
 
-}  // namespace jibsim::io
+}  // namespace jibsim::report

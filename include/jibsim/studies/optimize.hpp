@@ -1,4 +1,4 @@
-// optimize.hpp - valve timing and crane design optimisation (issues 5 and 15):
+// optimize.hpp - valve timing and crane design optimisation:
 // per-valve start times, opening and closing ramps, opening levels and close-target
 // shifts, and any number of the crane, linkage or cylinder tables of the scenario
 // (linkage.OB, crane.l1, cylinder1.area, ...), chosen by NLopt so that the cargo
@@ -191,7 +191,7 @@ struct Options {
 };
 
 /// Options laid over a base problem (a problem file's options, or the defaults):
-/// what the command line or a Python call gives on top of it (docs/OPTIMIZE.md,
+/// what the command line or a Python call gives on top of it (docs/STUDIES.md §3.7,
 /// "Problem files"). An option left empty keeps the base's value.
 struct OptionOverrides {
   /// "NAME=LO:HI[:X0]": replaces the base's variable of that name, or adds one.

@@ -1,7 +1,7 @@
-// optimize_candidate.cpp - one candidate of the optimiser: the target pose, the
+// candidate.cpp - one candidate of the optimiser: the target pose, the
 // scenario of a set of timings (each valve opened toward the target and closed on its
 // own coordinate), and its evaluation: one simulation and (for a design objective) the
-// load chart, their measures, the objective and the constraints (see jibsim/optimize.hpp).
+// load chart, their measures, the objective and the constraints (see jibsim/studies/optimize.hpp).
 #include "jibsim/studies/optimize.hpp"
 
 #include "jibsim/measures/measures.hpp"

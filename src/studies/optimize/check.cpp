@@ -1,7 +1,7 @@
-// optimize_check.cpp - the options of an optimisation checked before any run:
+// check.cpp - the options of an optimisation checked before any run:
 // variables given once, budgets and tolerances in range, a design objective with
 // something to vary that changes it, and a
-// pressure limit above what holding the cargo at rest needs (see jibsim/optimize.hpp).
+// pressure limit above what holding the cargo at rest needs (see jibsim/studies/optimize.hpp).
 #include "jibsim/studies/optimize.hpp"
 
 #include <algorithm>

@@ -1,4 +1,4 @@
-// optimize_layering.cpp - options laid over a base problem (optimize.hpp,
+// layering.cpp - options laid over a base problem (studies/optimize.hpp,
 // layered_options): the one rule by which `jibsim optimize` lays its command line over
 // a problem file and jibsim.optimize its keyword arguments over one.
 #include <algorithm>

@@ -1,8 +1,8 @@
-// optimize_driver.cpp - the multi-start NLopt driver: the methods offered, one
+// optimize.cpp - the multi-start NLopt driver: the methods offered, one
 // start's NLopt instance with its objective and constraint callbacks, and `run`:
 // the bounds checked, the baseline probed for the closing times and t_end, the
 // starting points drawn, the starts on the worker pool, the best candidate and the
-// status (see jibsim/optimize.hpp).
+// status (see jibsim/studies/optimize.hpp).
 #include "jibsim/studies/optimize.hpp"
 
 #include <nlopt.h>

@@ -1,6 +1,6 @@
-// optimize_parameters.hpp - the table of the five valve-timing parameters (name,
+// parameters.hpp (internal) - the table of the five valve-timing parameters (name,
 // physical range, unit) and the field of a ValveTiming each one sets: what the spec
-// parsers, fixed_values and the driver's bounds share (see jibsim/optimize.hpp).
+// parsers, fixed_values and the driver's bounds share (see jibsim/studies/optimize.hpp).
 #pragma once
 
 #include <array>

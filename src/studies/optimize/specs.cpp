@@ -1,8 +1,8 @@
-// optimize_specs.cpp - the specs of an optimisation problem: decision variables
+// specs.cpp - the specs of an optimisation problem: decision variables
 // `cylinderN.PARAM=LO:HI[:X0]` or `KEY=LO:HI[:X0]` (a scenario key), fixed values
 // `cylinderN.PARAM=VALUE`, the parameter table and the plausible ranges they are
 // checked against, and the objective `w*measure+...`; also the timings and the
-// scenario that the variables and fixed values give (see jibsim/optimize.hpp).
+// scenario that the variables and fixed values give (see jibsim/studies/optimize.hpp).
 #include "jibsim/studies/optimize.hpp"
 
 #include <algorithm>

@@ -1,5 +1,5 @@
-// sweep_axes.cpp - the specs of a sweep's axes and shard: `key=start:stop:count`,
-// `key=uniform(a,b)` / `key=normal(mu,sigma)` and `i/N` (see jibsim/sweep.hpp).
+// axes.cpp - the specs of a sweep's axes and shard: `key=start:stop:count`,
+// `key=uniform(a,b)` / `key=normal(mu,sigma)` and `i/N` (studies/sweep.hpp).
 #include "jibsim/studies/sweep.hpp"
 
 #include <string>

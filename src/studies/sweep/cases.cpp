@@ -1,7 +1,7 @@
-// sweep_cases.cpp - the cases of a sweep: the definition checked against its base
+// cases.cpp - the cases of a sweep: the definition checked against its base
 // scenario, case k's values (grid point in mixed radix, random draws from the
 // counter-based generator), its overrides and scenario, and the definition as JSON
-// with the hash that names the sweep (see jibsim/sweep.hpp).
+// with the hash that names the sweep (studies/sweep.hpp).
 #include "jibsim/studies/sweep.hpp"
 
 #include <algorithm>
