@@ -35,19 +35,24 @@ struct ControlSettings {
   ControlLaw law = ControlLaw::none;
   double period = 0.01;  ///< T, control period: the law is called at t = k T [s]
   /// Each command's ramp from the present opening [s], 0 = a step; at most `period`.
-  double ramp = 0.0;
+  /// The default is the default period: ramped commands, continuous openings
+  /// (docs/CONTROL.md §8); a shorter period needs a ramp of its own.
+  double ramp = 0.01;
 
   // law = joint (docs/CONTROL.md §2)
   std::array<double, 3> target{-0.3, -1.2, 1.0};  ///< alpha, beta, u3 to reach [rad, rad, m]
-  std::array<double, 3> kp{2.0, 2.0, 2.0};  ///< proportional gains on alpha, gamma, u3 [1/s]
-  std::array<double, 3> ki{0.5, 0.5, 0.5};  ///< integral gains [1/s^2]
+  /// proportional gains on alpha, gamma, u3 [1/s]: below 2 zeta_h omega_h of the
+  /// stiffest-limited drive with a gain margin of about 2 (docs/CONTROL.md §8)
+  std::array<double, 3> kp{1.0, 1.0, 1.0};
+  /// integral gains [1/s^2]: kp^2 / 4, the PI zero at a quarter of the crossover
+  std::array<double, 3> ki{0.25, 0.25, 0.25};
   /// true: conditional integration (the integral stops while its valve saturates and
   /// the error would drive it further); false: plain PI, for comparison.
   bool anti_windup = true;
 
   // law = tip (docs/CONTROL.md §3)
   std::vector<PathPoint> path;  ///< the tip's path; linear between points, held after the last
-  double tip_kp = 2.0;          ///< K, feedback on the tip error [1/s]
+  double tip_kp = 1.0;          ///< K, feedback on the tip error [1/s] (docs/CONTROL.md §8)
   /// w_alpha, w_beta, w_u3 of the weighted least-squares inverse: the cost of each joint
   /// rate [s^2/rad^2, s^2/rad^2, s^2/m^2], relative to one another.
   std::array<double, 3> weights{1.0, 1.0, 1.0};
