@@ -2,7 +2,9 @@
 // its damped inverse against finite differences, the feed-forward against the free rod
 // speed, the joint law reaching and holding a target, anti-windup against plain PI,
 // the tip law following a line, sway damping against the same law without it, a
-// user's callable called at the period, and bad [control] values refused.
+// user's callable called at the period, and bad [control] values refused. Every
+// controlled run on both hydraulic models, each checked physical (expect_physical); the
+// cases the default design cannot meet are marked in known() with their reasons.
 #include <gtest/gtest.h>
 
 #include <algorithm>
