@@ -1,5 +1,6 @@
-// test_scenarios.cpp - the shipped scenarios beyond the paper's case (scenarios/): each
-// runs to its end, and its crane holds its cargo at the start pose by statics.
+// test_scenarios.cpp - the shipped scenarios beyond the paper's case (scenarios/): the
+// larger loader crane is the paper's scaled as docs/SCENARIO.md says, runs to its end at
+// the rates its flows were calibrated to, and holds its cargo at the start pose by statics.
 //
 // The statics are checked twice over: the holding forces of measures.hpp (the Lagrangian's
 // generalized gravity forces over the linkage's lever arms) against a held run, every
@@ -11,6 +12,7 @@
 
 #include "jibsim/io/scenario_toml.hpp"
 #include "jibsim/measures/measures.hpp"
+#include "jibsim/model/crane.hpp"
 #include "jibsim/sim/simulator.hpp"
 
 namespace {
@@ -22,28 +24,43 @@ using namespace jibsim;
 constexpr double kHeldTol = 1e-6;         // relative
 constexpr double kHeldMotion = 1e-9;      // [rad, m] over the held run
 constexpr double kTimeTol = 1e-9;         // [s]
+// the shipped flows were calibrated to 1e-6 of the target rates, and written with 17
+// digits: the run gives the rates back to the calibration's tolerance
+constexpr double kCalibratedRel = 1e-5;
 
 Scenario shipped(const std::string& name) {
   return io::load_scenario_file(std::string(JIBSIM_SOURCE_DIR) + "/scenarios/" + name, {});
 }
 
-TEST(ShippedScenarios, LargerLoaderCraneRunsToItsEndWithinItsSupply) {
+TEST(ShippedScenarios, LargerLoaderCraneRunsToItsEndAtItsCalibratedRates) {
   const Scenario s = shipped("loader_crane_15tm.toml");
-  // not the paper's crane: longer, heavier, at a higher supply
-  EXPECT_GT(s.crane.l1, Scenario{}.crane.l1);
-  EXPECT_GT(s.crane.m4, Scenario{}.crane.m4);
-  EXPECT_GT(s.crane.hydraulics.pn, Scenario{}.crane.hydraulics.pn);
+  const Scenario paper;
+  // the paper's geometry scaled by 1.5, 1.5 t of cargo at 280 bar (docs/SCENARIO.md, "A
+  // crane of your own")
+  constexpr double kScale = 1.5;
+  EXPECT_DOUBLE_EQ(s.crane.l1, kScale * paper.crane.l1);
+  EXPECT_DOUBLE_EQ(s.crane.l2, kScale * paper.crane.l2);
+  const LinkageGeometry& g = s.crane.linkage;
+  const LinkageGeometry& p = paper.crane.linkage;
+  for (const auto& [mine, papers] : {std::pair{g.AO, p.AO}, {g.OB, p.OB}, {g.CD, p.CD}, {g.DF, p.DF},
+                                     {g.FG, p.FG}, {g.EG, p.EG}, {g.DE, p.DE}})
+    EXPECT_NEAR(mine, kScale * papers, 1e-12);
+  EXPECT_EQ(s.crane.m4, 1500.0);
+  EXPECT_EQ(s.crane.hydraulics.pn, 28e6);
 
   const SimulationResult r = simulate(s);
   ASSERT_EQ(r.status.reason, StopReason::completed) << r.status.message;
   ASSERT_FALSE(r.samples.empty());
   EXPECT_NEAR(r.samples.back().t, s.solver.t_end, kTimeTol);
-  // every link moves the way its valve drives it, and (23) keeps |p| within the supply
-  EXPECT_GT(r.samples.back().alpha, s.initial.alpha);
-  EXPECT_GT(r.samples.back().beta, s.initial.beta);
-  EXPECT_GT(r.samples.back().u3, s.initial.u3);
-  for (const Sample& m : r.samples)
-    for (int i = 0; i < 3; ++i) ASSERT_LE(std::abs(m.p[i]), s.crane.hydraulics.pn * (1 + kHeldTol)) << m.t;
+  // its valve flows are calibrated to these rates over the paper's window (jibsim
+  // calibrate, docs/STUDIES.md §5): the rates of the run are those
+  const Measures m = measure_run(s, r);
+  EXPECT_NEAR(m.value("mean_alpha_dot"), 0.05, kCalibratedRel * 0.05);
+  EXPECT_NEAR(m.value("mean_beta_dot"), 0.15, kCalibratedRel * 0.15);
+  EXPECT_NEAR(m.value("mean_u3_dot"), 0.08, kCalibratedRel * 0.08);
+  // (23) keeps |p| within the supply
+  for (const Sample& x : r.samples)
+    for (int i = 0; i < 3; ++i) ASSERT_LE(std::abs(x.p[i]), s.crane.hydraulics.pn * (1 + kHeldTol)) << x.t;
 }
 
 TEST(ShippedScenarios, LargerLoaderCraneHoldsItsCargoAtTheStartPose) {
@@ -56,6 +73,8 @@ TEST(ShippedScenarios, LargerLoaderCraneHoldsItsCargoAtTheStartPose) {
   // section pointing down)
   EXPECT_NEAR(F[2], (s.crane.m3 + s.crane.m4) * s.crane.g * std::sin(x.beta), kHeldTol * std::abs(F[2]));
 
+  // cylinder 1 holds the start pose at 10.9 MPa (the scenario's comment on its bore)
+  EXPECT_NEAR(F[0] / s.crane.cylinders[0].area, 10.9e6, 0.05e6);
   // within every cylinder's rating: the crane holds its cargo there
   for (int i = 0; i < 3; ++i) {
     const double p = std::abs(F[i]) / s.crane.cylinders[i].area;

@@ -1,9 +1,11 @@
 // test_study.cpp - the combination study: the all-at-once strategy ends on the
 // target pose within the closing ramp's travel, one-after-another strategies take
-// longer than all at once, every strategy gives one row of finite numbers, bad
-// options and unreachable targets are refused by name, and `jibsim study
-// combinations` writes its files. Targets are short (1 s of motion) to keep the
-// runs quick.
+// longer than all at once, every strategy gives one row whose measures meet their
+// relations (the cycle, the energy of the displaced oil, peaks over areas and holding
+// forces), the standard study gives the table docs/STUDIES.md prints, bad options and
+// unreachable targets are refused by name, and `jibsim study combinations` writes its
+// files. Targets are short (1 s of motion) to keep the runs quick, except the standard
+// study's.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -83,26 +85,58 @@ TEST(Study, OneAfterAnotherTakesLongerThanAllAtOnce) {
   }
 }
 
-TEST(Study, EveryStrategyGivesOneRowOfFiniteNumbers) {
-  const study::StudyResult r = study::run_study(Scenario{}, short_study({}));
+TEST(Study, EveryStrategyGivesOneRowWhoseMeasuresMeetTheirRelations) {
+  const Scenario base;
+  const Crane& c = base.crane;
+  const study::StudyResult r = study::run_study(base, short_study({}));
   const std::vector<study::Strategy> all = study::standard_strategies(r.options.stagger_delays);
   ASSERT_EQ(r.rows.size(), all.size());
   EXPECT_EQ(all.size(), 3u + 6u + 3u + 1u + 2u);
+  // the rod lengths at the start pose and at a final pose (kinematics, docs/MODEL.md §4)
+  auto lengths = [&](double alpha, double beta, double u3) {
+    return std::array<double, 3>{cylinder1_kinematics(c.linkage, alpha).U1,
+                                 cylinder2_kinematics(c.linkage, beta - alpha).U2, u3};
+  };
+  const std::array<double, 3> u_start = lengths(r.start.alpha, r.start.beta, r.start.u3);
+  const std::array<double, 3> holding = holding_forces(base, r.start.alpha, r.start.beta, r.start.u3);
   std::set<std::string> names;
   for (const study::StrategyResult& w : r.rows) {
+    SCOPED_TRACE(w.strategy.name);
     names.insert(w.strategy.name);
-    EXPECT_TRUE(w.status.ok()) << w.strategy.name << ": " << w.status.message;
-    EXPECT_TRUE(w.all_closed) << w.strategy.name;
-    EXPECT_EQ(w.target_reached, w.strategy.kind != study::StrategyKind::single) << w.strategy.name;
+    EXPECT_TRUE(w.status.ok()) << w.status.message;
+    EXPECT_TRUE(w.all_closed);
+    EXPECT_EQ(w.target_reached, w.strategy.kind != study::StrategyKind::single);
     const Measures& m = w.measures;
-    for (const char* n : {"cycle_time", "largest_sway", "residual_sway_peak", "residual_sway_amplitude",
-                          "peak_reaction_O", "peak_reaction_E", "max_rope_tension", "peak_pressure1",
-                          "peak_pressure2", "peak_pressure3", "dynamic_coefficient1", "dynamic_coefficient2",
-                          "dynamic_coefficient3"})
-      EXPECT_TRUE(std::isfinite(m.value(n))) << w.strategy.name << " " << n;
-    for (int i = 0; i < 3; ++i) EXPECT_TRUE(std::isfinite(w.final_error[i])) << w.strategy.name;
-    // the cargo swings no more after the stop than it can: the residual is within the largest
+    // the cycle ends when the last valve that opened is shut
+    double last_close = 0.0;
+    for (int i = 0; i < 3; ++i)
+      if (std::isfinite(w.close_time[i])) last_close = std::max(last_close, w.close_time[i]);
+    EXPECT_NEAR(m.value("cycle_time"), last_close, 1e-9);
+    // the paper's drive takes Pn A_i from the supply per metre each rod runs in its
+    // commanded sense, so the hydraulic energy is Pn times the displaced oil of the
+    // start and final poses (every rod runs one way; to the integration's tolerance)
+    const std::array<double, 3> u_end = lengths(r.target.alpha + w.final_error[0], r.target.beta + w.final_error[1],
+                                                r.target.u3 + w.final_error[2]);
+    double displaced = 0.0;
+    for (int i = 0; i < 3; ++i) displaced += c.cylinders[i].area * std::abs(u_end[i] - u_start[i]);
+    EXPECT_NEAR(m.value("hydraulic_energy"), c.hydraulics.pn * displaced, 1e-6 * c.hydraulics.pn * displaced);
+    for (int i = 0; i < 3; ++i) {
+      const std::string n = std::to_string(i + 1);
+      // p_i = d_i F_i / A_i: the peaks of one are the other's over the area
+      EXPECT_NEAR(m.value("peak_pressure" + n), m.value("peak_force" + n) / c.cylinders[i].area,
+                  1e-9 * m.value("peak_pressure" + n))
+          << n;
+      // the dynamic coefficient over the statics at the start pose, from the Lagrangian
+      EXPECT_NEAR(m.value("dynamic_coefficient" + n), m.value("peak_force" + n) / std::abs(holding[i]),
+                  1e-6 * m.value("dynamic_coefficient" + n))
+          << n;
+    }
+    // the cargo: a swing above the hanging weight, the residual within the largest
+    EXPECT_GT(m.value("max_rope_tension"), c.m4 * c.g);
     EXPECT_LE(m.value("residual_sway_peak"), m.value("largest_sway") + 1e-12);
+    // the reactions: at least the statics at the start pose (docs/STUDIES.md §2.1)
+    EXPECT_GT(m.value("peak_reaction_O"), 87.5e3);
+    EXPECT_GT(m.value("peak_reaction_E"), 15.4e3);
   }
   EXPECT_EQ(names.size(), r.rows.size());
 
@@ -139,6 +173,88 @@ TEST(Study, EveryStrategyGivesOneRowOfFiniteNumbers) {
     ++rows;
   }
   EXPECT_EQ(rows, r.rows.size());
+}
+
+// ---------------------------------------------------------------------------------------
+// the standard study of the paper's crane against the table docs/STUDIES.md §2.1 prints
+// (README.md's table summarises it): every number of every row, to its printed digits
+
+// a documented number with the tolerance of its printed digits: half a unit of the last
+// digit, and a little for the rounding of the value the docs were made from
+struct Printed {
+  double value, tol;
+};
+Printed printed(const std::string& text, double unit) {
+  const auto dot = text.find('.');
+  const int decimals = dot == std::string::npos ? 0 : static_cast<int>(text.size() - dot - 1);
+  return {std::stod(text) * unit, 0.51 * std::pow(10.0, -decimals) * unit};
+}
+
+std::vector<std::string> table_cells(const std::string& line) {
+  std::vector<std::string> cells;
+  std::stringstream in(line.substr(1));
+  for (std::string c; std::getline(in, c, '|');) {
+    const auto b = c.find_first_not_of(' '), e = c.find_last_not_of(' ');
+    cells.push_back(b == std::string::npos ? "" : c.substr(b, e - b + 1));
+  }
+  return cells;
+}
+
+std::vector<std::string> split_list(const std::string& s) {
+  std::vector<std::string> out;
+  std::stringstream in(s);
+  for (std::string x; std::getline(in, x, ',');) out.push_back(x.substr(x.find_first_not_of(' ')));
+  return out;
+}
+
+TEST(Study, TheStandardStudyGivesTheDocumentedTable) {
+  const std::string doc = test::read_text(fs::path(JIBSIM_SOURCE_DIR) / "docs" / "STUDIES.md");
+  const auto at = doc.find("| strategy | cycle [s] | target reached |");
+  ASSERT_NE(at, std::string::npos) << "docs/STUDIES.md has no table of the study";
+  std::istringstream in(doc.substr(at));
+  std::string line;
+  std::getline(in, line);
+  const std::vector<std::string> header = table_cells(line);
+  std::getline(in, line);  // |---|...
+
+  study::Options o;  // the documented study: the target where all at once is at 5 s
+  const study::StudyResult r = study::run_study(Scenario{}, o);
+  constexpr double kDeg = M_PI / 180.0;
+  int rows = 0;
+  while (std::getline(in, line) && line.rfind("| ", 0) == 0) {
+    const std::vector<std::string> c = table_cells(line);
+    ASSERT_EQ(c.size(), header.size()) << line;
+    SCOPED_TRACE(c[0]);
+    const study::StrategyResult& w = row(r, c[0]);
+    const Measures& m = w.measures;
+    auto expect = [&](const char* measure, const std::string& text, double unit) {
+      const Printed p = printed(text, unit);
+      EXPECT_NEAR(m.value(measure), p.value, p.tol) << measure << ", documented " << text;
+    };
+    expect("cycle_time", c[1], 1.0);
+    EXPECT_EQ(c[2], w.target_reached ? "yes" : "one link");
+    expect("largest_sway", c[3], kDeg);
+    expect("residual_sway_peak", c[4], kDeg);
+    expect("residual_sway_amplitude", c[5], kDeg);
+    const std::vector<std::string> p = split_list(c[6]), k = split_list(c[7]), kl = split_list(c[8]);
+    ASSERT_EQ(p.size(), 3u);
+    ASSERT_EQ(k.size(), 3u);
+    ASSERT_EQ(kl.size(), 3u);
+    for (int i = 0; i < 3; ++i) {
+      const std::string n = std::to_string(i + 1);
+      expect(("peak_pressure" + n).c_str(), p[i], 1e6);
+      expect(("dynamic_coefficient" + n).c_str(), k[i], 1.0);
+      expect(("dynamic_coefficient_larger_holding" + n).c_str(), kl[i], 1.0);
+    }
+    expect("peak_reaction_O", c[9], 1e3);
+    expect("peak_reaction_E", c[10], 1e3);
+    expect("max_rope_tension", c[11], 1e3);
+    expect("hydraulic_energy", c[12], 1e3);
+    expect("dissipated_energy", c[13], 1e3);
+    EXPECT_EQ(c[14], to_string(w.status.reason));
+    ++rows;
+  }
+  EXPECT_EQ(rows, static_cast<int>(r.rows.size()));
 }
 
 void expect_refused(const study::Options& o, const std::string& key) {
