@@ -439,15 +439,16 @@ std::vector<std::vector<Expect>> compressible_state_checks(bool run) {
     }
     test_state(s, 0.0, kRest, p, e, "compressible, at rest, valves closed");
   }
-  // valves open part way, the chambers at chosen pressures, cylinder 1's cap side above
-  // its relief setting: the laws of §14 written here, every drop beyond the laminar band
+  // valves open part way, the chambers at chosen pressures, one chamber of each cylinder
+  // above its relief setting (cylinder 1's cap side, the rod sides of 2 and 3): the laws
+  // of §14 written here, every drop beyond the laminar band
   {
     Scenario s = compressible();
     s.crane.cylinders[0].spool.points = {{0.0, 0.6}};
     s.crane.cylinders[1].spool.points = {{0.0, 0.5}};
     s.crane.cylinders[2].spool.points = {{0.0, -0.4}};
     const Hydraulics& h = s.crane.hydraulics;
-    const std::array<double, 6> p{26e6, 3e6, 1e6, 8e6, 0.5e6, 6e6};
+    const std::array<double, 6> p{26e6, 3e6, 1e6, 25.6e6, 0.5e6, 25.3e6};
     const double t = 0.5;
     std::vector<Expect> e = kinematic_expectations(s, kMoving, t);
     for (const Expect& x : no_tip_law_expectations()) e.push_back(x);
@@ -485,8 +486,8 @@ std::vector<std::vector<Expect>> compressible_state_checks(bool run) {
       };
       e.insert(e.end(), more.begin(), more.end());
     }
-    // the state's relief really is open: 0.95 qmax through cylinder 1's cap side
-    EXPECT_GT(p[0], relief_setting + h.laminar_pressure);
+    // the state's reliefs really are open, one of each cylinder
+    for (int k : {0, 3, 5}) EXPECT_GT(p[k], relief_setting + h.laminar_pressure) << k;
     test_state(s, t, kMoving, p, e, "compressible, valves open, relief open");
   }
   return all;
