@@ -359,9 +359,31 @@ std::string toml_number(double x) {
 }
 
 std::string toml_string(const std::string& text) {
-  std::ostringstream os;
-  os << toml::value<std::string>(text);
-  return os.str();
+  // a literal string where it holds the text as it is (no apostrophe, no control
+  // character), else a basic string with escapes: any text reads back as it was
+  const auto plain = [](char c) {
+    const auto b = static_cast<unsigned char>(c);
+    return c != '\'' && b >= 0x20 && b != 0x7F;
+  };
+  if (std::all_of(text.begin(), text.end(), plain)) return "'" + text + "'";
+  std::string out = "\"";
+  for (const char c : text) {
+    switch (c) {
+      case '"': out += "\\\""; break;
+      case '\\': out += "\\\\"; break;
+      case '\n': out += "\\n"; break;
+      case '\t': out += "\\t"; break;
+      case '\r': out += "\\r"; break;
+      case '\b': out += "\\b"; break;
+      case '\f': out += "\\f"; break;
+      default:
+        if (static_cast<unsigned char>(c) < 0x20 || c == 0x7F)
+          out += fmt::format("\\u{:04X}", static_cast<unsigned char>(c));
+        else
+          out += c;
+    }
+  }
+  return out + "\"";
 }
 
 // a value as the user wrote it, short enough for a message
@@ -624,36 +646,66 @@ std::string read_input_file(const std::string& path) {
   text.resize(static_cast<std::size_t>(in.gcount()));
   if (text.size() > kMaxFileBytes) throw InputError(path, "", "", "file too large");
 
-  // text only
-  if (text.empty()) throw InputError(path, "", "", "file is empty");
-  if (text.find('\0') != std::string::npos)
-    throw InputError(path, "", "", "binary file (contains NUL bytes), expected a TOML scenario");
-  if (!holds_toml_content(text))
-    throw InputError(path, "", "", "file holds no key (only whitespace, comments or a byte-order mark)");
+  check_scenario_text(text, path);
   return text;
+}
+
+void check_scenario_text(std::string_view text, const std::string& source, std::string_view what) {
+  if (text.empty()) throw InputError(source, "", "", fmt::format("{} is empty", what));
+  if (text.find('\0') != std::string_view::npos)
+    throw InputError(source, "", "", fmt::format("binary {} (contains NUL bytes), expected a TOML scenario", what));
+  if (!holds_toml_content(text))
+    throw InputError(source, "", "",
+                     fmt::format("{} holds no key (only whitespace, comments or a byte-order mark)", what));
 }
 
 Scenario load_scenario_file(const std::string& path, const std::vector<std::string>& overrides) {
   return parse_scenario(read_input_file(path), path, overrides);
 }
 
-std::string to_toml(const Scenario& s) {
+namespace {
+
+// What a scenario's document holds: every value used (a resolved file), or what parses
+// back to the scenario itself (every table, and a key that follows others only where it
+// was given, so that it follows again).
+enum class Document { resolved, restorable };
+
+// the scenario as TOML: top level first, then one block per table in the order of
+// scenario_tables()
+std::string document_text(const Scenario& s, Document kind) {
   Scenario copy = s;
   const std::vector<ScenarioKey> all = bind_keys(copy);
-
-  // top level first, then one block per table in the order of scenario_tables()
-  std::string out = "# resolved scenario written by jibsim " JIBSIM_VERSION " (SI units)\n";
-  out += fmt::format("format_version = {}\n", kFormatVersion);
+  const auto written = [&](const ScenarioKey& b) {
+    return kind == Document::resolved || !b.follows || s.given_followers.count(b.dotted());
+  };
+  std::string out = fmt::format("format_version = {}\n", kFormatVersion);
   for (const ScenarioKey& b : all)
-    if (b.table.empty()) out += b.key + " = " + toml_value(b) + "\n";
+    if (b.table.empty() && written(b)) out += b.key + " = " + toml_value(b) + "\n";
   for (const ScenarioTable& tab : scenario_tables()) {
     const std::string table = tab.name;
-    if (table == "control" && !s.control.enabled()) continue;  // open loop: no [control]
+    // open loop: no [control] in a resolved file
+    if (kind == Document::resolved && table == "control" && !s.control.enabled()) continue;
     out += "\n[" + table + "]\n";
     for (const ScenarioKey& b : all)
-      if (b.table == table) out += b.key + " = " + toml_value(b) + "\n";
+      if (b.table == table && written(b)) out += b.key + " = " + toml_value(b) + "\n";
   }
   return out;
+}
+
+}  // namespace
+
+std::string to_toml(const Scenario& s) {
+  return "# resolved scenario written by jibsim " JIBSIM_VERSION " (SI units)\n" +
+         document_text(s, Document::resolved);
+}
+
+Scenario with_override(const Scenario& s, const std::string& source, const std::string& override_text,
+                       const std::set<std::string>& overridden) {
+  toml::table doc = parse_document(document_text(s, Document::restorable), source);
+  Provenance where(source);
+  for (const std::string& key : overridden) where.set_override(key, "");
+  apply_override(doc, override_text, where);
+  return resolve(doc, where, {});
 }
 
 

@@ -11,6 +11,7 @@
 
 #include <functional>
 #include <memory>
+#include <set>
 #include <string>
 #include <string_view>
 #include <utility>
@@ -32,6 +33,19 @@ Scenario parse_scenario(std::string_view toml_text, const std::string& source,
                         const std::vector<std::string>& overrides = {},
                         std::string_view extra_table = {});
 
+/// `s`, a scenario parse_scenario gave for `source`, with one more override "key=value":
+/// what parse_scenario of its text with its overrides and this one gives (the keys that
+/// follow others and were not given follow again), without parsing the earlier overrides
+/// again. `overridden` names the keys the earlier overrides set: a value of theirs that
+/// the checks refuse is reported as an override's. Throws InputError as parse_scenario does.
+Scenario with_override(const Scenario& s, const std::string& source, const std::string& override_text,
+                       const std::set<std::string>& overridden = {});
+
+/// Refuses a scenario text that is empty, binary (NUL bytes) or holds no key (only
+/// whitespace, comments or a byte-order mark), as a file is refused: InputError naming
+/// `source`, the reason naming `what` ("file", "text").
+void check_scenario_text(std::string_view text, const std::string& source, std::string_view what = "file");
+
 /// The text of an input file; refuses missing, unreadable, empty, binary or
 /// oversized (> 1 MiB) files with an InputError naming the path.
 std::string read_input_file(const std::string& path);
@@ -45,7 +59,8 @@ std::string to_toml(const Scenario& s);
 
 /// A float as TOML text that reads back exactly (shortest round-trip form, always a float).
 std::string toml_number(double x);
-/// A string as a quoted TOML string.
+/// A string as a quoted TOML string that reads back as the same text (any text: quotes,
+/// backslashes, newlines and other control characters escaped).
 std::string toml_string(const std::string& text);
 
 /// A scenario file to start a crane of one's own from (`jibsim new`): every key of the
