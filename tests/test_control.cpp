@@ -759,7 +759,6 @@ TEST(ControlToml, EveryKeyRoundTrips) {
   s.control.law = ControlLaw::tip;
   s.control.period = 0.02;
   s.control.ramp = 0.005;
-  s.control.target = {-0.2, -1.0, 1.1};
   s.control.kp = {1.5, 2.5, 3.5};
   s.control.ki = {0.25, 0.125, 1.0 / 3.0};
   s.control.anti_windup = false;
@@ -776,6 +775,13 @@ TEST(ControlToml, EveryKeyRoundTrips) {
   EXPECT_EQ(io::to_json(back).at("control"), io::to_json(s).at("control"));
   EXPECT_EQ(io::to_toml(back), text);
   EXPECT_EQ(io::to_json(back).at("control").size(), 15u);  // every key of docs/CONTROL.md §5
+  // the joint law's target (under the tip law it keeps its default: validate refuses another)
+  Scenario joint = s;
+  joint.control.law = ControlLaw::joint;
+  joint.control.path.clear();
+  joint.control.target = {-0.2, -1.0, 1.1};
+  const std::string joint_text = io::to_toml(joint);
+  EXPECT_EQ(io::to_json(io::parse_scenario(joint_text, "roundtrip.toml")).at("control"), io::to_json(joint).at("control"));
   // an open-loop scenario writes no [control] table
   EXPECT_FALSE(io::to_json(Scenario{}).contains("control"));
 }

@@ -115,9 +115,19 @@ void validate_control(const Scenario& s, const std::string& source) {
   ck.non_negative("sway_rate_gain", c.sway_rate_gain);
   ck.positive("settle_tolerance", c.settle_tolerance);
 
-  // what the law moves to
-  if (c.law == ControlLaw::joint) check_target(ck, s);
-  if (c.law == ControlLaw::tip) check_path(ck, c.path);
+  // what the law moves to; what the other law moves to is not given
+  if (c.law == ControlLaw::joint) {
+    check_target(ck, s);
+    if (!c.path.empty())
+      throw InputError(source, "control.path", fmt::format("{} points", c.path.size()),
+                       "a path is for law = \"tip\"; law = \"joint\" moves to control.target");
+  }
+  if (c.law == ControlLaw::tip) {
+    check_path(ck, c.path);
+    if (c.target != ControlSettings{}.target)
+      throw InputError(source, "control.target", fmt::format("[{}, {}, {}]", c.target[0], c.target[1], c.target[2]),
+                       "a target is for law = \"joint\"; law = \"tip\" follows control.path");
+  }
 }
 
 PathState path_at(const std::vector<PathPoint>& path, double t) {

@@ -62,7 +62,9 @@ double mean_rate(const Scenario& s, const std::string& rate, double t_a, double 
 
 /// Runs the calibration. Throws InputError (source "calibrate", key "target" or
 /// "window") for no target or more than three, an unknown rate name, two targets of
-/// one cylinder, a zero or non-finite target, or a window that is not 0 <= start < end.
+/// one cylinder, a zero or non-finite target, or a window that is not 0 <= start < end
+/// <= solver.t_end; (key "rel_tol" or "max_iterations") for a rel_tol outside (0, 1) or
+/// fewer than one iteration.
 CalibrationResult calibrate(const Scenario& s, const CalibrationRequest& req);
 
 }  // namespace jibsim

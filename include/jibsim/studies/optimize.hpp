@@ -312,7 +312,8 @@ Evaluation evaluate(const Scenario& scenario, const TargetPose& target, const Op
 /// that give valid scenarios, a design objective with a scenario-key variable and, without
 /// a run to read, no valve timing variable, a chart grid of at least 2 points a coordinate, a pressure limit above the static holding pressure
 /// at the start and target poses (else the problem is infeasible), budgets > 0,
-/// a seed below 2^63 (a TOML integer, so that problem.toml can carry it).
+/// a seed below 2^63 (a TOML integer, so that problem.toml can carry it), a finite target
+/// pose, and (when the objective needs a run) a scenario without a [control] law.
 /// Throws InputError.
 void check(const Scenario& base, const Options& options);
 

@@ -86,9 +86,17 @@ CalibrationResult calibrate(const Scenario& s, const CalibrationRequest& req) {
     if (!std::isfinite(tg.value) || tg.value == 0.0)
       throw InputError("calibrate", "target", given, "the rate must be finite and non-zero");
   }
+  const std::string window_text = fmt::format("{}:{}", req.window_start, req.window_end);
   if (!(req.window_start >= 0.0 && req.window_end > req.window_start))
-    throw InputError("calibrate", "window", fmt::format("{}:{}", req.window_start, req.window_end),
-                     "needs 0 <= start < end");
+    throw InputError("calibrate", "window", window_text, "needs 0 <= start < end");
+  if (!(req.window_end <= s.solver.t_end))
+    throw InputError("calibrate", "window", window_text,
+                     fmt::format("must end by solver.t_end = {} s, the end of the scenario's run", s.solver.t_end));
+  if (!(req.rel_tol > 0.0 && req.rel_tol < 1.0))
+    throw InputError("calibrate", "rel_tol", fmt::format("{}", req.rel_tol),
+                     "must be a relative error in (0, 1)");
+  if (req.max_iterations < 1)
+    throw InputError("calibrate", "max_iterations", fmt::format("{}", req.max_iterations), "must be at least 1");
 
   // the unknowns: log(qmax) of the targets' cylinders, in the targets' order
   CalibrationResult out;

@@ -58,6 +58,14 @@ void check(const Scenario& base, const Options& o) {
                          fmt::format("{}:{}:{}", counts[0], counts[1], counts[2]),
                          "a chart's grid needs at least 2 points in each of alpha, gamma and u3");
   }
+  // the runs open the valves on timings: a [control] law would drive them instead
+  if (needs_run(o) && base.control.enabled())
+    throw InputError("optimize", "control.law", to_string(base.control.law),
+                     "the optimiser chooses the valve timings of an open-loop move, and this scenario's "
+                     "[control] law drives the valves instead; set control.law = \"none\"");
+  if (o.has_target && !(std::isfinite(o.target.alpha) && std::isfinite(o.target.beta) && std::isfinite(o.target.u3)))
+    throw InputError("optimize", "target", fmt::format("({}, {}, {})", o.target.alpha, o.target.beta, o.target.u3),
+                     "the target pose must be finite numbers (alpha, beta [rad], u3 [m])");
   if (o.starts < 1) throw InputError("optimize", "starts", fmt::format("{}", o.starts), "must be at least 1");
   if (o.max_evals < o.starts)
     throw InputError("optimize", "max_evals", fmt::format("{}", o.max_evals),
