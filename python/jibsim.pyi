@@ -78,7 +78,8 @@ def simulate(scenario: Scenario, *, analytic_jacobian: bool = True, sample_loads
 Openings = Union[None, Sequence[Optional[float]], Mapping[int, Optional[float]]]
 
 class Simulator:
-    """A run stepped from Python; cylinders 0, 1, 2."""
+    """A run stepped from Python, open loop (a scenario with a [control] law is refused:
+    simulate runs it); cylinders 1, 2, 3; calls from several threads take turns."""
     def __init__(self, scenario: Scenario, *, analytic_jacobian: bool = True,
                  sample_loads: bool = True, energy_account: bool = True) -> None: ...
     def advance_to(self, t: float) -> RunStatus: ...

@@ -8,6 +8,7 @@
 
 #include <functional>
 #include <memory>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -15,7 +16,6 @@
 #include <pybind11/pybind11.h>
 
 #include "jibsim/model/scenario.hpp"
-#include "jibsim/sim/simulator.hpp"
 #include "jibsim/sim/simulator.hpp"
 
 namespace jibsim::python {
@@ -29,11 +29,15 @@ struct PyScenario {
   std::string text;                    ///< the TOML document
   std::string source;                  ///< file path or a label, for messages
   std::vector<std::string> overrides;  ///< "key=value", in the order given
+  std::set<std::string> overridden;    ///< the keys the overrides set
   Scenario scenario;                   ///< parse_scenario(text, source, overrides)
 
   static PyScenario parse(std::string text, std::string source);
-  /// Sets one key through the library's override parser; throws InputError and leaves
-  /// this scenario unchanged when the value is refused.
+  /// The same for text a user gives: text without a key is refused as an empty file is.
+  static PyScenario from_text(std::string text, std::string source);
+  /// Sets one key through the library's override parser, laid over `scenario` (the
+  /// earlier overrides are not parsed again); throws InputError and leaves this scenario
+  /// unchanged when the value is refused.
   void set(const std::string& key, const std::string& value_text);
 };
 
@@ -54,11 +58,21 @@ RunStatus advance_interruptible(Simulator& sim, double t);
 /// KeyboardInterrupt (py::error_already_set). An exception of `work` is rethrown here.
 void run_interruptible(const std::function<void()>& work, volatile bool& stop);
 
+/// `threads` of a study's keyword arguments, checked as the command line checks --threads
+/// (0: one per hardware thread, at most 1024); throws InputError(source, "threads", ...).
+int checked_threads(int threads, const std::string& source);
+
 /// A JSON value as the Python value json.loads would give (NaN written as null).
 py::object to_python(const nlohmann::json& j);
 
 /// A Sample as {column name: value} over trajectory_columns().
 py::dict sample_dict(const Sample& s);
+
+/// Imports numpy and looks up its C API once, at the module's import: pybind11 keeps
+/// the lookup in a function-local static whose initialiser imports numpy, and a second
+/// thread reaching it meanwhile would wait for the static holding the GIL that the
+/// import needs (a deadlock of the first two threads making arrays).
+void prepare_numpy();
 
 void bind_errors(py::module_& m);
 void bind_scenario(py::module_& m);

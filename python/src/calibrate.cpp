@@ -25,6 +25,9 @@ struct Stopped {};
 py::dict run(const PyScenario& sc, const std::optional<std::map<std::string, double>>& targets,
              const std::optional<std::pair<double, double>>& window, const std::optional<double>& rel_tol,
              const std::optional<int>& max_iterations) {
+  // a copy of the scenario: the worker reads it without the GIL, while Python may change
+  // the original
+  const Scenario scenario = sc.scenario;
   // the request over CalibrationRequest's defaults; targets in cylinder order, as the
   // command puts them (the library checks what they mean)
   CalibrationRequest req;
@@ -46,14 +49,14 @@ py::dict run(const PyScenario& sc, const std::optional<std::map<std::string, dou
   run_interruptible(
       [&] {
         try {
-          r = calibrate(sc.scenario, req);
+          r = calibrate(scenario, req);
         } catch (const Stopped&) {
         }
       },
       stop);
 
   // calibration.json of `jibsim calibrate -o DIR`, as a dict
-  return py::cast<py::dict>(to_python(io::calibration_json(sc.scenario, req, r)));
+  return py::cast<py::dict>(to_python(io::calibration_json(scenario, req, r)));
 }
 
 }  // namespace
@@ -67,13 +70,13 @@ void bind_calibrate(py::module_& m) {
         "targets: {rate: value}, rate one of alpha_dot, beta_dot [rad/s], u3_dot, u1_dot,\n"
         "  u2_dot [m/s], at most one per cylinder; default: the paper's steady speeds.\n"
         "window: (start, end) [s] of the mean, default (0.2, 0.4).\n"
-        "rel_tol (1e-9), max_iterations (30): when Newton stops.\n"
+        "rel_tol (1e-9, in (0, 1)), max_iterations (30, at least 1): when Newton stops.\n"
         "Returns calibration.json of `jibsim calibrate -o DIR` as a dict: scenario, window_s,\n"
         "converged, iterations, simulations, message, targets (each a dict of rate, unit,\n"
         "cylinder 1-3, target, achieved, relative_error) and cylinders (each a dict of\n"
         "cylinder, qmax_m3_per_s, calibrated). Not converged is\n"
-        "converged=False with the last iterate, not an exception; bad targets or window raise\n"
-        "InputError. The GIL is released; Ctrl-C raises KeyboardInterrupt after the simulation\n"
+        "converged=False with the last iterate, not an exception; bad targets, a window\n"
+        "outside [0, solver.t_end] or bad stopping options raise InputError. The GIL is released; Ctrl-C raises KeyboardInterrupt after the simulation\n"
         "under way.");
 }
 

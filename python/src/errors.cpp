@@ -2,9 +2,25 @@
 // keeps its source, key, value and reason as attributes.
 #include "bindings.hpp"
 
+#include <string>
+
 #include "jibsim/util/error.hpp"
 
 namespace jibsim::python {
+
+namespace {
+
+// most worker threads a study takes, as `--threads` of the command line (cli/commands.hpp)
+constexpr int kMaxThreads = 1024;
+
+}  // namespace
+
+int checked_threads(int threads, const std::string& source) {
+  if (threads < 0 || threads > kMaxThreads)
+    throw InputError(source, "threads", std::to_string(threads),
+                     "must be a whole number in [0, " + std::to_string(kMaxThreads) + "] (0: one per hardware thread)");
+  return threads;
+}
 
 void bind_errors(py::module_& m) {
   // the exception type, made once and kept alive by the module

@@ -16,6 +16,7 @@ PYBIND11_MODULE(jibsim, m) {
       "Bad input raises jibsim.InputError (a ValueError with .source, .key, .value, .reason);\n"
       "solver trouble is result.status, not an exception.";
   m.attr("__version__") = JIBSIM_VERSION;
+  jibsim::python::prepare_numpy();
   jibsim::python::bind_errors(m);
   jibsim::python::bind_scenario(m);
   jibsim::python::bind_result(m);

@@ -179,7 +179,7 @@ void bind_optimize(py::module_& m) {
         ov.settle = settle;
         ov.t_end = t_end;
         ov.starts = starts;
-        ov.threads = threads;
+        if (threads) ov.threads = checked_threads(*threads, "optimize");
         ov.seed = seed;
         ov.max_evals = max_evals;
         ov.max_time = max_time;

@@ -38,6 +38,11 @@ py::list column_names() {
 
 }  // namespace
 
+void prepare_numpy() {
+  // an empty array: the first one made initialises pybind11's numpy API
+  (void)py::array_t<double>(0);
+}
+
 void bind_result(py::module_& m) {
   py::class_<RunStatus>(m, "RunStatus",
                         "How a run ended: reason ('completed', 'toggle', 'lever_arm_lost',\n"

@@ -9,6 +9,7 @@
 #include "bindings.hpp"
 #include "jibsim/util/error.hpp"
 #include "jibsim/io/scenario_toml.hpp"
+#include "jibsim/util/text.hpp"
 
 namespace jibsim::python {
 
@@ -20,13 +21,18 @@ PyScenario PyScenario::parse(std::string text, std::string source) {
   return s;
 }
 
+PyScenario PyScenario::from_text(std::string text, std::string source) {
+  io::check_scenario_text(text, source, "text");  // as an empty file is refused
+  return parse(std::move(text), std::move(source));
+}
+
 void PyScenario::set(const std::string& key, const std::string& value_text) {
-  // the whole document again with one more override: exactly what repeated --set does
+  // the one override laid over the scenario as it stands: what repeated --set gives
   // (inertias not given still follow the masses, checks see the final values)
-  std::vector<std::string> more = overrides;
-  more.push_back(key + "=" + value_text);
-  scenario = io::parse_scenario(text, source, more);
-  overrides = std::move(more);
+  const std::string text = key + "=" + value_text;
+  scenario = io::with_override(scenario, source, text, overridden);
+  overrides.push_back(text);
+  overridden.insert(trim(key));
 }
 
 namespace {
@@ -97,8 +103,10 @@ void bind_scenario(py::module_& m) {
       .def_static(
           "load", [](const std::string& path) { return PyScenario::parse(io::read_input_file(path), path); },
           py::arg("path"), "Reads and validates a scenario file (TOML). Raises InputError naming the file.")
-      .def_static("from_toml", &PyScenario::parse, py::arg("text"), py::arg("source") = "<string>",
-                  "Parses and validates a scenario from TOML text; `source` names it in errors.")
+      .def_static("from_toml", &PyScenario::from_text, py::arg("text"), py::arg("source") = "<string>",
+                  "Parses and validates a scenario from TOML text; `source` names it in errors.\n"
+                  "Text without a key (empty, only comments or whitespace) raises InputError, as an\n"
+                  "empty file does.")
       .def(
           "__getitem__",
           [](const PyScenario& s, const std::string& key) {

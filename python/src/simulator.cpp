@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <mutex>
 
 #include <fmt/format.h>
 #include <pybind11/numpy.h>
@@ -31,10 +32,20 @@ SimulationOptions options_of(bool analytic_jacobian, bool sample_loads, bool ene
   return o;
 }
 
+// what a controller may return, for the messages about an answer it may not
+constexpr const char* kAnswers = "a controller returns None, three openings or {cylinder: opening}";
+
+// a Python value as a message shows it
+std::string repr_of(const py::handle& v) { return py::repr(v).cast<std::string>(); }
+
 // the opening a controller returned for one valve, or none (keep it as it is)
-std::optional<double> opening_of(const py::handle& v) {
+std::optional<double> opening_of(const py::handle& v, const std::string& key) {
   if (v.is_none()) return std::nullopt;
-  return v.cast<double>();
+  // a number (an int, a float, a numpy scalar), not a text or a bool
+  if (py::isinstance<py::str>(v) || py::isinstance<py::bytes>(v) || py::isinstance<py::bool_>(v) ||
+      !py::hasattr(v, "__float__"))
+    throw InputError("controller", key, repr_of(v), "an opening is a number in [-1, 1] or None");
+  return v.attr("__float__")().cast<double>();
 }
 
 // the controller's answer as up to three new openings: None, a sequence of three
@@ -44,26 +55,42 @@ std::array<std::optional<double>, 3> commands_of(const py::object& answer) {
   if (answer.is_none()) return out;
   if (py::isinstance<py::dict>(answer)) {
     for (const auto& [key, value] : answer.cast<py::dict>()) {
-      const int c = key.cast<int>();
+      if (!py::isinstance<py::int_>(key) || py::isinstance<py::bool_>(key))
+        throw InputError("controller", "cylinder", repr_of(key), "a cylinder is 1, 2 or 3");
+      const long c = key.cast<long>();
       if (c < 1 || c > 3)
         throw InputError("controller", "cylinder", std::to_string(c), "a cylinder is 1, 2 or 3");
-      out[static_cast<std::size_t>(c - 1)] = opening_of(value);
+      out[static_cast<std::size_t>(c - 1)] = opening_of(value, "opening" + std::to_string(c));
     }
     return out;
   }
+  if (py::isinstance<py::str>(answer) || py::isinstance<py::bytes>(answer) || !py::isinstance<py::sequence>(answer))
+    throw InputError("controller", "openings", repr_of(answer), kAnswers);
   const py::sequence seq = answer.cast<py::sequence>();
-  if (seq.size() != 3)
-    throw InputError("controller", "openings", std::to_string(seq.size()) + " values",
-                     "a controller returns None, three openings or {cylinder: opening}");
-  for (int c = 0; c < 3; ++c) out[c] = opening_of(seq[c]);
+  if (seq.size() != 3) throw InputError("controller", "openings", std::to_string(seq.size()) + " values", kAnswers);
+  for (int c = 0; c < 3; ++c) out[c] = opening_of(seq[c], "opening" + std::to_string(c + 1));
   return out;
 }
 
-// jibsim.Simulator: the library's Simulator and the model it runs
+// the model of a scenario a Simulator steps: open loop (simulate runs a [control] law)
+std::shared_ptr<const Model> stepped_model(const Scenario& s) {
+  if (s.control.enabled())
+    throw InputError("simulator", "control.law", to_string(s.control.law),
+                     "a Simulator steps a run open loop, and this scenario's [control] law drives the "
+                     "valves; jibsim.simulate(scenario) runs the law as `jibsim run` does (or set "
+                     "control.law = \"none\" to step the scenario, commanding the valves with set_valve "
+                     "or run(controller, period))");
+  return Model::of_validated(s);
+}
+
+// jibsim.Simulator: the library's Simulator and the model it runs. Calls from several
+// threads take turns: each holds `busy` (lock_of) while it reads or advances the run.
 struct PySimulator {
   std::shared_ptr<const Model> model;
   Simulator sim;
   SimulationOptions options;
+  // recursive: a controller called from run() may read the simulator it drives
+  mutable std::recursive_mutex busy;
 
   PySimulator(std::shared_ptr<const Model> m, const SimulationOptions& o)
       : model(m), sim(std::move(m), o), options(o) {}
@@ -85,6 +112,17 @@ struct PySimulator {
     return PyResult{model, sim.result()};
   }
 };
+
+// the simulator's lock, waited for with the GIL released: its holder takes the GIL
+// back between pieces of integration, so a thread must not wait holding it
+std::unique_lock<std::recursive_mutex> lock_of(const PySimulator& s) {
+  std::unique_lock<std::recursive_mutex> lock(s.busy, std::try_to_lock);
+  if (!lock.owns_lock()) {
+    py::gil_scoped_release release;
+    lock.lock();
+  }
+  return lock;
+}
 
 }  // namespace
 
@@ -114,20 +152,21 @@ void bind_simulator(py::module_& m) {
   m.def(
       "simulate",
       [](const PyScenario& sc, bool analytic_jacobian, bool sample_loads, bool energy_account) {
+        // the library's simulate(), as `jibsim run` calls it (open loop, or closed by the
+        // [control] law), on a copy: the scenario is read without the GIL
         auto model = Model::of_validated(sc.scenario);
-        const SimulationOptions o = options_of(analytic_jacobian, sample_loads, energy_account);
-        std::optional<Simulator> sim;
-        {
-          py::gil_scoped_release release;
-          sim.emplace(model, o);
-        }
-        advance_interruptible(*sim, model->scenario().solver.t_end);
-        return PyResult{model, sim->take_result()};
+        SimulationOptions o = options_of(analytic_jacobian, sample_loads, energy_account);
+        volatile bool stop = false;
+        o.stop_flag = &stop;
+        SimulationResult r;
+        run_interruptible([&] { r = simulate(model->scenario(), o); }, stop);
+        return PyResult{model, std::move(r)};
       },
       py::arg("scenario"), py::kw_only(), py::arg("analytic_jacobian") = true,
       py::arg("sample_loads") = true, py::arg("energy_account") = true,
       "Integrates `scenario` from t = 0 to solver.t_end with SUNDIALS CVODE (BDF, dense\n"
-      "Newton), as `jibsim run` does, and returns a Result: result.time and result['nu']\n"
+      "Newton), as `jibsim run` does (closed loop under the scenario's [control] law), and\n"
+      "returns a Result: result.time and result['nu']\n"
       "as numpy arrays (SI units, every solver.output_dt), result.summary (summary.json),\n"
       "result.status. The GIL is released while it integrates; Ctrl-C raises\n"
       "KeyboardInterrupt. A run that ends early (a geometric limit, a solver failure) is a\n"
@@ -140,10 +179,11 @@ void bind_simulator(py::module_& m) {
                           "A run you step: advance_to(t), read state / sample, command valves with\n"
                           "set_valve between two steps, or let run(controller, period) call a Python\n"
                           "controller. Stepping without commands gives simulate()'s samples bit for\n"
-                          "bit. Cylinders are numbered 0, 1, 2 (cylinders 1, 2, 3 of the paper). Use\n"
-                          "one Simulator from one thread at a time.")
+                          "bit. Cylinders are numbered 1, 2, 3 as in the paper. A scenario with a\n"
+                          "[control] law is refused (InputError): simulate() runs it. Calls from\n"
+                          "several threads take turns, each whole.")
       .def(py::init([](const PyScenario& sc, bool analytic_jacobian, bool sample_loads, bool energy_account) {
-             auto model = Model::of_validated(sc.scenario);
+             auto model = stepped_model(sc.scenario);
              const SimulationOptions o = options_of(analytic_jacobian, sample_loads, energy_account);
              py::gil_scoped_release release;
              return std::make_unique<PySimulator>(std::move(model), o);
@@ -152,36 +192,63 @@ void bind_simulator(py::module_& m) {
            py::arg("sample_loads") = true, py::arg("energy_account") = true,
            "A run of `scenario` at t = 0 with its first sample recorded; options as for simulate().")
       .def(
-          "advance_to", [](PySimulator& s, double t) { return advance_interruptible(s.sim, t); },
+          "advance_to", [](PySimulator& s, double t) {
+            const auto lock = lock_of(s);
+            return advance_interruptible(s.sim, t);
+          },
           py::arg("t"),
           "Integrates up to t [s] (time <= t <= solver.t_end) with the GIL released and returns\n"
           "the status: 'running' when t was reached, 'completed' at t_end, else why the run\n"
           "ended. Raises InputError for a t outside [time, t_end]; Ctrl-C raises KeyboardInterrupt\n"
           "and leaves the run where it got to.")
       .def_property_readonly(
-          "time", [](const PySimulator& s) { return s.sim.time(); }, "Current time [s].")
+          "time",
+          [](const PySimulator& s) {
+            const auto lock = lock_of(s);
+            return s.sim.time();
+          },
+          "Current time [s].")
       .def_property_readonly(
           "state",
           [](const PySimulator& s) {
+            const auto lock = lock_of(s);
             const std::vector<double> y = s.sim.state();
             return py::array_t<double>(static_cast<py::ssize_t>(y.size()), y.data());
           },
           "The state y at time: (alpha, beta, u3, nu, their rates, W) and for the compressible\n"
           "model pA1, pB1, pA2, pB2, pA3, pB3 [Pa] and the three spool openings; SI units.")
       .def_property_readonly(
-          "sample", [](const PySimulator& s) { return sample_dict(s.sim.sample()); },
+          "sample",
+          [](const PySimulator& s) {
+            const auto lock = lock_of(s);
+            return sample_dict(s.sim.sample());
+          },
           "Every output at time as {column: value} (a row of trajectory.csv, Result.units).")
       .def_property_readonly(
-          "status", [](const PySimulator& s) { return s.sim.status(); }, "The status so far.")
+          "status",
+          [](const PySimulator& s) {
+            const auto lock = lock_of(s);
+            return s.sim.status();
+          },
+          "The status so far.")
       .def_property_readonly(
-          "finished", [](const PySimulator& s) { return s.sim.finished(); },
+          "finished",
+          [](const PySimulator& s) {
+            const auto lock = lock_of(s);
+            return s.sim.finished();
+          },
           "True once the run has ended (t_end, a limit, a solver failure).")
       .def(
-          "opening", [](const PySimulator& s, int cylinder) { return s.sim.opening(cylinder); },
+          "opening",
+          [](const PySimulator& s, int cylinder) {
+            const auto lock = lock_of(s);
+            return s.sim.opening(cylinder);
+          },
           py::arg("cylinder"), "The commanded spool opening of cylinder `cylinder`'s valve (1, 2, 3) at time [-].")
       .def(
           "set_valve",
           [](PySimulator& s, int cylinder, double opening, double ramp) {
+            const auto lock = lock_of(s);
             s.sim.set_valve(cylinder, opening, ramp);
           },
           py::arg("cylinder"), py::arg("opening"), py::arg("ramp") = 0.0,
@@ -189,7 +256,12 @@ void bind_simulator(py::module_& m) {
           "in [-1, 1] over `ramp` seconds (0: a step) and holds it; the rest of its schedule is\n"
           "dropped. Raises InputError for values out of range or a run that has ended.")
       .def(
-          "run", &PySimulator::run, py::arg("controller"), py::arg("period"),
+          "run",
+          [](PySimulator& s, const py::function& controller, double period) {
+            const auto lock = lock_of(s);
+            return s.run(controller, period);
+          },
+          py::arg("controller"), py::arg("period"),
           "Closes the loop to t_end: calls controller(t, sample) at time, time + period, ...\n"
           "(sample as Simulator.sample) and applies what it returns: None (no change), three\n"
           "openings (None keeps a valve) or {cylinder (1, 2, 3): opening}; a valve whose opening changes\n"
@@ -197,9 +269,12 @@ void bind_simulator(py::module_& m) {
       .def(
           "reset",
           [](PySimulator& s, const std::optional<PyScenario>& sc) {
+            // the other scenario's model made with the GIL held: the Python object is read here only
+            std::shared_ptr<const Model> model = sc ? stepped_model(sc->scenario) : nullptr;
+            const auto lock = lock_of(s);
             py::gil_scoped_release release;
-            if (sc) {
-              s.model = Model::of_validated(sc->scenario);
+            if (model) {
+              s.model = std::move(model);
               s.sim.reset(s.model, s.options);
             } else {
               s.sim.reset();
@@ -209,9 +284,14 @@ void bind_simulator(py::module_& m) {
           "Back to t = 0 with the model's own schedules (or another scenario's); a reset run\n"
           "repeats the first bit for bit.")
       .def(
-          "result", [](const PySimulator& s) { return PyResult{s.model, s.sim.result()}; },
+          "result",
+          [](const PySimulator& s) {
+            const auto lock = lock_of(s);
+            return PyResult{s.model, s.sim.result()};
+          },
           "Everything so far as a Result (the samples recorded up to time).")
       .def("__repr__", [](const PySimulator& s) {
+        const auto lock = lock_of(s);
         return "<jibsim.Simulator '" + s.model->scenario().name + "' at t = " +
                py::repr(py::float_(s.sim.time())).cast<std::string>() + " s, " +
                to_string(s.sim.status().reason) + ">";

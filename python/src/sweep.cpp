@@ -77,7 +77,7 @@ py::object run(const PyScenario& sc, const std::vector<std::string>& grid,
   const sweep::CaseScenarios cases(d);
   volatile bool stop = false;
   sweep::CaseRunOptions options;
-  options.threads = threads;
+  options.threads = checked_threads(threads, "sweep");
   options.stop_flag = &stop;
   std::vector<sweep::CaseResult> rows;
   run_interruptible([&] { rows = sweep::run_cases(cases, options); }, stop);

@@ -796,6 +796,318 @@ class EveryBinding(unittest.TestCase):
             self.assertTrue(300 <= float(r["crane.m4[SI]"]) <= 700)
 
 
+# two threads that make their first numpy arrays at once, started together
+FIRST_ARRAYS_CHILD = """
+import threading, jibsim
+sc = jibsim.Scenario.paper()
+sc["solver.t_end"] = 0.05
+start = threading.Barrier(2)
+def first_array():
+    start.wait()
+    jibsim.simulate(sc)["nu"]
+threads = [threading.Thread(target=first_array) for _ in range(2)]
+[t.start() for t in threads]
+[t.join() for t in threads]
+print("done", flush=True)
+"""
+
+
+class FirstArrays(unittest.TestCase):
+    """The first numpy arrays of a process, made by two threads at once, come back: the
+    numpy API is set up at import, not by the first array under the GIL's contention."""
+    PROCESSES = 3  # fresh interpreters: the race is only at the first array
+    TIMEOUT = 60  # [s] for a run of 0.05 s: a hang, not a slow machine
+
+    def test_two_threads_do_not_deadlock(self):
+        for _ in range(self.PROCESSES):
+            out = subprocess.run([sys.executable, "-c", FIRST_ARRAYS_CHILD], capture_output=True, text=True,
+                                 env=os.environ, timeout=self.TIMEOUT)
+            self.assertEqual((out.returncode, out.stdout.strip()), (0, "done"), out.stderr)
+
+
+def shipped(name):
+    """The path of a shipped scenario."""
+    return os.path.join(os.environ["JIBSIM_SOURCE_DIR"], "scenarios", name)
+
+
+class ScenarioControl(unittest.TestCase):
+    """Every entry point runs a scenario's [control] law as `jibsim run` does."""
+    TIP = "paper2020_tip_control.toml"
+    # the same library call on the same scenario: the measures agree to round-off
+    SAME = 1e-12
+
+    @classmethod
+    def setUpClass(cls):
+        cls.sc = jibsim.Scenario.load(shipped(cls.TIP))
+        cls.cli_summary, cls.cli_rows = cli_run(shipped(cls.TIP))
+        cls.result = jibsim.simulate(cls.sc)
+
+    def test_simulate_equals_the_cli(self):
+        got, want = self.result.summary["measures"], self.cli_summary["measures"]
+        self.assertEqual(sorted(got), sorted(want))
+        for name, value in want.items():
+            if isinstance(value, float):
+                self.assertAlmostEqual(got[name], value, delta=self.SAME * max(1.0, abs(value)), msg=name)
+            else:
+                self.assertEqual(got[name], value, name)
+        self.assertIsNotNone(want["tip_error_max"])
+
+    def test_final_tip_equals_the_cli(self):
+        header, last = self.cli_rows[0], self.cli_rows[-1]
+        self.assertEqual(len(self.result), len(self.cli_rows) - 1)
+        for column in ("tip_x", "tip_y", "opening1", "opening2", "opening3"):
+            cell = float(last[next(k for k, h in enumerate(header) if h.startswith(column + "["))])
+            self.assertAlmostEqual(self.result[column][-1], cell, delta=CSV_REL * max(1.0, abs(cell)), msg=column)
+
+    def test_the_law_changes_the_run(self):
+        # the same scenario open loop ends elsewhere: the comparisons above can fail
+        open_loop = self.sc.copy()
+        open_loop["control.law"] = "none"
+        r = jibsim.simulate(open_loop)
+        self.assertGreater(abs(r["tip_x"][-1] - self.result["tip_x"][-1]), 0.1)
+
+    def test_simulator_refuses_a_controlled_scenario(self):
+        with self.assertRaises(jibsim.InputError) as caught:
+            jibsim.Simulator(self.sc)
+        self.assertEqual((caught.exception.key, caught.exception.value), ("control.law", "tip"))
+        self.assertIn("jibsim.simulate", str(caught.exception))
+        sim = jibsim.Simulator(jibsim.Scenario.paper())
+        with self.assertRaises(jibsim.InputError):
+            sim.reset(self.sc)
+
+    def test_the_other_laws_aim_is_refused(self):
+        sc = self.sc.copy()
+        with self.assertRaises(jibsim.InputError) as caught:
+            sc["control.target"] = [-0.2, -1.1, 0.9]
+        self.assertEqual(caught.exception.key, "control.target")
+        joint = jibsim.Scenario.paper()
+        joint["control.law"] = "joint"
+        with self.assertRaises(jibsim.InputError) as caught:
+            joint["control.path"] = [[0.0, 4.9, -3.9]]
+        self.assertEqual(caught.exception.key, "control.path")
+        # the command line refuses the same, as bad input
+        with tempfile.TemporaryDirectory() as out:
+            r = subprocess.run([os.environ["JIBSIM_BINARY"], "run", shipped(self.TIP), "--set",
+                                "control.target=[-0.2, -1.1, 0.9]", "-o", out], capture_output=True, text=True)
+        self.assertEqual(r.returncode, 3, r.stderr)
+        self.assertIn("control.target", r.stderr)
+
+    def test_optimize_refuses_a_controlled_scenario(self):
+        with self.assertRaises(jibsim.InputError) as caught:
+            jibsim.optimize(self.sc, vary=["cylinder1.start=0:0.5"], starts=1, max_evals=2)
+        self.assertEqual(caught.exception.key, "control.law")
+        self.assertNotIn("--", str(caught.exception))
+
+
+class SimulatorThreads(unittest.TestCase):
+    """One Simulator used from several threads: the calls take turns, each whole."""
+    T_END = 2.0  # [s]
+    THREADS = 4
+
+    def scenario(self):
+        sc = jibsim.Scenario.paper()
+        sc["solver.t_end"] = self.T_END
+        return sc
+
+    def test_threads_advancing_lose_no_sample(self):
+        sc = self.scenario()
+        sim = jibsim.Simulator(sc)
+        start = threading.Barrier(self.THREADS)
+
+        def advancing(offset):
+            start.wait()
+            for k in range(1, 41):
+                try:
+                    sim.advance_to(min(self.T_END, 0.05 * k + 0.001 * offset))
+                except jibsim.InputError:  # another thread got further
+                    pass
+
+        threads = [threading.Thread(target=advancing, args=(i,)) for i in range(self.THREADS)]
+        [t.start() for t in threads]
+        [t.join() for t in threads]
+        self.assertEqual(sim.status.reason, "completed")
+        whole = jibsim.simulate(sc)
+        np.testing.assert_array_equal(sim.result().time, whole.time)
+        np.testing.assert_array_equal(sim.result()["nu"], whole["nu"])
+
+    def test_reset_beside_advance(self):
+        sc = self.scenario()
+        sim = jibsim.Simulator(sc)
+        done = threading.Event()
+        seen = []
+
+        def advancing():
+            while not done.is_set():
+                try:
+                    sim.advance_to(self.T_END)
+                except jibsim.InputError:
+                    pass
+                seen.append(sim.result())
+
+        def resetting():
+            for _ in range(20):
+                sim.reset()
+                time.sleep(0.005)
+            done.set()
+
+        threads = [threading.Thread(target=advancing), threading.Thread(target=resetting)]
+        [t.start() for t in threads]
+        [t.join() for t in threads]
+        # every snapshot is the start of the whole run
+        whole = jibsim.simulate(sc)
+        for r in seen:
+            np.testing.assert_array_equal(r.time, whole.time[:len(r)])
+        sim.reset()
+        sim.advance_to(self.T_END)
+        np.testing.assert_array_equal(sim.result()["nu"], whole["nu"])
+
+
+class CalibrateCopies(unittest.TestCase):
+    def test_a_scenario_changed_meanwhile_does_not_reach_the_calibration(self):
+        sc = jibsim.Scenario.paper()
+        sc["solver.t_end"] = 0.4
+        want = jibsim.calibrate(sc.copy(), targets={"alpha_dot": 0.08})
+        got = {}
+        worker = threading.Thread(target=lambda: got.update(jibsim.calibrate(sc, targets={"alpha_dot": 0.08})))
+        worker.start()
+        # a heavier cargo, then the original again, while the calibration runs
+        while worker.is_alive():
+            sc["crane.m4"] = 900.0
+            sc["crane.m4"] = 500.0
+        worker.join()
+        self.assertEqual(got, want)
+
+
+class StringValues(unittest.TestCase):
+    NAMES = ["a\nb", "quote \" and apostrophe '", "back\\slash", "tab\tand\rreturn", "'''", '"""',
+             "bell \x07 del \x7f", "caf\u00e9 \u2603"]
+
+    def test_any_string_round_trips(self):
+        for name in self.NAMES:
+            sc = jibsim.Scenario.paper()
+            sc["name"] = name
+            self.assertEqual(sc["name"], name)
+            back = jibsim.Scenario.from_toml(sc.to_toml())
+            self.assertEqual(back.name, name)
+            self.assertEqual(back.to_dict(), sc.to_dict())
+
+    def test_the_cli_reads_what_python_writes(self):
+        sc = jibsim.Scenario.paper()
+        sc["name"] = self.NAMES[0] + self.NAMES[1]
+        sc["solver.t_end"] = 0.01
+        with tempfile.TemporaryDirectory() as d:
+            path = os.path.join(d, "named.toml")
+            with open(path, "w") as f:
+                f.write(sc.to_toml())
+            summary, _ = cli_run(path)
+        self.assertEqual(summary["scenario"]["name"], sc.name)
+
+
+class EmptyText(unittest.TestCase):
+    def test_text_without_a_key_is_refused(self):
+        for text, reason in (("", "is empty"), ("# a comment\n\n", "holds no key"), ("  \n\t\n", "holds no key"),
+                             ("\ufeff# bom\n", "holds no key")):
+            with self.assertRaises(jibsim.InputError, msg=repr(text)) as caught:
+                jibsim.Scenario.from_toml(text, "mine")
+            self.assertEqual(caught.exception.source, "mine")
+            self.assertIn(reason, caught.exception.reason)
+        # one key is a scenario
+        self.assertEqual(jibsim.Scenario.from_toml("name = 'x'\n").name, "x")
+
+
+class ClearErrors(unittest.TestCase):
+    """Bad input in Python is an InputError naming the Python argument and its value."""
+
+    def test_calibration_window_past_the_run(self):
+        sc = jibsim.Scenario.paper()
+        for window in ((0.2, 1e9), (0.2, sc["solver.t_end"] + 0.1)):
+            with self.assertRaises(jibsim.InputError) as caught:
+                jibsim.calibrate(sc, targets={"alpha_dot": 0.08}, window=window)
+            self.assertEqual(caught.exception.key, "window")
+            self.assertIn("solver.t_end", caught.exception.reason)
+
+    def test_calibration_stopping_options(self):
+        sc = jibsim.Scenario.paper()
+        for kwargs, key in ((dict(rel_tol=0.0), "rel_tol"), (dict(rel_tol=-1.0), "rel_tol"),
+                            (dict(rel_tol=math.nan), "rel_tol"), (dict(rel_tol=math.inf), "rel_tol"),
+                            (dict(max_iterations=-5), "max_iterations"), (dict(max_iterations=0), "max_iterations")):
+            with self.assertRaises(jibsim.InputError, msg=kwargs) as caught:
+                jibsim.calibrate(sc, targets={"alpha_dot": 0.08}, **kwargs)
+            self.assertEqual(caught.exception.key, key)
+
+    def test_controller_answers(self):
+        sc = jibsim.Scenario.paper()
+        sc["solver.t_end"] = 0.1
+        for answer, key in (("abc", "openings"), (b"ab", "openings"), (5.0, "openings"),
+                            (["x", 0.0, 0.0], "opening1"), ([0.0, None, "0.5"], "opening3"),
+                            ({1: "x"}, "opening1"), ({"1": 0.0}, "cylinder"), ({4: 0.0}, "cylinder")):
+            with self.assertRaises(jibsim.InputError, msg=repr(answer)) as caught:
+                jibsim.Simulator(sc).run(lambda t, s: answer, 0.05)
+            self.assertEqual(caught.exception.key, key, repr(answer))
+        # numbers of any kind are openings
+        r = jibsim.Simulator(sc).run(lambda t, s: [np.float64(0.5), 1, None], 0.05)
+        self.assertEqual(r["opening1"][-1], 0.5)
+
+    def test_threads(self):
+        sc = jibsim.Scenario.paper()
+        for threads in (-1, 5000):
+            with self.assertRaises(jibsim.InputError) as caught:
+                jibsim.sweep(sc, grid=["crane.m4=300:700:2"], threads=threads)
+            self.assertEqual((caught.exception.key, caught.exception.value), ("threads", str(threads)))
+            with self.assertRaises(jibsim.InputError) as caught:
+                jibsim.optimize(sc, vary=["cylinder1.start=0:0.5"], starts=1, max_evals=2, threads=threads)
+            self.assertEqual(caught.exception.key, "threads")
+
+    def test_optimize_target_not_finite(self):
+        with self.assertRaises(jibsim.InputError) as caught:
+            jibsim.optimize(jibsim.Scenario.paper(), vary=["cylinder1.start=0:0.5"], target=(math.nan, 0.0, 1.0),
+                            starts=1, max_evals=2)
+        self.assertEqual(caught.exception.key, "target")
+
+
+class TerminatedSweep(unittest.TestCase):
+    DELAY = 1.0  # [s] after the child has started the sweep
+
+    def test_leaves_no_temporary_files(self):
+        with tempfile.TemporaryDirectory() as tmp:
+            env = dict(os.environ, TMPDIR=tmp)
+            child = subprocess.Popen([sys.executable, "-c", INTERRUPTED_CHILD, "sweep"], stdout=subprocess.PIPE,
+                                     text=True, env=env)
+            try:
+                self.assertEqual(child.stdout.readline().strip(), "started")
+                time.sleep(self.DELAY)
+                child.send_signal(signal.SIGTERM)
+                child.communicate(timeout=60)
+            finally:
+                if child.poll() is None:
+                    child.kill()
+                    child.wait()
+            self.assertEqual(child.returncode, -signal.SIGTERM)
+            self.assertEqual(os.listdir(tmp), [])
+
+
+class ManySets(unittest.TestCase):
+    def test_each_set_lays_one_override_over_the_scenario(self):
+        # what the chain of --set gives, set by set: followers follow, given ones stay
+        sets = [("crane.m1", 400.0), ("crane.J2", 100.0), ("crane.m2", 200.0), ("hydraulics.pn", 2.2e7),
+                ("cylinder1.spool", [[0.0, 0.0], [0.1, 1.0]]), ("crane.m1", 380.0), ("solver.t_end", 0.01)]
+        sc = jibsim.Scenario.paper()
+        for key, value in sets:
+            sc[key] = value
+        summary, _ = cli_run(overrides=[f"{k}={v}" for k, v in sets])  # Python's repr is TOML here
+        self.assertEqual(sc.to_dict(), summary["scenario"])
+        self.assertAlmostEqual(sc["crane.J1"], 380.0 * 4.0**2 / 3.0, delta=1e-9)
+        self.assertEqual(sc["crane.J2"], 100.0)
+        self.assertEqual(len(sc.overrides), len(sets))
+
+    def test_an_earlier_override_is_named_as_one(self):
+        sc = jibsim.Scenario.paper()
+        sc["hydraulics.tank_pressure"] = 1.0e6
+        with self.assertRaises(jibsim.InputError) as caught:
+            sc["hydraulics.pn"] = 0.9e6
+        self.assertEqual(caught.exception.source, "override")
+
+
 class Docs(unittest.TestCase):
     def test_docstrings(self):
         for obj in (jibsim.simulate, jibsim.Scenario, jibsim.Simulator, jibsim.Result,
