@@ -2,8 +2,10 @@
 // compute the chart (jibsim/studies/charts.hpp), write its CSV tables and SVG/PNG figure as one
 // atomic set in a locked output directory, and print the main numbers.
 //
-// Exit codes: 0 written, 2 usage, 3 bad input (scenario, a grid below 2 points, fewer
-// than 4 sectors, a --dynamic-factor below 1, a --pose outside the working range, the output directory, gnuplot missing).
+// Exit codes: 0 written, 2 usage, 3 bad input (scenario, a grid below 2 points or above
+// the memory bound kChartMaxBytes, fewer than 4 sectors, a --dynamic-factor below 1, a
+// --pose outside the working range, the output directory, gnuplot missing), 130 / 143
+// interrupted by SIGINT / SIGTERM (the chart polls the stop flag at every pose; nothing written).
 #include "chart_command.hpp"
 
 #include <algorithm>
@@ -52,7 +54,7 @@ Factor dynamic_factor(const Scenario& s, const ChartOptions& o) {
   if (o.dynamic_factor.empty()) return {};
   if (o.dynamic_factor == "move") {
     // the standard move carrying the start pose's rated mass
-    const MoveFactor f = standard_move_factor(s, source_of(o));
+    const MoveFactor f = standard_move_factor(s, source_of(o), StopSignals::flag());
     return {f.factor, fmt::format("the largest dynamic coefficient of the scenario's move carrying {} kg, the start "
                                   "pose's static capacity {} kg divided by it; {} runs",
                                   short_number(f.carried), short_number(f.static_capacity), f.iterations)};
@@ -97,9 +99,10 @@ void add_figure(std::vector<io::OutputFile>& files, const fs::path& dir, const s
 int chart_load_command(const ChartOptions& o) {
   StopSignals signals;  // SIGINT / SIGTERM: nothing written
   const Scenario s = load_scenario(o.scenario_path, o.overrides);
+  check_chart_grid(o.grid, "chart");  // before the move of --dynamic-factor move
   const Factor factor = dynamic_factor(s, o);
   const auto t0 = std::chrono::steady_clock::now();
-  const LoadChart chart = load_chart(s, o.grid, source_of(o), factor.value);
+  const LoadChart chart = load_chart(s, o.grid, source_of(o), factor.value, StopSignals::flag());
   std::vector<PoseCapacity> given;
   for (const std::string& p : o.poses) given.push_back(given_pose(s, p, factor.value));
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -138,8 +141,9 @@ int chart_load_command(const ChartOptions& o) {
 int chart_range_command(const ChartOptions& o) {
   StopSignals signals;
   const Scenario s = load_scenario(o.scenario_path, o.overrides);
+  check_chart_grid(o.grid, "chart");
   const Factor factor = dynamic_factor(s, o);
-  const RangeChart chart = range_chart(s, o.grid, o.sectors, source_of(o), factor.value);
+  const RangeChart chart = range_chart(s, o.grid, o.sectors, source_of(o), factor.value, StopSignals::flag());
   const OutputDirectory out(o.output_dir);
   const fs::path d(o.output_dir);
   std::vector<io::OutputFile> files{
@@ -169,7 +173,7 @@ int chart_range_command(const ChartOptions& o) {
 int chart_levers_command(const ChartOptions& o) {
   StopSignals signals;
   const Scenario s = load_scenario(o.scenario_path, o.overrides);
-  const LeverChart chart = lever_chart(s, o.lever_points, source_of(o));
+  const LeverChart chart = lever_chart(s, o.lever_points, source_of(o), StopSignals::flag());
   const OutputDirectory out(o.output_dir);
   const fs::path d(o.output_dir);
   std::vector<io::OutputFile> files{{(d / "lever_chart.csv").string(), report::lever_chart_csv(chart)}};

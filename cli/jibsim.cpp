@@ -106,15 +106,25 @@ void refuse_empty_paths(const CLI::App& app) {
   }
 }
 
-// one command as main() dispatches it: whether the command line named it, and its run
+// one command as main() dispatches it: whether the command line named it, its run, and
+// what it keeps in memory (said when an allocation fails)
 struct Dispatch {
   std::function<bool()> parsed;
   std::function<int()> run;
+  const char* memory;
 };
 template <class Command>
-Dispatch dispatch(const Command& command) {
-  return {[&command] { return command.parsed(); }, [&command] { return command.run(); }};
+Dispatch dispatch(const Command& command, const char* memory) {
+  return {[&command] { return command.parsed(); }, [&command] { return command.run(); }, memory};
 }
+
+// what the commands keep in memory
+constexpr const char* kRunMemory =
+    "a run keeps every output row in memory, about 500 bytes each: shorten solver.t_end or raise solver.output_dt";
+constexpr const char* kChartMemory =
+    "a chart keeps every pose of its grid in memory: give fewer --alpha-points, --gamma-points, --u3-points or --points";
+constexpr const char* kReportMemory = "the report reads the directory's trajectory.csv whole";
+constexpr const char* kNewMemory = "the template is a few kilobytes; the system has no memory left";
 
 // the exit code once stdout has taken what was printed: a full or closed stdout
 // (> /dev/full) turns a success into exit 3, since the text was lost
@@ -159,8 +169,11 @@ int main(int argc, char** argv) {
   add_optimize_command(app, optimize);
   ChartCommands chart;  // `chart load`, `chart range`, `chart levers` (chart_command.cpp)
   add_chart_commands(app, chart);
-  const Dispatch commands[] = {dispatch(run),    dispatch(calibrate), dispatch(new_file), dispatch(sweep),
-                               dispatch(report), dispatch(study),     dispatch(optimize), dispatch(chart)};
+  const Dispatch commands[] = {dispatch(run, kRunMemory),       dispatch(calibrate, kRunMemory),
+                               dispatch(new_file, kNewMemory),  dispatch(sweep, kRunMemory),
+                               dispatch(report, kReportMemory), dispatch(study, kRunMemory),
+                               dispatch(optimize, kRunMemory),  dispatch(chart, kChartMemory)};
+  const char* memory = kRunMemory;
 
   int code = kExitUsage;
   try {
@@ -176,6 +189,7 @@ int main(int argc, char** argv) {
     refuse_empty_paths(app);
     for (const Dispatch& command : commands)
       if (command.parsed()) {
+        memory = command.memory;
         code = command.run();
         break;
       }
@@ -191,9 +205,8 @@ int main(int argc, char** argv) {
     print_stderr("jibsim: error: {}\n", cli_message(e));
     code = kExitBadInput;
   } catch (const std::bad_alloc&) {
-    // a run keeps its whole trajectory: what did not fit is the input's size
-    print_stderr("jibsim: error: out of memory: shorten solver.t_end or raise solver.output_dt "
-                 "(a run keeps every output row in memory, about 500 bytes each)\n");
+    // what did not fit is the input's size: what the command keeps in memory
+    print_stderr("jibsim: error: out of memory: {}\n", memory);
     code = kExitBadInput;
   } catch (const std::exception& e) {
     // a write to stdout that fmt refused is the output's fault, not a bug

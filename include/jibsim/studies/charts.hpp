@@ -99,7 +99,9 @@ PoseCapacity pose_capacity(const Scenario& s, double alpha, double beta, double 
 /// 10 s move of docs/MODEL.md §11) with crane.m4 = mass, and of that run the measure
 /// largest_dynamic_coefficient. Throws InputError(source, "crane.m4", mass) when the run
 /// fails or the measure is absent.
-double standard_move_coefficient(const Scenario& s, double mass, const std::string& source);
+/// `stop_flag` (may be null) stops the run; then it throws jibsim::Interrupted.
+double standard_move_coefficient(const Scenario& s, double mass, const std::string& source,
+                                 const volatile bool* stop_flag = nullptr);
 
 /// The standard move's dynamic factor at the start pose's rated mass.
 struct MoveFactor {
@@ -112,7 +114,7 @@ struct MoveFactor {
 /// m <- static / k(m) from m = static / 2, to kMoveFactorTol relative. Throws as
 /// standard_move_coefficient, and InputError(source, "crane.m4", ...) when it does not
 /// settle in 40 runs.
-MoveFactor standard_move_factor(const Scenario& s, const std::string& source);
+MoveFactor standard_move_factor(const Scenario& s, const std::string& source, const volatile bool* stop_flag = nullptr);
 /// Relative change of the rated mass at which the iteration stops [1]: far above the
 /// run's own tolerances' effect on a peak force (rtol 1e-8), far below a chart's digits.
 inline constexpr double kMoveFactorTol = 1e-7;
@@ -123,6 +125,26 @@ struct ChartGrid {
   int gamma_points = 41;
   int u3_points = 5;  ///< one curve of the load chart each
 };
+
+/// Most memory one chart may take: its poses (or rows) with their rows of text in the
+/// chart's files [bytes]. 1 GiB, about 2.3 million poses of a load chart (the default
+/// grid has 8405), refused before anything is computed.
+inline constexpr double kChartMaxBytes = 1073741824.0;
+
+/// Refuses a chart of `items` poses or rows of `item_bytes` each above kChartMaxBytes:
+/// InputError(source, key, value, ...) with the memory it would need and the most
+/// items the bound allows (`what` names them: "poses", "rows").
+void check_chart_memory(double items, double item_bytes, const std::string& what, const std::string& source,
+                        const std::string& key, const std::string& value);
+
+/// What one pose of a load or range chart takes, with its row of load_grid.csv [bytes].
+double chart_pose_bytes();
+
+/// Checks a load chart's grid before anything is computed: at least 2 points on each
+/// axis, and the poses within kChartMaxBytes. With `key` empty the error names the axis,
+/// InputError(source, "alpha_points" | "gamma_points" | "u3_points", count, ...) (for
+/// the memory, the axis of most points); else InputError(source, key, "A:G:U", ...).
+void check_chart_grid(const ChartGrid& grid, const std::string& source, const std::string& key = "");
 
 /// One point of a load chart's envelope: a pose of the grid.
 struct EnvelopePoint {
@@ -142,11 +164,12 @@ struct LoadChart {
   std::vector<std::vector<EnvelopePoint>> curves;
 };
 
-/// The load chart over `grid`, every capacity divided by `dynamic_factor`. Throws
-/// InputError("chart", "alpha_points" ...) for a grid below 2 points,
-/// InputError("chart", "dynamic_factor", ...) for a factor below 1, and as working_range.
+/// The load chart over `grid`, every capacity divided by `dynamic_factor`. Throws as
+/// check_chart_grid(grid, "chart"), InputError("chart", "dynamic_factor", ...) for a
+/// factor below 1, and as working_range. `stop_flag` (may be null) is polled at every
+/// pose; once it is set the chart throws jibsim::Interrupted.
 LoadChart load_chart(const Scenario& s, const ChartGrid& grid, const std::string& source,
-                     double dynamic_factor = 1.0);
+                     double dynamic_factor = 1.0, const volatile bool* stop_flag = nullptr);
 
 /// The envelope of a set of poses: those no other beats in both outreach and
 /// capacity, by increasing outreach (indices into `poses`).
@@ -179,7 +202,7 @@ struct RangeChart {
 };
 /// Throws InputError("chart", "sectors", ...) for fewer than 4 sectors, and as load_chart.
 RangeChart range_chart(const Scenario& s, const ChartGrid& grid, int sectors, const std::string& source,
-                       double dynamic_factor = 1.0);
+                       double dynamic_factor = 1.0, const volatile bool* stop_flag = nullptr);
 
 /// The load chart read as a function: the largest capacity of the curve's points at
 /// outreach >= r [kg]; NaN when none reaches r.
@@ -204,8 +227,11 @@ struct LeverChart {
   double rated_load;  ///< m4 of the scenario [kg]
   std::array<double, 3> pressure_limit;  ///< Cylinder::pressure_limit [Pa]
 };
-/// The lever-arm chart with `points` rows per cylinder (at least 2).
-LeverChart lever_chart(const Scenario& s, int points, const std::string& source);
+/// The lever-arm chart with `points` rows per cylinder: InputError("chart", "points", ...)
+/// below 2 or above kChartMaxBytes, checked before anything is computed. `stop_flag` (may
+/// be null) is polled at every row; once it is set the chart throws jibsim::Interrupted.
+LeverChart lever_chart(const Scenario& s, int points, const std::string& source,
+                       const volatile bool* stop_flag = nullptr);
 
 // design measures: of the crane's load chart, not of a run (docs/STUDIES.md §4.8)
 

@@ -85,7 +85,53 @@ CoordinateRange interval_around(const std::function<double(double)>& margin, dou
 
 std::string num(double v) { return fmt::format("{}", v); }
 
+// what a row of a chart's CSV table takes at most: 14 numbers of up to 24 characters
+// and their commas (load_grid.csv; lever_chart.csv has fewer) [bytes]
+constexpr double kChartRowTextBytes = 14 * 25;
+// what one row of a lever chart takes, with its row of lever_chart.csv [bytes]
+constexpr double kLeverRowBytes = sizeof(LeverRow) + kChartRowTextBytes;
+
+// the stop flag, polled at every pose or row of a chart
+void poll_stop(const volatile bool* stop_flag, std::size_t done, double total, const char* what) {
+  if (stop_flag && *stop_flag)
+    throw Interrupted(fmt::format("the chart stopped after {} of {:.0f} {}", done, total, what));
+}
+
 }  // namespace
+
+double chart_pose_bytes() {
+  // the pose, its index in a curve and an envelope point, its tip and cargo points of
+  // the range chart, and its row of text
+  return sizeof(PoseCapacity) + sizeof(std::size_t) + sizeof(EnvelopePoint) + 2 * sizeof(std::array<double, 2>) +
+         kChartRowTextBytes;
+}
+
+void check_chart_memory(double items, double item_bytes, const std::string& what, const std::string& source,
+                        const std::string& key, const std::string& value) {
+  const double bytes = items * item_bytes;
+  if (bytes <= kChartMaxBytes) return;
+  throw InputError(source, key, value,
+                   fmt::format("{:.0f} {} would need about {:.3g} GB of memory ({:.0f} bytes each with its row of "
+                               "text); a chart takes at most {:.3g} GB, {:.0f} {}",
+                               items, what, bytes * 1e-9, item_bytes, kChartMaxBytes * 1e-9,
+                               std::floor(kChartMaxBytes / item_bytes), what));
+}
+
+void check_chart_grid(const ChartGrid& grid, const std::string& source, const std::string& key) {
+  const int counts[3] = {grid.alpha_points, grid.gamma_points, grid.u3_points};
+  const char* keys[3] = {"alpha_points", "gamma_points", "u3_points"};
+  const std::string all = fmt::format("{}:{}:{}", counts[0], counts[1], counts[2]);
+  for (int k = 0; k < 3; ++k)
+    if (counts[k] < 2) {
+      if (!key.empty())
+        throw InputError(source, key, all, "a chart's grid needs at least 2 points in each of alpha, gamma and u3");
+      throw InputError(source, keys[k], std::to_string(counts[k]), "a grid needs at least 2 points");
+    }
+  // the memory, named by the axis of most points
+  const int most = int(std::max_element(counts, counts + 3) - counts);
+  const double poses = double(counts[0]) * counts[1] * counts[2];
+  check_chart_memory(poses, chart_pose_bytes(), "poses", source, key.empty() ? keys[most] : key, key.empty() ? std::to_string(counts[most]) : all);
+}
 
 WorkingRange working_range(const Scenario& s, const std::string& source) {
   const LinkageGeometry& g = s.crane.linkage;
@@ -184,10 +230,15 @@ PoseCapacity pose_capacity(const Scenario& s, double alpha, double beta, double 
   return c;
 }
 
-double standard_move_coefficient(const Scenario& s, double mass, const std::string& source) {
+double standard_move_coefficient(const Scenario& s, double mass, const std::string& source,
+                                 const volatile bool* stop_flag) {
   Scenario move = s;
   move.crane.m4 = mass;
-  const SimulationResult r = simulate(move);
+  SimulationOptions options;
+  options.stop_flag = stop_flag;
+  const SimulationResult r = simulate(move, options);
+  if (r.status.reason == StopReason::interrupted)
+    throw Interrupted(fmt::format("the standard move stopped at t = {:.4g} s", r.status.t));
   const std::string value = num(mass);
   if (!r.status.ok())
     throw InputError(source, "crane.m4", value,
@@ -222,13 +273,13 @@ std::vector<EnvelopePoint> capacity_envelope(const std::vector<PoseCapacity>& po
   return out;
 }
 
-MoveFactor standard_move_factor(const Scenario& s, const std::string& source) {
+MoveFactor standard_move_factor(const Scenario& s, const std::string& source, const volatile bool* stop_flag) {
   // the fixed point of m <- static / k(m): k changes slowly with m (its slope times
   // static / k^2 is well below 1 on the paper's crane), so the iteration contracts
   const double m0 = pose_capacity(s, s.initial.alpha, s.initial.beta, s.initial.u3).capacity;
   double m = 0.5 * m0;
   for (int n = 1; n <= 40; ++n) {
-    const double k = standard_move_coefficient(s, m, source);
+    const double k = standard_move_coefficient(s, m, source, stop_flag);
     const double next = m0 / k;
     if (std::abs(next - m) <= kMoveFactorTol * m0) return {k, m0, m, n};
     m = next;
@@ -243,14 +294,13 @@ double capacity_at(const std::vector<EnvelopePoint>& curve, double r) {
   return best;
 }
 
-LoadChart load_chart(const Scenario& s, const ChartGrid& grid, const std::string& source, double dynamic_factor) {
+LoadChart load_chart(const Scenario& s, const ChartGrid& grid, const std::string& source, double dynamic_factor,
+                     const volatile bool* stop_flag) {
   if (!(dynamic_factor >= 1.0) || !std::isfinite(dynamic_factor))
     throw InputError("chart", "dynamic_factor", num(dynamic_factor), "a dynamic factor is a number >= 1");
+  check_chart_grid(grid, "chart");
   const int counts[3] = {grid.alpha_points, grid.gamma_points, grid.u3_points};
-  const char* keys[3] = {"alpha_points", "gamma_points", "u3_points"};
-  for (int k = 0; k < 3; ++k)
-    if (counts[k] < 2)
-      throw InputError("chart", keys[k], std::to_string(counts[k]), "a grid needs at least 2 points");
+  const double total = double(counts[0]) * counts[1] * counts[2];
   LoadChart chart;
   chart.grid = grid;
   chart.dynamic_factor = dynamic_factor;
@@ -269,6 +319,7 @@ LoadChart load_chart(const Scenario& s, const ChartGrid& grid, const std::string
       const double gamma = at(r.gamma, j, counts[1]);
       for (int i = 0; i < counts[0]; ++i) {
         const double alpha = at(r.alpha, i, counts[0]);
+        poll_stop(stop_flag, chart.poses.size(), total, "poses");
         curve.push_back(chart.poses.size());
         chart.poses.push_back(pose_capacity(s, alpha, alpha + gamma, u3, dynamic_factor));
       }
@@ -306,9 +357,9 @@ ReachOutline reach_outline(const std::vector<std::array<double, 2>>& points, int
 }
 
 RangeChart range_chart(const Scenario& s, const ChartGrid& grid, int sectors, const std::string& source,
-                       double dynamic_factor) {
+                       double dynamic_factor, const volatile bool* stop_flag) {
   if (sectors < 4) throw InputError("chart", "sectors", std::to_string(sectors), "an outline needs at least 4 sectors");
-  RangeChart chart{load_chart(s, grid, source, dynamic_factor), sectors, {}, {}};
+  RangeChart chart{load_chart(s, grid, source, dynamic_factor, stop_flag), sectors, {}, {}};
   std::vector<std::array<double, 2>> tips, cargo;
   tips.reserve(chart.load.poses.size());
   cargo.reserve(chart.load.poses.size());
@@ -321,8 +372,10 @@ RangeChart range_chart(const Scenario& s, const ChartGrid& grid, int sectors, co
   return chart;
 }
 
-LeverChart lever_chart(const Scenario& s, int points, const std::string& source) {
+LeverChart lever_chart(const Scenario& s, int points, const std::string& source, const volatile bool* stop_flag) {
   if (points < 2) throw InputError("chart", "points", std::to_string(points), "a chart needs at least 2 points");
+  const double total = 3.0 * points;
+  check_chart_memory(total, kLeverRowBytes, "rows", "chart", "points", std::to_string(points));
   const LinkageGeometry& g = s.crane.linkage;
   const InitialState& x = s.initial;
   const WorkingRange r = working_range(s, source);
@@ -344,6 +397,7 @@ LeverChart lever_chart(const Scenario& s, int points, const std::string& source)
 
   for (int i = 0; i < 3; ++i) {
     for (int k = 0; k < points; ++k) {
+      poll_stop(stop_flag, i * std::size_t(points) + k, total, "rows");
       const double q = k == points - 1 ? spans[i].hi : spans[i].lo + (spans[i].hi - spans[i].lo) * k / (points - 1);
       double alpha = x.alpha, gamma = gamma0, u3 = x.u3;
       LeverRow row{};

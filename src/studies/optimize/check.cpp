@@ -38,6 +38,15 @@ void check(const Scenario& base, const Options& o) {
     for (std::size_t b = a + 1; b < o.variables.size(); ++b)
       if (o.variables[a].name() == o.variables[b].name())
         throw InputError("optimize", "vary", o.variables[b].spec, o.variables[b].name() + " is given twice");
+  // the given target pose: three finite numbers, before any run is built from them
+  if (o.has_target && !(std::isfinite(o.target.alpha) && std::isfinite(o.target.beta) && std::isfinite(o.target.u3)))
+    throw InputError("optimize", "target", fmt::format("{}:{}:{}", o.target.alpha, o.target.beta, o.target.u3),
+                     "expected three finite numbers ALPHA:BETA:U3 [rad, rad, m]");
+  // the candidates' valves move by the optimiser's schedules: a control law would replace them
+  if (base.control.enabled() && needs_run(o))
+    throw InputError("optimize", "control.law", to_string(base.control.law),
+                     "the scenario's control law drives the valves, while the optimiser moves them by valve "
+                     "schedules of its own; optimize a scenario without one (control.law = \"none\")");
   // a design measure changes with the crane only, and the chart reads no valve
   if (needs_chart(o)) {
     const auto design = std::find_if(o.variables.begin(), o.variables.end(), [](const Variable& v) { return !v.timing(); });
@@ -51,12 +60,7 @@ void check(const Scenario& base, const Options& o) {
           throw InputError("optimize", "vary", v.spec,
                            fmt::format("{} does not change the load chart, and the objective {} reads nothing else",
                                        v.name(), o.objective.text));
-    const int counts[3] = {o.chart_grid.alpha_points, o.chart_grid.gamma_points, o.chart_grid.u3_points};
-    for (int c : counts)
-      if (c < 2)
-        throw InputError("optimize", "chart_grid",
-                         fmt::format("{}:{}:{}", counts[0], counts[1], counts[2]),
-                         "a chart's grid needs at least 2 points in each of alpha, gamma and u3");
+    check_chart_grid(o.chart_grid, "optimize", "chart_grid");
   }
   if (o.starts < 1) throw InputError("optimize", "starts", fmt::format("{}", o.starts), "must be at least 1");
   if (o.max_evals < o.starts)

@@ -249,10 +249,15 @@ std::array<double, 3> baseline_travel_times(const Scenario& base, const Options&
   std::array<double, 3> travel_time{};
   for (int i = 0; i < 3; ++i) {
     travel_time[i] = pr.samples.empty() ? kNaN : valve_close_time(pr.samples, i);
+    // the target is the given pose, or the one the base reaches at target_time
     if (!pr.status.ok() || !std::isfinite(travel_time[i]))
-      throw InputError("optimize", "target", fmt::format("alpha={}, beta={}, u3={}", target.alpha, target.beta, target.u3),
-                       fmt::format("the simultaneous opening does not bring cylinder {} to its target within {} s{}",
-                                   i + 1, probe_end, pr.status.ok() ? "" : ": " + pr.status.message));
+      throw InputError("optimize", o.has_target ? "target" : "target_time",
+                       o.has_target ? fmt::format("alpha={}, beta={}, u3={}", target.alpha, target.beta, target.u3)
+                                    : fmt::format("{}", o.target_time),
+                       fmt::format("the simultaneous opening does not bring cylinder {} to its target (alpha={}, "
+                                   "beta={}, u3={}) within {} s{}",
+                                   i + 1, target.alpha, target.beta, target.u3, probe_end,
+                                   pr.status.ok() ? "" : ": " + pr.status.message));
   }
   return travel_time;
 }
