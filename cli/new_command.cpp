@@ -29,13 +29,12 @@ void add_new_command(CLI::App& app, NewCommand& command) {
 int new_command(const NewOptions& o) {
   namespace fs = std::filesystem;
 
-  // an existing file (or a dangling link, or a directory) is not replaced without --force
+  // anything but a regular file (a link, even a dangling one or a loop, a device, a
+  // directory) is never replaced; an existing file only with --force
+  io::check_replaceable(o.path);
   std::error_code ec;
-  const fs::file_status status = fs::symlink_status(o.path, ec);
-  if (fs::exists(status)) {
-    if (fs::is_directory(fs::status(o.path, ec))) throw InputError(o.path, "", "", "is a directory");
-    if (!o.force) throw InputError(o.path, "", "", "already exists; give --force to replace it");
-  }
+  if (fs::exists(fs::symlink_status(o.path, ec)) && !o.force)
+    throw InputError(o.path, "", "", "already exists; give --force to replace it");
 
   // the paper's case under the file's name
   Scenario example = load_scenario("", {});

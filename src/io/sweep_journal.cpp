@@ -183,6 +183,8 @@ void claim_directory(const Definition& d, const std::string& dir, const std::str
 Journal::Journal(const std::string& dir, const std::string& header, std::size_t n_fields, long shard_count,
                  const RowCheck& in_shard)
     : path_((fs::path(dir) / "journal.csv").string()), shard_count_(shard_count) {
+  // a journal is a regular file: never appended through a link or into a device
+  io::check_replaceable(path_);
   // keep the valid rows, cut off a partial or broken tail
   std::size_t valid_bytes = 0;
   if (fs::exists(path_)) {

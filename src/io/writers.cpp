@@ -68,6 +68,20 @@ void check_directory(const std::string& path) {
     throw output_error(path, dir.string() + " is not a directory");
 }
 
+// what stands at a path that is not a regular file, as people name it
+const char* kind_of(const fs::file_status& status) {
+  switch (status.type()) {
+    case fs::file_type::directory: return "a directory";
+    case fs::file_type::symlink: return "a symbolic link";
+    case fs::file_type::block: return "a block device";
+    case fs::file_type::character: return "a character device";
+    case fs::file_type::fifo: return "a FIFO";
+    case fs::file_type::socket: return "a socket";
+    default: return "not a regular file";
+  }
+}
+
+
 // writes the content of `f` to a new file `temp` and flushes it to disk
 void write_temporary(const std::string& temp, const OutputFile& f) {
   const std::string& path = f.path;
@@ -118,9 +132,18 @@ void write_temporary(const std::string& temp, const OutputFile& f) {
 // ---------------------------------------------------------------------------------------
 // atomic files
 
+void check_replaceable(const std::string& path) {
+  // the path itself, not what a link at it points to
+  std::error_code ec;
+  const fs::file_status status = fs::symlink_status(path, ec);
+  if (!fs::exists(status) || fs::is_regular_file(status)) return;
+  throw output_error(path, fmt::format("is {}; only a regular file is replaced", kind_of(status)));
+}
+
 void write_files_atomically(const std::vector<OutputFile>& files) {
   // every temporary first; on failure remove the ones already written
   std::vector<std::string> temps;
+  for (const OutputFile& f : files) check_replaceable(f.path);
   try {
     for (const OutputFile& f : files) {
       check_directory(f.path);

@@ -20,8 +20,14 @@ namespace jibsim::io {
 using ContentWriter = std::function<void(const std::function<void(std::string_view)>& emit)>;
 
 /// Writes `content` to `path` via a temporary file in the same directory and
-/// rename(2). Throws InputError(path, "output", ...) when it cannot.
+/// rename(2). Throws InputError(path, "output", ...) when it cannot, and as
+/// check_replaceable.
 void write_file_atomically(const std::string& path, const std::string& content);
+
+/// Only a regular file is replaced: throws InputError(path, "output", "", "is a
+/// symbolic link; ...") when anything else stands at `path` (a link, dangling or a loop
+/// or to a regular file, a directory, a device, a FIFO, a socket). Nothing there: fine.
+void check_replaceable(const std::string& path);
 
 /// The CSV text: a header row of trajectory_columns() as name[unit] (docs/MEASURES.md),
 /// one row per sample with every number to 10 significant digits (printf's %.10g,
