@@ -75,11 +75,14 @@ class Provenance {
   void set_override(const std::string& dotted, const std::string& raw) { raw_[dotted] = raw; }
   bool overridden(const std::string& dotted) const { return raw_.count(dotted) > 0; }
 
-  // the error for a bad value at a dotted key
+  // the error for a bad value at a dotted key, or at an element of one
+  // ("control.path[1].x": the element's own value, from the override of the whole array)
   InputError error(const std::string& dotted, const toml::node* n,
                    const std::string& problem) const {
-    auto it = raw_.find(dotted);
-    if (it != raw_.end()) return InputError(kOverrideSource, dotted, it->second, problem);
+    const std::string whole = dotted.substr(0, dotted.find('['));
+    auto it = raw_.find(whole);
+    if (it != raw_.end())
+      return InputError(kOverrideSource, dotted, whole == dotted || !n ? it->second : node_text(*n), problem);
     return InputError(source_, dotted, n ? node_text(*n) : "", problem);
   }
 
@@ -119,8 +122,9 @@ SpoolSchedule read_spool(const toml::node& n, const std::string& dotted,
   for (const toml::node& p : *points) {
     const auto* pair = p.as_array();
     if (!pair || pair->size() != 2) throw where.error(dotted, &n, shape);
-    spool.points.push_back({read_number(*pair->get(0), dotted, where),
-                            read_number(*pair->get(1), dotted, where)});
+    const std::string at = fmt::format("{}[{}]", dotted, spool.points.size());
+    spool.points.push_back({read_number(*pair->get(0), at + ".t", where),
+                            read_number(*pair->get(1), at + ".opening", where)});
   }
   return spool;
 }
@@ -130,8 +134,8 @@ std::array<double, 3> read_triple(const toml::node& n, const std::string& dotted
                                   const Provenance& where) {
   const auto* a = n.as_array();
   if (!a || a->size() != 3) throw where.error(dotted, &n, "expected an array of three numbers");
-  return {read_number(*a->get(0), dotted, where), read_number(*a->get(1), dotted, where),
-          read_number(*a->get(2), dotted, where)};
+  return {read_number(*a->get(0), dotted + "[0]", where), read_number(*a->get(1), dotted + "[1]", where),
+          read_number(*a->get(2), dotted + "[2]", where)};
 }
 
 // `[[t, x, y], ...]`: a tip path
@@ -144,8 +148,9 @@ std::vector<PathPoint> read_path(const toml::node& n, const std::string& dotted,
   for (const toml::node& p : *points) {
     const auto* a = p.as_array();
     if (!a || a->size() != 3) throw where.error(dotted, &n, shape);
-    path.push_back({read_number(*a->get(0), dotted, where), read_number(*a->get(1), dotted, where),
-                    read_number(*a->get(2), dotted, where)});
+    const std::string at = fmt::format("{}[{}]", dotted, path.size());
+    path.push_back({read_number(*a->get(0), at + ".t", where), read_number(*a->get(1), at + ".x", where),
+                    read_number(*a->get(2), at + ".y", where)});
   }
   return path;
 }
@@ -313,16 +318,15 @@ void apply_override(toml::table& doc, const std::string& text, Provenance& where
   if (dotted.empty() || !find_key(all, table, key))
     throw InputError(kOverrideSource, dotted, raw, "unknown key");
 
-  // the value is a TOML value when it parses as one, else a bare string
+  // the value is a TOML value when it parses as one, as in a file (a multi-line string
+  // too), else a bare string; a text that would add a key of its own is no value
   std::optional<toml::table> parsed;
-  if (raw.find_first_of("\r\n") == std::string::npos) {
-    check_toml_shape(raw, kOverrideSource);  // a dotted key in an inline table, before toml++ recurses
-    try {
-      parsed = toml::parse(std::string_view("v = " + raw), std::string_view(kOverrideSource));
-      if (parsed->size() != 1 || !parsed->get("v")) parsed.reset();
-    } catch (const toml::parse_error&) {
-      parsed.reset();  // not a TOML value: taken as a string below
-    }
+  check_toml_shape(raw, kOverrideSource);  // a dotted key in an inline table, before toml++ recurses
+  try {
+    parsed = toml::parse(std::string_view("v = " + raw), std::string_view(kOverrideSource));
+    if (parsed->size() != 1 || !parsed->get("v")) parsed.reset();
+  } catch (const toml::parse_error&) {
+    parsed.reset();  // not a TOML value: taken as a string below
   }
 
   // into the document, creating the table when the file does not have it
@@ -657,6 +661,24 @@ std::string to_toml(const Scenario& s) {
 }
 
 
+namespace {
+
+// text safe inside a TOML comment, which ends at a line break and holds no control
+// character but tab: those as \xNN (UTF-8 kept)
+std::string comment_safe(std::string_view text) {
+  std::string out;
+  for (const char ch : text) {
+    const auto b = static_cast<unsigned char>(ch);
+    if ((b < 0x20 && b != '\t') || b == 0x7F)
+      out += fmt::format("\\x{:02X}", b);
+    else
+      out += ch;
+  }
+  return out;
+}
+
+}  // namespace
+
 std::string scenario_template(const Scenario& example) {
   Scenario copy = example;
   const std::vector<ScenarioKey> all = bind_keys(copy);
@@ -679,7 +701,7 @@ std::string scenario_template(const Scenario& example) {
       "# Next: `jibsim run {0}.toml` checks and runs it; `jibsim calibrate {0}.toml --target ...`\n"
       "# finds the valve flows qmax that give your crane's speeds.\n\n"
       "format_version = {1}\n",
-      copy.name, kFormatVersion);
+      comment_safe(copy.name), kFormatVersion);
 
   // one block per table, a comment over each key: the meaning with the unit after its
   // first clause, then the plausible range
