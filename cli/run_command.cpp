@@ -253,9 +253,11 @@ int run_command(const RunOptions& options) {
   // the energy account in one line (summary.json "energy" has it per cylinder)
   const EnergyFlows energy = total(result.energy);
   const double input = energy.input(), heat = energy.dissipated();
+  // the heat's share of the supply only where the supply gave something (no valve open: none)
+  const std::string share = input > 0.0 ? fmt::format(" ({:.0f} %)", 100.0 * heat / input) : "";
   if (std::isfinite(input) && std::isfinite(heat) && std::isfinite(energy.work))
-    fmt::print("energy: {:.4g} kJ from the supply, {:.4g} kJ ({:.0f} %) turned into heat, {:.4g} kJ of work on the crane\n",
-               input * 1e-3, heat * 1e-3, input > 0.0 ? 100.0 * heat / input : NAN, energy.work * 1e-3);
+    fmt::print("energy: {:.4g} kJ from the supply, {:.4g} kJ{} turned into heat, {:.4g} kJ of work on the crane\n",
+               input * 1e-3, heat * 1e-3, share, energy.work * 1e-3);
 
   // what the model does not cover, if the run got there
   for (const auto& w : summary["warnings"]) print_stderr("jibsim: warning: {}\n", w.get<std::string>());

@@ -3,10 +3,12 @@
 // `jibsim sweep-merge`: join shard directories. The work is in the library
 // (jibsim/studies/sweep.hpp); this file parses, shows progress and prints.
 //
-// Exit codes: 0 every case of the shard has a row (failed cases are rows, not
-// errors), 2 usage (a malformed --grid, --random or --shard), 3 bad input (unknown
-// key, bad base scenario, a directory of another sweep, shards that do not fit),
-// 130 / 143 interrupted by SIGINT / SIGTERM (rerun the same command to resume).
+// Exit codes: 0 every case of the shard has a row and at least one completed (failed
+// cases are rows, not errors), 2 usage (a malformed --grid, --random or --shard), 3 bad
+// input (unknown key, bad base scenario, a directory of another sweep, shards that do
+// not fit; every case of the shard refused as input_error), 4 every case of the shard
+// failed, not all of them refused (results.csv is written and says why), 130 / 143
+// interrupted by SIGINT / SIGTERM (rerun the same command to resume).
 #include "sweep_command.hpp"
 #include "stop_signals.hpp"
 
@@ -98,6 +100,15 @@ int sweep_command(const SweepOptions& o) {
              "wrote {}/results.csv in {:.3f} s\n",
              sweep::definition_hash(d), o.shard, s.shard_cases, s.resumed, s.ran, s.failed,
              o.output_dir, s.wall_time_s);
+  // a sweep of which no case completed is no result
+  if (s.shard_cases > 0 && s.failed == s.shard_cases) {
+    const bool refused = s.refused == s.shard_cases;
+    print_stderr("jibsim: {}: every case of shard {} {} ({} of {}); the status and message columns of "
+                 "{}/results.csv say why\n",
+                 refused ? "error" : "sweep failed", o.shard, refused ? "was refused as input_error" : "failed",
+                 s.failed, s.shard_cases, o.output_dir);
+    return refused ? kExitBadInput : kExitEndedEarly;
+  }
   return kExitOk;
 }
 

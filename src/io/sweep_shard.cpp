@@ -81,6 +81,7 @@ SweepSummary run_sweep(const Definition& d, const std::string& dir, const SweepO
       return (c >= 'a' && c <= 'z') || c == '_';
     });
     if (named && status != "completed") ++sum.failed;
+    if (named && status == "input_error") ++sum.refused;
     return named;
   };
 
@@ -109,6 +110,7 @@ SweepSummary run_sweep(const Definition& d, const std::string& dir, const SweepO
     journal.append(k, line);
     ++sum.ran;
     if (r.status != "completed") ++sum.failed;
+    if (r.status == "input_error") ++sum.refused;
     ++finished;
     if (opt.progress) opt.progress(journal.done().size(), sum.shard_cases, sum.failed);
   };

@@ -89,6 +89,33 @@ std::string_view unit_of(const std::string& name) {
   return {};
 }
 
+// the trajectory and the summary are of one run: as many rows as status.samples, and
+// the first row at t = 0 in the scenario's initial state (to the CSV's 10 digits);
+// a summary without these fields (an older jibsim's) is not checked for them
+void check_same_run(const RunOutputs& out, const std::string& csv_source, const std::string& summary_source) {
+  const auto mixed = [&](const std::string& what) {
+    return InputError(csv_source, "", "",
+                      fmt::format("{}: it and {} are not of the same run; run again into an empty directory", what,
+                                  summary_source));
+  };
+  const nlohmann::json& status = out.summary["status"];
+  if (status.is_object() && status.contains("samples") && status["samples"].is_number_integer() &&
+      status["samples"].get<long long>() != static_cast<long long>(out.rows))
+    throw mixed(fmt::format("{} rows, while status.samples of summary.json is {}", out.rows,
+                            status["samples"].get<long long>()));
+  constexpr double kCsvRelTol = 1e-9;  // 10 significant digits, %.10g: a relative error below 5e-10
+  const nlohmann::json& sc = out.summary["scenario"];
+  if (!sc.contains("initial") || !sc["initial"].is_object()) return;
+  for (const char* key : {"alpha", "beta", "u3", "nu"}) {
+    const nlohmann::json& v = sc["initial"].contains(key) ? sc["initial"][key] : nlohmann::json();
+    if (!v.is_number() || !out.has_column(key)) continue;
+    const double expected = v.get<double>(), row0 = out.column(key).front();
+    if (!(std::abs(row0 - expected) <= kCsvRelTol * std::abs(expected) + 1e-12))
+      throw mixed(fmt::format("its first row has {} = {}, while scenario.initial.{} of summary.json is {}", key, row0,
+                              key, expected));
+  }
+}
+
 }  // namespace
 
 const std::vector<std::string>& report_columns() {
@@ -244,6 +271,7 @@ RunOutputs read_run_outputs(const std::string& dir) {
   const fs::path csv_path = fs::path(dir) / "trajectory.csv";
   std::ifstream csv = open_input(csv_path);
   parse_trajectory_csv(csv, csv_path.string(), out);
+  check_same_run(out, csv_path.string(), source);
   return out;
 }
 

@@ -44,6 +44,7 @@ struct SweepSummary {
   long resumed = 0;       ///< already in the journal before this call
   long ran = 0;           ///< finished in this call
   long failed = 0;        ///< rows whose status is not "completed" (whole shard)
+  long refused = 0;       ///< of them, rows whose status is "input_error" (a case's values refused)
   bool complete = false;  ///< every case has a row; results.csv was written
   double wall_time_s = 0.0;
 };

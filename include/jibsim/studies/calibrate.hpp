@@ -62,7 +62,8 @@ double mean_rate(const Scenario& s, const std::string& rate, double t_a, double 
 
 /// Runs the calibration. Throws InputError (source "calibrate", key "target" or
 /// "window") for no target or more than three, an unknown rate name, two targets of
-/// one cylinder, a zero or non-finite target, or a window that is not 0 <= start < end.
+/// one cylinder, a zero or non-finite target, or a window that is not 0 <= start < end,
+/// ends after solver.t_end, or whose runs would keep more than solver.max_samples rows.
 CalibrationResult calibrate(const Scenario& s, const CalibrationRequest& req);
 
 }  // namespace jibsim

@@ -86,9 +86,19 @@ CalibrationResult calibrate(const Scenario& s, const CalibrationRequest& req) {
     if (!std::isfinite(tg.value) || tg.value == 0.0)
       throw InputError("calibrate", "target", given, "the rate must be finite and non-zero");
   }
+  const std::string window_text = fmt::format("{}:{}", req.window_start, req.window_end);
   if (!(req.window_start >= 0.0 && req.window_end > req.window_start))
-    throw InputError("calibrate", "window", fmt::format("{}:{}", req.window_start, req.window_end),
-                     "needs 0 <= start < end");
+    throw InputError("calibrate", "window", window_text, "needs 0 <= start < end");
+  // the window lies in the scenario's run, and its runs keep no more rows than the scenario allows
+  if (!(req.window_end <= s.solver.t_end))
+    throw InputError("calibrate", "window", window_text,
+                     fmt::format("ends after solver.t_end = {} s: the window must lie in the scenario's run", s.solver.t_end));
+  const double rows = std::floor(req.window_end / std::min(s.solver.output_dt, req.window_end - req.window_start)) + 1.0;
+  if (rows > double(s.solver.max_samples))
+    throw InputError("calibrate", "window", window_text,
+                     fmt::format("a run to its end, at most its length apart, keeps {:.0f} rows, above "
+                                 "solver.max_samples = {}",
+                                 rows, s.solver.max_samples));
 
   // the unknowns: log(qmax) of the targets' cylinders, in the targets' order
   CalibrationResult out;
