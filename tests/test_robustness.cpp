@@ -619,3 +619,271 @@ TEST_F(Robustness, EveryWritingCommandRefusesALockedDirectory) {
     EXPECT_EQ(read_text(dir / "trajectory.csv"), csv) << "nothing rewritten";
   }
 }
+
+// ---------------------------------------------------------------------------------------
+// charts: bounded up front, stopped by a signal while they compute
+
+TEST_F(Robustness, HugeChartGridsAreRefusedAtOnceNamingTheOptionAndTheMemory) {
+  const std::string out = quoted((dir_ / "out").string());
+  struct Case {
+    std::string args, flag;
+  };
+  for (const Case& c : std::vector<Case>{
+           {"chart levers --points 100000000", "--points 100000000: 300000000 rows would need about "},
+           {"chart load --alpha-points 2000 --gamma-points 2000", "--alpha-points 2000: 20000000 poses would need about "},
+           {"chart range --u3-points 3000 --alpha-points 900", "--u3-points 3000: 110700000 poses would need about "},
+           {"optimize --vary linkage.OB=0.4:0.6 --objective=-1e-3*full_outreach_capacity --chart-grid 100000:100000:5",
+            "--chart-grid 100000:100000:5: 50000000000 poses would need about "}}) {
+    SCOPED_TRACE(c.args);
+    const Outcome r = jibsim(c.args + " -o " + out);
+    EXPECT_EQ(r.code, 3) << r.err;
+    EXPECT_EQ(r.err.rfind("jibsim: error: " + c.flag, 0), 0u) << r.err;
+    EXPECT_NE(r.err.find(" GB of memory"), std::string::npos) << r.err;
+    EXPECT_EQ(r.err.find("solver.t_end"), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(dir_ / "out"));
+  }
+}
+
+// true once the process has a handler for `sig` (its SigCgt mask in /proc)
+bool catches(pid_t pid, int sig) {
+  const std::string status = read_text("/proc/" + std::to_string(pid) + "/status");
+  const std::size_t at = status.find("SigCgt:");
+  if (at == std::string::npos) return false;
+  const unsigned long long mask = std::stoull(status.substr(at + 7), nullptr, 16);
+  return (mask >> (sig - 1)) & 1ULL;
+}
+
+TEST_F(Robustness, SignalWhileAChartComputesStopsItAndWritesNothing) {
+  // grids within the bound that take seconds: stopped at a pose, not at their end
+  for (const std::vector<std::string>& args : std::vector<std::vector<std::string>>{
+           {"chart", "load", "--alpha-points", "1000", "--gamma-points", "850", "--u3-points", "2"},
+           {"chart", "levers", "--points", "850000"}}) {
+    SCOPED_TRACE(args[1]);
+    const fs::path out = dir_ / ("chart_" + args[1]);
+    std::vector<std::string> full = args;
+    full.insert(full.end(), {"-o", out.string()});
+    const pid_t pid = start(full);
+    for (int k = 0; k < 1000 && !catches(pid, SIGTERM); ++k) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    kill(pid, SIGTERM);
+    EXPECT_EQ(wait_exit(pid), 143);
+    const std::string err = read_text(dir_ / "stderr.txt");
+    EXPECT_EQ(err.rfind("jibsim: interrupted: the chart stopped after ", 0), 0u) << err;
+    EXPECT_FALSE(fs::exists(out)) << "nothing written, no directory left";
+  }
+}
+
+// ---------------------------------------------------------------------------------------
+// what a writer replaces: only a regular file
+
+TEST_F(Robustness, NewForceReplacesOnlyARegularFile) {
+  fs::create_symlink(dir_ / "loop_b", dir_ / "loop_a");
+  fs::create_symlink(dir_ / "loop_a", dir_ / "loop_b");
+  fs::create_symlink(dir_ / "missing" / "x.toml", dir_ / "dangling.toml");
+  write_text(dir_ / "target.toml", "kept\n");
+  fs::create_symlink(dir_ / "target.toml", dir_ / "link.toml");
+  ASSERT_EQ(::mkfifo((dir_ / "fifo.toml").c_str(), 0644), 0);
+  fs::create_directories(dir_ / "dir.toml");
+  struct Case {
+    std::string name, kind;
+  };
+  for (const Case& c : std::vector<Case>{{"loop_a", "a symbolic link"},
+                                         {"dangling.toml", "a symbolic link"},
+                                         {"link.toml", "a symbolic link"},
+                                         {"fifo.toml", "a FIFO"},
+                                         {"dir.toml", "a directory"}}) {
+    SCOPED_TRACE(c.name);
+    const fs::path p = dir_ / c.name;
+    const fs::file_type before = fs::symlink_status(p).type();
+    const Outcome r = jibsim("new --force " + quoted(p.string()));
+    EXPECT_EQ(r.code, 3);
+    EXPECT_EQ(r.err, "jibsim: error: " + p.string() + ": output: is " + c.kind + "; only a regular file is replaced\n");
+    EXPECT_EQ(fs::symlink_status(p).type(), before) << "left as it was";
+  }
+  EXPECT_FALSE(fs::exists(dir_ / "missing"));
+  EXPECT_EQ(read_text(dir_ / "target.toml"), "kept\n");
+  const Outcome r = jibsim("new --force /dev/null");
+  EXPECT_EQ(r.code, 3);
+  EXPECT_EQ(r.err, "jibsim: error: /dev/null: output: is a character device; only a regular file is replaced\n");
+  // a regular file is replaced with --force
+  EXPECT_EQ(jibsim("new --force " + quoted((dir_ / "target.toml").string())).code, 0);
+  EXPECT_NE(read_text(dir_ / "target.toml").find("format_version = 1"), std::string::npos);
+}
+
+TEST_F(Robustness, OutputsNeverReplaceALinkOrAFifo) {
+  // a run's set, a chart's set and a sweep's journal: refused, nothing of the set written
+  const fs::path out = dir_ / "out";
+  fs::create_directories(out);
+  fs::create_symlink(dir_ / "elsewhere.csv", out / "trajectory.csv");
+  Outcome r = jibsim("run -o " + quoted(out.string()) + " " + kShort);
+  EXPECT_EQ(r.code, 3);
+  EXPECT_EQ(r.err, "jibsim: error: " + (out / "trajectory.csv").string() +
+                       ": output: is a symbolic link; only a regular file is replaced\n");
+  EXPECT_EQ(names_in(out), std::vector<std::string>{"trajectory.csv"});
+  EXPECT_FALSE(fs::exists(dir_ / "elsewhere.csv"));
+
+  const fs::path sweep = dir_ / "sweep";
+  fs::create_directories(sweep);
+  ASSERT_EQ(jibsim("sweep -o " + quoted(sweep.string()) + " --grid crane.m4=100:200:2 " + kShort).code, 0);
+  fs::remove(sweep / "journal.csv");
+  fs::remove(sweep / "results.csv");
+  ASSERT_EQ(::mkfifo((sweep / "journal.csv").c_str(), 0644), 0);
+  r = jibsim("sweep -o " + quoted(sweep.string()) + " --grid crane.m4=100:200:2 " + kShort);
+  EXPECT_EQ(r.code, 3);
+  EXPECT_NE(r.err.find("journal.csv: output: is a FIFO; only a regular file is replaced"), std::string::npos) << r.err;
+}
+
+// ---------------------------------------------------------------------------------------
+// names and strings that the file format must carry
+
+TEST_F(Robustness, NewWithALineBreakInTheNameWritesAFileItsRunReads) {
+  const fs::path p = dir_ / "new\nline.toml";
+  ASSERT_EQ(jibsim("new " + quoted(p.string())).code, 0);
+  const std::string text = read_text(p);
+  EXPECT_EQ(text.rfind("# new\\x0Aline.toml - a scenario", 0), 0u) << text.substr(0, 80);
+  const Outcome r = jibsim("run " + quoted(p.string()) + " -o " + quoted((dir_ / "out").string()) + " " + kShort);
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(read_text(dir_ / "out" / "summary.json").find(R"("name": "new\nline")"), std::string::npos);
+}
+
+TEST_F(Robustness, SetReadsAMultiLineStringAsTheFileDoes) {
+  for (const std::string& value : {std::string("\"\"\"a\nb\"\"\""), std::string("'''a\nb'''")}) {
+    SCOPED_TRACE(value);
+    const fs::path out = dir_ / "out";
+    const pid_t pid = start({"run", "-o", out.string(), "--set", "solver.t_end=0.2", "--set", "name=" + value});
+    ASSERT_EQ(wait_exit(pid), 0) << read_text(dir_ / "stderr.txt");
+    EXPECT_NE(read_text(out / "summary.json").find(R"("name": "a\nb",)"), std::string::npos)
+        << read_text(out / "summary.json").substr(0, 400);
+  }
+}
+
+// ---------------------------------------------------------------------------------------
+// sweeps: array elements, and a sweep of which no case completes
+
+TEST_F(Robustness, SweepAxisOverAnArrayElementIsRefusedAtOnce) {
+  const std::string tip = quoted(std::string(JIBSIM_SOURCE_DIR) + "/scenarios/paper2020_tip_control.toml");
+  for (const std::string& axis : {std::string("--grid control.kp[0]=0:5:3"), std::string("--grid control.ki[1]=0:1:2"),
+                                  std::string("--random 'control.kp[2]=uniform(0,1)' --samples 2")}) {
+    SCOPED_TRACE(axis);
+    const Outcome r = jibsim("sweep " + tip + " -o " + quoted((dir_ / "out").string()) + " " + axis);
+    EXPECT_EQ(r.code, 3);
+    EXPECT_NE(r.err.find("not a numeric key of the scenario format"), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(dir_ / "out"));
+  }
+  // as --set: the element is no key of its own
+  const Outcome r = jibsim("run " + tip + " -o " + quoted((dir_ / "out").string()) + " --set 'control.kp[0]=2'");
+  EXPECT_EQ(r.code, 3);
+  EXPECT_EQ(r.err, "jibsim: error: --set: control.kp[0] = 2: unknown key\n");
+}
+
+TEST_F(Robustness, SweepOfWhichNoCaseCompletesIsNotExitZero) {
+  // every case refused: bad input; every case ended early: exit 4; results.csv says why
+  struct Case {
+    std::string grid;
+    int code;
+    std::string message;
+  };
+  for (const Case& c : std::vector<Case>{
+           {"crane.m4=-5:-1:3", 3, "jibsim: error: every case of shard 0/1 was refused as input_error (3 of 3)"},
+           {"solver.max_steps=1:3:3", 4, "jibsim: sweep failed: every case of shard 0/1 failed (3 of 3)"}}) {
+    SCOPED_TRACE(c.grid);
+    const fs::path out = dir_ / ("sweep" + std::to_string(c.code));
+    const Outcome r = jibsim("sweep -o " + quoted(out.string()) + " --grid " + c.grid + " " + kShort);
+    EXPECT_EQ(r.code, c.code) << r.err;
+    EXPECT_EQ(r.err.rfind(c.message, 0), 0u) << r.err;
+    EXPECT_TRUE(fs::exists(out / "results.csv"));
+  }
+  // one case completed: a result
+  EXPECT_EQ(jibsim("sweep -o " + quoted((dir_ / "mixed").string()) + " --grid crane.m4=-5:100:2 " + kShort).code, 0);
+}
+
+// ---------------------------------------------------------------------------------------
+// messages that name what was wrong
+
+TEST_F(Robustness, CalibrationWindowPastTEndIsRefusedUpFront) {
+  for (const std::string& window : {std::string("0.2:1e6"), std::string("0.2:20")}) {
+    SCOPED_TRACE(window);
+    const Outcome r = jibsim("calibrate --target alpha_dot=0.05 --window " + window);
+    EXPECT_EQ(r.code, 3);
+    EXPECT_NE(r.err.find(": ends after solver.t_end = 10 s: the window must lie in the scenario's run"),
+              std::string::npos)
+        << r.err;
+    EXPECT_EQ(r.err.find("out of memory"), std::string::npos) << r.err;
+  }
+  // a window whose runs would keep more rows than solver.max_samples
+  const Outcome r = jibsim("calibrate --target alpha_dot=0.05 --window 9.9999999:10 --set solver.max_samples=100000");
+  EXPECT_EQ(r.code, 3);
+  EXPECT_NE(r.err.find("rows, above solver.max_samples = 100000"), std::string::npos) << r.err;
+}
+
+TEST_F(Robustness, ClosedValvesPrintNoShareOfNothing) {
+  const Outcome r = jibsim("run -o " + quoted((dir_ / "out").string()) + " " + kShort +
+                           " --set 'cylinder1.spool=[[0.0, 0.0]]' --set 'cylinder2.spool=[[0.0, 0.0]]'"
+                           " --set 'cylinder3.spool=[[0.0, 0.0]]'");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("energy: 0 kJ from the supply, 0 kJ turned into heat"), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find("nan"), std::string::npos) << r.out;
+}
+
+TEST_F(Robustness, ANonFiniteArrayElementIsNamed) {
+  const std::string tip = quoted(std::string(JIBSIM_SOURCE_DIR) + "/scenarios/paper2020_tip_control.toml");
+  const std::string out = quoted((dir_ / "out").string());
+  struct Case {
+    std::string set, message;
+  };
+  for (const Case& c : std::vector<Case>{
+           {"control.path=[[0.0, 4.9, -3.9], [1.0, nan, -3.0]]", "--set: control.path[1].x = nan: expected a finite number"},
+           {"control.path=[[0.0, 4.9, -3.9], [inf, 4.0, -3.0]]", "--set: control.path[1].t = inf: expected a finite number"},
+           {"control.kp=[1.0, nan, 1.0]", "--set: control.kp[1] = nan: expected a finite number"},
+           {"cylinder1.spool=[[0.0, 0.0], [1.0, nan]]", "--set: cylinder1.spool[1].opening = nan: expected a finite number"}}) {
+    SCOPED_TRACE(c.set);
+    const Outcome r = jibsim("run " + tip + " -o " + out + " --set " + quoted(c.set));
+    EXPECT_EQ(r.code, 3);
+    EXPECT_EQ(r.err, "jibsim: error: " + c.message + "\n");
+  }
+  // in a file: the file, the element and its value
+  write_text(dir_ / "case.toml", "format_version = 1\n[control]\nlaw = \"tip\"\npath = [[0.0, 4.9, -3.9], [1.0, 4.0, nan]]\n");
+  const Outcome r = jibsim("run " + quoted((dir_ / "case.toml").string()) + " -o " + out);
+  EXPECT_EQ(r.code, 3);
+  EXPECT_EQ(r.err, "jibsim: error: " + (dir_ / "case.toml").string() + ": control.path[1].y = nan: expected a finite number\n");
+}
+
+TEST_F(Robustness, OptimizeOfAControlledScenarioNamesTheLaw) {
+  const std::string tip = quoted(std::string(JIBSIM_SOURCE_DIR) + "/scenarios/paper2020_tip_control.toml");
+  const Outcome r = jibsim("optimize " + tip + " --vary cylinder1.start=0:2 -o " + quoted((dir_ / "out").string()));
+  EXPECT_EQ(r.code, 3);
+  EXPECT_EQ(r.err.rfind("jibsim: error: optimize: control.law = tip: the scenario's control law drives the valves", 0), 0u)
+      << r.err;
+  EXPECT_EQ(r.err.find("--target"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir_ / "out"));
+}
+
+// ---------------------------------------------------------------------------------------
+// a report of files of two runs
+
+TEST_F(Robustness, ReportOfFilesOfTwoRunsIsRefused) {
+  const fs::path a = dir_ / "a", b = dir_ / "b";
+  ASSERT_EQ(jibsim("run -o " + quoted(a.string()) + " --set solver.t_end=1").code, 0);
+  ASSERT_EQ(jibsim("run -o " + quoted(b.string()) + " --set solver.t_end=0.4 --set initial.nu=0.1").code, 0);
+  const std::string own = read_text(a / "trajectory.csv");
+  fs::copy_file(b / "trajectory.csv", a / "trajectory.csv", fs::copy_options::overwrite_existing);
+  Outcome r = jibsim("report " + quoted(a.string()));
+  EXPECT_EQ(r.code, 3);
+  EXPECT_EQ(r.err, "jibsim: error: " + (a / "trajectory.csv").string() +
+                       ": 401 rows, while status.samples of summary.json is 1001: it and " +
+                       (a / "summary.json").string() + " are not of the same run; run again into an empty directory\n");
+  EXPECT_FALSE(fs::exists(a / "report.html"));
+  EXPECT_FALSE(fs::exists(a / "figures"));
+  // as many rows, another start
+  ASSERT_EQ(jibsim("run -o " + quoted(b.string()) + " --set solver.t_end=1 --set initial.nu=0.1").code, 0);
+  fs::copy_file(b / "trajectory.csv", a / "trajectory.csv", fs::copy_options::overwrite_existing);
+  r = jibsim("report " + quoted(a.string()));
+  EXPECT_EQ(r.code, 3);
+  EXPECT_NE(r.err.find("trajectory.csv: its first row has nu = 0.1, while scenario.initial.nu of summary.json is 0"),
+            std::string::npos)
+      << r.err;
+  EXPECT_FALSE(fs::exists(a / "report.html"));
+  // its own files: a report
+  write_text(a / "trajectory.csv", own);
+  EXPECT_EQ(jibsim("report " + quoted(a.string())).code, 0);
+}
