@@ -744,6 +744,11 @@ TEST_F(Robustness, NewWithALineBreakInTheNameWritesAFileItsRunReads) {
   const Outcome r = jibsim("run " + quoted(p.string()) + " -o " + quoted((dir_ / "out").string()) + " " + kShort);
   EXPECT_EQ(r.code, 0) << r.err;
   EXPECT_NE(read_text(dir_ / "out" / "summary.json").find(R"("name": "new\nline")"), std::string::npos);
+  // a name that is not UTF-8: its bytes escaped in the comment, the file still TOML
+  const fs::path q = dir_ / "\xFF.toml";
+  ASSERT_EQ(jibsim("new " + quoted(q.string())).code, 0);
+  EXPECT_EQ(read_text(q).rfind("# \\xFF.toml - a scenario", 0), 0u) << read_text(q).substr(0, 80);
+  EXPECT_EQ(jibsim("run " + quoted(q.string()) + " -o " + quoted((dir_ / "out").string()) + " " + kShort).code, 0);
 }
 
 TEST_F(Robustness, SetReadsAMultiLineStringAsTheFileDoes) {

@@ -663,13 +663,15 @@ std::string to_toml(const Scenario& s) {
 
 namespace {
 
-// text safe inside a TOML comment, which ends at a line break and holds no control
-// character but tab: those as \xNN (UTF-8 kept)
+// text safe inside a TOML comment, which ends at a line break and holds UTF-8 without
+// control characters but tab: those as \xNN, and every byte above 0x7F too when the
+// text is not UTF-8 (a file name may be any bytes)
 std::string comment_safe(std::string_view text) {
+  const bool utf8 = valid_utf8(text);
   std::string out;
   for (const char ch : text) {
     const auto b = static_cast<unsigned char>(ch);
-    if ((b < 0x20 && b != '\t') || b == 0x7F)
+    if ((b < 0x20 && b != '\t') || b == 0x7F || (b > 0x7F && !utf8))
       out += fmt::format("\\x{:02X}", b);
     else
       out += ch;
