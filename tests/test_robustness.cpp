@@ -702,9 +702,7 @@ TEST_F(Robustness, NewForceReplacesOnlyARegularFile) {
   }
   EXPECT_FALSE(fs::exists(dir_ / "missing"));
   EXPECT_EQ(read_text(dir_ / "target.toml"), "kept\n");
-  const Outcome r = jibsim("new --force /dev/null");
-  EXPECT_EQ(r.code, 3);
-  EXPECT_EQ(r.err, "jibsim: error: /dev/null: output: is a character device; only a regular file is replaced\n");
+  // (no device of the system here: a jibsim that replaced it would break the machine)
   // a regular file is replaced with --force
   EXPECT_EQ(jibsim("new --force " + quoted((dir_ / "target.toml").string())).code, 0);
   EXPECT_NE(read_text(dir_ / "target.toml").find("format_version = 1"), std::string::npos);
