@@ -18,6 +18,9 @@
 # Submit from the directory that should hold the results:
 #   sbatch examples/slurm_sweep.sh                     # 8 shards, then the merge
 #   SHARDS=16 sbatch --array=0-15 examples/slurm_sweep.sh
+# or run one shard by hand, outside Slurm (no merge is submitted; join the shards with
+# `jibsim sweep-merge` once every one has run):
+#   SLURM_ARRAY_TASK_ID=0 SHARDS=2 JIBSIM=build/jibsim bash examples/slurm_sweep.sh
 # Environment: JIBSIM (the binary), OUT (results directory, default ./sweep), SHARDS,
 # SWEEP_ARGS (replaces the sweep definition below, split on spaces).
 #
@@ -45,7 +48,7 @@ else
 fi
 
 if [[ -z "${SLURM_ARRAY_TASK_ID:-}" ]]; then
-  echo "run this script with sbatch (it is a job array), or set SLURM_ARRAY_TASK_ID" >&2
+  echo "run this script with sbatch (it is a job array), or one shard by hand: SLURM_ARRAY_TASK_ID=I bash $0" >&2
   exit 2
 fi
 if ((SLURM_ARRAY_TASK_ID >= SHARDS)); then
@@ -54,10 +57,12 @@ if ((SLURM_ARRAY_TASK_ID >= SHARDS)); then
 fi
 
 # the lowest task of this submission submits the merge first, so that it runs whatever
-# becomes of the tasks
-if [[ "${SLURM_ARRAY_TASK_ID}" == "${SLURM_ARRAY_TASK_MIN:-0}" ]]; then
-  dirs=()
-  for ((i = 0; i < SHARDS; ++i)); do dirs+=("$OUT/shard-$i"); done
+# becomes of the tasks; run by hand (no job), the merge is left to the user
+dirs=()
+for ((i = 0; i < SHARDS; ++i)); do dirs+=("$OUT/shard-$i"); done
+if [[ -z "${SLURM_ARRAY_JOB_ID:-}" ]]; then
+  echo "not a Slurm job: no merge submitted; after every shard: $JIBSIM sweep-merge ${dirs[*]} -o $OUT/merged" >&2
+elif [[ "${SLURM_ARRAY_TASK_ID}" == "${SLURM_ARRAY_TASK_MIN:-0}" ]]; then
   sbatch --dependency="afterany:${SLURM_ARRAY_JOB_ID}" --job-name=jibsim-merge \
     --output=merge-%j.log --wrap="$JIBSIM sweep-merge ${dirs[*]} -o $OUT/merged"
 fi
