@@ -5,7 +5,7 @@ Usage: python3 scripts/compare_outputs.py OLD_DIR NEW_DIR
 
 OLD_DIR and NEW_DIR are output directories of the same command (`jibsim run`: trajectory.csv
 and summary.json; `jibsim study`: study.csv and study.json), OLD from the jibsim before the
-measures module (docs/MEASURES.md), NEW from this one. Every old field is mapped to its new
+measures module (docs/MEASURES.md) or from this one, NEW from this one. Every old field is mapped to its new
 name (RENAMES), and the two values compared with a relative tolerance of 1e-12; a null or
 "nan" or empty old value matches an absent or null new one. Fields whose definition changed
 on purpose (CHANGED, by new name) are listed with both values; any other difference is a
@@ -215,7 +215,9 @@ def compare_run(old_dir, new_dir, rep):
     new = json.load(open(os.path.join(new_dir, "summary.json")))
     fo, fn = flatten(old), flatten(new)
     absent = new.get("measures_absent", {})
-    for key, new_key in summary_renames(fo).items():
+    renames = summary_renames(fo)
+    for key in fo:  # the fields OLD has (an OLD of this version has the new names)
+        new_key = renames[key]
         if key.endswith("wall_time_s"):
             continue
         if new_key in fn:
@@ -250,10 +252,10 @@ def compare_study(old_dir, new_dir, rep):
                 continue
             # the old study.csv had 10 significant digits, the new one every digit: compare at
             # the old precision (study.json below compares the full doubles)
-            new_value = nrow[nh.index(new_name)]
-            if number(new_value) is not None and number(row[c]) is not None:
-                new_value = f"{float(new_value):.10g}"
-            rep.compare(f"study.csv.{row[0]}.{name}", row[c], new_value, f"study.{row[0]}.{new_name}")
+            old_value, new_value = row[c], nrow[nh.index(new_name)]
+            if number(new_value) is not None and number(old_value) is not None:
+                old_value, new_value = f"{float(old_value):.10g}", f"{float(new_value):.10g}"
+            rep.compare(f"study.csv.{row[0]}.{name}", old_value, new_value, f"study.{row[0]}.{new_name}")
 
     # study.json, full precision
     old = json.load(open(os.path.join(old_dir, "study.json")))
