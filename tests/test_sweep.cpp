@@ -615,7 +615,7 @@ TEST_F(Sweep, RowsSayWhichToleranceTheCaseRanWith) {
   EXPECT_EQ(column(rows(0), "atol[SI]"), (V{"1e-10", "1e-10"}));
   EXPECT_EQ(column(rows(1), "rtol[1]"), (V{"1e-07", "1e-07"}));
   EXPECT_EQ(column(rows(1), "atol[SI]"), (V{"1e-09", "1e-09"}));
-  EXPECT_EQ(column(rows(2), "rtol[1]"), column(rows(2), "solver.rtol[SI]"));
+  EXPECT_EQ(column(rows(2), "rtol[1]"), column(rows(2), "solver.rtol[1]"));
   // a refused case has no tolerance of its own: empty fields
   ASSERT_EQ(jibsim("sweep -o '" + (dir_ / "tol_bad").string() + "' " + base + "--grid crane.m4=-1:300:2").code, 0);
   const V bad = column(lines_of(read_text(dir_ / "tol_bad" / "results.csv")), "rtol[1]");
@@ -633,7 +633,7 @@ TEST_F(Sweep, MeasuresOptionChoosesTheColumnsInItsOrder) {
   const std::vector<std::string> rows = lines_of(read_text(fs::path(out) / "results.csv"));
   ASSERT_EQ(rows.size(), 3u);
   EXPECT_EQ(rows[0],
-            "case[1],crane.m4[SI],status[text],message[text],t_final[s],peak_pressure2[Pa],largest_sway[rad],"
+            "case[1],crane.m4[kg],status[text],message[text],t_final[s],peak_pressure2[Pa],largest_sway[rad],"
             "hydraulic_energy[J],rtol[1],atol[SI],steps[1],rhs_evals[1],wall_time[s]");
   const test::Outcome bad = jibsim("sweep -o '" + (dir_ / "bad").string() + "' --measures peak_presure2");
   EXPECT_EQ(bad.code, 3);

@@ -19,7 +19,7 @@ def main(out="sweep_m4.png"):
     # seven cases on two threads, one row each (SI units)
     df = jibsim.sweep(jibsim.Scenario.paper(), grid=["crane.m4=200:800:7"], threads=2)
     # columns by their results.csv headers, name[unit] (docs/MEASURES.md)
-    table = df[["crane.m4[SI]", "status[text]", "largest_sway[rad]", "t_largest_sway[s]",
+    table = df[["crane.m4[kg]", "status[text]", "largest_sway[rad]", "t_largest_sway[s]",
                 "mean_p1[Pa]", "largest_peak_pressure[Pa]"]]
     print(table.to_string(index=False))
 
@@ -33,13 +33,13 @@ def main(out="sweep_m4.png"):
         print("matplotlib is not installed (python3-matplotlib): no figure written")
         return
     fig, ax = plt.subplots(figsize=(7, 4))
-    ax.plot(df["crane.m4[SI]"], df["largest_sway[rad]"], "o-", color="C0", label="largest |nu|")
+    ax.plot(df["crane.m4[kg]"], df["largest_sway[rad]"], "o-", color="C0", label="largest |nu|")
     ax.set_xlabel("cargo mass m4 [kg]")
     ax.set_ylabel("largest |nu| [rad]")
     ax.grid(True, alpha=0.4)
     # the pressure on a second axis, in MPa for the reader
     ax2 = ax.twinx()
-    ax2.plot(df["crane.m4[SI]"], df["largest_peak_pressure[Pa]"] / 1e6, "s--", color="C1",
+    ax2.plot(df["crane.m4[kg]"], df["largest_peak_pressure[Pa]"] / 1e6, "s--", color="C1",
              label="largest peak |p|")
     ax2.set_ylabel("largest peak |p| [MPa]")
     lines = ax.get_lines() + ax2.get_lines()

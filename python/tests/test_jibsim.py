@@ -141,7 +141,7 @@ class PaperCase(unittest.TestCase):
                 message = str(e)
             rows = jibsim.sweep(sc, grid=["crane.m4=300:700:2"])
             print(json.dumps({"message": message, "type": type(rows).__name__,
-                              "m4": rows["crane.m4[SI]"], "sway": rows["largest_sway[rad]"]}))
+                              "m4": rows["crane.m4[kg]"], "sway": rows["largest_sway[rad]"]}))
         """)
         done = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, check=True)
         got = json.loads(done.stdout)
@@ -227,7 +227,7 @@ class Sweep(unittest.TestCase):
             rows = {c: [str(v) for v in rows[c]] for c in rows.columns}
         # results.csv names its columns name[unit] (docs/MEASURES.md)
         self.assertEqual(len(rows["status[text]"]), 3)
-        for m4, nu_max in zip(rows["crane.m4[SI]"], rows["largest_sway[rad]"]):
+        for m4, nu_max in zip(rows["crane.m4[kg]"], rows["largest_sway[rad]"]):
             case = sc.copy()
             case["crane.m4"] = float(m4)
             nu = jibsim.simulate(case).measures["largest_sway"]
@@ -793,7 +793,7 @@ class EveryBinding(unittest.TestCase):
                 else:
                     self.assertEqual(got, float(want), name)
         for r in cli:
-            self.assertTrue(300 <= float(r["crane.m4[SI]"]) <= 700)
+            self.assertTrue(300 <= float(r["crane.m4[kg]"]) <= 700)
 
 
 class Docs(unittest.TestCase):

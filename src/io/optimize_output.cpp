@@ -28,10 +28,7 @@ constexpr long kListedFailures = 20;
 // the unit of a decision variable: a scenario key's (its plausible range's), times, the
 // level, a close shift in alpha / gamma or u3
 std::string unit_of_variable(const Variable& v) {
-  if (!v.timing()) {
-    const PlausibleRange* r = plausible_range(v.key);
-    return r ? (r->unit == "-" ? std::string("1") : std::string(r->unit)) : std::string("1");
-  }
+  if (!v.timing()) return key_unit(v.key, "1");
   switch (v.parameter) {
     case Parameter::level: return "1";
     case Parameter::close_shift: return v.cylinder == 2 ? "m" : "rad";

@@ -174,6 +174,12 @@ const PlausibleRange* plausible_range(std::string_view key) {
   return nullptr;
 }
 
+std::string key_unit(std::string_view key, std::string_view otherwise) {
+  const PlausibleRange* r = plausible_range(key);
+  if (r == nullptr) return std::string(otherwise);
+  return r->unit == "-" ? "1" : std::string(r->unit);
+}
+
 void check_plausible(const std::string& source, std::string_view range_key, double v, const std::string& key,
                      const std::string& value) {
   const PlausibleRange* r = plausible_range(range_key);

@@ -34,6 +34,10 @@ std::span<const PlausibleRange> plausible_ranges();
 /// "control.target[2]", "cylinder1.spool[3].t"); nullptr for a key without one.
 const PlausibleRange* plausible_range(std::string_view key);
 
+/// The unit of a scenario key's values as a column header writes it: its range's unit,
+/// "1" for a ratio; `otherwise` for a key without a range.
+std::string key_unit(std::string_view key, std::string_view otherwise);
+
 /// Throws InputError(source, key, value, "must be in [lo, hi] UNIT (why)") when `v` is
 /// not finite or lies outside the range of `range_key`; `key` and `value` are what the
 /// message shows (by default the range's key and `v`).

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "jibsim/measures/measures.hpp"
+#include "jibsim/model/plausible_ranges.hpp"
 #include "jibsim/util/text.hpp"
 
 namespace jibsim::sweep {
@@ -23,9 +24,9 @@ std::vector<std::size_t> measure_columns(const Definition& d) {
 }
 
 std::vector<std::string> result_columns(const Definition& d) {
-  // the varied keys are scenario keys in their file units (SI)
+  // the varied keys are scenario keys in their file units (SI), named by the key table
   std::vector<std::string> c = {"case[1]"};
-  for (const std::string& k : varied_keys(d)) c.push_back(k + "[SI]");
+  for (const std::string& k : varied_keys(d)) c.push_back(unit_header(k, key_unit(k, "SI")));
   for (const char* n : {"status[text]", "message[text]", "t_final[s]"}) c.push_back(n);
   for (std::size_t k : measure_columns(d)) c.push_back(unit_header(measure_table()[k].name, measure_table()[k].unit));
   // the tolerances the case ran with, then the solver's counters
