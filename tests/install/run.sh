@@ -3,7 +3,8 @@
 # builds against that prefix only (never the build tree):
 #   1. one translation unit per public header (tests/install/headers);
 #   2. examples/cpp, which it runs on the paper's case and on a scenario file, and whose
-#      printed sways jibsim_check_example compares with simulate() of the same schedule.
+#      printed sways jibsim_check_example compares with simulate() of the same schedule;
+#      what it prints for the paper's case is the output block of examples/cpp/README.md.
 # Also checks that include/jibsim/jibsim.hpp names every public header.
 #
 #   bash tests/install/run.sh BUILD_DIR CHECKER [CXX_COMPILER_LAUNCHER]
@@ -64,3 +65,13 @@ cmake --build "$work/example" -j"$jobs" >"$work/example.build.log" ||
 scenario=$source_dir/scenarios/paper2020_compressible.toml
 "$work/example/jibsim_example" "$scenario" | tee "$work/compressible.out"
 "$checker" "$work/compressible.out" "$scenario"
+
+# examples/cpp/README.md quotes what the paper's case prints, line for line
+sed -n '/^The paper.s case prints/,/^(without/p' "$source_dir/examples/cpp/README.md" |
+  sed -n '/^```$/,/^```$/p' | sed '1d;$d' >"$work/readme.out"
+[[ -s $work/readme.out ]] || { echo "FAIL: examples/cpp/README.md has no output block after 'The paper's case prints'" >&2; exit 1; }
+if ! diff -u "$work/readme.out" "$work/paper.out" >&2; then
+  echo "FAIL: examples/cpp/README.md's output block (-) is not what the example prints (+)" >&2
+  exit 1
+fi
+echo "ok:   examples/cpp/README.md quotes the example's output"
