@@ -195,6 +195,40 @@ if(JIBSIM_BUILD_PYTHON)
   add_subdirectory(python)
 endif()
 
+# the documentation as a user copies it, and the set-up and packaging of the first hour
+if(JIBSIM_BUILD_TESTS)
+  # scripts/setup.sh builds the tool and the module (not the tests) and links jibsim onto
+  # the PATH; run with a stand-in cmake in a copy of the scripts
+  add_test(NAME scripts.setup_builds_the_tool_first
+    COMMAND bash ${CMAKE_SOURCE_DIR}/tests/install/setup_test.sh ${CMAKE_BINARY_DIR}/setup-test)
+  # the numbers README.md and the docs quote from the study and the paper's run
+  add_test(NAME docs.numbers
+    COMMAND python3 ${CMAKE_SOURCE_DIR}/scripts/check_doc_numbers.py $<TARGET_FILE:jibsim>
+            ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/doc-numbers)
+  set_tests_properties(docs.numbers PROPERTIES TIMEOUT 300)
+  # scripts/compare_outputs.py on two output directories of this version
+  add_test(NAME scripts.compare_outputs_of_this_version
+    COMMAND bash ${CMAKE_SOURCE_DIR}/tests/install/compare_outputs_test.sh $<TARGET_FILE:jibsim>
+            ${CMAKE_BINARY_DIR}/compare-outputs)
+  set_tests_properties(scripts.compare_outputs_of_this_version PROPERTIES TIMEOUT 300)
+  # examples/slurm_sweep.sh run by hand as its header shows: two shards, then the merge
+  add_test(NAME examples.slurm_sweep_by_hand
+    COMMAND bash ${CMAKE_SOURCE_DIR}/tests/install/slurm_sweep_by_hand.sh $<TARGET_FILE:jibsim>
+            ${CMAKE_BINARY_DIR}/slurm-sweep-by-hand)
+  if(JIBSIM_BUILD_PYTHON)
+    # every code block of README.md, docs/ and examples/ (docs/README.md, "Code blocks")
+    add_test(NAME docs.code_blocks
+      COMMAND ${Python_EXECUTABLE} ${CMAKE_SOURCE_DIR}/scripts/check_doc_blocks.py ${CMAKE_SOURCE_DIR}
+              ${CMAKE_BINARY_DIR} ${CMAKE_BINARY_DIR}/doc-blocks)
+    set_tests_properties(docs.code_blocks PROPERTIES TIMEOUT 900)
+    # `pip install --no-build-isolation .` into a fresh virtual environment, then import
+    add_test(NAME python.pip_install
+      COMMAND bash ${CMAKE_SOURCE_DIR}/tests/install/pip_install.sh ${CMAKE_BINARY_DIR}/pip-install-test
+              ${CMAKE_BINARY_DIR})
+    set_tests_properties(python.pip_install PROPERTIES TIMEOUT 600)
+  endif()
+endif()
+
 # ---------------------------------------------------------------------------------------
 # the installable C++ package: cmake --install build --prefix P
 include(cmake/install.cmake)

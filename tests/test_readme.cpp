@@ -1,7 +1,8 @@
-// test_readme.cpp - the commands README.md shows print the numbers it quotes.
+// test_readme.cpp - the commands README.md and the docs show print the numbers they quote.
 //
-// README.md marks the code blocks this test checks with a line
-// `<!-- test_readme: ... -->` right above the fence. In such a block a line
+// README.md, docs/*.md and examples/*/README.md mark the code blocks this test checks
+// with a line `<!-- test_readme: ... -->` right above the fence (the other blocks are run
+// by scripts/check_doc_blocks.py, CTest docs.code_blocks). In such a block a line
 // "$ jibsim ARGS" is a command, run here in a fresh directory (relative -o DIRs land
 // there; its scenarios/ is the repository's), and every line after it up to the next
 // command is a line of its stdout, compared verbatim (trailing spaces aside): the quoted
@@ -9,6 +10,7 @@
 // default budget too (about 15 s).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <set>
 #include <sstream>
@@ -58,10 +60,24 @@ std::vector<Check> marked_commands(const std::string& readme) {
     } else if (!checks.empty()) {
       checks.back().lines.push_back(trim_right(line));
     } else {
-      ADD_FAILURE() << "README.md:" << n << ": a marked block must start with a \"$ jibsim\" line";
+      ADD_FAILURE() << "line " << n << ": a marked block must start with a \"$ jibsim\" line";
     }
   }
   return checks;
+}
+
+// the documents whose marked blocks are run: README.md, docs/*.md, examples/*/README.md
+std::vector<fs::path> documents() {
+  const fs::path root(JIBSIM_SOURCE_DIR);
+  std::vector<fs::path> docs{"README.md"};
+  std::vector<fs::path> more;
+  for (const auto& e : fs::directory_iterator(root / "docs"))
+    if (e.path().extension() == ".md") more.push_back(fs::relative(e.path(), root));
+  for (const auto& e : fs::directory_iterator(root / "examples"))
+    if (fs::exists(e.path() / "README.md")) more.push_back(fs::relative(e.path() / "README.md", root));
+  std::sort(more.begin(), more.end());
+  docs.insert(docs.end(), more.begin(), more.end());
+  return docs;
 }
 
 class Readme : public jibsim::test::DirectoryTest {
@@ -85,19 +101,24 @@ TEST(ReadmeBlocks, TheMarkedBlocksAreFound) {
 }
 
 TEST_F(Readme, EveryMarkedCommandPrintsTheQuotedLines) {
-  const std::vector<Check> checks = marked_commands(jibsim::test::read_text(fs::path(JIBSIM_SOURCE_DIR) / "README.md"));
-  int k = 0;
-  for (const Check& c : checks) {
-    SCOPED_TRACE("README.md:" + std::to_string(c.readme_line) + ": jibsim " + c.args);
-    const fs::path cwd = dir_ / std::to_string(k++);
-    fs::create_directories(cwd);
-    // the shipped scenarios where a user who set up in the repository finds them
-    fs::create_directory_symlink(fs::path(JIBSIM_SOURCE_DIR) / "scenarios", cwd / "scenarios");
-    const jibsim::test::Outcome r = jibsim(c.args, "cd " + jibsim::test::quoted(cwd.string()) + " &&");
-    ASSERT_EQ(r.code, 0) << r.err;
-    std::set<std::string> printed;
-    std::istringstream out(r.out);
-    for (std::string line; std::getline(out, line);) printed.insert(trim_right(line));
-    for (const std::string& line : c.lines) EXPECT_TRUE(printed.count(line)) << "not printed: " << line << "\n" << r.out;
+  int k = 0, documents_with_blocks = 0;
+  for (const fs::path& doc : documents()) {
+    const std::vector<Check> checks = marked_commands(jibsim::test::read_text(fs::path(JIBSIM_SOURCE_DIR) / doc));
+    documents_with_blocks += !checks.empty();
+    for (const Check& c : checks) {
+      SCOPED_TRACE(doc.string() + ":" + std::to_string(c.readme_line) + ": jibsim " + c.args);
+      const fs::path cwd = dir_ / std::to_string(k++);
+      fs::create_directories(cwd);
+      // the shipped scenarios where a user who set up in the repository finds them
+      fs::create_directory_symlink(fs::path(JIBSIM_SOURCE_DIR) / "scenarios", cwd / "scenarios");
+      const jibsim::test::Outcome r = jibsim(c.args, "cd " + jibsim::test::quoted(cwd.string()) + " &&");
+      ASSERT_EQ(r.code, 0) << r.err;
+      std::set<std::string> printed;
+      std::istringstream out(r.out);
+      for (std::string line; std::getline(out, line);) printed.insert(trim_right(line));
+      for (const std::string& line : c.lines) EXPECT_TRUE(printed.count(line)) << "not printed: " << line << "\n" << r.out;
+    }
   }
+  // README.md, docs/MODEL.md (the paper's table) and docs/STUDIES.md (a design optimum)
+  EXPECT_GE(documents_with_blocks, 3);
 }
