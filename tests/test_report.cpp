@@ -451,6 +451,18 @@ std::string as_shown(const nlohmann::json& v, double scale = 1.0, int digits = 4
 
 }  // namespace
 
+TEST_F(ReportCli, TheCycleTimeIsNamedByTheControlLaw) {
+  // a controller's valves need not close: its cycle ends with the commanded move
+  const std::string tip = (fs::path(JIBSIM_SOURCE_DIR) / "scenarios" / "paper2020_tip_control.toml").string();
+  const fs::path tip_run = short_run("tip", "--report '" + tip + "'");
+  const std::string tip_html = read_text(tip_run / "report.html");
+  EXPECT_EQ(table_row(tip_html, "loads-cargo", 2)[0], "cycle time: the path's last point at t [s]");
+  EXPECT_EQ(tip_html.find("all valves closed"), std::string::npos);
+  const fs::path joint_run = short_run("joint", "--report '" + tip + "' --set control.law=joint");
+  EXPECT_EQ(table_row(read_text(joint_run / "report.html"), "loads-cargo", 2)[0],
+            "cycle time: settled on the target from t [s]");
+}
+
 TEST_F(ReportCli, LoadsAndEnergyShowTheSummarysNumbers) {
   const fs::path run = short_run("sections", "--report");
   const std::string html = read_text(run / "report.html");
@@ -475,6 +487,7 @@ TEST_F(ReportCli, LoadsAndEnergyShowTheSummarysNumbers) {
   EXPECT_EQ(html.find("id=\"rope-slack\""), std::string::npos);
   EXPECT_EQ(table_row(html, "loads-cargo", 0)[1],
             as_shown(M["largest_sway"]) + " / " + as_shown(M["largest_sway"], 180.0 / M_PI));
+  EXPECT_EQ(table_row(html, "loads-cargo", 2)[0], "cycle time: all valves closed from t [s]");
 
   // energy per cylinder in kJ, the totals the sums of the cylinders
   double throttling = 0.0;

@@ -116,6 +116,18 @@ std::string html_table(const std::string& id, const std::vector<std::string>& he
 // ---------------------------------------------------------------------------------------
 // loads
 
+namespace {
+
+// the run's control law as summary.json's scenario names it: "none", "joint" or "tip"
+std::string control_law(const nlohmann::json& summary) {
+  const nlohmann::json* law = nullptr;
+  if (summary.contains("scenario") && summary["scenario"].contains("control"))
+    law = &summary["scenario"]["control"]["law"];
+  return law != nullptr && law->is_string() ? law->get<std::string>() : "none";
+}
+
+}  // namespace
+
 std::string loads_tables(const nlohmann::json& summary) {
   if (!has_section(summary, "measures")) return no_section_note("loads-none", "load summary", "measures");
   // every number is a measure of summary.json "measures" (docs/MEASURES.md)
@@ -213,17 +225,26 @@ std::string loads_tables(const nlohmann::json& summary) {
   auto largest_and_final = [&](const char* largest, const char* final) {
     return shown(m(largest)) + " / " + shown(m(final));
   };
+  // the cycle time is the valves' closing, or under a controller the end of its move
+  const std::string law = control_law(summary);
+  const bool open_loop = law != "tip" && law != "joint";
+  const std::string cycle_label = law == "tip"     ? "cycle time: the path's last point at t [s]"
+                                  : law == "joint" ? "cycle time: settled on the target from t [s]"
+                                                   : "cycle time: all valves closed from t [s]";
   s += "<h3>Cargo</h3>\n";
   s += html_table("loads-cargo", {},
              {{"largest sway |ν| [rad] / [deg]", rad_deg(m("largest_sway"))},
               {"at t [s]", shown_time(m("t_largest_sway"))},
-              {"cycle time: all valves closed from t [s]", shown_time(m("cycle_time"))},
+              {cycle_label, shown_time(m("cycle_time"))},
               {"residual sway peak after that, largest |ν| [rad] / [deg]", rad_deg(m("residual_sway_peak"))},
               {"residual sway amplitude at the end [rad] / [deg]", rad_deg(m("residual_sway_amplitude"))},
               {"outreach from the pivot O, largest / at the end [m]", largest_and_final("max_outreach", "final_outreach")},
               {"height above the pivot O, largest / at the end [m]", largest_and_final("max_height", "final_height")}});
-  s += "<p class=\"note\">The residual sway needs every valve closed before the run ends; while one is "
-       "still open it is “–”.</p>\n";
+  s += open_loop ? "<p class=\"note\">The residual sway needs every valve closed before the run ends; while "
+                   "one is still open it is “–”.</p>\n"
+                 : "<p class=\"note\">Under a controller the valves need not close: the cycle ends where the "
+                   "commanded move does, and the residual sway counts from there (docs/MEASURES.md, "
+                   "cycle_time); before that it is “–”.</p>\n";
   return s;
 }
 
