@@ -114,6 +114,10 @@ TEST(OptimizeDesign, OptimisingOBForTheFullOutreachCapacityEndsAtTheUpperBound) 
   EXPECT_LT(r.best.objective, r.baseline.objective);  // minimised: -1e-3 capacity
   EXPECT_DOUBLE_EQ(r.best_scenario.crane.linkage.OB, r.best.x[0]);  // best.toml carries it
   EXPECT_DOUBLE_EQ(r.baseline_scenario.crane.linkage.OB, 0.5);
+  // the paper's derived strokes: the working range's pressure is beyond relief, and says why
+  EXPECT_GT(r.best.measures.value("working_range_peak_pressure"), 25e6);
+  EXPECT_NE(r.message.find("beyond every relief setting (2.5e+07 Pa)"), std::string::npos) << r.message;
+  EXPECT_NE(r.message.find("give retracted_length and stroke"), std::string::npos) << r.message;
 
   // bounds that exclude the paper's value: the answer is still the upper one
   const Result low = run(Scenario{}, ob_problem(0.3, 0.45));

@@ -349,6 +349,27 @@ void set_status(const Options& o, const Evaluation* best, Result& r) {
   }
 }
 
+// a design whose working-range pressure is beyond every relief setting: the sentence says
+// why (docs/STUDIES.md §3, working_range_peak_pressure)
+void note_beyond_relief(Result& r) {
+  const double p = r.best.measures.value("working_range_peak_pressure");
+  if (!std::isfinite(p)) return;
+  double relief = 0.0;
+  bool derived_strokes = false;
+  for (const Cylinder& c : r.best_scenario.crane.cylinders) {
+    relief = std::max({relief, c.relief_pressure_a, c.relief_pressure_b});
+    derived_strokes |= c.stroke == 0.0;
+  }
+  if (p <= relief) return;
+  r.message += fmt::format(
+      "; working_range_peak_pressure {:.4g} Pa is beyond every relief setting ({:.4g} Pa): the working range "
+      "runs to the ends set by the strokes, the toggle and a lever arm of 1 mm/rad{}",
+      p, relief,
+      derived_strokes ? ", and the strokes derived from the start pose (stroke = 0) reach past a real cylinder's "
+                        "travel: give retracted_length and stroke"
+                      : "");
+}
+
 }  // namespace
 
 Result run(const Scenario& base, const Options& o) {
@@ -378,6 +399,7 @@ Result run(const Scenario& base, const Options& o) {
     r.best_scenario.name = base.name + "-optimized";
   }
   set_status(o, best, r);
+  if (best) note_beyond_relief(r);
   r.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return r;
 }
