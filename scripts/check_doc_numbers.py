@@ -1,7 +1,9 @@
 #!/usr/bin/env python3
 """check_doc_numbers.py - the numbers the docs quote from the tool's output are its output.
 
-Runs `jibsim study combinations -o study` and `jibsim run -o out` in WORK and checks:
+Runs `jibsim study combinations -o study`, `jibsim run -o out`, `jibsim run
+scenarios/paper2020_compressible.toml -o compressible` and `jibsim chart load -o chart` in
+WORK and checks:
 
 - docs/STUDIES.md §2.1: every row of its copy of the study table is the row of
   study/study.md for that strategy, character for character, and so is the header;
@@ -9,6 +11,8 @@ Runs `jibsim study combinations -o study` and `jibsim run -o out` in WORK and ch
   "min-max" of its values (one value when they round alike), rounded as the table shows
   them: the cycle time to 3 significant digits, the residual sway amplitude in degrees to
   0.1, k1 to 0.01, R_O and R_E peaks in kN to 0.1;
+- README.md's prose: the load chart's capacity at the start pose (`jibsim chart load`'s
+  line), and the compressible run's largest sway with its time (summary.json, 4 digits);
 - docs/MODEL.md's solver line of the paper's run ("takes N steps, N right-hand sides, N
   Jacobians, N error-test and N convergence failures and N CVODE (re)starts") and the
   steps of its comparison table and of docs/PERFORMANCE.md's BM_PaperRun row: summary.json
@@ -111,6 +115,19 @@ def check_solver(repo, out):
           f"docs/PERFORMANCE.md: BM_PaperRun's steps ({m and m.group(1)}) are {solver['steps']}")
 
 
+def check_readme_prose(repo, work, chart_stdout):
+    readme = words((repo / "README.md").read_text())
+    m = re.search(r"at the paper's start pose the crane holds (\d+) kg, limited by cylinder (\d)", readme)
+    c = re.search(r"at the start pose: capacity (\d+) kg at outreach \S+ m, limited by cylinder (\d)", chart_stdout)
+    check(m is not None and c is not None and m.groups() == c.groups(),
+          f"README.md: the start pose's capacity {m and m.groups()} is chart load's {c and c.groups()}")
+    measures = json.loads((work / "compressible" / "summary.json").read_text())["measures"]
+    want = f"{measures['largest_sway']:.4g} rad at {measures['t_largest_sway']:.4g} s"
+    m = re.search(r"the sway peaks earlier, (\S+ rad at \S+ s)", readme)
+    check(m is not None and m.group(1) == want,
+          f"README.md: the compressible run's largest sway '{m and m.group(1)}' is '{want}'")
+
+
 def main(argv):
     if len(argv) != 4:
         print(__doc__, file=sys.stderr)
@@ -118,10 +135,14 @@ def main(argv):
     binary, repo, work = str(Path(argv[1]).resolve()), Path(argv[2]).resolve(), Path(argv[3]).resolve()
     shutil.rmtree(work, ignore_errors=True)
     work.mkdir(parents=True)
-    for args in (["study", "combinations", "-o", "study"], ["run", "-o", "out"]):
+    for args in (["study", "combinations", "-o", "study"], ["run", "-o", "out"],
+                 ["run", str(repo / "scenarios" / "paper2020_compressible.toml"), "-o", "compressible"]):
         subprocess.run([binary, *args], cwd=work, check=True, stdout=subprocess.DEVNULL)
+    chart = subprocess.run([binary, "chart", "load", "-o", "chart"], cwd=work, check=True,
+                           capture_output=True, text=True).stdout
     check_study(repo, work / "study")
     check_solver(repo, work / "out")
+    check_readme_prose(repo, work, chart)
     print(f"{len(failures)} of the checks failed" if failures else "every quoted number is the tool's")
     return 1 if failures else 0
 
