@@ -320,6 +320,37 @@ TEST(ControlLoop, UserCallableIsCalledAtThePeriodAndItsCommandsAppear) {
   }
 }
 
+TEST(ControlLoop, TheSampleAtTimeZeroIsThatOfTheCommandsFromTimeZero) {
+  // a controller that opens the valves to fixed commands at t = 0 as steps and holds
+  // them is the open-loop run whose schedules are those openings from t = 0: the two
+  // runs' samples at t = 0 (the first row of trajectory.csv) are the same state, not
+  // the scenario's own schedule that the commands replace
+  const ValveCommands fixed{0.3, 0.2, -0.1};
+  for (HydraulicsModel model : kModels) {
+    SCOPED_TRACE(to_string(model));
+    Scenario s = on_model(Scenario{}, model, false);
+    s.solver.t_end = 0.05;
+    const SimulationResult closed = simulate_closed_loop(
+        std::make_shared<const Model>(s), [&](double, const Sample&) { return fixed; }, {0.01, 0.0});
+    Scenario open = s;
+    for (int i = 0; i < 3; ++i) {
+      open.crane.cylinders[i].spool.points = {{0.0, *fixed[i]}};
+      open.crane.cylinders[i].close_at = TargetClose{};
+    }
+    const SimulationResult reference = simulate(open);
+    ASSERT_TRUE(closed.status.ok() && reference.status.ok());
+    const Sample& a = closed.samples.front();
+    const Sample& b = reference.samples.front();
+    for (int i = 0; i < 3; ++i) {
+      EXPECT_EQ(a.opening[i], *fixed[i]) << "opening" << i + 1;
+      EXPECT_NEAR(a.f[i], b.f[i], 1e-6 * std::abs(b.f[i]) + 1e-6) << "f" << i + 1;
+      EXPECT_NEAR(a.p[i], b.p[i], 1e-6 * std::abs(b.p[i]) + 1e-3) << "p" << i + 1;
+    }
+    EXPECT_NEAR(a.rope_tension, b.rope_tension, 1e-6 * std::abs(b.rope_tension)) << "rope_tension";
+    EXPECT_NEAR(a.nu_ddot, b.nu_ddot, 1e-9 + 1e-6 * std::abs(b.nu_ddot)) << "nu_ddot";
+  }
+}
+
 TEST(ControlJoint, BringsEachLinkToThePaperPoseAtFiveSecondsAndHoldsIt) {
   const std::array<double, 3> target = paper_pose_at_5s();
   for (HydraulicsModel model : kModels) {

@@ -652,6 +652,12 @@ void Simulator::Impl::restart_here(bool continuous) {
   const bool at_cvode_time = synced();
   sync();
   begin_segment(t, false, continuous && at_cvode_time);
+  // commands at t = 0 replace the start's sample: a run's sample at t = 0 is that of
+  // the valves' plan from t = 0 on, the commanded one
+  if (t == 0.0 && opt.record_samples && samples.size() == 1 && !pipeline.active()) {
+    samples.pop_back();
+    record(0.0, y, energy);
+  }
 }
 
 void Simulator::Impl::stop(StopReason r, std::string msg, std::string flag) {
