@@ -11,6 +11,7 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <numbers>
 #include <string>
 #include <vector>
 
@@ -163,30 +164,23 @@ void expect_physical(const Scenario& s, const SimulationResult& r, const std::st
 // with the reason (docs/CONTROL.md §8, "Limits of each law"). nullptr: met.
 const char* known(const std::string& what, HydraulicsModel model) {
   const bool paper = model == HydraulicsModel::paper;
-  // the joint law's target is a step: the first command saturates every valve (kp e of
-  // 0.4 rad/s against the 0.077 rad/s of a fully open valve 1 for any kp above 0.2 /s),
-  // and the paper's drive pushes with Pn A the moment a valve opens from rest, so the
-  // first period's opening accelerates the links at once (cylinder 2: 3.17 at 0.01 s;
-  // the paper's open-loop opening over 0.1 s: 1.76). No gain below saturation helps.
-  if ((what == "joint first opening" || what == "joint without sway damping" ||
-       what == "loader joint first opening") && paper)
-    return "the paper's drive opening from rest under a step target";
-  // kp = 1 /s, bounded by 2 zeta_h omega_h = 1.8 /s of cylinder 1: the approach's time
-  // constant is 1 s on the paper's drive and about 3 s under load on the compressible
-  // model (drive gain 0.3), so the links are not within 5 mrad / 5 mm 5 s after the
-  // saturated move; kp = 2 /s met it on the paper's drive only
-  if (what == "joint tracking" || what == "joint sway end" || what == "loader joint tracking")
-    return "the joint law's approach at kp = 1 /s";
+  // the test's subject, a step target (setpoint_speed = 0): the first command saturates
+  // every valve, and the paper's drive pushes with Pn A the moment a valve opens from
+  // rest (cylinder 2: 3.17 at 0.01 s against 1.76 for the paper's opening over 0.1 s)
+  if (what == "joint step target" && paper) return "the paper's drive opening from rest under a step target";
   // without sway feedback the joint law's loop on the compressible drives pumps the
-  // pendulum through cylinder 1's resonance (sway 0.23 -> 0.31 rad over 12-18 s, the
-  // dynamic coefficient of cylinder 2 reaching 2.9 at 17 s; the larger crane: 3.1 at 14 s)
-  if ((what == "joint without sway damping" || what == "loader joint first opening") && !paper)
+  // pendulum through cylinder 1's resonance (the cargo's swing grows over 12-18 s and
+  // the links leave the target with it; cylinder 2's dynamic coefficient reaches 3.5 at
+  // 17.6 s); with sway feedback the same runs are within 5 mrad
+  if ((what == "joint without sway damping" || what == "joint tracking" || what == "loader joint tracking") &&
+      !paper)
     return "the joint law without sway feedback on the compressible drives";
-  // the compressible drive under load runs below the feed-forward's speed (cylinder 2 at
-  // about 0.3 of it): the tip lags the path and the P law takes it out after the path's
-  // end, not within 1 cm 5.5 s later (3.8 cm; 2.8 cm with sway feedback)
-  if ((what == "tip end" || what == "tip off the line" || what == "loader tip end") && !paper)
-    return "the compressible drive's speed under load";
+  // the load compensation (C3b) takes the static holding load: under the path's
+  // accelerations and the spool's lag the compressible drive still lags the path by a
+  // few centimetres, and the P law takes it out after the path's end, not within 1 cm
+  // 5.5 s later (2.0 cm), nor within 2 cm of the line while moving (2.8 cm)
+  if ((what == "tip line end" || what == "tip off the line" || what == "loader tip end") && !paper)
+    return "the compressible drive's lag under the path's accelerations";
   // the test's subject: steps of 0.25 in opening every 50 ms on the paper's drive
   if (what == "stepped commands" && paper) return "the test's stepped commands";
   // the paper's drive holding the links with openings near zero, where its pressure
@@ -194,10 +188,10 @@ const char* known(const std::string& what, HydraulicsModel model) {
   // (the cost of CONTROL.md §6; a spool overlap, deadband, holds the rods instead)
   if (what == "anti-windup run" && paper) return "the paper's drive holding at small openings";
   // the test's ki = 2 /s^2, eight times kp^2 / 4 (the PI zero at 2 rad/s, above the
-  // crossover): below saturation the compressible drive runs slower than the
-  // feed-forward, the integral takes up the difference and carries the links past
-  // (2.6 %, 8.3 %, 2.5 % of the steps); plain PI, the test's subject, overshoots by 30 %
-  // and loads cylinder 2 to 2.77 times its holding force as it turns back (13.1 s)
+  // crossover) under a step target: below saturation the compressible drive runs slower
+  // than the feed-forward, the integral takes up the difference and carries the links
+  // past; plain PI, the test's subject, overshoots by 30 % and loads cylinder 2 to 2.77
+  // times its holding force as it turns back (13.1 s)
   if (what == "anti-windup overshoot" && !paper) return "ki = 2 /s^2 on the compressible drive";
   if (what == "plain PI" && !paper) return "plain PI's overshoot, the test's subject";
   // the compressible run's sway after the path carries the drives' 5-9 Hz ripple, whose
@@ -281,6 +275,98 @@ TEST(ControlKinematics, FeedforwardOpeningGivesTheRateAtFreeRodSpeed) {
     const double free_speed = cyl.drive_sign(sense) * std::abs(o[i]) * cyl.qmax / cyl.working_area(sense);
     EXPECT_NEAR(free_speed, u_dot[i], 1e-7) << "cylinder " << i + 1;  // FD error of the lever
   }
+}
+
+TEST(ControlKinematics, TheDriveGainIsTheSteadySpeedOfEachDriveModel) {
+  // (C3b) against each model's own law at the speed it predicts, fully open: the
+  // paper's drive (23) through open_cylinder_force gives back the holding force; the
+  // orifice valve's two edges in series, the speed found by bisection on the force
+  // balance with the model's orifice law, give the same speed
+  const Scenario paper = paper_scenario();
+  for (int i = 0; i < 3; ++i) {
+    const Cylinder& cyl = paper.crane.cylinders[i];
+    for (double force : {-0.6, -0.2, 0.0, 0.3, 0.7}) {
+      for (bool extending : {true, false}) {
+        const int sense = sign_of(cyl.direction) * (extending ? 1.0 : -1.0) > 0.0 ? 1 : -1;
+        // a force the working chamber's pressure pushes against: force * Pn A along the sense
+        const double f = cyl.drive_sign(sense) * force * paper.crane.hydraulics.pn * cyl.working_area(sense);
+        const double g = drive_gain(cyl, paper.crane.hydraulics, f, extending);
+        const double u_dot = (extending ? 1.0 : -1.0) * g * cyl.qmax / cyl.working_area(sense);
+        const CylinderForce cf = open_cylinder_force(cyl, paper.crane.hydraulics, sense, sense, u_dot);
+        EXPECT_NEAR(cf.force, f, 2e-3 * std::abs(cyl.working_area(sense) * paper.crane.hydraulics.pn))
+            << "paper's drive, cylinder " << i + 1 << ", load " << force << ", extending " << extending;
+      }
+    }
+  }
+  Scenario c = on_model(paper_scenario(), HydraulicsModel::compressible);
+  const Hydraulics& h = c.crane.hydraulics;
+  for (int i = 0; i < 3; ++i) {
+    const Cylinder& cyl = c.crane.cylinders[i];
+    const ChamberGeometry geo = chamber_geometry(cyl, 1.0);
+    const double dp = h.pn - h.tank_pressure;
+    for (double force : {-0.4, 0.0, 0.2, 0.5}) {
+      for (bool extending : {true, false}) {
+        const int sense = sign_of(cyl.direction) * (extending ? 1.0 : -1.0) > 0.0 ? 1 : -1;
+        const double f = force * h.pn * geo.area_a;
+        // the speed w at which both edges pass A w with the chambers balancing f
+        const double a_in = extending ? geo.area_a : geo.area_b, a_out = extending ? geo.area_b : geo.area_a;
+        auto chambers = [&](double w, double& p_in, double& p_out) {
+          p_in = h.pn - dp * std::pow(a_in * w / cyl.qmax, 2);
+          p_out = h.tank_pressure + dp * std::pow(a_out * w / cyl.qmax, 2);
+        };
+        auto excess = [&](double w) {  // the hydraulic force beyond f, along the motion
+          double p_in, p_out;
+          chambers(w, p_in, p_out);
+          const double along = p_in * a_in - p_out * a_out;
+          return along - (extending ? f : -f);
+        };
+        double lo = 0.0, hi = 10.0 * cyl.qmax / std::min(geo.area_a, geo.area_b);
+        if (excess(lo) <= 0.0) continue;  // a load the supply cannot move
+        for (int k = 0; k < 200; ++k) (excess(0.5 * (lo + hi)) > 0.0 ? lo : hi) = 0.5 * (lo + hi);
+        const double w = 0.5 * (lo + hi);
+        double p_in, p_out;
+        chambers(w, p_in, p_out);
+        // the model's orifice law passes A w through each edge there
+        EXPECT_NEAR(cyl.qmax * orifice_characteristic(h.pn - p_in, dp, h.laminar_pressure), a_in * w,
+                    1e-9 * cyl.qmax + 1e-3 * a_in * w);
+        const double expected = std::clamp(w * cyl.working_area(sense) / cyl.qmax, kMinDriveGain, 1.0 / kMinDriveGain);
+        EXPECT_NEAR(drive_gain(cyl, h, f, extending), expected, 1e-9)
+            << "orifice valve, cylinder " << i + 1 << ", load " << force << ", extending " << extending;
+      }
+    }
+  }
+}
+
+TEST(ControlKinematics, TheSetPointRisesHoldsAndFallsOverThePendulumPeriod) {
+  // (C11): the ends, the rate as the derivative of the position, the held rate, the
+  // ramps of one pendulum period, and the duration rule read through (C3b): at its held
+  // rate the slowest coordinate asks for an opening of exactly setpoint_speed
+  const Scenario s = on_model(paper_scenario(), HydraulicsModel::compressible);
+  const Vec3 z0(s.initial.alpha, s.initial.beta - s.initial.alpha, s.initial.u3);
+  const std::array<double, 3> t = paper_pose_at_5s();
+  const Vec3 z1(t[0], t[1] - t[0], t[2]);
+  const double ramp = setpoint_ramp(s.crane);
+  EXPECT_NEAR(ramp, 2 * std::numbers::pi * std::sqrt(s.crane.l3 / s.crane.g), 1e-12);
+  const double duration = setpoint_duration(s, z0, z1, s.control.setpoint_speed, ramp);
+  ASSERT_GT(duration, 2 * ramp);
+  EXPECT_EQ(setpoint_at(z0, z1, duration, ramp, 0.0).z, z0);
+  EXPECT_EQ(setpoint_at(z0, z1, duration, ramp, duration).z, z1);
+  EXPECT_EQ(setpoint_at(z0, z1, duration, ramp, duration).z_dot, Vec3::Zero());
+  const Vec3 held = (z1 - z0) / (duration - ramp);
+  for (double x = 0.05; x < duration; x += 0.37) {
+    const SetPoint p = setpoint_at(z0, z1, duration, ramp, x);
+    const Vec3 fd = (setpoint_at(z0, z1, duration, ramp, x + 1e-6).z - setpoint_at(z0, z1, duration, ramp, x - 1e-6).z) / 2e-6;
+    EXPECT_LT((p.z_dot - fd).norm(), 1e-6 * held.norm()) << "t = " << x;
+    const double shape = std::min({1.0, x / ramp, (duration - x) / ramp});
+    EXPECT_LT((p.z_dot - held * shape).norm(), 1e-12 * held.norm()) << "t = " << x;
+  }
+  const std::array<double, 3> o = law_openings(s, z0[0], z0[0] + z0[1], z0[2], held, Vec3::Zero());
+  const double largest = std::max({std::abs(o[0]), std::abs(o[1]), std::abs(o[2])});
+  EXPECT_NEAR(largest, s.control.setpoint_speed, 1e-9);
+  // a step when setpoint_speed is 0, and nothing to move
+  EXPECT_EQ(setpoint_duration(s, z0, z1, 0.0, ramp), 0.0);
+  EXPECT_EQ(setpoint_at(z0, z1, 0.0, ramp, 0.0).z, z1);
+  EXPECT_EQ(setpoint_duration(s, z0, z0, 0.8, ramp), 0.0);
 }
 
 TEST(ControlLoop, UserCallableIsCalledAtThePeriodAndItsCommandsAppear) {
@@ -372,7 +458,7 @@ TEST(ControlJoint, BringsEachLinkToThePaperPoseAtFiveSecondsAndHoldsIt) {
                 worst[0], worst[1], worst[2]);
     expect_met(std::max({worst[0], worst[1], worst[2]}) < kTol, "each coordinate within 0.005 from 10 s on",
                known("joint tracking", model));
-    expect_physical(s, r, "joint law", known("joint first opening", model));
+    expect_physical(s, r, "joint law", known("joint with a set-point", model));
   }
 }
 
@@ -392,14 +478,16 @@ std::array<double, 3> overshoot(const std::vector<Sample>& samples, const std::a
 }
 
 TEST(ControlJoint, AntiWindupKeepsTheOvershootSmallWherePlainPiOvershoots) {
-  // the move to the paper's 5 s pose saturates every valve for seconds (a demand of
-  // kp e = 0.4 rad/s against the 0.077 rad/s of a fully open valve 1); a strong integral
-  // gain then winds up without anti-windup and carries the links past their targets
+  // the target as a step (setpoint_speed 0): the move to the paper's 5 s pose saturates
+  // every valve for seconds (a demand of kp e = 0.4 rad/s against the 0.077 rad/s of a
+  // fully open valve 1); a strong integral gain then winds up without anti-windup and
+  // carries the links past their targets
   const std::array<double, 3> target = paper_pose_at_5s();
   for (HydraulicsModel model : kModels) {
     SCOPED_TRACE(to_string(model));
     Scenario s = on_model(joint_scenario(target, 14.0), model);
     s.control.ki = {2.0, 2.0, 2.0};
+    s.control.setpoint_speed = 0.0;
     const SimulationResult with = simulate(s);
     Scenario plain = s;
     plain.control.anti_windup = false;
@@ -420,7 +508,7 @@ TEST(ControlJoint, AntiWindupKeepsTheOvershootSmallWherePlainPiOvershoots) {
                  known("anti-windup overshoot", model));
       EXPECT_GT(o_without[i], 0.05 * step[i]) << "coordinate " << i;
     }
-    expect_physical(s, with, "joint law, ki 2, anti-windup", known("joint first opening", model));
+    expect_physical(s, with, "joint law, ki 2, anti-windup", known("joint step target", model));
     expect_physical(plain, without, "joint law, ki 2, plain PI", known("plain PI", model));
   }
 }
@@ -507,7 +595,7 @@ TEST(ControlTip, FollowsAStraightLineAndStopsAtItsEnd) {
                 to_string(model), line, track, end);
     // the bounds: 2 cm off the line, 1 cm at the end
     expect_met(line < 0.02, fmt::format("off the line {:.3g} m < 0.02 m", line), known("tip off the line", model));
-    expect_met(end < 0.01, fmt::format("end {:.3g} m < 0.01 m", end), known("tip end", model));
+    expect_met(end < 0.01, fmt::format("end {:.3g} m < 0.01 m", end), known("tip line end", model));
     expect_physical(s, r, "tip law along the line");
   }
 }
@@ -767,7 +855,7 @@ TEST(ControlJoint, SwayDampingLeavesFarLessResidualSway) {
                                std::abs(last.u3 - target[2])});
     expect_met(e < 0.005, fmt::format("end error {:.3g} < 0.005", e), known("joint sway end", model));
     expect_physical(sp, plain, "joint law, 18 s", known("joint without sway damping", model));
-    expect_physical(s, damped, "joint law with sway damping", known("joint first opening", model));
+    expect_physical(s, damped, "joint law with sway damping", known("joint with a set-point", model));
   }
 }
 
@@ -794,6 +882,7 @@ TEST(ControlToml, EveryKeyRoundTrips) {
   s.control.kp = {1.5, 2.5, 3.5};
   s.control.ki = {0.25, 0.125, 1.0 / 3.0};
   s.control.anti_windup = false;
+  s.control.setpoint_speed = 0.375;
   s.control.path = {{0.0, 4.9, -4.0}, {1.0 / 3.0, 5.0, -3.9}};
   s.control.tip_kp = 1.25;
   s.control.weights = {1.0, 2.0, 0.1};
@@ -801,12 +890,13 @@ TEST(ControlToml, EveryKeyRoundTrips) {
   s.control.sway_damping = true;
   s.control.sway_gain = 3.0;
   s.control.sway_rate_gain = 0.2;
+  s.control.load_compensation = false;
   s.control.settle_tolerance = 0.01;
   const std::string text = io::to_toml(s);
   const Scenario back = io::parse_scenario(text, "roundtrip.toml");
   EXPECT_EQ(io::to_json(back).at("control"), io::to_json(s).at("control"));
   EXPECT_EQ(io::to_toml(back), text);
-  EXPECT_EQ(io::to_json(back).at("control").size(), 15u);  // every key of docs/CONTROL.md §5
+  EXPECT_EQ(io::to_json(back).at("control").size(), 17u);  // every key of docs/CONTROL.md §5
   // an open-loop scenario writes no [control] table
   EXPECT_FALSE(io::to_json(Scenario{}).contains("control"));
 }
@@ -961,11 +1051,12 @@ TEST(ControlMeasures, ControlledRunsCountTheResidualSwayFromTheEndOfTheirMotion)
               "amplitude %.3g rad\n",
               m.value("tip_error_max"), m.value("tip_error_rms"), m.value("settling_time"),
               m.value("residual_sway_amplitude"));
-  // the joint law: the motion ends when the links have settled (18 s: at kp = 1 /s
-  // they settle after 12 s)
-  const Scenario j = on_model(joint_scenario(paper_pose_at_5s(), 18.0), model);
+  // the joint law with sway feedback: the motion ends when the links have settled
+  // (18 s: the set-point ends near 8 s, the links settle after it)
+  Scenario j = on_model(joint_scenario(paper_pose_at_5s(), 18.0), model);
+  j.control.sway_damping = true;
   const SimulationResult rj = simulate(j);
-  expect_physical(j, rj, "joint law, 18 s", known("joint without sway damping", model));
+  expect_physical(j, rj, "joint law with sway damping, 18 s");
   const Measures mj = measure_run(j, rj);
   EXPECT_GT(mj.value("settling_time"), 0.0);
   EXPECT_EQ(mj.value("cycle_time"), mj.value("settling_time"));

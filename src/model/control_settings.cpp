@@ -114,6 +114,8 @@ void validate_control(const Scenario& s, const std::string& source) {
   ck.non_negative("sway_gain", c.sway_gain);
   ck.non_negative("sway_rate_gain", c.sway_rate_gain);
   ck.positive("settle_tolerance", c.settle_tolerance);
+  if (!std::isfinite(c.setpoint_speed) || c.setpoint_speed < 0.0 || c.setpoint_speed > 1.0)
+    throw InputError(source, "control.setpoint_speed", num(c.setpoint_speed), "must be in [0, 1]");
 
   // what the law moves to
   if (c.law == ControlLaw::joint) check_target(ck, s);

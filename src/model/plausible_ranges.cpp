@@ -129,6 +129,7 @@ constexpr std::array kRanges{
     PlausibleRange{"control.target[2]", -25.0, 50.0, "m", "u3, as initial.u3"},
     PlausibleRange{"control.kp[i]", 0.0, 1e3, "1/s", "none to a loop 100 times faster than the valve's 0.1 s"},
     PlausibleRange{"control.ki[i]", 0.0, 1e4, "1/s^2", "the square of kp's bound over ten"},
+    PlausibleRange{"control.setpoint_speed", 0.0, 1.0, "-", "a step to the drive's full rate"},
     PlausibleRange{"control.tip_kp", 0.0, 1e3, "1/s", "as kp"},
     PlausibleRange{"control.weights[i]", 1e-6, 1e6, "s^2/rad^2 or s^2/m^2", "relative weights within twelve decades"},
     PlausibleRange{"control.damping", 0.0, 100.0, "m/rad", "none to a damping that swamps a 50 m jib's Jacobian"},

@@ -178,6 +178,8 @@ std::vector<ScenarioKey> bind_keys(Scenario& s) {
       {"control", "ki", &k.ki, "law joint: integral gains"},
       {"control", "anti_windup", &k.anti_windup,
           "law joint: true stops an integral while its valve saturates"},
+      {"control", "setpoint_speed", &k.setpoint_speed,
+          "law joint: the set-point's peak rate, a fraction of the drive's full-opening rate at the start; 0 = a step"},
       {"control", "path", &k.path,
           "law tip: the tip path [[t, x, y], ...], linear between points, held after the last"},
       {"control", "tip_kp", &k.tip_kp, "law tip: K, feedback on the tip error"},
@@ -188,6 +190,8 @@ std::vector<ScenarioKey> bind_keys(Scenario& s) {
       {"control", "sway_gain", &k.sway_gain, "either law: k_nu, tip speed l3 k_nu sin(nu) along x"},
       {"control", "sway_rate_gain", &k.sway_rate_gain,
           "either law: k_nu_dot, tip speed l3 k_nu_dot nu_dot along x"},
+      {"control", "load_compensation", &k.load_compensation,
+          "either law: true divides each feed-forward opening by the drive's gain at the holding load"},
       {"control", "settle_tolerance", &k.settle_tolerance,
           "band of the settling_time measure: tip distance (tip) or each coordinate's (joint)"},
   };

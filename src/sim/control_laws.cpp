@@ -5,7 +5,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 
+#include "jibsim/measures/measures.hpp"
+#include "jibsim/model/hydraulics.hpp"
 #include "jibsim/model/linkage.hpp"
 
 namespace jibsim {
@@ -47,6 +50,89 @@ std::array<double, 3> feedforward_openings(const Crane& c, double alpha, double 
   return o;
 }
 
+double drive_gain(const Cylinder& cyl, const Hydraulics& hyd, double force, bool extending) {
+  // (C3b): the sense of (C3), +1 along the cylinder's direction
+  const int sense = sign_of(cyl.direction) * (extending ? 1.0 : -1.0) > 0.0 ? 1 : -1;
+  double g = 0.0;
+  if (hyd.compressible() && hyd.valve_law == ValveLaw::orifice) {
+    // meter-in and meter-out edges of one opening in series at steady speed w:
+    // A_in w = |e| q(dp_in), A_out w = |e| q(dp_out), so every drop is A^2 z with
+    // z = (w / (|e| Qmax))^2 (Pn - pT), and the force balance gives z
+    const ChamberGeometry geo = chamber_geometry(cyl, 1.0);
+    const double aa = geo.area_a, ab = geo.area_b, pn = hyd.pn, pt = hyd.tank_pressure;
+    const double z = (extending ? pn * aa - pt * ab - force : force - pt * aa + pn * ab) /
+                     (aa * aa * aa + ab * ab * ab);
+    g = cyl.working_area(sense) * std::sqrt(std::max(z, 0.0) / (pn - pt));
+  } else {
+    // (23) at steady speed: Pn phi(s) = p, w = Q (1 - s) / A, phi^-1(r) = r |r|
+    const double r = working_pressure(cyl, force, sense) / hyd.pn;
+    g = 1.0 - r * std::abs(r);
+  }
+  return std::clamp(g, kMinDriveGain, 1.0 / kMinDriveGain);
+}
+
+std::array<double, 3> law_openings(const Scenario& s, double alpha, double beta, double u3,
+                                   const Vec3& z_dot_ff, const Vec3& z_dot_fb) {
+  std::array<double, 3> ff = feedforward_openings(s.crane, alpha, beta - alpha, z_dot_ff);
+  const std::array<double, 3> fb = feedforward_openings(s.crane, alpha, beta - alpha, z_dot_fb);
+  if (s.control.load_compensation) {
+    const std::array<double, 3> f = holding_forces(s, alpha, beta, u3);
+    for (int i = 0; i < 3; ++i) {
+      const Cylinder& cyl = s.crane.cylinders[i];
+      // the rod extends where the opening is along the cylinder's direction
+      ff[i] /= drive_gain(cyl, s.crane.hydraulics, f[i], sign_of(cyl.direction) * ff[i] >= 0.0);
+    }
+  }
+  return {ff[0] + fb[0], ff[1] + fb[1], ff[2] + fb[2]};
+}
+
+SetPoint setpoint_at(const Vec3& z0, const Vec3& z1, double duration, double ramp, double t) {
+  // (C11): the rate's shape h = min(1, t / ramp, (duration - t) / ramp), its integral
+  // H over [0, t], and H(duration) = duration - ramp
+  if (!(duration > 0.0) || t >= duration) return {z1, Vec3::Zero()};
+  t = std::max(t, 0.0);
+  const double hold = duration - ramp;
+  double h = 1.0, area = 0.0;
+  if (t < ramp) {
+    h = t / ramp;
+    area = 0.5 * t * t / ramp;
+  } else if (t <= hold) {
+    area = 0.5 * ramp + (t - ramp);
+  } else {
+    const double left = duration - t;
+    h = left / ramp;
+    area = hold - 0.5 * left * left / ramp;
+  }
+  const Vec3 rate = (z1 - z0) / hold;
+  return {z0 + rate * area, rate * h};
+}
+
+double setpoint_ramp(const Crane& c) { return 2.0 * std::numbers::pi * std::sqrt(c.l3 / c.g); }
+
+double setpoint_duration(const Scenario& s, const Vec3& z0, const Vec3& z1, double speed, double ramp) {
+  if (!(speed > 0.0) || z1 == z0) return 0.0;
+  // each coordinate's rate fully open at z0 under its holding load: (C3) with o = 1
+  // gives |z_dot| = Qmax / (A |U'|), times the drive's gain (C3b)
+  const Crane& c = s.crane;
+  const double alpha = z0[0], gamma = z0[1], u3 = z0[2];
+  const std::array<double, 3> lever{cylinder1_kinematics(c.linkage, alpha).dU1_dalpha,
+                                    cylinder2_kinematics(c.linkage, gamma).dU2_dgamma, 1.0};
+  const std::array<double, 3> f = holding_forces(s, alpha, alpha + gamma, u3);
+  double duration = 0.0;  // the longest time a coordinate needs at its held rate
+  for (int i = 0; i < 3; ++i) {
+    const double dz = z1[i] - z0[i];
+    if (dz == 0.0 || lever[i] == 0.0) continue;
+    const Cylinder& cyl = c.cylinders[i];
+    const double u_dot = lever[i] * dz;  // the sign of the rod's motion
+    const int sense = sign_of(cyl.direction) * u_dot >= 0.0 ? 1 : -1;
+    double rate = cyl.qmax / (cyl.working_area(sense) * std::abs(lever[i]));
+    if (s.control.load_compensation) rate *= drive_gain(cyl, c.hydraulics, f[i], u_dot >= 0.0);
+    duration = std::max(duration, std::abs(dz) / (speed * rate));
+  }
+  // the time at the held rate, then the two halves of the ramps
+  return std::max(duration, ramp) + ramp;
+}
+
 Eigen::Vector2d sway_tip_velocity(const Crane& c, const ControlSettings& k, double nu, double nu_dot) {
   // (C5): moving the tip towards the side the cargo hangs out to (nu > 0: +x) makes
   // the tip's acceleration l3 k_nu cos(nu) nu_dot, a damping term of the pendulum (C4)
@@ -65,17 +151,30 @@ Vec3 sway_rates(const Crane& c, const ControlSettings& k, const Sample& s) {
 
 }  // namespace
 
-JointController::JointController(const Crane& crane, const ControlSettings& settings)
-    : crane_(crane), k_(settings) {}
+JointController::JointController(const Scenario& scenario)
+    : scenario_(scenario), k_(scenario.control) {}
 
-ValveCommands JointController::command(double, const Sample& s) {
-  // errors of the driven coordinates z = (alpha, gamma, u3) (C6)
+ValveCommands JointController::command(double t, const Sample& s) {
+  // the driven coordinates z = (alpha, gamma, u3) and the set-point (C11), which starts
+  // at the pose of the first call
+  const Vec3 z(s.alpha, s.beta - s.alpha, s.u3);
   const std::array<double, 3>& q_t = k_.target;
-  const Vec3 e(q_t[0] - s.alpha, (q_t[1] - q_t[0]) - (s.beta - s.alpha), q_t[2] - s.u3);
-  // PI rate demand plus the sway feedback, then the openings by feed-forward (C7)
-  Vec3 z_dot = sway_rates(crane_, k_, s);
-  for (int i = 0; i < 3; ++i) z_dot[i] += k_.kp[i] * e[i] + k_.ki[i] * integral_[i];
-  const std::array<double, 3> o = feedforward_openings(crane_, s.alpha, s.beta - s.alpha, z_dot);
+  const Vec3 z1(q_t[0], q_t[1] - q_t[0], q_t[2]);
+  if (!started_) {
+    started_ = true;
+    t0_ = t;
+    z0_ = z;
+    ramp_ = setpoint_ramp(scenario_.crane);
+    duration_ = setpoint_duration(scenario_, z0_, z1, k_.setpoint_speed, ramp_);
+  }
+  const SetPoint r = setpoint_at(z0_, z1, duration_, ramp_, t - t0_);
+  // errors about the set-point (C6); its rate, the PI rate demand and the sway feedback,
+  // then the openings by feed-forward (C7)
+  const Vec3 e = r.z - z;
+  Vec3 feedback = sway_rates(scenario_.crane, k_, s);
+  for (int i = 0; i < 3; ++i) feedback[i] += k_.kp[i] * e[i] + k_.ki[i] * integral_[i];
+  const Vec3 z_dot = r.z_dot + feedback;
+  const std::array<double, 3> o = law_openings(scenario_, s.alpha, s.beta, s.u3, r.z_dot, feedback);
   ValveCommands out;
   for (int i = 0; i < 3; ++i) {
     const double sat = std::clamp(o[i], -1.0, 1.0);
@@ -87,19 +186,20 @@ ValveCommands JointController::command(double, const Sample& s) {
   return out;
 }
 
-TipController::TipController(const Crane& crane, const ControlSettings& settings)
-    : crane_(crane), k_(settings) {}
+TipController::TipController(const Scenario& scenario)
+    : scenario_(scenario), k_(scenario.control) {}
 
 ValveCommands TipController::command(double t, const Sample& s) {
   // tip velocity demand: the path's, feedback on the tip error, the sway feedback (C9)
   const PathState p = path_at(k_.path, t);
   const Eigen::Vector2d tip(s.tip_x, s.tip_y);
-  const Eigen::Vector2d v =
-      p.velocity + k_.tip_kp * (p.position - tip) + sway_tip_velocity(crane_, k_, s.nu, s.nu_dot);
-  // resolved by the damped inverse, to openings by feed-forward (C2), (C3)
-  const Mat23 J = tip_jacobian(crane_, s.alpha, s.beta, s.u3);
-  const Vec3 z_dot = driven_rates(dls_joint_rates(J, k_.weights, k_.damping, v));
-  std::array<double, 3> o = feedforward_openings(crane_, s.alpha, s.beta - s.alpha, z_dot);
+  const Eigen::Vector2d feedback =
+      k_.tip_kp * (p.position - tip) + sway_tip_velocity(scenario_.crane, k_, s.nu, s.nu_dot);
+  // each resolved by the damped inverse (C2), a linear map, to openings (C3), (C3b)
+  const Mat23 J = tip_jacobian(scenario_.crane, s.alpha, s.beta, s.u3);
+  const Vec3 z_ff = driven_rates(dls_joint_rates(J, k_.weights, k_.damping, p.velocity));
+  const Vec3 z_fb = driven_rates(dls_joint_rates(J, k_.weights, k_.damping, feedback));
+  std::array<double, 3> o = law_openings(scenario_, s.alpha, s.beta, s.u3, z_ff, z_fb);
   // saturation: all three scaled by one factor, so that the tip keeps its direction (C10)
   const double largest = std::max({std::abs(o[0]), std::abs(o[1]), std::abs(o[2])});
   const double scale = largest > 1.0 ? 1.0 / largest : 1.0;
@@ -111,8 +211,8 @@ ValveCommands TipController::command(double t, const Sample& s) {
 std::unique_ptr<Controller> make_controller(const Scenario& s) {
   switch (s.control.law) {
     case ControlLaw::none: return nullptr;
-    case ControlLaw::joint: return std::make_unique<JointController>(s.crane, s.control);
-    case ControlLaw::tip: return std::make_unique<TipController>(s.crane, s.control);
+    case ControlLaw::joint: return std::make_unique<JointController>(s);
+    case ControlLaw::tip: return std::make_unique<TipController>(s);
   }
   return nullptr;
 }

@@ -49,6 +49,11 @@ struct ControlSettings {
   /// true: conditional integration (the integral stops while its valve saturates and
   /// the error would drive it further); false: plain PI, for comparison.
   bool anti_windup = true;
+  /// The set-point's held rate on the slowest coordinate as a fraction of the rate the
+  /// drive gives it fully open at the start pose under the pose's holding load
+  /// (docs/CONTROL.md (C11)); the set-point runs from the start pose to `target` with a
+  /// trapezoidal rate. 0: the target as a step. In [0, 1].
+  double setpoint_speed = 0.8;
 
   // law = tip (docs/CONTROL.md §3)
   std::vector<PathPoint> path;  ///< the tip's path; linear between points, held after the last
@@ -62,6 +67,10 @@ struct ControlSettings {
   bool sway_damping = false;
   double sway_gain = 4.0;       ///< k_nu: tip speed l3 k_nu sin(nu) along x [1/s]
   double sway_rate_gain = 0.0;  ///< k_nu_dot: tip speed l3 k_nu_dot nu_dot along x [-]
+  /// true: the feed-forward divides each opening by the drive's gain at the pose's
+  /// holding load, its steady speed relative to the free speed (docs/CONTROL.md (C3b));
+  /// false: the free speed of (C3).
+  bool load_compensation = true;
 
   /// The band of the settling_time measure (docs/MEASURES.md): the tip's distance from
   /// the path's last point [m] (tip), or each coordinate's distance from its target

@@ -41,33 +41,77 @@ Vec3 driven_rates(const Vec3& q_dot);
 /// area of the sense the rod must run in), docs/CONTROL.md (C3). Not saturated.
 std::array<double, 3> feedforward_openings(const Crane& c, double alpha, double gamma, const Vec3& z_dot);
 
+/// The drive's gain g, its steady rod speed relative to the free speed Qmax |o| / A of
+/// (C3), for cylinder `cyl` holding the force `force` [N] (positive pushing its ends
+/// apart) with its rod moving along +U (`extending`) or -U, docs/CONTROL.md (C3b): the
+/// paper's drive 1 - r|r| with r the working pressure over Pn; the compressible model's
+/// orifice valve A sqrt(z / (Pn - pT)) with the meter-in and meter-out edges in series.
+/// Clamped to [kMinDriveGain, 1 / kMinDriveGain] [-].
+double drive_gain(const Cylinder& cyl, const Hydraulics& hyd, double force, bool extending);
+inline constexpr double kMinDriveGain = 0.1;
+
+/// A law's openings at the pose (alpha, beta, u3), docs/CONTROL.md (C3b): the
+/// openings (C3) of the feed-forward rates z_dot_ff (a path's or set-point's) divided
+/// by each drive's gain at the pose's holding forces when `load_compensation` is set,
+/// plus the openings (C3) of the feedback rates z_dot_fb, whose loop keeps the drive's
+/// own gain. Not saturated.
+std::array<double, 3> law_openings(const Scenario& s, double alpha, double beta, double u3,
+                                   const Vec3& z_dot_ff, const Vec3& z_dot_fb);
+
+/// The joint law's set-point (C11) at `t` [s] after its start: from z0 to z1 with a
+/// trapezoidal rate, rising over `ramp`, held, falling over `ramp`, over `duration`
+/// in all (>= 2 ramp), every coordinate on the same profile; z1 from `duration` on
+/// (at once when duration is 0).
+struct SetPoint {
+  Vec3 z, z_dot;  ///< [rad, rad, m], [rad/s, rad/s, m/s]
+};
+SetPoint setpoint_at(const Vec3& z0, const Vec3& z1, double duration, double ramp, double t);
+
+/// The ramp of the set-point's rate (C11): one period of the cargo's pendulum,
+/// 2 pi sqrt(l3 / g), over which a constant acceleration leaves a rigidly driven
+/// pendulum without sway [s].
+double setpoint_ramp(const Crane& c);
+
+/// The duration of the set-point from z0 to z1 (C11): the shortest for which no
+/// coordinate's held rate exceeds `speed` times the rate the drive gives it fully open
+/// at z0 under its holding load, and at least 2 `ramp`; 0 when speed is 0 or z1 = z0 [s].
+double setpoint_duration(const Scenario& s, const Vec3& z0, const Vec3& z1, double speed, double ramp);
+
 /// The tip velocity demand of the sway feedback [m/s], docs/CONTROL.md (C5):
 /// (l3 (k_nu sin nu + k_nu_dot nu_dot), 0).
 Eigen::Vector2d sway_tip_velocity(const Crane& c, const ControlSettings& k, double nu, double nu_dot);
 
-/// law = joint, docs/CONTROL.md §2: PI per driven coordinate, the rate demand mapped
-/// to an opening by feed-forward, saturation at +-1, conditional integration.
+/// law = joint, docs/CONTROL.md §2: PI per driven coordinate about a set-point that
+/// runs from the pose of the first call to the target (C11), its rate fed forward, the
+/// rate demand mapped to an opening by feed-forward, saturation at +-1, conditional
+/// integration.
 class JointController : public Controller {
  public:
-  JointController(const Crane& crane, const ControlSettings& settings);
+  explicit JointController(const Scenario& scenario);
   ValveCommands command(double t, const Sample& s) override;
-  void reset() override { integral_ = {0.0, 0.0, 0.0}; }
+  void reset() override {
+    integral_ = {0.0, 0.0, 0.0};
+    started_ = false;
+  }
 
  private:
-  Crane crane_;
+  Scenario scenario_;
   ControlSettings k_;
   std::array<double, 3> integral_{};  ///< integrals of the errors [rad s | m s]
+  bool started_ = false;              ///< the set-point's start taken (the first call)
+  double t0_ = 0.0, duration_ = 0.0, ramp_ = 0.0;  ///< the set-point's start, duration, ramp [s]
+  Vec3 z0_ = Vec3::Zero();            ///< the driven coordinates at the first call
 };
 
 /// law = tip, docs/CONTROL.md §3: path velocity plus feedback on the tip error,
 /// resolved by the damped inverse, feed-forward to openings, scaled into [-1, 1].
 class TipController : public Controller {
  public:
-  TipController(const Crane& crane, const ControlSettings& settings);
+  explicit TipController(const Scenario& scenario);
   ValveCommands command(double t, const Sample& s) override;
 
  private:
-  Crane crane_;
+  Scenario scenario_;
   ControlSettings k_;
 };
 
