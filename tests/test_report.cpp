@@ -455,10 +455,11 @@ TEST_F(ReportCli, TheCycleTimeIsNamedByTheControlLaw) {
   // a controller's valves need not close: its cycle ends with the commanded move
   const std::string tip = (fs::path(JIBSIM_SOURCE_DIR) / "scenarios" / "paper2020_tip_control.toml").string();
   const fs::path tip_run = short_run("tip", "--report '" + tip + "'");
+  ASSERT_TRUE(fs::exists(tip_run / "report.html"));
   const std::string tip_html = read_text(tip_run / "report.html");
   EXPECT_EQ(table_row(tip_html, "loads-cargo", 2)[0], "cycle time: the path's last point at t [s]");
   EXPECT_EQ(tip_html.find("all valves closed"), std::string::npos);
-  const fs::path joint_run = short_run("joint", "--report '" + tip + "' --set control.law=joint");
+  const fs::path joint_run = short_run("joint", "--report '" + tip + "' --set control.law=joint --set 'control.path=[]'");
   EXPECT_EQ(table_row(read_text(joint_run / "report.html"), "loads-cargo", 2)[0],
             "cycle time: settled on the target from t [s]");
 }

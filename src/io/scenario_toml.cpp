@@ -365,9 +365,12 @@ std::string toml_number(double x) {
 std::string toml_string(const std::string& text) {
   // a literal string where it holds the text as it is (no apostrophe, no control
   // character), else a basic string with escapes: any text reads back as it was
-  const auto plain = [](char c) {
+  // (text that is not UTF-8, such as a file name of any bytes, has its bytes above 0x7F
+  // escaped: TOML holds UTF-8 only)
+  const bool utf8 = valid_utf8(text);
+  const auto plain = [utf8](char c) {
     const auto b = static_cast<unsigned char>(c);
-    return c != '\'' && b >= 0x20 && b != 0x7F;
+    return c != '\'' && b >= 0x20 && b != 0x7F && (utf8 || b < 0x80);
   };
   if (std::all_of(text.begin(), text.end(), plain)) return "'" + text + "'";
   std::string out = "\"";
@@ -381,7 +384,7 @@ std::string toml_string(const std::string& text) {
       case '\b': out += "\\b"; break;
       case '\f': out += "\\f"; break;
       default:
-        if (static_cast<unsigned char>(c) < 0x20 || c == 0x7F)
+        if (static_cast<unsigned char>(c) < 0x20 || c == 0x7F || (!utf8 && static_cast<unsigned char>(c) > 0x7F))
           out += fmt::format("\\u{:04X}", static_cast<unsigned char>(c));
         else
           out += c;
