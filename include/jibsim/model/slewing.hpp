@@ -1,0 +1,87 @@
+// slewing.hpp - the slewing crane: the column turns the jib system about the vertical
+// axis (slew angle phi) and the cargo swings out of the boom plane (psi) as well as in it
+// (nu). Six generalized coordinates q = (alpha, beta, u3, nu, phi, psi); the planar
+// model is its limit at phi fixed and psi = 0 (docs/MODEL.md, "The slewing crane").
+//
+// Frames: world Z up, origin on the slewing axis at the height of the pivot O. The boom
+// plane at slew angle phi holds e_r = (cos phi, sin phi, 0) and Z, e_t = (-sin phi,
+// cos phi, 0). O lies at radius `offset` on e_r; a point of the planar coordinates (x
+// from O along the plane, y up) is at (offset + x) e_r + y Z. The cargo hangs from the
+// tip at dr = l3 sin(nu) cos(psi) along e_r, dt = l3 sin(psi) along e_t, dz = -l3
+// cos(nu) cos(psi).
+//
+// Kinetic energy: each section a slender rod in the boom plane, 1/2 m |v_c|^2 + 1/2 J_c
+// (theta_dot^2 + phi_dot^2 cos^2 theta) with theta its angle (alpha or beta) and J_c its
+// inertia about its centre (J1 - m1 (l1/2)^2 for the first, whose J1 is about O); the
+// cargo a point mass; the column and what turns with it, booms excluded, 1/2 J0
+// phi_dot^2. Potential energy as the planar model's.
+#pragma once
+
+#include <limits>
+
+#include <Eigen/Core>
+
+#include "jibsim/model/crane.hpp"
+
+namespace jibsim {
+
+using Vec3 = Eigen::Vector3d;
+using Vec6 = Eigen::Matrix<double, 6, 1>;
+using Mat6 = Eigen::Matrix<double, 6, 6>;
+
+/// Indices of the slewing coordinates in q = (alpha, beta, u3, nu, phi, psi); the first
+/// four are dynamics.hpp's Coordinate.
+enum SlewCoordinate : int { kPhi = 4, kPsi = 5 };
+
+/// The slewing column and its drive (the [slewing] table of a scenario).
+struct Slewing {
+  bool enabled = false;  ///< a [slewing] table was given: the six-coordinate model
+  double j0 = 0.0;       ///< J0, the column and what turns with it about the slewing axis, booms excluded [kg m^2]
+  double offset = 0.0;   ///< r0, radius of the pivot O from the slewing axis [m]
+  /// The slew drive as a fourth drive with the characteristic (23): `area` is the
+  /// displacement D referred to the slew angle [m^3/rad], the rod speed is phi_dot, the
+  /// force a torque [N m]; qmax, direction, spool, pressure_limit, relief, deadband,
+  /// spool lag, leakage and friction keys as a cylinder's (friction as torque).
+  Cylinder drive;
+  double phi_min = -std::numeric_limits<double>::infinity();  ///< end stop [rad]
+  double phi_max = std::numeric_limits<double>::infinity();   ///< end stop [rad]
+};
+
+/// M, h and G of the six-coordinate Lagrangian at one state, as MechanicsTerms.
+struct SlewingTerms {
+  Mat6 M;  ///< mass matrix [kg, kg m, kg m^2 by entry]
+  Vec6 h;  ///< velocity-squared terms [N m | N]
+  Vec6 G;  ///< gravity forces dV/dq [N m | N]
+};
+void slewing_terms(const Crane& crane, const Slewing& slewing, const Vec6& q, const Vec6& q_dot,
+                   SlewingTerms& out);
+
+/// The points of the model in the world frame [m].
+struct WorldPoints {
+  Vec3 c1, knuckle, c2, c3, tip, cargo;
+};
+WorldPoints world_points(const Crane& crane, const Slewing& slewing, const Vec6& q);
+
+/// Kinetic and potential energy of the slewing crane [J].
+double slewing_kinetic_energy(const Crane& crane, const Slewing& slewing, const Vec6& q, const Vec6& q_dot);
+double slewing_potential_energy(const Crane& crane, const Slewing& slewing, const Vec6& q);
+
+/// The force and moment the jib system and the cargo exert on the column, about the
+/// point of the slewing axis at O's height, resolved in the boom plane's frame
+/// (e_r, e_t, Z), from the accelerations of the run (Newton-Euler of the slewing parts
+/// beyond the column).
+struct BearingLoads {
+  double axial_force;      ///< along -Z, positive pressing down [N]
+  double radial_force;     ///< along e_r [N]
+  double lateral_force;    ///< along e_t [N]
+  double tilting_moment;   ///< about e_t, the moment in the boom plane, positive tipping outward [N m]
+  double lateral_moment;   ///< about e_r, the moment across the boom plane [N m]
+  double slewing_torque;   ///< about Z [N m]
+};
+BearingLoads bearing_loads(const Crane& crane, const Slewing& slewing, const Vec6& q, const Vec6& q_dot,
+                           const Vec6& q_ddot);
+
+/// The rope's angle from the vertical, acos(cos nu cos psi) [rad].
+double rope_angle(double nu, double psi);
+
+}  // namespace jibsim
