@@ -26,6 +26,7 @@
 #include "console.hpp"
 #include "jibsim/util/error.hpp"
 #include "jibsim/io/scenario_toml.hpp"
+#include "jibsim/sim/simulator.hpp"
 #include "new_command.hpp"
 #include "optimize_command.hpp"
 #include "option_names.hpp"
@@ -40,9 +41,10 @@ namespace jibsim::cli {
 std::string scenario_source(const std::string& path) { return path.empty() ? "<embedded paper2020>" : path; }
 
 Scenario load_scenario(const std::string& path, const std::vector<std::string>& overrides) {
-  if (path.empty())
-    return io::parse_scenario(io::embedded_paper_toml(), scenario_source(path), overrides);
-  return io::load_scenario_file(path, overrides);
+  Scenario s = path.empty() ? io::parse_scenario(io::embedded_paper_toml(), scenario_source(path), overrides)
+                            : io::load_scenario_file(path, overrides);
+  require_planar(s, scenario_source(path));  // every command simulates or charts the planar crane
+  return s;
 }
 
 bool parse_number(const std::string& text, double& value) {

@@ -192,7 +192,7 @@ void check_key(const ScenarioKey& key, const DocRow& row, const Scenario& s) {
           ASSERT_TRUE(v.is_boolean());
           EXPECT_EQ(v.value<bool>().value(), *field);
         } else if constexpr (std::is_same_v<F, Direction>) {
-          EXPECT_EQ(v.value<std::string>().value_or("?"), *field == Direction::extend ? "extend" : "retract");
+          EXPECT_EQ(v.value<std::string>().value_or("?"), direction_name(key, *field));
         } else if constexpr (std::is_same_v<F, HydraulicsModel> || std::is_same_v<F, ValveLaw> ||
                              std::is_same_v<F, TargetCoordinate> || std::is_same_v<F, ControlLaw>) {
           EXPECT_EQ(v.value<std::string>().value_or("?"), to_string(*field));

@@ -43,8 +43,9 @@ std::vector<Probe> probes(const PlausibleRange& r, double v) {
   std::vector<std::string> tables{""};
   if (key.rfind("cylinderN.", 0) == 0) tables = {"cylinder1", "cylinder2", "cylinder3"};
   std::vector<Probe> out;
-  for (const std::string& t : tables) {
+  for (std::string t : tables) {
     const std::string k = t.empty() ? key : t + key.substr(9);
+    if (k.find(".spool[k].") != std::string::npos) t = k.substr(0, k.find('.'));  // [cylinderN], [slewing]
     if (k.ends_with(".spool[k].t"))
       out.push_back({t + ".spool[1].t", t + ".spool=[[0.0, 0.0], [" + x + ", 1.0]]"});
     else if (k.ends_with(".spool[k].opening"))

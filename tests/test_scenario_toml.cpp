@@ -3,6 +3,7 @@
 // which must be an InputError naming the source and the key.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -253,8 +254,9 @@ std::vector<TemplateKey> template_keys(const std::string& text) {
   std::istringstream in(text);
   std::string table, comment;
   for (std::string line; std::getline(in, line);) {
-    if (line.rfind("[", 0) == 0) {
-      table = line.substr(1, line.find(']') - 1);
+    if (line.rfind("[", 0) == 0 || line.rfind("# [", 0) == 0) {  // a table, or a table as an example
+      const std::size_t open = line.find('[');
+      table = line.substr(open + 1, line.find(']') - open - 1);
       comment.clear();
       continue;
     }
@@ -290,12 +292,13 @@ TEST(ScenarioToml, TemplateHasEveryKeyWithItsUnitAndRange) {
   const std::vector<TemplateKey> found = template_keys(text);
 
   // every key of the format, in its order: those of scenario_keys() and, independently,
-  // those to_toml writes for a scenario with a control law
+  // those to_toml writes for a slewing scenario with a control law
   std::vector<std::string> dotted;
   for (const TemplateKey& k : found) dotted.push_back(k.dotted);
   EXPECT_EQ(dotted, jibsim::scenario_keys());
   Scenario controlled;
   controlled.control.law = jibsim::ControlLaw::joint;
+  controlled.slewing.enabled = true;
   std::vector<std::string> written;
   for (const TemplateKey& k : template_keys(jibsim::io::to_toml(controlled))) written.push_back(k.dotted);
   EXPECT_EQ(dotted, written);
@@ -311,10 +314,16 @@ TEST(ScenarioToml, TemplateHasEveryKeyWithItsUnitAndRange) {
           << k.comment;
     }
   }
-  // (J1-J3 and the relief settings follow other keys: they are written as comments)
-  for (const TemplateKey& k : found)
-    EXPECT_EQ(k.commented, k.dotted.find(".J") != std::string::npos || k.dotted.find(".relief_pressure_") != std::string::npos)
+  // (J1-J3 and the relief settings follow other keys, and the planar crane's file holds
+  // the slewing keys as an example: they are written as comments)
+  const std::vector<std::string> slewing_initial{"initial.phi", "initial.psi", "initial.phi_dot", "initial.psi_dot"};
+  for (const TemplateKey& k : found) {
+    const bool slewing = k.dotted.rfind("slewing.", 0) == 0 ||
+                         std::find(slewing_initial.begin(), slewing_initial.end(), k.dotted) != slewing_initial.end();
+    EXPECT_EQ(k.commented,
+              slewing || k.dotted.find(".J") != std::string::npos || k.dotted.find(".relief_pressure_") != std::string::npos)
         << k.dotted;
+  }
 }
 
 TEST(ScenarioToml, TemplateWritesKeysThatFollowOthersWhenTheyDoNot) {

@@ -194,6 +194,20 @@ class ScenarioItems(unittest.TestCase):
         with self.assertRaises(KeyError):
             sc["crane.mass"]
 
+    def test_a_slewing_key_makes_the_slewing_crane(self):
+        # the planar crane holds no slewing key; setting one enables the [slewing] table
+        sc = jibsim.Scenario.paper()
+        self.assertNotIn("slewing.j0", sc)
+        self.assertNotIn("initial.psi", sc.keys())
+        sc["slewing.j0"] = 250.0
+        self.assertEqual(sc["slewing.j0"], 250.0)
+        self.assertEqual(sc["slewing.direction"], "positive")
+        self.assertEqual(sc["initial.psi"], 0.0)
+        self.assertEqual(jibsim.Scenario.from_toml(sc.to_toml()).to_dict(), sc.to_dict())
+        with self.assertRaises(jibsim.InputError) as caught:
+            sc["initial.psi"] = 1.6
+        self.assertEqual(caught.exception.key, "initial.psi")
+
     def test_schedule_and_toml_round_trip(self):
         sc = jibsim.Scenario.paper()
         sc["cylinder1.spool"] = [[0.0, 0.0], [0.2, 1.0], [1.0, 1.0], [1.1, 0.0]]

@@ -65,8 +65,6 @@ const char* choices(TargetCoordinate) {
 // ---------------------------------------------------------------------------------------
 // reading values out of the document
 
-const char* direction_name(Direction d) { return d == Direction::extend ? "extend" : "retract"; }
-
 // where values came from: the file, or the overrides for the keys an override replaced
 class Provenance {
  public:
@@ -179,12 +177,8 @@ void read_binding(const ScenarioKey& b, const toml::node& n, const Provenance& w
           *field = text->get();
         } else if constexpr (std::is_same_v<Field, Direction>) {
           const auto* text = n.as_string();
-          if (text && text->get() == "extend")
-            *field = Direction::extend;
-          else if (text && text->get() == "retract")
-            *field = Direction::retract;
-          else
-            throw where.error(dotted, &n, "expected \"extend\" or \"retract\"");
+          if (!(text && direction_from_name(b, text->get(), *field)))
+            throw where.error(dotted, &n, "expected " + direction_choices(b));
         } else if constexpr (kNamedEnum<Field>) {
           const auto* text = n.as_string();
           if (!text) throw where.error(dotted, &n, "expected a string");
@@ -239,6 +233,7 @@ Scenario convert(const toml::table& doc, const Provenance& where, std::string_vi
     }
     const auto* table = node.as_table();
     if (!table) throw where.error(key, &node, "expected a table [" + key + "]");
+    if (key == "slewing") s.slewing.enabled = true;  // the table, even empty: the slewing crane
 
     // inside a table: only the keys of its bindings
     for (const auto& [sub, value] : *table) {
@@ -408,7 +403,7 @@ namespace {
 
 std::string toml_value(const ScenarioKey& b) {
   return std::visit(
-      [](auto* field) -> std::string {
+      [&b](auto* field) -> std::string {
         using Field = std::remove_pointer_t<decltype(field)>;
         if constexpr (std::is_same_v<Field, double>) {
           return toml_number(*field);
@@ -417,7 +412,7 @@ std::string toml_value(const ScenarioKey& b) {
         } else if constexpr (std::is_same_v<Field, std::string>) {
           return toml_string(*field);
         } else if constexpr (std::is_same_v<Field, Direction>) {
-          return toml_string(direction_name(*field));
+          return toml_string(direction_name(b, *field));
         } else if constexpr (kNamedEnum<Field>) {
           return toml_string(to_string(*field));
         } else if constexpr (std::is_same_v<Field, bool>) {
@@ -474,9 +469,9 @@ std::string unit_text(const ScenarioKey& b) {
     if (const PlausibleRange* r = plausible_range(k)) units.emplace_back(r->unit);
   if (!units.empty()) return joined_or_shared(units);
   return std::visit(
-      [](auto* field) -> std::string {
+      [&b](auto* field) -> std::string {
         using Field = std::remove_pointer_t<decltype(field)>;
-        if constexpr (std::is_same_v<Field, Direction>) return "\"extend\" or \"retract\"";
+        if constexpr (std::is_same_v<Field, Direction>) return direction_choices(b);
         else if constexpr (kNamedEnum<Field>) return std::string(choices(*field)).substr(std::string("must be ").size());
         else if constexpr (std::is_same_v<Field, ControlLaw>) return "\"none\", \"joint\" or \"tip\"";
         else if constexpr (std::is_same_v<Field, bool>) return "true or false";
@@ -534,7 +529,7 @@ std::string template_value(const ScenarioKey& b) {
 
 nlohmann::json json_value(const ScenarioKey& b) {
   return std::visit(
-      [](auto* field) -> nlohmann::json {
+      [&b](auto* field) -> nlohmann::json {
         using Field = std::remove_pointer_t<decltype(field)>;
         if constexpr (std::is_same_v<Field, double>) {
           return json_number(*field);
@@ -543,7 +538,7 @@ nlohmann::json json_value(const ScenarioKey& b) {
         } else if constexpr (std::is_same_v<Field, std::string>) {
           return *field;
         } else if constexpr (std::is_same_v<Field, Direction>) {
-          return direction_name(*field);
+          return direction_name(b, *field);
         } else if constexpr (kNamedEnum<Field>) {
           return to_string(*field);
         } else if constexpr (std::is_same_v<Field, bool>) {
@@ -690,11 +685,13 @@ std::string document_text(const Scenario& s, Document kind) {
     if (b.table.empty() && written(b)) out += b.key + " = " + toml_value(b) + "\n";
   for (const ScenarioTable& tab : scenario_tables()) {
     const std::string table = tab.name;
-    // open loop: no [control] in a resolved file
+    // open loop: no [control] in a resolved file; the planar crane: no [slewing] in any
     if (kind == Document::resolved && table == "control" && !s.control.enabled()) continue;
+    if (table == "slewing" && !s.slewing.enabled) continue;
     out += "\n[" + table + "]\n";
     for (const ScenarioKey& b : all)
-      if (b.table == table && written(b)) out += b.key + " = " + toml_value(b) + "\n";
+      if (b.table == table && written(b) && (s.slewing.enabled || !b.slewing))
+        out += b.key + " = " + toml_value(b) + "\n";
   }
   return out;
 }
@@ -769,13 +766,16 @@ std::string scenario_template(const Scenario& example) {
     const std::string range = range_text(b);
     if (!range.empty()) text += "; plausible " + range;
     out += comment_lines(text);
-    const bool as_comment = b.follows && toml_value(b) == toml_value(d);
+    // the planar crane's file holds the slewing keys as comments, an example to uncomment
+    const bool as_comment = (b.follows && toml_value(b) == toml_value(d)) || (b.slewing && !copy.slewing.enabled);
     out += (as_comment ? "# " : "") + b.key + " = " + template_value(b) + "\n";
   };
   for (std::size_t k = 0; k < all.size(); ++k)
     if (all[k].table.empty()) write_key(all[k], derived[k]);
   for (const ScenarioTable& t : scenario_tables()) {
-    out += fmt::format("\n[{}]  # {}\n", t.name, t.meaning);
+    const bool example = std::string_view(t.name) == "slewing" && !copy.slewing.enabled;
+    out += fmt::format("\n{}[{}]  # {}\n", example ? "# " : "", t.name, t.meaning);
+    if (example) out += "# (uncomment this table, its keys and initial.phi to initial.psi_dot for the slewing crane)\n";
     for (std::size_t k = 0; k < all.size(); ++k)
       if (all[k].table == t.name) write_key(all[k], derived[k]);
   }
@@ -789,6 +789,7 @@ nlohmann::json to_json(const Scenario& s) {
   j["format_version"] = kFormatVersion;
   for (const ScenarioKey& b : all) {
     if (b.table == "control" && !s.control.enabled()) continue;  // open loop: no [control]
+    if (b.slewing && !s.slewing.enabled) continue;                 // the planar crane: no slewing keys
     if (b.table.empty())
       j[b.key] = json_value(b);
     else

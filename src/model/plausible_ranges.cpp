@@ -16,7 +16,7 @@ namespace {
 
 constexpr double kTurn = 2.0 * M_PI;  // one turn [rad]
 
-// the table: the scenario format's order (crane, linkage, hydraulics, cylinders, initial,
+// the table: the scenario format's order (crane, linkage, hydraulics, cylinders, slewing, initial,
 // solver, control); docs/SCENARIO.md ("Plausible ranges") holds it as
 // plausible_ranges_markdown() writes it
 constexpr std::array kRanges{
@@ -100,6 +100,22 @@ constexpr std::array kRanges{
     PlausibleRange{"cylinderN.static_friction", 0.0, 5e6, "N", "as coulomb_friction"},
     PlausibleRange{"cylinderN.spool[k].t", 0.0, 1e5, "s", "a time of the run (solver.t_end)"},
     PlausibleRange{"cylinderN.spool[k].opening", -1.0, 1.0, "-", "fully open the other way to fully open"},
+    // [slewing]
+    PlausibleRange{"slewing.j0", 0.0, 1e7, "kg m^2",
+                   "none (a column light beside its jib) to the slewing parts of the largest cranes"},
+    PlausibleRange{"slewing.offset", 0.0, 10.0, "m", "the pivot O on the slewing axis to 10 m beside it"},
+    PlausibleRange{"slewing.displacement", 1e-6, 0.1, "m^3/rad",
+                   "20 N m to 2 MN m at 20 MPa: a bench model to the slewing gear of the largest loader crane"},
+    PlausibleRange{"slewing.qmax", 1e-6, 1e-2, "m^3/s", "as cylinderN.qmax"},
+    PlausibleRange{"slewing.relief_pressure_a", 1e6, 1.25e8, "Pa", "as cylinderN.relief_pressure_a"},
+    PlausibleRange{"slewing.relief_pressure_b", 1e6, 1.25e8, "Pa", "as cylinderN.relief_pressure_a"},
+    PlausibleRange{"slewing.pressure_limit", 1e6, 1e8, "Pa", "as cylinderN.pressure_limit"},
+    PlausibleRange{"slewing.deadband", 0.0, 0.5, "-", "as cylinderN.deadband"},
+    PlausibleRange{"slewing.phi_min", -50.0, 50.0, "rad",
+                   "eight turns each way: an endless slewing gear gives stops it never reaches"},
+    PlausibleRange{"slewing.phi_max", -50.0, 50.0, "rad", "as phi_min"},
+    PlausibleRange{"slewing.spool[k].t", 0.0, 1e5, "s", "a time of the run (solver.t_end)"},
+    PlausibleRange{"slewing.spool[k].opening", -1.0, 1.0, "-", "fully open the other way to fully open"},
     // [initial]
     PlausibleRange{"initial.alpha", -kTurn, kTurn, "rad", "an angle: more than a turn is a value in degrees"},
     PlausibleRange{"initial.beta", -kTurn, kTurn, "rad", "as alpha"},
@@ -110,6 +126,10 @@ constexpr std::array kRanges{
     PlausibleRange{"initial.u3_dot", -10.0, 10.0, "m/s", "a telescope at up to 10 m/s"},
     PlausibleRange{"initial.nu_dot", -50.0, 50.0, "rad/s",
                    "above a cargo swinging up from the lowest point of the shortest rope, sqrt(2 g / l3)"},
+    PlausibleRange{"initial.phi", -50.0, 50.0, "rad", "as slewing.phi_min"},
+    PlausibleRange{"initial.psi", -M_PI / 2, M_PI / 2, "rad", "as nu"},
+    PlausibleRange{"initial.phi_dot", -10.0, 10.0, "rad/s", "as alpha_dot"},
+    PlausibleRange{"initial.psi_dot", -50.0, 50.0, "rad/s", "as nu_dot"},
     // [solver]
     PlausibleRange{"solver.t_end", 1e-3, 1e5, "s", "a millisecond to a day of crane motion"},
     PlausibleRange{"solver.rtol", 1e-12, 1e-2, "-", "from 1 % to near the precision of a double"},

@@ -11,6 +11,7 @@
 
 #include "jibsim/model/control_settings.hpp"
 #include "jibsim/util/error.hpp"
+#include "jibsim/model/hydraulics.hpp"
 #include "jibsim/model/linkage.hpp"
 #include "jibsim/model/plausible_ranges.hpp"
 #include "jibsim/model/scenario_keys.hpp"
@@ -19,6 +20,25 @@
 namespace jibsim {
 
 Scenario paper_scenario() { return Scenario{}; }
+
+Slewing paper_slewing() {
+  // for the paper's crane (docs/SCENARIO.md, "[slewing]"): a rack-and-pinion slewing
+  // gear as loader cranes of its 2-3 t m class have
+  Slewing w;
+  w.j0 = 100.0;     // the column and its housing, ~400 kg at a radius of gyration of 0.5 m
+  w.offset = 0.3;   // the pivot O sits on the column's top, 0.3 m off the slewing axis
+  Cylinder& d = w.drive;
+  d.area = 7.5e-4;  // D: 15 kN m at pn = 20 MPa, 0.6 rad/s^2 on the ~25000 kg m^2 of the extended crane
+  d.qmax = 1.875e-4;  // 11 L/min: qmax / D = 0.25 rad/s (14 deg/s) fully open
+  d.direction = Direction::extend;  // positive: phi grows, counterclockwise seen from above
+  d.spool.points = {{0.0, 0.0}};    // shut: the slew locked
+  // the relief settings follow pn as a cylinder's (resolve_followers); the rating is pn
+  d.pressure_limit = 20e6;
+  // a rack and pinion turns the column about 400 degrees, 200 each way from the middle
+  w.phi_max = 200.0 / 180.0 * M_PI;
+  w.phi_min = -w.phi_max;
+  return w;
+}
 
 namespace {
 
@@ -118,6 +138,52 @@ void check_initial(const Checker& ck, const Crane& c, const InitialState& x) {
     ck.refuse("initial.u3", x.u3, "puts the telescope's centre behind the knuckle (needs u3 > -l2/2)");
 }
 
+// the slewing crane: its table's relations and the model it needs; without a [slewing]
+// table the slewing initial keys keep their zeros
+void check_slewing(const Checker& ck, const Scenario& s) {
+  const InitialState& x = s.initial;
+  const Slewing& w = s.slewing;
+  if (!w.enabled) {
+    const std::pair<const char*, double> planar[] = {
+        {"initial.phi", x.phi}, {"initial.psi", x.psi}, {"initial.phi_dot", x.phi_dot}, {"initial.psi_dot", x.psi_dot}};
+    for (const auto& [key, v] : planar)
+      if (v != 0.0) ck.refuse(key, v, "is a coordinate of the slewing crane: give a [slewing] table, or 0");
+    return;
+  }
+  if (!(w.phi_min < w.phi_max))
+    ck.refuse("slewing.phi_min", w.phi_min, fmt::format("must be below slewing.phi_max = {} rad", w.phi_max));
+  if (x.phi < w.phi_min || x.phi > w.phi_max)
+    ck.refuse("initial.phi", x.phi,
+              fmt::format("lies outside the slew's end stops [slewing.phi_min, slewing.phi_max] = [{}, {}] rad",
+                          w.phi_min, w.phi_max));
+  if (std::abs(x.psi) >= 0.5 * M_PI)
+    ck.refuse("initial.psi", x.psi, "the rope must hang below the tip (|psi| < pi/2)");
+  // J1 is about O: the first section's inertia about its centre, which it turns with the
+  // slew, is J1 - m1 (l1/2)^2 and cannot be negative
+  const Crane& c = s.crane;
+  const double rod = c.m1 * 0.25 * c.l1 * c.l1;
+  if (c.J1 < rod)
+    ck.refuse("crane.J1", c.J1,
+              fmt::format("is below m1 (l1/2)^2 = {} kg m^2: with a [slewing] table J1 - m1 (l1/2)^2 is the first "
+                          "section's inertia about its centre",
+                          rod));
+  check_spool(ck, "slewing.spool", w.drive.spool);
+  // a slew valve shut at the start holds the slew, as a cylinder's holds its rod
+  if (inside_overlap(w.drive.spool.opening(0.0), w.drive.deadband) && x.phi_dot != 0.0)
+    ck.refuse("initial.phi_dot", x.phi_dot, "the slew valve is closed at t = 0, so the slew is held and this rate must be 0");
+
+  // the slew drive is the paper's (23); its two-chamber model and the control of the
+  // slew are not part of the model
+  if (c.hydraulics.compressible())
+    throw InputError(ck.source, "hydraulics.model", to_string(c.hydraulics.model),
+                     "a [slewing] table needs hydraulics.model = \"paper\": the slew drive has the paper's "
+                     "characteristic (23) only");
+  if (s.control.enabled())
+    throw InputError(ck.source, "control.law", to_string(s.control.law),
+                     "a [slewing] table needs control.law = \"none\": the control laws drive the three cylinders "
+                     "of the planar crane only");
+}
+
 // solver settings and the size of the output
 void check_solver(const Checker& ck, const SolverSettings& v) {
   if (v.output_dt > v.t_end)
@@ -205,6 +271,7 @@ void validate(const Scenario& s, const std::string& source) {
   check_hydraulics(ck, c.hydraulics);
   for (int i = 0; i < 3; ++i) check_cylinder(ck, i, c.cylinders[i]);
   check_initial(ck, c, s.initial);
+  check_slewing(ck, s);
   check_solver(ck, s.solver);
 
   // what needs several tables: the start pose, the targets, the held rods, the strokes

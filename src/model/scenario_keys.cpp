@@ -16,13 +16,15 @@ namespace jibsim {
 
 namespace {
 
-constexpr std::array<ScenarioTable, 9> kTables{{
+constexpr std::array<ScenarioTable, 10> kTables{{
     {"crane", "the rigid links and the cargo"},
     {"linkage", "dimensions of Fig. 1-2 of the paper used by (11)-(22): the two drive mechanisms"},
     {"hydraulics", "the supply and, for the compressible model, the oil, the valves and the end stops"},
     {"cylinder1", "lifts the first jib section (triangle A-O-B, (11))"},
     {"cylinder2", "drives the second jib section through the four-bar linkage, (13)-(22)"},
     {"cylinder3", "the telescope: U3 is the coordinate u3 itself"},
+    {"slewing", "the column slewing the jib system about the vertical axis, and its drive (docs/MODEL.md, "
+                "\"The slewing crane\"); the table present: the six-coordinate model"},
     {"initial", "the state at t = 0"},
     {"solver", "CVODE's settings and the size of the output"},
     {"control", "closed-loop control (docs/CONTROL.md); law = \"none\" is open loop and ignores the rest"},
@@ -30,7 +32,33 @@ constexpr std::array<ScenarioTable, 9> kTables{{
 
 }  // namespace
 
-const std::array<ScenarioTable, 9>& scenario_tables() { return kTables; }
+const std::array<ScenarioTable, 10>& scenario_tables() { return kTables; }
+
+namespace {
+
+// the slew drive turns phi: its directions are the senses of phi
+bool rotary(const ScenarioKey& key) { return key.table == "slewing"; }
+
+}  // namespace
+
+const char* direction_name(const ScenarioKey& key, Direction d) {
+  if (rotary(key)) return d == Direction::extend ? "positive" : "negative";
+  return d == Direction::extend ? "extend" : "retract";
+}
+
+bool direction_from_name(const ScenarioKey& key, std::string_view name, Direction& d) {
+  for (const Direction x : {Direction::extend, Direction::retract})
+    if (name == direction_name(key, x)) {
+      d = x;
+      return true;
+    }
+  return false;
+}
+
+std::string direction_choices(const ScenarioKey& key) {
+  return fmt::format("\"{}\" or \"{}\"", direction_name(key, Direction::extend),
+                     direction_name(key, Direction::retract));
+}
 
 std::vector<ScenarioKey> bind_keys(Scenario& s) {
   Crane& c = s.crane;
@@ -147,6 +175,36 @@ std::vector<ScenarioKey> bind_keys(Scenario& s) {
     b.push_back({t, "static_friction", &cyl.static_friction,
         "compressible model: F_s, breakaway force of the Stribeck law, 0 = no peak"});
   }
+  // the slewing crane ([slewing]; written only when enabled): the slew drive is a
+  // fourth drive with the characteristic (23), a displacement for the area
+  Slewing& w = s.slewing;
+  Cylinder& sd = w.drive;
+  const std::vector<ScenarioKey> slewing{
+      {"slewing", "j0", &w.j0, "J0, inertia of the column and what turns with it about the slewing axis, booms excluded"},
+      {"slewing", "offset", &w.offset, "r0, radius of the pivot O from the slewing axis"},
+      {"slewing", "displacement", &sd.area,
+          "D, the slew drive's displacement per radian of phi, its area in (23): a rack and pinion's piston "
+          "area times the pinion's pitch radius, a motor's displacement per radian over the gear ratio"},
+      {"slewing", "qmax", &sd.qmax, "valve flow of the slew drive at full opening"},
+      {"slewing", "direction", &sd.direction,
+          "sense of phi the drive turns the column in when the spool opens (positive: counterclockwise seen "
+          "from above)"},
+      {"slewing", "spool", &sd.spool,
+          "relative spool opening of the slew valve over time, [[t, opening], ...], as a cylinder's; "
+          "[[0.0, 0.0]] keeps the slew locked"},
+      {"slewing", "relief_pressure_a", &sd.relief_pressure_a,
+          "relief setting of the chamber that turns phi in `direction`, capping the drive as a cylinder's; "
+          "left out, 1.25 hydraulics.pn", true},
+      {"slewing", "relief_pressure_b", &sd.relief_pressure_b,
+          "relief setting of the other chamber; left out, 1.25 hydraulics.pn", true},
+      {"slewing", "pressure_limit", &sd.pressure_limit,
+          "largest |working pressure| the slew drive may hold statically, its rating"},
+      {"slewing", "deadband", &sd.deadband,
+          "overlap of the slew valve's spool, a fraction of its travel in [0, 1), as a cylinder's; 0 = none"},
+      {"slewing", "phi_min", &w.phi_min, "end stop of the slew at the smallest phi"},
+      {"slewing", "phi_max", &w.phi_max, "end stop of the slew at the largest phi"},
+  };
+  b.insert(b.end(), slewing.begin(), slewing.end());
   const std::vector<ScenarioKey> rest{
       {"initial", "alpha", &i.alpha, "angle of the first section from the x axis"},
       {"initial", "beta", &i.beta, "angle of the second section from the x axis"},
@@ -156,6 +214,11 @@ std::vector<ScenarioKey> bind_keys(Scenario& s) {
       {"initial", "beta_dot", &i.beta_dot, "rate of beta"},
       {"initial", "u3_dot", &i.u3_dot, "rate of u3"},
       {"initial", "nu_dot", &i.nu_dot, "rate of nu"},
+      {"initial", "phi", &i.phi, "slew angle about the vertical axis, counterclockwise seen from above ([slewing])",
+          false, true},
+      {"initial", "psi", &i.psi, "cargo's swing out of the boom plane ([slewing])", false, true},
+      {"initial", "phi_dot", &i.phi_dot, "rate of phi ([slewing])", false, true},
+      {"initial", "psi_dot", &i.psi_dot, "rate of psi ([slewing])", false, true},
       {"solver", "t_end", &o.t_end, "end of the run"},
       {"solver", "rtol", &o.rtol, "CVODE relative tolerance"},
       {"solver", "atol", &o.atol, "CVODE absolute tolerance, every state"},
@@ -196,6 +259,8 @@ std::vector<ScenarioKey> bind_keys(Scenario& s) {
           "band of the settling_time measure: tip distance (tip) or each coordinate's (joint)"},
   };
   b.insert(b.end(), control.begin(), control.end());
+  for (ScenarioKey& key : b)
+    if (key.table == "slewing") key.slewing = true;
   return b;
 }
 
@@ -232,6 +297,9 @@ void resolve_followers(Scenario& s, const std::set<std::string>& given) {
     if (!given.count(t + ".relief_pressure_a")) c.cylinders[k].relief_pressure_a = kReliefFactor * c.hydraulics.pn;
     if (!given.count(t + ".relief_pressure_b")) c.cylinders[k].relief_pressure_b = kReliefFactor * c.hydraulics.pn;
   }
+  Cylinder& slew = s.slewing.drive;
+  if (!given.count("slewing.relief_pressure_a")) slew.relief_pressure_a = kReliefFactor * c.hydraulics.pn;
+  if (!given.count("slewing.relief_pressure_b")) slew.relief_pressure_b = kReliefFactor * c.hydraulics.pn;
 }
 
 namespace {
@@ -305,6 +373,7 @@ Scenario with_numbers(const Scenario& s, const std::vector<std::pair<std::string
       throw InputError(source, key, text, "not a number of the scenario format");
     }
     if (b->follows) given.insert(key);
+    if (b->table == "slewing") out.slewing.enabled = true;  // as a [slewing] table in a file
   }
   resolve_followers(out, given);
   for (const ScenarioKey& b : all)
@@ -318,6 +387,7 @@ std::vector<std::string> numeric_keys() {
   Scenario one;
   one.control.path.assign(1, PathPoint{});
   for (Cylinder& c : one.crane.cylinders) c.spool.points.resize(1);
+  one.slewing.drive.spool.points.resize(1);
   std::vector<std::string> keys;
   for_each_number(one, [&](const std::string& key, double) { keys.push_back(key); });
   return keys;

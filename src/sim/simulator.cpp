@@ -49,8 +49,18 @@ namespace jibsim {
 // ---------------------------------------------------------------------------------------
 // the model
 
+// the simulator integrates the planar model: a scenario of the slewing crane is read and
+// checked, and refused here (docs/SCENARIO.md, "[slewing]")
+void require_planar(const Scenario& s, const std::string& source) {
+  if (s.slewing.enabled)
+    throw InputError(source, "slewing", "",
+                     "the simulator integrates the planar crane only: a scenario with a [slewing] table is "
+                     "checked but cannot be run");
+}
+
 Model::Model(Scenario scenario, const std::string& source) : Model(std::move(scenario), Unchecked{}) {
   validate(scenario_, source);
+  require_planar(scenario_, source);
 }
 
 Model::Model(Scenario scenario, Unchecked) : scenario_(std::move(scenario)) {
@@ -59,6 +69,7 @@ Model::Model(Scenario scenario, Unchecked) : scenario_(std::move(scenario)) {
 }
 
 std::shared_ptr<const Model> Model::of_validated(Scenario scenario) {
+  require_planar(scenario, "scenario");
   return std::shared_ptr<const Model>(new Model(std::move(scenario), Unchecked{}));
 }
 

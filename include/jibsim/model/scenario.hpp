@@ -12,10 +12,12 @@
 
 #include "jibsim/model/control_settings.hpp"
 #include "jibsim/model/crane.hpp"
+#include "jibsim/model/slewing.hpp"
 
 namespace jibsim {
 
-/// Initial state of (alpha, beta, u3, nu) and their rates.
+/// Initial state of (alpha, beta, u3, nu), of the slewing crane's (phi, psi), and their
+/// rates; phi, psi and their rates are read only with a [slewing] table.
 struct InitialState {
   double alpha = -0.3;     ///< [rad]
   double beta = -1.2;      ///< [rad]
@@ -25,6 +27,10 @@ struct InitialState {
   double beta_dot = 0.0;   ///< [rad/s]
   double u3_dot = 0.0;     ///< [m/s]
   double nu_dot = 0.0;     ///< [rad/s]
+  double phi = 0.0;        ///< slew angle about the vertical axis [rad]
+  double psi = 0.0;        ///< cargo's swing out of the boom plane [rad]
+  double phi_dot = 0.0;    ///< [rad/s]
+  double psi_dot = 0.0;    ///< [rad/s]
 };
 
 /// Integration settings for CVODE.
@@ -39,12 +45,19 @@ struct SolverSettings {
   long max_samples = 20'000'000;
 };
 
+/// The [slewing] table's defaults, for the paper's crane (docs/SCENARIO.md, "[slewing]"):
+/// not enabled, the slew valve shut.
+Slewing paper_slewing();
+
 struct Scenario {
   std::string name = "paper2020";  ///< shown in outputs and plot titles
   Crane crane;
   InitialState initial;
   SolverSettings solver;
   ControlSettings control;  ///< closed-loop control; law none: open loop (control_settings.hpp)
+  /// the slewing crane; enabled when the file has a [slewing] table or a slewing.* key
+  /// is set, else the planar model and every slewing key unused
+  Slewing slewing = paper_slewing();
   /// The keys that follow others when left out (J1-J3, the relief settings;
   /// scenario_keys.hpp) which the scenario's file gave: they keep their value when the
   /// keys they follow change (with_numbers). A Scenario built in code gives none.

@@ -34,6 +34,9 @@ struct ScenarioKey {
   KeyTarget target;
   const char* meaning;   ///< what the value is, for people; units: plausible_ranges.hpp
   bool follows = false;  ///< left out, it follows other keys (resolve_followers)
+  /// a key of the slewing crane ([slewing], initial.phi and the like): read and
+  /// numbered always, written only when slewing.enabled
+  bool slewing = false;
 
   std::string dotted() const { return table.empty() ? key : table + "." + key; }
 };
@@ -44,7 +47,7 @@ struct ScenarioTable {
   const char* meaning;
 };
 /// Every table of the format ([crane], [linkage], ..., [control]) in the order of the file.
-const std::array<ScenarioTable, 9>& scenario_tables();
+const std::array<ScenarioTable, 10>& scenario_tables();
 
 /// Every key of the format bound to the fields of `s`, in the order of the file.
 std::vector<ScenarioKey> bind_keys(Scenario& s);
@@ -54,19 +57,29 @@ const ScenarioKey* find_key(const std::vector<ScenarioKey>& keys, std::string_vi
 /// for a message about an unknown key.
 std::string known_keys(const std::vector<ScenarioKey>& keys, const std::string& table);
 
+/// The name of a drive's direction in the format: "extend" or "retract" for a
+/// cylinder's key, "positive" or "negative" (the sense of phi) for the slew drive's.
+const char* direction_name(const ScenarioKey& key, Direction d);
+/// The direction `name` names for `key` (as direction_name gives it); false for any other text.
+bool direction_from_name(const ScenarioKey& key, std::string_view name, Direction& d);
+/// "\"extend\" or \"retract\"", or the slew drive's names: the choices of `key`.
+std::string direction_choices(const ScenarioKey& key);
+
 /// Sets the keys that follow others and are not in `given` (dotted keys): the inertias
-/// J1-J3 by the slender-rod formulas of the lengths and masses, the relief settings by
-/// kReliefFactor times hydraulics.pn.
+/// J1-J3 by the slender-rod formulas of the lengths and masses, the relief settings (the
+/// cylinders' and the slew drive's) by kReliefFactor times hydraulics.pn.
 void resolve_followers(Scenario& s, const std::set<std::string>& given);
 
 /// Calls f(key, value) for every number of `s` in the order of the format: "crane.l1",
 /// "control.kp[0]" to "[2]", each point of a list as "cylinder1.spool[3].t"; integers as
-/// doubles. Strings, names and flags are not numbers.
+/// doubles. Strings, names and flags are not numbers. The slewing keys too when
+/// s.slewing is not enabled (unused then, their values checked all the same).
 void for_each_number(const Scenario& s, const std::function<void(const std::string& key, double value)>& f);
 
 /// `s` with some of its numbers set, as `--set` would set them in its file: each
 /// (key, value) is a number of the format as for_each_number names it ("linkage.OB",
-/// "crane.l1"; not the points of a list); the keys that follow others when left out (J1-J3,
+/// "crane.l1"; not the points of a list), a slewing.* key enabling the slewing crane as
+/// a [slewing] table in a file does; the keys that follow others when left out (J1-J3,
 /// the relief settings) follow again where `s` holds the value they follow; then
 /// validate(result, source). Throws InputError(source, key, value, ...) for a key that is
 /// not such a number, and validate's InputError for a scenario it refuses.

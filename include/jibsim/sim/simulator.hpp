@@ -185,6 +185,11 @@ class Model {
   std::array<ChamberGeometry, 3> chambers_{};
 };
 
+/// Throws InputError(source, "slewing", ...) for a scenario of the slewing crane (a
+/// [slewing] table): the simulator integrates the planar crane only. Model's
+/// constructors call it; a command calls it first to name its file.
+void require_planar(const Scenario& s, const std::string& source);
+
 class Simulator {
  public:
   /// A run of `model` at t = 0, its first sample recorded. `options` as for simulate();
