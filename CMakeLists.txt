@@ -107,6 +107,21 @@ if(JIBSIM_BUILD_TESTS)
             ${CMAKE_BINARY_DIR}/output-digests ${CMAKE_SOURCE_DIR}/tests/output_digests.txt)
   set_tests_properties(outputs.shipped_scenarios PROPERTIES TIMEOUT 300)
 
+  # the slewing crane's equations derived symbolically (tests/sympy, Debian's python3-sympy)
+  # against the library's at random states, through the probe tests/tools/slewing_probe
+  add_executable(slewing_probe tests/tools/slewing_probe.cpp)
+  target_link_libraries(slewing_probe PRIVATE jibsim_lib nlohmann_json::nlohmann_json)
+  target_compile_options(slewing_probe PRIVATE -Wall -Wextra -Wpedantic)
+  add_dependencies(jibsim_tests slewing_probe)
+  # (Debian's interpreter, where python3-sympy installs)
+  set(JIBSIM_SYMPY_PYTHON python3)
+  if(EXISTS /usr/bin/python3)
+    set(JIBSIM_SYMPY_PYTHON /usr/bin/python3)
+  endif()
+  add_test(NAME slewing.sympy_lagrangian
+    COMMAND ${JIBSIM_SYMPY_PYTHON} ${CMAKE_SOURCE_DIR}/tests/sympy/slewing_lagrangian.py $<TARGET_FILE:slewing_probe>)
+  set_tests_properties(slewing.sympy_lagrangian PROPERTIES TIMEOUT 300)
+
   # scripts/compare_models.py (docs/MODEL.md §13) from a directory other than the
   # repository's: it finds the shipped scenario beside itself
   find_program(JIBSIM_PYTHON3 python3)

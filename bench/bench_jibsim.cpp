@@ -7,6 +7,7 @@
 //   Jacobian/DQ    the 9 x 9 Jacobian by forward difference quotients from 1 + 9
 //                  right-hand sides, CVODE's dense increments
 //   Jacobian/Analytic  evaluate + rhs_jacobian (what CVODE's Jacobian callback does)
+//   MechanicsTerms M, h, G at one state: mechanics_terms (planar) against slewing_terms
 //   PaperRun       the 10 s run at rtol 1e-8, with and without samples, with the
 //                  analytic and the difference-quotient Jacobian
 //   CompressibleRun   the 10 s run with [hydraulics] model = "compressible" (18
@@ -51,6 +52,7 @@
 #include "jibsim/io/writers.hpp"
 #include "jibsim/studies/optimize.hpp"
 #include "jibsim/sim/simulator.hpp"
+#include "jibsim/model/slewing.hpp"
 #include "jibsim/io/sweep_shard.hpp"
 #include "jibsim/studies/sweep.hpp"
 
@@ -164,6 +166,36 @@ void BM_JacobianAnalytic(benchmark::State& state) {
       static_cast<double>(g_allocations.load() - before) / static_cast<double>(state.iterations());
 }
 BENCHMARK(BM_JacobianAnalytic)->Name("Jacobian/Analytic");
+
+// M, h, G at one state: the planar model's mechanics_terms against the slewing crane's
+// slewing_terms (6 coordinates), the paper's crane at t = 0.2 s, turning and swung out
+void BM_MechanicsTerms(benchmark::State& state) {
+  const bool slewing = state.range(0) != 0;
+  const Scenario s = paper();
+  const auto y = paper_state();
+  Slewing sl;
+  sl.enabled = true;
+  sl.j0 = 400.0;
+  sl.offset = 0.35;
+  Vec4 q4, qd4;
+  for (int k = 0; k < 4; ++k) q4[k] = y[k], qd4[k] = y[4 + k];
+  Vec6 q6, qd6;
+  q6 << q4, 0.3, 0.05;
+  qd6 << qd4, 0.2, 0.1;
+  MechanicsTerms planar;
+  SlewingTerms turning;
+  for (auto _ : state) {
+    if (slewing) {
+      slewing_terms(s.crane, sl, q6, qd6, turning);
+      benchmark::DoNotOptimize(turning);
+    } else {
+      mechanics_terms(s.crane, q4, qd4, planar);
+      benchmark::DoNotOptimize(planar);
+    }
+    benchmark::ClobberMemory();
+  }
+}
+BENCHMARK(BM_MechanicsTerms)->ArgName("slewing")->Arg(0)->Arg(1);
 
 // one whole run per iteration, with CVODE's effort as counters
 void run_benchmark(benchmark::State& state, const Scenario& s, const SimulationOptions& opt) {

@@ -9,7 +9,8 @@ jibsim_build_packages=(g++ cmake make libeigen3-dev libsundials-dev libtomlplusp
                        gnuplot-nox fonts-dejavu-core zlib1g-dev  # reports: figures, their font, PNG checks
                        pybind11-dev python3-dev python3-numpy python3-venv  # the Python module, its .venv
                        python3-setuptools python3-wheel  # pip install . (pyproject.toml, setup.py)
-                       python3-pandas python3-matplotlib)  # Result.to_pandas, sweeps as DataFrames, examples/python
+                       python3-pandas python3-matplotlib  # Result.to_pandas, sweeps as DataFrames, examples/python
+                       python3-sympy)  # tests/sympy: the symbolic derivation of the slewing crane's equations
 
 # the cluster paths of docs/STUDIES.md §1.1-1.2, run by scripts/slurm_test.sh and
 # scripts/parallel_test.sh: a one-host Slurm (its daemons, munge) and GNU parallel

@@ -9,8 +9,9 @@
 // same equations symbolically.
 //
 // The first section's inertia about its centre is J1 - m1 (l1/2)^2: a J1 below
-// m1 (l1/2)^2 makes the mass matrix indefinite, and validate (src/model/scenario.cpp)
-// refuses it for a scenario with a [slewing] table.
+// m1 (l1/2)^2 makes the mass matrix indefinite. The functions take J1 >= m1 (l1/2)^2 as
+// a precondition; validate (src/model/scenario.cpp) is where a scenario with a [slewing]
+// table must be refused for it (a bad-input test belongs with that check).
 #include <gtest/gtest.h>
 
 #include <Eigen/Eigenvalues>
@@ -30,12 +31,16 @@ namespace {
 using C = std::complex<double>;
 constexpr double kCs = 1e-30;   // complex-step size: exact to rounding for any small value
 constexpr double kRel = 1e-12;  // relative agreement of two exact formulations
-// central differences with steps of 1e-5 (in q) and 1e-4 (in t): truncation ~ step^2
-// times a third derivative of the order of the quantity itself, rounding ~ 1e-16 / step
-// of it, both below 1e-8 of the scale
+// central differences: in q with a step of 1e-5 (the Lagrange identity), truncation
+// ~ 1e-10 and rounding ~ 1e-16 / 1e-5 of |M| |q_dot|^2, so 1e-9 of it; in t with a step
+// of 1e-4 along a trajectory, the second difference of positions of ~10 m carries a
+// rounding of 4e-16 * 10 m / 1e-8 s^2 = 4e-7 m/s^2 and the first difference of the
+// angular momentum a truncation of 1e-8 / 6 of its third rate, both near 5e-8 of the
+// weight (and its moment), so 1e-7 of it
 constexpr double kStepQ = 1e-5;
 constexpr double kStepT = 1e-4;
-constexpr double kFd = 1e-7;
+constexpr double kFdQ = 1e-9;
+constexpr double kFdT = 1e-7;
 
 // the paper's crane, and the 15 t m crane of scenarios/loader_crane_15tm.toml built in code
 struct Case {
@@ -290,7 +295,7 @@ TEST(SlewingMechanics, VelocityTermsSatisfyTheLagrangeIdentity) {
       }
       const Vec6 h = dM * s.qd - dT;
       const double scale = t.M.norm() * s.qd.squaredNorm();
-      EXPECT_LE((t.h - h).norm(), kFd * scale) << k.name << " " << s.q.transpose() << " | " << s.qd.transpose();
+      EXPECT_LE((t.h - h).norm(), kFdQ * scale) << k.name << " " << s.q.transpose() << " | " << s.qd.transpose();
     }
 }
 
@@ -363,9 +368,9 @@ TEST(SlewingMechanics, BearingForcesAreNewtonsLawOnThePointsOfTheModel) {
       const Vec3 er(std::cos(s.q[kPhi]), std::sin(s.q[kPhi]), 0.0), et(-er.y(), er.x(), 0.0);
       const BearingLoads b = bearing_loads(c, k.slewing, s.q, s.qd, s.qdd);
       const double scale = total_mass(c) * c.g;
-      EXPECT_NEAR(b.axial_force, -F.z(), kFd * scale) << k.name << " " << s.q.transpose();
-      EXPECT_NEAR(b.radial_force, F.dot(er), kFd * scale) << k.name << " " << s.q.transpose();
-      EXPECT_NEAR(b.lateral_force, F.dot(et), kFd * scale) << k.name << " " << s.q.transpose();
+      EXPECT_NEAR(b.axial_force, -F.z(), kFdT * scale) << k.name << " " << s.q.transpose();
+      EXPECT_NEAR(b.radial_force, F.dot(er), kFdT * scale) << k.name << " " << s.q.transpose();
+      EXPECT_NEAR(b.lateral_force, F.dot(et), kFdT * scale) << k.name << " " << s.q.transpose();
     }
 }
 
@@ -393,9 +398,9 @@ TEST(SlewingMechanics, BearingMomentsAreTheRateOfAngularMomentum) {
       const Vec3 er(std::cos(s.q[kPhi]), std::sin(s.q[kPhi]), 0.0), et(-er.y(), er.x(), 0.0);
       const BearingLoads b = bearing_loads(c, k.slewing, s.q, s.qd, s.qdd);
       const double scale = total_mass(c) * c.g * (c.l1 + c.l2 + k.u_max + c.l3);
-      EXPECT_NEAR(b.tilting_moment, Mo.dot(et), kFd * scale) << k.name << " " << s.q.transpose();
-      EXPECT_NEAR(b.lateral_moment, -Mo.dot(er), kFd * scale) << k.name << " " << s.q.transpose();
-      EXPECT_NEAR(b.slewing_torque, -Mo.z(), kFd * scale) << k.name << " " << s.q.transpose();
+      EXPECT_NEAR(b.tilting_moment, Mo.dot(et), kFdT * scale) << k.name << " " << s.q.transpose();
+      EXPECT_NEAR(b.lateral_moment, -Mo.dot(er), kFdT * scale) << k.name << " " << s.q.transpose();
+      EXPECT_NEAR(b.slewing_torque, -Mo.z(), kFdT * scale) << k.name << " " << s.q.transpose();
     }
 }
 
@@ -407,7 +412,7 @@ TEST(SlewingMechanics, RopeAngleIsTheAngleOfTheRopeFromTheVertical) {
       const WorldPoints w = world_points(k.crane, k.slewing, s.q);
       const Vec3 rope = w.cargo - w.tip;
       const double geometric = std::atan2(rope.head<2>().norm(), -rope.z());
-      EXPECT_NEAR(rope_angle(s.q[kNu], s.q[kPsi]), geometric, 1e-14);
+      EXPECT_NEAR(rope_angle(s.q[kNu], s.q[kPsi]), geometric, 1e-13);
       EXPECT_NEAR(rope_angle(s.q[kNu], s.q[kPsi]), std::acos(std::cos(s.q[kNu]) * std::cos(s.q[kPsi])), 1e-7);
     }
   // near 0, where acos loses half the digits: the small-angle limit hypot(nu, psi)

@@ -14,7 +14,10 @@
 // (theta_dot^2 + phi_dot^2 cos^2 theta) with theta its angle (alpha or beta) and J_c its
 // inertia about its centre (J1 - m1 (l1/2)^2 for the first, whose J1 is about O); the
 // cargo a point mass; the column and what turns with it, booms excluded, 1/2 J0
-// phi_dot^2. Potential energy as the planar model's.
+// phi_dot^2. Potential energy as the planar model's. A J1 below m1 (l1/2)^2 gives a
+// negative J_c and an indefinite mass matrix: J1 >= m1 (l1/2)^2 is a precondition of
+// these functions, which the scenario's validation (validate, src/model/scenario.cpp)
+// must hold to when slewing is enabled.
 #pragma once
 
 #include <limits>
@@ -22,6 +25,7 @@
 #include <Eigen/Core>
 
 #include "jibsim/model/crane.hpp"
+#include "jibsim/model/dynamics.hpp"  // Coordinate: the indices of the first four coordinates
 
 namespace jibsim {
 
@@ -47,7 +51,9 @@ struct Slewing {
   double phi_max = std::numeric_limits<double>::infinity();   ///< end stop [rad]
 };
 
-/// M, h and G of the six-coordinate Lagrangian at one state, as MechanicsTerms.
+/// M, h and G of the six-coordinate Lagrangian at one state, as MechanicsTerms:
+/// M q_ddot + h + G = Q (docs/MODEL.md (S6)-(S9)). Closed forms; at psi = psi_dot =
+/// phi_dot = 0 the block over (alpha, beta, u3, nu) is mechanics_terms' to the bit.
 struct SlewingTerms {
   Mat6 M;  ///< mass matrix [kg, kg m, kg m^2 by entry]
   Vec6 h;  ///< velocity-squared terms [N m | N]
@@ -56,32 +62,45 @@ struct SlewingTerms {
 void slewing_terms(const Crane& crane, const Slewing& slewing, const Vec6& q, const Vec6& q_dot,
                    SlewingTerms& out);
 
-/// The points of the model in the world frame [m].
+/// The points of the model in the world frame [m], (S2): c3 the telescope's centre,
+/// which does not swing with the cargo.
 struct WorldPoints {
   Vec3 c1, knuckle, c2, c3, tip, cargo;
 };
 WorldPoints world_points(const Crane& crane, const Slewing& slewing, const Vec6& q);
 
-/// Kinetic and potential energy of the slewing crane [J].
+/// Kinetic (S3) and potential (S4) energy of the slewing crane [J].
 double slewing_kinetic_energy(const Crane& crane, const Slewing& slewing, const Vec6& q, const Vec6& q_dot);
 double slewing_potential_energy(const Crane& crane, const Slewing& slewing, const Vec6& q);
 
 /// The force and moment the jib system and the cargo exert on the column, about the
-/// point of the slewing axis at O's height, resolved in the boom plane's frame
-/// (e_r, e_t, Z), from the accelerations of the run (Newton-Euler of the slewing parts
-/// beyond the column).
+/// point P of the slewing axis at O's height, resolved in the boom plane's frame
+/// (e_r, e_t, Z), from the accelerations of the run: Newton-Euler of the parts beyond
+/// the column (the sections, the telescope and the cargo; the cylinders massless),
+/// F = sum m_i (g - a_i), M_P = sum (r_i - P) x m_i (g - a_i) - sum dH_i/dt with H_i the
+/// rods' angular momenta about their centres (docs/MODEL.md (S10)-(S12)). At rest the
+/// axial force is the weight of the sections and the cargo and the tilting moment the
+/// weights times their radii along e_r.
 struct BearingLoads {
-  double axial_force;      ///< along -Z, positive pressing down [N]
-  double radial_force;     ///< along e_r [N]
-  double lateral_force;    ///< along e_t [N]
-  double tilting_moment;   ///< about e_t, the moment in the boom plane, positive tipping outward [N m]
-  double lateral_moment;   ///< about e_r, the moment across the boom plane [N m]
-  double slewing_torque;   ///< about Z [N m]
+  double axial_force;      ///< -F.Z: positive pressing the column down [N]
+  double radial_force;     ///< F.e_r: positive pulling the column outward, along the reach [N]
+  double lateral_force;    ///< F.e_t: positive pulling the column toward +e_t, the sense of a positive slew [N]
+  /// M_P.e_t, the moment in the boom plane: positive tipping the column's top outward,
+  /// toward +e_r (the weight of an outreach) [N m]
+  double tilting_moment;
+  /// -M_P.e_r, the moment across the boom plane: positive tipping the column's top toward
+  /// +e_t (a cargo at rest swung out of the plane by psi > 0 gives m4 g l3 sin psi) [N m]
+  double lateral_moment;
+  /// -M_P.Z: the torque about +Z (counterclockwise seen from above) that the column
+  /// applies to the parts beyond it; equals (M q_ddot + h + G)[phi] - J0 phi_ddot, the
+  /// slew drive's torque less what the column's own inertia takes [N m]
+  double slewing_torque;
 };
 BearingLoads bearing_loads(const Crane& crane, const Slewing& slewing, const Vec6& q, const Vec6& q_dot,
                            const Vec6& q_ddot);
 
-/// The rope's angle from the vertical, acos(cos nu cos psi) [rad].
+/// The rope's angle from the vertical, acos(cos nu cos psi), (S13): computed as an
+/// atan2, exact to rounding near 0 as well, in [0, pi] [rad].
 double rope_angle(double nu, double psi);
 
 }  // namespace jibsim
