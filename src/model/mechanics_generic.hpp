@@ -15,24 +15,47 @@
 
 namespace jibsim {
 
+/// The quantities of the outer boom beyond the knuckle and the sines and cosines of the
+/// relative angles at q = (alpha, beta, u3, nu), the notation above.
+template <typename T>
+struct PlanarQuantities {
+  double r2, m34, m_outer;  // m_outer: everything beyond the knuckle
+  T r3, r4, S, S34, I;
+  T sg, cg, s_na, c_na, s_nb, c_nb;  // of gamma = beta - alpha, nu - alpha, nu - beta
+};
+template <typename T>
+PlanarQuantities<T> planar_quantities(const Crane& c, const T* q) {
+  using std::cos;
+  using std::sin;
+  PlanarQuantities<T> b;
+  b.r2 = 0.5 * c.l2;
+  b.r3 = 0.5 * c.l2 + q[2];
+  b.r4 = c.l2 + q[2];
+  b.m34 = c.m3 + c.m4;
+  b.m_outer = c.m2 + b.m34;
+  b.S = c.m2 * b.r2 + c.m3 * b.r3 + c.m4 * b.r4;
+  b.S34 = c.m3 * b.r3 + c.m4 * b.r4;
+  b.I = c.J2 + c.J3 + c.m2 * b.r2 * b.r2 + c.m3 * b.r3 * b.r3 + c.m4 * b.r4 * b.r4;
+  b.sg = sin(q[1] - q[0]);
+  b.cg = cos(q[1] - q[0]);
+  b.s_na = sin(q[3] - q[0]);
+  b.c_na = cos(q[3] - q[0]);
+  b.s_nb = sin(q[3] - q[1]);
+  b.c_nb = cos(q[3] - q[1]);
+  return b;
+}
+
 template <typename T>
 void mechanics_terms_generic(const Crane& c, const T* q, const T* qd, T (&M)[4][4], T (&h)[4], T (&G)[4]) {
   using std::cos;
   using std::sin;
-  const T alpha = q[0], beta = q[1], u3 = q[2], nu = q[3];
+  const T alpha = q[0], beta = q[1], nu = q[3];
   const T ad = qd[0], bd = qd[1], ud = qd[2], nd = qd[3];
 
-  const double r2 = 0.5 * c.l2;
-  const T r3 = 0.5 * c.l2 + u3, r4 = c.l2 + u3;
-  const double m34 = c.m3 + c.m4;
-  const double m_outer = c.m2 + m34;  // everything beyond the knuckle
-  const T S = c.m2 * r2 + c.m3 * r3 + c.m4 * r4;
-  const T S34 = c.m3 * r3 + c.m4 * r4;
-  const T I = c.J2 + c.J3 + c.m2 * r2 * r2 + c.m3 * r3 * r3 + c.m4 * r4 * r4;
-
-  const T sg = sin(beta - alpha), cg = cos(beta - alpha);
-  const T s_na = sin(nu - alpha), c_na = cos(nu - alpha);
-  const T s_nb = sin(nu - beta), c_nb = cos(nu - beta);
+  const PlanarQuantities<T> p = planar_quantities(c, q);
+  const double m34 = p.m34, m_outer = p.m_outer;
+  const T r4 = p.r4, S = p.S, S34 = p.S34, I = p.I;
+  const T sg = p.sg, cg = p.cg, s_na = p.s_na, c_na = p.c_na, s_nb = p.s_nb, c_nb = p.c_nb;
   const double l1 = c.l1, l3 = c.l3, m4 = c.m4;
 
   // mass matrix: J1 + J2 + J3 terms plus sum of m_i J_i^T J_i of the point masses

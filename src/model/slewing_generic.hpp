@@ -17,6 +17,7 @@
 
 #include "jibsim/model/crane.hpp"
 #include "jibsim/model/slewing.hpp"
+#include "model/mechanics_generic.hpp"
 
 namespace jibsim {
 
@@ -25,20 +26,14 @@ void slewing_terms_generic(const Crane& c, const Slewing& sl, const T* q, const 
                            T (&G)[6]) {
   using std::cos;
   using std::sin;
-  const T alpha = q[0], beta = q[1], u3 = q[2], nu = q[3], psi = q[5];
+  const T alpha = q[0], beta = q[1], nu = q[3], psi = q[5];
   const T ad = qd[0], bd = qd[1], ud = qd[2], nd = qd[3], fd = qd[4], pd = qd[5];
 
   // the planar model's quantities (mechanics_generic.hpp)
-  const double r2 = 0.5 * c.l2;
-  const T r3 = 0.5 * c.l2 + u3, r4 = c.l2 + u3;
-  const double m34 = c.m3 + c.m4;
-  const double m_outer = c.m2 + m34;
-  const T S = c.m2 * r2 + c.m3 * r3 + c.m4 * r4;
-  const T S34 = c.m3 * r3 + c.m4 * r4;
-  const T I = c.J2 + c.J3 + c.m2 * r2 * r2 + c.m3 * r3 * r3 + c.m4 * r4 * r4;
-  const T sg = sin(beta - alpha), cg = cos(beta - alpha);
-  const T s_na = sin(nu - alpha), c_na = cos(nu - alpha);
-  const T s_nb = sin(nu - beta), c_nb = cos(nu - beta);
+  const PlanarQuantities<T> p = planar_quantities(c, q);
+  const double r2 = p.r2, m34 = p.m34, m_outer = p.m_outer;
+  const T r3 = p.r3, r4 = p.r4, S = p.S, S34 = p.S34, I = p.I;
+  const T sg = p.sg, cg = p.cg, s_na = p.s_na, c_na = p.c_na, s_nb = p.s_nb, c_nb = p.c_nb;
   const double l1 = c.l1, l3 = c.l3, m1 = c.m1, m2 = c.m2, m3 = c.m3, m4 = c.m4;
 
   // the slewing quantities: angles, radii from the axis (S2), their rates
