@@ -20,6 +20,7 @@
 #include "jibsim/model/plausible_ranges.hpp"
 #include "jibsim/model/scenario.hpp"
 #include "jibsim/model/scenario_keys.hpp"
+#include "jibsim/model/slewing.hpp"
 #include "jibsim/model/target_move.hpp"
 
 // the state and the outputs of one state
