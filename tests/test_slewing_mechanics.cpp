@@ -24,6 +24,8 @@
 
 #include "jibsim/model/dynamics.hpp"
 #include "jibsim/model/slewing.hpp"
+#include "model/slewing_generic.hpp"
+#include "util/dual.hpp"
 
 namespace jibsim {
 namespace {
@@ -308,6 +310,41 @@ TEST(SlewingMechanics, TermsDoNotDependOnTheSlewAngle) {
       EXPECT_EQ(a.M, b.M);
       EXPECT_EQ(a.h, b.h);
       EXPECT_EQ(a.G, b.G);
+    }
+}
+
+TEST(SlewingMechanics, DualNumbersGiveTheExactDerivativesOfTheTerms) {
+  // the template on Dual<12>, seeded along the 12 mechanical states, against complex steps
+  // of the same template: what an analytic Jacobian of the slewing right-hand side reads
+  using D = Dual<12>;
+  for (const Case& k : cases())
+    for (const State& s : states(k, 39)) {
+      D q[6], qd[6], M[6][6], h[6], G[6];
+      for (int i = 0; i < 6; ++i) {
+        q[i] = D::seed(s.q[i], i);
+        qd[i] = D::seed(s.qd[i], 6 + i);
+      }
+      slewing_terms_generic(k.crane, k.slewing, q, qd, M, h, G);
+      const SlewingTerms t = terms(k, s.q, s.qd);
+      for (int j = 0; j < 12; ++j) {
+        C qc[6], qdc[6], Mc[6][6], hc[6], Gc[6];
+        for (int i = 0; i < 6; ++i) {
+          qc[i] = C(s.q[i], j == i ? kCs : 0.0);
+          qdc[i] = C(s.qd[i], j == 6 + i ? kCs : 0.0);
+        }
+        slewing_terms_generic(k.crane, k.slewing, qc, qdc, Mc, hc, Gc);
+        for (int a = 0; a < 6; ++a) {
+          for (int b = 0; b < 6; ++b)
+            EXPECT_NEAR(M[a][b].d[j], Mc[a][b].imag() / kCs, kRel * t.M.norm()) << k.name << " dM/dx" << j;
+          EXPECT_NEAR(h[a].d[j], hc[a].imag() / kCs, kRel * t.M.norm() * (1.0 + s.qd.squaredNorm()))
+              << k.name << " dh/dx" << j;
+          EXPECT_NEAR(G[a].d[j], Gc[a].imag() / kCs, kRel * t.G.norm()) << k.name << " dG/dx" << j;
+        }
+      }
+      for (int a = 0; a < 6; ++a) {
+        EXPECT_EQ(h[a].v, t.h[a]);
+        EXPECT_EQ(G[a].v, t.G[a]);
+      }
     }
 }
 
