@@ -1,5 +1,5 @@
 // slewing_generic.hpp (internal) - the closed-form mass matrix, velocity-squared terms
-// and gravity forces of the slewing crane's Lagrangian (docs/MODEL.md (S4)-(S9)), written
+// and gravity forces of the slewing crane's Lagrangian (docs/MODEL.md (S5)-(S9)), written
 // once for any scalar type: double for the right-hand side, Dual<N> for an analytic
 // Jacobian.
 //
@@ -40,7 +40,9 @@ void slewing_terms_generic(const Crane& c, const Slewing& sl, const T* q, const 
   const T sa = sin(alpha), ca = cos(alpha), sb = sin(beta), cb = cos(beta);
   const T sn = sin(nu), cn = cos(nu), sp = sin(psi), cp = cos(psi);
   const double r0 = sl.offset;
-  const double Jc1 = c.J1 - m1 * (0.5 * l1) * (0.5 * l1);  // (S3); validate refuses Jc1 < 0
+  // (S3); Jc1 >= 0 is a precondition, which validate (src/model/scenario.cpp) must hold
+  // to for a scenario with slewing
+  const double Jc1 = c.J1 - m1 * (0.5 * l1) * (0.5 * l1);
   const double Jb = c.J2 + c.J3;
   const T R1 = r0 + 0.5 * l1 * ca;
   const T R2 = r0 + l1 * ca + r2 * cb;
