@@ -283,8 +283,8 @@ std::vector<BadFile> bad_files() {
        {"hydraulics.model = compressible", "a [slewing] table needs hydraulics.model = \"paper\""}},
       {"SlewingUnderControl", v + "[control]\nlaw = \"joint\"\n[slewing]\n",
        {"control.law = joint", "a [slewing] table needs control.law = \"none\""}},
-      {"SlewingNotSimulated", v + "[slewing]\n",
-       {": slewing: ", "the simulator integrates the planar crane only"}},
+      {"SlewingNotRunByACommand", v + "[slewing]\n",
+       {": slewing: ", "the commands write the planar crane's outputs only"}},
   };
 }
 

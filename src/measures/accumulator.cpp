@@ -464,10 +464,16 @@ Measures MeasureAccumulator::Impl::finish(const RunTotals& totals, const Measure
   // the energy account (docs/MODEL.md §19)
   out.set("lock_loss", totals.lock_loss_J, "not finite");
   if (req.energy) {
-    const EnergyFlows sum = total(totals.energy);
+    EnergyFlows sum = total(totals.energy);
     double hydraulic_residual = 0.0;
     for (const EnergyFlows& f : totals.energy)
       hydraulic_residual += f.input() - f.dissipated() - f.compression - f.stop_spring - f.work;
+    if (totals.slewing) {
+      // the slew drive, the fourth drive
+      const EnergyFlows& f = totals.slew_energy;
+      sum += f;
+      hydraulic_residual += f.input() - f.dissipated() - f.compression - f.stop_spring - f.work;
+    }
     constexpr const char* kNotFinite = "the energy account is not finite";
     out.set("hydraulic_energy", sum.input(), kNotFinite);
     out.set("dissipated_energy", sum.dissipated(), kNotFinite);

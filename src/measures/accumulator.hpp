@@ -26,6 +26,9 @@ struct RunTotals {
   std::array<EnergyFlows, 3> energy{};  ///< SimulationResult::energy [J]
   double mechanical_energy_change = std::numeric_limits<double>::quiet_NaN();  ///< [J]
   double lock_loss_J = 0.0;             ///< SolverStats::lock_loss_J [J]
+  /// SimulationResult::slew_energy, counted with the cylinders' when `slewing` [J]
+  bool slewing = false;
+  EnergyFlows slew_energy{};
 };
 
 /// Takes every measure of measure_table() while a run goes: fed its points in time

@@ -9,26 +9,29 @@ namespace jibsim {
 
 namespace {
 
-// calls cut(t) for every corner and zero crossing of the schedules (any order), and
-// every crossing of an overlap's edges +-deadband
+// calls cut(t) for every corner and zero crossing of one schedule (any order), and
+// every crossing of its overlap's edges +-deadband
 template <class F>
-void for_each_cut(const Spools& spools, const Deadbands& deadbands, F&& cut) {
-  for (std::size_t i = 0; i < spools.size(); ++i) {
-    const std::vector<SpoolPoint>& pts = spools[i].points;
-    const double db = deadbands[i];
-    for (std::size_t k = 0; k < pts.size(); ++k) {
-      cut(pts[k].t);
-      if (k > 0 && pts[k - 1].opening * pts[k].opening < 0.0) {
-        const double w = pts[k - 1].opening / (pts[k - 1].opening - pts[k].opening);
-        cut(pts[k - 1].t + w * (pts[k].t - pts[k - 1].t));
-      }
-      if (k == 0 || db == 0.0) continue;
-      for (const double edge : {db, -db}) {
-        const double a = pts[k - 1].opening - edge, b = pts[k].opening - edge;
-        if (a * b < 0.0) cut(pts[k - 1].t + a / (a - b) * (pts[k].t - pts[k - 1].t));
-      }
+void for_each_cut(const SpoolSchedule& spool, double db, F&& cut) {
+  const std::vector<SpoolPoint>& pts = spool.points;
+  for (std::size_t k = 0; k < pts.size(); ++k) {
+    cut(pts[k].t);
+    if (k > 0 && pts[k - 1].opening * pts[k].opening < 0.0) {
+      const double w = pts[k - 1].opening / (pts[k - 1].opening - pts[k].opening);
+      cut(pts[k - 1].t + w * (pts[k].t - pts[k - 1].t));
+    }
+    if (k == 0 || db == 0.0) continue;
+    for (const double edge : {db, -db}) {
+      const double a = pts[k - 1].opening - edge, b = pts[k].opening - edge;
+      if (a * b < 0.0) cut(pts[k - 1].t + a / (a - b) * (pts[k].t - pts[k - 1].t));
     }
   }
+}
+
+// the same for every schedule of the three cylinders
+template <class F>
+void for_each_cut(const Spools& spools, const Deadbands& deadbands, F&& cut) {
+  for (std::size_t i = 0; i < spools.size(); ++i) for_each_cut(spools[i], deadbands[i], cut);
 }
 
 }  // namespace
@@ -41,13 +44,22 @@ double next_corner(const Spools& spools, double t_from, double t_end, const Dead
   return next;
 }
 
+double next_corner(const SpoolSchedule& spool, double deadband, double t_from, double t_end) {
+  double next = t_end;
+  for_each_cut(spool, deadband, [&](double t) {
+    if (t > t_from && t < next) next = t;
+  });
+  return next;
+}
+
+int valve_state(const SpoolSchedule& spool, double deadband, double t0, double t1) {
+  const double o = spool.opening(0.5 * (t0 + t1));
+  return inside_overlap(o, deadband) ? 0 : (o > 0.0 ? 1 : -1);
+}
+
 ValveStates valve_states(const Spools& spools, double t0, double t1, const Deadbands& deadbands) {
-  const double mid = 0.5 * (t0 + t1);
   ValveStates open{};
-  for (int i = 0; i < 3; ++i) {
-    const double o = spools[i].opening(mid);
-    open[i] = inside_overlap(o, deadbands[i]) ? 0 : (o > 0.0 ? 1 : -1);
-  }
+  for (int i = 0; i < 3; ++i) open[i] = valve_state(spools[i], deadbands[i], t0, t1);
   return open;
 }
 
@@ -65,14 +77,20 @@ std::vector<Segment> segments(const Scenario& s, double t_from) {
   const Deadbands deadbands = scenario_deadbands(s);
   // every corner, zero crossing and overlap edge strictly inside the run, sorted and unique
   std::vector<double> cuts{t_from, t_end};
-  for_each_cut(spools, deadbands, [&](double t) {
+  const auto inside = [&](double t) {
     if (t > t_from && t < t_end) cuts.push_back(t);
-  });
+  };
+  for_each_cut(spools, deadbands, inside);
+  if (s.slewing.enabled) for_each_cut(s.slewing.drive.spool, s.slewing.drive.deadband, inside);
   std::sort(cuts.begin(), cuts.end());
   cuts.erase(std::unique(cuts.begin(), cuts.end()), cuts.end());
   std::vector<Segment> out;
-  for (std::size_t k = 0; k + 1 < cuts.size(); ++k)
-    out.push_back({cuts[k], cuts[k + 1], valve_states(spools, cuts[k], cuts[k + 1], deadbands)});
+  for (std::size_t k = 0; k + 1 < cuts.size(); ++k) {
+    Segment seg{cuts[k], cuts[k + 1], valve_states(spools, cuts[k], cuts[k + 1], deadbands)};
+    if (s.slewing.enabled)
+      seg.open[kSlewValve] = valve_state(s.slewing.drive.spool, s.slewing.drive.deadband, seg.t0, seg.t1);
+    out.push_back(seg);
+  }
   return out;
 }
 

@@ -9,8 +9,12 @@
 
 namespace jibsim {
 
-/// Per valve: 0 closed, +1 open along the cylinder's direction, -1 open the other way.
-using ValveStates = std::array<int, 3>;
+/// Per valve: 0 closed, +1 open along the cylinder's direction, -1 open the other way;
+/// cylinders 1, 2, 3, then the slew drive's valve (kSlewValve; 0 in the planar model).
+using ValveStates = std::array<int, 4>;
+
+/// The index of the slew drive's valve in ValveStates and Openings.
+inline constexpr int kSlewValve = 3;
 
 /// The spool schedules of the three valves that a run follows.
 using Spools = std::array<SpoolSchedule, 3>;
@@ -32,6 +36,13 @@ double next_corner(const Spools& spools, double t_from, double t_end, const Dead
 /// opening at the midpoint (the opening is linear there and keeps its sign), 0 when it
 /// lies inside its overlap.
 ValveStates valve_states(const Spools& spools, double t0, double t1, const Deadbands& deadbands = {});
+
+/// The first cut after t_from [s] of one spool schedule with overlap `deadband`, as
+/// next_corner (the slew valve's, beside the three cylinders').
+double next_corner(const SpoolSchedule& spool, double deadband, double t_from, double t_end);
+
+/// One valve's state over (t0, t1), as valve_states.
+int valve_state(const SpoolSchedule& spool, double deadband, double t0, double t1);
 
 /// The scenario's own spool schedules.
 Spools scenario_spools(const Scenario& s);

@@ -7,6 +7,7 @@
 #include "util/dual.hpp"
 #include "jibsim/model/hydraulics.hpp"
 #include "model/mechanics_generic.hpp"
+#include "model/slewing_generic.hpp"
 
 namespace jibsim {
 
@@ -18,24 +19,44 @@ Mat4 relative_to_absolute() {
 
 namespace {
 
-// the products with T of q = T z written out: T is the identity with a 1 at (beta,
-// alpha), so T^T A T adds column beta to column alpha, then row beta to row alpha
-Mat4 relative_matrix(const Mat4& A) {
-  Mat4 R = A;
+// the products with T of q = T z written out, for the planar four coordinates and the
+// slewing crane's six (z = (alpha, gamma, u3, nu[, phi, psi])): T is the identity with a
+// 1 at (beta, alpha), so T^T A T adds column beta to column alpha, then row beta to row
+// alpha
+template <int N>
+Eigen::Matrix<double, N, N> relative_matrix_of(Eigen::Matrix<double, N, N> R) {
   R.col(kAlpha) += R.col(kBeta);
   R.row(kAlpha) += R.row(kBeta);
   return R;
 }
 // T^T v: the generalized force along alpha gains the one along beta
-Vec4 relative_force(Vec4 v) {
+template <int N>
+Eigen::Matrix<double, N, 1> relative_force_of(Eigen::Matrix<double, N, 1> v) {
   v[kAlpha] += v[kBeta];
   return v;
 }
 // T z: beta = alpha + gamma
-Vec4 absolute_of(Vec4 z) {
+template <int N>
+Eigen::Matrix<double, N, 1> absolute_of_n(Eigen::Matrix<double, N, 1> z) {
   z[kBeta] += z[kAlpha];
   return z;
 }
+// the closed cylinders' holding forces from the multipliers lambda_k = (Mz z_ddot -
+// rhs)_k = F_k dU_k/dz_k, and the cylinders' power sum F_k U_k_dot; the hydraulic
+// states of the compressible model zero
+template <class Residual>
+void holding_forces_and_power(const ValveStates& open, const Residual& residual, Evaluation& e) {
+  e.power = 0.0;
+  e.pa = e.pb = e.qa = e.qb = e.q_relief = {0.0, 0.0, 0.0};
+  for (int k = 0; k < 3; ++k) {
+    if (!open[k]) e.force[k] = residual[k] / e.lever[k];
+    e.power += e.force[k] * e.u_dot[k];
+  }
+}
+
+Mat4 relative_matrix(const Mat4& A) { return relative_matrix_of<4>(A); }
+Vec4 relative_force(const Vec4& v) { return relative_force_of<4>(v); }
+Vec4 absolute_of(const Vec4& z) { return absolute_of_n<4>(z); }
 
 // the mass matrix in z with the held coordinates replaced by identity rows and
 // columns, so that one fixed-size factorisation serves every valve pattern
@@ -71,9 +92,104 @@ void mechanics_and_kinematics(const Crane& c, const double* y, Evaluation& e, do
 
 Openings scheduled_openings(const Scenario& s, double t) {
   const Crane& c = s.crane;
-  return {c.cylinders[0].spool.opening(t), c.cylinders[1].spool.opening(t),
-          c.cylinders[2].spool.opening(t)};
+  return {c.cylinders[0].spool.opening(t), c.cylinders[1].spool.opening(t), c.cylinders[2].spool.opening(t),
+          s.slewing.enabled ? s.slewing.drive.spool.opening(t) : 0.0};
 }
+
+Vec6 slewing_coordinates(const double* y) {
+  Vec6 q;
+  q << y[0], y[1], y[2], y[3], y[kSlewStates], y[kSlewStates + 1];
+  return q;
+}
+
+Vec6 slewing_rates(const double* y) {
+  Vec6 v;
+  v << y[4], y[5], y[6], y[7], y[kSlewStates + 2], y[kSlewStates + 3];
+  return v;
+}
+
+namespace {
+
+Mat6 relative_matrix6(const Mat6& A) { return relative_matrix_of<6>(A); }
+Vec6 relative_force6(const Vec6& v) { return relative_force_of<6>(v); }
+Vec6 absolute_of6(const Vec6& z) { return absolute_of_n<6>(z); }
+
+// the held coordinates of z: the cylinders' whose valves are closed, and phi when the
+// slew valve is shut
+std::array<bool, 6> held_slewing(const ValveStates& open) {
+  return {!open[0], !open[1], !open[2], false, !open[kSlewValve], false};
+}
+Mat6 masked(const Mat6& Mz, const std::array<bool, 6>& held) {
+  Mat6 A = Mz;
+  for (int k = 0; k < 6; ++k) {
+    if (!held[k]) continue;
+    A.row(k).setZero();
+    A.col(k).setZero();
+    A(k, k) = 1.0;
+  }
+  return A;
+}
+
+// (S6)-(S9) with the three cylinders' forces by virtual work (their lever arms do not
+// depend on phi or psi) and the slew drive's torque (23) on phi; a shut valve holds
+// its coordinate, with the multiplier as the holding force or torque (docs/MODEL.md §26)
+void evaluate_slewing(const Scenario& s, const ValveStates& open, const Openings& opening, const double* y,
+                      Evaluation& e, double (&z_dot)[3]) {
+  const Crane& c = s.crane;
+  const Vec6 q = slewing_coordinates(y), q_dot = slewing_rates(y);
+  SlewingTerms st;
+  slewing_terms(c, s.slewing, q, q_dot, st);
+  e.terms.M = st.M.topLeftCorner<4, 4>();
+  e.terms.h = st.h.head<4>();
+  e.terms.G = st.G.head<4>();
+
+  Vec6 Qz = Vec6::Zero();
+  for (int i = 0; i < 3; ++i) {
+    e.u_dot[i] = e.lever[i] * z_dot[i];
+    e.opening[i] = opening[i];
+    e.force[i] = e.dforce_dspeed[i] = e.flow[i] = 0.0;
+    if (!open[i]) continue;
+    const CylinderForce f = open_cylinder_force(c.cylinders[i], c.hydraulics, e.opening[i], open[i], e.u_dot[i]);
+    e.force[i] = f.force;
+    e.dforce_dspeed[i] = f.dforce_dspeed;
+    e.flow[i] = f.flow;
+    Qz[i] = f.force * e.lever[i];
+  }
+  SlewEvaluation& w = e.slew;
+  w.phi = q[kPhi], w.psi = q[kPsi];
+  w.phi_dot = q_dot[kPhi], w.psi_dot = q_dot[kPsi];
+  w.opening = opening[kSlewValve];
+  w.torque = w.flow = w.dtorque_dspeed = 0.0;
+  if (open[kSlewValve]) {
+    // the slew drive: (23) with the displacement for the area, phi_dot for the rod speed
+    const CylinderForce f = open_cylinder_force(s.slewing.drive, c.hydraulics, w.opening, open[kSlewValve], w.phi_dot);
+    w.torque = f.force;
+    w.dtorque_dspeed = f.dforce_dspeed;
+    w.flow = f.flow;
+    Qz[kPhi] = f.force;
+  }
+
+  const std::array<bool, 6> held = held_slewing(open);
+  const Mat6 Mz = relative_matrix6(st.M);
+  const Vec6 rhs = Qz - relative_force6(st.h + st.G);
+  Vec6 rhs_free = rhs;
+  for (int k = 0; k < 6; ++k)
+    if (held[k]) rhs_free[k] = 0.0;
+  w.mass_z.compute(masked(Mz, held));
+  const Vec6 z_ddot = w.mass_z.solve(rhs_free);
+  const Vec6 q_ddot = absolute_of6(z_ddot);
+  e.q_ddot = q_ddot.head<4>();
+  w.phi_ddot = q_ddot[kPhi];
+  w.psi_ddot = q_ddot[kPsi];
+
+  // holding forces and torque from the multipliers, as in the planar model
+  const Vec6 residual = Mz * z_ddot - rhs;
+  holding_forces_and_power(open, residual, e);
+  if (!open[kSlewValve]) w.torque = residual[kPhi];
+  e.power += w.torque * w.phi_dot;
+}
+
+}  // namespace
 
 void evaluate(const Scenario& s, const ValveStates& open, double t, const double* y,
               Evaluation& e) {
@@ -85,6 +201,11 @@ void evaluate(const Scenario& s, const ValveStates& open, const Openings& openin
   const Crane& c = s.crane;
   double z_dot[3];
   mechanics_and_kinematics(c, y, e, z_dot);
+  if (s.slewing.enabled) {
+    evaluate_slewing(s, open, opening, y, e, z_dot);
+    return;
+  }
+  e.slew = SlewEvaluation{};
 
   // forces of the open cylinders, (23), as generalized forces in z by virtual work
   Vec4 Qz = Vec4::Zero();
@@ -117,12 +238,7 @@ void evaluate(const Scenario& s, const ValveStates& open, const Openings& openin
 
   // holding forces from the multipliers: lambda_k = (Mz z_ddot - rhs)_k = F_k dU_k/dz_k
   const Vec4 residual = Mz * z_ddot - rhs;
-  e.power = 0.0;
-  e.pa = e.pb = e.qa = e.qb = e.q_relief = {0.0, 0.0, 0.0};
-  for (int k = 0; k < 3; ++k) {
-    if (!open[k]) e.force[k] = residual[k] / e.lever[k];
-    e.power += e.force[k] * e.u_dot[k];
-  }
+  holding_forces_and_power(open, residual, e);
 }
 
 std::array<ChamberGeometry, 3> chamber_geometries(const Scenario& s) {
@@ -303,6 +419,73 @@ void rhs_jacobian(const Scenario& s, const ValveStates& open, const Evaluation& 
   mechanics_rows(s.crane, open, e, chains, dF, J);
 }
 
+void rhs_jacobian_slewing(const Scenario& s, const ValveStates& open, const Evaluation& e,
+                          double (&J)[kSlewingStateSize][kSlewingStateSize]) {
+  constexpr int N = kSlewingStateSize;
+  // the state of each of the 12 mechanical duals: q (alpha, beta, u3, nu, phi, psi), then
+  // their rates
+  constexpr int kState[12] = {0, 1, 2, 3, kSlewStates, kSlewStates + 1, 4, 5, 6, 7, kSlewStates + 2, kSlewStates + 3};
+  constexpr int kPhiDot = kSlewStates + 2;
+  using D = Dual<12>;
+  const SlewEvaluation& w = e.slew;
+  const double qv[6] = {e.q[0], e.q[1], e.q[2], e.q[3], w.phi, w.psi};
+  const double qdv[6] = {e.q_dot[0], e.q_dot[1], e.q_dot[2], e.q_dot[3], w.phi_dot, w.psi_dot};
+  D q[6], qd[6], Md[6][6], hd[6], Gd[6];
+  for (int i = 0; i < 6; ++i) {
+    q[i] = D::seed(qv[i], i);
+    qd[i] = D::seed(qdv[i], 6 + i);
+  }
+  slewing_terms_generic(s.crane, s.slewing, q, qd, Md, hd, Gd);
+
+  const CylinderChains chains(e);
+  const std::array<bool, 6> held = held_slewing(open);
+  Vec6 q_ddot;
+  q_ddot << e.q_ddot, w.phi_ddot, w.psi_ddot;
+  Vec6 z_ddot = q_ddot;
+  z_ddot[kBeta] -= z_ddot[kAlpha];
+
+  for (int i = 0; i < N; ++i)
+    for (int j = 0; j < N; ++j) J[i][j] = 0.0;
+  for (int i = 0; i < 4; ++i) J[i][4 + i] = 1.0;  // d(q)/dt = q_dot
+  J[kSlewStates][kSlewStates + 2] = 1.0;
+  J[kSlewStates + 1][kSlewStates + 3] = 1.0;
+
+  for (int m = 0; m < 12; ++m) {
+    const int j = kState[m];
+    const bool planar = j < 8;
+    // the drives' generalized forces and power along state j: the cylinders through
+    // their chains (an open one's force (23) by its rod speed), the slew's by phi_dot
+    Vec6 dQz = Vec6::Zero();
+    double dpower = 0.0;
+    for (int k = 0; k < 3; ++k) {
+      const CylinderChain ch = planar ? chains.of[k][j] : CylinderChain{};
+      const double dF = open[k] ? e.dforce_dspeed[k] * ch.du_dot : 0.0;
+      dQz[k] = dF * e.lever[k] + e.force[k] * ch.dlever;
+      dpower += dF * e.u_dot[k] + e.force[k] * ch.du_dot;
+    }
+    if (j == kPhiDot) {
+      const double dT = open[kSlewValve] ? w.dtorque_dspeed : 0.0;
+      dQz[kPhi] = dT;
+      dpower += dT * w.phi_dot + w.torque;
+    }
+    J[kStateSize - 1][j] = dpower;
+    // implicit differentiation of A z_ddot = r: A dz_ddot = dr - dA z_ddot
+    Mat6 dM;
+    Vec6 dhG;
+    for (int a = 0; a < 6; ++a) {
+      for (int b = 0; b < 6; ++b) dM(a, b) = Md[a][b].d[m];
+      dhG[a] = hd[a].d[m] + Gd[a].d[m];
+    }
+    Vec6 rhs = dQz - relative_force6(dhG) - relative_matrix6(dM) * z_ddot;
+    for (int k = 0; k < 6; ++k)
+      if (held[k]) rhs[k] = 0.0;
+    const Vec6 dq_ddot = absolute_of6(w.mass_z.solve(rhs));
+    for (int i = 0; i < 4; ++i) J[4 + i][j] = dq_ddot[i];
+    J[kSlewStates + 2][j] = dq_ddot[kPhi];
+    J[kSlewStates + 3][j] = dq_ddot[kPsi];
+  }
+}
+
 void rhs_jacobian_compressible(const Scenario& s, const std::array<ChamberGeometry, 3>& geo,
                                const Evaluation& e,
                                double (&J)[kCompressibleStateSize][kCompressibleStateSize]) {
@@ -359,6 +542,19 @@ Vec4 lock_velocities(const Scenario& s, const ValveStates& open, const Vec4& q,
   for (int k = 0; k < 3; ++k)
     if (!open[k]) p[k] = 0.0;
   return absolute_of(masked(Mz, open).ldlt().solve(p));
+}
+
+Vec6 lock_velocities(const Scenario& s, const ValveStates& open, const Vec6& q, const Vec6& q_dot) {
+  SlewingTerms t;
+  slewing_terms(s.crane, s.slewing, q, q_dot, t);
+  const Mat6 Mz = relative_matrix6(t.M);
+  Vec6 z_dot = q_dot;
+  z_dot[kBeta] -= z_dot[kAlpha];
+  const std::array<bool, 6> held = held_slewing(open);
+  Vec6 p = Mz * z_dot;
+  for (int k = 0; k < 6; ++k)
+    if (held[k]) p[k] = 0.0;
+  return absolute_of6(masked(Mz, held).ldlt().solve(p));
 }
 
 }  // namespace jibsim

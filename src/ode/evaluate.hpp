@@ -16,14 +16,29 @@
 #include "jibsim/model/dynamics.hpp"
 #include "jibsim/model/hydraulics.hpp"
 #include "jibsim/model/linkage.hpp"
+#include "jibsim/model/slewing.hpp"
 #include "jibsim/ode/sample.hpp"
 #include "jibsim/model/scenario.hpp"
 #include "model/segments.hpp"
 
 namespace jibsim {
 
+/// The slewing crane's part of an evaluation (zero in the planar model).
+struct SlewEvaluation {
+  double phi = 0.0, psi = 0.0;            ///< [rad]
+  double phi_dot = 0.0, psi_dot = 0.0;    ///< [rad/s]
+  double phi_ddot = 0.0, psi_ddot = 0.0;  ///< [rad/s^2]
+  double torque = 0.0;   ///< the slew drive's torque (open) or holding torque (shut) [N m]
+  double opening = 0.0;  ///< the slew valve's spool opening [-]
+  double flow = 0.0;     ///< the slew valve's flow, 0 when shut [m^3/s]
+  double dtorque_dspeed = 0.0;  ///< d torque / d phi_dot of an open slew drive, else 0 [N m s]
+  /// the factorisation the six accelerations were solved with (held rows and columns
+  /// identity), which the Jacobian solves with again
+  Eigen::LDLT<Mat6> mass_z;
+};
+
 struct Evaluation {
-  Vec4 q, q_dot, q_ddot;
+  Vec4 q, q_dot, q_ddot;  ///< (alpha, beta, u3, nu); the slewing coordinates in `slew`
   MechanicsTerms terms;
   /// the factorisation the accelerations were solved with: the mass matrix in z with
   /// the held coordinates' rows and columns replaced by identity ones (every coordinate
@@ -38,7 +53,8 @@ struct Evaluation {
   std::array<double, 3> dforce_dspeed;  ///< dF_i/dU_i_dot of an open cylinder, else 0 [N s/m]
   std::array<double, 3> opening;  ///< [-]
   std::array<double, 3> flow;     ///< [m^3/s], 0 when closed
-  double power;                   ///< sum F_i U_i_dot [W]
+  double power;                   ///< sum F_i U_i_dot, and the slew's torque phi_dot [W]
+  SlewEvaluation slew;
   // the compressible model only (zero for the paper's)
   std::array<double, 3> pa, pb;    ///< chamber pressures, cap and rod side [Pa]
   std::array<double, 3> qa, qb;    ///< valve flows into the chambers [m^3/s]
@@ -49,8 +65,9 @@ struct Evaluation {
   std::array<double, kHydraulicStates> hyd_dot;
 };
 
-/// The spool openings of the three valves at one instant [-], in [-1, 1].
-using Openings = std::array<double, 3>;
+/// The spool openings of the three cylinders' valves and the slew valve (kSlewValve, 0
+/// in the planar model) at one instant [-], in [-1, 1].
+using Openings = std::array<double, 4>;
 
 /// The openings the scenario's own spool schedules give at time t [-].
 Openings scheduled_openings(const Scenario& s, double t);
@@ -75,8 +92,9 @@ std::array<double, kHydraulicStates> initial_hydraulic_states(
     const Scenario& s, const std::array<ChamberGeometry, 3>& geo, const double* y_mech);
 
 /// Evaluates the model for the valve states `open` (0 closed, +1 or -1 open in that
-/// sense) at time t and state y
-/// (y = q, q_dot, W).
+/// sense) at time t and state y (y = q, q_dot, W; then phi, psi, phi_dot, psi_dot for
+/// the slewing crane, whose six coordinates it solves for when s.slewing.enabled:
+/// docs/MODEL.md §26).
 void evaluate(const Scenario& s, const ValveStates& open, double t, const double* y,
               Evaluation& e);
 /// The same with the spool openings given instead of the scenario's schedules at t.
@@ -89,6 +107,13 @@ void evaluate(const Scenario& s, const ValveStates& open, const Openings& openin
 /// forces with the analytic derivatives of the linkage and of (23).
 void rhs_jacobian(const Scenario& s, const ValveStates& open, const Evaluation& e,
                   double (&J)[9][9]);
+
+/// Analytic Jacobian df/dy of the slewing crane's right-hand side at the state of `e`
+/// (which `evaluate` filled for the same open and y), row-major [13][13]: as
+/// `rhs_jacobian`, with M, h, G of the six coordinates by dual numbers and the slew
+/// drive's torque (23) along phi_dot.
+void rhs_jacobian_slewing(const Scenario& s, const ValveStates& open, const Evaluation& e,
+                          double (&J)[kSlewingStateSize][kSlewingStateSize]);
 
 /// Analytic Jacobian df/dy of the compressible model's right-hand side at the state of
 /// `e` (which `evaluate_compressible` filled with the same geometries), row-major
@@ -106,5 +131,12 @@ Mat4 relative_to_absolute();
 /// impulse along the held coordinates only (momentum is kept in the free ones).
 Vec4 lock_velocities(const Scenario& s, const ValveStates& open, const Vec4& q,
                      const Vec4& q_dot);
+/// The same for the slewing crane's six coordinates q = (alpha, beta, u3, nu, phi, psi):
+/// a shut slew valve holds phi as a closed cylinder valve holds its coordinate.
+Vec6 lock_velocities(const Scenario& s, const ValveStates& open, const Vec6& q, const Vec6& q_dot);
+
+/// The six coordinates and their rates of a slewing crane's state y.
+Vec6 slewing_coordinates(const double* y);
+Vec6 slewing_rates(const double* y);
 
 }  // namespace jibsim

@@ -15,7 +15,8 @@
 namespace jibsim {
 
 // every output of one state for known valve states; `energy` holds the integrals of
-// the cylinders' EnergyFlows since t = 0 (3 kTerms entries), null when not known
+// the cylinders' EnergyFlows since t = 0 (3 kTerms entries, then the slew drive's for
+// the slewing crane), null when not known
 Sample make_sample(const Scenario& s, const ValveStates& open, const Openings& opening, double t,
                    const double* y, const double* energy, const std::array<ChamberGeometry, 3>* geo,
                    bool with_loads, bool mechanical_energy) {
@@ -86,7 +87,9 @@ Sample sample_of(const Scenario& s, const ValveStates& open, const Evaluation& e
   if (energy) {
     std::array<EnergyFlows, 3> cylinders;
     for (int i = 0; i < 3; ++i) cylinders[i] = EnergyFlows::from_array(energy + i * EnergyFlows::kTerms);
-    const EnergyFlows sum = total(cylinders);
+    EnergyFlows sum = total(cylinders);
+    // the slewing crane's fourth drive follows the cylinders' (4 kTerms entries then)
+    if (s.slewing.enabled) sum += EnergyFlows::from_array(energy + 3 * EnergyFlows::kTerms);
     out.energy_supplied = sum.input();
     out.energy_dissipated = sum.dissipated();
   }
@@ -106,6 +109,12 @@ Sample sample_of(const Scenario& s, const ValveStates& open, const Evaluation& e
   out.rope_tension = loads.rope_tension;
   out.energy = mechanical_energy ? 0.5 * e.q_dot.dot(e.terms.M * e.q_dot) + potential_energy(s.crane, e.q)
                                  : std::numeric_limits<double>::quiet_NaN();
+  if (mechanical_energy && s.slewing.enabled) {
+    // (S3) + (S4) of the six coordinates
+    const Vec6 q = slewing_coordinates(y);
+    out.energy = slewing_kinetic_energy(s.crane, s.slewing, q, slewing_rates(y)) +
+                 slewing_potential_energy(s.crane, s.slewing, q);
+  }
   return out;
 }
 

@@ -49,18 +49,8 @@ namespace jibsim {
 // ---------------------------------------------------------------------------------------
 // the model
 
-// the simulator integrates the planar model: a scenario of the slewing crane is read and
-// checked, and refused here (docs/SCENARIO.md, "[slewing]")
-void require_planar(const Scenario& s, const std::string& source) {
-  if (s.slewing.enabled)
-    throw InputError(source, "slewing", "",
-                     "the simulator integrates the planar crane only: a scenario with a [slewing] table is "
-                     "checked but cannot be run");
-}
-
 Model::Model(Scenario scenario, const std::string& source) : Model(std::move(scenario), Unchecked{}) {
   validate(scenario_, source);
-  require_planar(scenario_, source);
 }
 
 Model::Model(Scenario scenario, Unchecked) : scenario_(std::move(scenario)) {
@@ -69,7 +59,6 @@ Model::Model(Scenario scenario, Unchecked) : scenario_(std::move(scenario)) {
 }
 
 std::shared_ptr<const Model> Model::of_validated(Scenario scenario) {
-  require_planar(scenario, "scenario");
   return std::shared_ptr<const Model>(new Model(std::move(scenario), Unchecked{}));
 }
 
@@ -91,13 +80,17 @@ struct Context {
   std::array<TargetClose, 3> targets{};   // target closes still armed
   std::array<int, 3> armed{};             // cylinders whose target is armed, in root order
   int n_armed = 0;
+  std::array<double, 2> stops{};          // the slew's end stops armed (an open slew valve)
+  int n_stops = 0;
+  SpoolSchedule slew_spool;               // the slew valve's schedule from now on (slewing crane)
   ValveStates open{};                     // the valves' states over the current segment
   std::string last_error;                 // CVODE's last error message
 
   const Scenario& scenario() const { return model->scenario(); }
   bool compressible() const { return model->state_size() == kCompressibleStateSize; }
+  bool slewing() const { return model->state_size() == kSlewingStateSize; }
   Openings openings(double t) const {
-    return {spools[0].opening(t), spools[1].opening(t), spools[2].opening(t)};
+    return {spools[0].opening(t), spools[1].opening(t), spools[2].opening(t), slewing() ? slew_spool.opening(t) : 0.0};
   }
   void evaluate_at(double t, const double* y, Evaluation& e) const {
     if (compressible())
@@ -136,6 +129,12 @@ int rhs(sunrealtype t, N_Vector y, N_Vector ydot, void* user) {
     yd[4 + k] = e.q_ddot[k];
   }
   yd[8] = e.power;
+  if (ctx.slewing()) {
+    yd[kSlewStates] = e.slew.phi_dot;
+    yd[kSlewStates + 1] = e.slew.psi_dot;
+    yd[kSlewStates + 2] = e.slew.phi_ddot;
+    yd[kSlewStates + 3] = e.slew.psi_ddot;
+  }
   if (ctx.compressible())
     for (int k = 0; k < kHydraulicStates; ++k) yd[kStateSize + k] = e.hyd_dot[k];
   // a non-finite derivative is a recoverable failure: CVODE retries with a smaller step
@@ -144,8 +143,22 @@ int rhs(sunrealtype t, N_Vector y, N_Vector ydot, void* user) {
   return 0;
 }
 
-// the cylinders' EnergyFlows, integrated by CVODE as quadratures beside the state
+// the cylinders' EnergyFlows, then the slew drive's (the slewing crane), integrated by
+// CVODE as quadratures beside the state
 constexpr int kEnergyTerms = 3 * EnergyFlows::kTerms;
+constexpr int kSlewingEnergyTerms = kEnergyTerms + EnergyFlows::kTerms;
+int energy_terms(const Model& m) { return m.state_size() == kSlewingStateSize ? kSlewingEnergyTerms : kEnergyTerms; }
+
+// the paper's model: the working chamber at p takes the displaced flow A w
+EnergyFlows paper_drive_flows(const Cylinder& drive, const Hydraulics& hyd, double force, int open, double speed) {
+  const WorkingChamber w = working_chamber(drive, force, open, speed);
+  EnergyFlows f{};
+  f.supply = hyd.pn * w.flow;
+  f.throttling = (hyd.pn - w.pressure) * w.flow;
+  f.work = force * speed;
+  return f;
+}
+
 int energy_rhs(sunrealtype t, N_Vector y, N_Vector yq_dot, void* user) {
   const Context& ctx = *static_cast<Context*>(user);
   const Scenario& s = ctx.scenario();
@@ -154,19 +167,14 @@ int energy_rhs(sunrealtype t, N_Vector y, N_Vector yq_dot, void* user) {
   // (CVODES asks at the step's end, where the measures take their point next: kept)
   const Evaluation& e = ctx.evaluate_reusing(t, yy);
   std::array<EnergyFlows, 3> flows = e.flows;
-  if (!ctx.compressible()) {
-    // the paper's model: the working chamber at p takes the displaced flow A w
-    const double pn = s.crane.hydraulics.pn;
-    for (int i = 0; i < 3; ++i) {
-      const WorkingChamber w = working_chamber(s.crane.cylinders[i], e.force[i], ctx.open[i], e.u_dot[i]);
-      flows[i] = EnergyFlows{};
-      flows[i].supply = pn * w.flow;
-      flows[i].throttling = (pn - w.pressure) * w.flow;
-      flows[i].work = e.force[i] * e.u_dot[i];
-    }
-  }
+  if (!ctx.compressible())
+    for (int i = 0; i < 3; ++i)
+      flows[i] = paper_drive_flows(s.crane.cylinders[i], s.crane.hydraulics, e.force[i], ctx.open[i], e.u_dot[i]);
   for (int i = 0; i < 3; ++i) flows[i].to_array(out + i * EnergyFlows::kTerms);
-  for (int k = 0; k < kEnergyTerms; ++k)
+  if (ctx.slewing())
+    paper_drive_flows(s.slewing.drive, s.crane.hydraulics, e.slew.torque, ctx.open[kSlewValve], e.slew.phi_dot)
+        .to_array(out + kEnergyTerms);
+  for (int k = 0; k < energy_terms(*ctx.model); ++k)
     if (!std::isfinite(out[k])) return 1;
   return 0;
 }
@@ -189,6 +197,11 @@ int jacobian(sunrealtype t, N_Vector y, N_Vector, SUNMatrix Jm, void* user, N_Ve
   if (ctx.compressible()) {
     double J[kCompressibleStateSize][kCompressibleStateSize];
     rhs_jacobian_compressible(ctx.scenario(), ctx.model->chambers(), e, J);
+    return store_jacobian(J, Jm);
+  }
+  if (ctx.slewing()) {
+    double J[kSlewingStateSize][kSlewingStateSize];
+    rhs_jacobian_slewing(ctx.scenario(), ctx.open, e, J);
     return store_jacobian(J, Jm);
   }
   double J[kStateSize][kStateSize];
@@ -224,6 +237,8 @@ int roots(sunrealtype, N_Vector y, sunrealtype* g, void* user) {
     const TargetClose& tc = ctx.targets[ctx.armed[j]];
     g[kGeometricRoots + j] = coordinate(c, tc.coordinate, yy) - tc.value;
   }
+  // the slewing crane: phi at an end stop
+  for (int j = 0; j < ctx.n_stops; ++j) g[kGeometricRoots + ctx.n_armed + j] = yy[kSlewStates] - ctx.stops[j];
   return 0;
 }
 
@@ -320,7 +335,7 @@ struct Simulator::Impl {
   std::array<bool, 3> commanded{};
   bool continued = false;
   bool pending_root = false;  // CVODE returned a root at t_int > t, not handled yet
-  int root_found[kGeometricRoots + 3] = {};
+  int root_found[kGeometricRoots + 3 + 2] = {};
 
   // the output grid t_k = k dt, and t_end itself when it falls between two grid points
   long n_grid = 0, n_out = 0;
@@ -462,13 +477,15 @@ void Simulator::Impl::build_solver() {
   sun.mem = CVodeCreate(CV_BDF, sun.sunctx);
   sun.A = SUNDenseMatrix(n, n, sun.sunctx);
   sun.LS = SUNLinSol_Dense(sun.y, sun.A, sun.sunctx);
-  sun.energy = N_VNew_Serial(kEnergyTerms, sun.sunctx);
+  sun.energy = N_VNew_Serial(energy_terms(*model), sun.sunctx);
   if (!sun.y || !sun.abstol || !sun.mem || !sun.A || !sun.LS || !sun.energy)
     throw std::runtime_error("cannot allocate the CVODE solver");
   // CVODE's arithmetic compiled with the project, the same to the bit (sundials_kernels.hpp);
   // CVODE's own vectors, cloned from these two, inherit the operations
   use_compiled_vector_ops(sun.y);
   use_compiled_vector_ops(sun.energy);
+  // the slewing crane's error test weighs the planar entries as the planar run's does
+  if (ctx.slewing()) use_norm_per_planar_entry(sun.y);
   use_compiled_dense_matrix_ops(sun.A);
   use_compiled_dense_solver(sun.LS);
   sun.y_out = N_VClone(sun.y);
@@ -493,7 +510,7 @@ void Simulator::Impl::build_solver() {
     check_setup(CVodeQuadInit(sun.mem, energy_rhs, sun.energy), "CVodeQuadInit");
     check_setup(CVodeSetQuadErrCon(sun.mem, SUNFALSE), "CVodeSetQuadErrCon");
   }
-  // both models have an analytic Jacobian; without it CVODE takes difference quotients
+  // every model has an analytic Jacobian; without it CVODE takes difference quotients
   if (opt.analytic_jacobian) check_setup(CVodeSetJacFn(sun.mem, jacobian), "CVodeSetJacFn");
   // the drive's damping changes like 1/Q while a spool opens and like 1/sqrt(s) with
   // the load, so a Jacobian kept from earlier steps misstates the stiffness and lets
@@ -516,7 +533,7 @@ void Simulator::Impl::set_tolerances() {
   for (int k = 0; k < 8; ++k) at[k] = ss.atol;
   at[8] = ss.atol * s.crane.hydraulics.pn * s.crane.cylinders[0].area;
   for (int k = kStateSize; k < n; ++k)
-    at[k] = k < kStateSize + 6 ? ss.atol * s.crane.hydraulics.pn : ss.atol;
+    at[k] = ctx.compressible() && k < kStateSize + 6 ? ss.atol * s.crane.hydraulics.pn : ss.atol;
   check_setup(CVodeSVtolerances(sun.mem, ss.rtol, sun.abstol), "CVodeSVtolerances");
   check_setup(CVodeSetMaxNumSteps(sun.mem, ss.max_steps), "CVodeSetMaxNumSteps");
 }
@@ -531,11 +548,18 @@ void Simulator::Impl::start() {
     followed[i] = ctx.spools[i].points;
     commanded[i] = false;
   }
+  ctx.slew_spool = s.slewing.drive.spool;
   ctx.last_error.clear();
   const InitialState& x0 = s.initial;
   const double init[kStateSize] = {x0.alpha,     x0.beta,     x0.u3,     x0.nu, x0.alpha_dot,
                                    x0.beta_dot, x0.u3_dot, x0.nu_dot, 0.0};
   std::copy(init, init + kStateSize, y);
+  if (ctx.slewing()) {
+    y[kSlewStates] = x0.phi;
+    y[kSlewStates + 1] = x0.psi;
+    y[kSlewStates + 2] = x0.phi_dot;
+    y[kSlewStates + 3] = x0.psi_dot;
+  }
   // the compressible model starts from the chamber pressures that hold the start pose
   if (ctx.compressible()) {
     const std::array<double, kHydraulicStates> h = initial_hydraulic_states(s, model->chambers(), init);
@@ -575,7 +599,12 @@ void Simulator::Impl::arm_targets() {
   ctx.n_armed = 0;
   for (int i = 0; i < 3; ++i)
     if (ctx.targets[i].enabled()) ctx.armed[ctx.n_armed++] = i;
-  CVodeRootInit(sun.mem, kGeometricRoots + ctx.n_armed, roots);
+  // the slew's end stops, while its valve is open (a shut one holds phi)
+  ctx.n_stops = 0;
+  if (ctx.slewing() && ctx.open[kSlewValve])
+    for (const double stop : {scenario().slewing.phi_min, scenario().slewing.phi_max})
+      if (std::isfinite(stop)) ctx.stops[ctx.n_stops++] = stop;
+  CVodeRootInit(sun.mem, kGeometricRoots + ctx.n_armed + ctx.n_stops, roots);
 }
 
 // true when CVODE may go on at t0 with the history of its steps before it: the options
@@ -600,6 +629,9 @@ bool Simulator::Impl::only_ramp_ends_at(double corner) const {
     for (const SpoolPoint& p : ctx.spools[i].points)
       if (same_time(p.t, corner)) return false;
   }
+  if (ctx.slewing())
+    for (const SpoolPoint& p : ctx.slew_spool.points)
+      if (same_time(p.t, corner)) return false;
   return true;
 }
 
@@ -611,7 +643,10 @@ bool Simulator::Impl::only_ramp_ends_at(double corner) const {
 void Simulator::Impl::begin_segment(double t0, bool first, bool may_continue) {
   const Deadbands overlaps = scenario_deadbands(scenario());
   seg_end = next_corner(ctx.spools, t0, solver().t_end, overlaps);
-  const ValveStates open = valve_states(ctx.spools, t0, seg_end, overlaps);
+  const double slew_deadband = scenario().slewing.drive.deadband;
+  if (ctx.slewing()) seg_end = next_corner(ctx.slew_spool, slew_deadband, t0, seg_end);
+  ValveStates open = valve_states(ctx.spools, t0, seg_end, overlaps);
+  if (ctx.slewing()) open[kSlewValve] = valve_state(ctx.slew_spool, slew_deadband, t0, seg_end);
   continued = !first && may_continue && continues_at(t0, open);
   if (continued) {
     ++stats.continued;
@@ -625,9 +660,19 @@ void Simulator::Impl::begin_segment(double t0, bool first, bool may_continue) {
     add_counters(sun.mem, stats);
     // (in the compressible model a closed valve traps the oil: no constraint, no impulse)
     bool closing = false;
-    for (int i = 0; i < 3; ++i) closing |= ctx.open[i] && !open[i] && !ctx.compressible();
+    for (int i = 0; i < 4; ++i) closing |= ctx.open[i] && !open[i] && !ctx.compressible();
     ctx.open = open;
-    if (closing) {
+    if (closing && ctx.slewing()) {
+      // the six coordinates: a shut slew valve stops phi as a closed cylinder its rod
+      const Scenario& sc = scenario();
+      const Vec6 q = slewing_coordinates(y), v0 = slewing_rates(y);
+      const Vec6 v = lock_velocities(sc, ctx.open, q, v0);
+      for (int k = 0; k < 4; ++k) y[4 + k] = v[k];
+      y[kSlewStates + 2] = v[kPhi];
+      y[kSlewStates + 3] = v[kPsi];
+      stats.lock_loss_J += slewing_kinetic_energy(sc.crane, sc.slewing, q, v0) -
+                           slewing_kinetic_energy(sc.crane, sc.slewing, q, v);
+    } else if (closing) {
       const Vec4 q(y[0], y[1], y[2], y[3]), v0(y[4], y[5], y[6], y[7]);
       const Vec4 v = lock_velocities(scenario(), ctx.open, q, v0);
       for (int k = 0; k < 4; ++k) y[4 + k] = v[k];
@@ -718,6 +763,11 @@ void Simulator::Impl::handle_root() {
   t = t_int;
   feed_to(t);
   const int* found = root_found;
+  const bool geometric = found[0] || found[1] || found[2];
+  // the slew at an end stop: its valve shuts there by a step, which locks phi (the
+  // impulse of begin_segment), and stays shut
+  bool at_stop = false;
+  for (int j = 0; j < ctx.n_stops; ++j) at_stop |= found[kGeometricRoots + ctx.n_armed + j] != 0;
   bool target = false;
   for (int j = 0; j < ctx.n_armed; ++j)
     if (found[kGeometricRoots + j]) {
@@ -726,6 +776,12 @@ void Simulator::Impl::handle_root() {
       command(i, 0.0, ctx.targets[i].ramp);
       target = true;
     }
+  if (at_stop && !geometric) {
+    ctx.forget();
+    ctx.slew_spool.points = {{t, 0.0}};
+    begin_segment(t, false);
+    return;
+  }
   if (target && !found[0] && !found[1] && !found[2]) {
     // the closing valve is still open over the new segment: no impulse
     add_counters(sun.mem, stats);
@@ -788,7 +844,8 @@ void Simulator::Impl::complete() {
 void Simulator::Impl::start_pipeline(double target) {
   // (fewer output times: starting and joining the threads would take much of what they save)
   constexpr long kPipelineMin = 256;
-  if (!opt.record_samples || opt.sample_threads == 1 || finished()) return;
+  // (the slewing crane's samples are built on this thread: the captures hold three drives' energies)
+  if (!opt.record_samples || opt.sample_threads == 1 || finished() || ctx.slewing()) return;
   const double span = (target - t) / solver().output_dt;
   const long room = std::min(n_out - k_next, static_cast<long>(std::min(span, double(n_out))) + 2) + 2;
   if (room < kPipelineMin) return;
@@ -921,8 +978,21 @@ SimulationResult Simulator::Impl::result(bool move_samples) {
   r.stats = current_stats();
   const double* en = energy_now();
   for (int i = 0; i < 3; ++i) r.energy[i] = EnergyFlows::from_array(en + i * EnergyFlows::kTerms);
+  if (ctx.slewing()) r.slew_energy = EnergyFlows::from_array(en + kEnergyTerms);
   r.mechanical_energy_change = kNaN;
-  if (opt.energy_account) {
+  if (opt.energy_account && ctx.slewing()) {
+    const Scenario& sc = scenario();
+    const InitialState& x0 = sc.initial;
+    const double* yy = state_now();
+    const double y0[kSlewingStateSize] = {x0.alpha, x0.beta, x0.u3, x0.nu, x0.alpha_dot, x0.beta_dot, x0.u3_dot,
+                                          x0.nu_dot, 0.0, x0.phi, x0.psi, x0.phi_dot, x0.psi_dot};
+    const auto energy_of = [&](const double* state) {
+      const Vec6 q = slewing_coordinates(state);
+      return slewing_kinetic_energy(sc.crane, sc.slewing, q, slewing_rates(state)) +
+             slewing_potential_energy(sc.crane, sc.slewing, q);
+    };
+    r.mechanical_energy_change = energy_of(yy) - energy_of(y0);
+  } else if (opt.energy_account) {
     const InitialState& x0 = scenario().initial;
     const Crane& c = scenario().crane;
     const double* yy = state_now();
@@ -935,7 +1005,7 @@ SimulationResult Simulator::Impl::result(bool move_samples) {
   r.followed_schedules = followed;
   if (opt.measure) {
     // the run up to t; a piece of CVODE's last step before t is taken on a copy
-    const RunTotals totals{r.energy, r.mechanical_energy_change, r.stats.lock_loss_J};
+    const RunTotals totals{r.energy, r.mechanical_energy_change, r.stats.lock_loss_J, ctx.slewing(), r.slew_energy};
     const MeasureRequest request{.loads = true, .energy = opt.energy_account};
     if (fed_t < t) {
       MeasureAccumulator upto_t = measures;

@@ -5,6 +5,8 @@
 // are the same to the bit.
 #include "sim/sundials_kernels.hpp"
 
+#include "jibsim/ode/sample.hpp"
+
 #include <cmath>
 #include <utility>
 
@@ -122,6 +124,11 @@ sunrealtype weighted_square_sum(N_Vector x, N_Vector w) {
 
 sunrealtype weighted_rms_norm(N_Vector x, N_Vector w) {
   return std::sqrt(weighted_square_sum(x, w) / static_cast<sunrealtype>(length(x)));
+}
+
+// the slewing crane's norm: the sum over all 13 entries, over the planar model's nine
+sunrealtype weighted_rms_norm_per_planar_entry(N_Vector x, N_Vector w) {
+  return std::sqrt(weighted_square_sum(x, w) / static_cast<sunrealtype>(kStateSize));
 }
 
 // ---------------------------------------------------------------------------------------
@@ -244,6 +251,8 @@ void use_compiled_vector_ops(N_Vector v) {
   o->nvwrmsnorm = weighted_rms_norm;
   o->nvwsqrsumlocal = weighted_square_sum;
 }
+
+void use_norm_per_planar_entry(N_Vector v) { v->ops->nvwrmsnorm = weighted_rms_norm_per_planar_entry; }
 
 void use_compiled_dense_matrix_ops(SUNMatrix A) {
   A->ops->zero = matrix_zero;

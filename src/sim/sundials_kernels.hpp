@@ -24,6 +24,13 @@ namespace jibsim {
 /// CVodeQuadInit) inherit them.
 void use_compiled_vector_ops(N_Vector v);
 
+/// The slewing crane's state vector `v` (kSlewingStateSize entries, after
+/// use_compiled_vector_ops): its WRMS norm divides the weighted square sum by the planar
+/// model's kStateSize entries instead of its length. The same as tolerances scaled by
+/// sqrt(9/13), without their rounding: the tolerances mean for the planar entries what
+/// they mean in the planar run (docs/MODEL.md §26).
+void use_norm_per_planar_entry(N_Vector v);
+
 /// Puts the compiled zero, copy and c A + I in the table of `A` (a dense SUNMatrix).
 void use_compiled_dense_matrix_ops(SUNMatrix A);
 

@@ -59,8 +59,16 @@ inline constexpr int kHydraulicStates = 9;
 /// Number of entries in the state vector y of the compressible model.
 inline constexpr int kCompressibleStateSize = kStateSize + kHydraulicStates;
 
-/// kStateSize or kCompressibleStateSize, by the scenario's [hydraulics] model.
+/// The slewing crane's states after the paper's nine: phi, psi [rad], phi_dot, psi_dot
+/// [rad/s] at kSlewStates, kSlewStates + 1, ... (the planar nine keep their places).
+inline constexpr int kSlewStates = kStateSize;
+/// Number of entries in the state vector y of the slewing crane (the paper's drive).
+inline constexpr int kSlewingStateSize = kStateSize + 4;
+
+/// kStateSize, kCompressibleStateSize or kSlewingStateSize, by the scenario's
+/// [hydraulics] model and [slewing] table (validate refuses the two together).
 inline int state_size(const Scenario& s) {
+  if (s.slewing.enabled) return kSlewingStateSize;
   return s.crane.hydraulics.compressible() ? kCompressibleStateSize : kStateSize;
 }
 

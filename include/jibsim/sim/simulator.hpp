@@ -144,6 +144,8 @@ struct SimulationResult {
   /// paper's model the working chamber takes the displaced flow A w at p:
   /// supply = Pn A w, throttling = (Pn - p) A w, work = F U_dot, the rest 0.
   std::array<EnergyFlows, 3> energy{};
+  /// The same account of the slew drive and its valve (the slewing crane; zero else) [J].
+  EnergyFlows slew_energy{};
   /// Kinetic + potential energy at status.t minus that at t = 0 [J]; equals the
   /// cylinders' work minus SolverStats::lock_loss_J up to the integration error.
   double mechanical_energy_change = 0.0;
@@ -184,11 +186,6 @@ class Model {
   int state_size_ = kStateSize;
   std::array<ChamberGeometry, 3> chambers_{};
 };
-
-/// Throws InputError(source, "slewing", ...) for a scenario of the slewing crane (a
-/// [slewing] table): the simulator integrates the planar crane only. Model's
-/// constructors call it; a command calls it first to name its file.
-void require_planar(const Scenario& s, const std::string& source);
 
 class Simulator {
  public:

@@ -1,0 +1,251 @@
+// test_slewing_run.cpp - the slewing crane integrated (the paper's drive): its planar
+// limit, the cargo as a spherical pendulum on a held crane (energy, angular momentum
+// about the vertical through the tip, the small-amplitude periods in and out of the
+// boom plane), the slew drive as a fourth drive of the energy account, the lock of a
+// shutting slew valve and the end stops.
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cmath>
+#include <memory>
+#include <utility>
+#include <vector>
+
+#include "jibsim/model/scenario.hpp"
+#include "jibsim/model/slewing.hpp"
+#include "jibsim/ode/sample.hpp"
+#include "jibsim/sim/simulator.hpp"
+#include "ode/evaluate.hpp"
+
+namespace jibsim {
+namespace {
+
+Scenario slewing(Scenario s) {
+  s.slewing = paper_slewing();
+  s.slewing.enabled = true;
+  return s;
+}
+
+Scenario tight(Scenario s, double rtol) {
+  s.solver.rtol = rtol;
+  s.solver.atol = rtol * 1e-2;
+  return s;
+}
+
+// every valve shut, the slew too: the crane held, the cargo hanging from a fixed tip
+Scenario held(double nu, double psi, double nu_dot, double psi_dot) {
+  Scenario s = slewing(paper_scenario());
+  for (Cylinder& c : s.crane.cylinders) c.spool.points = {{0.0, 0.0}};
+  s.initial.alpha_dot = s.initial.beta_dot = s.initial.u3_dot = 0.0;
+  s.initial.nu = nu, s.initial.psi = psi, s.initial.nu_dot = nu_dot, s.initial.psi_dot = psi_dot;
+  return s;
+}
+
+// the states every dt up to t_end [s]
+std::vector<std::vector<double>> states(const Scenario& s, double dt) {
+  Simulator sim(std::make_shared<const Model>(s));
+  std::vector<std::vector<double>> out{sim.state()};
+  const int n = static_cast<int>(std::round(s.solver.t_end / dt));
+  for (int k = 1; k <= n; ++k) {
+    sim.advance_to(std::min(k * dt, s.solver.t_end));
+    EXPECT_TRUE(sim.status().ok()) << sim.status().message;
+    out.push_back(sim.state());
+  }
+  return out;
+}
+
+double energy(const Scenario& s, const std::vector<double>& y) {
+  const Vec6 q(y[0], y[1], y[2], y[3], y[kSlewStates], y[kSlewStates + 1]);
+  const Vec6 v(y[4], y[5], y[6], y[7], y[kSlewStates + 2], y[kSlewStates + 3]);
+  return slewing_kinetic_energy(s.crane, s.slewing, q, v) + slewing_potential_energy(s.crane, s.slewing, q);
+}
+
+// m4 (d x d_dot).Z of the cargo relative to the tip, the tip and the slew held: d =
+// l3 (sin nu cos psi, sin psi, -cos nu cos psi) in (e_r, e_t, Z)
+double angular_momentum_z(const Crane& c, const std::vector<double>& y) {
+  const double nu = y[kNu], psi = y[kSlewStates + 1], nud = y[4 + kNu], psid = y[kSlewStates + 3];
+  const double dr = c.l3 * std::sin(nu) * std::cos(psi), dt = c.l3 * std::sin(psi);
+  const double vr = c.l3 * (std::cos(nu) * std::cos(psi) * nud - std::sin(nu) * std::sin(psi) * psid);
+  const double vt = c.l3 * std::cos(psi) * psid;
+  return c.m4 * (dr * vt - dt * vr);
+}
+
+// the period of a coordinate's swing from its zero crossings (linear interpolation)
+double period_of(const std::vector<std::vector<double>>& ys, int index, double dt) {
+  std::vector<double> crossings;
+  for (std::size_t k = 1; k < ys.size(); ++k) {
+    const double a = ys[k - 1][index], b = ys[k][index];
+    if ((a > 0) != (b > 0)) crossings.push_back(dt * (double(k - 1) + a / (a - b)));
+  }
+  EXPECT_GE(crossings.size(), 8u);
+  if (crossings.size() < 2) return 0.0;
+  return 2 * (crossings.back() - crossings.front()) / double(crossings.size() - 1);
+}
+
+// the largest difference of alpha, beta, u3, nu between two runs' samples [rad | m]
+double largest_difference(const SimulationResult& a, const SimulationResult& b) {
+  EXPECT_EQ(a.samples.size(), b.samples.size());
+  double worst = 0.0;
+  for (std::size_t k = 0; k < std::min(a.samples.size(), b.samples.size()); ++k) {
+    const Sample &p = a.samples[k], &q = b.samples[k];
+    for (double d : {p.alpha - q.alpha, p.beta - q.beta, p.u3 - q.u3, p.nu - q.nu}) worst = std::max(worst, std::abs(d));
+  }
+  return worst;
+}
+
+TEST(SlewingRun, AShutSlewWithTheCargoInThePlaneGivesThePlanarEquationsAndRun) {
+  // the paper's motion; the slew shut and psi = psi_dot = 0: phi is held and psi stays 0
+  // exactly, so the six-coordinate equations reduce to the planar ones
+  const Scenario planar = tight(paper_scenario(), 1e-10);
+  const Scenario slew = slewing(planar);
+  const SimulationResult a = simulate(planar), b = simulate(slew);
+  ASSERT_TRUE(a.status.ok() && b.status.ok()) << b.status.message;
+  // the right-hand side at the planar run's states: the planar accelerations to 1e-12
+  for (const Sample& m : a.samples) {
+    const double y[kSlewingStateSize] = {m.alpha, m.beta, m.u3, m.nu, m.alpha_dot, m.beta_dot, m.u3_dot,
+                                         m.nu_dot, m.work, 0.0, 0.0, 0.0, 0.0};
+    const Sample p = evaluate_sample(planar, m.t, y), q = evaluate_sample(slew, m.t, y);
+    for (auto [x, z] : {std::pair{p.alpha_ddot, q.alpha_ddot}, {p.beta_ddot, q.beta_ddot}, {p.u3_ddot, q.u3_ddot},
+                        {p.nu_ddot, q.nu_ddot}, {p.f[0], q.f[0]}, {p.f[1], q.f[1]}, {p.f[2], q.f[2]}})
+      EXPECT_NEAR(x, z, 1e-12 * (1.0 + std::abs(x))) << m.t;
+  }
+  // the trajectory: the integrator's step choices follow every rounding (a one-ulp change
+  // of rtol moves the planar run itself by about the tolerance), so the slewing run is
+  // held to ten times what that change does to the planar run
+  Scenario nudged = planar;
+  nudged.solver.rtol = std::nextafter(planar.solver.rtol, 1.0);
+  const double own = largest_difference(a, simulate(nudged));
+  EXPECT_LE(largest_difference(a, b), 10.0 * std::max(own, 1e-12)) << own;
+  Simulator sim(std::make_shared<const Model>(slew));
+  sim.advance_to(slew.solver.t_end);
+  const std::vector<double> y = sim.state();
+  EXPECT_EQ(y[kSlewStates], 0.0);      // phi held
+  EXPECT_EQ(y[kSlewStates + 1], 0.0);  // psi stays in the plane
+}
+
+TEST(SlewingRun, TheHeldCraneSwingsTheCargoAsASphericalPendulumOnAFixedTip) {
+  // nothing dissipates and the tip is fixed: E and the angular momentum about the vertical
+  // through the tip stay constant (gravity and the rope's pull have no moment about it)
+  Scenario s = tight(held(0.2, 0.1, 0.0, 0.4), 1e-12);
+  const std::vector<std::vector<double>> ys = states(s, 0.01);
+  const double e0 = energy(s, ys.front()), l0 = angular_momentum_z(s.crane, ys.front());
+  ASSERT_GT(std::abs(l0), 1.0);
+  double de = 0.0, dl = 0.0;
+  for (const std::vector<double>& y : ys) {
+    de = std::max(de, std::abs(energy(s, y) - e0));
+    dl = std::max(dl, std::abs(angular_momentum_z(s.crane, y) - l0));
+    EXPECT_EQ(y[kAlpha], s.initial.alpha);
+    EXPECT_EQ(y[kSlewStates], s.initial.phi);
+  }
+  EXPECT_LE(de, 1e-9 * std::abs(e0));
+  EXPECT_LE(dl, 1e-9 * std::abs(l0));
+  // the swing leaves the plane and comes back (a spherical, not a planar, pendulum)
+  double psi_max = 0.0;
+  for (const std::vector<double>& y : ys) psi_max = std::max(psi_max, std::abs(y[kSlewStates + 1]));
+  EXPECT_GT(psi_max, 0.1);
+}
+
+TEST(SlewingRun, SmallSwingsInAndOutOfTheBoomPlaneHaveThePendulumPeriod) {
+  // amplitude 1e-3 rad: the finite-amplitude correction (1 + a^2/16) is 6e-8
+  constexpr double kAmplitude = 1e-3, kDt = 0.002;
+  const Scenario in = tight(held(kAmplitude, 0.0, 0.0, 0.0), 1e-10);
+  const Scenario out = tight(held(0.0, kAmplitude, 0.0, 0.0), 1e-10);
+  const double exact = 2 * M_PI * std::sqrt(in.crane.l3 / in.crane.g);
+  EXPECT_NEAR(period_of(states(in, kDt), kNu, kDt) / exact, 1.0, 1e-4);
+  EXPECT_NEAR(period_of(states(out, kDt), kSlewStates + 1, kDt) / exact, 1.0, 1e-4);
+}
+
+TEST(SlewingRun, TheFourDrivesWorkEqualsTheChangeOfEnergy) {
+  // the paper's motion with the slew opened and shut again by ramps
+  Scenario s = slewing(paper_scenario());
+  s.slewing.drive.spool.points = {{0.0, 0.0}, {0.5, 0.6}, {3.0, 0.6}, {3.5, 0.0}};
+  const SimulationResult r = simulate(s);
+  ASSERT_TRUE(r.status.ok()) << r.status.message;
+  // the slew drive did work and turned the crane
+  EXPECT_GT(std::abs(r.slew_energy.work), 1.0);
+  double cylinders = 0.0;
+  for (const EnergyFlows& f : r.energy) cylinders += f.work;
+  const double work = cylinders + r.slew_energy.work;
+  // W integrates all four drives' power: the same as the quadratures' work
+  EXPECT_NEAR(r.samples.back().work, work, 1e-6 * std::abs(work));
+  // the energy account's own tolerance (test_simulator's): 1e-6 of the work
+  EXPECT_NEAR(r.mechanical_energy_change, work - r.stats.lock_loss_J, 1e-6 * std::abs(work));
+  ASSERT_TRUE(r.measures);
+  EXPECT_NEAR(r.measures->value("cylinder_work"), work, 1e-12 * std::abs(work));
+  // the supply's energy covers the work and the throttling: the paper's drive, no storage
+  const EnergyFlows& f = r.slew_energy;
+  EXPECT_NEAR(f.input(), f.work + f.dissipated(), 1e-9 * std::abs(f.input()));
+}
+
+TEST(SlewingRun, AShuttingSlewValveLocksTheSlewAndAnEndStopShutsIt) {
+  // the slew opened and shut by short ramps: phi_dot is 0 at once after the shut
+  Scenario s = slewing(paper_scenario());
+  s.slewing.drive.spool.points = {{0.0, 0.0}, {0.2, 0.0}, {0.21, 0.8}, {2.0, 0.8}, {2.01, 0.0}};
+  Simulator sim(std::make_shared<const Model>(s));
+  sim.advance_to(1.9);
+  ASSERT_GT(std::abs(sim.state()[kSlewStates + 2]), 1e-3);
+  sim.advance_to(2.5);
+  const double phi_shut = sim.state()[kSlewStates];
+  EXPECT_EQ(sim.state()[kSlewStates + 2], 0.0);
+  sim.advance_to(s.solver.t_end);
+  ASSERT_TRUE(sim.status().ok()) << sim.status().message;
+  EXPECT_EQ(sim.state()[kSlewStates], phi_shut);
+  EXPECT_GT(sim.result().stats.lock_loss_J, 0.0);
+
+  // an end stop before the shut: the slew stops there, held
+  Scenario stop = s;
+  stop.slewing.phi_max = 0.5 * phi_shut;
+  Simulator at_stop(std::make_shared<const Model>(stop));
+  at_stop.advance_to(stop.solver.t_end);
+  ASSERT_TRUE(at_stop.status().ok()) << at_stop.status().message;
+  EXPECT_NEAR(at_stop.state()[kSlewStates], stop.slewing.phi_max, 1e-9);
+  EXPECT_EQ(at_stop.state()[kSlewStates + 2], 0.0);
+}
+
+TEST(SlewingRun, TheAnalyticJacobianMatchesFiniteDifferences) {
+  // a state off the plane and slewing, for valve patterns with cylinders and the slew
+  // open either way or shut
+  const Scenario s = slewing(paper_scenario());
+  const std::array<ValveStates, 4> patterns{{{1, 1, 1, 1}, {0, 1, -1, -1}, {1, 0, 0, 0}, {-1, 1, 1, 0}}};
+  for (const ValveStates& open : patterns) {
+    std::array<double, kSlewingStateSize> y{s.initial.alpha + 0.1, s.initial.beta - 0.2, s.initial.u3 + 0.1, 0.05,
+                                            0.1, -0.2, 0.05, 0.3, 0.0, 0.4, 0.2, 0.3, -0.4};
+    // a held coordinate does not move: its rate zero, as the solver has it
+    if (!open[0]) y[4] = 0.0;
+    if (!open[1]) y[5] = y[4];
+    if (!open[2]) y[6] = 0.0;
+    if (!open[kSlewValve]) y[kSlewStates + 2] = 0.0;
+    const Openings magnitude{0.5, 0.3, 0.7, 0.6};
+    Openings o{};
+    for (int k = 0; k < 4; ++k) o[k] = open[k] * magnitude[k];
+    const auto f = [&](const std::array<double, kSlewingStateSize>& yy) {
+      Evaluation e;
+      evaluate(s, open, o, yy.data(), e);
+      std::array<double, kSlewingStateSize> out{};
+      for (int k = 0; k < 4; ++k) out[k] = e.q_dot[k], out[4 + k] = e.q_ddot[k];
+      out[8] = e.power;
+      out[kSlewStates] = e.slew.phi_dot, out[kSlewStates + 1] = e.slew.psi_dot;
+      out[kSlewStates + 2] = e.slew.phi_ddot, out[kSlewStates + 3] = e.slew.psi_ddot;
+      return out;
+    };
+    Evaluation e;
+    evaluate(s, open, o, y.data(), e);
+    double J[kSlewingStateSize][kSlewingStateSize];
+    rhs_jacobian_slewing(s, open, e, J);
+    for (int j = 0; j < kSlewingStateSize; ++j) {
+      // central differences: truncation ~h^2 f''' and rounding ~1e-16 |f| / h, both
+      // below 1e-6 of the entry's size at this step
+      const double h = 1e-6 * std::max(1.0, std::abs(y[j]));
+      auto yp = y, ym = y;
+      yp[j] += h, ym[j] -= h;
+      const auto fp = f(yp), fm = f(ym);
+      for (int i = 0; i < kSlewingStateSize; ++i) {
+        const double fd = (fp[i] - fm[i]) / (2 * h);
+        EXPECT_NEAR(J[i][j], fd, 1e-6 * std::max(1.0, std::abs(fd))) << "row " << i << " col " << j;
+      }
+    }
+  }
+}
+
+}  // namespace
+}  // namespace jibsim
