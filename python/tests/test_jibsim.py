@@ -194,6 +194,20 @@ class ScenarioItems(unittest.TestCase):
         with self.assertRaises(KeyError):
             sc["crane.mass"]
 
+    def test_the_simulator_integrates_the_slewing_crane(self):
+        # the state holds phi, psi and their rates after the planar nine; the slew, opened
+        # and shut again by ramps, turns the crane and stays where it was shut
+        sc = jibsim.Scenario.paper()
+        sc["slewing.spool"] = [[0.0, 0.0], [0.5, 0.6], [3.0, 0.6], [3.5, 0.0]]
+        sim = jibsim.Simulator(sc)
+        self.assertEqual(len(sim.state), 13)
+        sim.advance_to(4.0)
+        phi = sim.state[9]
+        self.assertGreater(phi, 0.1)
+        self.assertEqual(sim.state[11], 0.0)
+        self.assertEqual(sim.advance_to(sc["solver.t_end"]).reason, "completed")
+        self.assertEqual(sim.state[9], phi)
+
     def test_a_slewing_key_makes_the_slewing_crane(self):
         # the planar crane holds no slewing key; setting one enables the [slewing] table
         sc = jibsim.Scenario.paper()

@@ -216,7 +216,8 @@ class Simulator {
   bool finished() const;
 
   /// The state y at time(): (alpha, beta, u3, nu, their rates, W) and, for the
-  /// compressible model, pA1, pB1, pA2, pB2, pA3, pB3 [Pa] and the three spool openings.
+  /// compressible model, pA1, pB1, pA2, pB2, pA3, pB3 [Pa] and the three spool openings;
+  /// for the slewing crane phi, psi [rad], phi_dot, psi_dot [rad/s] (docs/MODEL.md (S16)).
   std::vector<double> state() const;
   /// Every output at time() (a row of trajectory.csv), loads included.
   Sample sample() const;
