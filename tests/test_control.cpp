@@ -168,13 +168,10 @@ const char* known(const std::string& what, HydraulicsModel model) {
   // every valve, and the paper's drive pushes with Pn A the moment a valve opens from
   // rest (cylinder 2: 3.17 at 0.01 s against 1.76 for the paper's opening over 0.1 s)
   if (what == "joint step target" && paper) return "the paper's drive opening from rest under a step target";
-  // without sway feedback the joint law's loop on the compressible drives pumps the
-  // pendulum through cylinder 1's resonance (the cargo's swing grows over 12-18 s and
-  // the links leave the target with it; cylinder 2's dynamic coefficient reaches 3.5 at
-  // 17.6 s); with sway feedback the same runs are within 5 mrad
-  if ((what == "joint without sway damping" || what == "joint tracking" || what == "loader joint tracking") &&
-      !paper)
-    return "the joint law without sway feedback on the compressible drives";
+  // the test's subject, the joint law without its sway feedback: on the compressible
+  // drives its loop pumps the pendulum through cylinder 1's resonance (the cargo's swing
+  // grows over 12-18 s; cylinder 2's dynamic coefficient reaches 3.5 at 17.6 s)
+  if (what == "joint without sway damping" && !paper) return "the joint law without sway feedback on the compressible drives";
   // the load compensation (C3b) takes the static holding load: under the path's
   // accelerations and the spool's lag the compressible drive still lags the path by a
   // few centimetres, and the P law takes it out after the path's end, not within 1 cm
@@ -369,6 +366,68 @@ TEST(ControlKinematics, TheSetPointRisesHoldsAndFallsOverThePendulumPeriod) {
   EXPECT_EQ(setpoint_duration(s, z0, z0, 0.8, ramp), 0.0);
 }
 
+TEST(ControlKinematics, TheReferenceSwayIsTheLinearPendulumUnderTheTipAcceleration) {
+  // (C12) against the closed form: from rest under a constant acceleration a the
+  // undamped pendulum swings about -a / g, nu = -(a / g)(1 - cos(omega t)); damped, its
+  // swing decays as exp(-c t / 2)
+  const Crane c;
+  const double omega = std::sqrt(c.g / c.l3), a = 0.3;
+  for (double t : {0.01, 0.37, 1.0, 2.5}) {
+    const ReferenceSway x = advance_reference_sway(c, {}, a, 0.0, t);
+    EXPECT_NEAR(x.nu, -a / c.g * (1.0 - std::cos(omega * t)), 1e-10) << t;
+    EXPECT_NEAR(x.nu_dot, -a / c.g * omega * std::sin(omega * t), 1e-9) << t;
+  }
+  const double k = 4.0, wd = std::sqrt(omega * omega - k * k / 4.0), t = 1.3;
+  const ReferenceSway d = advance_reference_sway(c, {0.01, 0.0}, 0.0, k, t);
+  EXPECT_NEAR(d.nu, 0.01 * std::exp(-k * t / 2.0) * (std::cos(wd * t) + k / (2.0 * wd) * std::sin(wd * t)), 1e-10);
+  // the set-point's tip velocity: (C1) times the joint rates of the driven rates
+  const Vec3 z(-0.3, -0.9, 1.0), z_dot(0.05, -0.1, 0.02);
+  const Vec3 q_dot(z_dot[0], z_dot[0] + z_dot[1], z_dot[2]);
+  const Eigen::Vector2d up = tip_of(c, z[0] + kFdStep * q_dot[0], z[0] + z[1] + kFdStep * q_dot[1], z[2] + kFdStep * q_dot[2]);
+  const Eigen::Vector2d dn = tip_of(c, z[0] - kFdStep * q_dot[0], z[0] + z[1] - kFdStep * q_dot[1], z[2] - kFdStep * q_dot[2]);
+  EXPECT_NEAR(setpoint_tip_velocity_x(c, z, z_dot), (up.x() - dn.x()) / (2 * kFdStep), kFdTol);
+}
+
+TEST(ControlKinematics, TheCommandFilterLagsOnlyTheCompressibleSpoolsWithoutLag) {
+  // (C13): a command of 1 held from t = 0 reaches 1 - exp(-t / tau) at the calls; a
+  // spool with a lag of its own, and the paper's drive, get the command as it is
+  Scenario s = on_model(Scenario{}, HydraulicsModel::compressible, false);
+  s.crane.cylinders[1].spool_time_constant = kSpoolTimeConstant;
+  CommandFilter f(s);
+  Sample x{};
+  for (int k = 0; k <= 10; ++k) {
+    const double t = 0.01 * k;
+    const ValveCommands o = f.apply(t, x, {1.0, 1.0, -0.5});
+    EXPECT_NEAR(*o[0], -std::expm1(-t / kDesignSpoolTimeConstant), 1e-12) << t;
+    EXPECT_EQ(*o[1], 1.0) << t;
+    EXPECT_NEAR(*o[2], 0.5 * std::expm1(-t / kDesignSpoolTimeConstant), 1e-12) << t;
+  }
+  CommandFilter paper(on_model(Scenario{}, HydraulicsModel::paper));
+  EXPECT_EQ(*paper.apply(0.0, x, {0.7, 0.2, -0.1})[0], 0.7);
+}
+
+// The laws' defaults on the compressible model's own spools, without lag: the laws filter
+// their commands (C13) at the design's valve bandwidth, so the joint law with its sway
+// feedback converges (unfiltered, the same run swings the cargo to 0.25 rad by 28 s) and
+// the shipped tip design holds
+TEST(ControlStability, TheLawsAreStableOnSpoolsWithoutLag) {
+  const std::array<double, 3> target = paper_pose_at_5s();
+  const Scenario s = on_model(joint_scenario(target, 28.0), HydraulicsModel::compressible, false);
+  const SimulationResult r = simulate(s);
+  expect_physical(s, r, "joint law, spools without lag, 28 s");
+  double worst = 0.0;
+  for (const Sample& x : r.samples)
+    if (x.t >= 10.0)
+      worst = std::max({worst, std::abs(x.alpha - target[0]), std::abs(x.beta - target[1]), std::abs(x.u3 - target[2])});
+  const double sway = sway_after(r.samples, 20.0);
+  std::printf("joint law, spools without lag: largest error from 10 s %.3g, largest sway from 20 s %.3g rad\n", worst, sway);
+  EXPECT_LT(worst, 0.005);
+  EXPECT_LT(sway, 0.005);
+  Scenario tip = shipped("paper2020_tip_control");
+  for (Cylinder& c : tip.crane.cylinders) c.spool_time_constant = 0.0;
+  expect_physical(tip, simulate(tip), "the shipped tip scenario, spools without lag");
+}
+
 TEST(ControlLoop, UserCallableIsCalledAtThePeriodAndItsCommandsAppear) {
   // each command ramped over the period (a step of 0.25 in opening every 50 ms slackens
   // the rope on the paper's drive); the compressible model's spools without a lag here,
@@ -488,6 +547,9 @@ TEST(ControlJoint, AntiWindupKeepsTheOvershootSmallWherePlainPiOvershoots) {
     Scenario s = on_model(joint_scenario(target, 14.0), model);
     s.control.ki = {2.0, 2.0, 2.0};
     s.control.setpoint_speed = 0.0;
+    // the PI law alone: a step target has no reference sway (C12), so the sway feedback
+    // would act on the whole swing the step starts and add its own overshoot
+    s.control.sway_damping = false;
     const SimulationResult with = simulate(s);
     Scenario plain = s;
     plain.control.anti_windup = false;
@@ -838,6 +900,7 @@ TEST(ControlJoint, SwayDampingLeavesFarLessResidualSway) {
   for (HydraulicsModel model : kModels) {
     SCOPED_TRACE(to_string(model));
     Scenario s = on_model(joint_scenario(target, 18.0), model);
+    s.control.sway_damping = false;
     const SimulationResult plain = simulate(s);
     const Scenario sp = s;
     s.control.sway_damping = true;

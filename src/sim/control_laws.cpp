@@ -140,19 +140,71 @@ Eigen::Vector2d sway_tip_velocity(const Crane& c, const ControlSettings& k, doub
   return {c.l3 * (k.sway_gain * std::sin(nu) + k.sway_rate_gain * nu_dot), 0.0};
 }
 
+ReferenceSway advance_reference_sway(const Crane& c, ReferenceSway x, double a_x, double damping_rate, double dt) {
+  // (C12): nu'' = -(g nu + a_x) / l3 - c nu', by RK4 in steps h <= 1 ms (h omega < 0.01
+  // for ropes above 0.1 m: errors of (h omega)^5 / 120 per step)
+  constexpr double kMaxStep = 1e-3;  // [s]
+  if (!(dt > 0.0)) return x;
+  const long n = std::max(1L, long(std::ceil(dt / kMaxStep)));
+  const double h = dt / double(n);
+  const auto acc = [&](double nu, double nu_dot) { return -(c.g * nu + a_x) / c.l3 - damping_rate * nu_dot; };
+  for (long j = 0; j < n; ++j) {
+    const double k1v = x.nu_dot, k1a = acc(x.nu, x.nu_dot);
+    const double k2v = x.nu_dot + 0.5 * h * k1a, k2a = acc(x.nu + 0.5 * h * k1v, k2v);
+    const double k3v = x.nu_dot + 0.5 * h * k2a, k3a = acc(x.nu + 0.5 * h * k2v, k3v);
+    const double k4v = x.nu_dot + h * k3a, k4a = acc(x.nu + h * k3v, k4v);
+    x.nu += h / 6.0 * (k1v + 2.0 * k2v + 2.0 * k3v + k4v);
+    x.nu_dot += h / 6.0 * (k1a + 2.0 * k2a + 2.0 * k3a + k4a);
+  }
+  return x;
+}
+
+double setpoint_tip_velocity_x(const Crane& c, const Vec3& z, const Vec3& z_dot) {
+  // q = (alpha, alpha + gamma, u3), the inverse of driven_rates
+  const Mat23 J = tip_jacobian(c, z[0], z[0] + z[1], z[2]);
+  return J.row(0).dot(Vec3(z_dot[0], z_dot[0] + z_dot[1], z_dot[2]));
+}
+
 namespace {
 
-// the joint rates of the sway feedback through the damped inverse (C5)
-Vec3 sway_rates(const Crane& c, const ControlSettings& k, const Sample& s) {
+// the joint rates of the sway feedback through the damped inverse (C5), on the sway
+// (nu, nu_dot) it is to damp
+Vec3 sway_rates(const Crane& c, const ControlSettings& k, const Sample& s, double nu, double nu_dot) {
   if (!k.sway_damping) return Vec3::Zero();
   const Mat23 J = tip_jacobian(c, s.alpha, s.beta, s.u3);
-  return driven_rates(dls_joint_rates(J, k.weights, k.damping, sway_tip_velocity(c, k, s.nu, s.nu_dot)));
+  return driven_rates(dls_joint_rates(J, k.weights, k.damping, sway_tip_velocity(c, k, nu, nu_dot)));
 }
 
 }  // namespace
 
+CommandFilter::CommandFilter(const Scenario& scenario) {
+  for (int i = 0; i < 3; ++i)
+    if (scenario.crane.hydraulics.compressible() && !(scenario.crane.cylinders[i].spool_time_constant > 0.0))
+      tau_[i] = kDesignSpoolTimeConstant;
+}
+
+ValveCommands CommandFilter::apply(double t, const Sample& s, const std::array<double, 3>& o) {
+  // (C13): a first-order lag of the commands, exact for a command held over the interval
+  if (!started_) {
+    started_ = true;
+    t_prev_ = t;
+    state_ = s.opening;
+  }
+  const double dt = t - t_prev_;
+  t_prev_ = t;
+  ValveCommands out;
+  for (int i = 0; i < 3; ++i) {
+    if (tau_[i] > 0.0)
+      state_[i] += -std::expm1(-dt / tau_[i]) * (o[i] - state_[i]);
+    else
+      state_[i] = o[i];
+    out[i] = state_[i];
+  }
+  return out;
+}
+
 JointController::JointController(const Scenario& scenario)
-    : scenario_(scenario), k_(scenario.control) {}
+    : scenario_(scenario), k_(scenario.control), filter_(scenario) {}
 
 ValveCommands JointController::command(double t, const Sample& s) {
   // the driven coordinates z = (alpha, gamma, u3) and the set-point (C11), which starts
@@ -166,28 +218,41 @@ ValveCommands JointController::command(double t, const Sample& s) {
     z0_ = z;
     ramp_ = setpoint_ramp(scenario_.crane);
     duration_ = setpoint_duration(scenario_, z0_, z1, k_.setpoint_speed, ramp_);
+    sway_ = {};
+    t_prev_ = t;
+    vx_prev_ = 0.0;
   }
   const SetPoint r = setpoint_at(z0_, z1, duration_, ramp_, t - t0_);
-  // errors about the set-point (C6); its rate, the PI rate demand and the sway feedback,
-  // then the openings by feed-forward (C7)
+  // the set-point's own sway (C12), advanced from the last call under the set-point's
+  // tip acceleration over the interval; none under a step target
+  const Crane& c = scenario_.crane;
+  const double vx = duration_ > 0.0 ? setpoint_tip_velocity_x(c, r.z, r.z_dot) : 0.0;
+  if (t > t_prev_) {
+    const double a_x = (vx - vx_prev_) / (t - t_prev_);
+    const bool moving = t - t0_ < duration_;
+    sway_ = advance_reference_sway(c, sway_, a_x, moving ? 0.0 : k_.sway_gain, t - t_prev_);
+  }
+  t_prev_ = t;
+  vx_prev_ = vx;
+  // errors about the set-point (C6); its rate, the PI rate demand and the sway feedback
+  // on the sway beyond the set-point's own, then the openings by feed-forward (C7)
   const Vec3 e = r.z - z;
-  Vec3 feedback = sway_rates(scenario_.crane, k_, s);
+  Vec3 feedback = sway_rates(c, k_, s, s.nu - sway_.nu, s.nu_dot - sway_.nu_dot);
   for (int i = 0; i < 3; ++i) feedback[i] += k_.kp[i] * e[i] + k_.ki[i] * integral_[i];
   const Vec3 z_dot = r.z_dot + feedback;
   const std::array<double, 3> o = law_openings(scenario_, s.alpha, s.beta, s.u3, r.z_dot, feedback);
-  ValveCommands out;
+  std::array<double, 3> sat{};
   for (int i = 0; i < 3; ++i) {
-    const double sat = std::clamp(o[i], -1.0, 1.0);
+    sat[i] = std::clamp(o[i], -1.0, 1.0);
     // conditional integration (C8): not while saturated with the error pushing further
-    const bool winding = sat != o[i] && e[i] * z_dot[i] > 0.0;
+    const bool winding = sat[i] != o[i] && e[i] * z_dot[i] > 0.0;
     if (!k_.anti_windup || !winding) integral_[i] += e[i] * k_.period;
-    out[i] = sat;
   }
-  return out;
+  return filter_.apply(t, s, sat);
 }
 
 TipController::TipController(const Scenario& scenario)
-    : scenario_(scenario), k_(scenario.control) {}
+    : scenario_(scenario), k_(scenario.control), filter_(scenario) {}
 
 ValveCommands TipController::command(double t, const Sample& s) {
   // tip velocity demand: the path's, feedback on the tip error, the sway feedback (C9)
@@ -203,9 +268,8 @@ ValveCommands TipController::command(double t, const Sample& s) {
   // saturation: all three scaled by one factor, so that the tip keeps its direction (C10)
   const double largest = std::max({std::abs(o[0]), std::abs(o[1]), std::abs(o[2])});
   const double scale = largest > 1.0 ? 1.0 / largest : 1.0;
-  ValveCommands out;
-  for (int i = 0; i < 3; ++i) out[i] = std::clamp(o[i] * scale, -1.0, 1.0);
-  return out;
+  for (int i = 0; i < 3; ++i) o[i] = std::clamp(o[i] * scale, -1.0, 1.0);
+  return filter_.apply(t, s, o);
 }
 
 std::unique_ptr<Controller> make_controller(const Scenario& s) {

@@ -64,7 +64,9 @@ struct ControlSettings {
   double damping = 0.05;  ///< lambda of the damped inverse [m/rad]
 
   // either law (docs/CONTROL.md §4)
-  bool sway_damping = false;
+  /// true: the sway feedback (C5) on the sway beyond the joint set-point's own (C12); the
+  /// laws' design includes it (docs/CONTROL.md §8)
+  bool sway_damping = true;
   double sway_gain = 4.0;       ///< k_nu: tip speed l3 k_nu sin(nu) along x [1/s]
   double sway_rate_gain = 0.0;  ///< k_nu_dot: tip speed l3 k_nu_dot nu_dot along x [-]
   /// true: the feed-forward divides each opening by the drive's gain at the pose's

@@ -81,10 +81,48 @@ double setpoint_duration(const Scenario& s, const Vec3& z0, const Vec3& z1, doub
 /// (l3 (k_nu sin nu + k_nu_dot nu_dot), 0).
 Eigen::Vector2d sway_tip_velocity(const Crane& c, const ControlSettings& k, double nu, double nu_dot);
 
+/// The cargo's sway that the joint law's set-point causes by itself, docs/CONTROL.md
+/// (C12): the pendulum (C4) linearised, l3 nu_r'' + c l3 nu_r' + g nu_r = -a_x, under
+/// the set-point's tip acceleration a_x [m/s^2], undamped (c = 0) while the set-point
+/// moves and damped by the sway feedback's k_nu (c = k_nu) from its end on.
+struct ReferenceSway {
+  double nu = 0.0;      ///< nu_r [rad]
+  double nu_dot = 0.0;  ///< nu_r' [rad/s]
+};
+/// ReferenceSway `x` advanced by `dt` [s] under the constant tip acceleration `a_x`
+/// [m/s^2] with the damping rate `c` [1/s] (RK4 in steps of at most 1 ms).
+ReferenceSway advance_reference_sway(const Crane& c, ReferenceSway x, double a_x, double damping_rate, double dt);
+
+/// The set-point's tip velocity along x [m/s]: (C1) at the set-point's pose z times its
+/// rates z_dot (driven coordinates, docs/MODEL.md §5).
+double setpoint_tip_velocity_x(const Crane& c, const Vec3& z, const Vec3& z_dot);
+
+/// The valve the laws are designed for (docs/CONTROL.md §8): a spool with a first-order
+/// lag of 50 ms, a bandwidth of 3.2 Hz [s].
+inline constexpr double kDesignSpoolTimeConstant = 0.05;
+
+/// The first-order filter a law puts on its commands to the compressible model's spools
+/// that have no lag of their own (`spool_time_constant` 0), docs/CONTROL.md (C13): at
+/// each call o_f <- o_f + (1 - exp(-dt / tau)) (o - o_f), tau = kDesignSpoolTimeConstant,
+/// from the valve's opening at the first call. Other valves get their commands as they are.
+class CommandFilter {
+ public:
+  explicit CommandFilter(const Scenario& scenario);
+  ValveCommands apply(double t, const Sample& s, const std::array<double, 3>& o);
+  void reset() { started_ = false; }
+
+ private:
+  std::array<double, 3> tau_{};    ///< each valve's filter time constant, 0: none [s]
+  std::array<double, 3> state_{};  ///< the filtered openings [-]
+  bool started_ = false;
+  double t_prev_ = 0.0;  ///< the last call's time [s]
+};
+
 /// law = joint, docs/CONTROL.md §2: PI per driven coordinate about a set-point that
 /// runs from the pose of the first call to the target (C11), its rate fed forward, the
 /// rate demand mapped to an opening by feed-forward, saturation at +-1, conditional
-/// integration.
+/// integration; the sway feedback (C5) on the sway beyond the set-point's own (C12);
+/// the commands filtered (C13).
 class JointController : public Controller {
  public:
   explicit JointController(const Scenario& scenario);
@@ -92,6 +130,8 @@ class JointController : public Controller {
   void reset() override {
     integral_ = {0.0, 0.0, 0.0};
     started_ = false;
+    sway_ = {};
+    filter_.reset();
   }
 
  private:
@@ -101,18 +141,24 @@ class JointController : public Controller {
   bool started_ = false;              ///< the set-point's start taken (the first call)
   double t0_ = 0.0, duration_ = 0.0, ramp_ = 0.0;  ///< the set-point's start, duration, ramp [s]
   Vec3 z0_ = Vec3::Zero();            ///< the driven coordinates at the first call
+  ReferenceSway sway_;                ///< the set-point's own sway (C12) at t_prev_
+  double t_prev_ = 0.0, vx_prev_ = 0.0;  ///< the last call's time [s], set-point tip speed [m/s]
+  CommandFilter filter_;
 };
 
 /// law = tip, docs/CONTROL.md §3: path velocity plus feedback on the tip error,
-/// resolved by the damped inverse, feed-forward to openings, scaled into [-1, 1].
+/// resolved by the damped inverse, feed-forward to openings, scaled into [-1, 1],
+/// filtered (C13).
 class TipController : public Controller {
  public:
   explicit TipController(const Scenario& scenario);
   ValveCommands command(double t, const Sample& s) override;
+  void reset() override { filter_.reset(); }
 
  private:
   Scenario scenario_;
   ControlSettings k_;
+  CommandFilter filter_;
 };
 
 /// The built-in controller of scenario.control (null when law is none).
