@@ -111,23 +111,18 @@ double setpoint_ramp(const Crane& c) { return 2.0 * std::numbers::pi * std::sqrt
 
 double setpoint_duration(const Scenario& s, const Vec3& z0, const Vec3& z1, double speed, double ramp) {
   if (!(speed > 0.0) || z1 == z0) return 0.0;
-  // each coordinate's rate fully open at z0 under its holding load: (C3) with o = 1
-  // gives |z_dot| = Qmax / (A |U'|), times the drive's gain (C3b)
-  const Crane& c = s.crane;
-  const double alpha = z0[0], gamma = z0[1], u3 = z0[2];
-  const std::array<double, 3> lever{cylinder1_kinematics(c.linkage, alpha).dU1_dalpha,
-                                    cylinder2_kinematics(c.linkage, gamma).dU2_dgamma, 1.0};
-  const std::array<double, 3> f = holding_forces(s, alpha, alpha + gamma, u3);
+  // each coordinate's rate fully open at z0 under its holding load: (C3b) of a unit rate
+  // in the sense of its move gives the opening per unit rate, the full-opening rate 1 / |o_i|
+  const double alpha = z0[0], beta = z0[0] + z0[1], u3 = z0[2];
   double duration = 0.0;  // the longest time a coordinate needs at its held rate
   for (int i = 0; i < 3; ++i) {
     const double dz = z1[i] - z0[i];
-    if (dz == 0.0 || lever[i] == 0.0) continue;
-    const Cylinder& cyl = c.cylinders[i];
-    const double u_dot = lever[i] * dz;  // the sign of the rod's motion
-    const int sense = sign_of(cyl.direction) * u_dot >= 0.0 ? 1 : -1;
-    double rate = cyl.qmax / (cyl.working_area(sense) * std::abs(lever[i]));
-    if (s.control.load_compensation) rate *= drive_gain(cyl, c.hydraulics, f[i], u_dot >= 0.0);
-    duration = std::max(duration, std::abs(dz) / (speed * rate));
+    if (dz == 0.0) continue;
+    Vec3 unit = Vec3::Zero();
+    unit[i] = dz > 0.0 ? 1.0 : -1.0;
+    const double per_rate = std::abs(law_openings(s, alpha, beta, u3, unit, Vec3::Zero())[i]);
+    if (per_rate == 0.0) continue;  // no lever arm: the coordinate does not limit the time
+    duration = std::max(duration, std::abs(dz) * per_rate / speed);
   }
   // the time at the held rate, then the two halves of the ramps
   return std::max(duration, ramp) + ramp;
