@@ -16,7 +16,9 @@ the marker line `<!-- doc-block: KIND -->` right above the fence (docs/README.md
   ```math                 an equation, not code
   <!-- test_readme: -->   a transcript of `$ jibsim` commands, run by tests/test_readme.cpp
   output                  what the block above prints: when that block runs, each
-                          line of this one is a line of its stdout (trailing spaces aside)
+                          line of this one is a line of its stdout (trailing spaces aside);
+                          a `…` stands for one field that differs between runs (a run of
+                          characters without spaces, such as a wall time)
   text / synopsis         a diagram, a synopsis with placeholders: not code
   not run: REASON         a command that cannot run in a test (root, Slurm, other hosts,
                           the build of the repository itself); REASON says why and what
@@ -137,10 +139,23 @@ def run(cmd, cwd, env):
     return None, r.stdout
 
 
+WILDCARD = "\u2026"  # `…` in an output block: one field that differs between runs
+
+
+def quoted_line(line):
+    """A quoted line as a pattern: verbatim, each `…` one run of characters without spaces."""
+    return re.compile("\\S+".join(re.escape(part) for part in line.split(WILDCARD)))
+
+
 def missing_lines(expected, stdout):
     """The lines of an output block that the block above did not print."""
-    printed = {line.rstrip() for line in stdout.splitlines()}
-    return [line.rstrip() for line in expected.splitlines() if line.strip() and line.rstrip() not in printed]
+    printed = [line.rstrip() for line in stdout.splitlines()]
+    lost = []
+    for line in (q.rstrip() for q in expected.splitlines() if q.strip()):
+        pattern = quoted_line(line)
+        if not any(pattern.fullmatch(p) for p in printed):
+            lost.append(line)
+    return lost
 
 
 def cpp_unit(text):
