@@ -420,6 +420,51 @@ TEST_F(ReportCli, FiguresArePngsOfTheRightSizeAndNotBlank) {
     expect_figure_drawn(run, f.id);
 }
 
+// the sizes of the text a PDF sets [pt]: the scale of each text matrix (a 0 0 -a x y Tm)
+// in its inflated content streams
+std::vector<double> pdf_text_sizes(const std::string& pdf) {
+  std::vector<double> sizes;
+  const std::regex tm(R"(([0-9.]+) 0 0 -?[0-9.]+ [-0-9.]+ [-0-9.]+ Tm)");
+  for (std::size_t at = 0; (at = pdf.find("stream\n", at)) != std::string::npos;) {
+    at += 7;
+    const std::size_t end = pdf.find("endstream", at);
+    if (end == std::string::npos) break;
+    z_stream z{};
+    if (inflateInit(&z) != Z_OK) break;
+    z.next_in = reinterpret_cast<Bytef*>(const_cast<char*>(pdf.data() + at));
+    z.avail_in = static_cast<uInt>(end - at);
+    std::string text;
+    char buffer[1 << 14];
+    int rc = Z_OK;
+    while (rc == Z_OK) {
+      z.next_out = reinterpret_cast<Bytef*>(buffer);
+      z.avail_out = sizeof buffer;
+      rc = inflate(&z, Z_NO_FLUSH);
+      text.append(buffer, sizeof buffer - z.avail_out);
+    }
+    inflateEnd(&z);
+    for (std::sregex_iterator m(text.begin(), text.end(), tm), none; m != none; ++m)
+      sizes.push_back(std::stod((*m)[1]));
+    at = end;
+  }
+  return sizes;
+}
+
+TEST_F(ReportCli, PdfTextHasTheSvgsSize) {
+  // the text at its size in points in the PDF, as in the SVG: the tick labels and legend
+  // at kFontPt, the titles at kTitleFontPt, a clipped jump's value a point smaller (the
+  // cairo terminals take a font's points at 96 to the inch unless told)
+  const fs::path run = short_run("pdf", "--report");
+  for (const FigureSpec& f : figures_of(run)) {
+    const std::vector<double> sizes = pdf_text_sizes(read_text(run / "figures" / (f.id + ".pdf")));
+    EXPECT_FALSE(sizes.empty()) << f.id;
+    for (const double size : sizes) {
+      EXPECT_GE(size, kFontPt - 1 - 1e-3) << f.id;
+      EXPECT_LE(size, kTitleFontPt + 1e-3) << f.id;
+    }
+  }
+}
+
 TEST_F(ReportCli, ReportHtmlIsSelfContained) {
   const fs::path run = short_run("html", "--report");
   const std::string html = read_text(run / "report.html");

@@ -47,6 +47,65 @@ ChartFigure draw(const FigureScript& f, const std::string& name, int rows, const
   return read_figure_files(temp.path(), name, program);
 }
 
+// the region behind the column (x < 0 of an axis from the pivot O) shaded, when the
+// figure reaches there, and the x axis's label that says so
+std::string behind_the_column(double x_min, const std::string& x_label) {
+  if (!(x_min < 0.0)) return fmt::format("set xlabel {}\n", gp_quote(x_label));
+  return fmt::format("set object 1 rect from graph 0, graph 0 to first 0, graph 1 behind "
+                     "fillcolor rgb '#ececec' fillstyle solid 1.0 noborder\nset xlabel {}\n",
+                     gp_quote(x_label + "; shaded: behind the column"));
+}
+
+// the capacity contours' labels: each on its contour, where the contour crosses a grid
+// line of the mesh, no two within kLabelSpacing label heights (of kContourLabelPt)
+constexpr double kContourLabelPt = 7.0;   // the labels' font [pt]
+constexpr double kLabelSpacing = 3.0;     // least distance between two labels [label heights]
+constexpr double kRangePlotPt = 250.0;    // what the larger of the plot's two spans takes at most [pt]
+constexpr int kLabelsPerContour = 4;      // at most, per level of one mesh
+
+struct ContourLabel {
+  double x, y, level;
+  int mesh;
+};
+
+// the points where each mesh's capacity [t] crosses each level, taken in rounds (every
+// level of every mesh one label a round, so that each level gets one before any gets a
+// second), each kept when no label kept before lies within `spacing` [m]
+std::vector<ContourLabel> contour_labels(const std::vector<std::vector<std::vector<const PoseCapacity*>>>& meshes,
+                                         const std::vector<double>& levels, double spacing) {
+  std::vector<std::vector<ContourLabel>> candidates;
+  for (std::size_t m = 0; m < meshes.size(); ++m)
+    for (const double level : levels) {
+      std::vector<ContourLabel>& c = candidates.emplace_back();
+      auto crossing = [&](const PoseCapacity& a, const PoseCapacity& b) {
+        const double ca = a.capacity * 1e-3, cb = b.capacity * 1e-3;
+        if (!std::isfinite(ca) || !std::isfinite(cb) || (ca - level) * (cb - level) > 0.0 || ca == cb) return;
+        const double u = (level - ca) / (cb - ca);
+        c.push_back({a.outreach + u * (b.outreach - a.outreach), a.height + u * (b.height - a.height), level, int(m)});
+      };
+      const auto& mesh = meshes[m];
+      for (std::size_t j = 0; j < mesh.size(); ++j)
+        for (std::size_t i = 0; i < mesh[j].size(); ++i) {
+          if (i + 1 < mesh[j].size()) crossing(*mesh[j][i], *mesh[j][i + 1]);
+          if (j + 1 < mesh.size()) crossing(*mesh[j][i], *mesh[j + 1][i]);
+        }
+    }
+  std::vector<ContourLabel> kept;
+  std::vector<std::size_t> next(candidates.size(), 0);
+  auto free = [&](const ContourLabel& c) {
+    return std::all_of(kept.begin(), kept.end(),
+                       [&](const ContourLabel& k) { return std::hypot(k.x - c.x, k.y - c.y) >= spacing; });
+  };
+  for (int round = 0; round < kLabelsPerContour; ++round)
+    for (std::size_t k = 0; k < candidates.size(); ++k)
+      for (; next[k] < candidates[k].size(); ++next[k])
+        if (free(candidates[k][next[k]])) {
+          kept.push_back(candidates[k][next[k]++]);
+          break;
+        }
+  return kept;
+}
+
 }  // namespace
 
 std::string pose_capacity_csv(const std::vector<PoseCapacity>& poses) {
@@ -126,14 +185,18 @@ ChartFigure load_chart_figure(const LoadChart& chart, const std::string& title, 
   FigureScript f{script, ""};
   script.clear();
   script += "set multiplot layout 2,1 title " + gp_quote(title) + fmt::format(" font ',{}'\n", kTitleFontPt);
+  double nearest = INFINITY;
+  for (const auto& curve : chart.curves)
+    for (const EnvelopePoint& e : curve) nearest = std::min(nearest, e.outreach);
+  script += behind_the_column(nearest, "outreach from the pivot O [m]");
   // each curve holds its capacity out to its outreach: steps drawn first up, then across
   auto plot = [&](int column, const char* ylabel) {
-    script += fmt::format("set xlabel 'outreach from the pivot O [m]'\nset ylabel {}\n", gp_quote(ylabel));
-    script += "set yrange [0:*]\nplot ";
+    script += fmt::format("set ylabel {}\nset yrange [0:*]\n", gp_quote(ylabel));
+    std::string cmd = "plot ";
     for (std::size_t k = 0; k < chart.curves.size(); ++k)
-      script += fmt::format("{}$c{} using 1:{} with fsteps lt {} title {}", k ? ", " : "", k, column, k % 10 + 1,
-                            gp_quote(fmt::format("u3 = {:.3g} m", chart.u3_values[k])));
-    script += "\n";
+      cmd += fmt::format("{}$c{} using 1:{} with fsteps lt {} title {}", k ? ", " : "", k, column, k % 10 + 1,
+                         gp_quote(fmt::format("u3 = {:.3g} m", chart.u3_values[k])));
+    script += with_tick_rule(cmd, kTickX | kTickY);
   };
   plot(2, "rated capacity [t]");
   plot(3, "lifting moment [kN m]");
@@ -180,6 +243,21 @@ ChartFigure range_chart_figure(const RangeChart& chart, const std::string& title
   // contour levels at a round step, about eight below the largest capacity
   const double raw = std::max(largest / 8.0, 1e-3), decade = std::pow(10.0, std::floor(std::log10(raw)));
   const double step = raw / decade < 2 ? 2 * decade : raw / decade < 5 ? 5 * decade : 10 * decade;
+  std::vector<double> levels;
+  for (int n = 1; n * step <= largest * (1 + 1e-12); ++n) levels.push_back(n * step);
+  // the labels apart: the plot's larger span over kRangePlotPt gives metres per point
+  double x0 = INFINITY, x1 = -INFINITY, y0 = INFINITY, y1 = -INFINITY;
+  for (const ReachOutline* o : {&chart.tip, &chart.cargo})
+    for (const auto* side : {&o->outer, &o->inner})
+      for (const OutlinePoint& q : *side) x0 = std::min(x0, q.x), x1 = std::max(x1, q.x), y0 = std::min(y0, q.y), y1 = std::max(y1, q.y);
+  const double metres_per_pt = std::isfinite(x1 - x0) ? std::max(x1 - x0, y1 - y0) / kRangePlotPt : 0.0;
+  const double spacing = kLabelSpacing * 1.25 * kContourLabelPt * metres_per_pt;
+  std::vector<std::vector<std::vector<const PoseCapacity*>>> meshes(
+      2, std::vector<std::vector<const PoseCapacity*>>(ng, std::vector<const PoseCapacity*>(na)));
+  for (int l = 0; l < 2; ++l)
+    for (int j = 0; j < ng; ++j)
+      for (int i = 0; i < na; ++i) meshes[l][j][i] = &load.poses[(layers[l] * ng + j) * na + i];
+  const std::vector<ContourLabel> labels = contour_labels(meshes, levels, spacing);
   script += fmt::format("set view map\nunset surface\nset contour base\nset cntrparam linear\n"
                         "set cntrparam levels incremental {},{},{}\n",
                         gp_number(step), gp_number(step), gp_number(largest));
@@ -188,16 +266,20 @@ ChartFigure range_chart_figure(const RangeChart& chart, const std::string& title
   FigureScript f{script, ""};
   script.clear();
   script += fmt::format("set title {} font ',{}'\nset size ratio -1\n", gp_quote(title), kTitleFontPt);
-  script += "set xlabel 'x from the pivot O [m]'\nset ylabel 'y above the pivot O [m]'\n";
-  script += "plot $tip using 1:2 with lines lt 1 lw 2 title 'boom tip reach', "
-            "$cargo using 1:2 with lines lt 2 lw 2 title 'cargo reach'";
+  script += behind_the_column(x0, "x from the pivot O [m]") + "set ylabel 'y above the pivot O [m]'\n";
+  // each label on a white box over its contour
   const int contour_line[2] = {3, 9};
+  script += "set style textbox opaque noborder margins 0.5, 0.5\n";
+  for (const ContourLabel& c : labels)
+    script += fmt::format("set label {} at {}, {} center boxed font ',{}' tc lt {} front\n",
+                          gp_quote(fmt::format("{:g}", c.level)), gp_number(c.x), gp_number(c.y), kContourLabelPt,
+                          contour_line[c.mesh]);
+  std::string cmd = "plot $tip using 1:2 with lines lt 1 lw 2 title 'boom tip reach', "
+                    "$cargo using 1:2 with lines lt 2 lw 2 title 'cargo reach'";
   for (int l = 0; l < 2; ++l)
-    script += fmt::format(", $c{0} using 1:2 with lines lt {1} lw 1 title {2}, "
-                          "$c{0} using 1:2:(sprintf('%g', $3)) every 50 with labels font ',7' tc lt {1} notitle",
-                          l, contour_line[l],
-                          gp_quote(fmt::format("capacity [t] at u3 = {:.3g} m", load.u3_values[layers[l]])));
-  script += "\n";
+    cmd += fmt::format(", $c{0} using 1:2 with lines lt {1} lw 1 title {2}", l, contour_line[l],
+                       gp_quote(fmt::format("capacity [t] at u3 = {:.3g} m", load.u3_values[layers[l]])));
+  script += with_tick_rule(cmd, kTickX | kTickY);
   f.plot = script;
   return draw(f, "range_chart", 2, gnuplot, work_dir);
 }
@@ -240,11 +322,11 @@ ChartFigure lever_chart_figure(const LeverChart& chart, const std::string& title
     script += fmt::format("set arrow from graph 0, second {0} to graph 1, second {0} nohead lt 3\n"
                           "set arrow from graph 0, second -{0} to graph 1, second -{0} nohead lt 3\n",
                           gp_number(lim));
-    script += fmt::format(
-        "plot $l{0} using 1:2 with lines lt 1 title 'lever arm', "
-        "$l{0} using 1:3 axes x1y2 with lines lt 6 title 'pressure', "
-        "$l{0} using 1:4 axes x1y2 with lines lt 2 title 'pressure in the working range'\n",
-        i);
+    script += with_tick_rule(fmt::format("plot $l{0} using 1:2 with lines lt 1 title 'lever arm', "
+                                         "$l{0} using 1:3 axes x1y2 with lines lt 6 title 'pressure', "
+                                         "$l{0} using 1:4 axes x1y2 with lines lt 2 title 'pressure in the working range'",
+                                         i),
+                             kTickX | kTickY | kTickY2);
   }
   script += "unset multiplot\n";
   f.plot = script;

@@ -74,7 +74,51 @@ set mxtics
 set mytics
 set format y '%g'
 set pointsize 0.6
+# the tick steps of every axis (docs/OUTPUTS.md, "Ticks"): the least round step (1, 2
+# or 5 times a power of ten) whose labels, at its multiples (0 among them) over the axis
+# from lo to hi, stand far enough apart over the plot area's `length` [terminal units]:
+# 1.1 lines of text (the font's line spacing) on a vertical axis, the widest label's
+# characters and 1.5 more on a horizontal one
+tick_up(s) = (tick_d = 10.0**floor(log10(s) + 1e-9), s/tick_d < 1.5 ? 2*tick_d : s/tick_d < 3.5 ? 5*tick_d : 10*tick_d)
+tick_start(span) = 10.0**floor(log10(span / 50.0))
+tick_len(x) = strlen(sprintf('%g', x))
+tick_chars(lo, hi, s) = (tick_a = tick_len(ceil(lo/s - 1e-6)*s), tick_b = tick_len(floor(hi/s + 1e-6)*s), \
+                         tick_c = tick_len(-s), tick_a > tick_b ? (tick_a > tick_c ? tick_a : tick_c) : (tick_b > tick_c ? tick_b : tick_c))
+tick_v(lo, hi, s, length) = (hi - lo) / s * 1.1 * GPVAL_TERM_VCHAR / GPVAL_TERM_SCALE <= length ? s : tick_v(lo, hi, tick_up(s), length)
+tick_h(lo, hi, s, length) = (hi - lo) / s * (tick_chars(lo, hi, s) + 1.5) * GPVAL_TERM_HCHAR / GPVAL_TERM_SCALE <= length ? s : tick_h(lo, hi, tick_up(s), length)
+tick_vertical(lo, hi, length) = hi > lo ? tick_v(lo, hi, tick_start(hi - lo), length) : 1
+tick_horizontal(lo, hi, length) = hi > lo ? tick_h(lo, hi, tick_start(hi - lo), length) : 1
 )gp";
+
+std::string with_tick_rule(const std::string& plot_command, unsigned axes) {
+  // a pass of figure_terminals probes (tick_probing = 1): the plot with gnuplot's own
+  // tics and ranges, after which the rule's steps and the ranges are kept per panel;
+  // the passes that write the files set them before the same plot (the range fixed, so
+  // that no extension to the new tics brings the labels closer)
+  struct Axis {
+    unsigned flag;
+    const char *name, *rule, *lo, *hi, *from, *to;
+    bool range;  // a range of its own (a linked y2 follows y)
+  };
+  static constexpr Axis kAxes[] = {
+      {kTickX, "x", "tick_horizontal", "GPVAL_X_MIN", "GPVAL_X_MAX", "GPVAL_TERM_XMIN", "GPVAL_TERM_XMAX", true},
+      {kTickY, "y", "tick_vertical", "GPVAL_Y_MIN", "GPVAL_Y_MAX", "GPVAL_TERM_YMIN", "GPVAL_TERM_YMAX", true},
+      {kTickY2, "y2", "tick_vertical", "GPVAL_Y2_MIN", "GPVAL_Y2_MAX", "GPVAL_TERM_YMIN", "GPVAL_TERM_YMAX", false},
+  };
+  std::string set, keep;
+  for (const Axis& a : kAxes)
+    if (axes & a.flag) {
+      set += fmt::format("  set {0}tics tick_{0}[tick_panel]\n", a.name);
+      if (a.range) set += fmt::format("  set {0}range [tick_{0}_lo[tick_panel]:tick_{0}_hi[tick_panel]]\n", a.name);
+      keep += fmt::format("  tick_{0}[tick_panel] = {1}({2} < {3} ? {2} : {3}, {2} < {3} ? {3} : {2}, {4} - {5})\n",
+                          a.name, a.rule, a.lo, a.hi, a.to, a.from);
+      if (a.range) keep += fmt::format("  tick_{0}_lo[tick_panel] = {1}\n  tick_{0}_hi[tick_panel] = {2}\n", a.name, a.lo, a.hi);
+    }
+  std::string cmd = plot_command;
+  if (!cmd.empty() && cmd.back() != '\n') cmd += '\n';
+  return "tick_panel = tick_panel + 1\nif (!tick_probing) {\n" + set + "}\n" + cmd + "if (tick_probing) {\n" + keep +
+         "}\n";
+}
 
 // ---------------------------------------------------------------------------------------
 // the three terminals of every figure
@@ -82,23 +126,33 @@ set pointsize 0.6
 std::string figure_terminals(const std::string& name, FigureSize size, const std::string& plot,
                              const std::string& after_svg) {
   // the fonts in points at the printed size in every file; a line width of 1 is 1 pt
-  // (pdfcairo's unit is half a point; the PNG scales fonts, lines and points from
-  // 72 to kPngDpi)
+  // (pdfcairo's unit is half a point; the PNG scales lines and points from 72 to
+  // kPngDpi). The cairo terminals set text by pango, which takes a font's points at
+  // kPangoFontDpi to the inch, a third larger than the SVG's: their fontscale brings
+  // the text back to the SVG's size, so that the three files are one layout
+  constexpr double kPangoFontDpi = 96.0;
   const std::string font = fmt::format("font 'DejaVu Sans,{}' noenhanced", kFontPt);
-  const double png_scale = kPngDpi / 72.0;
+  const double png_scale = kPngDpi / 72.0, png_font_scale = kPngDpi / kPangoFontDpi;
   // every file from the same state: the shared settings, then the figure's own
-  const std::string fresh = std::string("reset\n") + kCommonSettings;
-  std::string s = fresh;
-  s += fmt::format("set terminal svg size {},{} fixed {} background rgb 'white'\nset output {}\n",
-                   svg_units(size.width_in), svg_units(size.height_in), font, gp_quote(name + ".svg"));
+  const std::string fresh = std::string("reset\n") + kCommonSettings + "tick_panel = 0\n";
+  const std::string svg = fmt::format("set terminal svg size {},{} fixed {} background rgb 'white'\n",
+                                      svg_units(size.width_in), svg_units(size.height_in), font);
+  // the probe for the tick steps (with_tick_rule), in the SVG's units, then the files
+  std::string s = fresh + "tick_probing = 1\n";
+  for (const char* a : {"x", "x_lo", "x_hi", "y", "y_lo", "y_hi", "y2"}) s += fmt::format("array tick_{}[64]\n", a);
+  s += svg + fmt::format("set output {}\n", gp_quote(name + ".probe.svg"));
+  s += plot + "unset output\ntick_probing = 0\n" + fresh;
+  s += svg + fmt::format("set output {}\n", gp_quote(name + ".svg"));
   s += plot + after_svg + "unset output\n" + fresh;
-  s += fmt::format("set terminal pdfcairo size {}in,{}in {} linewidth 2 background rgb 'white'\nset output {}\n",
-                   gp_number(size.width_in), gp_number(size.height_in), font, gp_quote(name + ".pdf"));
+  s += fmt::format("set terminal pdfcairo size {}in,{}in {} fontscale {} linewidth 2 background rgb 'white'\n"
+                   "set output {}\n",
+                   gp_number(size.width_in), gp_number(size.height_in), font, gp_number(72.0 / kPangoFontDpi),
+                   gp_quote(name + ".pdf"));
   s += plot + "unset output\n" + fresh;
   s += fmt::format(
       "set terminal pngcairo size {},{} {} fontscale {} linewidth {} pointscale {} background rgb 'white'\n"
       "set output {}\n",
-      png_pixels(size.width_in), png_pixels(size.height_in), font, gp_number(png_scale), gp_number(png_scale),
+      png_pixels(size.width_in), png_pixels(size.height_in), font, gp_number(png_font_scale), gp_number(png_scale),
       gp_number(png_scale), gp_quote(name + ".png"));
   s += plot + "unset output\n";
   return s;
@@ -179,28 +233,11 @@ std::string plot_command(const FigureSpec& f, const std::string& block, std::siz
   return cmd + "\n";
 }
 
-// the round step (1, 2 or 5 times a power of ten) at or above `raw` > 0
-double round_step(double raw) {
-  const double decade = std::pow(10.0, std::floor(std::log10(raw)));
-  for (const double m : {1.0, 2.0, 5.0})
-    if (m * decade >= raw) return m * decade;
-  return 10.0 * decade;
-}
-
-// a round step (1, 2 or 5 times a power of ten) for about six degree tics over the
-// figure's series; gnuplot's own choice for a linked axis follows the radian tics
-double degree_tick_step(const RunOutputs& run, const FigureSpec& f) {
-  double lo = INFINITY, hi = -INFINITY;
-  for (const SeriesSpec& s : f.series)
-    for (const double v : run.column(s.column))
-      if (std::isfinite(v)) lo = std::min(lo, v), hi = std::max(hi, v);
-  const double span = hi > lo ? (hi - lo) * 180.0 / M_PI : 1.0;
-  return round_step(span / 6.0);
-}
-
 // what fits across a one-column figure: characters of a title line, of a legend
-// entry in a two-column legend (DejaVu Sans at kTitleFontPt, kFontPt)
-constexpr std::size_t kTitleChars = 44, kTwoColumnKeyChars = 20;
+// entry in a two-column legend (DejaVu Sans at kTitleFontPt, kFontPt; gnuplot centres
+// the legend on the plot area, which the y axis's labels push right: two columns of
+// entries, each with its sample, fit in the 252 pt when an entry has at most 15)
+constexpr std::size_t kTitleChars = 44, kTwoColumnKeyChars = 15;
 
 // characters of UTF-8 text
 std::size_t utf8_length(const std::string& s) {
@@ -397,8 +434,6 @@ std::vector<Figure> make_figures(const RunOutputs& run, const FigureOptions& opt
   std::string script = "# jibsim report figures, generated; data inline\n";
   script += kCommonSettings;
   std::vector<std::size_t> points(specs.size());
-  // the plotted range of each time figure's values, for tics that stay apart
-  std::vector<std::pair<double, double>> y_span(specs.size(), {INFINITY, -INFINITY});
 
   // the thinned data of each figure as a datablock
   for (std::size_t k = 0; k < specs.size(); ++k) {
@@ -425,8 +460,6 @@ std::vector<Figure> make_figures(const RunOutputs& run, const FigureOptions& opt
       for (std::size_t c = 0; c < cols.size(); ++c) {
         const double v = ((*cols[c])[i] - origin[c]) * scale[c];
         fmt::format_to(it, "{}{}", c ? " " : "", gp_number(v));
-        if (!f.path && c > 0 && std::isfinite(v)) y_span[k].first = std::min(y_span[k].first, v),
-                                                   y_span[k].second = std::max(y_span[k].second, v);
       }
       script += '\n';
     }
@@ -468,14 +501,11 @@ std::vector<Figure> make_figures(const RunOutputs& run, const FigureOptions& opt
       plot += "set offsets 0, 0, graph 0.04, graph 0.04\n";
     }
     std::string extra;
-    if (!f.path && !f.degrees_on_y2 && y_span[k].second > y_span[k].first)
-      plot += fmt::format("set ytics {}\n", gp_number(round_step((y_span[k].second - y_span[k].first) / 4.0)));
     if (f.scale_to_motion) {
       const MotionRange r = motion_range(run, f, instant);
       if (r.hi > r.lo) {
         const double pad = 0.06 * (r.hi - r.lo);
-        plot += fmt::format("set offsets 0, 0, 0, 0\nset yrange [{}:{}]\nset ytics {}\n", gp_number(r.lo - pad),
-                            gp_number(r.hi + pad), gp_number(round_step((r.hi - r.lo) / 5.0)));
+        plot += fmt::format("set offsets 0, 0, 0, 0\nset yrange [{}:{}]\n", gp_number(r.lo - pad), gp_number(r.hi + pad));
         // the jumps beyond the axis: a triangle at its edge, in the legend with the largest
         if (!r.clipped.empty()) {
           script += fmt::format("$clip{} << EOD\n", k);
@@ -498,13 +528,10 @@ std::vector<Figure> make_figures(const RunOutputs& run, const FigureOptions& opt
       }
     }
     if (f.degrees_on_y2)
-      plot += fmt::format(
-          "set link y2 via y*180/pi inverse y*pi/180\nset y2tics {}\nset my2tics\n"
-          "set y2label 'angle [deg]'\n",
-          gp_number(degree_tick_step(run, f)));
+      plot += "set link y2 via y*180/pi inverse y*pi/180\nset y2tics\nset my2tics\nset y2label 'angle [deg]'\n";
     std::string cmd = plot_command(f, fmt::format("$d{}", k), points[k]);
     cmd.insert(cmd.size() - 1, extra);
-    plot += cmd;
+    plot += with_tick_rule(cmd, kTickX | kTickY | (f.degrees_on_y2 ? kTickY2 : 0u));
     const std::string areas = fmt::format(
         "print sprintf('{} %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g', GPVAL_X_MIN, "
         "GPVAL_X_MAX, GPVAL_Y_MIN, GPVAL_Y_MAX, GPVAL_TERM_XMIN, GPVAL_TERM_XMAX, "

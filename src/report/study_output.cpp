@@ -332,10 +332,12 @@ namespace {
 // the strategies' names beside their points, none over another or over a point
 
 // the top panel's plot area on the canvas [fractions of its width and height]
-constexpr double kPanelLeft = 0.09, kPanelRight = 0.80, kPanelBottom = 0.58, kPanelTop = 0.94;
+constexpr double kPanelLeft = 0.09, kPanelRight = 0.78, kPanelBottom = 0.58, kPanelTop = 0.94;
 constexpr double kLabelFontPt = 7.0;    // the names' font [pt]
 constexpr double kCharWidthEm = 0.62;   // a generous mean width of DejaVu Sans' characters [em]
-constexpr double kMarkRadiusPt = 3.5;   // what a point's marker covers [pt]
+constexpr double kPointRadiusPt = 4.0;  // the radius of gnuplot's filled circle (pt 7) at point size 1 [pt]
+constexpr double kPointSize = 1.2, kSimultaneousPointSize = 1.6;  // the points' sizes (ps)
+constexpr double kKeyGap = 0.02;        // between a panel's frame and its legend [canvas widths]
 constexpr FigureSize kStudySize{kTwoColumn.width_in, 6.0};  // two panels, two columns wide
 constexpr double kWidthPt = kStudySize.width_in * 72, kHeightPt = kStudySize.height_in * 72;  // [pt]
 
@@ -356,8 +358,8 @@ struct Box {
 // no other name and no point and stays in the panel; a name away from its point
 // gets a thin line to it
 std::string placed_labels(const std::vector<std::string>& names, const std::vector<double>& xs,
-                          const std::vector<double>& ys, double x0, double x1, double y0, double y1, double width,
-                          double height) {
+                          const std::vector<double>& ys, const std::vector<double>& radii, double x0, double x1,
+                          double y0, double y1, double width, double height) {
   const double L = kPanelLeft * width, R = kPanelRight * width, B = kPanelBottom * height, T = kPanelTop * height;
   auto to_pt = [&](double x, double y) {
     return std::pair{L + (x - x0) / (x1 - x0) * (R - L), B + (y - y0) / (y1 - y0) * (T - B)};
@@ -366,7 +368,7 @@ std::string placed_labels(const std::vector<std::string>& names, const std::vect
   for (std::size_t k = 0; k < xs.size(); ++k)
     if (std::isfinite(xs[k]) && std::isfinite(ys[k])) {
       const auto [px, py] = to_pt(xs[k], ys[k]);
-      marks.push_back({px - kMarkRadiusPt, px + kMarkRadiusPt, py - kMarkRadiusPt, py + kMarkRadiusPt});
+      marks.push_back({px - radii[k], px + radii[k], py - radii[k], py + radii[k]});
     }
   const Box panel{L, R, B, T};
   std::string out;
@@ -382,7 +384,7 @@ std::string placed_labels(const std::vector<std::string>& names, const std::vect
     int best_ring = 0;
     for (int ring = 1; ring <= 6 && best_cost > 0.0; ++ring)
       for (const auto& [dx, dy] : dirs) {
-        const double gap = kMarkRadiusPt + 1.0 + (ring - 1) * 0.9 * h;
+        const double gap = radii[k] + 1.0 + (ring - 1) * 0.9 * h;
         const double cx = px + dx * (gap + w / 2), cy = py + dy * (gap + h / 2);
         const Box b{cx - w / 2, cx + w / 2, cy - h / 2, cy + h / 2};
         double cost = 0.0;
@@ -402,7 +404,7 @@ std::string placed_labels(const std::vector<std::string>& names, const std::vect
       // a leader from the marker's edge to the nearest point of the name's box
       const double ex = std::clamp(px, best.left, best.right), ey = std::clamp(py, best.bottom, best.top);
       const double d = std::hypot(ex - px, ey - py);
-      const double sx = px + (ex - px) / d * kMarkRadiusPt, sy = py + (ey - py) / d * kMarkRadiusPt;
+      const double sx = px + (ex - px) / d * radii[k], sy = py + (ey - py) / d * radii[k];
       out += fmt::format("set arrow from {},{} to {},{} nohead lw 0.5 lc rgb '#808080' back\n",
                          gp_number(x0 + (sx - L) / (R - L) * (x1 - x0)), gp_number(y0 + (sy - B) / (T - B) * (y1 - y0)),
                          gp_number(x0 + (ex - L) / (R - L) * (x1 - x0)), gp_number(y0 + (ey - B) / (T - B) * (y1 - y0)));
@@ -418,10 +420,12 @@ std::string figure_script(const study::StudyResult& r) {
   // row index, name, cycle [s], residual amplitude [deg], kind, k1..k3, R_O and R_E over static
   std::string data = "$rows << EOD\n";
   std::vector<std::string> names;
-  std::vector<double> xs, ys;
+  std::vector<double> xs, ys, radii;
   for (std::size_t k = 0; k < r.rows.size(); ++k) {
     const study::StrategyResult& w = r.rows[k];
     names.push_back(w.strategy.name);
+    radii.push_back(kPointRadiusPt *
+                    (w.strategy.kind == study::StrategyKind::simultaneous ? kSimultaneousPointSize : kPointSize));
     xs.push_back(measure(w, "cycle_time"));
     ys.push_back(measure(w, "residual_sway_amplitude") * kDeg);
     data += fmt::format("{} {} {} {} {} {} {} {} {} {}\n", k, w.strategy.name, gp_number(xs.back()),
@@ -450,25 +454,35 @@ std::string figure_script(const study::StudyResult& r) {
                       kPanelLeft, kPanelRight, kPanelBottom, kPanelTop);
   plot += fmt::format("set title 'Cycle time and residual sway of each strategy' font ',{}'\n", kTitleFontPt);
   plot += "set xlabel 'cycle time: last valve closed [s]'\nset ylabel 'residual sway amplitude [deg]'\n";
-  plot += fmt::format("set xrange [{}:{}]\nset yrange [{}:{}]\nset grid\nset key outside right top vertical maxrows auto\n", gp_number(x0),
-                      gp_number(x1), gp_number(y0), gp_number(y1));
-  plot += "set style line 1 lc rgb '#999999' pt 7 ps 1.2\nset style line 2 lc rgb '#1f77b4' pt 7 ps 1.2\n"
-          "set style line 3 lc rgb '#2ca02c' pt 7 ps 1.2\nset style line 4 lc rgb '#d62728' pt 7 ps 1.6\n"
-          "set style line 5 lc rgb '#9467bd' pt 7 ps 1.2\n";
+  // each legend beside its panel, its samples first, a gap from the frame
+  const auto key_at = [](double top) {
+    return fmt::format("set key at screen {}, screen {} left top Left reverse vertical maxrows auto\n",
+                       gp_number(kPanelRight + kKeyGap), gp_number(top));
+  };
+  plot += fmt::format("set xrange [{}:{}]\nset yrange [{}:{}]\nset grid\n", gp_number(x0), gp_number(x1),
+                      gp_number(y0), gp_number(y1));
+  plot += key_at(kPanelTop);
+  plot += fmt::format("set style line 1 lc rgb '#999999' pt 7 ps {0}\nset style line 2 lc rgb '#1f77b4' pt 7 ps {0}\n"
+                      "set style line 3 lc rgb '#2ca02c' pt 7 ps {0}\nset style line 4 lc rgb '#d62728' pt 7 ps {1}\n"
+                      "set style line 5 lc rgb '#9467bd' pt 7 ps {0}\n",
+                      gp_number(kPointSize), gp_number(kSimultaneousPointSize));
   plot += "kinds = 'single sequential pair simultaneous staggered'\n";
-  plot += placed_labels(names, xs, ys, x0, x1, y0, y1, kWidthPt, kHeightPt);
-  plot += "plot for [k=1:5] $rows using ($5==k ? $3 : NaN):4 with points ls k title word(kinds, k)\n";
+  plot += placed_labels(names, xs, ys, radii, x0, x1, y0, y1, kWidthPt, kHeightPt);
+  plot += with_tick_rule("plot for [k=1:5] $rows using ($5==k ? $3 : NaN):4 with points ls k title word(kinds, k)",
+                         kTickY);
   plot += "unset label\nunset arrow\n";
   plot += fmt::format("set lmargin at screen {}\nset rmargin at screen {}\nset bmargin at screen 0.21\nset tmargin at screen {}\n",
                       kPanelLeft, kPanelRight, kPanelBottom - 0.18);
   // the loads: peak over static, per cylinder and at the joints
   plot += fmt::format("set title 'Peak loads over their static values (start pose at rest)' font ',{}'\n", kTitleFontPt);
   plot += "set xlabel ''\nset ylabel 'peak / static [-]'\nset offsets 0, 0, graph 0.05, 0\nset autoscale x\nset yrange [0:*]\n";
+  plot += key_at(kPanelBottom - 0.18);
   plot += "set style data histograms\nset style histogram clustered gap 1\nset style fill solid 0.85 border -1\n"
           "set boxwidth 0.9\nset xtics rotate by 90 right font ',7' nomirror\nset grid ytics\n";
-  plot += "plot $rows using 6:xtic(2) title 'cylinder 1 (k1)' lc rgb '#1f77b4' dt 1, '' using 7 title 'cylinder 2 (k2)' "
-          "lc rgb '#ff7f0e' dt 1, '' using 8 title 'cylinder 3 (k3)' lc rgb '#2ca02c' dt 1, '' using 9 title 'joint O' lc rgb "
-          "'#7f7f7f' dt 1, '' using 10 title 'knuckle E' lc rgb '#8c564b' dt 1\n";
+  plot += with_tick_rule("plot $rows using 6:xtic(2) title 'cylinder 1 (k1)' lc rgb '#1f77b4' dt 1, '' using 7 title "
+                         "'cylinder 2 (k2)' lc rgb '#ff7f0e' dt 1, '' using 8 title 'cylinder 3 (k3)' lc rgb '#2ca02c' dt 1, "
+                         "'' using 9 title 'joint O' lc rgb '#7f7f7f' dt 1, '' using 10 title 'knuckle E' lc rgb '#8c564b' dt 1",
+                         kTickY);
   plot += "unset multiplot\n";
 
   return figure_terminals("study", kStudySize, plot);

@@ -3,7 +3,8 @@
 // widths of a small laptop, a desktop and a wide screen (900, 1400 and 1920 px):
 //
 // - report.html of the paper's case, of a boom-tip-control run and of a crane with
-//   other dimensions, and study.html of the combination study;
+//   other dimensions, study.html of the combination study, and the pages of the load
+//   chart, the working-range diagram and the lever arms (`jibsim chart ... --report`);
 // - no text is clipped: no element of the page is wider inside than its box
 //   (scrollWidth > clientWidth), nothing reaches past the window, the page does not
 //   scroll sideways; every text of an SVG (the study's inline figure, each of the
@@ -12,6 +13,14 @@
 // - no labels overlap: the boxes of the texts of each SVG, and of the texts on the
 //   crane's canvas (pin letters, grid labels, time, scale) at five instants of the
 //   run; no pin letter covers a pin or a part of the crane;
+// - every figure (each SVG: the study's inline one, the report's figures/*.svg and the
+//   charts' SVGs opened on their own) is readable: nothing drawn (a text, a legend's
+//   sample, a marker) reaches past its viewport; the tick labels of each axis stand at
+//   least kTickGap label heights apart, and an axis whose labels span 0 has a 0; no
+//   legend entry (its text and sample) comes within kFrameGap label heights of a plot's
+//   frame; no text lies on a marker (a point of a data set);
+// - the study's table keeps each number cell (several numbers: "p1, p2, p3") on one
+//   line in a window of kOneLineWidth px and wider;
 // - the crane's drawing fills its canvas (at least kFill of its width and height);
 // - the report's stylesheet is the study page's too (its body font is not the
 //   browser's default serif).
@@ -37,6 +46,9 @@ const repo = resolve(dirname(fileURLToPath(import.meta.url)), '..', '..');
 const kWidths = [900, 1400, 1920];  // window widths [CSS px]
 const kFill = 0.75;                 // least share of the canvas the crane's drawing spans [-]
 const kSlack = 1;                   // rounding of layout boxes [CSS px]
+const kTickGap = 0.25;              // least gap between two tick labels of an axis [label heights]
+const kFrameGap = 0.2;              // least gap between a legend entry and a plot's frame [label heights]
+const kOneLineWidth = 1400;         // from this window width [CSS px] the study's number cells keep to one line
 
 const { check, failures } = checks();
 
@@ -47,6 +59,8 @@ function jibsim(args, what) {
   check(r.status === 0, `${what} exits 0 (got ${r.status}: ${(r.stderr || '').trim().slice(-300)})`);
 }
 const paper = join(work, 'paper'), tip = join(work, 'tip'), own = join(work, 'own'), study = join(work, 'study');
+const charts = join(work, 'charts');
+const kCharts = ['load_chart', 'range_chart', 'lever_chart'];
 jibsim(['run', '-o', paper, '--report'], 'jibsim run --report');
 // a crane of one's own: a longer first section, a heavier cargo, a higher supply
 jibsim(['run', '-o', own, '--set', 'crane.l1=5', '--set', 'crane.m4=1000', '--set', 'hydraulics.pn=25e6', '--report'],
@@ -54,6 +68,8 @@ jibsim(['run', '-o', own, '--set', 'crane.l1=5', '--set', 'crane.m4=1000', '--se
 jibsim(['run', join(repo, 'scenarios', 'paper2020_tip_control.toml'), '-o', tip, '--report'],
        'jibsim run paper2020_tip_control.toml --report');
 jibsim(['study', 'combinations', '-o', study], 'jibsim study combinations');
+for (const [what, stem] of [['load', 'load_chart'], ['range', 'range_chart'], ['levers', 'lever_chart']])
+  jibsim(['chart', what, '-o', charts, '--report'], `jibsim chart ${what} --report (${stem})`);
 requireChromium();
 
 // ---------------------------------------------------------------------------
@@ -99,13 +115,149 @@ function svgTextProblems(slack) {
         problems.push(`svg ${n}: "${t.text}" at ${Math.round(t.r.left - box.left)},${Math.round(t.r.top - box.top)} ` +
                       `(${Math.round(t.r.width)} x ${Math.round(t.r.height)}) is outside the ${Math.round(box.width)} x ` +
                       `${Math.round(box.height)} figure`);
+    // (a label on a box is drawn twice at one place: the box's copy and the text)
+    const same = (a, b) => a.text === b.text && Math.abs(a.r.left - b.r.left) < 0.5 && Math.abs(a.r.top - b.r.top) < 0.5;
     for (let i = 0; i < texts.length; i++)
       for (let j = i + 1; j < texts.length; j++) {
         const a = texts[i].r, b = texts[j].r;
         const w = Math.min(a.right, b.right) - Math.max(a.left, b.left);
         const h = Math.min(a.bottom, b.bottom) - Math.max(a.top, b.top);
-        if (w > slack && h > slack) problems.push(`svg ${n}: "${texts[i].text}" and "${texts[j].text}" overlap`);
+        if (w > slack && h > slack && !same(texts[i], texts[j]))
+          problems.push(`svg ${n}: "${texts[i].text}" and "${texts[j].text}" overlap`);
       }
+  });
+  return problems;
+}
+
+// what makes a gnuplot figure hard to read (see the file's head): gnuplot's SVG puts
+// each data set in a group <g id="gnuplot_plot_N">, its legend title the text in it with
+// a small sample beside it; a tick label is a number right after its tick mark (a path)
+// outside those groups, an axis's labels sharing their anchor's x (a vertical axis) or
+// their top (a horizontal one); a plot's frame is a closed rectangle outside them
+function figureProblems([slack, tickGap, frameGap]) {
+  const problems = [];
+  const number = /^-?(\d+\.?\d*|\.\d+)(e[+-]?\d+)?$/i;
+  document.querySelectorAll('svg').forEach((svg, n) => {
+    if (svg.classList.contains('cursor')) return;  // the report's cursor layers
+    const box = svg.getBoundingClientRect();
+    const where = (r) => `${Math.round(r.left - box.left)},${Math.round(r.top - box.top)}`;
+    const inSet = (el) => el.closest('g[id^="gnuplot_plot"]');
+    const drawn = [...svg.querySelectorAll('path, use, rect, circle, polygon, polyline, line, image, text')]
+      .filter((el) => !el.closest('defs') && el.parentNode !== svg.querySelector('defs'))
+      .map((el) => ({ el, r: el.getBoundingClientRect() }))
+      .filter((d) => d.r.width > 0 || d.r.height > 0);
+
+    // nothing past the viewport
+    for (const { el, r } of drawn)
+      if (r.left < box.left - slack || r.right > box.right + slack ||
+          r.top < box.top - slack || r.bottom > box.bottom + slack)
+        problems.push(`svg ${n}: a ${el.tagName}${el.tagName === 'text' ? ` "${el.textContent.trim()}"` : ''} at ` +
+                      `${where(r)} (${Math.round(r.width)} x ${Math.round(r.height)}) reaches past the ` +
+                      `${Math.round(box.width)} x ${Math.round(box.height)} viewport`);
+
+    const texts = drawn.filter((d) => d.el.tagName === 'text' && d.el.textContent.trim());
+    // the tick labels by axis
+    const axes = new Map();
+    for (const t of texts) {
+      const label = t.el.textContent.trim();
+      const holder = t.el.closest('g[transform]');
+      if (inSet(t.el) || !number.test(label) || holder?.previousElementSibling?.tagName !== 'path') continue;
+      const anchor = t.el.closest('[text-anchor]')?.getAttribute('text-anchor') || 'start';
+      const key = anchor === 'middle' ? `h ${Math.round(t.r.top)}`
+                                      : `v ${anchor} ${Math.round(anchor === 'end' ? t.r.right : t.r.left)}`;
+      if (!axes.has(key)) axes.set(key, []);
+      axes.get(key).push({ label, value: Number(label), r: t.r });
+    }
+    for (const [key, labels] of axes) {
+      if (labels.length < 2) continue;
+      const vertical = key.startsWith('v');
+      labels.sort((a, b) => (vertical ? a.r.top - b.r.top : a.r.left - b.r.left));
+      for (let i = 1; i < labels.length; i++) {
+        const a = labels[i - 1].r, b = labels[i].r;
+        const gap = vertical ? b.top - a.bottom : b.left - a.right;
+        const height = Math.min(a.height, b.height);
+        if (gap < tickGap * height)
+          problems.push(`svg ${n}: tick labels "${labels[i - 1].label}" and "${labels[i].label}" at ${where(a)} ` +
+                        `stand ${gap.toFixed(1)} px apart (at least ${(tickGap * height).toFixed(1)})`);
+      }
+      const values = labels.map((l) => l.value);
+      if (Math.min(...values) < 0 && Math.max(...values) > 0 && !values.includes(0))
+        problems.push(`svg ${n}: an axis spans 0 without a 0 tick (${labels.map((l) => l.label).join(' ')})`);
+    }
+
+    // the frames, and the legend entries: a data set's title and its sample (the first
+    // stretch of the set's first path, or its first marker) on the title's line
+    const frames = drawn.filter((d) => d.el.tagName === 'path' && !inSet(d.el) &&
+                                       /z\s*$/i.test(d.el.getAttribute('d') || '') && d.r.width > 20 && d.r.height > 20)
+      .map((d) => d.r);
+    const entries = [];
+    for (const g of svg.querySelectorAll('g[id^="gnuplot_plot"]')) {
+      const title = g.querySelector('text');
+      if (!title || !title.textContent.trim()) continue;
+      const t = title.getBoundingClientRect(), mid = (t.top + t.bottom) / 2;
+      const after = [...g.querySelectorAll('path, use')]
+        .filter((el) => title.compareDocumentPosition(el) & Node.DOCUMENT_POSITION_FOLLOWING);
+      if (!after.length) continue;
+      let r;
+      if (after[0].tagName === 'use') {
+        r = after[0].getBoundingClientRect();
+      } else {
+        const first = (after[0].getAttribute('d') || '').split(/M/i)[1] || '';
+        const xy = first.match(/-?[\d.]+/g)?.map(Number) || [];
+        const m = after[0].getScreenCTM(), pt = svg.createSVGPoint();
+        const xs = [], ys = [];
+        for (let i = 0; i + 1 < xy.length; i += 2) {
+          pt.x = xy[i], pt.y = xy[i + 1];
+          const q = pt.matrixTransform(m);
+          xs.push(q.x), ys.push(q.y);
+        }
+        if (!xs.length) continue;
+        r = { left: Math.min(...xs), right: Math.max(...xs), top: Math.min(...ys), bottom: Math.max(...ys) };
+      }
+      if (r.top > mid + t.height / 2 || r.bottom < mid - t.height / 2) continue;  // not on the title's line
+      entries.push({ text: title.textContent.trim(), h: t.height, line: after[0].tagName === 'path',
+                     sample: r.right - r.left, r: {
+        left: Math.min(t.left, r.left), right: Math.max(t.right, r.right),
+        top: Math.min(t.top, r.top), bottom: Math.max(t.bottom, r.bottom) } });
+    }
+    // a line's sample shorter than the others of its figure was cut at the edge
+    const longest = Math.max(0, ...entries.filter((e) => e.line).map((e) => e.sample));
+    for (const e of entries)
+      if (e.line && e.sample > 0 && e.sample < longest - slack)
+        problems.push(`svg ${n}: the legend sample of "${e.text}" is ${e.sample.toFixed(1)} px long, the longest ` +
+                      `${longest.toFixed(1)} px: cut off`);
+    for (const e of entries)
+      for (const f of frames) {
+        const g = frameGap * e.h;
+        const l = e.r.left - g, r = e.r.right + g, t = e.r.top - g, b = e.r.bottom + g;
+        const across = (x) => l < x && x < r && b > f.top && t < f.bottom;   // a vertical edge at x
+        const along = (y) => t < y && y < b && r > f.left && l < f.right;     // a horizontal edge at y
+        if (across(f.left) || across(f.right) || along(f.top) || along(f.bottom))
+          problems.push(`svg ${n}: the legend entry "${e.text}" at ${where(e.r)} touches the frame ` +
+                        `${where(f)} (${Math.round(f.width)} x ${Math.round(f.height)})`);
+      }
+
+    // no text on a marker (the legend's own samples are beside their texts)
+    const markers = drawn.filter((d) => d.el.tagName === 'use');
+    for (const t of texts)
+      for (const m of markers) {
+        const w = Math.min(t.r.right, m.r.right) - Math.max(t.r.left, m.r.left);
+        const h = Math.min(t.r.bottom, m.r.bottom) - Math.max(t.r.top, m.r.top);
+        if (w > slack && h > slack)
+          problems.push(`svg ${n}: a marker at ${where(m.r)} covers "${t.el.textContent.trim()}"`);
+      }
+  });
+  return problems;
+}
+
+// the number cells of the study's table that take more than one line
+function wrappedCells() {
+  const problems = [];
+  document.querySelectorAll('#study-table td.num').forEach((td) => {
+    const range = document.createRange();
+    range.selectNodeContents(td);
+    const tops = new Set([...range.getClientRects()].map((r) => Math.round(r.top)));
+    if (tops.size > 1) problems.push(`"${td.textContent.trim()}" takes ${tops.size} lines`);
   });
   return problems;
 }
@@ -196,19 +348,33 @@ try {
     report(`study.html at ${width} px: no text clipped`, await page.evaluate(clippedText));
     report(`study.html at ${width} px: the figure's labels inside it and apart`,
            await page.evaluate(svgTextProblems, kSlack));
+    report(`study.html at ${width} px: the figure readable (ticks, legend, markers, viewport)`,
+           await page.evaluate(figureProblems, [kSlack, kTickGap, kFrameGap]));
+    if (width >= kOneLineWidth)
+      report(`study.html at ${width} px: every number cell on one line`, await page.evaluate(wrappedCells));
+    for (const stem of kCharts) {
+      await page.goto(pathToFileURL(join(charts, stem + '.html')).href, { waitUntil: 'load' });
+      await page.waitForTimeout(100);
+      report(`${stem}.html at ${width} px: no text clipped`, await page.evaluate(clippedText));
+    }
     const font = await page.evaluate(() => getComputedStyle(document.body).fontFamily);
     check(/^"?DejaVu Sans/.test(font),
           `study.html at ${width} px has the report's font (${font})`);
   }
 
-  // every figure of both reports, opened on its own at its own size
-  for (const [name, dir] of [['paper', paper], ['tip', tip]]) {
+  // every figure of the reports and every chart, opened on its own at its own size
+  const figures = [];
+  for (const [name, dir] of [['paper', paper], ['tip', tip], ['own crane', own]]) {
     const figs = readdirSync(join(dir, 'figures')).filter((f) => f.endsWith('.svg')).sort();
     check(figs.length >= 8, `${name}: ${figs.length} SVG figures`);
-    for (const f of figs) {
-      await page.goto(pathToFileURL(join(dir, 'figures', f)).href, { waitUntil: 'load' });
-      report(`${name} figures/${f}: its labels inside it and apart`, await page.evaluate(svgTextProblems, kSlack));
-    }
+    for (const f of figs) figures.push([`${name} figures/${f}`, join(dir, 'figures', f)]);
+  }
+  for (const stem of kCharts) figures.push([`chart ${stem}.svg`, join(charts, stem + '.svg')]);
+  for (const [what, file] of figures) {
+    await page.goto(pathToFileURL(file).href, { waitUntil: 'load' });
+    report(`${what}: its labels inside it and apart`, await page.evaluate(svgTextProblems, kSlack));
+    report(`${what}: readable (ticks, legend, markers, viewport)`,
+           await page.evaluate(figureProblems, [kSlack, kTickGap, kFrameGap]));
   }
 } catch (err) {
   check(false, `the test ran through: ${err && err.stack || err}`);

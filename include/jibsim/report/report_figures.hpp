@@ -60,7 +60,8 @@ struct FigureFiles {
 /// gnuplot commands that run `plot` (settings and plot commands) once for each
 /// terminal, each time after `reset` and kCommonSettings (datablocks stay), writing NAME.svg, NAME.pdf and NAME.png
 /// of `size` in the working directory; `after_svg` runs right after the SVG's plot
-/// (while its GPVAL_ values hold).
+/// (while its GPVAL_ values hold). A first pass to NAME.probe.svg measures the
+/// panels for the tick rule (with_tick_rule).
 std::string figure_terminals(const std::string& name, FigureSize size, const std::string& plot,
                              const std::string& after_svg = "");
 /// Reads NAME.svg, .pdf and .png that figure_terminals wrote in `dir`, the PNG with
@@ -77,9 +78,18 @@ std::string gp_quote(const std::string& text);
 std::string gp_quote_lines(const std::vector<std::string>& lines);
 /// A gnuplot number, "NaN" (a gap in a curve) when not finite.
 std::string gp_number(double v);
-/// The settings every figure of jibsim shares (grid, key, line types); a script
-/// repeats them after each `reset`.
+/// The settings every figure of jibsim shares (grid, key, line types, the tick rule's
+/// functions); a script repeats them after each `reset`.
 extern const char* const kCommonSettings;
+
+/// The axes of a panel whose tick steps follow the shared rule (with_tick_rule).
+enum TickAxes : unsigned { kTickX = 1, kTickY = 2, kTickY2 = 4 };
+/// One panel's plot command between the lines that give `axes` (TickAxes) the tick
+/// steps of the rule every figure shares: the least round step whose labels stand
+/// apart over the panel's plot area, from the panel's length and the label's height
+/// (width) that figure_terminals' probe measured; the steps are multiples, so 0 is a
+/// tick of every axis that spans it. For a script that figure_terminals runs.
+std::string with_tick_rule(const std::string& plot_command, unsigned axes);
 
 /// One curve of a figure: a CSV column, its legend text, and the factor from SI to
 /// the unit on the axis (1e-6 for MPa).
