@@ -21,6 +21,7 @@
 #include "jibsim/model/scenario.hpp"
 #include "jibsim/model/scenario_keys.hpp"
 #include "jibsim/model/slewing.hpp"
+#include "jibsim/model/stability.hpp"
 #include "jibsim/model/target_move.hpp"
 
 // the state and the outputs of one state
