@@ -47,6 +47,7 @@ bool convex_counterclockwise(const std::vector<Vec2>& s, double scale) {
 void check_vehicle(const Vehicle& v, const std::string& source) {
   const std::vector<Vec2>& s = v.supports;
   const std::string list = supports_text(s);
+  const std::string cg = fmt::format("[{}, {}, {}]", number_text(v.cg.x()), number_text(v.cg.y()), number_text(v.cg.z()));
   // the supports: at least 3, finite, not on a line, a convex counterclockwise loop
   if (s.size() < 3)
     throw InputError(source, "vehicle.supports", list, fmt::format("needs at least 3 supports, has {}", s.size()));
@@ -76,15 +77,11 @@ void check_vehicle(const Vehicle& v, const std::string& source) {
     throw InputError(source, "vehicle.ground", number_text(v.ground),
                      "must be < 0: the ground plane lies below the pivot O");
   if (!v.cg.allFinite())
-    throw InputError(source, "vehicle.cg",
-                     fmt::format("[{}, {}, {}]", number_text(v.cg.x()), number_text(v.cg.y()), number_text(v.cg.z())),
-                     "must be finite");
+    throw InputError(source, "vehicle.cg", cg, "must be finite");
   // the vehicle's centre of gravity and the slewing axis strictly inside
   for (const SupportEdge& e : support_polygon(v)) {
     if (!(inside_distance(e, v.cg.head<2>()) > 0.0))
-      throw InputError(source, "vehicle.cg",
-                       fmt::format("[{}, {}, {}]", number_text(v.cg.x()), number_text(v.cg.y()), number_text(v.cg.z())),
-                       "lies outside the support polygon " + list);
+      throw InputError(source, "vehicle.cg", cg, "lies outside the support polygon " + list);
     if (!(inside_distance(e, Vec2::Zero()) > 0.0))
       throw InputError(source, "vehicle.supports", list,
                        "the slewing axis (x, y) = (0, 0) lies outside the support polygon");
