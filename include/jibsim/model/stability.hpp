@@ -1,5 +1,5 @@
 // stability.hpp - stability against overturning of a slewing crane on its vehicle
-// (docs/MODEL.md Part IV, (T1)-(T10)).
+// (docs/MODEL.md Part IV, (T1)-(T12)).
 //
 // World frame of slewing.hpp: Z up, the origin P on the slewing axis at the height of
 // the pivot O, x along the boom plane at phi = 0. The vehicle stands on supports (pads,
