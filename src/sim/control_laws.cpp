@@ -111,23 +111,18 @@ double setpoint_ramp(const Crane& c) { return 2.0 * std::numbers::pi * std::sqrt
 
 double setpoint_duration(const Scenario& s, const Vec3& z0, const Vec3& z1, double speed, double ramp) {
   if (!(speed > 0.0) || z1 == z0) return 0.0;
-  // each coordinate's rate fully open at z0 under its holding load: (C3) with o = 1
-  // gives |z_dot| = Qmax / (A |U'|), times the drive's gain (C3b)
-  const Crane& c = s.crane;
-  const double alpha = z0[0], gamma = z0[1], u3 = z0[2];
-  const std::array<double, 3> lever{cylinder1_kinematics(c.linkage, alpha).dU1_dalpha,
-                                    cylinder2_kinematics(c.linkage, gamma).dU2_dgamma, 1.0};
-  const std::array<double, 3> f = holding_forces(s, alpha, alpha + gamma, u3);
+  // each coordinate's rate fully open at z0 under its holding load: (C3b) of a unit rate
+  // in the sense of its move gives the opening per unit rate, the full-opening rate 1 / |o_i|
+  const double alpha = z0[0], beta = z0[0] + z0[1], u3 = z0[2];
   double duration = 0.0;  // the longest time a coordinate needs at its held rate
   for (int i = 0; i < 3; ++i) {
     const double dz = z1[i] - z0[i];
-    if (dz == 0.0 || lever[i] == 0.0) continue;
-    const Cylinder& cyl = c.cylinders[i];
-    const double u_dot = lever[i] * dz;  // the sign of the rod's motion
-    const int sense = sign_of(cyl.direction) * u_dot >= 0.0 ? 1 : -1;
-    double rate = cyl.qmax / (cyl.working_area(sense) * std::abs(lever[i]));
-    if (s.control.load_compensation) rate *= drive_gain(cyl, c.hydraulics, f[i], u_dot >= 0.0);
-    duration = std::max(duration, std::abs(dz) / (speed * rate));
+    if (dz == 0.0) continue;
+    Vec3 unit = Vec3::Zero();
+    unit[i] = dz > 0.0 ? 1.0 : -1.0;
+    const double per_rate = std::abs(law_openings(s, alpha, beta, u3, unit, Vec3::Zero())[i]);
+    if (per_rate == 0.0) continue;  // no lever arm: the coordinate does not limit the time
+    duration = std::max(duration, std::abs(dz) * per_rate / speed);
   }
   // the time at the held rate, then the two halves of the ramps
   return std::max(duration, ramp) + ramp;
@@ -140,19 +135,71 @@ Eigen::Vector2d sway_tip_velocity(const Crane& c, const ControlSettings& k, doub
   return {c.l3 * (k.sway_gain * std::sin(nu) + k.sway_rate_gain * nu_dot), 0.0};
 }
 
+ReferenceSway advance_reference_sway(const Crane& c, ReferenceSway x, double a_x, double damping_rate, double dt) {
+  // (C12): nu'' = -(g nu + a_x) / l3 - c nu', by RK4 in steps h <= 1 ms (h omega < 0.01
+  // for ropes above 0.1 m: errors of (h omega)^5 / 120 per step)
+  constexpr double kMaxStep = 1e-3;  // [s]
+  if (!(dt > 0.0)) return x;
+  const long n = std::max(1L, long(std::ceil(dt / kMaxStep)));
+  const double h = dt / double(n);
+  const auto acc = [&](double nu, double nu_dot) { return -(c.g * nu + a_x) / c.l3 - damping_rate * nu_dot; };
+  for (long j = 0; j < n; ++j) {
+    const double k1v = x.nu_dot, k1a = acc(x.nu, x.nu_dot);
+    const double k2v = x.nu_dot + 0.5 * h * k1a, k2a = acc(x.nu + 0.5 * h * k1v, k2v);
+    const double k3v = x.nu_dot + 0.5 * h * k2a, k3a = acc(x.nu + 0.5 * h * k2v, k3v);
+    const double k4v = x.nu_dot + h * k3a, k4a = acc(x.nu + h * k3v, k4v);
+    x.nu += h / 6.0 * (k1v + 2.0 * k2v + 2.0 * k3v + k4v);
+    x.nu_dot += h / 6.0 * (k1a + 2.0 * k2a + 2.0 * k3a + k4a);
+  }
+  return x;
+}
+
+double setpoint_tip_velocity_x(const Crane& c, const Vec3& z, const Vec3& z_dot) {
+  // q = (alpha, alpha + gamma, u3), the inverse of driven_rates
+  const Mat23 J = tip_jacobian(c, z[0], z[0] + z[1], z[2]);
+  return J.row(0).dot(Vec3(z_dot[0], z_dot[0] + z_dot[1], z_dot[2]));
+}
+
 namespace {
 
-// the joint rates of the sway feedback through the damped inverse (C5)
-Vec3 sway_rates(const Crane& c, const ControlSettings& k, const Sample& s) {
+// the joint rates of the sway feedback through the damped inverse (C5), on the sway
+// (nu, nu_dot) it is to damp
+Vec3 sway_rates(const Crane& c, const ControlSettings& k, const Sample& s, double nu, double nu_dot) {
   if (!k.sway_damping) return Vec3::Zero();
   const Mat23 J = tip_jacobian(c, s.alpha, s.beta, s.u3);
-  return driven_rates(dls_joint_rates(J, k.weights, k.damping, sway_tip_velocity(c, k, s.nu, s.nu_dot)));
+  return driven_rates(dls_joint_rates(J, k.weights, k.damping, sway_tip_velocity(c, k, nu, nu_dot)));
 }
 
 }  // namespace
 
+CommandFilter::CommandFilter(const Scenario& scenario) {
+  for (int i = 0; i < 3; ++i)
+    if (scenario.crane.hydraulics.compressible() && !(scenario.crane.cylinders[i].spool_time_constant > 0.0))
+      tau_[i] = kDesignSpoolTimeConstant;
+}
+
+ValveCommands CommandFilter::apply(double t, const Sample& s, const std::array<double, 3>& o) {
+  // (C13): a first-order lag of the commands, exact for a command held over the interval
+  if (!started_) {
+    started_ = true;
+    t_prev_ = t;
+    state_ = s.opening;
+  }
+  const double dt = t - t_prev_;
+  t_prev_ = t;
+  ValveCommands out;
+  for (int i = 0; i < 3; ++i) {
+    if (tau_[i] > 0.0)
+      state_[i] += -std::expm1(-dt / tau_[i]) * (o[i] - state_[i]);
+    else
+      state_[i] = o[i];
+    out[i] = state_[i];
+  }
+  return out;
+}
+
 JointController::JointController(const Scenario& scenario)
-    : scenario_(scenario), k_(scenario.control) {}
+    : scenario_(scenario), k_(scenario.control), filter_(scenario) {}
 
 ValveCommands JointController::command(double t, const Sample& s) {
   // the driven coordinates z = (alpha, gamma, u3) and the set-point (C11), which starts
@@ -166,28 +213,41 @@ ValveCommands JointController::command(double t, const Sample& s) {
     z0_ = z;
     ramp_ = setpoint_ramp(scenario_.crane);
     duration_ = setpoint_duration(scenario_, z0_, z1, k_.setpoint_speed, ramp_);
+    sway_ = {};
+    t_prev_ = t;
+    vx_prev_ = 0.0;
   }
   const SetPoint r = setpoint_at(z0_, z1, duration_, ramp_, t - t0_);
-  // errors about the set-point (C6); its rate, the PI rate demand and the sway feedback,
-  // then the openings by feed-forward (C7)
+  // the set-point's own sway (C12), advanced from the last call under the set-point's
+  // tip acceleration over the interval; none under a step target
+  const Crane& c = scenario_.crane;
+  const double vx = duration_ > 0.0 ? setpoint_tip_velocity_x(c, r.z, r.z_dot) : 0.0;
+  if (t > t_prev_) {
+    const double a_x = (vx - vx_prev_) / (t - t_prev_);
+    const bool moving = t - t0_ < duration_;
+    sway_ = advance_reference_sway(c, sway_, a_x, moving ? 0.0 : k_.sway_gain, t - t_prev_);
+  }
+  t_prev_ = t;
+  vx_prev_ = vx;
+  // errors about the set-point (C6); its rate, the PI rate demand and the sway feedback
+  // on the sway beyond the set-point's own, then the openings by feed-forward (C7)
   const Vec3 e = r.z - z;
-  Vec3 feedback = sway_rates(scenario_.crane, k_, s);
+  Vec3 feedback = sway_rates(c, k_, s, s.nu - sway_.nu, s.nu_dot - sway_.nu_dot);
   for (int i = 0; i < 3; ++i) feedback[i] += k_.kp[i] * e[i] + k_.ki[i] * integral_[i];
   const Vec3 z_dot = r.z_dot + feedback;
   const std::array<double, 3> o = law_openings(scenario_, s.alpha, s.beta, s.u3, r.z_dot, feedback);
-  ValveCommands out;
+  std::array<double, 3> sat{};
   for (int i = 0; i < 3; ++i) {
-    const double sat = std::clamp(o[i], -1.0, 1.0);
+    sat[i] = std::clamp(o[i], -1.0, 1.0);
     // conditional integration (C8): not while saturated with the error pushing further
-    const bool winding = sat != o[i] && e[i] * z_dot[i] > 0.0;
+    const bool winding = sat[i] != o[i] && e[i] * z_dot[i] > 0.0;
     if (!k_.anti_windup || !winding) integral_[i] += e[i] * k_.period;
-    out[i] = sat;
   }
-  return out;
+  return filter_.apply(t, s, sat);
 }
 
 TipController::TipController(const Scenario& scenario)
-    : scenario_(scenario), k_(scenario.control) {}
+    : scenario_(scenario), k_(scenario.control), filter_(scenario) {}
 
 ValveCommands TipController::command(double t, const Sample& s) {
   // tip velocity demand: the path's, feedback on the tip error, the sway feedback (C9)
@@ -203,9 +263,8 @@ ValveCommands TipController::command(double t, const Sample& s) {
   // saturation: all three scaled by one factor, so that the tip keeps its direction (C10)
   const double largest = std::max({std::abs(o[0]), std::abs(o[1]), std::abs(o[2])});
   const double scale = largest > 1.0 ? 1.0 / largest : 1.0;
-  ValveCommands out;
-  for (int i = 0; i < 3; ++i) out[i] = std::clamp(o[i] * scale, -1.0, 1.0);
-  return out;
+  for (int i = 0; i < 3; ++i) o[i] = std::clamp(o[i] * scale, -1.0, 1.0);
+  return filter_.apply(t, s, o);
 }
 
 std::unique_ptr<Controller> make_controller(const Scenario& s) {
