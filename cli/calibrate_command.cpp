@@ -111,6 +111,9 @@ void add_calibrate_command(CLI::App& app, CalibrateCommand& command) {
 int calibrate_command(const CalibrateOptions& options) {
   // the scenario, the targets and the window
   const Scenario scenario = load_scenario(options.scenario_path, options.overrides);
+  refuse_slewing(scenario, scenario_source(options.scenario_path),
+                 "calibration fits the cylinders' flows to the paper's planar rates; calibrate the scenario "
+                 "without its [slewing] table");
   CalibrationRequest req;
   if (!options.targets.empty()) req.targets = parse_targets(options.targets);
   parse_window(options.window, req);

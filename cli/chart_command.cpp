@@ -26,6 +26,11 @@ namespace jibsim::cli {
 
 namespace {
 
+// the charts' refusal of a slewing crane
+constexpr const char* kChartsArePlanar =
+    "the charts are of the planar crane's static poses; chart the scenario without its [slewing] table";
+
+
 namespace fs = std::filesystem;
 
 // "ALPHA:BETA:U3" as a pose inside the working range; InputError("chart", "pose") else
@@ -99,6 +104,7 @@ void add_figure(std::vector<io::OutputFile>& files, const fs::path& dir, const s
 int chart_load_command(const ChartOptions& o) {
   StopSignals signals;  // SIGINT / SIGTERM: nothing written
   const Scenario s = load_scenario(o.scenario_path, o.overrides);
+  refuse_slewing(s, scenario_source(o.scenario_path), kChartsArePlanar);
   check_chart_grid(o.grid, "chart");  // before the move of --dynamic-factor move
   const Factor factor = dynamic_factor(s, o);
   const auto t0 = std::chrono::steady_clock::now();
@@ -141,6 +147,7 @@ int chart_load_command(const ChartOptions& o) {
 int chart_range_command(const ChartOptions& o) {
   StopSignals signals;
   const Scenario s = load_scenario(o.scenario_path, o.overrides);
+  refuse_slewing(s, scenario_source(o.scenario_path), kChartsArePlanar);
   check_chart_grid(o.grid, "chart");
   const Factor factor = dynamic_factor(s, o);
   const RangeChart chart = range_chart(s, o.grid, o.sectors, source_of(o), factor.value, StopSignals::flag());
@@ -173,6 +180,7 @@ int chart_range_command(const ChartOptions& o) {
 int chart_levers_command(const ChartOptions& o) {
   StopSignals signals;
   const Scenario s = load_scenario(o.scenario_path, o.overrides);
+  refuse_slewing(s, scenario_source(o.scenario_path), kChartsArePlanar);
   const LeverChart chart = lever_chart(s, o.lever_points, source_of(o), StopSignals::flag());
   const OutputDirectory out(o.output_dir);
   const fs::path d(o.output_dir);

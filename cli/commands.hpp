@@ -57,6 +57,10 @@ std::string scenario_source(const std::string& path);
 /// when `path` is empty. Throws InputError.
 Scenario load_scenario(const std::string& path, const std::vector<std::string>& overrides);
 
+/// Refuses a scenario with a [slewing] table for a command that asks its question of the
+/// planar crane only: InputError naming the source, `slewing` and `why`.
+void refuse_slewing(const Scenario& s, const std::string& source, const std::string& why);
+
 /// Parses a whole string as a finite number; false when it is not one.
 bool parse_number(const std::string& text, double& value);
 

@@ -40,25 +40,13 @@ namespace jibsim::cli {
 
 std::string scenario_source(const std::string& path) { return path.empty() ? "<embedded paper2020>" : path; }
 
-namespace {
-
-// the commands' outputs (trajectory columns, measures, report, charts) are the planar
-// crane's: a scenario of the slewing crane is read and checked, and refused here
-// (docs/SCENARIO.md, "[slewing]"); the library's Simulator integrates it
-void require_planar(const Scenario& s, const std::string& source) {
-  if (s.slewing.enabled)
-    throw InputError(source, "slewing", "",
-                     "the commands write the planar crane's outputs only: a scenario with a [slewing] table is "
-                     "checked, and integrated by the library (C++ and Python), but no command runs it");
+Scenario load_scenario(const std::string& path, const std::vector<std::string>& overrides) {
+  return path.empty() ? io::parse_scenario(io::embedded_paper_toml(), scenario_source(path), overrides)
+                      : io::load_scenario_file(path, overrides);
 }
 
-}  // namespace
-
-Scenario load_scenario(const std::string& path, const std::vector<std::string>& overrides) {
-  Scenario s = path.empty() ? io::parse_scenario(io::embedded_paper_toml(), scenario_source(path), overrides)
-                            : io::load_scenario_file(path, overrides);
-  require_planar(s, scenario_source(path));  // every command writes the planar crane's outputs
-  return s;
+void refuse_slewing(const Scenario& s, const std::string& source, const std::string& why) {
+  if (s.slewing.enabled) throw InputError(source, "slewing", "", why);
 }
 
 bool parse_number(const std::string& text, double& value) {

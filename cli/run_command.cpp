@@ -137,6 +137,26 @@ void print_run_table(const Measures& m) {
   print_aligned(cyl, {false, false, true, true, true, false});
 }
 
+// the slewing crane's run: the extremes of its columns (summary.json "extremes"), SI with
+// degrees and kN m for people
+void print_slewing_table(const nlohmann::json& extremes) {
+  constexpr double kDeg = 180.0 / M_PI;
+  std::vector<std::vector<std::string>> cells{{"slewing", "unit", "min", "max", "for people"}};
+  const auto row = [&](const char* name, const char* unit, double scale, const char* people) {
+    const nlohmann::json& e = extremes.at(name);
+    const auto text = [](const nlohmann::json& v, double k) { return v.is_number() ? short_number(v.get<double>() * k) : "-"; };
+    cells.push_back({name, unit, text(e.at("min"), 1.0), text(e.at("max"), 1.0),
+                     text(e.at("min"), scale) + " / " + text(e.at("max"), scale) + " " + people});
+  };
+  row("phi", "rad", kDeg, "deg");
+  row("psi", "rad", kDeg, "deg");
+  row("rope_angle", "rad", kDeg, "deg");
+  row("torque_slew", "N m", 1e-3, "kN m");
+  row("bearing_tilting_moment", "N m", 1e-3, "kN m");
+  row("bearing_lateral_moment", "N m", 1e-3, "kN m");
+  print_aligned(cells, {false, false, true, true, true});
+}
+
 // a report of an earlier run in DIR (report.html, figures/*.svg|png) would look like
 // the report of the files just written: it goes, and figures/ with it when emptied
 void remove_stale_report(const fs::path& dir) {
@@ -208,7 +228,7 @@ int run_command(const RunOptions& options) {
   // both files as one set: either both new ones appear or neither
   const nlohmann::json summary = io::summary_json(scenario, result);
   io::write_files_atomically({
-      {csv_path, io::trajectory_csv_writer(result.samples)},
+      {csv_path, io::trajectory_csv_writer(result.samples, trajectory_columns(scenario))},
       {json_path, io::summary_text(summary)},
   });
   remove_stale_report(options.output_dir);
@@ -239,6 +259,10 @@ int run_command(const RunOptions& options) {
   // solver's effort
   const Measures measures = measure_run(scenario, result);
   print_run_table(measures);
+  if (scenario.slewing.enabled) {
+    fmt::print("\n");
+    print_slewing_table(summary.at("extremes"));
+  }
   if (options.compare_paper || is_paper_case(scenario)) {
     fmt::print("\nthe paper's table (docs/MODEL.md §11):\n");
     print_paper_table(paper_table(measures));
@@ -251,7 +275,8 @@ int run_command(const RunOptions& options) {
       s.restarts, s.wall_time_s);
 
   // the energy account in one line (summary.json "energy" has it per cylinder)
-  const EnergyFlows energy = total(result.energy);
+  EnergyFlows energy = total(result.energy);
+  if (scenario.slewing.enabled) energy += result.slew_energy;  // the fourth drive's
   const double input = energy.input(), heat = energy.dissipated();
   // the heat's share of the supply only where the supply gave something (no valve open: none)
   const std::string share = input > 0.0 ? fmt::format(" ({:.0f} %)", 100.0 * heat / input) : "";

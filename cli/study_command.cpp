@@ -49,6 +49,9 @@ std::vector<std::string> split_names(const std::vector<std::string>& given) {
 int study_command(const StudyOptions& o) {
   StopSignals signals;  // SIGINT / SIGTERM: jibsim::Interrupted, nothing written
   const Scenario base = load_scenario(o.scenario_path, o.overrides);
+  refuse_slewing(base, scenario_source(o.scenario_path),
+                 "the study combines the three cylinders' movements of the planar crane; a scenario with a "
+                 "[slewing] table is run by `jibsim run` and `jibsim sweep`");
   const OutputDirectory out(o.output_dir);  // locked from before the study until the command ends
 
   // the study's options; a target coordinate not given comes from the all-at-once motion

@@ -283,8 +283,6 @@ std::vector<BadFile> bad_files() {
        {"hydraulics.model = compressible", "a [slewing] table needs hydraulics.model = \"paper\""}},
       {"SlewingUnderControl", v + "[control]\nlaw = \"joint\"\n[slewing]\n",
        {"control.law = joint", "a [slewing] table needs control.law = \"none\""}},
-      {"SlewingNotRunByACommand", v + "[slewing]\n",
-       {": slewing: ", "the commands write the planar crane's outputs only"}},
   };
 }
 

@@ -389,3 +389,48 @@ TEST_F(Cli, EveryWritingCommandDefaultsToOut) {
   }
   for (const std::string* help : {&study, &optimize, &sweep}) EXPECT_NE(help->find("-o,--output DIR [out]"), std::string::npos) << *help;
 }
+
+// a scenario with a [slewing] table: `run` writes the slewing crane's columns, `report`
+// draws its run and `sweep` varies its keys; the commands that ask their question of the planar crane refuse it, exit 3
+// naming the table
+TEST_F(Cli, RunsTheSlewingCraneAndTheCommandsOfThePlanarCraneRefuseIt) {
+  const std::string slew = " --set 'slewing.spool=[[0.0, 0.0], [0.2, 0.6]]'";
+  const fs::path out = dir_ / "slew";
+  Outcome r = jibsim("run --report --set solver.t_end=0.5" + slew + " -o " + quoted(out.string()));
+  ASSERT_EQ(r.code, 0) << r.out << r.err;
+  EXPECT_NE(r.out.find("physical: yes"), std::string::npos) << r.out;
+  const std::string csv = read_text(out / "trajectory.csv");
+  const std::string header = csv.substr(0, csv.find('\n'));
+  for (const char* column : {",phi[rad],psi[rad],", ",torque_slew[N m],", ",rope_angle[rad],",
+                             ",cargo_world_z[m],", ",bearing_tilting_moment[N m],"})
+    EXPECT_NE(header.find(column), std::string::npos) << column << "\n" << header;
+  EXPECT_EQ(csv.find("nan"), std::string::npos);
+  const nlohmann::json j = nlohmann::json::parse(read_text(out / "summary.json"));
+  EXPECT_EQ(j.at("columns").at("rope_angle"), "rad");
+  EXPECT_GT(j.at("extremes").at("phi").at("max").get<double>(), 0.01);
+  EXPECT_TRUE(fs::exists(out / "report.html"));
+
+  // the planar run has none of them
+  r = jibsim("run --set solver.t_end=0.1 -o " + quoted((dir_ / "planar").string()));
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(read_text(dir_ / "planar" / "trajectory.csv").find("phi[rad]"), std::string::npos);
+
+  // a sweep of a slewing key runs its cases
+  r = jibsim("sweep --set solver.t_end=0.3 --grid slewing.j0=100:2000:2" + slew + " -o " + quoted((dir_ / "sweep").string()));
+  ASSERT_EQ(r.code, 0) << r.out << r.err;
+  const std::string results = read_text(dir_ / "sweep" / "results.csv");
+  EXPECT_NE(results.find("slewing.j0[kg m^2]"), std::string::npos) << results.substr(0, 200);
+  EXPECT_EQ(std::count(results.begin(), results.end(), '\n'), 3);
+  EXPECT_EQ(results.find("failed"), std::string::npos);
+
+  for (const std::string& command :
+       {std::string("study combinations --target-time 1"), std::string("optimize --vary cylinder1.start=0:1"),
+        std::string("chart load"), std::string("chart levers"), std::string("chart range"), std::string("calibrate")}) {
+    SCOPED_TRACE(command);
+    const fs::path dir = dir_ / "refused";
+    r = jibsim(command + slew + " -o " + quoted(dir.string()));
+    EXPECT_EQ(r.code, 3) << r.out << r.err;
+    EXPECT_NE(r.err.find("<embedded paper2020>: slewing: "), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(dir / "study.csv") || fs::exists(dir / "convergence.csv"));
+  }
+}

@@ -2,7 +2,9 @@
 // limit, the cargo as a spherical pendulum on a held crane (energy, angular momentum
 // about the vertical through the tip, the small-amplitude periods in and out of the
 // boom plane), the slew drive as a fourth drive of the energy account, the lock of a
-// shutting slew valve and the end stops.
+// shutting slew valve and the end stops; the slewing crane's trajectory columns, each
+// against a relation of its own (the conical pendulum's orbit and rope tension, the world
+// frame, the slew's work, the bearing's loads at rest).
 #include <gtest/gtest.h>
 
 #include <array>
@@ -11,6 +13,9 @@
 #include <utility>
 #include <vector>
 
+#include "jibsim/measures/columns.hpp"
+#include "jibsim/measures/findings.hpp"
+#include "jibsim/measures/measures.hpp"
 #include "jibsim/model/scenario.hpp"
 #include "jibsim/model/slewing.hpp"
 #include "jibsim/ode/sample.hpp"
@@ -244,6 +249,144 @@ TEST(SlewingRun, TheAnalyticJacobianMatchesFiniteDifferences) {
         EXPECT_NEAR(J[i][j], fd, 1e-6 * std::max(1.0, std::abs(fd))) << "row " << i << " col " << j;
       }
     }
+  }
+}
+
+
+// ---------------------------------------------------------------------------------------
+// the slewing crane's outputs
+
+// the paper's motion with the slew opened and shut again by ramps
+Scenario slewing_motion() {
+  Scenario s = slewing(paper_scenario());
+  s.slewing.drive.spool.points = {{0.0, 0.0}, {0.5, 0.6}, {3.0, 0.6}, {3.5, 0.0}};
+  return s;
+}
+
+// the run stayed where the model is physical: pressures within the relief settings, a
+// taut rope, no chamber below vacuum (findings.hpp)
+void expect_physical(const Scenario& s, const SimulationResult& r) {
+  const RunPhysics physics = run_physics(s, measure_run(s, r));
+  EXPECT_TRUE(physics.physical) << (physics.reasons.empty() ? "" : physics.reasons.front());
+}
+
+TEST(SlewingRun, OnlyASlewingScenarioHasTheSlewingColumns) {
+  const Scenario planar = paper_scenario();
+  EXPECT_EQ(&trajectory_columns(planar), &trajectory_columns());
+  const std::vector<Column>& with = trajectory_columns(slewing(planar));
+  const std::vector<Column>& without = trajectory_columns();
+  ASSERT_GT(with.size(), without.size());
+  for (std::size_t k = 0; k < with.size(); ++k) {
+    EXPECT_EQ(with[k].slewing, k >= without.size()) << with[k].name;
+    if (k < without.size()) EXPECT_STREQ(with[k].name, without[k].name);
+  }
+}
+
+TEST(SlewingRun, ASteadyConicalSwingStartedOnItsOrbitStaysOnIt) {
+  // the held crane, the cargo started on the conical pendulum's orbit about the vertical
+  // through the tip: rope angle theta from the vertical, turning at w = sqrt(g / (l3 cos
+  // theta)); at nu = theta, psi = 0 the cargo moves along e_t at l3 sin(theta) w
+  constexpr double kTheta = 0.3;
+  const Crane c = paper_scenario().crane;
+  const double w = std::sqrt(c.g / (c.l3 * std::cos(kTheta)));
+  Scenario s = tight(held(kTheta, 0.0, 0.0, w * std::sin(kTheta)), 1e-11);
+  s.solver.t_end = 10.0;
+  s.solver.output_dt = 0.01;
+  const SimulationResult r = simulate(s);
+  ASSERT_TRUE(r.status.ok()) << r.status.message;
+  expect_physical(s, r);
+  // the orbit: a constant rope angle and height below the tip, a circle of radius l3 sin
+  // theta about the tip's vertical (the run integrates nu and psi, not the circle)
+  const double tension = c.m4 * c.g / std::cos(kTheta);  // the conical pendulum's
+  constexpr double kOrbit = 1e-7;  // [rad | m]: rtol 1e-11 over 10 s, some 8 turns
+  double psi_max = 0.0;
+  for (const Sample& m : r.samples) {
+    EXPECT_NEAR(m.rope_angle, kTheta, kOrbit) << m.t;
+    const double dx = m.cargo_world[0] - m.tip_world[0], dy = m.cargo_world[1] - m.tip_world[1];
+    EXPECT_NEAR(std::hypot(dx, dy), c.l3 * std::sin(kTheta), kOrbit) << m.t;
+    EXPECT_NEAR(m.cargo_world[2] - m.tip_world[2], -c.l3 * std::cos(kTheta), kOrbit) << m.t;
+    // the rope's tension in three dimensions: T = m4 g / cos(theta) all round
+    EXPECT_NEAR(m.rope_tension, tension, 1e-6 * tension) << m.t;
+    psi_max = std::max(psi_max, std::abs(m.psi));
+  }
+  // the cargo went round: a quarter turn from the start it is out of the plane by theta
+  EXPECT_NEAR(psi_max, kTheta, 1e-3);
+}
+
+TEST(SlewingRun, TheSlewingColumnsAgreeWithRelationsOfTheirOwn) {
+  const Scenario s = slewing_motion();
+  const SimulationResult r = simulate(s);
+  ASSERT_TRUE(r.status.ok()) << r.status.message;
+  expect_physical(s, r);
+  const std::vector<Sample>& v = r.samples;
+  const double D = s.slewing.drive.area, J0 = s.slewing.j0;
+
+  // every column of the run is a number (the tip law's aside)
+  for (const Column& c : trajectory_columns(s))
+    for (const Sample& m : v)
+      if (!c.tip_law_only) ASSERT_TRUE(std::isfinite(c.get(m))) << c.name << " at " << m.t;
+
+  double torque_max = 0.0;
+  for (const Sample& m : v) torque_max = std::max(torque_max, std::abs(m.torque_slew));
+  ASSERT_GT(torque_max, 1.0);
+  for (const Sample& m : v) {
+    // world coordinates: the planar tip, moved out by the offset and turned by phi
+    const double R = s.slewing.offset + m.tip_x;
+    EXPECT_NEAR(m.tip_world[0], R * std::cos(m.phi), 1e-12) << m.t;
+    EXPECT_NEAR(m.tip_world[1], R * std::sin(m.phi), 1e-12) << m.t;
+    EXPECT_NEAR(m.tip_world[2], m.tip_y, 1e-12) << m.t;
+    // the cargo l3 from the tip at the rope angle from the vertical
+    const double dx = m.cargo_world[0] - m.tip_world[0], dy = m.cargo_world[1] - m.tip_world[1];
+    EXPECT_NEAR(std::hypot(dx, dy), s.crane.l3 * std::sin(m.rope_angle), 1e-12) << m.t;
+    EXPECT_NEAR(m.cargo_world[2] - m.tip_world[2], -s.crane.l3 * std::cos(m.rope_angle), 1e-12) << m.t;
+    EXPECT_NEAR(m.rope_angle, std::acos(std::cos(m.nu) * std::cos(m.psi)), 1e-7) << m.t;
+    // the drive: its pressure times its displacement is its torque; the bearing's slewing
+    // torque is that less what the column's own inertia takes (S12)
+    if (m.opening_slew != 0.0) EXPECT_NEAR(std::abs(m.p_slew) * D, std::abs(m.torque_slew), 1e-9 * torque_max);
+    EXPECT_NEAR(m.bearing_slewing_torque, m.torque_slew - J0 * m.phi_ddot, 1e-9 * torque_max) << m.t;
+  }
+  // rates and accelerations integrate to the changes of their coordinates; torque times
+  // slew rate to the slew drive's work (trapezoids over the samples, 1 ms apart)
+  // (phi_ddot from the second sample, after the jump of (23) at t = 0, up to 3.4 s: the
+  // shut at 3.5 s stops the slew by the lock impulse)
+  double phi = 0.0, phi_dot = 0.0, phi_dot_end = 0.0, work = 0.0;
+  for (std::size_t k = 1; k < v.size(); ++k) {
+    const double dt = v[k].t - v[k - 1].t;
+    phi += 0.5 * dt * (v[k].phi_dot + v[k - 1].phi_dot);
+    if (k >= 2 && v[k].t <= 3.4) phi_dot += 0.5 * dt * (v[k].phi_ddot + v[k - 1].phi_ddot), phi_dot_end = v[k].phi_dot;
+    work += 0.5 * dt * (v[k].torque_slew * v[k].phi_dot + v[k - 1].torque_slew * v[k - 1].phi_dot);
+  }
+  const double turned = v.back().phi - v.front().phi;
+  ASSERT_GT(std::abs(turned), 0.1);
+  EXPECT_NEAR(phi, turned, 1e-5 * std::abs(turned));
+  EXPECT_NEAR(phi_dot, phi_dot_end - v[1].phi_dot, 1e-3 * std::abs(phi_dot_end - v[1].phi_dot));
+  EXPECT_NEAR(work, r.slew_energy.work, 1e-3 * std::abs(r.slew_energy.work));
+  // the slew valve's opening is the spool schedule's
+  for (const Sample& m : v)
+    if (m.t >= 0.5 && m.t <= 3.0) EXPECT_EQ(m.opening_slew, 0.6) << m.t;
+}
+
+TEST(SlewingRun, TheBearingCarriesTheWeightsAtRest) {
+  // the held crane at rest, slewed to 0.7 rad: the bearing's loads are the weights
+  Scenario s = held(0.0, 0.0, 0.0, 0.0);
+  s.initial.phi = 0.7;
+  s.solver.t_end = 0.01;
+  const SimulationResult r = simulate(s);
+  ASSERT_TRUE(r.status.ok()) << r.status.message;
+  const Crane& c = s.crane;
+  const Vec6 q(s.initial.alpha, s.initial.beta, s.initial.u3, 0.0, s.initial.phi, 0.0);
+  const WorldPoints p = world_points(c, s.slewing, q);
+  // radii from the slewing axis of the weights' points
+  const auto radius = [](const Vec3& x) { return std::hypot(x.x(), x.y()); };
+  const double weight = c.g * (c.m1 + c.m2 + c.m3 + c.m4);
+  const double moment = c.g * (c.m1 * radius(p.c1) + c.m2 * radius(p.c2) + c.m3 * radius(p.c3) + c.m4 * radius(p.cargo));
+  for (const Sample& m : r.samples) {
+    EXPECT_NEAR(m.bearing_axial_force, weight, 1e-9 * weight);
+    EXPECT_NEAR(m.bearing_tilting_moment, moment, 1e-9 * moment);
+    for (double zero : {m.bearing_radial_force, m.bearing_lateral_force}) EXPECT_NEAR(zero, 0.0, 1e-9 * weight);
+    for (double zero : {m.bearing_lateral_moment, m.bearing_slewing_torque}) EXPECT_NEAR(zero, 0.0, 1e-9 * moment);
+    EXPECT_NEAR(m.rope_tension, c.m4 * c.g, 1e-9 * c.m4 * c.g);
+    EXPECT_EQ(m.phi, 0.7);
   }
 }
 

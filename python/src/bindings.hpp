@@ -65,8 +65,8 @@ int checked_threads(int threads, const std::string& source);
 /// A JSON value as the Python value json.loads would give (NaN written as null).
 py::object to_python(const nlohmann::json& j);
 
-/// A Sample as {column name: value} over trajectory_columns().
-py::dict sample_dict(const Sample& s);
+/// A Sample as {column name: value} over trajectory_columns(scenario).
+py::dict sample_dict(const Scenario& scenario, const Sample& s);
 
 /// Imports numpy and looks up its C API once, at the module's import: pybind11 keeps
 /// the lookup in a function-local static whose initialiser imports numpy, and a second

@@ -13,9 +13,9 @@ py::object to_python(const nlohmann::json& j) {
   return py::module_::import("json").attr("loads")(j.dump());
 }
 
-py::dict sample_dict(const Sample& s) {
+py::dict sample_dict(const Scenario& scenario, const Sample& s) {
   py::dict d;
-  for (const Column& c : trajectory_columns()) d[c.name] = c.get(s);
+  for (const Column& c : trajectory_columns(scenario)) d[c.name] = c.get(s);
   return d;
 }
 

@@ -15,9 +15,9 @@ namespace jibsim::python {
 
 namespace {
 
-// the column of trajectory_columns() named `name`, or null
-const Column* find_column(const std::string& name) {
-  for (const Column& c : trajectory_columns())
+// the column of the run's trajectory_columns(s) named `name`, or null
+const Column* find_column(const PyResult& r, const std::string& name) {
+  for (const Column& c : trajectory_columns(r.model->scenario()))
     if (name == c.name) return &c;
   return nullptr;
 }
@@ -30,9 +30,9 @@ py::array_t<double> column_array(const std::vector<Sample>& samples, const Colum
   return a;
 }
 
-py::list column_names() {
+py::list column_names(const PyResult& r) {
   py::list names;
-  for (const Column& c : trajectory_columns()) names.append(c.name);
+  for (const Column& c : trajectory_columns(r.model->scenario())) names.append(c.name);
   return names;
 }
 
@@ -66,28 +66,28 @@ void bind_result(py::module_& m) {
                        "SI units: result['nu'], result.time), the summary as summary.json has it,\n"
                        "and the status. Solver trouble is result.status, never an exception.")
       .def_property_readonly(
-          "time", [](const PyResult& r) { return column_array(r.result.samples, *find_column("time")); },
+          "time", [](const PyResult& r) { return column_array(r.result.samples, *find_column(r, "time")); },
           "Sample times [s] (every solver.output_dt, and the final time), a float64 array.")
       .def(
           "__getitem__",
           [](const PyResult& r, const std::string& name) {
-            const Column* c = find_column(name);
+            const Column* c = find_column(r, name);
             if (!c) throw py::key_error(name + " (no such column; see Result.columns)");
             return column_array(r.result.samples, *c);
           },
           py::arg("column"), "One column over the run as a float64 array, in the unit of Result.units.")
       .def(
-          "__contains__", [](const PyResult&, const std::string& name) { return find_column(name) != nullptr; },
+          "__contains__", [](const PyResult& r, const std::string& name) { return find_column(r, name) != nullptr; },
           py::arg("column"))
       .def("__len__", [](const PyResult& r) { return r.result.samples.size(); }, "Number of samples.")
       .def_property_readonly(
-          "columns", [](const PyResult&) { return column_names(); },
+          "columns", [](const PyResult& r) { return column_names(r); },
           "The column names in trajectory.csv's order, 'time' first.")
       .def_property_readonly(
           "units",
-          [](const PyResult&) {
+          [](const PyResult& r) {
             py::dict units;
-            for (const Column& c : trajectory_columns()) units[c.name] = c.unit;
+            for (const Column& c : trajectory_columns(r.model->scenario())) units[c.name] = c.unit;
             return units;
           },
           "{column: unit} (SI: 's', 'rad', 'm', 'N', 'Pa', ...).")
@@ -125,7 +125,7 @@ void bind_result(py::module_& m) {
                   "result[column] gives numpy arrays without it");
             }
             py::dict data;
-            for (const Column& c : trajectory_columns()) data[c.name] = column_array(r.result.samples, c);
+            for (const Column& c : trajectory_columns(r.model->scenario())) data[c.name] = column_array(r.result.samples, c);
             return pandas.attr("DataFrame")(data);
           },
           "The trajectory as a pandas DataFrame, one column per trajectory.csv column (SI units).\n"

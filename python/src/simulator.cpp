@@ -105,7 +105,7 @@ struct PySimulator {
     for (long k = 0; !sim.finished(); ++k) {
       // the controller's commands at this control instant, sent together (one restart,
       // none when every valve already holds its command)
-      sim.set_valves(commands_of(controller(sim.time(), sample_dict(sim.sample()))));
+      sim.set_valves(commands_of(controller(sim.time(), sample_dict(model->scenario(), sim.sample()))));
       // on to the next instant (t0 + k period, not a running sum: no drift)
       advance_interruptible(sim, std::min(t0 + static_cast<double>(k + 1) * period, t_end));
     }
@@ -222,7 +222,7 @@ void bind_simulator(py::module_& m) {
           "sample",
           [](const PySimulator& s) {
             const auto lock = lock_of(s);
-            return sample_dict(s.sim.sample());
+            return sample_dict(s.model->scenario(), s.sim.sample());
           },
           "Every output at time as {column: value} (a row of trajectory.csv, Result.units).")
       .def_property_readonly(

@@ -208,6 +208,29 @@ class ScenarioItems(unittest.TestCase):
         self.assertEqual(sim.advance_to(sc["solver.t_end"]).reason, "completed")
         self.assertEqual(sim.state[9], phi)
 
+    def test_the_slewing_crane_s_columns_reach_python(self):
+        # a slewing run's Result and Simulator.sample have the slewing columns, a planar
+        # run's none; the world tip is the planar tip moved out by the offset, turned by phi
+        sc = jibsim.Scenario.paper()
+        sc["solver.t_end"] = 1.0
+        self.assertNotIn("phi", jibsim.simulate(sc))
+        sc["slewing.spool"] = [[0.0, 0.0], [0.2, 0.6]]
+        r = jibsim.simulate(sc)
+        self.assertEqual(r.status.reason, "completed")
+        self.assertTrue(r.summary["physical"])
+        for column in ("phi", "psi", "torque_slew", "rope_angle", "tip_world_x", "bearing_tilting_moment"):
+            self.assertIn(column, r.columns)
+            self.assertTrue(np.all(np.isfinite(r[column])), column)
+        self.assertEqual(r.units["bearing_tilting_moment"], "N m")
+        radius = sc["slewing.offset"] + r["tip_x"]
+        np.testing.assert_allclose(r["tip_world_x"], radius * np.cos(r["phi"]), rtol=0, atol=1e-12)
+        np.testing.assert_allclose(r["tip_world_y"], radius * np.sin(r["phi"]), rtol=0, atol=1e-12)
+        self.assertGreater(r["phi"][-1], 0.01)
+        self.assertIn("rope_angle", r.summary["extremes"])
+        sim = jibsim.Simulator(sc)
+        sim.advance_to(0.5)
+        self.assertAlmostEqual(sim.sample["phi"], sim.state[9], places=15)
+
     def test_a_slewing_key_makes_the_slewing_crane(self):
         # the planar crane holds no slewing key; setting one enables the [slewing] table
         sc = jibsim.Scenario.paper()

@@ -180,8 +180,7 @@ namespace {
 constexpr std::size_t kPieceRows = 256;
 
 // the header: the column names with their units, name[unit] (docs/MEASURES.md)
-std::string trajectory_header() {
-  const std::vector<Column>& cols = trajectory_columns();
+std::string trajectory_header(const std::vector<Column>& cols) {
   std::string out;
   for (std::size_t c = 0; c < cols.size(); ++c) {
     if (c) out += ',';
@@ -194,8 +193,8 @@ std::string trajectory_header() {
 // (last - first) rows of every column at its widest; returns the end of the text.
 // 10 significant digits (printf's %.10g, write_general10), "0" for -0, a non-finite
 // value an empty cell
-char* write_rows(const std::vector<Sample>& samples, std::size_t first, std::size_t last, char* out) {
-  const std::vector<Column>& cols = trajectory_columns();
+char* write_rows(const std::vector<Sample>& samples, const std::vector<Column>& cols, std::size_t first,
+                 std::size_t last, char* out) {
   for (std::size_t k = first; k < last; ++k) {
     const Sample& s = samples[k];
     for (std::size_t c = 0; c < cols.size(); ++c) {
@@ -211,14 +210,19 @@ char* write_rows(const std::vector<Sample>& samples, std::size_t first, std::siz
 }  // namespace
 
 ContentWriter trajectory_csv_writer(const std::vector<Sample>& samples, int threads) {
-  return [&samples, threads](const std::function<void(std::string_view)>& emit) {
-    emit(trajectory_header());
+  return trajectory_csv_writer(samples, trajectory_columns(), threads);
+}
+
+ContentWriter trajectory_csv_writer(const std::vector<Sample>& samples, const std::vector<Column>& cols,
+                                    int threads) {
+  return [&samples, &cols, threads](const std::function<void(std::string_view)>& emit) {
+    emit(trajectory_header(cols));
 
     // pieces of kPieceRows rows: a thread takes the next piece, writes it into a buffer
     // and emits it once every earlier piece has been emitted, so the text does not
     // depend on the number of threads and each thread holds one buffer at a time
     const std::size_t pieces = (samples.size() + kPieceRows - 1) / kPieceRows;
-    const std::size_t room = kPieceRows * (trajectory_columns().size() * (kGeneral10Chars + 1) + 1);
+    const std::size_t room = kPieceRows * (cols.size() * (kGeneral10Chars + 1) + 1);
     std::mutex mutex;
     std::condition_variable turn;
     std::size_t emitted = 0;  // pieces emitted so far
@@ -233,7 +237,7 @@ ContentWriter trajectory_csv_writer(const std::vector<Sample>& samples, int thre
         }
         if (!buffer) buffer = std::make_unique_for_overwrite<char[]>(room);
         const std::size_t first = i * kPieceRows, last = std::min(samples.size(), first + kPieceRows);
-        const char* end = write_rows(samples, first, last, buffer.get());
+        const char* end = write_rows(samples, cols, first, last, buffer.get());
         {
           std::unique_lock lock(mutex);
           turn.wait(lock, [&] { return emitted == i || failed; });
@@ -259,8 +263,12 @@ ContentWriter trajectory_csv_writer(const std::vector<Sample>& samples, int thre
 }
 
 std::string trajectory_csv(const std::vector<Sample>& samples, int threads) {
+  return trajectory_csv(samples, trajectory_columns(), threads);
+}
+
+std::string trajectory_csv(const std::vector<Sample>& samples, const std::vector<Column>& cols, int threads) {
   std::string text;
-  trajectory_csv_writer(samples, threads)([&](std::string_view piece) { text += piece; });
+  trajectory_csv_writer(samples, cols, threads)([&](std::string_view piece) { text += piece; });
   return text;
 }
 
@@ -291,11 +299,14 @@ void measures_json(const Measures& m, nlohmann::json& j) {
 
 // the energy account (docs/MODEL.md §19): per cylinder the integrals of its
 // EnergyFlows, the totals, and the two balances with what is left of them
-nlohmann::json energy_json(const SimulationResult& r) {
+nlohmann::json energy_json(const Scenario& s, const SimulationResult& r) {
   const auto num = json_number;
   nlohmann::json cyl = nlohmann::json::array();
   double hydraulic_residual = 0.0;
-  for (const EnergyFlows& f : r.energy) {
+  // the slewing crane's fourth drive after the cylinders (docs/MODEL.md §26)
+  std::vector<EnergyFlows> drives(r.energy.begin(), r.energy.end());
+  if (s.slewing.enabled) drives.push_back(r.slew_energy);
+  for (const EnergyFlows& f : drives) {
     cyl.push_back({{"supply_J", num(f.supply)},
                    {"tank_J", num(f.tank)},
                    {"throttling_J", num(f.throttling)},
@@ -308,7 +319,8 @@ nlohmann::json energy_json(const SimulationResult& r) {
                    {"work_J", num(f.work)}});
     hydraulic_residual += f.input() - f.dissipated() - f.compression - f.stop_spring - f.work;
   }
-  const EnergyFlows sum = total(r.energy);
+  EnergyFlows sum = total(r.energy);
+  if (s.slewing.enabled) sum += r.slew_energy;
   return {{"cylinders", cyl},
           {"hydraulic_input_J", num(sum.input())},
           {"dissipated_J", num(sum.dissipated())},
@@ -324,7 +336,7 @@ nlohmann::json energy_json(const SimulationResult& r) {
 }
 
 nlohmann::json summary_json(const Scenario& s, const SimulationResult& r) {
-  const std::vector<Column>& cols = trajectory_columns();
+  const std::vector<Column>& cols = trajectory_columns(s);
   const Measures m = measure_run(s, r);
   nlohmann::json j;
   measures_json(m, j);
@@ -363,7 +375,7 @@ nlohmann::json summary_json(const Scenario& s, const SimulationResult& r) {
   };
 
   // min and max of every column with their times
-  const std::vector<Extremum> ext = column_extremes(r.samples);
+  const std::vector<Extremum> ext = column_extremes(r.samples, cols);
   nlohmann::json extremes = nlohmann::json::object();
   for (std::size_t c = 0; c < cols.size() && c < ext.size(); ++c) {
     extremes[cols[c].name] = {
@@ -389,7 +401,7 @@ nlohmann::json summary_json(const Scenario& s, const SimulationResult& r) {
     });
   }
   j["paper_table"] = table;
-  j["energy"] = energy_json(r);
+  j["energy"] = energy_json(s, r);
   j["warnings"] = model_warnings(s, m);
   // the run's status as physics: at the top of the file (summary_text)
   const RunPhysics physics = run_physics(s, m);

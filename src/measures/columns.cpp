@@ -87,8 +87,56 @@ const std::vector<Column>& trajectory_columns() {
   return cols;
 }
 
+namespace {
+
+// the slewing crane's columns (docs/MODEL.md Part III), after the planar ones
+std::vector<Column> slewing_columns() {
+  std::vector<Column> cols = {
+      {"phi", "rad", [](const Sample& s) { return s.phi; }},
+      {"psi", "rad", [](const Sample& s) { return s.psi; }},
+      {"phi_dot", "rad/s", [](const Sample& s) { return s.phi_dot; }},
+      {"psi_dot", "rad/s", [](const Sample& s) { return s.psi_dot; }},
+      {"phi_ddot", "rad/s^2", [](const Sample& s) { return s.phi_ddot; }, true},
+      {"psi_ddot", "rad/s^2", [](const Sample& s) { return s.psi_ddot; }, true},
+      {"p_slew", "Pa", [](const Sample& s) { return s.p_slew; }, true},
+      {"torque_slew", "N m", [](const Sample& s) { return s.torque_slew; }, true},
+      {"opening_slew", "1", [](const Sample& s) { return s.opening_slew; }},
+      {"flow_slew", "m^3/s", [](const Sample& s) { return s.flow_slew; }},
+      {"cargo_world_x", "m", [](const Sample& s) { return s.cargo_world[0]; }},
+      {"cargo_world_y", "m", [](const Sample& s) { return s.cargo_world[1]; }},
+      {"cargo_world_z", "m", [](const Sample& s) { return s.cargo_world[2]; }},
+      {"tip_world_x", "m", [](const Sample& s) { return s.tip_world[0]; }},
+      {"tip_world_y", "m", [](const Sample& s) { return s.tip_world[1]; }},
+      {"tip_world_z", "m", [](const Sample& s) { return s.tip_world[2]; }},
+      {"rope_angle", "rad", [](const Sample& s) { return s.rope_angle; }},
+      {"bearing_axial_force", "N", [](const Sample& s) { return s.bearing_axial_force; }, true},
+      {"bearing_radial_force", "N", [](const Sample& s) { return s.bearing_radial_force; }, true},
+      {"bearing_lateral_force", "N", [](const Sample& s) { return s.bearing_lateral_force; }, true},
+      {"bearing_tilting_moment", "N m", [](const Sample& s) { return s.bearing_tilting_moment; }, true},
+      {"bearing_lateral_moment", "N m", [](const Sample& s) { return s.bearing_lateral_moment; }, true},
+      {"bearing_slewing_torque", "N m", [](const Sample& s) { return s.bearing_slewing_torque; }, true},
+  };
+  for (Column& c : cols) c.slewing = true;
+  return cols;
+}
+
+}  // namespace
+
+const std::vector<Column>& trajectory_columns(const Scenario& s) {
+  static const std::vector<Column> with_slewing = [] {
+    std::vector<Column> cols = trajectory_columns();
+    const std::vector<Column> slew = slewing_columns();
+    cols.insert(cols.end(), slew.begin(), slew.end());
+    return cols;
+  }();
+  return s.slewing.enabled ? with_slewing : trajectory_columns();
+}
+
 std::vector<Extremum> column_extremes(const std::vector<Sample>& samples) {
-  const std::vector<Column>& cols = trajectory_columns();
+  return column_extremes(samples, trajectory_columns());
+}
+
+std::vector<Extremum> column_extremes(const std::vector<Sample>& samples, const std::vector<Column>& cols) {
   std::vector<Extremum> out(cols.size(), Extremum{kNaN, kNaN, kNaN, kNaN});
   // one pass over the samples, every column of each: whether a sample lies at a valve
   // instant is asked once per sample, not once per column

@@ -187,7 +187,8 @@ std::string unit_header(std::string_view name, std::string_view unit) {
 bool at_valve_instant(const Sample& m) {
   for (int i = 0; i < 3; ++i)
     if (std::abs(m.opening[i]) < kInstantOpening && m.flow[i] > 0.0) return true;
-  return false;
+  // the slew valve's (NaN in the planar model: never)
+  return std::abs(m.opening_slew) < kInstantOpening && m.flow_slew > 0.0;
 }
 
 namespace {

@@ -153,6 +153,13 @@ BearingLoads bearing_loads(const Crane& c, const Slewing& s, const Vec6& q, cons
   return b;
 }
 
+double slewing_rope_tension(const Crane& c, const Slewing& s, const Vec6& q, const Vec6& qd, const Vec6& qdd) {
+  // (S17): the cargo's equation m4 a_4 = m4 g - T n along the rope's direction n
+  const Vec3 a = world_acceleration(cargo_track(c, s, q, qd, qdd), qd[kPhi], qdd[kPhi]);
+  const Vec3 n = rope_local(c, q[kNu], q[kPsi]) / c.l3;
+  return c.m4 * (Vec3(0.0, 0.0, -c.g) - a).dot(n);
+}
+
 double rope_angle(double nu, double psi) {
   // (S13): acos(cos nu cos psi) as the angle of the rope's horizontal part over its
   // vertical one, exact to rounding near 0 as well

@@ -8,11 +8,45 @@
 #include "jibsim/model/dynamics.hpp"
 #include "jibsim/model/hydraulics.hpp"
 #include "jibsim/model/loads.hpp"
+#include "jibsim/model/slewing.hpp"
 #include "model/segments.hpp"
 #include "ode/evaluate.hpp"
 #include "ode/make_sample.hpp"
 
 namespace jibsim {
+
+namespace {
+
+// the slewing crane's outputs of the state (docs/MODEL.md Part III) but for the loads; NaN
+// in the planar model
+void fill_slewing(const Scenario& s, const ValveStates& open, const Evaluation& e, Sample& out) {
+  constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+  if (!s.slewing.enabled) {
+    out.phi = out.psi = out.phi_dot = out.psi_dot = out.phi_ddot = out.psi_ddot = kNaN;
+    out.p_slew = out.torque_slew = out.opening_slew = out.flow_slew = out.rope_angle = kNaN;
+    out.cargo_world = out.tip_world = {kNaN, kNaN, kNaN};
+    out.bearing_axial_force = out.bearing_radial_force = out.bearing_lateral_force = kNaN;
+    out.bearing_tilting_moment = out.bearing_lateral_moment = out.bearing_slewing_torque = kNaN;
+    return;
+  }
+  const SlewEvaluation& w = e.slew;
+  out.phi = w.phi, out.psi = w.psi;
+  out.phi_dot = w.phi_dot, out.psi_dot = w.psi_dot;
+  out.phi_ddot = w.phi_ddot, out.psi_ddot = w.psi_ddot;
+  // the working chamber of (23) referred to the slew angle: T / D
+  out.p_slew = working_chamber(s.slewing.drive, w.torque, open[kSlewValve], w.phi_dot).pressure;
+  out.torque_slew = w.torque;
+  out.opening_slew = w.opening;
+  out.flow_slew = w.flow;
+  Vec6 q;
+  q << e.q, w.phi, w.psi;
+  const WorldPoints p = world_points(s.crane, s.slewing, q);
+  out.cargo_world = {p.cargo.x(), p.cargo.y(), p.cargo.z()};
+  out.tip_world = {p.tip.x(), p.tip.y(), p.tip.z()};
+  out.rope_angle = rope_angle(e.q[kNu], w.psi);
+}
+
+}  // namespace
 
 // every output of one state for known valve states; `energy` holds the integrals of
 // the cylinders' EnergyFlows since t = 0 (3 kTerms entries, then the slew drive's for
@@ -93,11 +127,14 @@ Sample sample_of(const Scenario& s, const ValveStates& open, const Evaluation& e
     out.energy_supplied = sum.input();
     out.energy_dissipated = sum.dissipated();
   }
+  fill_slewing(s, open, e, out);
   if (!with_loads) {
     // a light sample: the caller needs states, forces and pressures only
     constexpr double kNotComputed = std::numeric_limits<double>::quiet_NaN();
     out.reaction_O_x = out.reaction_O_y = out.reaction_E_x = out.reaction_E_y = kNotComputed;
     out.rope_tension = out.energy = kNotComputed;
+    out.bearing_axial_force = out.bearing_radial_force = out.bearing_lateral_force = kNotComputed;
+    out.bearing_tilting_moment = out.bearing_lateral_moment = out.bearing_slewing_torque = kNotComputed;
     return out;
   }
   // the linkage angles of the evaluation: the loads without solving the linkage again
@@ -109,11 +146,23 @@ Sample sample_of(const Scenario& s, const ValveStates& open, const Evaluation& e
   out.rope_tension = loads.rope_tension;
   out.energy = mechanical_energy ? 0.5 * e.q_dot.dot(e.terms.M * e.q_dot) + potential_energy(s.crane, e.q)
                                  : std::numeric_limits<double>::quiet_NaN();
-  if (mechanical_energy && s.slewing.enabled) {
+  if (!s.slewing.enabled) return out;
+  // the slewing crane: the rope's tension and the bearing's loads from the world
+  // accelerations (S17), (S10)-(S12); the joint reactions stay those of §4 (docs/MODEL.md §26)
+  const Vec6 q = slewing_coordinates(y), q_dot = slewing_rates(y);
+  Vec6 q_ddot;
+  q_ddot << e.q_ddot, e.slew.phi_ddot, e.slew.psi_ddot;
+  out.rope_tension = slewing_rope_tension(s.crane, s.slewing, q, q_dot, q_ddot);
+  const BearingLoads bearing = bearing_loads(s.crane, s.slewing, q, q_dot, q_ddot);
+  out.bearing_axial_force = bearing.axial_force;
+  out.bearing_radial_force = bearing.radial_force;
+  out.bearing_lateral_force = bearing.lateral_force;
+  out.bearing_tilting_moment = bearing.tilting_moment;
+  out.bearing_lateral_moment = bearing.lateral_moment;
+  out.bearing_slewing_torque = bearing.slewing_torque;
+  if (mechanical_energy) {
     // (S3) + (S4) of the six coordinates
-    const Vec6 q = slewing_coordinates(y);
-    out.energy = slewing_kinetic_energy(s.crane, s.slewing, q, slewing_rates(y)) +
-                 slewing_potential_energy(s.crane, s.slewing, q);
+    out.energy = slewing_kinetic_energy(s.crane, s.slewing, q, q_dot) + slewing_potential_energy(s.crane, s.slewing, q);
   }
   return out;
 }

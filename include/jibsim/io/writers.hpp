@@ -11,6 +11,7 @@
 
 #include <nlohmann/json_fwd.hpp>
 
+#include "jibsim/measures/columns.hpp"
 #include "jibsim/sim/simulator.hpp"
 
 namespace jibsim::io {
@@ -40,6 +41,11 @@ std::string trajectory_csv(const std::vector<Sample>& samples, int threads = 0);
 /// threads, one piece at a time and in order; an exception from it stops every thread
 /// and is rethrown. `samples` must outlive the writer.
 ContentWriter trajectory_csv_writer(const std::vector<Sample>& samples, int threads = 0);
+/// The same two over the columns `cols` (trajectory_columns(s) of the run's scenario:
+/// a slewing crane's run adds its columns); `cols` must outlive the writer.
+std::string trajectory_csv(const std::vector<Sample>& samples, const std::vector<Column>& cols, int threads = 0);
+ContentWriter trajectory_csv_writer(const std::vector<Sample>& samples, const std::vector<Column>& cols,
+                                    int threads = 0);
 
 /// summary.json: whether the run stayed physical ("physical": true or false, with
 /// "physical_reasons", the non-physical findings of model_findings, measures/findings.hpp),

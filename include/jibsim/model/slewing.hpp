@@ -99,6 +99,11 @@ struct BearingLoads {
 BearingLoads bearing_loads(const Crane& crane, const Slewing& slewing, const Vec6& q, const Vec6& q_dot,
                            const Vec6& q_ddot);
 
+/// The rope's tension [N] from the cargo's world acceleration a_4 of the run, (S17):
+/// T = m4 (g - a_4) . n, n the rope's unit vector from the tip to the cargo.
+double slewing_rope_tension(const Crane& crane, const Slewing& slewing, const Vec6& q, const Vec6& q_dot,
+                            const Vec6& q_ddot);
+
 /// The rope's angle from the vertical, acos(cos nu cos psi), (S13): computed as an
 /// atan2, exact to rounding near 0 as well, in [0, pi] [rad].
 double rope_angle(double nu, double psi);

@@ -44,6 +44,21 @@ struct Sample {
   // energy since t = 0, summed over the cylinders (EnergyFlows, docs/MODEL.md §19)
   double energy_supplied;             ///< supply - tank: hydraulic energy put in [J]
   double energy_dissipated;           ///< EnergyFlows::dissipated(): turned into heat [J]
+  // the slewing crane (docs/MODEL.md Part III): written only for a scenario with a
+  // [slewing] table (trajectory_columns(const Scenario&)); NaN in the planar model
+  double phi, psi;                    ///< slew angle, swing out of the boom plane [rad]
+  double phi_dot, psi_dot;            ///< [rad/s]
+  double phi_ddot, psi_ddot;          ///< [rad/s^2]
+  double p_slew;                      ///< slew drive's working-chamber pressure of (23), T / D [Pa]
+  double torque_slew;                 ///< slew drive's torque on the column (open) or holding torque (shut) [N m]
+  double opening_slew;                ///< slew valve's spool opening [-]
+  double flow_slew;                   ///< slew valve's flow (0 when shut) [m^3/s]
+  std::array<double, 3> cargo_world;  ///< cargo in the world frame (S2) [m]
+  std::array<double, 3> tip_world;    ///< boom tip in the world frame (S2) [m]
+  double rope_angle;                  ///< the rope's angle from the vertical (S13) [rad]
+  /// the loads on the slewing bearing, BearingLoads of (S12) [N | N m]
+  double bearing_axial_force, bearing_radial_force, bearing_lateral_force;
+  double bearing_tilting_moment, bearing_lateral_moment, bearing_slewing_torque;
 };
 
 /// Evaluates every derived output of a Sample for one state (used by the
