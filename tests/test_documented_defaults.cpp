@@ -215,6 +215,21 @@ void check_key(const ScenarioKey& key, const DocRow& row, const Scenario& s) {
           const toml::array* a = v.as_array();
           ASSERT_TRUE(a);
           EXPECT_EQ(a->size(), field->size());
+        } else if constexpr (std::is_same_v<F, Vec3>) {
+          const toml::array* a = v.as_array();
+          ASSERT_TRUE(a && a->size() == 3);
+          for (int i = 0; i < 3; ++i)
+            EXPECT_TRUE(same_number(a->get(i)->value<double>().value(), (*field)[i])) << i << ": " << (*field)[i];
+        } else if constexpr (std::is_same_v<F, std::vector<Vec2>>) {
+          const toml::array* a = v.as_array();
+          ASSERT_TRUE(a);
+          ASSERT_EQ(a->size(), field->size());
+          for (std::size_t k = 0; k < a->size(); ++k) {
+            const toml::array* p = a->get(k)->as_array();
+            ASSERT_TRUE(p && p->size() == 2);
+            EXPECT_TRUE(same_number(p->get(0)->value<double>().value(), (*field)[k].x())) << k;
+            EXPECT_TRUE(same_number(p->get(1)->value<double>().value(), (*field)[k].y())) << k;
+          }
         } else {
           static_assert(sizeof(F) == 0, "a kind of key this test does not compare");
         }

@@ -55,7 +55,17 @@ std::vector<Probe> probes(const PlausibleRange& r, double v) {
                      k.ends_with(".t") ? "control.path=[[" + x + ", 5.0, 1.0]]"
                      : k.ends_with(".x") ? "control.path=[[0.0, " + x + ", 1.0]]"
                                          : "control.path=[[0.0, 5.0, " + x + "]]"});
-    else if (k.ends_with("[i]") || k.ends_with("]")) {
+    else if (k.starts_with("vehicle.supports[k]."))
+      out.push_back({"vehicle.supports[0]." + k.substr(20),
+                     k.ends_with(".x") ? "vehicle.supports=[[" + x + ", 0.0]]" : "vehicle.supports=[[0.0, " + x + "]]"});
+    else if (k == "vehicle.cg[i]") {
+      const jibsim::Vec3 def = jibsim::Scenario{}.vehicle.cg;
+      for (int i = 0; i < 3; ++i) {
+        std::array<std::string, 3> e;
+        for (int j = 0; j < 3; ++j) e[j] = j == i ? x : jibsim::io::toml_number(def[j]);
+        out.push_back({fmt::format("vehicle.cg[{}]", i), fmt::format("vehicle.cg=[{}, {}, {}]", e[0], e[1], e[2])});
+      }
+    } else if (k.ends_with("[i]") || k.ends_with("]")) {
       // an array of three: the element(s) of the row, the others at their defaults
       const std::string base = k.substr(0, k.find('['));
       const jibsim::Scenario d;

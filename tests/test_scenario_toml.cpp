@@ -299,6 +299,7 @@ TEST(ScenarioToml, TemplateHasEveryKeyWithItsUnitAndRange) {
   Scenario controlled;
   controlled.control.law = jibsim::ControlLaw::joint;
   controlled.slewing.enabled = true;
+  controlled.vehicle.enabled = true;
   std::vector<std::string> written;
   for (const TemplateKey& k : template_keys(jibsim::io::to_toml(controlled))) written.push_back(k.dotted);
   EXPECT_EQ(dotted, written);
@@ -315,10 +316,10 @@ TEST(ScenarioToml, TemplateHasEveryKeyWithItsUnitAndRange) {
     }
   }
   // (J1-J3 and the relief settings follow other keys, and the planar crane's file holds
-  // the slewing keys as an example: they are written as comments)
+  // the slewing and the vehicle keys as an example: they are written as comments)
   const std::vector<std::string> slewing_initial{"initial.phi", "initial.psi", "initial.phi_dot", "initial.psi_dot"};
   for (const TemplateKey& k : found) {
-    const bool slewing = k.dotted.rfind("slewing.", 0) == 0 ||
+    const bool slewing = k.dotted.rfind("slewing.", 0) == 0 || k.dotted.rfind("vehicle.", 0) == 0 ||
                          std::find(slewing_initial.begin(), slewing_initial.end(), k.dotted) != slewing_initial.end();
     EXPECT_EQ(k.commented,
               slewing || k.dotted.find(".J") != std::string::npos || k.dotted.find(".relief_pressure_") != std::string::npos)

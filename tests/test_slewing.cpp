@@ -101,7 +101,7 @@ TEST(SlewingKeys, TheTemplateHoldsTheSlewingTableAsAnExampleThatRunsWhenUncommen
   // uncommenting the table and its keys gives the slewing crane with the defaults
   std::string on = text;
   const auto at = on.find("# [slewing]");
-  const auto end = on.find("\n[initial]", at);
+  const auto end = on.find("\n# [vehicle]", at);  // the [vehicle] example follows
   std::string block = on.substr(at, end - at);
   for (std::size_t p = 0; (p = block.find("\n# ", p)) != std::string::npos;) {
     const std::size_t eol = block.find('\n', p + 1);

@@ -38,6 +38,7 @@ Slewing paper_slewing() {
   s.enabled = true;
   s.j0 = 400.0;
   s.offset = 0.35;
+  s.column_mass = 250.0;
   return s;
 }
 Vehicle rectangle_vehicle() {
@@ -47,7 +48,6 @@ Vehicle rectangle_vehicle() {
   v.supports = {{kXmin, kYmin}, {kXmax, kYmin}, {kXmax, kYmax}, {kXmin, kYmax}};
   v.ground = -1.6;
   v.stability_factor = 1.25;
-  v.column_mass = 250.0;
   return v;
 }
 // scenarios/paper2020.toml's initial pose at slew angle phi, hanging still
@@ -63,7 +63,7 @@ Vec2 machine_cg(const Crane& c, const Slewing& s, const Vehicle& v, const Vec6& 
   const double f = v.stability_factor;
   const Vec2 sum = v.mass * v.cg.head<2>() + c.m1 * w.c1.head<2>() + c.m2 * w.c2.head<2>() +
                    c.m3 * w.c3.head<2>() + f * m * w.tip.head<2>();
-  return sum / (v.mass + v.column_mass + c.m1 + c.m2 + c.m3 + f * m);
+  return sum / (v.mass + s.column_mass + c.m1 + c.m2 + c.m3 + f * m);
 }
 
 TEST(Stability, CapacityAtZeroHalfPiAndPiIsTheMomentBalanceAboutTheFacingEdge) {
@@ -94,7 +94,7 @@ TEST(Stability, CapacityAtZeroHalfPiAndPiIsTheMomentBalanceAboutTheFacingEdge) {
     // f m g at the tip beyond it (g cancels)
     const double e = fc.edge_distance;
     const double stabilising =
-        v.mass * fc.vehicle_inside + v.column_mass * e + c.m1 * (e - R1) + c.m2 * (e - R2) + c.m3 * (e - R3);
+        v.mass * fc.vehicle_inside + s.column_mass * e + c.m1 * (e - R1) + c.m2 * (e - R2) + c.m3 * (e - R3);
     const double expected = stabilising / (f * (Rt - e));
     const StabilityCapacity got = stability_capacity(c, s, v, start_pose(fc.phi));
     EXPECT_NEAR(got.capacity, expected, kRel * expected) << "phi = " << fc.phi;
@@ -114,7 +114,7 @@ TEST(Stability, ObliqueSlewTipsOverAnEdgeOfTheCornerItFaces) {
   const std::vector<SupportEdge> edges = support_polygon(v);
   double best = std::numeric_limits<double>::infinity();
   int best_edge = -1;
-  const double W0 = v.mass + v.column_mass + c.m1 + c.m2 + c.m3, f = v.stability_factor;
+  const double W0 = v.mass + s.column_mass + c.m1 + c.m2 + c.m3, f = v.stability_factor;
   for (std::size_t k = 0; k < edges.size(); ++k) {
     const double m0 = W0 * inside_distance(edges[k], machine_cg(c, s, v, q, 0.0));
     const double m1 = (W0 + f * 1000.0) * inside_distance(edges[k], machine_cg(c, s, v, q, 1000.0));
@@ -149,11 +149,11 @@ TEST(Stability, CentreOfGravityAtCapacityLiesOnTheTippingEdge) {
 
 TEST(Stability, CapacityIsZeroWhenTheMachineTipsUnloadedAndInfiniteWhenNoEdgeLimits) {
   const Crane c;
-  const Slewing s = paper_slewing();
+  Slewing s = paper_slewing();
+  s.column_mass = 0.0;
   // a light vehicle: the jib alone takes the centre of gravity over the edge x = 0.5
   Vehicle light = rectangle_vehicle();
   light.mass = 10.0;
-  light.column_mass = 0.0;
   light.cg = Vec3(-0.5, 0.0, -0.8);
   light.supports = {{-1.0, -1.0}, {0.5, -1.0}, {0.5, 1.0}, {-1.0, 1.0}};
   check_vehicle(light, "test");
@@ -197,7 +197,7 @@ TEST(Stability, SupportReactionsBalanceTheLoad) {
   const double phi = 2.2;
   const Vec6 q = start_pose(phi);
   const BearingLoads L = bearing_loads(c, s, q, Vec6::Zero(), Vec6::Zero());
-  const Wrench w = weight_wrench(v, c.g), b = bearing_wrench(v, L, phi);
+  const Wrench w = weight_wrench(v, s, c.g), b = bearing_wrench(v, L, phi);
   const Wrench load{w.force + b.force, w.moment + b.moment};
   const SupportReactions r = support_reactions(v, load);
   ASSERT_FALSE(r.tipped);
@@ -262,8 +262,8 @@ TEST(Stability, MarginAboveOneExactlyWhenTheSupportsHoldTheStaticLoad) {
     c.m4 = mass(rng);
     const double phi = slew(rng);
     const BearingLoads L = bearing_loads(c, s, start_pose(phi), Vec6::Zero(), Vec6::Zero());
-    const StabilityMargin m = stability_margin(v, L, phi, c.g);
-    const Wrench w = weight_wrench(v, c.g), b = bearing_wrench(v, L, phi);
+    const StabilityMargin m = stability_margin(v, s, L, phi, c.g);
+    const Wrench w = weight_wrench(v, s, c.g), b = bearing_wrench(v, L, phi);
     const Wrench load{w.force + b.force, w.moment + b.moment};
     const SupportReactions r = support_reactions(v, load);
     const double W = -load.force.z();
@@ -288,19 +288,20 @@ TEST(Stability, MarginIsTheMomentRatioByHand) {
   // horizontal pull H along the reach at phi = 0: about the edge x = kXmax the weights
   // hold m_v g (kXmax - x_v) + m_c g kXmax and the bearing turns out Wc (R - kXmax) + H h
   const Vehicle v = rectangle_vehicle();
+  const Slewing s = paper_slewing();
   const double g = 9.81, Wc = 6000.0, R = 4.5, H = 900.0, h = -v.ground;
   BearingLoads L{};
   L.axial_force = Wc;
   L.tilting_moment = Wc * R;
   L.radial_force = H;
-  const double stabilising = v.mass * g * (kXmax - v.cg.x()) + v.column_mass * g * kXmax;
+  const double stabilising = v.mass * g * (kXmax - v.cg.x()) + s.column_mass * g * kXmax;
   const double overturning = Wc * (R - kXmax) + H * h;
-  const StabilityMargin m = stability_margin(v, L, 0.0, g);
+  const StabilityMargin m = stability_margin(v, s, L, 0.0, g);
   EXPECT_EQ(m.edge, 1);
   EXPECT_NEAR(m.margin, stabilising / overturning, kRel * m.margin);
   // the same loads slewed to pi/2 face the edge y = kYmax
-  const StabilityMargin m2 = stability_margin(v, L, std::numbers::pi / 2, g);
-  const double stabilising2 = v.mass * g * (kYmax - v.cg.y()) + v.column_mass * g * kYmax;
+  const StabilityMargin m2 = stability_margin(v, s, L, std::numbers::pi / 2, g);
+  const double stabilising2 = v.mass * g * (kYmax - v.cg.y()) + s.column_mass * g * kYmax;
   EXPECT_EQ(m2.edge, 2);
   EXPECT_NEAR(m2.margin, stabilising2 / (Wc * (R - kYmax) + H * h), kRel * m2.margin);
 }
@@ -316,7 +317,7 @@ TEST(Stability, MarginIsOneAtTheCapacityWithAFactorOfOne) {
     const StabilityCapacity cap = stability_capacity(c, s, v, start_pose(phi));
     c.m4 = cap.capacity;
     const BearingLoads L = bearing_loads(c, s, start_pose(phi), Vec6::Zero(), Vec6::Zero());
-    const StabilityMargin m = stability_margin(v, L, phi, c.g);
+    const StabilityMargin m = stability_margin(v, s, L, phi, c.g);
     EXPECT_NEAR(m.margin, 1.0, kRel) << phi;
     EXPECT_EQ(m.edge, cap.tipping_edge) << phi;
   }
@@ -369,9 +370,6 @@ TEST(Stability, CheckVehicleRefusesBadInputNamingKeyAndValue) {
   expect_refused(v, "vehicle.ground", "0");
   v.ground = 0.4;
   expect_refused(v, "vehicle.ground", "0.4");
-  v = good;
-  v.column_mass = -1.0;
-  expect_refused(v, "vehicle.column_mass", "-1");
 }
 
 }  // namespace

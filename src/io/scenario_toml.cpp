@@ -136,20 +136,49 @@ std::array<double, 3> read_triple(const toml::node& n, const std::string& dotted
           read_number(*a->get(2), dotted + "[2]", where)};
 }
 
-// `[[t, x, y], ...]`: a tip path
-std::vector<PathPoint> read_path(const toml::node& n, const std::string& dotted,
-                                 const Provenance& where) {
-  const char* shape = "expected an array of [t, x, y] points, e.g. [[0.0, 5.0, 1.0], [5.0, 6.0, 1.0]]";
+// `[x, y, z]`: a point in space
+Vec3 read_point3(const toml::node& n, const std::string& dotted, const Provenance& where) {
+  const std::array<double, 3> p = read_triple(n, dotted, where);
+  return {p[0], p[1], p[2]};
+}
+
+// `[[a, b, ...], ...]`: a list of points of N numbers each, the fields named `names` in
+// the messages ("control.path[1].x"); anything else is refused with `shape`
+template <std::size_t N>
+std::vector<std::array<double, N>> read_points(const toml::node& n, const std::string& dotted, const Provenance& where,
+                                               const char* shape, const std::array<const char*, N>& names) {
   const auto* points = n.as_array();
   if (!points) throw where.error(dotted, &n, shape);
-  std::vector<PathPoint> path;
+  std::vector<std::array<double, N>> out;
   for (const toml::node& p : *points) {
     const auto* a = p.as_array();
-    if (!a || a->size() != 3) throw where.error(dotted, &n, shape);
-    const std::string at = fmt::format("{}[{}]", dotted, path.size());
-    path.push_back({read_number(*a->get(0), at + ".t", where), read_number(*a->get(1), at + ".x", where),
-                    read_number(*a->get(2), at + ".y", where)});
+    if (!a || a->size() != N) throw where.error(dotted, &n, shape);
+    const std::string at = fmt::format("{}[{}]", dotted, out.size());
+    std::array<double, N> v{};
+    for (std::size_t i = 0; i < N; ++i) v[i] = read_number(*a->get(i), at + "." + names[i], where);
+    out.push_back(v);
   }
+  return out;
+}
+
+// `[[x, y], ...]`: points of a plane
+std::vector<Vec2> read_points2(const toml::node& n, const std::string& dotted, const Provenance& where) {
+  std::vector<Vec2> out;
+  for (const auto& [x, y] : read_points<2>(n, dotted, where,
+                                           "expected an array of [x, y] points, e.g. [[-1.0, -2.0], [3.0, -1.0], "
+                                           "[3.0, 1.0]]",
+                                           {"x", "y"}))
+    out.emplace_back(x, y);
+  return out;
+}
+
+// `[[t, x, y], ...]`: a tip path
+std::vector<PathPoint> read_path(const toml::node& n, const std::string& dotted, const Provenance& where) {
+  std::vector<PathPoint> path;
+  for (const auto& [t, x, y] : read_points<3>(
+           n, dotted, where, "expected an array of [t, x, y] points, e.g. [[0.0, 5.0, 1.0], [5.0, 6.0, 1.0]]",
+           {"t", "x", "y"}))
+    path.push_back({t, x, y});
   return path;
 }
 
@@ -193,6 +222,10 @@ void read_binding(const ScenarioKey& b, const toml::node& n, const Provenance& w
           *field = read_triple(n, dotted, where);
         } else if constexpr (std::is_same_v<Field, std::vector<PathPoint>>) {
           *field = read_path(n, dotted, where);
+        } else if constexpr (std::is_same_v<Field, Vec3>) {
+          *field = read_point3(n, dotted, where);
+        } else if constexpr (std::is_same_v<Field, std::vector<Vec2>>) {
+          *field = read_points2(n, dotted, where);
         } else {
           *field = read_spool(n, dotted, where);
         }
@@ -234,6 +267,7 @@ Scenario convert(const toml::table& doc, const Provenance& where, std::string_vi
     const auto* table = node.as_table();
     if (!table) throw where.error(key, &node, "expected a table [" + key + "]");
     if (key == "slewing") s.slewing.enabled = true;  // the table, even empty: the slewing crane
+    if (key == "vehicle") s.vehicle.enabled = true;  // the table, even empty: the stability
 
     // inside a table: only the keys of its bindings
     for (const auto& [sub, value] : *table) {
@@ -428,6 +462,13 @@ std::string toml_value(const ScenarioKey& b) {
             out += fmt::format("{}[{}, {}, {}]", k ? ", " : "", toml_number((*field)[k].t),
                                toml_number((*field)[k].x), toml_number((*field)[k].y));
           return out + "]";
+        } else if constexpr (std::is_same_v<Field, Vec3>) {
+          return fmt::format("[{}, {}, {}]", toml_number(field->x()), toml_number(field->y()), toml_number(field->z()));
+        } else if constexpr (std::is_same_v<Field, std::vector<Vec2>>) {
+          std::string out = "[";
+          for (std::size_t k = 0; k < field->size(); ++k)
+            out += fmt::format("{}[{}, {}]", k ? ", " : "", toml_number((*field)[k].x()), toml_number((*field)[k].y()));
+          return out + "]";
         } else {
           std::string out = "[";
           for (std::size_t k = 0; k < field->points.size(); ++k) {
@@ -551,6 +592,12 @@ nlohmann::json json_value(const ScenarioKey& b) {
           nlohmann::json points = nlohmann::json::array();
           for (const PathPoint& p : *field)
             points.push_back({json_number(p.t), json_number(p.x), json_number(p.y)});
+          return points;
+        } else if constexpr (std::is_same_v<Field, Vec3>) {
+          return {json_number(field->x()), json_number(field->y()), json_number(field->z())};
+        } else if constexpr (std::is_same_v<Field, std::vector<Vec2>>) {
+          nlohmann::json points = nlohmann::json::array();
+          for (const Vec2& p : *field) points.push_back({json_number(p.x()), json_number(p.y())});
           return points;
         } else {
           nlohmann::json points = nlohmann::json::array();
@@ -688,6 +735,7 @@ std::string document_text(const Scenario& s, Document kind) {
     // open loop: no [control] in a resolved file; the planar crane: no [slewing] in any
     if (kind == Document::resolved && table == "control" && !s.control.enabled()) continue;
     if (table == "slewing" && !s.slewing.enabled) continue;
+    if (table == "vehicle" && !s.vehicle.enabled) continue;
     out += "\n[" + table + "]\n";
     for (const ScenarioKey& b : all)
       if (b.table == table && written(b) && (s.slewing.enabled || !b.slewing))
@@ -767,15 +815,19 @@ std::string scenario_template(const Scenario& example) {
     if (!range.empty()) text += "; plausible " + range;
     out += comment_lines(text);
     // the planar crane's file holds the slewing keys as comments, an example to uncomment
-    const bool as_comment = (b.follows && toml_value(b) == toml_value(d)) || (b.slewing && !copy.slewing.enabled);
+    const bool as_comment = (b.follows && toml_value(b) == toml_value(d)) || (b.slewing && !copy.slewing.enabled) ||
+                            (b.vehicle && !copy.vehicle.enabled);
     out += (as_comment ? "# " : "") + b.key + " = " + template_value(b) + "\n";
   };
   for (std::size_t k = 0; k < all.size(); ++k)
     if (all[k].table.empty()) write_key(all[k], derived[k]);
   for (const ScenarioTable& t : scenario_tables()) {
-    const bool example = std::string_view(t.name) == "slewing" && !copy.slewing.enabled;
-    out += fmt::format("\n{}[{}]  # {}\n", example ? "# " : "", t.name, t.meaning);
-    if (example) out += "# (uncomment this table, its keys and initial.phi to initial.psi_dot for the slewing crane)\n";
+    const bool slewing_example = std::string_view(t.name) == "slewing" && !copy.slewing.enabled;
+    const bool vehicle_example = std::string_view(t.name) == "vehicle" && !copy.vehicle.enabled;
+    out += fmt::format("\n{}[{}]  # {}\n", slewing_example || vehicle_example ? "# " : "", t.name, t.meaning);
+    if (slewing_example)
+      out += "# (uncomment this table, its keys and initial.phi to initial.psi_dot for the slewing crane)\n";
+    if (vehicle_example) out += "# (uncomment this table and its keys, with [slewing], for the stability)\n";
     for (std::size_t k = 0; k < all.size(); ++k)
       if (all[k].table == t.name) write_key(all[k], derived[k]);
   }
@@ -790,6 +842,7 @@ nlohmann::json to_json(const Scenario& s) {
   for (const ScenarioKey& b : all) {
     if (b.table == "control" && !s.control.enabled()) continue;  // open loop: no [control]
     if (b.slewing && !s.slewing.enabled) continue;                 // the planar crane: no slewing keys
+    if (b.vehicle && !s.vehicle.enabled) continue;                 // no [vehicle]: no vehicle keys
     if (b.table.empty())
       j[b.key] = json_value(b);
     else

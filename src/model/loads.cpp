@@ -8,7 +8,6 @@
 namespace jibsim {
 
 namespace {
-double cross(const Vec2& a, const Vec2& b) { return a.x() * b.y() - a.y() * b.x(); }
 Vec2 vec(const Point2& p) { return {p.x, p.y}; }
 }  // namespace
 
@@ -51,7 +50,7 @@ JointLoads joint_loads(const Crane& c, const Vec4& q, const Vec4& qd, const Vec4
   out.cylinder1_on_B = force[0] * (B - A).normalized();
   // the massless rocker D-F: no moment about D from the cylinder-2 and coupler forces at F
   const Vec2 u_cf = (F - C).normalized(), u_fg = (G - F).normalized();
-  const double coupler = force[1] * cross(F - D, u_cf) / cross(F - D, u_fg);
+  const double coupler = force[1] * cross2(F - D, u_cf) / cross2(F - D, u_fg);
   out.coupler_on_G = coupler * u_fg;
 
   // Newton's second law for the outer boom and for the whole boom

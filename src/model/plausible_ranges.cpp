@@ -16,7 +16,7 @@ namespace {
 
 constexpr double kTurn = 2.0 * M_PI;  // one turn [rad]
 
-// the table: the scenario format's order (crane, linkage, hydraulics, cylinders, slewing, initial,
+// the table: the scenario format's order (crane, linkage, hydraulics, cylinders, slewing, vehicle, initial,
 // solver, control); docs/SCENARIO.md ("Plausible ranges") holds it as
 // plausible_ranges_markdown() writes it
 constexpr std::array kRanges{
@@ -104,6 +104,7 @@ constexpr std::array kRanges{
     PlausibleRange{"slewing.j0", 0.0, 1e7, "kg m^2",
                    "none (a column light beside its jib) to the slewing parts of the largest cranes"},
     PlausibleRange{"slewing.offset", 0.0, 10.0, "m", "the pivot O on the slewing axis to 10 m beside it"},
+    PlausibleRange{"slewing.column_mass", 0.0, 1e5, "kg", "none to the column of a 100 t crane"},
     PlausibleRange{"slewing.displacement", 1e-6, 0.1, "m^3/rad",
                    "20 N m to 2 MN m at 20 MPa: a bench model to the slewing gear of the largest loader crane"},
     PlausibleRange{"slewing.qmax", 1e-6, 1e-2, "m^3/s", "as cylinderN.qmax"},
@@ -116,6 +117,15 @@ constexpr std::array kRanges{
     PlausibleRange{"slewing.phi_max", -50.0, 50.0, "rad", "as phi_min"},
     PlausibleRange{"slewing.spool[k].t", 0.0, 1e5, "s", "a time of the run (solver.t_end)"},
     PlausibleRange{"slewing.spool[k].opening", -1.0, 1.0, "-", "fully open the other way to fully open"},
+    // [vehicle]
+    PlausibleRange{"vehicle.mass", 100.0, 1e6, "kg",
+                   "a trailer's chassis under a bench crane to a heavy truck with ballast"},
+    PlausibleRange{"vehicle.cg[i]", -50.0, 50.0, "m", "within a vehicle of up to 50 m about the slewing axis"},
+    PlausibleRange{"vehicle.supports[k].x", -50.0, 50.0, "m", "as cg"},
+    PlausibleRange{"vehicle.supports[k].y", -50.0, 50.0, "m", "as cg"},
+    PlausibleRange{"vehicle.ground", -50.0, 0.0, "m", "the ground below O, up to 50 m"},
+    PlausibleRange{"vehicle.stability_factor", 1.0, 10.0, "-",
+                   "the cargo's weight as it is to ten times it; the standards' factors lie near 1.25"},
     // [initial]
     PlausibleRange{"initial.alpha", -kTurn, kTurn, "rad", "an angle: more than a turn is a value in degrees"},
     PlausibleRange{"initial.beta", -kTurn, kTurn, "rad", "as alpha"},

@@ -40,6 +40,18 @@ Slewing paper_slewing() {
   return w;
 }
 
+Vehicle paper_vehicle() {
+  // for the paper's crane (docs/SCENARIO.md, "[vehicle]"): a light two-axle truck with the
+  // crane behind the cab, phi = 0 pointing to the rear; the outriggers beside the column
+  // lift the front axle, the rear wheels stand
+  Vehicle v;
+  v.mass = 5000.0;               // the empty truck with the crane's base, its 7.5 t gross less the payload
+  v.cg = Vec3(0.8, 0.0, -1.1);   // between the axles, 0.8 m behind the axis, 0.9 m above the ground
+  v.ground = -2.0;               // O on the column's top: a 0.9 m frame and a 1.1 m base and column
+  v.supports = {{-0.3, -2.0}, {3.0, -0.9}, {3.0, 0.9}, {-0.3, 2.0}};  // pads 4.0 m apart, the rear axle's 1.8 m track
+  return v;                      // stability_factor: Vehicle's (an example value, stability.hpp)
+}
+
 namespace {
 
 // smallest lever arm dU/d(angle) accepted at the start pose [m/rad]
@@ -184,6 +196,16 @@ void check_slewing(const Checker& ck, const Scenario& s) {
                      "of the planar crane only");
 }
 
+// the vehicle (stability.hpp): in the world frame of the slewing crane
+void check_vehicle_table(const Checker& ck, const Scenario& s) {
+  if (!s.vehicle.enabled) return;
+  if (!s.slewing.enabled)
+    throw InputError(ck.source, "vehicle", "",
+                     "a [vehicle] table needs a [slewing] table: its world frame and the slew angle are the slewing "
+                     "crane's");
+  check_vehicle(s.vehicle, ck.source);
+}
+
 // solver settings and the size of the output
 void check_solver(const Checker& ck, const SolverSettings& v) {
   if (v.output_dt > v.t_end)
@@ -272,6 +294,7 @@ void validate(const Scenario& s, const std::string& source) {
   for (int i = 0; i < 3; ++i) check_cylinder(ck, i, c.cylinders[i]);
   check_initial(ck, c, s.initial);
   check_slewing(ck, s);
+  check_vehicle_table(ck, s);
   check_solver(ck, s.solver);
 
   // what needs several tables: the start pose, the targets, the held rods, the strokes

@@ -16,7 +16,7 @@ namespace jibsim {
 
 namespace {
 
-constexpr std::array<ScenarioTable, 10> kTables{{
+constexpr std::array<ScenarioTable, 11> kTables{{
     {"crane", "the rigid links and the cargo"},
     {"linkage", "dimensions of Fig. 1-2 of the paper used by (11)-(22): the two drive mechanisms"},
     {"hydraulics", "the supply and, for the compressible model, the oil, the valves and the end stops"},
@@ -25,6 +25,8 @@ constexpr std::array<ScenarioTable, 10> kTables{{
     {"cylinder3", "the telescope: U3 is the coordinate u3 itself"},
     {"slewing", "the column slewing the jib system about the vertical axis, and its drive (docs/MODEL.md, "
                 "\"The slewing crane\"); the table present: the six-coordinate model"},
+    {"vehicle", "the vehicle the slewing crane stands on, its supports and the ground (docs/MODEL.md Part IV); "
+                "the table present: the stability against overturning, which needs a [slewing] table"},
     {"initial", "the state at t = 0"},
     {"solver", "CVODE's settings and the size of the output"},
     {"control", "closed-loop control (docs/CONTROL.md); law = \"none\" is open loop and ignores the rest"},
@@ -32,7 +34,7 @@ constexpr std::array<ScenarioTable, 10> kTables{{
 
 }  // namespace
 
-const std::array<ScenarioTable, 10>& scenario_tables() { return kTables; }
+const std::array<ScenarioTable, 11>& scenario_tables() { return kTables; }
 
 namespace {
 
@@ -182,6 +184,9 @@ std::vector<ScenarioKey> bind_keys(Scenario& s) {
   const std::vector<ScenarioKey> slewing{
       {"slewing", "j0", &w.j0, "J0, inertia of the column and what turns with it about the slewing axis, booms excluded"},
       {"slewing", "offset", &w.offset, "r0, radius of the pivot O from the slewing axis"},
+      {"slewing", "column_mass", &w.column_mass,
+          "the column and what slews with it, booms excluded, its centre of gravity on the slewing axis at O's "
+          "height; its weight enters the stability against overturning ([vehicle]) only"},
       {"slewing", "displacement", &sd.area,
           "D, the slew drive's displacement per radian of phi, its area in (23): a rack and pinion's piston "
           "area times the pinion's pitch radius, a motor's displacement per radian over the gear ratio"},
@@ -205,6 +210,22 @@ std::vector<ScenarioKey> bind_keys(Scenario& s) {
       {"slewing", "phi_max", &w.phi_max, "end stop of the slew at the largest phi"},
   };
   b.insert(b.end(), slewing.begin(), slewing.end());
+  // the vehicle ([vehicle]; written only when enabled): the world frame of [slewing]
+  Vehicle& v = s.vehicle;
+  const std::vector<ScenarioKey> vehicle{
+      {"vehicle", "mass", &v.mass, "everything that does not slew: the truck, the crane's base and the ballast"},
+      {"vehicle", "cg", &v.cg,
+          "the centre of gravity of that mass, x, y and z in the world frame of the slewing crane (origin on "
+          "the slewing axis at O's height, x along the boom plane at phi = 0, z up)"},
+      {"vehicle", "supports", &v.supports,
+          "the ground contacts (outrigger pads, wheels), x and y of each in the world frame, at least 3, the "
+          "corners of a convex polygon counterclockwise seen from above; edge k runs from support k to k + 1"},
+      {"vehicle", "ground", &v.ground, "height of the ground plane in the world frame, below O: negative"},
+      {"vehicle", "stability_factor", &v.stability_factor,
+          "the factor on the cargo's weight in the stability capacity: take it, and whatever else the test load "
+          "includes, from the standard that applies (EN 12999 for loader cranes)"},
+  };
+  b.insert(b.end(), vehicle.begin(), vehicle.end());
   const std::vector<ScenarioKey> rest{
       {"initial", "alpha", &i.alpha, "angle of the first section from the x axis"},
       {"initial", "beta", &i.beta, "angle of the second section from the x axis"},
@@ -259,8 +280,10 @@ std::vector<ScenarioKey> bind_keys(Scenario& s) {
           "band of the settling_time measure: tip distance (tip) or each coordinate's (joint)"},
   };
   b.insert(b.end(), control.begin(), control.end());
-  for (ScenarioKey& key : b)
+  for (ScenarioKey& key : b) {
     if (key.table == "slewing") key.slewing = true;
+    if (key.table == "vehicle") key.vehicle = true;
+  }
   return b;
 }
 
@@ -327,6 +350,11 @@ void for_each_number(const Scenario& s, const std::function<void(const std::stri
             f(d, static_cast<double>(*field));
           } else if constexpr (std::is_same_v<Field, std::array<double, 3>>) {
             for (int i = 0; i < 3; ++i) f(fmt::format("{}[{}]", d, i), (*field)[i]);
+          } else if constexpr (std::is_same_v<Field, Vec3>) {
+            for (int i = 0; i < 3; ++i) f(fmt::format("{}[{}]", d, i), (*field)[i]);
+          } else if constexpr (std::is_same_v<Field, std::vector<Vec2>>) {
+            for (std::size_t k = 0; k < field->size(); ++k)
+              for (int i = 0; i < 2; ++i) f(fmt::format("{}[{}].{}", d, k, i ? "y" : "x"), (*field)[k][i]);
           } else if constexpr (std::is_same_v<Field, std::vector<PathPoint>>) {
             for (std::size_t k = 0; k < field->size(); ++k) {
               const PathPoint& p = (*field)[k];
@@ -374,6 +402,7 @@ Scenario with_numbers(const Scenario& s, const std::vector<std::pair<std::string
     }
     if (b->follows) given.insert(key);
     if (b->table == "slewing") out.slewing.enabled = true;  // as a [slewing] table in a file
+    if (b->table == "vehicle") out.vehicle.enabled = true;  // as a [vehicle] table in a file
   }
   resolve_followers(out, given);
   for (const ScenarioKey& b : all)
@@ -388,6 +417,7 @@ std::vector<std::string> numeric_keys() {
   one.control.path.assign(1, PathPoint{});
   for (Cylinder& c : one.crane.cylinders) c.spool.points.resize(1);
   one.slewing.drive.spool.points.resize(1);
+  one.vehicle.supports.resize(1, Vec2::Zero());
   std::vector<std::string> keys;
   for_each_number(one, [&](const std::string& key, double) { keys.push_back(key); });
   return keys;

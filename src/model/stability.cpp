@@ -17,8 +17,6 @@ namespace jibsim {
 
 namespace {
 
-double cross2(const Vec2& a, const Vec2& b) { return a.x() * b.y() - a.y() * b.x(); }
-
 std::string point_text(const Vec2& p) { return fmt::format("[{}, {}]", number_text(p.x()), number_text(p.y())); }
 
 std::string supports_text(const std::vector<Vec2>& s) {
@@ -69,8 +67,6 @@ void check_vehicle(const Vehicle& v, const std::string& source) {
   // the scalars
   if (!std::isfinite(v.mass) || !(v.mass > 0.0))
     throw InputError(source, "vehicle.mass", number_text(v.mass), "must be > 0");
-  if (!std::isfinite(v.column_mass) || v.column_mass < 0.0)
-    throw InputError(source, "vehicle.column_mass", number_text(v.column_mass), "must be >= 0");
   if (!std::isfinite(v.stability_factor) || v.stability_factor < 1.0)
     throw InputError(source, "vehicle.stability_factor", number_text(v.stability_factor), "must be >= 1");
   if (!std::isfinite(v.ground) || v.ground >= 0.0)
@@ -112,7 +108,7 @@ StabilityCapacity stability_capacity(const Crane& c, const Slewing& s, const Veh
   for (std::size_t k = 0; k < edges.size(); ++k) {
     const SupportEdge& e = edges[k];
     // (T3): the moment about the edge over g, a + m b, linear in the cargo mass m
-    const double a = v.mass * inside_distance(e, v.cg.head<2>()) + v.column_mass * inside_distance(e, Vec2::Zero()) +
+    const double a = v.mass * inside_distance(e, v.cg.head<2>()) + s.column_mass * inside_distance(e, Vec2::Zero()) +
                      c.m1 * inside_distance(e, w.c1.head<2>()) + c.m2 * inside_distance(e, w.c2.head<2>()) +
                      c.m3 * inside_distance(e, w.c3.head<2>());
     const double b = v.stability_factor * inside_distance(e, w.tip.head<2>());
@@ -136,9 +132,9 @@ Wrench bearing_wrench(const Vehicle& v, const BearingLoads& L, double phi) {
   return {F, MP + (-v.ground * Z).cross(F)};
 }
 
-Wrench weight_wrench(const Vehicle& v, double g) {
+Wrench weight_wrench(const Vehicle& v, const Slewing& s, double g) {
   // (T8): the vehicle at its cg, the column at P straight above G0 (no moment about G0)
-  const Vec3 Wv(0.0, 0.0, -v.mass * g), Wc(0.0, 0.0, -v.column_mass * g);
+  const Vec3 Wv(0.0, 0.0, -v.mass * g), Wc(0.0, 0.0, -s.column_mass * g);
   const Vec3 r = v.cg - Vec3(0.0, 0.0, v.ground);
   return {Wv + Wc, r.cross(Wv)};
 }
@@ -150,9 +146,9 @@ double edge_moment(const SupportEdge& e, const Wrench& w) {
   return -Vec3(e.d.x(), e.d.y(), 0.0).dot(MQ);
 }
 
-StabilityMargin stability_margin(const Vehicle& v, const BearingLoads& loads, double phi, double g) {
+StabilityMargin stability_margin(const Vehicle& v, const Slewing& s, const BearingLoads& loads, double phi, double g) {
   // (T10)
-  const Wrench weights = weight_wrench(v, g), bearing = bearing_wrench(v, loads, phi);
+  const Wrench weights = weight_wrench(v, s, g), bearing = bearing_wrench(v, loads, phi);
   StabilityMargin out{std::numeric_limits<double>::infinity(), -1};
   const std::vector<SupportEdge> edges = support_polygon(v);
   for (std::size_t k = 0; k < edges.size(); ++k) {

@@ -22,6 +22,8 @@
 namespace jibsim {
 
 using Vec2 = Eigen::Vector2d;
+/// The 2-D cross product a.x b.y - a.y b.x: the z component of (a, 0) x (b, 0).
+inline double cross2(const Vec2& a, const Vec2& b) { return a.x() * b.y() - a.y() * b.x(); }
 using Vec4 = Eigen::Vector4d;
 using Mat4 = Eigen::Matrix4d;
 

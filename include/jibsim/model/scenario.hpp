@@ -13,6 +13,7 @@
 #include "jibsim/model/control_settings.hpp"
 #include "jibsim/model/crane.hpp"
 #include "jibsim/model/slewing.hpp"
+#include "jibsim/model/stability.hpp"
 
 namespace jibsim {
 
@@ -49,6 +50,10 @@ struct SolverSettings {
 /// not enabled, the slew valve shut.
 Slewing paper_slewing();
 
+/// The [vehicle] table's defaults, for the paper's crane (docs/SCENARIO.md, "[vehicle]"):
+/// not enabled; a light truck on two outriggers and its rear wheels.
+Vehicle paper_vehicle();
+
 struct Scenario {
   std::string name = "paper2020";  ///< shown in outputs and plot titles
   Crane crane;
@@ -58,6 +63,9 @@ struct Scenario {
   /// the slewing crane; enabled when the file has a [slewing] table or a slewing.* key
   /// is set, else the planar model and every slewing key unused
   Slewing slewing = paper_slewing();
+  /// the vehicle the slewing crane stands on (stability.hpp); enabled when the file has a
+  /// [vehicle] table or a vehicle.* key is set, which needs the slewing crane
+  Vehicle vehicle = paper_vehicle();
   /// The keys that follow others when left out (J1-J3, the relief settings;
   /// scenario_keys.hpp) which the scenario's file gave: they keep their value when the
   /// keys they follow change (with_numbers). A Scenario built in code gives none.
@@ -72,8 +80,8 @@ Scenario paper_scenario();
 /// range (plausible_ranges.hpp; docs/SCENARIO.md, "Plausible ranges"), then the relations
 /// between keys: increasing spool schedules, solver settings and the size of the output, a linkage
 /// that closes at the initial pose, a cylinder-2 lever arm at the initial pose, zero
-/// initial rates where a valve is closed at t = 0, a start inside the strokes and the
-/// [control] table (validate_control). `source` names the file for the messages.
+/// initial rates where a valve is closed at t = 0, a start inside the strokes, the
+/// [vehicle] table (check_vehicle; it needs a [slewing] table) and the [control] table (validate_control). `source` names the file for the messages.
 /// Throws InputError.
 void validate(const Scenario& s, const std::string& source);
 

@@ -25,7 +25,9 @@ namespace jibsim {
 using KeyTarget = std::variant<double*, long*, std::string*, Direction*, HydraulicsModel*, ValveLaw*,
                                TargetCoordinate*, SpoolSchedule*,
                                // the [control] table (docs/CONTROL.md §5)
-                               bool*, ControlLaw*, std::array<double, 3>*, std::vector<PathPoint>*>;
+                               bool*, ControlLaw*, std::array<double, 3>*, std::vector<PathPoint>*,
+                               // the [vehicle] table: its centre of gravity and its supports
+                               Vec3*, std::vector<Vec2>*>;
 
 /// One key of the format and the field of one Scenario it is bound to.
 struct ScenarioKey {
@@ -37,6 +39,9 @@ struct ScenarioKey {
   /// a key of the slewing crane ([slewing], initial.phi and the like): read and
   /// numbered always, written only when slewing.enabled
   bool slewing = false;
+  /// a key of the [vehicle] table: read and numbered always, written only when
+  /// vehicle.enabled
+  bool vehicle = false;
 
   std::string dotted() const { return table.empty() ? key : table + "." + key; }
 };
@@ -47,7 +52,7 @@ struct ScenarioTable {
   const char* meaning;
 };
 /// Every table of the format ([crane], [linkage], ..., [control]) in the order of the file.
-const std::array<ScenarioTable, 10>& scenario_tables();
+const std::array<ScenarioTable, 11>& scenario_tables();
 
 /// Every key of the format bound to the fields of `s`, in the order of the file.
 std::vector<ScenarioKey> bind_keys(Scenario& s);

@@ -42,6 +42,10 @@ struct Slewing {
   bool enabled = false;  ///< a [slewing] table was given: the six-coordinate model
   double j0 = 0.0;       ///< J0, the column and what turns with it about the slewing axis, booms excluded [kg m^2]
   double offset = 0.0;   ///< r0, radius of the pivot O from the slewing axis [m]
+  /// The column and what slews with it, booms excluded [kg]; its centre of gravity on
+  /// the slewing axis at P. Enters the stability against overturning only (stability.hpp):
+  /// the column's weight acts on the vehicle, not on the jib's dynamics.
+  double column_mass = 0.0;
   /// The slew drive as a fourth drive with the characteristic (23): `area` is the
   /// displacement D referred to the slew angle [m^3/rad], the rod speed is phi_dot, the
   /// force a torque [N m]; qmax, direction, spool, pressure_limit, relief, deadband,

@@ -37,17 +37,14 @@ struct Vehicle {
   /// an example value only: the factor, and whatever else the standard adds to the test
   /// load, must be taken from the standard that applies (EN 12999 for loader cranes).
   double stability_factor = 1.25;
-  /// The slewing column and what slews with it, booms excluded [kg]; its centre of
-  /// gravity on the slewing axis at P. It belongs to the slewing column's parameters
-  /// (Slewing) and is kept here until the scenario carries it there.
-  double column_mass = 0.0;
+  bool enabled = false;  ///< a scenario's [vehicle] table was given: the stability is computed
 };
 
 /// Refuse a vehicle that no stability result is defined for (InputError naming
 /// `source`, the key `vehicle.<name>` and the value): fewer than 3 supports, supports
 /// all on a line, supports that are not the vertices of a convex polygon in
 /// counterclockwise order (clockwise, non-convex, three on a line, winding twice), a
-/// non-finite value, mass <= 0, column_mass < 0, stability_factor < 1, ground >= 0,
+/// non-finite value, mass <= 0, stability_factor < 1, ground >= 0,
 /// the vehicle's centre of gravity or the slewing axis not strictly inside the polygon.
 void check_vehicle(const Vehicle& vehicle, const std::string& source);
 
@@ -88,8 +85,8 @@ struct Wrench {
 /// The force and moment the jib system exerts on the column (bearing_loads, resolved
 /// along e_r, e_t, Z at slew angle phi) moved to G0, (T6)-(T7).
 Wrench bearing_wrench(const Vehicle& vehicle, const BearingLoads& loads, double phi);
-/// The weights of the vehicle and the column about G0, (T8) [N, N m].
-Wrench weight_wrench(const Vehicle& vehicle, double g);
+/// The weights of the vehicle and the column (slewing.column_mass) about G0, (T8) [N, N m].
+Wrench weight_wrench(const Vehicle& vehicle, const Slewing& slewing, double g);
 /// The stabilising moment of a wrench about edge k's line on the ground plane, positive
 /// turning the machine inward (a weight inside the polygon), (T9) [N m].
 double edge_moment(const SupportEdge& edge, const Wrench& w);
@@ -103,7 +100,8 @@ struct StabilityMargin {
   int edge;  ///< the edge of the smallest ratio; -1 with an infinite margin
 };
 /// Precondition: check_vehicle passed (then the weights' moment is positive about every edge).
-StabilityMargin stability_margin(const Vehicle& vehicle, const BearingLoads& loads, double phi, double g);
+StabilityMargin stability_margin(const Vehicle& vehicle, const Slewing& slewing, const BearingLoads& loads, double phi,
+                                 double g);
 
 /// The reactions of the supports, (T11)-(T12).
 struct SupportReactions {
