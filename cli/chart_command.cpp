@@ -1,14 +1,17 @@
-// chart_command.cpp - `jibsim chart load`, `range` and `levers`: load the scenario,
+// chart_command.cpp - `jibsim chart load`, `range`, `levers`, `stability` and `capacity`: load the scenario,
 // compute the chart (jibsim/studies/charts.hpp), write its CSV tables and SVG/PNG figure as one
 // atomic set in a locked output directory, and print the main numbers.
 //
 // Exit codes: 0 written, 2 usage, 3 bad input (scenario, a grid below 2 points or above
 // the memory bound kChartMaxBytes, fewer than 4 sectors, a --dynamic-factor below 1, a
-// --pose outside the working range, the output directory, gnuplot missing), 130 / 143
+// --pose outside the working range, a --slew outside the end stops, no [vehicle] table for
+// `stability` and `capacity`, the output directory, gnuplot missing), 130 / 143
 // interrupted by SIGINT / SIGTERM (the chart polls the stop flag at every pose; nothing written).
 #include "chart_command.hpp"
 
 #include <algorithm>
+#include <array>
+#include <cmath>
 #include <chrono>
 #include <filesystem>
 
@@ -29,8 +32,8 @@ namespace {
 namespace fs = std::filesystem;
 
 // "ALPHA:BETA:U3" as a pose inside the working range; InputError("chart", "pose") else
-PoseCapacity given_pose(const Scenario& s, const std::string& text, double dynamic_factor) {
-  double v[3];
+std::array<double, 3> parse_pose(const Scenario& s, const std::string& text) {
+  std::array<double, 3> v{};
   std::size_t from = 0;
   for (int k = 0; k < 3; ++k) {
     const std::size_t colon = k < 2 ? text.find(':', from) : text.size();
@@ -40,7 +43,32 @@ PoseCapacity given_pose(const Scenario& s, const std::string& text, double dynam
   }
   const std::string why = outside_working_range(s, v[0], v[1], v[2]);
   if (!why.empty()) throw InputError("chart", "pose", text, "outside the working range: " + why);
+  return v;
+}
+
+PoseCapacity given_pose(const Scenario& s, const std::string& text, double dynamic_factor) {
+  const std::array<double, 3> v = parse_pose(s, text);
   return pose_capacity(s, v[0], v[1], v[2], dynamic_factor);
+}
+
+// "PHI" as a slew angle within the slew's end stops; InputError("chart", "slew") else
+double parse_slew(const Scenario& s, const std::string& text) {
+  double phi = 0.0;
+  if (!parse_number(text, phi)) throw InputError("chart", "slew", text, "expected a slew angle PHI in rad, e.g. 1.5708");
+  if (phi < s.slewing.phi_min || phi > s.slewing.phi_max)
+    throw InputError("chart", "slew", text,
+                     fmt::format("outside the slew's end stops [slewing.phi_min, slewing.phi_max] = [{}, {}] rad",
+                                 s.slewing.phi_min, s.slewing.phi_max));
+  return phi;
+}
+
+// an angle for people: rad and degrees
+std::string rad_and_deg(double phi) { return fmt::format("{:.4f} rad ({:.1f} deg)", phi, phi * 180.0 / M_PI); }
+
+// a stability capacity for people: "unlimited" when no edge limits
+std::string stability_text(double capacity, int edge) {
+  if (edge < 0) return "unlimited (no edge limits)";
+  return fmt::format("{} kg, tipping over edge {}", short_number(capacity), edge);
 }
 
 std::string source_of(const ChartOptions& o) { return scenario_source(o.scenario_path); }
@@ -189,9 +217,89 @@ int chart_levers_command(const ChartOptions& o) {
   return kExitOk;
 }
 
+int chart_stability_command(const ChartOptions& o) {
+  StopSignals signals;
+  const Scenario s = load_vehicle_scenario(o.scenario_path, o.overrides);
+  // the poses and slew angles given, else the working range's grid and a grid of slew angles
+  std::vector<std::array<double, 3>> poses;
+  for (const std::string& p : o.poses) poses.push_back(parse_pose(s, p));
+  std::vector<double> slews;
+  for (const std::string& p : o.slews) slews.push_back(parse_slew(s, p));
+  if (slews.empty()) slews = slew_grid(s.slewing, o.slew_points);
+  if (poses.empty()) {
+    check_chart_grid(o.grid, "chart");
+    const double count = double(o.grid.alpha_points) * o.grid.gamma_points * o.grid.u3_points;
+    check_chart_memory(count * slews.size(), stability_row_bytes(), "rows", "chart", "slew_points",
+                       std::to_string(slews.size()));
+    for (const PoseCapacity& p : load_chart(s, o.grid, source_of(o), 1.0, StopSignals::flag()).poses)
+      poses.push_back({p.alpha, p.beta, p.u3});
+  }
+  const std::vector<StabilityPoint> rows = stability_chart(s, poses, slews, StopSignals::flag());
+
+  const OutputDirectory out(o.output_dir);
+  const fs::path d(o.output_dir);
+  io::write_files_atomically({{(d / "stability_chart.csv").string(), report::stability_chart_csv(rows)}});
+
+  // the smallest capacity, and the rows no edge limits
+  const auto least = std::min_element(rows.begin(), rows.end(), [](const StabilityPoint& a, const StabilityPoint& b) {
+    return a.capacity < b.capacity;
+  });
+  const std::size_t unlimited =
+      std::count_if(rows.begin(), rows.end(), [](const StabilityPoint& r) { return r.tipping_edge < 0; });
+  fmt::print("{} poses at {} slew angles: {} rows, {} of them unlimited\n", poses.size(), slews.size(), rows.size(),
+             unlimited);
+  if (least != rows.end())
+    fmt::print("smallest stability capacity: {} at pose {:.4g}:{:.4g}:{:.4g}, slew {}\n",
+               stability_text(least->capacity, least->tipping_edge), least->alpha, least->beta, least->u3,
+               rad_and_deg(least->phi));
+  fmt::print("wrote {}/stability_chart.csv\n", o.output_dir);
+  return kExitOk;
+}
+
+int chart_capacity_command(const ChartOptions& o) {
+  StopSignals signals;
+  const Scenario s = load_vehicle_scenario(o.scenario_path, o.overrides);
+  const CapacityChart chart = capacity_chart(s, o.grid, o.sectors, source_of(o), StopSignals::flag());
+  const OutputDirectory out(o.output_dir);
+  const fs::path d(o.output_dir);
+  std::vector<io::OutputFile> files{{(d / "capacity_chart.csv").string(), report::capacity_chart_csv(chart)}};
+  const report::ChartFigure figure =
+      report::capacity_chart_figure(chart, s, "capacity chart by slew sector — scenario " + s.name, "", o.output_dir);
+  add_figure(files, d, "capacity_chart", figure);
+  add_page(files, o, "capacity_chart", report::capacity_chart_html(chart, s, figure, page_info(s, {})));
+  io::write_files_atomically(files);
+
+  // each sector's point of the longest telescope at its largest outreach: how many the
+  // stability limits, and the weakest
+  std::vector<const CapacityPoint*> far;
+  for (const double phi : chart.slews) {
+    const CapacityPoint* f = nullptr;
+    for (const CapacityPoint& c : chart.points)
+      if (c.phi == phi && c.u3 == chart.load.u3_values.back() && (!f || c.outreach > f->outreach)) f = &c;
+    if (f) far.push_back(f);
+  }
+  const auto by_stability = std::count_if(far.begin(), far.end(), [](const CapacityPoint* c) {
+    return c->limit == CapacityLimit::stability;
+  });
+  fmt::print("{} sectors, {} envelope points; at full reach the stability limits in {} of the sectors\n",
+             chart.slews.size(), chart.points.size(), by_stability);
+  const auto weakest = std::min_element(far.begin(), far.end(), [](const CapacityPoint* a, const CapacityPoint* b) {
+    return a->capacity < b->capacity;
+  });
+  if (weakest != far.end())
+    fmt::print("weakest sector at full reach: slew {}, {} kg at outreach {} m, limited by {}\n",
+               rad_and_deg((*weakest)->phi), short_number((*weakest)->capacity), short_number((*weakest)->outreach),
+               to_string((*weakest)->limit));
+  fmt::print("wrote {0}/capacity_chart.csv, {0}/capacity_chart.svg, .pdf and .png\n", o.output_dir);
+  print_page(o, "capacity_chart");
+  return kExitOk;
+}
+
 void add_chart_commands(CLI::App& app, ChartCommands& c) {
   CLI::App* chart = app.add_subcommand(
-      "chart", "Design charts of the crane: load chart, working range and lever arms (docs/STUDIES.md §4).");
+      "chart",
+      "Design charts of the crane: load chart, working range, lever arms, stability and capacity by slew sector "
+      "(docs/STUDIES.md §4).");
   chart->require_subcommand(1);
   auto common = [](CLI::App& a, ChartOptions& o) {
     add_scenario_options(a, o.scenario_path, o.overrides, "Scenario file (TOML, format_version = 1)",
@@ -238,6 +346,36 @@ void add_chart_commands(CLI::App& app, ChartCommands& c) {
       "lever-arm losses and the toggle marked. Writes DIR/lever_chart.csv and lever_chart.svg|pdf|png.");
   common(*v, c.levers);
   v->add_option("--points", c.levers.lever_points, "Rows per cylinder")->option_text("N [201]");
+  CLI::App* st = c.stability_app = chart->add_subcommand(
+      "stability",
+      "The stability capacity of a slewing crane on its vehicle ([slewing] and [vehicle]):\n"
+      "the largest cargo mass keeping the machine's centre of gravity inside the support\n"
+      "polygon, and the edge it would cross, for each pose and slew angle given (without\n"
+      "--pose the working range's grid, without --slew a grid of slew angles).\n"
+      "Writes DIR/stability_chart.csv.");
+  add_scenario_options(*st, c.stability.scenario_path, c.stability.overrides,
+                       "Scenario file (TOML, format_version = 1) with [slewing] and [vehicle] tables",
+                       "Override a key of the scenario, e.g. --set vehicle.mass=6000");
+  add_output_option(*st, c.stability.output_dir);
+  grid(*st, c.stability.grid);
+  st->add_option("--pose", c.stability.poses, "Evaluate this pose, repeatable [rad:rad:m]")
+      ->option_text("ALPHA:BETA:U3")
+      ->allow_extra_args(false);
+  st->add_option("--slew", c.stability.slews, "At this slew angle, repeatable [rad]")
+      ->option_text("PHI")
+      ->allow_extra_args(false);
+  st->add_option("--slew-points", c.stability.slew_points, "Slew angles of the grid without --slew")
+      ->option_text("N [12]");
+  CLI::App* cap = c.capacity_app = chart->add_subcommand(
+      "capacity",
+      "The capacity chart by slew sector of a slewing crane on its vehicle: for each sector\n"
+      "and telescope extension, the envelope over outreach of the smaller of the load chart's\n"
+      "capacity and the stability capacity, and which one limits; the working-area diagram\n"
+      "over the support polygon. Writes DIR/capacity_chart.csv and capacity_chart.svg|pdf|png.");
+  common(*cap, c.capacity);
+  grid(*cap, c.capacity.grid);
+  c.capacity.sectors = 36;
+  cap->add_option("--sectors", c.capacity.sectors, "Sectors of the slew's travel")->option_text("N [36]");
 }
 
 }  // namespace jibsim::cli

@@ -57,6 +57,11 @@ std::string scenario_source(const std::string& path);
 /// when `path` is empty. Throws InputError.
 Scenario load_scenario(const std::string& path, const std::vector<std::string>& overrides);
 
+/// As load_scenario, for the commands that use the stability (`chart stability`, `chart
+/// capacity`): a slewing crane accepted, a [vehicle] table required (InputError naming
+/// the key `vehicle` else).
+Scenario load_vehicle_scenario(const std::string& path, const std::vector<std::string>& overrides);
+
 /// Parses a whole string as a finite number; false when it is not one.
 bool parse_number(const std::string& text, double& value);
 

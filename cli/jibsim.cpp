@@ -44,7 +44,8 @@ namespace {
 
 // the commands' outputs (trajectory columns, measures, report, charts) are the planar
 // crane's: a scenario of the slewing crane is read and checked, and refused here
-// (docs/SCENARIO.md, "[slewing]"); the library's Simulator integrates it
+// (docs/SCENARIO.md, "[slewing]"); the library's Simulator integrates it, and the static
+// stability charts take it (load_vehicle_scenario)
 void require_planar(const Scenario& s, const std::string& source) {
   if (s.slewing.enabled)
     throw InputError(source, "slewing", "",
@@ -52,12 +53,23 @@ void require_planar(const Scenario& s, const std::string& source) {
                      "checked, and integrated by the library (C++ and Python), but no command runs it");
 }
 
+// the scenario at `path` with its overrides, checked, of either crane
+Scenario read_scenario(const std::string& path, const std::vector<std::string>& overrides) {
+  return path.empty() ? io::parse_scenario(io::embedded_paper_toml(), scenario_source(path), overrides)
+                      : io::load_scenario_file(path, overrides);
+}
+
 }  // namespace
 
 Scenario load_scenario(const std::string& path, const std::vector<std::string>& overrides) {
-  Scenario s = path.empty() ? io::parse_scenario(io::embedded_paper_toml(), scenario_source(path), overrides)
-                            : io::load_scenario_file(path, overrides);
-  require_planar(s, scenario_source(path));  // every command writes the planar crane's outputs
+  Scenario s = read_scenario(path, overrides);
+  require_planar(s, scenario_source(path));  // the commands write the planar crane's outputs
+  return s;
+}
+
+Scenario load_vehicle_scenario(const std::string& path, const std::vector<std::string>& overrides) {
+  Scenario s = read_scenario(path, overrides);
+  require_vehicle(s, scenario_source(path));  // the stability charts: static, of the slewing crane on its vehicle
   return s;
 }
 

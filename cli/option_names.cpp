@@ -15,7 +15,7 @@ struct OptionName {
 };
 
 // every option a library call refuses by key, with the flag that sets it
-constexpr std::array<OptionName, 30> kOptionNames{{
+constexpr std::array<OptionName, 32> kOptionNames{{
     {"optimize", "vary", "--vary"},
     {"optimize", "fix", "--fix"},
     {"optimize", "objective", "--objective"},
@@ -46,6 +46,8 @@ constexpr std::array<OptionName, 30> kOptionNames{{
     {"chart", "points", "--points"},
     {"chart", "sectors", "--sectors"},
     {"chart", "dynamic_factor", "--dynamic-factor"},
+    {"chart", "slew", "--slew"},
+    {"chart", "slew_points", "--slew-points"},
 }};
 
 }  // namespace

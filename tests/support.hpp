@@ -17,6 +17,9 @@
 #include <string>
 #include <system_error>
 #include <utility>
+#include <vector>
+
+#include "jibsim/util/text.hpp"
 
 namespace jibsim::test {
 
@@ -31,6 +34,23 @@ inline std::string read_text(const std::filesystem::path& p) {
 /// Replaces a file with `text`.
 inline void write_text(const std::filesystem::path& p, const std::string& text) {
   std::ofstream(p, std::ios::binary) << text;
+}
+
+/// The rows of a CSV file after its header, split into fields; its header line into
+/// `header` when given.
+inline std::vector<std::vector<std::string>> csv_rows(const std::filesystem::path& path, std::string* header = nullptr) {
+  const std::string text = read_text(path);
+  std::vector<std::vector<std::string>> rows;
+  std::size_t from = text.find('\n') + 1;
+  if (header) *header = text.substr(0, from - 1);
+  while (from < text.size()) {
+    const std::size_t end = text.find('\n', from);
+    std::vector<std::string> f;
+    EXPECT_TRUE(split_csv(text.substr(from, end - from), f));
+    rows.push_back(f);
+    from = end + 1;
+  }
+  return rows;
 }
 
 /// `s` in single quotes, for a shell command line (s holds no single quote).

@@ -417,21 +417,7 @@ TEST_F(ChartCommand, WritesTheChartAndTheGivenPoses) {
   EXPECT_TRUE(std::filesystem::exists(dir_ / "out" / "lever_chart.svg"));
 }
 
-// the rows of a CSV file after its header, split into fields
-std::vector<std::vector<std::string>> csv_rows(const std::filesystem::path& path, std::string* header = nullptr) {
-  const std::string text = jibsim::test::read_text(path);
-  std::vector<std::vector<std::string>> rows;
-  std::size_t from = text.find('\n') + 1;
-  if (header) *header = text.substr(0, from - 1);
-  while (from < text.size()) {
-    const std::size_t end = text.find('\n', from);
-    std::vector<std::string> f;
-    EXPECT_TRUE(split_csv(text.substr(from, end - from), f));
-    rows.push_back(f);
-    from = end + 1;
-  }
-  return rows;
-}
+using jibsim::test::csv_rows;
 
 TEST_F(ChartCommand, EveryReachablePointOfTheRangeChartComesFromAFeasiblePose) {
   const auto r = jibsim("chart range -o " + out() + " --alpha-points 7 --gamma-points 6 --u3-points 3 --sectors 24");

@@ -169,6 +169,32 @@ std::string lever_chart_csv(const LeverChart& chart) {
   return out;
 }
 
+std::string stability_chart_csv(const std::vector<StabilityPoint>& rows) {
+  std::string out = header({{"alpha", "rad"}, {"beta", "rad"}, {"u3", "m"}, {"phi", "rad"},
+                            {"stability_capacity", "kg"}, {"tipping_edge", "1"}});
+  auto it = std::back_inserter(out);
+  // an unlimited capacity is written as inf, with the edge -1
+  for (const StabilityPoint& r : rows)
+    fmt::format_to(it, "{},{},{},{},{},{}\n", csv_number(r.alpha), csv_number(r.beta), csv_number(r.u3),
+                   csv_number(r.phi), number_text(r.capacity), r.tipping_edge);
+  return out;
+}
+
+std::string capacity_chart_csv(const CapacityChart& chart) {
+  std::string out = header({{"phi", "rad"}, {"u3", "m"}, {"outreach", "m"}, {"load_capacity", "kg"},
+                            {"stability_capacity", "kg"}, {"capacity", "kg"}, {"limit", "text"},
+                            {"limiting_cylinder", "1"}, {"tipping_edge", "1"}, {"alpha", "rad"}, {"beta", "rad"}});
+  auto it = std::back_inserter(out);
+  for (const CapacityPoint& c : chart.points) {
+    const PoseCapacity& p = chart.load.poses[c.pose];
+    fmt::format_to(it, "{},{},{},{},{},{},{},{},{},{},{}\n", csv_number(c.phi), csv_number(c.u3),
+                   csv_number(c.outreach), csv_number(c.load_capacity), number_text(c.stability_capacity),
+                   csv_number(c.capacity), to_string(c.limit), cylinder_field(c.limiting_cylinder), c.tipping_edge,
+                   csv_number(p.alpha), csv_number(p.beta));
+  }
+  return out;
+}
+
 ChartFigure load_chart_figure(const LoadChart& chart, const std::string& title, const std::string& gnuplot,
                            const std::string& work_dir) {
   // the envelopes as datablocks: capacity [t] and moment [kN m] against outreach
@@ -282,6 +308,66 @@ ChartFigure range_chart_figure(const RangeChart& chart, const std::string& title
   script += with_tick_rule(cmd, kTickX | kTickY);
   f.plot = script;
   return draw(f, "range_chart", 2, gnuplot, work_dir);
+}
+
+ChartFigure capacity_chart_figure(const CapacityChart& chart, const Scenario& s, const std::string& title,
+                                  const std::string& gnuplot, const std::string& work_dir) {
+  std::string script = "# jibsim capacity chart by slew sector, generated; data inline\n";
+  script += kCommonSettings;
+  auto it = std::back_inserter(script);
+  // the support polygon closed, and the slewing axis
+  script += "$polygon << EOD\n";
+  const std::vector<Vec2>& supports = s.vehicle.supports;
+  for (std::size_t k = 0; k <= supports.size(); ++k) {
+    const Vec2& v = supports[k % supports.size()];
+    fmt::format_to(it, "{} {}\n", gp_number(v.x()), gp_number(v.y()));
+  }
+  script += "EOD\n$axis << EOD\n0 0\nEOD\n";
+  // each sector's capacity at every whole metre of outreach: the largest of its points
+  // (every telescope's) reaching at least as far, as the load chart is read (§4.4); as
+  // x, y [m] and the capacity [t], by the capacity that limits it. A block without points
+  // holds one undefined one, so that gnuplot plots nothing of it
+  std::string blocks[2];
+  double top = 0.0;  // the colour scale's top: the largest capacity from 2 m out [t]
+  for (const double phi : chart.slews) {
+    double reach = 0.0;
+    for (const CapacityPoint& c : chart.points)
+      if (c.phi == phi) reach = std::max(reach, c.outreach);
+    for (int r = 1; r <= reach; ++r) {
+      const CapacityPoint* best = nullptr;
+      for (const CapacityPoint& c : chart.points)
+        if (c.phi == phi && c.outreach >= r && (!best || c.capacity > best->capacity)) best = &c;
+      const double radius = s.slewing.offset + r;
+      if (r >= 2) top = std::max(top, best->capacity * 1e-3);
+      blocks[best->limit == CapacityLimit::stability] +=
+          fmt::format("{} {} {}\n", gp_number(radius * std::cos(phi)), gp_number(radius * std::sin(phi)),
+                      gp_number(best->capacity * 1e-3));
+    }
+  }
+  for (const CapacityLimit limit : {CapacityLimit::hydraulics, CapacityLimit::stability}) {
+    const std::string& block = blocks[limit == CapacityLimit::stability];
+    fmt::format_to(it, "${} << EOD\n{}EOD\n", to_string(limit), block.empty() ? "NaN NaN NaN\n" : block);
+  }
+  FigureScript f{script, ""};
+  script.clear();
+  script += fmt::format("set title {} font ',{}'\nset size ratio -1\n", gp_quote(title), kTitleFontPt);
+  script += "set xlabel 'x from the slewing axis [m] (phi = 0 along +x)'\nset ylabel 'y from the slewing axis [m]'\n"
+            "set palette rgbformulae 33,13,10\nset key outside bottom center horizontal\n";
+  // the capacities near the axis are many times those of the working area: they take
+  // the top colour
+  if (top > 0.0)
+    script += fmt::format("set cbrange [0:{}]\nset cblabel 'capacity [t] (from 2 m out; more: the top colour)'\n",
+                          gp_number(top));
+  else
+    script += "set cblabel 'capacity [t]'\n";
+  const std::string cmd =
+      "plot $hydraulics using 1:2:3 with points pt 7 ps 0.8 palette title 'limited by hydraulics', "
+      "$stability using 1:2:3 with points pt 9 ps 1.0 palette title 'limited by stability', "
+      "$polygon using 1:2 with lines lt -1 lw 2 title 'support polygon', "
+      "$axis using 1:2 with points pt 2 ps 2 lc rgb 'black' title 'slewing axis'";
+  script += with_tick_rule(cmd, kTickX | kTickY);
+  f.plot = script;
+  return draw(f, "capacity_chart", 2, gnuplot, work_dir);
 }
 
 ChartFigure lever_chart_figure(const LeverChart& chart, const std::string& title, const std::string& gnuplot,

@@ -135,4 +135,38 @@ std::string lever_chart_html(const LeverChart& chart, const ChartFigure& figure,
   return page("lever arms", "lever_chart", info, body);
 }
 
+std::string capacity_chart_html(const CapacityChart& chart, const Scenario& s, const ChartFigure& figure,
+                                const ChartPageInfo& info) {
+  const Vehicle& v = s.vehicle;
+  std::size_t by_stability = 0;
+  for (const CapacityPoint& c : chart.points) by_stability += c.limit == CapacityLimit::stability;
+  std::vector<Row> kv{
+      {"vehicle mass [kg]", shown(v.mass)},
+      {"supports", std::to_string(v.supports.size())},
+      {"stability factor", shown(v.stability_factor, 1.0, 4)},
+      {"sectors", std::to_string(chart.slews.size())},
+      {"envelope points limited by stability", fmt::format("{} of {}", by_stability, chart.points.size())},
+  };
+  std::string body = "<section id=\"vehicle\"><h2>Vehicle</h2>\n" + html_table("chart-vehicle", {}, kv) + "</section>\n";
+  // per sector: the longest telescope's point of largest outreach
+  const double u3 = chart.load.u3_values.empty() ? 0.0 : chart.load.u3_values.back();
+  std::vector<Row> rows;
+  for (const double phi : chart.slews) {
+    const CapacityPoint* far = nullptr;
+    for (const CapacityPoint& c : chart.points)
+      if (c.phi == phi && c.u3 == u3 && (!far || c.outreach > far->outreach)) far = &c;
+    if (!far) continue;
+    rows.push_back({rad_deg(phi), shown(far->outreach), shown(far->capacity, 1e-3, 3), shown(far->load_capacity, 1e-3, 3),
+                    shown(far->stability_capacity, 1e-3, 3), to_string(far->limit)});
+  }
+  body += fmt::format("<section id=\"table\"><h2>Capacity at the largest outreach, u3 = {} m</h2>\n", shown(u3, 1.0, 3)) +
+          html_table("chart-sectors",
+                     {"slew angle [rad / deg]", "outreach [m]", "capacity [t]", "load chart [t]", "stability [t]",
+                      "limited by"},
+                     rows) +
+          "</section>\n";
+  body += figure_section("capacity_chart", "the working area by slew sector over the vehicle's support polygon", figure);
+  return page("capacity chart", "capacity_chart", info, body);
+}
+
 }  // namespace jibsim::report

@@ -22,6 +22,12 @@ std::string range_outline_csv(const RangeChart& chart);
 /// One row per cylinder and position of its coordinate.
 std::string lever_chart_csv(const LeverChart& chart);
 
+/// The stability chart: one row per pose and slew angle, the stability capacity (`inf`
+/// when no edge limits) and the tipping edge (-1 then).
+std::string stability_chart_csv(const std::vector<StabilityPoint>& rows);
+/// The capacity chart by slew sector: one row per sector, curve and envelope point.
+std::string capacity_chart_csv(const CapacityChart& chart);
+
 /// A figure as SVG text and PNG bytes, drawn from one gnuplot script.
 using ChartFigure = FigureFiles;
 
@@ -38,5 +44,13 @@ ChartFigure range_chart_figure(const RangeChart& chart, const std::string& title
 /// coordinate, the working range's ends and the lever-arm losses marked.
 ChartFigure lever_chart_figure(const LeverChart& chart, const std::string& title, const std::string& gnuplot,
                             const std::string& work_dir);
+
+/// The working-area diagram of the capacity chart: a top view in the world frame of the
+/// slewing crane over the vehicle's support polygon and the slewing axis; each sector's
+/// capacity at every whole metre of outreach (the largest of its points reaching at least
+/// as far) at its slew angle and its radius from the axis (slewing.offset plus the
+/// outreach), coloured by the capacity, its mark saying which capacity limits.
+ChartFigure capacity_chart_figure(const CapacityChart& chart, const Scenario& s, const std::string& title,
+                                  const std::string& gnuplot, const std::string& work_dir);
 
 }  // namespace jibsim::report

@@ -1,5 +1,5 @@
 // chart_report.hpp - the page `jibsim chart ... --report` writes beside a chart's files:
-// DIR/load_chart.html, range_chart.html or lever_chart.html, one self-contained page
+// DIR/load_chart.html, range_chart.html, lever_chart.html or capacity_chart.html, one self-contained page
 // (no network) with the chart's figure inlined and its main numbers as tables, in the
 // report's style sheet and table markup (report.hpp, report_tables.hpp).
 //
@@ -29,5 +29,10 @@ std::string load_chart_html(const LoadChart& chart, const PoseCapacity& start, c
 std::string range_chart_html(const RangeChart& chart, const ChartFigure& figure, const ChartPageInfo& info);
 /// The lever-arm chart's page: where the lever arms are lost, the figure.
 std::string lever_chart_html(const LeverChart& chart, const ChartFigure& figure, const ChartPageInfo& info);
+
+/// The capacity chart's page: the vehicle, per sector the capacity at the largest
+/// outreach of the longest telescope and which limits, the working-area figure.
+std::string capacity_chart_html(const CapacityChart& chart, const Scenario& s, const ChartFigure& figure,
+                                const ChartPageInfo& info);
 
 }  // namespace jibsim::report

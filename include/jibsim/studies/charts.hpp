@@ -33,6 +33,17 @@
 // plane (origin O), and the outline of each region: in each of a number of equal
 // sectors of direction seen from O, the farthest and the nearest point of the grid.
 //
+// Stability chart. For a slewing crane on its vehicle (the scenario's [slewing] and
+// [vehicle] tables, model/stability.hpp): the stability capacity of poses at slew angles,
+// the largest cargo mass that keeps the machine's centre of gravity inside the support
+// polygon, and the polygon's edge it would cross.
+//
+// Capacity chart. For each slew angle of a grid (the middle of a sector) and each
+// telescope curve of the load chart, every grid pose's capacity is the smaller of its
+// load-chart capacity (the cylinders' pressure limits, pose_capacity) and its stability
+// capacity at that slew angle; the envelope over outreach of that capacity is the
+// sector's chart, and each of its points says which of the two limits.
+//
 // Pure functions of the scenario; thread-safe.
 #pragma once
 
@@ -232,6 +243,68 @@ struct LeverChart {
 /// be null) is polled at every row; once it is set the chart throws jibsim::Interrupted.
 LeverChart lever_chart(const Scenario& s, int points, const std::string& source,
                        const volatile bool* stop_flag = nullptr);
+
+/// The stability capacity of one pose at one slew angle (stability_capacity, stability.hpp).
+struct StabilityPoint {
+  double alpha, beta, u3, phi;  ///< the pose and the slew angle [rad, rad, m, rad]
+  /// Largest cargo mass keeping the machine's centre of gravity inside the support polygon,
+  /// its weight times vehicle.stability_factor [kg]; 0 when the machine tips without cargo,
+  /// +infinity when no edge limits (the tip inside the polygon).
+  double capacity;
+  int tipping_edge;  ///< the edge from support k to support k + 1 (the last to the first) crossed first; -1 none
+};
+/// Throws InputError(source, "vehicle", ...) when the scenario has no [vehicle] table.
+void require_vehicle(const Scenario& s, const std::string& source);
+/// The stability point of a pose and slew angle. Precondition: s.vehicle.enabled.
+StabilityPoint stability_point(const Scenario& s, double alpha, double beta, double u3, double phi);
+
+/// `points` slew angles over the slew's travel [rad]: the full turn, -pi + 2 pi k / points,
+/// when the end stops hold [-pi, pi]; else from slewing.phi_min to phi_max, both ends
+/// included. Throws InputError("chart", "slew_points", ...) below 2 points.
+std::vector<double> slew_grid(const Slewing& slewing, int points);
+/// The middles of `sectors` equal sectors of the same travel [rad]: -pi + 2 pi (k + 1/2) /
+/// sectors over the full turn, else phi_min + (phi_max - phi_min) (k + 1/2) / sectors.
+std::vector<double> sector_middles(const Slewing& slewing, int sectors);
+
+/// The stability chart: every pose of `poses` (alpha, beta, u3) at every slew angle of
+/// `slews`, the poses slowest. `stop_flag` (may be null) is polled at every row.
+/// Precondition: s.vehicle.enabled.
+std::vector<StabilityPoint> stability_chart(const Scenario& s, const std::vector<std::array<double, 3>>& poses,
+                                            const std::vector<double>& slews,
+                                            const volatile bool* stop_flag = nullptr);
+/// What one row of a stability or capacity chart takes, with its row of text [bytes].
+double stability_row_bytes();
+
+/// Which capacity limits a point of the capacity chart.
+enum class CapacityLimit { hydraulics, stability };
+const char* to_string(CapacityLimit limit);
+
+/// One point of a sector's capacity chart: a grid pose at the sector's slew angle.
+struct CapacityPoint {
+  double phi;                 ///< the sector's slew angle [rad]
+  double u3;                  ///< the curve's telescope extension [m]
+  double outreach;            ///< horizontal distance from O to the cargo [m]
+  double load_capacity;       ///< the load chart's (pose_capacity) [kg]
+  double stability_capacity;  ///< at the slew angle (stability_point) [kg]
+  double capacity;            ///< the smaller of the two [kg]
+  CapacityLimit limit;        ///< which of the two is the smaller (hydraulics on a tie)
+  int limiting_cylinder;      ///< the load capacity's cylinder (0, 1, 2); -1 none
+  int tipping_edge;           ///< the stability capacity's edge; -1 none
+  std::size_t pose;           ///< index into CapacityChart::load.poses
+};
+struct CapacityChart {
+  LoadChart load;             ///< the load chart of the grid
+  std::vector<double> slews;  ///< one per sector, the sector's middle [rad]
+  /// Per sector (slews order) and curve (load.u3_values order), the envelope of the
+  /// smaller capacity by increasing outreach.
+  std::vector<CapacityPoint> points;
+};
+/// The capacity chart over `grid` and `sectors` equal sectors of the slew's travel (at
+/// their middles, sector_middles). Throws as load_chart,
+/// InputError("chart", "sectors", ...) below 4 sectors or above kChartMaxBytes, and as
+/// require_vehicle.
+CapacityChart capacity_chart(const Scenario& s, const ChartGrid& grid, int sectors, const std::string& source,
+                             const volatile bool* stop_flag = nullptr);
 
 // design measures: of the crane's load chart, not of a run (docs/STUDIES.md §4.8)
 
