@@ -61,6 +61,11 @@ Scenario load_scenario(const std::string& path, const std::vector<std::string>& 
 /// planar crane only: InputError naming the source, `slewing` and `why`.
 void refuse_slewing(const Scenario& s, const std::string& source, const std::string& why);
 
+/// As load_scenario, for the commands that use the stability (`chart stability`, `chart
+/// capacity`): a slewing crane accepted, a [vehicle] table required (InputError naming
+/// the key `vehicle` else).
+Scenario load_vehicle_scenario(const std::string& path, const std::vector<std::string>& overrides);
+
 /// Parses a whole string as a finite number; false when it is not one.
 bool parse_number(const std::string& text, double& value);
 

@@ -49,6 +49,12 @@ void refuse_slewing(const Scenario& s, const std::string& source, const std::str
   if (s.slewing.enabled) throw InputError(source, "slewing", "", why);
 }
 
+Scenario load_vehicle_scenario(const std::string& path, const std::vector<std::string>& overrides) {
+  Scenario s = load_scenario(path, overrides);
+  require_vehicle(s, scenario_source(path));  // the stability charts: static, of the slewing crane on its vehicle
+  return s;
+}
+
 bool parse_number(const std::string& text, double& value) {
   const char* first = text.data();
   const char* last = text.data() + text.size();
