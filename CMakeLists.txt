@@ -175,6 +175,10 @@ if(JIBSIM_BROWSER_TESTS AND JIBSIM_BUILD_TESTS)
     COMMAND ${JIBSIM_NODE} ${CMAKE_SOURCE_DIR}/tests/browser/layout_test.mjs
             $<TARGET_FILE:jibsim> ${CMAKE_BINARY_DIR}/browser-layout-test)
   set_tests_properties(browser.layout PROPERTIES LABELS browser TIMEOUT 300)
+  add_test(NAME browser.view3d
+    COMMAND ${JIBSIM_NODE} ${CMAKE_SOURCE_DIR}/tests/browser/view3d_test.mjs
+            $<TARGET_FILE:jibsim> ${CMAKE_BINARY_DIR}/browser-view3d-test)
+  set_tests_properties(browser.view3d PROPERTIES LABELS browser TIMEOUT 300)
 endif()
 
 # ---------------------------------------------------------------------------------------

@@ -2,7 +2,8 @@
 # Runs the headless-Chromium tests of the pages jibsim writes through CTest:
 # tests/browser/report_test.mjs (report.html works: tables, figures, crane, slider,
 # Play) and tests/browser/layout_test.mjs (report.html and study.html at 900, 1400
-# and 1920 px wide: no text clipped, no labels overlapping). Installs the build
+# and 1920 px wide: no text clipped, no labels overlapping) and tests/browser/
+# view3d_test.mjs (the slewing crane's 3-D view against its trajectory). Installs the build
 # dependencies (scripts/lib.sh), Debian's chromium
 # and npm when missing (as root), installs playwright-core from the npm registry with
 # `npm ci` (tests/browser/package-lock.json), and configures ./build with

@@ -295,6 +295,39 @@ std::string page_data(const RunOutputs& run, const std::vector<Figure>& figures,
   }
   j += "}";
 
+  // the slewing crane: its slew angle, the cargo's swing out of the boom plane, the rope
+  // angle and the cargo in world coordinates, and the offset r0 of O from the slewing axis
+  if (slewing_run(run)) {
+    // read_run_outputs checked the scenario object; a slewing run's has its [slewing] table
+    const nlohmann::json& sc = run.summary["scenario"];
+    if (!sc.contains("slewing") || !sc["slewing"].contains("offset") || !sc["slewing"]["offset"].is_number())
+      throw InputError((fs::path(run.dir) / "summary.json").string(), "scenario.slewing.offset", "",
+                       "missing, while trajectory.csv has the slewing crane's columns");
+    j += ",\"slew\":{\"offset\":";
+    append_number(j, sc["slewing"]["offset"].get<double>(), 10);
+    for (const char* name : {"phi", "psi", "rope_angle"}) {
+      j += fmt::format(",\"{}\":[", name);
+      const std::vector<double>& col = run.column(name);
+      for (std::size_t k = 0; k < frames.size(); ++k) {
+        if (k) j += ',';
+        append_number(j, col[frames[k]], 7);
+      }
+      j += ']';
+    }
+    const std::vector<double>&x = run.column("cargo_world_x"), &y = run.column("cargo_world_y"),
+                          &z = run.column("cargo_world_z");
+    j += ",\"cargo_world\":[";
+    for (std::size_t k = 0; k < frames.size(); ++k) {
+      if (k) j += ',';
+      append_number(j, x[frames[k]], 7);
+      j += ',';
+      append_number(j, y[frames[k]], 7);
+      j += ',';
+      append_number(j, z[frames[k]], 7);
+    }
+    j += "]}";
+  }
+
   // the fixed pins
   const CranePose p0 = crane_pose(c, 0.0, 0.0, 0.0, 0.0);
   j += fmt::format(",\"fixed\":{{\"O\":[0,0],\"A\":[{:.7g},{:.7g}]}}", p0.A.x, p0.A.y);
@@ -366,6 +399,14 @@ std::string report_html(const RunOutputs& run, const std::vector<Figure>& figure
        "<option value=\"5\">5×</option><option value=\"10\">10×</option></select></label>\n"
        "<input type=\"range\" id=\"slider\" min=\"0\" value=\"0\" step=\"1\" aria-label=\"time\">\n"
        "<output id=\"time\">t = 0 s</output></div>\n";
+  if (slewing_run(run))
+    h += "<h3>In three dimensions</h3>\n<div class=\"stage3d\"><svg id=\"crane3d\" role=\"img\" "
+         "aria-label=\"the slewing crane in three dimensions\"></svg></div>\n"
+         "<div class=\"controls\"><button id=\"view-turned\" type=\"button\">turned view</button>\n"
+         "<button id=\"view-top\" type=\"button\">top view</button>\n"
+         "<span class=\"note\">Drag the drawing to turn it. Orthographic projection; world frame with z up "
+         "and the origin on the slewing axis at the height of O; the cargo's path in red, the boom tip's in "
+         "blue, the ring the largest reach at the column's foot.</span></div>\n";
   h += fmt::format(
       "<p class=\"note\">{} of {} samples shown as frames. Pins from the linkage triangles of the model; "
       "largest difference from the simulated cylinder lengths over all samples: "

@@ -131,7 +131,12 @@ const std::vector<std::string>& optional_report_columns() {
       "pA1", "pB1", "pA2", "pB2", "pA3", "pB3", "QA1", "QB1", "QA2", "QB2", "QA3", "QB3",
       "relief1", "relief2", "relief3", "energy_supplied", "energy_dissipated", "energy", "work",
       "tip_x_command", "tip_y_command", "tip_error", "opening1", "opening2", "opening3", "flow1", "flow2", "flow3"};
-  return names;
+  static const std::vector<std::string> with_slewing = [] {
+    std::vector<std::string> all = names;
+    all.insert(all.end(), kSlewingReportColumns.begin(), kSlewingReportColumns.end());
+    return all;
+  }();
+  return with_slewing;
 }
 
 const std::vector<double>& RunOutputs::column(const std::string& name) const {

@@ -362,6 +362,11 @@ const std::vector<FigureSpec>& all_figure_specs() {
   return specs;
 }
 
+bool slewing_run(const RunOutputs& run) {
+  return std::all_of(kSlewingReportColumns.begin(), kSlewingReportColumns.end(),
+                     [&](const char* c) { return run.has_column(c); });
+}
+
 bool under_tip_law(const RunOutputs& run) {
   for (const char* c : {"tip_x_command", "tip_y_command", "tip_error"}) {
     if (!run.has_column(c)) return false;

@@ -10,6 +10,7 @@
 // key and the value.
 #pragma once
 
+#include <array>
 #include <istream>
 #include <map>
 #include <string>
@@ -27,6 +28,11 @@ const std::vector<std::string>& report_columns();
 /// The trajectory columns a report uses when the CSV has them, in SI units: the
 /// chamber pressures and valve flows (docs/MODEL.md §18) and the energies.
 const std::vector<std::string>& optional_report_columns();
+
+/// The slewing crane's columns the report reads when the CSV has them (its 3-D view):
+/// part of optional_report_columns().
+inline constexpr std::array<const char*, 6> kSlewingReportColumns = {
+    "phi", "psi", "rope_angle", "cargo_world_x", "cargo_world_y", "cargo_world_z"};
 
 /// One run's outputs as the report sees them.
 struct RunOutputs {

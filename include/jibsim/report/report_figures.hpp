@@ -125,6 +125,10 @@ const std::vector<FigureSpec>& all_figure_specs();
 /// (tip_x_command, tip_y_command, tip_error) with some finite value.
 bool under_tip_law(const RunOutputs& run);
 
+/// Whether `run` is of the slewing crane: its CSV has the slewing columns the report's
+/// 3-D view draws (phi, psi, rope_angle, cargo_world_x, _y, _z).
+bool slewing_run(const RunOutputs& run);
+
 /// The figures of `run`'s report, in order: those of all_figure_specs() of its
 /// hydraulics model (and the tip law's only under it) whose columns are all in the
 /// CSV with some finite value.

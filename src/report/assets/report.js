@@ -5,7 +5,8 @@
 // origin at the pivot O, y up), plays the frames in simulated time at a chosen
 // speed, and keeps a cursor on every gnuplot figure at the shown time. Under the
 // boom-tip law (docs/CONTROL.md) it draws the commanded and the actual tip path
-// over the crane.
+// over the crane. A slewing crane's run gets a second drawing: the crane in three
+// dimensions, which the user turns by dragging, and a top view with the cargo's path.
 //
 // The canvas keeps margins for the grid's labels, its height follows the drawing's
 // proportions, and each pin letter goes where it covers no other text, pin or part.
@@ -396,6 +397,161 @@
   }
 
   // ---------------------------------------------------------------------------
+  // the slewing crane in three dimensions (data.slew; docs/OUTPUTS.md "report.html"):
+  // the pins of the boom plane turned by the slew angle about the slewing axis, the
+  // cargo at its world position, in an orthographic projection drawn as SVG that the
+  // user turns by dragging. World frame: Z up, origin on the slewing axis at O's
+  // height; a pin (x, y) of the boom plane is at (r0 + x) e_r + y Z. What it drew is
+  // left in svg.layout for the browser test: the view's angles, the projection's
+  // scale and centre, and every named point in CSS px of the SVG's viewBox.
+
+  const slew = data.slew || null;
+  const svg3 = document.getElementById('crane3d');
+  const view3 = { azimuth: -Math.PI / 3, elevation: Math.PI / 7, w: 640, h: 480 };
+  let world3 = null;
+
+  function worldPin(name, k) {
+    const p = pin(name, k);
+    if (p.x === null || p.y === null) return null;
+    const phi = slew.phi[k], r = slew.offset + p.x;
+    return [r * Math.cos(phi), r * Math.sin(phi), p.y];
+  }
+  function worldCargo(k) {
+    const c = slew.cargo_world;
+    if (c[3 * k] === null || c[3 * k + 1] === null || c[3 * k + 2] === null) return null;
+    return [c[3 * k], c[3 * k + 1], c[3 * k + 2]];
+  }
+
+  // the box of every point of every frame: its centre and half diagonal fix the scale,
+  // so that no turn of the view takes the drawing out of the SVG
+  function worldBox3() {
+    const lo = [0, 0, column.foot], hi = [0, 0, 0.2];
+    const grow = (q) => { if (q) for (let i = 0; i < 3; i++) { lo[i] = Math.min(lo[i], q[i]); hi[i] = Math.max(hi[i], q[i]); } };
+    for (let k = 0; k < n; k++) {
+      for (const name of ['O', 'A', 'B', 'E', 'D', 'C', 'F', 'G', 'S', 'T', 'tip']) grow(worldPin(name, k));
+      grow(worldCargo(k));
+    }
+    // the ground ring: the largest horizontal reach about the slewing axis
+    let reach = 0.5;
+    for (let k = 0; k < n; k++) {
+      for (const q of [worldPin('tip', k), worldCargo(k)]) if (q) reach = Math.max(reach, Math.hypot(q[0], q[1]));
+    }
+    grow([-reach, -reach, column.foot]);
+    grow([reach, reach, column.foot]);
+    const centre = [0, 1, 2].map((i) => 0.5 * (lo[i] + hi[i]));
+    const radius = 0.5 * Math.hypot(hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]);
+    return { centre: centre, radius: radius, reach: reach };
+  }
+
+  // orthographic projection: screen right r = (-sin a, cos a, 0), screen up
+  // u = (-sin e cos a, -sin e sin a, cos e), the viewer along (cos e cos a, cos e sin a, sin e)
+  function project(q) {
+    const a = view3.azimuth, e = view3.elevation, c = world3.centre;
+    const d = [q[0] - c[0], q[1] - c[1], q[2] - c[2]];
+    const right = -Math.sin(a) * d[0] + Math.cos(a) * d[1];
+    const up = -Math.sin(e) * Math.cos(a) * d[0] - Math.sin(e) * Math.sin(a) * d[1] + Math.cos(e) * d[2];
+    return [view3.w / 2 + world3.scale * right, view3.h / 2 - world3.scale * up];
+  }
+
+  function svgEl(name, attrs, parent) {
+    const el = document.createElementNS('http://www.w3.org/2000/svg', name);
+    for (const key in attrs) el.setAttribute(key, attrs[key]);
+    parent.append(el);
+    return el;
+  }
+  function polyline3(points, attrs, parent) {
+    const runs = [];
+    let cur = [];
+    for (const q of points) {
+      if (!q) { if (cur.length > 1) runs.push(cur); cur = []; continue; }
+      const [x, y] = project(q);
+      cur.push(x.toFixed(1) + ',' + y.toFixed(1));
+    }
+    if (cur.length > 1) runs.push(cur);
+    for (const r of runs) svgEl('polyline', Object.assign({ points: r.join(' '), fill: 'none' }, attrs), parent);
+  }
+
+  function draw3d(k) {
+    if (!slew || !svg3) return;
+    while (svg3.firstChild) svg3.removeChild(svg3.firstChild);
+    const layout3 = { azimuth: view3.azimuth, elevation: view3.elevation, scale: world3.scale,
+                      centre: [view3.w / 2, view3.h / 2], points: {}, texts: [] };
+    svg3.layout = layout3;
+    const g = svgEl('g', {}, svg3);
+    // the ground ring under the crane at the column's foot, and the axes x, y on it
+    const ring = [];
+    for (let i = 0; i <= 96; i++) {
+      const t = 2 * Math.PI * i / 96;
+      ring.push([world3.reach * Math.cos(t), world3.reach * Math.sin(t), column.foot]);
+    }
+    polyline3(ring, { stroke: '#c5ccd6', 'stroke-width': 1 }, g);
+    for (const [axis, label] of [[[1, 0, 0], 'x'], [[0, 1, 0], 'y']]) {
+      const end = [axis[0] * world3.reach, axis[1] * world3.reach, column.foot];
+      polyline3([[0, 0, column.foot], end], { stroke: '#8c96a3', 'stroke-width': 1, 'stroke-dasharray': '4 3' }, g);
+      const [x, y] = project(end);
+      const t = svgEl('text', { x: (x + 4).toFixed(1), y: (y - 4).toFixed(1), 'font-size': 12, fill: '#4a525d' }, g);
+      t.textContent = label;
+      layout3.texts.push({ text: label, x: x + 4, y: y - 4 });
+    }
+    // the cargo's and the tip's paths over every frame (faint) and up to frame k
+    if (trailBox.checked) {
+      const cargoPath = [], tipPath = [];
+      for (let i = 0; i < n; i++) { cargoPath.push(worldCargo(i)); tipPath.push(worldPin('tip', i)); }
+      polyline3(cargoPath, { stroke: 'rgba(214, 39, 40, 0.2)', 'stroke-width': 1.5 }, g);
+      polyline3(cargoPath.slice(0, k + 1), { stroke: 'rgba(214, 39, 40, 0.7)', 'stroke-width': 1.5 }, g);
+      polyline3(tipPath, { stroke: 'rgba(0, 114, 178, 0.25)', 'stroke-width': 1 }, g);
+    }
+    // the slewing column on its axis, the arm out to O, and the jib system in its plane
+    const P = {};
+    for (const name of ['O', 'A', 'B', 'E', 'D', 'C', 'F', 'G', 'S', 'T', 'tip']) P[name] = worldPin(name, k);
+    P.cargo = worldCargo(k);
+    P.foot = [0, 0, column.foot];
+    P.top = [0, 0, 0.18];
+    const parts = [
+      ['foot', 'top', '#4a525d', 7], ['top', 'O', '#4a525d', 5], ['O', 'A', '#4a525d', 4],
+      ['O', 'E', '#f2b01e', 6], ['O', 'B', '#8a5a00', 3], ['D', 'C', '#8a5a00', 3],
+      ['E', 'S', '#f5c24a', 5], ['E', 'G', '#8a5a00', 3], ['T', 'tip', '#e0b94a', 4],
+      ['D', 'F', '#38404a', 2], ['F', 'G', '#38404a', 2],
+      ['A', 'B', '#222a35', 3], ['C', 'F', '#222a35', 3], ['tip', 'cargo', '#222', 1.2]];
+    for (const [a, b, color, width] of parts)
+      if (P[a] && P[b]) polyline3([P[a], P[b]], { stroke: color, 'stroke-width': width, 'stroke-linecap': 'round' }, g);
+    if (P.cargo) {
+      const [x, y] = project(P.cargo);
+      svgEl('circle', { cx: x.toFixed(1), cy: y.toFixed(1), r: 6, fill: '#a0522d', stroke: '#5a2d14', 'stroke-width': 1.5 }, g);
+    }
+    for (const name in P) if (P[name]) layout3.points[name] = project(P[name]);
+  }
+
+  function setView3(azimuth, elevation) {
+    view3.azimuth = azimuth;
+    view3.elevation = Math.max(-Math.PI / 2, Math.min(Math.PI / 2, elevation));
+    draw3d(shown);
+  }
+
+  if (slew && svg3) {
+    world3 = worldBox3();
+    world3.scale = (Math.min(view3.w, view3.h) / 2 - 16) / world3.radius;
+    svg3.setAttribute('viewBox', '0 0 ' + view3.w + ' ' + view3.h);
+    let drag = null;
+    svg3.addEventListener('pointerdown', (ev) => {
+      drag = { x: ev.clientX, y: ev.clientY, a: view3.azimuth, e: view3.elevation };
+      svg3.setPointerCapture(ev.pointerId);
+    });
+    svg3.addEventListener('pointermove', (ev) => {
+      if (!drag) return;
+      // a drag across the whole drawing turns the view by about a half turn
+      const r = svg3.getBoundingClientRect(), per = Math.PI / Math.max(1, r.width);
+      setView3(drag.a - (ev.clientX - drag.x) * per, drag.e + (ev.clientY - drag.y) * per);
+    });
+    const stop = () => { drag = null; };
+    svg3.addEventListener('pointerup', stop);
+    svg3.addEventListener('pointercancel', stop);
+    document.getElementById('view-top').addEventListener('click', () => setView3(-Math.PI / 2, Math.PI / 2));
+    document.getElementById('view-turned').addEventListener('click', () => setView3(-Math.PI / 3, Math.PI / 7));
+    svg3.setView = setView3;
+  }
+
+  // ---------------------------------------------------------------------------
   // the readout beside the canvas
 
   const deg = 180 / Math.PI;
@@ -414,6 +570,11 @@
     ['cargo y [m]', (k) => fmt(fr.cargo[2 * k + 1], 3)],
   ];
   if (hasTipCommand) rows.push(['tip error [mm]', (k) => fmt(fr.tip_error[k] * 1e3, 1)]);
+  if (data.slew) {
+    rows.push(['φ slew [deg]', (k) => fmt(data.slew.phi[k] * deg, 2)]);
+    rows.push(['ψ cargo out of plane [deg]', (k) => fmt(data.slew.psi[k] * deg, 2)]);
+    rows.push(['rope angle [deg]', (k) => fmt(data.slew.rope_angle[k] * deg, 2)]);
+  }
   function fmt(v, digits) { return v === null || !isFinite(v) ? '-' : v.toFixed(digits); }
   const cells = rows.map(([name]) => {
     const tr = document.createElement('tr');
@@ -508,6 +669,7 @@
     timeOut.textContent = 't = ' + fr.time[k].toFixed(3) + ' s';
     rows.forEach(([, get], i) => { cells[i].textContent = get(k); });
     draw(k);
+    draw3d(k);
     placeCursors(k);
   }
 
@@ -552,7 +714,7 @@
   });
   playButton.addEventListener('click', () => setPlaying(!playing));
   labelsBox.addEventListener('change', () => draw(shown));
-  trailBox.addEventListener('change', () => draw(shown));
+  trailBox.addEventListener('change', () => { draw(shown); draw3d(shown); });
   if (tipPathBox) tipPathBox.addEventListener('change', () => draw(shown));
   document.addEventListener('keydown', (ev) => {
     const tag = ev.target && ev.target.tagName;
