@@ -18,6 +18,8 @@
 //   ClosedLoopCost  a 10 s run of scenarios/paper2020_tip_control.toml under its tip law
 //                  against the same crane open loop, with measures, on the compressible
 //                  model and on the paper's drive with overlap and relief
+//   SlewingCost    scenarios/paper2020_slewing.toml against the same scenario without
+//                  its [slewing] table (the planar paper run), with measures
 //   ClosedValveSwing  all spools [[0, 0]], cargo released at nu = 0.3 rad, 10 s
 //   SweepThroughput   16 paper-size cases through io::run_sweep on 1 and 2 threads, at
 //                  rtol 1e-8 and at the sweep tolerance rtol 1e-7
@@ -341,6 +343,23 @@ BENCHMARK(BM_ClosedLoopCost)
     ->Args({1, 0})
     ->Args({1, 1})
     ->Unit(benchmark::kMillisecond);
+
+// the cost of slewing: scenarios/paper2020_slewing.toml (the paper's motion while the
+// column slews, 13 states) against the same scenario without its [slewing] table (the
+// planar paper run, 9 states), both at the scenario's tolerance with the measures and
+// the energy account as `jibsim run` takes them, no samples. args: slewing (0/1).
+// The ratio is of two rows of one run of the binary (docs/PERFORMANCE.md).
+void BM_SlewingCost(benchmark::State& state) {
+  Scenario s = io::load_scenario_file(std::string(JIBSIM_SOURCE_DIR) + "/scenarios/paper2020_slewing.toml", {});
+  if (state.range(0) == 0) {
+    s.slewing.enabled = false;
+    s.initial.phi = s.initial.psi = s.initial.phi_dot = s.initial.psi_dot = 0.0;
+  }
+  SimulationOptions opt;
+  opt.record_samples = false;
+  run_benchmark(state, s, opt);
+}
+BENCHMARK(BM_SlewingCost)->ArgName("slewing")->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
 // args: analytic_jacobian (0/1), energy account (0/1); no samples, no measures
 void BM_CompressibleRun(benchmark::State& state) {
