@@ -374,12 +374,32 @@ TEST(ControlKinematics, TheReferenceSwayIsTheLinearPendulumUnderTheTipAccelerati
   const double omega = std::sqrt(c.g / c.l3), a = 0.3;
   for (double t : {0.01, 0.37, 1.0, 2.5}) {
     const ReferenceSway x = advance_reference_sway(c, {}, a, 0.0, t);
-    EXPECT_NEAR(x.nu, -a / c.g * (1.0 - std::cos(omega * t)), 1e-10) << t;
-    EXPECT_NEAR(x.nu_dot, -a / c.g * omega * std::sin(omega * t), 1e-9) << t;
+    EXPECT_NEAR(x.nu, -a / c.g * (1.0 - std::cos(omega * t)), 1e-15) << t;
+    EXPECT_NEAR(x.nu_dot, -a / c.g * omega * std::sin(omega * t), 1e-14) << t;
   }
   const double k = 4.0, wd = std::sqrt(omega * omega - k * k / 4.0), t = 1.3;
   const ReferenceSway d = advance_reference_sway(c, {0.01, 0.0}, 0.0, k, t);
-  EXPECT_NEAR(d.nu, 0.01 * std::exp(-k * t / 2.0) * (std::cos(wd * t) + k / (2.0 * wd) * std::sin(wd * t)), 1e-10);
+  EXPECT_NEAR(d.nu, 0.01 * std::exp(-k * t / 2.0) * (std::cos(wd * t) + k / (2.0 * wd) * std::sin(wd * t)), 1e-14);
+  // critically damped (c = 2 omega): nu = nu0 (1 + omega t) exp(-omega t), exactly on
+  // the series branch; overdamped (c = 3 omega): the two real exponents r1,2 =
+  // -zeta -+ sqrt(zeta^2 - omega^2) from nu0 at rest
+  const ReferenceSway cd = advance_reference_sway(c, {0.01, 0.0}, 0.0, 2.0 * omega, t);
+  EXPECT_NEAR(cd.nu, 0.01 * (1.0 + omega * t) * std::exp(-omega * t), 1e-15);
+  EXPECT_NEAR(cd.nu_dot, -0.01 * omega * omega * t * std::exp(-omega * t), 1e-14);
+  const double zeta = 1.5 * omega, root = std::sqrt(zeta * zeta - omega * omega);
+  const double r1 = -zeta - root, r2 = -zeta + root;
+  const ReferenceSway od = advance_reference_sway(c, {0.01, 0.0}, 0.0, 2.0 * zeta, t);
+  EXPECT_NEAR(od.nu, 0.01 * (r2 * std::exp(r1 * t) - r1 * std::exp(r2 * t)) / (r2 - r1), 1e-15);
+  EXPECT_NEAR(od.nu_dot, 0.01 * r1 * r2 * (std::exp(r1 * t) - std::exp(r2 * t)) / (r2 - r1), 1e-14);
+  // the solution's flow: two steps are one step, in each regime and across the series'
+  // threshold (c near 2 omega)
+  for (double cr : {0.0, 4.0, 2.0 * omega * (1.0 - 1e-5), 2.0 * omega, 3.0 * omega}) {
+    const ReferenceSway x0{0.02, -0.05};
+    const ReferenceSway one = advance_reference_sway(c, x0, 0.3, cr, 0.9);
+    const ReferenceSway two = advance_reference_sway(c, advance_reference_sway(c, x0, 0.3, cr, 0.4), 0.3, cr, 0.5);
+    EXPECT_NEAR(one.nu, two.nu, 1e-15) << cr;
+    EXPECT_NEAR(one.nu_dot, two.nu_dot, 1e-14) << cr;
+  }
   // the set-point's tip velocity: (C1) times the joint rates of the driven rates
   const Vec3 z(-0.3, -0.9, 1.0), z_dot(0.05, -0.1, 0.02);
   const Vec3 q_dot(z_dot[0], z_dot[0] + z_dot[1], z_dot[2]);

@@ -136,21 +136,28 @@ Eigen::Vector2d sway_tip_velocity(const Crane& c, const ControlSettings& k, doub
 }
 
 ReferenceSway advance_reference_sway(const Crane& c, ReferenceSway x, double a_x, double damping_rate, double dt) {
-  // (C12): nu'' = -(g nu + a_x) / l3 - c nu', by RK4 in steps h <= 1 ms (h omega < 0.01
-  // for ropes above 0.1 m: errors of (h omega)^5 / 120 per step)
-  constexpr double kMaxStep = 1e-3;  // [s]
+  // (C12) solved exactly over dt (C12a): about the swing's centre -a_x / g, the damped
+  // oscillator of omega^2 = g / l3 and zeta = c / 2 decays as exp(-zeta t) times C, S of
+  // omega_d^2 = omega^2 - zeta^2 (cos, sin / omega_d; cosh, sinh / |omega_d| when
+  // overdamped; their series near critical damping)
   if (!(dt > 0.0)) return x;
-  const long n = std::max(1L, long(std::ceil(dt / kMaxStep)));
-  const double h = dt / double(n);
-  const auto acc = [&](double nu, double nu_dot) { return -(c.g * nu + a_x) / c.l3 - damping_rate * nu_dot; };
-  for (long j = 0; j < n; ++j) {
-    const double k1v = x.nu_dot, k1a = acc(x.nu, x.nu_dot);
-    const double k2v = x.nu_dot + 0.5 * h * k1a, k2a = acc(x.nu + 0.5 * h * k1v, k2v);
-    const double k3v = x.nu_dot + 0.5 * h * k2a, k3a = acc(x.nu + 0.5 * h * k2v, k3v);
-    const double k4v = x.nu_dot + h * k3a, k4a = acc(x.nu + h * k3v, k4v);
-    x.nu += h / 6.0 * (k1v + 2.0 * k2v + 2.0 * k3v + k4v);
-    x.nu_dot += h / 6.0 * (k1a + 2.0 * k2a + 2.0 * k3a + k4a);
+  const double centre = -a_x / c.g, zeta = 0.5 * damping_rate, w2 = c.g / c.l3;
+  const double wd2 = w2 - zeta * zeta, z = wd2 * dt * dt;
+  double C, S;
+  if (std::abs(z) < 1e-3) {
+    // the series to z^4: its remainder is below z^5 / 10! (3e-22)
+    C = 1.0 - z / 2.0 * (1.0 - z / 12.0 * (1.0 - z / 30.0 * (1.0 - z / 56.0)));
+    S = dt * (1.0 - z / 6.0 * (1.0 - z / 20.0 * (1.0 - z / 42.0 * (1.0 - z / 72.0))));
+  } else if (wd2 > 0.0) {
+    const double wd = std::sqrt(wd2);
+    C = std::cos(wd * dt), S = std::sin(wd * dt) / wd;
+  } else {
+    const double wd = std::sqrt(-wd2);
+    C = std::cosh(wd * dt), S = std::sinh(wd * dt) / wd;
   }
+  const double e = std::exp(-zeta * dt), d0 = x.nu - centre, v0 = x.nu_dot;
+  x.nu = centre + e * (d0 * C + (v0 + zeta * d0) * S);
+  x.nu_dot = e * (v0 * C - (zeta * v0 + w2 * d0) * S);
   return x;
 }
 

@@ -90,7 +90,7 @@ struct ReferenceSway {
   double nu_dot = 0.0;  ///< nu_r' [rad/s]
 };
 /// ReferenceSway `x` advanced by `dt` [s] under the constant tip acceleration `a_x`
-/// [m/s^2] with the damping rate `c` [1/s] (RK4 in steps of at most 1 ms).
+/// [m/s^2] with the damping rate `c` [1/s]: the exact solution (C12a).
 ReferenceSway advance_reference_sway(const Crane& c, ReferenceSway x, double a_x, double damping_rate, double dt);
 
 /// The set-point's tip velocity along x [m/s]: (C1) at the set-point's pose z times its
