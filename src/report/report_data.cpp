@@ -84,7 +84,13 @@ double scenario_number(const nlohmann::json& scenario, const std::string& source
 
 // the unit of a trajectory column, as the writer puts it in the header
 std::string_view unit_of(const std::string& name) {
-  for (const Column& c : trajectory_columns())
+  // every column a trajectory.csv can have: the planar crane's and the slewing crane's
+  static const Scenario slewing = [] {
+    Scenario s;
+    s.slewing.enabled = true;
+    return s;
+  }();
+  for (const Column& c : trajectory_columns(slewing))
     if (name == c.name) return c.unit;
   return {};
 }
