@@ -6,7 +6,10 @@
 // The random states cover open and closed valves in both directions, pressures inside
 // the laminar band of the supply and tank edges, relief valves passing oil, end-stop
 // penetrations at both ends, Stribeck friction, leakage, a spool lag, and both valve
-// laws; the test counts that each of these was visited.
+// laws; the test counts that each of these was visited. The same on the load-sensing
+// supply (docs/MODEL.md Part V), pre- and post-compensated, with the pump line's
+// pressure as the nineteenth state: the compensators throttling or wide open, the pump
+// at zero, part and full flow, the main relief passing oil.
 #include <gtest/gtest.h>
 
 #include <Eigen/LU>
@@ -19,12 +22,15 @@
 
 #include "ode/evaluate.hpp"
 #include "jibsim/model/hydraulics.hpp"
+#include "jibsim/model/load_sensing.hpp"
 #include "jibsim/sim/simulator.hpp"
 
 namespace jibsim {
 namespace {
 
-constexpr int N = kCompressibleStateSize;
+// the load-sensing supply's size; the constant-pressure supply leaves the last state
+// unused (its row and column zero)
+constexpr int N = kLoadSensingStateSize;
 using State = std::array<double, N>;
 
 // f(t, y) as CVODE's callback assembles it
@@ -38,6 +44,7 @@ State rhs_of(const Scenario& s, const std::array<ChamberGeometry, 3>& geo, doubl
   }
   f[8] = e.power;
   for (int k = 0; k < kHydraulicStates; ++k) f[kStateSize + k] = e.hyd_dot[k];
+  if (s.crane.hydraulics.load_sensing()) f[kPumpState] = e.pump_pressure_dot;
   return f;
 }
 
@@ -46,6 +53,7 @@ State state_scales(const Scenario& s) {
   State d;
   d.fill(1.0);
   for (int k = 0; k < 6; ++k) d[kStateSize + k] = s.crane.hydraulics.pn;
+  d[kPumpState] = s.crane.hydraulics.pn;
   return d;
 }
 
@@ -58,6 +66,10 @@ struct Coverage {
   int stribeck = 0;                          // |U_dot| < 3 v_st with a Stribeck peak
   int lagged_zero = 0;                       // a lagged spool exactly at 0 (one-sided)
   int near_vacuum = 0;                       // a chamber near vacuum with entrained air
+  // the load-sensing supply
+  int compensating = 0, compensator_open = 0;  // an open P edge's compensator throttling or wide open
+  int pump_part = 0, pump_full = 0, pump_none = 0;  // Q_P inside (0, Q_max), at Q_max, at 0
+  int main_relief = 0;                         // the main relief passing oil
 };
 
 // the scenario variants: valve law, and with or without the extras (Stribeck friction,
@@ -101,6 +113,7 @@ RandomCase random_case(const Scenario& base, std::mt19937& rng, Coverage& cov) {
   const double rate = pick(2) ? 3e-2 : 0.3;
   for (int k = 4; k < 8; ++k) y[k] = uniform(-rate, rate);
   y[8] = uniform(0.0, 1e4);
+  y[kPumpState] = 0.0;
   Evaluation e;
   evaluate_compressible(c.s, c.geo, 0.0, y.data(), e);  // for the cylinder lengths
 
@@ -108,7 +121,11 @@ RandomCase random_case(const Scenario& base, std::mt19937& rng, Coverage& cov) {
     Cylinder& cyl = c.s.crane.cylinders[k];
     ChamberGeometry& g = c.geo[k];
     // spool: closed, partly or fully open, either way; a lagged one is a state
-    const double o = std::array<double, 4>{0.0, uniform(-1.0, 1.0), 1.0, -1.0}[pick(4)];
+    double o = std::array<double, 4>{0.0, uniform(-1.0, 1.0), 1.0, -1.0}[pick(4)];
+    // on the load-sensing supply a lagged spool at exactly 0 ties its load signal with
+    // tank pressure and with every other closed one, a kink of the maximum (32.2) where
+    // no one-sided slope serves every direction: such spools are just open instead
+    if (h.load_sensing() && cyl.spool_time_constant > 0.0 && o == 0.0) o = uniform(0.02, 1.0) * (pick(2) ? 1.0 : -1.0);
     if (cyl.spool_time_constant > 0.0) {
       y[kStateSize + 6 + k] = o;
       cyl.spool.points = {{0.0, uniform(-1.0, 1.0)}};  // the command it lags behind
@@ -147,6 +164,24 @@ RandomCase random_case(const Scenario& base, std::mt19937& rng, Coverage& cov) {
     }
     cov.stribeck += cyl.static_friction > 0.0 && std::abs(e.u_dot[k]) < 3.0 * h.stribeck_velocity;
   }
+  if (!h.load_sensing()) return c;
+  // the pump line: about p_LS + dp_LS (the pump at part flow, at none, at full), or
+  // above the main relief's setting
+  evaluate_compressible(c.s, c.geo, 0.0, y.data(), e);
+  const double target = e.load_pressure + h.ls_margin, dpr = h.pump_regulation_pressure;
+  double& pp = y[kPumpState];
+  switch (pick(4)) {
+    case 0: pp = target + uniform(-1.2, 0.2) * dpr; break;
+    case 1: pp = uniform(h.tank_pressure, target); break;
+    case 2: pp = target + uniform(-3.0, 3.0) * h.ls_margin; break;
+    default: pp = h.pump_max_pressure + uniform(0.05, 3.0) * h.laminar_pressure; break;
+  }
+  evaluate_compressible(c.s, c.geo, 0.0, y.data(), e);
+  const double q = e.pump_flow / h.pump_max_flow;
+  (q == 0.0 ? cov.pump_none : q == 1.0 ? cov.pump_full : cov.pump_part)++;
+  cov.main_relief += e.pump_relief > 0.0;
+  for (int k = 0; k < 3; ++k)
+    if (e.q_supply[k] != 0.0) (e.compensator_drop[k] > 0.0 ? cov.compensating : cov.compensator_open)++;
   return c;
 }
 
@@ -180,6 +215,13 @@ State term_scales(const Scenario& s, const std::array<ChamberGeometry, 3>& geo, 
     const double tau = cyl.spool_time_constant;
     if (tau > 0.0) out[kStateSize + 6 + k] = (1.0 + std::abs(y[kStateSize + 6 + k])) / tau;
   }
+  // the pump line: the pump, the sections' draws, the main relief, times K / V_P
+  if (h.load_sensing()) {
+    double drawn = 0.0;
+    for (int k = 0; k < 3; ++k) drawn += std::abs(e.q_supply[k]);
+    out[kPumpState] = mixture_bulk_modulus(h, e.pump_pressure) / h.pump_volume *
+                      (e.pump_flow + drawn + e.pump_relief + h.pump_max_flow * 1e-3);
+  }
   const Mat4 T = relative_to_absolute();
   const double inverse = (T.transpose() * e.terms.M * T).inverse().cwiseAbs().rowwise().sum().maxCoeff();
   for (int k = 0; k < 4; ++k) {
@@ -210,7 +252,7 @@ void check_case(const RandomCase& c, double rel_tol, double round_tol, double& w
   const State D = state_scales(c.s);
   for (int j = 0; j < N; ++j) {
     const double h = 1e-7 * D[j];
-    const bool one_sided = j >= kStateSize + 6 && c.y[j] == 0.0 &&
+    const bool one_sided = j >= kStateSize + 6 && j < kStateSize + kHydraulicStates && c.y[j] == 0.0 &&
                            c.s.crane.cylinders[j - kStateSize - 6].spool_time_constant > 0.0;
     State yp = c.y, ym = c.y;
     yp[j] += h;
@@ -248,6 +290,18 @@ TEST(CompressibleJacobian, MatchesCentralDifferencesAtRandomStates) {
         check_case(c, kTol, kRounding, worst, worst_at, std::string(to_string(law)) + (extras ? "+extras" : "") + " state " + std::to_string(n));
       }
     }
+  // the load-sensing supply, both compensations, with and without the extras
+  for (const Compensation comp : {Compensation::pre, Compensation::post})
+    for (bool extras : {false, true}) {
+      Scenario base = variant(ValveLaw::orifice, extras);
+      base.crane.hydraulics.supply = Supply::load_sensing;
+      base.crane.hydraulics.compensation = comp;
+      for (int n = 0; n < kStatesPerVariant; ++n) {
+        const RandomCase c = random_case(base, rng, cov);
+        check_case(c, kTol, kRounding, worst, worst_at,
+                   std::string("load_sensing ") + to_string(comp) + (extras ? "+extras" : "") + " state " + std::to_string(n));
+      }
+    }
   // every feature was visited, several times
   constexpr int kVisits = 10;
   EXPECT_GE(cov.closed, kVisits);
@@ -261,6 +315,12 @@ TEST(CompressibleJacobian, MatchesCentralDifferencesAtRandomStates) {
   EXPECT_GE(cov.stribeck, kVisits);
   EXPECT_GE(cov.lagged_zero, kVisits);
   EXPECT_GE(cov.near_vacuum, kVisits);
+  EXPECT_GE(cov.compensating, kVisits);
+  EXPECT_GE(cov.compensator_open, kVisits);
+  EXPECT_GE(cov.pump_part, kVisits);
+  EXPECT_GE(cov.pump_full, kVisits);
+  EXPECT_GE(cov.pump_none, kVisits);
+  EXPECT_GE(cov.main_relief, kVisits);
   RecordProperty("largest_relative_error", std::to_string(worst));
   RecordProperty("largest_error_at", worst_at);
   std::printf("largest error %.3g of the tolerance's relative term, at %s\n", worst, worst_at.c_str());

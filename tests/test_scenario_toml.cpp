@@ -315,13 +315,21 @@ TEST(ScenarioToml, TemplateHasEveryKeyWithItsUnitAndRange) {
     }
   }
   // (J1-J3 and the relief settings follow other keys, and the planar crane's file holds
-  // the slewing keys as an example: they are written as comments)
+  // the slewing keys and the constant-pressure supply's file the load-sensing keys as an
+  // example: they are written as comments)
   const std::vector<std::string> slewing_initial{"initial.phi", "initial.psi", "initial.phi_dot", "initial.psi_dot"};
+  jibsim::Scenario probe;
+  const std::vector<jibsim::ScenarioKey> bound = jibsim::bind_keys(probe);
+  const auto load_sensing = [&](const std::string& dotted) {
+    for (const jibsim::ScenarioKey& b : bound)
+      if (b.dotted() == dotted) return b.load_sensing;
+    return false;
+  };
   for (const TemplateKey& k : found) {
     const bool slewing = k.dotted.rfind("slewing.", 0) == 0 ||
                          std::find(slewing_initial.begin(), slewing_initial.end(), k.dotted) != slewing_initial.end();
-    EXPECT_EQ(k.commented,
-              slewing || k.dotted.find(".J") != std::string::npos || k.dotted.find(".relief_pressure_") != std::string::npos)
+    EXPECT_EQ(k.commented, slewing || load_sensing(k.dotted) || k.dotted.find(".J") != std::string::npos ||
+                               k.dotted.find(".relief_pressure_") != std::string::npos)
         << k.dotted;
   }
 }

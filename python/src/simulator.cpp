@@ -216,8 +216,9 @@ void bind_simulator(py::module_& m) {
             return py::array_t<double>(static_cast<py::ssize_t>(y.size()), y.data());
           },
           "The state y at time: (alpha, beta, u3, nu, their rates, W) and for the compressible\n"
-          "model pA1, pB1, pA2, pB2, pA3, pB3 [Pa] and the three spool openings, for the\n"
-          "slewing crane phi, psi, phi_dot, psi_dot; SI units.")
+          "model pA1, pB1, pA2, pB2, pA3, pB3 [Pa] and the three spool openings (then the pump\n"
+          "line's pressure p_P [Pa] on the load-sensing supply), for the slewing crane phi, psi,\n"
+          "phi_dot, psi_dot; SI units.")
       .def_property_readonly(
           "sample",
           [](const PySimulator& s) {

@@ -53,11 +53,14 @@ constexpr std::size_t kMaxValueText = 80;              // longest value quoted i
 // the enums with names of their own (crane.hpp's to_string / from_string)
 template <class T>
 constexpr bool kNamedEnum = std::is_same_v<T, HydraulicsModel> || std::is_same_v<T, ValveLaw> ||
+                            std::is_same_v<T, Supply> || std::is_same_v<T, Compensation> ||
                             std::is_same_v<T, TargetCoordinate>;
 
 // what an unknown name of such an enum is told
 const char* choices(HydraulicsModel) { return "must be \"paper\" or \"compressible\""; }
 const char* choices(ValveLaw) { return "must be \"orifice\" or \"paper\""; }
+const char* choices(Supply) { return "must be \"constant_pressure\" or \"load_sensing\""; }
+const char* choices(Compensation) { return "must be \"pre\" or \"post\""; }
 const char* choices(TargetCoordinate) {
   return "must be one of \"alpha\", \"beta\", \"u3\", \"u1\", \"u2\" (or \"\" for none)";
 }
@@ -767,7 +770,8 @@ std::string scenario_template(const Scenario& example) {
     if (!range.empty()) text += "; plausible " + range;
     out += comment_lines(text);
     // the planar crane's file holds the slewing keys as comments, an example to uncomment
-    const bool as_comment = (b.follows && toml_value(b) == toml_value(d)) || (b.slewing && !copy.slewing.enabled);
+    const bool as_comment = (b.follows && toml_value(b) == toml_value(d)) || (b.slewing && !copy.slewing.enabled) ||
+                            (b.load_sensing && !copy.crane.hydraulics.load_sensing());
     out += (as_comment ? "# " : "") + b.key + " = " + template_value(b) + "\n";
   };
   for (std::size_t k = 0; k < all.size(); ++k)
@@ -790,6 +794,7 @@ nlohmann::json to_json(const Scenario& s) {
   for (const ScenarioKey& b : all) {
     if (b.table == "control" && !s.control.enabled()) continue;  // open loop: no [control]
     if (b.slewing && !s.slewing.enabled) continue;                 // the planar crane: no slewing keys
+    if (b.load_sensing && !s.crane.hydraulics.load_sensing()) continue;  // no load-sensing keys
     if (b.table.empty())
       j[b.key] = json_value(b);
     else

@@ -290,26 +290,35 @@ void measures_json(const Measures& m, nlohmann::json& j) {
 }  // namespace
 
 // the energy account (docs/MODEL.md §19): per cylinder the integrals of its
-// EnergyFlows, the totals, and the two balances with what is left of them
-nlohmann::json energy_json(const SimulationResult& r) {
+// EnergyFlows, the totals, and the two balances with what is left of them; on the
+// load-sensing supply also the pump line's block and the compensators' term (§36)
+nlohmann::json energy_json(const SimulationResult& r, bool load_sensing) {
   const auto num = json_number;
   nlohmann::json cyl = nlohmann::json::array();
   double hydraulic_residual = 0.0;
-  for (const EnergyFlows& f : r.energy) {
-    cyl.push_back({{"supply_J", num(f.supply)},
-                   {"tank_J", num(f.tank)},
-                   {"throttling_J", num(f.throttling)},
-                   {"relief_J", num(f.relief)},
-                   {"leakage_J", num(f.leakage)},
-                   {"compression_J", num(f.compression)},
-                   {"friction_J", num(f.friction)},
-                   {"end_stop_damping_J", num(f.stop_damping)},
-                   {"end_stop_spring_J", num(f.stop_spring)},
-                   {"work_J", num(f.work)}});
+  const auto block = [&](const EnergyFlows& f) {
+    nlohmann::json b = {{"supply_J", num(f.supply)},
+                        {"tank_J", num(f.tank)},
+                        {"throttling_J", num(f.throttling)},
+                        {"relief_J", num(f.relief)},
+                        {"leakage_J", num(f.leakage)},
+                        {"compression_J", num(f.compression)},
+                        {"friction_J", num(f.friction)},
+                        {"end_stop_damping_J", num(f.stop_damping)},
+                        {"end_stop_spring_J", num(f.stop_spring)},
+                        {"work_J", num(f.work)}};
+    if (load_sensing) b["compensation_J"] = num(f.compensation);
     hydraulic_residual += f.input() - f.dissipated() - f.compression - f.stop_spring - f.work;
+    return b;
+  };
+  for (const EnergyFlows& f : r.energy) cyl.push_back(block(f));
+  EnergyFlows sum = total(r.energy);
+  nlohmann::json pump;
+  if (load_sensing) {
+    pump = block(r.pump_energy);
+    sum += r.pump_energy;
   }
-  const EnergyFlows sum = total(r.energy);
-  return {{"cylinders", cyl},
+  nlohmann::json out = {{"cylinders", cyl},
           {"hydraulic_input_J", num(sum.input())},
           {"dissipated_J", num(sum.dissipated())},
           {"stored_in_oil_J", num(sum.compression)},
@@ -321,6 +330,8 @@ nlohmann::json energy_json(const SimulationResult& r) {
           // work - lock losses - change of kinetic + potential: the integration error
           {"mechanical_balance_residual_J",
            num(sum.work - r.stats.lock_loss_J - r.mechanical_energy_change)}};
+  if (load_sensing) out["pump_line"] = pump;
+  return out;
 }
 
 nlohmann::json summary_json(const Scenario& s, const SimulationResult& r) {
@@ -389,7 +400,7 @@ nlohmann::json summary_json(const Scenario& s, const SimulationResult& r) {
     });
   }
   j["paper_table"] = table;
-  j["energy"] = energy_json(r);
+  j["energy"] = energy_json(r, s.crane.hydraulics.load_sensing());
   j["warnings"] = model_warnings(s, m);
   // the run's status as physics: at the top of the file (summary_text)
   const RunPhysics physics = run_physics(s, m);

@@ -474,6 +474,12 @@ Measures MeasureAccumulator::Impl::finish(const RunTotals& totals, const Measure
       sum += f;
       hydraulic_residual += f.input() - f.dissipated() - f.compression - f.stop_spring - f.work;
     }
+    if (totals.load_sensing) {
+      // the load-sensing pump line (docs/MODEL.md §36)
+      const EnergyFlows& f = totals.pump_energy;
+      sum += f;
+      hydraulic_residual += f.input() - f.dissipated() - f.compression - f.stop_spring - f.work;
+    }
     constexpr const char* kNotFinite = "the energy account is not finite";
     out.set("hydraulic_energy", sum.input(), kNotFinite);
     out.set("dissipated_energy", sum.dissipated(), kNotFinite);

@@ -29,6 +29,9 @@ struct RunTotals {
   /// SimulationResult::slew_energy, counted with the cylinders' when `slewing` [J]
   bool slewing = false;
   EnergyFlows slew_energy{};
+  /// SimulationResult::pump_energy, counted with the cylinders' when `load_sensing` [J]
+  bool load_sensing = false;
+  EnergyFlows pump_energy{};
 };
 
 /// Takes every measure of measure_table() while a run goes: fed its points in time

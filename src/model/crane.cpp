@@ -44,6 +44,9 @@ constexpr Named<TargetCoordinate> kCoordinateNames[] = {
 constexpr Named<HydraulicsModel> kModelNames[] = {{HydraulicsModel::paper, "paper"},
                                                   {HydraulicsModel::compressible, "compressible"}};
 constexpr Named<ValveLaw> kValveLawNames[] = {{ValveLaw::orifice, "orifice"}, {ValveLaw::paper, "paper"}};
+constexpr Named<Supply> kSupplyNames[] = {{Supply::constant_pressure, "constant_pressure"},
+                                          {Supply::load_sensing, "load_sensing"}};
+constexpr Named<Compensation> kCompensationNames[] = {{Compensation::pre, "pre"}, {Compensation::post, "post"}};
 
 template <class E, std::size_t N>
 const char* name_of(const Named<E> (&table)[N], E e) {
@@ -70,5 +73,9 @@ const char* to_string(HydraulicsModel m) { return name_of(kModelNames, m); }
 bool from_string(std::string_view name, HydraulicsModel& m) { return value_of(kModelNames, name, m); }
 const char* to_string(ValveLaw l) { return name_of(kValveLawNames, l); }
 bool from_string(std::string_view name, ValveLaw& l) { return value_of(kValveLawNames, name, l); }
+const char* to_string(Supply m) { return name_of(kSupplyNames, m); }
+bool from_string(std::string_view name, Supply& m) { return value_of(kSupplyNames, name, m); }
+const char* to_string(Compensation c) { return name_of(kCompensationNames, c); }
+bool from_string(std::string_view name, Compensation& c) { return value_of(kCompensationNames, name, c); }
 
 }  // namespace jibsim

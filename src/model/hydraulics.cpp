@@ -7,6 +7,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "jibsim/model/load_sensing.hpp"
+
 namespace jibsim {
 
 DriveValue drive_characteristic(double s, double eps) {
@@ -157,12 +159,12 @@ double smooth_ramp(double d, double w, double* slope, double* curvature) {
 
 void EnergyFlows::to_array(double* out) const {
   const double v[kTerms] = {supply,   tank,         throttling,  relief, leakage,
-                            compression, friction, stop_damping, stop_spring, work};
+                            compression, friction, stop_damping, stop_spring, work, compensation};
   std::copy(v, v + kTerms, out);
 }
 
 EnergyFlows EnergyFlows::from_array(const double* in) {
-  return {in[0], in[1], in[2], in[3], in[4], in[5], in[6], in[7], in[8], in[9]};
+  return {in[0], in[1], in[2], in[3], in[4], in[5], in[6], in[7], in[8], in[9], in[10]};
 }
 
 EnergyFlows& EnergyFlows::operator+=(const EnergyFlows& o) {
@@ -223,11 +225,14 @@ namespace {
 // chamber_state; with `d` also its partials (chamber_partials)
 ChamberState chamber_model(const Cylinder& cyl, const Hydraulics& hyd, const ChamberGeometry& geo,
                            double opening, double u, double u_dot, double pa, double pb,
-                           ChamberPartials* d) {
+                           const SectionSupply* ls, ChamberPartials* d) {
   ChamberState out{};
   const double pn = hyd.pn, pt = hyd.tank_pressure;
-  // the nominal drop: qmax passes a fully open edge from supply to tank pressure
-  const double dpn = pn - pt;
+  // the nominal drop: qmax passes a fully open edge from supply to tank pressure (the
+  // load-sensing supply's highest, the main relief's setting, for the edges to tank)
+  const double dpn = ls ? hyd.pump_max_pressure - pt : pn - pt;
+  // the supply pressure at the P edges, pn or the pump line's
+  const double ps = ls ? ls->pump_pressure : pn;
   const double band = hyd.laminar_pressure;
   // a fully open edge's flow, and its slope per pressure drop
   auto edge = [&](double dp, double& slope) {
@@ -250,7 +255,14 @@ ChamberState chamber_model(const Cylinder& cyl, const Hydraulics& hyd, const Cha
   // the four metering edges fully open: supply to A and B, A and B to tank, with their
   // slopes per chamber pressure
   double f_pa, f_pb, s_pa, s_pb;
-  if (hyd.valve_law == ValveLaw::paper) {
+  // the P edges' slopes per p_P and p_LS, and their compensators' drops (load sensing)
+  double f_pa_pump = 0.0, f_pb_pump = 0.0, f_pa_ls = 0.0, f_pb_ls = 0.0, c_pa = 0.0, c_pb = 0.0;
+  if (ls) {
+    // (32.3)-(32.6): each P edge fed through the section's compensator
+    const SupplyEdge a = supply_edge(cyl, hyd, *ls, pa), b = supply_edge(cyl, hyd, *ls, pb);
+    f_pa = a.flow, s_pa = a.d_chamber, f_pa_pump = a.d_pump, f_pa_ls = a.d_ls, c_pa = a.compensator_drop;
+    f_pb = b.flow, s_pb = b.d_chamber, f_pb_pump = b.d_pump, f_pb_ls = b.d_ls, c_pb = b.compensator_drop;
+  } else if (hyd.valve_law == ValveLaw::paper) {
     // (23) read as a flow law for the working chamber; the other chamber to tank
     auto paper = [&](double p, double& slope) {
       slope = -2.0 * cyl.qmax * std::abs(p) / (pn * pn);
@@ -269,6 +281,8 @@ ChamberState chamber_model(const Cylinder& cyl, const Hydraulics& hyd, const Cha
   const double q_at = e_neg * f_at, q_bt = e_pos * f_bt;
   out.qa = q_pa - q_at;
   out.qb = q_pb - q_bt;
+  out.q_supply = q_pa + q_pb;
+  out.compensator_drop = e_pos > 0.0 ? c_pa : e_neg > 0.0 ? c_pb : 0.0;
 
   // relief valves to tank, exactly shut below their settings
   const double g_relief = cyl.qmax / hyd.relief_override;
@@ -301,9 +315,10 @@ ChamberState chamber_model(const Cylinder& cyl, const Hydraulics& hyd, const Cha
   out.force = pa * geo.area_a - pb * geo.area_b - friction + out.f_stop;
 
   EnergyFlows& w = out.power;
-  w.supply = pn * (q_pa + q_pb);
+  w.supply = ps * (q_pa + q_pb);
   w.tank = pt * (q_at + q_bt + out.q_relief);
-  w.throttling = (pn - pa) * q_pa + (pn - pb) * q_pb + (pa - pt) * q_at + (pb - pt) * q_bt;
+  w.throttling = (ps - pa - c_pa) * q_pa + (ps - pb - c_pb) * q_pb + (pa - pt) * q_at + (pb - pt) * q_bt;
+  w.compensation = c_pa * q_pa + c_pb * q_pb;
   w.relief = (pa - pt) * qra + (pb - pt) * qrb;
   w.leakage = (pa - pb) * out.q_leak;
   w.compression = pa * va / k_a * out.pa_dot + pb * vb / k_b * out.pb_dot;
@@ -327,21 +342,27 @@ ChamberState chamber_model(const Cylinder& cyl, const Hydraulics& hyd, const Cha
                ka * (dqa_dpa - g_relief * r_a - c) + dk_a / k_a * out.pa_dot, ka * c};
   d->pb_dot = {kb * dqb_do, out.pb_dot * geo.area_b / vb, kb * geo.area_b, kb * c,
                kb * (dqb_dpb - g_relief * r_b - c) + dk_b / k_b * out.pb_dot};
+  // the supply's pressures reach the chambers through the P edges
+  d->pa_dot.p_pump = ka * e_pos * f_pa_pump, d->pa_dot.p_ls = ka * e_pos * f_pa_ls;
+  d->pb_dot.p_pump = kb * e_neg * f_pb_pump, d->pb_dot.p_ls = kb * e_neg * f_pb_ls;
+  d->q_supply = {de_pos * f_pa + de_neg * f_pb, 0.0, 0.0, e_pos * s_pa, e_neg * s_pb,
+                 e_pos * f_pa_pump + e_neg * f_pb_pump, e_pos * f_pa_ls + e_neg * f_pb_ls};
   return out;
 }
 
 }  // namespace
 
 ChamberState chamber_state(const Cylinder& cyl, const Hydraulics& hyd, const ChamberGeometry& geo,
-                           double opening, double u, double u_dot, double pa, double pb) {
-  return chamber_model(cyl, hyd, geo, opening, u, u_dot, pa, pb, nullptr);
+                           double opening, double u, double u_dot, double pa, double pb,
+                           const SectionSupply* ls) {
+  return chamber_model(cyl, hyd, geo, opening, u, u_dot, pa, pb, ls, nullptr);
 }
 
 ChamberPartials chamber_partials(const Cylinder& cyl, const Hydraulics& hyd,
                                  const ChamberGeometry& geo, double opening, double u,
-                                 double u_dot, double pa, double pb) {
+                                 double u_dot, double pa, double pb, const SectionSupply* ls) {
   ChamberPartials d{};
-  chamber_model(cyl, hyd, geo, opening, u, u_dot, pa, pb, &d);
+  chamber_model(cyl, hyd, geo, opening, u, u_dot, pa, pb, ls, &d);
   return d;
 }
 

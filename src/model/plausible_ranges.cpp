@@ -73,6 +73,12 @@ constexpr std::array kRanges{
     PlausibleRange{"hydraulics.end_stop_width", 1e-5, 0.1, "m", "the penetration over which a stop takes hold"},
     PlausibleRange{"hydraulics.friction_velocity", 1e-5, 1.0, "m/s", "the speed over which Coulomb friction reverses"},
     PlausibleRange{"hydraulics.stribeck_velocity", 1e-5, 1.0, "m/s", "the speed over which the Stribeck peak decays"},
+    PlausibleRange{"hydraulics.pump_max_flow", 1e-5, 1e-2, "m^3/s", "0.6 to 600 L/min (loader-crane pumps give 40-200 L/min)"},
+    PlausibleRange{"hydraulics.pump_max_pressure", 1e6, 1e8, "Pa", "10 to 1000 bar (loader cranes: 250-350 bar)"},
+    PlausibleRange{"hydraulics.ls_margin", 1e5, 1e7, "Pa", "1 to 100 bar (load-sensing pumps hold 14-30 bar)"},
+    PlausibleRange{"hydraulics.pump_volume", 1e-5, 1.0, "m^3", "10 mL of pipe to 1 m^3; a pump line with its hoses holds 0.5-5 L"},
+    PlausibleRange{"hydraulics.pump_regulation_pressure", 1e3, 1e7, "Pa",
+                   "0.01 to 100 bar from zero to full flow: narrower makes the pump line as stiff as the solver's step allows"},
     // [cylinderN]
     PlausibleRange{"cylinderN.area", 1e-4, 0.05, "m^2",
                    "bores of 11 to 252 mm (paper: 49-125 mm; the largest loader cranes stay below 250 mm)"},
@@ -98,6 +104,7 @@ constexpr std::array kRanges{
                    "none to a friction at 5 cm/s as large as the largest piston force (5 MN)"},
     PlausibleRange{"cylinderN.coulomb_friction", 0.0, 5e6, "N", "none to the force of the largest piston at the highest pressure"},
     PlausibleRange{"cylinderN.static_friction", 0.0, 5e6, "N", "as coulomb_friction"},
+    PlausibleRange{"cylinderN.compensator_margin", 1e5, 1e7, "Pa", "1 to 100 bar (section compensators hold 5-20 bar)"},
     PlausibleRange{"cylinderN.spool[k].t", 0.0, 1e5, "s", "a time of the run (solver.t_end)"},
     PlausibleRange{"cylinderN.spool[k].opening", -1.0, 1.0, "-", "fully open the other way to fully open"},
     // [slewing]

@@ -74,6 +74,41 @@ void check_hydraulics(const Checker& ck, const Hydraulics& h) {
               "must be below a tenth of hydraulics.pn - hydraulics.tank_pressure");
 }
 
+// the load-sensing supply (docs/MODEL.md Part V): the compressible model's, a pump whose
+// relief lies above its margin, sections whose compensators the margin can feed
+void check_load_sensing(const Checker& ck, const Crane& c) {
+  const Hydraulics& h = c.hydraulics;
+  if (h.supply != Supply::load_sensing) return;
+  if (!h.compressible())
+    throw InputError(ck.source, "hydraulics.supply", "load_sensing",
+                     "needs hydraulics.model = \"compressible\" (the paper's drive has no load-sensing supply)");
+  if (h.valve_law != ValveLaw::orifice)
+    throw InputError(ck.source, "hydraulics.valve_law", to_string(h.valve_law),
+                     "must be \"orifice\" with hydraulics.supply = \"load_sensing\" (the sections meter by orifice)");
+  if (h.pump_max_pressure <= h.ls_margin + h.tank_pressure)
+    ck.refuse("hydraulics.pump_max_pressure", h.pump_max_pressure,
+              fmt::format("must be above hydraulics.ls_margin + hydraulics.tank_pressure = {} Pa",
+                          h.ls_margin + h.tank_pressure));
+  if (h.pump_regulation_pressure >= 0.5 * h.ls_margin)
+    ck.refuse("hydraulics.pump_regulation_pressure", h.pump_regulation_pressure,
+              fmt::format("must be below half of hydraulics.ls_margin = {} Pa", h.ls_margin));
+  if (h.laminar_pressure >= 0.1 * h.ls_margin)
+    ck.refuse("hydraulics.laminar_pressure", h.laminar_pressure,
+              fmt::format("must be below a tenth of hydraulics.ls_margin = {} Pa with the load-sensing supply",
+                          h.ls_margin));
+  if (h.compensation != Compensation::pre) return;
+  // (32.3): the pump's margin, less its regulation and the compensator's rounding, must
+  // exceed each compensator's drop, or no section is ever compensated
+  for (int i = 0; i < 3; ++i) {
+    const double dpc = c.cylinders[i].compensator_margin;
+    const double room = h.ls_margin - h.pump_regulation_pressure - h.laminar_pressure;
+    if (dpc >= room)
+      ck.refuse(fmt::format("cylinder{}.compensator_margin", i + 1), dpc,
+                fmt::format("must be below hydraulics.ls_margin - pump_regulation_pressure - laminar_pressure = {} Pa",
+                            room));
+  }
+}
+
 // a spool schedule: at least one point, times strictly increasing
 void check_spool(const Checker& ck, const std::string& key, const SpoolSchedule& sp) {
   if (sp.points.empty()) throw InputError(ck.source, key, "[]", "needs at least one [t, opening] point");
@@ -269,6 +304,7 @@ void validate(const Scenario& s, const std::string& source) {
 
   // each table's relations, in the order of the format
   check_hydraulics(ck, c.hydraulics);
+  check_load_sensing(ck, c);
   for (int i = 0; i < 3; ++i) check_cylinder(ck, i, c.cylinders[i]);
   check_initial(ck, c, s.initial);
   check_slewing(ck, s);

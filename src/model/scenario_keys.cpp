@@ -127,6 +127,19 @@ std::vector<ScenarioKey> bind_keys(Scenario& s) {
           "compressible model: v_st, decay of the Stribeck peak exp(-(U_dot / v_st)^2)"},
       {"hydraulics", "air_fraction", &h.air_fraction,
           "compressible model: undissolved air at atmospheric pressure, isothermal"},
+      {"hydraulics", "supply", &h.supply,
+          "compressible model: what feeds the valves, the constant pressure pn or a load-sensing pump "
+          "(docs/MODEL.md Part V)"},
+      {"hydraulics", "pump_max_flow", &h.pump_max_flow, "load-sensing supply: Q_max, the pump's full flow"},
+      {"hydraulics", "pump_max_pressure", &h.pump_max_pressure,
+          "load-sensing supply: p_max, setting of the main relief on the pump line"},
+      {"hydraulics", "ls_margin", &h.ls_margin,
+          "load-sensing supply: dp_LS, pump pressure held above the highest load pressure"},
+      {"hydraulics", "compensation", &h.compensation,
+          "load-sensing supply: compensators before the spools (pre) or after them, flow sharing (post)"},
+      {"hydraulics", "pump_volume", &h.pump_volume, "load-sensing supply: V_P, oil volume of the pump line"},
+      {"hydraulics", "pump_regulation_pressure", &h.pump_regulation_pressure,
+          "load-sensing supply: dp_R, pressure error over which the pump swings from zero to full flow"},
   };
   // the three cylinders share one set of keys
   for (std::size_t k = 0; k < c.cylinders.size(); ++k) {
@@ -174,6 +187,9 @@ std::vector<ScenarioKey> bind_keys(Scenario& s) {
     b.push_back({t, "coulomb_friction", &cyl.coulomb_friction, "compressible model: F_c, Coulomb friction"});
     b.push_back({t, "static_friction", &cyl.static_friction,
         "compressible model: F_s, breakaway force of the Stribeck law, 0 = no peak"});
+    b.push_back({t, "compensator_margin", &cyl.compensator_margin,
+        "load-sensing supply: dp_C, the drop a pre-compensated section's compensator holds across the spool, "
+        "at which qmax passes it fully open"});
   }
   // the slewing crane ([slewing]; written only when enabled): the slew drive is a
   // fourth drive with the characteristic (23), a displacement for the area
@@ -259,8 +275,15 @@ std::vector<ScenarioKey> bind_keys(Scenario& s) {
           "band of the settling_time measure: tip distance (tip) or each coordinate's (joint)"},
   };
   b.insert(b.end(), control.begin(), control.end());
-  for (ScenarioKey& key : b)
+  for (ScenarioKey& key : b) {
     if (key.table == "slewing") key.slewing = true;
+    // the load-sensing supply's keys (after `supply`, and each cylinder's margin)
+    static constexpr const char* kLoadSensingKeys[] = {"supply", "pump_max_flow", "pump_max_pressure", "ls_margin",
+                                                       "compensation",  "pump_volume", "pump_regulation_pressure",
+                                                       "compensator_margin"};
+    for (const char* k : kLoadSensingKeys)
+      if (key.key == k && (key.table == "hydraulics" || key.table.rfind("cylinder", 0) == 0)) key.load_sensing = true;
+  }
   return b;
 }
 

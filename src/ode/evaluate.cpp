@@ -6,6 +6,7 @@
 
 #include "util/dual.hpp"
 #include "jibsim/model/hydraulics.hpp"
+#include "jibsim/model/load_sensing.hpp"
 #include "model/mechanics_generic.hpp"
 #include "model/slewing_generic.hpp"
 
@@ -256,6 +257,27 @@ void evaluate_compressible(const Scenario& s, const std::array<ChamberGeometry, 
   evaluate_compressible(s, geo, scheduled_openings(s, t), y, e);
 }
 
+namespace {
+
+// (33.1)-(35.1): the pump, the main relief and the pump line's pressure rate, with the
+// line's power flows (§36)
+void pump_line(const Hydraulics& hyd, Evaluation& e) {
+  const double pp = e.pump_pressure, pt = hyd.tank_pressure;
+  e.pump_flow = pump_flow(hyd, pp, e.load_pressure).flow;
+  e.pump_relief = main_relief_flow(hyd, pp);
+  const double drawn = e.q_supply[0] + e.q_supply[1] + e.q_supply[2];
+  const double k = mixture_bulk_modulus(hyd, pp);
+  e.pump_pressure_dot = k / hyd.pump_volume * (e.pump_flow - drawn - e.pump_relief);
+  EnergyFlows& w = e.pump_line;
+  w = EnergyFlows{};
+  w.supply = pp * (e.pump_flow - drawn);
+  w.tank = pt * e.pump_relief;
+  w.relief = (pp - pt) * e.pump_relief;
+  w.compression = pp * hyd.pump_volume / k * e.pump_pressure_dot;
+}
+
+}  // namespace
+
 void evaluate_compressible(const Scenario& s, const std::array<ChamberGeometry, 3>& geo,
                            const Openings& commanded_opening, const double* y, Evaluation& e) {
   const Crane& c = s.crane;
@@ -276,8 +298,21 @@ void evaluate_compressible(const Scenario& s, const std::array<ChamberGeometry, 
     e.u_dot[i] = e.lever[i] * z_dot[i];
     e.pa[i] = hyd[2 * i];
     e.pb[i] = hyd[2 * i + 1];
-    const ChamberState ch =
-        chamber_state(cyl, c.hydraulics, geo[i], e.opening[i], e.u[i], e.u_dot[i], e.pa[i], e.pb[i]);
+  }
+  // the load-sensing supply: the pump line's pressure and the highest load (32.2)
+  const bool ls = c.hydraulics.load_sensing();
+  SectionSupply supply{};
+  if (ls) {
+    const HighestLoad load = highest_load(c.cylinders, c.hydraulics, e.opening, e.pa, e.pb);
+    supply = {y[kPumpState], load.pressure};
+    e.pump_pressure = supply.pump_pressure;
+    e.load_pressure = load.pressure;
+    e.load_section = load.section;
+  }
+  for (int i = 0; i < 3; ++i) {
+    const Cylinder& cyl = c.cylinders[i];
+    const ChamberState ch = chamber_state(cyl, c.hydraulics, geo[i], e.opening[i], e.u[i], e.u_dot[i],
+                                          e.pa[i], e.pb[i], ls ? &supply : nullptr);
     e.force[i] = ch.force;
     e.dforce_dspeed[i] = 0.0;
     e.qa[i] = ch.qa;
@@ -289,7 +324,10 @@ void evaluate_compressible(const Scenario& s, const std::array<ChamberGeometry, 
     e.hyd_dot[2 * i + 1] = ch.pb_dot;
     Qz[i] = ch.force * e.lever[i];
     e.power += ch.force * e.u_dot[i];
+    e.q_supply[i] = ch.q_supply;
+    e.compensator_drop[i] = ch.compensator_drop;
   }
+  if (ls) pump_line(c.hydraulics, e);
 
   // (4) in z with every coordinate free
   const Mat4 Mz = relative_matrix(e.terms.M);
@@ -488,14 +526,17 @@ void rhs_jacobian_slewing(const Scenario& s, const ValveStates& open, const Eval
 
 void rhs_jacobian_compressible(const Scenario& s, const std::array<ChamberGeometry, 3>& geo,
                                const Evaluation& e,
-                               double (&J)[kCompressibleStateSize][kCompressibleStateSize]) {
-  constexpr int N = kCompressibleStateSize;
+                               double (&J)[kLoadSensingStateSize][kLoadSensingStateSize]) {
+  constexpr int N = kLoadSensingStateSize;
   const Crane& c = s.crane;
+  const Hydraulics& h = c.hydraulics;
+  const bool ls = h.load_sensing();
+  const SectionSupply supply{e.pump_pressure, e.load_pressure};
   // the partials of each cylinder's force and pressure rates at its inputs
   std::array<ChamberPartials, 3> cp;
   for (int k = 0; k < 3; ++k)
-    cp[k] = chamber_partials(c.cylinders[k], c.hydraulics, geo[k], e.opening[k], e.u[k],
-                             e.u_dot[k], e.pa[k], e.pb[k]);
+    cp[k] = chamber_partials(c.cylinders[k], h, geo[k], e.opening[k], e.u[k], e.u_dot[k], e.pa[k],
+                             e.pb[k], ls ? &supply : nullptr);
 
   // state indices of cylinder k's chambers and spool
   auto ia = [](int k) { return kStateSize + 2 * k; };
@@ -529,6 +570,45 @@ void rhs_jacobian_compressible(const Scenario& s, const std::array<ChamberGeomet
     }
     if (lagged(k)) J[io(k)][io(k)] = -1.0 / c.cylinders[k].spool_time_constant;
   }
+  if (!ls) return;
+
+  // the load-sensing supply: p_LS (32.2) moves with the states of the section that sets
+  // it; every P edge sees p_P and p_LS
+  const int m = e.load_section;
+  double dls[N] = {};
+  if (m >= 0) {
+    const LoadSignal sig = load_signal(c.cylinders[m], h, e.opening[m], e.pa[m], e.pb[m]);
+    dls[ia(m)] = sig.d_pa;
+    dls[ib(m)] = sig.d_pb;
+    if (lagged(m)) dls[io(m)] = sig.d_opening;
+  }
+  for (int k = 0; k < 3; ++k) {
+    const ChamberSensitivity* rows[2] = {&cp[k].pa_dot, &cp[k].pb_dot};
+    for (int r = 0; r < 2; ++r) {
+      double* Jr = J[ia(k) + r];
+      Jr[kPumpState] = rows[r]->p_pump;
+      for (int j = 0; j < N; ++j) Jr[j] += rows[r]->p_ls * dls[j];
+    }
+  }
+  // (35.1): dp_P/dt = K(p_P) / V_P (Q_P(p_P, p_LS) - sum q_k - Q_R(p_P))
+  double dk, dr;
+  const double kp = mixture_bulk_modulus(h, e.pump_pressure, &dk) / h.pump_volume;
+  const PumpFlow pump = pump_flow(h, e.pump_pressure, e.load_pressure);
+  main_relief_flow(h, e.pump_pressure, &dr);
+  double* Jp = J[kPumpState];
+  double along_ls = pump.d_ls;  // d(net flow into the line)/dp_LS
+  double d_pump = pump.d_pump - dr;
+  for (int k = 0; k < 3; ++k) {
+    const ChamberSensitivity& q = cp[k].q_supply;
+    for (int j = 0; j < 8; ++j) Jp[j] -= kp * along(q, chains.of[k][j]);
+    Jp[ia(k)] -= kp * q.pa;
+    Jp[ib(k)] -= kp * q.pb;
+    if (lagged(k)) Jp[io(k)] -= kp * q.opening;
+    along_ls -= q.p_ls;
+    d_pump -= q.p_pump;
+  }
+  for (int j = 0; j < N; ++j) Jp[j] += kp * along_ls * dls[j];
+  Jp[kPumpState] = kp * d_pump + dk / (kp * h.pump_volume) * e.pump_pressure_dot;
 }
 
 Vec4 lock_velocities(const Scenario& s, const ValveStates& open, const Vec4& q,

@@ -63,6 +63,16 @@ struct Evaluation {
   /// time derivatives of the hydraulic states: pA1, pB1, pA2, pB2, pA3, pB3 [Pa/s],
   /// then the three spool openings [1/s]
   std::array<double, kHydraulicStates> hyd_dot;
+  // the load-sensing supply only (docs/MODEL.md Part V; 0 otherwise)
+  double pump_pressure = 0.0;       ///< p_P [Pa]
+  double load_pressure = 0.0;       ///< p_LS, the highest load pressure [Pa]
+  int load_section = -1;            ///< the section whose load sets p_LS, -1 none
+  double pump_flow = 0.0;           ///< Q_P [m^3/s]
+  double pump_relief = 0.0;         ///< Q_R, the main relief's flow [m^3/s]
+  double pump_pressure_dot = 0.0;   ///< dp_P/dt [Pa/s]
+  std::array<double, 3> q_supply{};  ///< each section's flow from the pump line [m^3/s]
+  std::array<double, 3> compensator_drop{};  ///< [Pa]
+  EnergyFlows pump_line{};          ///< the pump line's power flows [W]
 };
 
 /// The spool openings of the three cylinders' valves and the slew valve (kSlewValve, 0
@@ -76,7 +86,8 @@ Openings scheduled_openings(const Scenario& s, double t);
 std::array<ChamberGeometry, 3> chamber_geometries(const Scenario& s);
 
 /// The compressible model at time t and state y (size kCompressibleStateSize: the
-/// paper's nine, then pA1, pB1, pA2, pB2, pA3, pB3 [Pa], then the spool openings [-]).
+/// paper's nine, then pA1, pB1, pA2, pB2, pA3, pB3 [Pa], then the spool openings [-];
+/// kLoadSensingStateSize on the load-sensing supply, then p_P [Pa]).
 /// No constraint: a closed valve traps its chambers' oil and the oil holds the rod.
 void evaluate_compressible(const Scenario& s, const std::array<ChamberGeometry, 3>& geo, double t,
                            const double* y, Evaluation& e);
@@ -117,12 +128,16 @@ void rhs_jacobian_slewing(const Scenario& s, const ValveStates& open, const Eval
 
 /// Analytic Jacobian df/dy of the compressible model's right-hand side at the state of
 /// `e` (which `evaluate_compressible` filled with the same geometries), row-major
-/// [18][18]. The mechanics as in `rhs_jacobian`; each cylinder's force and pressure
-/// rates by `chamber_partials`, chained through U(z), U_dot = lever z_dot and the
-/// lever's slope; a spool with a lag adds -1 / tau on its diagonal.
+/// [19][19]: the constant-pressure supply fills the leading 18 x 18 block (the rest 0),
+/// the load-sensing supply all of it, p_P the last state. The mechanics as in
+/// `rhs_jacobian`; each cylinder's force and pressure rates by `chamber_partials`,
+/// chained through U(z), U_dot = lever z_dot and the lever's slope; a spool with a lag
+/// adds -1 / tau on its diagonal; on the load-sensing supply every P edge's slopes in
+/// p_P and in p_LS, the latter along the states of the section that sets p_LS
+/// (docs/MODEL.md §35), and the row of (35.1).
 void rhs_jacobian_compressible(const Scenario& s, const std::array<ChamberGeometry, 3>& geo,
                                const Evaluation& e,
-                               double (&J)[kCompressibleStateSize][kCompressibleStateSize]);
+                               double (&J)[kLoadSensingStateSize][kLoadSensingStateSize]);
 
 /// q = T z with z = (alpha, beta - alpha, u3, nu).
 Mat4 relative_to_absolute();

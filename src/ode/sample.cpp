@@ -71,6 +71,17 @@ Sample sample_of(const Scenario& s, const ValveStates& open, const Evaluation& e
   }
   out.opening = e.opening;
   out.flow = e.flow;
+  // the load-sensing supply (docs/MODEL.md Part V)
+  constexpr double kNone = std::numeric_limits<double>::quiet_NaN();
+  const bool ls = s.crane.hydraulics.load_sensing();
+  out.pump_pressure = ls ? e.pump_pressure : kNone;
+  out.pump_flow = ls ? e.pump_flow : kNone;
+  for (int i = 0; i < 3; ++i) {
+    const Cylinder& cyl = s.crane.cylinders[i];
+    out.flow_demand[i] = ls ? cyl.qmax * std::abs(metered_opening(e.opening[i], cyl.deadband)) : kNone;
+    out.flow_granted[i] = ls ? e.q_supply[i] : kNone;
+    out.compensator_drop[i] = ls ? e.compensator_drop[i] : kNone;
+  }
   const BodyPoints b = body_points(s.crane, e.q);
   out.cargo_x = b.cargo.x();
   out.cargo_y = b.cargo.y();
@@ -88,8 +99,10 @@ Sample sample_of(const Scenario& s, const ValveStates& open, const Evaluation& e
     std::array<EnergyFlows, 3> cylinders;
     for (int i = 0; i < 3; ++i) cylinders[i] = EnergyFlows::from_array(energy + i * EnergyFlows::kTerms);
     EnergyFlows sum = total(cylinders);
-    // the slewing crane's fourth drive follows the cylinders' (4 kTerms entries then)
-    if (s.slewing.enabled) sum += EnergyFlows::from_array(energy + 3 * EnergyFlows::kTerms);
+    // the slewing crane's fourth drive, or the load-sensing pump line, follows the
+    // cylinders' (4 kTerms entries then)
+    if (s.slewing.enabled || s.crane.hydraulics.load_sensing())
+      sum += EnergyFlows::from_array(energy + 3 * EnergyFlows::kTerms);
     out.energy_supplied = sum.input();
     out.energy_dissipated = sum.dissipated();
   }

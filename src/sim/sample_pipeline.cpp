@@ -107,7 +107,9 @@ void SamplePipeline::capture(double t, const ValveStates& open, const Openings& 
     c.opening = opening;
     std::memcpy(c.y.data(), y, sizeof(double) * static_cast<std::size_t>(n));
     c.has_energy = energy != nullptr;
-    if (energy) std::memcpy(c.energy.data(), energy, sizeof(c.energy));
+    if (energy)
+      std::memcpy(c.energy.data(), energy,
+                  sizeof(double) * static_cast<std::size_t>(energy_blocks(n) * EnergyFlows::kTerms));
   }
   // published for the workers; waiting ones are woken every kWake captures
   ++count_;

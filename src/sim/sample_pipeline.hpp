@@ -32,8 +32,9 @@ struct SampleCapture {
   ValveStates open{};                 ///< the valves' states in force at t
   Openings opening{};                 ///< the spool openings at t [-]
   bool has_energy = false;            ///< false: the sample's cumulative energies are NaN
-  std::array<double, kCompressibleStateSize> y{};          ///< the state (state_size entries)
-  std::array<double, 3 * EnergyFlows::kTerms> energy{};  ///< the EnergyFlows' integrals [J]
+  std::array<double, kLoadSensingStateSize> y{};          ///< the state (state_size entries)
+  /// the EnergyFlows' integrals (energy_blocks of them) [J]
+  std::array<double, kMaxEnergyBlocks * EnergyFlows::kTerms> energy{};
 };
 
 class SamplePipeline {

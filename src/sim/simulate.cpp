@@ -62,7 +62,10 @@ Measures measure_run(const Scenario& s, const SimulationResult& r, const Measure
   } else {
     MeasureAccumulator a(s);
     for (const Sample& m : r.samples) a.add_point(m);
-    out = a.finish({r.energy, r.mechanical_energy_change, r.stats.lock_loss_J, s.slewing.enabled, r.slew_energy}, req);
+    RunTotals totals{r.energy, r.mechanical_energy_change, r.stats.lock_loss_J, s.slewing.enabled, r.slew_energy};
+    totals.load_sensing = s.crane.hydraulics.load_sensing();
+    totals.pump_energy = r.pump_energy;
+    out = a.finish(totals, req);
   }
   // what the caller leaves out
   for (std::size_t k = 0; k < measure_table().size(); ++k) {

@@ -35,6 +35,7 @@
 #include "ode/evaluate.hpp"
 #include "jibsim/model/dynamics.hpp"
 #include "jibsim/util/error.hpp"
+#include "jibsim/model/load_sensing.hpp"
 #include "jibsim/model/loads.hpp"
 #include "jibsim/measures/measures.hpp"
 #include "measures/accumulator.hpp"
@@ -87,7 +88,8 @@ struct Context {
   std::string last_error;                 // CVODE's last error message
 
   const Scenario& scenario() const { return model->scenario(); }
-  bool compressible() const { return model->state_size() == kCompressibleStateSize; }
+  bool compressible() const { return scenario().crane.hydraulics.compressible(); }
+  bool load_sensing() const { return model->state_size() == kLoadSensingStateSize; }
   bool slewing() const { return model->state_size() == kSlewingStateSize; }
   Openings openings(double t) const {
     return {spools[0].opening(t), spools[1].opening(t), spools[2].opening(t), slewing() ? slew_spool.opening(t) : 0.0};
@@ -105,7 +107,7 @@ struct Context {
   // energy flows); forgotten whenever the valve plan or the model may have changed
   mutable Evaluation last;
   mutable double last_t = 0.0;
-  mutable std::array<double, kCompressibleStateSize> last_y{};
+  mutable std::array<double, kLoadSensingStateSize> last_y{};
   mutable bool last_valid = false;
   const Evaluation& evaluate_reusing(double t, const double* y) const {
     const std::size_t bytes = sizeof(double) * static_cast<std::size_t>(model->state_size());
@@ -137,17 +139,17 @@ int rhs(sunrealtype t, N_Vector y, N_Vector ydot, void* user) {
   }
   if (ctx.compressible())
     for (int k = 0; k < kHydraulicStates; ++k) yd[kStateSize + k] = e.hyd_dot[k];
+  if (ctx.load_sensing()) yd[kPumpState] = e.pump_pressure_dot;
   // a non-finite derivative is a recoverable failure: CVODE retries with a smaller step
   for (int k = 0; k < ctx.model->state_size(); ++k)
     if (!std::isfinite(yd[k])) return 1;
   return 0;
 }
 
-// the cylinders' EnergyFlows, then the slew drive's (the slewing crane), integrated by
-// CVODE as quadratures beside the state
+// the cylinders' EnergyFlows, then the slew drive's (the slewing crane) or the pump
+// line's (the load-sensing supply), integrated by CVODE as quadratures beside the state
 constexpr int kEnergyTerms = 3 * EnergyFlows::kTerms;
-constexpr int kSlewingEnergyTerms = kEnergyTerms + EnergyFlows::kTerms;
-int energy_terms(const Model& m) { return m.state_size() == kSlewingStateSize ? kSlewingEnergyTerms : kEnergyTerms; }
+int energy_terms(const Model& m) { return energy_blocks(m.state_size()) * EnergyFlows::kTerms; }
 
 // the paper's model: the working chamber at p takes the displaced flow A w
 EnergyFlows paper_drive_flows(const Cylinder& drive, const Hydraulics& hyd, double force, int open, double speed) {
@@ -174,16 +176,18 @@ int energy_rhs(sunrealtype t, N_Vector y, N_Vector yq_dot, void* user) {
   if (ctx.slewing())
     paper_drive_flows(s.slewing.drive, s.crane.hydraulics, e.slew.torque, ctx.open[kSlewValve], e.slew.phi_dot)
         .to_array(out + kEnergyTerms);
+  if (ctx.load_sensing()) e.pump_line.to_array(out + kEnergyTerms);
   for (int k = 0; k < energy_terms(*ctx.model); ++k)
     if (!std::isfinite(out[k])) return 1;
   return 0;
 }
 
 // copies an N x N Jacobian into CVODE's matrix; a non-finite entry is recoverable
+// (its leading n x n block when n < N)
 template <int N>
-int store_jacobian(const double (&J)[N][N], SUNMatrix Jm) {
-  for (int i = 0; i < N; ++i)
-    for (int j = 0; j < N; ++j) {
+int store_jacobian(const double (&J)[N][N], SUNMatrix Jm, int n = N) {
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j) {
       if (!std::isfinite(J[i][j])) return 1;
       SM_ELEMENT_D(Jm, i, j) = J[i][j];
     }
@@ -195,9 +199,9 @@ int jacobian(sunrealtype t, N_Vector y, N_Vector, SUNMatrix Jm, void* user, N_Ve
   const Context& ctx = *static_cast<Context*>(user);
   const Evaluation& e = ctx.evaluate_reusing(t, N_VGetArrayPointer(y));
   if (ctx.compressible()) {
-    double J[kCompressibleStateSize][kCompressibleStateSize];
+    double J[kLoadSensingStateSize][kLoadSensingStateSize];
     rhs_jacobian_compressible(ctx.scenario(), ctx.model->chambers(), e, J);
-    return store_jacobian(J, Jm);
+    return store_jacobian(J, Jm, ctx.model->state_size());
   }
   if (ctx.slewing()) {
     double J[kSlewingStateSize][kSlewingStateSize];
@@ -533,7 +537,7 @@ void Simulator::Impl::set_tolerances() {
   for (int k = 0; k < 8; ++k) at[k] = ss.atol;
   at[8] = ss.atol * s.crane.hydraulics.pn * s.crane.cylinders[0].area;
   for (int k = kStateSize; k < n; ++k)
-    at[k] = ctx.compressible() && k < kStateSize + 6 ? ss.atol * s.crane.hydraulics.pn : ss.atol;
+    at[k] = ctx.compressible() && (k < kStateSize + 6 || k == kPumpState) ? ss.atol * s.crane.hydraulics.pn : ss.atol;
   check_setup(CVodeSVtolerances(sun.mem, ss.rtol, sun.abstol), "CVodeSVtolerances");
   check_setup(CVodeSetMaxNumSteps(sun.mem, ss.max_steps), "CVodeSetMaxNumSteps");
 }
@@ -564,6 +568,12 @@ void Simulator::Impl::start() {
   if (ctx.compressible()) {
     const std::array<double, kHydraulicStates> h = initial_hydraulic_states(s, model->chambers(), init);
     std::copy(h.begin(), h.end(), y + kStateSize);
+    // the load-sensing pump line at its standby pressure over the start's load (35.2)
+    if (ctx.load_sensing()) {
+      const Hydraulics& hyd = s.crane.hydraulics;
+      const std::array<double, 3> o{h[6], h[7], h[8]}, pa{h[0], h[2], h[4]}, pb{h[1], h[3], h[5]};
+      y[kPumpState] = standby_pressure(hyd, highest_load(s.crane.cylinders, hyd, o, pa, pb).pressure);
+    }
   }
   N_VConst(opt.energy_account ? 0.0 : kNaN, sun.energy);
   energy_behind = false;
@@ -979,6 +989,7 @@ SimulationResult Simulator::Impl::result(bool move_samples) {
   const double* en = energy_now();
   for (int i = 0; i < 3; ++i) r.energy[i] = EnergyFlows::from_array(en + i * EnergyFlows::kTerms);
   if (ctx.slewing()) r.slew_energy = EnergyFlows::from_array(en + kEnergyTerms);
+  if (ctx.load_sensing()) r.pump_energy = EnergyFlows::from_array(en + kEnergyTerms);
   r.mechanical_energy_change = kNaN;
   if (opt.energy_account && ctx.slewing()) {
     const Scenario& sc = scenario();
@@ -1005,7 +1016,9 @@ SimulationResult Simulator::Impl::result(bool move_samples) {
   r.followed_schedules = followed;
   if (opt.measure) {
     // the run up to t; a piece of CVODE's last step before t is taken on a copy
-    const RunTotals totals{r.energy, r.mechanical_energy_change, r.stats.lock_loss_J, ctx.slewing(), r.slew_energy};
+    RunTotals totals{r.energy, r.mechanical_energy_change, r.stats.lock_loss_J, ctx.slewing(), r.slew_energy};
+    totals.load_sensing = ctx.load_sensing();
+    totals.pump_energy = r.pump_energy;
     const MeasureRequest request{.loads = true, .energy = opt.energy_account};
     if (fed_t < t) {
       MeasureAccumulator upto_t = measures;

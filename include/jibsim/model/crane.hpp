@@ -129,6 +129,10 @@ struct Cylinder {
   /// F_s, breakaway (static) friction of the Stribeck law [N]; 0 = no Stribeck peak,
   /// else at least `coulomb_friction`.
   double static_friction = 0.0;
+  /// dp_C, the pressure drop a pre-compensated load-sensing section's compensator holds
+  /// across its spool; qmax passes the fully open spool at this drop (docs/MODEL.md
+  /// Part V) [Pa]. Used only with hydraulics.supply = "load_sensing".
+  double compensator_margin = 1e6;
 
   /// Area of the working chamber for a spool open in `sense` (+1 as `direction`,
   /// -1 the other way; 0, closed, counts as +1) [m^2].
@@ -154,6 +158,24 @@ enum class ValveLaw {
 /// "orifice" or "paper": its name in the scenario format.
 const char* to_string(ValveLaw l);
 bool from_string(std::string_view name, ValveLaw& l);
+
+/// What feeds the compressible model's valves (docs/MODEL.md Part V).
+enum class Supply {
+  constant_pressure,  ///< a source holding pn at every valve (the default)
+  load_sensing,       ///< one load-sensing pump, a pump line and compensated sections
+};
+/// "constant_pressure" or "load_sensing": its name in the scenario format.
+const char* to_string(Supply m);
+bool from_string(std::string_view name, Supply& m);
+
+/// Where a load-sensing section's pressure compensator sits (docs/MODEL.md Part V).
+enum class Compensation {
+  pre,   ///< upstream of the spool: each section holds its own margin across its spool
+  post,  ///< downstream of the spool (flow sharing): every spool sees p_P - p_LS
+};
+/// "pre" or "post": its name in the scenario format.
+const char* to_string(Compensation c);
+bool from_string(std::string_view name, Compensation& c);
 
 /// Supply side of the drive characteristic (23).
 struct Hydraulics {
@@ -196,7 +218,20 @@ struct Hydraulics {
   /// v_st, speed over which the Stribeck peak decays, exp(-(U_dot / v_st)^2) [m/s]
   double stribeck_velocity = 1e-2;
 
+  // the load-sensing supply (docs/MODEL.md Part V), compressible model only
+  Supply supply = Supply::constant_pressure;  ///< pn at every valve, or the LS pump
+  double pump_max_flow = 1e-3;      ///< Q_max of the pump at full displacement [m^3/s]
+  double pump_max_pressure = 25e6;  ///< p_max, setting of the main relief on the pump line [Pa]
+  double ls_margin = 2e6;           ///< dp_LS, pump pressure held above the highest load pressure [Pa]
+  Compensation compensation = Compensation::pre;  ///< where the sections' compensators sit
+  double pump_volume = 1e-3;        ///< V_P, oil volume of the pump line with its hoses [m^3]
+  /// dp_R, the pressure error over which the pump's controller swings from zero to full
+  /// flow: Q = Q_max clamp((p_LS + dp_LS - p_P) / dp_R) [Pa]
+  double pump_regulation_pressure = 1e5;
+
   bool compressible() const { return model == HydraulicsModel::compressible; }
+  /// the load-sensing supply of the compressible model
+  bool load_sensing() const { return compressible() && supply == Supply::load_sensing; }
   /// 1/K_eff = 1/K_oil + 1/K_hose + 1/K_steel [Pa]
   double effective_bulk_modulus() const {
     return 1.0 / (1.0 / oil_bulk_modulus + 1.0 / hose_bulk_modulus + 1.0 / steel_bulk_modulus);

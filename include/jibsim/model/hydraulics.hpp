@@ -150,20 +150,30 @@ struct EnergyFlows {
   double stop_damping;  ///< end-stop damper force times rod speed, dissipated
   double stop_spring;   ///< rate of the elastic energy of the end-stop springs
   double work;          ///< F dU/dt: to the crane
+  /// pressure drop times flow over the load-sensing sections' compensators (0 under the
+  /// constant-pressure supply, docs/MODEL.md §36)
+  double compensation;
 
   /// The terms in the order above, for integration as one vector.
-  static constexpr int kTerms = 10;
+  static constexpr int kTerms = 11;
   void to_array(double* out) const;
   static EnergyFlows from_array(const double* in);
   EnergyFlows& operator+=(const EnergyFlows& o);
-  /// throttling + relief + leakage + friction + stop_damping: turned into heat
-  double dissipated() const { return throttling + relief + leakage + friction + stop_damping; }
+  /// throttling + relief + leakage + friction + stop_damping + compensation: turned into heat
+  double dissipated() const { return throttling + relief + leakage + friction + stop_damping + compensation; }
   /// supply - tank: the hydraulic power (energy) put in
   double input() const { return supply - tank; }
 };
 
 /// The flows of the three cylinders added up.
 EnergyFlows total(const std::array<EnergyFlows, 3>& cylinders);
+
+/// What a load-sensing section's valve is fed with (docs/MODEL.md Part V): the pump
+/// line's pressure p_P and the highest load pressure p_LS [Pa].
+struct SectionSupply {
+  double pump_pressure;  ///< p_P [Pa]
+  double load_sensing;   ///< p_LS [Pa]
+};
 
 /// Flows, pressure rates and force of one cylinder of the compressible model.
 struct ChamberState {
@@ -175,14 +185,21 @@ struct ChamberState {
   double q_relief;  ///< flow through both relief valves to tank [m^3/s]
   double q_leak;    ///< internal leakage A -> B [m^3/s]
   double f_stop;    ///< force of the end stops [N]
+  /// flow drawn from the supply (both P edges) [m^3/s]: the section's granted flow
+  double q_supply;
+  /// the load-sensing section's compensator drop across the open P edge [Pa]; 0 under
+  /// the constant-pressure supply
+  double compensator_drop;
   EnergyFlows power;  ///< [W]
 };
 
 /// The compressible model of one cylinder at spool opening `opening` in [-1, 1]
 /// (positive: along `direction`), length `u` [m], rod speed `u_dot` [m/s] and chamber
-/// pressures `pa`, `pb` [Pa].
+/// pressures `pa`, `pb` [Pa]. `ls` non-null: the P edges fed by a load-sensing section
+/// (docs/MODEL.md (32.3)-(32.6)) instead of the constant pressure pn.
 ChamberState chamber_state(const Cylinder& cyl, const Hydraulics& hyd, const ChamberGeometry& geo,
-                           double opening, double u, double u_dot, double pa, double pb);
+                           double opening, double u, double u_dot, double pa, double pb,
+                           const SectionSupply* ls = nullptr);
 
 /// Partial derivatives of one output of `chamber_state` with respect to its inputs.
 struct ChamberSensitivity {
@@ -190,6 +207,9 @@ struct ChamberSensitivity {
   double u;        ///< per metre of length U [unit / m]
   double u_dot;    ///< per rod speed [unit s / m]
   double pa, pb;   ///< per chamber pressure [unit / Pa]
+  /// per pump pressure p_P and per load-sensing pressure p_LS [unit / Pa] (0 under the
+  /// constant-pressure supply)
+  double p_pump, p_ls;
 };
 
 /// The partials of the force and of both pressure rates of `chamber_state` at the same
@@ -200,10 +220,12 @@ struct ChamberPartials {
   ChamberSensitivity force;   ///< of F [N]
   ChamberSensitivity pa_dot;  ///< of dpA/dt [Pa/s]
   ChamberSensitivity pb_dot;  ///< of dpB/dt [Pa/s]
+  ChamberSensitivity q_supply;  ///< of the flow drawn from the supply [m^3/s]
 };
 ChamberPartials chamber_partials(const Cylinder& cyl, const Hydraulics& hyd,
                                  const ChamberGeometry& geo, double opening, double u,
-                                 double u_dot, double pa, double pb);
+                                 double u_dot, double pa, double pb,
+                                 const SectionSupply* ls = nullptr);
 
 /// Chamber pressures that balance a force `holding_force` [N] at rest: the chamber
 /// that does not carry the load is at the tank pressure, the other one carries it.

@@ -22,7 +22,7 @@
 namespace jibsim {
 
 /// The field a key sets, by its kind.
-using KeyTarget = std::variant<double*, long*, std::string*, Direction*, HydraulicsModel*, ValveLaw*,
+using KeyTarget = std::variant<double*, long*, std::string*, Direction*, HydraulicsModel*, ValveLaw*, Supply*, Compensation*,
                                TargetCoordinate*, SpoolSchedule*,
                                // the [control] table (docs/CONTROL.md §5)
                                bool*, ControlLaw*, std::array<double, 3>*, std::vector<PathPoint>*>;
@@ -37,6 +37,9 @@ struct ScenarioKey {
   /// a key of the slewing crane ([slewing], initial.phi and the like): read and
   /// numbered always, written only when slewing.enabled
   bool slewing = false;
+  /// a key of the load-sensing supply (docs/MODEL.md Part V): read and numbered always,
+  /// written only when hydraulics.supply = "load_sensing"
+  bool load_sensing = false;
 
   std::string dotted() const { return table.empty() ? key : table + "." + key; }
 };

@@ -3,7 +3,7 @@
 //
 // The state is y = (q, q_dot, W): q = (alpha, beta, u3, nu), W the work done on the
 // crane by the three cylinders [J]; the compressible model appends the six chamber
-// pressures and the three spool openings (docs/MODEL.md).
+// pressures and the three spool openings, then p_P on the load-sensing supply (docs/MODEL.md).
 #pragma once
 
 #include <array>
@@ -44,6 +44,12 @@ struct Sample {
   // energy since t = 0, summed over the cylinders (EnergyFlows, docs/MODEL.md §19)
   double energy_supplied;             ///< supply - tank: hydraulic energy put in [J]
   double energy_dissipated;           ///< EnergyFlows::dissipated(): turned into heat [J]
+  // the load-sensing supply (docs/MODEL.md Part V); NaN under the constant-pressure one
+  double pump_pressure;               ///< p_P, the pump line's pressure [Pa]
+  double pump_flow;                   ///< Q_P, the pump's delivery [m^3/s]
+  std::array<double, 3> flow_demand;  ///< q_max |metered opening|, what each section asks [m^3/s]
+  std::array<double, 3> flow_granted; ///< the flow each section draws from the pump line [m^3/s]
+  std::array<double, 3> compensator_drop;  ///< each compensator's pressure drop [Pa]
 };
 
 /// Evaluates every derived output of a Sample for one state (used by the
@@ -65,10 +71,27 @@ inline constexpr int kSlewStates = kStateSize;
 /// Number of entries in the state vector y of the slewing crane (the paper's drive).
 inline constexpr int kSlewingStateSize = kStateSize + 4;
 
-/// kStateSize, kCompressibleStateSize or kSlewingStateSize, by the scenario's
-/// [hydraulics] model and [slewing] table (validate refuses the two together).
+/// The load-sensing supply's pump pressure p_P [Pa] after the compressible model's
+/// states (docs/MODEL.md Part V).
+inline constexpr int kPumpState = kCompressibleStateSize;
+/// Number of entries in the state vector y of the compressible model on the
+/// load-sensing supply.
+inline constexpr int kLoadSensingStateSize = kCompressibleStateSize + 1;
+
+/// The EnergyFlows blocks of a run's energy account for a state of `state_size`
+/// entries: the three cylinders', then the slew drive's (the slewing crane) or the pump
+/// line's (the load-sensing supply).
+inline constexpr int kMaxEnergyBlocks = 4;
+inline int energy_blocks(int state_size) {
+  return state_size == kSlewingStateSize || state_size == kLoadSensingStateSize ? kMaxEnergyBlocks : 3;
+}
+
+/// kStateSize, kCompressibleStateSize, kLoadSensingStateSize or kSlewingStateSize, by
+/// the scenario's [hydraulics] model and supply and [slewing] table (validate refuses
+/// the slewing crane with the compressible model).
 inline int state_size(const Scenario& s) {
   if (s.slewing.enabled) return kSlewingStateSize;
+  if (s.crane.hydraulics.load_sensing()) return kLoadSensingStateSize;
   return s.crane.hydraulics.compressible() ? kCompressibleStateSize : kStateSize;
 }
 

@@ -146,6 +146,10 @@ struct SimulationResult {
   std::array<EnergyFlows, 3> energy{};
   /// The same account of the slew drive and its valve (the slewing crane; zero else) [J].
   EnergyFlows slew_energy{};
+  /// The load-sensing supply's pump line up to status.t (docs/MODEL.md §36): supply the
+  /// pump's energy less what the sections drew, relief the main relief's, compression
+  /// the pump line's oil; zero under the constant-pressure supply.
+  EnergyFlows pump_energy{};
   /// Kinetic + potential energy at status.t minus that at t = 0 [J]; equals the
   /// cylinders' work minus SolverStats::lock_loss_J up to the integration error.
   double mechanical_energy_change = 0.0;

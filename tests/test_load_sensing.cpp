@@ -1,0 +1,400 @@
+// test_load_sensing.cpp - the load-sensing supply of the compressible model
+// (hydraulics.supply = "load_sensing", docs/MODEL.md Part V): each component law by its
+// own equation, then runs against closed forms: load independence of a compensated
+// section, the pump pressure at the highest load plus the margin, flow sharing in
+// saturation with pre- and post-compensated sections, and the energy account.
+//
+// Every run also passes the physical-truth checks: chamber and pump pressures within
+// their reliefs and above tank-side vacuum, the rope taut.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "ode/evaluate.hpp"
+#include "jibsim/io/scenario_toml.hpp"
+#include "jibsim/io/writers.hpp"
+#include "jibsim/measures/measures.hpp"
+#include "jibsim/model/hydraulics.hpp"
+#include "jibsim/model/load_sensing.hpp"
+#include "jibsim/sim/simulator.hpp"
+
+namespace jibsim {
+namespace {
+
+// the paper's crane on the compressible model and the load-sensing supply, every spool
+// closed, cargo `m4` [kg]; with the 0.5 % of air of scenarios/paper2020_compressible.toml,
+// which keeps the closed cylinders' unloaded chambers above vacuum as the crane sways
+Scenario ls_crane(Compensation comp, double m4 = 500.0) {
+  Scenario s;
+  Hydraulics& h = s.crane.hydraulics;
+  h.model = HydraulicsModel::compressible;
+  h.air_fraction = 0.005;
+  h.supply = Supply::load_sensing;
+  h.compensation = comp;
+  s.crane.m4 = m4;
+  for (Cylinder& c : s.crane.cylinders) c.spool.points = {{0.0, 0.0}};
+  return s;
+}
+
+// a spool opening to `opening` over the first `ramp` seconds, held after
+void open_to(Cylinder& c, double opening, double ramp = 1.0) { c.spool.points = {{0.0, 0.0}, {ramp, opening}}; }
+
+// the physical-truth checks of every sample: pressures within the reliefs (the setting
+// plus its override and rounding) and above vacuum, the rope taut
+void expect_physical(const Scenario& s, const SimulationResult& r) {
+  const Hydraulics& h = s.crane.hydraulics;
+  const double beyond = h.relief_override + h.laminar_pressure;
+  for (const Sample& m : r.samples) {
+    for (int i = 0; i < 3; ++i) {
+      const Cylinder& c = s.crane.cylinders[i];
+      ASSERT_LT(m.pa[i], c.relief_pressure_a + beyond) << "t = " << m.t;
+      ASSERT_LT(m.pb[i], c.relief_pressure_b + beyond) << "t = " << m.t;
+      ASSERT_GT(m.pa[i], -kAtmosphericPressure) << "cylinder " << i + 1 << " cap side at vacuum, t = " << m.t;
+      ASSERT_GT(m.pb[i], -kAtmosphericPressure) << "cylinder " << i + 1 << " rod side at vacuum, t = " << m.t;
+    }
+    if (h.load_sensing()) {
+      ASSERT_LT(m.pump_pressure, h.pump_max_pressure + beyond) << "t = " << m.t;
+      ASSERT_GT(m.pump_pressure, 0.0) << "t = " << m.t;
+    }
+    ASSERT_GT(m.rope_tension, 0.0) << "t = " << m.t;
+  }
+}
+
+SimulationResult run_checked(const Scenario& s) {
+  SimulationResult r = simulate(s);
+  EXPECT_TRUE(r.status.ok()) << r.status.message;
+  expect_physical(s, r);
+  return r;
+}
+
+// the samples with t in [t0, t1]
+std::vector<Sample> window(const SimulationResult& r, double t0, double t1) {
+  std::vector<Sample> w;
+  for (const Sample& m : r.samples)
+    if (m.t >= t0 - 1e-9 && m.t <= t1 + 1e-9) w.push_back(m);
+  return w;
+}
+
+// ---------------------------------------------------------------------------------------
+// the component laws, each by its own equation
+
+TEST(LoadSensingLaws, PumpControllerIsTheClampedProportionalLaw) {
+  // (33.1)-(33.2): Q_P = Q_max (p_LS + dp_LS - p_P) / dp_R inside the clamp's straight
+  // part, 0 at and above the standby pressure (35.2), Q_max below the full-flow corner
+  Hydraulics h;
+  h.pump_max_flow = 1.2e-3, h.ls_margin = 2e6, h.pump_regulation_pressure = 1e5;
+  const double pls = 7.3e6, dpr = h.pump_regulation_pressure, w = kPumpClampWidth;
+  for (const double x : {w / 2, 0.2, 0.5, 0.77, 1.0 - w / 2}) {
+    const PumpFlow q = pump_flow(h, pls + h.ls_margin - x * dpr, pls);
+    EXPECT_NEAR(q.flow, h.pump_max_flow * x, 1e-15) << "x = " << x;
+    EXPECT_NEAR(q.d_ls, h.pump_max_flow / dpr, 1e-20);
+    EXPECT_NEAR(q.d_pump, -h.pump_max_flow / dpr, 1e-20);
+  }
+  EXPECT_EQ(pump_flow(h, standby_pressure(h, pls), pls).flow, 0.0);
+  EXPECT_EQ(pump_flow(h, standby_pressure(h, pls) + 1e6, pls).flow, 0.0);
+  EXPECT_EQ(pump_flow(h, pls + h.ls_margin - (1.0 + w / 2) * dpr, pls).flow, h.pump_max_flow);
+  EXPECT_EQ(pump_flow(h, 0.0, pls).flow, h.pump_max_flow);
+}
+
+TEST(LoadSensingLaws, PreCompensatorHoldsItsMarginAcrossTheSpool) {
+  // (32.3)-(32.4): with room, the spool's drop is dp_C and the fully open edge passes
+  // qmax whatever the chamber's pressure; without room the compensator is wide open and
+  // the edge passes qmax sqrt((p_P - p) / dp_C)
+  Hydraulics h;
+  h.compensation = Compensation::pre;
+  Cylinder c;
+  c.qmax = 3e-4, c.compensator_margin = 1.2e6;
+  const double b = h.laminar_pressure, pp = 15e6;
+  for (const double p : {1e6, 6e6, 12e6, pp - c.compensator_margin - 0.5 * b}) {
+    const SupplyEdge e = supply_edge(c, h, {pp, 0.0}, p);
+    EXPECT_NEAR(e.flow, c.qmax, 1e-15 * c.qmax) << "p = " << p;
+    EXPECT_NEAR(e.compensator_drop, pp - p - c.compensator_margin, 1e-9) << "p = " << p;
+    EXPECT_EQ(e.d_chamber, 0.0);  // load independent
+  }
+  for (const double p : {pp - c.compensator_margin + 0.5 * b, pp - 0.5e6}) {
+    const SupplyEdge e = supply_edge(c, h, {pp, 0.0}, p);
+    EXPECT_NEAR(e.flow, c.qmax * std::sqrt((pp - p) / c.compensator_margin), 1e-12 * c.qmax) << "p = " << p;
+    EXPECT_EQ(e.compensator_drop, 0.0);
+  }
+}
+
+TEST(LoadSensingLaws, PostCompensatorGivesEverySpoolTheSameDrop) {
+  // (32.5)-(32.6): the spool's outlet held at p_LS, its drop p_P - p_LS for every
+  // section, the fully open edge passing qmax sqrt((p_P - p_LS) / dp_LS); the
+  // compensator takes p_LS - p
+  Hydraulics h;
+  h.compensation = Compensation::post;
+  h.ls_margin = 2e6;
+  Cylinder c;
+  c.qmax = 3e-4;
+  const double pls = 11e6;
+  for (const double pp : {pls + 2e6, pls + 1.3e6, pls + 0.4e6})
+    for (const double p : {2e6, 9e6, pls}) {
+      const SupplyEdge e = supply_edge(c, h, {pp, pls}, p);
+      EXPECT_NEAR(e.flow, c.qmax * std::sqrt((pp - pls) / h.ls_margin), 1e-12 * c.qmax);
+      EXPECT_NEAR(e.compensator_drop, pls - p, 1e-9);
+    }
+}
+
+TEST(LoadSensingLaws, MainReliefAndLoadSignal) {
+  // (34.1): shut below its setting, then the ramp to pump_max_flow at relief_override above
+  Hydraulics h;
+  const double g = h.pump_max_flow / h.relief_override, b = h.laminar_pressure;
+  EXPECT_EQ(main_relief_flow(h, h.pump_max_pressure), 0.0);
+  EXPECT_NEAR(main_relief_flow(h, h.pump_max_pressure + 3e5), g * (3e5 - 0.5 * b), 1e-18);
+  // (32.1): the working chamber of the open P edge, tank with the spool in its overlap,
+  // blended from tank below kLoadPortOpening
+  Cylinder c;
+  c.direction = Direction::extend;
+  c.deadband = 0.1;
+  const double pa = 9e6, pb = 3e6, pt = h.tank_pressure;
+  EXPECT_EQ(load_signal(c, h, 0.05, pa, pb).pressure, pt);
+  EXPECT_EQ(load_signal(c, h, 0.5, pa, pb).pressure, pa);
+  EXPECT_EQ(load_signal(c, h, -0.5, pa, pb).pressure, pb);
+  const double m = 0.5 * kLoadPortOpening;  // metered opening
+  EXPECT_NEAR(load_signal(c, h, 0.1 + m * 0.9, pa, pb).pressure, pt + 0.5 * (pa - pt), 1e-6);
+}
+
+TEST(LoadSensingKeys, AreWrittenOnlyOnTheLoadSensingSupplyAndReadBack) {
+  // a load-sensing scenario's file holds its keys and reads back to the same values; the
+  // constant-pressure supply's writes none of them (its files stay as they were)
+  Scenario s = ls_crane(Compensation::post);
+  s.crane.hydraulics.pump_max_flow = 7.5e-4;
+  s.crane.hydraulics.ls_margin = 2.5e6;
+  s.crane.cylinders[1].compensator_margin = 8e5;
+  const Scenario back = io::parse_scenario(io::to_toml(s), "ls.toml");
+  EXPECT_EQ(back.crane.hydraulics.supply, Supply::load_sensing);
+  EXPECT_EQ(back.crane.hydraulics.compensation, Compensation::post);
+  EXPECT_EQ(back.crane.hydraulics.pump_max_flow, 7.5e-4);
+  EXPECT_EQ(back.crane.hydraulics.ls_margin, 2.5e6);
+  EXPECT_EQ(back.crane.cylinders[1].compensator_margin, 8e5);
+  EXPECT_TRUE(io::to_json(s)["hydraulics"].contains("pump_max_flow"));
+  Scenario cp;
+  cp.crane.hydraulics.model = HydraulicsModel::compressible;
+  const nlohmann::json j = io::to_json(cp);
+  for (const char* k : {"supply", "pump_max_flow", "pump_max_pressure", "ls_margin", "compensation", "pump_volume",
+                        "pump_regulation_pressure"})
+    EXPECT_FALSE(j["hydraulics"].contains(k)) << k;
+  EXPECT_FALSE(j["cylinder1"].contains("compensator_margin"));
+}
+
+// ---------------------------------------------------------------------------------------
+// runs against closed forms
+
+// the telescope (cylinder 3) extending with the second section raised above the
+// horizontal, the other two closed, over 28 s: the weight of the cargo and the telescope
+// along the second section is a load against the cap side that stays as it is while the
+// telescope moves
+Scenario extend_telescope(Supply supply, double m4, double opening) {
+  Scenario s = ls_crane(Compensation::pre, m4);
+  s.crane.hydraulics.supply = supply;
+  s.initial.alpha = 0.3;
+  s.initial.beta = 0.5;
+  open_to(s.crane.cylinders[2], opening);
+  s.solver.t_end = 28.0;
+  return s;
+}
+
+TEST(LoadSensingRuns, CompensatedSectionSpeedIsItsFlowOverTheAreaForAnyLoad) {
+  // one pre-compensated section within the pump's flow: it takes qmax m whatever its
+  // load, so its rod moves at qmax m / A_A for every cargo; the constant-pressure
+  // supply's rod speed falls as the load grows. The chambers settle with a time
+  // constant of about 1.5 s (the meter-out edge's slope against the rod side's oil
+  // spring), so the mean speed is taken over [20, 28] s, (U(28) - U(20)) / 8, with the
+  // oil the cap side stores meanwhile, V_A / K(p_A) (p_A(28) - p_A(20)), added back (the
+  // chamber's pressure still follows the cargo's sway: uncorrected the speed is within
+  // 5e-4)
+  const Scenario base = ls_crane(Compensation::pre);
+  const Cylinder& c = base.crane.cylinders[2];
+  constexpr double kOpening = 0.5;
+  const double expected = c.qmax * kOpening / c.area;
+  std::vector<double> constant;
+  for (const double m4 : {200.0, 500.0, 900.0}) {
+    const SimulationResult r = run_checked(extend_telescope(Supply::load_sensing, m4, kOpening));
+    const std::vector<Sample> w = window(r, 20.0, 28.0);
+    ASSERT_GE(w.size(), 2u);
+    const Sample &a = w.front(), &b = w.back();
+    const double dt = b.t - a.t, speed = (b.u[2] - a.u[2]) / dt;
+    const ChamberGeometry g = chamber_geometries(r.samples.empty() ? base : extend_telescope(Supply::load_sensing, m4, kOpening))[2];
+    const double va = c.dead_volume_a + g.area_a * (0.5 * (a.u[2] + b.u[2]) - g.u_retracted);
+    const double k = mixture_bulk_modulus(base.crane.hydraulics, 0.5 * (a.pa[2] + b.pa[2]));
+    const double stored = va / k * (b.pa[2] - a.pa[2]) / dt / g.area_a;
+    EXPECT_NEAR((speed + stored) / expected, 1.0, 1e-4) << "m4 = " << m4;
+    EXPECT_NEAR(speed / expected, 1.0, 5e-4) << "m4 = " << m4;
+    for (const Sample& m : w) ASSERT_NEAR(m.flow_granted[2] / (c.qmax * kOpening), 1.0, 1e-6) << m.t;
+    const SimulationResult rc = run_checked(extend_telescope(Supply::constant_pressure, m4, kOpening));
+    const std::vector<Sample> wc = window(rc, 20.0, 28.0);
+    constant.push_back((wc.back().u[2] - wc.front().u[2]) / (wc.back().t - wc.front().t));
+    std::printf("m4 = %g kg: speed %.8g m/s on the LS supply (qmax m / A = %.8g), %.8g on the constant pressure\n",
+                m4, speed, expected, constant.back());
+  }
+  // under the constant pressure the heavier cargo extends slower, by far more than 1e-4
+  EXPECT_GT(std::abs(constant[0]), std::abs(constant[1]) * (1 + 1e-2));
+  EXPECT_GT(std::abs(constant[1]), std::abs(constant[2]) * (1 + 1e-2));
+}
+
+TEST(LoadSensingRuns, PumpPressureIsTheHighestLoadPressurePlusTheMargin) {
+  // in steady motion the pump delivers what the section draws, Q_P = q, so (33.1)
+  // gives p_P = p_LS + dp_LS - dp_R q / Q_max; p_LS is the working chamber's pressure,
+  // (the cap side), which the statics give as (F + p_B A_B) / A_A with F the force that
+  // holds the pose
+  const Scenario s = extend_telescope(Supply::load_sensing, 500.0, 0.5);
+  const SimulationResult r = run_checked(s);
+  const Hydraulics& h = s.crane.hydraulics;
+  const std::array<ChamberGeometry, 3> geo = chamber_geometries(s);
+  for (const Sample& m : window(r, 20.0, 28.0)) {
+    const double pls = m.pa[2];
+    EXPECT_NEAR(m.pump_pressure, pls + h.ls_margin - h.pump_regulation_pressure * m.pump_flow / h.pump_max_flow,
+                1e-3 * h.ls_margin)
+        << m.t;
+  }
+  // the statics at the window's middle: the holding force of the pose with the cargo
+  // hanging still, and the rod side's pressure of the sample
+  const std::vector<Sample> w = window(r, 20.0, 28.0);
+  double mean_pa = 0.0, mean_pb = 0.0, mean_pump = 0.0, mean_q = 0.0;
+  for (const Sample& m : w) {
+    mean_pa += m.pa[2] / w.size(), mean_pb += m.pb[2] / w.size();
+    mean_pump += m.pump_flow / w.size(), mean_q += m.flow_granted[2] / w.size();
+  }
+  // the pump delivers what the section draws, up to the oil the line's pressure
+  // swings store (the cargo's sway moves p_LS)
+  EXPECT_NEAR(mean_pump / mean_q, 1.0, 1e-3);
+  const Sample& mid = w[w.size() / 2];
+  const double y[kStateSize] = {mid.alpha, mid.beta, mid.u3, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
+  Evaluation e;
+  evaluate(s, ValveStates{0, 0, 0}, mid.t, y, e);
+  const double p_static = (e.force[2] + mean_pb * geo[2].area_b) / geo[2].area_a;
+  EXPECT_NEAR(mean_pa / p_static, 1.0, 1e-3);
+}
+
+// three sections open together asking 1.5 times the pump's flow; returns the run and
+// the demands
+struct Saturated {
+  Scenario s;
+  SimulationResult r;
+  std::array<double, 3> demand;
+};
+Saturated saturate(Compensation comp) {
+  Saturated out{ls_crane(comp, 500.0), {}, {}};
+  Scenario& s = out.s;
+  constexpr double kOpening[3] = {0.4, -0.4, 0.6};
+  double total = 0.0;
+  for (int i = 0; i < 3; ++i) {
+    open_to(s.crane.cylinders[i], kOpening[i]);
+    out.demand[i] = s.crane.cylinders[i].qmax * std::abs(kOpening[i]);
+    total += out.demand[i];
+  }
+  s.crane.hydraulics.pump_max_flow = total / 1.5;
+  s.solver.t_end = 4.0;
+  out.r = run_checked(s);
+  return out;
+}
+
+// what the saturated pump leaves the sections over the window `w`: Q_max less the oil
+// the pump line stores, V_P / K (p_P(end) - p_P(start)) / duration (35.1)
+double pump_flow_left(const Scenario& s, const std::vector<Sample>& w) {
+  const Hydraulics& h = s.crane.hydraulics;
+  const Sample &a = w.front(), &b = w.back();
+  const double k = mixture_bulk_modulus(h, 0.5 * (a.pump_pressure + b.pump_pressure));
+  return h.pump_max_flow - h.pump_volume / k * (b.pump_pressure - a.pump_pressure) / (b.t - a.t);
+}
+
+TEST(LoadSensingRuns, PostCompensatedSectionsShareASaturatedPumpInProportion) {
+  // (32.6): every spool sees p_P - p_LS, so each section gets its demand times the same
+  // factor, and the pump's full flow Q_max = sum / 1.5 makes it 1 / 1.5
+  // in the mean over [2, 4] s, with the oil the pump line stores as p_P follows the
+  // loads, sum q = Q_max - V_P / K(p_P) dp_P/dt (35.1); at every instant the factor is
+  // the same for the three
+  const Saturated x = saturate(Compensation::post);
+  const std::vector<Sample> w = window(x.r, 2.0, 4.0);
+  for (const Sample& m : w) {
+    EXPECT_EQ(m.pump_flow, x.s.crane.hydraulics.pump_max_flow) << m.t;
+    const double f0 = m.flow_granted[0] / x.demand[0];
+    for (int i = 1; i < 3; ++i) EXPECT_NEAR(m.flow_granted[i] / x.demand[i], f0, 1e-12) << "section " << i + 1 << " t " << m.t;
+  }
+  const double available = pump_flow_left(x.s, w);
+  for (int i = 0; i < 3; ++i) {
+    double mean = 0.0;
+    for (const Sample& m : w) mean += m.flow_granted[i] / w.size();
+    EXPECT_NEAR(mean / (x.demand[i] * available / (x.demand[0] + x.demand[1] + x.demand[2])), 1.0, 1e-3) << "section " << i + 1;
+    EXPECT_NEAR(mean / (x.demand[i] / 1.5), 1.0, 5e-3) << "section " << i + 1;
+  }
+}
+
+TEST(LoadSensingRuns, PreCompensatedSectionsStarveTheHeaviestLoadFirst) {
+  // (32.3): the pump pressure falls until it feeds the lighter-loaded sections' margins
+  // only; they keep their full demand, the most heavily loaded section gets the rest
+  const Saturated x = saturate(Compensation::pre);
+  const std::vector<Sample> w = window(x.r, 2.0, 4.0);
+  int heaviest = -1;
+  for (const Sample& m : w) {
+    std::array<double, 3> load{};
+    for (int i = 0; i < 3; ++i) load[i] = m.opening[i] * sign_of(x.s.crane.cylinders[i].direction) > 0 ? m.pa[i] : m.pb[i];
+    const int h = int(std::max_element(load.begin(), load.end()) - load.begin());
+    if (heaviest < 0) heaviest = h;
+    ASSERT_EQ(h, heaviest) << m.t;
+    for (int i = 0; i < 3; ++i)
+      if (i != heaviest) EXPECT_NEAR(m.flow_granted[i] / x.demand[i], 1.0, 1e-6) << "section " << i + 1 << " t " << m.t;
+  }
+  // the heaviest the rest, in the mean over the window (the pump line's storage as in
+  // the post-compensated case)
+  double others = 0.0, mean = 0.0;
+  for (int i = 0; i < 3; ++i)
+    if (i != heaviest) others += x.demand[i];
+  for (const Sample& m : w) mean += m.flow_granted[heaviest] / w.size();
+  EXPECT_NEAR(mean / (pump_flow_left(x.s, w) - others), 1.0, 1e-3) << "heaviest " << heaviest + 1;
+}
+
+TEST(LoadSensingRuns, EnergySuppliedIsWorkPlusTheLossesByComponent) {
+  // §36: the pump's energy (the sections' supply plus the pump line's) equals the work,
+  // every loss (spools, compensators, main and cylinder reliefs, friction, leakage, end
+  // stops) and the energy stored in the oil, to the account's rounding; the
+  // compensators take a share in a pre-compensated move of sections with unequal loads
+  for (const Compensation comp : {Compensation::pre, Compensation::post}) {
+    const Saturated x = saturate(comp);
+    EnergyFlows sum = total(x.r.energy);
+    sum += x.r.pump_energy;
+    const double residual = sum.input() - sum.dissipated() - sum.compression - sum.stop_spring - sum.work;
+    EXPECT_NEAR(residual, 0.0, 1e-9 * sum.supply) << to_string(comp);
+    EXPECT_GT(sum.work, 0.0);
+    EXPECT_GT(sum.compensation, 0.0) << to_string(comp);
+    EXPECT_GT(sum.throttling, 0.0);
+    // the sample's cumulative account is the run's
+    EXPECT_NEAR(x.r.samples.back().energy_supplied, sum.input(), 1e-9 * sum.supply);
+  }
+}
+
+TEST(LoadSensingRuns, SummaryCountsThePumpLineAndTheCompensators) {
+  // the summary's energy account and the measures hold the pump line's block (§36) and
+  // the compensators' term on the load-sensing supply, and keep their constant-pressure
+  // form without it
+  const Saturated x = saturate(Compensation::pre);
+  const nlohmann::json j = io::summary_json(x.s, x.r)["energy"];
+  ASSERT_TRUE(j.contains("pump_line"));
+  EnergyFlows sum = total(x.r.energy);
+  sum += x.r.pump_energy;
+  EXPECT_DOUBLE_EQ(j["hydraulic_input_J"].get<double>(), sum.input());
+  EXPECT_DOUBLE_EQ(j["dissipated_J"].get<double>(), sum.dissipated());
+  EXPECT_DOUBLE_EQ(j["pump_line"]["relief_J"].get<double>(), x.r.pump_energy.relief);
+  EXPECT_GT(j["cylinders"][0]["compensation_J"].get<double>() + j["cylinders"][1]["compensation_J"].get<double>() +
+                j["cylinders"][2]["compensation_J"].get<double>(),
+            0.0);
+  EXPECT_NEAR(j["hydraulic_balance_residual_J"].get<double>(), 0.0, 1e-9 * sum.supply);
+  const Measures m = measure_run(x.s, x.r);
+  EXPECT_DOUBLE_EQ(m.value("hydraulic_energy"), sum.input());
+
+  Scenario cp = x.s;
+  cp.crane.hydraulics.supply = Supply::constant_pressure;
+  cp.solver.t_end = 0.5;
+  const nlohmann::json jc = io::summary_json(cp, simulate(cp))["energy"];
+  EXPECT_FALSE(jc.contains("pump_line"));
+  EXPECT_FALSE(jc["cylinders"][0].contains("compensation_J"));
+}
+
+}  // namespace
+}  // namespace jibsim
