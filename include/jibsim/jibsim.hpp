@@ -16,6 +16,7 @@
 #include "jibsim/model/dynamics.hpp"
 #include "jibsim/model/hydraulics.hpp"
 #include "jibsim/model/linkage.hpp"
+#include "jibsim/model/load_sensing.hpp"
 #include "jibsim/model/loads.hpp"
 #include "jibsim/model/plausible_ranges.hpp"
 #include "jibsim/model/scenario.hpp"
