@@ -298,30 +298,41 @@ void measures_json(const Measures& m, nlohmann::json& j) {
 }  // namespace
 
 // the energy account (docs/MODEL.md §19): per cylinder the integrals of its
-// EnergyFlows, the totals, and the two balances with what is left of them
+// EnergyFlows, the totals, and the two balances with what is left of them; the slewing
+// crane's fourth drive after the cylinders (docs/MODEL.md §26); on the load-sensing
+// supply also the pump line's block and the compensators' term (§36)
 nlohmann::json energy_json(const Scenario& s, const SimulationResult& r) {
+  const bool load_sensing = s.crane.hydraulics.load_sensing();
   const auto num = json_number;
   nlohmann::json cyl = nlohmann::json::array();
   double hydraulic_residual = 0.0;
-  // the slewing crane's fourth drive after the cylinders (docs/MODEL.md §26)
-  std::vector<EnergyFlows> drives(r.energy.begin(), r.energy.end());
-  if (s.slewing.enabled) drives.push_back(r.slew_energy);
-  for (const EnergyFlows& f : drives) {
-    cyl.push_back({{"supply_J", num(f.supply)},
-                   {"tank_J", num(f.tank)},
-                   {"throttling_J", num(f.throttling)},
-                   {"relief_J", num(f.relief)},
-                   {"leakage_J", num(f.leakage)},
-                   {"compression_J", num(f.compression)},
-                   {"friction_J", num(f.friction)},
-                   {"end_stop_damping_J", num(f.stop_damping)},
-                   {"end_stop_spring_J", num(f.stop_spring)},
-                   {"work_J", num(f.work)}});
+  const auto block = [&](const EnergyFlows& f) {
+    nlohmann::json b = {{"supply_J", num(f.supply)},
+                        {"tank_J", num(f.tank)},
+                        {"throttling_J", num(f.throttling)},
+                        {"relief_J", num(f.relief)},
+                        {"leakage_J", num(f.leakage)},
+                        {"compression_J", num(f.compression)},
+                        {"friction_J", num(f.friction)},
+                        {"end_stop_damping_J", num(f.stop_damping)},
+                        {"end_stop_spring_J", num(f.stop_spring)},
+                        {"work_J", num(f.work)}};
+    if (load_sensing) b["compensation_J"] = num(f.compensation);
     hydraulic_residual += f.input() - f.dissipated() - f.compression - f.stop_spring - f.work;
-  }
+    return b;
+  };
+  for (const EnergyFlows& f : r.energy) cyl.push_back(block(f));
   EnergyFlows sum = total(r.energy);
-  if (s.slewing.enabled) sum += r.slew_energy;
-  return {{"cylinders", cyl},
+  if (s.slewing.enabled) {
+    cyl.push_back(block(r.slew_energy));
+    sum += r.slew_energy;
+  }
+  nlohmann::json pump;
+  if (load_sensing) {
+    pump = block(r.pump_energy);
+    sum += r.pump_energy;
+  }
+  nlohmann::json out = {{"cylinders", cyl},
           {"hydraulic_input_J", num(sum.input())},
           {"dissipated_J", num(sum.dissipated())},
           {"stored_in_oil_J", num(sum.compression)},
@@ -333,6 +344,8 @@ nlohmann::json energy_json(const Scenario& s, const SimulationResult& r) {
           // work - lock losses - change of kinetic + potential: the integration error
           {"mechanical_balance_residual_J",
            num(sum.work - r.stats.lock_loss_J - r.mechanical_energy_change)}};
+  if (load_sensing) out["pump_line"] = pump;
+  return out;
 }
 
 nlohmann::json summary_json(const Scenario& s, const SimulationResult& r) {
