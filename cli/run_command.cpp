@@ -87,7 +87,7 @@ std::string value_text(const Measures& m, const std::string& name, double scale 
 
 // the run's measures for any scenario, by their names in summary.json (SI, with
 // degrees, MPa and kN for people); an absent one with its reason
-void print_run_table(const Measures& m) {
+void print_run_table(const Measures& m, bool slewing) {
   constexpr double kDeg = 180.0 / M_PI;
   const std::vector<MeasureInfo>& table = measure_table();
   auto unit = [&](const std::string& name) { return table[measure_index(name)].unit; };
@@ -112,6 +112,14 @@ void print_run_table(const Measures& m) {
   row("cycle_time", "", 1.0, "");
   row("residual_sway_amplitude", "", kDeg, "deg");
   row("residual_sway_peak", "", kDeg, "deg");
+  if (slewing) {
+    // the slewing crane's (docs/MEASURES.md)
+    row("largest_rope_angle", "t_largest_rope_angle", kDeg, "deg");
+    row("largest_lateral_sway", "", kDeg, "deg");
+    row("residual_rope_angle_peak", "", kDeg, "deg");
+    row("peak_slewing_torque", "t_peak_slewing_torque", 1e-3, "kN m");
+    row("peak_tilting_moment", "t_peak_tilting_moment", 1e-3, "kN m");
+  }
   print_aligned(cells, {false, false, true, true, true});
   for (const auto& [why, names] : absent) fmt::print("absent: {} ({})\n", names, why);
 
@@ -150,9 +158,7 @@ void print_slewing_table(const nlohmann::json& extremes) {
   };
   row("phi", "rad", kDeg, "deg");
   row("psi", "rad", kDeg, "deg");
-  row("rope_angle", "rad", kDeg, "deg");
   row("torque_slew", "N m", 1e-3, "kN m");
-  row("bearing_tilting_moment", "N m", 1e-3, "kN m");
   row("bearing_lateral_moment", "N m", 1e-3, "kN m");
   print_aligned(cells, {false, false, true, true, true});
 }
@@ -258,7 +264,7 @@ int run_command(const RunOptions& options) {
   // the run's measures; the paper's table for the paper's case or on request; the
   // solver's effort
   const Measures measures = measure_run(scenario, result);
-  print_run_table(measures);
+  print_run_table(measures, scenario.slewing.enabled);
   if (scenario.slewing.enabled) {
     fmt::print("\n");
     print_slewing_table(summary.at("extremes"));

@@ -409,17 +409,24 @@ TEST_F(Cli, RunsTheSlewingCraneAndTheCommandsOfThePlanarCraneRefuseIt) {
   EXPECT_EQ(j.at("columns").at("rope_angle"), "rad");
   EXPECT_GT(j.at("extremes").at("phi").at("max").get<double>(), 0.01);
   EXPECT_TRUE(fs::exists(out / "report.html"));
+  // the slewing crane's measures, printed as summary.json has them
+  EXPECT_GT(j.at("measures").at("largest_rope_angle").get<double>(), 0.0);
+  EXPECT_GT(j.at("measures").at("peak_tilting_moment").get<double>(), 0.0);
+  EXPECT_NE(r.out.find("peak_slewing_torque "), std::string::npos) << r.out;
 
   // the planar run has none of them
   r = jibsim("run --set solver.t_end=0.1 -o " + quoted((dir_ / "planar").string()));
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_EQ(read_text(dir_ / "planar" / "trajectory.csv").find("phi[rad]"), std::string::npos);
+  EXPECT_EQ(read_text(dir_ / "planar" / "summary.json").find("rope_angle"), std::string::npos);
+  EXPECT_EQ(r.out.find("peak_slewing_torque"), std::string::npos);
 
   // a sweep of a slewing key runs its cases
   r = jibsim("sweep --set solver.t_end=0.3 --grid slewing.j0=100:2000:2" + slew + " -o " + quoted((dir_ / "sweep").string()));
   ASSERT_EQ(r.code, 0) << r.out << r.err;
   const std::string results = read_text(dir_ / "sweep" / "results.csv");
   EXPECT_NE(results.find("slewing.j0[kg m^2]"), std::string::npos) << results.substr(0, 200);
+  EXPECT_NE(results.find(",largest_rope_angle[rad],"), std::string::npos);
   EXPECT_EQ(std::count(results.begin(), results.end(), '\n'), 3);
   EXPECT_EQ(results.find("failed"), std::string::npos);
 

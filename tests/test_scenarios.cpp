@@ -1,6 +1,7 @@
 // test_scenarios.cpp - the shipped scenarios beyond the paper's case (scenarios/): the
 // larger loader crane is the paper's scaled as docs/SCENARIO.md says, runs to its end at
-// the rates its flows were calibrated to, and holds its cargo at the start pose by statics.
+// the rates its flows were calibrated to, and holds its cargo at the start pose by statics;
+// the slewing crane's turns 90 degrees and stays physical.
 //
 // The statics are checked twice over: the holding forces of measures.hpp (the Lagrangian's
 // generalized gravity forces over the linkage's lever arms) against a held run, every
@@ -11,6 +12,7 @@
 #include <string>
 
 #include "jibsim/io/scenario_toml.hpp"
+#include "jibsim/measures/findings.hpp"
 #include "jibsim/measures/measures.hpp"
 #include "jibsim/model/crane.hpp"
 #include "jibsim/sim/simulator.hpp"
@@ -30,6 +32,24 @@ constexpr double kCalibratedRel = 1e-5;
 
 Scenario shipped(const std::string& name) {
   return io::load_scenario_file(std::string(JIBSIM_SOURCE_DIR) + "/scenarios/" + name, {});
+}
+
+TEST(ShippedScenarios, TheSlewingCraneTurnsAQuarterTurnAndStaysPhysical) {
+  const Scenario s = shipped("paper2020_slewing.toml");
+  ASSERT_TRUE(s.slewing.enabled);
+  const SimulationResult r = simulate(s);
+  ASSERT_TRUE(r.status.ok()) << r.status.message;
+  // pressures within the relief settings, a taut rope, no chamber below vacuum
+  const Measures m = measure_run(s, r);
+  const RunPhysics physics = run_physics(s, m);
+  EXPECT_TRUE(physics.physical) << (physics.reasons.empty() ? "" : physics.reasons.front());
+  EXPECT_GT(m.value("min_rope_tension"), 0.0);
+  // the quarter turn its comments reason out, to 0.005 rad; the slew at rest at the end
+  EXPECT_NEAR(r.samples.back().phi, M_PI / 2, 0.005);
+  EXPECT_EQ(r.samples.back().phi_dot, 0.0);
+  // cylinders 1 and 2 held, the telescope run out
+  EXPECT_EQ(r.samples.back().alpha, s.initial.alpha);
+  EXPECT_GT(r.samples.back().u3, s.initial.u3 + 0.1);
 }
 
 TEST(ShippedScenarios, LargerLoaderCraneRunsToItsEndAtItsCalibratedRates) {

@@ -390,5 +390,54 @@ TEST(SlewingRun, TheBearingCarriesTheWeightsAtRest) {
   }
 }
 
+TEST(SlewingRun, TheSlewingMeasuresAreTheExtremesOfTheirColumnsInContinuousTime) {
+  // samples 0.1 ms apart: the braking spike at the end of the slew valve's closing ramp, a
+  // crest narrower than 1 ms, sampled to 5e-3 of its height
+  Scenario s = slewing_motion();
+  s.solver.output_dt = 1e-4;
+  const SimulationResult r = simulate(s);
+  ASSERT_TRUE(r.status.ok()) << r.status.message;
+  const Measures m = measure_run(s, r);
+  // the samples' extremes (jumping columns outside the valve instants)
+  double rope = 0.0, psi = 0.0, torque = 0.0, tilting = 0.0;
+  for (const Sample& x : r.samples) {
+    rope = std::max(rope, x.rope_angle);
+    psi = std::max(psi, std::abs(x.psi));
+    if (at_valve_instant(x)) continue;
+    torque = std::max(torque, std::abs(x.torque_slew));
+    tilting = std::max(tilting, std::abs(x.bearing_tilting_moment));
+  }
+  ASSERT_GT(rope, 0.01);
+  ASSERT_GT(torque, 1.0);
+  // the measures lie at or beyond them (taken inside the steps), and close
+  const std::pair<const char*, double> pairs[] = {{"largest_rope_angle", rope},
+                                                  {"largest_lateral_sway", psi},
+                                                  {"peak_slewing_torque", torque},
+                                                  {"peak_tilting_moment", tilting}};
+  for (const auto& [name, sampled] : pairs) {
+    EXPECT_GE(m.value(name), sampled * (1.0 - 1e-12)) << name;
+    EXPECT_NEAR(m.value(name), sampled, 5e-3 * sampled) << name;
+  }
+  for (const char* name : {"t_largest_rope_angle", "t_peak_slewing_torque", "t_peak_tilting_moment"})
+    EXPECT_TRUE(m.value(name) >= 0.0 && m.value(name) <= s.solver.t_end) << name;
+  // a valve still open at the end: no residual swing
+  EXPECT_FALSE(m.absent_reason("residual_rope_angle_peak").empty());
+
+  // the held crane, every valve shut from t = 0: the residual swing is the whole run's,
+  // the rope angle's in and out of the plane
+  const Scenario h = tight(held(0.2, 0.1, 0.0, 0.4), 1e-10);
+  const Measures mh = measure_run(h, simulate(h));
+  EXPECT_EQ(mh.value("cycle_time"), 0.0);
+  // (the residual stretch of an open-loop run takes the steps' points, no search inside)
+  EXPECT_LE(mh.value("residual_rope_angle_peak"), mh.value("largest_rope_angle"));
+  EXPECT_GT(mh.value("residual_rope_angle_peak"), 0.9 * mh.value("largest_rope_angle"));
+  EXPECT_GT(mh.value("largest_rope_angle"), mh.value("largest_sway"));  // out of the plane too
+  // the planar run's outputs have none of them; the slewing run's all
+  for (const MeasureInfo& i : measure_table()) {
+    EXPECT_EQ(measure_applies(i, paper_scenario()), !i.slewing) << i.name;
+    EXPECT_TRUE(measure_applies(i, s)) << i.name;
+  }
+}
+
 }  // namespace
 }  // namespace jibsim

@@ -278,12 +278,12 @@ std::string trajectory_csv(const std::vector<Sample>& samples, const std::vector
 namespace {
 
 // the flat vocabulary: values in SI, their units, and why the others are absent
-void measures_json(const Measures& m, nlohmann::json& j) {
+void measures_json(const Scenario& s, const Measures& m, nlohmann::json& j) {
   nlohmann::json values = nlohmann::json::object(), units = nlohmann::json::object(),
                  absent = nlohmann::json::object();
   const std::vector<MeasureInfo>& table = measure_table();
   for (std::size_t k = 0; k < table.size(); ++k) {
-    if (!(table[k].outputs & kInSummary)) continue;
+    if (!(table[k].outputs & kInSummary) || !measure_applies(table[k], s)) continue;
     units[table[k].name] = table[k].unit;
     if (m.present(k))
       values[table[k].name] = m.value(k);
@@ -339,7 +339,7 @@ nlohmann::json summary_json(const Scenario& s, const SimulationResult& r) {
   const std::vector<Column>& cols = trajectory_columns(s);
   const Measures m = measure_run(s, r);
   nlohmann::json j;
-  measures_json(m, j);
+  measures_json(s, m, j);
 
   // the scenario as resolved, and the units of the CSV columns
   j["scenario"] = to_json(s);

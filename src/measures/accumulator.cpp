@@ -62,7 +62,11 @@ enum : int {
   kOutreach = 26,
   kHeight = 27,
   kTipError = 28,
-  kChannels = 29,
+  kRopeAngle = 29,     // the slewing crane's (NaN in the planar model)
+  kLateralSway = 30,
+  kSlewTorque = 31,
+  kTilting = 32,
+  kChannels = 33,
 };
 
 std::array<Channel, kChannels> make_channels() {
@@ -85,6 +89,10 @@ std::array<Channel, kChannels> make_channels() {
   c[kOutreach] = {cargo_x_of, 0, K::max, false};
   c[kHeight] = {cargo_y_of, 0, K::max, false};
   c[kTipError] = {tip_error_of, 0, K::max, false};
+  c[kRopeAngle] = {rope_angle_of, 0, K::max, false};
+  c[kLateralSway] = {psi_of, 0, K::abs_max, false};
+  c[kSlewTorque] = {slew_torque_of, 0, K::abs_max, true};
+  c[kTilting] = {tilting_moment_of, 0, K::abs_max, true};
   return c;
 }
 
@@ -159,6 +167,7 @@ struct MeasureAccumulator::Impl {
   const Scenario* s = nullptr;
   std::array<Channel, kChannels> channels = make_channels();
   Channel residual{nu_of, 0, ExtremeKind::abs_max, false};  // |nu| over the residual gate
+  Channel residual_rope{rope_angle_of, 0, ExtremeKind::max, false};  // the rope angle over it
   std::array<ValveClose, 3> valves{};
   Trailing residual_gate, settle_gate;
   First slack;
@@ -179,6 +188,7 @@ struct MeasureAccumulator::Impl {
     s = &sc;
     channels = make_channels();
     residual = {nu_of, 0, ExtremeKind::abs_max, false};
+    residual_rope = {rope_angle_of, 0, ExtremeKind::max, false};
     for (int i = 0; i < 3; ++i) valves[i] = ValveClose{}, valves[i].i = i;
     residual_gate = settle_gate = Trailing{};
     slack = First{};
@@ -230,7 +240,7 @@ struct MeasureAccumulator::Impl {
     slack.offer(m.t, slack_at(m));
     for (int i = 0; i < 3; ++i) relief[i].offer(m.t, relief_at(m, i));
     residual_gate.offer(m.t, residual_at(m));
-    if (residual_gate.on) residual.offer(m);
+    if (residual_gate.on) residual.offer(m), residual_rope.offer(m);
     settle_gate.offer(m.t, settled_at(m));
   }
 
@@ -400,6 +410,11 @@ Measures MeasureAccumulator::Impl::finish(const RunTotals& totals, const Measure
   out.set("residual_sway_amplitude", after ? sway_amplitude(sc.crane.l3, sc.crane.g, last.nu, last.nu_dot) : kNaN,
           open);
   out.set("residual_sway_peak", std::isnan(t_closed) ? kNaN : residual.best.value, open);
+  // the slewing crane's swing: the rope angle counts both directions, in and out of the plane
+  set_peak("largest_rope_angle", "t_largest_rope_angle", channels[kRopeAngle].best, kNoSamples);
+  out.set("largest_lateral_sway", channels[kLateralSway].best.value, kNoSamples);
+  out.set("residual_rope_angle_peak", std::isnan(t_closed) ? kNaN : residual_rope.best.value, open);
+  set_peak("peak_slewing_torque", "t_peak_slewing_torque", channels[kSlewTorque].best, no_samples);
 
   // closed-loop control: how well the commanded motion was followed
   const char* no_path = any ? kNoPath : kNoSamples;
@@ -454,10 +469,11 @@ Measures MeasureAccumulator::Impl::finish(const RunTotals& totals, const Measure
     out.set("min_rope_tension", channels[kRopeMin].best.value, no_samples);
     out.set("max_rope_tension", channels[kRopeMax].best.value, no_samples);
     out.set("t_rope_slack", slack.t, any ? kNeverSlack : kNoSamples);
+    set_peak("peak_tilting_moment", "t_peak_tilting_moment", channels[kTilting].best, no_samples);
   } else {
     for (const char* n : {"peak_reaction_O", "t_peak_reaction_O", "dynamic_coefficient_O", "peak_reaction_E",
                           "t_peak_reaction_E", "dynamic_coefficient_E", "min_rope_tension", "max_rope_tension",
-                          "t_rope_slack"})
+                          "t_rope_slack", "peak_tilting_moment", "t_peak_tilting_moment"})
       out.set_absent(n, req.not_computed);
   }
 

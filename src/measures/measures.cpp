@@ -120,6 +120,25 @@ std::vector<MeasureInfo> build_table() {
   per_cylinder("start_pressure", "Pa", "p_i at t = 0 (the jump to Pn of (23))", kNotInStudy,
                N::states);
 
+  // the slewing crane's (docs/MODEL.md Part III): only its runs have them
+  const std::size_t first_slewing = t.size();
+  t.insert(t.end(), {
+      {"largest_rope_angle", "rad", "largest rope angle from the vertical, acos(cos nu cos psi), over the run", kNotInStudy,
+       N::states},
+      {"t_largest_rope_angle", "s", "time of largest_rope_angle", kNotInStudy, N::states},
+      {"largest_lateral_sway", "rad", "largest |psi|, the cargo's swing out of the boom plane, over the run",
+       kNotInStudy, N::states},
+      {"residual_rope_angle_peak", "rad", "largest rope angle at or after cycle_time (the swing in and out of the plane)",
+       kNotInStudy, N::states},
+      {"peak_slewing_torque", "N m", "largest |torque_slew|, the slew drive's (or holding) torque", kNotInStudy,
+       N::states},
+      {"t_peak_slewing_torque", "s", "time of peak_slewing_torque", kNotInStudy, N::states},
+      {"peak_tilting_moment", "N m", "largest |bearing_tilting_moment|, the slewing bearing's moment in the boom plane",
+       kNotInStudy, N::loads},
+      {"t_peak_tilting_moment", "s", "time of peak_tilting_moment", kNotInStudy, N::loads},
+  });
+  for (std::size_t k = first_slewing; k < t.size(); ++k) t[k].slewing = true;
+
   // the design measures of the load chart (docs/STUDIES.md §4.4), the optimiser's only
   t.insert(t.end(), {
       {"full_outreach_capacity", "kg",

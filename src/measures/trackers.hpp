@@ -32,6 +32,10 @@ inline double rope_of(const Sample& m, int) { return m.rope_tension; }
 inline double cargo_x_of(const Sample& m, int) { return m.cargo_x; }
 inline double cargo_y_of(const Sample& m, int) { return m.cargo_y; }
 inline double tip_error_of(const Sample& m, int) { return tip_error(m); }
+inline double rope_angle_of(const Sample& m, int) { return m.rope_angle; }
+inline double psi_of(const Sample& m, int) { return m.psi; }
+inline double slew_torque_of(const Sample& m, int) { return m.torque_slew; }
+inline double tilting_moment_of(const Sample& m, int) { return m.bearing_tilting_moment; }
 
 // the conditions of the first instants, outside valve instants: the rope slack, a
 // relief valve of cylinder i open

@@ -86,7 +86,13 @@ struct MeasureInfo {
   std::string definition;  ///< one line for people
   unsigned outputs;        ///< MeasureOutput bits
   MeasureNeeds needs;
+  /// Only a scenario with a [slewing] table has it (docs/MODEL.md Part III): the
+  /// outputs of a planar run leave it out.
+  bool slewing = false;
 };
+/// The measure is one of the scenario's: every measure of a slewing crane's run, the
+/// planar ones of a planar run.
+inline bool measure_applies(const MeasureInfo& m, const Scenario& s) { return !m.slewing || s.slewing.enabled; }
 
 /// Every measure, in the order outputs list them.
 const std::vector<MeasureInfo>& measure_table();

@@ -16,7 +16,9 @@ std::vector<std::size_t> measure_columns(const Definition& d) {
   const std::vector<MeasureInfo>& table = measure_table();
   if (d.measures.empty()) {
     for (std::size_t k = 0; k < table.size(); ++k)
-      if (table[k].outputs & kInSweep) cols.push_back(k);
+      // a slewing crane's measures for a base scenario with a [slewing] table
+      if ((table[k].outputs & kInSweep) && (d.base ? measure_applies(table[k], *d.base) : !table[k].slewing))
+        cols.push_back(k);
   } else {
     for (const std::string& name : d.measures) cols.push_back(static_cast<std::size_t>(measure_index(name)));
   }
