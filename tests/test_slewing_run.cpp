@@ -441,3 +441,24 @@ TEST(SlewingRun, TheSlewingMeasuresAreTheExtremesOfTheirColumnsInContinuousTime)
 
 }  // namespace
 }  // namespace jibsim
+
+namespace jibsim {
+namespace {
+
+// holding_forces (the statics of the dynamic coefficients and the feed-forward's load
+// compensation) of a slewing scenario: the slewing crane's state is 13 entries, and at rest
+// with the slew locked and the cargo below the tip its statics in the boom plane are the
+// planar crane's, at any pose and slew angle
+TEST(SlewingRun, HoldingForcesOfTheSlewingCraneAreThePlanarStatics) {
+  Scenario planar;
+  Scenario s = slewing(planar);
+  s.initial.phi = 0.7;
+  for (const std::array<double, 3>& pose : {std::array<double, 3>{-0.3, -1.2, 1.0}, {0.4, -0.2, 1.6}, {1.1, 0.3, 0.6}}) {
+    const std::array<double, 3> f = holding_forces(s, pose[0], pose[1], pose[2]);
+    const std::array<double, 3> p = holding_forces(planar, pose[0], pose[1], pose[2]);
+    for (int i = 0; i < 3; ++i) EXPECT_NEAR(f[i], p[i], 1e-12 * std::abs(p[i])) << i;
+  }
+}
+
+}  // namespace
+}  // namespace jibsim

@@ -320,8 +320,11 @@ double first_relief_time(const std::vector<Sample>& v, int i) {
 }
 
 std::array<double, 3> holding_forces(const Scenario& s, double alpha, double beta, double u3) {
-  // statics: every valve closed, no motion, the cargo hanging straight down
-  const double y[kStateSize] = {alpha, beta, u3, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
+  // statics: every valve closed, no motion, the cargo hanging straight down; the
+  // slewing crane's state (phi, psi and their rates 0, the slew locked) has the same
+  // statics in the boom plane
+  double y[kSlewingStateSize] = {};
+  y[0] = alpha, y[1] = beta, y[2] = u3;
   Evaluation e;
   evaluate(s, ValveStates{0, 0, 0}, 0.0, y, e);
   return e.force;
