@@ -226,6 +226,22 @@ std::string figures_section(const std::vector<Figure>& figures) {
   return s;
 }
 
+// the values of `cols` at each of the frames, interleaved frame by frame (one column: a
+// plain list; two or three: x, y[, z] per frame), as a JSON array
+void append_frames(std::string& j, std::initializer_list<const std::vector<double>*> cols,
+                   const std::vector<std::size_t>& frames, int digits = 7) {
+  j += '[';
+  for (std::size_t k = 0; k < frames.size(); ++k) {
+    bool first = k == 0;
+    for (const std::vector<double>* col : cols) {
+      if (!first) j += ',';
+      first = false;
+      append_number(j, (*col)[frames[k]], digits);
+    }
+  }
+  j += ']';
+}
+
 // the data the script needs: frames with pin positions, figure plot areas
 std::string page_data(const RunOutputs& run, const std::vector<Figure>& figures,
                       const std::vector<std::size_t>& frames) {
@@ -245,14 +261,9 @@ std::string page_data(const RunOutputs& run, const std::vector<Figure>& figures,
   const char* readouts[] = {"time", "alpha", "beta", "u3", "nu", "u1", "u2", "p1", "p2", "p3"};
   bool first_key = true;
   for (const char* name : readouts) {
-    j += fmt::format("{}\"{}\":[", first_key ? "" : ",", name);
+    j += fmt::format("{}\"{}\":", first_key ? "" : ",", name);
     first_key = false;
-    const std::vector<double>& col = run.column(name);
-    for (std::size_t k = 0; k < frames.size(); ++k) {
-      if (k) j += ',';
-      append_number(j, col[frames[k]], std::string(name) == "time" ? 9 : 7);
-    }
-    j += ']';
+    append_frames(j, {&run.column(name)}, frames, std::string(name) == "time" ? 9 : 7);
   }
   std::vector<CranePose> poses;
   poses.reserve(frames.size());
@@ -277,21 +288,10 @@ std::string page_data(const RunOutputs& run, const std::vector<Figure>& figures,
   }
   // under the tip law (docs/CONTROL.md): the commanded tip and its distance from the tip
   if (under_tip_law(run)) {
-    const std::vector<double>&x = run.column("tip_x_command"), &y = run.column("tip_y_command"),
-                          &e = run.column("tip_error");
-    j += ",\"tip_command\":[";
-    for (std::size_t k = 0; k < frames.size(); ++k) {
-      if (k) j += ',';
-      append_number(j, x[frames[k]], 7);
-      j += ',';
-      append_number(j, y[frames[k]], 7);
-    }
-    j += "],\"tip_error\":[";
-    for (std::size_t k = 0; k < frames.size(); ++k) {
-      if (k) j += ',';
-      append_number(j, e[frames[k]], 7);
-    }
-    j += ']';
+    j += ",\"tip_command\":";
+    append_frames(j, {&run.column("tip_x_command"), &run.column("tip_y_command")}, frames);
+    j += ",\"tip_error\":";
+    append_frames(j, {&run.column("tip_error")}, frames);
   }
   j += "}";
 
@@ -306,26 +306,12 @@ std::string page_data(const RunOutputs& run, const std::vector<Figure>& figures,
     j += ",\"slew\":{\"offset\":";
     append_number(j, sc["slewing"]["offset"].get<double>(), 10);
     for (const char* name : {"phi", "psi", "rope_angle"}) {
-      j += fmt::format(",\"{}\":[", name);
-      const std::vector<double>& col = run.column(name);
-      for (std::size_t k = 0; k < frames.size(); ++k) {
-        if (k) j += ',';
-        append_number(j, col[frames[k]], 7);
-      }
-      j += ']';
+      j += fmt::format(",\"{}\":", name);
+      append_frames(j, {&run.column(name)}, frames);
     }
-    const std::vector<double>&x = run.column("cargo_world_x"), &y = run.column("cargo_world_y"),
-                          &z = run.column("cargo_world_z");
-    j += ",\"cargo_world\":[";
-    for (std::size_t k = 0; k < frames.size(); ++k) {
-      if (k) j += ',';
-      append_number(j, x[frames[k]], 7);
-      j += ',';
-      append_number(j, y[frames[k]], 7);
-      j += ',';
-      append_number(j, z[frames[k]], 7);
-    }
-    j += "]}";
+    j += ",\"cargo_world\":";
+    append_frames(j, {&run.column("cargo_world_x"), &run.column("cargo_world_y"), &run.column("cargo_world_z")}, frames);
+    j += '}';
   }
 
   // the fixed pins

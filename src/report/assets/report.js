@@ -409,6 +409,8 @@
   const svg3 = document.getElementById('crane3d');
   const view3 = { azimuth: -Math.PI / 3, elevation: Math.PI / 7, w: 640, h: 480 };
   let world3 = null;
+  // the pins of the boom plane the 3-D view draws
+  const pins3 = ['O', 'A', 'B', 'E', 'D', 'C', 'F', 'G', 'S', 'T', 'tip'];
 
   function worldPin(name, k) {
     const p = pin(name, k);
@@ -428,7 +430,7 @@
     const lo = [0, 0, column.foot], hi = [0, 0, 0.2];
     const grow = (q) => { if (q) for (let i = 0; i < 3; i++) { lo[i] = Math.min(lo[i], q[i]); hi[i] = Math.max(hi[i], q[i]); } };
     for (let k = 0; k < n; k++) {
-      for (const name of ['O', 'A', 'B', 'E', 'D', 'C', 'F', 'G', 'S', 'T', 'tip']) grow(worldPin(name, k));
+      for (const name of pins3) grow(worldPin(name, k));
       grow(worldCargo(k));
     }
     // the ground ring: the largest horizontal reach about the slewing axis
@@ -503,7 +505,7 @@
     }
     // the slewing column on its axis, the arm out to O, and the jib system in its plane
     const P = {};
-    for (const name of ['O', 'A', 'B', 'E', 'D', 'C', 'F', 'G', 'S', 'T', 'tip']) P[name] = worldPin(name, k);
+    for (const name of pins3) P[name] = worldPin(name, k);
     P.cargo = worldCargo(k);
     P.foot = [0, 0, column.foot];
     P.top = [0, 0, 0.18];
