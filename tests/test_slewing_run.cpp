@@ -277,8 +277,8 @@ TEST(SlewingRun, OnlyASlewingScenarioHasTheSlewingColumns) {
   const std::vector<Column>& without = trajectory_columns();
   ASSERT_GT(with.size(), without.size());
   for (std::size_t k = 0; k < with.size(); ++k) {
-    EXPECT_EQ(with[k].slewing, k >= without.size()) << with[k].name;
-    if (k < without.size()) EXPECT_STREQ(with[k].name, without[k].name);
+    EXPECT_EQ(with[k].group == ColumnGroup::slewing, k >= without.size()) << with[k].name;
+    if (k < without.size()) EXPECT_EQ(with[k].name, without[k].name);
   }
 }
 
@@ -458,6 +458,21 @@ TEST(SlewingRun, HoldingForcesOfTheSlewingCraneAreThePlanarStatics) {
     const std::array<double, 3> p = holding_forces(planar, pose[0], pose[1], pose[2]);
     for (int i = 0; i < 3; ++i) EXPECT_NEAR(f[i], p[i], 1e-12 * std::abs(p[i])) << i;
   }
+}
+
+TEST(SlewingRun, EveryColumnOfAScenarioIsFoundByNameWithItsUnit) {
+  // find_column answers for every column any trajectory.csv can have (the report reads a
+  // trajectory's units through it); a name no list has is not found
+  const Scenario s = slewing(paper_scenario());
+  EXPECT_EQ(&trajectory_columns(s), &trajectory_columns(s));  // built once, kept
+  for (const Column& c : trajectory_columns(s)) {
+    const Column* found = find_column(c.name);
+    ASSERT_NE(found, nullptr) << c.name;
+    EXPECT_STREQ(found->unit, c.unit) << c.name;
+    EXPECT_EQ(found->group, c.group) << c.name;
+  }
+  EXPECT_EQ(find_column("tip_world_w"), nullptr);
+  EXPECT_EQ(find_column(""), nullptr);
 }
 
 }  // namespace

@@ -15,7 +15,7 @@ py::object to_python(const nlohmann::json& j) {
 
 py::dict sample_dict(const Scenario& scenario, const Sample& s) {
   py::dict d;
-  for (const Column& c : trajectory_columns(scenario)) d[c.name] = c.get(s);
+  for (const Column& c : trajectory_columns(scenario)) d[py::str(c.name)] = c.get(s);
   return d;
 }
 

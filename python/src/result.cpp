@@ -32,7 +32,7 @@ py::array_t<double> column_array(const std::vector<Sample>& samples, const Colum
 
 py::list column_names(const PyResult& r) {
   py::list names;
-  for (const Column& c : trajectory_columns(r.model->scenario())) names.append(c.name);
+  for (const Column& c : trajectory_columns(r.model->scenario())) names.append(py::str(c.name));
   return names;
 }
 
@@ -87,7 +87,7 @@ void bind_result(py::module_& m) {
           "units",
           [](const PyResult& r) {
             py::dict units;
-            for (const Column& c : trajectory_columns(r.model->scenario())) units[c.name] = c.unit;
+            for (const Column& c : trajectory_columns(r.model->scenario())) units[py::str(c.name)] = c.unit;
             return units;
           },
           "{column: unit} (SI: 's', 'rad', 'm', 'N', 'Pa', ...).")
@@ -125,7 +125,7 @@ void bind_result(py::module_& m) {
                   "result[column] gives numpy arrays without it");
             }
             py::dict data;
-            for (const Column& c : trajectory_columns(r.model->scenario())) data[c.name] = column_array(r.result.samples, c);
+            for (const Column& c : trajectory_columns(r.model->scenario())) data[py::str(c.name)] = column_array(r.result.samples, c);
             return pandas.attr("DataFrame")(data);
           },
           "The trajectory as a pandas DataFrame, one column per trajectory.csv column (SI units).\n"

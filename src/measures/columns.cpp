@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <map>
+#include <mutex>
 #include <span>
 #include <utility>
 
@@ -116,20 +118,50 @@ std::vector<Column> slewing_columns() {
       {"bearing_lateral_moment", "N m", [](const Sample& s) { return s.bearing_lateral_moment; }, true},
       {"bearing_slewing_torque", "N m", [](const Sample& s) { return s.bearing_slewing_torque; }, true},
   };
-  for (Column& c : cols) c.slewing = true;
+  for (Column& c : cols) c.group = ColumnGroup::slewing;
   return cols;
+}
+
+// what of a scenario decides its columns
+struct ColumnFeatures {
+  bool slewing = false;
+  auto operator<=>(const ColumnFeatures&) const = default;
+};
+
+ColumnFeatures column_features(const Scenario& s) { return {.slewing = s.slewing.enabled}; }
+
+// every feature a scenario can have, at its largest
+constexpr ColumnFeatures kEveryFeature{.slewing = true};
+
+std::vector<Column> columns_of(const ColumnFeatures& f) {
+  std::vector<Column> cols = trajectory_columns();
+  const auto add = [&cols](std::vector<Column> group) {
+    cols.insert(cols.end(), std::make_move_iterator(group.begin()), std::make_move_iterator(group.end()));
+  };
+  if (f.slewing) add(slewing_columns());
+  return cols;
+}
+
+// the column list of each set of features asked for, built once; a list is never removed,
+// so the references handed out stay valid
+const std::vector<Column>& cached_columns(const ColumnFeatures& f) {
+  if (f == ColumnFeatures{}) return trajectory_columns();
+  static std::mutex mutex;
+  static std::map<ColumnFeatures, std::vector<Column>> lists;
+  std::lock_guard lock(mutex);
+  auto it = lists.find(f);
+  if (it == lists.end()) it = lists.emplace(f, columns_of(f)).first;
+  return it->second;
 }
 
 }  // namespace
 
-const std::vector<Column>& trajectory_columns(const Scenario& s) {
-  static const std::vector<Column> with_slewing = [] {
-    std::vector<Column> cols = trajectory_columns();
-    const std::vector<Column> slew = slewing_columns();
-    cols.insert(cols.end(), slew.begin(), slew.end());
-    return cols;
-  }();
-  return s.slewing.enabled ? with_slewing : trajectory_columns();
+const std::vector<Column>& trajectory_columns(const Scenario& s) { return cached_columns(column_features(s)); }
+
+const Column* find_column(std::string_view name) {
+  for (const Column& c : cached_columns(kEveryFeature))
+    if (c.name == name) return &c;
+  return nullptr;
 }
 
 std::vector<Extremum> column_extremes(const std::vector<Sample>& samples) {

@@ -84,15 +84,8 @@ double scenario_number(const nlohmann::json& scenario, const std::string& source
 
 // the unit of a trajectory column, as the writer puts it in the header
 std::string_view unit_of(const std::string& name) {
-  // every column a trajectory.csv can have: the planar crane's and the slewing crane's
-  static const Scenario slewing = [] {
-    Scenario s;
-    s.slewing.enabled = true;
-    return s;
-  }();
-  for (const Column& c : trajectory_columns(slewing))
-    if (name == c.name) return c.unit;
-  return {};
+  const Column* c = find_column(name);
+  return c ? std::string_view(c->unit) : std::string_view();
 }
 
 // the trajectory and the summary are of one run: as many rows as status.samples, and

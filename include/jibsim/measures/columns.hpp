@@ -2,32 +2,42 @@
 // Sample by name and unit) and their extremes over a run.
 #pragma once
 
+#include <functional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "jibsim/ode/sample.hpp"
 
 namespace jibsim {
 
+/// The feature of a scenario a column belongs to: a scenario's trajectory.csv has the
+/// planar columns, then one group per feature it has, in this order.
+enum class ColumnGroup {
+  planar,   ///< every scenario
+  slewing,  ///< a scenario with a [slewing] table (docs/MODEL.md Part III)
+};
+
 /// One output column: its name, unit and accessor.
 struct Column {
-  const char* name;
+  std::string name;
   const char* unit;
-  double (*get)(const Sample&);
+  std::function<double(const Sample&)> get;
   /// The column jumps at valve instants (pressures, forces, accelerations, loads):
   /// its extremes leave those samples out (measures.hpp).
   bool jumps = false;
   /// Only a run under control.law = tip has it (docs/CONTROL.md); elsewhere NaN, an
   /// empty field in trajectory.csv.
   bool tip_law_only = false;
-  /// Only a scenario with a [slewing] table has it (docs/MODEL.md Part III).
-  bool slewing = false;
+  ColumnGroup group = ColumnGroup::planar;
 };
 /// Every trajectory.csv column of the planar crane in order, `time` first.
 const std::vector<Column>& trajectory_columns();
-/// The columns of the scenario's trajectory.csv: trajectory_columns(), then for a
-/// scenario with a [slewing] table the slewing crane's columns.
+/// The columns of the scenario's trajectory.csv: trajectory_columns(), then the group of
+/// each feature the scenario has (ColumnGroup). The list lives as long as the program.
 const std::vector<Column>& trajectory_columns(const Scenario& s);
+/// The column named `name` among every column a trajectory.csv can have, or null.
+const Column* find_column(std::string_view name);
 
 struct Extremum {
   double min, t_min, max, t_max;
