@@ -614,9 +614,14 @@ TEST_F(ReportCli, PaperModelHasTheEnergyFigureAndNoChambers) {
   EXPECT_TRUE(contains(ids, "energy"));
   EXPECT_FALSE(contains(ids, "chamber_pressures"));
   EXPECT_FALSE(contains(ids, "valve_flows"));
-  for (const FigureSpec& f : all_figure_specs())
-    if (f.tip_law_only) EXPECT_FALSE(contains(ids, f.id)) << f.id;  // open loop: no commanded tip
-  EXPECT_EQ(ids.size(), all_figure_specs().size() - 4);
+  // every figure but the tip law's (open loop: no commanded tip), the slewing crane's and
+  // the compressible model's two
+  std::vector<std::string> expected;
+  for (const FigureSpec& f : all_figure_specs()) {
+    if (f.tip_law_only || f.slewing_only) EXPECT_FALSE(contains(ids, f.id)) << f.id;
+    if (!f.tip_law_only && !f.slewing_only && f.model.empty()) expected.push_back(f.id);
+  }
+  EXPECT_EQ(ids, expected);
   // Fig. 6's axis from the motion: the jump to pn at t = 0 (a valve instant) is off it
   const std::string fig6 = read_text(run / "figures" / "fig6_pressures.svg");
   EXPECT_NE(fig6.find("clipped jump"), std::string::npos);
@@ -649,12 +654,36 @@ TEST_F(ReportCli, TipLawRunHasTheCommandedTipPathAndItsError) {
   EXPECT_FALSE(shows_non_finite(visible_text(html)));
 }
 
+TEST_F(ReportCli, SlewingRunHasTheSlewingCranesFigures) {
+  // the column turning while the cargo swings (docs/MODEL.md Part III): every figure
+  // of a planar run of the paper's model, then the slewing crane's
+  const fs::path run = short_run("slewing", "--report --set 'slewing.spool=[[0.0, 0.0], [0.2, 0.6]]'");
+  const std::vector<std::string> ids = figure_ids(figures_of(run));
+  std::vector<std::string> expected, slewing_only;
+  for (const FigureSpec& f : all_figure_specs()) {
+    if (!f.tip_law_only && f.model.empty()) expected.push_back(f.id);
+    if (f.slewing_only) slewing_only.push_back(f.id);
+  }
+  EXPECT_EQ(ids, expected);
+  ASSERT_EQ(slewing_only.size(), 5u);
+  const std::string html = read_text(run / "report.html");
+  for (const std::string& id : slewing_only) {
+    expect_figure_drawn(run, id);
+    EXPECT_NE(html.find("data-fig=\"" + id + "\""), std::string::npos) << id;
+  }
+  // the torque and the moments in kN m; the top view's origin is the slewing axis
+  EXPECT_NE(read_text(run / "figures" / "slewing_torque.svg").find("kN m"), std::string::npos);
+  EXPECT_NE(read_text(run / "figures" / "top_path.svg").find("slewing axis"), std::string::npos);
+  EXPECT_EQ(read_text(run / "figures" / "top_path.svg").find("pivot O"), std::string::npos);
+  EXPECT_FALSE(shows_non_finite(visible_text(html)));
+}
+
 TEST_F(ReportCli, CompressibleModelHasTheChamberFigures) {
   const fs::path run = short_run("compressible", "--report --set hydraulics.model='\"compressible\"'");
   const std::vector<std::string> ids = figure_ids(figures_of(run));
   std::vector<std::string> all_but_tip;
   for (const FigureSpec& f : all_figure_specs())
-    if (!f.tip_law_only) all_but_tip.push_back(f.id);
+    if (!f.tip_law_only && !f.slewing_only) all_but_tip.push_back(f.id);
   EXPECT_EQ(ids, all_but_tip);
   const std::string html = read_text(run / "report.html");
   for (const char* id : {"chamber_pressures", "valve_flows", "energy"}) {

@@ -133,6 +133,10 @@ const std::vector<std::string>& optional_report_columns() {
   static const std::vector<std::string> with_slewing = [] {
     std::vector<std::string> all = names;
     all.insert(all.end(), kSlewingReportColumns.begin(), kSlewingReportColumns.end());
+    // and what the slewing crane's figures plot besides (report_figures.cpp)
+    for (const char* c : {"torque_slew", "bearing_slewing_torque", "bearing_tilting_moment",
+                          "bearing_lateral_moment", "tip_world_x", "tip_world_y"})
+      all.push_back(c);
     return all;
   }();
   return with_slewing;

@@ -219,7 +219,7 @@ std::string plot_command(const FigureSpec& f, const std::string& block, std::siz
                                   block, points - 1, points - 1, s + 1, s + 2, s / 2 + 1));
     }
     parts.push_back(fmt::format("{} every ::0::0 using (0):(0) with points pt 6 ps 2 lw 2 "
-                                "lc rgb '#333333' title 'pivot O'", block));
+                                "lc rgb '#333333' title {}", block, gp_quote(f.origin)));
     parts.push_back("NaN with points pt 7 ps 1.4 lc rgb '#333333' title 'start'");
     parts.push_back("NaN with points pt 5 ps 1.4 lc rgb '#333333' title 'end'");
   } else {
@@ -300,7 +300,7 @@ MotionRange motion_range(const RunOutputs& run, const FigureSpec& f, const std::
 // the figures
 
 const std::vector<FigureSpec>& all_figure_specs() {
-  constexpr double kMPa = 1e-6, kLitresPerMinute = 6e4, kKiloJoule = 1e-3;  // per SI unit
+  constexpr double kMPa = 1e-6, kLitresPerMinute = 6e4, kKiloJoule = 1e-3, kKilo = 1e-3;  // per SI unit
   static const std::vector<FigureSpec> specs = {
       {"fig3_angles", "Fig. 3: angles of the jib sections", "time t [s]", "angle [rad]", "time",
        {{"alpha", "α, first section", 1.0}, {"beta", "β, second section", 1.0}}, false, true, ""},
@@ -358,6 +358,28 @@ const std::vector<FigureSpec>& all_figure_specs() {
         {"energy", "crane's gain (kinetic + potential)", kKiloJoule, true, 11},
         {"work", "work of the cylinders", kKiloJoule}},
        false, false, ""},
+      // the slewing crane (docs/MODEL.md Part III): only a run of it has them; the drive's
+      // torque, a broad pale line, differs from the bearing's by the column's inertia J0
+      // times the slew's acceleration
+      {"slew_angle", "Slew angle of the column", "time t [s]", "slew angle φ [rad]", "time",
+       {{"phi", "φ, slew", 1.0}}, false, true, "", false, false, true},
+      {"rope_angles", "Cargo swing in and out of the boom plane", "time t [s]", "angle [rad]", "time",
+       {{"rope_angle", "rope angle from the vertical", 1.0},
+        {"nu", "ν, in the boom plane", 1.0},
+        {"psi", "ψ, out of the boom plane", 1.0}},
+       false, true, "", false, false, true},
+      {"slewing_torque", "Slewing torque: slew drive and bearing", "time t [s]", "torque [kN m]", "time",
+       {{"torque_slew", "slew drive", kKilo, false, 11}, {"bearing_slewing_torque", "bearing, from jib and cargo", kKilo}},
+       false, false, "", false, true, true},
+      {"bearing_moments", "Moments on the slewing bearing", "time t [s]", "moment [kN m]", "time",
+       {{"bearing_tilting_moment", "tilting, in the boom plane", kKilo},
+        {"bearing_lateral_moment", "across the boom plane", kKilo}},
+       false, false, "", false, true, true},
+      {"top_path", "Top view: path of the cargo and the boom tip", "x, world [m]", "y, world [m]",
+       "cargo_world_x",
+       {{"cargo_world_x", "cargo", 1.0}, {"cargo_world_y", "", 1.0},
+        {"tip_world_x", "boom tip", 1.0}, {"tip_world_y", "", 1.0}},
+       true, false, "", false, false, true, "slewing axis"},
   };
   return specs;
 }
@@ -382,11 +404,11 @@ std::vector<FigureSpec> report_figure_specs(const RunOutputs& run) {
     const std::vector<double>& v = run.column(s.column);
     return std::any_of(v.begin(), v.end(), [](double x) { return std::isfinite(x); });
   };
-  const bool tip_law = under_tip_law(run);
+  const bool tip_law = under_tip_law(run), slewing = slewing_run(run);
   std::vector<FigureSpec> out;
   for (const FigureSpec& f : all_figure_specs())
     if ((f.model.empty() || f.model == run.hydraulics_model) && (!f.tip_law_only || tip_law) &&
-        std::all_of(f.series.begin(), f.series.end(), drawable))
+        (!f.slewing_only || slewing) && std::all_of(f.series.begin(), f.series.end(), drawable))
       out.push_back(f);
   return out;
 }

@@ -26,7 +26,8 @@ namespace jibsim::report {
 const std::vector<std::string>& report_columns();
 
 /// The trajectory columns a report uses when the CSV has them, in SI units: the
-/// chamber pressures and valve flows (docs/MODEL.md §18) and the energies.
+/// chamber pressures and valve flows (docs/MODEL.md §18), the energies, the commanded
+/// tip, the valves, and the slewing crane's columns of its 3-D view and its figures.
 const std::vector<std::string>& optional_report_columns();
 
 /// The slewing crane's columns the report reads when the CSV has them (its 3-D view):

@@ -116,6 +116,9 @@ struct FigureSpec {
   /// The y axis from the samples outside the valve instants (at_valve_instant,
   /// measures.hpp): the jump there is drawn to the axis's edge and marked.
   bool scale_to_motion = false;
+  /// Only a run of the slewing crane (slewing_run, docs/MODEL.md Part III) has it.
+  bool slewing_only = false;
+  std::string origin = "pivot O";  ///< for a path: what the marker at (0, 0) is
 };
 
 /// Every figure a report can have, in order.
@@ -130,8 +133,8 @@ bool under_tip_law(const RunOutputs& run);
 bool slewing_run(const RunOutputs& run);
 
 /// The figures of `run`'s report, in order: those of all_figure_specs() of its
-/// hydraulics model (and the tip law's only under it) whose columns are all in the
-/// CSV with some finite value.
+/// hydraulics model (the tip law's only under it, the slewing crane's only for its run)
+/// whose columns are all in the CSV with some finite value.
 std::vector<FigureSpec> report_figure_specs(const RunOutputs& run);
 
 /// Where gnuplot put the plot area in the SVG: axis ranges and the matching
