@@ -7,8 +7,10 @@
 // frame, the slew's work, the bearing's loads at rest).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 #include <memory>
 #include <utility>
 #include <vector>
@@ -473,6 +475,36 @@ TEST(SlewingRun, EveryColumnOfAScenarioIsFoundByNameWithItsUnit) {
   }
   EXPECT_EQ(find_column("tip_world_w"), nullptr);
   EXPECT_EQ(find_column(""), nullptr);
+}
+
+TEST(SlewingRun, CycleTimeEndsWithTheSlewValvesClosingRamp) {
+  // the cylinders' valves shut, the slew valve opened and closed again: the move is over
+  // at the end of the slew valve's closing ramp, a corner the run stops at, and the
+  // residual measures are taken after it
+  Scenario s = held(0.0, 0.0, 0.0, 0.0);
+  s.slewing.drive.spool.points = {{0.0, 0.0}, {0.5, 0.6}, {3.0, 0.6}, {3.5, 0.0}};
+  s.solver.t_end = 6.0;
+  const SimulationResult r = simulate(s);
+  ASSERT_TRUE(r.status.ok()) << r.status.message;
+  expect_physical(s, r);
+  const Measures m = measure_run(s, r);
+  EXPECT_NEAR(m.value("cycle_time"), 3.5, 1e-12);
+  EXPECT_NEAR(cycle_time(r.samples), 3.5, 1e-12);
+  EXPECT_NEAR(valve_close_time(r.samples, kSlewValve), 3.5, 1e-12);
+  // the cargo swings after the stop; the residual peak is the largest rope angle after it
+  double after = 0.0;
+  for (const Sample& x : r.samples)
+    if (x.t >= 3.5) after = std::max(after, x.rope_angle);
+  EXPECT_GT(after, 1e-3);
+  EXPECT_GE(m.value("residual_rope_angle_peak"), after);
+  EXPECT_LE(m.value("residual_rope_angle_peak"), after * (1.0 + 1e-3));
+  // a planar crane's samples have no slew valve: it never counts as open
+  EXPECT_FALSE(std::isnan(valve_opening(r.samples.front(), kSlewValve)));
+  Sample planar = r.samples.back();
+  planar.opening_slew = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_TRUE(all_valves_closed(planar));
+  planar.opening[1] = 0.2;
+  EXPECT_FALSE(all_valves_closed(planar));
 }
 
 }  // namespace

@@ -168,7 +168,7 @@ struct MeasureAccumulator::Impl {
   std::array<Channel, kChannels> channels = make_channels();
   Channel residual{nu_of, 0, ExtremeKind::abs_max, false};  // |nu| over the residual gate
   Channel residual_rope{rope_angle_of, 0, ExtremeKind::max, false};  // the rope angle over it
-  std::array<ValveClose, 3> valves{};
+  std::array<ValveClose, kValves> valves{};
   Trailing residual_gate, settle_gate;
   First slack;
   std::array<First, 3> relief{};
@@ -189,7 +189,7 @@ struct MeasureAccumulator::Impl {
     channels = make_channels();
     residual = {nu_of, 0, ExtremeKind::abs_max, false};
     residual_rope = {rope_angle_of, 0, ExtremeKind::max, false};
-    for (int i = 0; i < 3; ++i) valves[i] = ValveClose{}, valves[i].i = i;
+    for (int i = 0; i < kValves; ++i) valves[i] = ValveClose{}, valves[i].i = i;
     residual_gate = settle_gate = Trailing{};
     slack = First{};
     relief = {};
@@ -207,7 +207,7 @@ struct MeasureAccumulator::Impl {
   // after the move: every valve shut (open loop), past the path's end (tip), settled (joint)
   bool residual_at(const Sample& m) const {
     const ControlSettings& k = control();
-    if (!k.enabled()) return m.opening[0] == 0.0 && m.opening[1] == 0.0 && m.opening[2] == 0.0;
+    if (!k.enabled()) return all_valves_closed(m);
     if (k.law == ControlLaw::tip) return !k.path.empty() && m.t >= k.path.back().t;
     return settled_at(m);
   }
@@ -334,18 +334,20 @@ struct MeasureAccumulator::Impl {
       if (res && !residual_gate.on && residual_refined()) {
         const double t0 = first_instant(*prev, p, src, [this](const Sample& m) { return residual_at(m); });
         residual_gate.offer(t0, true);
-        residual.offer(eval(src, t0));
+        const Sample m0 = eval(src, t0);
+        residual.offer(m0), residual_rope.offer(m0);
       }
       residual_gate.offer(p.t, res);
       residual_through = residual_through && res;
-      if (residual_gate.on) residual.offer(p);
+      if (residual_gate.on) residual.offer(p), residual_rope.offer(p);
       const bool settled = settled_at(p);
       if (settled && !settle_gate.on)
         settle_gate.offer(first_instant(*prev, p, src, [this](const Sample& m) { return settled_at(m); }), true);
       settle_gate.offer(p.t, settled);
       prev = &p;
     }
-    if (residual_through) refine(residual, a, mid, b, instants, src, false);
+    if (residual_through)
+      for (Channel* c : {&residual, &residual_rope}) refine(*c, a, mid, b, instants, src, false);
 
     // the window: Simpson's rule on a stretch inside it, Gauss-Legendre where its ends
     // cut the stretch, the end values from the interpolant

@@ -203,6 +203,16 @@ std::string unit_header(std::string_view name, std::string_view unit) {
 // ---------------------------------------------------------------------------------------
 // single measures: the trackers of trackers.hpp fed the samples as points
 
+double valve_opening(const Sample& m, int i) { return i == kSlewValve ? m.opening_slew : m.opening[i]; }
+
+bool all_valves_closed(const Sample& m) {
+  for (int i = 0; i < kValves; ++i) {
+    const double o = valve_opening(m, i);
+    if (!std::isnan(o) && o != 0.0) return false;
+  }
+  return true;
+}
+
 bool at_valve_instant(const Sample& m) {
   for (int i = 0; i < 3; ++i)
     if (std::abs(m.opening[i]) < kInstantOpening && m.flow[i] > 0.0) return true;
@@ -234,8 +244,8 @@ double valve_close_time(const std::vector<Sample>& v, int i, double if_never) {
 double cycle_time(const std::vector<Sample>& v) {
   if (v.empty()) return kNaN;
   double t = 0.0;
-  for (int i = 0; i < 3; ++i) t = std::max(t, valve_close_time(v, i, 0.0));  // NaN stays NaN
-  for (int i = 0; i < 3; ++i)
+  for (int i = 0; i < kValves; ++i) t = std::max(t, valve_close_time(v, i, 0.0));  // NaN stays NaN
+  for (int i = 0; i < kValves; ++i)
     if (std::isnan(valve_close_time(v, i, 0.0))) return kNaN;
   return t;
 }

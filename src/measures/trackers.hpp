@@ -87,7 +87,8 @@ struct ValveClose {
   double t_next = kNaN;                     // the first point after it
 
   void offer(const Sample& m) {
-    const double o = m.opening[i];
+    const double o = valve_opening(m, i);
+    if (std::isnan(o)) return;  // no such valve (the slew valve of a planar crane)
     if (o != 0.0) {
       has_before = any;
       t_before = t_prev, o_before = o_prev;

@@ -11,10 +11,7 @@ namespace jibsim {
 
 /// Per valve: 0 closed, +1 open along the cylinder's direction, -1 open the other way;
 /// cylinders 1, 2, 3, then the slew drive's valve (kSlewValve; 0 in the planar model).
-using ValveStates = std::array<int, 4>;
-
-/// The index of the slew drive's valve in ValveStates and Openings.
-inline constexpr int kSlewValve = 3;
+using ValveStates = std::array<int, kValves>;
 
 /// The spool schedules of the three valves that a run follows.
 using Spools = std::array<SpoolSchedule, 3>;

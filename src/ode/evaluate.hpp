@@ -77,7 +77,7 @@ struct Evaluation {
 
 /// The spool openings of the three cylinders' valves and the slew valve (kSlewValve, 0
 /// in the planar model) at one instant [-], in [-1, 1].
-using Openings = std::array<double, 4>;
+using Openings = std::array<double, kValves>;
 
 /// The openings the scenario's own spool schedules give at time t [-].
 Openings scheduled_openings(const Scenario& s, double t);

@@ -130,10 +130,16 @@ struct Peak {
 /// largest |nu| [rad] and its time, over every sample.
 Peak largest_sway(const std::vector<Sample>& samples);
 
-/// The instant valve i (0, 1, 2) is shut for good [s]: the end of its closing ramp,
+/// Valve i's spool opening in the sample [1]: opening[i] for a cylinder, opening_slew
+/// for the slew valve (NaN in the planar model, where there is none).
+double valve_opening(const Sample& m, int i);
+/// Every valve the crane has is closed (opening 0) in the sample.
+bool all_valves_closed(const Sample& m);
+
+/// The instant valve i (0 to kValves - 1) is shut for good [s]: the end of its closing ramp,
 /// found from the last two samples on the ramp (exact for a linear ramp), else the
 /// first sample after it is closed; NaN while it is open at the last sample;
-/// `if_never` when it never opened.
+/// `if_never` when it never opened or does not exist (the slew valve of a planar crane).
 double valve_close_time(const std::vector<Sample>& samples, int i, double if_never = 0.0);
 /// The instant after which every valve stays closed, the largest valve_close_time
 /// (0 when no valve ever opens) [s]; NaN when one is open at the end or there are

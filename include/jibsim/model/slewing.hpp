@@ -37,6 +37,9 @@ using Mat6 = Eigen::Matrix<double, 6, 6>;
 /// four are dynamics.hpp's Coordinate.
 enum SlewCoordinate : int { kPhi = 4, kPsi = 5 };
 
+/// The crane's valves: the three cylinders' (0, 1, 2), then the slew drive's, kSlewValve.
+inline constexpr int kValves = 4, kSlewValve = 3;
+
 /// The slewing column and its drive (the [slewing] table of a scenario).
 struct Slewing {
   bool enabled = false;  ///< a [slewing] table was given: the six-coordinate model
