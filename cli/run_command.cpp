@@ -87,7 +87,7 @@ std::string value_text(const Measures& m, const std::string& name, double scale 
 
 // the run's measures for any scenario, by their names in summary.json (SI, with
 // degrees, MPa and kN for people); an absent one with its reason
-void print_run_table(const Measures& m, bool slewing) {
+void print_run_table(const Measures& m, bool slewing, bool vehicle) {
   constexpr double kDeg = 180.0 / M_PI;
   const std::vector<MeasureInfo>& table = measure_table();
   auto unit = [&](const std::string& name) { return table[measure_index(name)].unit; };
@@ -119,6 +119,15 @@ void print_run_table(const Measures& m, bool slewing) {
     row("residual_rope_angle_peak", "", kDeg, "deg");
     row("peak_slewing_torque", "t_peak_slewing_torque", 1e-3, "kN m");
     row("peak_tilting_moment", "t_peak_tilting_moment", 1e-3, "kN m");
+  }
+  if (vehicle) {
+    // the vehicle's stability against overturning (docs/MEASURES.md)
+    row("smallest_stability_margin", "t_smallest_stability_margin", 1.0, "");
+    row("smallest_stability_margin_edge", "", 1.0, "");
+    row("first_lift_off", "", 1.0, "");
+    row("first_lift_off_support", "", 1.0, "");
+    row("largest_support_reaction", "t_largest_support_reaction", 1e-3, "kN");
+    row("largest_support_reaction_support", "", 1.0, "");
   }
   print_aligned(cells, {false, false, true, true, true});
   for (const auto& [why, names] : absent) fmt::print("absent: {} ({})\n", names, why);
@@ -264,7 +273,7 @@ int run_command(const RunOptions& options) {
   // the run's measures; the paper's table for the paper's case or on request; the
   // solver's effort
   const Measures measures = measure_run(scenario, result);
-  print_run_table(measures, scenario.slewing.enabled);
+  print_run_table(measures, scenario.slewing.enabled, scenario.vehicle.enabled);
   if (scenario.slewing.enabled) {
     fmt::print("\n");
     print_slewing_table(summary.at("extremes"));

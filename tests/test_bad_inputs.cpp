@@ -310,6 +310,10 @@ std::vector<BadFile> bad_files() {
        {": vehicle: ", "a [vehicle] table needs a [slewing] table"}},
       {"VehicleTwoSupports", v + "[slewing]\n[vehicle]\nsupports = [[-1.0, -2.0], [3.0, 0.0]]\n",
        {"vehicle.supports = [[-1, -2], [3, 0]]", "needs at least 3 supports, has 2"}},
+      {"VehicleNineSupports",
+       v + "[slewing]\n[vehicle]\nsupports = [[3.0, 0.0], [2.298, 1.928], [0.521, 2.954], [-1.5, 2.598], "
+           "[-2.819, 1.026], [-2.819, -1.026], [-1.5, -2.598], [0.521, -2.954], [2.298, -1.928]]\n",
+       {"vehicle.supports = [[3, 0], [2.298, 1.928], [0.521, 2.954]", "has 9 supports, at most 8 are allowed"}},
       {"VehicleSupportsOnALine", v + "[slewing]\n[vehicle]\nsupports = [[-1.0, 0.0], [1.0, 0.0], [3.0, 0.0]]\n",
        {"vehicle.supports = [[-1, 0], [1, 0], [3, 0]]", "the supports lie on a line"}},
       {"VehicleSupportsClockwise",

@@ -432,10 +432,14 @@ TEST(SlewingRun, TheSlewingMeasuresAreTheExtremesOfTheirColumnsInContinuousTime)
   EXPECT_LE(mh.value("residual_rope_angle_peak"), mh.value("largest_rope_angle"));
   EXPECT_GT(mh.value("residual_rope_angle_peak"), 0.9 * mh.value("largest_rope_angle"));
   EXPECT_GT(mh.value("largest_rope_angle"), mh.value("largest_sway"));  // out of the plane too
-  // the planar run's outputs have none of them; the slewing run's all
+  // the planar run's outputs have none of them; the slewing run's all but the vehicle's,
+  // which a [vehicle] table adds
+  Scenario on_vehicle = s;
+  on_vehicle.vehicle.enabled = true;
   for (const MeasureInfo& i : measure_table()) {
     EXPECT_EQ(measure_applies(i, paper_scenario()), !i.slewing) << i.name;
-    EXPECT_TRUE(measure_applies(i, s)) << i.name;
+    EXPECT_EQ(measure_applies(i, s), !i.vehicle) << i.name;
+    EXPECT_TRUE(measure_applies(i, on_vehicle)) << i.name;
   }
 }
 

@@ -350,6 +350,25 @@ TEST(Stability, CheckVehicleRefusesBadInputNamingKeyAndValue) {
   v.supports.clear();
   for (int k = 0; k < 5; ++k) v.supports.push_back(3.0 * Vec2(std::cos(k * 4 * std::numbers::pi / 5), std::sin(k * 4 * std::numbers::pi / 5)));
   EXPECT_THROW(check_vehicle(v, "vehicle.toml"), InputError);
+  // a regular polygon of kMaxSupports corners is taken, one of a corner more refused
+  // (Sample::support_reaction has kMaxSupports entries)
+  for (const int n : {kMaxSupports, kMaxSupports + 1}) {
+    v = good;
+    v.supports.clear();
+    for (int k = 0; k < n; ++k)
+      v.supports.push_back(3.0 * Vec2(std::cos(2 * k * std::numbers::pi / n), std::sin(2 * k * std::numbers::pi / n)));
+    if (n <= kMaxSupports) {
+      EXPECT_NO_THROW(check_vehicle(v, "vehicle.toml"));
+      continue;
+    }
+    try {
+      check_vehicle(v, "vehicle.toml");
+      ADD_FAILURE() << "accepted " << n << " supports";
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.key(), "vehicle.supports") << e.what();
+      EXPECT_NE(std::string(e.what()).find("has 9 supports, at most 8 are allowed"), std::string::npos) << e.what();
+    }
+  }
   v = good;
   v.supports = {{0.5, -1.1}, {1.2, -1.1}, {1.2, 1.3}, {0.5, 1.3}};  // the axis outside
   v.cg = Vec3(0.8, 0.0, -0.8);

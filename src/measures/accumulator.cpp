@@ -31,6 +31,9 @@ constexpr const char* kZeroHolding = "the holding force at the start is zero";
 constexpr const char* kNoPath = "no tip path (control.law is not \"tip\")";
 constexpr const char* kNotControlled = "an open-loop run (no [control] law)";
 constexpr const char* kNotSettled = "not within control.settle_tolerance of the end of the commanded motion at the end";
+constexpr const char* kNoVehicle = "no [vehicle] table";
+constexpr const char* kNeverOverturned = "no edge of the support polygon is overturned: the margin is infinite";
+constexpr const char* kNoLiftOff = "no support lifts off";
 constexpr const char* kMotionNotEnded = "the run ends before its commanded motion does (the links never settle, or "
                                         "before the path's last point)";
 
@@ -66,7 +69,9 @@ enum : int {
   kLateralSway = 30,
   kSlewTorque = 31,
   kTilting = 32,
-  kChannels = 33,
+  kMargin = 33,          // the vehicle's (NaN without a [vehicle] table)
+  kSupportReaction = 34,
+  kChannels = 35,
 };
 
 std::array<Channel, kChannels> make_channels() {
@@ -93,6 +98,8 @@ std::array<Channel, kChannels> make_channels() {
   c[kLateralSway] = {psi_of, 0, K::abs_max, false};
   c[kSlewTorque] = {slew_torque_of, 0, K::abs_max, true};
   c[kTilting] = {tilting_moment_of, 0, K::abs_max, true};
+  c[kMargin] = {stability_margin_of, 0, K::min, true};
+  c[kSupportReaction] = {largest_support_reaction_of, 0, K::max, true};
   return c;
 }
 
@@ -172,6 +179,10 @@ struct MeasureAccumulator::Impl {
   Trailing residual_gate, settle_gate;
   First slack;
   std::array<First, 3> relief{};
+  First lift_off;                   // the first instant a support lifts off
+  double lift_off_support = kNaN;   // and which
+  double margin_edge = kNaN;        // stability_edge at the running least margin
+  double reaction_support = kNaN;   // the support of the running largest reaction
   std::array<Window, 6> windows{};
   double e2_integral = 0.0;  // integral of tip_error^2 [m^2 s]
   bool any = false;
@@ -193,6 +204,8 @@ struct MeasureAccumulator::Impl {
     residual_gate = settle_gate = Trailing{};
     slack = First{};
     relief = {};
+    lift_off = First{};
+    lift_off_support = margin_edge = reaction_support = kNaN;
     double (*const get[6])(const Sample&) = {alpha_of, beta_of, u3_of, p1_of, p2_of, p3_of};
     for (int k = 0; k < 6; ++k) windows[k] = Window{}, windows[k].get = get[k], windows[k].w = kPaperWindow;
     e2_integral = 0.0;
@@ -230,7 +243,12 @@ struct MeasureAccumulator::Impl {
   }
   // a point to every channel, its valve instant decided once
   void offer_extremes(const Sample& m, bool instant) {
+    const Peak margin = channels[kMargin].best, reaction = channels[kSupportReaction].best;
     for (Channel& c : channels) c.offer(m, instant);
+    // the edge and the support of the vehicle's extremes, taken with them
+    auto moved = [](const Peak& a, const Peak& b) { return !(a.t == b.t && a.value == b.value); };
+    if (moved(margin, channels[kMargin].best)) margin_edge = m.stability_edge;
+    if (moved(reaction, channels[kSupportReaction].best)) reaction_support = largest_support(m);
   }
   void offer_extremes(const Sample& m) { offer_extremes(m, at_valve_instant(m)); }
 
@@ -239,6 +257,7 @@ struct MeasureAccumulator::Impl {
     for (ValveClose& v : valves) v.offer(m);
     slack.offer(m.t, slack_at(m));
     for (int i = 0; i < 3; ++i) relief[i].offer(m.t, relief_at(m, i));
+    if (!lift_off.found() && lift_off_at(m)) lift_off.t = m.t, lift_off_support = lifted_support(m);
     residual_gate.offer(m.t, residual_at(m));
     if (residual_gate.on) residual.offer(m), residual_rope.offer(m);
     settle_gate.offer(m.t, settled_at(m));
@@ -330,6 +349,10 @@ struct MeasureAccumulator::Impl {
       for (int i = 0; i < 3; ++i)
         if (!relief[i].found() && relief_at(p, i))
           relief[i].t = first_instant(*prev, p, src, [i](const Sample& m) { return relief_at(m, i); });
+      if (!lift_off.found() && lift_off_at(p)) {
+        lift_off.t = first_instant(*prev, p, src, lift_off_at);
+        lift_off_support = lifted_support(lift_off.t == p.t ? p : eval(src, lift_off.t));
+      }
       const bool res = residual_at(p);
       if (res && !residual_gate.on && residual_refined()) {
         const double t0 = first_instant(*prev, p, src, [this](const Sample& m) { return residual_at(m); });
@@ -470,10 +493,29 @@ Measures MeasureAccumulator::Impl::finish(const RunTotals& totals, const Measure
     out.set("max_rope_tension", channels[kRopeMax].best.value, no_samples);
     out.set("t_rope_slack", slack.t, any ? kNeverSlack : kNoSamples);
     set_peak("peak_tilting_moment", "t_peak_tilting_moment", channels[kTilting].best, no_samples);
+    // the vehicle: the least margin and its edge, the first support to lift, the largest reaction
+    const Peak eta = channels[kMargin].best, r = channels[kSupportReaction].best;
+    const char* no_vehicle = sc.vehicle.enabled ? no_samples : kNoVehicle;
+    if (sc.vehicle.enabled && eta.value == std::numeric_limits<double>::infinity()) {
+      for (const char* n :
+           {"smallest_stability_margin", "t_smallest_stability_margin", "smallest_stability_margin_edge"})
+        out.set_absent(n, kNeverOverturned);
+    } else {
+      set_peak("smallest_stability_margin", "t_smallest_stability_margin", eta, no_vehicle);
+      out.set("smallest_stability_margin_edge", std::isfinite(eta.value) ? margin_edge : kNaN, no_vehicle);
+    }
+    const char* no_lift = !sc.vehicle.enabled ? kNoVehicle : any ? kNoLiftOff : kNoSamples;
+    out.set("first_lift_off", lift_off.t, no_lift);
+    out.set("first_lift_off_support", lift_off.found() ? lift_off_support : kNaN, no_lift);
+    set_peak("largest_support_reaction", "t_largest_support_reaction", r, no_vehicle);
+    out.set("largest_support_reaction_support", std::isfinite(r.value) ? reaction_support : kNaN, no_vehicle);
   } else {
     for (const char* n : {"peak_reaction_O", "t_peak_reaction_O", "dynamic_coefficient_O", "peak_reaction_E",
                           "t_peak_reaction_E", "dynamic_coefficient_E", "min_rope_tension", "max_rope_tension",
-                          "t_rope_slack", "peak_tilting_moment", "t_peak_tilting_moment"})
+                          "t_rope_slack", "peak_tilting_moment", "t_peak_tilting_moment", "smallest_stability_margin",
+                          "t_smallest_stability_margin", "smallest_stability_margin_edge", "first_lift_off",
+                          "first_lift_off_support", "largest_support_reaction", "t_largest_support_reaction",
+                          "largest_support_reaction_support"})
       out.set_absent(n, req.not_computed);
   }
 

@@ -139,6 +139,28 @@ std::vector<MeasureInfo> build_table() {
   });
   for (std::size_t k = first_slewing; k < t.size(); ++k) t[k].slewing = true;
 
+  // the vehicle's (docs/MODEL.md Part IV): only a run of a scenario with a [vehicle] table
+  const std::size_t first_vehicle = t.size();
+  t.insert(t.end(), {
+      {"smallest_stability_margin", "1",
+       "least stability_margin, the ratio of stabilising to overturning moment of (T10), over the run (< 1: the "
+       "machine tips)",
+       kNotInStudy, N::loads},
+      {"t_smallest_stability_margin", "s", "time of smallest_stability_margin", kNotInStudy, N::loads},
+      {"smallest_stability_margin_edge", "1",
+       "stability_edge at that time: edge k runs from support k to support k + 1", kNotInStudy, N::loads},
+      {"first_lift_off", "s", "first instant a support's reaction falls to zero (the support lifts off)",
+       kNotInStudy, N::loads},
+      {"first_lift_off_support", "1", "the support (counted from 0) that lifts off at first_lift_off", kNotInStudy,
+       N::loads},
+      {"largest_support_reaction", "N", "largest support_reaction_k over the supports and the run", kNotInStudy,
+       N::loads},
+      {"t_largest_support_reaction", "s", "time of largest_support_reaction", kNotInStudy, N::loads},
+      {"largest_support_reaction_support", "1", "the support (counted from 0) of largest_support_reaction",
+       kNotInStudy, N::loads},
+  });
+  for (std::size_t k = first_vehicle; k < t.size(); ++k) t[k].slewing = t[k].vehicle = true;
+
   // the design measures of the load chart (docs/STUDIES.md §4.4), the optimiser's only
   t.insert(t.end(), {
       {"full_outreach_capacity", "kg",

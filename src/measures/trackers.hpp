@@ -36,11 +36,33 @@ inline double rope_angle_of(const Sample& m, int) { return m.rope_angle; }
 inline double psi_of(const Sample& m, int) { return m.psi; }
 inline double slew_torque_of(const Sample& m, int) { return m.torque_slew; }
 inline double tilting_moment_of(const Sample& m, int) { return m.bearing_tilting_moment; }
+inline double stability_margin_of(const Sample& m, int) { return m.stability_margin; }
+/// The support of the largest reaction (counted from 0), NaN without supports.
+inline double largest_support(const Sample& m) {
+  double k_best = kNaN;
+  double best = kNaN;
+  for (std::size_t k = 0; k < m.support_reaction.size(); ++k)
+    if (const double r = m.support_reaction[k]; !std::isnan(r) && (std::isnan(best) || r > best))
+      best = r, k_best = static_cast<double>(k);
+  return k_best;
+}
+inline double largest_support_reaction_of(const Sample& m, int) {
+  const double k = largest_support(m);
+  return std::isnan(k) ? kNaN : m.support_reaction[static_cast<std::size_t>(k)];
+}
+/// The first support (counted from 0) whose reaction is zero, lifted off; NaN when none is.
+inline double lifted_support(const Sample& m) {
+  for (std::size_t k = 0; k < m.support_reaction.size(); ++k)
+    if (m.support_reaction[k] == 0.0) return static_cast<double>(k);
+  return kNaN;
+}
 
 // the conditions of the first instants, outside valve instants: the rope slack, a
 // relief valve of cylinder i open
 inline bool slack_at(const Sample& m) { return !at_valve_instant(m) && m.rope_tension < 0.0; }
 inline bool relief_at(const Sample& m, int i) { return !at_valve_instant(m) && m.q_relief[i] > 0.0; }
+// and a support of the vehicle lifted off (its reaction 0)
+inline bool lift_off_at(const Sample& m) { return !at_valve_instant(m) && !std::isnan(lifted_support(m)); }
 
 /// Which extreme of a quantity: the largest magnitude, the largest or the least value.
 enum class ExtremeKind { abs_max, max, min };

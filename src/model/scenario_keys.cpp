@@ -234,7 +234,7 @@ std::vector<ScenarioKey> bind_keys(Scenario& s) {
           "the centre of gravity of that mass, x, y and z in the world frame of the slewing crane (origin on "
           "the slewing axis at O's height, x along the boom plane at phi = 0, z up)"},
       {"vehicle", "supports", &v.supports,
-          "the ground contacts (outrigger pads, wheels), x and y of each in the world frame, at least 3, the "
+          "the ground contacts (outrigger pads, wheels), x and y of each in the world frame, at least 3 and at most 8, "
           "corners of a convex polygon counterclockwise seen from above; edge k runs from support k to k + 1"},
       {"vehicle", "ground", &v.ground, "height of the ground plane in the world frame, below O: negative"},
       {"vehicle", "stability_factor", &v.stability_factor,

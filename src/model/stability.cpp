@@ -46,9 +46,12 @@ void check_vehicle(const Vehicle& v, const std::string& source) {
   const std::vector<Vec2>& s = v.supports;
   const std::string list = supports_text(s);
   const std::string cg = fmt::format("[{}, {}, {}]", number_text(v.cg.x()), number_text(v.cg.y()), number_text(v.cg.z()));
-  // the supports: at least 3, finite, not on a line, a convex counterclockwise loop
+  // the supports: at least 3 and at most kMaxSupports, finite, not on a line, a convex counterclockwise loop
   if (s.size() < 3)
     throw InputError(source, "vehicle.supports", list, fmt::format("needs at least 3 supports, has {}", s.size()));
+  if (s.size() > static_cast<std::size_t>(kMaxSupports))
+    throw InputError(source, "vehicle.supports", list,
+                     fmt::format("has {} supports, at most {} are allowed", s.size(), kMaxSupports));
   for (std::size_t k = 0; k < s.size(); ++k)
     if (!s[k].allFinite())
       throw InputError(source, fmt::format("vehicle.supports[{}]", k), point_text(s[k]), "must be finite");

@@ -9,6 +9,7 @@
 #include "jibsim/model/hydraulics.hpp"
 #include "jibsim/model/loads.hpp"
 #include "jibsim/model/slewing.hpp"
+#include "jibsim/model/stability.hpp"
 #include "model/segments.hpp"
 #include "ode/evaluate.hpp"
 #include "ode/make_sample.hpp"
@@ -44,6 +45,24 @@ void fill_slewing(const Scenario& s, const ValveStates& open, const Evaluation& 
   out.cargo_world = {p.cargo.x(), p.cargo.y(), p.cargo.z()};
   out.tip_world = {p.tip.x(), p.tip.y(), p.tip.z()};
   out.rope_angle = rope_angle(e.q[kNu], w.psi);
+}
+
+// the stability against overturning of an instant (docs/MODEL.md Part IV): the margin
+// (T10) and the support reactions (T11)-(T12) from the bearing's loads at slew angle phi;
+// NaN without a [vehicle] table or without the loads
+void fill_stability(const Scenario& s, const BearingLoads* bearing, double phi, Sample& out) {
+  constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+  out.stability_margin = out.stability_edge = kNaN;
+  out.support_reaction.fill(kNaN);
+  if (!s.vehicle.enabled || !bearing) return;
+  const Vehicle& v = s.vehicle;
+  const StabilityMargin eta = stability_margin(v, s.slewing, *bearing, phi, s.crane.g);
+  out.stability_margin = eta.margin;
+  out.stability_edge = eta.edge;
+  // everything acting on the chassis: the weights and the bearing's loads (T11)
+  const Wrench w = weight_wrench(v, s.slewing, s.crane.g), b = bearing_wrench(v, *bearing, phi);
+  const SupportReactions r = support_reactions(v, {w.force + b.force, w.moment + b.moment});
+  for (std::size_t k = 0; k < r.reaction.size(); ++k) out.support_reaction[k] = r.reaction[k];
 }
 
 }  // namespace
@@ -141,6 +160,7 @@ Sample sample_of(const Scenario& s, const ValveStates& open, const Evaluation& e
     out.energy_dissipated = sum.dissipated();
   }
   fill_slewing(s, open, e, out);
+  fill_stability(s, nullptr, kNone, out);
   if (!with_loads) {
     // a light sample: the caller needs states, forces and pressures only
     constexpr double kNotComputed = std::numeric_limits<double>::quiet_NaN();
@@ -173,6 +193,7 @@ Sample sample_of(const Scenario& s, const ValveStates& open, const Evaluation& e
   out.bearing_tilting_moment = bearing.tilting_moment;
   out.bearing_lateral_moment = bearing.lateral_moment;
   out.bearing_slewing_torque = bearing.slewing_torque;
+  fill_stability(s, &bearing, e.slew.phi, out);
   if (mechanical_energy) {
     // (S3) + (S4) of the six coordinates
     out.energy = slewing_kinetic_energy(s.crane, s.slewing, q, q_dot) + slewing_potential_energy(s.crane, s.slewing, q);

@@ -89,10 +89,15 @@ struct MeasureInfo {
   /// Only a scenario with a [slewing] table has it (docs/MODEL.md Part III): the
   /// outputs of a planar run leave it out.
   bool slewing = false;
+  /// Only a scenario with a [vehicle] table has it (docs/MODEL.md Part IV).
+  bool vehicle = false;
 };
-/// The measure is one of the scenario's: every measure of a slewing crane's run, the
-/// planar ones of a planar run.
-inline bool measure_applies(const MeasureInfo& m, const Scenario& s) { return !m.slewing || s.slewing.enabled; }
+/// The measure is one of the scenario's: every measure of a slewing crane's run on a
+/// vehicle, the slewing crane's but the vehicle's without a [vehicle] table, the planar
+/// ones of a planar run.
+inline bool measure_applies(const MeasureInfo& m, const Scenario& s) {
+  return (!m.slewing || s.slewing.enabled) && (!m.vehicle || s.vehicle.enabled);
+}
 
 /// Every measure, in the order outputs list them.
 const std::vector<MeasureInfo>& measure_table();

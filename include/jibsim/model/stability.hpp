@@ -27,6 +27,9 @@
 
 namespace jibsim {
 
+/// The most supports a vehicle may have: the length of Sample::support_reaction [1].
+inline constexpr int kMaxSupports = 8;
+
 /// The vehicle: everything that does not slew, and the ground it stands on.
 struct Vehicle {
   double mass = 0.0;                      ///< truck, crane base and ballast [kg]
@@ -41,7 +44,8 @@ struct Vehicle {
 };
 
 /// Refuse a vehicle that no stability result is defined for (InputError naming
-/// `source`, the key `vehicle.<name>` and the value): fewer than 3 supports, supports
+/// `source`, the key `vehicle.<name>` and the value): fewer than 3 or more than
+/// kMaxSupports supports, supports
 /// all on a line, supports that are not the vertices of a convex polygon in
 /// counterclockwise order (clockwise, non-convex, three on a line, winding twice), a
 /// non-finite value, mass <= 0, stability_factor < 1, ground >= 0,

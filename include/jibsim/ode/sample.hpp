@@ -65,6 +65,13 @@ struct Sample {
   std::array<double, 3> flow_demand;  ///< q_max |metered opening|, what each section asks [m^3/s]
   std::array<double, 3> flow_granted; ///< the flow each section draws from the pump line [m^3/s]
   std::array<double, 3> compensator_drop;  ///< each compensator's pressure drop [Pa]
+  // the stability against overturning (docs/MODEL.md Part IV): a scenario with a [vehicle]
+  // table and the loads sampled; NaN otherwise
+  double stability_margin;            ///< eta of (T10); +infinity when no edge is overturned [1]
+  double stability_edge;              ///< k_eta of (T10), the edge of stability_margin; -1 with eta infinite [1]
+  /// R_k of (T11)-(T12), the upward force of support k on the chassis, 0 for a lifted
+  /// one; NaN past the scenario's supports [N]
+  std::array<double, kMaxSupports> support_reaction;
 };
 
 /// Evaluates every derived output of a Sample for one state (used by the
