@@ -12,8 +12,10 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <string>
 #include <vector>
 
+#include "jibsim/measures/columns.hpp"
 #include "jibsim/measures/measures.hpp"
 #include "jibsim/model/scenario.hpp"
 #include "jibsim/model/slewing.hpp"
@@ -164,14 +166,17 @@ TEST(StabilityDynamics, ASlewStoppedHardGivesASmallerMarginThanTheStaticOneAtTha
 }
 
 // the vertical acceleration of a world point p(q) along the sample's motion: d^2/ds^2 of
-// p(q + s q_dot + s^2/2 q_ddot) at s = 0, by central differences, Richardson-extrapolated
-// (truncation O(h^4); rounding 1e-16 |z| / h^2, 1e-9 m/s^2 at h = 5e-4 s) [m/s^2]
+// p(q + s q_dot + s^2/2 q_ddot) at s = 0, by central differences at h, h/2, h/4, twice
+// Richardson-extrapolated: truncation O(h^6), which the start's accelerations of the jump
+// of (23) (u3_ddot ~ 300 m/s^2) need; rounding about 1e-16 |z| / (h/4)^2, 5e-9 m/s^2 [m/s^2]
 template <class Point>
 double vertical_acceleration(const Vec6& q, const Vec6& qd, const Vec6& qdd, Point&& point) {
   auto z = [&](double s) { return point(Vec6(q + s * qd + 0.5 * s * s * qdd)); };
   auto second = [&](double h) { return (z(h) - 2.0 * z(0.0) + z(-h)) / (h * h); };
   constexpr double kH = 1e-3;
-  return (4.0 * second(0.5 * kH) - second(kH)) / 3.0;
+  const double d1 = second(kH), d2 = second(0.5 * kH), d4 = second(0.25 * kH);
+  const double r1 = (4.0 * d2 - d1) / 3.0, r2 = (4.0 * d4 - d2) / 3.0;
+  return (16.0 * r2 - r1) / 15.0;
 }
 
 TEST(StabilityDynamics, TheSupportReactionsCarryTheWeightsAndTheVerticalInertialForces) {
@@ -181,8 +186,9 @@ TEST(StabilityDynamics, TheSupportReactionsCarryTheWeightsAndTheVerticalInertial
   // their vertical accelerations (the vehicle does not move; the column turns about its
   // axis, its centre of gravity on it). The sample's reactions come from the bearing's
   // axial force (S12), which holds the slewing parts' dynamics; here the accelerations come
-  // from the world points alone. The paper's motion with the slew turning and stopping.
-  Scenario s = on_vehicle(paper_scenario());
+  // from the world points alone. The paper's motion with the slew turning and stopping, on
+  // the default truck (paper_vehicle), which it does not tip.
+  Scenario s = on_vehicle(paper_scenario(), paper_vehicle());
   s.slewing.drive.spool.points = {{0.0, 0.0}, {0.5, 0.6}, {3.0, 0.6}, {3.5, 0.0}};
   const SimulationResult r = simulate(s);
   ASSERT_TRUE(r.status.ok()) << r.status.message;
@@ -258,13 +264,14 @@ TEST(StabilityDynamics, TheMarginAtRestIsTheStaticMomentBalanceAndOneAtTheCapaci
 }
 
 TEST(StabilityDynamics, TheVehiclesMeasuresAreTheExtremesAndFirstInstantsOfTheirColumns) {
-  // a run on the light vehicle (a support lifts: the load's centre of pressure leaves the
-  // middle of the square) and one on a heavy vehicle centred on the axis (none lifts)
+  // the paper's motion with the slew turning, on the light vehicle (it tips as the motion
+  // starts: every reaction 0), on the default truck and on a heavy vehicle centred on the
+  // axis (no support lifts)
   Vehicle heavy = square_vehicle();
   heavy.mass = 60000.0;
   heavy.cg = Vec3(0.0, 0.0, -0.8);
   bool lifted_somewhere = false, stayed_somewhere = false;
-  for (const Vehicle& v : {square_vehicle(), heavy}) {
+  for (const Vehicle& v : {square_vehicle(), paper_vehicle(), heavy}) {
     Scenario s = on_vehicle(paper_scenario(), v);
     s.slewing.drive.spool.points = {{0.0, 0.0}, {0.5, 0.6}, {3.0, 0.6}, {3.5, 0.0}};
     const SimulationResult r = simulate(s);
@@ -279,6 +286,7 @@ TEST(StabilityDynamics, TheVehiclesMeasuresAreTheExtremesAndFirstInstantsOfTheir
     int largest_k = -1;
     for (std::size_t j = 0; j < r.samples.size(); ++j) {
       const Sample& m = r.samples[j];
+      if (at_valve_instant(m)) continue;  // the rule of valve instants (measures.hpp): the loads jump
       for (int k = 0; k < n; ++k) {
         if (std::isnan(t_lift) && m.support_reaction[k] == 0.0) {
           t_lift = m.t, lifted = k, t_before = j ? r.samples[j - 1].t : m.t;
@@ -306,6 +314,39 @@ TEST(StabilityDynamics, TheVehiclesMeasuresAreTheExtremesAndFirstInstantsOfTheir
   }
   EXPECT_TRUE(lifted_somewhere);
   EXPECT_TRUE(stayed_somewhere);
+}
+
+TEST(StabilityDynamics, AVehicleAddsTheMarginItsEdgeAndOneReactionPerSupport) {
+  // after the slewing crane's columns: stability_margin, stability_edge and
+  // support_reaction_k for the scenario's supports, each column its sample's field
+  Scenario slew = paper_scenario();
+  slew.slewing = paper_slewing();
+  slew.slewing.enabled = true;
+  Vehicle five = square_vehicle();
+  five.supports = {{-1.0, -1.0}, {1.0, -1.0}, {1.5, 0.0}, {1.0, 1.0}, {-1.0, 1.0}};
+  const Scenario s = on_vehicle(paper_scenario(), five);
+  const std::vector<Column>& with = trajectory_columns(s);
+  const std::vector<Column>& without = trajectory_columns(slew);
+  ASSERT_EQ(with.size(), without.size() + 2 + 5);
+  for (std::size_t k = 0; k < without.size(); ++k) EXPECT_EQ(with[k].name, without[k].name);
+  std::vector<std::string> names;
+  for (std::size_t k = without.size(); k < with.size(); ++k) {
+    names.push_back(with[k].name + "[" + with[k].unit + "]");
+    EXPECT_EQ(with[k].group, ColumnGroup::vehicle);
+  }
+  EXPECT_EQ(names, (std::vector<std::string>{"stability_margin[1]", "stability_edge[1]", "support_reaction_0[N]",
+                                             "support_reaction_1[N]", "support_reaction_2[N]",
+                                             "support_reaction_3[N]", "support_reaction_4[N]"}));
+  Sample m{};
+  m.stability_margin = 1.5, m.stability_edge = 2.0;
+  for (int k = 0; k < kMaxSupports; ++k) m.support_reaction[k] = 100.0 * (k + 1);
+  const std::size_t b = without.size();
+  EXPECT_EQ(with[b].get(m), 1.5);
+  EXPECT_EQ(with[b + 1].get(m), 2.0);
+  for (int k = 0; k < 5; ++k) EXPECT_EQ(with[b + 2 + k].get(m), 100.0 * (k + 1));
+  // every column a vehicle can have is found by name, none past kMaxSupports
+  EXPECT_NE(find_column("support_reaction_" + std::to_string(kMaxSupports - 1)), nullptr);
+  EXPECT_EQ(find_column("support_reaction_" + std::to_string(kMaxSupports)), nullptr);
 }
 
 TEST(StabilityDynamics, WithoutAVehicleNothingOfItIsComputed) {

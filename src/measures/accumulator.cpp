@@ -32,6 +32,11 @@ constexpr const char* kNoPath = "no tip path (control.law is not \"tip\")";
 constexpr const char* kNotControlled = "an open-loop run (no [control] law)";
 constexpr const char* kNotSettled = "not within control.settle_tolerance of the end of the commanded motion at the end";
 constexpr const char* kNoVehicle = "no [vehicle] table";
+// the vehicle's measures, which need the loads
+constexpr const char* kVehicleMeasures[] = {
+    "smallest_stability_margin", "t_smallest_stability_margin", "smallest_stability_margin_edge",
+    "first_lift_off",            "first_lift_off_support",      "largest_support_reaction",
+    "t_largest_support_reaction", "largest_support_reaction_support"};
 constexpr const char* kNeverOverturned = "no edge of the support polygon is overturned: the margin is infinite";
 constexpr const char* kNoLiftOff = "no support lifts off";
 constexpr const char* kMotionNotEnded = "the run ends before its commanded motion does (the links never settle, or "
@@ -495,28 +500,29 @@ Measures MeasureAccumulator::Impl::finish(const RunTotals& totals, const Measure
     set_peak("peak_tilting_moment", "t_peak_tilting_moment", channels[kTilting].best, no_samples);
     // the vehicle: the least margin and its edge, the first support to lift, the largest reaction
     const Peak eta = channels[kMargin].best, r = channels[kSupportReaction].best;
-    const char* no_vehicle = sc.vehicle.enabled ? no_samples : kNoVehicle;
-    if (sc.vehicle.enabled && eta.value == std::numeric_limits<double>::infinity()) {
+    if (!sc.vehicle.enabled) {
+      for (const char* n : kVehicleMeasures) out.set_absent(n, kNoVehicle);
+    } else if (eta.value == std::numeric_limits<double>::infinity()) {
       for (const char* n :
            {"smallest_stability_margin", "t_smallest_stability_margin", "smallest_stability_margin_edge"})
         out.set_absent(n, kNeverOverturned);
     } else {
-      set_peak("smallest_stability_margin", "t_smallest_stability_margin", eta, no_vehicle);
-      out.set("smallest_stability_margin_edge", std::isfinite(eta.value) ? margin_edge : kNaN, no_vehicle);
+      set_peak("smallest_stability_margin", "t_smallest_stability_margin", eta, no_samples);
+      out.set("smallest_stability_margin_edge", std::isfinite(eta.value) ? margin_edge : kNaN, no_samples);
     }
-    const char* no_lift = !sc.vehicle.enabled ? kNoVehicle : any ? kNoLiftOff : kNoSamples;
-    out.set("first_lift_off", lift_off.t, no_lift);
-    out.set("first_lift_off_support", lift_off.found() ? lift_off_support : kNaN, no_lift);
-    set_peak("largest_support_reaction", "t_largest_support_reaction", r, no_vehicle);
-    out.set("largest_support_reaction_support", std::isfinite(r.value) ? reaction_support : kNaN, no_vehicle);
+    if (sc.vehicle.enabled) {
+      const char* no_lift = any ? kNoLiftOff : kNoSamples;
+      out.set("first_lift_off", lift_off.t, no_lift);
+      out.set("first_lift_off_support", lift_off.found() ? lift_off_support : kNaN, no_lift);
+      set_peak("largest_support_reaction", "t_largest_support_reaction", r, no_samples);
+      out.set("largest_support_reaction_support", std::isfinite(r.value) ? reaction_support : kNaN, no_samples);
+    }
   } else {
     for (const char* n : {"peak_reaction_O", "t_peak_reaction_O", "dynamic_coefficient_O", "peak_reaction_E",
                           "t_peak_reaction_E", "dynamic_coefficient_E", "min_rope_tension", "max_rope_tension",
-                          "t_rope_slack", "peak_tilting_moment", "t_peak_tilting_moment", "smallest_stability_margin",
-                          "t_smallest_stability_margin", "smallest_stability_margin_edge", "first_lift_off",
-                          "first_lift_off_support", "largest_support_reaction", "t_largest_support_reaction",
-                          "largest_support_reaction_support"})
+                          "t_rope_slack", "peak_tilting_moment", "t_peak_tilting_moment"})
       out.set_absent(n, req.not_computed);
+    for (const char* n : kVehicleMeasures) out.set_absent(n, req.not_computed);
   }
 
   // the energy account (docs/MODEL.md §19)

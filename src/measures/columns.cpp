@@ -7,6 +7,7 @@
 #include <map>
 #include <mutex>
 #include <span>
+#include <string>
 #include <utility>
 
 #include <fmt/format.h>
@@ -122,16 +123,34 @@ std::vector<Column> slewing_columns() {
   return cols;
 }
 
+// the vehicle's columns (docs/MODEL.md Part IV): the stability margin (T10), its edge and
+// the reaction (T11)-(T12) of each of the scenario's `supports`, from the bearing's loads
+std::vector<Column> vehicle_columns(int supports) {
+  std::vector<Column> cols = {
+      {"stability_margin", "1", [](const Sample& s) { return s.stability_margin; }, true},
+      {"stability_edge", "1", [](const Sample& s) { return s.stability_edge; }, true},
+  };
+  for (int k = 0; k < supports; ++k)
+    cols.push_back({"support_reaction_" + std::to_string(k), "N",
+                    [k](const Sample& s) { return s.support_reaction[k]; }, true});
+  for (Column& c : cols) c.group = ColumnGroup::vehicle;
+  return cols;
+}
+
 // what of a scenario decides its columns
 struct ColumnFeatures {
   bool slewing = false;
+  int supports = 0;  // the [vehicle]'s, 0 without one
   auto operator<=>(const ColumnFeatures&) const = default;
 };
 
-ColumnFeatures column_features(const Scenario& s) { return {.slewing = s.slewing.enabled}; }
+ColumnFeatures column_features(const Scenario& s) {
+  return {.slewing = s.slewing.enabled,
+          .supports = s.vehicle.enabled ? static_cast<int>(s.vehicle.supports.size()) : 0};
+}
 
 // every feature a scenario can have, at its largest
-constexpr ColumnFeatures kEveryFeature{.slewing = true};
+constexpr ColumnFeatures kEveryFeature{.slewing = true, .supports = kMaxSupports};
 
 std::vector<Column> columns_of(const ColumnFeatures& f) {
   std::vector<Column> cols = trajectory_columns();
@@ -139,6 +158,7 @@ std::vector<Column> columns_of(const ColumnFeatures& f) {
     cols.insert(cols.end(), std::make_move_iterator(group.begin()), std::make_move_iterator(group.end()));
   };
   if (f.slewing) add(slewing_columns());
+  if (f.supports > 0) add(vehicle_columns(f.supports));
   return cols;
 }
 

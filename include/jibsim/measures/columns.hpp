@@ -16,6 +16,7 @@ namespace jibsim {
 enum class ColumnGroup {
   planar,   ///< every scenario
   slewing,  ///< a scenario with a [slewing] table (docs/MODEL.md Part III)
+  vehicle,  ///< a scenario with a [vehicle] table (docs/MODEL.md Part IV): one reaction per support
 };
 
 /// One output column: its name, unit and accessor.
