@@ -301,8 +301,10 @@ std::vector<BadFile> bad_files() {
        {"initial.psi = 0.1", "give a [slewing] table, or 0"}},
       {"SlewingCompressible", v + "[hydraulics]\nmodel = \"compressible\"\n[slewing]\n",
        {"hydraulics.model = compressible", "a [slewing] table needs hydraulics.model = \"paper\""}},
-      {"SlewingUnderControl", v + "[control]\nlaw = \"joint\"\n[slewing]\n",
-       {"control.law = joint", "a [slewing] table needs control.law = \"none\""}},
+      {"SlewTargetOnThePlanarCrane", v + "[control]\nlaw = \"joint\"\ntarget = [-0.3, -1.2, 1.0, 0.5]\n",
+       {"control.target = [-0.3, -1.2, 1, 0.5]", "a slew angle (the 4th entry) needs a slewing crane"}},
+      {"SlewTargetBeyondAStop", v + "[control]\nlaw = \"joint\"\ntarget = [-0.3, -1.2, 1.0, 4.0]\n[slewing]\n",
+       {"control.target = [-0.3, -1.2, 1, 4]", "lies outside the end stops"}},
       {"SlewingColumnMassNegative", v + "[slewing]\ncolumn_mass = -1.0\n",
        {"slewing.column_mass = -1", "must be in [0, 1e5] kg"}},
       // the vehicle (stability against overturning)

@@ -202,6 +202,11 @@ void check_key(const ScenarioKey& key, const DocRow& row, const Scenario& s) {
           ASSERT_TRUE(a && a->size() == 3);
           for (int i = 0; i < 3; ++i)
             EXPECT_TRUE(same_number(a->get(i)->value<double>().value(), (*field)[i])) << i << ": " << (*field)[i];
+        } else if constexpr (std::is_same_v<F, JointTarget>) {
+          const toml::array* a = v.as_array();
+          ASSERT_TRUE(a && a->size() == field->size());
+          for (std::size_t i = 0; i < field->size(); ++i)
+            EXPECT_TRUE(same_number(a->get(i)->value<double>().value(), (*field)[i])) << i << ": " << (*field)[i];
         } else if constexpr (std::is_same_v<F, SpoolSchedule>) {
           const toml::array* a = v.as_array();
           ASSERT_TRUE(a);

@@ -52,9 +52,10 @@ std::vector<Probe> probes(const PlausibleRange& r, double v) {
       out.push_back({t + ".spool[1].opening", t + ".spool=[[0.0, 0.0], [0.1, " + x + "]]"});
     else if (k.starts_with("control.path[k]."))
       out.push_back({"control.path[0]." + k.substr(16),
-                     k.ends_with(".t") ? "control.path=[[" + x + ", 5.0, 1.0]]"
-                     : k.ends_with(".x") ? "control.path=[[0.0, " + x + ", 1.0]]"
-                                         : "control.path=[[0.0, 5.0, " + x + "]]"});
+                     k.ends_with(".t")     ? "control.path=[[" + x + ", 5.0, 1.0]]"
+                     : k.ends_with(".x")   ? "control.path=[[0.0, " + x + ", 1.0]]"
+                     : k.ends_with(".phi") ? "control.path=[[0.0, 5.0, 1.0, " + x + "]]"
+                                           : "control.path=[[0.0, 5.0, " + x + "]]"});
     else if (k.starts_with("vehicle.supports[k]."))
       out.push_back({"vehicle.supports[0]." + k.substr(20),
                      k.ends_with(".x") ? "vehicle.supports=[[" + x + ", 0.0]]" : "vehicle.supports=[[0.0, " + x + "]]"});
@@ -65,11 +66,14 @@ std::vector<Probe> probes(const PlausibleRange& r, double v) {
         for (int j = 0; j < 3; ++j) e[j] = j == i ? x : jibsim::io::toml_number(def[j]);
         out.push_back({fmt::format("vehicle.cg[{}]", i), fmt::format("vehicle.cg=[{}, {}, {}]", e[0], e[1], e[2])});
       }
+    } else if (k == "control.target[3]") {
+      // the optional fourth entry, the slew angle
+      out.push_back({k, "control.target=[-0.3, -1.2, 1.0, " + x + "]"});
     } else if (k.ends_with("[i]") || k.ends_with("]")) {
       // an array of three: the element(s) of the row, the others at their defaults
       const std::string base = k.substr(0, k.find('['));
       const jibsim::Scenario d;
-      const std::array<double, 3> def = base == "control.target" ? d.control.target
+      const std::array<double, 3> def = base == "control.target" ? std::array<double, 3>(d.control.target)
                                         : base == "control.kp"   ? d.control.kp
                                         : base == "control.ki"   ? d.control.ki
                                                                  : d.control.weights;

@@ -49,9 +49,10 @@ std::optional<double> opening_of(const py::handle& v, const std::string& key) {
 }
 
 // the controller's answer as up to three new openings: None, a sequence of three
-// (None entries keep a valve as it is) or a dict {cylinder: opening}, cylinders 1, 2, 3
-std::array<std::optional<double>, 3> commands_of(const py::object& answer) {
-  std::array<std::optional<double>, 3> out;
+// (None entries keep a valve as it is) or a dict {cylinder: opening}, cylinders 1, 2, 3;
+// the slew valve is left alone
+ValveCommands commands_of(const py::object& answer) {
+  ValveCommands out;
   if (answer.is_none()) return out;
   if (py::isinstance<py::dict>(answer)) {
     for (const auto& [key, value] : answer.cast<py::dict>()) {

@@ -175,13 +175,33 @@ std::vector<Vec2> read_points2(const toml::node& n, const std::string& dotted, c
   return out;
 }
 
-// `[[t, x, y], ...]`: a tip path
+// `[a, b, c]` or `[a, b, c, d]`: the joint law's target, the slew angle last
+JointTarget read_target(const toml::node& n, const std::string& dotted, const Provenance& where) {
+  const auto* a = n.as_array();
+  if (!a || (a->size() != 3 && a->size() != 4))
+    throw where.error(dotted, &n, "expected an array of three or four numbers, [alpha, beta, u3] or [alpha, beta, u3, phi]");
+  JointTarget q(read_number(*a->get(0), dotted + "[0]", where), read_number(*a->get(1), dotted + "[1]", where),
+                read_number(*a->get(2), dotted + "[2]", where));
+  if (a->size() == 4) q.phi = read_number(*a->get(3), dotted + "[3]", where);
+  return q;
+}
+
+// `[[t, x, y], ...]` or `[[t, x, y, phi], ...]`: a tip path
 std::vector<PathPoint> read_path(const toml::node& n, const std::string& dotted, const Provenance& where) {
+  constexpr const char* shape =
+      "expected an array of [t, x, y] or [t, x, y, phi] points, e.g. [[0.0, 5.0, 1.0], [5.0, 6.0, 1.0]]";
+  const auto* points = n.as_array();
+  if (!points) throw where.error(dotted, &n, shape);
   std::vector<PathPoint> path;
-  for (const auto& [t, x, y] : read_points<3>(
-           n, dotted, where, "expected an array of [t, x, y] points, e.g. [[0.0, 5.0, 1.0], [5.0, 6.0, 1.0]]",
-           {"t", "x", "y"}))
-    path.push_back({t, x, y});
+  for (const toml::node& p : *points) {
+    const auto* a = p.as_array();
+    if (!a || (a->size() != 3 && a->size() != 4)) throw where.error(dotted, &n, shape);
+    const std::string at = fmt::format("{}[{}]", dotted, path.size());
+    PathPoint q{read_number(*a->get(0), at + ".t", where), read_number(*a->get(1), at + ".x", where),
+                read_number(*a->get(2), at + ".y", where)};
+    if (a->size() == 4) q.phi = read_number(*a->get(3), at + ".phi", where);
+    path.push_back(q);
+  }
   return path;
 }
 
@@ -223,6 +243,8 @@ void read_binding(const ScenarioKey& b, const toml::node& n, const Provenance& w
           *field = read_law(n, dotted, where);
         } else if constexpr (std::is_same_v<Field, std::array<double, 3>>) {
           *field = read_triple(n, dotted, where);
+        } else if constexpr (std::is_same_v<Field, JointTarget>) {
+          *field = read_target(n, dotted, where);
         } else if constexpr (std::is_same_v<Field, std::vector<PathPoint>>) {
           *field = read_path(n, dotted, where);
         } else if constexpr (std::is_same_v<Field, Vec3>) {
@@ -459,11 +481,19 @@ std::string toml_value(const ScenarioKey& b) {
         } else if constexpr (std::is_same_v<Field, std::array<double, 3>>) {
           return fmt::format("[{}, {}, {}]", toml_number((*field)[0]), toml_number((*field)[1]),
                              toml_number((*field)[2]));
+        } else if constexpr (std::is_same_v<Field, JointTarget>) {
+          std::string out = fmt::format("[{}, {}, {}", toml_number(field->alpha), toml_number(field->beta),
+                                        toml_number(field->u3));
+          if (field->has_phi()) out += ", " + toml_number(field->phi);
+          return out + "]";
         } else if constexpr (std::is_same_v<Field, std::vector<PathPoint>>) {
           std::string out = "[";
-          for (std::size_t k = 0; k < field->size(); ++k)
-            out += fmt::format("{}[{}, {}, {}]", k ? ", " : "", toml_number((*field)[k].t),
-                               toml_number((*field)[k].x), toml_number((*field)[k].y));
+          for (std::size_t k = 0; k < field->size(); ++k) {
+            const PathPoint& p = (*field)[k];
+            out += fmt::format("{}[{}, {}, {}", k ? ", " : "", toml_number(p.t), toml_number(p.x), toml_number(p.y));
+            if (p.has_phi()) out += ", " + toml_number(p.phi);
+            out += "]";
+          }
           return out + "]";
         } else if constexpr (std::is_same_v<Field, Vec3>) {
           return fmt::format("[{}, {}, {}]", toml_number(field->x()), toml_number(field->y()), toml_number(field->z()));
@@ -591,10 +621,17 @@ nlohmann::json json_value(const ScenarioKey& b) {
           return to_string(*field);
         } else if constexpr (std::is_same_v<Field, std::array<double, 3>>) {
           return {json_number((*field)[0]), json_number((*field)[1]), json_number((*field)[2])};
+        } else if constexpr (std::is_same_v<Field, JointTarget>) {
+          nlohmann::json q = {json_number(field->alpha), json_number(field->beta), json_number(field->u3)};
+          if (field->has_phi()) q.push_back(json_number(field->phi));
+          return q;
         } else if constexpr (std::is_same_v<Field, std::vector<PathPoint>>) {
           nlohmann::json points = nlohmann::json::array();
-          for (const PathPoint& p : *field)
-            points.push_back({json_number(p.t), json_number(p.x), json_number(p.y)});
+          for (const PathPoint& p : *field) {
+            nlohmann::json point = {json_number(p.t), json_number(p.x), json_number(p.y)};
+            if (p.has_phi()) point.push_back(json_number(p.phi));
+            points.push_back(point);
+          }
           return points;
         } else if constexpr (std::is_same_v<Field, Vec3>) {
           return {json_number(field->x()), json_number(field->y()), json_number(field->z())};

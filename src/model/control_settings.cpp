@@ -25,6 +25,32 @@ namespace {
 
 std::string num(double v) { return fmt::format("{}", v); }
 
+// "[alpha, beta, u3]" or "[alpha, beta, u3, phi]", as given
+std::string target_text(const JointTarget& q) {
+  return q.has_phi() ? fmt::format("[{}, {}, {}, {}]", q.alpha, q.beta, q.u3, q.phi)
+                     : fmt::format("[{}, {}, {}]", q.alpha, q.beta, q.u3);
+}
+
+// "[t, x, y]" or "[t, x, y, phi]", as given
+std::string point_text(const PathPoint& p) {
+  return p.has_phi() ? fmt::format("[{}, {}, {}, {}]", p.t, p.x, p.y, p.phi) : fmt::format("[{}, {}, {}]", p.t, p.x, p.y);
+}
+
+// a slew angle of the law (`key`, its entry `value`): a slewing crane's, within its end stops
+void check_slew_angle(const std::string& source, const Scenario& s, const std::string& key, const std::string& value,
+                      double phi) {
+  if (!s.slewing.enabled)
+    throw InputError(source, key, value,
+                     "a slew angle (the 4th entry) needs a slewing crane (a [slewing] table); the planar crane "
+                     "does not slew");
+  if (!std::isfinite(phi)) throw InputError(source, key, value, "the slew angle must be finite");
+  if (phi < s.slewing.phi_min || phi > s.slewing.phi_max)
+    throw InputError(source, key, value,
+                     fmt::format("the slew angle {} rad lies outside the end stops [slewing.phi_min, "
+                                 "slewing.phi_max] = [{}, {}] rad",
+                                 phi, s.slewing.phi_min, s.slewing.phi_max));
+}
+
 struct ControlChecker {
   const std::string& source;
 
@@ -45,11 +71,12 @@ struct ControlChecker {
 // toggle of cylinder 2 between the start and the target (docs/MODEL.md §4)
 void check_target(const ControlChecker& ck, const Scenario& s) {
   const LinkageGeometry& g = s.crane.linkage;
-  const std::array<double, 3>& q = s.control.target;
+  const JointTarget& q = s.control.target;
   for (int i = 0; i < 3; ++i)
     if (!std::isfinite(q[i]))
       throw InputError(ck.source, fmt::format("control.target[{}]", i), num(q[i]), "must be finite");
-  const std::string value = fmt::format("[{}, {}, {}]", q[0], q[1], q[2]);
+  const std::string value = target_text(q);
+  if (q.has_phi()) check_slew_angle(ck.source, s, "control.target", value, q.phi);
   const double lever_lost = g.theta3 - g.theta2;  // angle A-O-B = 0
   if (!(q[0] > lever_lost && q[0] < lever_lost + M_PI))
     throw InputError(ck.source, "control.target", value,
@@ -73,13 +100,18 @@ void check_target(const ControlChecker& ck, const Scenario& s) {
                                  -0.5 * s.crane.l2));
 }
 
-void check_path(const ControlChecker& ck, const std::vector<PathPoint>& path) {
+void check_path(const ControlChecker& ck, const Scenario& s) {
+  const std::vector<PathPoint>& path = s.control.path;
   if (path.empty())
     throw InputError(ck.source, "control.path", "[]", "law = \"tip\" needs at least one [t, x, y] point");
   for (std::size_t k = 0; k < path.size(); ++k) {
     const PathPoint& p = path[k];
     const std::string key = fmt::format("control.path[{}]", k);
-    const std::string value = fmt::format("[{}, {}, {}]", p.t, p.x, p.y);
+    const std::string value = point_text(p);
+    if (p.has_phi() != path.front().has_phi())
+      throw InputError(ck.source, key, value,
+                       fmt::format("every point gives the slew angle or none does: point 0 is {}", point_text(path.front())));
+    if (p.has_phi()) check_slew_angle(ck.source, s, key, value, p.phi);
     if (!std::isfinite(p.t) || !std::isfinite(p.x) || !std::isfinite(p.y))
       throw InputError(ck.source, key, value, "must be finite numbers");
     if (p.t < 0.0) throw InputError(ck.source, key, value, "time must be >= 0");
@@ -125,9 +157,9 @@ void validate_control(const Scenario& s, const std::string& source) {
                        "a path is for law = \"tip\"; law = \"joint\" moves to control.target");
   }
   if (c.law == ControlLaw::tip) {
-    check_path(ck, c.path);
+    check_path(ck, s);
     if (c.target != ControlSettings{}.target)
-      throw InputError(source, "control.target", fmt::format("[{}, {}, {}]", c.target[0], c.target[1], c.target[2]),
+      throw InputError(source, "control.target", target_text(c.target),
                        "a target is for law = \"joint\"; law = \"tip\" follows control.path");
   }
 }
@@ -137,6 +169,7 @@ PathState path_at(const std::vector<PathPoint>& path, double t) {
   if (path.empty()) return s;
   if (t <= path.front().t) {
     s.position = {path.front().x, path.front().y};
+    s.phi = path.front().phi;
     return s;
   }
   for (std::size_t k = 1; k < path.size(); ++k) {
@@ -147,9 +180,14 @@ PathState path_at(const std::vector<PathPoint>& path, double t) {
     const double dt = b.t - a.t, f = (t - a.t) / dt;
     s.position = {a.x + f * (b.x - a.x), a.y + f * (b.y - a.y)};
     s.velocity = {(b.x - a.x) / dt, (b.y - a.y) / dt};
+    if (a.has_phi() && b.has_phi()) {
+      s.phi = a.phi + f * (b.phi - a.phi);
+      s.phi_dot = (b.phi - a.phi) / dt;
+    }
     return s;
   }
   s.position = {path.back().x, path.back().y};  // held after the last point
+  s.phi = path.back().phi;
   return s;
 }
 

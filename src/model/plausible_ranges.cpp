@@ -164,6 +164,7 @@ constexpr std::array kRanges{
     PlausibleRange{"control.target[0]", -kTurn, kTurn, "rad", "alpha, an angle"},
     PlausibleRange{"control.target[1]", -kTurn, kTurn, "rad", "beta, an angle"},
     PlausibleRange{"control.target[2]", -25.0, 50.0, "m", "u3, as initial.u3"},
+    PlausibleRange{"control.target[3]", -50.0, 50.0, "rad", "phi, the slew angle, as slewing.phi_min"},
     PlausibleRange{"control.kp[i]", 0.0, 1e3, "1/s", "none to a loop 100 times faster than the valve's 0.1 s"},
     PlausibleRange{"control.ki[i]", 0.0, 1e4, "1/s^2", "the square of kp's bound over ten"},
     PlausibleRange{"control.setpoint_speed", 0.0, 1.0, "-", "a step to the drive's full rate"},
@@ -176,6 +177,7 @@ constexpr std::array kRanges{
     PlausibleRange{"control.path[k].t", 0.0, 1e5, "s", "a time of the run (solver.t_end)"},
     PlausibleRange{"control.path[k].x", -100.0, 100.0, "m", "a tip within twice the longest jib"},
     PlausibleRange{"control.path[k].y", -100.0, 100.0, "m", "as x"},
+    PlausibleRange{"control.path[k].phi", -50.0, 50.0, "rad", "the slew angle, as slewing.phi_min"},
 };
 
 // "cylinder2.area" -> "cylinderN.area", "control.kp[1]" -> "control.kp[i]",

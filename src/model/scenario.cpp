@@ -219,16 +219,11 @@ void check_slewing(const Checker& ck, const Scenario& s) {
   if (inside_overlap(w.drive.spool.opening(0.0), w.drive.deadband) && x.phi_dot != 0.0)
     ck.refuse("initial.phi_dot", x.phi_dot, "the slew valve is closed at t = 0, so the slew is held and this rate must be 0");
 
-  // the slew drive is the paper's (23); its two-chamber model and the control of the
-  // slew are not part of the model
+  // the slew drive is the paper's (23); its two-chamber model is not part of the model
   if (c.hydraulics.compressible())
     throw InputError(ck.source, "hydraulics.model", to_string(c.hydraulics.model),
                      "a [slewing] table needs hydraulics.model = \"paper\": the slew drive has the paper's "
                      "characteristic (23) only");
-  if (s.control.enabled())
-    throw InputError(ck.source, "control.law", to_string(s.control.law),
-                     "a [slewing] table needs control.law = \"none\": the control laws drive the three cylinders "
-                     "of the planar crane only");
 }
 
 // the vehicle (stability.hpp): in the world frame of the slewing crane

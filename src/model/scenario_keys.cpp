@@ -273,7 +273,7 @@ std::vector<ScenarioKey> bind_keys(Scenario& s) {
       {"control", "period", &k.period, "T, control period: the law is called at t = k T"},
       {"control", "ramp", &k.ramp,
           "ramp of each command from the present opening, 0 = a step; at most period"},
-      {"control", "target", &k.target, "law joint: alpha, beta, u3 to reach"},
+      {"control", "target", &k.target, "law joint: alpha, beta, u3 to reach, and on the slewing crane phi (left out: the slew held)"},
       {"control", "kp", &k.kp, "law joint: proportional gains on alpha, gamma, u3"},
       {"control", "ki", &k.ki, "law joint: integral gains"},
       {"control", "anti_windup", &k.anti_windup,
@@ -281,7 +281,7 @@ std::vector<ScenarioKey> bind_keys(Scenario& s) {
       {"control", "setpoint_speed", &k.setpoint_speed,
           "law joint: the set-point's peak rate, a fraction of the drive's full-opening rate at the start; 0 = a step"},
       {"control", "path", &k.path,
-          "law tip: the tip path [[t, x, y], ...], linear between points, held after the last"},
+          "law tip: the tip path [[t, x, y], ...] or [[t, x, y, phi], ...] (phi the slew angle), linear between points, held after the last"},
       {"control", "tip_kp", &k.tip_kp, "law tip: K, feedback on the tip error"},
       {"control", "weights", &k.weights, "law tip: w_alpha, w_beta, w_u3, relative cost of each joint rate"},
       {"control", "damping", &k.damping, "law tip: lambda of the damped inverse"},
@@ -372,6 +372,8 @@ void for_each_number(const Scenario& s, const std::function<void(const std::stri
             f(d, static_cast<double>(*field));
           } else if constexpr (std::is_same_v<Field, std::array<double, 3>>) {
             for (int i = 0; i < 3; ++i) f(fmt::format("{}[{}]", d, i), (*field)[i]);
+          } else if constexpr (std::is_same_v<Field, JointTarget>) {
+            for (std::size_t i = 0; i < field->size(); ++i) f(fmt::format("{}[{}]", d, i), (*field)[i]);
           } else if constexpr (std::is_same_v<Field, Vec3>) {
             for (int i = 0; i < 3; ++i) f(fmt::format("{}[{}]", d, i), (*field)[i]);
           } else if constexpr (std::is_same_v<Field, std::vector<Vec2>>) {
@@ -382,6 +384,7 @@ void for_each_number(const Scenario& s, const std::function<void(const std::stri
               const PathPoint& p = (*field)[k];
               for (const auto& [name, v] : {std::pair{"t", p.t}, {"x", p.x}, {"y", p.y}})
                 f(fmt::format("{}[{}].{}", d, k, name), v);
+              if (p.has_phi()) f(fmt::format("{}[{}].phi", d, k), p.phi);
             }
           } else if constexpr (std::is_same_v<Field, SpoolSchedule>) {
             for (std::size_t k = 0; k < field->points.size(); ++k) {
@@ -436,7 +439,8 @@ Scenario with_numbers(const Scenario& s, const std::vector<std::pair<std::string
 std::vector<std::string> numeric_keys() {
   // a scenario whose every list has one point: each of its numbers once
   Scenario one;
-  one.control.path.assign(1, PathPoint{});
+  one.control.path.assign(1, PathPoint{0.0, 0.0, 0.0, 0.0});
+  one.control.target.phi = 0.0;  // the optional slew angles, given
   for (Cylinder& c : one.crane.cylinders) c.spool.points.resize(1);
   one.slewing.drive.spool.points.resize(1);
   one.vehicle.supports.resize(1, Vec2::Zero());

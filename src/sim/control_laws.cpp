@@ -10,6 +10,7 @@
 #include "jibsim/measures/measures.hpp"
 #include "jibsim/model/hydraulics.hpp"
 #include "jibsim/model/linkage.hpp"
+#include "model/segments.hpp"
 
 namespace jibsim {
 
@@ -86,10 +87,10 @@ std::array<double, 3> law_openings(const Scenario& s, double alpha, double beta,
   return {ff[0] + fb[0], ff[1] + fb[1], ff[2] + fb[2]};
 }
 
-SetPoint setpoint_at(const Vec3& z0, const Vec3& z1, double duration, double ramp, double t) {
+SetPointProfile setpoint_profile(double duration, double ramp, double t) {
   // (C11): the rate's shape h = min(1, t / ramp, (duration - t) / ramp), its integral
   // H over [0, t], and H(duration) = duration - ramp
-  if (!(duration > 0.0) || t >= duration) return {z1, Vec3::Zero()};
+  if (!(duration > 0.0) || t >= duration) return {1.0, 0.0, 1.0};
   t = std::max(t, 0.0);
   const double hold = duration - ramp;
   double h = 1.0, area = 0.0;
@@ -103,8 +104,14 @@ SetPoint setpoint_at(const Vec3& z0, const Vec3& z1, double duration, double ram
     h = left / ramp;
     area = hold - 0.5 * left * left / ramp;
   }
-  const Vec3 rate = (z1 - z0) / hold;
-  return {z0 + rate * area, rate * h};
+  return {area, h, hold};
+}
+
+SetPoint setpoint_at(const Vec3& z0, const Vec3& z1, double duration, double ramp, double t) {
+  if (!(duration > 0.0) || t >= duration) return {z1, Vec3::Zero()};
+  const SetPointProfile p = setpoint_profile(duration, ramp, t);
+  const Vec3 rate = (z1 - z0) / p.hold;
+  return {z0 + rate * p.area, rate * p.h};
 }
 
 double setpoint_ramp(const Crane& c) { return 2.0 * std::numbers::pi * std::sqrt(c.l3 / c.g); }
@@ -161,6 +168,27 @@ ReferenceSway advance_reference_sway(const Crane& c, ReferenceSway x, double a_x
   return x;
 }
 
+double slew_feedforward_opening(const Scenario& s, double phi_dot) {
+  // (C14): the slew rate's free speed Qmax |o| / D in the sense d sgn(o), as (C3) with
+  // the lever arm 1
+  const Cylinder& drive = s.slewing.drive;
+  const double d = sign_of(drive.direction);
+  return d * drive.working_area(d * phi_dot >= 0.0 ? 1 : -1) * phi_dot / drive.qmax;
+}
+
+double slew_radius(const Scenario& s, double alpha, double beta, double u3) {
+  // (C15): r0 + tip_x, tip_x = l1 cos(alpha) + (l2 + u3) cos(beta) (docs/MODEL.md §2)
+  const Crane& c = s.crane;
+  return s.slewing.offset + c.l1 * std::cos(alpha) + (c.l2 + u3) * std::cos(beta);
+}
+
+double sway_slew_rate(const Crane& c, const ControlSettings& k, double radius, double psi, double psi_dot) {
+  // (C15): the tip towards the side the cargo hangs out to (psi > 0: +e_t, a positive
+  // slew), the lateral pendulum's (C4); no radius, no lever on psi
+  if (!k.sway_damping || !(radius > 0.0)) return 0.0;
+  return c.l3 * (k.sway_gain * std::sin(psi) + k.sway_rate_gain * psi_dot) / radius;
+}
+
 double setpoint_tip_velocity_x(const Crane& c, const Vec3& z, const Vec3& z_dot) {
   // q = (alpha, alpha + gamma, u3), the inverse of driven_rates
   const Mat23 J = tip_jacobian(c, z[0], z[0] + z[1], z[2]);
@@ -168,6 +196,14 @@ double setpoint_tip_velocity_x(const Crane& c, const Vec3& z, const Vec3& z_dot)
 }
 
 namespace {
+
+// the set-point's duration (C11) for the slew from phi0 to phi1 alone: its held rate
+// `speed` times the drive's full-opening rate Qmax / D (gain 1, (C14)) [s]
+double slew_setpoint_duration(const Scenario& s, double phi0, double phi1, double speed, double ramp) {
+  if (!(speed > 0.0) || phi1 == phi0) return 0.0;
+  const double per_rate = std::abs(slew_feedforward_opening(s, phi1 > phi0 ? 1.0 : -1.0));
+  return std::max(std::abs(phi1 - phi0) * per_rate / speed, ramp) + ramp;
+}
 
 // the joint rates of the sway feedback through the damped inverse (C5), on the sway
 // (nu, nu_dot) it is to damp
@@ -212,8 +248,9 @@ ValveCommands JointController::command(double t, const Sample& s) {
   // the driven coordinates z = (alpha, gamma, u3) and the set-point (C11), which starts
   // at the pose of the first call
   const Vec3 z(s.alpha, s.beta - s.alpha, s.u3);
-  const std::array<double, 3>& q_t = k_.target;
-  const Vec3 z1(q_t[0], q_t[1] - q_t[0], q_t[2]);
+  const JointTarget& q_t = k_.target;
+  const Vec3 z1(q_t.alpha, q_t.beta - q_t.alpha, q_t.u3);
+  const bool slewing = scenario_.slewing.enabled;
   if (!started_) {
     started_ = true;
     t0_ = t;
@@ -223,17 +260,22 @@ ValveCommands JointController::command(double t, const Sample& s) {
     sway_ = {};
     t_prev_ = t;
     vx_prev_ = 0.0;
+    // the slew to phi, or held where it starts; on the same profile as z (C14)
+    phi0_ = slewing ? s.phi : 0.0;
+    phi1_ = slewing && q_t.has_phi() ? q_t.phi : phi0_;
+    if (slewing)
+      duration_ = std::max(duration_, slew_setpoint_duration(scenario_, phi0_, phi1_, k_.setpoint_speed, ramp_));
+    lateral_ = {};
+    vt_prev_ = 0.0;
   }
   const SetPoint r = setpoint_at(z0_, z1, duration_, ramp_, t - t0_);
   // the set-point's own sway (C12), advanced from the last call under the set-point's
   // tip acceleration over the interval; none under a step target
   const Crane& c = scenario_.crane;
   const double vx = duration_ > 0.0 ? setpoint_tip_velocity_x(c, r.z, r.z_dot) : 0.0;
-  if (t > t_prev_) {
-    const double a_x = (vx - vx_prev_) / (t - t_prev_);
-    const bool moving = t - t0_ < duration_;
-    sway_ = advance_reference_sway(c, sway_, a_x, moving ? 0.0 : k_.sway_gain, t - t_prev_);
-  }
+  const double dt = t - t_prev_;
+  const bool moving = t - t0_ < duration_;
+  if (dt > 0.0) sway_ = advance_reference_sway(c, sway_, (vx - vx_prev_) / dt, moving ? 0.0 : k_.sway_gain, dt);
   t_prev_ = t;
   vx_prev_ = vx;
   // errors about the set-point (C6); its rate, the PI rate demand and the sway feedback
@@ -250,7 +292,27 @@ ValveCommands JointController::command(double t, const Sample& s) {
     const bool winding = sat[i] != o[i] && e[i] * z_dot[i] > 0.0;
     if (!k_.anti_windup || !winding) integral_[i] += e[i] * k_.period;
   }
-  return filter_.apply(t, s, sat);
+  ValveCommands out = filter_.apply(t, s, sat);
+  if (!slewing) return out;
+  // the slew (C14)-(C17): its set-point on the profile of z, the set-point's own lateral
+  // sway psi_r under its tangential tip acceleration (C16), PI on the slew's error and
+  // the lateral sway feedback (C15) on psi beyond psi_r
+  const SetPointProfile p = setpoint_profile(duration_, ramp_, t - t0_);
+  const double rate = (phi1_ - phi0_) / p.hold;
+  const double phi_r = phi0_ + rate * p.area, phi_dot_r = rate * p.h;
+  const double vt = duration_ > 0.0 ? slew_radius(scenario_, r.z[0], r.z[0] + r.z[1], r.z[2]) * phi_dot_r : 0.0;
+  if (dt > 0.0) lateral_ = advance_reference_sway(c, lateral_, (vt - vt_prev_) / dt, moving ? 0.0 : k_.sway_gain, dt);
+  vt_prev_ = vt;
+  const double e_phi = phi_r - s.phi;
+  const double fb = kSlewKp * e_phi + kSlewKi * slew_integral_ +
+                    sway_slew_rate(c, k_, slew_radius(scenario_, s.alpha, s.beta, s.u3), s.psi - lateral_.nu,
+                                   s.psi_dot - lateral_.nu_dot);
+  const double o_phi = slew_feedforward_opening(scenario_, phi_dot_r + fb);
+  const double sat_phi = std::clamp(o_phi, -1.0, 1.0);
+  const bool winding = sat_phi != o_phi && e_phi * (phi_dot_r + fb) > 0.0;
+  if (!k_.anti_windup || !winding) slew_integral_ += e_phi * k_.period;
+  out[kSlewValve] = sat_phi;
+  return out;
 }
 
 TipController::TipController(const Scenario& scenario)
@@ -266,12 +328,29 @@ ValveCommands TipController::command(double t, const Sample& s) {
   const Mat23 J = tip_jacobian(scenario_.crane, s.alpha, s.beta, s.u3);
   const Vec3 z_ff = driven_rates(dls_joint_rates(J, k_.weights, k_.damping, p.velocity));
   const Vec3 z_fb = driven_rates(dls_joint_rates(J, k_.weights, k_.damping, feedback));
-  std::array<double, 3> o = law_openings(scenario_, s.alpha, s.beta, s.u3, z_ff, z_fb);
-  // saturation: all three scaled by one factor, so that the tip keeps its direction (C10)
-  const double largest = std::max({std::abs(o[0]), std::abs(o[1]), std::abs(o[2])});
+  const std::array<double, 3> o3 = law_openings(scenario_, s.alpha, s.beta, s.u3, z_ff, z_fb);
+  // the slewing crane's slew (C18): the path's slew rate, the same feedback K on its
+  // error (the tip's tangential error over its radius) and the lateral sway feedback
+  // (C15); the slew held at its start by a path without phi
+  const bool slewing = scenario_.slewing.enabled;
+  if (slewing && !started_) {
+    started_ = true;
+    phi0_ = s.phi;
+  }
+  std::array<double, 4> o{o3[0], o3[1], o3[2], 0.0};
+  if (slewing) {
+    const double phi_p = p.phi == p.phi ? p.phi : phi0_;
+    const double radius = slew_radius(scenario_, s.alpha, s.beta, s.u3);
+    o[kSlewValve] = slew_feedforward_opening(
+        scenario_, p.phi_dot + k_.tip_kp * (phi_p - s.phi) + sway_slew_rate(scenario_.crane, k_, radius, s.psi, s.psi_dot));
+  }
+  // saturation: all scaled by one factor, so that the tip keeps its direction (C10)
+  const double largest = std::max({std::abs(o[0]), std::abs(o[1]), std::abs(o[2]), std::abs(o[3])});
   const double scale = largest > 1.0 ? 1.0 / largest : 1.0;
-  for (int i = 0; i < 3; ++i) o[i] = std::clamp(o[i] * scale, -1.0, 1.0);
-  return filter_.apply(t, s, o);
+  for (double& x : o) x = std::clamp(x * scale, -1.0, 1.0);
+  ValveCommands out = filter_.apply(t, s, {o[0], o[1], o[2]});
+  if (slewing) out[kSlewValve] = o[kSlewValve];
+  return out;
 }
 
 std::unique_ptr<Controller> make_controller(const Scenario& s) {

@@ -337,6 +337,7 @@ struct Simulator::Impl {
   // ramps, never a scenario's corner), and whether the current segment goes on from
   // CVODE's history before its start instead of a restart
   std::array<bool, 3> commanded{};
+  bool slew_commanded = false;  // the slew valve follows a command (the slewing crane)
   bool continued = false;
   bool pending_root = false;  // CVODE returned a root at t_int > t, not handled yet
   int root_found[kGeometricRoots + 3 + 2] = {};
@@ -458,6 +459,8 @@ struct Simulator::Impl {
   void arm_targets();
   void command(int i, double to, double ramp);
   bool holds(int i, double opening) const;
+  void command_slew(double to, double ramp);
+  bool slew_holds(double opening) const;
   void plan(int i, std::vector<SpoolPoint> from_now, double at);
   SolverStats current_stats() const;
   SimulationResult result(bool move_samples);
@@ -553,6 +556,7 @@ void Simulator::Impl::start() {
     commanded[i] = false;
   }
   ctx.slew_spool = s.slewing.drive.spool;
+  slew_commanded = false;
   ctx.last_error.clear();
   const InitialState& x0 = s.initial;
   const double init[kStateSize] = {x0.alpha,     x0.beta,     x0.u3,     x0.nu, x0.alpha_dot,
@@ -639,7 +643,7 @@ bool Simulator::Impl::only_ramp_ends_at(double corner) const {
     for (const SpoolPoint& p : ctx.spools[i].points)
       if (same_time(p.t, corner)) return false;
   }
-  if (ctx.slewing())
+  if (ctx.slewing() && !slew_commanded)
     for (const SpoolPoint& p : ctx.slew_spool.points)
       if (same_time(p.t, corner)) return false;
   return true;
@@ -834,6 +838,27 @@ void Simulator::Impl::command(int i, double to, double ramp) {
 bool Simulator::Impl::holds(int i, double opening) const {
   if (ctx.targets[i].enabled()) return false;
   const SpoolSchedule& sp = ctx.spools[i];
+  if (sp.opening(t) != opening) return false;
+  for (const SpoolPoint& p : sp.points)
+    if (p.t > t && p.opening != opening) return false;
+  return true;
+}
+
+// the slew valve from t on, as command() a cylinder's (the slewing crane)
+void Simulator::Impl::command_slew(double to, double ramp) {
+  ctx.forget();
+  SpoolSchedule& sp = ctx.slew_spool;
+  const double from = sp.opening(t);
+  slew_commanded = true;
+  if (ramp > 0.0)
+    sp.points = {{t, from}, {t + ramp, to}};
+  else
+    sp.points = {{t, to}};
+}
+
+// true when the slew valve holds `opening` from t on: no corner ahead
+bool Simulator::Impl::slew_holds(double opening) const {
+  const SpoolSchedule& sp = ctx.slew_spool;
   if (sp.opening(t) != opening) return false;
   for (const SpoolPoint& p : sp.points)
     if (p.t > t && p.opening != opening) return false;
@@ -1096,6 +1121,10 @@ void Simulator::set_valves(const ValveCommands& openings, double ramp) {
                        "must be in [-1, 1] (negative: the other way)");
   if (!std::isfinite(ramp) || ramp < 0.0)
     throw InputError("simulator", "ramp", fmt::format("{}", ramp), "must be >= 0 s");
+  const std::optional<double>& slew = openings[kSlewValve];
+  if (slew && !m.ctx.slewing())
+    throw InputError("simulator", "opening", fmt::format("{}", *slew),
+                     "a command to the slew valve needs a slewing crane (a [slewing] table)");
   if (m.finished())
     throw InputError("simulator", "t", fmt::format("{}", m.t),
                      fmt::format("the run has ended ({}): reset it first", m.status.message));
@@ -1104,10 +1133,13 @@ void Simulator::set_valves(const ValveCommands& openings, double ramp) {
   std::array<bool, 3> change{};
   bool any = false;
   for (int i = 0; i < 3; ++i) any |= change[i] = openings[i] && !(ramp == 0.0 && m.holds(i, *openings[i]));
+  const bool change_slew = slew && !(ramp == 0.0 && m.slew_holds(*slew));
+  any |= change_slew;
   if (!any) return;
   // the new schedules from now on, then one restart for them all
   for (int i = 0; i < 3; ++i)
     if (change[i]) m.command(i, *openings[i], ramp);
+  if (change_slew) m.command_slew(*slew, ramp);
   // a ramp starts from the present opening: continuous, so CVODE may go on
   m.restart_here(ramp > 0.0);
 }

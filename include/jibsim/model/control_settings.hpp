@@ -7,6 +7,8 @@
 #pragma once
 
 #include <array>
+#include <cstddef>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -24,11 +26,40 @@ enum class ControlLaw {
 };
 const char* to_string(ControlLaw law);
 
-/// One point of a tip path: at time t the boom tip should be at (x, y).
+/// One point of a tip path: at time t the boom tip should be at (x, y), and on the
+/// slewing crane the slew at phi (the tip in cylindrical coordinates: tip_x the radius
+/// from O, tip_y the height, phi the slew angle).
 struct PathPoint {
   double t = 0.0;  ///< [s]
   double x = 0.0;  ///< tip_x [m]
   double y = 0.0;  ///< tip_y [m]
+  /// slew angle [rad]; NaN: not given (a point [t, x, y]), the slew held at its start
+  double phi = std::numeric_limits<double>::quiet_NaN();
+  bool has_phi() const { return phi == phi; }
+};
+
+/// The joint law's target: alpha, beta, u3 [rad, rad, m] and, on the slewing crane, the
+/// slew angle phi [rad]; phi NaN (a target [alpha, beta, u3]) holds the slew at its start.
+/// Indexed 0..3 in that order. Two targets are equal when every entry is, phi NaN equal
+/// to phi NaN.
+struct JointTarget {
+  double alpha = -0.3, beta = -1.2, u3 = 1.0;
+  double phi = std::numeric_limits<double>::quiet_NaN();
+
+  JointTarget() = default;
+  JointTarget(double a, double b, double u, double slew = std::numeric_limits<double>::quiet_NaN())
+      : alpha(a), beta(b), u3(u), phi(slew) {}
+  JointTarget(const std::array<double, 3>& q) : alpha(q[0]), beta(q[1]), u3(q[2]) {}  // NOLINT: implicit
+  /// alpha, beta, u3
+  operator std::array<double, 3>() const { return {alpha, beta, u3}; }  // NOLINT: implicit
+  bool has_phi() const { return phi == phi; }
+  /// the number of entries given: 3, or 4 with phi
+  std::size_t size() const { return has_phi() ? 4 : 3; }
+  double operator[](std::size_t i) const { return i == 0 ? alpha : i == 1 ? beta : i == 2 ? u3 : phi; }
+  double& operator[](std::size_t i) { return i == 0 ? alpha : i == 1 ? beta : i == 2 ? u3 : phi; }
+  bool operator==(const JointTarget& o) const {
+    return alpha == o.alpha && beta == o.beta && u3 == o.u3 && (phi == o.phi || (!has_phi() && !o.has_phi()));
+  }
 };
 
 struct ControlSettings {
@@ -40,7 +71,7 @@ struct ControlSettings {
   double ramp = 0.01;
 
   // law = joint (docs/CONTROL.md §2)
-  std::array<double, 3> target{-0.3, -1.2, 1.0};  ///< alpha, beta, u3 to reach [rad, rad, m]
+  JointTarget target;  ///< alpha, beta, u3 [rad, rad, m] and on the slewing crane phi [rad] to reach
   /// proportional gains on alpha, gamma, u3 [1/s]: below 2 zeta_h omega_h of the
   /// stiffest-limited drive with a gain margin of about 2 (docs/CONTROL.md §8)
   std::array<double, 3> kp{1.0, 1.0, 1.0};
@@ -85,15 +116,19 @@ struct ControlSettings {
 /// Checks s.control against the crane and the solver settings: period in (0, t_end],
 /// ramp in [0, period], gains >= 0 and finite, weights > 0, a joint target the linkage
 /// reaches on the start pose's side of the toggle, a path with strictly increasing
-/// times >= 0 and finite points. Throws InputError naming `source`, the key
+/// times >= 0 and finite points; a slew angle (target phi, path points' phi) only on the
+/// slewing crane, on every path point or none, and within [slewing.phi_min, phi_max]. Throws InputError naming `source`, the key
 /// ("control.kp[1]", ...) and the value. Nothing is checked when law is none.
 void validate_control(const Scenario& s, const std::string& source);
 
 /// The path's position and velocity at time t (linear between points, held before the
-/// first and after the last: velocity 0 there).
+/// first and after the last: velocity 0 there); the slew angle and its rate likewise
+/// where the points give phi (NaN and 0 where they do not).
 struct PathState {
   Eigen::Vector2d position;  ///< [m]
   Eigen::Vector2d velocity;  ///< [m/s]
+  double phi = std::numeric_limits<double>::quiet_NaN();  ///< [rad]
+  double phi_dot = 0.0;                                   ///< [rad/s]
 };
 PathState path_at(const std::vector<PathPoint>& path, double t);
 

@@ -25,7 +25,7 @@ namespace jibsim {
 using KeyTarget = std::variant<double*, long*, std::string*, Direction*, HydraulicsModel*, ValveLaw*, Supply*, Compensation*,
                                TargetCoordinate*, SpoolSchedule*,
                                // the [control] table (docs/CONTROL.md §5)
-                               bool*, ControlLaw*, std::array<double, 3>*, std::vector<PathPoint>*,
+                               bool*, ControlLaw*, std::array<double, 3>*, JointTarget*, std::vector<PathPoint>*,
                                // the [vehicle] table: its centre of gravity and its supports
                                Vec3*, std::vector<Vec2>*>;
 

@@ -67,6 +67,15 @@ struct SetPoint {
 };
 SetPoint setpoint_at(const Vec3& z0, const Vec3& z1, double duration, double ramp, double t);
 
+/// The profile of (C11) at `t`: the integral `area` [s] of the rate's shape h over
+/// [0, t], h itself [-], and the integral over the whole set-point `hold` = duration -
+/// ramp [s], so that a coordinate runs z0 + (z1 - z0) area / hold at the rate
+/// (z1 - z0) h / hold; area = hold = 1 and h = 0 from `duration` on.
+struct SetPointProfile {
+  double area = 1.0, h = 0.0, hold = 1.0;
+};
+SetPointProfile setpoint_profile(double duration, double ramp, double t);
+
 /// The ramp of the set-point's rate (C11): one period of the cargo's pendulum,
 /// 2 pi sqrt(l3 / g), over which a constant acceleration leaves a rigidly driven
 /// pendulum without sway [s].
@@ -97,6 +106,28 @@ ReferenceSway advance_reference_sway(const Crane& c, ReferenceSway x, double a_x
 /// rates z_dot (driven coordinates, docs/MODEL.md §5).
 double setpoint_tip_velocity_x(const Crane& c, const Vec3& z, const Vec3& z_dot);
 
+/// The slew loop's proportional gain K_phi [1/s] and integral gain K_i,phi [1/s^2],
+/// docs/CONTROL.md (C17): the crossover below the cargo's lateral pendulum and the slew
+/// drive's oil spring as the cylinders' kp, the PI zero at a quarter of it.
+inline constexpr double kSlewKp = 1.0;
+inline constexpr double kSlewKi = 0.25;
+
+/// The slew valve's opening that gives the slew rate `phi_dot` [rad/s] at the drive's
+/// free speed Qmax |o| / D, docs/CONTROL.md (C14): o = d D phi_dot / Qmax (d the
+/// drive's direction). The load compensation (C3b) has nothing to divide: gravity has no
+/// moment about the vertical slewing axis, the holding torque is 0 and the gain 1. Not
+/// saturated.
+double slew_feedforward_opening(const Scenario& s, double phi_dot);
+
+/// The tip's radius from the slewing axis at the pose (alpha, beta, u3): r0 + tip_x [m],
+/// docs/CONTROL.md (C15).
+double slew_radius(const Scenario& s, double alpha, double beta, double u3);
+
+/// The slew rate demand of the lateral sway feedback [rad/s], docs/CONTROL.md (C15):
+/// the tip speed l3 (k_nu sin psi + k_nu_dot psi_dot) along e_t of (C5) over the tip's
+/// radius `radius` from the slewing axis; 0 without sway damping.
+double sway_slew_rate(const Crane& c, const ControlSettings& k, double radius, double psi, double psi_dot);
+
 /// The valve the laws are designed for (docs/CONTROL.md §8): a spool with a first-order
 /// lag of 50 ms, a bandwidth of 3.2 Hz [s].
 inline constexpr double kDesignSpoolTimeConstant = 0.05;
@@ -118,7 +149,7 @@ class CommandFilter {
   double t_prev_ = 0.0;  ///< the last call's time [s]
 };
 
-/// law = joint, docs/CONTROL.md §2: PI per driven coordinate about a set-point that
+/// law = joint, docs/CONTROL.md §2 (and on the slewing crane (C14)-(C17)): PI per driven coordinate about a set-point that
 /// runs from the pose of the first call to the target (C11), its rate fed forward, the
 /// rate demand mapped to an opening by feed-forward, saturation at +-1, conditional
 /// integration; the sway feedback (C5) on the sway beyond the set-point's own (C12);
@@ -131,6 +162,8 @@ class JointController : public Controller {
     integral_ = {0.0, 0.0, 0.0};
     started_ = false;
     sway_ = {};
+    lateral_ = {};
+    slew_integral_ = 0.0;
     filter_.reset();
   }
 
@@ -143,6 +176,11 @@ class JointController : public Controller {
   Vec3 z0_ = Vec3::Zero();            ///< the driven coordinates at the first call
   ReferenceSway sway_;                ///< the set-point's own sway (C12) at t_prev_
   double t_prev_ = 0.0, vx_prev_ = 0.0;  ///< the last call's time [s], set-point tip speed [m/s]
+  // the slew (slewing crane): its set-point from phi0_ to phi1_ on the profile of z's
+  double phi0_ = 0.0, phi1_ = 0.0;    ///< [rad]
+  double slew_integral_ = 0.0;        ///< the integral of the slew's error [rad s]
+  ReferenceSway lateral_;             ///< the set-point's own lateral sway psi_r (C16)
+  double vt_prev_ = 0.0;              ///< the last call's set-point tangential tip speed [m/s]
   CommandFilter filter_;
 };
 
@@ -153,11 +191,16 @@ class TipController : public Controller {
  public:
   explicit TipController(const Scenario& scenario);
   ValveCommands command(double t, const Sample& s) override;
-  void reset() override { filter_.reset(); }
+  void reset() override {
+    filter_.reset();
+    started_ = false;
+  }
 
  private:
   Scenario scenario_;
   ControlSettings k_;
+  bool started_ = false;  ///< the slew's start taken (the first call)
+  double phi0_ = 0.0;     ///< the slew angle at the first call, held by a path without phi [rad]
   CommandFilter filter_;
 };
 

@@ -162,9 +162,10 @@ struct SimulationResult {
   std::shared_ptr<const Measures> measures;
 };
 
-/// One command per valve (cylinders 1, 2, 3): an opening in [-1, 1], or nullopt to
-/// leave that valve alone.
-using ValveCommands = std::array<std::optional<double>, 3>;
+/// One command per valve (cylinders 1, 2, 3, then the slew valve of the slewing crane):
+/// an opening in [-1, 1], or nullopt to leave that valve alone. The slew valve's entry
+/// is for a slewing crane only (set_valves refuses it on the planar one).
+using ValveCommands = std::array<std::optional<double>, 4>;
 
 /// A validated scenario and what a run derives from it once; immutable.
 class Model {
