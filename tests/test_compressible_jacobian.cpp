@@ -70,6 +70,7 @@ struct Coverage {
   int compensating = 0, compensator_open = 0;  // an open P edge's compensator throttling or wide open
   int pump_part = 0, pump_full = 0, pump_none = 0;  // Q_P inside (0, Q_max), at Q_max, at 0
   int main_relief = 0;                         // the main relief passing oil
+  int cutoff = 0, cutoff_blend = 0;            // the pump's cut-off setting Q_P, in the rounding of (33.6)
 };
 
 // the scenario variants: valve law, and with or without the extras (Stribeck friction,
@@ -166,14 +167,26 @@ RandomCase random_case(const Scenario& base, std::mt19937& rng, Coverage& cov) {
   }
   if (!h.load_sensing()) return c;
   // the pump line: about p_LS + dp_LS (the pump at part flow, at none, at full), or
-  // above the main relief's setting
+  // above the main relief's setting, or about a cut-off setting placed below the load
+  // signal's set point (the cut-off setting Q_P, near the set point in the rounding of
+  // the smaller of the two controllers (33.6))
   evaluate_compressible(c.s, c.geo, 0.0, y.data(), e);
   const double target = e.load_pressure + h.ls_margin, dpr = h.pump_regulation_pressure;
   double& pp = y[kPumpState];
-  switch (pick(4)) {
+  switch (pick(5)) {
     case 0: pp = target + uniform(-1.2, 0.2) * dpr; break;
     case 1: pp = uniform(h.tank_pressure, target); break;
     case 2: pp = target + uniform(-3.0, 3.0) * h.ls_margin; break;
+    case 3: {
+      const double w = kPumpClampWidth;
+      const double below = pick(2) ? uniform(-0.5, 0.5) * w : uniform(0.5 * w, 1.5);
+      double& pc = c.s.crane.hydraulics.pump_cutoff_pressure;
+      pc = target - below * dpr;
+      pp = pc + uniform(-1.2, 0.2) * dpr;
+      cov.cutoff += below > -0.5 * w;
+      cov.cutoff_blend += std::abs(below) < 0.5 * w;
+      break;
+    }
     default: pp = h.pump_max_pressure + uniform(0.05, 3.0) * h.laminar_pressure; break;
   }
   evaluate_compressible(c.s, c.geo, 0.0, y.data(), e);
@@ -321,6 +334,8 @@ TEST(CompressibleJacobian, MatchesCentralDifferencesAtRandomStates) {
   EXPECT_GE(cov.pump_full, kVisits);
   EXPECT_GE(cov.pump_none, kVisits);
   EXPECT_GE(cov.main_relief, kVisits);
+  EXPECT_GE(cov.cutoff, kVisits);
+  EXPECT_GE(cov.cutoff_blend, kVisits);
   RecordProperty("largest_relative_error", std::to_string(worst));
   RecordProperty("largest_error_at", worst_at);
   std::printf("largest error %.3g of the tolerance's relative term, at %s\n", worst, worst_at.c_str());

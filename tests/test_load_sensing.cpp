@@ -101,6 +101,53 @@ TEST(LoadSensingLaws, PumpControllerIsTheClampedProportionalLaw) {
   EXPECT_EQ(pump_flow(h, 0.0, pls).flow, h.pump_max_flow);
 }
 
+TEST(LoadSensingLaws, PumpCutOffTakesTheSmallerDisplacement) {
+  // (33.5)-(33.6): with a load signal above p_c - dp_LS the cut-off's error
+  // (p_c - p_P) / dp_R sets the displacement, Q_P = Q_max (p_c - p_P) / dp_R in the
+  // straight part, independent of p_LS; below it the LS controller's (33.1) is
+  // untouched, to the bit; across the rounding Q_P and its partials are continuous
+  Hydraulics h;
+  h.pump_max_flow = 1.2e-3, h.ls_margin = 2e6, h.pump_regulation_pressure = 1e5;
+  h.pump_max_pressure = 26e6, h.pump_cutoff_pressure = 22e6;
+  const double pc = h.pump_cutoff_pressure, dpr = h.pump_regulation_pressure, w = kPumpClampWidth;
+  EXPECT_EQ(cutoff_pressure(h), pc);
+  for (const double pls : {pc - h.ls_margin + w * dpr, pc, 24.5e6})
+    for (const double x : {w / 2, 0.2, 0.5, 0.77, 1.0 - w / 2}) {
+      const PumpFlow q = pump_flow(h, pc - x * dpr, pls);
+      EXPECT_NEAR(q.flow, h.pump_max_flow * x, 1e-15) << "p_LS = " << pls << ", x = " << x;
+      EXPECT_NEAR(q.d_pump, -h.pump_max_flow / dpr, 1e-20);
+      EXPECT_NEAR(q.d_ls, 0.0, 1e-15 * h.pump_max_flow / dpr);
+    }
+  // the cut-off's standby: no flow at p_c + (w/2) dp_R (33.7), to the rounding of
+  // x - (x - x_c), and none above it
+  EXPECT_LT(pump_flow(h, pc + 0.5 * w * dpr, 24e6).flow, 1e-15 * h.pump_max_flow);
+  EXPECT_EQ(pump_flow(h, pc + 0.5 * w * dpr + 1e3, 24e6).flow, 0.0);
+  // below the blend, the LS law of (33.1)-(33.2) exactly
+  Hydraulics plain = h;
+  plain.pump_cutoff_pressure = 1e9;  // never reached
+  for (const double pp : {10e6, 19.5e6, 19.95e6})
+    for (const double pls : {9e6, pc - h.ls_margin - 0.5 * w * dpr}) {
+      const PumpFlow a = pump_flow(h, pp, pls), b = pump_flow(plain, pp, pls);
+      EXPECT_EQ(a.flow, b.flow) << pp << " " << pls;
+      EXPECT_EQ(a.d_pump, b.d_pump);
+      EXPECT_EQ(a.d_ls, b.d_ls);
+    }
+  // the partials against central differences across the rounding of the smaller
+  // (x - x_c within +-w/2) and of the clamp
+  for (const double pls : {pc - h.ls_margin - 0.3 * w * dpr, pc - h.ls_margin + 0.2 * w * dpr})
+    for (const double pp : {pc - 0.7 * dpr, pc - 0.03 * dpr, pc + 0.02 * dpr}) {
+      const PumpFlow q = pump_flow(h, pp, pls);
+      const double d = 1.0;
+      const double fd_p = (pump_flow(h, pp + d, pls).flow - pump_flow(h, pp - d, pls).flow) / (2 * d);
+      const double fd_l = (pump_flow(h, pp, pls + d).flow - pump_flow(h, pp, pls - d).flow) / (2 * d);
+      EXPECT_NEAR(q.d_pump, fd_p, 1e-6 * h.pump_max_flow / dpr) << pp << " " << pls;
+      EXPECT_NEAR(q.d_ls, fd_l, 1e-6 * h.pump_max_flow / dpr) << pp << " " << pls;
+    }
+  // the default setting: kCutoffBelowRelief below the main relief
+  h.pump_cutoff_pressure = 0.0;
+  EXPECT_EQ(cutoff_pressure(h), h.pump_max_pressure - kCutoffBelowRelief);
+}
+
 TEST(LoadSensingLaws, PreCompensatorHoldsItsMarginAcrossTheSpool) {
   // (32.3)-(32.4): with room, the spool's drop is dp_C and the fully open edge passes
   // qmax whatever the chamber's pressure; without room the compensator is wide open and
@@ -270,6 +317,51 @@ TEST(LoadSensingRuns, PumpPressureIsTheHighestLoadPressurePlusTheMargin) {
   evaluate(s, ValveStates{0, 0, 0}, mid.t, y, e);
   const double p_static = (e.force[2] + mean_pb * geo[2].area_b) / geo[2].area_a;
   EXPECT_NEAR(mean_pa / p_static, 1.0, 1e-3);
+}
+
+TEST(LoadSensingRuns, StalledSectionHoldsThePumpAtItsCutOff) {
+  // the telescope at full opening driven into its end stop 2 cm out: the working
+  // chamber rises towards p_P, the load signal past p_c - dp_LS, and the cut-off (33.5)
+  // destrokes the pump. Stalled, the section draws nothing (no leakage, its relief at
+  // 25 MPa above p_c), so Q_P -> 0 and p_P settles at the cut-off's standby
+  // p_c + (w/2) dp_R (33.7); with Q_P > 0 still, at p_c - dp_R c^-1(Q_P / Q_max) (33.6);
+  // once Q_P is 0 the sealed line keeps what the approach left (a few hundred Pa above).
+  // That lies below p_max - b/2, where (34.1) passes nothing: the relief is shut and
+  // the pump's power p_P Q_P falls to the compressed oil's
+  Scenario s = extend_telescope(Supply::load_sensing, 500.0, 1.0);
+  Cylinder& c = s.crane.cylinders[2];
+  const ChamberGeometry g0 = chamber_geometries(s)[2];
+  c.retracted_length = g0.u_retracted;
+  c.stroke = g0.u_retracted + 0.02;  // the rod starts g0.u_retracted out
+  s.solver.t_end = 10.0;
+  const SimulationResult r = run_checked(s);
+  const Hydraulics& h = s.crane.hydraulics;
+  const double pc = cutoff_pressure(h), dpr = h.pump_regulation_pressure, w = kPumpClampWidth;
+  ASSERT_EQ(pc, 23e6);
+  // c^-1 on [0, 1]: the lower rounding (y + w/2)^2 / (2w) below w/2, then y = c
+  auto clamp_inverse = [w](double q) { return q < 0.5 * w ? std::sqrt(2.0 * w * q) - 0.5 * w : q; };
+  const std::vector<Sample> stalled = window(r, 6.0, 10.0);
+  ASSERT_GE(stalled.size(), 2u);
+  double peak = 0.0;
+  for (const Sample& m : r.samples) peak = std::max(peak, m.pump_pressure);
+  for (const Sample& m : stalled) {
+    ASSERT_GT(m.u[2], g0.u_retracted + c.stroke) << "not at its end stop, t = " << m.t;
+    ASSERT_GT(m.pa[2] + h.ls_margin, pc) << "the load signal below the cut-off's reach, t = " << m.t;
+    const double law = pc - dpr * clamp_inverse(m.pump_flow / h.pump_max_flow);
+    EXPECT_NEAR(m.pump_pressure / law, 1.0, 1e-3) << m.t;
+    EXPECT_NEAR(m.pump_pressure / (pc + 0.5 * w * dpr), 1.0, 1e-3) << m.t;
+    // the pump's power at stall: a thousandth of p_c Q_max (without the cut-off the
+    // pump delivers Q_max over the relief at p_max and more)
+    EXPECT_LT(m.pump_pressure * m.pump_flow, 1e-3 * pc * h.pump_max_flow) << m.t;
+  }
+  // (34.1) at the run's highest p_P bounds the relief's flow; p_P never reaches
+  // p_max - b/2, so the bound and the relief's energy are 0
+  const double bound = main_relief_flow(h, peak);
+  EXPECT_LT(peak, h.pump_max_pressure - 0.5 * h.laminar_pressure);
+  EXPECT_EQ(bound, 0.0);
+  EXPECT_LE(r.pump_energy.relief, (peak - h.tank_pressure) * bound * s.solver.t_end);
+  std::printf("stalled: p_P %.9g Pa (p_c + w/2 dp_R = %.9g), Q_P %.3g m^3/s, peak p_P %.9g Pa, relief %.3g J\n",
+              stalled.back().pump_pressure, pc + 0.5 * w * dpr, stalled.back().pump_flow, peak, r.pump_energy.relief);
 }
 
 // three sections open together asking 1.5 times the pump's flow; returns the run and

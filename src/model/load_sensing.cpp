@@ -1,6 +1,7 @@
 // load_sensing.cpp - the load-sensing supply (docs/MODEL.md Part V, §32-§35).
 #include "jibsim/model/load_sensing.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace jibsim {
@@ -66,15 +67,27 @@ SupplyEdge supply_edge(const Cylinder& cyl, const Hydraulics& hyd, const Section
   return {q, sensed ? 0.0 : -g, g, sensed ? -g : 0.0, ps - p_chamber};
 }
 
+double cutoff_pressure(const Hydraulics& hyd) {
+  // 0: the default setting, kCutoffBelowRelief below the main relief (§33)
+  return hyd.pump_cutoff_pressure != 0.0 ? hyd.pump_cutoff_pressure : hyd.pump_max_pressure - kCutoffBelowRelief;
+}
+
 PumpFlow pump_flow(const Hydraulics& hyd, double p_pump, double p_ls) {
-  // (33.1): x = (p_LS + dp_LS - p_P) / dp_R; (33.2): Q_P = Q_max c(x) with c the clamp
-  // to [0, 1] rounded by C1 ramps of width w
+  // (33.1): x = (p_LS + dp_LS - p_P) / dp_R, the LS controller's error; (33.5):
+  // x_c = (p_c - p_P) / dp_R, the cut-off's
   const double dpr = hyd.pump_regulation_pressure, w = kPumpClampWidth;
   const double x = (p_ls + hyd.ls_margin - p_pump) / dpr;
+  const double xc = (cutoff_pressure(hyd) - p_pump) / dpr;
+  // (33.6): the smaller of the two, rounded by a C1 ramp of width w; exactly x while
+  // x_c >= x + w/2
+  double s_min;
+  const double y = x - smooth_ramp(x - xc + 0.5 * w, w, &s_min);
+  // (33.2): Q_P = Q_max c(y) with c the clamp to [0, 1] rounded by C1 ramps of width w
   double s_lo, s_hi;
-  const double c = smooth_ramp(x + 0.5 * w, w, &s_lo) - smooth_ramp(x - 1.0 + 0.5 * w, w, &s_hi);
-  const double dc = (s_lo - s_hi) * hyd.pump_max_flow / dpr;
-  return {hyd.pump_max_flow * c, -dc, dc};
+  const double c = smooth_ramp(y + 0.5 * w, w, &s_lo) - smooth_ramp(y - 1.0 + 0.5 * w, w, &s_hi);
+  // dy/dp_P = -1/dp_R along both errors; dy/dp_LS = (1 - s_min)/dp_R
+  const double g = (s_lo - s_hi) * hyd.pump_max_flow;
+  return {hyd.pump_max_flow * c, -(g / dpr), g * (1.0 - s_min) / dpr};
 }
 
 double main_relief_flow(const Hydraulics& hyd, double p_pump, double* slope) {
@@ -90,6 +103,11 @@ double main_relief_flow(const Hydraulics& hyd, double p_pump, double* slope) {
 double standby_pressure(const Hydraulics& hyd, double p_ls) {
   // (33.4): x = -w/2, the lower end of the clamp's rounding
   return p_ls + hyd.ls_margin + 0.5 * kPumpClampWidth * hyd.pump_regulation_pressure;
+}
+
+double idle_pressure(const Hydraulics& hyd, double p_ls) {
+  // (35.2): the LS controller's standby (33.4) or the cut-off's (33.7), the lower
+  return std::min(standby_pressure(hyd, p_ls), cutoff_pressure(hyd) + 0.5 * kPumpClampWidth * hyd.pump_regulation_pressure);
 }
 
 }  // namespace jibsim

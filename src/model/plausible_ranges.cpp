@@ -79,6 +79,8 @@ constexpr std::array kRanges{
     PlausibleRange{"hydraulics.pump_volume", 1e-5, 1.0, "m^3", "10 mL of pipe to 1 m^3; a pump line with its hoses holds 0.5-5 L"},
     PlausibleRange{"hydraulics.pump_regulation_pressure", 1e3, 1e7, "Pa",
                    "0.01 to 100 bar from zero to full flow: narrower makes the pump line as stiff as the solver's step allows"},
+    PlausibleRange{"hydraulics.pump_cutoff_pressure", 0.0, 1e8, "Pa",
+                   "0 (pump_max_pressure - 20 bar) or 10 to 1000 bar, some 20-30 bar below the main relief"},
     // [cylinderN]
     PlausibleRange{"cylinderN.area", 1e-4, 0.05, "m^2",
                    "bores of 11 to 252 mm (paper: 49-125 mm; the largest loader cranes stay below 250 mm)"},

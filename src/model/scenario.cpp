@@ -13,6 +13,7 @@
 #include "jibsim/util/error.hpp"
 #include "jibsim/model/hydraulics.hpp"
 #include "jibsim/model/linkage.hpp"
+#include "jibsim/model/load_sensing.hpp"
 #include "jibsim/model/plausible_ranges.hpp"
 #include "jibsim/model/scenario_keys.hpp"
 #include "model/segments.hpp"
@@ -108,6 +109,19 @@ void check_load_sensing(const Checker& ck, const Crane& c) {
     ck.refuse("hydraulics.laminar_pressure", h.laminar_pressure,
               fmt::format("must be below a tenth of hydraulics.ls_margin = {} Pa with the load-sensing supply",
                           h.ls_margin));
+  // (33.5): the cut-off lies between the pump's standby over tank (33.4) and the main
+  // relief, or it would stop the idle pump or never act before the relief
+  const double cutoff = cutoff_pressure(h), standby = standby_pressure(h, h.tank_pressure);
+  const std::string cutoff_is =
+      h.pump_cutoff_pressure != 0.0 ? "" : fmt::format(" (0: pump_max_pressure - {} Pa)", kCutoffBelowRelief);
+  if (cutoff >= h.pump_max_pressure)
+    ck.refuse("hydraulics.pump_cutoff_pressure", cutoff,
+              fmt::format("must be below hydraulics.pump_max_pressure = {} Pa{}", h.pump_max_pressure, cutoff_is));
+  if (cutoff <= standby)
+    ck.refuse("hydraulics.pump_cutoff_pressure", cutoff,
+              fmt::format("must be above the pump's standby pressure over tank, tank_pressure + ls_margin + "
+                          "{} pump_regulation_pressure = {} Pa{}",
+                          0.5 * kPumpClampWidth, standby, cutoff_is));
   if (h.compensation != Compensation::pre) return;
   // (32.3): the pump's margin, less its regulation and the compensator's rounding, must
   // exceed each compensator's drop, or no section is ever compensated

@@ -142,6 +142,9 @@ std::vector<ScenarioKey> bind_keys(Scenario& s) {
       {"hydraulics", "pump_volume", &h.pump_volume, "load-sensing supply: V_P, oil volume of the pump line"},
       {"hydraulics", "pump_regulation_pressure", &h.pump_regulation_pressure,
           "load-sensing supply: dp_R, pressure error over which the pump swings from zero to full flow"},
+      {"hydraulics", "pump_cutoff_pressure", &h.pump_cutoff_pressure,
+          "load-sensing supply: p_c, pump pressure at which the pump destrokes (pressure cut-off); "
+          "0: pump_max_pressure - 2 MPa"},
   };
   // the three cylinders share one set of keys
   for (std::size_t k = 0; k < c.cylinders.size(); ++k) {
@@ -302,6 +305,7 @@ std::vector<ScenarioKey> bind_keys(Scenario& s) {
     // the load-sensing supply's keys (after `supply`, and each cylinder's margin)
     static constexpr const char* kLoadSensingKeys[] = {"supply", "pump_max_flow", "pump_max_pressure", "ls_margin",
                                                        "compensation",  "pump_volume", "pump_regulation_pressure",
+                                                       "pump_cutoff_pressure",
                                                        "compensator_margin"};
     for (const char* k : kLoadSensingKeys)
       if (key.key == k && (key.table == "hydraulics" || key.table.rfind("cylinder", 0) == 0)) key.load_sensing = true;

@@ -568,11 +568,11 @@ void Simulator::Impl::start() {
   if (ctx.compressible()) {
     const std::array<double, kHydraulicStates> h = initial_hydraulic_states(s, model->chambers(), init);
     std::copy(h.begin(), h.end(), y + kStateSize);
-    // the load-sensing pump line at its standby pressure over the start's load (35.2)
+    // the load-sensing pump line idle over the start's load (35.2)
     if (ctx.load_sensing()) {
       const Hydraulics& hyd = s.crane.hydraulics;
       const std::array<double, 3> o{h[6], h[7], h[8]}, pa{h[0], h[2], h[4]}, pb{h[1], h[3], h[5]};
-      y[kPumpState] = standby_pressure(hyd, highest_load(s.crane.cylinders, hyd, o, pa, pb).pressure);
+      y[kPumpState] = idle_pressure(hyd, highest_load(s.crane.cylinders, hyd, o, pa, pb).pressure);
     }
   }
   N_VConst(opt.energy_account ? 0.0 : kNaN, sun.energy);

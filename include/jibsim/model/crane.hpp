@@ -228,6 +228,9 @@ struct Hydraulics {
   /// dp_R, the pressure error over which the pump's controller swings from zero to full
   /// flow: Q = Q_max clamp((p_LS + dp_LS - p_P) / dp_R) [Pa]
   double pump_regulation_pressure = 1e5;
+  /// p_c, the pump's pressure cut-off: above it the pump destrokes whatever the load
+  /// signal asks; 0 sets it kCutoffBelowRelief (2 MPa) below pump_max_pressure [Pa]
+  double pump_cutoff_pressure = 0.0;
 
   bool compressible() const { return model == HydraulicsModel::compressible; }
   /// the load-sensing supply of the compressible model

@@ -56,7 +56,16 @@ struct SupplyEdge {
 SupplyEdge supply_edge(const Cylinder& cyl, const Hydraulics& hyd, const SectionSupply& supply,
                        double p_chamber);
 
-/// The pump's delivery (33.1)-(33.2) and its partials.
+/// Default distance of the pump's pressure cut-off below the main relief's setting
+/// (`hydraulics.pump_cutoff_pressure` = 0, §33) [Pa].
+inline constexpr double kCutoffBelowRelief = 2e6;
+
+/// The pump's cut-off setting p_c: `pump_cutoff_pressure`, or pump_max_pressure -
+/// kCutoffBelowRelief when that is 0 [Pa].
+double cutoff_pressure(const Hydraulics& hyd);
+
+/// The pump's delivery (33.1), (33.2), (33.5), (33.6) and its partials: the LS
+/// controller's displacement or the cut-off's, the smaller.
 struct PumpFlow {
   double flow;    ///< Q_P [m^3/s]
   double d_pump;  ///< dQ_P/dp_P [m^3/(s Pa)]
@@ -68,8 +77,13 @@ PumpFlow pump_flow(const Hydraulics& hyd, double p_pump, double p_ls);
 /// derivative per p_P.
 double main_relief_flow(const Hydraulics& hyd, double p_pump, double* slope = nullptr);
 
-/// The pump pressure at which the pump delivers nothing for a load pressure p_LS, the
-/// start of a run (33.4), (35.2) [Pa].
+/// The LS controller's standby pressure for a load pressure p_LS (33.4): at and above
+/// it the controller asks nothing [Pa].
 double standby_pressure(const Hydraulics& hyd, double p_ls);
+
+/// The lowest pump pressure at which the pump delivers nothing for a load pressure
+/// p_LS: the standby (33.4) or the cut-off's standby (33.7), the lower; the start of a
+/// run (35.2) [Pa].
+double idle_pressure(const Hydraulics& hyd, double p_ls);
 
 }  // namespace jibsim
