@@ -11,6 +11,10 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <iterator>
+#include <map>
+#include <sstream>
+#include <string>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -18,6 +22,7 @@
 #include "ode/evaluate.hpp"
 #include "jibsim/io/scenario_toml.hpp"
 #include "jibsim/io/writers.hpp"
+#include "jibsim/measures/columns.hpp"
 #include "jibsim/measures/measures.hpp"
 #include "jibsim/model/hydraulics.hpp"
 #include "jibsim/model/load_sensing.hpp"
@@ -486,6 +491,96 @@ TEST(LoadSensingRuns, SummaryCountsThePumpLineAndTheCompensators) {
   const nlohmann::json jc = io::summary_json(cp, simulate(cp))["energy"];
   EXPECT_FALSE(jc.contains("pump_line"));
   EXPECT_FALSE(jc["cylinders"][0].contains("compensation_J"));
+}
+
+// ---------------------------------------------------------------------------------------
+// the load-sensing supply's trajectory columns (docs/OUTPUTS.md), read back from the
+// CSV text by their `name[unit]` headers, each against a relation of its own
+
+using Csv = std::map<std::string, std::vector<double>>;
+
+Csv csv_of(const Scenario& s, const std::vector<Sample>& samples) {
+  std::istringstream in(io::trajectory_csv(samples, trajectory_columns(s), 1));
+  std::string line, cell;
+  std::getline(in, line);
+  std::vector<std::string> headers;
+  for (std::istringstream h(line); std::getline(h, cell, ',');) headers.push_back(cell);
+  Csv csv;
+  while (std::getline(in, line)) {
+    std::istringstream r(line);
+    for (const std::string& h : headers) {
+      if (!std::getline(r, cell, ',')) cell.clear();
+      csv[h].push_back(cell.empty() ? std::nan("") : std::stod(cell));
+    }
+  }
+  return csv;
+}
+
+constexpr const char* kLoadSensingHeaders[] = {
+    "pump_pressure[Pa]",     "pump_flow[m^3/s]",      "flow_demand1[m^3/s]",  "flow_demand2[m^3/s]",
+    "flow_demand3[m^3/s]",   "flow_granted1[m^3/s]",  "flow_granted2[m^3/s]", "flow_granted3[m^3/s]",
+    "compensator_drop1[Pa]", "compensator_drop2[Pa]", "compensator_drop3[Pa]"};
+
+TEST(LoadSensingColumns, FollowThePlanarOnesOnTheLoadSensingSupplyOnly) {
+  Scenario ls = ls_crane(Compensation::pre);
+  Scenario cp = ls;
+  cp.crane.hydraulics.supply = Supply::constant_pressure;
+  const std::vector<Column>& planar = trajectory_columns();
+  const std::vector<Column>& cols = trajectory_columns(ls);
+  EXPECT_EQ(trajectory_columns(cp).size(), planar.size());
+  ASSERT_EQ(cols.size(), planar.size() + std::size(kLoadSensingHeaders));
+  for (std::size_t k = 0; k < std::size(kLoadSensingHeaders); ++k) {
+    const Column& c = cols[planar.size() + k];
+    EXPECT_EQ(unit_header(c.name, c.unit), kLoadSensingHeaders[k]);
+    EXPECT_EQ(c.group, ColumnGroup::load_sensing);
+    ASSERT_NE(find_column(c.name), nullptr) << c.name;
+  }
+}
+
+TEST(LoadSensingColumns, EachColumnAgainstARelationOfItsOwn) {
+  // the telescope extending at half opening, the other spools shut, 1 ms rows over
+  // [20, 28] s where the chambers have settled:
+  //   flow_demand3 = qmax |m| (32.7), the others 0;
+  //   compensator_drop3 = p_P - p_A3 - dp_C, the pre-compensator throttling (32.3)-(32.4);
+  //   pump_pressure = p_A3 + dp_LS - dp_R pump_flow / Q_max, the droop of (33.3);
+  //   flow_granted3 = A_A u3_dot + V_A / K(p_A) dp_A/dt, the cap side's volume balance
+  //   (window means: the rod's travel and the oil stored);
+  //   pump_flow = sum of flow_granted + V_P / K(p_P) dp_P/dt (35.1) (the relief shut), as
+  //   a volume over the window
+  const Scenario s = extend_telescope(Supply::load_sensing, 500.0, 0.5);
+  const SimulationResult r = run_checked(s);
+  const Csv csv = csv_of(s, r.samples);
+  for (const char* h : kLoadSensingHeaders) ASSERT_TRUE(csv.count(h)) << h;
+  const Hydraulics& h = s.crane.hydraulics;
+  const Cylinder& c = s.crane.cylinders[2];
+  const ChamberGeometry g = chamber_geometries(s)[2];
+  const std::vector<double>& t = csv.at("time[s]");
+  const std::vector<double>&pp = csv.at("pump_pressure[Pa]"), &qp = csv.at("pump_flow[m^3/s]");
+  const std::vector<double>&pa = csv.at("pA3[Pa]"), &u3 = csv.at("u3[m]");
+  std::size_t k0 = 0, k1 = 0;
+  for (std::size_t k = 0; k < t.size(); ++k) {
+    if (t[k] <= 20.0) k0 = k;
+    if (t[k] <= 28.0) k1 = k;
+  }
+  for (std::size_t k = k0; k <= k1; ++k) {
+    EXPECT_NEAR(csv.at("flow_demand3[m^3/s]")[k], c.qmax * 0.5, 1e-9 * c.qmax) << t[k];
+    EXPECT_EQ(csv.at("flow_demand1[m^3/s]")[k], 0.0);
+    EXPECT_EQ(csv.at("flow_granted2[m^3/s]")[k], 0.0);
+    EXPECT_NEAR(csv.at("compensator_drop3[Pa]")[k], pp[k] - pa[k] - c.compensator_margin, 1e-8 * pp[k]) << t[k];
+    EXPECT_NEAR(pp[k], pa[k] + h.ls_margin - h.pump_regulation_pressure * qp[k] / h.pump_max_flow, 1e-3 * h.ls_margin)
+        << t[k];
+  }
+  const double dt = t[k1] - t[k0];
+  double granted = 0.0, pumped = 0.0;
+  for (std::size_t k = k0 + 1; k <= k1; ++k) {
+    granted += 0.5 * (csv.at("flow_granted3[m^3/s]")[k - 1] + csv.at("flow_granted3[m^3/s]")[k]) * (t[k] - t[k - 1]);
+    pumped += 0.5 * (qp[k - 1] + qp[k]) * (t[k] - t[k - 1]);
+  }
+  const double va = c.dead_volume_a + g.area_a * (0.5 * (u3[k0] + u3[k1]) - g.u_retracted);
+  const double stored_a = va / mixture_bulk_modulus(h, 0.5 * (pa[k0] + pa[k1])) * (pa[k1] - pa[k0]);
+  EXPECT_NEAR(granted / (g.area_a * (u3[k1] - u3[k0]) + stored_a), 1.0, 1e-4);
+  const double stored_p = h.pump_volume / mixture_bulk_modulus(h, 0.5 * (pp[k0] + pp[k1])) * (pp[k1] - pp[k0]);
+  EXPECT_NEAR((pumped - stored_p) / granted, 1.0, 1e-4) << "over " << dt << " s";
 }
 
 }  // namespace

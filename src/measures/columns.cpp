@@ -122,16 +122,38 @@ std::vector<Column> slewing_columns() {
   return cols;
 }
 
+// the load-sensing supply's columns (docs/MODEL.md Part V): the pump line, then per
+// section its demanded and granted flow (32.7) and its compensator's drop (32.4), (32.6)
+std::vector<Column> load_sensing_columns() {
+  std::vector<Column> cols = {
+      {"pump_pressure", "Pa", [](const Sample& s) { return s.pump_pressure; }},
+      {"pump_flow", "m^3/s", [](const Sample& s) { return s.pump_flow; }},
+  };
+  for (int i = 0; i < 3; ++i)
+    cols.push_back({fmt::format("flow_demand{}", i + 1), "m^3/s", [i](const Sample& s) { return s.flow_demand[i]; }});
+  for (int i = 0; i < 3; ++i)
+    cols.push_back(
+        {fmt::format("flow_granted{}", i + 1), "m^3/s", [i](const Sample& s) { return s.flow_granted[i]; }, true});
+  for (int i = 0; i < 3; ++i)
+    cols.push_back(
+        {fmt::format("compensator_drop{}", i + 1), "Pa", [i](const Sample& s) { return s.compensator_drop[i]; }, true});
+  for (Column& c : cols) c.group = ColumnGroup::load_sensing;
+  return cols;
+}
+
 // what of a scenario decides its columns
 struct ColumnFeatures {
   bool slewing = false;
+  bool load_sensing = false;
   auto operator<=>(const ColumnFeatures&) const = default;
 };
 
-ColumnFeatures column_features(const Scenario& s) { return {.slewing = s.slewing.enabled}; }
+ColumnFeatures column_features(const Scenario& s) {
+  return {.slewing = s.slewing.enabled, .load_sensing = s.crane.hydraulics.load_sensing()};
+}
 
 // every feature a scenario can have, at its largest
-constexpr ColumnFeatures kEveryFeature{.slewing = true};
+constexpr ColumnFeatures kEveryFeature{.slewing = true, .load_sensing = true};
 
 std::vector<Column> columns_of(const ColumnFeatures& f) {
   std::vector<Column> cols = trajectory_columns();
@@ -139,6 +161,7 @@ std::vector<Column> columns_of(const ColumnFeatures& f) {
     cols.insert(cols.end(), std::make_move_iterator(group.begin()), std::make_move_iterator(group.end()));
   };
   if (f.slewing) add(slewing_columns());
+  if (f.load_sensing) add(load_sensing_columns());
   return cols;
 }
 

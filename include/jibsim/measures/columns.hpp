@@ -16,6 +16,7 @@ namespace jibsim {
 enum class ColumnGroup {
   planar,   ///< every scenario
   slewing,  ///< a scenario with a [slewing] table (docs/MODEL.md Part III)
+  load_sensing,  ///< a scenario on the load-sensing supply (docs/MODEL.md Part V)
 };
 
 /// One output column: its name, unit and accessor.
