@@ -87,7 +87,7 @@ std::string value_text(const Measures& m, const std::string& name, double scale 
 
 // the run's measures for any scenario, by their names in summary.json (SI, with
 // degrees, MPa and kN for people); an absent one with its reason
-void print_run_table(const Measures& m, bool slewing) {
+void print_run_table(const Measures& m, bool slewing, bool load_sensing) {
   constexpr double kDeg = 180.0 / M_PI;
   const std::vector<MeasureInfo>& table = measure_table();
   auto unit = [&](const std::string& name) { return table[measure_index(name)].unit; };
@@ -119,6 +119,14 @@ void print_run_table(const Measures& m, bool slewing) {
     row("residual_rope_angle_peak", "", kDeg, "deg");
     row("peak_slewing_torque", "t_peak_slewing_torque", 1e-3, "kN m");
     row("peak_tilting_moment", "t_peak_tilting_moment", 1e-3, "kN m");
+  }
+  if (load_sensing) {
+    // the load-sensing pump's (docs/MEASURES.md)
+    row("largest_pump_pressure", "t_largest_pump_pressure", 1e-6, "MPa");
+    row("pump_saturated_time", "", 1.0, "");
+    row("pump_energy", "", 1e-3, "kJ");
+    row("cylinder_work", "", 1e-3, "kJ");
+    row("hydraulic_efficiency", "", 100.0, "%");
   }
   print_aligned(cells, {false, false, true, true, true});
   for (const auto& [why, names] : absent) fmt::print("absent: {} ({})\n", names, why);
@@ -264,7 +272,7 @@ int run_command(const RunOptions& options) {
   // the run's measures; the paper's table for the paper's case or on request; the
   // solver's effort
   const Measures measures = measure_run(scenario, result);
-  print_run_table(measures, scenario.slewing.enabled);
+  print_run_table(measures, scenario.slewing.enabled, scenario.crane.hydraulics.load_sensing());
   if (scenario.slewing.enabled) {
     fmt::print("\n");
     print_slewing_table(summary.at("extremes"));

@@ -583,5 +583,73 @@ TEST(LoadSensingColumns, EachColumnAgainstARelationOfItsOwn) {
   EXPECT_NEAR((pumped - stored_p) / granted, 1.0, 1e-4) << "over " << dt << " s";
 }
 
+// ---------------------------------------------------------------------------------------
+// the load-sensing supply's measures (docs/MEASURES.md), each against its trajectory
+// columns computed here
+
+// the integral of f over the samples by the trapezoidal rule
+template <class F>
+double trapezoid(const std::vector<Sample>& v, F&& f) {
+  double sum = 0.0;
+  for (std::size_t k = 1; k < v.size(); ++k) sum += 0.5 * (f(v[k - 1]) + f(v[k])) * (v[k].t - v[k - 1].t);
+  return sum;
+}
+
+TEST(LoadSensingMeasures, AgreeWithTheirColumns) {
+  // the saturated three-section move (1 ms samples): the largest p_P of the samples, the
+  // time they spend at Q_P >= 0.95 Q_max (each crossing within one sample spacing), the
+  // pump's energy as the trapezoidal integral of p_P Q_P, and the cylinders' work over it
+  for (const Compensation comp : {Compensation::pre, Compensation::post}) {
+    const Saturated x = saturate(comp);
+    const Measures m = measure_run(x.s, x.r);
+    const std::vector<Sample>& v = x.r.samples;
+    const Hydraulics& h = x.s.crane.hydraulics;
+    const Sample& top = *std::max_element(v.begin(), v.end(), [](const Sample& a, const Sample& b) {
+      return a.pump_pressure < b.pump_pressure;
+    });
+    // the measure's continuous-time extreme lies at or above the samples', within the
+    // curvature over a sample spacing
+    EXPECT_GE(m.value("largest_pump_pressure"), top.pump_pressure);
+    EXPECT_NEAR(m.value("largest_pump_pressure") / top.pump_pressure, 1.0, 1e-4) << to_string(comp);
+    EXPECT_NEAR(m.value("t_largest_pump_pressure"), top.t, x.s.solver.output_dt);
+    const double threshold = (1.0 - 0.5 * kPumpClampWidth) * h.pump_max_flow;
+    double saturated = 0.0;
+    int crossings = 0;
+    for (std::size_t k = 1; k < v.size(); ++k) {
+      const bool a = v[k - 1].pump_flow >= threshold, b = v[k].pump_flow >= threshold;
+      if (a && b) saturated += v[k].t - v[k - 1].t;
+      crossings += a != b;
+    }
+    ASSERT_GT(saturated, 1.0) << to_string(comp);
+    EXPECT_NEAR(m.value("pump_saturated_time"), saturated, (crossings + 1) * x.s.solver.output_dt) << to_string(comp);
+    const double pump = trapezoid(v, [](const Sample& s) { return s.pump_pressure * s.pump_flow; });
+    EXPECT_NEAR(m.value("pump_energy") / pump, 1.0, 1e-3) << to_string(comp);
+    EnergyFlows sum = total(x.r.energy);
+    sum += x.r.pump_energy;
+    EXPECT_NEAR(m.value("hydraulic_efficiency"), sum.work / pump, 1e-3 * sum.work / pump) << to_string(comp);
+    EXPECT_GT(m.value("hydraulic_efficiency"), 0.0);
+    EXPECT_LT(m.value("hydraulic_efficiency"), 1.0);
+  }
+  // one section inside the pump's flow: never saturated
+  const Scenario s = extend_telescope(Supply::load_sensing, 500.0, 0.5);
+  EXPECT_EQ(measure_run(s, run_checked(s)).value("pump_saturated_time"), 0.0);
+}
+
+TEST(LoadSensingMeasures, AreInTheOutputsOfALoadSensingRunOnly) {
+  // summary.json carries them on the load-sensing supply, a constant-pressure run's leaves
+  // them out (its outputs are as they were)
+  const Saturated x = saturate(Compensation::pre);
+  const nlohmann::json j = io::summary_json(x.s, x.r)["measures"];
+  Scenario cp = x.s;
+  cp.crane.hydraulics.supply = Supply::constant_pressure;
+  cp.solver.t_end = 0.5;
+  const nlohmann::json jc = io::summary_json(cp, simulate(cp))["measures"];
+  for (const char* n : {"largest_pump_pressure", "t_largest_pump_pressure", "pump_saturated_time", "pump_energy",
+                        "hydraulic_efficiency"}) {
+    EXPECT_TRUE(j.contains(n)) << n;
+    EXPECT_FALSE(jc.contains(n)) << n;
+  }
+}
+
 }  // namespace
 }  // namespace jibsim

@@ -10,6 +10,7 @@
 #include <utility>
 
 #include "jibsim/model/control_settings.hpp"
+#include "jibsim/model/load_sensing.hpp"
 #include "jibsim/measures/measures.hpp"
 #include "measures/accumulator.hpp"
 #include "measures/trackers.hpp"
@@ -66,7 +67,8 @@ enum : int {
   kLateralSway = 30,
   kSlewTorque = 31,
   kTilting = 32,
-  kChannels = 33,
+  kPumpPressure = 33,  // the load-sensing supply's (NaN on the constant-pressure supply)
+  kChannels = 34,
 };
 
 std::array<Channel, kChannels> make_channels() {
@@ -93,6 +95,7 @@ std::array<Channel, kChannels> make_channels() {
   c[kLateralSway] = {psi_of, 0, K::abs_max, false};
   c[kSlewTorque] = {slew_torque_of, 0, K::abs_max, true};
   c[kTilting] = {tilting_moment_of, 0, K::abs_max, true};
+  c[kPumpPressure] = {pump_pressure_of, 0, K::max, false};  // a state: every point
   return c;
 }
 
@@ -103,6 +106,7 @@ double u3_of(const Sample& m) { return m.u3; }
 double p1_of(const Sample& m) { return m.p[0]; }
 double p2_of(const Sample& m) { return m.p[1]; }
 double p3_of(const Sample& m) { return m.p[2]; }
+double pump_flow_of(const Sample& m) { return m.pump_flow; }
 
 // the least of g on [lo, hi] by golden sections and parabolic steps (Brent's method),
 // from x0 inside with g(x0) = g0; located to `tol` [s]
@@ -174,6 +178,7 @@ struct MeasureAccumulator::Impl {
   std::array<First, 3> relief{};
   std::array<Window, 6> windows{};
   double e2_integral = 0.0;  // integral of tip_error^2 [m^2 s]
+  Duration saturated;       // the pump at its flow limit (pump_saturated_time)
   bool any = false;
   Sample first{}, last{};
   long evaluations = 0;
@@ -196,6 +201,9 @@ struct MeasureAccumulator::Impl {
     double (*const get[6])(const Sample&) = {alpha_of, beta_of, u3_of, p1_of, p2_of, p3_of};
     for (int k = 0; k < 6; ++k) windows[k] = Window{}, windows[k].get = get[k], windows[k].w = kPaperWindow;
     e2_integral = 0.0;
+    // Q_P >= (1 - w/2) Q_max, the upper end of (33.2)'s straight part; never on the
+    // constant-pressure supply (Q_P NaN)
+    saturated = Duration{pump_flow_of, (1.0 - 0.5 * kPumpClampWidth) * sc.crane.hydraulics.pump_max_flow};
     any = false;
     evaluations = 0;
   }
@@ -247,6 +255,7 @@ struct MeasureAccumulator::Impl {
   void add_point(const Sample& m) {
     offer_extremes(m);
     offer_ordered(m);
+    saturated.offer(m);
     for (Window& w : windows) w.offer(m);
     if (tip_law() && any && m.t > last.t)
       e2_integral += 0.5 * (std::pow(tip_error(last), 2) + std::pow(tip_error(m), 2)) * (m.t - last.t);
@@ -325,6 +334,14 @@ struct MeasureAccumulator::Impl {
     bool residual_through = residual_before;
     const Sample* prev = &a;
     for (const Sample& p : ordered) {
+      // the pump's saturation, its ends located by bisection on the interpolant
+      const bool sat_before = saturated.holds(*prev), sat = saturated.holds(p);
+      if (sat && sat_before) {
+        saturated.total += p.t - prev->t;
+      } else if (sat != sat_before) {
+        const double tc = first_instant(*prev, p, src, [this, sat](const Sample& m) { return saturated.holds(m) == sat; });
+        saturated.total += sat ? p.t - tc : tc - prev->t;
+      }
       for (ValveClose& v : valves) v.offer(p);
       if (!slack.found() && slack_at(p)) slack.t = first_instant(*prev, p, src, slack_at);
       for (int i = 0; i < 3; ++i)
@@ -367,6 +384,7 @@ struct MeasureAccumulator::Impl {
         for (Window& wi : windows) wi.value_at(te, wi.get(e));
       }
     for (Window& wi : windows) wi.last(b.t, wi.get(b));
+    saturated.prev_t = b.t, saturated.prev_v = saturated.get(b);
 
     // the tip error's square, Simpson's rule
     if (tip_law())
@@ -415,6 +433,12 @@ Measures MeasureAccumulator::Impl::finish(const RunTotals& totals, const Measure
   out.set("largest_lateral_sway", channels[kLateralSway].best.value, kNoSamples);
   out.set("residual_rope_angle_peak", std::isnan(t_closed) ? kNaN : residual_rope.best.value, open);
   set_peak("peak_slewing_torque", "t_peak_slewing_torque", channels[kSlewTorque].best, no_samples);
+  // the load-sensing pump (docs/MODEL.md Part V)
+  constexpr const char* kNoPump = "not on the load-sensing supply";
+  const bool ls = sc.crane.hydraulics.load_sensing();
+  set_peak("largest_pump_pressure", "t_largest_pump_pressure",
+           ls ? channels[kPumpPressure].best : Peak{}, ls ? kNoSamples : kNoPump);
+  out.set("pump_saturated_time", ls && any ? saturated.total : kNaN, ls ? kNoSamples : kNoPump);
 
   // closed-loop control: how well the commanded motion was followed
   const char* no_path = any ? kNoPath : kNoSamples;
@@ -503,11 +527,21 @@ Measures MeasureAccumulator::Impl::finish(const RunTotals& totals, const Measure
     out.set("cylinder_work", sum.work, kNotFinite);
     out.set("mechanical_energy_change", totals.mechanical_energy_change, kNotFinite);
     out.set("hydraulic_balance_residual", hydraulic_residual, kNotFinite);
+    // the pump's energy: the supply of the four blocks, the integral of p_P Q_P (36.3)
+    if (totals.load_sensing) {
+      out.set("pump_energy", sum.supply, kNotFinite);
+      out.set("hydraulic_efficiency", sum.supply > 0.0 ? sum.work / sum.supply : kNaN,
+              "the pump delivered no energy");
+    } else {
+      out.set_absent("pump_energy", "not on the load-sensing supply");
+      out.set_absent("hydraulic_efficiency", "not on the load-sensing supply");
+    }
     out.set("mechanical_balance_residual", sum.work - totals.lock_loss_J - totals.mechanical_energy_change,
             kNotFinite);
   } else {
     for (const char* n : {"hydraulic_energy", "dissipated_energy", "stored_energy", "cylinder_work",
-                          "mechanical_energy_change", "hydraulic_balance_residual", "mechanical_balance_residual"})
+                          "mechanical_energy_change", "hydraulic_balance_residual", "mechanical_balance_residual",
+                          "pump_energy", "hydraulic_efficiency"})
       out.set_absent(n, req.not_computed);
   }
 

@@ -139,6 +139,21 @@ std::vector<MeasureInfo> build_table() {
   });
   for (std::size_t k = first_slewing; k < t.size(); ++k) t[k].slewing = true;
 
+  // the load-sensing supply's (docs/MODEL.md Part V): only its runs have them
+  const std::size_t first_load_sensing = t.size();
+  t.insert(t.end(), {
+      {"largest_pump_pressure", "Pa", "largest p_P, the pump line's pressure", kNotInStudy, N::states},
+      {"t_largest_pump_pressure", "s", "time of largest_pump_pressure", kNotInStudy, N::states},
+      {"pump_saturated_time", "s",
+       "time with the pump at its flow limit, Q_P >= (1 - w/2) Q_max (w = kPumpClampWidth: past the straight part "
+       "of its controller)",
+       kNotInStudy, N::states},
+      {"pump_energy", "J", "energy the pump delivers, the integral of p_P Q_P", kNotInStudy, N::energy},
+      {"hydraulic_efficiency", "1", "cylinder_work / pump_energy: the share of the pump's energy the cylinders deliver "
+       "to the crane", kNotInStudy, N::energy},
+  });
+  for (std::size_t k = first_load_sensing; k < t.size(); ++k) t[k].load_sensing = true;
+
   // the design measures of the load chart (docs/STUDIES.md §4.4), the optimiser's only
   t.insert(t.end(), {
       {"full_outreach_capacity", "kg",

@@ -36,6 +36,7 @@ inline double rope_angle_of(const Sample& m, int) { return m.rope_angle; }
 inline double psi_of(const Sample& m, int) { return m.psi; }
 inline double slew_torque_of(const Sample& m, int) { return m.torque_slew; }
 inline double tilting_moment_of(const Sample& m, int) { return m.bearing_tilting_moment; }
+inline double pump_pressure_of(const Sample& m, int) { return m.pump_pressure; }
 
 // the conditions of the first instants, outside valve instants: the rope slack, a
 // relief valve of cylinder i open
@@ -131,6 +132,30 @@ struct First {
   bool found() const { return !std::isnan(t); }
   void offer(double at, bool holds) {
     if (!found() && holds) t = at;
+  }
+};
+
+/// The time a condition on a column holds, v(t) >= threshold, the column linear between
+/// points; a caller that knows the crossing instants better adds them itself.
+struct Duration {
+  double (*get)(const Sample&) = nullptr;
+  double threshold = 0.0;
+  double prev_t = kNaN, prev_v = kNaN, total = 0.0;
+
+  bool holds(const Sample& m) const { return get(m) >= threshold; }
+  /// A point, the column linear in time from the previous one.
+  void offer(const Sample& m) {
+    const double v = get(m);
+    if (!std::isnan(prev_t) && m.t > prev_t) {
+      const bool a = prev_v >= threshold, b = v >= threshold;
+      if (a && b) {
+        total += m.t - prev_t;
+      } else if (a != b) {
+        const double tc = prev_t + (m.t - prev_t) * (threshold - prev_v) / (v - prev_v);
+        total += a ? tc - prev_t : m.t - tc;
+      }
+    }
+    prev_t = m.t, prev_v = v;
   }
 };
 

@@ -89,10 +89,15 @@ struct MeasureInfo {
   /// Only a scenario with a [slewing] table has it (docs/MODEL.md Part III): the
   /// outputs of a planar run leave it out.
   bool slewing = false;
+  /// Only a scenario on the load-sensing supply has it (docs/MODEL.md Part V): the
+  /// outputs of a constant-pressure run leave it out.
+  bool load_sensing = false;
 };
 /// The measure is one of the scenario's: every measure of a slewing crane's run, the
-/// planar ones of a planar run.
-inline bool measure_applies(const MeasureInfo& m, const Scenario& s) { return !m.slewing || s.slewing.enabled; }
+/// planar ones of a planar run; the load-sensing supply's only on that supply.
+inline bool measure_applies(const MeasureInfo& m, const Scenario& s) {
+  return (!m.slewing || s.slewing.enabled) && (!m.load_sensing || s.crane.hydraulics.load_sensing());
+}
 
 /// Every measure, in the order outputs list them.
 const std::vector<MeasureInfo>& measure_table();

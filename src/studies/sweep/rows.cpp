@@ -17,7 +17,7 @@ std::vector<std::size_t> measure_columns(const Definition& d) {
   if (d.measures.empty()) {
     for (std::size_t k = 0; k < table.size(); ++k)
       // a slewing crane's measures for a base scenario with a [slewing] table
-      if ((table[k].outputs & kInSweep) && (d.base ? measure_applies(table[k], *d.base) : !table[k].slewing))
+      if ((table[k].outputs & kInSweep) && (d.base ? measure_applies(table[k], *d.base) : !table[k].slewing && !table[k].load_sensing))
         cols.push_back(k);
   } else {
     for (const std::string& name : d.measures) cols.push_back(static_cast<std::size_t>(measure_index(name)));
