@@ -432,10 +432,11 @@ TEST(SlewingRun, TheSlewingMeasuresAreTheExtremesOfTheirColumnsInContinuousTime)
   EXPECT_LE(mh.value("residual_rope_angle_peak"), mh.value("largest_rope_angle"));
   EXPECT_GT(mh.value("residual_rope_angle_peak"), 0.9 * mh.value("largest_rope_angle"));
   EXPECT_GT(mh.value("largest_rope_angle"), mh.value("largest_sway"));  // out of the plane too
-  // the planar run's outputs have none of them; the slewing run's all
+  // the planar run's outputs have none of them; the slewing run's all (but the
+  // load-sensing supply's, which a slewing crane on the paper's drive has not)
   for (const MeasureInfo& i : measure_table()) {
-    EXPECT_EQ(measure_applies(i, paper_scenario()), !i.slewing) << i.name;
-    EXPECT_TRUE(measure_applies(i, s)) << i.name;
+    EXPECT_EQ(measure_applies(i, paper_scenario()), !i.slewing && !i.load_sensing) << i.name;
+    EXPECT_EQ(measure_applies(i, s), !i.load_sensing) << i.name;
   }
 }
 

@@ -488,14 +488,14 @@ TEST_F(Sweep, EveryMeasureEqualsAFullRunOfTheSameCase) {
   ASSERT_TRUE(split_csv(rows[0], head));
 
   // every run measure of the vocabulary is a column, name[unit] (the load chart's design
-  // measures are the optimiser's only; the slewing crane's are left out for this planar
-  // base, and only those)
+  // measures are the optimiser's only; the slewing crane's and the load-sensing supply's
+  // are left out for this planar constant-pressure base, and only those)
   for (const MeasureInfo& m : measure_table()) {
     const bool column = std::find(head.begin(), head.end(), unit_header(m.name, m.unit)) != head.end();
-    if ((m.outputs & kInSweep) && m.slewing) EXPECT_FALSE(column) << m.name;
+    if ((m.outputs & kInSweep) && (m.slewing || m.load_sensing)) EXPECT_FALSE(column) << m.name;
   }
   for (const MeasureInfo& m : measure_table())
-    if ((m.outputs & kInSweep) && !m.slewing) EXPECT_NE(std::find(head.begin(), head.end(), unit_header(m.name, m.unit)), head.end()) << m.name;
+    if ((m.outputs & kInSweep) && !m.slewing && !m.load_sensing) EXPECT_NE(std::find(head.begin(), head.end(), unit_header(m.name, m.unit)), head.end()) << m.name;
 
   for (int k = 0; k < kCases; ++k) {
     std::vector<std::string> f;
