@@ -365,6 +365,11 @@ TEST(LoadSensingRuns, StalledSectionHoldsThePumpAtItsCutOff) {
   EXPECT_LT(peak, h.pump_max_pressure - 0.5 * h.laminar_pressure);
   EXPECT_EQ(bound, 0.0);
   EXPECT_LE(r.pump_energy.relief, (peak - h.tank_pressure) * bound * s.solver.t_end);
+  // the energy account balances through the cut-off as everywhere (§36)
+  EnergyFlows sum = total(r.energy);
+  sum += r.pump_energy;
+  const double residual = sum.input() - sum.dissipated() - sum.compression - sum.stop_spring - sum.work;
+  EXPECT_NEAR(residual, 0.0, 1e-9 * sum.supply);
   std::printf("stalled: p_P %.9g Pa (p_c + w/2 dp_R = %.9g), Q_P %.3g m^3/s, peak p_P %.9g Pa, relief %.3g J\n",
               stalled.back().pump_pressure, pc + 0.5 * w * dpr, stalled.back().pump_flow, peak, r.pump_energy.relief);
 }
