@@ -89,14 +89,18 @@ struct MeasureInfo {
   /// Only a scenario with a [slewing] table has it (docs/MODEL.md Part III): the
   /// outputs of a planar run leave it out.
   bool slewing = false;
+  /// Only a scenario on the load-sensing supply has it (docs/MODEL.md Part V): the
+  /// outputs of a constant-pressure run leave it out.
+  bool load_sensing = false;
   /// Only a scenario with a [vehicle] table has it (docs/MODEL.md Part IV).
   bool vehicle = false;
 };
-/// The measure is one of the scenario's: every measure of a slewing crane's run on a
-/// vehicle, the slewing crane's but the vehicle's without a [vehicle] table, the planar
-/// ones of a planar run.
+/// The measure is one of the scenario's: the planar ones of every run, the slewing
+/// crane's of its runs, the vehicle's of a run with a [vehicle] table, the load-sensing
+/// supply's only on that supply.
 inline bool measure_applies(const MeasureInfo& m, const Scenario& s) {
-  return (!m.slewing || s.slewing.enabled) && (!m.vehicle || s.vehicle.enabled);
+  return (!m.slewing || s.slewing.enabled) && (!m.vehicle || s.vehicle.enabled) &&
+         (!m.load_sensing || s.crane.hydraulics.load_sensing());
 }
 
 /// Every measure, in the order outputs list them.
