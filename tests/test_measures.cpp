@@ -586,5 +586,30 @@ TEST_F(MeasuresCli, RunSweepStudyAndOptimiserReportTheSameMeasuresOfOneRun) {
   EXPECT_GT(in_sweep, 80);
 }
 
+TEST(Measures, TheResidualSwayIsTakenAfterTheLastClosingOnly) {
+  // the telescope runs out and stops at 1.1 s, then moves back from 2.2 s to 2.6 s: every
+  // valve is closed between 1.1 and 2.2 s too, but the residual measures are those after
+  // cycle_time, the last closing; the move back leaves less sway than the gap had, so a
+  // measure that kept the gap's swing is too large
+  Scenario s;
+  s.crane.cylinders[0].spool.points = {{0.0, 0.0}};
+  s.crane.cylinders[1].spool.points = {{0.0, 0.0}};
+  s.crane.cylinders[2].spool.points = {{0.0, 0.0}, {0.1, 1.0}, {1.0, 1.0}, {1.1, 0.0},
+                                       {2.2, 0.0}, {2.3, -0.3}, {2.5, -0.3}, {2.6, 0.0}};
+  s.solver.t_end = 6.0;
+  const SimulationResult r = simulate(s);
+  ASSERT_TRUE(r.status.ok()) << r.status.message;
+  const Measures m = measure_run(s, r);
+  EXPECT_NEAR(m.value("cycle_time"), 2.6, 1e-12);
+  double gap = 0.0, after = 0.0;
+  for (const Sample& x : r.samples) {
+    if (x.t >= 1.1 && x.t <= 2.2) gap = std::max(gap, std::abs(x.nu));
+    if (x.t >= 2.6) after = std::max(after, std::abs(x.nu));
+  }
+  ASSERT_GT(gap, 1.1 * after);  // the case the test is about
+  EXPECT_GE(m.value("residual_sway_peak"), after);
+  EXPECT_LE(m.value("residual_sway_peak"), after * (1.0 + 1e-3));
+}
+
 }  // namespace
 }  // namespace jibsim

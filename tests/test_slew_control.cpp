@@ -118,6 +118,36 @@ TEST(SlewControl, QuarterTurnWithSwayDampingLeavesFiveTimesLessRopeAngle) {
               "%.4g rad without (%.3g times)\n",
               arrival, a_with, a_without, a_without / a_with);
   EXPECT_LE(5.0 * a_with, a_without);
+  // settled once every coordinate, the slew's too, is within settle_tolerance of its
+  // target: settling_time lies between the last sample outside the band and the first
+  // inside after it, and after the slew's own last sample outside it
+  // (a band of 0.05, which the held links keep from the start; the band is the
+  // measure's, taken during the run)
+  {
+    Scenario banded = with;
+    banded.control.settle_tolerance = 0.05;
+    const SimulationResult r_banded = simulate(banded);
+    const double tol = banded.control.settle_tolerance;
+    const JointTarget& q = with.control.target;
+    double t_out = 0.0, t_in = 0.0, t_slew_out = 0.0;
+    for (const Sample& m : r_banded.samples) {
+      const double links = std::max({std::abs(m.alpha - q.alpha), std::abs((m.beta - m.alpha) - (q.beta - q.alpha)),
+                                     std::abs(m.u3 - q.u3)});
+      if (std::abs(m.phi - q.phi) > tol) t_slew_out = m.t;
+      if (std::max(links, std::abs(m.phi - q.phi)) > tol) t_out = m.t;
+    }
+    for (const Sample& m : r_banded.samples)
+      if (m.t > t_out) {
+        t_in = m.t;
+        break;
+      }
+    ASSERT_GT(t_slew_out, 5.0);
+    const double settled = measure_run(banded, r_banded).value("settling_time");
+    std::printf("settled at %.4g s, the slew within the band from %.4g s\n", settled, t_slew_out);
+    EXPECT_GE(settled, t_out);
+    EXPECT_GE(settled, t_slew_out);
+    EXPECT_LE(settled, t_in);
+  }
   for (const SimulationResult* r : {&r_with, &r_without}) {
     const Sample& last = r->samples.back();
     EXPECT_NEAR(last.t, t_end, 1e-9);

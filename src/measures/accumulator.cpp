@@ -173,8 +173,10 @@ void brent_min(G&& g, double lo, double hi, double x0, double g0, double tol) {
 // [rad | m] (joint)
 double final_command_error(const ControlSettings& k, const Sample& m) {
   if (k.law == ControlLaw::tip) return std::hypot(m.tip_x - k.path.back().x, m.tip_y - k.path.back().y);
-  const std::array<double, 3>& q = k.target;
-  return std::max({std::abs(m.alpha - q[0]), std::abs((m.beta - m.alpha) - (q[1] - q[0])), std::abs(m.u3 - q[2])});
+  const JointTarget& q = k.target;
+  const double links = std::max({std::abs(m.alpha - q.alpha), std::abs((m.beta - m.alpha) - (q.beta - q.alpha)),
+                                 std::abs(m.u3 - q.u3)});
+  return q.has_phi() ? std::max(links, std::abs(m.phi - q.phi)) : links;
 }
 
 }  // namespace
@@ -208,8 +210,7 @@ struct MeasureAccumulator::Impl {
   void reset(const Scenario& sc) {
     s = &sc;
     channels = make_channels();
-    residual = {nu_of, 0, ExtremeKind::abs_max, false};
-    residual_rope = {rope_angle_of, 0, ExtremeKind::max, false};
+    reset_residual();
     for (int i = 0; i < kValves; ++i) valves[i] = ValveClose{}, valves[i].i = i;
     residual_gate = settle_gate = Trailing{};
     slack = First{};
@@ -265,13 +266,24 @@ struct MeasureAccumulator::Impl {
   }
   void offer_extremes(const Sample& m) { offer_extremes(m, at_valve_instant(m)); }
 
+  void reset_residual() {
+    residual = {nu_of, 0, ExtremeKind::abs_max, false};
+    residual_rope = {rope_angle_of, 0, ExtremeKind::max, false};
+  }
+  // the residual gate; leaving it starts the residual measures afresh, so that they count
+  // only the stretch after its last entry (cycle_time), not one the motion left again
+  void gate_residual(double t, bool holds) {
+    if (residual_gate.on && !holds) reset_residual();
+    residual_gate.offer(t, holds);
+  }
+
   // the points in time order: the trackers that care about order
   void offer_ordered(const Sample& m) {
     for (ValveClose& v : valves) v.offer(m);
     slack.offer(m.t, slack_at(m));
     for (int i = 0; i < 3; ++i) relief[i].offer(m.t, relief_at(m, i));
     if (!lift_off.found() && lift_off_at(m)) lift_off.t = m.t, lift_off_support = lifted_support(m);
-    residual_gate.offer(m.t, residual_at(m));
+    gate_residual(m.t, residual_at(m));
     if (residual_gate.on) residual.offer(m), residual_rope.offer(m);
     settle_gate.offer(m.t, settled_at(m));
   }
@@ -378,11 +390,11 @@ struct MeasureAccumulator::Impl {
       const bool res = residual_at(p);
       if (res && !residual_gate.on && residual_refined()) {
         const double t0 = first_instant(*prev, p, src, [this](const Sample& m) { return residual_at(m); });
-        residual_gate.offer(t0, true);
+        gate_residual(t0, true);
         const Sample m0 = eval(src, t0);
         residual.offer(m0), residual_rope.offer(m0);
       }
-      residual_gate.offer(p.t, res);
+      gate_residual(p.t, res);
       residual_through = residual_through && res;
       if (residual_gate.on) residual.offer(p), residual_rope.offer(p);
       const bool settled = settled_at(p);
