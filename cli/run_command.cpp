@@ -259,8 +259,7 @@ int run_command(const RunOptions& options) {
   // physical or not, first of what the run shows (summary.json "physical")
   const bool physical = summary.value("physical", true);
   if (physical) {
-    fmt::print("jibsim: physical: yes (no slack rope, no chamber below vacuum, pressures within the relief "
-               "settings, forces within the ratings)\n");
+    fmt::print("jibsim: physical: yes ({})\n", physical_checks(scenario.vehicle.enabled));
   } else {
     const nlohmann::json& reasons = summary["physical_reasons"];
     fmt::print("jibsim: physical: NO, {} condition{} the model does not cover:\n", reasons.size(),

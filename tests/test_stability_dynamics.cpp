@@ -15,7 +15,10 @@
 #include <string>
 #include <vector>
 
+#include <fmt/format.h>
+
 #include "jibsim/measures/columns.hpp"
+#include "jibsim/measures/findings.hpp"
 #include "jibsim/measures/measures.hpp"
 #include "jibsim/model/scenario.hpp"
 #include "jibsim/model/slewing.hpp"
@@ -369,6 +372,45 @@ TEST(StabilityDynamics, WithoutAVehicleNothingOfItIsComputed) {
         EXPECT_TRUE(std::isnan(r.measures->value(i.name))) << i.name;
       }
   }
+}
+
+TEST(StabilityDynamics, AMachineThatTipsIsNotPhysicalAndSaysAboutWhichEdge) {
+  // the paper's motion with the slew turning: on the light vehicle the margin falls
+  // below 1 (the machine tips, which the model, holding it on its supports, does not
+  // cover); on a heavy vehicle centred on the axis it stays above
+  Vehicle heavy = square_vehicle();
+  heavy.mass = 60000.0;
+  heavy.cg = Vec3(0.0, 0.0, -0.8);
+  for (const Vehicle& v : {square_vehicle(), heavy}) {
+    Scenario s = on_vehicle(paper_scenario(), v);
+    s.slewing.drive.spool.points = {{0.0, 0.0}, {0.5, 0.6}, {3.0, 0.6}, {3.5, 0.0}};
+    const SimulationResult r = simulate(s);
+    ASSERT_TRUE(r.status.ok()) << r.status.message;
+    const Measures m = measure_run(s, r);
+    const double margin = m.value("smallest_stability_margin");
+    const RunPhysics p = run_physics(s, m);
+    int tips = 0;
+    for (const std::string& w : p.reasons)
+      if (w.find("the machine tips") != std::string::npos) {
+        ++tips;
+        const int k = static_cast<int>(m.value("smallest_stability_margin_edge"));
+        EXPECT_NE(w.find(fmt::format("about edge {} (support {} to support {})", k, k, (k + 1) % 4)),
+                  std::string::npos)
+            << w;
+        EXPECT_NE(w.find(fmt::format("falls to {:.4g}", margin)), std::string::npos) << w;
+      }
+    if (v.mass == heavy.mass) {
+      ASSERT_GT(margin, 1.0);
+      EXPECT_EQ(tips, 0);
+    } else {
+      ASSERT_LT(margin, 1.0);
+      EXPECT_EQ(tips, 1);
+      EXPECT_FALSE(p.physical);
+    }
+  }
+  // what a physical run stayed within names the supports on a vehicle only
+  EXPECT_NE(physical_checks(true).find("the vehicle on its supports"), std::string::npos);
+  EXPECT_EQ(physical_checks(false).find("supports"), std::string::npos);
 }
 
 }  // namespace

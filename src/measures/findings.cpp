@@ -107,6 +107,19 @@ std::vector<ModelWarning> model_findings(const Scenario& s, const Measures& m) {
         "the rope goes slack (tension < 0) at t = {:.4g} s: the model assumes a taut rope, so the cargo's "
         "motion from there on is not physical",
         t_slack)});
+  // the machine tips: the resultant of its loads leaves the support polygon (T10)
+  if (s.vehicle.enabled) {
+    const double margin = m.value("smallest_stability_margin");
+    if (margin < 1.0) {
+      const int n = static_cast<int>(s.vehicle.supports.size());
+      const int k = static_cast<int>(m.value("smallest_stability_margin_edge"));
+      out.push_back({fmt::format(
+          "the machine tips: its stability margin falls to {:.4g} at t = {:.4g} s about edge {} (support {} to "
+          "support {}), below 1: the model holds the vehicle on its supports, so the motion from there on is not "
+          "physical",
+          margin, m.value("t_smallest_stability_margin"), k, k, (k + 1) % std::max(n, 1))});
+    }
+  }
   return out;
 }
 
@@ -114,6 +127,13 @@ std::vector<std::string> model_warnings(const Scenario& s, const Measures& m) {
   std::vector<std::string> out;
   for (ModelWarning& w : model_findings(s, m)) out.push_back(std::move(w.message));
   return out;
+}
+
+std::string physical_checks(bool vehicle) {
+  std::string s = "no slack rope, no chamber below vacuum, pressures within the relief settings, forces within the "
+                  "ratings";
+  if (vehicle) s += ", the vehicle on its supports (stability margin at least 1)";
+  return s;
 }
 
 RunPhysics run_physics(const Scenario& s, const Measures& m) {

@@ -14,6 +14,7 @@
 
 #include "jibsim/util/error.hpp"
 #include "jibsim/io/writers.hpp"
+#include "jibsim/measures/findings.hpp"
 #include "jibsim/model/crane_pose.hpp"
 #include "jibsim/report/report_tables.hpp"
 #include "jibsim/util/text.hpp"
@@ -108,8 +109,9 @@ std::string status_section(const RunOutputs& run) {
   if (run.summary.contains("physical") && run.summary["physical"].is_boolean()) {
     std::string p;
     if (run.summary["physical"].get<bool>()) {
-      p = "<p class=\"status ok\" id=\"physical\"><strong>Physical</strong>: no slack rope, no chamber below "
-          "vacuum, pressures within the relief settings, forces within the ratings</p>\n";
+      const bool vehicle = run.summary.contains("scenario") && run.summary["scenario"].contains("vehicle");
+      p = "<p class=\"status ok\" id=\"physical\"><strong>Physical</strong>: " + html_escape(physical_checks(vehicle)) +
+          "</p>\n";
     } else {
       p = "<p class=\"status early\" id=\"physical\"><strong>Not physical</strong>: the run left what the model "
           "covers (the reasons are the warnings below)</p>\n";

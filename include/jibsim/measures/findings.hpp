@@ -38,8 +38,9 @@ struct ModelWarning {
 /// relief valve passes more than qmax; the paper's drive: above the setting itself, which
 /// only a held rod can reach, (23c)), a force beyond the cylinder's rating (the larger of
 /// relief_pressure_a times the cap-side area and relief_pressure_b times the rod side's),
-/// a slack rope (the model assumes it taut). The one definition behind model_warnings,
-/// run_physics and the outputs.
+/// a slack rope (the model assumes it taut), and on a vehicle a stability margin below 1
+/// (the machine tips; the model holds the vehicle on its supports). The one definition
+/// behind model_warnings, run_physics and the outputs.
 std::vector<ModelWarning> model_findings(const Scenario& s, const Measures& m);
 
 /// The messages of model_findings, one sentence each; empty when there are none.
@@ -52,6 +53,10 @@ struct RunPhysics {
   std::vector<std::string> reasons;
 };
 RunPhysics run_physics(const Scenario& s, const Measures& m);
+
+/// What a physical run stayed within, for people: "no slack rope, no chamber below
+/// vacuum, ...", and on a vehicle (`vehicle`) that it stands on its supports.
+std::string physical_checks(bool vehicle);
 
 /// The largest |F_i| cylinder i (0, 1, 2) is rated for [N]: the larger of
 /// relief_pressure_a A_A and relief_pressure_b A_B, with the areas of the paper's drive
