@@ -618,8 +618,8 @@ TEST_F(ReportCli, PaperModelHasTheEnergyFigureAndNoChambers) {
   // the compressible model's two
   std::vector<std::string> expected;
   for (const FigureSpec& f : all_figure_specs()) {
-    if (f.tip_law_only || f.slewing_only) EXPECT_FALSE(contains(ids, f.id)) << f.id;
-    if (!f.tip_law_only && !f.slewing_only && f.model.empty()) expected.push_back(f.id);
+    if (f.tip_law_only || f.group != ColumnGroup::planar) EXPECT_FALSE(contains(ids, f.id)) << f.id;
+    if (!f.tip_law_only && f.group == ColumnGroup::planar && f.model.empty()) expected.push_back(f.id);
   }
   EXPECT_EQ(ids, expected);
   // Fig. 6's axis from the motion: the jump to pn at t = 0 (a valve instant) is off it
@@ -661,8 +661,10 @@ TEST_F(ReportCli, SlewingRunHasTheSlewingCranesFigures) {
   const std::vector<std::string> ids = figure_ids(figures_of(run));
   std::vector<std::string> expected, slewing_only;
   for (const FigureSpec& f : all_figure_specs()) {
-    if (!f.tip_law_only && f.model.empty()) expected.push_back(f.id);
-    if (f.slewing_only) slewing_only.push_back(f.id);
+    if (!f.tip_law_only && f.model.empty() &&
+        (f.group == ColumnGroup::planar || f.group == ColumnGroup::slewing))
+      expected.push_back(f.id);
+    if (f.group == ColumnGroup::slewing) slewing_only.push_back(f.id);
   }
   EXPECT_EQ(ids, expected);
   ASSERT_EQ(slewing_only.size(), 5u);
@@ -678,12 +680,41 @@ TEST_F(ReportCli, SlewingRunHasTheSlewingCranesFigures) {
   EXPECT_FALSE(shows_non_finite(visible_text(html)));
 }
 
+TEST_F(ReportCli, AVehicleAndALoadSensingPumpHaveTheirFigures) {
+  // each feature's figures for the run that has it (run_has_group), the others' not
+  const auto shipped = [](const char* name) {
+    return "'" + (fs::path(JIBSIM_SOURCE_DIR) / "scenarios" / name).string() + "' --report";
+  };
+  const struct {
+    const char* scenario;
+    ColumnGroup group;
+  } cases[] = {{"paper2020_stability.toml", ColumnGroup::vehicle},
+               {"paper2020_load_sensing.toml", ColumnGroup::load_sensing}};
+  for (const auto& c : cases) {
+    SCOPED_TRACE(c.scenario);
+    const fs::path run = short_run(c.scenario, shipped(c.scenario));
+    const std::vector<std::string> ids = figure_ids(figures_of(run));
+    int drawn = 0;
+    for (const FigureSpec& f : all_figure_specs()) {
+      if (f.group == c.group) {
+        EXPECT_TRUE(contains(ids, f.id)) << f.id;
+        expect_figure_drawn(run, f.id);
+        ++drawn;
+      } else if (f.group != ColumnGroup::planar && f.group != ColumnGroup::slewing) {
+        EXPECT_FALSE(contains(ids, f.id)) << f.id;
+      }
+    }
+    EXPECT_GE(drawn, 1);
+    EXPECT_FALSE(shows_non_finite(visible_text(read_text(run / "report.html"))));
+  }
+}
+
 TEST_F(ReportCli, CompressibleModelHasTheChamberFigures) {
   const fs::path run = short_run("compressible", "--report --set hydraulics.model='\"compressible\"'");
   const std::vector<std::string> ids = figure_ids(figures_of(run));
   std::vector<std::string> all_but_tip;
   for (const FigureSpec& f : all_figure_specs())
-    if (!f.tip_law_only && !f.slewing_only) all_but_tip.push_back(f.id);
+    if (!f.tip_law_only && f.group == ColumnGroup::planar) all_but_tip.push_back(f.id);
   EXPECT_EQ(ids, all_but_tip);
   const std::string html = read_text(run / "report.html");
   for (const char* id : {"chamber_pressures", "valve_flows", "energy"}) {

@@ -137,6 +137,10 @@ const std::vector<std::string>& optional_report_columns() {
     for (const char* c : {"torque_slew", "bearing_slewing_torque", "bearing_tilting_moment",
                           "bearing_lateral_moment", "tip_world_x", "tip_world_y"})
       all.push_back(c);
+    // the vehicle's and the load-sensing supply's figures'
+    for (const char* c : {"stability_margin", "pump_pressure", "flow_demand1", "flow_demand2", "flow_demand3",
+                          "flow_granted1", "flow_granted2", "flow_granted3"})
+      all.push_back(c);
     return all;
   }();
   return with_slewing;

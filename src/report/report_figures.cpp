@@ -362,26 +362,49 @@ const std::vector<FigureSpec>& all_figure_specs() {
       // torque, a broad pale line, differs from the bearing's by the column's inertia J0
       // times the slew's acceleration
       {"slew_angle", "Slew angle of the column", "time t [s]", "slew angle φ [rad]", "time",
-       {{"phi", "φ, slew", 1.0}}, false, true, "", false, false, true},
+       {{"phi", "φ, slew", 1.0}}, false, true, "", false, false, ColumnGroup::slewing},
       {"rope_angles", "Cargo swing in and out of the boom plane", "time t [s]", "angle [rad]", "time",
        {{"rope_angle", "rope angle from the vertical", 1.0},
         {"nu", "ν, in the boom plane", 1.0},
         {"psi", "ψ, out of the boom plane", 1.0}},
-       false, true, "", false, false, true},
+       false, true, "", false, false, ColumnGroup::slewing},
       {"slewing_torque", "Slewing torque: slew drive and bearing", "time t [s]", "torque [kN m]", "time",
        {{"torque_slew", "slew drive", kKilo, false, 11}, {"bearing_slewing_torque", "bearing, from jib and cargo", kKilo}},
-       false, false, "", false, true, true},
+       false, false, "", false, true, ColumnGroup::slewing},
       {"bearing_moments", "Moments on the slewing bearing", "time t [s]", "moment [kN m]", "time",
        {{"bearing_tilting_moment", "tilting, in the boom plane", kKilo},
         {"bearing_lateral_moment", "across the boom plane", kKilo}},
-       false, false, "", false, true, true},
+       false, false, "", false, true, ColumnGroup::slewing},
       {"top_path", "Top view: path of the cargo and the boom tip", "x, world [m]", "y, world [m]",
        "cargo_world_x",
        {{"cargo_world_x", "cargo", 1.0}, {"cargo_world_y", "", 1.0},
         {"tip_world_x", "boom tip", 1.0}, {"tip_world_y", "", 1.0}},
-       true, false, "", false, false, true, "slewing axis"},
+       true, false, "", false, false, ColumnGroup::slewing, "slewing axis"},
+      // the vehicle (docs/MODEL.md Part IV): the margin against tipping, below 1 it tips
+      {"stability_margin", "Stability margin against tipping", "time t [s]", "stability margin [1]", "time",
+       {{"stability_margin", "stabilising over overturning moment, least over the edges", 1.0}},
+       false, false, "", false, true, ColumnGroup::vehicle},
+      // the load-sensing supply (docs/MODEL.md Part V): the pump line and the sections
+      {"pump", "Load-sensing pump: pressure of the pump line", "time t [s]", "pressure [MPa]", "time",
+       {{"pump_pressure", "pump line p_P", kMPa}},
+       false, false, "compressible", false, false, ColumnGroup::load_sensing},
+      {"section_flows", "Valve sections: demanded and granted flow", "time t [s]", "flow [L/min]", "time",
+       {{"flow_demand1", "demand 1", kLitresPerMinute, false, 5}, {"flow_granted1", "granted 1", kLitresPerMinute, false, 1},
+        {"flow_demand2", "demand 2", kLitresPerMinute, false, 6}, {"flow_granted2", "granted 2", kLitresPerMinute, false, 2},
+        {"flow_demand3", "demand 3", kLitresPerMinute, false, 7}, {"flow_granted3", "granted 3", kLitresPerMinute, false, 3}},
+       false, false, "compressible", false, false, ColumnGroup::load_sensing},
   };
   return specs;
+}
+
+bool run_has_group(const RunOutputs& run, ColumnGroup group) {
+  switch (group) {
+    case ColumnGroup::planar: return true;
+    case ColumnGroup::slewing: return slewing_run(run);
+    case ColumnGroup::vehicle: return run.has_column("stability_margin");
+    case ColumnGroup::load_sensing: return run.has_column("pump_pressure");
+  }
+  return false;
 }
 
 bool slewing_run(const RunOutputs& run) {
@@ -404,11 +427,11 @@ std::vector<FigureSpec> report_figure_specs(const RunOutputs& run) {
     const std::vector<double>& v = run.column(s.column);
     return std::any_of(v.begin(), v.end(), [](double x) { return std::isfinite(x); });
   };
-  const bool tip_law = under_tip_law(run), slewing = slewing_run(run);
+  const bool tip_law = under_tip_law(run);
   std::vector<FigureSpec> out;
   for (const FigureSpec& f : all_figure_specs())
     if ((f.model.empty() || f.model == run.hydraulics_model) && (!f.tip_law_only || tip_law) &&
-        (!f.slewing_only || slewing) && std::all_of(f.series.begin(), f.series.end(), drawable))
+        run_has_group(run, f.group) && std::all_of(f.series.begin(), f.series.end(), drawable))
       out.push_back(f);
   return out;
 }

@@ -21,6 +21,7 @@
 #include <string>
 #include <vector>
 
+#include "jibsim/measures/columns.hpp"
 #include "jibsim/report/report_data.hpp"
 
 namespace jibsim::report {
@@ -116,8 +117,9 @@ struct FigureSpec {
   /// The y axis from the samples outside the valve instants (at_valve_instant,
   /// measures.hpp): the jump there is drawn to the axis's edge and marked.
   bool scale_to_motion = false;
-  /// Only a run of the slewing crane (slewing_run, docs/MODEL.md Part III) has it.
-  bool slewing_only = false;
+  /// The feature of a run it belongs to (columns.hpp): only a run with that group's
+  /// columns has it (run_has_group); planar: every run.
+  ColumnGroup group = ColumnGroup::planar;
   std::string origin = "pivot O";  ///< for a path: what the marker at (0, 0) is
 };
 
@@ -132,8 +134,12 @@ bool under_tip_law(const RunOutputs& run);
 /// 3-D view draws (phi, psi, rope_angle, cargo_world_x, _y, _z).
 bool slewing_run(const RunOutputs& run);
 
+/// Whether `run` has the feature `group`: the slewing crane (slewing_run), a vehicle
+/// (its stability_margin column), the load-sensing supply (its pump_pressure column).
+bool run_has_group(const RunOutputs& run, ColumnGroup group);
+
 /// The figures of `run`'s report, in order: those of all_figure_specs() of its
-/// hydraulics model (the tip law's only under it, the slewing crane's only for its run)
+/// hydraulics model (the tip law's only under it, a feature's only for a run that has it)
 /// whose columns are all in the CSV with some finite value.
 std::vector<FigureSpec> report_figure_specs(const RunOutputs& run);
 
