@@ -86,56 +86,61 @@ std::string value_text(const Measures& m, const std::string& name, double scale 
 }
 
 // the run's measures for any scenario, by their names in summary.json (SI, with
-// degrees, MPa and kN for people); an absent one with its reason
-void print_run_table(const Measures& m, bool slewing, bool load_sensing, bool vehicle) {
+// degrees, MPa and kN for people); an absent one with its reason. The rows in the order
+// printed: the sway and the cycle, then the slewing crane's, the load-sensing pump's and the
+// vehicle's (docs/MEASURES.md); a scenario prints those that apply to it (measure_applies)
+void print_run_table(const Measures& m, const Scenario& scenario) {
   constexpr double kDeg = 180.0 / M_PI;
+  struct Row {
+    const char* name;
+    const char* t_name;  // the measure of its instant, "" for none
+    double people_scale;
+    const char* people_unit;  // "" for none
+    // the measure whose scenarios print the row, when not its own: cylinder_work, a
+    // measure of every run, is printed beside the efficiency it divides
+    const char* printed_with = nullptr;
+  };
+  static const Row kRows[] = {
+      {"largest_sway", "t_largest_sway", kDeg, "deg"},
+      {"cycle_time", "", 1.0, ""},
+      {"residual_sway_amplitude", "", kDeg, "deg"},
+      {"residual_sway_peak", "", kDeg, "deg"},
+      {"largest_rope_angle", "t_largest_rope_angle", kDeg, "deg"},
+      {"largest_lateral_sway", "", kDeg, "deg"},
+      {"residual_rope_angle_peak", "", kDeg, "deg"},
+      {"peak_slewing_torque", "t_peak_slewing_torque", 1e-3, "kN m"},
+      {"peak_tilting_moment", "t_peak_tilting_moment", 1e-3, "kN m"},
+      {"largest_pump_pressure", "t_largest_pump_pressure", 1e-6, "MPa"},
+      {"pump_saturated_time", "", 1.0, ""},
+      {"pump_energy", "", 1e-3, "kJ"},
+      {"cylinder_work", "", 1e-3, "kJ", "hydraulic_efficiency"},
+      {"hydraulic_efficiency", "", 100.0, "%"},
+      {"smallest_stability_margin", "t_smallest_stability_margin", 1.0, ""},
+      {"smallest_stability_margin_edge", "", 1.0, ""},
+      {"first_lift_off", "", 1.0, ""},
+      {"first_lift_off_support", "", 1.0, ""},
+      {"largest_support_reaction", "t_largest_support_reaction", 1e-3, "kN"},
+      {"largest_support_reaction_support", "", 1.0, ""},
+  };
   const std::vector<MeasureInfo>& table = measure_table();
   auto unit = [&](const std::string& name) { return table[measure_index(name)].unit; };
 
-  // the sway and the cycle, one row each
   std::vector<std::vector<std::string>> cells{{"measure", "unit", "value", "at t [s]", "for people"}};
   std::vector<std::pair<std::string, std::string>> absent;  // reason, names
-  auto row = [&](const std::string& name, const std::string& t_name, double people_scale,
-                 const std::string& people_unit) {
+  for (const Row& r : kRows) {
+    const MeasureInfo& info = table[measure_index(r.name)];
+    if (!measure_applies(table[measure_index(r.printed_with ? r.printed_with : r.name)], scenario)) continue;
+    const std::string name = r.name, people_unit = r.people_unit;
     const std::string& why = m.absent_reason(name);
     if (!why.empty()) {
       auto same = std::find_if(absent.begin(), absent.end(), [&](const auto& a) { return a.first == why; });
       if (same == absent.end()) absent.push_back({why, name});
       else same->second += ", " + name;
     }
-    cells.push_back({name, unit(name), value_text(m, name), t_name.empty() ? "" : value_text(m, t_name),
+    cells.push_back({name, info.unit, value_text(m, name), *r.t_name == '\0' ? "" : value_text(m, r.t_name),
                      people_unit.empty() || !why.empty()
                          ? ""
-                         : fmt::format("{} {}", short_number(m.value(name) * people_scale), people_unit)});
-  };
-  row("largest_sway", "t_largest_sway", kDeg, "deg");
-  row("cycle_time", "", 1.0, "");
-  row("residual_sway_amplitude", "", kDeg, "deg");
-  row("residual_sway_peak", "", kDeg, "deg");
-  if (slewing) {
-    // the slewing crane's (docs/MEASURES.md)
-    row("largest_rope_angle", "t_largest_rope_angle", kDeg, "deg");
-    row("largest_lateral_sway", "", kDeg, "deg");
-    row("residual_rope_angle_peak", "", kDeg, "deg");
-    row("peak_slewing_torque", "t_peak_slewing_torque", 1e-3, "kN m");
-    row("peak_tilting_moment", "t_peak_tilting_moment", 1e-3, "kN m");
-  }
-  if (load_sensing) {
-    // the load-sensing pump's (docs/MEASURES.md)
-    row("largest_pump_pressure", "t_largest_pump_pressure", 1e-6, "MPa");
-    row("pump_saturated_time", "", 1.0, "");
-    row("pump_energy", "", 1e-3, "kJ");
-    row("cylinder_work", "", 1e-3, "kJ");
-    row("hydraulic_efficiency", "", 100.0, "%");
-  }
-  if (vehicle) {
-    // the vehicle's stability against overturning (docs/MEASURES.md)
-    row("smallest_stability_margin", "t_smallest_stability_margin", 1.0, "");
-    row("smallest_stability_margin_edge", "", 1.0, "");
-    row("first_lift_off", "", 1.0, "");
-    row("first_lift_off_support", "", 1.0, "");
-    row("largest_support_reaction", "t_largest_support_reaction", 1e-3, "kN");
-    row("largest_support_reaction_support", "", 1.0, "");
+                         : fmt::format("{} {}", short_number(m.value(name) * r.people_scale), people_unit)});
   }
   print_aligned(cells, {false, false, true, true, true});
   for (const auto& [why, names] : absent) fmt::print("absent: {} ({})\n", names, why);
@@ -280,8 +285,7 @@ int run_command(const RunOptions& options) {
   // the run's measures; the paper's table for the paper's case or on request; the
   // solver's effort
   const Measures measures = measure_run(scenario, result);
-  print_run_table(measures, scenario.slewing.enabled, scenario.crane.hydraulics.load_sensing(),
-                  scenario.vehicle.enabled);
+  print_run_table(measures, scenario);
   if (scenario.slewing.enabled) {
     fmt::print("\n");
     print_slewing_table(summary.at("extremes"));
