@@ -33,10 +33,31 @@ SimulationOptions options_of(bool analytic_jacobian, bool sample_loads, bool ene
 }
 
 // what a controller may return, for the messages about an answer it may not
-constexpr const char* kAnswers = "a controller returns None, three openings or {cylinder: opening}";
+constexpr const char* kAnswers =
+    "a controller returns None, three openings (four on a slewing crane, the slew valve's last) or "
+    "{valve: opening} with valves 1, 2, 3 and \"slew\"";
+constexpr const char* kValveNames = "a valve is cylinder 1, 2 or 3, or \"slew\" (the slew drive's)";
 
 // a Python value as a message shows it
 std::string repr_of(const py::handle& v) { return py::repr(v).cast<std::string>(); }
+
+// the index in ValveCommands of a valve as Python names it: the cylinders 1, 2, 3 (as the
+// scenario's [cylinderN] tables number them), "slew" for the slew valve (kSlewValve)
+std::size_t valve_index(const py::handle& valve, const char* source) {
+  if (py::isinstance<py::str>(valve)) {
+    if (valve.cast<std::string>() == "slew") return kSlewValve;
+  } else if (py::isinstance<py::int_>(valve) && !py::isinstance<py::bool_>(valve)) {
+    const long c = valve.cast<long>();
+    if (c >= 1 && c <= 3) return static_cast<std::size_t>(c - 1);
+  }
+  throw InputError(source, "valve", repr_of(valve), kValveNames);
+}
+
+// the name of the opening of a valve in messages: opening1..3, as the trajectory's columns
+// name them, and opening_slew
+std::string opening_key(std::size_t i) {
+  return i == kSlewValve ? std::string("opening_slew") : "opening" + std::to_string(i + 1);
+}
 
 // the opening a controller returned for one valve, or none (keep it as it is)
 std::optional<double> opening_of(const py::handle& v, const std::string& key) {
@@ -48,28 +69,28 @@ std::optional<double> opening_of(const py::handle& v, const std::string& key) {
   return v.attr("__float__")().cast<double>();
 }
 
-// the controller's answer as up to three new openings: None, a sequence of three
-// (None entries keep a valve as it is) or a dict {cylinder: opening}, cylinders 1, 2, 3;
-// the slew valve is left alone
-ValveCommands commands_of(const py::object& answer) {
+// the controller's answer as new openings: None, a sequence of three (None entries keep
+// a valve as it is), of four on a slewing crane (the slew valve's last), or a dict
+// {valve: opening}; a valve the answer does not name keeps its plan
+ValveCommands commands_of(const py::object& answer, bool slewing) {
   ValveCommands out;
   if (answer.is_none()) return out;
   if (py::isinstance<py::dict>(answer)) {
     for (const auto& [key, value] : answer.cast<py::dict>()) {
-      if (!py::isinstance<py::int_>(key) || py::isinstance<py::bool_>(key))
-        throw InputError("controller", "cylinder", repr_of(key), "a cylinder is 1, 2 or 3");
-      const long c = key.cast<long>();
-      if (c < 1 || c > 3)
-        throw InputError("controller", "cylinder", std::to_string(c), "a cylinder is 1, 2 or 3");
-      out[static_cast<std::size_t>(c - 1)] = opening_of(value, "opening" + std::to_string(c));
+      const std::size_t i = valve_index(key, "controller");
+      out[i] = opening_of(value, opening_key(i));
     }
     return out;
   }
   if (py::isinstance<py::str>(answer) || py::isinstance<py::bytes>(answer) || !py::isinstance<py::sequence>(answer))
     throw InputError("controller", "openings", repr_of(answer), kAnswers);
   const py::sequence seq = answer.cast<py::sequence>();
-  if (seq.size() != 3) throw InputError("controller", "openings", std::to_string(seq.size()) + " values", kAnswers);
-  for (int c = 0; c < 3; ++c) out[c] = opening_of(seq[c], "opening" + std::to_string(c + 1));
+  const std::size_t n = slewing ? 4 : 3;
+  if (seq.size() != 3 && seq.size() != n)
+    throw InputError("controller", "openings", std::to_string(seq.size()) + " values",
+                     slewing ? kAnswers
+                             : "a controller of the planar crane returns None, three openings or {cylinder: opening}");
+  for (std::size_t i = 0; i < seq.size(); ++i) out[i] = opening_of(seq[i], opening_key(i));
   return out;
 }
 
@@ -106,7 +127,8 @@ struct PySimulator {
     for (long k = 0; !sim.finished(); ++k) {
       // the controller's commands at this control instant, sent together (one restart,
       // none when every valve already holds its command)
-      sim.set_valves(commands_of(controller(sim.time(), sample_dict(model->scenario(), sim.sample()))));
+      sim.set_valves(commands_of(controller(sim.time(), sample_dict(model->scenario(), sim.sample())),
+                                  model->scenario().slewing.enabled));
       // on to the next instant (t0 + k period, not a running sum: no drift)
       advance_interruptible(sim, std::min(t0 + static_cast<double>(k + 1) * period, t_end));
     }
@@ -243,21 +265,26 @@ void bind_simulator(py::module_& m) {
           "True once the run has ended (t_end, a limit, a solver failure).")
       .def(
           "opening",
-          [](const PySimulator& s, int cylinder) {
+          [](const PySimulator& s, const py::object& valve) {
+            const std::size_t i = valve_index(valve, "simulator");
             const auto lock = lock_of(s);
-            return s.sim.opening(cylinder);
+            return i == kSlewValve ? s.sim.slew_opening() : s.sim.opening(static_cast<int>(i) + 1);
           },
-          py::arg("cylinder"), "The commanded spool opening of cylinder `cylinder`'s valve (1, 2, 3) at time [-].")
+          py::arg("valve"),
+          "The commanded spool opening of a valve at time [-]: cylinder 1, 2 or 3's, or \"slew\",\n"
+          "the slew drive's (a slewing crane only).")
       .def(
           "set_valve",
-          [](PySimulator& s, int cylinder, double opening, double ramp) {
+          [](PySimulator& s, const py::object& valve, double opening, double ramp) {
+            ValveCommands c;
+            c[valve_index(valve, "simulator")] = opening;
             const auto lock = lock_of(s);
-            s.sim.set_valve(cylinder, opening, ramp);
+            s.sim.set_valves(c, ramp);
           },
-          py::arg("cylinder"), py::arg("opening"), py::arg("ramp") = 0.0,
-          "From time on, the valve of cylinder `cylinder` (1, 2, 3) goes linearly to `opening`\n"
-          "in [-1, 1] over `ramp` seconds (0: a step) and holds it; the rest of its schedule is\n"
-          "dropped. Raises InputError for values out of range or a run that has ended.")
+          py::arg("valve"), py::arg("opening"), py::arg("ramp") = 0.0,
+          "From time on, a valve (cylinder 1, 2 or 3's, or \"slew\" on a slewing crane) goes linearly\n"
+          "to `opening` in [-1, 1] over `ramp` seconds (0: a step) and holds it; the rest of its\n"
+          "schedule is dropped. Raises InputError for values out of range or a run that has ended.")
       .def(
           "run",
           [](PySimulator& s, const py::function& controller, double period) {
@@ -267,7 +294,8 @@ void bind_simulator(py::module_& m) {
           py::arg("controller"), py::arg("period"),
           "Closes the loop to t_end: calls controller(t, sample) at time, time + period, ...\n"
           "(sample as Simulator.sample) and applies what it returns: None (no change), three\n"
-          "openings (None keeps a valve) or {cylinder (1, 2, 3): opening}; a valve whose opening changes\n"
+          "openings (four on a slewing crane, the slew valve's last; None keeps a valve) or\n"
+          "{valve (1, 2, 3, \"slew\"): opening}; a valve whose opening changes\n"
           "gets a step there. Returns the Result of the whole run. Ctrl-C raises KeyboardInterrupt.")
       .def(
           "reset",

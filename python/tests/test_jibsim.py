@@ -378,6 +378,63 @@ class Controller(unittest.TestCase):
         open_loop = jibsim.simulate(sc)
         self.assertGreater(open_loop["alpha"][-1] - r["alpha"][-1], 0.5 * 0.077 * (2.0 - t_close))
 
+    def test_a_controller_slews_the_crane(self):
+        # the slew valve answers to "slew" in a dict and to a fourth opening in a sequence,
+        # and both answers give one run; a command ramp gives the run of the same ramp
+        # written in the scenario's slew schedule
+        sc = jibsim.Scenario.paper()
+        sc["solver.t_end"] = 3.0
+        sc["slewing.spool"] = [[0.0, 0.0]]
+        sim = jibsim.Simulator(sc)
+        self.assertEqual(sim.opening("slew"), 0.0)
+        by_dict = sim.run(lambda t, s: {"slew": 0.5} if t >= 1.0 - 1e-12 else None, self.PERIOD)
+        self.assertEqual(sim.opening("slew"), 0.5)
+        sim.reset()
+        by_sequence = sim.run(lambda t, s: [None, None, None, 0.5] if t >= 1.0 - 1e-12 else None, self.PERIOD)
+        for r in (by_dict, by_sequence):
+            self.assertEqual(r.status.reason, "completed")
+            self.assertTrue(r.summary["physical"])
+        np.testing.assert_array_equal(by_sequence["phi"], by_dict["phi"])
+        # the crane turned after the command, and not before it
+        before = by_dict.time <= 1.0
+        self.assertEqual(float(np.max(np.abs(by_dict["phi"][before]))), 0.0)
+        self.assertTrue(np.all(by_dict["opening_slew"][~before] == 0.5))
+        self.assertGreater(by_dict["phi"][-1], 0.05)
+
+        sim.reset()
+        sim.advance_to(1.0)
+        sim.set_valve("slew", 0.5, ramp=0.5)
+        sim.advance_to(3.0)
+        commanded = sim.result()
+        scheduled = sc.copy()
+        scheduled["slewing.spool"] = [[0.0, 0.0], [1.0, 0.0], [1.5, 0.5]]
+        written = jibsim.simulate(scheduled)
+        np.testing.assert_allclose(commanded["opening_slew"], written["opening_slew"], rtol=0, atol=1e-15)
+        # two integrations of one model, one of them going on across the ramp's start
+        # (ramp continuation) where the other restarts at a corner: equal to the solver's
+        # tolerance, 100 times its rtol of each column's range
+        for column in ("phi", "phi_dot", "alpha", "nu", "psi"):
+            scale = max(float(np.max(np.abs(written[column]))), 1e-3)
+            np.testing.assert_allclose(commanded[column], written[column], rtol=0,
+                                       atol=100 * sc["solver.rtol"] * scale, err_msg=column)
+
+    def test_the_planar_crane_has_no_slew_valve(self):
+        sim = jibsim.Simulator(jibsim.Scenario.paper())
+        with self.assertRaises(jibsim.InputError) as caught:
+            sim.opening("slew")
+        self.assertEqual(caught.exception.key, "valve")
+        with self.assertRaises(jibsim.InputError) as caught:
+            sim.set_valve("slew", 0.5)
+        self.assertEqual(caught.exception.key, "opening")
+        self.assertIn("slewing crane", str(caught.exception))
+        with self.assertRaises(jibsim.InputError) as caught:
+            sim.run(lambda t, s: {"slew": 0.5}, self.PERIOD)
+        self.assertIn("slewing crane", str(caught.exception))
+        for wrong in ("Slew", 4, 0, 1.0):
+            with self.assertRaises(jibsim.InputError) as caught:
+                sim.set_valve(wrong, 0.0)
+            self.assertEqual(caught.exception.key, "valve")
+
     def test_bad_answer(self):
         sim = jibsim.Simulator(jibsim.Scenario.paper())
         with self.assertRaises(jibsim.InputError):
@@ -1094,7 +1151,8 @@ class ClearErrors(unittest.TestCase):
         sc["solver.t_end"] = 0.1
         for answer, key in (("abc", "openings"), (b"ab", "openings"), (5.0, "openings"),
                             (["x", 0.0, 0.0], "opening1"), ([0.0, None, "0.5"], "opening3"),
-                            ({1: "x"}, "opening1"), ({"1": 0.0}, "cylinder"), ({4: 0.0}, "cylinder")):
+                            ({1: "x"}, "opening1"), ({"1": 0.0}, "valve"), ({4: 0.0}, "valve"),
+                            ({True: 0.0}, "valve"), ([0.0, 0.0, 0.0, 0.5], "openings")):
             with self.assertRaises(jibsim.InputError, msg=repr(answer)) as caught:
                 jibsim.Simulator(sc).run(lambda t, s: answer, 0.05)
             self.assertEqual(caught.exception.key, key, repr(answer))

@@ -1107,6 +1107,13 @@ std::size_t cylinder_index(int cylinder) {
 
 double Simulator::opening(int cylinder) const { return impl_->ctx.spools[cylinder_index(cylinder)].opening(impl_->t); }
 
+double Simulator::slew_opening() const {
+  const Impl& m = *impl_;
+  if (!m.ctx.slewing())
+    throw InputError("simulator", "valve", "slew", "the planar crane has no slew valve (give a [slewing] table)");
+  return m.ctx.slew_spool.opening(m.t);
+}
+
 void Simulator::set_valve(int cylinder, double opening, double ramp) {
   ValveCommands c;
   c[cylinder_index(cylinder)] = opening;

@@ -228,6 +228,9 @@ class Simulator {
   Sample sample() const;
   /// The commanded spool opening of the valve of cylinder `cylinder` (1, 2, 3) at time() [-].
   double opening(int cylinder) const;
+  /// The commanded spool opening of the slew valve at time() [-]. Throws InputError (source
+  /// "simulator", key "valve") on the planar crane, which has none.
+  double slew_opening() const;
 
   /// From time() on, the spool of the valve of cylinder `cylinder` (1, 2, 3) runs linearly from its
   /// present opening to `opening` in [-1, 1] over `ramp` seconds (0: a step) and holds
