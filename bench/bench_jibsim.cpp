@@ -361,6 +361,19 @@ void BM_SlewingCost(benchmark::State& state) {
 }
 BENCHMARK(BM_SlewingCost)->ArgName("slewing")->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
+// the load-sensing supply against the constant pressure: scenarios/paper2020_load_sensing.toml
+// (K = 1: the pump and its compensated sections, 19 states) and the same scenario on the
+// constant-pressure supply pn (K = 0: the compressible model's 18 states, the paper's
+// compressible run); 10 s with the measures and the energy account, no samples
+void BM_LoadSensingCost(benchmark::State& state) {
+  Scenario s = io::load_scenario_file(std::string(JIBSIM_SOURCE_DIR) + "/scenarios/paper2020_load_sensing.toml", {});
+  if (state.range(0) == 0) s.crane.hydraulics.supply = Supply::constant_pressure;
+  SimulationOptions opt;
+  opt.record_samples = false;
+  run_benchmark(state, s, opt);
+}
+BENCHMARK(BM_LoadSensingCost)->ArgName("load_sensing")->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+
 // args: analytic_jacobian (0/1), energy account (0/1); no samples, no measures
 void BM_CompressibleRun(benchmark::State& state) {
   const Scenario s = paper({"hydraulics.model=\"compressible\""});
