@@ -236,6 +236,16 @@ void check_key(const ScenarioKey& key, const DocRow& row, const Scenario& s) {
             EXPECT_TRUE(same_number(p->get(0)->value<double>().value(), (*field)[k].x())) << k;
             EXPECT_TRUE(same_number(p->get(1)->value<double>().value(), (*field)[k].y())) << k;
           }
+        } else if constexpr (std::is_same_v<F, FlowCurve>) {
+          const toml::array* a = v.as_array();
+          ASSERT_TRUE(a);
+          ASSERT_EQ(a->size(), field->points.size());
+          for (std::size_t k = 0; k < a->size(); ++k) {
+            const toml::array* p = a->get(k)->as_array();
+            ASSERT_TRUE(p && p->size() == 2);
+            EXPECT_TRUE(same_number(p->get(0)->value<double>().value(), field->points[k].opening)) << k;
+            EXPECT_TRUE(same_number(p->get(1)->value<double>().value(), field->points[k].fraction)) << k;
+          }
         } else {
           static_assert(sizeof(F) == 0, "a kind of key this test does not compare");
         }

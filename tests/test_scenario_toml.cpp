@@ -50,8 +50,8 @@ const nlohmann::json& value_of(const nlohmann::json& j, const std::string& dotte
 }
 
 // the number of keys of format_version 1: 1 top-level, 11 crane, 12 linkage,
-// 18 hydraulics, 22 per cylinder (with deadband), 8 initial, 6 solver
-constexpr std::size_t kFormatKeys = 1 + 11 + 12 + 18 + 3 * 22 + 8 + 6;
+// 18 hydraulics, 23 per cylinder (with deadband and flow_curve), 8 initial, 6 solver
+constexpr std::size_t kFormatKeys = 1 + 11 + 12 + 18 + 3 * 23 + 8 + 6;
 
 // every key of two scenarios except the name, compared exactly (the files carry
 // exact decimals)
@@ -121,6 +121,7 @@ TEST(ScenarioToml, EveryKeyIsRead) {
     else if (key == "direction") value = old == "extend" ? "retract" : "extend";
     else if (key == "close_when") value = "alpha";
     else if (key == "spool") value = nlohmann::json::array({{0.0, 0.0}, {0.25, 0.5}});
+    else if (key == "flow_curve") value = nlohmann::json::array({{0.5, 0.25}});
     else if (key == "stroke") value = 2.5;           // 0 means "from the start pose"
     else if (key == "retracted_length") value = 0.5;  // 0 likewise
     else if (old.is_number_integer()) value = old.get<long>() - 1;  // max_samples is at its cap
@@ -133,7 +134,7 @@ TEST(ScenarioToml, EveryKeyIsRead) {
     if (value.is_string()) {
       text = jibsim::io::toml_string(value.get<std::string>());
     } else if (value.is_array()) {
-      text = "[[0.0, 0.0], [0.25, 0.5]]";
+      text = key == "flow_curve" ? "[[0.5, 0.25]]" : "[[0.0, 0.0], [0.25, 0.5]]";
     } else if (value.is_number_integer()) {
       text = std::to_string(value.get<long>());
     } else {

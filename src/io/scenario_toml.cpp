@@ -164,6 +164,17 @@ std::vector<std::array<double, N>> read_points(const toml::node& n, const std::s
   return out;
 }
 
+// `[[opening, fraction], ...]`: a spool's flow curve; [] is the linear metering
+FlowCurve read_flow_curve(const toml::node& n, const std::string& dotted, const Provenance& where) {
+  FlowCurve curve;
+  for (const auto& [opening, fraction] :
+       read_points<2>(n, dotted, where,
+                      "expected an array of [opening, fraction] points, e.g. [[0.5, 0.3], [0.8, 0.7]], or []",
+                      {"opening", "fraction"}))
+    curve.points.push_back({opening, fraction});
+  return curve;
+}
+
 // `[[x, y], ...]`: points of a plane
 std::vector<Vec2> read_points2(const toml::node& n, const std::string& dotted, const Provenance& where) {
   std::vector<Vec2> out;
@@ -251,6 +262,8 @@ void read_binding(const ScenarioKey& b, const toml::node& n, const Provenance& w
           *field = read_point3(n, dotted, where);
         } else if constexpr (std::is_same_v<Field, std::vector<Vec2>>) {
           *field = read_points2(n, dotted, where);
+        } else if constexpr (std::is_same_v<Field, FlowCurve>) {
+          *field = read_flow_curve(n, dotted, where);
         } else {
           *field = read_spool(n, dotted, where);
         }
@@ -502,6 +515,12 @@ std::string toml_value(const ScenarioKey& b) {
           for (std::size_t k = 0; k < field->size(); ++k)
             out += fmt::format("{}[{}, {}]", k ? ", " : "", toml_number((*field)[k].x()), toml_number((*field)[k].y()));
           return out + "]";
+        } else if constexpr (std::is_same_v<Field, FlowCurve>) {
+          std::string out = "[";
+          for (std::size_t k = 0; k < field->points.size(); ++k)
+            out += fmt::format("{}[{}, {}]", k ? ", " : "", toml_number(field->points[k].opening),
+                               toml_number(field->points[k].fraction));
+          return out + "]";
         } else {
           std::string out = "[";
           for (std::size_t k = 0; k < field->points.size(); ++k) {
@@ -638,6 +657,10 @@ nlohmann::json json_value(const ScenarioKey& b) {
         } else if constexpr (std::is_same_v<Field, std::vector<Vec2>>) {
           nlohmann::json points = nlohmann::json::array();
           for (const Vec2& p : *field) points.push_back({json_number(p.x()), json_number(p.y())});
+          return points;
+        } else if constexpr (std::is_same_v<Field, FlowCurve>) {
+          nlohmann::json points = nlohmann::json::array();
+          for (const FlowPoint& p : field->points) points.push_back({json_number(p.opening), json_number(p.fraction)});
           return points;
         } else {
           nlohmann::json points = nlohmann::json::array();

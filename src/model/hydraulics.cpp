@@ -42,6 +42,56 @@ double metered_opening(double opening, double deadband, double* slope) {
   return opening > 0.0 ? m : -m;
 }
 
+double flow_fraction(const FlowCurve& curve, double deadband, double a, double* slope) {
+  // the knots: (deadband, 0), the points, and (1, 1) unless the last point is at 1
+  const std::vector<FlowPoint>& p = curve.points;
+  const std::size_t n = p.size() + (p.back().opening < 1.0 ? 2 : 1);  // knots
+  auto knot = [&](std::size_t k) -> FlowPoint {
+    if (k == 0) return {deadband, 0.0};
+    if (k <= p.size()) return p[k - 1];
+    return {1.0, 1.0};
+  };
+  auto secant = [&](std::size_t k) {  // of interval k, from knot k to k + 1
+    const FlowPoint l = knot(k), r = knot(k + 1);
+    return (r.fraction - l.fraction) / (r.opening - l.opening);
+  };
+  // the slope at knot k: the secant at either end; inside, the weighted harmonic mean of
+  // the two secants beside it, which keeps the interpolant monotone (Fritsch and Butland)
+  auto tangent = [&](std::size_t k) {
+    if (k == 0) return secant(0);
+    if (k == n - 1) return secant(n - 2);
+    const double h0 = knot(k).opening - knot(k - 1).opening, h1 = knot(k + 1).opening - knot(k).opening;
+    const double d0 = secant(k - 1), d1 = secant(k);
+    const double w0 = 2.0 * h1 + h0, w1 = h1 + 2.0 * h0;
+    return (w0 + w1) / (w0 / d0 + w1 / d1);
+  };
+  std::size_t k = 0;
+  while (k + 2 < n && a > knot(k + 1).opening) ++k;
+  const FlowPoint l = knot(k), r = knot(k + 1);
+  const double h = r.opening - l.opening, t = (a - l.opening) / h;
+  const double ml = tangent(k) * h, mr = tangent(k + 1) * h;
+  // the cubic Hermite basis on [0, 1] and its derivative
+  const double t2 = t * t, t3 = t2 * t;
+  const double value = (2.0 * t3 - 3.0 * t2 + 1.0) * l.fraction + (t3 - 2.0 * t2 + t) * ml +
+                       (-2.0 * t3 + 3.0 * t2) * r.fraction + (t3 - t2) * mr;
+  if (slope)
+    *slope = ((6.0 * t2 - 6.0 * t) * l.fraction + (3.0 * t2 - 4.0 * t + 1.0) * ml +
+              (-6.0 * t2 + 6.0 * t) * r.fraction + (3.0 * t2 - 2.0 * t) * mr) / h;
+  return value;
+}
+
+double metered_opening(double opening, const Cylinder& cyl, double* slope) {
+  if (cyl.flow_curve.empty()) return metered_opening(opening, cyl.deadband, slope);
+  // (23d): past the overlap the flow curve, odd in the opening
+  const double a = std::abs(opening);
+  if (a <= cyl.deadband || opening == 0.0) {
+    if (slope) *slope = 0.0;
+    return 0.0;
+  }
+  const double f = flow_fraction(cyl.flow_curve, cyl.deadband, a, slope);
+  return opening > 0.0 ? f : -f;
+}
+
 ReliefSettings paper_relief(const Cylinder& cyl, int sense) {
   // the working chamber drives the rod along +U: the cap side A; along -U: the rod side B
   const bool cap_side = cyl.drive_sign(sense) > 0.0;
@@ -80,7 +130,7 @@ CylinderForce open_cylinder_force(const Cylinder& cyl, const Hydraulics& hyd, do
   const double area = cyl.working_area(sense);
   // (24) replaced by Q = Qmax |opening| (metered past the overlap, (23b)), floored so
   // that s stays finite as a spool opens
-  const double metered = metered_opening(opening, cyl.deadband);
+  const double metered = metered_opening(opening, cyl);
   const double q = std::max(cyl.qmax * std::abs(metered), cyl.qmax * hyd.flow_floor_fraction);
   // rod speed in the commanded direction, and the flow ratio s of (23)
   const double w = d * u_dot;
@@ -247,7 +297,7 @@ ChamberState chamber_model(const Cylinder& cyl, const Hydraulics& hyd, const Cha
   // itself without overlap)
   const double sense = sign_of(cyl.direction);
   double metering_slope;
-  const double e = sense * metered_opening(opening, cyl.deadband, &metering_slope);
+  const double e = sense * metered_opening(opening, cyl, &metering_slope);
   const double e_pos = e > 0.0 ? e : 0.0, e_neg = e < 0.0 ? -e : 0.0;
   const bool towards_a = e > 0.0 || (e == 0.0 && sense > 0.0);
   const double de_pos = towards_a ? sense * metering_slope : 0.0,

@@ -10,7 +10,7 @@ LoadSignal load_signal(const Cylinder& cyl, const Hydraulics& hyd, double openin
   const double pt = hyd.tank_pressure;
   double metering_slope;
   const double sense = sign_of(cyl.direction);
-  const double e = sense * metered_opening(opening, cyl.deadband, &metering_slope);
+  const double e = sense * metered_opening(opening, cyl, &metering_slope);
   if (e == 0.0) {
     // the slope towards an opening along `direction` (opening -> 0+), as chamber_partials
     // takes it at 0: the chamber that opening feeds, A for an extending cylinder

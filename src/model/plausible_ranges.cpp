@@ -109,6 +109,8 @@ constexpr std::array kRanges{
     PlausibleRange{"cylinderN.compensator_margin", 1e5, 1e7, "Pa", "1 to 100 bar (section compensators hold 5-20 bar)"},
     PlausibleRange{"cylinderN.spool[k].t", 0.0, 1e5, "s", "a time of the run (solver.t_end)"},
     PlausibleRange{"cylinderN.spool[k].opening", -1.0, 1.0, "-", "fully open the other way to fully open"},
+    PlausibleRange{"cylinderN.flow_curve[k].opening", 0.0, 1.0, "-", "a spool opening past the overlap"},
+    PlausibleRange{"cylinderN.flow_curve[k].fraction", 0.0, 1.0, "-", "none to the flow at full opening, qmax"},
     // [slewing]
     PlausibleRange{"slewing.j0", 0.0, 1e7, "kg m^2",
                    "none (a column light beside its jib) to the slewing parts of the largest cranes"},
@@ -126,6 +128,8 @@ constexpr std::array kRanges{
     PlausibleRange{"slewing.phi_max", -50.0, 50.0, "rad", "as phi_min"},
     PlausibleRange{"slewing.spool[k].t", 0.0, 1e5, "s", "a time of the run (solver.t_end)"},
     PlausibleRange{"slewing.spool[k].opening", -1.0, 1.0, "-", "fully open the other way to fully open"},
+    PlausibleRange{"slewing.flow_curve[k].opening", 0.0, 1.0, "-", "as cylinderN.flow_curve"},
+    PlausibleRange{"slewing.flow_curve[k].fraction", 0.0, 1.0, "-", "as cylinderN.flow_curve"},
     // [vehicle]
     PlausibleRange{"vehicle.mass", 100.0, 1e6, "kg",
                    "a trailer's chassis under a bench crane to a heavy truck with ballast"},

@@ -146,6 +146,30 @@ void check_spool(const Checker& ck, const std::string& key, const SpoolSchedule&
   }
 }
 
+// a spool's flow curve (docs/MODEL.md (23d)): openings past the overlap and fractions in
+// (0, 1], both strictly increasing, so that the flow rises with the opening; a point at
+// full opening passes qmax
+void check_flow_curve(const Checker& ck, const std::string& key, const FlowCurve& curve, double deadband) {
+  for (std::size_t k = 0; k < curve.points.size(); ++k) {
+    const FlowPoint& p = curve.points[k];
+    const std::string pk = fmt::format("{}[{}]", key, k);
+    const std::string text = fmt::format("[{}, {}]", num(p.opening), num(p.fraction));
+    const FlowPoint before = k ? curve.points[k - 1] : FlowPoint{deadband, 0.0};
+    if (!(p.opening > before.opening) || p.opening > 1.0)
+      throw InputError(ck.source, pk, text,
+                       k ? fmt::format("openings must increase, up to 1: the point before is at {}", num(before.opening))
+                         : fmt::format("the first opening must lie past the overlap (deadband = {}), up to 1",
+                                       num(deadband)));
+    if (!(p.fraction > before.fraction) || p.fraction > 1.0)
+      throw InputError(ck.source, pk, text,
+                       fmt::format("fractions must increase with the opening, from above {} up to 1: the flow "
+                                   "rises as the spool opens",
+                                   num(before.fraction)));
+    if (p.opening == 1.0 && p.fraction != 1.0)
+      throw InputError(ck.source, pk, text, "at full opening the valve passes qmax: the fraction there is 1");
+  }
+}
+
 // one cylinder and its valve: its friction law and schedule
 void check_cylinder(const Checker& ck, int i, const Cylinder& cy) {
   const std::string t = fmt::format("cylinder{}.", i + 1);
@@ -154,6 +178,7 @@ void check_cylinder(const Checker& ck, int i, const Cylinder& cy) {
               fmt::format("must be 0 (no Stribeck peak) or at least {}coulomb_friction = {} N", t,
                           cy.coulomb_friction));
   check_spool(ck, t + "spool", cy.spool);
+  check_flow_curve(ck, t + "flow_curve", cy.flow_curve, cy.deadband);
 }
 
 // the range a target coordinate can take with this crane [rad or m]
@@ -229,6 +254,7 @@ void check_slewing(const Checker& ck, const Scenario& s) {
                           "section's inertia about its centre",
                           rod));
   check_spool(ck, "slewing.spool", w.drive.spool);
+  check_flow_curve(ck, "slewing.flow_curve", w.drive.flow_curve, w.drive.deadband);
   // a slew valve shut at the start holds the slew, as a cylinder's holds its rod
   if (inside_overlap(w.drive.spool.opening(0.0), w.drive.deadband) && x.phi_dot != 0.0)
     ck.refuse("initial.phi_dot", x.phi_dot, "the slew valve is closed at t = 0, so the slew is held and this rate must be 0");

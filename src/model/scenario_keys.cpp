@@ -187,6 +187,9 @@ std::vector<ScenarioKey> bind_keys(Scenario& s) {
     b.push_back({t, "deadband", &cyl.deadband,
         "overlap of the spool, a fraction of its travel in [0, 1): an opening with |opening| <= deadband "
         "is closed; 0 = none"});
+    b.push_back({t, "flow_curve", &cyl.flow_curve,
+        "the spool's characteristic past the overlap, [[opening, fraction], ...]: the fraction of qmax "
+        "passed at each |opening|, a monotone cubic through (deadband, 0), the points and (1, 1); [] = linear"});
     b.push_back({t, "viscous_friction", &cyl.viscous_friction,
         "compressible model: c_v, friction per rod speed"});
     b.push_back({t, "coulomb_friction", &cyl.coulomb_friction, "compressible model: F_c, Coulomb friction"});
@@ -225,6 +228,8 @@ std::vector<ScenarioKey> bind_keys(Scenario& s) {
           "largest |working pressure| the slew drive may hold statically, its rating"},
       {"slewing", "deadband", &sd.deadband,
           "overlap of the slew valve's spool, a fraction of its travel in [0, 1), as a cylinder's; 0 = none"},
+      {"slewing", "flow_curve", &sd.flow_curve,
+          "the slew valve's characteristic past the overlap, [[opening, fraction], ...], as a cylinder's; [] = linear"},
       {"slewing", "phi_min", &w.phi_min, "end stop of the slew at the smallest phi"},
       {"slewing", "phi_max", &w.phi_max, "end stop of the slew at the largest phi"},
   };
@@ -396,6 +401,12 @@ void for_each_number(const Scenario& s, const std::function<void(const std::stri
               for (const auto& [name, v] : {std::pair{"t", p.t}, {"opening", p.opening}})
                 f(fmt::format("{}[{}].{}", d, k, name), v);
             }
+          } else if constexpr (std::is_same_v<Field, FlowCurve>) {
+            for (std::size_t k = 0; k < field->points.size(); ++k) {
+              const FlowPoint& p = field->points[k];
+              for (const auto& [name, v] : {std::pair{"opening", p.opening}, {"fraction", p.fraction}})
+                f(fmt::format("{}[{}].{}", d, k, name), v);
+            }
           }
         },
         b.target);
@@ -445,8 +456,9 @@ std::vector<std::string> numeric_keys() {
   Scenario one;
   one.control.path.assign(1, PathPoint{0.0, 0.0, 0.0, 0.0});
   one.control.target.phi = 0.0;  // the optional slew angles, given
-  for (Cylinder& c : one.crane.cylinders) c.spool.points.resize(1);
+  for (Cylinder& c : one.crane.cylinders) c.spool.points.resize(1), c.flow_curve.points.resize(1);
   one.slewing.drive.spool.points.resize(1);
+  one.slewing.drive.flow_curve.points.resize(1);
   one.vehicle.supports.resize(1, Vec2::Zero());
   std::vector<std::string> keys;
   for_each_number(one, [&](const std::string& key, double) { keys.push_back(key); });

@@ -131,7 +131,7 @@ Sample sample_of(const Scenario& s, const ValveStates& open, const Evaluation& e
   out.pump_flow = ls ? e.pump_flow : kNone;
   for (int i = 0; i < 3; ++i) {
     const Cylinder& cyl = s.crane.cylinders[i];
-    out.flow_demand[i] = ls ? cyl.qmax * std::abs(metered_opening(e.opening[i], cyl.deadband)) : kNone;
+    out.flow_demand[i] = ls ? cyl.qmax * std::abs(metered_opening(e.opening[i], cyl)) : kNone;
     out.flow_granted[i] = ls ? e.q_supply[i] : kNone;
     out.compensator_drop[i] = ls ? e.compensator_drop[i] : kNone;
   }

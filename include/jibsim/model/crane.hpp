@@ -79,6 +79,21 @@ struct TargetClose {
 /// opens it, low enough to cap a pressure spike [-].
 inline constexpr double kReliefFactor = 1.25;
 
+/// A point of a spool's flow curve: at |opening| (a fraction of the spool's travel, as
+/// the schedules give it) the valve passes `fraction` of its flow at full opening [-].
+struct FlowPoint {
+  double opening;
+  double fraction;
+};
+
+/// The spool's characteristic (docs/MODEL.md (23d)): the metered flow fraction over the
+/// opening, a monotone cubic through (deadband, 0), the points and (1, 1). Empty: the
+/// linear metering of (23b).
+struct FlowCurve {
+  std::vector<FlowPoint> points;
+  bool empty() const { return points.empty(); }
+};
+
 /// One hydraulic cylinder with its valve.
 struct Cylinder {
   double area = 0.0;        ///< A_i, piston area of the working chamber [m^2]
@@ -124,6 +139,8 @@ struct Cylinder {
   /// model traps the oil); beyond it the metering edge opens by
   /// (|opening| - deadband) / (1 - deadband) (docs/MODEL.md §6.1). 0: no overlap.
   double deadband = 0.0;
+  /// The spool's flow curve past the overlap (docs/MODEL.md (23d)); empty: linear.
+  FlowCurve flow_curve{};
   double viscous_friction = 0.0;     ///< c_v, friction per rod speed [N s/m]
   double coulomb_friction = 0.0;     ///< F_c, Coulomb friction, smoothed by tanh [N]
   /// F_s, breakaway (static) friction of the Stribeck law [N]; 0 = no Stribeck peak,

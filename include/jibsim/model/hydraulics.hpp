@@ -39,6 +39,18 @@ struct CylinderForce {
 /// 0. `slope` receives its derivative (0 inside the overlap, 1 / (1 - deadband) beyond).
 double metered_opening(double opening, double deadband, double* slope = nullptr);
 
+/// The flow fraction of a spool's flow curve at |opening| = a in (deadband, 1]
+/// (docs/MODEL.md (23d)): the monotone cubic Hermite interpolant through (deadband, 0),
+/// the curve's points and (1, 1), with the weighted harmonic mean of the neighbouring
+/// secants as the slope at an inner knot and the secant at the two ends [-]. `slope`
+/// receives d fraction / d a. The curve is a valid one (validate, scenario.hpp).
+double flow_fraction(const FlowCurve& curve, double deadband, double a, double* slope = nullptr);
+
+/// The metering opening of a cylinder's (or the slew drive's) valve at spool opening
+/// `opening`: (23b) with its overlap, and past it its flow curve (23d) when it has one,
+/// sgn(opening) flow_fraction(|opening|) [-]. `slope` receives its derivative.
+double metered_opening(double opening, const Cylinder& cyl, double* slope = nullptr);
+
 /// true when a spool at `opening` lies inside its overlap `deadband`: |opening| <=
 /// deadband (opening == 0 without overlap), a closed valve (docs/MODEL.md (23b)).
 inline bool inside_overlap(double opening, double deadband) {
