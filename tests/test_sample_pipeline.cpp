@@ -54,7 +54,7 @@ TEST(SamplePipeline, BuildsTheSamplesOfMakeSampleInOrderForAnyWorkersAndRing) {
   for (const int workers : {1, 2, 4})
     for (const std::size_t ring : {std::size_t{1}, std::size_t{16}, std::size_t{100}, SamplePipeline::kRing}) {
       std::vector<Sample> out(2, Sample{});
-      pipeline.start(s, nullptr, true, out, in.size(), workers, ring);
+      pipeline.start(s, nullptr, nullptr, true, out, in.size(), workers, ring);
       for (const Input& i : in)
         pipeline.capture(i.t, i.open, i.opening, i.y.data(), kStateSize, i.has_energy ? i.energy.data() : nullptr);
       EXPECT_TRUE(pipeline.full());
@@ -72,7 +72,7 @@ TEST(SamplePipeline, FewerCapturesThanRoomLeaveOnlyThem) {
   for (const Input& i : in) serial.push_back(make_sample(s, i.open, i.opening, i.t, i.y.data(), nullptr));
   std::vector<Sample> out;
   SamplePipeline pipeline;
-  pipeline.start(s, nullptr, true, out, 5000, 3);
+  pipeline.start(s, nullptr, nullptr, true, out, 5000, 3);
   for (const Input& i : in) pipeline.capture(i.t, i.open, i.opening, i.y.data(), kStateSize, nullptr);
   EXPECT_FALSE(pipeline.full());
   pipeline.finish();

@@ -57,8 +57,9 @@ Vec6 start_pose(double phi) {
   return q;
 }
 
-// the machine's centre of gravity (x, y) with cargo m below the tip, its weight times f
-Vec2 machine_cg(const Crane& c, const Slewing& s, const Vehicle& v, const Vec6& q, double m) {
+// the machine's centre of gravity (x, y) with cargo m below the tip, its weight times f,
+// written out: the column on the axis adds weight and no moment
+Vec2 cg_by_hand(const Crane& c, const Slewing& s, const Vehicle& v, const Vec6& q, double m) {
   const WorldPoints w = world_points(c, s, q);
   const double f = v.stability_factor;
   const Vec2 sum = v.mass * v.cg.head<2>() + c.m1 * w.c1.head<2>() + c.m2 * w.c2.head<2>() +
@@ -116,8 +117,8 @@ TEST(Stability, ObliqueSlewTipsOverAnEdgeOfTheCornerItFaces) {
   int best_edge = -1;
   const double W0 = v.mass + s.column_mass + c.m1 + c.m2 + c.m3, f = v.stability_factor;
   for (std::size_t k = 0; k < edges.size(); ++k) {
-    const double m0 = W0 * inside_distance(edges[k], machine_cg(c, s, v, q, 0.0));
-    const double m1 = (W0 + f * 1000.0) * inside_distance(edges[k], machine_cg(c, s, v, q, 1000.0));
+    const double m0 = W0 * inside_distance(edges[k], cg_by_hand(c, s, v, q, 0.0));
+    const double m1 = (W0 + f * 1000.0) * inside_distance(edges[k], cg_by_hand(c, s, v, q, 1000.0));
     const double slope = (m1 - m0) / 1000.0;
     if (slope < 0.0 && -m0 / slope < best) {
       best = -m0 / slope;
@@ -129,8 +130,8 @@ TEST(Stability, ObliqueSlewTipsOverAnEdgeOfTheCornerItFaces) {
   EXPECT_NEAR(got.capacity, best, kRel * best);
   // just below the capacity inside every edge, just above outside the tipping edge
   for (std::size_t k = 0; k < edges.size(); ++k)
-    EXPECT_GT(inside_distance(edges[k], machine_cg(c, s, v, q, got.capacity * (1.0 - 1e-6))), 0.0);
-  EXPECT_LT(inside_distance(edges[got.tipping_edge], machine_cg(c, s, v, q, got.capacity * (1.0 + 1e-6))), 0.0);
+    EXPECT_GT(inside_distance(edges[k], cg_by_hand(c, s, v, q, got.capacity * (1.0 - 1e-6))), 0.0);
+  EXPECT_LT(inside_distance(edges[got.tipping_edge], cg_by_hand(c, s, v, q, got.capacity * (1.0 + 1e-6))), 0.0);
 }
 
 TEST(Stability, CentreOfGravityAtCapacityLiesOnTheTippingEdge) {
@@ -143,7 +144,30 @@ TEST(Stability, CentreOfGravityAtCapacityLiesOnTheTippingEdge) {
     ASSERT_GE(got.tipping_edge, 0) << phi;
     const SupportEdge e = support_polygon(v)[got.tipping_edge];
     const double size = (e.to - e.from).norm();
-    EXPECT_NEAR(inside_distance(e, machine_cg(c, s, v, q, got.capacity)), 0.0, kRel * size) << phi;
+    EXPECT_NEAR(inside_distance(e, cg_by_hand(c, s, v, q, got.capacity)), 0.0, kRel * size) << phi;
+    // the library's point of the static check: the same, on the edge's line
+    const Vec2 cg = machine_cg(c, s, v, world_points(c, s, q), got.capacity);
+    EXPECT_NEAR(inside_distance(e, cg), 0.0, kRel * size) << phi;
+  }
+}
+
+TEST(Stability, MachineCgIsTheWeightedMeanOfTheMassesWithTheCargoTimesTheFactor) {
+  // random poses, slew angles, cargo masses and factors: machine_cg against the sum
+  // written out in cg_by_hand
+  const Crane c;
+  const Slewing s = paper_slewing();
+  Vehicle v = rectangle_vehicle();
+  std::mt19937_64 rng(1313);
+  std::uniform_real_distribution<double> alpha(-0.5, 0.8), beta(-1.5, 0.5), u3(0.0, 1.5),
+      slew(-std::numbers::pi, std::numbers::pi), mass(0.0, 3000.0), factor(1.0, 1.6);
+  for (int i = 0; i < 100; ++i) {
+    Vec6 q;
+    q << alpha(rng), beta(rng), u3(rng), 0.0, slew(rng), 0.0;
+    const double m = mass(rng);
+    v.stability_factor = factor(rng);
+    const Vec2 expected = cg_by_hand(c, s, v, q, m), got = machine_cg(c, s, v, world_points(c, s, q), m);
+    EXPECT_NEAR(got.x(), expected.x(), kRel * expected.norm()) << i;
+    EXPECT_NEAR(got.y(), expected.y(), kRel * expected.norm()) << i;
   }
 }
 
@@ -262,7 +286,7 @@ TEST(Stability, MarginAboveOneExactlyWhenTheSupportsHoldTheStaticLoad) {
     c.m4 = mass(rng);
     const double phi = slew(rng);
     const BearingLoads L = bearing_loads(c, s, start_pose(phi), Vec6::Zero(), Vec6::Zero());
-    const StabilityMargin m = stability_margin(v, s, L, phi, c.g);
+    const StabilityMargin m = stability_margin(support_polygon(v), weight_wrench(v, s, c.g), bearing_wrench(v, L, phi));
     const Wrench w = weight_wrench(v, s, c.g), b = bearing_wrench(v, L, phi);
     const Wrench load{w.force + b.force, w.moment + b.moment};
     const SupportReactions r = support_reactions(v, load);
@@ -296,11 +320,11 @@ TEST(Stability, MarginIsTheMomentRatioByHand) {
   L.radial_force = H;
   const double stabilising = v.mass * g * (kXmax - v.cg.x()) + s.column_mass * g * kXmax;
   const double overturning = Wc * (R - kXmax) + H * h;
-  const StabilityMargin m = stability_margin(v, s, L, 0.0, g);
+  const StabilityMargin m = stability_margin(support_polygon(v), weight_wrench(v, s, g), bearing_wrench(v, L, 0.0));
   EXPECT_EQ(m.edge, 1);
   EXPECT_NEAR(m.margin, stabilising / overturning, kRel * m.margin);
   // the same loads slewed to pi/2 face the edge y = kYmax
-  const StabilityMargin m2 = stability_margin(v, s, L, std::numbers::pi / 2, g);
+  const StabilityMargin m2 = stability_margin(support_polygon(v), weight_wrench(v, s, g), bearing_wrench(v, L, std::numbers::pi / 2));
   const double stabilising2 = v.mass * g * (kYmax - v.cg.y()) + s.column_mass * g * kYmax;
   EXPECT_EQ(m2.edge, 2);
   EXPECT_NEAR(m2.margin, stabilising2 / (Wc * (R - kYmax) + H * h), kRel * m2.margin);
@@ -317,7 +341,7 @@ TEST(Stability, MarginIsOneAtTheCapacityWithAFactorOfOne) {
     const StabilityCapacity cap = stability_capacity(c, s, v, start_pose(phi));
     c.m4 = cap.capacity;
     const BearingLoads L = bearing_loads(c, s, start_pose(phi), Vec6::Zero(), Vec6::Zero());
-    const StabilityMargin m = stability_margin(v, s, L, phi, c.g);
+    const StabilityMargin m = stability_margin(support_polygon(v), weight_wrench(v, s, c.g), bearing_wrench(v, L, phi));
     EXPECT_NEAR(m.margin, 1.0, kRel) << phi;
     EXPECT_EQ(m.edge, cap.tipping_edge) << phi;
   }

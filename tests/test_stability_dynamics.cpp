@@ -4,7 +4,9 @@
 // half of it (across the plane); a slew stopped hard takes the margin below the static one
 // at the same pose; the support reactions carry the weights and the vertical inertial
 // forces, these from the world points' accelerations by finite differences; the margin of
-// a sample at rest is the static moment balance of (T3) and 1 at the stability capacity;
+// a sample at rest is the static moment balance of (T3) and 1 at the stability capacity,
+// where the machine's centre of gravity lies on the tipping edge; that centre of gravity
+// times the total weight is the masses' moments at their world points;
 // the vehicle's measures are the extremes and first instants of their columns; without a
 // [vehicle] table none of it is computed.
 #include <gtest/gtest.h>
@@ -71,7 +73,7 @@ Vec6 coordinates(const Sample& m) {
 // bearing's static loads
 double static_margin(const Scenario& s, const Vec6& q) {
   const BearingLoads L = bearing_loads(s.crane, s.slewing, q, Vec6::Zero(), Vec6::Zero());
-  return stability_margin(s.vehicle, s.slewing, L, q[4], s.crane.g).margin;
+  return stability_margin(support_polygon(s.vehicle), weight_wrench(s.vehicle, s.slewing, s.crane.g), bearing_wrench(s.vehicle, L, q[4])).margin;
 }
 
 // the instants of the local minima of the margin over the samples, each refined by the
@@ -258,9 +260,17 @@ TEST(StabilityDynamics, TheMarginAtRestIsTheStaticMomentBalanceAndOneAtTheCapaci
     for (const Sample& m : r.samples) {
       EXPECT_NEAR(m.stability_margin, margin, 1e-12 * margin) << m.t;
       EXPECT_EQ(m.stability_edge, edge) << m.t;
+      // the machine's centre of gravity: inside every edge exactly when the margin is
+      // above 1; at the capacity on the tipping edge's line
+      const Vec2 cg(m.machine_cg_x, m.machine_cg_y);
+      bool inside = true;
+      for (const SupportEdge& e : edges) inside = inside && inside_distance(e, cg) > 0.0;
+      if (!at_capacity) EXPECT_EQ(inside, m.stability_margin > 1.0) << m.t;
       if (at_capacity) {
         EXPECT_NEAR(m.stability_margin, 1.0, 1e-12) << m.t;
         EXPECT_EQ(m.stability_edge, cap.tipping_edge) << m.t;
+        const SupportEdge& e = edges[cap.tipping_edge];
+        EXPECT_NEAR(inside_distance(e, cg), 0.0, 1e-12 * (e.to - e.from).norm()) << m.t;
       }
     }
   }
@@ -319,9 +329,44 @@ TEST(StabilityDynamics, TheVehiclesMeasuresAreTheExtremesAndFirstInstantsOfTheir
   EXPECT_TRUE(stayed_somewhere);
 }
 
+TEST(StabilityDynamics, TheMachineCgColumnsTimesTheWeightAreTheMassesMomentsAtTheirWorldPoints) {
+  // the paper's motion with the slew turning: at every sample machine_cg_x, _y times the
+  // total weight (the cargo's times f) is the sum of each mass's weight times its world x,
+  // y, the sections' centres and the tip from world_points of the sample's coordinates,
+  // the cargo below the tip, the column on the axis (weight, no moment)
+  Scenario s = on_vehicle(paper_scenario());
+  s.slewing.drive.spool.points = {{0.0, 0.0}, {0.5, 0.6}, {3.0, 0.6}, {3.5, 0.0}};
+  s.vehicle.stability_factor = 1.4;
+  const SimulationResult r = simulate(s);
+  ASSERT_TRUE(r.status.ok()) << r.status.message;
+  const Column* cx = find_column("machine_cg_x");
+  const Column* cy = find_column("machine_cg_y");
+  ASSERT_TRUE(cx && cy);
+  EXPECT_EQ(std::string(cx->unit), "m");
+  EXPECT_EQ(std::string(cy->unit), "m");
+  const Crane& c = s.crane;
+  const Vehicle& v = s.vehicle;
+  const double f = v.stability_factor;
+  const double W = c.g * (v.mass + s.slewing.column_mass + c.m1 + c.m2 + c.m3 + f * c.m4);
+  double y_lo = INFINITY, y_hi = -INFINITY;
+  for (const Sample& m : r.samples) {
+    const WorldPoints p = world_points(c, s.slewing, coordinates(m));
+    const Vec2 moment = c.g * (v.mass * v.cg.head<2>() + c.m1 * p.c1.head<2>() + c.m2 * p.c2.head<2>() +
+                               c.m3 * p.c3.head<2>() + f * c.m4 * p.tip.head<2>());
+    constexpr double kRound = 1e-12;  // a sum of six products in double, relative to its largest term
+    const double scale = W * (1.0 + p.tip.head<2>().norm());
+    EXPECT_NEAR(cx->get(m) * W, moment.x(), kRound * scale) << m.t;
+    EXPECT_NEAR(cy->get(m) * W, moment.y(), kRound * scale) << m.t;
+    y_lo = std::min(y_lo, cy->get(m)), y_hi = std::max(y_hi, cy->get(m));
+  }
+  // the slew carries the point round: the relation is tested over a path, not a point
+  EXPECT_GT(y_hi - y_lo, 0.1);
+}
+
 TEST(StabilityDynamics, AVehicleAddsTheMarginItsEdgeAndOneReactionPerSupport) {
-  // after the slewing crane's columns: stability_margin, stability_edge and
-  // support_reaction_k for the scenario's supports, each column its sample's field
+  // after the slewing crane's columns: stability_margin, stability_edge,
+  // support_reaction_k for the scenario's supports and machine_cg_x, _y, each column its
+  // sample's field
   Scenario slew = paper_scenario();
   slew.slewing = paper_slewing();
   slew.slewing.enabled = true;
@@ -330,7 +375,7 @@ TEST(StabilityDynamics, AVehicleAddsTheMarginItsEdgeAndOneReactionPerSupport) {
   const Scenario s = on_vehicle(paper_scenario(), five);
   const std::vector<Column>& with = trajectory_columns(s);
   const std::vector<Column>& without = trajectory_columns(slew);
-  ASSERT_EQ(with.size(), without.size() + 2 + 5);
+  ASSERT_EQ(with.size(), without.size() + 2 + 5 + 2);
   for (std::size_t k = 0; k < without.size(); ++k) EXPECT_EQ(with[k].name, without[k].name);
   std::vector<std::string> names;
   for (std::size_t k = without.size(); k < with.size(); ++k) {
@@ -339,7 +384,8 @@ TEST(StabilityDynamics, AVehicleAddsTheMarginItsEdgeAndOneReactionPerSupport) {
   }
   EXPECT_EQ(names, (std::vector<std::string>{"stability_margin[1]", "stability_edge[1]", "support_reaction_0[N]",
                                              "support_reaction_1[N]", "support_reaction_2[N]",
-                                             "support_reaction_3[N]", "support_reaction_4[N]"}));
+                                             "support_reaction_3[N]", "support_reaction_4[N]", "machine_cg_x[m]",
+                                             "machine_cg_y[m]"}));
   Sample m{};
   m.stability_margin = 1.5, m.stability_edge = 2.0;
   for (int k = 0; k < kMaxSupports; ++k) m.support_reaction[k] = 100.0 * (k + 1);
@@ -347,6 +393,9 @@ TEST(StabilityDynamics, AVehicleAddsTheMarginItsEdgeAndOneReactionPerSupport) {
   EXPECT_EQ(with[b].get(m), 1.5);
   EXPECT_EQ(with[b + 1].get(m), 2.0);
   for (int k = 0; k < 5; ++k) EXPECT_EQ(with[b + 2 + k].get(m), 100.0 * (k + 1));
+  m.machine_cg_x = 0.25, m.machine_cg_y = -0.5;
+  EXPECT_EQ(with[b + 7].get(m), 0.25);
+  EXPECT_EQ(with[b + 8].get(m), -0.5);
   // every column a vehicle can have is found by name, none past kMaxSupports
   EXPECT_NE(find_column("support_reaction_" + std::to_string(kMaxSupports - 1)), nullptr);
   EXPECT_EQ(find_column("support_reaction_" + std::to_string(kMaxSupports)), nullptr);
@@ -364,6 +413,7 @@ TEST(StabilityDynamics, WithoutAVehicleNothingOfItIsComputed) {
     for (const Sample& m : r.samples) {
       EXPECT_TRUE(std::isnan(m.stability_margin) && std::isnan(m.stability_edge)) << m.t;
       for (const double x : m.support_reaction) EXPECT_TRUE(std::isnan(x)) << m.t;
+      EXPECT_TRUE(std::isnan(m.machine_cg_x) && std::isnan(m.machine_cg_y)) << m.t;
     }
     ASSERT_TRUE(r.measures);
     for (const MeasureInfo& i : measure_table())

@@ -143,7 +143,8 @@ std::vector<Column> load_sensing_columns() {
 }
 
 // the vehicle's columns (docs/MODEL.md Part IV): the stability margin (T10), its edge and
-// the reaction (T11)-(T12) of each of the scenario's `supports`, from the bearing's loads
+// the reaction (T11)-(T12) of each of the scenario's `supports`, from the bearing's loads;
+// then the machine's centre of gravity at rest (T13)
 std::vector<Column> vehicle_columns(int supports) {
   std::vector<Column> cols = {
       {"stability_margin", "1", [](const Sample& s) { return s.stability_margin; }, true},
@@ -152,6 +153,8 @@ std::vector<Column> vehicle_columns(int supports) {
   for (int k = 0; k < supports; ++k)
     cols.push_back({"support_reaction_" + std::to_string(k), "N",
                     [k](const Sample& s) { return s.support_reaction[k]; }, true});
+  cols.push_back({"machine_cg_x", "m", [](const Sample& s) { return s.machine_cg_x; }});
+  cols.push_back({"machine_cg_y", "m", [](const Sample& s) { return s.machine_cg_y; }});
   for (Column& c : cols) c.group = ColumnGroup::vehicle;
   return cols;
 }

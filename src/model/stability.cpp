@@ -1,9 +1,10 @@
 // stability.cpp - stability against overturning: the support polygon, the stability
 // capacity of a pose, the margin of an instant and the support reactions
-// (docs/MODEL.md Part IV, (T1)-(T12)).
+// (docs/MODEL.md Part IV, (T1)-(T13)).
 #include "jibsim/model/stability.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <numbers>
 
@@ -103,17 +104,37 @@ std::vector<SupportEdge> support_polygon(const Vehicle& v) {
 
 double inside_distance(const SupportEdge& e, const Vec2& p) { return e.n.dot(p - e.from); }  // (T2)
 
+namespace {
+
+// a mass [kg] and the (x, y) of its centre of gravity [m]
+struct PointMass {
+  double mass;
+  Vec2 at;
+};
+
+// the weights of (T3) but the cargo's: the vehicle at its cg, the column at P, the
+// sections at their centres
+std::array<PointMass, 5> unloaded_masses(const Crane& c, const Slewing& s, const Vehicle& v, const WorldPoints& w) {
+  return {{{v.mass, v.cg.head<2>()},
+           {s.column_mass, Vec2::Zero()},
+           {c.m1, w.c1.head<2>()},
+           {c.m2, w.c2.head<2>()},
+           {c.m3, w.c3.head<2>()}}};
+}
+
+}  // namespace
+
 StabilityCapacity stability_capacity(const Crane& c, const Slewing& s, const Vehicle& v, const Vec6& q) {
   const WorldPoints w = world_points(c, s, q);
+  const std::array<PointMass, 5> masses = unloaded_masses(c, s, v, w);
   StabilityCapacity out{std::numeric_limits<double>::infinity(), -1};
   double worst_unloaded = 0.0;
   const std::vector<SupportEdge> edges = support_polygon(v);
   for (std::size_t k = 0; k < edges.size(); ++k) {
     const SupportEdge& e = edges[k];
     // (T3): the moment about the edge over g, a + m b, linear in the cargo mass m
-    const double a = v.mass * inside_distance(e, v.cg.head<2>()) + s.column_mass * inside_distance(e, Vec2::Zero()) +
-                     c.m1 * inside_distance(e, w.c1.head<2>()) + c.m2 * inside_distance(e, w.c2.head<2>()) +
-                     c.m3 * inside_distance(e, w.c3.head<2>());
+    double a = 0.0;
+    for (const PointMass& p : masses) a += p.mass * inside_distance(e, p.at);
     const double b = v.stability_factor * inside_distance(e, w.tip.head<2>());
     // (T5): outside without cargo
     if (a < worst_unloaded) {
@@ -124,6 +145,18 @@ StabilityCapacity stability_capacity(const Crane& c, const Slewing& s, const Veh
     if (worst_unloaded == 0.0 && b < 0.0 && a / -b < out.capacity) out = {a / -b, static_cast<int>(k)};
   }
   return out;
+}
+
+Vec2 machine_cg(const Crane& c, const Slewing& s, const Vehicle& v, const WorldPoints& w, double cargo_mass) {
+  // (T13): the weights of (T3) and the cargo's times f below the tip, over their sum
+  Vec2 moment = Vec2::Zero();
+  double total = 0.0;
+  for (const PointMass& p : unloaded_masses(c, s, v, w)) {
+    moment += p.mass * p.at;
+    total += p.mass;
+  }
+  const double cargo = v.stability_factor * cargo_mass;
+  return (moment + cargo * w.tip.head<2>()) / (total + cargo);
 }
 
 Wrench bearing_wrench(const Vehicle& v, const BearingLoads& L, double phi) {
@@ -149,11 +182,9 @@ double edge_moment(const SupportEdge& e, const Wrench& w) {
   return -Vec3(e.d.x(), e.d.y(), 0.0).dot(MQ);
 }
 
-StabilityMargin stability_margin(const Vehicle& v, const Slewing& s, const BearingLoads& loads, double phi, double g) {
+StabilityMargin stability_margin(const std::vector<SupportEdge>& edges, const Wrench& weights, const Wrench& bearing) {
   // (T10)
-  const Wrench weights = weight_wrench(v, s, g), bearing = bearing_wrench(v, loads, phi);
   StabilityMargin out{std::numeric_limits<double>::infinity(), -1};
-  const std::vector<SupportEdge> edges = support_polygon(v);
   for (std::size_t k = 0; k < edges.size(); ++k) {
     const double stabilising = edge_moment(edges[k], weights);
     const double overturning = -edge_moment(edges[k], bearing);

@@ -4,6 +4,8 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#include <optional>
+#include <vector>
 
 #include "jibsim/model/dynamics.hpp"
 #include "jibsim/model/hydraulics.hpp"
@@ -19,8 +21,9 @@ namespace jibsim {
 namespace {
 
 // the slewing crane's outputs of the state (docs/MODEL.md Part III) but for the loads; NaN
-// in the planar model
-void fill_slewing(const Scenario& s, const ValveStates& open, const Evaluation& e, Sample& out) {
+// in the planar model. Returns the world points of the state (S2), null in the planar model
+std::optional<WorldPoints> fill_slewing(const Scenario& s, const ValveStates& open, const Evaluation& e,
+                                        Sample& out) {
   constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
   if (!s.slewing.enabled) {
     out.phi = out.psi = out.phi_dot = out.psi_dot = out.phi_ddot = out.psi_ddot = kNaN;
@@ -28,7 +31,7 @@ void fill_slewing(const Scenario& s, const ValveStates& open, const Evaluation& 
     out.cargo_world = out.tip_world = {kNaN, kNaN, kNaN};
     out.bearing_axial_force = out.bearing_radial_force = out.bearing_lateral_force = kNaN;
     out.bearing_tilting_moment = out.bearing_lateral_moment = out.bearing_slewing_torque = kNaN;
-    return;
+    return std::nullopt;
   }
   const SlewEvaluation& w = e.slew;
   out.phi = w.phi, out.psi = w.psi;
@@ -45,22 +48,36 @@ void fill_slewing(const Scenario& s, const ValveStates& open, const Evaluation& 
   out.cargo_world = {p.cargo.x(), p.cargo.y(), p.cargo.z()};
   out.tip_world = {p.tip.x(), p.tip.y(), p.tip.z()};
   out.rope_angle = rope_angle(e.q[kNu], w.psi);
+  return p;
+}
+
+// the whole machine's centre of gravity at rest (T13) at the state's world points `p`;
+// NaN without a [vehicle] table
+void fill_machine_cg(const Scenario& s, const std::optional<WorldPoints>& p, Sample& out) {
+  out.machine_cg_x = out.machine_cg_y = std::numeric_limits<double>::quiet_NaN();
+  if (!s.vehicle.enabled || !p) return;
+  const Vec2 cg = machine_cg(s.crane, s.slewing, s.vehicle, *p, s.crane.m4);
+  out.machine_cg_x = cg.x();
+  out.machine_cg_y = cg.y();
 }
 
 // the stability against overturning of an instant (docs/MODEL.md Part IV): the margin
-// (T10) and the support reactions (T11)-(T12) from the bearing's loads at slew angle phi;
-// NaN without a [vehicle] table or without the loads
-void fill_stability(const Scenario& s, const BearingLoads* bearing, double phi, Sample& out) {
+// (T10) over the edges of `polygon` (null: the scenario's) and the support reactions
+// (T11)-(T12) from the bearing's loads at slew angle phi; NaN without a [vehicle] table
+// or without the loads
+void fill_stability(const Scenario& s, const std::vector<SupportEdge>* polygon, const BearingLoads* bearing,
+                    double phi, Sample& out) {
   constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
   out.stability_margin = out.stability_edge = kNaN;
   out.support_reaction.fill(kNaN);
   if (!s.vehicle.enabled || !bearing) return;
   const Vehicle& v = s.vehicle;
-  const StabilityMargin eta = stability_margin(v, s.slewing, *bearing, phi, s.crane.g);
+  // the weights' and the bearing's wrenches about G0 (T7)-(T8), once for the margin and the reactions
+  const Wrench w = weight_wrench(v, s.slewing, s.crane.g), b = bearing_wrench(v, *bearing, phi);
+  const StabilityMargin eta = polygon ? stability_margin(*polygon, w, b) : stability_margin(support_polygon(v), w, b);
   out.stability_margin = eta.margin;
   out.stability_edge = eta.edge;
   // everything acting on the chassis: the weights and the bearing's loads (T11)
-  const Wrench w = weight_wrench(v, s.slewing, s.crane.g), b = bearing_wrench(v, *bearing, phi);
   const SupportReactions r = support_reactions(v, {w.force + b.force, w.moment + b.moment});
   for (std::size_t k = 0; k < r.reaction.size(); ++k) out.support_reaction[k] = r.reaction[k];
 }
@@ -72,7 +89,7 @@ void fill_stability(const Scenario& s, const BearingLoads* bearing, double phi, 
 // the slewing crane), null when not known
 Sample make_sample(const Scenario& s, const ValveStates& open, const Openings& opening, double t,
                    const double* y, const double* energy, const std::array<ChamberGeometry, 3>* geo,
-                   bool with_loads, bool mechanical_energy) {
+                   const std::vector<SupportEdge>* polygon, bool with_loads, bool mechanical_energy) {
   Evaluation e;
   if (s.crane.hydraulics.compressible()) {
     const std::array<ChamberGeometry, 3> own = geo ? *geo : chamber_geometries(s);
@@ -80,11 +97,12 @@ Sample make_sample(const Scenario& s, const ValveStates& open, const Openings& o
   } else {
     evaluate(s, open, opening, y, e);
   }
-  return sample_of(s, open, e, t, y, energy, with_loads, mechanical_energy);
+  return sample_of(s, open, e, t, y, energy, polygon, with_loads, mechanical_energy);
 }
 
 Sample sample_of(const Scenario& s, const ValveStates& open, const Evaluation& e, double t, const double* y,
-                 const double* energy, bool with_loads, bool mechanical_energy) {
+                 const double* energy, const std::vector<SupportEdge>* polygon, bool with_loads,
+                 bool mechanical_energy) {
   const bool compressible = s.crane.hydraulics.compressible();
   Sample out{};
   out.t = t;
@@ -159,8 +177,8 @@ Sample sample_of(const Scenario& s, const ValveStates& open, const Evaluation& e
     out.energy_supplied = sum.input();
     out.energy_dissipated = sum.dissipated();
   }
-  fill_slewing(s, open, e, out);
-  fill_stability(s, nullptr, kNone, out);
+  fill_machine_cg(s, fill_slewing(s, open, e, out), out);
+  fill_stability(s, polygon, nullptr, kNone, out);
   if (!with_loads) {
     // a light sample: the caller needs states, forces and pressures only
     constexpr double kNotComputed = std::numeric_limits<double>::quiet_NaN();
@@ -193,7 +211,7 @@ Sample sample_of(const Scenario& s, const ValveStates& open, const Evaluation& e
   out.bearing_tilting_moment = bearing.tilting_moment;
   out.bearing_lateral_moment = bearing.lateral_moment;
   out.bearing_slewing_torque = bearing.slewing_torque;
-  fill_stability(s, &bearing, e.slew.phi, out);
+  fill_stability(s, polygon, &bearing, e.slew.phi, out);
   if (mechanical_energy) {
     // (S3) + (S4) of the six coordinates
     out.energy = slewing_kinetic_energy(s.crane, s.slewing, q, q_dot) + slewing_potential_energy(s.crane, s.slewing, q);

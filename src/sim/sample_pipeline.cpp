@@ -29,10 +29,12 @@ SamplePipeline::~SamplePipeline() {
   stop_workers();
 }
 
-void SamplePipeline::start(const Scenario& s, const std::array<ChamberGeometry, 3>* geo, bool with_loads,
-                           std::vector<Sample>& out, std::size_t capacity, int workers, std::size_t ring) {
+void SamplePipeline::start(const Scenario& s, const std::array<ChamberGeometry, 3>* geo,
+                           const std::vector<SupportEdge>* polygon, bool with_loads, std::vector<Sample>& out,
+                           std::size_t capacity, int workers, std::size_t ring) {
   scenario_ = &s;
   geo_ = geo;
+  polygon_ = polygon;
   with_loads_ = with_loads;
   base_ = out.size();
   capacity_ = capacity;
@@ -90,7 +92,7 @@ void SamplePipeline::capture(double t, const ValveStates& open, const Openings& 
           build_piece(threads_.size(), count_);
           continue;
         }
-        slots_[count_] = make_sample(*scenario_, open, opening, t, y, energy, geo_, with_loads_);
+        slots_[count_] = make_sample(*scenario_, open, opening, t, y, energy, geo_, polygon_, with_loads_);
         here = true;
         break;
       }
@@ -175,7 +177,7 @@ bool SamplePipeline::build_piece(std::size_t self, std::size_t n) {
         if (built_here_[k]) continue;  // (by the capturing thread, its entry not written)
         const SampleCapture& c = ring_[k % ring_.size()];
         slots_[k] = make_sample(*scenario_, c.open, c.opening, c.t, c.y.data(),
-                                c.has_energy ? c.energy.data() : nullptr, geo_, with_loads_);
+                                c.has_energy ? c.energy.data() : nullptr, geo_, polygon_, with_loads_);
       }
       busy_[self].store(kIdle);
       return true;

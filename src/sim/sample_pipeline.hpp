@@ -46,10 +46,11 @@ class SamplePipeline {
   ~SamplePipeline();
 
   /// Starts `workers` (>= 1) threads that build the samples of `s` (with the chambers
-  /// `geo` of the compressible model, with or without loads) appended to `out`, for at
-  /// most `capacity` captures, through a ring of `ring` captures. `s`, `geo` and `out`
-  /// must outlive finish().
-  void start(const Scenario& s, const std::array<ChamberGeometry, 3>* geo, bool with_loads,
+  /// `geo` of the compressible model and the vehicle's support polygon `polygon`, with or
+  /// without loads) appended to `out`, for at most `capacity` captures, through a ring of
+  /// `ring` captures. `s`, `geo`, `polygon` and `out` must outlive finish().
+  void start(const Scenario& s, const std::array<ChamberGeometry, 3>* geo,
+             const std::vector<SupportEdge>* polygon, bool with_loads,
              std::vector<Sample>& out, std::size_t capacity, int workers, std::size_t ring = kRing);
   bool active() const { return out_ != nullptr; }
   /// true when no further capture fits: finish, then build samples directly.
@@ -85,6 +86,7 @@ class SamplePipeline {
   static constexpr std::size_t kIdle = ~std::size_t{0};
   const Scenario* scenario_ = nullptr;
   const std::array<ChamberGeometry, 3>* geo_ = nullptr;
+  const std::vector<SupportEdge>* polygon_ = nullptr;
   bool with_loads_ = true;
   std::vector<Sample>* out_ = nullptr;
   std::size_t base_ = 0;                     // out's size at start

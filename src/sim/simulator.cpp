@@ -57,6 +57,7 @@ Model::Model(Scenario scenario, const std::string& source) : Model(std::move(sce
 Model::Model(Scenario scenario, Unchecked) : scenario_(std::move(scenario)) {
   state_size_ = jibsim::state_size(scenario_);
   if (scenario_.crane.hydraulics.compressible()) chambers_ = chamber_geometries(scenario_);
+  if (scenario_.vehicle.enabled) support_polygon_ = jibsim::support_polygon(scenario_.vehicle);
 }
 
 std::shared_ptr<const Model> Model::of_validated(Scenario scenario) {
@@ -403,12 +404,13 @@ struct Simulator::Impl {
   }
   Sample make(double at, const double* state, const double* en, bool with_loads) const {
     return make_sample(scenario(), ctx.open, ctx.openings(at), at, state,
-                       opt.energy_account && opt.sample_energy ? en : nullptr, &model->chambers(), with_loads);
+                       opt.energy_account && opt.sample_energy ? en : nullptr, &model->chambers(), &model->support_polygon(), with_loads);
   }
   // a point for the measures: the sample with its loads, without what no measure reads
   // (the cumulative energies, the mechanical energy T + V)
   Sample measure_point(double at, const double* state) const {
-    return sample_of(scenario(), ctx.open, ctx.evaluate_reusing(at, state), at, state, nullptr, true, false);
+    return sample_of(scenario(), ctx.open, ctx.evaluate_reusing(at, state), at, state, nullptr,
+                     &model->support_polygon(), true, false);
   }
   void record(double at, const double* state, const double* en) {
     if (!opt.record_samples) return;
@@ -886,7 +888,7 @@ void Simulator::Impl::start_pipeline(double target) {
   if (room < kPipelineMin) return;
   const int workers = static_cast<int>(worker_threads(opt.sample_threads, static_cast<std::size_t>(room))) - 1;
   if (workers < 1) return;
-  pipeline.start(scenario(), &model->chambers(), opt.sample_loads, samples, static_cast<std::size_t>(room),
+  pipeline.start(scenario(), &model->chambers(), &model->support_polygon(), opt.sample_loads, samples, static_cast<std::size_t>(room),
                  workers);
 }
 

@@ -1,5 +1,5 @@
 // stability.hpp - stability against overturning of a slewing crane on its vehicle
-// (docs/MODEL.md Part IV, (T1)-(T12)).
+// (docs/MODEL.md Part IV, (T1)-(T13)).
 //
 // World frame of slewing.hpp: Z up, the origin P on the slewing axis at the height of
 // the pivot O, x along the boom plane at phi = 0. The vehicle stands on supports (pads,
@@ -80,6 +80,15 @@ struct StabilityCapacity {
 StabilityCapacity stability_capacity(const Crane& crane, const Slewing& slewing, const Vehicle& vehicle,
                                      const Vec6& q);
 
+/// The ground projection (x, y) of the centre of gravity of the whole machine at rest,
+/// (T13): the weights of (T3) (the vehicle at its cg, the column at P, the sections at
+/// their centres `w` of world_points) and a cargo of `cargo_mass` hanging still below the
+/// tip, its weight times vehicle.stability_factor [m]. The point the static check
+/// compares with the polygon: inside it exactly when the machine is statically stable,
+/// on the tipping edge's line at the stability capacity.
+Vec2 machine_cg(const Crane& crane, const Slewing& slewing, const Vehicle& vehicle, const WorldPoints& w,
+                double cargo_mass);
+
 /// A force and a moment about the point G0 = (0, 0, ground) below P, in the world frame.
 struct Wrench {
   Vec3 force;   ///< [N]
@@ -103,9 +112,11 @@ struct StabilityMargin {
   double margin;
   int edge;  ///< the edge of the smallest ratio; -1 with an infinite margin
 };
+/// The margin over the edges of `polygon` (support_polygon) of the weights' wrench
+/// `weights` (weight_wrench) against the bearing's `bearing` (bearing_wrench).
 /// Precondition: check_vehicle passed (then the weights' moment is positive about every edge).
-StabilityMargin stability_margin(const Vehicle& vehicle, const Slewing& slewing, const BearingLoads& loads, double phi,
-                                 double g);
+StabilityMargin stability_margin(const std::vector<SupportEdge>& polygon, const Wrench& weights,
+                                 const Wrench& bearing);
 
 /// The reactions of the supports, (T11)-(T12).
 struct SupportReactions {

@@ -72,6 +72,10 @@ struct Sample {
   /// R_k of (T11)-(T12), the upward force of support k on the chassis, 0 for a lifted
   /// one; NaN past the scenario's supports [N]
   std::array<double, kMaxSupports> support_reaction;
+  /// the ground projection of the whole machine's centre of gravity at rest, (T13)
+  /// (machine_cg): the cargo below the tip, its weight times the stability factor;
+  /// a scenario with a [vehicle] table, NaN otherwise [m]
+  double machine_cg_x, machine_cg_y;
 };
 
 /// Evaluates every derived output of a Sample for one state (used by the

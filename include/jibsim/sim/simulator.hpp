@@ -183,6 +183,8 @@ class Model {
   int state_size() const { return state_size_; }
   /// The compressible model's chambers, resolved at the start pose (zero for the paper's model).
   const std::array<ChamberGeometry, 3>& chambers() const { return chambers_; }
+  /// The vehicle's support polygon (support_polygon; empty without a [vehicle] table).
+  const std::vector<SupportEdge>& support_polygon() const { return support_polygon_; }
 
  private:
   struct Unchecked {};
@@ -190,6 +192,7 @@ class Model {
   Scenario scenario_;
   int state_size_ = kStateSize;
   std::array<ChamberGeometry, 3> chambers_{};
+  std::vector<SupportEdge> support_polygon_;
 };
 
 class Simulator {
