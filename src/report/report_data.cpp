@@ -82,10 +82,24 @@ double scenario_number(const nlohmann::json& scenario, const std::string& source
   return x;
 }
 
-// the unit of a trajectory column, as the writer puts it in the header
-std::string_view unit_of(const std::string& name) {
-  const Column* c = find_column(name);
-  return c ? std::string_view(c->unit) : std::string_view();
+// the vehicle's supports (x, y) [m] from the scenario object of summary.json: at least
+// 3 pairs of finite numbers, as the scenario's check left them
+std::vector<std::array<double, 2>> scenario_supports(const nlohmann::json& scenario, const std::string& source) {
+  const std::string key = "scenario.vehicle.supports";
+  const nlohmann::json& vehicle = scenario["vehicle"];
+  if (!vehicle.is_object() || !vehicle.contains("supports")) throw InputError(source, key, "", "missing");
+  const nlohmann::json& list = vehicle["supports"];
+  if (!list.is_array() || list.size() < 3)
+    throw InputError(source, key, list.dump(), "not a list of at least 3 supports [x, y]");
+  std::vector<std::array<double, 2>> out;
+  for (std::size_t k = 0; k < list.size(); ++k) {
+    const nlohmann::json& p = list[k];
+    if (!p.is_array() || p.size() != 2 || !p[0].is_number() || !p[1].is_number() ||
+        !std::isfinite(p[0].get<double>()) || !std::isfinite(p[1].get<double>()))
+      throw InputError(source, fmt::format("{}[{}]", key, k), p.dump(), "not a pair [x, y] of finite numbers");
+    out.push_back({p[0].get<double>(), p[1].get<double>()});
+  }
+  return out;
 }
 
 // the trajectory and the summary are of one run: as many rows as status.samples, and
@@ -125,27 +139,6 @@ const std::vector<std::string>& report_columns() {
   return names;
 }
 
-const std::vector<std::string>& optional_report_columns() {
-  static const std::vector<std::string> names = {
-      "pA1", "pB1", "pA2", "pB2", "pA3", "pB3", "QA1", "QB1", "QA2", "QB2", "QA3", "QB3",
-      "relief1", "relief2", "relief3", "energy_supplied", "energy_dissipated", "energy", "work",
-      "tip_x_command", "tip_y_command", "tip_error", "opening1", "opening2", "opening3", "flow1", "flow2", "flow3"};
-  static const std::vector<std::string> with_slewing = [] {
-    std::vector<std::string> all = names;
-    all.insert(all.end(), kSlewingReportColumns.begin(), kSlewingReportColumns.end());
-    // and what the slewing crane's figures plot besides (report_figures.cpp)
-    for (const char* c : {"torque_slew", "bearing_slewing_torque", "bearing_tilting_moment",
-                          "bearing_lateral_moment", "tip_world_x", "tip_world_y"})
-      all.push_back(c);
-    // the vehicle's and the load-sensing supply's figures'
-    for (const char* c : {"stability_margin", "pump_pressure", "flow_demand1", "flow_demand2", "flow_demand3",
-                          "flow_granted1", "flow_granted2", "flow_granted3"})
-      all.push_back(c);
-    return all;
-  }();
-  return with_slewing;
-}
-
 const std::vector<double>& RunOutputs::column(const std::string& name) const {
   const auto it = columns.find(name);
   assert(it != columns.end());
@@ -164,41 +157,37 @@ void parse_trajectory_csv(std::istream& in, const std::string& source, RunOutput
     return true;
   };
 
-  // the header: every needed column must be present, once; the optional ones at most once
+  // the header: every needed column must be present, once; every other column of the
+  // trajectory's vocabulary (find_column) is read when present, at most once, and a
+  // column it does not know is left out
   std::string_view line;
   if (!next_line(line) || line.empty()) throw InputError(source, "line 1", "", "empty file, no header row");
   std::vector<std::string_view> cells;
   split(line, cells);
   const std::size_t width = cells.size();
-  std::vector<int> slot(width, -1);  // cell index -> index into `wanted`, or -1
-  static const std::vector<std::string> wanted = [] {
-    std::vector<std::string> all = report_columns();
-    all.insert(all.end(), optional_report_columns().begin(), optional_report_columns().end());
-    return all;
-  }();
-  const std::size_t needed = report_columns().size();  // the first `needed` of `wanted`
-  std::vector<std::vector<double>*> target(wanted.size(), nullptr);
+  std::vector<std::string> names(width);                // cell index -> the column read there
+  std::vector<std::vector<double>*> target(width, nullptr);  // or null: not read
   for (std::size_t c = 0; c < width; ++c) {
-    // every header cell is name[unit] (docs/MEASURES.md); a wanted column in its unit
+    // every header cell is name[unit] (docs/MEASURES.md); a known column in its unit
     const std::string_view cell = cells[c];
     const std::size_t open = cell.find('[');
     if (open == std::string_view::npos || cell.back() != ']')
       throw InputError(source, "header", std::string(cell.substr(0, 60)),
                        "not name[unit] (trajectory.csv headers carry their unit, e.g. time[s]; docs/MEASURES.md)");
-    const std::string_view name = cell.substr(0, open), unit = cell.substr(open + 1, cell.size() - open - 2);
-    for (std::size_t w = 0; w < wanted.size(); ++w) {
-      if (name != wanted[w]) continue;
-      if (unit != unit_of(wanted[w]))
-        throw InputError(source, "header", std::string(cell),
-                         fmt::format("the unit of {} must be [{}]", wanted[w], unit_of(wanted[w])));
-      if (target[w]) throw InputError(source, "header", wanted[w], "column appears twice");
-      target[w] = &out.columns[wanted[w]];
-      slot[c] = static_cast<int>(w);
-    }
+    const std::string name(cell.substr(0, open));
+    const std::string_view unit = cell.substr(open + 1, cell.size() - open - 2);
+    const Column* known = find_column(name);
+    if (!known) continue;
+    if (unit != known->unit)
+      throw InputError(source, "header", std::string(cell), fmt::format("the unit of {} must be [{}]", name, known->unit));
+    if (out.columns.count(name)) throw InputError(source, "header", name, "column appears twice");
+    names[c] = name;
+    target[c] = &out.columns[name];
   }
-  for (std::size_t w = 0; w < needed; ++w)
-    if (!target[w])
-      throw InputError(source, "header", std::string(line.substr(0, 60)), "no column '" + wanted[w] + "'");
+  for (const std::string& needed : report_columns())
+    if (!out.has_column(needed))
+      throw InputError(source, "header", std::string(line.substr(0, 60)), "no column '" + needed + "'");
+  const std::vector<double>& time = out.columns["time"];
 
   // the rows: complete lines, the same number of cells, numbers, time increasing
   std::size_t line_no = 1;
@@ -212,21 +201,21 @@ void parse_trajectory_csv(std::istream& in, const std::string& source, RunOutput
     if (cells.size() != width)
       throw InputError(source, where, "", fmt::format("{} cells, the header has {}", cells.size(), width));
     for (std::size_t c = 0; c < width; ++c) {
-      if (slot[c] < 0) continue;
+      if (!target[c]) continue;
       double v;
       if (!parse_cell(cells[c], v))
-        throw InputError(source, fmt::format("line {}, column {}", line_no, wanted[slot[c]]),
+        throw InputError(source, fmt::format("line {}, column {}", line_no, names[c]),
                          std::string(cells[c].substr(0, 40)), "not a number");
-      target[slot[c]]->push_back(v);
+      target[c]->push_back(v);
     }
-    const double t = target[0]->back();
+    const double t = time.back();
     if (!(t > t_prev))
       throw InputError(source, fmt::format("line {}, column time", line_no), fmt::format("{}", t),
                        "time must be finite and increase from row to row");
     t_prev = t;
   }
   if (in.bad()) throw InputError(source, "", "", "read error");
-  out.rows = target[0]->size();
+  out.rows = time.size();
   if (out.rows == 0) throw InputError(source, "", "", "no data rows after the header");
 }
 
@@ -278,6 +267,9 @@ RunOutputs read_run_outputs(const std::string& dir) {
            {"theta1", &g.theta1}, {"theta2", &g.theta2}, {"theta3", &g.theta3},
            {"theta4", &g.theta4}, {"theta5", &g.theta5}})
     *field = scenario_number(sc, source, "linkage", key, false);
+
+  // the vehicle's supports, for the top view of a run on a vehicle
+  if (sc.contains("vehicle")) out.supports = scenario_supports(sc, source);
 
   // trajectory.csv
   const fs::path csv_path = fs::path(dir) / "trajectory.csv";

@@ -1,7 +1,7 @@
 // report_data.hpp - the outputs of a finished run read back from its directory:
-// the columns of trajectory.csv that the report uses and summary.json.
-// Columns that older trajectories lack (the chambers, the energies) are read
-// when present and left out when not.
+// the columns of trajectory.csv and summary.json. The columns report_columns() names
+// must be there; every other column of the trajectory's vocabulary (find_column,
+// columns.hpp) is read when present and left out when not.
 //
 // Reading is strict: a missing directory or file, a CSV whose header lacks a
 // needed column, a row with the wrong number of cells, a cell that is not a
@@ -25,13 +25,7 @@ namespace jibsim::report {
 /// The trajectory columns a report needs, in SI units.
 const std::vector<std::string>& report_columns();
 
-/// The trajectory columns a report uses when the CSV has them, in SI units: the
-/// chamber pressures and valve flows (docs/MODEL.md §18), the energies, the commanded
-/// tip, the valves, and the slewing crane's columns of its 3-D view and its figures.
-const std::vector<std::string>& optional_report_columns();
-
-/// The slewing crane's columns the report reads when the CSV has them (its 3-D view):
-/// part of optional_report_columns().
+/// The slewing crane's columns its 3-D view draws (slewing_run, report_figures.hpp).
 inline constexpr std::array<const char*, 6> kSlewingReportColumns = {
     "phi", "psi", "rope_angle", "cargo_world_x", "cargo_world_y", "cargo_world_z"};
 
@@ -41,6 +35,9 @@ struct RunOutputs {
   std::string scenario_name;        ///< summary.json scenario.name
   std::string hydraulics_model;     ///< scenario.hydraulics.model; "paper" when absent
   Crane crane;                      ///< lengths and linkage from summary.json, the rest default
+  /// scenario.vehicle.supports of summary.json, (x, y) in the world frame [m]; empty for a
+  /// run without a [vehicle] table
+  std::vector<std::array<double, 2>> supports;
   nlohmann::json summary;           ///< the whole of summary.json
   /// Column name -> values, one per CSV row; a non-finite (empty) cell is NaN.
   std::map<std::string, std::vector<double>> columns;
