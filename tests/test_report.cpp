@@ -23,6 +23,7 @@
 #include <nlohmann/json.hpp>
 
 #include "jibsim/util/error.hpp"
+#include "jibsim/io/scenario_toml.hpp"
 #include "jibsim/report/report.hpp"
 #include "jibsim/model/crane_pose.hpp"
 #include "jibsim/model/linkage.hpp"
@@ -407,6 +408,36 @@ TEST(ReportData, CorruptCsvIsAnInputError) {
   EXPECT_EQ(message(header + "\n" + good_row + "\n"), "no error");
 }
 
+TEST(ReportData, EveryColumnOfTheVocabularyIsReadInItsUnitAndNoOther) {
+  // beside the needed columns, every column find_column knows (any group's) is read, its
+  // unit checked as the needed ones' are; a column it does not know is left out
+  std::string header, row = "0";
+  for (const std::string& c : report_columns()) {
+    header += (header.empty() ? "" : ",") + c + "[" + find_column(c)->unit + "]";
+    if (c != "time") row += ",1";
+  }
+  const std::vector<std::string> extra = {"bearing_axial_force", "machine_cg_x", "support_reaction_7",
+                                          "compensator_drop2"};
+  std::string with = header, with_row = row;
+  for (const std::string& c : extra) with += "," + c + "[" + find_column(c)->unit + "]", with_row += ",2.5";
+  RunOutputs out;
+  parse_trajectory_csv(with + ",not_a_column[m]\n" + with_row + ",3\n", "t.csv", out);
+  for (const std::string& c : extra) {
+    ASSERT_TRUE(out.has_column(c)) << c;
+    EXPECT_EQ(out.column(c), std::vector<double>{2.5}) << c;
+  }
+  EXPECT_FALSE(out.has_column("not_a_column"));
+  // another unit on such a column is refused, naming the column and its unit
+  RunOutputs refused;
+  try {
+    parse_trajectory_csv(header + ",bearing_axial_force[kN]\n" + row + ",1\n", "t.csv", refused);
+    ADD_FAILURE() << "accepted bearing_axial_force[kN]";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("the unit of bearing_axial_force must be [N]"), std::string::npos)
+        << e.what();
+  }
+}
+
 // ---------------------------------------------------------------------------------------
 // the tool
 
@@ -707,6 +738,86 @@ TEST_F(ReportCli, AVehicleAndALoadSensingPumpHaveTheirFigures) {
     EXPECT_GE(drawn, 1);
     EXPECT_FALSE(shows_non_finite(visible_text(read_text(run / "report.html"))));
   }
+}
+
+// the page data of a report (the JSON the script reads)
+nlohmann::json page_data_of(const std::string& html) {
+  const std::string open = "<script type=\"application/json\" id=\"jibsim-data\">";
+  const std::size_t a = html.find(open), b = html.find("</script>", a);
+  EXPECT_NE(a, std::string::npos);
+  return nlohmann::json::parse(html.substr(a + open.size(), b - a - open.size()));
+}
+
+TEST_F(ReportCli, AVehiclesTopViewDrawsTheSupportPolygonAndThePathOfTheCentreOfGravity) {
+  // the shipped stability scenario: vehicle_top in the world frame of top_path, the
+  // polygon of the scenario's supports numbered from 0, the machine's centre of gravity
+  // over the run, the slewing axis; the figures' cursors follow their own paths
+  const fs::path src = fs::path(JIBSIM_SOURCE_DIR) / "scenarios" / "paper2020_stability.toml";
+  const fs::path run = short_run("stability", "'" + src.string() + "' --report");
+  const RunOutputs outputs = read_run_outputs(run.string());
+  const Scenario s = io::load_scenario_file(src.string());
+  ASSERT_EQ(outputs.supports.size(), s.vehicle.supports.size());
+  for (std::size_t k = 0; k < s.vehicle.supports.size(); ++k) {
+    EXPECT_EQ(outputs.supports[k][0], s.vehicle.supports[k].x()) << k;
+    EXPECT_EQ(outputs.supports[k][1], s.vehicle.supports[k].y()) << k;
+  }
+  ASSERT_TRUE(contains(figure_ids(figures_of(run)), "vehicle_top"));
+  expect_figure_drawn(run, "vehicle_top");
+  const std::string svg = read_text(run / "figures" / "vehicle_top.svg");
+  for (const char* text : {"support polygon", "centre of gravity", "slewing axis", "y, world [m]"})
+    EXPECT_NE(svg.find(text), std::string::npos) << text;
+  for (std::size_t k = 0; k < s.vehicle.supports.size(); ++k)
+    EXPECT_NE(svg.find(">" + std::to_string(k) + "</text>"), std::string::npos) << "support " << k;
+  // the cursors: top_path's at the cargo's world x, y, vehicle_top's at the centre of gravity
+  const nlohmann::json data = page_data_of(read_text(run / "report.html"));
+  const std::vector<std::size_t> frames = animation_frames(outputs.rows, data["frames"]["time"].size());
+  int paths = 0;
+  for (const nlohmann::json& f : data["figures"]) {
+    if (f["kind"] != "path") continue;
+    const FigureSpec* spec = nullptr;
+    for (const FigureSpec& g : all_figure_specs())
+      if (g.id == f["id"]) spec = &g;
+    ASSERT_TRUE(spec);
+    const std::vector<double>& x = outputs.column(spec->series[0].column);
+    const std::vector<double>& y = outputs.column(spec->series[1].column);
+    ASSERT_EQ(f["cursor"].size(), 2 * frames.size()) << f["id"];
+    for (const std::size_t k : {std::size_t{0}, frames.size() / 2, frames.size() - 1}) {
+      EXPECT_NEAR(f["cursor"][2 * k].get<double>(), x[frames[k]], 1e-6 * (1.0 + std::abs(x[frames[k]]))) << f["id"];
+      EXPECT_NEAR(f["cursor"][2 * k + 1].get<double>(), y[frames[k]], 1e-6 * (1.0 + std::abs(y[frames[k]])))
+          << f["id"];
+    }
+    ++paths;
+  }
+  EXPECT_EQ(paths, 3);  // cargo_path, top_path, vehicle_top
+}
+
+TEST_F(ReportCli, AMachineThatTipsSaysSoInRedAtTheTopOfTheReportAndInThePrintout) {
+  // a light vehicle with its centre of gravity forward: the margin falls below 1
+  const fs::path src = fs::path(JIBSIM_SOURCE_DIR) / "scenarios" / "paper2020_stability.toml";
+  const fs::path run = dir_ / "tips";
+  const Outcome r = jibsim("run '" + src.string() + "' -o '" + run.string() +
+                           "' --report --set solver.t_end=4 --set vehicle.mass=400 --set 'vehicle.cg=[0.3, 0.0, -1.1]'");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const nlohmann::json summary = nlohmann::json::parse(read_text(run / "summary.json"));
+  const double margin = summary["measures"]["smallest_stability_margin"].get<double>();
+  ASSERT_LT(margin, 1.0);
+  // the printout: not physical, the machine tips, first of what it shows
+  EXPECT_LT(r.out.find("jibsim: physical: NO"), r.out.find("completed at"));
+  EXPECT_NE(r.out.find(fmt::format("the machine tips: its stability margin falls to {:.4g}", margin)),
+            std::string::npos)
+      << r.out;
+  // the report: the tipping first, in the red of .status.tips, then the rest of the status
+  const std::string html = read_text(run / "report.html");
+  const std::size_t tips = html.find("<p class=\"status tips\" id=\"tips\"><strong>The machine tips</strong>");
+  ASSERT_NE(tips, std::string::npos);
+  EXPECT_NE(html.find(fmt::format("falls to {:.4g}", margin), tips), std::string::npos);
+  EXPECT_LT(tips, html.find("id=\"physical\""));
+  EXPECT_LT(tips, html.find("id=\"status\""));
+  EXPECT_NE(html.find(".status.tips { background: #fde0e0; color: var(--tips); }"), std::string::npos);
+  EXPECT_NE(html.find("--tips: #c00000;"), std::string::npos);
+  // a run that stands has no such line
+  const fs::path stands = short_run("stands", "'" + src.string() + "' --report");
+  EXPECT_EQ(read_text(stands / "report.html").find("id=\"tips\""), std::string::npos);
 }
 
 TEST_F(ReportCli, CompressibleModelHasTheChamberFigures) {

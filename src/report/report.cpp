@@ -9,6 +9,7 @@
 #include <cmath>
 #include <filesystem>
 #include <iterator>
+#include <limits>
 
 #include <fmt/format.h>
 
@@ -117,6 +118,23 @@ std::string status_section(const RunOutputs& run) {
           "covers (the reasons are the warnings below)</p>\n";
     }
     s = p + s;
+  }
+  // a run on a vehicle whose margin fell below 1: the machine tips, above everything, in red
+  const auto measure = [&](const char* name) {
+    const nlohmann::json& all = run.summary;
+    return all.contains("measures") && all["measures"].is_object() && all["measures"].contains(name) &&
+                   all["measures"][name].is_number()
+               ? all["measures"][name].get<double>()
+               : std::numeric_limits<double>::quiet_NaN();
+  };
+  const double margin = measure("smallest_stability_margin");
+  if (margin < 1.0 && !run.supports.empty()) {
+    const int k = static_cast<int>(measure("smallest_stability_margin_edge"));
+    const int n = static_cast<int>(run.supports.size());
+    s = fmt::format("<p class=\"status tips\" id=\"tips\"><strong>The machine tips</strong>: its stability "
+                    "margin falls to {:.4g} at t = {:.4g} s about edge {} (support {} to support {}), below 1</p>\n",
+                    margin, measure("t_smallest_stability_margin"), k, k, (k + 1) % n) +
+        s;
   }
   // what the model does not cover, if the run got there (summary.json "warnings")
   if (run.summary.contains("warnings") && run.summary["warnings"].is_array())
@@ -320,7 +338,9 @@ std::string page_data(const RunOutputs& run, const std::vector<Figure>& figures,
   const CranePose p0 = crane_pose(c, 0.0, 0.0, 0.0, 0.0);
   j += fmt::format(",\"fixed\":{{\"O\":[0,0],\"A\":[{:.7g},{:.7g}]}}", p0.A.x, p0.A.y);
 
-  // where each figure's plot area is, to place the cursor
+  // where each figure's plot area is, to place the cursor; a path's cursor at its first
+  // pair of columns in each frame (the cargo, the commanded tip, the machine's centre of
+  // gravity), in the path's own frame
   j += ",\"figures\":[";
   for (std::size_t k = 0; k < figures.size(); ++k) {
     const Figure& f = figures[k];
@@ -328,9 +348,14 @@ std::string page_data(const RunOutputs& run, const std::vector<Figure>& figures,
     j += fmt::format(
         "{}{{\"id\":\"{}\",\"kind\":\"{}\",\"width\":{},\"height\":{},\"x_min\":{:.10g},"
         "\"x_max\":{:.10g},\"y_min\":{:.10g},\"y_max\":{:.10g},\"left\":{:.6g},\"right\":{:.6g},"
-        "\"top\":{:.6g},\"bottom\":{:.6g}}}",
+        "\"top\":{:.6g},\"bottom\":{:.6g}",
         k ? "," : "", f.spec.id, f.spec.path ? "path" : "time", kSvgWidth, kSvgHeight, a.x_min, a.x_max,
         a.y_min, a.y_max, a.left, a.right, a.top, a.bottom);
+    if (f.spec.path) {
+      j += ",\"cursor\":";
+      append_frames(j, {&run.column(f.spec.series[0].column), &run.column(f.spec.series[1].column)}, frames);
+    }
+    j += '}';
   }
   j += "]}";
   return script_safe(j);

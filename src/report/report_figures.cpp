@@ -380,7 +380,13 @@ const std::vector<FigureSpec>& all_figure_specs() {
        {{"cargo_world_x", "cargo", 1.0}, {"cargo_world_y", "", 1.0},
         {"tip_world_x", "boom tip", 1.0}, {"tip_world_y", "", 1.0}},
        true, false, "", false, false, ColumnGroup::slewing, "slewing axis"},
-      // the vehicle (docs/MODEL.md Part IV): the margin against tipping, below 1 it tips
+      // the vehicle (docs/MODEL.md Part IV): seen from above, the support polygon and the
+      // path of the machine's centre of gravity at rest (T13), inside the polygon while
+      // the machine stands statically; the margin against tipping, below 1 it tips
+      {"vehicle_top", "Top view: support polygon and the machine's centre of gravity", "x, world [m]",
+       "y, world [m]", "machine_cg_x",
+       {{"machine_cg_x", "centre of gravity", 1.0}, {"machine_cg_y", "", 1.0}},
+       true, false, "", false, false, ColumnGroup::vehicle, "slewing axis", true},
       {"stability_margin", "Stability margin against tipping", "time t [s]", "stability margin [1]", "time",
        {{"stability_margin", "stabilising over overturning moment, least over the edges", 1.0}},
        false, false, "", false, true, ColumnGroup::vehicle},
@@ -576,6 +582,23 @@ std::vector<Figure> make_figures(const RunOutputs& run, const FigureOptions& opt
                               k, largest > r.hi ? 9 : 11);
         }
       }
+    }
+    // the support polygon under the path, closed, each support's number inside its corner
+    if (f.support_polygon && !run.supports.empty()) {
+      const std::vector<std::array<double, 2>>& s = run.supports;
+      double cx = 0.0, cy = 0.0;
+      for (const std::array<double, 2>& p : s) cx += p[0] / double(s.size()), cy += p[1] / double(s.size());
+      script += fmt::format("$polygon{} << EOD\n", k);
+      for (std::size_t i = 0; i <= s.size(); ++i)
+        script += fmt::format("{} {}\n", gp_number(s[i % s.size()][0]), gp_number(s[i % s.size()][1]));
+      script += "EOD\n";
+      for (std::size_t i = 0; i < s.size(); ++i) {
+        const double dx = cx - s[i][0], dy = cy - s[i][1], d = std::hypot(dx, dy);
+        plot += fmt::format("set label {} at first {}, first {} center offset {}, {} font ',{}' front\n",
+                            gp_quote(std::to_string(i)), gp_number(s[i][0]), gp_number(s[i][1]),
+                            gp_number(1.3 * dx / d), gp_number(1.3 * dy / d), kFontPt);
+      }
+      extra += fmt::format(", \\\n     $polygon{} using 1:2 with lines lt -1 lw 2 title 'support polygon'", k);
     }
     if (f.degrees_on_y2)
       plot += "set link y2 via y*180/pi inverse y*pi/180\nset y2tics\nset my2tics\nset y2label 'angle [deg]'\n";

@@ -2,8 +2,8 @@
 // Chromium (Debian's /usr/bin/chromium, driven by playwright-core), at the window
 // widths of a small laptop, a desktop and a wide screen (900, 1400 and 1920 px):
 //
-// - report.html of the paper's case, of a boom-tip-control run and of a crane with
-//   other dimensions, study.html of the combination study, and the pages of the load
+// - report.html of the paper's case, of a boom-tip-control run, of a crane with other
+//   dimensions and of the crane on its vehicle (paper2020_stability), study.html of the combination study, and the pages of the load
 //   chart, the working-range diagram and the lever arms (`jibsim chart ... --report`);
 // - no text is clipped: no element of the page is wider inside than its box
 //   (scrollWidth > clientWidth), nothing reaches past the window, the page does not
@@ -22,6 +22,8 @@
 // - the study's table keeps each number cell (several numbers: "p1, p2, p3") on one
 //   line in a window of kOneLineWidth px and wider;
 // - the crane's drawing fills its canvas (at least kFill of its width and height);
+// - the vehicle's top view (vehicle_top.svg) draws the support polygon and the path of the
+//   machine's centre of gravity inside its plot's frame, the legend outside it;
 // - the report's stylesheet is the study page's too (its body font is not the
 //   browser's default serif).
 //
@@ -59,6 +61,7 @@ function jibsim(args, what) {
   check(r.status === 0, `${what} exits 0 (got ${r.status}: ${(r.stderr || '').trim().slice(-300)})`);
 }
 const paper = join(work, 'paper'), tip = join(work, 'tip'), own = join(work, 'own'), study = join(work, 'study');
+const stability = join(work, 'stability');
 const charts = join(work, 'charts');
 const kCharts = ['load_chart', 'range_chart', 'lever_chart'];
 jibsim(['run', '-o', paper, '--report'], 'jibsim run --report');
@@ -67,6 +70,8 @@ jibsim(['run', '-o', own, '--set', 'crane.l1=5', '--set', 'crane.m4=1000', '--se
        'jibsim run --set crane.l1=5 ... --report');
 jibsim(['run', join(repo, 'scenarios', 'paper2020_tip_control.toml'), '-o', tip, '--report'],
        'jibsim run paper2020_tip_control.toml --report');
+jibsim(['run', join(repo, 'scenarios', 'paper2020_stability.toml'), '-o', stability, '--report'],
+       'jibsim run paper2020_stability.toml --report');
 jibsim(['study', 'combinations', '-o', study], 'jibsim study combinations');
 for (const [what, stem] of [['load', 'load_chart'], ['range', 'range_chart'], ['levers', 'lever_chart']])
   jibsim(['chart', what, '-o', charts, '--report'], `jibsim chart ${what} --report (${stem})`);
@@ -309,6 +314,42 @@ function canvasProblems([slack, fill]) {
   return problems;
 }
 
+// the vehicle's top view (vehicle_top.svg): the data sets titled "support polygon" and
+// "centre of gravity" each have a drawn path (not the legend's sample) inside the plot's
+// frame, and no legend title lies inside the frame
+function topViewProblems(slack) {
+  const problems = [];
+  const svg = document.querySelector('svg');
+  const frames = [...svg.querySelectorAll('path')]
+    .filter((el) => !el.closest('g[id^="gnuplot_plot"]') && /z\s*$/i.test(el.getAttribute('d') || ''))
+    .map((el) => el.getBoundingClientRect()).filter((r) => r.width > 20 && r.height > 20);
+  if (frames.length !== 1) return [`${frames.length} plot frames, expected 1`];
+  const f = frames[0];
+  const inside = (r) => r.left >= f.left - slack && r.right <= f.right + slack &&
+                        r.top >= f.top - slack && r.bottom <= f.bottom + slack;
+  for (const want of ['support polygon', 'centre of gravity']) {
+    const g = [...svg.querySelectorAll('g[id^="gnuplot_plot"]')]
+      .find((s) => s.querySelector('text')?.textContent.trim() === want);
+    if (!g) { problems.push(`no data set "${want}"`); continue; }
+    // the largest path of the set is its curve, the legend's sample a short stroke
+    const paths = [...g.querySelectorAll('path')].map((el) => el.getBoundingClientRect())
+      .sort((a, b) => b.width * b.height - a.width * a.height);
+    const curve = paths[0];
+    if (!curve || curve.width < 2 || curve.height < 2) problems.push(`"${want}": no curve drawn`);
+    else if (!inside(curve)) problems.push(`"${want}": its curve reaches outside the plot's frame`);
+    else if (getComputedStyle(g).visibility === 'hidden' || getComputedStyle(g).display === 'none')
+      problems.push(`"${want}": hidden`);
+  }
+  for (const g of svg.querySelectorAll('g[id^="gnuplot_plot"]')) {
+    const title = g.querySelector('text');
+    if (!title || !title.textContent.trim()) continue;
+    const r = title.getBoundingClientRect();
+    if (r.right > f.left && r.left < f.right && r.bottom > f.top && r.top < f.bottom)
+      problems.push(`the legend's "${title.textContent.trim()}" lies inside the plot's frame`);
+  }
+  return problems;
+}
+
 // ---------------------------------------------------------------------------
 
 function report(what, problems) {
@@ -324,7 +365,7 @@ const page = context.pages()[0] || await context.newPage();
 try {
   for (const width of kWidths) {
     await page.setViewportSize({ width, height: 1000 });
-    for (const [name, dir] of [['paper', paper], ['tip', tip], ['own crane', own]]) {
+    for (const [name, dir] of [['paper', paper], ['tip', tip], ['own crane', own], ['stability', stability]]) {
       await page.goto(pathToFileURL(join(dir, 'report.html')).href, { waitUntil: 'load' });
       await page.waitForTimeout(200);
       report(`${name} report at ${width} px: no text clipped`, await page.evaluate(clippedText));
@@ -364,7 +405,7 @@ try {
 
   // every figure of the reports and every chart, opened on its own at its own size
   const figures = [];
-  for (const [name, dir] of [['paper', paper], ['tip', tip], ['own crane', own]]) {
+  for (const [name, dir] of [['paper', paper], ['tip', tip], ['own crane', own], ['stability', stability]]) {
     const figs = readdirSync(join(dir, 'figures')).filter((f) => f.endsWith('.svg')).sort();
     check(figs.length >= 8, `${name}: ${figs.length} SVG figures`);
     for (const f of figs) figures.push([`${name} figures/${f}`, join(dir, 'figures', f)]);
@@ -376,6 +417,11 @@ try {
     report(`${what}: readable (ticks, legend, markers, viewport)`,
            await page.evaluate(figureProblems, [kSlack, kTickGap, kFrameGap]));
   }
+  // the vehicle's top view: the support polygon and the path of the machine's centre of
+  // gravity drawn inside the plot's frame, the legend's texts outside it
+  await page.goto(pathToFileURL(join(stability, 'figures', 'vehicle_top.svg')).href, { waitUntil: 'load' });
+  report('stability figures/vehicle_top.svg: the polygon and the centre of gravity drawn, apart from the legend',
+         await page.evaluate(topViewProblems, kSlack));
 } catch (err) {
   check(false, `the test ran through: ${err && err.stack || err}`);
 } finally {

@@ -121,6 +121,9 @@ struct FigureSpec {
   /// columns has it (run_has_group); planar: every run.
   ColumnGroup group = ColumnGroup::planar;
   std::string origin = "pivot O";  ///< for a path: what the marker at (0, 0) is
+  /// For a path in the world frame: the run's support polygon (RunOutputs::supports)
+  /// drawn under it, each support numbered k from 0 in the scenario's order.
+  bool support_polygon = false;
 };
 
 /// Every figure a report can have, in order.

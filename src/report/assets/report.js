@@ -640,8 +640,8 @@
         c.mark.setAttribute('x1', x);
         c.mark.setAttribute('x2', x);
       } else {
-        c.mark.setAttribute('cx', X(fr.cargo[2 * k]));
-        c.mark.setAttribute('cy', Y(fr.cargo[2 * k + 1]));
+        c.mark.setAttribute('cx', X(f.cursor[2 * k]));
+        c.mark.setAttribute('cy', Y(f.cursor[2 * k + 1]));
       }
     }
   }
