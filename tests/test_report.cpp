@@ -764,7 +764,7 @@ TEST_F(ReportCli, AVehiclesTopViewDrawsTheSupportPolygonAndThePathOfTheCentreOfG
   ASSERT_TRUE(contains(figure_ids(figures_of(run)), "vehicle_top"));
   expect_figure_drawn(run, "vehicle_top");
   const std::string svg = read_text(run / "figures" / "vehicle_top.svg");
-  for (const char* text : {"support polygon", "centre of gravity", "slewing axis", "y, world [m]"})
+  for (const char* text : {"supports", "machine's cg", "slewing axis", "y, world [m]"})
     EXPECT_NE(svg.find(text), std::string::npos) << text;
   for (std::size_t k = 0; k < s.vehicle.supports.size(); ++k)
     EXPECT_NE(svg.find(">" + std::to_string(k) + "</text>"), std::string::npos) << "support " << k;

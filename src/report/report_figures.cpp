@@ -202,8 +202,10 @@ namespace {
 // ---------------------------------------------------------------------------------------
 // the script
 
-// the plot command of one figure, its data in the datablock `block`
-std::string plot_command(const FigureSpec& f, const std::string& block, std::size_t points) {
+// the plot command of one figure, its data in the datablock `block`; a path's support
+// polygon (FigureSpec::support_polygon) in the datablock `polygon`, after its curves
+std::string plot_command(const FigureSpec& f, const std::string& block, std::size_t points,
+                         const std::string& polygon = "") {
   std::vector<std::string> parts;
   if (f.path) {
     // pairs of columns (x, y); a circle at the start, a square at the end
@@ -212,6 +214,7 @@ std::string plot_command(const FigureSpec& f, const std::string& block, std::siz
       parts.push_back(fmt::format("{} using {}:{} with lines lt {} title {}", block, cx, cy,
                                   s / 2 + 1, gp_quote(f.series[s].label)));
     }
+    if (!polygon.empty()) parts.push_back(polygon + " using 1:2 with lines lt -1 lw 2 title 'supports'");
     for (std::size_t s = 0; s + 1 < f.series.size(); s += 2) {
       parts.push_back(fmt::format("{} every ::0::0 using {}:{} with points pt 7 ps 1.4 lt {} notitle",
                                   block, s + 1, s + 2, s / 2 + 1));
@@ -383,9 +386,8 @@ const std::vector<FigureSpec>& all_figure_specs() {
       // the vehicle (docs/MODEL.md Part IV): seen from above, the support polygon and the
       // path of the machine's centre of gravity at rest (T13), inside the polygon while
       // the machine stands statically; the margin against tipping, below 1 it tips
-      {"vehicle_top", "Top view: support polygon and the machine's centre of gravity", "x, world [m]",
-       "y, world [m]", "machine_cg_x",
-       {{"machine_cg_x", "centre of gravity", 1.0}, {"machine_cg_y", "", 1.0}},
+      {"vehicle_top", "Top view: supports and centre of gravity", "x, world [m]", "y, world [m]", "machine_cg_x",
+       {{"machine_cg_x", "machine's cg", 1.0}, {"machine_cg_y", "", 1.0}},
        true, false, "", false, false, ColumnGroup::vehicle, "slewing axis", true},
       {"stability_margin", "Stability margin against tipping", "time t [s]", "stability margin [1]", "time",
        {{"stability_margin", "stabilising over overturning moment, least over the edges", 1.0}},
@@ -583,12 +585,14 @@ std::vector<Figure> make_figures(const RunOutputs& run, const FigureOptions& opt
         }
       }
     }
-    // the support polygon under the path, closed, each support's number inside its corner
+    // the support polygon with the path, closed, each support's number inside its corner
+    std::string polygon;
     if (f.support_polygon && !run.supports.empty()) {
+      polygon = fmt::format("$polygon{}", k);
       const std::vector<std::array<double, 2>>& s = run.supports;
       double cx = 0.0, cy = 0.0;
       for (const std::array<double, 2>& p : s) cx += p[0] / double(s.size()), cy += p[1] / double(s.size());
-      script += fmt::format("$polygon{} << EOD\n", k);
+      script += polygon + " << EOD\n";
       for (std::size_t i = 0; i <= s.size(); ++i)
         script += fmt::format("{} {}\n", gp_number(s[i % s.size()][0]), gp_number(s[i % s.size()][1]));
       script += "EOD\n";
@@ -598,11 +602,10 @@ std::vector<Figure> make_figures(const RunOutputs& run, const FigureOptions& opt
                             gp_quote(std::to_string(i)), gp_number(s[i][0]), gp_number(s[i][1]),
                             gp_number(1.3 * dx / d), gp_number(1.3 * dy / d), kFontPt);
       }
-      extra += fmt::format(", \\\n     $polygon{} using 1:2 with lines lt -1 lw 2 title 'support polygon'", k);
     }
     if (f.degrees_on_y2)
       plot += "set link y2 via y*180/pi inverse y*pi/180\nset y2tics\nset my2tics\nset y2label 'angle [deg]'\n";
-    std::string cmd = plot_command(f, fmt::format("$d{}", k), points[k]);
+    std::string cmd = plot_command(f, fmt::format("$d{}", k), points[k], polygon);
     cmd.insert(cmd.size() - 1, extra);
     plot += with_tick_rule(cmd, kTickX | kTickY | (f.degrees_on_y2 ? kTickY2 : 0u));
     const std::string areas = fmt::format(

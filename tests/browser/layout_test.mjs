@@ -314,28 +314,42 @@ function canvasProblems([slack, fill]) {
   return problems;
 }
 
-// the vehicle's top view (vehicle_top.svg): the data sets titled "support polygon" and
-// "centre of gravity" each have a drawn path (not the legend's sample) inside the plot's
-// frame, and no legend title lies inside the frame
+// the vehicle's top view (vehicle_top.svg): the data sets titled "supports" (the polygon) and
+// "machine's cg" (the machine's centre of gravity) each have a drawn path (not the
+// legend's sample) inside the plot's frame, and no legend title lies inside the frame
 function topViewProblems(slack) {
   const problems = [];
   const svg = document.querySelector('svg');
-  const frames = [...svg.querySelectorAll('path')]
+  // the frame's closed rectangle (gnuplot draws it again over the labels: one place)
+  const frames = [...new Map([...svg.querySelectorAll('path')]
     .filter((el) => !el.closest('g[id^="gnuplot_plot"]') && /z\s*$/i.test(el.getAttribute('d') || ''))
-    .map((el) => el.getBoundingClientRect()).filter((r) => r.width > 20 && r.height > 20);
+    .map((el) => el.getBoundingClientRect()).filter((r) => r.width > 20 && r.height > 20)
+    .map((r) => [[r.left, r.top, r.width, r.height].map(Math.round).join(' '), r])).values()];
   if (frames.length !== 1) return [`${frames.length} plot frames, expected 1`];
   const f = frames[0];
   const inside = (r) => r.left >= f.left - slack && r.right <= f.right + slack &&
                         r.top >= f.top - slack && r.bottom <= f.bottom + slack;
-  for (const want of ['support polygon', 'centre of gravity']) {
+  for (const want of ['supports', "machine's cg"]) {
     const g = [...svg.querySelectorAll('g[id^="gnuplot_plot"]')]
       .find((s) => s.querySelector('text')?.textContent.trim() === want);
     if (!g) { problems.push(`no data set "${want}"`); continue; }
-    // the largest path of the set is its curve, the legend's sample a short stroke
-    const paths = [...g.querySelectorAll('path')].map((el) => el.getBoundingClientRect())
-      .sort((a, b) => b.width * b.height - a.width * a.height);
-    const curve = paths[0];
-    if (!curve || curve.width < 2 || curve.height < 2) problems.push(`"${want}": no curve drawn`);
+    // the set's points in page coordinates, but the first stretch of its first path (the
+    // legend's sample beside the title)
+    const xs = [], ys = [];
+    [...g.querySelectorAll('path')].forEach((el, i) => {
+      const m = el.getScreenCTM(), pt = svg.createSVGPoint();
+      (el.getAttribute('d') || '').split(/M/i).slice(i === 0 ? 2 : 1).forEach((stretch) => {
+        const xy = stretch.match(/-?[\d.]+/g)?.map(Number) || [];
+        for (let k = 0; k + 1 < xy.length; k += 2) {
+          pt.x = xy[k], pt.y = xy[k + 1];
+          const q = pt.matrixTransform(m);
+          xs.push(q.x), ys.push(q.y);
+        }
+      });
+    });
+    const curve = xs.length ? { left: Math.min(...xs), right: Math.max(...xs), top: Math.min(...ys),
+                                bottom: Math.max(...ys) } : null;
+    if (!curve || curve.right - curve.left < 2 || curve.bottom - curve.top < 2) problems.push(`"${want}": no curve drawn`);
     else if (!inside(curve)) problems.push(`"${want}": its curve reaches outside the plot's frame`);
     else if (getComputedStyle(g).visibility === 'hidden' || getComputedStyle(g).display === 'none')
       problems.push(`"${want}": hidden`);
