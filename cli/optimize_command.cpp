@@ -177,10 +177,6 @@ int optimize_command(const OptimizeOptions& o) {
   const Scenario base = o.problem_path.empty() || !o.scenario_path.empty()
                             ? load_scenario(o.scenario_path, o.overrides)
                             : file.base;
-  refuse_slewing(base, o.problem_path.empty() || !o.scenario_path.empty() ? scenario_source(o.scenario_path)
-                                                                       : o.problem_path,
-                 "the optimiser shapes the three cylinders' spool schedules of the planar crane; a scenario "
-                 "with a [slewing] table is run by `jibsim run` and `jibsim sweep`");
   optimize::Options opt = merged_options(o, file);
   opt.stop_flag = StopSignals::flag();
   try {

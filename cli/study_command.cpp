@@ -49,9 +49,6 @@ std::vector<std::string> split_names(const std::vector<std::string>& given) {
 int study_command(const StudyOptions& o) {
   StopSignals signals;  // SIGINT / SIGTERM: jibsim::Interrupted, nothing written
   const Scenario base = load_scenario(o.scenario_path, o.overrides);
-  refuse_slewing(base, scenario_source(o.scenario_path),
-                 "the study combines the three cylinders' movements of the planar crane; a scenario with a "
-                 "[slewing] table is run by `jibsim run` and `jibsim sweep`");
   const OutputDirectory out(o.output_dir);  // locked from before the study until the command ends
 
   // the study's options; a target coordinate not given comes from the all-at-once motion
@@ -100,7 +97,8 @@ int study_command(const StudyOptions& o) {
     const Measures& m = w.measures;
     fmt::print("{:<16} {:>9} {:>8} {:>13} {:>13} {:>8} {:>10}  {}{}\n", w.strategy.name,
                short_number(m.value("cycle_time")),
-               w.strategy.kind == study::StrategyKind::single ? "one link" : (w.target_reached ? "yes" : "NO"),
+               w.strategy.kind == study::StrategyKind::single ? (r.movements > 3 ? "alone" : "one link")
+                                                              : (w.target_reached ? "yes" : "NO"),
                short_number(m.value("residual_sway_amplitude") * kDeg), short_number(m.value("largest_sway") * kDeg),
                short_number(m.value("largest_dynamic_coefficient")), short_number(m.value("peak_reaction_O") * 1e-3),
                to_string(w.status.reason), w.note.empty() ? "" : " (" + w.note + ")");
@@ -119,7 +117,8 @@ void add_study_command(CLI::App& app, StudyCommand& c) {
       "combinations",
       "From the start pose of the scenario to one target pose by the standard strategies:\n"
       "each link alone, one after another (all 6 orders), pairs at once, all at once, and\n"
-      "staggered starts. Writes DIR/study.csv, study.md, study.json, figures/study_comparison.*\n"
+      "staggered starts; with a [slewing] table the slew's schedule is a fourth movement.\n"
+      "Writes DIR/study.csv, study.md, study.json, figures/study_comparison.*\n"
       "Without SCENARIO, the paper's case embedded in the binary is the base.");
   const auto finite = CLI::Validator(
       [](const std::string& text) -> std::string {

@@ -431,8 +431,7 @@ TEST_F(Cli, RunsTheSlewingCraneAndTheCommandsOfThePlanarCraneRefuseIt) {
   EXPECT_EQ(results.find("failed"), std::string::npos);
 
   for (const std::string& command :
-       {std::string("study combinations --target-time 1"), std::string("optimize --vary cylinder1.start=0:1"),
-        std::string("chart load"), std::string("chart levers"), std::string("chart range"), std::string("calibrate")}) {
+       {std::string("chart load"), std::string("chart levers"), std::string("chart range"), std::string("calibrate")}) {
     SCOPED_TRACE(command);
     const fs::path dir = dir_ / "refused";
     r = jibsim(command + slew + " -o " + quoted(dir.string()));

@@ -530,7 +530,7 @@ TEST_F(MeasuresCli, RunSweepStudyAndOptimiserReportTheSameMeasuresOfOneRun) {
   // every measure the study carries: present in both or absent in both, and equal
   int compared = 0;
   for (const MeasureInfo& i : measure_table()) {
-    if (!(i.outputs & kInStudy)) continue;
+    if (!(i.outputs & kInStudy) || !measure_applies(i, base)) continue;
     const bool in_run = summary["measures"].contains(i.name), in_study = row["measures"].contains(i.name);
     ASSERT_EQ(in_run, in_study) << i.name;
     EXPECT_EQ(summary["measure_units"][i.name], i.unit) << i.name;

@@ -9,8 +9,10 @@
 #include <cmath>
 #include <filesystem>
 #include <functional>
+#include <sstream>
 #include <string>
 
+#include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
 #include "jibsim/util/error.hpp"
@@ -73,6 +75,64 @@ TEST_F(OptimizeCli, StartTimesCutTheResidualSwayTenfoldAndBestTomlReproducesTheO
   const std::string md = read_text(out / "comparison.md");
   EXPECT_NE(md.find("| residual_sway_amplitude | rad |"), std::string::npos);
   EXPECT_NE(read_text(out / "comparison.csv").find("cycle_time,s,"), std::string::npos);
+}
+
+// the slewing crane: the slew's start is a variable like a valve's, the slewing crane's
+// measures are objective terms, and best.toml repeats the reported objective
+TEST_F(OptimizeCli, TheSlewsStartIsAVariableAndTheRopeAngleAnObjectiveOnTheSlewingCrane) {
+  const fs::path out = dir_ / "opt";
+  const std::string scenario = std::string(JIBSIM_SOURCE_DIR) + "/scenarios/paper2020_slewing.toml";
+  const Outcome opt = jibsim("optimize '" + scenario + "' -o '" + out.string() +
+                             "' --set 'slewing.spool=[[0.0, 0.0], [0.5, 1.0], [1.0, 0.0]]' --target=-0.3:-1.2:1.2"
+                             " --vary slewing.start=0:2:0 --vary cylinder3.start=0:2:0"
+                             " --objective residual_rope_angle_peak --max-evals 30 --starts 1 --seed 3");
+  ASSERT_EQ(opt.code, 0) << opt.out << opt.err;
+  const nlohmann::json r = nlohmann::json::parse(read_text(out / "result.json"));
+  const double baseline = r["baseline_objective"], best = r["objective"];
+  EXPECT_TRUE(r["feasible"].get<bool>());
+  // the search starts at the baseline (both valves at 0) and improves on it
+  EXPECT_LT(best, baseline);
+  const std::string csv = read_text(out / "convergence.csv");
+  EXPECT_EQ(csv.rfind("start[1],evaluation[1],index[1],slewing.start[s],cylinder3.start[s],objective[1],", 0), 0u)
+      << csv.substr(0, 200);
+  EXPECT_NE(csv.find("residual_rope_angle_peak[rad]"), std::string::npos);
+  const std::string first = csv.substr(csv.find('\n') + 1);
+  const std::vector<std::string> cells = [&] {
+    std::vector<std::string> c;
+    std::stringstream in(first.substr(0, first.find('\n')));
+    for (std::string x; std::getline(in, x, ',');) c.push_back(x);
+    return c;
+  }();
+  ASSERT_GT(cells.size(), 6u);
+  EXPECT_EQ(std::stod(cells[5]), baseline);  // the first evaluation: the baseline's schedule
+
+  // the printed schedule: the slew's from the best start
+  const double start = r["variables"][0]["best"];
+  EXPECT_NE(read_text(out / "comparison.md").find(fmt::format("- slew: the scenario's schedule from {:.4g} s", start)),
+            std::string::npos);
+  const Scenario b = io::load_scenario_file((out / "best.toml").string());
+  ASSERT_EQ(b.slewing.drive.spool.points.size(), 4u);
+  EXPECT_EQ(b.slewing.drive.spool.points[1].t, start);
+  EXPECT_EQ(b.slewing.drive.spool.points[3].t, start + 1.0);
+
+  // `jibsim run best.toml` gives the reported objective
+  const Outcome run = jibsim("run '" + (out / "best.toml").string() + "' -o '" + (dir_ / "rerun").string() + "'");
+  ASSERT_EQ(run.code, 0) << run.err;
+  const nlohmann::json s = nlohmann::json::parse(read_text(dir_ / "rerun" / "summary.json"));
+  EXPECT_NEAR(s["measures"]["residual_rope_angle_peak"].get<double>(), best, 1e-6 * best);
+
+  // on the planar crane neither the slew nor its measures exist
+  Outcome bad = jibsim("optimize -o '" + (dir_ / "planar").string() + "' --vary slewing.start=0:1");
+  EXPECT_EQ(bad.code, 3);
+  EXPECT_NE(bad.err.find("slewing.start=0:1: the scenario has no [slewing] table"), std::string::npos) << bad.err;
+  bad = jibsim("optimize -o '" + (dir_ / "planar").string() +
+               "' --vary cylinder1.start=0:1 --objective peak_slewing_torque");
+  EXPECT_EQ(bad.code, 3);
+  EXPECT_NE(bad.err.find("peak_slewing_torque is a measure of the slewing crane"), std::string::npos) << bad.err;
+  bad = jibsim("optimize '" + scenario + "' -o '" + (dir_ / "level").string() + "' --vary slewing.level=0.5:1");
+  EXPECT_EQ(bad.code, 3);
+  EXPECT_NE(bad.err.find("its one parameter is slewing.start"), std::string::npos) << bad.err;
+  EXPECT_FALSE(fs::exists(dir_ / "planar" / "convergence.csv"));
 }
 
 TEST(Optimize, BestScenarioParsedBackGivesTheReportedObjective) {

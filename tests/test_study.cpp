@@ -13,6 +13,9 @@
 #include <set>
 #include <sstream>
 
+#include <nlohmann/json.hpp>
+
+#include "jibsim/io/scenario_toml.hpp"
 #include "jibsim/util/error.hpp"
 #include "jibsim/report/study_output.hpp"
 #include "jibsim/model/linkage.hpp"
@@ -393,6 +396,153 @@ TEST_F(StudyCli, BadInputIsExitCodeThreeWithTheOptionsName) {
   EXPECT_EQ(r.code, 3);
   EXPECT_NE(r.err.find("strategies"), std::string::npos);
   EXPECT_FALSE(fs::exists(dir_ / "s" / "study.csv"));
+}
+
+
+// ---------------------------------------------------------------------------------------
+// the slewing crane: the slew's schedule is a fourth movement
+
+// the shipped slewing crane with a short slew (0.6 s: open over 0.3 s, shut over 0.3 s)
+// and `set` applied
+Scenario short_slewing(std::vector<std::string> set = {}) {
+  set.insert(set.begin(), "slewing.spool=[[0.0, 0.0], [0.3, 1.0], [0.6, 0.0]]");
+  return io::load_scenario_file(std::string(JIBSIM_SOURCE_DIR) + "/scenarios/paper2020_slewing.toml", set);
+}
+
+long factorial(int n) { return n <= 1 ? 1 : n * factorial(n - 1); }
+long binomial(int n, int k) { return factorial(n) / (factorial(k) * factorial(n - k)); }
+
+TEST(StudySlewing, TheCasesAreBuiltOverFourMovements) {
+  // the rule: each movement alone, every order of all of them, every group of at least
+  // two and fewer than all with the rest after it, all at once, one stagger per delay
+  const std::vector<double> delays{0.25, 0.5};
+  for (int n : {3, 4}) {
+    long groups = 0;
+    for (int k = 2; k < n; ++k) groups += binomial(n, k);
+    const long expected = n + factorial(n) + groups + 1 + static_cast<long>(delays.size());
+    const std::vector<study::Strategy> all = study::standard_strategies(delays, n);
+    EXPECT_EQ(static_cast<long>(all.size()), expected) << n;  // 14 and 41
+    std::set<std::string> names;
+    std::set<std::vector<int>> orders;
+    for (const study::Strategy& st : all) {
+      EXPECT_TRUE(names.insert(st.name).second) << st.name;
+      // every movement once, none twice
+      std::vector<int> seen(n, 0);
+      for (const auto& stage : st.stages)
+        for (const study::StageValve& v : stage) ++seen.at(v.cylinder);
+      const int moved = static_cast<int>(std::count(seen.begin(), seen.end(), 1));
+      EXPECT_EQ(moved + std::count(seen.begin(), seen.end(), 0), n) << st.name;
+      EXPECT_EQ(moved, st.kind == study::StrategyKind::single ? 1 : n) << st.name;
+      if (st.kind == study::StrategyKind::sequential) {
+        std::vector<int> order;
+        for (const auto& stage : st.stages) order.push_back(stage.at(0).cylinder);
+        orders.insert(order);
+      }
+    }
+    EXPECT_EQ(static_cast<long>(orders.size()), factorial(n)) << n;  // every order, once
+  }
+
+  // the study of the slewing crane runs them all; the planar study its 14
+  const Scenario base = short_slewing();
+  study::Options o = short_study({});
+  const study::StudyResult r = study::run_study(base, o);
+  EXPECT_EQ(r.movements, 4);
+  ASSERT_EQ(r.rows.size(), 41u);
+  for (const study::StrategyResult& w : r.rows) {
+    EXPECT_TRUE(w.status.ok()) << w.strategy.name << ": " << w.note;
+    EXPECT_TRUE(w.all_closed) << w.strategy.name << ": " << w.note;
+    EXPECT_EQ(w.target_reached, w.strategy.kind != study::StrategyKind::single) << w.strategy.name;
+  }
+  // the slew starts in a sequence when the movement before it has shut its valve
+  const study::StrategyResult& seq = row(r, "seq-4-1-2-3");
+  EXPECT_EQ(seq.open_time[kSlewValve], 0.0);
+  EXPECT_NEAR(seq.close_time[kSlewValve], 0.6, 1e-9);
+  EXPECT_GE(seq.open_time[0], seq.close_time[kSlewValve] - 1e-9);
+  const study::StrategyResult& last = row(r, "seq-1-2-3-4");
+  EXPECT_GE(last.open_time[kSlewValve], last.close_time[2] - 1e-9);
+  EXPECT_NEAR(last.close_time[kSlewValve] - last.open_time[kSlewValve], 0.6, 1e-9);
+
+  // the table: every planar column and the slewing crane's measures
+  const std::string csv = report::study_csv(r);
+  const std::string head = csv.substr(0, csv.find('\n'));
+  for (const char* c : {"open_time4[s]", "close_time4[s]", "largest_rope_angle[rad]", "residual_rope_angle_peak[rad]",
+                        "peak_slewing_torque[N m]", "peak_tilting_moment[N m]", "cycle_time[s]", "peak_reaction_O[N]"})
+    EXPECT_NE(head.find(c), std::string::npos) << c;
+  const std::string md = report::study_markdown(r);
+  EXPECT_NE(md.find("slewing torque peak [kN m]"), std::string::npos);
+  EXPECT_NE(md.find("| triple-123-then-4 |"), std::string::npos);
+}
+
+class StudySlewingCli : public test::DirectoryTest {
+ protected:
+  StudySlewingCli() : DirectoryTest("jibsim_study_slewing_") {}
+};
+
+TEST_F(StudySlewingCli, TheSlewAloneIsTheRunOfItsScheduleWithTheCylindersShut) {
+  const Scenario base = short_slewing();
+  const study::StudyResult r = study::run_study(base, short_study({"alone-4", "all-at-once"}));
+  const study::StrategyResult& w = row(r, "alone-4");
+  ASSERT_TRUE(w.all_closed) << w.note;
+
+  // the same schedule written by hand: the cylinders shut, the slew's as the scenario
+  // gives it, run by `jibsim run` to the row's end
+  Scenario s = base;
+  for (Cylinder& c : s.crane.cylinders) c.spool.points = {{0.0, 0.0}};
+  s.solver.t_end = w.t_end;
+  test::write_text(dir_ / "slew.toml", io::to_toml(s));
+  const test::Outcome run = jibsim("run '" + (dir_ / "slew.toml").string() + "' -o '" + (dir_ / "run").string() + "'");
+  ASSERT_EQ(run.code, 0) << run.err;
+  const nlohmann::json summary = nlohmann::json::parse(test::read_text(dir_ / "run" / "summary.json"));
+
+  // every measure of the row is the run's, the slewing crane's among them
+  int compared = 0;
+  for (const MeasureInfo& i : measure_table()) {
+    if (!(i.outputs & kInStudy) || !measure_applies(i, base)) continue;
+    const bool present = w.measures.absent_reason(i.name).empty();
+    ASSERT_EQ(summary["measures"].contains(i.name), present) << i.name;
+    if (!present) continue;
+    EXPECT_EQ(w.measures.value(i.name), summary["measures"][i.name].get<double>()) << i.name;
+    ++compared;
+  }
+  EXPECT_GT(compared, 40);
+  for (const char* n : {"largest_rope_angle", "residual_rope_angle_peak", "peak_slewing_torque", "peak_tilting_moment"})
+    EXPECT_TRUE(w.measures.absent_reason(n).empty()) << n;
+
+  // the links held: the cylinders do no work, all the drives' work is the slew's (the
+  // trapezoid over 1 ms samples of a smooth power: to 1e-4 of the work)
+  SimulationOptions so;
+  const SimulationResult direct = simulate(s, so);
+  ASSERT_TRUE(direct.status.ok());
+  double slew_work = 0.0, cylinder_work = 0.0;
+  for (std::size_t k = 1; k < direct.samples.size(); ++k) {
+    const Sample &e = direct.samples[k], &b = direct.samples[k - 1];
+    slew_work += 0.5 * (e.torque_slew * e.phi_dot + b.torque_slew * b.phi_dot) * (e.t - b.t);
+    for (int i = 0; i < 3; ++i) cylinder_work += 0.5 * (e.f[i] * e.u_dot[i] + b.f[i] * b.u_dot[i]) * (e.t - b.t);
+  }
+  ASSERT_GT(slew_work, 1.0);  // [J]
+  EXPECT_LT(std::abs(cylinder_work), 1e-12 * slew_work);  // a locked rod: rates of rounding only
+  EXPECT_NEAR(w.measures.value("final_alpha"), base.initial.alpha, 1e-12);
+  EXPECT_NEAR(w.measures.value("final_u3"), base.initial.u3, 1e-12);
+  EXPECT_NEAR(w.measures.value("cylinder_work"), slew_work, 1e-4 * slew_work);
+  // and the slewing torque is the slew's alone: the same peak as the direct run's
+  double peak = 0.0;
+  for (const Sample& e : direct.samples)
+    if (!at_valve_instant(e)) peak = std::max(peak, std::abs(e.torque_slew));
+  EXPECT_EQ(w.measures.value("peak_slewing_torque"), peak);
+  // moving the links as well loads the slew otherwise
+  EXPECT_NE(row(r, "all-at-once").measures.value("peak_slewing_torque"), peak);
+}
+
+TEST_F(StudySlewingCli, ASlewScheduleThatDoesNotEndShutIsRefusedByName) {
+  const fs::path out = dir_ / "s";
+  const std::string scenario = std::string(JIBSIM_SOURCE_DIR) + "/scenarios/paper2020_slewing.toml";
+  const test::Outcome r = jibsim("study combinations '" + scenario + "' -o '" + out.string() +
+                                 "' --set 'slewing.spool=[[0.0, 0.0], [0.2, 0.6]]'");
+  EXPECT_EQ(r.code, 3) << r.out << r.err;
+  EXPECT_NE(r.err.find("slewing.spool = [[0, 0], [0.2, 0.6]]: the slew is a movement of the move"),
+            std::string::npos)
+      << r.err;
+  EXPECT_FALSE(fs::exists(out / "study.csv"));
 }
 
 }  // namespace

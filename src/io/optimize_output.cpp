@@ -39,6 +39,15 @@ std::string unit_of_variable(const Variable& v) {
 // the unit of a measure of the vocabulary
 const std::string& unit_of(const std::string& name) { return measure_table()[measure_index(name)].unit; }
 
+// the optimiser's measures that apply to the problem's scenario (measure_applies): the
+// slewing crane's only on it
+std::vector<std::string> output_measures(const Result& r) {
+  std::vector<std::string> out;
+  for (const std::string& m : measure_names())
+    if (measure_applies(measure_table()[measure_index(m)], r.baseline_scenario)) out.push_back(m);
+  return out;
+}
+
 }  // namespace
 
 ConvergenceTable convergence_table(const Result& r) {
@@ -47,7 +56,8 @@ ConvergenceTable convergence_table(const Result& r) {
   c.columns = {"start[1]", "evaluation[1]", "index[1]"};
   for (const Variable& v : r.variables) c.columns.push_back(v.name() + "[" + unit_of_variable(v) + "]");
   c.columns.push_back("objective[1]");
-  for (const std::string& m : measure_names()) c.columns.push_back(unit_header(m, unit_of(m)));
+  const std::vector<std::string> measures = output_measures(r);
+  for (const std::string& m : measures) c.columns.push_back(unit_header(m, unit_of(m)));
   for (const char* g : kConstraintNames) c.columns.push_back(fmt::format("g_{}[1]", g));
   for (const char* n : {"feasible[1]", "failed[1]", "best_so_far[1]"}) c.columns.push_back(n);
   double best = kNaN;
@@ -59,7 +69,7 @@ ConvergenceTable convergence_table(const Result& r) {
     for (const long i : {static_cast<long>(e.start), ++k, static_cast<long>(e.index)}) row.push_back(static_cast<double>(i));
     row.insert(row.end(), e.x.begin(), e.x.end());
     row.push_back(e.objective);
-    for (const std::string& m : measure_names()) row.push_back(e.measures.value(m));
+    for (const std::string& m : measures) row.push_back(e.measures.value(m));
     row.insert(row.end(), e.constraints.begin(), e.constraints.end());
     for (const bool b : {e.feasible, e.failed}) row.push_back(b ? 1.0 : 0.0);
     row.push_back(best);
@@ -92,7 +102,7 @@ struct ComparisonRow {
 // pressures shown in MPa in comparison.md
 std::vector<ComparisonRow> comparison_rows(const Result& r) {
   std::vector<ComparisonRow> rows{{"objective", "1", r.baseline.objective, r.best.objective, 1.0, "-"}};
-  for (const std::string& m : measure_names()) {
+  for (const std::string& m : output_measures(r)) {
     const std::string& unit = unit_of(m);
     const bool pressure = unit == "Pa";
     rows.push_back({m, unit, r.baseline.measures.value(m), r.best.measures.value(m), pressure ? 1e-6 : 1.0,
@@ -143,6 +153,8 @@ std::string comparison_markdown(const Result& r) {
   }
   out += "\nTimings (baseline: every valve start 0 s, open ramp 0.1 s, level 1, close ramp 0.1 s):\n\n";
   for (int i = 0; i < 3; ++i) out += fmt::format("- cylinder {}: {}\n", i + 1, timing_text(r.best_timings[i]));
+  if (r.baseline_scenario.slewing.enabled)
+    out += fmt::format("- slew: the scenario's schedule from {:.4g} s (baseline 0 s)\n", r.best_timings[kSlewValve].start);
   return out;
 }
 
@@ -164,9 +176,10 @@ nlohmann::json result_summary(const Result& r) {
                     {"best", k < r.best.x.size() ? json_number(r.best.x[k]) : nlohmann::json(nullptr)}});
   }
   j["variables"] = vars;
-  auto measures_json = [](const Evaluation& e) {
+  const std::vector<std::string> measures = output_measures(r);
+  auto measures_json = [&measures](const Evaluation& e) {
     nlohmann::json m;
-    for (const std::string& name : measure_names()) m[name] = json_number(e.measures.value(name));
+    for (const std::string& name : measures) m[name] = json_number(e.measures.value(name));
     nlohmann::json g;
     for (std::size_t k = 0; k < kConstraintNames.size(); ++k) g[kConstraintNames[k]] = json_number(e.constraints[k]);
     return nlohmann::json{{"measures", m}, {"constraints", g}, {"feasible", e.feasible}};

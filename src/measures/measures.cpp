@@ -123,18 +123,18 @@ std::vector<MeasureInfo> build_table() {
   // the slewing crane's (docs/MODEL.md Part III): only its runs have them
   const std::size_t first_slewing = t.size();
   t.insert(t.end(), {
-      {"largest_rope_angle", "rad", "largest rope angle from the vertical, acos(cos nu cos psi), over the run", kNotInStudy,
+      {"largest_rope_angle", "rad", "largest rope angle from the vertical, acos(cos nu cos psi), over the run", kAll,
        N::states},
       {"t_largest_rope_angle", "s", "time of largest_rope_angle", kNotInStudy, N::states},
       {"largest_lateral_sway", "rad", "largest |psi|, the cargo's swing out of the boom plane, over the run",
        kNotInStudy, N::states},
       {"residual_rope_angle_peak", "rad", "largest rope angle at or after cycle_time (the swing in and out of the plane)",
-       kNotInStudy, N::states},
-      {"peak_slewing_torque", "N m", "largest |torque_slew|, the slew drive's (or holding) torque", kNotInStudy,
+       kAll, N::states},
+      {"peak_slewing_torque", "N m", "largest |torque_slew|, the slew drive's (or holding) torque", kAll,
        N::states},
       {"t_peak_slewing_torque", "s", "time of peak_slewing_torque", kNotInStudy, N::states},
       {"peak_tilting_moment", "N m", "largest |bearing_tilting_moment|, the slewing bearing's moment in the boom plane",
-       kNotInStudy, N::loads},
+       kAll, N::loads},
       {"t_peak_tilting_moment", "s", "time of peak_tilting_moment", kNotInStudy, N::loads},
   });
   for (std::size_t k = first_slewing; k < t.size(); ++k) t[k].slewing = true;
@@ -193,7 +193,8 @@ std::vector<MeasureInfo> build_table() {
                           "largest_peak_pressure", "peak_pressure1", "peak_pressure2", "peak_pressure3",
                           "largest_dynamic_coefficient", "dynamic_coefficient1", "dynamic_coefficient2",
                           "dynamic_coefficient3", "final_alpha", "final_beta", "final_u3", "tip_error_max",
-                          "tip_error_rms", "settling_time"})
+                          "tip_error_rms", "settling_time", "largest_rope_angle", "largest_lateral_sway",
+                          "residual_rope_angle_peak", "peak_slewing_torque"})
       if (i.name == n) i.outputs |= kInOptimize;
   return t;
 }

@@ -2,9 +2,14 @@
 // schedules of a move to a target pose (target_move.hpp).
 #include "jibsim/model/target_move.hpp"
 
+#include <algorithm>
 #include <cmath>
 
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+
 #include "jibsim/model/linkage.hpp"
+#include "jibsim/util/error.hpp"
 
 namespace jibsim {
 
@@ -19,6 +24,30 @@ Scenario simultaneous_opening(const Scenario& base, double open_ramp, double t_e
     c.close_at = TargetClose{};
   }
   s.solver.t_end = t_end;
+  return s;
+}
+
+void check_slew_movement(const Scenario& base, const std::string& source) {
+  if (!base.slewing.enabled) return;
+  const std::vector<SpoolPoint>& p = base.slewing.drive.spool.points;
+  const bool opens = std::any_of(p.begin(), p.end(), [](const SpoolPoint& q) { return q.opening != 0.0; });
+  if (!p.empty() && p.front().opening == 0.0 && p.back().opening == 0.0 && opens) return;
+  std::vector<std::string> text;
+  for (const SpoolPoint& q : p) text.push_back(fmt::format("[{}, {}]", q.t, q.opening));
+  throw InputError(source, "slewing.spool", fmt::format("[{}]", fmt::join(text, ", ")),
+                   "the slew is a movement of the move: its schedule must start shut, open and end shut (an "
+                   "opening of 0 at its first and last point, another between)");
+}
+
+SpoolSchedule slew_schedule_from(const SpoolSchedule& given, double start) {
+  SpoolSchedule s;
+  if (!std::isfinite(start) || given.points.empty()) {
+    s.points = {{0.0, 0.0}};
+    return s;
+  }
+  s.points.clear();
+  if (start + given.points.front().t > 0.0) s.points.push_back({0.0, 0.0});
+  for (const SpoolPoint& q : given.points) s.points.push_back({start + q.t, q.opening});
   return s;
 }
 

@@ -36,6 +36,18 @@ nlohmann::json triple(const std::array<double, 3>& v) {
   return {json_number(v[0]), json_number(v[1]), json_number(v[2])};
 }
 
+// the times of the study's valves: the cylinders', and the slew's on the slewing crane
+nlohmann::json valve_times(const study::StudyResult& r, const std::array<double, kValves>& v) {
+  nlohmann::json j = nlohmann::json::array();
+  for (int i = 0; i < r.movements; ++i) j.push_back(json_number(v[i]));
+  return j;
+}
+
+// a measure of the study's columns: in the study, and one of its scenario's
+bool in_study(const MeasureInfo& m, const study::StudyResult& r) {
+  return (m.outputs & kInStudy) && measure_applies(m, r.base);
+}
+
 // a measure of a row by name (measures.hpp), NaN when absent
 double measure(const study::StrategyResult& w, const std::string& name) { return w.measures.value(name); }
 
@@ -63,9 +75,9 @@ std::string study_csv(const study::StudyResult& r) {
   const std::vector<MeasureInfo>& table = measure_table();
   std::vector<std::string> head = {"strategy[text]", "kind[text]", "status[text]", "target_reached[text]"};
   for (const char* what : {"open_time", "close_time"})
-    for (int i = 1; i <= 3; ++i) head.push_back(unit_header(what + std::to_string(i), "s"));
+    for (int i = 1; i <= r.movements; ++i) head.push_back(unit_header(what + std::to_string(i), "s"));
   for (const MeasureInfo& m : table)
-    if (m.outputs & kInStudy) head.push_back(unit_header(m.name, m.unit));
+    if (in_study(m, r)) head.push_back(unit_header(m.name, m.unit));
   for (const char* what : {"alpha_error[rad]", "beta_error[rad]", "u3_error[m]", "alpha_tolerance[rad]",
                            "beta_tolerance[rad]", "u3_tolerance[m]", "t_end[s]", "runs[1]", "note[text]"})
     head.push_back(what);
@@ -77,10 +89,10 @@ std::string study_csv(const study::StudyResult& r) {
   for (const study::StrategyResult& w : r.rows) {
     std::vector<std::string> f{w.strategy.name, study::to_string(w.strategy.kind), to_string(w.status.reason),
                                w.target_reached ? "yes" : "no"};
-    for (double t : w.open_time) f.push_back(csv_number(t));
-    for (double t : w.close_time) f.push_back(csv_number(t));
+    for (int i = 0; i < r.movements; ++i) f.push_back(csv_number(w.open_time[i]));
+    for (int i = 0; i < r.movements; ++i) f.push_back(csv_number(w.close_time[i]));
     for (std::size_t k = 0; k < table.size(); ++k)
-      if (table[k].outputs & kInStudy) f.push_back(csv_number(w.measures.value(k)));
+      if (in_study(table[k], r)) f.push_back(csv_number(w.measures.value(k)));
     for (double x : w.final_error) f.push_back(csv_number(x));
     for (double x : w.tolerance) f.push_back(csv_number(x));
     f.push_back(csv_number(w.t_end));
@@ -97,6 +109,7 @@ std::string study_csv(const study::StudyResult& r) {
 
 std::string study_markdown(const study::StudyResult& r) {
   const study::Options& o = r.options;
+  const bool slewing = r.movements > 3;
   std::string md = "# Combination study\n\n";
   md += fmt::format(
       "Start pose: alpha = {:.4f} rad, beta = {:.4f} rad, u3 = {:.4f} m. Target pose ({}): alpha* = {:.4f} rad, "
@@ -109,25 +122,41 @@ std::string study_markdown(const study::StudyResult& r) {
       "cargo's swing amplitude with the boom held, at the end. k_i: peak |F_i| over the holding force at the "
       "start; k_i': over the larger of the holding forces at the start and at the target pose. Peaks leave out the valve instants, the samples at which a spool starts to open or ends closing, where the drive model jumps for well under a microsecond (docs/MEASURES.md).\n\n",
       o.open_ramp, o.close_ramp, o.settle);
+  if (slewing)
+    md += "The slew is movement 4: the scenario's slew valve schedule, started when its stage starts and over when "
+          "its last point has shut the valve. Rope angle: acos(cos nu cos psi), the swing in and out of the boom "
+          "plane; residual rope angle: its largest value after the cycle.\n\n";
 
+  // the slewing crane's columns before the status: the rope angle, the slew's torque and
+  // the bearing's tilting moment
   md += "| strategy | cycle [s] | target reached | largest sway [deg] | residual sway [deg] | residual amplitude "
         "[deg] | p1, p2, p3 peak [MPa] | k1, k2, k3 | k1', k2', k3' | R_O peak [kN] | R_E peak [kN] | rope max [kN] | "
-        "hydraulic energy [kJ] | dissipated [kJ] | status |\n";
-  md += "|---|---:|:---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|\n";
+        "hydraulic energy [kJ] | dissipated [kJ] | ";
+  md += slewing ? "largest rope angle [deg] | residual rope angle [deg] | slewing torque peak [kN m] | tilting moment "
+                  "peak [kN m] | status |\n"
+                : "status |\n";
+  md += slewing ? "|---|---:|:---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|\n"
+                : "|---|---:|:---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|\n";
   for (const study::StrategyResult& w : r.rows) {
     // a measure for people: scaled, d decimals
     const auto m = [&](const char* name, double scale, int d) { return fixed(measure(w, name) * scale, d); };
+    const std::string slew_cells =
+        slewing ? fmt::format("{} | {} | {} | {} | ", m("largest_rope_angle", kDeg, 2),
+                              m("residual_rope_angle_peak", kDeg, 2), m("peak_slewing_torque", 1e-3, 2),
+                              m("peak_tilting_moment", 1e-3, 2))
+                : std::string();
     md += fmt::format(
-        "| {} | {} | {} | {} | {} | {} | {}, {}, {} | {}, {}, {} | {}, {}, {} | {} | {} | {} | {} | {} | {} |\n",
+        "| {} | {} | {} | {} | {} | {} | {}, {}, {} | {}, {}, {} | {}, {}, {} | {} | {} | {} | {} | {} | {}{} |\n",
         w.strategy.name, m("cycle_time", 1.0, 2),
-        w.strategy.kind == study::StrategyKind::single ? "one link" : (w.target_reached ? "yes" : "**no**"),
+        w.strategy.kind == study::StrategyKind::single ? (slewing ? "alone" : "one link")
+                                                       : (w.target_reached ? "yes" : "**no**"),
         m("largest_sway", kDeg, 2), m("residual_sway_peak", kDeg, 2), m("residual_sway_amplitude", kDeg, 2),
         m("peak_pressure1", 1e-6, 2), m("peak_pressure2", 1e-6, 2), m("peak_pressure3", 1e-6, 2),
         m("dynamic_coefficient1", 1.0, 2), m("dynamic_coefficient2", 1.0, 2), m("dynamic_coefficient3", 1.0, 2),
         m("dynamic_coefficient_larger_holding1", 1.0, 2), m("dynamic_coefficient_larger_holding2", 1.0, 2),
         m("dynamic_coefficient_larger_holding3", 1.0, 2), m("peak_reaction_O", 1e-3, 2),
         m("peak_reaction_E", 1e-3, 2), m("max_rope_tension", 1e-3, 2), m("hydraulic_energy", 1e-3, 1),
-        m("dissipated_energy", 1e-3, 1),
+        m("dissipated_energy", 1e-3, 1), slew_cells,
         w.note.empty() ? std::string(to_string(w.status.reason)) : std::string(to_string(w.status.reason)) + ": " + w.note);
   }
   if (!r.rows.empty())
@@ -159,8 +188,18 @@ std::string study_markdown(const study::StudyResult& r) {
       {"lowest peak rope tension", [](const study::StrategyResult& w) { return measure(w, "max_rope_tension"); }, "kN",
        1e-3},
   };
+  const Measure slew_measures[] = {
+      {"least residual rope angle",
+       [](const study::StrategyResult& w) { return measure(w, "residual_rope_angle_peak"); }, "deg", kDeg},
+      {"lowest peak slewing torque", [](const study::StrategyResult& w) { return measure(w, "peak_slewing_torque"); },
+       "kN m", 1e-3},
+      {"lowest peak tilting moment", [](const study::StrategyResult& w) { return measure(w, "peak_tilting_moment"); },
+       "kN m", 1e-3},
+  };
+  std::vector<Measure> ranked(std::begin(measures), std::end(measures));
+  if (slewing) ranked.insert(ranked.end(), std::begin(slew_measures), std::end(slew_measures));
   bool any = false;
-  for (const Measure& m : measures)
+  for (const Measure& m : ranked)
     if (const study::StrategyResult* b = best_by(r, m.get)) {
       md += fmt::format("- {}: {} ({:.3g}{}{})\n", m.what, b->strategy.name, m.get(*b) * m.scale,
                         *m.unit ? " " : "", m.unit);
@@ -293,7 +332,7 @@ nlohmann::json study_json(const study::StudyResult& r) {
     nlohmann::json measures = nlohmann::json::object(), absent = nlohmann::json::object();
     const std::vector<MeasureInfo>& table = measure_table();
     for (std::size_t k = 0; k < table.size(); ++k) {
-      if (!(table[k].outputs & kInStudy)) continue;
+      if (!in_study(table[k], r)) continue;
       if (w.measures.present(k))
         measures[table[k].name] = w.measures.value(k);
       else
@@ -309,8 +348,8 @@ nlohmann::json study_json(const study::StudyResult& r) {
         {"note", w.note},
         {"all_closed", w.all_closed},
         {"target_reached", w.target_reached},
-        {"open_time_s", triple(w.open_time)},
-        {"close_time_s", triple(w.close_time)},
+        {"open_time_s", valve_times(r, w.open_time)},
+        {"close_time_s", valve_times(r, w.close_time)},
         {"final_error", triple(w.final_error)},
         {"tolerance", triple(w.tolerance)},
         {"measures", measures},
@@ -466,9 +505,15 @@ std::string figure_script(const study::StudyResult& r) {
                       "set style line 3 lc rgb '#2ca02c' pt 7 ps {0}\nset style line 4 lc rgb '#d62728' pt 7 ps {1}\n"
                       "set style line 5 lc rgb '#9467bd' pt 7 ps {0}\n",
                       gp_number(kPointSize), gp_number(kSimultaneousPointSize));
-  plot += "kinds = 'single sequential pair simultaneous staggered'\n";
+  // the slewing crane's fourth movement adds the kind `triple`
+  const bool slewing = r.movements > 3;
+  if (slewing) plot += fmt::format("set style line 6 lc rgb '#8c564b' pt 7 ps {}\n", gp_number(kPointSize));
+  plot += slewing ? "kinds = 'single sequential pair simultaneous staggered triple'\n"
+                  : "kinds = 'single sequential pair simultaneous staggered'\n";
   plot += placed_labels(names, xs, ys, radii, x0, x1, y0, y1, kWidthPt, kHeightPt);
-  plot += with_tick_rule("plot for [k=1:5] $rows using ($5==k ? $3 : NaN):4 with points ls k title word(kinds, k)",
+  plot += with_tick_rule(fmt::format("plot for [k=1:{}] $rows using ($5==k ? $3 : NaN):4 with points ls k title "
+                                     "word(kinds, k)",
+                                     slewing ? 6 : 5),
                          kTickY);
   plot += "unset label\nunset arrow\n";
   plot += fmt::format("set lmargin at screen {}\nset rmargin at screen {}\nset bmargin at screen 0.21\nset tmargin at screen {}\n",
@@ -477,8 +522,10 @@ std::string figure_script(const study::StudyResult& r) {
   plot += fmt::format("set title 'Peak loads over their static values (start pose at rest)' font ',{}'\n", kTitleFontPt);
   plot += "set xlabel ''\nset ylabel 'peak / static [-]'\nset offsets 0, 0, graph 0.05, 0\nset autoscale x\nset yrange [0:*]\n";
   plot += key_at(kPanelBottom - 0.18);
-  plot += "set style data histograms\nset style histogram clustered gap 1\nset style fill solid 0.85 border -1\n"
-          "set boxwidth 0.9\nset xtics rotate by 90 right font ',7' nomirror\nset grid ytics\n";
+  // the bars of the slewing crane's 41 strategies too narrow for a border
+  plot += fmt::format("set style data histograms\nset style histogram clustered gap 1\nset style fill solid 0.85 {}\n"
+                      "set boxwidth 0.9\nset xtics rotate by 90 right font ',7' nomirror\nset grid ytics\n",
+                      slewing ? "noborder" : "border -1");
   plot += with_tick_rule("plot $rows using 6:xtic(2) title 'cylinder 1 (k1)' lc rgb '#1f77b4' dt 1, '' using 7 title "
                          "'cylinder 2 (k2)' lc rgb '#ff7f0e' dt 1, '' using 8 title 'cylinder 3 (k3)' lc rgb '#2ca02c' dt 1, "
                          "'' using 9 title 'joint O' lc rgb '#7f7f7f' dt 1, '' using 10 title 'knuckle E' lc rgb '#8c564b' dt 1",

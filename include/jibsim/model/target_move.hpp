@@ -7,6 +7,7 @@
 
 #include <array>
 #include <limits>
+#include <string>
 
 #include "jibsim/model/scenario.hpp"
 
@@ -43,6 +44,17 @@ struct TargetMove {
   double close_ramp = 0.1;   ///< closing time once the coordinate reaches its target [s]
   double close_shift = 0.0;  ///< close target minus the target coordinate [rad or m]
 };
+
+/// The slew as a movement of a move (the slewing crane, a [slewing] table): the slew
+/// valve runs the scenario's own slew schedule, started at a chosen time. Throws
+/// InputError(source, "slewing.spool", ...) unless the schedule starts shut (an
+/// opening of 0 at its first point), opens and ends shut (0 at its last point), so
+/// that the movement has an end: the time of its last point after its start.
+void check_slew_movement(const Scenario& base, const std::string& source);
+
+/// The slew schedule `given` started at `start` [s]: every point later by `start`,
+/// shut from t = 0 up to its first point. NaN: shut throughout.
+SpoolSchedule slew_schedule_from(const SpoolSchedule& given, double start);
 
 /// The base scenario, run to t_end [s], with valve i opened as moves[i] says, the
 /// sign of its opening driving its rod toward the drive length at `target`, and

@@ -28,7 +28,10 @@
 // u2* = U2(beta* - alpha*), cylinder 3 on u3*, each plus `close_shift`) over
 // `close_ramp`. Reaching the pose is therefore structural; the final pose is still
 // checked against a tolerance, because a closing ramp lets each link run on past
-// its target by about rate * ramp / 2.
+// its target by about rate * ramp / 2. On the slewing crane (a [slewing] table) the
+// slew valve runs the scenario's own slew schedule (target_move.hpp,
+// slew_schedule_from) started at `slewing.start`, its one decision variable; the
+// slewing crane's measures are objective terms there.
 //
 // Constraints are g <= 0, scaled to be dimensionless: peak pressure / limit - 1
 // and |final - target| / tolerance - 1 for alpha, beta and u3. COBYLA and ISRES
@@ -58,6 +61,7 @@
 #include "jibsim/studies/charts.hpp"
 #include "jibsim/measures/measures.hpp"
 #include "jibsim/model/scenario.hpp"
+#include "jibsim/model/slewing.hpp"
 #include "jibsim/sim/simulator.hpp"
 #include "jibsim/model/target_move.hpp"
 
@@ -71,8 +75,10 @@ struct ValveTiming {
   double level = 1.0;        ///< spool opening held between the ramps, (0, 1] [-]
   double close_shift = 0.0;  ///< close target minus the target coordinate [rad or m]
 };
-/// The paper's simultaneous opening: every valve as ValveTiming{}.
-using Timings = std::array<ValveTiming, 3>;
+/// The paper's simultaneous opening: every valve as ValveTiming{}. The cylinders'
+/// valves, then the slew's (kSlewValve), of which only `start` is used: the slew runs
+/// the scenario's schedule from it.
+using Timings = std::array<ValveTiming, kValves>;
 
 /// Which field of a ValveTiming a decision variable sets.
 enum class Parameter { start, open_ramp, close_ramp, level, close_shift };
@@ -81,7 +87,7 @@ const char* to_string(Parameter p);
 /// One decision variable: `NAME=LO:HI` or `NAME=LO:HI:X0`, NAME a valve's parameter
 /// (cylinderN.PARAM) or a number of the scenario's crane, linkage or cylinder tables.
 struct Variable {
-  int cylinder = 0;  ///< 0, 1, 2 (a valve's parameter)
+  int cylinder = 0;  ///< 0, 1, 2, or kSlewValve for slewing.start (a valve's parameter)
   Parameter parameter = Parameter::start;
   std::string key;   ///< the scenario key ("linkage.OB"); empty for a valve's parameter
   double lo = 0.0, hi = 0.0;
@@ -101,12 +107,12 @@ struct Variable {
 /// timings').
 Variable parse_variable(const std::string& spec);
 
-/// "cylinder1.start": the name of a parameter of one valve.
+/// "cylinder1.start", "slewing.start": the name of a parameter of one valve.
 std::string parameter_name(int cylinder, Parameter p);
 
 /// A parameter held at a value other than the baseline's: `cylinderN.PARAM=VALUE`.
 struct Fixed {
-  int cylinder = 0;  ///< 0, 1, 2
+  int cylinder = 0;  ///< 0, 1, 2, or kSlewValve
   Parameter parameter = Parameter::start;
   double value = 0.0;
   std::string spec;          ///< as given

@@ -12,6 +12,11 @@
 // a run of the stages before it: valves of later stages are shut until then, so
 // that run is exactly the start of the full one, and no iteration is needed.
 //
+// On the slewing crane (a scenario with a [slewing] table) the slew is a fourth
+// movement: the slew valve's schedule of the scenario, started when its stage starts
+// and over when the schedule's last point has shut the valve. The strategies are then
+// built over the four movements the same way (docs/STUDIES.md §2.4).
+//
 // By default the target pose is where the all-at-once motion (every valve opened
 // over the opening ramp at t = 0, the paper's case) is at t = 5 s.
 //
@@ -29,6 +34,7 @@
 
 #include "jibsim/measures/measures.hpp"
 #include "jibsim/model/scenario.hpp"
+#include "jibsim/model/slewing.hpp"
 #include "jibsim/sim/simulator.hpp"
 #include "jibsim/model/target_move.hpp"
 
@@ -53,7 +59,7 @@ struct Options {
   double open_ramp = 0.1;   ///< spool opening time, the paper's 0.1 s [s]
   double settle = kSettleTime;  ///< run time after the last valve has closed [s]
   /// Delays between the valve openings of the staggered strategies (1, then 2
-  /// after d, then 3 after 2 d) [s].
+  /// after d, then 3 after 2 d, then the slew after 3 d) [s].
   std::vector<double> stagger_delays{0.25, 0.5};
   /// Names or kinds of the strategies to run (see strategy_names()); empty: all.
   std::vector<std::string> strategies;
@@ -67,16 +73,17 @@ struct Options {
   std::function<void(std::size_t done, std::size_t total)> progress;
 };
 
-/// One valve of a stage: which cylinder (0, 1, 2), opened this long after the
-/// stage starts [s].
+/// One valve of a stage: which movement (the cylinders 0, 1, 2; the slew kSlewValve),
+/// opened this long after the stage starts [s].
 struct StageValve {
   int cylinder = 0;
   double delay = 0.0;
 };
 
 /// The families of strategies.
-enum class StrategyKind { single, sequential, pair, simultaneous, staggered };
-/// "single", "sequential", "pair", "simultaneous", "staggered" (study.csv's kind).
+/// `triple` (three at once, then the fourth) only with four movements.
+enum class StrategyKind { single, sequential, pair, simultaneous, staggered, triple };
+/// "single", "sequential", "pair", "simultaneous", "staggered", "triple" (study.csv's kind).
 const char* to_string(StrategyKind k);
 
 /// A way of moving the links: stages run one after another.
@@ -87,13 +94,18 @@ struct Strategy {
   std::vector<std::vector<StageValve>> stages;
 };
 
-/// The standard strategies with these stagger delays: each link alone,
-/// the six orders one after another, the three pairs with the third link after,
-/// all at once, and the staggered starts.
-std::vector<Strategy> standard_strategies(const std::vector<double>& stagger_delays);
+/// The movements of a scenario's study: 3, the cylinders; 4 with a [slewing] table, the
+/// slew the fourth.
+int movements(const Scenario& s);
+
+/// The standard strategies with these stagger delays over `movements` (3 or 4)
+/// movements: each alone, every order one after another, every group of at least
+/// two and fewer than all at once with the rest at once after it (for three: the
+/// three pairs with the third link after), all at once, and the staggered starts.
+std::vector<Strategy> standard_strategies(const std::vector<double>& stagger_delays, int movements = 3);
 
 /// The names and kinds `Options::strategies` accepts.
-std::vector<std::string> strategy_names(const std::vector<double>& stagger_delays);
+std::vector<std::string> strategy_names(const std::vector<double>& stagger_delays, int movements = 3);
 
 /// The outcome of one strategy.
 struct StrategyResult {
@@ -101,8 +113,9 @@ struct StrategyResult {
   RunStatus status;  ///< of the last run of the strategy
   bool all_closed = false;  ///< every valve that opened reached its target and closed
   std::string note;  ///< why the strategy fell short (run ended, valve never closed); else empty
-  std::array<double, 3> open_time;   ///< when each valve starts to open, NaN if never [s]
-  std::array<double, 3> close_time;  ///< when each valve is shut again, NaN if never [s]
+  /// When each valve (the cylinders', then the slew's) starts to open, NaN if never [s]
+  std::array<double, kValves> open_time;
+  std::array<double, kValves> close_time;  ///< when each valve is shut again, NaN if never [s]
   /// The whole target pose reached: every link within its closing ramp's travel (for
   /// single-link strategies always false: they move one link only).
   bool target_reached = false;
@@ -118,6 +131,8 @@ struct StrategyResult {
 
 struct StudyResult {
   Options options;
+  int movements = 3;  ///< 3, or 4 on the slewing crane (movements())
+  Scenario base;      ///< the scenario the study ran from: which measures apply (measure_applies)
   TargetPose start;   ///< the scenario's initial pose
   TargetPose target;
   std::string target_source;  ///< how the target was set, for people
@@ -128,7 +143,8 @@ struct StudyResult {
 /// Checks the options (names the option as key) and that the target pose can be
 /// reached from the start pose: alpha* inside the lever-arm range of cylinder 1,
 /// no toggle of cylinder 2 and a closing linkage between gamma_0 and gamma*, u3*
-/// above -l2/2. Throws InputError.
+/// above -l2/2; on the slewing crane a slew schedule that starts and ends shut and
+/// opens in between. Throws InputError.
 void check(const Scenario& base, const Options& options, const TargetPose& target);
 
 /// The target pose of the options: the explicit values, the rest from the
@@ -137,9 +153,10 @@ TargetPose target_pose(const Scenario& base, const Options& options);
 
 /// The scenario of one strategy: base crane and start pose, valves opened at
 /// `open_time` (NaN: shut throughout) with the opening sign toward the target,
-/// closing on their targets; run until t_end.
+/// closing on their targets; on the slewing crane the slew valve runs the base's slew
+/// schedule from open_time[kSlewValve] (NaN: shut); run until t_end.
 Scenario strategy_scenario(const Scenario& base, const TargetPose& target,
-                           const std::array<double, 3>& open_time, double open_ramp,
+                           const std::array<double, kValves>& open_time, double open_ramp,
                            double close_ramp, double t_end);
 
 /// Runs the study. Throws InputError for bad options or targets; a strategy whose

@@ -51,6 +51,8 @@ Scenario timed_scenario(const Scenario& base, const TargetPose& target, const Ti
     moves[i] = {v.start, v.start > 0.0 ? v.start + v.open_ramp : v.open_ramp, v.level, v.close_ramp, v.close_shift};
   }
   Scenario s = target_move_scenario(base, {target.alpha, target.beta, target.u3}, moves, kStill, t_end);
+  if (base.slewing.enabled)
+    s.slewing.drive.spool = slew_schedule_from(base.slewing.drive.spool, timings[kSlewValve].start);
   validate(s, "optimize");
   return s;
 }

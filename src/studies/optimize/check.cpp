@@ -10,6 +10,7 @@
 
 #include <fmt/format.h>
 
+#include "jibsim/model/target_move.hpp"
 #include "jibsim/util/error.hpp"
 
 namespace jibsim::optimize {
@@ -38,6 +39,16 @@ void check(const Scenario& base, const Options& o) {
     for (std::size_t b = a + 1; b < o.variables.size(); ++b)
       if (o.variables[a].name() == o.variables[b].name())
         throw InputError("optimize", "vary", o.variables[b].spec, o.variables[b].name() + " is given twice");
+  // the slew: a movement with an end on the slewing crane, nothing on the planar one
+  check_slew_movement(base, "optimize");
+  for (const Variable& v : o.variables)
+    if (v.timing() && v.cylinder == kSlewValve && !base.slewing.enabled)
+      throw InputError("optimize", "vary", v.spec, "the scenario has no [slewing] table: there is no slew to start");
+  for (const Term& t : o.objective.terms)
+    if (!measure_applies(measure_table()[t.measure], base))
+      throw InputError("optimize", "objective", o.objective.text,
+                       fmt::format("{} is a measure of the slewing crane, and the scenario has no [slewing] table",
+                                   t.name));
   // the given target pose: three finite numbers, before any run is built from them
   if (o.has_target && !(std::isfinite(o.target.alpha) && std::isfinite(o.target.beta) && std::isfinite(o.target.u3)))
     throw InputError("optimize", "target", fmt::format("{}:{}:{}", o.target.alpha, o.target.beta, o.target.u3),

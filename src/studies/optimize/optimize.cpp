@@ -263,8 +263,9 @@ std::array<double, 3> baseline_travel_times(const Scenario& base, const Options&
 }
 
 // t_end: the latest close the bounds allow (slowest level, latest start, longest
-// ramps), then settle, rounded up to 0.1 s [s]
-double automatic_t_end(const Options& o, const std::array<double, 3>& travel_time) {
+// ramps; the slew's schedule, slew_duration long, from its latest start), then settle,
+// rounded up to 0.1 s [s]
+double automatic_t_end(const Options& o, const std::array<double, 3>& travel_time, double slew_duration) {
   double latest = 0.0;
   for (int i = 0; i < 3; ++i) {
     ValveTiming worst = o.fixed[i];
@@ -275,6 +276,13 @@ double automatic_t_end(const Options& o, const std::array<double, 3>& travel_tim
       else if (v.parameter != Parameter::close_shift) field_of(worst, v.parameter) = v.hi;
     }
     latest = std::max(latest, worst.start + worst.open_ramp + 1.15 * travel_time[i] / level_lo + worst.close_ramp);
+  }
+  // the slew: its schedule's last point after its latest start
+  if (slew_duration > 0.0) {
+    double start = o.fixed[kSlewValve].start;
+    for (const Variable& v : o.variables)
+      if (v.timing() && v.cylinder == kSlewValve) start = v.hi;
+    latest = std::max(latest, start + slew_duration);
   }
   return std::ceil(10.0 * (latest + o.settle)) / 10.0;
 }
@@ -389,7 +397,8 @@ Result run(const Scenario& base, const Options& o) {
 
   // the end of every run (the baseline must reach the target in any case), and the baseline on it
   const std::array<double, 3> travel_time = baseline_travel_times(base, o, r.target);
-  r.t_end = o.t_end > 0.0 ? o.t_end : automatic_t_end(o, travel_time);
+  const double slew_duration = base.slewing.enabled ? base.slewing.drive.spool.points.back().t : 0.0;
+  r.t_end = o.t_end > 0.0 ? o.t_end : automatic_t_end(o, travel_time, slew_duration);
   r.baseline_timings = Timings{};
   r.baseline_scenario = timed_scenario(base, r.target, r.baseline_timings, r.t_end);
   r.baseline = evaluate(r.baseline_scenario, r.target, o);

@@ -66,6 +66,16 @@ void parse_key(const std::string& key, const char* option, const std::string& sp
                int& cylinder, const ParameterInfo*& info) {
   const std::size_t dot = key.find('.');
   const std::string head = key.substr(0, dot);
+  // the slew valve runs the scenario's slew schedule: its start is its one parameter
+  if (dot != std::string::npos && head == "slewing" && key.substr(dot + 1) == "start") {
+    cylinder = kSlewValve;
+    info = &parameter_infos()[static_cast<std::size_t>(Parameter::start)];
+    return;
+  }
+  if (head == "slewing")
+    throw InputError("optimize", option, spec,
+                     "the slew valve runs the scenario's slew schedule: its one parameter is slewing.start, the "
+                     "time the schedule starts [s]");
   if (dot == std::string::npos || head.size() != 9 || head.rfind("cylinder", 0) != 0 ||
       head[8] < '1' || head[8] > '3')
     throw InputError("optimize", option, spec,
@@ -106,6 +116,7 @@ const char* to_string(Parameter p) {
 }
 
 std::string parameter_name(int cylinder, Parameter p) {
+  if (cylinder == kSlewValve) return fmt::format("slewing.{}", to_string(p));
   return fmt::format("cylinder{}.{}", cylinder + 1, to_string(p));
 }
 std::string Variable::name() const { return timing() ? parameter_name(cylinder, parameter) : key; }
@@ -316,7 +327,7 @@ Objective parse_objective(const std::string& text) {
 
 std::vector<Fixed> fixed_values(const Options& o) {
   std::vector<Fixed> out;
-  for (int i = 0; i < 3; ++i)
+  for (int i = 0; i < kValves; ++i)
     for (const ParameterInfo& info : parameter_infos()) {
       ValveTiming given = o.fixed[i], baseline;
       const double value = field_of(given, info.parameter);

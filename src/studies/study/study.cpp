@@ -81,50 +81,110 @@ const char* to_string(StrategyKind k) {
     case StrategyKind::pair: return "pair";
     case StrategyKind::simultaneous: return "simultaneous";
     case StrategyKind::staggered: return "staggered";
+    case StrategyKind::triple: return "triple";
   }
   return "?";
 }
 
-std::vector<Strategy> standard_strategies(const std::vector<double>& delays) {
+int movements(const Scenario& s) { return s.slewing.enabled ? kValves : 3; }
+
+namespace {
+
+// the movements of a group for people: "link 1", "links 1 and 2", "links 1, 2 and the slew"
+std::string group_words(const std::vector<int>& group) {
+  std::vector<std::string> parts;
+  int links = 0;
+  for (int i : group) {
+    if (i == kSlewValve) continue;
+    parts.push_back(std::to_string(i + 1));
+    ++links;
+  }
+  if (std::find(group.begin(), group.end(), kSlewValve) != group.end()) parts.push_back("the slew");
+  std::string text = links == 0 ? "" : links == 1 ? "link " : "links ";
+  for (std::size_t k = 0; k < parts.size(); ++k)
+    text += (k == 0 ? "" : k + 1 == parts.size() ? " and " : ", ") + parts[k];
+  return text;
+}
+
+// a later movement in a list for people: its number, or "the slew"
+std::string later_word(int i) { return i == kSlewValve ? "the slew" : std::to_string(i + 1); }
+
+// the movements' numbers run together: {0, 1} -> "12"
+std::string digits(const std::vector<int>& group) {
+  std::string d;
+  for (int i : group) d += std::to_string(i + 1);
+  return d;
+}
+
+}  // namespace
+
+std::vector<Strategy> standard_strategies(const std::vector<double>& delays, int movements) {
   using K = StrategyKind;
+  const int n = movements;
   std::vector<Strategy> out;
-  // each link alone, the other two valves shut
-  for (int i = 0; i < 3; ++i)
+  // each movement alone, the others held
+  for (int i = 0; i < n; ++i)
     out.push_back({fmt::format("alone-{}", i + 1), K::single,
-                   fmt::format("link {} alone, the others held (reference, not the whole pose)", i + 1),
+                   i == kSlewValve ? std::string("the slew alone, the links held (reference, not the whole pose)")
+                                   : fmt::format("link {} alone, the others held (reference, not the whole pose)",
+                                                 i + 1),
                    {{{i, 0.0}}}});
-  // one after another: every order, since each link moves under the loads the others leave
-  std::array<int, 3> order{0, 1, 2};
+  // one after another: every order, since each movement runs under the loads the others leave
+  std::vector<int> order(n);
+  for (int i = 0; i < n; ++i) order[i] = i;
   do {
-    out.push_back({fmt::format("seq-{}-{}-{}", order[0] + 1, order[1] + 1, order[2] + 1), K::sequential,
-                   fmt::format("link {}, then {}, then {}, each when the one before has stopped",
-                               order[0] + 1, order[1] + 1, order[2] + 1),
-                   {{{order[0], 0.0}}, {{order[1], 0.0}}, {{order[2], 0.0}}}});
+    Strategy st{"seq", K::sequential, group_words({order[0]}), {}};
+    for (int i : order) {
+      st.name += fmt::format("-{}", i + 1);
+      if (i != order[0]) st.description += ", then " + later_word(i);
+      st.stages.push_back({{i, 0.0}});
+    }
+    st.description += ", each when the one before has stopped";
+    out.push_back(st);
   } while (std::next_permutation(order.begin(), order.end()));
-  // two at once, the third when both have stopped
-  for (int third = 2; third >= 0; --third) {
-    const int a = third == 0 ? 1 : 0, b = third == 2 ? 1 : 2;
-    out.push_back({fmt::format("pair-{}{}-then-{}", a + 1, b + 1, third + 1), K::pair,
-                   fmt::format("links {} and {} at once, then {}", a + 1, b + 1, third + 1),
-                   {{{a, 0.0}, {b, 0.0}}, {{third, 0.0}}}});
+  // a group at once, the rest at once when it has stopped: the groups of two, then (with
+  // four movements) of three, each in increasing order of its movements
+  for (int size = 2; size < n; ++size) {
+    std::vector<bool> pick(n, false);
+    std::fill(pick.begin(), pick.begin() + size, true);
+    do {
+      std::vector<int> group, rest;
+      for (int i = 0; i < n; ++i) (pick[i] ? group : rest).push_back(i);
+      Strategy st{fmt::format("{}-{}-then-{}", size == 2 ? "pair" : "triple", digits(group), digits(rest)),
+                  size == 2 ? K::pair : K::triple,
+                  group_words(group) + " at once, then " +
+                      (rest.size() == 1 ? later_word(rest[0]) : group_words(rest) + " at once"),
+                  {}};
+      std::vector<StageValve> first, second;
+      for (int i : group) first.push_back({i, 0.0});
+      for (int i : rest) second.push_back({i, 0.0});
+      st.stages = {first, second};
+      out.push_back(st);
+    } while (std::prev_permutation(pick.begin(), pick.end()));
   }
   // the paper's case, each valve closing on its own target
-  out.push_back({"all-at-once", K::simultaneous, "all three links at once (the paper's case)",
-                 {{{0, 0.0}, {1, 0.0}, {2, 0.0}}}});
-  // staggered starts: 1, then 2 after d, then 3 after 2 d, all in one stage
-  for (double d : delays)
-    out.push_back({fmt::format("stagger-{}", d), K::staggered,
-                   fmt::format("link 1 at 0, link 2 at {} s, link 3 at {} s", d, 2 * d),
-                   {{{0, 0.0}, {1, d}, {2, 2 * d}}}});
+  std::vector<StageValve> all;
+  for (int i = 0; i < n; ++i) all.push_back({i, 0.0});
+  out.push_back({"all-at-once", K::simultaneous,
+                 n == 3 ? "all three links at once (the paper's case)" : "all three links and the slew at once",
+                 {all}});
+  // staggered starts: 1, then 2 after d, then 3 after 2 d (then the slew after 3 d), all in one stage
+  for (double d : delays) {
+    Strategy st{fmt::format("stagger-{}", d), K::staggered,
+                fmt::format("link 1 at 0, link 2 at {} s, link 3 at {} s", d, 2 * d), {{}}};
+    if (n > 3) st.description += fmt::format(", the slew at {} s", 3 * d);
+    for (int i = 0; i < n; ++i) st.stages[0].push_back({i, i * d});
+    out.push_back(st);
+  }
   return out;
 }
 
-std::vector<std::string> strategy_names(const std::vector<double>& delays) {
+std::vector<std::string> strategy_names(const std::vector<double>& delays, int movements) {
   std::vector<std::string> names;
   for (StrategyKind k : {StrategyKind::single, StrategyKind::sequential, StrategyKind::pair,
-                         StrategyKind::simultaneous, StrategyKind::staggered})
-    names.push_back(to_string(k));
-  for (const Strategy& s : standard_strategies(delays)) names.push_back(s.name);
+                         StrategyKind::simultaneous, StrategyKind::staggered, StrategyKind::triple})
+    if (k != StrategyKind::triple || movements > 3) names.push_back(to_string(k));
+  for (const Strategy& s : standard_strategies(delays, movements)) names.push_back(s.name);
   return names;
 }
 
@@ -134,7 +194,7 @@ std::vector<std::string> strategy_names(const std::vector<double>& delays) {
 namespace {
 
 // the options that do not depend on the target
-void check_options(const Options& o) {
+void check_options(const Options& o, int movements) {
   auto positive = [](const char* key, double v) {
     if (!std::isfinite(v) || !(v > 0.0)) throw InputError(kSource, key, num(v), "must be a finite number > 0");
   };
@@ -143,7 +203,7 @@ void check_options(const Options& o) {
   positive("open-ramp", o.open_ramp);
   positive("settle", o.settle);
   for (double d : o.stagger_delays) positive("stagger", d);
-  const std::vector<std::string> known = strategy_names(o.stagger_delays);
+  const std::vector<std::string> known = strategy_names(o.stagger_delays, movements);
   for (const std::string& name : o.strategies)
     if (std::find(known.begin(), known.end(), name) == known.end())
       throw InputError(kSource, "strategies", name,
@@ -153,7 +213,8 @@ void check_options(const Options& o) {
 }  // namespace
 
 void check(const Scenario& base, const Options& o, const TargetPose& target) {
-  check_options(o);
+  check_options(o, movements(base));
+  check_slew_movement(base, kSource);
 
   // the target pose: finite, and reachable from the start along each drive
   const Crane& c = base.crane;
@@ -207,7 +268,8 @@ SimulationResult run_once(const Scenario& s, const Options& o) {
 }  // namespace
 
 TargetPose target_pose(const Scenario& base, const Options& o) {
-  check_options(o);
+  check_options(o, movements(base));
+  check_slew_movement(base, kSource);
   TargetPose t{};
   if (!o.target_alpha || !o.target_beta || !o.target_u3) {
     // where the all-at-once motion is at target_time
@@ -231,7 +293,7 @@ TargetPose target_pose(const Scenario& base, const Options& o) {
 // ---------------------------------------------------------------------------------------
 // one strategy's scenario and its reading
 
-Scenario strategy_scenario(const Scenario& base, const TargetPose& target, const std::array<double, 3>& open_time,
+Scenario strategy_scenario(const Scenario& base, const TargetPose& target, const std::array<double, kValves>& open_time,
                            double open_ramp, double close_ramp, double t_end) {
   // each valve opens at its time, snapped onto the output grid with the end of its
   // opening ramp (on_grid), and closes over close_ramp on its target
@@ -244,7 +306,14 @@ Scenario strategy_scenario(const Scenario& base, const TargetPose& target, const
     m.start = on_grid(open_time[i], dt);
     m.full_open = m.start > 0.0 ? on_grid(m.start + open_ramp, dt) : open_ramp;
   }
-  return target_move_scenario(base, driven(target), moves, kNoMotion, t_end);
+  Scenario s = target_move_scenario(base, driven(target), moves, kNoMotion, t_end);
+  if (!base.slewing.enabled) return s;
+
+  // the slew runs the base's schedule from its opening time, its corners on the grid
+  const double start = std::isfinite(open_time[kSlewValve]) ? on_grid(open_time[kSlewValve], dt) : kNaN;
+  s.slewing.drive.spool = slew_schedule_from(base.slewing.drive.spool, start);
+  for (SpoolPoint& q : s.slewing.drive.spool.points) q.t = on_grid(q.t, dt);
+  return s;
 }
 
 namespace {
@@ -290,16 +359,17 @@ struct Runner {
   const Options& o;
   TargetPose target;
 
-  Scenario scenario(const std::array<double, 3>& open_time, double t_end) const {
+  Scenario scenario(const std::array<double, kValves>& open_time, double t_end) const {
     Scenario s = strategy_scenario(base, target, open_time, o.open_ramp, o.close_ramp, t_end);
     validate(s, kSource);
     return s;
   }
 
   // close times of every valve from one run; NaN where a valve was still open
-  std::array<double, 3> read_closes(const SimulationResult& r, const std::array<double, 3>& open_time) const {
-    std::array<double, 3> c{};
-    for (int i = 0; i < 3; ++i)
+  std::array<double, kValves> read_closes(const SimulationResult& r,
+                                         const std::array<double, kValves>& open_time) const {
+    std::array<double, kValves> c{};
+    for (int i = 0; i < kValves; ++i)
       c[i] = std::isfinite(open_time[i]) ? valve_close_time(r.samples, i, open_time[i]) : kNaN;
     return c;
   }
@@ -322,12 +392,15 @@ struct Runner {
                          StrategyResult& out) const {
     OpenedStage opened;
     for (const StageValve& sv : stage) {
-      if (rod_sense(base.crane, sv.cylinder, from, target) == 0) continue;
+      const bool slew = sv.cylinder == kSlewValve;
+      if (!slew && rod_sense(base.crane, sv.cylinder, from, target) == 0) continue;
       out.open_time[sv.cylinder] = on_grid(t_stage + sv.delay, base.solver.output_dt);
       opened.moving.push_back(sv.cylinder);
-      opened.horizon = std::max(opened.horizon, sv.delay + o.open_ramp +
-                                                    3.0 * travel_time(base.crane, sv.cylinder, from, target) +
-                                                    o.close_ramp + 1.0);
+      // the slew's schedule ends shut at its last point (check_slew_movement)
+      const double run_time = slew ? base.slewing.drive.spool.points.back().t
+                                   : o.open_ramp + 3.0 * travel_time(base.crane, sv.cylinder, from, target) +
+                                         o.close_ramp;
+      opened.horizon = std::max(opened.horizon, sv.delay + run_time + 1.0);
     }
     return opened;
   }
@@ -335,7 +408,7 @@ struct Runner {
   // when the last valve of an opened stage has shut, from runs with longer and longer
   // horizons; NaN when it does not
   double stage_end(const OpenedStage& opened, double t_stage, StrategyResult& out, LastRun& last) {
-    auto end_of = [&](const std::array<double, 3>& c) {
+    auto end_of = [&](const std::array<double, kValves>& c) {
       double t = t_stage;
       for (int i : opened.moving) t = std::isfinite(t) && std::isfinite(c[i]) ? std::max(t, c[i]) : kNaN;
       return t;
@@ -346,7 +419,7 @@ struct Runner {
       last.scenario = scenario(out.open_time, t_stage + horizon);
       last.result = run_once(last.scenario, o);
       ++out.runs;
-      const std::array<double, 3> c = read_closes(last.result, out.open_time);
+      const std::array<double, kValves> c = read_closes(last.result, out.open_time);
       t_next = end_of(c);
       if (!last.result.status.ok()) break;
     }
@@ -373,7 +446,7 @@ struct Runner {
     ++out.runs;
     out.close_time = read_closes(last.result, out.open_time);
     out.all_closed = last.result.status.ok();
-    for (int i = 0; i < 3; ++i)
+    for (int i = 0; i < kValves; ++i)
       if (std::isfinite(out.open_time[i]) && !std::isfinite(out.close_time[i])) out.all_closed = false;
     if (!last.result.status.ok())
       out.note = fmt::format("the run ended at t = {:.4g} s: {}", last.result.status.t, last.result.status.message);
@@ -412,6 +485,8 @@ struct Runner {
 StudyResult run_study(const Scenario& base, const Options& o) {
   StudyResult res;
   res.options = o;
+  res.movements = movements(base);
+  res.base = base;
   res.start = start_pose(base);
   res.target = target_pose(base, o);
   check(base, o, res.target);
@@ -424,7 +499,7 @@ StudyResult run_study(const Scenario& base, const Options& o) {
 
   // the selected strategies, in the standard order
   std::vector<Strategy> wanted;
-  for (const Strategy& st : standard_strategies(o.stagger_delays))
+  for (const Strategy& st : standard_strategies(o.stagger_delays, res.movements))
     if (o.strategies.empty() ||
         std::find_if(o.strategies.begin(), o.strategies.end(), [&](const std::string& n) {
           return n == st.name || n == to_string(st.kind);
