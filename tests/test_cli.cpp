@@ -391,8 +391,8 @@ TEST_F(Cli, EveryWritingCommandDefaultsToOut) {
 }
 
 // a scenario with a [slewing] table: `run` writes the slewing crane's columns, `report`
-// draws its run and `sweep` varies its keys; the commands that ask their question of the planar crane refuse it, exit 3
-// naming the table
+// draws its run and `sweep` varies its keys; `study` and `optimize` refuse a slew that never shuts; the commands that
+// ask their question of the planar crane refuse it, exit 3 naming the table
 TEST_F(Cli, RunsTheSlewingCraneAndTheCommandsOfThePlanarCraneRefuseIt) {
   const std::string slew = " --set 'slewing.spool=[[0.0, 0.0], [0.2, 0.6]]'";
   const fs::path out = dir_ / "slew";
@@ -430,6 +430,17 @@ TEST_F(Cli, RunsTheSlewingCraneAndTheCommandsOfThePlanarCraneRefuseIt) {
   EXPECT_EQ(std::count(results.begin(), results.end(), '\n'), 3);
   EXPECT_EQ(results.find("failed"), std::string::npos);
 
+  // the study and the optimiser take the slew as a movement: one that never shuts is refused by name
+  for (const std::string& command :
+       {std::string("study combinations --target-time 1"), std::string("optimize --vary cylinder1.start=0:1")}) {
+    SCOPED_TRACE(command);
+    const fs::path dir = dir_ / "open_slew";
+    r = jibsim(command + slew + " -o " + quoted(dir.string()));
+    EXPECT_EQ(r.code, 3) << r.out << r.err;
+    EXPECT_NE(r.err.find("slewing.spool = [[0, 0], [0.2, 0.6]]: the slew is a movement of the move"), std::string::npos)
+        << r.err;
+    EXPECT_FALSE(fs::exists(dir / "study.csv") || fs::exists(dir / "convergence.csv"));
+  }
   for (const std::string& command :
        {std::string("chart load"), std::string("chart levers"), std::string("chart range"), std::string("calibrate")}) {
     SCOPED_TRACE(command);
