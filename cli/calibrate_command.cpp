@@ -3,9 +3,10 @@
 // print them with the lines to paste into a scenario file when it converged; with
 // -o DIR also the calibrated scenario and the calibration as JSON.
 //
-// Each target belongs to one cylinder (jibsim::rate_cylinder): alpha_dot or u1_dot
-// to cylinder 1, beta_dot or u2_dot to cylinder 2, u3_dot to cylinder 3. The
-// targets are put in cylinder order before jibsim::calibrate sees them.
+// Each target belongs to one valve (jibsim::rate_cylinder): alpha_dot or u1_dot
+// to cylinder 1, beta_dot or u2_dot to cylinder 2, u3_dot to cylinder 3, phi_dot to
+// the slewing crane's slew drive. The targets are put in valve order before
+// jibsim::calibrate sees them.
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -94,7 +95,8 @@ void add_calibrate_command(CLI::App& app, CalibrateCommand& command) {
                        "Override a key, e.g. --set crane.m4=400");
   a->add_option("--target", cal.targets,
                 "A mean rate to match, at most one per cylinder (alpha_dot or u1_dot,\n"
-                "beta_dot or u2_dot, u3_dot); one to three replace the defaults\n"
+                "beta_dot or u2_dot, u3_dot; phi_dot, the slew's, on the slewing crane);\n"
+                "they replace the defaults\n"
                 "alpha_dot=0.077 beta_dot=0.2 u3_dot=0.058 [rad/s, rad/s, m/s]")
       ->option_text("NAME=VALUE")
       ->allow_extra_args(false)
@@ -111,9 +113,6 @@ void add_calibrate_command(CLI::App& app, CalibrateCommand& command) {
 int calibrate_command(const CalibrateOptions& options) {
   // the scenario, the targets and the window
   const Scenario scenario = load_scenario(options.scenario_path, options.overrides);
-  refuse_slewing(scenario, scenario_source(options.scenario_path),
-                 "calibration fits the cylinders' flows to the paper's planar rates; calibrate the scenario "
-                 "without its [slewing] table");
   CalibrationRequest req;
   if (!options.targets.empty()) req.targets = parse_targets(options.targets);
   parse_window(options.window, req);
@@ -139,7 +138,7 @@ int calibrate_command(const CalibrateOptions& options) {
              result.simulations);
   fmt::print("\n  {:<10}  {:<6}  {:>14}  {:>14}  {:>10}\n", "rate", "unit", "target", "achieved",
              "rel. error");
-  std::array<bool, 3> calibrated{};
+  std::array<bool, kValves> calibrated{};
   for (std::size_t k = 0; k < req.targets.size(); ++k) {
     const RateTarget& t = req.targets[k];
     calibrated[rate_cylinder(t.rate)] = true;
@@ -154,6 +153,9 @@ int calibrate_command(const CalibrateOptions& options) {
   for (std::size_t k = 0; k < 3; ++k)
     fmt::print("  cylinder{}   {:>24.17g}  {:>10.4f}{}\n", k + 1, result.qmax[k],
                result.qmax[k] * kLitresPerMinute, calibrated[k] ? "" : "  (kept: no target)");
+  if (scenario.slewing.enabled)
+    fmt::print("  slew        {:>24.17g}  {:>10.4f}{}\n", result.qmax[kSlewValve],
+               result.qmax[kSlewValve] * kLitresPerMinute, calibrated[kSlewValve] ? "" : "  (kept: no target)");
 
   // not converged: the flows are no answer, and nothing is offered to paste or written
   if (!result.converged) {
@@ -166,6 +168,7 @@ int calibrate_command(const CalibrateOptions& options) {
   if (out) {
     Scenario calibrated_scenario = scenario;
     for (std::size_t k = 0; k < 3; ++k) calibrated_scenario.crane.cylinders[k].qmax = result.qmax[k];
+    if (scenario.slewing.enabled) calibrated_scenario.slewing.drive.qmax = result.qmax[kSlewValve];
     const std::filesystem::path dir(options.output_dir);
     io::write_files_atomically({
         {(dir / "calibrated.toml").string(), io::to_toml(calibrated_scenario)},
@@ -179,6 +182,7 @@ int calibrate_command(const CalibrateOptions& options) {
   fmt::print("\nlines to paste into the scenario:\n");
   for (std::size_t k = 0; k < 3; ++k)
     if (calibrated[k]) fmt::print("[cylinder{}]\nqmax = {:.17g}\n", k + 1, result.qmax[k]);
+  if (calibrated[kSlewValve]) fmt::print("[slewing]\nqmax = {:.17g}\n", result.qmax[kSlewValve]);
   return kExitOk;
 }
 

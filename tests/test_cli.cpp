@@ -20,6 +20,7 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
+#include "jibsim/io/scenario_toml.hpp"
 #include "jibsim/model/scenario.hpp"
 #include "support.hpp"
 
@@ -258,6 +259,45 @@ TEST_F(Cli, CalibrateASubsetOfTheCylinders) {
   EXPECT_EQ(r.out.find("[cylinder2]"), std::string::npos) << r.out;
 }
 
+TEST_F(Cli, CalibrateTheSlewingCranesSlewWithTheCylinders) {
+  // the slew's rate phi_dot sets slewing.qmax, beside a cylinder's target
+  const std::string scenario = quoted(std::string(JIBSIM_SOURCE_DIR) + "/scenarios/paper2020_slewing.toml");
+  const fs::path out = dir_ / "cal";
+  Outcome r = jibsim("calibrate " + scenario + " --target phi_dot=0.2 --target u3_dot=0.05 --window 2:4 -o " +
+                     quoted(out.string()));
+  ASSERT_EQ(r.code, 0) << r.out << r.err;
+  const nlohmann::json j = nlohmann::json::parse(read_text(out / "calibration.json"));
+  EXPECT_TRUE(j["converged"].get<bool>());
+  ASSERT_EQ(j["targets"].size(), 2u);
+  EXPECT_EQ(j["targets"][1]["rate"], "phi_dot");  // in valve order: the slew after the cylinders
+  EXPECT_EQ(j["targets"][1]["cylinder"], 4);
+  EXPECT_EQ(j["targets"][1]["unit"], "rad/s");
+  EXPECT_NEAR(j["targets"][1]["achieved"].get<double>(), 0.2, 1e-9);
+  EXPECT_TRUE(j["slew"]["calibrated"].get<bool>());
+  const double q = j["slew"]["qmax_m3_per_s"].get<double>();
+  // fully open over the window, the slew turns at about qmax / D: (23)'s flow falls below
+  // qmax only by the slew's small working pressure against pn
+  const jibsim::Scenario base =
+      jibsim::io::load_scenario_file(std::string(JIBSIM_SOURCE_DIR) + "/scenarios/paper2020_slewing.toml");
+  EXPECT_NEAR(q, 0.2 * base.slewing.drive.area, 1e-3 * 0.2 * base.slewing.drive.area);
+  EXPECT_NE(r.out.find(fmt::format("[slewing]\nqmax = {:.17g}", q)), std::string::npos) << r.out;
+  const jibsim::Scenario calibrated = jibsim::io::load_scenario_file((out / "calibrated.toml").string());
+  EXPECT_EQ(calibrated.slewing.drive.qmax, q);
+  EXPECT_EQ(calibrated.crane.cylinders[0].qmax, base.crane.cylinders[0].qmax);
+  // calibrated.toml holds the flows: calibrating it again takes no iteration
+  r = jibsim("calibrate " + quoted((out / "calibrated.toml").string()) +
+             " --target phi_dot=0.2 --target u3_dot=0.05 --window 2:4");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("converged after 0 iterations"), std::string::npos) << r.out;
+
+  // the planar crane has no slew to calibrate
+  r = jibsim("calibrate --target phi_dot=0.2");
+  EXPECT_EQ(r.code, 3);
+  EXPECT_NE(r.err.find("phi_dot=0.2: phi_dot is the slew's rate, and the scenario has no [slewing] table"),
+            std::string::npos)
+      << r.err;
+}
+
 TEST_F(Cli, CalibrateWritesTheCalibratedScenarioThatNeedsNoFurtherIteration) {
   const fs::path out = dir_ / "cal";
   Outcome r = jibsim("calibrate --target alpha_dot=0.06 -o " + quoted(out.string()));
@@ -391,8 +431,8 @@ TEST_F(Cli, EveryWritingCommandDefaultsToOut) {
 }
 
 // a scenario with a [slewing] table: `run` writes the slewing crane's columns, `report`
-// draws its run and `sweep` varies its keys; `study` and `optimize` refuse a slew that never shuts; the commands that
-// ask their question of the planar crane refuse it, exit 3 naming the table
+// draws its run and `sweep` varies its keys; `study` and `optimize` refuse a slew that never shuts; the charts of the
+// planar crane refuse it, exit 3 naming the table
 TEST_F(Cli, RunsTheSlewingCraneAndTheCommandsOfThePlanarCraneRefuseIt) {
   const std::string slew = " --set 'slewing.spool=[[0.0, 0.0], [0.2, 0.6]]'";
   const fs::path out = dir_ / "slew";
@@ -442,7 +482,7 @@ TEST_F(Cli, RunsTheSlewingCraneAndTheCommandsOfThePlanarCraneRefuseIt) {
     EXPECT_FALSE(fs::exists(dir / "study.csv") || fs::exists(dir / "convergence.csv"));
   }
   for (const std::string& command :
-       {std::string("chart load"), std::string("chart levers"), std::string("chart range"), std::string("calibrate")}) {
+       {std::string("chart load"), std::string("chart levers"), std::string("chart range")}) {
     SCOPED_TRACE(command);
     const fs::path dir = dir_ / "refused";
     r = jibsim(command + slew + " -o " + quoted(dir.string()));

@@ -12,7 +12,7 @@ namespace jibsim::io {
 
 nlohmann::json calibration_json(const Scenario& s, const CalibrationRequest& req, const CalibrationResult& r) {
   nlohmann::json targets = nlohmann::json::array();
-  std::array<bool, 3> calibrated{};
+  std::array<bool, kValves> calibrated{};
   for (std::size_t k = 0; k < req.targets.size(); ++k) {
     const RateTarget& t = req.targets[k];
     const int cylinder = rate_cylinder(t.rate);
@@ -28,14 +28,19 @@ nlohmann::json calibration_json(const Scenario& s, const CalibrationRequest& req
   nlohmann::json cylinders = nlohmann::json::array();
   for (std::size_t k = 0; k < 3; ++k)
     cylinders.push_back({{"cylinder", k + 1}, {"qmax_m3_per_s", r.qmax[k]}, {"calibrated", calibrated[k]}});
-  return {{"scenario", s.name},
-          {"window_s", {req.window_start, req.window_end}},
-          {"converged", r.converged},
-          {"iterations", r.iterations},
-          {"simulations", r.simulations},
-          {"message", r.message},
-          {"targets", targets},
-          {"cylinders", cylinders}};
+  // the slewing crane's slew drive (its targets' "cylinder" is 4, kSlewValve + 1)
+  nlohmann::json j;
+  if (s.slewing.enabled)
+    j["slew"] = {{"qmax_m3_per_s", r.qmax[kSlewValve]}, {"calibrated", calibrated[kSlewValve]}};
+  j["scenario"] = s.name;
+  j["window_s"] = {req.window_start, req.window_end};
+  j["converged"] = r.converged;
+  j["iterations"] = r.iterations;
+  j["simulations"] = r.simulations;
+  j["message"] = r.message;
+  j["targets"] = targets;
+  j["cylinders"] = cylinders;
+  return j;
 }
 
 }  // namespace jibsim::io

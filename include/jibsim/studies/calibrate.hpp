@@ -15,18 +15,20 @@
 #include <vector>
 
 #include "jibsim/model/scenario.hpp"
+#include "jibsim/model/slewing.hpp"
 
 namespace jibsim {
 
 /// A rate to match: which coordinate ("alpha_dot", "beta_dot", "u3_dot",
-/// "u1_dot", "u2_dot") and its target value [rad/s or m/s].
+/// "u1_dot", "u2_dot"; "phi_dot" on the slewing crane) and its target value [rad/s or m/s].
 struct RateTarget {
   std::string rate;
   double value;
 };
 
-/// The cylinder (0, 1, 2) whose flow drives a rate: alpha_dot and u1_dot cylinder 1,
-/// beta_dot and u2_dot cylinder 2, u3_dot cylinder 3; -1 for an unknown name.
+/// The valve (0, 1, 2, kSlewValve) whose flow drives a rate: alpha_dot and u1_dot
+/// cylinder 1, beta_dot and u2_dot cylinder 2, u3_dot cylinder 3, phi_dot the slew
+/// drive; -1 for an unknown name.
 int rate_cylinder(const std::string& rate);
 /// The unit of a rate, that of its trajectory.csv column ("rad/s" or "m/s"); "" for an
 /// unknown name.
@@ -36,8 +38,9 @@ const char* rate_unit(const std::string& rate);
 void order_by_cylinder(std::vector<RateTarget>& targets);
 
 struct CalibrationRequest {
-  /// One to three targets, at most one per cylinder (rate_cylinder); the cylinders
-  /// without a target keep their qmax. Default: the paper's steady speeds.
+  /// One to three targets, at most one per cylinder (rate_cylinder), and phi_dot on the
+  /// slewing crane; the valves without a target keep their qmax. Default: the paper's
+  /// steady speeds.
   std::vector<RateTarget> targets{{"alpha_dot", 0.077}, {"beta_dot", 0.2}, {"u3_dot", 0.058}};
   double window_start = 0.2;  ///< [s]
   double window_end = 0.4;    ///< [s]
@@ -49,7 +52,9 @@ struct CalibrationRequest {
 };
 
 struct CalibrationResult {
-  std::array<double, 3> qmax{};       ///< every cylinder's flow, calibrated or kept [m^3/s]
+  /// Every valve's flow, calibrated or kept: the cylinders', then the slew drive's
+  /// (slewing.qmax; the scenario's value on the planar crane) [m^3/s]
+  std::array<double, kValves> qmax{};
   std::vector<double> achieved;       ///< mean rate of each target with these qmax
   int iterations = 0;
   int simulations = 0;

@@ -28,8 +28,17 @@ PositionFn position_of(const std::string& rate) {
   if (rate == "u3_dot") return [](const Sample& s) { return s.u3; };
   if (rate == "u1_dot") return [](const Sample& s) { return s.u[0]; };
   if (rate == "u2_dot") return [](const Sample& s) { return s.u[1]; };
+  if (rate == "phi_dot") return [](const Sample& s) { return s.phi; };
   return nullptr;
 }
+
+// the flow a valve's target calibrates: a cylinder's, or the slew drive's
+template <class S>
+auto& valve_qmax(S& s, int valve) {
+  return valve == kSlewValve ? s.slewing.drive.qmax : s.crane.cylinders[valve].qmax;
+}
+
+constexpr const char* kRates = "alpha_dot, beta_dot, u3_dot, u1_dot, u2_dot; phi_dot on the slewing crane";
 
 // relative step of the forward differences in log(qmax): rates are smooth in qmax,
 // and this keeps the truncation error near the simulation's own tolerance
@@ -41,14 +50,14 @@ int rate_cylinder(const std::string& rate) {
   if (rate == "alpha_dot" || rate == "u1_dot") return 0;
   if (rate == "beta_dot" || rate == "u2_dot") return 1;
   if (rate == "u3_dot") return 2;
+  if (rate == "phi_dot") return kSlewValve;
   return -1;
 }
 
 const char* rate_unit(const std::string& rate) {
   if (rate_cylinder(rate) < 0) return "";
-  for (const Column& c : trajectory_columns())
-    if (rate == c.name) return c.unit;
-  return "";
+  const Column* c = find_column(rate);
+  return c ? c->unit : "";
 }
 
 void order_by_cylinder(std::vector<RateTarget>& targets) {
@@ -59,7 +68,7 @@ void order_by_cylinder(std::vector<RateTarget>& targets) {
 
 double mean_rate(const Scenario& s, const std::string& rate, double t_a, double t_b) {
   const PositionFn pos = position_of(rate);
-  if (!pos) throw InputError("calibrate", "target", rate, "unknown rate (alpha_dot, beta_dot, u3_dot, u1_dot, u2_dot)");
+  if (!pos) throw InputError("calibrate", "target", rate, fmt::format("unknown rate ({})", kRates));
   Scenario run = s;
   run.solver.t_end = t_b;
   const SimulationResult r = simulate(run, {.sample_loads = false, .energy_account = false});
@@ -70,18 +79,23 @@ double mean_rate(const Scenario& s, const std::string& rate, double t_a, double 
 CalibrationResult calibrate(const Scenario& s, const CalibrationRequest& req) {
   // check the request before spending any simulation on it
   const std::size_t n = req.targets.size();
-  if (n == 0 || n > 3)
+  if (n == 0 || n > (s.slewing.enabled ? 4u : 3u))
     throw InputError("calibrate", "target", std::to_string(n) + " targets",
-                     "expected one to three targets, at most one per cylinder");
-  std::array<bool, 3> taken{};
+                     s.slewing.enabled ? "expected one to four targets, at most one per cylinder and one for the slew"
+                                       : "expected one to three targets, at most one per cylinder");
+  std::array<bool, kValves> taken{};
   for (const RateTarget& tg : req.targets) {
     const std::string given = fmt::format("{}={}", tg.rate, tg.value);
     const int cyl = rate_cylinder(tg.rate);
     if (cyl < 0 || !position_of(tg.rate))
-      throw InputError("calibrate", "target", given, "unknown rate (alpha_dot, beta_dot, u3_dot, u1_dot, u2_dot)");
+      throw InputError("calibrate", "target", given, fmt::format("unknown rate ({})", kRates));
+    if (cyl == kSlewValve && !s.slewing.enabled)
+      throw InputError("calibrate", "target", given,
+                       "phi_dot is the slew's rate, and the scenario has no [slewing] table");
     if (taken[cyl])
       throw InputError("calibrate", "target", given,
-                       fmt::format("a second target for cylinder {}; give one per cylinder", cyl + 1));
+                       cyl == kSlewValve ? std::string("a second target for the slew; give one")
+                                         : fmt::format("a second target for cylinder {}; give one per cylinder", cyl + 1));
     taken[cyl] = true;
     if (!std::isfinite(tg.value) || tg.value == 0.0)
       throw InputError("calibrate", "target", given, "the rate must be finite and non-zero");
@@ -113,7 +127,7 @@ CalibrationResult calibrate(const Scenario& s, const CalibrationRequest& req) {
   for (std::size_t k = 0; k < n; ++k) {
     cylinder[k] = rate_cylinder(req.targets[k].rate);
     positions[k] = position_of(req.targets[k].rate);
-    x[k] = std::log(s.crane.cylinders[cylinder[k]].qmax);
+    x[k] = std::log(valve_qmax(s, cylinder[k]));
   }
   const TimeWindow window{req.window_start, req.window_end};
   double largest_error = std::numeric_limits<double>::quiet_NaN();  // of the accepted point
@@ -121,7 +135,7 @@ CalibrationResult calibrate(const Scenario& s, const CalibrationRequest& req) {
   // residuals: relative deviations of the mean rates from their targets
   auto residual = [&](const Eigen::VectorXd& lx, std::vector<double>* achieved) {
     Scenario run = s;
-    for (std::size_t k = 0; k < n; ++k) run.crane.cylinders[cylinder[k]].qmax = std::exp(lx[k]);
+    for (std::size_t k = 0; k < n; ++k) valve_qmax(run, cylinder[k]) = std::exp(lx[k]);
     run.solver.t_end = req.window_end;
     run.solver.output_dt = std::min(run.solver.output_dt, req.window_end - req.window_start);
     const SimulationResult r = simulate(run, {.sample_loads = false, .energy_account = false});
@@ -175,6 +189,7 @@ CalibrationResult calibrate(const Scenario& s, const CalibrationRequest& req) {
     x = x_new, r = r_new, out.achieved = ach;
   }
   for (int i = 0; i < 3; ++i) out.qmax[i] = s.crane.cylinders[i].qmax;
+  out.qmax[kSlewValve] = s.slewing.drive.qmax;
   for (std::size_t k = 0; k < n; ++k) out.qmax[cylinder[k]] = std::exp(x[k]);
   if (out.converged)
     out.message = fmt::format("converged in {} iterations ({} simulations)", out.iterations, out.simulations);
