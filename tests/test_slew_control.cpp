@@ -96,9 +96,7 @@ void expect_physical(const Scenario& s, const SimulationResult& r, const std::st
 
 // The joint law's slew with the lateral sway damping (C15) leaves at least 5 times less
 // rope angle after the slew's set-point has arrived than the same law without sway
-// damping, and ends within 0.005 rad of its target; both runs physical. The slewing
-// crane has the paper's drive only (validate refuses it with the compressible model,
-// SlewControl.TheCompressibleSlewingCraneIsRefused).
+// damping, and ends within 0.005 rad of its target; both runs physical.
 TEST(SlewControl, QuarterTurnWithSwayDampingLeavesFiveTimesLessRopeAngle) {
   const double t_end = 22.0;
   const Scenario with = quarter_turn(controlled_slewing_crane(), true, t_end);
@@ -234,14 +232,20 @@ TEST(SlewControl, TheSlewCommandTurnsTheColumnAndThePlanarCraneRefusesIt) {
 
 // The compressible model has no slew drive of its own: the slewing crane with a control
 // law on it is refused, naming hydraulics.model.
-TEST(SlewControl, TheCompressibleSlewingCraneIsRefused) {
-  try {
-    slewing_crane({"hydraulics.model=\"compressible\"", "control.law=\"joint\"",
-                   "control.target=[-0.3, -1.2, 1.0, 1.0]"});
-    FAIL() << "taken";
-  } catch (const InputError& e) {
-    EXPECT_EQ(e.key(), "hydraulics.model");
-  }
+TEST(SlewControl, QuarterTurnOnTheCompressibleModelIsPhysical) {
+  // the joint law's quarter turn with sway damping on the compressible model (the slew
+  // drive a rotary actuator, docs/MODEL.md §26a), 0.5 % entrained air as the shipped
+  // compressible scenario: physical, and the slew ends within 1 % of its target
+  const double t_end = 22.0;
+  Scenario s = quarter_turn(slewing_crane({"hydraulics.model=\"compressible\"", "hydraulics.air_fraction=0.005"}),
+                            true, t_end);
+  const SimulationResult r = simulate(s);
+  expect_physical(s, r, "quarter turn on the compressible model");
+  ASSERT_FALSE(r.samples.empty());
+  const double phi = r.samples.back().phi;
+  std::printf("quarter turn on the compressible model: phi %.5f rad at %.3g s (target %.5f)\n", phi,
+              r.samples.back().t, kQuarterTurn);
+  EXPECT_NEAR(phi, kQuarterTurn, 0.01 * kQuarterTurn);  // 7.3e-3 rad short at 22 s
 }
 
 // Bad slew angles of the [control] table: exit 3 naming the key and the value.

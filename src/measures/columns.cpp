@@ -92,6 +92,20 @@ const std::vector<Column>& trajectory_columns() {
 
 namespace {
 
+// the slew drive's chambers on the compressible model (docs/MODEL.md (S18)-(S23)), named
+// as the cylinders' with the suffix _slew of the slew drive's columns
+std::vector<Column> slew_chamber_columns() {
+  std::vector<Column> cols{
+      {"pA_slew", "Pa", [](const Sample& s) { return s.pa_slew; }, true},
+      {"pB_slew", "Pa", [](const Sample& s) { return s.pb_slew; }, true},
+      {"QA_slew", "m^3/s", [](const Sample& s) { return s.qa_slew; }, true},
+      {"QB_slew", "m^3/s", [](const Sample& s) { return s.qb_slew; }, true},
+      {"relief_slew", "m^3/s", [](const Sample& s) { return s.q_relief_slew; }, true},
+  };
+  for (Column& c : cols) c.group = ColumnGroup::slewing;
+  return cols;
+}
+
 // the slewing crane's columns (docs/MODEL.md Part III), after the planar ones
 std::vector<Column> slewing_columns() {
   std::vector<Column> cols = {
@@ -159,6 +173,7 @@ std::vector<Column> vehicle_columns(int supports) {
 // what of a scenario decides its columns
 struct ColumnFeatures {
   bool slewing = false;
+  bool slew_chambers = false;  // the slewing crane on the compressible model
   bool load_sensing = false;
   int supports = 0;  // the [vehicle]'s, 0 without one
   auto operator<=>(const ColumnFeatures&) const = default;
@@ -166,12 +181,14 @@ struct ColumnFeatures {
 
 ColumnFeatures column_features(const Scenario& s) {
   return {.slewing = s.slewing.enabled,
+          .slew_chambers = s.slewing.enabled && s.crane.hydraulics.compressible(),
           .load_sensing = s.crane.hydraulics.load_sensing(),
           .supports = s.vehicle.enabled ? static_cast<int>(s.vehicle.supports.size()) : 0};
 }
 
 // every feature a scenario can have, at its largest
-constexpr ColumnFeatures kEveryFeature{.slewing = true, .load_sensing = true, .supports = kMaxSupports};
+constexpr ColumnFeatures kEveryFeature{
+    .slewing = true, .slew_chambers = true, .load_sensing = true, .supports = kMaxSupports};
 
 std::vector<Column> columns_of(const ColumnFeatures& f) {
   std::vector<Column> cols = trajectory_columns();
@@ -179,6 +196,7 @@ std::vector<Column> columns_of(const ColumnFeatures& f) {
     cols.insert(cols.end(), std::make_move_iterator(group.begin()), std::make_move_iterator(group.end()));
   };
   if (f.slewing) add(slewing_columns());
+  if (f.slew_chambers) add(slew_chamber_columns());
   if (f.load_sensing) add(load_sensing_columns());
   if (f.supports > 0) add(vehicle_columns(f.supports));
   return cols;

@@ -136,6 +136,13 @@ ChamberGeometry chamber_geometry(const Cylinder& cyl, double u_start) {
   return g;
 }
 
+ChamberGeometry rotary_geometry(const Cylinder& drive) {
+  ChamberGeometry g{};
+  g.area_a = g.area_b = drive.area;
+  g.rotary = true;
+  return g;
+}
+
 double orifice_characteristic(double dp, double dp_nominal, double band, double* slope) {
   const double eps = band / dp_nominal;
   const DriveValue v = drive_characteristic(dp / dp_nominal, eps);
@@ -293,18 +300,23 @@ ChamberState chamber_model(const Cylinder& cyl, const Hydraulics& hyd, const Cha
   out.q_leak = cyl.leakage * (pa - pb);
 
   // chamber volumes and the pressure build-up
+  // (a rotary actuator's are constant, (S20))
   const double x = u - geo.u_retracted;
-  const double va = cyl.dead_volume_a + geo.area_a * x;
-  const double vb = cyl.dead_volume_b + geo.area_b * (geo.stroke - x);
+  const double va = geo.rotary ? cyl.dead_volume_a : cyl.dead_volume_a + geo.area_a * x;
+  const double vb = geo.rotary ? cyl.dead_volume_b : cyl.dead_volume_b + geo.area_b * (geo.stroke - x);
+  const double dva_du = geo.rotary ? 0.0 : geo.area_a, dvb_du = geo.rotary ? 0.0 : geo.area_b;
   double dk_a, dk_b;  // dK/dp of each chamber [-]
   const double k_a = mixture_bulk_modulus(hyd, pa, &dk_a), k_b = mixture_bulk_modulus(hyd, pb, &dk_b);
   out.pa_dot = k_a / va * (out.qa - qra - out.q_leak - geo.area_a * u_dot);
   out.pb_dot = k_b / vb * (out.qb - qrb + out.q_leak + geo.area_b * u_dot);
 
   // end stops at x = 0 and x = stroke: a spring-damper that ramps in over the width
-  double s_lo, s_hi, c_lo, c_hi;
-  const double d_lo = smooth_ramp(-x, hyd.end_stop_width, &s_lo, &c_lo);
-  const double d_hi = smooth_ramp(x - geo.stroke, hyd.end_stop_width, &s_hi, &c_hi);
+  // (none on a rotary actuator, whose stops end the run)
+  double s_lo = 0.0, s_hi = 0.0, c_lo = 0.0, c_hi = 0.0, d_lo = 0.0, d_hi = 0.0;
+  if (!geo.rotary) {
+    d_lo = smooth_ramp(-x, hyd.end_stop_width, &s_lo, &c_lo);
+    d_hi = smooth_ramp(x - geo.stroke, hyd.end_stop_width, &s_hi, &c_hi);
+  }
   const double f_spring = hyd.end_stop_stiffness * (d_lo - d_hi);
   const double f_damper = hyd.end_stop_damping * (s_lo + s_hi) * u_dot;
   out.f_stop = f_spring - f_damper;
@@ -338,9 +350,9 @@ ChamberState chamber_model(const Cylinder& cyl, const Hydraulics& hyd, const Cha
   const double dqa_do = de_pos * f_pa - de_neg * f_at, dqb_do = de_neg * f_pb - de_pos * f_bt;
   const double dqa_dpa = e_pos * s_pa - e_neg * s_at, dqb_dpb = e_neg * s_pb - e_pos * s_bt;
   const double c = cyl.leakage;
-  d->pa_dot = {ka * dqa_do, -out.pa_dot * geo.area_a / va, -ka * geo.area_a,
+  d->pa_dot = {ka * dqa_do, -out.pa_dot * dva_du / va, -ka * geo.area_a,
                ka * (dqa_dpa - g_relief * r_a - c) + dk_a / k_a * out.pa_dot, ka * c};
-  d->pb_dot = {kb * dqb_do, out.pb_dot * geo.area_b / vb, kb * geo.area_b, kb * c,
+  d->pb_dot = {kb * dqb_do, out.pb_dot * dvb_du / vb, kb * geo.area_b, kb * c,
                kb * (dqb_dpb - g_relief * r_b - c) + dk_b / k_b * out.pb_dot};
   // the supply's pressures reach the chambers through the P edges
   d->pa_dot.p_pump = ka * e_pos * f_pa_pump, d->pa_dot.p_ls = ka * e_pos * f_pa_ls;

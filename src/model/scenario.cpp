@@ -233,11 +233,16 @@ void check_slewing(const Checker& ck, const Scenario& s) {
   if (inside_overlap(w.drive.spool.opening(0.0), w.drive.deadband) && x.phi_dot != 0.0)
     ck.refuse("initial.phi_dot", x.phi_dot, "the slew valve is closed at t = 0, so the slew is held and this rate must be 0");
 
-  // the slew drive is the paper's (23); its two-chamber model is not part of the model
-  if (c.hydraulics.compressible())
-    throw InputError(ck.source, "hydraulics.model", to_string(c.hydraulics.model),
-                     "a [slewing] table needs hydraulics.model = \"paper\": the slew drive has the paper's "
-                     "characteristic (23) only");
+  // the compressible slew drive's friction law, as a cylinder's; it is no section of the
+  // load-sensing supply
+  if (w.drive.static_friction > 0.0 && w.drive.static_friction < w.drive.coulomb_friction)
+    ck.refuse("slewing.static_friction", w.drive.static_friction,
+              fmt::format("must be 0 (no Stribeck peak) or at least slewing.coulomb_friction = {} N m",
+                          w.drive.coulomb_friction));
+  if (c.hydraulics.load_sensing())
+    throw InputError(ck.source, "hydraulics.supply", to_string(c.hydraulics.supply),
+                     "a [slewing] table needs hydraulics.supply = \"constant_pressure\": the slew drive is no "
+                     "section of the load-sensing supply");
 }
 
 // the vehicle (stability.hpp): in the world frame of the slewing crane

@@ -1,6 +1,8 @@
 // evaluate.cpp - the right-hand side of the crane's equations of motion.
 #include "ode/evaluate.hpp"
 
+#include <algorithm>
+
 #include <Eigen/Cholesky>
 #include <Eigen/LU>
 
@@ -131,6 +133,16 @@ Mat6 masked(const Mat6& Mz, const std::array<bool, 6>& held) {
   return A;
 }
 
+// M, h, G of (S6)-(S8) at q, q_dot, their block over (alpha, beta, u3, nu) in e.terms
+SlewingTerms slewing_mechanics(const Scenario& s, const Vec6& q, const Vec6& q_dot, Evaluation& e) {
+  SlewingTerms st;
+  slewing_terms(s.crane, s.slewing, q, q_dot, st);
+  e.terms.M = st.M.topLeftCorner<4, 4>();
+  e.terms.h = st.h.head<4>();
+  e.terms.G = st.G.head<4>();
+  return st;
+}
+
 // (S6)-(S9) with the three cylinders' forces by virtual work (their lever arms do not
 // depend on phi or psi) and the slew drive's torque (23) on phi; a shut valve holds
 // its coordinate, with the multiplier as the holding force or torque (docs/MODEL.md §26)
@@ -138,11 +150,7 @@ void evaluate_slewing(const Scenario& s, const ValveStates& open, const Openings
                       Evaluation& e, double (&z_dot)[3]) {
   const Crane& c = s.crane;
   const Vec6 q = slewing_coordinates(y), q_dot = slewing_rates(y);
-  SlewingTerms st;
-  slewing_terms(c, s.slewing, q, q_dot, st);
-  e.terms.M = st.M.topLeftCorner<4, 4>();
-  e.terms.h = st.h.head<4>();
-  e.terms.G = st.G.head<4>();
+  const SlewingTerms st = slewing_mechanics(s, q, q_dot, e);
 
   Vec6 Qz = Vec6::Zero();
   for (int i = 0; i < 3; ++i) {
@@ -276,6 +284,47 @@ void pump_line(const Hydraulics& hyd, Evaluation& e) {
   w.compression = pp * hyd.pump_volume / k * e.pump_pressure_dot;
 }
 
+// the slewing crane on the compressible model: (S6)-(S9) with the cylinders' generalized
+// forces Qz and the slew drive a rotary actuator with two chambers of constant volume,
+// (S18)-(S22) by chamber_state with rotary_geometry; every coordinate free
+void compressible_slewing(const Scenario& s, const Openings& commanded, const double* y, const Vec4& Qz4,
+                          Evaluation& e) {
+  const Crane& c = s.crane;
+  const Cylinder& drive = s.slewing.drive;
+  const Vec6 q = slewing_coordinates(y), q_dot = slewing_rates(y);
+  const SlewingTerms st = slewing_mechanics(s, q, q_dot, e);
+
+  // the slew's spool with its lag, its chambers' pressures, flows and torque (S18)-(S22)
+  SlewEvaluation& w = e.slew;
+  w.phi = q[kPhi], w.psi = q[kPsi];
+  w.phi_dot = q_dot[kPhi], w.psi_dot = q_dot[kPsi];
+  const double* sh = y + kSlewChambers;
+  const double tau = drive.spool_time_constant;
+  w.opening = tau > 0.0 ? sh[2] : commanded[kSlewValve];
+  w.hyd_dot[2] = tau > 0.0 ? (commanded[kSlewValve] - sh[2]) / tau : 0.0;
+  w.pa = sh[0], w.pb = sh[1];
+  const ChamberState ch = chamber_state(drive, c.hydraulics, rotary_geometry(drive), w.opening, w.phi, w.phi_dot,
+                                        w.pa, w.pb);
+  w.torque = ch.force;
+  w.dtorque_dspeed = 0.0;
+  w.qa = ch.qa, w.qb = ch.qb, w.q_relief = ch.q_relief;
+  w.flows = ch.power;
+  w.flow = drive.direction == Direction::extend ? ch.qa : ch.qb;
+  w.hyd_dot[0] = ch.pa_dot, w.hyd_dot[1] = ch.pb_dot;
+  e.power += ch.force * w.phi_dot;
+
+  // (S6) in z with every coordinate free
+  Vec6 Qz = Vec6::Zero();
+  Qz.head<4>() = Qz4;
+  Qz[kPhi] = w.torque;
+  const Vec6 rhs = Qz - relative_force6(st.h + st.G);
+  w.mass_z.compute(relative_matrix6(st.M));
+  const Vec6 q_ddot = absolute_of6(w.mass_z.solve(rhs));
+  e.q_ddot = q_ddot.head<4>();
+  w.phi_ddot = q_ddot[kPhi];
+  w.psi_ddot = q_ddot[kPsi];
+}
+
 }  // namespace
 
 void evaluate_compressible(const Scenario& s, const std::array<ChamberGeometry, 3>& geo,
@@ -283,7 +332,8 @@ void evaluate_compressible(const Scenario& s, const std::array<ChamberGeometry, 
   const Crane& c = s.crane;
   double z_dot[3];
   mechanics_and_kinematics(c, y, e, z_dot);
-  const double* hyd = y + kStateSize;
+  const bool slewing = s.slewing.enabled;
+  const double* hyd = y + (slewing ? kSlewCylinderHydraulics : kStateSize);
 
   // every cylinder pushes with its chamber pressures; the spool follows its schedule
   // with a first-order lag when it has a time constant
@@ -328,6 +378,10 @@ void evaluate_compressible(const Scenario& s, const std::array<ChamberGeometry, 
     e.compensator_drop[i] = ch.compensator_drop;
   }
   if (ls) pump_line(c.hydraulics, e);
+  if (slewing) {
+    compressible_slewing(s, commanded_opening, y, Qz, e);
+    return;
+  }
 
   // (4) in z with every coordinate free
   const Mat4 Mz = relative_matrix(e.terms.M);
@@ -349,6 +403,14 @@ std::array<double, kHydraulicStates> initial_hydraulic_states(
     h[6 + i] = s.crane.cylinders[i].spool.opening(0.0);
   }
   return h;
+}
+
+std::array<double, 3> initial_slew_states(const Scenario& s, const double* y_mech) {
+  // the closed-valve holding torque of the start state, held by the trapped chambers
+  Evaluation e;
+  evaluate(s, ValveStates{0, 0, 0}, 0.0, y_mech, e);
+  const ChamberPressures p = holding_pressures(s.crane.hydraulics, rotary_geometry(s.slewing.drive), e.slew.torque);
+  return {p.pa, p.pb, s.slewing.drive.spool.opening(0.0)};
 }
 
 namespace {
@@ -609,6 +671,127 @@ void rhs_jacobian_compressible(const Scenario& s, const std::array<ChamberGeomet
   }
   for (int j = 0; j < N; ++j) Jp[j] += kp * along_ls * dls[j];
   Jp[kPumpState] = kp * d_pump + dk / (kp * h.pump_volume) * e.pump_pressure_dot;
+}
+
+void rhs_jacobian_compressible_slewing(
+    const Scenario& s, const std::array<ChamberGeometry, 3>& geo, const Evaluation& e,
+    double (&J)[kSlewingCompressibleStateSize][kSlewingCompressibleStateSize]) {
+  constexpr int N = kSlewingCompressibleStateSize;
+  const Crane& c = s.crane;
+  const Hydraulics& h = c.hydraulics;
+  const Cylinder& drive = s.slewing.drive;
+  const SlewEvaluation& w = e.slew;
+  // the partials of each drive's force (torque) and pressure rates at its inputs
+  std::array<ChamberPartials, 3> cp;
+  for (int k = 0; k < 3; ++k)
+    cp[k] = chamber_partials(c.cylinders[k], h, geo[k], e.opening[k], e.u[k], e.u_dot[k], e.pa[k], e.pb[k]);
+  const ChamberPartials sp = chamber_partials(drive, h, rotary_geometry(drive), w.opening, w.phi, w.phi_dot, w.pa, w.pb);
+
+  // state indices (S23): cylinder k's chambers and spool, the slew's
+  auto ia = [](int k) { return kSlewCylinderHydraulics + 2 * k; };
+  auto ib = [](int k) { return kSlewCylinderHydraulics + 2 * k + 1; };
+  auto io = [](int k) { return kSlewCylinderHydraulics + 6 + k; };
+  auto lagged = [&](int k) { return c.cylinders[k].spool_time_constant > 0.0; };
+  constexpr int kA = kSlewChambers, kB = kSlewChambers + 1, kO = kSlewChambers + 2;
+  constexpr int kPhiState = kSlewStates, kPhiDot = kSlewStates + 2;
+  const bool slew_lagged = drive.spool_time_constant > 0.0;
+
+  // exact partials of M, h, G along the 12 mechanical states by dual numbers
+  constexpr int kState[12] = {0, 1, 2, 3, kSlewStates, kSlewStates + 1, 4, 5, 6, 7, kSlewStates + 2, kSlewStates + 3};
+  using D = Dual<12>;
+  const double qv[6] = {e.q[0], e.q[1], e.q[2], e.q[3], w.phi, w.psi};
+  const double qdv[6] = {e.q_dot[0], e.q_dot[1], e.q_dot[2], e.q_dot[3], w.phi_dot, w.psi_dot};
+  D q[6], qd[6], Md[6][6], hd[6], Gd[6];
+  for (int i = 0; i < 6; ++i) {
+    q[i] = D::seed(qv[i], i);
+    qd[i] = D::seed(qdv[i], 6 + i);
+  }
+  slewing_terms_generic(c, s.slewing, q, qd, Md, hd, Gd);
+  int dual_of[N];
+  std::fill(dual_of, dual_of + N, -1);
+  for (int m = 0; m < 12; ++m) dual_of[kState[m]] = m;
+
+  const CylinderChains chains(e);
+  Vec6 q_ddot;
+  q_ddot << e.q_ddot, w.phi_ddot, w.psi_ddot;
+  Vec6 z_ddot = q_ddot;
+  z_ddot[kBeta] -= z_ddot[kAlpha];
+
+  for (int i = 0; i < N; ++i)
+    for (int j = 0; j < N; ++j) J[i][j] = 0.0;
+  for (int i = 0; i < 4; ++i) J[i][4 + i] = 1.0;  // d(q)/dt = q_dot
+  J[kSlewStates][kSlewStates + 2] = 1.0;
+  J[kSlewStates + 1][kSlewStates + 3] = 1.0;
+
+  for (int j = 0; j < N; ++j) {
+    const bool planar = j < 8;
+    // the drives' generalized forces and power along state j: the cylinders through
+    // their chains and their own states, the slew's torque by phi, phi_dot and its own
+    Vec6 dQz = Vec6::Zero();
+    double dpower = 0.0;
+    for (int k = 0; k < 3; ++k) {
+      const CylinderChain ch = planar ? chains.of[k][j] : CylinderChain{};
+      double dF = planar ? along(cp[k].force, ch) : 0.0;
+      if (j == ia(k)) dF = cp[k].force.pa;
+      if (j == ib(k)) dF = cp[k].force.pb;
+      if (lagged(k) && j == io(k)) dF = cp[k].force.opening;
+      dQz[k] = dF * e.lever[k] + e.force[k] * ch.dlever;
+      dpower += dF * e.u_dot[k] + e.force[k] * ch.du_dot;
+    }
+    double dT = 0.0;
+    if (j == kPhiState) dT = sp.force.u;
+    if (j == kPhiDot) dT = sp.force.u_dot;
+    if (j == kA) dT = sp.force.pa;
+    if (j == kB) dT = sp.force.pb;
+    if (slew_lagged && j == kO) dT = sp.force.opening;
+    dQz[kPhi] = dT;
+    dpower += dT * w.phi_dot + (j == kPhiDot ? w.torque : 0.0);
+    J[kStateSize - 1][j] = dpower;
+    // implicit differentiation of Mz z_ddot = r: Mz dz_ddot = dr - dMz z_ddot
+    Vec6 rhs = dQz;
+    const int m = dual_of[j];
+    if (m >= 0) {
+      Mat6 dM;
+      Vec6 dhG;
+      for (int a = 0; a < 6; ++a) {
+        for (int b = 0; b < 6; ++b) dM(a, b) = Md[a][b].d[m];
+        dhG[a] = hd[a].d[m] + Gd[a].d[m];
+      }
+      rhs = dQz - relative_force6(dhG) - relative_matrix6(dM) * z_ddot;
+    } else if ((dQz.array() == 0.0).all()) {
+      continue;
+    }
+    const Vec6 dq_ddot = absolute_of6(w.mass_z.solve(rhs));
+    for (int i = 0; i < 4; ++i) J[4 + i][j] = dq_ddot[i];
+    J[kSlewStates + 2][j] = dq_ddot[kPhi];
+    J[kSlewStates + 3][j] = dq_ddot[kPsi];
+  }
+
+  // the cylinders' pressure rates and lagged spools, as rhs_jacobian_compressible's
+  for (int k = 0; k < 3; ++k) {
+    const ChamberSensitivity* rows[2] = {&cp[k].pa_dot, &cp[k].pb_dot};
+    for (int r = 0; r < 2; ++r) {
+      const ChamberSensitivity& d = *rows[r];
+      double* Jr = J[ia(k) + r];
+      for (int j = 0; j < 8; ++j) Jr[j] = along(d, chains.of[k][j]);
+      Jr[ia(k)] = d.pa;
+      Jr[ib(k)] = d.pb;
+      if (lagged(k)) Jr[io(k)] = d.opening;
+    }
+    if (lagged(k)) J[io(k)][io(k)] = -1.0 / c.cylinders[k].spool_time_constant;
+  }
+  // the slew's (S21) along phi, phi_dot and its own states, its spool's lag
+  const ChamberSensitivity* rows[2] = {&sp.pa_dot, &sp.pb_dot};
+  for (int r = 0; r < 2; ++r) {
+    const ChamberSensitivity& d = *rows[r];
+    double* Jr = J[kA + r];
+    Jr[kPhiState] = d.u;
+    Jr[kPhiDot] = d.u_dot;
+    Jr[kA] = d.pa;
+    Jr[kB] = d.pb;
+    if (slew_lagged) Jr[kO] = d.opening;
+  }
+  if (slew_lagged) J[kO][kO] = -1.0 / drive.spool_time_constant;
 }
 
 Vec4 lock_velocities(const Scenario& s, const ValveStates& open, const Vec4& q,

@@ -32,6 +32,13 @@ struct SlewEvaluation {
   double opening = 0.0;  ///< the slew valve's spool opening [-]
   double flow = 0.0;     ///< the slew valve's flow, 0 when shut [m^3/s]
   double dtorque_dspeed = 0.0;  ///< d torque / d phi_dot of an open slew drive, else 0 [N m s]
+  // the compressible model only (zero for the paper's): the rotary actuator's chambers
+  double pa = 0.0, pb = 0.0;  ///< chamber pressures, A turning phi positive, B negative [Pa]
+  double qa = 0.0, qb = 0.0;  ///< valve flows into the chambers [m^3/s]
+  double q_relief = 0.0;      ///< relief flows to tank [m^3/s]
+  EnergyFlows flows{};        ///< power flows of the drive and its valve [W]
+  /// time derivatives of its states: pA, pB [Pa/s], the spool opening [1/s]
+  std::array<double, 3> hyd_dot{};
   /// the factorisation the six accelerations were solved with (held rows and columns
   /// identity), which the Jacobian solves with again
   Eigen::LDLT<Mat6> mass_z;
@@ -87,7 +94,8 @@ std::array<ChamberGeometry, 3> chamber_geometries(const Scenario& s);
 
 /// The compressible model at time t and state y (size kCompressibleStateSize: the
 /// paper's nine, then pA1, pB1, pA2, pB2, pA3, pB3 [Pa], then the spool openings [-];
-/// kLoadSensingStateSize on the load-sensing supply, then p_P [Pa]).
+/// kLoadSensingStateSize on the load-sensing supply, then p_P [Pa]; the slewing crane's
+/// kSlewingCompressibleStateSize, sample.hpp, with the slew drive's chambers (S18)-(S23)).
 /// No constraint: a closed valve traps its chambers' oil and the oil holds the rod.
 void evaluate_compressible(const Scenario& s, const std::array<ChamberGeometry, 3>& geo, double t,
                            const double* y, Evaluation& e);
@@ -99,8 +107,13 @@ void evaluate_compressible(const Scenario& s, const std::array<ChamberGeometry, 
 /// Initial hydraulic states of the compressible model: the chamber pressures that hold
 /// the start pose still with every valve closed (holding forces from the closed-valve
 /// evaluation, the unloaded chamber at tank pressure), then the spool openings at t = 0.
+/// y_mech: the paper's nine states, or the slewing crane's thirteen.
 std::array<double, kHydraulicStates> initial_hydraulic_states(
     const Scenario& s, const std::array<ChamberGeometry, 3>& geo, const double* y_mech);
+/// The slew drive's initial states on the compressible model: the chamber pressures that
+/// hold the closed-valve slewing torque of the start state y_mech (the slewing crane's
+/// thirteen; at rest in the plane pA = pB = p_T), then its spool opening at t = 0.
+std::array<double, 3> initial_slew_states(const Scenario& s, const double* y_mech);
 
 /// Evaluates the model for the valve states `open` (0 closed, +1 or -1 open in that
 /// sense) at time t and state y (y = q, q_dot, W; then phi, psi, phi_dot, psi_dot for
@@ -138,6 +151,16 @@ void rhs_jacobian_slewing(const Scenario& s, const ValveStates& open, const Eval
 void rhs_jacobian_compressible(const Scenario& s, const std::array<ChamberGeometry, 3>& geo,
                                const Evaluation& e,
                                double (&J)[kLoadSensingStateSize][kLoadSensingStateSize]);
+
+/// Analytic Jacobian df/dy of the slewing crane's right-hand side on the compressible
+/// model at the state of `e` (which `evaluate_compressible` filled with the same
+/// geometries), row-major [25][25] in the layout (S23): the mechanics as in
+/// `rhs_jacobian_slewing` with every coordinate free, the cylinders' forces and pressure
+/// rates as in `rhs_jacobian_compressible`, the slew drive's torque and pressure rates by
+/// `chamber_partials` of its rotary geometry along phi, phi_dot and its own states.
+void rhs_jacobian_compressible_slewing(
+    const Scenario& s, const std::array<ChamberGeometry, 3>& geo, const Evaluation& e,
+    double (&J)[kSlewingCompressibleStateSize][kSlewingCompressibleStateSize]);
 
 /// q = T z with z = (alpha, beta - alpha, u3, nu).
 Mat4 relative_to_absolute();

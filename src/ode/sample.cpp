@@ -22,6 +22,7 @@ namespace {
 // in the planar model
 void fill_slewing(const Scenario& s, const ValveStates& open, const Evaluation& e, Sample& out) {
   constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+  out.pa_slew = out.pb_slew = out.qa_slew = out.qb_slew = out.q_relief_slew = kNaN;
   if (!s.slewing.enabled) {
     out.phi = out.psi = out.phi_dot = out.psi_dot = out.phi_ddot = out.psi_ddot = kNaN;
     out.p_slew = out.torque_slew = out.opening_slew = out.flow_slew = out.rope_angle = kNaN;
@@ -34,8 +35,17 @@ void fill_slewing(const Scenario& s, const ValveStates& open, const Evaluation& 
   out.phi = w.phi, out.psi = w.psi;
   out.phi_dot = w.phi_dot, out.psi_dot = w.psi_dot;
   out.phi_ddot = w.phi_ddot, out.psi_ddot = w.psi_ddot;
-  // the working chamber of (23) referred to the slew angle: T / D
-  out.p_slew = working_chamber(s.slewing.drive, w.torque, open[kSlewValve], w.phi_dot).pressure;
+  if (s.crane.hydraulics.compressible()) {
+    // the rotary actuator's chambers (S18)-(S22); p_slew the one the commanded direction
+    // pressurises, as a cylinder's p
+    out.pa_slew = w.pa, out.pb_slew = w.pb;
+    out.qa_slew = w.qa, out.qb_slew = w.qb;
+    out.q_relief_slew = w.q_relief;
+    out.p_slew = s.slewing.drive.direction == Direction::extend ? w.pa : w.pb;
+  } else {
+    // the working chamber of (23) referred to the slew angle: T / D
+    out.p_slew = working_chamber(s.slewing.drive, w.torque, open[kSlewValve], w.phi_dot).pressure;
+  }
   out.torque_slew = w.torque;
   out.opening_slew = w.opening;
   out.flow_slew = w.flow;

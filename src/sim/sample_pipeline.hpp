@@ -32,7 +32,7 @@ struct SampleCapture {
   ValveStates open{};                 ///< the valves' states in force at t
   Openings opening{};                 ///< the spool openings at t [-]
   bool has_energy = false;            ///< false: the sample's cumulative energies are NaN
-  std::array<double, kLoadSensingStateSize> y{};          ///< the state (state_size entries)
+  std::array<double, kMaxStateSize> y{};          ///< the state (state_size entries)
   /// the EnergyFlows' integrals (energy_blocks of them) [J]
   std::array<double, kMaxEnergyBlocks * EnergyFlows::kTerms> energy{};
 };

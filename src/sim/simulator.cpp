@@ -90,7 +90,11 @@ struct Context {
   const Scenario& scenario() const { return model->scenario(); }
   bool compressible() const { return scenario().crane.hydraulics.compressible(); }
   bool load_sensing() const { return model->state_size() == kLoadSensingStateSize; }
-  bool slewing() const { return model->state_size() == kSlewingStateSize; }
+  bool slewing() const { return scenario().slewing.enabled; }
+  // the slew drive's rotary actuator with its chambers (the slewing crane on the compressible model)
+  bool slew_chambers() const { return model->state_size() == kSlewingCompressibleStateSize; }
+  // where the cylinders' hydraulic states begin
+  int hydraulics_at() const { return hydraulic_offset(model->state_size()); }
   Openings openings(double t) const {
     return {spools[0].opening(t), spools[1].opening(t), spools[2].opening(t), slewing() ? slew_spool.opening(t) : 0.0};
   }
@@ -107,7 +111,7 @@ struct Context {
   // energy flows); forgotten whenever the valve plan or the model may have changed
   mutable Evaluation last;
   mutable double last_t = 0.0;
-  mutable std::array<double, kLoadSensingStateSize> last_y{};
+  mutable std::array<double, kMaxStateSize> last_y{};
   mutable bool last_valid = false;
   const Evaluation& evaluate_reusing(double t, const double* y) const {
     const std::size_t bytes = sizeof(double) * static_cast<std::size_t>(model->state_size());
@@ -138,8 +142,10 @@ int rhs(sunrealtype t, N_Vector y, N_Vector ydot, void* user) {
     yd[kSlewStates + 3] = e.slew.psi_ddot;
   }
   if (ctx.compressible())
-    for (int k = 0; k < kHydraulicStates; ++k) yd[kStateSize + k] = e.hyd_dot[k];
+    for (int k = 0; k < kHydraulicStates; ++k) yd[ctx.hydraulics_at() + k] = e.hyd_dot[k];
   if (ctx.load_sensing()) yd[kPumpState] = e.pump_pressure_dot;
+  if (ctx.slew_chambers())
+    for (int k = 0; k < 3; ++k) yd[kSlewChambers + k] = e.slew.hyd_dot[k];
   // a non-finite derivative is a recoverable failure: CVODE retries with a smaller step
   for (int k = 0; k < ctx.model->state_size(); ++k)
     if (!std::isfinite(yd[k])) return 1;
@@ -173,7 +179,9 @@ int energy_rhs(sunrealtype t, N_Vector y, N_Vector yq_dot, void* user) {
     for (int i = 0; i < 3; ++i)
       flows[i] = paper_drive_flows(s.crane.cylinders[i], s.crane.hydraulics, e.force[i], ctx.open[i], e.u_dot[i]);
   for (int i = 0; i < 3; ++i) flows[i].to_array(out + i * EnergyFlows::kTerms);
-  if (ctx.slewing())
+  if (ctx.slew_chambers())
+    e.slew.flows.to_array(out + kEnergyTerms);
+  else if (ctx.slewing())
     paper_drive_flows(s.slewing.drive, s.crane.hydraulics, e.slew.torque, ctx.open[kSlewValve], e.slew.phi_dot)
         .to_array(out + kEnergyTerms);
   if (ctx.load_sensing()) e.pump_line.to_array(out + kEnergyTerms);
@@ -198,6 +206,11 @@ int jacobian(sunrealtype t, N_Vector y, N_Vector, SUNMatrix Jm, void* user, N_Ve
              N_Vector) {
   const Context& ctx = *static_cast<Context*>(user);
   const Evaluation& e = ctx.evaluate_reusing(t, N_VGetArrayPointer(y));
+  if (ctx.slew_chambers()) {
+    double J[kSlewingCompressibleStateSize][kSlewingCompressibleStateSize];
+    rhs_jacobian_compressible_slewing(ctx.scenario(), ctx.model->chambers(), e, J);
+    return store_jacobian(J, Jm);
+  }
   if (ctx.compressible()) {
     double J[kLoadSensingStateSize][kLoadSensingStateSize];
     rhs_jacobian_compressible(ctx.scenario(), ctx.model->chambers(), e, J);
@@ -492,7 +505,10 @@ void Simulator::Impl::build_solver() {
   use_compiled_vector_ops(sun.y);
   use_compiled_vector_ops(sun.energy);
   // the slewing crane's error test weighs the planar entries as the planar run's does
-  if (ctx.slewing()) use_norm_per_planar_entry(sun.y);
+  if (ctx.slew_chambers())
+    use_norm_per_compressible_entry(sun.y);
+  else if (ctx.slewing())
+    use_norm_per_planar_entry(sun.y);
   use_compiled_dense_matrix_ops(sun.A);
   use_compiled_dense_solver(sun.LS);
   sun.y_out = N_VClone(sun.y);
@@ -539,8 +555,13 @@ void Simulator::Impl::set_tolerances() {
   double* at = N_VGetArrayPointer(sun.abstol);
   for (int k = 0; k < 8; ++k) at[k] = ss.atol;
   at[8] = ss.atol * s.crane.hydraulics.pn * s.crane.cylinders[0].area;
-  for (int k = kStateSize; k < n; ++k)
-    at[k] = ctx.compressible() && (k < kStateSize + 6 || k == kPumpState) ? ss.atol * s.crane.hydraulics.pn : ss.atol;
+  // the chamber pressures: the cylinders' six, the pump line's, the slew drive's two
+  const int h = ctx.hydraulics_at();
+  for (int k = kStateSize; k < n; ++k) {
+    const bool pressure = (k >= h && k < h + 6) || (ctx.load_sensing() && k == kPumpState) ||
+                          (ctx.slew_chambers() && k >= kSlewChambers && k < kSlewChambers + 2);
+    at[k] = ctx.compressible() && pressure ? ss.atol * s.crane.hydraulics.pn : ss.atol;
+  }
   check_setup(CVodeSVtolerances(sun.mem, ss.rtol, sun.abstol), "CVodeSVtolerances");
   check_setup(CVodeSetMaxNumSteps(sun.mem, ss.max_steps), "CVodeSetMaxNumSteps");
 }
@@ -570,8 +591,13 @@ void Simulator::Impl::start() {
   }
   // the compressible model starts from the chamber pressures that hold the start pose
   if (ctx.compressible()) {
-    const std::array<double, kHydraulicStates> h = initial_hydraulic_states(s, model->chambers(), init);
-    std::copy(h.begin(), h.end(), y + kStateSize);
+    // (y holds the slewing crane's thirteen mechanical states by now)
+    const std::array<double, kHydraulicStates> h = initial_hydraulic_states(s, model->chambers(), y);
+    std::copy(h.begin(), h.end(), y + ctx.hydraulics_at());
+    if (ctx.slew_chambers()) {
+      const std::array<double, 3> w = initial_slew_states(s, y);
+      std::copy(w.begin(), w.end(), y + kSlewChambers);
+    }
     // the load-sensing pump line idle over the start's load (35.2)
     if (ctx.load_sensing()) {
       const Hydraulics& hyd = s.crane.hydraulics;
@@ -613,7 +639,8 @@ void Simulator::Impl::arm_targets() {
   ctx.n_armed = 0;
   for (int i = 0; i < 3; ++i)
     if (ctx.targets[i].enabled()) ctx.armed[ctx.n_armed++] = i;
-  // the slew's end stops, while its valve is open (a shut one holds phi)
+  // the slew's end stops, while its valve is open (a shut one holds phi: rigidly, or on
+  // the compressible model by its trapped oil)
   ctx.n_stops = 0;
   if (ctx.slewing() && ctx.open[kSlewValve])
     for (const double stop : {scenario().slewing.phi_min, scenario().slewing.phi_max})

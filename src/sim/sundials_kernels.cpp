@@ -131,6 +131,10 @@ sunrealtype weighted_rms_norm_per_planar_entry(N_Vector x, N_Vector w) {
   return std::sqrt(weighted_square_sum(x, w) / static_cast<sunrealtype>(kStateSize));
 }
 
+sunrealtype weighted_rms_norm_per_compressible_entry(N_Vector x, N_Vector w) {
+  return std::sqrt(weighted_square_sum(x, w) / static_cast<sunrealtype>(kCompressibleStateSize));
+}
+
 // ---------------------------------------------------------------------------------------
 // dense matrices (column-major, SM_COLS_D: one pointer per column)
 
@@ -253,6 +257,8 @@ void use_compiled_vector_ops(N_Vector v) {
 }
 
 void use_norm_per_planar_entry(N_Vector v) { v->ops->nvwrmsnorm = weighted_rms_norm_per_planar_entry; }
+
+void use_norm_per_compressible_entry(N_Vector v) { v->ops->nvwrmsnorm = weighted_rms_norm_per_compressible_entry; }
 
 void use_compiled_dense_matrix_ops(SUNMatrix A) {
   A->ops->zero = matrix_zero;

@@ -31,6 +31,11 @@ void use_compiled_vector_ops(N_Vector v);
 /// they mean in the planar run (docs/MODEL.md §26).
 void use_norm_per_planar_entry(N_Vector v);
 
+/// The same for the slewing crane on the compressible model (kSlewingCompressibleStateSize
+/// entries): the weighted square sum over the planar compressible model's
+/// kCompressibleStateSize entries.
+void use_norm_per_compressible_entry(N_Vector v);
+
 /// Puts the compiled zero, copy and c A + I in the table of `A` (a dense SUNMatrix).
 void use_compiled_dense_matrix_ops(SUNMatrix A);
 

@@ -110,11 +110,19 @@ struct ChamberGeometry {
   double area_b;       ///< A_B, rod side [m^2]
   double u_retracted;  ///< U at x = 0 [m]
   double stroke;       ///< [m]
+  /// the slew drive's rotary actuator (docs/MODEL.md (S20)): both chambers of constant
+  /// volume, V_A = dead_volume_a and V_B = dead_volume_b, and no end stops (u_retracted
+  /// and stroke unused); the areas are the displacement D [m^3/rad]
+  bool rotary = false;
 };
 
 /// Resolves areas, retracted length and stroke for a cylinder whose length at the
 /// start pose is `u_start` [m] (Cylinder's doc comments give the defaults).
 ChamberGeometry chamber_geometry(const Cylinder& cyl, double u_start);
+
+/// The slew drive's chambers under the compressible model: A turns phi positive, B
+/// negative, each of area `drive.area` (the displacement D) and of constant volume.
+ChamberGeometry rotary_geometry(const Cylinder& drive);
 
 /// The smooth, odd orifice characteristic sgn(r) sqrt(|r|) of a relative pressure
 /// drop r = dp / dp_nominal, replaced on |dp| < band by the cubic of

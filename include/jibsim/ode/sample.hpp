@@ -53,6 +53,11 @@ struct Sample {
   double torque_slew;                 ///< slew drive's torque on the column (open) or holding torque (shut) [N m]
   double opening_slew;                ///< slew valve's spool opening [-]
   double flow_slew;                   ///< slew valve's flow (0 when shut) [m^3/s]
+  /// the slew drive's chambers under the compressible model (docs/MODEL.md (S20)-(S23)):
+  /// A turns phi positive, B negative; NaN otherwise
+  double pa_slew, pb_slew;            ///< chamber pressures [Pa]
+  double qa_slew, qb_slew;            ///< valve flows into chambers A and B [m^3/s]
+  double q_relief_slew;               ///< relief-valve flows to tank [m^3/s]
   std::array<double, 3> cargo_world;  ///< cargo in the world frame (S2) [m]
   std::array<double, 3> tip_world;    ///< boom tip in the world frame (S2) [m]
   double rope_angle;                  ///< the rope's angle from the vertical (S13) [rad]
@@ -93,6 +98,23 @@ inline constexpr int kSlewStates = kStateSize;
 /// Number of entries in the state vector y of the slewing crane (the paper's drive).
 inline constexpr int kSlewingStateSize = kStateSize + 4;
 
+/// The slewing crane on the compressible model: the slewing crane's thirteen, then the
+/// cylinders' hydraulic states (kHydraulicStates) at kSlewCylinderHydraulics, then the slew
+/// drive's pA, pB [Pa] and its spool opening [-] at kSlewChambers, kSlewChambers + 1, + 2.
+inline constexpr int kSlewCylinderHydraulics = kSlewingStateSize;
+inline constexpr int kSlewChambers = kSlewCylinderHydraulics + kHydraulicStates;
+/// Number of entries in the state vector y of the slewing crane on the compressible model.
+inline constexpr int kSlewingCompressibleStateSize = kSlewChambers + 3;
+
+/// The largest state vector of any model.
+inline constexpr int kMaxStateSize = kSlewingCompressibleStateSize;
+
+/// Where the cylinders' hydraulic states begin in the state vector of a compressible
+/// model of `state_size` entries.
+inline constexpr int hydraulic_offset(int state_size) {
+  return state_size == kSlewingCompressibleStateSize ? kSlewCylinderHydraulics : kStateSize;
+}
+
 /// The load-sensing supply's pump pressure p_P [Pa] after the compressible model's
 /// states (docs/MODEL.md Part V).
 inline constexpr int kPumpState = kCompressibleStateSize;
@@ -105,14 +127,17 @@ inline constexpr int kLoadSensingStateSize = kCompressibleStateSize + 1;
 /// line's (the load-sensing supply).
 inline constexpr int kMaxEnergyBlocks = 4;
 inline int energy_blocks(int state_size) {
-  return state_size == kSlewingStateSize || state_size == kLoadSensingStateSize ? kMaxEnergyBlocks : 3;
+  return state_size == kSlewingStateSize || state_size == kLoadSensingStateSize ||
+                 state_size == kSlewingCompressibleStateSize
+             ? kMaxEnergyBlocks
+             : 3;
 }
 
-/// kStateSize, kCompressibleStateSize, kLoadSensingStateSize or kSlewingStateSize, by
-/// the scenario's [hydraulics] model and supply and [slewing] table (validate refuses
-/// the slewing crane with the compressible model).
+/// kStateSize, kCompressibleStateSize, kLoadSensingStateSize, kSlewingStateSize or
+/// kSlewingCompressibleStateSize, by the scenario's [hydraulics] model and supply and
+/// [slewing] table (validate refuses the slewing crane on the load-sensing supply).
 inline int state_size(const Scenario& s) {
-  if (s.slewing.enabled) return kSlewingStateSize;
+  if (s.slewing.enabled) return s.crane.hydraulics.compressible() ? kSlewingCompressibleStateSize : kSlewingStateSize;
   if (s.crane.hydraulics.load_sensing()) return kLoadSensingStateSize;
   return s.crane.hydraulics.compressible() ? kCompressibleStateSize : kStateSize;
 }
