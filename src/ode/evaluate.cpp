@@ -505,6 +505,66 @@ double along(const ChamberSensitivity& s, const CylinderChain& ch) {
   return s.u * ch.du + s.u_dot * ch.du_dot;
 }
 
+// the rows of the three cylinders' pressure rates, their hydraulic states from `at` on
+// (pA1, pB1, ..., then the spools): along the mechanical states through U and U_dot, the
+// own chambers and (with a lag) the own spool directly; a lagged spool's rate
+// (o_cmd - o) / tau
+template <int N>
+void cylinder_pressure_rows(const Crane& c, const std::array<ChamberPartials, 3>& cp, const CylinderChains& chains,
+                            int at, double (&J)[N][N]) {
+  for (int k = 0; k < 3; ++k) {
+    const int ia = at + 2 * k, ib = ia + 1, io = at + 6 + k;
+    const bool lagged = c.cylinders[k].spool_time_constant > 0.0;
+    const ChamberSensitivity* rows[2] = {&cp[k].pa_dot, &cp[k].pb_dot};
+    for (int r = 0; r < 2; ++r) {
+      const ChamberSensitivity& d = *rows[r];
+      double* Jr = J[ia + r];
+      for (int j = 0; j < 8; ++j) Jr[j] = along(d, chains.of[k][j]);
+      Jr[ia] = d.pa;
+      Jr[ib] = d.pb;
+      if (lagged) Jr[io] = d.opening;
+    }
+    if (lagged) J[io][io] = -1.0 / c.cylinders[k].spool_time_constant;
+  }
+}
+
+// the state of each of the slewing crane's 12 mechanical duals: q (alpha, beta, u3, nu,
+// phi, psi), then their rates
+constexpr int kSlewDualState[12] = {0, 1, 2, 3, kSlewStates, kSlewStates + 1, 4, 5, 6, 7, kSlewStates + 2,
+                                    kSlewStates + 3};
+// M, h, G of the six coordinates at the state of `e` on dual numbers seeded along the 12
+// mechanical states in the order of kSlewDualState: their exact partials
+struct SlewingDualTerms {
+  Dual<12> M[6][6], h[6], G[6];
+};
+void slewing_dual_terms(const Scenario& s, const Evaluation& e, SlewingDualTerms& out) {
+  using D = Dual<12>;
+  const SlewEvaluation& w = e.slew;
+  const double qv[6] = {e.q[0], e.q[1], e.q[2], e.q[3], w.phi, w.psi};
+  const double qdv[6] = {e.q_dot[0], e.q_dot[1], e.q_dot[2], e.q_dot[3], w.phi_dot, w.psi_dot};
+  D q[6], qd[6];
+  for (int i = 0; i < 6; ++i) {
+    q[i] = D::seed(qv[i], i);
+    qd[i] = D::seed(qdv[i], 6 + i);
+  }
+  slewing_terms_generic(s.crane, s.slewing, q, qd, out.M, out.h, out.G);
+}
+
+// a slewing crane's Jacobian zeroed but for the rows d(q)/dt = q_dot of the six
+// coordinates; the relative accelerations z_ddot of the evaluation `e`
+template <int N>
+Vec6 slewing_jacobian_start(const Evaluation& e, double (&J)[N][N]) {
+  for (int i = 0; i < N; ++i)
+    for (int j = 0; j < N; ++j) J[i][j] = 0.0;
+  for (int i = 0; i < 4; ++i) J[i][4 + i] = 1.0;
+  J[kSlewStates][kSlewStates + 2] = 1.0;
+  J[kSlewStates + 1][kSlewStates + 3] = 1.0;
+  Vec6 z_ddot;
+  z_ddot << e.q_ddot, e.slew.phi_ddot, e.slew.psi_ddot;
+  z_ddot[kBeta] -= z_ddot[kAlpha];
+  return z_ddot;
+}
+
 }  // namespace
 
 void rhs_jacobian(const Scenario& s, const ValveStates& open, const Evaluation& e,
@@ -522,36 +582,17 @@ void rhs_jacobian(const Scenario& s, const ValveStates& open, const Evaluation& 
 void rhs_jacobian_slewing(const Scenario& s, const ValveStates& open, const Evaluation& e,
                           double (&J)[kSlewingStateSize][kSlewingStateSize]) {
   constexpr int N = kSlewingStateSize;
-  // the state of each of the 12 mechanical duals: q (alpha, beta, u3, nu, phi, psi), then
-  // their rates
-  constexpr int kState[12] = {0, 1, 2, 3, kSlewStates, kSlewStates + 1, 4, 5, 6, 7, kSlewStates + 2, kSlewStates + 3};
   constexpr int kPhiDot = kSlewStates + 2;
-  using D = Dual<12>;
   const SlewEvaluation& w = e.slew;
-  const double qv[6] = {e.q[0], e.q[1], e.q[2], e.q[3], w.phi, w.psi};
-  const double qdv[6] = {e.q_dot[0], e.q_dot[1], e.q_dot[2], e.q_dot[3], w.phi_dot, w.psi_dot};
-  D q[6], qd[6], Md[6][6], hd[6], Gd[6];
-  for (int i = 0; i < 6; ++i) {
-    q[i] = D::seed(qv[i], i);
-    qd[i] = D::seed(qdv[i], 6 + i);
-  }
-  slewing_terms_generic(s.crane, s.slewing, q, qd, Md, hd, Gd);
+  SlewingDualTerms duals;
+  slewing_dual_terms(s, e, duals);
 
   const CylinderChains chains(e);
   const std::array<bool, 6> held = held_slewing(open);
-  Vec6 q_ddot;
-  q_ddot << e.q_ddot, w.phi_ddot, w.psi_ddot;
-  Vec6 z_ddot = q_ddot;
-  z_ddot[kBeta] -= z_ddot[kAlpha];
-
-  for (int i = 0; i < N; ++i)
-    for (int j = 0; j < N; ++j) J[i][j] = 0.0;
-  for (int i = 0; i < 4; ++i) J[i][4 + i] = 1.0;  // d(q)/dt = q_dot
-  J[kSlewStates][kSlewStates + 2] = 1.0;
-  J[kSlewStates + 1][kSlewStates + 3] = 1.0;
+  const Vec6 z_ddot = slewing_jacobian_start(e, J);
 
   for (int m = 0; m < 12; ++m) {
-    const int j = kState[m];
+    const int j = kSlewDualState[m];
     const bool planar = j < 8;
     // the drives' generalized forces and power along state j: the cylinders through
     // their chains (an open one's force (23) by its rod speed), the slew's by phi_dot
@@ -573,8 +614,8 @@ void rhs_jacobian_slewing(const Scenario& s, const ValveStates& open, const Eval
     Mat6 dM;
     Vec6 dhG;
     for (int a = 0; a < 6; ++a) {
-      for (int b = 0; b < 6; ++b) dM(a, b) = Md[a][b].d[m];
-      dhG[a] = hd[a].d[m] + Gd[a].d[m];
+      for (int b = 0; b < 6; ++b) dM(a, b) = duals.M[a][b].d[m];
+      dhG[a] = duals.h[a].d[m] + duals.G[a].d[m];
     }
     Vec6 rhs = dQz - relative_force6(dhG) - relative_matrix6(dM) * z_ddot;
     for (int k = 0; k < 6; ++k)
@@ -620,18 +661,7 @@ void rhs_jacobian_compressible(const Scenario& s, const std::array<ChamberGeomet
   mechanics_rows(c, all_free, e, chains, dF, J);
 
   // the pressure rates, the same way; a lagged spool's rate (o_cmd - o) / tau
-  for (int k = 0; k < 3; ++k) {
-    const ChamberSensitivity* rows[2] = {&cp[k].pa_dot, &cp[k].pb_dot};
-    for (int r = 0; r < 2; ++r) {
-      const ChamberSensitivity& d = *rows[r];
-      double* Jr = J[ia(k) + r];
-      for (int j = 0; j < 8; ++j) Jr[j] = along(d, chains.of[k][j]);
-      Jr[ia(k)] = d.pa;
-      Jr[ib(k)] = d.pb;
-      if (lagged(k)) Jr[io(k)] = d.opening;
-    }
-    if (lagged(k)) J[io(k)][io(k)] = -1.0 / c.cylinders[k].spool_time_constant;
-  }
+  cylinder_pressure_rows(c, cp, chains, kStateSize, J);
   if (!ls) return;
 
   // the load-sensing supply: p_LS (32.2) moves with the states of the section that sets
@@ -697,31 +727,14 @@ void rhs_jacobian_compressible_slewing(
   const bool slew_lagged = drive.spool_time_constant > 0.0;
 
   // exact partials of M, h, G along the 12 mechanical states by dual numbers
-  constexpr int kState[12] = {0, 1, 2, 3, kSlewStates, kSlewStates + 1, 4, 5, 6, 7, kSlewStates + 2, kSlewStates + 3};
-  using D = Dual<12>;
-  const double qv[6] = {e.q[0], e.q[1], e.q[2], e.q[3], w.phi, w.psi};
-  const double qdv[6] = {e.q_dot[0], e.q_dot[1], e.q_dot[2], e.q_dot[3], w.phi_dot, w.psi_dot};
-  D q[6], qd[6], Md[6][6], hd[6], Gd[6];
-  for (int i = 0; i < 6; ++i) {
-    q[i] = D::seed(qv[i], i);
-    qd[i] = D::seed(qdv[i], 6 + i);
-  }
-  slewing_terms_generic(c, s.slewing, q, qd, Md, hd, Gd);
+  SlewingDualTerms duals;
+  slewing_dual_terms(s, e, duals);
   int dual_of[N];
   std::fill(dual_of, dual_of + N, -1);
-  for (int m = 0; m < 12; ++m) dual_of[kState[m]] = m;
+  for (int m = 0; m < 12; ++m) dual_of[kSlewDualState[m]] = m;
 
   const CylinderChains chains(e);
-  Vec6 q_ddot;
-  q_ddot << e.q_ddot, w.phi_ddot, w.psi_ddot;
-  Vec6 z_ddot = q_ddot;
-  z_ddot[kBeta] -= z_ddot[kAlpha];
-
-  for (int i = 0; i < N; ++i)
-    for (int j = 0; j < N; ++j) J[i][j] = 0.0;
-  for (int i = 0; i < 4; ++i) J[i][4 + i] = 1.0;  // d(q)/dt = q_dot
-  J[kSlewStates][kSlewStates + 2] = 1.0;
-  J[kSlewStates + 1][kSlewStates + 3] = 1.0;
+  const Vec6 z_ddot = slewing_jacobian_start(e, J);
 
   for (int j = 0; j < N; ++j) {
     const bool planar = j < 8;
@@ -754,8 +767,8 @@ void rhs_jacobian_compressible_slewing(
       Mat6 dM;
       Vec6 dhG;
       for (int a = 0; a < 6; ++a) {
-        for (int b = 0; b < 6; ++b) dM(a, b) = Md[a][b].d[m];
-        dhG[a] = hd[a].d[m] + Gd[a].d[m];
+        for (int b = 0; b < 6; ++b) dM(a, b) = duals.M[a][b].d[m];
+        dhG[a] = duals.h[a].d[m] + duals.G[a].d[m];
       }
       rhs = dQz - relative_force6(dhG) - relative_matrix6(dM) * z_ddot;
     } else if ((dQz.array() == 0.0).all()) {
@@ -768,18 +781,7 @@ void rhs_jacobian_compressible_slewing(
   }
 
   // the cylinders' pressure rates and lagged spools, as rhs_jacobian_compressible's
-  for (int k = 0; k < 3; ++k) {
-    const ChamberSensitivity* rows[2] = {&cp[k].pa_dot, &cp[k].pb_dot};
-    for (int r = 0; r < 2; ++r) {
-      const ChamberSensitivity& d = *rows[r];
-      double* Jr = J[ia(k) + r];
-      for (int j = 0; j < 8; ++j) Jr[j] = along(d, chains.of[k][j]);
-      Jr[ia(k)] = d.pa;
-      Jr[ib(k)] = d.pb;
-      if (lagged(k)) Jr[io(k)] = d.opening;
-    }
-    if (lagged(k)) J[io(k)][io(k)] = -1.0 / c.cylinders[k].spool_time_constant;
-  }
+  cylinder_pressure_rows(c, cp, chains, kSlewCylinderHydraulics, J);
   // the slew's (S21) along phi, phi_dot and its own states, its spool's lag
   const ChamberSensitivity* rows[2] = {&sp.pa_dot, &sp.pb_dot};
   for (int r = 0; r < 2; ++r) {
