@@ -581,7 +581,6 @@ void rhs_jacobian(const Scenario& s, const ValveStates& open, const Evaluation& 
 
 void rhs_jacobian_slewing(const Scenario& s, const ValveStates& open, const Evaluation& e,
                           double (&J)[kSlewingStateSize][kSlewingStateSize]) {
-  constexpr int N = kSlewingStateSize;
   constexpr int kPhiDot = kSlewStates + 2;
   const SlewEvaluation& w = e.slew;
   SlewingDualTerms duals;
