@@ -45,11 +45,16 @@ std::vector<Probe> probes(const PlausibleRange& r, double v) {
   std::vector<Probe> out;
   for (std::string t : tables) {
     const std::string k = t.empty() ? key : t + key.substr(9);
-    if (k.find(".spool[k].") != std::string::npos) t = k.substr(0, k.find('.'));  // [cylinderN], [slewing]
+    if (k.find(".spool[k].") != std::string::npos || k.find(".flow_curve[k].") != std::string::npos)
+      t = k.substr(0, k.find('.'));  // [cylinderN], [slewing]
     if (k.ends_with(".spool[k].t"))
       out.push_back({t + ".spool[1].t", t + ".spool=[[0.0, 0.0], [" + x + ", 1.0]]"});
     else if (k.ends_with(".spool[k].opening"))
       out.push_back({t + ".spool[1].opening", t + ".spool=[[0.0, 0.0], [0.1, " + x + "]]"});
+    else if (k.ends_with(".flow_curve[k].opening"))
+      out.push_back({t + ".flow_curve[0].opening", t + ".flow_curve=[[" + x + ", 0.5]]"});
+    else if (k.ends_with(".flow_curve[k].fraction"))
+      out.push_back({t + ".flow_curve[0].fraction", t + ".flow_curve=[[0.5, " + x + "]]"});
     else if (k.starts_with("control.path[k]."))
       out.push_back({"control.path[0]." + k.substr(16),
                      k.ends_with(".t")     ? "control.path=[[" + x + ", 5.0, 1.0]]"
