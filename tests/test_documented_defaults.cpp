@@ -158,6 +158,21 @@ bool same_number(double documented, double actual) {
   return documented == actual || std::abs(documented - actual) <= kSameNumber * std::abs(actual);
 }
 
+// a documented list of [a, b] points against `n` points of a field, point k as pair(k)
+template <class Pair>
+void expect_pairs(toml::node_view<const toml::node> v, std::size_t n, Pair&& pair) {
+  const toml::array* a = v.as_array();
+  ASSERT_TRUE(a);
+  ASSERT_EQ(a->size(), n);
+  for (std::size_t k = 0; k < n; ++k) {
+    const toml::array* p = a->get(k)->as_array();
+    ASSERT_TRUE(p && p->size() == 2);
+    const auto [x, y] = pair(k);
+    EXPECT_TRUE(same_number(p->get(0)->value<double>().value(), x)) << k;
+    EXPECT_TRUE(same_number(p->get(1)->value<double>().value(), y)) << k;
+  }
+}
+
 // the documented default of one key against its field of `s`
 void check_key(const ScenarioKey& key, const DocRow& row, const Scenario& s) {
   const std::string d = key.dotted();
@@ -208,15 +223,7 @@ void check_key(const ScenarioKey& key, const DocRow& row, const Scenario& s) {
           for (std::size_t i = 0; i < field->size(); ++i)
             EXPECT_TRUE(same_number(a->get(i)->value<double>().value(), (*field)[i])) << i << ": " << (*field)[i];
         } else if constexpr (std::is_same_v<F, SpoolSchedule>) {
-          const toml::array* a = v.as_array();
-          ASSERT_TRUE(a);
-          ASSERT_EQ(a->size(), field->points.size());
-          for (std::size_t k = 0; k < a->size(); ++k) {
-            const toml::array* p = a->get(k)->as_array();
-            ASSERT_TRUE(p && p->size() == 2);
-            EXPECT_TRUE(same_number(p->get(0)->value<double>().value(), field->points[k].t)) << k;
-            EXPECT_TRUE(same_number(p->get(1)->value<double>().value(), field->points[k].opening)) << k;
-          }
+          expect_pairs(v, field->points.size(), [&](std::size_t k) { return std::pair{field->points[k].t, field->points[k].opening}; });
         } else if constexpr (std::is_same_v<F, std::vector<PathPoint>>) {
           const toml::array* a = v.as_array();
           ASSERT_TRUE(a);
@@ -227,25 +234,10 @@ void check_key(const ScenarioKey& key, const DocRow& row, const Scenario& s) {
           for (int i = 0; i < 3; ++i)
             EXPECT_TRUE(same_number(a->get(i)->value<double>().value(), (*field)[i])) << i << ": " << (*field)[i];
         } else if constexpr (std::is_same_v<F, std::vector<Vec2>>) {
-          const toml::array* a = v.as_array();
-          ASSERT_TRUE(a);
-          ASSERT_EQ(a->size(), field->size());
-          for (std::size_t k = 0; k < a->size(); ++k) {
-            const toml::array* p = a->get(k)->as_array();
-            ASSERT_TRUE(p && p->size() == 2);
-            EXPECT_TRUE(same_number(p->get(0)->value<double>().value(), (*field)[k].x())) << k;
-            EXPECT_TRUE(same_number(p->get(1)->value<double>().value(), (*field)[k].y())) << k;
-          }
+          expect_pairs(v, field->size(), [&](std::size_t k) { return std::pair{(*field)[k].x(), (*field)[k].y()}; });
         } else if constexpr (std::is_same_v<F, FlowCurve>) {
-          const toml::array* a = v.as_array();
-          ASSERT_TRUE(a);
-          ASSERT_EQ(a->size(), field->points.size());
-          for (std::size_t k = 0; k < a->size(); ++k) {
-            const toml::array* p = a->get(k)->as_array();
-            ASSERT_TRUE(p && p->size() == 2);
-            EXPECT_TRUE(same_number(p->get(0)->value<double>().value(), field->points[k].opening)) << k;
-            EXPECT_TRUE(same_number(p->get(1)->value<double>().value(), field->points[k].fraction)) << k;
-          }
+          expect_pairs(v, field->points.size(),
+                       [&](std::size_t k) { return std::pair{field->points[k].opening, field->points[k].fraction}; });
         } else {
           static_assert(sizeof(F) == 0, "a kind of key this test does not compare");
         }

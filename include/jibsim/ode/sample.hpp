@@ -53,7 +53,7 @@ struct Sample {
   double torque_slew;                 ///< slew drive's torque on the column (open) or holding torque (shut) [N m]
   double opening_slew;                ///< slew valve's spool opening [-]
   double flow_slew;                   ///< slew valve's flow (0 when shut) [m^3/s]
-  /// the slew drive's chambers under the compressible model (docs/MODEL.md (S20)-(S23)):
+  /// the slew drive's chambers under the compressible model (docs/MODEL.md (S18)-(S23)):
   /// A turns phi positive, B negative; NaN otherwise
   double pa_slew, pb_slew;            ///< chamber pressures [Pa]
   double qa_slew, qb_slew;            ///< valve flows into chambers A and B [m^3/s]
