@@ -96,6 +96,15 @@ TEST(FlowCurve, OnTheLineOfTheLinearMeteringIsTheLinearMetering) {
     EXPECT_NEAR(curve, linear, 1e-15) << o;
     EXPECT_NEAR(s_curve, s_line, 1e-12) << o;
   }
+  // without overlap the same, and at opening 0 the slope is the one towards an opening
+  // (23b) gives there, 1, not the 0 of a closed valve
+  Cylinder no_overlap;
+  no_overlap.flow_curve.points = {{0.2, 0.2}, {0.5, 0.5}, {0.9, 0.9}};
+  for (double o : {-0.5, -1e-9, 0.0, 1e-9, 0.3, 1.0}) {
+    double s_curve = 0.0, s_line = 0.0;
+    EXPECT_NEAR(metered_opening(o, no_overlap, &s_curve), metered_opening(o, 0.0, &s_line), 1e-15) << o;
+    EXPECT_NEAR(s_curve, s_line, 1e-12) << o;
+  }
   // an empty curve is the linear metering, bit for bit
   Cylinder plain;
   plain.deadband = kDeadband;

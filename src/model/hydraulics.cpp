@@ -82,14 +82,16 @@ double flow_fraction(const FlowCurve& curve, double deadband, double a, double* 
 
 double metered_opening(double opening, const Cylinder& cyl, double* slope) {
   if (cyl.flow_curve.empty()) return metered_opening(opening, cyl.deadband, slope);
-  // (23d): past the overlap the flow curve, odd in the opening
-  const double a = std::abs(opening);
-  if (a <= cyl.deadband || opening == 0.0) {
+  // (23d): past the overlap the flow curve, odd in the opening; inside the overlap closed
+  // with slope 0, as (23b). Without overlap the curve starts at (0, 0), so at opening 0 the
+  // slope is the curve's towards an opening, as (23b) takes it there (the load signal and
+  // the chambers' partials rely on it)
+  if (cyl.deadband > 0.0 && inside_overlap(opening, cyl.deadband)) {
     if (slope) *slope = 0.0;
     return 0.0;
   }
-  const double f = flow_fraction(cyl.flow_curve, cyl.deadband, a, slope);
-  return opening > 0.0 ? f : -f;
+  const double f = flow_fraction(cyl.flow_curve, cyl.deadband, std::abs(opening), slope);
+  return opening < 0.0 ? -f : f;
 }
 
 ReliefSettings paper_relief(const Cylinder& cyl, int sense) {
