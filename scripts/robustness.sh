@@ -25,7 +25,12 @@ cmake -S . -B build-asan -DJIBSIM_SANITIZE=ON -DJIBSIM_BUILD_BENCH=OFF >/dev/nul
 cmake --build build-asan -j"$jobs"
 export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:strict_string_checks=1:detect_stack_use_after_return=1
 export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
-ctest --test-dir build-asan --output-on-failure -j"$jobs" --timeout 600
+# Left out: tests that repeat, on the code paths shorter tests already run under the
+# sanitizers, an integration ten times as long (the quarter turn with sway feedback, the
+# 164 runs of the four-movement study), and the build of the installed package's example,
+# which compiles rather than runs the library. test.sh runs all of them.
+long_tests='^(SlewControl\.QuarterTurnWithSwayDampingLeavesFiveTimesLessRopeAngle|StudySlewing\.TheCasesAreBuiltOverFourMovements|install\.example)$'
+ctest --test-dir build-asan --output-on-failure -j"$jobs" --timeout 600 -E "$long_tests"
 
 # 2. short fuzz runs; the corpora they grow stay in build-fuzz/, the seeds are not touched.
 #    Inputs up to 128 KiB (libFuzzer's default cap is 4 KiB), so that deep keys and nesting
