@@ -1186,6 +1186,22 @@ TEST(ControlPhysical, TheShippedTipScenarioIsPhysicalOnBothHydraulicModels) {
   }
 }
 
+// The shipped tip scenario on valves with a progressive flow curve (MODEL.md (23d)): the
+// law meters its flows through the curves' inverse (23f), so it tracks the path as on the
+// linear valves (within 5 % in the largest and the RMS tip error) and stays physical.
+TEST(ControlPhysical, TheShippedTipScenarioTracksAsWellOnValvesWithAFlowCurve) {
+  const Scenario linear = shipped_tip_scenario();
+  Scenario curved = linear;
+  for (Cylinder& c : curved.crane.cylinders) c.flow_curve = FlowCurve{{{0.3, 0.1}, {0.6, 0.35}, {0.85, 0.8}}};
+  const SimulationResult rl = simulate(linear), rc = simulate(curved);
+  expect_physical(curved, rc, "the shipped tip scenario, progressive flow curves");
+  const Measures ml = measure_run(linear, rl), mc = measure_run(curved, rc);
+  for (const char* name : {"tip_error_max", "tip_error_rms"}) {
+    std::printf("  %s: linear %.4g m, flow curve %.4g m\n", name, ml.value(name), mc.value(name));
+    EXPECT_NEAR(mc.value(name) / ml.value(name), 1.0, 0.05) << name;
+  }
+}
+
 // The design of the shipped scenario (its [control] table and its 50 ms spools) on the
 // second crane the repository ships, with the path moved to that crane's start tip: a
 // 6 m + 3 m crane with 1.5 t at 280 bar, whose drives and pendulum (l3 = 1.5 m) differ

@@ -3,14 +3,17 @@
 // the slopes (23e) at them, its derivative by finite differences, monotonicity, C1 at
 // the inner knots), the linear metering (23b) as its limit, and the flow of a run: the
 // paper's drive and the slew drive pass qmax times the curve, a load-sensing section moves
-// its rod at qmax c(opening) / A.
+// its rod at qmax c(opening) / A; the control laws' openings through the curve's inverse
+// (23f).
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <vector>
 
+#include "jibsim/io/scenario_toml.hpp"
 #include "jibsim/model/hydraulics.hpp"
 #include "jibsim/model/scenario.hpp"
+#include "jibsim/sim/control_laws.hpp"
 #include "jibsim/sim/simulator.hpp"
 
 namespace jibsim {
@@ -167,6 +170,62 @@ TEST(FlowCurve, ALoadSensingSectionMovesItsRodAtQmaxTimesTheCurveOverTheArea) {
   for (const Sample& m : r.samples) {
     ASSERT_GT(m.rope_tension, 0.0) << m.t;
     for (int i = 0; i < 3; ++i) ASSERT_GT(m.pa[i], 0.0) << m.t;
+  }
+}
+
+TEST(FlowCurve, TheLinearMeteringOpeningPassesTheLinearMeteringsFlowThroughTheCurve) {
+  // (23f): c(|o_c|) equals the linear metering (23b) of o, on both senses; inside the
+  // overlap and without a curve o itself, to the bit
+  Cylinder cyl;
+  cyl.deadband = kDeadband;
+  cyl.flow_curve = progressive();
+  for (int k = -1000; k <= 1000; ++k) {
+    const double o = k / 1000.0;
+    const double oc = linear_metering_opening(o, cyl);
+    ASSERT_NEAR(metered_opening(oc, cyl), metered_opening(o, kDeadband), 1e-15) << o;
+    if (inside_overlap(o, kDeadband)) ASSERT_EQ(oc, o) << o;
+    ASSERT_GE(oc * o, 0.0) << o;  // the same sense
+  }
+  // the progressive curve passes less than the line at the same opening, so the law's
+  // opening is larger
+  EXPECT_GT(linear_metering_opening(0.5, cyl), 0.55);
+  Cylinder plain;
+  plain.deadband = kDeadband;
+  for (double o : {-0.7, -0.05, 0.0, 0.03, 0.5, 1.0}) EXPECT_EQ(linear_metering_opening(o, plain), o);
+}
+
+// the commands of a fresh controller of `s` on the sample m
+ValveCommands commands_of(const Scenario& s, const Sample& m) { return make_controller(s)->command(m.t, m); }
+
+TEST(FlowCurve, TheControlLawsMeterTheirLinearFlowsThroughTheValvesCurves) {
+  // Each law on the same samples, once with linear valves and once with progressive
+  // curves on every valve the law drives: every valve meters the same flow fraction (23f),
+  // so the flow the law asks for is the flow the valve passes. The shipped tip scenario
+  // and the slewing crane's joint law (the slew valve too).
+  const std::string dir = std::string(JIBSIM_SOURCE_DIR) + "/scenarios/";
+  for (const char* file : {"paper2020_tip_control.toml", "paper2020_slew_control.toml"}) {
+    const Scenario linear = io::load_scenario_file(dir + file);
+    Scenario curved = linear;
+    for (Cylinder& c : curved.crane.cylinders) c.flow_curve = progressive();
+    if (curved.slewing.enabled) curved.slewing.drive.flow_curve = progressive();
+    Scenario run = linear;
+    run.solver.t_end = 3.0;
+    const SimulationResult r = simulate(run);
+    ASSERT_TRUE(r.status.ok()) << file << ": " << r.status.message;
+    int differing = 0;  // commands the curve changes
+    for (std::size_t k = 20; k < r.samples.size(); k += 40) {
+      const Sample& m = r.samples[k];
+      const ValveCommands a = commands_of(linear, m), b = commands_of(curved, m);
+      for (int v = 0; v < 4; ++v) {
+        ASSERT_EQ(a[v].has_value(), b[v].has_value()) << file << " valve " << v;
+        if (!a[v]) continue;
+        const Cylinder& cl = v == kSlewValve ? linear.slewing.drive : linear.crane.cylinders[v];
+        const Cylinder& cc = v == kSlewValve ? curved.slewing.drive : curved.crane.cylinders[v];
+        EXPECT_NEAR(metered_opening(*b[v], cc), metered_opening(*a[v], cl), 1e-14) << file << " valve " << v << " t " << m.t;
+        if (metered_opening(*a[v], cl) != 0.0 && *b[v] != *a[v]) ++differing;
+      }
+    }
+    EXPECT_GT(differing, 10) << file;
   }
 }
 

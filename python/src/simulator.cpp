@@ -89,7 +89,7 @@ ValveCommands commands_of(const py::object& answer, bool slewing) {
   if (seq.size() != 3 && seq.size() != n)
     throw InputError("controller", "openings", std::to_string(seq.size()) + " values",
                      slewing ? kAnswers
-                             : "a controller of the planar crane returns None, three openings or {cylinder: opening}");
+                             : "a controller of the planar crane returns None, three openings or {valve: opening} with valves 1, 2, 3");
   for (std::size_t i = 0; i < seq.size(); ++i) out[i] = opening_of(seq[i], opening_key(i));
   return out;
 }

@@ -430,6 +430,12 @@ class Controller(unittest.TestCase):
         with self.assertRaises(jibsim.InputError) as caught:
             sim.run(lambda t, s: {"slew": 0.5}, self.PERIOD)
         self.assertIn("slewing crane", str(caught.exception))
+        # four openings on the planar crane: the answer's forms named as everywhere else
+        with self.assertRaises(jibsim.InputError) as caught:
+            sim.run(lambda t, s: (0.0, 0.0, 0.0, 0.5), self.PERIOD)
+        self.assertEqual(caught.exception.key, "openings")
+        self.assertIn("4 values", str(caught.exception))
+        self.assertIn("{valve: opening}", str(caught.exception))
         for wrong in ("Slew", 4, 0, 1.0):
             with self.assertRaises(jibsim.InputError) as caught:
                 sim.set_valve(wrong, 0.0)

@@ -94,6 +94,22 @@ double metered_opening(double opening, const Cylinder& cyl, double* slope) {
   return opening < 0.0 ? -f : f;
 }
 
+double linear_metering_opening(double opening, const Cylinder& cyl) {
+  if (cyl.flow_curve.empty() || inside_overlap(opening, cyl.deadband)) return opening;
+  // (23f): the curve increases from (deadband, 0) to (1, 1), so bisection on [deadband, 1]
+  // finds its one crossing of the linear metering m; 64 halvings reach the last bit
+  const double m = std::min(std::abs(metered_opening(opening, cyl.deadband)), 1.0);
+  double lo = cyl.deadband, hi = 1.0;
+  for (int k = 0; k < 64 && hi > lo; ++k) {
+    const double mid = 0.5 * (lo + hi);
+    if (mid == lo || mid == hi) break;
+    (flow_fraction(cyl.flow_curve, cyl.deadband, mid) < m ? lo : hi) = mid;
+  }
+  const double a = m - flow_fraction(cyl.flow_curve, cyl.deadband, lo) <=
+                           flow_fraction(cyl.flow_curve, cyl.deadband, hi) - m ? lo : hi;
+  return opening < 0.0 ? -a : a;
+}
+
 ReliefSettings paper_relief(const Cylinder& cyl, int sense) {
   // the working chamber drives the rod along +U: the cap side A; along -U: the rod side B
   const bool cap_side = cyl.drive_sign(sense) > 0.0;

@@ -292,6 +292,8 @@ ValveCommands JointController::command(double t, const Sample& s) {
     const bool winding = sat[i] != o[i] && e[i] * z_dot[i] > 0.0;
     if (!k_.anti_windup || !winding) integral_[i] += e[i] * k_.period;
   }
+  // the linear metering's openings through the valves' flow curves (23f)
+  for (int i = 0; i < 3; ++i) sat[i] = linear_metering_opening(sat[i], scenario_.crane.cylinders[i]);
   ValveCommands out = filter_.apply(t, s, sat);
   if (!slewing) return out;
   // the slew (C14)-(C17): its set-point on the profile of z, the set-point's own lateral
@@ -311,7 +313,7 @@ ValveCommands JointController::command(double t, const Sample& s) {
   const double sat_phi = std::clamp(o_phi, -1.0, 1.0);
   const bool winding = sat_phi != o_phi && e_phi * (phi_dot_r + fb) > 0.0;
   if (!k_.anti_windup || !winding) slew_integral_ += e_phi * k_.period;
-  out[kSlewValve] = sat_phi;
+  out[kSlewValve] = linear_metering_opening(sat_phi, scenario_.slewing.drive);
   return out;
 }
 
@@ -348,8 +350,10 @@ ValveCommands TipController::command(double t, const Sample& s) {
   const double largest = std::max({std::abs(o[0]), std::abs(o[1]), std::abs(o[2]), std::abs(o[3])});
   const double scale = largest > 1.0 ? 1.0 / largest : 1.0;
   for (double& x : o) x = std::clamp(x * scale, -1.0, 1.0);
+  // the linear metering's openings through the valves' flow curves (23f)
+  for (int i = 0; i < 3; ++i) o[i] = linear_metering_opening(o[i], scenario_.crane.cylinders[i]);
   ValveCommands out = filter_.apply(t, s, {o[0], o[1], o[2]});
-  if (slewing) out[kSlewValve] = o[kSlewValve];
+  if (slewing) out[kSlewValve] = linear_metering_opening(o[kSlewValve], scenario_.slewing.drive);
   return out;
 }
 

@@ -51,6 +51,13 @@ double flow_fraction(const FlowCurve& curve, double deadband, double a, double* 
 /// sgn(opening) flow_fraction(|opening|) [-]. `slope` receives its derivative.
 double metered_opening(double opening, const Cylinder& cyl, double* slope = nullptr);
 
+/// The spool opening that meters through the valve's flow curve what `opening` meters
+/// through the linear metering (23b): sgn(opening) a with flow_fraction(a) = the linear
+/// metering of |opening| (docs/MODEL.md (23f)), so that a command computed for the linear
+/// metering passes its flow on a valve with a flow curve [-]. `opening` itself without a
+/// curve or inside the overlap.
+double linear_metering_opening(double opening, const Cylinder& cyl);
+
 /// true when a spool at `opening` lies inside its overlap `deadband`: |opening| <=
 /// deadband (opening == 0 without overlap), a closed valve (docs/MODEL.md (23b)).
 inline bool inside_overlap(double opening, double deadband) {
