@@ -79,6 +79,44 @@ TEST_F(OptimizeCli, StartTimesCutTheResidualSwayTenfoldAndBestTomlReproducesTheO
 
 // the slewing crane: the slew's start is a variable like a valve's, the slewing crane's
 // measures are objective terms, and best.toml repeats the reported objective
+TEST_F(OptimizeCli, ThePumpsSaturationIsAnObjectiveTermOnTheLoadSensingCrane) {
+  // The paper's move on one load-sensing pump of 90 L/min: all three valves at once ask
+  // 92.6 L/min, and the pump runs at its flow limit for a second while the line builds
+  // pressure. The quickest schedule that keeps the pump off its limit staggers the starts.
+  const fs::path out = dir_ / "opt";
+  const std::string scenario = std::string(JIBSIM_SOURCE_DIR) + "/scenarios/paper2020_load_sensing.toml";
+  const Outcome opt = jibsim("optimize '" + scenario + "' -o '" + out.string() +
+                             "' --target-time 2 --vary cylinder1.start=0:3:0 --vary cylinder2.start=0:3:0.5"
+                             " --vary cylinder3.start=0:3:0 --objective cycle_time+10*pump_saturated_time"
+                             " --max-evals 60 --starts 2 --seed 3");
+  ASSERT_EQ(opt.code, 0) << opt.out << opt.err;
+  const nlohmann::json r = nlohmann::json::parse(read_text(out / "result.json"));
+  EXPECT_TRUE(r["feasible"].get<bool>());
+  const nlohmann::json& base = r["baseline"]["measures"];
+  const double base_saturated = base["pump_saturated_time"];
+  EXPECT_GT(base_saturated, 0.5);  // [s]
+  // the objective of the baseline is its measures' sum
+  EXPECT_NEAR(r["baseline_objective"].get<double>(), base["cycle_time"].get<double>() + 10.0 * base_saturated, 1e-12);
+
+  // `jibsim run best.toml` gives the reported objective, with the pump off its limit
+  // for all but a twentieth of the baseline's time
+  const Outcome run = jibsim("run '" + (out / "best.toml").string() + "' -o '" + (dir_ / "rerun").string() + "'");
+  ASSERT_EQ(run.code, 0) << run.err;
+  const nlohmann::json m = nlohmann::json::parse(read_text(dir_ / "rerun" / "summary.json"))["measures"];
+  const double best = r["objective"];
+  EXPECT_NEAR(m["cycle_time"].get<double>() + 10.0 * m["pump_saturated_time"].get<double>(), best, 1e-6 * best);
+  EXPECT_LT(m["pump_saturated_time"].get<double>(), base_saturated / 20.0);
+  EXPECT_LT(best, 0.5 * r["baseline_objective"].get<double>());
+  const nlohmann::json rerun = nlohmann::json::parse(read_text(dir_ / "rerun" / "summary.json"));
+  EXPECT_TRUE(rerun["physical"].get<bool>()) << rerun["physical_reasons"].dump();
+
+  // on the constant-pressure supply the pump's measures do not exist
+  const Outcome bad = jibsim("optimize -o '" + (dir_ / "planar").string() +
+                             "' --vary cylinder2.start=0:1 --objective pump_saturated_time");
+  EXPECT_EQ(bad.code, 3);
+  EXPECT_NE(bad.err.find("pump_saturated_time is a measure of the load-sensing supply"), std::string::npos) << bad.err;
+}
+
 TEST_F(OptimizeCli, TheSlewsStartIsAVariableAndTheRopeAngleAnObjectiveOnTheSlewingCrane) {
   const fs::path out = dir_ / "opt";
   const std::string scenario = std::string(JIBSIM_SOURCE_DIR) + "/scenarios/paper2020_slewing.toml";

@@ -8,11 +8,13 @@
 // study's.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <set>
 #include <sstream>
 
+#include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
 #include "jibsim/io/scenario_toml.hpp"
@@ -531,6 +533,78 @@ TEST_F(StudySlewingCli, TheSlewAloneIsTheRunOfItsScheduleWithTheCylindersShut) {
   EXPECT_EQ(w.measures.value("peak_slewing_torque"), peak);
   // moving the links as well loads the slew otherwise
   EXPECT_NE(row(r, "all-at-once").measures.value("peak_slewing_torque"), peak);
+}
+
+class StudyLoadSensingCli : public test::DirectoryTest {
+ protected:
+  StudyLoadSensingCli() : DirectoryTest("jibsim_study_load_sensing_") {}
+};
+
+TEST_F(StudyLoadSensingCli, EachRowCarriesThePumpsMeasuresOfItsRun) {
+  // the paper's crane on one load-sensing pump (scenarios/paper2020_load_sensing.toml)
+  const Scenario base =
+      io::load_scenario_file(std::string(JIBSIM_SOURCE_DIR) + "/scenarios/paper2020_load_sensing.toml");
+  const study::Options o = short_study({"alone-2", "all-at-once"});
+  const study::StudyResult r = study::run_study(base, o);
+  const char* pump[] = {"largest_pump_pressure", "pump_saturated_time", "pump_energy", "hydraulic_efficiency"};
+  for (const char* name : {"alone-2", "all-at-once"}) {
+    SCOPED_TRACE(name);
+    const study::StrategyResult& w = row(r, name);
+    ASSERT_TRUE(w.all_closed) << w.note;
+    // the row's schedule run by `jibsim run`: every study measure equal, the pump's among them
+    const Scenario s = study::strategy_scenario(base, r.target, w.open_time, o.open_ramp, o.close_ramp, w.t_end);
+    test::write_text(dir_ / "case.toml", io::to_toml(s));
+    const test::Outcome run = jibsim("run '" + (dir_ / "case.toml").string() + "' -o '" + (dir_ / name).string() + "'");
+    ASSERT_EQ(run.code, 0) << run.err;
+    const nlohmann::json summary = nlohmann::json::parse(test::read_text(dir_ / name / "summary.json"));
+    for (const char* n : pump) {
+      ASSERT_TRUE(w.measures.absent_reason(n).empty()) << n;
+      EXPECT_EQ(w.measures.value(n), summary["measures"][n].get<double>()) << n;
+    }
+    // (36.3): the efficiency is the cylinders' work over the pump's energy
+    EXPECT_NEAR(w.measures.value("hydraulic_efficiency"),
+                w.measures.value("cylinder_work") / w.measures.value("pump_energy"), 1e-12);
+    EXPECT_TRUE(summary["physical"].get<bool>()) << summary["physical_reasons"].dump();
+  }
+  // the three valves ask the pump for 92.6 L/min, more than its 90: all at once holds it
+  // at its limit longer than cylinder 2 alone (58.6 L/min)
+  double demand = 0.0;
+  for (const Cylinder& c : base.crane.cylinders) demand += c.qmax;
+  ASSERT_GT(demand, base.crane.hydraulics.pump_max_flow);
+  ASSERT_LT(base.crane.cylinders[1].qmax, base.crane.hydraulics.pump_max_flow);
+  EXPECT_GT(row(r, "all-at-once").measures.value("pump_saturated_time"),
+            row(r, "alone-2").measures.value("pump_saturated_time") + 0.1);
+
+  // study.csv and study.md show them; a constant-pressure study does not
+  const std::string csv = report::study_csv(r);
+  for (const char* col : {"largest_pump_pressure[Pa]", "pump_saturated_time[s]", "pump_energy[J]", "hydraulic_efficiency[1]"})
+    EXPECT_NE(csv.find(col), std::string::npos) << col;
+  // the rankings are among the rows that reach the target: both rows taken as reaching it
+  study::StudyResult reached = r;
+  for (study::StrategyResult& w : reached.rows) w.target_reached = true;
+  const std::string md = report::study_markdown(reached);
+  const study::StrategyResult& lower = row(r, "alone-2");
+  const study::StrategyResult& efficient =
+      row(r, "alone-2").measures.value("hydraulic_efficiency") > row(r, "all-at-once").measures.value("hydraulic_efficiency")
+          ? row(r, "alone-2") : row(r, "all-at-once");
+  for (const std::string& text :
+       {std::string("| pump pressure peak [MPa] | pump saturated [s] | pump energy [kJ] | efficiency |"),
+        fmt::format("- least time with the pump saturated: alone-2 ({:.3g} s)", lower.measures.value("pump_saturated_time")),
+        fmt::format("- highest hydraulic efficiency: {} ({:.3g})", efficient.strategy.name,
+                    efficient.measures.value("hydraulic_efficiency"))})
+    EXPECT_NE(md.find(text), std::string::npos) << text << "\n" << md;
+  // every row of the table has as many cells as the header
+  std::istringstream lines(md);
+  std::size_t cells = 0;
+  for (std::string line; std::getline(lines, line);)
+    if (line.rfind("| ", 0) == 0 || line.rfind("|---", 0) == 0) {
+      const std::size_t n = std::count(line.begin(), line.end(), '|');
+      if (cells == 0) cells = n;
+      EXPECT_EQ(n, cells) << line;
+    }
+  const study::StudyResult plain = study::run_study(Scenario{}, short_study({"all-at-once"}));
+  EXPECT_EQ(report::study_csv(plain).find("pump_"), std::string::npos);
+  EXPECT_EQ(report::study_markdown(plain).find("pump"), std::string::npos);
 }
 
 TEST_F(StudySlewingCli, ASlewScheduleThatDoesNotEndShutIsRefusedByName) {

@@ -142,15 +142,15 @@ std::vector<MeasureInfo> build_table() {
   // the load-sensing supply's (docs/MODEL.md Part V): only its runs have them
   const std::size_t first_load_sensing = t.size();
   t.insert(t.end(), {
-      {"largest_pump_pressure", "Pa", "largest p_P, the pump line's pressure", kNotInStudy, N::states},
+      {"largest_pump_pressure", "Pa", "largest p_P, the pump line's pressure", kAll, N::states},
       {"t_largest_pump_pressure", "s", "time of largest_pump_pressure", kNotInStudy, N::states},
       {"pump_saturated_time", "s",
        "time with the pump at its flow limit, Q_P >= (1 - w/2) Q_max (w = kPumpClampWidth: past the straight part "
        "of its controller)",
-       kNotInStudy, N::states},
-      {"pump_energy", "J", "energy the pump delivers, the integral of p_P Q_P", kNotInStudy, N::energy},
+       kAll, N::states},
+      {"pump_energy", "J", "energy the pump delivers, the integral of p_P Q_P", kAll, N::energy},
       {"hydraulic_efficiency", "1", "cylinder_work / pump_energy: the share of the pump's energy the cylinders deliver "
-       "to the crane", kNotInStudy, N::energy},
+       "to the crane", kAll, N::energy},
   });
   for (std::size_t k = first_load_sensing; k < t.size(); ++k) t[k].load_sensing = true;
   // the vehicle's (docs/MODEL.md Part IV): only a run of a scenario with a [vehicle] table
@@ -194,7 +194,8 @@ std::vector<MeasureInfo> build_table() {
                           "largest_dynamic_coefficient", "dynamic_coefficient1", "dynamic_coefficient2",
                           "dynamic_coefficient3", "final_alpha", "final_beta", "final_u3", "tip_error_max",
                           "tip_error_rms", "settling_time", "largest_rope_angle", "largest_lateral_sway",
-                          "residual_rope_angle_peak", "peak_slewing_torque"})
+                          "residual_rope_angle_peak", "peak_slewing_torque", "largest_pump_pressure",
+                          "pump_saturated_time"})
       if (i.name == n) i.outputs |= kInOptimize;
   return t;
 }

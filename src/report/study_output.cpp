@@ -110,6 +110,7 @@ std::string study_csv(const study::StudyResult& r) {
 std::string study_markdown(const study::StudyResult& r) {
   const study::Options& o = r.options;
   const bool slewing = r.movements > 3;
+  const bool load_sensing = r.base.crane.hydraulics.load_sensing();
   std::string md = "# Combination study\n\n";
   md += fmt::format(
       "Start pose: alpha = {:.4f} rad, beta = {:.4f} rad, u3 = {:.4f} m. Target pose ({}): alpha* = {:.4f} rad, "
@@ -132,11 +133,14 @@ std::string study_markdown(const study::StudyResult& r) {
   md += "| strategy | cycle [s] | target reached | largest sway [deg] | residual sway [deg] | residual amplitude "
         "[deg] | p1, p2, p3 peak [MPa] | k1, k2, k3 | k1', k2', k3' | R_O peak [kN] | R_E peak [kN] | rope max [kN] | "
         "hydraulic energy [kJ] | dissipated [kJ] | ";
-  md += slewing ? "largest rope angle [deg] | residual rope angle [deg] | slewing torque peak [kN m] | tilting moment "
-                  "peak [kN m] | status |\n"
-                : "status |\n";
-  md += slewing ? "|---|---:|:---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|\n"
-                : "|---|---:|:---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|\n";
+  if (slewing)
+    md += "largest rope angle [deg] | residual rope angle [deg] | slewing torque peak [kN m] | tilting moment "
+          "peak [kN m] | ";
+  // the load-sensing supply's columns: how the strategy loads the one pump
+  if (load_sensing) md += "pump pressure peak [MPa] | pump saturated [s] | pump energy [kJ] | efficiency | ";
+  md += "status |\n|---|---:|:---:|";
+  for (int k = 0; k < 11 + (slewing ? 4 : 0) + (load_sensing ? 4 : 0); ++k) md += "---:|";
+  md += "---|\n";
   for (const study::StrategyResult& w : r.rows) {
     // a measure for people: scaled, d decimals
     const auto m = [&](const char* name, double scale, int d) { return fixed(measure(w, name) * scale, d); };
@@ -145,8 +149,13 @@ std::string study_markdown(const study::StudyResult& r) {
                               m("residual_rope_angle_peak", kDeg, 2), m("peak_slewing_torque", 1e-3, 2),
                               m("peak_tilting_moment", 1e-3, 2))
                 : std::string();
+    const std::string pump_cells =
+        load_sensing ? fmt::format("{} | {} | {} | {} | ", m("largest_pump_pressure", 1e-6, 2),
+                                   m("pump_saturated_time", 1.0, 2), m("pump_energy", 1e-3, 1),
+                                   m("hydraulic_efficiency", 1.0, 3))
+                     : std::string();
     md += fmt::format(
-        "| {} | {} | {} | {} | {} | {} | {}, {}, {} | {}, {}, {} | {}, {}, {} | {} | {} | {} | {} | {} | {}{} |\n",
+        "| {} | {} | {} | {} | {} | {} | {}, {}, {} | {}, {}, {} | {}, {}, {} | {} | {} | {} | {} | {} | {}{}{} |\n",
         w.strategy.name, m("cycle_time", 1.0, 2),
         w.strategy.kind == study::StrategyKind::single ? (slewing ? "alone" : "one link")
                                                        : (w.target_reached ? "yes" : "**no**"),
@@ -156,7 +165,7 @@ std::string study_markdown(const study::StudyResult& r) {
         m("dynamic_coefficient_larger_holding1", 1.0, 2), m("dynamic_coefficient_larger_holding2", 1.0, 2),
         m("dynamic_coefficient_larger_holding3", 1.0, 2), m("peak_reaction_O", 1e-3, 2),
         m("peak_reaction_E", 1e-3, 2), m("max_rope_tension", 1e-3, 2), m("hydraulic_energy", 1e-3, 1),
-        m("dissipated_energy", 1e-3, 1), slew_cells,
+        m("dissipated_energy", 1e-3, 1), slew_cells, pump_cells,
         w.note.empty() ? std::string(to_string(w.status.reason)) : std::string(to_string(w.status.reason)) + ": " + w.note);
   }
   if (!r.rows.empty())
@@ -196,8 +205,19 @@ std::string study_markdown(const study::StudyResult& r) {
       {"lowest peak tilting moment", [](const study::StrategyResult& w) { return measure(w, "peak_tilting_moment"); },
        "kN m", 1e-3},
   };
+  const Measure pump_measures[] = {
+      {"least time with the pump saturated",
+       [](const study::StrategyResult& w) { return measure(w, "pump_saturated_time"); }, "s", 1.0},
+      {"lowest peak pump pressure", [](const study::StrategyResult& w) { return measure(w, "largest_pump_pressure"); },
+       "MPa", 1e-6},
+      {"least pump energy", [](const study::StrategyResult& w) { return measure(w, "pump_energy"); }, "kJ", 1e-3},
+      // the highest efficiency: the least of its negative, printed back as itself
+      {"highest hydraulic efficiency",
+       [](const study::StrategyResult& w) { return -measure(w, "hydraulic_efficiency"); }, "", -1.0},
+  };
   std::vector<Measure> ranked(std::begin(measures), std::end(measures));
   if (slewing) ranked.insert(ranked.end(), std::begin(slew_measures), std::end(slew_measures));
+  if (load_sensing) ranked.insert(ranked.end(), std::begin(pump_measures), std::end(pump_measures));
   bool any = false;
   for (const Measure& m : ranked)
     if (const study::StrategyResult* b = best_by(r, m.get)) {

@@ -47,8 +47,12 @@ void check(const Scenario& base, const Options& o) {
   for (const Term& t : o.objective.terms)
     if (!measure_applies(measure_table()[t.measure], base))
       throw InputError("optimize", "objective", o.objective.text,
-                       fmt::format("{} is a measure of the slewing crane, and the scenario has no [slewing] table",
-                                   t.name));
+                       measure_table()[t.measure].load_sensing
+                           ? fmt::format("{} is a measure of the load-sensing supply, and the scenario's "
+                                         "hydraulics.supply is not \"load_sensing\"",
+                                         t.name)
+                           : fmt::format("{} is a measure of the slewing crane, and the scenario has no [slewing] table",
+                                         t.name));
   // the given target pose: three finite numbers, before any run is built from them
   if (o.has_target && !(std::isfinite(o.target.alpha) && std::isfinite(o.target.beta) && std::isfinite(o.target.u3)))
     throw InputError("optimize", "target", fmt::format("{}:{}:{}", o.target.alpha, o.target.beta, o.target.u3),
