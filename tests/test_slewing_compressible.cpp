@@ -21,6 +21,7 @@
 #include "jibsim/ode/sample.hpp"
 #include "jibsim/sim/simulator.hpp"
 #include "jibsim/util/error.hpp"
+#include "jacobian_differences.hpp"
 #include "ode/evaluate.hpp"
 
 namespace jibsim {
@@ -166,20 +167,7 @@ TEST(SlewingCompressible, TheFourDrivesAccountBalancesAndTheirWorkIsTheChangeOfE
               (work - r.mechanical_energy_change) / work);
 }
 
-// f(t, y) as CVODE's callback assembles it for the slewing crane on the compressible model
 using State = std::array<double, kSlewingCompressibleStateSize>;
-State rhs_of(const Scenario& s, const std::array<ChamberGeometry, 3>& geo, const State& y) {
-  Evaluation e;
-  evaluate_compressible(s, geo, 0.0, y.data(), e);
-  State f{};
-  for (int k = 0; k < 4; ++k) f[k] = e.q_dot[k], f[4 + k] = e.q_ddot[k];
-  f[8] = e.power;
-  f[kSlewStates] = e.slew.phi_dot, f[kSlewStates + 1] = e.slew.psi_dot;
-  f[kSlewStates + 2] = e.slew.phi_ddot, f[kSlewStates + 3] = e.slew.psi_ddot;
-  for (int k = 0; k < kHydraulicStates; ++k) f[kSlewCylinderHydraulics + k] = e.hyd_dot[k];
-  for (int k = 0; k < 3; ++k) f[kSlewChambers + k] = e.slew.hyd_dot[k];
-  return f;
-}
 
 TEST(SlewingCompressible, TheAnalyticJacobianMatchesCentralDifferencesAtRandomStates) {
   // random states about the start pose: every coordinate moving, the slew valve open
@@ -220,24 +208,11 @@ TEST(SlewingCompressible, TheAnalyticJacobianMatchesCentralDifferencesAtRandomSt
     y[kSlewChambers + 2] = n % 3 == 0 ? 0.5 * (n % 2 ? 1.0 : -1.0) : uniform(-1.0, 1.0);
     Evaluation e;
     evaluate_compressible(s, geo, 0.0, y.data(), e);
-    static double J[kSlewingCompressibleStateSize][kSlewingCompressibleStateSize];
+    // (the 26 x 26 of the load-sensing supply, whose leading 25 x 25 block is this supply's)
+    static double J[kSlewingLoadSensingStateSize][kSlewingLoadSensingStateSize];
     rhs_jacobian_compressible_slewing(s, geo, e, J);
-    const State f0 = rhs_of(s, geo, y);
-    for (int j = 0; j < kSlewingCompressibleStateSize; ++j) {
-      const double h = 1e-7 * D[j];
-      State yp = y, ym = y;
-      yp[j] += h, ym[j] -= h;
-      const State fp = rhs_of(s, geo, yp), fm = rhs_of(s, geo, ym);
-      for (int i = 0; i < kSlewingCompressibleStateSize; ++i) {
-        double scale = std::abs(f0[i]);
-        for (int k = 0; k < kSlewingCompressibleStateSize; ++k) scale = std::max(scale, std::abs(J[i][k]) * D[k]);
-        const double fd = (fp[i] - fm[i]) / (2 * h);
-        const double err = std::abs(J[i][j] - fd), allowed = kTol * std::abs(fd) + kRounding * scale / h;
-        EXPECT_LE(err, allowed) << "state " << n << " row " << i << " col " << j << ": analytic " << J[i][j]
-                                << ", differences " << fd;
-        worst = std::max(worst, err / allowed);
-      }
-    }
+    const auto f = [&](const State& x) { return test::compressible_slewing_rhs(s, geo, x); };
+    worst = std::max(worst, test::expect_jacobian_matches_differences(f, y, J, D, kTol, kRounding, n));
   }
   std::printf("largest error %.3g of the allowed\n", worst);
 }
@@ -351,12 +326,17 @@ TEST(SlewingCompressible, BadSlewDriveInputIsRefusedNamingTheKey) {
   s = compressible_slewing();
   s.slewing.drive.coulomb_friction = 500.0, s.slewing.drive.static_friction = 100.0;
   refused(s, "slewing.static_friction = 100");
-  s = compressible_slewing();
-  s.crane.hydraulics.supply = Supply::load_sensing;
-  s.crane.hydraulics.valve_law = ValveLaw::orifice;
-  refused(s, "hydraulics.supply = load_sensing");
-  // and a valid one passes
+  // on the load-sensing supply the slew's compensator, the fourth section's, is checked as
+  // a cylinder's (docs/MODEL.md §36a)
+  Scenario ls = compressible_slewing();
+  ls.crane.hydraulics.supply = Supply::load_sensing;
+  ls.crane.hydraulics.valve_law = ValveLaw::orifice;
+  s = ls;
+  s.slewing.drive.compensator_margin = 2e6;
+  refused(s, "slewing.compensator_margin = 2000000");
+  // and valid ones pass, on either supply
   EXPECT_NO_THROW(validate(compressible_slewing(), "f.toml"));
+  EXPECT_NO_THROW(validate(ls, "f.toml"));
 }
 
 }  // namespace

@@ -138,8 +138,9 @@ std::vector<Column> slewing_columns() {
 }
 
 // the load-sensing supply's columns (docs/MODEL.md Part V): the pump line, then per
-// section its demanded and granted flow (32.7) and its compensator's drop (32.4), (32.6)
-std::vector<Column> load_sensing_columns() {
+// section its demanded and granted flow (32.7) and its compensator's drop (32.4), (32.6);
+// on the slewing crane the slew valve's, the fourth section (§36a), after them
+std::vector<Column> load_sensing_columns(bool slewing) {
   std::vector<Column> cols = {
       {"pump_pressure", "Pa", [](const Sample& s) { return s.pump_pressure; }},
       {"pump_flow", "m^3/s", [](const Sample& s) { return s.pump_flow; }},
@@ -152,6 +153,11 @@ std::vector<Column> load_sensing_columns() {
   for (int i = 0; i < 3; ++i)
     cols.push_back(
         {fmt::format("compensator_drop{}", i + 1), "Pa", [i](const Sample& s) { return s.compensator_drop[i]; }, true});
+  if (slewing) {
+    cols.push_back({"flow_demand_slew", "m^3/s", [](const Sample& s) { return s.flow_demand_slew; }});
+    cols.push_back({"flow_granted_slew", "m^3/s", [](const Sample& s) { return s.flow_granted_slew; }, true});
+    cols.push_back({"compensator_drop_slew", "Pa", [](const Sample& s) { return s.compensator_drop_slew; }, true});
+  }
   for (Column& c : cols) c.group = ColumnGroup::load_sensing;
   return cols;
 }
@@ -200,7 +206,7 @@ std::vector<Column> columns_of(const ColumnFeatures& f) {
   };
   if (f.slewing) add(slewing_columns());
   if (f.slew_chambers) add(slew_chamber_columns());
-  if (f.load_sensing) add(load_sensing_columns());
+  if (f.load_sensing) add(load_sensing_columns(f.slewing));
   if (f.supports > 0) add(vehicle_columns(f.supports));
   return cols;
 }

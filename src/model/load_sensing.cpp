@@ -26,13 +26,12 @@ LoadSignal load_signal(const Cylinder& cyl, const Hydraulics& hyd, double openin
   return {pt + (pw - pt) * w, to_a ? w : 0.0, to_a ? 0.0 : w, (pw - pt) * dw};
 }
 
-HighestLoad highest_load(const std::array<Cylinder, 3>& cyl, const Hydraulics& hyd,
-                         const std::array<double, 3>& opening, const std::array<double, 3>& pa,
-                         const std::array<double, 3>& pb) {
+HighestLoad highest_load(const Hydraulics& hyd, std::span<const SectionState> sections) {
   // (32.2): the shuttle valves pass the highest signal; tank with every spool closed
   HighestLoad out{hyd.tank_pressure, -1, {hyd.tank_pressure, 0.0, 0.0, 0.0}};
-  for (int i = 0; i < 3; ++i) {
-    const LoadSignal s = load_signal(cyl[i], hyd, opening[i], pa[i], pb[i]);
+  for (int i = 0; i < static_cast<int>(sections.size()); ++i) {
+    const SectionState& x = sections[i];
+    const LoadSignal s = load_signal(*x.valve, hyd, x.opening, x.pa, x.pb);
     // on a tie the signal that rises faster with its opening (a spool at 0 opening
     // towards `direction`, whose slope chamber_partials takes)
     if (s.pressure > out.pressure || (s.pressure == out.pressure && s.d_opening > out.signal.d_opening))

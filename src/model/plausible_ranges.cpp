@@ -140,6 +140,7 @@ constexpr std::array kRanges{
     PlausibleRange{"slewing.spool[k].opening", -1.0, 1.0, "-", "fully open the other way to fully open"},
     PlausibleRange{"slewing.flow_curve[k].opening", 0.0, 1.0, "-", "as cylinderN.flow_curve"},
     PlausibleRange{"slewing.flow_curve[k].fraction", 0.0, 1.0, "-", "as cylinderN.flow_curve"},
+    PlausibleRange{"slewing.compensator_margin", 1e5, 1e7, "Pa", "as cylinderN.compensator_margin"},
     // [vehicle]
     PlausibleRange{"vehicle.mass", 100.0, 1e6, "kg",
                    "a trailer's chassis under a bench crane to a heavy truck with ballast"},

@@ -89,7 +89,8 @@ void check_hydraulics(const Checker& ck, const Hydraulics& h) {
 
 // the load-sensing supply (docs/MODEL.md Part V): the compressible model's, a pump whose
 // relief lies above its margin, sections whose compensators the margin can feed
-void check_load_sensing(const Checker& ck, const Crane& c) {
+void check_load_sensing(const Checker& ck, const Scenario& s) {
+  const Crane& c = s.crane;
   const Hydraulics& h = c.hydraulics;
   if (h.supply != Supply::load_sensing) return;
   if (!h.compressible())
@@ -124,15 +125,18 @@ void check_load_sensing(const Checker& ck, const Crane& c) {
                           0.5 * kPumpClampWidth, standby, cutoff_is));
   if (h.compensation != Compensation::pre) return;
   // (32.3): the pump's margin, less its regulation and the compensator's rounding, must
-  // exceed each compensator's drop, or no section is ever compensated
-  for (int i = 0; i < 3; ++i) {
-    const double dpc = c.cylinders[i].compensator_margin;
+  // exceed each compensator's drop, or no section is ever compensated; the slew's the
+  // fourth section (§36a)
+  const auto check_margin = [&](const std::string& key, double dpc) {
     const double room = h.ls_margin - h.pump_regulation_pressure - h.laminar_pressure;
     if (dpc >= room)
-      ck.refuse(fmt::format("cylinder{}.compensator_margin", i + 1), dpc,
+      ck.refuse(key, dpc,
                 fmt::format("must be below hydraulics.ls_margin - pump_regulation_pressure - laminar_pressure = {} Pa",
                             room));
-  }
+  };
+  for (int i = 0; i < 3; ++i)
+    check_margin(fmt::format("cylinder{}.compensator_margin", i + 1), c.cylinders[i].compensator_margin);
+  if (s.slewing.enabled) check_margin("slewing.compensator_margin", s.slewing.drive.compensator_margin);
 }
 
 // a spool schedule: at least one point, times strictly increasing
@@ -259,16 +263,11 @@ void check_slewing(const Checker& ck, const Scenario& s) {
   if (inside_overlap(w.drive.spool.opening(0.0), w.drive.deadband) && x.phi_dot != 0.0)
     ck.refuse("initial.phi_dot", x.phi_dot, "the slew valve is closed at t = 0, so the slew is held and this rate must be 0");
 
-  // the compressible slew drive's friction law, as a cylinder's; it is no section of the
-  // load-sensing supply
+  // the compressible slew drive's friction law, as a cylinder's
   if (w.drive.static_friction > 0.0 && w.drive.static_friction < w.drive.coulomb_friction)
     ck.refuse("slewing.static_friction", w.drive.static_friction,
               fmt::format("must be 0 (no Stribeck peak) or at least slewing.coulomb_friction = {} N m",
                           w.drive.coulomb_friction));
-  if (c.hydraulics.load_sensing())
-    throw InputError(ck.source, "hydraulics.supply", to_string(c.hydraulics.supply),
-                     "a [slewing] table needs hydraulics.supply = \"constant_pressure\": the slew drive is no "
-                     "section of the load-sensing supply");
 }
 
 // the vehicle (stability.hpp): in the world frame of the slewing crane
@@ -366,7 +365,7 @@ void validate(const Scenario& s, const std::string& source) {
 
   // each table's relations, in the order of the format
   check_hydraulics(ck, c.hydraulics);
-  check_load_sensing(ck, c);
+  check_load_sensing(ck, s);
   for (int i = 0; i < 3; ++i) check_cylinder(ck, i, c.cylinders[i]);
   check_initial(ck, c, s.initial);
   check_slewing(ck, s);

@@ -245,6 +245,8 @@ std::vector<ScenarioKey> bind_keys(Scenario& s) {
           "compressible model: T_s, breakaway torque of the Stribeck law, 0 = no peak"},
       {"slewing", "phi_min", &w.phi_min, "end stop of the slew at the smallest phi"},
       {"slewing", "phi_max", &w.phi_max, "end stop of the slew at the largest phi"},
+      {"slewing", "compensator_margin", &sd.compensator_margin,
+          "load-sensing supply: dp_C of the slew valve, the fourth section, as a cylinder's"},
   };
   b.insert(b.end(), slewing.begin(), slewing.end());
   // the vehicle ([vehicle]; written only when enabled): the world frame of [slewing]
@@ -326,7 +328,8 @@ std::vector<ScenarioKey> bind_keys(Scenario& s) {
                                                        "pump_cutoff_pressure",
                                                        "compensator_margin"};
     for (const char* k : kLoadSensingKeys)
-      if (key.key == k && (key.table == "hydraulics" || key.table.rfind("cylinder", 0) == 0)) key.load_sensing = true;
+      if (key.key == k && (key.table == "hydraulics" || key.table == "slewing" || key.table.rfind("cylinder", 0) == 0))
+        key.load_sensing = true;
   }
   return b;
 }

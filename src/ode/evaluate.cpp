@@ -265,6 +265,13 @@ void evaluate_compressible(const Scenario& s, const std::array<ChamberGeometry, 
   evaluate_compressible(s, geo, scheduled_openings(s, t), y, e);
 }
 
+std::span<const SectionState> valve_bank(const Scenario& s, const Evaluation& e, std::array<SectionState, 4>& out) {
+  for (int i = 0; i < 3; ++i) out[i] = {&s.crane.cylinders[i], e.opening[i], e.pa[i], e.pb[i]};
+  if (!s.slewing.enabled) return std::span<const SectionState>(out.data(), 3);
+  out[3] = {&s.slewing.drive, e.slew.opening, e.slew.pa, e.slew.pb};
+  return out;
+}
+
 namespace {
 
 // (33.1)-(35.1): the pump, the main relief and the pump line's pressure rate, with the
@@ -273,7 +280,8 @@ void pump_line(const Hydraulics& hyd, Evaluation& e) {
   const double pp = e.pump_pressure, pt = hyd.tank_pressure;
   e.pump_flow = pump_flow(hyd, pp, e.load_pressure).flow;
   e.pump_relief = main_relief_flow(hyd, pp);
-  const double drawn = e.q_supply[0] + e.q_supply[1] + e.q_supply[2];
+  // the three cylinders' sections and the slew's (0 in the planar model)
+  const double drawn = e.q_supply[0] + e.q_supply[1] + e.q_supply[2] + e.slew.q_supply;
   const double k = mixture_bulk_modulus(hyd, pp);
   e.pump_pressure_dot = k / hyd.pump_volume * (e.pump_flow - drawn - e.pump_relief);
   EnergyFlows& w = e.pump_line;
@@ -284,30 +292,37 @@ void pump_line(const Hydraulics& hyd, Evaluation& e) {
   w.compression = pp * hyd.pump_volume / k * e.pump_pressure_dot;
 }
 
+// the slew drive's spool with its lag and its chambers' pressures (S23), which the load
+// signal (32.2) reads before the drive's flows
+void slew_valve_states(const Scenario& s, const Openings& commanded, const double* y, SlewEvaluation& w) {
+  const double* sh = y + kSlewChambers;
+  const double tau = s.slewing.drive.spool_time_constant;
+  w.opening = tau > 0.0 ? sh[2] : commanded[kSlewValve];
+  w.hyd_dot[2] = tau > 0.0 ? (commanded[kSlewValve] - sh[2]) / tau : 0.0;
+  w.pa = sh[0], w.pb = sh[1];
+}
+
 // the slewing crane on the compressible model: (S6)-(S9) with the cylinders' generalized
 // forces Qz and the slew drive a rotary actuator with two chambers of constant volume,
-// (S18)-(S22) by chamber_state with rotary_geometry; every coordinate free
-void compressible_slewing(const Scenario& s, const Openings& commanded, const double* y, const Vec4& Qz4,
+// (S18)-(S22) by chamber_state with rotary_geometry, its P edges fed by `supply` on the
+// load-sensing supply (§36a); every coordinate free
+void compressible_slewing(const Scenario& s, const double* y, const Vec4& Qz4, const SectionSupply* supply,
                           Evaluation& e) {
   const Crane& c = s.crane;
   const Cylinder& drive = s.slewing.drive;
   const Vec6 q = slewing_coordinates(y), q_dot = slewing_rates(y);
   const SlewingTerms st = slewing_mechanics(s, q, q_dot, e);
 
-  // the slew's spool with its lag, its chambers' pressures, flows and torque (S18)-(S22)
+  // the slew's chambers' flows and torque (S18)-(S22) at the states slew_valve_states read
   SlewEvaluation& w = e.slew;
   w.phi = q[kPhi], w.psi = q[kPsi];
   w.phi_dot = q_dot[kPhi], w.psi_dot = q_dot[kPsi];
-  const double* sh = y + kSlewChambers;
-  const double tau = drive.spool_time_constant;
-  w.opening = tau > 0.0 ? sh[2] : commanded[kSlewValve];
-  w.hyd_dot[2] = tau > 0.0 ? (commanded[kSlewValve] - sh[2]) / tau : 0.0;
-  w.pa = sh[0], w.pb = sh[1];
   const ChamberState ch = chamber_state(drive, c.hydraulics, rotary_geometry(drive), w.opening, w.phi, w.phi_dot,
-                                        w.pa, w.pb);
+                                        w.pa, w.pb, supply);
   w.torque = ch.force;
   w.dtorque_dspeed = 0.0;
   w.qa = ch.qa, w.qb = ch.qb, w.q_relief = ch.q_relief;
+  w.q_supply = ch.q_supply, w.compensator_drop = ch.compensator_drop;
   w.flows = ch.power;
   w.flow = drive.direction == Direction::extend ? ch.qa : ch.qb;
   w.hyd_dot[0] = ch.pa_dot, w.hyd_dot[1] = ch.pb_dot;
@@ -349,12 +364,15 @@ void evaluate_compressible(const Scenario& s, const std::array<ChamberGeometry, 
     e.pa[i] = hyd[2 * i];
     e.pb[i] = hyd[2 * i + 1];
   }
-  // the load-sensing supply: the pump line's pressure and the highest load (32.2)
+  if (slewing) slew_valve_states(s, commanded_opening, y, e.slew);
+  // the load-sensing supply: the pump line's pressure and the highest load (32.2) over the
+  // sections, the slew's the fourth on the slewing crane (§36a)
   const bool ls = c.hydraulics.load_sensing();
   SectionSupply supply{};
   if (ls) {
-    const HighestLoad load = highest_load(c.cylinders, c.hydraulics, e.opening, e.pa, e.pb);
-    supply = {y[kPumpState], load.pressure};
+    std::array<SectionState, 4> bank;
+    const HighestLoad load = highest_load(c.hydraulics, valve_bank(s, e, bank));
+    supply = {y[pump_state(state_size(s))], load.pressure};
     e.pump_pressure = supply.pump_pressure;
     e.load_pressure = load.pressure;
     e.load_section = load.section;
@@ -377,11 +395,9 @@ void evaluate_compressible(const Scenario& s, const std::array<ChamberGeometry, 
     e.q_supply[i] = ch.q_supply;
     e.compensator_drop[i] = ch.compensator_drop;
   }
+  if (slewing) compressible_slewing(s, y, Qz, ls ? &supply : nullptr, e);
   if (ls) pump_line(c.hydraulics, e);
-  if (slewing) {
-    compressible_slewing(s, commanded_opening, y, Qz, e);
-    return;
-  }
+  if (slewing) return;
 
   // (4) in z with every coordinate free
   const Mat4 Mz = relative_matrix(e.terms.M);
@@ -528,6 +544,77 @@ void cylinder_pressure_rows(const Crane& c, const std::array<ChamberPartials, 3>
   }
 }
 
+// one section's place in a Jacobian on the load-sensing supply: the partials of its
+// chamber outputs, the states of its chambers and lagged spool (-1 without a lag), and
+// the mechanical states its length and speed move with
+struct MechanicalSlope {
+  int state;
+  double du, du_dot;  ///< dU/dy, dU_dot/dy along that state
+};
+struct SectionRows {
+  const ChamberPartials* cp = nullptr;
+  int ia = 0, ib = 0, io = -1;
+  std::array<MechanicalSlope, 8> along{};
+  int n_along = 0;
+};
+
+// cylinder k's section: its hydraulic states from `at` on, U and U_dot along the 8
+// mechanical states through its chain
+SectionRows cylinder_section_rows(const ChamberPartials& cp, const CylinderChains& chains, int k, int at,
+                                  bool lagged) {
+  SectionRows r{&cp, at + 2 * k, at + 2 * k + 1, lagged ? at + 6 + k : -1, {}, 8};
+  for (int j = 0; j < 8; ++j) r.along[j] = {j, chains.of[k][j].du, chains.of[k][j].du_dot};
+  return r;
+}
+
+// the load-sensing supply's entries of an N x N Jacobian whose chamber rows the drives
+// have filled: p_LS (32.2) moves with the states of the section that sets it, every P
+// edge sees p_P (state `pump`) and p_LS, and the row of (35.1); `bank` and `rows` the
+// same sections in the same order (the slew's the fourth on the slewing crane, §36a)
+template <int N>
+void load_sensing_rows(const Hydraulics& h, const Evaluation& e, std::span<const SectionState> bank,
+                       std::span<const SectionRows> rows, int pump, double (&J)[N][N]) {
+  const int m = e.load_section;
+  double dls[N] = {};
+  if (m >= 0) {
+    const SectionState& x = bank[m];
+    const LoadSignal sig = load_signal(*x.valve, h, x.opening, x.pa, x.pb);
+    dls[rows[m].ia] = sig.d_pa;
+    dls[rows[m].ib] = sig.d_pb;
+    if (rows[m].io >= 0) dls[rows[m].io] = sig.d_opening;
+  }
+  for (const SectionRows& sec : rows) {
+    const ChamberSensitivity* rates[2] = {&sec.cp->pa_dot, &sec.cp->pb_dot};
+    for (int r = 0; r < 2; ++r) {
+      double* Jr = J[sec.ia + r];
+      Jr[pump] = rates[r]->p_pump;
+      for (int j = 0; j < N; ++j) Jr[j] += rates[r]->p_ls * dls[j];
+    }
+  }
+  // (35.1): dp_P/dt = K(p_P) / V_P (Q_P(p_P, p_LS) - sum q_k - Q_R(p_P))
+  double dk, dr;
+  const double kp = mixture_bulk_modulus(h, e.pump_pressure, &dk) / h.pump_volume;
+  const PumpFlow pf = pump_flow(h, e.pump_pressure, e.load_pressure);
+  main_relief_flow(h, e.pump_pressure, &dr);
+  double* Jp = J[pump];
+  double along_ls = pf.d_ls;  // d(net flow into the line)/dp_LS
+  double d_pump = pf.d_pump - dr;
+  for (const SectionRows& sec : rows) {
+    const ChamberSensitivity& q = sec.cp->q_supply;
+    for (int a = 0; a < sec.n_along; ++a) {
+      const MechanicalSlope& g = sec.along[a];
+      Jp[g.state] -= kp * (q.u * g.du + q.u_dot * g.du_dot);
+    }
+    Jp[sec.ia] -= kp * q.pa;
+    Jp[sec.ib] -= kp * q.pb;
+    if (sec.io >= 0) Jp[sec.io] -= kp * q.opening;
+    along_ls -= q.p_ls;
+    d_pump -= q.p_pump;
+  }
+  for (int j = 0; j < N; ++j) Jp[j] += kp * along_ls * dls[j];
+  Jp[pump] = kp * d_pump + dk / (kp * h.pump_volume) * e.pump_pressure_dot;
+}
+
 // the state of each of the slewing crane's 12 mechanical duals: q (alpha, beta, u3, nu,
 // phi, psi), then their rates
 constexpr int kSlewDualState[12] = {0, 1, 2, 3, kSlewStates, kSlewStates + 1, 4, 5, 6, 7, kSlewStates + 2,
@@ -663,58 +750,29 @@ void rhs_jacobian_compressible(const Scenario& s, const std::array<ChamberGeomet
   cylinder_pressure_rows(c, cp, chains, kStateSize, J);
   if (!ls) return;
 
-  // the load-sensing supply: p_LS (32.2) moves with the states of the section that sets
-  // it; every P edge sees p_P and p_LS
-  const int m = e.load_section;
-  double dls[N] = {};
-  if (m >= 0) {
-    const LoadSignal sig = load_signal(c.cylinders[m], h, e.opening[m], e.pa[m], e.pb[m]);
-    dls[ia(m)] = sig.d_pa;
-    dls[ib(m)] = sig.d_pb;
-    if (lagged(m)) dls[io(m)] = sig.d_opening;
-  }
-  for (int k = 0; k < 3; ++k) {
-    const ChamberSensitivity* rows[2] = {&cp[k].pa_dot, &cp[k].pb_dot};
-    for (int r = 0; r < 2; ++r) {
-      double* Jr = J[ia(k) + r];
-      Jr[kPumpState] = rows[r]->p_pump;
-      for (int j = 0; j < N; ++j) Jr[j] += rows[r]->p_ls * dls[j];
-    }
-  }
-  // (35.1): dp_P/dt = K(p_P) / V_P (Q_P(p_P, p_LS) - sum q_k - Q_R(p_P))
-  double dk, dr;
-  const double kp = mixture_bulk_modulus(h, e.pump_pressure, &dk) / h.pump_volume;
-  const PumpFlow pump = pump_flow(h, e.pump_pressure, e.load_pressure);
-  main_relief_flow(h, e.pump_pressure, &dr);
-  double* Jp = J[kPumpState];
-  double along_ls = pump.d_ls;  // d(net flow into the line)/dp_LS
-  double d_pump = pump.d_pump - dr;
-  for (int k = 0; k < 3; ++k) {
-    const ChamberSensitivity& q = cp[k].q_supply;
-    for (int j = 0; j < 8; ++j) Jp[j] -= kp * along(q, chains.of[k][j]);
-    Jp[ia(k)] -= kp * q.pa;
-    Jp[ib(k)] -= kp * q.pb;
-    if (lagged(k)) Jp[io(k)] -= kp * q.opening;
-    along_ls -= q.p_ls;
-    d_pump -= q.p_pump;
-  }
-  for (int j = 0; j < N; ++j) Jp[j] += kp * along_ls * dls[j];
-  Jp[kPumpState] = kp * d_pump + dk / (kp * h.pump_volume) * e.pump_pressure_dot;
+  std::array<SectionRows, 3> sections;
+  for (int k = 0; k < 3; ++k) sections[k] = cylinder_section_rows(cp[k], chains, k, kStateSize, lagged(k));
+  std::array<SectionState, 4> bank;
+  load_sensing_rows(h, e, valve_bank(s, e, bank), sections, kPumpState, J);
 }
 
 void rhs_jacobian_compressible_slewing(
     const Scenario& s, const std::array<ChamberGeometry, 3>& geo, const Evaluation& e,
-    double (&J)[kSlewingCompressibleStateSize][kSlewingCompressibleStateSize]) {
-  constexpr int N = kSlewingCompressibleStateSize;
+    double (&J)[kSlewingLoadSensingStateSize][kSlewingLoadSensingStateSize]) {
+  constexpr int N = kSlewingLoadSensingStateSize;
   const Crane& c = s.crane;
   const Hydraulics& h = c.hydraulics;
   const Cylinder& drive = s.slewing.drive;
   const SlewEvaluation& w = e.slew;
+  const bool ls = h.load_sensing();
+  const SectionSupply supply{e.pump_pressure, e.load_pressure};
+  const SectionSupply* fed = ls ? &supply : nullptr;
   // the partials of each drive's force (torque) and pressure rates at its inputs
   std::array<ChamberPartials, 3> cp;
   for (int k = 0; k < 3; ++k)
-    cp[k] = chamber_partials(c.cylinders[k], h, geo[k], e.opening[k], e.u[k], e.u_dot[k], e.pa[k], e.pb[k]);
-  const ChamberPartials sp = chamber_partials(drive, h, rotary_geometry(drive), w.opening, w.phi, w.phi_dot, w.pa, w.pb);
+    cp[k] = chamber_partials(c.cylinders[k], h, geo[k], e.opening[k], e.u[k], e.u_dot[k], e.pa[k], e.pb[k], fed);
+  const ChamberPartials sp =
+      chamber_partials(drive, h, rotary_geometry(drive), w.opening, w.phi, w.phi_dot, w.pa, w.pb, fed);
 
   // state indices (S23): cylinder k's chambers and spool, the slew's
   auto ia = [](int k) { return kSlewCylinderHydraulics + 2 * k; };
@@ -793,6 +851,18 @@ void rhs_jacobian_compressible_slewing(
     if (slew_lagged) Jr[kO] = d.opening;
   }
   if (slew_lagged) J[kO][kO] = -1.0 / drive.spool_time_constant;
+  if (!ls) return;
+
+  // the load-sensing supply with the slew the fourth section (§36a): its torque's U and
+  // U_dot are phi and phi_dot
+  std::array<SectionRows, 4> sections;
+  for (int k = 0; k < 3; ++k)
+    sections[k] = cylinder_section_rows(cp[k], chains, k, kSlewCylinderHydraulics, lagged(k));
+  sections[3] = {&sp, kA, kB, slew_lagged ? kO : -1, {}, 2};
+  sections[3].along[0] = {kPhiState, 1.0, 0.0};
+  sections[3].along[1] = {kPhiDot, 0.0, 1.0};
+  std::array<SectionState, 4> bank;
+  load_sensing_rows(h, e, valve_bank(s, e, bank), sections, kSlewPumpState, J);
 }
 
 Vec4 lock_velocities(const Scenario& s, const ValveStates& open, const Vec4& q,

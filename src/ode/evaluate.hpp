@@ -10,12 +10,14 @@
 #pragma once
 
 #include <array>
+#include <span>
 
 #include <Eigen/Cholesky>
 
 #include "jibsim/model/dynamics.hpp"
 #include "jibsim/model/hydraulics.hpp"
 #include "jibsim/model/linkage.hpp"
+#include "jibsim/model/load_sensing.hpp"
 #include "jibsim/model/slewing.hpp"
 #include "jibsim/ode/sample.hpp"
 #include "jibsim/model/scenario.hpp"
@@ -37,6 +39,9 @@ struct SlewEvaluation {
   double qa = 0.0, qb = 0.0;  ///< valve flows into the chambers [m^3/s]
   double q_relief = 0.0;      ///< relief flows to tank [m^3/s]
   EnergyFlows flows{};        ///< power flows of the drive and its valve [W]
+  /// the fourth section of the load-sensing supply (§36a; 0 otherwise): its flow from the
+  /// pump line [m^3/s] and its compensator's drop [Pa]
+  double q_supply = 0.0, compensator_drop = 0.0;
   /// time derivatives of its states: pA, pB [Pa/s], the spool opening [1/s]
   std::array<double, 3> hyd_dot{};
   /// the factorisation the six accelerations were solved with (held rows and columns
@@ -73,7 +78,7 @@ struct Evaluation {
   // the load-sensing supply only (docs/MODEL.md Part V; 0 otherwise)
   double pump_pressure = 0.0;       ///< p_P [Pa]
   double load_pressure = 0.0;       ///< p_LS, the highest load pressure [Pa]
-  int load_section = -1;            ///< the section whose load sets p_LS, -1 none
+  int load_section = -1;            ///< the section whose load sets p_LS: 0-2, 3 the slew, -1 none
   double pump_flow = 0.0;           ///< Q_P [m^3/s]
   double pump_relief = 0.0;         ///< Q_R, the main relief's flow [m^3/s]
   double pump_pressure_dot = 0.0;   ///< dp_P/dt [Pa/s]
@@ -95,7 +100,9 @@ std::array<ChamberGeometry, 3> chamber_geometries(const Scenario& s);
 /// The compressible model at time t and state y (size kCompressibleStateSize: the
 /// paper's nine, then pA1, pB1, pA2, pB2, pA3, pB3 [Pa], then the spool openings [-];
 /// kLoadSensingStateSize on the load-sensing supply, then p_P [Pa]; the slewing crane's
-/// kSlewingCompressibleStateSize, sample.hpp, with the slew drive's chambers (S18)-(S23)).
+/// kSlewingCompressibleStateSize, sample.hpp, with the slew drive's chambers (S18)-(S23),
+/// and kSlewingLoadSensingStateSize on the load-sensing supply, p_P last, the slew the
+/// fourth section, docs/MODEL.md §36a).
 /// No constraint: a closed valve traps its chambers' oil and the oil holds the rod.
 void evaluate_compressible(const Scenario& s, const std::array<ChamberGeometry, 3>& geo, double t,
                            const double* y, Evaluation& e);
@@ -103,6 +110,11 @@ void evaluate_compressible(const Scenario& s, const std::array<ChamberGeometry, 
 /// of the scenario's schedules at t.
 void evaluate_compressible(const Scenario& s, const std::array<ChamberGeometry, 3>& geo,
                            const Openings& commanded_opening, const double* y, Evaluation& e);
+
+/// The sections of the load-sensing valve bank at the state of `e` (whose openings and
+/// chamber pressures are filled), in `out`: the three cylinders', then the slew drive's on
+/// the slewing crane (docs/MODEL.md §36a).
+std::span<const SectionState> valve_bank(const Scenario& s, const Evaluation& e, std::array<SectionState, 4>& out);
 
 /// Initial hydraulic states of the compressible model: the chamber pressures that hold
 /// the start pose still with every valve closed (holding forces from the closed-valve
@@ -154,13 +166,16 @@ void rhs_jacobian_compressible(const Scenario& s, const std::array<ChamberGeomet
 
 /// Analytic Jacobian df/dy of the slewing crane's right-hand side on the compressible
 /// model at the state of `e` (which `evaluate_compressible` filled with the same
-/// geometries), row-major [25][25] in the layout (S23): the mechanics as in
-/// `rhs_jacobian_slewing` with every coordinate free, the cylinders' forces and pressure
-/// rates as in `rhs_jacobian_compressible`, the slew drive's torque and pressure rates by
-/// `chamber_partials` of its rotary geometry along phi, phi_dot and its own states.
+/// geometries), row-major [26][26]: the constant-pressure supply fills the leading 25 x 25
+/// block in the layout (S23) (the rest 0), the load-sensing supply all of it, p_P the last
+/// state. The mechanics as in `rhs_jacobian_slewing` with every coordinate free, the
+/// cylinders' forces and pressure rates as in `rhs_jacobian_compressible`, the slew
+/// drive's torque and pressure rates by `chamber_partials` of its rotary geometry along
+/// phi, phi_dot and its own states; on the load-sensing supply the four sections' P edges
+/// and the row of (35.1) as in `rhs_jacobian_compressible` (§36a).
 void rhs_jacobian_compressible_slewing(
     const Scenario& s, const std::array<ChamberGeometry, 3>& geo, const Evaluation& e,
-    double (&J)[kSlewingCompressibleStateSize][kSlewingCompressibleStateSize]);
+    double (&J)[kSlewingLoadSensingStateSize][kSlewingLoadSensingStateSize]);
 
 /// q = T z with z = (alpha, beta - alpha, u3, nu).
 Mat4 relative_to_absolute();

@@ -163,6 +163,12 @@ Sample sample_of(const Scenario& s, const ValveStates& open, const Evaluation& e
     out.flow_granted[i] = ls ? e.q_supply[i] : kNone;
     out.compensator_drop[i] = ls ? e.compensator_drop[i] : kNone;
   }
+  // the slew valve, the fourth section (§36a)
+  const bool ls_slew = ls && s.slewing.enabled;
+  const Cylinder& sd = s.slewing.drive;
+  out.flow_demand_slew = ls_slew ? sd.qmax * std::abs(metered_opening(e.slew.opening, sd)) : kNone;
+  out.flow_granted_slew = ls_slew ? e.slew.q_supply : kNone;
+  out.compensator_drop_slew = ls_slew ? e.slew.compensator_drop : kNone;
   const BodyPoints b = body_points(s.crane, e.q);
   out.cargo_x = b.cargo.x();
   out.cargo_y = b.cargo.y();
@@ -180,10 +186,10 @@ Sample sample_of(const Scenario& s, const ValveStates& open, const Evaluation& e
     std::array<EnergyFlows, 3> cylinders;
     for (int i = 0; i < 3; ++i) cylinders[i] = EnergyFlows::from_array(energy + i * EnergyFlows::kTerms);
     EnergyFlows sum = total(cylinders);
-    // the slewing crane's fourth drive, or the load-sensing pump line, follows the
-    // cylinders' (4 kTerms entries then)
-    if (s.slewing.enabled || s.crane.hydraulics.load_sensing())
-      sum += EnergyFlows::from_array(energy + 3 * EnergyFlows::kTerms);
+    // the slewing crane's fourth drive, then the load-sensing pump line, follow the
+    // cylinders' (energy_blocks of kTerms entries)
+    for (int k = 3; k < energy_blocks(state_size(s)); ++k)
+      sum += EnergyFlows::from_array(energy + k * EnergyFlows::kTerms);
     out.energy_supplied = sum.input();
     out.energy_dissipated = sum.dissipated();
   }

@@ -90,10 +90,12 @@ struct Context {
 
   const Scenario& scenario() const { return model->scenario(); }
   bool compressible() const { return scenario().crane.hydraulics.compressible(); }
-  bool load_sensing() const { return model->state_size() == kLoadSensingStateSize; }
+  bool load_sensing() const { return scenario().crane.hydraulics.load_sensing(); }
+  // where the load-sensing pump line's pressure is
+  int pump_at() const { return pump_state(model->state_size()); }
   bool slewing() const { return scenario().slewing.enabled; }
   // the slew drive's rotary actuator with its chambers (the slewing crane on the compressible model)
-  bool slew_chambers() const { return model->state_size() == kSlewingCompressibleStateSize; }
+  bool slew_chambers() const { return slewing() && compressible(); }
   // where the cylinders' hydraulic states begin
   int hydraulics_at() const { return hydraulic_offset(model->state_size()); }
   Openings openings(double t) const {
@@ -144,7 +146,7 @@ int rhs(sunrealtype t, N_Vector y, N_Vector ydot, void* user) {
   }
   if (ctx.compressible())
     for (int k = 0; k < kHydraulicStates; ++k) yd[ctx.hydraulics_at() + k] = e.hyd_dot[k];
-  if (ctx.load_sensing()) yd[kPumpState] = e.pump_pressure_dot;
+  if (ctx.load_sensing()) yd[ctx.pump_at()] = e.pump_pressure_dot;
   if (ctx.slew_chambers())
     for (int k = 0; k < 3; ++k) yd[kSlewChambers + k] = e.slew.hyd_dot[k];
   // a non-finite derivative is a recoverable failure: CVODE retries with a smaller step
@@ -153,10 +155,12 @@ int rhs(sunrealtype t, N_Vector y, N_Vector ydot, void* user) {
   return 0;
 }
 
-// the cylinders' EnergyFlows, then the slew drive's (the slewing crane) or the pump
+// the cylinders' EnergyFlows, then the slew drive's (the slewing crane), then the pump
 // line's (the load-sensing supply), integrated by CVODE as quadratures beside the state
 constexpr int kEnergyTerms = 3 * EnergyFlows::kTerms;
 int energy_terms(const Model& m) { return energy_blocks(m.state_size()) * EnergyFlows::kTerms; }
+// where the pump line's block begins: after the slew drive's on the slewing crane
+int pump_energy_at(const Context& ctx) { return kEnergyTerms + (ctx.slewing() ? EnergyFlows::kTerms : 0); }
 
 // the paper's model: the working chamber at p takes the displaced flow A w
 EnergyFlows paper_drive_flows(const Cylinder& drive, const Hydraulics& hyd, double force, int open, double speed) {
@@ -185,7 +189,7 @@ int energy_rhs(sunrealtype t, N_Vector y, N_Vector yq_dot, void* user) {
   else if (ctx.slewing())
     paper_drive_flows(s.slewing.drive, s.crane.hydraulics, e.slew.torque, ctx.open[kSlewValve], e.slew.phi_dot)
         .to_array(out + kEnergyTerms);
-  if (ctx.load_sensing()) e.pump_line.to_array(out + kEnergyTerms);
+  if (ctx.load_sensing()) e.pump_line.to_array(out + pump_energy_at(ctx));
   for (int k = 0; k < energy_terms(*ctx.model); ++k)
     if (!std::isfinite(out[k])) return 1;
   return 0;
@@ -208,9 +212,9 @@ int jacobian(sunrealtype t, N_Vector y, N_Vector, SUNMatrix Jm, void* user, N_Ve
   const Context& ctx = *static_cast<Context*>(user);
   const Evaluation& e = ctx.evaluate_reusing(t, N_VGetArrayPointer(y));
   if (ctx.slew_chambers()) {
-    double J[kSlewingCompressibleStateSize][kSlewingCompressibleStateSize];
+    double J[kSlewingLoadSensingStateSize][kSlewingLoadSensingStateSize];
     rhs_jacobian_compressible_slewing(ctx.scenario(), ctx.model->chambers(), e, J);
-    return store_jacobian(J, Jm);
+    return store_jacobian(J, Jm, ctx.model->state_size());
   }
   if (ctx.compressible()) {
     double J[kLoadSensingStateSize][kLoadSensingStateSize];
@@ -507,7 +511,9 @@ void Simulator::Impl::build_solver() {
   use_compiled_vector_ops(sun.y);
   use_compiled_vector_ops(sun.energy);
   // the slewing crane's error test weighs the planar entries as the planar run's does
-  if (ctx.slew_chambers())
+  if (ctx.slew_chambers() && ctx.load_sensing())
+    use_norm_per_load_sensing_entry(sun.y);
+  else if (ctx.slew_chambers())
     use_norm_per_compressible_entry(sun.y);
   else if (ctx.slewing())
     use_norm_per_planar_entry(sun.y);
@@ -560,7 +566,7 @@ void Simulator::Impl::set_tolerances() {
   // the chamber pressures: the cylinders' six, the pump line's, the slew drive's two
   const int h = ctx.hydraulics_at();
   for (int k = kStateSize; k < n; ++k) {
-    const bool pressure = (k >= h && k < h + 6) || (ctx.load_sensing() && k == kPumpState) ||
+    const bool pressure = (k >= h && k < h + 6) || (ctx.load_sensing() && k == ctx.pump_at()) ||
                           (ctx.slew_chambers() && k >= kSlewChambers && k < kSlewChambers + 2);
     at[k] = ctx.compressible() && pressure ? ss.atol * s.crane.hydraulics.pn : ss.atol;
   }
@@ -600,11 +606,13 @@ void Simulator::Impl::start() {
       const std::array<double, 3> w = initial_slew_states(s, y);
       std::copy(w.begin(), w.end(), y + kSlewChambers);
     }
-    // the load-sensing pump line idle over the start's load (35.2)
+    // the load-sensing pump line idle over the start's load (35.2), the highest of the
+    // sections' (p_LS does not depend on p_P)
     if (ctx.load_sensing()) {
-      const Hydraulics& hyd = s.crane.hydraulics;
-      const std::array<double, 3> o{h[6], h[7], h[8]}, pa{h[0], h[2], h[4]}, pb{h[1], h[3], h[5]};
-      y[kPumpState] = idle_pressure(hyd, highest_load(s.crane.cylinders, hyd, o, pa, pb).pressure);
+      y[ctx.pump_at()] = s.crane.hydraulics.tank_pressure;
+      Evaluation e;
+      ctx.evaluate_at(0.0, y, e);
+      y[ctx.pump_at()] = idle_pressure(s.crane.hydraulics, e.load_pressure);
     }
   }
   N_VConst(opt.energy_account ? 0.0 : kNaN, sun.energy);
@@ -1043,7 +1051,7 @@ SimulationResult Simulator::Impl::result(bool move_samples) {
   const double* en = energy_now();
   for (int i = 0; i < 3; ++i) r.energy[i] = EnergyFlows::from_array(en + i * EnergyFlows::kTerms);
   if (ctx.slewing()) r.slew_energy = EnergyFlows::from_array(en + kEnergyTerms);
-  if (ctx.load_sensing()) r.pump_energy = EnergyFlows::from_array(en + kEnergyTerms);
+  if (ctx.load_sensing()) r.pump_energy = EnergyFlows::from_array(en + pump_energy_at(ctx));
   r.mechanical_energy_change = kNaN;
   if (opt.energy_account && ctx.slewing()) {
     const Scenario& sc = scenario();

@@ -126,13 +126,11 @@ sunrealtype weighted_rms_norm(N_Vector x, N_Vector w) {
   return std::sqrt(weighted_square_sum(x, w) / static_cast<sunrealtype>(length(x)));
 }
 
-// the slewing crane's norm: the sum over all 13 entries, over the planar model's nine
+// the slewing crane's norm: the sum over all its entries, over the planar model's
+// `planar` (9, 18 or 19)
+template <int planar>
 sunrealtype weighted_rms_norm_per_planar_entry(N_Vector x, N_Vector w) {
-  return std::sqrt(weighted_square_sum(x, w) / static_cast<sunrealtype>(kStateSize));
-}
-
-sunrealtype weighted_rms_norm_per_compressible_entry(N_Vector x, N_Vector w) {
-  return std::sqrt(weighted_square_sum(x, w) / static_cast<sunrealtype>(kCompressibleStateSize));
+  return std::sqrt(weighted_square_sum(x, w) / static_cast<sunrealtype>(planar));
 }
 
 // ---------------------------------------------------------------------------------------
@@ -256,9 +254,15 @@ void use_compiled_vector_ops(N_Vector v) {
   o->nvwsqrsumlocal = weighted_square_sum;
 }
 
-void use_norm_per_planar_entry(N_Vector v) { v->ops->nvwrmsnorm = weighted_rms_norm_per_planar_entry; }
+void use_norm_per_planar_entry(N_Vector v) { v->ops->nvwrmsnorm = weighted_rms_norm_per_planar_entry<kStateSize>; }
 
-void use_norm_per_compressible_entry(N_Vector v) { v->ops->nvwrmsnorm = weighted_rms_norm_per_compressible_entry; }
+void use_norm_per_compressible_entry(N_Vector v) {
+  v->ops->nvwrmsnorm = weighted_rms_norm_per_planar_entry<kCompressibleStateSize>;
+}
+
+void use_norm_per_load_sensing_entry(N_Vector v) {
+  v->ops->nvwrmsnorm = weighted_rms_norm_per_planar_entry<kLoadSensingStateSize>;
+}
 
 void use_compiled_dense_matrix_ops(SUNMatrix A) {
   A->ops->zero = matrix_zero;

@@ -36,6 +36,10 @@ void use_norm_per_planar_entry(N_Vector v);
 /// kCompressibleStateSize entries.
 void use_norm_per_compressible_entry(N_Vector v);
 
+/// The same for the slewing crane on the load-sensing supply (kSlewingLoadSensingStateSize
+/// entries): over the planar load-sensing model's kLoadSensingStateSize entries.
+void use_norm_per_load_sensing_entry(N_Vector v);
+
 /// Puts the compiled zero, copy and c A + I in the table of `A` (a dense SUNMatrix).
 void use_compiled_dense_matrix_ops(SUNMatrix A);
 

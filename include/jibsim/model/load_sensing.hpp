@@ -8,7 +8,7 @@
 // among the open sections; each section's P edge is fed through its compensator.
 #pragma once
 
-#include <array>
+#include <span>
 
 #include "jibsim/model/crane.hpp"
 #include "jibsim/model/hydraulics.hpp"
@@ -33,16 +33,21 @@ struct LoadSignal {
 /// P edge feeds, p_T with the spool inside its overlap (32.1).
 LoadSignal load_signal(const Cylinder& cyl, const Hydraulics& hyd, double opening, double pa, double pb);
 
+/// One section of the valve bank at an instant: the three cylinders' and, on the slewing
+/// crane, the slew drive's as the fourth (§36a).
+struct SectionState {
+  const Cylinder* valve;  ///< the section's valve and drive
+  double opening;         ///< spool opening [-]
+  double pa, pb;          ///< chamber pressures [Pa]
+};
 /// The highest load pressure p_LS (32.2) and the section that sets it (-1: every spool
 /// closed, p_LS = p_T), with that section's partials.
 struct HighestLoad {
   double pressure;  ///< p_LS [Pa]
-  int section;      ///< 0-2, or -1
+  int section;      ///< the index into the sections, or -1
   LoadSignal signal;  ///< the partials of p_LS along the section's own states
 };
-HighestLoad highest_load(const std::array<Cylinder, 3>& cyl, const Hydraulics& hyd,
-                         const std::array<double, 3>& opening, const std::array<double, 3>& pa,
-                         const std::array<double, 3>& pb);
+HighestLoad highest_load(const Hydraulics& hyd, std::span<const SectionState> sections);
 
 /// One P edge of a load-sensing section fully open (32.3)-(32.6): its flow and partials.
 struct SupplyEdge {

@@ -70,6 +70,10 @@ struct Sample {
   std::array<double, 3> flow_demand;  ///< q_max |metered opening|, what each section asks [m^3/s]
   std::array<double, 3> flow_granted; ///< the flow each section draws from the pump line [m^3/s]
   std::array<double, 3> compensator_drop;  ///< each compensator's pressure drop [Pa]
+  /// the slew valve as the fourth section (a [slewing] table on the load-sensing supply);
+  /// NaN otherwise
+  double flow_demand_slew, flow_granted_slew;  ///< [m^3/s]
+  double compensator_drop_slew;                ///< [Pa]
   // the stability against overturning (docs/MODEL.md Part IV): a scenario with a [vehicle]
   // table and the loads sampled; NaN otherwise
   double stability_margin;            ///< eta of (T10); +infinity when no edge is overturned [1]
@@ -110,13 +114,19 @@ inline constexpr int kSlewChambers = kSlewCylinderHydraulics + kHydraulicStates;
 /// Number of entries in the state vector y of the slewing crane on the compressible model.
 inline constexpr int kSlewingCompressibleStateSize = kSlewChambers + 3;
 
+/// The slewing crane on the load-sensing supply: the compressible slewing crane's states,
+/// then the pump line's pressure p_P [Pa] (docs/MODEL.md §36a).
+inline constexpr int kSlewPumpState = kSlewingCompressibleStateSize;
+/// Number of entries in the state vector y of the slewing crane on the load-sensing supply.
+inline constexpr int kSlewingLoadSensingStateSize = kSlewingCompressibleStateSize + 1;
+
 /// The largest state vector of any model.
-inline constexpr int kMaxStateSize = kSlewingCompressibleStateSize;
+inline constexpr int kMaxStateSize = kSlewingLoadSensingStateSize;
 
 /// Where the cylinders' hydraulic states begin in the state vector of a compressible
 /// model of `state_size` entries.
 inline constexpr int hydraulic_offset(int state_size) {
-  return state_size == kSlewingCompressibleStateSize ? kSlewCylinderHydraulics : kStateSize;
+  return state_size >= kSlewingCompressibleStateSize ? kSlewCylinderHydraulics : kStateSize;
 }
 
 /// The load-sensing supply's pump pressure p_P [Pa] after the compressible model's
@@ -126,22 +136,32 @@ inline constexpr int kPumpState = kCompressibleStateSize;
 /// load-sensing supply.
 inline constexpr int kLoadSensingStateSize = kCompressibleStateSize + 1;
 
+/// Where p_P is in the state vector of a load-sensing model of `state_size` entries: the
+/// planar crane's kPumpState, the slewing crane's kSlewPumpState.
+inline constexpr int pump_state(int state_size) {
+  return state_size == kSlewingLoadSensingStateSize ? kSlewPumpState : kPumpState;
+}
+
 /// The EnergyFlows blocks of a run's energy account for a state of `state_size`
-/// entries: the three cylinders', then the slew drive's (the slewing crane) or the pump
+/// entries: the three cylinders', then the slew drive's (the slewing crane), then the pump
 /// line's (the load-sensing supply).
-inline constexpr int kMaxEnergyBlocks = 4;
+inline constexpr int kMaxEnergyBlocks = 5;
 inline int energy_blocks(int state_size) {
+  if (state_size == kSlewingLoadSensingStateSize) return 5;
   return state_size == kSlewingStateSize || state_size == kLoadSensingStateSize ||
                  state_size == kSlewingCompressibleStateSize
-             ? kMaxEnergyBlocks
+             ? 4
              : 3;
 }
 
-/// kStateSize, kCompressibleStateSize, kLoadSensingStateSize, kSlewingStateSize or
-/// kSlewingCompressibleStateSize, by the scenario's [hydraulics] model and supply and
-/// [slewing] table (validate refuses the slewing crane on the load-sensing supply).
+/// kStateSize, kCompressibleStateSize, kLoadSensingStateSize, kSlewingStateSize,
+/// kSlewingCompressibleStateSize or kSlewingLoadSensingStateSize, by the scenario's
+/// [hydraulics] model and supply and [slewing] table.
 inline int state_size(const Scenario& s) {
-  if (s.slewing.enabled) return s.crane.hydraulics.compressible() ? kSlewingCompressibleStateSize : kSlewingStateSize;
+  if (s.slewing.enabled) {
+    if (s.crane.hydraulics.load_sensing()) return kSlewingLoadSensingStateSize;
+    return s.crane.hydraulics.compressible() ? kSlewingCompressibleStateSize : kSlewingStateSize;
+  }
   if (s.crane.hydraulics.load_sensing()) return kLoadSensingStateSize;
   return s.crane.hydraulics.compressible() ? kCompressibleStateSize : kStateSize;
 }
