@@ -1,6 +1,7 @@
 // test_load_sensing_slewing.cpp - the slewing crane on the load-sensing supply: the slew
 // drive the fourth section of the valve bank (docs/MODEL.md §36a). Runs against closed
-// forms: a saturated pump shared among the four post-compensated sections as (32.6) gives,
+// forms: a moving slew metered out with the pump at its cut-off, a saturated pump shared
+// among the four post-compensated sections as (32.6) gives,
 // the planar limit is the planar load-sensing run, the energy account closes with the
 // slew's block; the analytic Jacobian against central differences at random states; the
 // slew section's columns.
@@ -121,6 +122,44 @@ TEST(LoadSensingSlewing, EnergySuppliedIsWorkPlusTheLossesWithTheSlewsBlock) {
     EXPECT_DOUBLE_EQ(m.value("hydraulic_efficiency"), sum.work / sum.supply) << to_string(comp);
     EXPECT_NEAR(m.value("hydraulic_balance_residual"), 0.0, 1e-9 * sum.supply);
   }
+}
+
+TEST(LoadSensingSlewing, AMovingSlewIsMeteredOutAndHoldsThePumpAtItsCutOff) {
+  // MODEL.md §36a, "The slew's meter-out edge": the slew valve alone at m = 0.5, 10 s. Its
+  // B-T edge passes m qmax sqrt((p_B - p_T) / (p_max - p_T)) (the 4/3 valve's tank edge on
+  // this supply), which the equal chambers make the slew's flow: below the compensated
+  // qmax m unless p_B reached p_max, so p_B and p_LS lift the pump to its cut-off, where
+  // (33.6) gives p_P = p_c - dp_R c^-1(Q_P / Q_max) (c^-1 the clamp's inverse past its lower
+  // rounding), and the slew turns at the meter-out flow over D, 0.94 of qmax m / D here
+  Scenario s = ls_slewing(Compensation::pre);
+  open_to(s.slewing.drive, 0.5);
+  s.solver.t_end = 10.0;
+  const SimulationResult r = run_checked(s);
+  const Hydraulics& h = s.crane.hydraulics;
+  const Cylinder& d = s.slewing.drive;
+  const double pc = cutoff_pressure(h), dpr = h.pump_regulation_pressure;
+  const std::vector<Sample> w = window(r, 6.0, 10.0);
+  ASSERT_GE(w.size(), 2u);
+  for (const Sample& m : w) {
+    const double out = d.qmax * 0.5 * std::sqrt((m.pb_slew - h.tank_pressure) / (h.pump_max_pressure - h.tank_pressure));
+    ASSERT_NEAR(-m.qb_slew / out, 1.0, 1e-9) << m.t;
+    ASSERT_GT(m.pump_flow / h.pump_max_flow, 0.5 * kPumpClampWidth) << m.t;  // past the clamp's rounding
+    EXPECT_NEAR(m.pump_pressure, pc - dpr * m.pump_flow / h.pump_max_flow, 1e-9 * pc) << m.t;
+    EXPECT_LT(m.flow_granted_slew, 0.97 * m.flow_demand_slew) << m.t;
+  }
+  // the mean rate over the window is the mean meter-out flow over D, with the oil chamber
+  // B gives up as its pressure falls (V_B / K (p_B(6) - p_B(10)) / 4) taken off
+  const Sample &a = w.front(), &b = w.back();
+  const double dt = b.t - a.t, rate = (b.phi - a.phi) / dt;
+  double outflow = 0.0;
+  for (std::size_t k = 1; k < w.size(); ++k) outflow += -0.5 * (w[k].qb_slew + w[k - 1].qb_slew) * (w[k].t - w[k - 1].t);
+  const double k = mixture_bulk_modulus(h, 0.5 * (a.pb_slew + b.pb_slew));
+  const double released = d.dead_volume_b / k * (a.pb_slew - b.pb_slew);
+  EXPECT_NEAR(rate * d.area * dt / (outflow - released), 1.0, 1e-3);
+  const double compensated = d.qmax * 0.5 / d.area;
+  EXPECT_NEAR(rate / compensated, 0.94, 0.01);
+  std::printf("moving slew: %.6g rad/s, %.4f of qmax m / D; p_P %.6g Pa at the cut-off %.6g Pa\n", rate,
+              rate / compensated, b.pump_pressure, pc);
 }
 
 // the largest difference of alpha, beta, u3, nu, the six chamber pressures and the pump
