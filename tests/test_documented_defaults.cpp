@@ -210,7 +210,7 @@ void check_key(const ScenarioKey& key, const DocRow& row, const Scenario& s) {
           EXPECT_EQ(v.value<std::string>().value_or("?"), direction_name(key, *field));
         } else if constexpr (std::is_same_v<F, HydraulicsModel> || std::is_same_v<F, ValveLaw> ||
                              std::is_same_v<F, Supply> || std::is_same_v<F, Compensation> ||
-                             std::is_same_v<F, TargetCoordinate> || std::is_same_v<F, ControlLaw>) {
+                             std::is_same_v<F, HoldingChamber> || std::is_same_v<F, TargetCoordinate> || std::is_same_v<F, ControlLaw>) {
           EXPECT_EQ(v.value<std::string>().value_or("?"), to_string(*field));
         } else if constexpr (std::is_same_v<F, std::array<double, 3>>) {
           const toml::array* a = v.as_array();

@@ -50,8 +50,9 @@ const nlohmann::json& value_of(const nlohmann::json& j, const std::string& dotte
 }
 
 // the number of keys of format_version 1: 1 top-level, 11 crane, 12 linkage,
-// 18 hydraulics, 23 per cylinder (with deadband and flow_curve), 8 initial, 6 solver
-constexpr std::size_t kFormatKeys = 1 + 11 + 12 + 18 + 3 * 23 + 8 + 6;
+// 18 hydraulics, 30 per cylinder (with deadband, flow_curve and the seven counterbalance
+// keys), 8 initial, 6 solver
+constexpr std::size_t kFormatKeys = 1 + 11 + 12 + 18 + 3 * 30 + 8 + 6;
 
 // every key of two scenarios except the name, compared exactly (the files carry
 // exact decimals)
@@ -120,6 +121,8 @@ TEST(ScenarioToml, EveryKeyIsRead) {
     else if (key == "valve_law") value = old == "paper" ? "orifice" : "paper";
     else if (key == "direction") value = old == "extend" ? "retract" : "extend";
     else if (key == "close_when") value = "alpha";
+    else if (key == "cb_chamber") value = "b";
+    else if (old.is_boolean()) value = !old.get<bool>();
     else if (key == "spool") value = nlohmann::json::array({{0.0, 0.0}, {0.25, 0.5}});
     else if (key == "flow_curve") value = nlohmann::json::array({{0.5, 0.25}});
     else if (key == "stroke") value = 2.5;           // 0 means "from the start pose"
@@ -131,7 +134,9 @@ TEST(ScenarioToml, EveryKeyIsRead) {
 
     // the document: the value as TOML text under its table
     std::string text;
-    if (value.is_string()) {
+    if (value.is_boolean()) {
+      text = value.get<bool>() ? "true" : "false";
+    } else if (value.is_string()) {
       text = jibsim::io::toml_string(value.get<std::string>());
     } else if (value.is_array()) {
       text = key == "flow_curve" ? "[[0.5, 0.25]]" : "[[0.0, 0.0], [0.25, 0.5]]";
@@ -140,7 +145,9 @@ TEST(ScenarioToml, EveryKeyIsRead) {
     } else {
       text = jibsim::io::toml_number(value.get<double>());
     }
-    const std::string doc = (table.empty() ? "" : "[" + table + "]\n") + key + " = " + text + "\n";
+    // a counterbalance valve needs the compressible model's chambers
+    const std::string model = key == "counterbalance" ? "[hydraulics]\nmodel = \"compressible\"\n" : "";
+    const std::string doc = model + (table.empty() ? "" : "[" + table + "]\n") + key + " = " + text + "\n";
     Scenario parsed;
     try {
       parsed = parse_scenario(doc, "key.toml");

@@ -54,13 +54,14 @@ constexpr std::size_t kMaxValueText = 80;              // longest value quoted i
 template <class T>
 constexpr bool kNamedEnum = std::is_same_v<T, HydraulicsModel> || std::is_same_v<T, ValveLaw> ||
                             std::is_same_v<T, Supply> || std::is_same_v<T, Compensation> ||
-                            std::is_same_v<T, TargetCoordinate>;
+                            std::is_same_v<T, HoldingChamber> || std::is_same_v<T, TargetCoordinate>;
 
 // what an unknown name of such an enum is told
 const char* choices(HydraulicsModel) { return "must be \"paper\" or \"compressible\""; }
 const char* choices(ValveLaw) { return "must be \"orifice\" or \"paper\""; }
 const char* choices(Supply) { return "must be \"constant_pressure\" or \"load_sensing\""; }
 const char* choices(Compensation) { return "must be \"pre\" or \"post\""; }
+const char* choices(HoldingChamber) { return "must be \"a\" or \"b\""; }
 const char* choices(TargetCoordinate) {
   return "must be one of \"alpha\", \"beta\", \"u3\", \"u1\", \"u2\" (or \"\" for none)";
 }

@@ -300,9 +300,12 @@ void measures_json(const Scenario& s, const Measures& m, nlohmann::json& j) {
 // the energy account (docs/MODEL.md §19): per cylinder the integrals of its
 // EnergyFlows, the totals, and the two balances with what is left of them; the slewing
 // crane's fourth drive after the cylinders (docs/MODEL.md §26); on the load-sensing
-// supply also the pump line's block and the compensators' term (§36)
+// supply also the pump line's block and the compensators' term (§36); with a
+// counterbalance valve the poppets' term (§19a)
 nlohmann::json energy_json(const Scenario& s, const SimulationResult& r) {
   const bool load_sensing = s.crane.hydraulics.load_sensing();
+  const bool counterbalance = std::any_of(s.crane.cylinders.begin(), s.crane.cylinders.end(),
+                                          [](const Cylinder& c) { return c.counterbalance; });
   const auto num = json_number;
   nlohmann::json cyl = nlohmann::json::array();
   double hydraulic_residual = 0.0;
@@ -318,6 +321,7 @@ nlohmann::json energy_json(const Scenario& s, const SimulationResult& r) {
                         {"end_stop_spring_J", num(f.stop_spring)},
                         {"work_J", num(f.work)}};
     if (load_sensing) b["compensation_J"] = num(f.compensation);
+    if (counterbalance) b["counterbalance_J"] = num(f.counterbalance);
     hydraulic_residual += f.input() - f.dissipated() - f.compression - f.stop_spring - f.work;
     return b;
   };

@@ -173,12 +173,32 @@ std::vector<Column> vehicle_columns(int supports) {
   return cols;
 }
 
+// the counterbalance valves' openings x (docs/MODEL.md (19a.1)), one column per cylinder
+// that has a valve: bit i of `cylinders` for cylinder i + 1
+std::vector<Column> counterbalance_columns(unsigned cylinders) {
+  std::vector<Column> cols;
+  for (int i = 0; i < 3; ++i)
+    if (cylinders & (1u << i))
+      cols.push_back({fmt::format("cb_opening{}", i + 1), "1", [i](const Sample& s) { return s.cb_opening[i]; }});
+  for (Column& c : cols) c.group = ColumnGroup::counterbalance;
+  return cols;
+}
+
+// the cylinders with a counterbalance valve, bit i for cylinder i + 1
+unsigned counterbalance_cylinders(const Scenario& s) {
+  unsigned bits = 0;
+  for (int i = 0; i < 3; ++i)
+    if (s.crane.cylinders[i].counterbalance) bits |= 1u << i;
+  return bits;
+}
+
 // what of a scenario decides its columns
 struct ColumnFeatures {
   bool slewing = false;
   bool slew_chambers = false;  // the slewing crane on the compressible model
   bool load_sensing = false;
   int supports = 0;  // the [vehicle]'s, 0 without one
+  unsigned counterbalance = 0;  // bit i: cylinder i + 1 has a counterbalance valve
   auto operator<=>(const ColumnFeatures&) const = default;
 };
 
@@ -186,12 +206,13 @@ ColumnFeatures column_features(const Scenario& s) {
   return {.slewing = s.slewing.enabled,
           .slew_chambers = s.slewing.enabled && s.crane.hydraulics.compressible(),
           .load_sensing = s.crane.hydraulics.load_sensing(),
-          .supports = s.vehicle.enabled ? static_cast<int>(s.vehicle.supports.size()) : 0};
+          .supports = s.vehicle.enabled ? static_cast<int>(s.vehicle.supports.size()) : 0,
+          .counterbalance = counterbalance_cylinders(s)};
 }
 
 // every feature a scenario can have, at its largest
 constexpr ColumnFeatures kEveryFeature{
-    .slewing = true, .slew_chambers = true, .load_sensing = true, .supports = kMaxSupports};
+    .slewing = true, .slew_chambers = true, .load_sensing = true, .supports = kMaxSupports, .counterbalance = 7u};
 
 std::vector<Column> columns_of(const ColumnFeatures& f) {
   std::vector<Column> cols = trajectory_columns();
@@ -202,6 +223,7 @@ std::vector<Column> columns_of(const ColumnFeatures& f) {
   if (f.slew_chambers) add(slew_chamber_columns());
   if (f.load_sensing) add(load_sensing_columns());
   if (f.supports > 0) add(vehicle_columns(f.supports));
+  if (f.counterbalance) add(counterbalance_columns(f.counterbalance));
   return cols;
 }
 

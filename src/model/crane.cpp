@@ -47,6 +47,7 @@ constexpr Named<ValveLaw> kValveLawNames[] = {{ValveLaw::orifice, "orifice"}, {V
 constexpr Named<Supply> kSupplyNames[] = {{Supply::constant_pressure, "constant_pressure"},
                                           {Supply::load_sensing, "load_sensing"}};
 constexpr Named<Compensation> kCompensationNames[] = {{Compensation::pre, "pre"}, {Compensation::post, "post"}};
+constexpr Named<HoldingChamber> kHoldingChamberNames[] = {{HoldingChamber::a, "a"}, {HoldingChamber::b, "b"}};
 
 template <class E, std::size_t N>
 const char* name_of(const Named<E> (&table)[N], E e) {
@@ -77,5 +78,7 @@ const char* to_string(Supply m) { return name_of(kSupplyNames, m); }
 bool from_string(std::string_view name, Supply& m) { return value_of(kSupplyNames, name, m); }
 const char* to_string(Compensation c) { return name_of(kCompensationNames, c); }
 bool from_string(std::string_view name, Compensation& c) { return value_of(kCompensationNames, name, c); }
+const char* to_string(HoldingChamber c) { return name_of(kHoldingChamberNames, c); }
+bool from_string(std::string_view name, HoldingChamber& c) { return value_of(kHoldingChamberNames, name, c); }
 
 }  // namespace jibsim

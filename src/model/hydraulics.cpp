@@ -217,13 +217,13 @@ double smooth_ramp(double d, double w, double* slope, double* curvature) {
 }
 
 void EnergyFlows::to_array(double* out) const {
-  const double v[kTerms] = {supply,   tank,         throttling,  relief, leakage,
-                            compression, friction, stop_damping, stop_spring, work, compensation};
+  const double v[kTerms] = {supply,      tank,     throttling,   relief,      leakage,      compression,
+                            friction,    stop_damping, stop_spring, work,   compensation, counterbalance};
   std::copy(v, v + kTerms, out);
 }
 
 EnergyFlows EnergyFlows::from_array(const double* in) {
-  return {in[0], in[1], in[2], in[3], in[4], in[5], in[6], in[7], in[8], in[9], in[10]};
+  return {in[0], in[1], in[2], in[3], in[4], in[5], in[6], in[7], in[8], in[9], in[10], in[11]};
 }
 
 EnergyFlows& EnergyFlows::operator+=(const EnergyFlows& o) {
@@ -277,6 +277,39 @@ double friction_force(const Cylinder& cyl, const Hydraulics& hyd, double u_dot, 
     *slope = cyl.viscous_friction + dsliding * th + sliding / (ch * ch * hyd.friction_velocity);
   }
   return cyl.viscous_friction * u_dot + sliding * th;
+}
+
+double counterbalance_opening(const Cylinder& cyl, const Hydraulics& hyd, double p_hold, double p_pilot,
+                              double* d_hold, double* d_pilot) {
+  // (19a.1): the poppet's stroke d, clamped to [0, 1] by two C1 ramps of width w
+  // centred on its ends
+  const double dp = cyl.cb_opening_pressure, w = hyd.laminar_pressure / dp;
+  const double d = (p_hold + cyl.cb_pilot_ratio * p_pilot - cyl.cb_setting) / dp;
+  // beyond the upper rounding fully open, exactly (not d - (d - 1) rounded)
+  if (d >= 1.0 + 0.5 * w) {
+    if (d_hold) *d_hold = 0.0;
+    if (d_pilot) *d_pilot = 0.0;
+    return 1.0;
+  }
+  double r0, r1;
+  const double x = smooth_ramp(d + 0.5 * w, w, &r0) - smooth_ramp(d - 1.0 + 0.5 * w, w, &r1);
+  if (d_hold) *d_hold = (r0 - r1) / dp;
+  if (d_pilot) *d_pilot = cyl.cb_pilot_ratio * (r0 - r1) / dp;
+  return x;
+}
+
+double series_opening(double g1, double g2, double* d1, double* d2) {
+  // (19a.2): 1/g^2 = 1/g1^2 + 1/g2^2, the drops of one flow adding up
+  if (g1 == 0.0 || g2 == 0.0) {
+    // closed: the slope along the one that is shut is the other's opening over itself
+    if (d1) *d1 = g1 == 0.0 && g2 != 0.0 ? 1.0 : 0.0;
+    if (d2) *d2 = g2 == 0.0 && g1 != 0.0 ? 1.0 : 0.0;
+    return 0.0;
+  }
+  const double r = std::hypot(g1, g2), r3 = r * r * r;
+  if (d1) *d1 = g2 * g2 * g2 / r3;
+  if (d2) *d2 = g1 * g1 * g1 / r3;
+  return g1 * g2 / r;
 }
 
 namespace {
@@ -336,8 +369,32 @@ ChamberState chamber_model(const Cylinder& cyl, const Hydraulics& hyd, const Cha
   }
   double s_at, s_bt;
   const double f_at = edge(pa - pt, s_at), f_bt = edge(pb - pt, s_bt);
+  // the openings of the paths A-T and B-T with their partials per opening, pA and pB:
+  // the spool's edges, and on the holding chamber with a counterbalance valve the edge
+  // and the poppet in series (19a.2), the poppet opened by both pressures (19a.1)
+  double m_at = e_neg, m_bt = e_pos;
+  double dm_at[3] = {de_neg, 0.0, 0.0}, dm_bt[3] = {de_pos, 0.0, 0.0};
+  double cb_share = 0.0;  // the poppet's part of the path's drop (19a.3)
+  if (cyl.counterbalance) {
+    const bool on_a = cyl.cb_chamber == HoldingChamber::a;
+    double x_h, x_p;
+    out.cb_opening = on_a ? counterbalance_opening(cyl, hyd, pa, pb, &x_h, &x_p)
+                          : counterbalance_opening(cyl, hyd, pb, pa, &x_h, &x_p);
+    // the poppet's opening as a fraction of the spool edge's qmax at the edge's nominal drop
+    const double scale = cyl.cb_qmax / cyl.qmax * std::sqrt(dpn / cyl.cb_nominal_drop);
+    const double g_edge = on_a ? e_neg : e_pos, g_pop = scale * out.cb_opening;
+    double s_edge, s_pop;
+    const double g = series_opening(g_edge, g_pop, &s_edge, &s_pop);
+    const double sum2 = g_edge * g_edge + g_pop * g_pop;
+    cb_share = sum2 > 0.0 ? g_edge * g_edge / sum2 : 0.0;
+    double* dm = on_a ? dm_at : dm_bt;
+    dm[0] *= s_edge;
+    dm[on_a ? 1 : 2] = s_pop * scale * x_h;
+    dm[on_a ? 2 : 1] = s_pop * scale * x_p;
+    (on_a ? m_at : m_bt) = g;
+  }
   const double q_pa = e_pos * f_pa, q_pb = e_neg * f_pb;
-  const double q_at = e_neg * f_at, q_bt = e_pos * f_bt;
+  const double q_at = m_at * f_at, q_bt = m_bt * f_bt;
   out.qa = q_pa - q_at;
   out.qb = q_pb - q_bt;
   out.q_supply = q_pa + q_pb;
@@ -382,6 +439,12 @@ ChamberState chamber_model(const Cylinder& cyl, const Hydraulics& hyd, const Cha
   w.supply = ps * (q_pa + q_pb);
   w.tank = pt * (q_at + q_bt + out.q_relief);
   w.throttling = (ps - pa - c_pa) * q_pa + (ps - pb - c_pb) * q_pb + (pa - pt) * q_at + (pb - pt) * q_bt;
+  if (cyl.counterbalance) {
+    // (19a.3): the poppet takes its share of the holding chamber's drop to tank
+    const double held = cyl.cb_chamber == HoldingChamber::a ? (pa - pt) * q_at : (pb - pt) * q_bt;
+    w.counterbalance = cb_share * held;
+    w.throttling -= w.counterbalance;
+  }
   w.compensation = c_pa * q_pa + c_pb * q_pb;
   w.relief = (pa - pt) * qra + (pb - pt) * qrb;
   w.leakage = (pa - pb) * out.q_leak;
@@ -399,12 +462,14 @@ ChamberState chamber_model(const Cylinder& cyl, const Hydraulics& hyd, const Cha
   // the pressure rates K(p) / V (net flow): the valve flows per opening and per
   // pressure, the volumes dV_A/dU = A_A, dV_B/dU = -A_B, and K's own slope in p
   const double ka = k_a / va, kb = k_b / vb;
-  const double dqa_do = de_pos * f_pa - de_neg * f_at, dqb_do = de_neg * f_pb - de_pos * f_bt;
-  const double dqa_dpa = e_pos * s_pa - e_neg * s_at, dqb_dpb = e_neg * s_pb - e_pos * s_bt;
+  // (a counterbalance valve's poppet couples a chamber's meter-out flow to the other's pressure)
+  const double dqa_do = de_pos * f_pa - dm_at[0] * f_at, dqb_do = de_neg * f_pb - dm_bt[0] * f_bt;
+  const double dqa_dpa = e_pos * s_pa - m_at * s_at - dm_at[1] * f_at, dqb_dpb = e_neg * s_pb - m_bt * s_bt - dm_bt[2] * f_bt;
+  const double dqa_dpb = -dm_at[2] * f_at, dqb_dpa = -dm_bt[1] * f_bt;
   const double c = cyl.leakage;
   d->pa_dot = {ka * dqa_do, -out.pa_dot * dva_du / va, -ka * geo.area_a,
-               ka * (dqa_dpa - g_relief * r_a - c) + dk_a / k_a * out.pa_dot, ka * c};
-  d->pb_dot = {kb * dqb_do, out.pb_dot * dvb_du / vb, kb * geo.area_b, kb * c,
+               ka * (dqa_dpa - g_relief * r_a - c) + dk_a / k_a * out.pa_dot, ka * (dqa_dpb + c)};
+  d->pb_dot = {kb * dqb_do, out.pb_dot * dvb_du / vb, kb * geo.area_b, kb * (dqb_dpa + c),
                kb * (dqb_dpb - g_relief * r_b - c) + dk_b / k_b * out.pb_dot};
   // the supply's pressures reach the chambers through the P edges
   d->pa_dot.p_pump = ka * e_pos * f_pa_pump, d->pa_dot.p_ls = ka * e_pos * f_pa_ls;

@@ -170,9 +170,24 @@ void check_flow_curve(const Checker& ck, const std::string& key, const FlowCurve
   }
 }
 
+// a counterbalance valve (docs/MODEL.md §19a): the compressible model's, its opening's
+// rounding small beside its travel
+void check_counterbalance(const Checker& ck, const std::string& t, const Cylinder& cy, const Hydraulics& h) {
+  if (!cy.counterbalance) return;
+  if (!h.compressible())
+    throw InputError(ck.source, t + "counterbalance", "true",
+                     "needs hydraulics.model = \"compressible\" (the valve acts on the chamber pressures, which the "
+                     "paper's one-pressure drive does not have)");
+  if (cy.cb_opening_pressure <= 10.0 * h.laminar_pressure)
+    ck.refuse(t + "cb_opening_pressure", cy.cb_opening_pressure,
+              fmt::format("must be above ten times hydraulics.laminar_pressure = {} Pa (the poppet's rounding)",
+                          h.laminar_pressure));
+}
+
 // one cylinder and its valve: its friction law and schedule
-void check_cylinder(const Checker& ck, int i, const Cylinder& cy) {
+void check_cylinder(const Checker& ck, int i, const Cylinder& cy, const Hydraulics& h) {
   const std::string t = fmt::format("cylinder{}.", i + 1);
+  check_counterbalance(ck, t, cy, h);
   if (cy.static_friction > 0.0 && cy.static_friction < cy.coulomb_friction)
     ck.refuse(t + "static_friction", cy.static_friction,
               fmt::format("must be 0 (no Stribeck peak) or at least {}coulomb_friction = {} N", t,
@@ -367,7 +382,7 @@ void validate(const Scenario& s, const std::string& source) {
   // each table's relations, in the order of the format
   check_hydraulics(ck, c.hydraulics);
   check_load_sensing(ck, c);
-  for (int i = 0; i < 3; ++i) check_cylinder(ck, i, c.cylinders[i]);
+  for (int i = 0; i < 3; ++i) check_cylinder(ck, i, c.cylinders[i], c.hydraulics);
   check_initial(ck, c, s.initial);
   check_slewing(ck, s);
   check_vehicle_table(ck, s);

@@ -198,6 +198,21 @@ std::vector<ScenarioKey> bind_keys(Scenario& s) {
     b.push_back({t, "compensator_margin", &cyl.compensator_margin,
         "load-sensing supply: dp_C, the drop a pre-compensated section's compensator holds across the spool, "
         "at which qmax passes it fully open"});
+    b.push_back({t, "counterbalance", &cyl.counterbalance,
+        "compressible model: a counterbalance valve between the valve and the holding chamber, which holds the "
+        "load with the spool closed and meters its lowering by the other chamber's pressure"});
+    b.push_back({t, "cb_chamber", &cyl.cb_chamber,
+        "compressible model: the load-holding chamber the counterbalance valve sits on, a (cap side) or b"});
+    b.push_back({t, "cb_setting", &cyl.cb_setting,
+        "compressible model: p_crack, the counterbalance valve's crack pressure without pilot"});
+    b.push_back({t, "cb_pilot_ratio", &cyl.cb_pilot_ratio,
+        "compressible model: psi, the counterbalance valve's pilot area over its seat area"});
+    b.push_back({t, "cb_opening_pressure", &cyl.cb_opening_pressure,
+        "compressible model: dp_open, the rise of p_H + psi p_pilot above cb_setting to the full opening"});
+    b.push_back({t, "cb_qmax", &cyl.cb_qmax,
+        "compressible model: flow of the fully open counterbalance poppet at cb_nominal_drop"});
+    b.push_back({t, "cb_nominal_drop", &cyl.cb_nominal_drop,
+        "compressible model: the pressure drop across the fully open poppet at which it passes cb_qmax"});
   }
   // the slewing crane ([slewing]; written only when enabled): the slew drive is a
   // fourth drive with the characteristic (23), a displacement for the area

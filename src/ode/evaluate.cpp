@@ -376,6 +376,7 @@ void evaluate_compressible(const Scenario& s, const std::array<ChamberGeometry, 
     e.power += ch.force * e.u_dot[i];
     e.q_supply[i] = ch.q_supply;
     e.compensator_drop[i] = ch.compensator_drop;
+    e.cb_opening[i] = ch.cb_opening;
   }
   if (ls) pump_line(c.hydraulics, e);
   if (slewing) {

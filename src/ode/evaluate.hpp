@@ -79,6 +79,8 @@ struct Evaluation {
   double pump_pressure_dot = 0.0;   ///< dp_P/dt [Pa/s]
   std::array<double, 3> q_supply{};  ///< each section's flow from the pump line [m^3/s]
   std::array<double, 3> compensator_drop{};  ///< [Pa]
+  /// the counterbalance valves' openings x (docs/MODEL.md (19a.1)); 0 without one [-]
+  std::array<double, 3> cb_opening{};
   EnergyFlows pump_line{};          ///< the pump line's power flows [W]
 };
 

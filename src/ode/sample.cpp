@@ -162,6 +162,7 @@ Sample sample_of(const Scenario& s, const ValveStates& open, const Evaluation& e
     out.flow_demand[i] = ls ? cyl.qmax * std::abs(metered_opening(e.opening[i], cyl)) : kNone;
     out.flow_granted[i] = ls ? e.q_supply[i] : kNone;
     out.compensator_drop[i] = ls ? e.compensator_drop[i] : kNone;
+    out.cb_opening[i] = s.crane.cylinders[i].counterbalance ? e.cb_opening[i] : kNone;
   }
   const BodyPoints b = body_points(s.crane, e.q);
   out.cargo_x = b.cargo.x();

@@ -411,6 +411,8 @@ bool run_has_group(const RunOutputs& run, ColumnGroup group) {
     case ColumnGroup::slewing: return slewing_run(run);
     case ColumnGroup::vehicle: return run.has_column("stability_margin");
     case ColumnGroup::load_sensing: return run.has_column("pump_pressure");
+    case ColumnGroup::counterbalance:
+      return run.has_column("cb_opening1") || run.has_column("cb_opening2") || run.has_column("cb_opening3");
   }
   return false;
 }

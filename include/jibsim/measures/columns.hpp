@@ -18,6 +18,8 @@ enum class ColumnGroup {
   slewing,  ///< a scenario with a [slewing] table (docs/MODEL.md Part III)
   load_sensing,  ///< a scenario on the load-sensing supply (docs/MODEL.md Part V)
   vehicle,  ///< a scenario with a [vehicle] table (docs/MODEL.md Part IV): one reaction per support
+  /// a scenario with a counterbalance valve (docs/MODEL.md §19a): one opening per such cylinder
+  counterbalance,
 };
 
 /// One output column: its name, unit and accessor.

@@ -94,6 +94,16 @@ struct FlowCurve {
   bool empty() const { return points.empty(); }
 };
 
+/// The chamber of a cylinder a counterbalance valve sits on: the one that holds the load
+/// (docs/MODEL.md §19a).
+enum class HoldingChamber {
+  a,  ///< the cap side (the default: a luffing cylinder carries the load on its cap side)
+  b,  ///< the rod side
+};
+/// "a" or "b": its name in the scenario format.
+const char* to_string(HoldingChamber c);
+bool from_string(std::string_view name, HoldingChamber& c);
+
 /// One hydraulic cylinder with its valve.
 struct Cylinder {
   double area = 0.0;        ///< A_i, piston area of the working chamber [m^2]
@@ -150,6 +160,15 @@ struct Cylinder {
   /// across its spool; qmax passes the fully open spool at this drop (docs/MODEL.md
   /// Part V) [Pa]. Used only with hydraulics.supply = "load_sensing".
   double compensator_margin = 1e6;
+  // the counterbalance valve between the 4/3 valve's working port and the holding
+  // chamber H (docs/MODEL.md §19a); the compressible model only
+  bool counterbalance = false;  ///< the cylinder has a counterbalance valve
+  HoldingChamber cb_chamber = HoldingChamber::a;  ///< H, the load-holding chamber it sits on
+  double cb_setting = 25e6;           ///< p_crack, crack pressure of the poppet without pilot [Pa]
+  double cb_pilot_ratio = 4.0;        ///< psi, pilot area over poppet seat area [-]
+  double cb_opening_pressure = 5e6;   ///< dp_open, rise above p_crack to the full opening [Pa]
+  double cb_qmax = 1e-3;              ///< flow of the fully open poppet at cb_nominal_drop [m^3/s]
+  double cb_nominal_drop = 1e6;       ///< the pressure drop of cb_qmax [Pa]
 
   /// Area of the working chamber for a spool open in `sense` (+1 as `direction`,
   /// -1 the other way; 0, closed, counts as +1) [m^2].

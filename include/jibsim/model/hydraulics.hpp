@@ -173,14 +173,20 @@ struct EnergyFlows {
   /// pressure drop times flow over the load-sensing sections' compensators (0 under the
   /// constant-pressure supply, docs/MODEL.md §36)
   double compensation;
+  /// pressure drop across the counterbalance valves' poppets times their flow (0 without
+  /// a counterbalance valve, docs/MODEL.md §19a)
+  double counterbalance;
 
   /// The terms in the order above, for integration as one vector.
-  static constexpr int kTerms = 11;
+  static constexpr int kTerms = 12;
   void to_array(double* out) const;
   static EnergyFlows from_array(const double* in);
   EnergyFlows& operator+=(const EnergyFlows& o);
-  /// throttling + relief + leakage + friction + stop_damping + compensation: turned into heat
-  double dissipated() const { return throttling + relief + leakage + friction + stop_damping + compensation; }
+  /// throttling + relief + leakage + friction + stop_damping + compensation + counterbalance:
+  /// turned into heat
+  double dissipated() const {
+    return throttling + relief + leakage + friction + stop_damping + compensation + counterbalance;
+  }
   /// supply - tank: the hydraulic power (energy) put in
   double input() const { return supply - tank; }
 };
@@ -210,6 +216,8 @@ struct ChamberState {
   /// the load-sensing section's compensator drop across the open P edge [Pa]; 0 under
   /// the constant-pressure supply
   double compensator_drop;
+  /// x of the counterbalance valve (docs/MODEL.md (19a.1)); 0 without one [-]
+  double cb_opening;
   EnergyFlows power;  ///< [W]
 };
 
@@ -246,6 +254,21 @@ ChamberPartials chamber_partials(const Cylinder& cyl, const Hydraulics& hyd,
                                  const ChamberGeometry& geo, double opening, double u,
                                  double u_dot, double pa, double pb,
                                  const SectionSupply* ls = nullptr);
+
+/// The counterbalance valve's poppet opening x (docs/MODEL.md (19a.1)) at the holding
+/// chamber's pressure `p_hold` and the pilot (the other chamber's) pressure `p_pilot`
+/// [Pa]: with d = (p_hold + psi p_pilot - p_crack) / dp_open, x = R(d + w/2, w) -
+/// R(d - 1 + w/2, w), R the ramp of smooth_ramp, w = laminar_pressure / dp_open: d itself
+/// on [w/2, 1 - w/2], exactly 0 below -w/2 and 1 beyond 1 + w/2, C1 [-]. `d_hold` and
+/// `d_pilot` receive its partials [1/Pa].
+double counterbalance_opening(const Cylinder& cyl, const Hydraulics& hyd, double p_hold, double p_pilot,
+                              double* d_hold = nullptr, double* d_pilot = nullptr);
+
+/// The opening g of two square-root orifices in series, each given by its own opening
+/// (the flow it passes at one common pressure drop, as a fraction): g = g1 g2 /
+/// sqrt(g1^2 + g2^2), 0 when either is 0 (docs/MODEL.md (19a.2)). `d1`, `d2` receive its
+/// partials (at g1 = g2 = 0 both 0).
+double series_opening(double g1, double g2, double* d1 = nullptr, double* d2 = nullptr);
 
 /// Chamber pressures that balance a force `holding_force` [N] at rest: the chamber
 /// that does not carry the load is at the tank pressure, the other one carries it.

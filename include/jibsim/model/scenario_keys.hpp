@@ -22,7 +22,7 @@
 namespace jibsim {
 
 /// The field a key sets, by its kind.
-using KeyTarget = std::variant<double*, long*, std::string*, Direction*, HydraulicsModel*, ValveLaw*, Supply*, Compensation*,
+using KeyTarget = std::variant<double*, long*, std::string*, Direction*, HydraulicsModel*, ValveLaw*, Supply*, Compensation*, HoldingChamber*,
                                TargetCoordinate*, SpoolSchedule*, FlowCurve*,
                                // the [control] table (docs/CONTROL.md §5)
                                bool*, ControlLaw*, std::array<double, 3>*, JointTarget*, std::vector<PathPoint>*,

@@ -70,6 +70,9 @@ struct Sample {
   std::array<double, 3> flow_demand;  ///< q_max |metered opening|, what each section asks [m^3/s]
   std::array<double, 3> flow_granted; ///< the flow each section draws from the pump line [m^3/s]
   std::array<double, 3> compensator_drop;  ///< each compensator's pressure drop [Pa]
+  /// the counterbalance valves' poppet openings x (docs/MODEL.md (19a.1)) [-]; NaN for a
+  /// cylinder without one
+  std::array<double, 3> cb_opening;
   // the stability against overturning (docs/MODEL.md Part IV): a scenario with a [vehicle]
   // table and the loads sampled; NaN otherwise
   double stability_margin;            ///< eta of (T10); +infinity when no edge is overturned [1]
