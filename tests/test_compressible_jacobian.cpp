@@ -9,7 +9,9 @@
 // laws; the test counts that each of these was visited. The same on the load-sensing
 // supply (docs/MODEL.md Part V), pre- and post-compensated, with the pump line's
 // pressure as the nineteenth state: the compensators throttling or wide open, the pump
-// at zero, part and full flow, the main relief passing oil.
+// at zero, part and full flow, the main relief passing oil. And with counterbalance
+// valves (docs/MODEL.md §19a) on either chamber: their poppets shut, partly open, in the
+// rounding of (19a.1) and fully open, metering with the spool's edge.
 #include <gtest/gtest.h>
 
 #include <Eigen/LU>
@@ -71,6 +73,9 @@ struct Coverage {
   int pump_part = 0, pump_full = 0, pump_none = 0;  // Q_P inside (0, Q_max), at Q_max, at 0
   int main_relief = 0;                         // the main relief passing oil
   int cutoff = 0, cutoff_blend = 0;            // the pump's cut-off setting Q_P, in the rounding of (33.6)
+  // counterbalance valves (docs/MODEL.md §19a): the poppet shut, partly open, in the
+  // rounding of either end, fully open; and partly open with the meter-out edge open
+  int cb_shut = 0, cb_partial = 0, cb_rounding = 0, cb_full = 0, cb_metering = 0;
 };
 
 // the scenario variants: valve law, and with or without the extras (Stribeck friction,
@@ -154,6 +159,32 @@ RandomCase random_case(const Scenario& base, std::mt19937& rng, Coverage& cov) {
       cov.laminar_supply += o != 0.0 && std::abs(h.pn - p) < band;
       cov.laminar_tank += o != 0.0 && std::abs(p - h.tank_pressure) < band;
       cov.relief += p > settings[side];
+    }
+    // a counterbalance valve: the pilot (the other chamber) placed so that the poppet's
+    // stroke d of (19a.1) is shut, partly open, in the rounding of either end, or beyond
+    if (cyl.counterbalance) {
+      const bool on_a = cyl.cb_chamber == HoldingChamber::a;
+      double& p_hold = y[kStateSize + 2 * k + (on_a ? 0 : 1)];
+      double& p_pilot = y[kStateSize + 2 * k + (on_a ? 1 : 0)];
+      const double w = band / cyl.cb_opening_pressure;
+      double d;
+      switch (pick(5)) {
+        case 0: d = uniform(-1.0, -w); break;
+        case 1: d = uniform(w, 1.0 - w); break;
+        case 2: d = uniform(-0.5, 0.5) * w; break;
+        case 3: d = 1.0 + uniform(-0.5, 0.5) * w; break;
+        default: d = uniform(1.0 + w, 1.5); break;
+      }
+      // (a pilot that would lie below tank pressure stays at it, the holding pressure rising)
+      const double sum = cyl.cb_setting + d * cyl.cb_opening_pressure;
+      p_pilot = std::max((sum - p_hold) / cyl.cb_pilot_ratio, h.tank_pressure);
+      p_hold = sum - cyl.cb_pilot_ratio * p_pilot;
+      const double x = counterbalance_opening(cyl, h, on_a ? p_hold : p_pilot, on_a ? p_pilot : p_hold);
+      (x == 0.0 ? cov.cb_shut : x == 1.0 ? cov.cb_full : std::abs(d) < w || std::abs(d - 1.0) < w ? cov.cb_rounding
+                                                                                                  : cov.cb_partial)++;
+      // the edge from H to tank opens for a spool towards B when H = A, towards A when H = B
+      const double sense = cyl.direction == Direction::extend ? 1.0 : -1.0;
+      cov.cb_metering += x > 0.0 && x < 1.0 && (on_a ? sense * o < 0.0 : sense * o > 0.0);
     }
     // end stops: inside the stroke, or pressed into either stop (within and beyond
     // the ramp width)
@@ -315,8 +346,27 @@ TEST(CompressibleJacobian, MatchesCentralDifferencesAtRandomStates) {
                    std::string("load_sensing ") + to_string(comp) + (extras ? "+extras" : "") + " state " + std::to_string(n));
       }
     }
+  // counterbalance valves on every cylinder, on either chamber, with and without the
+  // extras, on both supplies
+  for (const HoldingChamber hc : {HoldingChamber::a, HoldingChamber::b})
+    for (bool extras : {false, true}) {
+      Scenario base = variant(ValveLaw::orifice, extras);
+      if (extras) base.crane.hydraulics.supply = Supply::load_sensing;
+      for (Cylinder& cyl : base.crane.cylinders) cyl.counterbalance = true, cyl.cb_chamber = hc;
+      for (int n = 0; n < kStatesPerVariant; ++n) {
+        const RandomCase c = random_case(base, rng, cov);
+        check_case(c, kTol, kRounding, worst, worst_at,
+                   std::string("counterbalance on ") + to_string(hc) + (extras ? "+extras, load sensing" : "") +
+                       " state " + std::to_string(n));
+      }
+    }
   // every feature was visited, several times
   constexpr int kVisits = 10;
+  EXPECT_GE(cov.cb_shut, kVisits);
+  EXPECT_GE(cov.cb_partial, kVisits);
+  EXPECT_GE(cov.cb_rounding, kVisits);
+  EXPECT_GE(cov.cb_full, kVisits);
+  EXPECT_GE(cov.cb_metering, kVisits);
   EXPECT_GE(cov.closed, kVisits);
   EXPECT_GE(cov.extend, kVisits);
   EXPECT_GE(cov.retract, kVisits);
