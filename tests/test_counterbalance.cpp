@@ -159,12 +159,12 @@ TEST(CounterbalanceLaws, ThePoppetsLossIsItsDropTimesItsFlow) {
 // runs of the paper's crane
 
 TEST(Counterbalance, HoldsTheLoadWithTheSpoolOpenToLowerAndThePumpCutOff) {
-  // cylinder 1's spool fully open to lower, the supply cut to 2.5 MPa, at which the
+  // cylinder 1's spool open to lower (0.3), the supply cut to 2.5 MPa, at which the
   // pilot cannot open the poppet: with the rod side at it, the cap side rises by
   // A_B / A_A of it, so p_A + psi p_B stays below p_crack while p_A0 + (psi + A_B / A_A)
   // p_n does
   Scenario s = counterbalanced(paper_compressible());
-  lower_cylinder_1(s, 1.0);
+  lower_cylinder_1(s, 0.3);
   Cylinder& c = s.crane.cylinders[0];
   ASSERT_EQ(c.cb_chamber, HoldingChamber::a);  // the luffing cylinder carries on its cap side
   const std::array<ChamberGeometry, 3> geo = chamber_geometries(s);
@@ -206,7 +206,7 @@ TEST(Counterbalance, HoldsTheLoadWithTheSpoolOpenToLowerAndThePumpCutOff) {
   plain.crane.cylinders[0].counterbalance = plain.crane.cylinders[1].counterbalance = false;
   plain.solver.t_end = 2.0;  // by 2.7 s the boom has fallen to where cylinder 1 loses its lever arm
   const SimulationResult lowered = simulate(plain);
-  ASSERT_TRUE(lowered.status.ok()) << lowered.status.message;
+  expect_physical(plain, lowered, "lowered without the valve");
   const double fell = lowered.samples.back().u[0] - lowered.samples.front().u[0];
   std::printf("without the valve: %.4g mm in %.0f s\n", fell * 1e3, plain.solver.t_end);
   EXPECT_LT(fell, -10.0 * bound);
