@@ -74,6 +74,9 @@ struct Sample {
   /// NaN otherwise
   double flow_demand_slew, flow_granted_slew;  ///< [m^3/s]
   double compensator_drop_slew;                ///< [Pa]
+  /// the counterbalance valves' poppet openings x (docs/MODEL.md (19a.1)) [-]; NaN for a
+  /// cylinder without one
+  std::array<double, 3> cb_opening;
   // the stability against overturning (docs/MODEL.md Part IV): a scenario with a [vehicle]
   // table and the loads sampled; NaN otherwise
   double stability_margin;            ///< eta of (T10); +infinity when no edge is overturned [1]
