@@ -2,6 +2,9 @@
 // compute the chart (jibsim/studies/charts.hpp), write its CSV tables and SVG/PNG figure as one
 // atomic set in a locked output directory, and print the main numbers.
 //
+// A slewing crane's charts are those of its jib plane (charts.hpp), the load chart's tables
+// with the slewing bearing's loads and the limiting cause.
+//
 // Exit codes: 0 written, 2 usage, 3 bad input (scenario, a grid below 2 points or above
 // the memory bound kChartMaxBytes, fewer than 4 sectors, a --dynamic-factor below 1, a
 // --pose outside the working range, a --slew outside the end stops, no [vehicle] table for
@@ -28,10 +31,6 @@
 namespace jibsim::cli {
 
 namespace {
-
-// the charts' refusal of a slewing crane
-constexpr const char* kChartsArePlanar =
-    "the charts are of the planar crane's static poses; chart the scenario without its [slewing] table";
 
 
 namespace fs = std::filesystem;
@@ -77,6 +76,16 @@ std::string stability_text(double capacity, int edge) {
 }
 
 std::string source_of(const ChartOptions& o) { return scenario_source(o.scenario_path); }
+
+// what limits a pose's capacity, for people: its cylinder, or a slewing crane's bearing
+// with the bearing's loads at the capacity
+std::string limited_by(const PoseCapacity& p) {
+  std::string out = p.limit == CapacityLimit::bearing ? "the slewing bearing" : fmt::format("cylinder {}", p.limiting + 1);
+  if (p.slewing)
+    out += fmt::format("; bearing: axial force {} kN, tilting moment {} kN m", short_number(p.bearing_axial_force * 1e-3),
+                       short_number(p.bearing_tilting_moment * 1e-3));
+  return out;
+}
 
 // what the capacities are divided by, and a line for people saying where it came from
 struct Factor {
@@ -132,7 +141,6 @@ void add_figure(std::vector<io::OutputFile>& files, const fs::path& dir, const s
 int chart_load_command(const ChartOptions& o) {
   StopSignals signals;  // SIGINT / SIGTERM: nothing written
   const Scenario s = load_scenario(o.scenario_path, o.overrides);
-  refuse_slewing(s, scenario_source(o.scenario_path), kChartsArePlanar);
   check_chart_grid(o.grid, "chart");  // before the move of --dynamic-factor move
   const Factor factor = dynamic_factor(s, o);
   const auto t0 = std::chrono::steady_clock::now();
@@ -160,12 +168,12 @@ int chart_load_command(const ChartOptions& o) {
   print_factor(factor);
   fmt::print("working range: alpha {:.4f} to {:.4f} rad, beta - alpha {:.4f} to {:.4f} rad, u3 {:.4f} to {:.4f} m\n",
              r.alpha.lo, r.alpha.hi, r.gamma.lo, r.gamma.hi, r.u3.lo, r.u3.hi);
-  fmt::print("{} poses in {:.3f} s; at the start pose: capacity {} kg at outreach {} m, limited by cylinder {}\n",
+  fmt::print("{} poses in {:.3f} s; at the start pose: capacity {} kg at outreach {} m, limited by {}\n",
              chart.poses.size(), seconds, short_number(start.capacity), short_number(start.outreach),
-             start.limiting + 1);
+             limited_by(start));
   for (const PoseCapacity& p : given)
-    fmt::print("pose {:.4g}:{:.4g}:{:.4g}: capacity {} kg at outreach {} m, limited by cylinder {}\n", p.alpha,
-               p.beta, p.u3, short_number(p.capacity), short_number(p.outreach), p.limiting + 1);
+    fmt::print("pose {:.4g}:{:.4g}:{:.4g}: capacity {} kg at outreach {} m, limited by {}\n", p.alpha, p.beta,
+               p.u3, short_number(p.capacity), short_number(p.outreach), limited_by(p));
   fmt::print("wrote {0}/load_grid.csv, {0}/load_chart.csv, {0}/load_chart.svg, .pdf and .png{1}\n", o.output_dir,
              given.empty() ? "" : fmt::format(" and {}/load_poses.csv", o.output_dir));
   print_page(o, "load_chart");
@@ -175,7 +183,6 @@ int chart_load_command(const ChartOptions& o) {
 int chart_range_command(const ChartOptions& o) {
   StopSignals signals;
   const Scenario s = load_scenario(o.scenario_path, o.overrides);
-  refuse_slewing(s, scenario_source(o.scenario_path), kChartsArePlanar);
   check_chart_grid(o.grid, "chart");
   const Factor factor = dynamic_factor(s, o);
   const RangeChart chart = range_chart(s, o.grid, o.sectors, source_of(o), factor.value, StopSignals::flag());
@@ -208,7 +215,6 @@ int chart_range_command(const ChartOptions& o) {
 int chart_levers_command(const ChartOptions& o) {
   StopSignals signals;
   const Scenario s = load_scenario(o.scenario_path, o.overrides);
-  refuse_slewing(s, scenario_source(o.scenario_path), kChartsArePlanar);
   const LeverChart chart = lever_chart(s, o.lever_points, source_of(o), StopSignals::flag());
   const OutputDirectory out(o.output_dir);
   const fs::path d(o.output_dir);

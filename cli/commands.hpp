@@ -57,10 +57,6 @@ std::string scenario_source(const std::string& path);
 /// when `path` is empty. Throws InputError.
 Scenario load_scenario(const std::string& path, const std::vector<std::string>& overrides);
 
-/// Refuses a scenario with a [slewing] table for a command that asks its question of the
-/// planar crane only: InputError naming the source, `slewing` and `why`.
-void refuse_slewing(const Scenario& s, const std::string& source, const std::string& why);
-
 /// As load_scenario, for the commands that use the stability (`chart stability`, `chart
 /// capacity`): a slewing crane accepted, a [vehicle] table required (InputError naming
 /// the key `vehicle` else).

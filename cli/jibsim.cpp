@@ -45,10 +45,6 @@ Scenario load_scenario(const std::string& path, const std::vector<std::string>& 
                       : io::load_scenario_file(path, overrides);
 }
 
-void refuse_slewing(const Scenario& s, const std::string& source, const std::string& why) {
-  if (s.slewing.enabled) throw InputError(source, "slewing", "", why);
-}
-
 Scenario load_vehicle_scenario(const std::string& path, const std::vector<std::string>& overrides) {
   Scenario s = load_scenario(path, overrides);
   require_vehicle(s, scenario_source(path));  // the stability charts: static, of the slewing crane on its vehicle

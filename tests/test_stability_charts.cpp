@@ -257,8 +257,6 @@ TEST_F(StabilityChartCommand, BadInputIsExitThreeNamingTheKeyAndTheValue) {
       {"chart capacity " + scenario() + " --sectors 3", "--sectors 3: a capacity chart needs at least 4 sectors"},
       {"chart capacity " + scenario() + " --set vehicle.stability_factor=0.5",
        "--set: vehicle.stability_factor = 0.5: must be in [1, 10]"},
-      // the planar crane's charts refuse the slewing crane
-      {"chart load " + scenario(), ": slewing: the charts are of the planar crane's static poses"},
   };
   for (const auto& c : cases) {
     SCOPED_TRACE(c.args);

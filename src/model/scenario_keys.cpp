@@ -245,6 +245,10 @@ std::vector<ScenarioKey> bind_keys(Scenario& s) {
           "compressible model: T_s, breakaway torque of the Stribeck law, 0 = no peak"},
       {"slewing", "phi_min", &w.phi_min, "end stop of the slew at the smallest phi"},
       {"slewing", "phi_max", &w.phi_max, "end stop of the slew at the largest phi"},
+      {"slewing", "bearing_moment_rating", &w.bearing_moment_rating,
+          "the slewing bearing's rated |tilting moment|, which limits the load chart's capacity; 0 = not rated"},
+      {"slewing", "bearing_axial_rating", &w.bearing_axial_rating,
+          "the slewing bearing's rated |axial force|, which limits the load chart's capacity; 0 = not rated"},
   };
   b.insert(b.end(), slewing.begin(), slewing.end());
   // the vehicle ([vehicle]; written only when enabled): the world frame of [slewing]

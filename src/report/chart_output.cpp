@@ -27,6 +27,16 @@ std::string header(std::initializer_list<std::pair<const char*, const char*>> co
 // a cylinder's number 1-3 as a CSV field, empty for none
 std::string cylinder_field(int i) { return i < 0 ? std::string() : std::to_string(i + 1); }
 
+// a slewing crane's poses: their tables end in the limiting cause and the bearing's loads
+bool slewing_poses(const std::vector<PoseCapacity>& poses) {
+  return std::any_of(poses.begin(), poses.end(), [](const PoseCapacity& p) { return p.slewing; });
+}
+constexpr const char* kBearingHeader = ",limit[text],bearing_axial_force[N],bearing_tilting_moment[N m]";
+std::string bearing_fields(const PoseCapacity& p) {
+  return fmt::format(",{},{},{}", to_string(p.limit), csv_number(p.bearing_axial_force),
+                     csv_number(p.bearing_tilting_moment));
+}
+
 // a figure's script in two parts: the data (datablocks, contour tables) and the plot
 // commands, which run once for the SVG and once for the PNG
 struct FigureScript {
@@ -113,26 +123,30 @@ std::string pose_capacity_csv(const std::vector<PoseCapacity>& poses) {
                             {"tip_x", "m"}, {"tip_y", "m"}, {"capacity", "kg"}, {"limiting_cylinder", "1"},
                             {"p1", "Pa"}, {"p2", "Pa"}, {"p3", "Pa"}, {"lifting_moment", "N m"},
                             {"dynamic_factor", "1"}});
+  const bool slewing = slewing_poses(poses);
+  if (slewing) out.insert(out.size() - 1, kBearingHeader);
   auto it = std::back_inserter(out);
   for (const PoseCapacity& p : poses)
-    fmt::format_to(it, "{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", csv_number(p.alpha), csv_number(p.beta),
+    fmt::format_to(it, "{},{},{},{},{},{},{},{},{},{},{},{},{},{}{}\n", csv_number(p.alpha), csv_number(p.beta),
                    csv_number(p.u3), csv_number(p.outreach), csv_number(p.height), csv_number(p.tip_x),
                    csv_number(p.tip_y), csv_number(p.capacity), cylinder_field(p.limiting),
                    csv_number(p.pressure[0]), csv_number(p.pressure[1]), csv_number(p.pressure[2]),
-                   csv_number(p.lifting_moment), csv_number(p.dynamic_factor));
+                   csv_number(p.lifting_moment), csv_number(p.dynamic_factor), slewing ? bearing_fields(p) : "");
   return out;
 }
 
 std::string load_chart_csv(const LoadChart& chart) {
   std::string out = header({{"u3", "m"}, {"outreach", "m"}, {"capacity", "kg"}, {"lifting_moment", "N m"},
                             {"limiting_cylinder", "1"}, {"alpha", "rad"}, {"beta", "rad"}, {"height", "m"}});
+  const bool slewing = slewing_poses(chart.poses);
+  if (slewing) out.insert(out.size() - 1, kBearingHeader);
   auto it = std::back_inserter(out);
   for (std::size_t k = 0; k < chart.curves.size(); ++k)
     for (const EnvelopePoint& e : chart.curves[k]) {
       const PoseCapacity& p = chart.poses[e.pose];
-      fmt::format_to(it, "{},{},{},{},{},{},{},{}\n", csv_number(chart.u3_values[k]), csv_number(p.outreach),
+      fmt::format_to(it, "{},{},{},{},{},{},{},{}{}\n", csv_number(chart.u3_values[k]), csv_number(p.outreach),
                      csv_number(p.capacity), csv_number(p.lifting_moment), cylinder_field(p.limiting),
-                     csv_number(p.alpha), csv_number(p.beta), csv_number(p.height));
+                     csv_number(p.alpha), csv_number(p.beta), csv_number(p.height), slewing ? bearing_fields(p) : "");
     }
   return out;
 }
@@ -327,7 +341,7 @@ ChartFigure capacity_chart_figure(const CapacityChart& chart, const Scenario& s,
   // (every telescope's) reaching at least as far, as the load chart is read (§4.4); as
   // x, y [m] and the capacity [t], by the capacity that limits it. A block without points
   // holds one undefined one, so that gnuplot plots nothing of it
-  std::string blocks[2];
+  std::string blocks[3];  // by CapacityLimit
   double top = 0.0;  // the colour scale's top: the largest capacity from 2 m out [t]
   for (const double phi : chart.slews) {
     double reach = 0.0;
@@ -339,13 +353,13 @@ ChartFigure capacity_chart_figure(const CapacityChart& chart, const Scenario& s,
         if (c.phi == phi && c.outreach >= r && (!best || c.capacity > best->capacity)) best = &c;
       const double radius = s.slewing.offset + r;
       if (r >= 2) top = std::max(top, best->capacity * 1e-3);
-      blocks[best->limit == CapacityLimit::stability] +=
+      blocks[int(best->limit)] +=
           fmt::format("{} {} {}\n", gp_number(radius * std::cos(phi)), gp_number(radius * std::sin(phi)),
                       gp_number(best->capacity * 1e-3));
     }
   }
-  for (const CapacityLimit limit : {CapacityLimit::hydraulics, CapacityLimit::stability}) {
-    const std::string& block = blocks[limit == CapacityLimit::stability];
+  for (const CapacityLimit limit : {CapacityLimit::hydraulics, CapacityLimit::stability, CapacityLimit::bearing}) {
+    const std::string& block = blocks[int(limit)];
     fmt::format_to(it, "${} << EOD\n{}EOD\n", to_string(limit), block.empty() ? "NaN NaN NaN\n" : block);
   }
   FigureScript f{script, ""};
@@ -362,7 +376,10 @@ ChartFigure capacity_chart_figure(const CapacityChart& chart, const Scenario& s,
     script += "set cblabel 'capacity [t]'\n";
   const std::string cmd =
       "plot $hydraulics using 1:2:3 with points pt 7 ps 0.8 palette title 'limited by hydraulics', "
-      "$stability using 1:2:3 with points pt 9 ps 1.0 palette title 'limited by stability', "
+      "$stability using 1:2:3 with points pt 9 ps 1.0 palette title 'limited by stability', " +
+      std::string(blocks[int(CapacityLimit::bearing)].empty()
+                      ? ""
+                      : "$bearing using 1:2:3 with points pt 5 ps 0.8 palette title 'limited by the bearing', ") +
       "$polygon using 1:2 with lines lt -1 lw 2 title 'support polygon', "
       "$axis using 1:2 with points pt 2 ps 2 lc rgb 'black' title 'slewing axis'";
   script += with_tick_rule(cmd, kTickX | kTickY);

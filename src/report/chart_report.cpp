@@ -71,6 +71,11 @@ std::string load_chart_html(const LoadChart& chart, const PoseCapacity& start, c
   kv.push_back({"start pose: outreach [m]", shown(start.outreach)});
   kv.push_back({"start pose: limiting cylinder", cylinder(start.limiting)});
   kv.push_back({"start pose: lifting moment [kN m]", shown(start.lifting_moment, 1e-3)});
+  if (start.slewing) {
+    kv.push_back({"start pose: limited by", to_string(start.limit)});
+    kv.push_back({"start pose: bearing axial force [kN]", shown(start.bearing_axial_force, 1e-3)});
+    kv.push_back({"start pose: bearing tilting moment [kN m]", shown(start.bearing_tilting_moment, 1e-3)});
+  }
   std::string body = "<section id=\"range\"><h2>Working range and start pose</h2>\n" + html_table("chart-range", {}, kv) +
                      "</section>\n";
 

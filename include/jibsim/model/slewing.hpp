@@ -54,6 +54,11 @@ struct Slewing {
   /// force a torque [N m]; qmax, direction, spool, pressure_limit, relief, deadband,
   /// spool lag, leakage and friction keys as a cylinder's (friction as torque).
   Cylinder drive;
+  /// The slewing bearing's static ratings: the largest |tilting moment| (BearingLoads::
+  /// tilting_moment) and |axial force| (BearingLoads::axial_force) it carries [N m], [N];
+  /// 0 = not rated. A rated bearing limits the load chart's capacity (docs/STUDIES.md §4).
+  double bearing_moment_rating = 0.0;
+  double bearing_axial_rating = 0.0;
   double phi_min = -std::numeric_limits<double>::infinity();  ///< end stop [rad]
   double phi_max = std::numeric_limits<double>::infinity();   ///< end stop [rad]
 };

@@ -10,6 +10,14 @@
 // for every cylinder; the cylinder whose limit binds first limits it. a_i and b_i
 // come from holding_forces at two masses (one definition of the statics).
 //
+// Slewing crane. Gravity lies along the slewing axis, so the jib's statics do not
+// depend on the slew angle: a slewing crane's charts are those of its jib plane. Its
+// slewing bearing's loads at rest (slewing.hpp `bearing_loads`, zero velocities and
+// accelerations) are affine in m4 as well; a rated bearing (slewing.bearing_moment_rating,
+// bearing_axial_rating) also limits the capacity: |M(m4)| <= moment rating and
+// |F(m4)| <= axial rating. The slew's holding torque is zero at rest (gravity has no
+// moment about the vertical axis), so the charts carry none.
+//
 // Working range. The poses within every cylinder's stroke (Cylinder::retracted_length,
 // stroke, resolved by `chamber_geometry`), with both lever arms at least
 // kChartMinLeverArm (away from cylinder 1's lever-arm loss and cylinder 2's toggle),
@@ -79,6 +87,12 @@ WorkingRange working_range(const Scenario& s, const std::string& source);
 /// Why a pose is outside the working range; empty when it is inside.
 std::string outside_working_range(const Scenario& s, double alpha, double beta, double u3);
 
+/// Which capacity limits a pose of a chart: the cylinders' pressure limits
+/// (hydraulics), the slewing bearing's ratings (bearing), the stability against
+/// overturning at a slew angle (stability, the capacity chart's).
+enum class CapacityLimit { hydraulics, stability, bearing };
+const char* to_string(CapacityLimit limit);
+
 /// The holding pressures of a pose as p_i = empty[i] + per_kg[i] m4.
 struct HoldingPressures {
   std::array<double, 3> empty;   ///< a_i, with no cargo [Pa]
@@ -96,7 +110,14 @@ struct PoseCapacity {
   /// factor [kg]; 0 when even the empty crane exceeds a limit.
   double capacity;
   double dynamic_factor;   ///< what the static capacity was divided by [1]
-  int limiting;            ///< the cylinder (0, 1, 2) whose limit binds; -1 none
+  int limiting;            ///< the cylinder (0, 1, 2) whose limit binds; -1 none (or the bearing's)
+  /// hydraulics, or bearing when a slewing bearing's rating binds before every cylinder
+  CapacityLimit limit;
+  /// A slewing crane's pose: the bearing's loads at rest at the capacity below hold,
+  /// slewing.hpp BearingLoads (0 for a planar crane's)
+  bool slewing;
+  double bearing_axial_force;     ///< [N]
+  double bearing_tilting_moment;  ///< [N m]
   std::array<double, 3> pressure;  ///< p_i at the capacity [Pa]
   double lifting_moment;   ///< capacity g outreach, the cargo's moment about O [N m]
   HoldingPressures holding;  ///< the pose's affine holding pressures p_i(m4) [Pa, Pa/kg]
@@ -275,10 +296,6 @@ std::vector<StabilityPoint> stability_chart(const Scenario& s, const std::vector
 /// What one row of a stability or capacity chart takes, with its row of text [bytes].
 double stability_row_bytes();
 
-/// Which capacity limits a point of the capacity chart.
-enum class CapacityLimit { hydraulics, stability };
-const char* to_string(CapacityLimit limit);
-
 /// One point of a sector's capacity chart: a grid pose at the sector's slew angle.
 struct CapacityPoint {
   double phi;                 ///< the sector's slew angle [rad]
@@ -287,7 +304,7 @@ struct CapacityPoint {
   double load_capacity;       ///< the load chart's (pose_capacity) [kg]
   double stability_capacity;  ///< at the slew angle (stability_point) [kg]
   double capacity;            ///< the smaller of the two [kg]
-  CapacityLimit limit;        ///< which of the two is the smaller (hydraulics on a tie)
+  CapacityLimit limit;        ///< the load capacity's (hydraulics, bearing) or stability when that is the smaller (the load's on a tie)
   int limiting_cylinder;      ///< the load capacity's cylinder (0, 1, 2); -1 none
   int tipping_edge;           ///< the stability capacity's edge; -1 none
   std::size_t pose;           ///< index into CapacityChart::load.poses

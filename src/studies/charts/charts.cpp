@@ -7,6 +7,7 @@
 #include <cmath>
 #include <functional>
 #include <limits>
+#include <tuple>
 
 #include <fmt/format.h>
 
@@ -14,6 +15,7 @@
 #include "jibsim/util/error.hpp"
 #include "jibsim/model/hydraulics.hpp"
 #include "jibsim/model/linkage.hpp"
+#include "jibsim/model/slewing.hpp"
 #include "jibsim/measures/measures.hpp"
 #include "jibsim/sim/simulator.hpp"
 
@@ -84,6 +86,39 @@ CoordinateRange interval_around(const std::function<double(double)>& margin, dou
 }
 
 std::string num(double v) { return fmt::format("{}", v); }
+
+// the largest m4 >= 0 with |a + b m4| <= limit: 0 when the empty crane is already beyond
+// it, +infinity when nothing bounds it
+double largest_mass_within(double a, double b, double limit) {
+  if (std::abs(a) > limit) return 0.0;
+  if (b > 0.0) return (limit - a) / b;
+  if (b < 0.0) return (-limit - a) / b;
+  return std::numeric_limits<double>::infinity();
+}
+
+// a slewing crane's bearing loads with the cargo at rest below the tip, affine in m4:
+// axial force and tilting moment at kMassA and their change per kg; the slew angle
+// does not enter (gravity along the slewing axis), phi = 0
+struct BearingStatics {
+  double axial_empty, axial_per_kg;    // [N, N/kg]
+  double moment_empty, moment_per_kg;  // [N m, N m/kg]
+};
+BearingStatics bearing_statics(const Scenario& s, double alpha, double beta, double u3) {
+  Vec6 q;
+  q << alpha, beta, u3, 0.0, 0.0, 0.0;
+  const Vec6 rest = Vec6::Zero();
+  Crane crane = s.crane;
+  crane.m4 = kMassA;
+  const BearingLoads la = bearing_loads(crane, s.slewing, q, rest, rest);
+  crane.m4 = kMassB;
+  const BearingLoads lb = bearing_loads(crane, s.slewing, q, rest, rest);
+  BearingStatics b{};
+  b.axial_per_kg = (lb.axial_force - la.axial_force) / (kMassB - kMassA);
+  b.axial_empty = la.axial_force - b.axial_per_kg * kMassA;
+  b.moment_per_kg = (lb.tilting_moment - la.tilting_moment) / (kMassB - kMassA);
+  b.moment_empty = la.tilting_moment - b.moment_per_kg * kMassA;
+  return b;
+}
 
 // what a row of a chart's CSV table takes at most: 14 numbers of up to 24 characters
 // and their commas (load_grid.csv; lever_chart.csv has fewer) [bytes]
@@ -214,19 +249,30 @@ PoseCapacity pose_capacity(const Scenario& s, double alpha, double beta, double 
   c.holding = h;
   double m = std::numeric_limits<double>::infinity();
   c.limiting = -1;
+  c.limit = CapacityLimit::hydraulics;
   for (int i = 0; i < 3; ++i) {
-    const double limit = s.crane.cylinders[i].pressure_limit, a = h.empty[i], b = h.per_kg[i];
-    double mi = std::numeric_limits<double>::infinity();
-    if (std::abs(a) > limit) mi = 0.0;  // the empty crane is already beyond it
-    else if (b > 0.0) mi = (limit - a) / b;
-    else if (b < 0.0) mi = (-limit - a) / b;
+    const double mi = largest_mass_within(h.empty[i], h.per_kg[i], s.crane.cylinders[i].pressure_limit);
     if (mi < m) m = mi, c.limiting = i;
+  }
+  // a slewing crane's bearing: its ratings (0 = not rated) bound m4 as the cylinders' limits do
+  c.slewing = s.slewing.enabled;
+  BearingStatics b{};
+  if (c.slewing) {
+    b = bearing_statics(s, alpha, beta, u3);
+    const Slewing& w = s.slewing;
+    for (const auto& [rating, a, per_kg] : {std::tuple{w.bearing_moment_rating, b.moment_empty, b.moment_per_kg},
+                                            std::tuple{w.bearing_axial_rating, b.axial_empty, b.axial_per_kg}}) {
+      const double mi = rating > 0.0 ? largest_mass_within(a, per_kg, rating) : m;
+      if (mi < m) m = mi, c.limiting = -1, c.limit = CapacityLimit::bearing;
+    }
   }
   // the rated capacity, and the pressures and the moment at it
   c.dynamic_factor = dynamic_factor;
   c.capacity = m / dynamic_factor;
   for (int i = 0; i < 3; ++i) c.pressure[i] = h.empty[i] + h.per_kg[i] * c.capacity;
   c.lifting_moment = c.capacity * s.crane.g * c.outreach;
+  c.bearing_axial_force = b.axial_empty + b.axial_per_kg * c.capacity;
+  c.bearing_tilting_moment = b.moment_empty + b.moment_per_kg * c.capacity;
   return c;
 }
 

@@ -68,7 +68,14 @@ std::vector<StabilityPoint> stability_chart(const Scenario& s, const std::vector
   return rows;
 }
 
-const char* to_string(CapacityLimit limit) { return limit == CapacityLimit::stability ? "stability" : "hydraulics"; }
+const char* to_string(CapacityLimit limit) {
+  switch (limit) {
+    case CapacityLimit::hydraulics: return "hydraulics";
+    case CapacityLimit::stability: return "stability";
+    case CapacityLimit::bearing: return "bearing";
+  }
+  return "hydraulics";
+}
 
 CapacityChart capacity_chart(const Scenario& s, const ChartGrid& grid, int sectors, const std::string& source,
                              const volatile bool* stop_flag) {
@@ -98,7 +105,7 @@ CapacityChart capacity_chart(const Scenario& s, const ChartGrid& grid, int secto
         const PoseCapacity& p = load[e.pose];
         const StabilityPoint& st = stability[e.pose];
         const CapacityLimit limit =
-            st.capacity < p.capacity ? CapacityLimit::stability : CapacityLimit::hydraulics;
+            st.capacity < p.capacity ? CapacityLimit::stability : p.limit;
         chart.points.push_back({phi, chart.load.u3_values[c], p.outreach, p.capacity, st.capacity, e.capacity, limit,
                                 p.limiting, st.tipping_edge, e.pose});
       }
