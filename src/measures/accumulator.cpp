@@ -78,7 +78,11 @@ enum : int {
   kPumpPressure = 33,    // the load-sensing supply's (NaN on the constant-pressure supply)
   kMargin = 34,          // the vehicle's (NaN without a [vehicle] table)
   kSupportReaction = 35,
-  kChannels = 36,
+  kSlewMaxPA = 36,       // the slew drive's chambers (NaN but on the compressible model)
+  kSlewMinPA = 37,
+  kSlewMaxPB = 38,
+  kSlewMinPB = 39,
+  kChannels = 40,
 };
 
 std::array<Channel, kChannels> make_channels() {
@@ -108,6 +112,10 @@ std::array<Channel, kChannels> make_channels() {
   c[kPumpPressure] = {pump_pressure_of, 0, K::max, false};  // a state: every point
   c[kMargin] = {stability_margin_of, 0, K::min, true};
   c[kSupportReaction] = {largest_support_reaction_of, 0, K::max, true};
+  c[kSlewMaxPA] = {pa_slew_of, 0, K::max, true};
+  c[kSlewMinPA] = {pa_slew_of, 0, K::min, true};
+  c[kSlewMaxPB] = {pb_slew_of, 0, K::max, true};
+  c[kSlewMinPB] = {pb_slew_of, 0, K::min, true};
   return c;
 }
 
@@ -475,6 +483,12 @@ Measures MeasureAccumulator::Impl::finish(const RunTotals& totals, const Measure
   out.set("largest_lateral_sway", channels[kLateralSway].best.value, kNoSamples);
   out.set("residual_rope_angle_peak", std::isnan(t_closed) ? kNaN : residual_rope.best.value, open);
   set_peak("peak_slewing_torque", "t_peak_slewing_torque", channels[kSlewTorque].best, no_samples);
+  // the slew drive's chambers, as the cylinders' (the compressible model's only)
+  const bool chambers = sc.crane.hydraulics.compressible();
+  const char* no_chambers = chambers ? no_samples : "the paper's slew drive has no chambers";
+  for (const auto& [name, channel] : {std::pair{"max_pA_slew", kSlewMaxPA}, std::pair{"min_pA_slew", kSlewMinPA},
+                                      std::pair{"max_pB_slew", kSlewMaxPB}, std::pair{"min_pB_slew", kSlewMinPB}})
+    set_peak(name, std::string("t_") + name, chambers ? channels[channel].best : Peak{}, no_chambers);
   // the load-sensing pump (docs/MODEL.md Part V)
   constexpr const char* kNoPump = "not on the load-sensing supply";
   const bool ls = sc.crane.hydraulics.load_sensing();

@@ -31,34 +31,57 @@ double rated_force(const Scenario& s, int i) {
   return std::max(push, pull);
 }
 
+namespace {
+
+// a drive with two chambers and their reliefs: each cylinder and a slewing crane's slew
+// drive; how the findings name it, the suffix of its chamber measures (max_pA1,
+// min_pB_slew) and the table of its keys
+struct ChamberDrive {
+  std::string name;    // "cylinder 1", "the slew drive"
+  std::string suffix;  // "1", "_slew"
+  std::string table;   // "cylinder1", "slewing"
+  const Cylinder* drive;
+};
+std::vector<ChamberDrive> chamber_drives(const Scenario& s) {
+  std::vector<ChamberDrive> out;
+  for (int i = 0; i < 3; ++i)
+    out.push_back({fmt::format("cylinder {}", i + 1), std::to_string(i + 1), fmt::format("cylinder{}", i + 1),
+                   &s.crane.cylinders[i]});
+  if (s.slewing.enabled) out.push_back({"the slew drive", "_slew", "slewing", &s.slewing.drive});
+  return out;
+}
+
+}  // namespace
+
 std::vector<ModelWarning> model_findings(const Scenario& s, const Measures& m) {
   std::vector<ModelWarning> out;
   const bool compressible = s.crane.hydraulics.compressible();
+  const std::vector<ChamberDrive> drives = chamber_drives(s);
 
   // the compressible model lets a chamber fall below tank pressure, and nothing stops
   // it at vacuum: past that the oil would cavitate, which the model does not have
   if (compressible)
-    for (int i = 0; i < 3; ++i)
+    for (const ChamberDrive& d : drives)
       for (const char side : {'A', 'B'}) {
-        const std::string n = fmt::format("min_p{}{}", side, i + 1);
+        const std::string n = fmt::format("min_p{}{}", side, d.suffix);
         const double p = m.value(n), t = m.value("t_" + n);
         if (p < kVacuumGauge)
           out.push_back({fmt::format(
-              "chamber {} of cylinder {} falls to {:.3g} bar gauge at t = {:.4g} s, below absolute vacuum "
+              "chamber {} of {} falls to {:.3g} bar gauge at t = {:.4g} s, below absolute vacuum "
               "({:.4g} bar): the model has no cavitation, so the pressures from there on are not physical",
-              side, i + 1, p * 1e-5, t, kVacuumGauge * 1e-5)});
+              side, d.name, p * 1e-5, t, kVacuumGauge * 1e-5)});
       }
   // a relief valve set at or below the supply opens whenever its valve drives the
   // chamber: the drive is capped below pn
-  for (int i = 0; i < 3; ++i) {
-    const Cylinder& c = s.crane.cylinders[i];
+  for (const ChamberDrive& d : drives) {
+    const Cylinder& c = *d.drive;
     for (const auto& [side, setting] : {std::pair{'a', c.relief_pressure_a}, std::pair{'b', c.relief_pressure_b}})
       if (setting <= s.crane.hydraulics.pn)
         out.push_back({fmt::format(
-            "cylinder{}.relief_pressure_{} = {:.4g} MPa is at or below the supply hydraulics.pn = {:.4g} MPa: "
+            "{}.relief_pressure_{} = {:.4g} MPa is at or below the supply hydraulics.pn = {:.4g} MPa: "
             "that relief valve opens whenever the valve drives its chamber (left out, a relief setting is "
             "{} pn)",
-            i + 1, side, setting * 1e-6, s.crane.hydraulics.pn * 1e-6, kReliefFactor), false});
+            d.table, side, setting * 1e-6, s.crane.hydraulics.pn * 1e-6, kReliefFactor), false});
   }
   // a pressure above the relief setting: the relief valve would open (the paper's drive
   // is capped at the setting while its valve is open, so only a held rod gets there;
@@ -66,8 +89,8 @@ std::vector<ModelWarning> model_findings(const Scenario& s, const Measures& m) {
   // (in the paper's drive a negative working pressure, its pA or pB, is the braking
   // pressure of the other chamber, which that chamber's relief caps)
   const double override_ = compressible ? s.crane.hydraulics.relief_override : 0.0;
-  for (int i = 0; i < 3; ++i) {
-    const Cylinder& c = s.crane.cylinders[i];
+  for (const ChamberDrive& d : drives) {
+    const Cylinder& c = *d.drive;
     struct Check {
       char side;        // the chamber whose relief it is
       const char* max;  // the measure
@@ -78,15 +101,15 @@ std::vector<ModelWarning> model_findings(const Scenario& s, const Measures& m) {
     for (const Check& k : checks) {
       const double setting = k.side == 'A' ? c.relief_pressure_a : c.relief_pressure_b;
       const char side = k.side;
-      const std::string n = fmt::format("{}{}", k.max, i + 1);
+      const std::string n = k.max + d.suffix;
       const double p = k.sign * m.value(n), t = m.value("t_" + n);
       const double limit = (setting + override_) * (1.0 + kRatingRoundingTolerance);
       if (p > limit)
         out.push_back({fmt::format(
-            "chamber {} of cylinder {} reaches {:.4g} MPa at t = {:.4g} s, above its relief setting "
-            "cylinder{}.relief_pressure_{} = {:.4g} MPa{}: a relief valve would open there, so the pressures and "
+            "chamber {} of {} reaches {:.4g} MPa at t = {:.4g} s, above its relief setting "
+            "{}.relief_pressure_{} = {:.4g} MPa{}: a relief valve would open there, so the pressures and "
             "the motion from there on are not physical",
-            side, i + 1, p * 1e-6, t, i + 1, side == 'A' ? 'a' : 'b', setting * 1e-6,
+            side, d.name, p * 1e-6, t, d.table, side == 'A' ? 'a' : 'b', setting * 1e-6,
             compressible ? fmt::format(" plus hydraulics.relief_override = {:.4g} MPa", override_ * 1e-6) : "")});
     }
   }

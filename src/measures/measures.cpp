@@ -136,6 +136,18 @@ std::vector<MeasureInfo> build_table() {
       {"peak_tilting_moment", "N m", "largest |bearing_tilting_moment|, the slewing bearing's moment in the boom plane",
        kAll, N::loads},
       {"t_peak_tilting_moment", "s", "time of peak_tilting_moment", kNotInStudy, N::loads},
+      {"max_pA_slew", "Pa", "largest gauge pressure of the slew drive's chamber A (turns phi positive), the "
+       "compressible model's", kNotInStudy, N::states},
+      {"t_max_pA_slew", "s", "time of max_pA_slew", kNotInStudy, N::states},
+      {"max_pB_slew", "Pa", "largest gauge pressure of the slew drive's chamber B, the compressible model's", kNotInStudy,
+       N::states},
+      {"t_max_pB_slew", "s", "time of max_pB_slew", kNotInStudy, N::states},
+      {"min_pA_slew", "Pa", "least gauge pressure of the slew drive's chamber A, the compressible model's", kNotInStudy,
+       N::states},
+      {"t_min_pA_slew", "s", "time of min_pA_slew", kNotInStudy, N::states},
+      {"min_pB_slew", "Pa", "least gauge pressure of the slew drive's chamber B, the compressible model's", kNotInStudy,
+       N::states},
+      {"t_min_pB_slew", "s", "time of min_pB_slew", kNotInStudy, N::states},
   });
   for (std::size_t k = first_slewing; k < t.size(); ++k) t[k].slewing = true;
 

@@ -35,6 +35,8 @@ inline double tip_error_of(const Sample& m, int) { return tip_error(m); }
 inline double rope_angle_of(const Sample& m, int) { return m.rope_angle; }
 inline double psi_of(const Sample& m, int) { return m.psi; }
 inline double slew_torque_of(const Sample& m, int) { return m.torque_slew; }
+inline double pa_slew_of(const Sample& m, int) { return m.pa_slew; }
+inline double pb_slew_of(const Sample& m, int) { return m.pb_slew; }
 inline double tilting_moment_of(const Sample& m, int) { return m.bearing_tilting_moment; }
 inline double stability_margin_of(const Sample& m, int) { return m.stability_margin; }
 /// The support of the largest reaction (counted from 0), NaN without supports.

@@ -31,7 +31,8 @@ struct ModelWarning {
   bool non_physical = true;
 };
 
-/// Every condition of a run the model does not cover, in a fixed order: a chamber of
+/// Every condition of a run the model does not cover, in a fixed order (the chamber
+/// checks for each cylinder and, on a slewing crane, the slew drive): a chamber of
 /// the compressible model below absolute vacuum (no cavitation is modelled), a relief
 /// setting at or below the supply (advisory), a pressure above a relief setting (the
 /// compressible model: above the setting plus hydraulics.relief_override, where its
