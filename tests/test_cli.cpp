@@ -433,7 +433,7 @@ TEST_F(Cli, EveryWritingCommandDefaultsToOut) {
 // a scenario with a [slewing] table: `run` writes the slewing crane's columns, `report`
 // draws its run and `sweep` varies its keys; `study` and `optimize` refuse a slew that never shuts; the charts of the
 // planar crane refuse it, exit 3 naming the table
-TEST_F(Cli, RunsTheSlewingCraneAndTheCommandsOfThePlanarCraneRefuseIt) {
+TEST_F(Cli, RunsTheSlewingCraneThroughRunSweepStudyOptimizeAndCharts) {
   const std::string slew = " --set 'slewing.spool=[[0.0, 0.0], [0.2, 0.6]]'";
   const fs::path out = dir_ / "slew";
   Outcome r = jibsim("run --report --set solver.t_end=0.5" + slew + " -o " + quoted(out.string()));
@@ -481,13 +481,15 @@ TEST_F(Cli, RunsTheSlewingCraneAndTheCommandsOfThePlanarCraneRefuseIt) {
         << r.err;
     EXPECT_FALSE(fs::exists(dir / "study.csv") || fs::exists(dir / "convergence.csv"));
   }
-  for (const std::string& command :
-       {std::string("chart load"), std::string("chart levers"), std::string("chart range")}) {
+  // the charts take it: its jib plane (test_slewing_charts.cpp)
+  const std::string grid = " --alpha-points 3 --gamma-points 3 --u3-points 2";
+  for (const auto& [command, file] : {std::pair{"chart load" + grid, "load_chart.csv"},
+                                      std::pair{std::string("chart levers --points 5"), "lever_chart.csv"},
+                                      std::pair{"chart range" + grid, "range_outline.csv"}}) {
     SCOPED_TRACE(command);
-    const fs::path dir = dir_ / "refused";
+    const fs::path dir = dir_ / "charts";
     r = jibsim(command + slew + " -o " + quoted(dir.string()));
-    EXPECT_EQ(r.code, 3) << r.out << r.err;
-    EXPECT_NE(r.err.find("<embedded paper2020>: slewing: "), std::string::npos) << r.err;
-    EXPECT_FALSE(fs::exists(dir / "study.csv") || fs::exists(dir / "convergence.csv"));
+    EXPECT_EQ(r.code, 0) << r.out << r.err;
+    EXPECT_TRUE(fs::exists(dir / file));
   }
 }
