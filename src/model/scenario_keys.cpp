@@ -262,6 +262,10 @@ std::vector<ScenarioKey> bind_keys(Scenario& s) {
       {"slewing", "phi_max", &w.phi_max, "end stop of the slew at the largest phi"},
       {"slewing", "compensator_margin", &sd.compensator_margin,
           "load-sensing supply: dp_C of the slew valve, the fourth section, as a cylinder's"},
+      {"slewing", "bearing_moment_rating", &w.bearing_moment_rating,
+          "the slewing bearing's rated |tilting moment|, which limits the load chart's capacity; 0 = not rated"},
+      {"slewing", "bearing_axial_rating", &w.bearing_axial_rating,
+          "the slewing bearing's rated |axial force|, which limits the load chart's capacity; 0 = not rated"},
   };
   b.insert(b.end(), slewing.begin(), slewing.end());
   // the vehicle ([vehicle]; written only when enabled): the world frame of [slewing]
