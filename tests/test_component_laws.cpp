@@ -92,11 +92,15 @@ TEST(ComponentLaws, ReliefValvesPassTheirRampOfTheExcessPressure) {
 }
 
 TEST(ComponentLaws, MeteringEdgesFollowTheOrificeLaw) {
-  // e > 0 connects P-A and B-T, e < 0 P-B and A-T, each edge Qmax |e| phi(dp / (pn - pT))
+  // e > 0 connects P-A and B-T, e < 0 P-B and A-T, each edge Qmax |e| phi(dp / (pn - pT));
+  // with tank_edge_drop dp_T the edges to tank Qmax |e| phi(dp / dp_T) (24b)
+  for (double tank_edge_drop : {0.0, 2e6})
   for (Direction d : {Direction::extend, Direction::retract}) {
-    const Bench b = bench(d);
+    Bench b = bench(d);
+    b.cyl.tank_edge_drop = tank_edge_drop;
     const Hydraulics& h = b.hyd;
     const double dpn = h.pn - h.tank_pressure, band = h.laminar_pressure;
+    const double dpt = tank_edge_drop > 0.0 ? tank_edge_drop : dpn;
     const double sense = d == Direction::extend ? 1.0 : -1.0;
     const double K = k_eff(h), va = volume_a(b), vb = volume_b(b);
     struct Case {
@@ -115,14 +119,19 @@ TEST(ComponentLaws, MeteringEdgesFollowTheOrificeLaw) {
       const ChamberState c = chamber_state(b.cyl, h, b.geo, k.opening, b.u, k.u_dot, k.pa, k.pb);
       const double e = sense * k.opening;
       auto q = [&](double dp) { return b.cyl.qmax * orifice(dp, dpn, band); };
-      const double qa = e > 0 ? e * q(h.pn - k.pa) : e * q(k.pa - h.tank_pressure);
-      const double qb = e > 0 ? -e * q(k.pb - h.tank_pressure) : -e * q(h.pn - k.pb);
+      auto q_t = [&](double dp) { return b.cyl.qmax * orifice(dp, dpt, band); };
+      const double qa = e > 0 ? e * q(h.pn - k.pa) : e * q_t(k.pa - h.tank_pressure);
+      const double qb = e > 0 ? -e * q_t(k.pb - h.tank_pressure) : -e * q(h.pn - k.pb);
       EXPECT_NEAR(c.qa, qa, kLawRel * b.cyl.qmax);
       EXPECT_NEAR(c.qb, qb, kLawRel * b.cyl.qmax);
       // the pressure rates of the net flows into each chamber
       EXPECT_NEAR(c.pa_dot, K / va * (qa - b.geo.area_a * k.u_dot), kLawRel * K / va * b.cyl.qmax);
       EXPECT_NEAR(c.pb_dot, K / vb * (qb + b.geo.area_b * k.u_dot), kLawRel * K / vb * b.cyl.qmax);
     }
+    // a fully open edge to tank passes Qmax at dp_T (past the laminar band)
+    const double sense_a = -sense;  // the opening that connects A-T
+    EXPECT_NEAR(chamber_state(b.cyl, h, b.geo, sense_a, b.u, 0.0, h.tank_pressure + dpt, 1e6).qa, -b.cyl.qmax,
+                kLawRel * b.cyl.qmax);
   }
 }
 

@@ -347,12 +347,15 @@ TEST(CompressibleJacobian, MatchesCentralDifferencesAtRandomStates) {
       }
     }
   // counterbalance valves on every cylinder, on either chamber, with and without the
-  // extras, on both supplies
+  // extras (with them, edges to tank of their own drop, (24b)), on both supplies
   for (const HoldingChamber hc : {HoldingChamber::a, HoldingChamber::b})
     for (bool extras : {false, true}) {
       Scenario base = variant(ValveLaw::orifice, extras);
       if (extras) base.crane.hydraulics.supply = Supply::load_sensing;
-      for (Cylinder& cyl : base.crane.cylinders) cyl.counterbalance = true, cyl.cb_chamber = hc;
+      for (Cylinder& cyl : base.crane.cylinders) {
+        cyl.counterbalance = true, cyl.cb_chamber = hc;
+        if (extras) cyl.tank_edge_drop = 2e6;
+      }
       for (int n = 0; n < kStatesPerVariant; ++n) {
         const RandomCase c = random_case(base, rng, cov);
         check_case(c, kTol, kRounding, worst, worst_at,

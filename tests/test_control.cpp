@@ -297,10 +297,13 @@ TEST(ControlKinematics, TheDriveGainIsTheSteadySpeedOfEachDriveModel) {
   }
   Scenario c = on_model(paper_scenario(), HydraulicsModel::compressible);
   const Hydraulics& h = c.crane.hydraulics;
+  // the edges to tank of the P edges' size, and passing qmax at 2 MPa (24b)
+  for (double tank_edge_drop : {0.0, 2e6})
   for (int i = 0; i < 3; ++i) {
-    const Cylinder& cyl = c.crane.cylinders[i];
+    Cylinder cyl = c.crane.cylinders[i];
+    cyl.tank_edge_drop = tank_edge_drop;
     const ChamberGeometry geo = chamber_geometry(cyl, 1.0);
-    const double dp = h.pn - h.tank_pressure;
+    const double dp = h.pn - h.tank_pressure, dp_t = tank_edge_drop > 0.0 ? tank_edge_drop : dp;
     for (double force : {-0.4, 0.0, 0.2, 0.5}) {
       for (bool extending : {true, false}) {
         const int sense = sign_of(cyl.direction) * (extending ? 1.0 : -1.0) > 0.0 ? 1 : -1;
@@ -309,7 +312,7 @@ TEST(ControlKinematics, TheDriveGainIsTheSteadySpeedOfEachDriveModel) {
         const double a_in = extending ? geo.area_a : geo.area_b, a_out = extending ? geo.area_b : geo.area_a;
         auto chambers = [&](double w, double& p_in, double& p_out) {
           p_in = h.pn - dp * std::pow(a_in * w / cyl.qmax, 2);
-          p_out = h.tank_pressure + dp * std::pow(a_out * w / cyl.qmax, 2);
+          p_out = h.tank_pressure + dp_t * std::pow(a_out * w / cyl.qmax, 2);
         };
         auto excess = [&](double w) {  // the hydraulic force beyond f, along the motion
           double p_in, p_out;
@@ -326,9 +329,12 @@ TEST(ControlKinematics, TheDriveGainIsTheSteadySpeedOfEachDriveModel) {
         // the model's orifice law passes A w through each edge there
         EXPECT_NEAR(cyl.qmax * orifice_characteristic(h.pn - p_in, dp, h.laminar_pressure), a_in * w,
                     1e-9 * cyl.qmax + 1e-3 * a_in * w);
+        EXPECT_NEAR(cyl.qmax * orifice_characteristic(p_out - h.tank_pressure, dp_t, h.laminar_pressure), a_out * w,
+                    1e-9 * cyl.qmax + 1e-3 * a_out * w);
         const double expected = std::clamp(w * cyl.working_area(sense) / cyl.qmax, kMinDriveGain, 1.0 / kMinDriveGain);
         EXPECT_NEAR(drive_gain(cyl, h, f, extending), expected, 1e-9)
-            << "orifice valve, cylinder " << i + 1 << ", load " << force << ", extending " << extending;
+            << "orifice valve, cylinder " << i + 1 << ", load " << force << ", extending " << extending
+            << ", tank edge drop " << tank_edge_drop;
       }
     }
   }

@@ -216,11 +216,14 @@ TEST(Counterbalance, HoldsTheLoadWithTheSpoolOpenToLowerAndThePumpCutOff) {
 // leaves through an edge as large as the rod side's meter-in edge, at twice its flow (a
 // 2:1 cylinder): the poppet meters only while the supply pushes less through the meter-in
 // edge than the load drives out, g < e in (19a.2), which asks p_A > 4 (p_n - p_B); at the
-// paper's 20 MPa the poppet opens fully and the spool's edge alone meters the lowering
-Scenario lowering(double opening, double t_end) {
+// paper's 20 MPa the poppet opens fully and the spool's edge alone meters the lowering.
+// With `tank_edge_drop` (24b) the edge to tank passes qmax at that drop and the poppet
+// meters on the paper's supply: (p_A - p_T) / dp_T > 4 (p_n - p_B) / (p_n - p_T).
+Scenario lowering(double opening, double t_end, double pn = 6e6, double tank_edge_drop = 0.0) {
   Scenario s = counterbalanced(paper_compressible());
   lower_cylinder_1(s, opening);
-  s.crane.hydraulics.pn = 6e6;
+  s.crane.hydraulics.pn = pn;
+  s.crane.cylinders[0].tank_edge_drop = tank_edge_drop;
   validate(s, "lowering");
   s.solver.t_end = t_end;
   return s;
@@ -239,13 +242,23 @@ TEST(Counterbalance, LoweringHoldsTheValvesEquation) {
   // poppet partly open. The flow is the rod's displacement less the oil's compression,
   // A_A |U1_dot| - V_A / K(p_A) dp_A/dt, to 2 % (dp_A/dt by central differences 1 ms
   // apart, coarse beside the oil column's own oscillation)
-  const Scenario s = lowering(kLowering, kLoweringTime);
+  // on a 6 MPa supply with the edges of one size, and on the paper's 20 MPa with an
+  // edge to tank of 2 MPa at qmax (24b), at a smaller opening (at 0.3 the faster lowering
+  // swings the cargo until the shut telescope's cap side falls to 0.35 bar absolute)
+  struct Case {
+    double pn, tank_edge_drop, opening;
+  };
+  for (const Case& k : {Case{6e6, 0.0, kLowering}, Case{20e6, 2e6, 0.2}}) {
+  SCOPED_TRACE(k.pn);
+  const double dpt_given = k.tank_edge_drop, kLowering = k.opening;
+  const Scenario s = lowering(kLowering, kLoweringTime, k.pn, dpt_given);
   const SimulationResult r = simulate(s);
   expect_physical(s, r, "lowering");
   const Cylinder& c = s.crane.cylinders[0];
   const Hydraulics& h = s.crane.hydraulics;
   const ChamberGeometry geo = chamber_geometries(s)[0];
-  const double dpn = h.pn - h.tank_pressure;
+  // the edge to tank's nominal drop, (24b)
+  const double dpn = dpt_given > 0.0 ? dpt_given : h.pn - h.tank_pressure;
   const double e = metered_opening(kLowering, c);
   const double scale = c.cb_qmax / c.qmax * std::sqrt(dpn / c.cb_nominal_drop);
   const double w = h.laminar_pressure / c.cb_opening_pressure;
@@ -273,6 +286,7 @@ TEST(Counterbalance, LoweringHoldsTheValvesEquation) {
   EXPECT_GT(partly, 1000);
   // it does lower
   EXPECT_LT(r.samples.back().u[0], r.samples.front().u[0] - 0.01);
+  }
 }
 
 TEST(Counterbalance, TheOpeningColumnIsTheLawOnTheSampledPressures) {

@@ -50,9 +50,9 @@ const nlohmann::json& value_of(const nlohmann::json& j, const std::string& dotte
 }
 
 // the number of keys of format_version 1: 1 top-level, 11 crane, 12 linkage,
-// 18 hydraulics, 30 per cylinder (with deadband, flow_curve and the seven counterbalance
+// 18 hydraulics, 31 per cylinder (with deadband, flow_curve, tank_edge_drop and the seven counterbalance
 // keys), 8 initial, 6 solver
-constexpr std::size_t kFormatKeys = 1 + 11 + 12 + 18 + 3 * 30 + 8 + 6;
+constexpr std::size_t kFormatKeys = 1 + 11 + 12 + 18 + 3 * 31 + 8 + 6;
 
 // every key of two scenarios except the name, compared exactly (the files carry
 // exact decimals)

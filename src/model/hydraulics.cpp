@@ -343,11 +343,14 @@ ChamberState chamber_model(const Cylinder& cyl, const Hydraulics& hyd, const Cha
   const double ps = ls ? ls->pump_pressure : pn;
   const double band = hyd.laminar_pressure;
   // a fully open edge's flow, and its slope per pressure drop
-  auto edge = [&](double dp, double& slope) {
-    const double q = cyl.qmax * orifice_characteristic(dp, dpn, band, &slope);
+  // the edges to tank pass qmax at their own drop when the drive gives one (24b)
+  const double dpt = cyl.tank_edge_drop > 0.0 ? cyl.tank_edge_drop : dpn;
+  auto edge_at = [&](double dp, double nominal, double& slope) {
+    const double q = cyl.qmax * orifice_characteristic(dp, nominal, band, &slope);
     slope *= cyl.qmax;
     return q;
   };
+  auto edge = [&](double dp, double& slope) { return edge_at(dp, dpn, slope); };
 
   // opening towards extension: positive connects P-A and B-T, negative P-B and A-T;
   // the slopes of its two parts per opening, at 0 those of an opening along `direction`
@@ -384,7 +387,7 @@ ChamberState chamber_model(const Cylinder& cyl, const Hydraulics& hyd, const Cha
     s_pa = -s_pa, s_pb = -s_pb;
   }
   double s_at, s_bt;
-  const double f_at = edge(pa - pt, s_at), f_bt = edge(pb - pt, s_bt);
+  const double f_at = edge_at(pa - pt, dpt, s_at), f_bt = edge_at(pb - pt, dpt, s_bt);
   // the openings of the paths A-T and B-T with their partials per opening, pA and pB:
   // the spool's edges, and on the holding chamber with a counterbalance valve the edge
   // and the poppet in series (19a.2), the poppet opened by both pressures (19a.1)
@@ -396,8 +399,8 @@ ChamberState chamber_model(const Cylinder& cyl, const Hydraulics& hyd, const Cha
     double x_h, x_p;
     out.cb_opening = on_a ? counterbalance_opening(cyl, hyd, pa, pb, &x_h, &x_p)
                           : counterbalance_opening(cyl, hyd, pb, pa, &x_h, &x_p);
-    // the poppet's opening as a fraction of the spool edge's qmax at the edge's nominal drop
-    const double scale = cyl.cb_qmax / cyl.qmax * std::sqrt(dpn / cyl.cb_nominal_drop);
+    // the poppet's opening as a fraction of the spool's tank edge's qmax at that edge's drop
+    const double scale = cyl.cb_qmax / cyl.qmax * std::sqrt(dpt / cyl.cb_nominal_drop);
     const double g_edge = on_a ? e_neg : e_pos, g_pop = scale * out.cb_opening;
     double s_edge, s_pop;
     const double g = series_opening(g_edge, g_pop, &s_edge, &s_pop);

@@ -107,6 +107,7 @@ constexpr std::array kRanges{
     PlausibleRange{"cylinderN.coulomb_friction", 0.0, 5e6, "N", "none to the force of the largest piston at the highest pressure"},
     PlausibleRange{"cylinderN.static_friction", 0.0, 5e6, "N", "as coulomb_friction"},
     PlausibleRange{"cylinderN.compensator_margin", 1e5, 1e7, "Pa", "1 to 100 bar (section compensators hold 5-20 bar)"},
+    PlausibleRange{"cylinderN.tank_edge_drop", 0.0, 5e7, "Pa", "the P edges' (0) or a drop up to 500 bar at rated flow"},
     PlausibleRange{"cylinderN.cb_setting", 1e6, 1e8, "Pa",
                    "10 to 1000 bar (set about 1.3 times the largest holding pressure)"},
     PlausibleRange{"cylinderN.cb_pilot_ratio", 1.0, 20.0, "-", "1:1 to 20:1 (luffing cylinders: 3-10)"},
@@ -150,6 +151,7 @@ constexpr std::array kRanges{
     PlausibleRange{"slewing.flow_curve[k].opening", 0.0, 1.0, "-", "as cylinderN.flow_curve"},
     PlausibleRange{"slewing.flow_curve[k].fraction", 0.0, 1.0, "-", "as cylinderN.flow_curve"},
     PlausibleRange{"slewing.compensator_margin", 1e5, 1e7, "Pa", "as cylinderN.compensator_margin"},
+    PlausibleRange{"slewing.tank_edge_drop", 0.0, 5e7, "Pa", "as cylinderN.tank_edge_drop"},
     // [vehicle]
     PlausibleRange{"vehicle.mass", 100.0, 1e6, "kg",
                    "a trailer's chassis under a bench crane to a heavy truck with ballast"},

@@ -198,6 +198,9 @@ std::vector<ScenarioKey> bind_keys(Scenario& s) {
     b.push_back({t, "compensator_margin", &cyl.compensator_margin,
         "load-sensing supply: dp_C, the drop a pre-compensated section's compensator holds across the spool, "
         "at which qmax passes it fully open"});
+    b.push_back({t, "tank_edge_drop", &cyl.tank_edge_drop,
+        "compressible model: the drop at which a fully open edge to tank (A-T, B-T) passes qmax; 0 = the P "
+        "edges' nominal drop (pn - tank_pressure, on the load-sensing supply pump_max_pressure - tank_pressure)"});
     b.push_back({t, "counterbalance", &cyl.counterbalance,
         "compressible model: a counterbalance valve between the valve and the holding chamber, which holds the "
         "load with the spool closed and meters its lowering by the other chamber's pressure"});
@@ -262,6 +265,9 @@ std::vector<ScenarioKey> bind_keys(Scenario& s) {
       {"slewing", "phi_max", &w.phi_max, "end stop of the slew at the largest phi"},
       {"slewing", "compensator_margin", &sd.compensator_margin,
           "load-sensing supply: dp_C of the slew valve, the fourth section, as a cylinder's"},
+      {"slewing", "tank_edge_drop", &sd.tank_edge_drop,
+          "compressible model: the drop at which the slew valve's fully open edges to tank pass qmax; 0 = the P "
+          "edges' nominal drop, as a cylinder's"},
       {"slewing", "bearing_moment_rating", &w.bearing_moment_rating,
           "the slewing bearing's rated |tilting moment|, which limits the load chart's capacity; 0 = not rated"},
       {"slewing", "bearing_axial_rating", &w.bearing_axial_rating,

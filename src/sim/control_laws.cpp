@@ -57,12 +57,14 @@ double drive_gain(const Cylinder& cyl, const Hydraulics& hyd, double force, bool
   double g = 0.0;
   if (hyd.compressible() && hyd.valve_law == ValveLaw::orifice) {
     // meter-in and meter-out edges of one opening in series at steady speed w:
-    // A_in w = |e| q(dp_in), A_out w = |e| q(dp_out), so every drop is A^2 z with
-    // z = (w / (|e| Qmax))^2 (Pn - pT), and the force balance gives z
+    // A_in w = |e| q(dp_in), A_out w = |e| q(dp_out), so the meter-in drop is A^2 z and
+    // the meter-out drop r A^2 z with z = (w / (|e| Qmax))^2 (Pn - pT) and r the tank
+    // edges' drop over Pn - pT (24b); the force balance gives z
     const ChamberGeometry geo = chamber_geometry(cyl, 1.0);
     const double aa = geo.area_a, ab = geo.area_b, pn = hyd.pn, pt = hyd.tank_pressure;
-    const double z = (extending ? pn * aa - pt * ab - force : force - pt * aa + pn * ab) /
-                     (aa * aa * aa + ab * ab * ab);
+    const double r = cyl.tank_edge_drop > 0.0 ? cyl.tank_edge_drop / (pn - pt) : 1.0;
+    const double z = extending ? (pn * aa - pt * ab - force) / (aa * aa * aa + r * ab * ab * ab)
+                               : (force - pt * aa + pn * ab) / (r * aa * aa * aa + ab * ab * ab);
     g = cyl.working_area(sense) * std::sqrt(std::max(z, 0.0) / (pn - pt));
   } else {
     // (23) at steady speed: Pn phi(s) = p, w = Q (1 - s) / A, phi^-1(r) = r |r|

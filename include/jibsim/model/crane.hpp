@@ -160,6 +160,10 @@ struct Cylinder {
   /// across its spool; qmax passes the fully open spool at this drop (docs/MODEL.md
   /// Part V) [Pa]. Used only with hydraulics.supply = "load_sensing".
   double compensator_margin = 1e6;
+  /// The pressure drop at which a fully open edge to tank (A-T, B-T) passes qmax, the
+  /// compressible model's meter-out edges (docs/MODEL.md (24b)); 0: the P edges' nominal
+  /// drop, pn - p_T (on the load-sensing supply pump_max_pressure - p_T) [Pa].
+  double tank_edge_drop = 0.0;
   // the counterbalance valve between the 4/3 valve's working port and the holding
   // chamber H (docs/MODEL.md §19a); the compressible model only
   bool counterbalance = false;  ///< the cylinder has a counterbalance valve
