@@ -138,9 +138,9 @@ std::string study_markdown(const study::StudyResult& r) {
           "peak [kN m] | ";
   // the load-sensing supply's columns: how the strategy loads the one pump
   if (load_sensing) md += "pump pressure peak [MPa] | pump saturated [s] | pump energy [kJ] | efficiency | ";
-  md += "status |\n|---|---:|:---:|";
-  for (int k = 0; k < 11 + (slewing ? 4 : 0) + (load_sensing ? 4 : 0); ++k) md += "---:|";
-  md += "---|\n";
+  md += "status |\n|---|---:|:---:";
+  for (int k = 0; k < 11 + (slewing ? 4 : 0) + (load_sensing ? 4 : 0); ++k) md += "|---:";
+  md += "|---|\n";
   for (const study::StrategyResult& w : r.rows) {
     // a measure for people: scaled, d decimals
     const auto m = [&](const char* name, double scale, int d) { return fixed(measure(w, name) * scale, d); };
