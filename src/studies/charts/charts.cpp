@@ -7,7 +7,7 @@
 #include <cmath>
 #include <functional>
 #include <limits>
-#include <tuple>
+#include <utility>
 
 #include <fmt/format.h>
 
@@ -27,13 +27,22 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 // step of the scan that brackets an end of the working range [rad or m]: finer than
 // any feature of U1, U2 and their lever arms
 constexpr double kScanStep = 1e-3;
-// the two cargo masses the affine holding pressures are taken from [kg]: far enough
-// apart that the difference loses no digit of b_i worth having
 // how far inside its last point an end of the range is put [rad or m]: so that a pose
 // at the end, whose beta - alpha is rounded again, stays inside (a margin changes by
 // far less than 1 per rad or m over it)
 constexpr double kEdgeInset = 1e-9;
+// the two cargo masses the affine holding pressures are taken from [kg]: far enough
+// apart that the difference loses no digit of b_i worth having
 constexpr double kMassA = 0.0, kMassB = 1000.0;
+
+// a static load affine in the cargo mass, a + b m4, from its values at kMassA and kMassB
+struct AffineInMass {
+  double empty, per_kg;  ///< a (no cargo) and b (per kg)
+};
+AffineInMass affine_in_mass(double at_a, double at_b) {
+  const double per_kg = (at_b - at_a) / (kMassB - kMassA);
+  return {at_a - per_kg * kMassA, per_kg};
+}
 
 // the shortest and longest length of cylinder i's stroke, resolved as the compressible
 // model's end stops resolve them (chamber_geometry) from the start length
@@ -97,11 +106,10 @@ double largest_mass_within(double a, double b, double limit) {
 }
 
 // a slewing crane's bearing loads with the cargo at rest below the tip, affine in m4:
-// axial force and tilting moment at kMassA and their change per kg; the slew angle
-// does not enter (gravity along the slewing axis), phi = 0
+// axial force [N, N/kg] and tilting moment [N m, N m/kg]; the slew angle does not enter
+// (gravity along the slewing axis), phi = 0
 struct BearingStatics {
-  double axial_empty, axial_per_kg;    // [N, N/kg]
-  double moment_empty, moment_per_kg;  // [N m, N m/kg]
+  AffineInMass axial, moment;
 };
 BearingStatics bearing_statics(const Scenario& s, double alpha, double beta, double u3) {
   Vec6 q;
@@ -112,12 +120,7 @@ BearingStatics bearing_statics(const Scenario& s, double alpha, double beta, dou
   const BearingLoads la = bearing_loads(crane, s.slewing, q, rest, rest);
   crane.m4 = kMassB;
   const BearingLoads lb = bearing_loads(crane, s.slewing, q, rest, rest);
-  BearingStatics b{};
-  b.axial_per_kg = (lb.axial_force - la.axial_force) / (kMassB - kMassA);
-  b.axial_empty = la.axial_force - b.axial_per_kg * kMassA;
-  b.moment_per_kg = (lb.tilting_moment - la.tilting_moment) / (kMassB - kMassA);
-  b.moment_empty = la.tilting_moment - b.moment_per_kg * kMassA;
-  return b;
+  return {affine_in_mass(la.axial_force, lb.axial_force), affine_in_mass(la.tilting_moment, lb.tilting_moment)};
 }
 
 // what a row of a chart's CSV table takes at most: 14 numbers of up to 24 characters
@@ -227,9 +230,9 @@ HoldingPressures holding_pressures(const Scenario& s, double alpha, double beta,
   HoldingPressures h{};
   for (int i = 0; i < 3; ++i) {
     const Cylinder& cyl = s.crane.cylinders[i];
-    const double pa = working_pressure(cyl, fa[i], 0), pb = working_pressure(cyl, fb[i], 0);
-    h.per_kg[i] = (pb - pa) / (kMassB - kMassA);
-    h.empty[i] = pa - h.per_kg[i] * kMassA;
+    const AffineInMass p = affine_in_mass(working_pressure(cyl, fa[i], 0), working_pressure(cyl, fb[i], 0));
+    h.empty[i] = p.empty;
+    h.per_kg[i] = p.per_kg;
   }
   return h;
 }
@@ -260,9 +263,9 @@ PoseCapacity pose_capacity(const Scenario& s, double alpha, double beta, double 
   if (c.slewing) {
     b = bearing_statics(s, alpha, beta, u3);
     const Slewing& w = s.slewing;
-    for (const auto& [rating, a, per_kg] : {std::tuple{w.bearing_moment_rating, b.moment_empty, b.moment_per_kg},
-                                            std::tuple{w.bearing_axial_rating, b.axial_empty, b.axial_per_kg}}) {
-      const double mi = rating > 0.0 ? largest_mass_within(a, per_kg, rating) : m;
+    for (const auto& [rating, load] :
+         {std::pair{w.bearing_moment_rating, b.moment}, std::pair{w.bearing_axial_rating, b.axial}}) {
+      const double mi = rating > 0.0 ? largest_mass_within(load.empty, load.per_kg, rating) : m;
       if (mi < m) m = mi, c.limiting = -1, c.limit = CapacityLimit::bearing;
     }
   }
@@ -271,8 +274,8 @@ PoseCapacity pose_capacity(const Scenario& s, double alpha, double beta, double 
   c.capacity = m / dynamic_factor;
   for (int i = 0; i < 3; ++i) c.pressure[i] = h.empty[i] + h.per_kg[i] * c.capacity;
   c.lifting_moment = c.capacity * s.crane.g * c.outreach;
-  c.bearing_axial_force = b.axial_empty + b.axial_per_kg * c.capacity;
-  c.bearing_tilting_moment = b.moment_empty + b.moment_per_kg * c.capacity;
+  c.bearing_axial_force = b.axial.empty + b.axial.per_kg * c.capacity;
+  c.bearing_tilting_moment = b.moment.empty + b.moment.per_kg * c.capacity;
   return c;
 }
 
