@@ -282,7 +282,10 @@ void add_optimize_command(CLI::App& app, OptimizeCommand& c) {
                 "dynamic_coefficient[1-3] [-], final_alpha, final_beta [rad], final_u3 [m];\n"
                 "design measures of the load chart: working_range_peak_pressure [Pa],\n"
                 "full_outreach_capacity [kg], maximised by a negative weight (the objective\n"
-                "is minimised), e.g. -1e-3*full_outreach_capacity")
+                "is minimised), e.g. -1e-3*full_outreach_capacity; the slewing crane's\n"
+                "largest_rope_angle, largest_lateral_sway, residual_rope_angle_peak [rad],\n"
+                "peak_slewing_torque [N m]; the load-sensing supply's largest_pump_pressure [Pa],\n"
+                "pump_saturated_time [s]")
       ->option_text("EXPR [residual_sway_amplitude]");
   a->add_option("--method", o.method,
                 "cobyla (default), bobyqa, neldermead, sbplx (local); isres, direct, crs (global)")
